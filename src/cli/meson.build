@@ -1,0 +1,9 @@
+cli_sources = files('crease-cli.c', 'crease-bench.c')
+cli_deps = [crease_core]
+if have_detect and is_variable('crease_detect')
+  cli_deps += crease_detect
+endif
+crease_cli = executable('crease-cli', cli_sources,
+  dependencies: cli_deps,
+  c_args: ['-DG_LOG_DOMAIN="Crease"'],
+  install: true)

@@ -1,0 +1,37 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* SPEC §5 DaWF wrinkle mapping: assembly of the normal equations, cached Cholesky, solve. */
+#pragma once
+
+#include "crease-image.h"
+
+G_BEGIN_DECLS
+
+/* The factorised system for one region map. AᵀA depends only on BM (the set of pixels
+ * with label > 0), so a solver is reused while BM stays the same: across landmark moves,
+ * parameter changes and brush strokes that only relabel BM pixels. Each 8-connected
+ * component of BM is an independent system. Not thread-safe: one solve at a time. */
+typedef struct _CreaseDawfSolver CreaseDawfSolver;
+
+/* Assembles AᵀA for every component of BM in @labels and factorises it (CHOLMOD,
+ * symbolic + numeric). Fails with CREASE_ERROR_REGIONS when BM is empty, or when a
+ * component has no known neighbour (e.g. a region covering the whole image: no unique
+ * solution), naming the region and saying to leave some unpainted pixels around it.
+ * Returns (transfer full) or NULL. */
+CreaseDawfSolver *crease_dawf_solver_new (const CreaseLabels *labels, GError **error);
+void crease_dawf_solver_free (CreaseDawfSolver *solver);
+
+/* TRUE when @labels has the same size and BM as the map the solver was built for. */
+gboolean crease_dawf_solver_matches (const CreaseDawfSolver *solver, const CreaseLabels *labels);
+gsize crease_dawf_solver_unknowns (const CreaseDawfSolver *solver);
+int crease_dawf_solver_components (const CreaseDawfSolver *solver);
+
+/* SPEC §5 eqs. 3-6. @sn, @se, @tn: Y planes on the solver's grid; @lambda: per-pixel
+ * lambda(i,j) (crease_lambda_map), read on BM only. Writes Y_te into @y_out: tn outside
+ * BM, the least-squares solution on BM. All arrays width * height floats. */
+gboolean crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
+                            const float *tn, const float *lambda, float *y_out,
+                            GError **error);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseDawfSolver, crease_dawf_solver_free)
+
+G_END_DECLS

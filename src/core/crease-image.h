@@ -1,0 +1,80 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Planar float images and 8-bit label maps: allocation, load/save, sRGB <-> Y,U,V. */
+#pragma once
+
+#include <glib.h>
+
+G_BEGIN_DECLS
+
+/* Largest image accepted, in pixels; checked from the file header before decoding. */
+#define CREASE_MAX_PIXELS 100000000
+
+/* A planar float image. Channel c, pixel (x, y) is
+ * data[(gsize) c * width * height + (gsize) y * width + x]. RGB images hold 8-bit sRGB
+ * values as floats in [0, 255]; YUV images hold Y, U = B - Y, V = R - Y (SPEC §4).
+ * Reference counted and, once handed on, never modified: the editor shares one loaded
+ * photo between the document and worker snapshots. */
+typedef struct {
+  int width;
+  int height;
+  int channels;     /* 1 or 3 */
+  float *data;
+  /*< private >*/
+  gatomicrefcount ref_count;
+} CreaseImage;
+
+/* Returns (transfer full) a zero-filled image. */
+CreaseImage *crease_image_new (int width, int height, int channels);
+/* Returns (transfer full) a deep copy. */
+CreaseImage *crease_image_copy (const CreaseImage *image);
+CreaseImage *crease_image_ref (CreaseImage *image);
+void crease_image_unref (CreaseImage *image);
+float *crease_image_plane (const CreaseImage *image, int channel);
+gsize crease_image_n_pixels (const CreaseImage *image);
+
+/* Loads any format gdk-pixbuf reads as 3-channel RGB (alpha dropped).
+ * Fails with CREASE_ERROR_IO (missing/unreadable), CREASE_ERROR_FORMAT (corrupt or
+ * truncated: a JPEG cut short is an error, not a grey bottom), CREASE_ERROR_TOO_LARGE
+ * (over CREASE_MAX_PIXELS, said before any pixel is allocated). Messages name @path.
+ * Returns (transfer full) or NULL. */
+CreaseImage *crease_image_load (const char *path, GError **error);
+
+/* Saves a 1- or 3-channel image as PNG or JPEG (chosen by the extension of @path),
+ * values rounded to nearest and clamped to [0, 255]. Atomic: writes a temporary file
+ * beside @path and renames it, so a failure leaves any old file untouched. */
+gboolean crease_image_save (const CreaseImage *image, const char *path, GError **error);
+
+/* Returns (transfer full) packed 8-bit RGB (stride 3 * width), rounded and clamped; a
+ * 1-channel image is replicated to grey. For GdkMemoryTexture (GDK_MEMORY_R8G8B8). */
+GBytes *crease_image_to_rgb8 (const CreaseImage *image);
+
+/* SPEC §4: returns (transfer full) a 3-channel image of Y, U = B - Y, V = R - Y, with
+ * Y = 0.299 R + 0.587 G + 0.114 B. */
+CreaseImage *crease_image_rgb_to_yuv (const CreaseImage *rgb);
+/* Returns (transfer full) only the Y plane of @rgb (1 channel). */
+CreaseImage *crease_image_luma (const CreaseImage *rgb);
+/* SPEC §4: rebuilds RGB from @y (1 channel) and the U, V planes (channels 1, 2) of @yuv,
+ * rounded to nearest and clamped to [0, 255]. Sizes must match. Returns (transfer full). */
+CreaseImage *crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv);
+
+/* An 8-bit region map: 0 = no wrinkle, r = 1..255 a wrinkle region (SPEC §5). */
+typedef struct {
+  int width;
+  int height;
+  guint8 *data;     /* data[y * width + x] */
+} CreaseLabels;
+
+CreaseLabels *crease_labels_new (int width, int height);
+CreaseLabels *crease_labels_copy (const CreaseLabels *labels);
+void crease_labels_free (CreaseLabels *labels);
+gboolean crease_labels_equal (const CreaseLabels *a, const CreaseLabels *b);
+/* Loads an 8-bit grey PNG whose value is the region number. An RGB file is accepted only
+ * where R = G = B everywhere; otherwise CREASE_ERROR_FORMAT saying so. */
+CreaseLabels *crease_labels_load (const char *path, GError **error);
+/* Saves as PNG (grey values replicated to RGB, as gdk-pixbuf writes no grey PNG); atomic. */
+gboolean crease_labels_save (const CreaseLabels *labels, const char *path, GError **error);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseImage, crease_image_unref)
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLabels, crease_labels_free)
+
+G_END_DECLS

@@ -1,0 +1,84 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Landmark point sets (iBUG 68, optionally + 11 forehead), their parts, .pts I/O. */
+#pragma once
+
+#include <glib.h>
+
+G_BEGIN_DECLS
+
+#define CREASE_N_IBUG 68
+#define CREASE_N_FOREHEAD 11
+#define CREASE_N_FULL (CREASE_N_IBUG + CREASE_N_FOREHEAD)   /* the paper's 79 */
+
+/* Image pixel coordinates, 0-based: x right, y down, pixel (x, y) centred at (x, y). */
+typedef struct {
+  double x;
+  double y;
+} CreasePoint;
+
+typedef struct {
+  int n;                 /* CREASE_N_IBUG or CREASE_N_FULL */
+  CreasePoint *points;
+} CreaseLandmarks;
+
+/* The parts Γ of SPEC §1, in this order. */
+typedef enum {
+  CREASE_PART_PROFILE,     /* 0-16, + 68-78 when present */
+  CREASE_PART_RIGHT_BROW,  /* 17-21 (the subject's right) */
+  CREASE_PART_LEFT_BROW,   /* 22-26 */
+  CREASE_PART_NOSE,        /* 27-35 */
+  CREASE_PART_RIGHT_EYE,   /* 36-41 */
+  CREASE_PART_LEFT_EYE,    /* 42-47 */
+  CREASE_PART_MOUTH,       /* 48-59, outer lip */
+  CREASE_PART_LIP,         /* 60-67, inner lip */
+  CREASE_N_PARTS
+} CreasePart;
+
+/* Returns (transfer full) @n points at (0, 0); @n must be CREASE_N_IBUG or CREASE_N_FULL. */
+CreaseLandmarks *crease_landmarks_new (int n);
+CreaseLandmarks *crease_landmarks_copy (const CreaseLandmarks *landmarks);
+void crease_landmarks_free (CreaseLandmarks *landmarks);
+gboolean crease_landmarks_equal (const CreaseLandmarks *a, const CreaseLandmarks *b);
+
+/* Reads an iBUG .pts file (`version: 1`, `n_points: N`, `{`, N lines `x y`, `}`); its
+ * coordinates are 1-based and 1 is subtracted. N must be 68 or 79. Fails with
+ * CREASE_ERROR_IO or CREASE_ERROR_LANDMARKS naming @path and the line (wrong count,
+ * junk, NaN/inf). Returns (transfer full) or NULL. */
+CreaseLandmarks *crease_landmarks_load (const char *path, GError **error);
+/* Writes .pts with 1 added to every coordinate; atomic. */
+gboolean crease_landmarks_save (const CreaseLandmarks *landmarks, const char *path,
+                                GError **error);
+/* Fails with CREASE_ERROR_LANDMARKS naming @what (e.g. "source neutral") and the first
+ * landmark index that lies outside [0, width-1] x [0, height-1] or is not finite. */
+gboolean crease_landmarks_check (const CreaseLandmarks *landmarks, int width, int height,
+                                 const char *what, GError **error);
+
+/* The part a landmark index belongs to (68..78 -> PROFILE). */
+CreasePart crease_part_of (int index);
+/* English name of a part, e.g. "right brow" (not translated here; the GUI wraps it). */
+const char *crease_part_name (CreasePart part);
+/* Fills @indices (room for CREASE_N_FULL) with the landmark indices of @part in a set of
+ * @n_points points; returns how many. */
+int crease_part_indices (CreasePart part, int n_points, int *indices);
+/* The index of the left/right mirror partner of @index (itself on the midline). */
+int crease_landmark_mirror (int index);
+
+/* The mean 68-point face shape in a normalised frame: right-eye centre (mean 36..41) at
+ * (-0.5, 0), left-eye centre at (0.5, 0), y down. Static storage. */
+const CreasePoint *crease_mean_shape (void);
+/* Places the mean shape by the affine map that sends its right-eye centre, left-eye
+ * centre and mouth centre (mean 48..59) to the three given image points (the editor's
+ * three-click placement). Returns (transfer full) 68 points. */
+CreaseLandmarks *crease_landmarks_from_three_points (CreasePoint right_eye,
+                                                     CreasePoint left_eye,
+                                                     CreasePoint mouth);
+
+/* Centroid of a set of landmark indices. */
+CreasePoint crease_landmarks_centroid (const CreaseLandmarks *landmarks, const int *indices,
+                                       int n);
+/* Inter-ocular distance: |mean(42..47) - mean(36..41)|. */
+double crease_landmarks_iod (const CreaseLandmarks *landmarks);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLandmarks, crease_landmarks_free)
+
+G_END_DECLS

@@ -1,0 +1,71 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* SPEC §3: the shared triangulation, elastic placement of each image's mesh, fold checks. */
+#pragma once
+
+#include "crease-landmarks.h"
+
+G_BEGIN_DECLS
+
+typedef enum {
+  CREASE_VERTEX_LANDMARK,   /* a hard constraint: the image's landmark */
+  CREASE_VERTEX_FRAME,      /* on the image border, at the same relative place in every image */
+  CREASE_VERTEX_INTERIOR,   /* placed by the elastic solve */
+} CreaseVertexKind;
+
+/* The one triangulation topology shared by sn, se, tn and te (SPEC §3). Vertex i for
+ * i < n_landmarks is landmark i; then the frame vertices; then the interior ones.
+ * Triangles are oriented so that crease_triangle_area() is positive on the base mesh.
+ * Immutable once built apart from its private solver cache: use one topology from one
+ * thread at a time. */
+typedef struct _CreaseTopologyPrivate CreaseTopologyPrivate;
+typedef struct {
+  int n_vertices;
+  int n_landmarks;
+  CreaseVertexKind *kind;     /* n_vertices */
+  CreasePoint *rest;          /* n_vertices: the base positions on F_tn */
+  int rest_width;             /* F_tn's size */
+  int rest_height;
+  int n_triangles;
+  int *triangles;             /* 3 * n_triangles vertex indices */
+  CreaseTopologyPrivate *priv;
+} CreaseTopology;
+
+/* A mesh: the topology's vertices placed on one image. */
+typedef struct {
+  int n_vertices;
+  CreasePoint *vertices;
+} CreaseMesh;
+
+/* Signed area of triangle t of @vertices; positive for every triangle of the base mesh
+ * (the orientation convention of the topology), so <= 0 means folded or degenerate. */
+double crease_triangle_area (const CreaseTopology *topology, const CreasePoint *vertices,
+                             int t);
+
+/* Builds the base triangulation on F_tn (SPEC §3): Delaunay on @tn's landmarks plus the
+ * image frame points, refined with interior vertices so that no edge is longer than
+ * about IOD / 10. Fails with CREASE_ERROR_LANDMARKS where landmarks coincide or lie
+ * outside the image. Returns (transfer full). */
+CreaseTopology *crease_topology_build (const CreaseLandmarks *tn, int width, int height,
+                                       GError **error);
+void crease_topology_free (CreaseTopology *topology);
+
+/* Places @topology on one image: landmark vertices at @landmarks, frame vertices on the
+ * frame of a @width x @height image, interior vertices by the elastic solve (one sparse
+ * system, factorised once per topology and kept). Fails with CREASE_ERROR_FOLD when a
+ * triangle folds, naming @what (e.g. "target expression") and the landmarks that cause
+ * it. Returns (transfer full) or NULL. */
+CreaseMesh *crease_mesh_place (CreaseTopology *topology, const CreaseLandmarks *landmarks,
+                               int width, int height, const char *what, GError **error);
+CreaseMesh *crease_mesh_copy (const CreaseMesh *mesh);
+void crease_mesh_free (CreaseMesh *mesh);
+
+/* Checks every triangle of @mesh; on a fold fails as crease_mesh_place does. When
+ * @folded_landmarks is not NULL, the landmark indices nearest to each folded triangle
+ * are appended to it (a GArray of int), for the editor to show in red. */
+gboolean crease_mesh_check (const CreaseTopology *topology, const CreaseMesh *mesh,
+                            const char *what, GArray *folded_landmarks, GError **error);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseTopology, crease_topology_free)
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseMesh, crease_mesh_free)
+
+G_END_DECLS

@@ -1,0 +1,114 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The staged, cached job: document -> V_te -> meshes -> planes on the te grid -> regions ->
+ * factorisation -> solve -> RGB -> CorD (DESIGN.md). */
+#pragma once
+
+#include <gio/gio.h>
+
+#include "crease-image.h"
+#include "crease-landmarks.h"
+#include "crease-metrics.h"
+#include "crease-regions.h"
+
+G_BEGIN_DECLS
+
+typedef enum {
+  CREASE_METHOD_DAWF = 1 << 0,
+  CREASE_METHOD_ERI = 1 << 1,
+  CREASE_METHOD_WARP = 1 << 2,   /* the deformed target alone; always computed */
+} CreaseMethods;
+
+typedef enum {
+  CREASE_ROLE_SN,   /* source neutral */
+  CREASE_ROLE_SE,   /* source expression */
+  CREASE_ROLE_TN,   /* target neutral */
+  CREASE_ROLE_TE,   /* the result */
+  CREASE_N_ROLES
+} CreaseRole;
+
+/* English name of a role ("source neutral", ...), for messages. */
+const char *crease_role_name (CreaseRole role);
+
+typedef struct {
+  double d0;            /* SPEC §5 attenuation width, default 5; 0 = off */
+  double eri_sigma;     /* SPEC §6, default 1 */
+  double eri_epsilon;   /* SPEC §6, default 1 */
+  /* Per region: NAN uses lambda_r from the photos, a number replaces it. */
+  double lambda_override[CREASE_MAX_REGIONS];
+} CreaseParams;
+
+void crease_params_init (CreaseParams *params);
+
+/* What the pipeline reads. Images are RGB, shared by reference; the rest is owned. With
+ * all three landmark sets NULL the images are taken as aligned (SPEC §8): same size, in
+ * correspondence, and the label map on that grid. */
+typedef struct {
+  CreaseImage *image[3];           /* indexed by CreaseRole SN, SE, TN */
+  CreaseLandmarks *landmarks[3];
+  CreaseLabels *labels;            /* painted on F_se */
+  CreaseParams params;
+} CreaseInputs;
+
+void crease_inputs_init (CreaseInputs *inputs);
+/* Fills @dest with new references to @src's images and copies of everything else. */
+void crease_inputs_copy (const CreaseInputs *src, CreaseInputs *dest);
+void crease_inputs_clear (CreaseInputs *inputs);
+gboolean crease_inputs_aligned (const CreaseInputs *inputs);
+
+typedef struct {
+  char *stage;
+  double ms;
+} CreaseTiming;
+
+/* Everything one run produces, on the F_te grid (F_tn's size). Owned by the caller. */
+typedef struct {
+  int width;
+  int height;
+  CreaseMethods methods;
+  CreaseLandmarks *landmarks_te;   /* NULL in aligned mode */
+  CreaseLabels *labels;            /* the region map resampled onto the te grid */
+  CreaseImage *warp;               /* RGB: F_tn deformed, no wrinkle mapping */
+  CreaseImage *dawf;               /* RGB, or NULL when not asked for */
+  CreaseImage *eri;                /* RGB, or NULL when not asked for */
+  CreaseImage *d_src;              /* 1 channel: se - sn */
+  CreaseImage *d_syn_dawf;         /* 1 channel: Y_te - tn, or NULL */
+  CreaseImage *d_syn_eri;          /* 1 channel, or NULL */
+  CreaseCord cord_dawf, cord0_dawf;
+  CreaseCord cord_eri, cord0_eri;
+  double lambda[CREASE_MAX_REGIONS];   /* the lambda_r used (after overrides) */
+  gsize unknowns;
+  int components;
+  GArray *timings;                 /* of CreaseTiming, in stage order */
+  GPtrArray *warnings;             /* of char * */
+} CreaseResult;
+
+void crease_result_free (CreaseResult *result);
+/* Adds @ms to the stage named @stage, appending it if new. */
+void crease_result_add_timing (CreaseResult *result, const char *stage, double ms);
+double crease_result_total_ms (const CreaseResult *result);
+
+typedef struct _CreasePipeline CreasePipeline;
+
+/* Returns (transfer full) a pipeline with empty caches. Use one from one thread at a time. */
+CreasePipeline *crease_pipeline_new (void);
+void crease_pipeline_free (CreasePipeline *pipeline);
+
+/* Runs every stage whose inputs changed since the last run and reuses the rest: a
+ * landmark move re-runs from the transfer but keeps the factorisation; a stroke re-runs
+ * from the labels; a change of d0 or lambda only the right-hand side. Checks sizes and
+ * landmarks up front. Fails with a CREASE_ERROR naming what is wrong; on
+ * CREASE_ERROR_FOLD, crease_pipeline_folded() tells where. @cancellable is checked
+ * between stages. Returns (transfer full) or NULL. */
+CreaseResult *crease_pipeline_run (CreasePipeline *pipeline, const CreaseInputs *inputs,
+                                   CreaseMethods methods, GCancellable *cancellable,
+                                   GError **error);
+
+/* After a run that failed with CREASE_ERROR_FOLD: the mesh that folded (@role) and the
+ * landmark indices that cause it (a GArray of int, owned by the pipeline). NULL after a
+ * run that did not fold. */
+const GArray *crease_pipeline_folded (CreasePipeline *pipeline, CreaseRole *role);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseResult, crease_result_free)
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreasePipeline, crease_pipeline_free)
+
+G_END_DECLS

@@ -1,0 +1,39 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* SPEC §5 region analysis: checks, distance transform, percentiles, lambda_r and lambda_r(d). */
+#pragma once
+
+#include "crease-image.h"
+
+G_BEGIN_DECLS
+
+#define CREASE_MAX_REGIONS 256
+
+/* Pixel counts per label value; counts[0] is the number of pixels outside BM. */
+void crease_labels_histogram (const CreaseLabels *labels, gsize counts[CREASE_MAX_REGIONS]);
+
+/* Fails with CREASE_ERROR_REGIONS when BM is empty ("paint a region first") and
+ * CREASE_ERROR_SIZE_MISMATCH when the map is not @width x @height; @what names the map. */
+gboolean crease_labels_check (const CreaseLabels *labels, int width, int height,
+                              const char *what, GError **error);
+
+/* SPEC §5: for every pixel with label r > 0, the Euclidean distance to the nearest pixel
+ * whose label is not r, pixels beyond the border counting as not r (an edge pixel has
+ * d = 1); 0 for pixels outside BM. Exact, linear time. @dist has width * height floats. */
+void crease_distance_transform (const CreaseLabels *labels, float *dist);
+
+/* Percentile @p (0..100) of @values with linear interpolation between closest ranks
+ * (numpy's default). Reorders @values. @n > 0. */
+double crease_percentile (float *values, gsize n, double p);
+
+/* SPEC §5: lambda_r = CE_t,r / CE_s,r with CE = P95 - P5 of @tn and @sn over region r,
+ * for every r present in @labels (others left 1). Where CE_s,r < 1 grey level,
+ * lambda_r = 1 and a warning naming the region is added to @warnings (nullable). */
+void crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float *tn,
+                            double lambda[CREASE_MAX_REGIONS], GPtrArray *warnings);
+
+/* SPEC §5: per pixel lambda(i,j) = lambda_r * sin(pi/2 * d/d0) for d <= d0, lambda_r
+ * beyond; d0 = 0 turns attenuation off. 0 outside BM. @out has width * height floats. */
+void crease_lambda_map (const CreaseLabels *labels, const float *dist,
+                        const double lambda[CREASE_MAX_REGIONS], double d0, float *out);
+
+G_END_DECLS

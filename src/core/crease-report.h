@@ -1,0 +1,17 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The JSON report of a run (the CLI's --report, the editor's export). */
+#pragma once
+
+#include "crease-pipeline.h"
+
+G_BEGIN_DECLS
+
+/* Returns (transfer full) the report of @result for @method (one of DAWF, ERI, WARP):
+ * keys method, cord, cord0 ({"overall": x, "regions": {"1": x}}), lambda, unknowns,
+ * size, timings_ms, warnings. NaN is written as null. */
+char *crease_report_to_json (const CreaseResult *result, CreaseMethods method);
+
+/* A few lines for a terminal: CorD, CorD0, unknowns, total time, warnings. */
+char *crease_report_to_text (const CreaseResult *result, CreaseMethods method);
+
+G_END_DECLS

@@ -1,0 +1,35 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* SPEC §3 resampling: each image from its own mesh onto the te mesh, triangle by triangle. */
+#pragma once
+
+#include "crease-image.h"
+#include "crease-mesh.h"
+
+G_BEGIN_DECLS
+
+/* For every pixel (x, y) of the destination grid, the position in the source image that
+ * the source mesh puts under it: (sx, sy) = sum of barycentric weights in the dst
+ * triangle covering (x, y) times that triangle's source vertices. Pixels that no dst
+ * triangle covers get NAN. Built in time linear in pixels + triangles. */
+typedef struct {
+  int width;
+  int height;
+  float *sx;
+  float *sy;
+} CreaseWarpMap;
+
+/* Returns (transfer full) the map from @dst (on a @width x @height grid) to @src.
+ * Both meshes are placements of @topology. */
+CreaseWarpMap *crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
+                                    const CreaseMesh *dst, int width, int height);
+void crease_warp_map_free (CreaseWarpMap *map);
+
+/* Resamples every channel of @src through @map, bilinear, clamping at the source border;
+ * uncovered pixels get 0. Returns (transfer full). */
+CreaseImage *crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map);
+/* Resamples a label map through @map, nearest neighbour; uncovered pixels get 0. */
+CreaseLabels *crease_warp_labels (const CreaseLabels *src, const CreaseWarpMap *map);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseWarpMap, crease_warp_map_free)
+
+G_END_DECLS

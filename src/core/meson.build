@@ -1,0 +1,29 @@
+core_sources = files(
+  'crease-error.c',
+  'crease-image.c',
+  'crease-landmarks.c',
+  'crease-mean-shape.c',
+  'crease-transfer.c',
+  'crease-mesh.c',
+  'crease-delaunay.c',
+  'crease-warp.c',
+  'crease-regions.c',
+  'crease-dawf.c',
+  'crease-eri.c',
+  'crease-metrics.c',
+  'crease-pipeline.c',
+  'crease-report.c',
+  'crease-demo.c',
+)
+
+core_deps = [glib, gio, gobject, pixbuf, json, cholmod, libm, threads]
+
+libcrease_core = static_library('crease-core', core_sources,
+  dependencies: core_deps,
+  include_directories: config_inc,
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])
+
+crease_core = declare_dependency(
+  link_with: libcrease_core,
+  dependencies: core_deps,
+  include_directories: [include_directories('.'), config_inc])

@@ -1,0 +1,28 @@
+test_env = environment()
+test_env.set('G_TEST_SRCDIR', meson.current_source_dir())
+test_env.set('G_TEST_BUILDDIR', meson.current_build_dir())
+test_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
+test_env.set('G_DEBUG', 'fatal-criticals')
+
+unit_tests = {
+  'image': {},
+  'landmarks': {},
+  'transfer': {},
+  'mesh': {},
+  'warp': {},
+  'regions': {},
+  'dawf': {'timeout': 120},
+  'eri': {},
+  'metrics': {},
+  'pipeline': {'timeout': 120},
+  'report': {},
+  'demo': {},
+}
+
+foreach name, opts : unit_tests
+  exe = executable('test-' + name, 'test-' + name + '.c',
+    dependencies: crease_core,
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
+  test(name, exe, env: test_env, suite: 'unit', timeout: opts.get('timeout', 60),
+    protocol: 'tap', args: ['--tap'])
+endforeach
