@@ -1,4 +1,507 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER: to be written. */
-#include <glib.h>
-int main (int argc, char **argv) { g_test_init (&argc, &argv, NULL); return g_test_run (); }
+/* Tests for the DaWF solver: a dense brute-force solve per SPEC §5 and exact solutions. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-dawf.h"
+#include "crease-error.h"
+
+/* CreaseLabels by hand, so these tests do not depend on crease-image.c. */
+static CreaseLabels *
+labels_new (int w, int h)
+{
+  CreaseLabels *l = g_new0 (CreaseLabels, 1);
+
+  l->width = w;
+  l->height = h;
+  l->data = g_new0 (guint8, (gsize) w * h);
+  return l;
+}
+
+static void
+labels_free (CreaseLabels *l)
+{
+  g_free (l->data);
+  g_free (l);
+}
+
+static const int DX[8] = { -1, 0, 1, -1, 1, -1, 0, 1 };
+static const int DY[8] = { -1, -1, -1, 0, 0, 1, 1, 1 };
+
+/* Independent component count: flood fill with an explicit stack. */
+static int
+count_components (const CreaseLabels *l)
+{
+  int w = l->width, h = l->height, count = 0;
+  g_autofree guint8 *seen = g_new0 (guint8, (gsize) w * h);
+  g_autofree int *stack = g_new (int, (gsize) w * h);
+
+  for (int s = 0; s < w * h; s++)
+    {
+      int top = 0;
+
+      if (l->data[s] == 0 || seen[s])
+        continue;
+      count++;
+      seen[s] = 1;
+      stack[top++] = s;
+      while (top > 0)
+        {
+          int i = stack[--top], x = i % w, y = i / w;
+
+          for (int k = 0; k < 8; k++)
+            {
+              int px = x + DX[k], py = y + DY[k], q = py * w + px;
+
+              if (px < 0 || px >= w || py < 0 || py >= h || l->data[q] == 0 || seen[q])
+                continue;
+              seen[q] = 1;
+              stack[top++] = q;
+            }
+        }
+    }
+  return count;
+}
+
+/* SPEC §5 taken literally: one dense row per (BM pixel, neighbour inside the image),
+ * unknowns l on BM, known neighbours moved to the right-hand side; then the normal
+ * equations solved by dense Cholesky. Writes tn off BM. */
+static void
+brute_force (const CreaseLabels *l, const float *sn, const float *se, const float *tn,
+             const float *lambda, double *out)
+{
+  int w = l->width, h = l->height, n = 0, rows = 0;
+  g_autofree int *index = g_new (int, (gsize) w * h);
+  g_autofree double *a = NULL, *b = NULL, *m = NULL, *r = NULL;
+
+  for (int i = 0; i < w * h; i++)
+    index[i] = l->data[i] > 0 ? n++ : -1;
+  a = g_new0 (double, (gsize) 8 * w * h * n);
+  b = g_new0 (double, (gsize) 8 * w * h);
+  for (int i = 0; i < w * h; i++)
+    {
+      int x = i % w, y = i / w;
+
+      if (index[i] < 0)
+        continue;
+      for (int k = 0; k < 8; k++)
+        {
+          int px = x + DX[k], py = y + DY[k], p = py * w + px;
+          double c;
+
+          if (px < 0 || px >= w || py < 0 || py >= h)
+            continue;
+          c = ((double) tn[p] - tn[i])
+              + lambda[i] * (((double) se[p] - se[i]) - ((double) sn[p] - sn[i]));
+          a[(gsize) rows * n + index[i]] = -1.0;
+          if (index[p] >= 0)
+            a[(gsize) rows * n + index[p]] = 1.0;
+          else
+            c -= tn[p];
+          b[rows++] = c;
+        }
+    }
+  m = g_new0 (double, (gsize) n * n);
+  r = g_new0 (double, n);
+  for (int e = 0; e < rows; e++)
+    for (int i = 0; i < n; i++)
+      {
+        double aei = a[(gsize) e * n + i];
+
+        if (aei == 0.0)
+          continue;
+        r[i] += aei * b[e];
+        for (int j = 0; j < n; j++)
+          m[(gsize) i * n + j] += aei * a[(gsize) e * n + j];
+      }
+  /* Cholesky m = L Lᵀ in place (lower triangle), then two triangular solves. */
+  for (int j = 0; j < n; j++)
+    {
+      double d = m[(gsize) j * n + j];
+
+      for (int k = 0; k < j; k++)
+        d -= m[(gsize) j * n + k] * m[(gsize) j * n + k];
+      g_assert_cmpfloat (d, >, 0.0);
+      m[(gsize) j * n + j] = sqrt (d);
+      for (int i = j + 1; i < n; i++)
+        {
+          double s = m[(gsize) i * n + j];
+
+          for (int k = 0; k < j; k++)
+            s -= m[(gsize) i * n + k] * m[(gsize) j * n + k];
+          m[(gsize) i * n + j] = s / m[(gsize) j * n + j];
+        }
+    }
+  for (int i = 0; i < n; i++)
+    {
+      for (int k = 0; k < i; k++)
+        r[i] -= m[(gsize) i * n + k] * r[k];
+      r[i] /= m[(gsize) i * n + i];
+    }
+  for (int i = n - 1; i >= 0; i--)
+    {
+      for (int k = i + 1; k < n; k++)
+        r[i] -= m[(gsize) k * n + i] * r[k];
+      r[i] /= m[(gsize) i * n + i];
+    }
+  for (int i = 0; i < w * h; i++)
+    out[i] = index[i] >= 0 ? r[index[i]] : tn[i];
+}
+
+static void
+fill_random (GRand *rand, float *plane, gsize n, double lo, double hi)
+{
+  for (gsize i = 0; i < n; i++)
+    plane[i] = (float) g_rand_double_range (rand, lo, hi);
+}
+
+static void
+test_brute_force (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (20261212);
+  int max_components = 0;
+
+  for (int trial = 0; trial < 300; trial++)
+    {
+      int w = g_rand_int_range (rand, 2, 12), h = g_rand_int_range (rand, 1, 10);
+      gsize n = (gsize) w * h;
+      double density = g_rand_double_range (rand, 0.1, 0.8);
+      CreaseLabels *l = labels_new (w, h);
+      g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
+      g_autofree float *tn = g_new (float, n), *lambda = g_new (float, n);
+      g_autofree float *y = g_new (float, n);
+      g_autofree double *ref = g_new (double, n);
+      g_autoptr (CreaseDawfSolver) solver = NULL;
+      g_autoptr (GError) error = NULL;
+      gsize bm = 0, unpainted;
+
+      for (gsize i = 0; i < n; i++)
+        {
+          l->data[i] = g_rand_double (rand) < density ? g_rand_int_range (rand, 1, 4) : 0;
+          bm += l->data[i] > 0;
+        }
+      /* At least one unpainted and one painted pixel (w >= 2). */
+      unpainted = g_rand_int_range (rand, 0, n);
+      bm -= l->data[unpainted] > 0;
+      l->data[unpainted] = 0;
+      if (bm == 0)
+        {
+          l->data[(unpainted + 1) % n] = 1;
+          bm = 1;
+        }
+      fill_random (rand, sn, n, 0, 255);
+      fill_random (rand, se, n, 0, 255);
+      fill_random (rand, tn, n, 0, 255);
+      fill_random (rand, lambda, n, 0, 3);
+      for (gsize i = 0; i < n; i++)
+        if (l->data[i] == 0)
+          lambda[i] = NAN;   /* read on BM only */
+
+      solver = crease_dawf_solver_new (l, &error);
+      g_assert_no_error (error);
+      g_assert_nonnull (solver);
+      g_assert_cmpuint (crease_dawf_solver_unknowns (solver), ==, bm);
+      g_assert_cmpint (crease_dawf_solver_components (solver), ==, count_components (l));
+      max_components = MAX (max_components, count_components (l));
+      g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y, &error));
+      g_assert_no_error (error);
+      brute_force (l, sn, se, tn, lambda, ref);
+      for (gsize i = 0; i < n; i++)
+        {
+          if (l->data[i] == 0)
+            g_assert_cmpfloat (y[i], ==, tn[i]);
+          else
+            g_assert_cmpfloat_with_epsilon (y[i], ref[i], 1e-6 * MAX (1.0, fabs (ref[i])));
+        }
+      labels_free (l);
+    }
+  g_assert_cmpint (max_components, >=, 4);
+}
+
+/* A disc of region 1 and a rectangle of region 2 (touching a border) on a w x h map. */
+static CreaseLabels *
+two_regions (int w, int h)
+{
+  CreaseLabels *l = labels_new (w, h);
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        double dx = x - 0.3 * w, dy = y - 0.5 * h;
+
+        if (dx * dx + dy * dy < 0.04 * w * w)
+          l->data[y * w + x] = 1;
+        else if (x > 0.7 * w && y < 0.6 * h)
+          l->data[y * w + x] = 2;
+      }
+  return l;
+}
+
+static void
+smooth_plane (float *plane, int w, int h, double phase)
+{
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      plane[y * w + x] = (float) (120.0 + 60.0 * sin (0.05 * x + phase)
+                                  * cos (0.037 * y - phase));
+}
+
+/* sn = tn, se = sn off BM, λ = 1: l = se satisfies every equation exactly. */
+static void
+test_recovers_se (void)
+{
+  int w = 160, h = 120;
+  gsize n = (gsize) w * h;
+  CreaseLabels *l = two_regions (w, h);
+  g_autoptr (GRand) rand = g_rand_new_with_seed (7);
+  g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
+  g_autofree float *lambda = g_new (float, n), *y = g_new (float, n);
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  g_autoptr (GError) error = NULL;
+
+  fill_random (rand, sn, n, 0, 255);
+  fill_random (rand, se, n, 0, 255);
+  for (gsize i = 0; i < n; i++)
+    {
+      lambda[i] = 1.0f;
+      if (l->data[i] == 0)
+        se[i] = sn[i];
+    }
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (crease_dawf_solver_components (solver), ==, 2);
+  g_assert_true (crease_dawf_solve (solver, sn, se, sn, lambda, y, &error));
+  for (gsize i = 0; i < n; i++)
+    g_assert_cmpfloat_with_epsilon (y[i], se[i], 1e-6 * 255);
+  labels_free (l);
+}
+
+/* Chessboard distance to the nearest pixel not in the same region (border counts). */
+static int
+chess_distance (const CreaseLabels *l, int x, int y)
+{
+  int w = l->width, h = l->height, r = l->data[y * w + x];
+
+  for (int d = 1;; d++)
+    for (int qy = y - d; qy <= y + d; qy++)
+      for (int qx = x - d; qx <= x + d; qx++)
+        if (qx < 0 || qx >= w || qy < 0 || qy >= h || l->data[qy * w + qx] != r)
+          return d;
+}
+
+/* se - sn a smooth bump vanishing within d0 + 2 px of the region edge, λ attenuated near
+ * the edge but constant on the bump: l = tn + λ·bump is the exact solution. */
+static void
+test_bump (void)
+{
+  int w = 150, h = 110, d0 = 5;
+  gsize n = (gsize) w * h;
+  CreaseLabels *l = two_regions (w, h);
+  g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
+  g_autofree float *tn = g_new (float, n), *lambda = g_new0 (float, n);
+  g_autofree float *bump = g_new0 (float, n), *y = g_new (float, n);
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  g_autoptr (GError) error = NULL;
+  const double lambda_r[3] = { 0, 1.7, 0.6 };
+  double peak = 0.0;
+
+  smooth_plane (sn, w, h, 0.3);
+  memcpy (tn, sn, n * sizeof (float));
+  for (int y0 = 0; y0 < h; y0++)
+    for (int x0 = 0; x0 < w; x0++)
+      {
+        int i = y0 * w + x0, d;
+
+        if (l->data[i] == 0)
+          continue;
+        d = chess_distance (l, x0, y0);
+        lambda[i] = (float) (lambda_r[l->data[i]] * (d <= d0 ? sin (G_PI / 2 * d / d0) : 1.0));
+        /* A smooth bump that is zero at distance d0 + 2 and closer to the edge. */
+        if (d > d0 + 2)
+          {
+            double t = MIN (1.0, (d - d0 - 2) / 8.0);
+
+            bump[i] = (float) (25.0 * t * t * (3 - 2 * t) * sin (0.2 * x0) * sin (0.15 * y0));
+          }
+      }
+  for (gsize i = 0; i < n; i++)
+    {
+      se[i] = sn[i] + bump[i];
+      peak = MAX (peak, fabs (bump[i]));
+    }
+  g_assert_cmpfloat (peak, >, 10.0);
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_no_error (error);
+  g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y, &error));
+  for (gsize i = 0; i < n; i++)
+    {
+      double expect = tn[i] + (l->data[i] ? lambda_r[l->data[i]] * bump[i] : 0.0);
+
+      g_assert_cmpfloat_with_epsilon (y[i], expect, 1e-6 * 255);
+    }
+  labels_free (l);
+}
+
+/* se - sn constant everywhere: the gradients vanish and the solution is tn. */
+static void
+test_constant_difference (void)
+{
+  int w = 90, h = 70;
+  gsize n = (gsize) w * h;
+  CreaseLabels *l = two_regions (w, h);
+  g_autoptr (GRand) rand = g_rand_new_with_seed (11);
+  g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
+  g_autofree float *tn = g_new (float, n), *lambda = g_new (float, n);
+  g_autofree float *y = g_new (float, n);
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  g_autoptr (GError) error = NULL;
+
+  fill_random (rand, sn, n, 0, 200);
+  fill_random (rand, tn, n, 0, 255);
+  fill_random (rand, lambda, n, 0.2, 2.5);
+  for (gsize i = 0; i < n; i++)
+    se[i] = sn[i] + 12.5f;
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_no_error (error);
+  g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y, &error));
+  for (gsize i = 0; i < n; i++)
+    g_assert_cmpfloat_with_epsilon (y[i], tn[i], 1e-6 * 255);
+  labels_free (l);
+}
+
+static void
+test_errors (void)
+{
+  CreaseLabels *l = labels_new (20, 10);
+  g_autoptr (GError) error = NULL;
+  CreaseDawfSolver *solver;
+
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_null (solver);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS);
+  g_clear_error (&error);
+
+  memset (l->data, 2, 200);
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_null (solver);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS);
+  g_assert_nonnull (strstr (error->message, "Region 2 "));
+  g_assert_nonnull (strstr (error->message, "unpainted"));
+  g_clear_error (&error);
+
+  /* Two labels covering it all are one component with no known neighbour. */
+  memset (l->data, 3, 100);
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_null (solver);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS);
+  g_assert_nonnull (strstr (error->message, "2, 3"));
+  g_clear_error (&error);
+
+  /* One unpainted pixel is enough for a unique solution. */
+  l->data[57] = 0;
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (crease_dawf_solver_components (solver), ==, 1);
+  g_assert_cmpuint (crease_dawf_solver_unknowns (solver), ==, 199);
+  crease_dawf_solver_free (solver);
+  labels_free (l);
+}
+
+/* Components are 8-connected regardless of label value. */
+static void
+test_components (void)
+{
+  CreaseLabels *l = labels_new (8, 6);
+  g_autoptr (GError) error = NULL;
+  CreaseDawfSolver *solver;
+
+  l->data[1 * 8 + 1] = 1;
+  l->data[2 * 8 + 2] = 2;     /* diagonal neighbour of a different label */
+  l->data[4 * 8 + 6] = 1;
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (crease_dawf_solver_components (solver), ==, 2);
+  crease_dawf_solver_free (solver);
+  labels_free (l);
+}
+
+/* Changing the data of one region leaves the other's solution bit-identical. */
+static void
+test_independent_components (void)
+{
+  int w = 120, h = 80;
+  gsize n = (gsize) w * h;
+  CreaseLabels *l = two_regions (w, h);
+  g_autoptr (GRand) rand = g_rand_new_with_seed (3);
+  g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
+  g_autofree float *tn = g_new (float, n), *lambda = g_new (float, n);
+  g_autofree float *y1 = g_new (float, n), *y2 = g_new (float, n);
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  g_autoptr (GError) error = NULL;
+  gsize changed = 0;
+
+  fill_random (rand, sn, n, 0, 255);
+  fill_random (rand, se, n, 0, 255);
+  fill_random (rand, tn, n, 0, 255);
+  fill_random (rand, lambda, n, 0.2, 2.5);
+  solver = crease_dawf_solver_new (l, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (crease_dawf_solver_components (solver), ==, 2);
+  g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y1, &error));
+  for (gsize i = 0; i < n; i++)
+    if (l->data[i] == 1)
+      {
+        se[i] += 40.0f;
+        lambda[i] *= 0.5f;
+      }
+  g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y2, &error));
+  for (gsize i = 0; i < n; i++)
+    {
+      if (l->data[i] == 2)
+        g_assert_true (memcmp (&y1[i], &y2[i], sizeof (float)) == 0);
+      else if (l->data[i] == 1)
+        changed += y1[i] != y2[i];
+    }
+  g_assert_cmpuint (changed, >, 100);
+  labels_free (l);
+}
+
+static void
+test_matches (void)
+{
+  CreaseLabels *l = two_regions (60, 40), *m = two_regions (60, 40), *o = labels_new (40, 60);
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseDawfSolver) solver = crease_dawf_solver_new (l, &error);
+
+  g_assert_no_error (error);
+  for (int i = 0; i < 60 * 40; i++)
+    if (m->data[i] > 0)
+      m->data[i] = 1 + (i % 7);
+  g_assert_true (crease_dawf_solver_matches (solver, m));
+  m->data[0] = 4;
+  g_assert_false (crease_dawf_solver_matches (solver, m));
+  m->data[0] = 0;
+  g_assert_true (crease_dawf_solver_matches (solver, m));
+  memcpy (o->data, l->data, 60 * 40);
+  g_assert_false (crease_dawf_solver_matches (solver, o));
+  labels_free (l);
+  labels_free (m);
+  labels_free (o);
+}
+
+int
+main (int argc, char **argv)
+{
+  g_test_init (&argc, &argv, NULL);
+  g_test_add_func ("/dawf/brute-force", test_brute_force);
+  g_test_add_func ("/dawf/recovers-se", test_recovers_se);
+  g_test_add_func ("/dawf/bump", test_bump);
+  g_test_add_func ("/dawf/constant-difference", test_constant_difference);
+  g_test_add_func ("/dawf/errors", test_errors);
+  g_test_add_func ("/dawf/components", test_components);
+  g_test_add_func ("/dawf/independent-components", test_independent_components);
+  g_test_add_func ("/dawf/matches", test_matches);
+  return g_test_run ();
+}

@@ -1,3 +1,423 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER: to be written. */
+/* SPEC §5 DaWF solver: components of BM, AᵀA in CSC form, cached CHOLMOD factors, solve. */
 #include "config.h"
+
+#include "crease-dawf.h"
+
+#include <string.h>
+#include <suitesparse/cholmod.h>
+
+#include "crease-error.h"
+
+/* One 8-connected component of BM: an independent system. */
+typedef struct {
+  int n;                    /* unknowns */
+  int *pixels;              /* n linear pixel indices, raster order */
+  cholmod_factor *factor;
+  cholmod_dense *b, *x, *y_work, *e_work;
+} Component;
+
+struct _CreaseDawfSolver {
+  int width;
+  int height;
+  guint8 *bm;               /* width * height, 1 on BM */
+  int *local;               /* width * height, index inside its component, -1 off BM */
+  Component *components;
+  int n_components;
+  gsize unknowns;
+  gboolean common_started;
+  cholmod_common common;
+};
+
+/* Neighbour offsets: the first four precede the pixel in raster order. */
+static const int NB_DX[8] = { -1, 0, 1, -1, 1, -1, 0, 1 };
+static const int NB_DY[8] = { -1, -1, -1, 0, 0, 1, 1, 1 };
+
+static int
+uf_find (int *parent, int i)
+{
+  while (parent[i] != i)
+    {
+      parent[i] = parent[parent[i]];
+      i = parent[i];
+    }
+  return i;
+}
+
+static void
+uf_union (int *parent, int a, int b)
+{
+  a = uf_find (parent, a);
+  b = uf_find (parent, b);
+  /* The smaller index stays root, so roots are met in raster order. */
+  if (a < b)
+    parent[b] = a;
+  else if (b < a)
+    parent[a] = b;
+}
+
+/* Labels the 8-connected components of BM; @comp gets the component id per pixel (-1 off
+ * BM), ids numbered in raster order of their first pixel. Returns the count. */
+static int
+label_components (const guint8 *bm, int w, int h, int *comp)
+{
+  gsize n = (gsize) w * h;
+  int n_comp = 0;
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        int i = y * w + x;
+
+        if (!bm[i])
+          {
+            comp[i] = -1;
+            continue;
+          }
+        comp[i] = i;
+        for (int k = 0; k < 4; k++)
+          {
+            int px = x + NB_DX[k], py = y + NB_DY[k];
+
+            if (px >= 0 && px < w && py >= 0 && bm[py * w + px])
+              uf_union (comp, i, py * w + px);
+          }
+      }
+  /* A root is the smallest index of its set, so a raster pass meets it before any
+   * member: it is renumbered in place (as -2 - id), and each member then follows its
+   * parent chain to a renumbered pixel and copies the code. */
+  for (gsize i = 0; i < n; i++)
+    {
+      gsize j = i;
+
+      if (comp[i] == -1)
+        continue;
+      if ((gsize) comp[i] == i)
+        {
+          comp[i] = -2 - n_comp++;
+          continue;
+        }
+      while (comp[j] >= 0)
+        j = comp[j];
+      comp[i] = comp[j];
+    }
+  for (gsize i = 0; i < n; i++)
+    if (comp[i] <= -2)
+      comp[i] = -2 - comp[i];
+  return n_comp;
+}
+
+static void
+component_clear (Component *c, cholmod_common *common)
+{
+  g_free (c->pixels);
+  if (c->factor != NULL)
+    cholmod_free_factor (&c->factor, common);
+  if (c->b != NULL)
+    cholmod_free_dense (&c->b, common);
+  if (c->x != NULL)
+    cholmod_free_dense (&c->x, common);
+  if (c->y_work != NULL)
+    cholmod_free_dense (&c->y_work, common);
+  if (c->e_work != NULL)
+    cholmod_free_dense (&c->e_work, common);
+}
+
+void
+crease_dawf_solver_free (CreaseDawfSolver *solver)
+{
+  if (solver == NULL)
+    return;
+  for (int c = 0; c < solver->n_components; c++)
+    component_clear (&solver->components[c], &solver->common);
+  g_free (solver->components);
+  if (solver->common_started)
+    cholmod_finish (&solver->common);
+  g_free (solver->bm);
+  g_free (solver->local);
+  g_free (solver);
+}
+
+/* AᵀA of one component as the upper triangle in CSC form, built directly: in raster
+ * order the BM neighbours of pixel j with a smaller index are its four preceding
+ * neighbours, already sorted. Per SPEC §5 a BM–BM pair gives two equations (-2 off the
+ * diagonal, 2 on it per BM neighbour) and a known neighbour one (1 on the diagonal). */
+static cholmod_sparse *
+assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c,
+                        cholmod_common *common)
+{
+  int w = solver->width, h = solver->height;
+  cholmod_sparse *a = cholmod_allocate_sparse (c->n, c->n, (gsize) c->n * 5, TRUE, TRUE, 1,
+                                               CHOLMOD_REAL, common);
+  int *ap, *ai, nz = 0;
+  double *ax;
+
+  if (a == NULL)
+    return NULL;
+  ap = a->p;
+  ai = a->i;
+  ax = a->x;
+  for (int j = 0; j < c->n; j++)
+    {
+      int pix = c->pixels[j], x = pix % w, y = pix / w;
+      double diag = 0.0;
+
+      ap[j] = nz;
+      for (int k = 0; k < 8; k++)
+        {
+          int px = x + NB_DX[k], py = y + NB_DY[k], q;
+
+          if (px < 0 || px >= w || py < 0 || py >= h)
+            continue;
+          q = py * w + px;
+          if (!solver->bm[q])
+            {
+              diag += 1.0;
+              continue;
+            }
+          diag += 2.0;
+          if (k < 4)
+            {
+              ai[nz] = solver->local[q];
+              ax[nz] = -2.0;
+              nz++;
+            }
+        }
+      ai[nz] = j;
+      ax[nz] = diag;
+      nz++;
+    }
+  ap[c->n] = nz;
+  return a;
+}
+
+static gboolean
+factorise_component (CreaseDawfSolver *solver, Component *c, GError **error)
+{
+  cholmod_common *common = &solver->common;
+  cholmod_sparse *a = assemble_normal_matrix (solver, c, common);
+
+  if (a == NULL)
+    goto fail;
+  c->factor = cholmod_analyze (a, common);
+  if (c->factor == NULL || !cholmod_factorize (a, c->factor, common)
+      || common->status != CHOLMOD_OK)
+    {
+      cholmod_free_sparse (&a, common);
+      goto fail;
+    }
+  cholmod_free_sparse (&a, common);
+  c->b = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
+  if (c->b == NULL)
+    goto fail;
+  return TRUE;
+
+fail:
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+               "Cannot factorise the DaWF system of %d unknowns (CHOLMOD status %d): "
+               "out of memory or a numerical failure; try a smaller region",
+               c->n, common->status);
+  return FALSE;
+}
+
+/* Fails when a component has no known neighbour. As the image grid is connected, that
+ * happens exactly when BM covers the whole image. */
+static gboolean
+check_known_neighbours (const CreaseLabels *labels, GError **error)
+{
+  gsize n = (gsize) labels->width * labels->height;
+  gboolean present[256] = { FALSE };
+  GString *names;
+
+  for (gsize i = 0; i < n; i++)
+    {
+      if (labels->data[i] == 0)
+        return TRUE;
+      present[labels->data[i]] = TRUE;
+    }
+  names = g_string_new (NULL);
+  for (int r = 1; r < 256; r++)
+    if (present[r])
+      g_string_append_printf (names, "%s%d", names->len > 0 ? ", " : "", r);
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
+               "Region%s %s cover%s the whole image, touching every border with no "
+               "unpainted pixel beside it: the system has no unique solution; leave "
+               "unpainted pixels around it",
+               strchr (names->str, ',') ? "s" : "", names->str,
+               strchr (names->str, ',') ? "" : "s");
+  g_string_free (names, TRUE);
+  return FALSE;
+}
+
+static void
+build_components (CreaseDawfSolver *solver)
+{
+  int w = solver->width, h = solver->height;
+  gsize n = (gsize) w * h;
+  int *comp = solver->local;
+  int *fill;
+
+  solver->n_components = label_components (solver->bm, w, h, comp);
+  solver->components = g_new0 (Component, solver->n_components);
+  for (gsize i = 0; i < n; i++)
+    if (comp[i] >= 0)
+      solver->components[comp[i]].n++;
+  fill = g_new0 (int, solver->n_components);
+  for (int c = 0; c < solver->n_components; c++)
+    solver->components[c].pixels = g_new (int, solver->components[c].n);
+  /* Reuses the component map as the local index map, pixel by pixel. */
+  for (gsize i = 0; i < n; i++)
+    {
+      int c = comp[i];
+
+      if (c < 0)
+        continue;
+      solver->components[c].pixels[fill[c]] = (int) i;
+      comp[i] = fill[c]++;
+    }
+  g_free (fill);
+}
+
+CreaseDawfSolver *
+crease_dawf_solver_new (const CreaseLabels *labels, GError **error)
+{
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  gsize n;
+
+  g_return_val_if_fail (labels != NULL && labels->data != NULL, NULL);
+  g_return_val_if_fail (labels->width > 0 && labels->height > 0, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  n = (gsize) labels->width * labels->height;
+  solver = g_new0 (CreaseDawfSolver, 1);
+  solver->width = labels->width;
+  solver->height = labels->height;
+  solver->bm = g_new (guint8, n);
+  for (gsize i = 0; i < n; i++)
+    {
+      solver->bm[i] = labels->data[i] > 0;
+      solver->unknowns += solver->bm[i];
+    }
+  if (solver->unknowns == 0)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
+                   "The region map is empty: paint a wrinkle region first");
+      return NULL;
+    }
+  if (!check_known_neighbours (labels, error))
+    return NULL;
+
+  cholmod_start (&solver->common);
+  solver->common_started = TRUE;
+  /* AMD alone: on these grid graphs it analyses ~10x faster than METIS for ~35 % more
+   * fill, a good trade for a factor rebuilt on every brush stroke. */
+  solver->common.nmethods = 1;
+  solver->common.method[0].ordering = CHOLMOD_AMD;
+  solver->common.postorder = TRUE;
+
+  solver->local = g_new (int, n);
+  build_components (solver);
+  for (int c = 0; c < solver->n_components; c++)
+    if (!factorise_component (solver, &solver->components[c], error))
+      return NULL;
+  return g_steal_pointer (&solver);
+}
+
+gboolean
+crease_dawf_solver_matches (const CreaseDawfSolver *solver, const CreaseLabels *labels)
+{
+  gsize n;
+
+  g_return_val_if_fail (solver != NULL && labels != NULL, FALSE);
+  if (labels->width != solver->width || labels->height != solver->height)
+    return FALSE;
+  n = (gsize) labels->width * labels->height;
+  for (gsize i = 0; i < n; i++)
+    if ((labels->data[i] > 0) != solver->bm[i])
+      return FALSE;
+  return TRUE;
+}
+
+gsize
+crease_dawf_solver_unknowns (const CreaseDawfSolver *solver)
+{
+  g_return_val_if_fail (solver != NULL, 0);
+  return solver->unknowns;
+}
+
+int
+crease_dawf_solver_components (const CreaseDawfSolver *solver)
+{
+  g_return_val_if_fail (solver != NULL, 0);
+  return solver->n_components;
+}
+
+/* Aᵀb for the offset x = l - tn, which the same AᵀA maps to Aᵀ(b - A tn): each equation
+ * becomes x_p - x_i = λ_i (D_p - D_i) with D = se - sn and x = 0 off BM, so tn drops
+ * out and, summing both equations of a BM pair,
+ *   (Aᵀb)_i = Σ_{p in BM} (λ_i + λ_p)(D_i - D_p) + Σ_{p known} λ_i (D_i - D_p). */
+static void
+assemble_rhs (const CreaseDawfSolver *solver, const Component *c, const float *sn,
+              const float *se, const float *lambda, double *b)
+{
+  int w = solver->width, h = solver->height;
+
+  for (int j = 0; j < c->n; j++)
+    {
+      int pix = c->pixels[j], x = pix % w, y = pix / w;
+      double d_i = (double) se[pix] - sn[pix], l_i = lambda[pix], sum = 0.0;
+
+      for (int k = 0; k < 8; k++)
+        {
+          int px = x + NB_DX[k], py = y + NB_DY[k], q;
+          double diff;
+
+          if (px < 0 || px >= w || py < 0 || py >= h)
+            continue;
+          q = py * w + px;
+          diff = d_i - ((double) se[q] - sn[q]);
+          sum += solver->bm[q] ? (l_i + lambda[q]) * diff : l_i * diff;
+        }
+      b[j] = sum;
+    }
+}
+
+gboolean
+crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
+                   const float *tn, const float *lambda, float *y_out, GError **error)
+{
+  gsize n;
+
+  g_return_val_if_fail (solver != NULL, FALSE);
+  g_return_val_if_fail (sn != NULL && se != NULL && tn != NULL && lambda != NULL, FALSE);
+  g_return_val_if_fail (y_out != NULL, FALSE);
+  g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
+
+  n = (gsize) solver->width * solver->height;
+  for (int ci = 0; ci < solver->n_components; ci++)
+    {
+      Component *c = &solver->components[ci];
+
+      assemble_rhs (solver, c, sn, se, lambda, c->b->x);
+      if (!cholmod_solve2 (CHOLMOD_A, c->factor, c->b, NULL, &c->x, NULL, &c->y_work,
+                           &c->e_work, &solver->common))
+        {
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                       "Cannot solve the DaWF system of %d unknowns (CHOLMOD status %d)",
+                       c->n, solver->common.status);
+          return FALSE;
+        }
+    }
+  /* Written only now, so that y_out may alias tn. */
+  if (y_out != tn)
+    memcpy (y_out, tn, n * sizeof (float));
+  for (int ci = 0; ci < solver->n_components; ci++)
+    {
+      Component *c = &solver->components[ci];
+      const double *x = c->x->x;
+
+      for (int j = 0; j < c->n; j++)
+        y_out[c->pixels[j]] = (float) (tn[c->pixels[j]] + x[j]);
+    }
+  return TRUE;
+}
