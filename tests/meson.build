@@ -17,6 +17,7 @@ unit_tests = {
   'pipeline': {'timeout': 120},
   'report': {},
   'demo': {},
+  'view-transform': {}, 'document': {},
 }
 
 foreach name, opts : unit_tests

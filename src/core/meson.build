@@ -14,6 +14,7 @@ core_sources = files(
   'crease-pipeline.c',
   'crease-report.c',
   'crease-demo.c',
+  'crease-view-transform.c', 'crease-document.c',
 )
 
 core_deps = [glib, gio, gobject, pixbuf, json, cholmod, libm, threads]

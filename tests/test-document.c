@@ -1,0 +1,336 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Tests of the edited document: painting, fill, landmarks, parameters, names, undo/redo. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-document.h"
+#include "crease-error.h"
+
+typedef struct {
+  CreaseDocument *doc;
+  guint changed;
+  guint last_what;
+} Fixture;
+
+static void
+on_changed (CreaseDocument *doc, guint what, Fixture *f)
+{
+  f->changed++;
+  f->last_what = what;
+}
+
+static void
+fixture_setup (Fixture *f, gconstpointer data)
+{
+  CreaseInputs in;
+
+  crease_inputs_init (&in);
+  for (int r = 0; r < 3; r++)
+    in.image[r] = crease_image_new (20, 16, 3);
+  f->doc = crease_document_new ();
+  crease_document_load (f->doc, &in);
+  crease_inputs_clear (&in);
+  f->changed = 0;
+  g_signal_connect (f->doc, "changed", G_CALLBACK (on_changed), f);
+}
+
+static void
+fixture_teardown (Fixture *f, gconstpointer data)
+{
+  g_object_unref (f->doc);
+}
+
+static int
+count_value (const CreaseLabels *labels, guint8 value)
+{
+  int n = 0;
+
+  for (gsize i = 0; i < (gsize) labels->width * labels->height; i++)
+    n += labels->data[i] == value;
+  return n;
+}
+
+static void
+test_load (Fixture *f, gconstpointer data)
+{
+  const CreaseLabels *labels = crease_document_get_labels (f->doc);
+
+  /* A source expression without a map gets an empty one of its size. */
+  g_assert_nonnull (labels);
+  g_assert_cmpint (labels->width, ==, 20);
+  g_assert_cmpint (labels->height, ==, 16);
+  g_assert_cmpint (count_value (labels, 0), ==, 20 * 16);
+  g_assert_false (crease_document_can_undo (f->doc));
+  g_assert_cmpfloat (crease_document_get_params (f->doc)->d0, ==, 5.0);
+  g_assert_cmpstr (crease_document_get_region_name (f->doc, 3), ==, "Region 3");
+}
+
+static void
+test_paint_dot (Fixture *f, gconstpointer data)
+{
+  const CreaseLabels *labels = crease_document_get_labels (f->doc);
+  CreasePoint p = { 5, 4 };
+
+  /* Radius 1 around a pixel centre covers it and its 4 neighbours, not the diagonals
+   * (distance sqrt 2). */
+  crease_document_paint (f->doc, p, p, 1.0, 2);
+  g_assert_cmpint (count_value (labels, 2), ==, 5);
+  g_assert_cmpint (labels->data[4 * 20 + 5], ==, 2);
+  g_assert_cmpint (labels->data[3 * 20 + 5], ==, 2);
+  g_assert_cmpint (labels->data[4 * 20 + 6], ==, 2);
+  g_assert_cmpint (labels->data[3 * 20 + 6], ==, 0);
+  g_assert_cmpuint (f->changed, ==, 1);
+  g_assert_cmpuint (f->last_what, ==, CREASE_CHANGE_LABELS);
+  g_assert_true (crease_document_can_undo (f->doc));
+}
+
+static void
+test_paint_segment_brute_force (Fixture *f, gconstpointer data)
+{
+  const CreaseLabels *labels = crease_document_get_labels (f->doc);
+  CreasePoint a = { 2.3, 3.1 }, b = { 15.7, 11.4 };
+  double r = 2.2;
+
+  crease_document_paint (f->doc, a, b, r, 1);
+  for (int y = 0; y < 16; y++)
+    for (int x = 0; x < 20; x++)
+      {
+        /* Independent check: sample the segment densely. */
+        double best = G_MAXDOUBLE;
+
+        for (int k = 0; k <= 10000; k++)
+          {
+            double t = k / 10000.0;
+            double dx = a.x + t * (b.x - a.x) - x, dy = a.y + t * (b.y - a.y) - y;
+            best = MIN (best, sqrt (dx * dx + dy * dy));
+          }
+        if (fabs (best - r) < 1e-3)
+          continue;   /* too close to the rim to decide by sampling */
+        g_assert_cmpint (labels->data[y * 20 + x], ==, best < r ? 1 : 0);
+      }
+}
+
+static void
+test_paint_undo_redo (Fixture *f, gconstpointer data)
+{
+  const CreaseLabels *labels = crease_document_get_labels (f->doc);
+  g_autoptr (CreaseLabels) painted = NULL;
+  CreasePoint a = { 1, 1 }, b = { 18, 1 }, c = { 10, 14 };
+  guint64 rev;
+
+  crease_document_paint (f->doc, a, b, 1.5, 3);
+  crease_document_begin_group (f->doc);
+  crease_document_paint (f->doc, b, c, 1.5, 4);
+  crease_document_paint (f->doc, c, c, 3, 4);
+  g_assert_false (crease_document_can_redo (f->doc));
+  crease_document_end_group (f->doc);
+  painted = crease_labels_copy (labels);
+
+  rev = crease_document_get_revision (f->doc);
+  /* The group undoes in one step, leaving the first stroke. */
+  g_assert_true (crease_document_undo (f->doc));
+  g_assert_cmpuint (crease_document_get_revision (f->doc), >, rev);
+  g_assert_cmpint (count_value (labels, 4), ==, 0);
+  g_assert_cmpint (count_value (labels, 3), >, 0);
+  g_assert_true (crease_document_undo (f->doc));
+  g_assert_cmpint (count_value (labels, 0), ==, 20 * 16);
+  g_assert_false (crease_document_undo (f->doc));
+
+  g_assert_true (crease_document_redo (f->doc));
+  g_assert_true (crease_document_redo (f->doc));
+  g_assert_true (crease_labels_equal (labels, painted));
+  g_assert_false (crease_document_redo (f->doc));
+
+  /* A new edit after an undo drops the redo. */
+  crease_document_undo (f->doc);
+  crease_document_paint (f->doc, a, a, 1, 5);
+  g_assert_false (crease_document_can_redo (f->doc));
+}
+
+static void
+test_eraser (Fixture *f, gconstpointer data)
+{
+  const CreaseLabels *labels = crease_document_get_labels (f->doc);
+  CreasePoint a = { 10, 8 };
+
+  crease_document_paint (f->doc, a, a, 4, 1);
+  g_assert_cmpint (count_value (labels, 1), >, 20);
+  crease_document_paint (f->doc, a, a, 10, 0);
+  g_assert_cmpint (count_value (labels, 0), ==, 20 * 16);
+  crease_document_undo (f->doc);
+  g_assert_cmpint (count_value (labels, 1), >, 20);
+}
+
+static void
+test_fill (Fixture *f, gconstpointer data)
+{
+  const CreaseLabels *labels = crease_document_get_labels (f->doc);
+  CreasePoint p[5] = { { 4, 3 }, { 14, 3 }, { 14, 12 }, { 4, 12 }, { 4, 3 } };
+
+  /* A closed one-pixel outline of region 2, filled inside with 2. */
+  crease_document_begin_group (f->doc);
+  for (int i = 0; i < 4; i++)
+    crease_document_paint (f->doc, p[i], p[i + 1], 0.5, 2);
+  crease_document_end_group (f->doc);
+  g_assert_cmpint (count_value (labels, 2), ==, 2 * 11 + 2 * 8);
+
+  g_assert_true (crease_document_fill (f->doc, 9, 7, 2));
+  for (int y = 0; y < 16; y++)
+    for (int x = 0; x < 20; x++)
+      {
+        gboolean inside = x >= 4 && x <= 14 && y >= 3 && y <= 12;
+        g_assert_cmpint (labels->data[y * 20 + x], ==, inside ? 2 : 0);
+      }
+  /* Filling with the value already there changes nothing. */
+  g_assert_false (crease_document_fill (f->doc, 9, 7, 2));
+  g_assert_false (crease_document_fill (f->doc, -1, 7, 1));
+  crease_document_undo (f->doc);
+  g_assert_cmpint (count_value (labels, 2), ==, 2 * 11 + 2 * 8);
+}
+
+static CreaseLandmarks *
+make_landmarks (double shift)
+{
+  CreaseLandmarks *lm = crease_landmarks_new (CREASE_N_IBUG);
+
+  for (int i = 0; i < lm->n; i++)
+    {
+      lm->points[i].x = 2 + (i % 10) + shift;
+      lm->points[i].y = 2 + i / 10;
+    }
+  return lm;
+}
+
+static void
+test_landmarks_drag (Fixture *f, gconstpointer data)
+{
+  g_autoptr (CreaseLandmarks) a = make_landmarks (0);
+  g_autoptr (CreaseLandmarks) b = make_landmarks (1);
+  g_autoptr (CreaseLandmarks) c = make_landmarks (2);
+
+  crease_document_set_landmarks (f->doc, CREASE_ROLE_TN, a);
+  /* A drag: many updates, one undo step back to where it started. */
+  crease_document_begin_group (f->doc);
+  crease_document_set_landmarks (f->doc, CREASE_ROLE_TN, b);
+  crease_document_set_landmarks (f->doc, CREASE_ROLE_TN, c);
+  crease_document_end_group (f->doc);
+  g_assert_cmpuint (f->last_what, ==, CREASE_CHANGE_LANDMARKS);
+  g_assert_true (crease_landmarks_equal (crease_document_get_landmarks (f->doc, CREASE_ROLE_TN), c));
+  crease_document_undo (f->doc);
+  g_assert_true (crease_landmarks_equal (crease_document_get_landmarks (f->doc, CREASE_ROLE_TN), a));
+  crease_document_undo (f->doc);
+  g_assert_null (crease_document_get_landmarks (f->doc, CREASE_ROLE_TN));
+  crease_document_redo (f->doc);
+  crease_document_redo (f->doc);
+  g_assert_true (crease_landmarks_equal (crease_document_get_landmarks (f->doc, CREASE_ROLE_TN), c));
+  g_assert_null (crease_document_get_landmarks (f->doc, CREASE_ROLE_SN));
+}
+
+static void
+test_params_merge (Fixture *f, gconstpointer data)
+{
+  CreaseParams p = *crease_document_get_params (f->doc);
+
+  p.d0 = 6;
+  crease_document_set_params (f->doc, &p, "d0");
+  p.d0 = 7;
+  crease_document_set_params (f->doc, &p, "d0");
+  p.eri_sigma = 2;
+  crease_document_set_params (f->doc, &p, "sigma");
+  p.lambda_override[1] = 0.5;
+  crease_document_set_params (f->doc, &p, NULL);
+  p.lambda_override[1] = 0.7;
+  crease_document_set_params (f->doc, &p, NULL);
+  g_assert_cmpuint (f->changed, ==, 5);
+
+  crease_document_undo (f->doc);
+  g_assert_cmpfloat (crease_document_get_params (f->doc)->lambda_override[1], ==, 0.5);
+  crease_document_undo (f->doc);
+  g_assert_true (isnan (crease_document_get_params (f->doc)->lambda_override[1]));
+  g_assert_cmpfloat (crease_document_get_params (f->doc)->eri_sigma, ==, 2);
+  crease_document_undo (f->doc);
+  g_assert_cmpfloat (crease_document_get_params (f->doc)->eri_sigma, ==, 1);
+  g_assert_cmpfloat (crease_document_get_params (f->doc)->d0, ==, 7);
+  /* The two d0 edits were one step. */
+  crease_document_undo (f->doc);
+  g_assert_cmpfloat (crease_document_get_params (f->doc)->d0, ==, 5);
+  g_assert_false (crease_document_can_undo (f->doc));
+
+  /* After an undo, the same tag starts a new step instead of merging into the redone one. */
+  crease_document_redo (f->doc);
+  p = *crease_document_get_params (f->doc);
+  p.d0 = 9;
+  crease_document_set_params (f->doc, &p, "d0");
+  crease_document_undo (f->doc);
+  g_assert_cmpfloat (crease_document_get_params (f->doc)->d0, ==, 7);
+}
+
+static void
+test_names (Fixture *f, gconstpointer data)
+{
+  crease_document_set_region_name (f->doc, 2, "left nasolabial");
+  g_assert_cmpstr (crease_document_get_region_name (f->doc, 2), ==, "left nasolabial");
+  g_assert_cmpuint (f->last_what, ==, CREASE_CHANGE_NAMES);
+  crease_document_undo (f->doc);
+  g_assert_cmpstr (crease_document_get_region_name (f->doc, 2), ==, "Region 2");
+}
+
+static void
+test_photo_resize (Fixture *f, gconstpointer data)
+{
+  g_autoptr (CreaseImage) big = crease_image_new (40, 32, 3);
+  g_autoptr (CreaseImage) small = crease_image_new (4, 4, 3);
+  CreaseImage *old = crease_document_get_image (f->doc, CREASE_ROLE_SE);
+  g_autoptr (CreaseLandmarks) outside = make_landmarks (30);
+  g_autoptr (GError) error = NULL;
+  const CreaseLabels *labels;
+  CreasePoint p = { 5, 5 };
+
+  crease_image_ref (old);
+  crease_document_paint (f->doc, p, p, 0, 1);
+
+  /* Landmarks outside the photo: refused, nothing changed. */
+  g_assert_false (crease_document_set_photo (f->doc, CREASE_ROLE_TN, small, outside, "x.jpg",
+                                             &error));
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_assert_true (crease_document_get_image (f->doc, CREASE_ROLE_TN) != small);
+
+  g_assert_true (crease_document_set_photo (f->doc, CREASE_ROLE_SE, big, NULL, "/tmp/se.png",
+                                            NULL));
+  labels = crease_document_get_labels (f->doc);
+  /* Twice the size: the one painted pixel (5, 5) becomes the 2x2 block at (10..11, 10..11). */
+  g_assert_cmpint (labels->width, ==, 40);
+  g_assert_cmpint (count_value (labels, 1), ==, 4);
+  g_assert_cmpint (labels->data[10 * 40 + 10], ==, 1);
+  g_assert_cmpint (labels->data[11 * 40 + 11], ==, 1);
+  g_assert_cmpstr (crease_document_get_path (f->doc, CREASE_ROLE_SE), ==, "/tmp/se.png");
+
+  crease_document_undo (f->doc);
+  labels = crease_document_get_labels (f->doc);
+  g_assert_true (crease_document_get_image (f->doc, CREASE_ROLE_SE) == old);
+  g_assert_cmpint (labels->width, ==, 20);
+  g_assert_cmpint (labels->data[5 * 20 + 5], ==, 1);
+  g_assert_null (crease_document_get_path (f->doc, CREASE_ROLE_SE));
+  crease_image_unref (old);
+}
+
+int
+main (int argc, char **argv)
+{
+  g_test_init (&argc, &argv, NULL);
+#define ADD(path, func) \
+  g_test_add ("/document/" path, Fixture, NULL, fixture_setup, func, fixture_teardown)
+  ADD ("load", test_load);
+  ADD ("paint-dot", test_paint_dot);
+  ADD ("paint-segment", test_paint_segment_brute_force);
+  ADD ("paint-undo-redo", test_paint_undo_redo);
+  ADD ("eraser", test_eraser);
+  ADD ("fill", test_fill);
+  ADD ("landmarks-drag", test_landmarks_drag);
+  ADD ("params-merge", test_params_merge);
+  ADD ("names", test_names);
+  ADD ("photo-resize", test_photo_resize);
+  return g_test_run ();
+}
