@@ -1,3 +1,520 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER */
+/* crease-cli bench: the fixed speed cases, each in a child process of its own so that its
+ * peak memory is its own; medians over repeated runs, ERI timed beside DaWF as baseline. */
 #include "config.h"
+
+#include <glib/gstdio.h>
+#include <json-glib/json-glib.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+
+#include "crease-cli.h"
+#include "crease-eri.h"
+#include "crease-error.h"
+
+typedef struct {
+  const char *id;
+  const char *title;
+  double target_ms;     /* the DaWF target */
+} BenchCase;
+
+static const BenchCase cases[] = {
+  { "a", "aligned map, the 5 regions of 136.labels.png, cold", 150 },
+  { "b", "aligned map, one region of ~300 000 unknowns, cold", 1500 },
+  { "c", "full synth 136 -> 002 from JPEG to PNG, end to end", 400 },
+  { "d", "re-solve of (a) after d0 changed (factorisation kept)", 15 },
+  { "e", "synth 136 -> 002 after one landmark moved, preview (held regions)", 60 },
+};
+
+/* Samples of one case: total DaWF and ERI ms per repetition, and DaWF's stages. */
+typedef struct {
+  GArray *dawf;
+  GArray *eri;
+  GHashTable *stages;   /* name -> GArray of double */
+  GPtrArray *order;     /* stage names in first-seen order */
+  gsize unknowns;
+} Samples;
+
+static void
+samples_init (Samples *s)
+{
+  s->dawf = g_array_new (FALSE, FALSE, sizeof (double));
+  s->eri = g_array_new (FALSE, FALSE, sizeof (double));
+  s->stages = g_hash_table_new_full (g_str_hash, g_str_equal, g_free,
+                                     (GDestroyNotify) g_array_unref);
+  s->order = g_ptr_array_new_with_free_func (g_free);
+  s->unknowns = 0;
+}
+
+static void
+samples_clear (Samples *s)
+{
+  g_array_unref (s->dawf);
+  g_array_unref (s->eri);
+  g_hash_table_unref (s->stages);
+  g_ptr_array_unref (s->order);
+}
+
+static void
+add_stage (Samples *s, const char *stage, double ms)
+{
+  GArray *values = g_hash_table_lookup (s->stages, stage);
+
+  if (values == NULL)
+    {
+      values = g_array_new (FALSE, FALSE, sizeof (double));
+      g_hash_table_insert (s->stages, g_strdup (stage), values);
+      g_ptr_array_add (s->order, g_strdup (stage));
+    }
+  g_array_append_val (values, ms);
+}
+
+static void
+add_result (Samples *s, const CreaseResult *result, double extra_ms)
+{
+  double total = crease_result_total_ms (result) + extra_ms;
+
+  for (guint i = 0; i < result->timings->len; i++)
+    {
+      const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
+      add_stage (s, t->stage, t->ms);
+    }
+  g_array_append_val (s->dawf, total);
+  s->unknowns = result->unknowns;
+}
+
+static int
+compare_doubles (gconstpointer a, gconstpointer b)
+{
+  double x = *(const double *) a, y = *(const double *) b;
+  return (x > y) - (x < y);
+}
+
+static double
+median (GArray *values)
+{
+  g_autoptr (GArray) sorted = NULL;
+  guint n = values->len;
+
+  if (n == 0)
+    return NAN;
+  sorted = g_array_copy (values);
+  g_array_sort (sorted, compare_doubles);
+  if (n % 2)
+    return g_array_index (sorted, double, n / 2);
+  return (g_array_index (sorted, double, n / 2 - 1) + g_array_index (sorted, double, n / 2)) / 2;
+}
+
+static double
+now_ms (void)
+{
+  return g_get_monotonic_time () / 1000.0;
+}
+
+static double
+peak_mb (void)
+{
+  struct rusage usage;
+
+  getrusage (RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+/* The photos of the cases: 136 (source, neutral and smiling) and 002 (target). */
+static gboolean
+photo_paths (const char *faces, char *paths[4])
+{
+  paths[0] = g_build_filename (faces, "neutral", "136.jpg", NULL);
+  paths[1] = g_build_filename (faces, "smiling", "136.jpg", NULL);
+  paths[2] = g_build_filename (faces, "neutral", "002.jpg", NULL);
+  paths[3] = g_build_filename (faces, "smiling", "136.labels.png", NULL);
+  return g_file_test (paths[3], G_FILE_TEST_EXISTS);
+}
+
+static gboolean
+load_aligned (const char *faces, CreaseInputs *inputs, GError **error)
+{
+  char *paths[4];
+  gboolean ok;
+
+  photo_paths (faces, paths);
+  ok = crease_cli_load_images ((const char *const *) paths, inputs->image, error);
+  if (ok)
+    inputs->labels = crease_labels_load (paths[3], error);
+  for (int i = 0; i < 4; i++)
+    g_free (paths[i]);
+  return ok && inputs->labels != NULL;
+}
+
+/* Case (b): one elliptic region of pi * 330 * 290 ~ 300 600 pixels on the face. */
+static void
+paint_ellipse (CreaseLabels *labels)
+{
+  double cx = labels->width / 2.0, cy = labels->height * 0.55;
+
+  memset (labels->data, 0, (gsize) labels->width * labels->height);
+  for (int y = 0; y < labels->height; y++)
+    for (int x = 0; x < labels->width; x++)
+      {
+        double u = (x - cx) / 330.0, v = (y - cy) / 290.0;
+        if (u * u + v * v <= 1.0)
+          labels->data[(gsize) y * labels->width + x] = 1;
+      }
+}
+
+/* ERI from scratch on the same photos, as the baseline of every case. */
+static double
+time_eri (const CreaseInputs *inputs)
+{
+  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+  g_autoptr (CreaseResult) result = NULL;
+  double start = now_ms ();
+
+  result = crease_pipeline_run (pipeline, inputs, CREASE_METHOD_ERI, CREASE_RUN_EXACT, NULL,
+                                NULL);
+  return result ? now_ms () - start : NAN;
+}
+
+static gboolean
+run_cold (const CreaseInputs *inputs, int repeat, Samples *s, GError **error)
+{
+  for (int i = 0; i < repeat; i++)
+    {
+      g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+      g_autoptr (CreaseResult) result = NULL;
+      double eri;
+
+      result = crease_pipeline_run (pipeline, inputs, CREASE_METHOD_DAWF, CREASE_RUN_EXACT,
+                                    NULL, error);
+      if (result == NULL)
+        return FALSE;
+      add_result (s, result, 0);
+      eri = time_eri (inputs);
+      g_array_append_val (s->eri, eri);
+    }
+  return TRUE;
+}
+
+/* Case (d): the first run factorises; each later one changes only d0. */
+static gboolean
+run_d0_changes (const CreaseInputs *inputs, int repeat, Samples *s, GError **error)
+{
+  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+  g_autoptr (CreaseResult) first = NULL;
+  CreaseInputs changed;
+
+  first = crease_pipeline_run (pipeline, inputs, CREASE_METHOD_DAWF, CREASE_RUN_EXACT, NULL,
+                               error);
+  if (first == NULL)
+    return FALSE;
+  crease_inputs_copy (inputs, &changed);
+  for (int i = 0; i < repeat; i++)
+    {
+      g_autoptr (CreaseResult) result = NULL;
+      double eri;
+
+      changed.params.d0 = i % 2 ? 5.0 : 4.0;
+      result = crease_pipeline_run (pipeline, &changed, CREASE_METHOD_DAWF, CREASE_RUN_EXACT,
+                                    NULL, error);
+      if (result == NULL)
+        break;
+      add_result (s, result, 0);
+      eri = time_eri (inputs);
+      g_array_append_val (s->eri, eri);
+    }
+  crease_inputs_clear (&changed);
+  return s->dawf->len == (guint) repeat;
+}
+
+static gboolean
+load_synth (const char *faces, CreaseInputs *inputs, GError **error)
+{
+  char *paths[4];
+  gboolean ok;
+
+  photo_paths (faces, paths);
+  ok = crease_cli_load_images ((const char *const *) paths, inputs->image, error);
+  for (int i = 0; ok && i < 3; i++)
+    {
+      g_autofree char *pts = g_strdup (paths[i]);
+      strcpy (pts + strlen (pts) - 4, ".pts");
+      inputs->landmarks[i] = crease_landmarks_load (pts, error);
+      ok = inputs->landmarks[i] != NULL;
+    }
+  if (ok)
+    inputs->labels = crease_labels_load (paths[3], error);
+  for (int i = 0; i < 4; i++)
+    g_free (paths[i]);
+  return ok && inputs->labels != NULL;
+}
+
+/* Case (c): from the JPEG files to the PNG on disk, as `crease-cli synth` does. */
+static gboolean
+run_synth (const char *faces, int repeat, Samples *s, GError **error)
+{
+  g_autofree char *dir = g_dir_make_tmp ("crease-bench-XXXXXX", error);
+  g_autofree char *out = dir ? g_build_filename (dir, "out.png", NULL) : NULL;
+
+  for (int i = 0; dir && i < repeat; i++)
+    {
+      g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+      g_autoptr (CreaseResult) result = NULL;
+      CreaseInputs inputs;
+      double start = now_ms (), load_ms, save_start, eri;
+
+      crease_inputs_init (&inputs);
+      if (!load_synth (faces, &inputs, error))
+        return FALSE;
+      load_ms = now_ms () - start;
+      result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF, CREASE_RUN_EXACT,
+                                    NULL, error);
+      save_start = now_ms ();
+      if (result == NULL || !crease_image_save (result->dawf, out, error))
+        {
+          crease_inputs_clear (&inputs);
+          return FALSE;
+        }
+      add_stage (s, "load", load_ms);
+      add_stage (s, "save", now_ms () - save_start);
+      add_result (s, result, load_ms + now_ms () - save_start);
+      eri = time_eri (&inputs) + load_ms;
+      g_array_append_val (s->eri, eri);
+      crease_inputs_clear (&inputs);
+    }
+  if (out)
+    g_unlink (out);
+  if (dir)
+    g_rmdir (dir);
+  return dir != NULL;
+}
+
+/* Case (e): a landmark of the source expression moves by one pixel per run, as in a drag. */
+static gboolean
+run_landmark_moves (const char *faces, int repeat, Samples *s, GError **error)
+{
+  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+  g_autoptr (CreaseResult) first = NULL;
+  CreaseInputs inputs;
+  gboolean ok = TRUE;
+
+  crease_inputs_init (&inputs);
+  if (!load_synth (faces, &inputs, error))
+    return FALSE;
+  first = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF, CREASE_RUN_EXACT, NULL,
+                               error);
+  ok = first != NULL;
+  for (int i = 0; ok && i < repeat; i++)
+    {
+      g_autoptr (CreaseResult) result = NULL;
+      double eri;
+
+      inputs.landmarks[CREASE_ROLE_SE]->points[54].x += i % 2 ? -1.0 : 1.0;
+      result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW,
+                                    NULL, error);
+      ok = result != NULL;
+      if (ok)
+        add_result (s, result, 0);
+      eri = time_eri (&inputs);
+      g_array_append_val (s->eri, eri);
+    }
+  crease_inputs_clear (&inputs);
+  return ok;
+}
+
+static gboolean
+run_case (const char *id, const char *faces, int repeat, Samples *s, GError **error)
+{
+  CreaseInputs inputs;
+  gboolean ok;
+
+  if (g_str_equal (id, "c"))
+    return run_synth (faces, repeat, s, error);
+  if (g_str_equal (id, "e"))
+    return run_landmark_moves (faces, repeat, s, error);
+  crease_inputs_init (&inputs);
+  ok = load_aligned (faces, &inputs, error);
+  if (ok && g_str_equal (id, "b"))
+    paint_ellipse (inputs.labels);
+  if (ok)
+    ok = g_str_equal (id, "d") ? run_d0_changes (&inputs, repeat, s, error)
+                               : run_cold (&inputs, repeat, s, error);
+  crease_inputs_clear (&inputs);
+  return ok;
+}
+
+/* The child's answer: one JSON object on stdout. */
+static char *
+samples_to_json (const char *id, Samples *s)
+{
+  g_autoptr (JsonBuilder) b = json_builder_new ();
+  g_autoptr (JsonNode) root = NULL;
+
+  json_builder_begin_object (b);
+  json_builder_set_member_name (b, "case");
+  json_builder_add_string_value (b, id);
+  json_builder_set_member_name (b, "dawf_ms");
+  json_builder_add_double_value (b, median (s->dawf));
+  json_builder_set_member_name (b, "eri_ms");
+  json_builder_add_double_value (b, median (s->eri));
+  json_builder_set_member_name (b, "unknowns");
+  json_builder_add_int_value (b, s->unknowns);
+  json_builder_set_member_name (b, "peak_mb");
+  json_builder_add_double_value (b, peak_mb ());
+  json_builder_set_member_name (b, "stages");
+  json_builder_begin_object (b);
+  for (guint i = 0; i < s->order->len; i++)
+    {
+      const char *name = g_ptr_array_index (s->order, i);
+      json_builder_set_member_name (b, name);
+      json_builder_add_double_value (b, median (g_hash_table_lookup (s->stages, name)));
+    }
+  json_builder_end_object (b);
+  json_builder_end_object (b);
+  root = json_builder_get_root (b);
+  return json_to_string (root, FALSE);
+}
+
+static int
+run_child (const char *id, const char *faces, int repeat)
+{
+  g_autoptr (GError) error = NULL;
+  g_autofree char *json = NULL;
+  Samples s;
+  int status = 0;
+
+  samples_init (&s);
+  if (run_case (id, faces, repeat, &s, &error))
+    {
+      json = samples_to_json (id, &s);
+      g_print ("%s\n", json);
+    }
+  else
+    {
+      crease_cli_report_error (error);
+      status = 1;
+    }
+  samples_clear (&s);
+  return status;
+}
+
+static JsonObject *
+spawn_case (const char *id, const char *faces, int repeat, JsonParser *parser)
+{
+  g_autofree char *exe = g_file_read_link ("/proc/self/exe", NULL);
+  g_autofree char *repeat_text = g_strdup_printf ("%d", repeat);
+  const char *argv[] = { exe, "bench", "--case", id, "--faces", faces, "--repeat",
+                         repeat_text, NULL };
+  g_autofree char *out = NULL;
+  g_autofree char *err = NULL;
+  g_autoptr (GError) error = NULL;
+  int status = 0;
+
+  if (!g_spawn_sync (NULL, (char **) argv, NULL, G_SPAWN_DEFAULT, NULL, NULL, &out, &err,
+                     &status, &error)
+      || !g_spawn_check_wait_status (status, &error))
+    {
+      g_printerr ("case (%s) failed: %s\n%s", id, error->message, err ? err : "");
+      return NULL;
+    }
+  if (!json_parser_load_from_data (parser, out, -1, &error))
+    {
+      g_printerr ("case (%s) answered no JSON: %s\n", id, error->message);
+      return NULL;
+    }
+  return json_node_get_object (json_parser_get_root (parser));
+}
+
+static void
+print_stages (JsonObject *stages)
+{
+  g_autoptr (GList) names = json_object_get_members (stages);
+
+  g_print ("      stages (median ms):");
+  for (GList *l = names; l; l = l->next)
+    g_print (" %s %.1f", (const char *) l->data,
+             json_object_get_double_member (stages, l->data));
+  g_print ("\n");
+}
+
+static gboolean
+print_case (const BenchCase *c, JsonObject *o)
+{
+  double dawf = json_object_get_double_member (o, "dawf_ms");
+  double eri = json_object_get_double_member (o, "eri_ms");
+  double peak = json_object_get_double_member (o, "peak_mb");
+  gboolean ok = dawf <= c->target_ms;
+
+  g_print ("(%s) %s\n", c->id, c->title);
+  g_print ("      DaWF %.1f ms   ERI %.1f ms   DaWF/ERI %.2f   target ≤ %.0f ms: %s   "
+           "peak %.0f MB   %" G_GINT64_FORMAT " unknowns\n",
+           dawf, eri, dawf / eri, c->target_ms, ok ? "met" : "MISSED", peak,
+           json_object_get_int_member (o, "unknowns"));
+  print_stages (json_object_get_object_member (o, "stages"));
+  if (g_str_equal (c->id, "c"))
+    {
+      g_print ("      peak memory target ≤ 400 MB: %s\n", peak <= 400 ? "met" : "MISSED");
+      ok = ok && peak <= 400;
+    }
+  return ok;
+}
+
+static int
+run_parent (const char *faces, int repeat)
+{
+  int missed = 0, failed = 0;
+
+  g_print ("crease-cli bench: %d repetitions per case, medians; photos from %s; %d cores\n"
+           "(ERI runs from scratch on the same inputs in the same process, as baseline)\n\n",
+           repeat, faces, g_get_num_processors ());
+  for (guint i = 0; i < G_N_ELEMENTS (cases); i++)
+    {
+      g_autoptr (JsonParser) parser = json_parser_new ();
+      JsonObject *o = spawn_case (cases[i].id, faces, repeat, parser);
+
+      if (o == NULL)
+        failed++;
+      else if (!print_case (&cases[i], o))
+        missed++;
+    }
+  g_print ("\n%d cases: %d met their targets, %d missed, %d failed\n",
+           (int) G_N_ELEMENTS (cases), (int) G_N_ELEMENTS (cases) - missed - failed, missed,
+           failed);
+  return failed ? 1 : 0;
+}
+
+int
+crease_cli_bench (int argc, char **argv)
+{
+  g_autoptr (GOptionContext) context = g_option_context_new ("- time the fixed cases");
+  g_autoptr (GError) error = NULL;
+  g_autofree char *only = NULL;
+  g_autofree char *faces = NULL;
+  int repeat = 7;
+  GOptionEntry entries[] = {
+    { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–e) in this process", "X" },
+    { "faces", 0, 0, G_OPTION_ARG_FILENAME, &faces, "the shared faces folder", "DIR" },
+    { "repeat", 0, 0, G_OPTION_ARG_INT, &repeat, "repetitions per case (7)", "N" },
+    { NULL }
+  };
+
+  g_option_context_add_main_entries (context, entries, NULL);
+  if (!g_option_context_parse (context, &argc, &argv, &error) || repeat < 1)
+    {
+      g_printerr ("crease-cli: error: %s\n", error ? error->message : "--repeat must be ≥ 1");
+      return 2;
+    }
+  if (faces == NULL)
+    faces = g_strdup (g_getenv ("CREASE_FACES_DIR") ? g_getenv ("CREASE_FACES_DIR")
+                                                    : CREASE_FACES_DIR);
+  if (!g_file_test (faces, G_FILE_TEST_IS_DIR))
+    {
+      g_printerr ("crease-cli: error: the benchmark photos are not at %s: give --faces DIR "
+                  "(the shared faces folder with neutral/ and smiling/).\n", faces);
+      return 1;
+    }
+  if (only)
+    return run_child (only, faces, repeat);
+  return run_parent (faces, repeat);
+}

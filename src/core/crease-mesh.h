@@ -56,6 +56,11 @@ void crease_topology_free (CreaseTopology *topology);
  * it. Returns (transfer full) or NULL. */
 CreaseMesh *crease_mesh_place (CreaseTopology *topology, const CreaseLandmarks *landmarks,
                                int width, int height, const char *what, GError **error);
+/* The same placement without the fold check (crease_mesh_place is this followed by
+ * crease_mesh_check): the pipeline uses it to learn which landmarks fold. */
+CreaseMesh *crease_mesh_place_unchecked (CreaseTopology *topology,
+                                         const CreaseLandmarks *landmarks, int width,
+                                         int height, GError **error);
 CreaseMesh *crease_mesh_copy (const CreaseMesh *mesh);
 void crease_mesh_free (CreaseMesh *mesh);
 

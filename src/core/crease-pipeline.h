@@ -87,6 +87,15 @@ void crease_result_free (CreaseResult *result);
 void crease_result_add_timing (CreaseResult *result, const char *stage, double ms);
 double crease_result_total_ms (const CreaseResult *result);
 
+typedef enum {
+  CREASE_RUN_EXACT = 0,
+  /* During a landmark drag: when only landmarks changed since the last run, keep the
+   * te-grid region map (so BM, and with it the factorisation, is kept) instead of
+   * re-warping it. The planes are still re-warped, so the preview follows the drag;
+   * an EXACT run on release re-warps the region map. */
+  CREASE_RUN_PREVIEW = 1 << 0,
+} CreaseRunFlags;
+
 typedef struct _CreasePipeline CreasePipeline;
 
 /* Returns (transfer full) a pipeline with empty caches. Use one from one thread at a time. */
@@ -100,8 +109,8 @@ void crease_pipeline_free (CreasePipeline *pipeline);
  * CREASE_ERROR_FOLD, crease_pipeline_folded() tells where. @cancellable is checked
  * between stages. Returns (transfer full) or NULL. */
 CreaseResult *crease_pipeline_run (CreasePipeline *pipeline, const CreaseInputs *inputs,
-                                   CreaseMethods methods, GCancellable *cancellable,
-                                   GError **error);
+                                   CreaseMethods methods, CreaseRunFlags flags,
+                                   GCancellable *cancellable, GError **error);
 
 /* After a run that failed with CREASE_ERROR_FOLD: the mesh that folded (@role) and the
  * landmark indices that cause it (a GArray of int, owned by the pipeline). NULL after a

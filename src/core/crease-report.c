@@ -1,3 +1,172 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER: to be written. */
+/* The JSON and terminal reports of a run: the same keys for the CLI and the editor. */
 #include "config.h"
+
+#include <json-glib/json-glib.h>
+#include <math.h>
+
+#include "crease-report.h"
+
+static const char *
+method_name (CreaseMethods method)
+{
+  switch (method)
+    {
+    case CREASE_METHOD_DAWF:
+      return "dawf";
+    case CREASE_METHOD_ERI:
+      return "eri";
+    case CREASE_METHOD_WARP:
+    default:
+      return "warp";
+    }
+}
+
+static void
+add_number (JsonBuilder *builder, double value)
+{
+  if (isfinite (value))
+    json_builder_add_double_value (builder, value);
+  else
+    json_builder_add_null_value (builder);
+}
+
+static void
+add_cord (JsonBuilder *builder, const char *key, const CreaseCord *cord)
+{
+  json_builder_set_member_name (builder, key);
+  json_builder_begin_object (builder);
+  json_builder_set_member_name (builder, "overall");
+  add_number (builder, cord ? cord->overall : NAN);
+  json_builder_set_member_name (builder, "regions");
+  json_builder_begin_object (builder);
+  for (int r = 1; cord && r < CREASE_MAX_REGIONS; r++)
+    if (cord->present[r])
+      {
+        char name[8];
+        g_snprintf (name, sizeof name, "%d", r);
+        json_builder_set_member_name (builder, name);
+        add_number (builder, cord->region[r]);
+      }
+  json_builder_end_object (builder);
+  json_builder_end_object (builder);
+}
+
+static void
+method_cords (const CreaseResult *result, CreaseMethods method, const CreaseCord **cord,
+              const CreaseCord **cord0)
+{
+  *cord = *cord0 = NULL;
+  if (method == CREASE_METHOD_DAWF && result->dawf)
+    {
+      *cord = &result->cord_dawf;
+      *cord0 = &result->cord0_dawf;
+    }
+  else if (method == CREASE_METHOD_ERI && result->eri)
+    {
+      *cord = &result->cord_eri;
+      *cord0 = &result->cord0_eri;
+    }
+}
+
+/* The regions present in the result's map, for lambda's keys. */
+static void
+add_lambda (JsonBuilder *builder, const CreaseResult *result)
+{
+  gsize counts[CREASE_MAX_REGIONS] = { 0 };
+
+  if (result->labels)
+    crease_labels_histogram (result->labels, counts);
+  json_builder_set_member_name (builder, "lambda");
+  json_builder_begin_object (builder);
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (counts[r] > 0)
+      {
+        char name[8];
+        g_snprintf (name, sizeof name, "%d", r);
+        json_builder_set_member_name (builder, name);
+        add_number (builder, result->lambda[r]);
+      }
+  json_builder_end_object (builder);
+}
+
+static void
+add_timings (JsonBuilder *builder, const CreaseResult *result)
+{
+  json_builder_set_member_name (builder, "timings_ms");
+  json_builder_begin_object (builder);
+  for (guint i = 0; i < result->timings->len; i++)
+    {
+      const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
+      json_builder_set_member_name (builder, t->stage);
+      json_builder_add_double_value (builder, t->ms);
+    }
+  json_builder_set_member_name (builder, "total");
+  json_builder_add_double_value (builder, crease_result_total_ms (result));
+  json_builder_end_object (builder);
+}
+
+char *
+crease_report_to_json (const CreaseResult *result, CreaseMethods method)
+{
+  g_autoptr (JsonBuilder) builder = json_builder_new ();
+  g_autoptr (JsonGenerator) generator = json_generator_new ();
+  g_autoptr (JsonNode) root = NULL;
+  const CreaseCord *cord, *cord0;
+
+  g_return_val_if_fail (result != NULL, NULL);
+  method_cords (result, method, &cord, &cord0);
+  json_builder_begin_object (builder);
+  json_builder_set_member_name (builder, "method");
+  json_builder_add_string_value (builder, method_name (method));
+  add_cord (builder, "cord", cord);
+  add_cord (builder, "cord0", cord0);
+  add_lambda (builder, result);
+  json_builder_set_member_name (builder, "unknowns");
+  json_builder_add_int_value (builder, method == CREASE_METHOD_DAWF ? result->unknowns : 0);
+  json_builder_set_member_name (builder, "size");
+  json_builder_begin_array (builder);
+  json_builder_add_int_value (builder, result->width);
+  json_builder_add_int_value (builder, result->height);
+  json_builder_end_array (builder);
+  add_timings (builder, result);
+  json_builder_set_member_name (builder, "warnings");
+  json_builder_begin_array (builder);
+  for (guint i = 0; i < result->warnings->len; i++)
+    json_builder_add_string_value (builder, g_ptr_array_index (result->warnings, i));
+  json_builder_end_array (builder);
+  json_builder_end_object (builder);
+
+  root = json_builder_get_root (builder);
+  json_generator_set_root (generator, root);
+  json_generator_set_pretty (generator, TRUE);
+  return json_generator_to_data (generator, NULL);
+}
+
+char *
+crease_report_to_text (const CreaseResult *result, CreaseMethods method)
+{
+  GString *text = g_string_new (NULL);
+  const CreaseCord *cord, *cord0;
+
+  method_cords (result, method, &cord, &cord0);
+  g_string_append_printf (text, "method %s, %d×%d", method_name (method), result->width,
+                          result->height);
+  if (method == CREASE_METHOD_DAWF)
+    g_string_append_printf (text, ", %" G_GSIZE_FORMAT " unknowns in %d components",
+                            result->unknowns, result->components);
+  g_string_append_printf (text, ", %.1f ms\n", crease_result_total_ms (result));
+  if (cord)
+    {
+      g_string_append_printf (text, "CorD %.4f  CorD0 %.4f\n", cord->overall,
+                              cord0->overall);
+      for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+        if (cord->present[r])
+          g_string_append_printf (text, "  region %d: CorD %.4f  CorD0 %.4f  λ %.3f\n", r,
+                                  cord->region[r], cord0->region[r], result->lambda[r]);
+    }
+  for (guint i = 0; i < result->warnings->len; i++)
+    g_string_append_printf (text, "warning: %s\n",
+                            (const char *) g_ptr_array_index (result->warnings, i));
+  return g_string_free (text, FALSE);
+}

@@ -1,0 +1,241 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The synth and map sub-commands: read photos, landmarks and regions, run, write. */
+#include "config.h"
+
+#include <string.h>
+
+#include "crease-cli.h"
+#include "crease-error.h"
+
+typedef struct {
+  char *paths[3];
+  char *landmark_paths[3];
+  char *regions;
+  char *method;
+  char *output;
+  char *report;
+  char **lambdas;
+  char **remaining;
+  double d0, sigma, epsilon;
+  gboolean aligned;
+} Options;
+
+static void
+options_clear (Options *o)
+{
+  for (int i = 0; i < 3; i++)
+    {
+      g_free (o->paths[i]);
+      g_free (o->landmark_paths[i]);
+    }
+  g_free (o->regions);
+  g_free (o->method);
+  g_free (o->output);
+  g_free (o->report);
+  g_strfreev (o->lambdas);
+  g_strfreev (o->remaining);
+}
+
+static void
+options_init (Options *o)
+{
+  memset (o, 0, sizeof *o);
+  o->d0 = 5;
+  o->sigma = 1;
+  o->epsilon = 1;
+}
+
+#define COMMON_ENTRIES(o) \
+  { "method", 0, 0, G_OPTION_ARG_STRING, &(o)->method, "dawf (default), eri or warp", "M" }, \
+  { "d0", 0, 0, G_OPTION_ARG_DOUBLE, &(o)->d0, "attenuation width in pixels (5; 0 = off)", "D" }, \
+  { "eri-sigma", 0, 0, G_OPTION_ARG_DOUBLE, &(o)->sigma, "ERI smoothing σ (1)", "S" }, \
+  { "eri-epsilon", 0, 0, G_OPTION_ARG_DOUBLE, &(o)->epsilon, "ERI ε (1)", "E" }, \
+  { "lambda", 0, 0, G_OPTION_ARG_STRING_ARRAY, &(o)->lambdas, "override λ of a region", "R=X" }, \
+  { "output", 'o', 0, G_OPTION_ARG_FILENAME, &(o)->output, "output image (.png or .jpg)", "OUT" }, \
+  { "report", 0, 0, G_OPTION_ARG_FILENAME, &(o)->report, "write the JSON report here", "F.json" }
+
+static gboolean
+parse (GOptionEntry *entries, const char *summary, int *argc, char ***argv, GError **error)
+{
+  g_autoptr (GOptionContext) context = g_option_context_new (summary);
+
+  g_option_context_add_main_entries (context, entries, NULL);
+  return g_option_context_parse (context, argc, argv, error);
+}
+
+/* IMAGE.pts beside the image: "a/136.jpg" -> "a/136.pts", else "a/136.jpg.pts". */
+static char *
+find_landmarks (const char *image_path)
+{
+  g_autofree char *base = g_strdup (image_path);
+  char *dot = strrchr (base, '.');
+  char *slash = strrchr (base, '/');
+  g_autofree char *swapped = NULL;
+
+  if (dot && (slash == NULL || dot > slash))
+    *dot = '\0';
+  swapped = g_strconcat (base, ".pts", NULL);
+  if (g_file_test (swapped, G_FILE_TEST_EXISTS))
+    return g_steal_pointer (&swapped);
+  return g_strconcat (image_path, ".pts", NULL);
+}
+
+static const char *landmark_options[3] = { "--landmarks-sn", "--landmarks-se", "--landmarks-tn" };
+
+static gboolean
+load_landmarks (Options *o, CreaseInputs *inputs, GError **error)
+{
+  for (int i = 0; i < 3; i++)
+    {
+      g_autofree char *path = o->landmark_paths[i] ? g_strdup (o->landmark_paths[i])
+                                                   : find_landmarks (o->paths[i]);
+      g_autoptr (GError) local = NULL;
+
+      inputs->landmarks[i] = crease_landmarks_load (path, &local);
+      if (inputs->landmarks[i] != NULL)
+        continue;
+      if (o->landmark_paths[i] == NULL && g_error_matches (local, CREASE_ERROR, CREASE_ERROR_IO))
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+                     "No landmarks for the %s photo %s: %s. Give them with %s F.pts, or "
+                     "detect them with “crease-cli detect %s”.",
+                     crease_role_name (i), o->paths[i], local->message, landmark_options[i],
+                     o->paths[i]);
+      else
+        g_propagate_error (error, g_steal_pointer (&local));
+      return FALSE;
+    }
+  return TRUE;
+}
+
+static gboolean
+check_required (Options *o, gboolean aligned, GError **error)
+{
+  const char *missing = NULL;
+
+  if (!aligned && !o->paths[0])
+    missing = "--source-neutral";
+  else if (!aligned && !o->paths[1])
+    missing = "--source-expression";
+  else if (!aligned && !o->paths[2])
+    missing = "--target-neutral";
+  else if (!aligned && !o->regions)
+    missing = "--regions";
+  else if (!o->output)
+    missing = "--output";
+  if (missing)
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                 "%s is missing (see --help).", missing);
+  return missing == NULL;
+}
+
+/* Loads everything the options name into @inputs; nothing is written. */
+static gboolean
+load_inputs (Options *o, gboolean aligned, CreaseInputs *inputs, GError **error)
+{
+  const char *paths[3] = { o->paths[0], o->paths[1], o->paths[2] };
+
+  if (!crease_cli_apply_params (&inputs->params, o->d0, o->sigma, o->epsilon, o->lambdas,
+                                error))
+    return FALSE;
+  if (!crease_cli_load_images (paths, inputs->image, error))
+    return FALSE;
+  if (!aligned && !load_landmarks (o, inputs, error))
+    return FALSE;
+  inputs->labels = crease_labels_load (o->regions, error);
+  return inputs->labels != NULL;
+}
+
+static int
+run (Options *o, gboolean aligned)
+{
+  g_autoptr (GError) error = NULL;
+  CreaseInputs inputs;
+  CreaseMethods method;
+  gboolean ok;
+
+  crease_inputs_init (&inputs);
+  ok = check_required (o, aligned, &error)
+       && crease_cli_parse_method (o->method, &method, &error)
+       && load_inputs (o, aligned, &inputs, &error)
+       && crease_cli_run_and_save (&inputs, method, o->output, o->report, &error);
+  crease_inputs_clear (&inputs);
+  if (!ok)
+    crease_cli_report_error (error);
+  return ok ? 0 : 1;
+}
+
+int
+crease_cli_synth (int argc, char **argv)
+{
+  g_autoptr (GError) error = NULL;
+  Options o;
+  int status;
+
+  options_init (&o);
+  {
+    GOptionEntry entries[] = {
+      { "source-neutral", 0, 0, G_OPTION_ARG_FILENAME, &o.paths[0], "F_sn photo", "SN" },
+      { "source-expression", 0, 0, G_OPTION_ARG_FILENAME, &o.paths[1], "F_se photo", "SE" },
+      { "target-neutral", 0, 0, G_OPTION_ARG_FILENAME, &o.paths[2], "F_tn photo", "TN" },
+      { "regions", 0, 0, G_OPTION_ARG_FILENAME, &o.regions,
+        "region map painted on SE (8-bit PNG, 0 = none)", "LABELS" },
+      { "landmarks-sn", 0, 0, G_OPTION_ARG_FILENAME, &o.landmark_paths[0],
+        "landmarks of SN (default: SN.pts beside it)", "F.pts" },
+      { "landmarks-se", 0, 0, G_OPTION_ARG_FILENAME, &o.landmark_paths[1],
+        "landmarks of SE", "F.pts" },
+      { "landmarks-tn", 0, 0, G_OPTION_ARG_FILENAME, &o.landmark_paths[2],
+        "landmarks of TN", "F.pts" },
+      COMMON_ENTRIES (&o),
+      { NULL }
+    };
+    if (!parse (entries, "- map an expression and its wrinkles onto another face", &argc,
+                &argv, &error))
+      {
+        crease_cli_report_error (error);
+        options_clear (&o);
+        return 2;
+      }
+  }
+  status = run (&o, FALSE);
+  options_clear (&o);
+  return status;
+}
+
+int
+crease_cli_map (int argc, char **argv)
+{
+  g_autoptr (GError) error = NULL;
+  Options o;
+  int status;
+
+  options_init (&o);
+  {
+    GOptionEntry entries[] = {
+      { "aligned", 0, 0, G_OPTION_ARG_NONE, &o.aligned,
+        "the photos are on one grid, in correspondence (required)", NULL },
+      COMMON_ENTRIES (&o),
+      { G_OPTION_REMAINING, 0, 0, G_OPTION_ARG_FILENAME_ARRAY, &o.remaining, NULL,
+        "SN SE TN LABELS" },
+      { NULL }
+    };
+    if (!parse (entries, "--aligned SN SE TN LABELS - DaWF on aligned photos (SPEC §8)",
+                &argc, &argv, &error))
+      {
+        crease_cli_report_error (error);
+        options_clear (&o);
+        return 2;
+      }
+  }
+  if (!o.aligned || o.remaining == NULL || g_strv_length (o.remaining) != 4)
+    {
+      g_printerr ("crease-cli: error: map takes --aligned SN SE TN LABELS (four files).\n");
+      options_clear (&o);
+      return 2;
+    }
+  for (int i = 0; i < 3; i++)
+    o.paths[i] = g_strdup (o.remaining[i]);
+  o.regions = g_strdup (o.remaining[3]);
+  status = run (&o, TRUE);
+  options_clear (&o);
+  return status;
+}
