@@ -1,3 +1,168 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER: to be written. */
+/* SPEC §7: numpy.gradient, CorD and CorD0 over BM and per region. */
 #include "config.h"
+
+#include <math.h>
+
+#include "crease-metrics.h"
+
+/* numpy.gradient along one axis at position @i of @n, samples @step apart in memory.
+ * numpy refuses an axis of length 1; we give 0 there (nothing varies along it). */
+static inline float
+gradient_at (const float *p, int i, int n, gsize step)
+{
+  if (n < 2)
+    return 0.0f;
+  if (i == 0)
+    return p[step] - p[0];
+  if (i == n - 1)
+    return p[0] - p[-(gssize) step];
+  return (p[step] - p[-(gssize) step]) * 0.5f;
+}
+
+void
+crease_gradient (const float *in, int width, int height, float *gx, float *gy)
+{
+  g_return_if_fail (in != NULL && gx != NULL && gy != NULL);
+  g_return_if_fail (width > 0 && height > 0);
+
+  for (int y = 0; y < height; y++)
+    for (int x = 0; x < width; x++)
+      {
+        gsize i = (gsize) y * width + x;
+
+        gx[i] = gradient_at (in + i, x, width, 1);
+        gy[i] = gradient_at (in + i, y, height, width);
+      }
+}
+
+/* Sums for one cosine: ⟨a, b⟩, ‖a‖², ‖b‖², in double. */
+typedef struct {
+  double ab, aa, bb;
+  gsize n;
+} Sums;
+
+static inline void
+sums_add (Sums *s, double a, double b)
+{
+  s->ab += a * b;
+  s->aa += a * a;
+  s->bb += b * b;
+}
+
+static double
+sums_cosine (const Sums *s)
+{
+  double c;
+
+  if (s->aa == 0.0 || s->bb == 0.0)
+    return NAN;
+  c = s->ab / (sqrt (s->aa) * sqrt (s->bb));
+  /* Rounding can push a perfect match a hair past ±1. */
+  return CLAMP (c, -1.0, 1.0);
+}
+
+static void
+cord_fill (CreaseCord *cord, const Sums *overall, const Sums region[CREASE_MAX_REGIONS])
+{
+  cord->overall = sums_cosine (overall);
+  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
+    {
+      cord->present[r] = r > 0 && region[r].n > 0;
+      cord->region[r] = cord->present[r] ? sums_cosine (&region[r]) : NAN;
+    }
+}
+
+/* D = a - b at a pixel, as a float like the planes crease_gradient would be fed. */
+static inline float
+diff_at (const float *a, const float *b, gsize i)
+{
+  return a[i] - b[i];
+}
+
+/* numpy.gradient of D = a - b at (x, y) along x and y. */
+static inline void
+diff_gradient (const float *a, const float *b, int width, int height, int x, int y,
+               float *gx, float *gy)
+{
+  gsize i = (gsize) y * width + x;
+  gsize w = (gsize) width;
+
+  if (width < 2)
+    *gx = 0.0f;
+  else if (x == 0)
+    *gx = diff_at (a, b, i + 1) - diff_at (a, b, i);
+  else if (x == width - 1)
+    *gx = diff_at (a, b, i) - diff_at (a, b, i - 1);
+  else
+    *gx = (diff_at (a, b, i + 1) - diff_at (a, b, i - 1)) * 0.5f;
+
+  if (height < 2)
+    *gy = 0.0f;
+  else if (y == 0)
+    *gy = diff_at (a, b, i + w) - diff_at (a, b, i);
+  else if (y == height - 1)
+    *gy = diff_at (a, b, i) - diff_at (a, b, i - w);
+  else
+    *gy = (diff_at (a, b, i + w) - diff_at (a, b, i - w)) * 0.5f;
+}
+
+void
+crease_cord (const CreaseLabels *labels, const float *sn, const float *se,
+             const float *tn, const float *yte, CreaseCord *cord, CreaseCord *cord0)
+{
+  Sums *g_region, *d_region, g_all = { 0 }, d_all = { 0 };
+  int width, height;
+
+  g_return_if_fail (labels != NULL && sn != NULL && se != NULL);
+  g_return_if_fail (tn != NULL && yte != NULL && cord != NULL);
+
+  width = labels->width;
+  height = labels->height;
+  g_region = g_new0 (Sums, CREASE_MAX_REGIONS);
+  d_region = g_new0 (Sums, CREASE_MAX_REGIONS);
+
+  /* Only BM pixels and their 4 neighbours are read: no full-size gradient planes. */
+  for (int y = 0; y < height; y++)
+    {
+      const guint8 *row = labels->data + (gsize) y * width;
+
+      for (int x = 0; x < width; x++)
+        {
+          guint8 r = row[x];
+          float sx, sy, tx, ty;
+          gsize i;
+
+          if (r == 0)
+            continue;
+          diff_gradient (se, sn, width, height, x, y, &sx, &sy);
+          diff_gradient (yte, tn, width, height, x, y, &tx, &ty);
+          sums_add (&g_region[r], sx, tx);
+          sums_add (&g_region[r], sy, ty);
+          g_region[r].n++;
+
+          i = (gsize) y * width + x;
+          sums_add (&d_region[r], diff_at (se, sn, i), diff_at (yte, tn, i));
+          d_region[r].n++;
+        }
+    }
+
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    {
+      g_all.ab += g_region[r].ab;
+      g_all.aa += g_region[r].aa;
+      g_all.bb += g_region[r].bb;
+      g_all.n += g_region[r].n;
+      d_all.ab += d_region[r].ab;
+      d_all.aa += d_region[r].aa;
+      d_all.bb += d_region[r].bb;
+      d_all.n += d_region[r].n;
+    }
+
+  cord_fill (cord, &g_all, g_region);
+  if (cord0 != NULL)
+    cord_fill (cord0, &d_all, d_region);
+
+  g_free (g_region);
+  g_free (d_region);
+}
