@@ -4,6 +4,8 @@
 
 #include <math.h>
 
+#include <gdk-pixbuf/gdk-pixbuf.h>
+
 #include "crease-error.h"
 #include "crease-regions.h"
 
@@ -383,12 +385,109 @@ test_lambda_map (void)
   labels_release (l);
 }
 
+/* Loads a region map the way the image unit will (an 8-bit grey value per pixel), with
+ * gdk-pixbuf directly so that this test does not depend on that unit. */
+static CreaseLabels *
+load_real_labels (const char *path)
+{
+  g_autoptr (GdkPixbuf) pb = gdk_pixbuf_new_from_file (path, NULL);
+  const guint8 *px;
+  CreaseLabels *l;
+  int stride, nc;
+
+  if (pb == NULL)
+    return NULL;
+  l = labels_alloc (gdk_pixbuf_get_width (pb), gdk_pixbuf_get_height (pb));
+  px = gdk_pixbuf_read_pixels (pb);
+  stride = gdk_pixbuf_get_rowstride (pb);
+  nc = gdk_pixbuf_get_n_channels (pb);
+  for (int y = 0; y < l->height; y++)
+    for (int x = 0; x < l->width; x++)
+      l->data[y * l->width + x] = px[y * stride + x * nc];
+  return l;
+}
+
+/* On the real maps, where brute force is too slow, every d is checked locally: d² is an
+ * integer, some "not in" pixel (or the outside) lies at exactly d and none closer. */
+static void
+check_edt_local (const CreaseLabels *l, const float *dist)
+{
+  for (int y = 0; y < l->height; y++)
+    for (int x = 0; x < l->width; x++)
+      {
+        gsize i = (gsize) y * l->width + x;
+        guint8 r = l->data[i];
+        int d2, rad, e, best;
+
+        if (r == 0)
+          {
+            g_assert_cmpfloat (dist[i], ==, 0.0f);
+            continue;
+          }
+        d2 = (int) lrint ((double) dist[i] * dist[i]);
+        g_assert_cmpfloat_with_epsilon (dist[i], sqrt (d2), 1e-4);
+        e = MIN (MIN (x + 1, y + 1), MIN (l->width - x, l->height - y));
+        best = e * e;
+        rad = (int) ceil (dist[i]);
+        for (int qy = MAX (0, y - rad); qy <= MIN (l->height - 1, y + rad); qy++)
+          for (int qx = MAX (0, x - rad); qx <= MIN (l->width - 1, x + rad); qx++)
+            if (l->data[(gsize) qy * l->width + qx] != r)
+              best = MIN (best, (qx - x) * (qx - x) + (qy - y) * (qy - y));
+        if (best != d2)
+          g_error ("EDT at (%d, %d): got d² = %d, want %d", x, y, d2, best);
+      }
+}
+
+static void
+test_edt_real (void)
+{
+  const char *faces = g_getenv ("CREASE_FACES_DIR");
+  g_autofree char *dir = NULL;
+  g_autoptr (GDir) listing = NULL;
+  const char *name;
+  int checked = 0;
+
+  if (faces == NULL)
+    {
+      g_test_skip ("CREASE_FACES_DIR is not set: no real region maps to test on");
+      return;
+    }
+  dir = g_build_filename (faces, "smiling", NULL);
+  listing = g_dir_open (dir, 0, NULL);
+  if (listing == NULL)
+    {
+      g_test_skip_printf ("no real region maps in %s", dir);
+      return;
+    }
+  while ((name = g_dir_read_name (listing)) != NULL && checked < 4)
+    {
+      g_autofree char *path = NULL;
+      CreaseLabels *l;
+      float *dist;
+
+      if (!g_str_has_suffix (name, ".labels.png"))
+        continue;
+      path = g_build_filename (dir, name, NULL);
+      l = load_real_labels (path);
+      g_assert_nonnull (l);
+      dist = g_new (float, (gsize) l->width * l->height);
+      crease_distance_transform (l, dist);
+      check_edt_local (l, dist);
+      g_free (dist);
+      labels_release (l);
+      checked++;
+    }
+  if (checked == 0)
+    g_test_skip_printf ("no *.labels.png in %s", dir);
+}
+
 int
 main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/regions/edt/hand", test_edt_hand);
   g_test_add_func ("/regions/edt/random", test_edt_random);
+  g_test_add_func ("/regions/edt/real", test_edt_real);
   g_test_add_func ("/regions/percentile/hand", test_percentile);
   g_test_add_func ("/regions/percentile/random", test_percentile_random);
   g_test_add_func ("/regions/check", test_check);
