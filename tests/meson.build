@@ -27,3 +27,12 @@ foreach name, opts : unit_tests
   test(name, exe, env: test_env, suite: 'unit', timeout: opts.get('timeout', 60),
     protocol: 'tap', args: ['--tap'])
 endforeach
+
+# End to end through the real crease-cli binary.
+cli_test = executable('test-cli', 'test-cli.c',
+  dependencies: crease_core,
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])
+cli_env = test_env
+cli_env.set('CREASE_CLI', crease_cli.full_path())
+test('cli', cli_test, env: cli_env, suite: 'cli', timeout: 180, depends: crease_cli,
+  protocol: 'tap', args: ['--tap'])

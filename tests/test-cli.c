@@ -1,0 +1,368 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* crease-cli end to end: synth on real photo pairs, and every kind of bad input failing
+ * with a message that names it, a non-zero exit and no output file. */
+#include "config.h"
+
+#include <glib/gstdio.h>
+#include <json-glib/json-glib.h>
+#include <math.h>
+#include <string.h>
+
+#include "crease-error.h"
+#include "crease-pipeline.h"
+
+static char *tmpdir;
+
+static const char *
+faces_dir (void)
+{
+  const char *dir = g_getenv ("CREASE_FACES_DIR");
+  return dir && g_file_test (dir, G_FILE_TEST_IS_DIR) ? dir : NULL;
+}
+
+static char *
+face (const char *kind, const char *id, const char *ext)
+{
+  g_autofree char *name = g_strconcat (id, ext, NULL);
+  return g_build_filename (faces_dir (), kind, name, NULL);
+}
+
+static char *
+tmp (const char *name)
+{
+  return g_build_filename (tmpdir, name, NULL);
+}
+
+/* Runs crease-cli with @args (NULL-terminated); returns the exit status. */
+static int
+cli (char **out, char **err, ...)
+{
+  g_autoptr (GPtrArray) argv = g_ptr_array_new ();
+  g_autoptr (GError) error = NULL;
+  const char *arg;
+  int status;
+  va_list ap;
+
+  g_ptr_array_add (argv, (char *) g_getenv ("CREASE_CLI"));
+  va_start (ap, err);
+  while ((arg = va_arg (ap, const char *)))
+    g_ptr_array_add (argv, (char *) arg);
+  va_end (ap);
+  g_ptr_array_add (argv, NULL);
+  g_assert_true (g_spawn_sync (NULL, (char **) argv->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL,
+                               out, err, &status, &error));
+  g_assert_no_error (error);
+  if (err && *err)
+    g_test_message ("stderr: %s", *err);
+  return WIFEXITED (status) ? WEXITSTATUS (status) : -1;
+}
+
+static gboolean
+skip_without_faces (void)
+{
+  if (faces_dir ())
+    return FALSE;
+  g_test_skip ("../shared/faces is absent: the real-photo tests need it");
+  return TRUE;
+}
+
+static void
+load_inputs (const char *src, const char *dst, CreaseInputs *in)
+{
+  const char *kinds[3] = { "neutral", "smiling", "neutral" };
+  const char *ids[3] = { src, src, dst };
+  g_autoptr (GError) error = NULL;
+  g_autofree char *labels = face ("smiling", src, ".labels.png");
+
+  crease_inputs_init (in);
+  for (int i = 0; i < 3; i++)
+    {
+      g_autofree char *jpg = face (kinds[i], ids[i], ".jpg");
+      g_autofree char *pts = face (kinds[i], ids[i], ".pts");
+      in->image[i] = crease_image_load (jpg, &error);
+      g_assert_no_error (error);
+      in->landmarks[i] = crease_landmarks_load (pts, &error);
+      g_assert_no_error (error);
+    }
+  in->labels = crease_labels_load (labels, &error);
+  g_assert_no_error (error);
+}
+
+static JsonObject *
+read_report (const char *path, JsonParser *parser)
+{
+  g_autoptr (GError) error = NULL;
+
+  json_parser_load_from_file (parser, path, &error);
+  g_assert_no_error (error);
+  return json_node_get_object (json_parser_get_root (parser));
+}
+
+/* SPEC's acceptance: DaWF differs from the warp only inside the regions, CorD > 0.9. */
+static void
+check_pair (const char *src, const char *dst)
+{
+  g_autofree char *sn = face ("neutral", src, ".jpg");
+  g_autofree char *se = face ("smiling", src, ".jpg");
+  g_autofree char *tn = face ("neutral", dst, ".jpg");
+  g_autofree char *labels = face ("smiling", src, ".labels.png");
+  g_autofree char *out = tmp ("dawf.png"), *warp = tmp ("warp.png"), *json = tmp ("r.json");
+  g_autoptr (CreaseImage) a = NULL, b = NULL;
+  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+  g_autoptr (CreaseResult) result = NULL;
+  g_autoptr (JsonParser) parser = json_parser_new ();
+  g_autoptr (GError) error = NULL;
+  JsonObject *report;
+  CreaseInputs in;
+  gsize inside = 0;
+
+  g_assert_cmpint (cli (NULL, NULL, "synth", "--source-neutral", sn, "--source-expression", se,
+                        "--target-neutral", tn, "--regions", labels, "--output", out,
+                        "--report", json, NULL), ==, 0);
+  g_assert_cmpint (cli (NULL, NULL, "synth", "--source-neutral", sn, "--source-expression", se,
+                        "--target-neutral", tn, "--regions", labels, "--method", "warp",
+                        "--output", warp, NULL), ==, 0);
+  a = crease_image_load (out, &error);
+  g_assert_no_error (error);
+  b = crease_image_load (warp, &error);
+  g_assert_no_error (error);
+
+  /* The same run in process gives the te-grid region map, and the same pixels. */
+  load_inputs (src, dst, &in);
+  result = crease_pipeline_run (pipeline, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  g_assert_cmpmem (a->data, crease_image_n_pixels (a) * 3 * sizeof (float), result->dawf->data,
+                   crease_image_n_pixels (a) * 3 * sizeof (float));
+  for (int c = 0; c < 3; c++)
+    for (gsize i = 0; i < crease_image_n_pixels (a); i++)
+      {
+        float da = crease_image_plane (a, c)[i], db = crease_image_plane (b, c)[i];
+        if (result->labels->data[i] == 0)
+          g_assert_cmpfloat (da, ==, db);
+        else
+          inside += da != db;
+      }
+  g_assert_cmpuint (inside, >, 1000);
+
+  report = read_report (json, parser);
+  g_test_message ("%s -> %s: CorD %.4f", src, dst,
+                  json_object_get_double_member (json_object_get_object_member (report, "cord"),
+                                                 "overall"));
+  g_assert_cmpfloat (json_object_get_double_member (json_object_get_object_member (report, "cord"),
+                                                    "overall"), >, 0.9);
+  g_assert_cmpint (json_object_get_int_member (report, "unknowns"), ==, result->unknowns);
+  crease_inputs_clear (&in);
+  g_unlink (out);
+  g_unlink (warp);
+  g_unlink (json);
+}
+
+static void
+test_synth_real_pairs (void)
+{
+  if (skip_without_faces ())
+    return;
+  check_pair ("136", "002");
+  check_pair ("061", "025");
+}
+
+/* A bad input: non-zero exit, stderr naming @needle, no output file. */
+static void
+expect_failure (const char *needle, const char *sn, const char *se, const char *tn,
+                const char *labels, const char *pts_sn)
+{
+  g_autofree char *out = tmp ("out.png");
+  g_autofree char *err = NULL;
+  int status;
+
+  g_unlink (out);
+  if (pts_sn)
+    status = cli (NULL, &err, "synth", "--source-neutral", sn, "--source-expression", se,
+                  "--target-neutral", tn, "--regions", labels, "--landmarks-sn", pts_sn,
+                  "--output", out, NULL);
+  else
+    status = cli (NULL, &err, "synth", "--source-neutral", sn, "--source-expression", se,
+                  "--target-neutral", tn, "--regions", labels, "--output", out, NULL);
+  g_assert_cmpint (status, ==, 1);
+  g_assert_nonnull (strstr (err, "error"));
+  if (strstr (err, needle) == NULL)
+    g_error ("stderr “%s” does not mention “%s”", err, needle);
+  g_assert_false (g_file_test (out, G_FILE_TEST_EXISTS));
+}
+
+static char *
+write_file (const char *name, const char *data, gsize len)
+{
+  char *path = tmp (name);
+  g_autoptr (GError) error = NULL;
+
+  g_file_set_contents (path, data, len, &error);
+  g_assert_no_error (error);
+  return path;
+}
+
+static char *
+write_pts (const char *name, const CreaseLandmarks *lm)
+{
+  char *path = tmp (name);
+  g_autoptr (GError) error = NULL;
+
+  crease_landmarks_save (lm, path, &error);
+  g_assert_no_error (error);
+  return path;
+}
+
+static char *
+write_labels (const char *name, int w, int h, guint8 value)
+{
+  char *path = tmp (name);
+  g_autoptr (CreaseLabels) labels = crease_labels_new (w, h);
+  g_autoptr (GError) error = NULL;
+
+  memset (labels->data, value, (gsize) w * h);
+  crease_labels_save (labels, path, &error);
+  g_assert_no_error (error);
+  return path;
+}
+
+static guint32
+crc32 (const guint8 *data, gsize len)
+{
+  guint32 crc = 0xffffffff;
+
+  for (gsize i = 0; i < len; i++)
+    {
+      crc ^= data[i];
+      for (int k = 0; k < 8; k++)
+        crc = (crc >> 1) ^ (0xedb88320 & -(crc & 1));
+    }
+  return ~crc;
+}
+
+/* A PNG whose header claims 20000 × 20000 pixels: 400 megapixels, over the limit. */
+static char *
+write_huge_png (void)
+{
+  guint8 png[8 + 25] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n',
+                         0, 0, 0, 13, 'I', 'H', 'D', 'R',
+                         0, 0, 0x4e, 0x20, 0, 0, 0x4e, 0x20, 8, 2, 0, 0, 0 };
+  guint32 crc = crc32 (png + 12, 17);
+
+  png[29] = crc >> 24;
+  png[30] = crc >> 16;
+  png[31] = crc >> 8;
+  png[32] = crc;
+  return write_file ("huge.png", (const char *) png, sizeof png);
+}
+
+static void
+test_bad_inputs (void)
+{
+  g_autofree char *sn = NULL, *se = NULL, *tn = NULL, *labels = NULL, *jpeg = NULL;
+  g_autofree char *cut = NULL, *huge = NULL, *pts = NULL;
+  g_autoptr (CreaseLandmarks) lm = NULL;
+  g_autoptr (GError) error = NULL;
+  gsize len;
+
+  if (skip_without_faces ())
+    return;
+  sn = face ("neutral", "136", ".jpg");
+  se = face ("smiling", "136", ".jpg");
+  tn = face ("neutral", "002", ".jpg");
+  labels = face ("smiling", "136", ".labels.png");
+
+  expect_failure ("missing.jpg", "/nonexistent/missing.jpg", se, tn, labels, NULL);
+
+  g_file_get_contents (sn, &jpeg, &len, &error);
+  g_assert_no_error (error);
+  cut = write_file ("cut.jpg", jpeg, len / 2);
+  expect_failure ("cut.jpg", cut, se, tn, labels, "/nonexistent/ignored.pts");
+  huge = write_huge_png ();
+  expect_failure ("huge.png", huge, se, tn, labels, "/nonexistent/ignored.pts");
+
+  g_clear_pointer (&pts, g_free);
+  pts = write_file ("short.pts", "version: 1\nn_points: 68\n{\n1 2\n}\n", -1);
+  expect_failure ("short.pts", sn, se, tn, labels, pts);
+  g_clear_pointer (&pts, g_free);
+  pts = write_file ("junk.pts", "version: 1\nn_points: 68\n{\nhello world\n}\n", -1);
+  expect_failure ("junk.pts", sn, se, tn, labels, pts);
+
+  {
+    g_autofree char *sn_pts = face ("neutral", "136", ".pts");
+    lm = crease_landmarks_load (sn_pts, &error);
+    g_assert_no_error (error);
+  }
+  lm->points[30].x = 5000;
+  g_clear_pointer (&pts, g_free);
+  pts = write_pts ("outside.pts", lm);
+  expect_failure ("30", sn, se, tn, labels, pts);
+  lm->points[30] = lm->points[33];
+  lm->points[30].y -= 20;
+  {
+    CreasePoint t = lm->points[36];
+    lm->points[36] = lm->points[39];
+    lm->points[39] = t;
+  }
+  g_clear_pointer (&pts, g_free);
+  pts = write_pts ("fold.pts", lm);
+  expect_failure ("fold", sn, se, tn, labels, pts);
+
+  {
+    g_autofree char *small = write_labels ("small.png", 100, 100, 1);
+    g_autofree char *empty = write_labels ("empty.png", 1350, 1350, 0);
+    g_autofree char *full = write_labels ("full.png", 1350, 1350, 1);
+    expect_failure ("1350", sn, se, tn, small, NULL);
+    expect_failure ("paint", sn, se, tn, empty, NULL);
+    expect_failure ("unpainted", sn, se, tn, full, NULL);
+  }
+}
+
+/* A region with no contrast in the source neutral: λ falls back to 1, as a warning. */
+static void
+test_no_contrast_warns (void)
+{
+  g_autoptr (CreaseImage) flat = crease_image_new (40, 30, 3);
+  g_autoptr (CreaseImage) bumpy = crease_image_new (40, 30, 3);
+  g_autoptr (CreaseLabels) labels = crease_labels_new (40, 30);
+  g_autofree char *a = tmp ("flat.png"), *b = tmp ("bumpy.png"), *l = tmp ("l.png");
+  g_autofree char *out = tmp ("nc.png"), *json = tmp ("nc.json"), *stdout_text = NULL;
+  g_autoptr (JsonParser) parser = json_parser_new ();
+  g_autoptr (GError) error = NULL;
+  JsonObject *report;
+
+  for (gsize i = 0; i < 40 * 30 * 3; i++)
+    {
+      flat->data[i] = 100;
+      bumpy->data[i] = 100 + 30 * sin (i * 0.37);
+    }
+  for (int y = 10; y < 20; y++)
+    for (int x = 10; x < 30; x++)
+      labels->data[y * 40 + x] = 1;
+  g_assert_true (crease_image_save (flat, a, &error));
+  g_assert_true (crease_image_save (bumpy, b, &error));
+  g_assert_true (crease_labels_save (labels, l, &error));
+  g_assert_cmpint (cli (&stdout_text, NULL, "map", "--aligned", a, b, b, l, "--output", out,
+                        "--report", json, NULL), ==, 0);
+  g_assert_nonnull (strstr (stdout_text, "warning"));
+  report = read_report (json, parser);
+  g_assert_cmpuint (json_array_get_length (json_object_get_array_member (report, "warnings")),
+                    >=, 1);
+  g_assert_cmpfloat (json_object_get_double_member (json_object_get_object_member (report,
+                                                                                   "lambda"),
+                                                    "1"), ==, 1.0);
+}
+
+int
+main (int argc, char **argv)
+{
+  int status;
+
+  g_test_init (&argc, &argv, NULL);
+  tmpdir = g_dir_make_tmp ("crease-cli-XXXXXX", NULL);
+  g_test_add_func ("/cli/synth-real-pairs", test_synth_real_pairs);
+  g_test_add_func ("/cli/bad-inputs", test_bad_inputs);
+  g_test_add_func ("/cli/no-contrast-warns", test_no_contrast_warns);
+  status = g_test_run ();
+  g_test_message ("temporary files in %s", tmpdir);
+  return status;
+}
