@@ -24,9 +24,10 @@ struct _CreaseDawfSolver {
   int *local;               /* width * height, index inside its component, -1 off BM */
   Component *components;
   int n_components;
+  int *order;               /* component indices, largest first */
   gsize unknowns;
   gboolean common_started;
-  cholmod_common common;
+  cholmod_common common[2]; /* one per thread */
 };
 
 /* Neighbour offsets: the first four precede the pixel in raster order. */
@@ -129,10 +130,14 @@ crease_dawf_solver_free (CreaseDawfSolver *solver)
   if (solver == NULL)
     return;
   for (int c = 0; c < solver->n_components; c++)
-    component_clear (&solver->components[c], &solver->common);
+    component_clear (&solver->components[c], &solver->common[0]);
   g_free (solver->components);
+  g_free (solver->order);
   if (solver->common_started)
-    cholmod_finish (&solver->common);
+    {
+      cholmod_finish (&solver->common[0]);
+      cholmod_finish (&solver->common[1]);
+    }
   g_free (solver->bm);
   g_free (solver->local);
   g_free (solver);
@@ -191,32 +196,159 @@ assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c,
   return a;
 }
 
-static gboolean
-factorise_component (CreaseDawfSolver *solver, Component *c, GError **error)
+/* Geometric nested dissection: on the 8-neighbour grid graph a full line of pixels
+ * separates the two sides, so halving the bounding box across its longer side gives
+ * near-optimal separators for free. On the masks painted here (discs, ellipses) AMD
+ * made 3x the flops of this ordering. */
+#define ND_LEAF 16
+
+static void
+nd_order (int *idx, int count, const int *pixels, int w, int *perm, int *pos)
 {
-  cholmod_common *common = &solver->common;
+  int x0 = G_MAXINT, x1 = -1, y0 = G_MAXINT, y1 = -1, lo = 0, i = 0, hi = count;
+  gboolean split_x;
+  int mid;
+
+  if (count <= ND_LEAF)
+    {
+      memcpy (perm + *pos, idx, count * sizeof (int));
+      *pos += count;
+      return;
+    }
+  for (int k = 0; k < count; k++)
+    {
+      int x = pixels[idx[k]] % w, y = pixels[idx[k]] / w;
+
+      x0 = MIN (x0, x);
+      x1 = MAX (x1, x);
+      y0 = MIN (y0, y);
+      y1 = MAX (y1, y);
+    }
+  split_x = x1 - x0 >= y1 - y0;
+  mid = split_x ? (x0 + x1) / 2 : (y0 + y1) / 2;
+  /* Three-way partition: [0, lo) before the line, [lo, hi) on it, [hi, count) after. */
+  while (i < hi)
+    {
+      int key = split_x ? pixels[idx[i]] % w : pixels[idx[i]] / w, t = idx[i];
+
+      if (key < mid)
+        {
+          idx[i++] = idx[lo];
+          idx[lo++] = t;
+        }
+      else if (key > mid)
+        {
+          idx[i] = idx[--hi];
+          idx[hi] = t;
+        }
+      else
+        i++;
+    }
+  nd_order (idx, lo, pixels, w, perm, pos);
+  nd_order (idx + hi, count - hi, pixels, w, perm, pos);
+  memcpy (perm + *pos, idx + lo, (hi - lo) * sizeof (int));
+  *pos += hi - lo;
+}
+
+static gboolean
+factorise_component (const CreaseDawfSolver *solver, Component *c, cholmod_common *common)
+{
   cholmod_sparse *a = assemble_normal_matrix (solver, c, common);
+  g_autofree int *idx = g_new (int, c->n);
+  g_autofree int *perm = g_new (int, c->n);
+  int pos = 0;
+  gboolean ok;
 
   if (a == NULL)
-    goto fail;
-  c->factor = cholmod_analyze (a, common);
-  if (c->factor == NULL || !cholmod_factorize (a, c->factor, common)
-      || common->status != CHOLMOD_OK)
-    {
-      cholmod_free_sparse (&a, common);
-      goto fail;
-    }
+    return FALSE;
+  for (int j = 0; j < c->n; j++)
+    idx[j] = j;
+  nd_order (idx, c->n, c->pixels, solver->width, perm, &pos);
+  c->factor = cholmod_analyze_p (a, perm, NULL, 0, common);
+  ok = c->factor != NULL && cholmod_factorize (a, c->factor, common)
+       && common->status == CHOLMOD_OK;
   cholmod_free_sparse (&a, common);
-  c->b = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
-  if (c->b == NULL)
-    goto fail;
-  return TRUE;
+  if (ok)
+    c->b = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
+  return ok && c->b != NULL;
+}
 
-fail:
-  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-               "Cannot factorise the DaWF system of %d unknowns (CHOLMOD status %d): "
-               "out of memory or a numerical failure; try a smaller region",
-               c->n, common->status);
+static void
+setup_common (cholmod_common *common)
+{
+  cholmod_start (common);
+  common->nmethods = 1;
+  common->method[0].ordering = CHOLMOD_GIVEN;
+  common->postorder = TRUE;
+  common->supernodal = CHOLMOD_SIMPLICIAL;
+}
+
+/* Runs @job on every component, largest first, on up to two threads, each with its own
+ * cholmod_common (CHOLMOD is thread-safe that way). Returns the index of a failed
+ * component, or -1. */
+typedef gboolean (*ComponentJob) (CreaseDawfSolver *solver, Component *c,
+                                  cholmod_common *common, gpointer data);
+
+typedef struct {
+  CreaseDawfSolver *solver;
+  ComponentJob job;
+  gpointer data;
+  int next;                 /* atomic: next position in solver->order */
+  int failed;               /* atomic: a failed component, or -1 */
+} JobRun;
+
+static void
+job_loop (JobRun *run, cholmod_common *common)
+{
+  CreaseDawfSolver *solver = run->solver;
+
+  for (;;)
+    {
+      int k = g_atomic_int_add (&run->next, 1), ci;
+
+      if (k >= solver->n_components || g_atomic_int_get (&run->failed) >= 0)
+        return;
+      ci = solver->order[k];
+      if (!run->job (solver, &solver->components[ci], common, run->data))
+        g_atomic_int_compare_and_exchange (&run->failed, -1, ci);
+    }
+}
+
+static gpointer
+job_thread (gpointer data)
+{
+  JobRun *run = data;
+
+  job_loop (run, &run->solver->common[1]);
+  return NULL;
+}
+
+/* Below this many unknowns in all, a second thread costs more than it saves. */
+#define PARALLEL_MIN_UNKNOWNS 4000
+
+static int
+run_components (CreaseDawfSolver *solver, ComponentJob job, gpointer data)
+{
+  JobRun run = { solver, job, data, 0, -1 };
+  GThread *thread = NULL;
+
+  if (solver->n_components > 1 && solver->unknowns >= PARALLEL_MIN_UNKNOWNS)
+    thread = g_thread_try_new ("crease-dawf", job_thread, &run, NULL);
+  job_loop (&run, &solver->common[0]);
+  if (thread != NULL)
+    g_thread_join (thread);
+  return run.failed;
+}
+
+static gboolean
+factorise_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common,
+               gpointer data)
+{
+  int *status = data;
+
+  if (factorise_component (solver, c, common))
+    return TRUE;
+  g_atomic_int_set (status, common->status);
   return FALSE;
 }
 
@@ -249,6 +381,15 @@ check_known_neighbours (const CreaseLabels *labels, GError **error)
   return FALSE;
 }
 
+static int
+by_size_desc (gconstpointer a, gconstpointer b, gpointer data)
+{
+  const Component *components = data;
+  int na = components[*(const int *) a].n, nb = components[*(const int *) b].n;
+
+  return na != nb ? (na < nb ? 1 : -1) : *(const int *) a - *(const int *) b;
+}
+
 static void
 build_components (CreaseDawfSolver *solver)
 {
@@ -276,12 +417,18 @@ build_components (CreaseDawfSolver *solver)
       comp[i] = fill[c]++;
     }
   g_free (fill);
+  solver->order = g_new (int, solver->n_components);
+  for (int c = 0; c < solver->n_components; c++)
+    solver->order[c] = c;
+  g_qsort_with_data (solver->order, solver->n_components, sizeof (int), by_size_desc,
+                     solver->components);
 }
 
 CreaseDawfSolver *
 crease_dawf_solver_new (const CreaseLabels *labels, GError **error)
 {
   g_autoptr (CreaseDawfSolver) solver = NULL;
+  int failed, status = CHOLMOD_OK;
   gsize n;
 
   g_return_val_if_fail (labels != NULL && labels->data != NULL, NULL);
@@ -307,19 +454,21 @@ crease_dawf_solver_new (const CreaseLabels *labels, GError **error)
   if (!check_known_neighbours (labels, error))
     return NULL;
 
-  cholmod_start (&solver->common);
+  setup_common (&solver->common[0]);
+  setup_common (&solver->common[1]);
   solver->common_started = TRUE;
-  /* AMD alone: on these grid graphs it analyses ~10x faster than METIS for ~35 % more
-   * fill, a good trade for a factor rebuilt on every brush stroke. */
-  solver->common.nmethods = 1;
-  solver->common.method[0].ordering = CHOLMOD_AMD;
-  solver->common.postorder = TRUE;
 
   solver->local = g_new (int, n);
   build_components (solver);
-  for (int c = 0; c < solver->n_components; c++)
-    if (!factorise_component (solver, &solver->components[c], error))
+  failed = run_components (solver, factorise_job, &status);
+  if (failed >= 0)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Cannot factorise the DaWF system of %d unknowns (CHOLMOD status %d): "
+                   "out of memory or a numerical failure; try a smaller region",
+                   solver->components[failed].n, status);
       return NULL;
+    }
   return g_steal_pointer (&solver);
 }
 
@@ -382,10 +531,26 @@ assemble_rhs (const CreaseDawfSolver *solver, const Component *c, const float *s
     }
 }
 
+typedef struct {
+  const float *sn, *se, *lambda;
+} SolveData;
+
+static gboolean
+solve_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common, gpointer data)
+{
+  SolveData *d = data;
+
+  assemble_rhs (solver, c, d->sn, d->se, d->lambda, c->b->x);
+  return cholmod_solve2 (CHOLMOD_A, c->factor, c->b, NULL, &c->x, NULL, &c->y_work,
+                         &c->e_work, common);
+}
+
 gboolean
 crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
                    const float *tn, const float *lambda, float *y_out, GError **error)
 {
+  SolveData data = { sn, se, lambda };
+  int failed;
   gsize n;
 
   g_return_val_if_fail (solver != NULL, FALSE);
@@ -394,19 +559,13 @@ crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
   g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
 
   n = (gsize) solver->width * solver->height;
-  for (int ci = 0; ci < solver->n_components; ci++)
+  failed = run_components (solver, solve_job, &data);
+  if (failed >= 0)
     {
-      Component *c = &solver->components[ci];
-
-      assemble_rhs (solver, c, sn, se, lambda, c->b->x);
-      if (!cholmod_solve2 (CHOLMOD_A, c->factor, c->b, NULL, &c->x, NULL, &c->y_work,
-                           &c->e_work, &solver->common))
-        {
-          g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                       "Cannot solve the DaWF system of %d unknowns (CHOLMOD status %d)",
-                       c->n, solver->common.status);
-          return FALSE;
-        }
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Cannot solve the DaWF system of %d unknowns: out of memory?",
+                   solver->components[failed].n);
+      return FALSE;
     }
   /* Written only now, so that y_out may alias tn. */
   if (y_out != tn)
