@@ -206,13 +206,29 @@ test_eri_raw_ratio (void)
   g_rand_free (rand);
 }
 
+/* Small separate regions, one touching a corner, so that each is blurred in its own box. */
+static CreaseLabels *
+separate_regions (int w, int h)
+{
+  CreaseLabels *l = labels_alloc (w, h);
+
+  for (int y = 0; y < 4; y++)
+    for (int x = 0; x < 5; x++)
+      l->data[y * w + x] = 3;
+  for (int y = h - 7; y < h - 2; y++)
+    for (int x = w / 2; x < w / 2 + 6; x++)
+      l->data[y * w + x] = 1;
+  l->data[(h / 2) * w + w - 1] = 2;
+  return l;
+}
+
 /* ERI blurs only around BM; its values there must equal those of a full-image blur. */
 static void
-test_eri_blurred (void)
+test_eri_blurred (gconstpointer data)
 {
   const int w = 40, h = 33;
   GRand *rand = g_rand_new_with_seed (8);
-  CreaseLabels *l = random_bm (rand, w, h);
+  CreaseLabels *l = GPOINTER_TO_INT (data) ? separate_regions (w, h) : random_bm (rand, w, h);
   float *sn = random_plane (rand, w, h), *se = random_plane (rand, w, h);
   float *tn = random_plane (rand, w, h), *y = g_new (float, w * h);
   float *bsn = g_new (float, w * h), *bse = g_new (float, w * h);
@@ -277,7 +293,8 @@ main (int argc, char **argv)
   g_test_add_func ("/eri/blur/sigma-zero", test_blur_zero);
   g_test_add_func ("/eri/same-expression", test_eri_same_expression);
   g_test_add_func ("/eri/raw-ratio", test_eri_raw_ratio);
-  g_test_add_func ("/eri/blurred", test_eri_blurred);
+  g_test_add_data_func ("/eri/blurred/overlapping", GINT_TO_POINTER (0), test_eri_blurred);
+  g_test_add_data_func ("/eri/blurred/separate", GINT_TO_POINTER (1), test_eri_blurred);
   g_test_add_func ("/eri/empty", test_eri_empty);
   return g_test_run ();
 }

@@ -80,6 +80,39 @@ test_gradient_thin (void)
   g_assert_cmpfloat (gy[0], ==, 0.0f);
 }
 
+/* Against numpy.gradient's definition written out per pixel, on sizes that exercise
+ * both the unrolled and the remainder loops. */
+static void
+test_gradient_random (void)
+{
+  GRand *rand = g_rand_new_with_seed (21);
+  static const int sizes[][2] = { { 2, 2 }, { 3, 9 }, { 13, 7 }, { 37, 5 } };
+
+  for (guint s = 0; s < G_N_ELEMENTS (sizes); s++)
+    {
+      int w = sizes[s][0], h = sizes[s][1];
+      float *f = random_plane (rand, w, h);
+      float *gx = g_new (float, w * h), *gy = g_new (float, w * h);
+
+      crease_gradient (f, w, h, gx, gy);
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            int xl = MAX (x - 1, 0), xr = MIN (x + 1, w - 1);
+            int yu = MAX (y - 1, 0), yd = MIN (y + 1, h - 1);
+            double wx = (f[y * w + xr] - f[y * w + xl]) / (double) (xr - xl);
+            double wy = (f[yd * w + x] - f[yu * w + x]) / (double) (yd - yu);
+
+            g_assert_cmpfloat (gx[y * w + x], ==, (float) wx);
+            g_assert_cmpfloat (gy[y * w + x], ==, (float) wy);
+          }
+      g_free (f);
+      g_free (gx);
+      g_free (gy);
+    }
+  g_rand_free (rand);
+}
+
 /* Regions 1 and 3 touching each other and the border, the rest 0. */
 static CreaseLabels *
 two_regions (int w, int h)
@@ -271,6 +304,7 @@ main (int argc, char **argv)
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/metrics/gradient/hand", test_gradient_hand);
   g_test_add_func ("/metrics/gradient/thin", test_gradient_thin);
+  g_test_add_func ("/metrics/gradient/random", test_gradient_random);
   g_test_add_func ("/metrics/cord/scaled", test_cord_scaled);
   g_test_add_func ("/metrics/cord/reference", test_cord_reference);
   g_test_add_func ("/metrics/cord/zero", test_cord_zero);

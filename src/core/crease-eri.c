@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "crease-eri.h"
+#include "crease-regions-private.h"
 
 /* Returns (transfer full) the normalised half kernel w[0..radius], w[k] for offsets ±k. */
 static float *
@@ -34,16 +35,52 @@ clamp_index (int i, int n)
   return i < 0 ? 0 : i >= n ? n - 1 : i;
 }
 
-/* The blur of @in at the pixels of the rectangle (@x0, @y0, @rw, @rh) only, into @out
- * (rw * rh, row stride rw). Every output value is computed exactly as a full-image blur
- * would compute it, so restricting the work to a rectangle changes no result. */
+/* dst[x] = w * a[x], and dst[x] += w * (a[x] + b[x]): the two steps of a symmetric
+ * convolution. Unrolled by four so that GCC's -O2 vectoriser takes them; each value is
+ * computed alone, so results do not depend on where a row starts or ends. */
 static void
-blur_rect (const float *in, int width, int height, const float *w, int radius,
-           int x0, int y0, int rw, int rh, float *out)
+scale_row (float *restrict dst, const float *restrict a, float w, int n)
 {
-  int ty0 = MAX (0, y0 - radius), ty1 = MIN (height - 1, y0 + rh - 1 + radius);
-  int th = ty1 - ty0 + 1;
-  float *tmp = g_new (float, (gsize) th * rw);
+  int x = 0;
+
+  for (; x + 4 <= n; x += 4)
+    {
+      dst[x] = w * a[x];
+      dst[x + 1] = w * a[x + 1];
+      dst[x + 2] = w * a[x + 2];
+      dst[x + 3] = w * a[x + 3];
+    }
+  for (; x < n; x++)
+    dst[x] = w * a[x];
+}
+
+static void
+add_pair_row (float *restrict dst, const float *restrict a, const float *restrict b,
+              float w, int n)
+{
+  int x = 0;
+
+  for (; x + 4 <= n; x += 4)
+    {
+      dst[x] += w * (a[x] + b[x]);
+      dst[x + 1] += w * (a[x + 1] + b[x + 1]);
+      dst[x + 2] += w * (a[x + 2] + b[x + 2]);
+      dst[x + 3] += w * (a[x + 3] + b[x + 3]);
+    }
+  for (; x < n; x++)
+    dst[x] += w * (a[x] + b[x]);
+}
+
+/* The blur of @in at the pixels of @box only, into @out (row stride = box width). Every
+ * value is computed exactly as a full-image blur computes it, so restricting the work
+ * to a box changes no result. */
+static void
+blur_box (const float *in, int width, int height, const float *w, int radius,
+          const CreaseBox *box, float *out)
+{
+  int rw = box->x1 - box->x0 + 1;
+  int ty0 = MAX (0, box->y0 - radius), ty1 = MIN (height - 1, box->y1 + radius);
+  float *tmp = g_new (float, (gsize) (ty1 - ty0 + 1) * rw);
   float *pad = g_new (float, (gsize) rw + 2 * radius);
 
   /* Horizontal pass over the rows the vertical pass will read. */
@@ -51,38 +88,27 @@ blur_rect (const float *in, int width, int height, const float *w, int radius,
     {
       const float *src = in + (gsize) y * width;
       float *dst = tmp + (gsize) (y - ty0) * rw;
+      int lo = box->x0 - radius;
 
-      for (int i = 0; i < rw + 2 * radius; i++)
-        pad[i] = src[clamp_index (x0 - radius + i, width)];
-      for (int x = 0; x < rw; x++)
-        dst[x] = w[0] * pad[x + radius];
+      if (lo >= 0 && box->x1 + radius < width)
+        memcpy (pad, src + lo, ((gsize) rw + 2 * radius) * sizeof (float));
+      else
+        for (int i = 0; i < rw + 2 * radius; i++)
+          pad[i] = src[clamp_index (lo + i, width)];
+      scale_row (dst, pad + radius, w[0], rw);
       for (int k = 1; k <= radius; k++)
-        {
-          const float *left = pad + radius - k, *right = pad + radius + k;
-          float wk = w[k];
-
-          for (int x = 0; x < rw; x++)
-            dst[x] += wk * (left[x] + right[x]);
-        }
+        add_pair_row (dst, pad + radius - k, pad + radius + k, w[k], rw);
     }
 
   /* Vertical pass, a row at a time so that the inner loop runs along memory. */
-  for (int y = y0; y < y0 + rh; y++)
+  for (int y = box->y0; y <= box->y1; y++)
     {
-      float *dst = out + (gsize) (y - y0) * rw;
-      const float *mid = tmp + (gsize) (y - ty0) * rw;
+      float *dst = out + (gsize) (y - box->y0) * rw;
 
-      for (int x = 0; x < rw; x++)
-        dst[x] = w[0] * mid[x];
+      scale_row (dst, tmp + (gsize) (y - ty0) * rw, w[0], rw);
       for (int k = 1; k <= radius; k++)
-        {
-          const float *up = tmp + (gsize) (clamp_index (y - k, height) - ty0) * rw;
-          const float *down = tmp + (gsize) (clamp_index (y + k, height) - ty0) * rw;
-          float wk = w[k];
-
-          for (int x = 0; x < rw; x++)
-            dst[x] += wk * (up[x] + down[x]);
-        }
+        add_pair_row (dst, tmp + (gsize) (clamp_index (y - k, height) - ty0) * rw,
+                      tmp + (gsize) (clamp_index (y + k, height) - ty0) * rw, w[k], rw);
     }
 
   g_free (pad);
@@ -105,79 +131,81 @@ crease_gaussian_blur (const float *in, float *out, int width, int height, double
       return;
     }
   w = gaussian_kernel (sigma, &radius);
-  blur_rect (in, width, height, w, radius, 0, 0, width, height, out);
+  blur_box (in, width, height, w, radius, &(CreaseBox) { 0, 0, width - 1, height - 1 }, out);
   g_free (w);
 }
 
-/* Inclusive bounding box of BM; FALSE when BM is empty. */
-static gboolean
-bm_box (const CreaseLabels *labels, int *x0, int *y0, int *x1, int *y1)
+/* ERI on the pixels of label @r (all of BM when @r is 0) inside @box. */
+static void
+eri_box (const CreaseLabels *labels, int r, const CreaseBox *box, const float *sn,
+         const float *se, const float *tn, const float *w, int radius, double epsilon,
+         float *y_out)
 {
-  *x0 = labels->width;
-  *y0 = labels->height;
-  *x1 = *y1 = -1;
-  for (int y = 0; y < labels->height; y++)
-    {
-      const guint8 *row = labels->data + (gsize) y * labels->width;
+  int width = labels->width, rw = box->x1 - box->x0 + 1, rh = box->y1 - box->y0 + 1;
+  float *bsn = g_new (float, (gsize) rw * rh), *bse = g_new (float, (gsize) rw * rh);
 
-      for (int x = 0; x < labels->width; x++)
-        if (row[x] != 0)
-          {
-            *x0 = MIN (*x0, x);
-            *x1 = MAX (*x1, x);
-            *y0 = MIN (*y0, y);
-            *y1 = y;
-          }
+  if (w != NULL)
+    {
+      blur_box (sn, width, labels->height, w, radius, box, bsn);
+      blur_box (se, width, labels->height, w, radius, box, bse);
     }
-  return *x1 >= 0;
+  else
+    for (int y = 0; y < rh; y++)
+      {
+        gsize from = (gsize) (box->y0 + y) * width + box->x0;
+
+        memcpy (bsn + (gsize) y * rw, sn + from, rw * sizeof (float));
+        memcpy (bse + (gsize) y * rw, se + from, rw * sizeof (float));
+      }
+
+  for (int y = 0; y < rh; y++)
+    {
+      gsize base = (gsize) (box->y0 + y) * width + box->x0;
+      const guint8 *row = labels->data + base;
+
+      for (int x = crease_next_nonzero (row, 0, rw); x < rw; x = crease_next_nonzero (row, x + 1, rw))
+        {
+          gsize j = (gsize) y * rw + x;
+          double den = bsn[j] + epsilon;
+
+          /* SPEC is silent on a zero denominator (ε = 0 on black): we keep tn there. */
+          if ((r == 0 || row[x] == r) && den != 0.0)
+            y_out[base + x] = (float) (tn[base + x] * ((bse[j] + epsilon) / den));
+        }
+    }
+  g_free (bsn);
+  g_free (bse);
 }
 
 void
 crease_eri (const CreaseLabels *labels, const float *sn, const float *se, const float *tn,
             double sigma, double epsilon, float *y_out)
 {
-  int width, height, x0, y0, x1, y1, rw, rh, radius = 0;
-  float *bsn, *bse, *w = NULL;
+  CreaseBox boxes[CREASE_MAX_REGIONS], all;
+  gsize sum = 0;
+  float *w = NULL;
+  int radius = 0;
 
   g_return_if_fail (labels != NULL && sn != NULL && se != NULL && tn != NULL);
   g_return_if_fail (y_out != NULL && sigma >= 0.0);
 
-  width = labels->width;
-  height = labels->height;
-  memcpy (y_out, tn, (gsize) width * height * sizeof (float));
-  if (!bm_box (labels, &x0, &y0, &x1, &y1))
+  memcpy (y_out, tn, (gsize) labels->width * labels->height * sizeof (float));
+  crease_labels_boxes (labels, boxes, &all);
+  if (crease_box_empty (&all))
     return;
-
-  /* Only BM needs the smoothed planes: blur just its bounding box. */
-  rw = x1 - x0 + 1;
-  rh = y1 - y0 + 1;
-  bsn = g_new (float, (gsize) rw * rh);
-  bse = g_new (float, (gsize) rw * rh);
   if (sigma > 0.0)
-    {
-      w = gaussian_kernel (sigma, &radius);
-      blur_rect (sn, width, height, w, radius, x0, y0, rw, rh, bsn);
-      blur_rect (se, width, height, w, radius, x0, y0, rw, rh, bse);
-    }
+    w = gaussian_kernel (sigma, &radius);
+
+  /* Only BM needs the smoothed planes: blur each region's box, or BM's box when the
+   * regions' boxes overlap so much that they add up to more. */
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    sum += crease_box_area (&boxes[r]);
+  if (sum > crease_box_area (&all))
+    eri_box (labels, 0, &all, sn, se, tn, w, radius, epsilon, y_out);
   else
-    for (int y = 0; y < rh; y++)
-      {
-        memcpy (bsn + (gsize) y * rw, sn + (gsize) (y0 + y) * width + x0, rw * sizeof (float));
-        memcpy (bse + (gsize) y * rw, se + (gsize) (y0 + y) * width + x0, rw * sizeof (float));
-      }
-
-  for (int y = 0; y < rh; y++)
-    for (int x = 0; x < rw; x++)
-      {
-        gsize i = (gsize) (y0 + y) * width + x0 + x, j = (gsize) y * rw + x;
-        double den = bsn[j] + epsilon;
-
-        /* SPEC is silent on a zero denominator (ε = 0 on black): we keep tn there. */
-        if (labels->data[i] != 0 && den != 0.0)
-          y_out[i] = (float) (tn[i] * ((bse[j] + epsilon) / den));
-      }
+    for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+      if (!crease_box_empty (&boxes[r]))
+        eri_box (labels, r, &boxes[r], sn, se, tn, w, radius, epsilon, y_out);
 
   g_free (w);
-  g_free (bsn);
-  g_free (bse);
 }

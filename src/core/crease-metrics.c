@@ -3,37 +3,61 @@
 #include "config.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "crease-metrics.h"
+#include "crease-regions-private.h"
 
-/* numpy.gradient along one axis at position @i of @n, samples @step apart in memory.
- * numpy refuses an axis of length 1; we give 0 there (nothing varies along it). */
-static inline float
-gradient_at (const float *p, int i, int n, gsize step)
+/* dst[x] = (a[x] - b[x]) * s, unrolled by four so that GCC's -O2 vectoriser takes it. */
+static void
+diff_row (float *restrict dst, const float *a, const float *b, float s, int n)
 {
-  if (n < 2)
-    return 0.0f;
-  if (i == 0)
-    return p[step] - p[0];
-  if (i == n - 1)
-    return p[0] - p[-(gssize) step];
-  return (p[step] - p[-(gssize) step]) * 0.5f;
+  int x = 0;
+
+  for (; x + 4 <= n; x += 4)
+    {
+      dst[x] = (a[x] - b[x]) * s;
+      dst[x + 1] = (a[x + 1] - b[x + 1]) * s;
+      dst[x + 2] = (a[x + 2] - b[x + 2]) * s;
+      dst[x + 3] = (a[x + 3] - b[x + 3]) * s;
+    }
+  for (; x < n; x++)
+    dst[x] = (a[x] - b[x]) * s;
 }
 
+/* numpy refuses an axis of length 1; we give 0 along it (nothing varies along it). */
 void
 crease_gradient (const float *in, int width, int height, float *gx, float *gy)
 {
+  gsize w = (gsize) width;
+
   g_return_if_fail (in != NULL && gx != NULL && gy != NULL);
   g_return_if_fail (width > 0 && height > 0);
 
   for (int y = 0; y < height; y++)
-    for (int x = 0; x < width; x++)
-      {
-        gsize i = (gsize) y * width + x;
+    {
+      const float *row = in + y * w;
+      float *out = gx + y * w;
 
-        gx[i] = gradient_at (in + i, x, width, 1);
-        gy[i] = gradient_at (in + i, y, height, width);
-      }
+      if (width < 2)
+        {
+          out[0] = 0.0f;
+          continue;
+        }
+      out[0] = row[1] - row[0];
+      diff_row (out + 1, row + 2, row, 0.5f, width - 2);
+      out[width - 1] = row[width - 1] - row[width - 2];
+    }
+
+  if (height < 2)
+    {
+      memset (gy, 0, w * sizeof (float));
+      return;
+    }
+  diff_row (gy, in + w, in, 1.0f, width);
+  for (int y = 1; y < height - 1; y++)
+    diff_row (gy + y * w, in + (y + 1) * w, in + (y - 1) * w, 0.5f, width);
+  diff_row (gy + (height - 1) * w, in + (height - 1) * w, in + (height - 2) * w, 1.0f, width);
 }
 
 /* Sums for one cosine: ⟨a, b⟩, ‖a‖², ‖b‖², in double. */
@@ -127,14 +151,13 @@ crease_cord (const CreaseLabels *labels, const float *sn, const float *se,
     {
       const guint8 *row = labels->data + (gsize) y * width;
 
-      for (int x = 0; x < width; x++)
+      for (int x = crease_next_nonzero (row, 0, width); x < width;
+           x = crease_next_nonzero (row, x + 1, width))
         {
           guint8 r = row[x];
           float sx, sy, tx, ty;
           gsize i;
 
-          if (r == 0)
-            continue;
           diff_gradient (se, sn, width, height, x, y, &sx, &sy);
           diff_gradient (yte, tn, width, height, x, y, &tx, &ty);
           sums_add (&g_region[r], sx, tx);

@@ -6,27 +6,34 @@
 #include <string.h>
 
 #include "crease-error.h"
-#include "crease-regions.h"
+#include "crease-regions-private.h"
 
 void
 crease_labels_histogram (const CreaseLabels *labels, gsize counts[CREASE_MAX_REGIONS])
 {
-  gsize n;
+  gsize bm = 0;
 
   memset (counts, 0, CREASE_MAX_REGIONS * sizeof counts[0]);
   g_return_if_fail (labels != NULL);
 
-  n = (gsize) labels->width * labels->height;
-  for (gsize i = 0; i < n; i++)
-    counts[labels->data[i]]++;
+  for (int y = 0; y < labels->height; y++)
+    {
+      const guint8 *row = labels->data + (gsize) y * labels->width;
+
+      for (int x = crease_next_nonzero (row, 0, labels->width); x < labels->width;
+           x = crease_next_nonzero (row, x + 1, labels->width))
+        {
+          counts[row[x]]++;
+          bm++;
+        }
+    }
+  counts[0] = (gsize) labels->width * labels->height - bm;
 }
 
 gboolean
 crease_labels_check (const CreaseLabels *labels, int width, int height,
                      const char *what, GError **error)
 {
-  gsize n;
-
   g_return_val_if_fail (labels != NULL, FALSE);
   g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
 
@@ -41,9 +48,8 @@ crease_labels_check (const CreaseLabels *labels, int width, int height,
       return FALSE;
     }
 
-  n = (gsize) width * height;
-  for (gsize i = 0; i < n; i++)
-    if (labels->data[i] != 0)
+  for (int y = 0; y < height; y++)
+    if (crease_next_nonzero (labels->data + (gsize) y * width, 0, width) < width)
       return TRUE;
 
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
@@ -51,34 +57,36 @@ crease_labels_check (const CreaseLabels *labels, int width, int height,
   return FALSE;
 }
 
-/* Inclusive bounding box of one label value; empty while x1 < x0. */
-typedef struct {
-  int x0, y0, x1, y1;
-} Box;
-
-static void
-label_boxes (const CreaseLabels *labels, Box boxes[CREASE_MAX_REGIONS])
+void
+crease_labels_boxes (const CreaseLabels *labels, CreaseBox boxes[CREASE_MAX_REGIONS],
+                     CreaseBox *all)
 {
+  CreaseBox bm = { labels->width, labels->height, -1, -1 };
+
   for (int r = 0; r < CREASE_MAX_REGIONS; r++)
-    boxes[r] = (Box) { labels->width, labels->height, -1, -1 };
+    boxes[r] = bm;
 
   for (int y = 0; y < labels->height; y++)
     {
       const guint8 *row = labels->data + (gsize) y * labels->width;
 
-      for (int x = 0; x < labels->width; x++)
+      for (int x = crease_next_nonzero (row, 0, labels->width); x < labels->width;
+           x = crease_next_nonzero (row, x + 1, labels->width))
         {
-          Box *b = &boxes[row[x]];
+          CreaseBox *b = &boxes[row[x]];
 
-          if (x < b->x0)
-            b->x0 = x;
-          if (x > b->x1)
-            b->x1 = x;
-          if (y < b->y0)
-            b->y0 = y;
+          b->x0 = MIN (b->x0, x);
+          b->x1 = MAX (b->x1, x);
+          b->y0 = MIN (b->y0, y);
           b->y1 = y;
+          bm.x0 = MIN (bm.x0, x);
+          bm.x1 = MAX (bm.x1, x);
+          bm.y0 = MIN (bm.y0, y);
+          bm.y1 = y;
         }
     }
+  if (all != NULL)
+    *all = bm;
 }
 
 /* Felzenszwalb & Huttenlocher's 1-D squared-distance transform of the sampled function
@@ -136,7 +144,7 @@ typedef struct {
  * pixel beyond the image border) counts as "not r", and a nearest "not r" pixel of any
  * pixel of the box always lies inside the padded box, so the result is exact. */
 static void
-region_edt (const CreaseLabels *labels, guint8 r, const Box *b, EdtScratch *s, float *dist)
+region_edt (const CreaseLabels *labels, guint8 r, const CreaseBox *b, EdtScratch *s, float *dist)
 {
   int bw = b->x1 - b->x0 + 1, bh = b->y1 - b->y0 + 1;
   int pw = bw + 2, ph = bh + 2;
@@ -191,7 +199,7 @@ region_edt (const CreaseLabels *labels, guint8 r, const Box *b, EdtScratch *s, f
 void
 crease_distance_transform (const CreaseLabels *labels, float *dist)
 {
-  Box boxes[CREASE_MAX_REGIONS];
+  CreaseBox boxes[CREASE_MAX_REGIONS];
   gsize max_area = 0;
   int max_w = 0;
   EdtScratch s;
@@ -199,9 +207,9 @@ crease_distance_transform (const CreaseLabels *labels, float *dist)
   g_return_if_fail (labels != NULL && dist != NULL);
 
   memset (dist, 0, (gsize) labels->width * labels->height * sizeof (float));
-  label_boxes (labels, boxes);
+  crease_labels_boxes (labels, boxes, NULL);
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
-    if (boxes[r].x1 >= boxes[r].x0)
+    if (!crease_box_empty (&boxes[r]))
       {
         int pw = boxes[r].x1 - boxes[r].x0 + 3, ph = boxes[r].y1 - boxes[r].y0 + 3;
 
@@ -216,7 +224,7 @@ crease_distance_transform (const CreaseLabels *labels, float *dist)
   s.v = g_new (int, max_w);
   s.z = g_new (double, max_w + 1);
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
-    if (boxes[r].x1 >= boxes[r].x0)
+    if (!crease_box_empty (&boxes[r]))
       region_edt (labels, (guint8) r, &boxes[r], &s, dist);
   g_free (s.grid);
   g_free (s.row);
@@ -297,22 +305,28 @@ crease_percentile (float *values, gsize n, double p)
   return t >= 0.5 ? b - (b - a) * (1.0 - t) : a + (b - a) * t;
 }
 
-/* Copies the values of @plane grouped by label: region r occupies
- * out[start[r] .. start[r] + counts[r]). */
+/* Copies the values of @sn and @tn grouped by label: region r occupies
+ * [start[r], start[r] + counts[r]) of @sn_out and @tn_out. */
 static void
-group_by_label (const CreaseLabels *labels, const float *plane,
-                const gsize start[CREASE_MAX_REGIONS], float *out)
+group_by_label (const CreaseLabels *labels, const float *sn, const float *tn,
+                const gsize start[CREASE_MAX_REGIONS], float *sn_out, float *tn_out)
 {
   gsize fill[CREASE_MAX_REGIONS];
-  gsize n = (gsize) labels->width * labels->height;
 
   memcpy (fill, start, sizeof fill);
-  for (gsize i = 0; i < n; i++)
+  for (int y = 0; y < labels->height; y++)
     {
-      guint8 r = labels->data[i];
+      gsize base = (gsize) y * labels->width;
+      const guint8 *row = labels->data + base;
 
-      if (r != 0)
-        out[fill[r]++] = plane[i];
+      for (int x = crease_next_nonzero (row, 0, labels->width); x < labels->width;
+           x = crease_next_nonzero (row, x + 1, labels->width))
+        {
+          gsize k = fill[row[x]]++;
+
+          sn_out[k] = sn[base + x];
+          tn_out[k] = tn[base + x];
+        }
     }
 }
 
@@ -338,6 +352,7 @@ crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float 
   g_return_if_fail (labels != NULL && sn != NULL && tn != NULL);
 
   crease_labels_histogram (labels, counts);
+  start[0] = 0;
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     {
       start[r] = total;
@@ -348,8 +363,7 @@ crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float 
 
   sn_values = g_new (float, total);
   tn_values = g_new (float, total);
-  group_by_label (labels, sn, start, sn_values);
-  group_by_label (labels, tn, start, tn_values);
+  group_by_label (labels, sn, tn, start, sn_values, tn_values);
 
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     {
@@ -375,22 +389,24 @@ void
 crease_lambda_map (const CreaseLabels *labels, const float *dist,
                    const double lambda[CREASE_MAX_REGIONS], double d0, float *out)
 {
-  gsize n;
-
   g_return_if_fail (labels != NULL && dist != NULL && lambda != NULL && out != NULL);
 
-  n = (gsize) labels->width * labels->height;
-  for (gsize i = 0; i < n; i++)
+  memset (out, 0, (gsize) labels->width * labels->height * sizeof (float));
+  for (int y = 0; y < labels->height; y++)
     {
-      guint8 r = labels->data[i];
-      double d = dist[i];
+      gsize base = (gsize) y * labels->width;
+      const guint8 *row = labels->data + base;
 
-      /* SPEC says d0 = 0 turns attenuation off; we treat any d0 <= 0 so. */
-      if (r == 0)
-        out[i] = 0.0f;
-      else if (d0 <= 0.0 || d > d0)
-        out[i] = (float) lambda[r];
-      else
-        out[i] = (float) (lambda[r] * sin (G_PI / 2.0 * d / d0));
+      for (int x = crease_next_nonzero (row, 0, labels->width); x < labels->width;
+           x = crease_next_nonzero (row, x + 1, labels->width))
+        {
+          double l = lambda[row[x]], d = dist[base + x];
+
+          /* SPEC says d0 = 0 turns attenuation off; we treat any d0 <= 0 so. */
+          if (d0 <= 0.0 || d > d0)
+            out[base + x] = (float) l;
+          else
+            out[base + x] = (float) (l * sin (G_PI / 2.0 * d / d0));
+        }
     }
 }
