@@ -88,13 +88,15 @@ blur_box (const float *in, int width, int height, const float *w, int radius,
     {
       const float *src = in + (gsize) y * width;
       float *dst = tmp + (gsize) (y - ty0) * rw;
-      int lo = box->x0 - radius;
+      int lo = box->x0 - radius, hi = box->x1 + radius;
+      int in0 = MAX (lo, 0), in1 = MIN (hi, width - 1);
 
-      if (lo >= 0 && box->x1 + radius < width)
-        memcpy (pad, src + lo, ((gsize) rw + 2 * radius) * sizeof (float));
-      else
-        for (int i = 0; i < rw + 2 * radius; i++)
-          pad[i] = src[clamp_index (lo + i, width)];
+      /* The row from lo to hi, replicated beyond the border. */
+      for (int x = lo; x < in0; x++)
+        pad[x - lo] = src[0];
+      memcpy (pad + (in0 - lo), src + in0, (gsize) (in1 - in0 + 1) * sizeof (float));
+      for (int x = in1 + 1; x <= hi; x++)
+        pad[x - lo] = src[width - 1];
       scale_row (dst, pad + radius, w[0], rw);
       for (int k = 1; k <= radius; k++)
         add_pair_row (dst, pad + radius - k, pad + radius + k, w[k], rw);

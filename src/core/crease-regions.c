@@ -132,104 +132,92 @@ edt_1d (const float *f, int n, float *d, int *v, double *z)
     }
 }
 
-/* Scratch space for one region's padded box. */
-typedef struct {
-  float *grid;   /* column pass result, pw * ph */
-  float *row;    /* row pass result, pw */
-  int *v;
-  double *z;
-} EdtScratch;
-
-/* Exact EDT of one label @r on its box @b padded by one pixel: the padding (and so every
- * pixel beyond the image border) counts as "not r", and a nearest "not r" pixel of any
- * pixel of the box always lies inside the padded box, so the result is exact. */
+/* Squared distance from each BM pixel to the nearest pixel of another label in its own
+ * column (the outside counting as another label): the lengths of the vertical runs of
+ * equal labels, swept down and then up. */
 static void
-region_edt (const CreaseLabels *labels, guint8 r, const CreaseBox *b, EdtScratch *s, float *dist)
+column_pass (const CreaseLabels *labels, float *dist)
 {
-  int bw = b->x1 - b->x0 + 1, bh = b->y1 - b->y0 + 1;
-  int pw = bw + 2, ph = bh + 2;
-  float *g = s->grid;
+  int w = labels->width, h = labels->height;
+  float *down = g_new (float, w);
 
-  /* Column pass as two row sweeps (cache friendly): squared vertical distance to the
-   * nearest "not r" pixel above, then below. Rows 0 and ph - 1 are padding. */
-  for (int x = 0; x < pw; x++)
-    g[x] = 0.0f;
-  for (int y = 1; y < ph - 1; y++)
+  for (int y = 0; y < h; y++)
     {
-      const guint8 *lrow = labels->data + (gsize) (b->y0 + y - 1) * labels->width + b->x0 - 1;
-      float *grow = g + (gsize) y * pw;
-      const float *gprev = grow - pw;
+      const guint8 *row = labels->data + (gsize) y * w;
+      float *d = dist + (gsize) y * w;
 
-      grow[0] = grow[pw - 1] = 0.0f;
-      for (int x = 1; x < pw - 1; x++)
-        grow[x] = lrow[x] == r ? gprev[x] + 1.0f : 0.0f;
+      for (int x = crease_next_nonzero (row, 0, w); x < w; x = crease_next_nonzero (row, x + 1, w))
+        d[x] = y > 0 && row[x - w] == row[x] ? d[x - w] + 1.0f : 1.0f;
     }
-  for (int x = 0; x < pw; x++)
-    g[(gsize) (ph - 1) * pw + x] = 0.0f;
-  for (int y = ph - 2; y >= 1; y--)
+  for (int y = h - 1; y >= 0; y--)
     {
-      float *grow = g + (gsize) y * pw;
-      const float *gnext = grow + pw;
+      const guint8 *row = labels->data + (gsize) y * w;
+      float *d = dist + (gsize) y * w;
 
-      for (int x = 1; x < pw - 1; x++)
-        if (gnext[x] + 1.0f < grow[x])
-          grow[x] = gnext[x] + 1.0f;
+      /* down[x] is read only where the pixel below has the same label, and so was just
+       * written for the row below. */
+      for (int x = crease_next_nonzero (row, 0, w); x < w; x = crease_next_nonzero (row, x + 1, w))
+        {
+          float dn = y < h - 1 && row[x + w] == row[x] ? down[x] + 1.0f : 1.0f;
+
+          down[x] = dn;
+          d[x] = MIN (d[x], dn);
+          d[x] *= d[x];
+        }
     }
-  for (gsize i = 0; i < (gsize) pw * ph; i++)
-    g[i] *= g[i];
-
-  for (int y = 1; y < ph - 1; y++)
-    {
-      const float *grow = g + (gsize) y * pw;
-      gsize base = (gsize) (b->y0 + y - 1) * labels->width + b->x0 - 1;
-      gboolean any = FALSE;
-
-      for (int x = 1; x < pw - 1 && !any; x++)
-        any = grow[x] > 0.0f;
-      if (!any)
-        continue;
-
-      edt_1d (grow, pw, s->row, s->v, s->z);
-      for (int x = 1; x < pw - 1; x++)
-        if (labels->data[base + x] == r)
-          dist[base + x] = sqrtf (s->row[x]);
-    }
+  g_free (down);
 }
 
+/* SPEC §5's d in O(width · height) whatever the number and shape of the regions. After
+ * the column pass, d² at (x, y) is the minimum over columns x' of (x − x')² + g(x', y)²,
+ * g the vertical distance above. A column beyond the end of the pixel's horizontal run
+ * never wins (the pixel just past the run end is "not in", at g = 0, and nearer), so
+ * the row pass is Felzenszwalb & Huttenlocher's 1-D transform of each run, padded with
+ * one 0 at each end. This replaces the per-region bounding boxes suggested for the
+ * task, whose cost grows with the number of regions spread over the image. */
 void
 crease_distance_transform (const CreaseLabels *labels, float *dist)
 {
-  CreaseBox boxes[CREASE_MAX_REGIONS];
-  gsize max_area = 0;
-  int max_w = 0;
-  EdtScratch s;
+  int w;
+  float *f, *d1;
+  int *v;
+  double *z;
 
   g_return_if_fail (labels != NULL && dist != NULL);
 
-  memset (dist, 0, (gsize) labels->width * labels->height * sizeof (float));
-  crease_labels_boxes (labels, boxes, NULL);
-  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
-    if (!crease_box_empty (&boxes[r]))
-      {
-        int pw = boxes[r].x1 - boxes[r].x0 + 3, ph = boxes[r].y1 - boxes[r].y0 + 3;
+  w = labels->width;
+  memset (dist, 0, (gsize) w * labels->height * sizeof (float));
+  column_pass (labels, dist);
 
-        max_area = MAX (max_area, (gsize) pw * ph);
-        max_w = MAX (max_w, pw);
-      }
-  if (max_area == 0)
-    return;
+  f = g_new (float, w + 2);
+  d1 = g_new (float, w + 2);
+  v = g_new (int, w + 2);
+  z = g_new (double, w + 3);
+  for (int y = 0; y < labels->height; y++)
+    {
+      const guint8 *row = labels->data + (gsize) y * w;
+      float *d = dist + (gsize) y * w;
+      int x = crease_next_nonzero (row, 0, w);
 
-  s.grid = g_new (float, max_area);
-  s.row = g_new (float, max_w);
-  s.v = g_new (int, max_w);
-  s.z = g_new (double, max_w + 1);
-  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
-    if (!crease_box_empty (&boxes[r]))
-      region_edt (labels, (guint8) r, &boxes[r], &s, dist);
-  g_free (s.grid);
-  g_free (s.row);
-  g_free (s.v);
-  g_free (s.z);
+      while (x < w)
+        {
+          int end = x + 1, m;
+
+          while (end < w && row[end] == row[x])
+            end++;
+          m = end - x;
+          f[0] = f[m + 1] = 0.0f;
+          memcpy (f + 1, d + x, m * sizeof (float));
+          edt_1d (f, m + 2, d1, v, z);
+          for (int i = 0; i < m; i++)
+            d[x + i] = sqrtf (d1[i + 1]);
+          x = crease_next_nonzero (row, end, w);
+        }
+    }
+  g_free (f);
+  g_free (d1);
+  g_free (v);
+  g_free (z);
 }
 
 /* Rearranges @v so that v[k] is the k-th smallest, with nothing larger before it and
