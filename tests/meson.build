@@ -28,6 +28,15 @@ foreach name, opts : unit_tests
     protocol: 'tap', args: ['--tap'])
 endforeach
 
+# Automatic landmarks: only with dlib; reads the shared faces and the dlib model.
+if have_detect
+  detect_test = executable('test-detect', 'test-detect.c',
+    dependencies: [crease_core, crease_detect],
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
+  test('detect', detect_test, env: test_env, suite: 'unit', timeout: 180,
+    protocol: 'tap', args: ['--tap'])
+endif
+
 # End to end through the real crease-cli binary.
 cli_test = executable('test-cli', 'test-cli.c',
   dependencies: crease_core,
