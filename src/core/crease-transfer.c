@@ -1,3 +1,318 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER: to be written. */
+/* SPEC §2: part-by-part landmark motion transfer (paper eq. 1) with head-motion registration. */
 #include "config.h"
+
+#include <math.h>
+
+#include "crease-error.h"
+#include "crease-transfer.h"
+
+const int crease_stable_points[8] = { 27, 28, 29, 30, 36, 39, 42, 45 };
+
+/* SPEC §2.5: parts narrower or lower than this fraction of the IOD fall back. */
+#define DEGENERATE_FRACTION 0.05
+
+CreasePoint
+crease_affine_apply (const CreaseAffine *a, CreasePoint p)
+{
+  CreasePoint q;
+
+  q.x = a->m[0] * p.x + a->m[1] * p.y + a->m[2];
+  q.y = a->m[3] * p.x + a->m[4] * p.y + a->m[5];
+  return q;
+}
+
+gboolean
+crease_affine_invert (const CreaseAffine *a, CreaseAffine *inverse)
+{
+  double det = a->m[0] * a->m[4] - a->m[1] * a->m[3];
+  double scale = fabs (a->m[0]) + fabs (a->m[1]) + fabs (a->m[3]) + fabs (a->m[4]);
+  CreaseAffine inv;
+
+  if (!isfinite (det) || fabs (det) <= 1e-14 * scale * scale)
+    return FALSE;
+  inv.m[0] = a->m[4] / det;
+  inv.m[1] = -a->m[1] / det;
+  inv.m[3] = -a->m[3] / det;
+  inv.m[4] = a->m[0] / det;
+  inv.m[2] = -(inv.m[0] * a->m[2] + inv.m[1] * a->m[5]);
+  inv.m[5] = -(inv.m[3] * a->m[2] + inv.m[4] * a->m[5]);
+  *inverse = inv;
+  return TRUE;
+}
+
+/* Closed form, in complex numbers: with p, q the centred moving and fixed points, the
+ * map z -> c z + t minimising sum |c p + t - q|^2 has c = sum conj(p) q / sum |p|^2.
+ * Coincident moving points leave only the translation. */
+CreaseAffine
+crease_similarity_fit (const CreaseLandmarks *moving, const CreaseLandmarks *fixed,
+                       const int *indices, int n)
+{
+  CreaseAffine a = { { 1, 0, 0, 0, 1, 0 } };
+  CreasePoint pm, pf;
+  double num_re = 0.0, num_im = 0.0, den = 0.0, cr = 1.0, ci = 0.0;
+
+  g_return_val_if_fail (moving != NULL && fixed != NULL && indices != NULL && n > 0, a);
+
+  pm = crease_landmarks_centroid (moving, indices, n);
+  pf = crease_landmarks_centroid (fixed, indices, n);
+  for (int k = 0; k < n; k++)
+    {
+      double px = moving->points[indices[k]].x - pm.x;
+      double py = moving->points[indices[k]].y - pm.y;
+      double qx = fixed->points[indices[k]].x - pf.x;
+      double qy = fixed->points[indices[k]].y - pf.y;
+
+      num_re += px * qx + py * qy;
+      num_im += px * qy - py * qx;
+      den += px * px + py * py;
+    }
+  if (den > 0.0)
+    {
+      cr = num_re / den;
+      ci = num_im / den;
+    }
+  a.m[0] = cr;
+  a.m[1] = -ci;
+  a.m[3] = ci;
+  a.m[4] = cr;
+  a.m[2] = pf.x - (cr * pm.x - ci * pm.y);
+  a.m[5] = pf.y - (ci * pm.x + cr * pm.y);
+  return a;
+}
+
+static void
+eye_centres (const CreaseLandmarks *landmarks, CreasePoint *right, CreasePoint *left)
+{
+  static const int r[] = { 36, 37, 38, 39, 40, 41 };
+  static const int l[] = { 42, 43, 44, 45, 46, 47 };
+
+  *right = crease_landmarks_centroid (landmarks, r, 6);
+  *left = crease_landmarks_centroid (landmarks, l, 6);
+}
+
+/* p -> R(-θ) (p - nose), θ the angle of e_l - e_r. */
+CreaseAffine
+crease_unified_frame (const CreaseLandmarks *landmarks)
+{
+  CreaseAffine a = { { 1, 0, 0, 0, 1, 0 } };
+  CreasePoint er, el, nose;
+  double dx, dy, len, c = 1.0, s = 0.0;
+
+  g_return_val_if_fail (landmarks != NULL, a);
+
+  eye_centres (landmarks, &er, &el);
+  nose = landmarks->points[30];
+  dx = el.x - er.x;
+  dy = el.y - er.y;
+  len = hypot (dx, dy);
+  if (len > 0.0)
+    {
+      c = dx / len;
+      s = dy / len;
+    }
+  a.m[0] = c;
+  a.m[1] = s;
+  a.m[2] = -(c * nose.x + s * nose.y);
+  a.m[3] = -s;
+  a.m[4] = c;
+  a.m[5] = -(-s * nose.x + c * nose.y);
+  return a;
+}
+
+static CreaseLandmarks *
+apply_to_all (const CreaseAffine *a, const CreaseLandmarks *landmarks)
+{
+  CreaseLandmarks *out = crease_landmarks_copy (landmarks);
+
+  for (int i = 0; i < out->n; i++)
+    out->points[i] = crease_affine_apply (a, landmarks->points[i]);
+  return out;
+}
+
+static void
+extents (const CreaseLandmarks *landmarks, const int *indices, int n, double *w, double *h)
+{
+  double x0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y0 = G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+
+  for (int k = 0; k < n; k++)
+    {
+      CreasePoint p = landmarks->points[indices[k]];
+
+      x0 = MIN (x0, p.x);
+      x1 = MAX (x1, p.x);
+      y0 = MIN (y0, p.y);
+      y1 = MAX (y1, p.y);
+    }
+  *w = x1 - x0;
+  *h = y1 - y0;
+}
+
+/* The per-part scale of eq. 1 along x and y, with the fallbacks of SPEC §2.5. */
+typedef struct {
+  double rx, ry;
+  gboolean degenerate_x, degenerate_y;
+  double w_sn, h_sn;
+} PartScale;
+
+static PartScale
+part_scale (CreasePart part, const CreaseLandmarks *sn, const CreaseLandmarks *tn,
+            double min_extent)
+{
+  int idx[CREASE_N_FULL];
+  int n = crease_part_indices (part, sn->n, idx);
+  double w_tn, h_tn;
+  PartScale s;
+
+  extents (sn, idx, n, &s.w_sn, &s.h_sn);
+  extents (tn, idx, n, &w_tn, &h_tn);
+  s.degenerate_x = !(s.w_sn >= min_extent);
+  s.degenerate_y = !(s.h_sn >= min_extent);
+  s.rx = s.degenerate_x ? 0.0 : w_tn / s.w_sn;
+  s.ry = s.degenerate_y ? 0.0 : h_tn / s.h_sn;
+  return s;
+}
+
+/* SPEC §2.5 says "the ratio of the enclosing part" without saying whether both axes are
+ * replaced; we replace only the degenerate axis, since the other one is well measured
+ * (a closed mouth has a flat inner lip whose width is still the mouth's width). */
+static void
+fallback (PartScale *scale, CreasePart part, const PartScale *enclosing, double iod_ratio,
+          GPtrArray *warnings)
+{
+  const char *axis[2] = { "width", "height" };
+  gboolean degenerate[2] = { scale->degenerate_x, scale->degenerate_y };
+  double *ratio[2] = { &scale->rx, &scale->ry };
+  double extent[2] = { scale->w_sn, scale->h_sn };
+
+  for (int k = 0; k < 2; k++)
+    {
+      gboolean enclosing_ok;
+      double enclosing_ratio;
+
+      if (!degenerate[k])
+        continue;
+      enclosing_ok = enclosing != NULL &&
+                     !(k == 0 ? enclosing->degenerate_x : enclosing->degenerate_y);
+      enclosing_ratio = enclosing == NULL ? 0.0 : k == 0 ? enclosing->rx : enclosing->ry;
+      *ratio[k] = enclosing_ok ? enclosing_ratio : iod_ratio;
+      crease_warn (warnings,
+                   "The %s of the source neutral face is too %s to measure (%s %.1f px, "
+                   "under %.0f%% of the eye distance): its %s is scaled like the %s's",
+                   crease_part_name (part), k == 0 ? "narrow" : "flat", axis[k], extent[k],
+                   100 * DEGENERATE_FRACTION, axis[k],
+                   enclosing_ok ? crease_part_name (CREASE_PART_MOUTH) : "whole face");
+    }
+}
+
+/* Fails unless every point is finite and the eye centres and the stable points are
+ * apart, the frame and the head registration being undefined otherwise. */
+static gboolean
+usable (const CreaseLandmarks *landmarks, const char *what, GError **error)
+{
+  double spread = 0.0;
+  CreasePoint c;
+
+  for (int i = 0; i < landmarks->n; i++)
+    if (!isfinite (landmarks->points[i].x) || !isfinite (landmarks->points[i].y))
+      {
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+                     "Landmark %d of the %s face is not a finite position: place it again",
+                     i, what);
+        return FALSE;
+      }
+  if (!(crease_landmarks_iod (landmarks) > 0.0))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+                   "The eyes of the %s face coincide (landmarks 36-41 and 42-47 have the "
+                   "same centre): place the eye landmarks again", what);
+      return FALSE;
+    }
+  c = crease_landmarks_centroid (landmarks, crease_stable_points, 8);
+  for (int k = 0; k < 8; k++)
+    spread += fabs (landmarks->points[crease_stable_points[k]].x - c.x) +
+              fabs (landmarks->points[crease_stable_points[k]].y - c.y);
+  if (!(spread > 0.0))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+                   "The stable landmarks (27-30, 36, 39, 42, 45: nose bridge and eye "
+                   "corners) of the %s face coincide: place them again", what);
+      return FALSE;
+    }
+  return TRUE;
+}
+
+CreaseLandmarks *
+crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
+                 const CreaseLandmarks *tn, GPtrArray *warnings, GError **error)
+{
+  g_autoptr (CreaseLandmarks) sn_f = NULL;
+  g_autoptr (CreaseLandmarks) se_f = NULL;
+  g_autoptr (CreaseLandmarks) tn_f = NULL;
+  CreaseAffine head, frame_s, frame_t, back, se_to_frame;
+  PartScale scale[CREASE_N_PARTS];
+  CreaseLandmarks *te;
+  double iod_sn, iod_ratio;
+
+  g_return_val_if_fail (sn != NULL && se != NULL && tn != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  if (sn->n != se->n || sn->n != tn->n)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+                   "The landmark sets differ in size (source neutral %d, source "
+                   "expression %d, target neutral %d): give all three the same scheme",
+                   sn->n, se->n, tn->n);
+      return NULL;
+    }
+  if (!usable (sn, "source neutral", error) || !usable (se, "source expression", error) ||
+      !usable (tn, "target neutral", error))
+    return NULL;
+
+  /* SPEC §2.2-2.3: se is registered onto sn, then both go to the frame of sn. */
+  head = crease_similarity_fit (se, sn, crease_stable_points,
+                                G_N_ELEMENTS (crease_stable_points));
+  frame_s = crease_unified_frame (sn);
+  frame_t = crease_unified_frame (tn);
+  se_to_frame.m[0] = frame_s.m[0] * head.m[0] + frame_s.m[1] * head.m[3];
+  se_to_frame.m[1] = frame_s.m[0] * head.m[1] + frame_s.m[1] * head.m[4];
+  se_to_frame.m[2] = frame_s.m[0] * head.m[2] + frame_s.m[1] * head.m[5] + frame_s.m[2];
+  se_to_frame.m[3] = frame_s.m[3] * head.m[0] + frame_s.m[4] * head.m[3];
+  se_to_frame.m[4] = frame_s.m[3] * head.m[1] + frame_s.m[4] * head.m[4];
+  se_to_frame.m[5] = frame_s.m[3] * head.m[2] + frame_s.m[4] * head.m[5] + frame_s.m[5];
+  sn_f = apply_to_all (&frame_s, sn);
+  se_f = apply_to_all (&se_to_frame, se);
+  tn_f = apply_to_all (&frame_t, tn);
+
+  /* SPEC §2.4-2.5. The mouth is computed before the lip, which falls back to it. */
+  iod_sn = crease_landmarks_iod (sn);
+  iod_ratio = crease_landmarks_iod (tn) / iod_sn;
+  for (int p = 0; p < CREASE_N_PARTS; p++)
+    scale[p] = part_scale (p, sn_f, tn_f, DEGENERATE_FRACTION * iod_sn);
+  for (int p = 0; p < CREASE_N_PARTS; p++)
+    fallback (&scale[p], p, p == CREASE_PART_LIP ? &scale[CREASE_PART_MOUTH] : NULL,
+              iod_ratio, warnings);
+
+  /* SPEC §2.6 */
+  if (!crease_affine_invert (&frame_t, &back))
+    g_assert_not_reached ();   /* a rotation and a translation */
+  te = crease_landmarks_new (sn->n);
+  for (int p = 0; p < CREASE_N_PARTS; p++)
+    {
+      int idx[CREASE_N_FULL];
+      int n = crease_part_indices (p, sn->n, idx);
+      CreasePoint cp_sn = crease_landmarks_centroid (sn_f, idx, n);
+      CreasePoint cp_tn = crease_landmarks_centroid (tn_f, idx, n);
+
+      for (int k = 0; k < n; k++)
+        {
+          CreasePoint v = se_f->points[idx[k]];
+          CreasePoint q;
+
+          q.x = cp_tn.x + (v.x - cp_sn.x) * scale[p].rx;
+          q.y = cp_tn.y + (v.y - cp_sn.y) * scale[p].ry;
+          te->points[idx[k]] = crease_affine_apply (&back, q);
+        }
+    }
+  return te;
+}
