@@ -74,14 +74,39 @@ add_pair_row (float *restrict dst, const float *restrict a, const float *restric
 /* The blur of @in at the pixels of @box only, into @out (row stride = box width). Every
  * value is computed exactly as a full-image blur computes it, so restricting the work
  * to a box changes no result. */
+typedef struct {
+  const float *w;   /* the half kernel */
+  int radius;
+  float *tmp;       /* (box height + 2 radius) * box width */
+  float *pad;       /* box width + 2 radius */
+} Blur;
+
 static void
-blur_box (const float *in, int width, int height, const float *w, int radius,
-          const CreaseBox *box, float *out)
+blur_init (Blur *b, double sigma, const CreaseBox *box)
 {
-  int rw = box->x1 - box->x0 + 1;
+  gsize rw = box->x1 - box->x0 + 1, rh = box->y1 - box->y0 + 1;
+
+  b->w = gaussian_kernel (sigma, &b->radius);
+  b->tmp = g_new (float, (rh + 2 * b->radius) * rw);
+  b->pad = g_new (float, rw + 2 * b->radius);
+}
+
+static void
+blur_clear (Blur *b)
+{
+  g_free ((float *) b->w);
+  g_free (b->tmp);
+  g_free (b->pad);
+}
+
+static void
+blur_box (const float *in, int width, int height, const Blur *b, const CreaseBox *box,
+          float *out)
+{
+  const float *w = b->w;
+  int radius = b->radius, rw = box->x1 - box->x0 + 1;
   int ty0 = MAX (0, box->y0 - radius), ty1 = MIN (height - 1, box->y1 + radius);
-  float *tmp = g_new (float, (gsize) (ty1 - ty0 + 1) * rw);
-  float *pad = g_new (float, (gsize) rw + 2 * radius);
+  float *tmp = b->tmp, *pad = b->pad;
 
   /* Horizontal pass over the rows the vertical pass will read. */
   for (int y = ty0; y <= ty1; y++)
@@ -112,16 +137,13 @@ blur_box (const float *in, int width, int height, const float *w, int radius,
         add_pair_row (dst, tmp + (gsize) (clamp_index (y - k, height) - ty0) * rw,
                       tmp + (gsize) (clamp_index (y + k, height) - ty0) * rw, w[k], rw);
     }
-
-  g_free (pad);
-  g_free (tmp);
 }
 
 void
 crease_gaussian_blur (const float *in, float *out, int width, int height, double sigma)
 {
-  float *w;
-  int radius;
+  CreaseBox all = { 0, 0, width - 1, height - 1 };
+  Blur b;
 
   g_return_if_fail (in != NULL && out != NULL && in != out);
   g_return_if_fail (width > 0 && height > 0);
@@ -132,24 +154,27 @@ crease_gaussian_blur (const float *in, float *out, int width, int height, double
       memcpy (out, in, (gsize) width * height * sizeof (float));
       return;
     }
-  w = gaussian_kernel (sigma, &radius);
-  blur_box (in, width, height, w, radius, &(CreaseBox) { 0, 0, width - 1, height - 1 }, out);
-  g_free (w);
+  blur_init (&b, sigma, &all);
+  blur_box (in, width, height, &b, &all, out);
+  blur_clear (&b);
 }
 
-/* ERI on the pixels of label @r (all of BM when @r is 0) inside @box. */
+/* ERI on the pixels of label @r (all of BM when @r is 0) inside @box; @sigma > 0 blurs. */
 static void
 eri_box (const CreaseLabels *labels, int r, const CreaseBox *box, const float *sn,
-         const float *se, const float *tn, const float *w, int radius, double epsilon,
-         float *y_out)
+         const float *se, const float *tn, double sigma, double epsilon, float *y_out)
 {
   int width = labels->width, rw = box->x1 - box->x0 + 1, rh = box->y1 - box->y0 + 1;
   float *bsn = g_new (float, (gsize) rw * rh), *bse = g_new (float, (gsize) rw * rh);
 
-  if (w != NULL)
+  if (sigma > 0.0)
     {
-      blur_box (sn, width, labels->height, w, radius, box, bsn);
-      blur_box (se, width, labels->height, w, radius, box, bse);
+      Blur b;
+
+      blur_init (&b, sigma, box);
+      blur_box (sn, width, labels->height, &b, box, bsn);
+      blur_box (se, width, labels->height, &b, box, bse);
+      blur_clear (&b);
     }
   else
     for (int y = 0; y < rh; y++)
@@ -164,15 +189,23 @@ eri_box (const CreaseLabels *labels, int r, const CreaseBox *box, const float *s
     {
       gsize base = (gsize) (box->y0 + y) * width + box->x0;
       const guint8 *row = labels->data + base;
+      int x = crease_next_nonzero (row, 0, rw);
 
-      for (int x = crease_next_nonzero (row, 0, rw); x < rw; x = crease_next_nonzero (row, x + 1, rw))
+      while (x < rw)
         {
-          gsize j = (gsize) y * rw + x;
-          double den = bsn[j] + epsilon;
+          int end = crease_run_end (row, x, rw);
 
-          /* SPEC is silent on a zero denominator (ε = 0 on black): we keep tn there. */
-          if ((r == 0 || row[x] == r) && den != 0.0)
-            y_out[base + x] = (float) (tn[base + x] * ((bse[j] + epsilon) / den));
+          if (r == 0 || row[x] == r)
+            for (int i = x; i < end; i++)
+              {
+                gsize j = (gsize) y * rw + i;
+                double den = bsn[j] + epsilon;
+
+                /* SPEC is silent on a zero denominator (ε = 0 on black): we keep tn. */
+                if (den != 0.0)
+                  y_out[base + i] = (float) (tn[base + i] * ((bse[j] + epsilon) / den));
+              }
+          x = crease_next_nonzero (row, end, rw);
         }
     }
   g_free (bsn);
@@ -185,8 +218,6 @@ crease_eri (const CreaseLabels *labels, const float *sn, const float *se, const 
 {
   CreaseBox boxes[CREASE_MAX_REGIONS], all;
   gsize sum = 0;
-  float *w = NULL;
-  int radius = 0;
 
   g_return_if_fail (labels != NULL && sn != NULL && se != NULL && tn != NULL);
   g_return_if_fail (y_out != NULL && sigma >= 0.0);
@@ -195,19 +226,15 @@ crease_eri (const CreaseLabels *labels, const float *sn, const float *se, const 
   crease_labels_boxes (labels, boxes, &all);
   if (crease_box_empty (&all))
     return;
-  if (sigma > 0.0)
-    w = gaussian_kernel (sigma, &radius);
 
   /* Only BM needs the smoothed planes: blur each region's box, or BM's box when the
    * regions' boxes overlap so much that they add up to more. */
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     sum += crease_box_area (&boxes[r]);
   if (sum > crease_box_area (&all))
-    eri_box (labels, 0, &all, sn, se, tn, w, radius, epsilon, y_out);
+    eri_box (labels, 0, &all, sn, se, tn, sigma, epsilon, y_out);
   else
     for (int r = 1; r < CREASE_MAX_REGIONS; r++)
       if (!crease_box_empty (&boxes[r]))
-        eri_box (labels, r, &boxes[r], sn, se, tn, w, radius, epsilon, y_out);
-
-  g_free (w);
+        eri_box (labels, r, &boxes[r], sn, se, tn, sigma, epsilon, y_out);
 }

@@ -66,12 +66,13 @@ typedef struct {
   gsize n;
 } Sums;
 
-static inline void
-sums_add (Sums *s, double a, double b)
+static void
+sums_merge (Sums *to, const Sums *from)
 {
-  s->ab += a * b;
-  s->aa += a * a;
-  s->bb += b * b;
+  to->ab += from->ab;
+  to->aa += from->aa;
+  to->bb += from->bb;
+  to->n += from->n;
 }
 
 static double
@@ -104,31 +105,59 @@ diff_at (const float *a, const float *b, gsize i)
   return a[i] - b[i];
 }
 
-/* numpy.gradient of D = a - b at (x, y) along x and y. */
-static inline void
-diff_gradient (const float *a, const float *b, int width, int height, int x, int y,
-               float *gx, float *gy)
+/* numpy.gradient's factor for neighbours @lo and @hi of a pixel: 1/2 for a central
+ * difference, 1 for a one-sided one at the border, 0 on an axis of length 1 (lo = hi). */
+static inline float
+step_factor (int lo, int hi)
 {
-  gsize i = (gsize) y * width + x;
-  gsize w = (gsize) width;
+  return hi - lo == 2 ? 0.5f : (float) (hi - lo);
+}
 
-  if (width < 2)
-    *gx = 0.0f;
-  else if (x == 0)
-    *gx = diff_at (a, b, i + 1) - diff_at (a, b, i);
-  else if (x == width - 1)
-    *gx = diff_at (a, b, i) - diff_at (a, b, i - 1);
-  else
-    *gx = (diff_at (a, b, i + 1) - diff_at (a, b, i - 1)) * 0.5f;
+/* The planes CorD reads. */
+typedef struct {
+  const float *sn, *se, *tn, *yte;
+  int width, height;
+} Planes;
 
-  if (height < 2)
-    *gy = 0.0f;
-  else if (y == 0)
-    *gy = diff_at (a, b, i + w) - diff_at (a, b, i);
-  else if (y == height - 1)
-    *gy = diff_at (a, b, i) - diff_at (a, b, i - w);
-  else
-    *gy = (diff_at (a, b, i + w) - diff_at (a, b, i - w)) * 0.5f;
+/* Adds the pixels [x0, x1) of row @y, all of one region, to @g (gradients) and @d (the
+ * differences themselves). The sums stay in locals, split by component, so that the
+ * additions do not wait on each other through memory. */
+static void
+cord_run (const Planes *p, int y, int x0, int x1, Sums *g, Sums *d)
+{
+  double xab = 0, xaa = 0, xbb = 0, yab = 0, yaa = 0, ybb = 0, dab = 0, daa = 0, dbb = 0;
+  int w = p->width, yu = MAX (y - 1, 0), yd = MIN (y + 1, p->height - 1);
+  gsize up = (gsize) yu * w, mid = (gsize) y * w, down = (gsize) yd * w;
+  float fy = step_factor (yu, yd);
+
+  for (int x = x0; x < x1; x++)
+    {
+      int xl = MAX (x - 1, 0), xr = MIN (x + 1, w - 1);
+      float fx = step_factor (xl, xr);
+      float sx = (diff_at (p->se, p->sn, mid + xr) - diff_at (p->se, p->sn, mid + xl)) * fx;
+      float sy = (diff_at (p->se, p->sn, down + x) - diff_at (p->se, p->sn, up + x)) * fy;
+      float tx = (diff_at (p->yte, p->tn, mid + xr) - diff_at (p->yte, p->tn, mid + xl)) * fx;
+      float ty = (diff_at (p->yte, p->tn, down + x) - diff_at (p->yte, p->tn, up + x)) * fy;
+      double ds = diff_at (p->se, p->sn, mid + x), dt = diff_at (p->yte, p->tn, mid + x);
+
+      xab += (double) sx * tx;
+      xaa += (double) sx * sx;
+      xbb += (double) tx * tx;
+      yab += (double) sy * ty;
+      yaa += (double) sy * sy;
+      ybb += (double) ty * ty;
+      dab += ds * dt;
+      daa += ds * ds;
+      dbb += dt * dt;
+    }
+  g->ab += xab + yab;
+  g->aa += xaa + yaa;
+  g->bb += xbb + ybb;
+  g->n += x1 - x0;
+  d->ab += dab;
+  d->aa += daa;
+  d->bb += dbb;
+  d->n += x1 - x0;
 }
 
 void
@@ -136,50 +165,35 @@ crease_cord (const CreaseLabels *labels, const float *sn, const float *se,
              const float *tn, const float *yte, CreaseCord *cord, CreaseCord *cord0)
 {
   Sums *g_region, *d_region, g_all = { 0 }, d_all = { 0 };
-  int width, height;
+  Planes p = { sn, se, tn, yte, 0, 0 };
 
   g_return_if_fail (labels != NULL && sn != NULL && se != NULL);
   g_return_if_fail (tn != NULL && yte != NULL && cord != NULL);
 
-  width = labels->width;
-  height = labels->height;
+  p.width = labels->width;
+  p.height = labels->height;
   g_region = g_new0 (Sums, CREASE_MAX_REGIONS);
   d_region = g_new0 (Sums, CREASE_MAX_REGIONS);
 
   /* Only BM pixels and their 4 neighbours are read: no full-size gradient planes. */
-  for (int y = 0; y < height; y++)
+  for (int y = 0; y < p.height; y++)
     {
-      const guint8 *row = labels->data + (gsize) y * width;
+      const guint8 *row = labels->data + (gsize) y * p.width;
+      int x = crease_next_nonzero (row, 0, p.width);
 
-      for (int x = crease_next_nonzero (row, 0, width); x < width;
-           x = crease_next_nonzero (row, x + 1, width))
+      while (x < p.width)
         {
-          guint8 r = row[x];
-          float sx, sy, tx, ty;
-          gsize i;
+          int end = crease_run_end (row, x, p.width);
 
-          diff_gradient (se, sn, width, height, x, y, &sx, &sy);
-          diff_gradient (yte, tn, width, height, x, y, &tx, &ty);
-          sums_add (&g_region[r], sx, tx);
-          sums_add (&g_region[r], sy, ty);
-          g_region[r].n++;
-
-          i = (gsize) y * width + x;
-          sums_add (&d_region[r], diff_at (se, sn, i), diff_at (yte, tn, i));
-          d_region[r].n++;
+          cord_run (&p, y, x, end, &g_region[row[x]], &d_region[row[x]]);
+          x = crease_next_nonzero (row, end, p.width);
         }
     }
 
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     {
-      g_all.ab += g_region[r].ab;
-      g_all.aa += g_region[r].aa;
-      g_all.bb += g_region[r].bb;
-      g_all.n += g_region[r].n;
-      d_all.ab += d_region[r].ab;
-      d_all.aa += d_region[r].aa;
-      d_all.bb += d_region[r].bb;
-      d_all.n += d_region[r].n;
+      sums_merge (&g_all, &g_region[r]);
+      sums_merge (&d_all, &d_region[r]);
     }
 
   cord_fill (cord, &g_all, g_region);

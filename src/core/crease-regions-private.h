@@ -44,6 +44,17 @@ crease_next_nonzero (const guint8 *row, int x, int width)
   return x;
 }
 
+/* End (exclusive) of the run of pixels labelled like @row[@x] that starts at @x. */
+static inline int
+crease_run_end (const guint8 *row, int x, int width)
+{
+  guint8 r = row[x];
+
+  while (++x < width && row[x] == r)
+    ;
+  return x;
+}
+
 /* The box of every label value 1..255 (boxes[0] is left empty), and in @all (nullable)
  * the box of BM. */
 void crease_labels_boxes (const CreaseLabels *labels, CreaseBox boxes[CREASE_MAX_REGIONS],

@@ -69,20 +69,22 @@ crease_labels_boxes (const CreaseLabels *labels, CreaseBox boxes[CREASE_MAX_REGI
   for (int y = 0; y < labels->height; y++)
     {
       const guint8 *row = labels->data + (gsize) y * labels->width;
+      int x = crease_next_nonzero (row, 0, labels->width);
 
-      for (int x = crease_next_nonzero (row, 0, labels->width); x < labels->width;
-           x = crease_next_nonzero (row, x + 1, labels->width))
+      while (x < labels->width)
         {
+          int end = crease_run_end (row, x, labels->width);
           CreaseBox *b = &boxes[row[x]];
 
           b->x0 = MIN (b->x0, x);
-          b->x1 = MAX (b->x1, x);
+          b->x1 = MAX (b->x1, end - 1);
           b->y0 = MIN (b->y0, y);
           b->y1 = y;
           bm.x0 = MIN (bm.x0, x);
-          bm.x1 = MAX (bm.x1, x);
+          bm.x1 = MAX (bm.x1, end - 1);
           bm.y0 = MIN (bm.y0, y);
           bm.y1 = y;
+          x = crease_next_nonzero (row, end, labels->width);
         }
     }
   if (all != NULL)
@@ -201,11 +203,8 @@ crease_distance_transform (const CreaseLabels *labels, float *dist)
 
       while (x < w)
         {
-          int end = x + 1, m;
+          int end = crease_run_end (row, x, w), m = end - x;
 
-          while (end < w && row[end] == row[x])
-            end++;
-          m = end - x;
           f[0] = f[m + 1] = 0.0f;
           memcpy (f + 1, d + x, m * sizeof (float));
           edt_1d (f, m + 2, d1, v, z);
