@@ -1,4 +1,782 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER: to be written. */
-#include <glib.h>
-int main (int argc, char **argv) { g_test_init (&argc, &argv, NULL); return g_test_run (); }
+/* Tests for the Delaunay triangulation, the mesh topology, elastic placement and folds. */
+#include "config.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "crease-delaunay.h"
+#include "crease-error.h"
+#include "crease-mesh.h"
+#include "crease-mesh-private.h"
+
+/* ---- helpers (independent of the code under test) ---- */
+
+/* Exact for the coordinates used below (multiples of 1/8 up to 1000): long double has a
+ * 64-bit (x86) or 113-bit mantissa. */
+static long double
+orient_ld (const CreasePoint *a, const CreasePoint *b, const CreasePoint *c)
+{
+  return ((long double) b->x - a->x) * ((long double) c->y - a->y)
+         - ((long double) b->y - a->y) * ((long double) c->x - a->x);
+}
+
+static long double
+in_circle_ld (const CreasePoint *a, const CreasePoint *b, const CreasePoint *c,
+              const CreasePoint *d)
+{
+  long double adx = a->x - d->x, ady = a->y - d->y;
+  long double bdx = b->x - d->x, bdy = b->y - d->y;
+  long double cdx = c->x - d->x, cdy = c->y - d->y;
+
+  return (adx * adx + ady * ady) * (bdx * cdy - cdx * bdy)
+         + (bdx * bdx + bdy * bdy) * (cdx * ady - adx * cdy)
+         + (cdx * cdx + cdy * cdy) * (adx * bdy - bdx * ady);
+}
+
+/* The number of distinct undirected edges; asserts that no edge has more than two
+ * triangles and that the two run in opposite directions (a consistent orientation). */
+static int
+count_edges (const int *tri, int n_triangles, int *n_boundary)
+{
+  GHashTable *directed = g_hash_table_new (g_int64_hash, g_int64_equal);
+  GHashTable *undirected = g_hash_table_new (g_int64_hash, g_int64_equal);
+  GPtrArray *keys = g_ptr_array_new_with_free_func (g_free);
+  int n, boundary = 0;
+
+  for (int t = 0; t < n_triangles; t++)
+    for (int k = 0; k < 3; k++)
+      {
+        gint64 a = tri[3 * t + k], b = tri[3 * t + (k + 1) % 3];
+        gint64 *dkey = g_new (gint64, 1), *ukey = g_new (gint64, 1);
+
+        *dkey = (a << 32) | b;
+        *ukey = (MIN (a, b) << 32) | MAX (a, b);
+        g_ptr_array_add (keys, dkey);
+        g_ptr_array_add (keys, ukey);
+        g_assert_false (g_hash_table_contains (directed, dkey));
+        g_hash_table_add (directed, dkey);
+        g_hash_table_insert (undirected, ukey,
+                             GINT_TO_POINTER (GPOINTER_TO_INT (g_hash_table_lookup (undirected, ukey)) + 1));
+      }
+  n = g_hash_table_size (undirected);
+  {
+    GHashTableIter iter;
+    gpointer key, value;
+    g_hash_table_iter_init (&iter, undirected);
+    while (g_hash_table_iter_next (&iter, &key, &value))
+      {
+        g_assert_cmpint (GPOINTER_TO_INT (value), <=, 2);
+        boundary += GPOINTER_TO_INT (value) == 1;
+      }
+  }
+  g_hash_table_unref (directed);
+  g_hash_table_unref (undirected);
+  g_ptr_array_unref (keys);
+  if (n_boundary)
+    *n_boundary = boundary;
+  return n;
+}
+
+static CreaseLandmarks *
+load_pts (const char *path)
+{
+  char *text = NULL;
+  char **lines;
+  CreaseLandmarks *l;
+  int n = 0;
+
+  if (!g_file_get_contents (path, &text, NULL, NULL))
+    return NULL;
+  l = g_new0 (CreaseLandmarks, 1);
+  l->points = g_new0 (CreasePoint, CREASE_N_FULL);
+  lines = g_strsplit (text, "\n", -1);
+  for (int i = 0; lines[i]; i++)
+    {
+      double x, y;
+      if (strchr (lines[i], ':') == NULL && sscanf (lines[i], "%lf %lf", &x, &y) == 2
+          && n < CREASE_N_FULL)
+        {
+          l->points[n].x = x - 1;
+          l->points[n].y = y - 1;
+          n++;
+        }
+    }
+  l->n = n;
+  g_strfreev (lines);
+  g_free (text);
+  g_assert_true (n == CREASE_N_IBUG || n == CREASE_N_FULL);
+  return l;
+}
+
+static CreaseLandmarks *
+copy_landmarks (const CreaseLandmarks *l)
+{
+  CreaseLandmarks *c = g_new0 (CreaseLandmarks, 1);
+
+  c->n = l->n;
+  c->points = g_memdup2 (l->points, sizeof (CreasePoint) * l->n);
+  return c;
+}
+
+static void
+free_landmarks (CreaseLandmarks *l)
+{
+  g_free (l->points);
+  g_free (l);
+}
+
+static CreaseLandmarks *
+load_face (const char *relative)
+{
+  const char *dir = g_getenv ("CREASE_FACES_DIR");
+  char *path;
+  CreaseLandmarks *l;
+
+  if (dir == NULL)
+    return NULL;
+  path = g_build_filename (dir, relative, NULL);
+  l = g_file_test (path, G_FILE_TEST_EXISTS) ? load_pts (path) : NULL;
+  g_free (path);
+  return l;
+}
+
+/* 68 landmarks on a jittered grid inside a @w x @h image, the eyes (36..47) in one row
+ * so that the inter-ocular distance is about 0.45 w. */
+static CreaseLandmarks *
+synthetic_face (int w, int h, guint32 seed)
+{
+  CreaseLandmarks *l = g_new0 (CreaseLandmarks, 1);
+  GRand *rand = g_rand_new_with_seed (seed);
+
+  l->n = CREASE_N_IBUG;
+  l->points = g_new0 (CreasePoint, CREASE_N_IBUG);
+  for (int i = 0; i < CREASE_N_IBUG; i++)
+    {
+      int col = i % 12, row = i / 12;
+      l->points[i].x = 0.15 * w + col * 0.065 * w + g_rand_double_range (rand, -1, 1);
+      l->points[i].y = 0.2 * h + row * 0.11 * h + g_rand_double_range (rand, -1, 1);
+    }
+  g_rand_free (rand);
+  return l;
+}
+
+static double
+iod_of (const CreaseLandmarks *l)
+{
+  CreasePoint r = { 0, 0 }, e = { 0, 0 };
+
+  for (int i = 0; i < 6; i++)
+    {
+      r.x += l->points[36 + i].x / 6;
+      r.y += l->points[36 + i].y / 6;
+      e.x += l->points[42 + i].x / 6;
+      e.y += l->points[42 + i].y / 6;
+    }
+  return hypot (e.x - r.x, e.y - r.y);
+}
+
+/* ---- Delaunay ---- */
+
+static void
+check_delaunay (GArray *points, double size)
+{
+  CreaseDelaunay *d = crease_delaunay_new (0, 0, size, size);
+  GArray *all = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
+  CreasePoint corners[4] = { { 0, 0 }, { size, 0 }, { size, size }, { 0, size } };
+  int n_triangles, n_edges, n_boundary, *tri;
+  long double area = 0;
+
+  g_array_append_vals (all, corners, 4);
+  for (guint i = 0; i < points->len; i++)
+    {
+      CreasePoint *p = &g_array_index (points, CreasePoint, i);
+      int existing = -2;
+      int id = crease_delaunay_insert (d, p->x, p->y, &existing);
+
+      if (id >= 0)
+        {
+          g_assert_cmpint (id, ==, (int) all->len);
+          g_array_append_val (all, *p);
+        }
+      else
+        {
+          g_assert_cmpint (existing, >=, 0);
+          g_assert_cmpint (existing, <, (int) all->len);
+          g_assert_cmpfloat (g_array_index (all, CreasePoint, existing).x, ==, p->x);
+          g_assert_cmpfloat (g_array_index (all, CreasePoint, existing).y, ==, p->y);
+        }
+    }
+  g_assert_cmpint (crease_delaunay_n_vertices (d), ==, (int) all->len);
+  tri = crease_delaunay_triangles (d, &n_triangles, NULL);
+  const CreasePoint *pt = (const CreasePoint *) all->data;
+
+  for (int t = 0; t < n_triangles; t++)
+    {
+      const CreasePoint *a = &pt[tri[3 * t]], *b = &pt[tri[3 * t + 1]], *c = &pt[tri[3 * t + 2]];
+      long double o = orient_ld (a, b, c);
+
+      g_assert_true (o > 0);
+      area += o;
+      /* Brute force: no vertex strictly inside the circumcircle. */
+      for (guint v = 0; v < all->len; v++)
+        g_assert_true (in_circle_ld (a, b, c, &pt[v]) <= 0);
+    }
+  g_assert_true (area == 2.0L * size * size);
+  n_edges = count_edges (tri, n_triangles, &n_boundary);
+  g_assert_cmpint ((int) all->len - n_edges + n_triangles, ==, 1);   /* Euler */
+  g_assert_cmpint (3 * n_triangles, ==, 2 * n_edges - n_boundary);
+  g_free (tri);
+  g_array_unref (all);
+  crease_delaunay_free (d);
+}
+
+static void
+add_pt (GArray *a, double x, double y)
+{
+  CreasePoint p = { x, y };
+  g_array_append_val (a, p);
+}
+
+static void
+test_delaunay_random (void)
+{
+  for (guint32 seed = 1; seed <= 6; seed++)
+    {
+      GRand *rand = g_rand_new_with_seed (seed);
+      GArray *p = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
+
+      for (int i = 0; i < 300; i++)
+        add_pt (p, g_rand_int_range (rand, 0, 8001) / 8.0, g_rand_int_range (rand, 0, 8001) / 8.0);
+      check_delaunay (p, 1000);
+      g_array_unref (p);
+      g_rand_free (rand);
+    }
+}
+
+static void
+test_delaunay_degenerate (void)
+{
+  GRand *rand = g_rand_new_with_seed (42);
+  GArray *p = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
+
+  /* Collinear runs: on the borders, along a row, a column and a diagonal. */
+  for (int k = 1; k < 40; k++)
+    {
+      add_pt (p, k * 25, 0);
+      add_pt (p, 0, k * 25);
+      add_pt (p, 1000, 1000 - k * 25);
+      add_pt (p, k * 25, 500);
+      add_pt (p, 300, k * 25);
+      add_pt (p, k * 20, k * 20);
+    }
+  /* A square grid: four co-circular points in every cell. */
+  for (int i = 0; i < 15; i++)
+    for (int j = 0; j < 15; j++)
+      add_pt (p, 600 + i * 20, 600 + j * 20);
+  /* Points on a circle (integer Pythagorean ones) and duplicates of earlier points. */
+  add_pt (p, 700, 200 + 0);
+  add_pt (p, 700 + 60, 200 + 80);
+  add_pt (p, 700 - 60, 200 + 80);
+  add_pt (p, 700 + 80, 200 + 60 + 100);
+  add_pt (p, 700, 200 + 200);
+  for (int i = 0; i < 30; i++)
+    {
+      CreasePoint q = g_array_index (p, CreasePoint, g_rand_int_range (rand, 0, p->len));
+      g_array_append_val (p, q);
+    }
+  /* Corner duplicates. */
+  add_pt (p, 0, 0);
+  add_pt (p, 1000, 1000);
+  check_delaunay (p, 1000);
+  g_array_unref (p);
+  g_rand_free (rand);
+}
+
+static void
+test_delaunay_duplicate (void)
+{
+  CreaseDelaunay *d = crease_delaunay_new (0, 0, 10, 10);
+  int existing = -1, a, b;
+
+  a = crease_delaunay_insert (d, 3, 4, &existing);
+  g_assert_cmpint (a, ==, 4);
+  b = crease_delaunay_insert (d, 3, 4, &existing);
+  g_assert_cmpint (b, ==, -1);
+  g_assert_cmpint (existing, ==, 4);
+  b = crease_delaunay_insert (d, 10, 0, &existing);
+  g_assert_cmpint (b, ==, -1);
+  g_assert_cmpint (existing, ==, 1);
+  g_assert_cmpint (crease_delaunay_n_vertices (d), ==, 5);
+  crease_delaunay_free (d);
+}
+
+/* ---- topology ---- */
+
+static void
+check_topology (const CreaseTopology *topo, const CreaseLandmarks *tn, int w, int h)
+{
+  int n_frame = 0, n_edges, n_boundary;
+  double area = 0, longest, bound;
+  gboolean corner[4] = { FALSE }, middle[4] = { FALSE };
+
+  g_assert_cmpint (topo->n_landmarks, ==, tn->n);
+  g_assert_cmpint (topo->rest_width, ==, w);
+  g_assert_cmpint (topo->rest_height, ==, h);
+  for (int v = 0; v < topo->n_vertices; v++)
+    {
+      const CreasePoint *p = &topo->rest[v];
+      gboolean on_border = p->x == 0 || p->y == 0 || p->x == w - 1 || p->y == h - 1;
+
+      if (v < tn->n)
+        {
+          g_assert_cmpint (topo->kind[v], ==, CREASE_VERTEX_LANDMARK);
+          g_assert_true (memcmp (p, &tn->points[v], sizeof *p) == 0);
+          continue;
+        }
+      /* Frame block first, then the interior block. */
+      if (topo->kind[v] == CREASE_VERTEX_FRAME)
+        {
+          g_assert_cmpint (v, ==, tn->n + n_frame);
+          g_assert_true (on_border);
+          n_frame++;
+        }
+      else
+        {
+          g_assert_cmpint (topo->kind[v], ==, CREASE_VERTEX_INTERIOR);
+          g_assert_false (on_border);
+        }
+      corner[0] |= p->x == 0 && p->y == 0;
+      corner[1] |= p->x == w - 1 && p->y == 0;
+      corner[2] |= p->x == w - 1 && p->y == h - 1;
+      corner[3] |= p->x == 0 && p->y == h - 1;
+      middle[0] |= p->x == (w - 1) / 2.0 && p->y == 0;
+      middle[1] |= p->x == (w - 1) / 2.0 && p->y == h - 1;
+      middle[2] |= p->y == (h - 1) / 2.0 && p->x == 0;
+      middle[3] |= p->y == (h - 1) / 2.0 && p->x == w - 1;
+    }
+  for (int k = 0; k < 4; k++)
+    g_assert_true (corner[k] && middle[k]);
+
+  for (int t = 0; t < topo->n_triangles; t++)
+    {
+      double a = crease_triangle_area (topo, topo->rest, t);
+      g_assert_cmpfloat (a, >, 0);
+      area += a;
+    }
+  g_assert_cmpfloat_with_epsilon (area, (double) (w - 1) * (h - 1), 1e-6 * w * h);
+  n_edges = count_edges (topo->triangles, topo->n_triangles, &n_boundary);
+  g_assert_cmpint (topo->n_vertices - n_edges + topo->n_triangles, ==, 1);
+  /* The hull is the frame: every boundary edge joins two border vertices. */
+  g_assert_cmpint (n_boundary, ==, n_frame);
+
+  longest = crease_topology_max_edge (topo, &bound);
+  g_assert_cmpfloat (longest, <=, bound);
+  /* Brute-force the longest edge independently of the topology's edge list. */
+  for (int t = 0; t < topo->n_triangles; t++)
+    for (int k = 0; k < 3; k++)
+      {
+        const CreasePoint *a = &topo->rest[topo->triangles[3 * t + k]];
+        const CreasePoint *b = &topo->rest[topo->triangles[3 * t + (k + 1) % 3]];
+        g_assert_cmpfloat (hypot (a->x - b->x, a->y - b->y), <=, bound);
+      }
+}
+
+static void
+test_topology_real_face (void)
+{
+  CreaseLandmarks *tn = load_face ("neutral/002.pts");
+  g_autoptr (GError) error = NULL;
+  CreaseTopology *topo;
+
+  if (tn == NULL)
+    {
+      g_test_skip ("CREASE_FACES_DIR/neutral/002.pts not found");
+      return;
+    }
+  topo = crease_topology_build (tn, 1350, 1350, &error);
+  g_assert_no_error (error);
+  check_topology (topo, tn, 1350, 1350);
+  /* SPEC §3: edges of about IOD / 10, no longer. */
+  {
+    double bound;
+    crease_topology_max_edge (topo, &bound);
+    g_assert_cmpfloat_with_epsilon (bound, iod_of (tn) / 10, 1e-9);
+  }
+  g_test_message ("002 neutral: %d vertices, %d triangles", topo->n_vertices,
+                  topo->n_triangles);
+  crease_topology_free (topo);
+  free_landmarks (tn);
+}
+
+static void
+test_topology_synthetic (void)
+{
+  for (guint32 seed = 1; seed <= 4; seed++)
+    {
+      int w = 120 + 37 * seed, h = 100 + 23 * seed;
+      CreaseLandmarks *tn = synthetic_face (w, h, seed);
+      g_autoptr (GError) error = NULL;
+      CreaseTopology *topo = crease_topology_build (tn, w, h, &error);
+
+      g_assert_no_error (error);
+      check_topology (topo, tn, w, h);
+      crease_topology_free (topo);
+      free_landmarks (tn);
+    }
+}
+
+static void
+test_topology_errors (void)
+{
+  CreaseLandmarks *tn = synthetic_face (300, 200, 7);
+  g_autoptr (GError) error = NULL;
+  CreaseTopology *topo;
+
+  /* A closed mouth where dlib put two inner-lip points on top of each other. */
+  tn->points[66] = tn->points[62];
+  topo = crease_topology_build (tn, 300, 200, &error);
+  g_assert_null (topo);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_assert_nonnull (strstr (error->message, "62"));
+  g_assert_nonnull (strstr (error->message, "66"));
+  g_clear_error (&error);
+
+  /* Near-coincident (0.01 px apart) is fine. */
+  tn->points[66].x += 0.01;
+  topo = crease_topology_build (tn, 300, 200, &error);
+  g_assert_no_error (error);
+  check_topology (topo, tn, 300, 200);
+  crease_topology_free (topo);
+
+  tn->points[10].x = 300;
+  topo = crease_topology_build (tn, 300, 200, &error);
+  g_assert_null (topo);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_assert_nonnull (strstr (error->message, "10"));
+  g_clear_error (&error);
+
+  tn->points[10].x = NAN;
+  topo = crease_topology_build (tn, 300, 200, &error);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_clear_error (&error);
+  free_landmarks (tn);
+}
+
+/* ---- placement ---- */
+
+static CreaseTopology *
+synthetic_topology (int w, int h, CreaseLandmarks **tn_out)
+{
+  CreaseLandmarks *tn = synthetic_face (w, h, 3);
+  g_autoptr (GError) error = NULL;
+  CreaseTopology *topo = crease_topology_build (tn, w, h, &error);
+
+  g_assert_no_error (error);
+  *tn_out = tn;
+  return topo;
+}
+
+static void
+test_place_rest (void)
+{
+  CreaseLandmarks *tn;
+  CreaseTopology *topo = synthetic_topology (240, 180, &tn);
+  g_autoptr (GError) error = NULL;
+  CreaseMesh *mesh = crease_mesh_place (topo, tn, 240, 180, "target neutral", &error);
+  CreaseMesh *copy;
+
+  g_assert_no_error (error);
+  g_assert_cmpint (mesh->n_vertices, ==, topo->n_vertices);
+  g_assert_true (memcmp (mesh->vertices, topo->rest,
+                         sizeof (CreasePoint) * topo->n_vertices) == 0);
+  copy = crease_mesh_copy (mesh);
+  g_assert_true (memcmp (copy->vertices, mesh->vertices,
+                         sizeof (CreasePoint) * mesh->n_vertices) == 0);
+  g_assert_true (crease_mesh_check (topo, copy, "copy", NULL, &error));
+  crease_mesh_free (copy);
+  crease_mesh_free (mesh);
+  crease_topology_free (topo);
+  free_landmarks (tn);
+}
+
+/* Landmarks scaled by the same map as the frame (another image size): every vertex must
+ * follow, since harmonic interpolation reproduces linear fields. */
+static void
+test_place_scaled (void)
+{
+  int w = 240, h = 180, w2 = 391, h2 = 151;
+  double sx = (double) (w2 - 1) / (w - 1), sy = (double) (h2 - 1) / (h - 1);
+  CreaseLandmarks *tn, *moved;
+  CreaseTopology *topo = synthetic_topology (w, h, &tn);
+  g_autoptr (GError) error = NULL;
+  CreaseMesh *mesh;
+
+  moved = copy_landmarks (tn);
+  for (int i = 0; i < moved->n; i++)
+    {
+      moved->points[i].x *= sx;
+      moved->points[i].y *= sy;
+    }
+  mesh = crease_mesh_place (topo, moved, w2, h2, "test", &error);
+  g_assert_no_error (error);
+  for (int v = 0; v < topo->n_vertices; v++)
+    {
+      g_assert_cmpfloat_with_epsilon (mesh->vertices[v].x, topo->rest[v].x * sx, 1e-6);
+      g_assert_cmpfloat_with_epsilon (mesh->vertices[v].y, topo->rest[v].y * sy, 1e-6);
+    }
+  crease_mesh_free (mesh);
+  free_landmarks (moved);
+  crease_topology_free (topo);
+  free_landmarks (tn);
+}
+
+static void
+affine (const double m[6], const CreasePoint *p, CreasePoint *out)
+{
+  out->x = m[0] * p->x + m[1] * p->y + m[2];
+  out->y = m[3] * p->x + m[4] * p->y + m[5];
+}
+
+/* A general affine map on every known vertex (landmarks and frame): the interior one
+ * must land on the same map. */
+static void
+test_place_affine (void)
+{
+  const double m[6] = { 1.13, 0.21, -17.5, -0.17, 0.94, 31.25 };
+  CreaseLandmarks *tn;
+  CreaseTopology *topo = synthetic_topology (260, 200, &tn);
+  g_autoptr (GError) error = NULL;
+  CreasePoint *v = g_new (CreasePoint, topo->n_vertices);
+  int n_interior = 0;
+
+  for (int i = 0; i < topo->n_vertices; i++)
+    {
+      if (topo->kind[i] == CREASE_VERTEX_INTERIOR)
+        v[i].x = v[i].y = 12345;   /* must be overwritten */
+      else
+        affine (m, &topo->rest[i], &v[i]);
+    }
+  g_assert_true (crease_mesh_solve_interior (topo, v, &error));
+  g_assert_no_error (error);
+  for (int i = 0; i < topo->n_vertices; i++)
+    {
+      CreasePoint want;
+      affine (m, &topo->rest[i], &want);
+      g_assert_cmpfloat_with_epsilon (v[i].x, want.x, 1e-6);
+      g_assert_cmpfloat_with_epsilon (v[i].y, want.y, 1e-6);
+      n_interior += topo->kind[i] == CREASE_VERTEX_INTERIOR;
+    }
+  g_assert_cmpint (n_interior, >, 50);
+  g_free (v);
+  crease_topology_free (topo);
+  free_landmarks (tn);
+}
+
+static double
+cot (const CreasePoint *c, const CreasePoint *a, const CreasePoint *b)
+{
+  double ux = a->x - c->x, uy = a->y - c->y, vx = b->x - c->x, vy = b->y - c->y;
+  return (ux * vx + uy * vy) / fabs (ux * vy - uy * vx);
+}
+
+/* A non-affine landmark motion: the interior must satisfy the cotangent Laplace
+ * equation on the displacement, with weights recomputed here from the rest mesh. */
+static void
+test_place_harmonic (void)
+{
+  int w = 240, h = 180;
+  CreaseLandmarks *tn, *moved;
+  CreaseTopology *topo = synthetic_topology (w, h, &tn);
+  g_autoptr (GError) error = NULL;
+  CreaseMesh *mesh;
+  double *rx, *ry, *sum;
+  double moved_most = 0;
+
+  moved = copy_landmarks (tn);
+  for (int i = 0; i < moved->n; i++)
+    {
+      moved->points[i].x += 4 * sin (moved->points[i].y / 17.0);
+      moved->points[i].y += 3 * cos (moved->points[i].x / 23.0);
+    }
+  mesh = crease_mesh_place (topo, moved, w, h, "test", &error);
+  g_assert_no_error (error);
+  rx = g_new0 (double, topo->n_vertices);
+  ry = g_new0 (double, topo->n_vertices);
+  sum = g_new0 (double, topo->n_vertices);
+  for (int t = 0; t < topo->n_triangles; t++)
+    for (int k = 0; k < 3; k++)
+      {
+        int c = topo->triangles[3 * t + k];
+        int a = topo->triangles[3 * t + (k + 1) % 3], b = topo->triangles[3 * t + (k + 2) % 3];
+        double wgt = cot (&topo->rest[c], &topo->rest[a], &topo->rest[b]) / 2;
+        double dax = mesh->vertices[a].x - topo->rest[a].x, day = mesh->vertices[a].y - topo->rest[a].y;
+        double dbx = mesh->vertices[b].x - topo->rest[b].x, dby = mesh->vertices[b].y - topo->rest[b].y;
+
+        rx[a] += wgt * (dax - dbx);
+        ry[a] += wgt * (day - dby);
+        rx[b] += wgt * (dbx - dax);
+        ry[b] += wgt * (dby - day);
+        sum[a] += fabs (wgt);
+        sum[b] += fabs (wgt);
+      }
+  for (int v = 0; v < topo->n_vertices; v++)
+    {
+      if (topo->kind[v] != CREASE_VERTEX_INTERIOR)
+        continue;
+      g_assert_cmpfloat (fabs (rx[v]), <, 1e-7 * sum[v] + 1e-9);
+      g_assert_cmpfloat (fabs (ry[v]), <, 1e-7 * sum[v] + 1e-9);
+      moved_most = MAX (moved_most, hypot (mesh->vertices[v].x - topo->rest[v].x,
+                                           mesh->vertices[v].y - topo->rest[v].y));
+    }
+  g_assert_cmpfloat (moved_most, >, 0.5);
+  g_free (rx);
+  g_free (ry);
+  g_free (sum);
+  crease_mesh_free (mesh);
+  free_landmarks (moved);
+  crease_topology_free (topo);
+  free_landmarks (tn);
+}
+
+static gboolean
+array_has (GArray *a, int value)
+{
+  for (guint i = 0; i < a->len; i++)
+    if (g_array_index (a, int, i) == value)
+      return TRUE;
+  return FALSE;
+}
+
+static void
+check_swap_folds (CreaseTopology *topo, const CreaseLandmarks *base, int w, int h, int i,
+                  int j)
+{
+  CreaseLandmarks *swapped = copy_landmarks (base);
+  g_autoptr (GError) error = NULL;
+  g_autoptr (GArray) folded = g_array_new (FALSE, FALSE, sizeof (int));
+  CreaseMesh *mesh;
+  char *a = g_strdup_printf ("%d", i), *b = g_strdup_printf ("%d", j);
+
+  swapped->points[i] = base->points[j];
+  swapped->points[j] = base->points[i];
+  mesh = crease_mesh_place (topo, swapped, w, h, "source expression", &error);
+  g_assert_null (mesh);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
+  g_test_message ("%s", error->message);
+  g_assert_true (g_str_has_prefix (error->message, "In the source expression, "));
+  g_assert_nonnull (strstr (error->message, a));
+  g_assert_nonnull (strstr (error->message, b));
+  g_clear_error (&error);
+
+  mesh = crease_mesh_place_unchecked (topo, swapped, w, h, &error);
+  g_assert_no_error (error);
+  g_assert_false (crease_mesh_check (topo, mesh, "source expression", folded, &error));
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
+  g_assert_true (array_has (folded, i));
+  g_assert_true (array_has (folded, j));
+  crease_mesh_free (mesh);
+  free_landmarks (swapped);
+  g_free (a);
+  g_free (b);
+}
+
+static void
+test_place_fold (void)
+{
+  CreaseLandmarks *tn = load_face ("neutral/002.pts");
+  g_autoptr (GError) error = NULL;
+  CreaseTopology *topo;
+
+  if (tn == NULL)
+    {
+      g_test_skip ("CREASE_FACES_DIR/neutral/002.pts not found");
+      return;
+    }
+  topo = crease_topology_build (tn, 1350, 1350, &error);
+  g_assert_no_error (error);
+  check_swap_folds (topo, tn, 1350, 1350, 48, 54);
+  check_swap_folds (topo, tn, 1350, 1350, 37, 41);
+  check_swap_folds (topo, tn, 1350, 1350, 61, 67);
+  check_swap_folds (topo, tn, 1350, 1350, 8, 57);
+
+  /* One inner-lip point dragged through the closed mouth. */
+  {
+    CreaseLandmarks *moved = copy_landmarks (tn);
+    g_autoptr (GArray) folded = g_array_new (FALSE, FALSE, sizeof (int));
+    CreaseMesh *mesh;
+
+    moved->points[61].y = tn->points[67].y + 6;
+    mesh = crease_mesh_place_unchecked (topo, moved, 1350, 1350, &error);
+    g_assert_no_error (error);
+    g_assert_false (crease_mesh_check (topo, mesh, "target expression", folded, &error));
+    g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
+    g_test_message ("%s", error->message);
+    g_assert_nonnull (strstr (error->message, "61"));
+    g_assert_true (array_has (folded, 61));
+    g_assert_true (array_has (folded, 67));
+    g_clear_error (&error);
+    crease_mesh_free (mesh);
+    free_landmarks (moved);
+  }
+  crease_topology_free (topo);
+  free_landmarks (tn);
+}
+
+static void
+test_place_errors (void)
+{
+  CreaseLandmarks *tn, *bad;
+  CreaseTopology *topo = synthetic_topology (200, 150, &tn);
+  g_autoptr (GError) error = NULL;
+  CreaseMesh *mesh;
+
+  bad = copy_landmarks (tn);
+  bad->points[5].y = NAN;
+  mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
+  g_assert_null (mesh);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_assert_nonnull (strstr (error->message, "source neutral"));
+  g_clear_error (&error);
+  free_landmarks (bad);
+
+  /* A landmark dragged out of the image folds the mesh against its frame. */
+  bad = copy_landmarks (tn);
+  bad->points[0].x = -40;
+  mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
+  g_assert_null (mesh);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
+  g_assert_nonnull (strstr (error->message, "landmark"));
+  g_clear_error (&error);
+  free_landmarks (bad);
+
+  bad = g_new0 (CreaseLandmarks, 1);
+  bad->n = CREASE_N_FULL;
+  bad->points = g_new0 (CreasePoint, CREASE_N_FULL);
+  mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_clear_error (&error);
+  free_landmarks (bad);
+  crease_topology_free (topo);
+  free_landmarks (tn);
+}
+
+int
+main (int argc, char **argv)
+{
+  g_test_init (&argc, &argv, NULL);
+  g_test_add_func ("/delaunay/random", test_delaunay_random);
+  g_test_add_func ("/delaunay/degenerate", test_delaunay_degenerate);
+  g_test_add_func ("/delaunay/duplicate", test_delaunay_duplicate);
+  g_test_add_func ("/topology/real-face", test_topology_real_face);
+  g_test_add_func ("/topology/synthetic", test_topology_synthetic);
+  g_test_add_func ("/topology/errors", test_topology_errors);
+  g_test_add_func ("/place/rest", test_place_rest);
+  g_test_add_func ("/place/scaled", test_place_scaled);
+  g_test_add_func ("/place/affine", test_place_affine);
+  g_test_add_func ("/place/harmonic", test_place_harmonic);
+  g_test_add_func ("/place/fold", test_place_fold);
+  g_test_add_func ("/place/errors", test_place_errors);
+  return g_test_run ();
+}
