@@ -158,6 +158,7 @@ test_jpeg_save (void)
   g_autoptr (CreaseImage) back = NULL;
   g_autoptr (GError) error = NULL;
   g_autofree char *path = tmp_path ("flat.JPG");
+  g_autofree char *format = NULL;
   int w, h;
 
   for (int c = 0; c < 3; c++)
@@ -165,8 +166,8 @@ test_jpeg_save (void)
       crease_image_plane (image, c)[i] = 40.0f + 60.0f * c;
   g_assert_true (crease_image_save (image, path, &error));
   g_assert_no_error (error);
-  g_assert_cmpstr (gdk_pixbuf_format_get_name (gdk_pixbuf_get_file_info (path, &w, &h)), ==,
-                   "jpeg");
+  format = gdk_pixbuf_format_get_name (gdk_pixbuf_get_file_info (path, &w, &h));
+  g_assert_cmpstr (format, ==, "jpeg");
   back = crease_image_load (path, &error);
   g_assert_no_error (error);
   /* A flat colour survives JPEG at quality 95 within a grey level or two. */
@@ -366,6 +367,20 @@ test_truncated_png (void)
   g_assert_null (back);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT);
   g_assert_nonnull (strstr (error->message, "cut.png"));
+  g_clear_error (&error);
+
+  /* Whole, but with damaged pixel data (the IDAT checksum no longer matches). */
+  {
+    char *idat = memmem (contents, len, "IDAT", 4);
+
+    g_assert_nonnull (idat);
+    for (int i = 0; i < 64; i++)
+      idat[40 + i] ^= 0x5A;
+    write_file (cut, contents, len);
+    g_assert_null (crease_image_load (cut, &error));
+    g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT);
+    g_assert_nonnull (strstr (error->message, "cut.png"));
+  }
 }
 
 static void

@@ -195,15 +195,15 @@ png_is_complete (const guint8 *d, gsize len)
 }
 
 static GdkPixbuf *
-load_pixbuf (const char *path, const char **format_name, GError **error)
+load_pixbuf (const char *path, gboolean *is_png, GError **error)
 {
   g_autoptr (GdkPixbufLoader) loader = NULL;
   g_autofree char *contents = NULL;
   g_autofree char *name = g_filename_display_name (path);
   g_autoptr (GError) local = NULL;
   GdkPixbufFormat *format;
+  g_autofree char *fmt = NULL;
   GdkPixbuf *pixbuf;
-  const char *fmt;
   gsize len;
   int width = 0, height = 0;
 
@@ -259,8 +259,8 @@ load_pixbuf (const char *path, const char **format_name, GError **error)
                    "%s decodes to an unsupported pixel layout: save it as 8-bit RGB", name);
       return NULL;
     }
-  if (format_name != NULL)
-    *format_name = fmt;
+  if (is_png != NULL)
+    *is_png = g_strcmp0 (fmt, "png") == 0;
   /* SPEC is silent on EXIF orientation; we apply it, as every viewer does, so that the
    * landmarks a user places are on the upright face. */
   return gdk_pixbuf_apply_embedded_orientation (pixbuf);
@@ -548,18 +548,18 @@ crease_labels_load (const char *path, GError **error)
   g_autoptr (GdkPixbuf) pixbuf = NULL;
   g_autofree char *name = NULL;
   CreaseLabels *labels;
-  const char *format = NULL;
+  gboolean is_png = FALSE;
   const guint8 *pixels;
   int width, height, stride, nc;
 
   g_return_val_if_fail (path != NULL, NULL);
   g_return_val_if_fail (error == NULL || *error == NULL, NULL);
 
-  pixbuf = load_pixbuf (path, &format, error);
+  pixbuf = load_pixbuf (path, &is_png, error);
   if (pixbuf == NULL)
     return NULL;
   name = g_filename_display_name (path);
-  if (g_strcmp0 (format, "png") != 0)
+  if (!is_png)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
                    "Region map %s is not a PNG: a lossy format would blur the region "
