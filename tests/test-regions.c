@@ -250,8 +250,8 @@ test_check (void)
 
   g_assert_false (crease_labels_check (l, 10, 8, "the region map", &error));
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS);
-  g_assert_nonnull (strstr (error->message, "the region map"));
-  g_assert_nonnull (strstr (error->message, "paint"));
+  g_assert_cmpstr (error->message, ==,
+                   "The region map has no region painted: paint at least one wrinkle region");
   g_clear_error (&error);
 
   l->data[8 * 10 - 1] = 2;
@@ -260,9 +260,10 @@ test_check (void)
 
   g_assert_false (crease_labels_check (l, 1350, 1350, "the region map", &error));
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH);
-  g_assert_nonnull (strstr (error->message, "10×8"));
-  g_assert_nonnull (strstr (error->message, "1350×1350"));
+  g_assert_cmpstr (error->message, ==, "The region map is 10×8 but the source expression is "
+                   "1350×1350: repaint or resize it");
   g_clear_error (&error);
+  g_assert_false (crease_labels_check (l, 10, 9, "the region map", NULL));
   labels_release (l);
 }
 

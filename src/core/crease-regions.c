@@ -30,6 +30,15 @@ crease_labels_histogram (const CreaseLabels *labels, gsize counts[CREASE_MAX_REG
   counts[0] = (gsize) labels->width * labels->height - bm;
 }
 
+/* Sets @error to @message with its first letter capitalised, as @what starts it. */
+static void
+set_labels_error (GError **error, CreaseErrorCode code, char *message)
+{
+  message[0] = g_ascii_toupper (message[0]);
+  g_set_error_literal (error, CREASE_ERROR, code, message);
+  g_free (message);
+}
+
 gboolean
 crease_labels_check (const CreaseLabels *labels, int width, int height,
                      const char *what, GError **error)
@@ -37,14 +46,15 @@ crease_labels_check (const CreaseLabels *labels, int width, int height,
   g_return_val_if_fail (labels != NULL, FALSE);
   g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
 
-  if (what == NULL)
+  if (what == NULL || *what == '\0')
     what = "the region map";
 
   if (labels->width != width || labels->height != height)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH,
-                   "%s is %d×%d but the source expression is %d×%d: repaint or resize it",
-                   what, labels->width, labels->height, width, height);
+      set_labels_error (error, CREASE_ERROR_SIZE_MISMATCH,
+                        g_strdup_printf ("%s is %d×%d but the source expression is %d×%d: "
+                                         "repaint or resize it",
+                                         what, labels->width, labels->height, width, height));
       return FALSE;
     }
 
@@ -52,8 +62,9 @@ crease_labels_check (const CreaseLabels *labels, int width, int height,
     if (crease_next_nonzero (labels->data + (gsize) y * width, 0, width) < width)
       return TRUE;
 
-  g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
-               "in %s no region is painted: paint at least one wrinkle region", what);
+  set_labels_error (error, CREASE_ERROR_REGIONS,
+                    g_strdup_printf ("%s has no region painted: paint at least one "
+                                     "wrinkle region", what));
   return FALSE;
 }
 
