@@ -2,11 +2,15 @@
 /* Tests for the DaWF solver: a dense brute-force solve per SPEC §5 and exact solutions. */
 #include "config.h"
 
+#include <gdk-pixbuf/gdk-pixbuf.h>
 #include <math.h>
 #include <string.h>
 
-#include "crease-dawf.h"
+#include "crease-dawf-private.h"
 #include "crease-error.h"
+
+/* Test data for the exact-solution tests: which path solves the components. */
+static const gsize DIRECT = G_MAXSIZE, ITERATIVE = 0;
 
 /* CreaseLabels by hand, so these tests do not depend on crease-image.c. */
 static CreaseLabels *
@@ -158,7 +162,7 @@ fill_random (GRand *rand, float *plane, gsize n, double lo, double hi)
 }
 
 static void
-test_brute_force (void)
+test_brute_force (gconstpointer data)
 {
   g_autoptr (GRand) rand = g_rand_new_with_seed (20261212);
   int max_components = 0;
@@ -199,7 +203,7 @@ test_brute_force (void)
         if (l->data[i] == 0)
           lambda[i] = NAN;   /* read on BM only */
 
-      solver = crease_dawf_solver_new (l, &error);
+      solver = crease_dawf_solver_new_full (l, *(const gsize *) data, &error);
       g_assert_no_error (error);
       g_assert_nonnull (solver);
       g_assert_cmpuint (crease_dawf_solver_unknowns (solver), ==, bm);
@@ -250,7 +254,7 @@ smooth_plane (float *plane, int w, int h, double phase)
 
 /* sn = tn, se = sn off BM, λ = 1: l = se satisfies every equation exactly. */
 static void
-test_recovers_se (void)
+test_recovers_se (gconstpointer data)
 {
   int w = 160, h = 120;
   gsize n = (gsize) w * h;
@@ -269,7 +273,7 @@ test_recovers_se (void)
       if (l->data[i] == 0)
         se[i] = sn[i];
     }
-  solver = crease_dawf_solver_new (l, &error);
+  solver = crease_dawf_solver_new_full (l, *(const gsize *) data, &error);
   g_assert_no_error (error);
   g_assert_cmpint (crease_dawf_solver_components (solver), ==, 2);
   g_assert_true (crease_dawf_solve (solver, sn, se, sn, lambda, y, &error));
@@ -294,7 +298,7 @@ chess_distance (const CreaseLabels *l, int x, int y)
 /* se - sn a smooth bump vanishing within d0 + 2 px of the region edge, λ attenuated near
  * the edge but constant on the bump: l = tn + λ·bump is the exact solution. */
 static void
-test_bump (void)
+test_bump (gconstpointer data)
 {
   int w = 150, h = 110, d0 = 5;
   gsize n = (gsize) w * h;
@@ -332,7 +336,7 @@ test_bump (void)
       peak = MAX (peak, fabs (bump[i]));
     }
   g_assert_cmpfloat (peak, >, 10.0);
-  solver = crease_dawf_solver_new (l, &error);
+  solver = crease_dawf_solver_new_full (l, *(const gsize *) data, &error);
   g_assert_no_error (error);
   g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y, &error));
   for (gsize i = 0; i < n; i++)
@@ -346,7 +350,7 @@ test_bump (void)
 
 /* se - sn constant everywhere: the gradients vanish and the solution is tn. */
 static void
-test_constant_difference (void)
+test_constant_difference (gconstpointer data)
 {
   int w = 90, h = 70;
   gsize n = (gsize) w * h;
@@ -363,7 +367,7 @@ test_constant_difference (void)
   fill_random (rand, lambda, n, 0.2, 2.5);
   for (gsize i = 0; i < n; i++)
     se[i] = sn[i] + 12.5f;
-  solver = crease_dawf_solver_new (l, &error);
+  solver = crease_dawf_solver_new_full (l, *(const gsize *) data, &error);
   g_assert_no_error (error);
   g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y, &error));
   for (gsize i = 0; i < n; i++)
@@ -429,7 +433,7 @@ test_components (void)
 
 /* Changing the data of one region leaves the other's solution bit-identical. */
 static void
-test_independent_components (void)
+test_independent_components (gconstpointer data)
 {
   int w = 120, h = 80;
   gsize n = (gsize) w * h;
@@ -446,7 +450,7 @@ test_independent_components (void)
   fill_random (rand, se, n, 0, 255);
   fill_random (rand, tn, n, 0, 255);
   fill_random (rand, lambda, n, 0.2, 2.5);
-  solver = crease_dawf_solver_new (l, &error);
+  solver = crease_dawf_solver_new_full (l, *(const gsize *) data, &error);
   g_assert_no_error (error);
   g_assert_cmpint (crease_dawf_solver_components (solver), ==, 2);
   g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y1, &error));
@@ -491,17 +495,179 @@ test_matches (void)
   labels_free (o);
 }
 
+/* Solves with both paths and returns the largest difference on BM, in grey levels. */
+static double
+compare_paths (const CreaseLabels *l, const float *sn, const float *se, const float *tn,
+               const float *lambda)
+{
+  gsize n = (gsize) l->width * l->height;
+  g_autofree float *yd = g_new (float, n), *yi = g_new (float, n);
+  g_autoptr (CreaseDawfSolver) direct = NULL, iterative = NULL;
+  g_autoptr (GError) error = NULL;
+  double worst = 0.0;
+
+  direct = crease_dawf_solver_new_full (l, DIRECT, &error);
+  g_assert_no_error (error);
+  iterative = crease_dawf_solver_new_full (l, ITERATIVE, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (crease_dawf_solver_components (direct), ==,
+                   crease_dawf_solver_components (iterative));
+  g_assert_true (crease_dawf_solve (direct, sn, se, tn, lambda, yd, &error));
+  g_assert_true (crease_dawf_solve (iterative, sn, se, tn, lambda, yi, &error));
+  g_assert_no_error (error);
+  for (gsize i = 0; i < n; i++)
+    {
+      if (l->data[i] == 0)
+        g_assert_cmpfloat (yi[i], ==, tn[i]);
+      worst = MAX (worst, fabs ((double) yd[i] - yi[i]));
+    }
+  return worst;
+}
+
+/* Blobs from thresholded smooth noise, thin strokes, pieces cut by the border: the
+ * multigrid hierarchy sees odd coordinates, one-pixel lines and truncated stencils. */
+static void
+test_iterative_random_masks (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (99);
+
+  for (int trial = 0; trial < 6; trial++)
+    {
+      int w = g_rand_int_range (rand, 150, 260), h = g_rand_int_range (rand, 120, 240);
+      gsize n = (gsize) w * h, bm = 0;
+      CreaseLabels *l = labels_new (w, h);
+      g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
+      g_autofree float *tn = g_new (float, n), *lambda = g_new (float, n);
+      double fx[3], fy[3], ph[3], worst;
+
+      for (int k = 0; k < 3; k++)
+        {
+          fx[k] = g_rand_double_range (rand, 0.01, 0.08);
+          fy[k] = g_rand_double_range (rand, 0.01, 0.08);
+          ph[k] = g_rand_double_range (rand, 0, 6.3);
+        }
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            double v = 0;
+
+            for (int k = 0; k < 3; k++)
+              v += sin (fx[k] * x + ph[k]) * cos (fy[k] * y - ph[k]);
+            if (v > 0.4)
+              l->data[y * w + x] = 1 + (x * 3) / w;
+            if ((x + 2 * y) % 97 == 0 && y % 40 < 30)   /* one-pixel strokes */
+              l->data[y * w + x] = 4;
+          }
+      for (gsize i = 0; i < n; i++)
+        bm += l->data[i] > 0;
+      g_assert_cmpuint (bm, >, 5000);
+      fill_random (rand, sn, n, 0, 255);
+      fill_random (rand, tn, n, 0, 255);
+      for (gsize i = 0; i < n; i++)
+        {
+          se[i] = sn[i] + (float) g_rand_double_range (rand, -30, 30);
+          lambda[i] = (float) g_rand_double_range (rand, 0.3, 2.0);
+        }
+      worst = compare_paths (l, sn, se, tn, lambda);
+      g_test_message ("%dx%d, %zu unknowns: max |direct - iterative| = %.3g", w, h, bm, worst);
+      g_assert_cmpfloat (worst, <, 0.01);
+      labels_free (l);
+    }
+}
+
+static float *
+load_luma (const char *dir, const char *name, int *w, int *h)
+{
+  g_autofree char *path = g_build_filename (dir, name, NULL);
+  g_autoptr (GError) error = NULL;
+  g_autoptr (GdkPixbuf) pixbuf = gdk_pixbuf_new_from_file (path, &error);
+  const guint8 *pixels;
+  int stride, channels;
+  float *y;
+
+  g_assert_no_error (error);
+  *w = gdk_pixbuf_get_width (pixbuf);
+  *h = gdk_pixbuf_get_height (pixbuf);
+  stride = gdk_pixbuf_get_rowstride (pixbuf);
+  channels = gdk_pixbuf_get_n_channels (pixbuf);
+  pixels = gdk_pixbuf_get_pixels (pixbuf);
+  y = g_new (float, (gsize) *w * *h);
+  for (int j = 0; j < *h; j++)
+    for (int i = 0; i < *w; i++)
+      {
+        const guint8 *p = pixels + (gsize) j * stride + (gsize) i * channels;
+
+        y[j * *w + i] = channels >= 3 ? 0.299f * p[0] + 0.587f * p[1] + 0.114f * p[2] : p[0];
+      }
+  return y;
+}
+
+/* The real regions of face 136 and a 300 000-pixel disc, on the real photos. */
+static void
+test_iterative_real_face (void)
+{
+  const char *dir = g_getenv ("CREASE_FACES_DIR");
+  g_autofree char *probe = NULL;
+  g_autofree float *sn = NULL, *se = NULL, *tn = NULL, *map = NULL, *lambda = NULL;
+  CreaseLabels *l;
+  int w, h;
+  gsize n;
+  double worst;
+
+  if (dir != NULL)
+    probe = g_build_filename (dir, "smiling", "136.labels.png", NULL);
+  if (probe == NULL || !g_file_test (probe, G_FILE_TEST_EXISTS))
+    {
+      g_test_skip ("CREASE_FACES_DIR/smiling/136.labels.png not found");
+      return;
+    }
+  sn = load_luma (dir, "neutral/136.jpg", &w, &h);
+  se = load_luma (dir, "smiling/136.jpg", &w, &h);
+  tn = load_luma (dir, "neutral/003.jpg", &w, &h);
+  map = load_luma (dir, "smiling/136.labels.png", &w, &h);
+  n = (gsize) w * h;
+  l = labels_new (w, h);
+  lambda = g_new (float, n);
+  for (gsize i = 0; i < n; i++)
+    {
+      l->data[i] = (guint8) map[i];
+      lambda[i] = 0.6f + 0.15f * l->data[i];
+    }
+  worst = compare_paths (l, sn, se, tn, lambda);
+  g_test_message ("face 136 regions: max |direct - iterative| = %.3g", worst);
+  g_assert_cmpfloat (worst, <, 0.01);
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      l->data[y * w + x] = (x - 675.0) * (x - 675.0) + (y - 720.0) * (y - 720.0) < 310.0 * 310.0;
+  worst = compare_paths (l, sn, se, tn, lambda);
+  g_test_message ("disc of radius 310: max |direct - iterative| = %.3g", worst);
+  g_assert_cmpfloat (worst, <, 0.01);
+  labels_free (l);
+}
+
 int
 main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
-  g_test_add_func ("/dawf/brute-force", test_brute_force);
-  g_test_add_func ("/dawf/recovers-se", test_recovers_se);
-  g_test_add_func ("/dawf/bump", test_bump);
-  g_test_add_func ("/dawf/constant-difference", test_constant_difference);
+  g_test_add_data_func ("/dawf/direct/brute-force", &DIRECT, test_brute_force);
+  g_test_add_data_func ("/dawf/iterative/brute-force", &ITERATIVE, test_brute_force);
+  g_test_add_data_func ("/dawf/direct/recovers-se", &DIRECT, test_recovers_se);
+  g_test_add_data_func ("/dawf/direct/bump", &DIRECT, test_bump);
+  g_test_add_data_func ("/dawf/direct/constant-difference", &DIRECT,
+                        test_constant_difference);
+  g_test_add_data_func ("/dawf/iterative/recovers-se", &ITERATIVE, test_recovers_se);
+  g_test_add_data_func ("/dawf/iterative/bump", &ITERATIVE, test_bump);
+  g_test_add_data_func ("/dawf/iterative/constant-difference", &ITERATIVE,
+                        test_constant_difference);
+  g_test_add_func ("/dawf/iterative/random-masks", test_iterative_random_masks);
+  g_test_add_func ("/dawf/iterative/real-face", test_iterative_real_face);
   g_test_add_func ("/dawf/errors", test_errors);
   g_test_add_func ("/dawf/components", test_components);
-  g_test_add_func ("/dawf/independent-components", test_independent_components);
+  g_test_add_data_func ("/dawf/direct/independent-components", &DIRECT,
+                        test_independent_components);
+  g_test_add_data_func ("/dawf/iterative/independent-components", &ITERATIVE,
+                        test_independent_components);
   g_test_add_func ("/dawf/matches", test_matches);
   return g_test_run ();
 }

@@ -7,13 +7,24 @@
 #include <string.h>
 #include <suitesparse/cholmod.h>
 
+#include "crease-dawf-private.h"
 #include "crease-error.h"
+#include "crease-multigrid.h"
+
+/* Components above this many unknowns use multigrid-preconditioned CG: a CHOLMOD
+ * factor of a 300 000-pixel disc takes ~1 s to build, the multigrid hierarchy ~0.1 s. */
+#define DIRECT_LIMIT_DEFAULT 40000
+/* Relative residual of the CG solve; agrees with CHOLMOD to ~1e-4 grey levels. */
+#define CG_TOLERANCE 1e-7
+#define CG_MAX_ITERATIONS 200
 
 /* One 8-connected component of BM: an independent system. */
 typedef struct {
   int n;                    /* unknowns */
   int *pixels;              /* n linear pixel indices, raster order */
-  cholmod_factor *factor;
+  cholmod_factor *factor;   /* the direct path, or */
+  CreaseMultigrid *mg;      /* the iterative one */
+  int iterations;           /* of its last solve */
   cholmod_dense *b, *x, *y_work, *e_work;
 } Component;
 
@@ -26,6 +37,7 @@ struct _CreaseDawfSolver {
   int n_components;
   int *order;               /* component indices, largest first */
   gsize unknowns;
+  gsize direct_limit;
   gboolean common_started;
   cholmod_common common[2]; /* one per thread */
 };
@@ -112,6 +124,7 @@ static void
 component_clear (Component *c, cholmod_common *common)
 {
   g_free (c->pixels);
+  crease_multigrid_free (c->mg);
   if (c->factor != NULL)
     cholmod_free_factor (&c->factor, common);
   if (c->b != NULL)
@@ -264,6 +277,9 @@ factorise_component (const CreaseDawfSolver *solver, Component *c, cholmod_commo
   for (int j = 0; j < c->n; j++)
     idx[j] = j;
   nd_order (idx, c->n, c->pixels, solver->width, perm, &pos);
+  /* Below ~50 000 unknowns the supernodal BLAS calls are too small to pay, and
+   * OpenBLAS threads spinning against our second thread made it slower still. */
+  common->supernodal = c->n > 50000 ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
   c->factor = cholmod_analyze_p (a, perm, NULL, 0, common);
   ok = c->factor != NULL && cholmod_factorize (a, c->factor, common)
        && common->status == CHOLMOD_OK;
@@ -280,7 +296,6 @@ setup_common (cholmod_common *common)
   common->nmethods = 1;
   common->method[0].ordering = CHOLMOD_GIVEN;
   common->postorder = TRUE;
-  common->supernodal = CHOLMOD_SIMPLICIAL;
 }
 
 /* Runs @job on every component, largest first, on up to two threads, each with its own
@@ -346,7 +361,16 @@ factorise_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common,
 {
   int *status = data;
 
-  if (factorise_component (solver, c, common))
+  if ((gsize) c->n > solver->direct_limit)
+    {
+      c->mg = crease_multigrid_new (solver->bm, solver->width, solver->height, c->pixels,
+                                    c->n);
+      c->b = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
+      c->x = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
+      if (c->mg != NULL && c->b != NULL && c->x != NULL)
+        return TRUE;
+    }
+  else if (factorise_component (solver, c, common))
     return TRUE;
   g_atomic_int_set (status, common->status);
   return FALSE;
@@ -427,8 +451,15 @@ build_components (CreaseDawfSolver *solver)
 CreaseDawfSolver *
 crease_dawf_solver_new (const CreaseLabels *labels, GError **error)
 {
+  return crease_dawf_solver_new_full (labels, DIRECT_LIMIT_DEFAULT, error);
+}
+
+CreaseDawfSolver *
+crease_dawf_solver_new_full (const CreaseLabels *labels, gsize direct_limit, GError **error)
+{
   g_autoptr (CreaseDawfSolver) solver = NULL;
   int failed, status = CHOLMOD_OK;
+  gint64 start = g_get_monotonic_time (), mid;
   gsize n;
 
   g_return_val_if_fail (labels != NULL && labels->data != NULL, NULL);
@@ -439,6 +470,7 @@ crease_dawf_solver_new (const CreaseLabels *labels, GError **error)
   solver = g_new0 (CreaseDawfSolver, 1);
   solver->width = labels->width;
   solver->height = labels->height;
+  solver->direct_limit = direct_limit;
   solver->bm = g_new (guint8, n);
   for (gsize i = 0; i < n; i++)
     {
@@ -460,6 +492,7 @@ crease_dawf_solver_new (const CreaseLabels *labels, GError **error)
 
   solver->local = g_new (int, n);
   build_components (solver);
+  mid = g_get_monotonic_time ();
   failed = run_components (solver, factorise_job, &status);
   if (failed >= 0)
     {
@@ -469,6 +502,9 @@ crease_dawf_solver_new (const CreaseLabels *labels, GError **error)
                    solver->components[failed].n, status);
       return NULL;
     }
+  g_debug ("DaWF: %zu unknowns in %d components: %.1f ms to find them, %.1f ms to factorise",
+           solver->unknowns, solver->n_components, (mid - start) / 1000.0,
+           (g_get_monotonic_time () - mid) / 1000.0);
   return g_steal_pointer (&solver);
 }
 
@@ -541,6 +577,12 @@ solve_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common, gpoin
   SolveData *d = data;
 
   assemble_rhs (solver, c, d->sn, d->se, d->lambda, c->b->x);
+  if (c->mg != NULL)
+    {
+      c->iterations = crease_multigrid_solve (c->mg, c->b->x, c->x->x, CG_TOLERANCE,
+                                              CG_MAX_ITERATIONS);
+      return c->iterations >= 0;
+    }
   return cholmod_solve2 (CHOLMOD_A, c->factor, c->b, NULL, &c->x, NULL, &c->y_work,
                          &c->e_work, common);
 }
@@ -550,7 +592,8 @@ crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
                    const float *tn, const float *lambda, float *y_out, GError **error)
 {
   SolveData data = { sn, se, lambda };
-  int failed;
+  gint64 start = g_get_monotonic_time ();
+  int failed, iterations = 0;
   gsize n;
 
   g_return_val_if_fail (solver != NULL, FALSE);
@@ -563,7 +606,8 @@ crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
   if (failed >= 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Cannot solve the DaWF system of %d unknowns: out of memory?",
+                   "Cannot solve the DaWF system of %d unknowns: the iterative solve "
+                   "did not converge",
                    solver->components[failed].n);
       return FALSE;
     }
@@ -577,6 +621,9 @@ crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
 
       for (int j = 0; j < c->n; j++)
         y_out[c->pixels[j]] = (float) (tn[c->pixels[j]] + x[j]);
+      iterations = MAX (iterations, c->iterations);
     }
+  g_debug ("DaWF: solved %zu unknowns in %.1f ms, at most %d CG iterations",
+           solver->unknowns, (g_get_monotonic_time () - start) / 1000.0, iterations);
   return TRUE;
 }

@@ -9,6 +9,7 @@ core_sources = files(
   'crease-warp.c',
   'crease-regions.c',
   'crease-dawf.c',
+  'crease-multigrid.c',
   'crease-eri.c',
   'crease-metrics.c',
   'crease-pipeline.c',

@@ -1,0 +1,15 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Private: the DaWF solver with its direct/iterative switch exposed, for tests and benchmarks. */
+#pragma once
+
+#include "crease-dawf.h"
+
+G_BEGIN_DECLS
+
+/* As crease_dawf_solver_new(), but components of more than @direct_limit unknowns are
+ * solved by multigrid-preconditioned CG instead of a CHOLMOD factor: G_MAXSIZE forces
+ * the direct path everywhere, 0 the iterative one. */
+CreaseDawfSolver *crease_dawf_solver_new_full (const CreaseLabels *labels,
+                                               gsize direct_limit, GError **error);
+
+G_END_DECLS

@@ -1,0 +1,540 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Geometric multigrid-preconditioned CG for the DaWF normal matrix on a pixel mask. */
+#include "config.h"
+
+#include "crease-multigrid.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <suitesparse/cholmod.h>
+
+/* Grids at or below this many unknowns are solved directly. */
+#define COARSEST_MAX 2000
+#define MAX_LEVELS 16
+/* Gauss-Seidel sweeps before and after the coarse correction. */
+#define SMOOTH_STEPS 1
+
+/* One grid: a box of cells with a margin of inactive cells all round, so that the nine
+ * neighbours of an active cell are always inside. Stencil k = (dy + 1) * 3 + dx + 1,
+ * k = 4 the diagonal; coefficients towards inactive cells are 0 and vectors are kept 0
+ * on inactive cells, so loops need no bounds checks. */
+typedef struct {
+  int w, h;
+  int ox, oy;             /* grid coordinates of cell 0: even, cell (i, j) is (ox+i, oy+j) */
+  gsize cells;
+  int n_active;
+  int off[9];
+  guint8 *active;
+  float *coef;            /* 9 per cell */
+  double *inv_diag;       /* 0 on inactive cells */
+  double *x, *b, *r;
+} Level;
+
+struct _CreaseMultigrid {
+  int n;
+  int *cell;              /* level-0 cell of each unknown */
+  Level levels[MAX_LEVELS];
+  int n_levels;
+  double *sol, *res, *dir, *prod;   /* CG vectors on level-0 cells */
+  /* The coarsest grid, factorised. */
+  cholmod_common common;
+  cholmod_factor *factor;
+  cholmod_dense *cb, *cx, *cy, *ce;
+  int *coarse_cells;
+};
+
+/* Bilinear interpolation weight of a fine cell at offset -1, 0, 1 from a coarse point. */
+static const double W[3] = { 0.5, 1.0, 0.5 };
+
+static int
+floor_even (int v)
+{
+  return v & ~1;
+}
+
+static void
+level_init (Level *l, int ox, int oy, int w, int h)
+{
+  l->ox = ox;
+  l->oy = oy;
+  l->w = w;
+  l->h = h;
+  l->cells = (gsize) w * h;
+  l->n_active = 0;
+  for (int k = 0; k < 9; k++)
+    l->off[k] = (k / 3 - 1) * w + (k % 3 - 1);
+  l->active = g_new0 (guint8, l->cells);
+  l->coef = g_new0 (float, l->cells * 9);
+  l->inv_diag = g_new0 (double, l->cells);
+  l->x = g_new0 (double, l->cells);
+  l->b = g_new0 (double, l->cells);
+  l->r = g_new0 (double, l->cells);
+}
+
+static void
+level_clear (Level *l)
+{
+  g_free (l->active);
+  g_free (l->coef);
+  g_free (l->inv_diag);
+  g_free (l->x);
+  g_free (l->b);
+  g_free (l->r);
+}
+
+/* SPEC §5 normal matrix on level 0, from the image mask. */
+static void
+build_fine (CreaseMultigrid *mg, const guint8 *bm, int width, int height, const int *pixels)
+{
+  int x0 = G_MAXINT, x1 = -1, y0 = G_MAXINT, y1 = -1;
+  Level *l = &mg->levels[0];
+
+  for (int j = 0; j < mg->n; j++)
+    {
+      int x = pixels[j] % width, y = pixels[j] / width;
+
+      x0 = MIN (x0, x);
+      x1 = MAX (x1, x);
+      y0 = MIN (y0, y);
+      y1 = MAX (y1, y);
+    }
+  level_init (l, floor_even (x0 - 1), floor_even (y0 - 1), x1 + 2 - floor_even (x0 - 1),
+              y1 + 2 - floor_even (y0 - 1));
+  mg->cell = g_new (int, mg->n);
+  for (int j = 0; j < mg->n; j++)
+    {
+      int x = pixels[j] % width, y = pixels[j] / width;
+      int c = (y - l->oy) * l->w + (x - l->ox);
+      float *a = l->coef + (gsize) c * 9;
+
+      mg->cell[j] = c;
+      l->active[c] = 1;
+      for (int k = 0; k < 9; k++)
+        {
+          int px = x + k % 3 - 1, py = y + k / 3 - 1;
+
+          if (k == 4 || px < 0 || px >= width || py < 0 || py >= height)
+            continue;
+          if (bm[py * width + px])
+            {
+              a[k] = -2.0f;
+              a[4] += 2.0f;
+            }
+          else
+            a[4] += 1.0f;
+        }
+    }
+  l->n_active = mg->n;
+}
+
+/* For a fine offset e in -2..2 from a coarse point, the coarse neighbours D (-1..1) whose
+ * interpolation reaches it, with their weights. */
+typedef struct {
+  int count;
+  int d[2];
+  double w[2];
+} Reach;
+
+static Reach
+reach (int e)
+{
+  Reach r = { 0 };
+
+  for (int d = -1; d <= 1; d++)
+    if (abs (e - 2 * d) <= 1)
+      {
+        r.d[r.count] = d;
+        r.w[r.count] = W[e - 2 * d + 1];
+        r.count++;
+      }
+  return r;
+}
+
+/* The fine cell of coarse cell @c. */
+static gsize
+fine_of (const Level *f, const Level *c, gsize cell)
+{
+  int i = (int) (cell % c->w), j = (int) (cell / c->w);
+
+  return (gsize) (2 * (c->oy + j) - f->oy) * f->w + (2 * (c->ox + i) - f->ox);
+}
+
+/* Coarse grid: the fine points of even coordinates; Galerkin stencils Pᵀ M P with
+ * bilinear P (coarse points outside the mask dropped, as the error is 0 there). */
+static void
+build_coarse (const Level *f, Level *c)
+{
+  int fx1 = f->ox + f->w - 1, fy1 = f->oy + f->h - 1;
+  int ox = floor_even (f->ox / 2 - 1), oy = floor_even (f->oy / 2 - 1);
+  Reach reaches[5];
+
+  level_init (c, ox, oy, fx1 / 2 + 2 - ox, fy1 / 2 + 2 - oy);
+  for (int e = -2; e <= 2; e++)
+    reaches[e + 2] = reach (e);
+  for (int j = 1; j < c->h - 1; j++)
+    for (int i = 1; i < c->w - 1; i++)
+      {
+        int fi = 2 * (ox + i) - f->ox, fj = 2 * (oy + j) - f->oy;
+
+        if (fi > 0 && fi < f->w - 1 && fj > 0 && fj < f->h - 1
+            && f->active[(gsize) fj * f->w + fi])
+          {
+            c->active[(gsize) j * c->w + i] = 1;
+            c->n_active++;
+          }
+      }
+  for (gsize ci = 0; ci < c->cells; ci++)
+    {
+      double acc[9] = { 0 };
+      gsize f0;
+
+      if (!c->active[ci])
+        continue;
+      f0 = fine_of (f, c, ci);
+      for (int k0 = 0; k0 < 9; k0++)
+        {
+          int ex0 = k0 % 3 - 1, ey0 = k0 / 3 - 1;
+          gsize fc = f0 + f->off[k0];
+          double wi = W[ex0 + 1] * W[ey0 + 1];
+          const float *a = f->coef + fc * 9;
+
+          if (!f->active[fc])
+            continue;
+          for (int k = 0; k < 9; k++)
+            {
+              const Reach *rx, *ry;
+
+              if (a[k] == 0.0f)
+                continue;
+              rx = &reaches[ex0 + k % 3 - 1 + 2];
+              ry = &reaches[ey0 + k / 3 - 1 + 2];
+              for (int u = 0; u < ry->count; u++)
+                for (int v = 0; v < rx->count; v++)
+                  {
+                    int d = (ry->d[u] + 1) * 3 + rx->d[v] + 1;
+
+                    if (c->active[ci + c->off[d]])
+                      acc[d] += wi * a[k] * ry->w[u] * rx->w[v];
+                  }
+            }
+        }
+      for (int k = 0; k < 9; k++)
+        c->coef[ci * 9 + k] = (float) acc[k];
+    }
+  /* Rounding to float may break symmetry, and CG wants a symmetric preconditioner. */
+  for (gsize ci = 0; ci < c->cells; ci++)
+    for (int k = 0; k < 4; k++)
+      if (c->active[ci] && c->active[ci + c->off[k]])
+        {
+          float *mine = &c->coef[ci * 9 + k], *theirs = &c->coef[(ci + c->off[k]) * 9 + 8 - k];
+          float mean = 0.5f * (*mine + *theirs);
+
+          *mine = *theirs = mean;
+        }
+}
+
+static gboolean
+factorise_coarsest (CreaseMultigrid *mg)
+{
+  const Level *l = &mg->levels[mg->n_levels - 1];
+  g_autofree int *local = g_new (int, l->cells);
+  cholmod_sparse *a;
+  int *ap, *ai, n = 0, nz = 0;
+  double *ax;
+  gboolean ok;
+
+  mg->coarse_cells = g_new (int, l->n_active);
+  for (gsize c = 0; c < l->cells; c++)
+    {
+      local[c] = l->active[c] ? n : -1;
+      if (l->active[c])
+        mg->coarse_cells[n++] = (int) c;
+    }
+  a = cholmod_allocate_sparse (n, n, (gsize) n * 5, TRUE, TRUE, 1, CHOLMOD_REAL, &mg->common);
+  if (a == NULL)
+    return FALSE;
+  ap = a->p;
+  ai = a->i;
+  ax = a->x;
+  for (int j = 0; j < n; j++)
+    {
+      gsize c = mg->coarse_cells[j];
+
+      ap[j] = nz;
+      for (int k = 0; k < 4; k++)
+        if (l->active[c + l->off[k]] && l->coef[c * 9 + k] != 0.0f)
+          {
+            ai[nz] = local[c + l->off[k]];
+            ax[nz++] = l->coef[c * 9 + k];
+          }
+      ai[nz] = j;
+      ax[nz++] = l->coef[c * 9 + 4];
+    }
+  ap[n] = nz;
+  mg->factor = cholmod_analyze (a, &mg->common);
+  ok = mg->factor != NULL && cholmod_factorize (a, mg->factor, &mg->common)
+       && mg->common.status == CHOLMOD_OK;
+  cholmod_free_sparse (&a, &mg->common);
+  if (ok)
+    mg->cb = cholmod_zeros (n, 1, CHOLMOD_REAL, &mg->common);
+  return ok && mg->cb != NULL;
+}
+
+void
+crease_multigrid_free (CreaseMultigrid *mg)
+{
+  if (mg == NULL)
+    return;
+  for (int l = 0; l < mg->n_levels; l++)
+    level_clear (&mg->levels[l]);
+  if (mg->factor != NULL)
+    cholmod_free_factor (&mg->factor, &mg->common);
+  if (mg->cb != NULL)
+    cholmod_free_dense (&mg->cb, &mg->common);
+  if (mg->cx != NULL)
+    cholmod_free_dense (&mg->cx, &mg->common);
+  if (mg->cy != NULL)
+    cholmod_free_dense (&mg->cy, &mg->common);
+  if (mg->ce != NULL)
+    cholmod_free_dense (&mg->ce, &mg->common);
+  cholmod_finish (&mg->common);
+  g_free (mg->coarse_cells);
+  g_free (mg->cell);
+  g_free (mg->sol);
+  g_free (mg->res);
+  g_free (mg->dir);
+  g_free (mg->prod);
+  g_free (mg);
+}
+
+CreaseMultigrid *
+crease_multigrid_new (const guint8 *bm, int width, int height, const int *pixels, int n)
+{
+  CreaseMultigrid *mg;
+  gsize cells;
+
+  g_return_val_if_fail (bm != NULL && pixels != NULL && n > 0, NULL);
+
+  mg = g_new0 (CreaseMultigrid, 1);
+  mg->n = n;
+  cholmod_start (&mg->common);
+  mg->common.nmethods = 1;
+  mg->common.method[0].ordering = CHOLMOD_AMD;
+  mg->common.supernodal = CHOLMOD_SIMPLICIAL;
+  build_fine (mg, bm, width, height, pixels);
+  mg->n_levels = 1;
+  while (mg->n_levels < MAX_LEVELS && mg->levels[mg->n_levels - 1].n_active > COARSEST_MAX)
+    {
+      Level *f = &mg->levels[mg->n_levels - 1], *c = &mg->levels[mg->n_levels];
+
+      build_coarse (f, c);
+      mg->n_levels++;
+      /* A mask that barely coarsens (thin strokes) is better left to the direct solve. */
+      if (c->n_active == 0 || c->n_active > f->n_active * 3 / 4)
+        {
+          level_clear (c);
+          mg->n_levels--;
+          break;
+        }
+    }
+  for (int k = 0; k < mg->n_levels; k++)
+    {
+      Level *l = &mg->levels[k];
+
+      for (gsize c = 0; c < l->cells; c++)
+        if (l->active[c])
+          l->inv_diag[c] = 1.0 / l->coef[c * 9 + 4];
+    }
+  if (!factorise_coarsest (mg))
+    {
+      crease_multigrid_free (mg);
+      return NULL;
+    }
+  cells = mg->levels[0].cells;
+  mg->sol = g_new0 (double, cells);
+  mg->res = g_new0 (double, cells);
+  mg->dir = g_new0 (double, cells);
+  mg->prod = g_new0 (double, cells);
+  return mg;
+}
+
+static inline double
+stencil_apply (const Level *l, const double *x, gsize c)
+{
+  const float *a = l->coef + c * 9;
+  const int *o = l->off;
+
+  return a[0] * x[c + o[0]] + a[1] * x[c + o[1]] + a[2] * x[c + o[2]]
+         + a[3] * x[c + o[3]] + a[5] * x[c + o[5]] + a[6] * x[c + o[6]]
+         + a[7] * x[c + o[7]] + a[8] * x[c + o[8]];
+}
+
+/* On level 0 every off-diagonal entry is -2 towards a BM neighbour and vectors are 0
+ * elsewhere, so the stencil needs no coefficients: -2 times the sum of the 8 neighbours. */
+static inline double
+neighbour_sum (const Level *l, const double *x, gsize c)
+{
+  const int w = l->w;
+
+  return x[c - w - 1] + x[c - w] + x[c - w + 1] + x[c - 1] + x[c + 1] + x[c + w - 1]
+         + x[c + w] + x[c + w + 1];
+}
+
+static void
+gauss_seidel_forward (const Level *l, gboolean fine)
+{
+  double *x = l->x;
+
+  for (gsize c = 0; c < l->cells; c++)
+    if (l->active[c])
+      x[c] = (l->b[c] + (fine ? 2.0 * neighbour_sum (l, x, c) : -stencil_apply (l, x, c)))
+             * l->inv_diag[c];
+}
+
+static void
+gauss_seidel_backward (const Level *l, gboolean fine)
+{
+  double *x = l->x;
+
+  for (gsize c = l->cells; c-- > 0;)
+    if (l->active[c])
+      x[c] = (l->b[c] + (fine ? 2.0 * neighbour_sum (l, x, c) : -stencil_apply (l, x, c)))
+             * l->inv_diag[c];
+}
+
+/* out = M x on the active cells. */
+static void
+apply (const Level *l, gboolean fine, const double *x, double *out)
+{
+  if (fine)
+    {
+      for (gsize c = 0; c < l->cells; c++)
+        if (l->active[c])
+          out[c] = l->coef[c * 9 + 4] * x[c] - 2.0 * neighbour_sum (l, x, c);
+      return;
+    }
+  for (gsize c = 0; c < l->cells; c++)
+    if (l->active[c])
+      out[c] = stencil_apply (l, x, c) + l->coef[c * 9 + 4] * x[c];
+}
+
+static void
+solve_coarsest (CreaseMultigrid *mg, Level *l)
+{
+  double *b = mg->cb->x;
+  const double *x;
+  int n = l->n_active;
+
+  for (int j = 0; j < n; j++)
+    b[j] = l->b[mg->coarse_cells[j]];
+  cholmod_solve2 (CHOLMOD_A, mg->factor, mg->cb, NULL, &mg->cx, NULL, &mg->cy, &mg->ce,
+                  &mg->common);
+  x = mg->cx->x;
+  for (int j = 0; j < n; j++)
+    l->x[mg->coarse_cells[j]] = x[j];
+}
+
+/* One V-cycle on level @k: l->x ≈ M⁻¹ l->b. Forward sweeps before, backward after, so
+ * the cycle is a symmetric operator. */
+static void
+v_cycle (CreaseMultigrid *mg, int k)
+{
+  Level *l = &mg->levels[k], *c;
+
+  if (k == mg->n_levels - 1)
+    {
+      solve_coarsest (mg, l);
+      return;
+    }
+  c = &mg->levels[k + 1];
+  memset (l->x, 0, l->cells * sizeof (double));
+  for (int s = 0; s < SMOOTH_STEPS; s++)
+    gauss_seidel_forward (l, k == 0);
+  apply (l, k == 0, l->x, l->r);
+  for (gsize i = 0; i < l->cells; i++)
+    l->r[i] = l->active[i] ? l->b[i] - l->r[i] : 0.0;
+  for (gsize ci = 0; ci < c->cells; ci++)
+    {
+      gsize f0;
+      double s = 0.0;
+
+      if (!c->active[ci])
+        continue;
+      f0 = fine_of (l, c, ci);
+      for (int d = 0; d < 9; d++)
+        s += W[d % 3] * W[d / 3] * l->r[f0 + l->off[d]];
+      c->b[ci] = s;
+    }
+  v_cycle (mg, k + 1);
+  for (gsize ci = 0; ci < c->cells; ci++)
+    {
+      gsize f0;
+
+      if (!c->active[ci])
+        continue;
+      f0 = fine_of (l, c, ci);
+      for (int d = 0; d < 9; d++)
+        if (l->active[f0 + l->off[d]])
+          l->x[f0 + l->off[d]] += W[d % 3] * W[d / 3] * c->x[ci];
+    }
+  for (int s = 0; s < SMOOTH_STEPS; s++)
+    gauss_seidel_backward (l, k == 0);
+}
+
+static double
+dot (const double *a, const double *b, gsize n)
+{
+  double s = 0.0;
+
+  for (gsize i = 0; i < n; i++)
+    s += a[i] * b[i];
+  return s;
+}
+
+int
+crease_multigrid_solve (CreaseMultigrid *mg, const double *b, double *x, double tolerance,
+                        int max_iterations)
+{
+  Level *l0 = &mg->levels[0];
+  gsize cells = l0->cells;
+  double *z = l0->x, rz, b_norm, stop;
+  int it = 0;
+
+  memset (mg->sol, 0, cells * sizeof (double));
+  memset (mg->res, 0, cells * sizeof (double));
+  for (int j = 0; j < mg->n; j++)
+    mg->res[mg->cell[j]] = b[j];
+  b_norm = sqrt (dot (mg->res, mg->res, cells));
+  stop = tolerance * b_norm;
+  if (b_norm > 0.0)
+    {
+      memcpy (l0->b, mg->res, cells * sizeof (double));
+      v_cycle (mg, 0);
+      memcpy (mg->dir, z, cells * sizeof (double));
+      rz = dot (mg->res, z, cells);
+      for (it = 1; it <= max_iterations; it++)
+        {
+          double alpha, rz_next;
+
+          apply (l0, TRUE, mg->dir, mg->prod);
+          alpha = rz / dot (mg->dir, mg->prod, cells);
+          for (gsize i = 0; i < cells; i++)
+            {
+              mg->sol[i] += alpha * mg->dir[i];
+              mg->res[i] -= alpha * mg->prod[i];
+            }
+          if (sqrt (dot (mg->res, mg->res, cells)) <= stop)
+            break;
+          memcpy (l0->b, mg->res, cells * sizeof (double));
+          v_cycle (mg, 0);
+          rz_next = dot (mg->res, z, cells);
+          for (gsize i = 0; i < cells; i++)
+            mg->dir[i] = z[i] + rz_next / rz * mg->dir[i];
+          rz = rz_next;
+        }
+    }
+  for (int j = 0; j < mg->n; j++)
+    x[j] = mg->sol[mg->cell[j]];
+  return it > max_iterations ? -1 : it;
+}

@@ -1,0 +1,28 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Private: geometric multigrid-preconditioned CG for the DaWF normal matrix of one component. */
+#pragma once
+
+#include <glib.h>
+
+G_BEGIN_DECLS
+
+/* The normal matrix M = AᵀA of SPEC §5 on one 8-connected component of BM: 2 per BM
+ * neighbour and 1 per known neighbour on the diagonal, -2 per BM neighbour off it. Its
+ * multigrid hierarchy (bilinear interpolation, Galerkin coarse stencils, symmetric
+ * Gauss-Seidel, a CHOLMOD factor on the coarsest grid) is built once per mask. */
+typedef struct _CreaseMultigrid CreaseMultigrid;
+
+/* @bm: width * height, nonzero on BM; @pixels: the component's @n linear pixel indices.
+ * Nothing is kept from the arguments.
+ * Returns (transfer full), or NULL when the coarsest factorisation fails. */
+CreaseMultigrid *crease_multigrid_new (const guint8 *bm, int width, int height,
+                                       const int *pixels, int n);
+void crease_multigrid_free (CreaseMultigrid *mg);
+
+/* Solves M x = b (both indexed like @pixels) by preconditioned CG from x = 0 until
+ * ‖b - M x‖₂ <= @tolerance · ‖b‖₂. Returns the number of iterations, or -1 when
+ * @max_iterations were not enough (x then holds the last iterate). Deterministic. */
+int crease_multigrid_solve (CreaseMultigrid *mg, const double *b, double *x,
+                            double tolerance, int max_iterations);
+
+G_END_DECLS
