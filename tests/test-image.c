@@ -334,6 +334,23 @@ test_truncated_jpeg (void)
       g_clear_error (&error);
     }
 
+  /* Cut anywhere (a fixed seed, so that a failure can be reproduced). */
+  {
+    GRand *rand = g_rand_new_with_seed (2017);
+
+    for (int k = 0; k < 24; k++)
+      {
+        gsize at = g_rand_int_range (rand, 2, len - 2);
+
+        write_file (cut, contents, at);
+        g_assert_null (crease_image_load (cut, &error));
+        if (!g_error_matches (error, CREASE_ERROR, CREASE_ERROR_FORMAT))
+          g_error ("cut at %" G_GSIZE_FORMAT ": %s", at, error->message);
+        g_clear_error (&error);
+      }
+    g_rand_free (rand);
+  }
+
   /* Bytes after the end-of-image marker (some cameras append them) are harmless. */
   {
     g_autofree char *more = g_malloc (len + 100);

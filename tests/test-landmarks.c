@@ -301,6 +301,41 @@ test_pts_errors (void)
   assert_pts_error ("", 1, "version");
 }
 
+/* Random damage to a good file: an error with a line number, or a successful load;
+ * never a crash (a small fuzz, with a fixed seed). */
+static void
+test_pts_damaged (void)
+{
+  g_autofree char *good = pts_text (CREASE_N_IBUG, CREASE_N_IBUG, NULL);
+  g_autofree char *path = tmp_path ("damaged.pts");
+  static const char junk[] = "0123456789 .-+eE{}:\n\r\tnaifx\x7f\xc3";
+  GRand *rand = g_rand_new_with_seed (68);
+  gsize len = strlen (good);
+
+  for (int k = 0; k < 300; k++)
+    {
+      g_autofree char *text = g_strdup (good);
+      g_autoptr (CreaseLandmarks) l = NULL;
+      g_autoptr (GError) error = NULL;
+      int n = g_rand_int_range (rand, 1, 4);
+
+      for (int j = 0; j < n; j++)
+        text[g_rand_int_range (rand, 0, len)] = junk[g_rand_int_range (rand, 0, sizeof junk - 1)];
+      g_file_set_contents (path, text, g_rand_boolean (rand) ? (gssize) len
+                                       : g_rand_int_range (rand, 0, len), NULL);
+      l = crease_landmarks_load (path, &error);
+      if (l == NULL)
+        {
+          g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+          g_assert_nonnull (strstr (error->message, "damaged.pts"));
+        }
+      else
+        for (int i = 0; i < l->n; i++)
+          g_assert_true (isfinite (l->points[i].x) && isfinite (l->points[i].y));
+    }
+  g_rand_free (rand);
+}
+
 static void
 test_pts_tolerated (void)
 {
@@ -608,6 +643,7 @@ main (int argc, char **argv)
   g_test_add_func ("/landmarks/pts-round-trip-full", test_pts_round_trip_full);
   g_test_add_func ("/landmarks/pts-real", test_pts_real);
   g_test_add_func ("/landmarks/pts-errors", test_pts_errors);
+  g_test_add_func ("/landmarks/pts-damaged", test_pts_damaged);
   g_test_add_func ("/landmarks/pts-tolerated", test_pts_tolerated);
   g_test_add_func ("/landmarks/pts-io-errors", test_pts_io_errors);
   g_test_add_func ("/landmarks/check", test_check);
