@@ -142,6 +142,26 @@ test_blur_zero (void)
   g_rand_free (rand);
 }
 
+/* Extreme σ: a tiny one is a copy (all weight at the centre), an infinite one is
+ * clamped and stays finite; a constant stays constant either way. */
+static void
+test_blur_extreme (void)
+{
+  GRand *rand = g_rand_new_with_seed (4);
+  float *in = random_plane (rand, 6, 5), *out = g_new (float, 30);
+
+  crease_gaussian_blur (in, out, 6, 5, 1e-300);
+  g_assert_cmpmem (in, 30 * sizeof (float), out, 30 * sizeof (float));
+  for (int i = 0; i < 30; i++)
+    in[i] = 90.0f;
+  crease_gaussian_blur (in, out, 6, 5, INFINITY);
+  for (int i = 0; i < 30; i++)
+    g_assert_cmpfloat_with_epsilon (out[i], 90.0, 90.0 * 1e-4);
+  g_free (in);
+  g_free (out);
+  g_rand_free (rand);
+}
+
 static CreaseLabels *
 random_bm (GRand *rand, int w, int h)
 {
@@ -291,6 +311,7 @@ main (int argc, char **argv)
   g_test_add_func ("/eri/blur/impulse", test_blur_impulse);
   g_test_add_func ("/eri/blur/reference", test_blur_reference);
   g_test_add_func ("/eri/blur/sigma-zero", test_blur_zero);
+  g_test_add_func ("/eri/blur/extreme", test_blur_extreme);
   g_test_add_func ("/eri/same-expression", test_eri_same_expression);
   g_test_add_func ("/eri/raw-ratio", test_eri_raw_ratio);
   g_test_add_data_func ("/eri/blurred/overlapping", GINT_TO_POINTER (0), test_eri_blurred);

@@ -8,18 +8,27 @@
 #include "crease-eri.h"
 #include "crease-regions-private.h"
 
+/* SPEC is silent on huge σ: we clamp σ to this (a kernel radius of 4000 pixels), so that
+ * σ = inf from a command line or project file stays finite in time and memory. */
+#define MAX_SIGMA 1000.0
+
 /* Returns (transfer full) the normalised half kernel w[0..radius], w[k] for offsets ±k. */
 static float *
 gaussian_kernel (double sigma, int *radius)
 {
-  int r = (int) ceil (4.0 * sigma);
-  double *w = g_new (double, r + 1);
-  float *wf = g_new (float, r + 1);
+  int r;
+  double *w;
+  float *wf;
   double sum = 0.0;
 
+  sigma = MIN (sigma, MAX_SIGMA);
+  r = (int) ceil (4.0 * sigma);
+  w = g_new (double, r + 1);
+  wf = g_new (float, r + 1);
   for (int k = 0; k <= r; k++)
     {
-      w[k] = exp (-(double) k * k / (2.0 * sigma * sigma));
+      /* k = 0 apart: a σ so small that 2σ² underflows would make it 0/0. */
+      w[k] = k == 0 ? 1.0 : exp (-(double) k * k / (2.0 * sigma * sigma));
       sum += k == 0 ? w[k] : 2.0 * w[k];
     }
   for (int k = 0; k <= r; k++)
@@ -71,34 +80,35 @@ add_pair_row (float *restrict dst, const float *restrict a, const float *restric
     dst[x] += w * (a[x] + b[x]);
 }
 
-/* The blur of @in at the pixels of @box only, into @out (row stride = box width). Every
- * value is computed exactly as a full-image blur computes it, so restricting the work
- * to a box changes no result. */
+/* A kernel and scratch space for blurring one box. */
 typedef struct {
-  const float *w;   /* the half kernel */
+  float *w;         /* the half kernel */
   int radius;
-  float *tmp;       /* (box height + 2 radius) * box width */
+  float *tmp;       /* MIN (box height + 2 radius, height) * box width */
   float *pad;       /* box width + 2 radius */
 } Blur;
 
 static void
-blur_init (Blur *b, double sigma, const CreaseBox *box)
+blur_init (Blur *b, double sigma, const CreaseBox *box, int height)
 {
   gsize rw = box->x1 - box->x0 + 1, rh = box->y1 - box->y0 + 1;
 
   b->w = gaussian_kernel (sigma, &b->radius);
-  b->tmp = g_new (float, (rh + 2 * b->radius) * rw);
+  b->tmp = g_new (float, MIN (rh + 2 * b->radius, (gsize) height) * rw);
   b->pad = g_new (float, rw + 2 * b->radius);
 }
 
 static void
 blur_clear (Blur *b)
 {
-  g_free ((float *) b->w);
+  g_free (b->w);
   g_free (b->tmp);
   g_free (b->pad);
 }
 
+/* The blur of @in at the pixels of @box only, into @out (row stride = box width). Every
+ * value is computed exactly as a full-image blur computes it, so restricting the work
+ * to a box changes no result. */
 static void
 blur_box (const float *in, int width, int height, const Blur *b, const CreaseBox *box,
           float *out)
@@ -154,7 +164,7 @@ crease_gaussian_blur (const float *in, float *out, int width, int height, double
       memcpy (out, in, (gsize) width * height * sizeof (float));
       return;
     }
-  blur_init (&b, sigma, &all);
+  blur_init (&b, sigma, &all, height);
   blur_box (in, width, height, &b, &all, out);
   blur_clear (&b);
 }
@@ -171,7 +181,7 @@ eri_box (const CreaseLabels *labels, int r, const CreaseBox *box, const float *s
     {
       Blur b;
 
-      blur_init (&b, sigma, box);
+      blur_init (&b, sigma, box, labels->height);
       blur_box (sn, width, labels->height, &b, box, bsn);
       blur_box (se, width, labels->height, &b, box, bse);
       blur_clear (&b);
@@ -220,9 +230,10 @@ crease_eri (const CreaseLabels *labels, const float *sn, const float *se, const 
   gsize sum = 0;
 
   g_return_if_fail (labels != NULL && sn != NULL && se != NULL && tn != NULL);
-  g_return_if_fail (y_out != NULL && sigma >= 0.0);
+  g_return_if_fail (y_out != NULL);
 
   memcpy (y_out, tn, (gsize) labels->width * labels->height * sizeof (float));
+  g_return_if_fail (sigma >= 0.0);
   crease_labels_boxes (labels, boxes, &all);
   if (crease_box_empty (&all))
     return;
