@@ -279,7 +279,7 @@ crease_percentile (float *values, gsize n, double p)
   double rank, t, a, b;
   gsize lo;
 
-  g_return_val_if_fail (values != NULL && n > 0, NAN);
+  g_return_val_if_fail (values != NULL && n > 0 && !isnan (p), NAN);
 
   p = CLAMP (p, 0.0, 100.0);
   rank = p / 100.0 * (double) (n - 1);
@@ -400,8 +400,8 @@ crease_lambda_map (const CreaseLabels *labels, const float *dist,
         {
           double l = lambda[row[x]], d = dist[base + x];
 
-          /* SPEC says d0 = 0 turns attenuation off; we treat any d0 <= 0 so. */
-          if (d0 <= 0.0 || d > d0)
+          /* SPEC says d0 = 0 turns attenuation off; we treat any d0 <= 0 (or NaN) so. */
+          if (!(d0 > 0.0) || d > d0)
             out[base + x] = (float) l;
           else
             out[base + x] = (float) (l * sin (G_PI / 2.0 * d / d0));
