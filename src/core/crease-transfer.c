@@ -173,36 +173,29 @@ part_scale (CreasePart part, const CreaseLandmarks *sn, const CreaseLandmarks *t
   return s;
 }
 
-/* SPEC §2.5 says "the ratio of the enclosing part" without saying whether both axes are
- * replaced; we replace only the degenerate axis, since the other one is well measured
- * (a closed mouth has a flat inner lip whose width is still the mouth's width). */
+/* SPEC §2.5: a part whose box in sn is too narrow or too flat takes both ratios of
+ * its enclosing part (lip -> mouth) when that one is well measured, else the face
+ * ratio IOD_tn / IOD_sn on both axes. (Replacing only the degenerate axis would keep
+ * the lip's own, well measured, width ratio; we follow the SPEC's wording.) */
 static void
 fallback (PartScale *scale, CreasePart part, const PartScale *enclosing, double iod_ratio,
           GPtrArray *warnings)
 {
-  const char *axis[2] = { "width", "height" };
-  gboolean degenerate[2] = { scale->degenerate_x, scale->degenerate_y };
-  double *ratio[2] = { &scale->rx, &scale->ry };
-  double extent[2] = { scale->w_sn, scale->h_sn };
+  gboolean use_enclosing;
+  gboolean narrow = scale->degenerate_x;
 
-  for (int k = 0; k < 2; k++)
-    {
-      gboolean enclosing_ok;
-      double enclosing_ratio;
-
-      if (!degenerate[k])
-        continue;
-      enclosing_ok = enclosing != NULL &&
-                     !(k == 0 ? enclosing->degenerate_x : enclosing->degenerate_y);
-      enclosing_ratio = enclosing == NULL ? 0.0 : k == 0 ? enclosing->rx : enclosing->ry;
-      *ratio[k] = enclosing_ok ? enclosing_ratio : iod_ratio;
-      crease_warn (warnings,
-                   "The %s of the source neutral face is too %s to measure (%s %.1f px, "
-                   "under %.0f%% of the eye distance): its %s is scaled like the %s's",
-                   crease_part_name (part), k == 0 ? "narrow" : "flat", axis[k], extent[k],
-                   100 * DEGENERATE_FRACTION, axis[k],
-                   enclosing_ok ? crease_part_name (CREASE_PART_MOUTH) : "whole face");
-    }
+  if (!scale->degenerate_x && !scale->degenerate_y)
+    return;
+  use_enclosing = enclosing != NULL && !enclosing->degenerate_x && !enclosing->degenerate_y;
+  scale->rx = use_enclosing ? enclosing->rx : iod_ratio;
+  scale->ry = use_enclosing ? enclosing->ry : iod_ratio;
+  crease_warn (warnings,
+               "The %s of the source neutral face is too %s to measure (%s %.1f px, under "
+               "%.0f%% of the eye distance): it is scaled like the %s",
+               crease_part_name (part), narrow ? "narrow" : "flat",
+               narrow ? "width" : "height", narrow ? scale->w_sn : scale->h_sn,
+               100 * DEGENERATE_FRACTION,
+               use_enclosing ? crease_part_name (CREASE_PART_MOUTH) : "whole face");
 }
 
 /* Fails unless every point is finite and the eye centres and the stable points are
