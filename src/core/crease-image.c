@@ -2,8 +2,12 @@
 /* Planar float images and label maps: gdk-pixbuf load/save, sRGB <-> Y,U,V (SPEC §4). */
 #include "config.h"
 
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <glib/gstdio.h>
 #include <gdk-pixbuf/gdk-pixbuf.h>
 
 #include "crease-error.h"
@@ -194,6 +198,27 @@ png_is_complete (const guint8 *d, gsize len)
   return FALSE;
 }
 
+/* Tells a missing or unreadable file (CREASE_ERROR_IO) from one that is no image. */
+static gboolean
+check_readable (const char *path, const char *name, GError **error)
+{
+  GStatBuf st;
+  int fd = g_open (path, O_RDONLY, 0);
+  int saved = errno;
+
+  if (fd >= 0 && fstat (fd, &st) == 0 && S_ISDIR (st.st_mode))
+    saved = EISDIR;
+  else if (fd >= 0)
+    saved = 0;
+  if (fd >= 0)
+    g_close (fd, NULL);
+  if (saved == 0)
+    return TRUE;
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read image %s: %s", name,
+               g_strerror (saved));
+  return FALSE;
+}
+
 static GdkPixbuf *
 load_pixbuf (const char *path, gboolean *is_png, GError **error)
 {
@@ -207,12 +232,8 @@ load_pixbuf (const char *path, gboolean *is_png, GError **error)
   gsize len;
   int width = 0, height = 0;
 
-  if (!g_file_get_contents (path, &contents, &len, &local))
-    {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read image %s: %s",
-                   name, local->message);
-      return NULL;
-    }
+  if (!check_readable (path, name, error))
+    return NULL;
   format = gdk_pixbuf_get_file_info (path, &width, &height);
   if (format == NULL || width <= 0 || height <= 0)
     {
@@ -227,6 +248,13 @@ load_pixbuf (const char *path, gboolean *is_png, GError **error)
                    "%s is %d × %d pixels (%.1f megapixels), over the limit of %.0f "
                    "megapixels: scale it down first", name, width, height,
                    (double) width * height / 1e6, CREASE_MAX_PIXELS / 1e6);
+      return NULL;
+    }
+  /* Read only now, so that a huge file that is no image is never read whole. */
+  if (!g_file_get_contents (path, &contents, &len, &local))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read image %s: %s",
+                   name, local->message);
       return NULL;
     }
 
