@@ -120,6 +120,21 @@ crease_unified_frame (const CreaseLandmarks *landmarks)
   return a;
 }
 
+/* p -> a (b (p)) */
+static CreaseAffine
+compose (const CreaseAffine *a, const CreaseAffine *b)
+{
+  CreaseAffine c;
+
+  c.m[0] = a->m[0] * b->m[0] + a->m[1] * b->m[3];
+  c.m[1] = a->m[0] * b->m[1] + a->m[1] * b->m[4];
+  c.m[2] = a->m[0] * b->m[2] + a->m[1] * b->m[5] + a->m[2];
+  c.m[3] = a->m[3] * b->m[0] + a->m[4] * b->m[3];
+  c.m[4] = a->m[3] * b->m[1] + a->m[4] * b->m[4];
+  c.m[5] = a->m[3] * b->m[2] + a->m[4] * b->m[5] + a->m[5];
+  return c;
+}
+
 static CreaseLandmarks *
 apply_to_all (const CreaseAffine *a, const CreaseLandmarks *landmarks)
 {
@@ -267,12 +282,7 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
                                 G_N_ELEMENTS (crease_stable_points));
   frame_s = crease_unified_frame (sn);
   frame_t = crease_unified_frame (tn);
-  se_to_frame.m[0] = frame_s.m[0] * head.m[0] + frame_s.m[1] * head.m[3];
-  se_to_frame.m[1] = frame_s.m[0] * head.m[1] + frame_s.m[1] * head.m[4];
-  se_to_frame.m[2] = frame_s.m[0] * head.m[2] + frame_s.m[1] * head.m[5] + frame_s.m[2];
-  se_to_frame.m[3] = frame_s.m[3] * head.m[0] + frame_s.m[4] * head.m[3];
-  se_to_frame.m[4] = frame_s.m[3] * head.m[1] + frame_s.m[4] * head.m[4];
-  se_to_frame.m[5] = frame_s.m[3] * head.m[2] + frame_s.m[4] * head.m[5] + frame_s.m[5];
+  se_to_frame = compose (&frame_s, &head);
   sn_f = apply_to_all (&frame_s, sn);
   se_f = apply_to_all (&se_to_frame, se);
   tn_f = apply_to_all (&frame_t, tn);
