@@ -16,7 +16,8 @@ static char *tmpdir;
 static const char *
 faces_dir (void)
 {
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
+  const char *dir = g_getenv ("CREASE_FACES_DIR") ? g_getenv ("CREASE_FACES_DIR")
+                                                  : CREASE_FACES_DIR;
   return dir && g_file_test (dir, G_FILE_TEST_IS_DIR) ? dir : NULL;
 }
 
@@ -39,9 +40,17 @@ cli (char **out, char **err, ...)
 {
   g_autoptr (GPtrArray) argv = g_ptr_array_new ();
   g_autoptr (GError) error = NULL;
+  g_autofree char *ignored_out = NULL;
+  g_autofree char *ignored_err = NULL;
   const char *arg;
   int status;
   va_list ap;
+
+  /* The child's output must not reach our stdout, which is TAP. */
+  if (out == NULL)
+    out = &ignored_out;
+  if (err == NULL)
+    err = &ignored_err;
 
   g_ptr_array_add (argv, (char *) g_getenv ("CREASE_CLI"));
   va_start (ap, err);
@@ -52,7 +61,7 @@ cli (char **out, char **err, ...)
   g_assert_true (g_spawn_sync (NULL, (char **) argv->pdata, NULL, G_SPAWN_DEFAULT, NULL, NULL,
                                out, err, &status, &error));
   g_assert_no_error (error);
-  if (err && *err)
+  if (*err && **err)
     g_test_message ("stderr: %s", *err);
   return WIFEXITED (status) ? WEXITSTATUS (status) : -1;
 }
@@ -358,6 +367,11 @@ main (int argc, char **argv)
   int status;
 
   g_test_init (&argc, &argv, NULL);
+  if (g_getenv ("CREASE_CLI") == NULL)
+    {
+      g_printerr ("Set CREASE_CLI to the crease-cli binary (meson test does).\n");
+      return 1;
+    }
   tmpdir = g_dir_make_tmp ("crease-cli-XXXXXX", NULL);
   g_test_add_func ("/cli/synth-real-pairs", test_synth_real_pairs);
   g_test_add_func ("/cli/bad-inputs", test_bad_inputs);
