@@ -1,1 +1,5 @@
-# filled in by its issue
+if have_gui
+  gnome = import('gnome')
+  crease_resources = gnome.compile_resources('crease-resources', 'crease.gresource.xml',
+    c_name: 'crease')
+endif

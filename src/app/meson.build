@@ -1,1 +1,26 @@
-# filled in by its issue
+if have_gui
+  app_sources = files(
+    'crease-application.c',
+    'crease-bench.c',
+    'crease-brush-tool.c',
+    'crease-canvas.c',
+    'crease-landmark-tool.c',
+    'crease-palette.c',
+    'crease-result-view.c',
+    'crease-side-panel.c',
+    'crease-test-hook.c',
+    'crease-window.c',
+    'crease-worker.c',
+  )
+  libcrease_app = static_library('crease-app', app_sources, crease_resources[1],
+    dependencies: [crease_core, gtk],
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
+  # The resource bundle is linked into each executable: from a static library its
+  # constructor would be dropped, nothing referencing it.
+  crease_app = declare_dependency(link_with: libcrease_app, sources: crease_resources,
+    dependencies: [crease_core, gtk])
+  crease_exe = executable('crease', 'main.c',
+    dependencies: crease_app,
+    c_args: ['-DG_LOG_DOMAIN="Crease"'],
+    install: true)
+endif

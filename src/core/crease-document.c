@@ -38,7 +38,8 @@ struct _CreaseDocument {
 
   GPtrArray *undo;                /* of Step, oldest first */
   GPtrArray *redo;                /* of Step, next redo last */
-  int depth;                      /* open groups */
+  int depth;                      /* open steps, internal and the caller's groups */
+  int user_depth;                 /* the caller's groups */
   Step *open;                     /* the step being built while depth > 0 */
   CreaseLabels *labels_before;    /* the map when the open step first painted */
   gboolean can_merge;             /* the top undo step may absorb a same-tag edit */
@@ -46,7 +47,7 @@ struct _CreaseDocument {
 
 G_DEFINE_FINAL_TYPE (CreaseDocument, crease_document, G_TYPE_OBJECT)
 
-enum { PROP_0, PROP_CAN_UNDO, PROP_CAN_REDO, N_PROPS };
+enum { PROP_0, PROP_CAN_UNDO, PROP_CAN_REDO, PROP_IN_GROUP, N_PROPS };
 enum { CHANGED, LABELS_PAINTED, N_SIGNALS };
 
 static GParamSpec *properties[N_PROPS];
@@ -142,6 +143,9 @@ crease_document_get_property (GObject *object, guint prop_id, GValue *value, GPa
     case PROP_CAN_REDO:
       g_value_set_boolean (value, crease_document_can_redo (doc));
       break;
+    case PROP_IN_GROUP:
+      g_value_set_boolean (value, crease_document_in_group (doc));
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
     }
@@ -158,6 +162,8 @@ crease_document_class_init (CreaseDocumentClass *klass)
   properties[PROP_CAN_UNDO] = g_param_spec_boolean ("can-undo", NULL, NULL, FALSE,
                                                     G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
   properties[PROP_CAN_REDO] = g_param_spec_boolean ("can-redo", NULL, NULL, FALSE,
+                                                    G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+  properties[PROP_IN_GROUP] = g_param_spec_boolean ("in-group", NULL, NULL, FALSE,
                                                     G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
   g_object_class_install_properties (object_class, N_PROPS, properties);
 
@@ -353,22 +359,17 @@ close_painting (CreaseDocument *doc)
   g_clear_pointer (&doc->labels_before, crease_labels_free);
 }
 
-void
-crease_document_begin_group (CreaseDocument *doc)
+static void
+open_step (CreaseDocument *doc)
 {
-  g_return_if_fail (CREASE_IS_DOCUMENT (doc));
-
   if (doc->depth++ == 0)
     doc->open = step_new ();
 }
 
-void
-crease_document_end_group (CreaseDocument *doc)
+static void
+close_step (CreaseDocument *doc)
 {
   Step *step;
-
-  g_return_if_fail (CREASE_IS_DOCUMENT (doc));
-  g_return_if_fail (doc->depth > 0);
 
   if (--doc->depth > 0)
     return;
@@ -383,6 +384,37 @@ crease_document_end_group (CreaseDocument *doc)
   g_ptr_array_set_size (doc->redo, 0);
   doc->can_merge = step->merge_tag != NULL;
   notify_history (doc);
+}
+
+void
+crease_document_begin_group (CreaseDocument *doc)
+{
+  g_return_if_fail (CREASE_IS_DOCUMENT (doc));
+
+  open_step (doc);
+  if (doc->user_depth++ == 0)
+    g_object_notify_by_pspec (G_OBJECT (doc), properties[PROP_IN_GROUP]);
+}
+
+void
+crease_document_end_group (CreaseDocument *doc)
+{
+  g_return_if_fail (CREASE_IS_DOCUMENT (doc));
+  g_return_if_fail (doc->user_depth > 0);
+
+  close_step (doc);
+  if (--doc->user_depth == 0)
+    {
+      notify_history (doc);
+      g_object_notify_by_pspec (G_OBJECT (doc), properties[PROP_IN_GROUP]);
+    }
+}
+
+gboolean
+crease_document_in_group (CreaseDocument *doc)
+{
+  g_return_val_if_fail (CREASE_IS_DOCUMENT (doc), FALSE);
+  return doc->user_depth > 0;
 }
 
 /* --- Edits --- */
@@ -422,7 +454,7 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
                                   crease_role_name (role), error))
     return FALSE;
 
-  crease_document_begin_group (doc);
+  open_step (doc);
   c = open_change (doc, KIND_PHOTO, role, &is_new);
   if (is_new)
     {
@@ -466,7 +498,7 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
   g_clear_pointer (&doc->labels_before, crease_labels_free);
 
   emit_changed (doc, what);
-  crease_document_end_group (doc);
+  close_step (doc);
   return TRUE;
 }
 
@@ -480,7 +512,7 @@ crease_document_set_landmarks (CreaseDocument *doc, CreaseRole role,
   g_return_if_fail (CREASE_IS_DOCUMENT (doc));
   g_return_if_fail (role < CREASE_ROLE_TE);
 
-  crease_document_begin_group (doc);
+  open_step (doc);
   c = open_change (doc, KIND_LANDMARKS, role, &is_new);
   if (is_new && doc->inputs.landmarks[role])
     c->landmarks[0] = crease_landmarks_copy (doc->inputs.landmarks[role]);
@@ -492,7 +524,7 @@ crease_document_set_landmarks (CreaseDocument *doc, CreaseRole role,
       c->landmarks[1] = crease_landmarks_copy (landmarks);
     }
   emit_changed (doc, CREASE_CHANGE_LANDMARKS);
-  crease_document_end_group (doc);
+  close_step (doc);
 }
 
 static void
@@ -536,7 +568,7 @@ crease_document_paint (CreaseDocument *doc, CreasePoint from, CreasePoint to, do
   if (x0 > x1 || y0 > y1)
     return;
 
-  crease_document_begin_group (doc);
+  open_step (doc);
   start_painting (doc);
   for (int y = y0; y <= y1; y++)
     for (int x = x0; x <= x1; x++)
@@ -544,7 +576,7 @@ crease_document_paint (CreaseDocument *doc, CreasePoint from, CreasePoint to, do
         labels->data[(gsize) y * labels->width + x] = value;
   emit_changed (doc, CREASE_CHANGE_LABELS);
   g_signal_emit (doc, signals[LABELS_PAINTED], 0, x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-  crease_document_end_group (doc);
+  close_step (doc);
 }
 
 gboolean
@@ -565,7 +597,7 @@ crease_document_fill (CreaseDocument *doc, int x, int y, guint8 value)
   if (target == value)
     return FALSE;
 
-  crease_document_begin_group (doc);
+  open_step (doc);
   start_painting (doc);
   x0 = x1 = x;
   y0 = y1 = y;
@@ -602,7 +634,7 @@ crease_document_fill (CreaseDocument *doc, int x, int y, guint8 value)
     }
   emit_changed (doc, CREASE_CHANGE_LABELS);
   g_signal_emit (doc, signals[LABELS_PAINTED], 0, x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-  crease_document_end_group (doc);
+  close_step (doc);
   return TRUE;
 }
 
@@ -630,7 +662,7 @@ crease_document_set_params (CreaseDocument *doc, const CreaseParams *params,
         }
     }
 
-  crease_document_begin_group (doc);
+  open_step (doc);
   if (doc->depth == 1 && merge_tag != NULL)
     doc->open->merge_tag = g_strdup (merge_tag);
   c = open_change (doc, KIND_PARAMS, 0, &is_new);
@@ -639,7 +671,7 @@ crease_document_set_params (CreaseDocument *doc, const CreaseParams *params,
   c->params[1] = *params;
   doc->inputs.params = *params;
   emit_changed (doc, CREASE_CHANGE_PARAMS);
-  crease_document_end_group (doc);
+  close_step (doc);
 }
 
 const char *
@@ -662,7 +694,7 @@ crease_document_set_region_name (CreaseDocument *doc, int region, const char *na
 
   if (g_strcmp0 (doc->names[region], name) == 0)
     return;
-  crease_document_begin_group (doc);
+  open_step (doc);
   c = open_change (doc, KIND_NAME, region, &is_new);
   if (is_new)
     c->text[0] = g_strdup (doc->names[region]);
@@ -671,7 +703,7 @@ crease_document_set_region_name (CreaseDocument *doc, int region, const char *na
   g_free (doc->names[region]);
   doc->names[region] = g_strdup (name);
   emit_changed (doc, CREASE_CHANGE_NAMES);
-  crease_document_end_group (doc);
+  close_step (doc);
 }
 
 /* --- Undo and redo --- */

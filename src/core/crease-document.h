@@ -75,9 +75,12 @@ void crease_document_set_params (CreaseDocument *doc, const CreaseParams *params
 const char *crease_document_get_region_name (CreaseDocument *doc, int region);
 void crease_document_set_region_name (CreaseDocument *doc, int region, const char *name);
 
-/* Edits between begin and end make one undo step (a drag, a brush stroke). Nestable. */
+/* Edits between begin and end make one undo step (a drag, a brush stroke). Nestable.
+ * The "in-group" property (boolean, read-only) is notified when the outermost group opens
+ * and closes: the editor previews during a group and runs exactly after it. */
 void crease_document_begin_group (CreaseDocument *doc);
 void crease_document_end_group (CreaseDocument *doc);
+gboolean crease_document_in_group (CreaseDocument *doc);
 
 gboolean crease_document_can_undo (CreaseDocument *doc);
 gboolean crease_document_can_redo (CreaseDocument *doc);

@@ -1,0 +1,250 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The responsiveness benchmark: drag a landmark, time each new result until it is painted. */
+#include "config.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "crease-bench.h"
+#include "crease-error.h"
+
+#define N_MOVES 40
+#define MOVED_LANDMARK 48   /* the right mouth corner of the source expression */
+#define STALL_MS 16.0
+
+typedef enum { WAIT_FIRST, WAIT_MOVE, WAIT_PAINT, WAIT_FINAL, DONE } Phase;
+
+typedef struct {
+  CreaseWindow *window;
+  Phase phase;
+  int move;
+  guint64 target;           /* the generation that must be on screen */
+  gint64 t0;
+  GArray *latency;          /* double ms, one per move */
+  GArray *worker_ms;        /* double ms, submit to texture ready */
+  CreasePoint origin;
+  double max_submit_ms;
+  double max_handover_ms;
+  gboolean measuring;
+} Bench;
+
+static Bench bench;
+
+/* Main-loop iterations: the time from leaving one poll to entering the next. */
+static GPollFunc default_poll;
+static gint64 poll_left;
+static double max_iteration_ms;
+static guint n_iterations, n_stalls;
+
+static int
+timed_poll (GPollFD *fds, guint nfds, int timeout)
+{
+  gint64 now = g_get_monotonic_time ();
+  int ret;
+
+  if (bench.measuring && poll_left > 0)
+    {
+      double ms = (now - poll_left) / 1000.0;
+
+      n_iterations++;
+      max_iteration_ms = MAX (max_iteration_ms, ms);
+      if (ms > STALL_MS)
+        n_stalls++;
+    }
+  ret = default_poll (fds, nfds, timeout);
+  poll_left = g_get_monotonic_time ();
+  return ret;
+}
+
+static int
+compare_double (gconstpointer a, gconstpointer b)
+{
+  double x = *(const double *) a, y = *(const double *) b;
+
+  return (x > y) - (x < y);
+}
+
+static double
+percentile (GArray *values, double p)
+{
+  g_autoptr (GArray) sorted = g_array_copy (values);
+  double pos;
+  guint i;
+
+  if (sorted->len == 0)
+    return NAN;
+  g_array_sort (sorted, compare_double);
+  pos = p / 100.0 * (sorted->len - 1);
+  i = (guint) pos;
+  if (i + 1 >= sorted->len)
+    return g_array_index (sorted, double, sorted->len - 1);
+  return g_array_index (sorted, double, i) * (1 - (pos - i))
+         + g_array_index (sorted, double, i + 1) * (pos - i);
+}
+
+static void
+finish (void)
+{
+  double median = percentile (bench.latency, 50);
+  gboolean fast = median <= 60;
+  gboolean smooth = bench.max_submit_ms <= STALL_MS && bench.max_handover_ms <= STALL_MS;
+
+  bench.measuring = FALSE;
+  printf ("bench-responsiveness: pair 136 -> 002 (1350x1350), %u landmark moves during one drag\n",
+          bench.latency->len);
+  printf ("move to result on screen (ms): median %.1f, p90 %.1f, max %.1f\n", median,
+          percentile (bench.latency, 90), percentile (bench.latency, 100));
+  printf ("worker, request to textures ready (ms): median %.1f\n", percentile (bench.worker_ms, 50));
+  printf ("main thread pipeline work (ms): submit max %.2f, result hand-over max %.2f\n",
+          bench.max_submit_ms, bench.max_handover_ms);
+  printf ("main-loop iterations: %u, longest %.1f ms, %u over %.0f ms (any cause, painting included)\n",
+          n_iterations, max_iteration_ms, n_stalls, STALL_MS);
+  printf ("median <= 60 ms: %s\n", fast ? "yes" : "NO");
+  printf ("pipeline work blocked the main loop over 16 ms: %s\n", smooth ? "no" : "YES");
+  fflush (stdout);
+  bench.phase = DONE;
+  g_application_quit (g_application_get_default ());
+}
+
+static void
+next_move (void)
+{
+  CreaseLandmarkTool *tool = crease_window_get_landmark_tool (bench.window, CREASE_ROLE_SE);
+  /* A small circle around the start, as a hand would move it. */
+  double angle = bench.move * 2 * G_PI / 12;
+  CreasePoint to = { bench.origin.x + 4 * cos (angle), bench.origin.y + 4 * sin (angle) };
+  gint64 start;
+
+  bench.t0 = g_get_monotonic_time ();
+  start = bench.t0;
+  crease_landmark_tool_move_to (tool, to);
+  bench.max_submit_ms = MAX (bench.max_submit_ms, (g_get_monotonic_time () - start) / 1000.0);
+  bench.target = crease_window_get_submitted (bench.window);
+  bench.phase = WAIT_MOVE;
+}
+
+static gboolean
+next_move_idle (gpointer data)
+{
+  next_move ();
+  return G_SOURCE_REMOVE;
+}
+
+static void
+on_result_shown (CreaseWindow *window, guint64 generation, gpointer data)
+{
+  bench.max_handover_ms = MAX (bench.max_handover_ms, crease_window_get_last_handover_ms (window));
+  if (bench.phase == WAIT_FIRST && generation >= crease_window_get_submitted (window))
+    {
+      const CreaseLandmarks *lm = crease_document_get_landmarks (crease_window_get_document (window),
+                                                                 CREASE_ROLE_SE);
+      bench.origin = lm->points[MOVED_LANDMARK];
+      bench.measuring = TRUE;
+      crease_landmark_tool_begin_move (crease_window_get_landmark_tool (window, CREASE_ROLE_SE),
+                                       MOVED_LANDMARK);
+      next_move ();
+    }
+  else if (bench.phase == WAIT_MOVE && generation >= bench.target)
+    {
+      const CreaseResult *result = crease_window_get_result (window);
+
+      (void) result;
+      bench.phase = WAIT_PAINT;
+    }
+  else if (bench.phase == WAIT_FINAL && generation >= crease_window_get_submitted (window))
+    finish ();
+}
+
+static void
+on_after_paint (GdkFrameClock *clock, gpointer data)
+{
+  double ms;
+
+  if (bench.phase != WAIT_PAINT)
+    return;
+  ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
+  g_array_append_val (bench.latency, ms);
+  if (++bench.move < N_MOVES)
+    {
+      /* Let the frame finish before the next move, as between two motion events. */
+      bench.phase = WAIT_MOVE;
+      g_idle_add_full (G_PRIORITY_DEFAULT, next_move_idle, NULL, NULL);
+      return;
+    }
+  bench.phase = WAIT_FINAL;
+  crease_landmark_tool_end_move (crease_window_get_landmark_tool (bench.window, CREASE_ROLE_SE));
+}
+
+static void
+on_map (GtkWidget *widget, gpointer data)
+{
+  GdkFrameClock *clock = gtk_widget_get_frame_clock (widget);
+
+  g_signal_connect (clock, "after-paint", G_CALLBACK (on_after_paint), NULL);
+}
+
+static void
+on_worker_reply_ms (CreaseWindow *window, guint64 generation, gpointer data)
+{
+  const CreaseResult *result = crease_window_get_result (window);
+
+  if (bench.measuring && result)
+    {
+      double ms = crease_result_total_ms (result);
+      g_array_append_val (bench.worker_ms, ms);
+    }
+}
+
+static gboolean
+load (CreaseInputs *in, GError **error)
+{
+  const char *dir = g_getenv ("CREASE_FACES_DIR");
+  const char *files[3] = { "neutral/136", "smiling/136", "neutral/002" };
+
+  if (dir == NULL)
+    dir = CREASE_FACES_DIR;
+  for (int r = 0; r < 3; r++)
+    {
+      g_autofree char *jpg = g_strdup_printf ("%s/%s.jpg", dir, files[r]);
+      g_autofree char *pts = g_strdup_printf ("%s/%s.pts", dir, files[r]);
+
+      if (!(in->image[r] = crease_image_load (jpg, error))
+          || !(in->landmarks[r] = crease_landmarks_load (pts, error)))
+        return FALSE;
+    }
+  {
+    g_autofree char *labels = g_strdup_printf ("%s/smiling/136.labels.png", dir);
+
+    in->labels = crease_labels_load (labels, error);
+  }
+  return in->labels != NULL;
+}
+
+void
+crease_bench_start (CreaseWindow *window)
+{
+  CreaseInputs in;
+  g_autoptr (GError) error = NULL;
+
+  bench = (Bench) { .window = window, .phase = WAIT_FIRST };
+  bench.latency = g_array_new (FALSE, FALSE, sizeof (double));
+  bench.worker_ms = g_array_new (FALSE, FALSE, sizeof (double));
+  default_poll = g_main_context_get_poll_func (NULL);
+  g_main_context_set_poll_func (NULL, timed_poll);
+
+  crease_inputs_init (&in);
+  if (!load (&in, &error))
+    {
+      fprintf (stderr, "bench-responsiveness: %s (set CREASE_FACES_DIR)\n", error->message);
+      crease_inputs_clear (&in);
+      exit (77);
+    }
+  g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), NULL);
+  g_signal_connect (window, "result-shown", G_CALLBACK (on_worker_reply_ms), NULL);
+  if (gtk_widget_get_mapped (GTK_WIDGET (window)))
+    on_map (GTK_WIDGET (window), NULL);
+  else
+    g_signal_connect (window, "map", G_CALLBACK (on_map), NULL);
+  crease_window_load_inputs (window, &in);
+  crease_inputs_clear (&in);
+}

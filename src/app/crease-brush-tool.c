@@ -1,0 +1,310 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The region brush: strokes into the image-space region map, fill, overlay texture. */
+#include "config.h"
+
+#include <math.h>
+
+#include "crease-brush-tool.h"
+#include "crease-palette.h"
+
+struct _CreaseBrushTool {
+  CreaseDocument *doc;
+  CreaseCanvas *canvas;
+  gulong painted_id;
+  gulong changed_id;
+
+  int region;
+  CreaseBrushMode mode;
+  double radius;
+  gboolean visible;
+  double opacity;
+  void (*radius_notify) (double, gpointer);
+  gpointer radius_data;
+
+  gboolean active;
+  gboolean painting;
+  CreasePoint last;
+
+  /* The overlay in image space, like gtk-demo's paint.c keeps its surface: RGBA bytes
+   * updated only where painted, wrapped in a new texture once per frame. */
+  guint8 *rgba;
+  int width, height;
+  guint upload_id;
+};
+
+static void
+upload (CreaseBrushTool *self)
+{
+  g_autoptr (GBytes) bytes = NULL;
+  g_autoptr (GdkTexture) texture = NULL;
+
+  g_clear_handle_id (&self->upload_id, g_source_remove);
+  if (self->rgba == NULL || !self->visible)
+    {
+      crease_canvas_set_overlay (self->canvas, NULL, 0);
+      return;
+    }
+  bytes = g_bytes_new (self->rgba, (gsize) self->width * self->height * 4);
+  texture = gdk_memory_texture_new (self->width, self->height, GDK_MEMORY_R8G8B8A8, bytes,
+                                    (gsize) 4 * self->width);
+  crease_canvas_set_overlay (self->canvas, texture, self->opacity);
+}
+
+static gboolean
+upload_idle (gpointer data)
+{
+  CreaseBrushTool *self = data;
+
+  self->upload_id = 0;
+  upload (self);
+  return G_SOURCE_REMOVE;
+}
+
+static void
+queue_upload (CreaseBrushTool *self)
+{
+  /* Before the redraw (GDK_PRIORITY_REDRAW), so a stroke shows in the frame it is in. */
+  if (self->upload_id == 0)
+    self->upload_id = g_idle_add_full (G_PRIORITY_HIGH_IDLE + 10, upload_idle, self, NULL);
+}
+
+static void
+rebuild (CreaseBrushTool *self)
+{
+  const CreaseLabels *labels = crease_document_get_labels (self->doc);
+
+  g_clear_pointer (&self->rgba, g_free);
+  if (labels != NULL)
+    {
+      self->width = labels->width;
+      self->height = labels->height;
+      self->rgba = g_malloc ((gsize) self->width * self->height * 4);
+      crease_labels_to_rgba (labels, self->rgba, 0, 0, self->width, self->height);
+    }
+  queue_upload (self);
+}
+
+static void
+on_painted (CreaseDocument *doc, int x, int y, int w, int h, CreaseBrushTool *self)
+{
+  const CreaseLabels *labels = crease_document_get_labels (doc);
+
+  if (labels == NULL || self->rgba == NULL || labels->width != self->width
+      || labels->height != self->height)
+    {
+      rebuild (self);
+      return;
+    }
+  crease_labels_to_rgba (labels, self->rgba, x, y, w, h);
+  queue_upload (self);
+}
+
+static void
+on_changed (CreaseDocument *doc, guint what, CreaseBrushTool *self)
+{
+  const CreaseLabels *labels = crease_document_get_labels (doc);
+
+  /* Painting arrives through labels-painted; a new photo or map needs a rebuild. */
+  if ((what & CREASE_CHANGE_PHOTO)
+      || (labels != NULL && (labels->width != self->width || labels->height != self->height))
+      || (labels == NULL) != (self->rgba == NULL))
+    rebuild (self);
+}
+
+static guint8
+value (CreaseBrushTool *self)
+{
+  return self->mode == CREASE_BRUSH_ERASE ? 0 : (guint8) self->region;
+}
+
+static void
+tool_press (gpointer data, CreaseCanvas *canvas, double x, double y, GdkModifierType state)
+{
+  CreaseBrushTool *self = data;
+  CreasePoint p;
+
+  crease_canvas_to_image (canvas, x, y, &p.x, &p.y);
+  if (self->mode == CREASE_BRUSH_FILL)
+    {
+      crease_document_fill (self->doc, (int) lround (p.x), (int) lround (p.y), value (self));
+      return;
+    }
+  self->painting = TRUE;
+  self->last = p;
+  crease_document_begin_group (self->doc);
+  crease_document_paint (self->doc, p, p, self->radius, value (self));
+}
+
+static void
+tool_drag (gpointer data, CreaseCanvas *canvas, double x, double y, GdkModifierType state)
+{
+  CreaseBrushTool *self = data;
+  CreasePoint p;
+
+  crease_canvas_to_image (canvas, x, y, &p.x, &p.y);
+  if (self->painting)
+    {
+      crease_document_paint (self->doc, self->last, p, self->radius, value (self));
+      self->last = p;
+    }
+  gtk_widget_queue_draw (GTK_WIDGET (canvas));
+}
+
+static void
+tool_release (gpointer data, CreaseCanvas *canvas, double x, double y, GdkModifierType state)
+{
+  CreaseBrushTool *self = data;
+
+  if (!self->painting)
+    return;
+  self->painting = FALSE;
+  crease_document_end_group (self->doc);
+}
+
+static void
+tool_motion (gpointer data, CreaseCanvas *canvas, double x, double y)
+{
+  gtk_widget_queue_draw (GTK_WIDGET (canvas));
+}
+
+static void
+tool_leave (gpointer data, CreaseCanvas *canvas)
+{
+  gtk_widget_queue_draw (GTK_WIDGET (canvas));
+}
+
+static gboolean
+tool_key (gpointer data, CreaseCanvas *canvas, guint keyval, GdkModifierType state)
+{
+  CreaseBrushTool *self = data;
+
+  if (keyval == GDK_KEY_bracketleft)
+    crease_brush_tool_set_radius (self, self->radius / 1.25);
+  else if (keyval == GDK_KEY_bracketright)
+    crease_brush_tool_set_radius (self, self->radius * 1.25);
+  else
+    return FALSE;
+  if (self->radius_notify)
+    self->radius_notify (self->radius, self->radius_data);
+  return TRUE;
+}
+
+static const CreaseCanvasTool brush_vtable = {
+  .press = tool_press,
+  .drag = tool_drag,
+  .release = tool_release,
+  .motion = tool_motion,
+  .leave = tool_leave,
+  .key = tool_key,
+};
+
+static void
+draw (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
+{
+  CreaseBrushTool *self = data;
+  double x, y;
+  GdkRGBA c;
+
+  if (!self->active || (!self->painting && self->mode == CREASE_BRUSH_FILL))
+    return;
+  if (!crease_canvas_get_pointer (canvas, &x, &y))
+    return;
+  crease_region_color (self->region, &c);
+  cairo_set_line_width (cr, 1.5);
+  if (self->mode == CREASE_BRUSH_ERASE)
+    cairo_set_source_rgb (cr, 1, 1, 1);
+  else
+    gdk_cairo_set_source_rgba (cr, &c);
+  cairo_arc (cr, x, y, MAX (self->radius * crease_canvas_get_transform (canvas)->scale, 1), 0,
+             2 * G_PI);
+  cairo_stroke (cr);
+}
+
+CreaseBrushTool *
+crease_brush_tool_new (CreaseDocument *doc, CreaseCanvas *canvas)
+{
+  CreaseBrushTool *self = g_new0 (CreaseBrushTool, 1);
+
+  self->doc = g_object_ref (doc);
+  self->canvas = canvas;
+  self->region = 1;
+  self->radius = 12;
+  self->visible = TRUE;
+  self->opacity = 0.45;
+  self->painted_id = g_signal_connect (doc, "labels-painted", G_CALLBACK (on_painted), self);
+  self->changed_id = g_signal_connect (doc, "changed", G_CALLBACK (on_changed), self);
+  crease_canvas_add_draw_func (canvas, draw, self);
+  rebuild (self);
+  return self;
+}
+
+void
+crease_brush_tool_free (CreaseBrushTool *self)
+{
+  if (self == NULL)
+    return;
+  if (self->painting)
+    crease_document_end_group (self->doc);
+  g_clear_handle_id (&self->upload_id, g_source_remove);
+  g_clear_signal_handler (&self->painted_id, self->doc);
+  g_clear_signal_handler (&self->changed_id, self->doc);
+  g_clear_object (&self->doc);
+  g_free (self->rgba);
+  g_free (self);
+}
+
+void
+crease_brush_tool_set_active (CreaseBrushTool *self, gboolean active)
+{
+  self->active = active;
+  if (active)
+    crease_canvas_set_tool (self->canvas, &brush_vtable, self);
+  gtk_widget_queue_draw (GTK_WIDGET (self->canvas));
+}
+
+void
+crease_brush_tool_set_region (CreaseBrushTool *self, int region)
+{
+  self->region = CLAMP (region, 1, CREASE_DOCUMENT_MAX_REGIONS);
+}
+
+int
+crease_brush_tool_get_region (CreaseBrushTool *self)
+{
+  return self->region;
+}
+
+void
+crease_brush_tool_set_mode (CreaseBrushTool *self, CreaseBrushMode mode)
+{
+  self->mode = mode;
+}
+
+void
+crease_brush_tool_set_radius (CreaseBrushTool *self, double radius)
+{
+  self->radius = CLAMP (radius, 1, 500);
+  gtk_widget_queue_draw (GTK_WIDGET (self->canvas));
+}
+
+double
+crease_brush_tool_get_radius (CreaseBrushTool *self)
+{
+  return self->radius;
+}
+
+void
+crease_brush_tool_set_overlay (CreaseBrushTool *self, gboolean visible, double opacity)
+{
+  self->visible = visible;
+  self->opacity = CLAMP (opacity, 0, 1);
+  upload (self);
+}
+
+void
+crease_brush_tool_set_radius_notify (CreaseBrushTool *self, void (*func) (double, gpointer),
+                                     gpointer data)
+{
+  self->radius_notify = func;
+  self->radius_data = data;
+}

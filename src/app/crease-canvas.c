@@ -1,0 +1,563 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* One editor view: texture under a view transform, zoom at the cursor, pan, tool hooks. */
+#include "config.h"
+
+#include <math.h>
+
+#include "crease-canvas.h"
+
+typedef enum { DRAG_NONE, DRAG_PAN, DRAG_DIVIDER, DRAG_TOOL } DragKind;
+
+typedef struct {
+  CreaseCanvasDrawFunc func;
+  gpointer data;
+} DrawHook;
+
+struct _CreaseCanvas {
+  GtkWidget parent_instance;
+
+  CreaseViewTransform vt;
+  GdkTexture *texture;
+  GdkTexture *split;
+  double split_fraction;
+  GdkTexture *overlay;
+  double overlay_opacity;
+  char *placeholder;
+
+  const CreaseCanvasTool *tool;
+  gpointer tool_data;
+  GArray *draw_hooks;
+
+  DragKind drag;
+  double drag_x, drag_y;      /* where the drag started, view coordinates */
+  double last_dx, last_dy;    /* the pan offset already applied */
+  gboolean space_held;
+  gboolean pointer_inside;
+  double pointer_x, pointer_y;
+};
+
+G_DEFINE_FINAL_TYPE (CreaseCanvas, crease_canvas, GTK_TYPE_WIDGET)
+
+#define ZOOM_STEP 1.25
+#define DIVIDER_GRAB 8.0
+
+static void
+crease_canvas_dispose (GObject *object)
+{
+  CreaseCanvas *self = CREASE_CANVAS (object);
+
+  g_clear_object (&self->texture);
+  g_clear_object (&self->split);
+  g_clear_object (&self->overlay);
+  G_OBJECT_CLASS (crease_canvas_parent_class)->dispose (object);
+}
+
+static void
+crease_canvas_finalize (GObject *object)
+{
+  CreaseCanvas *self = CREASE_CANVAS (object);
+
+  g_free (self->placeholder);
+  g_array_unref (self->draw_hooks);
+  G_OBJECT_CLASS (crease_canvas_parent_class)->finalize (object);
+}
+
+static void
+append_image (GtkSnapshot *snapshot, GdkTexture *texture, int width, int height)
+{
+  /* Image pixel (x, y) is centred at (x, y), so the picture covers [-0.5, W - 0.5]. */
+  gtk_snapshot_append_texture (snapshot, texture,
+                               &GRAPHENE_RECT_INIT (-0.5f, -0.5f, width, height));
+}
+
+static double
+divider_view_x (CreaseCanvas *self)
+{
+  double x, y;
+
+  crease_canvas_to_view (self, self->split_fraction * self->vt.image_width - 0.5, 0, &x, &y);
+  return x;
+}
+
+static void
+snapshot_images (CreaseCanvas *self, GtkSnapshot *snapshot)
+{
+  int w = self->vt.image_width, h = self->vt.image_height;
+  float split_x = self->split_fraction * w - 0.5f;
+
+  gtk_snapshot_save (snapshot);
+  gtk_snapshot_translate (snapshot, &GRAPHENE_POINT_INIT (self->vt.offset_x, self->vt.offset_y));
+  gtk_snapshot_scale (snapshot, self->vt.scale, self->vt.scale);
+  if (self->split == NULL)
+    append_image (snapshot, self->texture, w, h);
+  else
+    {
+      gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (-0.5f, -0.5f, split_x + 0.5f, h));
+      append_image (snapshot, self->texture, w, h);
+      gtk_snapshot_pop (snapshot);
+      gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (split_x, -0.5f, w - split_x - 0.5f, h));
+      append_image (snapshot, self->split, w, h);
+      gtk_snapshot_pop (snapshot);
+    }
+  if (self->overlay != NULL && self->overlay_opacity > 0)
+    {
+      gtk_snapshot_push_opacity (snapshot, self->overlay_opacity);
+      append_image (snapshot, self->overlay, w, h);
+      gtk_snapshot_pop (snapshot);
+    }
+  gtk_snapshot_restore (snapshot);
+}
+
+static void
+draw_divider (CreaseCanvas *self, cairo_t *cr, double height)
+{
+  double x = divider_view_x (self);
+
+  cairo_set_source_rgba (cr, 1, 1, 1, 0.9);
+  cairo_set_line_width (cr, 2);
+  cairo_move_to (cr, x, 0);
+  cairo_line_to (cr, x, height);
+  cairo_stroke (cr);
+  cairo_arc (cr, x, height / 2, 7, 0, 2 * G_PI);
+  cairo_fill (cr);
+}
+
+static void
+draw_placeholder (CreaseCanvas *self, cairo_t *cr, double width, double height)
+{
+  PangoLayout *layout;
+  int lw, lh;
+
+  if (self->placeholder == NULL)
+    return;
+  layout = gtk_widget_create_pango_layout (GTK_WIDGET (self), self->placeholder);
+  pango_layout_get_pixel_size (layout, &lw, &lh);
+  cairo_set_source_rgba (cr, 1, 1, 1, 0.7);
+  cairo_move_to (cr, (width - lw) / 2, (height - lh) / 2);
+  pango_cairo_show_layout (cr, layout);
+  g_object_unref (layout);
+}
+
+static void
+crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
+{
+  CreaseCanvas *self = CREASE_CANVAS (widget);
+  double width = gtk_widget_get_width (widget), height = gtk_widget_get_height (widget);
+  graphene_rect_t bounds = GRAPHENE_RECT_INIT (0, 0, width, height);
+  cairo_t *cr;
+
+  gtk_snapshot_push_clip (snapshot, &bounds);
+  gtk_snapshot_append_color (snapshot, &(GdkRGBA) { 0.12, 0.12, 0.13, 1 }, &bounds);
+  if (self->texture != NULL && self->vt.image_width > 0)
+    snapshot_images (self, snapshot);
+
+  cr = gtk_snapshot_append_cairo (snapshot, &bounds);
+  if (self->texture == NULL)
+    draw_placeholder (self, cr, width, height);
+  if (self->texture != NULL && self->split != NULL)
+    draw_divider (self, cr, height);
+  for (guint i = 0; i < self->draw_hooks->len; i++)
+    {
+      DrawHook *hook = &g_array_index (self->draw_hooks, DrawHook, i);
+
+      cairo_save (cr);
+      hook->func (self, cr, hook->data);
+      cairo_restore (cr);
+    }
+  cairo_destroy (cr);
+  gtk_snapshot_pop (snapshot);
+}
+
+static void
+crease_canvas_size_allocate (GtkWidget *widget, int width, int height, int baseline)
+{
+  CreaseCanvas *self = CREASE_CANVAS (widget);
+
+  crease_view_transform_set_view_size (&self->vt, width, height);
+}
+
+static void
+crease_canvas_measure (GtkWidget *widget, GtkOrientation orientation, int for_size,
+                       int *minimum, int *natural, int *minimum_baseline, int *natural_baseline)
+{
+  *minimum = 64;
+  *natural = 320;
+}
+
+/* --- Pointer --- */
+
+static void
+on_drag_begin (GtkGestureDrag *gesture, double x, double y, CreaseCanvas *self)
+{
+  guint button = gtk_gesture_single_get_current_button (GTK_GESTURE_SINGLE (gesture));
+  GdkModifierType state = gtk_event_controller_get_current_event_state (GTK_EVENT_CONTROLLER (gesture));
+
+  gtk_widget_grab_focus (GTK_WIDGET (self));
+  self->drag_x = x;
+  self->drag_y = y;
+  self->last_dx = self->last_dy = 0;
+  if (button == GDK_BUTTON_MIDDLE || (button == GDK_BUTTON_PRIMARY && self->space_held))
+    self->drag = DRAG_PAN;
+  else if (button == GDK_BUTTON_PRIMARY && self->split && self->texture
+           && fabs (x - divider_view_x (self)) < DIVIDER_GRAB)
+    self->drag = DRAG_DIVIDER;
+  else if (button == GDK_BUTTON_PRIMARY && self->tool && self->tool->press)
+    {
+      self->drag = DRAG_TOOL;
+      self->tool->press (self->tool_data, self, x, y, state);
+    }
+  else
+    {
+      self->drag = DRAG_NONE;
+      gtk_gesture_set_state (GTK_GESTURE (gesture), GTK_EVENT_SEQUENCE_DENIED);
+      return;
+    }
+  gtk_gesture_set_state (GTK_GESTURE (gesture), GTK_EVENT_SEQUENCE_CLAIMED);
+}
+
+static void
+on_drag_update (GtkGestureDrag *gesture, double dx, double dy, CreaseCanvas *self)
+{
+  GdkModifierType state = gtk_event_controller_get_current_event_state (GTK_EVENT_CONTROLLER (gesture));
+  double x = self->drag_x + dx, y = self->drag_y + dy;
+
+  switch (self->drag)
+    {
+    case DRAG_PAN:
+      crease_view_transform_pan (&self->vt, dx - self->last_dx, dy - self->last_dy);
+      self->last_dx = dx;
+      self->last_dy = dy;
+      gtk_widget_queue_draw (GTK_WIDGET (self));
+      break;
+    case DRAG_DIVIDER:
+      {
+        double ix, iy;
+
+        crease_canvas_to_image (self, x, y, &ix, &iy);
+        if (self->vt.image_width > 0)
+          self->split_fraction = CLAMP ((ix + 0.5) / self->vt.image_width, 0.0, 1.0);
+        gtk_widget_queue_draw (GTK_WIDGET (self));
+      }
+      break;
+    case DRAG_TOOL:
+      if (self->tool->drag)
+        self->tool->drag (self->tool_data, self, x, y, state);
+      break;
+    case DRAG_NONE:
+    default:
+      break;
+    }
+  self->pointer_x = x;
+  self->pointer_y = y;
+}
+
+static void
+on_drag_end (GtkGestureDrag *gesture, double dx, double dy, CreaseCanvas *self)
+{
+  GdkModifierType state = gtk_event_controller_get_current_event_state (GTK_EVENT_CONTROLLER (gesture));
+
+  if (self->drag == DRAG_TOOL && self->tool->release)
+    self->tool->release (self->tool_data, self, self->drag_x + dx, self->drag_y + dy, state);
+  self->drag = DRAG_NONE;
+}
+
+static void
+on_drag_cancel (GtkGesture *gesture, GdkEventSequence *sequence, CreaseCanvas *self)
+{
+  if (self->drag == DRAG_TOOL && self->tool->release)
+    self->tool->release (self->tool_data, self, self->pointer_x, self->pointer_y, 0);
+  self->drag = DRAG_NONE;
+}
+
+static void
+on_motion (GtkEventControllerMotion *controller, double x, double y, CreaseCanvas *self)
+{
+  self->pointer_inside = TRUE;
+  self->pointer_x = x;
+  self->pointer_y = y;
+  if (self->drag == DRAG_NONE && self->tool && self->tool->motion)
+    self->tool->motion (self->tool_data, self, x, y);
+}
+
+static void
+on_enter (GtkEventControllerMotion *controller, double x, double y, CreaseCanvas *self)
+{
+  /* Keys (zoom, nudge, brush size) go to the view under the pointer. */
+  if (!gtk_widget_has_focus (GTK_WIDGET (self)))
+    {
+      GtkRoot *root = gtk_widget_get_root (GTK_WIDGET (self));
+      GtkWidget *focus = root ? gtk_root_get_focus (root) : NULL;
+
+      if (focus == NULL || !GTK_IS_EDITABLE (focus))
+        gtk_widget_grab_focus (GTK_WIDGET (self));
+    }
+  on_motion (controller, x, y, self);
+}
+
+static void
+on_leave (GtkEventControllerMotion *controller, CreaseCanvas *self)
+{
+  self->pointer_inside = FALSE;
+  if (self->tool && self->tool->leave)
+    self->tool->leave (self->tool_data, self);
+}
+
+static gboolean
+on_scroll (GtkEventControllerScroll *controller, double dx, double dy, CreaseCanvas *self)
+{
+  double x = self->pointer_inside ? self->pointer_x : gtk_widget_get_width (GTK_WIDGET (self)) / 2.0;
+  double y = self->pointer_inside ? self->pointer_y : gtk_widget_get_height (GTK_WIDGET (self)) / 2.0;
+
+  if (dy == 0)
+    return FALSE;
+  /* Wheel and Ctrl+wheel both zoom at the cursor; panning is the middle button. */
+  crease_view_transform_zoom_at (&self->vt, pow (ZOOM_STEP, -dy), x, y);
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+  return TRUE;
+}
+
+static gboolean
+on_key_pressed (GtkEventControllerKey *controller, guint keyval, guint keycode,
+                GdkModifierType state, CreaseCanvas *self)
+{
+  switch (keyval)
+    {
+    case GDK_KEY_space:
+      self->space_held = TRUE;
+      return TRUE;
+    case GDK_KEY_plus:
+    case GDK_KEY_equal:
+    case GDK_KEY_KP_Add:
+      crease_canvas_zoom (self, ZOOM_STEP);
+      return TRUE;
+    case GDK_KEY_minus:
+    case GDK_KEY_KP_Subtract:
+      crease_canvas_zoom (self, 1 / ZOOM_STEP);
+      return TRUE;
+    case GDK_KEY_0:
+    case GDK_KEY_KP_0:
+      crease_canvas_fit (self);
+      return TRUE;
+    case GDK_KEY_1:
+    case GDK_KEY_KP_1:
+      crease_canvas_one_to_one (self);
+      return TRUE;
+    default:
+      break;
+    }
+  if (self->tool && self->tool->key)
+    return self->tool->key (self->tool_data, self, keyval, state);
+  return FALSE;
+}
+
+static void
+on_key_released (GtkEventControllerKey *controller, guint keyval, guint keycode,
+                 GdkModifierType state, CreaseCanvas *self)
+{
+  if (keyval == GDK_KEY_space)
+    self->space_held = FALSE;
+}
+
+static void
+crease_canvas_class_init (CreaseCanvasClass *klass)
+{
+  GObjectClass *object_class = G_OBJECT_CLASS (klass);
+  GtkWidgetClass *widget_class = GTK_WIDGET_CLASS (klass);
+
+  object_class->dispose = crease_canvas_dispose;
+  object_class->finalize = crease_canvas_finalize;
+  widget_class->snapshot = crease_canvas_snapshot;
+  widget_class->size_allocate = crease_canvas_size_allocate;
+  widget_class->measure = crease_canvas_measure;
+  gtk_widget_class_set_css_name (widget_class, "creasecanvas");
+}
+
+static void
+crease_canvas_init (CreaseCanvas *self)
+{
+  GtkGesture *drag;
+  GtkEventController *controller;
+
+  crease_view_transform_init (&self->vt);
+  self->split_fraction = 0.5;
+  self->overlay_opacity = 0.5;
+  self->draw_hooks = g_array_new (FALSE, FALSE, sizeof (DrawHook));
+  gtk_widget_set_focusable (GTK_WIDGET (self), TRUE);
+  gtk_widget_set_overflow (GTK_WIDGET (self), GTK_OVERFLOW_HIDDEN);
+  gtk_widget_set_hexpand (GTK_WIDGET (self), TRUE);
+  gtk_widget_set_vexpand (GTK_WIDGET (self), TRUE);
+
+  drag = gtk_gesture_drag_new ();
+  gtk_gesture_single_set_button (GTK_GESTURE_SINGLE (drag), 0);
+  g_signal_connect (drag, "drag-begin", G_CALLBACK (on_drag_begin), self);
+  g_signal_connect (drag, "drag-update", G_CALLBACK (on_drag_update), self);
+  g_signal_connect (drag, "drag-end", G_CALLBACK (on_drag_end), self);
+  g_signal_connect (drag, "cancel", G_CALLBACK (on_drag_cancel), self);
+  gtk_widget_add_controller (GTK_WIDGET (self), GTK_EVENT_CONTROLLER (drag));
+
+  controller = gtk_event_controller_motion_new ();
+  g_signal_connect (controller, "enter", G_CALLBACK (on_enter), self);
+  g_signal_connect (controller, "motion", G_CALLBACK (on_motion), self);
+  g_signal_connect (controller, "leave", G_CALLBACK (on_leave), self);
+  gtk_widget_add_controller (GTK_WIDGET (self), controller);
+
+  controller = gtk_event_controller_scroll_new (GTK_EVENT_CONTROLLER_SCROLL_VERTICAL);
+  g_signal_connect (controller, "scroll", G_CALLBACK (on_scroll), self);
+  gtk_widget_add_controller (GTK_WIDGET (self), controller);
+
+  controller = gtk_event_controller_key_new ();
+  g_signal_connect (controller, "key-pressed", G_CALLBACK (on_key_pressed), self);
+  g_signal_connect (controller, "key-released", G_CALLBACK (on_key_released), self);
+  gtk_widget_add_controller (GTK_WIDGET (self), controller);
+}
+
+GtkWidget *
+crease_canvas_new (void)
+{
+  return g_object_new (CREASE_TYPE_CANVAS, NULL);
+}
+
+void
+crease_canvas_set_texture (CreaseCanvas *self, GdkTexture *texture)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  g_set_object (&self->texture, texture);
+  if (texture != NULL)
+    crease_canvas_set_image_size (self, gdk_texture_get_width (texture),
+                                  gdk_texture_get_height (texture));
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_set_image_size (CreaseCanvas *self, int width, int height)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  if (width == self->vt.image_width && height == self->vt.image_height)
+    return;
+  crease_view_transform_set_image_size (&self->vt, width, height);
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_set_split (CreaseCanvas *self, GdkTexture *right)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  g_set_object (&self->split, right);
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+double
+crease_canvas_get_split_fraction (CreaseCanvas *self)
+{
+  g_return_val_if_fail (CREASE_IS_CANVAS (self), 0.5);
+  return self->split_fraction;
+}
+
+void
+crease_canvas_set_overlay (CreaseCanvas *self, GdkTexture *overlay, double opacity)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  g_set_object (&self->overlay, overlay);
+  self->overlay_opacity = opacity;
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_set_placeholder (CreaseCanvas *self, const char *text)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  g_free (self->placeholder);
+  self->placeholder = g_strdup (text);
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_set_tool (CreaseCanvas *self, const CreaseCanvasTool *tool, gpointer data)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  if (self->drag == DRAG_TOOL && self->tool && self->tool->release)
+    self->tool->release (self->tool_data, self, self->pointer_x, self->pointer_y, 0);
+  if (self->drag == DRAG_TOOL)
+    self->drag = DRAG_NONE;
+  if (self->tool && self->tool->leave)
+    self->tool->leave (self->tool_data, self);
+  self->tool = tool;
+  self->tool_data = data;
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_add_draw_func (CreaseCanvas *self, CreaseCanvasDrawFunc func, gpointer data)
+{
+  DrawHook hook = { func, data };
+
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+  g_array_append_val (self->draw_hooks, hook);
+}
+
+const CreaseViewTransform *
+crease_canvas_get_transform (CreaseCanvas *self)
+{
+  g_return_val_if_fail (CREASE_IS_CANVAS (self), NULL);
+  return &self->vt;
+}
+
+void
+crease_canvas_to_image (CreaseCanvas *self, double x, double y, double *ix, double *iy)
+{
+  crease_view_transform_to_image (&self->vt, x, y, ix, iy);
+}
+
+void
+crease_canvas_to_view (CreaseCanvas *self, double ix, double iy, double *x, double *y)
+{
+  crease_view_transform_to_view (&self->vt, ix, iy, x, y);
+}
+
+gboolean
+crease_canvas_get_pointer (CreaseCanvas *self, double *x, double *y)
+{
+  g_return_val_if_fail (CREASE_IS_CANVAS (self), FALSE);
+
+  *x = self->pointer_x;
+  *y = self->pointer_y;
+  return self->pointer_inside || self->drag != DRAG_NONE;
+}
+
+void
+crease_canvas_zoom (CreaseCanvas *self, double factor)
+{
+  double x, y;
+
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  if (!crease_canvas_get_pointer (self, &x, &y))
+    {
+      x = gtk_widget_get_width (GTK_WIDGET (self)) / 2.0;
+      y = gtk_widget_get_height (GTK_WIDGET (self)) / 2.0;
+    }
+  crease_view_transform_zoom_at (&self->vt, factor, x, y);
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_fit (CreaseCanvas *self)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+  crease_view_transform_fit (&self->vt);
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_one_to_one (CreaseCanvas *self)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+  crease_view_transform_one_to_one (&self->vt);
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}

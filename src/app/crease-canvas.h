@@ -1,0 +1,60 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* One editor view: a photo (or result) texture under a view transform, zoom and pan,
+ * an image-space overlay texture, and tool hooks for pointer, keys and drawing. */
+#pragma once
+
+#include <gtk/gtk.h>
+
+#include "crease-view-transform.h"
+
+G_BEGIN_DECLS
+
+#define CREASE_TYPE_CANVAS (crease_canvas_get_type ())
+G_DECLARE_FINAL_TYPE (CreaseCanvas, crease_canvas, CREASE, CANVAS, GtkWidget)
+
+/* A tool handles the primary button and keys of a canvas; coordinates are in the
+ * canvas's view (widget) coordinates: use crease_canvas_get_transform() for the image. */
+typedef struct {
+  void (*press) (gpointer tool, CreaseCanvas *canvas, double x, double y,
+                 GdkModifierType state);
+  void (*drag) (gpointer tool, CreaseCanvas *canvas, double x, double y,
+                GdkModifierType state);
+  void (*release) (gpointer tool, CreaseCanvas *canvas, double x, double y,
+                   GdkModifierType state);
+  void (*motion) (gpointer tool, CreaseCanvas *canvas, double x, double y);
+  void (*leave) (gpointer tool, CreaseCanvas *canvas);
+  gboolean (*key) (gpointer tool, CreaseCanvas *canvas, guint keyval, GdkModifierType state);
+} CreaseCanvasTool;
+
+/* Draws over the image in view coordinates. */
+typedef void (*CreaseCanvasDrawFunc) (CreaseCanvas *canvas, cairo_t *cr, gpointer data);
+
+GtkWidget *crease_canvas_new (void);
+
+/* The image shown, and its size (which sets the transform's image size). @texture may be
+ * NULL (nothing to show yet) while the size is known. */
+void crease_canvas_set_texture (CreaseCanvas *canvas, GdkTexture *texture);
+void crease_canvas_set_image_size (CreaseCanvas *canvas, int width, int height);
+/* A second texture shown right of a draggable vertical divider at @fraction (0..1) of the
+ * image width; NULL turns the split off. */
+void crease_canvas_set_split (CreaseCanvas *canvas, GdkTexture *right);
+double crease_canvas_get_split_fraction (CreaseCanvas *canvas);
+/* An image-space overlay (e.g. the region map), drawn at @opacity; NULL hides it. */
+void crease_canvas_set_overlay (CreaseCanvas *canvas, GdkTexture *overlay, double opacity);
+/* A message drawn centred when there is no texture (e.g. "Open a photo"). */
+void crease_canvas_set_placeholder (CreaseCanvas *canvas, const char *text);
+
+void crease_canvas_set_tool (CreaseCanvas *canvas, const CreaseCanvasTool *tool, gpointer data);
+void crease_canvas_add_draw_func (CreaseCanvas *canvas, CreaseCanvasDrawFunc func, gpointer data);
+
+const CreaseViewTransform *crease_canvas_get_transform (CreaseCanvas *canvas);
+void crease_canvas_to_image (CreaseCanvas *canvas, double x, double y, double *ix, double *iy);
+void crease_canvas_to_view (CreaseCanvas *canvas, double ix, double iy, double *x, double *y);
+/* The last pointer position over the canvas, or FALSE when the pointer is outside. */
+gboolean crease_canvas_get_pointer (CreaseCanvas *canvas, double *x, double *y);
+
+void crease_canvas_zoom (CreaseCanvas *canvas, double factor);
+void crease_canvas_fit (CreaseCanvas *canvas);
+void crease_canvas_one_to_one (CreaseCanvas *canvas);
+
+G_END_DECLS

@@ -1,0 +1,33 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Landmark editing on one input view: hover, select, drag, box select, group move/scale/
+ * rotate, nudge, mirror to the symmetric partner, three-click placement, fold marks. */
+#pragma once
+
+#include "crease-canvas.h"
+#include "crease-document.h"
+
+G_BEGIN_DECLS
+
+typedef struct _CreaseLandmarkTool CreaseLandmarkTool;
+
+/* Draws on @canvas (always) and handles its events while set as the canvas's tool
+ * (crease_landmark_tool_activate). Edits go to @role of @doc. */
+CreaseLandmarkTool *crease_landmark_tool_new (CreaseDocument *doc, CreaseRole role,
+                                              CreaseCanvas *canvas);
+void crease_landmark_tool_free (CreaseLandmarkTool *tool);
+void crease_landmark_tool_activate (CreaseLandmarkTool *tool);
+
+void crease_landmark_tool_set_mirror (CreaseLandmarkTool *tool, gboolean mirror);
+/* Marks @indices (of int, nullable: clears) in red with @reason beneath. */
+void crease_landmark_tool_set_folded (CreaseLandmarkTool *tool, const GArray *indices,
+                                      const char *reason);
+
+/* The path a pointer drag takes, for the benchmark: select @index alone and start moving
+ * it, move it to image point @to (repeatable), finish. */
+void crease_landmark_tool_begin_move (CreaseLandmarkTool *tool, int index);
+void crease_landmark_tool_move_to (CreaseLandmarkTool *tool, CreasePoint to);
+void crease_landmark_tool_end_move (CreaseLandmarkTool *tool);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLandmarkTool, crease_landmark_tool_free)
+
+G_END_DECLS

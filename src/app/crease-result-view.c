@@ -1,0 +1,218 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The result view's content: which result texture, split, flip and heat maps are shown. */
+#include "config.h"
+
+#include <glib/gi18n.h>
+
+#include "crease-result-view.h"
+
+struct _CreaseResultView {
+  CreaseCanvas *canvas;
+  CreaseResultMode mode;
+  gboolean flipped;
+  gboolean overlay_visible;
+  double overlay_opacity;
+  CreaseTextures fresh;     /* what came with the last reply */
+  GdkTexture *dawf, *eri, *warp, *d_src, *d_syn_dawf, *d_syn_eri, *labels;
+};
+
+static const char *mode_names[] = { "dawf", "eri", "warp", "split", "difference" };
+
+CreaseResultMode
+crease_result_mode_from_string (const char *name)
+{
+  for (guint i = 0; i < G_N_ELEMENTS (mode_names); i++)
+    if (g_strcmp0 (name, mode_names[i]) == 0)
+      return i;
+  return CREASE_RESULT_DAWF;
+}
+
+const char *
+crease_result_mode_to_string (CreaseResultMode mode)
+{
+  return mode < G_N_ELEMENTS (mode_names) ? mode_names[mode] : mode_names[0];
+}
+
+static void
+show (CreaseResultView *self)
+{
+  GdkTexture *a = NULL, *b = NULL;
+  gboolean eri_first = self->flipped;
+
+  switch (self->mode)
+    {
+    case CREASE_RESULT_DAWF:
+      a = eri_first ? self->eri : self->dawf;
+      break;
+    case CREASE_RESULT_ERI:
+      a = eri_first ? self->dawf : self->eri;
+      break;
+    case CREASE_RESULT_WARP:
+      a = self->warp;
+      break;
+    case CREASE_RESULT_SPLIT:
+      a = eri_first ? self->eri : self->dawf;
+      b = eri_first ? self->dawf : self->eri;
+      break;
+    case CREASE_RESULT_DIFFERENCE:
+      a = self->d_src;
+      b = eri_first ? self->d_syn_eri : self->d_syn_dawf;
+      break;
+    default:
+      break;
+    }
+  if (a == NULL)
+    a = self->warp;
+  crease_canvas_set_texture (self->canvas, a);
+  crease_canvas_set_split (self->canvas, a ? b : NULL);
+  crease_canvas_set_overlay (self->canvas,
+                             self->overlay_visible && self->mode != CREASE_RESULT_DIFFERENCE
+                             ? self->labels : NULL, self->overlay_opacity);
+}
+
+CreaseResultView *
+crease_result_view_new (CreaseCanvas *canvas)
+{
+  CreaseResultView *self = g_new0 (CreaseResultView, 1);
+
+  self->canvas = canvas;
+  self->overlay_visible = FALSE;
+  self->overlay_opacity = 0.35;
+  return self;
+}
+
+void
+crease_result_view_clear (CreaseResultView *self)
+{
+  g_clear_object (&self->dawf);
+  g_clear_object (&self->eri);
+  g_clear_object (&self->warp);
+  g_clear_object (&self->d_src);
+  g_clear_object (&self->d_syn_dawf);
+  g_clear_object (&self->d_syn_eri);
+  g_clear_object (&self->labels);
+  self->fresh = 0;
+  show (self);
+}
+
+void
+crease_result_view_free (CreaseResultView *self)
+{
+  if (self == NULL)
+    return;
+  g_clear_object (&self->dawf);
+  g_clear_object (&self->eri);
+  g_clear_object (&self->warp);
+  g_clear_object (&self->d_src);
+  g_clear_object (&self->d_syn_dawf);
+  g_clear_object (&self->d_syn_eri);
+  g_clear_object (&self->labels);
+  g_free (self);
+}
+
+static void
+take_one (GdkTexture **slot, GdkTexture **from, CreaseTextures bit, CreaseTextures *fresh)
+{
+  if (*from == NULL)
+    return;
+  g_clear_object (slot);
+  *slot = g_steal_pointer (from);
+  *fresh |= bit;
+}
+
+void
+crease_result_view_take (CreaseResultView *self, CreaseWorkerReply *reply)
+{
+  self->fresh = 0;
+  take_one (&self->dawf, &reply->dawf, CREASE_TEXTURE_DAWF, &self->fresh);
+  take_one (&self->eri, &reply->eri, CREASE_TEXTURE_ERI, &self->fresh);
+  take_one (&self->warp, &reply->warp, CREASE_TEXTURE_WARP, &self->fresh);
+  take_one (&self->d_src, &reply->d_src, CREASE_TEXTURE_HEAT, &self->fresh);
+  take_one (&self->d_syn_dawf, &reply->d_syn_dawf, CREASE_TEXTURE_HEAT, &self->fresh);
+  take_one (&self->d_syn_eri, &reply->d_syn_eri, CREASE_TEXTURE_HEAT, &self->fresh);
+  take_one (&self->labels, &reply->labels, CREASE_TEXTURE_LABELS, &self->fresh);
+  show (self);
+}
+
+void
+crease_result_view_set_mode (CreaseResultView *self, CreaseResultMode mode)
+{
+  self->mode = mode;
+  show (self);
+}
+
+CreaseResultMode
+crease_result_view_get_mode (CreaseResultView *self)
+{
+  return self->mode;
+}
+
+void
+crease_result_view_flip (CreaseResultView *self)
+{
+  self->flipped = !self->flipped;
+  show (self);
+}
+
+gboolean
+crease_result_view_flipped (CreaseResultView *self)
+{
+  return self->flipped;
+}
+
+void
+crease_result_view_set_overlay (CreaseResultView *self, gboolean visible, double opacity)
+{
+  self->overlay_visible = visible;
+  self->overlay_opacity = opacity;
+  show (self);
+}
+
+CreaseTextures
+crease_result_view_needs (CreaseResultView *self)
+{
+  CreaseTextures t = CREASE_TEXTURE_WARP;
+
+  switch (self->mode)
+    {
+    case CREASE_RESULT_DAWF:
+    case CREASE_RESULT_ERI:
+      /* Both, so that the flip key shows the other at once. */
+    case CREASE_RESULT_SPLIT:
+      t |= CREASE_TEXTURE_DAWF | CREASE_TEXTURE_ERI;
+      break;
+    case CREASE_RESULT_DIFFERENCE:
+      t |= CREASE_TEXTURE_HEAT;
+      break;
+    case CREASE_RESULT_WARP:
+    default:
+      break;
+    }
+  if (self->overlay_visible)
+    t |= CREASE_TEXTURE_LABELS;
+  return t;
+}
+
+gboolean
+crease_result_view_complete (CreaseResultView *self)
+{
+  CreaseTextures need = crease_result_view_needs (self);
+
+  return (self->fresh & need) == need;
+}
+
+const char *
+crease_result_view_describe (CreaseResultView *self)
+{
+  gboolean f = self->flipped;
+
+  switch (self->mode)
+    {
+    case CREASE_RESULT_DAWF: return f ? _("ERI (flipped)") : _("DaWF");
+    case CREASE_RESULT_ERI: return f ? _("DaWF (flipped)") : _("ERI");
+    case CREASE_RESULT_WARP: return _("Warp only");
+    case CREASE_RESULT_SPLIT: return f ? _("ERI | DaWF") : _("DaWF | ERI");
+    case CREASE_RESULT_DIFFERENCE: return f ? _("D_src | D_syn (ERI)") : _("D_src | D_syn (DaWF)");
+    default: return "";
+    }
+}

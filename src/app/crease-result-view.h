@@ -1,0 +1,48 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The result view's content: DaWF, ERI, warp only, a DaWF | ERI split with a divider,
+ * an in-place flip between DaWF and ERI, and D_src | D_syn heat maps (SPEC §7). */
+#pragma once
+
+#include "crease-canvas.h"
+#include "crease-worker.h"
+
+G_BEGIN_DECLS
+
+typedef enum {
+  CREASE_RESULT_DAWF,
+  CREASE_RESULT_ERI,
+  CREASE_RESULT_WARP,
+  CREASE_RESULT_SPLIT,
+  CREASE_RESULT_DIFFERENCE,
+} CreaseResultMode;
+
+typedef struct _CreaseResultView CreaseResultView;
+
+CreaseResultView *crease_result_view_new (CreaseCanvas *canvas);
+void crease_result_view_free (CreaseResultView *view);
+
+/* Takes the textures of @reply (leaves the rest). Textures the reply lacks keep their
+ * last value, so a mode whose texture was not asked for still shows something. */
+void crease_result_view_take (CreaseResultView *view, CreaseWorkerReply *reply);
+void crease_result_view_clear (CreaseResultView *view);
+
+void crease_result_view_set_mode (CreaseResultView *view, CreaseResultMode mode);
+CreaseResultMode crease_result_view_get_mode (CreaseResultView *view);
+/* DaWF <-> ERI in place: swaps the method shown (and the split's sides). */
+void crease_result_view_flip (CreaseResultView *view);
+gboolean crease_result_view_flipped (CreaseResultView *view);
+void crease_result_view_set_overlay (CreaseResultView *view, gboolean visible, double opacity);
+
+/* The textures the current mode shows, for the next worker request. */
+CreaseTextures crease_result_view_needs (CreaseResultView *view);
+/* TRUE when the textures the current mode needs came with the last reply. */
+gboolean crease_result_view_complete (CreaseResultView *view);
+/* A short description of what is shown, e.g. "DaWF | ERI". */
+const char *crease_result_view_describe (CreaseResultView *view);
+
+CreaseResultMode crease_result_mode_from_string (const char *name);
+const char *crease_result_mode_to_string (CreaseResultMode mode);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseResultView, crease_result_view_free)
+
+G_END_DECLS

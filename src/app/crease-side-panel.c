@@ -1,0 +1,451 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The side panel: result mode, CorD figures, parameters, regions, brush and landmark options. */
+#include "config.h"
+
+#include <glib/gi18n.h>
+#include <math.h>
+
+#include "crease-palette.h"
+#include "crease-side-panel.h"
+
+#define N_REGIONS CREASE_DOCUMENT_MAX_REGIONS
+
+struct _CreaseSidePanel {
+  GtkWidget parent_instance;
+
+  GtkLabel *cord_dawf, *cord0_dawf, *cord_eri, *cord0_eri;
+  GtkLabel *region_cords;
+  GtkLabel *updated;
+  GtkSpinButton *d0, *sigma, *epsilon;
+  GtkGrid *regions;
+  GtkToggleButton *mode_paint, *mode_erase, *mode_fill;
+  GtkSpinButton *radius;
+  GtkCheckButton *show_overlay;
+  GtkScale *opacity;
+  GtkCheckButton *mirror;
+
+  GtkCheckButton *region_pick[N_REGIONS + 1];
+  GtkEntry *region_name[N_REGIONS + 1];
+  GtkCheckButton *lambda_set[N_REGIONS + 1];
+  GtkSpinButton *lambda[N_REGIONS + 1];
+
+  CreaseDocument *doc;
+  CreaseBrushTool *brush;
+  gulong changed_id;
+  gboolean syncing;       /* widgets being set from the document: no edits back */
+  double auto_lambda[N_REGIONS + 1];
+};
+
+G_DEFINE_FINAL_TYPE (CreaseSidePanel, crease_side_panel, GTK_TYPE_WIDGET)
+
+enum { PROP_0, PROP_MIRROR, PROP_OVERLAY_VISIBLE, PROP_OVERLAY_OPACITY, N_PROPS };
+static GParamSpec *properties[N_PROPS];
+
+static void
+format_cord (GtkLabel *label, double value)
+{
+  g_autofree char *text = isfinite (value) ? g_strdup_printf ("%.4f", value) : g_strdup ("–");
+
+  gtk_label_set_text (label, text);
+}
+
+void
+crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result, double ms)
+{
+  GString *s;
+  g_autoptr (GDateTime) now = g_date_time_new_now_local ();
+  g_autofree char *clock = g_date_time_format (now, "%H:%M:%S");
+  g_autofree char *when = NULL;
+
+  g_return_if_fail (CREASE_IS_SIDE_PANEL (self));
+
+  if (result == NULL)
+    {
+      format_cord (self->cord_dawf, NAN);
+      format_cord (self->cord0_dawf, NAN);
+      format_cord (self->cord_eri, NAN);
+      format_cord (self->cord0_eri, NAN);
+      gtk_label_set_text (self->region_cords, "");
+      return;
+    }
+  format_cord (self->cord_dawf, result->cord_dawf.overall);
+  format_cord (self->cord0_dawf, result->cord0_dawf.overall);
+  format_cord (self->cord_eri, result->cord_eri.overall);
+  format_cord (self->cord0_eri, result->cord0_eri.overall);
+
+  s = g_string_new (NULL);
+  g_string_append_printf (s, "<small>%s</small>", _("region    CorD DaWF / ERI    λ"));
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    {
+      g_autofree char *name = NULL;
+
+      if (!result->cord_dawf.present[r])
+        continue;
+      name = g_markup_escape_text (r <= N_REGIONS && self->doc
+                                   ? crease_document_get_region_name (self->doc, r) : "", -1);
+      g_string_append_printf (s, "\n<small>%d %s   %.3f / %.3f   %.2f</small>", r, name,
+                              result->cord_dawf.region[r], result->cord_eri.region[r],
+                              result->lambda[r]);
+    }
+  gtk_label_set_markup (self->region_cords, s->str);
+  g_string_free (s, TRUE);
+
+  when = g_strdup_printf (_("Updated %s, %.0f ms after the edit"), clock, ms);
+  gtk_label_set_text (self->updated, when);
+
+  /* An automatic λ shows what the photos gave. */
+  self->syncing = TRUE;
+  for (int r = 1; r <= N_REGIONS; r++)
+    {
+      self->auto_lambda[r] = result->lambda[r];
+      if (!gtk_check_button_get_active (self->lambda_set[r]))
+        gtk_spin_button_set_value (self->lambda[r], result->lambda[r]);
+    }
+  self->syncing = FALSE;
+}
+
+const char *
+crease_side_panel_get_cord_text (CreaseSidePanel *self)
+{
+  return gtk_label_get_text (self->cord_dawf);
+}
+
+/* --- Edits from the widgets --- */
+
+static void
+edit_params (CreaseSidePanel *self, const char *tag, void (*change) (CreaseParams *, double, int),
+             double value, int region)
+{
+  CreaseParams p;
+
+  if (self->syncing || self->doc == NULL)
+    return;
+  p = *crease_document_get_params (self->doc);
+  change (&p, value, region);
+  crease_document_set_params (self->doc, &p, tag);
+}
+
+static void set_d0 (CreaseParams *p, double v, int r) { p->d0 = v; }
+static void set_sigma (CreaseParams *p, double v, int r) { p->eri_sigma = v; }
+static void set_epsilon (CreaseParams *p, double v, int r) { p->eri_epsilon = v; }
+static void set_lambda (CreaseParams *p, double v, int r) { p->lambda_override[r] = v; }
+
+static void
+on_d0 (GtkSpinButton *spin, CreaseSidePanel *self)
+{
+  edit_params (self, "d0", set_d0, gtk_spin_button_get_value (spin), 0);
+}
+
+static void
+on_sigma (GtkSpinButton *spin, CreaseSidePanel *self)
+{
+  edit_params (self, "sigma", set_sigma, gtk_spin_button_get_value (spin), 0);
+}
+
+static void
+on_epsilon (GtkSpinButton *spin, CreaseSidePanel *self)
+{
+  edit_params (self, "epsilon", set_epsilon, gtk_spin_button_get_value (spin), 0);
+}
+
+static int
+region_of (GtkWidget *widget)
+{
+  return GPOINTER_TO_INT (g_object_get_data (G_OBJECT (widget), "region"));
+}
+
+static void
+on_lambda_set (GtkCheckButton *check, CreaseSidePanel *self)
+{
+  int r = region_of (GTK_WIDGET (check));
+  gboolean on = gtk_check_button_get_active (check);
+
+  gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), on);
+  edit_params (self, NULL, set_lambda, on ? gtk_spin_button_get_value (self->lambda[r]) : NAN, r);
+}
+
+static void
+on_lambda (GtkSpinButton *spin, CreaseSidePanel *self)
+{
+  int r = region_of (GTK_WIDGET (spin));
+  g_autofree char *tag = g_strdup_printf ("lambda-%d", r);
+
+  if (gtk_check_button_get_active (self->lambda_set[r]))
+    edit_params (self, tag, set_lambda, gtk_spin_button_get_value (spin), r);
+}
+
+static void
+commit_name (CreaseSidePanel *self, GtkEntry *entry)
+{
+  int r = region_of (GTK_WIDGET (entry));
+  const char *text = gtk_editable_get_text (GTK_EDITABLE (entry));
+
+  if (self->syncing || self->doc == NULL || *text == '\0')
+    return;
+  crease_document_set_region_name (self->doc, r, text);
+}
+
+static void
+on_name_activate (GtkEntry *entry, CreaseSidePanel *self)
+{
+  commit_name (self, entry);
+}
+
+static void
+on_name_focus_leave (GtkEventControllerFocus *focus, CreaseSidePanel *self)
+{
+  commit_name (self, GTK_ENTRY (gtk_event_controller_get_widget (GTK_EVENT_CONTROLLER (focus))));
+}
+
+static void
+on_region_pick (GtkCheckButton *check, CreaseSidePanel *self)
+{
+  if (gtk_check_button_get_active (check) && self->brush)
+    crease_brush_tool_set_region (self->brush, region_of (GTK_WIDGET (check)));
+}
+
+static void
+on_mode (GtkToggleButton *button, CreaseSidePanel *self)
+{
+  if (self->brush == NULL || !gtk_toggle_button_get_active (button))
+    return;
+  if (button == self->mode_erase)
+    crease_brush_tool_set_mode (self->brush, CREASE_BRUSH_ERASE);
+  else if (button == self->mode_fill)
+    crease_brush_tool_set_mode (self->brush, CREASE_BRUSH_FILL);
+  else
+    crease_brush_tool_set_mode (self->brush, CREASE_BRUSH_PAINT);
+}
+
+static void
+on_radius (GtkSpinButton *spin, CreaseSidePanel *self)
+{
+  if (self->brush)
+    crease_brush_tool_set_radius (self->brush, gtk_spin_button_get_value (spin));
+}
+
+static void
+on_overlay (CreaseSidePanel *self)
+{
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_OVERLAY_VISIBLE]);
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_OVERLAY_OPACITY]);
+}
+
+static void
+on_mirror (CreaseSidePanel *self)
+{
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_MIRROR]);
+}
+
+/* --- Region rows --- */
+
+static void
+build_region_rows (CreaseSidePanel *self)
+{
+  GtkCheckButton *group = NULL;
+
+  for (int r = 1; r <= N_REGIONS; r++)
+    {
+      GdkRGBA c;
+      g_autofree char *markup = NULL;
+      GtkWidget *swatch;
+      GtkEventController *focus;
+
+      crease_region_color (r, &c);
+      markup = g_strdup_printf ("<span foreground='#%02x%02x%02x' size='x-large'>■</span>",
+                                (int) (c.red * 255), (int) (c.green * 255), (int) (c.blue * 255));
+      self->region_pick[r] = GTK_CHECK_BUTTON (gtk_check_button_new ());
+      gtk_check_button_set_group (self->region_pick[r], group);
+      group = self->region_pick[r];
+      swatch = gtk_label_new (NULL);
+      gtk_label_set_markup (GTK_LABEL (swatch), markup);
+      self->region_name[r] = GTK_ENTRY (gtk_entry_new ());
+      gtk_editable_set_width_chars (GTK_EDITABLE (self->region_name[r]), 12);
+      gtk_widget_set_hexpand (GTK_WIDGET (self->region_name[r]), TRUE);
+      self->lambda_set[r] = GTK_CHECK_BUTTON (gtk_check_button_new_with_label ("λ"));
+      gtk_widget_set_tooltip_text (GTK_WIDGET (self->lambda_set[r]),
+                                   _("Override the λ computed from the photos"));
+      self->lambda[r] = GTK_SPIN_BUTTON (gtk_spin_button_new_with_range (0, 10, 0.05));
+      gtk_spin_button_set_digits (self->lambda[r], 2);
+      gtk_spin_button_set_value (self->lambda[r], 1);
+      gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), FALSE);
+
+      g_object_set_data (G_OBJECT (self->region_pick[r]), "region", GINT_TO_POINTER (r));
+      g_object_set_data (G_OBJECT (self->region_name[r]), "region", GINT_TO_POINTER (r));
+      g_object_set_data (G_OBJECT (self->lambda_set[r]), "region", GINT_TO_POINTER (r));
+      g_object_set_data (G_OBJECT (self->lambda[r]), "region", GINT_TO_POINTER (r));
+      g_signal_connect (self->region_pick[r], "toggled", G_CALLBACK (on_region_pick), self);
+      g_signal_connect (self->region_name[r], "activate", G_CALLBACK (on_name_activate), self);
+      focus = gtk_event_controller_focus_new ();
+      g_signal_connect (focus, "leave", G_CALLBACK (on_name_focus_leave), self);
+      gtk_widget_add_controller (GTK_WIDGET (self->region_name[r]), focus);
+      g_signal_connect (self->lambda_set[r], "toggled", G_CALLBACK (on_lambda_set), self);
+      g_signal_connect (self->lambda[r], "value-changed", G_CALLBACK (on_lambda), self);
+
+      gtk_grid_attach (self->regions, GTK_WIDGET (self->region_pick[r]), 0, r, 1, 1);
+      gtk_grid_attach (self->regions, swatch, 1, r, 1, 1);
+      gtk_grid_attach (self->regions, GTK_WIDGET (self->region_name[r]), 2, r, 1, 1);
+      gtk_grid_attach (self->regions, GTK_WIDGET (self->lambda_set[r]), 3, r, 1, 1);
+      gtk_grid_attach (self->regions, GTK_WIDGET (self->lambda[r]), 4, r, 1, 1);
+    }
+  gtk_check_button_set_active (self->region_pick[1], TRUE);
+}
+
+static void
+sync_from_document (CreaseSidePanel *self)
+{
+  const CreaseParams *p = crease_document_get_params (self->doc);
+
+  self->syncing = TRUE;
+  gtk_spin_button_set_value (self->d0, p->d0);
+  gtk_spin_button_set_value (self->sigma, p->eri_sigma);
+  gtk_spin_button_set_value (self->epsilon, p->eri_epsilon);
+  for (int r = 1; r <= N_REGIONS; r++)
+    {
+      gboolean set = isfinite (p->lambda_override[r]);
+
+      gtk_check_button_set_active (self->lambda_set[r], set);
+      gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), set);
+      gtk_spin_button_set_value (self->lambda[r], set ? p->lambda_override[r]
+                                                      : self->auto_lambda[r]);
+      gtk_editable_set_text (GTK_EDITABLE (self->region_name[r]),
+                             crease_document_get_region_name (self->doc, r));
+    }
+  self->syncing = FALSE;
+}
+
+static void
+on_doc_changed (CreaseDocument *doc, guint what, CreaseSidePanel *self)
+{
+  if (what & (CREASE_CHANGE_PARAMS | CREASE_CHANGE_NAMES))
+    sync_from_document (self);
+}
+
+void
+crease_side_panel_setup (CreaseSidePanel *self, CreaseDocument *doc, CreaseBrushTool *brush)
+{
+  g_return_if_fail (CREASE_IS_SIDE_PANEL (self));
+
+  if (self->doc)
+    g_clear_signal_handler (&self->changed_id, self->doc);
+  g_set_object (&self->doc, doc);
+  self->brush = brush;
+  self->changed_id = g_signal_connect (doc, "changed", G_CALLBACK (on_doc_changed), self);
+  gtk_spin_button_set_value (self->radius, crease_brush_tool_get_radius (brush));
+  sync_from_document (self);
+}
+
+void
+crease_side_panel_set_radius (CreaseSidePanel *self, double radius)
+{
+  gtk_spin_button_set_value (self->radius, radius);
+}
+
+gboolean
+crease_side_panel_get_mirror (CreaseSidePanel *self)
+{
+  return gtk_check_button_get_active (self->mirror);
+}
+
+gboolean
+crease_side_panel_get_overlay_visible (CreaseSidePanel *self)
+{
+  return gtk_check_button_get_active (self->show_overlay);
+}
+
+double
+crease_side_panel_get_overlay_opacity (CreaseSidePanel *self)
+{
+  return gtk_range_get_value (GTK_RANGE (self->opacity));
+}
+
+static void
+crease_side_panel_get_property (GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
+{
+  CreaseSidePanel *self = CREASE_SIDE_PANEL (object);
+
+  switch (prop_id)
+    {
+    case PROP_MIRROR:
+      g_value_set_boolean (value, crease_side_panel_get_mirror (self));
+      break;
+    case PROP_OVERLAY_VISIBLE:
+      g_value_set_boolean (value, crease_side_panel_get_overlay_visible (self));
+      break;
+    case PROP_OVERLAY_OPACITY:
+      g_value_set_double (value, crease_side_panel_get_overlay_opacity (self));
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+    }
+}
+
+static void
+crease_side_panel_dispose (GObject *object)
+{
+  CreaseSidePanel *self = CREASE_SIDE_PANEL (object);
+  GtkWidget *child;
+
+  if (self->doc)
+    g_clear_signal_handler (&self->changed_id, self->doc);
+  g_clear_object (&self->doc);
+  self->brush = NULL;
+  while ((child = gtk_widget_get_first_child (GTK_WIDGET (self))))
+    gtk_widget_unparent (child);
+  G_OBJECT_CLASS (crease_side_panel_parent_class)->dispose (object);
+}
+
+static void
+crease_side_panel_class_init (CreaseSidePanelClass *klass)
+{
+  GObjectClass *object_class = G_OBJECT_CLASS (klass);
+  GtkWidgetClass *widget_class = GTK_WIDGET_CLASS (klass);
+
+  object_class->dispose = crease_side_panel_dispose;
+  object_class->get_property = crease_side_panel_get_property;
+
+  properties[PROP_MIRROR] = g_param_spec_boolean ("mirror", NULL, NULL, FALSE,
+                                                  G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+  properties[PROP_OVERLAY_VISIBLE] = g_param_spec_boolean ("overlay-visible", NULL, NULL, TRUE,
+                                                           G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+  properties[PROP_OVERLAY_OPACITY] = g_param_spec_double ("overlay-opacity", NULL, NULL, 0, 1, 0.45,
+                                                          G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+  g_object_class_install_properties (object_class, N_PROPS, properties);
+
+  gtk_widget_class_set_template_from_resource (widget_class, "/org/crease/Crease/crease-side-panel.ui");
+  gtk_widget_class_set_layout_manager_type (widget_class, GTK_TYPE_BIN_LAYOUT);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, cord_dawf);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, cord0_dawf);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, cord_eri);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, cord0_eri);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, region_cords);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, updated);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, d0);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, sigma);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, epsilon);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, regions);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mode_paint);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mode_erase);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mode_fill);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, radius);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, show_overlay);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, opacity);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mirror);
+}
+
+static void
+crease_side_panel_init (CreaseSidePanel *self)
+{
+  gtk_widget_init_template (GTK_WIDGET (self));
+  build_region_rows (self);
+  g_signal_connect (self->d0, "value-changed", G_CALLBACK (on_d0), self);
+  g_signal_connect (self->sigma, "value-changed", G_CALLBACK (on_sigma), self);
+  g_signal_connect (self->epsilon, "value-changed", G_CALLBACK (on_epsilon), self);
+  g_signal_connect (self->mode_paint, "toggled", G_CALLBACK (on_mode), self);
+  g_signal_connect (self->mode_erase, "toggled", G_CALLBACK (on_mode), self);
+  g_signal_connect (self->mode_fill, "toggled", G_CALLBACK (on_mode), self);
+  g_signal_connect (self->radius, "value-changed", G_CALLBACK (on_radius), self);
+  g_signal_connect_swapped (self->show_overlay, "toggled", G_CALLBACK (on_overlay), self);
+  g_signal_connect_swapped (self->opacity, "value-changed", G_CALLBACK (on_overlay), self);
+  g_signal_connect_swapped (self->mirror, "toggled", G_CALLBACK (on_mirror), self);
+}

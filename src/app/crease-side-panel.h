@@ -1,0 +1,29 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The side panel: result mode, CorD figures, parameters, regions (names, λ), brush, landmarks. */
+#pragma once
+
+#include <gtk/gtk.h>
+
+#include "crease-brush-tool.h"
+#include "crease-document.h"
+
+G_BEGIN_DECLS
+
+#define CREASE_TYPE_SIDE_PANEL (crease_side_panel_get_type ())
+G_DECLARE_FINAL_TYPE (CreaseSidePanel, crease_side_panel, CREASE, SIDE_PANEL, GtkWidget)
+
+/* Properties (notified): "mirror", "overlay-visible" (boolean), "overlay-opacity" (double). */
+
+void crease_side_panel_setup (CreaseSidePanel *panel, CreaseDocument *doc, CreaseBrushTool *brush);
+/* Shows CorD and CorD0 of @result (nullable: none yet), overall and per region, and when
+ * it was made, in @ms from edit to result. */
+void crease_side_panel_show_result (CreaseSidePanel *panel, const CreaseResult *result,
+                                    double ms);
+/* The text of the overall DaWF CorD label (the test hook reports it). */
+const char *crease_side_panel_get_cord_text (CreaseSidePanel *panel);
+void crease_side_panel_set_radius (CreaseSidePanel *panel, double radius);
+gboolean crease_side_panel_get_mirror (CreaseSidePanel *panel);
+gboolean crease_side_panel_get_overlay_visible (CreaseSidePanel *panel);
+double crease_side_panel_get_overlay_opacity (CreaseSidePanel *panel);
+
+G_END_DECLS

@@ -1,0 +1,707 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The main window: four views, header bar actions, tools, the worker and its results. */
+#include "config.h"
+
+#include <glib/gi18n.h>
+#include <string.h>
+
+#include "crease-brush-tool.h"
+#include "crease-demo.h"
+#include "crease-error.h"
+#include "crease-palette.h"
+#include "crease-result-view.h"
+#include "crease-side-panel.h"
+#include "crease-test-hook.h"
+#include "crease-window.h"
+#include "crease-worker.h"
+
+struct _CreaseWindow {
+  GtkApplicationWindow parent_instance;
+
+  GtkRevealer *message_revealer;
+  GtkLabel *message_label;
+  GtkGrid *view_grid;
+  GtkWidget *frame[CREASE_N_ROLES];
+  CreaseCanvas *canvas[CREASE_N_ROLES];
+  CreaseSidePanel *side_panel;
+
+  CreaseDocument *doc;
+  CreaseWorker *worker;
+  CreaseLandmarkTool *landmarks[3];
+  CreaseBrushTool *brush;
+  CreaseResultView *result_view;
+  CreaseResult *result;           /* the last good result */
+
+  char *tool;                     /* "landmarks" or "brush" */
+  char *result_mode;
+  char *enlarged;                 /* "", "sn", "se", "tn", "te" */
+  guint64 submitted;
+  guint64 shown;
+  double handover_ms;
+  gboolean fold_shown;
+};
+
+G_DEFINE_FINAL_TYPE (CreaseWindow, crease_window, GTK_TYPE_APPLICATION_WINDOW)
+
+enum { PROP_0, PROP_TOOL, PROP_RESULT_MODE, N_PROPS };
+enum { RESULT_SHOWN, N_SIGNALS };
+static GParamSpec *properties[N_PROPS];
+static guint signals[N_SIGNALS];
+
+static const char *view_names[CREASE_N_ROLES] = { "sn", "se", "tn", "te" };
+
+/* --- Messages --- */
+
+void
+crease_window_show_message (CreaseWindow *self, const char *message, gboolean error)
+{
+  GtkWidget *bar = gtk_revealer_get_child (self->message_revealer);
+
+  gtk_label_set_text (self->message_label, message);
+  if (error)
+    gtk_widget_remove_css_class (bar, "info");
+  else
+    gtk_widget_add_css_class (bar, "info");
+  gtk_revealer_set_reveal_child (self->message_revealer, TRUE);
+}
+
+static void
+hide_message (CreaseWindow *self)
+{
+  gtk_revealer_set_reveal_child (self->message_revealer, FALSE);
+}
+
+/* --- Running the pipeline --- */
+
+static void
+schedule_run (CreaseWindow *self)
+{
+  const CreaseInputs *in = crease_document_get_inputs (self->doc);
+  CreaseRunFlags flags = crease_document_in_group (self->doc) ? CREASE_RUN_PREVIEW : CREASE_RUN_EXACT;
+  CreaseTextures textures = crease_result_view_needs (self->result_view);
+
+  if (in->image[CREASE_ROLE_SN] == NULL || in->image[CREASE_ROLE_SE] == NULL
+      || in->image[CREASE_ROLE_TN] == NULL)
+    return;
+  self->submitted = crease_worker_submit (self->worker, in, flags, textures);
+}
+
+static void
+set_folded (CreaseWindow *self, const CreaseWorkerReply *reply)
+{
+  g_autofree char *reason = NULL;
+
+  for (int r = 0; r < 3; r++)
+    {
+      /* A fold of the target expression mesh comes from the transfer: mark the
+       * landmarks on every input, since any of them may be the cause. */
+      gboolean here = reply && reply->folded
+                      && (reply->folded_role == (CreaseRole) r || reply->folded_role == CREASE_ROLE_TE);
+
+      if (here && reason == NULL)
+        reason = g_strdup_printf (_("Mesh folds here (%s): move the red points back"),
+                                  _(crease_role_name (reply->folded_role)));
+      crease_landmark_tool_set_folded (self->landmarks[r], here ? reply->folded : NULL, reason);
+    }
+  self->fold_shown = reply && reply->folded;
+}
+
+static void
+on_reply (CreaseWorkerReply *reply, gpointer data)
+{
+  CreaseWindow *self = data;
+  gint64 start = g_get_monotonic_time ();
+
+  if (reply->generation < self->shown)
+    return;
+  if (reply->result == NULL)
+    {
+      /* The last good result stays on screen. */
+      g_autofree char *text = g_strdup_printf (_("No new result: %s"), reply->error->message);
+
+      set_folded (self, reply);
+      crease_window_show_message (self, text, TRUE);
+      crease_test_hook_write (self, reply->generation);
+      return;
+    }
+  self->shown = reply->generation;
+  if (self->fold_shown)
+    {
+      set_folded (self, NULL);
+      hide_message (self);
+    }
+  crease_result_view_take (self->result_view, reply);
+  g_clear_pointer (&self->result, crease_result_free);
+  self->result = g_steal_pointer (&reply->result);
+  crease_side_panel_show_result (self->side_panel, self->result,
+                                 (reply->finished_us - reply->submitted_us) / 1000.0);
+  self->handover_ms = (g_get_monotonic_time () - start) / 1000.0;
+  g_signal_emit (self, signals[RESULT_SHOWN], 0, reply->generation);
+  crease_test_hook_write (self, reply->generation);
+}
+
+/* --- Document --- */
+
+static void
+update_photo_views (CreaseWindow *self)
+{
+  static const char *empty[3] = {
+    N_("Open or drop the source neutral photo"),
+    N_("Open or drop the source expression photo"),
+    N_("Open or drop the target neutral photo"),
+  };
+
+  for (int r = 0; r < 3; r++)
+    {
+      CreaseImage *image = crease_document_get_image (self->doc, r);
+      g_autoptr (GdkTexture) texture = image ? crease_texture_from_image (image) : NULL;
+
+      crease_canvas_set_texture (self->canvas[r], texture);
+      crease_canvas_set_placeholder (self->canvas[r], _(empty[r]));
+    }
+  crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE],
+                                 _("The result appears here once three photos are open"));
+}
+
+static void
+on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
+{
+  if (what & CREASE_CHANGE_PHOTO)
+    update_photo_views (self);
+  if (what != CREASE_CHANGE_NAMES)
+    schedule_run (self);
+}
+
+static void
+on_in_group (CreaseDocument *doc, GParamSpec *pspec, CreaseWindow *self)
+{
+  /* The drag or stroke ended: one exact run of the final state. */
+  if (!crease_document_in_group (doc))
+    schedule_run (self);
+}
+
+void
+crease_window_load_inputs (CreaseWindow *self, const CreaseInputs *inputs)
+{
+  crease_result_view_clear (self->result_view);
+  g_clear_pointer (&self->result, crease_result_free);
+  crease_side_panel_show_result (self->side_panel, NULL, 0);
+  crease_document_load (self->doc, inputs);
+}
+
+void
+crease_window_load_demo (CreaseWindow *self)
+{
+  CreaseInputs inputs;
+  g_autoptr (GError) error = NULL;
+
+  crease_inputs_init (&inputs);
+  if (!crease_demo_generate (512, &inputs, &error))
+    {
+      g_autofree char *text = g_strdup_printf (_("The built-in demo failed: %s"), error->message);
+
+      crease_window_show_message (self, text, TRUE);
+    }
+  else
+    crease_window_load_inputs (self, &inputs);
+  crease_inputs_clear (&inputs);
+}
+
+/* --- Opening photos --- */
+
+static CreaseLandmarks *
+load_landmarks_beside (const char *path, GError **error)
+{
+  g_autofree char *base = g_strdup (path);
+  char *dot = strrchr (base, '.');
+  char *slash = strrchr (base, G_DIR_SEPARATOR);
+  g_autofree char *pts = NULL;
+
+  if (dot != NULL && (slash == NULL || dot > slash))
+    *dot = '\0';
+  pts = g_strconcat (base, ".pts", NULL);
+  if (!g_file_test (pts, G_FILE_TEST_EXISTS))
+    return NULL;
+  return crease_landmarks_load (pts, error);
+}
+
+static gboolean
+open_photo (CreaseWindow *self, CreaseRole role, GFile *file)
+{
+  g_autofree char *path = g_file_get_path (file);
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseImage) image = NULL;
+  g_autoptr (CreaseLandmarks) landmarks = NULL;
+
+  if (path == NULL)
+    {
+      crease_window_show_message (self, _("Only local files can be opened"), TRUE);
+      return FALSE;
+    }
+  image = crease_image_load (path, &error);
+  if (image != NULL)
+    landmarks = load_landmarks_beside (path, &error);
+  if (image == NULL || error != NULL
+      || !crease_document_set_photo (self->doc, role, image, landmarks, path, &error))
+    {
+      g_autofree char *text = g_strdup_printf (_("Could not open the %s photo: %s"),
+                                               _(crease_role_name (role)), error->message);
+
+      crease_window_show_message (self, text, TRUE);
+      return FALSE;
+    }
+  if (landmarks == NULL)
+    crease_window_show_message (self, _("No landmarks beside this photo: place them with three "
+                                        "clicks in its view, then drag them into place"), FALSE);
+  else
+    hide_message (self);
+  return TRUE;
+}
+
+void
+crease_window_open_files (CreaseWindow *self, GFile **files, int n_files)
+{
+  crease_document_begin_group (self->doc);
+  for (int i = 0; i < n_files && i < 3; i++)
+    if (!open_photo (self, i, files[i]))
+      break;
+  crease_document_end_group (self->doc);
+}
+
+static void
+on_chooser_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
+{
+  CreaseRole role = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (dialog), "role"));
+
+  if (response == GTK_RESPONSE_ACCEPT)
+    {
+      g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
+
+      open_photo (self, role, file);
+    }
+  gtk_native_dialog_destroy (dialog);
+  g_object_unref (dialog);
+  g_object_unref (self);
+}
+
+static void
+action_open_photo (GtkWidget *widget, const char *name, GVariant *param)
+{
+  CreaseWindow *self = CREASE_WINDOW (widget);
+  int role = g_variant_get_int32 (param);
+  g_autofree char *title = NULL;
+  GtkFileChooserNative *chooser;
+  g_autoptr (GtkFileFilter) filter = gtk_file_filter_new ();
+
+  if (role < 0 || role > 2)
+    return;
+  title = g_strdup_printf (_("Open the %s photo"), _(crease_role_name (role)));
+  chooser = gtk_file_chooser_native_new (title, GTK_WINDOW (self), GTK_FILE_CHOOSER_ACTION_OPEN,
+                                         _("_Open"), _("_Cancel"));
+  gtk_file_filter_set_name (filter, _("Images"));
+  gtk_file_filter_add_pixbuf_formats (filter);
+  gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
+  g_object_set_data (G_OBJECT (chooser), "role", GINT_TO_POINTER (role));
+  g_signal_connect (chooser, "response", G_CALLBACK (on_chooser_response), g_object_ref (self));
+  gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
+}
+
+static gboolean
+on_drop (GtkDropTarget *target, const GValue *value, double x, double y, CreaseWindow *self)
+{
+  GtkWidget *canvas = gtk_event_controller_get_widget (GTK_EVENT_CONTROLLER (target));
+  int role = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (canvas), "role"));
+  GSList *files = g_value_get_boxed (value);
+
+  /* Several files fill this view and the ones after it. */
+  crease_document_begin_group (self->doc);
+  for (GSList *l = files; l != NULL && role < 3; l = l->next, role++)
+    if (!open_photo (self, role, l->data))
+      break;
+  crease_document_end_group (self->doc);
+  return TRUE;
+}
+
+/* --- Actions --- */
+
+static void
+action_open_demo (GtkWidget *widget, const char *name, GVariant *param)
+{
+  crease_window_load_demo (CREASE_WINDOW (widget));
+}
+
+static void
+action_undo (GtkWidget *widget, const char *name, GVariant *param)
+{
+  crease_document_undo (CREASE_WINDOW (widget)->doc);
+}
+
+static void
+action_redo (GtkWidget *widget, const char *name, GVariant *param)
+{
+  crease_document_redo (CREASE_WINDOW (widget)->doc);
+}
+
+static void
+action_flip (GtkWidget *widget, const char *name, GVariant *param)
+{
+  crease_result_view_flip (CREASE_WINDOW (widget)->result_view);
+}
+
+static void
+action_dismiss (GtkWidget *widget, const char *name, GVariant *param)
+{
+  hide_message (CREASE_WINDOW (widget));
+}
+
+static void
+action_fit_all (GtkWidget *widget, const char *name, GVariant *param)
+{
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    crease_canvas_fit (CREASE_WINDOW (widget)->canvas[r]);
+}
+
+static void
+relayout (CreaseWindow *self)
+{
+  int big = -1, col = 0;
+
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      if (g_strcmp0 (self->enlarged, view_names[r]) == 0)
+        big = r;
+      g_object_ref (self->frame[r]);
+      gtk_grid_remove (self->view_grid, self->frame[r]);
+    }
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      if (big < 0)
+        {
+          gtk_widget_set_vexpand (self->frame[r], TRUE);
+          gtk_widget_set_size_request (self->frame[r], -1, -1);
+          gtk_grid_attach (self->view_grid, self->frame[r], r % 2, r / 2, 1, 1);
+        }
+      else if (r == big)
+        {
+          gtk_widget_set_vexpand (self->frame[r], TRUE);
+          gtk_widget_set_size_request (self->frame[r], -1, -1);
+          gtk_grid_attach (self->view_grid, self->frame[r], 0, 0, 3, 1);
+        }
+      else
+        {
+          /* The others stay reachable as a strip below. */
+          gtk_widget_set_vexpand (self->frame[r], FALSE);
+          gtk_widget_set_size_request (self->frame[r], -1, 150);
+          gtk_grid_attach (self->view_grid, self->frame[r], col++, 1, 1, 1);
+        }
+      g_object_unref (self->frame[r]);
+    }
+}
+
+static void
+action_enlarge (GtkWidget *widget, const char *name, GVariant *param)
+{
+  CreaseWindow *self = CREASE_WINDOW (widget);
+  const char *view = g_variant_get_string (param, NULL);
+
+  g_free (self->enlarged);
+  self->enlarged = g_strdup (g_strcmp0 (self->enlarged, view) == 0 ? "" : view);
+  relayout (self);
+}
+
+static void
+apply_tool (CreaseWindow *self)
+{
+  gboolean brush = g_strcmp0 (self->tool, "brush") == 0;
+
+  if (brush)
+    crease_brush_tool_set_active (self->brush, TRUE);
+  else
+    {
+      crease_brush_tool_set_active (self->brush, FALSE);
+      crease_landmark_tool_activate (self->landmarks[CREASE_ROLE_SE]);
+    }
+}
+
+static void
+apply_overlay (CreaseWindow *self)
+{
+  gboolean visible = crease_side_panel_get_overlay_visible (self->side_panel);
+  double opacity = crease_side_panel_get_overlay_opacity (self->side_panel);
+  gboolean had = crease_result_view_needs (self->result_view) & CREASE_TEXTURE_LABELS;
+
+  crease_brush_tool_set_overlay (self->brush, visible, opacity);
+  /* Fainter on the result, whose wrinkles it would hide. */
+  crease_result_view_set_overlay (self->result_view, visible, opacity / 2);
+  if (visible && !had)
+    schedule_run (self);
+}
+
+static void
+apply_mirror (CreaseWindow *self)
+{
+  for (int r = 0; r < 3; r++)
+    crease_landmark_tool_set_mirror (self->landmarks[r],
+                                     crease_side_panel_get_mirror (self->side_panel));
+}
+
+static void
+apply_result_mode (CreaseWindow *self)
+{
+  crease_result_view_set_mode (self->result_view, crease_result_mode_from_string (self->result_mode));
+  if (!crease_result_view_complete (self->result_view))
+    schedule_run (self);
+}
+
+/* --- GObject --- */
+
+static void
+crease_window_get_property (GObject *object, guint prop_id, GValue *value, GParamSpec *pspec)
+{
+  CreaseWindow *self = CREASE_WINDOW (object);
+
+  switch (prop_id)
+    {
+    case PROP_TOOL:
+      g_value_set_string (value, self->tool);
+      break;
+    case PROP_RESULT_MODE:
+      g_value_set_string (value, self->result_mode);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+    }
+}
+
+static void
+crease_window_set_property (GObject *object, guint prop_id, const GValue *value,
+                            GParamSpec *pspec)
+{
+  CreaseWindow *self = CREASE_WINDOW (object);
+
+  switch (prop_id)
+    {
+    case PROP_TOOL:
+      g_free (self->tool);
+      self->tool = g_value_dup_string (value);
+      if (self->brush)
+        apply_tool (self);
+      break;
+    case PROP_RESULT_MODE:
+      g_free (self->result_mode);
+      self->result_mode = g_value_dup_string (value);
+      if (self->result_view)
+        apply_result_mode (self);
+      break;
+    default:
+      G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
+      return;
+    }
+  g_object_notify_by_pspec (object, pspec);
+}
+
+static void
+crease_window_dispose (GObject *object)
+{
+  CreaseWindow *self = CREASE_WINDOW (object);
+
+  /* The worker first: it joins its thread and drops an undelivered reply. */
+  g_clear_pointer (&self->worker, crease_worker_free);
+  if (self->doc)
+    g_signal_handlers_disconnect_by_data (self->doc, self);
+  for (int r = 0; r < 3; r++)
+    g_clear_pointer (&self->landmarks[r], crease_landmark_tool_free);
+  g_clear_pointer (&self->brush, crease_brush_tool_free);
+  g_clear_pointer (&self->result_view, crease_result_view_free);
+  g_clear_pointer (&self->result, crease_result_free);
+  g_clear_object (&self->doc);
+  gtk_widget_dispose_template (GTK_WIDGET (self), CREASE_TYPE_WINDOW);
+  G_OBJECT_CLASS (crease_window_parent_class)->dispose (object);
+}
+
+static void
+crease_window_finalize (GObject *object)
+{
+  CreaseWindow *self = CREASE_WINDOW (object);
+
+  g_free (self->tool);
+  g_free (self->result_mode);
+  g_free (self->enlarged);
+  G_OBJECT_CLASS (crease_window_parent_class)->finalize (object);
+}
+
+static void
+crease_window_class_init (CreaseWindowClass *klass)
+{
+  GObjectClass *object_class = G_OBJECT_CLASS (klass);
+  GtkWidgetClass *widget_class = GTK_WIDGET_CLASS (klass);
+
+  object_class->dispose = crease_window_dispose;
+  object_class->finalize = crease_window_finalize;
+  object_class->get_property = crease_window_get_property;
+  object_class->set_property = crease_window_set_property;
+
+  properties[PROP_TOOL] = g_param_spec_string ("tool", NULL, NULL, "landmarks",
+                                               G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_RESULT_MODE] = g_param_spec_string ("result-mode", NULL, NULL, "dawf",
+                                                      G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  g_object_class_install_properties (object_class, N_PROPS, properties);
+  signals[RESULT_SHOWN] = g_signal_new ("result-shown", G_TYPE_FROM_CLASS (klass), G_SIGNAL_RUN_LAST,
+                                        0, NULL, NULL, NULL, G_TYPE_NONE, 1, G_TYPE_UINT64);
+
+  g_type_ensure (CREASE_TYPE_CANVAS);
+  g_type_ensure (CREASE_TYPE_SIDE_PANEL);
+  gtk_widget_class_set_template_from_resource (widget_class, "/org/crease/Crease/crease-window.ui");
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, message_revealer);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, message_label);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, view_grid);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, side_panel);
+  gtk_widget_class_bind_template_child_full (widget_class, "sn_frame", FALSE, G_STRUCT_OFFSET (CreaseWindow, frame[0]));
+  gtk_widget_class_bind_template_child_full (widget_class, "se_frame", FALSE, G_STRUCT_OFFSET (CreaseWindow, frame[1]));
+  gtk_widget_class_bind_template_child_full (widget_class, "tn_frame", FALSE, G_STRUCT_OFFSET (CreaseWindow, frame[2]));
+  gtk_widget_class_bind_template_child_full (widget_class, "te_frame", FALSE, G_STRUCT_OFFSET (CreaseWindow, frame[3]));
+  gtk_widget_class_bind_template_child_full (widget_class, "sn_canvas", FALSE, G_STRUCT_OFFSET (CreaseWindow, canvas[0]));
+  gtk_widget_class_bind_template_child_full (widget_class, "se_canvas", FALSE, G_STRUCT_OFFSET (CreaseWindow, canvas[1]));
+  gtk_widget_class_bind_template_child_full (widget_class, "tn_canvas", FALSE, G_STRUCT_OFFSET (CreaseWindow, canvas[2]));
+  gtk_widget_class_bind_template_child_full (widget_class, "te_canvas", FALSE, G_STRUCT_OFFSET (CreaseWindow, canvas[3]));
+
+  gtk_widget_class_install_action (widget_class, "win.open-photo", "i", action_open_photo);
+  gtk_widget_class_install_action (widget_class, "win.open-demo", NULL, action_open_demo);
+  gtk_widget_class_install_action (widget_class, "win.undo", NULL, action_undo);
+  gtk_widget_class_install_action (widget_class, "win.redo", NULL, action_redo);
+  gtk_widget_class_install_action (widget_class, "win.flip", NULL, action_flip);
+  gtk_widget_class_install_action (widget_class, "win.dismiss-message", NULL, action_dismiss);
+  gtk_widget_class_install_action (widget_class, "win.fit-all", NULL, action_fit_all);
+  gtk_widget_class_install_action (widget_class, "win.enlarge", "s", action_enlarge);
+  gtk_widget_class_install_property_action (widget_class, "win.tool", "tool");
+  gtk_widget_class_install_property_action (widget_class, "win.result-mode", "result-mode");
+
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_z, GDK_CONTROL_MASK, "win.undo", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_z, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.redo", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_Z, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.redo", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_x, 0, "win.flip", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_b, 0, "win.tool", "s", "brush");
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_l, 0, "win.tool", "s", "landmarks");
+}
+
+static void
+setup_views (CreaseWindow *self)
+{
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      g_object_set_data (G_OBJECT (self->canvas[r]), "role", GINT_TO_POINTER (r));
+      gtk_widget_set_name (GTK_WIDGET (self->canvas[r]), view_names[r]);
+    }
+  for (int r = 0; r < 3; r++)
+    {
+      GtkDropTarget *drop = gtk_drop_target_new (GDK_TYPE_FILE_LIST, GDK_ACTION_COPY);
+
+      g_signal_connect (drop, "drop", G_CALLBACK (on_drop), self);
+      gtk_widget_add_controller (GTK_WIDGET (self->canvas[r]), GTK_EVENT_CONTROLLER (drop));
+      self->landmarks[r] = crease_landmark_tool_new (self->doc, r, self->canvas[r]);
+      crease_landmark_tool_activate (self->landmarks[r]);
+    }
+  self->brush = crease_brush_tool_new (self->doc, self->canvas[CREASE_ROLE_SE]);
+  self->result_view = crease_result_view_new (self->canvas[CREASE_ROLE_TE]);
+}
+
+static void
+update_history_actions (CreaseWindow *self)
+{
+  gtk_widget_action_set_enabled (GTK_WIDGET (self), "win.undo", crease_document_can_undo (self->doc));
+  gtk_widget_action_set_enabled (GTK_WIDGET (self), "win.redo", crease_document_can_redo (self->doc));
+}
+
+static void
+on_radius_changed (double radius, gpointer data)
+{
+  crease_side_panel_set_radius (CREASE_SIDE_PANEL (data), radius);
+}
+
+static void
+crease_window_init (CreaseWindow *self)
+{
+  self->tool = g_strdup ("landmarks");
+  self->result_mode = g_strdup ("dawf");
+  self->enlarged = g_strdup ("");
+  gtk_widget_init_template (GTK_WIDGET (self));
+
+  self->doc = crease_document_new ();
+  self->worker = crease_worker_new (on_reply, self);
+  setup_views (self);
+  crease_brush_tool_set_radius_notify (self->brush, on_radius_changed, self->side_panel);
+  crease_side_panel_setup (self->side_panel, self->doc, self->brush);
+  g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);
+  g_signal_connect (self->doc, "notify::in-group", G_CALLBACK (on_in_group), self);
+  g_signal_connect_swapped (self->side_panel, "notify::overlay-visible", G_CALLBACK (apply_overlay), self);
+  g_signal_connect_swapped (self->side_panel, "notify::overlay-opacity", G_CALLBACK (apply_overlay), self);
+  g_signal_connect_swapped (self->side_panel, "notify::mirror", G_CALLBACK (apply_mirror), self);
+  g_signal_connect_swapped (self->doc, "notify::can-undo", G_CALLBACK (update_history_actions), self);
+  update_history_actions (self);
+  relayout (self);
+  apply_tool (self);
+  apply_overlay (self);
+  update_photo_views (self);
+}
+
+CreaseWindow *
+crease_window_new (GtkApplication *app)
+{
+  return g_object_new (CREASE_TYPE_WINDOW, "application", app, NULL);
+}
+
+CreaseDocument *
+crease_window_get_document (CreaseWindow *self)
+{
+  return self->doc;
+}
+
+CreaseCanvas *
+crease_window_get_canvas (CreaseWindow *self, CreaseRole role)
+{
+  g_return_val_if_fail (role < CREASE_N_ROLES, NULL);
+  return self->canvas[role];
+}
+
+CreaseLandmarkTool *
+crease_window_get_landmark_tool (CreaseWindow *self, CreaseRole role)
+{
+  g_return_val_if_fail (role < 3, NULL);
+  return self->landmarks[role];
+}
+
+guint64
+crease_window_get_submitted (CreaseWindow *self)
+{
+  return self->submitted;
+}
+
+guint64
+crease_window_get_shown (CreaseWindow *self)
+{
+  return self->shown;
+}
+
+double
+crease_window_get_last_handover_ms (CreaseWindow *self)
+{
+  return self->handover_ms;
+}
+
+const CreaseResult *
+crease_window_get_result (CreaseWindow *self)
+{
+  return self->result;
+}
+
+CreaseSidePanel *
+crease_window_get_side_panel (CreaseWindow *self)
+{
+  return self->side_panel;
+}
+
+CreaseWorker *
+crease_window_get_worker (CreaseWindow *self)
+{
+  return self->worker;
+}

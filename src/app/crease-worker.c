@@ -1,0 +1,285 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The pipeline worker thread: pending slot with generations, textures built off the main thread. */
+#include "config.h"
+
+#include "crease-error.h"
+#include "crease-palette.h"
+#include "crease-worker.h"
+
+typedef struct {
+  CreaseInputs inputs;
+  CreaseRunFlags flags;
+  CreaseTextures textures;
+  guint64 generation;
+  gint64 submitted_us;
+} Request;
+
+struct _CreaseWorker {
+  GThread *thread;
+  GMutex lock;
+  GCond cond;
+  Request *pending;
+  gboolean quit;
+  gboolean running;
+  GCancellable *cancellable;   /* of the job in flight */
+  guint64 generation;
+  GSource *delivery;           /* the undelivered reply, at most one */
+  GMainContext *context;
+  CreaseWorkerFunc func;
+  gpointer data;
+};
+
+static void
+request_free (Request *request)
+{
+  crease_inputs_clear (&request->inputs);
+  g_free (request);
+}
+
+static void
+reply_free (gpointer data)
+{
+  CreaseWorkerReply *reply = data;
+
+  g_clear_pointer (&reply->result, crease_result_free);
+  g_clear_error (&reply->error);
+  g_clear_pointer (&reply->folded, g_array_unref);
+  g_clear_object (&reply->dawf);
+  g_clear_object (&reply->eri);
+  g_clear_object (&reply->warp);
+  g_clear_object (&reply->d_src);
+  g_clear_object (&reply->d_syn_dawf);
+  g_clear_object (&reply->d_syn_eri);
+  g_clear_object (&reply->labels);
+  g_free (reply);
+}
+
+static GdkTexture *
+maybe_texture (const CreaseImage *image)
+{
+  return image ? crease_texture_from_image (image) : NULL;
+}
+
+static void
+build_textures (CreaseWorkerReply *reply, CreaseTextures textures)
+{
+  const CreaseResult *r = reply->result;
+
+  if (textures & CREASE_TEXTURE_DAWF)
+    reply->dawf = maybe_texture (r->dawf);
+  if (textures & CREASE_TEXTURE_ERI)
+    reply->eri = maybe_texture (r->eri);
+  if (textures & CREASE_TEXTURE_WARP)
+    reply->warp = maybe_texture (r->warp);
+  if ((textures & CREASE_TEXTURE_HEAT) && r->d_src)
+    {
+      /* One scale for D_src and both D_syn, so that they compare by colour. */
+      double scale = crease_heat_scale (r->d_src);
+
+      reply->d_src = crease_texture_heat (r->d_src, scale);
+      if (r->d_syn_dawf)
+        reply->d_syn_dawf = crease_texture_heat (r->d_syn_dawf, scale);
+      if (r->d_syn_eri)
+        reply->d_syn_eri = crease_texture_heat (r->d_syn_eri, scale);
+    }
+  if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
+    reply->labels = crease_texture_from_labels (r->labels);
+}
+
+static CreaseWorkerReply *
+run_request (CreasePipeline *pipeline, Request *request, GCancellable *cancellable)
+{
+  CreaseWorkerReply *reply = g_new0 (CreaseWorkerReply, 1);
+
+  reply->generation = request->generation;
+  reply->flags = request->flags;
+  reply->submitted_us = request->submitted_us;
+  reply->result = crease_pipeline_run (pipeline, &request->inputs,
+                                       CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_WARP,
+                                       request->flags, cancellable, &reply->error);
+  if (reply->result != NULL)
+    build_textures (reply, request->textures);
+  else if (g_error_matches (reply->error, CREASE_ERROR, CREASE_ERROR_FOLD))
+    {
+      const GArray *folded = crease_pipeline_folded (pipeline, &reply->folded_role);
+
+      if (folded != NULL)
+        {
+          reply->folded = g_array_sized_new (FALSE, FALSE, sizeof (int), folded->len);
+          g_array_append_vals (reply->folded, folded->data, folded->len);
+        }
+    }
+  reply->finished_us = g_get_monotonic_time ();
+  return reply;
+}
+
+typedef struct {
+  CreaseWorker *worker;
+  CreaseWorkerReply *reply;
+} Delivery;
+
+static void
+delivery_free (gpointer data)
+{
+  Delivery *d = data;
+
+  reply_free (d->reply);
+  g_free (d);
+}
+
+static gboolean
+deliver (gpointer data)
+{
+  Delivery *d = data;
+  CreaseWorker *self = d->worker;
+
+  g_mutex_lock (&self->lock);
+  if (self->delivery == g_main_current_source ())
+    g_clear_pointer (&self->delivery, g_source_unref);
+  g_mutex_unlock (&self->lock);
+  self->func (d->reply, self->data);
+  return G_SOURCE_REMOVE;
+}
+
+/* Called with the lock held. A reply not yet delivered is replaced: latest wins. */
+static void
+queue_delivery (CreaseWorker *self, CreaseWorkerReply *reply)
+{
+  Delivery *d = g_new0 (Delivery, 1);
+
+  d->worker = self;
+  d->reply = reply;
+  if (self->delivery != NULL)
+    {
+      g_source_destroy (self->delivery);
+      g_source_unref (self->delivery);
+    }
+  self->delivery = g_idle_source_new ();
+  /* Above GDK_PRIORITY_REDRAW: a default idle would wait behind redraws during a drag. */
+  g_source_set_priority (self->delivery, G_PRIORITY_HIGH_IDLE);
+  g_source_set_callback (self->delivery, deliver, d, delivery_free);
+  g_source_set_static_name (self->delivery, "[crease] worker reply");
+  g_source_attach (self->delivery, self->context);
+}
+
+static gboolean
+is_cancelled (const GError *error)
+{
+  return g_error_matches (error, G_IO_ERROR, G_IO_ERROR_CANCELLED)
+         || g_error_matches (error, CREASE_ERROR, CREASE_ERROR_CANCELLED);
+}
+
+static gpointer
+worker_thread (gpointer data)
+{
+  CreaseWorker *self = data;
+  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+
+  g_mutex_lock (&self->lock);
+  for (;;)
+    {
+      Request *request;
+      GCancellable *cancellable;
+      CreaseWorkerReply *reply;
+
+      while (self->pending == NULL && !self->quit)
+        g_cond_wait (&self->cond, &self->lock);
+      if (self->quit)
+        break;
+      request = g_steal_pointer (&self->pending);
+      cancellable = g_cancellable_new ();
+      self->cancellable = g_object_ref (cancellable);
+      self->running = TRUE;
+      g_mutex_unlock (&self->lock);
+
+      reply = run_request (pipeline, request, cancellable);
+      request_free (request);
+
+      g_mutex_lock (&self->lock);
+      self->running = FALSE;
+      g_clear_object (&self->cancellable);
+      if (self->quit || g_cancellable_is_cancelled (cancellable) || is_cancelled (reply->error))
+        reply_free (reply);
+      else
+        queue_delivery (self, reply);
+      g_object_unref (cancellable);
+    }
+  g_mutex_unlock (&self->lock);
+  return NULL;
+}
+
+CreaseWorker *
+crease_worker_new (CreaseWorkerFunc func, gpointer data)
+{
+  CreaseWorker *self = g_new0 (CreaseWorker, 1);
+
+  g_mutex_init (&self->lock);
+  g_cond_init (&self->cond);
+  self->func = func;
+  self->data = data;
+  self->context = g_main_context_ref_thread_default ();
+  self->thread = g_thread_new ("crease-worker", worker_thread, self);
+  return self;
+}
+
+void
+crease_worker_free (CreaseWorker *self)
+{
+  if (self == NULL)
+    return;
+
+  g_mutex_lock (&self->lock);
+  self->quit = TRUE;
+  if (self->cancellable)
+    g_cancellable_cancel (self->cancellable);
+  g_cond_signal (&self->cond);
+  g_mutex_unlock (&self->lock);
+  g_thread_join (self->thread);
+
+  if (self->delivery != NULL)
+    {
+      g_source_destroy (self->delivery);
+      g_source_unref (self->delivery);
+    }
+  g_clear_pointer (&self->pending, request_free);
+  g_main_context_unref (self->context);
+  g_mutex_clear (&self->lock);
+  g_cond_clear (&self->cond);
+  g_free (self);
+}
+
+guint64
+crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseRunFlags flags,
+                      CreaseTextures textures)
+{
+  Request *request = g_new0 (Request, 1);
+  guint64 generation;
+
+  g_return_val_if_fail (self != NULL, 0);
+
+  crease_inputs_copy (inputs, &request->inputs);
+  request->flags = flags;
+  request->textures = textures;
+  request->submitted_us = g_get_monotonic_time ();
+
+  g_mutex_lock (&self->lock);
+  generation = request->generation = ++self->generation;
+  g_clear_pointer (&self->pending, request_free);
+  self->pending = request;
+  if (!(flags & CREASE_RUN_PREVIEW) && self->cancellable)
+    g_cancellable_cancel (self->cancellable);
+  g_cond_signal (&self->cond);
+  g_mutex_unlock (&self->lock);
+  return generation;
+}
+
+gboolean
+crease_worker_busy (CreaseWorker *self)
+{
+  gboolean busy;
+
+  g_mutex_lock (&self->lock);
+  busy = self->pending != NULL || self->running || self->delivery != NULL;
+  g_mutex_unlock (&self->lock);
+  return busy;
+}

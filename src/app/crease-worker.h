@@ -1,0 +1,52 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The pipeline on one long-lived thread: one pending-request slot, latest wins, results
+ * and their textures handed to the main thread at high idle priority. */
+#pragma once
+
+#include <gtk/gtk.h>
+
+#include "crease-pipeline.h"
+
+G_BEGIN_DECLS
+
+typedef enum {
+  CREASE_TEXTURE_DAWF = 1 << 0,
+  CREASE_TEXTURE_ERI = 1 << 1,
+  CREASE_TEXTURE_WARP = 1 << 2,
+  CREASE_TEXTURE_HEAT = 1 << 3,     /* d_src, d_syn_dawf, d_syn_eri */
+  CREASE_TEXTURE_LABELS = 1 << 4,   /* the region map on the te grid */
+} CreaseTextures;
+
+typedef struct {
+  guint64 generation;
+  CreaseRunFlags flags;
+  gint64 submitted_us;      /* g_get_monotonic_time() at submit */
+  gint64 finished_us;       /* ... when the result and textures were ready */
+  CreaseResult *result;     /* NULL on failure */
+  GError *error;
+  CreaseRole folded_role;   /* with @folded, after CREASE_ERROR_FOLD */
+  GArray *folded;           /* of int landmark indices, or NULL */
+  GdkTexture *dawf, *eri, *warp;
+  GdkTexture *d_src, *d_syn_dawf, *d_syn_eri;
+  GdkTexture *labels;
+} CreaseWorkerReply;
+
+/* Called on the main thread; @reply (transfer none) is freed after it returns, so steal
+ * what you keep (e.g. g_steal_pointer (&reply->result)). */
+typedef void (*CreaseWorkerFunc) (CreaseWorkerReply *reply, gpointer data);
+
+typedef struct _CreaseWorker CreaseWorker;
+
+CreaseWorker *crease_worker_new (CreaseWorkerFunc func, gpointer data);
+/* Cancels the job in flight, joins the thread and drops any undelivered reply. */
+void crease_worker_free (CreaseWorker *worker);
+
+/* Queues a run on a copy of @inputs, replacing any request not yet started. An EXACT
+ * request also cancels the job in flight; a PREVIEW one lets it finish, so a drag keeps
+ * showing results. Returns the request's generation. */
+guint64 crease_worker_submit (CreaseWorker *worker, const CreaseInputs *inputs,
+                              CreaseRunFlags flags, CreaseTextures textures);
+/* TRUE while a request waits, runs or its reply is undelivered. */
+gboolean crease_worker_busy (CreaseWorker *worker);
+
+G_END_DECLS
