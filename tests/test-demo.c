@@ -380,6 +380,33 @@ test_deterministic (void)
   crease_inputs_clear (&b);
 }
 
+/* The editor opens on the demo: it must go through the whole pipeline, every mesh
+ * unfolded, at the smallest size and the editor's. */
+static void
+test_runs_through_pipeline (void)
+{
+  static const int sizes[] = { 256, 512 };
+
+  for (guint s = 0; s < G_N_ELEMENTS (sizes); s++)
+    {
+      CreaseInputs inputs;
+      g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+      g_autoptr (CreaseResult) result = NULL;
+      g_autoptr (GError) error = NULL;
+
+      generate (sizes[s], &inputs);
+      result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF | CREASE_METHOD_ERI,
+                                    CREASE_RUN_EXACT, NULL, &error);
+      g_assert_no_error (error);
+      g_assert_nonnull (result);
+      g_assert_nonnull (result->dawf);
+      g_assert_cmpint (result->width, ==, sizes[s]);
+      for (int r = 1; r <= 4; r++)
+        g_assert_true (result->cord_dawf.present[r]);
+      crease_inputs_clear (&inputs);
+    }
+}
+
 /* Writes the faces, with landmarks marked, and the region map as PNGs for a person to
  * look at; the directory is printed. */
 static void
@@ -424,7 +451,7 @@ test_save_pictures (void)
 {
   static const char *names[3] = { "sn", "se", "tn" };
   CreaseInputs inputs;
-  g_autofree char *dir = g_build_filename (g_get_tmp_dir (), "crease-test-demo", NULL);
+  g_autofree char *dir = g_test_build_filename (G_TEST_BUILT, "demo-output", NULL);
 
   generate (512, &inputs);
   g_assert_cmpint (g_mkdir_with_parents (dir, 0755), ==, 0);
@@ -452,6 +479,7 @@ main (int argc, char **argv)
   g_test_add_func ("/demo/regions", test_regions);
   g_test_add_func ("/demo/creases-in-regions", test_creases_in_regions);
   g_test_add_func ("/demo/deterministic", test_deterministic);
+  g_test_add_func ("/demo/runs-through-pipeline", test_runs_through_pipeline);
   g_test_add_func ("/demo/pictures", test_save_pictures);
   return g_test_run ();
 }
