@@ -307,7 +307,7 @@ check_images (const CreaseInputs *in, GError **error)
     }
   return crease_labels_check (in->labels, in->image[CREASE_ROLE_SE]->width,
                               in->image[CREASE_ROLE_SE]->height,
-                              "region map (painted on the source expression)", error);
+                              "the region map", error);
 }
 
 static gboolean
