@@ -1,4 +1,548 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER: to be written. */
-#include <glib.h>
-int main (int argc, char **argv) { g_test_init (&argc, &argv, NULL); return g_test_run (); }
+/* Tests for the warp map (triangle rasterisation) and bilinear / nearest resampling. */
+#include "config.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "crease-error.h"
+#include "crease-mesh-private.h"
+#include "crease-warp.h"
+
+/* ---- helpers ---- */
+
+static CreaseLandmarks *
+load_pts (const char *path)
+{
+  char *text = NULL;
+  char **lines;
+  CreaseLandmarks *l;
+  int n = 0;
+
+  if (!g_file_get_contents (path, &text, NULL, NULL))
+    return NULL;
+  l = g_new0 (CreaseLandmarks, 1);
+  l->points = g_new0 (CreasePoint, CREASE_N_FULL);
+  lines = g_strsplit (text, "\n", -1);
+  for (int i = 0; lines[i]; i++)
+    {
+      double x, y;
+      if (strchr (lines[i], ':') == NULL && sscanf (lines[i], "%lf %lf", &x, &y) == 2
+          && n < CREASE_N_FULL)
+        {
+          l->points[n].x = x - 1;
+          l->points[n].y = y - 1;
+          n++;
+        }
+    }
+  l->n = n;
+  g_strfreev (lines);
+  g_free (text);
+  g_assert_true (n == CREASE_N_IBUG || n == CREASE_N_FULL);
+  return l;
+}
+
+static CreaseLandmarks *
+load_face (const char *relative)
+{
+  const char *dir = g_getenv ("CREASE_FACES_DIR");
+  char *path;
+  CreaseLandmarks *l;
+
+  if (dir == NULL)
+    return NULL;
+  path = g_build_filename (dir, relative, NULL);
+  l = g_file_test (path, G_FILE_TEST_EXISTS) ? load_pts (path) : NULL;
+  g_free (path);
+  return l;
+}
+
+static void
+free_landmarks (CreaseLandmarks *l)
+{
+  g_free (l->points);
+  g_free (l);
+}
+
+static CreaseLandmarks *
+copy_landmarks (const CreaseLandmarks *l)
+{
+  CreaseLandmarks *c = g_new0 (CreaseLandmarks, 1);
+
+  c->n = l->n;
+  c->points = g_memdup2 (l->points, sizeof (CreasePoint) * l->n);
+  return c;
+}
+
+/* 68 landmarks at integer pixel centres on a grid (so that vertices and edges pass
+ * through pixel centres), the eyes in one row. */
+static CreaseLandmarks *
+grid_face (int w, int h)
+{
+  CreaseLandmarks *l = g_new0 (CreaseLandmarks, 1);
+
+  l->n = CREASE_N_IBUG;
+  l->points = g_new0 (CreasePoint, CREASE_N_IBUG);
+  for (int i = 0; i < CREASE_N_IBUG; i++)
+    {
+      l->points[i].x = round (0.15 * w + (i % 12) * 0.065 * w);
+      l->points[i].y = round (0.2 * h + (i / 12) * 0.11 * h);
+    }
+  return l;
+}
+
+static CreaseTopology *
+grid_topology (int w, int h, CreaseLandmarks **tn_out)
+{
+  CreaseLandmarks *tn = grid_face (w, h);
+  g_autoptr (GError) error = NULL;
+  CreaseTopology *topo = crease_topology_build (tn, w, h, &error);
+
+  g_assert_no_error (error);
+  if (tn_out)
+    *tn_out = tn;
+  else
+    free_landmarks (tn);
+  return topo;
+}
+
+static CreaseMesh *
+rest_mesh (const CreaseTopology *topo)
+{
+  CreaseMesh *m = g_new0 (CreaseMesh, 1);
+
+  m->n_vertices = topo->n_vertices;
+  m->vertices = g_memdup2 (topo->rest, sizeof (CreasePoint) * topo->n_vertices);
+  return m;
+}
+
+static void
+assert_covered_once (const CreaseTopology *topo, const CreaseMesh *dst, int w, int h)
+{
+  guint8 *count = crease_warp_coverage (topo, dst, w, h);
+
+  for (int i = 0; i < w * h; i++)
+    if (count[i] != 1)
+      g_error ("pixel (%d, %d) covered %d times", i % w, i / w, count[i]);
+  g_free (count);
+}
+
+/* ---- the map ---- */
+
+static void
+test_identity (void)
+{
+  int w = 97, h = 83;
+  CreaseTopology *topo = grid_topology (w, h, NULL);
+  CreaseMesh *mesh = rest_mesh (topo);
+  CreaseWarpMap *map = crease_warp_map_new (topo, mesh, mesh, w, h);
+  CreaseImage *image = crease_image_new (w, h, 3), *out;
+  GRand *rand = g_rand_new_with_seed (5);
+
+  g_assert_cmpint (map->width, ==, w);
+  g_assert_cmpint (map->height, ==, h);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        g_assert_cmpfloat_with_epsilon (map->sx[y * w + x], x, 1e-4);
+        g_assert_cmpfloat_with_epsilon (map->sy[y * w + x], y, 1e-4);
+      }
+  for (gsize i = 0; i < crease_image_n_pixels (image) * 3; i++)
+    image->data[i] = (float) g_rand_double_range (rand, 0, 255);
+  out = crease_warp_image (image, map);
+  g_assert_cmpint (out->channels, ==, 3);
+  for (gsize i = 0; i < crease_image_n_pixels (image) * 3; i++)
+    g_assert_cmpfloat_with_epsilon (out->data[i], image->data[i], 1e-2);
+  crease_image_unref (out);
+  crease_image_unref (image);
+  g_rand_free (rand);
+  crease_warp_map_free (map);
+  crease_mesh_free (mesh);
+  crease_topology_free (topo);
+}
+
+/* src = A(dst) vertex by vertex: the map must be A itself at every pixel. */
+static void
+test_affine (void)
+{
+  const double m[6] = { 0.83, -0.27, 41.5, 0.19, 1.21, -7.25 };
+  int w = 120, h = 90;
+  CreaseTopology *topo = grid_topology (w, h, NULL);
+  CreaseMesh *dst = rest_mesh (topo), *src = rest_mesh (topo);
+  CreaseWarpMap *map;
+
+  for (int v = 0; v < src->n_vertices; v++)
+    {
+      const CreasePoint *p = &dst->vertices[v];
+      src->vertices[v].x = m[0] * p->x + m[1] * p->y + m[2];
+      src->vertices[v].y = m[3] * p->x + m[4] * p->y + m[5];
+    }
+  map = crease_warp_map_new (topo, src, dst, w, h);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        g_assert_cmpfloat_with_epsilon (map->sx[y * w + x], m[0] * x + m[1] * y + m[2], 1e-3);
+        g_assert_cmpfloat_with_epsilon (map->sy[y * w + x], m[3] * x + m[4] * y + m[5], 1e-3);
+      }
+  crease_warp_map_free (map);
+  crease_mesh_free (src);
+  crease_mesh_free (dst);
+  crease_topology_free (topo);
+}
+
+/* Inside one triangle the map is that triangle's barycentric interpolation: checked at
+ * each pixel against an independent barycentric computation for a non-affine pair. */
+static void
+test_barycentric (void)
+{
+  int w = 80, h = 60;
+  CreaseTopology *topo = grid_topology (w, h, NULL);
+  CreaseMesh *dst = rest_mesh (topo), *src = rest_mesh (topo);
+  CreaseWarpMap *map;
+  int checked = 0;
+
+  for (int v = 0; v < src->n_vertices; v++)
+    {
+      src->vertices[v].x += 3 * sin (v * 0.7);
+      src->vertices[v].y += 2 * cos (v * 1.3);
+    }
+  map = crease_warp_map_new (topo, src, dst, w, h);
+  for (int t = 0; t < topo->n_triangles; t++)
+    {
+      const int *v = topo->triangles + 3 * t;
+      const CreasePoint *a = &dst->vertices[v[0]], *b = &dst->vertices[v[1]], *c = &dst->vertices[v[2]];
+      double det = (b->x - a->x) * (c->y - a->y) - (b->y - a->y) * (c->x - a->x);
+
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            double l1 = ((x - a->x) * (c->y - a->y) - (y - a->y) * (c->x - a->x)) / det;
+            double l2 = ((b->x - a->x) * (y - a->y) - (b->y - a->y) * (x - a->x)) / det;
+            double l0 = 1 - l1 - l2;
+            double want_x, want_y;
+
+            /* Strictly inside only: on an edge either neighbour may own the pixel. */
+            if (l0 < 1e-6 || l1 < 1e-6 || l2 < 1e-6)
+              continue;
+            want_x = l0 * src->vertices[v[0]].x + l1 * src->vertices[v[1]].x + l2 * src->vertices[v[2]].x;
+            want_y = l0 * src->vertices[v[0]].y + l1 * src->vertices[v[1]].y + l2 * src->vertices[v[2]].y;
+            g_assert_cmpfloat_with_epsilon (map->sx[y * w + x], want_x, 1e-3);
+            g_assert_cmpfloat_with_epsilon (map->sy[y * w + x], want_y, 1e-3);
+            checked++;
+          }
+    }
+  g_assert_cmpint (checked, >, w * h / 2);
+  crease_warp_map_free (map);
+  crease_mesh_free (src);
+  crease_mesh_free (dst);
+  crease_topology_free (topo);
+}
+
+/* Exactly once, with every vertex on a pixel centre (ties on every edge and vertex) and
+ * on deformed placements of the same topology. */
+static void
+test_coverage (void)
+{
+  int w = 131, h = 101;
+  CreaseLandmarks *tn, *moved;
+  CreaseTopology *topo = grid_topology (w, h, &tn);
+  CreaseMesh *mesh = rest_mesh (topo);
+  g_autoptr (GError) error = NULL;
+  int rounded_ok = 0;
+
+  assert_covered_once (topo, mesh, w, h);
+  /* Round every vertex to a pixel centre or a half pixel, keeping it only if nothing
+   * folds: ties everywhere. */
+  for (int step = 1; step <= 2; step++)
+    {
+      CreaseMesh *r = crease_mesh_copy (mesh);
+      for (int v = 0; v < r->n_vertices; v++)
+        {
+          r->vertices[v].x = round (r->vertices[v].x * step) / step;
+          r->vertices[v].y = round (r->vertices[v].y * step) / step;
+        }
+      if (crease_mesh_check (topo, r, "rounded", NULL, NULL))
+        {
+          assert_covered_once (topo, r, w, h);
+          rounded_ok++;
+        }
+      crease_mesh_free (r);
+    }
+  g_assert_cmpint (rounded_ok, >=, 1);
+  crease_mesh_free (mesh);
+
+  /* Placed on other image sizes with moved landmarks. */
+  moved = copy_landmarks (tn);
+  for (int i = 0; i < moved->n; i++)
+    {
+      moved->points[i].x = moved->points[i].x * 1.3 + 2 * sin (i);
+      moved->points[i].y = moved->points[i].y * 0.8 + 2 * cos (i);
+    }
+  mesh = crease_mesh_place (topo, moved, 171, 81, "test", &error);
+  g_assert_no_error (error);
+  assert_covered_once (topo, mesh, 171, 81);
+  crease_mesh_free (mesh);
+  free_landmarks (moved);
+  free_landmarks (tn);
+  crease_topology_free (topo);
+}
+
+/* Folded dst triangles cover nothing; pixels no triangle covers get NAN. */
+static void
+test_uncovered (void)
+{
+  int w = 90, h = 70;
+  CreaseTopology *topo = grid_topology (w, h, NULL);
+  CreaseMesh *mesh = rest_mesh (topo);
+  CreaseWarpMap *map;
+  int nan = 0;
+
+  /* Shrink the mesh to half size: the outer part of the grid is not covered. */
+  for (int v = 0; v < mesh->n_vertices; v++)
+    {
+      mesh->vertices[v].x *= 0.5;
+      mesh->vertices[v].y *= 0.5;
+    }
+  map = crease_warp_map_new (topo, mesh, mesh, w, h);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        gboolean inside = x <= (w - 1) * 0.5 && y <= (h - 1) * 0.5;
+        gboolean is_nan = isnan (map->sx[y * w + x]);
+        g_assert_cmpint (inside, ==, !is_nan);
+        g_assert_cmpint (is_nan, ==, isnan (map->sy[y * w + x]));
+        nan += is_nan;
+      }
+  g_assert_cmpint (nan, >, 0);
+  crease_warp_map_free (map);
+  crease_mesh_free (mesh);
+  crease_topology_free (topo);
+}
+
+/* ---- resampling, on hand-made maps ---- */
+
+static CreaseWarpMap *
+manual_map (int w, int h)
+{
+  CreaseWarpMap *map = g_new0 (CreaseWarpMap, 1);
+
+  map->width = w;
+  map->height = h;
+  map->sx = g_new0 (float, w * h);
+  map->sy = g_new0 (float, w * h);
+  return map;
+}
+
+static void
+test_bilinear (void)
+{
+  CreaseImage *src = crease_image_new (4, 3, 3), *out;
+  CreaseWarpMap *map = manual_map (5, 1);
+  const float xs[5] = { 1.25f, 2.5f, -3.0f, 9.0f, NAN };
+  const float ys[5] = { 0.5f, 1.75f, 1.0f, 2.0f, 0.0f };
+
+  /* Channel c, pixel (x, y) = 100 c + 10 y + x: bilinear reproduces it exactly inside;
+   * outside, the position is clamped to the border first. */
+  for (int c = 0; c < 3; c++)
+    for (int y = 0; y < 3; y++)
+      for (int x = 0; x < 4; x++)
+        src->data[c * 12 + y * 4 + x] = 100 * c + 10 * y + x;
+  for (int i = 0; i < 5; i++)
+    {
+      map->sx[i] = xs[i];
+      map->sy[i] = ys[i];
+    }
+  out = crease_warp_image (src, map);
+  for (int c = 0; c < 3; c++)
+    {
+      g_assert_cmpfloat_with_epsilon (out->data[c * 5 + 0], 100 * c + 5 + 1.25, 1e-4);
+      g_assert_cmpfloat_with_epsilon (out->data[c * 5 + 1], 100 * c + 17.5 + 2.5, 1e-4);
+      g_assert_cmpfloat_with_epsilon (out->data[c * 5 + 2], 100 * c + 10 + 0, 1e-4);
+      g_assert_cmpfloat_with_epsilon (out->data[c * 5 + 3], 100 * c + 20 + 3, 1e-4);
+      g_assert_cmpfloat (out->data[c * 5 + 4], ==, 0);
+    }
+  /* A non-linear image: the four-neighbour formula by hand. */
+  src->data[1 * 4 + 1] = 50;   /* channel 0, (1, 1) */
+  crease_image_unref (out);
+  map->sx[0] = 0.25f;
+  map->sy[0] = 0.5f;
+  out = crease_warp_image (src, map);
+  {
+    double top = 0 * 0.75 + 1 * 0.25, bottom = 10 * 0.75 + 50 * 0.25;
+    g_assert_cmpfloat_with_epsilon (out->data[0], top * 0.5 + bottom * 0.5, 1e-4);
+  }
+  crease_image_unref (out);
+  crease_image_unref (src);
+  crease_warp_map_free (map);
+}
+
+static void
+test_labels_nearest (void)
+{
+  CreaseLabels *src = crease_labels_new (3, 2), *out;
+  CreaseWarpMap *map = manual_map (6, 1);
+  const float xs[6] = { 0.4f, 0.6f, 1.49f, 2.2f, -7.0f, NAN };
+  const float ys[6] = { 0.4f, 0.4f, 0.6f, 0.1f, 5.0f, 0.0f };
+  const guint8 want[6] = { 1, 2, 5, 3, 4, 0 };
+
+  for (int i = 0; i < 6; i++)
+    src->data[i] = i + 1;    /* row 0: 1 2 3, row 1: 4 5 6 */
+  for (int i = 0; i < 6; i++)
+    {
+      map->sx[i] = xs[i];
+      map->sy[i] = ys[i];
+    }
+  out = crease_warp_labels (src, map);
+  g_assert_cmpint (out->width, ==, 6);
+  for (int i = 0; i < 6; i++)
+    g_assert_cmpint (out->data[i], ==, want[i]);
+  crease_labels_free (out);
+  crease_labels_free (src);
+  crease_warp_map_free (map);
+}
+
+/* Labels through a real deformation: only values of the label set come out. */
+static void
+test_labels_values (void)
+{
+  int w = 120, h = 90;
+  CreaseTopology *topo = grid_topology (w, h, NULL);
+  CreaseMesh *dst = rest_mesh (topo), *src = rest_mesh (topo);
+  CreaseLabels *labels = crease_labels_new (w, h), *out;
+  CreaseWarpMap *map;
+  int seen[256] = { 0 };
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      labels->data[y * w + x] = ((x / 10 + y / 7) % 3) * 7 + (x > 60 ? 2 : 0);
+  for (int v = 0; v < src->n_vertices; v++)
+    {
+      src->vertices[v].x = src->vertices[v].x * 0.97 + 1.3 * sin (v);
+      src->vertices[v].y = src->vertices[v].y * 1.02 + 1.1 * cos (v);
+    }
+  map = crease_warp_map_new (topo, src, dst, w, h);
+  out = crease_warp_labels (labels, map);
+  for (int i = 0; i < w * h; i++)
+    seen[out->data[i]]++;
+  for (int v = 0; v < 256; v++)
+    if (seen[v])
+      g_assert_true (v == 0 || v == 2 || v == 7 || v == 9 || v == 14 || v == 16);
+  g_assert_cmpint (seen[7] + seen[9], >, 0);
+  crease_labels_free (out);
+  crease_labels_free (labels);
+  crease_warp_map_free (map);
+  crease_mesh_free (src);
+  crease_mesh_free (dst);
+  crease_topology_free (topo);
+}
+
+/* ---- real faces ---- */
+
+static double
+ms_since (gint64 start)
+{
+  return (g_get_monotonic_time () - start) / 1000.0;
+}
+
+static CreaseLandmarks *
+transferred_like (const CreaseLandmarks *tn, const CreaseLandmarks *sn,
+                  const CreaseLandmarks *se)
+{
+  CreaseLandmarks *te = copy_landmarks (tn);
+  double s = 1.0;   /* similar face sizes: the expression's motion as it is */
+
+  for (int i = 0; i < te->n; i++)
+    {
+      te->points[i].x += s * (se->points[i].x - sn->points[i].x);
+      te->points[i].y += s * (se->points[i].y - sn->points[i].y);
+    }
+  return te;
+}
+
+static void
+test_real_faces (void)
+{
+  CreaseLandmarks *tn = load_face ("neutral/002.pts");
+  CreaseLandmarks *sn = load_face ("neutral/136.pts");
+  CreaseLandmarks *se = load_face ("smiling/136.pts");
+  CreaseLandmarks *te;
+  g_autoptr (GError) error = NULL;
+  CreaseTopology *topo;
+  CreaseMesh *m_sn, *m_se, *m_te;
+  CreaseWarpMap *map;
+  CreaseImage *image, *out;
+  gint64 start;
+  double t_build, t_place, t_map, t_warp;
+  const int w = 1350, h = 1350;
+
+  if (tn == NULL || sn == NULL || se == NULL)
+    {
+      g_test_skip ("CREASE_FACES_DIR with neutral/002, neutral/136, smiling/136 not found");
+      g_clear_pointer (&tn, free_landmarks);
+      g_clear_pointer (&sn, free_landmarks);
+      g_clear_pointer (&se, free_landmarks);
+      return;
+    }
+  start = g_get_monotonic_time ();
+  topo = crease_topology_build (tn, w, h, &error);
+  t_build = ms_since (start);
+  g_assert_no_error (error);
+
+  m_sn = crease_mesh_place (topo, sn, w, h, "source neutral", &error);
+  g_assert_no_error (error);
+  start = g_get_monotonic_time ();
+  m_se = crease_mesh_place (topo, se, w, h, "source expression", &error);
+  t_place = ms_since (start);
+  g_assert_no_error (error);
+  te = transferred_like (tn, sn, se);
+  m_te = crease_mesh_place (topo, te, w, h, "target expression", &error);
+  g_assert_no_error (error);
+
+  assert_covered_once (topo, m_te, w, h);
+  start = g_get_monotonic_time ();
+  map = crease_warp_map_new (topo, m_se, m_te, w, h);
+  t_map = ms_since (start);
+  for (int i = 0; i < w * h; i++)
+    {
+      g_assert_false (isnan (map->sx[i]));
+      g_assert_cmpfloat (map->sx[i], >=, -1e-3);
+      g_assert_cmpfloat (map->sx[i], <=, w - 1 + 1e-3);
+    }
+  image = crease_image_new (w, h, 3);
+  for (gsize i = 0; i < crease_image_n_pixels (image) * 3; i++)
+    image->data[i] = (float) (i % 251);
+  start = g_get_monotonic_time ();
+  out = crease_warp_image (image, map);
+  t_warp = ms_since (start);
+  g_test_message ("1350 x 1350: topology %.1f ms (%d vertices, %d triangles), placement %.2f ms, "
+                  "warp map %.1f ms, 3-channel warp %.1f ms", t_build, topo->n_vertices,
+                  topo->n_triangles, t_place, t_map, t_warp);
+  crease_image_unref (out);
+  crease_image_unref (image);
+  crease_warp_map_free (map);
+  crease_mesh_free (m_sn);
+  crease_mesh_free (m_se);
+  crease_mesh_free (m_te);
+  crease_topology_free (topo);
+  free_landmarks (te);
+  free_landmarks (tn);
+  free_landmarks (sn);
+  free_landmarks (se);
+}
+
+int
+main (int argc, char **argv)
+{
+  g_test_init (&argc, &argv, NULL);
+  g_test_add_func ("/warp/identity", test_identity);
+  g_test_add_func ("/warp/affine", test_affine);
+  g_test_add_func ("/warp/barycentric", test_barycentric);
+  g_test_add_func ("/warp/coverage", test_coverage);
+  g_test_add_func ("/warp/uncovered", test_uncovered);
+  g_test_add_func ("/warp/bilinear", test_bilinear);
+  g_test_add_func ("/warp/labels-nearest", test_labels_nearest);
+  g_test_add_func ("/warp/labels-values", test_labels_values);
+  g_test_add_func ("/warp/real-faces", test_real_faces);
+  return g_test_run ();
+}

@@ -131,8 +131,11 @@ static gboolean
 near_a_landmark (const CreaseLandmarks *landmarks, double x, double y, double radius)
 {
   for (int i = 0; i < landmarks->n; i++)
-    if (hypot (landmarks->points[i].x - x, landmarks->points[i].y - y) < radius)
-      return TRUE;
+    {
+      double dx = landmarks->points[i].x - x, dy = landmarks->points[i].y - y;
+      if (dx * dx + dy * dy < radius * radius)
+        return TRUE;
+    }
   return FALSE;
 }
 

@@ -1,3 +1,468 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* PLACEHOLDER: to be written. */
+/* SPEC §3 resampling: a per-pixel source position from the te mesh, then bilinear/nearest. */
 #include "config.h"
+
+#include <math.h>
+
+#include "crease-mesh-private.h"
+#include "crease-warp.h"
+
+/* Fixed-point vertices, at most 2^29 in magnitude so that every edge function below
+ * fits a gint64 exactly. */
+#define FIXED_LIMIT ((double) (1 << 29))
+#define MAX_SUBPIXEL (1 << 16)
+
+typedef struct {
+  gint64 x[3], y[3];
+  gint64 scale;
+  int width, height;
+} Raster;
+
+typedef struct {
+  float *sx, *sy;       /* the map being filled, or NULL */
+  guint8 *count;        /* the coverage being counted, or NULL */
+  /* source position = s0 + m (p - d0) over the triangle */
+  double d0x, d0y, s0x, s0y, mxx, mxy, myx, myy;
+} Sink;
+
+static gint64
+floor_div (gint64 a, gint64 b)
+{
+  gint64 q = a / b;
+  return (a % b != 0 && ((a < 0) != (b < 0))) ? q - 1 : q;
+}
+
+static gint64
+ceil_div (gint64 a, gint64 b)
+{
+  gint64 q = a / b;
+  return (a % b != 0 && ((a < 0) == (b < 0))) ? q + 1 : q;
+}
+
+/* A pixel centre exactly on an edge is decided as if moved by (sx t, sy t²), t -> 0+,
+ * with (sx, sy) pointing into the image (+1, or -1 on the last column / row). The same
+ * point goes to exactly one of the triangles sharing the edge or vertex, and the image
+ * border, on the hull of every mesh, is covered on all four sides. */
+static gboolean
+tie_inside (gint64 dx, gint64 dy, int sx, int sy)
+{
+  return dy != 0 ? -dy * sx > 0 : dx * sy > 0;
+}
+
+/* Narrows [*lo, *hi] to the x with E(x) = e0 - dy * scale * x > 0 (>= 0 on a tie that
+ * counts as inside). */
+static void
+clip_span (gint64 e0, gint64 dx, gint64 dy, gint64 scale, int sy, gint64 *lo, gint64 *hi)
+{
+  gboolean ties = tie_inside (dx, dy, 1, sy);
+  gint64 k = -dy * scale;
+
+  if (k == 0)
+    {
+      if (!(e0 > 0 || (e0 == 0 && ties)))
+        *hi = *lo - 1;
+    }
+  else if (k > 0)
+    *lo = MAX (*lo, ties ? ceil_div (-e0, k) : floor_div (-e0, k) + 1);
+  else
+    *hi = MIN (*hi, ties ? floor_div (e0, -k) : ceil_div (e0, -k) - 1);
+}
+
+static gboolean
+inside_last_column (const Raster *r, gint64 py, int sy)
+{
+  gint64 px = (gint64) (r->width - 1) * r->scale;
+
+  for (int k = 0; k < 3; k++)
+    {
+      int a = k, b = (k + 1) % 3;
+      gint64 dx = r->x[b] - r->x[a], dy = r->y[b] - r->y[a];
+      gint64 e = dx * (py - r->y[a]) - dy * (px - r->x[a]);
+
+      if (!(e > 0 || (e == 0 && tie_inside (dx, dy, -1, sy))))
+        return FALSE;
+    }
+  return TRUE;
+}
+
+static void
+emit (const Sink *sink, int width, int x0, int x1, int y)
+{
+  gsize row = (gsize) y * width;
+
+  if (sink->count)
+    for (int x = x0; x <= x1; x++)
+      sink->count[row + x]++;
+  if (sink->sx)
+    {
+      double ry = y - sink->d0y;
+      double bx = sink->s0x + sink->mxy * ry, by = sink->s0y + sink->myy * ry;
+
+      for (int x = x0; x <= x1; x++)
+        {
+          double rx = x - sink->d0x;
+          sink->sx[row + x] = (float) (bx + sink->mxx * rx);
+          sink->sy[row + x] = (float) (by + sink->myx * rx);
+        }
+    }
+}
+
+/* One edge's bound on the x of a row, stepped from row to row without a division:
+ * floor ((n + c) / m) + d kept as quotient q and remainder rem. A horizontal edge bounds
+ * no x; it only decides whole rows, by the sign of e0. */
+typedef struct {
+  int side;                /* +1 lower bound, -1 upper bound, 0 horizontal */
+  gboolean ties;
+  /* q and rem kept apart: side by side, GCC pairs their updates into one vector op
+   * whose load stalls on the two scalar stores of the previous row. */
+  gint64 q, m, rem, step_q, step_rem;
+  int d;
+  gint64 e0, e0_step;      /* horizontal edges */
+} EdgeStepper;
+
+static void
+edge_init (EdgeStepper *e, const Raster *r, int k, gint64 y)
+{
+  int a = k, b = (k + 1) % 3;
+  gint64 dx = r->x[b] - r->x[a], dy = r->y[b] - r->y[a];
+  gint64 e0 = dx * (y * r->scale - r->y[a]) + dy * r->x[a];
+  gint64 kx = -dy * r->scale, n, step, c;
+
+  e->ties = tie_inside (dx, dy, 1, 1);
+  if (kx == 0)
+    {
+      e->side = 0;
+      e->e0 = e0;
+      e->e0_step = dx * r->scale;
+      return;
+    }
+  if (kx > 0)
+    {
+      e->side = 1;
+      e->m = kx;
+      n = -e0;
+      step = -dx * r->scale;
+      c = e->ties ? e->m - 1 : 0;
+      e->d = e->ties ? 0 : 1;
+    }
+  else
+    {
+      e->side = -1;
+      e->m = -kx;
+      n = e0;
+      step = dx * r->scale;
+      c = e->ties ? 0 : e->m - 1;
+      e->d = e->ties ? 0 : -1;
+    }
+  e->q = floor_div (n + c, e->m);
+  e->rem = n + c - e->q * e->m;
+  e->step_q = floor_div (step, e->m);
+  e->step_rem = step - e->step_q * e->m;
+}
+
+static void
+edge_clip (const EdgeStepper *e, gint64 *lo, gint64 *hi)
+{
+  if (e->side > 0)
+    *lo = MAX (*lo, e->q + e->d);
+  else if (e->side < 0)
+    *hi = MIN (*hi, e->q + e->d);
+  else if (!(e->e0 > 0 || (e->e0 == 0 && e->ties)))
+    *hi = *lo - 1;
+}
+
+static void
+edge_next_row (EdgeStepper *e)
+{
+  if (e->side == 0)
+    {
+      e->e0 += e->e0_step;
+      return;
+    }
+  e->q += e->step_q;
+  e->rem += e->step_rem;
+  if (e->rem >= e->m)
+    {
+      e->q++;
+      e->rem -= e->m;
+    }
+}
+
+/* The last row, where ties are decided pointing up: by direct division. */
+static void
+raster_last_row (const Raster *r, const Sink *sink, gint64 x_lo, gint64 x_hi)
+{
+  gint64 y = r->height - 1, py = y * r->scale, lo = x_lo, hi = MIN (x_hi, r->width - 2);
+
+  for (int k = 0; k < 3 && lo <= hi; k++)
+    {
+      int a = k, b = (k + 1) % 3;
+      gint64 dx = r->x[b] - r->x[a], dy = r->y[b] - r->y[a];
+      gint64 e0 = dx * (py - r->y[a]) + dy * r->x[a];
+
+      clip_span (e0, dx, dy, r->scale, -1, &lo, &hi);
+    }
+  if (lo <= hi)
+    emit (sink, r->width, (int) lo, (int) hi, (int) y);
+  if (x_hi == r->width - 1 && inside_last_column (r, py, -1))
+    emit (sink, r->width, r->width - 1, r->width - 1, (int) y);
+}
+
+/* Every pixel centre (x, y) of the grid inside the (positive) fixed-point triangle, row
+ * by row: each row's span is where all three edge functions are positive (or zero on an
+ * edge whose ties count as inside), from exact integer bounds. */
+static void
+raster_triangle (const Raster *r, const Sink *sink)
+{
+  gint64 min_x = MIN (r->x[0], MIN (r->x[1], r->x[2]));
+  gint64 max_x = MAX (r->x[0], MAX (r->x[1], r->x[2]));
+  gint64 min_y = MIN (r->y[0], MIN (r->y[1], r->y[2]));
+  gint64 max_y = MAX (r->y[0], MAX (r->y[1], r->y[2]));
+  gint64 y_lo = MAX (0, ceil_div (min_y, r->scale));
+  gint64 y_hi = MIN (r->height - 1, floor_div (max_y, r->scale));
+  gint64 x_lo = MAX (0, ceil_div (min_x, r->scale));
+  gint64 x_hi = MIN (r->width - 1, floor_div (max_x, r->scale));
+  gint64 y_end = MIN (y_hi, r->height - 2);
+  EdgeStepper edges[3];
+
+  if (x_lo > x_hi)
+    return;
+  if (y_lo <= y_end)
+    for (int k = 0; k < 3; k++)
+      edge_init (&edges[k], r, k, y_lo);
+  for (gint64 y = y_lo; y <= y_end; y++)
+    {
+      gint64 lo = x_lo, hi = MIN (x_hi, r->width - 2);
+
+      for (int k = 0; k < 3; k++)
+        {
+          edge_clip (&edges[k], &lo, &hi);
+          edge_next_row (&edges[k]);
+        }
+      if (lo <= hi)
+        emit (sink, r->width, (int) lo, (int) hi, (int) y);
+      if (x_hi == r->width - 1 && inside_last_column (r, y * r->scale, 1))
+        emit (sink, r->width, r->width - 1, r->width - 1, (int) y);
+    }
+  if (y_hi == r->height - 1 && y_lo <= y_hi)
+    raster_last_row (r, sink, x_lo, x_hi);
+}
+
+static gint64
+subpixel_scale (const CreaseMesh *dst, int width, int height)
+{
+  double extent = MAX (width, height);
+  gint64 scale = MAX_SUBPIXEL;
+
+  for (int v = 0; v < dst->n_vertices; v++)
+    if (isfinite (dst->vertices[v].x) && isfinite (dst->vertices[v].y))
+      extent = MAX (extent, MAX (fabs (dst->vertices[v].x), fabs (dst->vertices[v].y)));
+  while (scale > 1 && (extent + 1) * scale > FIXED_LIMIT)
+    scale /= 2;
+  return scale;
+}
+
+/* The affine map of triangle t from its dst to its src position; FALSE where the dst
+ * triangle is folded or degenerate (it then covers nothing). */
+static gboolean
+triangle_map (const CreasePoint *d[3], const CreasePoint *s[3], Sink *sink)
+{
+  double e1x = d[1]->x - d[0]->x, e1y = d[1]->y - d[0]->y;
+  double e2x = d[2]->x - d[0]->x, e2y = d[2]->y - d[0]->y;
+  double f1x = s[1]->x - s[0]->x, f1y = s[1]->y - s[0]->y;
+  double f2x = s[2]->x - s[0]->x, f2y = s[2]->y - s[0]->y;
+  double det = e1x * e2y - e1y * e2x;
+
+  if (!(det > 0) || !isfinite (det))
+    return FALSE;
+  sink->d0x = d[0]->x;
+  sink->d0y = d[0]->y;
+  sink->s0x = s[0]->x;
+  sink->s0y = s[0]->y;
+  sink->mxx = (e2y * f1x - e1y * f2x) / det;
+  sink->mxy = (e1x * f2x - e2x * f1x) / det;
+  sink->myx = (e2y * f1y - e1y * f2y) / det;
+  sink->myy = (e1x * f2y - e2x * f1y) / det;
+  return TRUE;
+}
+
+static gboolean
+to_fixed (const CreasePoint *d[3], Raster *r)
+{
+  for (int k = 0; k < 3; k++)
+    {
+      double x = d[k]->x * r->scale, y = d[k]->y * r->scale;
+
+      if (!(fabs (x) < FIXED_LIMIT) || !(fabs (y) < FIXED_LIMIT))
+        return FALSE;
+      r->x[k] = llround (x);
+      r->y[k] = llround (y);
+    }
+  /* Positive on the grid too, or the triangle is left out. */
+  return (r->x[1] - r->x[0]) * (r->y[2] - r->y[0])
+         - (r->y[1] - r->y[0]) * (r->x[2] - r->x[0]) > 0;
+}
+
+static void
+rasterise (const CreaseTopology *topology, const CreaseMesh *src, const CreaseMesh *dst,
+           int width, int height, Sink *sink)
+{
+  Raster r = { .scale = subpixel_scale (dst, width, height), .width = width,
+               .height = height };
+
+  for (int t = 0; t < topology->n_triangles; t++)
+    {
+      const int *v = topology->triangles + 3 * t;
+      const CreasePoint *d[3] = { &dst->vertices[v[0]], &dst->vertices[v[1]],
+                                  &dst->vertices[v[2]] };
+
+      if (!to_fixed (d, &r))
+        continue;
+      if (src)
+        {
+          const CreasePoint *s[3] = { &src->vertices[v[0]], &src->vertices[v[1]],
+                                      &src->vertices[v[2]] };
+          if (!triangle_map (d, s, sink))
+            continue;
+        }
+      raster_triangle (&r, sink);
+    }
+}
+
+CreaseWarpMap *
+crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
+                     const CreaseMesh *dst, int width, int height)
+{
+  CreaseWarpMap *map;
+  Sink sink = { 0 };
+  gsize n = (gsize) width * height;
+
+  g_return_val_if_fail (topology != NULL && src != NULL && dst != NULL, NULL);
+  g_return_val_if_fail (src->n_vertices == topology->n_vertices, NULL);
+  g_return_val_if_fail (dst->n_vertices == topology->n_vertices, NULL);
+  g_return_val_if_fail (width > 0 && height > 0, NULL);
+
+  map = g_new0 (CreaseWarpMap, 1);
+  map->width = width;
+  map->height = height;
+  map->sx = g_new (float, n);
+  map->sy = g_new (float, n);
+  for (gsize i = 0; i < n; i++)
+    map->sx[i] = map->sy[i] = NAN;
+  sink.sx = map->sx;
+  sink.sy = map->sy;
+  rasterise (topology, src, dst, width, height, &sink);
+  return map;
+}
+
+guint8 *
+crease_warp_coverage (const CreaseTopology *topology, const CreaseMesh *dst, int width,
+                      int height)
+{
+  Sink sink = { 0 };
+
+  sink.count = g_new0 (guint8, (gsize) width * height);
+  rasterise (topology, NULL, dst, width, height, &sink);
+  return sink.count;
+}
+
+void
+crease_warp_map_free (CreaseWarpMap *map)
+{
+  if (map == NULL)
+    return;
+  g_free (map->sx);
+  g_free (map->sy);
+  g_free (map);
+}
+
+/* Pointers are copied to locals: the guint8 / float stores would otherwise make the
+ * compiler reload every field of @src and @map per pixel. */
+CreaseImage *
+crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map)
+{
+  CreaseImage *out;
+  const float *mx, *my, *in[3];
+  float *res[3], x_max, y_max;
+  gsize n_out;
+  int w, channels;
+
+  g_return_val_if_fail (src != NULL && map != NULL, NULL);
+  g_return_val_if_fail (src->channels >= 1 && src->channels <= 3, NULL);
+
+  out = crease_image_new (map->width, map->height, src->channels);
+  w = src->width;
+  channels = src->channels;
+  x_max = (float) (src->width - 1);
+  y_max = (float) (src->height - 1);
+  n_out = (gsize) map->width * map->height;
+  mx = map->sx;
+  my = map->sy;
+  for (int c = 0; c < channels; c++)
+    {
+      in[c] = crease_image_plane (src, c);
+      res[c] = crease_image_plane (out, c);
+    }
+  for (gsize i = 0; i < n_out; i++)
+    {
+      float x = mx[i], y = my[i], fx, fy;
+      int x0, y0, dx, dy;
+      gsize o;
+
+      if (isnan (x) || isnan (y))
+        continue;
+      x = CLAMP (x, 0.0f, x_max);
+      y = CLAMP (y, 0.0f, y_max);
+      x0 = (int) x;
+      y0 = (int) y;
+      fx = x - x0;
+      fy = y - y0;
+      dx = x0 < w - 1 ? 1 : 0;
+      dy = y0 < src->height - 1 ? w : 0;
+      o = (gsize) y0 * w + x0;
+      for (int c = 0; c < channels; c++)
+        {
+          const float *p = in[c] + o;
+          float top = p[0] + fx * (p[dx] - p[0]);
+          float bottom = p[dy] + fx * (p[dy + dx] - p[dy]);
+
+          res[c][i] = top + fy * (bottom - top);
+        }
+    }
+  return out;
+}
+
+CreaseLabels *
+crease_warp_labels (const CreaseLabels *src, const CreaseWarpMap *map)
+{
+  CreaseLabels *out;
+  const float *mx, *my;
+  const guint8 *in;
+  guint8 *res;
+  float x_max, y_max;
+  gsize n_out;
+  int w;
+
+  g_return_val_if_fail (src != NULL && map != NULL, NULL);
+
+  out = crease_labels_new (map->width, map->height);
+  n_out = (gsize) map->width * map->height;
+  mx = map->sx;
+  my = map->sy;
+  in = src->data;
+  res = out->data;
+  w = src->width;
+  x_max = (float) (src->width - 1);
+  y_max = (float) (src->height - 1);
+  for (gsize i = 0; i < n_out; i++)
+    {
+      float x = mx[i], y = my[i];
+
+      if (isnan (x) || isnan (y))
+        continue;
+      /* Non-negative after the clamp, so truncation rounds to nearest. */
+      res[i] = in[(gsize) (int) (CLAMP (y, 0.0f, y_max) + 0.5f) * w
+                  + (int) (CLAMP (x, 0.0f, x_max) + 0.5f)];
+    }
+  return out;
+}
