@@ -69,54 +69,72 @@ uf_union (int *parent, int a, int b)
     parent[a] = b;
 }
 
-/* Labels the 8-connected components of BM; @comp gets the component id per pixel (-1 off
- * BM), ids numbered in raster order of their first pixel. Returns the count. */
-static int
-label_components (const guint8 *bm, int w, int h, int *comp)
+/* The BM pixels in raster order; the map is mostly 0, so zero words are skipped. */
+static int *
+list_bm_pixels (const guint8 *bm, gsize n, gsize count)
 {
-  gsize n = (gsize) w * h;
+  int *list = g_new (int, count);
+  gsize k = 0, i = 0;
+
+  while (i < n)
+    {
+      guint64 word;
+
+      if (i + 8 <= n)
+        {
+          memcpy (&word, bm + i, 8);
+          if (word == 0)
+            {
+              i += 8;
+              continue;
+            }
+        }
+      if (bm[i])
+        list[k++] = (int) i;
+      i++;
+    }
+  return list;
+}
+
+/* Labels the 8-connected components of BM: @comp gets the component id of each pixel in
+ * @list (other pixels untouched), ids numbered in raster order of their first pixel.
+ * Returns the count. */
+static int
+label_components (const guint8 *bm, int w, const int *list, gsize count, int *comp)
+{
   int n_comp = 0;
 
-  for (int y = 0; y < h; y++)
-    for (int x = 0; x < w; x++)
-      {
-        int i = y * w + x;
-
-        if (!bm[i])
-          {
-            comp[i] = -1;
-            continue;
-          }
-        comp[i] = i;
-        for (int k = 0; k < 4; k++)
-          {
-            int px = x + NB_DX[k], py = y + NB_DY[k];
-
-            if (px >= 0 && px < w && py >= 0 && bm[py * w + px])
-              uf_union (comp, i, py * w + px);
-          }
-      }
-  /* A root is the smallest index of its set, so a raster pass meets it before any
-   * member: it is renumbered in place (as -2 - id), and each member then follows its
-   * parent chain to a renumbered pixel and copies the code. */
-  for (gsize i = 0; i < n; i++)
+  for (gsize k = 0; k < count; k++)
     {
-      gsize j = i;
+      int i = list[k], x = i % w, y = i / w;
 
-      if (comp[i] == -1)
-        continue;
-      if ((gsize) comp[i] == i)
+      comp[i] = i;
+      for (int nb = 0; nb < 4; nb++)
         {
-          comp[i] = -2 - n_comp++;
+          int px = x + NB_DX[nb], py = y + NB_DY[nb];
+
+          if (px >= 0 && px < w && py >= 0 && bm[py * w + px])
+            uf_union (comp, i, py * w + px);
+        }
+    }
+  /* A root is the smallest index of its set, so a raster pass meets it before any
+   * member: it is renumbered in place (as -1 - id), and each member then follows its
+   * parent chain to a renumbered pixel and copies the code. */
+  for (gsize k = 0; k < count; k++)
+    {
+      int i = list[k], j = i;
+
+      if (comp[i] == i)
+        {
+          comp[i] = -1 - n_comp++;
           continue;
         }
       while (comp[j] >= 0)
         j = comp[j];
       comp[i] = comp[j];
     }
-  for (gsize i = 0; i < n; i++)
-    if (comp[i] <= -2)
-      comp[i] = -2 - comp[i];
+  for (gsize k = 0; k < count; k++)
+    comp[list[k]] = -1 - comp[list[k]];
   return n_comp;
 }
 
@@ -417,30 +435,26 @@ by_size_desc (gconstpointer a, gconstpointer b, gpointer data)
 static void
 build_components (CreaseDawfSolver *solver)
 {
-  int w = solver->width, h = solver->height;
-  gsize n = (gsize) w * h;
+  gsize n = (gsize) solver->width * solver->height, count = solver->unknowns;
+  g_autofree int *list = list_bm_pixels (solver->bm, n, count);
+  g_autofree int *fill = NULL;
   int *comp = solver->local;
-  int *fill;
 
-  solver->n_components = label_components (solver->bm, w, h, comp);
+  solver->n_components = label_components (solver->bm, solver->width, list, count, comp);
   solver->components = g_new0 (Component, solver->n_components);
-  for (gsize i = 0; i < n; i++)
-    if (comp[i] >= 0)
-      solver->components[comp[i]].n++;
+  for (gsize k = 0; k < count; k++)
+    solver->components[comp[list[k]]].n++;
   fill = g_new0 (int, solver->n_components);
   for (int c = 0; c < solver->n_components; c++)
     solver->components[c].pixels = g_new (int, solver->components[c].n);
   /* Reuses the component map as the local index map, pixel by pixel. */
-  for (gsize i = 0; i < n; i++)
+  for (gsize k = 0; k < count; k++)
     {
-      int c = comp[i];
+      int i = list[k], c = comp[i];
 
-      if (c < 0)
-        continue;
-      solver->components[c].pixels[fill[c]] = (int) i;
+      solver->components[c].pixels[fill[c]] = i;
       comp[i] = fill[c]++;
     }
-  g_free (fill);
   solver->order = g_new (int, solver->n_components);
   for (int c = 0; c < solver->n_components; c++)
     solver->order[c] = c;

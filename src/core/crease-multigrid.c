@@ -26,6 +26,8 @@ typedef struct {
   int n_active;
   int off[9];
   guint8 *active;
+  int *runs;              /* [start, end) cell ranges of active cells, in order */
+  int n_runs;
   float *coef;            /* 9 per cell */
   double *inv_diag;       /* 0 on inactive cells */
   double *x, *b, *r;
@@ -43,6 +45,30 @@ struct _CreaseMultigrid {
   cholmod_dense *cb, *cx, *cy, *ce;
   int *coarse_cells;
 };
+
+/* Loops over the active cells only: thin diagonal strokes fill a few % of their box. */
+#define FOR_ACTIVE(l, c) \
+  for (int r_ = 0; r_ < (l)->n_runs; r_++) \
+    for (gsize c = (l)->runs[2 * r_]; c < (gsize) (l)->runs[2 * r_ + 1]; c++)
+
+static void
+level_find_runs (Level *l)
+{
+  int n = 0;
+
+  /* Cell 0 and the last cell are margin, never active. */
+  for (gsize c = 1; c < l->cells; c++)
+    n += l->active[c] && !l->active[c - 1];
+  l->runs = g_new (int, 2 * n + 2);
+  l->n_runs = 0;
+  for (gsize c = 1; c < l->cells; c++)
+    {
+      if (l->active[c] && !l->active[c - 1])
+        l->runs[2 * l->n_runs] = (int) c;
+      else if (!l->active[c] && l->active[c - 1])
+        l->runs[2 * l->n_runs++ + 1] = (int) c;
+    }
+}
 
 /* Bilinear interpolation weight of a fine cell at offset -1, 0, 1 from a coarse point. */
 static const double W[3] = { 0.5, 1.0, 0.5 };
@@ -76,6 +102,7 @@ static void
 level_clear (Level *l)
 {
   g_free (l->active);
+  g_free (l->runs);
   g_free (l->coef);
   g_free (l->inv_diag);
   g_free (l->x);
@@ -342,6 +369,7 @@ crease_multigrid_new (const guint8 *bm, int width, int height, const int *pixels
     {
       Level *l = &mg->levels[k];
 
+      level_find_runs (l);
       for (gsize c = 0; c < l->cells; c++)
         if (l->active[c])
           l->inv_diag[c] = 1.0 / l->coef[c * 9 + 4];
@@ -386,10 +414,14 @@ gauss_seidel_forward (const Level *l, gboolean fine)
 {
   double *x = l->x;
 
-  for (gsize c = 0; c < l->cells; c++)
-    if (l->active[c])
-      x[c] = (l->b[c] + (fine ? 2.0 * neighbour_sum (l, x, c) : -stencil_apply (l, x, c)))
-             * l->inv_diag[c];
+  if (fine)
+    {
+      FOR_ACTIVE (l, c)
+        x[c] = (l->b[c] + 2.0 * neighbour_sum (l, x, c)) * l->inv_diag[c];
+      return;
+    }
+  FOR_ACTIVE (l, c)
+    x[c] = (l->b[c] - stencil_apply (l, x, c)) * l->inv_diag[c];
 }
 
 static void
@@ -397,8 +429,8 @@ gauss_seidel_backward (const Level *l, gboolean fine)
 {
   double *x = l->x;
 
-  for (gsize c = l->cells; c-- > 0;)
-    if (l->active[c])
+  for (int r = l->n_runs - 1; r >= 0; r--)
+    for (gsize c = l->runs[2 * r + 1]; c-- > (gsize) l->runs[2 * r];)
       x[c] = (l->b[c] + (fine ? 2.0 * neighbour_sum (l, x, c) : -stencil_apply (l, x, c)))
              * l->inv_diag[c];
 }
@@ -409,14 +441,12 @@ apply (const Level *l, gboolean fine, const double *x, double *out)
 {
   if (fine)
     {
-      for (gsize c = 0; c < l->cells; c++)
-        if (l->active[c])
-          out[c] = l->coef[c * 9 + 4] * x[c] - 2.0 * neighbour_sum (l, x, c);
+      FOR_ACTIVE (l, c)
+        out[c] = l->coef[c * 9 + 4] * x[c] - 2.0 * neighbour_sum (l, x, c);
       return;
     }
-  for (gsize c = 0; c < l->cells; c++)
-    if (l->active[c])
-      out[c] = stencil_apply (l, x, c) + l->coef[c * 9 + 4] * x[c];
+  FOR_ACTIVE (l, c)
+    out[c] = stencil_apply (l, x, c) + l->coef[c * 9 + 4] * x[c];
 }
 
 static void
@@ -448,32 +478,27 @@ v_cycle (CreaseMultigrid *mg, int k)
       return;
     }
   c = &mg->levels[k + 1];
-  memset (l->x, 0, l->cells * sizeof (double));
+  FOR_ACTIVE (l, i)
+    l->x[i] = 0.0;
   for (int s = 0; s < SMOOTH_STEPS; s++)
     gauss_seidel_forward (l, k == 0);
   apply (l, k == 0, l->x, l->r);
-  for (gsize i = 0; i < l->cells; i++)
-    l->r[i] = l->active[i] ? l->b[i] - l->r[i] : 0.0;
-  for (gsize ci = 0; ci < c->cells; ci++)
+  FOR_ACTIVE (l, i)
+    l->r[i] = l->b[i] - l->r[i];
+  FOR_ACTIVE (c, ci)
     {
-      gsize f0;
+      gsize f0 = fine_of (l, c, ci);
       double s = 0.0;
 
-      if (!c->active[ci])
-        continue;
-      f0 = fine_of (l, c, ci);
       for (int d = 0; d < 9; d++)
         s += W[d % 3] * W[d / 3] * l->r[f0 + l->off[d]];
       c->b[ci] = s;
     }
   v_cycle (mg, k + 1);
-  for (gsize ci = 0; ci < c->cells; ci++)
+  FOR_ACTIVE (c, ci)
     {
-      gsize f0;
+      gsize f0 = fine_of (l, c, ci);
 
-      if (!c->active[ci])
-        continue;
-      f0 = fine_of (l, c, ci);
       for (int d = 0; d < 9; d++)
         if (l->active[f0 + l->off[d]])
           l->x[f0 + l->off[d]] += W[d % 3] * W[d / 3] * c->x[ci];
@@ -483,11 +508,11 @@ v_cycle (CreaseMultigrid *mg, int k)
 }
 
 static double
-dot (const double *a, const double *b, gsize n)
+dot (const Level *l, const double *a, const double *b)
 {
   double s = 0.0;
 
-  for (gsize i = 0; i < n; i++)
+  FOR_ACTIVE (l, i)
     s += a[i] * b[i];
   return s;
 }
@@ -497,40 +522,44 @@ crease_multigrid_solve (CreaseMultigrid *mg, const double *b, double *x, double 
                         int max_iterations)
 {
   Level *l0 = &mg->levels[0];
-  gsize cells = l0->cells;
   double *z = l0->x, rz, b_norm, stop;
   int it = 0;
 
-  memset (mg->sol, 0, cells * sizeof (double));
-  memset (mg->res, 0, cells * sizeof (double));
   for (int j = 0; j < mg->n; j++)
-    mg->res[mg->cell[j]] = b[j];
-  b_norm = sqrt (dot (mg->res, mg->res, cells));
+    {
+      mg->sol[mg->cell[j]] = 0.0;
+      mg->res[mg->cell[j]] = b[j];
+    }
+  b_norm = sqrt (dot (l0, mg->res, mg->res));
   stop = tolerance * b_norm;
   if (b_norm > 0.0)
     {
-      memcpy (l0->b, mg->res, cells * sizeof (double));
+      FOR_ACTIVE (l0, i)
+        l0->b[i] = mg->res[i];
       v_cycle (mg, 0);
-      memcpy (mg->dir, z, cells * sizeof (double));
-      rz = dot (mg->res, z, cells);
+      FOR_ACTIVE (l0, i)
+        mg->dir[i] = z[i];
+      rz = dot (l0, mg->res, z);
       for (it = 1; it <= max_iterations; it++)
         {
-          double alpha, rz_next;
+          double alpha, beta, rz_next;
 
           apply (l0, TRUE, mg->dir, mg->prod);
-          alpha = rz / dot (mg->dir, mg->prod, cells);
-          for (gsize i = 0; i < cells; i++)
+          alpha = rz / dot (l0, mg->dir, mg->prod);
+          FOR_ACTIVE (l0, i)
             {
               mg->sol[i] += alpha * mg->dir[i];
               mg->res[i] -= alpha * mg->prod[i];
             }
-          if (sqrt (dot (mg->res, mg->res, cells)) <= stop)
+          if (sqrt (dot (l0, mg->res, mg->res)) <= stop)
             break;
-          memcpy (l0->b, mg->res, cells * sizeof (double));
+          FOR_ACTIVE (l0, i)
+            l0->b[i] = mg->res[i];
           v_cycle (mg, 0);
-          rz_next = dot (mg->res, z, cells);
-          for (gsize i = 0; i < cells; i++)
-            mg->dir[i] = z[i] + rz_next / rz * mg->dir[i];
+          rz_next = dot (l0, mg->res, z);
+          beta = rz_next / rz;
+          FOR_ACTIVE (l0, i)
+            mg->dir[i] = z[i] + beta * mg->dir[i];
           rz = rz_next;
         }
     }
