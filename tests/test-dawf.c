@@ -372,6 +372,13 @@ test_constant_difference (gconstpointer data)
   g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y, &error));
   for (gsize i = 0; i < n; i++)
     g_assert_cmpfloat_with_epsilon (y[i], tn[i], 1e-6 * 255);
+
+  /* In place (y_out = tn), with a non-trivial solution: same answer as out of place. */
+  for (gsize i = 0; i < n; i++)
+    se[i] += (float) (5.0 * sin (0.3 * (i % w)) * cos (0.2 * (i / w)));
+  g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y, &error));
+  g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, tn, &error));
+  g_assert_true (memcmp (y, tn, n * sizeof (float)) == 0);
   labels_free (l);
 }
 

@@ -32,7 +32,8 @@ struct _CreaseDawfSolver {
   int width;
   int height;
   guint8 *bm;               /* width * height, 1 on BM */
-  int *local;               /* width * height, index inside its component, -1 off BM */
+  int *local;               /* width * height, index inside its component (BM only);
+                             * kept only while the factors are built */
   Component *components;
   int n_components;
   int *order;               /* component indices, largest first */
@@ -67,6 +68,36 @@ uf_union (int *parent, int a, int b)
     parent[b] = a;
   else if (b < a)
     parent[a] = b;
+}
+
+/* bm = (data > 0), skipping zero words; returns the number of BM pixels. */
+static gsize
+copy_bm (const guint8 *data, gsize n, guint8 *bm)
+{
+  gsize count = 0, i = 0;
+
+  for (; i + 8 <= n; i += 8)
+    {
+      guint64 word;
+
+      memcpy (&word, data + i, 8);
+      if (word == 0)
+        {
+          memcpy (bm + i, &word, 8);
+          continue;
+        }
+      for (gsize k = i; k < i + 8; k++)
+        {
+          bm[k] = data[k] > 0;
+          count += bm[k];
+        }
+    }
+  for (; i < n; i++)
+    {
+      bm[i] = data[i] > 0;
+      count += bm[i];
+    }
+  return count;
 }
 
 /* The BM pixels in raster order; the map is mostly 0, so zero words are skipped. */
@@ -486,11 +517,7 @@ crease_dawf_solver_new_full (const CreaseLabels *labels, gsize direct_limit, GEr
   solver->height = labels->height;
   solver->direct_limit = direct_limit;
   solver->bm = g_new (guint8, n);
-  for (gsize i = 0; i < n; i++)
-    {
-      solver->bm[i] = labels->data[i] > 0;
-      solver->unknowns += solver->bm[i];
-    }
+  solver->unknowns = copy_bm (labels->data, n, solver->bm);
   if (solver->unknowns == 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
@@ -516,6 +543,8 @@ crease_dawf_solver_new_full (const CreaseLabels *labels, gsize direct_limit, GEr
                    solver->components[failed].n, status);
       return NULL;
     }
+  /* Only the assembly needed it: 4 bytes a pixel of the whole image. */
+  g_clear_pointer (&solver->local, g_free);
   g_debug ("DaWF: %zu unknowns in %d components: %.1f ms to find them, %.1f ms to factorise",
            solver->unknowns, solver->n_components, (mid - start) / 1000.0,
            (g_get_monotonic_time () - mid) / 1000.0);
