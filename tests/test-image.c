@@ -3,10 +3,12 @@
 #include "config.h"
 
 #include <errno.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <glib/gstdio.h>
+#include <gio/gio.h>
 #include <gdk-pixbuf/gdk-pixbuf.h>
 
 #include "crease-error.h"
@@ -105,6 +107,132 @@ test_png_round_trip (void)
           g_assert_cmpmem (crease_image_plane (back, c), 37 * 23 * sizeof (float), want,
                            37 * 23 * sizeof (float));
         }
+    }
+}
+
+static guint32
+crc_bitwise (const guint8 *data, gsize len)
+{
+  guint32 crc = 0xFFFFFFFF;
+
+  for (gsize i = 0; i < len; i++)
+    {
+      crc ^= data[i];
+      for (int k = 0; k < 8; k++)
+        crc = (crc >> 1) ^ (0xEDB88320 & -(crc & 1));
+    }
+  return crc ^ 0xFFFFFFFF;
+}
+
+static guint32
+be32 (const guint8 *p)
+{
+  return ((guint32) p[0] << 24) | ((guint32) p[1] << 16) | ((guint32) p[2] << 8) | p[3];
+}
+
+static int
+paeth (int a, int b, int c)
+{
+  int p = a + b - c, pa = abs (p - a), pb = abs (p - b), pc = abs (p - c);
+
+  return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+}
+
+/* Decodes an 8-bit RGB PNG by the book, independently of gdk-pixbuf: every chunk's
+ * CRC, the zlib stream's Adler-32 (checked by the decompressor), the five filters. */
+static guint8 *
+decode_png_strictly (const char *path, int *width, int *height)
+{
+  g_autofree guint8 *d = NULL;
+  g_autoptr (GByteArray) idat = g_byte_array_new ();
+  g_autoptr (GConverter) z = NULL;
+  g_autoptr (GError) error = NULL;
+  g_autofree guint8 *raw = NULL;
+  guint8 *rgb;
+  gsize len, i = 8, raw_len, rd, wr, stride;
+  gboolean iend = FALSE;
+
+  g_file_get_contents (path, (char **) &d, &len, &error);
+  g_assert_no_error (error);
+  g_assert_cmpmem (d, 8, "\x89PNG\r\n\x1a\n", 8);
+  g_assert_cmpmem (d + 12, 4, "IHDR", 4);
+  *width = be32 (d + 16);
+  *height = be32 (d + 20);
+  g_assert_cmpmem (d + 24, 5, "\x08\x02\x00\x00\x00", 5);   /* 8-bit RGB, no interlace */
+  while (i + 12 <= len && !iend)
+    {
+      guint32 n = be32 (d + i);
+
+      g_assert_cmpuint (i + 12 + n, <=, len);
+      g_assert_cmphex (be32 (d + i + 8 + n), ==, crc_bitwise (d + i + 4, n + 4));
+      if (memcmp (d + i + 4, "IDAT", 4) == 0)
+        g_byte_array_append (idat, d + i + 8, n);
+      iend = memcmp (d + i + 4, "IEND", 4) == 0;
+      i += 12 + n;
+    }
+  g_assert_true (iend);
+  g_assert_cmpuint (i, ==, len);
+
+  stride = (gsize) *width * 3;
+  raw_len = (stride + 1) * *height;
+  raw = g_malloc (raw_len + 1);
+  z = G_CONVERTER (g_zlib_decompressor_new (G_ZLIB_COMPRESSOR_FORMAT_ZLIB));
+  g_assert_cmpint (g_converter_convert (z, idat->data, idat->len, raw, raw_len + 1,
+                                        G_CONVERTER_INPUT_AT_END, &rd, &wr, &error),
+                   ==, G_CONVERTER_FINISHED);
+  g_assert_no_error (error);
+  g_assert_cmpuint (rd, ==, idat->len);
+  g_assert_cmpuint (wr, ==, raw_len);
+
+  rgb = g_malloc (stride * *height);
+  for (int y = 0; y < *height; y++)
+    {
+      const guint8 *line = raw + y * (stride + 1);
+      guint8 *out = rgb + y * stride;
+      const guint8 *up = y > 0 ? out - stride : NULL;
+
+      g_assert_cmpuint (line[0], <=, 4);
+      for (gsize x = 0; x < stride; x++)
+        {
+          int a = x >= 3 ? out[x - 3] : 0, b = up ? up[x] : 0, c = up && x >= 3 ? up[x - 3] : 0;
+          int pred[5] = { 0, a, b, (a + b) / 2, paeth (a, b, c) };
+
+          out[x] = line[1 + x] + pred[line[0]];
+        }
+    }
+  return rgb;
+}
+
+/* A photo-sized image of noise (large enough to be written in bands on several cores),
+ * read back by the strict decoder above. */
+static void
+test_png_encoding (void)
+{
+  int sizes[][2] = { { 1, 1 }, { 3, 1 }, { 1, 5 }, { 257, 3 }, { 6000, 2 }, { 1000, 700 } };
+
+  for (guint k = 0; k < G_N_ELEMENTS (sizes); k++)
+    {
+      g_autoptr (CreaseImage) image = crease_image_new (sizes[k][0], sizes[k][1], 3);
+      g_autofree char *path = tmp_path ("noise.png");
+      g_autoptr (GError) error = NULL;
+      g_autofree guint8 *rgb = NULL;
+      GRand *rand = g_rand_new_with_seed (k);
+      gsize n = crease_image_n_pixels (image);
+      int w, h;
+
+      for (gsize i = 0; i < 3 * n; i++)
+        image->data[i] = g_rand_int_range (rand, 0, 256);
+      g_rand_free (rand);
+      g_assert_true (crease_image_save (image, path, &error));
+      g_assert_no_error (error);
+      rgb = decode_png_strictly (path, &w, &h);
+      g_assert_cmpint (w, ==, sizes[k][0]);
+      g_assert_cmpint (h, ==, sizes[k][1]);
+      for (gsize i = 0; i < n; i++)
+        for (int c = 0; c < 3; c++)
+          if (rgb[3 * i + c] != image->data[c * n + i])
+            g_error ("%d × %d: pixel %" G_GSIZE_FORMAT " channel %d is %u, not %g",
+                     w, h, i, c, rgb[3 * i + c], image->data[c * n + i]);
     }
 }
 
@@ -437,21 +565,15 @@ put_be32 (GByteArray *out, guint32 v)
 static void
 put_chunk (GByteArray *out, const char *type, const guint8 *data, guint32 len)
 {
-  /* The PNG CRC-32 (ISO 3309) over type and data, computed bit by bit. */
-  guint32 crc = 0xFFFFFFFF;
   GByteArray *span = g_byte_array_new ();
+  guint32 crc;
 
   g_byte_array_append (span, (const guint8 *) type, 4);
   g_byte_array_append (span, data, len);
-  for (guint i = 0; i < span->len; i++)
-    {
-      crc ^= span->data[i];
-      for (int k = 0; k < 8; k++)
-        crc = (crc >> 1) ^ (0xEDB88320 & -(crc & 1));
-    }
+  crc = crc_bitwise (span->data, span->len);
   put_be32 (out, len);
   g_byte_array_append (out, span->data, span->len);
-  put_be32 (out, crc ^ 0xFFFFFFFF);
+  put_be32 (out, crc);
   g_byte_array_unref (span);
 }
 
@@ -666,6 +788,7 @@ main (int argc, char **argv)
 
   g_test_add_func ("/image/new", test_new);
   g_test_add_func ("/image/png-round-trip", test_png_round_trip);
+  g_test_add_func ("/image/png-encoding", test_png_encoding);
   g_test_add_func ("/image/save-rounds-and-clamps", test_save_rounds_and_clamps);
   g_test_add_func ("/image/to-rgb8", test_to_rgb8_interleaves);
   g_test_add_func ("/image/jpeg-save", test_jpeg_save);

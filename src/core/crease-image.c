@@ -8,6 +8,7 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <glib/gstdio.h>
+#include <gio/gio.h>
 #include <gdk-pixbuf/gdk-pixbuf.h>
 
 #include "crease-error.h"
@@ -342,74 +343,312 @@ crease_image_load (const char *path, GError **error)
   return image;
 }
 
-/* Packs @image (1 or 3 channels) into 8-bit RGB with @stride bytes per row. */
+/* Rows of 8-bit RGB to be written out, produced one at a time from an image or labels. */
+typedef struct {
+  int width;
+  int height;
+  const void *src;
+  void (*pack) (const void *src, int y, guint8 *out);   /* 3 * width bytes of row y */
+} RowSource;
+
+/* Row @y of an image (1 or 3 channels) as 8-bit RGB, rounded and clamped. */
 static void
-pack_rgb8 (const CreaseImage *image, guint8 *out, gsize stride)
+pack_image_row (const void *src, int y, guint8 *out)
 {
-  const float *c0 = crease_image_plane (image, 0);
-  const float *c1 = image->channels == 3 ? crease_image_plane (image, 1) : c0;
-  const float *c2 = image->channels == 3 ? crease_image_plane (image, 2) : c0;
+  const CreaseImage *image = src;
+  gsize o = (gsize) y * image->width;
+  const float *c0 = crease_image_plane (image, 0) + o;
+  const float *c1 = image->channels == 3 ? crease_image_plane (image, 1) + o : c0;
+  const float *c2 = image->channels == 3 ? crease_image_plane (image, 2) + o : c0;
 
-  for (int y = 0; y < image->height; y++)
+  for (int x = 0; x < image->width; x++, out += 3)
     {
-      guint8 *row = out + (gsize) y * stride;
-      gsize o = (gsize) y * image->width;
-
-      for (int x = 0; x < image->width; x++, row += 3)
-        {
-          row[0] = to_byte (c0[o + x]);
-          row[1] = to_byte (c1[o + x]);
-          row[2] = to_byte (c2[o + x]);
-        }
+      out[0] = to_byte (c0[x]);
+      out[1] = to_byte (c1[x]);
+      out[2] = to_byte (c2[x]);
     }
+}
+
+static void
+pack_labels_row (const void *src, int y, guint8 *out)
+{
+  const CreaseLabels *labels = src;
+  const guint8 *row = labels->data + (gsize) y * labels->width;
+
+  for (int x = 0; x < labels->width; x++, out += 3)
+    out[0] = out[1] = out[2] = row[x];
+}
+
+static void
+pack_all (const RowSource *rows, guint8 *out, gsize stride)
+{
+  for (int y = 0; y < rows->height; y++)
+    rows->pack (rows->src, y, out + (gsize) y * stride);
 }
 
 GBytes *
 crease_image_to_rgb8 (const CreaseImage *image)
 {
+  RowSource rows = { 0 };
   gsize size;
   guint8 *out;
 
   g_return_val_if_fail (image != NULL, NULL);
 
+  rows = (RowSource) { image->width, image->height, image, pack_image_row };
   size = crease_image_n_pixels (image) * 3;
   out = g_malloc (size);
-  pack_rgb8 (image, out, (gsize) image->width * 3);
+  pack_all (&rows, out, (gsize) image->width * 3);
   return g_bytes_new_take (out, size);
 }
 
-/* Encodes @pixbuf by the extension of @path and writes it atomically. */
-static gboolean
-save_pixbuf (GdkPixbuf *pixbuf, const char *path, GError **error)
-{
-  g_autofree char *name = g_filename_display_name (path);
-  g_autofree char *lower = g_ascii_strdown (path, -1);
-  g_autofree char *buffer = NULL;
-  g_autoptr (GError) local = NULL;
-  gsize size = 0;
-  gboolean ok;
+/* ---- PNG writing. gdk-pixbuf's encoder (libpng's adaptive filters, one zlib stream)
+ * takes ~65 ms on a 1350² photo even at zlib level 1. The Up filter with level 1 takes
+ * half that and gives a slightly smaller file, and bands of rows, each deflated on its
+ * own thread into an IDAT chunk of its own, divide it again by the cores. ---- */
 
-  if (g_str_has_suffix (lower, ".png"))
-    /* zlib level 1: on a 1350² photo 3× faster than the default 6, files 15% larger. */
-    ok = gdk_pixbuf_save_to_buffer (pixbuf, &buffer, &size, "png", &local,
-                                    "compression", "1", NULL);
-  else if (g_str_has_suffix (lower, ".jpg") || g_str_has_suffix (lower, ".jpeg"))
-    ok = gdk_pixbuf_save_to_buffer (pixbuf, &buffer, &size, "jpeg", &local,
-                                    "quality", "95", NULL);
-  else
+static guint32 crc_table[256];
+
+static gpointer
+crc_table_init (gpointer data)
+{
+  for (guint32 n = 0; n < 256; n++)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "Cannot save %s: the name must end in .png, .jpg or .jpeg", name);
-      return FALSE;
+      guint32 c = n;
+
+      for (int k = 0; k < 8; k++)
+        c = c & 1 ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      crc_table[n] = c;
+    }
+  return NULL;
+}
+
+/* The CRC-32 of ISO 3309 that PNG chunks end with. */
+static guint32
+crc32_of (const guint8 *data, gsize len)
+{
+  static GOnce once = G_ONCE_INIT;
+  guint32 c = 0xFFFFFFFFu;
+
+  g_once (&once, crc_table_init, NULL);
+  for (gsize i = 0; i < len; i++)
+    c = crc_table[(c ^ data[i]) & 0xFF] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+static void
+append_be32 (GByteArray *out, guint32 v)
+{
+  guint8 b[4] = { v >> 24, v >> 16, v >> 8, v };
+
+  g_byte_array_append (out, b, 4);
+}
+
+/* Starts a chunk: its length is patched in by chunk_end. */
+static gsize
+chunk_begin (GByteArray *out, const char *type)
+{
+  gsize start = out->len;
+
+  append_be32 (out, 0);
+  g_byte_array_append (out, (const guint8 *) type, 4);
+  return start;
+}
+
+static void
+chunk_end (GByteArray *out, gsize start)
+{
+  guint32 len = out->len - start - 8;
+
+  out->data[start] = len >> 24;
+  out->data[start + 1] = len >> 16;
+  out->data[start + 2] = len >> 8;
+  out->data[start + 3] = len;
+  append_be32 (out, crc32_of (out->data + start + 4, len + 4));
+}
+
+#define ADLER_BASE 65521u
+
+typedef struct {
+  const RowSource *rows;
+  int y0, y1;          /* the band's rows */
+  gboolean last;       /* ends the deflate stream */
+  GByteArray *chunk;   /* out: a whole IDAT chunk of raw deflate data */
+  guint32 s1, s2;      /* out: the Adler-32 sums of the band's filtered bytes */
+  GError *error;
+} PngBand;
+
+/* Feeds @n bytes to @z, appending all its output to @out. */
+static gboolean
+deflate_into (GConverter *z, const guint8 *in, gsize n, GConverterFlags flags,
+              GByteArray *out, GError **error)
+{
+  for (;;)
+    {
+      gsize old = out->len, room = n + 65536, rd = 0, wr = 0;
+      g_autoptr (GError) local = NULL;
+      GConverterResult r;
+
+      g_byte_array_set_size (out, old + room);
+      r = g_converter_convert (z, in, n, out->data + old, room, flags, &rd, &wr, &local);
+      g_byte_array_set_size (out, old + wr);
+      if (r == G_CONVERTER_ERROR && !g_error_matches (local, G_IO_ERROR, G_IO_ERROR_NO_SPACE))
+        {
+          g_propagate_error (error, g_steal_pointer (&local));
+          return FALSE;
+        }
+      in += rd;
+      n -= rd;
+      if (r == G_CONVERTER_FINISHED || r == G_CONVERTER_FLUSHED ||
+          (n == 0 && flags == G_CONVERTER_NO_FLAGS))
+        return TRUE;
+    }
+}
+
+/* Filters the band's rows (filter type 2, Up: each byte minus the one above), and
+ * deflates them as raw blocks; all but the last band end on a sync flush, so that the
+ * bands concatenate into one stream. */
+static gpointer
+png_band_encode (gpointer data)
+{
+  PngBand *band = data;
+  const RowSource *rows = band->rows;
+  gsize row_len = (gsize) rows->width * 3;
+  g_autoptr (GConverter) z = NULL;
+  g_autofree guint8 *prev = g_malloc0 (row_len);
+  g_autofree guint8 *cur = g_malloc (row_len);
+  g_autofree guint8 *line = g_malloc (row_len + 1);
+  guint32 s1 = 1, s2 = 0;
+  gsize start;
+
+  z = G_CONVERTER (g_zlib_compressor_new (G_ZLIB_COMPRESSOR_FORMAT_RAW, 1));
+  band->chunk = g_byte_array_sized_new (row_len * (band->y1 - band->y0) / 3 + 64);
+  start = chunk_begin (band->chunk, "IDAT");
+  if (band->y0 > 0)
+    rows->pack (rows->src, band->y0 - 1, prev);
+  for (int y = band->y0; y < band->y1; y++)
+    {
+      guint8 *swap;
+
+      rows->pack (rows->src, y, cur);
+      line[0] = 2;
+      for (gsize i = 0; i < row_len; i++)
+        line[i + 1] = cur[i] - prev[i];
+      /* Adler-32, reduced every 4096 bytes: inside zlib's 5552, s2 stays below 2^32. */
+      for (gsize i = 0; i <= row_len; i++)
+        {
+          s1 += line[i];
+          s2 += s1;
+          if ((i & 4095) == 4095)
+            {
+              s1 %= ADLER_BASE;
+              s2 %= ADLER_BASE;
+            }
+        }
+      s1 %= ADLER_BASE;
+      s2 %= ADLER_BASE;
+      if (!deflate_into (z, line, row_len + 1, G_CONVERTER_NO_FLAGS, band->chunk,
+                         &band->error))
+        return NULL;
+      swap = prev;
+      prev = cur;
+      cur = swap;
+    }
+  if (!deflate_into (z, NULL, 0, band->last ? G_CONVERTER_INPUT_AT_END : G_CONVERTER_FLUSH,
+                     band->chunk, &band->error))
+    return NULL;
+  chunk_end (band->chunk, start);
+  band->s1 = s1;
+  band->s2 = s2;
+  return NULL;
+}
+
+/* Encodes @rows as an 8-bit RGB PNG. */
+static GByteArray *
+png_encode (const RowSource *rows, GError **error)
+{
+  static const guint8 signature[] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n' };
+  static const guint8 zlib_header[] = { 0x78, 0x01 };   /* deflate, 32 KiB window */
+  gsize row_len = (gsize) rows->width * 3 + 1;
+  int n_bands = (gsize) rows->width * rows->height < 500000 ? 1
+                : CLAMP (g_get_num_processors (), 1, 4);
+  PngBand bands[4] = { { 0 } };
+  GThread *threads[4] = { NULL };
+  GByteArray *out = g_byte_array_new ();
+  guint32 s1 = 1, s2 = 0;
+  gsize start;
+  gboolean ok = TRUE;
+
+  g_byte_array_append (out, signature, sizeof signature);
+  start = chunk_begin (out, "IHDR");
+  append_be32 (out, rows->width);
+  append_be32 (out, rows->height);
+  g_byte_array_append (out, (const guint8 []) { 8, 2, 0, 0, 0 }, 5);  /* 8-bit RGB */
+  chunk_end (out, start);
+  start = chunk_begin (out, "IDAT");
+  g_byte_array_append (out, zlib_header, 2);
+  chunk_end (out, start);
+
+  for (int k = 0; k < n_bands; k++)
+    {
+      bands[k].rows = rows;
+      bands[k].y0 = (gint64) rows->height * k / n_bands;
+      bands[k].y1 = (gint64) rows->height * (k + 1) / n_bands;
+      bands[k].last = k == n_bands - 1;
+      if (k > 0)
+        threads[k] = g_thread_try_new ("crease-png", png_band_encode, &bands[k], NULL);
+    }
+  png_band_encode (&bands[0]);
+  for (int k = 1; k < n_bands; k++)
+    if (threads[k] != NULL)
+      g_thread_join (threads[k]);
+    else
+      png_band_encode (&bands[k]);
+
+  for (int k = 0; k < n_bands; k++)
+    {
+      /* Adler-32 of a concatenation A B, with n = |B|: s1 = s1A + s1B - 1,
+       * s2 = s2A + s2B + n (s1A - 1), all modulo 65521. */
+      guint64 n = (guint64) row_len * (bands[k].y1 - bands[k].y0) % ADLER_BASE;
+
+      if (ok && bands[k].error != NULL)
+        {
+          g_propagate_error (error, bands[k].error);
+          bands[k].error = NULL;
+          ok = FALSE;
+        }
+      g_clear_error (&bands[k].error);
+      if (ok)
+        {
+          s2 = (s2 + bands[k].s2 + n * ((s1 + ADLER_BASE - 1) % ADLER_BASE)) % ADLER_BASE;
+          s1 = (s1 + bands[k].s1 + ADLER_BASE - 1) % ADLER_BASE;
+          g_byte_array_append (out, bands[k].chunk->data, bands[k].chunk->len);
+        }
+      if (bands[k].chunk != NULL)
+        g_byte_array_unref (bands[k].chunk);
     }
   if (!ok)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "Cannot encode %s: %s",
-                   name, local->message);
-      return FALSE;
+      g_byte_array_unref (out);
+      return NULL;
     }
-  if (!g_file_set_contents (path, buffer, size, &local))
+  start = chunk_begin (out, "IDAT");
+  append_be32 (out, (s2 << 16) | s1);
+  chunk_end (out, start);
+  start = chunk_begin (out, "IEND");
+  chunk_end (out, start);
+  return out;
+}
+
+static gboolean
+write_atomically (const char *path, const guint8 *data, gsize len, GError **error)
+{
+  g_autoptr (GError) local = NULL;
+
+  if (!g_file_set_contents (path, (const char *) data, len, &local))
     {
+      g_autofree char *name = g_filename_display_name (path);
+
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s: %s", name,
                    local->message);
       return FALSE;
@@ -417,27 +656,75 @@ save_pixbuf (GdkPixbuf *pixbuf, const char *path, GError **error)
   return TRUE;
 }
 
+static gboolean
+save_png (const RowSource *rows, const char *path, GError **error)
+{
+  g_autoptr (GByteArray) png = NULL;
+  g_autoptr (GError) local = NULL;
+
+  png = png_encode (rows, &local);
+  if (png == NULL)
+    {
+      g_autofree char *name = g_filename_display_name (path);
+
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Cannot encode %s: %s", name,
+                   local->message);
+      return FALSE;
+    }
+  return write_atomically (path, png->data, png->len, error);
+}
+
+static gboolean
+save_jpeg (const RowSource *rows, const char *path, GError **error)
+{
+  g_autofree char *name = g_filename_display_name (path);
+  g_autoptr (GdkPixbuf) pixbuf = NULL;
+  g_autofree char *buffer = NULL;
+  g_autoptr (GError) local = NULL;
+  gsize size = 0;
+
+  pixbuf = gdk_pixbuf_new (GDK_COLORSPACE_RGB, FALSE, 8, rows->width, rows->height);
+  if (pixbuf == NULL)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Not enough memory to save %s (%d × %d pixels)", name, rows->width,
+                   rows->height);
+      return FALSE;
+    }
+  pack_all (rows, gdk_pixbuf_get_pixels (pixbuf), gdk_pixbuf_get_rowstride (pixbuf));
+  if (!gdk_pixbuf_save_to_buffer (pixbuf, &buffer, &size, "jpeg", &local,
+                                  "quality", "95", NULL))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "Cannot encode %s: %s",
+                   name, local->message);
+      return FALSE;
+    }
+  return write_atomically (path, (const guint8 *) buffer, size, error);
+}
+
 gboolean
 crease_image_save (const CreaseImage *image, const char *path, GError **error)
 {
-  g_autoptr (GdkPixbuf) pixbuf = NULL;
+  g_autofree char *lower = NULL;
+  RowSource rows = { 0 };
 
   g_return_val_if_fail (image != NULL, FALSE);
   g_return_val_if_fail (path != NULL, FALSE);
   g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
 
-  pixbuf = gdk_pixbuf_new (GDK_COLORSPACE_RGB, FALSE, 8, image->width, image->height);
-  if (pixbuf == NULL)
-    {
-      g_autofree char *name = g_filename_display_name (path);
+  rows = (RowSource) { image->width, image->height, image, pack_image_row };
+  lower = g_ascii_strdown (path, -1);
+  if (g_str_has_suffix (lower, ".png"))
+    return save_png (&rows, path, error);
+  if (g_str_has_suffix (lower, ".jpg") || g_str_has_suffix (lower, ".jpeg"))
+    return save_jpeg (&rows, path, error);
+  {
+    g_autofree char *name = g_filename_display_name (path);
 
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to save %s (%d × %d pixels)", name, image->width,
-                   image->height);
-      return FALSE;
-    }
-  pack_rgb8 (image, gdk_pixbuf_get_pixels (pixbuf), gdk_pixbuf_get_rowstride (pixbuf));
-  return save_pixbuf (pixbuf, path, error);
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                 "Cannot save %s: the name must end in .png, .jpg or .jpeg", name);
+    return FALSE;
+  }
 }
 
 CreaseImage *
@@ -626,15 +913,15 @@ crease_labels_load (const char *path, GError **error)
 gboolean
 crease_labels_save (const CreaseLabels *labels, const char *path, GError **error)
 {
-  g_autoptr (GdkPixbuf) pixbuf = NULL;
-  guint8 *pixels;
-  int stride;
+  g_autofree char *lower = NULL;
+  RowSource rows = { 0 };
 
   g_return_val_if_fail (labels != NULL, FALSE);
   g_return_val_if_fail (path != NULL, FALSE);
   g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
 
-  if (!g_str_has_suffix (path, ".png") && !g_str_has_suffix (path, ".PNG"))
+  lower = g_ascii_strdown (path, -1);
+  if (!g_str_has_suffix (lower, ".png"))
     {
       g_autofree char *name = g_filename_display_name (path);
 
@@ -643,24 +930,6 @@ crease_labels_save (const CreaseLabels *labels, const char *path, GError **error
                    name);
       return FALSE;
     }
-  pixbuf = gdk_pixbuf_new (GDK_COLORSPACE_RGB, FALSE, 8, labels->width, labels->height);
-  if (pixbuf == NULL)
-    {
-      g_autofree char *name = g_filename_display_name (path);
-
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to save region map %s", name);
-      return FALSE;
-    }
-  pixels = gdk_pixbuf_get_pixels (pixbuf);
-  stride = gdk_pixbuf_get_rowstride (pixbuf);
-  for (int y = 0; y < labels->height; y++)
-    {
-      guint8 *row = pixels + (gsize) y * stride;
-      const guint8 *src = labels->data + (gsize) y * labels->width;
-
-      for (int x = 0; x < labels->width; x++, row += 3)
-        row[0] = row[1] = row[2] = src[x];
-    }
-  return save_pixbuf (pixbuf, path, error);
+  rows = (RowSource) { labels->width, labels->height, labels, pack_labels_row };
+  return save_png (&rows, path, error);
 }
