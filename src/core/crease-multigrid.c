@@ -29,7 +29,7 @@ typedef struct {
   int *runs;              /* [start, end) cell ranges of active cells, in order */
   int n_runs;
   float *coef;            /* 9 per cell */
-  double *inv_diag;       /* 0 on inactive cells */
+  double *diag, *inv_diag;   /* contiguous copies of the diagonal and its inverse */
   double *x, *b, *r;
 } Level;
 
@@ -38,7 +38,7 @@ struct _CreaseMultigrid {
   int *cell;              /* level-0 cell of each unknown */
   Level levels[MAX_LEVELS];
   int n_levels;
-  double *sol, *res, *dir, *prod;   /* CG vectors on level-0 cells */
+  double *sol, *res, *dir, *prod;   /* CG vectors on level-0 cells; res is level 0 b */
   /* The coarsest grid, factorised. */
   cholmod_common common;
   cholmod_factor *factor;
@@ -92,6 +92,7 @@ level_init (Level *l, int ox, int oy, int w, int h)
     l->off[k] = (k / 3 - 1) * w + (k % 3 - 1);
   l->active = g_new0 (guint8, l->cells);
   l->coef = g_new0 (float, l->cells * 9);
+  l->diag = g_new0 (double, l->cells);
   l->inv_diag = g_new0 (double, l->cells);
   l->x = g_new0 (double, l->cells);
   l->b = g_new0 (double, l->cells);
@@ -104,6 +105,7 @@ level_clear (Level *l)
   g_free (l->active);
   g_free (l->runs);
   g_free (l->coef);
+  g_free (l->diag);
   g_free (l->inv_diag);
   g_free (l->x);
   g_free (l->b);
@@ -329,7 +331,6 @@ crease_multigrid_free (CreaseMultigrid *mg)
   g_free (mg->coarse_cells);
   g_free (mg->cell);
   g_free (mg->sol);
-  g_free (mg->res);
   g_free (mg->dir);
   g_free (mg->prod);
   g_free (mg);
@@ -372,7 +373,10 @@ crease_multigrid_new (const guint8 *bm, int width, int height, const int *pixels
       level_find_runs (l);
       for (gsize c = 0; c < l->cells; c++)
         if (l->active[c])
-          l->inv_diag[c] = 1.0 / l->coef[c * 9 + 4];
+        {
+          l->diag[c] = l->coef[c * 9 + 4];
+          l->inv_diag[c] = 1.0 / l->diag[c];
+        }
     }
   if (!factorise_coarsest (mg))
     {
@@ -381,7 +385,7 @@ crease_multigrid_new (const guint8 *bm, int width, int height, const int *pixels
     }
   cells = mg->levels[0].cells;
   mg->sol = g_new0 (double, cells);
-  mg->res = g_new0 (double, cells);
+  mg->res = mg->levels[0].b;   /* the V-cycle reads its input there */
   mg->dir = g_new0 (double, cells);
   mg->prod = g_new0 (double, cells);
   return mg;
@@ -435,18 +439,32 @@ gauss_seidel_backward (const Level *l, gboolean fine)
              * l->inv_diag[c];
 }
 
-/* out = M x on the active cells. */
+/* out = b - M x on the active cells. */
 static void
-apply (const Level *l, gboolean fine, const double *x, double *out)
+residual (const Level *l, gboolean fine, const double *x, const double *b, double *out)
 {
   if (fine)
     {
       FOR_ACTIVE (l, c)
-        out[c] = l->coef[c * 9 + 4] * x[c] - 2.0 * neighbour_sum (l, x, c);
+        out[c] = b[c] - l->diag[c] * x[c] + 2.0 * neighbour_sum (l, x, c);
       return;
     }
   FOR_ACTIVE (l, c)
-    out[c] = stencil_apply (l, x, c) + l->coef[c * 9 + 4] * x[c];
+    out[c] = b[c] - stencil_apply (l, x, c) - l->diag[c] * x[c];
+}
+
+/* out = M x on level 0; returns x · out. */
+static double
+apply_dot (const Level *l, const double *x, double *out)
+{
+  double s = 0.0;
+
+  FOR_ACTIVE (l, c)
+    {
+      out[c] = l->diag[c] * x[c] - 2.0 * neighbour_sum (l, x, c);
+      s += x[c] * out[c];
+    }
+  return s;
 }
 
 static void
@@ -482,9 +500,7 @@ v_cycle (CreaseMultigrid *mg, int k)
     l->x[i] = 0.0;
   for (int s = 0; s < SMOOTH_STEPS; s++)
     gauss_seidel_forward (l, k == 0);
-  apply (l, k == 0, l->x, l->r);
-  FOR_ACTIVE (l, i)
-    l->r[i] = l->b[i] - l->r[i];
+  residual (l, k == 0, l->x, l->b, l->r);
   FOR_ACTIVE (c, ci)
     {
       gsize f0 = fine_of (l, c, ci);
@@ -534,27 +550,23 @@ crease_multigrid_solve (CreaseMultigrid *mg, const double *b, double *x, double 
   stop = tolerance * b_norm;
   if (b_norm > 0.0)
     {
-      FOR_ACTIVE (l0, i)
-        l0->b[i] = mg->res[i];
       v_cycle (mg, 0);
       FOR_ACTIVE (l0, i)
         mg->dir[i] = z[i];
       rz = dot (l0, mg->res, z);
       for (it = 1; it <= max_iterations; it++)
         {
-          double alpha, beta, rz_next;
+          double alpha, beta, rz_next, rr = 0.0;
 
-          apply (l0, TRUE, mg->dir, mg->prod);
-          alpha = rz / dot (l0, mg->dir, mg->prod);
+          alpha = rz / apply_dot (l0, mg->dir, mg->prod);
           FOR_ACTIVE (l0, i)
             {
               mg->sol[i] += alpha * mg->dir[i];
               mg->res[i] -= alpha * mg->prod[i];
+              rr += mg->res[i] * mg->res[i];
             }
-          if (sqrt (dot (l0, mg->res, mg->res)) <= stop)
+          if (sqrt (rr) <= stop)
             break;
-          FOR_ACTIVE (l0, i)
-            l0->b[i] = mg->res[i];
           v_cycle (mg, 0);
           rz_next = dot (l0, mg->res, z);
           beta = rz_next / rz;
