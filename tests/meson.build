@@ -18,6 +18,7 @@ unit_tests = {
   'report': {},
   'demo': {},
   'view-transform': {}, 'document': {},
+  'suggest': {'timeout': 120},
 }
 
 foreach name, opts : unit_tests

@@ -13,17 +13,18 @@ void
 crease_suggest_params_init (CreaseSuggestParams *params)
 {
   *params = (CreaseSuggestParams) {
-    .sigma_fine = 0.006,
-    .sigma_coarse = 0.03,
-    .sigma_energy = 0.04,
+    .sigma_fine = 0.01,
+    .sigma_coarse = 0.05,
+    .sigma_energy = 0.025,
     .fraction = 0.15,
-    .open_radius = 0.01,
+    .open_radius = 0.005,
     .close_radius = 0.03,
     .min_area = 0.002,
     .eye_margin = 0.06,
     .mouth_margin = 0.05,
     .brow_half_width = 0.08,
     .nose_margin = 0.03,
+    .border_margin = 0.06,
     .max_regions = CREASE_SUGGEST_MAX_REGIONS,
   };
 }
@@ -63,38 +64,63 @@ sample (const float *p, int w, int h, double x, double y)
                   + fy * ((1 - fx) * p[(gsize) y1 * w + x0] + fx * p[(gsize) y1 * w + x1]));
 }
 
-static CreaseImage *
-luma_of (const CreaseImage *image)
+/* SPEC §4 luma of pixel @o, as crease_image_luma() computes it; 1-channel images are Y. */
+static float
+luma_at (const CreaseImage *image, gsize o)
 {
-  return image->channels == 1 ? crease_image_ref ((CreaseImage *) image)
-                              : crease_image_luma (image);
+  const float *p = image->data;
+  gsize n = crease_image_n_pixels (image);
+
+  if (image->channels == 1)
+    return p[o];
+  return (float) (0.299 * p[o] + 0.587 * p[n + o] + 0.114 * p[2 * n + o]);
 }
 
 float *
 crease_suggest_difference (const CreaseImage *sn, const CreaseImage *se,
                            const CreaseAffine *se_to_sn, int x0, int y0, int x1, int y1)
 {
-  g_autoptr (CreaseImage) ysn = NULL, yse = NULL;
-  const float *psn, *pse;
-  int w = x1 - x0, h = y1 - y0;
+  const CreaseAffine *a = se_to_sn;
+  int w = x1 - x0, h = y1 - y0, sx0, sy0, sx1, sy1, sw, sh;
+  double minx = G_MAXDOUBLE, miny = G_MAXDOUBLE, maxx = -G_MAXDOUBLE, maxy = -G_MAXDOUBLE;
+  g_autofree float *ysn = NULL;
   float *d;
 
   g_return_val_if_fail (sn != NULL && se != NULL && se_to_sn != NULL, NULL);
   g_return_val_if_fail (0 <= x0 && x0 < x1 && x1 <= se->width, NULL);
   g_return_val_if_fail (0 <= y0 && y0 < y1 && y1 <= se->height, NULL);
 
-  ysn = luma_of (sn);
-  yse = luma_of (se);
-  psn = crease_image_plane (ysn, 0);
-  pse = crease_image_plane (yse, 0);
+  /* Only the part of F_sn that the box maps onto needs its luma. */
+  for (int c = 0; c < 4; c++)
+    {
+      CreasePoint q = crease_affine_apply (a, (CreasePoint) { c % 2 ? x1 - 1 : x0,
+                                                               c / 2 ? y1 - 1 : y0 });
+      minx = MIN (minx, q.x);
+      maxx = MAX (maxx, q.x);
+      miny = MIN (miny, q.y);
+      maxy = MAX (maxy, q.y);
+    }
+  sx0 = (int) CLAMP (floor (minx) - 1, 0, sn->width - 1);
+  sy0 = (int) CLAMP (floor (miny) - 1, 0, sn->height - 1);
+  sx1 = (int) CLAMP (ceil (maxx) + 2, sx0 + 1, sn->width);
+  sy1 = (int) CLAMP (ceil (maxy) + 2, sy0 + 1, sn->height);
+  sw = sx1 - sx0;
+  sh = sy1 - sy0;
+  ysn = g_new (float, (gsize) sw * sh);
+  for (int y = 0; y < sh; y++)
+    for (int x = 0; x < sw; x++)
+      ysn[(gsize) y * sw + x] = luma_at (sn, (gsize) (sy0 + y) * sn->width + sx0 + x);
+
   d = g_new (float, (gsize) w * h);
   for (int y = 0; y < h; y++)
-    for (int x = 0; x < w; x++)
-      {
-        CreasePoint q = crease_affine_apply (se_to_sn, (CreasePoint) { x0 + x, y0 + y });
-        d[(gsize) y * w + x] = pse[(gsize) (y0 + y) * se->width + x0 + x]
-                               - sample (psn, sn->width, sn->height, q.x, q.y);
-      }
+    {
+      double qx = a->m[0] * x0 + a->m[1] * (y0 + y) + a->m[2] - sx0;
+      double qy = a->m[3] * x0 + a->m[4] * (y0 + y) + a->m[5] - sy0;
+
+      for (int x = 0; x < w; x++, qx += a->m[0], qy += a->m[3])
+        d[(gsize) y * w + x] = luma_at (se, (gsize) (y0 + y) * se->width + x0 + x)
+                               - sample (ysn, sw, sh, qx, qy);
+    }
   return d;
 }
 
@@ -218,14 +244,33 @@ segment_distance2 (CreasePoint a, CreasePoint b, double x, double y)
   return dx * dx + dy * dy;
 }
 
-/* Marks the pixels inside @poly (closed when @closed) or within @margin of its edges. */
+/* Marks the pixels within @margin of segment ab. */
+static void
+mark_capsule (CreasePoint a, CreasePoint b, double margin, int width, int height,
+              guint8 *mask)
+{
+  int x0 = (int) MAX (0, floor (MIN (a.x, b.x) - margin));
+  int y0 = (int) MAX (0, floor (MIN (a.y, b.y) - margin));
+  int x1 = (int) MIN (width - 1, ceil (MAX (a.x, b.x) + margin));
+  int y1 = (int) MIN (height - 1, ceil (MAX (a.y, b.y) + margin));
+
+  for (int y = y0; y <= y1; y++)
+    for (int x = x0; x <= x1; x++)
+      if (segment_distance2 (a, b, x, y) <= margin * margin)
+        mask[(gsize) y * width + x] = 1;
+}
+
+/* Marks the pixels inside @poly (when @closed) or within @margin of its edges. */
 static void
 mark_polygon (const CreasePoint *poly, int n, gboolean closed, double margin, int width,
               int height, guint8 *mask)
 {
-  double minx = G_MAXDOUBLE, miny = G_MAXDOUBLE, maxx = -G_MAXDOUBLE, maxy = -G_MAXDOUBLE;
-  int x0, x1, y0, y1;
+  double miny = G_MAXDOUBLE, maxy = -G_MAXDOUBLE, minx = G_MAXDOUBLE, maxx = -G_MAXDOUBLE;
 
+  for (int i = 0; i < n - (closed ? 0 : 1); i++)
+    mark_capsule (poly[i], poly[(i + 1) % n], margin, width, height, mask);
+  if (!closed)
+    return;
   for (int i = 0; i < n; i++)
     {
       minx = MIN (minx, poly[i].x);
@@ -233,36 +278,57 @@ mark_polygon (const CreasePoint *poly, int n, gboolean closed, double margin, in
       miny = MIN (miny, poly[i].y);
       maxy = MAX (maxy, poly[i].y);
     }
-  x0 = (int) MAX (0, floor (minx - margin));
-  y0 = (int) MAX (0, floor (miny - margin));
-  x1 = (int) MIN (width - 1, ceil (maxx + margin));
-  y1 = (int) MIN (height - 1, ceil (maxy + margin));
-  for (int y = y0; y <= y1; y++)
-    for (int x = x0; x <= x1; x++)
-      {
-        gboolean hit = closed && inside_polygon (poly, n, x, y);
+  for (int y = (int) MAX (0, ceil (miny)); y <= (int) MIN (height - 1, floor (maxy)); y++)
+    for (int x = (int) MAX (0, ceil (minx)); x <= (int) MIN (width - 1, floor (maxx)); x++)
+      if (inside_polygon (poly, n, x, y))
+        mask[(gsize) y * width + x] = 1;
+}
 
-        for (int i = 0; !hit && i < n - (closed ? 0 : 1); i++)
-          hit = segment_distance2 (poly[i], poly[(i + 1) % n], x, y) <= margin * margin;
-        if (hit)
-          mask[(gsize) y * width + x] = 1;
-      }
+/* The convex hull of the jaw and brow points; @hull has room for 54. */
+static int
+face_hull (const CreaseLandmarks *landmarks, CreasePoint *hull)
+{
+  CreasePoint pts[27];
+
+  memcpy (pts, landmarks->points, sizeof pts);
+  return convex_hull (pts, 27, hull);
+}
+
+/* Inside a counter-clockwise convex polygon, its outline included. */
+static gboolean
+inside_convex (const CreasePoint *hull, int n, double x, double y)
+{
+  for (int i = 0; i < n; i++)
+    if (cross (hull[i], hull[(i + 1) % n], (CreasePoint) { x, y }) < 0)
+      return FALSE;
+  return TRUE;
 }
 
 void
 crease_suggest_face_mask (const CreaseLandmarks *landmarks, int width, int height,
                           guint8 *mask)
 {
-  CreasePoint pts[27], hull[54];
+  CreasePoint hull[54];
+  double miny = G_MAXDOUBLE, maxy = -G_MAXDOUBLE, minx = G_MAXDOUBLE, maxx = -G_MAXDOUBLE;
   int n;
 
   g_return_if_fail (landmarks != NULL && landmarks->n >= CREASE_N_IBUG && mask != NULL);
 
-  memcpy (pts, landmarks->points, sizeof pts);
-  n = convex_hull (pts, 27, hull);
+  n = face_hull (landmarks, hull);
   memset (mask, 0, (gsize) width * height);
-  if (n >= 3)
-    mark_polygon (hull, n, TRUE, 0, width, height, mask);
+  if (n < 3)
+    return;
+  for (int i = 0; i < n; i++)
+    {
+      minx = MIN (minx, hull[i].x);
+      maxx = MAX (maxx, hull[i].x);
+      miny = MIN (miny, hull[i].y);
+      maxy = MAX (maxy, hull[i].y);
+    }
+  for (int y = (int) MAX (0, ceil (miny)); y <= (int) MIN (height - 1, floor (maxy)); y++)
+    for (int x = (int) MAX (0, ceil (minx)); x <= (int) MIN (width - 1, floor (maxx)); x++)
+      if (inside_convex (hull, n, x, y))
+        mask[(gsize) y * width + x] = 1;
 }
 
 static void
@@ -286,6 +352,15 @@ crease_suggest_exclusion_mask (const CreaseLandmarks *landmarks, double iod,
   mark_range (landmarks, 30, 35, TRUE, params->nose_margin * iod, width, height, mask);
   mark_range (landmarks, 17, 21, FALSE, params->brow_half_width * iod, width, height, mask);
   mark_range (landmarks, 22, 26, FALSE, params->brow_half_width * iod, width, height, mask);
+  if (params->border_margin > 0)
+    {
+      CreasePoint hull[54];
+      int n = face_hull (landmarks, hull);
+
+      for (int i = 0; i < n; i++)
+        mark_capsule (hull[i], hull[(i + 1) % n], params->border_margin * iod, width, height,
+                      mask);
+    }
 }
 
 /* ---- Binary morphology on a box, by integral images ---- */
@@ -421,7 +496,8 @@ check_params (const CreaseSuggestParams *p, GError **error)
   if (p->sigma_fine >= 0 && p->sigma_coarse > p->sigma_fine && p->sigma_energy >= 0
       && p->fraction > 0 && p->fraction < 1 && p->open_radius >= 0 && p->close_radius >= 0
       && p->min_area >= 0 && p->eye_margin >= 0 && p->mouth_margin >= 0
-      && p->brow_half_width >= 0 && p->nose_margin >= 0 && p->max_regions >= 1
+      && p->brow_half_width >= 0 && p->nose_margin >= 0 && p->border_margin >= 0
+      && p->max_regions >= 1
       && p->max_regions <= CREASE_SUGGEST_MAX_REGIONS)
     return TRUE;
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
@@ -524,8 +600,16 @@ crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmar
       return NULL;
     }
 
-  /* The box is the face's: the band-pass reads beyond it only through its replicated
-   * border, which is outside the face. */
+  /* The face's box grown by the band-pass's reach, so that on the face the band-pass is
+   * that of the whole image: only its replicated border differs, and it is outside. */
+  {
+    int reach = (int) ceil (3 * params->sigma_coarse * iod);
+
+    x0 = MAX (0, x0 - reach);
+    y0 = MAX (0, y0 - reach);
+    x1 = MIN (W - 1, x1 + reach);
+    y1 = MIN (H - 1, y1 + reach);
+  }
   w = x1 + 1 - x0;
   h = y1 + 1 - y0;
   n = (gsize) w * h;

@@ -24,6 +24,7 @@ typedef struct {
   double mouth_margin;
   double brow_half_width;
   double nose_margin;
+  double border_margin;   /* a band inside the face's outline, which moves as a whole */
   int max_regions;        /* 1 .. CREASE_SUGGEST_MAX_REGIONS */
 } CreaseSuggestParams;
 
@@ -57,14 +58,15 @@ float *crease_suggest_difference (const CreaseImage *sn, const CreaseImage *se,
 void crease_suggest_band_pass (float *d, int w, int h, double sigma_fine, double sigma_coarse);
 
 /* The face: 1 inside the convex hull of the jaw and brow points (0..26) of @landmarks,
- * 0 elsewhere; @mask has width * height bytes. */
+ * its outline included, 0 elsewhere; @mask has width * height bytes. */
 void crease_suggest_face_mask (const CreaseLandmarks *landmarks, int width, int height,
                                guint8 *mask);
 
 /* Sets to 1 (leaves others alone) the pixels of @mask (width * height bytes) within
  * @params' margins of the eye polygons (36..41, 42..47), the outer-lip polygon (48..59)
  * and the nostrils' polygon (30..35), and within brow_half_width of the brow lines
- * (17..21, 22..26), all in pixels of @iod units. Call it once with F_se's landmarks and
+ * (17..21, 22..26), and within border_margin of the face's outline (the edges of the
+ * hull of crease_suggest_face_mask), all in units of @iod pixels. Call it once with F_se's landmarks and
  * once with F_sn's mapped onto F_se: a squint moves the eyelids, whose old place would
  * otherwise read as a wrinkle. */
 void crease_suggest_exclusion_mask (const CreaseLandmarks *landmarks, double iod,
