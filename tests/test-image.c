@@ -493,6 +493,27 @@ test_truncated_jpeg (void)
   }
 }
 
+/* The same without the face photos: a JPEG written here, cut in its scan data. */
+static void
+test_truncated_own_jpeg (void)
+{
+  g_autoptr (CreaseImage) image = pattern_image (320, 240, 3);
+  g_autofree char *path = tmp_path ("own.jpg");
+  g_autofree char *contents = NULL;
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseImage) whole = NULL;
+  gsize len;
+
+  g_assert_true (crease_image_save (image, path, &error));
+  whole = crease_image_load (path, &error);
+  g_assert_no_error (error);
+  g_file_get_contents (path, &contents, &len, &error);
+  write_file (path, contents, len * 3 / 4);
+  g_assert_null (crease_image_load (path, &error));
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT);
+  g_assert_nonnull (strstr (error->message, "own.jpg is cut short"));
+}
+
 static void
 test_truncated_png (void)
 {
@@ -797,6 +818,7 @@ main (int argc, char **argv)
   g_test_add_func ("/image/yuv-to-rgb-rebuild", test_yuv_to_rgb_rebuild);
   g_test_add_func ("/image/load-real-jpeg", test_load_real_jpeg);
   g_test_add_func ("/image/truncated-jpeg", test_truncated_jpeg);
+  g_test_add_func ("/image/truncated-own-jpeg", test_truncated_own_jpeg);
   g_test_add_func ("/image/truncated-png", test_truncated_png);
   g_test_add_func ("/image/missing-and-garbage", test_missing_and_garbage);
   g_test_add_func ("/image/too-large", test_too_large);
