@@ -17,6 +17,7 @@ unit_tests = {
   'pipeline': {'timeout': 120},
   'report': {},
   'demo': {},
+  'project': {},
   'view-transform': {}, 'document': {},
   'suggest': {'timeout': 120},
 }

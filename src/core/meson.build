@@ -15,6 +15,7 @@ core_sources = files(
   'crease-pipeline.c',
   'crease-report.c',
   'crease-demo.c',
+  'crease-project.c',
   'crease-suggest.c',
   'crease-view-transform.c', 'crease-document.c',
 )

@@ -1,0 +1,868 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The .crease project file: JSON written by hand, read with json-glib, partial loads. */
+#include "config.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <string.h>
+
+#include <gdk-pixbuf/gdk-pixbuf.h>
+#include <json-glib/json-glib.h>
+
+#include "crease-error.h"
+#include "crease-project.h"
+
+static const char *const role_key[3] = { "source-neutral", "source-expression",
+                                         "target-neutral" };
+
+CreaseProject *
+crease_project_new (void)
+{
+  CreaseProject *project = g_new0 (CreaseProject, 1);
+
+  crease_params_init (&project->params);
+  return project;
+}
+
+void
+crease_project_free (CreaseProject *project)
+{
+  if (project == NULL)
+    return;
+  for (int role = 0; role < 3; role++)
+    {
+      g_free (project->image_path[role]);
+      crease_landmarks_free (project->landmarks[role]);
+    }
+  crease_labels_free (project->labels);
+  for (int r = 0; r <= CREASE_PROJECT_MAX_NAMES; r++)
+    g_free (project->region_name[r]);
+  g_free (project);
+}
+
+void
+crease_project_set_inputs (CreaseProject *project, const CreaseInputs *inputs)
+{
+  g_return_if_fail (project != NULL && inputs != NULL);
+
+  for (int role = 0; role < 3; role++)
+    {
+      crease_landmarks_free (project->landmarks[role]);
+      project->landmarks[role] = inputs->landmarks[role]
+                                 ? crease_landmarks_copy (inputs->landmarks[role]) : NULL;
+    }
+  crease_labels_free (project->labels);
+  project->labels = inputs->labels ? crease_labels_copy (inputs->labels) : NULL;
+  project->params = inputs->params;
+}
+
+/* ---- writing ---- */
+
+static void
+write_string (GString *out, const char *s)
+{
+  g_string_append_c (out, '"');
+  for (const char *p = s; *p; p++)
+    {
+      guchar c = *p;
+
+      if (c == '"' || c == '\\')
+        g_string_append_printf (out, "\\%c", c);
+      else if (c == '\n')
+        g_string_append (out, "\\n");
+      else if (c == '\t')
+        g_string_append (out, "\\t");
+      else if (c < 0x20)
+        g_string_append_printf (out, "\\u%04x", c);
+      else
+        g_string_append_c (out, c);
+    }
+  g_string_append_c (out, '"');
+}
+
+/* json-glib 1.6's generator writes 1e-05 as "1e-05.0", which is not JSON, so numbers are
+ * formatted here: the shortest text that reads back as the same double. */
+static void
+write_number (GString *out, double v)
+{
+  static const char *const formats[] = { "%.15g", "%.16g", "%.17g" };
+  char buf[G_ASCII_DTOSTR_BUF_SIZE];
+
+  for (guint k = 0; k < G_N_ELEMENTS (formats); k++)
+    {
+      g_ascii_formatd (buf, sizeof buf, formats[k], v);
+      if (g_ascii_strtod (buf, NULL) == v)
+        break;
+    }
+  g_string_append (out, buf);
+}
+
+static gboolean
+landmarks_finite (const CreaseLandmarks *landmarks)
+{
+  for (int k = 0; k < landmarks->n; k++)
+    if (!isfinite (landmarks->points[k].x) || !isfinite (landmarks->points[k].y))
+      return FALSE;
+  return TRUE;
+}
+
+/* The path of @file relative to directory @dir, both absolute and canonical. */
+static char *
+relative_path (const char *file, const char *dir)
+{
+  g_auto (GStrv) f = g_strsplit (file, "/", -1);
+  g_auto (GStrv) d = g_strsplit (dir, "/", -1);
+  GString *out = g_string_new (NULL);
+  int i = 0, nd = g_strv_length (d);
+
+  /* canonical paths have no empty components but the leading one (and "/" itself) */
+  if (nd > 0 && d[nd - 1][0] == '\0')
+    nd--;
+  while (i < nd && f[i] != NULL && f[i + 1] != NULL && strcmp (f[i], d[i]) == 0)
+    i++;
+  for (int k = i; k < nd; k++)
+    g_string_append (out, "../");
+  for (int k = i; f[k] != NULL; k++)
+    {
+      g_string_append (out, f[k]);
+      if (f[k + 1] != NULL)
+        g_string_append_c (out, '/');
+    }
+  return g_string_free (out, FALSE);
+}
+
+static char *
+labels_to_base64 (const CreaseLabels *labels, GError **error)
+{
+  g_autoptr (GdkPixbuf) pixbuf = gdk_pixbuf_new (GDK_COLORSPACE_RGB, FALSE, 8, labels->width,
+                                                 labels->height);
+  g_autofree char *png = NULL;
+  gsize len = 0;
+  guint8 *pixels;
+  int stride;
+
+  if (pixbuf == NULL)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Not enough memory to store the %d×%d region map", labels->width,
+                   labels->height);
+      return NULL;
+    }
+  pixels = gdk_pixbuf_get_pixels (pixbuf);
+  stride = gdk_pixbuf_get_rowstride (pixbuf);
+  for (int y = 0; y < labels->height; y++)
+    for (int x = 0; x < labels->width; x++)
+      memset (pixels + (gsize) y * stride + 3 * x, labels->data[(gsize) y * labels->width + x], 3);
+  if (!gdk_pixbuf_save_to_buffer (pixbuf, &png, &len, "png", error, "compression", "9", NULL))
+    return NULL;
+  return g_base64_encode ((const guchar *) png, len);
+}
+
+static void
+write_images (GString *out, const CreaseProject *project, const char *dir, GError **error)
+{
+  g_string_append (out, "  \"images\": {\n");
+  for (int role = 0; role < 3; role++)
+    {
+      g_string_append_printf (out, "    \"%s\": ", role_key[role]);
+      if (project->image_path[role] == NULL)
+        g_string_append (out, "null");
+      else
+        {
+          g_autofree char *abs = g_canonicalize_filename (project->image_path[role], NULL);
+          g_autofree char *rel = relative_path (abs, dir);
+          g_autofree char *utf8 = g_filename_to_utf8 (rel, -1, NULL, NULL, NULL);
+
+          if (utf8 == NULL && error != NULL && *error == NULL)
+            g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                         "The file name of the %s photo cannot be stored in a project: "
+                         "rename “%s” to a name in UTF-8", crease_role_name (role), abs);
+          write_string (out, utf8 != NULL ? utf8 : "");
+        }
+      g_string_append (out, role < 2 ? ",\n" : "\n");
+    }
+  g_string_append (out, "  },\n");
+}
+
+static void
+write_landmarks (GString *out, const CreaseProject *project)
+{
+  g_string_append (out, "  \"landmarks\": {\n");
+  for (int role = 0; role < 3; role++)
+    {
+      const CreaseLandmarks *l = project->landmarks[role];
+
+      g_string_append_printf (out, "    \"%s\": ", role_key[role]);
+      if (l == NULL)
+        g_string_append (out, "null");
+      else
+        {
+          g_string_append (out, "[\n");
+          for (int k = 0; k < l->n; k++)
+            {
+              g_string_append (out, "      [");
+              write_number (out, l->points[k].x);
+              g_string_append (out, ", ");
+              write_number (out, l->points[k].y);
+              g_string_append (out, k + 1 < l->n ? "],\n" : "]\n");
+            }
+          g_string_append (out, "    ]");
+        }
+      g_string_append (out, role < 2 ? ",\n" : "\n");
+    }
+  g_string_append (out, "  },\n");
+}
+
+static gboolean
+write_regions (GString *out, const CreaseProject *project, GError **error)
+{
+  gboolean first = TRUE;
+
+  g_string_append (out, "  \"regions\": {\n    \"names\": {");
+  for (int r = 1; r <= CREASE_PROJECT_MAX_NAMES; r++)
+    if (project->region_name[r] != NULL)
+      {
+        g_autofree char *valid = g_utf8_make_valid (project->region_name[r], -1);
+
+        g_string_append_printf (out, "%s\n      \"%d\": ", first ? "" : ",", r);
+        write_string (out, valid);
+        first = FALSE;
+      }
+  g_string_append (out, first ? "},\n" : "\n    },\n");
+  g_string_append (out, "    \"map\": ");
+  if (project->labels == NULL)
+    g_string_append (out, "null");
+  else
+    {
+      g_autofree char *b64 = labels_to_base64 (project->labels, error);
+
+      if (b64 == NULL)
+        return FALSE;
+      write_string (out, b64);
+    }
+  g_string_append (out, "\n  },\n");
+  return TRUE;
+}
+
+static void
+write_parameters (GString *out, const CreaseParams *params)
+{
+  gboolean first = TRUE;
+
+  g_string_append (out, "  \"parameters\": {\n    \"d0\": ");
+  write_number (out, params->d0);
+  g_string_append (out, ",\n    \"eri_sigma\": ");
+  write_number (out, params->eri_sigma);
+  g_string_append (out, ",\n    \"eri_epsilon\": ");
+  write_number (out, params->eri_epsilon);
+  g_string_append (out, ",\n    \"lambda\": {");
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (!isnan (params->lambda_override[r]))
+      {
+        g_string_append_printf (out, "%s\n      \"%d\": ", first ? "" : ",", r);
+        write_number (out, params->lambda_override[r]);
+        first = FALSE;
+      }
+  g_string_append (out, first ? "}\n  }\n" : "\n    }\n  }\n");
+}
+
+static gboolean
+check_writable (const CreaseProject *project, const char *path, GError **error)
+{
+  const CreaseParams *p = &project->params;
+
+  for (int role = 0; role < 3; role++)
+    if (project->landmarks[role] != NULL && !landmarks_finite (project->landmarks[role]))
+      {
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                     "Cannot save “%s”: the %s landmarks are not all finite numbers", path,
+                     crease_role_name (role));
+        return FALSE;
+      }
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (isinf (p->lambda_override[r]))
+      {
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                     "Cannot save “%s”: the lambda of region %d is infinite", path, r);
+        return FALSE;
+      }
+  if (!isfinite (p->d0) || !isfinite (p->eri_sigma) || !isfinite (p->eri_epsilon))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Cannot save “%s”: a parameter is not a finite number", path);
+      return FALSE;
+    }
+  return TRUE;
+}
+
+gboolean
+crease_project_save (const CreaseProject *project, const char *path, GError **error)
+{
+  g_autofree char *abs = NULL, *dir = NULL;
+  g_autoptr (GString) out = NULL;
+  g_autoptr (GError) local = NULL;
+
+  g_return_val_if_fail (project != NULL && path != NULL, FALSE);
+  g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
+
+  if (!check_writable (project, path, error))
+    return FALSE;
+  abs = g_canonicalize_filename (path, NULL);
+  dir = g_path_get_dirname (abs);
+  out = g_string_new ("{\n");
+  g_string_append_printf (out, "  \"format\": %d,\n  \"generator\": \"Crease %s\",\n",
+                          CREASE_PROJECT_FORMAT, PACKAGE_VERSION);
+  write_images (out, project, dir, &local);
+  write_landmarks (out, project);
+  if (local == NULL)
+    write_regions (out, project, &local);
+  if (local != NULL)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Cannot save “%s”: %s", path,
+                   local->message);
+      return FALSE;
+    }
+  write_parameters (out, &project->params);
+  g_string_append (out, "}\n");
+  if (!g_file_set_contents_full (path, out->str, out->len, G_FILE_SET_CONTENTS_CONSISTENT,
+                                 0666, &local))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot save “%s”: %s", path,
+                   local->message);
+      return FALSE;
+    }
+  return TRUE;
+}
+
+/* ---- reading ---- */
+
+typedef struct {
+  const char *path;       /* the project file, for messages */
+  char *dir;              /* its directory, absolute */
+  GPtrArray *problems;
+} Reader;
+
+static void problem (Reader *rd, CreaseErrorCode code, const char *format, ...)
+  G_GNUC_PRINTF (3, 4);
+
+static void
+problem (Reader *rd, CreaseErrorCode code, const char *format, ...)
+{
+  g_autofree char *what = NULL;
+  va_list args;
+
+  if (rd->problems == NULL)
+    return;
+  va_start (args, format);
+  what = g_strdup_vprintf (format, args);
+  va_end (args);
+  g_ptr_array_add (rd->problems, g_error_new (CREASE_ERROR, code, "“%s”: %s", rd->path, what));
+}
+
+/* The member @name of @obj, or NULL with a problem when it is missing. */
+static JsonNode *
+member (Reader *rd, JsonObject *obj, const char *section, const char *name)
+{
+  JsonNode *node = json_object_get_member (obj, name);
+
+  if (node == NULL)
+    problem (rd, CREASE_ERROR_FORMAT, "“%s” has no “%s”; it is left empty", section, name);
+  return node;
+}
+
+/* The object member @name of the root, or NULL with a problem. */
+static JsonObject *
+section (Reader *rd, JsonObject *root, const char *name)
+{
+  JsonNode *node = json_object_get_member (root, name);
+
+  if (node == NULL)
+    {
+      problem (rd, CREASE_ERROR_FORMAT, "there is no “%s” section; it is left empty", name);
+      return NULL;
+    }
+  if (!JSON_NODE_HOLDS_OBJECT (node))
+    {
+      problem (rd, CREASE_ERROR_FORMAT, "“%s” is not an object; it is left empty", name);
+      return NULL;
+    }
+  return json_node_get_object (node);
+}
+
+static gboolean
+node_number (JsonNode *node, double *value)
+{
+  GType type;
+
+  if (node == NULL || !JSON_NODE_HOLDS_VALUE (node))
+    return FALSE;
+  type = json_node_get_value_type (node);
+  if (type == G_TYPE_INT64)
+    *value = json_node_get_int (node);
+  else if (type == G_TYPE_DOUBLE)
+    *value = json_node_get_double (node);
+  else
+    return FALSE;
+  return isfinite (*value);
+}
+
+static void
+read_images (Reader *rd, JsonObject *root, CreaseProject *project)
+{
+  JsonObject *obj = section (rd, root, "images");
+
+  for (int role = 0; obj != NULL && role < 3; role++)
+    {
+      JsonNode *node = member (rd, obj, "images", role_key[role]);
+      g_autofree char *name = NULL;
+
+      if (node == NULL || JSON_NODE_HOLDS_NULL (node))
+        continue;
+      if (json_node_get_value_type (node) != G_TYPE_STRING || !*json_node_get_string (node))
+        {
+          problem (rd, CREASE_ERROR_FORMAT, "the %s photo is not a file name",
+                   crease_role_name (role));
+          continue;
+        }
+      name = g_filename_from_utf8 (json_node_get_string (node), -1, NULL, NULL, NULL);
+      if (name == NULL)
+        {
+          problem (rd, CREASE_ERROR_FORMAT, "the file name of the %s photo cannot be used here",
+                   crease_role_name (role));
+          continue;
+        }
+      project->image_path[role] = g_canonicalize_filename (name, rd->dir);
+      if (!g_file_test (project->image_path[role], G_FILE_TEST_IS_REGULAR))
+        problem (rd, CREASE_ERROR_IO,
+                 "the %s photo is no longer at “%s”: it may have been moved or renamed; "
+                 "choose it again", crease_role_name (role), project->image_path[role]);
+    }
+}
+
+static CreaseLandmarks *
+read_point_list (Reader *rd, JsonNode *node, int role)
+{
+  JsonArray *array;
+  g_autoptr (CreaseLandmarks) landmarks = NULL;
+  guint n;
+
+  if (!JSON_NODE_HOLDS_ARRAY (node))
+    {
+      problem (rd, CREASE_ERROR_FORMAT, "the %s landmarks are not a list of [x, y] points; "
+               "they are left out", crease_role_name (role));
+      return NULL;
+    }
+  array = json_node_get_array (node);
+  n = json_array_get_length (array);
+  if (n != CREASE_N_IBUG && n != CREASE_N_FULL)
+    {
+      problem (rd, CREASE_ERROR_FORMAT, "there are %u %s landmarks, not %d or %d; they are "
+               "left out", n, crease_role_name (role), CREASE_N_IBUG, CREASE_N_FULL);
+      return NULL;
+    }
+  landmarks = crease_landmarks_new (n);
+  for (guint k = 0; k < n; k++)
+    {
+      JsonNode *pt = json_array_get_element (array, k);
+      JsonArray *xy = JSON_NODE_HOLDS_ARRAY (pt) ? json_node_get_array (pt) : NULL;
+
+      if (xy == NULL || json_array_get_length (xy) != 2
+          || !node_number (json_array_get_element (xy, 0), &landmarks->points[k].x)
+          || !node_number (json_array_get_element (xy, 1), &landmarks->points[k].y))
+        {
+          problem (rd, CREASE_ERROR_FORMAT, "%s landmark %u is not a pair of finite numbers "
+                   "[x, y]; the %s landmarks are left out", crease_role_name (role), k,
+                   crease_role_name (role));
+          return NULL;
+        }
+    }
+  return g_steal_pointer (&landmarks);
+}
+
+static void
+read_landmarks (Reader *rd, JsonObject *root, CreaseProject *project)
+{
+  JsonObject *obj = section (rd, root, "landmarks");
+
+  for (int role = 0; obj != NULL && role < 3; role++)
+    {
+      JsonNode *node = member (rd, obj, "landmarks", role_key[role]);
+
+      if (node != NULL && !JSON_NODE_HOLDS_NULL (node))
+        project->landmarks[role] = read_point_list (rd, node, role);
+    }
+}
+
+static guint32
+read_be32 (const guchar *p)
+{
+  return (guint32) p[0] << 24 | (guint32) p[1] << 16 | (guint32) p[2] << 8 | p[3];
+}
+
+/* Decodes the embedded PNG; its size is read from the header first so that a small file
+ * claiming a huge image is refused before anything is allocated. */
+static CreaseLabels *
+labels_from_png (const guchar *png, gsize len, GError **error)
+{
+  static const guchar signature[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
+  g_autoptr (GdkPixbufLoader) loader = NULL;
+  g_autoptr (CreaseLabels) labels = NULL;
+  GdkPixbuf *pixbuf;
+  guint32 width, height;
+  const guint8 *pixels;
+  int stride, nc;
+
+  if (len < 24 || memcmp (png, signature, 8) != 0 || memcmp (png + 12, "IHDR", 4) != 0)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "it is not a PNG image");
+      return NULL;
+    }
+  width = read_be32 (png + 16);
+  height = read_be32 (png + 20);
+  if (width == 0 || height == 0 || width > G_MAXINT || height > G_MAXINT
+      || (guint64) width * height > CREASE_MAX_PIXELS)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
+                   "its size %u×%u is out of range", width, height);
+      return NULL;
+    }
+  loader = gdk_pixbuf_loader_new_with_type ("png", error);
+  if (loader == NULL)
+    return NULL;
+  if (!gdk_pixbuf_loader_write (loader, png, len, error))
+    {
+      gdk_pixbuf_loader_close (loader, NULL);
+      return NULL;
+    }
+  if (!gdk_pixbuf_loader_close (loader, error))
+    return NULL;
+  pixbuf = gdk_pixbuf_loader_get_pixbuf (loader);
+  if (pixbuf == NULL || gdk_pixbuf_get_bits_per_sample (pixbuf) != 8)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "it is not an 8-bit image");
+      return NULL;
+    }
+  labels = crease_labels_new (gdk_pixbuf_get_width (pixbuf), gdk_pixbuf_get_height (pixbuf));
+  pixels = gdk_pixbuf_read_pixels (pixbuf);
+  stride = gdk_pixbuf_get_rowstride (pixbuf);
+  nc = gdk_pixbuf_get_n_channels (pixbuf);
+  for (int y = 0; y < labels->height; y++)
+    for (int x = 0; x < labels->width; x++)
+      {
+        const guint8 *p = pixels + (gsize) y * stride + (gsize) x * nc;
+
+        if (nc >= 3 && (p[0] != p[1] || p[0] != p[2]))
+          {
+            g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                         "pixel (%d, %d) is not grey (R = G = B is the region number)", x, y);
+            return NULL;
+          }
+        labels->data[(gsize) y * labels->width + x] = p[0];
+      }
+  return g_steal_pointer (&labels);
+}
+
+static void
+read_region_names (Reader *rd, JsonNode *node, CreaseProject *project)
+{
+  g_autoptr (GList) keys = NULL;
+  JsonObject *obj;
+
+  if (!JSON_NODE_HOLDS_OBJECT (node))
+    {
+      problem (rd, CREASE_ERROR_FORMAT, "the region names are not an object; they are left out");
+      return;
+    }
+  obj = json_node_get_object (node);
+  keys = json_object_get_members (obj);
+  for (GList *l = keys; l != NULL; l = l->next)
+    {
+      const char *key = l->data;
+      JsonNode *value = json_object_get_member (obj, key);
+      char *end = NULL;
+      gint64 r = g_ascii_strtoll (key, &end, 10);
+
+      if (end == key || *end != '\0' || r < 1 || r > CREASE_PROJECT_MAX_NAMES)
+        problem (rd, CREASE_ERROR_FORMAT, "a region name is given for “%s”, but only regions "
+                 "1 to %d have names; it is left out", key, CREASE_PROJECT_MAX_NAMES);
+      else if (!JSON_NODE_HOLDS_VALUE (value) || json_node_get_value_type (value) != G_TYPE_STRING)
+        problem (rd, CREASE_ERROR_FORMAT, "the name of region %s is not a string; it is "
+                 "left out", key);
+      else
+        {
+          g_free (project->region_name[r]);
+          project->region_name[r] = g_strdup (json_node_get_string (value));
+        }
+    }
+}
+
+static void
+read_regions (Reader *rd, JsonObject *root, CreaseProject *project)
+{
+  JsonObject *obj = section (rd, root, "regions");
+  JsonNode *node;
+
+  if (obj == NULL)
+    return;
+  node = member (rd, obj, "regions", "names");
+  if (node != NULL)
+    read_region_names (rd, node, project);
+  node = member (rd, obj, "regions", "map");
+  if (node == NULL || JSON_NODE_HOLDS_NULL (node))
+    return;
+  if (json_node_get_value_type (node) != G_TYPE_STRING)
+    problem (rd, CREASE_ERROR_FORMAT, "the region map is not a base64 string; it is left out");
+  else
+    {
+      g_autoptr (GError) error = NULL;
+      gsize len = 0;
+      g_autofree guchar *png = g_base64_decode (json_node_get_string (node), &len);
+
+      project->labels = labels_from_png (png, len, &error);
+      if (project->labels == NULL)
+        problem (rd, error->domain == CREASE_ERROR ? error->code : CREASE_ERROR_FORMAT,
+                 "the region map cannot be read (%s); it is left out", error->message);
+    }
+}
+
+static void
+read_parameter (Reader *rd, JsonObject *obj, const char *name, double min, gboolean open_min,
+                double *value)
+{
+  JsonNode *node = json_object_get_member (obj, name);
+  double v;
+
+  if (node == NULL)
+    problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” is missing; the default %g is used",
+             name, *value);
+  else if (!node_number (node, &v) || v < min || (open_min && v == min))
+    problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” must be a number %s %g; the "
+             "default %g is used", name, open_min ? ">" : "≥", min, *value);
+  else
+    *value = v;
+}
+
+static void
+read_lambdas (Reader *rd, JsonNode *node, CreaseParams *params)
+{
+  g_autoptr (GList) keys = NULL;
+  JsonObject *obj;
+
+  if (!JSON_NODE_HOLDS_OBJECT (node))
+    {
+      problem (rd, CREASE_ERROR_FORMAT, "the lambda overrides are not an object; lambda is "
+               "measured from the photos");
+      return;
+    }
+  obj = json_node_get_object (node);
+  keys = json_object_get_members (obj);
+  for (GList *l = keys; l != NULL; l = l->next)
+    {
+      const char *key = l->data;
+      JsonNode *value = json_object_get_member (obj, key);
+      char *end = NULL;
+      gint64 r = g_ascii_strtoll (key, &end, 10);
+      double v;
+
+      if (end == key || *end != '\0' || r < 1 || r >= CREASE_MAX_REGIONS)
+        problem (rd, CREASE_ERROR_FORMAT, "a lambda is given for region “%s”, which cannot "
+                 "exist (1 to %d); it is left out", key, CREASE_MAX_REGIONS - 1);
+      else if (!node_number (value, &v) || v < 0)
+        problem (rd, CREASE_ERROR_FORMAT, "the lambda of region %s must be a number ≥ 0; it "
+                 "is measured from the photos instead", key);
+      else
+        params->lambda_override[r] = v;
+    }
+}
+
+static void
+read_parameters (Reader *rd, JsonObject *root, CreaseProject *project)
+{
+  JsonObject *obj = section (rd, root, "parameters");
+  JsonNode *node;
+
+  if (obj == NULL)
+    return;
+  /* SPEC is silent on ranges: d0 and sigma 0 switch their feature off; epsilon must stay
+   * positive, or a black pixel divides by zero in the ratio. */
+  read_parameter (rd, obj, "d0", 0, FALSE, &project->params.d0);
+  read_parameter (rd, obj, "eri_sigma", 0, FALSE, &project->params.eri_sigma);
+  read_parameter (rd, obj, "eri_epsilon", 0, TRUE, &project->params.eri_epsilon);
+  node = member (rd, obj, "parameters", "lambda");
+  if (node != NULL)
+    read_lambdas (rd, node, &project->params);
+}
+
+/* The root object, its "format" checked; NULL with @error on a fatal problem. */
+static JsonObject *
+read_root (JsonParser *parser, const char *path, GError **error)
+{
+  JsonNode *root = json_parser_get_root (parser), *format;
+  JsonObject *obj;
+  gint64 version;
+
+  if (root == NULL || !JSON_NODE_HOLDS_OBJECT (root))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                   "“%s” is not a Crease project: %s", path,
+                   root == NULL ? "it is empty" : "it does not hold a JSON object");
+      return NULL;
+    }
+  obj = json_node_get_object (root);
+  format = json_object_get_member (obj, "format");
+  if (format == NULL || !JSON_NODE_HOLDS_VALUE (format)
+      || json_node_get_value_type (format) != G_TYPE_INT64 || json_node_get_int (format) < 1)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                   "“%s” is not a Crease project: it has no “format” version number", path);
+      return NULL;
+    }
+  version = json_node_get_int (format);
+  if (version > CREASE_PROJECT_FORMAT)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_UNSUPPORTED,
+                   "“%s” was saved by a newer Crease (project format %" G_GINT64_FORMAT "; "
+                   "this version reads format %d and older): update Crease to open it",
+                   path, version, CREASE_PROJECT_FORMAT);
+      return NULL;
+    }
+  return obj;
+}
+
+CreaseProject *
+crease_project_load (const char *path, GPtrArray *problems, GError **error)
+{
+  g_autoptr (JsonParser) parser = json_parser_new_immutable ();
+  g_autoptr (GError) local = NULL;
+  g_autofree char *text = NULL, *abs = NULL;
+  g_autoptr (CreaseProject) project = NULL;
+  gsize len = 0;
+  JsonObject *root;
+  Reader rd = { path, NULL, problems };
+
+  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  if (!g_file_get_contents (path, &text, &len, &local))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot open the project: %s",
+                   local->message);
+      return NULL;
+    }
+  if (!json_parser_load_from_data (parser, text, len, &local))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                   "“%s” is not a Crease project: it is not valid JSON (%s)", path,
+                   local->message);
+      return NULL;
+    }
+  root = read_root (parser, path, error);
+  if (root == NULL)
+    return NULL;
+  abs = g_canonicalize_filename (path, NULL);
+  rd.dir = g_path_get_dirname (abs);
+  project = crease_project_new ();
+  read_images (&rd, root, project);
+  read_landmarks (&rd, root, project);
+  read_regions (&rd, root, project);
+  read_parameters (&rd, root, project);
+  g_free (rd.dir);
+  return g_steal_pointer (&project);
+}
+
+static void
+add_problem (GPtrArray *problems, GError *error)
+{
+  if (problems != NULL)
+    g_ptr_array_add (problems, error);
+  else
+    g_error_free (error);
+}
+
+/* Loads photo @role into @inputs, with its landmarks when they fit it. */
+static gboolean
+load_photo (const CreaseProject *project, int role, CreaseInputs *inputs, GPtrArray *problems)
+{
+  g_autoptr (GError) error = NULL;
+  CreaseImage *image = crease_image_load (project->image_path[role], &error);
+
+  if (image == NULL)
+    {
+      add_problem (problems, g_error_new (CREASE_ERROR, error->code,
+                                          "The %s photo could not be loaded: %s",
+                                          crease_role_name (role), error->message));
+      return FALSE;
+    }
+  inputs->image[role] = image;
+  if (project->landmarks[role] == NULL)
+    return TRUE;
+  if (!crease_landmarks_check (project->landmarks[role], image->width, image->height,
+                               crease_role_name (role), &error))
+    {
+      add_problem (problems, g_error_new (CREASE_ERROR, error->code,
+                                          "%s (the %s landmarks are left out)",
+                                          error->message, crease_role_name (role)));
+      return FALSE;
+    }
+  inputs->landmarks[role] = crease_landmarks_copy (project->landmarks[role]);
+  return TRUE;
+}
+
+static gboolean
+load_images (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *problems,
+             gboolean skip_missing)
+{
+  gboolean complete = TRUE;
+  const CreaseImage *se;
+
+  g_return_val_if_fail (project != NULL && inputs != NULL, FALSE);
+
+  crease_inputs_clear (inputs);
+  inputs->params = project->params;
+  for (int role = 0; role < 3; role++)
+    {
+      const char *path = project->image_path[role];
+
+      if (path == NULL)
+        continue;
+      if (skip_missing && !g_file_test (path, G_FILE_TEST_IS_REGULAR))
+        complete = FALSE;
+      else if (!load_photo (project, role, inputs, problems))
+        complete = FALSE;
+    }
+  se = inputs->image[CREASE_ROLE_SE];
+  if (project->labels == NULL)
+    return complete;
+  if (se == NULL)
+    return FALSE;
+  if (se->width != project->labels->width || se->height != project->labels->height)
+    {
+      add_problem (problems, g_error_new (CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH,
+                                          "The region map is %d×%d pixels but the source "
+                                          "expression photo is %d×%d: the map is left out",
+                                          project->labels->width, project->labels->height,
+                                          se->width, se->height));
+      return FALSE;
+    }
+  inputs->labels = crease_labels_copy (project->labels);
+  return complete;
+}
+
+gboolean
+crease_project_load_images (const CreaseProject *project, CreaseInputs *inputs,
+                            GPtrArray *problems)
+{
+  return load_images (project, inputs, problems, FALSE);
+}
+
+CreaseProject *
+crease_project_open (const char *path, CreaseInputs *inputs, GPtrArray *problems,
+                     GError **error)
+{
+  CreaseProject *project = crease_project_load (path, problems, error);
+
+  if (project != NULL)
+    load_images (project, inputs, problems, TRUE);
+  return project;
+}

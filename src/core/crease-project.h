@@ -1,0 +1,91 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The .crease project file: photos (by relative path), landmarks, region map and names,
+ * parameters; load, save, and loading the photos into CreaseInputs. */
+#pragma once
+
+#include "crease-pipeline.h"
+
+G_BEGIN_DECLS
+
+/* The "format" this version writes and the newest it reads. */
+#define CREASE_PROJECT_FORMAT 1
+/* Named regions 1..8, as many as the editor paints (CREASE_DOCUMENT_MAX_REGIONS). */
+#define CREASE_PROJECT_MAX_NAMES 8
+
+/* A project document. Everything is owned by the struct; every pointer may be NULL:
+ * image_path[role] (indexed by CreaseRole SN, SE, TN): absolute, canonical file names;
+ * NULL when that photo is not chosen (the demo). On disk they are stored relative to the
+ *   project file, so a folder holding both can be moved or shared as a whole.
+ * landmarks[role]: 0-based pixel coordinates (68 or 79 points); NULL when absent.
+ * labels: the region map painted on the source expression; NULL when nothing is painted.
+ * region_name[r] for r = 1..CREASE_PROJECT_MAX_NAMES (index 0 unused): NULL = unnamed.
+ *
+ * The file is JSON:
+ *   { "format": 1,
+ *     "images":     { "source-neutral": "a.jpg", "source-expression": "b.jpg",
+ *                     "target-neutral": null },
+ *     "landmarks":  { "source-neutral": [[x, y], ...], ..., "target-neutral": null },
+ *     "regions":    { "names": { "1": "right nasolabial fold", ... },
+ *                     "map": "<base64 of an 8-bit grey PNG, R = G = B = label>" | null },
+ *     "parameters": { "d0": 5, "eri_sigma": 1, "eri_epsilon": 1,
+ *                     "lambda": { "3": 0.8 } } }
+ * "lambda" lists only the regions whose lambda_r is overridden. Unknown members are
+ * ignored, so later versions may add some without raising "format". */
+typedef struct {
+  char *image_path[3];
+  CreaseLandmarks *landmarks[3];
+  CreaseLabels *labels;
+  char *region_name[CREASE_PROJECT_MAX_NAMES + 1];
+  CreaseParams params;
+} CreaseProject;
+
+/* Returns (transfer full) an empty project with default parameters. */
+CreaseProject *crease_project_new (void);
+void crease_project_free (CreaseProject *project);
+
+/* Replaces the landmarks, labels and parameters of @project by copies of those of
+ * @inputs; paths and names are left alone. */
+void crease_project_set_inputs (CreaseProject *project, const CreaseInputs *inputs);
+
+/* Writes @project to @path atomically (a temporary file beside @path, then a rename), so
+ * a failed save leaves any old file as it was. Fails with CREASE_ERROR_IO naming @path,
+ * or CREASE_ERROR_FAILED for a project that cannot be written (non-finite landmarks or
+ * parameters). */
+gboolean crease_project_save (const CreaseProject *project, const char *path,
+                              GError **error);
+
+/* Reads @path; never writes anything.
+ *
+ * Fatal problems return NULL with @error set: the file cannot be read (CREASE_ERROR_IO),
+ * is not JSON or not a Crease project, i.e. has no integer "format" (CREASE_ERROR_FORMAT),
+ * or was written by a newer version (CREASE_ERROR_UNSUPPORTED).
+ *
+ * Any other problem spoils only its own part, which is left empty or at its default,
+ * while everything else loads: a missing or malformed member, landmarks of the wrong
+ * count, a corrupt region map, a parameter out of range (CREASE_ERROR_FORMAT), a photo
+ * no longer where the project says (CREASE_ERROR_IO; its path is kept, so the editor can
+ * say which file to look for). Each such problem is appended to @problems as a GError
+ * (create it with g_ptr_array_new_with_free_func ((GDestroyNotify) g_error_free);
+ * nullable) whose message names the project file and the part. The project returned
+ * (transfer full) is complete exactly when nothing was appended. */
+CreaseProject *crease_project_load (const char *path, GPtrArray *problems, GError **error);
+
+/* Loads the photos of @project (crease_image_load) into @inputs (crease_inputs_init'ed;
+ * its old content is cleared), with copies of the landmarks, labels and parameters.
+ * A photo that cannot be loaded is left NULL, and so are its landmarks; landmarks outside
+ * their photo are left out; the region map goes in only when the source-expression
+ * photo loaded and has the map's size. Each of these appends a GError to @problems
+ * (nullable) naming the photo, except a map left out with its unloadable photo (that
+ * photo's problem says it). Returns TRUE when nothing was left out. */
+gboolean crease_project_load_images (const CreaseProject *project, CreaseInputs *inputs,
+                                     GPtrArray *problems);
+
+/* Opening a project in the editor: crease_project_load () then
+ * crease_project_load_images (), with a photo that moved reported once, not twice.
+ * Returns (transfer full) the project, or NULL with @error set on a fatal problem. */
+CreaseProject *crease_project_open (const char *path, CreaseInputs *inputs,
+                                    GPtrArray *problems, GError **error);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseProject, crease_project_free)
+
+G_END_DECLS
