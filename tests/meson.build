@@ -47,3 +47,4 @@ cli_env = test_env
 cli_env.set('CREASE_CLI', crease_cli.full_path())
 test('cli', cli_test, env: cli_env, suite: 'cli', timeout: 180, depends: crease_cli,
   protocol: 'tap', args: ['--tap'])
+subdir('gui')

@@ -21,6 +21,7 @@ struct _CreaseSidePanel {
   GtkToggleButton *mode_paint, *mode_erase, *mode_fill;
   GtkSpinButton *radius;
   GtkCheckButton *show_overlay;
+  GtkCheckButton *overlay_on_result;
   GtkScale *opacity;
   GtkCheckButton *mirror;
 
@@ -38,7 +39,7 @@ struct _CreaseSidePanel {
 
 G_DEFINE_FINAL_TYPE (CreaseSidePanel, crease_side_panel, GTK_TYPE_WIDGET)
 
-enum { PROP_0, PROP_MIRROR, PROP_OVERLAY_VISIBLE, PROP_OVERLAY_OPACITY, N_PROPS };
+enum { PROP_0, PROP_MIRROR, PROP_OVERLAY_VISIBLE, PROP_OVERLAY_ON_RESULT, PROP_OVERLAY_OPACITY, N_PROPS };
 static GParamSpec *properties[N_PROPS];
 
 static void
@@ -228,6 +229,7 @@ static void
 on_overlay (CreaseSidePanel *self)
 {
   g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_OVERLAY_VISIBLE]);
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_OVERLAY_ON_RESULT]);
   g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_OVERLAY_OPACITY]);
 }
 
@@ -353,6 +355,12 @@ crease_side_panel_get_overlay_visible (CreaseSidePanel *self)
   return gtk_check_button_get_active (self->show_overlay);
 }
 
+gboolean
+crease_side_panel_get_overlay_on_result (CreaseSidePanel *self)
+{
+  return gtk_check_button_get_active (self->overlay_on_result);
+}
+
 double
 crease_side_panel_get_overlay_opacity (CreaseSidePanel *self)
 {
@@ -371,6 +379,9 @@ crease_side_panel_get_property (GObject *object, guint prop_id, GValue *value, G
       break;
     case PROP_OVERLAY_VISIBLE:
       g_value_set_boolean (value, crease_side_panel_get_overlay_visible (self));
+      break;
+    case PROP_OVERLAY_ON_RESULT:
+      g_value_set_boolean (value, crease_side_panel_get_overlay_on_result (self));
       break;
     case PROP_OVERLAY_OPACITY:
       g_value_set_double (value, crease_side_panel_get_overlay_opacity (self));
@@ -408,6 +419,8 @@ crease_side_panel_class_init (CreaseSidePanelClass *klass)
                                                   G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
   properties[PROP_OVERLAY_VISIBLE] = g_param_spec_boolean ("overlay-visible", NULL, NULL, TRUE,
                                                            G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+  properties[PROP_OVERLAY_ON_RESULT] = g_param_spec_boolean ("overlay-on-result", NULL, NULL, FALSE,
+                                                             G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
   properties[PROP_OVERLAY_OPACITY] = g_param_spec_double ("overlay-opacity", NULL, NULL, 0, 1, 0.45,
                                                           G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
   g_object_class_install_properties (object_class, N_PROPS, properties);
@@ -429,6 +442,7 @@ crease_side_panel_class_init (CreaseSidePanelClass *klass)
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mode_fill);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, radius);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, show_overlay);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, overlay_on_result);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, opacity);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mirror);
 }
@@ -446,6 +460,7 @@ crease_side_panel_init (CreaseSidePanel *self)
   g_signal_connect (self->mode_fill, "toggled", G_CALLBACK (on_mode), self);
   g_signal_connect (self->radius, "value-changed", G_CALLBACK (on_radius), self);
   g_signal_connect_swapped (self->show_overlay, "toggled", G_CALLBACK (on_overlay), self);
+  g_signal_connect_swapped (self->overlay_on_result, "toggled", G_CALLBACK (on_overlay), self);
   g_signal_connect_swapped (self->opacity, "value-changed", G_CALLBACK (on_overlay), self);
   g_signal_connect_swapped (self->mirror, "toggled", G_CALLBACK (on_mirror), self);
 }

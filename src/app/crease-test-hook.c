@@ -53,6 +53,7 @@ write_state (CreaseWindow *window, Hook *hook)
   g_string_append_printf (s, "revision=%" G_GUINT64_FORMAT "\n", crease_document_get_revision (doc));
   g_string_append_printf (s, "cord_label=%s\n",
                           crease_side_panel_get_cord_text (crease_window_get_side_panel (window)));
+  g_string_append_printf (s, "message=%s\n", crease_window_get_message (window));
   g_string_append_printf (s, "window_width=%d\nwindow_height=%d\n",
                           gtk_widget_get_width (GTK_WIDGET (window)),
                           gtk_widget_get_height (GTK_WIDGET (window)));

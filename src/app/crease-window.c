@@ -65,6 +65,14 @@ crease_window_show_message (CreaseWindow *self, const char *message, gboolean er
   gtk_revealer_set_reveal_child (self->message_revealer, TRUE);
 }
 
+const char *
+crease_window_get_message (CreaseWindow *self)
+{
+  if (!gtk_revealer_get_reveal_child (self->message_revealer))
+    return "";
+  return gtk_label_get_text (self->message_label);
+}
+
 static void
 hide_message (CreaseWindow *self)
 {
@@ -427,13 +435,14 @@ static void
 apply_overlay (CreaseWindow *self)
 {
   gboolean visible = crease_side_panel_get_overlay_visible (self->side_panel);
+  gboolean on_result = crease_side_panel_get_overlay_on_result (self->side_panel);
   double opacity = crease_side_panel_get_overlay_opacity (self->side_panel);
   gboolean had = crease_result_view_needs (self->result_view) & CREASE_TEXTURE_LABELS;
 
   crease_brush_tool_set_overlay (self->brush, visible, opacity);
-  /* Fainter on the result, whose wrinkles it would hide. */
-  crease_result_view_set_overlay (self->result_view, visible, opacity / 2);
-  if (visible && !had)
+  /* Off by default on the result, whose wrinkles it would hide. */
+  crease_result_view_set_overlay (self->result_view, visible && on_result, opacity);
+  if (visible && on_result && !had)
     schedule_run (self);
 }
 
@@ -635,6 +644,7 @@ crease_window_init (CreaseWindow *self)
   g_signal_connect (self->doc, "notify::in-group", G_CALLBACK (on_in_group), self);
   g_signal_connect_swapped (self->side_panel, "notify::overlay-visible", G_CALLBACK (apply_overlay), self);
   g_signal_connect_swapped (self->side_panel, "notify::overlay-opacity", G_CALLBACK (apply_overlay), self);
+  g_signal_connect_swapped (self->side_panel, "notify::overlay-on-result", G_CALLBACK (apply_overlay), self);
   g_signal_connect_swapped (self->side_panel, "notify::mirror", G_CALLBACK (apply_mirror), self);
   g_signal_connect_swapped (self->doc, "notify::can-undo", G_CALLBACK (update_history_actions), self);
   update_history_actions (self);

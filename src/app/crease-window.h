@@ -28,6 +28,9 @@ void crease_window_load_inputs (CreaseWindow *window, const CreaseInputs *inputs
 /* Shows @message in the window's message bar (@error: red, else blue). */
 void crease_window_show_message (CreaseWindow *window, const char *message, gboolean error);
 
+/* The message shown, or "" when none. */
+const char *crease_window_get_message (CreaseWindow *window);
+
 CreaseDocument *crease_window_get_document (CreaseWindow *window);
 CreaseCanvas *crease_window_get_canvas (CreaseWindow *window, CreaseRole role);
 CreaseLandmarkTool *crease_window_get_landmark_tool (CreaseWindow *window, CreaseRole role);

@@ -1,0 +1,11 @@
+# The GUI test: the real editor under Xvfb, driven by xdotool (suite 'gui').
+if have_gui
+  python3 = find_program('python3')
+  gui_env = environment()
+  gui_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
+  gui_env.set('G_DEBUG', 'fatal-criticals')
+  test('editor', python3,
+    args: [files('test-editor.py'), crease_exe,
+           meson.project_build_root() / 'meson-logs' / 'gui-test'],
+    env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
+endif

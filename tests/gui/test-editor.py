@@ -1,0 +1,236 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+# GUI test: starts the real editor on the demo under Xvfb, drags one landmark and paints
+# one brush stroke with real X pointer events (xdotool), waits for the worker, takes
+# screenshots (ImageMagick import) and checks that the result view changed inside the
+# painted region and that the CorD shown is a number.
+#
+# Usage: test-editor.py CREASE-EXECUTABLE OUTPUT-DIR
+# The window tells where its views are through CREASE_TEST_STATE (a key=value file
+# written after each painted result); pixels are read from the screenshots only.
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+
+SKIP = 77
+SCREEN = (1400, 900)
+
+
+def log(*args):
+    print('#', *args, flush=True)
+
+
+def need(tool):
+    if shutil.which(tool) is None:
+        log('skipped: %s is not installed' % tool)
+        sys.exit(SKIP)
+
+
+def read_state(path):
+    state = {}
+    try:
+        with open(path) as f:
+            for line in f:
+                key, _, value = line.rstrip('\n').partition('=')
+                state[key] = value
+    except FileNotFoundError:
+        pass
+    return state
+
+
+def numbers(text):
+    return [float(v) for v in text.split(',') if v]
+
+
+def wait_settled(path, after_revision=-1, timeout=60.0):
+    """Waits until a result for the latest edit is painted and the worker is idle."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        s = read_state(path)
+        if s and s.get('busy') == '0' and s.get('generation') == s.get('submitted') \
+                and int(s.get('revision', '-1')) > after_revision:
+            time.sleep(0.4)   # the frame after the one that wrote the state
+            again = read_state(path)
+            if again.get('generation') == s.get('generation'):
+                return again
+        time.sleep(0.1)
+    raise SystemExit('the editor did not settle within %.0f s; last state: %r'
+                     % (timeout, read_state(path)))
+
+
+def xdo(*args):
+    subprocess.run(['xdotool'] + [str(a) for a in args], check=True)
+
+
+def screenshot(path):
+    subprocess.run(['import', '-window', 'root', path], check=True)
+    ppm = path[:-4] + '.ppm'
+    subprocess.run(['convert', path, ppm], check=True)
+    with open(ppm, 'rb') as f:
+        data = f.read()
+    os.unlink(ppm)
+    # Binary PPM: P6 <ws> width <ws> height <ws> maxval <single ws> pixels
+    fields, pos = [], 0
+    while len(fields) < 4:
+        while data[pos:pos + 1].isspace():
+            pos += 1
+        if data[pos:pos + 1] == b'#':
+            pos = data.index(b'\n', pos) + 1
+            continue
+        end = pos
+        while not data[end:end + 1].isspace():
+            end += 1
+        fields.append(data[pos:end])
+        pos = end
+    assert fields[0] == b'P6' and fields[3] == b'255', fields
+    return int(fields[1]), int(fields[2]), data[pos + 1:]
+
+
+def patch_difference(a, b, cx, cy, radius):
+    """Mean absolute RGB difference of two screenshots over a square patch."""
+    width = a[0]
+    total, n = 0, 0
+    for y in range(int(cy - radius), int(cy + radius) + 1):
+        for x in range(int(cx - radius), int(cx + radius) + 1):
+            i = 3 * (y * width + x)
+            total += sum(abs(a[2][i + k] - b[2][i + k]) for k in range(3))
+            n += 3
+    return total / n
+
+
+class Editor:
+    def __init__(self, exe, out):
+        self.state_path = os.path.join(out, 'state.txt')
+        if os.path.exists(self.state_path):
+            os.unlink(self.state_path)
+        env = dict(os.environ, GSK_RENDERER='cairo', CREASE_TEST_STATE=self.state_path,
+                   GTK_A11Y='none', NO_AT_BRIDGE='1')
+        self.log = open(os.path.join(out, 'editor.log'), 'w')
+        self.proc = subprocess.Popen([exe], env=env, stdout=self.log, stderr=subprocess.STDOUT)
+        self.state = wait_settled(self.state_path)
+        geometry = subprocess.run(['xdotool', 'search', '--sync', '--onlyvisible', '--name',
+                                   '^Crease$', 'getwindowgeometry', '--shell'],
+                                  check=True, capture_output=True, text=True).stdout
+        g = dict(line.split('=') for line in geometry.split())
+        self.origin = (int(g['X']), int(g['Y']))
+        log('window at', self.origin, 'state', {k: v for k, v in self.state.items()
+                                                 if not k.startswith('landmarks')})
+
+    def screen(self, view, ix, iy):
+        """Screen position of image point (ix, iy) of @view."""
+        vx, vy, _, _ = numbers(self.state['view.' + view])
+        scale, ox, oy = numbers(self.state['transform.' + view])
+        return (self.origin[0] + vx + ix * scale + ox, self.origin[1] + vy + iy * scale + oy)
+
+    def landmark(self, view, index):
+        pts = numbers(self.state['landmarks.' + view])
+        return pts[2 * index], pts[2 * index + 1]
+
+    def settle(self):
+        self.state = wait_settled(self.state_path, int(self.state['revision']))
+
+    def close(self):
+        self.proc.terminate()
+        try:
+            self.proc.wait(10)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+        self.log.close()
+
+
+def drag(points, button=1):
+    x, y = points[0]
+    xdo('mousemove', round(x), round(y))
+    time.sleep(0.2)
+    xdo('mousedown', button)
+    time.sleep(0.1)
+    for x, y in points[1:]:
+        xdo('mousemove', round(x), round(y))
+        time.sleep(0.05)
+    time.sleep(0.1)
+    xdo('mouseup', button)
+
+
+def main():
+    exe, out = sys.argv[1], sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    for tool in ('xdotool', 'import', 'convert'):
+        need(tool)
+    if not os.environ.get('CREASE_GUI_TEST_INNER'):
+        # Always a private X server: never the user's display.
+        need('xvfb-run')
+        os.environ['CREASE_GUI_TEST_INNER'] = '1'
+        os.execvp('xvfb-run', ['xvfb-run', '-a', '-s', '-screen 0 %dx%dx24' % SCREEN,
+                               sys.executable] + sys.argv)
+
+    editor = Editor(exe, out)
+    try:
+        run(editor, out)
+    finally:
+        editor.close()
+    print('ok')
+
+
+def run(editor, out):
+    shot0 = screenshot(os.path.join(out, '0-start.png'))
+
+    # 1. Drag the chin (landmark 8) of the source expression down: the jaw drops, the
+    #    transfer moves the target's chin, and nothing folds.
+    moved, dx, dy = int(os.environ.get('TEST_LANDMARK', 8)), 0, int(os.environ.get('TEST_DY', 8))
+    lx, ly = editor.landmark('se', moved)
+    sx, sy = editor.screen('se', lx, ly)
+    scale = numbers(editor.state['transform.se'])[0]
+    before_te = editor.landmark('te', moved)
+    path = [(sx, sy)] + [(sx + t * dx * scale, sy + t * dy * scale) for t in (0, 0.25, 0.5, 0.75, 1)]
+    drag(path)
+    editor.settle()
+    nx, ny = editor.landmark('se', moved)
+    log('landmark %d moved from (%.1f, %.1f) to (%.1f, %.1f)' % (moved, lx, ly, nx, ny))
+    assert math.hypot(nx - lx - dx, ny - ly - dy) < 2.5, 'the drag did not move the landmark'
+    shot1 = screenshot(os.path.join(out, '1-dragged.png'))
+    after_te = editor.landmark('te', moved)
+    log('its transfer onto the target moved from (%.1f, %.1f) to (%.1f, %.1f)'
+        % (before_te + after_te))
+    mx, my = editor.screen('te', (before_te[0] + after_te[0]) / 2, (before_te[1] + after_te[1]) / 2)
+    d = patch_difference(shot0, shot1, mx, my, 4)
+    log('result change at the moved landmark after the drag: %.2f' % d)
+    assert d > 1.0, 'the result did not follow the landmark drag'
+
+    # 2. Brush: paint region 1 over the left crow's feet (region 4 there in the demo,
+    #    lambda changes), a short stroke beside the outer corner of the left eye (45).
+    xdo('mousemove', round(sx), round(sy))
+    time.sleep(0.2)
+    xdo('key', 'b')
+    time.sleep(0.3)
+    e42, e45 = editor.landmark('se', 42), editor.landmark('se', 45)
+    iod = math.hypot(*[a - b for a, b in zip(editor.landmark('se', 45), editor.landmark('se', 36))])
+    cx, cy = e45[0] + 0.45 * (e45[0] - e42[0]), e45[1] + 0.45 * (e45[1] - e42[1])
+    stroke = [editor.screen('se', cx, cy + t * 0.12 * iod) for t in (-1, -0.5, 0, 0.5, 1)]
+    drag(stroke)
+    editor.settle()
+    shot2 = screenshot(os.path.join(out, '2-painted.png'))
+
+    t42, t45 = editor.landmark('te', 42), editor.landmark('te', 45)
+    tx, ty = t45[0] + 0.45 * (t45[0] - t42[0]), t45[1] + 0.45 * (t45[1] - t42[1])
+    px, py = editor.screen('te', tx, ty)
+    d_paint = patch_difference(shot1, shot2, px, py, 5)
+    log('result change inside the painted region: %.2f' % d_paint)
+    # Far from the stroke (the lower lip) nothing may change.
+    lip = editor.screen('te', *editor.landmark('te', 57))
+    d_far = patch_difference(shot1, shot2, lip[0], lip[1], 4)
+    log('result change at the lower lip: %.2f' % d_far)
+    assert d_paint > 1.0, 'the result did not change inside the painted region'
+    assert d_far < 0.5, 'the result changed far from the stroke'
+
+    cord = editor.state.get('cord_label', '')
+    log('CorD shown: %r' % cord)
+    value = float(cord)
+    assert math.isfinite(value) and -1 <= value <= 1, 'CorD is not a cosine: %r' % cord
+
+
+if __name__ == '__main__':
+    main()
