@@ -663,6 +663,45 @@ test_moved_photo (void)
   tree_clear (&t);
 }
 
+/* Cut and scrambled files: every load ends in a project or an error, never a crash or a
+ * critical warning (the tests run with G_DEBUG=fatal-criticals). */
+static void
+test_garbage (void)
+{
+  Tree t;
+  g_autoptr (CreaseProject) p = NULL;
+  g_autoptr (GRand) rand = g_rand_new_with_seed (5);
+  g_autofree char *text = NULL;
+  gsize len;
+  int fatal = 0, partial = 0;
+
+  tree_init (&t);
+  p = full_project (&t);
+  save_ok (p, t.project);
+  text = read_text (t.project);
+  len = strlen (text);
+  for (int round = 0; round < 400; round++)
+    {
+      g_autofree char *bad = g_strdup (text);
+      g_autoptr (GPtrArray) problems = problems_new ();
+      g_autoptr (GError) error = NULL;
+      g_autoptr (CreaseProject) q = NULL;
+      gsize cut = round < 200 ? len * round / 200 : len;
+
+      for (int k = 0; round >= 200 && k < 1 + round % 4; k++)
+        bad[g_rand_int_range (rand, 0, len)] = "{}[],:\"0-e.x \\"[g_rand_int_range (rand, 0, 14)];
+      g_assert_true (g_file_set_contents (t.project, bad, cut, NULL));
+      q = crease_project_load (t.project, problems, &error);
+      g_assert_true ((q == NULL) == (error != NULL));
+      fatal += q == NULL;
+      partial += q != NULL && problems->len > 0;
+    }
+  g_test_message ("%d fatal, %d partial loads", fatal, partial);
+  g_assert_cmpint (fatal, >, 0);
+  g_assert_cmpint (partial, >, 0);
+  tree_clear (&t);
+}
+
 /* ---- atomic save ---- */
 
 static char *
@@ -811,6 +850,7 @@ main (int argc, char **argv)
   g_test_add_func ("/project/bad-regions", test_bad_regions);
   g_test_add_func ("/project/bad-parameters", test_bad_parameters);
   g_test_add_func ("/project/moved-photo", test_moved_photo);
+  g_test_add_func ("/project/garbage", test_garbage);
   g_test_add_func ("/project/save-over-directory", test_save_over_directory);
   g_test_add_func ("/project/save-invalid-keeps-old", test_save_invalid_keeps_old);
   g_test_add_func ("/project/save-failure-keeps-old", test_save_failure_keeps_old);
