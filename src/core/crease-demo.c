@@ -817,11 +817,21 @@ paint_mouth (Canvas *c, const Face *f)
       }
 }
 
-/* Carves a crease along @line: a groove of @depth (scaled by @profile along it), with the
- * skin on the @side away from the face's centre bulging by @bulge of that. */
+/* Depth along a crease: a fold fades in and out at both ends, a fine line runs out from
+ * its root. */
+static double
+crease_profile (double frac, gboolean fold)
+{
+  if (fold)
+    return smoothstep (0, 0.2, frac) * smoothstep (1, 0.7, frac);
+  return pow (1 - frac, 0.8) * smoothstep (0, 0.2, frac);
+}
+
+/* Carves a crease along @line: a groove of @depth, with the skin on the @side away from
+ * the face's centre bulging by @bulge of that. */
 static void
 carve (Canvas *c, const Face *f, const CreasePoint *line, int n, double depth, double width,
-       double bulge, int side, gboolean fade_start)
+       double bulge, int side, gboolean fold)
 {
   Box b = box_of_points (c, line, n, 5 * width);
   float shadow[3];
@@ -836,10 +846,7 @@ carve (Canvas *c, const Face *f, const CreasePoint *line, int n, double depth, d
         double frac, d = polyline_distance (line, n, x, y, &frac, &q), along, groove;
         double lateral = side * (x - q.x) >= 0 ? d : -d;
 
-        if (fade_start)
-          along = pow (sin (G_PI * (0.08 + 0.92 * frac)), 0.5);
-        else
-          along = pow (1 - frac, 0.8) * smoothstep (0, 0.2, frac);
+        along = crease_profile (frac, fold);
         groove = exp (-sq (d / width));
         c->h[i] += depth * along * (bulge * exp (-sq ((lateral - 2 * width) / (1.5 * width)))
                                     - groove);
