@@ -21,12 +21,13 @@ G_BEGIN_DECLS
  * region_name[r] for r = 1..CREASE_PROJECT_MAX_NAMES (index 0 unused): NULL = unnamed.
  *
  * The file is JSON:
- *   { "format": 1,
+ *   { "format": 1, "generator": "Crease 0.1.0",
  *     "images":     { "source-neutral": "a.jpg", "source-expression": "b.jpg",
  *                     "target-neutral": null },
  *     "landmarks":  { "source-neutral": [[x, y], ...], ..., "target-neutral": null },
  *     "regions":    { "names": { "1": "right nasolabial fold", ... },
- *                     "map": "<base64 of an 8-bit grey PNG, R = G = B = label>" | null },
+ *                     "map": "<base64 of a PNG whose grey level R = G = B is the
+ *                              region number>" | null },
  *     "parameters": { "d0": 5, "eri_sigma": 1, "eri_epsilon": 1,
  *                     "lambda": { "3": 0.8 } } }
  * "lambda" lists only the regions whose lambda_r is overridden. Unknown members are
