@@ -168,7 +168,7 @@ crease_cli_detect (int argc, char **argv)
     { G_OPTION_REMAINING, 0, 0, G_OPTION_ARG_FILENAME_ARRAY, &images, NULL, "IMAGE…" },
     { NULL }
   };
-  g_autoptr (GOptionContext) context = g_option_context_new ("IMAGE… — find 68 landmarks");
+  g_autoptr (GOptionContext) context = g_option_context_new ("— find 68 landmarks in photos");
   g_autoptr (GError) error = NULL;
 
   g_option_context_add_main_entries (context, entries, NULL);
@@ -323,7 +323,7 @@ crease_cli_suggest (int argc, char **argv)
     { NULL }
   };
   g_autoptr (GOptionContext) context =
-    g_option_context_new ("SN SE — propose wrinkle regions on SE");
+    g_option_context_new ("— propose wrinkle regions on SE");
   g_autoptr (GError) error = NULL;
 
   g_option_context_add_main_entries (context, entries, NULL);

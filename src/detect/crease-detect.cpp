@@ -179,8 +179,9 @@ find_faces (CreaseDetector *detector, const dlib::array2d<unsigned char> &grey, 
 }
 
 /* The scales to try in turn: the one that brings the longer side near CREASE_DETECT_SIZE,
- * then finer ones, then (for images of up to 2 megapixels) twice the full size, which
- * is how dlib's examples find faces under 80 pixels. */
+ * then finer ones, then (for images of up to 1 megapixel) twice the full size, which is
+ * how dlib's examples find faces under 80 pixels. Larger images are not upsampled: the
+ * search would take seconds, for faces too small to be worth mapping wrinkles from. */
 static std::vector<int>
 search_scales (int width, int height)
 {
@@ -190,7 +191,7 @@ search_scales (int width, int height)
   for (; f > 1; f /= 2)
     scales.push_back (f);
   scales.push_back (1);
-  if ((gint64) width * height <= 2000000)
+  if ((gint64) width * height <= 1000000)
     scales.push_back (-2);
   return scales;
 }

@@ -28,8 +28,11 @@ CreaseDetector *crease_detector_get_default (GError **error);
  * points of crease_landmarks_add_forehead() appended when @forehead (79 points).
  * @n_faces (nullable) receives the number of faces found. The face box is searched on a
  * copy downscaled to about CREASE_DETECT_SIZE pixels on its longer side (then, if no
- * face is found, at successively finer scales), and the shape predictor runs at full
- * resolution. No face fails with CREASE_ERROR_LANDMARKS. */
+ * face is found, at successively finer scales, and twice the full size for images of up
+ * to 1 megapixel), and the shape predictor runs at full resolution. dlib gives whole
+ * pixels; points it puts outside the image (a cut-off chin) are clamped onto the border,
+ * so that the result passes crease_landmarks_check(). No face fails with
+ * CREASE_ERROR_LANDMARKS. */
 CreaseLandmarks *crease_detector_detect (CreaseDetector *detector, const CreaseImage *rgb,
                                          gboolean forehead, int *n_faces, GError **error);
 
