@@ -316,6 +316,20 @@ test_load_images (void)
   g_assert_null (inputs.landmarks[2]);
   g_assert_nonnull (inputs.landmarks[0]);
   g_assert_null (inputs.labels);
+
+  /* a saved demo: landmarks and a map, but no photos */
+  g_ptr_array_set_size (problems, 0);
+  for (int r = 0; r < 3; r++)
+    g_clear_pointer (&p->image_path[r], g_free);
+  g_assert_false (crease_project_load_images (p, &inputs, problems));
+  g_assert_cmpuint (problems->len, ==, 0);
+  for (int r = 0; r < 3; r++)
+    {
+      g_assert_null (inputs.image[r]);
+      g_assert_null (inputs.landmarks[r]);
+    }
+  g_assert_null (inputs.labels);
+  assert_same_params (&inputs.params, &p->params);
   crease_inputs_clear (&inputs);
   tree_clear (&t);
 }

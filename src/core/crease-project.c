@@ -825,7 +825,11 @@ load_images (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *prob
       const char *path = project->image_path[role];
 
       if (path == NULL)
-        continue;
+        {
+          /* landmarks without a photo (a saved demo) have nothing to fit */
+          complete &= project->landmarks[role] == NULL;
+          continue;
+        }
       if (skip_missing && !g_file_test (path, G_FILE_TEST_IS_REGULAR))
         complete = FALSE;
       else if (!load_photo (project, role, inputs, problems))

@@ -76,8 +76,9 @@ CreaseProject *crease_project_load (const char *path, GPtrArray *problems, GErro
  * A photo that cannot be loaded is left NULL, and so are its landmarks; landmarks outside
  * their photo are left out; the region map goes in only when the source-expression
  * photo loaded and has the map's size. Each of these appends a GError to @problems
- * (nullable) naming the photo, except a map left out with its unloadable photo (that
- * photo's problem says it). Returns TRUE when nothing was left out. */
+ * (nullable) naming the photo, except landmarks or a map left out with their photo
+ * (that photo's problem says it, or it has no path). Returns TRUE when everything in
+ * @project went into @inputs. */
 gboolean crease_project_load_images (const CreaseProject *project, CreaseInputs *inputs,
                                      GPtrArray *problems);
 
