@@ -28,7 +28,8 @@ typedef struct {
   int max_regions;        /* 1 .. CREASE_SUGGEST_MAX_REGIONS */
 } CreaseSuggestParams;
 
-/* Fills @params with the defaults, tuned on the 16 pairs of /work/shared/faces. */
+/* Fills @params with the defaults, tuned on the 16 pairs of /work/shared/faces (which
+ * test-suggest also measures on: the figures there are in-sample). */
 void crease_suggest_params_init (CreaseSuggestParams *params);
 
 typedef struct {
@@ -79,8 +80,10 @@ void crease_suggest_exclusion_mask (const CreaseLandmarks *landmarks, double iod
  * cleaned by an opening then a closing (square structuring elements) and split into
  * 8-connected components, largest first, those under min_area dropped. Nothing outside
  * the face or inside an excluded zone is ever labelled. @params NULL means defaults.
- * Fails with CREASE_ERROR_LANDMARKS (bad or coincident landmarks, naming the photo) or
- * CREASE_ERROR_REGIONS (no change found). Returns (transfer full) or NULL. */
+ * Fails with CREASE_ERROR_LANDMARKS (bad or coincident landmarks, naming the photo),
+ * CREASE_ERROR_REGIONS (no change found) or CREASE_ERROR_FAILED (bad @params).
+ * About 50-100 ms for a 1350 x 1350 pair, most of it in the Gaussians; GTK-free, so the
+ * editor may run it on a worker thread. Returns (transfer full) or NULL. */
 CreaseSuggestion *crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmarks,
                                           const CreaseImage *se, const CreaseLandmarks *se_landmarks,
                                           const CreaseSuggestParams *params, GError **error);
