@@ -87,7 +87,8 @@ inside_polygon (const CreasePoint *p, const int *idx, int n, CreasePoint q)
 static void
 test_sizes (void)
 {
-  static const int sizes[] = { 256, 301, 512 };
+  /* 2049 renders the faces one after the other, the others in parallel */
+  static const int sizes[] = { 256, 301, 512, 2049 };
 
   for (guint s = 0; s < G_N_ELEMENTS (sizes); s++)
     {
@@ -122,7 +123,7 @@ test_sizes (void)
 }
 
 static void
-test_too_small (void)
+test_bad_size (void)
 {
   CreaseInputs inputs;
   g_autoptr (GError) error = NULL;
@@ -131,6 +132,12 @@ test_too_small (void)
   g_assert_false (crease_demo_generate (255, &inputs, &error));
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FAILED);
   g_assert_nonnull (strstr (error->message, "255"));
+  g_clear_error (&error);
+  g_assert_false (crease_demo_generate (4097, &inputs, &error));
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FAILED);
+  g_clear_error (&error);
+  g_assert_false (crease_demo_generate (-1, &inputs, &error));
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FAILED);
   g_assert_null (inputs.image[0]);
   g_assert_null (inputs.labels);
   crease_inputs_clear (&inputs);
@@ -473,7 +480,7 @@ main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/demo/sizes", test_sizes);
-  g_test_add_func ("/demo/too-small", test_too_small);
+  g_test_add_func ("/demo/bad-size", test_bad_size);
   g_test_add_func ("/demo/landmarks", test_landmarks);
   g_test_add_func ("/demo/landmarks-on-features", test_landmarks_on_features);
   g_test_add_func ("/demo/regions", test_regions);

@@ -10,7 +10,9 @@
 #include "crease-error.h"
 
 #define DEMO_MIN_SIZE 256
-#define DEMO_MAX_SIZE 8192
+#define DEMO_MAX_SIZE 4096
+/* Each render holds 24 bytes per pixel of scratch: above this size one at a time. */
+#define DEMO_PARALLEL_SIZE 2048
 #define FOLD_POINTS 25
 #define CROW_LINES 4
 #define CROW_POINTS 9
@@ -1019,12 +1021,17 @@ crease_demo_generate (int size, CreaseInputs *inputs, GError **error)
   for (int role = 0; role < 3; role++)
     {
       jobs[role] = (RenderJob) { size, &faces[role], NULL };
-      threads[role] = g_thread_new ("crease-demo", render_thread, &jobs[role]);
+      threads[role] = NULL;
+      if (size <= DEMO_PARALLEL_SIZE)
+        threads[role] = g_thread_new ("crease-demo", render_thread, &jobs[role]);
+      else
+        render_thread (&jobs[role]);
     }
   crease_inputs_clear (inputs);
   for (int role = 0; role < 3; role++)
     {
-      g_thread_join (threads[role]);
+      if (threads[role] != NULL)
+        g_thread_join (threads[role]);
       inputs->image[role] = jobs[role].image;
       inputs->landmarks[role] = landmarks_of (&faces[role]);
     }
