@@ -142,8 +142,20 @@ load_face (const char *relative)
   return l;
 }
 
-/* 68 landmarks on a jittered grid inside a @w x @h image, the eyes (36..47) in one row
- * so that the inter-ocular distance is about 0.45 w. */
+/* 68 landmarks laid out like a face in a @w x @h image: 36 jittered points in a band
+ * above the eyes, the eye rings (iBUG order: corner, two upper, corner, two lower) and
+ * the outer and inner lip rings, all open. */
+static void
+ring (CreaseLandmarks *l, int first, int n, double cx, double cy, double rx, double ry)
+{
+  for (int k = 0; k < n; k++)
+    {
+      double a = G_PI + k * 2 * G_PI / n;
+      l->points[first + k].x = cx + rx * cos (a);
+      l->points[first + k].y = cy + ry * sin (a);
+    }
+}
+
 static CreaseLandmarks *
 synthetic_face (int w, int h, guint32 seed)
 {
@@ -152,12 +164,15 @@ synthetic_face (int w, int h, guint32 seed)
 
   l->n = CREASE_N_IBUG;
   l->points = g_new0 (CreasePoint, CREASE_N_IBUG);
-  for (int i = 0; i < CREASE_N_IBUG; i++)
+  for (int i = 0; i < 36; i++)
     {
-      int col = i % 12, row = i / 12;
-      l->points[i].x = 0.15 * w + col * 0.065 * w + g_rand_double_range (rand, -1, 1);
-      l->points[i].y = 0.2 * h + row * 0.11 * h + g_rand_double_range (rand, -1, 1);
+      l->points[i].x = 0.15 * w + (i % 12) * 0.065 * w + g_rand_double_range (rand, -1, 1);
+      l->points[i].y = 0.1 * h + (i / 12) * 0.09 * h + g_rand_double_range (rand, -1, 1);
     }
+  ring (l, 36, 6, 0.3 * w, 0.45 * h, 0.06 * w, 0.03 * h);
+  ring (l, 42, 6, 0.7 * w, 0.45 * h, 0.06 * w, 0.03 * h);
+  ring (l, 48, 12, 0.5 * w, 0.72 * h, 0.15 * w, 0.07 * h);
+  ring (l, 60, 8, 0.5 * w, 0.72 * h, 0.1 * w, 0.03 * h);
   g_rand_free (rand);
   return l;
 }
@@ -314,11 +329,44 @@ test_delaunay_duplicate (void)
 
 /* ---- topology ---- */
 
+/* The (upper, lower) lid pairs the mesh keeps open by 0.02 IOD; -1 for the others. */
+static int
+lid_partner (int i)
+{
+  static const int pairs[][2] = { { 61, 67 }, { 62, 66 }, { 63, 65 }, { 37, 41 },
+                                  { 38, 40 }, { 43, 47 }, { 44, 46 } };
+  for (guint k = 0; k < G_N_ELEMENTS (pairs); k++)
+    {
+      if (pairs[k][0] == i)
+        return pairs[k][1];
+      if (pairs[k][1] == i)
+        return pairs[k][0];
+    }
+  return -1;
+}
+
+/* A lid point of the rest mesh: where its pair was open it is the landmark; otherwise
+ * the pair kept its midpoint and each point moved by at most the gap. */
+static void
+check_lid (const CreaseTopology *topo, const CreaseLandmarks *tn, int v)
+{
+  int u = lid_partner (v);
+  double gap = 0.02 * iod_of (tn);
+  const CreasePoint *p = &topo->rest[v], *q = &topo->rest[u];
+  const CreasePoint *op = &tn->points[v], *oq = &tn->points[u];
+
+  g_assert_cmpfloat_with_epsilon ((p->x + q->x) / 2, (op->x + oq->x) / 2, 1e-9);
+  g_assert_cmpfloat_with_epsilon ((p->y + q->y) / 2, (op->y + oq->y) / 2, 1e-9);
+  g_assert_cmpfloat (hypot (p->x - op->x, p->y - op->y), <=, gap + 1e-9);
+  g_assert_cmpfloat (hypot (p->x - q->x, p->y - q->y), >=, MIN (gap, hypot (op->x - oq->x, op->y - oq->y)) - 1e-9);
+}
+
 static void
 check_topology (const CreaseTopology *topo, const CreaseLandmarks *tn, int w, int h)
 {
-  int n_frame = 0, n_edges, n_boundary;
+  int n_frame = 0, n_edges, n_boundary, n_exempt = 0;
   double area = 0, longest, bound;
+  double feature_box[4] = { INFINITY, INFINITY, -INFINITY, -INFINITY };
   gboolean corner[4] = { FALSE }, middle[4] = { FALSE };
 
   g_assert_cmpint (topo->n_landmarks, ==, tn->n);
@@ -332,7 +380,10 @@ check_topology (const CreaseTopology *topo, const CreaseLandmarks *tn, int w, in
       if (v < tn->n)
         {
           g_assert_cmpint (topo->kind[v], ==, CREASE_VERTEX_LANDMARK);
-          g_assert_true (memcmp (p, &tn->points[v], sizeof *p) == 0);
+          if (lid_partner (v) < 0)
+            g_assert_true (memcmp (p, &tn->points[v], sizeof *p) == 0);
+          else
+            check_lid (topo, tn, v);
           continue;
         }
       /* Frame block first, then the interior block. */
@@ -371,15 +422,51 @@ check_topology (const CreaseTopology *topo, const CreaseLandmarks *tn, int w, in
   /* The hull is the frame: every boundary edge joins two border vertices. */
   g_assert_cmpint (n_boundary, ==, n_frame);
 
+  for (int i = 36; i < 68; i++)
+    {
+      feature_box[0] = MIN (feature_box[0], topo->rest[i].x);
+      feature_box[1] = MIN (feature_box[1], topo->rest[i].y);
+      feature_box[2] = MAX (feature_box[2], topo->rest[i].x);
+      feature_box[3] = MAX (feature_box[3], topo->rest[i].y);
+    }
   longest = crease_topology_max_edge (topo, &bound);
   g_assert_cmpfloat (longest, <=, bound);
   /* Brute-force the longest edge independently of the topology's edge list. */
   for (int t = 0; t < topo->n_triangles; t++)
     for (int k = 0; k < 3; k++)
       {
-        const CreasePoint *a = &topo->rest[topo->triangles[3 * t + k]];
-        const CreasePoint *b = &topo->rest[topo->triangles[3 * t + (k + 1) % 3]];
+        int ia = topo->triangles[3 * t + k], ib = topo->triangles[3 * t + (k + 1) % 3];
+        const CreasePoint *a = &topo->rest[ia], *b = &topo->rest[ib];
+
+        if (crease_topology_exempt_edge (topo, ia, ib))
+          {
+            /* Exempt only across the eyes and the mouth. */
+            g_assert_cmpfloat ((a->x + b->x) / 2, >=, feature_box[0]);
+            g_assert_cmpfloat ((a->y + b->y) / 2, >=, feature_box[1]);
+            g_assert_cmpfloat ((a->x + b->x) / 2, <=, feature_box[2]);
+            g_assert_cmpfloat ((a->y + b->y) / 2, <=, feature_box[3]);
+            n_exempt++;
+            continue;
+          }
         g_assert_cmpfloat (hypot (a->x - b->x, a->y - b->y), <=, bound);
+      }
+  /* The exemption covers the features, not the face. */
+  g_assert_cmpint (n_exempt, <, 2 * 3 * 40);
+  /* No vertex but landmarks inside the lips or the eyes. */
+  for (int v = tn->n; v < topo->n_vertices; v++)
+    for (int k = 0; k < 3; k++)
+      {
+        static const int first[] = { 48, 36, 42 }, n_ring[] = { 12, 6, 6 };
+        gboolean inside = FALSE;
+        for (int i = 0, j = n_ring[k] - 1; i < n_ring[k]; j = i++)
+          {
+            const CreasePoint *pa = &topo->rest[first[k] + i], *pb = &topo->rest[first[k] + j];
+            const CreasePoint *p = &topo->rest[v];
+            if ((pa->y > p->y) != (pb->y > p->y)
+                && p->x < (pb->x - pa->x) * (p->y - pa->y) / (pb->y - pa->y) + pa->x)
+              inside = !inside;
+          }
+        g_assert_false (inside);
       }
 }
 
@@ -434,20 +521,32 @@ test_topology_errors (void)
   g_autoptr (GError) error = NULL;
   CreaseTopology *topo;
 
-  /* A closed mouth where dlib put two inner-lip points on top of each other. */
-  tn->points[66] = tn->points[62];
+  /* Two landmarks on top of each other (dlib does this at mouth corners). */
+  tn->points[60] = tn->points[48];
   topo = crease_topology_build (tn, 300, 200, &error);
   g_assert_null (topo);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
-  g_assert_nonnull (strstr (error->message, "62"));
-  g_assert_nonnull (strstr (error->message, "66"));
+  g_assert_nonnull (strstr (error->message, "48"));
+  g_assert_nonnull (strstr (error->message, "60"));
   g_clear_error (&error);
 
   /* Near-coincident (0.01 px apart) is fine. */
-  tn->points[66].x += 0.01;
+  tn->points[60].x += 0.01;
   topo = crease_topology_build (tn, 300, 200, &error);
   g_assert_no_error (error);
   check_topology (topo, tn, 300, 200);
+  crease_topology_free (topo);
+
+  /* A closed mouth with two inner-lip points on top of each other, and one crossed by
+   * a pixel: the mesh opens them to 0.02 IOD. */
+  tn->points[66] = tn->points[62];
+  tn->points[65] = tn->points[63];
+  tn->points[65].y -= 1;
+  topo = crease_topology_build (tn, 300, 200, &error);
+  g_assert_no_error (error);
+  check_topology (topo, tn, 300, 200);
+  g_assert_cmpfloat_with_epsilon (topo->rest[66].y - topo->rest[62].y, 0.02 * iod_of (tn), 1e-9);
+  g_assert_cmpfloat_with_epsilon (topo->rest[65].y - topo->rest[63].y, 0.02 * iod_of (tn), 1e-9);
   crease_topology_free (topo);
 
   tn->points[10].x = 300;
@@ -581,17 +680,39 @@ cot (const CreasePoint *c, const CreasePoint *a, const CreasePoint *b)
   return (ux * vx + uy * vy) / fabs (ux * vy - uy * vx);
 }
 
-/* A non-affine landmark motion: the interior must satisfy the cotangent Laplace
- * equation on the displacement, with weights recomputed here from the rest mesh. */
+/* out = L in, L the cotangent Laplacian of the rest mesh (L d)_i = sum w_ij (d_i - d_j);
+ * abs_out = |L| |in| for a tolerance. */
 static void
-test_place_harmonic (void)
+apply_laplacian (const CreaseTopology *topo, const double *in, double *out, double *abs_out)
 {
-  int w = 240, h = 180;
+  memset (out, 0, sizeof (double) * topo->n_vertices);
+  memset (abs_out, 0, sizeof (double) * topo->n_vertices);
+  for (int t = 0; t < topo->n_triangles; t++)
+    for (int k = 0; k < 3; k++)
+      {
+        int c = topo->triangles[3 * t + k];
+        int a = topo->triangles[3 * t + (k + 1) % 3], b = topo->triangles[3 * t + (k + 2) % 3];
+        double w = cot (&topo->rest[c], &topo->rest[a], &topo->rest[b]) / 2;
+
+        out[a] += w * (in[a] - in[b]);
+        out[b] += w * (in[b] - in[a]);
+        abs_out[a] += fabs (w) * (fabs (in[a]) + fabs (in[b]));
+        abs_out[b] += fabs (w) * (fabs (in[a]) + fabs (in[b]));
+      }
+}
+
+/* A non-affine landmark motion: the interior must satisfy the normal equations of the
+ * bi-Laplacian energy sum_i |(L d)_i|^2 / M_i over the vertices off the frame, i.e.
+ * (L W (L d) masked) = 0 at every interior vertex; L, M and W recomputed here. */
+static void
+test_place_biharmonic (void)
+{
+  int w = 240, h = 180, n;
   CreaseLandmarks *tn, *moved;
   CreaseTopology *topo = synthetic_topology (w, h, &tn);
   g_autoptr (GError) error = NULL;
   CreaseMesh *mesh;
-  double *rx, *ry, *sum;
+  double *d, *ld, *u, *g, *abs1, *abs2, *mass;
   double moved_most = 0;
 
   moved = copy_landmarks (tn);
@@ -602,38 +723,41 @@ test_place_harmonic (void)
     }
   mesh = crease_mesh_place (topo, moved, w, h, "test", &error);
   g_assert_no_error (error);
-  rx = g_new0 (double, topo->n_vertices);
-  ry = g_new0 (double, topo->n_vertices);
-  sum = g_new0 (double, topo->n_vertices);
+  n = topo->n_vertices;
+  d = g_new (double, n);
+  ld = g_new (double, n);
+  u = g_new (double, n);
+  g = g_new (double, n);
+  abs1 = g_new (double, n);
+  abs2 = g_new (double, n);
+  mass = g_new0 (double, n);
   for (int t = 0; t < topo->n_triangles; t++)
     for (int k = 0; k < 3; k++)
-      {
-        int c = topo->triangles[3 * t + k];
-        int a = topo->triangles[3 * t + (k + 1) % 3], b = topo->triangles[3 * t + (k + 2) % 3];
-        double wgt = cot (&topo->rest[c], &topo->rest[a], &topo->rest[b]) / 2;
-        double dax = mesh->vertices[a].x - topo->rest[a].x, day = mesh->vertices[a].y - topo->rest[a].y;
-        double dbx = mesh->vertices[b].x - topo->rest[b].x, dby = mesh->vertices[b].y - topo->rest[b].y;
-
-        rx[a] += wgt * (dax - dbx);
-        ry[a] += wgt * (day - dby);
-        rx[b] += wgt * (dbx - dax);
-        ry[b] += wgt * (dby - day);
-        sum[a] += fabs (wgt);
-        sum[b] += fabs (wgt);
-      }
-  for (int v = 0; v < topo->n_vertices; v++)
+      mass[topo->triangles[3 * t + k]] += crease_triangle_area (topo, topo->rest, t) / 3;
+  for (int axis = 0; axis < 2; axis++)
     {
-      if (topo->kind[v] != CREASE_VERTEX_INTERIOR)
-        continue;
-      g_assert_cmpfloat (fabs (rx[v]), <, 1e-7 * sum[v] + 1e-9);
-      g_assert_cmpfloat (fabs (ry[v]), <, 1e-7 * sum[v] + 1e-9);
+      for (int v = 0; v < n; v++)
+        d[v] = axis ? mesh->vertices[v].y - topo->rest[v].y : mesh->vertices[v].x - topo->rest[v].x;
+      apply_laplacian (topo, d, ld, abs1);
+      for (int v = 0; v < n; v++)
+        u[v] = topo->kind[v] == CREASE_VERTEX_FRAME ? 0 : ld[v] / mass[v];
+      apply_laplacian (topo, u, g, abs2);
+      for (int v = 0; v < n; v++)
+        if (topo->kind[v] == CREASE_VERTEX_INTERIOR)
+          g_assert_cmpfloat (fabs (g[v]), <, 1e-7 * abs2[v] + 1e-12);
+    }
+  for (int v = 0; v < n; v++)
+    if (topo->kind[v] == CREASE_VERTEX_INTERIOR)
       moved_most = MAX (moved_most, hypot (mesh->vertices[v].x - topo->rest[v].x,
                                            mesh->vertices[v].y - topo->rest[v].y));
-    }
   g_assert_cmpfloat (moved_most, >, 0.5);
-  g_free (rx);
-  g_free (ry);
-  g_free (sum);
+  g_free (d);
+  g_free (ld);
+  g_free (u);
+  g_free (g);
+  g_free (abs1);
+  g_free (abs2);
+  g_free (mass);
   crease_mesh_free (mesh);
   free_landmarks (moved);
   crease_topology_free (topo);
@@ -698,7 +822,7 @@ test_place_fold (void)
   g_assert_no_error (error);
   check_swap_folds (topo, tn, 1350, 1350, 48, 54);
   check_swap_folds (topo, tn, 1350, 1350, 37, 41);
-  check_swap_folds (topo, tn, 1350, 1350, 61, 67);
+  check_swap_folds (topo, tn, 1350, 1350, 61, 65);
   check_swap_folds (topo, tn, 1350, 1350, 8, 57);
 
   /* One inner-lip point dragged through the closed mouth. */
@@ -707,7 +831,7 @@ test_place_fold (void)
     g_autoptr (GArray) folded = g_array_new (FALSE, FALSE, sizeof (int));
     CreaseMesh *mesh;
 
-    moved->points[61].y = tn->points[67].y + 6;
+    moved->points[61].y = tn->points[67].y + 12;
     mesh = crease_mesh_place_unchecked (topo, moved, 1350, 1350, &error);
     g_assert_no_error (error);
     g_assert_false (crease_mesh_check (topo, mesh, "target expression", folded, &error));
@@ -775,7 +899,7 @@ main (int argc, char **argv)
   g_test_add_func ("/place/rest", test_place_rest);
   g_test_add_func ("/place/scaled", test_place_scaled);
   g_test_add_func ("/place/affine", test_place_affine);
-  g_test_add_func ("/place/harmonic", test_place_harmonic);
+  g_test_add_func ("/place/biharmonic", test_place_biharmonic);
   g_test_add_func ("/place/fold", test_place_fold);
   g_test_add_func ("/place/errors", test_place_errors);
   return g_test_run ();

@@ -12,7 +12,15 @@ G_BEGIN_DECLS
 gboolean crease_mesh_solve_interior (CreaseTopology *topology, CreasePoint *vertices,
                                      GError **error);
 
-/* The longest edge of @topology's rest mesh, and the bound the build refined it to. */
+/* Whether landmarks @a and @b belong to the same closed feature (the mouth 48..67, an
+ * eye 36..41 or 42..47), inside which the mesh holds only landmarks. */
+gboolean crease_landmarks_same_feature (int a, int b);
+/* Whether the edge between vertices @a and @b lies inside a closed feature (between two
+ * of its landmarks, or with its midpoint inside its ring), exempt from IOD / 10. */
+gboolean crease_topology_exempt_edge (const CreaseTopology *topology, int a, int b);
+
+/* The longest edge of @topology's rest mesh, the exempt ones excepted, and the bound
+ * the build refined it to. */
 double crease_topology_max_edge (const CreaseTopology *topology, double *bound);
 
 /* How many triangles of @dst cover each pixel centre of a @width x @height grid, by the
