@@ -4,6 +4,7 @@
 
 #include <string.h>
 
+#include "crease-cli-detect.h"
 #include "crease-cli.h"
 #include "crease-error.h"
 
@@ -18,6 +19,7 @@ typedef struct {
   char **remaining;
   double d0, sigma, epsilon;
   gboolean aligned;
+  gboolean detect;
 } Options;
 
 static void
@@ -94,6 +96,16 @@ load_landmarks (Options *o, CreaseInputs *inputs, GError **error)
       inputs->landmarks[i] = crease_landmarks_load (path, &local);
       if (inputs->landmarks[i] != NULL)
         continue;
+      /* --detect fills in only what no file gives: a broken .pts is still an error. */
+      if (o->detect && g_error_matches (local, CREASE_ERROR, CREASE_ERROR_IO))
+        {
+          g_clear_error (&local);
+          inputs->landmarks[i] = crease_cli_detect_landmarks (inputs->image[i], FALSE,
+                                                              o->paths[i], error);
+          if (inputs->landmarks[i] == NULL)
+            return FALSE;
+          continue;
+        }
       if (o->landmark_paths[i] == NULL && g_error_matches (local, CREASE_ERROR, CREASE_ERROR_IO))
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
                      "No landmarks for the %s photo %s: %s. Give them with %s F.pts, or "
@@ -185,6 +197,8 @@ crease_cli_synth (int argc, char **argv)
         "landmarks of SE", "F.pts" },
       { "landmarks-tn", 0, 0, G_OPTION_ARG_FILENAME, &o.landmark_paths[2],
         "landmarks of TN", "F.pts" },
+      { "detect", 0, 0, G_OPTION_ARG_NONE, &o.detect,
+        "detect the landmarks that no .pts file gives (needs dlib)", NULL },
       COMMON_ENTRIES (&o),
       { NULL }
     };
