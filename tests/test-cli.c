@@ -361,6 +361,91 @@ test_no_contrast_warns (void)
                                                     "1"), ==, 1.0);
 }
 
+/* Copies a face photo into the temporary folder, without its .pts. */
+static char *
+copy_photo (const char *kind, const char *id, const char *name)
+{
+  g_autofree char *src = face (kind, id, ".jpg");
+  g_autofree char *data = NULL;
+  gsize len;
+
+  g_assert_true (g_file_get_contents (src, &data, &len, NULL));
+  return write_file (name, data, len);
+}
+
+/* detect writes NAME.pts beside the photo, close to the shipped dlib points; synth
+ * --detect uses it for a photo without landmarks. */
+static void
+test_detect_and_synth (void)
+{
+  g_autofree char *photo = NULL, *pts = NULL, *err = NULL, *labels = NULL;
+  g_autofree char *sn = NULL, *se = NULL, *out = tmp ("det.png"), *shipped_path = NULL;
+  g_autoptr (CreaseLandmarks) found = NULL, shipped = NULL;
+  g_autoptr (GError) error = NULL;
+  double mean = 0;
+  int status;
+
+  if (skip_without_faces ())
+    return;
+  photo = copy_photo ("neutral", "002", "target.jpg");
+  pts = tmp ("target.pts");
+  g_unlink (pts);
+  status = cli (NULL, &err, "detect", photo, NULL);
+  if (status != 0 && strstr (err, "dlib"))
+    {
+      g_test_skip ("crease-cli was built without dlib");
+      return;
+    }
+  g_assert_cmpint (status, ==, 0);
+  found = crease_landmarks_load (pts, &error);
+  g_assert_no_error (error);
+  shipped_path = face ("neutral", "002", ".pts");
+  shipped = crease_landmarks_load (shipped_path, &error);
+  g_assert_no_error (error);
+  for (int i = 0; i < CREASE_N_IBUG; i++)
+    mean += hypot (found->points[i].x - shipped->points[i].x,
+                   found->points[i].y - shipped->points[i].y) / CREASE_N_IBUG;
+  g_assert_cmpfloat (mean, <, 0.05 * crease_landmarks_iod (shipped));
+
+  g_unlink (pts);
+  sn = face ("neutral", "136", ".jpg");
+  se = face ("smiling", "136", ".jpg");
+  labels = face ("smiling", "136", ".labels.png");
+  g_clear_pointer (&err, g_free);
+  g_assert_cmpint (cli (NULL, &err, "synth", "--source-neutral", sn, "--source-expression", se,
+                        "--target-neutral", photo, "--regions", labels, "--output", out,
+                        NULL), ==, 1);
+  g_assert_nonnull (strstr (err, "detect"));
+  g_assert_false (g_file_test (out, G_FILE_TEST_EXISTS));
+  g_assert_cmpint (cli (NULL, NULL, "synth", "--source-neutral", sn, "--source-expression", se,
+                        "--target-neutral", photo, "--regions", labels, "--output", out,
+                        "--detect", NULL), ==, 0);
+  g_assert_true (g_file_test (out, G_FILE_TEST_EXISTS));
+}
+
+/* suggest writes a region map on the expression photo's grid, with regions in it. */
+static void
+test_suggest (void)
+{
+  g_autofree char *sn = NULL, *se = NULL, *out = tmp ("suggest.png");
+  g_autoptr (CreaseLabels) labels = NULL;
+  g_autoptr (GError) error = NULL;
+  gsize painted = 0;
+
+  if (skip_without_faces ())
+    return;
+  sn = face ("neutral", "136", ".jpg");
+  se = face ("smiling", "136", ".jpg");
+  g_assert_cmpint (cli (NULL, NULL, "suggest", sn, se, "--output", out, NULL), ==, 0);
+  labels = crease_labels_load (out, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (labels->width, ==, 1350);
+  for (gsize i = 0; i < 1350 * 1350; i++)
+    painted += labels->data[i] > 0;
+  g_assert_cmpuint (painted, >, 1000);
+  g_assert_cmpuint (painted, <, 1350 * 1350 / 4);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -376,6 +461,8 @@ main (int argc, char **argv)
   g_test_add_func ("/cli/synth-real-pairs", test_synth_real_pairs);
   g_test_add_func ("/cli/bad-inputs", test_bad_inputs);
   g_test_add_func ("/cli/no-contrast-warns", test_no_contrast_warns);
+  g_test_add_func ("/cli/detect-and-synth", test_detect_and_synth);
+  g_test_add_func ("/cli/suggest", test_suggest);
   status = g_test_run ();
   g_test_message ("temporary files in %s", tmpdir);
   return status;
