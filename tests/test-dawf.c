@@ -582,6 +582,37 @@ test_iterative_random_masks (void)
     }
 }
 
+/* Regions on the image border, where no equation reaches past it, for even and odd
+ * extents (the coarse grids treat an odd last cell specially). */
+static void
+test_iterative_borders (void)
+{
+  const int sizes[][2] = { { 240, 181 }, { 241, 180 }, { 200, 200 } };
+  g_autoptr (GRand) rand = g_rand_new_with_seed (5);
+
+  for (guint t = 0; t < G_N_ELEMENTS (sizes); t++)
+    {
+      int w = sizes[t][0], h = sizes[t][1];
+      gsize n = (gsize) w * h;
+      CreaseLabels *l = labels_new (w, h);
+      g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
+      g_autofree float *tn = g_new (float, n), *lambda = g_new (float, n);
+      double worst;
+
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          l->data[y * w + x] = y > h / 3 || (t == 2 && x != 7);
+      fill_random (rand, sn, n, 0, 255);
+      fill_random (rand, se, n, 0, 255);
+      fill_random (rand, tn, n, 0, 255);
+      fill_random (rand, lambda, n, 0.3, 2.0);
+      worst = compare_paths (l, sn, se, tn, lambda);
+      g_test_message ("%dx%d: max |direct - iterative| = %.3g", w, h, worst);
+      g_assert_cmpfloat (worst, <, 0.01);
+      labels_free (l);
+    }
+}
+
 static float *
 load_luma (const char *dir, const char *name, int *w, int *h)
 {
@@ -668,6 +699,7 @@ main (int argc, char **argv)
   g_test_add_data_func ("/dawf/iterative/constant-difference", &ITERATIVE,
                         test_constant_difference);
   g_test_add_func ("/dawf/iterative/random-masks", test_iterative_random_masks);
+  g_test_add_func ("/dawf/iterative/borders", test_iterative_borders);
   g_test_add_func ("/dawf/iterative/real-face", test_iterative_real_face);
   g_test_add_func ("/dawf/errors", test_errors);
   g_test_add_func ("/dawf/components", test_components);

@@ -22,6 +22,7 @@
 typedef struct {
   int w, h;
   int ox, oy;             /* grid coordinates of cell 0: even, cell (i, j) is (ox+i, oy+j) */
+  int iw, ih;             /* the image at this level: coordinates 0..iw-1, 0..ih-1 */
   gsize cells;
   int n_active;
   int off[9];
@@ -29,6 +30,8 @@ typedef struct {
   int *runs;              /* [start, end) cell ranges of active cells, in order */
   int n_runs;
   float *coef;            /* 9 per cell */
+  float *pw;              /* coarse levels: 9 interpolation weights per cell, to the
+                           * fine cells at offsets (k % 3 - 1, k / 3 - 1) from 2 (i, j) */
   double *diag, *inv_diag;   /* contiguous copies of the diagonal and its inverse */
   double *x, *b, *r;
 } Level;
@@ -70,8 +73,18 @@ level_find_runs (Level *l)
     }
 }
 
-/* Bilinear interpolation weight of a fine cell at offset -1, 0, 1 from a coarse point. */
-static const double W[3] = { 0.5, 1.0, 0.5 };
+/* Bilinear interpolation weight of fine coordinate 2 X + d (d = -1, 0, 1) from coarse X,
+ * on an axis where the image has @extent fine cells. Past the last image cell the error
+ * is not 0 but continues (no equations there), so an odd last cell takes its one
+ * coarse neighbour whole; without that a region on the bottom border took 56 CG
+ * iterations instead of 7. */
+static double
+axis_weight (int X, int d, int extent)
+{
+  if (d == 0)
+    return 1.0;
+  return d == 1 && 2 * X + 1 == extent - 1 ? 1.0 : 0.5;
+}
 
 static int
 floor_even (int v)
@@ -105,6 +118,7 @@ level_clear (Level *l)
   g_free (l->active);
   g_free (l->runs);
   g_free (l->coef);
+  g_free (l->pw);
   g_free (l->diag);
   g_free (l->inv_diag);
   g_free (l->x);
@@ -130,6 +144,8 @@ build_fine (CreaseMultigrid *mg, const guint8 *bm, int width, int height, const 
     }
   level_init (l, floor_even (x0 - 1), floor_even (y0 - 1), x1 + 2 - floor_even (x0 - 1),
               y1 + 2 - floor_even (y0 - 1));
+  l->iw = width;
+  l->ih = height;
   mg->cell = g_new (int, mg->n);
   for (int j = 0; j < mg->n; j++)
     {
@@ -158,11 +174,10 @@ build_fine (CreaseMultigrid *mg, const guint8 *bm, int width, int height, const 
 }
 
 /* For a fine offset e in -2..2 from a coarse point, the coarse neighbours D (-1..1) whose
- * interpolation reaches it, with their weights. */
+ * interpolation reaches it. */
 typedef struct {
   int count;
   int d[2];
-  double w[2];
 } Reach;
 
 static Reach
@@ -172,11 +187,7 @@ reach (int e)
 
   for (int d = -1; d <= 1; d++)
     if (abs (e - 2 * d) <= 1)
-      {
-        r.d[r.count] = d;
-        r.w[r.count] = W[e - 2 * d + 1];
-        r.count++;
-      }
+      r.d[r.count++] = d;
   return r;
 }
 
@@ -199,18 +210,25 @@ build_coarse (const Level *f, Level *c)
   Reach reaches[5];
 
   level_init (c, ox, oy, fx1 / 2 + 2 - ox, fy1 / 2 + 2 - oy);
+  c->iw = (f->iw + 1) / 2;
+  c->ih = (f->ih + 1) / 2;
+  c->pw = g_new0 (float, c->cells * 9);
   for (int e = -2; e <= 2; e++)
     reaches[e + 2] = reach (e);
   for (int j = 1; j < c->h - 1; j++)
     for (int i = 1; i < c->w - 1; i++)
       {
         int fi = 2 * (ox + i) - f->ox, fj = 2 * (oy + j) - f->oy;
+        gsize ci = (gsize) j * c->w + i;
 
         if (fi > 0 && fi < f->w - 1 && fj > 0 && fj < f->h - 1
             && f->active[(gsize) fj * f->w + fi])
           {
-            c->active[(gsize) j * c->w + i] = 1;
+            c->active[ci] = 1;
             c->n_active++;
+            for (int d = 0; d < 9; d++)
+              c->pw[ci * 9 + d] = (float) (axis_weight (ox + i, d % 3 - 1, f->iw)
+                                           * axis_weight (oy + j, d / 3 - 1, f->ih));
           }
       }
   for (gsize ci = 0; ci < c->cells; ci++)
@@ -225,26 +243,27 @@ build_coarse (const Level *f, Level *c)
         {
           int ex0 = k0 % 3 - 1, ey0 = k0 / 3 - 1;
           gsize fc = f0 + f->off[k0];
-          double wi = W[ex0 + 1] * W[ey0 + 1];
+          double wi = c->pw[ci * 9 + k0];
           const float *a = f->coef + fc * 9;
 
           if (!f->active[fc])
             continue;
           for (int k = 0; k < 9; k++)
             {
-              const Reach *rx, *ry;
+              int ex = ex0 + k % 3 - 1, ey = ey0 + k / 3 - 1;
+              const Reach *rx = &reaches[ex + 2], *ry = &reaches[ey + 2];
 
               if (a[k] == 0.0f)
                 continue;
-              rx = &reaches[ex0 + k % 3 - 1 + 2];
-              ry = &reaches[ey0 + k / 3 - 1 + 2];
               for (int u = 0; u < ry->count; u++)
                 for (int v = 0; v < rx->count; v++)
                   {
                     int d = (ry->d[u] + 1) * 3 + rx->d[v] + 1;
+                    gsize cj = ci + c->off[d];
+                    int e = (ey - 2 * ry->d[u] + 1) * 3 + ex - 2 * rx->d[v] + 1;
 
-                    if (c->active[ci + c->off[d]])
-                      acc[d] += wi * a[k] * ry->w[u] * rx->w[v];
+                    if (c->active[cj])
+                      acc[d] += wi * a[k] * c->pw[cj * 9 + e];
                   }
             }
         }
@@ -507,7 +526,7 @@ v_cycle (CreaseMultigrid *mg, int k)
       double s = 0.0;
 
       for (int d = 0; d < 9; d++)
-        s += W[d % 3] * W[d / 3] * l->r[f0 + l->off[d]];
+        s += c->pw[ci * 9 + d] * l->r[f0 + l->off[d]];
       c->b[ci] = s;
     }
   v_cycle (mg, k + 1);
@@ -517,7 +536,7 @@ v_cycle (CreaseMultigrid *mg, int k)
 
       for (int d = 0; d < 9; d++)
         if (l->active[f0 + l->off[d]])
-          l->x[f0 + l->off[d]] += W[d % 3] * W[d / 3] * c->x[ci];
+          l->x[f0 + l->off[d]] += c->pw[ci * 9 + d] * c->x[ci];
     }
   for (int s = 0; s < SMOOTH_STEPS; s++)
     gauss_seidel_backward (l, k == 0);
