@@ -495,6 +495,22 @@ test_matches (void)
   g_assert_false (crease_dawf_solver_matches (solver, m));
   m->data[0] = 0;
   g_assert_true (crease_dawf_solver_matches (solver, m));
+  for (int i = 0; i < 60 * 40; i++)
+    if (m->data[i] == 0)
+      {
+        m->data[i] = 9;   /* a pixel added anywhere, e.g. inside a run of zeros */
+        g_assert_false (crease_dawf_solver_matches (solver, m));
+        m->data[i] = 0;
+      }
+    else
+      {
+        guint8 keep = m->data[i];
+
+        m->data[i] = 0;   /* or removed */
+        g_assert_false (crease_dawf_solver_matches (solver, m));
+        m->data[i] = keep;
+      }
+  g_assert_true (crease_dawf_solver_matches (solver, m));
   memcpy (o->data, l->data, 60 * 40);
   g_assert_false (crease_dawf_solver_matches (solver, o));
   labels_free (l);

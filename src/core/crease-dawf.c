@@ -561,8 +561,23 @@ crease_dawf_solver_matches (const CreaseDawfSolver *solver, const CreaseLabels *
     return FALSE;
   n = (gsize) labels->width * labels->height;
   for (gsize i = 0; i < n; i++)
-    if ((labels->data[i] > 0) != solver->bm[i])
-      return FALSE;
+    {
+      guint64 a, b;
+
+      /* Called before every solve of the pipeline: skip words unpainted in both. */
+      if ((i & 7) == 0 && i + 8 <= n)
+        {
+          memcpy (&a, labels->data + i, 8);
+          memcpy (&b, solver->bm + i, 8);
+          if ((a | b) == 0)
+            {
+              i += 7;
+              continue;
+            }
+        }
+      if ((labels->data[i] > 0) != solver->bm[i])
+        return FALSE;
+    }
   return TRUE;
 }
 
