@@ -29,9 +29,10 @@ typedef struct {
   guint8 *active;
   int *runs;              /* [start, end) cell ranges of active cells, in order */
   int n_runs;
-  float *coef;            /* 9 per cell */
+  float *coef;            /* 9 per cell; freed on level 0 once the coarse grids are
+                           * built, as its sweeps need only the diagonal */
   float *pw;              /* coarse levels: 9 interpolation weights per cell, to the
-                           * fine cells at offsets (k % 3 - 1, k / 3 - 1) from 2 (i, j) */
+                           * fine cells at offsets (k % 3 - 1, k / 3 - 1) from its own */
   double *diag, *inv_diag;   /* contiguous copies of the diagonal and its inverse */
   double *x, *b, *r;
 } Level;
@@ -402,6 +403,8 @@ crease_multigrid_new (const guint8 *bm, int width, int height, const int *pixels
       crease_multigrid_free (mg);
       return NULL;
     }
+  if (mg->n_levels > 1)
+    g_clear_pointer (&mg->levels[0].coef, g_free);
   cells = mg->levels[0].cells;
   mg->sol = g_new0 (double, cells);
   mg->res = mg->levels[0].b;   /* the V-cycle reads its input there */
