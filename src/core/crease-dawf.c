@@ -11,10 +11,14 @@
 #include "crease-error.h"
 #include "crease-multigrid.h"
 
-/* Components above this many unknowns use multigrid-preconditioned CG: a CHOLMOD
- * factor of a 300 000-pixel disc takes ~1 s to build, the multigrid hierarchy ~0.1 s. */
-#define DIRECT_LIMIT_DEFAULT 40000
-/* Relative residual of the CG solve; agrees with CHOLMOD to ~1e-4 grey levels. */
+/* Components above this many unknowns use multigrid-preconditioned CG. Measured on
+ * discs: at 20 000 unknowns CHOLMOD takes ~58 ms to factorise and 2.5 ms to re-solve,
+ * multigrid 10 ms and 7 ms; at 300 000, ~1 s and 60 ms against 0.1 s and 0.1 s. The
+ * limit bounds the delay of a brush stroke while keeping re-solves (landmark drags) on
+ * the faster path for the usual few-thousand-pixel regions. */
+#define DIRECT_LIMIT_DEFAULT 25000
+/* Relative residual of the CG solve: agrees with CHOLMOD to < 2e-4 grey levels in the
+ * tests (they require < 0.01). */
 #define CG_TOLERANCE 1e-7
 #define CG_MAX_ITERATIONS 200
 
