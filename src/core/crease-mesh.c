@@ -12,9 +12,10 @@
 #include "crease-mesh-private.h"
 
 /* Refinement spacing is capped so that a small face in a huge image cannot ask for
- * millions of vertices. SPEC is silent on this; the cap only bites when the image is
- * more than ~30 IOD across. */
-#define MAX_LATTICE_POINTS 100000
+ * millions of vertices (the factorisation grows a little faster than linearly: 24 ms at
+ * 6400 vertices, 1.3 s at 117000). SPEC is silent on this; the cap only bites when the
+ * image is more than ~16 IOD across, and edges are then longer than IOD / 10. */
+#define MAX_LATTICE_POINTS 40000
 #define MAX_REFINE_ROUNDS 24
 /* Lattice spacing as a fraction of the edge bound IOD / 10: at 0.9 the midpoint splits
  * near the lattice holes cascade (they make edges of 2/sqrt(3) spacing); at 0.8 they
