@@ -601,7 +601,7 @@ test_place_rest (void)
 }
 
 /* Landmarks scaled by the same map as the frame (another image size): every vertex must
- * follow, since harmonic interpolation reproduces linear fields. */
+ * follow, since the bi-Laplacian energy of a linear field is zero. */
 static void
 test_place_scaled (void)
 {

@@ -7,14 +7,11 @@
 G_BEGIN_DECLS
 
 /* The elastic solve alone: @vertices (n_vertices of @topology) holds the landmark and
- * frame positions; the interior ones are overwritten with rest + the harmonic
- * (cotangent-weighted) interpolation of the known displacements. */
+ * frame positions; the interior ones are overwritten with rest + the displacement that
+ * minimises the bi-Laplacian energy (see crease-mesh.c) given the known ones. */
 gboolean crease_mesh_solve_interior (CreaseTopology *topology, CreasePoint *vertices,
                                      GError **error);
 
-/* Whether landmarks @a and @b belong to the same closed feature (the mouth 48..67, an
- * eye 36..41 or 42..47), inside which the mesh holds only landmarks. */
-gboolean crease_landmarks_same_feature (int a, int b);
 /* Whether the edge between vertices @a and @b lies inside a closed feature (between two
  * of its landmarks, or with its midpoint inside its ring), exempt from IOD / 10. */
 gboolean crease_topology_exempt_edge (const CreaseTopology *topology, int a, int b);

@@ -73,7 +73,8 @@ static const struct {
  * dragged through the other lid, which the fold check must report), are left as they
  * are. Every image gets the same rule, so tn still gives back its rest mesh exactly.
  * SPEC is silent on this; measured on the 16 London faces (each neutral as tn, each of
- * the 32 photos placed on it) it takes folds from 181 of 416 placements to 2 of 512. */
+ * the 32 photos placed on it) it takes folds from 181 of 416 placements (and 3 neutrals
+ * that could not be meshed at all, for coincident lid points) to 2 of 512. */
 static void
 mesh_landmarks (const CreaseLandmarks *landmarks, CreasePoint *out)
 {
@@ -198,8 +199,10 @@ add_border_points (GArray *points, const CreaseLandmarks *tn, double w1, double 
  * the two eye rings. Their insides change shape more than anything else between faces
  * and expressions, and a vertex placed there by the elastic solve ends up outside its
  * lip in a wide smile: the mesh folds. So nothing but landmarks goes inside them, and
- * their landmark-to-landmark edges are left longer than IOD / 10 (SPEC asks for all
- * edges; this is a deliberate exception). */
+ * the edges inside them (between their landmarks, or skin edges crossing a narrow eye)
+ * are not split to IOD / 10 (SPEC asks it of all edges; this is a deliberate exception).
+ * Constraining the rings as edges (a constrained Delaunay) was tried and measured
+ * worse: 133 folds in 512 placements against 2. */
 static const struct {
   int first, n_ring, last;
 } features[] = {
@@ -231,8 +234,8 @@ inside_a_feature (const CreasePoint *landmarks, double x, double y)
 }
 
 /* Whether landmarks @a and @b belong to the same closed feature. */
-gboolean
-crease_landmarks_same_feature (int a, int b)
+static gboolean
+same_feature (int a, int b)
 {
   for (guint k = 0; k < G_N_ELEMENTS (features); k++)
     if (a >= features[k].first && a <= features[k].last && b >= features[k].first
@@ -291,7 +294,7 @@ exempt_edge (const CreasePoint *landmarks, int n_landmarks, int a, int b,
              const CreasePoint *pa, const CreasePoint *pb)
 {
   if (a >= 0 && b >= 0 && a < n_landmarks && b < n_landmarks
-      && crease_landmarks_same_feature (a, b))
+      && same_feature (a, b))
     return TRUE;
   return inside_a_feature (landmarks, (pa->x + pb->x) / 2, (pa->y + pb->y) / 2);
 }
