@@ -515,6 +515,24 @@ test_real_faces (void)
   start = g_get_monotonic_time ();
   out = crease_warp_image (image, map);
   t_warp = ms_since (start);
+
+  /* At this size map and warp run on two threads (split at the middle row / pixel):
+   * the identity through the te mesh must still be exact everywhere. */
+  {
+    CreaseWarpMap *id = crease_warp_map_new (topo, m_te, m_te, w, h);
+    CreaseImage *same = crease_warp_image (image, id);
+
+    for (int y = 0; y < h; y++)
+      for (int x = 0; x < w; x++)
+        {
+          g_assert_cmpfloat_with_epsilon (id->sx[y * w + x], x, 1e-3);
+          g_assert_cmpfloat_with_epsilon (id->sy[y * w + x], y, 1e-3);
+        }
+    for (gsize i = 0; i < crease_image_n_pixels (image) * 3; i++)
+      g_assert_cmpfloat_with_epsilon (same->data[i], image->data[i], 0.5);
+    crease_image_unref (same);
+    crease_warp_map_free (id);
+  }
   g_test_message ("1350 x 1350: topology %.1f ms (%d vertices, %d triangles), placement %.2f ms, "
                   "warp map %.1f ms, 3-channel warp %.1f ms", t_build, topo->n_vertices,
                   topo->n_triangles, t_place, t_map, t_warp);

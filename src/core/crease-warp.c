@@ -16,6 +16,7 @@ typedef struct {
   gint64 x[3], y[3];
   gint64 scale;
   int width, height;
+  int row_lo, row_hi;     /* the rows this pass fills */
 } Raster;
 
 typedef struct {
@@ -218,8 +219,8 @@ raster_triangle (const Raster *r, const Sink *sink)
   gint64 max_x = MAX (r->x[0], MAX (r->x[1], r->x[2]));
   gint64 min_y = MIN (r->y[0], MIN (r->y[1], r->y[2]));
   gint64 max_y = MAX (r->y[0], MAX (r->y[1], r->y[2]));
-  gint64 y_lo = MAX (0, ceil_div (min_y, r->scale));
-  gint64 y_hi = MIN (r->height - 1, floor_div (max_y, r->scale));
+  gint64 y_lo = MAX (r->row_lo, ceil_div (min_y, r->scale));
+  gint64 y_hi = MIN (r->row_hi, floor_div (max_y, r->scale));
   gint64 x_lo = MAX (0, ceil_div (min_x, r->scale));
   gint64 x_hi = MIN (r->width - 1, floor_div (max_x, r->scale));
   gint64 y_end = MIN (y_hi, r->height - 2);
@@ -305,10 +306,10 @@ to_fixed (const CreasePoint *d[3], Raster *r)
 
 static void
 rasterise (const CreaseTopology *topology, const CreaseMesh *src, const CreaseMesh *dst,
-           int width, int height, Sink *sink)
+           int width, int height, int row_lo, int row_hi, Sink *sink)
 {
   Raster r = { .scale = subpixel_scale (dst, width, height), .width = width,
-               .height = height };
+               .height = height, .row_lo = row_lo, .row_hi = row_hi };
 
   for (int t = 0; t < topology->n_triangles; t++)
     {
@@ -329,13 +330,65 @@ rasterise (const CreaseTopology *topology, const CreaseMesh *src, const CreaseMe
     }
 }
 
+/* Two threads pay on large grids: on 1350 x 1350, six alternating runs on a shared
+ * 2-core machine, best of 7 each, map 21-33 ms on one thread against 13-17 on two, and
+ * 3-channel warp 15-23 against 13-15. Below this size the thread start is not worth it.
+ * (Labels are cheap enough on one.) */
+#define PARALLEL_PIXELS (1 << 18)
+
+static gboolean
+use_two_threads (gsize n_pixels)
+{
+  return n_pixels >= PARALLEL_PIXELS && g_get_num_processors () > 1;
+}
+
+/* Runs @func on @job0 here and on @job1 in a second thread (or here too, should the
+ * thread not start). */
+static void
+run_halves (GThreadFunc func, gpointer job0, gpointer job1)
+{
+  GThread *thread = g_thread_try_new ("crease-warp", func, job1, NULL);
+
+  func (job0);
+  if (thread)
+    g_thread_join (thread);
+  else
+    func (job1);
+}
+
+typedef struct {
+  const CreaseTopology *topology;
+  const CreaseMesh *src, *dst;
+  CreaseWarpMap *map;
+  int row_lo, row_hi;
+  Sink sink;
+} MapJob;
+
+/* Rows [row_lo, row_hi] of the map: NAN, then every triangle's pixels there. Each job
+ * writes only its rows, so two run side by side without sharing a pixel. */
+static gpointer
+map_rows (gpointer data)
+{
+  MapJob *job = data;
+  gsize start = (gsize) job->row_lo * job->map->width;
+  gsize end = (gsize) (job->row_hi + 1) * job->map->width;
+
+  for (gsize i = start; i < end; i++)
+    job->map->sx[i] = job->map->sy[i] = NAN;
+  job->sink.sx = job->map->sx;
+  job->sink.sy = job->map->sy;
+  rasterise (job->topology, job->src, job->dst, job->map->width, job->map->height,
+             job->row_lo, job->row_hi, &job->sink);
+  return NULL;
+}
+
 CreaseWarpMap *
 crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
                      const CreaseMesh *dst, int width, int height)
 {
   CreaseWarpMap *map;
-  Sink sink = { 0 };
   gsize n = (gsize) width * height;
+  MapJob jobs[2] = { { 0 } };
 
   g_return_val_if_fail (topology != NULL && src != NULL && dst != NULL, NULL);
   g_return_val_if_fail (src->n_vertices == topology->n_vertices, NULL);
@@ -347,11 +400,25 @@ crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
   map->height = height;
   map->sx = g_new (float, n);
   map->sy = g_new (float, n);
-  for (gsize i = 0; i < n; i++)
-    map->sx[i] = map->sy[i] = NAN;
-  sink.sx = map->sx;
-  sink.sy = map->sy;
-  rasterise (topology, src, dst, width, height, &sink);
+  for (int k = 0; k < 2; k++)
+    {
+      jobs[k].topology = topology;
+      jobs[k].src = src;
+      jobs[k].dst = dst;
+      jobs[k].map = map;
+    }
+  if (use_two_threads (n) && height >= 2)
+    {
+      jobs[0].row_hi = height / 2 - 1;
+      jobs[1].row_lo = height / 2;
+      jobs[1].row_hi = height - 1;
+      run_halves (map_rows, &jobs[0], &jobs[1]);
+    }
+  else
+    {
+      jobs[0].row_hi = height - 1;
+      map_rows (&jobs[0]);
+    }
   return map;
 }
 
@@ -362,7 +429,7 @@ crease_warp_coverage (const CreaseTopology *topology, const CreaseMesh *dst, int
   Sink sink = { 0 };
 
   sink.count = g_new0 (guint8, (gsize) width * height);
-  rasterise (topology, NULL, dst, width, height, &sink);
+  rasterise (topology, NULL, dst, width, height, 0, height - 1, &sink);
   return sink.count;
 }
 
@@ -376,34 +443,31 @@ crease_warp_map_free (CreaseWarpMap *map)
   g_free (map);
 }
 
-/* Pointers are copied to locals: the guint8 / float stores would otherwise make the
- * compiler reload every field of @src and @map per pixel. */
-CreaseImage *
-crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map)
-{
+typedef struct {
+  const CreaseImage *src;
+  const CreaseWarpMap *map;
   CreaseImage *out;
-  const float *mx, *my, *in[3];
-  float *res[3], x_max, y_max;
-  gsize n_out;
-  int w, channels;
+  gsize start, end;
+} WarpJob;
 
-  g_return_val_if_fail (src != NULL && map != NULL, NULL);
-  g_return_val_if_fail (src->channels >= 1 && src->channels <= 3, NULL);
+/* Pointers are copied to locals: the float stores would otherwise make the compiler
+ * reload every field of @src and @map per pixel. */
+static gpointer
+warp_pixels (gpointer data)
+{
+  const WarpJob *job = data;
+  const CreaseImage *src = job->src;
+  const float *mx = job->map->sx, *my = job->map->sy, *in[3];
+  float *res[3];
+  float x_max = (float) (src->width - 1), y_max = (float) (src->height - 1);
+  int w = src->width, channels = src->channels;
 
-  out = crease_image_new (map->width, map->height, src->channels);
-  w = src->width;
-  channels = src->channels;
-  x_max = (float) (src->width - 1);
-  y_max = (float) (src->height - 1);
-  n_out = (gsize) map->width * map->height;
-  mx = map->sx;
-  my = map->sy;
   for (int c = 0; c < channels; c++)
     {
       in[c] = crease_image_plane (src, c);
-      res[c] = crease_image_plane (out, c);
+      res[c] = crease_image_plane (job->out, c);
     }
-  for (gsize i = 0; i < n_out; i++)
+  for (gsize i = job->start; i < job->end; i++)
     {
       float x = mx[i], y = my[i], fx, fy;
       int x0, y0, dx, dy;
@@ -428,6 +492,39 @@ crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map)
 
           res[c][i] = top + fy * (bottom - top);
         }
+    }
+  return NULL;
+}
+
+CreaseImage *
+crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map)
+{
+  WarpJob jobs[2];
+  gsize n_out;
+  CreaseImage *out;
+
+  g_return_val_if_fail (src != NULL && map != NULL, NULL);
+  g_return_val_if_fail (src->channels == 1 || src->channels == 3, NULL);
+
+  out = crease_image_new (map->width, map->height, src->channels);
+  n_out = (gsize) map->width * map->height;
+  for (int k = 0; k < 2; k++)
+    {
+      jobs[k].src = src;
+      jobs[k].map = map;
+      jobs[k].out = out;
+    }
+  jobs[0].start = 0;
+  if (use_two_threads (n_out))
+    {
+      jobs[0].end = jobs[1].start = n_out / 2;
+      jobs[1].end = n_out;
+      run_halves (warp_pixels, &jobs[0], &jobs[1]);
+    }
+  else
+    {
+      jobs[0].end = n_out;
+      warp_pixels (&jobs[0]);
     }
   return out;
 }
