@@ -777,38 +777,58 @@ crease_image_luma (const CreaseImage *rgb)
   return luma;
 }
 
+/* SPEC §4 for one pixel: "rounded to nearest" with halves up (values are clamped >= 0). */
+static inline void
+yuv_pixel_to_rgb (float y, float u, float v, float *r, float *g, float *b)
+{
+  double vr = (double) y + v;
+  double vb = (double) y + u;
+  double vg = (y - KR * vr - KB * vb) / KG;
+
+  *r = to_byte (vr);
+  *g = to_byte (vg);
+  *b = to_byte (vb);
+}
+
+static void
+yuv_to_rgb_into (const CreaseImage *y, const CreaseImage *yuv, const guint8 *mask,
+                 CreaseImage *rgb)
+{
+  const float *py = crease_image_plane (y, 0);
+  const float *pu = crease_image_plane (yuv, 1), *pv = crease_image_plane (yuv, 2);
+  float *r = crease_image_plane (rgb, 0), *g = crease_image_plane (rgb, 1);
+  float *b = crease_image_plane (rgb, 2);
+  gsize n = crease_image_n_pixels (y);
+
+  for (gsize i = 0; i < n; i++)
+    if (mask == NULL || mask[i])
+      yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+}
+
 CreaseImage *
 crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv)
 {
   CreaseImage *rgb;
-  const float *py, *pu, *pv;
-  float *r, *g, *b;
-  gsize n;
 
   g_return_val_if_fail (y != NULL && y->channels == 1, NULL);
   g_return_val_if_fail (yuv != NULL && yuv->channels == 3, NULL);
   g_return_val_if_fail (y->width == yuv->width && y->height == yuv->height, NULL);
 
   rgb = crease_image_new (y->width, y->height, 3);
-  n = crease_image_n_pixels (y);
-  py = crease_image_plane (y, 0);
-  pu = crease_image_plane (yuv, 1);
-  pv = crease_image_plane (yuv, 2);
-  r = crease_image_plane (rgb, 0);
-  g = crease_image_plane (rgb, 1);
-  b = crease_image_plane (rgb, 2);
-  for (gsize i = 0; i < n; i++)
-    {
-      double vr = (double) py[i] + pv[i];
-      double vb = (double) py[i] + pu[i];
-      double vg = (py[i] - KR * vr - KB * vb) / KG;
-
-      /* SPEC §4 "rounded to nearest": halves round up (values are clamped to >= 0). */
-      r[i] = to_byte (vr);
-      g[i] = to_byte (vg);
-      b[i] = to_byte (vb);
-    }
+  yuv_to_rgb_into (y, yuv, NULL, rgb);
   return rgb;
+}
+
+void
+crease_image_yuv_to_rgb_masked (const CreaseImage *y, const CreaseImage *yuv,
+                                const guint8 *mask, CreaseImage *rgb)
+{
+  g_return_if_fail (y != NULL && y->channels == 1 && mask != NULL);
+  g_return_if_fail (yuv != NULL && yuv->channels == 3 && rgb != NULL && rgb->channels == 3);
+  g_return_if_fail (y->width == yuv->width && y->height == yuv->height);
+  g_return_if_fail (rgb->width == y->width && rgb->height == y->height);
+
+  yuv_to_rgb_into (y, yuv, mask, rgb);
 }
 
 /* ---- label maps ---- */

@@ -72,6 +72,13 @@ struct _CreasePipeline {
   Stage dawf_stage, eri_stage;
   double eri_sigma, eri_epsilon;
 
+  /* Outputs, rewritten in place once no result holds them (see writable()). */
+  CreaseImage *warp_rgb, *d_src;
+  Stage warp_rgb_stage, d_src_stage;
+  CreaseImage *out_rgb[2], *out_d_syn[2];     /* [0] DaWF, [1] ERI */
+  CreaseCord out_cord[2], out_cord0[2];
+  Stage out_stage[2];
+
   GArray *folded;
   CreaseRole folded_role;
 };
@@ -272,6 +279,13 @@ crease_pipeline_free (CreasePipeline *p)
   g_clear_pointer (&p->solver, crease_dawf_solver_free);
   g_clear_pointer (&p->y_dawf, crease_image_unref);
   g_clear_pointer (&p->y_eri, crease_image_unref);
+  g_clear_pointer (&p->warp_rgb, crease_image_unref);
+  g_clear_pointer (&p->d_src, crease_image_unref);
+  for (int m = 0; m < 2; m++)
+    {
+      g_clear_pointer (&p->out_rgb[m], crease_image_unref);
+      g_clear_pointer (&p->out_d_syn[m], crease_image_unref);
+    }
   g_array_unref (p->folded);
   g_free (p);
 }
@@ -728,50 +742,103 @@ run_eri (CreasePipeline *p, const CreaseParams *params, CreaseResult *result)
   crease_result_add_timing (result, "eri", ms_since (start));
 }
 
-/* a - b, one channel. */
+/* The image in @slot when no result holds it any more, else a new one: an output is
+ * rewritten in place only where nobody can see it change, which spares the page faults
+ * of fresh full-size buffers on every run of a drag. */
 static CreaseImage *
-difference (const CreaseImage *a, const CreaseImage *b)
+writable (CreaseImage **slot, int width, int height, int channels)
 {
-  CreaseImage *d = crease_image_new (a->width, a->height, 1);
-  const float *pa = crease_image_plane (a, 0), *pb = crease_image_plane (b, 0);
-  float *pd = crease_image_plane (d, 0);
-  gsize n = crease_image_n_pixels (a);
+  CreaseImage *image = *slot;
 
-  for (gsize i = 0; i < n; i++)
-    pd[i] = pa[i] - pb[i];
-  return d;
+  if (image && image->width == width && image->height == height
+      && image->channels == channels && g_atomic_ref_count_compare (&image->ref_count, 1))
+    return image;
+  g_clear_pointer (slot, crease_image_unref);
+  *slot = crease_image_new (width, height, channels);
+  return *slot;
 }
 
 static void
-compose (CreasePipeline *p, CreaseImage *y, CreaseImage **rgb, CreaseImage **d_syn,
-         CreaseCord *cord, CreaseCord *cord0)
+run_shared_outputs (CreasePipeline *p)
 {
   const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  gsize n = crease_image_n_pixels (tn);
+  guint64 warp_keys[] = { p->plane_stage[CREASE_ROLE_TN].out };
+  guint64 d_keys[] = { p->plane_stage[CREASE_ROLE_SN].out, p->plane_stage[CREASE_ROLE_SE].out };
 
-  *rgb = crease_image_yuv_to_rgb (y, tn);
-  *d_syn = difference (y, tn);
+  if (stage_stale (&p->warp_rgb_stage, warp_keys, 1))
+    {
+      g_autoptr (CreaseImage) tn_y = crease_image_new (tn->width, tn->height, 1);
+      memcpy (crease_image_plane (tn_y, 0), crease_image_plane (tn, 0), n * sizeof (float));
+      g_clear_pointer (&p->warp_rgb, crease_image_unref);
+      p->warp_rgb = crease_image_yuv_to_rgb (tn_y, tn);
+      stage_produced (p, &p->warp_rgb_stage);
+    }
+  if (stage_stale (&p->d_src_stage, d_keys, 2))
+    {
+      const float *se = crease_image_plane (p->plane[CREASE_ROLE_SE], 0);
+      const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
+      float *d = crease_image_plane (writable (&p->d_src, tn->width, tn->height, 1), 0);
+      for (gsize i = 0; i < n; i++)
+        d[i] = se[i] - sn[i];
+      stage_produced (p, &p->d_src_stage);
+    }
+}
+
+/* RGB, D_syn and CorD of one method. Outside BM, Y_te = tn exactly (SPEC eq. 4), so the
+ * RGB there is the warp's and D_syn is 0: only BM pixels are computed. */
+static void
+run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_stamp)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  const guint8 *bm = p->labels_te->data;
+  gsize n = crease_image_n_pixels (tn);
+  guint64 keys[] = { y_stamp, p->warp_rgb_stage.out, p->labels_stage.out, p->d_src_stage.out };
+  const float *py = crease_image_plane (y, 0), *pt = crease_image_plane (tn, 0);
+  CreaseImage *rgb, *d_syn;
+  float *d;
+
+  if (!stage_stale (&p->out_stage[m], keys, 4) && p->out_rgb[m] && p->out_d_syn[m])
+    return;
+  rgb = writable (&p->out_rgb[m], tn->width, tn->height, 3);
+  memcpy (rgb->data, p->warp_rgb->data, 3 * n * sizeof (float));
+  crease_image_yuv_to_rgb_masked (y, tn, bm, rgb);
+  d_syn = writable (&p->out_d_syn[m], tn->width, tn->height, 1);
+  d = crease_image_plane (d_syn, 0);
+  memset (d, 0, n * sizeof (float));
+  for (gsize i = 0; i < n; i++)
+    if (bm[i])
+      d[i] = py[i] - pt[i];
   crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
-               crease_image_plane (p->plane[CREASE_ROLE_SE], 0), crease_image_plane (tn, 0),
-               crease_image_plane (y, 0), cord, cord0);
+               crease_image_plane (p->plane[CREASE_ROLE_SE], 0), pt, py, &p->out_cord[m],
+               &p->out_cord0[m]);
+  stage_produced (p, &p->out_stage[m]);
 }
 
 static void
 run_outputs (CreasePipeline *p, CreaseResult *result)
 {
-  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
-  g_autoptr (CreaseImage) tn_y = crease_image_new (tn->width, tn->height, 1);
   gint64 start = g_get_monotonic_time ();
 
-  memcpy (crease_image_plane (tn_y, 0), crease_image_plane (tn, 0),
-          crease_image_n_pixels (tn) * sizeof (float));
-  result->warp = crease_image_yuv_to_rgb (tn_y, tn);
-  result->d_src = difference (p->plane[CREASE_ROLE_SE], p->plane[CREASE_ROLE_SN]);
+  run_shared_outputs (p);
+  result->warp = crease_image_ref (p->warp_rgb);
+  result->d_src = crease_image_ref (p->d_src);
   if (result->methods & CREASE_METHOD_DAWF)
-    compose (p, p->y_dawf, &result->dawf, &result->d_syn_dawf, &result->cord_dawf,
-             &result->cord0_dawf);
+    {
+      run_method_outputs (p, 0, p->y_dawf, p->dawf_stage.out);
+      result->dawf = crease_image_ref (p->out_rgb[0]);
+      result->d_syn_dawf = crease_image_ref (p->out_d_syn[0]);
+      result->cord_dawf = p->out_cord[0];
+      result->cord0_dawf = p->out_cord0[0];
+    }
   if (result->methods & CREASE_METHOD_ERI)
-    compose (p, p->y_eri, &result->eri, &result->d_syn_eri, &result->cord_eri,
-             &result->cord0_eri);
+    {
+      run_method_outputs (p, 1, p->y_eri, p->eri_stage.out);
+      result->eri = crease_image_ref (p->out_rgb[1]);
+      result->d_syn_eri = crease_image_ref (p->out_d_syn[1]);
+      result->cord_eri = p->out_cord[1];
+      result->cord0_eri = p->out_cord0[1];
+    }
   result->labels = crease_labels_copy (p->labels_te);
   if (p->landmarks_te && !p->aligned)
     result->landmarks_te = crease_landmarks_copy (p->landmarks_te);
