@@ -320,6 +320,53 @@ test_uncovered (void)
   crease_topology_free (topo);
 }
 
+/* Updating a map and resampling into a used image give what fresh ones give, uncovered
+ * pixels included (0 in the image, NAN in the map), whatever the buffers held before. */
+static void
+test_in_place (void)
+{
+  int w = 90, h = 70;
+  CreaseTopology *topo = grid_topology (w, h, NULL);
+  CreaseMesh *rest = rest_mesh (topo), *half = rest_mesh (topo);
+  CreaseImage *src = crease_image_new (w, h, 3), *fresh, *used = crease_image_new (w, h, 3);
+  CreaseWarpMap *map = crease_warp_map_new (topo, rest, rest, w, h), *expected;
+  gsize n = (gsize) w * h;
+
+  for (int v = 0; v < half->n_vertices; v++)
+    {
+      half->vertices[v].x *= 0.5;
+      half->vertices[v].y *= 0.5;
+    }
+  for (gsize i = 0; i < 3 * n; i++)
+    {
+      src->data[i] = (float) (i % 251);
+      used->data[i] = -7.0f;
+    }
+  crease_warp_map_update (map, topo, half, half);
+  expected = crease_warp_map_new (topo, half, half, w, h);
+  for (gsize i = 0; i < n; i++)
+    {
+      g_assert_cmpint (isnan (map->sx[i]), ==, isnan (expected->sx[i]));
+      if (!isnan (expected->sx[i]))
+        {
+          g_assert_cmpfloat (map->sx[i], ==, expected->sx[i]);
+          g_assert_cmpfloat (map->sy[i], ==, expected->sy[i]);
+        }
+    }
+  fresh = crease_warp_image (src, expected);
+  crease_warp_image_into (src, map, used);
+  g_assert_cmpmem (used->data, 3 * n * sizeof (float), fresh->data, 3 * n * sizeof (float));
+  g_assert_cmpfloat (used->data[n - 1], ==, 0.0f);
+  crease_image_unref (fresh);
+  crease_image_unref (used);
+  crease_image_unref (src);
+  crease_warp_map_free (expected);
+  crease_warp_map_free (map);
+  crease_mesh_free (half);
+  crease_mesh_free (rest);
+  crease_topology_free (topo);
+}
+
 /* ---- resampling, on hand-made maps ---- */
 
 static CreaseWarpMap *
@@ -558,6 +605,7 @@ main (int argc, char **argv)
   g_test_add_func ("/warp/barycentric", test_barycentric);
   g_test_add_func ("/warp/coverage", test_coverage);
   g_test_add_func ("/warp/uncovered", test_uncovered);
+  g_test_add_func ("/warp/in-place", test_in_place);
   g_test_add_func ("/warp/bilinear", test_bilinear);
   g_test_add_func ("/warp/labels-nearest", test_labels_nearest);
   g_test_add_func ("/warp/labels-values", test_labels_values);

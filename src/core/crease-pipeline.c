@@ -550,6 +550,22 @@ run_meshes (CreasePipeline *p, CreaseResult *result, GError **error)
   return TRUE;
 }
 
+/* The image in @slot when no result holds it any more, else a new one: an output is
+ * rewritten in place only where nobody can see it change, which spares the page faults
+ * of fresh full-size buffers on every run of a drag. */
+static CreaseImage *
+writable (CreaseImage **slot, int width, int height, int channels)
+{
+  CreaseImage *image = *slot;
+
+  if (image && image->width == width && image->height == height
+      && image->channels == channels && g_atomic_ref_count_compare (&image->ref_count, 1))
+    return image;
+  g_clear_pointer (slot, crease_image_unref);
+  *slot = crease_image_new (width, height, channels);
+  return *slot;
+}
+
 static void
 run_warps (CreasePipeline *p, CreaseResult *result)
 {
@@ -564,17 +580,25 @@ run_warps (CreasePipeline *p, CreaseResult *result)
 
       if (stage_stale (&p->map_stage[i], map_keys, 2))
         {
-          g_clear_pointer (&p->map[i], crease_warp_map_free);
-          p->map[i] = crease_warp_map_new (p->topology, p->mesh[i], p->mesh[CREASE_ROLE_TE],
-                                           tn->width, tn->height);
+          if (p->map[i] && p->map[i]->width == tn->width && p->map[i]->height == tn->height)
+            crease_warp_map_update (p->map[i], p->topology, p->mesh[i],
+                                    p->mesh[CREASE_ROLE_TE]);
+          else
+            {
+              g_clear_pointer (&p->map[i], crease_warp_map_free);
+              p->map[i] = crease_warp_map_new (p->topology, p->mesh[i],
+                                               p->mesh[CREASE_ROLE_TE], tn->width,
+                                               tn->height);
+            }
           stage_produced (p, &p->map_stage[i]);
         }
       plane_keys[0] = p->map_stage[i].out;
       plane_keys[1] = p->yuv_stage[i].out;
       if (stage_stale (&p->plane_stage[i], plane_keys, 2))
         {
-          g_clear_pointer (&p->plane[i], crease_image_unref);
-          p->plane[i] = crease_warp_image (p->yuv[i], p->map[i]);
+          CreaseImage *plane = writable (&p->plane[i], tn->width, tn->height,
+                                         p->yuv[i]->channels);
+          crease_warp_image_into (p->yuv[i], p->map[i], plane);
           stage_produced (p, &p->plane_stage[i]);
           ran = TRUE;
         }
@@ -700,18 +724,15 @@ run_dawf (CreasePipeline *p, CreaseResult *result, GError **error)
   start = g_get_monotonic_time ();
   if (stage_stale (&p->dawf_stage, keys, 5))
     {
-      CreaseImage *y = crease_image_new (p->labels_te->width, p->labels_te->height, 1);
-      g_clear_pointer (&p->y_dawf, crease_image_unref);
+      CreaseImage *y = writable (&p->y_dawf, p->labels_te->width, p->labels_te->height, 1);
       if (!crease_dawf_solve (p->solver, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
                               crease_image_plane (p->plane[CREASE_ROLE_SE], 0),
                               crease_image_plane (p->plane[CREASE_ROLE_TN], 0),
                               p->lambda_map, crease_image_plane (y, 0), error))
         {
-          crease_image_unref (y);
           stage_invalidate (&p->dawf_stage);
           return FALSE;
         }
-      p->y_dawf = y;
       stage_produced (p, &p->dawf_stage);
       crease_result_add_timing (result, "solve", ms_since (start));
     }
@@ -740,22 +761,6 @@ run_eri (CreasePipeline *p, const CreaseParams *params, CreaseResult *result)
   p->eri_epsilon = params->eri_epsilon;
   stage_produced (p, &p->eri_stage);
   crease_result_add_timing (result, "eri", ms_since (start));
-}
-
-/* The image in @slot when no result holds it any more, else a new one: an output is
- * rewritten in place only where nobody can see it change, which spares the page faults
- * of fresh full-size buffers on every run of a drag. */
-static CreaseImage *
-writable (CreaseImage **slot, int width, int height, int channels)
-{
-  CreaseImage *image = *slot;
-
-  if (image && image->width == width && image->height == height
-      && image->channels == channels && g_atomic_ref_count_compare (&image->ref_count, 1))
-    return image;
-  g_clear_pointer (slot, crease_image_unref);
-  *slot = crease_image_new (width, height, channels);
-  return *slot;
 }
 
 static void

@@ -382,24 +382,18 @@ map_rows (gpointer data)
   return NULL;
 }
 
-CreaseWarpMap *
-crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
-                     const CreaseMesh *dst, int width, int height)
+void
+crease_warp_map_update (CreaseWarpMap *map, const CreaseTopology *topology,
+                        const CreaseMesh *src, const CreaseMesh *dst)
 {
-  CreaseWarpMap *map;
-  gsize n = (gsize) width * height;
   MapJob jobs[2] = { { 0 } };
+  int height;
 
-  g_return_val_if_fail (topology != NULL && src != NULL && dst != NULL, NULL);
-  g_return_val_if_fail (src->n_vertices == topology->n_vertices, NULL);
-  g_return_val_if_fail (dst->n_vertices == topology->n_vertices, NULL);
-  g_return_val_if_fail (width > 0 && height > 0, NULL);
+  g_return_if_fail (map != NULL && topology != NULL && src != NULL && dst != NULL);
+  g_return_if_fail (src->n_vertices == topology->n_vertices);
+  g_return_if_fail (dst->n_vertices == topology->n_vertices);
 
-  map = g_new0 (CreaseWarpMap, 1);
-  map->width = width;
-  map->height = height;
-  map->sx = g_new (float, n);
-  map->sy = g_new (float, n);
+  height = map->height;
   for (int k = 0; k < 2; k++)
     {
       jobs[k].topology = topology;
@@ -407,7 +401,7 @@ crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
       jobs[k].dst = dst;
       jobs[k].map = map;
     }
-  if (use_two_threads (n) && height >= 2)
+  if (use_two_threads ((gsize) map->width * height) && height >= 2)
     {
       jobs[0].row_hi = height / 2 - 1;
       jobs[1].row_lo = height / 2;
@@ -419,6 +413,24 @@ crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
       jobs[0].row_hi = height - 1;
       map_rows (&jobs[0]);
     }
+}
+
+CreaseWarpMap *
+crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
+                     const CreaseMesh *dst, int width, int height)
+{
+  CreaseWarpMap *map;
+  gsize n = (gsize) width * height;
+
+  g_return_val_if_fail (topology != NULL && src != NULL && dst != NULL, NULL);
+  g_return_val_if_fail (width > 0 && height > 0, NULL);
+
+  map = g_new0 (CreaseWarpMap, 1);
+  map->width = width;
+  map->height = height;
+  map->sx = g_new (float, n);
+  map->sy = g_new (float, n);
+  crease_warp_map_update (map, topology, src, dst);
   return map;
 }
 
@@ -474,7 +486,11 @@ warp_pixels (gpointer data)
       gsize o;
 
       if (isnan (x) || isnan (y))
-        continue;
+        {
+          for (int c = 0; c < channels; c++)
+            res[c][i] = 0.0f;
+          continue;
+        }
       x = CLAMP (x, 0.0f, x_max);
       y = CLAMP (y, 0.0f, y_max);
       x0 = (int) x;
@@ -496,17 +512,17 @@ warp_pixels (gpointer data)
   return NULL;
 }
 
-CreaseImage *
-crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map)
+void
+crease_warp_image_into (const CreaseImage *src, const CreaseWarpMap *map, CreaseImage *out)
 {
   WarpJob jobs[2];
   gsize n_out;
-  CreaseImage *out;
 
-  g_return_val_if_fail (src != NULL && map != NULL, NULL);
-  g_return_val_if_fail (src->channels == 1 || src->channels == 3, NULL);
+  g_return_if_fail (src != NULL && map != NULL && out != NULL);
+  g_return_if_fail (src->channels == 1 || src->channels == 3);
+  g_return_if_fail (out->channels == src->channels);
+  g_return_if_fail (out->width == map->width && out->height == map->height);
 
-  out = crease_image_new (map->width, map->height, src->channels);
   n_out = (gsize) map->width * map->height;
   for (int k = 0; k < 2; k++)
     {
@@ -526,6 +542,18 @@ crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map)
       jobs[0].end = n_out;
       warp_pixels (&jobs[0]);
     }
+}
+
+CreaseImage *
+crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map)
+{
+  CreaseImage *out;
+
+  g_return_val_if_fail (src != NULL && map != NULL, NULL);
+  g_return_val_if_fail (src->channels == 1 || src->channels == 3, NULL);
+
+  out = crease_image_new (map->width, map->height, src->channels);
+  crease_warp_image_into (src, map, out);
   return out;
 }
 

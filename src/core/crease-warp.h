@@ -23,10 +23,17 @@ typedef struct {
 CreaseWarpMap *crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
                                     const CreaseMesh *dst, int width, int height);
 void crease_warp_map_free (CreaseWarpMap *map);
+/* Rewrites @map in place for new meshes on the same grid: a drag re-warps without the
+ * page faults of fresh buffers. */
+void crease_warp_map_update (CreaseWarpMap *map, const CreaseTopology *topology,
+                             const CreaseMesh *src, const CreaseMesh *dst);
 
 /* Resamples every channel of @src through @map, bilinear, clamping at the source border;
  * uncovered pixels get 0. Returns (transfer full). */
 CreaseImage *crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map);
+/* The same into @out (the map's size, @src's channel count), every pixel written. */
+void crease_warp_image_into (const CreaseImage *src, const CreaseWarpMap *map,
+                             CreaseImage *out);
 /* Resamples a label map through @map, nearest neighbour; uncovered pixels get 0. */
 CreaseLabels *crease_warp_labels (const CreaseLabels *src, const CreaseWarpMap *map);
 
