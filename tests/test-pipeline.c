@@ -141,6 +141,31 @@ test_cache_aligned (void)
   crease_inputs_clear (&in);
 }
 
+/* A result still held is never rewritten by a later run, though outputs are reused. */
+static void
+test_held_result_unchanged (void)
+{
+  g_autoptr (CreasePipeline) p = crease_pipeline_new ();
+  g_autoptr (CreaseResult) held = NULL, later = NULL;
+  g_autoptr (CreaseImage) before = NULL;
+  g_autoptr (GError) error = NULL;
+  CreaseInputs in;
+
+  aligned_inputs (&in, 64, 48);
+  held = crease_pipeline_run (p, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  before = crease_image_copy (held->dawf);
+  in.params.d0 = 0;
+  in.params.lambda_override[1] = 3;
+  later = crease_pipeline_run (p, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  g_assert_true (later->dawf != held->dawf);
+  assert_images_equal (held->dawf, before);
+  g_assert_true (memcmp (later->dawf->data, before->data,
+                         crease_image_n_pixels (before) * 3 * sizeof (float)) != 0);
+  crease_inputs_clear (&in);
+}
+
 /* Outside the regions every method returns the target itself. */
 static void
 test_outside_regions_untouched (void)
@@ -290,6 +315,7 @@ main (int argc, char **argv)
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/pipeline/cache-aligned", test_cache_aligned);
   g_test_add_func ("/pipeline/outside-regions-untouched", test_outside_regions_untouched);
+  g_test_add_func ("/pipeline/held-result-unchanged", test_held_result_unchanged);
   g_test_add_func ("/pipeline/bad-inputs", test_bad_inputs);
   g_test_add_func ("/pipeline/preview-drag", test_preview_drag);
   g_test_add_func ("/pipeline/missing-landmarks-and-fold", test_missing_landmarks_and_fold);

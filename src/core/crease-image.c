@@ -790,45 +790,54 @@ yuv_pixel_to_rgb (float y, float u, float v, float *r, float *g, float *b)
   *b = to_byte (vb);
 }
 
-static void
-yuv_to_rgb_into (const CreaseImage *y, const CreaseImage *yuv, const guint8 *mask,
-                 CreaseImage *rgb)
-{
-  const float *py = crease_image_plane (y, 0);
-  const float *pu = crease_image_plane (yuv, 1), *pv = crease_image_plane (yuv, 2);
-  float *r = crease_image_plane (rgb, 0), *g = crease_image_plane (rgb, 1);
-  float *b = crease_image_plane (rgb, 2);
-  gsize n = crease_image_n_pixels (y);
-
-  for (gsize i = 0; i < n; i++)
-    if (mask == NULL || mask[i])
-      yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
-}
-
 CreaseImage *
 crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv)
 {
   CreaseImage *rgb;
+  const float *py, *pu, *pv;
+  float *r, *g, *b;
+  gsize n;
 
   g_return_val_if_fail (y != NULL && y->channels == 1, NULL);
   g_return_val_if_fail (yuv != NULL && yuv->channels == 3, NULL);
   g_return_val_if_fail (y->width == yuv->width && y->height == yuv->height, NULL);
 
   rgb = crease_image_new (y->width, y->height, 3);
-  yuv_to_rgb_into (y, yuv, NULL, rgb);
+  n = crease_image_n_pixels (y);
+  py = crease_image_plane (y, 0);
+  pu = crease_image_plane (yuv, 1);
+  pv = crease_image_plane (yuv, 2);
+  r = crease_image_plane (rgb, 0);
+  g = crease_image_plane (rgb, 1);
+  b = crease_image_plane (rgb, 2);
+  for (gsize i = 0; i < n; i++)
+    yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
   return rgb;
 }
 
 void
-crease_image_yuv_to_rgb_masked (const CreaseImage *y, const CreaseImage *yuv,
-                                const guint8 *mask, CreaseImage *rgb)
+crease_image_yuv_to_rgb_at (const CreaseImage *y, const CreaseImage *yuv,
+                            const guint32 *pixels, gsize n_pixels, CreaseImage *rgb)
 {
-  g_return_if_fail (y != NULL && y->channels == 1 && mask != NULL);
+  const float *py, *pu, *pv;
+  float *r, *g, *b;
+
+  g_return_if_fail (y != NULL && y->channels == 1 && (pixels != NULL || n_pixels == 0));
   g_return_if_fail (yuv != NULL && yuv->channels == 3 && rgb != NULL && rgb->channels == 3);
   g_return_if_fail (y->width == yuv->width && y->height == yuv->height);
   g_return_if_fail (rgb->width == y->width && rgb->height == y->height);
 
-  yuv_to_rgb_into (y, yuv, mask, rgb);
+  py = crease_image_plane (y, 0);
+  pu = crease_image_plane (yuv, 1);
+  pv = crease_image_plane (yuv, 2);
+  r = crease_image_plane (rgb, 0);
+  g = crease_image_plane (rgb, 1);
+  b = crease_image_plane (rgb, 2);
+  for (gsize k = 0; k < n_pixels; k++)
+    {
+      guint32 i = pixels[k];
+      yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+    }
 }
 
 /* ---- label maps ---- */

@@ -56,10 +56,10 @@ CreaseImage *crease_image_luma (const CreaseImage *rgb);
 /* SPEC §4: rebuilds RGB from @y (1 channel) and the U, V planes (channels 1, 2) of @yuv,
  * rounded to nearest and clamped to [0, 255]. Sizes must match. Returns (transfer full). */
 CreaseImage *crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv);
-/* The same conversion written into @rgb only where @mask (width * height bytes) is
- * non-zero; elsewhere @rgb is left as it is. */
-void crease_image_yuv_to_rgb_masked (const CreaseImage *y, const CreaseImage *yuv,
-                                     const guint8 *mask, CreaseImage *rgb);
+/* The same conversion written into @rgb at the @n_pixels linear pixel indices
+ * @pixels only; elsewhere @rgb is left as it is. */
+void crease_image_yuv_to_rgb_at (const CreaseImage *y, const CreaseImage *yuv,
+                                 const guint32 *pixels, gsize n_pixels, CreaseImage *rgb);
 
 /* An 8-bit region map: 0 = no wrinkle, r = 1..255 a wrinkle region (SPEC §5). */
 typedef struct {

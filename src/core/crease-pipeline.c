@@ -76,8 +76,10 @@ struct _CreasePipeline {
   CreaseImage *warp_rgb, *d_src;
   Stage warp_rgb_stage, d_src_stage;
   CreaseImage *out_rgb[2], *out_d_syn[2];     /* [0] DaWF, [1] ERI */
+  guint64 out_warp_stamp[2], out_labels_stamp[2];  /* what is outside BM in them */
   CreaseCord out_cord[2], out_cord0[2];
   Stage out_stage[2];
+  GArray *bm_pixels;                          /* guint32 indices of BM on the te grid */
 
   GArray *folded;
   CreaseRole folded_role;
@@ -243,6 +245,7 @@ crease_pipeline_new (void)
   CreasePipeline *p = g_new0 (CreasePipeline, 1);
 
   p->folded = g_array_new (FALSE, FALSE, sizeof (int));
+  p->bm_pixels = g_array_new (FALSE, FALSE, sizeof (guint32));
   return p;
 }
 
@@ -287,6 +290,7 @@ crease_pipeline_free (CreasePipeline *p)
       g_clear_pointer (&p->out_d_syn[m], crease_image_unref);
     }
   g_array_unref (p->folded);
+  g_array_unref (p->bm_pixels);
   g_free (p);
 }
 
@@ -641,6 +645,10 @@ run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
     p->labels_te = crease_labels_copy (p->labels);
   else
     p->labels_te = crease_warp_labels (p->labels, p->map[CREASE_ROLE_SE]);
+  g_array_set_size (p->bm_pixels, 0);
+  for (guint32 i = 0; i < (guint32) p->labels_te->width * p->labels_te->height; i++)
+    if (p->labels_te->data[i])
+      g_array_append_val (p->bm_pixels, i);
   stage_produced (p, &p->labels_stage);
   crease_result_add_timing (result, "labels", ms_since (start));
 }
@@ -791,29 +799,35 @@ run_shared_outputs (CreasePipeline *p)
 }
 
 /* RGB, D_syn and CorD of one method. Outside BM, Y_te = tn exactly (SPEC eq. 4), so the
- * RGB there is the warp's and D_syn is 0: only BM pixels are computed. */
+ * RGB there is the warp's and D_syn is 0: only BM pixels are computed, and a buffer that
+ * already holds this warp outside this BM is not rewritten there. */
 static void
 run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_stamp)
 {
   const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
-  const guint8 *bm = p->labels_te->data;
-  gsize n = crease_image_n_pixels (tn);
+  const guint32 *bm = (const guint32 *) p->bm_pixels->data;
+  gsize n = crease_image_n_pixels (tn), n_bm = p->bm_pixels->len;
   guint64 keys[] = { y_stamp, p->warp_rgb_stage.out, p->labels_stage.out, p->d_src_stage.out };
   const float *py = crease_image_plane (y, 0), *pt = crease_image_plane (tn, 0);
-  CreaseImage *rgb, *d_syn;
+  CreaseImage *old_rgb = p->out_rgb[m], *old_d_syn = p->out_d_syn[m], *rgb, *d_syn;
   float *d;
 
-  if (!stage_stale (&p->out_stage[m], keys, 4) && p->out_rgb[m] && p->out_d_syn[m])
+  if (!stage_stale (&p->out_stage[m], keys, 4) && old_rgb && old_d_syn)
     return;
   rgb = writable (&p->out_rgb[m], tn->width, tn->height, 3);
-  memcpy (rgb->data, p->warp_rgb->data, 3 * n * sizeof (float));
-  crease_image_yuv_to_rgb_masked (y, tn, bm, rgb);
   d_syn = writable (&p->out_d_syn[m], tn->width, tn->height, 1);
   d = crease_image_plane (d_syn, 0);
-  memset (d, 0, n * sizeof (float));
-  for (gsize i = 0; i < n; i++)
-    if (bm[i])
-      d[i] = py[i] - pt[i];
+  if (rgb != old_rgb || d_syn != old_d_syn || p->out_warp_stamp[m] != p->warp_rgb_stage.out
+      || p->out_labels_stamp[m] != p->labels_stage.out)
+    {
+      memcpy (rgb->data, p->warp_rgb->data, 3 * n * sizeof (float));
+      memset (d, 0, n * sizeof (float));
+      p->out_warp_stamp[m] = p->warp_rgb_stage.out;
+      p->out_labels_stamp[m] = p->labels_stage.out;
+    }
+  crease_image_yuv_to_rgb_at (y, tn, bm, n_bm, rgb);
+  for (gsize k = 0; k < n_bm; k++)
+    d[bm[k]] = py[bm[k]] - pt[bm[k]];
   crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
                crease_image_plane (p->plane[CREASE_ROLE_SE], 0), pt, py, &p->out_cord[m],
                &p->out_cord0[m]);
