@@ -259,10 +259,11 @@ run_synth (const char *faces, int repeat, Samples *s, GError **error)
 
   for (int i = 0; dir && i < repeat; i++)
     {
-      g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
-      g_autoptr (CreaseResult) result = NULL;
+      CreasePipeline *pipeline = crease_pipeline_new ();
+      CreaseResult *result;
       CreaseInputs inputs;
       double start = now_ms (), load_ms, save_start, eri;
+      gboolean ok;
 
       crease_inputs_init (&inputs);
       if (!load_synth (faces, &inputs, error))
@@ -271,17 +272,24 @@ run_synth (const char *faces, int repeat, Samples *s, GError **error)
       result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF, CREASE_RUN_EXACT,
                                     NULL, error);
       save_start = now_ms ();
-      if (result == NULL || !crease_image_save (result->dawf, out, error))
+      ok = result && crease_image_save (result->dawf, out, error);
+      if (ok)
         {
-          crease_inputs_clear (&inputs);
-          return FALSE;
+          add_stage (s, "load", load_ms);
+          add_stage (s, "save", now_ms () - save_start);
+          add_result (s, result, load_ms + now_ms () - save_start);
         }
-      add_stage (s, "load", load_ms);
-      add_stage (s, "save", now_ms () - save_start);
-      add_result (s, result, load_ms + now_ms () - save_start);
-      eri = time_eri (&inputs) + load_ms;
-      g_array_append_val (s->eri, eri);
+      /* Freed before the baseline runs, so that the peak is DaWF's own. */
+      crease_result_free (result);
+      crease_pipeline_free (pipeline);
+      if (ok)
+        {
+          eri = time_eri (&inputs) + load_ms;
+          g_array_append_val (s->eri, eri);
+        }
       crease_inputs_clear (&inputs);
+      if (!ok)
+        return FALSE;
     }
   if (out)
     g_unlink (out);
