@@ -26,9 +26,13 @@ typedef struct {
   double max_submit_ms;
   double max_handover_ms;
   gboolean measuring;
+  double release_ms;        /* end of the drag to the exact result on screen */
+  gboolean final_shown;
 } Bench;
 
 static Bench bench;
+static gint64 paint_start;
+static double max_paint_ms;
 
 /* Main-loop iterations: the time from leaving one poll to entering the next. */
 static GPollFunc default_poll;
@@ -90,15 +94,18 @@ finish (void)
   gboolean smooth = bench.max_submit_ms <= STALL_MS && bench.max_handover_ms <= STALL_MS;
 
   bench.measuring = FALSE;
-  printf ("bench-responsiveness: pair 136 -> 002 (1350x1350), %u landmark moves during one drag\n",
+  printf ("bench-responsiveness: pair 136 -> 002 (1350x1350), %u landmark moves during one drag,\n"
+          "  previews at the result view's resolution (CREASE_PREVIEW_REDUCTION=1: full size)\n",
           bench.latency->len);
   printf ("move to result on screen (ms): median %.1f, p90 %.1f, max %.1f\n", median,
           percentile (bench.latency, 90), percentile (bench.latency, 100));
-  printf ("worker, request to textures ready (ms): median %.1f\n", percentile (bench.worker_ms, 50));
+  printf ("pipeline time per preview (ms): median %.1f\n", percentile (bench.worker_ms, 50));
+  printf ("release to the exact full-size result on screen (ms): %.1f\n", bench.release_ms);
   printf ("main thread pipeline work (ms): submit max %.2f, result hand-over max %.2f\n",
           bench.max_submit_ms, bench.max_handover_ms);
   printf ("main-loop iterations: %u, longest %.1f ms, %u over %.0f ms (any cause, painting included)\n",
           n_iterations, max_iteration_ms, n_stalls, STALL_MS);
+  printf ("longest frame (layout + paint): %.1f ms\n", max_paint_ms);
   printf ("median <= 60 ms: %s\n", fast ? "yes" : "NO");
   printf ("pipeline work blocked the main loop over 16 ms: %s\n", smooth ? "no" : "YES");
   fflush (stdout);
@@ -119,6 +126,8 @@ next_move (void)
   start = bench.t0;
   crease_landmark_tool_move_to (tool, to);
   bench.max_submit_ms = MAX (bench.max_submit_ms, (g_get_monotonic_time () - start) / 1000.0);
+  if (g_getenv ("CREASE_BENCH_VERBOSE"))
+    printf ("  move %d: submit %.2f ms\n", bench.move, (g_get_monotonic_time () - start) / 1000.0);
   bench.target = crease_window_get_submitted (bench.window);
   bench.phase = WAIT_MOVE;
 }
@@ -152,7 +161,7 @@ on_result_shown (CreaseWindow *window, guint64 generation, gpointer data)
       bench.phase = WAIT_PAINT;
     }
   else if (bench.phase == WAIT_FINAL && generation >= crease_window_get_submitted (window))
-    finish ();
+    bench.final_shown = TRUE;
 }
 
 static void
@@ -160,6 +169,12 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
 {
   double ms;
 
+  if (bench.phase == WAIT_FINAL && bench.final_shown)
+    {
+      bench.release_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
+      finish ();
+      return;
+    }
   if (bench.phase != WAIT_PAINT)
     return;
   ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
@@ -172,7 +187,21 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
       return;
     }
   bench.phase = WAIT_FINAL;
+  bench.t0 = g_get_monotonic_time ();
   crease_landmark_tool_end_move (crease_window_get_landmark_tool (bench.window, CREASE_ROLE_SE));
+}
+
+static void
+on_before_paint (GdkFrameClock *clock, gpointer data)
+{
+  paint_start = g_get_monotonic_time ();
+}
+
+static void
+on_paint_done (GdkFrameClock *clock, gpointer data)
+{
+  if (bench.measuring && paint_start > 0)
+    max_paint_ms = MAX (max_paint_ms, (g_get_monotonic_time () - paint_start) / 1000.0);
 }
 
 static void
@@ -180,6 +209,8 @@ on_map (GtkWidget *widget, gpointer data)
 {
   GdkFrameClock *clock = gtk_widget_get_frame_clock (widget);
 
+  g_signal_connect (clock, "before-paint", G_CALLBACK (on_before_paint), NULL);
+  g_signal_connect (clock, "after-paint", G_CALLBACK (on_paint_done), NULL);
   g_signal_connect (clock, "after-paint", G_CALLBACK (on_after_paint), NULL);
 }
 
@@ -192,6 +223,18 @@ on_worker_reply_ms (CreaseWindow *window, guint64 generation, gpointer data)
     {
       double ms = crease_result_total_ms (result);
       g_array_append_val (bench.worker_ms, ms);
+      if (g_getenv ("CREASE_BENCH_VERBOSE"))
+        {
+          GString *s = g_string_new (NULL);
+
+          for (guint i = 0; i < result->timings->len; i++)
+            {
+              const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
+              g_string_append_printf (s, " %s=%.1f", t->stage, t->ms);
+            }
+          printf ("  result %" G_GUINT64_FORMAT ":%s\n", generation, s->str);
+          g_string_free (s, TRUE);
+        }
     }
 }
 
@@ -218,6 +261,14 @@ load (CreaseInputs *in, GError **error)
     in->labels = crease_labels_load (labels, error);
   }
   return in->labels != NULL;
+}
+
+static gboolean
+watchdog (gpointer data)
+{
+  fprintf (stderr, "bench-responsiveness: no progress for 180 s (phase %d, move %d): %s\n",
+           bench.phase, bench.move, crease_window_get_message (bench.window));
+  exit (1);
 }
 
 void
@@ -247,4 +298,5 @@ crease_bench_start (CreaseWindow *window)
     g_signal_connect (window, "map", G_CALLBACK (on_map), NULL);
   crease_window_load_inputs (window, &in);
   crease_inputs_clear (&in);
+  g_timeout_add_seconds (180, watchdog, NULL);
 }

@@ -25,47 +25,16 @@ struct _CreaseBrushTool {
   gboolean painting;
   CreasePoint last;
 
-  /* The overlay in image space, like gtk-demo's paint.c keeps its surface: RGBA bytes
-   * updated only where painted, wrapped in a new texture once per frame. */
-  guint8 *rgba;
-  int width, height;
-  guint upload_id;
+  /* The overlay in image space, like gtk-demo's paint.c keeps its surface: updated only
+   * where painted, drawn by the canvas under its view transform. */
+  cairo_surface_t *surface;
 };
 
 static void
-upload (CreaseBrushTool *self)
+show (CreaseBrushTool *self)
 {
-  g_autoptr (GBytes) bytes = NULL;
-  g_autoptr (GdkTexture) texture = NULL;
-
-  g_clear_handle_id (&self->upload_id, g_source_remove);
-  if (self->rgba == NULL || !self->visible)
-    {
-      crease_canvas_set_overlay (self->canvas, NULL, 0);
-      return;
-    }
-  bytes = g_bytes_new (self->rgba, (gsize) self->width * self->height * 4);
-  texture = gdk_memory_texture_new (self->width, self->height, GDK_MEMORY_R8G8B8A8, bytes,
-                                    (gsize) 4 * self->width);
-  crease_canvas_set_overlay (self->canvas, texture, self->opacity);
-}
-
-static gboolean
-upload_idle (gpointer data)
-{
-  CreaseBrushTool *self = data;
-
-  self->upload_id = 0;
-  upload (self);
-  return G_SOURCE_REMOVE;
-}
-
-static void
-queue_upload (CreaseBrushTool *self)
-{
-  /* Before the redraw (GDK_PRIORITY_REDRAW), so a stroke shows in the frame it is in. */
-  if (self->upload_id == 0)
-    self->upload_id = g_idle_add_full (G_PRIORITY_HIGH_IDLE + 10, upload_idle, self, NULL);
+  crease_canvas_set_overlay_surface (self->canvas, self->visible ? self->surface : NULL,
+                                     self->opacity);
 }
 
 static void
@@ -73,15 +42,21 @@ rebuild (CreaseBrushTool *self)
 {
   const CreaseLabels *labels = crease_document_get_labels (self->doc);
 
-  g_clear_pointer (&self->rgba, g_free);
+  g_clear_pointer (&self->surface, cairo_surface_destroy);
   if (labels != NULL)
     {
-      self->width = labels->width;
-      self->height = labels->height;
-      self->rgba = g_malloc ((gsize) self->width * self->height * 4);
-      crease_labels_to_rgba (labels, self->rgba, 0, 0, self->width, self->height);
+      self->surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, labels->width, labels->height);
+      crease_labels_paint_surface (labels, self->surface, 0, 0, labels->width, labels->height);
     }
-  queue_upload (self);
+  show (self);
+}
+
+static gboolean
+matches (CreaseBrushTool *self, const CreaseLabels *labels)
+{
+  return labels != NULL && self->surface != NULL
+         && labels->width == cairo_image_surface_get_width (self->surface)
+         && labels->height == cairo_image_surface_get_height (self->surface);
 }
 
 static void
@@ -89,14 +64,13 @@ on_painted (CreaseDocument *doc, int x, int y, int w, int h, CreaseBrushTool *se
 {
   const CreaseLabels *labels = crease_document_get_labels (doc);
 
-  if (labels == NULL || self->rgba == NULL || labels->width != self->width
-      || labels->height != self->height)
+  if (!matches (self, labels))
     {
       rebuild (self);
       return;
     }
-  crease_labels_to_rgba (labels, self->rgba, x, y, w, h);
-  queue_upload (self);
+  crease_labels_paint_surface (labels, self->surface, x, y, w, h);
+  gtk_widget_queue_draw (GTK_WIDGET (self->canvas));
 }
 
 static void
@@ -105,9 +79,8 @@ on_changed (CreaseDocument *doc, guint what, CreaseBrushTool *self)
   const CreaseLabels *labels = crease_document_get_labels (doc);
 
   /* Painting arrives through labels-painted; a new photo or map needs a rebuild. */
-  if ((what & CREASE_CHANGE_PHOTO)
-      || (labels != NULL && (labels->width != self->width || labels->height != self->height))
-      || (labels == NULL) != (self->rgba == NULL))
+  if ((what & CREASE_CHANGE_PHOTO) || (labels != NULL) != (self->surface != NULL)
+      || (labels != NULL && !matches (self, labels)))
     rebuild (self);
 }
 
@@ -245,11 +218,10 @@ crease_brush_tool_free (CreaseBrushTool *self)
     return;
   if (self->painting)
     crease_document_end_group (self->doc);
-  g_clear_handle_id (&self->upload_id, g_source_remove);
   g_clear_signal_handler (&self->painted_id, self->doc);
   g_clear_signal_handler (&self->changed_id, self->doc);
   g_clear_object (&self->doc);
-  g_free (self->rgba);
+  g_clear_pointer (&self->surface, cairo_surface_destroy);
   g_free (self);
 }
 
@@ -298,7 +270,7 @@ crease_brush_tool_set_overlay (CreaseBrushTool *self, gboolean visible, double o
 {
   self->visible = visible;
   self->opacity = CLAMP (opacity, 0, 1);
-  upload (self);
+  show (self);
 }
 
 void

@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "crease-canvas.h"
+#include "crease-palette.h"
 
 typedef enum { DRAG_NONE, DRAG_PAN, DRAG_DIVIDER, DRAG_TOOL } DragKind;
 
@@ -21,6 +22,7 @@ struct _CreaseCanvas {
   GdkTexture *split;
   double split_fraction;
   GdkTexture *overlay;
+  cairo_surface_t *overlay_surface;
   double overlay_opacity;
   char *placeholder;
 
@@ -49,6 +51,7 @@ crease_canvas_dispose (GObject *object)
   g_clear_object (&self->texture);
   g_clear_object (&self->split);
   g_clear_object (&self->overlay);
+  g_clear_pointer (&self->overlay_surface, cairo_surface_destroy);
   G_OBJECT_CLASS (crease_canvas_parent_class)->dispose (object);
 }
 
@@ -62,14 +65,6 @@ crease_canvas_finalize (GObject *object)
   G_OBJECT_CLASS (crease_canvas_parent_class)->finalize (object);
 }
 
-static void
-append_image (GtkSnapshot *snapshot, GdkTexture *texture, int width, int height)
-{
-  /* Image pixel (x, y) is centred at (x, y), so the picture covers [-0.5, W - 0.5]. */
-  gtk_snapshot_append_texture (snapshot, texture,
-                               &GRAPHENE_RECT_INIT (-0.5f, -0.5f, width, height));
-}
-
 static double
 divider_view_x (CreaseCanvas *self)
 {
@@ -79,33 +74,55 @@ divider_view_x (CreaseCanvas *self)
   return x;
 }
 
+/* Draws @texture (or @surface, full size) under the view transform. Image pixel (x, y) is
+ * centred at (x, y), so the picture covers [-0.5, W - 0.5]; a pyramid level k pixel
+ * covers 2^k image pixels. */
 static void
-snapshot_images (CreaseCanvas *self, GtkSnapshot *snapshot)
+draw_picture (CreaseCanvas *self, cairo_t *cr, GdkTexture *texture, cairo_surface_t *surface,
+              double alpha)
 {
-  int w = self->vt.image_width, h = self->vt.image_height;
-  float split_x = self->split_fraction * w - 0.5f;
+  int level = 1;
+  double s;
 
-  gtk_snapshot_save (snapshot);
-  gtk_snapshot_translate (snapshot, &GRAPHENE_POINT_INIT (self->vt.offset_x, self->vt.offset_y));
-  gtk_snapshot_scale (snapshot, self->vt.scale, self->vt.scale);
+  if (texture != NULL)
+    surface = crease_texture_get_surface (texture, self->vt.scale, &level);
+  s = self->vt.scale * level;
+  cairo_save (cr);
+  cairo_translate (cr, self->vt.offset_x, self->vt.offset_y);
+  cairo_scale (cr, s, s);
+  cairo_translate (cr, -0.5 / level, -0.5 / level);
+  cairo_set_source_surface (cr, surface, 0, 0);
+  /* Zoomed far in, show the pixels as they are (landmarks are placed on them). */
+  cairo_pattern_set_filter (cairo_get_source (cr), s >= 4 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_BILINEAR);
+  if (alpha < 1)
+    cairo_paint_with_alpha (cr, alpha);
+  else
+    cairo_paint (cr);
+  cairo_restore (cr);
+}
+
+static void
+draw_images (CreaseCanvas *self, cairo_t *cr, double height)
+{
   if (self->split == NULL)
-    append_image (snapshot, self->texture, w, h);
+    draw_picture (self, cr, self->texture, NULL, 1);
   else
     {
-      gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (-0.5f, -0.5f, split_x + 0.5f, h));
-      append_image (snapshot, self->texture, w, h);
-      gtk_snapshot_pop (snapshot);
-      gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (split_x, -0.5f, w - split_x - 0.5f, h));
-      append_image (snapshot, self->split, w, h);
-      gtk_snapshot_pop (snapshot);
+      double x = divider_view_x (self);
+
+      cairo_save (cr);
+      cairo_rectangle (cr, 0, 0, x, height);
+      cairo_clip (cr);
+      draw_picture (self, cr, self->texture, NULL, 1);
+      cairo_restore (cr);
+      cairo_save (cr);
+      cairo_rectangle (cr, x, 0, gtk_widget_get_width (GTK_WIDGET (self)) - x, height);
+      cairo_clip (cr);
+      draw_picture (self, cr, self->split, NULL, 1);
+      cairo_restore (cr);
     }
-  if (self->overlay != NULL && self->overlay_opacity > 0)
-    {
-      gtk_snapshot_push_opacity (snapshot, self->overlay_opacity);
-      append_image (snapshot, self->overlay, w, h);
-      gtk_snapshot_pop (snapshot);
-    }
-  gtk_snapshot_restore (snapshot);
+  if (self->overlay_opacity > 0 && (self->overlay != NULL || self->overlay_surface != NULL))
+    draw_picture (self, cr, self->overlay, self->overlay_surface, self->overlay_opacity);
 }
 
 static void
@@ -146,12 +163,13 @@ crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
   graphene_rect_t bounds = GRAPHENE_RECT_INIT (0, 0, width, height);
   cairo_t *cr;
 
-  gtk_snapshot_push_clip (snapshot, &bounds);
-  gtk_snapshot_append_color (snapshot, &(GdkRGBA) { 0.12, 0.12, 0.13, 1 }, &bounds);
-  if (self->texture != NULL && self->vt.image_width > 0)
-    snapshot_images (self, snapshot);
-
+  /* One cairo node: GTK keeps it until this view redraws, where a texture node would be
+   * converted again on every frame by GSK's cairo renderer. */
   cr = gtk_snapshot_append_cairo (snapshot, &bounds);
+  cairo_set_source_rgb (cr, 0.12, 0.12, 0.13);
+  cairo_paint (cr);
+  if (self->texture != NULL && self->vt.image_width > 0)
+    draw_images (self, cr, height);
   if (self->texture == NULL)
     draw_placeholder (self, cr, width, height);
   if (self->texture != NULL && self->split != NULL)
@@ -165,7 +183,6 @@ crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
       cairo_restore (cr);
     }
   cairo_destroy (cr);
-  gtk_snapshot_pop (snapshot);
 }
 
 static void
@@ -423,7 +440,8 @@ crease_canvas_set_texture (CreaseCanvas *self, GdkTexture *texture)
   g_return_if_fail (CREASE_IS_CANVAS (self));
 
   g_set_object (&self->texture, texture);
-  if (texture != NULL)
+  /* A reduced preview is shown on the image it previews: the size stays. */
+  if (texture != NULL && crease_texture_get_reduction (texture) == 1)
     crease_canvas_set_image_size (self, gdk_texture_get_width (texture),
                                   gdk_texture_get_height (texture));
   gtk_widget_queue_draw (GTK_WIDGET (self));
@@ -462,6 +480,22 @@ crease_canvas_set_overlay (CreaseCanvas *self, GdkTexture *overlay, double opaci
   g_return_if_fail (CREASE_IS_CANVAS (self));
 
   g_set_object (&self->overlay, overlay);
+  g_clear_pointer (&self->overlay_surface, cairo_surface_destroy);
+  self->overlay_opacity = opacity;
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_set_overlay_surface (CreaseCanvas *self, cairo_surface_t *surface, double opacity)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  g_clear_object (&self->overlay);
+  if (surface != self->overlay_surface)
+    {
+      g_clear_pointer (&self->overlay_surface, cairo_surface_destroy);
+      self->overlay_surface = surface ? cairo_surface_reference (surface) : NULL;
+    }
   self->overlay_opacity = opacity;
   gtk_widget_queue_draw (GTK_WIDGET (self));
 }

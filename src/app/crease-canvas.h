@@ -35,12 +35,16 @@ GtkWidget *crease_canvas_new (void);
  * NULL (nothing to show yet) while the size is known. */
 void crease_canvas_set_texture (CreaseCanvas *canvas, GdkTexture *texture);
 void crease_canvas_set_image_size (CreaseCanvas *canvas, int width, int height);
-/* A second texture shown right of a draggable vertical divider at @fraction (0..1) of the
- * image width; NULL turns the split off. */
+/* A second texture shown right of a draggable vertical divider (initially at half the
+ * image width); NULL turns the split off. */
 void crease_canvas_set_split (CreaseCanvas *canvas, GdkTexture *right);
 double crease_canvas_get_split_fraction (CreaseCanvas *canvas);
 /* An image-space overlay (e.g. the region map), drawn at @opacity; NULL hides it. */
 void crease_canvas_set_overlay (CreaseCanvas *canvas, GdkTexture *overlay, double opacity);
+/* The same from a surface of the image's size that the caller updates in place (calling
+ * gtk_widget_queue_draw after): the brush's region map. A reference is taken. */
+void crease_canvas_set_overlay_surface (CreaseCanvas *canvas, cairo_surface_t *surface,
+                                        double opacity);
 /* A message drawn centred when there is no texture (e.g. "Open a photo"). */
 void crease_canvas_set_placeholder (CreaseCanvas *canvas, const char *text);
 

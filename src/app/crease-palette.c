@@ -32,55 +32,167 @@ crease_part_color (CreasePart part, GdkRGBA *color)
   *color = (GdkRGBA) { c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1.f };
 }
 
+#define MAX_LEVELS 6
+
+/* The surfaces of one texture: level k is 2^k times smaller. */
+typedef struct {
+  int n_levels;
+  int base;                 /* image pixels per level-0 pixel: 1, or a preview's factor */
+  cairo_surface_t *level[MAX_LEVELS];
+} Pyramid;
+
+static void
+pyramid_free (gpointer data)
+{
+  Pyramid *p = data;
+
+  for (int k = 0; k < p->n_levels; k++)
+    cairo_surface_destroy (p->level[k]);
+  g_free (p);
+}
+
+/* 2x2 box average of a premultiplied ARGB32 surface; odd edges repeat. */
+static cairo_surface_t *
+half_size (cairo_surface_t *src)
+{
+  int w = cairo_image_surface_get_width (src), h = cairo_image_surface_get_height (src);
+  int hw = (w + 1) / 2, hh = (h + 1) / 2;
+  int ss = cairo_image_surface_get_stride (src);
+  const guint8 *sd = cairo_image_surface_get_data (src);
+  cairo_surface_t *dst = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, hw, hh);
+  int ds = cairo_image_surface_get_stride (dst);
+  guint8 *dd = cairo_image_surface_get_data (dst);
+
+  cairo_surface_flush (dst);
+  for (int y = 0; y < hh; y++)
+    {
+      const guint8 *r0 = sd + (gsize) MIN (2 * y, h - 1) * ss;
+      const guint8 *r1 = sd + (gsize) MIN (2 * y + 1, h - 1) * ss;
+      guint8 *out = dd + (gsize) y * ds;
+
+      for (int x = 0; x < hw; x++)
+        {
+          int x0 = 4 * MIN (2 * x, w - 1), x1 = 4 * MIN (2 * x + 1, w - 1);
+
+          for (int c = 0; c < 4; c++)
+            out[4 * x + c] = (r0[x0 + c] + r0[x1 + c] + r1[x0 + c] + r1[x1 + c] + 2) / 4;
+        }
+    }
+  cairo_surface_mark_dirty (dst);
+  return dst;
+}
+
+static Pyramid *
+pyramid_new (cairo_surface_t *base)
+{
+  Pyramid *p = g_new0 (Pyramid, 1);
+
+  p->level[0] = cairo_surface_reference (base);
+  p->n_levels = 1;
+  p->base = 1;
+  while (p->n_levels < MAX_LEVELS
+         && cairo_image_surface_get_width (p->level[p->n_levels - 1]) > 128
+         && cairo_image_surface_get_height (p->level[p->n_levels - 1]) > 128)
+    {
+      p->level[p->n_levels] = half_size (p->level[p->n_levels - 1]);
+      p->n_levels++;
+    }
+  return p;
+}
+
+static void
+release_surface (gpointer data)
+{
+  cairo_surface_destroy (data);
+}
+
+/* Wraps @surface's pixels (never modified again) in a texture carrying its pyramid. */
+static GdkTexture *
+texture_for_surface (cairo_surface_t *surface)
+{
+  int w = cairo_image_surface_get_width (surface), h = cairo_image_surface_get_height (surface);
+  int stride = cairo_image_surface_get_stride (surface);
+  g_autoptr (GBytes) bytes = NULL;
+  GdkTexture *texture;
+
+  cairo_surface_flush (surface);
+  bytes = g_bytes_new_with_free_func (cairo_image_surface_get_data (surface), (gsize) stride * h,
+                                      release_surface, cairo_surface_reference (surface));
+  texture = gdk_memory_texture_new (w, h, GDK_MEMORY_DEFAULT, bytes, stride);
+  g_object_set_data_full (G_OBJECT (texture), "crease-pyramid", pyramid_new (surface), pyramid_free);
+  cairo_surface_destroy (surface);
+  return texture;
+}
+
+static inline guint8
+to_byte (float v)
+{
+  return v <= 0 ? 0 : v >= 255 ? 255 : (guint8) (v + 0.5f);
+}
+
 GdkTexture *
 crease_texture_from_image (const CreaseImage *image)
 {
-  g_autoptr (GBytes) bytes = NULL;
+  cairo_surface_t *surface;
+  int stride;
+  guint8 *data;
+  gsize plane;
 
   g_return_val_if_fail (image != NULL, NULL);
 
-  bytes = crease_image_to_rgb8 (image);
-  return gdk_memory_texture_new (image->width, image->height, GDK_MEMORY_R8G8B8, bytes,
-                                 (gsize) 3 * image->width);
+  surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, image->width, image->height);
+  stride = cairo_image_surface_get_stride (surface);
+  data = cairo_image_surface_get_data (surface);
+  plane = (gsize) image->width * image->height;
+  for (int y = 0; y < image->height; y++)
+    {
+      guint32 *row = (guint32 *) (data + (gsize) y * stride);
+      const float *r = image->data + (gsize) y * image->width;
+      const float *g = image->channels == 3 ? r + plane : r;
+      const float *b = image->channels == 3 ? r + 2 * plane : r;
+
+      for (int x = 0; x < image->width; x++)
+        row[x] = 0xff000000u | (guint32) to_byte (r[x]) << 16 | (guint32) to_byte (g[x]) << 8
+                 | to_byte (b[x]);
+    }
+  cairo_surface_mark_dirty (surface);
+  return texture_for_surface (surface);
 }
 
 void
-crease_labels_to_rgba (const CreaseLabels *labels, guint8 *rgba, int x, int y, int width,
-                       int height)
+crease_labels_paint_surface (const CreaseLabels *labels, cairo_surface_t *surface, int x, int y,
+                             int width, int height)
 {
-  for (int j = y; j < y + height; j++)
-    for (int i = x; i < x + width; i++)
-      {
-        guint8 v = labels->data[(gsize) j * labels->width + i];
-        guint8 *out = rgba + ((gsize) j * labels->width + i) * 4;
+  int stride = cairo_image_surface_get_stride (surface);
+  guint8 *data;
 
-        if (v == 0)
-          {
-            out[0] = out[1] = out[2] = out[3] = 0;
-            continue;
-          }
-        out[0] = region_rgb[(v - 1) % 8][0];
-        out[1] = region_rgb[(v - 1) % 8][1];
-        out[2] = region_rgb[(v - 1) % 8][2];
-        out[3] = 255;
-      }
+  cairo_surface_flush (surface);
+  data = cairo_image_surface_get_data (surface);
+  for (int j = y; j < y + height; j++)
+    {
+      guint32 *row = (guint32 *) (data + (gsize) j * stride);
+      const guint8 *in = labels->data + (gsize) j * labels->width;
+
+      for (int i = x; i < x + width; i++)
+        {
+          const guint8 *c = region_rgb[(in[i] + 7) % 8];
+
+          row[i] = in[i] == 0 ? 0 : 0xff000000u | (guint32) c[0] << 16 | (guint32) c[1] << 8 | c[2];
+        }
+    }
+  cairo_surface_mark_dirty_rectangle (surface, x, y, width, height);
 }
 
 GdkTexture *
 crease_texture_from_labels (const CreaseLabels *labels)
 {
-  gsize size;
-  guint8 *rgba;
-  g_autoptr (GBytes) bytes = NULL;
+  cairo_surface_t *surface;
 
   g_return_val_if_fail (labels != NULL, NULL);
 
-  size = (gsize) labels->width * labels->height * 4;
-  rgba = g_malloc (size);
-  crease_labels_to_rgba (labels, rgba, 0, 0, labels->width, labels->height);
-  bytes = g_bytes_new_take (rgba, size);
-  return gdk_memory_texture_new (labels->width, labels->height, GDK_MEMORY_R8G8B8A8, bytes,
-                                 (gsize) 4 * labels->width);
+  surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, labels->width, labels->height);
+  crease_labels_paint_surface (labels, surface, 0, 0, labels->width, labels->height);
+  return texture_for_surface (surface);
 }
 
 double
@@ -104,20 +216,72 @@ crease_heat_scale (const CreaseImage *plane)
 GdkTexture *
 crease_texture_heat (const CreaseImage *plane, double scale)
 {
-  gsize n = crease_image_n_pixels (plane);
-  guint8 *rgb = g_malloc (n * 3);
-  g_autoptr (GBytes) bytes = NULL;
+  cairo_surface_t *surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, plane->width,
+                                                         plane->height);
+  int stride = cairo_image_surface_get_stride (surface);
+  guint8 *data = cairo_image_surface_get_data (surface);
 
-  for (gsize i = 0; i < n; i++)
+  for (int y = 0; y < plane->height; y++)
     {
-      double t = CLAMP (plane->data[i] / scale, -1.0, 1.0);
-      guint8 fade = (guint8) lround (255 * (1 - fabs (t)));
+      guint32 *row = (guint32 *) (data + (gsize) y * stride);
+      const float *in = plane->data + (gsize) y * plane->width;
 
-      rgb[3 * i] = t > 0 ? 255 : fade;
-      rgb[3 * i + 1] = fade;
-      rgb[3 * i + 2] = t < 0 ? 255 : fade;
+      for (int x = 0; x < plane->width; x++)
+        {
+          double t = CLAMP (in[x] / scale, -1.0, 1.0);
+          guint32 fade = (guint32) lround (255 * (1 - fabs (t)));
+          guint32 r = t > 0 ? 255 : fade, b = t < 0 ? 255 : fade;
+
+          row[x] = 0xff000000u | r << 16 | fade << 8 | b;
+        }
     }
-  bytes = g_bytes_new_take (rgb, n * 3);
-  return gdk_memory_texture_new (plane->width, plane->height, GDK_MEMORY_R8G8B8, bytes,
-                                 (gsize) 3 * plane->width);
+  cairo_surface_mark_dirty (surface);
+  return texture_for_surface (surface);
+}
+
+static Pyramid *
+get_pyramid (GdkTexture *texture)
+{
+  Pyramid *p = g_object_get_data (G_OBJECT (texture), "crease-pyramid");
+
+  if (p == NULL)
+    {
+      cairo_surface_t *base = cairo_image_surface_create (CAIRO_FORMAT_ARGB32,
+                                                          gdk_texture_get_width (texture),
+                                                          gdk_texture_get_height (texture));
+
+      gdk_texture_download (texture, cairo_image_surface_get_data (base),
+                            cairo_image_surface_get_stride (base));
+      cairo_surface_mark_dirty (base);
+      p = pyramid_new (base);
+      cairo_surface_destroy (base);
+      g_object_set_data_full (G_OBJECT (texture), "crease-pyramid", p, pyramid_free);
+    }
+  return p;
+}
+
+void
+crease_texture_set_reduction (GdkTexture *texture, int factor)
+{
+  get_pyramid (texture)->base = MAX (factor, 1);
+}
+
+int
+crease_texture_get_reduction (GdkTexture *texture)
+{
+  return get_pyramid (texture)->base;
+}
+
+cairo_surface_t *
+crease_texture_get_surface (GdkTexture *texture, double scale, int *level_scale)
+{
+  Pyramid *p = get_pyramid (texture);
+  int k = 0;
+
+  scale *= p->base;
+  /* The finest level no larger than twice the view: bilinear from there aliases little. */
+  while (k + 1 < p->n_levels && scale * (1 << (k + 1)) <= 1.0)
+    k++;
+  *level_scale = p->base << k;
+  return p->level[k];
 }

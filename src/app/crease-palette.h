@@ -15,18 +15,38 @@ void crease_region_color (int r, GdkRGBA *color);
 /* Colour of a landmark part. */
 void crease_part_color (CreasePart part, GdkRGBA *color);
 
-/* Returns (transfer full) an RGB texture of @image (1 or 3 channels). */
+/* Textures for the views. Each is a GdkTexture (built with gdk_memory_texture_new in
+ * GDK_MEMORY_DEFAULT, cairo's ARGB32 layout) whose pixels are shared with a cairo image
+ * surface, plus half, quarter, ... size copies (a mipmap pyramid) attached to it. GSK's
+ * cairo renderer converts a texture node to a surface on every frame and scales it with
+ * a box filter, which for four 1350x1350 views took most of a second per frame; the
+ * canvas draws the pyramid level nearest its scale from these surfaces instead. Safe to
+ * build on the worker thread (nothing is shared until handed over). */
+
+/* Returns (transfer full) a texture of @image (1 or 3 channels, values rounded, clamped). */
 GdkTexture *crease_texture_from_image (const CreaseImage *image);
-/* Returns (transfer full) an RGBA texture: region colours where label > 0, transparent
- * elsewhere. */
+/* Returns (transfer full) region colours where label > 0, transparent elsewhere. */
 GdkTexture *crease_texture_from_labels (const CreaseLabels *labels);
-/* Updates the RGBA bytes @rgba (4 * width per row) of @labels in the rectangle given. */
-void crease_labels_to_rgba (const CreaseLabels *labels, guint8 *rgba, int x, int y, int width,
-                            int height);
 /* Returns (transfer full) a diverging heat map of a 1-channel image: blue below 0, white
  * at 0, red above, saturating at +-@scale. */
 GdkTexture *crease_texture_heat (const CreaseImage *plane, double scale);
 /* A heat-map scale for @plane: its 99th percentile of |value|, at least 1. */
 double crease_heat_scale (const CreaseImage *plane);
+
+/* Marks @texture as made from an image reduced @factor times (a drag preview): it is
+ * shown at @factor times its size. */
+void crease_texture_set_reduction (GdkTexture *texture, int factor);
+int crease_texture_get_reduction (GdkTexture *texture);
+
+/* (transfer none) The surface to draw @texture with at view scale @scale (view pixels
+ * per image pixel), and in @level_scale how many image pixels one of its pixels covers
+ * (1, 2, 4, ...; times the reduction). Builds the pyramid on first use for a texture made elsewhere. */
+cairo_surface_t *crease_texture_get_surface (GdkTexture *texture, double scale,
+                                             int *level_scale);
+
+/* Writes premultiplied ARGB32 region colours of @labels into @surface (same size) in
+ * the rectangle given, and marks it dirty. */
+void crease_labels_paint_surface (const CreaseLabels *labels, cairo_surface_t *surface, int x,
+                                  int y, int width, int height);
 
 G_END_DECLS

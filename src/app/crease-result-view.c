@@ -168,6 +168,44 @@ crease_result_view_set_overlay (CreaseResultView *self, gboolean visible, double
   show (self);
 }
 
+CreaseMethods
+crease_result_view_shown_methods (CreaseResultView *self)
+{
+  gboolean f = self->flipped;
+
+  switch (self->mode)
+    {
+    case CREASE_RESULT_DAWF:
+    case CREASE_RESULT_DIFFERENCE:
+      return CREASE_METHOD_WARP | (f ? CREASE_METHOD_ERI : CREASE_METHOD_DAWF);
+    case CREASE_RESULT_ERI:
+      return CREASE_METHOD_WARP | (f ? CREASE_METHOD_DAWF : CREASE_METHOD_ERI);
+    case CREASE_RESULT_WARP:
+      return CREASE_METHOD_WARP;
+    case CREASE_RESULT_SPLIT:
+    default:
+      return CREASE_METHOD_WARP | CREASE_METHOD_DAWF | CREASE_METHOD_ERI;
+    }
+}
+
+CreaseTextures
+crease_result_view_needs_now (CreaseResultView *self)
+{
+  CreaseMethods m = crease_result_view_shown_methods (self);
+  CreaseTextures t = 0;
+
+  if (self->mode == CREASE_RESULT_DIFFERENCE)
+    t = CREASE_TEXTURE_HEAT;
+  else if (self->mode == CREASE_RESULT_WARP)
+    t = CREASE_TEXTURE_WARP;
+  else
+    t = ((m & CREASE_METHOD_DAWF) ? CREASE_TEXTURE_DAWF : 0)
+        | ((m & CREASE_METHOD_ERI) ? CREASE_TEXTURE_ERI : 0);
+  if (self->overlay_visible)
+    t |= CREASE_TEXTURE_LABELS;
+  return t;
+}
+
 CreaseTextures
 crease_result_view_needs (CreaseResultView *self)
 {

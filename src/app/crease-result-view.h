@@ -35,6 +35,9 @@ void crease_result_view_set_overlay (CreaseResultView *view, gboolean visible, d
 
 /* The textures the current mode shows, for the next worker request. */
 CreaseTextures crease_result_view_needs (CreaseResultView *view);
+/* Only what is on screen now: a drag preview needs no more. */
+CreaseTextures crease_result_view_needs_now (CreaseResultView *view);
+CreaseMethods crease_result_view_shown_methods (CreaseResultView *view);
 /* TRUE when the textures the current mode needs came with the last reply. */
 gboolean crease_result_view_complete (CreaseResultView *view);
 /* A short description of what is shown, e.g. "DaWF | ERI". */

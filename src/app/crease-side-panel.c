@@ -51,7 +51,8 @@ format_cord (GtkLabel *label, double value)
 }
 
 void
-crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result, double ms)
+crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result, double ms,
+                               int reduction)
 {
   GString *s;
   g_autoptr (GDateTime) now = g_date_time_new_now_local ();
@@ -69,10 +70,17 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
       gtk_label_set_text (self->region_cords, "");
       return;
     }
-  format_cord (self->cord_dawf, result->cord_dawf.overall);
-  format_cord (self->cord0_dawf, result->cord0_dawf.overall);
-  format_cord (self->cord_eri, result->cord_eri.overall);
-  format_cord (self->cord0_eri, result->cord0_eri.overall);
+  /* A preview computes only the method on screen: the other keeps its last figures. */
+  if (result->methods & CREASE_METHOD_DAWF)
+    {
+      format_cord (self->cord_dawf, result->cord_dawf.overall);
+      format_cord (self->cord0_dawf, result->cord0_dawf.overall);
+    }
+  if (result->methods & CREASE_METHOD_ERI)
+    {
+      format_cord (self->cord_eri, result->cord_eri.overall);
+      format_cord (self->cord0_eri, result->cord0_eri.overall);
+    }
 
   s = g_string_new (NULL);
   g_string_append_printf (s, "<small>%s</small>", _("region    CorD DaWF / ERI    λ"));
@@ -88,10 +96,16 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
                               result->cord_dawf.region[r], result->cord_eri.region[r],
                               result->lambda[r]);
     }
-  gtk_label_set_markup (self->region_cords, s->str);
+  if ((result->methods & (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
+      == (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
+    gtk_label_set_markup (self->region_cords, s->str);
   g_string_free (s, TRUE);
 
-  when = g_strdup_printf (_("Updated %s, %.0f ms after the edit"), clock, ms);
+  if (reduction > 1)
+    when = g_strdup_printf (_("Preview at 1/%d size, %s, %.0f ms after the edit"), reduction,
+                            clock, ms);
+  else
+    when = g_strdup_printf (_("Updated %s, %.0f ms after the edit"), clock, ms);
   gtk_label_set_text (self->updated, when);
 
   /* An automatic λ shows what the photos gave. */

@@ -16,9 +16,9 @@ G_DECLARE_FINAL_TYPE (CreaseSidePanel, crease_side_panel, CREASE, SIDE_PANEL, Gt
 
 void crease_side_panel_setup (CreaseSidePanel *panel, CreaseDocument *doc, CreaseBrushTool *brush);
 /* Shows CorD and CorD0 of @result (nullable: none yet), overall and per region, and when
- * it was made, in @ms from edit to result. */
+ * it was made, in @ms from edit to result; @reduction > 1 marks a reduced drag preview. */
 void crease_side_panel_show_result (CreaseSidePanel *panel, const CreaseResult *result,
-                                    double ms);
+                                    double ms, int reduction);
 /* The text of the overall DaWF CorD label (the test hook reports it). */
 const char *crease_side_panel_get_cord_text (CreaseSidePanel *panel);
 void crease_side_panel_set_radius (CreaseSidePanel *panel, double radius);

@@ -3,6 +3,7 @@
 #include "config.h"
 
 #include <glib/gi18n.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "crease-brush-tool.h"
@@ -81,17 +82,43 @@ hide_message (CreaseWindow *self)
 
 /* --- Running the pipeline --- */
 
+/* A drag preview needs no more pixels than the result view shows: the largest power of
+ * two (up to 4) by which the photos can shrink and still cover its pixels, allowing the
+ * preview to be enlarged up to 1.25 times on screen (a 1350 px result in a 400 px view
+ * previews at 338 px: 4 times less work than at 675 px, and softer only while dragging;
+ * the exact run on release is full size). */
+static int
+preview_reduction (CreaseWindow *self)
+{
+  double scale = crease_canvas_get_transform (self->canvas[CREASE_ROLE_TE])->scale;
+  int f = 1;
+
+  const char *fixed = g_getenv ("CREASE_PREVIEW_REDUCTION");
+
+  if (fixed != NULL)
+    return CLAMP (atoi (fixed), 1, 8);
+  while (f < 4 && scale * f * 2 <= 1.25)
+    f *= 2;
+  return f;
+}
+
 static void
 schedule_run (CreaseWindow *self)
 {
   const CreaseInputs *in = crease_document_get_inputs (self->doc);
-  CreaseRunFlags flags = crease_document_in_group (self->doc) ? CREASE_RUN_PREVIEW : CREASE_RUN_EXACT;
-  CreaseTextures textures = crease_result_view_needs (self->result_view);
+  gboolean preview = crease_document_in_group (self->doc);
+  CreaseRunFlags flags = preview ? CREASE_RUN_PREVIEW : CREASE_RUN_EXACT;
+  /* A preview computes and shows only what is on screen; the exact run everything. */
+  CreaseTextures textures = preview ? crease_result_view_needs_now (self->result_view)
+                                    : crease_result_view_needs (self->result_view);
+  CreaseMethods methods = preview ? crease_result_view_shown_methods (self->result_view)
+                                  : CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_WARP;
 
   if (in->image[CREASE_ROLE_SN] == NULL || in->image[CREASE_ROLE_SE] == NULL
       || in->image[CREASE_ROLE_TN] == NULL)
     return;
-  self->submitted = crease_worker_submit (self->worker, in, flags, textures);
+  self->submitted = crease_worker_submit (self->worker, in, methods, flags,
+                                         preview_reduction (self), textures);
 }
 
 static void
@@ -142,7 +169,8 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   g_clear_pointer (&self->result, crease_result_free);
   self->result = g_steal_pointer (&reply->result);
   crease_side_panel_show_result (self->side_panel, self->result,
-                                 (reply->finished_us - reply->submitted_us) / 1000.0);
+                                 (reply->finished_us - reply->submitted_us) / 1000.0,
+                                 reply->reduction);
   self->handover_ms = (g_get_monotonic_time () - start) / 1000.0;
   g_signal_emit (self, signals[RESULT_SHOWN], 0, reply->generation);
   crease_test_hook_write (self, reply->generation);
@@ -193,7 +221,7 @@ crease_window_load_inputs (CreaseWindow *self, const CreaseInputs *inputs)
 {
   crease_result_view_clear (self->result_view);
   g_clear_pointer (&self->result, crease_result_free);
-  crease_side_panel_show_result (self->side_panel, NULL, 0);
+  crease_side_panel_show_result (self->side_panel, NULL, 0, 1);
   crease_document_load (self->doc, inputs);
 }
 

@@ -2,13 +2,20 @@
 /* The pipeline worker thread: pending slot with generations, textures built off the main thread. */
 #include "config.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "crease-error.h"
 #include "crease-palette.h"
+#include "crease-reduce.h"
 #include "crease-worker.h"
 
 typedef struct {
   CreaseInputs inputs;
+  CreaseMethods methods;
   CreaseRunFlags flags;
+  int reduction;
   CreaseTextures textures;
   guint64 generation;
   gint64 submitted_us;
@@ -61,6 +68,13 @@ maybe_texture (const CreaseImage *image)
 }
 
 static void
+mark_reduced (GdkTexture *texture, int reduction)
+{
+  if (texture != NULL && reduction > 1)
+    crease_texture_set_reduction (texture, reduction);
+}
+
+static void
 build_textures (CreaseWorkerReply *reply, CreaseTextures textures)
 {
   const CreaseResult *r = reply->result;
@@ -84,21 +98,51 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures)
     }
   if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
     reply->labels = crease_texture_from_labels (r->labels);
+  mark_reduced (reply->dawf, reply->reduction);
+  mark_reduced (reply->eri, reply->reduction);
+  mark_reduced (reply->warp, reply->reduction);
+  mark_reduced (reply->d_src, reply->reduction);
+  mark_reduced (reply->d_syn_dawf, reply->reduction);
+  mark_reduced (reply->d_syn_eri, reply->reduction);
+  mark_reduced (reply->labels, reply->reduction);
 }
 
+/* The pipelines of the worker thread: exact runs, and reduced previews. */
+typedef struct {
+  CreasePipeline *exact;
+  CreasePipeline *preview;
+  CreaseReducer *reducer;
+} Pipelines;
+
 static CreaseWorkerReply *
-run_request (CreasePipeline *pipeline, Request *request, GCancellable *cancellable)
+run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
 {
   CreaseWorkerReply *reply = g_new0 (CreaseWorkerReply, 1);
+  CreasePipeline *pipeline = pipelines->exact;
+  CreaseInputs reduced;
+  const CreaseInputs *in = &request->inputs;
 
   reply->generation = request->generation;
   reply->flags = request->flags;
   reply->submitted_us = request->submitted_us;
-  reply->result = crease_pipeline_run (pipeline, &request->inputs,
-                                       CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_WARP,
-                                       request->flags, cancellable, &reply->error);
+  reply->reduction = 1;
+  crease_inputs_init (&reduced);
+  if ((request->flags & CREASE_RUN_PREVIEW) && request->reduction > 1)
+    {
+      crease_reducer_reduce (pipelines->reducer, in, request->reduction, &reduced);
+      in = &reduced;
+      pipeline = pipelines->preview;
+      reply->reduction = request->reduction;
+    }
+  reply->result = crease_pipeline_run (pipeline, in, request->methods, request->flags,
+                                       cancellable, &reply->error);
+  crease_inputs_clear (&reduced);
   if (reply->result != NULL)
-    build_textures (reply, request->textures);
+    {
+      build_textures (reply, request->textures);
+      if (reply->reduction > 1 && reply->result->landmarks_te)
+        crease_landmarks_expand (reply->result->landmarks_te, reply->reduction);
+    }
   else if (g_error_matches (reply->error, CREASE_ERROR, CREASE_ERROR_FOLD))
     {
       const GArray *folded = crease_pipeline_folded (pipeline, &reply->folded_role);
@@ -173,7 +217,10 @@ static gpointer
 worker_thread (gpointer data)
 {
   CreaseWorker *self = data;
-  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+  Pipelines pipelines = { crease_pipeline_new (), crease_pipeline_new (), crease_reducer_new () };
+
+  /* Below the interface in the scheduler: the main loop must win the CPU. */
+  setpriority (PRIO_PROCESS, (id_t) syscall (SYS_gettid), 10);
 
   g_mutex_lock (&self->lock);
   for (;;)
@@ -192,7 +239,7 @@ worker_thread (gpointer data)
       self->running = TRUE;
       g_mutex_unlock (&self->lock);
 
-      reply = run_request (pipeline, request, cancellable);
+      reply = run_request (&pipelines, request, cancellable);
       request_free (request);
 
       g_mutex_lock (&self->lock);
@@ -205,6 +252,9 @@ worker_thread (gpointer data)
       g_object_unref (cancellable);
     }
   g_mutex_unlock (&self->lock);
+  crease_pipeline_free (pipelines.exact);
+  crease_pipeline_free (pipelines.preview);
+  crease_reducer_free (pipelines.reducer);
   return NULL;
 }
 
@@ -249,8 +299,8 @@ crease_worker_free (CreaseWorker *self)
 }
 
 guint64
-crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseRunFlags flags,
-                      CreaseTextures textures)
+crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseMethods methods,
+                      CreaseRunFlags flags, int reduction, CreaseTextures textures)
 {
   Request *request = g_new0 (Request, 1);
   guint64 generation;
@@ -258,7 +308,9 @@ crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseRunF
   g_return_val_if_fail (self != NULL, 0);
 
   crease_inputs_copy (inputs, &request->inputs);
+  request->methods = methods | CREASE_METHOD_WARP;
   request->flags = flags;
+  request->reduction = CLAMP (reduction, 1, 8);
   request->textures = textures;
   request->submitted_us = g_get_monotonic_time ();
 

@@ -20,6 +20,7 @@ typedef enum {
 typedef struct {
   guint64 generation;
   CreaseRunFlags flags;
+  int reduction;            /* 1, or the factor a preview was reduced by */
   gint64 submitted_us;      /* g_get_monotonic_time() at submit */
   gint64 finished_us;       /* ... when the result and textures were ready */
   CreaseResult *result;     /* NULL on failure */
@@ -43,9 +44,12 @@ void crease_worker_free (CreaseWorker *worker);
 
 /* Queues a run on a copy of @inputs, replacing any request not yet started. An EXACT
  * request also cancels the job in flight; a PREVIEW one lets it finish, so a drag keeps
- * showing results. Returns the request's generation. */
+ * showing results. A PREVIEW runs on the inputs reduced @reduction times (1, 2, 4: what
+ * the result view can show at its zoom), on a pipeline of its own, so its caches stay
+ * apart from the exact runs'. Returns the request's generation. */
 guint64 crease_worker_submit (CreaseWorker *worker, const CreaseInputs *inputs,
-                              CreaseRunFlags flags, CreaseTextures textures);
+                              CreaseMethods methods, CreaseRunFlags flags, int reduction,
+                              CreaseTextures textures);
 /* TRUE while a request waits, runs or its reply is undelivered. */
 gboolean crease_worker_busy (CreaseWorker *worker);
 

@@ -6,6 +6,7 @@ if have_gui
     'crease-canvas.c',
     'crease-landmark-tool.c',
     'crease-palette.c',
+    'crease-reduce.c',
     'crease-result-view.c',
     'crease-side-panel.c',
     'crease-test-hook.c',

@@ -1,0 +1,147 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Inputs reduced by a power of two for drag previews, with a cache of the reduced photos. */
+#include "config.h"
+
+#include "crease-reduce.h"
+
+CreaseImage *
+crease_image_reduce (const CreaseImage *image, int factor)
+{
+  int w = (image->width + factor - 1) / factor, h = (image->height + factor - 1) / factor;
+  CreaseImage *out = crease_image_new (w, h, image->channels);
+
+  for (int c = 0; c < image->channels; c++)
+    {
+      const float *src = crease_image_plane (image, c);
+      float *dst = crease_image_plane (out, c);
+
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            int y1 = MIN ((y + 1) * factor, image->height), x1 = MIN ((x + 1) * factor, image->width);
+            double sum = 0;
+
+            for (int sy = y * factor; sy < y1; sy++)
+              for (int sx = x * factor; sx < x1; sx++)
+                sum += src[(gsize) sy * image->width + sx];
+            dst[(gsize) y * w + x] = sum / ((y1 - y * factor) * (x1 - x * factor));
+          }
+    }
+  return out;
+}
+
+CreaseLabels *
+crease_labels_reduce (const CreaseLabels *labels, int factor)
+{
+  int w = (labels->width + factor - 1) / factor, h = (labels->height + factor - 1) / factor;
+  CreaseLabels *out = crease_labels_new (w, h);
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        int sx = MIN (x * factor + factor / 2, labels->width - 1);
+        int sy = MIN (y * factor + factor / 2, labels->height - 1);
+
+        out->data[(gsize) y * w + x] = labels->data[(gsize) sy * labels->width + sx];
+      }
+  return out;
+}
+
+void
+crease_landmarks_reduce (CreaseLandmarks *landmarks, int factor)
+{
+  for (int i = 0; i < landmarks->n; i++)
+    {
+      landmarks->points[i].x = (landmarks->points[i].x + 0.5) / factor - 0.5;
+      landmarks->points[i].y = (landmarks->points[i].y + 0.5) / factor - 0.5;
+    }
+}
+
+void
+crease_landmarks_expand (CreaseLandmarks *landmarks, int factor)
+{
+  for (int i = 0; i < landmarks->n; i++)
+    {
+      landmarks->points[i].x = (landmarks->points[i].x + 0.5) * factor - 0.5;
+      landmarks->points[i].y = (landmarks->points[i].y + 0.5) * factor - 0.5;
+    }
+}
+
+struct _CreaseReducer {
+  int factor;
+  CreaseImage *source[3];
+  CreaseImage *reduced[3];
+  CreaseLabels *source_labels;
+  CreaseLabels *reduced_labels;
+};
+
+CreaseReducer *
+crease_reducer_new (void)
+{
+  return g_new0 (CreaseReducer, 1);
+}
+
+static void
+forget (CreaseReducer *self)
+{
+  for (int r = 0; r < 3; r++)
+    {
+      g_clear_pointer (&self->source[r], crease_image_unref);
+      g_clear_pointer (&self->reduced[r], crease_image_unref);
+    }
+  g_clear_pointer (&self->source_labels, crease_labels_free);
+  g_clear_pointer (&self->reduced_labels, crease_labels_free);
+}
+
+void
+crease_reducer_free (CreaseReducer *self)
+{
+  if (self == NULL)
+    return;
+  forget (self);
+  g_free (self);
+}
+
+void
+crease_reducer_reduce (CreaseReducer *self, const CreaseInputs *in, int factor,
+                       CreaseInputs *out)
+{
+  if (factor != self->factor)
+    {
+      forget (self);
+      self->factor = factor;
+    }
+  crease_inputs_init (out);
+  out->params = in->params;
+  for (int r = 0; r < 3; r++)
+    {
+      /* Photos are immutable and shared: the same pointer is the same photo. */
+      if (in->image[r] != self->source[r])
+        {
+          g_clear_pointer (&self->source[r], crease_image_unref);
+          g_clear_pointer (&self->reduced[r], crease_image_unref);
+          if (in->image[r] != NULL)
+            {
+              self->source[r] = crease_image_ref (in->image[r]);
+              self->reduced[r] = crease_image_reduce (in->image[r], factor);
+            }
+        }
+      if (self->reduced[r] != NULL)
+        out->image[r] = crease_image_ref (self->reduced[r]);
+      if (in->landmarks[r] != NULL)
+        {
+          out->landmarks[r] = crease_landmarks_copy (in->landmarks[r]);
+          crease_landmarks_reduce (out->landmarks[r], factor);
+        }
+    }
+  if (in->labels != NULL
+      && (self->source_labels == NULL || !crease_labels_equal (self->source_labels, in->labels)))
+    {
+      g_clear_pointer (&self->source_labels, crease_labels_free);
+      g_clear_pointer (&self->reduced_labels, crease_labels_free);
+      self->source_labels = crease_labels_copy (in->labels);
+      self->reduced_labels = crease_labels_reduce (in->labels, factor);
+    }
+  if (in->labels != NULL)
+    out->labels = crease_labels_copy (self->reduced_labels);
+}

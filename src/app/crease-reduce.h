@@ -1,0 +1,31 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Inputs reduced by a power of two, for previews during a drag: the result view shows a
+ * 1350x1350 result at a third of its size, so a half-size run looks the same there and
+ * costs a quarter. No GTK. */
+#pragma once
+
+#include "crease-pipeline.h"
+
+G_BEGIN_DECLS
+
+/* Box average over @factor x @factor blocks (partial blocks at the right and bottom
+ * average what they have); size ceil(W / factor) x ceil(H / factor). (transfer full) */
+CreaseImage *crease_image_reduce (const CreaseImage *image, int factor);
+/* The label at each block's centre pixel (clamped to the map). (transfer full) */
+CreaseLabels *crease_labels_reduce (const CreaseLabels *labels, int factor);
+/* Image coordinates with pixel centres at integers: x' = (x + 0.5) / factor - 0.5. */
+void crease_landmarks_reduce (CreaseLandmarks *landmarks, int factor);
+/* The inverse: x = (x' + 0.5) * factor - 0.5. */
+void crease_landmarks_expand (CreaseLandmarks *landmarks, int factor);
+
+/* Keeps the reduced copy of each input while its source stays the same, so that a drag
+ * reduces the photos and the region map once. One thread at a time. */
+typedef struct _CreaseReducer CreaseReducer;
+
+CreaseReducer *crease_reducer_new (void);
+void crease_reducer_free (CreaseReducer *reducer);
+/* Fills @out (crease_inputs_init'ed) with @in reduced @factor times. */
+void crease_reducer_reduce (CreaseReducer *reducer, const CreaseInputs *in, int factor,
+                            CreaseInputs *out);
+
+G_END_DECLS
