@@ -13,6 +13,7 @@
 
 #include "crease-error.h"
 #include "crease-image.h"
+#include "crease-parallel.h"
 
 #define KR 0.299
 #define KG 0.587
@@ -790,29 +791,49 @@ yuv_pixel_to_rgb (float y, float u, float v, float *r, float *g, float *b)
   *b = to_byte (vb);
 }
 
+typedef struct {
+  const CreaseImage *y, *yuv;
+  CreaseImage *rgb;
+  gsize start, end;
+} RgbJob;
+
+static gpointer
+rgb_job (gpointer data)
+{
+  const RgbJob *job = data;
+  const float *py = crease_image_plane (job->y, 0);
+  const float *pu = crease_image_plane (job->yuv, 1), *pv = crease_image_plane (job->yuv, 2);
+  float *r = crease_image_plane (job->rgb, 0), *g = crease_image_plane (job->rgb, 1);
+  float *b = crease_image_plane (job->rgb, 2);
+
+  for (gsize i = job->start; i < job->end; i++)
+    yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+  return NULL;
+}
+
 CreaseImage *
 crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv)
 {
-  CreaseImage *rgb;
-  const float *py, *pu, *pv;
-  float *r, *g, *b;
+  RgbJob jobs[2];
   gsize n;
 
   g_return_val_if_fail (y != NULL && y->channels == 1, NULL);
   g_return_val_if_fail (yuv != NULL && yuv->channels == 3, NULL);
   g_return_val_if_fail (y->width == yuv->width && y->height == yuv->height, NULL);
 
-  rgb = crease_image_new (y->width, y->height, 3);
   n = crease_image_n_pixels (y);
-  py = crease_image_plane (y, 0);
-  pu = crease_image_plane (yuv, 1);
-  pv = crease_image_plane (yuv, 2);
-  r = crease_image_plane (rgb, 0);
-  g = crease_image_plane (rgb, 1);
-  b = crease_image_plane (rgb, 2);
-  for (gsize i = 0; i < n; i++)
-    yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
-  return rgb;
+  jobs[0] = (RgbJob) { y, yuv, crease_image_new (y->width, y->height, 3), 0, n / 2 };
+  jobs[1] = jobs[0];
+  jobs[1].start = n / 2;
+  jobs[1].end = n;
+  if (crease_use_two_threads (n))
+    crease_run_halves (rgb_job, &jobs[0], &jobs[1]);
+  else
+    {
+      rgb_job (&jobs[0]);
+      rgb_job (&jobs[1]);
+    }
+  return jobs[0].rgb;
 }
 
 void

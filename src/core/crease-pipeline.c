@@ -430,10 +430,28 @@ ms_since (gint64 start)
   return (g_get_monotonic_time () - start) / 1000.0;
 }
 
+typedef struct {
+  const CreaseImage *rgb;
+  gboolean full;        /* Y, U, V; else Y alone */
+  CreaseImage *out;
+} YuvJob;
+
+static gpointer
+yuv_job (gpointer data)
+{
+  YuvJob *job = data;
+
+  job->out = job->full ? crease_image_rgb_to_yuv (job->rgb) : crease_image_luma (job->rgb);
+  return NULL;
+}
+
+/* The three conversions are independent: each new photo gets a thread of its own. */
 static void
 run_yuv (CreasePipeline *p, CreaseResult *result)
 {
   gint64 start = g_get_monotonic_time ();
+  YuvJob jobs[3] = { { 0 } };
+  GThread *threads[3] = { NULL };
   gboolean ran = FALSE;
 
   for (int i = 0; i < 3; i++)
@@ -441,12 +459,19 @@ run_yuv (CreasePipeline *p, CreaseResult *result)
       guint64 keys[] = { p->input_image[i].out };
       if (!stage_stale (&p->yuv_stage[i], keys, 1))
         continue;
-      g_clear_pointer (&p->yuv[i], crease_image_unref);
-      p->yuv[i] = i == CREASE_ROLE_TN ? crease_image_rgb_to_yuv (p->image[i])
-                                      : crease_image_luma (p->image[i]);
-      stage_produced (p, &p->yuv_stage[i]);
+      jobs[i].rgb = p->image[i];
+      jobs[i].full = i == CREASE_ROLE_TN;
+      threads[i] = g_thread_new ("crease-yuv", yuv_job, &jobs[i]);
       ran = TRUE;
     }
+  for (int i = 0; i < 3; i++)
+    if (threads[i])
+      {
+        g_thread_join (threads[i]);
+        g_clear_pointer (&p->yuv[i], crease_image_unref);
+        p->yuv[i] = jobs[i].out;
+        stage_produced (p, &p->yuv_stage[i]);
+      }
   if (ran)
     crease_result_add_timing (result, "yuv", ms_since (start));
 }

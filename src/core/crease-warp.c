@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "crease-mesh-private.h"
+#include "crease-parallel.h"
 #include "crease-warp.h"
 
 /* Fixed-point vertices, at most 2^29 in magnitude so that every edge function below
@@ -332,29 +333,7 @@ rasterise (const CreaseTopology *topology, const CreaseMesh *src, const CreaseMe
 
 /* Two threads pay on large grids: on 1350 x 1350, six alternating runs on a shared
  * 2-core machine, best of 7 each, map 21-33 ms on one thread against 13-17 on two, and
- * 3-channel warp 15-23 against 13-15. Below this size the thread start is not worth it.
- * (Labels are cheap enough on one.) */
-#define PARALLEL_PIXELS (1 << 18)
-
-static gboolean
-use_two_threads (gsize n_pixels)
-{
-  return n_pixels >= PARALLEL_PIXELS && g_get_num_processors () > 1;
-}
-
-/* Runs @func on @job0 here and on @job1 in a second thread (or here too, should the
- * thread not start). */
-static void
-run_halves (GThreadFunc func, gpointer job0, gpointer job1)
-{
-  GThread *thread = g_thread_try_new ("crease-warp", func, job1, NULL);
-
-  func (job0);
-  if (thread)
-    g_thread_join (thread);
-  else
-    func (job1);
-}
+ * 3-channel warp 15-23 against 13-15. (Labels are cheap enough on one.) */
 
 typedef struct {
   const CreaseTopology *topology;
@@ -401,12 +380,12 @@ crease_warp_map_update (CreaseWarpMap *map, const CreaseTopology *topology,
       jobs[k].dst = dst;
       jobs[k].map = map;
     }
-  if (use_two_threads ((gsize) map->width * height) && height >= 2)
+  if (crease_use_two_threads ((gsize) map->width * height) && height >= 2)
     {
       jobs[0].row_hi = height / 2 - 1;
       jobs[1].row_lo = height / 2;
       jobs[1].row_hi = height - 1;
-      run_halves (map_rows, &jobs[0], &jobs[1]);
+      crease_run_halves (map_rows, &jobs[0], &jobs[1]);
     }
   else
     {
@@ -531,11 +510,11 @@ crease_warp_image_into (const CreaseImage *src, const CreaseWarpMap *map, Crease
       jobs[k].out = out;
     }
   jobs[0].start = 0;
-  if (use_two_threads (n_out))
+  if (crease_use_two_threads (n_out))
     {
       jobs[0].end = jobs[1].start = n_out / 2;
       jobs[1].end = n_out;
-      run_halves (warp_pixels, &jobs[0], &jobs[1]);
+      crease_run_halves (warp_pixels, &jobs[0], &jobs[1]);
     }
   else
     {

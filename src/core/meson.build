@@ -1,5 +1,6 @@
 core_sources = files(
   'crease-error.c',
+  'crease-parallel.c',
   'crease-image.c',
   'crease-landmarks.c',
   'crease-mean-shape.c',
