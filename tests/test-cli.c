@@ -10,6 +10,7 @@
 
 #include "crease-error.h"
 #include "crease-pipeline.h"
+#include "crease-project.h"
 
 static char *tmpdir;
 
@@ -446,6 +447,49 @@ test_suggest (void)
   g_assert_cmpuint (painted, <, 1350 * 1350 / 4);
 }
 
+/* synth --project runs a saved project as the editor would: its photos, landmarks,
+ * regions and parameters; a project whose photo moved is refused. */
+static void
+test_project (void)
+{
+  g_autoptr (CreaseProject) project = crease_project_new ();
+  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+  g_autoptr (CreaseResult) result = NULL;
+  g_autoptr (CreaseImage) written = NULL;
+  g_autoptr (GError) error = NULL;
+  g_autofree char *path = tmp ("p.crease"), *out = tmp ("p.png"), *err = NULL;
+  const char *kinds[3] = { "neutral", "smiling", "neutral" };
+  const char *ids[3] = { "136", "136", "002" };
+  CreaseInputs in;
+
+  if (skip_without_faces ())
+    return;
+  load_inputs ("136", "002", &in);
+  in.params.d0 = 3;
+  in.params.lambda_override[2] = 0.5;
+  for (int i = 0; i < 3; i++)
+    project->image_path[i] = face (kinds[i], ids[i], ".jpg");
+  crease_project_set_inputs (project, &in);
+  g_assert_true (crease_project_save (project, path, &error));
+  g_assert_no_error (error);
+  g_assert_cmpint (cli (NULL, NULL, "synth", "--project", path, "--output", out, NULL), ==, 0);
+  written = crease_image_load (out, &error);
+  g_assert_no_error (error);
+  result = crease_pipeline_run (pipeline, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  g_assert_cmpmem (written->data, crease_image_n_pixels (written) * 3 * sizeof (float),
+                   result->dawf->data, crease_image_n_pixels (written) * 3 * sizeof (float));
+  crease_inputs_clear (&in);
+
+  g_unlink (out);
+  g_free (project->image_path[0]);
+  project->image_path[0] = tmp ("moved-away.jpg");
+  g_assert_true (crease_project_save (project, path, &error));
+  g_assert_cmpint (cli (NULL, &err, "synth", "--project", path, "--output", out, NULL), ==, 1);
+  g_assert_nonnull (strstr (err, "moved-away.jpg"));
+  g_assert_false (g_file_test (out, G_FILE_TEST_EXISTS));
+}
+
 int
 main (int argc, char **argv)
 {
@@ -463,6 +507,7 @@ main (int argc, char **argv)
   g_test_add_func ("/cli/no-contrast-warns", test_no_contrast_warns);
   g_test_add_func ("/cli/detect-and-synth", test_detect_and_synth);
   g_test_add_func ("/cli/suggest", test_suggest);
+  g_test_add_func ("/cli/project", test_project);
   status = g_test_run ();
   g_test_message ("temporary files in %s", tmpdir);
   return status;

@@ -2,16 +2,19 @@
 /* The synth and map sub-commands: read photos, landmarks and regions, run, write. */
 #include "config.h"
 
+#include <math.h>
 #include <string.h>
 
 #include "crease-cli-detect.h"
 #include "crease-cli.h"
 #include "crease-error.h"
+#include "crease-project.h"
 
 typedef struct {
   char *paths[3];
   char *landmark_paths[3];
   char *regions;
+  char *project;
   char *method;
   char *output;
   char *report;
@@ -31,6 +34,7 @@ options_clear (Options *o)
       g_free (o->landmark_paths[i]);
     }
   g_free (o->regions);
+  g_free (o->project);
   g_free (o->method);
   g_free (o->output);
   g_free (o->report);
@@ -42,9 +46,8 @@ static void
 options_init (Options *o)
 {
   memset (o, 0, sizeof *o);
-  o->d0 = 5;
-  o->sigma = 1;
-  o->epsilon = 1;
+  /* NAN = not given: the defaults, or the project's own values. */
+  o->d0 = o->sigma = o->epsilon = NAN;
 }
 
 #define COMMON_ENTRIES(o) \
@@ -124,7 +127,18 @@ check_required (Options *o, gboolean aligned, GError **error)
 {
   const char *missing = NULL;
 
-  if (!aligned && !o->paths[0])
+  if (o->project && (o->paths[0] || o->paths[1] || o->paths[2] || o->regions))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "--project gives the photos and regions: drop --source-neutral, "
+                   "--source-expression, --target-neutral and --regions.");
+      return FALSE;
+    }
+  if (o->project && !o->output)
+    missing = "--output";
+  else if (o->project)
+    ;
+  else if (!aligned && !o->paths[0])
     missing = "--source-neutral";
   else if (!aligned && !o->paths[1])
     missing = "--source-expression";
@@ -140,14 +154,46 @@ check_required (Options *o, gboolean aligned, GError **error)
   return missing == NULL;
 }
 
+static gboolean
+apply_params (Options *o, CreaseParams *params, GError **error)
+{
+  return crease_cli_apply_params (params, isnan (o->d0) ? params->d0 : o->d0,
+                                  isnan (o->sigma) ? params->eri_sigma : o->sigma,
+                                  isnan (o->epsilon) ? params->eri_epsilon : o->epsilon,
+                                  o->lambdas, error);
+}
+
+/* A project runs only when it is whole: a photo that moved is an error, not a guess. */
+static gboolean
+load_project (Options *o, CreaseInputs *inputs, GError **error)
+{
+  g_autoptr (GPtrArray) problems = g_ptr_array_new_with_free_func ((GDestroyNotify) g_error_free);
+  g_autoptr (CreaseProject) project = crease_project_open (o->project, inputs, problems, error);
+  GString *text;
+
+  if (project == NULL)
+    return FALSE;
+  if (problems->len == 0)
+    return apply_params (o, &inputs->params, error);
+  text = g_string_new (NULL);
+  for (guint i = 0; i < problems->len; i++)
+    g_string_append_printf (text, "%s%s", i ? "\n  " : "",
+                            ((GError *) g_ptr_array_index (problems, i))->message);
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "%s: cannot run: %s", o->project,
+               text->str);
+  g_string_free (text, TRUE);
+  return FALSE;
+}
+
 /* Loads everything the options name into @inputs; nothing is written. */
 static gboolean
 load_inputs (Options *o, gboolean aligned, CreaseInputs *inputs, GError **error)
 {
   const char *paths[3] = { o->paths[0], o->paths[1], o->paths[2] };
 
-  if (!crease_cli_apply_params (&inputs->params, o->d0, o->sigma, o->epsilon, o->lambdas,
-                                error))
+  if (o->project)
+    return load_project (o, inputs, error);
+  if (!apply_params (o, &inputs->params, error))
     return FALSE;
   if (!crease_cli_load_images (paths, inputs->image, error))
     return FALSE;
@@ -197,6 +243,8 @@ crease_cli_synth (int argc, char **argv)
         "landmarks of SE", "F.pts" },
       { "landmarks-tn", 0, 0, G_OPTION_ARG_FILENAME, &o.landmark_paths[2],
         "landmarks of TN", "F.pts" },
+      { "project", 0, 0, G_OPTION_ARG_FILENAME, &o.project,
+        "run a saved .crease project (photos, landmarks, regions, parameters)", "F.crease" },
       { "detect", 0, 0, G_OPTION_ARG_NONE, &o.detect,
         "detect the landmarks that no .pts file gives (needs dlib)", NULL },
       COMMON_ENTRIES (&o),
