@@ -465,6 +465,8 @@ static void
 crease_side_panel_init (CreaseSidePanel *self)
 {
   gtk_widget_init_template (GTK_WIDGET (self));
+  for (int r = 0; r <= N_REGIONS; r++)
+    self->auto_lambda[r] = 1;
   build_region_rows (self);
   g_signal_connect (self->d0, "value-changed", G_CALLBACK (on_d0), self);
   g_signal_connect (self->sigma, "value-changed", G_CALLBACK (on_sigma), self);

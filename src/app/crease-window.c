@@ -64,6 +64,7 @@ crease_window_show_message (CreaseWindow *self, const char *message, gboolean er
   else
     gtk_widget_add_css_class (bar, "info");
   gtk_revealer_set_reveal_child (self->message_revealer, TRUE);
+  crease_test_hook_write (self, self->shown);
 }
 
 const char *
@@ -102,6 +103,29 @@ preview_reduction (CreaseWindow *self)
   return f;
 }
 
+/* Said at once, before any run: three photos without landmarks are taken as aligned
+ * (SPEC §8), and then they must be of one size. */
+static gboolean
+check_aligned_sizes (CreaseWindow *self, const CreaseInputs *in)
+{
+  const CreaseImage *sn = in->image[CREASE_ROLE_SN], *se = in->image[CREASE_ROLE_SE];
+  const CreaseImage *tn = in->image[CREASE_ROLE_TN];
+  g_autofree char *text = NULL;
+
+  if (!crease_inputs_aligned (in)
+      || ((sn->width == se->width && sn->width == tn->width)
+          && (sn->height == se->height && sn->height == tn->height)))
+    return TRUE;
+  text = g_strdup_printf (_("No new result: without landmarks the three photos are taken as "
+                            "aligned, but their sizes differ (source neutral %d×%d, source "
+                            "expression %d×%d, target neutral %d×%d). Give them landmarks "
+                            "(IMAGE.pts beside each photo, or three clicks in each view) or "
+                            "use photos of one size."),
+                          sn->width, sn->height, se->width, se->height, tn->width, tn->height);
+  crease_window_show_message (self, text, TRUE);
+  return FALSE;
+}
+
 static void
 schedule_run (CreaseWindow *self)
 {
@@ -115,7 +139,7 @@ schedule_run (CreaseWindow *self)
                                   : CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_WARP;
 
   if (in->image[CREASE_ROLE_SN] == NULL || in->image[CREASE_ROLE_SE] == NULL
-      || in->image[CREASE_ROLE_TN] == NULL)
+      || in->image[CREASE_ROLE_TN] == NULL || !check_aligned_sizes (self, in))
     return;
   self->submitted = crease_worker_submit (self->worker, in, methods, flags,
                                          preview_reduction (self), textures);
@@ -261,8 +285,10 @@ load_landmarks_beside (const char *path, GError **error)
   return crease_landmarks_load (pts, error);
 }
 
+/* Opens one photo and the landmarks beside it; on failure the document is untouched and
+ * the reason goes to @errors (nullable: shown at once). */
 static gboolean
-open_photo (CreaseWindow *self, CreaseRole role, GFile *file)
+open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
 {
   g_autofree char *path = g_file_get_path (file);
   g_autoptr (GError) error = NULL;
@@ -271,7 +297,10 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file)
 
   if (path == NULL)
     {
-      crease_window_show_message (self, _("Only local files can be opened"), TRUE);
+      if (errors)
+        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", _("Only local files can be opened"));
+      else
+        crease_window_show_message (self, _("Only local files can be opened"), TRUE);
       return FALSE;
     }
   image = crease_image_load (path, &error);
@@ -283,12 +312,19 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file)
       g_autofree char *text = g_strdup_printf (_("Could not open the %s photo: %s"),
                                                _(crease_role_name (role)), error->message);
 
-      crease_window_show_message (self, text, TRUE);
+      if (errors)
+        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", text);
+      else
+        crease_window_show_message (self, text, TRUE);
       return FALSE;
     }
   if (landmarks == NULL)
     crease_window_show_message (self, _("No landmarks beside this photo: place them with three "
-                                        "clicks in its view, then drag them into place"), FALSE);
+                                        "clicks in its view, then drag them into place (or leave "
+                                        "all three photos without, if they are already aligned)"),
+                                FALSE);
+  else if (!gtk_widget_has_css_class (gtk_revealer_get_child (self->message_revealer), "info"))
+    ; /* an error shown for another photo stays */
   else
     hide_message (self);
   return TRUE;
@@ -297,11 +333,15 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file)
 void
 crease_window_open_files (CreaseWindow *self, GFile **files, int n_files)
 {
+  g_autoptr (GString) errors = g_string_new (NULL);
+
+  /* One failure does not stop the others; the reasons are shown together. */
   crease_document_begin_group (self->doc);
   for (int i = 0; i < n_files && i < 3; i++)
-    if (!open_photo (self, i, files[i]))
-      break;
+    open_photo (self, i, files[i], errors);
   crease_document_end_group (self->doc);
+  if (errors->len > 0)
+    crease_window_show_message (self, errors->str, TRUE);
 }
 
 static void
@@ -313,7 +353,7 @@ on_chooser_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
     {
       g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
 
-      open_photo (self, role, file);
+      open_photo (self, role, file, NULL);
     }
   gtk_native_dialog_destroy (dialog);
   g_object_unref (dialog);
@@ -348,13 +388,15 @@ on_drop (GtkDropTarget *target, const GValue *value, double x, double y, CreaseW
   GtkWidget *canvas = gtk_event_controller_get_widget (GTK_EVENT_CONTROLLER (target));
   int role = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (canvas), "role"));
   GSList *files = g_value_get_boxed (value);
+  g_autoptr (GString) errors = g_string_new (NULL);
 
   /* Several files fill this view and the ones after it. */
   crease_document_begin_group (self->doc);
   for (GSList *l = files; l != NULL && role < 3; l = l->next, role++)
-    if (!open_photo (self, role, l->data))
-      break;
+    open_photo (self, role, l->data, errors);
   crease_document_end_group (self->doc);
+  if (errors->len > 0)
+    crease_window_show_message (self, errors->str, TRUE);
   return TRUE;
 }
 

@@ -103,14 +103,14 @@ def patch_difference(a, b, cx, cy, radius):
 
 
 class Editor:
-    def __init__(self, exe, out):
+    def __init__(self, exe, out, args=()):
         self.state_path = os.path.join(out, 'state.txt')
         if os.path.exists(self.state_path):
             os.unlink(self.state_path)
         env = dict(os.environ, GSK_RENDERER='cairo', CREASE_TEST_STATE=self.state_path,
                    GTK_A11Y='none', NO_AT_BRIDGE='1')
         self.log = open(os.path.join(out, 'editor.log'), 'w')
-        self.proc = subprocess.Popen([exe], env=env, stdout=self.log, stderr=subprocess.STDOUT)
+        self.proc = subprocess.Popen([exe] + list(args), env=env, stdout=self.log, stderr=subprocess.STDOUT)
         self.state = wait_settled(self.state_path)
         geometry = subprocess.run(['xdotool', 'search', '--sync', '--onlyvisible', '--name',
                                    '^Crease$', 'getwindowgeometry', '--shell'],
@@ -172,7 +172,49 @@ def main():
         run(editor, out)
     finally:
         editor.close()
+    bad_input(exe, out)
     print('ok')
+
+
+def wait_message(editor, words, timeout=30.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        message = read_state(editor.state_path).get('message', '')
+        if all(w in message.lower() for w in words):
+            return message
+        time.sleep(0.2)
+    raise SystemExit('no message with %r; last: %r'
+                     % (words, read_state(editor.state_path).get('message')))
+
+
+def bad_input(exe, out):
+    """An unreadable photo, and photos of different sizes where they must match (three
+    photos without landmarks are taken as aligned): a message in the window, no crash."""
+    junk = os.path.join(out, 'junk.jpg')
+    with open(junk, 'wb') as f:
+        f.write(b'\xff\xd8\xff\xe0 this is not a JPEG' * 20)
+    grey = []
+    for name, size in (('a.png', '64x64'), ('b.png', '64x64'), ('c.png', '80x64')):
+        grey.append(os.path.join(out, name))
+        subprocess.run(['convert', '-size', size, 'xc:gray50', grey[-1]], check=True)
+
+    editor = Editor(exe, out, [junk, grey[1], grey[2]])
+    try:
+        message = wait_message(editor, ['could not open', 'source neutral', 'junk.jpg'])
+        log('unreadable photo: %r' % message)
+        screenshot(os.path.join(out, '3-unreadable.png'))
+        assert editor.proc.poll() is None, 'the editor died on an unreadable photo'
+    finally:
+        editor.close()
+
+    editor = Editor(exe, out, grey)
+    try:
+        message = wait_message(editor, ['no new result', 'sizes differ', '80×64'])
+        log('different sizes: %r' % message)
+        screenshot(os.path.join(out, '4-sizes.png'))
+        assert editor.proc.poll() is None, 'the editor died on photos of different sizes'
+    finally:
+        editor.close()
 
 
 def run(editor, out):
