@@ -70,12 +70,34 @@ show (CreaseResultView *self)
                              ? self->labels : NULL, self->overlay_opacity);
 }
 
+/* Says what is shown, bottom left, so that a screenshot tells DaWF from ERI. */
+static void
+draw_caption (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
+{
+  CreaseResultView *self = data;
+  PangoLayout *layout;
+  int w, h;
+
+  if (self->warp == NULL)
+    return;
+  layout = gtk_widget_create_pango_layout (GTK_WIDGET (canvas), crease_result_view_describe (self));
+  pango_layout_get_pixel_size (layout, &w, &h);
+  cairo_set_source_rgba (cr, 0, 0, 0, 0.55);
+  cairo_rectangle (cr, 0, gtk_widget_get_height (GTK_WIDGET (canvas)) - h - 4, w + 12, h + 4);
+  cairo_fill (cr);
+  cairo_set_source_rgb (cr, 1, 1, 1);
+  cairo_move_to (cr, 6, gtk_widget_get_height (GTK_WIDGET (canvas)) - h - 2);
+  pango_cairo_show_layout (cr, layout);
+  g_object_unref (layout);
+}
+
 CreaseResultView *
 crease_result_view_new (CreaseCanvas *canvas)
 {
   CreaseResultView *self = g_new0 (CreaseResultView, 1);
 
   self->canvas = canvas;
+  crease_canvas_add_draw_func (canvas, draw_caption, self);
   self->overlay_visible = FALSE;
   self->overlay_opacity = 0.35;
   return self;

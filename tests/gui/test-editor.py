@@ -202,7 +202,7 @@ def bad_input(exe, out):
     try:
         message = wait_message(editor, ['could not open', 'source neutral', 'junk.jpg'])
         log('unreadable photo: %r' % message)
-        screenshot(os.path.join(out, '3-unreadable.png'))
+        screenshot(os.path.join(out, '5-unreadable.png'))
         assert editor.proc.poll() is None, 'the editor died on an unreadable photo'
     finally:
         editor.close()
@@ -211,7 +211,7 @@ def bad_input(exe, out):
     try:
         message = wait_message(editor, ['no new result', 'sizes differ', '80×64'])
         log('different sizes: %r' % message)
-        screenshot(os.path.join(out, '4-sizes.png'))
+        screenshot(os.path.join(out, '6-sizes.png'))
         assert editor.proc.poll() is None, 'the editor died on photos of different sizes'
     finally:
         editor.close()
@@ -267,6 +267,22 @@ def run(editor, out):
     log('result change at the lower lip: %.2f' % d_far)
     assert d_paint > 1.0, 'the result did not change inside the painted region'
     assert d_far < 0.5, 'the result changed far from the stroke'
+
+    # 3. Undo (Ctrl+Z, a real key press) takes the stroke back: the result returns to
+    #    what it was after the drag.
+    xdo('mousemove', round(px), round(py))
+    time.sleep(0.2)
+    xdo('key', 'ctrl+z')
+    editor.settle()
+    shot3 = screenshot(os.path.join(out, '3-undone.png'))
+    d_undo = patch_difference(shot1, shot3, px, py, 5)
+    log('after undo, difference from before the stroke: %.2f' % d_undo)
+    assert d_undo < 0.5, 'undo did not restore the result'
+    xdo('key', 'ctrl+shift+z')
+    editor.settle()
+    d_redo = patch_difference(shot2, screenshot(os.path.join(out, '4-redone.png')), px, py, 5)
+    log('after redo, difference from the painted result: %.2f' % d_redo)
+    assert d_redo < 0.5, 'redo did not bring the stroke back'
 
     cord = editor.state.get('cord_label', '')
     log('CorD shown: %r' % cord)
