@@ -316,6 +316,31 @@ test_photo_resize (Fixture *f, gconstpointer data)
   crease_image_unref (old);
 }
 
+static void
+test_set_labels (Fixture *f, gconstpointer data)
+{
+  g_autoptr (CreaseLabels) map = crease_labels_new (20, 16);
+  g_autoptr (CreaseLabels) wrong = crease_labels_new (10, 16);
+  g_autoptr (GError) error = NULL;
+  CreasePoint p = { 3, 3 };
+
+  map->data[7 * 20 + 9] = 5;
+  crease_document_paint (f->doc, p, p, 0, 1);
+  g_assert_false (crease_document_set_labels (f->doc, wrong, &error));
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH);
+  g_assert_true (crease_document_set_labels (f->doc, map, NULL));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (f->doc), map));
+  /* Undo gives back the painted map, a second undo the empty one. */
+  crease_document_undo (f->doc);
+  g_assert_cmpint (crease_document_get_labels (f->doc)->data[3 * 20 + 3], ==, 1);
+  g_assert_cmpint (crease_document_get_labels (f->doc)->data[7 * 20 + 9], ==, 0);
+  crease_document_undo (f->doc);
+  g_assert_cmpint (count_value (crease_document_get_labels (f->doc), 0), ==, 20 * 16);
+  crease_document_redo (f->doc);
+  crease_document_redo (f->doc);
+  g_assert_true (crease_labels_equal (crease_document_get_labels (f->doc), map));
+}
+
 int
 main (int argc, char **argv)
 {
@@ -332,5 +357,6 @@ main (int argc, char **argv)
   ADD ("params-merge", test_params_merge);
   ADD ("names", test_names);
   ADD ("photo-resize", test_photo_resize);
+  ADD ("set-labels", test_set_labels);
   return g_test_run ();
 }

@@ -269,20 +269,47 @@ crease_window_load_demo (CreaseWindow *self)
 
 /* --- Opening photos --- */
 
-static CreaseLandmarks *
-load_landmarks_beside (const char *path, GError **error)
+/* IMAGE.jpg -> IMAGE@suffix, e.g. ".pts". (transfer full) */
+static char *
+beside (const char *path, const char *suffix)
 {
   g_autofree char *base = g_strdup (path);
   char *dot = strrchr (base, '.');
   char *slash = strrchr (base, G_DIR_SEPARATOR);
-  g_autofree char *pts = NULL;
 
   if (dot != NULL && (slash == NULL || dot > slash))
     *dot = '\0';
-  pts = g_strconcat (base, ".pts", NULL);
+  return g_strconcat (base, suffix, NULL);
+}
+
+static CreaseLandmarks *
+load_landmarks_beside (const char *path, GError **error)
+{
+  g_autofree char *pts = beside (path, ".pts");
+
   if (!g_file_test (pts, G_FILE_TEST_EXISTS))
     return NULL;
   return crease_landmarks_load (pts, error);
+}
+
+/* A region map IMAGE.labels.png beside a source expression photo is its map. */
+static void
+load_labels_beside (CreaseWindow *self, const char *path)
+{
+  g_autofree char *file = beside (path, ".labels.png");
+  g_autoptr (CreaseLabels) labels = NULL;
+  g_autoptr (GError) error = NULL;
+
+  if (!g_file_test (file, G_FILE_TEST_EXISTS))
+    return;
+  labels = crease_labels_load (file, &error);
+  if (labels == NULL || !crease_document_set_labels (self->doc, labels, &error))
+    {
+      g_autofree char *text = g_strdup_printf (_("The region map beside the photo was not used: %s"),
+                                               error->message);
+
+      crease_window_show_message (self, text, TRUE);
+    }
 }
 
 /* Opens one photo and the landmarks beside it; on failure the document is untouched and
@@ -306,8 +333,14 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
   image = crease_image_load (path, &error);
   if (image != NULL)
     landmarks = load_landmarks_beside (path, &error);
-  if (image == NULL || error != NULL
-      || !crease_document_set_photo (self->doc, role, image, landmarks, path, &error))
+  /* The photo and the map beside it are one undo step. */
+  crease_document_begin_group (self->doc);
+  if (image != NULL && error == NULL
+      && crease_document_set_photo (self->doc, role, image, landmarks, path, &error)
+      && role == CREASE_ROLE_SE)
+    load_labels_beside (self, path);
+  crease_document_end_group (self->doc);
+  if (error != NULL)
     {
       g_autofree char *text = g_strdup_printf (_("Could not open the %s photo: %s"),
                                                _(crease_role_name (role)), error->message);

@@ -8,7 +8,7 @@
 #include "crease-document.h"
 #include "crease-error.h"
 
-typedef enum { KIND_PHOTO, KIND_LANDMARKS, KIND_LABELS, KIND_PARAMS, KIND_NAME } Kind;
+typedef enum { KIND_PHOTO, KIND_LANDMARKS, KIND_LABELS, KIND_MAP, KIND_PARAMS, KIND_NAME } Kind;
 
 /* One change inside an undo step; index 0 is the state before, 1 after. */
 typedef struct {
@@ -17,7 +17,7 @@ typedef struct {
   CreaseImage *image[2];
   CreaseLandmarks *landmarks[2];
   char *text[2];                  /* photo path or region name */
-  CreaseLabels *labels[2];        /* whole maps: a photo that resized the map */
+  CreaseLabels *labels[2];        /* whole maps: a new map, or a photo that resized it */
   int x, y, w, h;                 /* a painted patch ... */
   guint8 *patch[2];               /* ... w * h labels */
   CreaseParams params[2];
@@ -502,6 +502,41 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
   return TRUE;
 }
 
+gboolean
+crease_document_set_labels (CreaseDocument *doc, const CreaseLabels *labels, GError **error)
+{
+  CreaseImage *se;
+  Change *c;
+  gboolean is_new;
+
+  g_return_val_if_fail (CREASE_IS_DOCUMENT (doc), FALSE);
+  g_return_val_if_fail (labels != NULL, FALSE);
+
+  se = doc->inputs.image[CREASE_ROLE_SE];
+  if (se == NULL || se->width != labels->width || se->height != labels->height)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH,
+                   "The region map is %d×%d but the source expression photo is %d×%d: "
+                   "paint or load a map of the photo's size",
+                   labels->width, labels->height, se ? se->width : 0, se ? se->height : 0);
+      return FALSE;
+    }
+  open_step (doc);
+  /* Painting earlier in this step is inside the whole-map change. */
+  close_painting (doc);
+  c = open_change (doc, KIND_MAP, 0, &is_new);
+  if (is_new && doc->inputs.labels)
+    c->labels[0] = crease_labels_copy (doc->inputs.labels);
+  g_clear_pointer (&doc->inputs.labels, crease_labels_free);
+  doc->inputs.labels = crease_labels_copy (labels);
+  g_clear_pointer (&c->labels[1], crease_labels_free);
+  c->labels[1] = crease_labels_copy (labels);
+  emit_changed (doc, CREASE_CHANGE_LABELS);
+  g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, labels->width, labels->height);
+  close_step (doc);
+  return TRUE;
+}
+
 void
 crease_document_set_landmarks (CreaseDocument *doc, CreaseRole role,
                                const CreaseLandmarks *landmarks)
@@ -754,6 +789,15 @@ apply_change (CreaseDocument *doc, const Change *c, int side)
       return CREASE_CHANGE_LANDMARKS;
     case KIND_LABELS:
       put_patch (doc, c, side);
+      return CREASE_CHANGE_LABELS;
+    case KIND_MAP:
+      g_clear_pointer (&in->labels, crease_labels_free);
+      if (c->labels[side])
+        {
+          in->labels = crease_labels_copy (c->labels[side]);
+          g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, in->labels->width,
+                         in->labels->height);
+        }
       return CREASE_CHANGE_LABELS;
     case KIND_PARAMS:
       in->params = c->params[side];

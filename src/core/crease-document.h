@@ -53,6 +53,11 @@ gboolean crease_document_set_photo (CreaseDocument *doc, CreaseRole role, Crease
                                     const CreaseLandmarks *landmarks, const char *path,
                                     GError **error);
 
+/* Undoable. Replaces the region map by a copy of @labels, which must have the source
+ * expression's size (else CREASE_ERROR_SIZE_MISMATCH naming both sizes). */
+gboolean crease_document_set_labels (CreaseDocument *doc, const CreaseLabels *labels,
+                                     GError **error);
+
 /* Undoable. Replaces the landmarks of @role by a copy of @landmarks (NULL: none). */
 void crease_document_set_landmarks (CreaseDocument *doc, CreaseRole role,
                                     const CreaseLandmarks *landmarks);
