@@ -13,34 +13,9 @@
 #include "crease-result-view.h"
 #include "crease-side-panel.h"
 #include "crease-test-hook.h"
-#include "crease-window.h"
+#include "crease-window-private.h"
 #include "crease-worker.h"
 
-struct _CreaseWindow {
-  GtkApplicationWindow parent_instance;
-
-  GtkRevealer *message_revealer;
-  GtkLabel *message_label;
-  GtkGrid *view_grid;
-  GtkWidget *frame[CREASE_N_ROLES];
-  CreaseCanvas *canvas[CREASE_N_ROLES];
-  CreaseSidePanel *side_panel;
-
-  CreaseDocument *doc;
-  CreaseWorker *worker;
-  CreaseLandmarkTool *landmarks[3];
-  CreaseBrushTool *brush;
-  CreaseResultView *result_view;
-  CreaseResult *result;           /* the last good result */
-
-  char *tool;                     /* "landmarks" or "brush" */
-  char *result_mode;
-  char *enlarged;                 /* "", "sn", "se", "tn", "te" */
-  guint64 submitted;
-  guint64 shown;
-  double handover_ms;
-  gboolean fold_shown;
-};
 
 G_DEFINE_FINAL_TYPE (CreaseWindow, crease_window, GTK_TYPE_APPLICATION_WINDOW)
 
@@ -75,8 +50,8 @@ crease_window_get_message (CreaseWindow *self)
   return gtk_label_get_text (self->message_label);
 }
 
-static void
-hide_message (CreaseWindow *self)
+void
+crease_window_hide_message (CreaseWindow *self)
 {
   gtk_revealer_set_reveal_child (self->message_revealer, FALSE);
 }
@@ -187,7 +162,7 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   if (self->fold_shown)
     {
       set_folded (self, NULL);
-      hide_message (self);
+      crease_window_hide_message (self);
     }
   crease_result_view_take (self->result_view, reply);
   g_clear_pointer (&self->result, crease_result_free);
@@ -267,172 +242,6 @@ crease_window_load_demo (CreaseWindow *self)
   crease_inputs_clear (&inputs);
 }
 
-/* --- Opening photos --- */
-
-/* IMAGE.jpg -> IMAGE@suffix, e.g. ".pts". (transfer full) */
-static char *
-beside (const char *path, const char *suffix)
-{
-  g_autofree char *base = g_strdup (path);
-  char *dot = strrchr (base, '.');
-  char *slash = strrchr (base, G_DIR_SEPARATOR);
-
-  if (dot != NULL && (slash == NULL || dot > slash))
-    *dot = '\0';
-  return g_strconcat (base, suffix, NULL);
-}
-
-static CreaseLandmarks *
-load_landmarks_beside (const char *path, GError **error)
-{
-  g_autofree char *pts = beside (path, ".pts");
-
-  if (!g_file_test (pts, G_FILE_TEST_EXISTS))
-    return NULL;
-  return crease_landmarks_load (pts, error);
-}
-
-/* A region map IMAGE.labels.png beside a source expression photo is its map. */
-static void
-load_labels_beside (CreaseWindow *self, const char *path)
-{
-  g_autofree char *file = beside (path, ".labels.png");
-  g_autoptr (CreaseLabels) labels = NULL;
-  g_autoptr (GError) error = NULL;
-
-  if (!g_file_test (file, G_FILE_TEST_EXISTS))
-    return;
-  labels = crease_labels_load (file, &error);
-  if (labels == NULL || !crease_document_set_labels (self->doc, labels, &error))
-    {
-      g_autofree char *text = g_strdup_printf (_("The region map beside the photo was not used: %s"),
-                                               error->message);
-
-      crease_window_show_message (self, text, TRUE);
-    }
-}
-
-/* Opens one photo and the landmarks beside it; on failure the document is untouched and
- * the reason goes to @errors (nullable: shown at once). */
-static gboolean
-open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
-{
-  g_autofree char *path = g_file_get_path (file);
-  g_autoptr (GError) error = NULL;
-  g_autoptr (CreaseImage) image = NULL;
-  g_autoptr (CreaseLandmarks) landmarks = NULL;
-
-  if (path == NULL)
-    {
-      if (errors)
-        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", _("Only local files can be opened"));
-      else
-        crease_window_show_message (self, _("Only local files can be opened"), TRUE);
-      return FALSE;
-    }
-  image = crease_image_load (path, &error);
-  if (image != NULL)
-    landmarks = load_landmarks_beside (path, &error);
-  /* The photo and the map beside it are one undo step. */
-  crease_document_begin_group (self->doc);
-  if (image != NULL && error == NULL
-      && crease_document_set_photo (self->doc, role, image, landmarks, path, &error)
-      && role == CREASE_ROLE_SE)
-    load_labels_beside (self, path);
-  crease_document_end_group (self->doc);
-  if (error != NULL)
-    {
-      g_autofree char *text = g_strdup_printf (_("Could not open the %s photo: %s"),
-                                               _(crease_role_name (role)), error->message);
-
-      if (errors)
-        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", text);
-      else
-        crease_window_show_message (self, text, TRUE);
-      return FALSE;
-    }
-  if (landmarks == NULL)
-    crease_window_show_message (self, _("No landmarks beside this photo: place them with three "
-                                        "clicks in its view, then drag them into place (or leave "
-                                        "all three photos without, if they are already aligned)"),
-                                FALSE);
-  else if (!gtk_widget_has_css_class (gtk_revealer_get_child (self->message_revealer), "info"))
-    ; /* an error shown for another photo stays */
-  else
-    hide_message (self);
-  return TRUE;
-}
-
-void
-crease_window_open_files (CreaseWindow *self, GFile **files, int n_files)
-{
-  g_autoptr (GString) errors = g_string_new (NULL);
-
-  /* One failure does not stop the others; the reasons are shown together. */
-  crease_document_begin_group (self->doc);
-  for (int i = 0; i < n_files && i < 3; i++)
-    open_photo (self, i, files[i], errors);
-  crease_document_end_group (self->doc);
-  if (errors->len > 0)
-    crease_window_show_message (self, errors->str, TRUE);
-}
-
-static void
-on_chooser_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
-{
-  CreaseRole role = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (dialog), "role"));
-
-  if (response == GTK_RESPONSE_ACCEPT)
-    {
-      g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
-
-      open_photo (self, role, file, NULL);
-    }
-  gtk_native_dialog_destroy (dialog);
-  g_object_unref (dialog);
-  g_object_unref (self);
-}
-
-static void
-action_open_photo (GtkWidget *widget, const char *name, GVariant *param)
-{
-  CreaseWindow *self = CREASE_WINDOW (widget);
-  int role = g_variant_get_int32 (param);
-  g_autofree char *title = NULL;
-  GtkFileChooserNative *chooser;
-  g_autoptr (GtkFileFilter) filter = gtk_file_filter_new ();
-
-  if (role < 0 || role > 2)
-    return;
-  title = g_strdup_printf (_("Open the %s photo"), _(crease_role_name (role)));
-  chooser = gtk_file_chooser_native_new (title, GTK_WINDOW (self), GTK_FILE_CHOOSER_ACTION_OPEN,
-                                         _("_Open"), _("_Cancel"));
-  gtk_file_filter_set_name (filter, _("Images"));
-  gtk_file_filter_add_pixbuf_formats (filter);
-  gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
-  g_object_set_data (G_OBJECT (chooser), "role", GINT_TO_POINTER (role));
-  g_signal_connect (chooser, "response", G_CALLBACK (on_chooser_response), g_object_ref (self));
-  gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
-}
-
-static gboolean
-on_drop (GtkDropTarget *target, const GValue *value, double x, double y, CreaseWindow *self)
-{
-  GtkWidget *canvas = gtk_event_controller_get_widget (GTK_EVENT_CONTROLLER (target));
-  int role = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (canvas), "role"));
-  GSList *files = g_value_get_boxed (value);
-  g_autoptr (GString) errors = g_string_new (NULL);
-
-  /* Several files fill this view and the ones after it. */
-  crease_document_begin_group (self->doc);
-  for (GSList *l = files; l != NULL && role < 3; l = l->next, role++)
-    open_photo (self, role, l->data, errors);
-  crease_document_end_group (self->doc);
-  if (errors->len > 0)
-    crease_window_show_message (self, errors->str, TRUE);
-  return TRUE;
-}
-
 /* --- Actions --- */
 
 static void
@@ -462,7 +271,7 @@ action_flip (GtkWidget *widget, const char *name, GVariant *param)
 static void
 action_dismiss (GtkWidget *widget, const char *name, GVariant *param)
 {
-  hide_message (CREASE_WINDOW (widget));
+  crease_window_hide_message (CREASE_WINDOW (widget));
 }
 
 static void
@@ -677,7 +486,7 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_bind_template_child_full (widget_class, "tn_canvas", FALSE, G_STRUCT_OFFSET (CreaseWindow, canvas[2]));
   gtk_widget_class_bind_template_child_full (widget_class, "te_canvas", FALSE, G_STRUCT_OFFSET (CreaseWindow, canvas[3]));
 
-  gtk_widget_class_install_action (widget_class, "win.open-photo", "i", action_open_photo);
+  gtk_widget_class_install_action (widget_class, "win.open-photo", "i", crease_window_action_open_photo);
   gtk_widget_class_install_action (widget_class, "win.open-demo", NULL, action_open_demo);
   gtk_widget_class_install_action (widget_class, "win.undo", NULL, action_undo);
   gtk_widget_class_install_action (widget_class, "win.redo", NULL, action_redo);
@@ -708,7 +517,7 @@ setup_views (CreaseWindow *self)
     {
       GtkDropTarget *drop = gtk_drop_target_new (GDK_TYPE_FILE_LIST, GDK_ACTION_COPY);
 
-      g_signal_connect (drop, "drop", G_CALLBACK (on_drop), self);
+      g_signal_connect (drop, "drop", G_CALLBACK (crease_window_on_drop), self);
       gtk_widget_add_controller (GTK_WIDGET (self->canvas[r]), GTK_EVENT_CONTROLLER (drop));
       self->landmarks[r] = crease_landmark_tool_new (self->doc, r, self->canvas[r]);
       crease_landmark_tool_activate (self->landmarks[r]);

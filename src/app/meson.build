@@ -11,6 +11,7 @@ if have_gui
     'crease-side-panel.c',
     'crease-test-hook.c',
     'crease-window.c',
+    'crease-window-open.c',
     'crease-worker.c',
   )
   libcrease_app = static_library('crease-app', app_sources, crease_resources[1],

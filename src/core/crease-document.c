@@ -5,45 +5,8 @@
 #include <math.h>
 #include <string.h>
 
-#include "crease-document.h"
+#include "crease-document-private.h"
 #include "crease-error.h"
-
-typedef enum { KIND_PHOTO, KIND_LANDMARKS, KIND_LABELS, KIND_MAP, KIND_PARAMS, KIND_NAME } Kind;
-
-/* One change inside an undo step; index 0 is the state before, 1 after. */
-typedef struct {
-  Kind kind;
-  int key;                        /* the role, or the region of a name */
-  CreaseImage *image[2];
-  CreaseLandmarks *landmarks[2];
-  char *text[2];                  /* photo path or region name */
-  CreaseLabels *labels[2];        /* whole maps: a new map, or a photo that resized it */
-  int x, y, w, h;                 /* a painted patch ... */
-  guint8 *patch[2];               /* ... w * h labels */
-  CreaseParams params[2];
-} Change;
-
-typedef struct {
-  GPtrArray *changes;
-  char *merge_tag;
-} Step;
-
-struct _CreaseDocument {
-  GObject parent_instance;
-
-  CreaseInputs inputs;
-  char *path[3];
-  char *names[CREASE_DOCUMENT_MAX_REGIONS + 1];
-  guint64 revision;
-
-  GPtrArray *undo;                /* of Step, oldest first */
-  GPtrArray *redo;                /* of Step, next redo last */
-  int depth;                      /* open steps, internal and the caller's groups */
-  int user_depth;                 /* the caller's groups */
-  Step *open;                     /* the step being built while depth > 0 */
-  CreaseLabels *labels_before;    /* the map when the open step first painted */
-  gboolean can_merge;             /* the top undo step may absorb a same-tag edit */
-};
 
 G_DEFINE_FINAL_TYPE (CreaseDocument, crease_document, G_TYPE_OBJECT)
 
@@ -52,6 +15,12 @@ enum { CHANGED, LABELS_PAINTED, N_SIGNALS };
 
 static GParamSpec *properties[N_PROPS];
 static guint signals[N_SIGNALS];
+
+void
+crease_document_emit_painted (CreaseDocument *doc, int x, int y, int w, int h)
+{
+  g_signal_emit (doc, signals[LABELS_PAINTED], 0, x, y, w, h);
+}
 
 static void
 change_free (gpointer data)
@@ -105,8 +74,8 @@ notify_history (CreaseDocument *doc)
   g_object_notify_by_pspec (G_OBJECT (doc), properties[PROP_CAN_REDO]);
 }
 
-static void
-emit_changed (CreaseDocument *doc, CreaseChange what)
+void
+crease_document_emit_changed (CreaseDocument *doc, CreaseChange what)
 {
   doc->revision++;
   g_signal_emit (doc, signals[CHANGED], 0, (guint) what);
@@ -214,7 +183,7 @@ crease_document_load (CreaseDocument *doc, const CreaseInputs *inputs)
   g_ptr_array_set_size (doc->undo, 0);
   g_ptr_array_set_size (doc->redo, 0);
   doc->can_merge = FALSE;
-  emit_changed (doc, CREASE_CHANGE_ALL);
+  crease_document_emit_changed (doc, CREASE_CHANGE_ALL);
   notify_history (doc);
 }
 
@@ -359,15 +328,15 @@ close_painting (CreaseDocument *doc)
   g_clear_pointer (&doc->labels_before, crease_labels_free);
 }
 
-static void
-open_step (CreaseDocument *doc)
+void
+crease_document_open_step (CreaseDocument *doc)
 {
   if (doc->depth++ == 0)
     doc->open = step_new ();
 }
 
-static void
-close_step (CreaseDocument *doc)
+void
+crease_document_close_step (CreaseDocument *doc)
 {
   Step *step;
 
@@ -391,7 +360,7 @@ crease_document_begin_group (CreaseDocument *doc)
 {
   g_return_if_fail (CREASE_IS_DOCUMENT (doc));
 
-  open_step (doc);
+  crease_document_open_step (doc);
   if (doc->user_depth++ == 0)
     g_object_notify_by_pspec (G_OBJECT (doc), properties[PROP_IN_GROUP]);
 }
@@ -402,7 +371,7 @@ crease_document_end_group (CreaseDocument *doc)
   g_return_if_fail (CREASE_IS_DOCUMENT (doc));
   g_return_if_fail (doc->user_depth > 0);
 
-  close_step (doc);
+  crease_document_close_step (doc);
   if (--doc->user_depth == 0)
     {
       notify_history (doc);
@@ -454,7 +423,7 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
                                   crease_role_name (role), error))
     return FALSE;
 
-  open_step (doc);
+  crease_document_open_step (doc);
   c = open_change (doc, KIND_PHOTO, role, &is_new);
   if (is_new)
     {
@@ -497,8 +466,8 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
   /* A photo replaces the map wholesale: painting earlier in this step is inside it. */
   g_clear_pointer (&doc->labels_before, crease_labels_free);
 
-  emit_changed (doc, what);
-  close_step (doc);
+  crease_document_emit_changed (doc, what);
+  crease_document_close_step (doc);
   return TRUE;
 }
 
@@ -521,7 +490,7 @@ crease_document_set_labels (CreaseDocument *doc, const CreaseLabels *labels, GEr
                    labels->width, labels->height, se ? se->width : 0, se ? se->height : 0);
       return FALSE;
     }
-  open_step (doc);
+  crease_document_open_step (doc);
   /* Painting earlier in this step is inside the whole-map change. */
   close_painting (doc);
   c = open_change (doc, KIND_MAP, 0, &is_new);
@@ -531,9 +500,9 @@ crease_document_set_labels (CreaseDocument *doc, const CreaseLabels *labels, GEr
   doc->inputs.labels = crease_labels_copy (labels);
   g_clear_pointer (&c->labels[1], crease_labels_free);
   c->labels[1] = crease_labels_copy (labels);
-  emit_changed (doc, CREASE_CHANGE_LABELS);
+  crease_document_emit_changed (doc, CREASE_CHANGE_LABELS);
   g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, labels->width, labels->height);
-  close_step (doc);
+  crease_document_close_step (doc);
   return TRUE;
 }
 
@@ -547,7 +516,7 @@ crease_document_set_landmarks (CreaseDocument *doc, CreaseRole role,
   g_return_if_fail (CREASE_IS_DOCUMENT (doc));
   g_return_if_fail (role < CREASE_ROLE_TE);
 
-  open_step (doc);
+  crease_document_open_step (doc);
   c = open_change (doc, KIND_LANDMARKS, role, &is_new);
   if (is_new && doc->inputs.landmarks[role])
     c->landmarks[0] = crease_landmarks_copy (doc->inputs.landmarks[role]);
@@ -558,119 +527,8 @@ crease_document_set_landmarks (CreaseDocument *doc, CreaseRole role,
       doc->inputs.landmarks[role] = crease_landmarks_copy (landmarks);
       c->landmarks[1] = crease_landmarks_copy (landmarks);
     }
-  emit_changed (doc, CREASE_CHANGE_LANDMARKS);
-  close_step (doc);
-}
-
-static void
-start_painting (CreaseDocument *doc)
-{
-  if (doc->labels_before == NULL)
-    doc->labels_before = crease_labels_copy (doc->inputs.labels);
-}
-
-static double
-segment_distance2 (double px, double py, CreasePoint a, CreasePoint b)
-{
-  double dx = b.x - a.x, dy = b.y - a.y;
-  double len2 = dx * dx + dy * dy;
-  double t = len2 > 0 ? ((px - a.x) * dx + (py - a.y) * dy) / len2 : 0;
-  double qx, qy;
-
-  t = CLAMP (t, 0.0, 1.0);
-  qx = a.x + t * dx - px;
-  qy = a.y + t * dy - py;
-  return qx * qx + qy * qy;
-}
-
-void
-crease_document_paint (CreaseDocument *doc, CreasePoint from, CreasePoint to, double radius,
-                       guint8 value)
-{
-  CreaseLabels *labels;
-  int x0, y0, x1, y1;
-
-  g_return_if_fail (CREASE_IS_DOCUMENT (doc));
-  g_return_if_fail (value <= CREASE_DOCUMENT_MAX_REGIONS);
-
-  labels = doc->inputs.labels;
-  if (labels == NULL || !(radius >= 0) || !isfinite (from.x + from.y + to.x + to.y))
-    return;
-  x0 = MAX ((int) floor (MIN (from.x, to.x) - radius), 0);
-  y0 = MAX ((int) floor (MIN (from.y, to.y) - radius), 0);
-  x1 = MIN ((int) ceil (MAX (from.x, to.x) + radius), labels->width - 1);
-  y1 = MIN ((int) ceil (MAX (from.y, to.y) + radius), labels->height - 1);
-  if (x0 > x1 || y0 > y1)
-    return;
-
-  open_step (doc);
-  start_painting (doc);
-  for (int y = y0; y <= y1; y++)
-    for (int x = x0; x <= x1; x++)
-      if (segment_distance2 (x, y, from, to) <= radius * radius)
-        labels->data[(gsize) y * labels->width + x] = value;
-  emit_changed (doc, CREASE_CHANGE_LABELS);
-  g_signal_emit (doc, signals[LABELS_PAINTED], 0, x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-  close_step (doc);
-}
-
-gboolean
-crease_document_fill (CreaseDocument *doc, int x, int y, guint8 value)
-{
-  CreaseLabels *labels;
-  g_autoptr (GArray) stack = NULL;
-  guint8 target;
-  int x0, y0, x1, y1;
-
-  g_return_val_if_fail (CREASE_IS_DOCUMENT (doc), FALSE);
-  g_return_val_if_fail (value <= CREASE_DOCUMENT_MAX_REGIONS, FALSE);
-
-  labels = doc->inputs.labels;
-  if (labels == NULL || x < 0 || y < 0 || x >= labels->width || y >= labels->height)
-    return FALSE;
-  target = labels->data[(gsize) y * labels->width + x];
-  if (target == value)
-    return FALSE;
-
-  open_step (doc);
-  start_painting (doc);
-  x0 = x1 = x;
-  y0 = y1 = y;
-  stack = g_array_new (FALSE, FALSE, sizeof (gsize));
-  {
-    gsize seed = (gsize) y * labels->width + x;
-    g_array_append_val (stack, seed);
-  }
-  labels->data[(gsize) y * labels->width + x] = value;
-  while (stack->len > 0)
-    {
-      gsize i = g_array_index (stack, gsize, stack->len - 1);
-      int px = i % labels->width, py = i / labels->width;
-      const int nx[4] = { px - 1, px + 1, px, px };
-      const int ny[4] = { py, py, py - 1, py + 1 };
-
-      g_array_set_size (stack, stack->len - 1);
-      x0 = MIN (x0, px);
-      x1 = MAX (x1, px);
-      y0 = MIN (y0, py);
-      y1 = MAX (y1, py);
-      for (int k = 0; k < 4; k++)
-        {
-          gsize n;
-
-          if (nx[k] < 0 || ny[k] < 0 || nx[k] >= labels->width || ny[k] >= labels->height)
-            continue;
-          n = (gsize) ny[k] * labels->width + nx[k];
-          if (labels->data[n] != target)
-            continue;
-          labels->data[n] = value;
-          g_array_append_val (stack, n);
-        }
-    }
-  emit_changed (doc, CREASE_CHANGE_LABELS);
-  g_signal_emit (doc, signals[LABELS_PAINTED], 0, x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-  close_step (doc);
-  return TRUE;
+  crease_document_emit_changed (doc, CREASE_CHANGE_LANDMARKS);
+  crease_document_close_step (doc);
 }
 
 void
@@ -692,12 +550,12 @@ crease_document_set_params (CreaseDocument *doc, const CreaseParams *params,
           c = g_ptr_array_index (top->changes, 0);
           c->params[1] = *params;
           doc->inputs.params = *params;
-          emit_changed (doc, CREASE_CHANGE_PARAMS);
+          crease_document_emit_changed (doc, CREASE_CHANGE_PARAMS);
           return;
         }
     }
 
-  open_step (doc);
+  crease_document_open_step (doc);
   if (doc->depth == 1 && merge_tag != NULL)
     doc->open->merge_tag = g_strdup (merge_tag);
   c = open_change (doc, KIND_PARAMS, 0, &is_new);
@@ -705,8 +563,8 @@ crease_document_set_params (CreaseDocument *doc, const CreaseParams *params,
     c->params[0] = doc->inputs.params;
   c->params[1] = *params;
   doc->inputs.params = *params;
-  emit_changed (doc, CREASE_CHANGE_PARAMS);
-  close_step (doc);
+  crease_document_emit_changed (doc, CREASE_CHANGE_PARAMS);
+  crease_document_close_step (doc);
 }
 
 const char *
@@ -729,7 +587,7 @@ crease_document_set_region_name (CreaseDocument *doc, int region, const char *na
 
   if (g_strcmp0 (doc->names[region], name) == 0)
     return;
-  open_step (doc);
+  crease_document_open_step (doc);
   c = open_change (doc, KIND_NAME, region, &is_new);
   if (is_new)
     c->text[0] = g_strdup (doc->names[region]);
@@ -737,8 +595,8 @@ crease_document_set_region_name (CreaseDocument *doc, int region, const char *na
   c->text[1] = g_strdup (name);
   g_free (doc->names[region]);
   doc->names[region] = g_strdup (name);
-  emit_changed (doc, CREASE_CHANGE_NAMES);
-  close_step (doc);
+  crease_document_emit_changed (doc, CREASE_CHANGE_NAMES);
+  crease_document_close_step (doc);
 }
 
 /* --- Undo and redo --- */
@@ -843,7 +701,7 @@ move_step (CreaseDocument *doc, GPtrArray *from, GPtrArray *to, int side)
       what |= apply_change (doc, g_ptr_array_index (step->changes, i), 1);
   g_ptr_array_add (to, step);
   doc->can_merge = FALSE;
-  emit_changed (doc, what);
+  crease_document_emit_changed (doc, what);
   notify_history (doc);
   return TRUE;
 }

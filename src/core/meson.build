@@ -18,7 +18,7 @@ core_sources = files(
   'crease-demo.c',
   'crease-project.c',
   'crease-suggest.c',
-  'crease-view-transform.c', 'crease-document.c',
+  'crease-view-transform.c', 'crease-document.c', 'crease-document-paint.c',
 )
 
 core_deps = [glib, gio, gobject, pixbuf, json, cholmod, libm, threads]

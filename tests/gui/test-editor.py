@@ -289,6 +289,17 @@ def run(editor, out):
     value = float(cord)
     assert math.isfinite(value) and -1 <= value <= 1, 'CorD is not a cosine: %r' % cord
 
+    # 4. Quit (Ctrl+Q): the window disposes its worker; a clean exit, no critical.
+    xdo('key', 'ctrl+q')
+    status = editor.proc.wait(20)
+    log('exit status after Ctrl+Q: %d' % status)
+    assert status == 0, 'the editor did not quit cleanly'
+    with open(os.path.join(out, 'editor.log')) as f:
+        # A machine without D-Bus (a CI container) makes GTK warn once; nothing else may.
+        problems = [line for line in f if ('CRITICAL' in line or 'WARNING' in line)
+                    and 'session bus' not in line]
+    assert not problems, 'the editor logged problems:\n' + ''.join(problems)
+
 
 if __name__ == '__main__':
     main()

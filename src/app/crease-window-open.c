@@ -1,0 +1,175 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Opening photos in the window: file chooser, drops, command line; landmarks and region
+ * map beside a photo. */
+#include "config.h"
+
+#include <glib/gi18n.h>
+#include <string.h>
+
+#include "crease-error.h"
+#include "crease-window-private.h"
+
+/* IMAGE.jpg -> IMAGE@suffix, e.g. ".pts". (transfer full) */
+static char *
+beside (const char *path, const char *suffix)
+{
+  g_autofree char *base = g_strdup (path);
+  char *dot = strrchr (base, '.');
+  char *slash = strrchr (base, G_DIR_SEPARATOR);
+
+  if (dot != NULL && (slash == NULL || dot > slash))
+    *dot = '\0';
+  return g_strconcat (base, suffix, NULL);
+}
+
+static CreaseLandmarks *
+load_landmarks_beside (const char *path, GError **error)
+{
+  g_autofree char *pts = beside (path, ".pts");
+
+  if (!g_file_test (pts, G_FILE_TEST_EXISTS))
+    return NULL;
+  return crease_landmarks_load (pts, error);
+}
+
+/* A region map IMAGE.labels.png beside a source expression photo is its map. */
+static void
+load_labels_beside (CreaseWindow *self, const char *path)
+{
+  g_autofree char *file = beside (path, ".labels.png");
+  g_autoptr (CreaseLabels) labels = NULL;
+  g_autoptr (GError) error = NULL;
+
+  if (!g_file_test (file, G_FILE_TEST_EXISTS))
+    return;
+  labels = crease_labels_load (file, &error);
+  if (labels == NULL || !crease_document_set_labels (self->doc, labels, &error))
+    {
+      g_autofree char *text = g_strdup_printf (_("The region map beside the photo was not used: %s"),
+                                               error->message);
+
+      crease_window_show_message (self, text, TRUE);
+    }
+}
+
+/* Opens one photo and the landmarks beside it; on failure the document is untouched and
+ * the reason goes to @errors (nullable: shown at once). */
+static gboolean
+open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
+{
+  g_autofree char *path = g_file_get_path (file);
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseImage) image = NULL;
+  g_autoptr (CreaseLandmarks) landmarks = NULL;
+
+  if (path == NULL)
+    {
+      if (errors)
+        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", _("Only local files can be opened"));
+      else
+        crease_window_show_message (self, _("Only local files can be opened"), TRUE);
+      return FALSE;
+    }
+  image = crease_image_load (path, &error);
+  if (image != NULL)
+    landmarks = load_landmarks_beside (path, &error);
+  /* The photo and the map beside it are one undo step. */
+  crease_document_begin_group (self->doc);
+  if (image != NULL && error == NULL
+      && crease_document_set_photo (self->doc, role, image, landmarks, path, &error)
+      && role == CREASE_ROLE_SE)
+    load_labels_beside (self, path);
+  crease_document_end_group (self->doc);
+  if (error != NULL)
+    {
+      g_autofree char *text = g_strdup_printf (_("Could not open the %s photo: %s"),
+                                               _(crease_role_name (role)), error->message);
+
+      if (errors)
+        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", text);
+      else
+        crease_window_show_message (self, text, TRUE);
+      return FALSE;
+    }
+  if (landmarks == NULL)
+    crease_window_show_message (self, _("No landmarks beside this photo: place them with three "
+                                        "clicks in its view, then drag them into place (or leave "
+                                        "all three photos without, if they are already aligned)"),
+                                FALSE);
+  else if (!gtk_widget_has_css_class (gtk_revealer_get_child (self->message_revealer), "info"))
+    ; /* an error shown for another photo stays */
+  else
+    crease_window_hide_message (self);
+  return TRUE;
+}
+
+void
+crease_window_open_files (CreaseWindow *self, GFile **files, int n_files)
+{
+  g_autoptr (GString) errors = g_string_new (NULL);
+
+  /* One failure does not stop the others; the reasons are shown together. */
+  crease_document_begin_group (self->doc);
+  for (int i = 0; i < n_files && i < 3; i++)
+    open_photo (self, i, files[i], errors);
+  crease_document_end_group (self->doc);
+  if (errors->len > 0)
+    crease_window_show_message (self, errors->str, TRUE);
+}
+
+static void
+on_chooser_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
+{
+  CreaseRole role = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (dialog), "role"));
+
+  if (response == GTK_RESPONSE_ACCEPT)
+    {
+      g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
+
+      open_photo (self, role, file, NULL);
+    }
+  gtk_native_dialog_destroy (dialog);
+  g_object_unref (dialog);
+  g_object_unref (self);
+}
+
+void
+crease_window_action_open_photo (GtkWidget *widget, const char *name, GVariant *param)
+{
+  CreaseWindow *self = CREASE_WINDOW (widget);
+  int role = g_variant_get_int32 (param);
+  g_autofree char *title = NULL;
+  GtkFileChooserNative *chooser;
+  g_autoptr (GtkFileFilter) filter = gtk_file_filter_new ();
+
+  if (role < 0 || role > 2)
+    return;
+  title = g_strdup_printf (_("Open the %s photo"), _(crease_role_name (role)));
+  chooser = gtk_file_chooser_native_new (title, GTK_WINDOW (self), GTK_FILE_CHOOSER_ACTION_OPEN,
+                                         _("_Open"), _("_Cancel"));
+  gtk_file_filter_set_name (filter, _("Images"));
+  gtk_file_filter_add_pixbuf_formats (filter);
+  gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
+  g_object_set_data (G_OBJECT (chooser), "role", GINT_TO_POINTER (role));
+  g_signal_connect (chooser, "response", G_CALLBACK (on_chooser_response), g_object_ref (self));
+  gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
+}
+
+gboolean
+crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, double y, CreaseWindow *self)
+{
+  GtkWidget *canvas = gtk_event_controller_get_widget (GTK_EVENT_CONTROLLER (target));
+  int role = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (canvas), "role"));
+  GSList *files = g_value_get_boxed (value);
+  g_autoptr (GString) errors = g_string_new (NULL);
+
+  /* Several files fill this view and the ones after it. */
+  crease_document_begin_group (self->doc);
+  for (GSList *l = files; l != NULL && role < 3; l = l->next, role++)
+    open_photo (self, role, l->data, errors);
+  crease_document_end_group (self->doc);
+  if (errors->len > 0)
+    crease_window_show_message (self, errors->str, TRUE);
+  return TRUE;
+}
+

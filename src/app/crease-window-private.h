@@ -1,0 +1,44 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The window's instance struct, shared by crease-window.c and crease-window-open.c. */
+#pragma once
+
+#include "crease-brush-tool.h"
+#include "crease-result-view.h"
+#include "crease-window.h"
+
+G_BEGIN_DECLS
+
+struct _CreaseWindow {
+  GtkApplicationWindow parent_instance;
+
+  GtkRevealer *message_revealer;
+  GtkLabel *message_label;
+  GtkGrid *view_grid;
+  GtkWidget *frame[CREASE_N_ROLES];
+  CreaseCanvas *canvas[CREASE_N_ROLES];
+  CreaseSidePanel *side_panel;
+
+  CreaseDocument *doc;
+  CreaseWorker *worker;
+  CreaseLandmarkTool *landmarks[3];
+  CreaseBrushTool *brush;
+  CreaseResultView *result_view;
+  CreaseResult *result;           /* the last good result */
+
+  char *tool;                     /* "landmarks" or "brush" */
+  char *result_mode;
+  char *enlarged;                 /* "", "sn", "se", "tn", "te" */
+  guint64 submitted;
+  guint64 shown;
+  double handover_ms;
+  gboolean fold_shown;
+};
+
+void crease_window_hide_message (CreaseWindow *window);
+/* win.open-photo (i: the role): a file chooser for one photo. */
+void crease_window_action_open_photo (GtkWidget *widget, const char *name, GVariant *param);
+/* Files dropped on an input view fill it and the views after it. */
+gboolean crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, double y,
+                                CreaseWindow *window);
+
+G_END_DECLS

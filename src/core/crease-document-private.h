@@ -1,0 +1,54 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The document's instance struct and step machinery, shared by crease-document.c and
+ * crease-document-paint.c. */
+#pragma once
+
+#include "crease-document.h"
+
+G_BEGIN_DECLS
+
+typedef enum { KIND_PHOTO, KIND_LANDMARKS, KIND_LABELS, KIND_MAP, KIND_PARAMS, KIND_NAME } Kind;
+
+/* One change inside an undo step; index 0 is the state before, 1 after. */
+typedef struct {
+  Kind kind;
+  int key;                        /* the role, or the region of a name */
+  CreaseImage *image[2];
+  CreaseLandmarks *landmarks[2];
+  char *text[2];                  /* photo path or region name */
+  CreaseLabels *labels[2];        /* whole maps: a new map, or a photo that resized it */
+  int x, y, w, h;                 /* a painted patch ... */
+  guint8 *patch[2];               /* ... w * h labels */
+  CreaseParams params[2];
+} Change;
+
+typedef struct {
+  GPtrArray *changes;
+  char *merge_tag;
+} Step;
+
+struct _CreaseDocument {
+  GObject parent_instance;
+
+  CreaseInputs inputs;
+  char *path[3];
+  char *names[CREASE_DOCUMENT_MAX_REGIONS + 1];
+  guint64 revision;
+
+  GPtrArray *undo;                /* of Step, oldest first */
+  GPtrArray *redo;                /* of Step, next redo last */
+  int depth;                      /* open steps, internal and the caller's groups */
+  int user_depth;                 /* the caller's groups */
+  Step *open;                     /* the step being built while depth > 0 */
+  CreaseLabels *labels_before;    /* the map when the open step first painted */
+  gboolean can_merge;             /* the top undo step may absorb a same-tag edit */
+};
+
+/* Every edit runs between these: the changes it makes join the open undo step (the
+ * caller's group, or one of its own). */
+void crease_document_open_step (CreaseDocument *doc);
+void crease_document_close_step (CreaseDocument *doc);
+void crease_document_emit_changed (CreaseDocument *doc, CreaseChange what);
+void crease_document_emit_painted (CreaseDocument *doc, int x, int y, int w, int h);
+
+G_END_DECLS
