@@ -33,6 +33,7 @@ typedef struct {
 static Bench bench;
 static gint64 paint_start;
 static double max_paint_ms;
+static GArray *frames;      /* double ms, layout + paint of each frame while measuring */
 
 /* Main-loop iterations: the time from leaving one poll to entering the next. */
 static GPollFunc default_poll;
@@ -105,7 +106,8 @@ finish (void)
           bench.max_submit_ms, bench.max_handover_ms);
   printf ("main-loop iterations: %u, longest %.1f ms, %u over %.0f ms (any cause, painting included)\n",
           n_iterations, max_iteration_ms, n_stalls, STALL_MS);
-  printf ("longest frame (layout + paint): %.1f ms\n", max_paint_ms);
+  printf ("frames (layout + paint, ms): %u, median %.1f, p90 %.1f, longest %.1f\n", frames->len,
+          percentile (frames, 50), percentile (frames, 90), max_paint_ms);
   printf ("median <= 60 ms: %s\n", fast ? "yes" : "NO");
   printf ("pipeline work blocked the main loop over 16 ms: %s\n", smooth ? "no" : "YES");
   fflush (stdout);
@@ -201,7 +203,12 @@ static void
 on_paint_done (GdkFrameClock *clock, gpointer data)
 {
   if (bench.measuring && paint_start > 0)
-    max_paint_ms = MAX (max_paint_ms, (g_get_monotonic_time () - paint_start) / 1000.0);
+    {
+      double ms = (g_get_monotonic_time () - paint_start) / 1000.0;
+
+      max_paint_ms = MAX (max_paint_ms, ms);
+      g_array_append_val (frames, ms);
+    }
 }
 
 static void
@@ -280,6 +287,7 @@ crease_bench_start (CreaseWindow *window)
   bench = (Bench) { .window = window, .phase = WAIT_FIRST };
   bench.latency = g_array_new (FALSE, FALSE, sizeof (double));
   bench.worker_ms = g_array_new (FALSE, FALSE, sizeof (double));
+  frames = g_array_new (FALSE, FALSE, sizeof (double));
   default_poll = g_main_context_get_poll_func (NULL);
   g_main_context_set_poll_func (NULL, timed_poll);
 

@@ -165,7 +165,8 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
       crease_window_hide_message (self);
     }
   crease_result_view_take (self->result_view, reply);
-  g_clear_pointer (&self->result, crease_result_free);
+  crease_worker_discard (self->worker, g_steal_pointer (&self->result),
+                         (GDestroyNotify) crease_result_free);
   self->result = g_steal_pointer (&reply->result);
   crease_side_panel_show_result (self->side_panel, self->result,
                                  (reply->finished_us - reply->submitted_us) / 1000.0,

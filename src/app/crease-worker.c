@@ -31,6 +31,7 @@ struct _CreaseWorker {
   GCancellable *cancellable;   /* of the job in flight */
   guint64 generation;
   GSource *delivery;           /* the undelivered reply, at most one */
+  GArray *trash;               /* of Trash, freed on this thread */
   GMainContext *context;
   CreaseWorkerFunc func;
   gpointer data;
@@ -162,6 +163,39 @@ typedef struct {
   CreaseWorkerReply *reply;
 } Delivery;
 
+typedef struct {
+  gpointer data;
+  GDestroyNotify free_func;
+} Trash;
+
+/* Called with the lock held; drops it while freeing. */
+static void
+empty_trash (CreaseWorker *self)
+{
+  while (self->trash->len > 0)
+    {
+      Trash t = g_array_index (self->trash, Trash, self->trash->len - 1);
+
+      g_array_set_size (self->trash, self->trash->len - 1);
+      g_mutex_unlock (&self->lock);
+      t.free_func (t.data);
+      g_mutex_lock (&self->lock);
+    }
+}
+
+void
+crease_worker_discard (CreaseWorker *self, gpointer data, GDestroyNotify free_func)
+{
+  Trash t = { data, free_func };
+
+  if (data == NULL)
+    return;
+  g_mutex_lock (&self->lock);
+  g_array_append_val (self->trash, t);
+  g_cond_signal (&self->cond);
+  g_mutex_unlock (&self->lock);
+}
+
 static void
 delivery_free (gpointer data)
 {
@@ -229,10 +263,13 @@ worker_thread (gpointer data)
       GCancellable *cancellable;
       CreaseWorkerReply *reply;
 
-      while (self->pending == NULL && !self->quit)
+      while (self->pending == NULL && self->trash->len == 0 && !self->quit)
         g_cond_wait (&self->cond, &self->lock);
+      empty_trash (self);
       if (self->quit)
         break;
+      if (self->pending == NULL)
+        continue;
       request = g_steal_pointer (&self->pending);
       cancellable = g_cancellable_new ();
       self->cancellable = g_object_ref (cancellable);
@@ -268,6 +305,7 @@ crease_worker_new (CreaseWorkerFunc func, gpointer data)
   self->func = func;
   self->data = data;
   self->context = g_main_context_ref_thread_default ();
+  self->trash = g_array_new (FALSE, FALSE, sizeof (Trash));
   self->thread = g_thread_new ("crease-worker", worker_thread, self);
   return self;
 }
@@ -292,6 +330,9 @@ crease_worker_free (CreaseWorker *self)
       g_source_unref (self->delivery);
     }
   g_clear_pointer (&self->pending, request_free);
+  for (guint i = 0; i < self->trash->len; i++)
+    g_array_index (self->trash, Trash, i).free_func (g_array_index (self->trash, Trash, i).data);
+  g_array_unref (self->trash);
   g_main_context_unref (self->context);
   g_mutex_clear (&self->lock);
   g_cond_clear (&self->cond);

@@ -50,6 +50,10 @@ void crease_worker_free (CreaseWorker *worker);
 guint64 crease_worker_submit (CreaseWorker *worker, const CreaseInputs *inputs,
                               CreaseMethods methods, CreaseRunFlags flags, int reduction,
                               CreaseTextures textures);
+/* Frees @data with @free_func on the worker thread: a full-size result is tens of
+ * megabytes whose release (unmapping) would stall the main loop. */
+void crease_worker_discard (CreaseWorker *worker, gpointer data, GDestroyNotify free_func);
+
 /* TRUE while a request waits, runs or its reply is undelivered. */
 gboolean crease_worker_busy (CreaseWorker *worker);
 

@@ -9,3 +9,14 @@ if have_gui
            meson.project_build_root() / 'meson-logs' / 'gui-test'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
 endif
+
+# `meson test --benchmark`: crease --bench-responsiveness under Xvfb on the 136 -> 002 pair.
+xvfb_run = find_program('xvfb-run', required: false)
+if have_gui and xvfb_run.found()
+  bench_env = environment()
+  bench_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
+  bench_env.set('GSK_RENDERER', 'cairo')
+  benchmark('responsiveness', xvfb_run,
+    args: ['-a', '-s', '-screen 0 1400x900x24', crease_exe, '--bench-responsiveness'],
+    env: bench_env, timeout: 300)
+endif
