@@ -73,6 +73,17 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
   image = crease_image_load (path, &error);
   if (image != NULL)
     landmarks = load_landmarks_beside (path, &error);
+  /* Said before the photo goes in, so that what its run reports (a size mismatch) wins. */
+  if (image != NULL && error == NULL)
+    {
+      if (landmarks == NULL)
+        crease_window_show_message (self, _("No landmarks beside this photo: place them with three "
+                                            "clicks in its view, then drag them into place (or "
+                                            "leave all three photos without, if they are already "
+                                            "aligned)"), FALSE);
+      else if (gtk_widget_has_css_class (gtk_revealer_get_child (self->message_revealer), "info"))
+        crease_window_hide_message (self);   /* an error about another photo stays */
+    }
   /* The photo and the map beside it are one undo step. */
   crease_document_begin_group (self->doc);
   if (image != NULL && error == NULL
@@ -91,15 +102,6 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
         crease_window_show_message (self, text, TRUE);
       return FALSE;
     }
-  if (landmarks == NULL)
-    crease_window_show_message (self, _("No landmarks beside this photo: place them with three "
-                                        "clicks in its view, then drag them into place (or leave "
-                                        "all three photos without, if they are already aligned)"),
-                                FALSE);
-  else if (!gtk_widget_has_css_class (gtk_revealer_get_child (self->message_revealer), "info"))
-    ; /* an error shown for another photo stays */
-  else
-    crease_window_hide_message (self);
   return TRUE;
 }
 

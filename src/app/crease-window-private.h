@@ -32,6 +32,7 @@ struct _CreaseWindow {
   guint64 shown;
   double handover_ms;
   gboolean fold_shown;
+  gboolean previewed;             /* the last request was a preview */
 };
 
 void crease_window_hide_message (CreaseWindow *window);

@@ -101,11 +101,13 @@ check_aligned_sizes (CreaseWindow *self, const CreaseInputs *in)
   return FALSE;
 }
 
+/* @may_preview: a drag or stroke in progress may be previewed; a new photo never is (its
+ * size is not known to the result view until an exact result). */
 static void
-schedule_run (CreaseWindow *self)
+schedule_run (CreaseWindow *self, gboolean may_preview)
 {
   const CreaseInputs *in = crease_document_get_inputs (self->doc);
-  gboolean preview = crease_document_in_group (self->doc);
+  gboolean preview = may_preview && crease_document_in_group (self->doc);
   CreaseRunFlags flags = preview ? CREASE_RUN_PREVIEW : CREASE_RUN_EXACT;
   /* A preview computes and shows only what is on screen; the exact run everything. */
   CreaseTextures textures = preview ? crease_result_view_needs_now (self->result_view)
@@ -118,6 +120,7 @@ schedule_run (CreaseWindow *self)
     return;
   self->submitted = crease_worker_submit (self->worker, in, methods, flags,
                                          preview_reduction (self), textures);
+  self->previewed = preview;
 }
 
 static void
@@ -205,15 +208,16 @@ on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
   if (what & CREASE_CHANGE_PHOTO)
     update_photo_views (self);
   if (what != CREASE_CHANGE_NAMES)
-    schedule_run (self);
+    schedule_run (self, !(what & CREASE_CHANGE_PHOTO));
 }
 
 static void
 on_in_group (CreaseDocument *doc, GParamSpec *pspec, CreaseWindow *self)
 {
-  /* The drag or stroke ended: one exact run of the final state. */
-  if (!crease_document_in_group (doc))
-    schedule_run (self);
+  /* The drag or stroke ended: one exact run of the final state, if it was previewed (a
+   * click that moved nothing, or a photo that ran exactly, needs none). */
+  if (!crease_document_in_group (doc) && self->previewed)
+    schedule_run (self, FALSE);
 }
 
 void
@@ -356,7 +360,7 @@ apply_overlay (CreaseWindow *self)
   /* Off by default on the result, whose wrinkles it would hide. */
   crease_result_view_set_overlay (self->result_view, visible && on_result, opacity);
   if (visible && on_result && !had)
-    schedule_run (self);
+    schedule_run (self, FALSE);
 }
 
 static void
@@ -372,7 +376,7 @@ apply_result_mode (CreaseWindow *self)
 {
   crease_result_view_set_mode (self->result_view, crease_result_mode_from_string (self->result_mode));
   if (!crease_result_view_complete (self->result_view))
-    schedule_run (self);
+    schedule_run (self, FALSE);
 }
 
 /* --- GObject --- */
@@ -427,17 +431,18 @@ crease_window_dispose (GObject *object)
 {
   CreaseWindow *self = CREASE_WINDOW (object);
 
-  /* The worker first: it joins its thread and drops an undelivered reply. */
+  /* The worker first: it joins its thread and drops an undelivered reply. Then the
+   * widgets, which hold the tools, then the tools. */
   g_clear_pointer (&self->worker, crease_worker_free);
   if (self->doc)
     g_signal_handlers_disconnect_by_data (self->doc, self);
+  gtk_widget_dispose_template (GTK_WIDGET (self), CREASE_TYPE_WINDOW);
   for (int r = 0; r < 3; r++)
     g_clear_pointer (&self->landmarks[r], crease_landmark_tool_free);
   g_clear_pointer (&self->brush, crease_brush_tool_free);
   g_clear_pointer (&self->result_view, crease_result_view_free);
   g_clear_pointer (&self->result, crease_result_free);
   g_clear_object (&self->doc);
-  gtk_widget_dispose_template (GTK_WIDGET (self), CREASE_TYPE_WINDOW);
   G_OBJECT_CLASS (crease_window_parent_class)->dispose (object);
 }
 
