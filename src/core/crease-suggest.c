@@ -644,7 +644,8 @@ crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmar
 
   comp = g_new (gint32, n);
   n_comp = components (sel, w, h, comp, &list);
-  qsort (list, n_comp, sizeof *list, compare_components);
+  if (n_comp > 1)
+    qsort (list, n_comp, sizeof *list, compare_components);
 
   s = g_new0 (CreaseSuggestion, 1);
   s->labels = crease_labels_new (W, H);
