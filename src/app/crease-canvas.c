@@ -101,6 +101,45 @@ draw_picture (CreaseCanvas *self, cairo_t *cr, GdkTexture *texture, cairo_surfac
   cairo_restore (cr);
 }
 
+/* The same with texture nodes, for GPU renderers. */
+static void
+append_picture (CreaseCanvas *self, GtkSnapshot *snapshot, GdkTexture *texture, double alpha)
+{
+  int level;
+  GdkTexture *t = crease_texture_get_level (texture, self->vt.scale, &level);
+  float w = gdk_texture_get_width (t) * level, h = gdk_texture_get_height (t) * level;
+
+  gtk_snapshot_save (snapshot);
+  gtk_snapshot_translate (snapshot, &GRAPHENE_POINT_INIT (self->vt.offset_x, self->vt.offset_y));
+  gtk_snapshot_scale (snapshot, self->vt.scale, self->vt.scale);
+  if (alpha < 1)
+    gtk_snapshot_push_opacity (snapshot, alpha);
+  gtk_snapshot_append_texture (snapshot, t, &GRAPHENE_RECT_INIT (-0.5f, -0.5f, w, h));
+  if (alpha < 1)
+    gtk_snapshot_pop (snapshot);
+  gtk_snapshot_restore (snapshot);
+}
+
+static void
+append_images (CreaseCanvas *self, GtkSnapshot *snapshot, double width, double height)
+{
+  if (self->split == NULL)
+    append_picture (self, snapshot, self->texture, 1);
+  else
+    {
+      double x = divider_view_x (self);
+
+      gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (0, 0, MAX (x, 0), height));
+      append_picture (self, snapshot, self->texture, 1);
+      gtk_snapshot_pop (snapshot);
+      gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (x, 0, MAX (width - x, 0), height));
+      append_picture (self, snapshot, self->split, 1);
+      gtk_snapshot_pop (snapshot);
+    }
+  if (self->overlay != NULL && self->overlay_opacity > 0)
+    append_picture (self, snapshot, self->overlay, self->overlay_opacity);
+}
+
 static void
 draw_images (CreaseCanvas *self, cairo_t *cr, double height)
 {
@@ -161,15 +200,31 @@ crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
   CreaseCanvas *self = CREASE_CANVAS (widget);
   double width = gtk_widget_get_width (widget), height = gtk_widget_get_height (widget);
   graphene_rect_t bounds = GRAPHENE_RECT_INIT (0, 0, width, height);
+  GskRenderer *renderer = gtk_native_get_renderer (gtk_widget_get_native (widget));
+  gboolean gpu = renderer != NULL && !GSK_IS_CAIRO_RENDERER (renderer);
+  gboolean images = self->texture != NULL && self->vt.image_width > 0;
   cairo_t *cr;
 
-  /* One cairo node: GTK keeps it until this view redraws, where a texture node would be
-   * converted again on every frame by GSK's cairo renderer. */
+  gtk_snapshot_push_clip (snapshot, &bounds);
+  if (gpu)
+    {
+      gtk_snapshot_append_color (snapshot, &(GdkRGBA) { 0.12, 0.12, 0.13, 1 }, &bounds);
+      if (images)
+        append_images (self, snapshot, width, height);
+    }
+  /* With GSK's cairo renderer (no GPU, as under Xvfb) a texture node is converted to a
+   * surface on every frame; one cairo node is kept by GTK until this view redraws. The
+   * brush's map changes under the pointer and is drawn here either way. */
   cr = gtk_snapshot_append_cairo (snapshot, &bounds);
-  cairo_set_source_rgb (cr, 0.12, 0.12, 0.13);
-  cairo_paint (cr);
-  if (self->texture != NULL && self->vt.image_width > 0)
-    draw_images (self, cr, height);
+  if (!gpu)
+    {
+      cairo_set_source_rgb (cr, 0.12, 0.12, 0.13);
+      cairo_paint (cr);
+      if (images)
+        draw_images (self, cr, height);
+    }
+  else if (images && self->overlay_surface != NULL && self->overlay_opacity > 0)
+    draw_picture (self, cr, NULL, self->overlay_surface, self->overlay_opacity);
   if (self->texture == NULL)
     draw_placeholder (self, cr, width, height);
   if (self->texture != NULL && self->split != NULL)
@@ -183,6 +238,7 @@ crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
       cairo_restore (cr);
     }
   cairo_destroy (cr);
+  gtk_snapshot_pop (snapshot);
 }
 
 static void

@@ -39,6 +39,7 @@ typedef struct {
   int n_levels;
   int base;                 /* image pixels per level-0 pixel: 1, or a preview's factor */
   cairo_surface_t *level[MAX_LEVELS];
+  GdkTexture *texture[MAX_LEVELS];   /* made on demand for GPU renderers; [0] unused */
 } Pyramid;
 
 static void
@@ -47,7 +48,10 @@ pyramid_free (gpointer data)
   Pyramid *p = data;
 
   for (int k = 0; k < p->n_levels; k++)
-    cairo_surface_destroy (p->level[k]);
+    {
+      cairo_surface_destroy (p->level[k]);
+      g_clear_object (&p->texture[k]);
+    }
   g_free (p);
 }
 
@@ -106,19 +110,27 @@ release_surface (gpointer data)
   cairo_surface_destroy (data);
 }
 
-/* Wraps @surface's pixels (never modified again) in a texture carrying its pyramid. */
+/* A texture sharing @surface's pixels, which are never modified again. */
 static GdkTexture *
-texture_for_surface (cairo_surface_t *surface)
+wrap_surface (cairo_surface_t *surface)
 {
-  int w = cairo_image_surface_get_width (surface), h = cairo_image_surface_get_height (surface);
+  int h = cairo_image_surface_get_height (surface);
   int stride = cairo_image_surface_get_stride (surface);
   g_autoptr (GBytes) bytes = NULL;
-  GdkTexture *texture;
 
   cairo_surface_flush (surface);
   bytes = g_bytes_new_with_free_func (cairo_image_surface_get_data (surface), (gsize) stride * h,
                                       release_surface, cairo_surface_reference (surface));
-  texture = gdk_memory_texture_new (w, h, GDK_MEMORY_DEFAULT, bytes, stride);
+  return gdk_memory_texture_new (cairo_image_surface_get_width (surface), h, GDK_MEMORY_DEFAULT,
+                                 bytes, stride);
+}
+
+/* Takes @surface; returns (transfer full) its texture carrying the pyramid. */
+static GdkTexture *
+texture_for_surface (cairo_surface_t *surface)
+{
+  GdkTexture *texture = wrap_surface (surface);
+
   g_object_set_data_full (G_OBJECT (texture), "crease-pyramid", pyramid_new (surface), pyramid_free);
   cairo_surface_destroy (surface);
   return texture;
@@ -272,16 +284,38 @@ crease_texture_get_reduction (GdkTexture *texture)
   return get_pyramid (texture)->base;
 }
 
+/* The finest level no larger than twice the view: bilinear from there aliases little. */
+static int
+pick_level (Pyramid *p, double scale)
+{
+  int k = 0;
+
+  scale *= p->base;
+  while (k + 1 < p->n_levels && scale * (1 << (k + 1)) <= 1.0)
+    k++;
+  return k;
+}
+
 cairo_surface_t *
 crease_texture_get_surface (GdkTexture *texture, double scale, int *level_scale)
 {
   Pyramid *p = get_pyramid (texture);
-  int k = 0;
+  int k = pick_level (p, scale);
 
-  scale *= p->base;
-  /* The finest level no larger than twice the view: bilinear from there aliases little. */
-  while (k + 1 < p->n_levels && scale * (1 << (k + 1)) <= 1.0)
-    k++;
   *level_scale = p->base << k;
   return p->level[k];
+}
+
+GdkTexture *
+crease_texture_get_level (GdkTexture *texture, double scale, int *level_scale)
+{
+  Pyramid *p = get_pyramid (texture);
+  int k = pick_level (p, scale);
+
+  *level_scale = p->base << k;
+  if (k == 0)
+    return texture;
+  if (p->texture[k] == NULL)
+    p->texture[k] = wrap_surface (p->level[k]);
+  return p->texture[k];
 }

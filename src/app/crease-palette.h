@@ -44,6 +44,10 @@ int crease_texture_get_reduction (GdkTexture *texture);
 cairo_surface_t *crease_texture_get_surface (GdkTexture *texture, double scale,
                                              int *level_scale);
 
+/* (transfer none) The same level as a texture, for GPU renderers, which scale textures
+ * themselves but without mipmaps. */
+GdkTexture *crease_texture_get_level (GdkTexture *texture, double scale, int *level_scale);
+
 /* Writes premultiplied ARGB32 region colours of @labels into @surface (same size) in
  * the rectangle given, and marks it dirty. */
 void crease_labels_paint_surface (const CreaseLabels *labels, cairo_surface_t *surface, int x,
