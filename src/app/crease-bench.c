@@ -98,6 +98,7 @@ finish (void)
   printf ("bench-responsiveness: pair 136 -> 002 (1350x1350), %u landmark moves during one drag,\n"
           "  previews at the result view's resolution (CREASE_PREVIEW_REDUCTION=1: full size)\n",
           bench.latency->len);
+  printf ("renderer: %s\n", G_OBJECT_TYPE_NAME (gtk_native_get_renderer (GTK_NATIVE (bench.window))));
   printf ("move to result on screen (ms): median %.1f, p90 %.1f, max %.1f\n", median,
           percentile (bench.latency, 90), percentile (bench.latency, 100));
   printf ("pipeline time per preview (ms): median %.1f\n", percentile (bench.worker_ms, 50));
