@@ -11,10 +11,8 @@
 static CreaseResult *
 make_result (void)
 {
-  CreaseResult *r = g_new0 (CreaseResult, 1);
+  CreaseResult *r = crease_result_new ();
 
-  r->timings = g_array_new (FALSE, TRUE, sizeof (CreaseTiming));
-  r->warnings = g_ptr_array_new_with_free_func (g_free);
   r->width = 4;
   r->height = 3;
   r->labels = crease_labels_new (4, 3);

@@ -169,8 +169,8 @@ timing_clear (gpointer data)
   g_free (((CreaseTiming *) data)->stage);
 }
 
-static CreaseResult *
-result_new (void)
+CreaseResult *
+crease_result_new (void)
 {
   CreaseResult *result = g_new0 (CreaseResult, 1);
 
@@ -915,7 +915,7 @@ CreaseResult *
 crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethods methods,
                      CreaseRunFlags flags, GCancellable *cancellable, GError **error)
 {
-  g_autoptr (CreaseResult) result = result_new ();
+  g_autoptr (CreaseResult) result = crease_result_new ();
 
   g_return_val_if_fail (p != NULL && inputs != NULL, NULL);
   g_array_set_size (p->folded, 0);

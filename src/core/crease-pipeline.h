@@ -82,6 +82,8 @@ typedef struct {
   GPtrArray *warnings;             /* of char * */
 } CreaseResult;
 
+/* Returns (transfer full) an empty result (for tests and readers of saved results). */
+CreaseResult *crease_result_new (void);
 void crease_result_free (CreaseResult *result);
 /* Adds @ms to the stage named @stage, appending it if new. */
 void crease_result_add_timing (CreaseResult *result, const char *stage, double ms);
