@@ -19,6 +19,7 @@ core_sources = files(
   'crease-project.c',
   'crease-suggest.c',
   'crease-view-transform.c', 'crease-document.c', 'crease-document-paint.c',
+  'crease-autosave.c', 'crease-document-project.c',
 )
 
 core_deps = [glib, gio, gobject, pixbuf, json, cholmod, libm, threads]
