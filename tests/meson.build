@@ -23,7 +23,7 @@ unit_tests = {
 }
 
 foreach name, opts : unit_tests
-  exe = executable('test-' + name, 'test-' + name + '.c',
+  exe = executable('test-' + name, 'test-' + name + '.c', 'test-util.c',
     dependencies: crease_core,
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   test(name, exe, env: test_env, suite: 'unit', timeout: opts.get('timeout', 60),

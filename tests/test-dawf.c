@@ -12,25 +12,6 @@
 /* Test data for the exact-solution tests: which path solves the components. */
 static const gsize DIRECT = G_MAXSIZE, ITERATIVE = 0;
 
-/* CreaseLabels by hand, so these tests do not depend on crease-image.c. */
-static CreaseLabels *
-labels_new (int w, int h)
-{
-  CreaseLabels *l = g_new0 (CreaseLabels, 1);
-
-  l->width = w;
-  l->height = h;
-  l->data = g_new0 (guint8, (gsize) w * h);
-  return l;
-}
-
-static void
-labels_free (CreaseLabels *l)
-{
-  g_free (l->data);
-  g_free (l);
-}
-
 static const int DX[8] = { -1, 0, 1, -1, 1, -1, 0, 1 };
 static const int DY[8] = { -1, -1, -1, 0, 0, 1, 1, 1 };
 
@@ -172,7 +153,7 @@ test_brute_force (gconstpointer data)
       int w = g_rand_int_range (rand, 2, 12), h = g_rand_int_range (rand, 1, 10);
       gsize n = (gsize) w * h;
       double density = g_rand_double_range (rand, 0.1, 0.8);
-      CreaseLabels *l = labels_new (w, h);
+      CreaseLabels *l = crease_labels_new (w, h);
       g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
       g_autofree float *tn = g_new (float, n), *lambda = g_new (float, n);
       g_autofree float *y = g_new (float, n);
@@ -219,7 +200,7 @@ test_brute_force (gconstpointer data)
           else
             g_assert_cmpfloat_with_epsilon (y[i], ref[i], 1e-6 * MAX (1.0, fabs (ref[i])));
         }
-      labels_free (l);
+      crease_labels_free (l);
     }
   g_assert_cmpint (max_components, >=, 4);
 }
@@ -228,7 +209,7 @@ test_brute_force (gconstpointer data)
 static CreaseLabels *
 two_regions (int w, int h)
 {
-  CreaseLabels *l = labels_new (w, h);
+  CreaseLabels *l = crease_labels_new (w, h);
 
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++)
@@ -279,7 +260,7 @@ test_recovers_se (gconstpointer data)
   g_assert_true (crease_dawf_solve (solver, sn, se, sn, lambda, y, &error));
   for (gsize i = 0; i < n; i++)
     g_assert_cmpfloat_with_epsilon (y[i], se[i], 1e-6 * 255);
-  labels_free (l);
+  crease_labels_free (l);
 }
 
 /* Chessboard distance to the nearest pixel not in the same region (border counts). */
@@ -345,7 +326,7 @@ test_bump (gconstpointer data)
 
       g_assert_cmpfloat_with_epsilon (y[i], expect, 1e-6 * 255);
     }
-  labels_free (l);
+  crease_labels_free (l);
 }
 
 /* se - sn constant everywhere: the gradients vanish and the solution is tn. */
@@ -379,13 +360,13 @@ test_constant_difference (gconstpointer data)
   g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, y, &error));
   g_assert_true (crease_dawf_solve (solver, sn, se, tn, lambda, tn, &error));
   g_assert_true (memcmp (y, tn, n * sizeof (float)) == 0);
-  labels_free (l);
+  crease_labels_free (l);
 }
 
 static void
 test_errors (void)
 {
-  CreaseLabels *l = labels_new (20, 10);
+  CreaseLabels *l = crease_labels_new (20, 10);
   g_autoptr (GError) error = NULL;
   CreaseDawfSolver *solver;
 
@@ -417,14 +398,14 @@ test_errors (void)
   g_assert_cmpint (crease_dawf_solver_components (solver), ==, 1);
   g_assert_cmpuint (crease_dawf_solver_unknowns (solver), ==, 199);
   crease_dawf_solver_free (solver);
-  labels_free (l);
+  crease_labels_free (l);
 }
 
 /* Components are 8-connected regardless of label value. */
 static void
 test_components (void)
 {
-  CreaseLabels *l = labels_new (8, 6);
+  CreaseLabels *l = crease_labels_new (8, 6);
   g_autoptr (GError) error = NULL;
   CreaseDawfSolver *solver;
 
@@ -435,7 +416,7 @@ test_components (void)
   g_assert_no_error (error);
   g_assert_cmpint (crease_dawf_solver_components (solver), ==, 2);
   crease_dawf_solver_free (solver);
-  labels_free (l);
+  crease_labels_free (l);
 }
 
 /* Changing the data of one region leaves the other's solution bit-identical. */
@@ -476,13 +457,14 @@ test_independent_components (gconstpointer data)
         changed += y1[i] != y2[i];
     }
   g_assert_cmpuint (changed, >, 100);
-  labels_free (l);
+  crease_labels_free (l);
 }
 
 static void
 test_matches (void)
 {
-  CreaseLabels *l = two_regions (60, 40), *m = two_regions (60, 40), *o = labels_new (40, 60);
+  CreaseLabels *l = two_regions (60, 40), *m = two_regions (60, 40);
+  CreaseLabels *o = crease_labels_new (40, 60);
   g_autoptr (GError) error = NULL;
   g_autoptr (CreaseDawfSolver) solver = crease_dawf_solver_new (l, &error);
 
@@ -513,9 +495,9 @@ test_matches (void)
   g_assert_true (crease_dawf_solver_matches (solver, m));
   memcpy (o->data, l->data, 60 * 40);
   g_assert_false (crease_dawf_solver_matches (solver, o));
-  labels_free (l);
-  labels_free (m);
-  labels_free (o);
+  crease_labels_free (l);
+  crease_labels_free (m);
+  crease_labels_free (o);
 }
 
 /* Solves with both paths and returns the largest difference on BM, in grey levels. */
@@ -558,7 +540,7 @@ test_iterative_random_masks (void)
     {
       int w = g_rand_int_range (rand, 150, 260), h = g_rand_int_range (rand, 120, 240);
       gsize n = (gsize) w * h, bm = 0;
-      CreaseLabels *l = labels_new (w, h);
+      CreaseLabels *l = crease_labels_new (w, h);
       g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
       g_autofree float *tn = g_new (float, n), *lambda = g_new (float, n);
       double fx[3], fy[3], ph[3], worst;
@@ -594,7 +576,7 @@ test_iterative_random_masks (void)
       worst = compare_paths (l, sn, se, tn, lambda);
       g_test_message ("%dx%d, %zu unknowns: max |direct - iterative| = %.3g", w, h, bm, worst);
       g_assert_cmpfloat (worst, <, 0.01);
-      labels_free (l);
+      crease_labels_free (l);
     }
 }
 
@@ -610,7 +592,7 @@ test_iterative_borders (void)
     {
       int w = sizes[t][0], h = sizes[t][1];
       gsize n = (gsize) w * h;
-      CreaseLabels *l = labels_new (w, h);
+      CreaseLabels *l = crease_labels_new (w, h);
       g_autofree float *sn = g_new (float, n), *se = g_new (float, n);
       g_autofree float *tn = g_new (float, n), *lambda = g_new (float, n);
       double worst;
@@ -625,7 +607,7 @@ test_iterative_borders (void)
       worst = compare_paths (l, sn, se, tn, lambda);
       g_test_message ("%dx%d: max |direct - iterative| = %.3g", w, h, worst);
       g_assert_cmpfloat (worst, <, 0.01);
-      labels_free (l);
+      crease_labels_free (l);
     }
 }
 
@@ -680,7 +662,7 @@ test_iterative_real_face (void)
   tn = load_luma (dir, "neutral/003.jpg", &w, &h);
   map = load_luma (dir, "smiling/136.labels.png", &w, &h);
   n = (gsize) w * h;
-  l = labels_new (w, h);
+  l = crease_labels_new (w, h);
   lambda = g_new (float, n);
   for (gsize i = 0; i < n; i++)
     {
@@ -697,7 +679,7 @@ test_iterative_real_face (void)
   worst = compare_paths (l, sn, se, tn, lambda);
   g_test_message ("disc of radius 310: max |direct - iterative| = %.3g", worst);
   g_assert_cmpfloat (worst, <, 0.01);
-  labels_free (l);
+  crease_labels_free (l);
 }
 
 int

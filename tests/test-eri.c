@@ -6,24 +6,6 @@
 
 #include "crease-eri.h"
 
-static CreaseLabels *
-labels_alloc (int width, int height)
-{
-  CreaseLabels *l = g_new0 (CreaseLabels, 1);
-
-  l->width = width;
-  l->height = height;
-  l->data = g_new0 (guint8, (gsize) width * height);
-  return l;
-}
-
-static void
-labels_release (CreaseLabels *l)
-{
-  g_free (l->data);
-  g_free (l);
-}
-
 static float *
 random_plane (GRand *rand, int width, int height)
 {
@@ -165,7 +147,7 @@ test_blur_extreme (void)
 static CreaseLabels *
 random_bm (GRand *rand, int w, int h)
 {
-  CreaseLabels *l = labels_alloc (w, h);
+  CreaseLabels *l = crease_labels_new (w, h);
 
   /* Two blocks of different labels, away from and touching the border. */
   for (int y = 3; y < h / 2; y++)
@@ -192,7 +174,7 @@ test_eri_same_expression (void)
   g_free (sn);
   g_free (tn);
   g_free (y);
-  labels_release (l);
+  crease_labels_free (l);
   g_rand_free (rand);
 }
 
@@ -222,7 +204,7 @@ test_eri_raw_ratio (void)
   g_free (se);
   g_free (tn);
   g_free (y);
-  labels_release (l);
+  crease_labels_free (l);
   g_rand_free (rand);
 }
 
@@ -230,7 +212,7 @@ test_eri_raw_ratio (void)
 static CreaseLabels *
 separate_regions (int w, int h)
 {
-  CreaseLabels *l = labels_alloc (w, h);
+  CreaseLabels *l = crease_labels_new (w, h);
 
   for (int y = 0; y < 4; y++)
     for (int x = 0; x < 5; x++)
@@ -281,14 +263,14 @@ test_eri_blurred (gconstpointer data)
   g_free (y);
   g_free (bsn);
   g_free (bse);
-  labels_release (l);
+  crease_labels_free (l);
   g_rand_free (rand);
 }
 
 static void
 test_eri_empty (void)
 {
-  CreaseLabels *l = labels_alloc (6, 5);
+  CreaseLabels *l = crease_labels_new (6, 5);
   GRand *rand = g_rand_new_with_seed (1);
   float *sn = random_plane (rand, 6, 5), *se = random_plane (rand, 6, 5);
   float *tn = random_plane (rand, 6, 5), *y = g_new (float, 30);
@@ -299,7 +281,7 @@ test_eri_empty (void)
   g_free (se);
   g_free (tn);
   g_free (y);
-  labels_release (l);
+  crease_labels_free (l);
   g_rand_free (rand);
 }
 

@@ -3,13 +3,13 @@
 #include "config.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <string.h>
 
 #include "crease-delaunay.h"
 #include "crease-error.h"
 #include "crease-mesh.h"
 #include "crease-mesh-private.h"
+#include "test-util.h"
 
 /* ---- helpers (independent of the code under test) ---- */
 
@@ -79,69 +79,6 @@ count_edges (const int *tri, int n_triangles, int *n_boundary)
   return n;
 }
 
-static CreaseLandmarks *
-load_pts (const char *path)
-{
-  char *text = NULL;
-  char **lines;
-  CreaseLandmarks *l;
-  int n = 0;
-
-  if (!g_file_get_contents (path, &text, NULL, NULL))
-    return NULL;
-  l = g_new0 (CreaseLandmarks, 1);
-  l->points = g_new0 (CreasePoint, CREASE_N_FULL);
-  lines = g_strsplit (text, "\n", -1);
-  for (int i = 0; lines[i]; i++)
-    {
-      double x, y;
-      if (strchr (lines[i], ':') == NULL && sscanf (lines[i], "%lf %lf", &x, &y) == 2
-          && n < CREASE_N_FULL)
-        {
-          l->points[n].x = x - 1;
-          l->points[n].y = y - 1;
-          n++;
-        }
-    }
-  l->n = n;
-  g_strfreev (lines);
-  g_free (text);
-  g_assert_true (n == CREASE_N_IBUG || n == CREASE_N_FULL);
-  return l;
-}
-
-static CreaseLandmarks *
-copy_landmarks (const CreaseLandmarks *l)
-{
-  CreaseLandmarks *c = g_new0 (CreaseLandmarks, 1);
-
-  c->n = l->n;
-  c->points = g_memdup2 (l->points, sizeof (CreasePoint) * l->n);
-  return c;
-}
-
-static void
-free_landmarks (CreaseLandmarks *l)
-{
-  g_free (l->points);
-  g_free (l);
-}
-
-static CreaseLandmarks *
-load_face (const char *relative)
-{
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-  char *path;
-  CreaseLandmarks *l;
-
-  if (dir == NULL)
-    return NULL;
-  path = g_build_filename (dir, relative, NULL);
-  l = g_file_test (path, G_FILE_TEST_EXISTS) ? load_pts (path) : NULL;
-  g_free (path);
-  return l;
-}
-
 /* 68 landmarks laid out like a face in a @w x @h image: 36 jittered points in a band
  * above the eyes, the eye rings (iBUG order: corner, two upper, corner, two lower) and
  * the outer and inner lip rings, all open. */
@@ -159,11 +96,9 @@ ring (CreaseLandmarks *l, int first, int n, double cx, double cy, double rx, dou
 static CreaseLandmarks *
 synthetic_face (int w, int h, guint32 seed)
 {
-  CreaseLandmarks *l = g_new0 (CreaseLandmarks, 1);
+  CreaseLandmarks *l = crease_landmarks_new (CREASE_N_IBUG);
   GRand *rand = g_rand_new_with_seed (seed);
 
-  l->n = CREASE_N_IBUG;
-  l->points = g_new0 (CreasePoint, CREASE_N_IBUG);
   for (int i = 0; i < 36; i++)
     {
       l->points[i].x = 0.15 * w + (i % 12) * 0.065 * w + g_rand_double_range (rand, -1, 1);
@@ -175,21 +110,6 @@ synthetic_face (int w, int h, guint32 seed)
   ring (l, 60, 8, 0.5 * w, 0.72 * h, 0.1 * w, 0.03 * h);
   g_rand_free (rand);
   return l;
-}
-
-static double
-iod_of (const CreaseLandmarks *l)
-{
-  CreasePoint r = { 0, 0 }, e = { 0, 0 };
-
-  for (int i = 0; i < 6; i++)
-    {
-      r.x += l->points[36 + i].x / 6;
-      r.y += l->points[36 + i].y / 6;
-      e.x += l->points[42 + i].x / 6;
-      e.y += l->points[42 + i].y / 6;
-    }
-  return hypot (e.x - r.x, e.y - r.y);
 }
 
 /* ---- Delaunay ---- */
@@ -351,7 +271,7 @@ static void
 check_lid (const CreaseTopology *topo, const CreaseLandmarks *tn, int v)
 {
   int u = lid_partner (v);
-  double gap = 0.02 * iod_of (tn);
+  double gap = 0.02 * crease_landmarks_iod (tn);
   const CreasePoint *p = &topo->rest[v], *q = &topo->rest[u];
   const CreasePoint *op = &tn->points[v], *oq = &tn->points[u];
 
@@ -489,12 +409,12 @@ test_topology_real_face (void)
   {
     double bound;
     crease_topology_max_edge (topo, &bound);
-    g_assert_cmpfloat_with_epsilon (bound, iod_of (tn) / 10, 1e-9);
+    g_assert_cmpfloat_with_epsilon (bound, crease_landmarks_iod (tn) / 10, 1e-9);
   }
   g_test_message ("002 neutral: %d vertices, %d triangles", topo->n_vertices,
                   topo->n_triangles);
   crease_topology_free (topo);
-  free_landmarks (tn);
+  crease_landmarks_free (tn);
 }
 
 static void
@@ -510,7 +430,7 @@ test_topology_synthetic (void)
       g_assert_no_error (error);
       check_topology (topo, tn, w, h);
       crease_topology_free (topo);
-      free_landmarks (tn);
+      crease_landmarks_free (tn);
     }
 }
 
@@ -545,8 +465,10 @@ test_topology_errors (void)
   topo = crease_topology_build (tn, 300, 200, &error);
   g_assert_no_error (error);
   check_topology (topo, tn, 300, 200);
-  g_assert_cmpfloat_with_epsilon (topo->rest[66].y - topo->rest[62].y, 0.02 * iod_of (tn), 1e-9);
-  g_assert_cmpfloat_with_epsilon (topo->rest[65].y - topo->rest[63].y, 0.02 * iod_of (tn), 1e-9);
+  g_assert_cmpfloat_with_epsilon (topo->rest[66].y - topo->rest[62].y,
+                                  0.02 * crease_landmarks_iod (tn), 1e-9);
+  g_assert_cmpfloat_with_epsilon (topo->rest[65].y - topo->rest[63].y,
+                                  0.02 * crease_landmarks_iod (tn), 1e-9);
   crease_topology_free (topo);
 
   tn->points[10].x = 300;
@@ -560,7 +482,7 @@ test_topology_errors (void)
   topo = crease_topology_build (tn, 300, 200, &error);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
   g_clear_error (&error);
-  free_landmarks (tn);
+  crease_landmarks_free (tn);
 }
 
 /* ---- placement ---- */
@@ -597,7 +519,7 @@ test_place_rest (void)
   crease_mesh_free (copy);
   crease_mesh_free (mesh);
   crease_topology_free (topo);
-  free_landmarks (tn);
+  crease_landmarks_free (tn);
 }
 
 /* Landmarks scaled by the same map as the frame (another image size): every vertex must
@@ -612,7 +534,7 @@ test_place_scaled (void)
   g_autoptr (GError) error = NULL;
   CreaseMesh *mesh;
 
-  moved = copy_landmarks (tn);
+  moved = crease_landmarks_copy (tn);
   for (int i = 0; i < moved->n; i++)
     {
       moved->points[i].x *= sx;
@@ -626,9 +548,9 @@ test_place_scaled (void)
       g_assert_cmpfloat_with_epsilon (mesh->vertices[v].y, topo->rest[v].y * sy, 1e-6);
     }
   crease_mesh_free (mesh);
-  free_landmarks (moved);
+  crease_landmarks_free (moved);
   crease_topology_free (topo);
-  free_landmarks (tn);
+  crease_landmarks_free (tn);
 }
 
 static void
@@ -670,7 +592,7 @@ test_place_affine (void)
   g_assert_cmpint (n_interior, >, 50);
   g_free (v);
   crease_topology_free (topo);
-  free_landmarks (tn);
+  crease_landmarks_free (tn);
 }
 
 static double
@@ -715,7 +637,7 @@ test_place_biharmonic (void)
   double *d, *ld, *u, *g, *abs1, *abs2, *mass;
   double moved_most = 0;
 
-  moved = copy_landmarks (tn);
+  moved = crease_landmarks_copy (tn);
   for (int i = 0; i < moved->n; i++)
     {
       moved->points[i].x += 4 * sin (moved->points[i].y / 17.0);
@@ -759,9 +681,9 @@ test_place_biharmonic (void)
   g_free (abs2);
   g_free (mass);
   crease_mesh_free (mesh);
-  free_landmarks (moved);
+  crease_landmarks_free (moved);
   crease_topology_free (topo);
-  free_landmarks (tn);
+  crease_landmarks_free (tn);
 }
 
 static gboolean
@@ -777,7 +699,7 @@ static void
 check_swap_folds (CreaseTopology *topo, const CreaseLandmarks *base, int w, int h, int i,
                   int j)
 {
-  CreaseLandmarks *swapped = copy_landmarks (base);
+  CreaseLandmarks *swapped = crease_landmarks_copy (base);
   g_autoptr (GError) error = NULL;
   g_autoptr (GArray) folded = g_array_new (FALSE, FALSE, sizeof (int));
   CreaseMesh *mesh;
@@ -801,7 +723,7 @@ check_swap_folds (CreaseTopology *topo, const CreaseLandmarks *base, int w, int 
   g_assert_true (array_has (folded, i));
   g_assert_true (array_has (folded, j));
   crease_mesh_free (mesh);
-  free_landmarks (swapped);
+  crease_landmarks_free (swapped);
   g_free (a);
   g_free (b);
 }
@@ -827,7 +749,7 @@ test_place_fold (void)
 
   /* One inner-lip point dragged through the closed mouth. */
   {
-    CreaseLandmarks *moved = copy_landmarks (tn);
+    CreaseLandmarks *moved = crease_landmarks_copy (tn);
     g_autoptr (GArray) folded = g_array_new (FALSE, FALSE, sizeof (int));
     CreaseMesh *mesh;
 
@@ -842,10 +764,10 @@ test_place_fold (void)
     g_assert_true (array_has (folded, 67));
     g_clear_error (&error);
     crease_mesh_free (mesh);
-    free_landmarks (moved);
+    crease_landmarks_free (moved);
   }
   crease_topology_free (topo);
-  free_landmarks (tn);
+  crease_landmarks_free (tn);
 }
 
 static void
@@ -856,34 +778,32 @@ test_place_errors (void)
   g_autoptr (GError) error = NULL;
   CreaseMesh *mesh;
 
-  bad = copy_landmarks (tn);
+  bad = crease_landmarks_copy (tn);
   bad->points[5].y = NAN;
   mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
   g_assert_null (mesh);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
   g_assert_nonnull (strstr (error->message, "source neutral"));
   g_clear_error (&error);
-  free_landmarks (bad);
+  crease_landmarks_free (bad);
 
   /* A landmark dragged out of the image folds the mesh against its frame. */
-  bad = copy_landmarks (tn);
+  bad = crease_landmarks_copy (tn);
   bad->points[0].x = -40;
   mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
   g_assert_null (mesh);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
   g_assert_nonnull (strstr (error->message, "landmark"));
   g_clear_error (&error);
-  free_landmarks (bad);
+  crease_landmarks_free (bad);
 
-  bad = g_new0 (CreaseLandmarks, 1);
-  bad->n = CREASE_N_FULL;
-  bad->points = g_new0 (CreasePoint, CREASE_N_FULL);
+  bad = crease_landmarks_new (CREASE_N_FULL);
   mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
   g_clear_error (&error);
-  free_landmarks (bad);
+  crease_landmarks_free (bad);
   crease_topology_free (topo);
-  free_landmarks (tn);
+  crease_landmarks_free (tn);
 }
 
 int

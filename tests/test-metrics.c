@@ -6,24 +6,6 @@
 
 #include "crease-metrics.h"
 
-static CreaseLabels *
-labels_alloc (int width, int height)
-{
-  CreaseLabels *l = g_new0 (CreaseLabels, 1);
-
-  l->width = width;
-  l->height = height;
-  l->data = g_new0 (guint8, (gsize) width * height);
-  return l;
-}
-
-static void
-labels_release (CreaseLabels *l)
-{
-  g_free (l->data);
-  g_free (l);
-}
-
 static float *
 random_plane (GRand *rand, int width, int height)
 {
@@ -117,7 +99,7 @@ test_gradient_random (void)
 static CreaseLabels *
 two_regions (int w, int h)
 {
-  CreaseLabels *l = labels_alloc (w, h);
+  CreaseLabels *l = crease_labels_new (w, h);
 
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++)
@@ -190,7 +172,7 @@ test_cord_scaled (void)
   g_free (sn);
   g_free (se);
   g_free (tn);
-  labels_release (l);
+  crease_labels_free (l);
   g_rand_free (rand);
 }
 
@@ -261,7 +243,7 @@ test_cord_reference (void)
   g_free (se);
   g_free (tn);
   g_free (y);
-  labels_release (l);
+  crease_labels_free (l);
   g_rand_free (rand);
 }
 
@@ -294,7 +276,7 @@ test_cord_zero (void)
   g_free (se);
   g_free (tn);
   g_free (y);
-  labels_release (l);
+  crease_labels_free (l);
   g_rand_free (rand);
 }
 

@@ -4,29 +4,8 @@
 
 #include <math.h>
 
-#include <gdk-pixbuf/gdk-pixbuf.h>
-
 #include "crease-error.h"
 #include "crease-regions.h"
-
-/* Allocated by hand: crease_labels_new belongs to another unit. */
-static CreaseLabels *
-labels_alloc (int width, int height)
-{
-  CreaseLabels *l = g_new0 (CreaseLabels, 1);
-
-  l->width = width;
-  l->height = height;
-  l->data = g_new0 (guint8, (gsize) width * height);
-  return l;
-}
-
-static void
-labels_release (CreaseLabels *l)
-{
-  g_free (l->data);
-  g_free (l);
-}
 
 /* O(n²) reference: squared distance to the nearest pixel of another label, or to the
  * ring of pixels just beyond the border. */
@@ -111,7 +90,7 @@ test_edt_random (void)
   for (guint s = 0; s < G_N_ELEMENTS (sizes); s++)
     for (int trial = 0; trial < 6; trial++)
       {
-        CreaseLabels *l = labels_alloc (sizes[s][0], sizes[s][1]);
+        CreaseLabels *l = crease_labels_new (sizes[s][0], sizes[s][1]);
         gsize n = (gsize) l->width * l->height;
 
         if (trial < 2)   /* salt and pepper: many tiny regions of different labels */
@@ -120,7 +99,7 @@ test_edt_random (void)
         else
           paint_blobs (l, rand, trial == 5 ? 1 : 4, 3 + trial * 2);
         check_edt_brute (l);
-        labels_release (l);
+        crease_labels_free (l);
       }
   g_rand_free (rand);
 }
@@ -129,7 +108,7 @@ static void
 test_edt_hand (void)
 {
   /* A full 5×3 region of label 7: d is the distance to the border ring. */
-  CreaseLabels *l = labels_alloc (5, 3);
+  CreaseLabels *l = crease_labels_new (5, 3);
   float dist[15];
   static const float want[15] = {
     1, 1, 1, 1, 1,
@@ -152,10 +131,10 @@ test_edt_hand (void)
   g_assert_cmpfloat_with_epsilon (dist[5 + 1], G_SQRT2, 1e-6);   /* (1,1): the 0 at (0,0) */
   g_assert_cmpfloat_with_epsilon (dist[5 + 2], 1.0, 1e-6);    /* next to label 2 */
   g_assert_cmpfloat_with_epsilon (dist[5 + 3], 1.0, 1e-6);    /* label 2 next to label 1 */
-  labels_release (l);
+  crease_labels_free (l);
 
   /* A 9×9 block of label 3 inside a ring of zeros, with a zero hole at (2,2). */
-  l = labels_alloc (11, 11);
+  l = crease_labels_new (11, 11);
   for (int y = 1; y < 10; y++)
     for (int x = 1; x < 10; x++)
       l->data[y * 11 + x] = 3;
@@ -168,7 +147,7 @@ test_edt_hand (void)
     g_assert_cmpfloat_with_epsilon (d2[3 * 11 + 3], sqrtf (2.0f), 1e-6);
     g_assert_cmpfloat_with_epsilon (d2[8 * 11 + 8], 2.0, 1e-6);   /* border zeros at 10 */
   }
-  labels_release (l);
+  crease_labels_free (l);
 }
 
 static void
@@ -245,7 +224,7 @@ test_percentile_random (void)
 static void
 test_check (void)
 {
-  CreaseLabels *l = labels_alloc (10, 8);
+  CreaseLabels *l = crease_labels_new (10, 8);
   GError *error = NULL;
 
   g_assert_false (crease_labels_check (l, 10, 8, "the region map", &error));
@@ -264,13 +243,13 @@ test_check (void)
                    "1350×1350: repaint or resize it");
   g_clear_error (&error);
   g_assert_false (crease_labels_check (l, 10, 9, "the region map", NULL));
-  labels_release (l);
+  crease_labels_free (l);
 }
 
 static void
 test_histogram (void)
 {
-  CreaseLabels *l = labels_alloc (4, 3);
+  CreaseLabels *l = crease_labels_new (4, 3);
   gsize counts[CREASE_MAX_REGIONS];
 
   l->data[0] = 255;
@@ -280,7 +259,7 @@ test_histogram (void)
   g_assert_cmpuint (counts[3], ==, 3);
   g_assert_cmpuint (counts[255], ==, 1);
   g_assert_cmpuint (counts[1], ==, 0);
-  labels_release (l);
+  crease_labels_free (l);
 }
 
 /* Planes a·x + b·y: over a full w×h rectangle, P95 − P5 scales with the slope, so λ_r is
@@ -289,7 +268,7 @@ static void
 test_lambdas (void)
 {
   const int w = 40, h = 30;
-  CreaseLabels *l = labels_alloc (w, h);
+  CreaseLabels *l = crease_labels_new (w, h);
   float *sn = g_new (float, w * h), *tn = g_new (float, w * h);
   g_autoptr (GPtrArray) warnings = g_ptr_array_new_with_free_func (g_free);
   double lambda[CREASE_MAX_REGIONS];
@@ -348,14 +327,14 @@ test_lambdas (void)
   g_free (vals);
   g_free (sn);
   g_free (tn);
-  labels_release (l);
+  crease_labels_free (l);
 }
 
 static void
 test_lambda_map (void)
 {
   const int w = 13, h = 1;
-  CreaseLabels *l = labels_alloc (w, h);
+  CreaseLabels *l = crease_labels_new (w, h);
   double lambda[CREASE_MAX_REGIONS];
   float dist[13], out[13];
 
@@ -383,29 +362,7 @@ test_lambda_map (void)
   g_assert_cmpfloat (out[0], ==, 0.0f);
   for (int x = 1; x < w; x++)
     g_assert_cmpfloat (out[x], ==, 2.5f);
-  labels_release (l);
-}
-
-/* Loads a region map the way the image unit will (an 8-bit grey value per pixel), with
- * gdk-pixbuf directly so that this test does not depend on that unit. */
-static CreaseLabels *
-load_real_labels (const char *path)
-{
-  g_autoptr (GdkPixbuf) pb = gdk_pixbuf_new_from_file (path, NULL);
-  const guint8 *px;
-  CreaseLabels *l;
-  int stride, nc;
-
-  if (pb == NULL)
-    return NULL;
-  l = labels_alloc (gdk_pixbuf_get_width (pb), gdk_pixbuf_get_height (pb));
-  px = gdk_pixbuf_read_pixels (pb);
-  stride = gdk_pixbuf_get_rowstride (pb);
-  nc = gdk_pixbuf_get_n_channels (pb);
-  for (int y = 0; y < l->height; y++)
-    for (int x = 0; x < l->width; x++)
-      l->data[y * l->width + x] = px[y * stride + x * nc];
-  return l;
+  crease_labels_free (l);
 }
 
 /* On the real maps, where brute force is too slow, every d is checked locally: d² is an
@@ -463,19 +420,21 @@ test_edt_real (void)
   while ((name = g_dir_read_name (listing)) != NULL && checked < 4)
     {
       g_autofree char *path = NULL;
+      g_autoptr (GError) error = NULL;
       CreaseLabels *l;
       float *dist;
 
       if (!g_str_has_suffix (name, ".labels.png"))
         continue;
       path = g_build_filename (dir, name, NULL);
-      l = load_real_labels (path);
+      l = crease_labels_load (path, &error);
+      g_assert_no_error (error);
       g_assert_nonnull (l);
       dist = g_new (float, (gsize) l->width * l->height);
       crease_distance_transform (l, dist);
       check_edt_local (l, dist);
       g_free (dist);
-      labels_release (l);
+      crease_labels_free (l);
       checked++;
     }
   if (checked == 0)

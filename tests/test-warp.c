@@ -3,87 +3,22 @@
 #include "config.h"
 
 #include <math.h>
-#include <stdio.h>
 #include <string.h>
 
 #include "crease-error.h"
 #include "crease-mesh-private.h"
 #include "crease-warp.h"
+#include "test-util.h"
 
 /* ---- helpers ---- */
-
-static CreaseLandmarks *
-load_pts (const char *path)
-{
-  char *text = NULL;
-  char **lines;
-  CreaseLandmarks *l;
-  int n = 0;
-
-  if (!g_file_get_contents (path, &text, NULL, NULL))
-    return NULL;
-  l = g_new0 (CreaseLandmarks, 1);
-  l->points = g_new0 (CreasePoint, CREASE_N_FULL);
-  lines = g_strsplit (text, "\n", -1);
-  for (int i = 0; lines[i]; i++)
-    {
-      double x, y;
-      if (strchr (lines[i], ':') == NULL && sscanf (lines[i], "%lf %lf", &x, &y) == 2
-          && n < CREASE_N_FULL)
-        {
-          l->points[n].x = x - 1;
-          l->points[n].y = y - 1;
-          n++;
-        }
-    }
-  l->n = n;
-  g_strfreev (lines);
-  g_free (text);
-  g_assert_true (n == CREASE_N_IBUG || n == CREASE_N_FULL);
-  return l;
-}
-
-static CreaseLandmarks *
-load_face (const char *relative)
-{
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-  char *path;
-  CreaseLandmarks *l;
-
-  if (dir == NULL)
-    return NULL;
-  path = g_build_filename (dir, relative, NULL);
-  l = g_file_test (path, G_FILE_TEST_EXISTS) ? load_pts (path) : NULL;
-  g_free (path);
-  return l;
-}
-
-static void
-free_landmarks (CreaseLandmarks *l)
-{
-  g_free (l->points);
-  g_free (l);
-}
-
-static CreaseLandmarks *
-copy_landmarks (const CreaseLandmarks *l)
-{
-  CreaseLandmarks *c = g_new0 (CreaseLandmarks, 1);
-
-  c->n = l->n;
-  c->points = g_memdup2 (l->points, sizeof (CreasePoint) * l->n);
-  return c;
-}
 
 /* 68 landmarks at integer pixel centres on a grid (so that vertices and edges pass
  * through pixel centres), the eyes in one row. */
 static CreaseLandmarks *
 grid_face (int w, int h)
 {
-  CreaseLandmarks *l = g_new0 (CreaseLandmarks, 1);
+  CreaseLandmarks *l = crease_landmarks_new (CREASE_N_IBUG);
 
-  l->n = CREASE_N_IBUG;
-  l->points = g_new0 (CreasePoint, CREASE_N_IBUG);
   for (int i = 0; i < CREASE_N_IBUG; i++)
     {
       l->points[i].x = round (0.15 * w + (i % 12) * 0.065 * w);
@@ -103,7 +38,7 @@ grid_topology (int w, int h, CreaseLandmarks **tn_out)
   if (tn_out)
     *tn_out = tn;
   else
-    free_landmarks (tn);
+    crease_landmarks_free (tn);
   return topo;
 }
 
@@ -273,7 +208,7 @@ test_coverage (void)
   crease_mesh_free (mesh);
 
   /* Placed on other image sizes with moved landmarks. */
-  moved = copy_landmarks (tn);
+  moved = crease_landmarks_copy (tn);
   for (int i = 0; i < moved->n; i++)
     {
       moved->points[i].x = moved->points[i].x * 1.3 + 2 * sin (i);
@@ -283,8 +218,8 @@ test_coverage (void)
   g_assert_no_error (error);
   assert_covered_once (topo, mesh, 171, 81);
   crease_mesh_free (mesh);
-  free_landmarks (moved);
-  free_landmarks (tn);
+  crease_landmarks_free (moved);
+  crease_landmarks_free (tn);
   crease_topology_free (topo);
 }
 
@@ -496,7 +431,7 @@ static CreaseLandmarks *
 transferred_like (const CreaseLandmarks *tn, const CreaseLandmarks *sn,
                   const CreaseLandmarks *se)
 {
-  CreaseLandmarks *te = copy_landmarks (tn);
+  CreaseLandmarks *te = crease_landmarks_copy (tn);
   double s = 1.0;   /* similar face sizes: the expression's motion as it is */
 
   for (int i = 0; i < te->n; i++)
@@ -526,9 +461,9 @@ test_real_faces (void)
   if (tn == NULL || sn == NULL || se == NULL)
     {
       g_test_skip ("CREASE_FACES_DIR with neutral/002, neutral/136, smiling/136 not found");
-      g_clear_pointer (&tn, free_landmarks);
-      g_clear_pointer (&sn, free_landmarks);
-      g_clear_pointer (&se, free_landmarks);
+      g_clear_pointer (&tn, crease_landmarks_free);
+      g_clear_pointer (&sn, crease_landmarks_free);
+      g_clear_pointer (&se, crease_landmarks_free);
       return;
     }
   start = g_get_monotonic_time ();
@@ -590,10 +525,10 @@ test_real_faces (void)
   crease_mesh_free (m_se);
   crease_mesh_free (m_te);
   crease_topology_free (topo);
-  free_landmarks (te);
-  free_landmarks (tn);
-  free_landmarks (sn);
-  free_landmarks (se);
+  crease_landmarks_free (te);
+  crease_landmarks_free (tn);
+  crease_landmarks_free (sn);
+  crease_landmarks_free (se);
 }
 
 int
