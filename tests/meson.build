@@ -20,6 +20,7 @@ unit_tests = {
   'project': {},
   'view-transform': {}, 'document': {},
   'suggest': {'timeout': 120},
+  'autosave': {},
 }
 
 foreach name, opts : unit_tests
@@ -29,6 +30,14 @@ foreach name, opts : unit_tests
   test(name, exe, env: test_env, suite: 'unit', timeout: opts.get('timeout', 60),
     protocol: 'tap', args: ['--tap'])
 endforeach
+
+# The editor's export (cairo + pango, no display): links the editor's library.
+if have_gui
+  export_test = executable('test-export', 'test-export.c',
+    dependencies: crease_app, include_directories: include_directories('../src/app'),
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
+  test('export', export_test, env: test_env, suite: 'unit', protocol: 'tap', args: ['--tap'])
+endif
 
 # Automatic landmarks: only with dlib; reads the shared faces and the dlib model.
 if have_detect

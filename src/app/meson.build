@@ -4,6 +4,7 @@ if have_gui
     'crease-bench.c',
     'crease-brush-tool.c',
     'crease-canvas.c',
+    'crease-export.c',
     'crease-landmark-tool.c',
     'crease-palette.c',
     'crease-reduce.c',
