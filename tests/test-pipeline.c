@@ -166,6 +166,28 @@ test_held_result_unchanged (void)
   crease_inputs_clear (&in);
 }
 
+/* A batch run makes only the asked image, the same pixels and CorD as a full run. */
+static void
+test_image_only (void)
+{
+  g_autoptr (CreasePipeline) p = crease_pipeline_new (), q = crease_pipeline_new ();
+  g_autoptr (CreaseResult) full = NULL, lean = NULL;
+  g_autoptr (GError) error = NULL;
+  CreaseInputs in;
+
+  aligned_inputs (&in, 64, 48);
+  full = crease_pipeline_run (p, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  lean = crease_pipeline_run (q, &in, CREASE_METHOD_DAWF, CREASE_RUN_IMAGE_ONLY, NULL, &error);
+  g_assert_no_error (error);
+  assert_images_equal (lean->dawf, full->dawf);
+  g_assert_cmpfloat (lean->cord_dawf.overall, ==, full->cord_dawf.overall);
+  g_assert_null (lean->warp);
+  g_assert_null (lean->d_src);
+  g_assert_null (lean->d_syn_dawf);
+  crease_inputs_clear (&in);
+}
+
 /* Outside the regions every method returns the target itself. */
 static void
 test_outside_regions_untouched (void)
@@ -316,6 +338,7 @@ main (int argc, char **argv)
   g_test_add_func ("/pipeline/cache-aligned", test_cache_aligned);
   g_test_add_func ("/pipeline/outside-regions-untouched", test_outside_regions_untouched);
   g_test_add_func ("/pipeline/held-result-unchanged", test_held_result_unchanged);
+  g_test_add_func ("/pipeline/image-only", test_image_only);
   g_test_add_func ("/pipeline/bad-inputs", test_bad_inputs);
   g_test_add_func ("/pipeline/preview-drag", test_preview_drag);
   g_test_add_func ("/pipeline/missing-landmarks-and-fold", test_missing_landmarks_and_fold);

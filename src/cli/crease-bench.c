@@ -269,8 +269,8 @@ run_synth (const char *faces, int repeat, Samples *s, GError **error)
       if (!load_synth (faces, &inputs, error))
         return FALSE;
       load_ms = now_ms () - start;
-      result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF, CREASE_RUN_EXACT,
-                                    NULL, error);
+      result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF,
+                                    CREASE_RUN_IMAGE_ONLY, NULL, error);
       save_start = now_ms ();
       ok = result && crease_image_save (result->dawf, out, error);
       if (ok)

@@ -138,7 +138,7 @@ crease_cli_run_and_save (const CreaseInputs *inputs, CreaseMethods method, const
   CreaseImage *out;
   gint64 start;
 
-  result = crease_pipeline_run (pipeline, inputs, method, CREASE_RUN_EXACT, NULL, error);
+  result = crease_pipeline_run (pipeline, inputs, method, CREASE_RUN_IMAGE_ONLY, NULL, error);
   if (result == NULL)
     return FALSE;
   out = method == CREASE_METHOD_DAWF ? result->dawf

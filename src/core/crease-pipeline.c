@@ -889,6 +889,39 @@ run_outputs (CreasePipeline *p, CreaseResult *result)
   crease_result_add_timing (result, "compose", ms_since (start));
 }
 
+static void
+image_only_method (CreasePipeline *p, const CreaseImage *y, CreaseImage **rgb,
+                   CreaseCord *cord, CreaseCord *cord0)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+
+  *rgb = crease_image_yuv_to_rgb (y, tn);
+  crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
+               crease_image_plane (p->plane[CREASE_ROLE_SE], 0), crease_image_plane (tn, 0),
+               crease_image_plane (y, 0), cord, cord0);
+}
+
+/* CREASE_RUN_IMAGE_ONLY: each image converted whole, once; nothing kept for a next run. */
+static void
+run_image_only_outputs (CreasePipeline *p, CreaseMethods asked, CreaseResult *result)
+{
+  gint64 start = g_get_monotonic_time ();
+
+  if (asked & CREASE_METHOD_WARP)
+    {
+      run_shared_outputs (p);
+      result->warp = crease_image_ref (p->warp_rgb);
+    }
+  if (result->methods & CREASE_METHOD_DAWF)
+    image_only_method (p, p->y_dawf, &result->dawf, &result->cord_dawf, &result->cord0_dawf);
+  if (result->methods & CREASE_METHOD_ERI)
+    image_only_method (p, p->y_eri, &result->eri, &result->cord_eri, &result->cord0_eri);
+  result->labels = crease_labels_copy (p->labels_te);
+  if (p->landmarks_te && !p->aligned)
+    result->landmarks_te = crease_landmarks_copy (p->landmarks_te);
+  crease_result_add_timing (result, "compose", ms_since (start));
+}
+
 static gboolean
 run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
               GCancellable *cancellable, GError **error)
@@ -937,6 +970,9 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
     return NULL;
   if (methods & CREASE_METHOD_ERI)
     run_eri (p, &inputs->params, result);
-  run_outputs (p, result);
+  if (flags & CREASE_RUN_IMAGE_ONLY)
+    run_image_only_outputs (p, methods, result);
+  else
+    run_outputs (p, result);
   return g_steal_pointer (&result);
 }

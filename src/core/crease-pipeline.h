@@ -96,6 +96,9 @@ typedef enum {
    * re-warping it. The planes are still re-warped, so the preview follows the drag;
    * an EXACT run on release re-warps the region map. */
   CREASE_RUN_PREVIEW = 1 << 0,
+  /* For a batch run that writes one image: only the asked methods' RGB images and CorD
+   * are made; the warp (unless CREASE_METHOD_WARP is asked), D_src and D_syn stay NULL. */
+  CREASE_RUN_IMAGE_ONLY = 1 << 1,
 } CreaseRunFlags;
 
 typedef struct _CreasePipeline CreasePipeline;
