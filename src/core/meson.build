@@ -14,6 +14,8 @@ core_sources = files(
   'crease-eri.c',
   'crease-metrics.c',
   'crease-pipeline.c',
+  'crease-pipeline-outputs.c',
+  'crease-pipeline-values.c',
   'crease-report.c',
   'crease-demo.c',
   'crease-project.c',

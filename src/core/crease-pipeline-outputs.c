@@ -1,0 +1,150 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The pipeline's last stage: RGB images, difference planes and CorD of each method. */
+#include "config.h"
+
+#include <string.h>
+
+#include "crease-pipeline-private.h"
+
+/* The image in @slot when no result holds it any more, else a new one: an output is
+ * rewritten in place only where nobody can see it change, which spares the page faults
+ * of fresh full-size buffers on every run of a drag. */
+CreaseImage *
+crease_pipeline_writable (CreaseImage **slot, int width, int height, int channels)
+{
+  CreaseImage *image = *slot;
+
+  if (image && image->width == width && image->height == height
+      && image->channels == channels && g_atomic_ref_count_compare (&image->ref_count, 1))
+    return image;
+  g_clear_pointer (slot, crease_image_unref);
+  *slot = crease_image_new (width, height, channels);
+  return *slot;
+}
+
+static void
+run_shared_outputs (CreasePipeline *p)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  gsize n = crease_image_n_pixels (tn);
+  guint64 warp_keys[] = { p->plane_stage[CREASE_ROLE_TN].out };
+  guint64 d_keys[] = { p->plane_stage[CREASE_ROLE_SN].out, p->plane_stage[CREASE_ROLE_SE].out };
+
+  if (crease_stage_stale (&p->warp_rgb_stage, warp_keys, 1))
+    {
+      g_autoptr (CreaseImage) tn_y = crease_image_new (tn->width, tn->height, 1);
+      memcpy (crease_image_plane (tn_y, 0), crease_image_plane (tn, 0), n * sizeof (float));
+      g_clear_pointer (&p->warp_rgb, crease_image_unref);
+      p->warp_rgb = crease_image_yuv_to_rgb (tn_y, tn);
+      crease_stage_produced (p, &p->warp_rgb_stage);
+    }
+  if (crease_stage_stale (&p->d_src_stage, d_keys, 2))
+    {
+      const float *se = crease_image_plane (p->plane[CREASE_ROLE_SE], 0);
+      const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
+      float *d = crease_image_plane (crease_pipeline_writable (&p->d_src, tn->width, tn->height, 1), 0);
+      for (gsize i = 0; i < n; i++)
+        d[i] = se[i] - sn[i];
+      crease_stage_produced (p, &p->d_src_stage);
+    }
+}
+
+/* RGB, D_syn and CorD of one method. Outside BM, Y_te = tn exactly (SPEC eq. 4), so the
+ * RGB there is the warp's and D_syn is 0: only BM pixels are computed, and a buffer that
+ * already holds this warp outside this BM is not rewritten there. */
+static void
+run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_stamp)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  const guint32 *bm = (const guint32 *) p->bm_pixels->data;
+  gsize n = crease_image_n_pixels (tn), n_bm = p->bm_pixels->len;
+  guint64 keys[] = { y_stamp, p->warp_rgb_stage.out, p->labels_stage.out, p->d_src_stage.out };
+  const float *py = crease_image_plane (y, 0), *pt = crease_image_plane (tn, 0);
+  CreaseImage *old_rgb = p->out_rgb[m], *old_d_syn = p->out_d_syn[m], *rgb, *d_syn;
+  float *d;
+
+  if (!crease_stage_stale (&p->out_stage[m], keys, 4) && old_rgb && old_d_syn)
+    return;
+  rgb = crease_pipeline_writable (&p->out_rgb[m], tn->width, tn->height, 3);
+  d_syn = crease_pipeline_writable (&p->out_d_syn[m], tn->width, tn->height, 1);
+  d = crease_image_plane (d_syn, 0);
+  if (rgb != old_rgb || d_syn != old_d_syn || p->out_warp_stamp[m] != p->warp_rgb_stage.out
+      || p->out_labels_stamp[m] != p->labels_stage.out)
+    {
+      memcpy (rgb->data, p->warp_rgb->data, 3 * n * sizeof (float));
+      memset (d, 0, n * sizeof (float));
+      p->out_warp_stamp[m] = p->warp_rgb_stage.out;
+      p->out_labels_stamp[m] = p->labels_stage.out;
+    }
+  crease_image_yuv_to_rgb_at (y, tn, bm, n_bm, rgb);
+  for (gsize k = 0; k < n_bm; k++)
+    d[bm[k]] = py[bm[k]] - pt[bm[k]];
+  crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
+               crease_image_plane (p->plane[CREASE_ROLE_SE], 0), pt, py, &p->out_cord[m],
+               &p->out_cord0[m]);
+  crease_stage_produced (p, &p->out_stage[m]);
+}
+
+void
+crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result)
+{
+  gint64 start = g_get_monotonic_time ();
+
+  run_shared_outputs (p);
+  result->warp = crease_image_ref (p->warp_rgb);
+  result->d_src = crease_image_ref (p->d_src);
+  if (result->methods & CREASE_METHOD_DAWF)
+    {
+      run_method_outputs (p, 0, p->y_dawf, p->dawf_stage.out);
+      result->dawf = crease_image_ref (p->out_rgb[0]);
+      result->d_syn_dawf = crease_image_ref (p->out_d_syn[0]);
+      result->cord_dawf = p->out_cord[0];
+      result->cord0_dawf = p->out_cord0[0];
+    }
+  if (result->methods & CREASE_METHOD_ERI)
+    {
+      run_method_outputs (p, 1, p->y_eri, p->eri_stage.out);
+      result->eri = crease_image_ref (p->out_rgb[1]);
+      result->d_syn_eri = crease_image_ref (p->out_d_syn[1]);
+      result->cord_eri = p->out_cord[1];
+      result->cord0_eri = p->out_cord0[1];
+    }
+  result->labels = crease_labels_copy (p->labels_te);
+  if (p->landmarks_te && !p->aligned)
+    result->landmarks_te = crease_landmarks_copy (p->landmarks_te);
+  crease_result_add_timing (result, "compose", crease_ms_since (start));
+}
+
+static void
+image_only_method (CreasePipeline *p, const CreaseImage *y, CreaseImage **rgb,
+                   CreaseCord *cord, CreaseCord *cord0)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+
+  *rgb = crease_image_yuv_to_rgb (y, tn);
+  crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
+               crease_image_plane (p->plane[CREASE_ROLE_SE], 0), crease_image_plane (tn, 0),
+               crease_image_plane (y, 0), cord, cord0);
+}
+
+/* CREASE_RUN_IMAGE_ONLY: each image converted whole, once; nothing kept for a next run. */
+void
+crease_pipeline_run_image_only_outputs (CreasePipeline *p, CreaseMethods asked, CreaseResult *result)
+{
+  gint64 start = g_get_monotonic_time ();
+
+  if (asked & CREASE_METHOD_WARP)
+    {
+      run_shared_outputs (p);
+      result->warp = crease_image_ref (p->warp_rgb);
+    }
+  if (result->methods & CREASE_METHOD_DAWF)
+    image_only_method (p, p->y_dawf, &result->dawf, &result->cord_dawf, &result->cord0_dawf);
+  if (result->methods & CREASE_METHOD_ERI)
+    image_only_method (p, p->y_eri, &result->eri, &result->cord_eri, &result->cord0_eri);
+  result->labels = crease_labels_copy (p->labels_te);
+  if (p->landmarks_te && !p->aligned)
+    result->landmarks_te = crease_landmarks_copy (p->landmarks_te);
+  crease_result_add_timing (result, "compose", crease_ms_since (start));
+}
+

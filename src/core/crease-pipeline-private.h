@@ -1,0 +1,100 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The pipeline's state, shared by its stages (crease-pipeline.c) and its outputs
+ * (crease-pipeline-outputs.c). Private to the core. */
+#pragma once
+
+#include "crease-dawf.h"
+#include "crease-mesh.h"
+#include "crease-pipeline.h"
+#include "crease-warp.h"
+
+G_BEGIN_DECLS
+
+/* A stage remembers the stamps of what it read and the stamp of what it produced; a
+ * stamp is a number from one counter, so "changed" is "has a new stamp". */
+#define MAX_KEYS 8
+
+typedef struct {
+  guint64 keys[MAX_KEYS];
+  guint64 out;
+} Stage;
+
+struct _CreasePipeline {
+  guint64 clock;
+
+  /* Inputs of the last run, to tell what changed. */
+  CreaseImage *image[3];
+  CreaseLandmarks *landmarks[3];
+  CreaseLabels *labels;
+  gboolean aligned;
+  Stage input_image[3], input_landmarks[3], input_labels;
+
+  CreaseImage *yuv[3];              /* SN, SE: Y only; TN: Y, U, V */
+  Stage yuv_stage[3];
+
+  CreaseLandmarks *landmarks_te;
+  GPtrArray *transfer_warnings;
+  Stage transfer_stage;
+
+  CreaseTopology *topology;
+  Stage topology_stage;
+
+  CreaseMesh *mesh[CREASE_N_ROLES];
+  Stage mesh_stage[CREASE_N_ROLES];
+
+  CreaseWarpMap *map[3];
+  Stage map_stage[3];
+
+  CreaseImage *plane[3];            /* on the te grid */
+  Stage plane_stage[3];
+
+  CreaseLabels *labels_te;
+  Stage labels_stage;
+
+  float *dist;
+  Stage dist_stage;
+  double lambda_r[CREASE_MAX_REGIONS];
+  GPtrArray *lambda_warnings;
+  Stage lambda_stage;
+
+  float *lambda_map;
+  double lambda_used[CREASE_MAX_REGIONS];
+  CreaseParams lambda_params;
+  Stage lambda_map_stage;
+
+  CreaseDawfSolver *solver;
+  Stage solver_stage;
+
+  CreaseImage *y_dawf, *y_eri;
+  Stage dawf_stage, eri_stage;
+  double eri_sigma, eri_epsilon;
+
+  /* Outputs, rewritten in place once no result holds them (see crease_pipeline_writable()). */
+  CreaseImage *warp_rgb, *d_src;
+  Stage warp_rgb_stage, d_src_stage;
+  CreaseImage *out_rgb[2], *out_d_syn[2];     /* [0] DaWF, [1] ERI */
+  guint64 out_warp_stamp[2], out_labels_stamp[2];  /* what is outside BM in them */
+  CreaseCord out_cord[2], out_cord0[2];
+  Stage out_stage[2];
+  GArray *bm_pixels;                          /* guint32 indices of BM on the te grid */
+
+  GArray *folded;
+  CreaseRole folded_role;
+};
+
+extern const char *const crease_role_names[CREASE_N_ROLES];
+
+/* TRUE when the stage must run: some key differs from last time. Stores the keys. */
+gboolean crease_stage_stale (Stage *stage, const guint64 *keys, int n_keys);
+void crease_stage_produced (CreasePipeline *p, Stage *stage);
+/* Marks a stage that failed, so the next run retries it whatever its keys. */
+void crease_stage_invalidate (Stage *stage);
+double crease_ms_since (gint64 start);
+CreaseImage *crease_pipeline_writable (CreaseImage **slot, int width, int height,
+                                       int channels);
+
+void crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result);
+void crease_pipeline_run_image_only_outputs (CreasePipeline *p, CreaseMethods asked,
+                                             CreaseResult *result);
+
+G_END_DECLS

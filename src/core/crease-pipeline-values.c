@@ -1,0 +1,133 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The values that cross the pipeline: roles, parameters, inputs and results. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-pipeline.h"
+
+const char *const crease_role_names[CREASE_N_ROLES] = {
+  "source neutral", "source expression", "target neutral", "result",
+};
+
+const char *
+crease_role_name (CreaseRole role)
+{
+  g_return_val_if_fail (role < CREASE_N_ROLES, "?");
+  return crease_role_names[role];
+}
+
+void
+crease_params_init (CreaseParams *params)
+{
+  params->d0 = 5.0;
+  params->eri_sigma = 1.0;
+  params->eri_epsilon = 1.0;
+  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
+    params->lambda_override[r] = NAN;
+}
+
+void
+crease_inputs_init (CreaseInputs *inputs)
+{
+  memset (inputs, 0, sizeof *inputs);
+  crease_params_init (&inputs->params);
+}
+
+void
+crease_inputs_copy (const CreaseInputs *src, CreaseInputs *dest)
+{
+  crease_inputs_init (dest);
+  for (int i = 0; i < 3; i++)
+    {
+      dest->image[i] = src->image[i] ? crease_image_ref (src->image[i]) : NULL;
+      dest->landmarks[i] = src->landmarks[i] ? crease_landmarks_copy (src->landmarks[i]) : NULL;
+    }
+  dest->labels = src->labels ? crease_labels_copy (src->labels) : NULL;
+  dest->params = src->params;
+}
+
+void
+crease_inputs_clear (CreaseInputs *inputs)
+{
+  for (int i = 0; i < 3; i++)
+    {
+      g_clear_pointer (&inputs->image[i], crease_image_unref);
+      g_clear_pointer (&inputs->landmarks[i], crease_landmarks_free);
+    }
+  g_clear_pointer (&inputs->labels, crease_labels_free);
+}
+
+gboolean
+crease_inputs_aligned (const CreaseInputs *inputs)
+{
+  return !inputs->landmarks[0] && !inputs->landmarks[1] && !inputs->landmarks[2];
+}
+
+/* Result */
+
+void
+crease_result_free (CreaseResult *result)
+{
+  if (result == NULL)
+    return;
+  g_clear_pointer (&result->landmarks_te, crease_landmarks_free);
+  g_clear_pointer (&result->labels, crease_labels_free);
+  g_clear_pointer (&result->warp, crease_image_unref);
+  g_clear_pointer (&result->dawf, crease_image_unref);
+  g_clear_pointer (&result->eri, crease_image_unref);
+  g_clear_pointer (&result->d_src, crease_image_unref);
+  g_clear_pointer (&result->d_syn_dawf, crease_image_unref);
+  g_clear_pointer (&result->d_syn_eri, crease_image_unref);
+  g_clear_pointer (&result->timings, g_array_unref);
+  g_clear_pointer (&result->warnings, g_ptr_array_unref);
+  g_free (result);
+}
+
+static void
+timing_clear (gpointer data)
+{
+  g_free (((CreaseTiming *) data)->stage);
+}
+
+CreaseResult *
+crease_result_new (void)
+{
+  CreaseResult *result = g_new0 (CreaseResult, 1);
+
+  result->timings = g_array_new (FALSE, TRUE, sizeof (CreaseTiming));
+  g_array_set_clear_func (result->timings, timing_clear);
+  result->warnings = g_ptr_array_new_with_free_func (g_free);
+  return result;
+}
+
+void
+crease_result_add_timing (CreaseResult *result, const char *stage, double ms)
+{
+  CreaseTiming timing;
+
+  for (guint i = 0; i < result->timings->len; i++)
+    {
+      CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
+      if (g_str_equal (t->stage, stage))
+        {
+          t->ms += ms;
+          return;
+        }
+    }
+  timing.stage = g_strdup (stage);
+  timing.ms = ms;
+  g_array_append_val (result->timings, timing);
+}
+
+double
+crease_result_total_ms (const CreaseResult *result)
+{
+  double total = 0;
+
+  for (guint i = 0; i < result->timings->len; i++)
+    total += g_array_index (result->timings, CreaseTiming, i).ms;
+  return total;
+}
+
