@@ -5,6 +5,7 @@
 #include "crease-brush-tool.h"
 #include "crease-result-view.h"
 #include "crease-window.h"
+#include "crease-window-detect.h"
 
 G_BEGIN_DECLS
 
@@ -33,6 +34,7 @@ struct _CreaseWindow {
   double handover_ms;
   gboolean fold_shown;
   gboolean previewed;             /* the last request was a preview */
+  CreaseWindowDetect *detect;     /* automatic landmarks, suggested regions */
 };
 
 void crease_window_hide_message (CreaseWindow *window);

@@ -434,6 +434,7 @@ crease_window_dispose (GObject *object)
   /* The worker first: it joins its thread and drops an undelivered reply. Then the
    * widgets, which hold the tools, then the tools. */
   g_clear_pointer (&self->worker, crease_worker_free);
+  crease_window_detect_dispose (self);
   if (self->doc)
     g_signal_handlers_disconnect_by_data (self->doc, self);
   gtk_widget_dispose_template (GTK_WIDGET (self), CREASE_TYPE_WINDOW);
@@ -509,6 +510,7 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_x, 0, "win.flip", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_b, 0, "win.tool", "s", "brush");
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_l, 0, "win.tool", "s", "landmarks");
+  crease_window_detect_class_init (widget_class);
 }
 
 static void
@@ -556,6 +558,7 @@ crease_window_init (CreaseWindow *self)
   self->doc = crease_document_new ();
   self->worker = crease_worker_new (on_reply, self);
   setup_views (self);
+  crease_window_detect_init (self);
   crease_brush_tool_set_radius_notify (self->brush, on_radius_changed, self->side_panel);
   crease_side_panel_setup (self->side_panel, self->doc, self->brush);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);

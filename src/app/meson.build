@@ -4,6 +4,7 @@ if have_gui
     'crease-bench.c',
     'crease-brush-tool.c',
     'crease-canvas.c',
+    'crease-detect-job.c',
     'crease-export.c',
     'crease-landmark-tool.c',
     'crease-palette.c',
@@ -12,16 +13,22 @@ if have_gui
     'crease-side-panel.c',
     'crease-test-hook.c',
     'crease-window.c',
+    'crease-window-detect.c',
     'crease-window-open.c',
     'crease-worker.c',
   )
+  # Automatic landmarks when built with dlib; the editor says how to get them otherwise.
+  app_deps = [crease_core, gtk]
+  if have_detect
+    app_deps += crease_detect
+  endif
   libcrease_app = static_library('crease-app', app_sources, crease_resources[1],
-    dependencies: [crease_core, gtk],
+    dependencies: app_deps,
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   # The resource bundle is linked into each executable: from a static library its
   # constructor would be dropped, nothing referencing it.
   crease_app = declare_dependency(link_with: libcrease_app, sources: crease_resources,
-    dependencies: [crease_core, gtk])
+    dependencies: app_deps)
   crease_exe = executable('crease', 'main.c',
     dependencies: crease_app,
     c_args: ['-DG_LOG_DOMAIN="Crease"'],

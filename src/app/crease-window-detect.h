@@ -1,0 +1,25 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The window's automatic landmarks and suggested regions: actions, proposal, banner. */
+#pragma once
+
+#include "crease-window.h"
+
+G_BEGIN_DECLS
+
+typedef struct _CreaseWindowDetect CreaseWindowDetect;
+
+/* Installs win.detect-landmarks (i: a role, -1 all three), win.suggest-regions,
+ * win.accept-suggestion, win.discard-suggestion and their keys (Ctrl+D, Ctrl+R). */
+void crease_window_detect_class_init (GtkWidgetClass *widget_class);
+/* After the views and tools exist. */
+void crease_window_detect_init (CreaseWindow *window);
+/* Cancels the jobs in flight (their results are dropped) and the proposal. */
+void crease_window_detect_dispose (CreaseWindow *window);
+
+/* For the test hook: the number of regions proposed (0: no proposal), TRUE while a
+ * detection or suggestion runs, and the Accept button while it is shown (else NULL). */
+int crease_window_get_suggested_regions (CreaseWindow *window);
+gboolean crease_window_detect_busy (CreaseWindow *window);
+GtkWidget *crease_window_get_accept_button (CreaseWindow *window);
+
+G_END_DECLS
