@@ -1,7 +1,7 @@
 core_sources = files(
   'crease-error.c',
   'crease-parallel.c',
-  'crease-image.c',
+  'crease-image.c', 'crease-labels.c', 'crease-png.c',
   'crease-landmarks.c',
   'crease-mean-shape.c',
   'crease-transfer.c',

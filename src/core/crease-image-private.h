@@ -1,0 +1,31 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Private to the image, label-map and PNG units: the row source, loader and writer. */
+#pragma once
+
+#include <gdk-pixbuf/gdk-pixbuf.h>
+
+#include "crease-image.h"
+
+G_BEGIN_DECLS
+
+/* Rows of 8-bit RGB to be written out, produced one at a time from an image or labels. */
+typedef struct {
+  int width;
+  int height;
+  const void *src;
+  void (*pack) (const void *src, int y, guint8 *out);   /* 3 * width bytes of row y */
+} RowSource;
+
+/* Reads @path with gdk-pixbuf after checking that it is readable, within
+ * CREASE_MAX_PIXELS and not cut short, and applies its EXIF orientation; *@is_png
+ * (may be NULL) says whether it was a PNG. Errors as crease_image_load().
+ * Returns (transfer full) or NULL. */
+GdkPixbuf *crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error);
+
+/* Encodes @rows as PNG (crease_png_encode()) and writes it to @path atomically. */
+gboolean crease_image_save_png (const RowSource *rows, const char *path, GError **error);
+
+/* Encodes @rows as an 8-bit RGB PNG. Returns (transfer full) or NULL. */
+GByteArray *crease_png_encode (const RowSource *rows, GError **error);
+
+G_END_DECLS
