@@ -2,7 +2,9 @@
 /* The GUI test's window state file (CREASE_TEST_STATE), written after each painted result. */
 #include "config.h"
 
+#include "crease-regions.h"
 #include "crease-test-hook.h"
+#include "crease-window-detect.h"
 #include "crease-window.h"
 
 typedef struct {
@@ -35,6 +37,31 @@ append_landmarks (GString *s, const char *key, const CreaseLandmarks *lm)
   g_string_append_c (s, '\n');
 }
 
+/* Pixel counts of labels 1..8: the test sees the region map change without pixels. */
+static void
+append_labels (GString *s, const CreaseLabels *labels)
+{
+  gsize counts[CREASE_MAX_REGIONS] = { 0 };
+
+  if (labels != NULL)
+    crease_labels_histogram (labels, counts);
+  g_string_append (s, "labels=");
+  for (int r = 1; r <= CREASE_DOCUMENT_MAX_REGIONS; r++)
+    g_string_append_printf (s, "%s%" G_GSIZE_FORMAT, r > 1 ? "," : "", counts[r]);
+  g_string_append_c (s, '\n');
+}
+
+static void
+append_bounds (GString *s, const char *key, GtkWidget *widget, CreaseWindow *window,
+               double sx, double sy)
+{
+  graphene_rect_t b;
+
+  if (widget != NULL && gtk_widget_compute_bounds (widget, GTK_WIDGET (window), &b))
+    g_string_append_printf (s, "%s=%.1f,%.1f,%.1f,%.1f\n", key, b.origin.x + sx,
+                            b.origin.y + sy, b.size.width, b.size.height);
+}
+
 static void
 write_state (CreaseWindow *window, Hook *hook)
 {
@@ -44,6 +71,7 @@ write_state (CreaseWindow *window, Hook *hook)
   const CreaseResult *result = crease_window_get_result (window);
   double sx = 0, sy = 0;
   g_autoptr (GError) error = NULL;
+  g_autofree char *message = NULL;
 
   gtk_native_get_surface_transform (GTK_NATIVE (window), &sx, &sy);
   g_string_append_printf (s, "generation=%" G_GUINT64_FORMAT "\n", hook->generation);
@@ -53,7 +81,13 @@ write_state (CreaseWindow *window, Hook *hook)
   g_string_append_printf (s, "revision=%" G_GUINT64_FORMAT "\n", crease_document_get_revision (doc));
   g_string_append_printf (s, "cord_label=%s\n",
                           crease_side_panel_get_cord_text (crease_window_get_side_panel (window)));
-  g_string_append_printf (s, "message=%s\n", crease_window_get_message (window));
+  message = g_strdup (crease_window_get_message (window));
+  g_strdelimit (message, "\n", ' ');   /* one line per key */
+  g_string_append_printf (s, "message=%s\n", message);
+  g_string_append_printf (s, "suggested=%d\n", crease_window_get_suggested_regions (window));
+  g_string_append_printf (s, "detect_busy=%d\n", crease_window_detect_busy (window));
+  append_labels (s, crease_document_get_labels (doc));
+  append_bounds (s, "button.accept", crease_window_get_accept_button (window), window, sx, sy);
   g_string_append_printf (s, "window_width=%d\nwindow_height=%d\n",
                           gtk_widget_get_width (GTK_WIDGET (window)),
                           gtk_widget_get_height (GTK_WIDGET (window)));
