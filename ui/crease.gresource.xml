@@ -3,6 +3,9 @@
   <gresource prefix="/org/crease/Crease">
     <file preprocess="xml-stripblanks">crease-window.ui</file>
     <file preprocess="xml-stripblanks">crease-side-panel.ui</file>
+    <file preprocess="xml-stripblanks">crease-preferences-dialog.ui</file>
+    <!-- GtkApplication loads it as the windows' help overlay (win.show-help-overlay). -->
+    <file preprocess="xml-stripblanks" alias="gtk/help-overlay.ui">crease-shortcuts.ui</file>
     <file>style.css</file>
   </gresource>
 </gresources>

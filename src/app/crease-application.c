@@ -6,7 +6,10 @@
 
 #include "crease-application.h"
 #include "crease-bench.h"
+#include "crease-palette.h"
+#include "crease-preferences-dialog.h"
 #include "crease-window.h"
+#include "crease-window-project.h"
 
 struct _CreaseApplication {
   GtkApplication parent_instance;
@@ -39,7 +42,10 @@ crease_application_activate (GApplication *app)
   if (self->bench)
     crease_bench_start (window);
   else
-    crease_window_load_demo (window);
+    {
+      crease_window_load_demo (window);
+      crease_window_offer_recovery (window);
+    }
 }
 
 static void
@@ -47,8 +53,16 @@ crease_application_open (GApplication *app, GFile **files, int n_files, const ch
 {
   CreaseWindow *window = crease_window_new (GTK_APPLICATION (app));
 
+  g_autofree char *first = n_files > 0 ? g_file_get_path (files[0]) : NULL;
+
   gtk_window_present (GTK_WINDOW (window));
-  crease_window_open_files (window, files, n_files);
+  /* A project opens alone; anything else is up to three photos. */
+  if (n_files == 1 && first != NULL && g_str_has_suffix (first, ".crease"))
+    crease_window_open_project (window, first);
+  else
+    crease_window_open_files (window, files, n_files);
+  if (*crease_window_get_message (window) == '\0')
+    crease_window_offer_recovery (window);
 }
 
 static void
@@ -56,22 +70,87 @@ about_activated (GSimpleAction *action, GVariant *param, gpointer data)
 {
   GtkApplication *app = data;
   static const char *authors[] = { "The Crease authors", NULL };
+  static const char *method[] = {
+    "Xie, Shen, Yang, Hou: Lighting Difference based Wrinkle Mapping for Expression Synthesis (DaWF)",
+    "Liu, Shan, Zhang: Expressive expression mapping with ratio images, SIGGRAPH 2001 (ERI)",
+    NULL
+  };
+  static const char *photos[] = {
+    "DeBruine, Jones: Face Research Lab London Set, CC BY 4.0 https://doi.org/10.6084/m9.figshare.5047666.v5",
+    NULL
+  };
+  GtkWindow *parent = gtk_application_get_active_window (app);
+  GtkWidget *about = gtk_about_dialog_new ();
 
-  gtk_show_about_dialog (gtk_application_get_active_window (app),
-                         "program-name", "Crease",
-                         "logo-icon-name", APPLICATION_ID,
-                         "version", PACKAGE_VERSION,
-                         "comments", _("Map a facial expression and its wrinkles from one "
-                                       "person's photos onto another's (DaWF)"),
-                         "license-type", GTK_LICENSE_GPL_3_0,
-                         "authors", authors,
-                         NULL);
+  gtk_window_set_transient_for (GTK_WINDOW (about), parent);
+  gtk_window_set_modal (GTK_WINDOW (about), TRUE);
+  g_object_set (about,
+                "program-name", "Crease",
+                "logo-icon-name", APPLICATION_ID,
+                "version", PACKAGE_VERSION,
+                "comments", _("Map a facial expression and its wrinkles from one "
+                              "person's photos onto another's (DaWF)"),
+                "license-type", GTK_LICENSE_GPL_3_0,
+                "authors", authors,
+                /* Translators: put your name here, one per line. */
+                "translator-credits", _("translator-credits"),
+                NULL);
+  gtk_about_dialog_add_credit_section (GTK_ABOUT_DIALOG (about), _("Method"), method);
+  gtk_about_dialog_add_credit_section (GTK_ABOUT_DIALOG (about), _("Test photos"), photos);
+  gtk_window_present (GTK_WINDOW (about));
+}
+
+static void
+preferences_activated (GSimpleAction *action, GVariant *param, gpointer data)
+{
+  GtkWindow *parent = gtk_application_get_active_window (GTK_APPLICATION (data));
+  GSettings *settings = CREASE_IS_WINDOW (parent)
+                        ? crease_window_get_settings (CREASE_WINDOW (parent)) : NULL;
+
+  if (settings == NULL)
+    {
+      if (CREASE_IS_WINDOW (parent))
+        crease_window_show_message (CREASE_WINDOW (parent),
+                                    _("Preferences need the org.crease.Crease settings schema, "
+                                      "which is not installed (run `meson install`, or set "
+                                      "GSETTINGS_SCHEMA_DIR to the build’s data folder)"),
+                                    TRUE);
+      return;
+    }
+  gtk_window_present (GTK_WINDOW (crease_preferences_dialog_new (parent, settings)));
 }
 
 static void
 quit_activated (GSimpleAction *action, GVariant *param, gpointer data)
 {
-  g_application_quit (G_APPLICATION (data));
+  GList *windows = g_list_copy (gtk_application_get_windows (GTK_APPLICATION (data)));
+
+  for (GList *l = windows; l != NULL; l = l->next)
+    g_object_ref (l->data);
+
+  /* Each window asks about its unsaved changes; the application ends with the last. */
+  for (GList *l = windows; l != NULL; l = l->next)
+    gtk_window_close (GTK_WINDOW (l->data));
+  g_list_free_full (windows, g_object_unref);
+}
+
+/* Region colours from the preferences, for the windows made from now on. */
+static void
+apply_region_colors (void)
+{
+  GSettingsSchemaSource *source = g_settings_schema_source_get_default ();
+  g_autoptr (GSettingsSchema) schema = source
+    ? g_settings_schema_source_lookup (source, APPLICATION_ID, TRUE) : NULL;
+  g_autoptr (GSettings) settings = schema ? g_settings_new (APPLICATION_ID) : NULL;
+  g_auto (GStrv) colors = settings ? g_settings_get_strv (settings, "overlay-colors") : NULL;
+
+  for (int r = 1; colors && colors[r - 1] && r <= 8; r++)
+    {
+      GdkRGBA c;
+
+      if (gdk_rgba_parse (&c, colors[r - 1]))
+        crease_region_color_set (r, &c);
+    }
 }
 
 static void
@@ -79,15 +158,20 @@ crease_application_startup (GApplication *app)
 {
   static const GActionEntry entries[] = {
     { .name = "about", .activate = about_activated },
+    { .name = "preferences", .activate = preferences_activated },
     { .name = "quit", .activate = quit_activated },
   };
   static const char *quit_accels[] = { "<Control>q", NULL };
+  static const char *preferences_accels[] = { "<Control>comma", NULL };
   g_autoptr (GtkCssProvider) css = gtk_css_provider_new ();
 
   G_APPLICATION_CLASS (crease_application_parent_class)->startup (app);
 
   g_action_map_add_action_entries (G_ACTION_MAP (app), entries, G_N_ELEMENTS (entries), app);
   gtk_application_set_accels_for_action (GTK_APPLICATION (app), "app.quit", quit_accels);
+  gtk_application_set_accels_for_action (GTK_APPLICATION (app), "app.preferences",
+                                         preferences_accels);
+  apply_region_colors ();
   gtk_css_provider_load_from_resource (css, "/org/crease/Crease/style.css");
   gtk_style_context_add_provider_for_display (gdk_display_get_default (),
                                               GTK_STYLE_PROVIDER (css),

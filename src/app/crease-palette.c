@@ -6,7 +6,7 @@
 
 #include "crease-palette.h"
 
-static const guint8 region_rgb[8][3] = {
+static guint8 region_rgb[8][3] = {
   { 0xe6, 0x19, 0x4b }, { 0x3c, 0xb4, 0x4b }, { 0x43, 0x63, 0xd8 }, { 0xff, 0xe1, 0x19 },
   { 0xf5, 0x82, 0x31 }, { 0x91, 0x1e, 0xb4 }, { 0x42, 0xd4, 0xf4 }, { 0xf0, 0x32, 0xe6 },
 };
@@ -22,6 +22,16 @@ crease_region_color (int r, GdkRGBA *color)
   const guint8 *c = region_rgb[((r > 0 ? r : 1) - 1) % 8];
 
   *color = (GdkRGBA) { c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1.f };
+}
+
+void
+crease_region_color_set (int r, const GdkRGBA *color)
+{
+  g_return_if_fail (r >= 1 && r <= 8);
+
+  region_rgb[r - 1][0] = (guint8) CLAMP (color->red * 255 + 0.5, 0, 255);
+  region_rgb[r - 1][1] = (guint8) CLAMP (color->green * 255 + 0.5, 0, 255);
+  region_rgb[r - 1][2] = (guint8) CLAMP (color->blue * 255 + 0.5, 0, 255);
 }
 
 void

@@ -12,6 +12,9 @@ G_BEGIN_DECLS
 
 /* Colour of region @r (1..8; others cycle). */
 void crease_region_color (int r, GdkRGBA *color);
+/* Replaces the colour of region @r (1..8), e.g. from the preferences; main thread, before
+ * the windows that use it are made. */
+void crease_region_color_set (int r, const GdkRGBA *color);
 /* Colour of a landmark part. */
 void crease_part_color (CreasePart part, GdkRGBA *color);
 

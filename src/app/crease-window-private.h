@@ -6,6 +6,7 @@
 #include "crease-result-view.h"
 #include "crease-window.h"
 #include "crease-window-detect.h"
+#include "crease-window-project.h"
 
 G_BEGIN_DECLS
 
@@ -35,6 +36,9 @@ struct _CreaseWindow {
   gboolean fold_shown;
   gboolean previewed;             /* the last request was a preview */
   CreaseWindowDetect *detect;     /* automatic landmarks, suggested regions */
+  CreaseWindowProject *project;   /* the document's file, autosave, export */
+  GtkWidget *message_action;      /* a button the message offers */
+  GMenu *recent_menu;
 };
 
 void crease_window_hide_message (CreaseWindow *window);

@@ -243,7 +243,14 @@ crease_window_load_demo (CreaseWindow *self)
       crease_window_show_message (self, text, TRUE);
     }
   else
-    crease_window_load_inputs (self, &inputs);
+    {
+      GSettings *settings = crease_window_get_settings (self);
+
+      /* A new document takes d0 from the preferences. */
+      if (settings)
+        inputs.params.d0 = g_settings_get_double (settings, "default-d0");
+      crease_window_load_inputs (self, &inputs);
+    }
   crease_inputs_clear (&inputs);
 }
 
@@ -252,7 +259,8 @@ crease_window_load_demo (CreaseWindow *self)
 static void
 action_open_demo (GtkWidget *widget, const char *name, GVariant *param)
 {
-  crease_window_load_demo (CREASE_WINDOW (widget));
+  /* The demo replaces the document: unsaved changes are asked about first. */
+  crease_window_confirm_discard (CREASE_WINDOW (widget), crease_window_load_demo);
 }
 
 static void
@@ -435,6 +443,7 @@ crease_window_dispose (GObject *object)
    * widgets, which hold the tools, then the tools. */
   g_clear_pointer (&self->worker, crease_worker_free);
   crease_window_detect_dispose (self);
+  crease_window_project_dispose (self);
   if (self->doc)
     g_signal_handlers_disconnect_by_data (self->doc, self);
   gtk_widget_dispose_template (GTK_WIDGET (self), CREASE_TYPE_WINDOW);
@@ -511,6 +520,9 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_b, 0, "win.tool", "s", "brush");
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_l, 0, "win.tool", "s", "landmarks");
   crease_window_detect_class_init (widget_class);
+  crease_window_project_class_init (widget_class);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, message_action);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, recent_menu);
 }
 
 static void
@@ -559,6 +571,7 @@ crease_window_init (CreaseWindow *self)
   self->worker = crease_worker_new (on_reply, self);
   setup_views (self);
   crease_window_detect_init (self);
+  crease_window_project_init (self);
   crease_brush_tool_set_radius_notify (self->brush, on_radius_changed, self->side_panel);
   crease_side_panel_setup (self->side_panel, self->doc, self->brush);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);

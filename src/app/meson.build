@@ -8,6 +8,7 @@ if have_gui
     'crease-export.c',
     'crease-landmark-tool.c',
     'crease-palette.c',
+    'crease-preferences-dialog.c',
     'crease-reduce.c',
     'crease-result-view.c',
     'crease-side-panel.c',
@@ -15,6 +16,7 @@ if have_gui
     'crease-window.c',
     'crease-window-detect.c',
     'crease-window-open.c',
+    'crease-window-project.c',
     'crease-worker.c',
   )
   # Automatic landmarks when built with dlib; the editor says how to get them otherwise.

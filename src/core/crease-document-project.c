@@ -47,17 +47,15 @@ crease_document_to_project (CreaseDocument *doc)
 }
 
 void
-crease_document_load_project (CreaseDocument *doc, const CreaseProject *project,
-                              const CreaseInputs *inputs)
+crease_document_adopt_project (CreaseDocument *doc, const CreaseProject *project)
 {
   g_return_if_fail (CREASE_IS_DOCUMENT (doc));
-  g_return_if_fail (project != NULL && inputs != NULL);
+  g_return_if_fail (project != NULL);
 
-  crease_document_load (doc, inputs);
-  /* Paths and names are set in place, not by the undoable setters: an opened project
-   * starts with an empty history. */
+  /* Set in place, not by the undoable setters: an opened project starts with an empty
+   * history. */
   for (int role = 0; role < 3; role++)
-    if (inputs->image[role] != NULL)
+    if (doc->inputs.image[role] != NULL)
       {
         g_free (doc->path[role]);
         doc->path[role] = g_strdup (project->image_path[role]);
@@ -69,6 +67,17 @@ crease_document_load_project (CreaseDocument *doc, const CreaseProject *project,
         doc->names[r] = g_strdup (project->region_name[r]);
       }
   crease_document_emit_changed (doc, CREASE_CHANGE_NAMES);
+}
+
+void
+crease_document_load_project (CreaseDocument *doc, const CreaseProject *project,
+                              const CreaseInputs *inputs)
+{
+  g_return_if_fail (CREASE_IS_DOCUMENT (doc));
+  g_return_if_fail (project != NULL && inputs != NULL);
+
+  crease_document_load (doc, inputs);
+  crease_document_adopt_project (doc, project);
 }
 
 gboolean

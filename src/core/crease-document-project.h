@@ -18,6 +18,10 @@ CreaseProject *crease_document_to_project (CreaseDocument *doc);
 void crease_document_load_project (CreaseDocument *doc, const CreaseProject *project,
                                    const CreaseInputs *inputs);
 
+/* Takes @project's photo file names (for the photos @doc has) and region names without
+ * an undo step: what crease_document_load_project adds to crease_document_load. */
+void crease_document_adopt_project (CreaseDocument *doc, const CreaseProject *project);
+
 /* Whether @project names no photo at all: a saved demo, whose photos are generated. */
 gboolean crease_project_is_demo (const CreaseProject *project);
 

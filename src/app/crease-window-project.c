@@ -1,0 +1,858 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Project files in the window: open, save, recent files, the changed mark, asking before
+ * changes are lost, autosave and recovery, and the export actions. */
+#include "config.h"
+
+#include <glib/gi18n.h>
+#include <string.h>
+
+#include "crease-autosave.h"
+#include "crease-demo.h"
+#include "crease-document-project.h"
+#include "crease-error.h"
+#include "crease-export.h"
+#include "crease-window-private.h"
+#include "crease-window-project.h"
+
+#define MAX_RECENT 10
+
+struct _CreaseWindowProject {
+  char *path;                 /* the .crease file, or NULL */
+  gboolean keep_original;     /* opened with problems: Save asks for a new name */
+  guint64 saved_revision;     /* the document's revision when opened or saved */
+  gboolean loading;           /* our own load: not a "fresh document" */
+  GSettings *settings;
+  guint autosave_id;
+  guint64 autosaved_revision;
+  gboolean recovery_pending;  /* an old copy is offered: do not overwrite it */
+  gboolean autosave_failed;   /* said once */
+  gboolean close_confirmed;
+  void (*then) (CreaseWindow *window);   /* after the unsaved-changes question */
+  char *then_path;
+};
+
+static CreaseWindowProject *
+state (CreaseWindow *self)
+{
+  return self->project;
+}
+
+/* --- Title and the changed mark --- */
+
+gboolean
+crease_window_is_modified (CreaseWindow *self)
+{
+  return self->doc && crease_document_get_revision (self->doc) != state (self)->saved_revision;
+}
+
+static char *
+display_name (CreaseWindow *self)
+{
+  if (state (self)->path)
+    return g_filename_display_basename (state (self)->path);
+  return g_strdup (_("Unsaved document"));
+}
+
+static void
+update_title (CreaseWindow *self)
+{
+  g_autofree char *name = display_name (self);
+  g_autofree char *title = NULL;
+
+  if (crease_window_is_modified (self))
+    /* Translators: the window title of a changed document: "• face.crease — Crease". */
+    title = g_strdup_printf (_("• %s — Crease"), name);
+  else if (state (self)->path)
+    title = g_strdup_printf (_("%s — Crease"), name);
+  else
+    title = g_strdup ("Crease");
+  gtk_window_set_title (GTK_WINDOW (self), title);
+}
+
+static void
+mark_saved (CreaseWindow *self)
+{
+  state (self)->saved_revision = crease_document_get_revision (self->doc);
+  update_title (self);
+}
+
+static void
+on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
+{
+  CreaseWindowProject *st = state (self);
+
+  /* A whole new document with no history (the demo, a new window) starts unchanged and
+   * unnamed; our own project loads set their state themselves. */
+  if (what == CREASE_CHANGE_ALL && !st->loading && !crease_document_can_undo (doc)
+      && !crease_document_can_redo (doc))
+    {
+      g_clear_pointer (&st->path, g_free);
+      st->keep_original = FALSE;
+      st->saved_revision = crease_document_get_revision (doc);
+    }
+  update_title (self);
+}
+
+/* --- Recent files (GSettings recent-files, URIs, newest first) --- */
+
+static void
+rebuild_recent_menu (CreaseWindow *self)
+{
+  GSettings *settings = state (self)->settings;
+  g_auto (GStrv) uris = settings ? g_settings_get_strv (settings, "recent-files") : NULL;
+
+  if (self->recent_menu == NULL)
+    return;
+  g_menu_remove_all (self->recent_menu);
+  for (int i = 0; uris && uris[i]; i++)
+    {
+      g_autofree char *path = g_filename_from_uri (uris[i], NULL, NULL);
+      g_autofree char *label = NULL;
+      g_autoptr (GMenuItem) item = NULL;
+
+      if (path == NULL)
+        continue;
+      label = g_filename_display_basename (path);
+      item = g_menu_item_new (label, NULL);
+      g_menu_item_set_action_and_target_value (item, "win.open-recent",
+                                               g_variant_new_string (path));
+      g_menu_append_item (self->recent_menu, item);
+    }
+  gtk_widget_action_set_enabled (GTK_WIDGET (self), "win.open-recent",
+                                 uris != NULL && uris[0] != NULL);
+}
+
+static void
+remember_recent (CreaseWindow *self, const char *path)
+{
+  GSettings *settings = state (self)->settings;
+  g_autofree char *uri = g_filename_to_uri (path, NULL, NULL);
+  g_auto (GStrv) old = NULL;
+  g_autoptr (GStrvBuilder) builder = g_strv_builder_new ();
+  g_auto (GStrv) now = NULL;
+  int n = 1;
+
+  if (settings == NULL || uri == NULL)
+    return;
+  old = g_settings_get_strv (settings, "recent-files");
+  g_strv_builder_add (builder, uri);
+  for (int i = 0; old[i] && n < MAX_RECENT; i++)
+    if (g_strcmp0 (old[i], uri) != 0)
+      {
+        g_strv_builder_add (builder, old[i]);
+        n++;
+      }
+  now = g_strv_builder_end (builder);
+  g_settings_set_strv (settings, "recent-files", (const char *const *) now);
+}
+
+/* --- Autosave --- */
+
+static gboolean
+autosave_tick (gpointer data)
+{
+  CreaseWindow *self = data;
+  CreaseWindowProject *st = state (self);
+  guint64 revision = crease_document_get_revision (self->doc);
+  g_autoptr (CreaseProject) project = NULL;
+  g_autoptr (GError) error = NULL;
+
+  if (st->recovery_pending || !crease_window_is_modified (self)
+      || revision == st->autosaved_revision)
+    return G_SOURCE_CONTINUE;
+  project = crease_document_to_project (self->doc);
+  if (crease_autosave_write (project, st->path, &error))
+    st->autosaved_revision = revision;
+  else if (!st->autosave_failed)
+    {
+      g_autofree char *text = g_strdup_printf (_("Autosave failed, so a crash would lose "
+                                                 "your changes: %s"), error->message);
+
+      st->autosave_failed = TRUE;
+      crease_window_show_message (self, text, TRUE);
+    }
+  return G_SOURCE_CONTINUE;
+}
+
+static void
+restart_autosave (CreaseWindow *self)
+{
+  CreaseWindowProject *st = state (self);
+  int interval = st->settings ? g_settings_get_int (st->settings, "autosave-interval") : 60;
+
+  g_clear_handle_id (&st->autosave_id, g_source_remove);
+  if (interval > 0)
+    st->autosave_id = g_timeout_add_seconds (interval, autosave_tick, self);
+}
+
+/* The recovery copy is for changes nobody saved: it goes once they are saved, dropped on
+ * purpose, or there are none. */
+static void
+discard_autosave (CreaseWindow *self)
+{
+  if (state (self)->recovery_pending)
+    return;
+  crease_autosave_discard ();
+  state (self)->autosaved_revision = 0;
+}
+
+/* --- Messages with an action button --- */
+
+static void
+show_message_with_action (CreaseWindow *self, const char *text, gboolean error,
+                          const char *label, const char *action)
+{
+  crease_window_show_message (self, text, error);
+  gtk_button_set_label (GTK_BUTTON (self->message_action), label);
+  gtk_actionable_set_action_name (GTK_ACTIONABLE (self->message_action), action);
+  gtk_widget_set_visible (self->message_action, TRUE);
+}
+
+static void
+on_message_text (GtkLabel *label, GParamSpec *pspec, CreaseWindow *self)
+{
+  /* Another message replaces the one the button belonged to; an offer of the recovery
+   * copy stands only while it is on screen. */
+  gtk_widget_set_visible (self->message_action, FALSE);
+  state (self)->recovery_pending = FALSE;
+}
+
+/* --- Opening --- */
+
+static char *
+problems_text (const char *path, GPtrArray *problems)
+{
+  g_autofree char *name = g_filename_display_basename (path);
+  GString *s = g_string_new (NULL);
+
+  g_string_append_printf (s, _("“%s” opened with problems; what could be read is kept, and "
+                               "the file is left as it is (Save asks for a new name):"), name);
+  for (guint i = 0; i < problems->len; i++)
+    g_string_append_printf (s, "\n• %s", ((GError *) problems->pdata[i])->message);
+  return g_string_free (s, FALSE);
+}
+
+/* A saved demo names no photo: its photos are generated again, at the size of its map. */
+static gboolean
+fill_demo (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *problems,
+           const char *path)
+{
+  CreaseInputs demo;
+  int size = project->labels ? project->labels->width : 512;
+  g_autoptr (GError) error = NULL;
+
+  crease_inputs_init (&demo);
+  if (project->labels && project->labels->height != size)
+    size = 512;
+  if (!crease_demo_generate (CLAMP (size, 256, 4096), &demo, &error))
+    {
+      g_ptr_array_add (problems, g_steal_pointer (&error));
+      crease_inputs_clear (&demo);
+      return FALSE;
+    }
+  for (int role = 0; role < 3; role++)
+    {
+      const CreaseImage *image = demo.image[role];
+
+      inputs->image[role] = crease_image_ref (demo.image[role]);
+      g_clear_pointer (&inputs->landmarks[role], crease_landmarks_free);
+      if (project->landmarks[role] == NULL)
+        continue;
+      if (crease_landmarks_check (project->landmarks[role], image->width, image->height,
+                                  _(crease_role_name (role)), &error))
+        inputs->landmarks[role] = crease_landmarks_copy (project->landmarks[role]);
+      else
+        {
+          g_prefix_error (&error, "%s: ", path);
+          g_ptr_array_add (problems, g_steal_pointer (&error));
+        }
+    }
+  g_clear_pointer (&inputs->labels, crease_labels_free);
+  if (project->labels && project->labels->width == demo.image[CREASE_ROLE_SE]->width
+      && project->labels->height == demo.image[CREASE_ROLE_SE]->height)
+    inputs->labels = crease_labels_copy (project->labels);
+  inputs->params = project->params;
+  crease_inputs_clear (&demo);
+  return TRUE;
+}
+
+static gboolean
+open_project (CreaseWindow *self, const char *path, gboolean remember)
+{
+  CreaseWindowProject *st = state (self);
+  g_autoptr (GPtrArray) problems = g_ptr_array_new_with_free_func ((GDestroyNotify) g_error_free);
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseProject) project = NULL;
+  CreaseInputs inputs;
+
+  crease_inputs_init (&inputs);
+  project = crease_project_open (path, &inputs, problems, &error);
+  if (project == NULL)
+    {
+      g_autofree char *text = g_strdup_printf (_("Could not open the project: %s. The "
+                                                 "document is unchanged."), error->message);
+
+      crease_window_show_message (self, text, TRUE);
+      crease_inputs_clear (&inputs);
+      return FALSE;
+    }
+  if (crease_project_is_demo (project))
+    fill_demo (project, &inputs, problems, path);
+
+  st->loading = TRUE;
+  crease_window_load_inputs (self, &inputs);
+  crease_document_adopt_project (self->doc, project);
+  st->loading = FALSE;
+  crease_inputs_clear (&inputs);
+
+  g_free (st->path);
+  st->path = g_canonicalize_filename (path, NULL);
+  st->keep_original = problems->len > 0;
+  if (remember)
+    remember_recent (self, st->path);
+  if (problems->len > 0)
+    {
+      g_autofree char *text = problems_text (path, problems);
+
+      /* What is in the window is not what is in the file. */
+      st->saved_revision = G_MAXUINT64;
+      update_title (self);
+      crease_window_show_message (self, text, TRUE);
+    }
+  else
+    {
+      mark_saved (self);
+      crease_window_hide_message (self);
+    }
+  return TRUE;
+}
+
+gboolean
+crease_window_open_project (CreaseWindow *self, const char *path)
+{
+  return open_project (self, path, TRUE);
+}
+
+/* --- Saving --- */
+
+static gboolean
+save_to (CreaseWindow *self, const char *path)
+{
+  CreaseWindowProject *st = state (self);
+  g_autoptr (CreaseProject) project = crease_document_to_project (self->doc);
+  g_autoptr (GError) error = NULL;
+
+  if (!crease_project_save (project, path, &error))
+    {
+      g_autofree char *text = g_strdup_printf (_("Not saved: %s"), error->message);
+
+      crease_window_show_message (self, text, TRUE);
+      return FALSE;
+    }
+  g_free (st->path);
+  st->path = g_canonicalize_filename (path, NULL);
+  st->keep_original = FALSE;
+  remember_recent (self, st->path);
+  mark_saved (self);
+  discard_autosave (self);
+  return TRUE;
+}
+
+static GtkFileFilter *
+project_filter (void)
+{
+  GtkFileFilter *filter = gtk_file_filter_new ();
+
+  gtk_file_filter_set_name (filter, _("Crease projects"));
+  gtk_file_filter_add_pattern (filter, "*.crease");
+  return filter;
+}
+
+static void run_then (CreaseWindow *self);
+
+static void
+on_save_as_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
+{
+  gboolean saved = FALSE;
+
+  if (response == GTK_RESPONSE_ACCEPT)
+    {
+      g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
+      g_autofree char *path = g_file_get_path (file);
+      g_autofree char *named = NULL;
+
+      if (path != NULL && !g_str_has_suffix (path, ".crease"))
+        named = g_strconcat (path, ".crease", NULL);
+      if (path == NULL)
+        crease_window_show_message (self, _("Only local files can be saved"), TRUE);
+      else
+        saved = save_to (self, named ? named : path);
+    }
+  gtk_native_dialog_destroy (dialog);
+  g_object_unref (dialog);
+  if (saved)
+    run_then (self);
+  else
+    state (self)->then = NULL;
+  g_object_unref (self);
+}
+
+static void
+save_as (CreaseWindow *self)
+{
+  CreaseWindowProject *st = state (self);
+  GtkFileChooserNative *chooser;
+  g_autoptr (GtkFileFilter) filter = project_filter ();
+
+  chooser = gtk_file_chooser_native_new (_("Save the project"), GTK_WINDOW (self),
+                                         GTK_FILE_CHOOSER_ACTION_SAVE, _("_Save"), _("_Cancel"));
+  gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
+  if (st->path)
+    {
+      g_autofree char *dir = g_path_get_dirname (st->path);
+      g_autofree char *base = g_path_get_basename (st->path);
+      g_autoptr (GFile) folder = g_file_new_for_path (dir);
+
+      gtk_file_chooser_set_current_folder (GTK_FILE_CHOOSER (chooser), folder, NULL);
+      gtk_file_chooser_set_current_name (GTK_FILE_CHOOSER (chooser), base);
+    }
+  else
+    gtk_file_chooser_set_current_name (GTK_FILE_CHOOSER (chooser), _("Untitled.crease"));
+  g_signal_connect (chooser, "response", G_CALLBACK (on_save_as_response), g_object_ref (self));
+  gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
+}
+
+/* Saves where the document came from, or asks for a name; runs the pending "then" once
+ * saved. */
+static void
+save (CreaseWindow *self)
+{
+  CreaseWindowProject *st = state (self);
+
+  if (st->path && !st->keep_original)
+    {
+      if (save_to (self, st->path))
+        run_then (self);
+      else
+        st->then = NULL;
+    }
+  else
+    save_as (self);
+}
+
+/* --- Asking before changes are lost --- */
+
+static void
+run_then (CreaseWindow *self)
+{
+  CreaseWindowProject *st = state (self);
+  void (*then) (CreaseWindow *) = st->then;
+
+  st->then = NULL;
+  if (then)
+    then (self);
+}
+
+static void
+on_discard_response (GtkDialog *dialog, int response, CreaseWindow *self)
+{
+  gtk_window_destroy (GTK_WINDOW (dialog));
+  switch (response)
+    {
+    case GTK_RESPONSE_ACCEPT:
+      save (self);
+      break;
+    case GTK_RESPONSE_REJECT:
+      discard_autosave (self);
+      run_then (self);
+      break;
+    default:
+      state (self)->then = NULL;
+      break;
+    }
+  g_object_unref (self);
+}
+
+void
+crease_window_confirm_discard (CreaseWindow *self, void (*then) (CreaseWindow *window))
+{
+  GtkWidget *dialog;
+  g_autofree char *name = NULL;
+
+  state (self)->then = then;
+  if (!crease_window_is_modified (self))
+    {
+      run_then (self);
+      return;
+    }
+  name = display_name (self);
+  dialog = gtk_message_dialog_new (GTK_WINDOW (self), GTK_DIALOG_MODAL | GTK_DIALOG_DESTROY_WITH_PARENT,
+                                   GTK_MESSAGE_QUESTION, GTK_BUTTONS_NONE,
+                                   _("Save the changes to “%s”?"), name);
+  gtk_message_dialog_format_secondary_text (GTK_MESSAGE_DIALOG (dialog),
+                                            _("If you don’t save, your changes are lost."));
+  gtk_dialog_add_button (GTK_DIALOG (dialog), _("_Cancel"), GTK_RESPONSE_CANCEL);
+  gtk_widget_add_css_class (gtk_dialog_add_button (GTK_DIALOG (dialog), _("_Discard"),
+                                                   GTK_RESPONSE_REJECT),
+                            "destructive-action");
+  gtk_dialog_add_button (GTK_DIALOG (dialog), _("_Save"), GTK_RESPONSE_ACCEPT);
+  gtk_dialog_set_default_response (GTK_DIALOG (dialog), GTK_RESPONSE_ACCEPT);
+  gtk_window_set_title (GTK_WINDOW (dialog), _("Unsaved changes"));
+  g_signal_connect (dialog, "response", G_CALLBACK (on_discard_response), g_object_ref (self));
+  gtk_window_present (GTK_WINDOW (dialog));
+}
+
+static void
+close_now (CreaseWindow *self)
+{
+  state (self)->close_confirmed = TRUE;
+  gtk_window_close (GTK_WINDOW (self));
+}
+
+static gboolean
+on_close_request (GtkWindow *window, gpointer data)
+{
+  CreaseWindow *self = CREASE_WINDOW (window);
+
+  if (state (self)->close_confirmed)
+    return FALSE;
+  if (!crease_window_is_modified (self))
+    {
+      discard_autosave (self);
+      return FALSE;
+    }
+  crease_window_confirm_discard (self, close_now);
+  return TRUE;
+}
+
+/* --- Actions --- */
+
+static void
+open_then_path (CreaseWindow *self)
+{
+  g_autofree char *path = g_steal_pointer (&state (self)->then_path);
+
+  if (path)
+    crease_window_open_project (self, path);
+}
+
+static void
+open_asking (CreaseWindow *self, const char *path)
+{
+  g_free (state (self)->then_path);
+  state (self)->then_path = g_strdup (path);
+  crease_window_confirm_discard (self, open_then_path);
+}
+
+static void
+on_open_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
+{
+  if (response == GTK_RESPONSE_ACCEPT)
+    {
+      g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
+      g_autofree char *path = g_file_get_path (file);
+
+      if (path)
+        open_asking (self, path);
+      else
+        crease_window_show_message (self, _("Only local files can be opened"), TRUE);
+    }
+  gtk_native_dialog_destroy (dialog);
+  g_object_unref (dialog);
+  g_object_unref (self);
+}
+
+static void
+action_open_project (GtkWidget *widget, const char *name, GVariant *param)
+{
+  CreaseWindow *self = CREASE_WINDOW (widget);
+  GtkFileChooserNative *chooser;
+  g_autoptr (GtkFileFilter) filter = project_filter ();
+
+  chooser = gtk_file_chooser_native_new (_("Open a project"), GTK_WINDOW (self),
+                                         GTK_FILE_CHOOSER_ACTION_OPEN, _("_Open"), _("_Cancel"));
+  gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
+  g_signal_connect (chooser, "response", G_CALLBACK (on_open_response), g_object_ref (self));
+  gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
+}
+
+static void
+action_open_recent (GtkWidget *widget, const char *name, GVariant *param)
+{
+  open_asking (CREASE_WINDOW (widget), g_variant_get_string (param, NULL));
+}
+
+static void
+action_save (GtkWidget *widget, const char *name, GVariant *param)
+{
+  state (CREASE_WINDOW (widget))->then = NULL;
+  save (CREASE_WINDOW (widget));
+}
+
+static void
+action_save_as (GtkWidget *widget, const char *name, GVariant *param)
+{
+  state (CREASE_WINDOW (widget))->then = NULL;
+  save_as (CREASE_WINDOW (widget));
+}
+
+static void
+restore_now (CreaseWindow *self)
+{
+  CreaseWindowProject *st = state (self);
+  g_autofree char *copy = crease_autosave_path ();
+  g_autofree char *origin = NULL;
+
+  crease_autosave_find (&origin, NULL);
+  st->recovery_pending = FALSE;
+  if (!open_project (self, copy, FALSE))
+    return;
+  /* The copy stands in for the project it was made of: Save goes there. */
+  g_free (st->path);
+  st->path = g_steal_pointer (&origin);
+  st->saved_revision = G_MAXUINT64;
+  st->autosaved_revision = crease_document_get_revision (self->doc);
+  update_title (self);
+}
+
+static void
+action_restore (GtkWidget *widget, const char *name, GVariant *param)
+{
+  /* The document on screen is not the one offered back: it may need saving first (while
+   * the offer stands, saving or discarding it leaves the copy alone). */
+  crease_window_confirm_discard (CREASE_WINDOW (widget), restore_now);
+}
+
+static void
+on_message_dismissed (GtkRevealer *revealer, GParamSpec *pspec, CreaseWindow *self)
+{
+  /* Dismissing the offer declines it: autosave may overwrite the old copy from now on. */
+  if (!gtk_revealer_get_reveal_child (revealer))
+    state (self)->recovery_pending = FALSE;
+}
+
+void
+crease_window_offer_recovery (CreaseWindow *self)
+{
+  g_autofree char *origin = NULL;
+  g_autoptr (GDateTime) when = NULL;
+  g_autofree char *clock = NULL, *text = NULL;
+
+  if (!crease_autosave_find (&origin, &when))
+    return;
+  clock = g_date_time_format (when, "%x %X");
+  if (origin)
+    {
+      g_autofree char *name = g_filename_display_basename (origin);
+
+      text = g_strdup_printf (_("Crease did not close properly: unsaved changes to “%s” from "
+                                "%s can be restored."), name, clock);
+    }
+  else
+    text = g_strdup_printf (_("Crease did not close properly: an unsaved document from %s "
+                              "can be restored."), clock);
+  show_message_with_action (self, text, FALSE, _("_Restore"), "win.restore-autosave");
+  state (self)->recovery_pending = TRUE;
+}
+
+/* --- Export --- */
+
+typedef enum { EXPORT_RESULT, EXPORT_REPORT, EXPORT_SHEET } ExportKind;
+
+static CreaseMethods
+shown_method (CreaseWindow *self)
+{
+  gboolean flipped = crease_result_view_flipped (self->result_view);
+
+  switch (crease_result_view_get_mode (self->result_view))
+    {
+    case CREASE_RESULT_WARP:
+      return CREASE_METHOD_WARP;
+    case CREASE_RESULT_ERI:
+      return flipped ? CREASE_METHOD_DAWF : CREASE_METHOD_ERI;
+    default:
+      return flipped ? CREASE_METHOD_ERI : CREASE_METHOD_DAWF;
+    }
+}
+
+/* The last result, if it is the exact one of what is on screen (not a drag preview). */
+static const CreaseResult *
+exact_result (CreaseWindow *self)
+{
+  const CreaseImage *tn = crease_document_get_image (self->doc, CREASE_ROLE_TN);
+  const CreaseResult *r = self->result;
+
+  if (r == NULL || tn == NULL || r->width != tn->width || r->height != tn->height
+      || (r->methods & (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
+         != (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
+    {
+      crease_window_show_message (self, _("Nothing to export yet: wait until the result is "
+                                           "computed at full size"), TRUE);
+      return NULL;
+    }
+  return r;
+}
+
+static void
+on_export_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
+{
+  ExportKind kind = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (dialog), "kind"));
+  const CreaseResult *result = exact_result (self);
+
+  if (response == GTK_RESPONSE_ACCEPT && result != NULL)
+    {
+      g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
+      g_autofree char *path = g_file_get_path (file);
+      g_autoptr (GError) error = NULL;
+      gboolean ok = FALSE;
+
+      if (path == NULL)
+        g_set_error_literal (&error, CREASE_ERROR, CREASE_ERROR_IO, _("Only local files can be saved"));
+      else if (kind == EXPORT_RESULT)
+        ok = crease_export_result (result, shown_method (self), path, &error);
+      else if (kind == EXPORT_REPORT)
+        ok = crease_export_report (result, shown_method (self) == CREASE_METHOD_WARP
+                                           ? CREASE_METHOD_DAWF : shown_method (self),
+                                   path, &error);
+      else
+        ok = crease_export_sheet (crease_document_get_image (self->doc, CREASE_ROLE_SE), result,
+                                  path, &error);
+      if (ok)
+        {
+          g_autofree char *text = g_strdup_printf (_("Exported %s"), path);
+
+          crease_window_show_message (self, text, FALSE);
+        }
+      else
+        {
+          g_autofree char *text = g_strdup_printf (_("Not exported: %s"), error->message);
+
+          crease_window_show_message (self, text, TRUE);
+        }
+    }
+  gtk_native_dialog_destroy (dialog);
+  g_object_unref (dialog);
+  g_object_unref (self);
+}
+
+static void
+export (CreaseWindow *self, ExportKind kind)
+{
+  static const char *names[] = { "result.png", "report.json", "comparison.png" };
+  static const char *titles[] = { N_("Export the result"), N_("Export the report"),
+                                  N_("Export a comparison sheet") };
+  GtkFileChooserNative *chooser;
+
+  if (exact_result (self) == NULL)
+    return;
+  chooser = gtk_file_chooser_native_new (_(titles[kind]), GTK_WINDOW (self),
+                                         GTK_FILE_CHOOSER_ACTION_SAVE, _("_Export"), _("_Cancel"));
+  gtk_file_chooser_set_current_name (GTK_FILE_CHOOSER (chooser), names[kind]);
+  g_object_set_data (G_OBJECT (chooser), "kind", GINT_TO_POINTER (kind));
+  g_signal_connect (chooser, "response", G_CALLBACK (on_export_response), g_object_ref (self));
+  gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
+}
+
+static void
+action_export_result (GtkWidget *widget, const char *name, GVariant *param)
+{
+  export (CREASE_WINDOW (widget), EXPORT_RESULT);
+}
+
+static void
+action_export_report (GtkWidget *widget, const char *name, GVariant *param)
+{
+  export (CREASE_WINDOW (widget), EXPORT_REPORT);
+}
+
+static void
+action_export_sheet (GtkWidget *widget, const char *name, GVariant *param)
+{
+  export (CREASE_WINDOW (widget), EXPORT_SHEET);
+}
+
+/* --- Setup --- */
+
+GSettings *
+crease_window_get_settings (CreaseWindow *self)
+{
+  return state (self)->settings;
+}
+
+static GSettings *
+settings_new (void)
+{
+  GSettingsSchemaSource *source = g_settings_schema_source_get_default ();
+  g_autoptr (GSettingsSchema) schema = source
+    ? g_settings_schema_source_lookup (source, APPLICATION_ID, TRUE) : NULL;
+
+  /* Uninstalled and without GSETTINGS_SCHEMA_DIR the editor still runs, on defaults. */
+  return schema ? g_settings_new (APPLICATION_ID) : NULL;
+}
+
+void
+crease_window_project_class_init (GtkWidgetClass *widget_class)
+{
+  gtk_widget_class_install_action (widget_class, "win.open-project", NULL, action_open_project);
+  gtk_widget_class_install_action (widget_class, "win.open-recent", "s", action_open_recent);
+  gtk_widget_class_install_action (widget_class, "win.save", NULL, action_save);
+  gtk_widget_class_install_action (widget_class, "win.save-as", NULL, action_save_as);
+  gtk_widget_class_install_action (widget_class, "win.restore-autosave", NULL, action_restore);
+  gtk_widget_class_install_action (widget_class, "win.export-result", NULL, action_export_result);
+  gtk_widget_class_install_action (widget_class, "win.export-report", NULL, action_export_report);
+  gtk_widget_class_install_action (widget_class, "win.export-sheet", NULL, action_export_sheet);
+
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_o, GDK_CONTROL_MASK, "win.open-project", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_s, GDK_CONTROL_MASK, "win.save", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_s, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.save-as", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_S, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.save-as", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_e, GDK_CONTROL_MASK, "win.export-result", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_e, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.export-sheet", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_E, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.export-sheet", NULL);
+}
+
+void
+crease_window_project_init (CreaseWindow *self)
+{
+  CreaseWindowProject *st = g_new0 (CreaseWindowProject, 1);
+
+  self->project = st;
+  st->settings = settings_new ();
+  st->saved_revision = crease_document_get_revision (self->doc);
+  g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);
+  g_signal_connect (self, "close-request", G_CALLBACK (on_close_request), NULL);
+  g_signal_connect (self->message_label, "notify::label", G_CALLBACK (on_message_text), self);
+  g_signal_connect (self->message_revealer, "notify::reveal-child",
+                    G_CALLBACK (on_message_dismissed), self);
+  if (st->settings)
+    {
+      g_signal_connect_swapped (st->settings, "changed::autosave-interval",
+                                G_CALLBACK (restart_autosave), self);
+      g_signal_connect_swapped (st->settings, "changed::recent-files",
+                                G_CALLBACK (rebuild_recent_menu), self);
+    }
+  if (st->settings)
+    crease_brush_tool_set_radius (self->brush, g_settings_get_int (st->settings, "brush-size") / 2.0);
+  restart_autosave (self);
+  rebuild_recent_menu (self);
+  update_title (self);
+}
+
+void
+crease_window_project_dispose (CreaseWindow *self)
+{
+  CreaseWindowProject *st = self->project;
+
+  if (st == NULL)
+    return;
+  g_clear_handle_id (&st->autosave_id, g_source_remove);
+  if (st->settings)
+    g_signal_handlers_disconnect_by_data (st->settings, self);
+  if (self->doc)
+    g_signal_handlers_disconnect_by_func (self->doc, on_doc_changed, self);
+  g_clear_object (&st->settings);
+  g_free (st->path);
+  g_free (st->then_path);
+  g_free (st);
+  self->project = NULL;
+}

@@ -1,0 +1,36 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The window's document as a file: open, save, save as, recent files, the changed mark
+ * in the title, asking before changes are lost, autosave and recovery, export. */
+#pragma once
+
+#include "crease-window.h"
+
+G_BEGIN_DECLS
+
+typedef struct _CreaseWindowProject CreaseWindowProject;
+
+/* From crease-window.c: class_init, init (after the document exists), dispose. */
+void crease_window_project_class_init (GtkWidgetClass *widget_class);
+void crease_window_project_init (CreaseWindow *window);
+void crease_window_project_dispose (CreaseWindow *window);
+
+/* Opens the .crease file @path in place of the document (the caller asked about unsaved
+ * changes). A file that cannot be read leaves the document as it was; a damaged one
+ * opens what it can, with a message saying what is wrong. Returns FALSE on the first. */
+gboolean crease_window_open_project (CreaseWindow *window, const char *path);
+
+/* When a recovery copy from an earlier run exists, offers it in the message bar. */
+void crease_window_offer_recovery (CreaseWindow *window);
+
+/* Runs @then once unsaved changes are saved or the user chose to drop them; not at all
+ * when cancelled. Without changes, at once. */
+void crease_window_confirm_discard (CreaseWindow *window, void (*then) (CreaseWindow *window));
+
+/* TRUE when the document changed since it was opened or saved. */
+gboolean crease_window_is_modified (CreaseWindow *window);
+
+/* (nullable) The editor's settings; NULL when the schema is not installed (then the
+ * defaults apply). */
+GSettings *crease_window_get_settings (CreaseWindow *window);
+
+G_END_DECLS
