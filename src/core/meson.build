@@ -17,7 +17,7 @@ core_sources = files(
   'crease-pipeline-outputs.c',
   'crease-pipeline-values.c',
   'crease-report.c',
-  'crease-demo.c',
+  'crease-demo.c', 'crease-demo-render.c',
   'crease-project.c',
   'crease-suggest.c',
   'crease-view-transform.c', 'crease-document.c', 'crease-document-paint.c',
