@@ -8,7 +8,7 @@ G_BEGIN_DECLS
 
 /* The elastic solve alone: @vertices (n_vertices of @topology) holds the landmark and
  * frame positions; the interior ones are overwritten with rest + the displacement that
- * minimises the bi-Laplacian energy (see crease-mesh.c) given the known ones. */
+ * minimises the bi-Laplacian energy (see crease-mesh-place.c) given the known ones. */
 gboolean crease_mesh_solve_interior (CreaseTopology *topology, CreasePoint *vertices,
                                      GError **error);
 

@@ -5,7 +5,7 @@ core_sources = files(
   'crease-landmarks.c',
   'crease-mean-shape.c',
   'crease-transfer.c',
-  'crease-mesh.c',
+  'crease-mesh.c', 'crease-mesh-place.c',
   'crease-delaunay.c',
   'crease-warp.c',
   'crease-regions.c',
