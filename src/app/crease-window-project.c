@@ -456,6 +456,8 @@ run_then (CreaseWindow *self)
 static void
 on_discard_response (GtkDialog *dialog, int response, CreaseWindow *self)
 {
+  /* The window may close now, before the dialog is finalized: it must not point back. */
+  gtk_window_set_transient_for (GTK_WINDOW (dialog), NULL);
   gtk_window_destroy (GTK_WINDOW (dialog));
   switch (response)
     {

@@ -14,6 +14,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 SKIP = 77
@@ -103,12 +104,15 @@ def patch_difference(a, b, cx, cy, radius):
 
 
 class Editor:
-    def __init__(self, exe, out, args=()):
+    def __init__(self, exe, out, args=(), env=None, cache=None):
         self.state_path = os.path.join(out, 'state.txt')
         if os.path.exists(self.state_path):
             os.unlink(self.state_path)
+        # A cache folder of its own: no recovery copy from another run is offered.
+        self.cache = cache or tempfile.mkdtemp(prefix='cache-', dir=out)
         env = dict(os.environ, GSK_RENDERER='cairo', CREASE_TEST_STATE=self.state_path,
-                   GTK_A11Y='none', NO_AT_BRIDGE='1')
+                   GTK_A11Y='none', NO_AT_BRIDGE='1', XDG_CACHE_HOME=self.cache,
+                   **(env or {}))
         self.log = open(os.path.join(out, 'editor.log'), 'w')
         self.proc = subprocess.Popen([exe] + list(args), env=env, stdout=self.log, stderr=subprocess.STDOUT)
         self.state = wait_settled(self.state_path)
@@ -174,6 +178,23 @@ def main():
         editor.close()
     bad_input(exe, out)
     print('ok')
+
+
+def answer_unsaved(editor, key, timeout=10.0):
+    """Answers the "Save the changes?" question by its mnemonic (alt+d: Discard)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        found = subprocess.run(['xdotool', 'search', '--onlyvisible', '--name',
+                                '^Unsaved changes$'], capture_output=True, text=True)
+        if found.returncode == 0 and found.stdout.split():
+            time.sleep(0.5)
+            xdo('windowfocus', '--sync', found.stdout.split()[0])
+            xdo('key', key)
+            return
+        if editor.proc.poll() is not None:
+            return
+        time.sleep(0.2)
+    raise SystemExit('no question about unsaved changes appeared')
 
 
 def wait_message(editor, words, timeout=30.0):
@@ -289,8 +310,10 @@ def run(editor, out):
     value = float(cord)
     assert math.isfinite(value) and -1 <= value <= 1, 'CorD is not a cosine: %r' % cord
 
-    # 4. Quit (Ctrl+Q): the window disposes its worker; a clean exit, no critical.
+    # 4. Quit (Ctrl+Q): the document changed, so the editor asks first; Discard (Alt+D)
+    #    closes it. The window disposes its worker; a clean exit, no critical.
     xdo('key', 'ctrl+q')
+    answer_unsaved(editor, 'alt+d')
     status = editor.proc.wait(20)
     log('exit status after Ctrl+Q: %d' % status)
     assert status == 0, 'the editor did not quit cleanly'
