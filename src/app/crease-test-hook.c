@@ -6,6 +6,7 @@
 #include "crease-test-hook.h"
 #include "crease-window-detect.h"
 #include "crease-window.h"
+#include "crease-window-project.h"
 
 typedef struct {
   char *path;
@@ -84,6 +85,10 @@ write_state (CreaseWindow *window, Hook *hook)
   message = g_strdup (crease_window_get_message (window));
   g_strdelimit (message, "\n", ' ');   /* one line per key */
   g_string_append_printf (s, "message=%s\n", message);
+  g_string_append_printf (s, "title=%s\n", gtk_window_get_title (GTK_WINDOW (window)));
+  if (gtk_widget_get_visible (crease_window_get_message_action (window)) && *message != '\0')
+    append_bounds (s, "button.message_action", crease_window_get_message_action (window),
+                   window, sx, sy);
   g_string_append_printf (s, "suggested=%d\n", crease_window_get_suggested_regions (window));
   g_string_append_printf (s, "detect_busy=%d\n", crease_window_detect_busy (window));
   append_labels (s, crease_document_get_labels (doc));

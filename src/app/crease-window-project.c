@@ -11,6 +11,7 @@
 #include "crease-document-project.h"
 #include "crease-error.h"
 #include "crease-export.h"
+#include "crease-test-hook.h"
 #include "crease-window-private.h"
 #include "crease-window-project.h"
 
@@ -66,7 +67,10 @@ update_title (CreaseWindow *self)
     title = g_strdup_printf (_("%s — Crease"), name);
   else
     title = g_strdup ("Crease");
+  if (g_strcmp0 (title, gtk_window_get_title (GTK_WINDOW (self))) == 0)
+    return;
   gtk_window_set_title (GTK_WINDOW (self), title);
+  crease_test_hook_write (self, self->shown);
 }
 
 static void
@@ -655,6 +659,7 @@ crease_window_offer_recovery (CreaseWindow *self)
                               "can be restored."), clock);
   show_message_with_action (self, text, FALSE, _("_Restore"), "win.restore-autosave");
   state (self)->recovery_pending = TRUE;
+  crease_test_hook_write (self, self->shown);
 }
 
 /* --- Export --- */
@@ -774,6 +779,12 @@ action_export_sheet (GtkWidget *widget, const char *name, GVariant *param)
 }
 
 /* --- Setup --- */
+
+GtkWidget *
+crease_window_get_message_action (CreaseWindow *self)
+{
+  return self->message_action;
+}
 
 GSettings *
 crease_window_get_settings (CreaseWindow *self)
