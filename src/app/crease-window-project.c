@@ -30,6 +30,8 @@ struct _CreaseWindowProject {
   gboolean close_confirmed;
   void (*then) (CreaseWindow *window);   /* after the unsaved-changes question */
   char *then_path;
+  char *problems;             /* what a damaged project lacked, kept above later messages */
+  gboolean relabelling;
 };
 
 static CreaseWindowProject *
@@ -215,10 +217,31 @@ show_message_with_action (CreaseWindow *self, const char *text, gboolean error,
 static void
 on_message_text (GtkLabel *label, GParamSpec *pspec, CreaseWindow *self)
 {
+  CreaseWindowProject *st = state (self);
+  const char *text = gtk_label_get_text (label);
+
+  if (st->relabelling)
+    return;
   /* Another message replaces the one the button belonged to; an offer of the recovery
    * copy stands only while it is on screen. */
   gtk_widget_set_visible (self->message_action, FALSE);
-  state (self)->recovery_pending = FALSE;
+  st->recovery_pending = FALSE;
+  /* The first run of a damaged project fails for what it lacks (no landmarks): what the
+   * file lacked stays said above it until dismissed. */
+  if (st->problems && !g_str_has_prefix (text, st->problems))
+    {
+      g_autofree char *both = g_strconcat (st->problems, "\n", text, NULL);
+
+      st->relabelling = TRUE;
+      gtk_label_set_text (label, both);
+      st->relabelling = FALSE;
+    }
+}
+
+static void
+on_result_shown (CreaseWindow *self, guint64 generation, gpointer data)
+{
+  g_clear_pointer (&state (self)->problems, g_free);
 }
 
 /* --- Opening --- */
@@ -293,8 +316,8 @@ open_project (CreaseWindow *self, const char *path, gboolean remember)
   project = crease_project_open (path, &inputs, problems, &error);
   if (project == NULL)
     {
-      g_autofree char *text = g_strdup_printf (_("Could not open the project: %s. The "
-                                                 "document is unchanged."), error->message);
+      g_autofree char *text = g_strdup_printf (_("Not opened: %s. The document is unchanged."),
+                                               error->message);
 
       crease_window_show_message (self, text, TRUE);
       crease_inputs_clear (&inputs);
@@ -303,6 +326,7 @@ open_project (CreaseWindow *self, const char *path, gboolean remember)
   if (crease_project_is_demo (project))
     fill_demo (project, &inputs, problems, path);
 
+  g_clear_pointer (&st->problems, g_free);
   st->loading = TRUE;
   crease_window_load_inputs (self, &inputs);
   crease_document_adopt_project (self->doc, project);
@@ -322,6 +346,7 @@ open_project (CreaseWindow *self, const char *path, gboolean remember)
       st->saved_revision = G_MAXUINT64;
       update_title (self);
       crease_window_show_message (self, text, TRUE);
+      st->problems = g_steal_pointer (&text);
     }
   else
     {
@@ -634,7 +659,10 @@ on_message_dismissed (GtkRevealer *revealer, GParamSpec *pspec, CreaseWindow *se
 {
   /* Dismissing the offer declines it: autosave may overwrite the old copy from now on. */
   if (!gtk_revealer_get_reveal_child (revealer))
-    state (self)->recovery_pending = FALSE;
+    {
+      state (self)->recovery_pending = FALSE;
+      g_clear_pointer (&state (self)->problems, g_free);
+    }
 }
 
 void
@@ -834,6 +862,7 @@ crease_window_project_init (CreaseWindow *self)
   st->saved_revision = crease_document_get_revision (self->doc);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);
   g_signal_connect (self, "close-request", G_CALLBACK (on_close_request), NULL);
+  g_signal_connect (self, "result-shown", G_CALLBACK (on_result_shown), NULL);
   g_signal_connect (self->message_label, "notify::label", G_CALLBACK (on_message_text), self);
   g_signal_connect (self->message_revealer, "notify::reveal-child",
                     G_CALLBACK (on_message_dismissed), self);
@@ -866,6 +895,7 @@ crease_window_project_dispose (CreaseWindow *self)
   g_clear_object (&st->settings);
   g_free (st->path);
   g_free (st->then_path);
+  g_free (st->problems);
   g_free (st);
   self->project = NULL;
 }

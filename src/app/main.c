@@ -13,7 +13,9 @@ main (int argc, char **argv)
   g_autoptr (CreaseApplication) app = NULL;
 
   setlocale (LC_ALL, "");
-  bindtextdomain (GETTEXT_PACKAGE, LOCALEDIR);
+  /* CREASE_LOCALEDIR: the build's translations, for running uninstalled (the GUI test). */
+  bindtextdomain (GETTEXT_PACKAGE, g_getenv ("CREASE_LOCALEDIR") ? g_getenv ("CREASE_LOCALEDIR")
+                                                                 : LOCALEDIR);
   bind_textdomain_codeset (GETTEXT_PACKAGE, "UTF-8");
   textdomain (GETTEXT_PACKAGE);
 

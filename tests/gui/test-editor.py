@@ -116,8 +116,9 @@ class Editor:
         self.log = open(os.path.join(out, 'editor.log'), 'w')
         self.proc = subprocess.Popen([exe] + list(args), env=env, stdout=self.log, stderr=subprocess.STDOUT)
         self.state = wait_settled(self.state_path)
+        # "Crease", or "NAME — Crease" with a project open.
         geometry = subprocess.run(['xdotool', 'search', '--sync', '--onlyvisible', '--name',
-                                   '^Crease$', 'getwindowgeometry', '--shell'],
+                                   'Crease$', 'getwindowgeometry', '--shell'],
                                   check=True, capture_output=True, text=True).stdout
         g = dict(line.split('=') for line in geometry.split())
         self.origin = (int(g['X']), int(g['Y']))

@@ -1,0 +1,256 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+# GUI test of projects in the real editor under Xvfb (xdotool): save through the file
+# chooser and open again (landmarks, title), a broken project opened over a document
+# (a message, the document kept, the file untouched), damaged and newer projects, autosave
+# recovery after a kill, and the editor in Simplified Chinese.
+#
+# Usage: test-project.py CREASE-EXECUTABLE OUTPUT-DIR LOCALE-DIR
+# Reuses the helpers of test-editor.py (Editor, state file, screenshots).
+
+import importlib.util
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+spec = importlib.util.spec_from_file_location('editor_test', os.path.join(HERE, 'test-editor.py'))
+ed = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(ed)
+log, xdo, read_state, numbers = ed.log, ed.xdo, ed.read_state, ed.numbers
+
+
+def wait_state(editor, test, what, timeout=30.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        s = read_state(editor.state_path)
+        if s and test(s):
+            editor.state = s
+            return s
+        time.sleep(0.2)
+    raise SystemExit('timed out waiting for %s; last state: %r'
+                     % (what, {k: v for k, v in read_state(editor.state_path).items()
+                               if not k.startswith(('landmarks', 'view', 'transform'))}))
+
+
+def drag_chin(editor, dy=8):
+    lx, ly = editor.landmark('se', 8)
+    sx, sy = editor.screen('se', lx, ly)
+    scale = numbers(editor.state['transform.se'])[0]
+    ed.drag([(sx, sy)] + [(sx, sy + t * dy * scale) for t in (0, 0.25, 0.5, 0.75, 1)])
+    editor.settle()
+    return editor.landmark('se', 8)
+
+
+def chooser(path):
+    """Types @path into the file chooser that just opened (GTK's own, without a portal)."""
+    time.sleep(1.5)
+    xdo('key', 'ctrl+l')
+    time.sleep(0.3)
+    xdo('key', 'ctrl+a')
+    xdo('type', '--delay', '20', path)
+    time.sleep(0.5)
+    xdo('key', 'Return')
+
+
+def quit_clean(editor):
+    xdo('key', 'ctrl+q')
+    status = editor.proc.wait(20)
+    assert status == 0, 'exit status %d' % status
+
+
+def save_and_reopen(exe, out, env):
+    """Ctrl+S on an unnamed changed document asks for a name; the title follows; the
+    saved file opens again with what was saved."""
+    path = os.path.join(out, 'saved.crease')
+    if os.path.exists(path):
+        os.unlink(path)
+    editor = ed.Editor(exe, out, env=env)
+    try:
+        assert editor.state['title'] == 'Crease', editor.state['title']
+        chin = drag_chin(editor)
+        wait_state(editor, lambda s: s.get('title', '').startswith('• '), 'the changed mark')
+        log('after a drag the title is %r' % editor.state['title'])
+        xdo('mousemove', 300, 300)
+        xdo('key', 'ctrl+s')
+        chooser(path)
+        wait_state(editor, lambda s: s.get('title') == 'saved.crease — Crease', 'the saved title')
+        log('after saving the title is %r' % editor.state['title'])
+        with open(path) as f:
+            saved = json.load(f)
+        assert saved['format'] == 1
+        se = saved['landmarks']['source-expression']
+        assert abs(se[8][0] - chin[0]) < 1e-3 and abs(se[8][1] - chin[1]) < 1e-3, (se[8], chin)
+        quit_clean(editor)   # nothing unsaved: no question
+    finally:
+        editor.close()
+
+    editor = ed.Editor(exe, out, [path], env=env)
+    try:
+        again = editor.landmark('se', 8)
+        log('reopened: chin at (%.2f, %.2f), saved at (%.2f, %.2f)' % (again + chin))
+        assert abs(again[0] - chin[0]) < 1e-3 and abs(again[1] - chin[1]) < 1e-3
+        assert editor.state['title'] == 'saved.crease — Crease', editor.state['title']
+        assert editor.state['message'] == '', editor.state['message']
+        broken_over_document(editor, out)
+        quit_clean(editor)
+    finally:
+        editor.close()
+    return path
+
+
+def broken_over_document(editor, out):
+    """Opening a file that is no project leaves the document and the file as they were."""
+    broken = os.path.join(out, 'broken.crease')
+    with open(broken, 'w') as f:
+        f.write('{"format": 1, "images": {')
+    before = dict(editor.state)
+    xdo('mousemove', 300, 300)
+    xdo('key', 'ctrl+o')
+    chooser(broken)
+    message = ed.wait_message(editor, ['not opened', 'broken.crease', 'json', 'unchanged'])
+    log('broken project: %r' % message)
+    s = read_state(editor.state_path)
+    for key in ('landmarks.sn', 'landmarks.se', 'landmarks.tn', 'revision', 'title'):
+        assert s.get(key) == before.get(key), '%s changed: %r -> %r' % (key, before.get(key), s.get(key))
+    with open(broken) as f:
+        assert f.read() == '{"format": 1, "images": {', 'the broken file was written'
+    ed.screenshot(os.path.join(out, 'p1-broken.png'))
+
+
+def damaged(exe, out, env, good):
+    """A newer format refuses with a reason; landmarks of the wrong count open the rest."""
+    with open(good) as f:
+        project = json.load(f)
+    newer = os.path.join(out, 'newer.crease')
+    with open(newer, 'w') as f:
+        json.dump(dict(project, format=99), f)
+    editor = ed.Editor(exe, out, [newer], env=env)
+    try:
+        message = ed.wait_message(editor, ['not opened', 'newer', 'format 99'])
+        log('newer project: %r' % message)
+    finally:
+        editor.close()
+
+    bad = os.path.join(out, 'bad-landmarks.crease')
+    project['landmarks']['target-neutral'] = project['landmarks']['target-neutral'][:10]
+    project['regions']['names'] = {'2': 'left nasolabial fold'}
+    with open(bad, 'w') as f:
+        json.dump(project, f)
+    with open(bad) as f:
+        original = f.read()
+    editor = ed.Editor(exe, out, [bad], env=env)
+    try:
+        message = ed.wait_message(editor, ['opened with problems', 'target neutral', '10'])
+        log('wrong landmark count: %r' % message)
+        s = editor.state = read_state(editor.state_path)
+        assert 'landmarks.tn' not in s, 'the bad landmarks were loaded'
+        assert 'landmarks.se' in s and 'landmarks.sn' in s, 'the good landmarks were lost'
+        assert s['title'].startswith('• '), 'a partly read project is not the file: %r' % s['title']
+        # Save does not write over it: it asks for a new name (Escape cancels).
+        xdo('mousemove', 300, 300)
+        xdo('key', 'ctrl+s')
+        time.sleep(1.5)
+        xdo('key', 'Escape')
+        time.sleep(0.5)
+        with open(bad) as f:
+            assert f.read() == original, 'the damaged file was overwritten'
+        ed.screenshot(os.path.join(out, 'p2-damaged.png'))
+    finally:
+        editor.close()
+
+
+def recovery(exe, out, env):
+    """Autosave every second; a killed editor's changes are offered at the next start and
+    come back with Restore; saving them discards the copy."""
+    config = os.path.join(out, 'config')
+    os.makedirs(os.path.join(config, 'glib-2.0', 'settings'), exist_ok=True)
+    with open(os.path.join(config, 'glib-2.0', 'settings', 'keyfile'), 'w') as f:
+        f.write('[org/crease/Crease]\nautosave-interval=1\n')
+    env = dict(env, GSETTINGS_BACKEND='keyfile', XDG_CONFIG_HOME=config)
+    editor = ed.Editor(exe, out, env=env)
+    cache = editor.cache
+    copy = os.path.join(cache, 'crease', 'autosave.crease')
+    try:
+        chin = drag_chin(editor, 10)
+        deadline = time.monotonic() + 15
+        while not os.path.exists(copy) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        assert os.path.exists(copy), 'no autosave within 15 s at a 1 s interval'
+        time.sleep(1.5)   # the copy after the last change
+        editor.proc.send_signal(signal.SIGKILL)
+        editor.proc.wait(10)
+    finally:
+        editor.close()
+
+    editor = ed.Editor(exe, out, env=env, cache=cache)
+    try:
+        message = ed.wait_message(editor, ['did not close properly', 'restored'])
+        log('offer: %r' % message)
+        s = wait_state(editor, lambda s: 'button.message_action' in s, 'the Restore button')
+        x, y, w, h = numbers(s['button.message_action'])
+        xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
+        time.sleep(0.3)
+        xdo('click', 1)
+        s = wait_state(editor, lambda s: s.get('title', '').startswith('• ')
+                       and s.get('message') == '', 'the restored document')
+        editor.state = ed.wait_settled(editor.state_path)
+        again = editor.landmark('se', 8)
+        log('restored: chin at (%.2f, %.2f), before the kill (%.2f, %.2f)' % (again + chin))
+        assert abs(again[0] - chin[0]) < 1e-3 and abs(again[1] - chin[1]) < 1e-3
+        path = os.path.join(out, 'recovered.crease')
+        xdo('mousemove', 300, 300)
+        xdo('key', 'ctrl+s')
+        chooser(path)
+        wait_state(editor, lambda s: s.get('title') == 'recovered.crease — Crease', 'saved')
+        assert not os.path.exists(copy), 'the recovery copy outlived the save'
+        quit_clean(editor)
+    finally:
+        editor.close()
+
+
+def chinese(exe, out, env, localedir):
+    """LANGUAGE=zh_CN: the window's messages and title are Simplified Chinese."""
+    broken = os.path.join(out, 'broken.crease')
+    env = dict(env, LANGUAGE='zh_CN', LANG='C.UTF-8', LC_ALL='C.UTF-8', CREASE_LOCALEDIR=localedir)
+    editor = ed.Editor(exe, out, [broken], env=env)
+    try:
+        message = ed.wait_message(editor, ['broken.crease', '未打开'])
+        log('zh_CN message: %r' % message)
+        ed.screenshot(os.path.join(out, 'p3-zh_CN.png'))
+    finally:
+        editor.close()
+    editor = ed.Editor(exe, out, env=env)
+    try:
+        drag_chin(editor)
+        s = wait_state(editor, lambda s: s.get('title', '').startswith('• '), 'the changed mark')
+        log('zh_CN title: %r' % s['title'])
+        assert '未保存的文档' in s['title'], s['title']
+    finally:
+        editor.close()
+
+
+def main():
+    exe, out, localedir = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
+    os.makedirs(out, exist_ok=True)
+    for tool in ('xdotool', 'import', 'convert'):
+        ed.need(tool)
+    if not os.environ.get('CREASE_GUI_TEST_INNER'):
+        ed.need('xvfb-run')
+        os.environ['CREASE_GUI_TEST_INNER'] = '1'
+        os.execvp('xvfb-run', ['xvfb-run', '-a', '-s', '-screen 0 %dx%dx24' % ed.SCREEN,
+                               sys.executable] + sys.argv)
+    # Settings in memory: the user's recent files and preferences are not touched.
+    env = {'GSETTINGS_BACKEND': 'memory'}
+    good = save_and_reopen(exe, out, env)
+    damaged(exe, out, env, good)
+    recovery(exe, out, env)
+    chinese(exe, out, env, localedir)
+    print('ok')
+
+
+if __name__ == '__main__':
+    main()
