@@ -371,6 +371,12 @@ on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
     clear_proposal (self);
 }
 
+static void
+on_banner_revealed (CreaseWindow *self)
+{
+  crease_test_hook_write (self, self->shown);
+}
+
 static GtkWidget *
 banner_new (CreaseWindow *self)
 {
@@ -400,6 +406,8 @@ banner_new (CreaseWindow *self)
   gtk_widget_set_valign (GTK_WIDGET (d->banner), GTK_ALIGN_END);
   d->banner_label = GTK_LABEL (label);
   d->accept = accept;
+  /* The test sees the buttons once they are in place. */
+  g_signal_connect_swapped (d->banner, "notify::child-revealed", G_CALLBACK (on_banner_revealed), self);
   return GTK_WIDGET (d->banner);
 }
 
@@ -472,7 +480,7 @@ crease_window_get_accept_button (CreaseWindow *self)
 {
   CreaseWindowDetect *d = self->detect;
 
-  if (d == NULL || d->proposal == NULL || !gtk_widget_get_mapped (d->accept))
+  if (d == NULL || d->proposal == NULL || !gtk_revealer_get_child_revealed (d->banner))
     return NULL;
   return d->accept;
 }
