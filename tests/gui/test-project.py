@@ -95,11 +95,70 @@ def save_and_reopen(exe, out, env):
         assert abs(again[0] - chin[0]) < 1e-3 and abs(again[1] - chin[1]) < 1e-3
         assert editor.state['title'] == 'saved.crease — Crease', editor.state['title']
         assert editor.state['message'] == '', editor.state['message']
+        export(editor, out)
+        dialogs(editor, out)
         broken_over_document(editor, out)
         quit_clean(editor)
     finally:
         editor.close()
     return path
+
+
+def png_size(path):
+    with open(path, 'rb') as f:
+        head = f.read(24)
+    assert head[:8] == b'\x89PNG\r\n\x1a\n', '%s is not a PNG' % path
+    return int.from_bytes(head[16:20], 'big'), int.from_bytes(head[20:24], 'big')
+
+
+def export(editor, out):
+    """The three exports through their choosers: result, report, comparison sheet."""
+    paths = {k: os.path.join(out, 'export-' + k) for k in ('result.png', 'report.json', 'sheet.png')}
+    for p in paths.values():
+        if os.path.exists(p):
+            os.unlink(p)
+    xdo('mousemove', 300, 300)
+    xdo('key', 'ctrl+e')
+    chooser(paths['result.png'])
+    ed.wait_message(editor, ['exported', 'export-result.png'])
+    xdo('key', 'ctrl+shift+e')
+    chooser(paths['sheet.png'])
+    ed.wait_message(editor, ['exported', 'export-sheet.png'])
+    w, h = png_size(paths['result.png'])
+    sw, sh = png_size(paths['sheet.png'])
+    log('exported a %dx%d result and a %dx%d sheet' % (w, h, sw, sh))
+    assert (w, h) == (512, 512), (w, h)
+    assert sw > 3 * 300 and sh > 2 * 300, (sw, sh)
+    ed.screenshot(os.path.join(out, 'p0-exported.png'))
+
+
+def find_window(name, timeout=10.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        found = subprocess.run(['xdotool', 'search', '--onlyvisible', '--name', name],
+                               capture_output=True, text=True).stdout.split()
+        if found:
+            return found[0]
+        time.sleep(0.2)
+    raise SystemExit('no window named %r appeared' % name)
+
+
+def dialogs(editor, out):
+    """Preferences (Ctrl+,) and Keyboard Shortcuts (Ctrl+?) open, and close with Escape."""
+    for key, name, shot in (('ctrl+comma', '^Preferences$', 'p4-preferences.png'),
+                            ('ctrl+question', '^Keyboard Shortcuts$', 'p5-shortcuts.png')):
+        xdo('mousemove', 300, 300)
+        xdo('key', key)
+        window = find_window(name)
+        time.sleep(0.8)
+        ed.screenshot(os.path.join(out, shot))
+        xdo('windowfocus', '--sync', window)
+        xdo('key', 'Escape')
+        time.sleep(0.8)
+        gone = subprocess.run(['xdotool', 'search', '--onlyvisible', '--name', name],
+                              capture_output=True, text=True).stdout.split()
+        assert window not in gone, '%s did not close' % name
+        log('%s opened and closed' % name)
 
 
 def broken_over_document(editor, out):
