@@ -60,6 +60,11 @@ def quit_clean(editor):
     xdo('key', 'ctrl+q')
     status = editor.proc.wait(20)
     assert status == 0, 'exit status %d' % status
+    editor.log.flush()
+    with open(editor.log.name) as f:
+        problems = [line for line in f if ('CRITICAL' in line or 'WARNING' in line)
+                    and 'session bus' not in line]
+    assert not problems, 'the editor logged problems:\n' + ''.join(problems)
 
 
 def save_and_reopen(exe, out, env):
