@@ -32,11 +32,33 @@ crease_application_handle_local_options (GApplication *app, GVariantDict *option
   return -1;
 }
 
+/* Region colours from the preferences, for the windows made from now on. */
+static void
+apply_region_colors (void)
+{
+  GSettingsSchemaSource *source = g_settings_schema_source_get_default ();
+  g_autoptr (GSettingsSchema) schema = source
+    ? g_settings_schema_source_lookup (source, APPLICATION_ID, TRUE) : NULL;
+  g_autoptr (GSettings) settings = schema ? g_settings_new (APPLICATION_ID) : NULL;
+  g_auto (GStrv) colors = settings ? g_settings_get_strv (settings, "overlay-colors") : NULL;
+
+  for (int r = 1; colors && colors[r - 1] && r <= 8; r++)
+    {
+      GdkRGBA c;
+
+      if (gdk_rgba_parse (&c, colors[r - 1]))
+        crease_region_color_set (r, &c);
+    }
+}
+
 static void
 crease_application_activate (GApplication *app)
 {
   CreaseApplication *self = CREASE_APPLICATION (app);
-  CreaseWindow *window = crease_window_new (GTK_APPLICATION (app));
+  CreaseWindow *window;
+
+  apply_region_colors ();
+  window = crease_window_new (GTK_APPLICATION (app));
 
   gtk_window_present (GTK_WINDOW (window));
   if (self->bench)
@@ -51,10 +73,11 @@ crease_application_activate (GApplication *app)
 static void
 crease_application_open (GApplication *app, GFile **files, int n_files, const char *hint)
 {
-  CreaseWindow *window = crease_window_new (GTK_APPLICATION (app));
-
   g_autofree char *first = n_files > 0 ? g_file_get_path (files[0]) : NULL;
+  CreaseWindow *window;
 
+  apply_region_colors ();
+  window = crease_window_new (GTK_APPLICATION (app));
   gtk_window_present (GTK_WINDOW (window));
   /* A project opens alone; anything else is up to three photos. */
   if (n_files == 1 && first != NULL && g_str_has_suffix (first, ".crease"))
@@ -134,25 +157,6 @@ quit_activated (GSimpleAction *action, GVariant *param, gpointer data)
   g_list_free_full (windows, g_object_unref);
 }
 
-/* Region colours from the preferences, for the windows made from now on. */
-static void
-apply_region_colors (void)
-{
-  GSettingsSchemaSource *source = g_settings_schema_source_get_default ();
-  g_autoptr (GSettingsSchema) schema = source
-    ? g_settings_schema_source_lookup (source, APPLICATION_ID, TRUE) : NULL;
-  g_autoptr (GSettings) settings = schema ? g_settings_new (APPLICATION_ID) : NULL;
-  g_auto (GStrv) colors = settings ? g_settings_get_strv (settings, "overlay-colors") : NULL;
-
-  for (int r = 1; colors && colors[r - 1] && r <= 8; r++)
-    {
-      GdkRGBA c;
-
-      if (gdk_rgba_parse (&c, colors[r - 1]))
-        crease_region_color_set (r, &c);
-    }
-}
-
 static void
 crease_application_startup (GApplication *app)
 {
@@ -171,7 +175,6 @@ crease_application_startup (GApplication *app)
   gtk_application_set_accels_for_action (GTK_APPLICATION (app), "app.quit", quit_accels);
   gtk_application_set_accels_for_action (GTK_APPLICATION (app), "app.preferences",
                                          preferences_accels);
-  apply_region_colors ();
   gtk_css_provider_load_from_resource (css, "/org/crease/Crease/style.css");
   gtk_style_context_add_provider_for_display (gdk_display_get_default (),
                                               GTK_STYLE_PROVIDER (css),
