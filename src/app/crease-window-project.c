@@ -540,11 +540,44 @@ close_now (CreaseWindow *self)
   gtk_window_close (GTK_WINDOW (self));
 }
 
+/* The size it had when last closed is where the next window starts. */
+static void
+save_window_state (CreaseWindow *self)
+{
+  GSettings *settings = state (self)->settings;
+  int width, height;
+
+  if (settings == NULL)
+    return;
+  gtk_window_get_default_size (GTK_WINDOW (self), &width, &height);
+  g_settings_set_boolean (settings, "window-maximized", gtk_window_is_maximized (GTK_WINDOW (self)));
+  if (!gtk_window_is_maximized (GTK_WINDOW (self)) && width > 0 && height > 0)
+    {
+      g_settings_set_int (settings, "window-width", width);
+      g_settings_set_int (settings, "window-height", height);
+    }
+}
+
+static void
+restore_window_state (CreaseWindow *self)
+{
+  GSettings *settings = state (self)->settings;
+
+  if (settings == NULL)
+    return;
+  gtk_window_set_default_size (GTK_WINDOW (self), MAX (g_settings_get_int (settings, "window-width"), 640),
+                               MAX (g_settings_get_int (settings, "window-height"), 480));
+  if (g_settings_get_boolean (settings, "window-maximized"))
+    gtk_window_maximize (GTK_WINDOW (self));
+}
+
 static gboolean
 on_close_request (GtkWindow *window, gpointer data)
 {
   CreaseWindow *self = CREASE_WINDOW (window);
 
+  if (state (self)->close_confirmed || !crease_window_is_modified (self))
+    save_window_state (self);
   if (state (self)->close_confirmed)
     return FALSE;
   if (!crease_window_is_modified (self))
@@ -875,6 +908,7 @@ crease_window_project_init (CreaseWindow *self)
     }
   if (st->settings)
     crease_brush_tool_set_radius (self->brush, g_settings_get_int (st->settings, "brush-size") / 2.0);
+  restore_window_state (self);
   restart_autosave (self);
   rebuild_recent_menu (self);
   update_title (self);
