@@ -4,6 +4,16 @@ if have_gui
   gui_env = environment()
   gui_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
   gui_env.set('G_DEBUG', 'fatal-criticals')
+  # Settings from the build's compiled schema, kept in memory: never the user's.
+  gui_env.set('GSETTINGS_SCHEMA_DIR', meson.project_build_root() / 'data')
+  gui_env.set('GSETTINGS_BACKEND', 'memory')
+  # Projects: save and open through the chooser, broken and damaged files, autosave
+  # recovery after a kill, export, Preferences, Simplified Chinese (the build's .mo).
+  test('editor-project', python3,
+    args: [files('test-project.py'), crease_exe,
+           meson.project_build_root() / 'meson-logs' / 'gui-test-project',
+           meson.project_build_root() / 'po'],
+    env: gui_env, suite: 'gui', timeout: 400, is_parallel: false)
   test('editor', python3,
     args: [files('test-editor.py'), crease_exe,
            meson.project_build_root() / 'meson-logs' / 'gui-test'],
