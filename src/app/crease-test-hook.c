@@ -91,6 +91,10 @@ write_state (CreaseWindow *window, Hook *hook)
                    window, sx, sy);
   g_string_append_printf (s, "suggested=%d\n", crease_window_get_suggested_regions (window));
   g_string_append_printf (s, "detect_busy=%d\n", crease_window_detect_busy (window));
+  g_free (message);
+  message = g_strdup (crease_window_get_detect_message (window));
+  g_strdelimit (message, "\n", ' ');
+  g_string_append_printf (s, "detect_message=%s\n", message);
   append_labels (s, crease_document_get_labels (doc));
   append_bounds (s, "button.accept", crease_window_get_accept_button (window), window, sx, sy);
   g_string_append_printf (s, "window_width=%d\nwindow_height=%d\n",

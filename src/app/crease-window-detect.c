@@ -21,6 +21,7 @@ struct _CreaseWindowDetect {
   GtkWidget *accept;
   cairo_pattern_t *hatch;
   gulong changed_id;
+  char *said;                     /* what the last detection said */
 };
 
 static void
@@ -243,7 +244,7 @@ apply_detection (CreaseWindow *self, CreaseDetectJob *job)
 {
   g_autoptr (GPtrArray) notes = g_ptr_array_new_with_free_func (g_free);
   g_autofree char *text = NULL;
-  gboolean failed = FALSE, placing = FALSE;
+  gboolean failed = FALSE, placing = FALSE, clicks = FALSE;
   int n_set = 0;
 
   crease_document_begin_group (self->doc);
@@ -272,14 +273,11 @@ apply_detection (CreaseWindow *self, CreaseDetectJob *job)
           /* The fallback: the three-click placement of the mean shape, which the
            * landmark tool offers on a photo without landmarks. */
           if (crease_document_get_landmarks (self->doc, r) == NULL)
-            g_ptr_array_add (notes, g_strdup_printf (_("No face found in the %s photo: place its "
-                                                       "landmarks with three clicks in its view "
-                                                       "(right eye, left eye, mouth), then drag "
-                                                       "them into place."), photo));
+            g_ptr_array_add (notes, g_strdup_printf (_("No face found in the %s photo."), photo));
           else
             g_ptr_array_add (notes, g_strdup_printf (_("No face found in the %s photo: its "
-                                                       "landmarks are left as they were; drag "
-                                                       "them into place."), photo));
+                                                       "landmarks are left as they were."), photo));
+          clicks |= crease_document_get_landmarks (self->doc, r) == NULL;
           failed = placing = TRUE;
         }
       else
@@ -290,6 +288,10 @@ apply_detection (CreaseWindow *self, CreaseDetectJob *job)
         }
     }
   crease_document_end_group (self->doc);
+  if (clicks)
+    g_ptr_array_add (notes, g_strdup (_("Place the landmarks of a photo without them by three "
+                                        "clicks in its view (right eye, left eye, mouth), "
+                                        "then drag them into place.")));
   if (placing)
     g_object_set (self, "tool", "landmarks", NULL);
   if (n_set > 0)
@@ -300,6 +302,8 @@ apply_detection (CreaseWindow *self, CreaseDetectJob *job)
                                                       n_set), n_set));
   g_ptr_array_add (notes, NULL);
   text = g_strjoinv ("\n", (char **) notes->pdata);
+  g_free (self->detect->said);
+  self->detect->said = g_strdup (text);
   if (*text != '\0')
     crease_window_show_message (self, text, failed);
   else
@@ -456,6 +460,7 @@ crease_window_detect_dispose (CreaseWindow *self)
   if (self->doc)
     g_clear_signal_handler (&d->changed_id, self->doc);
   g_clear_pointer (&d->hatch, cairo_pattern_destroy);
+  g_free (d->said);
   g_clear_pointer (&self->detect, g_free);
 }
 
@@ -483,4 +488,12 @@ crease_window_get_accept_button (CreaseWindow *self)
   if (d == NULL || d->proposal == NULL || !gtk_revealer_get_child_revealed (d->banner))
     return NULL;
   return d->accept;
+}
+
+const char *
+crease_window_get_detect_message (CreaseWindow *self)
+{
+  CreaseWindowDetect *d = self->detect;
+
+  return d && d->said ? d->said : "";
 }

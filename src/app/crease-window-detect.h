@@ -21,5 +21,7 @@ void crease_window_detect_dispose (CreaseWindow *window);
 int crease_window_get_suggested_regions (CreaseWindow *window);
 gboolean crease_window_detect_busy (CreaseWindow *window);
 GtkWidget *crease_window_get_accept_button (CreaseWindow *window);
+/* What the last detection said (a run's message may have replaced it since), or "". */
+const char *crease_window_get_detect_message (CreaseWindow *window);
 
 G_END_DECLS

@@ -18,6 +18,12 @@ if have_gui
     args: [files('test-editor.py'), crease_exe,
            meson.project_build_root() / 'meson-logs' / 'gui-test'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
+  # Suggest Regions, and Detect Landmarks when built with dlib (else its message).
+  test('editor-detect', python3,
+    args: [files('test-detect.py'), crease_exe,
+           meson.project_build_root() / 'meson-logs' / 'gui-test-detect',
+           have_detect ? 'detect' : 'nodetect'],
+    env: gui_env, suite: 'gui', timeout: 400, is_parallel: false)
 endif
 
 # `meson test --benchmark`: crease --bench-responsiveness under Xvfb on the 136 -> 002 pair.
