@@ -25,7 +25,9 @@ struct _CreaseWindowProject {
   GSettings *settings;
   guint autosave_id;
   guint64 autosaved_revision;
-  gboolean recovery_pending;  /* an old copy is offered: do not overwrite it */
+  gboolean recovery_pending;  /* an old copy, found at start, is neither restored nor
+                                 declined: it is not overwritten or deleted */
+  gboolean offer_shown;       /* ... and the message offering it is on screen */
   gboolean autosave_failed;   /* said once */
   gboolean close_confirmed;
   void (*then) (CreaseWindow *window);   /* after the unsaved-changes question */
@@ -222,10 +224,10 @@ on_message_text (GtkLabel *label, GParamSpec *pspec, CreaseWindow *self)
 
   if (st->relabelling)
     return;
-  /* Another message replaces the one the button belonged to; an offer of the recovery
-   * copy stands only while it is on screen. */
+  /* Another message replaces the one the button belonged to (an old copy not offered
+   * stays untouched, to be offered at the next start). */
   gtk_widget_set_visible (self->message_action, FALSE);
-  st->recovery_pending = FALSE;
+  st->offer_shown = FALSE;
   /* The first run of a damaged project fails for what it lacks (no landmarks): what the
    * file lacked stays said above it until dismissed. */
   if (st->problems && !g_str_has_prefix (text, st->problems))
@@ -693,7 +695,9 @@ on_message_dismissed (GtkRevealer *revealer, GParamSpec *pspec, CreaseWindow *se
   /* Dismissing the offer declines it: autosave may overwrite the old copy from now on. */
   if (!gtk_revealer_get_reveal_child (revealer))
     {
-      state (self)->recovery_pending = FALSE;
+      if (state (self)->offer_shown)
+        state (self)->recovery_pending = FALSE;
+      state (self)->offer_shown = FALSE;
       g_clear_pointer (&state (self)->problems, g_free);
     }
 }
@@ -720,6 +724,7 @@ crease_window_offer_recovery (CreaseWindow *self)
                               "can be restored."), clock);
   show_message_with_action (self, text, FALSE, _("_Restore"), "win.restore-autosave");
   state (self)->recovery_pending = TRUE;
+  state (self)->offer_shown = TRUE;
   crease_test_hook_write (self, self->shown);
 }
 
@@ -893,6 +898,8 @@ crease_window_project_init (CreaseWindow *self)
   self->project = st;
   st->settings = settings_new ();
   st->saved_revision = crease_document_get_revision (self->doc);
+  /* A copy left by an earlier run is kept until it is offered and the user decides. */
+  st->recovery_pending = crease_autosave_find (NULL, NULL);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);
   g_signal_connect (self, "close-request", G_CALLBACK (on_close_request), NULL);
   g_signal_connect (self, "result-shown", G_CALLBACK (on_result_shown), NULL);

@@ -266,6 +266,8 @@ def recovery(exe, out, env):
         log('restored: chin at (%.2f, %.2f), before the kill (%.2f, %.2f)' % (again + chin))
         assert abs(again[0] - chin[0]) < 1e-3 and abs(again[1] - chin[1]) < 1e-3
         path = os.path.join(out, 'recovered.crease')
+        if os.path.exists(path):
+            os.unlink(path)   # else the chooser asks whether to replace it
         xdo('mousemove', 300, 300)
         xdo('key', 'ctrl+s')
         chooser(path)
