@@ -96,7 +96,8 @@ write_state (CreaseWindow *window, Hook *hook)
   g_strdelimit (message, "\n", ' ');
   g_string_append_printf (s, "detect_message=%s\n", message);
   append_labels (s, crease_document_get_labels (doc));
-  append_bounds (s, "button.accept", crease_window_get_accept_button (window), window, sx, sy);
+  append_bounds (s, "button.accept", crease_window_get_suggestion_button (window, TRUE), window, sx, sy);
+  append_bounds (s, "button.discard", crease_window_get_suggestion_button (window, FALSE), window, sx, sy);
   g_string_append_printf (s, "window_width=%d\nwindow_height=%d\n",
                           gtk_widget_get_width (GTK_WIDGET (window)),
                           gtk_widget_get_height (GTK_WIDGET (window)));

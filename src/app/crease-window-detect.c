@@ -18,7 +18,7 @@ struct _CreaseWindowDetect {
   CreaseSuggestJob *proposal;     /* shown, not yet accepted or discarded */
   GtkRevealer *banner;
   GtkLabel *banner_label;
-  GtkWidget *accept;
+  GtkWidget *accept, *discard;
   cairo_pattern_t *hatch;
   gulong changed_id;
   char *said;                     /* what the last detection said */
@@ -68,10 +68,9 @@ show_proposal (CreaseWindow *self, CreaseSuggestJob *job)
 
   clear_proposal (self);
   d->proposal = job;
-  text = g_strdup_printf (g_dngettext (GETTEXT_PACKAGE, "Suggested: %d region (hatched). Accept "
-                                       "replaces the region map; correct it with the brush after.",
-                                       "Suggested: %d regions (hatched). Accept replaces the "
-                                       "region map; correct it with the brush after.",
+  text = g_strdup_printf (g_dngettext (GETTEXT_PACKAGE,
+                                       "%d suggested region (hatched): Accept makes it the region map",
+                                       "%d suggested regions (hatched): Accept makes them the region map",
                                        job->suggestion->n_regions),
                           job->suggestion->n_regions);
   gtk_label_set_text (d->banner_label, text);
@@ -398,6 +397,9 @@ banner_new (CreaseWindow *self)
   gtk_actionable_set_action_name (GTK_ACTIONABLE (accept), "win.accept-suggestion");
   gtk_actionable_set_action_name (GTK_ACTIONABLE (discard), "win.discard-suggestion");
   gtk_widget_add_css_class (accept, "suggested-action");
+  gtk_widget_set_tooltip_text (accept, _("Replace the region map by the suggestion (one undo "
+                                         "step), then correct it with the brush"));
+  gtk_widget_set_tooltip_text (discard, _("Keep the region map as it is"));
   gtk_widget_set_valign (accept, GTK_ALIGN_CENTER);
   gtk_widget_set_valign (discard, GTK_ALIGN_CENTER);
   gtk_box_append (GTK_BOX (box), label);
@@ -410,6 +412,7 @@ banner_new (CreaseWindow *self)
   gtk_widget_set_valign (GTK_WIDGET (d->banner), GTK_ALIGN_END);
   d->banner_label = GTK_LABEL (label);
   d->accept = accept;
+  d->discard = discard;
   /* The test sees the buttons once they are in place. */
   g_signal_connect_swapped (d->banner, "notify::child-revealed", G_CALLBACK (on_banner_revealed), self);
   return GTK_WIDGET (d->banner);
@@ -481,13 +484,13 @@ crease_window_detect_busy (CreaseWindow *self)
 }
 
 GtkWidget *
-crease_window_get_accept_button (CreaseWindow *self)
+crease_window_get_suggestion_button (CreaseWindow *self, gboolean accept)
 {
   CreaseWindowDetect *d = self->detect;
 
   if (d == NULL || d->proposal == NULL || !gtk_revealer_get_child_revealed (d->banner))
     return NULL;
-  return d->accept;
+  return accept ? d->accept : d->discard;
 }
 
 const char *

@@ -17,10 +17,11 @@ void crease_window_detect_init (CreaseWindow *window);
 void crease_window_detect_dispose (CreaseWindow *window);
 
 /* For the test hook: the number of regions proposed (0: no proposal), TRUE while a
- * detection or suggestion runs, and the Accept button while it is shown (else NULL). */
+ * detection or suggestion runs, and the Accept (else Discard) button while it is shown
+ * (else NULL). */
 int crease_window_get_suggested_regions (CreaseWindow *window);
 gboolean crease_window_detect_busy (CreaseWindow *window);
-GtkWidget *crease_window_get_accept_button (CreaseWindow *window);
+GtkWidget *crease_window_get_suggestion_button (CreaseWindow *window, gboolean accept);
 /* What the last detection said (a run's message may have replaced it since), or "". */
 const char *crease_window_get_detect_message (CreaseWindow *window);
 

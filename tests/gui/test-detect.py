@@ -84,6 +84,13 @@ def key(editor, keys):
     xdo('key', keys)
 
 
+def click(editor, x, y):
+    """A real click at window surface position (x, y)."""
+    xdo('mousemove', round(editor.origin[0] + x), round(editor.origin[1] + y))
+    time.sleep(0.3)
+    xdo('click', 1)
+
+
 def check_log(out):
     with open(os.path.join(out, 'editor.log')) as f:
         problems = [line for line in f if ('CRITICAL' in line or 'WARNING' in line)
@@ -109,9 +116,7 @@ def suggest_on_demo(editor, out):
 
     # A real click on the banner's Accept button.
     x, y, w, h = numbers(s['button.accept'])
-    xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
-    time.sleep(0.3)
-    xdo('click', 1)
+    click(editor, x + w / 2, y + h / 2)
     s = wait_for(editor, 'the accepted map', lambda s: s.get('suggested') == '0'
                  and labels(s) != labels0 and settled(s))
     accepted = labels(s)
@@ -129,6 +134,21 @@ def suggest_on_demo(editor, out):
     d = view_difference(before, undone, editor, 'te')
     log('after Ctrl+Z: map %r, result view difference from before: %.2f' % (labels(s), d))
     assert d < 0.5, 'undo did not restore the result'
+
+    # Suggest again and Discard (a real click): the map and the view are as before.
+    key(editor, 'ctrl+r')
+    s = wait_for(editor, 'a second proposal', lambda s: 'button.discard' in s)
+    x, y, w, h = numbers(s['button.discard'])
+    click(editor, x + w / 2, y + h / 2)
+    s = wait_for(editor, 'the discarded proposal', lambda s: s.get('suggested') == '0'
+                 and 'button.discard' not in s)
+    time.sleep(0.5)
+    shot = screenshot(os.path.join(out, 'd4-discarded.png'))
+    d = view_difference(before, shot, editor, 'se')
+    log('after Discard: map %r, source expression view difference from before: %.2f'
+        % (labels(s), d))
+    assert labels(s) == labels0, 'Discard changed the region map'
+    assert d < 0.5, 'the source expression view still shows something after Discard'
 
 
 def detect_and_undo(editor, out, name, views, expect_words):
