@@ -22,6 +22,8 @@ struct _CreaseWindowDetect {
   cairo_pattern_t *hatch;
   gulong changed_id;
   char *said;                     /* what the last detection said */
+  CreaseDetectJob *pending;       /* finished during a drag: applied after it */
+  gulong group_id;
 };
 
 static void
@@ -30,7 +32,8 @@ update_actions (CreaseWindow *self)
   CreaseWindowDetect *d = self->detect;
   GtkWidget *widget = GTK_WIDGET (self);
 
-  gtk_widget_action_set_enabled (widget, "win.detect-landmarks", d->detecting == NULL);
+  gtk_widget_action_set_enabled (widget, "win.detect-landmarks",
+                                 d->detecting == NULL && d->pending == NULL);
   gtk_widget_action_set_enabled (widget, "win.suggest-regions", d->suggesting == NULL);
   gtk_widget_action_set_enabled (widget, "win.accept-suggestion", d->proposal != NULL);
   gtk_widget_action_set_enabled (widget, "win.discard-suggestion", d->proposal != NULL);
@@ -243,7 +246,7 @@ apply_detection (CreaseWindow *self, CreaseDetectJob *job)
 {
   g_autoptr (GPtrArray) notes = g_ptr_array_new_with_free_func (g_free);
   g_autofree char *text = NULL;
-  gboolean failed = FALSE, placing = FALSE, clicks = FALSE;
+  gboolean failed = FALSE, placing = FALSE, clicks = FALSE, unsupported = FALSE;
   int n_set = 0;
 
   crease_document_begin_group (self->doc);
@@ -278,6 +281,13 @@ apply_detection (CreaseWindow *self, CreaseDetectJob *job)
                                                        "landmarks are left as they were."), photo));
           clicks |= crease_document_get_landmarks (self->doc, r) == NULL;
           failed = placing = TRUE;
+        }
+      else if (g_error_matches (job->error[r], CREASE_ERROR, CREASE_ERROR_UNSUPPORTED))
+        {
+          /* No model: the same for every photo, said once. */
+          if (!unsupported)
+            g_ptr_array_add (notes, g_strdup (job->error[r]->message));
+          failed = unsupported = TRUE;
         }
       else
         {
@@ -322,9 +332,25 @@ on_detected (GObject *source, GAsyncResult *res, gpointer data)
       return;
     }
   g_clear_object (&self->detect->detecting);
+  /* Landmarks set under a drag would join its undo step and be overwritten by it. */
+  if (crease_document_in_group (self->doc))
+    self->detect->pending = g_steal_pointer (&job);
+  else
+    apply_detection (self, job);
   update_actions (self);
-  apply_detection (self, job);
   g_object_unref (self);
+}
+
+static void
+on_in_group (CreaseDocument *doc, GParamSpec *pspec, CreaseWindow *self)
+{
+  g_autoptr (CreaseDetectJob) job = NULL;
+
+  if (crease_document_in_group (doc) || self->detect->pending == NULL)
+    return;
+  job = g_steal_pointer (&self->detect->pending);
+  apply_detection (self, job);
+  update_actions (self);
 }
 
 static void
@@ -337,7 +363,7 @@ action_detect (GtkWidget *widget, const char *name, GVariant *param)
   CreaseDetectJob *job;
   gboolean any = FALSE;
 
-  if (d->detecting != NULL)
+  if (d->detecting != NULL || d->pending != NULL)
     return;
   if (!crease_detect_available ())
     {
@@ -441,6 +467,7 @@ crease_window_detect_init (CreaseWindow *self)
   gtk_overlay_add_overlay (GTK_OVERLAY (self->frame[CREASE_ROLE_SE]), banner_new (self));
   crease_canvas_add_draw_func (self->canvas[CREASE_ROLE_SE], draw_proposal, self);
   d->changed_id = g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);
+  d->group_id = g_signal_connect (self->doc, "notify::in-group", G_CALLBACK (on_in_group), self);
   update_actions (self);
 }
 
@@ -460,8 +487,12 @@ crease_window_detect_dispose (CreaseWindow *self)
   g_clear_object (&d->detecting);
   g_clear_object (&d->suggesting);
   g_clear_pointer (&d->proposal, crease_suggest_job_free);
+  g_clear_pointer (&d->pending, crease_detect_job_free);
   if (self->doc)
-    g_clear_signal_handler (&d->changed_id, self->doc);
+    {
+      g_clear_signal_handler (&d->changed_id, self->doc);
+      g_clear_signal_handler (&d->group_id, self->doc);
+    }
   g_clear_pointer (&d->hatch, cairo_pattern_destroy);
   g_free (d->said);
   g_clear_pointer (&self->detect, g_free);
@@ -480,7 +511,7 @@ crease_window_detect_busy (CreaseWindow *self)
 {
   CreaseWindowDetect *d = self->detect;
 
-  return d && (d->detecting != NULL || d->suggesting != NULL);
+  return d && (d->detecting != NULL || d->suggesting != NULL || d->pending != NULL);
 }
 
 GtkWidget *
