@@ -137,6 +137,11 @@ def export(editor, out):
     ed.screenshot(os.path.join(out, 'p0-exported.png'))
 
 
+def find_windows(name):
+    return subprocess.run(['xdotool', 'search', '--onlyvisible', '--name', name],
+                          capture_output=True, text=True).stdout.split()
+
+
 def find_window(name, timeout=10.0):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -223,6 +228,25 @@ def damaged(exe, out, env, good):
         with open(bad) as f:
             assert f.read() == original, 'the damaged file was overwritten'
         ed.screenshot(os.path.join(out, 'p2-damaged.png'))
+        # Opening another project over unsaved changes asks, once it is chosen; Cancel
+        # keeps them.
+        before = read_state(editor.state_path)
+        # Without a window manager the closed chooser took the keyboard focus with it.
+        xdo('windowfocus', '--sync', find_window('Crease$'))
+        xdo('mousemove', 300, 300)
+        xdo('key', 'ctrl+o')
+        chooser(good)
+        question = find_window('^Unsaved changes$')
+        xdo('windowfocus', '--sync', question)
+        xdo('key', 'Escape')
+        time.sleep(1)
+        assert editor.proc.poll() is None
+        assert find_windows('^Unsaved changes$') == [], 'the question did not close'
+        assert find_windows('Open a project') == [], 'Cancel went on to the chooser'
+        after = read_state(editor.state_path)
+        assert after.get('landmarks.se') == before.get('landmarks.se')
+        assert after.get('title') == before.get('title')
+        log('Ctrl+O over unsaved changes asked first; Cancel kept them')
     finally:
         editor.close()
 
