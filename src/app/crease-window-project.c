@@ -33,6 +33,7 @@ struct _CreaseWindowProject {
   void (*then) (CreaseWindow *window);   /* after the unsaved-changes question */
   char *then_path;
   char *problems;             /* what a damaged project lacked, kept above later messages */
+  GtkWidget *question;        /* the unsaved-changes dialog, while it is open */
   gboolean relabelling;
 };
 
@@ -488,6 +489,7 @@ static void
 on_discard_response (GtkDialog *dialog, int response, CreaseWindow *self)
 {
   /* The window may close now, before the dialog is finalized: it must not point back. */
+  state (self)->question = NULL;
   gtk_window_set_transient_for (GTK_WINDOW (dialog), NULL);
   gtk_window_destroy (GTK_WINDOW (dialog));
   switch (response)
@@ -512,7 +514,13 @@ crease_window_confirm_discard (CreaseWindow *self, void (*then) (CreaseWindow *w
   GtkWidget *dialog;
   g_autofree char *name = NULL;
 
+  /* Asked already (Ctrl+Q while the question is up): the same question, the new goal. */
   state (self)->then = then;
+  if (state (self)->question)
+    {
+      gtk_window_present (GTK_WINDOW (state (self)->question));
+      return;
+    }
   if (!crease_window_is_modified (self))
     {
       run_then (self);
@@ -532,6 +540,7 @@ crease_window_confirm_discard (CreaseWindow *self, void (*then) (CreaseWindow *w
   gtk_dialog_set_default_response (GTK_DIALOG (dialog), GTK_RESPONSE_ACCEPT);
   gtk_window_set_title (GTK_WINDOW (dialog), _("Unsaved changes"));
   g_signal_connect (dialog, "response", G_CALLBACK (on_discard_response), g_object_ref (self));
+  state (self)->question = dialog;
   gtk_window_present (GTK_WINDOW (dialog));
 }
 
