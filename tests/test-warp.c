@@ -302,6 +302,49 @@ test_in_place (void)
   crease_topology_free (topo);
 }
 
+/* Three maps filled in one rasterisation equal three filled one by one. */
+static void
+test_maps_together (void)
+{
+  int w = 90, h = 70;
+  CreaseTopology *topo = grid_topology (w, h, NULL);
+  CreaseMesh *dst = rest_mesh (topo), *src[3];
+  CreaseWarpMap *together[3], *alone;
+  gsize n = (gsize) w * h;
+
+  for (int k = 0; k < 3; k++)
+    {
+      src[k] = rest_mesh (topo);
+      for (int v = 0; v < src[k]->n_vertices; v++)
+        {
+          src[k]->vertices[v].x = src[k]->vertices[v].x * (0.9 + 0.05 * k) + 3 * k;
+          src[k]->vertices[v].y += 0.02 * k * src[k]->vertices[v].x;
+        }
+      together[k] = crease_warp_map_alloc (w, h);
+    }
+  for (int v = 0; v < dst->n_vertices; v++)
+    dst->vertices[v].x *= 0.8;
+  crease_warp_maps_update (together, (const CreaseMesh *const *) src, 3, topo, dst);
+  for (int k = 0; k < 3; k++)
+    {
+      alone = crease_warp_map_new (topo, src[k], dst, w, h);
+      for (gsize i = 0; i < n; i++)
+        {
+          g_assert_cmpint (isnan (alone->sx[i]), ==, isnan (together[k]->sx[i]));
+          if (!isnan (alone->sx[i]))
+            {
+              g_assert_cmpfloat (alone->sx[i], ==, together[k]->sx[i]);
+              g_assert_cmpfloat (alone->sy[i], ==, together[k]->sy[i]);
+            }
+        }
+      crease_warp_map_free (alone);
+      crease_warp_map_free (together[k]);
+      crease_mesh_free (src[k]);
+    }
+  crease_mesh_free (dst);
+  crease_topology_free (topo);
+}
+
 /* ---- resampling, on hand-made maps ---- */
 
 static CreaseWarpMap *
@@ -541,6 +584,7 @@ main (int argc, char **argv)
   g_test_add_func ("/warp/coverage", test_coverage);
   g_test_add_func ("/warp/uncovered", test_uncovered);
   g_test_add_func ("/warp/in-place", test_in_place);
+  g_test_add_func ("/warp/maps-together", test_maps_together);
   g_test_add_func ("/warp/bilinear", test_bilinear);
   g_test_add_func ("/warp/labels-nearest", test_labels_nearest);
   g_test_add_func ("/warp/labels-values", test_labels_values);

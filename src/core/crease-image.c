@@ -49,7 +49,7 @@ crease_image_new (int width, int height, int channels)
   image->width = width;
   image->height = height;
   image->channels = channels;
-  image->data = g_new0 (float, (gsize) width * height * channels);
+  image->data = crease_alloc_floats ((gsize) width * height * channels);
   g_atomic_ref_count_init (&image->ref_count);
   return image;
 }

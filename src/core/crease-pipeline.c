@@ -7,6 +7,7 @@
 
 #include "crease-error.h"
 #include "crease-eri.h"
+#include "crease-parallel.h"
 #include "crease-pipeline-private.h"
 #include "crease-transfer.h"
 
@@ -378,6 +379,35 @@ run_meshes (CreasePipeline *p, CreaseResult *result, GError **error)
   return TRUE;
 }
 
+/* The maps whose meshes changed are updated together (one rasterisation of te), then
+ * the planes whose map or photo changed are resampled. */
+static void
+run_maps (CreasePipeline *p)
+{
+  const CreaseImage *tn = p->image[CREASE_ROLE_TN];
+  CreaseWarpMap *maps[3];
+  const CreaseMesh *srcs[3];
+  int n = 0;
+
+  for (int i = 0; i < 3; i++)
+    {
+      guint64 keys[] = { p->mesh_stage[i].out, p->mesh_stage[CREASE_ROLE_TE].out };
+
+      if (!crease_stage_stale (&p->map_stage[i], keys, 2))
+        continue;
+      if (p->map[i] == NULL || p->map[i]->width != tn->width || p->map[i]->height != tn->height)
+        {
+          g_clear_pointer (&p->map[i], crease_warp_map_free);
+          p->map[i] = crease_warp_map_alloc (tn->width, tn->height);
+        }
+      maps[n] = p->map[i];
+      srcs[n++] = p->mesh[i];
+      crease_stage_produced (p, &p->map_stage[i]);
+    }
+  if (n > 0)
+    crease_warp_maps_update (maps, srcs, n, p->topology, p->mesh[CREASE_ROLE_TE]);
+}
+
 static void
 run_warps (CreasePipeline *p, CreaseResult *result)
 {
@@ -385,31 +415,15 @@ run_warps (CreasePipeline *p, CreaseResult *result)
   gint64 start = g_get_monotonic_time ();
   gboolean ran = FALSE;
 
+  run_maps (p);
   for (int i = 0; i < 3; i++)
     {
-      guint64 map_keys[] = { p->mesh_stage[i].out, p->mesh_stage[CREASE_ROLE_TE].out };
-      guint64 plane_keys[2];
+      guint64 keys[] = { p->map_stage[i].out, p->yuv_stage[i].out };
 
-      if (crease_stage_stale (&p->map_stage[i], map_keys, 2))
-        {
-          if (p->map[i] && p->map[i]->width == tn->width && p->map[i]->height == tn->height)
-            crease_warp_map_update (p->map[i], p->topology, p->mesh[i],
-                                    p->mesh[CREASE_ROLE_TE]);
-          else
-            {
-              g_clear_pointer (&p->map[i], crease_warp_map_free);
-              p->map[i] = crease_warp_map_new (p->topology, p->mesh[i],
-                                               p->mesh[CREASE_ROLE_TE], tn->width,
-                                               tn->height);
-            }
-          crease_stage_produced (p, &p->map_stage[i]);
-        }
-      plane_keys[0] = p->map_stage[i].out;
-      plane_keys[1] = p->yuv_stage[i].out;
-      if (crease_stage_stale (&p->plane_stage[i], plane_keys, 2))
+      if (crease_stage_stale (&p->plane_stage[i], keys, 2))
         {
           CreaseImage *plane = crease_pipeline_writable (&p->plane[i], tn->width, tn->height,
-                                         p->yuv[i]->channels);
+                                                         p->yuv[i]->channels);
           crease_warp_image_into (p->yuv[i], p->map[i], plane);
           crease_stage_produced (p, &p->plane_stage[i]);
           ran = TRUE;
@@ -486,7 +500,7 @@ run_regions (CreasePipeline *p, const CreaseParams *params, CreaseResult *result
   if (crease_stage_stale (&p->dist_stage, dist_keys, 1))
     {
       g_free (p->dist);
-      p->dist = g_new (float, n);
+      p->dist = crease_alloc_floats (n);
       crease_distance_transform (p->labels_te, p->dist);
       crease_stage_produced (p, &p->dist_stage);
     }
@@ -508,7 +522,7 @@ run_regions (CreasePipeline *p, const CreaseParams *params, CreaseResult *result
         p->lambda_used[r] = isnan (params->lambda_override[r]) ? p->lambda_r[r]
                                                                : params->lambda_override[r];
       g_free (p->lambda_map);
-      p->lambda_map = g_new (float, n);
+      p->lambda_map = crease_alloc_floats (n);
       crease_lambda_map (p->labels_te, p->dist, p->lambda_used, params->d0, p->lambda_map);
       p->lambda_params = *params;
       crease_stage_produced (p, &p->lambda_map_stage);

@@ -20,12 +20,14 @@ typedef struct {
   int row_lo, row_hi;     /* the rows this pass fills */
 } Raster;
 
-typedef struct {
+typedef struct Sink Sink;
+struct Sink {
   float *sx, *sy;       /* the map being filled, or NULL */
   guint8 *count;        /* the coverage being counted, or NULL */
   /* source position = s0 + m (p - d0) over the triangle */
   double d0x, d0y, s0x, s0y, mxx, mxy, myx, myy;
-} Sink;
+  Sink *next;           /* the next map filled from the same dst triangle */
+};
 
 static gint64
 floor_div (gint64 a, gint64 b)
@@ -88,10 +90,8 @@ inside_last_column (const Raster *r, gint64 py, int sy)
 }
 
 static void
-emit (const Sink *sink, int width, int x0, int x1, int y)
+emit_one (const Sink *sink, gsize row, int x0, int x1, int y)
 {
-  gsize row = (gsize) y * width;
-
   if (sink->count)
     for (int x = x0; x <= x1; x++)
       sink->count[row + x]++;
@@ -107,6 +107,13 @@ emit (const Sink *sink, int width, int x0, int x1, int y)
           sink->sy[row + x] = (float) (by + sink->myx * rx);
         }
     }
+}
+
+static void
+emit (const Sink *sink, int width, int x0, int x1, int y)
+{
+  for (; sink; sink = sink->next)
+    emit_one (sink, (gsize) y * width, x0, x1, y);
 }
 
 /* One edge's bound on the x of a row, stepped from row to row without a division:
@@ -305,9 +312,13 @@ to_fixed (const CreasePoint *d[3], Raster *r)
          - (r->y[1] - r->y[0]) * (r->x[2] - r->x[0]) > 0;
 }
 
+/* Rasterises every dst triangle once, filling one map per source mesh (@srcs[i] into
+ * @sinks[i], chained by next): the three photos share the te mesh, so they share
+ * its rasterisation. */
 static void
-rasterise (const CreaseTopology *topology, const CreaseMesh *src, const CreaseMesh *dst,
-           int width, int height, int row_lo, int row_hi, Sink *sink)
+rasterise (const CreaseTopology *topology, const CreaseMesh *const *srcs, int n_src,
+           const CreaseMesh *dst, int width, int height, int row_lo, int row_hi,
+           Sink *sinks)
 {
   Raster r = { .scale = subpixel_scale (dst, width, height), .width = width,
                .height = height, .row_lo = row_lo, .row_hi = row_hi };
@@ -317,17 +328,18 @@ rasterise (const CreaseTopology *topology, const CreaseMesh *src, const CreaseMe
       const int *v = topology->triangles + 3 * t;
       const CreasePoint *d[3] = { &dst->vertices[v[0]], &dst->vertices[v[1]],
                                   &dst->vertices[v[2]] };
+      gboolean covers = TRUE;
 
       if (!to_fixed (d, &r))
         continue;
-      if (src)
+      for (int i = 0; i < n_src && covers; i++)
         {
-          const CreasePoint *s[3] = { &src->vertices[v[0]], &src->vertices[v[1]],
-                                      &src->vertices[v[2]] };
-          if (!triangle_map (d, s, sink))
-            continue;
+          const CreasePoint *sv[3] = { &srcs[i]->vertices[v[0]], &srcs[i]->vertices[v[1]],
+                                       &srcs[i]->vertices[v[2]] };
+          covers = triangle_map (d, sv, &sinks[i]);
         }
-      raster_triangle (&r, sink);
+      if (covers)
+        raster_triangle (&r, sinks);
     }
 }
 
@@ -335,52 +347,68 @@ rasterise (const CreaseTopology *topology, const CreaseMesh *src, const CreaseMe
  * 2-core machine, best of 7 each, map 21-33 ms on one thread against 13-17 on two, and
  * 3-channel warp 15-23 against 13-15. (Labels are cheap enough on one.) */
 
+#define MAX_MAPS 3
+
 typedef struct {
   const CreaseTopology *topology;
-  const CreaseMesh *src, *dst;
-  CreaseWarpMap *map;
+  const CreaseMesh *const *srcs;
+  const CreaseMesh *dst;
+  CreaseWarpMap *const *maps;
+  int n_maps;
   int row_lo, row_hi;
-  Sink sink;
+  Sink sinks[MAX_MAPS];
 } MapJob;
 
-/* Rows [row_lo, row_hi] of the map: NAN, then every triangle's pixels there. Each job
+/* Rows [row_lo, row_hi] of the maps: NAN, then every triangle's pixels there. Each job
  * writes only its rows, so two run side by side without sharing a pixel. */
 static gpointer
 map_rows (gpointer data)
 {
   MapJob *job = data;
-  gsize start = (gsize) job->row_lo * job->map->width;
-  gsize end = (gsize) (job->row_hi + 1) * job->map->width;
+  const CreaseWarpMap *first = job->maps[0];
+  gsize start = (gsize) job->row_lo * first->width;
+  gsize end = (gsize) (job->row_hi + 1) * first->width;
 
-  for (gsize i = start; i < end; i++)
-    job->map->sx[i] = job->map->sy[i] = NAN;
-  job->sink.sx = job->map->sx;
-  job->sink.sy = job->map->sy;
-  rasterise (job->topology, job->src, job->dst, job->map->width, job->map->height,
-             job->row_lo, job->row_hi, &job->sink);
+  for (int m = 0; m < job->n_maps; m++)
+    {
+      for (gsize i = start; i < end; i++)
+        job->maps[m]->sx[i] = job->maps[m]->sy[i] = NAN;
+      job->sinks[m].sx = job->maps[m]->sx;
+      job->sinks[m].sy = job->maps[m]->sy;
+      job->sinks[m].next = m + 1 < job->n_maps ? &job->sinks[m + 1] : NULL;
+    }
+  rasterise (job->topology, job->srcs, job->n_maps, job->dst, first->width, first->height,
+             job->row_lo, job->row_hi, job->sinks);
   return NULL;
 }
 
 void
-crease_warp_map_update (CreaseWarpMap *map, const CreaseTopology *topology,
-                        const CreaseMesh *src, const CreaseMesh *dst)
+crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
+                         int n_maps, const CreaseTopology *topology, const CreaseMesh *dst)
 {
   MapJob jobs[2] = { { 0 } };
   int height;
 
-  g_return_if_fail (map != NULL && topology != NULL && src != NULL && dst != NULL);
-  g_return_if_fail (src->n_vertices == topology->n_vertices);
+  g_return_if_fail (maps != NULL && srcs != NULL && n_maps >= 1 && n_maps <= MAX_MAPS);
+  g_return_if_fail (topology != NULL && dst != NULL);
   g_return_if_fail (dst->n_vertices == topology->n_vertices);
+  for (int m = 0; m < n_maps; m++)
+    {
+      g_return_if_fail (srcs[m] != NULL && srcs[m]->n_vertices == topology->n_vertices);
+      g_return_if_fail (maps[m]->width == maps[0]->width);
+      g_return_if_fail (maps[m]->height == maps[0]->height);
+    }
 
-  height = map->height;
+  height = maps[0]->height;
   for (int k = 0; k < 2; k++)
     {
       jobs[k].topology = topology;
-      jobs[k].src = src;
+      jobs[k].srcs = srcs;
       jobs[k].dst = dst;
-      jobs[k].map = map;
+      jobs[k].maps = maps;
+      jobs[k].n_maps = n_maps;
     }
-  if (crease_use_two_threads ((gsize) map->width * height) && height >= 2)
+  if (crease_use_two_threads ((gsize) maps[0]->width * height) && height >= 2)
     {
       jobs[0].row_hi = height / 2 - 1;
       jobs[1].row_lo = height / 2;
@@ -394,21 +422,40 @@ crease_warp_map_update (CreaseWarpMap *map, const CreaseTopology *topology,
     }
 }
 
+void
+crease_warp_map_update (CreaseWarpMap *map, const CreaseTopology *topology,
+                        const CreaseMesh *src, const CreaseMesh *dst)
+{
+  g_return_if_fail (map != NULL && src != NULL);
+  crease_warp_maps_update (&map, &src, 1, topology, dst);
+}
+
 CreaseWarpMap *
-crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
-                     const CreaseMesh *dst, int width, int height)
+crease_warp_map_alloc (int width, int height)
 {
   CreaseWarpMap *map;
   gsize n = (gsize) width * height;
 
-  g_return_val_if_fail (topology != NULL && src != NULL && dst != NULL, NULL);
   g_return_val_if_fail (width > 0 && height > 0, NULL);
 
   map = g_new0 (CreaseWarpMap, 1);
   map->width = width;
   map->height = height;
-  map->sx = g_new (float, n);
-  map->sy = g_new (float, n);
+  map->sx = crease_alloc_floats (n);
+  map->sy = crease_alloc_floats (n);
+  return map;
+}
+
+CreaseWarpMap *
+crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
+                     const CreaseMesh *dst, int width, int height)
+{
+  CreaseWarpMap *map;
+
+  g_return_val_if_fail (topology != NULL && src != NULL && dst != NULL, NULL);
+  g_return_val_if_fail (width > 0 && height > 0, NULL);
+
+  map = crease_warp_map_alloc (width, height);
   crease_warp_map_update (map, topology, src, dst);
   return map;
 }
@@ -420,7 +467,7 @@ crease_warp_coverage (const CreaseTopology *topology, const CreaseMesh *dst, int
   Sink sink = { 0 };
 
   sink.count = g_new0 (guint8, (gsize) width * height);
-  rasterise (topology, NULL, dst, width, height, 0, height - 1, &sink);
+  rasterise (topology, NULL, 0, dst, width, height, 0, height - 1, &sink);
   return sink.count;
 }
 

@@ -23,10 +23,17 @@ typedef struct {
 CreaseWarpMap *crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
                                     const CreaseMesh *dst, int width, int height);
 void crease_warp_map_free (CreaseWarpMap *map);
+/* Returns (transfer full) a map of that size whose content is undefined until updated. */
+CreaseWarpMap *crease_warp_map_alloc (int width, int height);
 /* Rewrites @map in place for new meshes on the same grid: a drag re-warps without the
  * page faults of fresh buffers. */
 void crease_warp_map_update (CreaseWarpMap *map, const CreaseTopology *topology,
                              const CreaseMesh *src, const CreaseMesh *dst);
+/* The same for @n_maps (1..3) maps of one size at once, map i from @srcs[i] to @dst:
+ * the dst mesh is rasterised once for all of them. */
+void crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
+                              int n_maps, const CreaseTopology *topology,
+                              const CreaseMesh *dst);
 
 /* Resamples every channel of @src through @map, bilinear, clamping at the source border;
  * uncovered pixels get 0. Returns (transfer full). */
