@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* Project files in the window: open, save, recent files, the changed mark, asking before
- * changes are lost, autosave and recovery, and the export actions. */
+ * changes are lost, autosave and recovery. (Export is crease-window-export.c.) */
 #include "config.h"
 
 #include <glib/gi18n.h>
@@ -10,7 +10,6 @@
 #include "crease-demo.h"
 #include "crease-document-project.h"
 #include "crease-error.h"
-#include "crease-export.h"
 #include "crease-test-hook.h"
 #include "crease-window-private.h"
 #include "crease-window-project.h"
@@ -737,122 +736,6 @@ crease_window_offer_recovery (CreaseWindow *self)
   crease_test_hook_write (self, self->shown);
 }
 
-/* --- Export --- */
-
-typedef enum { EXPORT_RESULT, EXPORT_REPORT, EXPORT_SHEET } ExportKind;
-
-static CreaseMethods
-shown_method (CreaseWindow *self)
-{
-  gboolean flipped = crease_result_view_flipped (self->result_view);
-
-  switch (crease_result_view_get_mode (self->result_view))
-    {
-    case CREASE_RESULT_WARP:
-      return CREASE_METHOD_WARP;
-    case CREASE_RESULT_ERI:
-      return flipped ? CREASE_METHOD_DAWF : CREASE_METHOD_ERI;
-    default:
-      return flipped ? CREASE_METHOD_ERI : CREASE_METHOD_DAWF;
-    }
-}
-
-/* The last result, if it is the exact one of what is on screen (not a drag preview). */
-static const CreaseResult *
-exact_result (CreaseWindow *self)
-{
-  const CreaseImage *tn = crease_document_get_image (self->doc, CREASE_ROLE_TN);
-  const CreaseResult *r = self->result;
-
-  if (r == NULL || tn == NULL || r->width != tn->width || r->height != tn->height
-      || (r->methods & (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
-         != (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
-    {
-      crease_window_show_message (self, _("Nothing to export yet: wait until the result is "
-                                           "computed at full size"), TRUE);
-      return NULL;
-    }
-  return r;
-}
-
-static void
-on_export_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
-{
-  ExportKind kind = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (dialog), "kind"));
-  const CreaseResult *result = exact_result (self);
-
-  if (response == GTK_RESPONSE_ACCEPT && result != NULL)
-    {
-      g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
-      g_autofree char *path = g_file_get_path (file);
-      g_autoptr (GError) error = NULL;
-      gboolean ok = FALSE;
-
-      if (path == NULL)
-        g_set_error_literal (&error, CREASE_ERROR, CREASE_ERROR_IO, _("Only local files can be saved"));
-      else if (kind == EXPORT_RESULT)
-        ok = crease_export_result (result, shown_method (self), path, &error);
-      else if (kind == EXPORT_REPORT)
-        ok = crease_export_report (result, shown_method (self) == CREASE_METHOD_WARP
-                                           ? CREASE_METHOD_DAWF : shown_method (self),
-                                   path, &error);
-      else
-        ok = crease_export_sheet (crease_document_get_image (self->doc, CREASE_ROLE_SE), result,
-                                  path, &error);
-      if (ok)
-        {
-          g_autofree char *text = g_strdup_printf (_("Exported %s"), path);
-
-          crease_window_show_message (self, text, FALSE);
-        }
-      else
-        {
-          g_autofree char *text = g_strdup_printf (_("Not exported: %s"), error->message);
-
-          crease_window_show_message (self, text, TRUE);
-        }
-    }
-  gtk_native_dialog_destroy (dialog);
-  g_object_unref (dialog);
-  g_object_unref (self);
-}
-
-static void
-export (CreaseWindow *self, ExportKind kind)
-{
-  static const char *names[] = { "result.png", "report.json", "comparison.png" };
-  static const char *titles[] = { N_("Export the result"), N_("Export the report"),
-                                  N_("Export a comparison sheet") };
-  GtkFileChooserNative *chooser;
-
-  if (exact_result (self) == NULL)
-    return;
-  chooser = gtk_file_chooser_native_new (_(titles[kind]), GTK_WINDOW (self),
-                                         GTK_FILE_CHOOSER_ACTION_SAVE, _("_Export"), _("_Cancel"));
-  gtk_file_chooser_set_current_name (GTK_FILE_CHOOSER (chooser), names[kind]);
-  g_object_set_data (G_OBJECT (chooser), "kind", GINT_TO_POINTER (kind));
-  g_signal_connect (chooser, "response", G_CALLBACK (on_export_response), g_object_ref (self));
-  gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
-}
-
-static void
-action_export_result (GtkWidget *widget, const char *name, GVariant *param)
-{
-  export (CREASE_WINDOW (widget), EXPORT_RESULT);
-}
-
-static void
-action_export_report (GtkWidget *widget, const char *name, GVariant *param)
-{
-  export (CREASE_WINDOW (widget), EXPORT_REPORT);
-}
-
-static void
-action_export_sheet (GtkWidget *widget, const char *name, GVariant *param)
-{
-  export (CREASE_WINDOW (widget), EXPORT_SHEET);
-}
-
 /* --- Setup --- */
 
 GtkWidget *
@@ -886,17 +769,12 @@ crease_window_project_class_init (GtkWidgetClass *widget_class)
   gtk_widget_class_install_action (widget_class, "win.save", NULL, action_save);
   gtk_widget_class_install_action (widget_class, "win.save-as", NULL, action_save_as);
   gtk_widget_class_install_action (widget_class, "win.restore-autosave", NULL, action_restore);
-  gtk_widget_class_install_action (widget_class, "win.export-result", NULL, action_export_result);
-  gtk_widget_class_install_action (widget_class, "win.export-report", NULL, action_export_report);
-  gtk_widget_class_install_action (widget_class, "win.export-sheet", NULL, action_export_sheet);
 
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_o, GDK_CONTROL_MASK, "win.open-project", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_s, GDK_CONTROL_MASK, "win.save", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_s, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.save-as", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_S, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.save-as", NULL);
-  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_e, GDK_CONTROL_MASK, "win.export-result", NULL);
-  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_e, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.export-sheet", NULL);
-  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_E, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.export-sheet", NULL);
+  crease_window_export_class_init (widget_class);
 }
 
 void

@@ -36,4 +36,7 @@ GtkWidget *crease_window_get_message_action (CreaseWindow *window);
  * defaults apply). */
 GSettings *crease_window_get_settings (CreaseWindow *window);
 
+/* In crease-window-export.c: the export actions and their keys. */
+void crease_window_export_class_init (GtkWidgetClass *widget_class);
+
 G_END_DECLS
