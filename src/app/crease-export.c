@@ -8,6 +8,7 @@
 
 #include "crease-error.h"
 #include "crease-export.h"
+#include "crease-palette.h"
 #include "crease-report.h"
 
 #define MARGIN 16
@@ -73,51 +74,6 @@ surface_from_image (const CreaseImage *image)
     }
   cairo_surface_mark_dirty (s);
   return s;
-}
-
-/* The same diverging map as the result view's difference mode (crease-palette.c). */
-static cairo_surface_t *
-surface_from_heat (const CreaseImage *plane, double scale)
-{
-  cairo_surface_t *s = cairo_image_surface_create (CAIRO_FORMAT_RGB24, plane->width, plane->height);
-  int stride = cairo_image_surface_get_stride (s);
-  guint8 *data = cairo_image_surface_get_data (s);
-
-  cairo_surface_flush (s);
-  for (int y = 0; y < plane->height; y++)
-    {
-      guint32 *row = (guint32 *) (data + (gsize) y * stride);
-      const float *in = plane->data + (gsize) y * plane->width;
-
-      for (int x = 0; x < plane->width; x++)
-        {
-          double t = CLAMP (in[x] / scale, -1.0, 1.0);
-          guint32 fade = (guint32) lround (255 * (1 - fabs (t)));
-          guint32 red = t > 0 ? 255 : fade, blue = t < 0 ? 255 : fade;
-
-          row[x] = 0xff000000u | red << 16 | fade << 8 | blue;
-        }
-    }
-  cairo_surface_mark_dirty (s);
-  return s;
-}
-
-/* The 99th percentile of |D|, at least 1 grey level. */
-static double
-heat_scale (const CreaseImage *plane)
-{
-  guint hist[256] = { 0 };
-  gsize n = crease_image_n_pixels (plane), seen = 0;
-
-  for (gsize i = 0; i < n; i++)
-    hist[MIN ((int) fabsf (plane->data[i]), 255)]++;
-  for (int v = 0; v < 256; v++)
-    {
-      seen += hist[v];
-      if (seen >= 0.99 * n)
-        return MAX (v + 1, 1);
-    }
-  return 255;
 }
 
 /* Draws @image fitted (aspect kept, centred) into @rect. */
@@ -210,13 +166,13 @@ crease_export_sheet_render (const CreaseImage *se, const CreaseResult *result, G
   draw_text (cr, title, MARGIN, MARGIN / 2, sw - 2 * MARGIN, "Sans 14");
 
   /* One scale for all three maps: the synthesised ones compare with the source's. */
-  scale = heat_scale (result->d_src);
+  scale = crease_heat_scale (result->d_src);
   draw_panel (cr, surface_from_image (se), &rect[0]);
   draw_panel (cr, surface_from_image (result->dawf), &rect[1]);
   draw_panel (cr, surface_from_image (result->eri), &rect[2]);
-  draw_panel (cr, surface_from_heat (result->d_src, scale), &rect[3]);
-  draw_panel (cr, surface_from_heat (result->d_syn_dawf, scale), &rect[4]);
-  draw_panel (cr, surface_from_heat (result->d_syn_eri, scale), &rect[5]);
+  draw_panel (cr, crease_surface_heat (result->d_src, scale), &rect[3]);
+  draw_panel (cr, crease_surface_heat (result->d_syn_dawf, scale), &rect[4]);
+  draw_panel (cr, crease_surface_heat (result->d_syn_eri, scale), &rect[5]);
 
   caption (cr, &rect[0], cord_caption (_("Source expression"), NULL, NULL));
   caption (cr, &rect[1], cord_caption (_("DaWF"), &result->cord_dawf, &result->cord0_dawf));

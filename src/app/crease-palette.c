@@ -235,14 +235,15 @@ crease_heat_scale (const CreaseImage *plane)
   return 255;
 }
 
-GdkTexture *
-crease_texture_heat (const CreaseImage *plane, double scale)
+cairo_surface_t *
+crease_surface_heat (const CreaseImage *plane, double scale)
 {
   cairo_surface_t *surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, plane->width,
                                                          plane->height);
   int stride = cairo_image_surface_get_stride (surface);
   guint8 *data = cairo_image_surface_get_data (surface);
 
+  cairo_surface_flush (surface);
   for (int y = 0; y < plane->height; y++)
     {
       guint32 *row = (guint32 *) (data + (gsize) y * stride);
@@ -258,7 +259,13 @@ crease_texture_heat (const CreaseImage *plane, double scale)
         }
     }
   cairo_surface_mark_dirty (surface);
-  return texture_for_surface (surface);
+  return surface;
+}
+
+GdkTexture *
+crease_texture_heat (const CreaseImage *plane, double scale)
+{
+  return texture_for_surface (crease_surface_heat (plane, scale));
 }
 
 static Pyramid *

@@ -33,6 +33,8 @@ GdkTexture *crease_texture_from_labels (const CreaseLabels *labels);
 /* Returns (transfer full) a diverging heat map of a 1-channel image: blue below 0, white
  * at 0, red above, saturating at +-@scale. */
 GdkTexture *crease_texture_heat (const CreaseImage *plane, double scale);
+/* The same heat map as a cairo image surface (transfer full), for drawing sheets. */
+cairo_surface_t *crease_surface_heat (const CreaseImage *plane, double scale);
 /* A heat-map scale for @plane: its 99th percentile of |value|, at least 1. */
 double crease_heat_scale (const CreaseImage *plane);
 
