@@ -313,6 +313,7 @@ open_project (CreaseWindow *self, const char *path, gboolean remember)
   g_autoptr (GError) error = NULL;
   g_autoptr (CreaseProject) project = NULL;
   CreaseInputs inputs;
+  char *canonical;
 
   crease_inputs_init (&inputs);
   project = crease_project_open (path, &inputs, problems, &error);
@@ -335,8 +336,9 @@ open_project (CreaseWindow *self, const char *path, gboolean remember)
   st->loading = FALSE;
   crease_inputs_clear (&inputs);
 
+  canonical = g_canonicalize_filename (path, NULL);   /* before st->path may go */
   g_free (st->path);
-  st->path = g_canonicalize_filename (path, NULL);
+  st->path = canonical;
   st->keep_original = problems->len > 0;
   if (remember)
     remember_recent (self, st->path);
@@ -372,6 +374,7 @@ save_to (CreaseWindow *self, const char *path)
   CreaseWindowProject *st = state (self);
   g_autoptr (CreaseProject) project = crease_document_to_project (self->doc);
   g_autoptr (GError) error = NULL;
+  char *canonical;
 
   if (!crease_project_save (project, path, &error))
     {
@@ -380,8 +383,10 @@ save_to (CreaseWindow *self, const char *path)
       crease_window_show_message (self, text, TRUE);
       return FALSE;
     }
+  /* @path may be st->path itself (Ctrl+S): make the new string before freeing the old. */
+  canonical = g_canonicalize_filename (path, NULL);
   g_free (st->path);
-  st->path = g_canonicalize_filename (path, NULL);
+  st->path = canonical;
   st->keep_original = FALSE;
   remember_recent (self, st->path);
   mark_saved (self);

@@ -109,6 +109,62 @@ def save_and_reopen(exe, out, env):
     return path
 
 
+def faces():
+    d = os.environ.get('CREASE_FACES_DIR', '')
+    return [os.path.join(d, 'neutral', '136.jpg'), os.path.join(d, 'smiling', '136.jpg'),
+            os.path.join(d, 'neutral', '002.jpg')]
+
+
+def saved_chin(path):
+    with open(path) as f:
+        saved = json.load(f)
+    assert saved['format'] == 1
+    return tuple(saved['landmarks']['source-expression'][8])
+
+
+def save_twice(exe, out, env):
+    """Real photos: Save As, then edit and Ctrl+S twice. Each Ctrl+S writes the same file
+    (no chooser, no other file), with the landmarks of that moment; nothing critical is
+    logged (the second Ctrl+S used to read the path it had just freed)."""
+    folder = os.path.join(out, 'twice')
+    os.makedirs(folder, exist_ok=True)
+    for name in os.listdir(folder):
+        os.unlink(os.path.join(folder, name))
+    path = os.path.join(folder, 'twice.crease')
+    if not all(os.path.exists(p) for p in faces()):
+        log('save_twice skipped: no photos in CREASE_FACES_DIR')
+        return
+    editor = ed.Editor(exe, out, faces(), env=env)
+    try:
+        xdo('mousemove', 300, 300)
+        xdo('key', 'ctrl+shift+s')
+        chooser(path)
+        wait_state(editor, lambda s: s.get('title') == 'twice.crease — Crease', 'the saved title')
+        first = saved_chin(path)
+        assert abs(first[0] - editor.landmark('se', 8)[0]) < 1e-3, first
+        for step in (1, 2):
+            xdo('windowfocus', '--sync', find_window('Crease$'))
+            chin = drag_chin(editor, 6 * step)
+            wait_state(editor, lambda s: s.get('title') == '• twice.crease — Crease',
+                       'the changed mark after edit %d' % step)
+            xdo('mousemove', 300, 300)
+            xdo('key', 'ctrl+s')
+            wait_state(editor, lambda s: s.get('title') == 'twice.crease — Crease',
+                       'the saved title after Ctrl+S %d' % step)
+            assert find_windows('Save the project') == [], 'Ctrl+S %d asked for a name' % step
+            again = saved_chin(path)
+            log('Ctrl+S %d: chin (%.2f, %.2f) in the file, (%.2f, %.2f) in the editor'
+                % ((step,) + again + chin))
+            assert abs(again[0] - chin[0]) < 1e-3 and abs(again[1] - chin[1]) < 1e-3, (again, chin)
+            assert abs(again[1] - first[1]) > 1, 'the file still holds the first landmarks'
+            assert sorted(os.listdir(folder)) == ['twice.crease'], os.listdir(folder)
+            first = again
+        ed.screenshot(os.path.join(out, 'p6-saved-twice.png'))
+        quit_clean(editor)
+    finally:
+        editor.close()
+
+
 def png_size(path):
     with open(path, 'rb') as f:
         head = f.read(24)
@@ -335,6 +391,7 @@ def main():
                                sys.executable] + sys.argv)
     # Settings in memory: the user's recent files and preferences are not touched.
     env = {'GSETTINGS_BACKEND': 'memory'}
+    save_twice(exe, out, env)
     good = save_and_reopen(exe, out, env)
     damaged(exe, out, env, good)
     recovery(exe, out, env)
