@@ -5,7 +5,6 @@
 #include <glib/gi18n.h>
 
 #include "crease-application.h"
-#include "crease-bench.h"
 #include "crease-palette.h"
 #include "crease-preferences-dialog.h"
 #include "crease-window.h"
@@ -13,7 +12,6 @@
 
 struct _CreaseApplication {
   GtkApplication parent_instance;
-  gboolean bench;
 };
 
 G_DEFINE_FINAL_TYPE (CreaseApplication, crease_application, GTK_TYPE_APPLICATION)
@@ -21,14 +19,11 @@ G_DEFINE_FINAL_TYPE (CreaseApplication, crease_application, GTK_TYPE_APPLICATION
 static int
 crease_application_handle_local_options (GApplication *app, GVariantDict *options)
 {
-  CreaseApplication *self = CREASE_APPLICATION (app);
-
   if (g_variant_dict_contains (options, "version"))
     {
       g_print ("crease %s\n", PACKAGE_VERSION);
       return 0;
     }
-  self->bench = g_variant_dict_contains (options, "bench-responsiveness");
   return -1;
 }
 
@@ -54,20 +49,13 @@ apply_region_colors (void)
 static void
 crease_application_activate (GApplication *app)
 {
-  CreaseApplication *self = CREASE_APPLICATION (app);
   CreaseWindow *window;
 
   apply_region_colors ();
   window = crease_window_new (GTK_APPLICATION (app));
-
   gtk_window_present (GTK_WINDOW (window));
-  if (self->bench)
-    crease_bench_start (window);
-  else
-    {
-      crease_window_load_demo (window);
-      crease_window_offer_recovery (window);
-    }
+  crease_window_load_demo (window);
+  crease_window_offer_recovery (window);
 }
 
 static void
@@ -196,10 +184,6 @@ static void
 crease_application_init (CreaseApplication *self)
 {
   static const GOptionEntry options[] = {
-    { "bench-responsiveness", 0, 0, G_OPTION_ARG_NONE, NULL,
-      N_("Measure the time from a landmark move to the new result on screen, and main-loop "
-         "stalls, on the 136 -> 002 pair from CREASE_FACES_DIR; print the figures and quit"),
-      NULL },
     { "version", 0, 0, G_OPTION_ARG_NONE, NULL, N_("Print the version and quit"), NULL },
     { NULL }
   };

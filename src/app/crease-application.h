@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The application: command line (photos, --bench-responsiveness), about, quit, style. */
+/* The application: command line (photos, --version), about, quit, style. */
 #pragma once
 
 #include <gtk/gtk.h>

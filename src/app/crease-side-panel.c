@@ -119,12 +119,6 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
   self->syncing = FALSE;
 }
 
-const char *
-crease_side_panel_get_cord_text (CreaseSidePanel *self)
-{
-  return gtk_label_get_text (self->cord_dawf);
-}
-
 /* --- Edits from the widgets --- */
 
 static void

@@ -19,8 +19,6 @@ void crease_side_panel_setup (CreaseSidePanel *panel, CreaseDocument *doc, Creas
  * it was made, in @ms from edit to result; @reduction > 1 marks a reduced drag preview. */
 void crease_side_panel_show_result (CreaseSidePanel *panel, const CreaseResult *result,
                                     double ms, int reduction);
-/* The text of the overall DaWF CorD label (the test hook reports it). */
-const char *crease_side_panel_get_cord_text (CreaseSidePanel *panel);
 void crease_side_panel_set_radius (CreaseSidePanel *panel, double radius);
 gboolean crease_side_panel_get_mirror (CreaseSidePanel *panel);
 gboolean crease_side_panel_get_overlay_visible (CreaseSidePanel *panel);

@@ -8,7 +8,6 @@
 #include "crease-detect-job.h"
 #include "crease-error.h"
 #include "crease-palette.h"
-#include "crease-test-hook.h"
 #include "crease-window-detect.h"
 #include "crease-window-private.h"
 
@@ -18,10 +17,8 @@ struct _CreaseWindowDetect {
   CreaseSuggestJob *proposal;     /* shown, not yet accepted or discarded */
   GtkRevealer *banner;
   GtkLabel *banner_label;
-  GtkWidget *accept, *discard;
   cairo_pattern_t *hatch;
   gulong changed_id;
-  char *said;                     /* what the last detection said */
   CreaseDetectJob *pending;       /* finished during a drag: applied after it */
   gulong group_id;
 };
@@ -37,6 +34,7 @@ update_actions (CreaseWindow *self)
   gtk_widget_action_set_enabled (widget, "win.suggest-regions", d->suggesting == NULL);
   gtk_widget_action_set_enabled (widget, "win.accept-suggestion", d->proposal != NULL);
   gtk_widget_action_set_enabled (widget, "win.discard-suggestion", d->proposal != NULL);
+  crease_window_detect_changed (self);
 }
 
 /* --- The proposal --- */
@@ -83,7 +81,6 @@ show_proposal (CreaseWindow *self, CreaseSuggestJob *job)
   crease_window_hide_message (self);
   gtk_widget_queue_draw (GTK_WIDGET (self->canvas[CREASE_ROLE_SE]));
   update_actions (self);
-  crease_test_hook_write (self, self->shown);
 }
 
 static void
@@ -311,12 +308,11 @@ apply_detection (CreaseWindow *self, CreaseDetectJob *job)
                                                       n_set), n_set));
   g_ptr_array_add (notes, NULL);
   text = g_strjoinv ("\n", (char **) notes->pdata);
-  g_free (self->detect->said);
-  self->detect->said = g_strdup (text);
   if (*text != '\0')
     crease_window_show_message (self, text, failed);
   else
     crease_window_hide_message (self);
+  crease_window_emit_landmarks_detected (self, text);
 }
 
 static void
@@ -400,12 +396,6 @@ on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
     clear_proposal (self);
 }
 
-static void
-on_banner_revealed (CreaseWindow *self)
-{
-  crease_test_hook_write (self, self->shown);
-}
-
 static GtkWidget *
 banner_new (CreaseWindow *self)
 {
@@ -437,10 +427,6 @@ banner_new (CreaseWindow *self)
   gtk_revealer_set_child (d->banner, box);
   gtk_widget_set_valign (GTK_WIDGET (d->banner), GTK_ALIGN_END);
   d->banner_label = GTK_LABEL (label);
-  d->accept = accept;
-  d->discard = discard;
-  /* The test sees the buttons once they are in place. */
-  g_signal_connect_swapped (d->banner, "notify::child-revealed", G_CALLBACK (on_banner_revealed), self);
   return GTK_WIDGET (d->banner);
 }
 
@@ -494,7 +480,6 @@ crease_window_detect_dispose (CreaseWindow *self)
       g_clear_signal_handler (&d->group_id, self->doc);
     }
   g_clear_pointer (&d->hatch, cairo_pattern_destroy);
-  g_free (d->said);
   g_clear_pointer (&self->detect, g_free);
 }
 
@@ -507,27 +492,9 @@ crease_window_get_suggested_regions (CreaseWindow *self)
 }
 
 gboolean
-crease_window_detect_busy (CreaseWindow *self)
+crease_window_get_detecting (CreaseWindow *self)
 {
   CreaseWindowDetect *d = self->detect;
 
   return d && (d->detecting != NULL || d->suggesting != NULL || d->pending != NULL);
-}
-
-GtkWidget *
-crease_window_get_suggestion_button (CreaseWindow *self, gboolean accept)
-{
-  CreaseWindowDetect *d = self->detect;
-
-  if (d == NULL || d->proposal == NULL || !gtk_revealer_get_child_revealed (d->banner))
-    return NULL;
-  return accept ? d->accept : d->discard;
-}
-
-const char *
-crease_window_get_detect_message (CreaseWindow *self)
-{
-  CreaseWindowDetect *d = self->detect;
-
-  return d && d->said ? d->said : "";
 }

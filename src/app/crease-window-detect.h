@@ -16,13 +16,9 @@ void crease_window_detect_init (CreaseWindow *window);
 /* Cancels the jobs in flight (their results are dropped) and the proposal. */
 void crease_window_detect_dispose (CreaseWindow *window);
 
-/* For the test hook: the number of regions proposed (0: no proposal), TRUE while a
- * detection or suggestion runs, and the Accept (else Discard) button while it is shown
- * (else NULL). */
+/* The "suggested-regions" and "detecting" properties: the number of regions proposed
+ * (0: no proposal); TRUE while a detection or suggestion runs or waits for a drag. */
 int crease_window_get_suggested_regions (CreaseWindow *window);
-gboolean crease_window_detect_busy (CreaseWindow *window);
-GtkWidget *crease_window_get_suggestion_button (CreaseWindow *window, gboolean accept);
-/* What the last detection said (a run's message may have replaced it since), or "". */
-const char *crease_window_get_detect_message (CreaseWindow *window);
+gboolean crease_window_get_detecting (CreaseWindow *window);
 
 G_END_DECLS

@@ -30,9 +30,11 @@ struct _CreaseWindow {
   char *tool;                     /* "landmarks" or "brush" */
   char *result_mode;
   char *enlarged;                 /* "", "sn", "se", "tn", "te" */
-  guint64 submitted;
-  guint64 shown;
-  double handover_ms;
+  guint64 submitted;              /* the generation of the last request */
+  guint64 answered;               /* ... of the last answer, a result or a refusal */
+  guint64 shown;                  /* ... of the result on screen */
+  gboolean busy;                  /* answered < submitted */
+  int preview_reduction;          /* 0: chosen from the result view's zoom */
   gboolean fold_shown;
   gboolean previewed;             /* the last request was a preview */
   CreaseWindowDetect *detect;     /* automatic landmarks, suggested regions */
@@ -42,6 +44,10 @@ struct _CreaseWindow {
 };
 
 void crease_window_hide_message (CreaseWindow *window);
+/* A proposal or a detection started or ended: notifies "suggested-regions", "detecting". */
+void crease_window_detect_changed (CreaseWindow *window);
+/* Emits "landmarks-detected" with what the message bar says of it. */
+void crease_window_emit_landmarks_detected (CreaseWindow *window, const char *summary);
 /* win.open-photo (i: the role): a file chooser for one photo. */
 void crease_window_action_open_photo (GtkWidget *widget, const char *name, GVariant *param);
 /* Files dropped on an input view fill it and the views after it. */

@@ -10,7 +10,6 @@
 #include "crease-demo.h"
 #include "crease-document-project.h"
 #include "crease-error.h"
-#include "crease-test-hook.h"
 #include "crease-window-private.h"
 #include "crease-window-project.h"
 
@@ -74,7 +73,6 @@ update_title (CreaseWindow *self)
   if (g_strcmp0 (title, gtk_window_get_title (GTK_WINDOW (self))) == 0)
     return;
   gtk_window_set_title (GTK_WINDOW (self), title);
-  crease_test_hook_write (self, self->shown);
 }
 
 static void
@@ -738,16 +736,9 @@ crease_window_offer_recovery (CreaseWindow *self)
   show_message_with_action (self, text, FALSE, _("_Restore"), "win.restore-autosave");
   state (self)->recovery_pending = TRUE;
   state (self)->offer_shown = TRUE;
-  crease_test_hook_write (self, self->shown);
 }
 
 /* --- Setup --- */
-
-GtkWidget *
-crease_window_get_message_action (CreaseWindow *self)
-{
-  return self->message_action;
-}
 
 GSettings *
 crease_window_get_settings (CreaseWindow *self)

@@ -29,9 +29,6 @@ void crease_window_confirm_discard (CreaseWindow *window, void (*then) (CreaseWi
 /* TRUE when the document changed since it was opened or saved. */
 gboolean crease_window_is_modified (CreaseWindow *window);
 
-/* The button beside the message (Restore), for the test hook. */
-GtkWidget *crease_window_get_message_action (CreaseWindow *window);
-
 /* (nullable) The editor's settings; NULL when the schema is not installed (then the
  * defaults apply). */
 GSettings *crease_window_get_settings (CreaseWindow *window);

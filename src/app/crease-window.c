@@ -3,7 +3,6 @@
 #include "config.h"
 
 #include <glib/gi18n.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "crease-brush-tool.h"
@@ -12,15 +11,17 @@
 #include "crease-palette.h"
 #include "crease-result-view.h"
 #include "crease-side-panel.h"
-#include "crease-test-hook.h"
 #include "crease-window-private.h"
 #include "crease-worker.h"
 
 
 G_DEFINE_FINAL_TYPE (CreaseWindow, crease_window, GTK_TYPE_APPLICATION_WINDOW)
 
-enum { PROP_0, PROP_TOOL, PROP_RESULT_MODE, N_PROPS };
-enum { RESULT_SHOWN, N_SIGNALS };
+enum {
+  PROP_0, PROP_TOOL, PROP_RESULT_MODE, PROP_BUSY, PROP_RESULT_GENERATION, PROP_MESSAGE,
+  PROP_PREVIEW_REDUCTION, PROP_SUGGESTED_REGIONS, PROP_DETECTING, N_PROPS
+};
+enum { RESULT_SHOWN, LANDMARKS_DETECTED, N_SIGNALS };
 static GParamSpec *properties[N_PROPS];
 static guint signals[N_SIGNALS];
 
@@ -39,7 +40,8 @@ crease_window_show_message (CreaseWindow *self, const char *message, gboolean er
   else
     gtk_widget_add_css_class (bar, "info");
   gtk_revealer_set_reveal_child (self->message_revealer, TRUE);
-  crease_test_hook_write (self, self->shown);
+  /* Said again, the same words are news too. */
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_MESSAGE]);
 }
 
 const char *
@@ -69,10 +71,8 @@ preview_reduction (CreaseWindow *self)
   double scale = crease_canvas_get_transform (self->canvas[CREASE_ROLE_TE])->scale;
   int f = 1;
 
-  const char *fixed = g_getenv ("CREASE_PREVIEW_REDUCTION");
-
-  if (fixed != NULL)
-    return CLAMP (atoi (fixed), 1, 8);
+  if (self->preview_reduction > 0)
+    return self->preview_reduction;
   while (f < 4 && scale * f * 2 <= 1.25)
     f *= 2;
   return f;
@@ -101,6 +101,28 @@ check_aligned_sizes (CreaseWindow *self, const CreaseInputs *in)
   return FALSE;
 }
 
+/* Busy from a request until its answer: the result on screen is not yet for the
+ * document as it stands. */
+static void
+set_busy (CreaseWindow *self)
+{
+  gboolean busy = self->answered < self->submitted;
+
+  if (busy == self->busy)
+    return;
+  self->busy = busy;
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_BUSY]);
+}
+
+/* After each answer, a result or a refusal, for the request of @generation. */
+static void
+set_answered (CreaseWindow *self, guint64 generation)
+{
+  self->answered = MAX (self->answered, generation);
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_RESULT_GENERATION]);
+  set_busy (self);
+}
+
 /* @may_preview: a drag or stroke in progress may be previewed; a new photo never is (its
  * size is not known to the result view until an exact result). */
 static void
@@ -121,6 +143,7 @@ schedule_run (CreaseWindow *self, gboolean may_preview)
   self->submitted = crease_worker_submit (self->worker, in, methods, flags,
                                          preview_reduction (self), textures);
   self->previewed = preview;
+  set_busy (self);
 }
 
 static void
@@ -147,7 +170,6 @@ static void
 on_reply (CreaseWorkerReply *reply, gpointer data)
 {
   CreaseWindow *self = data;
-  gint64 start = g_get_monotonic_time ();
 
   if (reply->generation < self->shown)
     return;
@@ -158,7 +180,7 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
 
       set_folded (self, reply);
       crease_window_show_message (self, text, TRUE);
-      crease_test_hook_write (self, reply->generation);
+      set_answered (self, reply->generation);
       return;
     }
   self->shown = reply->generation;
@@ -174,9 +196,9 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   crease_side_panel_show_result (self->side_panel, self->result,
                                  (reply->finished_us - reply->submitted_us) / 1000.0,
                                  reply->reduction);
-  self->handover_ms = (g_get_monotonic_time () - start) / 1000.0;
-  g_signal_emit (self, signals[RESULT_SHOWN], 0, reply->generation);
-  crease_test_hook_write (self, reply->generation);
+  /* Answered first: a handler sees "busy" as it now stands. */
+  set_answered (self, reply->generation);
+  g_signal_emit (self, signals[RESULT_SHOWN], 0, reply->generation, self->result);
 }
 
 /* --- Document --- */
@@ -402,6 +424,24 @@ crease_window_get_property (GObject *object, guint prop_id, GValue *value, GPara
     case PROP_RESULT_MODE:
       g_value_set_string (value, self->result_mode);
       break;
+    case PROP_BUSY:
+      g_value_set_boolean (value, self->busy);
+      break;
+    case PROP_RESULT_GENERATION:
+      g_value_set_uint64 (value, self->answered);
+      break;
+    case PROP_MESSAGE:
+      g_value_set_string (value, crease_window_get_message (self));
+      break;
+    case PROP_PREVIEW_REDUCTION:
+      g_value_set_int (value, self->preview_reduction);
+      break;
+    case PROP_SUGGESTED_REGIONS:
+      g_value_set_int (value, crease_window_get_suggested_regions (self));
+      break;
+    case PROP_DETECTING:
+      g_value_set_boolean (value, crease_window_get_detecting (self));
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
     }
@@ -426,6 +466,11 @@ crease_window_set_property (GObject *object, guint prop_id, const GValue *value,
       self->result_mode = g_value_dup_string (value);
       if (self->result_view)
         apply_result_mode (self);
+      break;
+    case PROP_PREVIEW_REDUCTION:
+      if (self->preview_reduction == g_value_get_int (value))
+        return;
+      self->preview_reduction = g_value_get_int (value);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -482,9 +527,27 @@ crease_window_class_init (CreaseWindowClass *klass)
                                                G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   properties[PROP_RESULT_MODE] = g_param_spec_string ("result-mode", NULL, NULL, "dawf",
                                                       G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_BUSY] = g_param_spec_boolean ("busy", NULL, NULL, FALSE,
+                                                 G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_RESULT_GENERATION] = g_param_spec_uint64 ("result-generation", NULL, NULL,
+                                                            0, G_MAXUINT64, 0,
+                                                            G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_MESSAGE] = g_param_spec_string ("message", NULL, NULL, "",
+                                                  G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_PREVIEW_REDUCTION] = g_param_spec_int ("preview-reduction", NULL, NULL, 0, 8, 0,
+                                                         G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_SUGGESTED_REGIONS] = g_param_spec_int ("suggested-regions", NULL, NULL,
+                                                         0, G_MAXINT, 0,
+                                                         G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_DETECTING] = g_param_spec_boolean ("detecting", NULL, NULL, FALSE,
+                                                     G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   g_object_class_install_properties (object_class, N_PROPS, properties);
   signals[RESULT_SHOWN] = g_signal_new ("result-shown", G_TYPE_FROM_CLASS (klass), G_SIGNAL_RUN_LAST,
-                                        0, NULL, NULL, NULL, G_TYPE_NONE, 1, G_TYPE_UINT64);
+                                        0, NULL, NULL, NULL, G_TYPE_NONE, 2, G_TYPE_UINT64,
+                                        G_TYPE_POINTER);
+  signals[LANDMARKS_DETECTED] = g_signal_new ("landmarks-detected", G_TYPE_FROM_CLASS (klass),
+                                              G_SIGNAL_RUN_LAST, 0, NULL, NULL, NULL,
+                                              G_TYPE_NONE, 1, G_TYPE_STRING);
 
   g_type_ensure (CREASE_TYPE_CANVAS);
   g_type_ensure (CREASE_TYPE_SIDE_PANEL);
@@ -554,6 +617,12 @@ update_history_actions (CreaseWindow *self)
 }
 
 static void
+notify_message (CreaseWindow *self)
+{
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_MESSAGE]);
+}
+
+static void
 on_radius_changed (double radius, gpointer data)
 {
   crease_side_panel_set_radius (CREASE_SIDE_PANEL (data), radius);
@@ -581,6 +650,9 @@ crease_window_init (CreaseWindow *self)
   g_signal_connect_swapped (self->side_panel, "notify::overlay-on-result", G_CALLBACK (apply_overlay), self);
   g_signal_connect_swapped (self->side_panel, "notify::mirror", G_CALLBACK (apply_mirror), self);
   g_signal_connect_swapped (self->doc, "notify::can-undo", G_CALLBACK (update_history_actions), self);
+  g_signal_connect_swapped (self->message_label, "notify::label", G_CALLBACK (notify_message), self);
+  g_signal_connect_swapped (self->message_revealer, "notify::reveal-child",
+                            G_CALLBACK (notify_message), self);
   update_history_actions (self);
   relayout (self);
   apply_tool (self);
@@ -600,13 +672,6 @@ crease_window_get_document (CreaseWindow *self)
   return self->doc;
 }
 
-CreaseCanvas *
-crease_window_get_canvas (CreaseWindow *self, CreaseRole role)
-{
-  g_return_val_if_fail (role < CREASE_N_ROLES, NULL);
-  return self->canvas[role];
-}
-
 CreaseLandmarkTool *
 crease_window_get_landmark_tool (CreaseWindow *self, CreaseRole role)
 {
@@ -614,38 +679,15 @@ crease_window_get_landmark_tool (CreaseWindow *self, CreaseRole role)
   return self->landmarks[role];
 }
 
-guint64
-crease_window_get_submitted (CreaseWindow *self)
+void
+crease_window_detect_changed (CreaseWindow *self)
 {
-  return self->submitted;
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_SUGGESTED_REGIONS]);
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_DETECTING]);
 }
 
-guint64
-crease_window_get_shown (CreaseWindow *self)
+void
+crease_window_emit_landmarks_detected (CreaseWindow *self, const char *summary)
 {
-  return self->shown;
-}
-
-double
-crease_window_get_last_handover_ms (CreaseWindow *self)
-{
-  return self->handover_ms;
-}
-
-const CreaseResult *
-crease_window_get_result (CreaseWindow *self)
-{
-  return self->result;
-}
-
-CreaseSidePanel *
-crease_window_get_side_panel (CreaseWindow *self)
-{
-  return self->side_panel;
-}
-
-CreaseWorker *
-crease_window_get_worker (CreaseWindow *self)
-{
-  return self->worker;
+  g_signal_emit (self, signals[LANDMARKS_DETECTED], 0, summary);
 }

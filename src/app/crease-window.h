@@ -15,8 +15,23 @@ G_BEGIN_DECLS
 #define CREASE_TYPE_WINDOW (crease_window_get_type ())
 G_DECLARE_FINAL_TYPE (CreaseWindow, crease_window, CREASE, WINDOW, GtkApplicationWindow)
 
-/* Signal "result-shown" (guint64 generation): a worker result was put on screen (its
- * textures set; the next frame paints them). */
+/* Properties (read-only unless said):
+ *   "busy" (gboolean): a result for the document as it stands is being computed;
+ *   "result-generation" (guint64): the request last answered, by a result or a refusal
+ *     (each request to the worker gets the next number);
+ *   "message" (string): what the message bar says, "" when it is hidden;
+ *   "suggested-regions" (int): regions proposed by Suggest Regions awaiting Accept or
+ *     Discard, 0 when none;
+ *   "detecting" (gboolean): a landmark detection or region suggestion is running;
+ *   "preview-reduction" (int, read-write): the factor by which drag previews shrink the
+ *     photos, 0 (the default) to choose it from the result view's zoom; "tool",
+ *     "result-mode" (string, read-write): the win.tool and win.result-mode states.
+ * Signals:
+ *   "result-shown" (guint64 generation, CreaseResult *result): a worker result was put on
+ *     screen (its textures set; the next frame paints them); @result is the window's,
+ *     valid during the emission;
+ *   "landmarks-detected" (const char *summary): a detection's landmarks were applied;
+ *     @summary is what the message bar says of it, "" when nothing needed saying. */
 
 CreaseWindow *crease_window_new (GtkApplication *app);
 /* Loads the built-in demo; on failure shows why in the window. */
@@ -32,16 +47,7 @@ void crease_window_show_message (CreaseWindow *window, const char *message, gboo
 const char *crease_window_get_message (CreaseWindow *window);
 
 CreaseDocument *crease_window_get_document (CreaseWindow *window);
-CreaseCanvas *crease_window_get_canvas (CreaseWindow *window, CreaseRole role);
+/* The landmark tool of a photo view, whose drag can be driven without a pointer. */
 CreaseLandmarkTool *crease_window_get_landmark_tool (CreaseWindow *window, CreaseRole role);
-/* The generation of the last request given to the worker, and of the result on screen. */
-guint64 crease_window_get_submitted (CreaseWindow *window);
-guint64 crease_window_get_shown (CreaseWindow *window);
-/* (transfer none) The last good result, or NULL. */
-const CreaseResult *crease_window_get_result (CreaseWindow *window);
-CreaseSidePanel *crease_window_get_side_panel (CreaseWindow *window);
-CreaseWorker *crease_window_get_worker (CreaseWindow *window);
-/* Main-thread time spent handing the last result over (textures, labels), in ms. */
-double crease_window_get_last_handover_ms (CreaseWindow *window);
 
 G_END_DECLS

@@ -365,14 +365,3 @@ crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseMeth
   g_mutex_unlock (&self->lock);
   return generation;
 }
-
-gboolean
-crease_worker_busy (CreaseWorker *self)
-{
-  gboolean busy;
-
-  g_mutex_lock (&self->lock);
-  busy = self->pending != NULL || self->running || self->delivery != NULL;
-  g_mutex_unlock (&self->lock);
-  return busy;
-}

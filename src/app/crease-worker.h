@@ -54,7 +54,4 @@ guint64 crease_worker_submit (CreaseWorker *worker, const CreaseInputs *inputs,
  * megabytes whose release (unmapping) would stall the main loop. */
 void crease_worker_discard (CreaseWorker *worker, gpointer data, GDestroyNotify free_func);
 
-/* TRUE while a request waits, runs or its reply is undelivered. */
-gboolean crease_worker_busy (CreaseWorker *worker);
-
 G_END_DECLS

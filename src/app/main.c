@@ -13,9 +13,7 @@ main (int argc, char **argv)
   g_autoptr (CreaseApplication) app = NULL;
 
   setlocale (LC_ALL, "");
-  /* CREASE_LOCALEDIR: the build's translations, for running uninstalled (the GUI test). */
-  bindtextdomain (GETTEXT_PACKAGE, g_getenv ("CREASE_LOCALEDIR") ? g_getenv ("CREASE_LOCALEDIR")
-                                                                 : LOCALEDIR);
+  bindtextdomain (GETTEXT_PACKAGE, LOCALEDIR);
   bind_textdomain_codeset (GETTEXT_PACKAGE, "UTF-8");
   textdomain (GETTEXT_PACKAGE);
 

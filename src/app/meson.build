@@ -1,7 +1,6 @@
 if have_gui
   app_sources = files(
     'crease-application.c',
-    'crease-bench.c',
     'crease-brush-tool.c',
     'crease-canvas.c',
     'crease-detect-job.c',
@@ -12,7 +11,6 @@ if have_gui
     'crease-reduce.c',
     'crease-result-view.c',
     'crease-side-panel.c',
-    'crease-test-hook.c',
     'crease-window.c',
     'crease-window-detect.c',
     'crease-window-open.c',

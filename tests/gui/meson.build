@@ -1,5 +1,10 @@
-# The GUI test: the real editor under Xvfb, driven by xdotool (suite 'gui').
+# The GUI test: the real editor under Xvfb, driven by xdotool (suite 'gui'). It runs
+# crease-test-editor, the application of `crease` with a state file written from each
+# window's properties and signals (CREASE_TEST_STATE); nothing of it is installed.
 if have_gui
+  test_editor = executable('crease-test-editor', 'crease-test-editor.c',
+    dependencies: crease_app, include_directories: include_directories('../../src/app'),
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
   python3 = find_program('python3')
   gui_env = environment()
   gui_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
@@ -10,29 +15,39 @@ if have_gui
   # Projects: save and open through the chooser, broken and damaged files, autosave
   # recovery after a kill, export, Preferences, Simplified Chinese (the build's .mo).
   test('editor-project', python3,
-    args: [files('test-project.py'), crease_exe,
+    args: [files('test-project.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test-project',
            meson.project_build_root() / 'po'],
     env: gui_env, suite: 'gui', timeout: 400, is_parallel: false)
   test('editor', python3,
-    args: [files('test-editor.py'), crease_exe,
+    args: [files('test-editor.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   # Suggest Regions, and Detect Landmarks when built with dlib (else its message).
   test('editor-detect', python3,
-    args: [files('test-detect.py'), crease_exe,
+    args: [files('test-detect.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test-detect',
            have_detect ? 'detect' : 'nodetect'],
     env: gui_env, suite: 'gui', timeout: 400, is_parallel: false)
 endif
 
-# `meson test --benchmark`: crease --bench-responsiveness under Xvfb on the 136 -> 002 pair.
+# `meson test --benchmark`: the editor under Xvfb on the 136 -> 002 pair, one landmark
+# drag timed to the results on screen.
 xvfb_run = find_program('xvfb-run', required: false)
+if have_gui
+  bench_responsiveness = executable('crease-bench-responsiveness', 'crease-bench-responsiveness.c',
+    dependencies: crease_app, include_directories: include_directories('../../src/app'),
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
+endif
 if have_gui and xvfb_run.found()
   bench_env = environment()
   bench_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
   bench_env.set('GSK_RENDERER', 'cairo')
+  # Settings on defaults, in memory; its autosave in the build, never the user's cache.
+  bench_env.set('GSETTINGS_SCHEMA_DIR', meson.project_build_root() / 'data')
+  bench_env.set('GSETTINGS_BACKEND', 'memory')
+  bench_env.set('XDG_CACHE_HOME', meson.project_build_root() / 'meson-logs' / 'bench-cache')
   benchmark('responsiveness', xvfb_run,
-    args: ['-a', '-s', '-screen 0 1400x900x24', crease_exe, '--bench-responsiveness'],
+    args: ['-a', '-s', '-screen 0 1400x900x24', bench_responsiveness],
     env: bench_env, timeout: 300)
 endif

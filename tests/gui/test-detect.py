@@ -8,7 +8,7 @@
 # faces), on a photo holding two faces, and on photos without any face (the message,
 # then the three-click placement); Ctrl+Z undoes each detection in one step.
 #
-# Usage: test-detect.py CREASE-EXECUTABLE OUTPUT-DIR detect|nodetect
+# Usage: test-detect.py CREASE-TEST-EDITOR OUTPUT-DIR detect|nodetect
 
 import importlib.util
 import math
@@ -41,14 +41,15 @@ def wait_for(editor, what, predicate, timeout=120.0):
 
 
 def settled(s):
-    return s.get('busy') == '0' and s.get('detect_busy') == '0' \
-        and s.get('generation') == s.get('submitted')
+    """Every run asked for is answered (busy: the window's "busy" property), and no
+    detection or suggestion runs."""
+    return s.get('busy') == '0' and s.get('detect_busy') == '0'
 
 
 def idle(s):
-    """Nothing runs; unlike settled(), also when no run could start (photos without
-    landmarks of different sizes) or the last one failed."""
-    return s.get('busy') == '0' and s.get('detect_busy') == '0'
+    """Nothing runs, also when no run could start (photos without landmarks of different
+    sizes) or the last one failed: since "busy" counts answers, the same as settled()."""
+    return settled(s)
 
 
 def labels(s):

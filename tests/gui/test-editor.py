@@ -5,9 +5,11 @@
 # screenshots (ImageMagick import) and checks that the result view changed inside the
 # painted region and that the CorD shown is a number.
 #
-# Usage: test-editor.py CREASE-EXECUTABLE OUTPUT-DIR
-# The window tells where its views are through CREASE_TEST_STATE (a key=value file
-# written after each painted result); pixels are read from the screenshots only.
+# Usage: test-editor.py CREASE-TEST-EDITOR OUTPUT-DIR
+# crease-test-editor (tests/gui/crease-test-editor.c) is the editor's application with
+# a state file, CREASE_TEST_STATE, that each window writes (a key=value file, after each
+# frame painted since a result, a message, ...) from its own properties and signals:
+# where its views are, landmarks, busy; pixels are read from the screenshots only.
 
 import math
 import os
@@ -52,8 +54,7 @@ def wait_settled(path, after_revision=-1, timeout=60.0):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         s = read_state(path)
-        if s and s.get('busy') == '0' and s.get('generation') == s.get('submitted') \
-                and int(s.get('revision', '-1')) > after_revision:
+        if s and s.get('busy') == '0' and int(s.get('revision', '-1')) > after_revision:
             time.sleep(0.4)   # the frame after the one that wrote the state
             again = read_state(path)
             if again.get('generation') == s.get('generation'):

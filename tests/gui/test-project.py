@@ -5,7 +5,7 @@
 # (a message, the document kept, the file untouched), damaged and newer projects, autosave
 # recovery after a kill, and the editor in Simplified Chinese.
 #
-# Usage: test-project.py CREASE-EXECUTABLE OUTPUT-DIR LOCALE-DIR
+# Usage: test-project.py CREASE-TEST-EDITOR OUTPUT-DIR LOCALE-DIR
 # Reuses the helpers of test-editor.py (Editor, state file, screenshots).
 
 import importlib.util

@@ -1,12 +1,24 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The responsiveness benchmark: drag a landmark, time each new result until it is painted. */
+/* The responsiveness benchmark: the editor on a real pair; drag a landmark, time each new
+ * result until it is painted, and main-loop stalls. */
 #include "config.h"
 
+#include <glib/gi18n.h>
+#include <locale.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "crease-bench.h"
+#include "crease-application.h"
 #include "crease-error.h"
+#include "crease-window.h"
+
+/* Usage: crease-bench-responsiveness (under a display; `meson test --benchmark` runs it
+ * under Xvfb). It opens the 136 -> 002 pair from CREASE_FACES_DIR as `crease SN SE TN`
+ * would, drives one drag of the source expression's landmark 48 through the landmark
+ * tool's own drag path, prints the figures and quits.
+ * CREASE_PREVIEW_REDUCTION=N: the window's "preview-reduction" (1: full-size previews).
+ * CREASE_BENCH_VERBOSE: per move and per result timings. */
 
 #define N_MOVES 40
 #define MOVED_LANDMARK 48   /* the right mouth corner of the source expression */
@@ -18,16 +30,16 @@ typedef struct {
   CreaseWindow *window;
   Phase phase;
   int move;
-  guint64 target;           /* the generation that must be on screen */
   gint64 t0;
   GArray *latency;          /* double ms, one per move */
   GArray *worker_ms;        /* double ms, submit to texture ready */
   CreasePoint origin;
   double max_submit_ms;
-  double max_handover_ms;
+  double max_handover_ms;   /* an upper bound: the loop iteration up to "result-shown" */
   gboolean measuring;
   double release_ms;        /* end of the drag to the exact result on screen */
   gboolean final_shown;
+  int reduction;
 } Bench;
 
 static Bench bench;
@@ -96,14 +108,16 @@ finish (void)
 
   bench.measuring = FALSE;
   printf ("bench-responsiveness: pair 136 -> 002 (1350x1350), %u landmark moves during one drag,\n"
-          "  previews at the result view's resolution (CREASE_PREVIEW_REDUCTION=1: full size)\n",
-          bench.latency->len);
+          "  previews %s\n", bench.latency->len,
+          bench.reduction > 0 ? "at a fixed reduction (CREASE_PREVIEW_REDUCTION)"
+                              : "at the result view's resolution (CREASE_PREVIEW_REDUCTION=1: full size)");
   printf ("renderer: %s\n", G_OBJECT_TYPE_NAME (gtk_native_get_renderer (GTK_NATIVE (bench.window))));
   printf ("move to result on screen (ms): median %.1f, p90 %.1f, max %.1f\n", median,
           percentile (bench.latency, 90), percentile (bench.latency, 100));
   printf ("pipeline time per preview (ms): median %.1f\n", percentile (bench.worker_ms, 50));
   printf ("release to the exact full-size result on screen (ms): %.1f\n", bench.release_ms);
-  printf ("main thread pipeline work (ms): submit max %.2f, result hand-over max %.2f\n",
+  printf ("main thread pipeline work (ms): submit max %.2f, result hand-over max %.2f "
+          "(at most; the loop iteration that showed it)\n",
           bench.max_submit_ms, bench.max_handover_ms);
   printf ("main-loop iterations: %u, longest %.1f ms, %u over %.0f ms (any cause, painting included)\n",
           n_iterations, max_iteration_ms, n_stalls, STALL_MS);
@@ -131,7 +145,6 @@ next_move (void)
   bench.max_submit_ms = MAX (bench.max_submit_ms, (g_get_monotonic_time () - start) / 1000.0);
   if (g_getenv ("CREASE_BENCH_VERBOSE"))
     printf ("  move %d: submit %.2f ms\n", bench.move, (g_get_monotonic_time () - start) / 1000.0);
-  bench.target = crease_window_get_submitted (bench.window);
   bench.phase = WAIT_MOVE;
 }
 
@@ -142,11 +155,24 @@ next_move_idle (gpointer data)
   return G_SOURCE_REMOVE;
 }
 
-static void
-on_result_shown (CreaseWindow *window, guint64 generation, gpointer data)
+/* The document as it stands is on screen: no request left unanswered. */
+static gboolean
+settled (CreaseWindow *window)
 {
-  bench.max_handover_ms = MAX (bench.max_handover_ms, crease_window_get_last_handover_ms (window));
-  if (bench.phase == WAIT_FIRST && generation >= crease_window_get_submitted (window))
+  gboolean busy;
+
+  g_object_get (window, "busy", &busy, NULL);
+  return !busy;
+}
+
+static void
+on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result, gpointer data)
+{
+  /* The reply's hand-over ran in this main-loop iteration, from when its poll returned. */
+  if (bench.measuring && poll_left > 0)
+    bench.max_handover_ms = MAX (bench.max_handover_ms,
+                                 (g_get_monotonic_time () - poll_left) / 1000.0);
+  if (bench.phase == WAIT_FIRST && settled (window))
     {
       const CreaseLandmarks *lm = crease_document_get_landmarks (crease_window_get_document (window),
                                                                  CREASE_ROLE_SE);
@@ -156,14 +182,9 @@ on_result_shown (CreaseWindow *window, guint64 generation, gpointer data)
                                        MOVED_LANDMARK);
       next_move ();
     }
-  else if (bench.phase == WAIT_MOVE && generation >= bench.target)
-    {
-      const CreaseResult *result = crease_window_get_result (window);
-
-      (void) result;
-      bench.phase = WAIT_PAINT;
-    }
-  else if (bench.phase == WAIT_FINAL && generation >= crease_window_get_submitted (window))
+  else if (bench.phase == WAIT_MOVE && settled (window))
+    bench.phase = WAIT_PAINT;
+  else if (bench.phase == WAIT_FINAL && settled (window))
     bench.final_shown = TRUE;
 }
 
@@ -223,11 +244,9 @@ on_map (GtkWidget *widget, gpointer data)
 }
 
 static void
-on_worker_reply_ms (CreaseWindow *window, guint64 generation, gpointer data)
+on_worker_reply_ms (CreaseWindow *window, guint64 generation, CreaseResult *result, gpointer data)
 {
-  const CreaseResult *result = crease_window_get_result (window);
-
-  if (bench.measuring && result)
+  if (bench.measuring)
     {
       double ms = crease_result_total_ms (result);
       g_array_append_val (bench.worker_ms, ms);
@@ -247,65 +266,70 @@ on_worker_reply_ms (CreaseWindow *window, guint64 generation, gpointer data)
 }
 
 static gboolean
-load (CreaseInputs *in, GError **error)
-{
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-  const char *files[3] = { "neutral/136", "smiling/136", "neutral/002" };
-
-  if (dir == NULL)
-    dir = CREASE_FACES_DIR;
-  for (int r = 0; r < 3; r++)
-    {
-      g_autofree char *jpg = g_strdup_printf ("%s/%s.jpg", dir, files[r]);
-      g_autofree char *pts = g_strdup_printf ("%s/%s.pts", dir, files[r]);
-
-      if (!(in->image[r] = crease_image_load (jpg, error))
-          || !(in->landmarks[r] = crease_landmarks_load (pts, error)))
-        return FALSE;
-    }
-  {
-    g_autofree char *labels = g_strdup_printf ("%s/smiling/136.labels.png", dir);
-
-    in->labels = crease_labels_load (labels, error);
-  }
-  return in->labels != NULL;
-}
-
-static gboolean
 watchdog (gpointer data)
 {
   fprintf (stderr, "bench-responsiveness: no progress for 180 s (phase %d, move %d): %s\n",
-           bench.phase, bench.move, crease_window_get_message (bench.window));
+           bench.phase, bench.move, bench.window ? crease_window_get_message (bench.window) : "no window");
   exit (1);
 }
 
-void
-crease_bench_start (CreaseWindow *window)
+static void
+on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
 {
-  CreaseInputs in;
-  g_autoptr (GError) error = NULL;
+  if (!CREASE_IS_WINDOW (window) || bench.window != NULL)
+    return;
+  bench.window = CREASE_WINDOW (window);
+  if (bench.reduction > 0)
+    g_object_set (window, "preview-reduction", bench.reduction, NULL);
+  g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), NULL);
+  g_signal_connect (window, "result-shown", G_CALLBACK (on_worker_reply_ms), NULL);
+  g_signal_connect (window, "map", G_CALLBACK (on_map), NULL);
+}
 
-  bench = (Bench) { .window = window, .phase = WAIT_FIRST };
+int
+main (int argc, char **argv)
+{
+  g_autoptr (CreaseApplication) app = NULL;
+  const char *dir = g_getenv ("CREASE_FACES_DIR") ? g_getenv ("CREASE_FACES_DIR") : CREASE_FACES_DIR;
+  const char *files[3] = { "neutral/136.jpg", "smiling/136.jpg", "neutral/002.jpg" };
+  g_autoptr (GPtrArray) args = g_ptr_array_new_with_free_func (g_free);
+  int status;
+
+  setlocale (LC_ALL, "");
+  bindtextdomain (GETTEXT_PACKAGE, LOCALEDIR);
+  bind_textdomain_codeset (GETTEXT_PACKAGE, "UTF-8");
+  textdomain (GETTEXT_PACKAGE);
+
+  /* The photos as `crease SN SE TN` opens them, with the .pts and labels beside. */
+  g_ptr_array_add (args, g_strdup (argc > 0 ? argv[0] : "crease-bench-responsiveness"));
+  for (int r = 0; r < 3; r++)
+    {
+      char *path = g_build_filename (dir, files[r], NULL);
+
+      if (!g_file_test (path, G_FILE_TEST_IS_REGULAR))
+        {
+          fprintf (stderr, "bench-responsiveness: %s is missing (set CREASE_FACES_DIR)\n", path);
+          return 1;
+        }
+      g_ptr_array_add (args, path);
+    }
+  g_ptr_array_add (args, NULL);
+
+  bench = (Bench) { .phase = WAIT_FIRST };
+  if (g_getenv ("CREASE_PREVIEW_REDUCTION"))
+    bench.reduction = CLAMP (atoi (g_getenv ("CREASE_PREVIEW_REDUCTION")), 1, 8);
   bench.latency = g_array_new (FALSE, FALSE, sizeof (double));
   bench.worker_ms = g_array_new (FALSE, FALSE, sizeof (double));
   frames = g_array_new (FALSE, FALSE, sizeof (double));
   default_poll = g_main_context_get_poll_func (NULL);
   g_main_context_set_poll_func (NULL, timed_poll);
-
-  crease_inputs_init (&in);
-  if (!load (&in, &error))
-    {
-      fprintf (stderr, "bench-responsiveness: %s (set CREASE_FACES_DIR)\n", error->message);
-      crease_inputs_clear (&in);
-      exit (77);
-    }
-  g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), NULL);
-  g_signal_connect (window, "result-shown", G_CALLBACK (on_worker_reply_ms), NULL);
-  if (gtk_widget_get_mapped (GTK_WIDGET (window)))
-    on_map (GTK_WIDGET (window), NULL);
-  else
-    g_signal_connect (window, "map", G_CALLBACK (on_map), NULL);
-  crease_window_load_inputs (window, &in);
-  crease_inputs_clear (&in);
   g_timeout_add_seconds (180, watchdog, NULL);
+
+  app = crease_application_new ();
+  /* This process alone: never a window in an editor already running. */
+  g_application_set_flags (G_APPLICATION (app),
+                           g_application_get_flags (G_APPLICATION (app)) | G_APPLICATION_NON_UNIQUE);
+  g_signal_connect (app, "window-added", G_CALLBACK (on_window_added), NULL);
+  status = g_application_run (G_APPLICATION (app), (int) args->len - 1, (char **) args->pdata);
+  return bench.phase == DONE ? status : 1;
 }

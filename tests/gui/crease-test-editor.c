@@ -1,0 +1,289 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The editor for the GUI tests: the real application, each window writing its state file. */
+#include "config.h"
+
+#include <glib/gi18n.h>
+#include <locale.h>
+
+#include "crease-application.h"
+#include "crease-regions.h"
+#include "crease-window.h"
+
+/* With CREASE_TEST_STATE=PATH the first window writes PATH, the n-th PATH.n, a key=value
+ * file after each frame painted since something the test waits for happened: a result
+ * or a refusal, the message, the title, a proposal, a detection. It holds view
+ * geometries and transforms (for the test to aim its pointer events), landmarks, the
+ * region map's pixel counts and the CorD label. Everything is read from the window's
+ * public properties and signals, the document, and its widgets (by name, buildable id
+ * or action); pixels are for the test to read from a screenshot.
+ * CREASE_LOCALEDIR: the build's translations (the zh_CN test). */
+
+static const char *view_names[CREASE_N_ROLES] = { "sn", "se", "tn", "te" };
+
+typedef struct {
+  char *path;
+  gboolean due;
+  CreaseLandmarks *te;            /* of the last result shown */
+  char *detected;                 /* what the last detection said */
+} Hook;
+
+static void
+hook_free (gpointer data)
+{
+  Hook *hook = data;
+
+  g_free (hook->path);
+  g_clear_pointer (&hook->te, crease_landmarks_free);
+  g_free (hook->detected);
+  g_free (hook);
+}
+
+/* --- Finding widgets --- */
+
+typedef gboolean (*Match) (GtkWidget *widget, const char *key);
+
+static GtkWidget *
+find (GtkWidget *root, Match match, const char *key)
+{
+  if (match (root, key))
+    return root;
+  for (GtkWidget *c = gtk_widget_get_first_child (root); c; c = gtk_widget_get_next_sibling (c))
+    {
+      GtkWidget *found = find (c, match, key);
+
+      if (found)
+        return found;
+    }
+  return NULL;
+}
+
+static gboolean
+by_name (GtkWidget *widget, const char *name)
+{
+  return g_strcmp0 (gtk_widget_get_name (widget), name) == 0;
+}
+
+static gboolean
+by_id (GtkWidget *widget, const char *id)
+{
+  return g_strcmp0 (gtk_buildable_get_buildable_id (GTK_BUILDABLE (widget)), id) == 0;
+}
+
+static gboolean
+by_action (GtkWidget *widget, const char *action)
+{
+  return GTK_IS_ACTIONABLE (widget)
+         && g_strcmp0 (gtk_actionable_get_action_name (GTK_ACTIONABLE (widget)), action) == 0;
+}
+
+/* --- The state file --- */
+
+static void
+append_landmarks (GString *s, const char *key, const CreaseLandmarks *lm)
+{
+  if (lm == NULL)
+    return;
+  g_string_append_printf (s, "landmarks.%s=", key);
+  for (int i = 0; i < lm->n; i++)
+    g_string_append_printf (s, "%s%.3f,%.3f", i ? "," : "", lm->points[i].x, lm->points[i].y);
+  g_string_append_c (s, '\n');
+}
+
+/* Pixel counts of labels 1..8: the test sees the region map change without pixels. */
+static void
+append_labels (GString *s, const CreaseLabels *labels)
+{
+  gsize counts[CREASE_MAX_REGIONS] = { 0 };
+
+  if (labels != NULL)
+    crease_labels_histogram (labels, counts);
+  g_string_append (s, "labels=");
+  for (int r = 1; r <= CREASE_DOCUMENT_MAX_REGIONS; r++)
+    g_string_append_printf (s, "%s%" G_GSIZE_FORMAT, r > 1 ? "," : "", counts[r]);
+  g_string_append_c (s, '\n');
+}
+
+/* Surface coordinates: the window's origin plus its (CSD) surface offset. */
+static gboolean
+append_bounds (GString *s, const char *key, GtkWidget *widget, GtkWidget *window)
+{
+  graphene_rect_t b;
+  double sx = 0, sy = 0;
+
+  if (widget == NULL || !gtk_widget_compute_bounds (widget, window, &b))
+    return FALSE;
+  gtk_native_get_surface_transform (GTK_NATIVE (window), &sx, &sy);
+  g_string_append_printf (s, "%s=%.1f,%.1f,%.1f,%.1f\n", key, b.origin.x + sx,
+                          b.origin.y + sy, b.size.width, b.size.height);
+  return TRUE;
+}
+
+static void
+append_line (GString *s, const char *key, const char *value)
+{
+  g_autofree char *line = g_strdup (value ? value : "");
+
+  g_strdelimit (line, "\n", ' ');   /* one line per key */
+  g_string_append_printf (s, "%s=%s\n", key, line);
+}
+
+/* The Accept or Discard button of a proposal, once its banner is in place. */
+static void
+append_suggestion_button (GString *s, const char *key, const char *action, GtkWidget *window,
+                          int suggested)
+{
+  GtkWidget *button = find (window, by_action, action);
+  GtkWidget *banner = button ? gtk_widget_get_ancestor (button, GTK_TYPE_REVEALER) : NULL;
+
+  if (suggested > 0 && banner && gtk_revealer_get_child_revealed (GTK_REVEALER (banner)))
+    append_bounds (s, key, button, window);
+}
+
+static void
+write_state (CreaseWindow *window, Hook *hook)
+{
+  GtkWidget *w = GTK_WIDGET (window);
+  CreaseDocument *doc = crease_window_get_document (window);
+  GtkWidget *cord = find (w, by_id, "cord_dawf");
+  GtkWidget *action = find (w, by_id, "message_action");
+  g_autofree char *message = NULL;
+  guint64 generation = 0;
+  gboolean busy = FALSE, detecting = FALSE;
+  int suggested = 0;
+  GString *s = g_string_new (NULL);
+  g_autoptr (GError) error = NULL;
+
+  g_object_get (window, "result-generation", &generation, "busy", &busy, "message", &message,
+                "suggested-regions", &suggested, "detecting", &detecting, NULL);
+  g_string_append_printf (s, "generation=%" G_GUINT64_FORMAT "\n", generation);
+  g_string_append_printf (s, "busy=%d\n", busy);
+  g_string_append_printf (s, "revision=%" G_GUINT64_FORMAT "\n", crease_document_get_revision (doc));
+  append_line (s, "cord_label", cord ? gtk_label_get_text (GTK_LABEL (cord)) : "");
+  append_line (s, "message", message);
+  append_line (s, "title", gtk_window_get_title (GTK_WINDOW (window)));
+  if (action && gtk_widget_get_visible (action) && *message != '\0')
+    append_bounds (s, "button.message_action", action, w);
+  g_string_append_printf (s, "suggested=%d\n", suggested);
+  g_string_append_printf (s, "detect_busy=%d\n", detecting);
+  append_line (s, "detect_message", hook->detected);
+  append_labels (s, crease_document_get_labels (doc));
+  append_suggestion_button (s, "button.accept", "win.accept-suggestion", w, suggested);
+  append_suggestion_button (s, "button.discard", "win.discard-suggestion", w, suggested);
+  g_string_append_printf (s, "window_width=%d\nwindow_height=%d\n", gtk_widget_get_width (w),
+                          gtk_widget_get_height (w));
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      CreaseCanvas *canvas = CREASE_CANVAS (find (w, by_name, view_names[r]));
+      const CreaseViewTransform *vt = crease_canvas_get_transform (canvas);
+      g_autofree char *key = g_strconcat ("view.", view_names[r], NULL);
+
+      if (append_bounds (s, key, GTK_WIDGET (canvas), w))
+        g_string_append_printf (s, "transform.%s=%.6f,%.3f,%.3f\n", view_names[r], vt->scale,
+                                vt->offset_x, vt->offset_y);
+    }
+  for (int r = 0; r < 3; r++)
+    append_landmarks (s, view_names[r], crease_document_get_landmarks (doc, r));
+  append_landmarks (s, "te", hook->te);
+
+  if (!g_file_set_contents (hook->path, s->str, s->len, &error))
+    g_warning ("Cannot write the test state %s: %s", hook->path, error->message);
+  g_string_free (s, TRUE);
+}
+
+static void
+on_after_paint (GdkFrameClock *clock, CreaseWindow *window)
+{
+  Hook *hook = g_object_get_data (G_OBJECT (window), "crease-test-hook");
+
+  if (hook == NULL || !hook->due)
+    return;
+  hook->due = FALSE;
+  write_state (window, hook);
+}
+
+/* Something happened: the state is written after the next frame, which shows it (none
+ * before the window's first frame: it is not on screen yet). */
+static void
+mark_due (CreaseWindow *window)
+{
+  Hook *hook = g_object_get_data (G_OBJECT (window), "crease-test-hook");
+
+  hook->due = TRUE;
+  gtk_widget_queue_draw (GTK_WIDGET (window));
+}
+
+static void
+on_realize (CreaseWindow *window, Hook *hook)
+{
+  /* Disconnected with the window; the clock outlives no window it paints. */
+  g_signal_connect_object (gtk_widget_get_frame_clock (GTK_WIDGET (window)), "after-paint",
+                           G_CALLBACK (on_after_paint), window, 0);
+}
+
+static void
+on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result, Hook *hook)
+{
+  g_clear_pointer (&hook->te, crease_landmarks_free);
+  if (result->landmarks_te)
+    hook->te = crease_landmarks_copy (result->landmarks_te);
+  mark_due (window);
+}
+
+static void
+on_landmarks_detected (CreaseWindow *window, const char *summary, Hook *hook)
+{
+  g_free (hook->detected);
+  hook->detected = g_strdup (summary);
+  mark_due (window);
+}
+
+/* The proposal's buttons are aimed at once their banner has slid in. */
+static void
+watch_revealers (GtkWidget *widget, CreaseWindow *window)
+{
+  if (GTK_IS_REVEALER (widget))
+    g_signal_connect_object (widget, "notify::child-revealed", G_CALLBACK (mark_due), window,
+                             G_CONNECT_SWAPPED);
+  for (GtkWidget *c = gtk_widget_get_first_child (widget); c; c = gtk_widget_get_next_sibling (c))
+    watch_revealers (c, window);
+}
+
+static void
+on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
+{
+  static const char *watched[] = {
+    "notify::result-generation", "notify::busy", "notify::message", "notify::title",
+    "notify::suggested-regions", "notify::detecting",
+  };
+  static int n_windows;
+  const char *path = g_getenv ("CREASE_TEST_STATE");
+  Hook *hook;
+
+  if (!CREASE_IS_WINDOW (window) || path == NULL || *path == '\0')
+    return;
+  hook = g_new0 (Hook, 1);
+  hook->path = ++n_windows == 1 ? g_strdup (path) : g_strdup_printf ("%s.%d", path, n_windows);
+  g_object_set_data_full (G_OBJECT (window), "crease-test-hook", hook, hook_free);
+  for (guint i = 0; i < G_N_ELEMENTS (watched); i++)
+    g_signal_connect (window, watched[i], G_CALLBACK (mark_due), NULL);
+  g_signal_connect (window, "realize", G_CALLBACK (on_realize), hook);
+  g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), hook);
+  g_signal_connect (window, "landmarks-detected", G_CALLBACK (on_landmarks_detected), hook);
+  watch_revealers (GTK_WIDGET (window), CREASE_WINDOW (window));
+}
+
+int
+main (int argc, char **argv)
+{
+  g_autoptr (CreaseApplication) app = NULL;
+  const char *localedir = g_getenv ("CREASE_LOCALEDIR");
+
+  setlocale (LC_ALL, "");
+  bindtextdomain (GETTEXT_PACKAGE, localedir ? localedir : LOCALEDIR);
+  bind_textdomain_codeset (GETTEXT_PACKAGE, "UTF-8");
+  textdomain (GETTEXT_PACKAGE);
+
+  app = crease_application_new ();
+  g_signal_connect (app, "window-added", G_CALLBACK (on_window_added), NULL);
+  return g_application_run (G_APPLICATION (app), argc, argv);
+}
