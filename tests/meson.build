@@ -15,7 +15,7 @@ unit_tests = {
   'eri': {},
   'metrics': {},
   'pipeline': {'timeout': 120},
-  'report': {},
+  'report': {}, 'json': {},
   'demo': {},
   'project': {},
   'view-transform': {}, 'document': {},
@@ -33,7 +33,7 @@ endforeach
 
 # The editor's export (cairo + pango, no display): links the editor's library.
 if have_gui
-  export_test = executable('test-export', 'test-export.c',
+  export_test = executable('test-export', 'test-export.c', 'test-util.c',
     dependencies: crease_app, include_directories: include_directories('../src/app'),
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   test('export', export_test, env: test_env, suite: 'unit', protocol: 'tap', args: ['--tap'])
@@ -49,7 +49,7 @@ if have_detect
 endif
 
 # End to end through the real crease-cli binary.
-cli_test = executable('test-cli', 'test-cli.c',
+cli_test = executable('test-cli', 'test-cli.c', 'test-util.c',
   dependencies: crease_core,
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
 cli_env = test_env

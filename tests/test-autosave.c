@@ -11,6 +11,7 @@
 #include "crease-autosave.h"
 #include "crease-document-project.h"
 #include "crease-error.h"
+#include "test-util.h"
 
 #define W 40
 #define H 30
@@ -192,6 +193,7 @@ test_round_trip (void)
   g_assert_cmpint (g_mkdir (sub, 0755), ==, 0);
   path = g_build_filename (sub, "doc.crease", NULL);
   g_assert_true (crease_project_save (project, path, &error));
+  assert_strict_json_file (path);
   g_assert_no_error (error);
 
   back = open_document (path, problems);
@@ -242,6 +244,7 @@ test_moved_photo (void)
   project = crease_document_to_project (doc);
   path = g_build_filename (p.dir, "doc.crease", NULL);
   g_assert_true (crease_project_save (project, path, &error));
+  assert_strict_json_file (path);
   g_assert_true (g_file_get_contents (path, &before, NULL, NULL));
   moved = g_strconcat (p.photo[2], ".moved", NULL);
   g_assert_cmpint (g_rename (p.photo[2], moved), ==, 0);
@@ -340,6 +343,7 @@ test_autosave_cycle (void)
   g_assert_true (crease_autosave_write (project, "/home/x/face.crease", &error));
   g_assert_no_error (error);
   g_assert_true (g_file_test (path, G_FILE_TEST_IS_REGULAR));
+  assert_strict_json_file (path);
   g_assert_true (crease_autosave_find (&origin, &when));
   g_assert_cmpstr (origin, ==, "/home/x/face.crease");
   g_assert_nonnull (when);

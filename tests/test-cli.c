@@ -11,6 +11,7 @@
 #include "crease-error.h"
 #include "crease-pipeline.h"
 #include "crease-project.h"
+#include "test-util.h"
 
 static char *tmpdir;
 
@@ -103,6 +104,7 @@ read_report (const char *path, JsonParser *parser)
 {
   g_autoptr (GError) error = NULL;
 
+  assert_strict_json_file (path);
   json_parser_load_from_file (parser, path, &error);
   g_assert_no_error (error);
   return json_node_get_object (json_parser_get_root (parser));
@@ -362,6 +364,48 @@ test_no_contrast_warns (void)
                                                     "1"), ==, 1.0);
 }
 
+/* --lambda 1=1e22, which json-glib 1.6 would write as "1e+22.0": the report is strict JSON
+ * (read_report checks it) and holds the lambda used, to within one ulp. */
+static void
+test_huge_lambda_report (void)
+{
+  g_autoptr (CreaseImage) sn = crease_image_new (40, 30, 3);
+  g_autoptr (CreaseImage) se = crease_image_new (40, 30, 3);
+  g_autoptr (CreaseLabels) labels = crease_labels_new (40, 30);
+  g_autofree char *a = tmp ("hl-sn.png"), *b = tmp ("hl-se.png"), *l = tmp ("hl-l.png");
+  g_autofree char *out = tmp ("hl.png"), *json = tmp ("hl.json");
+  g_autoptr (JsonParser) parser = json_parser_new ();
+  g_autoptr (GError) error = NULL;
+  JsonObject *lambda;
+
+  for (gsize i = 0; i < 40 * 30 * 3; i++)
+    {
+      sn->data[i] = 100 + 20 * sin (i * 0.21);
+      se->data[i] = 100 + 30 * sin (i * 0.37);
+    }
+  for (int y = 10; y < 20; y++)
+    for (int x = 10; x < 30; x++)
+      labels->data[y * 40 + x] = 1;
+  g_assert_true (crease_image_save (sn, a, &error));
+  g_assert_true (crease_image_save (se, b, &error));
+  g_assert_true (crease_labels_save (labels, l, &error));
+  if (cli (NULL, NULL, "map", "--aligned", a, b, a, l, "--lambda", "1=1e22", "--output", out,
+           "--report", json, NULL) != 0)
+    {
+      /* refused (a parameter range): then with a message and nothing written */
+      g_autofree char *err = NULL;
+
+      g_assert_cmpint (cli (NULL, &err, "map", "--aligned", a, b, a, l, "--lambda", "1=1e22",
+                            "--output", out, "--report", json, NULL), ==, 1);
+      g_assert_nonnull (strstr (err, "lambda"));
+      g_assert_false (g_file_test (json, G_FILE_TEST_EXISTS));
+      return;
+    }
+  lambda = json_object_get_object_member (read_report (json, parser), "lambda");
+  g_assert_cmpfloat_with_epsilon (json_object_get_double_member (lambda, "1") / 1e22, 1.0,
+                                  1e-15);
+}
+
 /* Copies a face photo into the temporary folder, without its .pts. */
 static char *
 copy_photo (const char *kind, const char *id, const char *name)
@@ -471,6 +515,7 @@ test_project (void)
     project->image_path[i] = face (kinds[i], ids[i], ".jpg");
   crease_project_set_inputs (project, &in);
   g_assert_true (crease_project_save (project, path, &error));
+  assert_strict_json_file (path);
   g_assert_no_error (error);
   g_assert_cmpint (cli (NULL, NULL, "synth", "--project", path, "--output", out, NULL), ==, 0);
   written = crease_image_load (out, &error);
@@ -485,6 +530,7 @@ test_project (void)
   g_free (project->image_path[0]);
   project->image_path[0] = tmp ("moved-away.jpg");
   g_assert_true (crease_project_save (project, path, &error));
+  assert_strict_json_file (path);
   g_assert_cmpint (cli (NULL, &err, "synth", "--project", path, "--output", out, NULL), ==, 1);
   g_assert_nonnull (strstr (err, "moved-away.jpg"));
   g_assert_false (g_file_test (out, G_FILE_TEST_EXISTS));
@@ -505,6 +551,7 @@ main (int argc, char **argv)
   g_test_add_func ("/cli/synth-real-pairs", test_synth_real_pairs);
   g_test_add_func ("/cli/bad-inputs", test_bad_inputs);
   g_test_add_func ("/cli/no-contrast-warns", test_no_contrast_warns);
+  g_test_add_func ("/cli/huge-lambda-report", test_huge_lambda_report);
   g_test_add_func ("/cli/detect-and-synth", test_detect_and_synth);
   g_test_add_func ("/cli/suggest", test_suggest);
   g_test_add_func ("/cli/project", test_project);

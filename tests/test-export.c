@@ -12,6 +12,7 @@
 
 #include "crease-error.h"
 #include "crease-export.h"
+#include "test-util.h"
 
 #define W 120
 #define H 90
@@ -245,6 +246,7 @@ test_result_and_report (void)
   g_clear_error (&error);
 
   g_assert_true (crease_export_report (result, CREASE_METHOD_DAWF, json, &error));
+  assert_strict_json_file (json);
   g_assert_no_error (error);
   g_assert_true (json_parser_load_from_file (parser, json, &error));
   root = json_node_get_object (json_parser_get_root (parser));

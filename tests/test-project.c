@@ -15,6 +15,7 @@
 
 #include "crease-error.h"
 #include "crease-project.h"
+#include "test-util.h"
 
 #define W 40
 #define PROBLEM(array, k) ((GError *) (array)->pdata[k])
@@ -204,6 +205,7 @@ save_ok (const CreaseProject *p, const char *path)
   g_autoptr (GError) error = NULL;
 
   g_assert_true (crease_project_save (p, path, &error));
+  assert_strict_json_file (path);
   g_assert_no_error (error);
 }
 
@@ -356,6 +358,19 @@ write_text (const char *path, const char *text)
   g_assert_no_error (error);
 }
 
+/* The project at @path as compact JSON (no spaces, one line), so that edits can name the
+ * text they change whatever the writer's layout. */
+static char *
+read_compact (const char *path)
+{
+  g_autoptr (JsonParser) parser = json_parser_new ();
+  g_autoptr (GError) error = NULL;
+
+  json_parser_load_from_file (parser, path, &error);
+  g_assert_no_error (error);
+  return json_to_string (json_parser_get_root (parser), FALSE);
+}
+
 static char *
 replace (const char *text, const char *old, const char *new)
 {
@@ -456,7 +471,7 @@ load_broken (const Tree *t, const char *old, const char *new, guint n_problems,
   CreaseProject *q;
 
   save_ok (p, t->project);
-  text = read_text (t->project);
+  text = read_compact (t->project);
   broken = replace (text, old, new);
   write_text (t->project, broken);
   before = snapshot (dir);
@@ -504,14 +519,14 @@ test_missing_sections (void)
     }
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"parameters\": {", "\"parameters\": 3, \"x\": {", 1,
+  q = load_broken (&t, "\"parameters\":{", "\"parameters\": 3, \"x\": {", 1,
                    CREASE_ERROR_FORMAT, "parameters");
   g_assert_cmpfloat (q->params.d0, ==, 5);
   g_assert_true (isnan (q->params.lambda_override[1]));
   g_assert_true (crease_labels_equal (q->labels, p->labels));
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"target-neutral\": \"../shared/c.png\"",
+  q = load_broken (&t, "\"target-neutral\":\"../shared/c.png\"",
                    "\"target-neutrals\": \"../shared/c.png\"", 1, CREASE_ERROR_FORMAT,
                    "target-neutral");
   g_assert_null (q->image_path[2]);
@@ -527,24 +542,24 @@ test_bad_landmarks (void)
 
   tree_init (&t);
   p = full_project (&t);
-  q = load_broken (&t, "[7.125, 9.5]", "[7.125, null]", 1, CREASE_ERROR_FORMAT,
+  q = load_broken (&t, "[7.125,9.5]", "[7.125, null]", 1, CREASE_ERROR_FORMAT,
                    "target neutral landmark 0");
   g_assert_null (q->landmarks[2]);
   assert_same_landmarks (q->landmarks[0], p->landmarks[0]);
   assert_same_landmarks (q->landmarks[1], p->landmarks[1]);
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "[7.125, 9.5]", "[7.125, 1e999]", 1, CREASE_ERROR_FORMAT, "finite");
+  q = load_broken (&t, "[7.125,9.5]", "[7.125, 1e999]", 1, CREASE_ERROR_FORMAT, "finite");
   g_assert_null (q->landmarks[2]);
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"source-expression\": [", "\"source-expression\": [[1, 2], ", 1,
+  q = load_broken (&t, "\"source-expression\":[", "\"source-expression\": [[1, 2], ", 1,
                    CREASE_ERROR_FORMAT, "80 source expression landmarks");
   g_assert_null (q->landmarks[1]);
   assert_same_landmarks (q->landmarks[2], p->landmarks[2]);
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "[7.125, 9.5]", "[7.125, 9.5, 3]", 1, CREASE_ERROR_FORMAT,
+  q = load_broken (&t, "[7.125,9.5]", "[7.125, 9.5, 3]", 1, CREASE_ERROR_FORMAT,
                    "target neutral landmark 0");
   g_assert_null (q->landmarks[2]);
   tree_clear (&t);
@@ -561,7 +576,7 @@ test_bad_regions (void)
 
   tree_init (&t);
   p = full_project (&t);
-  q = load_broken (&t, "\"map\": \"iVBOR", "\"map\": \"AAAAiVBOR", 1, CREASE_ERROR_FORMAT,
+  q = load_broken (&t, "\"map\":\"iVBOR", "\"map\": \"AAAAiVBOR", 1, CREASE_ERROR_FORMAT,
                    "region map");
   g_assert_null (q->labels);
   g_assert_cmpstr (q->region_name[1], ==, p->region_name[1]);
@@ -573,16 +588,16 @@ test_bad_regions (void)
   g_assert_true (gdk_pixbuf_save_to_buffer (colour, &png, &len, "png", NULL, NULL));
   b64 = g_base64_encode ((guchar *) png, len);
   map = g_strdup_printf ("\"map\": \"%s\", \"old\": \"", b64);
-  q = load_broken (&t, "\"map\": \"", map, 1, CREASE_ERROR_FORMAT, "grey");
+  q = load_broken (&t, "\"map\":\"", map, 1, CREASE_ERROR_FORMAT, "grey");
   g_assert_null (q->labels);
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"map\": \"", "\"map\": 12, \"old\": \"", 1, CREASE_ERROR_FORMAT,
+  q = load_broken (&t, "\"map\":\"", "\"map\": 12, \"old\": \"", 1, CREASE_ERROR_FORMAT,
                    "region map");
   g_assert_null (q->labels);
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"names\": {", "\"names\": {\"9\": \"nine\", \"x\": \"?\", \"3\": 4,",
+  q = load_broken (&t, "\"names\":{", "\"names\": {\"9\": \"nine\", \"x\": \"?\", \"3\": 4,",
                    3, CREASE_ERROR_FORMAT, "“9”");
   g_assert_null (q->region_name[3]);
   g_assert_cmpstr (q->region_name[1], ==, p->region_name[1]);
@@ -599,23 +614,24 @@ test_bad_parameters (void)
 
   tree_init (&t);
   p = full_project (&t);
-  q = load_broken (&t, "\"d0\": 3.25", "\"d0\": -1", 1, CREASE_ERROR_FORMAT, "d0");
+  q = load_broken (&t, "\"d0\":3.25", "\"d0\": -1", 1, CREASE_ERROR_FORMAT, "d0");
   g_assert_cmpfloat (q->params.d0, ==, 5);
   g_assert_cmpfloat (q->params.eri_epsilon, ==, 1e-5);
   g_assert_cmpfloat (q->params.lambda_override[255], ==, 2);
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"d0\": 3.25,", "", 1, CREASE_ERROR_FORMAT, "d0");
+  q = load_broken (&t, "\"d0\":3.25,", "", 1, CREASE_ERROR_FORMAT, "d0");
   g_assert_cmpfloat (q->params.d0, ==, 5);
   g_assert_cmpfloat (q->params.eri_sigma, ==, 0);
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"eri_epsilon\": 1e-05", "\"eri_epsilon\": 0", 1, CREASE_ERROR_FORMAT,
+  q = load_broken (&t, "\"eri_epsilon\":1.0000000000000001e-05", "\"eri_epsilon\": 0", 1,
+                   CREASE_ERROR_FORMAT,
                    "eri_epsilon");
   g_assert_cmpfloat (q->params.eri_epsilon, ==, 1);
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"lambda\": {", "\"lambda\": {\"0\": 1, \"256\": 2, \"4\": \"x\", \"5\": -1,",
+  q = load_broken (&t, "\"lambda\":{", "\"lambda\": {\"0\": 1, \"256\": 2, \"4\": \"x\", \"5\": -1,",
                    4, CREASE_ERROR_FORMAT, "“0”");
   g_assert_true (isnan (q->params.lambda_override[4]));
   g_assert_true (isnan (q->params.lambda_override[5]));

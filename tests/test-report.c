@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "crease-report.h"
+#include "test-util.h"
 
 static CreaseResult *
 make_result (void)
@@ -48,6 +49,7 @@ test_json (void)
   JsonObject *o, *cord, *regions, *timings;
   JsonArray *size, *warnings;
 
+  assert_strict_json (json, "the report");
   json_parser_load_from_data (parser, json, -1, &error);
   g_assert_no_error (error);
   o = json_node_get_object (json_parser_get_root (parser));

@@ -11,4 +11,15 @@ G_BEGIN_DECLS
  * that the caller can skip. */
 CreaseLandmarks *load_face (const char *relative);
 
+/* TRUE when @text is one JSON value by RFC 8259 and nothing else: no NaN, no Infinity,
+ * no "1e+22.0" (json-glib 1.6's double bug), no trailing comma. @error_offset (out,
+ * optional) is where it stopped. */
+gboolean strict_json_valid (const char *text, gsize *error_offset);
+
+/* Aborts the test, naming @what and the place, unless @text is strict JSON. */
+void assert_strict_json (const char *text, const char *what);
+
+/* The same for the contents of the file @path. */
+void assert_strict_json_file (const char *path);
+
 G_END_DECLS

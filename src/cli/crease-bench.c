@@ -13,6 +13,7 @@
 #include "crease-cli.h"
 #include "crease-eri.h"
 #include "crease-error.h"
+#include "crease-json.h"
 
 typedef struct {
   const char *id;
@@ -362,21 +363,17 @@ samples_to_json (const char *id, Samples *s)
   json_builder_begin_object (b);
   json_builder_set_member_name (b, "case");
   json_builder_add_string_value (b, id);
-  json_builder_set_member_name (b, "dawf_ms");
-  json_builder_add_double_value (b, median (s->dawf));
-  json_builder_set_member_name (b, "eri_ms");
-  json_builder_add_double_value (b, median (s->eri));
+  crease_json_set_number (b, "dawf_ms", median (s->dawf));
+  crease_json_set_number (b, "eri_ms", median (s->eri));
   json_builder_set_member_name (b, "unknowns");
   json_builder_add_int_value (b, s->unknowns);
-  json_builder_set_member_name (b, "peak_mb");
-  json_builder_add_double_value (b, peak_mb ());
+  crease_json_set_number (b, "peak_mb", peak_mb ());
   json_builder_set_member_name (b, "stages");
   json_builder_begin_object (b);
   for (guint i = 0; i < s->order->len; i++)
     {
       const char *name = g_ptr_array_index (s->order, i);
-      json_builder_set_member_name (b, name);
-      json_builder_add_double_value (b, median (g_hash_table_lookup (s->stages, name)));
+      crease_json_set_number (b, name, median (g_hash_table_lookup (s->stages, name)));
     }
   json_builder_end_object (b);
   json_builder_end_object (b);

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The .crease project file: JSON written by hand, read with json-glib, partial loads. */
+/* The .crease project file: written and read with json-glib, partial loads. */
 #include "config.h"
 
 #include <errno.h>
@@ -11,6 +11,7 @@
 #include <json-glib/json-glib.h>
 
 #include "crease-error.h"
+#include "crease-json.h"
 #include "crease-project.h"
 
 static const char *const role_key[3] = { "source-neutral", "source-expression",
@@ -58,45 +59,6 @@ crease_project_set_inputs (CreaseProject *project, const CreaseInputs *inputs)
 }
 
 /* ---- writing ---- */
-
-static void
-write_string (GString *out, const char *s)
-{
-  g_string_append_c (out, '"');
-  for (const char *p = s; *p; p++)
-    {
-      guchar c = *p;
-
-      if (c == '"' || c == '\\')
-        g_string_append_printf (out, "\\%c", c);
-      else if (c == '\n')
-        g_string_append (out, "\\n");
-      else if (c == '\t')
-        g_string_append (out, "\\t");
-      else if (c < 0x20)
-        g_string_append_printf (out, "\\u%04x", c);
-      else
-        g_string_append_c (out, c);
-    }
-  g_string_append_c (out, '"');
-}
-
-/* json-glib 1.6's generator writes 1e-05 as "1e-05.0", which is not JSON, so numbers are
- * formatted here: the shortest text that reads back as the same double. */
-static void
-write_number (GString *out, double v)
-{
-  static const char *const formats[] = { "%.15g", "%.16g", "%.17g" };
-  char buf[G_ASCII_DTOSTR_BUF_SIZE];
-
-  for (guint k = 0; k < G_N_ELEMENTS (formats); k++)
-    {
-      g_ascii_formatd (buf, sizeof buf, formats[k], v);
-      if (g_ascii_strtod (buf, NULL) == v)
-        break;
-    }
-  g_string_append (out, buf);
-}
 
 static gboolean
 landmarks_finite (const CreaseLandmarks *landmarks)
@@ -159,112 +121,118 @@ labels_to_base64 (const CreaseLabels *labels, GError **error)
   return g_base64_encode ((const guchar *) png, len);
 }
 
-static void
-write_images (GString *out, const CreaseProject *project, const char *dir, GError **error)
+static gboolean
+add_images (JsonBuilder *b, const CreaseProject *project, const char *dir, GError **error)
 {
-  g_string_append (out, "  \"images\": {\n");
+  json_builder_set_member_name (b, "images");
+  json_builder_begin_object (b);
   for (int role = 0; role < 3; role++)
     {
-      g_string_append_printf (out, "    \"%s\": ", role_key[role]);
-      if (project->image_path[role] == NULL)
-        g_string_append (out, "null");
-      else
-        {
-          g_autofree char *abs = g_canonicalize_filename (project->image_path[role], NULL);
-          g_autofree char *rel = relative_path (abs, dir);
-          g_autofree char *utf8 = g_filename_to_utf8 (rel, -1, NULL, NULL, NULL);
+      g_autofree char *abs = NULL, *rel = NULL, *utf8 = NULL;
 
-          if (utf8 == NULL && error != NULL && *error == NULL)
-            g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                         "The file name of the %s photo cannot be stored in a project: "
-                         "rename “%s” to a name in UTF-8", crease_role_name (role), abs);
-          write_string (out, utf8 != NULL ? utf8 : "");
+      json_builder_set_member_name (b, role_key[role]);
+      if (project->image_path[role] == NULL)
+        {
+          json_builder_add_null_value (b);
+          continue;
         }
-      g_string_append (out, role < 2 ? ",\n" : "\n");
+      abs = g_canonicalize_filename (project->image_path[role], NULL);
+      rel = relative_path (abs, dir);
+      utf8 = g_filename_to_utf8 (rel, -1, NULL, NULL, NULL);
+      if (utf8 == NULL)
+        {
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                       "The file name of the %s photo cannot be stored in a project: "
+                       "rename “%s” to a name in UTF-8", crease_role_name (role), abs);
+          return FALSE;
+        }
+      json_builder_add_string_value (b, utf8);
     }
-  g_string_append (out, "  },\n");
+  json_builder_end_object (b);
+  return TRUE;
 }
 
 static void
-write_landmarks (GString *out, const CreaseProject *project)
+add_landmarks (JsonBuilder *b, const CreaseProject *project)
 {
-  g_string_append (out, "  \"landmarks\": {\n");
+  json_builder_set_member_name (b, "landmarks");
+  json_builder_begin_object (b);
   for (int role = 0; role < 3; role++)
     {
       const CreaseLandmarks *l = project->landmarks[role];
 
-      g_string_append_printf (out, "    \"%s\": ", role_key[role]);
+      json_builder_set_member_name (b, role_key[role]);
       if (l == NULL)
-        g_string_append (out, "null");
-      else
         {
-          g_string_append (out, "[\n");
-          for (int k = 0; k < l->n; k++)
-            {
-              g_string_append (out, "      [");
-              write_number (out, l->points[k].x);
-              g_string_append (out, ", ");
-              write_number (out, l->points[k].y);
-              g_string_append (out, k + 1 < l->n ? "],\n" : "]\n");
-            }
-          g_string_append (out, "    ]");
+          json_builder_add_null_value (b);
+          continue;
         }
-      g_string_append (out, role < 2 ? ",\n" : "\n");
+      json_builder_begin_array (b);
+      for (int k = 0; k < l->n; k++)
+        {
+          json_builder_begin_array (b);
+          crease_json_add_number (b, l->points[k].x);
+          crease_json_add_number (b, l->points[k].y);
+          json_builder_end_array (b);
+        }
+      json_builder_end_array (b);
     }
-  g_string_append (out, "  },\n");
+  json_builder_end_object (b);
 }
 
 static gboolean
-write_regions (GString *out, const CreaseProject *project, GError **error)
+add_regions (JsonBuilder *b, const CreaseProject *project, GError **error)
 {
-  gboolean first = TRUE;
-
-  g_string_append (out, "  \"regions\": {\n    \"names\": {");
+  json_builder_set_member_name (b, "regions");
+  json_builder_begin_object (b);
+  json_builder_set_member_name (b, "names");
+  json_builder_begin_object (b);
   for (int r = 1; r <= CREASE_PROJECT_MAX_NAMES; r++)
     if (project->region_name[r] != NULL)
       {
         g_autofree char *valid = g_utf8_make_valid (project->region_name[r], -1);
+        char key[8];
 
-        g_string_append_printf (out, "%s\n      \"%d\": ", first ? "" : ",", r);
-        write_string (out, valid);
-        first = FALSE;
+        g_snprintf (key, sizeof key, "%d", r);
+        json_builder_set_member_name (b, key);
+        json_builder_add_string_value (b, valid);
       }
-  g_string_append (out, first ? "},\n" : "\n    },\n");
-  g_string_append (out, "    \"map\": ");
+  json_builder_end_object (b);
+  json_builder_set_member_name (b, "map");
   if (project->labels == NULL)
-    g_string_append (out, "null");
+    json_builder_add_null_value (b);
   else
     {
       g_autofree char *b64 = labels_to_base64 (project->labels, error);
 
       if (b64 == NULL)
         return FALSE;
-      write_string (out, b64);
+      json_builder_add_string_value (b, b64);
     }
-  g_string_append (out, "\n  },\n");
+  json_builder_end_object (b);
   return TRUE;
 }
 
 static void
-write_parameters (GString *out, const CreaseParams *params)
+add_parameters (JsonBuilder *b, const CreaseParams *params)
 {
-  gboolean first = TRUE;
-
-  g_string_append (out, "  \"parameters\": {\n    \"d0\": ");
-  write_number (out, params->d0);
-  g_string_append (out, ",\n    \"eri_sigma\": ");
-  write_number (out, params->eri_sigma);
-  g_string_append (out, ",\n    \"eri_epsilon\": ");
-  write_number (out, params->eri_epsilon);
-  g_string_append (out, ",\n    \"lambda\": {");
+  json_builder_set_member_name (b, "parameters");
+  json_builder_begin_object (b);
+  crease_json_set_number (b, "d0", params->d0);
+  crease_json_set_number (b, "eri_sigma", params->eri_sigma);
+  crease_json_set_number (b, "eri_epsilon", params->eri_epsilon);
+  json_builder_set_member_name (b, "lambda");
+  json_builder_begin_object (b);
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     if (!isnan (params->lambda_override[r]))
       {
-        g_string_append_printf (out, "%s\n      \"%d\": ", first ? "" : ",", r);
-        write_number (out, params->lambda_override[r]);
-        first = FALSE;
+        char key[8];
+
+        g_snprintf (key, sizeof key, "%d", r);
+        crease_json_set_number (b, key, params->lambda_override[r]);
       }
-  g_string_append (out, first ? "}\n  }\n" : "\n    }\n  }\n");
+  json_builder_end_object (b);
+  json_builder_end_object (b);
 }
 
 static gboolean
@@ -287,21 +255,27 @@ check_writable (const CreaseProject *project, const char *path, GError **error)
                      "Cannot save “%s”: the lambda of region %d is infinite", path, r);
         return FALSE;
       }
-  if (!isfinite (p->d0) || !isfinite (p->eri_sigma) || !isfinite (p->eri_epsilon))
-    {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Cannot save “%s”: a parameter is not a finite number", path);
-      return FALSE;
-    }
+  {
+    const char *name = !isfinite (p->d0) ? "d0" : !isfinite (p->eri_sigma) ? "eri_sigma"
+                       : !isfinite (p->eri_epsilon) ? "eri_epsilon" : NULL;
+
+    if (name != NULL)
+      {
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                     "Cannot save “%s”: the parameter %s is not a finite number", path, name);
+        return FALSE;
+      }
+  }
   return TRUE;
 }
 
 gboolean
 crease_project_save (const CreaseProject *project, const char *path, GError **error)
 {
-  g_autofree char *abs = NULL, *dir = NULL;
-  g_autoptr (GString) out = NULL;
+  g_autoptr (JsonBuilder) b = json_builder_new ();
+  g_autofree char *abs = NULL, *dir = NULL, *text = NULL;
   g_autoptr (GError) local = NULL;
+  gsize len = 0;
 
   g_return_val_if_fail (project != NULL && path != NULL, FALSE);
   g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
@@ -310,29 +284,32 @@ crease_project_save (const CreaseProject *project, const char *path, GError **er
     return FALSE;
   abs = g_canonicalize_filename (path, NULL);
   dir = g_path_get_dirname (abs);
-  out = g_string_new ("{\n");
-  g_string_append_printf (out, "  \"format\": %d,\n  \"generator\": \"Crease %s\",\n",
-                          CREASE_PROJECT_FORMAT, PACKAGE_VERSION);
-  write_images (out, project, dir, &local);
-  write_landmarks (out, project);
-  if (local == NULL)
-    write_regions (out, project, &local);
-  if (local != NULL)
-    {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Cannot save “%s”: %s", path,
-                   local->message);
-      return FALSE;
-    }
-  write_parameters (out, &project->params);
-  g_string_append (out, "}\n");
-  if (!g_file_set_contents_full (path, out->str, out->len, G_FILE_SET_CONTENTS_CONSISTENT,
-                                 0666, &local))
+  json_builder_begin_object (b);
+  json_builder_set_member_name (b, "format");
+  json_builder_add_int_value (b, CREASE_PROJECT_FORMAT);
+  json_builder_set_member_name (b, "generator");
+  json_builder_add_string_value (b, "Crease " PACKAGE_VERSION);
+  if (!add_images (b, project, dir, &local))
+    goto fail;
+  add_landmarks (b, project);
+  if (!add_regions (b, project, &local))
+    goto fail;
+  add_parameters (b, &project->params);
+  json_builder_end_object (b);
+  text = crease_json_to_data (b, &len);
+  if (!g_file_set_contents_full (path, text, len, G_FILE_SET_CONTENTS_CONSISTENT, 0666,
+                                 &local))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot save “%s”: %s", path,
                    local->message);
       return FALSE;
     }
   return TRUE;
+
+fail:
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Cannot save “%s”: %s", path,
+               local->message);
+  return FALSE;
 }
 
 /* ---- reading ---- */

@@ -5,6 +5,7 @@
 #include <json-glib/json-glib.h>
 #include <math.h>
 
+#include "crease-json.h"
 #include "crease-report.h"
 
 static const char *
@@ -23,21 +24,12 @@ method_name (CreaseMethods method)
 }
 
 static void
-add_number (JsonBuilder *builder, double value)
-{
-  if (isfinite (value))
-    json_builder_add_double_value (builder, value);
-  else
-    json_builder_add_null_value (builder);
-}
-
-static void
 add_cord (JsonBuilder *builder, const char *key, const CreaseCord *cord)
 {
   json_builder_set_member_name (builder, key);
   json_builder_begin_object (builder);
   json_builder_set_member_name (builder, "overall");
-  add_number (builder, cord ? cord->overall : NAN);
+  crease_json_add_number (builder, cord ? cord->overall : NAN);
   json_builder_set_member_name (builder, "regions");
   json_builder_begin_object (builder);
   for (int r = 1; cord && r < CREASE_MAX_REGIONS; r++)
@@ -46,7 +38,7 @@ add_cord (JsonBuilder *builder, const char *key, const CreaseCord *cord)
         char name[8];
         g_snprintf (name, sizeof name, "%d", r);
         json_builder_set_member_name (builder, name);
-        add_number (builder, cord->region[r]);
+        crease_json_add_number (builder, cord->region[r]);
       }
   json_builder_end_object (builder);
   json_builder_end_object (builder);
@@ -85,7 +77,7 @@ add_lambda (JsonBuilder *builder, const CreaseResult *result)
         char name[8];
         g_snprintf (name, sizeof name, "%d", r);
         json_builder_set_member_name (builder, name);
-        add_number (builder, result->lambda[r]);
+        crease_json_add_number (builder, result->lambda[r]);
       }
   json_builder_end_object (builder);
 }
@@ -98,11 +90,9 @@ add_timings (JsonBuilder *builder, const CreaseResult *result)
   for (guint i = 0; i < result->timings->len; i++)
     {
       const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
-      json_builder_set_member_name (builder, t->stage);
-      json_builder_add_double_value (builder, t->ms);
+      crease_json_set_number (builder, t->stage, t->ms);
     }
-  json_builder_set_member_name (builder, "total");
-  json_builder_add_double_value (builder, crease_result_total_ms (result));
+  crease_json_set_number (builder, "total", crease_result_total_ms (result));
   json_builder_end_object (builder);
 }
 
@@ -110,8 +100,6 @@ char *
 crease_report_to_json (const CreaseResult *result, CreaseMethods method)
 {
   g_autoptr (JsonBuilder) builder = json_builder_new ();
-  g_autoptr (JsonGenerator) generator = json_generator_new ();
-  g_autoptr (JsonNode) root = NULL;
   const CreaseCord *cord, *cord0;
 
   g_return_val_if_fail (result != NULL, NULL);
@@ -137,10 +125,7 @@ crease_report_to_json (const CreaseResult *result, CreaseMethods method)
   json_builder_end_array (builder);
   json_builder_end_object (builder);
 
-  root = json_builder_get_root (builder);
-  json_generator_set_root (generator, root);
-  json_generator_set_pretty (generator, TRUE);
-  return json_generator_to_data (generator, NULL);
+  return crease_json_to_data (builder, NULL);
 }
 
 char *

@@ -16,7 +16,7 @@ core_sources = files(
   'crease-pipeline.c',
   'crease-pipeline-outputs.c',
   'crease-pipeline-values.c',
-  'crease-report.c',
+  'crease-report.c', 'crease-json.c',
   'crease-demo.c', 'crease-demo-render.c',
   'crease-project.c',
   'crease-suggest.c',
