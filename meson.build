@@ -27,6 +27,7 @@ gio = dependency('gio-2.0', version: '>= 2.74')
 gobject = dependency('gobject-2.0')
 pixbuf = dependency('gdk-pixbuf-2.0', version: '>= 2.42')
 json = dependency('json-glib-1.0')
+jpeg = dependency('libjpeg')
 libm = cc.find_library('m')
 cholmod = declare_dependency(
   dependencies: cc.find_library('cholmod', has_headers: ['suitesparse/cholmod.h']),
@@ -49,6 +50,15 @@ conf.set_quoted('CREASE_DLIB_MODEL', get_option('dlib_model'))
 
 gtk = dependency('gtk4', version: '>= 4.8', required: get_option('gui'))
 have_gui = gtk.found()
+
+# Fuzzing (tests/fuzz): the core is instrumented for libFuzzer's coverage feedback.
+fuzzing = get_option('fuzzing').enabled()
+if fuzzing
+  if cc.get_id() != 'clang'
+    error('-Dfuzzing=enabled needs clang: run meson setup with CC=clang')
+  endif
+  add_project_arguments('-fsanitize=fuzzer-no-link', language: have_cpp ? ['c', 'cpp'] : ['c'])
+endif
 
 configure_file(output: 'config.h', configuration: conf)
 config_inc = include_directories('.')

@@ -20,7 +20,9 @@ typedef struct {
   char *report;
   char **lambdas;
   char **remaining;
-  double d0, sigma, epsilon;
+  char *d0, *sigma, *epsilon;      /* NULL = not given: the defaults or the project's */
+  char *used_landmarks[3];         /* the .pts files read */
+  char *project_photos[3];
   gboolean aligned;
   gboolean detect;
 } Options;
@@ -32,7 +34,12 @@ options_clear (Options *o)
     {
       g_free (o->paths[i]);
       g_free (o->landmark_paths[i]);
+      g_free (o->used_landmarks[i]);
+      g_free (o->project_photos[i]);
     }
+  g_free (o->d0);
+  g_free (o->sigma);
+  g_free (o->epsilon);
   g_free (o->regions);
   g_free (o->project);
   g_free (o->method);
@@ -46,16 +53,14 @@ static void
 options_init (Options *o)
 {
   memset (o, 0, sizeof *o);
-  /* NAN = not given: the defaults, or the project's own values. */
-  o->d0 = o->sigma = o->epsilon = NAN;
 }
 
 #define COMMON_ENTRIES(o) \
   { "method", 0, 0, G_OPTION_ARG_STRING, &(o)->method, "dawf (default), eri or warp", "M" }, \
-  { "d0", 0, 0, G_OPTION_ARG_DOUBLE, &(o)->d0, "attenuation width in pixels (5; 0 = off)", "D" }, \
-  { "eri-sigma", 0, 0, G_OPTION_ARG_DOUBLE, &(o)->sigma, "ERI smoothing σ (1)", "S" }, \
-  { "eri-epsilon", 0, 0, G_OPTION_ARG_DOUBLE, &(o)->epsilon, "ERI ε (1)", "E" }, \
-  { "lambda", 0, 0, G_OPTION_ARG_STRING_ARRAY, &(o)->lambdas, "override λ of a region", "R=X" }, \
+  { "d0", 0, 0, G_OPTION_ARG_STRING, &(o)->d0, "attenuation width in pixels (5; 0 = off; up to 10000)", "D" }, \
+  { "eri-sigma", 0, 0, G_OPTION_ARG_STRING, &(o)->sigma, "ERI smoothing σ (1; 0 to 100)", "S" }, \
+  { "eri-epsilon", 0, 0, G_OPTION_ARG_STRING, &(o)->epsilon, "ERI ε (1; 1e-6 to 255)", "E" }, \
+  { "lambda", 0, 0, G_OPTION_ARG_STRING_ARRAY, &(o)->lambdas, "override λ of a region (0 to 255)", "R=X" }, \
   { "output", 'o', 0, G_OPTION_ARG_FILENAME, &(o)->output, "output image (.png or .jpg)", "OUT" }, \
   { "report", 0, 0, G_OPTION_ARG_FILENAME, &(o)->report, "write the JSON report here", "F.json" }
 
@@ -98,7 +103,10 @@ load_landmarks (Options *o, CreaseInputs *inputs, GError **error)
 
       inputs->landmarks[i] = crease_landmarks_load (path, &local);
       if (inputs->landmarks[i] != NULL)
-        continue;
+        {
+          o->used_landmarks[i] = g_steal_pointer (&path);
+          continue;
+        }
       /* --detect fills in only what no file gives: a broken .pts is still an error. */
       if (o->detect && g_error_matches (local, CREASE_ERROR, CREASE_ERROR_IO))
         {
@@ -157,10 +165,7 @@ check_required (Options *o, gboolean aligned, GError **error)
 static gboolean
 apply_params (Options *o, CreaseParams *params, GError **error)
 {
-  return crease_cli_apply_params (params, isnan (o->d0) ? params->d0 : o->d0,
-                                  isnan (o->sigma) ? params->eri_sigma : o->sigma,
-                                  isnan (o->epsilon) ? params->eri_epsilon : o->epsilon,
-                                  o->lambdas, error);
+  return crease_cli_apply_params (params, o->d0, o->sigma, o->epsilon, o->lambdas, error);
 }
 
 /* A project runs only when it is whole: a photo that moved is an error, not a guess. */
@@ -173,6 +178,8 @@ load_project (Options *o, CreaseInputs *inputs, GError **error)
 
   if (project == NULL)
     return FALSE;
+  for (int i = 0; i < 3; i++)
+    o->project_photos[i] = g_strdup (project->image_path[i]);
   if (problems->len == 0)
     return apply_params (o, &inputs->params, error);
   text = g_string_new (NULL);
@@ -203,10 +210,35 @@ load_inputs (Options *o, gboolean aligned, CreaseInputs *inputs, GError **error)
   return inputs->labels != NULL;
 }
 
+/* Every file the run reads, so that no output can be one of them. */
+static CreaseOutputs *
+outputs_new (const Options *o)
+{
+  static const char *const photo[3] = { "the source neutral photo",
+                                        "the source expression photo",
+                                        "the target neutral photo" };
+  static const char *const pts[3] = { "the source neutral landmarks",
+                                      "the source expression landmarks",
+                                      "the target neutral landmarks" };
+  CreaseOutputs *outputs = crease_outputs_new ();
+
+  for (int i = 0; i < 3; i++)
+    {
+      crease_outputs_add_input (outputs, o->paths[i], photo[i]);
+      crease_outputs_add_input (outputs, o->project_photos[i], photo[i]);
+      crease_outputs_add_input (outputs, o->used_landmarks[i], pts[i]);
+      crease_outputs_add_input (outputs, o->landmark_paths[i], pts[i]);
+    }
+  crease_outputs_add_input (outputs, o->regions, "the region map");
+  crease_outputs_add_input (outputs, o->project, "the project");
+  return outputs;
+}
+
 static int
 run (Options *o, gboolean aligned)
 {
   g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseOutputs) outputs = NULL;
   CreaseInputs inputs;
   CreaseMethods method;
   gboolean ok;
@@ -214,8 +246,13 @@ run (Options *o, gboolean aligned)
   crease_inputs_init (&inputs);
   ok = check_required (o, aligned, &error)
        && crease_cli_parse_method (o->method, &method, &error)
-       && load_inputs (o, aligned, &inputs, &error)
-       && crease_cli_run_and_save (&inputs, method, o->output, o->report, &error);
+       && crease_image_check_save_name (o->output, NULL, &error)
+       && load_inputs (o, aligned, &inputs, &error);
+  if (ok)
+    {
+      outputs = outputs_new (o);
+      ok = crease_cli_run_and_save (&inputs, method, outputs, o->output, o->report, &error);
+    }
   crease_inputs_clear (&inputs);
   if (!ok)
     crease_cli_report_error (error);

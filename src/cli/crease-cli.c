@@ -82,73 +82,84 @@ crease_cli_parse_method (const char *name, CreaseMethods *method, GError **error
   return TRUE;
 }
 
-/* "--lambda 3=1.5": a per-region override. */
+/* "--lambda 3=1.5": a per-region override, by the same rule as every parameter. */
 static gboolean
 parse_lambda (const char *text, CreaseParams *params, GError **error)
 {
   g_autofree char *number = g_strndup (text, strcspn (text, "="));
-  char *end = NULL;
+  g_autofree char *name = NULL;
   guint64 region;
-  double value;
 
   if (!g_ascii_string_to_unsigned (number, 10, 1, CREASE_MAX_REGIONS - 1, &region, NULL)
       || strchr (text, '=') == NULL)
-    goto bad;
-  value = g_ascii_strtod (strchr (text, '=') + 1, &end);
-  if (end == NULL || *end != '\0' || !isfinite (value))
-    goto bad;
-  params->lambda_override[region] = value;
-  return TRUE;
+    {
+      g_autofree char *shown = g_utf8_make_valid (text, MIN (strlen (text), 40));
 
-bad:
-  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-               "Bad --lambda “%s”: write REGION=VALUE, e.g. --lambda 2=1.5.", text);
-  return FALSE;
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Bad --lambda “%s”: write REGION=VALUE with a region from 1 to %d, e.g. "
+                   "--lambda 2=1.5.", shown, CREASE_MAX_REGIONS - 1);
+      return FALSE;
+    }
+  name = g_strdup_printf ("--lambda %u", (guint) region);
+  return crease_param_parse (CREASE_PARAM_LAMBDA, strchr (text, '=') + 1, name,
+                             &params->lambda_override[region], error);
 }
 
 gboolean
-crease_cli_apply_params (CreaseParams *params, double d0, double sigma, double epsilon,
-                         char **lambdas, GError **error)
+crease_cli_apply_params (CreaseParams *params, const char *d0, const char *sigma,
+                         const char *epsilon, char **lambdas, GError **error)
 {
-  if (!(d0 >= 0) || !(sigma >= 0) || !(epsilon > 0))
-    {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Parameters out of range: --d0 and --eri-sigma must be ≥ 0 and "
-                   "--eri-epsilon > 0.");
-      return FALSE;
-    }
-  params->d0 = d0;
-  params->eri_sigma = sigma;
-  params->eri_epsilon = epsilon;
+  if ((d0 && !crease_param_parse (CREASE_PARAM_D0, d0, "--d0", &params->d0, error))
+      || (sigma && !crease_param_parse (CREASE_PARAM_ERI_SIGMA, sigma, "--eri-sigma",
+                                        &params->eri_sigma, error))
+      || (epsilon && !crease_param_parse (CREASE_PARAM_ERI_EPSILON, epsilon, "--eri-epsilon",
+                                          &params->eri_epsilon, error)))
+    return FALSE;
   for (int i = 0; lambdas && lambdas[i]; i++)
     if (!parse_lambda (lambdas[i], params, error))
       return FALSE;
   return TRUE;
 }
 
-/* Runs the pipeline and writes the output image and report; nothing is written on error. */
+/* Runs the pipeline and writes the output image and report through @outputs (made by
+ * the caller with every input noted, so that no output can replace one): both are
+ * written, or neither. */
 gboolean
-crease_cli_run_and_save (const CreaseInputs *inputs, CreaseMethods method, const char *output,
-                         const char *report_path, GError **error)
+crease_cli_run_and_save (const CreaseInputs *inputs, CreaseMethods method,
+                         CreaseOutputs *outputs, const char *output, const char *report_path,
+                         GError **error)
 {
   g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
   g_autoptr (CreaseResult) result = NULL;
   g_autofree char *json = NULL;
   g_autofree char *text = NULL;
+  GBytes *image;
+  int image_out, report_out = -1;
   CreaseImage *out;
   gint64 start;
 
+  if (!crease_image_check_save_name (output, NULL, error))
+    return FALSE;
+  image_out = crease_outputs_add (outputs, output, "the output image", error);
+  if (image_out < 0
+      || (report_path
+          && (report_out = crease_outputs_add (outputs, report_path, "the report", error)) < 0))
+    return FALSE;
   result = crease_pipeline_run (pipeline, inputs, method, CREASE_RUN_IMAGE_ONLY, NULL, error);
   if (result == NULL)
     return FALSE;
   out = method == CREASE_METHOD_DAWF ? result->dawf
         : method == CREASE_METHOD_ERI ? result->eri : result->warp;
   start = g_get_monotonic_time ();
-  if (!crease_image_save (out, output, error))
+  image = crease_image_encode (out, output, error);
+  if (image == NULL)
     return FALSE;
+  crease_outputs_set_data (outputs, image_out, image);
   crease_result_add_timing (result, "save", (g_get_monotonic_time () - start) / 1000.0);
   json = crease_report_to_json (result, method);
-  if (report_path && !g_file_set_contents (report_path, json, -1, error))
+  if (report_out >= 0)
+    crease_outputs_set_data (outputs, report_out, g_bytes_new (json, strlen (json)));
+  if (!crease_outputs_commit (outputs, error))
     return FALSE;
   text = crease_report_to_text (result, method);
   g_print ("%s", text);

@@ -2,6 +2,7 @@
 /* What the sub-commands of crease-cli share. */
 #pragma once
 
+#include "crease-outputs.h"
 #include "crease-pipeline.h"
 
 G_BEGIN_DECLS
@@ -17,10 +18,12 @@ void crease_cli_report_error (const GError *error);
 gboolean crease_cli_load_images (const char *const paths[3], CreaseImage *images[3],
                                  GError **error);
 gboolean crease_cli_parse_method (const char *name, CreaseMethods *method, GError **error);
-gboolean crease_cli_apply_params (CreaseParams *params, double d0, double sigma,
-                                  double epsilon, char **lambdas, GError **error);
+/* Parses the command line's parameters (NULL: not given) strictly, by
+ * crease_param_parse (), into @params. */
+gboolean crease_cli_apply_params (CreaseParams *params, const char *d0, const char *sigma,
+                                  const char *epsilon, char **lambdas, GError **error);
 gboolean crease_cli_run_and_save (const CreaseInputs *inputs, CreaseMethods method,
-                                  const char *output, const char *report_path,
-                                  GError **error);
+                                  CreaseOutputs *outputs, const char *output,
+                                  const char *report_path, GError **error);
 
 G_END_DECLS

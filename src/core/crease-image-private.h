@@ -22,6 +22,13 @@ typedef struct {
  * Returns (transfer full) or NULL. */
 GdkPixbuf *crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error);
 
+/* In crease-image-check.c. Fails with CREASE_ERROR_FORMAT, naming @name, when the data
+ * of a "png" or "jpeg" (gdk-pixbuf's format names) is cut short: a PNG without IEND or
+ * whose IDAT data inflates to fewer bytes than its rows, a JPEG without EOI or whose
+ * scan ends before the last row. Other formats pass. */
+gboolean crease_image_data_check (const char *format, const char *name, const guint8 *data,
+                                  gsize len, GError **error);
+
 /* Encodes @rows as PNG (crease_png_encode()) and writes it to @path atomically. */
 gboolean crease_image_save_png (const RowSource *rows, const char *path, GError **error);
 

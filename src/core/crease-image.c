@@ -11,6 +11,7 @@
 #include <gdk-pixbuf/gdk-pixbuf.h>
 
 #include "crease-error.h"
+#include "crease-file.h"
 #include "crease-image.h"
 #include "crease-image-private.h"
 #include "crease-parallel.h"
@@ -115,112 +116,6 @@ to_byte (double v)
   return (guint8) (v + 0.5);
 }
 
-/* ---- file structure checks: the loaders of gdk-pixbuf accept some cut files ---- */
-
-static gsize
-be16 (const guint8 *p)
-{
-  return ((gsize) p[0] << 8) | p[1];
-}
-
-static gsize
-be32 (const guint8 *p)
-{
-  return ((gsize) p[0] << 24) | ((gsize) p[1] << 16) | ((gsize) p[2] << 8) | p[3];
-}
-
-/* Walks the JPEG markers and entropy-coded segments up to EOI. gdk-pixbuf fills a cut
- * JPEG with grey and only warns, so the end-of-image marker is the reliable test. */
-static gboolean
-jpeg_is_complete (const guint8 *d, gsize len)
-{
-  gsize i = 2;
-
-  if (len < 4 || d[0] != 0xFF || d[1] != 0xD8)
-    return FALSE;
-  while (i + 1 < len)
-    {
-      guint8 m;
-
-      if (d[i] != 0xFF)
-        return FALSE;
-      while (i < len && d[i] == 0xFF)     /* fill bytes */
-        i++;
-      if (i >= len)
-        return FALSE;
-      m = d[i++];
-      if (m == 0xD9)
-        return TRUE;
-      if (m == 0x01 || (m >= 0xD0 && m <= 0xD7))
-        continue;
-      if (i + 2 > len || be16 (d + i) < 2)
-        return FALSE;
-      i += be16 (d + i);
-      if (i > len)
-        return FALSE;
-      if (m != 0xDA)
-        continue;
-      /* Entropy-coded data runs to the next marker that is not a stuffed zero or RSTn. */
-      for (;;)
-        {
-          const guint8 *ff = memchr (d + i, 0xFF, len - i);
-
-          if (ff == NULL)
-            return FALSE;
-          i = ff - d;
-          if (i + 1 >= len)
-            return FALSE;
-          if (d[i + 1] == 0x00 || (d[i + 1] >= 0xD0 && d[i + 1] <= 0xD7))
-            i += 2;
-          else if (d[i + 1] == 0xFF)
-            i++;
-          else
-            break;
-        }
-    }
-  return FALSE;
-}
-
-/* The incremental PNG loader also accepts a cut file: require the chunks up to IEND. */
-static gboolean
-png_is_complete (const guint8 *d, gsize len)
-{
-  gsize i = 8;
-
-  while (i + 12 <= len)
-    {
-      gsize n = be32 (d + i);
-
-      if (n > len - i - 12)
-        return FALSE;
-      if (memcmp (d + i + 4, "IEND", 4) == 0)
-        return TRUE;
-      i += 12 + n;
-    }
-  return FALSE;
-}
-
-/* Tells a missing or unreadable file (CREASE_ERROR_IO) from one that is no image. */
-static gboolean
-check_readable (const char *path, const char *name, GError **error)
-{
-  GStatBuf st;
-  int fd = g_open (path, O_RDONLY, 0);
-  int saved = errno;
-
-  if (fd >= 0 && fstat (fd, &st) == 0 && S_ISDIR (st.st_mode))
-    saved = EISDIR;
-  else if (fd >= 0)
-    saved = 0;
-  if (fd >= 0)
-    g_close (fd, NULL);
-  if (saved == 0)
-    return TRUE;
-  g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read image %s: %s", name,
-               g_strerror (saved));
-  return FALSE;
-}
-
 GdkPixbuf *
 crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
 {
@@ -234,7 +129,8 @@ crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
   gsize len;
   int width = 0, height = 0;
 
-  if (!check_readable (path, name, error))
+  /* A FIFO, device or directory is refused before anything reads it. */
+  if (!crease_file_check_regular (path, "image", NULL, error))
     return NULL;
   format = gdk_pixbuf_get_file_info (path, &width, &height);
   if (format == NULL || width <= 0 || height <= 0)
@@ -247,28 +143,27 @@ crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
   if ((gint64) width * height > CREASE_MAX_PIXELS)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
-                   "%s is %d × %d pixels (%.1f megapixels), over the limit of %.0f "
+                   "%s is %d × %d pixels (%.4g megapixels), over the limit of %.0f "
                    "megapixels: scale it down first", name, width, height,
                    (double) width * height / 1e6, CREASE_MAX_PIXELS / 1e6);
       return NULL;
     }
-  /* Read only now, so that a huge file that is no image is never read whole. */
-  if (!g_file_get_contents (path, &contents, &len, &local))
-    {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read image %s: %s",
-                   name, local->message);
+  /* The decoded pixbuf (up to 4 bytes a pixel) and the float image (12) beside it. */
+  {
+    g_autofree char *what = g_strdup_printf ("Decoding %s (%d × %d pixels)", name, width,
+                                             height);
+
+    if (!crease_memory_check ((double) width * height * 16, what, error))
       return NULL;
-    }
+  }
+  /* Read only now, so that a huge file that is no image is never read whole. The limit
+   * is generous: a 100-megapixel PNG of noise is about 300 MB. */
+  if (!crease_file_read (path, "image", 1u << 30, &contents, &len, error))
+    return NULL;
 
   fmt = gdk_pixbuf_format_get_name (format);
-  if ((g_strcmp0 (fmt, "jpeg") == 0 && !jpeg_is_complete ((guint8 *) contents, len)) ||
-      (g_strcmp0 (fmt, "png") == 0 && !png_is_complete ((guint8 *) contents, len)))
-    {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "%s is cut short or corrupt (its end-of-image marker is missing): "
-                   "re-export or re-download it", name);
-      return NULL;
-    }
+  if (!crease_image_data_check (fmt, name, (const guint8 *) contents, len, error))
+    return NULL;
 
   loader = gdk_pixbuf_loader_new_with_type (fmt, NULL);
   if (loader == NULL ||
@@ -401,30 +296,42 @@ write_atomically (const char *path, const guint8 *data, gsize len, GError **erro
   return TRUE;
 }
 
-gboolean
-crease_image_save_png (const RowSource *rows, const char *path, GError **error)
+static GBytes *
+encode_png (const RowSource *rows, const char *path, GError **error)
 {
-  g_autoptr (GByteArray) png = NULL;
   g_autoptr (GError) local = NULL;
+  GByteArray *png = crease_png_encode (rows, &local);
 
-  png = crease_png_encode (rows, &local);
   if (png == NULL)
     {
       g_autofree char *name = g_filename_display_name (path);
 
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Cannot encode %s: %s", name,
                    local->message);
-      return FALSE;
+      return NULL;
     }
-  return write_atomically (path, png->data, png->len, error);
+  return g_byte_array_free_to_bytes (png);
 }
 
-static gboolean
-save_jpeg (const RowSource *rows, const char *path, GError **error)
+gboolean
+crease_image_save_png (const RowSource *rows, const char *path, GError **error)
+{
+  g_autoptr (GBytes) png = encode_png (rows, path, error);
+  gsize len = 0;
+  const guint8 *data;
+
+  if (png == NULL)
+    return FALSE;
+  data = g_bytes_get_data (png, &len);
+  return write_atomically (path, data, len, error);
+}
+
+static GBytes *
+encode_jpeg (const RowSource *rows, const char *path, GError **error)
 {
   g_autofree char *name = g_filename_display_name (path);
   g_autoptr (GdkPixbuf) pixbuf = NULL;
-  g_autofree char *buffer = NULL;
+  char *buffer = NULL;
   g_autoptr (GError) local = NULL;
   gsize size = 0;
 
@@ -434,7 +341,7 @@ save_jpeg (const RowSource *rows, const char *path, GError **error)
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
                    "Not enough memory to save %s (%d × %d pixels)", name, rows->width,
                    rows->height);
-      return FALSE;
+      return NULL;
     }
   pack_all (rows, gdk_pixbuf_get_pixels (pixbuf), gdk_pixbuf_get_rowstride (pixbuf));
   if (!gdk_pixbuf_save_to_buffer (pixbuf, &buffer, &size, "jpeg", &local,
@@ -442,34 +349,57 @@ save_jpeg (const RowSource *rows, const char *path, GError **error)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "Cannot encode %s: %s",
                    name, local->message);
-      return FALSE;
+      return NULL;
     }
-  return write_atomically (path, (const guint8 *) buffer, size, error);
+  return g_bytes_new_take (buffer, size);
+}
+
+gboolean
+crease_image_check_save_name (const char *path, gboolean *is_png, GError **error)
+{
+  g_autofree char *lower = g_ascii_strdown (path, -1);
+  g_autofree char *name = NULL;
+
+  if (g_str_has_suffix (lower, ".png") || g_str_has_suffix (lower, ".jpg")
+      || g_str_has_suffix (lower, ".jpeg"))
+    {
+      if (is_png != NULL)
+        *is_png = g_str_has_suffix (lower, ".png");
+      return TRUE;
+    }
+  name = g_filename_display_name (path);
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+               "Cannot save %s: the name must end in .png, .jpg or .jpeg", name);
+  return FALSE;
+}
+
+GBytes *
+crease_image_encode (const CreaseImage *image, const char *path, GError **error)
+{
+  RowSource rows = { 0 };
+  gboolean is_png = FALSE;
+
+  g_return_val_if_fail (image != NULL, NULL);
+  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  if (!crease_image_check_save_name (path, &is_png, error))
+    return NULL;
+  rows = (RowSource) { image->width, image->height, image, pack_image_row };
+  return is_png ? encode_png (&rows, path, error) : encode_jpeg (&rows, path, error);
 }
 
 gboolean
 crease_image_save (const CreaseImage *image, const char *path, GError **error)
 {
-  g_autofree char *lower = NULL;
-  RowSource rows = { 0 };
+  g_autoptr (GBytes) bytes = crease_image_encode (image, path, error);
+  gsize len = 0;
+  const guint8 *data;
 
-  g_return_val_if_fail (image != NULL, FALSE);
-  g_return_val_if_fail (path != NULL, FALSE);
-  g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
-
-  rows = (RowSource) { image->width, image->height, image, pack_image_row };
-  lower = g_ascii_strdown (path, -1);
-  if (g_str_has_suffix (lower, ".png"))
-    return crease_image_save_png (&rows, path, error);
-  if (g_str_has_suffix (lower, ".jpg") || g_str_has_suffix (lower, ".jpeg"))
-    return save_jpeg (&rows, path, error);
-  {
-    g_autofree char *name = g_filename_display_name (path);
-
-    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                 "Cannot save %s: the name must end in .png, .jpg or .jpeg", name);
+  if (bytes == NULL)
     return FALSE;
-  }
+  data = g_bytes_get_data (bytes, &len);
+  return write_atomically (path, data, len, error);
 }
 
 CreaseImage *

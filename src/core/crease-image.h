@@ -23,6 +23,10 @@ typedef struct {
   gatomicrefcount ref_count;
 } CreaseImage;
 
+/* Fails with CREASE_ERROR_TOO_LARGE, "@what needs about N GB of memory, ...", when
+ * @bytes is more than this process may still allocate (available memory, ulimit -v). */
+gboolean crease_memory_check (double bytes, const char *what, GError **error);
+
 /* Returns (transfer full) a zero-filled image. */
 CreaseImage *crease_image_new (int width, int height, int channels);
 /* Returns (transfer full) a deep copy. */
@@ -43,6 +47,12 @@ CreaseImage *crease_image_load (const char *path, GError **error);
  * values rounded to nearest and clamped to [0, 255]. Atomic: writes a temporary file
  * beside @path and renames it, so a failure leaves any old file untouched. */
 gboolean crease_image_save (const CreaseImage *image, const char *path, GError **error);
+/* FALSE with CREASE_ERROR_FORMAT when @path does not end in .png, .jpg or .jpeg (any
+ * case); *@is_png (may be NULL) says which. For checking an output before any work. */
+gboolean crease_image_check_save_name (const char *path, gboolean *is_png, GError **error);
+/* The file crease_image_save () would write, in memory; @path chooses the format and is
+ * named in messages. Returns (transfer full) or NULL. */
+GBytes *crease_image_encode (const CreaseImage *image, const char *path, GError **error);
 
 /* Returns (transfer full) packed 8-bit RGB (stride 3 * width), rounded and clamped; a
  * 1-channel image is replicated to grey. For GdkMemoryTexture (GDK_MEMORY_R8G8B8). */

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "crease-error.h"
+#include "crease-file.h"
 #include "crease-landmarks.h"
 
 CreaseLandmarks *
@@ -113,6 +114,9 @@ pts_header (PtsReader *r, const char *key, gint64 *value, GError **error)
           *value = g_ascii_strtoll (v, &end, 10);
           if (*end == '\0')
             {
+              /* A count past 10^9 is "too many" whatever it is: no overflowed value. */
+              if (end - v > 9)
+                *value = G_MAXINT64;
               r->line++;
               return TRUE;
             }
@@ -222,17 +226,23 @@ pts_parse (PtsReader *r, GError **error)
   if (version != 1)
     {
       r->line--;
-      pts_error (r, error, "version %" G_GINT64_FORMAT " is not supported (only 1)", version);
+      if (version == G_MAXINT64)
+        pts_error (r, error, "the version number is too large (only 1 is supported)");
+      else
+        pts_error (r, error, "version %" G_GINT64_FORMAT " is not supported (only 1)",
+                   version);
       return NULL;
     }
   if (!pts_header (r, "n_points", &n, error))
     return NULL;
   if (n != CREASE_N_IBUG && n != CREASE_N_FULL)
     {
+      g_autofree char *count = n == G_MAXINT64 ? g_strdup ("too many")
+                               : g_strdup_printf ("%" G_GINT64_FORMAT, n);
+
       r->line--;
-      pts_error (r, error, "n_points is %" G_GINT64_FORMAT "; a landmark file must have "
-                 "%d points (iBUG 68) or %d (with the 11 forehead points)", n,
-                 CREASE_N_IBUG, CREASE_N_FULL);
+      pts_error (r, error, "n_points is %s; a landmark file must have %d points (iBUG 68) "
+                 "or %d (with the 11 forehead points)", count, CREASE_N_IBUG, CREASE_N_FULL);
       return NULL;
     }
   if (!pts_brace (r, "{", "after n_points", error))
@@ -264,31 +274,30 @@ pts_parse (PtsReader *r, GError **error)
 }
 
 CreaseLandmarks *
-crease_landmarks_load (const char *path, GError **error)
+crease_landmarks_parse (const char *data, gsize len, const char *name, GError **error)
 {
   g_autofree char *contents = NULL;
-  g_autofree char *name = NULL;
-  g_autoptr (GError) local = NULL;
   g_auto (GStrv) lines = NULL;
   PtsReader r = { 0 };
-  gsize len;
 
-  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (data != NULL || len == 0, NULL);
+  g_return_val_if_fail (name != NULL, NULL);
   g_return_val_if_fail (error == NULL || *error == NULL, NULL);
 
-  name = g_filename_display_name (path);
-  if (!g_file_get_contents (path, &contents, &len, &local))
+  if (len > CREASE_MAX_PTS_BYTES)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read landmarks %s: %s",
-                   name, local->message);
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
+                   "%s is over %d kB: it is no iBUG .pts landmark file", name,
+                   CREASE_MAX_PTS_BYTES / 1024);
       return NULL;
     }
-  if (memchr (contents, '\0', len) != NULL || !g_utf8_validate (contents, len, NULL))
+  if (memchr (data, '\0', len) != NULL || !g_utf8_validate (data, len, NULL))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
                    "%s is not a text file: expected iBUG .pts landmarks", name);
       return NULL;
     }
+  contents = g_strndup (data, len);
   lines = g_strsplit (contents, "\n", -1);
   for (int i = 0; lines[i] != NULL; i++)
     g_strstrip (lines[i]);   /* also drops the \r of CRLF files */
@@ -296,6 +305,22 @@ crease_landmarks_load (const char *path, GError **error)
   r.lines = lines;
   r.n_lines = g_strv_length (lines);
   return pts_parse (&r, error);
+}
+
+CreaseLandmarks *
+crease_landmarks_load (const char *path, GError **error)
+{
+  g_autofree char *contents = NULL;
+  g_autofree char *name = NULL;
+  gsize len;
+
+  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  if (!crease_file_read (path, "landmarks", CREASE_MAX_PTS_BYTES, &contents, &len, error))
+    return NULL;
+  name = g_filename_display_name (path);
+  return crease_landmarks_parse (contents, len, name, error);
 }
 
 /* The shortest decimal that reads back as the same double. */
@@ -362,7 +387,7 @@ crease_landmarks_check (const CreaseLandmarks *landmarks, int width, int height,
       if (p.x < 0.0 || p.y < 0.0 || p.x > width - 1 || p.y > height - 1)
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                       "Landmark %d of the %s face (%s) at (%.1f, %.1f) lies outside the "
+                       "Landmark %d of the %s face (%s) at (%.6g, %.6g) lies outside the "
                        "%d × %d image: move it inside", i, what,
                        crease_part_name (crease_part_of (i)), p.x, p.y, width, height);
           return FALSE;

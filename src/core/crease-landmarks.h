@@ -45,6 +45,9 @@ gboolean crease_landmarks_equal (const CreaseLandmarks *a, const CreaseLandmarks
  * CREASE_ERROR_IO or CREASE_ERROR_LANDMARKS naming @path and the line (wrong count,
  * junk, NaN/inf). Returns (transfer full) or NULL. */
 CreaseLandmarks *crease_landmarks_load (const char *path, GError **error);
+/* The same reading of @len bytes of @data already in memory; @name is used in messages. */
+CreaseLandmarks *crease_landmarks_parse (const char *data, gsize len, const char *name,
+                                         GError **error);
 /* Writes .pts with 1 added to every coordinate; atomic. */
 gboolean crease_landmarks_save (const CreaseLandmarks *landmarks, const char *path,
                                 GError **error);

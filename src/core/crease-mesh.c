@@ -112,7 +112,7 @@ crease_mesh_check_landmarks (const CreaseLandmarks *landmarks, int n_expected, i
       if (width > 0 && (p->x < 0 || p->y < 0 || p->x > width - 1 || p->y > height - 1))
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                       "Landmark %d (%s) of the %s lies outside the image, at (%.1f, %.1f) "
+                       "Landmark %d (%s) of the %s lies outside the image, at (%.6g, %.6g) "
                        "in %d × %d: move it inside.", i, crease_mesh_part_name (i), what,
                        p->x, p->y, width, height);
           return FALSE;
@@ -414,7 +414,7 @@ insert_landmarks (CreaseDelaunay *d, const CreaseLandmarks *tn, GError **error)
       else
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
                      "Landmarks %d (%s) and %d (%s) of the target neutral coincide, at "
-                     "(%.2f, %.2f): move one of them.", existing - 4,
+                     "(%.6g, %.6g): move one of them.", existing - 4,
                      crease_mesh_part_name (existing - 4), i, crease_mesh_part_name (i),
                      tn->points[i].x, tn->points[i].y);
       return FALSE;

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "crease-error.h"
 #include "crease-pipeline.h"
 
 const char *const crease_role_names[CREASE_N_ROLES] = {
@@ -26,6 +27,101 @@ crease_params_init (CreaseParams *params)
   params->eri_epsilon = 1.0;
   for (int r = 0; r < CREASE_MAX_REGIONS; r++)
     params->lambda_override[r] = NAN;
+}
+
+void
+crease_param_range (CreaseParam param, double *min, double *max)
+{
+  static const double range[][2] = {
+    [CREASE_PARAM_D0] = { 0.0, CREASE_D0_MAX },
+    [CREASE_PARAM_ERI_SIGMA] = { 0.0, CREASE_ERI_SIGMA_MAX },
+    [CREASE_PARAM_ERI_EPSILON] = { CREASE_ERI_EPSILON_MIN, CREASE_ERI_EPSILON_MAX },
+    [CREASE_PARAM_LAMBDA] = { 0.0, CREASE_LAMBDA_MAX },
+  };
+
+  g_return_if_fail (param <= CREASE_PARAM_LAMBDA);
+  *min = range[param][0];
+  *max = range[param][1];
+}
+
+gboolean
+crease_param_check (CreaseParam param, double value, const char *name, GError **error)
+{
+  double min, max;
+
+  crease_param_range (param, &min, &max);
+  if (value >= min && value <= max)   /* also refuses NaN */
+    return TRUE;
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+               "%s is %.6g: it must be a finite number from %g to %g", name, value, min, max);
+  return FALSE;
+}
+
+gboolean
+crease_parse_number (const char *text, double *value)
+{
+  gboolean digit = FALSE;
+  char *end = NULL;
+  double v;
+
+  if (text == NULL || *text == '\0')
+    return FALSE;
+  for (const char *p = text; *p; p++)
+    {
+      if (g_ascii_isdigit (*p))
+        digit = TRUE;
+      else if (!strchr ("+-.eE", *p))
+        return FALSE;
+    }
+  if (!digit)
+    return FALSE;
+  v = g_ascii_strtod (text, &end);
+  if (end == text || *end != '\0' || !isfinite (v))
+    return FALSE;
+  *value = v;
+  return TRUE;
+}
+
+gboolean
+crease_param_parse (CreaseParam param, const char *text, const char *name, double *value,
+                    GError **error)
+{
+  double v;
+
+  if (!crease_parse_number (text, &v))
+    {
+      g_autofree char *shown = g_strndup (text, 40);
+      g_autofree char *valid = g_utf8_make_valid (shown, -1);
+
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "%s “%s%s” is not a decimal number (write e.g. 1.5 or 2e-3)", name,
+                   valid, strlen (text) > 40 ? "…" : "");
+      return FALSE;
+    }
+  if (!crease_param_check (param, v, name, error))
+    return FALSE;
+  *value = v;
+  return TRUE;
+}
+
+gboolean
+crease_params_check (const CreaseParams *params, GError **error)
+{
+  if (!crease_param_check (CREASE_PARAM_D0, params->d0, "d0", error)
+      || !crease_param_check (CREASE_PARAM_ERI_SIGMA, params->eri_sigma, "The ERI σ", error)
+      || !crease_param_check (CREASE_PARAM_ERI_EPSILON, params->eri_epsilon, "The ERI ε",
+                              error))
+    return FALSE;
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (!isnan (params->lambda_override[r]))
+      {
+        g_autofree char *name = g_strdup_printf ("The λ of region %d", r);
+
+        if (!crease_param_check (CREASE_PARAM_LAMBDA, params->lambda_override[r], name,
+                                 error))
+          return FALSE;
+      }
+  return TRUE;
 }
 
 void

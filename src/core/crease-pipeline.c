@@ -178,7 +178,7 @@ check_landmarks (const CreaseInputs *in, GError **error)
 static gboolean
 check_inputs (const CreaseInputs *in, GError **error)
 {
-  if (!check_images (in, error))
+  if (!crease_params_check (&in->params, error) || !check_images (in, error))
     return FALSE;
   if (crease_inputs_aligned (in))
     return check_aligned (in, error);
@@ -593,6 +593,26 @@ run_eri (CreasePipeline *p, const CreaseParams *params, CreaseResult *result)
   crease_result_add_timing (result, "eri", crease_ms_since (start));
 }
 
+/* A non-finite Y_te would be written as black or magenta pixels beside a CorD of NaN:
+ * inside the parameter ranges it cannot happen, so it is an error, never an output. */
+static gboolean
+check_finite (const CreaseImage *y, const char *method, GError **error)
+{
+  const float *py = crease_image_plane (y, 0);
+  gsize n = crease_image_n_pixels (y);
+
+  for (gsize i = 0; i < n; i++)
+    if (!isfinite (py[i]))
+      {
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                     "%s gave a value that is not a finite number at pixel (%d, %d): "
+                     "bring the parameters closer to their defaults", method,
+                     (int) (i % y->width), (int) (i / y->width));
+        return FALSE;
+      }
+  return TRUE;
+}
+
 static gboolean
 run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
               GCancellable *cancellable, GError **error)
@@ -635,12 +655,17 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
   if (g_cancellable_set_error_if_cancelled (cancellable, error))
     return NULL;
   run_regions (p, &inputs->params, result);
-  if ((methods & CREASE_METHOD_DAWF) && !run_dawf (p, result, error))
+  if ((methods & CREASE_METHOD_DAWF)
+      && (!run_dawf (p, result, error) || !check_finite (p->y_dawf, "DaWF", error)))
     return NULL;
   if (g_cancellable_set_error_if_cancelled (cancellable, error))
     return NULL;
   if (methods & CREASE_METHOD_ERI)
-    run_eri (p, &inputs->params, result);
+    {
+      run_eri (p, &inputs->params, result);
+      if (!check_finite (p->y_eri, "ERI", error))
+        return NULL;
+    }
   if (flags & CREASE_RUN_IMAGE_ONLY)
     crease_pipeline_run_image_only_outputs (p, methods, result);
   else

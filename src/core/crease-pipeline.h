@@ -39,6 +39,45 @@ typedef struct {
 
 void crease_params_init (CreaseParams *params);
 
+/* The one rule for parameters, used by the CLI, the project loader, the editor and the
+ * pipeline itself. SPEC is silent on ranges (doc/algorithm.md §5, §6); these keep every
+ * value finite through the solve (tested at both ends of each range):
+ *   d0       [0, 10000] px: 0 turns the attenuation off; 10000 is the side of the
+ *            largest image (CREASE_MAX_PIXELS), beyond which λ_r(d) is ~0 everywhere;
+ *   σ        [0, 100] px: 0 is the raw ratio; the kernel reaches 4σ = 400 px;
+ *   ε        [1e-6, 255] grey levels: ε > 0 keeps a black pixel from dividing by 0, and
+ *            1e-6 (a normal float) bounds the ratio (255 + ε) / ε to about 2.6e8;
+ *   λ        [0, 255]: the largest a measured λ_r can be (CE ≤ 255 over CE_s ≥ 1); a
+ *            negative λ would invert the wrinkles. */
+typedef enum {
+  CREASE_PARAM_D0,
+  CREASE_PARAM_ERI_SIGMA,
+  CREASE_PARAM_ERI_EPSILON,
+  CREASE_PARAM_LAMBDA,
+} CreaseParam;
+
+#define CREASE_D0_MAX 10000.0
+#define CREASE_ERI_SIGMA_MAX 100.0
+#define CREASE_ERI_EPSILON_MIN 1e-6
+#define CREASE_ERI_EPSILON_MAX 255.0
+#define CREASE_LAMBDA_MAX 255.0
+
+/* The range of @param. */
+void crease_param_range (CreaseParam param, double *min, double *max);
+/* Checks @value against the range of @param; @name is how the caller's user knows it
+ * ("--d0", "the parameter “d0”", "the lambda of region 3"). CREASE_ERROR_FAILED names
+ * it, the value (%g) and the range. */
+gboolean crease_param_check (CreaseParam param, double value, const char *name,
+                             GError **error);
+/* Strict decimal parsing: digits, one sign, a point, an exponent; no blanks, hex, "inf",
+ * "nan" or trailing characters. FALSE when @text is not such a finite number. */
+gboolean crease_parse_number (const char *text, double *value);
+/* crease_parse_number () then crease_param_check (), naming @name and @text. */
+gboolean crease_param_parse (CreaseParam param, const char *text, const char *name,
+                             double *value, GError **error);
+/* Every parameter of @params (NAN λ overrides are "not set" and pass). */
+gboolean crease_params_check (const CreaseParams *params, GError **error);
+
 /* What the pipeline reads. Images are RGB, shared by reference; the rest is owned. With
  * all three landmark sets NULL the images are taken as aligned (SPEC §8): same size, in
  * correspondence, and the label map on that grid. */

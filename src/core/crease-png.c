@@ -101,7 +101,9 @@ deflate_into (GConverter *z, const guint8 *in, gsize n, GConverterFlags flags,
           g_propagate_error (error, g_steal_pointer (&local));
           return FALSE;
         }
-      in += rd;
+      /* the final flush passes no input (in = NULL): NULL + 0 is undefined in C */
+      if (rd > 0)
+        in += rd;
       n -= rd;
       if (r == G_CONVERTER_FINISHED || r == G_CONVERTER_FLUSHED ||
           (n == 0 && flags == G_CONVERTER_NO_FLAGS))

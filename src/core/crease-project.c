@@ -11,6 +11,8 @@
 #include <json-glib/json-glib.h>
 
 #include "crease-error.h"
+#include "crease-file.h"
+#include "crease-image-private.h"
 #include "crease-json.h"
 #include "crease-project.h"
 
@@ -384,6 +386,27 @@ node_number (JsonNode *node, double *value)
   return isfinite (*value);
 }
 
+/* A photo that is missing is reported as moved; one that is there but no file (a
+ * directory, FIFO or device) as what it is. Nothing is opened that could block. */
+static void
+check_photo (Reader *rd, int role, const char *path)
+{
+  GStatBuf st;
+  const char *kind;
+
+  if (g_stat (path, &st) != 0)
+    {
+      problem (rd, CREASE_ERROR_IO,
+               "the %s photo is no longer at “%s”: it may have been moved or renamed; "
+               "choose it again", crease_role_name (role), path);
+      return;
+    }
+  kind = crease_file_kind (&st);
+  if (kind != NULL)
+    problem (rd, CREASE_ERROR_FORMAT, "the %s photo “%s” is %s, not an image file; choose "
+             "the photo again", crease_role_name (role), path, kind);
+}
+
 static void
 read_images (Reader *rd, JsonObject *root, CreaseProject *project)
 {
@@ -410,10 +433,7 @@ read_images (Reader *rd, JsonObject *root, CreaseProject *project)
           continue;
         }
       project->image_path[role] = g_canonicalize_filename (name, rd->dir);
-      if (!g_file_test (project->image_path[role], G_FILE_TEST_IS_REGULAR))
-        problem (rd, CREASE_ERROR_IO,
-                 "the %s photo is no longer at “%s”: it may have been moved or renamed; "
-                 "choose it again", crease_role_name (role), project->image_path[role]);
+      check_photo (rd, role, project->image_path[role]);
     }
 }
 
@@ -504,6 +524,8 @@ labels_from_png (const guchar *png, gsize len, GError **error)
                    "its size %u×%u is out of range", width, height);
       return NULL;
     }
+  if (!crease_image_data_check ("png", "the embedded PNG", png, len, error))
+    return NULL;
   loader = gdk_pixbuf_loader_new_with_type ("png", error);
   if (loader == NULL)
     return NULL;
@@ -604,18 +626,22 @@ read_regions (Reader *rd, JsonObject *root, CreaseProject *project)
 }
 
 static void
-read_parameter (Reader *rd, JsonObject *obj, const char *name, double min, gboolean open_min,
+read_parameter (Reader *rd, JsonObject *obj, const char *name, CreaseParam param,
                 double *value)
 {
   JsonNode *node = json_object_get_member (obj, name);
-  double v;
+  g_autoptr (GError) error = NULL;
+  g_autofree char *what = g_strdup_printf ("the parameter “%s”", name);
+  double v = NAN;
 
   if (node == NULL)
     problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” is missing; the default %g is used",
              name, *value);
-  else if (!node_number (node, &v) || v < min || (open_min && v == min))
-    problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” must be a number %s %g; the "
-             "default %g is used", name, open_min ? ">" : "≥", min, *value);
+  else if (!node_number (node, &v))
+    problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” is not a finite number; the "
+             "default %g is used", name, *value);
+  else if (!crease_param_check (param, v, what, &error))
+    problem (rd, CREASE_ERROR_FORMAT, "%s; the default %g is used", error->message, *value);
   else
     *value = v;
 }
@@ -645,11 +671,20 @@ read_lambdas (Reader *rd, JsonNode *node, CreaseParams *params)
       if (end == key || *end != '\0' || r < 1 || r >= CREASE_MAX_REGIONS)
         problem (rd, CREASE_ERROR_FORMAT, "a lambda is given for region “%s”, which cannot "
                  "exist (1 to %d); it is left out", key, CREASE_MAX_REGIONS - 1);
-      else if (!node_number (value, &v) || v < 0)
-        problem (rd, CREASE_ERROR_FORMAT, "the lambda of region %s must be a number ≥ 0; it "
-                 "is measured from the photos instead", key);
+      else if (!node_number (value, &v))
+        problem (rd, CREASE_ERROR_FORMAT, "the lambda of region %s is not a finite number; "
+                 "it is measured from the photos instead", key);
       else
-        params->lambda_override[r] = v;
+        {
+          g_autoptr (GError) error = NULL;
+          g_autofree char *what = g_strdup_printf ("the lambda of region %s", key);
+
+          if (crease_param_check (CREASE_PARAM_LAMBDA, v, what, &error))
+            params->lambda_override[r] = v;
+          else
+            problem (rd, CREASE_ERROR_FORMAT, "%s; it is measured from the photos instead",
+                     error->message);
+        }
     }
 }
 
@@ -661,11 +696,11 @@ read_parameters (Reader *rd, JsonObject *root, CreaseProject *project)
 
   if (obj == NULL)
     return;
-  /* SPEC is silent on ranges: d0 and sigma 0 switch their feature off; epsilon must stay
-   * positive, or a black pixel divides by zero in the ratio. */
-  read_parameter (rd, obj, "d0", 0, FALSE, &project->params.d0);
-  read_parameter (rd, obj, "eri_sigma", 0, FALSE, &project->params.eri_sigma);
-  read_parameter (rd, obj, "eri_epsilon", 0, TRUE, &project->params.eri_epsilon);
+  /* The ranges are crease_param_check ()'s, the same as the CLI's and the editor's. */
+  read_parameter (rd, obj, "d0", CREASE_PARAM_D0, &project->params.d0);
+  read_parameter (rd, obj, "eri_sigma", CREASE_PARAM_ERI_SIGMA, &project->params.eri_sigma);
+  read_parameter (rd, obj, "eri_epsilon", CREASE_PARAM_ERI_EPSILON,
+                  &project->params.eri_epsilon);
   node = member (rd, obj, "parameters", "lambda");
   if (node != NULL)
     read_lambdas (rd, node, &project->params);
@@ -708,23 +743,25 @@ read_root (JsonParser *parser, const char *path, GError **error)
 }
 
 CreaseProject *
-crease_project_load (const char *path, GPtrArray *problems, GError **error)
+crease_project_parse (const char *text, gsize len, const char *path, GPtrArray *problems,
+                      GError **error)
 {
   g_autoptr (JsonParser) parser = json_parser_new_immutable ();
   g_autoptr (GError) local = NULL;
-  g_autofree char *text = NULL, *abs = NULL;
+  g_autofree char *abs = NULL;
   g_autoptr (CreaseProject) project = NULL;
-  gsize len = 0;
   JsonObject *root;
   Reader rd = { path, NULL, problems };
 
-  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (path != NULL && (text != NULL || len == 0), NULL);
   g_return_val_if_fail (error == NULL || *error == NULL, NULL);
 
-  if (!g_file_get_contents (path, &text, &len, &local))
+  /* json-glib recurses once per level with no limit: 100 000 "[" overflow the stack. */
+  if (crease_json_depth (text, len, CREASE_MAX_JSON_DEPTH) > CREASE_MAX_JSON_DEPTH)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot open the project: %s",
-                   local->message);
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                   "“%s” is not a Crease project: its JSON is nested more than %d levels "
+                   "deep (a project has 4)", path, CREASE_MAX_JSON_DEPTH);
       return NULL;
     }
   if (!json_parser_load_from_data (parser, text, len, &local))
@@ -746,6 +783,20 @@ crease_project_load (const char *path, GPtrArray *problems, GError **error)
   read_parameters (&rd, root, project);
   g_free (rd.dir);
   return g_steal_pointer (&project);
+}
+
+CreaseProject *
+crease_project_load (const char *path, GPtrArray *problems, GError **error)
+{
+  g_autofree char *text = NULL;
+  gsize len = 0;
+
+  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  if (!crease_file_read (path, "the project", CREASE_MAX_PROJECT_BYTES, &text, &len, error))
+    return NULL;
+  return crease_project_parse (text, len, path, problems, error);
 }
 
 static void
@@ -807,6 +858,7 @@ load_images (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *prob
           complete &= project->landmarks[role] == NULL;
           continue;
         }
+      /* A photo the project reading found missing or not a file is reported once. */
       if (skip_missing && !g_file_test (path, G_FILE_TEST_IS_REGULAR))
         complete = FALSE;
       else if (!load_photo (project, role, inputs, problems))

@@ -70,6 +70,10 @@ gboolean crease_project_save (const CreaseProject *project, const char *path,
  * nullable) whose message names the project file and the part. The project returned
  * (transfer full) is complete exactly when nothing was appended. */
 CreaseProject *crease_project_load (const char *path, GPtrArray *problems, GError **error);
+/* The same reading of the @len bytes of @text already in memory, as if read from @path
+ * (photo paths are relative to its directory; messages name it). */
+CreaseProject *crease_project_parse (const char *text, gsize len, const char *path,
+                                     GPtrArray *problems, GError **error);
 
 /* Loads the photos of @project (crease_image_load) into @inputs (crease_inputs_init'ed;
  * its old content is cleared), with copies of the landmarks, labels and parameters.

@@ -205,7 +205,7 @@ fallback (PartScale *scale, CreasePart part, const PartScale *enclosing, double 
   scale->rx = use_enclosing ? enclosing->rx : iod_ratio;
   scale->ry = use_enclosing ? enclosing->ry : iod_ratio;
   crease_warn (warnings,
-               "The %s of the source neutral face is too %s to measure (%s %.1f px, under "
+               "The %s of the source neutral face is too %s to measure (%s %.4g px, under "
                "%.0f%% of the eye distance): it is scaled like the %s",
                crease_part_name (part), narrow ? "narrow" : "flat",
                narrow ? "width" : "height", narrow ? scale->w_sn : scale->h_sn,

@@ -1,7 +1,8 @@
 core_sources = files(
   'crease-error.c',
   'crease-parallel.c',
-  'crease-image.c', 'crease-labels.c', 'crease-png.c',
+  'crease-image.c', 'crease-image-check.c', 'crease-labels.c', 'crease-png.c',
+  'crease-file.c', 'crease-outputs.c',
   'crease-landmarks.c',
   'crease-mean-shape.c',
   'crease-transfer.c',
@@ -24,7 +25,7 @@ core_sources = files(
   'crease-autosave.c', 'crease-document-project.c',
 )
 
-core_deps = [glib, gio, gobject, pixbuf, json, cholmod, libm, threads]
+core_deps = [glib, gio, gobject, pixbuf, jpeg, json, cholmod, libm, threads]
 
 libcrease_core = static_library('crease-core', core_sources,
   dependencies: core_deps,

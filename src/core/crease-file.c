@@ -1,0 +1,171 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Input files checked before they are read: regular files only, size limits, JSON depth. */
+#include "config.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "crease-error.h"
+#include "crease-file.h"
+
+const char *
+crease_file_kind (const GStatBuf *st)
+{
+  if (S_ISREG (st->st_mode))
+    return NULL;
+  if (S_ISDIR (st->st_mode))
+    return "a directory";
+  if (S_ISFIFO (st->st_mode))
+    return "a named pipe (FIFO)";
+  if (S_ISCHR (st->st_mode) || S_ISBLK (st->st_mode))
+    return "a device";
+  if (S_ISSOCK (st->st_mode))
+    return "a socket";
+  return "not a regular file";
+}
+
+/* Opens @path without blocking (a FIFO with no writer would wait forever) and refuses
+ * anything but a regular file. Returns the descriptor or -1 with @error set. */
+static int
+open_regular (const char *path, const char *what, GStatBuf *st, GError **error)
+{
+  g_autofree char *name = g_filename_display_name (path);
+  int fd = g_open (path, O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY, 0);
+  const char *kind;
+
+  if (fd < 0)
+    {
+      int saved = errno;
+
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read %s %s: %s", what, name,
+                   g_strerror (saved));
+      return -1;
+    }
+  if (fstat (fd, st) != 0)
+    {
+      int saved = errno;
+
+      g_close (fd, NULL);
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read %s %s: %s", what, name,
+                   g_strerror (saved));
+      return -1;
+    }
+  kind = crease_file_kind (st);
+  if (kind != NULL)
+    {
+      g_close (fd, NULL);
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
+                   "Cannot read %s %s: it is %s, not a file: give a regular file", what,
+                   name, kind);
+      return -1;
+    }
+  return fd;
+}
+
+gboolean
+crease_file_check_regular (const char *path, const char *what, GStatBuf *st, GError **error)
+{
+  GStatBuf local;
+  int fd;
+
+  g_return_val_if_fail (path != NULL && what != NULL, FALSE);
+
+  fd = open_regular (path, what, st != NULL ? st : &local, error);
+  if (fd < 0)
+    return FALSE;
+  g_close (fd, NULL);
+  return TRUE;
+}
+
+gboolean
+crease_file_read (const char *path, const char *what, gsize max_bytes, char **contents,
+                  gsize *len, GError **error)
+{
+  g_autofree char *name = g_filename_display_name (path);
+  g_autofree char *buf = NULL;
+  GStatBuf st;
+  gsize size, got = 0;
+  int fd;
+
+  g_return_val_if_fail (path != NULL && contents != NULL && len != NULL, FALSE);
+
+  fd = open_regular (path, what, &st, error);
+  if (fd < 0)
+    return FALSE;
+  if (st.st_size < 0 || (guint64) st.st_size > max_bytes)
+    {
+      g_close (fd, NULL);
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
+                   "Cannot read %s %s: it is %.3g MB, over the limit of %.3g MB for %s",
+                   what, name, st.st_size / 1e6, max_bytes / 1e6, what);
+      return FALSE;
+    }
+  size = st.st_size;
+  buf = g_try_malloc (size + 1);
+  if (buf == NULL)
+    {
+      g_close (fd, NULL);
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Not enough memory to read %s %s (%.3g MB)", what, name, size / 1e6);
+      return FALSE;
+    }
+  /* Read at most the size fstat gave: a file that grows meanwhile is read to that. */
+  while (got < size)
+    {
+      gssize n = read (fd, buf + got, size - got);
+
+      if (n < 0 && errno == EINTR)
+        continue;
+      if (n < 0)
+        {
+          int saved = errno;
+
+          g_close (fd, NULL);
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read %s %s: %s", what,
+                       name, g_strerror (saved));
+          return FALSE;
+        }
+      if (n == 0)
+        break;
+      got += n;
+    }
+  g_close (fd, NULL);
+  buf[got] = '\0';
+  *contents = g_steal_pointer (&buf);
+  *len = got;
+  return TRUE;
+}
+
+int
+crease_json_depth (const char *text, gsize len, int limit)
+{
+  gboolean in_string = FALSE;
+  int depth = 0, deepest = 0;
+
+  for (gsize i = 0; i < len; i++)
+    {
+      char c = text[i];
+
+      if (in_string)
+        {
+          if (c == '\\')
+            i++;
+          else if (c == '"')
+            in_string = FALSE;
+        }
+      else if (c == '"')
+        in_string = TRUE;
+      else if (c == '[' || c == '{')
+        {
+          if (++depth > deepest)
+            deepest = depth;
+          if (deepest > limit)
+            return limit + 1;
+        }
+      else if ((c == ']' || c == '}') && depth > 0)
+        depth--;
+    }
+  return deepest;
+}

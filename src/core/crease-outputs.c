@@ -1,0 +1,277 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The outputs of one run: never an input, never each other, written together or not at all. */
+#include "config.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <stdlib.h>
+#include <unistd.h>
+#include <glib/gstdio.h>
+
+#include "crease-error.h"
+#include "crease-outputs.h"
+
+typedef struct {
+  char *path;        /* as the user gave it */
+  char *canonical;   /* symlinks of the directory resolved */
+  char *what;
+  gboolean exists;
+  dev_t dev;
+  ino_t ino;
+} Entry;
+
+typedef struct {
+  Entry e;
+  char *temp;
+  int fd;
+  GBytes *data;
+  gboolean renamed;
+} Output;
+
+struct _CreaseOutputs {
+  GArray *inputs;    /* of Entry */
+  GArray *outputs;   /* of Output */
+};
+
+/* @path with its directory's symbolic links and "..", "." resolved; the file itself may
+ * not exist yet (a symbolic link as the last part is followed when it resolves). */
+static char *
+canonical_path (const char *path)
+{
+  g_autofree char *abs = g_canonicalize_filename (path, NULL);
+  g_autofree char *dir = g_path_get_dirname (abs);
+  g_autofree char *base = g_path_get_basename (abs);
+  g_autofree char *real_dir = NULL;
+  char *real;
+
+  real = realpath (abs, NULL);
+  if (real != NULL)
+    {
+      char *copy = g_strdup (real);
+
+      free (real);
+      return copy;
+    }
+  real = realpath (dir, NULL);
+  real_dir = g_strdup (real != NULL ? real : dir);
+  free (real);
+  return g_build_filename (real_dir, base, NULL);
+}
+
+static void
+entry_init (Entry *e, const char *path, const char *what)
+{
+  GStatBuf st;
+
+  e->path = g_strdup (path);
+  e->canonical = canonical_path (path);
+  e->what = g_strdup (what);
+  e->exists = g_stat (path, &st) == 0;
+  if (e->exists)
+    {
+      e->dev = st.st_dev;
+      e->ino = st.st_ino;
+    }
+}
+
+static void
+entry_clear (Entry *e)
+{
+  g_free (e->path);
+  g_free (e->canonical);
+  g_free (e->what);
+}
+
+static gboolean
+entry_same (const Entry *a, const Entry *b)
+{
+  if (a->exists && b->exists)
+    return a->dev == b->dev && a->ino == b->ino;
+  return g_strcmp0 (a->canonical, b->canonical) == 0;
+}
+
+CreaseOutputs *
+crease_outputs_new (void)
+{
+  CreaseOutputs *o = g_new0 (CreaseOutputs, 1);
+
+  o->inputs = g_array_new (FALSE, TRUE, sizeof (Entry));
+  o->outputs = g_array_new (FALSE, TRUE, sizeof (Output));
+  return o;
+}
+
+void
+crease_outputs_free (CreaseOutputs *o)
+{
+  if (o == NULL)
+    return;
+  for (guint i = 0; i < o->inputs->len; i++)
+    entry_clear (&g_array_index (o->inputs, Entry, i));
+  for (guint i = 0; i < o->outputs->len; i++)
+    {
+      Output *out = &g_array_index (o->outputs, Output, i);
+
+      if (out->fd >= 0)
+        g_close (out->fd, NULL);
+      if (!out->renamed)
+        g_unlink (out->temp);
+      g_free (out->temp);
+      g_clear_pointer (&out->data, g_bytes_unref);
+      entry_clear (&out->e);
+    }
+  g_array_unref (o->inputs);
+  g_array_unref (o->outputs);
+  g_free (o);
+}
+
+void
+crease_outputs_add_input (CreaseOutputs *o, const char *path, const char *what)
+{
+  Entry e = { 0 };
+
+  g_return_if_fail (o != NULL && what != NULL);
+  if (path == NULL)
+    return;
+  entry_init (&e, path, what);
+  g_array_append_val (o->inputs, e);
+}
+
+static gboolean
+check_clash (CreaseOutputs *o, const Entry *e, GError **error)
+{
+  g_autofree char *name = g_filename_display_name (e->path);
+
+  for (guint i = 0; i < o->inputs->len; i++)
+    {
+      const Entry *in = &g_array_index (o->inputs, Entry, i);
+
+      if (entry_same (e, in))
+        {
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
+                       "Refusing to write %s %s: it is %s, an input of this run; choose "
+                       "another name, so that the input is not overwritten", e->what, name,
+                       in->what);
+          return FALSE;
+        }
+    }
+  for (guint i = 0; i < o->outputs->len; i++)
+    {
+      const Output *out = &g_array_index (o->outputs, Output, i);
+
+      if (entry_same (e, &out->e))
+        {
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
+                       "Refusing to write %s %s: it is also %s; give the two different "
+                       "names", e->what, name, out->e.what);
+          return FALSE;
+        }
+    }
+  return TRUE;
+}
+
+int
+crease_outputs_add (CreaseOutputs *o, const char *path, const char *what, GError **error)
+{
+  g_autofree char *name = NULL, *dir = NULL, *base = NULL;
+  Output out = { 0 };
+
+  g_return_val_if_fail (o != NULL && path != NULL && what != NULL, -1);
+
+  entry_init (&out.e, path, what);
+  if (!check_clash (o, &out.e, error))
+    {
+      entry_clear (&out.e);
+      return -1;
+    }
+  /* The temporary keeps the name's ending, beside the output so that the rename is
+   * atomic (one file system). */
+  dir = g_path_get_dirname (path);
+  base = g_path_get_basename (path);
+  out.temp = g_strdup_printf ("%s/.%s.XXXXXX", dir, base);
+  out.fd = g_mkstemp_full (out.temp, O_RDWR | O_CLOEXEC, 0666);
+  if (out.fd < 0)
+    {
+      int saved = errno;
+
+      name = g_filename_display_name (path);
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s %s: %s", what,
+                   name, g_strerror (saved));
+      out.renamed = TRUE;   /* nothing to remove */
+    }
+  g_array_append_val (o->outputs, out);
+  return out.fd < 0 ? -1 : (int) o->outputs->len - 1;
+}
+
+void
+crease_outputs_set_data (CreaseOutputs *o, int index, GBytes *data)
+{
+  Output *out;
+
+  g_return_if_fail (o != NULL && index >= 0 && (guint) index < o->outputs->len);
+  out = &g_array_index (o->outputs, Output, index);
+  g_clear_pointer (&out->data, g_bytes_unref);
+  out->data = data;
+}
+
+static gboolean
+write_all (Output *out, GError **error)
+{
+  gsize len = 0, done = 0;
+  const guint8 *p = out->data ? g_bytes_get_data (out->data, &len) : NULL;
+
+  while (done < len)
+    {
+      gssize n = write (out->fd, p + done, len - done);
+
+      if (n < 0 && errno == EINTR)
+        continue;
+      if (n < 0)
+        goto fail;
+      done += n;
+    }
+  if (fsync (out->fd) != 0)
+    goto fail;
+  if (!g_close (out->fd, NULL))
+    {
+      out->fd = -1;
+      goto fail;
+    }
+  out->fd = -1;
+  return TRUE;
+
+fail:
+  {
+    int saved = errno;
+    g_autofree char *name = g_filename_display_name (out->e.path);
+
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s %s: %s", out->e.what,
+                 name, g_strerror (saved));
+    return FALSE;
+  }
+}
+
+gboolean
+crease_outputs_commit (CreaseOutputs *o, GError **error)
+{
+  g_return_val_if_fail (o != NULL, FALSE);
+
+  for (guint i = 0; i < o->outputs->len; i++)
+    if (!write_all (&g_array_index (o->outputs, Output, i), error))
+      return FALSE;
+  for (guint i = 0; i < o->outputs->len; i++)
+    {
+      Output *out = &g_array_index (o->outputs, Output, i);
+
+      if (g_rename (out->temp, out->e.path) != 0)
+        {
+          int saved = errno;
+          g_autofree char *name = g_filename_display_name (out->e.path);
+
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s %s: %s",
+                       out->e.what, name, g_strerror (saved));
+          return FALSE;
+        }
+      out->renamed = TRUE;
+    }
+  return TRUE;
+}

@@ -1,0 +1,37 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The outputs of one run: never an input, never each other, written together or not at all. */
+#pragma once
+
+#include <glib.h>
+
+G_BEGIN_DECLS
+
+typedef struct _CreaseOutputs CreaseOutputs;
+
+/* Returns (transfer full) an empty set. */
+CreaseOutputs *crease_outputs_new (void);
+/* Removes the temporaries of outputs not committed, and frees. */
+void crease_outputs_free (CreaseOutputs *outputs);
+
+/* Notes an input of the run (@what names it in messages: "the region map"). */
+void crease_outputs_add_input (CreaseOutputs *outputs, const char *path, const char *what);
+
+/* Adds output @path (@what: "the output image", "the report"). Refuses with
+ * CREASE_ERROR_IO an output that resolves to an input or to an earlier output (by device
+ * and inode for existing files, by canonical path for new ones), and creates its
+ * temporary beside it now, so that an unwritable directory is found before any work.
+ * Returns the output's index for crease_outputs_set_data (), or -1. */
+int crease_outputs_add (CreaseOutputs *outputs, const char *path, const char *what,
+                        GError **error);
+
+/* Gives output @index its contents (transfer full of @data). */
+void crease_outputs_set_data (CreaseOutputs *outputs, int index, GBytes *data);
+
+/* Writes every output's temporary, then renames them all onto their paths: a failure
+ * before the renames leaves every output path as it was. Messages name the user's path,
+ * never a temporary. */
+gboolean crease_outputs_commit (CreaseOutputs *outputs, GError **error);
+
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseOutputs, crease_outputs_free)
+
+G_END_DECLS
