@@ -21,6 +21,7 @@ unit_tests = {
   'view-transform': {}, 'document': {},
   'suggest': {'timeout': 120},
   'autosave': {},
+  'hostile': {'timeout': 120},
 }
 
 foreach name, opts : unit_tests
@@ -57,3 +58,4 @@ cli_env.set('CREASE_CLI', crease_cli.full_path())
 test('cli', cli_test, env: cli_env, suite: 'cli', timeout: 180, depends: crease_cli,
   protocol: 'tap', args: ['--tap'])
 subdir('gui')
+subdir('fuzz')

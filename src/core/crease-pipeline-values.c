@@ -94,7 +94,7 @@ crease_param_parse (CreaseParam param, const char *text, const char *name, doubl
       g_autofree char *valid = g_utf8_make_valid (shown, -1);
 
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "%s “%s%s” is not a decimal number (write e.g. 1.5 or 2e-3)", name,
+                   "%s “%s%s” is not a finite decimal number (write e.g. 1.5 or 2e-3)", name,
                    valid, strlen (text) > 40 ? "…" : "");
       return FALSE;
     }
