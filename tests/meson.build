@@ -1,7 +1,10 @@
 test_env = environment()
 test_env.set('G_TEST_SRCDIR', meson.current_source_dir())
 test_env.set('G_TEST_BUILDDIR', meson.current_build_dir())
-test_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
+# The real photos: only the repository's own (tests/data/faces/README.md). A test whose
+# fixture is missing fails; it never skips.
+faces_dir = meson.current_source_dir() / 'data' / 'faces'
+test_env.set('CREASE_FACES_DIR', faces_dir)
 test_env.set('G_DEBUG', 'fatal-criticals')
 
 unit_tests = {
@@ -40,9 +43,9 @@ if have_gui
   test('export', export_test, env: test_env, suite: 'unit', protocol: 'tap', args: ['--tap'])
 endif
 
-# Automatic landmarks: only with dlib; reads the shared faces and the dlib model.
+# Automatic landmarks: only with dlib; reads tests/data/faces and the dlib model.
 if have_detect
-  detect_test = executable('test-detect', 'test-detect.c',
+  detect_test = executable('test-detect', 'test-detect.c', 'test-util.c',
     dependencies: [crease_core, crease_detect],
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   test('detect', detect_test, env: test_env, suite: 'unit', timeout: 180,

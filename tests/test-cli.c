@@ -19,21 +19,6 @@
 
 static char *tmpdir;
 
-static const char *
-faces_dir (void)
-{
-  const char *dir = g_getenv ("CREASE_FACES_DIR") ? g_getenv ("CREASE_FACES_DIR")
-                                                  : CREASE_FACES_DIR;
-  return dir && g_file_test (dir, G_FILE_TEST_IS_DIR) ? dir : NULL;
-}
-
-static char *
-face (const char *kind, const char *id, const char *ext)
-{
-  g_autofree char *name = g_strconcat (id, ext, NULL);
-  return g_build_filename (faces_dir (), kind, name, NULL);
-}
-
 static char *
 tmp (const char *name)
 {
@@ -72,28 +57,19 @@ cli (char **out, char **err, ...)
   return WIFEXITED (status) ? WEXITSTATUS (status) : -1;
 }
 
-static gboolean
-skip_without_faces (void)
-{
-  if (faces_dir ())
-    return FALSE;
-  g_test_skip ("../shared/faces is absent: the real-photo tests need it");
-  return TRUE;
-}
-
 static void
 load_inputs (const char *src, const char *dst, CreaseInputs *in)
 {
   const char *kinds[3] = { "neutral", "smiling", "neutral" };
   const char *ids[3] = { src, src, dst };
   g_autoptr (GError) error = NULL;
-  g_autofree char *labels = face ("smiling", src, ".labels.png");
+  g_autofree char *labels = test_face_path ("smiling", src, ".labels.png");
 
   crease_inputs_init (in);
   for (int i = 0; i < 3; i++)
     {
-      g_autofree char *jpg = face (kinds[i], ids[i], ".jpg");
-      g_autofree char *pts = face (kinds[i], ids[i], ".pts");
+      g_autofree char *jpg = test_face_path (kinds[i], ids[i], ".jpg");
+      g_autofree char *pts = test_face_path (kinds[i], ids[i], ".pts");
       in->image[i] = crease_image_load (jpg, &error);
       g_assert_no_error (error);
       in->landmarks[i] = crease_landmarks_load (pts, &error);
@@ -118,10 +94,10 @@ read_report (const char *path, JsonParser *parser)
 static void
 check_pair (const char *src, const char *dst)
 {
-  g_autofree char *sn = face ("neutral", src, ".jpg");
-  g_autofree char *se = face ("smiling", src, ".jpg");
-  g_autofree char *tn = face ("neutral", dst, ".jpg");
-  g_autofree char *labels = face ("smiling", src, ".labels.png");
+  g_autofree char *sn = test_face_path ("neutral", src, ".jpg");
+  g_autofree char *se = test_face_path ("smiling", src, ".jpg");
+  g_autofree char *tn = test_face_path ("neutral", dst, ".jpg");
+  g_autofree char *labels = test_face_path ("smiling", src, ".labels.png");
   g_autofree char *out = tmp ("dawf.png"), *warp = tmp ("warp.png"), *json = tmp ("r.json");
   g_autoptr (CreaseImage) a = NULL, b = NULL;
   g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
@@ -176,10 +152,8 @@ check_pair (const char *src, const char *dst)
 static void
 test_synth_real_pairs (void)
 {
-  if (skip_without_faces ())
-    return;
   check_pair ("136", "002");
-  check_pair ("061", "025");
+  check_pair ("119", "030");
 }
 
 /* A bad input: non-zero exit, stderr naming @needle, no output file. */
@@ -280,12 +254,10 @@ test_bad_inputs (void)
   g_autoptr (GError) error = NULL;
   gsize len;
 
-  if (skip_without_faces ())
-    return;
-  sn = face ("neutral", "136", ".jpg");
-  se = face ("smiling", "136", ".jpg");
-  tn = face ("neutral", "002", ".jpg");
-  labels = face ("smiling", "136", ".labels.png");
+  sn = test_face_path ("neutral", "136", ".jpg");
+  se = test_face_path ("smiling", "136", ".jpg");
+  tn = test_face_path ("neutral", "002", ".jpg");
+  labels = test_face_path ("smiling", "136", ".labels.png");
 
   expect_failure ("missing.jpg", "/nonexistent/missing.jpg", se, tn, labels, NULL);
 
@@ -304,7 +276,7 @@ test_bad_inputs (void)
   expect_failure ("junk.pts", sn, se, tn, labels, pts);
 
   {
-    g_autofree char *sn_pts = face ("neutral", "136", ".pts");
+    g_autofree char *sn_pts = test_face_path ("neutral", "136", ".pts");
     lm = crease_landmarks_load (sn_pts, &error);
     g_assert_no_error (error);
   }
@@ -414,7 +386,7 @@ test_huge_lambda_report (void)
 static char *
 copy_photo (const char *kind, const char *id, const char *name)
 {
-  g_autofree char *src = face (kind, id, ".jpg");
+  g_autofree char *src = test_face_path (kind, id, ".jpg");
   g_autofree char *data = NULL;
   gsize len;
 
@@ -434,21 +406,22 @@ test_detect_and_synth (void)
   double mean = 0;
   int status;
 
-  if (skip_without_faces ())
-    return;
   photo = copy_photo ("neutral", "002", "target.jpg");
   pts = tmp ("target.pts");
   g_unlink (pts);
   status = cli (NULL, &err, "detect", photo, NULL);
-  if (status != 0 && strstr (err, "dlib"))
+  if (!HAVE_DETECT)
     {
-      g_test_skip ("crease-cli was built without dlib");
+      /* the one skip a configure option explains; the message must say what to install */
+      g_assert_cmpint (status, !=, 0);
+      g_assert_nonnull (strstr (err, "dlib"));
+      g_test_skip ("built with -Ddetect=disabled (or without libdlib-dev): no detect");
       return;
     }
   g_assert_cmpint (status, ==, 0);
   found = crease_landmarks_load (pts, &error);
   g_assert_no_error (error);
-  shipped_path = face ("neutral", "002", ".pts");
+  shipped_path = test_face_path ("neutral", "002", ".pts");
   shipped = crease_landmarks_load (shipped_path, &error);
   g_assert_no_error (error);
   for (int i = 0; i < CREASE_N_IBUG; i++)
@@ -457,9 +430,9 @@ test_detect_and_synth (void)
   g_assert_cmpfloat (mean, <, 0.05 * crease_landmarks_iod (shipped));
 
   g_unlink (pts);
-  sn = face ("neutral", "136", ".jpg");
-  se = face ("smiling", "136", ".jpg");
-  labels = face ("smiling", "136", ".labels.png");
+  sn = test_face_path ("neutral", "136", ".jpg");
+  se = test_face_path ("smiling", "136", ".jpg");
+  labels = test_face_path ("smiling", "136", ".labels.png");
   g_clear_pointer (&err, g_free);
   g_assert_cmpint (cli (NULL, &err, "synth", "--source-neutral", sn, "--source-expression", se,
                         "--target-neutral", photo, "--regions", labels, "--output", out,
@@ -481,10 +454,8 @@ test_suggest (void)
   g_autoptr (GError) error = NULL;
   gsize painted = 0;
 
-  if (skip_without_faces ())
-    return;
-  sn = face ("neutral", "136", ".jpg");
-  se = face ("smiling", "136", ".jpg");
+  sn = test_face_path ("neutral", "136", ".jpg");
+  se = test_face_path ("smiling", "136", ".jpg");
   g_assert_cmpint (cli (NULL, NULL, "suggest", sn, se, "--output", out, NULL), ==, 0);
   labels = crease_labels_load (out, &error);
   g_assert_no_error (error);
@@ -510,13 +481,11 @@ test_project (void)
   const char *ids[3] = { "136", "136", "002" };
   CreaseInputs in;
 
-  if (skip_without_faces ())
-    return;
   load_inputs ("136", "002", &in);
   in.params.d0 = 3;
   in.params.lambda_override[2] = 0.5;
   for (int i = 0; i < 3; i++)
-    project->image_path[i] = face (kinds[i], ids[i], ".jpg");
+    project->image_path[i] = test_face_path (kinds[i], ids[i], ".jpg");
   crease_project_set_inputs (project, &in);
   g_assert_true (crease_project_save (project, path, &error));
   assert_strict_json_file (path);

@@ -8,6 +8,7 @@
 
 #include "crease-dawf-private.h"
 #include "crease-error.h"
+#include "test-util.h"
 
 /* Test data for the exact-solution tests: which path solves the components. */
 static const gsize DIRECT = G_MAXSIZE, ITERATIVE = 0;
@@ -642,24 +643,16 @@ load_luma (const char *dir, const char *name, int *w, int *h)
 static void
 test_iterative_real_face (void)
 {
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-  g_autofree char *probe = NULL;
+  const char *dir = test_faces_dir ();
   g_autofree float *sn = NULL, *se = NULL, *tn = NULL, *map = NULL, *lambda = NULL;
   CreaseLabels *l;
   int w, h;
   gsize n;
   double worst;
 
-  if (dir != NULL)
-    probe = g_build_filename (dir, "smiling", "136.labels.png", NULL);
-  if (probe == NULL || !g_file_test (probe, G_FILE_TEST_EXISTS))
-    {
-      g_test_skip ("CREASE_FACES_DIR/smiling/136.labels.png not found");
-      return;
-    }
   sn = load_luma (dir, "neutral/136.jpg", &w, &h);
   se = load_luma (dir, "smiling/136.jpg", &w, &h);
-  tn = load_luma (dir, "neutral/003.jpg", &w, &h);
+  tn = load_luma (dir, "neutral/002.jpg", &w, &h);
   map = load_luma (dir, "smiling/136.labels.png", &w, &h);
   n = (gsize) w * h;
   l = crease_labels_new (w, h);

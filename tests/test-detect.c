@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests of automatic landmarks: forehead geometry, errors, and accuracy on the shared faces. */
+/* Tests of automatic landmarks: forehead geometry, errors, and accuracy on the test photos. */
 #include "config.h"
 
 #include <glib/gstdio.h>
@@ -10,12 +10,8 @@
 
 #include "crease-detect.h"
 #include "crease-error.h"
+#include "test-util.h"
 
-/* The ids of /work/shared/faces. */
-static const char *const face_ids[] = {
-  "002", "003", "005", "010", "012", "025", "030", "038",
-  "042", "061", "064", "092", "118", "119", "136", "140",
-};
 
 /* FRL template index -> iBUG index, for the points both schemes mark. */
 static const int frl_to_ibug[][2] = {
@@ -23,42 +19,15 @@ static const int frl_to_ibug[][2] = {
   { 55, 33 }, { 129, 8 }, { 71, 17 }, { 82, 26 }, { 90, 51 }, { 106, 57 },
 };
 
-static const char *
-faces_dir (void)
-{
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-
-  return dir ? dir : CREASE_FACES_DIR;
-}
-
-static char *
-face_path (const char *kind, const char *id, const char *ext)
-{
-  g_autofree char *name = g_strconcat (id, ext, NULL);
-
-  return g_build_filename (faces_dir (), kind, name, NULL);
-}
-
-static gboolean
-have_faces (void)
-{
-  g_autofree char *probe = face_path ("neutral", "002", ".jpg");
-
-  if (g_file_test (probe, G_FILE_TEST_EXISTS))
-    return TRUE;
-  g_test_skip_printf ("no shared faces at %s (set CREASE_FACES_DIR)", faces_dir ());
-  return FALSE;
-}
-
-/* One detector for the whole run: the model takes a second or more to load. */
+/* One detector for the whole run: the model takes a second or more to load. This test is
+ * built only with dlib, so a missing model (libdlib-data) fails it. */
 static CreaseDetector *
-detector_or_skip (void)
+detector (void)
 {
   g_autoptr (GError) error = NULL;
   CreaseDetector *detector = crease_detector_get_default (&error);
 
-  if (detector == NULL)
-    g_test_skip_printf ("no dlib model: %s", error->message);
+  g_assert_no_error (error);
   return detector;
 }
 
@@ -216,14 +185,12 @@ test_model_corrupt (void)
 static void
 test_no_face (void)
 {
-  CreaseDetector *d = detector_or_skip ();
+  CreaseDetector *d = detector ();
   g_autoptr (CreaseImage) img = NULL;
   g_autoptr (GError) error = NULL;
   g_autoptr (GRand) rand = g_rand_new_with_seed (7);
   int n_faces = -1;
 
-  if (d == NULL)
-    return;
   img = crease_image_new (640, 480, 3);
   for (gsize i = 0; i < 3 * crease_image_n_pixels (img); i++)
     img->data[i] = 128 + (float) g_rand_double_range (rand, -20, 20);
@@ -236,12 +203,10 @@ test_no_face (void)
 static void
 test_grey_rejected (void)
 {
-  CreaseDetector *d = detector_or_skip ();
+  CreaseDetector *d = detector ();
   g_autoptr (CreaseImage) img = NULL;
   g_autoptr (GError) error = NULL;
 
-  if (d == NULL)
-    return;
   img = crease_image_new (100, 100, 1);
   g_assert_null (crease_detector_detect (d, img, FALSE, NULL, &error));
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT);
@@ -250,14 +215,12 @@ test_grey_rejected (void)
 static void
 test_default_shared (void)
 {
-  CreaseDetector *d = detector_or_skip ();
+  CreaseDetector *d = detector ();
 
-  if (d == NULL)
-    return;
   g_assert_true (crease_detector_get_default (NULL) == d);
 }
 
-/* ---- On the shared faces ---- */
+/* ---- On the test photos (tests/data/faces) ---- */
 
 static CreaseLandmarks *
 detect_file (CreaseDetector *d, const char *path, gboolean forehead, int *n_faces)
@@ -273,19 +236,19 @@ detect_file (CreaseDetector *d, const char *path, gboolean forehead, int *n_face
 }
 
 /* Against the hand-placed FRL templates, on the points both schemes mark: the mean
- * error over the 16 faces, in units of the template's outer-eye-corner distance. */
+ * error over the faces, in units of the template's outer-eye-corner distance. */
 static void
 test_accuracy_frl (void)
 {
-  CreaseDetector *d = detector_or_skip ();
+  CreaseDetector *d = detector ();
+  g_auto (GStrv) face_ids = test_face_ids ();
+  guint n_ids = g_strv_length (face_ids);
   double total = 0, worst = 0;
 
-  if (d == NULL || !have_faces ())
-    return;
-  for (guint f = 0; f < G_N_ELEMENTS (face_ids); f++)
+  for (guint f = 0; f < n_ids; f++)
     {
-      g_autofree char *jpg = face_path ("neutral", face_ids[f], ".jpg");
-      g_autofree char *tem_path = face_path ("neutral", face_ids[f], ".tem");
+      g_autofree char *jpg = test_face_path ("neutral", face_ids[f], ".jpg");
+      g_autofree char *tem_path = test_face_path ("neutral", face_ids[f], ".tem");
       g_autoptr (CreaseLandmarks) lm = NULL;
       g_autofree CreasePoint *tem = NULL;
       double scale, err = 0;
@@ -305,26 +268,26 @@ test_accuracy_frl (void)
       total += err;
       worst = MAX (worst, err);
     }
-  total /= G_N_ELEMENTS (face_ids);
-  g_test_message ("mean error over the 16 faces %.4f (worst face %.4f)", total, worst);
+  total /= n_ids;
+  g_test_message ("mean error over the %u faces %.4f (worst face %.4f)", n_ids, total, worst);
   g_assert_cmpfloat (total, <=, 0.03);
 }
 
-/* The shared .pts were made by the same model, with the face searched at full size:
+/* The .pts beside the photos were made by the same model, with the face searched at full size:
  * our downscaled search must give the shape predictor nearly the same box. */
 static void
 test_matches_shared_pts (void)
 {
-  CreaseDetector *d = detector_or_skip ();
+  CreaseDetector *d = detector ();
+  g_auto (GStrv) face_ids = test_face_ids ();
+  guint n_ids = g_strv_length (face_ids);
   double total = 0;
   int count = 0;
 
-  if (d == NULL || !have_faces ())
-    return;
-  for (guint f = 0; f < G_N_ELEMENTS (face_ids); f++)
+  for (guint f = 0; f < n_ids; f++)
     {
-      g_autofree char *jpg = face_path ("smiling", face_ids[f], ".jpg");
-      g_autofree char *pts = face_path ("smiling", face_ids[f], ".pts");
+      g_autofree char *jpg = test_face_path ("smiling", face_ids[f], ".jpg");
+      g_autofree char *pts = test_face_path ("smiling", face_ids[f], ".pts");
       g_autoptr (CreaseLandmarks) lm = detect_file (d, jpg, FALSE, NULL);
       g_autoptr (GError) error = NULL;
       g_autoptr (CreaseLandmarks) ref = crease_landmarks_load (pts, &error);
@@ -342,7 +305,7 @@ test_matches_shared_pts (void)
         }
     }
   total /= count;
-  g_test_message ("mean distance to the shared dlib .pts: %.4f of the IOD", total);
+  g_test_message ("mean distance to the shipped dlib .pts: %.4f of the IOD", total);
   g_assert_cmpfloat (total, <, 0.02);
 }
 
@@ -352,15 +315,15 @@ test_matches_shared_pts (void)
 static void
 test_forehead_hairline (void)
 {
-  CreaseDetector *d = detector_or_skip ();
+  CreaseDetector *d = detector ();
+  g_auto (GStrv) face_ids = test_face_ids ();
+  guint n_ids = g_strv_length (face_ids);
   double total = 0;
 
-  if (d == NULL || !have_faces ())
-    return;
-  for (guint f = 0; f < G_N_ELEMENTS (face_ids); f++)
+  for (guint f = 0; f < n_ids; f++)
     {
-      g_autofree char *jpg = face_path ("neutral", face_ids[f], ".jpg");
-      g_autofree char *tem_path = face_path ("neutral", face_ids[f], ".tem");
+      g_autofree char *jpg = test_face_path ("neutral", face_ids[f], ".jpg");
+      g_autofree char *tem_path = test_face_path ("neutral", face_ids[f], ".tem");
       g_autoptr (CreaseLandmarks) lm = detect_file (d, jpg, TRUE, NULL);
       g_autofree CreasePoint *tem = NULL;
       double scale, err = 0;
@@ -379,7 +342,7 @@ test_forehead_hairline (void)
       g_assert_cmpfloat (lm->points[68].x, >, lm->points[16].x - 0.2 * scale);
       g_assert_cmpfloat (lm->points[78].x, <, lm->points[0].x + 0.2 * scale);
     }
-  total /= G_N_ELEMENTS (face_ids);
+  total /= n_ids;
   g_test_message ("forehead: mean distance to the FRL hairline %.4f of the outer-eye-corner "
                   "distance", total);
   g_assert_cmpfloat (total, <, 0.12);
@@ -405,7 +368,7 @@ paste (CreaseImage *dst, const CreaseImage *src, double s, int ox, int oy)
 static void
 test_several_faces (void)
 {
-  CreaseDetector *d = detector_or_skip ();
+  CreaseDetector *d = detector ();
   g_autofree char *pa = NULL, *pb = NULL;
   g_autoptr (CreaseImage) a = NULL, b = NULL, both = NULL;
   g_autoptr (CreaseLandmarks) lm = NULL;
@@ -413,10 +376,8 @@ test_several_faces (void)
   int n_faces = 0;
   CreasePoint nose;
 
-  if (d == NULL || !have_faces ())
-    return;
-  pa = face_path ("neutral", "136", ".jpg");
-  pb = face_path ("neutral", "030", ".jpg");
+  pa = test_face_path ("neutral", "136", ".jpg");
+  pb = test_face_path ("neutral", "030", ".jpg");
   a = crease_image_load (pa, &error);
   g_assert_no_error (error);
   b = crease_image_load (pb, &error);

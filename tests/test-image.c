@@ -13,6 +13,7 @@
 
 #include "crease-error.h"
 #include "crease-image.h"
+#include "test-util.h"
 
 static char *tmp_dir;
 
@@ -20,26 +21,6 @@ static char *
 tmp_path (const char *name)
 {
   return g_build_filename (tmp_dir, name, NULL);
-}
-
-/* A face photo from CREASE_FACES_DIR, or NULL (and the test skipped) where absent. */
-static char *
-face_path (const char *sub)
-{
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-  char *path;
-
-  if (dir == NULL)
-    dir = CREASE_FACES_DIR;
-  path = g_build_filename (dir, sub, NULL);
-  if (!g_file_test (path, G_FILE_TEST_EXISTS))
-    {
-      g_autofree char *msg = g_strdup_printf ("%s not found: set CREASE_FACES_DIR", path);
-
-      g_test_skip (msg);
-      g_clear_pointer (&path, g_free);
-    }
-  return path;
 }
 
 static void
@@ -407,15 +388,13 @@ test_yuv_to_rgb_rebuild (void)
 static void
 test_load_real_jpeg (void)
 {
-  g_autofree char *path = face_path ("neutral/002.jpg");
+  g_autofree char *path = test_face_file ("neutral/002.jpg");
   g_autoptr (CreaseImage) image = NULL;
   g_autoptr (GdkPixbuf) pixbuf = NULL;
   g_autoptr (GError) error = NULL;
   const guint8 *px;
   int stride, nc;
 
-  if (path == NULL)
-    return;
   image = crease_image_load (path, &error);
   g_assert_no_error (error);
   g_assert_cmpint (image->width, ==, 1350);
@@ -435,7 +414,7 @@ test_load_real_jpeg (void)
 static void
 test_truncated_jpeg (void)
 {
-  g_autofree char *path = face_path ("neutral/002.jpg");
+  g_autofree char *path = test_face_file ("neutral/002.jpg");
   g_autofree char *cut = tmp_path ("002.jpg");
   g_autofree char *padded = tmp_path ("padded.jpg");
   g_autofree char *contents = NULL;
@@ -444,8 +423,6 @@ test_truncated_jpeg (void)
   /* Where to cut: in the scan data, and just before the end-of-image marker. */
   double fractions[] = { 0.5, 0.9, -1 };
 
-  if (path == NULL)
-    return;
   g_file_get_contents (path, &contents, &len, &error);
   g_assert_no_error (error);
   for (guint k = 0; k < G_N_ELEMENTS (fractions); k++)
@@ -631,7 +608,7 @@ test_too_large (void)
 static void
 test_labels_real (void)
 {
-  g_autofree char *path = face_path ("smiling/136.labels.png");
+  g_autofree char *path = test_face_file ("smiling/136.labels.png");
   g_autofree char *copy_path = tmp_path ("copy.labels.png");
   g_autoptr (CreaseLabels) labels = NULL;
   g_autoptr (CreaseLabels) back = NULL;
@@ -639,8 +616,6 @@ test_labels_real (void)
   g_autoptr (GError) error = NULL;
   gsize counts[256] = { 0 };
 
-  if (path == NULL)
-    return;
   labels = crease_labels_load (path, &error);
   g_assert_no_error (error);
   g_assert_cmpint (labels->width, ==, 1350);
@@ -724,10 +699,11 @@ test_atomic_save (void)
       g_autoptr (GDir) listing = NULL;
       int n = 0;
 
-      if (geteuid () == 0 && (setgid (65534) != 0 || setuid (65534) != 0))
+      /* root writes into read-only directories (CI runs as root): run as nobody */
+      if (geteuid () == 0)
         {
-          g_test_skip ("cannot drop root privileges");
-          return;
+          g_assert_cmpint (setgid (65534), ==, 0);
+          g_assert_cmpint (setuid (65534), ==, 0);
         }
       g_assert_false (crease_image_save (image, path, &error));
       g_assert_error (error, CREASE_ERROR, CREASE_ERROR_IO);

@@ -9,6 +9,7 @@
 
 #include "crease-error.h"
 #include "crease-landmarks.h"
+#include "test-util.h"
 
 static char *tmp_dir;
 
@@ -118,20 +119,14 @@ test_pts_round_trip_full (void)
 static void
 test_pts_real (void)
 {
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-  g_autofree char *path = g_build_filename (dir ? dir : CREASE_FACES_DIR, "neutral",
-                                            "002.pts", NULL);
+  g_autofree char *path = test_face_path ("neutral", "002", ".pts");
   g_autoptr (CreaseLandmarks) l = NULL;
   g_autoptr (GError) error = NULL;
   g_autofree char *text = NULL;
   double x0, y0, x67, y67;
   char *end;
 
-  if (!g_file_get_contents (path, &text, NULL, NULL))
-    {
-      g_test_skip ("face landmarks not found: set CREASE_FACES_DIR");
-      return;
-    }
+  g_assert_true (g_file_get_contents (path, &text, NULL, NULL));
   l = crease_landmarks_load (path, &error);
   g_assert_no_error (error);
   g_assert_cmpint (l->n, ==, 68);

@@ -397,11 +397,6 @@ test_topology_real_face (void)
   g_autoptr (GError) error = NULL;
   CreaseTopology *topo;
 
-  if (tn == NULL)
-    {
-      g_test_skip ("CREASE_FACES_DIR/neutral/002.pts not found");
-      return;
-    }
   topo = crease_topology_build (tn, 1350, 1350, &error);
   g_assert_no_error (error);
   check_topology (topo, tn, 1350, 1350);
@@ -735,11 +730,6 @@ test_place_fold (void)
   g_autoptr (GError) error = NULL;
   CreaseTopology *topo;
 
-  if (tn == NULL)
-    {
-      g_test_skip ("CREASE_FACES_DIR/neutral/002.pts not found");
-      return;
-    }
   topo = crease_topology_build (tn, 1350, 1350, &error);
   g_assert_no_error (error);
   check_swap_folds (topo, tn, 1350, 1350, 48, 54);

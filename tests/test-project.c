@@ -845,12 +845,8 @@ test_save_read_only_dir (void)
   g_autoptr (CreaseProject) p = NULL;
   g_autoptr (GError) error = NULL;
   g_autofree char *old = NULL, *now = NULL, *dir = NULL;
+  gboolean root = geteuid () == 0;
 
-  if (geteuid () == 0)
-    {
-      g_test_skip ("root writes into read-only directories; the file-size test covers this");
-      return;
-    }
   tree_init (&t);
   p = full_project (&t);
   save_ok (p, t.project);
@@ -858,7 +854,19 @@ test_save_read_only_dir (void)
   dir = g_path_get_dirname (t.project);
   g_assert_cmpint (g_chmod (dir, 0555), ==, 0);
   p->params.d0 = 1;
+  /* root writes into read-only directories (CI runs as root): save as nobody */
+  if (root)
+    {
+      g_assert_cmpint (g_chmod (t.root, 0755), ==, 0);
+      g_assert_cmpint (setegid (65534), ==, 0);
+      g_assert_cmpint (seteuid (65534), ==, 0);
+    }
   g_assert_false (crease_project_save (p, t.project, &error));
+  if (root)
+    {
+      g_assert_cmpint (seteuid (0), ==, 0);
+      g_assert_cmpint (setegid (0), ==, 0);
+    }
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_IO);
   g_assert_cmpint (g_chmod (dir, 0755), ==, 0);
   now = read_text (t.project);

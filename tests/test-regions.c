@@ -6,6 +6,7 @@
 
 #include "crease-error.h"
 #include "crease-regions.h"
+#include "test-util.h"
 
 /* O(n²) reference: squared distance to the nearest pixel of another label, or to the
  * ring of pixels just beyond the border. */
@@ -399,24 +400,13 @@ check_edt_local (const CreaseLabels *l, const float *dist)
 static void
 test_edt_real (void)
 {
-  const char *faces = g_getenv ("CREASE_FACES_DIR");
-  g_autofree char *dir = NULL;
-  g_autoptr (GDir) listing = NULL;
+  g_autofree char *dir = g_build_filename (test_faces_dir (), "smiling", NULL);
+  g_autoptr (GError) open_error = NULL;
+  g_autoptr (GDir) listing = g_dir_open (dir, 0, &open_error);
   const char *name;
   int checked = 0;
 
-  if (faces == NULL)
-    {
-      g_test_skip ("CREASE_FACES_DIR is not set: no real region maps to test on");
-      return;
-    }
-  dir = g_build_filename (faces, "smiling", NULL);
-  listing = g_dir_open (dir, 0, NULL);
-  if (listing == NULL)
-    {
-      g_test_skip_printf ("no real region maps in %s", dir);
-      return;
-    }
+  g_assert_no_error (open_error);
   while ((name = g_dir_read_name (listing)) != NULL && checked < 4)
     {
       g_autofree char *path = NULL;
@@ -437,8 +427,7 @@ test_edt_real (void)
       crease_labels_free (l);
       checked++;
     }
-  if (checked == 0)
-    g_test_skip_printf ("no *.labels.png in %s", dir);
+  g_assert_cmpint (checked, ==, 4);
 }
 
 int

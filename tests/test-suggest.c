@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests of suggested wrinkle regions: building blocks by brute force, and the 16 shared pairs. */
+/* Tests of suggested wrinkle regions: building blocks by brute force, and the real pairs of tests/data. */
 #include "config.h"
 
 #include <math.h>
@@ -8,11 +8,7 @@
 
 #include "crease-error.h"
 #include "crease-suggest.h"
-
-static const char *const face_ids[] = {
-  "002", "003", "005", "010", "012", "025", "030", "038",
-  "042", "061", "064", "092", "118", "119", "136", "140",
-};
+#include "test-util.h"
 
 /* ---- Independent references ---- */
 
@@ -409,23 +405,13 @@ test_bad_input (void)
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FAILED);
 }
 
-/* ---- The 16 shared pairs ---- */
-
-static const char *
-faces_dir (void)
-{
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-
-  return dir ? dir : CREASE_FACES_DIR;
-}
+/* ---- The real pairs (tests/data/faces) ---- */
 
 static void
-load_face (const char *kind, const char *id, CreaseImage **img, CreaseLandmarks **lm)
+load_photo (const char *kind, const char *id, CreaseImage **img, CreaseLandmarks **lm)
 {
-  g_autofree char *jpg_name = g_strconcat (id, ".jpg", NULL);
-  g_autofree char *pts_name = g_strconcat (id, ".pts", NULL);
-  g_autofree char *jpg = g_build_filename (faces_dir (), kind, jpg_name, NULL);
-  g_autofree char *pts = g_build_filename (faces_dir (), kind, pts_name, NULL);
+  g_autofree char *jpg = test_face_path (kind, id, ".jpg");
+  g_autofree char *pts = test_face_path (kind, id, ".pts");
   g_autoptr (GError) error = NULL;
 
   *img = crease_image_load (jpg, &error);
@@ -474,21 +460,15 @@ compare_doubles (const void *a, const void *b)
  * here independently) is in the top 5 % must be covered at 70 % or more; the suggestion
  * must cover at most 25 % of the face, and no pixel of the eye or mouth polygons. */
 static void
-test_shared_pairs (void)
+test_real_pairs (void)
 {
+  g_auto (GStrv) face_ids = test_face_ids ();
+  guint n_ids = g_strv_length (face_ids);
   CreaseSuggestParams p;
   double mean_cover = 0, mean_area = 0;
 
-  {
-    g_autofree char *probe = g_build_filename (faces_dir (), "smiling", "136.jpg", NULL);
-    if (!g_file_test (probe, G_FILE_TEST_EXISTS))
-      {
-        g_test_skip_printf ("no shared faces at %s (set CREASE_FACES_DIR)", faces_dir ());
-        return;
-      }
-  }
   crease_suggest_params_init (&p);
-  for (guint f = 0; f < G_N_ELEMENTS (face_ids); f++)
+  for (guint f = 0; f < n_ids; f++)
     {
       g_autoptr (CreaseImage) sn = NULL, se = NULL;
       g_autoptr (CreaseLandmarks) sn_lm = NULL, se_lm = NULL, sn_here = NULL;
@@ -501,8 +481,8 @@ test_shared_pairs (void)
       int W, H, bx0, by0, bx1, by1, bw, bh, reach;
       double iod, threshold;
 
-      load_face ("neutral", face_ids[f], &sn, &sn_lm);
-      load_face ("smiling", face_ids[f], &se, &se_lm);
+      load_photo ("neutral", face_ids[f], &sn, &sn_lm);
+      load_photo ("smiling", face_ids[f], &se, &se_lm);
       s = crease_suggest_regions (sn, sn_lm, se, se_lm, NULL, &error);
       g_assert_no_error (error);
       check_suggestion (s, se_lm);
@@ -594,11 +574,11 @@ test_shared_pairs (void)
       g_assert_cmpuint (n_top, >, n_dom / 25);
       g_assert_cmpfloat ((double) hit / n_top, >=, 0.70);
       g_assert_cmpfloat ((double) covered / face_area, <=, 0.25);
-      mean_cover += (double) hit / n_top / G_N_ELEMENTS (face_ids);
-      mean_area += (double) covered / face_area / G_N_ELEMENTS (face_ids);
+      mean_cover += (double) hit / n_top / n_ids;
+      mean_area += (double) covered / face_area / n_ids;
     }
-  g_test_message ("mean over the 16 pairs: cover %.3f of the top 5 %%, %.3f of the face",
-                  mean_cover, mean_area);
+  g_test_message ("mean over the %u pairs: cover %.3f of the top 5 %%, %.3f of the face",
+                  n_ids, mean_cover, mean_area);
 }
 
 int
@@ -612,6 +592,6 @@ main (int argc, char **argv)
   g_test_add_func ("/suggest/synthetic-pair", test_synthetic_pair);
   g_test_add_func ("/suggest/no-change", test_no_change);
   g_test_add_func ("/suggest/bad-input", test_bad_input);
-  g_test_add_func ("/suggest/shared-pairs", test_shared_pairs);
+  g_test_add_func ("/suggest/real-pairs", test_real_pairs);
   return g_test_run ();
 }

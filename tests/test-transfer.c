@@ -7,6 +7,7 @@
 
 #include "crease-error.h"
 #include "crease-transfer.h"
+#include "test-util.h"
 
 #define assert_point(p, X, Y, eps)                         \
   G_STMT_START {                                           \
@@ -508,21 +509,13 @@ test_forehead (void)
       }
 }
 
-static char *
-face_file (const char *sub)
-{
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-
-  return g_build_filename (dir ? dir : CREASE_FACES_DIR, sub, NULL);
-}
-
 /* Real data: the smile of 136 (54, deep smile lines) onto 002 (24). */
 static void
 test_real_136_to_002 (void)
 {
-  g_autofree char *p_sn = face_file ("neutral/136.pts");
-  g_autofree char *p_se = face_file ("smiling/136.pts");
-  g_autofree char *p_tn = face_file ("neutral/002.pts");
+  g_autofree char *p_sn = test_face_file ("neutral/136.pts");
+  g_autofree char *p_se = test_face_file ("smiling/136.pts");
+  g_autofree char *p_tn = test_face_file ("neutral/002.pts");
   g_autoptr (CreaseLandmarks) sn = NULL;
   g_autoptr (CreaseLandmarks) se = NULL;
   g_autoptr (CreaseLandmarks) tn = NULL;
@@ -532,11 +525,6 @@ test_real_136_to_002 (void)
   double w_tn, h_tn, w_te, h_te, iod = 0;
   CreasePoint a, b;
 
-  if (!g_file_test (p_sn, G_FILE_TEST_EXISTS))
-    {
-      g_test_skip ("face landmarks not found: set CREASE_FACES_DIR");
-      return;
-    }
   sn = crease_landmarks_load (p_sn, &error);
   g_assert_no_error (error);
   se = crease_landmarks_load (p_se, &error);

@@ -2,23 +2,95 @@
 /* Helpers shared by the unit tests. */
 #include "config.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 #include "test-util.h"
 
+static void
+require_file (const char *path)
+{
+  if (!g_file_test (path, G_FILE_TEST_EXISTS))
+    g_error ("test fixture %s is missing: the repository's tests/data/faces should hold it "
+             "(CREASE_FACES_DIR is %s)", path, g_getenv ("CREASE_FACES_DIR"));
+}
+
+const char *
+test_faces_dir (void)
+{
+  const char *dir = g_getenv ("CREASE_FACES_DIR");
+
+  if (dir == NULL || !g_file_test (dir, G_FILE_TEST_IS_DIR))
+    g_error ("the test photos are not found: CREASE_FACES_DIR (%s) must name a folder "
+             "with neutral/ and smiling/, as tests/meson.build sets it to tests/data/faces",
+             dir ? dir : "unset");
+  return dir;
+}
+
+char *
+test_face_path (const char *kind, const char *id, const char *ext)
+{
+  g_autofree char *name = g_strconcat (id, ext, NULL);
+  char *path = g_build_filename (test_faces_dir (), kind, name, NULL);
+
+  require_file (path);
+  return path;
+}
+
+char *
+test_face_file (const char *relative)
+{
+  char *path = g_build_filename (test_faces_dir (), relative, NULL);
+
+  require_file (path);
+  return path;
+}
+
+static int
+compare_strings (const void *a, const void *b)
+{
+  return strcmp (*(char *const *) a, *(char *const *) b);
+}
+
+char **
+test_face_ids (void)
+{
+  static const char *const required[] = { "002", "030", "119", "136" };
+  g_autofree char *neutral = g_build_filename (test_faces_dir (), "neutral", NULL);
+  g_autoptr (GError) error = NULL;
+  g_autoptr (GDir) dir = g_dir_open (neutral, 0, &error);
+  g_autoptr (GPtrArray) ids = g_ptr_array_new ();
+  const char *name;
+
+  g_assert_no_error (error);
+  while ((name = g_dir_read_name (dir)))
+    if (g_str_has_suffix (name, ".jpg"))
+      {
+        char *id = g_strndup (name, strlen (name) - 4);
+        g_autofree char *smiling = g_strconcat (id, ".jpg", NULL);
+        g_autofree char *other = g_build_filename (test_faces_dir (), "smiling", smiling, NULL);
+
+        if (g_file_test (other, G_FILE_TEST_EXISTS))
+          g_ptr_array_add (ids, id);
+        else
+          g_free (id);
+      }
+  qsort (ids->pdata, ids->len, sizeof (char *), compare_strings);
+  g_ptr_array_add (ids, NULL);
+  for (guint i = 0; i < G_N_ELEMENTS (required); i++)
+    if (!g_strv_contains ((const char *const *) ids->pdata, required[i]))
+      g_error ("test photos %s/{neutral,smiling}/%s.jpg are missing: the repository's "
+               "tests/data/faces holds them", test_faces_dir (), required[i]);
+  return (char **) g_ptr_array_free (g_steal_pointer (&ids), FALSE);
+}
+
 CreaseLandmarks *
 load_face (const char *relative)
 {
-  const char *dir = g_getenv ("CREASE_FACES_DIR");
-  g_autofree char *path = NULL;
+  g_autofree char *path = test_face_file (relative);
   g_autoptr (GError) error = NULL;
   CreaseLandmarks *l;
 
-  if (dir == NULL)
-    return NULL;
-  path = g_build_filename (dir, relative, NULL);
-  if (!g_file_test (path, G_FILE_TEST_EXISTS))
-    return NULL;
   l = crease_landmarks_load (path, &error);
   g_assert_no_error (error);
   return l;

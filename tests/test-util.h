@@ -6,9 +6,24 @@
 
 G_BEGIN_DECLS
 
-/* Loads CREASE_FACES_DIR/@relative (e.g. "neutral/002.pts"), asserting that it parses.
- * Returns (transfer full) NULL when CREASE_FACES_DIR is unset or the file is missing, so
- * that the caller can skip. */
+/* The folder of real test photos: CREASE_FACES_DIR, which tests/meson.build sets to the
+ * repository's tests/data/faces. Unset or missing, the test fails: fixtures never skip. */
+const char *test_faces_dir (void);
+
+/* (transfer full) test_faces_dir()/@kind/@id@ext, e.g. ("smiling", "136", ".jpg"). The
+ * test fails when the file is missing. */
+char *test_face_path (const char *kind, const char *id, const char *ext);
+
+/* (transfer full) test_faces_dir()/@relative, e.g. "neutral/002.jpg"; fails the test
+ * when the file is missing. */
+char *test_face_file (const char *relative);
+
+/* (transfer full) The ids with both neutral/ID.jpg and smiling/ID.jpg in test_faces_dir(),
+ * sorted, NULL-terminated: at least 002, 030, 119 and 136 (the repository's four). */
+char **test_face_ids (void);
+
+/* Loads test_faces_dir()/@relative (e.g. "neutral/002.pts"), asserting that it exists
+ * and parses. Returns (transfer full). */
 CreaseLandmarks *load_face (const char *relative);
 
 /* TRUE when @text is one JSON value by RFC 8259 and nothing else: no NaN, no Infinity,

@@ -501,14 +501,6 @@ test_real_faces (void)
   double t_build, t_place, t_map, t_warp;
   const int w = 1350, h = 1350;
 
-  if (tn == NULL || sn == NULL || se == NULL)
-    {
-      g_test_skip ("CREASE_FACES_DIR with neutral/002, neutral/136, smiling/136 not found");
-      g_clear_pointer (&tn, crease_landmarks_free);
-      g_clear_pointer (&sn, crease_landmarks_free);
-      g_clear_pointer (&se, crease_landmarks_free);
-      return;
-    }
   start = g_get_monotonic_time ();
   topo = crease_topology_build (tn, w, h, &error);
   t_build = ms_since (start);

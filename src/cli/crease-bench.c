@@ -15,6 +15,9 @@
 #include "crease-error.h"
 #include "crease-json.h"
 
+/* Relative to the current folder: the photos of a checkout (tests/data/faces/README.md). */
+#define BENCH_DEFAULT_FACES "tests/data/faces"
+
 typedef struct {
   const char *id;
   const char *title;
@@ -499,7 +502,8 @@ crease_cli_bench (int argc, char **argv)
   int repeat = 7;
   GOptionEntry entries[] = {
     { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–e) in this process", "X" },
-    { "faces", 0, 0, G_OPTION_ARG_FILENAME, &faces, "the shared faces folder", "DIR" },
+    { "faces", 0, 0, G_OPTION_ARG_FILENAME, &faces,
+      "the photos: neutral/ and smiling/ with 136 and 002 (./tests/data/faces)", "DIR" },
     { "repeat", 0, 0, G_OPTION_ARG_INT, &repeat, "repetitions per case (7)", "N" },
     { NULL }
   };
@@ -510,13 +514,22 @@ crease_cli_bench (int argc, char **argv)
       g_printerr ("crease-cli: error: %s\n", error ? error->message : "--repeat must be ≥ 1");
       return 2;
     }
+  /* The repository's photos, found from the checkout: an installed binary holds no
+   * build path. */
+  if (faces == NULL && g_file_test (BENCH_DEFAULT_FACES, G_FILE_TEST_IS_DIR))
+    faces = g_strdup (BENCH_DEFAULT_FACES);
   if (faces == NULL)
-    faces = g_strdup (g_getenv ("CREASE_FACES_DIR") ? g_getenv ("CREASE_FACES_DIR")
-                                                    : CREASE_FACES_DIR);
+    {
+      g_printerr ("crease-cli: error: no benchmark photos: %s is not in the current folder. "
+                  "Run the bench from the top of a Crease checkout, or give --faces DIR "
+                  "(a folder with neutral/ and smiling/ holding 136 and 002).\n",
+                  BENCH_DEFAULT_FACES);
+      return 1;
+    }
   if (!g_file_test (faces, G_FILE_TEST_IS_DIR))
     {
       g_printerr ("crease-cli: error: the benchmark photos are not at %s: give --faces DIR "
-                  "(the shared faces folder with neutral/ and smiling/).\n", faces);
+                  "(a folder with neutral/ and smiling/ holding 136 and 002).\n", faces);
       return 1;
     }
   if (only)

@@ -172,7 +172,7 @@ static const char usage[] =
   "Commands:\n"
   "  synth    map an expression from a source pair onto a target photo (SPEC §2–§7)\n"
   "  map      the same on three photos already aligned on one grid (SPEC §8)\n"
-  "  bench    time the fixed benchmark cases on ../shared/faces\n"
+  "  bench    time the fixed benchmark cases (on ./tests/data/faces, or --faces DIR)\n"
   "  detect   find 68 landmarks in photos and write IMAGE.pts\n"
   "  suggest  propose wrinkle regions from a source pair\n"
   "\n"

@@ -7,7 +7,7 @@ if have_gui
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   python3 = find_program('python3')
   gui_env = environment()
-  gui_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
+  gui_env.set('CREASE_FACES_DIR', faces_dir)
   gui_env.set('G_DEBUG', 'fatal-criticals')
   # Settings from the build's compiled schema, kept in memory: never the user's.
   gui_env.set('GSETTINGS_SCHEMA_DIR', meson.project_build_root() / 'data')
@@ -41,7 +41,7 @@ if have_gui
 endif
 if have_gui and xvfb_run.found()
   bench_env = environment()
-  bench_env.set('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
+  bench_env.set('CREASE_FACES_DIR', faces_dir)
   bench_env.set('GSK_RENDERER', 'cairo')
   # Settings on defaults, in memory; its autosave in the build, never the user's cache.
   bench_env.set('GSETTINGS_SCHEMA_DIR', meson.project_build_root() / 'data')

@@ -22,7 +22,6 @@ _spec = importlib.util.spec_from_file_location('test_editor', os.path.join(HERE,
 te = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(te)
 log, read_state, numbers, xdo, screenshot = te.log, te.read_state, te.numbers, te.xdo, te.screenshot
-SKIP = te.SKIP
 
 
 def wait_for(editor, what, predicate, timeout=120.0):
@@ -191,7 +190,7 @@ def read_pts(path):
 
 def detect_on_faces(exe, out, faces):
     """Real photos without landmarks beside them (links in @out): three-click prompts,
-    then Ctrl+D. The .pts files beside the shared faces were made by the same dlib
+    then Ctrl+D. The .pts files beside the test photos were made by the same dlib
     predictor, so the detection must land on them. The target is two faces side by side,
     the left one smaller: the largest is used and the count said."""
     sn, se = os.path.join(faces, 'neutral', '136.jpg'), os.path.join(faces, 'smiling', '136.jpg')
@@ -207,9 +206,9 @@ def detect_on_faces(exe, out, faces):
         if name.endswith('.jpg'):
             links.append(link)
     pair = os.path.join(out, 'tn-two-faces.jpg')
-    # 010 cropped and shrunk beside 002 cropped: 1360 x 800, both faces large enough for
+    # 030 cropped and shrunk beside 002 cropped: 1360 x 800, both faces large enough for
     # dlib's first search; 002's pixel (x, y) lands at (x + 257, y - 300).
-    subprocess.run(['convert', '(', os.path.join(faces, 'neutral', '010.jpg'), '-crop',
+    subprocess.run(['convert', '(', os.path.join(faces, 'neutral', '030.jpg'), '-crop',
                     '800x800+292+250', '+repage', '-resize', '70%', ')', '(', tn, '-crop',
                     '800x800+303+300', '+repage', ')', '-background', 'gray', '-gravity',
                     'center', '+append', '-quality', '95', pair], check=True)
@@ -301,9 +300,9 @@ def main():
     no_face(exe, out)
     faces = os.environ.get('CREASE_FACES_DIR', '')
     if not os.path.isdir(os.path.join(faces, 'neutral')):
-        log('skipped the real photos: %r (CREASE_FACES_DIR) is absent' % faces)
-    else:
-        detect_on_faces(exe, out, faces)
+        sys.exit('the test photos %r (CREASE_FACES_DIR) are absent: tests/data/faces '
+                 'should hold them' % faces)
+    detect_on_faces(exe, out, faces)
     print('ok')
 
 

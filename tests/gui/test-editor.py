@@ -19,7 +19,6 @@ import sys
 import tempfile
 import time
 
-SKIP = 77
 SCREEN = (1400, 900)
 
 
@@ -28,9 +27,10 @@ def log(*args):
 
 
 def need(tool):
+    # A missing tool fails the test: build-aux/install-deps installs every one.
     if shutil.which(tool) is None:
-        log('skipped: %s is not installed' % tool)
-        sys.exit(SKIP)
+        log('%s is not installed: run build-aux/install-deps' % tool)
+        sys.exit(1)
 
 
 def read_state(path):
