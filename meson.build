@@ -39,8 +39,6 @@ conf.set_quoted('PACKAGE_VERSION', meson.project_version())
 conf.set_quoted('GETTEXT_PACKAGE', 'crease')
 conf.set_quoted('APPLICATION_ID', 'org.crease.Crease')
 conf.set_quoted('LOCALEDIR', get_option('prefix') / get_option('localedir'))
-conf.set_quoted('CREASE_SOURCE_DIR', meson.project_source_root())
-conf.set_quoted('CREASE_FACES_DIR', meson.project_source_root() / '..' / 'shared' / 'faces')
 
 have_cpp = add_languages('cpp', required: get_option('detect'), native: false)
 dlib = dependency('dlib-1', required: get_option('detect').disable_auto_if(not have_cpp))

@@ -290,7 +290,8 @@ int
 main (int argc, char **argv)
 {
   g_autoptr (CreaseApplication) app = NULL;
-  const char *dir = g_getenv ("CREASE_FACES_DIR") ? g_getenv ("CREASE_FACES_DIR") : CREASE_FACES_DIR;
+  const char *dir = g_getenv ("CREASE_FACES_DIR") ? g_getenv ("CREASE_FACES_DIR")
+                                                  : "tests/data/faces";
   const char *files[3] = { "neutral/136.jpg", "smiling/136.jpg", "neutral/002.jpg" };
   g_autoptr (GPtrArray) args = g_ptr_array_new_with_free_func (g_free);
   int status;

@@ -4,7 +4,7 @@
 # key presses and clicks (xdotool), the window's state file (CREASE_TEST_STATE) and
 # screenshots. Suggest on the demo, accept with a click, check that the region map and
 # the result changed and that Ctrl+Z takes it back; with dlib, detect on the demo, on
-# real photos without landmarks (checked against the dlib .pts files beside the shared
+# real photos without landmarks (checked against the dlib .pts files beside the test
 # faces), on a photo holding two faces, and on photos without any face (the message,
 # then the three-click placement); Ctrl+Z undoes each detection in one step.
 #

@@ -131,9 +131,8 @@ def save_twice(exe, out, env):
     for name in os.listdir(folder):
         os.unlink(os.path.join(folder, name))
     path = os.path.join(folder, 'twice.crease')
-    if not all(os.path.exists(p) for p in faces()):
-        log('save_twice skipped: no photos in CREASE_FACES_DIR')
-        return
+    missing = [p for p in faces() if not os.path.exists(p)]
+    assert not missing, 'test photos missing (tests/data/faces should hold them): %r' % missing
     editor = ed.Editor(exe, out, faces(), env=env)
     try:
         xdo('mousemove', 300, 300)
