@@ -275,7 +275,8 @@ build_region_rows (CreaseSidePanel *self)
       self->lambda_set[r] = GTK_CHECK_BUTTON (gtk_check_button_new_with_label ("λ"));
       gtk_widget_set_tooltip_text (GTK_WIDGET (self->lambda_set[r]),
                                    _("Override the λ computed from the photos"));
-      self->lambda[r] = GTK_SPIN_BUTTON (gtk_spin_button_new_with_range (0, 10, 0.05));
+      self->lambda[r] = GTK_SPIN_BUTTON (gtk_spin_button_new_with_range (0, CREASE_LAMBDA_MAX,
+                                                                         0.05));
       gtk_spin_button_set_digits (self->lambda[r], 2);
       gtk_spin_button_set_value (self->lambda[r], 1);
       gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), FALSE);
@@ -455,10 +456,24 @@ crease_side_panel_class_init (CreaseSidePanelClass *klass)
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mirror);
 }
 
+/* The spin buttons span the core's ranges (crease_param_range), so that every value a
+ * project or the command line may hold is shown as it is, not clamped. */
+static void
+set_range (GtkSpinButton *spin, CreaseParam param)
+{
+  double min, max;
+
+  crease_param_range (param, &min, &max);
+  gtk_spin_button_set_range (spin, min, max);
+}
+
 static void
 crease_side_panel_init (CreaseSidePanel *self)
 {
   gtk_widget_init_template (GTK_WIDGET (self));
+  set_range (self->d0, CREASE_PARAM_D0);
+  set_range (self->sigma, CREASE_PARAM_ERI_SIGMA);
+  set_range (self->epsilon, CREASE_PARAM_ERI_EPSILON);
   for (int r = 0; r <= N_REGIONS; r++)
     self->auto_lambda[r] = 1;
   build_region_rows (self);
