@@ -264,9 +264,12 @@ test_bad_inputs (void)
   g_file_get_contents (sn, &jpeg, &len, &error);
   g_assert_no_error (error);
   cut = write_file ("cut.jpg", jpeg, len / 2);
-  expect_failure ("cut.jpg", cut, se, tn, labels, "/nonexistent/ignored.pts");
+  /* the .pts files are read (cheaply) before any photo is decoded: give whole ones */
+  g_clear_pointer (&pts, g_free);
+  pts = face ("neutral", "136", ".pts");
+  expect_failure ("cut.jpg", cut, se, tn, labels, pts);
   huge = write_huge_png ();
-  expect_failure ("huge.png", huge, se, tn, labels, "/nonexistent/ignored.pts");
+  expect_failure ("huge.png", huge, se, tn, labels, pts);
 
   g_clear_pointer (&pts, g_free);
   pts = write_file ("short.pts", "version: 1\nn_points: 68\n{\n1 2\n}\n", -1);

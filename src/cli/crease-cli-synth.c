@@ -168,20 +168,13 @@ apply_params (Options *o, CreaseParams *params, GError **error)
   return crease_cli_apply_params (params, o->d0, o->sigma, o->epsilon, o->lambdas, error);
 }
 
-/* A project runs only when it is whole: a photo that moved is an error, not a guess. */
 static gboolean
-load_project (Options *o, CreaseInputs *inputs, GError **error)
+project_problems (const Options *o, GPtrArray *problems, GError **error)
 {
-  g_autoptr (GPtrArray) problems = g_ptr_array_new_with_free_func ((GDestroyNotify) g_error_free);
-  g_autoptr (CreaseProject) project = crease_project_open (o->project, inputs, problems, error);
   GString *text;
 
-  if (project == NULL)
-    return FALSE;
-  for (int i = 0; i < 3; i++)
-    o->project_photos[i] = g_strdup (project->image_path[i]);
   if (problems->len == 0)
-    return apply_params (o, &inputs->params, error);
+    return FALSE;
   text = g_string_new (NULL);
   for (guint i = 0; i < problems->len; i++)
     g_string_append_printf (text, "%s%s", i ? "\n  " : "",
@@ -189,10 +182,32 @@ load_project (Options *o, CreaseInputs *inputs, GError **error)
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "%s: cannot run: %s", o->project,
                text->str);
   g_string_free (text, TRUE);
-  return FALSE;
+  return TRUE;
 }
 
-/* Loads everything the options name into @inputs; nothing is written. */
+/* A project runs only when it is whole: a photo that moved is an error, not a guess.
+ * What is cheap (the file, its parameters, the options) is checked before any photo is
+ * decoded. */
+static gboolean
+load_project (Options *o, CreaseInputs *inputs, GError **error)
+{
+  g_autoptr (GPtrArray) problems = g_ptr_array_new_with_free_func ((GDestroyNotify) g_error_free);
+  g_autoptr (CreaseProject) project = crease_project_load (o->project, problems, error);
+
+  if (project == NULL)
+    return FALSE;
+  for (int i = 0; i < 3; i++)
+    o->project_photos[i] = g_strdup (project->image_path[i]);
+  if (project_problems (o, problems, error))
+    return FALSE;
+  crease_project_load_images (project, inputs, problems);
+  if (project_problems (o, problems, error))
+    return FALSE;
+  return apply_params (o, &inputs->params, error);
+}
+
+/* Loads everything the options name into @inputs; nothing is written. The cheap parts
+ * (parameters, region map, .pts files) come before the photos are decoded. */
 static gboolean
 load_inputs (Options *o, gboolean aligned, CreaseInputs *inputs, GError **error)
 {
@@ -202,12 +217,14 @@ load_inputs (Options *o, gboolean aligned, CreaseInputs *inputs, GError **error)
     return load_project (o, inputs, error);
   if (!apply_params (o, &inputs->params, error))
     return FALSE;
+  inputs->labels = crease_labels_load (o->regions, error);
+  if (inputs->labels == NULL)
+    return FALSE;
+  if (!aligned && !o->detect && !load_landmarks (o, inputs, error))
+    return FALSE;
   if (!crease_cli_load_images (paths, inputs->image, error))
     return FALSE;
-  if (!aligned && !load_landmarks (o, inputs, error))
-    return FALSE;
-  inputs->labels = crease_labels_load (o->regions, error);
-  return inputs->labels != NULL;
+  return aligned || !o->detect || load_landmarks (o, inputs, error);
 }
 
 /* Every file the run reads, so that no output can be one of them. */
