@@ -728,6 +728,9 @@ test_hostile_output_is_input (void)
                   f.tn, f.tn, f.labels, "--output", out, "--report", dotted, "--report", out,
                   NULL);
 #undef SYNTH
+  /* suggest: its output is not one of its photos, even with --force */
+  expect_refusal (&f, NULL, NEEDLES ("se.png", "input"), "suggest", f.sn, f.se, "--output",
+                  f.se, "--force", NULL);
   fixture_clear (&f);
 }
 

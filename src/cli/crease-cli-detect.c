@@ -6,6 +6,7 @@
 
 #include "crease-cli-detect.h"
 #include "crease-error.h"
+#include "crease-outputs.h"
 #include "crease-suggest.h"
 
 #if HAVE_DETECT
@@ -70,8 +71,18 @@ report (const char *path, const GError *error)
 /* A derived output name beside the input is never overwritten unless asked: running
  * detect on a folder of hand-corrected landmarks must not silently replace them. */
 static gboolean
-may_write (const char *path, gboolean explicit_name, gboolean force, GError **error)
+may_write (const char *path, gboolean explicit_name, gboolean force,
+           const char *const inputs[], GError **error)
 {
+  /* never an input of the command, not even with --force (issue 10) */
+  for (int i = 0; inputs[i] != NULL; i++)
+    if (inputs[i][0] != '\0' && crease_path_same_file (path, inputs[i]))
+      {
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
+                     "Refusing to write %s: it is %s, an input of this command; name "
+                     "another file with --output", path, inputs[i]);
+        return FALSE;
+      }
   if (explicit_name || force || !g_file_test (path, G_FILE_TEST_EXISTS))
     return TRUE;
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
@@ -131,7 +142,7 @@ detect_one (CreaseDetector *detector, const char *path, const char *output,
   g_autofree char *target = output ? g_strdup (output) : crease_cli_pts_path (path);
   int n_faces = 0;
 
-  if (!may_write (target, output != NULL, force, error))
+  if (!may_write (target, output != NULL, force, (const char *[]) { path, NULL }, error))
     return FALSE;
   rgb = crease_image_load (path, error);
   if (rgb == NULL)
@@ -281,7 +292,9 @@ suggest (const char *sn_path, const char *se_path, const char *sn_pts, const cha
   gsize total = 0;
   gint64 start;
 
-  if (!may_write (target, output != NULL, force, error))
+  if (!may_write (target, output != NULL, force,
+                  (const char *[]) { sn_path, se_path, sn_pts ? sn_pts : "", se_pts ? se_pts : "",
+                                     NULL }, error))
     return FALSE;
   if (!(sn = crease_image_load (sn_path, error)) || !(se = crease_image_load (se_path, error)))
     return FALSE;

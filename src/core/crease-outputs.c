@@ -90,6 +90,22 @@ entry_same (const Entry *a, const Entry *b)
   return g_strcmp0 (a->canonical, b->canonical) == 0;
 }
 
+gboolean
+crease_path_same_file (const char *a, const char *b)
+{
+  Entry ea = { 0 }, eb = { 0 };
+  gboolean same;
+
+  if (a == NULL || b == NULL)
+    return FALSE;
+  entry_init (&ea, a, "");
+  entry_init (&eb, b, "");
+  same = entry_same (&ea, &eb);
+  entry_clear (&ea);
+  entry_clear (&eb);
+  return same;
+}
+
 CreaseOutputs *
 crease_outputs_new (void)
 {

@@ -8,6 +8,10 @@ G_BEGIN_DECLS
 
 typedef struct _CreaseOutputs CreaseOutputs;
 
+/* Whether @a and @b name one file: the same device and inode when both exist, else the
+ * same canonical path (symbolic links of the directories resolved). */
+gboolean crease_path_same_file (const char *a, const char *b);
+
 /* Returns (transfer full) an empty set. */
 CreaseOutputs *crease_outputs_new (void);
 /* Removes the temporaries of outputs not committed, and frees. */
