@@ -132,9 +132,11 @@ test_project_strict (void)
   g_autoptr (CreaseProject) back = NULL;
   g_autoptr (GError) error = NULL;
 
-  p->params.lambda_override[1] = 1e17;
-  p->params.lambda_override[2] = 1e22;
-  p->params.d0 = 1e18;
+  /* Parameters only inside their ranges (crease_param_check: λ ≤ 255, d0 ≤ 10000), so
+   * tiny ones, which json-glib 1.6 writes as "1e-17.0"; the landmarks keep the huge. */
+  p->params.lambda_override[1] = 1e-17;
+  p->params.lambda_override[2] = 2.5e-22;
+  p->params.d0 = 1e-18;
   p->landmarks[CREASE_ROLE_SN] = crease_landmarks_new (CREASE_N_IBUG);
   for (int k = 0; k < CREASE_N_IBUG; k++)
     {
@@ -146,9 +148,9 @@ test_project_strict (void)
   assert_strict_json_file (path);
   back = crease_project_load (path, NULL, &error);
   g_assert_no_error (error);
-  g_assert_cmpfloat (back->params.lambda_override[1], ==, 1e17);
-  g_assert_cmpfloat (back->params.lambda_override[2], ==, nextafter (1e22, 0));
-  g_assert_cmpfloat (back->params.d0, ==, 1e18);
+  g_assert_cmpfloat (back->params.lambda_override[1], ==, 1e-17);
+  g_assert_cmpfloat (back->params.lambda_override[2], ==, 2.5e-22);
+  g_assert_cmpfloat (back->params.d0, ==, 1e-18);
   for (int k = 0; k < CREASE_N_IBUG; k++)
     {
       g_assert_cmpfloat (back->landmarks[CREASE_ROLE_SN]->points[k].x, ==, k * 0.1);
