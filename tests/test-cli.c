@@ -266,7 +266,7 @@ test_bad_inputs (void)
   cut = write_file ("cut.jpg", jpeg, len / 2);
   /* the .pts files are read (cheaply) before any photo is decoded: give whole ones */
   g_clear_pointer (&pts, g_free);
-  pts = face ("neutral", "136", ".pts");
+  pts = test_face_path ("neutral", "136", ".pts");
   expect_failure ("cut.jpg", cut, se, tn, labels, pts);
   huge = write_huge_png ();
   expect_failure ("huge.png", huge, se, tn, labels, pts);
