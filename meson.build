@@ -46,6 +46,16 @@ have_detect = have_cpp and dlib.found()
 conf.set10('HAVE_DETECT', have_detect)
 conf.set_quoted('CREASE_DLIB_MODEL', get_option('dlib_model'))
 
+# No build path in what is installed: the debug info names the build folder as "." and
+# the sources relative to it (build-aux/check-install checks the installed tree).
+prefix_maps = ['-ffile-prefix-map=' + meson.project_source_root() + '=..',
+               '-ffile-prefix-map=' + meson.project_build_root() + '=.']
+add_project_arguments(cc.get_supported_arguments(prefix_maps), language: 'c')
+if have_cpp
+  add_project_arguments(meson.get_compiler('cpp').get_supported_arguments(prefix_maps),
+                        language: 'cpp')
+endif
+
 gtk = dependency('gtk4', version: '>= 4.8', required: get_option('gui'))
 have_gui = gtk.found()
 

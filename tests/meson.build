@@ -62,3 +62,8 @@ test('cli', cli_test, env: cli_env, suite: 'cli', timeout: 180, depends: crease_
   protocol: 'tap', args: ['--tap'])
 subdir('gui')
 subdir('fuzz')
+
+# What `meson install` puts down holds no path of this tree and none of the test machinery.
+test('install-clean', find_program('../build-aux/check-install'),
+  args: [meson.project_source_root(), meson.project_build_root()],
+  suite: 'install', timeout: 120, is_parallel: false)
