@@ -1,0 +1,332 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* doc/algorithm.md §1: landmarks as detectors give them, repaired (crossed or coincident
+ * contours) or refused (not finite, outside, too small, mirrored), and the records. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-error.h"
+#include "crease-repair.h"
+
+/* Points closer than this (times IOD) count as coincident (doc/algorithm.md §1 gives no
+ * figure): well under a pixel for the faces Crease meets, and under the CREASE_CLOSED_GAP
+ * the repair leaves, so a repaired set is left alone. */
+#define COINCIDENT 0.002
+
+static const char *const image_keys[CREASE_N_REPAIR_IMAGES] = {
+  "source-neutral", "source-expression", "target-neutral", "result",
+};
+static const char *const image_names[CREASE_N_REPAIR_IMAGES] = {
+  "source neutral", "source expression", "target neutral", "result",
+};
+
+const char *
+crease_repair_image_key (CreaseRepairImage image)
+{
+  g_return_val_if_fail (image < CREASE_N_REPAIR_IMAGES, "?");
+  return image_keys[image];
+}
+
+const char *
+crease_repair_image_name (CreaseRepairImage image)
+{
+  g_return_val_if_fail (image < CREASE_N_REPAIR_IMAGES, "?");
+  return image_names[image];
+}
+
+/* ---- refusals ---- */
+
+static CreasePoint
+mean_of (const CreaseLandmarks *landmarks, int first, int last)
+{
+  int idx[CREASE_N_IBUG], n = 0;
+
+  for (int i = first; i <= last; i++)
+    idx[n++] = i;
+  return crease_landmarks_centroid (landmarks, idx, n);
+}
+
+/* Pairs (subject's right, subject's left) of one part: the first lies before the second
+ * along the eye axis (right eye -> left eye) in any face that is not mirrored. */
+static const struct {
+  int right, left;
+} part_spans[] = {
+  { 0, 16 }, { 17, 21 }, { 22, 26 }, { 31, 35 }, { 36, 39 }, { 42, 45 }, { 48, 54 },
+  { 60, 64 },
+};
+
+static gboolean
+refuse_mirrored (const CreaseLandmarks *landmarks, const char *what, GError **error)
+{
+  CreasePoint er = mean_of (landmarks, 36, 41), el = mean_of (landmarks, 42, 47);
+  CreasePoint mouth = mean_of (landmarks, 48, 59);
+  double ux = el.x - er.x, uy = el.y - er.y;
+  double vx = mouth.x - (er.x + el.x) / 2, vy = mouth.y - (er.y + el.y) / 2;
+
+  /* With y down, a face seen from the front has its mouth on the +90° side of the
+   * right-eye -> left-eye axis, whatever its roll. */
+  if (!(ux * vy - uy * vx > 0))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+                   "The %s face is mirrored: its right eye (landmarks 36-41), left eye "
+                   "(42-47) and mouth (48-59) are in the order of a mirror image. The "
+                   "subject's right eye is the one on the left of a photo facing you: "
+                   "place the landmarks again, or flip the .pts file.", what);
+      return FALSE;
+    }
+  for (guint k = 0; k < G_N_ELEMENTS (part_spans); k++)
+    {
+      CreasePoint a = landmarks->points[part_spans[k].right];
+      CreasePoint b = landmarks->points[part_spans[k].left];
+
+      if ((b.x - a.x) * ux + (b.y - a.y) * uy < 0)
+        {
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+                       "The %s of the %s face is inside out: landmark %d should lie on the "
+                       "subject's right of landmark %d, but it lies on the left. Place "
+                       "the %s again.",
+                       crease_part_name (crease_part_of (part_spans[k].right)), what,
+                       part_spans[k].right, part_spans[k].left,
+                       crease_part_name (crease_part_of (part_spans[k].right)));
+          return FALSE;
+        }
+    }
+  return TRUE;
+}
+
+gboolean
+crease_landmarks_refuse (const CreaseLandmarks *landmarks, int width, int height,
+                         CreaseRepairImage image, GError **error)
+{
+  const char *what = crease_repair_image_name (image);
+  double iod;
+
+  g_return_val_if_fail (landmarks != NULL, FALSE);
+  g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
+
+  if (!crease_landmarks_check (landmarks, width, height, what, error))
+    return FALSE;
+  iod = crease_landmarks_iod (landmarks);
+  if (!(iod >= CREASE_MIN_IOD))
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+                   "The eyes of the %s face are %.1f px apart (the centres of landmarks "
+                   "36-41 and 42-47); Crease needs at least %.0f px. Use a larger photo "
+                   "of the face, or place the eye landmarks again.", what, iod,
+                   CREASE_MIN_IOD);
+      return FALSE;
+    }
+  return refuse_mirrored (landmarks, what, error);
+}
+
+/* ---- repairs ---- */
+
+/* The (upper, lower) pairs of the closed contours, with the corners giving each axis. */
+static const struct {
+  int left, right, upper, lower;
+} closed_pairs[] = {
+  { 60, 64, 61, 67 }, { 60, 64, 62, 66 }, { 60, 64, 63, 65 },
+  { 36, 39, 37, 41 }, { 36, 39, 38, 40 },
+  { 42, 45, 43, 47 }, { 42, 45, 44, 46 },
+};
+
+/* Each pair closer than the gap across its contour's axis, or crossed, goes to the
+ * midline between its two points, half the gap on either side; each point moves only
+ * across the axis. (A pair further apart than the gap is an open eye or mouth.) */
+static void
+repair_closed (CreaseLandmarks *landmarks, double gap)
+{
+  CreasePoint *p = landmarks->points;
+
+  for (guint k = 0; k < G_N_ELEMENTS (closed_pairs); k++)
+    {
+      CreasePoint l = p[closed_pairs[k].left], r = p[closed_pairs[k].right];
+      CreasePoint *up = &p[closed_pairs[k].upper], *down = &p[closed_pairs[k].lower];
+      double ax = r.x - l.x, ay = r.y - l.y, len = hypot (ax, ay), nx, ny, sep, shift;
+
+      if (!(len > 0))
+        continue;
+      nx = -ay / len;   /* the axis turned a quarter towards +y: down the face */
+      ny = ax / len;
+      sep = (down->x - up->x) * nx + (down->y - up->y) * ny;
+      if (sep >= gap * (1 - 1e-9))
+        continue;
+      shift = (gap - sep) / 2;
+      up->x -= nx * shift;
+      up->y -= ny * shift;
+      down->x += nx * shift;
+      down->y += ny * shift;
+    }
+}
+
+/* The contours of the iBUG scheme and the forehead, in point order. */
+static const struct {
+  int first, last;
+  gboolean closed;
+} contours[] = {
+  { 0, 16, FALSE }, { 17, 21, FALSE }, { 22, 26, FALSE }, { 27, 30, FALSE },
+  { 31, 35, FALSE }, { 36, 41, TRUE }, { 42, 47, TRUE }, { 48, 59, TRUE },
+  { 60, 67, TRUE }, { 68, 78, FALSE },
+};
+
+/* The neighbours of @index along its contour (-1 past an open end). */
+static void
+contour_neighbours (int index, int *prev, int *next)
+{
+  for (guint k = 0; k < G_N_ELEMENTS (contours); k++)
+    {
+      int first = contours[k].first, last = contours[k].last;
+
+      if (index < first || index > last)
+        continue;
+      *prev = index > first ? index - 1 : contours[k].closed ? last : -1;
+      *next = index < last ? index + 1 : contours[k].closed ? first : -1;
+      return;
+    }
+  *prev = *next = -1;
+}
+
+/* Moves @j, which lies on @i, towards whichever of its contour neighbours is further
+ * from @i, by @gap or half the way there. */
+static void
+separate (CreaseLandmarks *landmarks, int i, int j, double gap)
+{
+  CreasePoint *p = landmarks->points, *pj = &p[j];
+  int prev, next, to = -1;
+  double best = 0;
+
+  contour_neighbours (j, &prev, &next);
+  for (int k = 0; k < 2; k++)
+    {
+      int nb = k == 0 ? prev : next;
+      double d;
+
+      if (nb < 0 || nb >= landmarks->n)
+        continue;
+      d = hypot (p[nb].x - p[i].x, p[nb].y - p[i].y);
+      if (d > best)
+        {
+          best = d;
+          to = nb;
+        }
+    }
+  if (to < 0)
+    return;
+  {
+    double dx = p[to].x - pj->x, dy = p[to].y - pj->y, len = hypot (dx, dy);
+    double step = MIN (gap, len / 2);
+
+    if (len > 0)
+      {
+        pj->x += dx / len * step;
+        pj->y += dy / len * step;
+      }
+  }
+}
+
+static void
+repair_coincident (CreaseLandmarks *landmarks, double iod)
+{
+  CreasePoint *p = landmarks->points;
+
+  for (int pass = 0; pass < 3; pass++)
+    for (int i = 0; i < landmarks->n; i++)
+      for (int j = i + 1; j < landmarks->n; j++)
+        if (hypot (p[j].x - p[i].x, p[j].y - p[i].y) < COINCIDENT * iod)
+          separate (landmarks, i, j, CREASE_CLOSED_GAP * iod);
+}
+
+static void
+clamp_into (CreaseLandmarks *landmarks, int width, int height)
+{
+  for (int i = 0; i < landmarks->n; i++)
+    {
+      landmarks->points[i].x = CLAMP (landmarks->points[i].x, 0.0, width - 1.0);
+      landmarks->points[i].y = CLAMP (landmarks->points[i].y, 0.0, height - 1.0);
+    }
+}
+
+gboolean
+crease_landmarks_repair (CreaseLandmarks *landmarks, int width, int height,
+                         CreaseRepairImage image, GArray *repairs, GError **error)
+{
+  g_autoptr (CreaseLandmarks) before = NULL;
+  double iod;
+
+  if (!crease_landmarks_refuse (landmarks, width, height, image, error))
+    return FALSE;
+  before = crease_landmarks_copy (landmarks);
+  iod = crease_landmarks_iod (landmarks);
+  repair_closed (landmarks, CREASE_CLOSED_GAP * iod);
+  repair_coincident (landmarks, iod);
+  clamp_into (landmarks, width, height);
+  if (repairs)
+    crease_repairs_add_moved (repairs, image, before, landmarks, iod);
+  return TRUE;
+}
+
+double
+crease_repairs_add_moved (GArray *repairs, CreaseRepairImage image,
+                          const CreaseLandmarks *before, const CreaseLandmarks *after,
+                          double iod)
+{
+  double largest = 0;
+
+  g_return_val_if_fail (before != NULL && after != NULL && before->n == after->n, 0);
+
+  for (int part = 0; part < CREASE_N_PARTS; part++)
+    {
+      CreaseRepair r = { image, part, 0, { 0 }, 0, 0 };
+
+      for (int i = 0; i < before->n; i++)
+        {
+          double d = hypot (after->points[i].x - before->points[i].x,
+                            after->points[i].y - before->points[i].y);
+
+          if (crease_part_of (i) != (CreasePart) part || d == 0)
+            continue;
+          r.landmarks[r.n_landmarks++] = i;
+          r.moved_px = MAX (r.moved_px, d);
+        }
+      if (r.n_landmarks == 0)
+        continue;
+      r.moved_iod = iod > 0 ? r.moved_px / iod : 0;
+      largest = MAX (largest, r.moved_px);
+      if (repairs)
+        g_array_append_val (repairs, r);
+    }
+  return largest;
+}
+
+char *
+crease_repair_describe (const CreaseRepair *repair)
+{
+  GString *s = g_string_new (NULL);
+
+  g_string_append_printf (s, "%s %s ", crease_repair_image_key (repair->image),
+                          crease_part_name (repair->part));
+  for (int k = 0; k < repair->n_landmarks; k++)
+    g_string_append_printf (s, k ? ",%d" : "%d", repair->landmarks[k]);
+  g_string_append_printf (s, " (%.1f px)", repair->moved_px);
+  return g_string_free (s, FALSE);
+}
+
+char *
+crease_repairs_summary (const GArray *repairs)
+{
+  GString *s;
+
+  if (repairs == NULL || repairs->len == 0)
+    return g_strdup ("no repairs");
+  s = g_string_new ("repaired: ");
+  for (guint k = 0; k < repairs->len; k++)
+    {
+      g_autofree char *one = crease_repair_describe (&g_array_index (repairs, CreaseRepair, k));
+
+      if (k > 0)
+        g_string_append (s, "; ");
+      g_string_append (s, one);
+    }
+  return g_string_free (s, FALSE);
+}
