@@ -364,8 +364,9 @@ centre (const CreaseLandmarks *l, int first, int last)
   return c;
 }
 
-/* A closed neutral inner lip (60..67 on one line) has H_sn = 0: the lip takes both
- * ratios of the mouth (48..59). All frames are translations here, so the check can be
+/* A closed neutral inner lip (60..67 on one line) has H_sn = 0: the lip's height takes
+ * the mouth's (48..59) ratio, its width keeps its own (doc/algorithm.md §2.5, revised:
+ * the degenerate axis only). All frames are translations here, so the check can be
  * made in image coordinates. */
 static void
 test_closed_lip_fallback (void)
@@ -375,7 +376,7 @@ test_closed_lip_fallback (void)
   g_autoptr (CreaseLandmarks) tn = hand_tn ();
   g_autoptr (CreaseLandmarks) te = NULL;
   g_autoptr (GPtrArray) warnings = g_ptr_array_new_with_free_func (g_free);
-  double w_sn, h_sn, mw_sn, mh_sn, mw_tn, mh_tn;
+  double w_sn, h_sn, w_tn, h_tn, mw_sn, mh_sn, mw_tn, mh_tn;
   CreasePoint c_sn, c_tn;
 
   for (int i = 60; i < 68; i++)
@@ -390,6 +391,7 @@ test_closed_lip_fallback (void)
   g_assert_nonnull (strstr (g_ptr_array_index (warnings, 0), "mouth"));
 
   bounds (sn, 60, 67, &w_sn, &h_sn);
+  bounds (tn, 60, 67, &w_tn, &h_tn);
   bounds (sn, 48, 59, &mw_sn, &mh_sn);
   bounds (tn, 48, 59, &mw_tn, &mh_tn);
   g_assert_cmpfloat (h_sn, ==, 0);
@@ -401,15 +403,15 @@ test_closed_lip_fallback (void)
   for (int i = 60; i < 68; i++)
     {
       /* Both frames are translations: te - CP_tn = (se - CP_sn) * ratio. */
-      double ex = c_tn.x + (se->points[i].x - c_sn.x) * (mw_tn / mw_sn);
+      double ex = c_tn.x + (se->points[i].x - c_sn.x) * (w_tn / w_sn);
       double ey = c_tn.y + (se->points[i].y - c_sn.y) * (mh_tn / mh_sn);
 
       g_assert_true (isfinite (te->points[i].y));
       assert_point (te->points[i], ex, ey, 1e-9);
     }
 
-  /* With the whole mouth flat as well, both fall back to the face ratio
-   * IOD_tn / IOD_sn = 76 / 65. */
+  /* With the whole mouth flat as well, both heights fall back to the face ratio
+   * IOD_tn / IOD_sn = 76 / 65; the widths keep their own. */
   for (int i = 48; i < 60; i++)
     sn->points[i].y = se->points[i].y = 135;
   g_ptr_array_set_size (warnings, 0);
@@ -420,7 +422,7 @@ test_closed_lip_fallback (void)
   g_assert_nonnull (strstr (g_ptr_array_index (warnings, 1), "inner lip"));
   for (int i = 60; i < 68; i++)
     {
-      double ex = c_tn.x + (se->points[i].x - c_sn.x) * (76.0 / 65.0);
+      double ex = c_tn.x + (se->points[i].x - c_sn.x) * (w_tn / w_sn);
       double ey = c_tn.y + (se->points[i].y - c_sn.y) * (76.0 / 65.0);
 
       assert_point (te->points[i], ex, ey, 1e-9);

@@ -163,54 +163,60 @@ extents (const CreaseLandmarks *landmarks, const int *indices, int n, double *w,
   *h = y1 - y0;
 }
 
-/* The per-part scale of eq. 1 along x and y, with the fallbacks of SPEC §2.5. */
+/* The per-part scale of eq. 1 along x and y, with the fallbacks of doc/algorithm.md §2.5. */
 typedef struct {
-  double rx, ry;
-  gboolean degenerate_x, degenerate_y;
-  double w_sn, h_sn;
+  double r[2];                 /* W_tn / W_sn, H_tn / H_sn */
+  gboolean degenerate[2];
+  double extent_sn[2], extent_tn[2];
 } PartScale;
 
 static PartScale
 part_scale (CreasePart part, const CreaseLandmarks *sn, const CreaseLandmarks *tn,
-            double min_extent)
+            double min_sn, double min_tn)
 {
   int idx[CREASE_N_FULL];
   int n = crease_part_indices (part, sn->n, idx);
-  double w_tn, h_tn;
   PartScale s;
 
-  extents (sn, idx, n, &s.w_sn, &s.h_sn);
-  extents (tn, idx, n, &w_tn, &h_tn);
-  s.degenerate_x = !(s.w_sn >= min_extent);
-  s.degenerate_y = !(s.h_sn >= min_extent);
-  s.rx = s.degenerate_x ? 0.0 : w_tn / s.w_sn;
-  s.ry = s.degenerate_y ? 0.0 : h_tn / s.h_sn;
+  extents (sn, idx, n, &s.extent_sn[0], &s.extent_sn[1]);
+  extents (tn, idx, n, &s.extent_tn[0], &s.extent_tn[1]);
+  for (int a = 0; a < 2; a++)
+    {
+      s.degenerate[a] = !(s.extent_sn[a] >= min_sn) || !(s.extent_tn[a] >= min_tn);
+      s.r[a] = s.degenerate[a] ? 0.0 : s.extent_tn[a] / s.extent_sn[a];
+    }
   return s;
 }
 
-/* SPEC §2.5: a part whose box in sn is too narrow or too flat takes both ratios of
- * its enclosing part (lip -> mouth) when that one is well measured, else the face
- * ratio IOD_tn / IOD_sn on both axes. (Replacing only the degenerate axis would keep
- * the lip's own, well measured, width ratio; we follow the SPEC's wording.) */
+/* doc/algorithm.md §2.5 (revised): an axis of a part whose box is too narrow or too flat
+ * in either neutral takes that axis's ratio of the enclosing part (lip -> mouth) when
+ * that one is well measured, else the face ratio IOD_tn / IOD_sn. (Checking sn alone
+ * let a closed target mouth, H_tn ~ 0, flatten every transferred smile.) */
 static void
 fallback (PartScale *scale, CreasePart part, const PartScale *enclosing, double iod_ratio,
-          GPtrArray *warnings)
+          double min_sn, GPtrArray *warnings)
 {
-  gboolean use_enclosing;
-  gboolean narrow = scale->degenerate_x;
+  static const char *const axis_name[2] = { "width", "height" };
+  static const char *const too[2] = { "narrow", "flat" };
 
-  if (!scale->degenerate_x && !scale->degenerate_y)
-    return;
-  use_enclosing = enclosing != NULL && !enclosing->degenerate_x && !enclosing->degenerate_y;
-  scale->rx = use_enclosing ? enclosing->rx : iod_ratio;
-  scale->ry = use_enclosing ? enclosing->ry : iod_ratio;
-  crease_warn (warnings,
-               "The %s of the source neutral face is too %s to measure (%s %.4g px, under "
-               "%.0f%% of the eye distance): it is scaled like the %s",
-               crease_part_name (part), narrow ? "narrow" : "flat",
-               narrow ? "width" : "height", narrow ? scale->w_sn : scale->h_sn,
-               100 * DEGENERATE_FRACTION,
-               use_enclosing ? crease_part_name (CREASE_PART_MOUTH) : "whole face");
+  for (int a = 0; a < 2; a++)
+    {
+      gboolean use_enclosing, in_sn;
+
+      if (!scale->degenerate[a])
+        continue;
+      use_enclosing = enclosing != NULL && !enclosing->degenerate[a];
+      scale->r[a] = use_enclosing ? enclosing->r[a] : iod_ratio;
+      in_sn = !(scale->extent_sn[a] >= min_sn);
+      crease_warn (warnings,
+                   "The %s of the %s face is too %s to measure (%s %.4g px, under "
+                   "%.0f%% of the eye distance): its %s is scaled like the %s",
+                   crease_part_name (part), in_sn ? "source neutral" : "target neutral",
+                   too[a], axis_name[a],
+                   in_sn ? scale->extent_sn[a] : scale->extent_tn[a],
+                   100 * DEGENERATE_FRACTION, axis_name[a],
+                   use_enclosing ? crease_part_name (CREASE_PART_MOUTH) : "whole face");
+    }
 }
 
 /* Fails unless every point is finite and the eye centres and the stable points are
@@ -291,10 +297,11 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
   iod_sn = crease_landmarks_iod (sn);
   iod_ratio = crease_landmarks_iod (tn) / iod_sn;
   for (int p = 0; p < CREASE_N_PARTS; p++)
-    scale[p] = part_scale (p, sn_f, tn_f, DEGENERATE_FRACTION * iod_sn);
+    scale[p] = part_scale (p, sn_f, tn_f, DEGENERATE_FRACTION * iod_sn,
+                           DEGENERATE_FRACTION * crease_landmarks_iod (tn));
   for (int p = 0; p < CREASE_N_PARTS; p++)
     fallback (&scale[p], p, p == CREASE_PART_LIP ? &scale[CREASE_PART_MOUTH] : NULL,
-              iod_ratio, warnings);
+              iod_ratio, DEGENERATE_FRACTION * iod_sn, warnings);
 
   /* SPEC §2.6 */
   if (!crease_affine_invert (&frame_t, &back))
@@ -312,8 +319,8 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
           CreasePoint v = se_f->points[idx[k]];
           CreasePoint q;
 
-          q.x = cp_tn.x + (v.x - cp_sn.x) * scale[p].rx;
-          q.y = cp_tn.y + (v.y - cp_sn.y) * scale[p].ry;
+          q.x = cp_tn.x + (v.x - cp_sn.x) * scale[p].r[0];
+          q.y = cp_tn.y + (v.y - cp_sn.y) * scale[p].r[1];
           te->points[idx[k]] = crease_affine_apply (&back, q);
         }
     }
