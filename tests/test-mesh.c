@@ -452,18 +452,25 @@ test_topology_errors (void)
   check_topology (topo, tn, 300, 200);
   crease_topology_free (topo);
 
-  /* A closed mouth with two inner-lip points on top of each other, and one crossed by
-   * a pixel: the mesh opens them to 0.02 IOD. */
+  /* A closed mouth with two inner-lip points on top of each other: refused here (the
+   * landmark repair, doc/algorithm.md §1, separates them before); 0.01 IOD apart, as
+   * the repair leaves them, the mesh is built on them as they are. */
   tn->points[66] = tn->points[62];
+  topo = crease_topology_build (tn, 300, 200, &error);
+  g_assert_null (topo);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_clear_error (&error);
+  tn->points[66].y += 0.01 * crease_landmarks_iod (tn);
   tn->points[65] = tn->points[63];
-  tn->points[65].y -= 1;
+  tn->points[65].y += 0.01 * crease_landmarks_iod (tn);
   topo = crease_topology_build (tn, 300, 200, &error);
   g_assert_no_error (error);
   check_topology (topo, tn, 300, 200);
-  g_assert_cmpfloat_with_epsilon (topo->rest[66].y - topo->rest[62].y,
-                                  0.02 * crease_landmarks_iod (tn), 1e-9);
-  g_assert_cmpfloat_with_epsilon (topo->rest[65].y - topo->rest[63].y,
-                                  0.02 * crease_landmarks_iod (tn), 1e-9);
+  for (int i = 0; i < tn->n; i++)
+    {
+      g_assert_cmpfloat (topo->rest[i].x, ==, tn->points[i].x);
+      g_assert_cmpfloat (topo->rest[i].y, ==, tn->points[i].y);
+    }
   crease_topology_free (topo);
 
   tn->points[10].x = 300;
@@ -500,7 +507,7 @@ test_place_rest (void)
   CreaseLandmarks *tn;
   CreaseTopology *topo = synthetic_topology (240, 180, &tn);
   g_autoptr (GError) error = NULL;
-  CreaseMesh *mesh = crease_mesh_place (topo, tn, 240, 180, "target neutral", &error);
+  CreaseMesh *mesh = crease_mesh_place (topo, tn, CREASE_MESH_TARGET_GRID, "target neutral", &error);
   CreaseMesh *copy;
 
   g_assert_no_error (error);
@@ -517,13 +524,14 @@ test_place_rest (void)
   crease_landmarks_free (tn);
 }
 
-/* Landmarks scaled by the same map as the frame (another image size): every vertex must
- * follow, since the bi-Laplacian energy of a linear field is zero. */
+/* doc/algorithm.md §3: each image's rest mesh is its own. Landmarks moved by a
+ * similarity (another image: rolled, scaled, shifted off the frame) carry every vertex
+ * by that similarity, whatever the image's size: the energy is zero on it. */
 static void
-test_place_scaled (void)
+test_place_similar (void)
 {
-  int w = 240, h = 180, w2 = 391, h2 = 151;
-  double sx = (double) (w2 - 1) / (w - 1), sy = (double) (h2 - 1) / (h - 1);
+  int w = 240, h = 180;
+  double c = 1.7 * cos (0.35), s = 1.7 * sin (0.35);
   CreaseLandmarks *tn, *moved;
   CreaseTopology *topo = synthetic_topology (w, h, &tn);
   g_autoptr (GError) error = NULL;
@@ -532,15 +540,17 @@ test_place_scaled (void)
   moved = crease_landmarks_copy (tn);
   for (int i = 0; i < moved->n; i++)
     {
-      moved->points[i].x *= sx;
-      moved->points[i].y *= sy;
+      CreasePoint p = tn->points[i];
+      moved->points[i].x = c * p.x - s * p.y + 900;
+      moved->points[i].y = s * p.x + c * p.y - 35;
     }
-  mesh = crease_mesh_place (topo, moved, w2, h2, "test", &error);
+  mesh = crease_mesh_place (topo, moved, CREASE_MESH_OWN_REST, "test", &error);
   g_assert_no_error (error);
   for (int v = 0; v < topo->n_vertices; v++)
     {
-      g_assert_cmpfloat_with_epsilon (mesh->vertices[v].x, topo->rest[v].x * sx, 1e-6);
-      g_assert_cmpfloat_with_epsilon (mesh->vertices[v].y, topo->rest[v].y * sy, 1e-6);
+      CreasePoint p = topo->rest[v];
+      g_assert_cmpfloat_with_epsilon (mesh->vertices[v].x, c * p.x - s * p.y + 900, 1e-6);
+      g_assert_cmpfloat_with_epsilon (mesh->vertices[v].y, s * p.x + c * p.y - 35, 1e-6);
     }
   crease_mesh_free (mesh);
   crease_landmarks_free (moved);
@@ -638,7 +648,7 @@ test_place_biharmonic (void)
       moved->points[i].x += 4 * sin (moved->points[i].y / 17.0);
       moved->points[i].y += 3 * cos (moved->points[i].x / 23.0);
     }
-  mesh = crease_mesh_place (topo, moved, w, h, "test", &error);
+  mesh = crease_mesh_place (topo, moved, CREASE_MESH_TARGET_GRID, "test", &error);
   g_assert_no_error (error);
   n = topo->n_vertices;
   d = g_new (double, n);
@@ -702,7 +712,7 @@ check_swap_folds (CreaseTopology *topo, const CreaseLandmarks *base, int w, int 
 
   swapped->points[i] = base->points[j];
   swapped->points[j] = base->points[i];
-  mesh = crease_mesh_place (topo, swapped, w, h, "source expression", &error);
+  mesh = crease_mesh_place (topo, swapped, CREASE_MESH_TARGET_GRID, "source expression", &error);
   g_assert_null (mesh);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
   g_test_message ("%s", error->message);
@@ -711,7 +721,7 @@ check_swap_folds (CreaseTopology *topo, const CreaseLandmarks *base, int w, int 
   g_assert_nonnull (strstr (error->message, b));
   g_clear_error (&error);
 
-  mesh = crease_mesh_place_unchecked (topo, swapped, w, h, &error);
+  mesh = crease_mesh_place_unchecked (topo, swapped, CREASE_MESH_TARGET_GRID, &error);
   g_assert_no_error (error);
   g_assert_false (crease_mesh_check (topo, mesh, "source expression", folded, &error));
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
@@ -744,7 +754,7 @@ test_place_fold (void)
     CreaseMesh *mesh;
 
     moved->points[61].y = tn->points[67].y + 12;
-    mesh = crease_mesh_place_unchecked (topo, moved, 1350, 1350, &error);
+    mesh = crease_mesh_place_unchecked (topo, moved, CREASE_MESH_TARGET_GRID, &error);
     g_assert_no_error (error);
     g_assert_false (crease_mesh_check (topo, mesh, "target expression", folded, &error));
     g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
@@ -770,7 +780,7 @@ test_place_errors (void)
 
   bad = crease_landmarks_copy (tn);
   bad->points[5].y = NAN;
-  mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
+  mesh = crease_mesh_place (topo, bad, CREASE_MESH_TARGET_GRID, "source neutral", &error);
   g_assert_null (mesh);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
   g_assert_nonnull (strstr (error->message, "source neutral"));
@@ -780,7 +790,7 @@ test_place_errors (void)
   /* A landmark dragged out of the image folds the mesh against its frame. */
   bad = crease_landmarks_copy (tn);
   bad->points[0].x = -40;
-  mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
+  mesh = crease_mesh_place (topo, bad, CREASE_MESH_TARGET_GRID, "source neutral", &error);
   g_assert_null (mesh);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
   g_assert_nonnull (strstr (error->message, "landmark"));
@@ -788,7 +798,7 @@ test_place_errors (void)
   crease_landmarks_free (bad);
 
   bad = crease_landmarks_new (CREASE_N_FULL);
-  mesh = crease_mesh_place (topo, bad, 200, 150, "source neutral", &error);
+  mesh = crease_mesh_place (topo, bad, CREASE_MESH_TARGET_GRID, "source neutral", &error);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
   g_clear_error (&error);
   crease_landmarks_free (bad);
@@ -807,7 +817,7 @@ main (int argc, char **argv)
   g_test_add_func ("/topology/synthetic", test_topology_synthetic);
   g_test_add_func ("/topology/errors", test_topology_errors);
   g_test_add_func ("/place/rest", test_place_rest);
-  g_test_add_func ("/place/scaled", test_place_scaled);
+  g_test_add_func ("/place/similar", test_place_similar);
   g_test_add_func ("/place/affine", test_place_affine);
   g_test_add_func ("/place/biharmonic", test_place_biharmonic);
   g_test_add_func ("/place/fold", test_place_fold);

@@ -207,16 +207,16 @@ test_coverage (void)
   g_assert_cmpint (rounded_ok, >=, 1);
   crease_mesh_free (mesh);
 
-  /* Placed on other image sizes with moved landmarks. */
+  /* Placed with moved landmarks (a result's mesh: the frame stays on the grid). */
   moved = crease_landmarks_copy (tn);
   for (int i = 0; i < moved->n; i++)
     {
-      moved->points[i].x = moved->points[i].x * 1.3 + 2 * sin (i);
-      moved->points[i].y = moved->points[i].y * 0.8 + 2 * cos (i);
+      moved->points[i].x += 2 * sin (i);
+      moved->points[i].y += 2 * cos (i);
     }
-  mesh = crease_mesh_place (topo, moved, 171, 81, "test", &error);
+  mesh = crease_mesh_place (topo, moved, CREASE_MESH_TARGET_GRID, "test", &error);
   g_assert_no_error (error);
-  assert_covered_once (topo, mesh, 171, 81);
+  assert_covered_once (topo, mesh, w, h);
   crease_mesh_free (mesh);
   crease_landmarks_free (moved);
   crease_landmarks_free (tn);
@@ -506,14 +506,14 @@ test_real_faces (void)
   t_build = ms_since (start);
   g_assert_no_error (error);
 
-  m_sn = crease_mesh_place (topo, sn, w, h, "source neutral", &error);
+  m_sn = crease_mesh_place (topo, sn, CREASE_MESH_TARGET_GRID, "source neutral", &error);
   g_assert_no_error (error);
   start = g_get_monotonic_time ();
-  m_se = crease_mesh_place (topo, se, w, h, "source expression", &error);
+  m_se = crease_mesh_place (topo, se, CREASE_MESH_TARGET_GRID, "source expression", &error);
   t_place = ms_since (start);
   g_assert_no_error (error);
   te = transferred_like (tn, sn, se);
-  m_te = crease_mesh_place (topo, te, w, h, "target expression", &error);
+  m_te = crease_mesh_place (topo, te, CREASE_MESH_TARGET_GRID, "target expression", &error);
   g_assert_no_error (error);
 
   assert_covered_once (topo, m_te, w, h);

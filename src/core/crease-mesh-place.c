@@ -10,6 +10,7 @@
 #include "crease-mesh.h"
 #include "crease-mesh-private.h"
 #include "crease-topology-private.h"
+#include "crease-transfer.h"
 
 /* Which landmarks a set of folded (or degenerate) triangles is blamed on. */
 typedef struct {
@@ -314,42 +315,34 @@ ensure_factor (const CreaseTopology *topology, CreaseTopologyPrivate *priv, GErr
   return ok;
 }
 
-/* -L_If' W L_Ik d_k: r = L_Ik d_k on the rows off the frame, then -L_If' W r. */
+/* -L_If' W L_Ik d_k for one coordinate: r = L_Ik d_k on the rows off the frame, then
+ * -L_If' W r into @b (n_interior). @d holds the displacement of every known (landmark
+ * and frame) vertex; the interior entries are not read. Returns whether r is not 0. */
 static gboolean
-biharmonic_rhs (const CreaseTopology *topology, const CreasePoint *vertices, double *bx,
-                gsize ld)
+rhs_column (const CreaseTopology *topology, const double *d, double *b)
 {
   const CreaseTopologyPrivate *priv = topology->priv;
   int n = topology->n_vertices;
-  double *r = g_new0 (double, 2 * (gsize) n);
+  double *r = g_new0 (double, n);
   gboolean any = FALSE;
 
   for (int v = 0; v < n; v++)
     if (topology->kind[v] == CREASE_VERTEX_LANDMARK)
-      {
-        r[2 * v] = priv->diag[v] * (vertices[v].x - topology->rest[v].x);
-        r[2 * v + 1] = priv->diag[v] * (vertices[v].y - topology->rest[v].y);
-      }
+      r[v] = priv->diag[v] * d[v];
   for (int e = 0; e < priv->n_edges; e++)
     for (int k = 0; k < 2; k++)
       {
         int i = priv->edges[2 * e + k], j = priv->edges[2 * e + 1 - k];
-        double dx, dy;
 
         if (topology->kind[i] == CREASE_VERTEX_FRAME || priv->interior_index[j] >= 0)
           continue;
-        dx = vertices[j].x - topology->rest[j].x;
-        dy = vertices[j].y - topology->rest[j].y;
-        r[2 * i] -= priv->weights[e] * dx;
-        r[2 * i + 1] -= priv->weights[e] * dy;
+        r[i] -= priv->weights[e] * d[j];
       }
   for (int v = 0; v < n; v++)
     {
       int f = priv->interior_index[v];
-      if (f < 0)
-        continue;
-      bx[f] -= priv->diag[v] * priv->inv_mass[v] * r[2 * v];
-      bx[f + ld] -= priv->diag[v] * priv->inv_mass[v] * r[2 * v + 1];
+      if (f >= 0)
+        b[f] -= priv->diag[v] * priv->inv_mass[v] * r[v];
     }
   for (int e = 0; e < priv->n_edges; e++)
     for (int k = 0; k < 2; k++)
@@ -358,42 +351,43 @@ biharmonic_rhs (const CreaseTopology *topology, const CreasePoint *vertices, dou
 
         if (f < 0 || topology->kind[i] == CREASE_VERTEX_FRAME)
           continue;
-        bx[f] += priv->weights[e] * priv->inv_mass[i] * r[2 * i];
-        bx[f + ld] += priv->weights[e] * priv->inv_mass[i] * r[2 * i + 1];
+        b[f] += priv->weights[e] * priv->inv_mass[i] * r[i];
       }
-  for (int v = 0; v < 2 * n && !any; v++)
+  for (int v = 0; v < n && !any; v++)
     any = r[v] != 0;
   g_free (r);
   return any;
 }
 
-gboolean
-crease_mesh_solve_interior (CreaseTopology *topology, CreasePoint *vertices, GError **error)
+/* Solves for @n_cols displacement fields at once: column c of @known (n_vertices each)
+ * gives the known vertices' displacements, and its interior entries are overwritten
+ * with the solution. */
+static gboolean
+solve_columns (CreaseTopology *topology, double *const *known, int n_cols, GError **error)
 {
   CreaseTopologyPrivate *priv = topology->priv;
   cholmod_dense *b, *x;
-  double *bx, *xx;
-  gboolean any;
+  gboolean any = FALSE;
 
   if (priv->n_interior == 0)
     return TRUE;
   if (!ensure_factor (topology, priv, error))
     return FALSE;
-
-  b = cholmod_zeros (priv->n_interior, 2, CHOLMOD_REAL, &priv->common);
+  b = cholmod_zeros (priv->n_interior, n_cols, CHOLMOD_REAL, &priv->common);
   if (b == NULL)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Out of memory for the mesh.");
       return FALSE;
     }
-  bx = b->x;
-  any = biharmonic_rhs (topology, vertices, bx, b->d);
+  for (int c = 0; c < n_cols; c++)
+    any |= rhs_column (topology, known[c], (double *) b->x + c * b->d);
   /* The rest mesh comes back exactly when nothing moved. */
   if (!any)
     {
-      for (int v = 0; v < topology->n_vertices; v++)
-        if (priv->interior_index[v] >= 0)
-          vertices[v] = topology->rest[v];
+      for (int c = 0; c < n_cols; c++)
+        for (int v = 0; v < topology->n_vertices; v++)
+          if (priv->interior_index[v] >= 0)
+            known[c][v] = 0;
       cholmod_free_dense (&b, &priv->common);
       return TRUE;
     }
@@ -406,80 +400,142 @@ crease_mesh_solve_interior (CreaseTopology *topology, CreasePoint *vertices, GEr
                    priv->common.status);
       return FALSE;
     }
-  xx = x->x;
-  for (int v = 0; v < topology->n_vertices; v++)
-    {
-      int row = priv->interior_index[v];
-      if (row < 0)
-        continue;
-      vertices[v].x = topology->rest[v].x + xx[row];
-      vertices[v].y = topology->rest[v].y + xx[row + x->d];
-    }
+  for (int c = 0; c < n_cols; c++)
+    for (int v = 0; v < topology->n_vertices; v++)
+      {
+        int row = priv->interior_index[v];
+        if (row >= 0)
+          known[c][v] = ((double *) x->x)[row + c * x->d];
+      }
   cholmod_free_dense (&x, &priv->common);
   return TRUE;
 }
 
-/* Same relative place on the other frame; exact when the sizes agree, and the far
- * border lands exactly on w' - 1 (the product is formed before the division). */
-static double
-frame_coordinate (double v, int size, int new_size)
+gboolean
+crease_mesh_solve_around (CreaseTopology *topology, const CreasePoint *base,
+                          CreasePoint *vertices, GError **error)
 {
-  if (size == new_size)
-    return v;
-  return v * (new_size - 1) / (size - 1);
+  int n = topology->n_vertices;
+  double *d[2] = { g_new (double, n), g_new (double, n) };
+  gboolean ok;
+
+  for (int v = 0; v < n; v++)
+    {
+      d[0][v] = vertices[v].x - base[v].x;
+      d[1][v] = vertices[v].y - base[v].y;
+    }
+  ok = solve_columns (topology, d, 2, error);
+  for (int v = 0; ok && v < n; v++)
+    if (topology->kind[v] == CREASE_VERTEX_INTERIOR)
+      {
+        vertices[v].x = base[v].x + d[0][v];
+        vertices[v].y = base[v].y + d[1][v];
+      }
+  g_free (d[0]);
+  g_free (d[1]);
+  return ok;
+}
+
+gboolean
+crease_mesh_solve_interior (CreaseTopology *topology, CreasePoint *vertices, GError **error)
+{
+  return crease_mesh_solve_around (topology, topology->rest, vertices, error);
+}
+
+gboolean
+crease_mesh_responses (CreaseTopology *topology, const int *landmarks, int n, double *g,
+                       GError **error)
+{
+  int nv = topology->n_vertices;
+  double **cols = g_new (double *, MAX (n, 1));
+  gboolean ok;
+
+  memset (g, 0, sizeof (double) * nv * n);
+  for (int k = 0; k < n; k++)
+    {
+      cols[k] = g + (gsize) k * nv;
+      cols[k][landmarks[k]] = 1;
+    }
+  ok = n == 0 || solve_columns (topology, cols, n, error);
+  g_free (cols);
+  return ok;
+}
+
+/* doc/algorithm.md §3 (revised): each image's rest mesh is its own. The base mesh is
+ * carried onto an image by the least-squares similarity of its landmarks onto that
+ * image's (identity on F_tn's own grid), and only the difference from that is solved
+ * for: a face in any frame, of any size, rolled or off-centre, moves only the mesh around
+ * it, since the energy is zero on a similarity. The frame vertices stay where the
+ * similarity puts them, which may be off that image's frame: the resampling clamps at the
+ * image's border. (The SPEC's "frame vertices on that image's frame" would stretch the
+ * background between the face and a frame of another shape; we keep them on F_tn's frame
+ * for tn and te only, where the result's grid must be covered.) */
+void
+crease_mesh_carry_rest (const CreaseTopology *topology, const CreaseLandmarks *landmarks,
+                        CreaseMeshRest rest, CreasePoint *base, double *scale)
+{
+  CreaseLandmarks from = { topology->n_landmarks, topology->rest };
+  int *all = g_new (int, topology->n_landmarks);
+  CreaseAffine s;
+
+  if (rest == CREASE_MESH_TARGET_GRID)
+    {
+      memcpy (base, topology->rest, sizeof (CreasePoint) * topology->n_vertices);
+      if (scale)
+        *scale = 1;
+      g_free (all);
+      return;
+    }
+  for (int i = 0; i < topology->n_landmarks; i++)
+    all[i] = i;
+  s = crease_similarity_fit (&from, landmarks, all, topology->n_landmarks);
+  for (int v = 0; v < topology->n_vertices; v++)
+    base[v] = crease_affine_apply (&s, topology->rest[v]);
+  if (scale)
+    *scale = hypot (s.m[0], s.m[3]);
+  g_free (all);
 }
 
 /* Landmarks outside the image are not refused here: they fold the mesh against its
  * frame, and the fold check names them. */
 static CreaseMesh *
-place (CreaseTopology *topology, const CreaseLandmarks *landmarks, int width, int height,
+place (CreaseTopology *topology, const CreaseLandmarks *landmarks, CreaseMeshRest rest,
        const char *what, GError **error)
 {
   CreaseMesh *mesh;
+  CreasePoint *base;
 
   g_return_val_if_fail (topology != NULL && landmarks != NULL, NULL);
   g_return_val_if_fail (error == NULL || *error == NULL, NULL);
 
-  if (!crease_mesh_check_size (width, height, error)
-      || !crease_mesh_check_landmarks (landmarks, topology->n_landmarks, 0, 0, what, error))
+  if (!crease_mesh_check_landmarks (landmarks, topology->n_landmarks, 0, 0, what, error))
     return NULL;
 
   mesh = g_new0 (CreaseMesh, 1);
   mesh->n_vertices = topology->n_vertices;
   mesh->vertices = g_new (CreasePoint, topology->n_vertices);
-  crease_mesh_landmarks (landmarks, mesh->vertices);
-  for (int v = 0; v < topology->n_vertices; v++)
-    {
-      const CreasePoint *r = &topology->rest[v];
-
-      if (topology->kind[v] == CREASE_VERTEX_LANDMARK)
-        continue;
-      else if (topology->kind[v] == CREASE_VERTEX_FRAME)
-        {
-          mesh->vertices[v].x = frame_coordinate (r->x, topology->rest_width, width);
-          mesh->vertices[v].y = frame_coordinate (r->y, topology->rest_height, height);
-        }
-      else
-        mesh->vertices[v] = *r;
-    }
-  if (!crease_mesh_solve_interior (topology, mesh->vertices, error))
+  base = g_new (CreasePoint, topology->n_vertices);
+  crease_mesh_carry_rest (topology, landmarks, rest, base, NULL);
+  memcpy (mesh->vertices, base, sizeof (CreasePoint) * topology->n_vertices);
+  memcpy (mesh->vertices, landmarks->points, sizeof (CreasePoint) * landmarks->n);
+  if (!crease_mesh_solve_around (topology, base, mesh->vertices, error))
     g_clear_pointer (&mesh, crease_mesh_free);
+  g_free (base);
   return mesh;
 }
 
 CreaseMesh *
 crease_mesh_place_unchecked (CreaseTopology *topology, const CreaseLandmarks *landmarks,
-                             int width, int height, GError **error)
+                             CreaseMeshRest rest, GError **error)
 {
-  return place (topology, landmarks, width, height, "image", error);
+  return place (topology, landmarks, rest, "image", error);
 }
 
 CreaseMesh *
-crease_mesh_place (CreaseTopology *topology, const CreaseLandmarks *landmarks, int width,
-                   int height, const char *what, GError **error)
+crease_mesh_place (CreaseTopology *topology, const CreaseLandmarks *landmarks,
+                   CreaseMeshRest rest, const char *what, GError **error)
 {
-  CreaseMesh *mesh = place (topology, landmarks, width, height, what ? what : "image",
-                            error);
+  CreaseMesh *mesh = place (topology, landmarks, rest, what ? what : "image", error);
 
   if (mesh && !crease_mesh_check (topology, mesh, what, NULL, error))
     g_clear_pointer (&mesh, crease_mesh_free);

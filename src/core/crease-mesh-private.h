@@ -11,6 +11,22 @@ G_BEGIN_DECLS
  * minimises the bi-Laplacian energy (see crease-mesh-place.c) given the known ones. */
 gboolean crease_mesh_solve_interior (CreaseTopology *topology, CreasePoint *vertices,
                                      GError **error);
+/* The same around another base mesh @base (n_vertices): the interior vertices become
+ * base + the displacement that minimises the energy given the known vertices'
+ * displacements from @base. */
+gboolean crease_mesh_solve_around (CreaseTopology *topology, const CreasePoint *base,
+                                   CreasePoint *vertices, GError **error);
+/* For each of the @n landmarks: the scalar field @g (n_vertices entries each, one
+ * landmark after the other) by which every vertex follows a unit displacement of that
+ * landmark alone (1 there, 0 at the other landmarks and the frame). The energy acts on
+ * x and y alike, so a displacement (dx, dy) moves vertex v by g[v] (dx, dy). */
+gboolean crease_mesh_responses (CreaseTopology *topology, const int *landmarks, int n,
+                                double *g, GError **error);
+/* The base mesh of crease_mesh_place() on the image of @landmarks, into @base
+ * (n_vertices), and the similarity's scale (nullable). */
+void crease_mesh_carry_rest (const CreaseTopology *topology,
+                             const CreaseLandmarks *landmarks, CreaseMeshRest rest,
+                             CreasePoint *base, double *scale);
 
 /* Whether the edge between vertices @a and @b lies inside a closed feature (between two
  * of its landmarks, or with its midpoint inside its ring), exempt from IOD / 10. */

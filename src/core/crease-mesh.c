@@ -25,8 +25,6 @@
 /* Cotangent weights are >= 0 on a Delaunay mesh; the floor only absorbs rounding on
  * co-circular quads, so that no vertex can lose all its springs. */
 #define MIN_WEIGHT 1e-9
-/* The least opening of a closed lid in the mesh, times IOD (see crease_mesh_landmarks). */
-#define LID_GAP 0.02
 
 double
 crease_triangle_area (const CreaseTopology *topology, const CreasePoint *vertices, int t)
@@ -41,51 +39,6 @@ const char *
 crease_mesh_part_name (int index)
 {
   return crease_part_name (crease_part_of (index));
-}
-
-/* Lid and inner-lip pairs (upper, lower), each with the corners that give its axis. */
-static const struct {
-  int left, right, upper, lower;
-} lid_pairs[] = {
-  { 60, 64, 61, 67 }, { 60, 64, 62, 66 }, { 60, 64, 63, 65 },
-  { 36, 39, 37, 41 }, { 36, 39, 38, 40 },
-  { 42, 45, 43, 47 }, { 42, 45, 44, 46 },
-};
-
-/* The landmark positions the mesh uses. A closed mouth or eye puts its upper and lower
- * lid points on top of each other, often crossed by a pixel or two (dlib): a mesh built
- * there folds as soon as another image opens them. So each (upper, lower) pair closer
- * than LID_GAP * IOD across the lid axis, or crossed by less than that, is pushed apart
- * symmetrically to LID_GAP * IOD; open lids, and lids crossed further (a landmark
- * dragged through the other lid, which the fold check must report), are left as they
- * are. Every image gets the same rule, so tn still gives back its rest mesh exactly.
- * SPEC is silent on this; measured on the 16 London faces (each neutral as tn, each of
- * the 32 photos placed on it) it takes folds from 181 of 416 placements (and 3 neutrals
- * that could not be meshed at all, for coincident lid points) to 2 of 512. */
-void
-crease_mesh_landmarks (const CreaseLandmarks *landmarks, CreasePoint *out)
-{
-  double gap = LID_GAP * crease_landmarks_iod (landmarks);
-
-  memcpy (out, landmarks->points, sizeof (CreasePoint) * landmarks->n);
-  for (guint k = 0; k < G_N_ELEMENTS (lid_pairs); k++)
-    {
-      const CreasePoint *l = &out[lid_pairs[k].left], *r = &out[lid_pairs[k].right];
-      CreasePoint *up = &out[lid_pairs[k].upper], *down = &out[lid_pairs[k].lower];
-      double ax = r->x - l->x, ay = r->y - l->y, len = hypot (ax, ay), nx, ny, sep;
-
-      if (!(len > 0))
-        continue;
-      nx = -ay / len;   /* the axis turned a quarter towards +y: down the face */
-      ny = ax / len;
-      sep = (down->x - up->x) * nx + (down->y - up->y) * ny;
-      if (sep >= gap || sep < -gap)
-        continue;
-      up->x -= nx * (gap - sep) / 2;
-      up->y -= ny * (gap - sep) / 2;
-      down->x += nx * (gap - sep) / 2;
-      down->y += ny * (gap - sep) / 2;
-    }
 }
 
 gboolean
@@ -486,7 +439,6 @@ crease_topology_build (const CreaseLandmarks *tn, int width, int height, GError 
   CreaseTopology *topology;
   CreaseDelaunay *d;
   GArray *points, *positions;
-  CreaseLandmarks mesh_tn;
   double iod, bound, spacing, w1 = width - 1, h1 = height - 1;
 
   g_return_val_if_fail (tn != NULL && tn->points != NULL, NULL);
@@ -509,10 +461,8 @@ crease_topology_build (const CreaseLandmarks *tn, int width, int height, GError 
                    "place the eyes before building the mesh.");
       return NULL;
     }
-  mesh_tn.n = tn->n;
-  mesh_tn.points = g_new (CreasePoint, tn->n);
-  crease_mesh_landmarks (tn, mesh_tn.points);
-  tn = &mesh_tn;
+  /* Closed lids and lips are held apart by the landmark repair (doc/algorithm.md §1)
+   * before this; the mesh uses the landmarks as they come. */
   spacing = MAX (LATTICE_SPACING * iod / 10, sqrt (w1 * h1 / MAX_LATTICE_POINTS));
   bound = spacing / LATTICE_SPACING;
 
@@ -527,7 +477,6 @@ crease_topology_build (const CreaseLandmarks *tn, int width, int height, GError 
     {
       crease_delaunay_free (d);
       g_array_unref (positions);
-      g_free (mesh_tn.points);
       return NULL;
     }
   points = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
@@ -540,7 +489,6 @@ crease_topology_build (const CreaseLandmarks *tn, int width, int height, GError 
   topology = topology_from (d, positions, tn, width, height, bound);
   crease_delaunay_free (d);
   g_array_unref (positions);
-  g_free (mesh_tn.points);
   if (!crease_topology_check_rest (topology, error))
     g_clear_pointer (&topology, crease_topology_free);
   return topology;

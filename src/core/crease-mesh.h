@@ -8,7 +8,7 @@ G_BEGIN_DECLS
 
 typedef enum {
   CREASE_VERTEX_LANDMARK,   /* a hard constraint: the image's landmark */
-  CREASE_VERTEX_FRAME,      /* on the image border, at the same relative place in every image */
+  CREASE_VERTEX_FRAME,      /* on F_tn's border; fixed where the carried base mesh puts it */
   CREASE_VERTEX_INTERIOR,   /* placed by the elastic solve */
 } CreaseVertexKind;
 
@@ -49,18 +49,45 @@ CreaseTopology *crease_topology_build (const CreaseLandmarks *tn, int width, int
                                        GError **error);
 void crease_topology_free (CreaseTopology *topology);
 
-/* Places @topology on one image: landmark vertices at @landmarks, frame vertices on the
- * frame of a @width x @height image, interior vertices by the elastic solve (one sparse
- * system, factorised once per topology and kept). Fails with CREASE_ERROR_FOLD when a
- * triangle folds, naming @what (e.g. "target expression") and the landmarks that cause
- * it. Returns (transfer full) or NULL. */
+/* How the base mesh is carried onto an image before the elastic solve
+ * (doc/algorithm.md §3: each image's rest mesh is its own). */
+typedef enum {
+  /* The image is F_tn's own grid (tn, te): frame vertices stay where they rest. */
+  CREASE_MESH_TARGET_GRID,
+  /* Another image (sn, se): the base mesh moved by the least-squares similarity of its
+   * landmarks onto the image's; frame vertices stay where that puts them. */
+  CREASE_MESH_OWN_REST,
+} CreaseMeshRest;
+
+/* Places @topology on one image: landmark vertices at @landmarks, the other vertices at
+ * the base mesh carried by @rest plus the displacement that minimises the elastic energy
+ * (one sparse system, factorised once per topology and kept). Fails with
+ * CREASE_ERROR_FOLD when a triangle folds, naming @what (e.g. "result") and the
+ * landmarks that cause it. Returns (transfer full) or NULL. */
 CreaseMesh *crease_mesh_place (CreaseTopology *topology, const CreaseLandmarks *landmarks,
-                               int width, int height, const char *what, GError **error);
+                               CreaseMeshRest rest, const char *what, GError **error);
 /* The same placement without the fold check (crease_mesh_place is this followed by
- * crease_mesh_check): the pipeline uses it to learn which landmarks fold. */
+ * crease_mesh_check). */
 CreaseMesh *crease_mesh_place_unchecked (CreaseTopology *topology,
-                                         const CreaseLandmarks *landmarks, int width,
-                                         int height, GError **error);
+                                         const CreaseLandmarks *landmarks,
+                                         CreaseMeshRest rest, GError **error);
+
+/* doc/algorithm.md §3: where @mesh (placed from @landmarks with @rest) folds, moves the
+ * offending landmark vertices only, by the least change that unfolds it (every other
+ * vertex follows by the elastic solve); @landmarks and @mesh are updated in place.
+ * Returns TRUE when nothing folded or the change found moves no landmark further than
+ * @limit_px. Else fails with CREASE_ERROR_FOLD naming @what and the landmarks, leaves
+ * both unchanged, and appends the landmarks to blame to @folded (nullable). */
+gboolean crease_mesh_unfold (CreaseTopology *topology, CreaseMesh *mesh,
+                             CreaseLandmarks *landmarks, CreaseMeshRest rest,
+                             double limit_px, const char *what, GArray *folded,
+                             GError **error);
+
+/* The number of folded or degenerate triangles of @mesh (area <= 0) and its smallest
+ * triangle angle in degrees (0 for a degenerate one). */
+void crease_mesh_quality (const CreaseTopology *topology, const CreaseMesh *mesh,
+                          int *inverted, double *min_angle_deg);
+
 CreaseMesh *crease_mesh_copy (const CreaseMesh *mesh);
 void crease_mesh_free (CreaseMesh *mesh);
 

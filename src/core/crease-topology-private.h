@@ -24,8 +24,6 @@ struct _CreaseTopologyPrivate {
 
 /* The part name of landmark @index, for messages. */
 const char *crease_mesh_part_name (int index);
-/* The landmark positions the mesh uses, closed lids pushed apart (see crease-mesh.c). */
-void crease_mesh_landmarks (const CreaseLandmarks *landmarks, CreasePoint *out);
 /* Fails with CREASE_ERROR_LANDMARKS unless @landmarks has @n_expected finite points
  * (inside a @width x @height image, when @width > 0), naming @what. */
 gboolean crease_mesh_check_landmarks (const CreaseLandmarks *landmarks, int n_expected,
