@@ -25,6 +25,7 @@ unit_tests = {
   'suggest': {'timeout': 120},
   'autosave': {},
   'hostile': {'timeout': 120},
+  'repair': {'timeout': 120},
 }
 
 foreach name, opts : unit_tests

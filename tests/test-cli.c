@@ -293,7 +293,14 @@ test_bad_inputs (void)
     CreasePoint t = lm->points[36];
     lm->points[36] = lm->points[39];
     lm->points[39] = t;
+    g_clear_pointer (&pts, g_free);
+    pts = write_pts ("inside-out.pts", lm);
+    expect_failure ("inside out", sn, se, tn, labels, pts);
+    lm->points[39] = lm->points[36];
+    lm->points[36] = t;
   }
+  /* The nose tip far down over the mouth: no change under 0.15 IOD unfolds it. */
+  lm->points[30].y += 0.6 * crease_landmarks_iod (lm);
   g_clear_pointer (&pts, g_free);
   pts = write_pts ("fold.pts", lm);
   expect_failure ("fold", sn, se, tn, labels, pts);

@@ -320,10 +320,30 @@ test_missing_landmarks_and_fold (void)
   swap = se->points[36];
   se->points[36] = se->points[39];
   se->points[39] = swap;
+  /* The right eye's corners swapped: a part inside out is refused (doc/algorithm.md
+   * §1), naming the image and the landmarks. */
+  r = crease_pipeline_run (p, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_null (r);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_test_message ("%s", error->message);
+  g_assert_nonnull (strstr (error->message, "source expression"));
+  g_assert_nonnull (strstr (error->message, "36"));
+  g_assert_nonnull (strstr (error->message, "39"));
+  g_assert_null (crease_pipeline_folded (p, NULL));
+  g_clear_error (&error);
+  crease_inputs_clear (&in);
+
+  /* The nose tip of the expression dragged far down over the mouth: no change under
+   * 0.15 IOD unfolds its mesh, an error naming the image and the landmarks. */
+  demo_inputs (&in);
+  se = in.landmarks[CREASE_ROLE_SE];
+  se->points[30].y += 0.6 * crease_landmarks_iod (se);
   r = crease_pipeline_run (p, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
   g_assert_null (r);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FOLD);
   g_test_message ("%s", error->message);
+  g_assert_nonnull (strstr (error->message, "source expression"));
+  g_assert_nonnull (strstr (error->message, "30"));
   folded = crease_pipeline_folded (p, &role);
   g_assert_nonnull (folded);
   g_assert_cmpint (role, ==, CREASE_ROLE_SE);

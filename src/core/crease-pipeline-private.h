@@ -32,6 +32,11 @@ struct _CreasePipeline {
   CreaseImage *yuv[3];              /* SN, SE: Y only; TN: Y, U, V */
   Stage yuv_stage[3];
 
+  /* doc/algorithm.md §1: the input landmarks after their repairs, and those repairs. */
+  CreaseLandmarks *repaired[3];
+  GArray *input_repairs[3];
+  Stage repair_stage[3];
+
   CreaseLandmarks *landmarks_te;
   GPtrArray *transfer_warnings;
   Stage transfer_stage;
@@ -41,6 +46,12 @@ struct _CreasePipeline {
 
   CreaseMesh *mesh[CREASE_N_ROLES];
   Stage mesh_stage[CREASE_N_ROLES];
+  /* doc/algorithm.md §3: the landmarks each mesh was placed on after unfolding, the
+   * repairs that made, and each mesh's quality (§9). */
+  CreaseLandmarks *mesh_landmarks[CREASE_N_ROLES];
+  GArray *mesh_repairs[CREASE_N_ROLES];
+  int inverted[CREASE_N_ROLES];
+  double min_angle[CREASE_N_ROLES];
 
   CreaseWarpMap *map[3];
   Stage map_stage[3];
@@ -94,6 +105,17 @@ CreaseImage *crease_pipeline_writable (CreaseImage **slot, int width, int height
                                        int channels);
 
 void crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result);
+
+/* crease-pipeline-repair.c: the §1 repair of each input's landmarks (stage keyed by
+ * its landmarks and photo), one mesh placed and unfolded (§3), what the result tells
+ * of both (§9), and the geometry's cleanup. */
+gboolean crease_pipeline_run_repairs (CreasePipeline *p, CreaseResult *result,
+                                      GError **error);
+gboolean crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
+                                     const CreaseLandmarks *landmarks,
+                                     const guint64 *keys, GError **error);
+void crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result);
+void crease_pipeline_drop_repairs (CreasePipeline *p);
 void crease_pipeline_run_image_only_outputs (CreasePipeline *p, CreaseMethods asked,
                                              CreaseResult *result);
 

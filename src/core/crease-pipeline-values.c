@@ -178,6 +178,9 @@ crease_result_free (CreaseResult *result)
   g_clear_pointer (&result->d_syn_eri, crease_image_unref);
   g_clear_pointer (&result->timings, g_array_unref);
   g_clear_pointer (&result->warnings, g_ptr_array_unref);
+  g_clear_pointer (&result->repairs, g_array_unref);
+  for (int i = 0; i < 3; i++)
+    g_clear_pointer (&result->landmarks_used[i], crease_landmarks_free);
   g_free (result);
 }
 
@@ -195,6 +198,8 @@ crease_result_new (void)
   result->timings = g_array_new (FALSE, TRUE, sizeof (CreaseTiming));
   g_array_set_clear_func (result->timings, timing_clear);
   result->warnings = g_ptr_array_new_with_free_func (g_free);
+  result->repairs = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
+  result->mesh_min_angle_deg = NAN;
   return result;
 }
 

@@ -57,6 +57,7 @@ drop_geometry (CreasePipeline *p)
   g_clear_pointer (&p->topology, crease_topology_free);
   for (int i = 0; i < CREASE_N_ROLES; i++)
     g_clear_pointer (&p->mesh[i], crease_mesh_free);
+  crease_pipeline_drop_repairs (p);
   for (int i = 0; i < 3; i++)
     g_clear_pointer (&p->map[i], crease_warp_map_free);
 }
@@ -168,8 +169,8 @@ check_landmarks (const CreaseInputs *in, GError **error)
                        in->landmarks[CREASE_ROLE_TN]->n);
           return FALSE;
         }
-      if (!crease_landmarks_check (in->landmarks[i], in->image[i]->width,
-                                   in->image[i]->height, crease_role_names[i], error))
+      if (!crease_landmarks_refuse (in->landmarks[i], in->image[i]->width,
+                                    in->image[i]->height, (CreaseRepairImage) i, error))
         return FALSE;
     }
   return TRUE;
@@ -286,8 +287,8 @@ copy_warnings (GPtrArray *from, GPtrArray *to)
 static gboolean
 run_transfer (CreasePipeline *p, CreaseResult *result, GError **error)
 {
-  guint64 keys[] = { p->input_landmarks[0].out, p->input_landmarks[1].out,
-                     p->input_landmarks[2].out };
+  guint64 keys[] = { p->repair_stage[0].out, p->repair_stage[1].out,
+                     p->repair_stage[2].out };
   gint64 start = g_get_monotonic_time ();
 
   if (crease_stage_stale (&p->transfer_stage, keys, 3))
@@ -295,9 +296,9 @@ run_transfer (CreasePipeline *p, CreaseResult *result, GError **error)
       g_clear_pointer (&p->landmarks_te, crease_landmarks_free);
       g_clear_pointer (&p->transfer_warnings, g_ptr_array_unref);
       p->transfer_warnings = g_ptr_array_new_with_free_func (g_free);
-      p->landmarks_te = crease_transfer (p->landmarks[CREASE_ROLE_SN],
-                                         p->landmarks[CREASE_ROLE_SE],
-                                         p->landmarks[CREASE_ROLE_TN],
+      p->landmarks_te = crease_transfer (p->repaired[CREASE_ROLE_SN],
+                                         p->repaired[CREASE_ROLE_SE],
+                                         p->repaired[CREASE_ROLE_TN],
                                          p->transfer_warnings, error);
       if (p->landmarks_te == NULL)
         {
@@ -315,13 +316,13 @@ static gboolean
 run_topology (CreasePipeline *p, CreaseResult *result, GError **error)
 {
   const CreaseImage *tn = p->image[CREASE_ROLE_TN];
-  guint64 keys[] = { p->input_landmarks[CREASE_ROLE_TN].out, tn->width, tn->height };
+  guint64 keys[] = { p->repair_stage[CREASE_ROLE_TN].out, tn->width, tn->height };
   gint64 start = g_get_monotonic_time ();
 
   if (!crease_stage_stale (&p->topology_stage, keys, 3))
     return TRUE;
   g_clear_pointer (&p->topology, crease_topology_free);
-  p->topology = crease_topology_build (p->landmarks[CREASE_ROLE_TN], tn->width, tn->height,
+  p->topology = crease_topology_build (p->repaired[CREASE_ROLE_TN], tn->width, tn->height,
                                        error);
   if (p->topology == NULL)
     {
@@ -334,32 +335,6 @@ run_topology (CreasePipeline *p, CreaseResult *result, GError **error)
 }
 
 static gboolean
-place_mesh (CreasePipeline *p, CreaseRole role, const CreaseLandmarks *landmarks,
-            const CreaseImage *image, const guint64 *keys, GError **error)
-{
-  CreaseMesh *mesh;
-
-  if (!crease_stage_stale (&p->mesh_stage[role], keys, 3))
-    return TRUE;
-  g_clear_pointer (&p->mesh[role], crease_mesh_free);
-  mesh = crease_mesh_place_unchecked (p->topology, landmarks, image->width, image->height,
-                                      error);
-  if (mesh && !crease_mesh_check (p->topology, mesh, crease_role_names[role], p->folded, error))
-    {
-      p->folded_role = role;
-      g_clear_pointer (&mesh, crease_mesh_free);
-    }
-  if (mesh == NULL)
-    {
-      crease_stage_invalidate (&p->mesh_stage[role]);
-      return FALSE;
-    }
-  p->mesh[role] = mesh;
-  crease_stage_produced (p, &p->mesh_stage[role]);
-  return TRUE;
-}
-
-static gboolean
 run_meshes (CreasePipeline *p, CreaseResult *result, GError **error)
 {
   gint64 start = g_get_monotonic_time ();
@@ -367,13 +342,11 @@ run_meshes (CreasePipeline *p, CreaseResult *result, GError **error)
 
   for (int i = 0; i < 3; i++)
     {
-      guint64 keys[] = { p->topology_stage.out, p->input_landmarks[i].out,
-                         p->input_image[i].out };
-      if (!place_mesh (p, i, p->landmarks[i], p->image[i], keys, error))
+      guint64 keys[] = { p->topology_stage.out, p->repair_stage[i].out, 0 };
+      if (!crease_pipeline_place_mesh (p, i, p->repaired[i], keys, error))
         return FALSE;
     }
-  if (!place_mesh (p, CREASE_ROLE_TE, p->landmarks_te, p->image[CREASE_ROLE_TN], te_keys,
-                   error))
+  if (!crease_pipeline_place_mesh (p, CREASE_ROLE_TE, p->landmarks_te, te_keys, error))
     return FALSE;
   crease_result_add_timing (result, "mesh", crease_ms_since (start));
   return TRUE;
@@ -623,7 +596,8 @@ run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
       run_labels (p, flags, result);
       return TRUE;
     }
-  if (!run_transfer (p, result, error) || !run_topology (p, result, error))
+  if (!crease_pipeline_run_repairs (p, result, error) || !run_transfer (p, result, error)
+      || !run_topology (p, result, error))
     return FALSE;
   if (g_cancellable_set_error_if_cancelled (cancellable, error)
       || !run_meshes (p, result, error))
@@ -670,5 +644,6 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
     crease_pipeline_run_image_only_outputs (p, methods, result);
   else
     crease_pipeline_run_outputs (p, result);
+  crease_pipeline_report_geometry (p, result);
   return g_steal_pointer (&result);
 }

@@ -9,6 +9,7 @@
 #include "crease-landmarks.h"
 #include "crease-metrics.h"
 #include "crease-regions.h"
+#include "crease-repair.h"
 
 G_BEGIN_DECLS
 
@@ -119,6 +120,14 @@ typedef struct {
   int components;
   GArray *timings;                 /* of CreaseTiming, in stage order */
   GPtrArray *warnings;             /* of char * */
+  /* doc/algorithm.md §1, §3, §9: every repair made (CreaseRepair; empty when none), the
+   * input landmarks as repaired (indexed by role SN, SE, TN; NULL in aligned mode), and
+   * the quality of the four meshes used (0 inverted in any result; min angle NAN in
+   * aligned mode). */
+  GArray *repairs;
+  CreaseLandmarks *landmarks_used[3];
+  int mesh_inverted;
+  double mesh_min_angle_deg;
 } CreaseResult;
 
 /* Returns (transfer full) an empty result (for tests and readers of saved results). */
@@ -156,9 +165,10 @@ CreaseResult *crease_pipeline_run (CreasePipeline *pipeline, const CreaseInputs 
                                    CreaseMethods methods, CreaseRunFlags flags,
                                    GCancellable *cancellable, GError **error);
 
-/* After a run that failed with CREASE_ERROR_FOLD: the mesh that folded (@role) and the
- * landmark indices that cause it (a GArray of int, owned by the pipeline). NULL after a
- * run that did not fold. */
+/* After a run that failed with CREASE_ERROR_FOLD (a fold no change under 0.15 × IOD
+ * removes, doc/algorithm.md §3): the mesh that folded (@role) and the landmark indices
+ * that cause it (a GArray of int, owned by the pipeline). NULL after a run that did not
+ * fail so. */
 const GArray *crease_pipeline_folded (CreasePipeline *pipeline, CreaseRole *role);
 
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseResult, crease_result_free)

@@ -96,6 +96,42 @@ add_timings (JsonBuilder *builder, const CreaseResult *result)
   json_builder_end_object (builder);
 }
 
+/* doc/algorithm.md §9: every repair, and the quality of the meshes used. */
+static void
+add_geometry (JsonBuilder *builder, const CreaseResult *result)
+{
+  json_builder_set_member_name (builder, "repairs");
+  json_builder_begin_array (builder);
+  for (guint i = 0; result->repairs && i < result->repairs->len; i++)
+    {
+      const CreaseRepair *r = &g_array_index (result->repairs, CreaseRepair, i);
+
+      json_builder_begin_object (builder);
+      json_builder_set_member_name (builder, "image");
+      json_builder_add_string_value (builder, crease_repair_image_key (r->image));
+      json_builder_set_member_name (builder, "part");
+      json_builder_add_string_value (builder, crease_part_name (r->part));
+      json_builder_set_member_name (builder, "landmarks");
+      json_builder_begin_array (builder);
+      for (int k = 0; k < r->n_landmarks; k++)
+        json_builder_add_int_value (builder, r->landmarks[k]);
+      json_builder_end_array (builder);
+      json_builder_set_member_name (builder, "moved_px");
+      add_number (builder, r->moved_px);
+      json_builder_set_member_name (builder, "moved_iod");
+      add_number (builder, r->moved_iod);
+      json_builder_end_object (builder);
+    }
+  json_builder_end_array (builder);
+  json_builder_set_member_name (builder, "mesh");
+  json_builder_begin_object (builder);
+  json_builder_set_member_name (builder, "inverted");
+  json_builder_add_int_value (builder, result->mesh_inverted);
+  json_builder_set_member_name (builder, "min_angle_deg");
+  add_number (builder, result->mesh_min_angle_deg);
+  json_builder_end_object (builder);
+}
+
 char *
 crease_report_to_json (const CreaseResult *result, CreaseMethods method)
 {
@@ -123,6 +159,7 @@ crease_report_to_json (const CreaseResult *result, CreaseMethods method)
   for (guint i = 0; i < result->warnings->len; i++)
     json_builder_add_string_value (builder, g_ptr_array_index (result->warnings, i));
   json_builder_end_array (builder);
+  add_geometry (builder, result);
   json_builder_end_object (builder);
 
   return crease_json_to_data (builder, NULL);
@@ -149,6 +186,11 @@ crease_report_to_text (const CreaseResult *result, CreaseMethods method)
         if (cord->present[r])
           g_string_append_printf (text, "  region %d: CorD %.4f  CorD0 %.4f  λ %.3f\n", r,
                                   cord->region[r], cord0->region[r], result->lambda[r]);
+    }
+  if (result->landmarks_used[CREASE_ROLE_TN])
+    {
+      g_autofree char *summary = crease_repairs_summary (result->repairs);
+      g_string_append_printf (text, "%s\n", summary);
     }
   for (guint i = 0; i < result->warnings->len; i++)
     g_string_append_printf (text, "warning: %s\n",

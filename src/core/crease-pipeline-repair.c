@@ -1,0 +1,153 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The pipeline's repairs: landmarks before everything (doc/algorithm.md §1), meshes
+ * unfolded by the least landmark change (§3), and what the result reports of them (§9). */
+#include "config.h"
+
+#include <math.h>
+
+#include "crease-pipeline-private.h"
+
+/* doc/algorithm.md §3: the largest landmark change that unfolding may make, times IOD. */
+#define UNFOLD_LIMIT 0.15
+
+gboolean
+crease_pipeline_run_repairs (CreasePipeline *p, CreaseResult *result, GError **error)
+{
+  gint64 start = g_get_monotonic_time ();
+  gboolean ran = FALSE;
+
+  for (int i = 0; i < 3; i++)
+    {
+      guint64 keys[] = { p->input_landmarks[i].out, p->input_image[i].out };
+      CreaseLandmarks *repaired;
+
+      if (!crease_stage_stale (&p->repair_stage[i], keys, 2))
+        continue;
+      g_clear_pointer (&p->repaired[i], crease_landmarks_free);
+      g_clear_pointer (&p->input_repairs[i], g_array_unref);
+      p->input_repairs[i] = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
+      repaired = crease_landmarks_copy (p->landmarks[i]);
+      if (!crease_landmarks_repair (repaired, p->image[i]->width, p->image[i]->height,
+                                    (CreaseRepairImage) i, p->input_repairs[i], error))
+        {
+          crease_landmarks_free (repaired);
+          crease_stage_invalidate (&p->repair_stage[i]);
+          return FALSE;
+        }
+      p->repaired[i] = repaired;
+      crease_stage_produced (p, &p->repair_stage[i]);
+      ran = TRUE;
+    }
+  if (ran)
+    crease_result_add_timing (result, "repair", crease_ms_since (start));
+  return TRUE;
+}
+
+static CreaseMeshRest
+rest_of (CreaseRole role)
+{
+  return role == CREASE_ROLE_TN || role == CREASE_ROLE_TE ? CREASE_MESH_TARGET_GRID
+                                                          : CREASE_MESH_OWN_REST;
+}
+
+/* The eye distance the unfold limit is measured in: the image's own, F_tn's for te. */
+static double
+iod_of (CreasePipeline *p, CreaseRole role)
+{
+  return crease_landmarks_iod (p->repaired[role == CREASE_ROLE_TE ? CREASE_ROLE_TN : role]);
+}
+
+static void
+clear_mesh (CreasePipeline *p, CreaseRole role)
+{
+  g_clear_pointer (&p->mesh[role], crease_mesh_free);
+  g_clear_pointer (&p->mesh_landmarks[role], crease_landmarks_free);
+  g_clear_pointer (&p->mesh_repairs[role], g_array_unref);
+}
+
+gboolean
+crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
+                            const CreaseLandmarks *landmarks, const guint64 *keys,
+                            GError **error)
+{
+  CreaseMeshRest rest = rest_of (role);
+  double iod = iod_of (p, role);
+  g_autoptr (CreaseLandmarks) moved = NULL;
+  CreaseMesh *mesh;
+
+  if (!crease_stage_stale (&p->mesh_stage[role], keys, 3))
+    return TRUE;
+  clear_mesh (p, role);
+  moved = crease_landmarks_copy (landmarks);
+  mesh = crease_mesh_place_unchecked (p->topology, moved, rest, error);
+  if (mesh && !crease_mesh_unfold (p->topology, mesh, moved, rest, UNFOLD_LIMIT * iod,
+                                   crease_role_name (role), p->folded, error))
+    {
+      p->folded_role = role;
+      g_clear_pointer (&mesh, crease_mesh_free);
+    }
+  if (mesh == NULL)
+    {
+      crease_stage_invalidate (&p->mesh_stage[role]);
+      return FALSE;
+    }
+  p->mesh_repairs[role] = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
+  crease_repairs_add_moved (p->mesh_repairs[role], (CreaseRepairImage) role, landmarks,
+                            moved, iod);
+  crease_mesh_quality (p->topology, mesh, &p->inverted[role], &p->min_angle[role]);
+  p->mesh[role] = mesh;
+  p->mesh_landmarks[role] = g_steal_pointer (&moved);
+  crease_stage_produced (p, &p->mesh_stage[role]);
+  return TRUE;
+}
+
+static void
+append_repairs (GArray *to, const GArray *from)
+{
+  if (from)
+    g_array_append_vals (to, from->data, from->len);
+}
+
+void
+crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result)
+{
+  g_array_set_size (result->repairs, 0);
+  if (p->aligned)
+    {
+      result->mesh_inverted = 0;
+      result->mesh_min_angle_deg = NAN;
+      return;
+    }
+  for (int i = 0; i < 3; i++)
+    {
+      append_repairs (result->repairs, p->input_repairs[i]);
+      g_clear_pointer (&result->landmarks_used[i], crease_landmarks_free);
+      result->landmarks_used[i] = crease_landmarks_copy (p->repaired[i]);
+    }
+  result->mesh_inverted = 0;
+  result->mesh_min_angle_deg = INFINITY;
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      append_repairs (result->repairs, p->mesh_repairs[r]);
+      result->mesh_inverted += p->inverted[r];
+      result->mesh_min_angle_deg = MIN (result->mesh_min_angle_deg, p->min_angle[r]);
+    }
+  g_clear_pointer (&result->landmarks_te, crease_landmarks_free);
+  result->landmarks_te = crease_landmarks_copy (p->mesh_landmarks[CREASE_ROLE_TE]);
+}
+
+void
+crease_pipeline_drop_repairs (CreasePipeline *p)
+{
+  for (int i = 0; i < 3; i++)
+    {
+      g_clear_pointer (&p->repaired[i], crease_landmarks_free);
+      g_clear_pointer (&p->input_repairs[i], g_array_unref);
+      crease_stage_invalidate (&p->repair_stage[i]);
+    }
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      g_clear_pointer (&p->mesh_landmarks[r], crease_landmarks_free);
+      g_clear_pointer (&p->mesh_repairs[r], g_array_unref);
+    }
+}

@@ -1,0 +1,50 @@
+#!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
+# Runs crease-cli synth on every cross pair (source i, target j, i != j) of a faces
+# directory (neutral/ID.jpg, smiling/ID.jpg, smiling/ID.labels.png, .pts beside them)
+# and sums up the reports: how many gave a result, inverted triangles, the largest
+# repair of each run (median and max, px and IOD). doc/algorithm.md §1, §3, §9.
+# Usage: cross-pairs.sh CREASE_CLI FACES_DIR OUT_DIR [METHOD]
+set -u
+cli=$1 faces=$2 out=$3 method=${4:-dawf}
+mkdir -p "$out"
+ids=$(cd "$faces/neutral" && ls *.jpg | sed 's/\.jpg$//')
+: > "$out/runs.tsv"
+for s in $ids; do
+  for t in $ids; do
+    [ "$s" = "$t" ] && continue
+    name="$s-on-$t"
+    if "$cli" synth --method="$method" \
+        --source-neutral="$faces/neutral/$s.jpg" --source-expression="$faces/smiling/$s.jpg" \
+        --target-neutral="$faces/neutral/$t.jpg" --regions="$faces/smiling/$s.labels.png" \
+        -o "$out/$name.png" --report="$out/$name.json" > "$out/$name.txt" 2>&1; then
+      echo "$name	ok" >> "$out/runs.tsv"
+    else
+      echo "$name	failed" >> "$out/runs.tsv"
+    fi
+    rm -f "$out/$name.png"
+  done
+done
+python3 - "$out" <<'PY'
+import json, os, statistics, sys
+out = sys.argv[1]
+runs = [l.split('\t') for l in open(os.path.join(out, 'runs.tsv')).read().split('\n') if l]
+ok = [n for n, r in runs if r.strip() == 'ok']
+inv, px, iod, repaired = [], [], [], 0
+for n in ok:
+    d = json.load(open(os.path.join(out, n + '.json')))
+    inv.append(d['mesh']['inverted'])
+    rp = d['repairs']
+    repaired += bool(rp)
+    px.append(max([r['moved_px'] for r in rp], default=0.0))
+    iod.append(max([r['moved_iod'] for r in rp], default=0.0))
+print(f"runs {len(runs)}, results {len(ok)} ({100.0 * len(ok) / max(len(runs), 1):.1f} %)")
+print(f"inverted: all 0: {all(i == 0 for i in inv)} (max {max(inv, default=0)})")
+print(f"runs with a repair: {repaired}")
+if px:
+    print(f"largest repair per run: median {statistics.median(px):.2f} px "
+          f"({statistics.median(iod):.4f} IOD), max {max(px):.2f} px ({max(iod):.4f} IOD)")
+for n, r in runs:
+    if r.strip() != 'ok':
+        print('failed:', n, open(os.path.join(out, n + '.txt')).read().strip()[:300])
+PY
