@@ -117,9 +117,9 @@ add_geometry (JsonBuilder *builder, const CreaseResult *result)
         json_builder_add_int_value (builder, r->landmarks[k]);
       json_builder_end_array (builder);
       json_builder_set_member_name (builder, "moved_px");
-      add_number (builder, r->moved_px);
+      crease_json_add_number (builder, r->moved_px);
       json_builder_set_member_name (builder, "moved_iod");
-      add_number (builder, r->moved_iod);
+      crease_json_add_number (builder, r->moved_iod);
       json_builder_end_object (builder);
     }
   json_builder_end_array (builder);
@@ -128,7 +128,7 @@ add_geometry (JsonBuilder *builder, const CreaseResult *result)
   json_builder_set_member_name (builder, "inverted");
   json_builder_add_int_value (builder, result->mesh_inverted);
   json_builder_set_member_name (builder, "min_angle_deg");
-  add_number (builder, result->mesh_min_angle_deg);
+  crease_json_add_number (builder, result->mesh_min_angle_deg);
   json_builder_end_object (builder);
 }
 
