@@ -4,6 +4,7 @@
  * other shapes and frames, the demo under jitter and every cross pair of the faces. */
 #include "config.h"
 
+#include <gdk-pixbuf/gdk-pixbuf.h>
 #include <json-glib/json-glib.h>
 #include <math.h>
 #include <string.h>
@@ -732,48 +733,45 @@ test_jitter (void)
   crease_inputs_clear (&base);
 }
 
-static const char *const face_ids[] = {
-  "002", "003", "005", "010", "012", "025", "030", "038", "042", "061", "064", "092",
-  "118", "119", "136", "140",
-};
-
-/* Every cross pair (source i, target j, i != j) of the faces, geometry only: the §1
- * repairs, the transfer, the four meshes and their unfolding, all fold-free. (The full
- * runs, images included, are tests/tools/cross-pairs.sh.) */
+/* Every cross pair (source i, target j, i != j) of the test photos, geometry only: the
+ * §1 repairs, the transfer, the four meshes and their unfolding, all fold-free. (The
+ * full runs, images included, are tests/tools/cross-pairs.sh; with CREASE_FACES_DIR set
+ * to the 16 faces of ../shared/faces this covers their 240 pairs.) */
 static void
 test_cross_pairs (void)
 {
-  enum { N = G_N_ELEMENTS (face_ids) };
-  CreaseLandmarks *neutral[N], *smiling[N];
-  int w = 1350, h = 1350, n_pairs = 0, n_repaired = 0;
+  g_auto (GStrv) ids = test_face_ids ();
+  int n = g_strv_length (ids), n_pairs = 0, n_repaired = 0;
+  CreaseLandmarks **neutral = g_new0 (CreaseLandmarks *, n);
+  CreaseLandmarks **smiling = g_new0 (CreaseLandmarks *, n);
+  int *width = g_new (int, n), *height = g_new (int, n);
   double largest = 0;
 
-  for (int i = 0; i < N; i++)
+  g_assert_cmpint (n, >=, 4);
+  for (int i = 0; i < n; i++)
     {
-      g_autofree char *np = g_strdup_printf ("neutral/%s.pts", face_ids[i]);
-      g_autofree char *sp = g_strdup_printf ("smiling/%s.pts", face_ids[i]);
+      g_autofree char *np = g_strdup_printf ("neutral/%s.pts", ids[i]);
+      g_autofree char *sp = g_strdup_printf ("smiling/%s.pts", ids[i]);
+      g_autofree char *jpg = test_face_path ("neutral", ids[i], ".jpg");
       g_autoptr (GError) error = NULL;
 
+      g_assert_nonnull (gdk_pixbuf_get_file_info (jpg, &width[i], &height[i]));
       neutral[i] = load_face (np);
       smiling[i] = load_face (sp);
-      if (neutral[i] == NULL || smiling[i] == NULL)
-        {
-          g_test_skip ("CREASE_FACES_DIR with the 16 faces not found");
-          return;
-        }
-      g_assert_true (crease_landmarks_repair (neutral[i], w, h, CREASE_REPAIR_SOURCE_NEUTRAL,
-                                              NULL, &error));
-      g_assert_true (crease_landmarks_repair (smiling[i], w, h,
+      g_assert_true (crease_landmarks_repair (neutral[i], width[i], height[i],
+                                              CREASE_REPAIR_SOURCE_NEUTRAL, NULL, &error));
+      g_assert_true (crease_landmarks_repair (smiling[i], width[i], height[i],
                                               CREASE_REPAIR_SOURCE_EXPRESSION, NULL, &error));
       g_assert_no_error (error);
     }
-  for (int t = 0; t < N; t++)
+  for (int t = 0; t < n; t++)
     {
       g_autoptr (GError) error = NULL;
-      g_autoptr (CreaseTopology) topo = crease_topology_build (neutral[t], w, h, &error);
+      g_autoptr (CreaseTopology) topo = crease_topology_build (neutral[t], width[t],
+                                                               height[t], &error);
 
       g_assert_no_error (error);
-      for (int s = 0; s < N; s++)
+      for (int s = 0; s < n; s++)
         {
           const CreaseLandmarks *sets[3] = { neutral[s], smiling[s], NULL };
           g_autoptr (CreaseLandmarks) te = NULL;
@@ -793,7 +791,7 @@ test_cross_pairs (void)
 
               g_assert_no_error (error);
               if (!crease_mesh_unfold (topo, mesh, moved, rest, 0.15 * iod, "mesh", NULL, &error))
-                g_test_message ("%s onto %s: %s", face_ids[s], face_ids[t], error->message);
+                g_test_message ("%s onto %s: %s", ids[s], ids[t], error->message);
               g_assert_no_error (error);
               crease_mesh_quality (topo, mesh, &inverted, NULL);
               g_assert_cmpint (inverted, ==, 0);
@@ -804,14 +802,18 @@ test_cross_pairs (void)
           n_pairs++;
         }
     }
-  g_test_message ("%d pairs, %d meshes unfolded, largest change %.4f IOD", n_pairs,
-                  n_repaired, largest);
-  g_assert_cmpint (n_pairs, ==, N * (N - 1));
-  for (int i = 0; i < N; i++)
+  g_test_message ("%d faces, %d pairs, %d meshes unfolded, largest change %.4f IOD", n,
+                  n_pairs, n_repaired, largest);
+  g_assert_cmpint (n_pairs, ==, n * (n - 1));
+  for (int i = 0; i < n; i++)
     {
       crease_landmarks_free (neutral[i]);
       crease_landmarks_free (smiling[i]);
     }
+  g_free (neutral);
+  g_free (smiling);
+  g_free (width);
+  g_free (height);
 }
 
 int
