@@ -286,6 +286,18 @@ test_pts_counts (void)
     }
 }
 
+/* The memory estimate: a need larger than any machine is an error naming what needs it. */
+static void
+test_memory_check (void)
+{
+  g_autoptr (GError) error = NULL;
+
+  g_assert_true (crease_memory_check (1e6, "A megabyte", NULL));
+  g_assert_false (crease_memory_check (1e30, "This run", &error));
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE);
+  g_assert_nonnull (strstr (error->message, "This run needs about 1e+21 GB"));
+}
+
 int
 main (int argc, char **argv)
 {
@@ -301,6 +313,7 @@ main (int argc, char **argv)
   g_test_add_func ("/hostile/outputs-clash", test_outputs_clash);
   g_test_add_func ("/hostile/outputs-abandoned", test_outputs_abandoned);
   g_test_add_func ("/hostile/pts-counts", test_pts_counts);
+  g_test_add_func ("/hostile/memory-check", test_memory_check);
   status = g_test_run ();
   g_rmdir (tmpdir);
   return status;

@@ -93,7 +93,18 @@ crease_labels_load (const char *path, GError **error)
   stride = gdk_pixbuf_get_rowstride (pixbuf);
   nc = gdk_pixbuf_get_n_channels (pixbuf);
   pixels = gdk_pixbuf_read_pixels (pixbuf);
-  labels = crease_labels_new (width, height);
+  labels = g_new0 (CreaseLabels, 1);
+  labels->width = width;
+  labels->height = height;
+  labels->data = g_try_malloc0 ((gsize) width * height);
+  if (labels->data == NULL)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Not enough memory to hold region map %s (%d × %d pixels)", name, width,
+                   height);
+      g_free (labels);
+      return NULL;
+    }
   /* The alpha channel, if any, is ignored: the value is the region number. */
   for (int y = 0; y < height; y++)
     {

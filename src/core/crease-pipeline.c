@@ -181,6 +181,12 @@ check_inputs (const CreaseInputs *in, GError **error)
 {
   if (!crease_params_check (&in->params, error) || !check_images (in, error))
     return FALSE;
+  /* The stages' planes, meshes and solver on the te grid: about 140 bytes a pixel
+   * measured (bench case (c), 1350²); asked before, so that a huge target is an error
+   * and not an abort in an allocation half-way. */
+  if (!crease_memory_check (160.0 * crease_image_n_pixels (in->image[CREASE_ROLE_TN]),
+                            "This run", error))
+    return FALSE;
   if (crease_inputs_aligned (in))
     return check_aligned (in, error);
   return check_landmarks (in, error);
