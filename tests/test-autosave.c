@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include <glib/gstdio.h>
+#include <unistd.h>
 
 #include "crease-autosave.h"
 #include "crease-document-project.h"
@@ -310,14 +311,43 @@ test_demo_project (void)
   g_assert_false (crease_project_is_demo (project));
 }
 
+/* Deletes every copy and lock in the cache folder: each test starts with none. */
+static void
+clear_cache (void)
+{
+  g_autofree char *dir = g_build_filename (g_get_user_cache_dir (), "crease", NULL);
+
+  remove_tree (dir);
+}
+
+static CreaseAutosave *
+new_slot (void)
+{
+  g_autoptr (GError) error = NULL;
+  CreaseAutosave *slot = crease_autosave_new (&error);
+
+  g_assert_no_error (error);
+  g_assert_nonnull (slot);
+  return slot;
+}
+
 static void
 test_autosave_path (void)
 {
-  g_autofree char *path = crease_autosave_path ();
-  g_autofree char *expected = g_build_filename (g_get_user_cache_dir (), "crease",
-                                                "autosave.crease", NULL);
+  g_autoptr (CreaseAutosave) a = NULL, b = NULL;
+  g_autofree char *dir = g_build_filename (g_get_user_cache_dir (), "crease", NULL);
+  g_autofree char *folder = NULL, *name = NULL;
 
-  g_assert_cmpstr (path, ==, expected);
+  clear_cache ();
+  a = new_slot ();
+  b = new_slot ();
+  folder = g_path_get_dirname (crease_autosave_get_path (a));
+  name = g_path_get_basename (crease_autosave_get_path (a));
+  g_assert_cmpstr (folder, ==, dir);
+  g_assert_true (g_str_has_prefix (name, "autosave-"));
+  g_assert_true (g_str_has_suffix (name, ".crease"));
+  /* One copy per window: two slots never share a file. */
+  g_assert_cmpstr (crease_autosave_get_path (a), !=, crease_autosave_get_path (b));
 }
 
 static void
@@ -328,23 +358,26 @@ test_autosave_cycle (void)
   g_autoptr (CreaseProject) project = NULL;
   g_autoptr (GError) error = NULL;
   g_autoptr (GPtrArray) problems = g_ptr_array_new_with_free_func ((GDestroyNotify) g_error_free);
-  g_autofree char *path = crease_autosave_path ();
+  g_autoptr (CreaseAutosave) slot = NULL;
+  const char *path;
   g_autofree char *origin = NULL;
   g_autoptr (GDateTime) when = NULL;
 
+  clear_cache ();
   photos_init (&p);
-  crease_autosave_discard ();
-  g_assert_false (crease_autosave_find (&origin, &when));
+  slot = new_slot ();
+  path = crease_autosave_get_path (slot);
+  g_assert_false (crease_autosave_find (slot, &origin, &when));
   g_assert_null (origin);
   g_assert_null (when);
 
   doc = make_document (&p);
   project = crease_document_to_project (doc);
-  g_assert_true (crease_autosave_write (project, "/home/x/face.crease", &error));
+  g_assert_true (crease_autosave_write (slot, project, "/home/x/face.crease", &error));
   g_assert_no_error (error);
   g_assert_true (g_file_test (path, G_FILE_TEST_IS_REGULAR));
   assert_strict_json_file (path);
-  g_assert_true (crease_autosave_find (&origin, &when));
+  g_assert_true (crease_autosave_find (slot, &origin, &when));
   g_assert_cmpstr (origin, ==, "/home/x/face.crease");
   g_assert_nonnull (when);
 
@@ -356,48 +389,154 @@ test_autosave_cycle (void)
 
   /* A later copy of an unsaved document forgets the old origin. */
   g_clear_pointer (&origin, g_free);
-  g_assert_true (crease_autosave_write (project, NULL, &error));
-  g_assert_true (crease_autosave_find (&origin, NULL));
+  g_assert_true (crease_autosave_write (slot, project, NULL, &error));
+  g_assert_true (crease_autosave_find (slot, &origin, NULL));
   g_assert_null (origin);
 
-  crease_autosave_discard ();
+  crease_autosave_discard (slot);
   g_assert_false (g_file_test (path, G_FILE_TEST_EXISTS));
-  g_assert_false (crease_autosave_find (NULL, NULL));
+  g_assert_false (crease_autosave_find (slot, NULL, NULL));
   /* Discarding nothing is fine. */
-  crease_autosave_discard ();
+  crease_autosave_discard (slot);
   photos_clear (&p);
+}
+
+static void
+write_demo (CreaseAutosave *slot, const char *origin, double d0)
+{
+  g_autoptr (CreaseProject) project = crease_project_new ();
+  g_autoptr (GError) error = NULL;
+
+  project->params.d0 = d0;
+  g_assert_true (crease_autosave_write (slot, project, origin, &error));
+  g_assert_no_error (error);
+}
+
+static double
+d0_of (const char *path)
+{
+  g_autoptr (GError) error = NULL;
+  g_autoptr (GPtrArray) problems = g_ptr_array_new_with_free_func ((GDestroyNotify) g_error_free);
+  g_autoptr (CreaseProject) project = crease_project_load (path, problems, &error);
+
+  g_assert_no_error (error);
+  return project->params.d0;
+}
+
+/* Two windows: each its own copy; discarding one keeps the other; a copy is offered only
+ * once its owner is gone, and to one claimer at a time. */
+static void
+test_autosave_two_windows (void)
+{
+  g_autoptr (CreaseAutosave) a = NULL, b = NULL, claimed = NULL;
+  g_autofree char *origin = NULL;
+  g_autofree char *b_path = NULL;
+
+  clear_cache ();
+  a = new_slot ();
+  b = new_slot ();
+  write_demo (a, "/x/a.crease", 3);
+  write_demo (b, "/x/b.crease", 7);
+  g_assert_cmpfloat (d0_of (crease_autosave_get_path (a)), ==, 3);
+  g_assert_cmpfloat (d0_of (crease_autosave_get_path (b)), ==, 7);
+  /* Both owners live: nothing is an orphan. */
+  g_assert_false (crease_autosave_orphan_exists ());
+  g_assert_null (crease_autosave_claim_orphan ());
+
+  crease_autosave_discard (a);
+  g_assert_false (g_file_test (crease_autosave_get_path (a), G_FILE_TEST_EXISTS));
+  g_assert_true (crease_autosave_find (b, &origin, NULL));
+  g_assert_cmpstr (origin, ==, "/x/b.crease");
+  g_clear_pointer (&origin, g_free);
+
+  /* b's owner goes without discarding: its copy is an orphan, claimed once. */
+  b_path = g_strdup (crease_autosave_get_path (b));
+  g_clear_pointer (&b, crease_autosave_free);
+  g_assert_true (crease_autosave_orphan_exists ());
+  claimed = crease_autosave_claim_orphan ();
+  g_assert_nonnull (claimed);
+  g_assert_cmpstr (crease_autosave_get_path (claimed), ==, b_path);
+  g_assert_true (crease_autosave_find (claimed, &origin, NULL));
+  g_assert_cmpstr (origin, ==, "/x/b.crease");
+  g_assert_null (crease_autosave_claim_orphan ());
+  g_assert_false (crease_autosave_orphan_exists ());
+  /* Released unrestored, it is an orphan again; discarded, it is gone. */
+  g_clear_pointer (&claimed, crease_autosave_free);
+  claimed = crease_autosave_claim_orphan ();
+  g_assert_nonnull (claimed);
+  crease_autosave_discard (claimed);
+  g_clear_pointer (&claimed, crease_autosave_free);
+  g_assert_false (crease_autosave_orphan_exists ());
+}
+
+/* A process that dies with a copy written (no free, no discard: a crash) leaves it to be
+ * claimed; the copy of a window alive meanwhile is never the one offered. */
+static void
+test_autosave_crash (void)
+{
+  g_autoptr (CreaseAutosave) live = NULL, claimed = NULL;
+  g_autofree char *origin = NULL;
+
+  if (g_test_subprocess ())
+    {
+      CreaseAutosave *slot = new_slot ();
+
+      write_demo (slot, "/x/crashed.crease", 9);
+      _exit (0);   /* the lock goes with the process, the copy stays */
+    }
+  clear_cache ();
+  live = new_slot ();
+  write_demo (live, "/x/live.crease", 2);
+  g_test_trap_subprocess (NULL, 0, G_TEST_SUBPROCESS_DEFAULT);
+  g_test_trap_assert_passed ();
+
+  claimed = crease_autosave_claim_orphan ();
+  g_assert_nonnull (claimed);
+  g_assert_cmpstr (crease_autosave_get_path (claimed), !=, crease_autosave_get_path (live));
+  g_assert_true (crease_autosave_find (claimed, &origin, NULL));
+  g_assert_cmpstr (origin, ==, "/x/crashed.crease");
+  g_assert_cmpfloat (d0_of (crease_autosave_get_path (claimed)), ==, 9);
+  g_assert_null (crease_autosave_claim_orphan ());
+  g_assert_true (crease_autosave_find (live, NULL, NULL));
 }
 
 static void
 test_autosave_unwritable (void)
 {
   g_autofree char *dir = g_build_filename (g_get_user_cache_dir (), "crease", NULL);
-  g_autoptr (CreaseProject) project = crease_project_new ();
   g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseAutosave) slot = NULL;
 
   /* A file where the folder should be: an IO error naming it, no crash, nothing found. */
-  crease_autosave_discard ();
-  g_rmdir (dir);
+  clear_cache ();
   g_assert_cmpint (g_mkdir_with_parents (g_get_user_cache_dir (), 0700), ==, 0);
   g_assert_true (g_file_set_contents (dir, "not a folder", -1, NULL));
-  g_assert_false (crease_autosave_write (project, NULL, &error));
+  slot = crease_autosave_new (&error);
+  g_assert_null (slot);
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_IO);
   g_assert_nonnull (strstr (error->message, dir));
-  g_assert_false (crease_autosave_find (NULL, NULL));
+  g_assert_null (crease_autosave_claim_orphan ());
   g_unlink (dir);
 }
 
 int
 main (int argc, char **argv)
 {
-  g_autofree char *cache = g_dir_make_tmp ("crease-cache-XXXXXX", NULL);
+  gboolean child = FALSE;
+  g_autofree char *cache = NULL;
   int status;
 
   /* A cache folder of our own, set before GLib reads it: the user's recovery copy is
-   * never touched. (G_TEST_OPTION_ISOLATE_DIRS would also hide the MIME database
-   * gdk-pixbuf needs to read the photos.) */
-  g_assert_nonnull (cache);
-  g_setenv ("XDG_CACHE_HOME", cache, TRUE);
+   * never touched. A test's subprocess (a crash) shares its parent's. (G_TEST_OPTION_
+   * ISOLATE_DIRS would also hide the MIME database gdk-pixbuf needs to read the photos.) */
+  for (int i = 1; i < argc; i++)
+    child |= g_str_equal (argv[i], "--GTestSubprocess");
+  if (!child)
+    {
+      cache = g_dir_make_tmp ("crease-cache-XXXXXX", NULL);
+      g_assert_nonnull (cache);
+      g_setenv ("XDG_CACHE_HOME", cache, TRUE);
+    }
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/document-project/round-trip", test_round_trip);
   g_test_add_func ("/document-project/defaults-not-written", test_defaults_not_written);
@@ -406,8 +545,11 @@ main (int argc, char **argv)
   g_test_add_func ("/document-project/demo", test_demo_project);
   g_test_add_func ("/autosave/path", test_autosave_path);
   g_test_add_func ("/autosave/cycle", test_autosave_cycle);
+  g_test_add_func ("/autosave/two-windows", test_autosave_two_windows);
+  g_test_add_func ("/autosave/crash", test_autosave_crash);
   g_test_add_func ("/autosave/unwritable", test_autosave_unwritable);
   status = g_test_run ();
-  remove_tree (cache);
+  if (cache)
+    remove_tree (cache);
   return status;
 }

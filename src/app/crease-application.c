@@ -5,6 +5,7 @@
 #include <glib/gi18n.h>
 
 #include "crease-application.h"
+#include "crease-autosave.h"
 #include "crease-palette.h"
 #include "crease-preferences-dialog.h"
 #include "crease-window.h"
@@ -46,16 +47,40 @@ apply_region_colors (void)
     }
 }
 
+/* A window for each copy an earlier run left behind (it crashed with unsaved changes),
+ * the first in @window, each offering its own: a crash of one window loses no other's. */
+static void
+offer_recoveries (GApplication *app, CreaseWindow *window)
+{
+  if (!crease_window_offer_recovery (window))
+    return;
+  while (crease_autosave_orphan_exists ())
+    {
+      window = crease_window_new (GTK_APPLICATION (app));
+      gtk_window_present (GTK_WINDOW (window));
+      crease_window_load_demo (window);
+      if (!crease_window_offer_recovery (window))
+        break;
+    }
+}
+
 static void
 crease_application_activate (GApplication *app)
 {
+  GtkWindow *active = gtk_application_get_active_window (GTK_APPLICATION (app));
   CreaseWindow *window;
 
+  /* `crease` again while it runs: its window comes forward (the GNOME way). */
+  if (active != NULL)
+    {
+      gtk_window_present (active);
+      return;
+    }
   apply_region_colors ();
   window = crease_window_new (GTK_APPLICATION (app));
   gtk_window_present (GTK_WINDOW (window));
   crease_window_load_demo (window);
-  crease_window_offer_recovery (window);
+  offer_recoveries (app, window);
 }
 
 static void
@@ -73,7 +98,7 @@ crease_application_open (GApplication *app, GFile **files, int n_files, const ch
   else
     crease_window_open_files (window, files, n_files);
   if (*crease_window_get_message (window) == '\0')
-    crease_window_offer_recovery (window);
+    offer_recoveries (app, window);
 }
 
 static void
@@ -196,10 +221,10 @@ crease_application_init (CreaseApplication *self)
 CreaseApplication *
 crease_application_new (void)
 {
-  /* Non-unique: tests, benchmarks and a user's session each get their own instance. */
+  /* Unique: a second `crease FILE` opens a window in the instance already running. */
   return g_object_new (CREASE_TYPE_APPLICATION,
                        "application-id", APPLICATION_ID,
-                       "flags", G_APPLICATION_HANDLES_OPEN | G_APPLICATION_NON_UNIQUE,
+                       "flags", G_APPLICATION_HANDLES_OPEN,
                        "resource-base-path", "/org/crease/Crease",
                        NULL);
 }

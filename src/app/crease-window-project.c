@@ -23,8 +23,9 @@ struct _CreaseWindowProject {
   GSettings *settings;
   guint autosave_id;
   guint64 autosaved_revision;
-  gboolean recovery_pending;  /* an old copy, found at start, is neither restored nor
-                                 declined: it is not overwritten or deleted */
+  CreaseAutosave *own;        /* this window's recovery copy, once one is written */
+  CreaseAutosave *offered;    /* a copy a crash left, claimed to be offered here: neither
+                                 restored nor declined, it is kept */
   gboolean offer_shown;       /* ... and the message offering it is on screen */
   gboolean autosave_failed;   /* said once */
   gboolean close_confirmed;
@@ -163,11 +164,12 @@ autosave_tick (gpointer data)
   g_autoptr (CreaseProject) project = NULL;
   g_autoptr (GError) error = NULL;
 
-  if (st->recovery_pending || !crease_window_is_modified (self)
-      || revision == st->autosaved_revision)
+  if (!crease_window_is_modified (self) || revision == st->autosaved_revision)
     return G_SOURCE_CONTINUE;
   project = crease_document_to_project (self->doc);
-  if (crease_autosave_write (project, st->path, &error))
+  if (st->own == NULL)
+    st->own = crease_autosave_new (&error);
+  if (st->own != NULL && crease_autosave_write (st->own, project, st->path, &error))
     st->autosaved_revision = revision;
   else if (!st->autosave_failed)
     {
@@ -196,9 +198,8 @@ restart_autosave (CreaseWindow *self)
 static void
 discard_autosave (CreaseWindow *self)
 {
-  if (state (self)->recovery_pending)
-    return;
-  crease_autosave_discard ();
+  if (state (self)->own)
+    crease_autosave_discard (state (self)->own);
   state (self)->autosaved_revision = 0;
 }
 
@@ -677,13 +678,19 @@ static void
 restore_now (CreaseWindow *self)
 {
   CreaseWindowProject *st = state (self);
-  g_autofree char *copy = crease_autosave_path ();
+  g_autofree char *copy = NULL;
   g_autofree char *origin = NULL;
 
-  crease_autosave_find (&origin, NULL);
-  st->recovery_pending = FALSE;
+  if (st->offered == NULL)
+    return;
+  copy = g_strdup (crease_autosave_get_path (st->offered));
+  crease_autosave_find (st->offered, &origin, NULL);
   if (!open_project (self, copy, FALSE))
     return;
+  /* The copy becomes this window's own: its next autosave replaces it. */
+  discard_autosave (self);
+  g_clear_pointer (&st->own, crease_autosave_free);
+  st->own = g_steal_pointer (&st->offered);
   /* The copy stands in for the project it was made of: Save goes there. */
   g_free (st->path);
   st->path = g_steal_pointer (&origin);
@@ -703,25 +710,31 @@ action_restore (GtkWidget *widget, const char *name, GVariant *param)
 static void
 on_message_dismissed (GtkRevealer *revealer, GParamSpec *pspec, CreaseWindow *self)
 {
-  /* Dismissing the offer declines it: autosave may overwrite the old copy from now on. */
+  /* Dismissing the offer declines it: the old copy goes. */
   if (!gtk_revealer_get_reveal_child (revealer))
     {
-      if (state (self)->offer_shown)
-        state (self)->recovery_pending = FALSE;
+      if (state (self)->offer_shown && state (self)->offered)
+        {
+          crease_autosave_discard (state (self)->offered);
+          g_clear_pointer (&state (self)->offered, crease_autosave_free);
+        }
       state (self)->offer_shown = FALSE;
       g_clear_pointer (&state (self)->problems, g_free);
     }
 }
 
-void
+gboolean
 crease_window_offer_recovery (CreaseWindow *self)
 {
+  CreaseWindowProject *st = state (self);
   g_autofree char *origin = NULL;
   g_autoptr (GDateTime) when = NULL;
   g_autofree char *clock = NULL, *text = NULL;
 
-  if (!crease_autosave_find (&origin, &when))
-    return;
+  if (st->offered == NULL)
+    st->offered = crease_autosave_claim_orphan ();
+  if (st->offered == NULL || !crease_autosave_find (st->offered, &origin, &when))
+    return FALSE;
   clock = g_date_time_format (when, "%x %X");
   if (origin)
     {
@@ -734,8 +747,8 @@ crease_window_offer_recovery (CreaseWindow *self)
     text = g_strdup_printf (_("Crease did not close properly: an unsaved document from %s "
                               "can be restored."), clock);
   show_message_with_action (self, text, FALSE, _("_Restore"), "win.restore-autosave");
-  state (self)->recovery_pending = TRUE;
-  state (self)->offer_shown = TRUE;
+  st->offer_shown = TRUE;
+  return TRUE;
 }
 
 /* --- Setup --- */
@@ -781,8 +794,6 @@ crease_window_project_init (CreaseWindow *self)
   self->project = st;
   st->settings = settings_new ();
   st->saved_revision = crease_document_get_revision (self->doc);
-  /* A copy left by an earlier run is kept until it is offered and the user decides. */
-  st->recovery_pending = crease_autosave_find (NULL, NULL);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);
   g_signal_connect (self, "close-request", G_CALLBACK (on_close_request), NULL);
   g_signal_connect (self, "result-shown", G_CALLBACK (on_result_shown), NULL);
@@ -812,6 +823,9 @@ crease_window_project_dispose (CreaseWindow *self)
   if (st == NULL)
     return;
   g_clear_handle_id (&st->autosave_id, g_source_remove);
+  /* Released: a copy still there is offered at the next start. */
+  g_clear_pointer (&st->own, crease_autosave_free);
+  g_clear_pointer (&st->offered, crease_autosave_free);
   if (st->settings)
     g_signal_handlers_disconnect_by_data (st->settings, self);
   if (self->doc)

@@ -19,8 +19,9 @@ void crease_window_project_dispose (CreaseWindow *window);
  * opens what it can, with a message saying what is wrong. Returns FALSE on the first. */
 gboolean crease_window_open_project (CreaseWindow *window, const char *path);
 
-/* When a recovery copy from an earlier run exists, offers it in the message bar. */
-void crease_window_offer_recovery (CreaseWindow *window);
+/* When a recovery copy left by a crash exists and no other window offers it, claims it
+ * and offers it in the message bar; TRUE then. */
+gboolean crease_window_offer_recovery (CreaseWindow *window);
 
 /* Runs @then once unsaved changes are saved or the user chose to drop them; not at all
  * when cancelled. Without changes, at once. */

@@ -1,14 +1,29 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The editor's recovery copy in the user's cache folder (written, found, discarded). */
+/* The editor's recovery copies in the user's cache folder, one per window (written,
+ * found, claimed after a crash, discarded). */
 #include "config.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <glib/gstdio.h>
+#include <string.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "crease-autosave.h"
 #include "crease-error.h"
 
 #define GROUP "autosave"
+#define PREFIX "autosave-"
+#define SUFFIX ".crease"
+
+struct _CreaseAutosave {
+  char *id;
+  char *path;     /* DIR/autosave-ID.crease */
+  char *info;     /* DIR/autosave-ID.ini */
+  char *lock;     /* DIR/autosave-ID.lock */
+  int fd;         /* of the lock file, locked */
+};
 
 static char *
 autosave_dir (void)
@@ -16,32 +31,186 @@ autosave_dir (void)
   return g_build_filename (g_get_user_cache_dir (), "crease", NULL);
 }
 
-char *
-crease_autosave_path (void)
+static char *
+file_of (const char *id, const char *suffix)
 {
   g_autofree char *dir = autosave_dir ();
+  g_autofree char *name = g_strconcat (PREFIX, id, suffix, NULL);
 
-  return g_build_filename (dir, "autosave.crease", NULL);
+  return g_build_filename (dir, name, NULL);
 }
 
-static char *
-info_path (void)
+/* Opens and locks @id's lock file without waiting: -1 when its owner lives (EWOULDBLOCK)
+ * or it cannot be opened (@error set, nullable). */
+static int
+lock_id (const char *id, GError **error)
+{
+  g_autofree char *lock = file_of (id, ".lock");
+  int fd = g_open (lock, O_RDWR | O_CREAT | O_CLOEXEC, 0600);
+
+  if (fd < 0)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot create the autosave lock %s: %s",
+                   lock, g_strerror (errno));
+      return -1;
+    }
+  if (flock (fd, LOCK_EX | LOCK_NB) != 0)
+    {
+      close (fd);
+      return -1;
+    }
+  return fd;
+}
+
+static CreaseAutosave *
+slot_new (const char *id, int fd)
+{
+  CreaseAutosave *self = g_new0 (CreaseAutosave, 1);
+
+  self->id = g_strdup (id);
+  self->path = file_of (id, SUFFIX);
+  self->info = file_of (id, ".ini");
+  self->lock = file_of (id, ".lock");
+  self->fd = fd;
+  return self;
+}
+
+CreaseAutosave *
+crease_autosave_new (GError **error)
 {
   g_autofree char *dir = autosave_dir ();
+  g_autofree char *id = g_uuid_string_random ();
+  int fd;
 
-  return g_build_filename (dir, "autosave.ini", NULL);
+  if (g_mkdir_with_parents (dir, 0700) != 0)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot create the folder %s: %s",
+                   dir, g_strerror (errno));
+      return NULL;
+    }
+  fd = lock_id (id, error);
+  if (fd < 0)
+    {
+      if (error && *error == NULL)
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot lock a new autosave in %s",
+                     dir);
+      return NULL;
+    }
+  return slot_new (id, fd);
+}
+
+/* The ids of the copies in the folder, with their times, newest first. */
+typedef struct {
+  char *id;
+  gint64 mtime;
+} Copy;
+
+static int
+newest_first (gconstpointer a, gconstpointer b)
+{
+  const Copy *x = *(Copy *const *) a, *y = *(Copy *const *) b;
+
+  return (y->mtime > x->mtime) - (y->mtime < x->mtime);
+}
+
+static void
+copy_free (gpointer data)
+{
+  Copy *c = data;
+
+  g_free (c->id);
+  g_free (c);
+}
+
+static GPtrArray *
+list_copies (void)
+{
+  g_autofree char *dir = autosave_dir ();
+  g_autoptr (GDir) d = g_dir_open (dir, 0, NULL);
+  GPtrArray *copies = g_ptr_array_new_with_free_func (copy_free);
+  const char *name;
+
+  while (d && (name = g_dir_read_name (d)))
+    {
+      g_autofree char *path = NULL;
+      GStatBuf st;
+      Copy *c;
+
+      if (!g_str_has_prefix (name, PREFIX) || !g_str_has_suffix (name, SUFFIX)
+          || strlen (name) <= strlen (PREFIX SUFFIX))
+        continue;
+      path = g_build_filename (dir, name, NULL);
+      if (g_stat (path, &st) != 0 || !S_ISREG (st.st_mode))
+        continue;
+      c = g_new0 (Copy, 1);
+      c->id = g_strndup (name + strlen (PREFIX), strlen (name) - strlen (PREFIX SUFFIX));
+      c->mtime = st.st_mtime;
+      g_ptr_array_add (copies, c);
+    }
+  g_ptr_array_sort (copies, newest_first);
+  return copies;
+}
+
+CreaseAutosave *
+crease_autosave_claim_orphan (void)
+{
+  g_autoptr (GPtrArray) copies = list_copies ();
+
+  for (guint i = 0; i < copies->len; i++)
+    {
+      const char *id = ((Copy *) copies->pdata[i])->id;
+      int fd = lock_id (id, NULL);
+      CreaseAutosave *slot;
+
+      if (fd < 0)
+        continue;
+      slot = slot_new (id, fd);
+      /* Its owner may have discarded it and gone between the listing and the lock. */
+      if (g_file_test (slot->path, G_FILE_TEST_IS_REGULAR))
+        return slot;
+      crease_autosave_free (slot);
+    }
+  return NULL;
 }
 
 gboolean
-crease_autosave_write (const CreaseProject *project, const char *origin, GError **error)
+crease_autosave_orphan_exists (void)
+{
+  g_autoptr (CreaseAutosave) slot = crease_autosave_claim_orphan ();
+
+  return slot != NULL;
+}
+
+void
+crease_autosave_free (CreaseAutosave *self)
+{
+  if (self == NULL)
+    return;
+  if (!g_file_test (self->path, G_FILE_TEST_EXISTS))
+    g_unlink (self->lock);
+  close (self->fd);
+  g_free (self->id);
+  g_free (self->path);
+  g_free (self->info);
+  g_free (self->lock);
+  g_free (self);
+}
+
+const char *
+crease_autosave_get_path (const CreaseAutosave *self)
+{
+  return self->path;
+}
+
+gboolean
+crease_autosave_write (CreaseAutosave *self, const CreaseProject *project, const char *origin,
+                       GError **error)
 {
   g_autofree char *dir = autosave_dir ();
-  g_autofree char *path = crease_autosave_path ();
-  g_autofree char *info = info_path ();
   g_autoptr (GKeyFile) kf = g_key_file_new ();
   g_autoptr (GError) local = NULL;
 
-  g_return_val_if_fail (project != NULL, FALSE);
+  g_return_val_if_fail (self != NULL && project != NULL, FALSE);
 
   if (g_mkdir_with_parents (dir, 0700) != 0)
     {
@@ -52,20 +221,18 @@ crease_autosave_write (const CreaseProject *project, const char *origin, GError 
   /* The companion first: a copy found without its own companion would be taken for a
    * copy of whatever the last one named. */
   g_key_file_set_string (kf, GROUP, "origin", origin ? origin : "");
-  if (!g_key_file_save_to_file (kf, info, &local))
+  if (!g_key_file_save_to_file (kf, self->info, &local))
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s: %s", info,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s: %s", self->info,
                    local->message);
       return FALSE;
     }
-  return crease_project_save (project, path, error);
+  return crease_project_save (project, self->path, error);
 }
 
 gboolean
-crease_autosave_find (char **origin, GDateTime **when)
+crease_autosave_find (const CreaseAutosave *self, char **origin, GDateTime **when)
 {
-  g_autofree char *path = crease_autosave_path ();
-  g_autofree char *info = info_path ();
   g_autoptr (GKeyFile) kf = g_key_file_new ();
   GStatBuf st;
 
@@ -73,11 +240,11 @@ crease_autosave_find (char **origin, GDateTime **when)
     *origin = NULL;
   if (when)
     *when = NULL;
-  if (g_stat (path, &st) != 0 || !S_ISREG (st.st_mode))
+  if (g_stat (self->path, &st) != 0 || !S_ISREG (st.st_mode))
     return FALSE;
   if (when)
     *when = g_date_time_new_from_unix_local (st.st_mtime);
-  if (origin && g_key_file_load_from_file (kf, info, G_KEY_FILE_NONE, NULL))
+  if (origin && g_key_file_load_from_file (kf, self->info, G_KEY_FILE_NONE, NULL))
     {
       g_autofree char *o = g_key_file_get_string (kf, GROUP, "origin", NULL);
 
@@ -88,11 +255,8 @@ crease_autosave_find (char **origin, GDateTime **when)
 }
 
 void
-crease_autosave_discard (void)
+crease_autosave_discard (CreaseAutosave *self)
 {
-  g_autofree char *path = crease_autosave_path ();
-  g_autofree char *info = info_path ();
-
-  g_unlink (path);
-  g_unlink (info);
+  g_unlink (self->path);
+  g_unlink (self->info);
 }

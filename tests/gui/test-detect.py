@@ -275,11 +275,7 @@ def main():
     os.makedirs(out, exist_ok=True)
     for tool in ('xdotool', 'import', 'convert'):
         te.need(tool)
-    if not os.environ.get('CREASE_GUI_TEST_INNER'):
-        te.need('xvfb-run')
-        os.environ['CREASE_GUI_TEST_INNER'] = '1'
-        os.execvp('xvfb-run', ['xvfb-run', '-a', '-s', '-screen 0 %dx%dx24' % te.SCREEN,
-                               sys.executable] + sys.argv)
+    te.private_session()
 
     editor = te.Editor(exe, out)
     try:

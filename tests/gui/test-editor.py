@@ -11,6 +11,7 @@
 # frame painted since a result, a message, ...) from its own properties and signals:
 # where its views are, landmarks, busy; pixels are read from the screenshots only.
 
+import glob
 import math
 import os
 import shutil
@@ -64,6 +65,19 @@ def wait_settled(path, after_revision=-1, timeout=60.0):
                      % (timeout, read_state(path)))
 
 
+def private_session():
+    """Runs this script again under a private X server and a private D-Bus session bus:
+    never the user's display, and never another test's editor (the application is unique
+    per session bus: a second `crease` would open its window in an editor running there)."""
+    if os.environ.get('CREASE_GUI_TEST_INNER'):
+        return
+    need('xvfb-run')
+    need('dbus-run-session')
+    os.environ['CREASE_GUI_TEST_INNER'] = '1'
+    os.execvp('dbus-run-session', ['dbus-run-session', '--', 'xvfb-run', '-a', '-s',
+                                   '-screen 0 %dx%dx24' % SCREEN, sys.executable] + sys.argv)
+
+
 def xdo(*args):
     subprocess.run(['xdotool'] + [str(a) for a in args], check=True)
 
@@ -106,9 +120,10 @@ def patch_difference(a, b, cx, cy, radius):
 
 class Editor:
     def __init__(self, exe, out, args=(), env=None, cache=None):
+        # The first window writes state.txt, the n-th state.txt.n.
         self.state_path = os.path.join(out, 'state.txt')
-        if os.path.exists(self.state_path):
-            os.unlink(self.state_path)
+        for old in glob.glob(self.state_path + '*'):
+            os.unlink(old)
         # A cache folder of its own: no recovery copy from another run is offered.
         self.cache = cache or tempfile.mkdtemp(prefix='cache-', dir=out)
         env = dict(os.environ, GSK_RENDERER='cairo', CREASE_TEST_STATE=self.state_path,
@@ -166,12 +181,7 @@ def main():
     os.makedirs(out, exist_ok=True)
     for tool in ('xdotool', 'import', 'convert'):
         need(tool)
-    if not os.environ.get('CREASE_GUI_TEST_INNER'):
-        # Always a private X server: never the user's display.
-        need('xvfb-run')
-        os.environ['CREASE_GUI_TEST_INNER'] = '1'
-        os.execvp('xvfb-run', ['xvfb-run', '-a', '-s', '-screen 0 %dx%dx24' % SCREEN,
-                               sys.executable] + sys.argv)
+    private_session()
 
     editor = Editor(exe, out)
     try:

@@ -8,9 +8,11 @@
 # Usage: test-project.py CREASE-TEST-EDITOR OUTPUT-DIR LOCALE-DIR
 # Reuses the helpers of test-editor.py (Editor, state file, screenshots).
 
+import glob
 import importlib.util
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -309,20 +311,12 @@ def damaged(exe, out, env, good):
 def recovery(exe, out, env):
     """Autosave every second; a killed editor's changes are offered at the next start and
     come back with Restore; saving them discards the copy."""
-    config = os.path.join(out, 'config')
-    os.makedirs(os.path.join(config, 'glib-2.0', 'settings'), exist_ok=True)
-    with open(os.path.join(config, 'glib-2.0', 'settings', 'keyfile'), 'w') as f:
-        f.write('[org/crease/Crease]\nautosave-interval=1\n')
-    env = dict(env, GSETTINGS_BACKEND='keyfile', XDG_CONFIG_HOME=config)
+    env = autosave_every_second(out, env)
     editor = ed.Editor(exe, out, env=env)
     cache = editor.cache
-    copy = os.path.join(cache, 'crease', 'autosave.crease')
     try:
         chin = drag_chin(editor, 10)
-        deadline = time.monotonic() + 15
-        while not os.path.exists(copy) and time.monotonic() < deadline:
-            time.sleep(0.2)
-        assert os.path.exists(copy), 'no autosave within 15 s at a 1 s interval'
+        copy = wait_copies(cache, 1)[0]
         time.sleep(1.5)   # the copy after the last change
         editor.proc.send_signal(signal.SIGKILL)
         editor.proc.wait(10)
@@ -352,7 +346,115 @@ def recovery(exe, out, env):
         chooser(path)
         wait_state(editor, lambda s: s.get('title') == 'recovered.crease — Crease', 'saved')
         assert not os.path.exists(copy), 'the recovery copy outlived the save'
+        assert not copies(cache), 'a recovery copy outlived the save: %r' % copies(cache)
         quit_clean(editor)
+    finally:
+        editor.close()
+
+
+def copies(cache):
+    """The recovery copies in @cache: one per window (autosave-ID.crease)."""
+    return sorted(glob.glob(os.path.join(cache, 'crease', 'autosave-*.crease')))
+
+
+def wait_copies(cache, n, timeout=15.0):
+    deadline = time.monotonic() + timeout
+    while len(copies(cache)) < n and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert len(copies(cache)) >= n, '%d autosave copies within %.0f s at a 1 s interval, ' \
+        'not %d: %r' % (len(copies(cache)), timeout, n, copies(cache))
+    return copies(cache)
+
+
+def autosave_every_second(out, env):
+    config = os.path.join(out, 'config')
+    os.makedirs(os.path.join(config, 'glib-2.0', 'settings'), exist_ok=True)
+    with open(os.path.join(config, 'glib-2.0', 'settings', 'keyfile'), 'w') as f:
+        f.write('[org/crease/Crease]\nautosave-interval=1\n')
+    return dict(env, GSETTINGS_BACKEND='keyfile', XDG_CONFIG_HOME=config)
+
+
+class Window:
+    """A further window of a running editor: its own state file (state.txt.N) and place."""
+
+    def __init__(self, state_path, title):
+        self.state_path = state_path
+        self.state = ed.wait_settled(state_path)
+        assert self.state.get('title') == title, self.state.get('title')
+        self.wid = find_window('^%s$' % title, 20)
+        geometry = subprocess.run(['xdotool', 'getwindowgeometry', '--shell', self.wid],
+                                  check=True, capture_output=True, text=True).stdout
+        g = dict(line.split('=') for line in geometry.split())
+        self.origin = (int(g['X']), int(g['Y']))
+
+    screen = ed.Editor.screen
+    landmark = ed.Editor.landmark
+    settle = ed.Editor.settle
+
+
+def open_in_running(exe, out, path, env):
+    """`crease PATH` while an editor runs: it hands PATH over and ends at once, 0."""
+    with open(os.path.join(out, 'second.log'), 'w') as log_file:
+        second = subprocess.run([exe, path], env=dict(os.environ, GSK_RENDERER='cairo', **env),
+                                stdout=log_file, stderr=subprocess.STDOUT, timeout=60)
+    log('`crease %s` while one runs: exit status %d' % (os.path.basename(path), second.returncode))
+    assert second.returncode == 0, 'the second crease exited %d' % second.returncode
+
+
+def second_instance(exe, out, env, good):
+    """The application is unique: a second `crease FILE` opens FILE in a second window of
+    the editor already running, and exits 0."""
+    other = os.path.join(out, 'other.crease')
+    shutil.copy(good, other)   # its photos are beside it, found through relative paths
+    editor = ed.Editor(exe, out, [good], env=env)
+    try:
+        open_in_running(exe, out, other, env)
+        window = Window(editor.state_path + '.2', 'other.crease — Crease')
+        first = [find_window('^saved.crease — Crease$')]
+        pids = {subprocess.run(['xdotool', 'getwindowpid', w], check=True, capture_output=True,
+                               text=True).stdout.strip() for w in first + [window.wid]}
+        log('windows %s and %s, of processes %s; the editor is %d'
+            % (first, window.wid, sorted(pids), editor.proc.pid))
+        assert pids == {str(editor.proc.pid)}, 'the second window is not in the first editor'
+        assert editor.proc.poll() is None, 'the first editor ended'
+        ed.screenshot(os.path.join(out, 'p-second-window.png'))
+    finally:
+        editor.close()
+
+
+def recovery_two_windows(exe, out, env, good):
+    """Two windows with unsaved changes, one copy each; the editor is killed; at the next
+    start each copy is offered in a window of its own, neither lost."""
+    env = autosave_every_second(out, env)
+    other = os.path.join(out, 'other.crease')
+    editor = ed.Editor(exe, out, env=env)
+    cache = editor.cache
+    try:
+        drag_chin(editor, 10)
+        wait_copies(cache, 1)
+        open_in_running(exe, out, other, env)
+        window = Window(editor.state_path + '.2', 'other.crease — Crease')
+        drag_chin(window, 12)
+        both = wait_copies(cache, 2)
+        time.sleep(1.5)   # the copies after the last change
+        log('copies before the kill: %r' % [os.path.basename(c) for c in both])
+        editor.proc.send_signal(signal.SIGKILL)
+        editor.proc.wait(10)
+    finally:
+        editor.close()
+
+    editor = ed.Editor(exe, out, env=env, cache=cache)
+    try:
+        offers = [ed.wait_message(editor, ['did not close properly', 'restored'])]
+        second = ed.Editor.__new__(ed.Editor)
+        second.state_path = editor.state_path + '.2'
+        offers.append(ed.wait_message(second, ['did not close properly', 'restored']))
+        log('offers: %r' % offers)
+        assert sum('other.crease' in o for o in offers) == 1, 'other.crease is not offered once'
+        assert sum('unsaved document' in o for o in offers) == 1, \
+            'the unsaved document is not offered once'
+        assert copies(cache) == both, 'a copy went: %r, before %r' % (copies(cache), both)
+        ed.screenshot(os.path.join(out, 'p-two-offers.png'))
     finally:
         editor.close()
 
@@ -383,17 +485,15 @@ def main():
     os.makedirs(out, exist_ok=True)
     for tool in ('xdotool', 'import', 'convert'):
         ed.need(tool)
-    if not os.environ.get('CREASE_GUI_TEST_INNER'):
-        ed.need('xvfb-run')
-        os.environ['CREASE_GUI_TEST_INNER'] = '1'
-        os.execvp('xvfb-run', ['xvfb-run', '-a', '-s', '-screen 0 %dx%dx24' % ed.SCREEN,
-                               sys.executable] + sys.argv)
+    ed.private_session()
     # Settings in memory: the user's recent files and preferences are not touched.
     env = {'GSETTINGS_BACKEND': 'memory'}
     save_twice(exe, out, env)
     good = save_and_reopen(exe, out, env)
     damaged(exe, out, env, good)
+    second_instance(exe, out, env, good)
     recovery(exe, out, env)
+    recovery_two_windows(exe, out, env, good)
     chinese(exe, out, env, localedir)
     print('ok')
 
