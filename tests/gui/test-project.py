@@ -395,15 +395,17 @@ class Window:
 def open_in_running(exe, out, path, env):
     """`crease PATH` while an editor runs: it hands PATH over and ends at once, 0."""
     with open(os.path.join(out, 'second.log'), 'w') as log_file:
-        second = subprocess.run([exe, path], env=dict(os.environ, GSK_RENDERER='cairo', **env),
+        second = subprocess.run([exe] + ([path] if path else []),
+                                env=dict(os.environ, GSK_RENDERER='cairo', **env),
                                 stdout=log_file, stderr=subprocess.STDOUT, timeout=60)
-    log('`crease %s` while one runs: exit status %d' % (os.path.basename(path), second.returncode))
+    log('`crease %s` while one runs: exit status %d'
+        % (os.path.basename(path or ''), second.returncode))
     assert second.returncode == 0, 'the second crease exited %d' % second.returncode
 
 
 def second_instance(exe, out, env, good):
     """The application is unique: a second `crease FILE` opens FILE in a second window of
-    the editor already running, and exits 0."""
+    the editor already running, and exits 0; a second `crease` makes no window."""
     other = os.path.join(out, 'other.crease')
     shutil.copy(good, other)   # its photos are beside it, found through relative paths
     editor = ed.Editor(exe, out, [good], env=env)
@@ -418,6 +420,13 @@ def second_instance(exe, out, env, good):
         assert pids == {str(editor.proc.pid)}, 'the second window is not in the first editor'
         assert editor.proc.poll() is None, 'the first editor ended'
         ed.screenshot(os.path.join(out, 'p-second-window.png'))
+        # `crease` without a file brings a window forward: no third window, no demo.
+        open_in_running(exe, out, None, env)
+        time.sleep(2)
+        windows = find_windows(' — Crease$') + find_windows('^Crease$')
+        log('after a second `crease`: windows %s' % windows)
+        assert len(windows) == 2, 'a second `crease` made a window: %s' % windows
+        assert not os.path.exists(editor.state_path + '.3'), 'a third window wrote its state'
     finally:
         editor.close()
 
