@@ -23,6 +23,7 @@ struct _CreaseLandmarkTool {
   gboolean mirror;
   GArray *folded;             /* of int */
   char *fold_reason;
+  CreaseLandmarks *repaired;  /* where the last result's repairs put them, or NULL */
 
   Mode mode;
   CreaseLandmarks *start;     /* the landmarks when a move began */
@@ -495,6 +496,35 @@ draw_points (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
     }
 }
 
+/* doc/algorithm.md §1, §3: each repaired landmark gets an amber ring, and a line to
+ * where the repair put it (a dot), so that the user sees what Apply Repairs would do. */
+static void
+draw_repairs (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
+{
+  if (self->repaired == NULL || self->repaired->n != lm->n)
+    return;
+  cairo_set_line_width (cr, 1.5);
+  for (int i = 0; i < lm->n; i++)
+    {
+      const CreasePoint *p = &lm->points[i], *q = &self->repaired->points[i];
+      double x, y, qx, qy;
+
+      if (p->x == q->x && p->y == q->y)
+        continue;
+      crease_canvas_to_view (self->canvas, p->x, p->y, &x, &y);
+      crease_canvas_to_view (self->canvas, q->x, q->y, &qx, &qy);
+      cairo_set_source_rgb (cr, 1, 0.7, 0.1);
+      cairo_new_sub_path (cr);
+      cairo_arc (cr, x, y, 7, 0, 2 * G_PI);
+      cairo_stroke (cr);
+      cairo_move_to (cr, x, y);
+      cairo_line_to (cr, qx, qy);
+      cairo_stroke (cr);
+      cairo_arc (cr, qx, qy, 2, 0, 2 * G_PI);
+      cairo_fill (cr);
+    }
+}
+
 static void
 draw_placement (CreaseLandmarkTool *self, cairo_t *cr)
 {
@@ -533,6 +563,7 @@ draw (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
     return;
   draw_outlines (self, cr, lm);
   draw_points (self, cr, lm);
+  draw_repairs (self, cr, lm);
   if (self->hover >= 0 && self->hover < lm->n)
     {
       g_autofree char *text = g_strdup_printf ("%d · %s", self->hover,
@@ -593,6 +624,7 @@ crease_landmark_tool_free (CreaseLandmarkTool *self)
   g_clear_object (&self->doc);
   g_clear_pointer (&self->start, crease_landmarks_free);
   g_clear_pointer (&self->folded, g_array_unref);
+  g_clear_pointer (&self->repaired, crease_landmarks_free);
   g_free (self->fold_reason);
   g_free (self);
 }
@@ -622,6 +654,23 @@ crease_landmark_tool_set_folded (CreaseLandmarkTool *self, const GArray *indices
       self->fold_reason = g_strdup (reason);
     }
   redraw (self);
+}
+
+void
+crease_landmark_tool_set_repaired (CreaseLandmarkTool *self, const CreaseLandmarks *repaired)
+{
+  g_clear_pointer (&self->repaired, crease_landmarks_free);
+  if (repaired != NULL)
+    self->repaired = crease_landmarks_copy (repaired);
+  redraw (self);
+}
+
+gboolean
+crease_landmark_tool_has_repairs (CreaseLandmarkTool *self)
+{
+  const CreaseLandmarks *lm = landmarks (self);
+
+  return self->repaired != NULL && lm != NULL && !crease_landmarks_equal (lm, self->repaired);
 }
 
 void

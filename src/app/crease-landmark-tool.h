@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* Landmark editing on one input view: hover, select, drag, box select, group move/scale/
- * rotate, nudge, mirror to the symmetric partner, three-click placement, fold marks. */
+ * rotate, nudge, mirror to the symmetric partner, three-click placement, fold and repair
+ * marks. */
 #pragma once
 
 #include "crease-canvas.h"
@@ -21,6 +22,14 @@ void crease_landmark_tool_set_mirror (CreaseLandmarkTool *tool, gboolean mirror)
 /* Marks @indices (of int, nullable: clears) in red with @reason beneath. */
 void crease_landmark_tool_set_folded (CreaseLandmarkTool *tool, const GArray *indices,
                                       const char *reason);
+
+/* Marks where the last result's repairs (doc/algorithm.md §1, §3) put the landmarks
+ * that differ from the document's: a ring on each and a line to its repaired place.
+ * @repaired (nullable: clears) is copied. */
+void crease_landmark_tool_set_repaired (CreaseLandmarkTool *tool,
+                                        const CreaseLandmarks *repaired);
+/* Whether any marked landmark differs from the document's. */
+gboolean crease_landmark_tool_has_repairs (CreaseLandmarkTool *tool);
 
 /* The path a pointer drag takes, for the benchmark: select @index alone and start moving
  * it, move it to image point @to (repeatable), finish. */

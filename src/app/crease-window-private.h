@@ -7,6 +7,7 @@
 #include "crease-window.h"
 #include "crease-window-detect.h"
 #include "crease-window-project.h"
+#include "crease-window-repair.h"
 
 G_BEGIN_DECLS
 
@@ -40,6 +41,8 @@ struct _CreaseWindow {
   CreaseWindowDetect *detect;     /* automatic landmarks, suggested regions */
   CreaseWindowProject *project;   /* the document's file, autosave, export */
   GtkWidget *message_action;      /* a button the message offers */
+  char *repairs_said;             /* the repairs' message last shown (crease-window-repair.c) */
+  gboolean repairs_exact;         /* the result on screen is an exact one */
   GMenu *recent_menu;
 };
 

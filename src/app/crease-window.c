@@ -196,6 +196,7 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   crease_side_panel_show_result (self->side_panel, self->result,
                                  (reply->finished_us - reply->submitted_us) / 1000.0,
                                  reply->reduction);
+  crease_window_show_repairs (self, reply->reduction);
   /* Answered first: a handler sees "busy" as it now stands. */
   set_answered (self, reply->generation);
   g_signal_emit (self, signals[RESULT_SHOWN], 0, reply->generation, self->result);
@@ -248,6 +249,7 @@ crease_window_load_inputs (CreaseWindow *self, const CreaseInputs *inputs)
   crease_result_view_clear (self->result_view);
   g_clear_pointer (&self->result, crease_result_free);
   crease_side_panel_show_result (self->side_panel, NULL, 0, 1);
+  crease_window_show_repairs (self, 1);
   crease_document_load (self->doc, inputs);
 }
 
@@ -489,6 +491,7 @@ crease_window_dispose (GObject *object)
   g_clear_pointer (&self->worker, crease_worker_free);
   crease_window_detect_dispose (self);
   crease_window_project_dispose (self);
+  crease_window_repair_dispose (self);
   if (self->doc)
     g_signal_handlers_disconnect_by_data (self->doc, self);
   gtk_widget_dispose_template (GTK_WIDGET (self), CREASE_TYPE_WINDOW);
@@ -584,6 +587,7 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_l, 0, "win.tool", "s", "landmarks");
   crease_window_detect_class_init (widget_class);
   crease_window_project_class_init (widget_class);
+  crease_window_repair_class_init (widget_class);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, message_action);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, recent_menu);
 }
@@ -641,6 +645,7 @@ crease_window_init (CreaseWindow *self)
   setup_views (self);
   crease_window_detect_init (self);
   crease_window_project_init (self);
+  crease_window_repair_init (self);
   crease_brush_tool_set_radius_notify (self->brush, on_radius_changed, self->side_panel);
   crease_side_panel_setup (self->side_panel, self->doc, self->brush);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);

@@ -115,6 +115,20 @@ typedef struct {
   CreaseReducer *reducer;
 } Pipelines;
 
+/* A preview ran on reduced inputs: its landmarks and repairs back in full-size pixels
+ * (moved_iod needs no change). */
+static void
+expand_geometry (CreaseResult *result, int reduction)
+{
+  if (result->landmarks_te)
+    crease_landmarks_expand (result->landmarks_te, reduction);
+  for (int i = 0; i < 3; i++)
+    if (result->landmarks_used[i])
+      crease_landmarks_expand (result->landmarks_used[i], reduction);
+  for (guint k = 0; k < result->repairs->len; k++)
+    g_array_index (result->repairs, CreaseRepair, k).moved_px *= reduction;
+}
+
 static CreaseWorkerReply *
 run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
 {
@@ -141,8 +155,8 @@ run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
   if (reply->result != NULL)
     {
       build_textures (reply, request->textures);
-      if (reply->reduction > 1 && reply->result->landmarks_te)
-        crease_landmarks_expand (reply->result->landmarks_te, reply->reduction);
+      if (reply->reduction > 1)
+        expand_geometry (reply->result, reply->reduction);
     }
   else if (g_error_matches (reply->error, CREASE_ERROR, CREASE_ERROR_FOLD))
     {

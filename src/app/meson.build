@@ -16,6 +16,7 @@ if have_gui
     'crease-window-open.c',
     'crease-window-project.c',
     'crease-window-export.c',
+    'crease-window-repair.c',
     'crease-worker.c',
   )
   # Automatic landmarks when built with dlib; the editor says how to get them otherwise.

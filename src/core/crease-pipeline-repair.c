@@ -118,11 +118,13 @@ crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result)
       result->mesh_min_angle_deg = NAN;
       return;
     }
+  /* The landmarks each input's mesh was placed on: the §1 repairs and any unfolding of
+   * that mesh applied, what the editor's Apply Repairs writes into the document. */
   for (int i = 0; i < 3; i++)
     {
       append_repairs (result->repairs, p->input_repairs[i]);
       g_clear_pointer (&result->landmarks_used[i], crease_landmarks_free);
-      result->landmarks_used[i] = crease_landmarks_copy (p->repaired[i]);
+      result->landmarks_used[i] = crease_landmarks_copy (p->mesh_landmarks[i]);
     }
   result->mesh_inverted = 0;
   result->mesh_min_angle_deg = INFINITY;

@@ -121,7 +121,8 @@ typedef struct {
   GArray *timings;                 /* of CreaseTiming, in stage order */
   GPtrArray *warnings;             /* of char * */
   /* doc/algorithm.md §1, §3, §9: every repair made (CreaseRepair; empty when none), the
-   * input landmarks as repaired (indexed by role SN, SE, TN; NULL in aligned mode), and
+   * input landmarks with every repair of their image applied (indexed by role SN, SE,
+   * TN; NULL in aligned mode), and
    * the quality of the four meshes used (0 inverted in any result; min angle NAN in
    * aligned mode). */
   GArray *repairs;

@@ -250,6 +250,48 @@ def bad_input(exe, out):
         editor.close()
 
 
+def repairs(editor, out, sx, sy):
+    """doc/algorithm.md §1: the target's lower inner lip (66) dragged over the upper one
+    (62) is a crossed closed mouth, repaired, not refused: a result comes, the message
+    names the repair with Apply Repairs; one click writes it into the landmarks (the two
+    points on their midline, 62 above 66), and one Ctrl+Z takes the whole repair back."""
+    xdo('mousemove', round(sx), round(sy))
+    time.sleep(0.2)
+    xdo('key', 'l')
+    time.sleep(0.3)
+    up, low = editor.landmark('tn', 62), editor.landmark('tn', 66)
+    start = editor.screen('tn', *low)
+    end = editor.screen('tn', low[0], up[1] - 3)
+    drag([start] + [(start[0], start[1] + t * (end[1] - start[1])) for t in (0.25, 0.5, 0.75, 1)])
+    editor.settle()
+    message = wait_message(editor, ['repaired', 'inner lip', '66'])
+    log('repair message: %r' % message)
+    editor.state = wait_settled(editor.state_path)
+    crossed_up, crossed_low = editor.landmark('tn', 62), editor.landmark('tn', 66)
+    log('dragged: 62 at y %.1f, 66 at y %.1f' % (crossed_up[1], crossed_low[1]))
+    assert crossed_low[1] < crossed_up[1], 'the drag did not cross the lips'
+    assert 'no new result' not in message.lower(), 'a crossed mouth was refused'
+    screenshot(os.path.join(out, '4a-repaired.png'))
+    x, y, w, h = numbers(editor.state['button.message_action'])
+    xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
+    time.sleep(0.3)
+    xdo('click', 1)
+    editor.settle()
+    fixed_up, fixed_low = editor.landmark('tn', 62), editor.landmark('tn', 66)
+    log('applied: 62 at y %.1f, 66 at y %.1f' % (fixed_up[1], fixed_low[1]))
+    assert fixed_low[1] > fixed_up[1], 'Apply Repairs did not uncross the lips'
+    middle = (crossed_up[1] + crossed_low[1]) / 2
+    assert abs((fixed_up[1] + fixed_low[1]) / 2 - middle) < 0.5, 'the repair left the midline'
+    xdo('mousemove', round(sx), round(sy))
+    time.sleep(0.2)
+    xdo('key', 'ctrl+z')
+    editor.settle()
+    back_up, back_low = editor.landmark('tn', 62), editor.landmark('tn', 66)
+    assert math.hypot(back_up[0] - crossed_up[0], back_up[1] - crossed_up[1]) < 1e-3
+    assert math.hypot(back_low[0] - crossed_low[0], back_low[1] - crossed_low[1]) < 1e-3, \
+        'one undo did not take the whole repair back'
+
+
 def run(editor, out):
     shot0 = screenshot(os.path.join(out, '0-start.png'))
 
@@ -321,6 +363,8 @@ def run(editor, out):
     log('CorD shown: %r' % cord)
     value = float(cord)
     assert math.isfinite(value) and -1 <= value <= 1, 'CorD is not a cosine: %r' % cord
+
+    repairs(editor, out, sx, sy)
 
     # 4. Quit (Ctrl+Q): the document changed, so the editor asks first; Discard (Alt+D)
     #    closes it. The window disposes its worker; a clean exit, no critical.
