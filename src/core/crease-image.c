@@ -465,10 +465,85 @@ yuv_pixel_to_rgb (float y, float u, float v, float *r, float *g, float *b)
   *b = to_byte (vb);
 }
 
+/* Below this Y of the target, its colour is too dark to scale: the change blends into
+ * the luma-only one (SPEC §4), which is defined at 0. */
+#define CHROMA_DARK 8.0
+
+/* Rounds @c to 8 bits as near its chromaticity as the bytes allow: of the 8 corners of
+ * the unit cube around it, the one of least chromaticity error whose Y is within 0.75 of
+ * @y. Rounding each channel to nearest alone shifts the chromaticity of a dark pixel
+ * by ~0.001, the size of the change that keeping it is for. */
+static inline void
+round_keeping_chroma (const double c[3], double y, float *r, float *g, float *b)
+{
+  double lo[3], s = c[0] + c[1] + c[2], best = G_MAXDOUBLE;
+  int pick = -1;
+
+  for (int i = 0; i < 3; i++)
+    lo[i] = floor (CLAMP (c[i], 0.0, 255.0));
+  for (int k = 0; k < 8 && s > 0; k++)
+    {
+      double q[3], qs, e, qy;
+      for (int i = 0; i < 3; i++)
+        q[i] = MIN (255.0, lo[i] + ((k >> i) & 1));
+      qs = q[0] + q[1] + q[2];
+      qy = KR * q[0] + KG * q[1] + KB * q[2];
+      if (qs <= 0 || fabs (qy - y) > 0.75)
+        continue;
+      e = pow (q[0] / qs - c[0] / s, 2) + pow (q[1] / qs - c[1] / s, 2);
+      if (e < best)
+        {
+          best = e;
+          pick = k;
+        }
+    }
+  if (pick < 0)
+    {
+      *r = to_byte (c[0]);
+      *g = to_byte (c[1]);
+      *b = to_byte (c[2]);
+      return;
+    }
+  *r = MIN (255.0, lo[0] + (pick & 1));
+  *g = MIN (255.0, lo[1] + ((pick >> 1) & 1));
+  *b = MIN (255.0, lo[2] + ((pick >> 2) & 1));
+}
+
+/* The target's colour (@y0, @u, @v) brought to luma @y keeping its chromaticity: RGB
+ * scaled by y / y0. A channel that would pass 255 is moved towards grey just enough,
+ * which keeps Y (a grey of Y = y has Y = y) at a little loss of saturation. */
+static inline void
+yuv_pixel_to_rgb_chroma (float y, float y0, float u, float v, float *r, float *g, float *b)
+{
+  double r0 = (double) y0 + v, b0 = (double) y0 + u;
+  double g0 = (y0 - KR * r0 - KB * b0) / KG;
+  double ra = (double) y + v, ba = (double) y + u;
+  double ga = (y - KR * ra - KB * ba) / KG;
+  double w = y0 > 0 ? MIN (1.0, y0 / CHROMA_DARK) : 0.0;
+  double k = y0 > 0 ? y / (double) y0 : 1.0;
+  double c[3] = { w * r0 * k + (1 - w) * ra, w * g0 * k + (1 - w) * ga,
+                  w * b0 * k + (1 - w) * ba };
+  double top = MAX (c[0], MAX (c[1], c[2]));
+
+  if (y == y0)
+    {
+      yuv_pixel_to_rgb (y, u, v, r, g, b);
+      return;
+    }
+  if (top > 255.0)
+    {
+      double t = y < 255.0 ? (255.0 - y) / (top - y) : 0.0;
+      for (int i = 0; i < 3; i++)
+        c[i] = y + (c[i] - y) * t;
+    }
+  round_keeping_chroma (c, y, r, g, b);
+}
+
 typedef struct {
   const CreaseImage *y, *yuv;
   CreaseImage *rgb;
   gsize start, end;
+  gboolean keep_chroma;
 } RgbJob;
 
 static gpointer
@@ -480,13 +555,26 @@ rgb_job (gpointer data)
   float *r = crease_image_plane (job->rgb, 0), *g = crease_image_plane (job->rgb, 1);
   float *b = crease_image_plane (job->rgb, 2);
 
-  for (gsize i = job->start; i < job->end; i++)
-    yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+  const float *p0 = crease_image_plane (job->yuv, 0);
+
+  if (job->keep_chroma)
+    for (gsize i = job->start; i < job->end; i++)
+      yuv_pixel_to_rgb_chroma (py[i], p0[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+  else
+    for (gsize i = job->start; i < job->end; i++)
+      yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
   return NULL;
 }
 
 CreaseImage *
 crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv)
+{
+  return crease_image_yuv_to_rgb_full (y, yuv, FALSE);
+}
+
+CreaseImage *
+crease_image_yuv_to_rgb_full (const CreaseImage *y, const CreaseImage *yuv,
+                              gboolean keep_chroma)
 {
   RgbJob jobs[2];
   gsize n;
@@ -496,7 +584,8 @@ crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv)
   g_return_val_if_fail (y->width == yuv->width && y->height == yuv->height, NULL);
 
   n = crease_image_n_pixels (y);
-  jobs[0] = (RgbJob) { y, yuv, crease_image_new (y->width, y->height, 3), 0, n / 2 };
+  jobs[0] = (RgbJob) { y, yuv, crease_image_new (y->width, y->height, 3), 0, n / 2,
+                       keep_chroma };
   jobs[1] = jobs[0];
   jobs[1].start = n / 2;
   jobs[1].end = n;
@@ -514,7 +603,15 @@ void
 crease_image_yuv_to_rgb_at (const CreaseImage *y, const CreaseImage *yuv,
                             const guint32 *pixels, gsize n_pixels, CreaseImage *rgb)
 {
-  const float *py, *pu, *pv;
+  crease_image_yuv_to_rgb_full_at (y, yuv, pixels, n_pixels, FALSE, rgb);
+}
+
+void
+crease_image_yuv_to_rgb_full_at (const CreaseImage *y, const CreaseImage *yuv,
+                                 const guint32 *pixels, gsize n_pixels,
+                                 gboolean keep_chroma, CreaseImage *rgb)
+{
+  const float *py, *pu, *pv, *p0;
   float *r, *g, *b;
 
   g_return_if_fail (y != NULL && y->channels == 1 && (pixels != NULL || n_pixels == 0));
@@ -528,9 +625,13 @@ crease_image_yuv_to_rgb_at (const CreaseImage *y, const CreaseImage *yuv,
   r = crease_image_plane (rgb, 0);
   g = crease_image_plane (rgb, 1);
   b = crease_image_plane (rgb, 2);
+  p0 = crease_image_plane (yuv, 0);
   for (gsize k = 0; k < n_pixels; k++)
     {
       guint32 i = pixels[k];
-      yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+      if (keep_chroma)
+        yuv_pixel_to_rgb_chroma (py[i], p0[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+      else
+        yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
     }
 }

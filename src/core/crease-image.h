@@ -70,6 +70,16 @@ CreaseImage *crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *y
  * @pixels only; elsewhere @rgb is left as it is. */
 void crease_image_yuv_to_rgb_at (const CreaseImage *y, const CreaseImage *yuv,
                                  const guint32 *pixels, gsize n_pixels, CreaseImage *rgb);
+/* With @keep_chroma FALSE as above. With TRUE (beyond the paper, doc/algorithm.md §4):
+ * the colour of @yuv (its own Y in channel 0) brought to luma @y keeping its
+ * chromaticity, RGB scaled by y / Y_yuv; below Y_yuv = 8 it blends into the luma-only
+ * rule (defined at 0), and a channel that would pass 255 is moved towards grey just
+ * enough to keep Y. Where @y equals Y_yuv both give the same bytes. */
+CreaseImage *crease_image_yuv_to_rgb_full (const CreaseImage *y, const CreaseImage *yuv,
+                                           gboolean keep_chroma);
+void crease_image_yuv_to_rgb_full_at (const CreaseImage *y, const CreaseImage *yuv,
+                                      const guint32 *pixels, gsize n_pixels,
+                                      gboolean keep_chroma, CreaseImage *rgb);
 
 /* An 8-bit region map: 0 = no wrinkle, r = 1..255 a wrinkle region (SPEC §5). */
 typedef struct {
