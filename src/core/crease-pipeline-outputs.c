@@ -58,12 +58,13 @@ run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_st
   const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
   const guint32 *bm = (const guint32 *) p->bm_pixels->data;
   gsize n = crease_image_n_pixels (tn), n_bm = p->bm_pixels->len;
-  guint64 keys[] = { y_stamp, p->warp_rgb_stage.out, p->labels_stage.out, p->d_src_stage.out };
+  guint64 keys[] = { y_stamp, p->warp_rgb_stage.out, p->labels_stage.out, p->d_src_stage.out,
+                     p->colour_used };
   const float *py = crease_image_plane (y, 0), *pt = crease_image_plane (tn, 0);
   CreaseImage *old_rgb = p->out_rgb[m], *old_d_syn = p->out_d_syn[m], *rgb, *d_syn;
   float *d;
 
-  if (!crease_stage_stale (&p->out_stage[m], keys, 4) && old_rgb && old_d_syn)
+  if (!crease_stage_stale (&p->out_stage[m], keys, 5) && old_rgb && old_d_syn)
     return;
   rgb = crease_pipeline_writable (&p->out_rgb[m], tn->width, tn->height, 3);
   d_syn = crease_pipeline_writable (&p->out_d_syn[m], tn->width, tn->height, 1);
@@ -76,7 +77,8 @@ run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_st
       p->out_warp_stamp[m] = p->warp_rgb_stage.out;
       p->out_labels_stamp[m] = p->labels_stage.out;
     }
-  crease_image_yuv_to_rgb_at (y, tn, bm, n_bm, rgb);
+  crease_image_yuv_to_rgb_full_at (y, tn, bm, n_bm,
+                                   p->colour_used == CREASE_COLOUR_KEEP_CHROMA, rgb);
   for (gsize k = 0; k < n_bm; k++)
     d[bm[k]] = py[bm[k]] - pt[bm[k]];
   crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
@@ -121,7 +123,7 @@ image_only_method (CreasePipeline *p, const CreaseImage *y, CreaseImage **rgb,
 {
   const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
 
-  *rgb = crease_image_yuv_to_rgb (y, tn);
+  *rgb = crease_image_yuv_to_rgb_full (y, tn, p->colour_used == CREASE_COLOUR_KEEP_CHROMA);
   crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
                crease_image_plane (p->plane[CREASE_ROLE_SE], 0), crease_image_plane (tn, 0),
                crease_image_plane (y, 0), cord, cord0);

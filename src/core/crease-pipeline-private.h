@@ -56,8 +56,15 @@ struct _CreasePipeline {
   CreaseWarpMap *map[3];
   Stage map_stage[3];
 
-  CreaseImage *plane[3];            /* on the te grid */
+  CreaseImage *warped[3];           /* on the te grid, as the mesh put them */
+  Stage warped_stage[3];
+  CreaseImage *plane[3];            /* the planes used: warped, then refined */
   Stage plane_stage[3];
+  CreaseMouthMode mouth_used;       /* the switches resolved for this run */
+  CreaseAlignMode align_used;
+  CreaseColourMode colour_used;
+  CreaseLabels *mouth_mask;
+  CreaseDawfSolver *mouth_solver;
 
   CreaseLabels *labels_te;
   Stage labels_stage;
@@ -103,6 +110,14 @@ void crease_stage_invalidate (Stage *stage);
 double crease_ms_since (gint64 start);
 CreaseImage *crease_pipeline_writable (CreaseImage **slot, int width, int height,
                                        int channels);
+
+/* From the warped planes to the planes used (crease-pipeline-refine.c): F_se as warped,
+ * F_sn densely aligned onto it, F_tn with its opened mouth filled. */
+void crease_pipeline_resolve_switches (CreasePipeline *p, const CreaseParams *params,
+                                       CreaseResult *result);
+gboolean crease_pipeline_run_refine (CreasePipeline *p, CreaseRunFlags flags,
+                                     CreaseResult *result, GError **error);
+void crease_pipeline_refine_free (CreasePipeline *p);
 
 void crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result);
 

@@ -19,9 +19,70 @@ crease_role_name (CreaseRole role)
   return crease_role_names[role];
 }
 
+static const char *const mouth_names[] = { "auto", "target", "source" };
+static const char *const align_names[] = { "auto", "off", "on" };
+static const char *const colour_names[] = { "auto", "luma", "keep-chroma" };
+
+static int
+mode_parse (const char *const *names, const char *name)
+{
+  for (int i = 1; i < 3; i++)
+    if (name && g_str_equal (names[i], name))
+      return i;
+  return -1;
+}
+
+const char *
+crease_mouth_mode_name (CreaseMouthMode mode)
+{
+  return mode <= CREASE_MOUTH_SOURCE ? mouth_names[mode] : "?";
+}
+
+const char *
+crease_align_mode_name (CreaseAlignMode mode)
+{
+  return mode <= CREASE_ALIGN_ON ? align_names[mode] : "?";
+}
+
+const char *
+crease_colour_mode_name (CreaseColourMode mode)
+{
+  return mode <= CREASE_COLOUR_KEEP_CHROMA ? colour_names[mode] : "?";
+}
+
+gboolean
+crease_mouth_mode_parse (const char *name, CreaseMouthMode *mode)
+{
+  int i = mode_parse (mouth_names, name);
+  if (i > 0)
+    *mode = i;
+  return i > 0;
+}
+
+gboolean
+crease_align_mode_parse (const char *name, CreaseAlignMode *mode)
+{
+  int i = mode_parse (align_names, name);
+  if (i > 0)
+    *mode = i;
+  return i > 0;
+}
+
+gboolean
+crease_colour_mode_parse (const char *name, CreaseColourMode *mode)
+{
+  int i = mode_parse (colour_names, name);
+  if (i > 0)
+    *mode = i;
+  return i > 0;
+}
+
 void
 crease_params_init (CreaseParams *params)
 {
+  params->mouth = CREASE_MOUTH_AUTO;
+  params->align_source = CREASE_ALIGN_AUTO;
+  params->colour = CREASE_COLOUR_AUTO;
   params->d0 = 5.0;
   params->eri_sigma = 1.0;
   params->eri_epsilon = 1.0;
@@ -170,6 +231,7 @@ crease_result_free (CreaseResult *result)
     return;
   g_clear_pointer (&result->landmarks_te, crease_landmarks_free);
   g_clear_pointer (&result->labels, crease_labels_free);
+  g_clear_pointer (&result->mouth_mask, crease_labels_free);
   g_clear_pointer (&result->warp, crease_image_unref);
   g_clear_pointer (&result->dawf, crease_image_unref);
   g_clear_pointer (&result->eri, crease_image_unref);

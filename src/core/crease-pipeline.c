@@ -74,7 +74,9 @@ crease_pipeline_free (CreasePipeline *p)
       g_clear_pointer (&p->landmarks[i], crease_landmarks_free);
       g_clear_pointer (&p->yuv[i], crease_image_unref);
       g_clear_pointer (&p->plane[i], crease_image_unref);
+      g_clear_pointer (&p->warped[i], crease_image_unref);
     }
+  crease_pipeline_refine_free (p);
   g_clear_pointer (&p->labels, crease_labels_free);
   g_clear_pointer (&p->labels_te, crease_labels_free);
   g_clear_pointer (&p->dist, g_free);
@@ -233,7 +235,10 @@ note_inputs (CreasePipeline *p, const CreaseInputs *in)
       drop_geometry (p);
       memset (&p->labels_stage, 0, sizeof p->labels_stage);
       for (int i = 0; i < 3; i++)
-        memset (&p->plane_stage[i], 0, sizeof p->plane_stage[i]);
+        {
+          memset (&p->plane_stage[i], 0, sizeof p->plane_stage[i]);
+          memset (&p->warped_stage[i], 0, sizeof p->warped_stage[i]);
+        }
     }
 }
 
@@ -399,12 +404,18 @@ run_warps (CreasePipeline *p, CreaseResult *result)
     {
       guint64 keys[] = { p->map_stage[i].out, p->yuv_stage[i].out };
 
-      if (crease_stage_stale (&p->plane_stage[i], keys, 2))
+      if (crease_stage_stale (&p->warped_stage[i], keys, 2))
         {
-          CreaseImage *plane = crease_pipeline_writable (&p->plane[i], tn->width, tn->height,
-                                                         p->yuv[i]->channels);
+          CreaseImage *plane;
+
+          /* The plane used is rebuilt from this one: let go of it so that the buffer
+           * can be rewritten in place. */
+          if (p->plane[i] == p->warped[i])
+            g_clear_pointer (&p->plane[i], crease_image_unref);
+          plane = crease_pipeline_writable (&p->warped[i], tn->width, tn->height,
+                                            p->yuv[i]->channels);
           crease_warp_image_into (p->yuv[i], p->map[i], plane);
-          crease_stage_produced (p, &p->plane_stage[i]);
+          crease_stage_produced (p, &p->warped_stage[i]);
           ran = TRUE;
         }
     }
@@ -419,11 +430,11 @@ run_aligned_planes (CreasePipeline *p)
   for (int i = 0; i < 3; i++)
     {
       guint64 keys[] = { p->yuv_stage[i].out };
-      if (!crease_stage_stale (&p->plane_stage[i], keys, 1))
+      if (!crease_stage_stale (&p->warped_stage[i], keys, 1))
         continue;
-      g_clear_pointer (&p->plane[i], crease_image_unref);
-      p->plane[i] = crease_image_ref (p->yuv[i]);
-      crease_stage_produced (p, &p->plane_stage[i]);
+      g_clear_pointer (&p->warped[i], crease_image_unref);
+      p->warped[i] = crease_image_ref (p->yuv[i]);
+      crease_stage_produced (p, &p->warped_stage[i]);
     }
 }
 
@@ -600,7 +611,7 @@ run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
     {
       run_aligned_planes (p);
       run_labels (p, flags, result);
-      return TRUE;
+      return crease_pipeline_run_refine (p, flags, result, error);
     }
   if (!crease_pipeline_run_repairs (p, result, error) || !run_transfer (p, result, error)
       || !run_topology (p, result, error))
@@ -612,7 +623,7 @@ run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
     return FALSE;
   run_warps (p, result);
   run_labels (p, flags, result);
-  return TRUE;
+  return crease_pipeline_run_refine (p, flags, result, error);
 }
 
 CreaseResult *
@@ -629,6 +640,7 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
   result->methods = methods | CREASE_METHOD_WARP;
   result->width = p->image[CREASE_ROLE_TN]->width;
   result->height = p->image[CREASE_ROLE_TN]->height;
+  crease_pipeline_resolve_switches (p, &inputs->params, result);
   run_yuv (p, result);
   if (!run_geometry (p, flags, result, cancellable, error))
     return NULL;

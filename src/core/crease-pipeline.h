@@ -30,12 +30,46 @@ typedef enum {
 /* English name of a role ("source neutral", ...), for messages. */
 const char *crease_role_name (CreaseRole role);
 
+/* The three improvements beyond the paper (doc/algorithm.md §10), each with a switch
+ * back to it. AUTO, the default, is the improvement when the run has landmarks (synth,
+ * the editor) and the paper in aligned mode (SPEC §8), so that `map --aligned` stays
+ * the paper exactly. */
+typedef enum {
+  CREASE_MOUTH_AUTO,
+  CREASE_MOUTH_TARGET,   /* the paper: the target's own lips, stretched */
+  CREASE_MOUTH_SOURCE,   /* an opened mouth filled from F_se, blended in the gradient domain */
+} CreaseMouthMode;
+
+typedef enum {
+  CREASE_ALIGN_AUTO,
+  CREASE_ALIGN_OFF,      /* the paper: D_src on the mesh-warped pair */
+  CREASE_ALIGN_ON,       /* a dense smooth flow refines F_sn onto F_se first */
+} CreaseAlignMode;
+
+typedef enum {
+  CREASE_COLOUR_AUTO,
+  CREASE_COLOUR_LUMA,        /* the paper: Y mapped, the target's U, V kept */
+  CREASE_COLOUR_KEEP_CHROMA, /* the target's RGB scaled, its chromaticity kept */
+} CreaseColourMode;
+
+/* Names as the CLI, the report and project files write them ("auto" for AUTO). */
+const char *crease_mouth_mode_name (CreaseMouthMode mode);
+const char *crease_align_mode_name (CreaseAlignMode mode);
+const char *crease_colour_mode_name (CreaseColourMode mode);
+/* The mode named @name (not "auto"), or FALSE when there is none of that name. */
+gboolean crease_mouth_mode_parse (const char *name, CreaseMouthMode *mode);
+gboolean crease_align_mode_parse (const char *name, CreaseAlignMode *mode);
+gboolean crease_colour_mode_parse (const char *name, CreaseColourMode *mode);
+
 typedef struct {
   double d0;            /* SPEC §5 attenuation width, default 5; 0 = off */
   double eri_sigma;     /* SPEC §6, default 1 */
   double eri_epsilon;   /* SPEC §6, default 1 */
   /* Per region: NAN uses lambda_r from the photos, a number replaces it. */
   double lambda_override[CREASE_MAX_REGIONS];
+  CreaseMouthMode mouth;      /* AUTO by default, see above */
+  CreaseAlignMode align_source;
+  CreaseColourMode colour;
 } CreaseParams;
 
 void crease_params_init (CreaseParams *params);
@@ -118,6 +152,11 @@ typedef struct {
   double lambda[CREASE_MAX_REGIONS];   /* the lambda_r used (after overrides) */
   gsize unknowns;
   int components;
+  /* The switches as they were applied (never AUTO). */
+  CreaseMouthMode mouth;
+  CreaseAlignMode align_source;
+  CreaseColourMode colour;
+  CreaseLabels *mouth_mask;        /* 1 where the mouth was filled from F_se, or NULL */
   GArray *timings;                 /* of CreaseTiming, in stage order */
   GPtrArray *warnings;             /* of char * */
   /* doc/algorithm.md §1, §3, §9: every repair made (CreaseRepair; empty when none), the
@@ -143,11 +182,13 @@ typedef enum {
   /* During a landmark drag: when only landmarks changed since the last run, keep the
    * te-grid region map (so BM, and with it the factorisation, is kept) instead of
    * re-warping it. The planes are still re-warped, so the preview follows the drag;
-   * an EXACT run on release re-warps the region map. */
+   * an EXACT run on release re-warps the region map. The dense alignment of the source
+   * pair (CreaseAlignMode) is skipped too, and done on release. */
   CREASE_RUN_PREVIEW = 1 << 0,
   /* For a batch run that writes one image: only the asked methods' RGB images and CorD
    * are made; the warp (unless CREASE_METHOD_WARP is asked), D_src and D_syn stay NULL. */
   CREASE_RUN_IMAGE_ONLY = 1 << 1,
+
 } CreaseRunFlags;
 
 typedef struct _CreasePipeline CreasePipeline;

@@ -1,0 +1,224 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Dense alignment of the source pair: a smooth pyramidal Horn–Schunck flow on Y. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-eri.h"
+#include "crease-flow.h"
+
+#define MAX_LEVELS 6
+#define MIN_SIDE 24
+#define WARPS 3
+#define ITERATIONS 40
+#define FADE_PX 16.0
+/* The flow is smooth, so it is found on a grid of at most this many pixels and
+ * interpolated up: the finest levels would cost most and add little. */
+#define MAX_FLOW_PIXELS 160000
+/* The band the flow is found on (σ in pixels of the te grid), and its gain. */
+#define TEXTURE_FINE 0.7
+#define TEXTURE_COARSE 3.0
+
+typedef struct {
+  int w, h;
+  float *fixed, *moving;
+} Level;
+
+static float
+sample (const float *p, int w, int h, float x, float y)
+{
+  int ix, iy, ix1, iy1;
+  float fx, fy;
+
+  x = CLAMP (x, 0.0f, (float) (w - 1));
+  y = CLAMP (y, 0.0f, (float) (h - 1));
+  ix = (int) x;
+  iy = (int) y;
+  ix1 = MIN (ix + 1, w - 1);
+  iy1 = MIN (iy + 1, h - 1);
+  fx = x - ix;
+  fy = y - iy;
+  return (1 - fy) * ((1 - fx) * p[iy * w + ix] + fx * p[iy * w + ix1])
+         + fy * ((1 - fx) * p[iy1 * w + ix] + fx * p[iy1 * w + ix1]);
+}
+
+/* [1 4 6 4 1] / 16 blur, then every second pixel. */
+static float *
+downsample (const float *in, int w, int h, int *ow, int *oh)
+{
+  static const float k[5] = { 1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f };
+  int nw = (w + 1) / 2, nh = (h + 1) / 2;
+  g_autofree float *rows = g_new (float, (gsize) nw * h);
+  float *out = g_new (float, (gsize) nw * nh);
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < nw; x++)
+      {
+        float s = 0;
+        for (int d = -2; d <= 2; d++)
+          s += k[d + 2] * in[y * w + CLAMP (2 * x + d, 0, w - 1)];
+        rows[y * nw + x] = s;
+      }
+  for (int y = 0; y < nh; y++)
+    for (int x = 0; x < nw; x++)
+      {
+        float s = 0;
+        for (int d = -2; d <= 2; d++)
+          s += k[d + 2] * rows[CLAMP (2 * y + d, 0, h - 1) * nw + x];
+        out[y * nw + x] = s;
+      }
+  *ow = nw;
+  *oh = nh;
+  return out;
+}
+
+/* One pyramid level: a few warps, each followed by Gauss–Seidel sweeps of Horn–Schunck
+ * linearised about the current flow. */
+static void
+solve_level (const Level *lv, float *u, float *v, double alpha, float cap)
+{
+  int w = lv->w, h = lv->h;
+  gsize n = (gsize) w * h;
+  g_autofree float *ix = g_new (float, n), *iy = g_new (float, n), *it = g_new (float, n);
+  g_autofree float *u0 = g_new (float, n), *v0 = g_new (float, n), *mw = g_new (float, n);
+  float a2 = (float) (alpha * alpha);
+
+  for (int warp = 0; warp < WARPS; warp++)
+    {
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          mw[y * w + x] = sample (lv->moving, w, h, x + u[y * w + x], y + v[y * w + x]);
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            int i = y * w + x, xl = MAX (x - 1, 0), xr = MIN (x + 1, w - 1);
+            int yu = MAX (y - 1, 0), yd = MIN (y + 1, h - 1);
+            float dxm = (mw[y * w + xr] - mw[y * w + xl]) / MAX (xr - xl, 1);
+            float dxf = (lv->fixed[y * w + xr] - lv->fixed[y * w + xl]) / MAX (xr - xl, 1);
+            float dym = (mw[yd * w + x] - mw[yu * w + x]) / MAX (yd - yu, 1);
+            float dyf = (lv->fixed[yd * w + x] - lv->fixed[yu * w + x]) / MAX (yd - yu, 1);
+            ix[i] = 0.5f * (dxm + dxf);
+            iy[i] = 0.5f * (dym + dyf);
+            it[i] = mw[i] - lv->fixed[i];
+          }
+      memcpy (u0, u, n * sizeof (float));
+      memcpy (v0, v, n * sizeof (float));
+      for (int iter = 0; iter < ITERATIONS; iter++)
+        for (int y = 0; y < h; y++)
+          for (int x = 0; x < w; x++)
+            {
+              int i = y * w + x, l = x > 0 ? i - 1 : i, r = x < w - 1 ? i + 1 : i;
+              int up = y > 0 ? i - w : i, dn = y < h - 1 ? i + w : i;
+              float ub = 0.25f * (u[l] + u[r] + u[up] + u[dn]);
+              float vb = 0.25f * (v[l] + v[r] + v[up] + v[dn]);
+              float t = (ix[i] * (ub - u0[i]) + iy[i] * (vb - v0[i]) + it[i])
+                        / (a2 + ix[i] * ix[i] + iy[i] * iy[i]);
+              u[i] = CLAMP (ub - ix[i] * t, -cap, cap);
+              v[i] = CLAMP (vb - iy[i] * t, -cap, cap);
+            }
+    }
+}
+
+/* The flow of a (w x h) level interpolated onto the next finer (fw x fh) level. */
+static void
+upsample_flow (const float *u, int w, int h, float *fu, int fw, int fh)
+{
+  for (int y = 0; y < fh; y++)
+    for (int x = 0; x < fw; x++)
+      fu[y * fw + x] = 2.0f * sample (u, w, h, (x + 0.5f) / 2 - 0.5f, (y + 0.5f) / 2 - 0.5f);
+}
+
+static void
+crop (const float *plane, int width, int x0, int y0, int w, int h, float *out)
+{
+  for (int y = 0; y < h; y++)
+    memcpy (out + (gsize) y * w, plane + (gsize) (y0 + y) * width + x0, w * sizeof (float));
+}
+
+/* The flow follows the skin's texture, not its shading: it is found on a band-pass of
+ * Y (G(s1) - G(s2)), where a wrinkle, a change of shading wider than the band, weighs
+ * little, so that aligning cannot flow it away. */
+static void
+texture_band (float *p, int w, int h)
+{
+  gsize n = (gsize) w * h;
+  g_autofree float *lo = g_new (float, n), *hi = g_new (float, n);
+
+  crease_gaussian_blur (p, hi, w, h, TEXTURE_FINE);
+  crease_gaussian_blur (p, lo, w, h, TEXTURE_COARSE);
+  for (gsize i = 0; i < n; i++)
+    p[i] = 4.0f * (hi[i] - lo[i]);   /* the gain keeps alpha on the scale of Y */
+}
+
+void
+crease_flow_align (const float *fixed, const float *moving, float *out, int width,
+                   int height, int x0, int y0, int x1, int y1, double alpha, double max_px)
+{
+  Level levels[MAX_LEVELS];
+  int n_levels = 1, finest = 0, w, h;
+  g_autofree float *u = NULL, *v = NULL;
+
+  g_return_if_fail (fixed && moving && out && out != moving);
+  memcpy (out, moving, (gsize) width * height * sizeof (float));
+  x0 = CLAMP (x0, 0, width);
+  x1 = CLAMP (x1, x0, width);
+  y0 = CLAMP (y0, 0, height);
+  y1 = CLAMP (y1, y0, height);
+  w = x1 - x0;
+  h = y1 - y0;
+  if (w < MIN_SIDE || h < MIN_SIDE)
+    return;
+
+  levels[0] = (Level) { w, h, g_new (float, (gsize) w * h), g_new (float, (gsize) w * h) };
+  crop (fixed, width, x0, y0, w, h, levels[0].fixed);
+  crop (moving, width, x0, y0, w, h, levels[0].moving);
+  texture_band (levels[0].fixed, w, h);
+  texture_band (levels[0].moving, w, h);
+  while (n_levels < MAX_LEVELS && MIN (levels[n_levels - 1].w, levels[n_levels - 1].h) >= 2 * MIN_SIDE)
+    {
+      Level *lo = &levels[n_levels - 1], *hi = &levels[n_levels];
+      hi->fixed = downsample (lo->fixed, lo->w, lo->h, &hi->w, &hi->h);
+      hi->moving = downsample (lo->moving, lo->w, lo->h, &hi->w, &hi->h);
+      n_levels++;
+    }
+  while (finest < n_levels - 1 && (gsize) levels[finest].w * levels[finest].h > MAX_FLOW_PIXELS)
+    finest++;
+
+  u = g_new0 (float, (gsize) levels[n_levels - 1].w * levels[n_levels - 1].h);
+  v = g_new0 (float, (gsize) levels[n_levels - 1].w * levels[n_levels - 1].h);
+  for (int l = n_levels - 1; l >= 0; l--)
+    {
+      const Level *lv = &levels[l];
+
+      if (l >= finest)
+        solve_level (lv, u, v, alpha, (float) ldexp (max_px, -l));
+      if (l > 0)
+        {
+          const Level *fine = &levels[l - 1];
+          float *fu = g_new (float, (gsize) fine->w * fine->h);
+          float *fv = g_new (float, (gsize) fine->w * fine->h);
+          upsample_flow (u, lv->w, lv->h, fu, fine->w, fine->h);
+          upsample_flow (v, lv->w, lv->h, fv, fine->w, fine->h);
+          g_free (u);
+          g_free (v);
+          u = fu;
+          v = fv;
+        }
+    }
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        double edge = MIN (MIN (x, w - 1 - x), MIN (y, h - 1 - y));
+        float fade = (float) MIN (1.0, edge / FADE_PX);
+        int i = y * w + x;
+        out[(gsize) (y0 + y) * width + x0 + x]
+            = sample (moving, width, height, x0 + x + fade * u[i], y0 + y + fade * v[i]);
+      }
+  for (int l = 0; l < n_levels; l++)
+    {
+      g_free (levels[l].fixed);
+      g_free (levels[l].moving);
+    }
+}

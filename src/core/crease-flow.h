@@ -1,0 +1,22 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Dense alignment of the source pair: a smooth pyramidal Horn–Schunck flow on Y (private). */
+#pragma once
+
+#include <glib.h>
+
+G_BEGIN_DECLS
+
+/* Refines the alignment of @moving onto @fixed (both @width x @height Y planes, one
+ * grid) inside the box [x0, x1) x [y0, y1): a dense flow (u, v) with
+ * moving(x + u, y + v) ≈ fixed(x, y) on a band-pass of both (G(0.7) - G(3): the
+ * skin's texture, not the shading of a wrinkle), found coarse to fine (a 2x pyramid, warping at
+ * every level) by Horn–Schunck with the smoothness weight @alpha (grey levels; large
+ * enough that the flow cannot shape a wrinkle, only move skin), its magnitude capped
+ * at @max_px pixels and faded to 0 over the box's outer 16 pixels. Writes @moving
+ * resampled through the flow (bilinear) into @out inside the box and @moving's own
+ * values elsewhere; @out may not alias @moving. doc/algorithm.md §7 (beyond the paper). */
+void crease_flow_align (const float *fixed, const float *moving, float *out, int width,
+                        int height, int x0, int y0, int x1, int y1, double alpha,
+                        double max_px);
+
+G_END_DECLS

@@ -1,0 +1,231 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The opened mouth filled from the source expression, blended in the gradient domain. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-mouth.h"
+
+#define INNER_FIRST 60
+#define INNER_N 8
+#define MARGIN 2
+
+double
+crease_mouth_inner_area (const CreaseLandmarks *lm)
+{
+  double a = 0;
+
+  for (int i = 0; i < INNER_N; i++)
+    {
+      const CreasePoint *p = &lm->points[INNER_FIRST + i];
+      const CreasePoint *q = &lm->points[INNER_FIRST + (i + 1) % INNER_N];
+      a += p->x * q->y - q->x * p->y;
+    }
+  return fabs (a) / 2;
+}
+
+static gboolean
+inside_polygon (const CreasePoint *poly, int n, double x, double y)
+{
+  gboolean in = FALSE;
+
+  for (int i = 0, j = n - 1; i < n; j = i++)
+    if ((poly[i].y > y) != (poly[j].y > y)
+        && x < (poly[j].x - poly[i].x) * (y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}
+
+CreaseLabels *
+crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn, int width,
+                   int height)
+{
+  const CreasePoint *poly = &te->points[INNER_FIRST];
+  double iod = crease_landmarks_iod (tn);
+  double a_te = crease_mouth_inner_area (te), a_tn = crease_mouth_inner_area (tn);
+  g_autoptr (CreaseLabels) mask = NULL;
+  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+  gsize count = 0;
+
+  g_return_val_if_fail (te->n >= CREASE_N_IBUG && tn->n >= CREASE_N_IBUG, NULL);
+  /* SPEC (doc/algorithm.md §10) is ours here: "more than" is read with a margin, so
+   * that the 0.01 IOD held between the lips of a repaired closed mouth fills nothing. */
+  if (a_te <= 1.2 * a_tn || a_te - a_tn <= 0.01 * iod * iod)
+    return NULL;
+  for (int i = 0; i < INNER_N; i++)
+    {
+      x0 = MIN (x0, poly[i].x);
+      x1 = MAX (x1, poly[i].x);
+      y0 = MIN (y0, poly[i].y);
+      y1 = MAX (y1, poly[i].y);
+    }
+  mask = crease_labels_new (width, height);
+  for (int y = MAX (0, (int) floor (y0)); y <= MIN (height - 1, (int) ceil (y1)); y++)
+    for (int x = MAX (0, (int) floor (x0)); x <= MIN (width - 1, (int) ceil (x1)); x++)
+      if (inside_polygon (poly, INNER_N, x, y))
+        {
+          mask->data[(gsize) y * width + x] = 1;
+          count++;
+        }
+  return count > 0 ? g_steal_pointer (&mask) : NULL;
+}
+
+/* The fan map: te's inner-lip polygon onto se's, triangle (centroid, p_i, p_i+1) onto
+ * the same triangle of se. A pixel goes through the triangle where it lies, or (outside
+ * the polygon, the boundary ring) through the one it lies nearest to. */
+typedef struct {
+  CreasePoint te[INNER_N + 1], se[INNER_N + 1];   /* [INNER_N] is the centroid */
+} Fan;
+
+static void
+fan_init (Fan *fan, const CreaseLandmarks *se, const CreaseLandmarks *te)
+{
+  fan->te[INNER_N] = fan->se[INNER_N] = (CreasePoint) { 0, 0 };
+  for (int i = 0; i < INNER_N; i++)
+    {
+      fan->te[i] = te->points[INNER_FIRST + i];
+      fan->se[i] = se->points[INNER_FIRST + i];
+      fan->te[INNER_N].x += fan->te[i].x / INNER_N;
+      fan->te[INNER_N].y += fan->te[i].y / INNER_N;
+      fan->se[INNER_N].x += fan->se[i].x / INNER_N;
+      fan->se[INNER_N].y += fan->se[i].y / INNER_N;
+    }
+}
+
+static CreasePoint
+fan_map (const Fan *fan, double x, double y)
+{
+  const CreasePoint *c = &fan->te[INNER_N];
+  double best = -G_MAXDOUBLE, bw[3] = { 1, 0, 0 };
+  int bi = 0;
+
+  for (int i = 0; i < INNER_N; i++)
+    {
+      const CreasePoint *a = &fan->te[i], *b = &fan->te[(i + 1) % INNER_N];
+      double det = (a->x - c->x) * (b->y - c->y) - (b->x - c->x) * (a->y - c->y);
+      double wa, wb, wc, low;
+
+      if (fabs (det) < 1e-9)
+        continue;
+      wa = ((x - c->x) * (b->y - c->y) - (b->x - c->x) * (y - c->y)) / det;
+      wb = ((a->x - c->x) * (y - c->y) - (x - c->x) * (a->y - c->y)) / det;
+      wc = 1 - wa - wb;
+      low = MIN (wa, MIN (wb, wc));
+      if (low > best)
+        {
+          best = low;
+          bi = i;
+          bw[0] = wc;
+          bw[1] = wa;
+          bw[2] = wb;
+        }
+    }
+  {
+    const CreasePoint *c2 = &fan->se[INNER_N], *a2 = &fan->se[bi];
+    const CreasePoint *b2 = &fan->se[(bi + 1) % INNER_N];
+    return (CreasePoint) { bw[0] * c2->x + bw[1] * a2->x + bw[2] * b2->x,
+                           bw[0] * c2->y + bw[1] * a2->y + bw[2] * b2->y };
+  }
+}
+
+static void
+sample_rgb (const CreaseImage *img, double x, double y, double rgb[3])
+{
+  int w = img->width, h = img->height, ix, iy, ix1, iy1;
+  double fx, fy;
+
+  x = CLAMP (x, 0, w - 1);
+  y = CLAMP (y, 0, h - 1);
+  ix = (int) x;
+  iy = (int) y;
+  ix1 = MIN (ix + 1, w - 1);
+  iy1 = MIN (iy + 1, h - 1);
+  fx = x - ix;
+  fy = y - iy;
+  for (int c = 0; c < 3; c++)
+    {
+      const float *p = crease_image_plane (img, c);
+      rgb[c] = (1 - fy) * ((1 - fx) * p[iy * w + ix] + fx * p[iy * w + ix1])
+               + fy * ((1 - fx) * p[iy1 * w + ix] + fx * p[iy1 * w + ix1]);
+    }
+}
+
+gboolean
+crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
+                   const CreaseLandmarks *se, const CreaseLandmarks *te, CreaseImage *tn_yuv,
+                   CreaseDawfSolver **solver, GError **error)
+{
+  int W = mask->width, H = mask->height, x0 = W, y0 = H, x1 = -1, y1 = -1, w, h;
+  g_autoptr (CreaseLabels) crop = NULL;
+  g_autofree float *guide = NULL, *known = NULL, *lambda = NULL, *out = NULL;
+  Fan fan;
+
+  g_return_val_if_fail (tn_yuv->channels == 3 && tn_yuv->width == W && tn_yuv->height == H,
+                        FALSE);
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++)
+      if (mask->data[(gsize) y * W + x])
+        {
+          x0 = MIN (x0, x);
+          x1 = MAX (x1, x);
+          y0 = MIN (y0, y);
+          y1 = MAX (y1, y);
+        }
+  if (x1 < 0)
+    return TRUE;
+  x0 = MAX (0, x0 - MARGIN);
+  y0 = MAX (0, y0 - MARGIN);
+  x1 = MIN (W - 1, x1 + MARGIN);
+  y1 = MIN (H - 1, y1 + MARGIN);
+  w = x1 - x0 + 1;
+  h = y1 - y0 + 1;
+  crop = crease_labels_new (w, h);
+  for (int y = 0; y < h; y++)
+    memcpy (crop->data + (gsize) y * w, mask->data + (gsize) (y0 + y) * W + x0, w);
+  if (*solver == NULL || !crease_dawf_solver_matches (*solver, crop))
+    {
+      g_clear_pointer (solver, crease_dawf_solver_free);
+      *solver = crease_dawf_solver_new (crop, error);
+      if (*solver == NULL)
+        return FALSE;
+    }
+
+  fan_init (&fan, se, te);
+  guide = g_new (float, (gsize) 3 * w * h);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        CreasePoint s = fan_map (&fan, x0 + x, y0 + y);
+        double rgb[3], Y;
+        gsize i = (gsize) y * w + x, n = (gsize) w * h;
+
+        sample_rgb (se_rgb, s.x, s.y, rgb);
+        Y = 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2];
+        guide[i] = (float) Y;
+        guide[n + i] = (float) (rgb[2] - Y);
+        guide[2 * n + i] = (float) (rgb[0] - Y);
+      }
+  known = g_new (float, (gsize) w * h);
+  out = g_new (float, (gsize) w * h);
+  lambda = g_new (float, (gsize) w * h);
+  for (gsize i = 0; i < (gsize) w * h; i++)
+    lambda[i] = 1.0f;
+  for (int c = 0; c < 3; c++)
+    {
+      float *plane = crease_image_plane (tn_yuv, c);
+
+      for (int y = 0; y < h; y++)
+        memcpy (known + (gsize) y * w, plane + (gsize) (y0 + y) * W + x0, w * sizeof (float));
+      /* sn = tn makes the right-hand side of SPEC §5 the guidance's differences alone,
+       * with the target's pixels as the known boundary: Poisson blending. */
+      if (!crease_dawf_solve (*solver, known, guide + (gsize) c * w * h, known, lambda, out,
+                              error))
+        return FALSE;
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          if (crop->data[(gsize) y * w + x])
+            plane[(gsize) (y0 + y) * W + x0 + x] = out[(gsize) y * w + x];
+    }
+  return TRUE;
+}

@@ -1,0 +1,32 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The opened mouth filled from the source expression, blended in the gradient domain (private). */
+#pragma once
+
+#include "crease-dawf.h"
+#include "crease-image.h"
+#include "crease-landmarks.h"
+
+G_BEGIN_DECLS
+
+/* The mouth to fill, on the te grid (@width x @height): 1 at the pixels inside the
+ * inner-lip polygon 60..67 of @te, when that polygon encloses clearly more than the one
+ * of @tn (by 20 % and by 0.01 IOD²); NULL when it does not (a closed expression, or a
+ * target as open as the result): then there is nothing to fill. Returns (transfer full). */
+CreaseLabels *crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn,
+                                 int width, int height);
+
+/* Fills @tn_yuv (the warped target, Y, U, V on the te grid) inside @mask with F_se's
+ * inner mouth: each pixel of te's inner-lip polygon is mapped to F_se (@se_rgb, landmarks
+ * @se) by the fan of triangles from the polygon's centroid to its edges, and the result
+ * solves the Poisson equation whose guidance is F_se's gradients (the 8-neighbour
+ * differences of SPEC §5 with λ = 1) and whose boundary is the target's lips around the
+ * mask, channel by channel. @solver caches the factorisation between calls (a pointer to
+ * NULL at first; free with crease_dawf_solver_free). doc/algorithm.md §10. */
+gboolean crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
+                            const CreaseLandmarks *se, const CreaseLandmarks *te,
+                            CreaseImage *tn_yuv, CreaseDawfSolver **solver, GError **error);
+
+/* The inner-lip polygon's area (shoelace) of @landmarks, in pixels². */
+double crease_mouth_inner_area (const CreaseLandmarks *landmarks);
+
+G_END_DECLS

@@ -1,0 +1,176 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Beyond the paper, between the warp and the regions: the source pair densely aligned, the opened mouth filled. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-flow.h"
+#include "crease-mouth.h"
+#include "crease-pipeline-private.h"
+
+/* Horn–Schunck smoothness in grey levels, and the largest correction: chosen on the
+ * London set so that pores and stubble cancel in D_src while the folds of a smile stay
+ * (the flow cannot bend round a crease this stiff). doc/algorithm.md §10. */
+#define FLOW_ALPHA 20.0
+#define FLOW_MAX_IOD 0.05
+/* The face box: the landmarks' bounding box, widened by this share of the IOD. */
+#define FACE_MARGIN_IOD 0.3
+
+void
+crease_pipeline_resolve_switches (CreasePipeline *p, const CreaseParams *params,
+                                  CreaseResult *result)
+{
+  p->mouth_used = params->mouth != CREASE_MOUTH_AUTO ? params->mouth
+                  : p->aligned ? CREASE_MOUTH_TARGET : CREASE_MOUTH_SOURCE;
+  p->align_used = params->align_source != CREASE_ALIGN_AUTO ? params->align_source
+                  : p->aligned ? CREASE_ALIGN_OFF : CREASE_ALIGN_ON;
+  p->colour_used = params->colour != CREASE_COLOUR_AUTO ? params->colour
+                   : p->aligned ? CREASE_COLOUR_LUMA : CREASE_COLOUR_KEEP_CHROMA;
+  /* Without landmarks there is no inner lip to fill. */
+  if (p->aligned && p->mouth_used == CREASE_MOUTH_SOURCE)
+    {
+      g_ptr_array_add (result->warnings,
+                       g_strdup ("the mouth is filled from the source only when the "
+                                 "photos have landmarks: in aligned mode it is the target's"));
+      p->mouth_used = CREASE_MOUTH_TARGET;
+    }
+  result->mouth = p->mouth_used;
+  result->align_source = p->align_used;
+  result->colour = p->colour_used;
+}
+
+void
+crease_pipeline_refine_free (CreasePipeline *p)
+{
+  g_clear_pointer (&p->mouth_mask, crease_labels_free);
+  g_clear_pointer (&p->mouth_solver, crease_dawf_solver_free);
+}
+
+static void
+pass_through (CreasePipeline *p, CreaseRole role)
+{
+  g_clear_pointer (&p->plane[role], crease_image_unref);
+  p->plane[role] = crease_image_ref (p->warped[role]);
+}
+
+/* The face box on the te grid: V_te's bounding box with a margin, or the whole grid. */
+static void
+face_box (CreasePipeline *p, int *x0, int *y0, int *x1, int *y1)
+{
+  const CreaseLandmarks *te = p->landmarks_te;
+  int w = p->warped[CREASE_ROLE_SN]->width, h = p->warped[CREASE_ROLE_SN]->height;
+  double bx0 = G_MAXDOUBLE, by0 = G_MAXDOUBLE, bx1 = -G_MAXDOUBLE, by1 = -G_MAXDOUBLE, m;
+
+  if (p->aligned || te == NULL)
+    {
+      *x0 = *y0 = 0;
+      *x1 = w;
+      *y1 = h;
+      return;
+    }
+  for (int i = 0; i < te->n; i++)
+    {
+      bx0 = MIN (bx0, te->points[i].x);
+      bx1 = MAX (bx1, te->points[i].x);
+      by0 = MIN (by0, te->points[i].y);
+      by1 = MAX (by1, te->points[i].y);
+    }
+  m = FACE_MARGIN_IOD * crease_landmarks_iod (te);
+  *x0 = CLAMP ((int) floor (bx0 - m), 0, w);
+  *y0 = CLAMP ((int) floor (by0 - m), 0, h);
+  *x1 = CLAMP ((int) ceil (bx1 + m), 0, w);
+  *y1 = CLAMP ((int) ceil (by1 + m), 0, h);
+}
+
+static void
+run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
+{
+  gboolean on = p->align_used == CREASE_ALIGN_ON && !(flags & CREASE_RUN_PREVIEW);
+  guint64 keys[] = { p->warped_stage[CREASE_ROLE_SN].out, p->warped_stage[CREASE_ROLE_SE].out,
+                     on, p->aligned ? 0 : p->transfer_stage.out };
+  const CreaseImage *sn = p->warped[CREASE_ROLE_SN];
+  gint64 start = g_get_monotonic_time ();
+  CreaseImage *out;
+  int x0, y0, x1, y1;
+  double iod;
+
+  if (!on)
+    result->align_source = CREASE_ALIGN_OFF;
+  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_SN], keys, 4))
+    return;
+  if (!on)
+    {
+      pass_through (p, CREASE_ROLE_SN);
+      crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_SN]);
+      return;
+    }
+  if (p->plane[CREASE_ROLE_SN] == p->warped[CREASE_ROLE_SN])
+    g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
+  out = crease_pipeline_writable (&p->plane[CREASE_ROLE_SN], sn->width, sn->height, 1);
+  face_box (p, &x0, &y0, &x1, &y1);
+  iod = p->landmarks_te ? crease_landmarks_iod (p->landmarks_te) : MIN (sn->width, sn->height) / 4.0;
+  crease_flow_align (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
+                     crease_image_plane (sn, 0), crease_image_plane (out, 0), sn->width,
+                     sn->height, x0, y0, x1, y1, FLOW_ALPHA, MAX (2.0, FLOW_MAX_IOD * iod));
+  crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_SN]);
+  crease_result_add_timing (result, "align", crease_ms_since (start));
+}
+
+static gboolean
+run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
+{
+  gboolean on = p->mouth_used == CREASE_MOUTH_SOURCE && !p->aligned;
+  guint64 keys[] = { p->warped_stage[CREASE_ROLE_TN].out, on,
+                     p->aligned ? 0 : p->transfer_stage.out,
+                     p->input_landmarks[CREASE_ROLE_TN].out,
+                     p->input_landmarks[CREASE_ROLE_SE].out, p->input_image[CREASE_ROLE_SE].out };
+  const CreaseImage *tn = p->warped[CREASE_ROLE_TN];
+  gint64 start = g_get_monotonic_time ();
+  CreaseImage *out;
+
+  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_TN], keys, 6))
+    goto done;
+  g_clear_pointer (&p->mouth_mask, crease_labels_free);
+  if (on)
+    p->mouth_mask = crease_mouth_mask (p->landmarks_te, p->landmarks[CREASE_ROLE_TN],
+                                       tn->width, tn->height);
+  if (p->mouth_mask == NULL)
+    {
+      pass_through (p, CREASE_ROLE_TN);
+      crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_TN]);
+      goto done;
+    }
+  if (p->plane[CREASE_ROLE_TN] == p->warped[CREASE_ROLE_TN])
+    g_clear_pointer (&p->plane[CREASE_ROLE_TN], crease_image_unref);
+  out = crease_pipeline_writable (&p->plane[CREASE_ROLE_TN], tn->width, tn->height, 3);
+  memcpy (out->data, tn->data, 3 * crease_image_n_pixels (tn) * sizeof (float));
+  if (!crease_mouth_fill (p->mouth_mask, p->image[CREASE_ROLE_SE],
+                          p->landmarks[CREASE_ROLE_SE], p->landmarks_te, out, &p->mouth_solver,
+                          error))
+    {
+      crease_stage_invalidate (&p->plane_stage[CREASE_ROLE_TN]);
+      return FALSE;
+    }
+  crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_TN]);
+  crease_result_add_timing (result, "mouth", crease_ms_since (start));
+done:
+  if (p->mouth_mask)
+    result->mouth_mask = crease_labels_copy (p->mouth_mask);
+  return TRUE;
+}
+
+gboolean
+crease_pipeline_run_refine (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
+                            GError **error)
+{
+  guint64 keys[] = { p->warped_stage[CREASE_ROLE_SE].out };
+
+  if (crease_stage_stale (&p->plane_stage[CREASE_ROLE_SE], keys, 1))
+    {
+      pass_through (p, CREASE_ROLE_SE);
+      crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_SE]);
+    }
+  run_align (p, flags, result);
+  return run_mouth (p, result, error);
+}

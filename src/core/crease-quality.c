@@ -1,0 +1,211 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Figures of result quality beyond CorD: skin detail, colour and the mouth. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-eri.h"
+#include "crease-quality.h"
+
+#define MARGIN 32   /* > 4 σ of the coarse blur, so the crop's border does not reach BM */
+
+static void
+luma_crop (const CreaseImage *rgb, int x0, int y0, int w, int h, float *out)
+{
+  const float *r = crease_image_plane (rgb, 0), *g = crease_image_plane (rgb, 1);
+  const float *b = crease_image_plane (rgb, 2);
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        gsize i = (gsize) (y0 + y) * rgb->width + x0 + x;
+        out[(gsize) y * w + x] = 0.299f * r[i] + 0.587f * g[i] + 0.114f * b[i];
+      }
+}
+
+/* Fine (Y - G1.5 Y) and band (G1.5 Y - G6 Y) parts of a crop, into @fine and @band. */
+static void
+split_scales (const float *y, int w, int h, float *fine, float *band)
+{
+  gsize n = (gsize) w * h;
+  g_autofree float *g15 = g_new (float, n), *g6 = g_new (float, n);
+
+  crease_gaussian_blur (y, g15, w, h, 1.5);
+  crease_gaussian_blur (y, g6, w, h, 6.0);
+  for (gsize i = 0; i < n; i++)
+    {
+      fine[i] = y[i] - g15[i];
+      band[i] = g15[i] - g6[i];
+    }
+}
+
+static void
+chromaticity (const CreaseImage *rgb, gsize i, double *cr, double *cg)
+{
+  double r = crease_image_plane (rgb, 0)[i], g = crease_image_plane (rgb, 1)[i];
+  double b = crease_image_plane (rgb, 2)[i], s = r + g + b;
+
+  *cr = s > 0 ? r / s : 1.0 / 3;
+  *cg = s > 0 ? g / s : 1.0 / 3;
+}
+
+void
+crease_quality_skin (const CreaseImage *result, const CreaseImage *warp,
+                     const CreaseLabels *labels, CreaseSkinFigures *f)
+{
+  int W = labels->width, H = labels->height, x0 = W, y0 = H, x1 = -1, y1 = -1, w, h;
+  g_autofree float *yr = NULL, *yw = NULL, *fr = NULL, *br = NULL, *fw = NULL, *bw = NULL;
+
+  memset (f, 0, sizeof *f);
+  for (int y = 0; y < H; y++)
+    for (int x = 0; x < W; x++)
+      if (labels->data[(gsize) y * W + x])
+        {
+          x0 = MIN (x0, x);
+          x1 = MAX (x1, x);
+          y0 = MIN (y0, y);
+          y1 = MAX (y1, y);
+        }
+  if (x1 < 0)
+    return;
+  x0 = MAX (0, x0 - MARGIN);
+  y0 = MAX (0, y0 - MARGIN);
+  x1 = MIN (W - 1, x1 + MARGIN);
+  y1 = MIN (H - 1, y1 + MARGIN);
+  w = x1 - x0 + 1;
+  h = y1 - y0 + 1;
+  yr = g_new (float, (gsize) w * h);
+  yw = g_new (float, (gsize) w * h);
+  fr = g_new (float, (gsize) w * h);
+  br = g_new (float, (gsize) w * h);
+  fw = g_new (float, (gsize) w * h);
+  bw = g_new (float, (gsize) w * h);
+  luma_crop (result, x0, y0, w, h, yr);
+  luma_crop (warp, x0, y0, w, h, yw);
+  split_scales (yr, w, h, fr, br);
+  split_scales (yw, w, h, fw, bw);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        gsize i = (gsize) (y0 + y) * W + x0 + x, j = (gsize) y * w + x;
+        double cr, cg, wr, wg;
+
+        if (!labels->data[i])
+          continue;
+        f->fine += (double) (fr[j] - fw[j]) * (fr[j] - fw[j]);
+        f->band += (double) (br[j] - bw[j]) * (br[j] - bw[j]);
+        chromaticity (result, i, &cr, &cg);
+        chromaticity (warp, i, &wr, &wg);
+        f->chroma += hypot (cr - wr, cg - wg);
+        f->n++;
+      }
+  f->chroma /= MAX (f->n, 1);
+}
+
+static double
+dist (const CreaseLandmarks *l, int a, int b)
+{
+  return hypot (l->points[a].x - l->points[b].x, l->points[a].y - l->points[b].y);
+}
+
+static double
+gap_ratio (const CreaseLandmarks *l)
+{
+  return (dist (l, 61, 67) + dist (l, 62, 66) + dist (l, 63, 65)) / 3 / dist (l, 48, 54);
+}
+
+static gboolean
+inside (const CreasePoint *poly, int n, double x, double y)
+{
+  gboolean in = FALSE;
+
+  for (int i = 0, j = n - 1; i < n; j = i++)
+    if ((poly[i].y > y) != (poly[j].y > y)
+        && x < (poly[j].x - poly[i].x) * (y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}
+
+static double
+luma_at (const CreaseImage *rgb, int x, int y)
+{
+  gsize i;
+
+  x = CLAMP (x, 0, rgb->width - 1);
+  y = CLAMP (y, 0, rgb->height - 1);
+  i = (gsize) y * rgb->width + x;
+  return 0.299 * crease_image_plane (rgb, 0)[i] + 0.587 * crease_image_plane (rgb, 1)[i]
+         + 0.114 * crease_image_plane (rgb, 2)[i];
+}
+
+/* Standard deviation of Y over the pixels inside the inner-lip polygon of @l. */
+static double
+inner_std (const CreaseImage *rgb, const CreaseLandmarks *l, gsize *count)
+{
+  const CreasePoint *poly = &l->points[60];
+  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+  double s = 0, s2 = 0;
+  gsize n = 0;
+
+  for (int i = 0; i < 8; i++)
+    {
+      x0 = MIN (x0, poly[i].x);
+      x1 = MAX (x1, poly[i].x);
+      y0 = MIN (y0, poly[i].y);
+      y1 = MAX (y1, poly[i].y);
+    }
+  for (int y = MAX (0, (int) floor (y0)); y <= MIN (rgb->height - 1, (int) ceil (y1)); y++)
+    for (int x = MAX (0, (int) floor (x0)); x <= MIN (rgb->width - 1, (int) ceil (x1)); x++)
+      if (inside (poly, 8, x, y))
+        {
+          double v = luma_at (rgb, x, y);
+          s += v;
+          s2 += v * v;
+          n++;
+        }
+  if (count)
+    *count = n;
+  return n > 1 ? sqrt (MAX (0.0, s2 / n - (s / n) * (s / n))) : 0.0;
+}
+
+/* Mean |∇Y| (central differences) at the pixels under the edges of a closed polygon. */
+static double
+contour_gradient (const CreaseImage *rgb, const CreasePoint *poly, int n)
+{
+  double sum = 0;
+  gsize count = 0;
+
+  for (int i = 0; i < n; i++)
+    {
+      const CreasePoint *a = &poly[i], *b = &poly[(i + 1) % n];
+      int steps = MAX (1, (int) ceil (hypot (b->x - a->x, b->y - a->y)));
+
+      for (int k = 0; k < steps; k++)
+        {
+          double t = (double) k / steps;
+          int x = (int) lround (a->x + t * (b->x - a->x)), y = (int) lround (a->y + t * (b->y - a->y));
+          double gx = (luma_at (rgb, x + 1, y) - luma_at (rgb, x - 1, y)) / 2;
+          double gy = (luma_at (rgb, x, y + 1) - luma_at (rgb, x, y - 1)) / 2;
+          sum += hypot (gx, gy);
+          count++;
+        }
+    }
+  return count ? sum / count : 0.0;
+}
+
+void
+crease_quality_mouth (const CreaseImage *result, const CreaseLandmarks *te,
+                      const CreaseImage *se_rgb, const CreaseLandmarks *se,
+                      CreaseMouthFigures *f)
+{
+  memset (f, 0, sizeof *f);
+  f->gap = gap_ratio (te);
+  f->gap_source = gap_ratio (se);
+  f->std_inside = inner_std (result, te, &f->inside);
+  f->std_source = inner_std (se_rgb, se, NULL);
+  f->grad_inner = contour_gradient (result, &te->points[60], 8);
+  f->grad_outer = contour_gradient (result, &te->points[48], 12);
+  f->grad_inner_source = contour_gradient (se_rgb, &se->points[60], 8);
+  f->grad_outer_source = contour_gradient (se_rgb, &se->points[48], 12);
+}
