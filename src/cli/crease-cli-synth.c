@@ -23,6 +23,7 @@ typedef struct {
   char *d0, *sigma, *epsilon;      /* NULL = not given: the defaults or the project's */
   char *used_landmarks[3];         /* the .pts files read */
   char *project_photos[3];
+  char *mouth, *align_source, *colour;
   gboolean aligned;
   gboolean detect;
 } Options;
@@ -47,6 +48,9 @@ options_clear (Options *o)
   g_free (o->report);
   g_strfreev (o->lambdas);
   g_strfreev (o->remaining);
+  g_free (o->mouth);
+  g_free (o->align_source);
+  g_free (o->colour);
 }
 
 static void
@@ -62,7 +66,13 @@ options_init (Options *o)
   { "eri-epsilon", 0, 0, G_OPTION_ARG_STRING, &(o)->epsilon, "ERI ε (1; 1e-6 to 255)", "E" }, \
   { "lambda", 0, 0, G_OPTION_ARG_STRING_ARRAY, &(o)->lambdas, "override λ of a region (0 to 255)", "R=X" }, \
   { "output", 'o', 0, G_OPTION_ARG_FILENAME, &(o)->output, "output image (.png or .jpg)", "OUT" }, \
-  { "report", 0, 0, G_OPTION_ARG_FILENAME, &(o)->report, "write the JSON report here", "F.json" }
+  { "report", 0, 0, G_OPTION_ARG_FILENAME, &(o)->report, "write the JSON report here", "F.json" }, \
+  { "mouth", 0, 0, G_OPTION_ARG_STRING, &(o)->mouth, \
+    "an opened mouth: source (filled from SE; synth's default) or target (the paper)", "M" }, \
+  { "align-source", 0, 0, G_OPTION_ARG_STRING, &(o)->align_source, \
+    "dense alignment of the source pair: on (synth's default) or off (the paper)", "on|off" }, \
+  { "colour", 0, 0, G_OPTION_ARG_STRING, &(o)->colour, \
+    "keep-chroma (synth's default) or luma (the paper; map --aligned's default)", "C" }
 
 static gboolean
 parse (GOptionEntry *entries, const char *summary, int *argc, char ***argv, GError **error)
@@ -162,10 +172,31 @@ check_required (Options *o, gboolean aligned, GError **error)
   return missing == NULL;
 }
 
+static gboolean apply_switches (Options *o, CreaseParams *params, GError **error);
+
 static gboolean
 apply_params (Options *o, CreaseParams *params, GError **error)
 {
-  return crease_cli_apply_params (params, o->d0, o->sigma, o->epsilon, o->lambdas, error);
+  return apply_switches (o, params, error)
+         && crease_cli_apply_params (params, o->d0, o->sigma, o->epsilon, o->lambdas, error);
+}
+
+/* The switches beyond the paper: each given one replaces the default (or the project's). */
+static gboolean
+apply_switches (Options *o, CreaseParams *params, GError **error)
+{
+  const char *bad = NULL, *value = NULL, *choices = NULL;
+
+  if (o->mouth && !crease_mouth_mode_parse (o->mouth, &params->mouth))
+    bad = "--mouth", value = o->mouth, choices = "source or target";
+  else if (o->align_source && !crease_align_mode_parse (o->align_source, &params->align_source))
+    bad = "--align-source", value = o->align_source, choices = "on or off";
+  else if (o->colour && !crease_colour_mode_parse (o->colour, &params->colour))
+    bad = "--colour", value = o->colour, choices = "keep-chroma or luma";
+  if (bad)
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "%s “%s” is not known: give %s.",
+                 bad, value, choices);
+  return bad == NULL;
 }
 
 static gboolean

@@ -132,6 +132,52 @@ add_geometry (JsonBuilder *builder, const CreaseResult *result)
   json_builder_end_object (builder);
 }
 
+/* V_te, 0-based pixel coordinates on the result; null in aligned mode (no landmarks). */
+static void
+add_landmarks (JsonBuilder *builder, const CreaseResult *result)
+{
+  json_builder_set_member_name (builder, "landmarks");
+  json_builder_begin_object (builder);
+  json_builder_set_member_name (builder, "result");
+  if (result->landmarks_te == NULL)
+    json_builder_add_null_value (builder);
+  else
+    {
+      json_builder_begin_array (builder);
+      for (int i = 0; i < result->landmarks_te->n; i++)
+        {
+          json_builder_begin_array (builder);
+          crease_json_add_number (builder, result->landmarks_te->points[i].x);
+          crease_json_add_number (builder, result->landmarks_te->points[i].y);
+          json_builder_end_array (builder);
+        }
+      json_builder_end_array (builder);
+    }
+  json_builder_end_object (builder);
+}
+
+/* The switches beyond the paper, as applied (doc/algorithm.md §10). */
+static void
+add_switches (JsonBuilder *builder, const CreaseResult *result)
+{
+  gsize mouth = 0;
+
+  json_builder_set_member_name (builder, "switches");
+  json_builder_begin_object (builder);
+  json_builder_set_member_name (builder, "mouth");
+  json_builder_add_string_value (builder, crease_mouth_mode_name (result->mouth));
+  json_builder_set_member_name (builder, "align_source");
+  json_builder_add_string_value (builder, crease_align_mode_name (result->align_source));
+  json_builder_set_member_name (builder, "colour");
+  json_builder_add_string_value (builder, crease_colour_mode_name (result->colour));
+  json_builder_end_object (builder);
+  for (gsize i = 0; result->mouth_mask
+                    && i < (gsize) result->mouth_mask->width * result->mouth_mask->height; i++)
+    mouth += result->mouth_mask->data[i] != 0;
+  json_builder_set_member_name (builder, "mouth_filled_px");
+  json_builder_add_int_value (builder, mouth);
+}
+
 char *
 crease_report_to_json (const CreaseResult *result, CreaseMethods method)
 {
@@ -154,6 +200,8 @@ crease_report_to_json (const CreaseResult *result, CreaseMethods method)
   json_builder_add_int_value (builder, result->height);
   json_builder_end_array (builder);
   add_timings (builder, result);
+  add_landmarks (builder, result);
+  add_switches (builder, result);
   json_builder_set_member_name (builder, "warnings");
   json_builder_begin_array (builder);
   for (guint i = 0; i < result->warnings->len; i++)
