@@ -26,6 +26,7 @@ unit_tests = {
   'autosave': {},
   'hostile': {'timeout': 120},
   'repair': {'timeout': 120},
+  'quality': {'timeout': 300},
 }
 
 foreach name, opts : unit_tests
