@@ -58,7 +58,7 @@ def wait_settled(path, after_revision=-1, timeout=60.0):
         if s and s.get('busy') == '0' and int(s.get('revision', '-1')) > after_revision:
             time.sleep(0.4)   # the frame after the one that wrote the state
             again = read_state(path)
-            if again.get('generation') == s.get('generation'):
+            if again.get('generation') == s.get('generation') and again.get('busy') == '0':
                 return again
         time.sleep(0.1)
     raise SystemExit('the editor did not settle within %.0f s; last state: %r'
