@@ -291,6 +291,50 @@ test_landmark_defaults_and_cache (void)
   crease_inputs_clear (&c.in);
 }
 
+/* A stroke previewed (no alignment), then exact, undone and redone: the redone result is
+ * the painted one (the editor's undo test). */
+static void
+test_align_cache_across_previews (void)
+{
+  Case c;
+  g_autoptr (CreasePipeline) p = crease_pipeline_new ();
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseLabels) before = NULL, after = NULL;
+  g_autoptr (CreaseResult) painted = NULL, redone = NULL;
+  CreaseResult *r;
+
+  if (!case_load (&c, "136", "136", "002"))
+    return;
+  before = crease_labels_copy (c.in.labels);
+  after = crease_labels_copy (c.in.labels);
+  for (int y = 300; y < 340; y++)
+    for (int x = 500; x < 540; x++)
+      after->data[y * after->width + x] = 7;
+  r = crease_pipeline_run (p, &c.in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  crease_result_free (r);
+  crease_labels_free (c.in.labels);
+  c.in.labels = crease_labels_copy (after);
+  r = crease_pipeline_run (p, &c.in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW, NULL, &error);
+  g_assert_no_error (error);
+  crease_result_free (r);
+  painted = crease_pipeline_run (p, &c.in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  crease_labels_free (c.in.labels);
+  c.in.labels = crease_labels_copy (before);
+  r = crease_pipeline_run (p, &c.in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  crease_result_free (r);
+  crease_labels_free (c.in.labels);
+  c.in.labels = crease_labels_copy (after);
+  redone = crease_pipeline_run (p, &c.in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (painted->align_source, ==, CREASE_ALIGN_ON);
+  g_assert_cmpmem (painted->dawf->data, 3 * crease_image_n_pixels (painted->dawf) * sizeof (float),
+                   redone->dawf->data, 3 * crease_image_n_pixels (redone->dawf) * sizeof (float));
+  crease_inputs_clear (&c.in);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -304,5 +348,6 @@ main (int argc, char **argv)
   g_test_add_func ("/quality/colour", test_colour);
   g_test_add_func ("/quality/aligned-defaults-are-paper", test_aligned_defaults_are_paper);
   g_test_add_func ("/quality/landmark-defaults-and-cache", test_landmark_defaults_and_cache);
+  g_test_add_func ("/quality/align-cache-across-previews", test_align_cache_across_previews);
   return g_test_run ();
 }
