@@ -131,6 +131,8 @@ full_project (const Tree *t)
   p->params.lambda_override[1] = 0.5;
   p->params.lambda_override[8] = 1e-7;
   p->params.lambda_override[255] = 2;
+  p->params.mouth = CREASE_MOUTH_TARGET;      /* align_source stays AUTO: not written */
+  p->params.colour = CREASE_COLOUR_LUMA;
   return p;
 }
 
@@ -140,6 +142,9 @@ assert_same_params (const CreaseParams *a, const CreaseParams *b)
   g_assert_cmpfloat (a->d0, ==, b->d0);
   g_assert_cmpfloat (a->eri_sigma, ==, b->eri_sigma);
   g_assert_cmpfloat (a->eri_epsilon, ==, b->eri_epsilon);
+  g_assert_cmpint (a->mouth, ==, b->mouth);
+  g_assert_cmpint (a->align_source, ==, b->align_source);
+  g_assert_cmpint (a->colour, ==, b->colour);
   for (int r = 0; r < CREASE_MAX_REGIONS; r++)
     {
       g_assert_cmpint (isnan (a->lambda_override[r]), ==, isnan (b->lambda_override[r]));
@@ -636,6 +641,20 @@ test_bad_parameters (void)
   g_assert_true (isnan (q->params.lambda_override[4]));
   g_assert_true (isnan (q->params.lambda_override[5]));
   g_assert_cmpfloat (q->params.lambda_override[1], ==, 0.5);
+  g_clear_pointer (&q, crease_project_free);
+
+  /* The switches: a name not known, or not a string, is the default (AUTO) and a problem;
+   * the others load as saved. */
+  q = load_broken (&t, "\"mouth\":\"target\"", "\"mouth\":\"teeth\"", 1, CREASE_ERROR_FORMAT,
+                   "mouth");
+  g_assert_cmpint (q->params.mouth, ==, CREASE_MOUTH_AUTO);
+  g_assert_cmpint (q->params.colour, ==, CREASE_COLOUR_LUMA);
+  g_clear_pointer (&q, crease_project_free);
+  q = load_broken (&t, "\"colour\":\"luma\"", "\"colour\":3,\"align_source\":\"off\"", 1,
+                   CREASE_ERROR_FORMAT, "colour");
+  g_assert_cmpint (q->params.colour, ==, CREASE_COLOUR_AUTO);
+  g_assert_cmpint (q->params.align_source, ==, CREASE_ALIGN_OFF);
+  g_assert_cmpint (q->params.mouth, ==, CREASE_MOUTH_TARGET);
   tree_clear (&t);
 }
 

@@ -234,6 +234,23 @@ add_parameters (JsonBuilder *b, const CreaseParams *params)
         crease_json_set_number (b, key, params->lambda_override[r]);
       }
   json_builder_end_object (b);
+  /* The switches beyond the paper, only when set: a project without them (any older
+   * one) takes the defaults, the improvements. Format 1 readers ignore them. */
+  if (params->mouth != CREASE_MOUTH_AUTO)
+    {
+      json_builder_set_member_name (b, "mouth");
+      json_builder_add_string_value (b, crease_mouth_mode_name (params->mouth));
+    }
+  if (params->align_source != CREASE_ALIGN_AUTO)
+    {
+      json_builder_set_member_name (b, "align_source");
+      json_builder_add_string_value (b, crease_align_mode_name (params->align_source));
+    }
+  if (params->colour != CREASE_COLOUR_AUTO)
+    {
+      json_builder_set_member_name (b, "colour");
+      json_builder_add_string_value (b, crease_colour_mode_name (params->colour));
+    }
   json_builder_end_object (b);
 }
 
@@ -688,6 +705,40 @@ read_lambdas (Reader *rd, JsonNode *node, CreaseParams *params)
     }
 }
 
+/* An optional switch: absent is the default, a name it does not know a problem. */
+static const char *
+read_switch (Reader *rd, JsonObject *obj, const char *name, const char *choices)
+{
+  JsonNode *node = json_object_get_member (obj, name);
+
+  if (node == NULL)
+    return NULL;
+  if (JSON_NODE_HOLDS_VALUE (node) && json_node_get_value_type (node) == G_TYPE_STRING)
+    return json_node_get_string (node);
+  problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” is not one of %s; the default is "
+           "used", name, choices);
+  return NULL;
+}
+
+static void
+read_switches (Reader *rd, JsonObject *obj, CreaseParams *params)
+{
+  const char *v;
+
+  v = read_switch (rd, obj, "mouth", "“source”, “target”");
+  if (v && !crease_mouth_mode_parse (v, &params->mouth))
+    problem (rd, CREASE_ERROR_FORMAT, "the parameter “mouth” is “%s”, not “source” or "
+             "“target”; the default is used", v);
+  v = read_switch (rd, obj, "align_source", "“on”, “off”");
+  if (v && !crease_align_mode_parse (v, &params->align_source))
+    problem (rd, CREASE_ERROR_FORMAT, "the parameter “align_source” is “%s”, not “on” or "
+             "“off”; the default is used", v);
+  v = read_switch (rd, obj, "colour", "“keep-chroma”, “luma”");
+  if (v && !crease_colour_mode_parse (v, &params->colour))
+    problem (rd, CREASE_ERROR_FORMAT, "the parameter “colour” is “%s”, not “keep-chroma” "
+             "or “luma”; the default is used", v);
+}
+
 static void
 read_parameters (Reader *rd, JsonObject *root, CreaseProject *project)
 {
@@ -704,6 +755,7 @@ read_parameters (Reader *rd, JsonObject *root, CreaseProject *project)
   node = member (rd, obj, "parameters", "lambda");
   if (node != NULL)
     read_lambdas (rd, node, &project->params);
+  read_switches (rd, obj, &project->params);
 }
 
 /* The root object, its "format" checked; NULL with @error on a fatal problem. */
