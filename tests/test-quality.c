@@ -165,7 +165,7 @@ check_skin (const char *sn, const char *se, const char *tn)
 }
 
 static void
-test_skin_stubble (void)
+test_skin_textured (void)
 {
   /* Of the four, 119 (a man, shaved) has the most texture; 092 and 140 of the London
    * set are stubbled: crease-cli bench --faces measures them where present. */
@@ -343,7 +343,7 @@ main (int argc, char **argv)
   g_test_add_func ("/quality/mouth/ajar-target", test_mouth_ajar_target);
   g_test_add_func ("/quality/mouth/open-source-neutral", test_mouth_open_source_neutral);
   g_test_add_func ("/quality/mouth/closed-expression", test_mouth_closed_expression);
-  g_test_add_func ("/quality/skin/stubble", test_skin_stubble);
+  g_test_add_func ("/quality/skin/textured", test_skin_textured);
   g_test_add_func ("/quality/skin/smooth", test_skin_smooth);
   g_test_add_func ("/quality/colour", test_colour);
   g_test_add_func ("/quality/aligned-defaults-are-paper", test_aligned_defaults_are_paper);
