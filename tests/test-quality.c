@@ -40,7 +40,8 @@ case_load (Case *c, const char *sn, const char *se, const char *tn)
 }
 
 static CreaseResult *
-case_run (Case *c, CreaseMouthMode mouth, CreaseAlignMode align, CreaseColourMode colour)
+case_run_methods (Case *c, CreaseMethods methods, CreaseMouthMode mouth, CreaseAlignMode align,
+                  CreaseColourMode colour)
 {
   g_autoptr (CreasePipeline) p = crease_pipeline_new ();
   g_autoptr (GError) error = NULL;
@@ -49,10 +50,24 @@ case_run (Case *c, CreaseMouthMode mouth, CreaseAlignMode align, CreaseColourMod
   c->in.params.mouth = mouth;
   c->in.params.align_source = align;
   c->in.params.colour = colour;
-  r = crease_pipeline_run (p, &c->in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT, NULL, &error);
+  r = crease_pipeline_run (p, &c->in, methods, CREASE_RUN_EXACT, NULL, &error);
   g_assert_no_error (error);
   g_assert_nonnull (r);
   return r;
+}
+
+static CreaseResult *
+case_run (Case *c, CreaseMouthMode mouth, CreaseAlignMode align, CreaseColourMode colour)
+{
+  return case_run_methods (c, CREASE_METHOD_DAWF, mouth, align, colour);
+}
+
+/* The mouth is filled in the warped target, before any mapping: the warp alone shows it
+ * (and costs no factorisation, which keeps this test short under the sanitizers). */
+static CreaseResult *
+case_run_mouth (Case *c, CreaseMouthMode mouth)
+{
+  return case_run_methods (c, CREASE_METHOD_WARP, mouth, CREASE_ALIGN_OFF, CREASE_COLOUR_LUMA);
 }
 
 /* An open smile onto a closed (or ajar) mouth: opened, contrasted, no seam; off, the
@@ -73,11 +88,11 @@ check_mouth (const char *sn, const char *se, const char *tn, double gap_share)
 
   if (!case_load (&c, sn, se, tn))
     return;
-  on = case_run (&c, CREASE_MOUTH_SOURCE, CREASE_ALIGN_OFF, CREASE_COLOUR_LUMA);
-  off = case_run (&c, CREASE_MOUTH_TARGET, CREASE_ALIGN_OFF, CREASE_COLOUR_LUMA);
-  crease_quality_mouth (on->dawf, on->landmarks_te, c.in.image[CREASE_ROLE_SE],
+  on = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  off = case_run_mouth (&c, CREASE_MOUTH_TARGET);
+  crease_quality_mouth (on->warp, on->landmarks_te, c.in.image[CREASE_ROLE_SE],
                         c.in.landmarks[CREASE_ROLE_SE], &f_on);
-  crease_quality_mouth (off->dawf, off->landmarks_te, c.in.image[CREASE_ROLE_SE],
+  crease_quality_mouth (off->warp, off->landmarks_te, c.in.image[CREASE_ROLE_SE],
                         c.in.landmarks[CREASE_ROLE_SE], &f_off);
   g_test_message ("mouth %s/%s -> %s: gap %.3f of source %.3f (%.0f %%); std Y inside "
                   "%.1f on / %.1f off, source %.1f; |grad Y| inner lip %.1f on / %.1f off, "
