@@ -58,7 +58,7 @@ pass_through (CreasePipeline *p, CreaseRole role)
 static void
 face_box (CreasePipeline *p, int *x0, int *y0, int *x1, int *y1)
 {
-  const CreaseLandmarks *te = p->landmarks_te;
+  const CreaseLandmarks *te = p->mesh_landmarks[CREASE_ROLE_TE];
   int w = p->warped[CREASE_ROLE_SN]->width, h = p->warped[CREASE_ROLE_SN]->height;
   double bx0 = G_MAXDOUBLE, by0 = G_MAXDOUBLE, bx1 = -G_MAXDOUBLE, by1 = -G_MAXDOUBLE, m;
 
@@ -88,7 +88,7 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
 {
   gboolean on = p->align_used == CREASE_ALIGN_ON && !(flags & CREASE_RUN_PREVIEW);
   guint64 keys[] = { p->warped_stage[CREASE_ROLE_SN].out, p->warped_stage[CREASE_ROLE_SE].out,
-                     on, p->aligned ? 0 : p->transfer_stage.out };
+                     on, p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TE].out };
   const CreaseImage *sn = p->warped[CREASE_ROLE_SN];
   gint64 start = g_get_monotonic_time ();
   CreaseImage *out;
@@ -109,7 +109,8 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
     g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
   out = crease_pipeline_writable (&p->plane[CREASE_ROLE_SN], sn->width, sn->height, 1);
   face_box (p, &x0, &y0, &x1, &y1);
-  iod = p->landmarks_te ? crease_landmarks_iod (p->landmarks_te) : MIN (sn->width, sn->height) / 4.0;
+  iod = p->aligned ? MIN (sn->width, sn->height) / 4.0
+                   : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
   crease_flow_align (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
                      crease_image_plane (sn, 0), crease_image_plane (out, 0), sn->width,
                      sn->height, x0, y0, x1, y1, FLOW_ALPHA, MAX (2.0, FLOW_MAX_IOD * iod));
@@ -121,10 +122,13 @@ static gboolean
 run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
 {
   gboolean on = p->mouth_used == CREASE_MOUTH_SOURCE && !p->aligned;
+  /* The landmarks the meshes were placed on: repaired (doc/algorithm.md §1) and unfolded
+   * (§3), so that the inner lip filled is the one the warp moved. */
   guint64 keys[] = { p->warped_stage[CREASE_ROLE_TN].out, on,
-                     p->aligned ? 0 : p->transfer_stage.out,
-                     p->input_landmarks[CREASE_ROLE_TN].out,
-                     p->input_landmarks[CREASE_ROLE_SE].out, p->input_image[CREASE_ROLE_SE].out };
+                     p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TE].out,
+                     p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TN].out,
+                     p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_SE].out,
+                     p->input_image[CREASE_ROLE_SE].out };
   const CreaseImage *tn = p->warped[CREASE_ROLE_TN];
   gint64 start = g_get_monotonic_time ();
   CreaseImage *out;
@@ -133,8 +137,8 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
     goto done;
   g_clear_pointer (&p->mouth_mask, crease_labels_free);
   if (on)
-    p->mouth_mask = crease_mouth_mask (p->landmarks_te, p->landmarks[CREASE_ROLE_TN],
-                                       tn->width, tn->height);
+    p->mouth_mask = crease_mouth_mask (p->mesh_landmarks[CREASE_ROLE_TE],
+                                       p->mesh_landmarks[CREASE_ROLE_TN], tn->width, tn->height);
   if (p->mouth_mask == NULL)
     {
       pass_through (p, CREASE_ROLE_TN);
@@ -146,7 +150,8 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
   out = crease_pipeline_writable (&p->plane[CREASE_ROLE_TN], tn->width, tn->height, 3);
   memcpy (out->data, tn->data, 3 * crease_image_n_pixels (tn) * sizeof (float));
   if (!crease_mouth_fill (p->mouth_mask, p->image[CREASE_ROLE_SE],
-                          p->landmarks[CREASE_ROLE_SE], p->landmarks_te, out, &p->mouth_solver,
+                          p->mesh_landmarks[CREASE_ROLE_SE], p->mesh_landmarks[CREASE_ROLE_TE],
+                          out, &p->mouth_solver,
                           error))
     {
       crease_stage_invalidate (&p->plane_stage[CREASE_ROLE_TN]);
