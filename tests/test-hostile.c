@@ -236,6 +236,13 @@ test_outputs_clash (void)
   g_assert_cmpint (crease_outputs_add (outputs, dotted, "the report", &error), ==, -1);
   g_assert_nonnull (strstr (error->message, "also the image"));
   g_clear_error (&error);
+  /* an existing output that is no file: the rename would replace the device node */
+  g_assert_cmpint (crease_outputs_add (outputs, "/dev/null", "the report", &error), ==, -1);
+  g_assert_nonnull (strstr (error->message, "device"));
+  g_clear_error (&error);
+  g_assert_cmpint (crease_outputs_add (outputs, sub, "the report", &error), ==, -1);
+  g_assert_nonnull (strstr (error->message, "directory"));
+  g_clear_error (&error);
   /* nothing is written until the commit, then all at once */
   crease_outputs_set_data (outputs, k, g_bytes_new_static ("out", 3));
   g_assert_false (g_file_test (out, G_FILE_TEST_EXISTS));

@@ -9,6 +9,7 @@
 #include <glib/gstdio.h>
 
 #include "crease-error.h"
+#include "crease-file.h"
 #include "crease-outputs.h"
 
 typedef struct {
@@ -185,6 +186,24 @@ check_clash (CreaseOutputs *o, const Entry *e, GError **error)
   return TRUE;
 }
 
+/* The rename at the end would replace a directory's entry, a FIFO or a device node
+ * (/dev/null!) with a file: an existing output must be a regular file. */
+static gboolean
+check_kind (const Entry *e, GError **error)
+{
+  GStatBuf st;
+  const char *kind;
+  g_autofree char *name = NULL;
+
+  if (!e->exists || g_stat (e->path, &st) != 0 || (kind = crease_file_kind (&st)) == NULL)
+    return TRUE;
+  name = g_filename_display_name (e->path);
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
+               "Refusing to write %s %s: it is %s, not a file; name a file", e->what, name,
+               kind);
+  return FALSE;
+}
+
 int
 crease_outputs_add (CreaseOutputs *o, const char *path, const char *what, GError **error)
 {
@@ -194,7 +213,7 @@ crease_outputs_add (CreaseOutputs *o, const char *path, const char *what, GError
   g_return_val_if_fail (o != NULL && path != NULL && what != NULL, -1);
 
   entry_init (&out.e, path, what);
-  if (!check_clash (o, &out.e, error))
+  if (!check_clash (o, &out.e, error) || !check_kind (&out.e, error))
     {
       entry_clear (&out.e);
       return -1;

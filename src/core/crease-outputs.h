@@ -22,7 +22,8 @@ void crease_outputs_add_input (CreaseOutputs *outputs, const char *path, const c
 
 /* Adds output @path (@what: "the output image", "the report"). Refuses with
  * CREASE_ERROR_IO an output that resolves to an input or to an earlier output (by device
- * and inode for existing files, by canonical path for new ones), and creates its
+ * and inode for existing files, by canonical path for new ones) or that exists as
+ * anything but a regular file (a directory, FIFO, /dev/null), and creates its
  * temporary beside it now, so that an unwritable directory is found before any work.
  * Returns the output's index for crease_outputs_set_data (), or -1. */
 int crease_outputs_add (CreaseOutputs *outputs, const char *path, const char *what,
