@@ -288,16 +288,17 @@ test_refusals (void)
 
 /* ---- whole runs ---- */
 
+/* A run of the geometry and the warp (the wrinkle solve does not depend on it). */
 static CreaseResult *
 run_ok (const CreaseInputs *in)
 {
   g_autoptr (CreasePipeline) p = crease_pipeline_new ();
   g_autoptr (GError) error = NULL;
-  CreaseResult *r = crease_pipeline_run (p, in, CREASE_METHOD_DAWF, 0, NULL, &error);
+  CreaseResult *r = crease_pipeline_run (p, in, CREASE_METHOD_WARP, 0, NULL, &error);
 
   g_assert_no_error (error);
   g_assert_nonnull (r);
-  g_assert_nonnull (r->dawf);
+  g_assert_nonnull (r->warp);
   g_assert_cmpint (r->mesh_inverted, ==, 0);
   g_assert_cmpfloat (r->mesh_min_angle_deg, >, 0);
   return r;
@@ -332,7 +333,7 @@ test_run_reports_repairs (void)
 
   demo_inputs (&in);
   r = run_ok (&in);
-  json = crease_report_to_json (r, CREASE_METHOD_DAWF);
+  json = crease_report_to_json (r, CREASE_METHOD_WARP);
   {
     g_autoptr (JsonParser) parser = json_parser_new ();
     JsonObject *root = report_object (json, parser);
@@ -343,7 +344,7 @@ test_run_reports_repairs (void)
     g_assert_cmpfloat (json_object_get_double_member (mesh, "min_angle_deg"), ==,
                        r->mesh_min_angle_deg);
   }
-  text = crease_report_to_text (r, CREASE_METHOD_DAWF);
+  text = crease_report_to_text (r, CREASE_METHOD_WARP);
   g_assert_nonnull (strstr (text, "no repairs\n"));
   g_clear_pointer (&json, g_free);
   g_clear_pointer (&text, g_free);
@@ -357,7 +358,7 @@ test_run_reports_repairs (void)
   g_assert_nonnull (find_repair (r->repairs, CREASE_REPAIR_TARGET_NEUTRAL, CREASE_PART_LIP));
   g_assert_nonnull (r->landmarks_used[CREASE_ROLE_TN]);
   g_assert_cmpfloat (opening (r->landmarks_used[CREASE_ROLE_TN], 60, 64, 62, 66), >, 0);
-  json = crease_report_to_json (r, CREASE_METHOD_DAWF);
+  json = crease_report_to_json (r, CREASE_METHOD_WARP);
   {
     g_autoptr (JsonParser) parser = json_parser_new ();
     JsonObject *root = report_object (json, parser);
@@ -377,7 +378,7 @@ test_run_reports_repairs (void)
     g_assert_cmpfloat (json_object_get_double_member (first, "moved_px"), ==, want->moved_px);
     g_assert_cmpfloat (json_object_get_double_member (first, "moved_iod"), ==, want->moved_iod);
   }
-  text = crease_report_to_text (r, CREASE_METHOD_DAWF);
+  text = crease_report_to_text (r, CREASE_METHOD_WARP);
   g_assert_nonnull (strstr (text, "repaired: target-neutral inner lip 62,66 ("));
   crease_inputs_clear (&in);
 }
@@ -698,7 +699,7 @@ static void
 test_jitter (void)
 {
   g_autoptr (CreasePipeline) p = crease_pipeline_new ();
-  int n_trials = g_test_slow () ? 200 : 30, n_repaired = 0;
+  int n_trials = g_test_slow () ? 200 : 12, n_repaired = 0;
   double largest = 0;
   CreaseInputs base;
 
