@@ -65,6 +65,12 @@ clear_mesh (CreasePipeline *p, CreaseRole role)
   g_clear_pointer (&p->mesh_repairs[role], g_array_unref);
 }
 
+/* Every mesh, not only the result's, is unfolded by the least landmark change.
+ * doc/algorithm.md §3 says the neutral meshes are fold-free after the §1 repairs; on
+ * the 240 cross pairs of ../shared/faces they are not always (a source's mouth placed on
+ * the target's triangulation folds between its inner and outer lip in 1 run in 20, by
+ * under a pixel or two; a face 3 px from its frame folds its brows against it), so the
+ * source meshes get the same repair, reported under their own image. */
 gboolean
 crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
                             const CreaseLandmarks *landmarks, const guint64 *keys,

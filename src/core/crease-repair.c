@@ -48,7 +48,10 @@ mean_of (const CreaseLandmarks *landmarks, int first, int last)
 }
 
 /* Pairs (subject's right, subject's left) of one part: the first lies before the second
- * along the eye axis (right eye -> left eye) in any face that is not mirrored. */
+ * along the eye axis (right eye -> left eye) in any face that is not mirrored. This is
+ * our reading of doc/algorithm.md §1's "inside-out point order", which it does not
+ * define: a part whose ends are swapped (the forehead points, whose direction it leaves
+ * open, are not checked). */
 static const struct {
   int right, left;
 } part_spans[] = {
