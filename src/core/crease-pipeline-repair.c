@@ -67,9 +67,10 @@ clear_mesh (CreasePipeline *p, CreaseRole role)
 
 /* Every mesh, not only the result's, is unfolded by the least landmark change.
  * doc/algorithm.md §3 says the neutral meshes are fold-free after the §1 repairs; on
- * the 240 cross pairs of ../shared/faces they are not always (a source's mouth placed on
- * the target's triangulation folds between its inner and outer lip in 1 run in 20, by
- * under a pixel or two; a face 3 px from its frame folds its brows against it), so the
+ * the 240 cross pairs of ../shared/faces they are not always (a source's smiling mouth
+ * placed on the target's triangulation folds about its upper lip in 11 runs of 240,
+ * unfolded by up to 8.6 px, 0.04 IOD; a face 3 px from its frame folds its brows
+ * against it), so the
  * source meshes get the same repair, reported under their own image. */
 gboolean
 crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
