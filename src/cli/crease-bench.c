@@ -30,6 +30,9 @@ static const BenchCase cases[] = {
   { "c", "full synth 136 -> 002 from JPEG to PNG, end to end", 400 },
   { "d", "re-solve of (a) after d0 changed (factorisation kept)", 15 },
   { "e", "synth 136 -> 002 after one landmark moved, preview (held regions)", 60 },
+  /* (c) runs the defaults, the source pair densely aligned (its "align" stage); this is
+   * (c) without it, the paper's D_src, so that the two lines give its cost. */
+  { "f", "(c) with --align-source off (the paper's D_src), for the alignment's cost", 400 },
 };
 
 /* Samples of one case: total DaWF and ERI ms per repetition, and DaWF's stages. */
@@ -256,7 +259,7 @@ load_synth (const char *faces, CreaseInputs *inputs, GError **error)
 
 /* Case (c): from the JPEG files to the PNG on disk, as `crease-cli synth` does. */
 static gboolean
-run_synth (const char *faces, int repeat, Samples *s, GError **error)
+run_synth (const char *faces, int repeat, CreaseAlignMode align, Samples *s, GError **error)
 {
   g_autofree char *dir = g_dir_make_tmp ("crease-bench-XXXXXX", error);
   g_autofree char *out = dir ? g_build_filename (dir, "out.png", NULL) : NULL;
@@ -272,6 +275,7 @@ run_synth (const char *faces, int repeat, Samples *s, GError **error)
       crease_inputs_init (&inputs);
       if (!load_synth (faces, &inputs, error))
         return FALSE;
+      inputs.params.align_source = align;
       load_ms = now_ms () - start;
       result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF,
                                     CREASE_RUN_IMAGE_ONLY, NULL, error);
@@ -342,7 +346,9 @@ run_case (const char *id, const char *faces, int repeat, Samples *s, GError **er
   gboolean ok;
 
   if (g_str_equal (id, "c"))
-    return run_synth (faces, repeat, s, error);
+    return run_synth (faces, repeat, CREASE_ALIGN_AUTO, s, error);
+  if (g_str_equal (id, "f"))
+    return run_synth (faces, repeat, CREASE_ALIGN_OFF, s, error);
   if (g_str_equal (id, "e"))
     return run_landmark_moves (faces, repeat, s, error);
   crease_inputs_init (&inputs);
@@ -501,7 +507,7 @@ crease_cli_bench (int argc, char **argv)
   g_autofree char *faces = NULL;
   int repeat = 7;
   GOptionEntry entries[] = {
-    { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–e) in this process", "X" },
+    { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–f) in this process", "X" },
     { "faces", 0, 0, G_OPTION_ARG_FILENAME, &faces,
       "the photos: neutral/ and smiling/ with 136 and 002 (./tests/data/faces)", "DIR" },
     { "repeat", 0, 0, G_OPTION_ARG_INT, &repeat, "repetitions per case (7)", "N" },
