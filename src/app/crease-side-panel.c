@@ -17,6 +17,7 @@ struct _CreaseSidePanel {
   GtkLabel *region_cords;
   GtkLabel *updated;
   GtkSpinButton *d0, *sigma, *epsilon;
+  GtkCheckButton *mouth_check, *align_check, *colour_check;
   GtkGrid *regions;
   GtkToggleButton *mode_paint, *mode_erase, *mode_fill;
   GtkSpinButton *radius;
@@ -155,6 +156,28 @@ static void
 on_epsilon (GtkSpinButton *spin, CreaseSidePanel *self)
 {
   edit_params (self, "epsilon", set_epsilon, gtk_spin_button_get_value (spin), 0);
+}
+
+/* The switches beyond the paper: ticked is the improvement (the default, AUTO, in a
+ * document with landmarks), unticked the paper; a click sets the mode explicitly. */
+static void set_mouth (CreaseParams *p, double v, int r)
+{ p->mouth = v ? CREASE_MOUTH_SOURCE : CREASE_MOUTH_TARGET; }
+static void set_align (CreaseParams *p, double v, int r)
+{ p->align_source = v ? CREASE_ALIGN_ON : CREASE_ALIGN_OFF; }
+static void set_colour (CreaseParams *p, double v, int r)
+{ p->colour = v ? CREASE_COLOUR_KEEP_CHROMA : CREASE_COLOUR_LUMA; }
+
+static void
+on_switch (GtkCheckButton *check, CreaseSidePanel *self)
+{
+  gboolean on = gtk_check_button_get_active (check);
+
+  if (check == self->mouth_check)
+    edit_params (self, NULL, set_mouth, on, 0);
+  else if (check == self->align_check)
+    edit_params (self, NULL, set_align, on, 0);
+  else
+    edit_params (self, NULL, set_colour, on, 0);
 }
 
 static int
@@ -311,6 +334,9 @@ sync_from_document (CreaseSidePanel *self)
   gtk_spin_button_set_value (self->d0, p->d0);
   gtk_spin_button_set_value (self->sigma, p->eri_sigma);
   gtk_spin_button_set_value (self->epsilon, p->eri_epsilon);
+  gtk_check_button_set_active (self->mouth_check, p->mouth != CREASE_MOUTH_TARGET);
+  gtk_check_button_set_active (self->align_check, p->align_source != CREASE_ALIGN_OFF);
+  gtk_check_button_set_active (self->colour_check, p->colour != CREASE_COLOUR_LUMA);
   for (int r = 1; r <= N_REGIONS; r++)
     {
       gboolean set = isfinite (p->lambda_override[r]);
@@ -443,6 +469,9 @@ crease_side_panel_class_init (CreaseSidePanelClass *klass)
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, region_cords);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, updated);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, d0);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mouth_check);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, align_check);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, colour_check);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, sigma);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, epsilon);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, regions);
@@ -478,6 +507,9 @@ crease_side_panel_init (CreaseSidePanel *self)
     self->auto_lambda[r] = 1;
   build_region_rows (self);
   g_signal_connect (self->d0, "value-changed", G_CALLBACK (on_d0), self);
+  g_signal_connect (self->mouth_check, "toggled", G_CALLBACK (on_switch), self);
+  g_signal_connect (self->align_check, "toggled", G_CALLBACK (on_switch), self);
+  g_signal_connect (self->colour_check, "toggled", G_CALLBACK (on_switch), self);
   g_signal_connect (self->sigma, "value-changed", G_CALLBACK (on_sigma), self);
   g_signal_connect (self->epsilon, "value-changed", G_CALLBACK (on_epsilon), self);
   g_signal_connect (self->mode_paint, "toggled", G_CALLBACK (on_mode), self);
