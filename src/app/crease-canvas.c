@@ -187,9 +187,13 @@ draw_placeholder (CreaseCanvas *self, cairo_t *cr, double width, double height)
   if (self->placeholder == NULL)
     return;
   layout = gtk_widget_create_pango_layout (GTK_WIDGET (self), self->placeholder);
+  /* A reason may be a sentence or two: wrapped, centred. */
+  pango_layout_set_width (layout, (int) MAX (1, width - 32) * PANGO_SCALE);
+  pango_layout_set_wrap (layout, PANGO_WRAP_WORD_CHAR);
+  pango_layout_set_alignment (layout, PANGO_ALIGN_CENTER);
   pango_layout_get_pixel_size (layout, &lw, &lh);
   cairo_set_source_rgba (cr, 1, 1, 1, 0.7);
-  cairo_move_to (cr, (width - lw) / 2, (height - lh) / 2);
+  cairo_move_to (cr, 16, (height - lh) / 2);
   pango_cairo_show_layout (cr, layout);
   g_object_unref (layout);
 }

@@ -13,6 +13,7 @@ struct _CreaseResultView {
   gboolean overlay_visible;
   double overlay_opacity;
   CreaseTextures fresh;     /* what came with the last reply */
+  char *stale;              /* why the picture no longer matches the document, or NULL */
   GdkTexture *dawf, *eri, *warp, *d_src, *d_syn_dawf, *d_syn_eri, *labels;
 };
 
@@ -70,6 +71,31 @@ show (CreaseResultView *self)
                              ? self->labels : NULL, self->overlay_opacity);
 }
 
+/* An out-of-date picture is dimmed under a label saying why, until the next result. */
+static void
+draw_stale (CreaseResultView *self, CreaseCanvas *canvas, cairo_t *cr)
+{
+  int width = gtk_widget_get_width (GTK_WIDGET (canvas));
+  int height = gtk_widget_get_height (GTK_WIDGET (canvas));
+  g_autofree char *text = g_strdup_printf (_("Out of date: %s"), self->stale);
+  PangoLayout *layout = gtk_widget_create_pango_layout (GTK_WIDGET (canvas), text);
+  int w, h;
+
+  cairo_set_source_rgba (cr, 0.1, 0.1, 0.1, 0.6);
+  cairo_paint (cr);
+  pango_layout_set_width (layout, MAX (1, width - 32) * PANGO_SCALE);
+  pango_layout_set_wrap (layout, PANGO_WRAP_WORD_CHAR);
+  pango_layout_set_alignment (layout, PANGO_ALIGN_CENTER);
+  pango_layout_get_pixel_size (layout, &w, &h);
+  cairo_set_source_rgba (cr, 0, 0, 0, 0.7);
+  cairo_rectangle (cr, 8, (height - h) / 2.0 - 8, width - 16, h + 16);
+  cairo_fill (cr);
+  cairo_set_source_rgb (cr, 1, 0.85, 0.4);
+  cairo_move_to (cr, 16, (height - h) / 2.0);
+  pango_cairo_show_layout (cr, layout);
+  g_object_unref (layout);
+}
+
 /* Says what is shown, bottom left, so that a screenshot tells DaWF from ERI. */
 static void
 draw_caption (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
@@ -80,6 +106,8 @@ draw_caption (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
 
   if (self->warp == NULL)
     return;
+  if (self->stale != NULL)
+    draw_stale (self, canvas, cr);
   layout = gtk_widget_create_pango_layout (GTK_WIDGET (canvas), crease_result_view_describe (self));
   pango_layout_get_pixel_size (layout, &w, &h);
   cairo_set_source_rgba (cr, 0, 0, 0, 0.55);
@@ -129,7 +157,24 @@ crease_result_view_free (CreaseResultView *self)
   g_clear_object (&self->d_syn_dawf);
   g_clear_object (&self->d_syn_eri);
   g_clear_object (&self->labels);
+  g_free (self->stale);
   g_free (self);
+}
+
+void
+crease_result_view_set_stale (CreaseResultView *self, const char *reason)
+{
+  if (g_strcmp0 (self->stale, reason) == 0)
+    return;
+  g_free (self->stale);
+  self->stale = g_strdup (reason);
+  gtk_widget_queue_draw (GTK_WIDGET (self->canvas));
+}
+
+const char *
+crease_result_view_get_stale (CreaseResultView *self)
+{
+  return self->warp != NULL ? self->stale : NULL;
 }
 
 static void

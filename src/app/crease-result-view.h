@@ -25,6 +25,10 @@ void crease_result_view_free (CreaseResultView *view);
  * last value, so a mode whose texture was not asked for still shows something. */
 void crease_result_view_take (CreaseResultView *view, CreaseWorkerReply *reply);
 void crease_result_view_clear (CreaseResultView *view);
+/* Marks the picture out of date (dimmed, with @reason, nullable: current again). */
+void crease_result_view_set_stale (CreaseResultView *view, const char *reason);
+/* The reason shown, or NULL when the picture is current or there is none. */
+const char *crease_result_view_get_stale (CreaseResultView *view);
 
 void crease_result_view_set_mode (CreaseResultView *view, CreaseResultMode mode);
 CreaseResultMode crease_result_view_get_mode (CreaseResultView *view);

@@ -51,6 +51,36 @@ format_cord (GtkLabel *label, double value)
   gtk_label_set_text (label, text);
 }
 
+static void
+set_dim (GtkLabel *label, gboolean dim)
+{
+  if (dim)
+    gtk_widget_add_css_class (GTK_WIDGET (label), "dim-label");
+  else
+    gtk_widget_remove_css_class (GTK_WIDGET (label), "dim-label");
+}
+
+/* Figures of a method the last run did not compute are dimmed: they belong to an older
+ * state of the document. */
+static void
+mark_methods (CreaseSidePanel *self, gboolean dawf_current, gboolean eri_current)
+{
+  set_dim (self->cord_dawf, !dawf_current);
+  set_dim (self->cord0_dawf, !dawf_current);
+  set_dim (self->cord_eri, !eri_current);
+  set_dim (self->cord0_eri, !eri_current);
+  set_dim (self->region_cords, !(dawf_current && eri_current));
+}
+
+static void
+append_region_value (GString *s, gboolean current, double value)
+{
+  if (current)
+    g_string_append_printf (s, "%.3f", value);
+  else
+    g_string_append (s, "…");
+}
+
 void
 crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result, double ms,
                                int reduction)
@@ -59,6 +89,7 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
   g_autoptr (GDateTime) now = g_date_time_new_now_local ();
   g_autofree char *clock = g_date_time_format (now, "%H:%M:%S");
   g_autofree char *when = NULL;
+  gboolean dawf, eri;
 
   g_return_if_fail (CREASE_IS_SIDE_PANEL (self));
 
@@ -69,37 +100,44 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
       format_cord (self->cord_eri, NAN);
       format_cord (self->cord0_eri, NAN);
       gtk_label_set_text (self->region_cords, "");
+      gtk_label_set_text (self->updated, "");
+      mark_methods (self, TRUE, TRUE);
       return;
     }
-  /* A preview computes only the method on screen: the other keeps its last figures. */
-  if (result->methods & CREASE_METHOD_DAWF)
+  /* A preview computes only the method on screen: the other's figures are dimmed and
+   * its column of the region table waits ("…"), so that both tables tell one state. */
+  dawf = (result->methods & CREASE_METHOD_DAWF) != 0;
+  eri = (result->methods & CREASE_METHOD_ERI) != 0;
+  if (dawf)
     {
       format_cord (self->cord_dawf, result->cord_dawf.overall);
       format_cord (self->cord0_dawf, result->cord0_dawf.overall);
     }
-  if (result->methods & CREASE_METHOD_ERI)
+  if (eri)
     {
       format_cord (self->cord_eri, result->cord_eri.overall);
       format_cord (self->cord0_eri, result->cord0_eri.overall);
     }
+  mark_methods (self, dawf, eri);
 
   s = g_string_new (NULL);
   g_string_append_printf (s, "<small>%s</small>", _("region    CorD DaWF / ERI    λ"));
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     {
       g_autofree char *name = NULL;
+      gboolean present = dawf ? result->cord_dawf.present[r] : result->cord_eri.present[r];
 
-      if (!result->cord_dawf.present[r])
+      if (!present)
         continue;
       name = g_markup_escape_text (r <= N_REGIONS && self->doc
                                    ? crease_document_get_region_name (self->doc, r) : "", -1);
-      g_string_append_printf (s, "\n<small>%d %s   %.3f / %.3f   %.2f</small>", r, name,
-                              result->cord_dawf.region[r], result->cord_eri.region[r],
-                              result->lambda[r]);
+      g_string_append_printf (s, "\n<small>%d %s   ", r, name);
+      append_region_value (s, dawf, result->cord_dawf.region[r]);
+      g_string_append (s, " / ");
+      append_region_value (s, eri, result->cord_eri.region[r]);
+      g_string_append_printf (s, "   %.2f</small>", result->lambda[r]);
     }
-  if ((result->methods & (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
-      == (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
-    gtk_label_set_markup (self->region_cords, s->str);
+  gtk_label_set_markup (self->region_cords, s->str);
   g_string_free (s, TRUE);
 
   if (reduction > 1)
@@ -118,6 +156,25 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
         gtk_spin_button_set_value (self->lambda[r], result->lambda[r]);
     }
   self->syncing = FALSE;
+}
+
+void
+crease_side_panel_set_stale (CreaseSidePanel *self, const char *reason)
+{
+  g_autofree char *text = NULL;
+
+  g_return_if_fail (CREASE_IS_SIDE_PANEL (self));
+  if (reason == NULL)
+    return;   /* the next result clears the marks */
+  mark_methods (self, FALSE, FALSE);
+  text = g_strdup_printf (_("Out of date: %s"), reason);
+  gtk_label_set_text (self->updated, text);
+}
+
+gboolean
+crease_side_panel_get_stale (CreaseSidePanel *self)
+{
+  return gtk_widget_has_css_class (GTK_WIDGET (self->cord_dawf), "dim-label");
 }
 
 /* --- Edits from the widgets --- */

@@ -19,6 +19,11 @@ void crease_side_panel_setup (CreaseSidePanel *panel, CreaseDocument *doc, Creas
  * it was made, in @ms from edit to result; @reduction > 1 marks a reduced drag preview. */
 void crease_side_panel_show_result (CreaseSidePanel *panel, const CreaseResult *result,
                                     double ms, int reduction);
+/* Dims every figure and says why they are out of date (@reason nullable: the next result
+ * clears the marks). */
+void crease_side_panel_set_stale (CreaseSidePanel *panel, const char *reason);
+/* TRUE while the DaWF figures are marked out of date. */
+gboolean crease_side_panel_get_stale (CreaseSidePanel *panel);
 void crease_side_panel_set_radius (CreaseSidePanel *panel, double radius);
 gboolean crease_side_panel_get_mirror (CreaseSidePanel *panel);
 gboolean crease_side_panel_get_overlay_visible (CreaseSidePanel *panel);

@@ -349,13 +349,11 @@ on_in_group (CreaseDocument *doc, GParamSpec *pspec, CreaseWindow *self)
   update_actions (self);
 }
 
+/* Detects landmarks on the photos in @roles (bits of CreaseRole). */
 static void
-action_detect (GtkWidget *widget, const char *name, GVariant *param)
+detect_roles (CreaseWindow *self, guint roles)
 {
-  CreaseWindow *self = CREASE_WINDOW (widget);
   CreaseWindowDetect *d = self->detect;
-  int role = g_variant_get_int32 (param);
-  guint roles = role < 0 ? 7 : 1u << CLAMP (role, 0, 2);
   CreaseDetectJob *job;
   gboolean any = FALSE;
 
@@ -381,6 +379,38 @@ action_detect (GtkWidget *widget, const char *name, GVariant *param)
   update_actions (self);
   /* The first detection reads the model (a second or two). */
   crease_window_show_message (self, _("Detecting landmarks…"), FALSE);
+}
+
+static void
+action_detect (GtkWidget *widget, const char *name, GVariant *param)
+{
+  int role = g_variant_get_int32 (param);
+
+  detect_roles (CREASE_WINDOW (widget), role < 0 ? 7 : 1u << CLAMP (role, 0, 2));
+}
+
+void
+crease_window_detect_missing (CreaseWindow *self)
+{
+  guint roles = 0;
+
+  for (int r = 0; r < 3; r++)
+    if (crease_document_get_image (self->doc, r) != NULL
+        && crease_document_get_landmarks (self->doc, r) == NULL)
+      roles |= 1u << r;
+  if (roles == 0)
+    return;
+  if (!crease_detect_available ())
+    {
+      /* Without dlib the landmark tool's three-click placement is the way. */
+      g_object_set (self, "tool", "landmarks", NULL);
+      crease_window_show_message (self, _("Automatic landmarks are not available in this build: "
+                                          "place the landmarks of each photo without them by "
+                                          "three clicks in its view (right eye, left eye, mouth), "
+                                          "then drag them into place."), FALSE);
+      return;
+    }
+  detect_roles (self, roles);
 }
 
 /* --- Window --- */

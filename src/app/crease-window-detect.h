@@ -16,6 +16,10 @@ void crease_window_detect_init (CreaseWindow *window);
 /* Cancels the jobs in flight (their results are dropped) and the proposal. */
 void crease_window_detect_dispose (CreaseWindow *window);
 
+/* Detects the landmarks of every photo that has none (else, without dlib, offers the
+ * three-click placement). */
+void crease_window_detect_missing (CreaseWindow *window);
+
 /* The "suggested-regions" and "detecting" properties: the number of regions proposed
  * (0: no proposal); TRUE while a detection or suggestion runs or waits for a drag. */
 int crease_window_get_suggested_regions (CreaseWindow *window);

@@ -55,7 +55,7 @@ load_labels_beside (CreaseWindow *self, const char *path)
 /* Opens one photo and the landmarks beside it; on failure the document is untouched and
  * the reason goes to @errors (nullable: shown at once). */
 static gboolean
-open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
+open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, gboolean labels)
 {
   g_autofree char *path = g_file_get_path (file);
   g_autoptr (GError) error = NULL;
@@ -77,10 +77,11 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
   if (image != NULL && error == NULL)
     {
       if (landmarks == NULL)
-        crease_window_show_message (self, _("No landmarks beside this photo: place them with three "
-                                            "clicks in its view, then drag them into place (or "
-                                            "leave all three photos without, if they are already "
-                                            "aligned)"), FALSE);
+        crease_window_show_message (self, _("No landmarks beside this photo: detect them (Ctrl+D) "
+                                            "or place them with three clicks in its view, then "
+                                            "drag them into place (or, if the three photos are "
+                                            "already on one grid, turn on Aligned Photos in the "
+                                            "main menu)"), FALSE);
       else if (gtk_widget_has_css_class (gtk_revealer_get_child (self->message_revealer), "info"))
         crease_window_hide_message (self);   /* an error about another photo stays */
     }
@@ -88,7 +89,7 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors)
   crease_document_begin_group (self->doc);
   if (image != NULL && error == NULL
       && crease_document_set_photo (self->doc, role, image, landmarks, path, &error)
-      && role == CREASE_ROLE_SE)
+      && role == CREASE_ROLE_SE && labels)
     load_labels_beside (self, path);
   crease_document_end_group (self->doc);
   if (error != NULL)
@@ -113,7 +114,7 @@ crease_window_open_files (CreaseWindow *self, GFile **files, int n_files)
   /* One failure does not stop the others; the reasons are shown together. */
   crease_document_begin_group (self->doc);
   for (int i = 0; i < n_files && i < 3; i++)
-    open_photo (self, i, files[i], errors);
+    open_photo (self, i, files[i], errors, TRUE);
   crease_document_end_group (self->doc);
   if (errors->len > 0)
     crease_window_show_message (self, errors->str, TRUE);
@@ -128,7 +129,8 @@ on_chooser_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
     {
       g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
 
-      open_photo (self, role, file, NULL);
+      crease_window_remember_folder (self, file);
+      open_photo (self, role, file, NULL, TRUE);
     }
   gtk_native_dialog_destroy (dialog);
   g_object_unref (dialog);
@@ -153,8 +155,97 @@ crease_window_action_open_photo (GtkWidget *widget, const char *name, GVariant *
   gtk_file_filter_add_pixbuf_formats (filter);
   gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
   g_object_set_data (G_OBJECT (chooser), "role", GINT_TO_POINTER (role));
+  crease_window_chooser_start (self, chooser);
   g_signal_connect (chooser, "response", G_CALLBACK (on_chooser_response), g_object_ref (self));
   gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
+}
+
+/* --- New project --- */
+
+static int
+compare_paths (gconstpointer a, gconstpointer b)
+{
+  g_autofree char *pa = g_file_get_path (*(GFile **) a);
+  g_autofree char *pb = g_file_get_path (*(GFile **) b);
+
+  return g_strcmp0 (pa, pb);
+}
+
+static void
+on_new_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
+{
+  if (response == GTK_RESPONSE_ACCEPT)
+    {
+      g_autoptr (GListModel) list = gtk_file_chooser_get_files (GTK_FILE_CHOOSER (dialog));
+      g_autoptr (GPtrArray) files = g_ptr_array_new_with_free_func (g_object_unref);
+      g_autoptr (GString) errors = g_string_new (NULL);
+
+      for (guint i = 0; i < g_list_model_get_n_items (list); i++)
+        g_ptr_array_add (files, g_list_model_get_item (list, i));
+      /* The chooser's order is its view's: by name, as the title says. */
+      g_ptr_array_sort (files, compare_paths);
+      if (files->len > 0)
+        crease_window_remember_folder (self, files->pdata[0]);
+      if (files->len > 3)
+        g_string_append_printf (errors, _("%u photos were chosen: the first three by name are "
+                                          "used, the others left out."), files->len);
+      /* A new project starts with no regions, even with a map beside the photo. */
+      crease_document_begin_group (self->doc);
+      for (guint i = 0; i < files->len && i < 3; i++)
+        open_photo (self, i, files->pdata[i], errors, FALSE);
+      crease_document_end_group (self->doc);
+      if (errors->len > 0)
+        crease_window_show_message (self, errors->str, TRUE);
+      else
+        crease_window_detect_missing (self);
+    }
+  gtk_native_dialog_destroy (dialog);
+  g_object_unref (dialog);
+  g_object_unref (self);
+}
+
+static GtkFileFilter *
+image_filter (void)
+{
+  GtkFileFilter *filter = gtk_file_filter_new ();
+
+  gtk_file_filter_set_name (filter, _("Images"));
+  gtk_file_filter_add_pixbuf_formats (filter);
+  return filter;
+}
+
+static void
+new_now (CreaseWindow *self)
+{
+  GtkFileChooserNative *chooser;
+  g_autoptr (GtkFileFilter) filter = image_filter ();
+  CreaseInputs empty;
+  GSettings *settings = crease_window_get_settings (self);
+
+  crease_inputs_init (&empty);
+  if (settings)
+    empty.params.d0 = g_settings_get_double (settings, "default-d0");
+  g_object_set (self, "aligned", FALSE, NULL);
+  crease_window_hide_message (self);
+  crease_window_load_inputs (self, &empty);
+  crease_inputs_clear (&empty);
+
+  chooser = gtk_file_chooser_native_new (_("New project: choose the three photos (by name: "
+                                           "source neutral, source expression, target neutral)"),
+                                         GTK_WINDOW (self), GTK_FILE_CHOOSER_ACTION_OPEN,
+                                         _("_Open"), _("_Cancel"));
+  gtk_file_chooser_set_select_multiple (GTK_FILE_CHOOSER (chooser), TRUE);
+  gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
+  crease_window_chooser_start (self, chooser);
+  g_signal_connect (chooser, "response", G_CALLBACK (on_new_response), g_object_ref (self));
+  gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
+}
+
+void
+crease_window_action_new_project (GtkWidget *widget, const char *name, GVariant *param)
+{
+  /* Unsaved changes are asked about first. */
+  crease_window_confirm_discard (CREASE_WINDOW (widget), new_now);
 }
 
 gboolean
@@ -168,7 +259,7 @@ crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, dou
   /* Several files fill this view and the ones after it. */
   crease_document_begin_group (self->doc);
   for (GSList *l = files; l != NULL && role < 3; l = l->next, role++)
-    open_photo (self, role, l->data, errors);
+    open_photo (self, role, l->data, errors, TRUE);
   crease_document_end_group (self->doc);
   if (errors->len > 0)
     crease_window_show_message (self, errors->str, TRUE);

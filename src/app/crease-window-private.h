@@ -38,12 +38,16 @@ struct _CreaseWindow {
   int preview_reduction;          /* 0: chosen from the result view's zoom */
   gboolean fold_shown;
   gboolean previewed;             /* the last request was a preview */
+  gboolean aligned;               /* photos on one grid: runs without landmarks (SPEC §8) */
   CreaseWindowDetect *detect;     /* automatic landmarks, suggested regions */
   CreaseWindowProject *project;   /* the document's file, autosave, export */
   GtkWidget *message_action;      /* a button the message offers */
   char *repairs_said;             /* the repairs' message last shown (crease-window-repair.c) */
   gboolean repairs_exact;         /* the result on screen is an exact one */
   GMenu *recent_menu;
+  GtkWidget *start_page;          /* shown while no photo is open */
+  GtkWidget *start_new;
+  char *last_folder;              /* where the last chooser went: the next starts there */
 };
 
 void crease_window_hide_message (CreaseWindow *window);
@@ -53,6 +57,13 @@ void crease_window_detect_changed (CreaseWindow *window);
 void crease_window_emit_landmarks_detected (CreaseWindow *window, const char *summary);
 /* win.open-photo (i: the role): a file chooser for one photo. */
 void crease_window_action_open_photo (GtkWidget *widget, const char *name, GVariant *param);
+/* Region map import and export (win.import-regions, win.export-regions). */
+void crease_window_regions_class_init (GtkWidgetClass *widget_class);
+/* Every chooser starts in the folder of the last file chosen. */
+void crease_window_chooser_start (CreaseWindow *window, GtkFileChooserNative *chooser);
+void crease_window_remember_folder (CreaseWindow *window, GFile *file);
+/* win.new-project: an empty document, then one chooser for the three photos. */
+void crease_window_action_new_project (GtkWidget *widget, const char *name, GVariant *param);
 /* Files dropped on an input view fill it and the views after it. */
 gboolean crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, double y,
                                 CreaseWindow *window);

@@ -416,6 +416,7 @@ on_save_as_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
       g_autofree char *path = g_file_get_path (file);
       g_autofree char *named = NULL;
 
+      crease_window_remember_folder (self, file);
       if (path != NULL && !g_str_has_suffix (path, ".crease"))
         named = g_strconcat (path, ".crease", NULL);
       if (path == NULL)
@@ -452,7 +453,10 @@ save_as (CreaseWindow *self)
       gtk_file_chooser_set_current_name (GTK_FILE_CHOOSER (chooser), base);
     }
   else
-    gtk_file_chooser_set_current_name (GTK_FILE_CHOOSER (chooser), _("Untitled.crease"));
+    {
+      crease_window_chooser_start (self, chooser);
+      gtk_file_chooser_set_current_name (GTK_FILE_CHOOSER (chooser), _("Untitled.crease"));
+    }
   g_signal_connect (chooser, "response", G_CALLBACK (on_save_as_response), g_object_ref (self));
   gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
 }
@@ -630,6 +634,7 @@ on_open_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
       g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
       g_autofree char *path = g_file_get_path (file);
 
+      crease_window_remember_folder (self, file);
       if (path)
         open_asking (self, path);
       else
@@ -650,6 +655,7 @@ action_open_project (GtkWidget *widget, const char *name, GVariant *param)
   chooser = gtk_file_chooser_native_new (_("Open a project"), GTK_WINDOW (self),
                                          GTK_FILE_CHOOSER_ACTION_OPEN, _("_Open"), _("_Cancel"));
   gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
+  crease_window_chooser_start (self, chooser);
   g_signal_connect (chooser, "response", G_CALLBACK (on_open_response), g_object_ref (self));
   gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
 }

@@ -9,6 +9,7 @@
 #include "crease-demo.h"
 #include "crease-error.h"
 #include "crease-palette.h"
+#include "crease-regions.h"
 #include "crease-result-view.h"
 #include "crease-side-panel.h"
 #include "crease-window-private.h"
@@ -19,7 +20,8 @@ G_DEFINE_FINAL_TYPE (CreaseWindow, crease_window, GTK_TYPE_APPLICATION_WINDOW)
 
 enum {
   PROP_0, PROP_TOOL, PROP_RESULT_MODE, PROP_BUSY, PROP_RESULT_GENERATION, PROP_MESSAGE,
-  PROP_PREVIEW_REDUCTION, PROP_SUGGESTED_REGIONS, PROP_DETECTING, N_PROPS
+  PROP_PREVIEW_REDUCTION, PROP_SUGGESTED_REGIONS, PROP_DETECTING, PROP_ALIGNED,
+  PROP_STALE, N_PROPS
 };
 enum { RESULT_SHOWN, LANDMARKS_DETECTED, N_SIGNALS };
 static GParamSpec *properties[N_PROPS];
@@ -78,8 +80,73 @@ preview_reduction (CreaseWindow *self)
   return f;
 }
 
-/* Said at once, before any run: three photos without landmarks are taken as aligned
- * (SPEC §8), and then they must be of one size. */
+/* The result view and the figures stop claiming to match the document (@reason nullable:
+ * they match again). Without a picture, the view says the reason instead. */
+static void
+mark_stale (CreaseWindow *self, const char *reason)
+{
+  gboolean changed = g_strcmp0 (crease_result_view_get_stale (self->result_view), reason) != 0;
+
+  crease_result_view_set_stale (self->result_view, reason);
+  if (changed)
+    g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_STALE]);
+  crease_side_panel_set_stale (self->side_panel, reason);
+  crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE], reason ? reason
+                                 : _("The result appears here once three photos are open"));
+}
+
+/* Aligned photos (SPEC §8) are the user's choice (win.aligned), never a fallback: without
+ * it, a photo without landmarks means no result, and the window says what to do. */
+static gboolean
+check_landmarks (CreaseWindow *self, const CreaseInputs *in)
+{
+  g_autoptr (GString) names = g_string_new (NULL);
+  g_autofree char *text = NULL;
+  g_autofree char *reason = NULL;
+  int n = 0;
+
+  if (self->aligned)
+    return TRUE;
+  for (int r = 0; r < 3; r++)
+    if (in->landmarks[r] == NULL)
+      g_string_append_printf (names, "%s%s", n++ ? ", " : "", _(crease_role_name (r)));
+  if (n == 0)
+    return TRUE;
+  reason = g_strdup_printf (g_dngettext (NULL, "the %s photo has no landmarks yet",
+                                         "the %s photos have no landmarks yet", n), names->str);
+  text = g_strdup_printf (g_dngettext (NULL, "No result yet: the %s photo has no landmarks. Detect "
+                                       "them (Ctrl+D), or place them with three clicks in its view. "
+                                       "If the three photos are already on one grid, turn on "
+                                       "Aligned Photos in the main menu.",
+                                       "No result yet: the %s photos have no landmarks. Detect "
+                                       "them (Ctrl+D), or place them with three clicks in each "
+                                       "view. If the three photos are already on one grid, turn "
+                                       "on Aligned Photos in the main menu.", n),
+                          names->str);
+  crease_window_show_message (self, text, TRUE);
+  mark_stale (self, reason);
+  return FALSE;
+}
+
+/* A new project has no regions yet: that is the next step, not an error. */
+static gboolean
+check_regions (CreaseWindow *self, const CreaseInputs *in)
+{
+  gsize counts[CREASE_MAX_REGIONS] = { 0 };
+
+  if (in->labels != NULL)
+    crease_labels_histogram (in->labels, counts);
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (counts[r] > 0)
+      return TRUE;
+  crease_window_show_message (self, _("No result yet: paint the wrinkle regions on the source "
+                                      "expression with the brush (B), suggest them (Ctrl+R), or "
+                                      "import a region map from the main menu."), FALSE);
+  mark_stale (self, _("no wrinkle region is painted yet"));
+  return FALSE;
+}
+
+/* Said at once, before any run: aligned photos must be of one size. */
 static gboolean
 check_aligned_sizes (CreaseWindow *self, const CreaseInputs *in)
 {
@@ -87,17 +154,17 @@ check_aligned_sizes (CreaseWindow *self, const CreaseInputs *in)
   const CreaseImage *tn = in->image[CREASE_ROLE_TN];
   g_autofree char *text = NULL;
 
-  if (!crease_inputs_aligned (in)
+  if (!self->aligned
       || ((sn->width == se->width && sn->width == tn->width)
           && (sn->height == se->height && sn->height == tn->height)))
     return TRUE;
-  text = g_strdup_printf (_("No new result: without landmarks the three photos are taken as "
-                            "aligned, but their sizes differ (source neutral %d×%d, source "
-                            "expression %d×%d, target neutral %d×%d). Give them landmarks "
-                            "(IMAGE.pts beside each photo, or three clicks in each view) or "
-                            "use photos of one size."),
+  text = g_strdup_printf (_("No new result: aligned photos must be of one size, but these "
+                            "differ (source neutral %d×%d, source expression %d×%d, target "
+                            "neutral %d×%d). Turn off Aligned Photos in the main menu and give "
+                            "them landmarks, or use photos of one size."),
                           sn->width, sn->height, se->width, se->height, tn->width, tn->height);
   crease_window_show_message (self, text, TRUE);
+  mark_stale (self, _("the aligned photos differ in size"));
   return FALSE;
 }
 
@@ -136,11 +203,19 @@ schedule_run (CreaseWindow *self, gboolean may_preview)
                                     : crease_result_view_needs (self->result_view);
   CreaseMethods methods = preview ? crease_result_view_shown_methods (self->result_view)
                                   : CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_WARP;
+  CreaseInputs run;
 
   if (in->image[CREASE_ROLE_SN] == NULL || in->image[CREASE_ROLE_SE] == NULL
-      || in->image[CREASE_ROLE_TN] == NULL || !check_aligned_sizes (self, in))
+      || in->image[CREASE_ROLE_TN] == NULL || !check_landmarks (self, in)
+      || !check_aligned_sizes (self, in) || !check_regions (self, in))
     return;
-  self->submitted = crease_worker_submit (self->worker, in, methods, flags,
+  /* Aligned: the landmarks stay in the document but the run goes without them. The
+   * worker copies what it is given. */
+  run = *in;
+  if (self->aligned)
+    for (int r = 0; r < 3; r++)
+      run.landmarks[r] = NULL;
+  self->submitted = crease_worker_submit (self->worker, &run, methods, flags,
                                          preview_reduction (self), textures);
   self->previewed = preview;
   set_busy (self);
@@ -180,10 +255,12 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
 
       set_folded (self, reply);
       crease_window_show_message (self, text, TRUE);
+      mark_stale (self, _("the last change gave no result (see the message above)"));
       set_answered (self, reply->generation);
       return;
     }
   self->shown = reply->generation;
+  mark_stale (self, NULL);
   if (self->fold_shown)
     {
       set_folded (self, NULL);
@@ -221,8 +298,12 @@ update_photo_views (CreaseWindow *self)
       crease_canvas_set_texture (self->canvas[r], texture);
       crease_canvas_set_placeholder (self->canvas[r], _(empty[r]));
     }
-  crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE],
-                                 _("The result appears here once three photos are open"));
+  if (crease_result_view_get_stale (self->result_view) == NULL)
+    crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE],
+                                   _("The result appears here once three photos are open"));
+  gtk_widget_set_visible (self->start_page, crease_document_get_image (self->doc, 0) == NULL
+                          && crease_document_get_image (self->doc, 1) == NULL
+                          && crease_document_get_image (self->doc, 2) == NULL);
 }
 
 static void
@@ -444,6 +525,12 @@ crease_window_get_property (GObject *object, guint prop_id, GValue *value, GPara
     case PROP_DETECTING:
       g_value_set_boolean (value, crease_window_get_detecting (self));
       break;
+    case PROP_ALIGNED:
+      g_value_set_boolean (value, self->aligned);
+      break;
+    case PROP_STALE:
+      g_value_set_string (value, crease_result_view_get_stale (self->result_view));
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
     }
@@ -473,6 +560,14 @@ crease_window_set_property (GObject *object, guint prop_id, const GValue *value,
       if (self->preview_reduction == g_value_get_int (value))
         return;
       self->preview_reduction = g_value_get_int (value);
+      break;
+    case PROP_ALIGNED:
+      if (self->aligned == g_value_get_boolean (value))
+        return;
+      self->aligned = g_value_get_boolean (value);
+      crease_window_hide_message (self);
+      if (self->doc)
+        schedule_run (self, FALSE);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -512,6 +607,7 @@ crease_window_finalize (GObject *object)
   g_free (self->tool);
   g_free (self->result_mode);
   g_free (self->enlarged);
+  g_free (self->last_folder);
   G_OBJECT_CLASS (crease_window_parent_class)->finalize (object);
 }
 
@@ -544,6 +640,10 @@ crease_window_class_init (CreaseWindowClass *klass)
                                                          G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   properties[PROP_DETECTING] = g_param_spec_boolean ("detecting", NULL, NULL, FALSE,
                                                      G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_ALIGNED] = g_param_spec_boolean ("aligned", NULL, NULL, FALSE,
+                                                  G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_STALE] = g_param_spec_string ("stale", NULL, NULL, NULL,
+                                                G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   g_object_class_install_properties (object_class, N_PROPS, properties);
   signals[RESULT_SHOWN] = g_signal_new ("result-shown", G_TYPE_FROM_CLASS (klass), G_SIGNAL_RUN_LAST,
                                         0, NULL, NULL, NULL, G_TYPE_NONE, 2, G_TYPE_UINT64,
@@ -570,6 +670,7 @@ crease_window_class_init (CreaseWindowClass *klass)
 
   gtk_widget_class_install_action (widget_class, "win.open-photo", "i", crease_window_action_open_photo);
   gtk_widget_class_install_action (widget_class, "win.open-demo", NULL, action_open_demo);
+  gtk_widget_class_install_action (widget_class, "win.new-project", NULL, crease_window_action_new_project);
   gtk_widget_class_install_action (widget_class, "win.undo", NULL, action_undo);
   gtk_widget_class_install_action (widget_class, "win.redo", NULL, action_redo);
   gtk_widget_class_install_action (widget_class, "win.flip", NULL, action_flip);
@@ -578,18 +679,23 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_install_action (widget_class, "win.enlarge", "s", action_enlarge);
   gtk_widget_class_install_property_action (widget_class, "win.tool", "tool");
   gtk_widget_class_install_property_action (widget_class, "win.result-mode", "result-mode");
+  gtk_widget_class_install_property_action (widget_class, "win.aligned", "aligned");
 
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_z, GDK_CONTROL_MASK, "win.undo", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_z, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.redo", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_Z, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.redo", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_x, 0, "win.flip", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_n, GDK_CONTROL_MASK, "win.new-project", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_b, 0, "win.tool", "s", "brush");
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_l, 0, "win.tool", "s", "landmarks");
   crease_window_detect_class_init (widget_class);
   crease_window_project_class_init (widget_class);
   crease_window_repair_class_init (widget_class);
+  crease_window_regions_class_init (widget_class);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, message_action);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, recent_menu);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, start_page);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, start_new);
 }
 
 static void

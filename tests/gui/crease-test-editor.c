@@ -146,7 +146,9 @@ write_state (CreaseWindow *window, Hook *hook)
   CreaseDocument *doc = crease_window_get_document (window);
   GtkWidget *cord = find (w, by_id, "cord_dawf");
   GtkWidget *action = find (w, by_id, "message_action");
+  GtkWidget *start = find (w, by_id, "start_page");
   g_autofree char *message = NULL;
+  g_autofree char *stale = NULL;
   guint64 generation = 0;
   gboolean busy = FALSE, detecting = FALSE;
   int suggested = 0;
@@ -154,12 +156,17 @@ write_state (CreaseWindow *window, Hook *hook)
   g_autoptr (GError) error = NULL;
 
   g_object_get (window, "result-generation", &generation, "busy", &busy, "message", &message,
-                "suggested-regions", &suggested, "detecting", &detecting, NULL);
+                "suggested-regions", &suggested, "detecting", &detecting, "stale", &stale, NULL);
   g_string_append_printf (s, "generation=%" G_GUINT64_FORMAT "\n", generation);
   g_string_append_printf (s, "busy=%d\n", busy);
   g_string_append_printf (s, "revision=%" G_GUINT64_FORMAT "\n", crease_document_get_revision (doc));
   append_line (s, "cord_label", cord ? gtk_label_get_text (GTK_LABEL (cord)) : "");
   append_line (s, "message", message);
+  /* Why the result shown is out of date ("" when it is current); its figures dimmed. */
+  append_line (s, "stale", stale ? stale : "");
+  g_string_append_printf (s, "cord_dim=%d\n",
+                          cord && gtk_widget_has_css_class (cord, "dim-label"));
+  g_string_append_printf (s, "start_page=%d\n", start && gtk_widget_get_visible (start));
   append_line (s, "title", gtk_window_get_title (GTK_WINDOW (window)));
   if (action && gtk_widget_get_visible (action) && *message != '\0')
     append_bounds (s, "button.message_action", action, w);
@@ -253,7 +260,7 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
 {
   static const char *watched[] = {
     "notify::result-generation", "notify::busy", "notify::message", "notify::title",
-    "notify::suggested-regions", "notify::detecting",
+    "notify::suggested-regions", "notify::detecting", "notify::stale",
   };
   static int n_windows;
   const char *path = g_getenv ("CREASE_TEST_STATE");

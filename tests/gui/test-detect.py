@@ -270,6 +270,95 @@ def no_face(exe, out):
     check_log(out)
 
 
+def window_geometry(name, timeout=10.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        found = subprocess.run(['xdotool', 'search', '--onlyvisible', '--name', name],
+                               capture_output=True, text=True).stdout.split()
+        if found:
+            out = subprocess.run(['xdotool', 'getwindowgeometry', '--shell', found[0]],
+                                 check=True, capture_output=True, text=True).stdout
+            g = dict(line.split('=') for line in out.split())
+            return int(g['X']), int(g['Y']), int(g['WIDTH']), int(g['HEIGHT'])
+        time.sleep(0.2)
+    raise SystemExit('no window named %r appeared' % name)
+
+
+def choose_all(folder):
+    """In the New project chooser (GTK's own): goes to @folder, selects its files with a
+    click on the first and Shift+End, and clicks Open (Return would take one file)."""
+    x, y, w, h = window_geometry('^New project')
+    time.sleep(1.0)
+    xdo('key', 'ctrl+l')
+    time.sleep(0.3)
+    xdo('type', '--delay', '20', folder + '/')
+    time.sleep(0.5)
+    xdo('key', 'Return')
+    time.sleep(1.0)
+    xdo('mousemove', x + 199, y + 81)
+    time.sleep(0.2)
+    xdo('click', 1)
+    time.sleep(0.3)
+    xdo('key', 'shift+End')
+    time.sleep(0.5)
+    xdo('mousemove', x + w - 40, y + h - 20)
+    time.sleep(0.2)
+    xdo('click', 1)
+
+
+def new_project(exe, out, faces, detect):
+    """Ctrl+N over the demo; one chooser takes three real photos without .pts (and a
+    region map beside the expression that a new project must not take). The views fill,
+    the regions are empty, no run happens without landmarks; with dlib they are detected
+    at once, and still no result until a region exists; Suggest + Accept gives one."""
+    folder = os.path.join(out, 'new-photos')
+    os.makedirs(folder, exist_ok=True)
+    for name in os.listdir(folder):
+        os.unlink(os.path.join(folder, name))
+    for name, src in (('1-sn.jpg', os.path.join(faces, 'neutral', '136.jpg')),
+                      ('2-se.jpg', os.path.join(faces, 'smiling', '136.jpg')),
+                      ('2-se.labels.png', os.path.join(faces, 'smiling', '136.labels.png')),
+                      ('3-tn.jpg', os.path.join(faces, 'neutral', '002.jpg'))):
+        os.symlink(src, os.path.join(folder, name))
+    editor = te.Editor(exe, out)
+    try:
+        key(editor, 'ctrl+n')
+        time.sleep(1.0)
+        screenshot(os.path.join(out, 'n0-start-page.png'))
+        choose_all(folder)
+        s = wait_for(editor, 'the three photos', lambda s: 'view.tn' in s
+                     and numbers(s['transform.tn'])[0] < 0.5 and numbers(s['transform.sn'])[0] < 0.5)
+        assert labels(s) == [0] * 8, 'a new project came with regions: %r' % labels(s)
+        assert s['generation'] == '0', 'a run was answered'
+        if not detect:
+            s = wait_for(editor, 'the three-click offer',
+                         lambda s: 'three clicks' in s.get('message', ''))
+            log('without dlib: %r' % s['message'])
+            assert s['generation'] == '0' and s['busy'] == '0', 'a run without landmarks'
+            screenshot(os.path.join(out, 'n1-no-dlib.png'))
+            return
+        s = wait_for(editor, 'the detection', lambda s: idle(s) and 'landmarks detected on 3'
+                     in s.get('detect_message', '').lower())
+        log('new project: %r, then %r' % (s['detect_message'], s['message']))
+        for v in ('sn', 'se', 'tn'):
+            assert len(points(s, v)) == 68, 'no 68 landmarks on %s' % v
+        assert s['generation'] == '0' and s['busy'] == '0', 'a run without regions'
+        assert 'paint the wrinkle regions' in s['message'].lower(), s['message']
+        screenshot(os.path.join(out, 'n1-detected.png'))
+        key(editor, 'ctrl+r')
+        s = wait_for(editor, 'a proposal', lambda s: 'button.accept' in s)
+        x, y, w, h = numbers(s['button.accept'])
+        click(editor, x + w / 2, y + h / 2)
+        s = wait_for(editor, 'the first result', lambda s: settled(s) and s['stale'] == ''
+                     and s['cord_label'] not in ('', '–'))
+        log('after Suggest and Accept: CorD %s, regions %r' % (s['cord_label'], labels(s)))
+        float(s['cord_label'])
+        screenshot(os.path.join(out, 'n2-first-result.png'))
+    finally:
+        editor.close()
+    check_log(out)
+
+
 def main():
     exe, out, detect = sys.argv[1], sys.argv[2], sys.argv[3] == 'detect'
     os.makedirs(out, exist_ok=True)
@@ -289,6 +378,9 @@ def main():
     finally:
         editor.close()
     check_log(out)
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    if os.path.isdir(os.path.join(faces, 'neutral')):
+        new_project(exe, out, faces, detect)
     if not detect:
         log('built without dlib: detection on real photos not tested')
         print('ok')

@@ -221,8 +221,8 @@ def wait_message(editor, words, timeout=30.0):
 
 
 def bad_input(exe, out):
-    """An unreadable photo, and photos of different sizes where they must match (three
-    photos without landmarks are taken as aligned): a message in the window, no crash."""
+    """An unreadable photo, and three photos without landmarks (not taken as aligned
+    unless the user says so): a message in the window, no run, no crash."""
     junk = os.path.join(out, 'junk.jpg')
     with open(junk, 'wb') as f:
         f.write(b'\xff\xd8\xff\xe0 this is not a JPEG' * 20)
@@ -242,10 +242,15 @@ def bad_input(exe, out):
 
     editor = Editor(exe, out, grey)
     try:
-        message = wait_message(editor, ['no new result', 'sizes differ', '80×64'])
-        log('different sizes: %r' % message)
-        screenshot(os.path.join(out, '6-sizes.png'))
-        assert editor.proc.poll() is None, 'the editor died on photos of different sizes'
+        # Aligned mode is the user's choice, never a fallback: photos without landmarks
+        # give no result, and the window says which photos and what to do.
+        message = wait_message(editor, ['no result yet', 'source neutral', 'target neutral',
+                                        'ctrl+d', 'aligned photos'])
+        log('no landmarks: %r' % message)
+        s = read_state(editor.state_path)
+        assert s.get('generation') == '0' and s.get('busy') == '0', 'a run without landmarks'
+        screenshot(os.path.join(out, '6-no-landmarks.png'))
+        assert editor.proc.poll() is None, 'the editor died on photos without landmarks'
     finally:
         editor.close()
 
