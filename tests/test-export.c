@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests of the editor's export: comparison sheet (size, every panel drawn with its own
- * content, atomic write), result image, JSON report. No display needed. */
+/* Tests of the editor's export: comparison sheet (layout, face box, zoom row, colour bar,
+ * every panel drawn with its own content, PDF and SVG, atomic write), result image, JSON
+ * report. No display needed. */
 #include "config.h"
 
 #include <math.h>
@@ -111,45 +112,188 @@ has_text_below (cairo_surface_t *s, const cairo_rectangle_int_t *rect)
   return FALSE;
 }
 
+/* Region 1 everywhere but the first column (D_src is shown in the regions only). */
+static void
+add_labels (CreaseResult *result)
+{
+  result->labels = crease_labels_new (W, H);
+  for (int y = 0; y < H; y++)
+    for (int x = 1; x < W; x++)
+      result->labels->data[y * W + x] = 1;
+}
+
+static CreaseSheet
+make_sheet (CreaseResult *result, const CreaseImage *se, const CreaseImage *tn)
+{
+  CreaseSheet sheet = { .source_expression = se, .target_neutral = tn, .result = result };
+
+  return sheet;
+}
+
 static void
 test_sheet_layout (void)
 {
   g_autoptr (CreaseResult) result = make_result ();
   g_autoptr (CreaseImage) se = flat_rgb (60, 80, 0, 0, 250);   /* another size, blue */
+  g_autoptr (CreaseImage) tn = flat_rgb (W, H, 250, 250, 0);   /* yellow */
   g_autoptr (GError) error = NULL;
-  cairo_surface_t *sheet;
-  cairo_rectangle_int_t rect[CREASE_SHEET_N_PANELS];
-  int sw, sh;
-  /* White at 0; the heat map at +40 / -40 on the scale of D_src (P99 of 40 -> 41). */
-  int fade = (int) lround (255 * (1 - 40.0 / 41.0));
+  CreaseSheet sheet;
+  CreaseSheetLayout l;
+  cairo_surface_t *png;
+  int r, g, b;
 
-  sheet = crease_export_sheet_render (se, result, &error);
+  add_labels (result);
+  sheet = make_sheet (result, se, tn);
+  png = crease_export_sheet_render (&sheet, &error);
   g_assert_no_error (error);
-  g_assert_nonnull (sheet);
-  crease_export_sheet_size (W, H, &sw, &sh);
-  g_assert_cmpint (cairo_image_surface_get_width (sheet), ==, sw);
-  g_assert_cmpint (cairo_image_surface_get_height (sheet), ==, sh);
-  /* Three panels of the fixed width and the result's aspect, two rows. */
-  g_assert_cmpint (sw, >=, 3 * CREASE_SHEET_PANEL_WIDTH);
-  for (int i = 0; i < CREASE_SHEET_N_PANELS; i++)
+  g_assert_nonnull (png);
+  crease_export_sheet_layout (&sheet, &l);
+  g_assert_cmpint (cairo_image_surface_get_width (png), ==, l.width);
+  g_assert_cmpint (cairo_image_surface_get_height (png), ==, l.height);
+  /* No te landmarks (aligned): the whole result at full resolution, in 4 x 2 cells. */
+  g_assert_cmpint (l.cell_width, ==, W);
+  g_assert_cmpint (l.cell_height, ==, H);
+  g_assert_cmpint (l.n_panels, ==, 8);
+  g_assert_false (l.has_zoom);
+  for (int i = 0; i < l.n_panels; i++)
     {
-      crease_export_sheet_panel (W, H, i, &rect[i]);
-      g_assert_cmpint (rect[i].width, ==, CREASE_SHEET_PANEL_WIDTH);
-      g_assert_cmpint (rect[i].height, ==, CREASE_SHEET_PANEL_WIDTH * H / W);
-      g_assert_cmpint (rect[i].x + rect[i].width, <=, sw);
-      g_assert_cmpint (rect[i].y + rect[i].height, <, sh);
-      g_assert_true (has_text_below (sheet, &rect[i]));
-      if (i > 0 && i % 3 != 0)
-        g_assert_cmpint (rect[i].x, >=, rect[i - 1].x + rect[i - 1].width);
+      g_assert_cmpint (l.panel[i].width, ==, W);
+      g_assert_cmpint (l.panel[i].height, ==, H);
+      g_assert_cmpint (l.panel[i].x + l.panel[i].width, <=, l.width);
+      g_assert_cmpint (l.panel[i].y + l.panel[i].height, <, l.height);
+      if (i < 7)
+        g_assert_true (has_text_below (png, &l.panel[i]));
+      if (i % 4 != 0)
+        g_assert_cmpint (l.panel[i].x, >=, l.panel[i - 1].x + l.panel[i - 1].width);
     }
-  g_assert_cmpint (rect[3].y, >=, rect[0].y + rect[0].height);
-  assert_centre (sheet, &rect[0], 0, 0, 250);
-  assert_centre (sheet, &rect[1], 250, 0, 0);
-  assert_centre (sheet, &rect[2], 0, 250, 0);
-  assert_centre (sheet, &rect[3], 255, fade, fade);
-  assert_centre (sheet, &rect[4], fade, fade, 255);
-  assert_centre (sheet, &rect[5], 255, 255, 255);
-  cairo_surface_destroy (sheet);
+  g_assert_cmpint (l.panel[4].y, >=, l.panel[0].y + l.panel[0].height);
+  assert_centre (png, &l.panel[0], 0, 0, 250);
+  assert_centre (png, &l.panel[1], 250, 250, 0);
+  assert_centre (png, &l.panel[2], 250, 0, 0);
+  assert_centre (png, &l.panel[3], 0, 250, 0);
+  /* The heat maps saturate at the P99 of |D_src| in the regions: 40. */
+  assert_centre (png, &l.panel[4], 255, 0, 0);
+  assert_centre (png, &l.panel[5], 0, 0, 255);
+  assert_centre (png, &l.panel[6], 255, 255, 255);
+  /* D_src outside the regions (the first column) is left white. */
+  pixel_at (png, l.panel[4].x, l.panel[4].y + H / 2, &r, &g, &b);
+  g_assert_cmpint (MIN (r, MIN (g, b)), >=, 250);
+  cairo_surface_destroy (png);
+}
+
+/* With te landmarks the panels are the face box, at 1:1; the colour bar goes from red at
+ * the top to blue at the bottom; a zoom region adds a row of 100 % crops. */
+static void
+test_sheet_face_box_and_zoom (void)
+{
+  g_autoptr (CreaseResult) result = make_result ();
+  g_autoptr (CreaseImage) se = flat_rgb (W, H, 0, 0, 250);
+  g_autoptr (CreaseImage) tn = flat_rgb (W, H, 250, 250, 0);
+  g_autoptr (GError) error = NULL;
+  CreaseSheet sheet;
+  CreaseSheetLayout l;
+  cairo_surface_t *png;
+  int r, g, b, bx, by;
+
+  add_labels (result);
+  for (int y = 0; y < H; y++)
+    for (int x = 1; x < W; x++)
+      result->labels->data[y * W + x] = (x >= 60 && x < 70 && y >= 40 && y < 50) ? 2 : 1;
+  result->landmarks_te = crease_landmarks_new (CREASE_N_IBUG);
+  for (int i = 0; i < CREASE_N_IBUG; i++)
+    result->landmarks_te->points[i] = i % 2 ? (CreasePoint) { 40, 30 } : (CreasePoint) { 80, 70 };
+  sheet = make_sheet (result, se, tn);
+  sheet.zoom_region = 2;
+  crease_export_sheet_layout (&sheet, &l);
+  /* 40 x 40 widened by a fifth each side (and a half more above, for the forehead). */
+  g_assert_cmpint (l.face.x, ==, 32);
+  g_assert_cmpint (l.face.y, ==, 18);
+  g_assert_cmpint (l.face.width, ==, 56);
+  g_assert_cmpint (l.face.height, ==, 60);
+  g_assert_cmpint (l.cell_width, ==, 56);
+  g_assert_true (l.has_zoom);
+  g_assert_cmpint (l.n_panels, ==, 11);
+  /* Region 2 is 10 x 10 at (60, 40), widened by 8 px each side: shown at 100 %. */
+  g_assert_cmpint (l.zoom.x, ==, 52);
+  g_assert_cmpint (l.zoom.width, ==, 26);
+  for (int i = 8; i < 11; i++)
+    {
+      g_assert_cmpint (l.panel[i].width, ==, 26);
+      g_assert_cmpint (l.panel[i].height, ==, 26);
+      g_assert_cmpint (l.panel[i].y, >, l.panel[4].y + l.panel[4].height);
+    }
+  png = crease_export_sheet_render (&sheet, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (cairo_image_surface_get_width (png), ==, l.width);
+  assert_centre (png, &l.panel[9], 250, 0, 0);
+  assert_centre (png, &l.panel[10], 0, 250, 0);
+  /* The colour bar: its column a sixth into its panel, red at the top, white halfway,
+   * blue at the bottom. */
+  bx = l.panel[7].x + l.panel[7].width / 6 + 3;
+  by = l.panel[7].y + (l.panel[7].height - l.panel[7].height * 3 / 4) / 2;
+  pixel_at (png, bx, by + 3, &r, &g, &b);
+  g_assert_cmpint (r - b, >, 100);
+  pixel_at (png, bx, by + l.panel[7].height * 3 / 8, &r, &g, &b);
+  g_assert_cmpint (MIN (r, MIN (g, b)), >, 200);
+  pixel_at (png, bx, by + l.panel[7].height * 3 / 4 - 4, &r, &g, &b);
+  g_assert_cmpint (b - r, >, 100);
+  cairo_surface_destroy (png);
+}
+
+/* PDF and SVG by the name; a PDF that pdfinfo reads, one page, fonts embedded. */
+static void
+test_sheet_pdf_svg (void)
+{
+  g_autoptr (CreaseResult) result = make_result ();
+  g_autoptr (CreaseImage) se = flat_rgb (W, H, 0, 0, 250);
+  g_autoptr (CreaseImage) tn = flat_rgb (W, H, 250, 250, 0);
+  g_autoptr (GError) error = NULL;
+  g_autofree char *dir = g_dir_make_tmp ("crease-export-XXXXXX", NULL);
+  g_autofree char *pdf = g_build_filename (dir, "sheet.PDF", NULL);
+  g_autofree char *svg = g_build_filename (dir, "sheet.svg", NULL);
+  g_autofree char *tiff = g_build_filename (dir, "sheet.tiff", NULL);
+  g_autofree char *contents = NULL;
+  CreaseSheet sheet;
+  gsize len;
+
+  add_labels (result);
+  sheet = make_sheet (result, se, tn);
+  g_assert_true (crease_export_sheet (&sheet, pdf, &error));
+  g_assert_no_error (error);
+  g_assert_true (g_file_get_contents (pdf, &contents, &len, NULL));
+  g_assert_cmpmem (contents, 5, "%PDF-", 5);
+  g_clear_pointer (&contents, g_free);
+  g_assert_true (crease_export_sheet (&sheet, svg, &error));
+  g_assert_true (g_file_get_contents (svg, &contents, &len, NULL));
+  g_assert_nonnull (strstr (contents, "<svg"));
+  g_assert_nonnull (strstr (contents, "<image"));
+  g_assert_false (crease_export_sheet (&sheet, tiff, &error));
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_UNSUPPORTED);
+  g_assert_false (g_file_test (tiff, G_FILE_TEST_EXISTS));
+
+  if (g_find_program_in_path ("pdfinfo") && g_find_program_in_path ("pdffonts"))
+    {
+      g_autofree char *info = NULL, *fonts = NULL;
+      const char *argv1[] = { "pdfinfo", pdf, NULL };
+      const char *argv2[] = { "pdffonts", pdf, NULL };
+      int status;
+
+      g_assert_true (g_spawn_sync (NULL, (char **) argv1, NULL, G_SPAWN_SEARCH_PATH, NULL, NULL,
+                                   &info, NULL, &status, NULL));
+      g_assert_cmpint (status, ==, 0);
+      g_assert_nonnull (strstr (info, "Pages:           1"));
+      g_assert_true (g_spawn_sync (NULL, (char **) argv2, NULL, G_SPAWN_SEARCH_PATH, NULL, NULL,
+                                   &fonts, NULL, &status, NULL));
+      g_assert_cmpint (status, ==, 0);
+      /* A header, a rule, then one line per font: each embedded ("yes" in "emb"). */
+      g_assert_nonnull (strstr (fonts, " yes "));
+      g_assert_null (strstr (fonts, " no  no "));
+    }
+  else
+    g_test_message ("pdfinfo/pdffonts (poppler-utils) not installed: the PDF is not parsed");
+  g_unlink (pdf);
+  g_unlink (svg);
+  g_rmdir (dir);
 }
 
 static void
@@ -158,10 +302,11 @@ test_sheet_needs_complete_result (void)
   g_autoptr (CreaseResult) result = make_result ();
   g_autoptr (CreaseImage) se = flat_rgb (W, H, 0, 0, 250);
   g_autoptr (GError) error = NULL;
+  CreaseSheet sheet = make_sheet (result, se, se);
 
   /* A drag preview computes only the method on screen. */
   g_clear_pointer (&result->eri, crease_image_unref);
-  g_assert_null (crease_export_sheet_render (se, result, &error));
+  g_assert_null (crease_export_sheet_render (&sheet, &error));
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FAILED);
 }
 
@@ -187,24 +332,25 @@ test_sheet_written_atomically (void)
   g_autofree char *blocked = g_build_filename (dir, "blocked.png", NULL);
   g_autofree char *inside = g_build_filename (blocked, "keep", NULL);
   g_autoptr (GdkPixbuf) pixbuf = NULL;
-  int sw, sh;
+  CreaseSheet sheet = make_sheet (result, se, se);
+  CreaseSheetLayout l;
 
   /* Over an old file: replaced whole, no temporary file left beside it. */
   g_assert_true (g_file_set_contents (path, "old", -1, NULL));
-  g_assert_true (crease_export_sheet (se, result, path, &error));
+  g_assert_true (crease_export_sheet (&sheet, path, &error));
   g_assert_no_error (error);
   g_assert_cmpint (count_entries (dir), ==, 1);
   pixbuf = gdk_pixbuf_new_from_file (path, &error);
   g_assert_no_error (error);
-  crease_export_sheet_size (W, H, &sw, &sh);
-  g_assert_cmpint (gdk_pixbuf_get_width (pixbuf), ==, sw);
-  g_assert_cmpint (gdk_pixbuf_get_height (pixbuf), ==, sh);
+  crease_export_sheet_layout (&sheet, &l);
+  g_assert_cmpint (gdk_pixbuf_get_width (pixbuf), ==, l.width);
+  g_assert_cmpint (gdk_pixbuf_get_height (pixbuf), ==, l.height);
 
   /* A failed write (the name is a non-empty folder) names the file and leaves what was
    * there, and no temporary file. */
   g_assert_cmpint (g_mkdir (blocked, 0755), ==, 0);
   g_assert_true (g_file_set_contents (inside, "x", -1, NULL));
-  g_assert_false (crease_export_sheet (se, result, blocked, &error));
+  g_assert_false (crease_export_sheet (&sheet, blocked, &error));
   g_assert_error (error, CREASE_ERROR, CREASE_ERROR_IO);
   g_assert_nonnull (strstr (error->message, blocked));
   g_assert_true (g_file_test (inside, G_FILE_TEST_IS_REGULAR));
@@ -264,6 +410,8 @@ main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/export/sheet-layout", test_sheet_layout);
+  g_test_add_func ("/export/sheet-face-box-and-zoom", test_sheet_face_box_and_zoom);
+  g_test_add_func ("/export/sheet-pdf-svg", test_sheet_pdf_svg);
   g_test_add_func ("/export/sheet-needs-complete-result", test_sheet_needs_complete_result);
   g_test_add_func ("/export/sheet-written-atomically", test_sheet_written_atomically);
   g_test_add_func ("/export/result-and-report", test_result_and_report);

@@ -1,46 +1,19 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Export: result image, JSON report, and the Fig. 7-style comparison sheet (cairo + pango). */
+/* Export: result image, JSON report, and the Fig. 7-style comparison sheet (cairo + pango;
+ * PNG, PDF, SVG). */
 #include "config.h"
 
 #include <glib/gi18n.h>
 #include <math.h>
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
 #include <pango/pangocairo.h>
+#include <string.h>
 
 #include "crease-error.h"
 #include "crease-export.h"
 #include "crease-palette.h"
 #include "crease-report.h"
-
-#define MARGIN 16
-#define TITLE_HEIGHT 40
-#define CAPTION_HEIGHT 48
-
-static int
-panel_height (int width, int height)
-{
-  return MAX (1, (int) lround ((double) CREASE_SHEET_PANEL_WIDTH * height / MAX (width, 1)));
-}
-
-void
-crease_export_sheet_size (int width, int height, int *sheet_width, int *sheet_height)
-{
-  int ph = panel_height (width, height);
-
-  *sheet_width = 3 * CREASE_SHEET_PANEL_WIDTH + 4 * MARGIN;
-  *sheet_height = TITLE_HEIGHT + 2 * (ph + CAPTION_HEIGHT) + 3 * MARGIN;
-}
-
-void
-crease_export_sheet_panel (int width, int height, int index, cairo_rectangle_int_t *rect)
-{
-  int ph = panel_height (width, height);
-  int row = index / 3, col = index % 3;
-
-  rect->x = MARGIN + col * (CREASE_SHEET_PANEL_WIDTH + MARGIN);
-  rect->y = TITLE_HEIGHT + MARGIN + row * (ph + CAPTION_HEIGHT + MARGIN);
-  rect->width = CREASE_SHEET_PANEL_WIDTH;
-  rect->height = ph;
-}
 
 static guint8
 to_byte (float v)
@@ -76,36 +49,152 @@ surface_from_image (const CreaseImage *image)
   return s;
 }
 
-/* Draws @image fitted (aspect kept, centred) into @rect. */
-static void
-draw_panel (cairo_t *cr, cairo_surface_t *image, const cairo_rectangle_int_t *rect)
+static int
+compare_floats (const float *a, const float *b)
 {
-  int w = cairo_image_surface_get_width (image), h = cairo_image_surface_get_height (image);
-  double scale = MIN ((double) rect->width / w, (double) rect->height / h);
-  double ox = rect->x + (rect->width - w * scale) / 2, oy = rect->y + (rect->height - h * scale) / 2;
+  return (*a > *b) - (*a < *b);
+}
+
+/* The sheet (doc/algorithm.md §7 for its figures): a title, then rows of panels cut to the
+ * face box of the result at full resolution, each with a caption:
+ *   source expression | target neutral | DaWF          | ERI
+ *   D_src (regions)   | D_syn (DaWF)   | D_syn (ERI)   | colour bar
+ * and, with a zoom region, 100 % crops of that region: target neutral | DaWF | ERI. */
+
+#define FACE_MARGIN 0.2    /* of the landmarks' box, on each side */
+
+static double
+font_px (const CreaseSheetLayout *l)
+{
+  return MAX (14.0, l->cell_width / 30.0);
+}
+
+/* The box of @lm widened by FACE_MARGIN, inside a @width x @height image; the whole image
+ * without landmarks (aligned mode). */
+static void
+face_box (const CreaseLandmarks *lm, int width, int height, cairo_rectangle_int_t *box)
+{
+  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE, mx, my;
+
+  if (lm == NULL || lm->n == 0)
+    {
+      *box = (cairo_rectangle_int_t) { 0, 0, width, height };
+      return;
+    }
+  for (int i = 0; i < lm->n; i++)
+    {
+      x0 = MIN (x0, lm->points[i].x);
+      y0 = MIN (y0, lm->points[i].y);
+      x1 = MAX (x1, lm->points[i].x);
+      y1 = MAX (y1, lm->points[i].y);
+    }
+  mx = FACE_MARGIN * (x1 - x0);
+  my = FACE_MARGIN * (y1 - y0);
+  box->x = CLAMP ((int) floor (x0 - mx), 0, width - 1);
+  box->y = CLAMP ((int) floor (y0 - 1.5 * my), 0, height - 1);   /* the forehead */
+  box->width = CLAMP ((int) ceil (x1 + mx), box->x + 1, width) - box->x;
+  box->height = CLAMP ((int) ceil (y1 + my), box->y + 1, height) - box->y;
+}
+
+/* The bounding box of region @r on the result's grid, widened by a quarter; FALSE when
+ * the region is empty. */
+static gboolean
+region_box (const CreaseLabels *labels, int r, cairo_rectangle_int_t *box)
+{
+  int x0 = G_MAXINT, y0 = G_MAXINT, x1 = -1, y1 = -1, mx, my;
+
+  if (labels == NULL || r <= 0)
+    return FALSE;
+  for (int y = 0; y < labels->height; y++)
+    for (int x = 0; x < labels->width; x++)
+      if (labels->data[(gsize) y * labels->width + x] == r)
+        {
+          x0 = MIN (x0, x);
+          y0 = MIN (y0, y);
+          x1 = MAX (x1, x);
+          y1 = MAX (y1, y);
+        }
+  if (x1 < 0)
+    return FALSE;
+  mx = MAX (8, (x1 - x0) / 4);
+  my = MAX (8, (y1 - y0) / 4);
+  box->x = MAX (0, x0 - mx);
+  box->y = MAX (0, y0 - my);
+  box->width = MIN (labels->width, x1 + 1 + mx) - box->x;
+  box->height = MIN (labels->height, y1 + 1 + my) - box->y;
+  return TRUE;
+}
+
+void
+crease_export_sheet_layout (const CreaseSheet *sheet, CreaseSheetLayout *l)
+{
+  const CreaseResult *result = sheet->result;
+  int gap, caption, title;
+
+  memset (l, 0, sizeof *l);
+  face_box (result->landmarks_te, result->width, result->height, &l->face);
+  l->cell_width = l->face.width;
+  l->cell_height = l->face.height;
+  gap = (int) lround (font_px (l));
+  caption = (int) lround (3.2 * font_px (l));
+  title = (int) lround (3 * font_px (l));
+  l->has_zoom = region_box (result->labels, sheet->zoom_region, &l->zoom);
+  l->n_panels = l->has_zoom ? CREASE_SHEET_N_PANELS : CREASE_SHEET_N_PANELS - 3;
+  for (int i = 0; i < l->n_panels; i++)
+    {
+      int row = i / 4, col = i % 4;
+      cairo_rectangle_int_t *p = &l->panel[i];
+
+      p->x = gap + col * (l->cell_width + gap);
+      p->y = title + row * (l->cell_height + caption + gap);
+      p->width = l->cell_width;
+      p->height = l->cell_height;
+      if (row == 2)
+        {
+          /* The zoom row: at 1:1 (100 %), never larger than a cell, under the cells. */
+          p->width = MIN (l->zoom.width, l->cell_width);
+          p->height = MIN (l->zoom.height, l->cell_height);
+        }
+    }
+  l->width = 4 * l->cell_width + 5 * gap;
+  l->height = title + 2 * (l->cell_height + caption + gap)
+              + (l->has_zoom ? l->panel[8].height + caption + gap : 0);
+}
+
+/* @image cut to @crop (in its own pixels) and fitted (aspect kept, centred) into @rect. */
+static void
+draw_panel (cairo_t *cr, cairo_surface_t *image, const cairo_rectangle_int_t *crop,
+            const cairo_rectangle_int_t *rect)
+{
+  double scale = MIN ((double) rect->width / crop->width, (double) rect->height / crop->height);
+  double ox = rect->x + (rect->width - crop->width * scale) / 2;
+  double oy = rect->y + (rect->height - crop->height * scale) / 2;
 
   cairo_save (cr);
   cairo_rectangle (cr, rect->x, rect->y, rect->width, rect->height);
   cairo_set_source_rgb (cr, 0.2, 0.2, 0.2);
   cairo_fill (cr);
+  cairo_rectangle (cr, ox, oy, crop->width * scale, crop->height * scale);
+  cairo_clip (cr);
   cairo_translate (cr, ox, oy);
   cairo_scale (cr, scale, scale);
-  cairo_set_source_surface (cr, image, 0, 0);
-  cairo_pattern_set_filter (cairo_get_source (cr), CAIRO_FILTER_GOOD);
+  cairo_set_source_surface (cr, image, -crop->x, -crop->y);
+  cairo_pattern_set_filter (cairo_get_source (cr), scale == 1 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_GOOD);
   cairo_paint (cr);
   cairo_restore (cr);
   cairo_surface_destroy (image);
 }
 
 static void
-draw_text (cairo_t *cr, const char *markup, int x, int y, int width, const char *font)
+draw_text (cairo_t *cr, const char *markup, int x, int y, int width, double px, PangoAlignment align)
 {
   PangoLayout *layout = pango_cairo_create_layout (cr);
-  PangoFontDescription *desc = pango_font_description_from_string (font);
+  PangoFontDescription *desc = pango_font_description_from_string ("Sans");
 
+  pango_font_description_set_absolute_size (desc, px * PANGO_SCALE);
   pango_layout_set_font_description (layout, desc);
   pango_layout_set_width (layout, width * PANGO_SCALE);
-  pango_layout_set_alignment (layout, PANGO_ALIGN_CENTER);
+  pango_layout_set_alignment (layout, align);
   pango_layout_set_wrap (layout, PANGO_WRAP_WORD_CHAR);
   pango_layout_set_markup (layout, markup, -1);
   cairo_set_source_rgb (cr, 0, 0, 0);
@@ -121,69 +210,188 @@ cord_caption (const char *title, const CreaseCord *cord, const CreaseCord *cord0
   g_autofree char *t = g_markup_escape_text (title, -1);
 
   if (cord == NULL)
-    return g_steal_pointer (&t);
+    return g_strdup_printf ("<b>%s</b>", t);
   /* Translators: the figures under a panel of the comparison sheet. */
   return g_strdup_printf (_("<b>%s</b>\nCorD %.4f   CorD₀ %.4f"), t, cord->overall, cord0->overall);
 }
 
 static void
-caption (cairo_t *cr, const cairo_rectangle_int_t *rect, char *markup)
+caption (cairo_t *cr, const CreaseSheetLayout *l, int i, char *markup)
 {
-  draw_text (cr, markup, rect->x, rect->y + rect->height + 4, rect->width, "Sans 11");
+  const cairo_rectangle_int_t *rect = &l->panel[i];
+
+  draw_text (cr, markup, rect->x, rect->y + rect->height + font_px (l) / 3,
+             i >= 8 ? l->cell_width : rect->width, font_px (l),
+             i >= 8 ? PANGO_ALIGN_LEFT : PANGO_ALIGN_CENTER);
   g_free (markup);
 }
 
-cairo_surface_t *
-crease_export_sheet_render (const CreaseImage *se, const CreaseResult *result, GError **error)
+/* D_src where the regions are (doc/algorithm.md §7: CorD is taken over BM), 0 elsewhere:
+ * hair and background misregistration would swamp the map. */
+static CreaseImage *
+masked (const CreaseImage *plane, const CreaseLabels *labels)
 {
-  cairo_surface_t *sheet;
-  cairo_t *cr;
-  cairo_rectangle_int_t rect[CREASE_SHEET_N_PANELS];
-  int sw, sh;
+  CreaseImage *out = crease_image_copy (plane);
+
+  if (labels == NULL || labels->width != plane->width || labels->height != plane->height)
+    return out;
+  for (gsize i = 0; i < crease_image_n_pixels (out); i++)
+    if (labels->data[i] == 0)
+      out->data[i] = 0;
+  return out;
+}
+
+/* The 99th percentile of |D_src| over the regions, at least 1 grey level. */
+static double
+region_scale (const CreaseImage *plane, const CreaseLabels *labels)
+{
+  g_autoptr (GArray) values = g_array_new (FALSE, FALSE, sizeof (float));
   double scale;
-  g_autofree char *title = NULL;
 
-  g_return_val_if_fail (result != NULL, NULL);
+  for (gsize i = 0; i < crease_image_n_pixels (plane); i++)
+    if (labels == NULL || labels->data[i] != 0)
+      {
+        float v = fabsf (plane->data[i]);
 
-  if (se == NULL || result->dawf == NULL || result->eri == NULL || result->d_src == NULL
+        g_array_append_val (values, v);
+      }
+  if (values->len == 0)
+    return 1;
+  g_array_sort (values, (GCompareFunc) compare_floats);
+  scale = g_array_index (values, float, (guint) floor (0.99 * (values->len - 1)));
+  return MAX (1.0, scale);
+}
+
+/* One colour bar for the three maps: +scale at the top, 0 (white) in the middle. */
+static void
+draw_colour_bar (cairo_t *cr, const CreaseSheetLayout *l, const cairo_rectangle_int_t *rect,
+                 double scale)
+{
+  int n = 256, bar_w = MAX (16, rect->width / 10), bar_h = rect->height * 3 / 4;
+  int bx = rect->x + rect->width / 6, by = rect->y + (rect->height - bar_h) / 2;
+  g_autoptr (CreaseImage) ramp = crease_image_new (1, n, 1);
+  cairo_surface_t *s;
+  double px = font_px (l);
+  g_autofree char *top = g_strdup_printf ("+%.0f", scale);
+  g_autofree char *bottom = g_strdup_printf ("−%.0f", scale);
+  g_autofree char *unit = g_strdup_printf (_("<b>Difference</b>\ngrey levels\n(saturates at ±%.0f,\nthe 99th percentile\nof |D_src|)"), scale);
+
+  for (int i = 0; i < n; i++)
+    ramp->data[i] = (float) (scale * (1.0 - 2.0 * i / (n - 1)));
+  s = crease_surface_heat (ramp, scale);
+  cairo_save (cr);
+  cairo_rectangle (cr, bx, by, bar_w, bar_h);
+  cairo_clip (cr);
+  cairo_translate (cr, bx, by);
+  cairo_scale (cr, bar_w, (double) bar_h / n);
+  cairo_set_source_surface (cr, s, 0, 0);
+  cairo_pattern_set_filter (cairo_get_source (cr), CAIRO_FILTER_BILINEAR);
+  cairo_pattern_set_extend (cairo_get_source (cr), CAIRO_EXTEND_PAD);
+  cairo_paint (cr);
+  cairo_restore (cr);
+  cairo_surface_destroy (s);
+  cairo_set_source_rgb (cr, 0, 0, 0);
+  cairo_set_line_width (cr, 1);
+  cairo_rectangle (cr, bx + 0.5, by + 0.5, bar_w - 1, bar_h - 1);
+  cairo_stroke (cr);
+  for (int k = 0; k < 3; k++)
+    {
+      double y = by + k * bar_h / 2.0;
+      const char *label = k == 0 ? top : k == 1 ? "0" : bottom;
+
+      cairo_move_to (cr, bx + bar_w, y);
+      cairo_line_to (cr, bx + bar_w + px / 2, y);
+      cairo_stroke (cr);
+      draw_text (cr, label, bx + bar_w + px * 0.7, (int) (y - px * 0.7), (int) (px * 6), px,
+                 PANGO_ALIGN_LEFT);
+    }
+  draw_text (cr, unit, bx + bar_w + px * 5, by, rect->x + rect->width - (bx + bar_w + (int) (px * 5)),
+             px, PANGO_ALIGN_LEFT);
+}
+
+static gboolean
+sheet_complete (const CreaseSheet *sheet, GError **error)
+{
+  const CreaseResult *result = sheet->result;
+
+  if (sheet->source_expression == NULL || sheet->target_neutral == NULL || result == NULL
+      || result->dawf == NULL || result->eri == NULL || result->d_src == NULL
       || result->d_syn_dawf == NULL || result->d_syn_eri == NULL)
     {
       g_set_error_literal (error, CREASE_ERROR, CREASE_ERROR_FAILED,
                            _("The comparison sheet needs a complete result with DaWF, ERI "
                              "and their difference maps: wait for the result to finish"));
-      return NULL;
+      return FALSE;
     }
-  crease_export_sheet_size (result->width, result->height, &sw, &sh);
-  for (int i = 0; i < CREASE_SHEET_N_PANELS; i++)
-    crease_export_sheet_panel (result->width, result->height, i, &rect[i]);
-  sheet = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, sw, sh);
-  cr = cairo_create (sheet);
+  return TRUE;
+}
+
+static void
+draw_sheet (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l)
+{
+  const CreaseResult *result = sheet->result;
+  const CreaseImage *se = sheet->source_expression;
+  cairo_rectangle_int_t se_box;
+  g_autoptr (CreaseImage) d_src = masked (result->d_src, result->labels);
+  double scale = region_scale (result->d_src, result->labels);
+  g_autofree char *title = NULL;
+  g_autofree char *zoom_title = NULL;
+
+  face_box (sheet->source_landmarks, se->width, se->height, &se_box);
   cairo_set_source_rgb (cr, 1, 1, 1);
   cairo_paint (cr);
+  title = g_strdup_printf (_("<b>Crease</b>: DaWF and ERI on a %d×%d target; the face at full "
+                             "resolution"), result->width, result->height);
+  draw_text (cr, title, l->panel[0].x, (int) (font_px (l) * 0.8), l->width, font_px (l) * 1.3,
+             PANGO_ALIGN_LEFT);
 
-  title = g_strdup_printf (_("<b>Crease</b>: DaWF and ERI on a %d×%d target"),
-                           result->width, result->height);
-  draw_text (cr, title, MARGIN, MARGIN / 2, sw - 2 * MARGIN, "Sans 14");
-
+  draw_panel (cr, surface_from_image (se), &se_box, &l->panel[0]);
+  draw_panel (cr, surface_from_image (sheet->target_neutral), &l->face, &l->panel[1]);
+  draw_panel (cr, surface_from_image (result->dawf), &l->face, &l->panel[2]);
+  draw_panel (cr, surface_from_image (result->eri), &l->face, &l->panel[3]);
   /* One scale for all three maps: the synthesised ones compare with the source's. */
-  scale = crease_heat_scale (result->d_src);
-  draw_panel (cr, surface_from_image (se), &rect[0]);
-  draw_panel (cr, surface_from_image (result->dawf), &rect[1]);
-  draw_panel (cr, surface_from_image (result->eri), &rect[2]);
-  draw_panel (cr, crease_surface_heat (result->d_src, scale), &rect[3]);
-  draw_panel (cr, crease_surface_heat (result->d_syn_dawf, scale), &rect[4]);
-  draw_panel (cr, crease_surface_heat (result->d_syn_eri, scale), &rect[5]);
+  draw_panel (cr, crease_surface_heat (d_src, scale), &l->face, &l->panel[4]);
+  draw_panel (cr, crease_surface_heat (result->d_syn_dawf, scale), &l->face, &l->panel[5]);
+  draw_panel (cr, crease_surface_heat (result->d_syn_eri, scale), &l->face, &l->panel[6]);
+  draw_colour_bar (cr, l, &l->panel[7], scale);
 
-  caption (cr, &rect[0], cord_caption (_("Source expression"), NULL, NULL));
-  caption (cr, &rect[1], cord_caption (_("DaWF"), &result->cord_dawf, &result->cord0_dawf));
-  caption (cr, &rect[2], cord_caption (_("ERI"), &result->cord_eri, &result->cord0_eri));
-  caption (cr, &rect[3], g_strdup_printf (_("<b>D_src</b>\nheat scale ±%.0f grey levels"), scale));
-  caption (cr, &rect[4], cord_caption (_("D_syn (DaWF)"), &result->cord_dawf, &result->cord0_dawf));
-  caption (cr, &rect[5], cord_caption (_("D_syn (ERI)"), &result->cord_eri, &result->cord0_eri));
+  caption (cr, l, 0, cord_caption (_("Source expression"), NULL, NULL));
+  caption (cr, l, 1, cord_caption (_("Target neutral"), NULL, NULL));
+  caption (cr, l, 2, cord_caption (_("DaWF"), &result->cord_dawf, &result->cord0_dawf));
+  caption (cr, l, 3, cord_caption (_("ERI"), &result->cord_eri, &result->cord0_eri));
+  caption (cr, l, 4, cord_caption (_("D_src, in the regions"), NULL, NULL));
+  caption (cr, l, 5, cord_caption (_("D_syn (DaWF)"), &result->cord_dawf, &result->cord0_dawf));
+  caption (cr, l, 6, cord_caption (_("D_syn (ERI)"), &result->cord_eri, &result->cord0_eri));
+  if (!l->has_zoom)
+    return;
+  draw_panel (cr, surface_from_image (sheet->target_neutral), &l->zoom, &l->panel[8]);
+  draw_panel (cr, surface_from_image (result->dawf), &l->zoom, &l->panel[9]);
+  draw_panel (cr, surface_from_image (result->eri), &l->zoom, &l->panel[10]);
+  zoom_title = g_strdup_printf (_("Region %d at 100 %%"), sheet->zoom_region);
+  caption (cr, l, 8, cord_caption (zoom_title, NULL, NULL));
+  caption (cr, l, 9, g_strdup_printf (_("<b>DaWF</b>, region %d: CorD %.4f"), sheet->zoom_region,
+                                      result->cord_dawf.region[sheet->zoom_region]));
+  caption (cr, l, 10, g_strdup_printf (_("<b>ERI</b>, region %d: CorD %.4f"), sheet->zoom_region,
+                                       result->cord_eri.region[sheet->zoom_region]));
+}
 
+cairo_surface_t *
+crease_export_sheet_render (const CreaseSheet *sheet, GError **error)
+{
+  CreaseSheetLayout l;
+  cairo_surface_t *surface;
+  cairo_t *cr;
+
+  g_return_val_if_fail (sheet != NULL, NULL);
+  if (!sheet_complete (sheet, error))
+    return NULL;
+  crease_export_sheet_layout (sheet, &l);
+  surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, l.width, l.height);
+  cr = cairo_create (surface);
+  draw_sheet (cr, sheet, &l);
   cairo_destroy (cr);
-  cairo_surface_flush (sheet);
-  return sheet;
+  cairo_surface_flush (surface);
+  return surface;
 }
 
 static cairo_status_t
@@ -193,20 +401,77 @@ append_bytes (void *closure, const unsigned char *data, unsigned int length)
   return CAIRO_STATUS_SUCCESS;
 }
 
-gboolean
-crease_export_sheet (const CreaseImage *se, const CreaseResult *result, const char *path,
-                     GError **error)
+/* PDF and SVG pages in points: a quarter point per image pixel (288 dpi), the photos
+ * embedded at full resolution, the text as text (cairo embeds the font subsets). */
+#define POINTS_PER_PIXEL 0.25
+
+static cairo_status_t
+render_vector (const CreaseSheet *sheet, gboolean pdf, GByteArray *bytes)
 {
-  cairo_surface_t *sheet = crease_export_sheet_render (se, result, error);
-  g_autoptr (GByteArray) png = NULL;
+  CreaseSheetLayout l;
+  cairo_surface_t *surface;
+  cairo_t *cr;
+  cairo_status_t status;
+
+  crease_export_sheet_layout (sheet, &l);
+  if (pdf)
+    surface = cairo_pdf_surface_create_for_stream (append_bytes, bytes, l.width * POINTS_PER_PIXEL,
+                                                   l.height * POINTS_PER_PIXEL);
+  else
+    surface = cairo_svg_surface_create_for_stream (append_bytes, bytes, l.width * POINTS_PER_PIXEL,
+                                                   l.height * POINTS_PER_PIXEL);
+  cr = cairo_create (surface);
+  cairo_scale (cr, POINTS_PER_PIXEL, POINTS_PER_PIXEL);
+  draw_sheet (cr, sheet, &l);
+  status = cairo_status (cr);
+  cairo_destroy (cr);
+  cairo_surface_finish (surface);
+  if (status == CAIRO_STATUS_SUCCESS)
+    status = cairo_surface_status (surface);
+  cairo_surface_destroy (surface);
+  return status;
+}
+
+CreaseSheetFormat
+crease_export_sheet_format (const char *path)
+{
+  g_autofree char *lower = g_ascii_strdown (path, -1);
+
+  if (g_str_has_suffix (lower, ".pdf"))
+    return CREASE_SHEET_PDF;
+  if (g_str_has_suffix (lower, ".svg"))
+    return CREASE_SHEET_SVG;
+  if (g_str_has_suffix (lower, ".png"))
+    return CREASE_SHEET_PNG;
+  return CREASE_SHEET_UNKNOWN;
+}
+
+gboolean
+crease_export_sheet (const CreaseSheet *sheet, const char *path, GError **error)
+{
+  CreaseSheetFormat format = crease_export_sheet_format (path);
+  g_autoptr (GByteArray) bytes = NULL;
   g_autoptr (GError) local = NULL;
   cairo_status_t status;
 
-  if (sheet == NULL)
+  if (format == CREASE_SHEET_UNKNOWN)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_UNSUPPORTED,
+                   _("Cannot save %s: the name of a sheet must end in .pdf, .svg or .png"), path);
+      return FALSE;
+    }
+  if (!sheet_complete (sheet, error))
     return FALSE;
-  png = g_byte_array_new ();
-  status = cairo_surface_write_to_png_stream (sheet, append_bytes, png);
-  cairo_surface_destroy (sheet);
+  bytes = g_byte_array_new ();
+  if (format == CREASE_SHEET_PNG)
+    {
+      cairo_surface_t *png = crease_export_sheet_render (sheet, error);
+
+      status = cairo_surface_write_to_png_stream (png, append_bytes, bytes);
+      cairo_surface_destroy (png);
+    }
+  else
+    status = render_vector (sheet, format == CREASE_SHEET_PDF, bytes);
   if (status != CAIRO_STATUS_SUCCESS)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("Cannot make the sheet %s: %s"),
@@ -214,7 +479,7 @@ crease_export_sheet (const CreaseImage *se, const CreaseResult *result, const ch
       return FALSE;
     }
   /* g_file_set_contents writes a temporary file and renames it over @path. */
-  if (!g_file_set_contents (path, (const char *) png->data, png->len, &local))
+  if (!g_file_set_contents (path, (const char *) bytes->data, bytes->len, &local))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write %s: %s"), path,
                    local->message);

@@ -9,28 +9,51 @@
 
 G_BEGIN_DECLS
 
-/* The sheet: a title, then two rows of three panels, each with a caption below:
- *   source expression | DaWF           | ERI
- *   D_src             | D_syn (DaWF)   | D_syn (ERI)
- * Difference maps are diverging heat maps (blue < 0, white 0, red > 0) on one scale,
- * the 99th percentile of |D_src|, so the three compare. Captions give CorD and CorD0. */
-#define CREASE_SHEET_PANEL_WIDTH 360
-#define CREASE_SHEET_N_PANELS 6
+/* The comparison sheet, laid out like the paper's Fig. 7 but cut to the face box of the
+ * result (its te landmarks widened by a fifth; the whole image in aligned mode) at full
+ * resolution:
+ *   source expression | target neutral | DaWF         | ERI
+ *   D_src (regions)   | D_syn (DaWF)   | D_syn (ERI)  | one colour bar with its scale
+ * and, with a zoom region, a row of 100 % crops of it: target neutral | DaWF | ERI.
+ * Difference maps are diverging heat maps (blue < 0, white 0, red > 0) on one scale, the
+ * 99th percentile of |D_src| in the regions; D_src is shown in the regions only (where
+ * CorD is measured), so that hair and background misregistration do not swamp it.
+ * Captions give CorD and CorD0 under each result and D_syn panel. */
+typedef struct {
+  const CreaseImage *source_expression;       /* F_se, on its own grid */
+  const CreaseLandmarks *source_landmarks;    /* nullable: the whole F_se */
+  const CreaseImage *target_neutral;          /* F_tn: the result's grid */
+  const CreaseResult *result;
+  int zoom_region;                            /* 1..: 100 % crops of it; 0: none */
+} CreaseSheet;
 
-/* The sheet's size for a result of @width x @height pixels. */
-void crease_export_sheet_size (int width, int height, int *sheet_width, int *sheet_height);
-/* Where panel @index (0..5, row by row) lies on the sheet. */
-void crease_export_sheet_panel (int width, int height, int index, cairo_rectangle_int_t *rect);
+#define CREASE_SHEET_N_PANELS 11
+
+typedef struct {
+  int width, height;                          /* the sheet, in image pixels */
+  int cell_width, cell_height;                /* the face box's size */
+  cairo_rectangle_int_t face;                 /* on the result's grid */
+  gboolean has_zoom;
+  cairo_rectangle_int_t zoom;                 /* the zoom region's box, on the result's grid */
+  int n_panels;                               /* 8, or 11 with the zoom row */
+  cairo_rectangle_int_t panel[CREASE_SHEET_N_PANELS];   /* row by row; 7: the colour bar */
+} CreaseSheetLayout;
+
+typedef enum { CREASE_SHEET_UNKNOWN, CREASE_SHEET_PNG, CREASE_SHEET_PDF, CREASE_SHEET_SVG } CreaseSheetFormat;
+
+void crease_export_sheet_layout (const CreaseSheet *sheet, CreaseSheetLayout *layout);
+/* By @path's extension (.png, .pdf, .svg, any case). */
+CreaseSheetFormat crease_export_sheet_format (const char *path);
 
 /* Returns (transfer full) the sheet as an ARGB32 image surface, or NULL with
- * CREASE_ERROR_FAILED when @result lacks a DaWF or ERI result or its difference maps
- * (a drag preview), or @source_expression is NULL. */
-cairo_surface_t *crease_export_sheet_render (const CreaseImage *source_expression,
-                                             const CreaseResult *result, GError **error);
-/* Renders the sheet and writes it to @path as PNG, atomically (a temporary file beside
- * @path, then a rename). Fails with CREASE_ERROR_IO naming @path. */
-gboolean crease_export_sheet (const CreaseImage *source_expression, const CreaseResult *result,
-                              const char *path, GError **error);
+ * CREASE_ERROR_FAILED when the result lacks a DaWF or ERI result or its difference maps
+ * (a drag preview), or a photo is NULL. */
+cairo_surface_t *crease_export_sheet_render (const CreaseSheet *sheet, GError **error);
+/* Writes the sheet to @path as PNG, PDF or SVG (by its extension; else
+ * CREASE_ERROR_UNSUPPORTED), atomically (a temporary file beside @path, then a rename).
+ * PDF and SVG keep the photos at full resolution and the text as text, fonts embedded.
+ * Fails with CREASE_ERROR_IO naming @path. */
+gboolean crease_export_sheet (const CreaseSheet *sheet, const char *path, GError **error);
 
 /* Saves the image of @method (DAWF, ERI or WARP) as PNG or JPEG, chosen by @path's
  * extension (crease_image_save: atomic). Fails with CREASE_ERROR_FAILED when @result

@@ -68,8 +68,18 @@ on_export_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
                                            ? CREASE_METHOD_DAWF : shown_method (self),
                                    path, &error);
       else
-        ok = crease_export_sheet (crease_document_get_image (self->doc, CREASE_ROLE_SE), result,
-                                  path, &error);
+        {
+          /* The zoom row shows the region selected for the brush, when it is painted. */
+          CreaseSheet sheet = {
+            .source_expression = crease_document_get_image (self->doc, CREASE_ROLE_SE),
+            .source_landmarks = crease_document_get_landmarks (self->doc, CREASE_ROLE_SE),
+            .target_neutral = crease_document_get_image (self->doc, CREASE_ROLE_TN),
+            .result = result,
+            .zoom_region = crease_brush_tool_get_region (self->brush),
+          };
+
+          ok = crease_export_sheet (&sheet, path, &error);
+        }
       if (ok)
         {
           g_autofree char *text = g_strdup_printf (_("Exported %s"), path);
@@ -91,7 +101,7 @@ on_export_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
 static void
 export (CreaseWindow *self, ExportKind kind)
 {
-  static const char *names[] = { "result.png", "report.json", "comparison.png" };
+  static const char *names[] = { "result.png", "report.json", "comparison.pdf" };
   static const char *titles[] = { N_("Export the result"), N_("Export the report"),
                                   N_("Export a comparison sheet") };
   GtkFileChooserNative *chooser;
