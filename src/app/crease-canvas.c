@@ -198,6 +198,24 @@ draw_placeholder (CreaseCanvas *self, cairo_t *cr, double width, double height)
   g_object_unref (layout);
 }
 
+/* The zoom level, bottom right: screen pixels per image pixel, as a percentage. */
+static void
+draw_zoom_level (CreaseCanvas *self, cairo_t *cr, double width, double height)
+{
+  g_autofree char *text = g_strdup_printf ("%.0f %%", 100 * self->vt.scale);
+  PangoLayout *layout = gtk_widget_create_pango_layout (GTK_WIDGET (self), text);
+  int w, h;
+
+  pango_layout_get_pixel_size (layout, &w, &h);
+  cairo_set_source_rgba (cr, 0, 0, 0, 0.55);
+  cairo_rectangle (cr, width - w - 12, height - h - 4, w + 12, h + 4);
+  cairo_fill (cr);
+  cairo_set_source_rgb (cr, 1, 1, 1);
+  cairo_move_to (cr, width - w - 6, height - h - 2);
+  pango_cairo_show_layout (cr, layout);
+  g_object_unref (layout);
+}
+
 static void
 crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
 {
@@ -241,6 +259,8 @@ crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
       hook->func (self, cr, hook->data);
       cairo_restore (cr);
     }
+  if (images)
+    draw_zoom_level (self, cr, width, height);
   cairo_destroy (cr);
   gtk_snapshot_pop (snapshot);
 }
@@ -397,6 +417,9 @@ static gboolean
 on_key_pressed (GtkEventControllerKey *controller, guint keyval, guint keycode,
                 GdkModifierType state, CreaseCanvas *self)
 {
+  /* Ctrl and Alt keys are the window's (Alt+1: the DaWF result). */
+  if (state & (GDK_CONTROL_MASK | GDK_ALT_MASK))
+    return self->tool && self->tool->key && self->tool->key (self->tool_data, self, keyval, state);
   switch (keyval)
     {
     case GDK_KEY_space:
@@ -651,7 +674,13 @@ crease_canvas_fit (CreaseCanvas *self)
 void
 crease_canvas_one_to_one (CreaseCanvas *self)
 {
+  double x, y;
+
   g_return_if_fail (CREASE_IS_CANVAS (self));
-  crease_view_transform_one_to_one (&self->vt);
+  /* The image point under the pointer stays under it (else the view's centre). */
+  if (crease_canvas_get_pointer (self, &x, &y) && self->vt.scale > 0)
+    crease_view_transform_zoom_at (&self->vt, 1 / self->vt.scale, x, y);
+  else
+    crease_view_transform_one_to_one (&self->vt);
   gtk_widget_queue_draw (GTK_WIDGET (self));
 }

@@ -14,6 +14,7 @@ struct _CreaseResultView {
   double overlay_opacity;
   CreaseTextures fresh;     /* what came with the last reply */
   char *stale;              /* why the picture no longer matches the document, or NULL */
+  double heat_scale;        /* of the heat maps shown */
   GdkTexture *dawf, *eri, *warp, *d_src, *d_syn_dawf, *d_syn_eri, *labels;
 };
 
@@ -96,6 +97,52 @@ draw_stale (CreaseResultView *self, CreaseCanvas *canvas, cairo_t *cr)
   g_object_unref (layout);
 }
 
+/* The heat maps' colour bar, at the right edge: +scale red at the top, 0 white, -scale
+ * blue, in grey levels of Y (doc/algorithm.md §7: D_src = se - sn, D_syn = Y_te - tn). */
+static void
+draw_colour_bar (CreaseResultView *self, CreaseCanvas *canvas, cairo_t *cr)
+{
+  int width = gtk_widget_get_width (GTK_WIDGET (canvas));
+  int height = gtk_widget_get_height (GTK_WIDGET (canvas));
+  int bar_h = MAX (40, height / 2), bar_w = 14, x = width - bar_w - 58, y = (height - bar_h) / 2;
+  cairo_pattern_t *ramp = cairo_pattern_create_linear (0, y, 0, y + bar_h);
+  g_autofree char *top = g_strdup_printf ("+%.0f", self->heat_scale);
+  g_autofree char *bottom = g_strdup_printf ("−%.0f", self->heat_scale);
+  const char *labels[3] = { top, "0", bottom };
+  PangoLayout *unit = gtk_widget_create_pango_layout (GTK_WIDGET (canvas), _("grey levels"));
+  int uw, uh, left;
+
+  pango_layout_get_pixel_size (unit, &uw, &uh);
+  left = MIN (x - 6, width - uw - 12);
+  cairo_save (cr);
+  cairo_set_source_rgba (cr, 0, 0, 0, 0.55);
+  cairo_rectangle (cr, left, y - uh - 8, width - 6 - left, bar_h + uh + 24);
+  cairo_fill (cr);
+  /* The palette's diverging map: red -> white -> blue, linear in the value. */
+  cairo_pattern_add_color_stop_rgb (ramp, 0, 1, 0, 0);
+  cairo_pattern_add_color_stop_rgb (ramp, 0.5, 1, 1, 1);
+  cairo_pattern_add_color_stop_rgb (ramp, 1, 0, 0, 1);
+  cairo_set_source (cr, ramp);
+  cairo_rectangle (cr, x, y, bar_w, bar_h);
+  cairo_fill (cr);
+  cairo_pattern_destroy (ramp);
+  cairo_set_source_rgb (cr, 1, 1, 1);
+  for (int k = 0; k < 3; k++)
+    {
+      PangoLayout *layout = gtk_widget_create_pango_layout (GTK_WIDGET (canvas), labels[k]);
+      int lw, lh;
+
+      pango_layout_get_pixel_size (layout, &lw, &lh);
+      cairo_move_to (cr, x + bar_w + 4, y + k * bar_h / 2.0 - lh / 2.0);
+      pango_cairo_show_layout (cr, layout);
+      g_object_unref (layout);
+    }
+  cairo_move_to (cr, left + 4, y - uh - 6);
+  pango_cairo_show_layout (cr, unit);
+  g_object_unref (unit);
+  cairo_restore (cr);
+}
+
 /* Says what is shown, bottom left, so that a screenshot tells DaWF from ERI. */
 static void
 draw_caption (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
@@ -106,6 +153,8 @@ draw_caption (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
 
   if (self->warp == NULL)
     return;
+  if (self->mode == CREASE_RESULT_DIFFERENCE && self->d_src != NULL && self->heat_scale > 0)
+    draw_colour_bar (self, canvas, cr);
   if (self->stale != NULL)
     draw_stale (self, canvas, cr);
   layout = gtk_widget_create_pango_layout (GTK_WIDGET (canvas), crease_result_view_describe (self));
@@ -174,7 +223,7 @@ crease_result_view_set_stale (CreaseResultView *self, const char *reason)
 const char *
 crease_result_view_get_stale (CreaseResultView *self)
 {
-  return self->warp != NULL ? self->stale : NULL;
+  return self->stale;
 }
 
 static void
@@ -194,6 +243,8 @@ crease_result_view_take (CreaseResultView *self, CreaseWorkerReply *reply)
   take_one (&self->dawf, &reply->dawf, CREASE_TEXTURE_DAWF, &self->fresh);
   take_one (&self->eri, &reply->eri, CREASE_TEXTURE_ERI, &self->fresh);
   take_one (&self->warp, &reply->warp, CREASE_TEXTURE_WARP, &self->fresh);
+  if (reply->d_src != NULL)
+    self->heat_scale = reply->heat_scale;
   take_one (&self->d_src, &reply->d_src, CREASE_TEXTURE_HEAT, &self->fresh);
   take_one (&self->d_syn_dawf, &reply->d_syn_dawf, CREASE_TEXTURE_HEAT, &self->fresh);
   take_one (&self->d_syn_eri, &reply->d_syn_eri, CREASE_TEXTURE_HEAT, &self->fresh);

@@ -27,7 +27,7 @@ void crease_result_view_take (CreaseResultView *view, CreaseWorkerReply *reply);
 void crease_result_view_clear (CreaseResultView *view);
 /* Marks the picture out of date (dimmed, with @reason, nullable: current again). */
 void crease_result_view_set_stale (CreaseResultView *view, const char *reason);
-/* The reason shown, or NULL when the picture is current or there is none. */
+/* The reason given (shown over the picture, or instead of it), or NULL when current. */
 const char *crease_result_view_get_stale (CreaseResultView *view);
 
 void crease_result_view_set_mode (CreaseResultView *view, CreaseResultMode mode);

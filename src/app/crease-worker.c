@@ -91,6 +91,7 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures)
       /* One scale for D_src and both D_syn, so that they compare by colour. */
       double scale = crease_heat_scale (r->d_src);
 
+      reply->heat_scale = scale;
       reply->d_src = crease_texture_heat (r->d_src, scale);
       if (r->d_syn_dawf)
         reply->d_syn_dawf = crease_texture_heat (r->d_syn_dawf, scale);

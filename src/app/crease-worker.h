@@ -29,6 +29,7 @@ typedef struct {
   GArray *folded;           /* of int landmark indices, or NULL */
   GdkTexture *dawf, *eri, *warp;
   GdkTexture *d_src, *d_syn_dawf, *d_syn_eri;
+  double heat_scale;        /* grey levels at which the heat maps saturate */
   GdkTexture *labels;
 } CreaseWorkerReply;
 
