@@ -348,6 +348,25 @@ tool_leave (gpointer data, CreaseCanvas *canvas)
   redraw (self);
 }
 
+/* Tab or N, Shift+Tab or P: the one landmark after (before) the first selected, by index,
+ * round the set; the first (last) when none is selected. */
+static void
+step_selection (CreaseLandmarkTool *self, const CreaseLandmarks *lm, int direction)
+{
+  int first = -1, next;
+
+  for (int i = 0; i < lm->n && first < 0; i++)
+    if (self->selected[i])
+      first = i;
+  if (first < 0)
+    next = direction > 0 ? 0 : lm->n - 1;
+  else
+    next = (first + direction + lm->n) % lm->n;
+  clear_selection (self);
+  self->selected[next] = TRUE;
+  redraw (self);
+}
+
 static gboolean
 tool_key (gpointer data, CreaseCanvas *canvas, guint keyval, GdkModifierType state)
 {
@@ -367,6 +386,15 @@ tool_key (gpointer data, CreaseCanvas *canvas, guint keyval, GdkModifierType sta
       clear_selection (self);
       self->n_clicks = 0;
       redraw (self);
+      return TRUE;
+    case GDK_KEY_Tab:
+    case GDK_KEY_ISO_Left_Tab:
+    case GDK_KEY_n:
+    case GDK_KEY_p:
+      if (lm == NULL || (state & (GDK_CONTROL_MASK | GDK_ALT_MASK)))
+        return FALSE;
+      step_selection (self, lm, keyval == GDK_KEY_p || keyval == GDK_KEY_ISO_Left_Tab
+                                || (state & GDK_SHIFT_MASK) ? -1 : 1);
       return TRUE;
     case GDK_KEY_a:
       if (!(state & GDK_CONTROL_MASK) || lm == NULL)

@@ -51,6 +51,21 @@ format_cord (GtkLabel *label, double value)
   gtk_label_set_text (label, text);
 }
 
+/* The document keeps the default name "Region N" untranslated (projects are the same in
+ * every language); the panel shows it translated. (transfer full) */
+static char *
+shown_region_name (CreaseSidePanel *self, int r)
+{
+  const char *name = self->doc ? crease_document_get_region_name (self->doc, r) : NULL;
+  g_autofree char *untranslated = g_strdup_printf ("Region %d", r);
+
+  if (name == NULL)
+    return g_strdup ("");
+  if (g_strcmp0 (name, untranslated) == 0)
+    return g_strdup_printf (_("Region %d"), r);
+  return g_strdup (name);
+}
+
 static void
 set_dim (GtkLabel *label, gboolean dim)
 {
@@ -129,8 +144,9 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
 
       if (!present)
         continue;
-      name = g_markup_escape_text (r <= N_REGIONS && self->doc
-                                   ? crease_document_get_region_name (self->doc, r) : "", -1);
+      g_autofree char *shown = r <= N_REGIONS ? shown_region_name (self, r) : g_strdup ("");
+
+      name = g_markup_escape_text (shown, -1);
       g_string_append_printf (s, "\n<small>%d %s   ", r, name);
       append_region_value (s, dawf, result->cord_dawf.region[r]);
       g_string_append (s, " / ");
@@ -156,6 +172,15 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
         gtk_spin_button_set_value (self->lambda[r], result->lambda[r]);
     }
   self->syncing = FALSE;
+}
+
+void
+crease_side_panel_set_brush_mode (CreaseSidePanel *self, CreaseBrushMode mode)
+{
+  GtkToggleButton *button = mode == CREASE_BRUSH_ERASE ? self->mode_erase
+                            : mode == CREASE_BRUSH_FILL ? self->mode_fill : self->mode_paint;
+
+  gtk_toggle_button_set_active (button, TRUE);
 }
 
 void
@@ -269,8 +294,17 @@ commit_name (CreaseSidePanel *self, GtkEntry *entry)
   int r = region_of (GTK_WIDGET (entry));
   const char *text = gtk_editable_get_text (GTK_EDITABLE (entry));
 
+  g_autofree char *translated = g_strdup_printf (_("Region %d"), r);
+
   if (self->syncing || self->doc == NULL || *text == '\0')
     return;
+  if (g_strcmp0 (text, translated) == 0)
+    {
+      g_autofree char *untranslated = g_strdup_printf ("Region %d", r);
+
+      crease_document_set_region_name (self->doc, r, untranslated);
+      return;
+    }
   crease_document_set_region_name (self->doc, r, text);
 }
 
@@ -310,7 +344,8 @@ static void
 on_radius (GtkSpinButton *spin, CreaseSidePanel *self)
 {
   if (self->brush)
-    crease_brush_tool_set_radius (self->brush, gtk_spin_button_get_value (spin));
+    /* The panel and the preferences give the diameter; the tool keeps the radius. */
+    crease_brush_tool_set_radius (self->brush, gtk_spin_button_get_value (spin) / 2);
 }
 
 static void
@@ -397,13 +432,13 @@ sync_from_document (CreaseSidePanel *self)
   for (int r = 1; r <= N_REGIONS; r++)
     {
       gboolean set = isfinite (p->lambda_override[r]);
+      g_autofree char *name = shown_region_name (self, r);
 
       gtk_check_button_set_active (self->lambda_set[r], set);
       gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), set);
       gtk_spin_button_set_value (self->lambda[r], set ? p->lambda_override[r]
                                                       : self->auto_lambda[r]);
-      gtk_editable_set_text (GTK_EDITABLE (self->region_name[r]),
-                             crease_document_get_region_name (self->doc, r));
+      gtk_editable_set_text (GTK_EDITABLE (self->region_name[r]), name);
     }
   self->syncing = FALSE;
 }
@@ -425,14 +460,14 @@ crease_side_panel_setup (CreaseSidePanel *self, CreaseDocument *doc, CreaseBrush
   g_set_object (&self->doc, doc);
   self->brush = brush;
   self->changed_id = g_signal_connect (doc, "changed", G_CALLBACK (on_doc_changed), self);
-  gtk_spin_button_set_value (self->radius, crease_brush_tool_get_radius (brush));
+  gtk_spin_button_set_value (self->radius, 2 * crease_brush_tool_get_radius (brush));
   sync_from_document (self);
 }
 
 void
 crease_side_panel_set_radius (CreaseSidePanel *self, double radius)
 {
-  gtk_spin_button_set_value (self->radius, radius);
+  gtk_spin_button_set_value (self->radius, 2 * radius);
 }
 
 gboolean

@@ -21,6 +21,8 @@ void crease_side_panel_show_result (CreaseSidePanel *panel, const CreaseResult *
                                     double ms, int reduction);
 /* Dims every figure and says why they are out of date (@reason nullable: the next result
  * clears the marks). */
+/* Presses the panel's Paint, Erase or Fill button (which sets the brush's mode). */
+void crease_side_panel_set_brush_mode (CreaseSidePanel *panel, CreaseBrushMode mode);
 void crease_side_panel_set_stale (CreaseSidePanel *panel, const char *reason);
 /* TRUE while the DaWF figures are marked out of date. */
 gboolean crease_side_panel_get_stale (CreaseSidePanel *panel);

@@ -477,7 +477,20 @@ void
 crease_window_detect_init (CreaseWindow *self)
 {
   CreaseWindowDetect *d = g_new0 (CreaseWindowDetect, 1);
+  GtkEventController *keys = gtk_shortcut_controller_new ();
+  static const struct { guint key; const char *action; } banner_keys[] = {
+    { GDK_KEY_Return, "win.accept-suggestion" }, { GDK_KEY_KP_Enter, "win.accept-suggestion" },
+    { GDK_KEY_Escape, "win.discard-suggestion" },
+  };
 
+  /* The banner's Accept and Discard, before a view takes Enter or Escape; while no banner
+   * is up their actions are off and the keys go on to the views. */
+  gtk_event_controller_set_propagation_phase (keys, GTK_PHASE_CAPTURE);
+  for (guint i = 0; i < G_N_ELEMENTS (banner_keys); i++)
+    gtk_shortcut_controller_add_shortcut (GTK_SHORTCUT_CONTROLLER (keys),
+                                          gtk_shortcut_new (gtk_keyval_trigger_new (banner_keys[i].key, 0),
+                                                            gtk_named_action_new (banner_keys[i].action)));
+  gtk_widget_add_controller (GTK_WIDGET (self), keys);
   self->detect = d;
   d->hatch = hatch_new ();
   gtk_overlay_add_overlay (GTK_OVERLAY (self->frame[CREASE_ROLE_SE]), banner_new (self));

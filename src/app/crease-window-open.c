@@ -180,24 +180,47 @@ on_new_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
       g_autoptr (GPtrArray) files = g_ptr_array_new_with_free_func (g_object_unref);
       g_autoptr (GString) errors = g_string_new (NULL);
 
+      guint maps = 0;
+
+      /* A region map beside a photo (IMAGE.labels.png) is no photo: left out, and said. */
       for (guint i = 0; i < g_list_model_get_n_items (list); i++)
-        g_ptr_array_add (files, g_list_model_get_item (list, i));
+        {
+          GFile *file = g_list_model_get_item (list, i);
+          g_autofree char *name = g_file_get_basename (file);
+
+          if (name != NULL && g_str_has_suffix (name, ".labels.png"))
+            {
+              maps++;
+              g_object_unref (file);
+            }
+          else
+            g_ptr_array_add (files, file);
+        }
       /* The chooser's order is its view's: by name, as the title says. */
       g_ptr_array_sort (files, compare_paths);
       if (files->len > 0)
         crease_window_remember_folder (self, files->pdata[0]);
+      if (maps > 0)
+        g_string_append_printf (errors, g_dngettext (GETTEXT_PACKAGE,
+                                                     "%u region map (.labels.png) was left out: a new "
+                                                     "project starts without regions (Import Region "
+                                                     "Map in the main menu brings one in).",
+                                                     "%u region maps (.labels.png) were left out: a "
+                                                     "new project starts without regions (Import "
+                                                     "Region Map in the main menu brings one in).",
+                                                     maps), maps);
       if (files->len > 3)
-        g_string_append_printf (errors, _("%u photos were chosen: the first three by name are "
-                                          "used, the others left out."), files->len);
+        g_string_append_printf (errors, _("%s%u photos were chosen: the first three by name are "
+                                          "used, the others left out."), errors->len ? "\n" : "",
+                                files->len);
       /* A new project starts with no regions, even with a map beside the photo. */
       crease_document_begin_group (self->doc);
       for (guint i = 0; i < files->len && i < 3; i++)
         open_photo (self, i, files->pdata[i], errors, FALSE);
       crease_document_end_group (self->doc);
+      crease_window_detect_missing (self);
       if (errors->len > 0)
         crease_window_show_message (self, errors->str, TRUE);
-      else
-        crease_window_detect_missing (self);
     }
   gtk_native_dialog_destroy (dialog);
   g_object_unref (dialog);

@@ -327,6 +327,7 @@ on_in_group (CreaseDocument *doc, GParamSpec *pspec, CreaseWindow *self)
 void
 crease_window_load_inputs (CreaseWindow *self, const CreaseInputs *inputs)
 {
+  mark_stale (self, NULL);
   crease_result_view_clear (self->result_view);
   g_clear_pointer (&self->result, crease_result_free);
   crease_side_panel_show_result (self->side_panel, NULL, 0, 1);
@@ -384,6 +385,20 @@ static void
 action_flip (GtkWidget *widget, const char *name, GVariant *param)
 {
   crease_result_view_flip (CREASE_WINDOW (widget)->result_view);
+}
+
+/* win.brush-mode (s: "paint", "erase", "fill"): the brush tool in that mode. */
+static void
+action_brush_mode (GtkWidget *widget, const char *name, GVariant *param)
+{
+  CreaseWindow *self = CREASE_WINDOW (widget);
+  const char *mode = g_variant_get_string (param, NULL);
+
+  crease_side_panel_set_brush_mode (self->side_panel,
+                                    g_str_equal (mode, "erase") ? CREASE_BRUSH_ERASE
+                                    : g_str_equal (mode, "fill") ? CREASE_BRUSH_FILL
+                                    : CREASE_BRUSH_PAINT);
+  g_object_set (self, "tool", "brush", NULL);
 }
 
 static void
@@ -675,6 +690,7 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_install_action (widget_class, "win.redo", NULL, action_redo);
   gtk_widget_class_install_action (widget_class, "win.flip", NULL, action_flip);
   gtk_widget_class_install_action (widget_class, "win.dismiss-message", NULL, action_dismiss);
+  gtk_widget_class_install_action (widget_class, "win.brush-mode", "s", action_brush_mode);
   gtk_widget_class_install_action (widget_class, "win.fit-all", NULL, action_fit_all);
   gtk_widget_class_install_action (widget_class, "win.enlarge", "s", action_enlarge);
   gtk_widget_class_install_property_action (widget_class, "win.tool", "tool");
@@ -685,6 +701,14 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_z, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.redo", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_Z, GDK_CONTROL_MASK | GDK_SHIFT_MASK, "win.redo", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_x, 0, "win.flip", NULL);
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_P, GDK_SHIFT_MASK, "win.brush-mode", "s", "paint");
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_E, GDK_SHIFT_MASK, "win.brush-mode", "s", "erase");
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_F, GDK_SHIFT_MASK, "win.brush-mode", "s", "fill");
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_1, GDK_ALT_MASK, "win.result-mode", "s", "dawf");
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_2, GDK_ALT_MASK, "win.result-mode", "s", "eri");
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_3, GDK_ALT_MASK, "win.result-mode", "s", "warp");
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_4, GDK_ALT_MASK, "win.result-mode", "s", "split");
+  gtk_widget_class_add_binding_action (widget_class, GDK_KEY_5, GDK_ALT_MASK, "win.result-mode", "s", "difference");
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_n, GDK_CONTROL_MASK, "win.new-project", NULL);
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_b, 0, "win.tool", "s", "brush");
   gtk_widget_class_add_binding_action (widget_class, GDK_KEY_l, 0, "win.tool", "s", "landmarks");
