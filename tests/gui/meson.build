@@ -17,7 +17,7 @@ if have_gui
   test('editor-project', python3,
     args: [files('test-project.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test-project',
-           meson.project_build_root() / 'po'],
+           meson.project_build_root() / 'po', crease_exe],
     env: gui_env, suite: 'gui', timeout: 400, is_parallel: false)
   test('editor', python3,
     args: [files('test-editor.py'), test_editor,

@@ -322,6 +322,7 @@ def new_project(exe, out, faces, detect):
         os.symlink(src, os.path.join(folder, name))
     editor = te.Editor(exe, out)
     try:
+        gen0 = editor.state['generation']   # the demo's result: nothing is run after it
         key(editor, 'ctrl+n')
         time.sleep(1.0)
         screenshot(os.path.join(out, 'n0-start-page.png'))
@@ -329,12 +330,12 @@ def new_project(exe, out, faces, detect):
         s = wait_for(editor, 'the three photos', lambda s: 'view.tn' in s
                      and numbers(s['transform.tn'])[0] < 0.5 and numbers(s['transform.sn'])[0] < 0.5)
         assert labels(s) == [0] * 8, 'a new project came with regions: %r' % labels(s)
-        assert s['generation'] == '0', 'a run was answered'
+        assert s['generation'] == gen0 and s['busy'] == '0', 'a run was answered'
         if not detect:
             s = wait_for(editor, 'the three-click offer',
                          lambda s: 'three clicks' in s.get('message', ''))
             log('without dlib: %r' % s['message'])
-            assert s['generation'] == '0' and s['busy'] == '0', 'a run without landmarks'
+            assert s['generation'] == gen0 and s['busy'] == '0', 'a run without landmarks'
             screenshot(os.path.join(out, 'n1-no-dlib.png'))
             return
         s = wait_for(editor, 'the detection', lambda s: idle(s) and 'landmarks detected on 3'
@@ -342,8 +343,8 @@ def new_project(exe, out, faces, detect):
         log('new project: %r, then %r' % (s['detect_message'], s['message']))
         for v in ('sn', 'se', 'tn'):
             assert len(points(s, v)) == 68, 'no 68 landmarks on %s' % v
-        assert s['generation'] == '0' and s['busy'] == '0', 'a run without regions'
-        assert 'paint the wrinkle regions' in s['message'].lower(), s['message']
+        assert s['generation'] == gen0 and s['busy'] == '0', 'a run without regions'
+        assert 'no wrinkle region' in s['stale'], 'the result view does not say why: %r' % s['stale']
         screenshot(os.path.join(out, 'n1-detected.png'))
         key(editor, 'ctrl+r')
         s = wait_for(editor, 'a proposal', lambda s: 'button.accept' in s)

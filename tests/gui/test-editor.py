@@ -176,6 +176,80 @@ def drag(points, button=1):
     xdo('mouseup', button)
 
 
+def mean_brightness(shot, editor, view):
+    x0, y0, w, h = numbers(editor.state['view.' + view])
+    x0, y0 = int(x0 + editor.origin[0]), int(y0 + editor.origin[1])
+    width, total, n = shot[0], 0, 0
+    for y in range(y0 + 20, y0 + int(h) - 20, 4):
+        for x in range(x0 + 20, x0 + int(w) - 20, 4):
+            i = 3 * (y * width + x)
+            total += shot[2][i] + shot[2][i + 1] + shot[2][i + 2]
+            n += 3
+    return total / n
+
+
+def stale_on_failure(exe, out):
+    """Real photos; the target neutral's chin dragged up over the nose: the run fails, and
+    while the drag lasts the old result is dimmed with the reason and its CorD figures are
+    dimmed too; Ctrl+Z brings a current result back, no longer marked."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    photos = [os.path.join(faces, 'neutral', '136.jpg'), os.path.join(faces, 'smiling', '136.jpg'),
+              os.path.join(faces, 'neutral', '002.jpg')]
+    if not all(os.path.exists(p) for p in photos):
+        log('stale_on_failure skipped: no photos in CREASE_FACES_DIR')
+        return
+    editor = Editor(exe, out, photos)
+    try:
+        assert editor.state['stale'] == '' and editor.state['cord_dim'] == '0', editor.state
+        before = screenshot(os.path.join(out, '7-current.png'))
+        cx, cy = editor.landmark('tn', 8)
+        nx, ny = editor.landmark('tn', 33)
+        sx, sy = editor.screen('tn', cx, cy)
+        tx, ty = editor.screen('tn', nx + 25, ny - 40)
+        xdo('mousemove', round(sx), round(sy))
+        time.sleep(0.2)
+        xdo('mousedown', 1)
+        for t in (0.25, 0.5, 0.75, 1.0):
+            xdo('mousemove', round(sx + t * (tx - sx)), round(sy + t * (ty - sy)))
+            time.sleep(0.1)
+        # Still held: the edit that fails is in progress.
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            s = read_state(editor.state_path)
+            if s.get('stale') and s.get('cord_dim') == '1' and s.get('busy') == '0':
+                break
+            time.sleep(0.2)
+        else:
+            raise SystemExit('the old result was not marked out of date: %r' % read_state(editor.state_path))
+        time.sleep(0.5)
+        during = screenshot(os.path.join(out, '7-stale.png'))
+        log('during the failing drag: %r; message %r' % (s['stale'], s['message']))
+        b0, b1 = mean_brightness(before, editor, 'te'), mean_brightness(during, editor, 'te')
+        log('result view brightness %.1f before, %.1f while out of date' % (b0, b1))
+        assert b1 < 0.7 * b0, 'the out-of-date result is not dimmed'
+        assert 'no new result' in s['message'].lower(), s['message']
+        xdo('mouseup', 1)
+        time.sleep(1.0)
+        s = read_state(editor.state_path)
+        assert s.get('stale'), 'the failed result lost its mark on release'
+        xdo('key', 'ctrl+z')
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            s = read_state(editor.state_path)
+            if s.get('stale') == '' and s.get('cord_dim') == '0' and s.get('busy') == '0':
+                break
+            time.sleep(0.2)
+        else:
+            raise SystemExit('Ctrl+Z did not bring a current result: %r' % read_state(editor.state_path))
+        time.sleep(0.5)
+        after = screenshot(os.path.join(out, '7-current-again.png'))
+        b2 = mean_brightness(after, editor, 'te')
+        log('after Ctrl+Z: brightness %.1f, CorD %s' % (b2, s['cord_label']))
+        assert abs(b2 - b0) < 3, 'the result view did not come back'
+    finally:
+        editor.close()
+
+
 def main():
     exe, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
@@ -189,6 +263,7 @@ def main():
     finally:
         editor.close()
     bad_input(exe, out)
+    stale_on_failure(exe, out)
     print('ok')
 
 
@@ -297,6 +372,40 @@ def repairs(editor, out, sx, sy):
         'one undo did not take the whole repair back'
 
 
+def pixel(shot, x, y):
+    i = 3 * (int(y) * shot[0] + int(x))
+    return tuple(shot[2][i:i + 3])
+
+
+def diff_colour_bar(editor, out):
+    """Alt+5: Diff mode shows D_src | D_syn with a colour bar at the right of the result
+    view (red at the top, white in the middle, blue at the bottom); Alt+1 goes back to
+    DaWF, without it."""
+    x0, y0, w, h = numbers(editor.state['view.te'])
+    bar_x = editor.origin[0] + x0 + w - 14 - 58 + 7
+    bar_h = max(40, int(h) // 2)
+    bar_y = editor.origin[1] + y0 + (int(h) - bar_h) // 2
+    xdo('mousemove', round(editor.origin[0] + x0 + w / 2), round(editor.origin[1] + y0 + h / 2))
+    revision = int(editor.state['revision'])
+    xdo('key', 'alt+5')
+    time.sleep(1.0)
+    editor.state = wait_settled(editor.state_path, revision - 1)
+    time.sleep(0.5)
+    shot = screenshot(os.path.join(out, '8-diff.png'))
+    top, middle, bottom = (pixel(shot, bar_x, bar_y + 3), pixel(shot, bar_x, bar_y + bar_h // 2),
+                           pixel(shot, bar_x, bar_y + bar_h - 3))
+    log('Diff colour bar: top %r, middle %r, bottom %r' % (top, middle, bottom))
+    assert top[0] > 200 and top[2] < 60, 'no red at the top of the colour bar'
+    assert min(middle) > 200, 'no white in the middle of the colour bar'
+    assert bottom[2] > 200 and bottom[0] < 60, 'no blue at the bottom of the colour bar'
+    xdo('key', 'alt+1')
+    time.sleep(1.5)
+    shot = screenshot(os.path.join(out, '8-dawf-again.png'))
+    top = pixel(shot, bar_x, bar_y + 3)
+    log('DaWF again: %r where the bar was' % (top,))
+    assert not (top[0] > 200 and top[2] < 60 and top[1] < 60), 'the colour bar outlived Diff mode'
+
+
 def run(editor, out):
     shot0 = screenshot(os.path.join(out, '0-start.png'))
 
@@ -370,6 +479,7 @@ def run(editor, out):
     assert math.isfinite(value) and -1 <= value <= 1, 'CorD is not a cosine: %r' % cord
 
     repairs(editor, out, sx, sy)
+    diff_colour_bar(editor, out)
 
     # 4. Quit (Ctrl+Q): the document changed, so the editor asks first; Discard (Alt+D)
     #    closes it. The window disposes its worker; a clean exit, no critical.

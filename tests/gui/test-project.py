@@ -5,7 +5,7 @@
 # (a message, the document kept, the file untouched), damaged and newer projects, autosave
 # recovery after a kill, and the editor in Simplified Chinese.
 #
-# Usage: test-project.py CREASE-TEST-EDITOR OUTPUT-DIR LOCALE-DIR
+# Usage: test-project.py CREASE-TEST-EDITOR OUTPUT-DIR LOCALE-DIR [CREASE]
 # Reuses the helpers of test-editor.py (Editor, state file, screenshots).
 
 import glob
@@ -48,8 +48,11 @@ def drag_chin(editor, dy=8):
 
 
 def chooser(path):
-    """Types @path into the file chooser that just opened (GTK's own, without a portal)."""
-    time.sleep(1.5)
+    """Types @path into the file chooser that just opened (GTK's own, without a portal),
+    once it is on screen (a slow editor, under AddressSanitizer, would take the keys in
+    its name entry before Ctrl+L, which selects only "Untitled")."""
+    find_window('^(Save the|Open a|Export )', 60)
+    time.sleep(1.0)
     xdo('key', 'ctrl+l')
     time.sleep(0.3)
     xdo('key', 'ctrl+a')
@@ -161,9 +164,30 @@ def save_twice(exe, out, env):
             assert sorted(os.listdir(folder)) == ['twice.crease'], os.listdir(folder)
             first = again
         ed.screenshot(os.path.join(out, 'p6-saved-twice.png'))
+        sheets(editor, folder)
         quit_clean(editor)
     finally:
         editor.close()
+
+
+def sheets(editor, folder):
+    """The comparison sheet of real photos as PDF (one page that pdfinfo reads, its fonts
+    embedded) and as PNG, at least 2000 px wide (the face at full resolution)."""
+    pdf, png = os.path.join(folder, 'sheet.pdf'), os.path.join(folder, 'sheet.png')
+    for path in (pdf, png):
+        xdo('windowfocus', '--sync', find_window('Crease$'))
+        xdo('mousemove', 300, 300)
+        xdo('key', 'ctrl+shift+e')
+        chooser(path)
+        ed.wait_message(editor, ['exported', os.path.basename(path)], 120)
+    info = subprocess.run(['pdfinfo', pdf], capture_output=True, text=True)
+    log('pdfinfo: ' + ' | '.join(l for l in info.stdout.splitlines() if l.startswith(('Pages', 'Page size'))))
+    assert info.returncode == 0 and 'Pages:           1' in info.stdout, info.stderr
+    fonts = subprocess.run(['pdffonts', pdf], capture_output=True, text=True).stdout.splitlines()[2:]
+    assert fonts and all(' yes ' in f for f in fonts), fonts
+    w, h = png_size(png)
+    log('sheet PNG %dx%d' % (w, h))
+    assert w >= 2000, 'the sheet is %d px wide' % w
 
 
 def png_size(path):
@@ -489,6 +513,36 @@ def chinese(exe, out, env, localedir):
         editor.close()
 
 
+def chinese_build_tree(app, out, env):
+    """The shipped editor run from the build tree (build/src/app/crease) with LANGUAGE=zh_CN
+    and nothing else finds the build's catalogue: its New project chooser has a Chinese
+    title, and the region names in the side panel are translated (screenshot, CJK font)."""
+    env = dict(os.environ, GSK_RENDERER='cairo', GTK_A11Y='none', NO_AT_BRIDGE='1',
+               LANGUAGE='zh_CN', LANG='C.UTF-8', LC_ALL='C.UTF-8', **env)
+    env.pop('CREASE_LOCALEDIR', None)
+    env['XDG_CACHE_HOME'] = os.path.join(out, 'cache-zh')
+    with open(os.path.join(out, 'editor-zh.log'), 'w') as logf:
+        proc = subprocess.Popen([app], env=env, stdout=logf, stderr=subprocess.STDOUT)
+        try:
+            window = find_window('Crease$', 60)
+            time.sleep(2.0)
+            ed.screenshot(os.path.join(out, 'p7-zh_CN-build-tree.png'))
+            xdo('windowfocus', '--sync', window)
+            xdo('mousemove', 300, 300)
+            xdo('key', 'ctrl+n')
+            chooser_window = find_window('^新建项目', 60)
+            log('zh_CN from the build tree: the New project chooser is %r'
+                % subprocess.run(['xdotool', 'getwindowname', chooser_window],
+                                 capture_output=True, text=True).stdout.strip())
+            ed.screenshot(os.path.join(out, 'p8-zh_CN-new.png'))
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
 def main():
     exe, out, localedir = sys.argv[1], os.path.abspath(sys.argv[2]), sys.argv[3]
     os.makedirs(out, exist_ok=True)
@@ -504,6 +558,8 @@ def main():
     recovery(exe, out, env)
     recovery_two_windows(exe, out, env, good)
     chinese(exe, out, env, localedir)
+    if len(sys.argv) > 4:
+        chinese_build_tree(sys.argv[4], out, env)
     print('ok')
 
 
