@@ -379,9 +379,7 @@ def main():
     finally:
         editor.close()
     check_log(out)
-    faces = os.environ.get('CREASE_FACES_DIR', '')
-    if os.path.isdir(os.path.join(faces, 'neutral')):
-        new_project(exe, out, faces, detect)
+    new_project(exe, out, os.environ.get('CREASE_FACES_DIR', ''), detect)
     if not detect:
         log('built without dlib: detection on real photos not tested')
         print('ok')

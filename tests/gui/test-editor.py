@@ -195,9 +195,8 @@ def stale_on_failure(exe, out):
     faces = os.environ.get('CREASE_FACES_DIR', '')
     photos = [os.path.join(faces, 'neutral', '136.jpg'), os.path.join(faces, 'smiling', '136.jpg'),
               os.path.join(faces, 'neutral', '002.jpg')]
-    if not all(os.path.exists(p) for p in photos):
-        log('stale_on_failure skipped: no photos in CREASE_FACES_DIR')
-        return
+    missing = [p for p in photos if not os.path.exists(p)]
+    assert not missing, 'missing test photos: %r' % missing
     editor = Editor(exe, out, photos)
     try:
         assert editor.state['stale'] == '' and editor.state['cord_dim'] == '0', editor.state
