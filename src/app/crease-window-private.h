@@ -39,6 +39,8 @@ struct _CreaseWindow {
   gboolean fold_shown;
   gboolean previewed;             /* the last request was a preview */
   gboolean aligned;               /* photos on one grid: runs without landmarks (SPEC §8) */
+  int edited_role;                /* the photo whose landmarks changed last, or -1 */
+  CreaseLandmarks *seen_landmarks[3];   /* as they were: what changed is found by comparing */
   CreaseWindowDetect *detect;     /* automatic landmarks, suggested regions */
   CreaseWindowProject *project;   /* the document's file, autosave, export */
   GtkWidget *message_action;      /* a button the message offers */

@@ -221,24 +221,86 @@ schedule_run (CreaseWindow *self, gboolean may_preview)
   set_busy (self);
 }
 
+/* The photo whose landmarks the user changed last (-1: none since the photos came): the
+ * core names the image where a fold shows, but every image shares the target's
+ * triangles, so a target drag can fold the source neutral's mesh. The window names the
+ * user's own action instead. */
+static void
+note_edited_role (CreaseWindow *self, guint what)
+{
+  for (int r = 0; r < 3; r++)
+    {
+      const CreaseLandmarks *now = crease_document_get_landmarks (self->doc, r);
+      const CreaseLandmarks *seen = self->seen_landmarks[r];
+      gboolean same = (now == NULL && seen == NULL)
+                      || (now != NULL && seen != NULL && now->n == seen->n
+                          && memcmp (now->points, seen->points, sizeof (CreasePoint) * now->n) == 0);
+
+      if (same)
+        continue;
+      if ((what & CREASE_CHANGE_PHOTO) == 0)
+        self->edited_role = r;
+      g_clear_pointer (&self->seen_landmarks[r], crease_landmarks_free);
+      self->seen_landmarks[r] = now ? crease_landmarks_copy (now) : NULL;
+    }
+  if (what & CREASE_CHANGE_PHOTO)
+    self->edited_role = -1;
+}
+
+static char *
+index_list (const GArray *indices)
+{
+  GString *s = g_string_new (NULL);
+
+  for (guint i = 0; indices && i < indices->len && i < 8; i++)
+    g_string_append_printf (s, "%s%d", i ? ", " : "", g_array_index (indices, int, i));
+  return g_string_free (s, FALSE);
+}
+
+/* Where the fold is to be mended: on the photo the user changed last when there is one
+ * (the landmarks share their indices on every image), else where the core found it (a
+ * fold of the result: on every input, since any of them may be the cause). */
 static void
 set_folded (CreaseWindow *self, const CreaseWorkerReply *reply)
 {
+  gboolean folded = reply && reply->folded;
+  int edited = self->edited_role;
   g_autofree char *reason = NULL;
 
+  if (folded && edited >= 0)
+    reason = g_strdup_printf (_("Your change to the %s folds the mesh here: move the red points back or undo (Ctrl+Z)"),
+                              _(crease_role_name (edited)));
+  else if (folded)
+    reason = g_strdup_printf (_("Mesh folds here (%s): move the red points apart"),
+                              _(crease_role_name (reply->folded_role)));
   for (int r = 0; r < 3; r++)
     {
-      /* A fold of the target expression mesh comes from the transfer: mark the
-       * landmarks on every input, since any of them may be the cause. */
-      gboolean here = reply && reply->folded
-                      && (reply->folded_role == (CreaseRole) r || reply->folded_role == CREASE_ROLE_TE);
+      gboolean here = folded && (edited >= 0 ? r == edited
+                                 : reply->folded_role == (CreaseRole) r
+                                   || reply->folded_role == CREASE_ROLE_TE);
 
-      if (here && reason == NULL)
-        reason = g_strdup_printf (_("Mesh folds here (%s): move the red points back"),
-                                  _(crease_role_name (reply->folded_role)));
       crease_landmark_tool_set_folded (self->landmarks[r], here ? reply->folded : NULL, reason);
     }
-  self->fold_shown = reply && reply->folded;
+  self->fold_shown = folded;
+}
+
+/* The message of a run that failed. A fold found on another image than the one the user
+ * changed is said as the user's own action. (transfer full) */
+static char *
+failure_text (CreaseWindow *self, const CreaseWorkerReply *reply)
+{
+  g_autofree char *where = NULL;
+
+  if (!reply->folded || self->edited_role < 0 || reply->folded_role == (CreaseRole) self->edited_role)
+    return g_strdup_printf (_("No new result: %s"), reply->error->message);
+  where = index_list (reply->folded);
+  return g_strdup_printf (_("No new result: your last change to the %s landmarks folds the mesh "
+                            "between landmarks %s (the fold shows on the %s, whose triangles "
+                            "follow the target neutral's). Move those landmarks of the %s back, "
+                            "or undo the change (Ctrl+Z)."),
+                          _(crease_role_name (self->edited_role)), where,
+                          _(crease_role_name (reply->folded_role)),
+                          _(crease_role_name (self->edited_role)));
 }
 
 static void
@@ -250,8 +312,8 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
     return;
   if (reply->result == NULL)
     {
-      /* The last good result stays on screen. */
-      g_autofree char *text = g_strdup_printf (_("No new result: %s"), reply->error->message);
+      /* The last good result stays on screen, marked out of date. */
+      g_autofree char *text = failure_text (self, reply);
 
       set_folded (self, reply);
       crease_window_show_message (self, text, TRUE);
@@ -309,6 +371,8 @@ update_photo_views (CreaseWindow *self)
 static void
 on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
 {
+  if (what & (CREASE_CHANGE_PHOTO | CREASE_CHANGE_LANDMARKS))
+    note_edited_role (self, what);
   if (what & CREASE_CHANGE_PHOTO)
     update_photo_views (self);
   if (what != CREASE_CHANGE_NAMES)
@@ -610,6 +674,8 @@ crease_window_dispose (GObject *object)
   g_clear_pointer (&self->brush, crease_brush_tool_free);
   g_clear_pointer (&self->result_view, crease_result_view_free);
   g_clear_pointer (&self->result, crease_result_free);
+  for (int r = 0; r < 3; r++)
+    g_clear_pointer (&self->seen_landmarks[r], crease_landmarks_free);
   g_clear_object (&self->doc);
   G_OBJECT_CLASS (crease_window_parent_class)->dispose (object);
 }
@@ -768,6 +834,7 @@ crease_window_init (CreaseWindow *self)
   self->tool = g_strdup ("landmarks");
   self->result_mode = g_strdup ("dawf");
   self->enlarged = g_strdup ("");
+  self->edited_role = -1;
   gtk_widget_init_template (GTK_WIDGET (self));
 
   self->doc = crease_document_new ();
