@@ -227,6 +227,9 @@ def stale_on_failure(exe, out):
         log('result view brightness %.1f before, %.1f while out of date' % (b0, b1))
         assert b1 < 0.7 * b0, 'the out-of-date result is not dimmed'
         assert 'no new result' in s['message'].lower(), s['message']
+        # The user moved the target neutral's chin: the message says so, whichever image
+        # the fold shows on (every image shares the target's triangles).
+        assert 'change to the target neutral' in s['message'], s['message']
         xdo('mouseup', 1)
         time.sleep(1.0)
         s = read_state(editor.state_path)
