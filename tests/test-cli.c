@@ -90,7 +90,8 @@ read_report (const char *path, JsonParser *parser)
   return json_node_get_object (json_parser_get_root (parser));
 }
 
-/* SPEC's acceptance: DaWF differs from the warp only inside the regions, CorD > 0.9. */
+/* The acceptance of doc/algorithm.md §5, §7: DaWF differs from the warp only inside the regions,
+ * CorD > 0.9. */
 static void
 check_pair (const char *src, const char *dst)
 {

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests for the DaWF solver: a dense brute-force solve per SPEC §5 and exact solutions. */
+/* Tests for the DaWF solver: a dense brute-force solve per doc/algorithm.md §5 and exact
+ * solutions. */
 #include "config.h"
 
 #include <gdk-pixbuf/gdk-pixbuf.h>
@@ -51,7 +52,7 @@ count_components (const CreaseLabels *l)
   return count;
 }
 
-/* SPEC §5 taken literally: one dense row per (BM pixel, neighbour inside the image),
+/* doc/algorithm.md §5 taken literally: one dense row per (BM pixel, neighbour inside the image),
  * unknowns l on BM, known neighbours moved to the right-hand side; then the normal
  * equations solved by dense Cholesky. Writes tn off BM. */
 static void

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests for SPEC §6: the Gaussian blur and the Expression Ratio Image. */
+/* Tests for doc/algorithm.md §6: the Gaussian blur and the Expression Ratio Image. */
 #include "config.h"
 
 #include <math.h>

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests of crease-image: load/save, size and truncation checks, SPEC §4 colour maths, labels. */
+/* Tests of crease-image: load/save, size and truncation checks, doc/algorithm.md §4 colour maths,
+ * labels. */
 #include "config.h"
 
 #include <errno.h>

@@ -448,7 +448,7 @@ test_parts (void)
       for (int i = 0; i < n; i++)
         g_assert_cmpint (seen[i], ==, 1);
     }
-  /* Spot checks against the SPEC §1 table. */
+  /* Spot checks against the doc/algorithm.md §1 table. */
   g_assert_cmpint (crease_part_of (16), ==, CREASE_PART_PROFILE);
   g_assert_cmpint (crease_part_of (17), ==, CREASE_PART_RIGHT_BROW);
   g_assert_cmpint (crease_part_of (22), ==, CREASE_PART_LEFT_BROW);

@@ -400,7 +400,7 @@ test_topology_real_face (void)
   topo = crease_topology_build (tn, 1350, 1350, &error);
   g_assert_no_error (error);
   check_topology (topo, tn, 1350, 1350);
-  /* SPEC §3: edges of about IOD / 10, no longer. */
+  /* doc/algorithm.md §3: edges of about IOD / 10, no longer. */
   {
     double bound;
     crease_topology_max_edge (topo, &bound);

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests for SPEC §7: numpy.gradient, CorD and CorD0. */
+/* Tests for doc/algorithm.md §7: numpy.gradient, CorD and CorD0. */
 #include "config.h"
 
 #include <math.h>

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests for SPEC §5 region analysis: checks, exact distance transform, percentiles, λ. */
+/* Tests of doc/algorithm.md §5 region analysis: checks, exact distance transform, percentiles. */
 #include "config.h"
 
 #include <math.h>

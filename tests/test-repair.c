@@ -737,7 +737,7 @@ test_jitter (void)
 /* Every cross pair (source i, target j, i != j) of the test photos, geometry only: the
  * §1 repairs, the transfer, the four meshes and their unfolding, all fold-free. (The
  * full runs, images included, are tests/tools/cross-pairs.sh; with CREASE_FACES_DIR set
- * to the 16 faces of ../shared/faces this covers their 240 pairs.) */
+ * to the 16 annotated faces of the London set this covers their 240 pairs.) */
 static void
 test_cross_pairs (void)
 {

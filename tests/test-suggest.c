@@ -490,7 +490,7 @@ test_real_pairs (void)
       H = se->height;
       iod = crease_landmarks_iod (se_lm);
 
-      /* the registration, straight from SPEC §2.2 */
+      /* the registration, straight from doc/algorithm.md §2.2 */
       reg = crease_similarity_fit (se_lm, sn_lm, crease_stable_points, 8);
       g_assert_true (crease_affine_invert (&reg, &inv));
       sn_here = crease_landmarks_copy (sn_lm);

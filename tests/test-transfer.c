@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests of crease-transfer (SPEC §2): similarity fit, unified frame, eq. 1, fallbacks. */
+/* Tests of crease-transfer (doc/algorithm.md §2): similarity fit, unified frame, eq. 1, fallback. */
 #include "config.h"
 
 #include <math.h>

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* The result view's content: DaWF, ERI, warp only, a DaWF | ERI split with a divider,
- * an in-place flip between DaWF and ERI, and D_src | D_syn heat maps (SPEC §7). */
+ * an in-place flip between DaWF and ERI, and D_src | D_syn heat maps (doc/algorithm.md §7). */
 #pragma once
 
 #include "crease-canvas.h"

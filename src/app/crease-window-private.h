@@ -38,7 +38,7 @@ struct _CreaseWindow {
   int preview_reduction;          /* 0: chosen from the result view's zoom */
   gboolean fold_shown;
   gboolean previewed;             /* the last request was a preview */
-  gboolean aligned;               /* photos on one grid: runs without landmarks (SPEC §8) */
+  gboolean aligned;               /* photos on one grid: runs without landmarks (doc/algorithm.md §8) */
   int edited_role;                /* the photo whose landmarks changed last, or -1 */
   CreaseLandmarks *seen_landmarks[3];   /* as they were: what changed is found by comparing */
   CreaseWindowDetect *detect;     /* automatic landmarks, suggested regions */

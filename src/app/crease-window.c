@@ -95,7 +95,7 @@ mark_stale (CreaseWindow *self, const char *reason)
                                  : _("The result appears here once three photos are open"));
 }
 
-/* Aligned photos (SPEC §8) are the user's choice (win.aligned), never a fallback: without
+/* Aligned photos (doc/algorithm.md §8) are the user's choice (win.aligned), never a fallback: without
  * it, a photo without landmarks means no result, and the window says what to do. */
 static gboolean
 check_landmarks (CreaseWindow *self, const CreaseInputs *in)

@@ -365,7 +365,7 @@ crease_cli_map (int argc, char **argv)
         "SN SE TN LABELS" },
       { NULL }
     };
-    if (!parse (entries, "--aligned SN SE TN LABELS - DaWF on aligned photos (SPEC §8)",
+    if (!parse (entries, "--aligned SN SE TN LABELS - DaWF on aligned photos (doc/algorithm.md §8)",
                 &argc, &argv, &error))
       {
         crease_cli_report_error (error);

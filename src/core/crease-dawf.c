@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §5 DaWF solver: components of BM, AᵀA in CSC form, cached CHOLMOD factors, solve. */
+/* doc/algorithm.md §5 DaWF solver: components of BM, AᵀA in CSC form, cached CHOLMOD factors,
+ * solve. */
 #include "config.h"
 
 #include "crease-dawf.h"
@@ -211,7 +212,7 @@ crease_dawf_solver_free (CreaseDawfSolver *solver)
 
 /* AᵀA of one component as the upper triangle in CSC form, built directly: in raster
  * order the BM neighbours of pixel j with a smaller index are its four preceding
- * neighbours, already sorted. Per SPEC §5 a BM–BM pair gives two equations (-2 off the
+ * neighbours, already sorted. Per doc/algorithm.md §5 a BM–BM pair gives two equations (-2 off the
  * diagonal, 2 on it per BM neighbour) and a known neighbour one (1 on the diagonal). */
 static cholmod_sparse *
 assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c,

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §5 DaWF wrinkle mapping: assembly of the normal equations, cached Cholesky, solve. */
+/* doc/algorithm.md §5 DaWF wrinkle mapping: assembly of the normal equations, cached Cholesky,
+ * solve. */
 #pragma once
 
 #include "crease-image.h"
@@ -25,7 +26,7 @@ gboolean crease_dawf_solver_matches (const CreaseDawfSolver *solver, const Creas
 gsize crease_dawf_solver_unknowns (const CreaseDawfSolver *solver);
 int crease_dawf_solver_components (const CreaseDawfSolver *solver);
 
-/* SPEC §5 eqs. 3-6. @sn, @se, @tn: Y planes on the solver's grid; @lambda: per-pixel
+/* doc/algorithm.md §5 eqs. 3-6. @sn, @se, @tn: Y planes on the solver's grid; @lambda: per-pixel
  * lambda(i,j) (crease_lambda_map), read on BM only. Writes Y_te into @y_out: tn outside
  * BM, the least-squares solution on BM. All arrays width * height floats. */
 gboolean crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,

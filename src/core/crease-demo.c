@@ -230,7 +230,7 @@ mouth_point (const Face *f, double t, LipEdge edge)
     }
 }
 
-/* The 68 iBUG points of the model (SPEC §1 order). */
+/* The 68 iBUG points of the model (doc/algorithm.md §1 order). */
 static void
 face_landmarks (const Face *f, CreasePoint *p)
 {

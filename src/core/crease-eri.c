@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §6: separable Gaussian blur and the Expression Ratio Image baseline. */
+/* doc/algorithm.md §6: separable Gaussian blur and the Expression Ratio Image baseline. */
 #include "config.h"
 
 #include <math.h>
@@ -8,7 +8,7 @@
 #include "crease-eri.h"
 #include "crease-regions-private.h"
 
-/* SPEC is silent on huge σ: we clamp σ to this (a kernel radius of 4000 pixels), so that
+/* doc/algorithm.md §6, a choice: we clamp σ to this (a kernel radius of 4000 pixels), so that
  * σ = inf from a command line or project file stays finite in time and memory. */
 #define MAX_SIGMA 1000.0
 
@@ -211,7 +211,7 @@ eri_box (const CreaseLabels *labels, int r, const CreaseBox *box, const float *s
                 gsize j = (gsize) y * rw + i;
                 double den = bsn[j] + epsilon;
 
-                /* SPEC is silent on a zero denominator (ε = 0 on black): we keep tn. */
+                /* doc/algorithm.md §6: on a zero denominator (ε = 0 on black) we keep tn. */
                 if (den != 0.0)
                   y_out[base + i] = (float) (tn[base + i] * ((bse[j] + epsilon) / den));
               }

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §6: the Expression Ratio Image baseline. */
+/* doc/algorithm.md §6: the Expression Ratio Image baseline. */
 #pragma once
 
 #include "crease-image.h"
@@ -10,7 +10,7 @@ G_BEGIN_DECLS
  * borders replicated; sigma = 0 copies. @in and @out may not alias. */
 void crease_gaussian_blur (const float *in, float *out, int width, int height, double sigma);
 
-/* SPEC §6: Y_te = tn * (blur(se) + eps) / (blur(sn) + eps) on BM, tn elsewhere. */
+/* doc/algorithm.md §6: Y_te = tn * (blur(se) + eps) / (blur(sn) + eps) on BM, tn elsewhere. */
 void crease_eri (const CreaseLabels *labels, const float *sn, const float *se, const float *tn,
                  double sigma, double epsilon, float *y_out);
 

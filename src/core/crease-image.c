@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Planar float images: gdk-pixbuf load/save, sRGB <-> Y,U,V (SPEC §4). */
+/* Planar float images: gdk-pixbuf load/save, sRGB <-> Y,U,V (doc/algorithm.md §4). */
 #include "config.h"
 
 #include <errno.h>
@@ -186,7 +186,7 @@ crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
     }
   if (is_png != NULL)
     *is_png = g_strcmp0 (fmt, "png") == 0;
-  /* SPEC is silent on EXIF orientation; we apply it, as every viewer does, so that the
+  /* The paper is silent on EXIF orientation; we apply it, as every viewer does, so that the
    * landmarks a user places are on the upright face. */
   return gdk_pixbuf_apply_embedded_orientation (pixbuf);
 }
@@ -452,7 +452,7 @@ crease_image_luma (const CreaseImage *rgb)
   return luma;
 }
 
-/* SPEC §4 for one pixel: "rounded to nearest" with halves up (values are clamped >= 0). */
+/* doc/algorithm.md §4 for one pixel: "rounded to nearest", halves up (values are clamped >= 0). */
 static inline void
 yuv_pixel_to_rgb (float y, float u, float v, float *r, float *g, float *b)
 {

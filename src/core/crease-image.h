@@ -11,7 +11,7 @@ G_BEGIN_DECLS
 
 /* A planar float image. Channel c, pixel (x, y) is
  * data[(gsize) c * width * height + (gsize) y * width + x]. RGB images hold 8-bit sRGB
- * values as floats in [0, 255]; YUV images hold Y, U = B - Y, V = R - Y (SPEC §4).
+ * values as floats in [0, 255]; YUV images hold Y, U = B - Y, V = R - Y (doc/algorithm.md §4).
  * Reference counted and, once handed on, never modified: the editor shares one loaded
  * photo between the document and worker snapshots. */
 typedef struct {
@@ -58,13 +58,13 @@ GBytes *crease_image_encode (const CreaseImage *image, const char *path, GError 
  * 1-channel image is replicated to grey. For GdkMemoryTexture (GDK_MEMORY_R8G8B8). */
 GBytes *crease_image_to_rgb8 (const CreaseImage *image);
 
-/* SPEC §4: returns (transfer full) a 3-channel image of Y, U = B - Y, V = R - Y, with
+/* doc/algorithm.md §4: returns (transfer full) a 3-channel image of Y, U = B - Y, V = R - Y, with
  * Y = 0.299 R + 0.587 G + 0.114 B. */
 CreaseImage *crease_image_rgb_to_yuv (const CreaseImage *rgb);
 /* Returns (transfer full) only the Y plane of @rgb (1 channel). */
 CreaseImage *crease_image_luma (const CreaseImage *rgb);
-/* SPEC §4: rebuilds RGB from @y (1 channel) and the U, V planes (channels 1, 2) of @yuv,
- * rounded to nearest and clamped to [0, 255]. Sizes must match. Returns (transfer full). */
+/* doc/algorithm.md §4: rebuilds RGB from @y (1 channel) and the U, V planes (channels 1, 2) of
+ * @yuv, rounded to nearest and clamped to [0, 255]. Sizes must match. Returns (transfer full). */
 CreaseImage *crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv);
 /* The same conversion written into @rgb at the @n_pixels linear pixel indices
  * @pixels only; elsewhere @rgb is left as it is. */
@@ -81,7 +81,7 @@ void crease_image_yuv_to_rgb_full_at (const CreaseImage *y, const CreaseImage *y
                                       const guint32 *pixels, gsize n_pixels,
                                       gboolean keep_chroma, CreaseImage *rgb);
 
-/* An 8-bit region map: 0 = no wrinkle, r = 1..255 a wrinkle region (SPEC §5). */
+/* An 8-bit region map: 0 = no wrinkle, r = 1..255 a wrinkle region (doc/algorithm.md §5). */
 typedef struct {
   int width;
   int height;

@@ -21,7 +21,7 @@ typedef struct {
   CreasePoint *points;
 } CreaseLandmarks;
 
-/* The parts Γ of SPEC §1, in this order. */
+/* The parts Γ of doc/algorithm.md §1, in this order. */
 typedef enum {
   CREASE_PART_PROFILE,     /* 0-16, + 68-78 when present */
   CREASE_PART_RIGHT_BROW,  /* 17-21 (the subject's right) */

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §3: elastic placement of the shared topology on each image, and the fold check. */
+/* doc/algorithm.md §3: elastic placement of the shared topology on each image, fold check. */
 #include "config.h"
 
 #include <math.h>
@@ -235,7 +235,7 @@ crease_topology_check_rest (CreaseTopology *topology, GError **error)
  * sides. Like the harmonic energy (L d = 0) it is linear, smooth and gives back affine
  * fields exactly (L d = 0 off the frame), but it does not pile a landmark's motion onto
  * its one-ring, where the harmonic one folds: on the London faces harmonic placement
- * folded 300 of 512, this 2. (The brief suggested harmonic; SPEC allows any smooth,
+ * folded 300 of 512, this 2. (The brief suggested harmonic; §3 allows any smooth,
  * non-folding elastic model.) */
 
 /* A with A A' = L_If' W L_If: L_If the Laplacian's rows of every vertex off the frame
@@ -467,7 +467,7 @@ crease_mesh_responses (CreaseTopology *topology, const int *landmarks, int n, do
  * for: a face in any frame, of any size, rolled or off-centre, moves only the mesh around
  * it, since the energy is zero on a similarity. The frame vertices stay where the
  * similarity puts them, which may be off that image's frame: the resampling clamps at the
- * image's border. (The SPEC's "frame vertices on that image's frame" would stretch the
+ * image's border. (The first "frame vertices on that image's frame" would stretch the
  * background between the face and a frame of another shape; we keep them on F_tn's frame
  * for tn and te only, where the result's grid must be covered.) */
 void

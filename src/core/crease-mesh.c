@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §3: the shared triangulation (Delaunay, refinement to IOD / 10, edge weights). */
+/* doc/algorithm.md §3: the shared triangulation (Delaunay, refined to IOD / 10, edge weights). */
 #include "config.h"
 
 #include <math.h>
@@ -14,7 +14,7 @@
 
 /* Refinement spacing is capped so that a small face in a huge image cannot ask for
  * millions of vertices (the factorisation grows a little faster than linearly: 24 ms at
- * 6400 vertices, 1.3 s at 117000). SPEC is silent on this; the cap only bites when the
+ * 6400 vertices, 1.3 s at 117000). A choice of §3: the cap only bites when the
  * image is more than ~16 IOD across, and edges are then longer than IOD / 10. */
 #define MAX_LATTICE_POINTS 40000
 #define MAX_REFINE_ROUNDS 24
@@ -107,7 +107,7 @@ add_point (GArray *points, double x, double y)
 }
 
 /* Points along the four borders (corners excluded: the triangulation starts with them),
- * an even number of segments per side so that SPEC's edge midpoints are among them. */
+ * an even number of segments per side so that the edge midpoints are among them. */
 static void
 add_border_points (GArray *points, const CreaseLandmarks *tn, double w1, double h1,
                    double spacing)
@@ -140,7 +140,7 @@ add_border_points (GArray *points, const CreaseLandmarks *tn, double w1, double 
  * and expressions, and a vertex placed there by the elastic solve ends up outside its
  * lip in a wide smile: the mesh folds. So nothing but landmarks goes inside them, and
  * the edges inside them (between their landmarks, or skin edges crossing a narrow eye)
- * are not split to IOD / 10 (SPEC asks it of all edges; this is a deliberate exception).
+ * are not split to IOD / 10 (§3 asks it of all edges; this is a deliberate exception).
  * Constraining the rings as edges (a constrained Delaunay) was tried and measured
  * worse: 133 folds in 512 placements against 2. */
 static const struct {
@@ -430,7 +430,7 @@ topology_from (CreaseDelaunay *d, const GArray *positions, const CreaseLandmarks
   return topology;
 }
 
-/* Vertex order deviates from SPEC's "8 frame points": every border vertex, the border
+/* Vertex order deviates from the paper's "8 frame points": every border vertex, the border
  * refinement points included, is a frame vertex, so that the border stays on the border
  * in every image and the te grid is covered to its edges. */
 CreaseTopology *

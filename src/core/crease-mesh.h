@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §3: the shared triangulation, elastic placement of each image's mesh, fold checks. */
+/* doc/algorithm.md §3: the shared triangulation, elastic placement of each image's mesh, fold
+ * checks. */
 #pragma once
 
 #include "crease-landmarks.h"
@@ -12,7 +13,7 @@ typedef enum {
   CREASE_VERTEX_INTERIOR,   /* placed by the elastic solve */
 } CreaseVertexKind;
 
-/* The one triangulation topology shared by sn, se, tn and te (SPEC §3). Vertex i for
+/* The one triangulation topology shared by sn, se, tn and te (doc/algorithm.md §3). Vertex i for
  * i < n_landmarks is landmark i; then the frame vertices; then the interior ones.
  * Triangles are oriented so that crease_triangle_area() is positive on the base mesh.
  * Immutable once built apart from its private solver cache: use one topology from one
@@ -41,10 +42,10 @@ typedef struct {
 double crease_triangle_area (const CreaseTopology *topology, const CreasePoint *vertices,
                              int t);
 
-/* Builds the base triangulation on F_tn (SPEC §3): Delaunay on @tn's landmarks plus the
- * image frame points, refined with interior vertices so that no edge is longer than
- * about IOD / 10. Fails with CREASE_ERROR_LANDMARKS where landmarks coincide or lie
- * outside the image. Returns (transfer full). */
+/* Builds the base triangulation on F_tn (doc/algorithm.md §3): Delaunay on @tn's landmarks plus
+ * the image frame points, refined with interior vertices so that no edge is longer than about IOD
+ * / 10. Fails with CREASE_ERROR_LANDMARKS where landmarks coincide or lie outside the image.
+ * Returns (transfer full). */
 CreaseTopology *crease_topology_build (const CreaseLandmarks *tn, int width, int height,
                                        GError **error);
 void crease_topology_free (CreaseTopology *topology);

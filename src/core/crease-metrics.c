@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §7: numpy.gradient, CorD and CorD0 over BM and per region. */
+/* doc/algorithm.md §7: numpy.gradient, CorD and CorD0 over BM and per region. */
 #include "config.h"
 
 #include <math.h>

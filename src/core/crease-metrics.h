@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §7: CorD and CorD0, the likeness of the synthesised lighting difference to the source's. */
+/* doc/algorithm.md §7: CorD and CorD0, the likeness of the synthesised lighting difference to the
+ * source's. */
 #pragma once
 
 #include "crease-image.h"
@@ -17,7 +18,7 @@ typedef struct {
 /* numpy.gradient of a plane: central differences inside, one-sided at the border. */
 void crease_gradient (const float *in, int width, int height, float *gx, float *gy);
 
-/* SPEC §7: D_src = se - sn, D_syn = yte - tn; @cord gets the cosine of their gradients
+/* doc/algorithm.md §7: D_src = se - sn, D_syn = yte - tn; @cord gets the cosine of their gradients
  * (x and y components of every BM pixel stacked), @cord0 (nullable) the cosine of D_src
  * and D_syn themselves. */
 void crease_cord (const CreaseLabels *labels, const float *sn, const float *se,

@@ -127,7 +127,7 @@ level_clear (Level *l)
   g_free (l->r);
 }
 
-/* SPEC §5 normal matrix on level 0, from the image mask. */
+/* doc/algorithm.md §5 normal matrix on level 0, from the image mask. */
 static void
 build_fine (CreaseMultigrid *mg, const guint8 *bm, int width, int height, const int *pixels)
 {

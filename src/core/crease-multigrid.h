@@ -6,7 +6,7 @@
 
 G_BEGIN_DECLS
 
-/* The normal matrix M = AᵀA of SPEC §5 on one 8-connected component of BM: 2 per BM
+/* The normal matrix M = AᵀA of doc/algorithm.md §5 on one 8-connected component of BM: 2 per BM
  * neighbour and 1 per known neighbour on the diagonal, -2 per BM neighbour off it. Its
  * multigrid hierarchy (bilinear interpolation, Galerkin coarse stencils, symmetric
  * Gauss-Seidel, a CHOLMOD factor on the coarsest grid) is built once per mask. */

@@ -49,8 +49,8 @@ run_shared_outputs (CreasePipeline *p)
     }
 }
 
-/* RGB, D_syn and CorD of one method. Outside BM, Y_te = tn exactly (SPEC eq. 4), so the
- * RGB there is the warp's and D_syn is 0: only BM pixels are computed, and a buffer that
+/* RGB, D_syn and CorD of one method. Outside BM, Y_te = tn exactly (doc/algorithm.md §5, eq. 4),
+ * so the RGB there is the warp's and D_syn is 0: only BM pixels are computed, and a buffer that
  * already holds this warp outside this BM is not rewritten there. */
 static void
 run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_stamp)

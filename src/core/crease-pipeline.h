@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* The staged, cached job: document -> V_te -> meshes -> planes on the te grid -> regions ->
- * factorisation -> solve -> RGB -> CorD (DESIGN.md). */
+ * factorisation -> solve -> RGB -> CorD (doc/algorithm.md). */
 #pragma once
 
 #include <gio/gio.h>
@@ -62,9 +62,9 @@ gboolean crease_align_mode_parse (const char *name, CreaseAlignMode *mode);
 gboolean crease_colour_mode_parse (const char *name, CreaseColourMode *mode);
 
 typedef struct {
-  double d0;            /* SPEC §5 attenuation width, default 5; 0 = off */
-  double eri_sigma;     /* SPEC §6, default 1 */
-  double eri_epsilon;   /* SPEC §6, default 1 */
+  double d0;            /* doc/algorithm.md §5 attenuation width, default 5; 0 = off */
+  double eri_sigma;     /* doc/algorithm.md §6, default 1 */
+  double eri_epsilon;   /* doc/algorithm.md §6, default 1 */
   /* Per region: NAN uses lambda_r from the photos, a number replaces it. */
   double lambda_override[CREASE_MAX_REGIONS];
   CreaseMouthMode mouth;      /* AUTO by default, see above */
@@ -75,7 +75,7 @@ typedef struct {
 void crease_params_init (CreaseParams *params);
 
 /* The one rule for parameters, used by the CLI, the project loader, the editor and the
- * pipeline itself. SPEC is silent on ranges (doc/algorithm.md §5, §6); these keep every
+ * pipeline itself. The paper is silent on ranges (doc/algorithm.md §5, §6); these keep every
  * value finite through the solve (tested at both ends of each range):
  *   d0       [0, 10000] px: 0 turns the attenuation off; 10000 is the side of the
  *            largest image (CREASE_MAX_PIXELS), beyond which λ_r(d) is ~0 everywhere;
@@ -114,8 +114,8 @@ gboolean crease_param_parse (CreaseParam param, const char *text, const char *na
 gboolean crease_params_check (const CreaseParams *params, GError **error);
 
 /* What the pipeline reads. Images are RGB, shared by reference; the rest is owned. With
- * all three landmark sets NULL the images are taken as aligned (SPEC §8): same size, in
- * correspondence, and the label map on that grid. */
+ * all three landmark sets NULL the images are taken as aligned (doc/algorithm.md §8): same size,
+ * in correspondence, and the label map on that grid. */
 typedef struct {
   CreaseImage *image[3];           /* indexed by CreaseRole SN, SE, TN */
   CreaseLandmarks *landmarks[3];

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §5 region analysis: map checks, exact distance transform, percentiles, λ_r and λ_r(d). */
+/* doc/algorithm.md §5 region analysis: map checks, exact distance transform, percentiles, λ_r and
+ * λ_r(d). */
 #include "config.h"
 
 #include <math.h>
@@ -181,7 +182,7 @@ column_pass (const CreaseLabels *labels, float *dist)
   g_free (down);
 }
 
-/* SPEC §5's d in O(width · height) whatever the number and shape of the regions. After
+/* doc/algorithm.md §5's d in O(width · height) whatever the number and shape of the regions. After
  * the column pass, d² at (x, y) is the minimum over columns x' of (x − x')² + g(x', y)²,
  * g the vertical distance above. A column beyond the end of the pixel's horizontal run
  * never wins (the pixel just past the run end is "not in", at g = 0, and nearer), so
@@ -400,7 +401,7 @@ crease_lambda_map (const CreaseLabels *labels, const float *dist,
         {
           double l = lambda[row[x]], d = dist[base + x];
 
-          /* SPEC says d0 = 0 turns attenuation off; we treat any d0 <= 0 (or NaN) so. */
+          /* §5 says d0 = 0 turns attenuation off; we treat any d0 <= 0 (or NaN) so. */
           if (!(d0 > 0.0) || d > d0)
             out[base + x] = (float) l;
           else

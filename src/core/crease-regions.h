@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §5 region analysis: checks, distance transform, percentiles, lambda_r and lambda_r(d). */
+/* doc/algorithm.md §5 region analysis: checks, distance transform, percentiles, lambda_r and
+ * lambda_r(d). */
 #pragma once
 
 #include "crease-image.h"
@@ -16,22 +17,22 @@ void crease_labels_histogram (const CreaseLabels *labels, gsize counts[CREASE_MA
 gboolean crease_labels_check (const CreaseLabels *labels, int width, int height,
                               const char *what, GError **error);
 
-/* SPEC §5: for every pixel with label r > 0, the Euclidean distance to the nearest pixel
- * whose label is not r, pixels beyond the border counting as not r (an edge pixel has
- * d = 1); 0 for pixels outside BM. Exact, linear time. @dist has width * height floats. */
+/* doc/algorithm.md §5: for every pixel with label r > 0, the Euclidean distance to the nearest
+ * pixel whose label is not r, pixels beyond the border counting as not r (an edge pixel has d =
+ * 1); 0 for pixels outside BM. Exact, linear time. @dist has width * height floats. */
 void crease_distance_transform (const CreaseLabels *labels, float *dist);
 
 /* Percentile @p (0..100) of @values with linear interpolation between closest ranks
  * (numpy's default). Reorders @values. @n > 0. */
 double crease_percentile (float *values, gsize n, double p);
 
-/* SPEC §5: lambda_r = CE_t,r / CE_s,r with CE = P95 - P5 of @tn and @sn over region r,
+/* doc/algorithm.md §5: lambda_r = CE_t,r / CE_s,r with CE = P95 - P5 of @tn and @sn over region r,
  * for every r present in @labels (others left 1). Where CE_s,r < 1 grey level,
  * lambda_r = 1 and a warning naming the region is added to @warnings (nullable). */
 void crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float *tn,
                             double lambda[CREASE_MAX_REGIONS], GPtrArray *warnings);
 
-/* SPEC §5: per pixel lambda(i,j) = lambda_r * sin(pi/2 * d/d0) for d <= d0, lambda_r
+/* doc/algorithm.md §5: per pixel lambda(i,j) = lambda_r * sin(pi/2 * d/d0) for d <= d0, lambda_r
  * beyond; d0 = 0 turns attenuation off. 0 outside BM. @out has width * height floats. */
 void crease_lambda_map (const CreaseLabels *labels, const float *dist,
                         const double lambda[CREASE_MAX_REGIONS], double d0, float *out);

@@ -64,7 +64,8 @@ sample (const float *p, int w, int h, double x, double y)
                   + fy * ((1 - fx) * p[(gsize) y1 * w + x0] + fx * p[(gsize) y1 * w + x1]));
 }
 
-/* SPEC §4 luma of pixel @o, as crease_image_luma() computes it; 1-channel images are Y. */
+/* doc/algorithm.md §4 luma of pixel @o, as crease_image_luma() computes it; 1-channel images are
+ * Y. */
 static float
 luma_at (const CreaseImage *image, gsize o)
 {

@@ -28,8 +28,8 @@ typedef struct {
   int max_regions;        /* 1 .. CREASE_SUGGEST_MAX_REGIONS */
 } CreaseSuggestParams;
 
-/* Fills @params with the defaults, tuned on the 16 pairs of /work/shared/faces (which
- * test-suggest also measures on: the figures there are in-sample). */
+/* Fills @params with the defaults, tuned on 16 pairs of the London set (doc/algorithm.md
+ * §10), four of which test-suggest measures on: the figures there are in-sample. */
 void crease_suggest_params_init (CreaseSuggestParams *params);
 
 typedef struct {
@@ -41,13 +41,13 @@ typedef struct {
 
 void crease_suggestion_free (CreaseSuggestion *suggestion);
 
-/* The registration of SPEC §2.2 used here: the similarity taking the expression
+/* The registration of doc/algorithm.md §2.2 used here: the similarity taking the expression
  * landmarks @se onto the neutral ones @sn on crease_stable_points, i.e. F_se's pixel
  * coordinates to F_sn's. */
 CreaseAffine crease_suggest_registration (const CreaseLandmarks *sn, const CreaseLandmarks *se);
 
 /* D = se - sn on F_se's grid: @sn's luma sampled bilinearly (border clamped) at
- * @se_to_sn of every pixel of F_se. @sn, @se are RGB (their luma is taken, SPEC §4) or
+ * @se_to_sn of every pixel of F_se. @sn, @se are RGB (their luma is taken, doc/algorithm.md §4) or
  * already 1-channel Y. Only the pixels of the box [x0, x1) x [y0, y1) are computed and
  * returned, row-major, (x1 - x0) * (y1 - y0) floats (transfer full). */
 float *crease_suggest_difference (const CreaseImage *sn, const CreaseImage *se,

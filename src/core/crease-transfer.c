@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §2: part-by-part landmark motion transfer (paper eq. 1) with head-motion registration. */
+/* doc/algorithm.md §2: part-by-part landmark motion transfer (paper eq. 1) with head-motion
+ * registration. */
 #include "config.h"
 
 #include <math.h>
@@ -9,7 +10,7 @@
 
 const int crease_stable_points[8] = { 27, 28, 29, 30, 36, 39, 42, 45 };
 
-/* SPEC §2.5: parts narrower or lower than this fraction of the IOD fall back. */
+/* doc/algorithm.md §2.5: parts narrower or lower than this fraction of the IOD fall back. */
 #define DEGENERATE_FRACTION 0.05
 
 CreasePoint
@@ -283,7 +284,7 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
       !usable (tn, "target neutral", error))
     return NULL;
 
-  /* SPEC §2.2-2.3: se is registered onto sn, then both go to the frame of sn. */
+  /* doc/algorithm.md §2.2-2.3: se is registered onto sn, then both go to the frame of sn. */
   head = crease_similarity_fit (se, sn, crease_stable_points,
                                 G_N_ELEMENTS (crease_stable_points));
   frame_s = crease_unified_frame (sn);
@@ -293,7 +294,7 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
   se_f = apply_to_all (&se_to_frame, se);
   tn_f = apply_to_all (&frame_t, tn);
 
-  /* SPEC §2.4-2.5. The mouth is computed before the lip, which falls back to it. */
+  /* doc/algorithm.md §2.4-2.5. The mouth is computed before the lip, which falls back to it. */
   iod_sn = crease_landmarks_iod (sn);
   iod_ratio = crease_landmarks_iod (tn) / iod_sn;
   for (int p = 0; p < CREASE_N_PARTS; p++)
@@ -303,7 +304,7 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
     fallback (&scale[p], p, p == CREASE_PART_LIP ? &scale[CREASE_PART_MOUTH] : NULL,
               iod_ratio, DEGENERATE_FRACTION * iod_sn, warnings);
 
-  /* SPEC §2.6 */
+  /* doc/algorithm.md §2.6 */
   if (!crease_affine_invert (&frame_t, &back))
     g_assert_not_reached ();   /* a rotation and a translation */
   te = crease_landmarks_new (sn->n);

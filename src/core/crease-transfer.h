@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §2: landmark motion transfer part by part (paper eq. 1), with head-motion registration. */
+/* doc/algorithm.md §2: landmark motion transfer part by part (paper eq. 1), with head-motion
+ * registration. */
 #pragma once
 
 #include "crease-landmarks.h"
@@ -14,19 +15,19 @@ typedef struct {
 CreasePoint crease_affine_apply (const CreaseAffine *a, CreasePoint p);
 gboolean crease_affine_invert (const CreaseAffine *a, CreaseAffine *inverse);
 
-/* The stable points of SPEC §2.2: {27, 28, 29, 30, 36, 39, 42, 45}. */
+/* The stable points of doc/algorithm.md §2.2: {27, 28, 29, 30, 36, 39, 42, 45}. */
 extern const int crease_stable_points[8];
 
 /* Least-squares similarity (rotation, uniform scale, translation) taking
  * moving[indices] onto fixed[indices]. */
 CreaseAffine crease_similarity_fit (const CreaseLandmarks *moving, const CreaseLandmarks *fixed,
                                     const int *indices, int n);
-/* The unified frame of SPEC §2.1 for @landmarks: rotation making e_r -> e_l horizontal,
- * origin at the nose tip (30), no scaling. Image -> frame. */
+/* The unified frame of doc/algorithm.md §2.1 for @landmarks: rotation making e_r -> e_l
+ * horizontal, origin at the nose tip (30), no scaling. Image -> frame. */
 CreaseAffine crease_unified_frame (const CreaseLandmarks *landmarks);
 
-/* SPEC §2: V_te from V_sn, V_se, V_tn (all of one size n, 68 or 79). Degenerate parts
- * (SPEC §2.5) fall back and add a warning to @warnings (nullable). Fails with
+/* doc/algorithm.md §2: V_te from V_sn, V_se, V_tn (all of one size n, 68 or 79). Degenerate parts
+ * (doc/algorithm.md §2.5) fall back and add a warning to @warnings (nullable). Fails with
  * CREASE_ERROR_LANDMARKS when the sets differ in size or the source eyes coincide.
  * Returns (transfer full) in F_tn image coordinates. */
 CreaseLandmarks *crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,

@@ -11,7 +11,7 @@ G_BEGIN_DECLS
 
 /* Maps image pixel coordinates to view coordinates:
  *   view = image * scale + offset
- * Image pixel (x, y) is centred at (x, y) (SPEC §1), so an image of width W spans
+ * Image pixel (x, y) is centred at (x, y) (doc/algorithm.md §1), so an image of width W spans
  * [-0.5, W - 0.5] in image coordinates. A plain value type: copy it freely. */
 typedef struct {
   double scale;

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §3 resampling: a per-pixel source position from the te mesh, then bilinear/nearest. */
+/* doc/algorithm.md §3 resampling: a per-pixel source position from the te mesh, then
+ * bilinear/nearest. */
 #include "config.h"
 
 #include <math.h>

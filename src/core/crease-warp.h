@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* SPEC §3 resampling: each image from its own mesh onto the te mesh, triangle by triangle. */
+/* doc/algorithm.md §3 resampling: each image from its own mesh onto the te mesh, triangle by
+ * triangle. */
 #pragma once
 
 #include "crease-image.h"

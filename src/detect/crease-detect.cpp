@@ -262,7 +262,7 @@ crease_detector_detect_timed (CreaseDetector *detector, const CreaseImage *rgb,
       CreaseLandmarks *lm = crease_landmarks_new (CREASE_N_IBUG);
       for (int i = 0; i < CREASE_N_IBUG; i++)
         {
-          /* dlib rounds its points to whole pixels, centred like ours (SPEC §1). */
+          /* dlib rounds its points to whole pixels, centred like ours (doc/algorithm.md §1). */
           lm->points[i].x = CLAMP ((double) shape.part (i).x (), 0, rgb->width - 1);
           lm->points[i].y = CLAMP ((double) shape.part (i).y (), 0, rgb->height - 1);
         }

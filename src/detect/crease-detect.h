@@ -55,12 +55,12 @@ CreaseLandmarks *crease_detector_detect_timed (CreaseDetector *detector,
                                                GError **error);
 
 /* Returns (transfer full) a 79-point copy of the 68 points of @landmarks with the 11
- * forehead points (SPEC §1, indices 68..78) estimated from the brows and the face
+ * forehead points (doc/algorithm.md §1, indices 68..78) estimated from the brows and the face
  * height, each clamped into the @width x @height image. When @landmarks has 79 points
  * already, its forehead points are replaced.
  *
- * SPEC says "left temple to right temple" without saying whose left: we take the
- * subject's, as SPEC §1 does for the brows. Index 68 is the subject's left temple (the
+ * "Left temple to right temple" does not say whose left: we take the subject's, as
+ * doc/algorithm.md §1 does for the brows. Index 68 is the subject's left temple (the
  * image's right in a frontal photo, beside point 16), 78 the subject's right (beside
  * point 0), so that 0..16 followed by 68..78 runs once around the face as one closed
  * outline.
@@ -71,7 +71,7 @@ CreaseLandmarks *crease_detector_detect_timed (CreaseDetector *detector,
  * along u, and H the distance along v from C to the chin (8), point 68 + k is
  * C + X_k A u + Y_k H v, where (X_k, Y_k) are the mirror-averaged
  * mean positions of the hairline points (134..144) of the 16 hand-placed FRL templates
- * in /work/shared/faces, in that frame. */
+ * of the London set, in that frame. */
 CreaseLandmarks *crease_landmarks_add_forehead (const CreaseLandmarks *landmarks, int width,
                                                 int height);
 

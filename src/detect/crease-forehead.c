@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The 11 forehead points (SPEC §1, 68..78) estimated from the brows and the face height. */
+/* The 11 forehead points (doc/algorithm.md §1, 68..78) estimated from the brows and the face
+ * height. */
 #include "config.h"
 
 #include "crease-detect.h"

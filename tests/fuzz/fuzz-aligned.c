@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Fuzz harness: the aligned pipeline (SPEC §8) on tiny images, odd masks, extreme params. */
+/* Fuzz harness: the aligned pipeline (doc/algorithm.md §8) on tiny images, odd masks, extreme
+ * params. */
 #include "config.h"
 
 #include <math.h>

@@ -3,7 +3,7 @@
 # Prints the mean 68-point shape table of src/core/crease-mean-shape.c from the .pts files
 # of the Face Research Lab London Set: each set is similarity-normalised so that its eye
 # centres land at (-0.5, 0) and (0.5, 0), then the sets are averaged.
-# Usage: mean-shape.py /work/shared/faces/*/*.pts
+# Usage: mean-shape.py FACES/*/*.pts (e.g. tests/data/faces, or the whole London set)
 import sys
 
 def read_pts(path):
