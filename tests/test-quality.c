@@ -77,7 +77,7 @@ case_run_mouth (Case *c, CreaseMouthMode mouth)
  * source itself 2-3 times steeper than its outer lip, and a fill without a seam keeps
  * that edge and adds no step to it (within 15 %).
  * @gap_share: the least gap, as a share of the source's, that the transfer must give
- * (SPEC §2 moves the lips by se - sn, so a source whose neutral mouth is open gives
+ * (doc/algorithm.md §2 moves the lips by se - sn, so a source whose neutral mouth is open gives
  * a result less open than its expression). */
 static void
 check_mouth (const char *sn, const char *se, const char *tn, double gap_share)
@@ -223,7 +223,7 @@ test_colour (void)
   check_colour ("119", "030");
 }
 
-/* Aligned mode (SPEC §8): the defaults are the paper's switches, byte for byte. */
+/* Aligned mode (doc/algorithm.md §8): the defaults are the paper's switches, byte for byte. */
 static void
 test_aligned_defaults_are_paper (void)
 {

@@ -14,7 +14,7 @@ G_BEGIN_DECLS
  * enough that the flow cannot shape a wrinkle, only move skin), its magnitude capped
  * at @max_px pixels and faded to 0 over the box's outer 16 pixels. Writes @moving
  * resampled through the flow (bilinear) into @out inside the box and @moving's own
- * values elsewhere; @out may not alias @moving. doc/algorithm.md §7 (beyond the paper). */
+ * values elsewhere; @out may not alias @moving. doc/algorithm.md §10 (beyond the paper). */
 void crease_flow_align (const float *fixed, const float *moving, float *out, int width,
                         int height, int x0, int y0, int x1, int y1, double alpha,
                         double max_px);

@@ -466,7 +466,7 @@ yuv_pixel_to_rgb (float y, float u, float v, float *r, float *g, float *b)
 }
 
 /* Below this Y of the target, its colour is too dark to scale: the change blends into
- * the luma-only one (SPEC §4), which is defined at 0. */
+ * the luma-only one (doc/algorithm.md §4), which is defined at 0. */
 #define CHROMA_DARK 8.0
 
 /* Rounds @c to 8 bits as near its chromaticity as the bytes allow: of the 8 corners of

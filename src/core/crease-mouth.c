@@ -49,7 +49,7 @@ crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn, int wid
   gsize count = 0;
 
   g_return_val_if_fail (te->n >= CREASE_N_IBUG && tn->n >= CREASE_N_IBUG, NULL);
-  /* SPEC (doc/algorithm.md §10) is ours here: "more than" is read with a margin, so
+  /* doc/algorithm.md §10 is ours here: "more than" is read with a margin, so
    * that the 0.01 IOD held between the lips of a repaired closed mouth fills nothing. */
   if (a_te <= 1.2 * a_tn || a_te - a_tn <= 0.01 * iod * iod)
     return NULL;
@@ -217,7 +217,7 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
 
       for (int y = 0; y < h; y++)
         memcpy (known + (gsize) y * w, plane + (gsize) (y0 + y) * W + x0, w * sizeof (float));
-      /* sn = tn makes the right-hand side of SPEC §5 the guidance's differences alone,
+      /* sn = tn makes the right-hand side of doc/algorithm.md §5 the guidance's differences alone,
        * with the target's pixels as the known boundary: Poisson blending. */
       if (!crease_dawf_solve (*solver, known, guide + (gsize) c * w * h, known, lambda, out,
                               error))

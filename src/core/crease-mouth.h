@@ -19,7 +19,7 @@ CreaseLabels *crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmark
  * inner mouth: each pixel of te's inner-lip polygon is mapped to F_se (@se_rgb, landmarks
  * @se) by the fan of triangles from the polygon's centroid to its edges, and the result
  * solves the Poisson equation whose guidance is F_se's gradients (the 8-neighbour
- * differences of SPEC §5 with λ = 1) and whose boundary is the target's lips around the
+ * differences of doc/algorithm.md §5 with λ = 1) and whose boundary is the target's lips around the
  * mask, channel by channel. @solver caches the factorisation between calls (a pointer to
  * NULL at first; free with crease_dawf_solver_free). doc/algorithm.md §10. */
 gboolean crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,

@@ -32,7 +32,7 @@ const char *crease_role_name (CreaseRole role);
 
 /* The three improvements beyond the paper (doc/algorithm.md §10), each with a switch
  * back to it. AUTO, the default, is the improvement when the run has landmarks (synth,
- * the editor) and the paper in aligned mode (SPEC §8), so that `map --aligned` stays
+ * the editor) and the paper in aligned mode (doc/algorithm.md §8), so that `map --aligned` stays
  * the paper exactly. */
 typedef enum {
   CREASE_MOUTH_AUTO,

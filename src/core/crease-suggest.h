@@ -29,7 +29,7 @@ typedef struct {
 } CreaseSuggestParams;
 
 /* Fills @params with the defaults, tuned on 16 pairs of the London set (doc/algorithm.md
- * §10), four of which test-suggest measures on: the figures there are in-sample. */
+ * §11), four of which test-suggest measures on: the figures there are in-sample. */
 void crease_suggest_params_init (CreaseSuggestParams *params);
 
 typedef struct {
