@@ -623,6 +623,29 @@ remove_tree (const char *dir)
   g_rmdir (dir);
 }
 
+/* The one rule for the file beside a photo, in the CLI and the editor alike. */
+static void
+test_path_beside (void)
+{
+  static const char *const cases[][3] = {
+    { "a/136.jpg", ".pts", "a/136.pts" },
+    { "a/136.jpg", ".labels.png", "a/136.labels.png" },
+    { "/x/y.z/136.tar.jpeg", ".pts", "/x/y.z/136.tar.pts" },
+    { "136", ".pts", "136.pts" },
+    { "dir.d/136", ".pts", "dir.d/136.pts" },
+    { "a/.face", ".pts", "a/.face.pts" },
+    { "a/.face.png", ".pts", "a/.face.pts" },
+    { "face.", ".pts", "face.pts" },
+  };
+
+  for (guint i = 0; i < G_N_ELEMENTS (cases); i++)
+    {
+      g_autofree char *got = crease_path_beside (cases[i][0], cases[i][1]);
+
+      g_assert_cmpstr (got, ==, cases[i][2]);
+    }
+}
+
 int
 main (int argc, char **argv)
 {
@@ -647,6 +670,7 @@ main (int argc, char **argv)
   g_test_add_func ("/landmarks/mean-shape", test_mean_shape);
   g_test_add_func ("/landmarks/three-points", test_three_points);
   g_test_add_func ("/landmarks/centroid-iod", test_centroid_iod);
+  g_test_add_func ("/landmarks/path-beside", test_path_beside);
   status = g_test_run ();
   remove_tree (tmp_dir);
   g_free (tmp_dir);

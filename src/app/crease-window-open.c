@@ -9,23 +9,10 @@
 #include "crease-error.h"
 #include "crease-window-private.h"
 
-/* IMAGE.jpg -> IMAGE@suffix, e.g. ".pts". (transfer full) */
-static char *
-beside (const char *path, const char *suffix)
-{
-  g_autofree char *base = g_strdup (path);
-  char *dot = strrchr (base, '.');
-  char *slash = strrchr (base, G_DIR_SEPARATOR);
-
-  if (dot != NULL && (slash == NULL || dot > slash))
-    *dot = '\0';
-  return g_strconcat (base, suffix, NULL);
-}
-
 static CreaseLandmarks *
 load_landmarks_beside (const char *path, GError **error)
 {
-  g_autofree char *pts = beside (path, ".pts");
+  g_autofree char *pts = crease_path_beside (path, ".pts");
 
   if (!g_file_test (pts, G_FILE_TEST_EXISTS))
     return NULL;
@@ -36,7 +23,7 @@ load_landmarks_beside (const char *path, GError **error)
 static void
 load_labels_beside (CreaseWindow *self, const char *path)
 {
-  g_autofree char *file = beside (path, ".labels.png");
+  g_autofree char *file = crease_path_beside (path, ".labels.png");
   g_autoptr (CreaseLabels) labels = NULL;
   g_autoptr (GError) error = NULL;
 

@@ -49,18 +49,6 @@ crease_cli_detect_landmarks (const CreaseImage *rgb, gboolean forehead, const ch
 #endif
 }
 
-char *
-crease_cli_pts_path (const char *image_path)
-{
-  g_autofree char *base = g_strdup (image_path);
-  char *dot = strrchr (base, '.');
-  char *slash = strrchr (base, '/');
-
-  if (dot != NULL && dot != base && (slash == NULL || dot > slash + 1))
-    *dot = '\0';
-  return g_strconcat (base, ".pts", NULL);
-}
-
 static void
 report (const char *path, const GError *error)
 {
@@ -139,7 +127,7 @@ detect_one (CreaseDetector *detector, const char *path, const char *output,
 {
   g_autoptr (CreaseImage) rgb = NULL;
   g_autoptr (CreaseLandmarks) lm = NULL;
-  g_autofree char *target = output ? g_strdup (output) : crease_cli_pts_path (path);
+  g_autofree char *target = output ? g_strdup (output) : crease_path_beside (path, ".pts");
   int n_faces = 0;
 
   if (!may_write (target, output != NULL, force, (const char *[]) { path, NULL }, error))
@@ -254,7 +242,7 @@ crease_cli_detect (int argc, char **argv)
 static CreaseLandmarks *
 load_beside (const char *image_path, const char *given, const char *what, GError **error)
 {
-  g_autofree char *path = given ? g_strdup (given) : crease_cli_pts_path (image_path);
+  g_autofree char *path = given ? g_strdup (given) : crease_path_beside (image_path, ".pts");
   g_autoptr (GError) local = NULL;
   CreaseLandmarks *lm = crease_landmarks_load (path, &local);
 
@@ -275,10 +263,7 @@ load_beside (const char *image_path, const char *given, const char *what, GError
 static char *
 suggest_path (const char *se_path)
 {
-  g_autofree char *pts = crease_cli_pts_path (se_path);
-
-  pts[strlen (pts) - strlen (".pts")] = '\0';
-  return g_strconcat (pts, ".suggest.png", NULL);
+  return crease_path_beside (se_path, ".suggest.png");
 }
 
 static gboolean

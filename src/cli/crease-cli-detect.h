@@ -21,9 +21,4 @@ gboolean crease_cli_detect_available (void);
 CreaseLandmarks *crease_cli_detect_landmarks (const CreaseImage *rgb, gboolean forehead,
                                               const char *what, GError **error);
 
-/* Where `detect` writes the landmarks of @image_path: its name with the extension
- * replaced by .pts (photo.jpg -> photo.pts), the name crease-cli synth looks for first.
- * Returns (transfer full). */
-char *crease_cli_pts_path (const char *image_path);
-
 G_END_DECLS

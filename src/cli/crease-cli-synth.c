@@ -83,23 +83,6 @@ parse (GOptionEntry *entries, const char *summary, int *argc, char ***argv, GErr
   return g_option_context_parse (context, argc, argv, error);
 }
 
-/* IMAGE.pts beside the image: "a/136.jpg" -> "a/136.pts", else "a/136.jpg.pts". */
-static char *
-find_landmarks (const char *image_path)
-{
-  g_autofree char *base = g_strdup (image_path);
-  char *dot = strrchr (base, '.');
-  char *slash = strrchr (base, '/');
-  g_autofree char *swapped = NULL;
-
-  if (dot && (slash == NULL || dot > slash))
-    *dot = '\0';
-  swapped = g_strconcat (base, ".pts", NULL);
-  if (g_file_test (swapped, G_FILE_TEST_EXISTS))
-    return g_steal_pointer (&swapped);
-  return g_strconcat (image_path, ".pts", NULL);
-}
-
 static const char *landmark_options[3] = { "--landmarks-sn", "--landmarks-se", "--landmarks-tn" };
 
 static gboolean
@@ -108,7 +91,7 @@ load_landmarks (Options *o, CreaseInputs *inputs, GError **error)
   for (int i = 0; i < 3; i++)
     {
       g_autofree char *path = o->landmark_paths[i] ? g_strdup (o->landmark_paths[i])
-                                                   : find_landmarks (o->paths[i]);
+                                                   : crease_path_beside (o->paths[i], ".pts");
       g_autoptr (GError) local = NULL;
 
       inputs->landmarks[i] = crease_landmarks_load (path, &local);

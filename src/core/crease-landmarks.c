@@ -335,6 +335,23 @@ format_coordinate (GString *out, double v)
   g_string_append (out, buf);
 }
 
+char *
+crease_path_beside (const char *image_path, const char *suffix)
+{
+  g_autofree char *stem = NULL;
+  const char *name, *dot;
+
+  g_return_val_if_fail (image_path != NULL && suffix != NULL, NULL);
+
+  name = strrchr (image_path, G_DIR_SEPARATOR);
+  name = name != NULL ? name + 1 : image_path;
+  dot = strrchr (name, '.');
+  if (dot == NULL || dot == name)
+    return g_strconcat (image_path, suffix, NULL);
+  stem = g_strndup (image_path, dot - image_path);
+  return g_strconcat (stem, suffix, NULL);
+}
+
 gboolean
 crease_landmarks_save (const CreaseLandmarks *landmarks, const char *path, GError **error)
 {

@@ -84,4 +84,11 @@ double crease_landmarks_iod (const CreaseLandmarks *landmarks);
 
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLandmarks, crease_landmarks_free)
 
+/* The file beside the photo @image_path that belongs to it: the photo's name with its
+ * extension replaced by @suffix, "a/136.jpg" + ".pts" -> "a/136.pts", + ".labels.png" ->
+ * "a/136.labels.png". The extension runs from the last '.' of the base name; a base name
+ * with no '.', or whose only '.' starts it (".face"), keeps its whole name. The one rule
+ * for "beside" of the CLI (synth, detect) and the editor. Returns (transfer full). */
+char *crease_path_beside (const char *image_path, const char *suffix);
+
 G_END_DECLS
