@@ -12,12 +12,13 @@
 
 /* ---- Independent references ---- */
 
-/* Gaussian truncated at radius max (1, ceil (3 sigma)), normalised, replicated borders,
- * as a direct 2-D sum in double: the definition the separable code must match. */
+/* Gaussian truncated at radius ceil (4 sigma) (that of doc/algorithm.md §6, the one blur of
+ * the core), normalised, replicated borders, as a direct 2-D sum in double: the definition
+ * the separable code must match. */
 static double *
 gauss_2d (const double *src, int w, int h, double sigma)
 {
-  int r = MAX (1, (int) ceil (3 * sigma));
+  int r = (int) ceil (4 * sigma);
   double *out = g_new0 (double, (gsize) w * h), norm = 0;
 
   for (int j = -r; j <= r; j++)
@@ -39,7 +40,7 @@ gauss_2d (const double *src, int w, int h, double sigma)
 static void
 gauss_sep (double *data, int w, int h, double sigma)
 {
-  int r = MAX (1, (int) ceil (3 * sigma));
+  int r = (int) ceil (4 * sigma);
   g_autofree double *k = g_new (double, 2 * r + 1);
   g_autofree double *tmp = g_new (double, (gsize) w * h);
   double norm = 0;
@@ -516,7 +517,7 @@ test_real_pairs (void)
               by0 = MIN (by0, y);
               by1 = MAX (by1, y);
             }
-      reach = (int) ceil (3 * p.sigma_coarse * iod);
+      reach = (int) ceil (4 * p.sigma_coarse * iod);
       bx0 = MAX (0, bx0 - reach);
       by0 = MAX (0, by0 - reach);
       bx1 = MIN (W - 1, bx1 + reach);

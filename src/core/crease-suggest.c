@@ -3,6 +3,7 @@
 #include "config.h"
 
 #include "crease-suggest.h"
+#include "crease-eri.h"
 #include "crease-error.h"
 #include "crease-regions.h"
 
@@ -125,46 +126,15 @@ crease_suggest_difference (const CreaseImage *sn, const CreaseImage *se,
   return d;
 }
 
-/* Separable Gaussian, truncated at 3 sigma, replicated borders; @tmp has w * h floats.
- * Written as "for each tap, for each pixel" so that the inner loops vectorise. */
+/* The Gaussian of doc/algorithm.md §6 (truncated at 4 sigma, replicated borders), in
+ * place; @tmp has w * h floats. */
 static void
 blur (float *data, float *tmp, int w, int h, double sigma)
 {
-  int r = MAX (1, (int) ceil (3 * sigma));
-  g_autofree float *k = g_new (float, 2 * r + 1);
-  g_autofree float *pad = g_new (float, w + 2 * r);
-  double sum = 0;
-
   if (sigma <= 0)
     return;
-  for (int j = -r; j <= r; j++)
-    sum += k[j + r] = (float) exp (-0.5 * j * j / (sigma * sigma));
-  for (int j = 0; j <= 2 * r; j++)
-    k[j] /= (float) sum;
-
-  for (int y = 0; y < h; y++)
-    {
-      float *row = data + (gsize) y * w, *out = tmp + (gsize) y * w;
-
-      for (int x = -r; x < w + r; x++)
-        pad[x + r] = row[CLAMP (x, 0, w - 1)];
-      memset (out, 0, w * sizeof (float));
-      for (int j = 0; j <= 2 * r; j++)
-        for (int x = 0; x < w; x++)
-          out[x] += k[j] * pad[x + j];
-    }
-  for (int y = 0; y < h; y++)
-    {
-      float *out = data + (gsize) y * w;
-
-      memset (out, 0, w * sizeof (float));
-      for (int j = -r; j <= r; j++)
-        {
-          const float *in = tmp + (gsize) CLAMP (y + j, 0, h - 1) * w;
-          for (int x = 0; x < w; x++)
-            out[x] += k[j + r] * in[x];
-        }
-    }
+  crease_gaussian_blur (data, tmp, w, h, sigma);
+  memcpy (data, tmp, (gsize) w * h * sizeof (float));
 }
 
 void
@@ -604,7 +574,7 @@ crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmar
   /* The face's box grown by the band-pass's reach, so that on the face the band-pass is
    * that of the whole image: only its replicated border differs, and it is outside. */
   {
-    int reach = (int) ceil (3 * params->sigma_coarse * iod);
+    int reach = (int) ceil (4 * params->sigma_coarse * iod);
 
     x0 = MAX (0, x0 - reach);
     y0 = MAX (0, y0 - reach);

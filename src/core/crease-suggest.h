@@ -55,7 +55,7 @@ float *crease_suggest_difference (const CreaseImage *sn, const CreaseImage *se,
                                   int y1);
 
 /* The band-pass of @d (w x h): G(@sigma_fine) * d - G(@sigma_coarse) * d, Gaussians
- * truncated at 3 sigma with replicated borders, in place. */
+ * truncated at 4 sigma with replicated borders (the blur of doc/algorithm.md §6), in place. */
 void crease_suggest_band_pass (float *d, int w, int h, double sigma_fine, double sigma_coarse);
 
 /* The face: 1 inside the convex hull of the jaw and brow points (0..26) of @landmarks,
