@@ -10,6 +10,7 @@
 
 #include "crease-cli.h"
 #include "crease-error.h"
+#include "crease-parallel.h"
 #include "crease-report.h"
 
 static void
@@ -18,37 +19,32 @@ print_error (const GError *error)
   g_printerr ("crease-cli: error: %s\n", error->message);
 }
 
-/* Loads the three photos on threads of their own: JPEG decoding is most of a synth. */
+/* Loads the three photos side by side: JPEG decoding is most of a synth. */
 typedef struct {
   const char *path;
   CreaseImage *image;
   GError *error;
 } LoadJob;
 
-static gpointer
-load_job (gpointer data)
+static void
+load_job (guint index, guint n, gpointer data)
 {
-  LoadJob *job = data;
+  LoadJob *job = (LoadJob *) data + index;
 
   job->image = crease_image_load (job->path, &job->error);
-  return NULL;
 }
 
 gboolean
 crease_cli_load_images (const char *const paths[3], CreaseImage *images[3], GError **error)
 {
   LoadJob jobs[3] = { { 0 } };
-  GThread *threads[3];
   gboolean ok = TRUE;
 
   for (int i = 0; i < 3; i++)
-    {
-      jobs[i].path = paths[i];
-      threads[i] = g_thread_new ("load", load_job, &jobs[i]);
-    }
+    jobs[i].path = paths[i];
+  crease_parallel_for (3, load_job, jobs);
   for (int i = 0; i < 3; i++)
     {
-      g_thread_join (threads[i]);
       images[i] = jobs[i].image;
       if (jobs[i].error && ok)
         {

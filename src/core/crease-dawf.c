@@ -11,6 +11,7 @@
 #include "crease-dawf-private.h"
 #include "crease-error.h"
 #include "crease-multigrid.h"
+#include "crease-parallel.h"
 
 /* Components above this many unknowns use multigrid-preconditioned CG. Measured on
  * discs: at 20 000 unknowns CHOLMOD takes ~58 ms to factorise and 2.5 ms to re-solve,
@@ -383,13 +384,13 @@ job_loop (JobRun *run, cholmod_common *common)
     }
 }
 
-static gpointer
-job_thread (gpointer data)
+/* Worker @index of the parallel-for, with the CHOLMOD workspace of its own. */
+static void
+job_worker (guint index, guint n, gpointer data)
 {
   JobRun *run = data;
 
-  job_loop (run, &run->solver->common[1]);
-  return NULL;
+  job_loop (run, &run->solver->common[index]);
 }
 
 /* Below this many unknowns in all, a second thread costs more than it saves. */
@@ -399,13 +400,12 @@ static int
 run_components (CreaseDawfSolver *solver, ComponentJob job, gpointer data)
 {
   JobRun run = { solver, job, data, 0, -1 };
-  GThread *thread = NULL;
+  guint workers = 1;
 
+  /* two workspaces, so two workers at most: the components are few and uneven */
   if (solver->n_components > 1 && solver->unknowns >= PARALLEL_MIN_UNKNOWNS)
-    thread = g_thread_try_new ("crease-dawf", job_thread, &run, NULL);
-  job_loop (&run, &solver->common[0]);
-  if (thread != NULL)
-    g_thread_join (thread);
+    workers = MIN (G_N_ELEMENTS (solver->common), crease_parallel_threads ());
+  crease_parallel_for (workers, job_worker, &run);
   return run.failed;
 }
 

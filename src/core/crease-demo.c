@@ -9,6 +9,7 @@
 #include "crease-demo.h"
 #include "crease-error.h"
 #include "crease-demo-private.h"
+#include "crease-parallel.h"
 
 #define DEMO_MIN_SIZE 256
 #define DEMO_MAX_SIZE 4096
@@ -352,13 +353,12 @@ typedef struct {
   CreaseImage *image;
 } RenderJob;
 
-static gpointer
-render_thread (gpointer data)
+static void
+render_job (guint index, guint n, gpointer data)
 {
-  RenderJob *job = data;
+  RenderJob *job = (RenderJob *) data + index;
 
   job->image = crease_demo_render (job->size, job->face);
-  return NULL;
 }
 
 static CreaseLandmarks *
@@ -375,7 +375,6 @@ crease_demo_generate (int size, CreaseInputs *inputs, GError **error)
 {
   Face faces[3];
   RenderJob jobs[3];
-  GThread *threads[3];
 
   g_return_val_if_fail (inputs != NULL, FALSE);
   g_return_val_if_fail (error == NULL || *error == NULL, FALSE);
@@ -392,19 +391,15 @@ crease_demo_generate (int size, CreaseInputs *inputs, GError **error)
   face_target (size, &faces[CREASE_ROLE_TN]);
   /* The three renders are independent; in parallel the editor starts sooner. */
   for (int role = 0; role < 3; role++)
-    {
-      jobs[role] = (RenderJob) { size, &faces[role], NULL };
-      threads[role] = NULL;
-      if (size <= DEMO_PARALLEL_SIZE)
-        threads[role] = g_thread_new ("crease-demo", render_thread, &jobs[role]);
-      else
-        render_thread (&jobs[role]);
-    }
+    jobs[role] = (RenderJob) { size, &faces[role], NULL };
+  if (size <= DEMO_PARALLEL_SIZE)
+    crease_parallel_for (3, render_job, jobs);
+  else
+    for (guint role = 0; role < 3; role++)
+      render_job (role, 3, jobs);
   crease_inputs_clear (inputs);
   for (int role = 0; role < 3; role++)
     {
-      if (threads[role] != NULL)
-        g_thread_join (threads[role]);
       inputs->image[role] = jobs[role].image;
       inputs->landmarks[role] = landmarks_of (&faces[role]);
     }

@@ -542,14 +542,15 @@ yuv_pixel_to_rgb_chroma (float y, float y0, float u, float v, float *r, float *g
 typedef struct {
   const CreaseImage *y, *yuv;
   CreaseImage *rgb;
-  gsize start, end;
   gboolean keep_chroma;
 } RgbJob;
 
-static gpointer
-rgb_job (gpointer data)
+static void
+rgb_job (guint index, guint n_jobs, gpointer data)
 {
   const RgbJob *job = data;
+  gsize n = crease_image_n_pixels (job->rgb);
+  gsize start = n * index / n_jobs, end = n * (index + 1) / n_jobs;
   const float *py = crease_image_plane (job->y, 0);
   const float *pu = crease_image_plane (job->yuv, 1), *pv = crease_image_plane (job->yuv, 2);
   float *r = crease_image_plane (job->rgb, 0), *g = crease_image_plane (job->rgb, 1);
@@ -558,12 +559,11 @@ rgb_job (gpointer data)
   const float *p0 = crease_image_plane (job->yuv, 0);
 
   if (job->keep_chroma)
-    for (gsize i = job->start; i < job->end; i++)
+    for (gsize i = start; i < end; i++)
       yuv_pixel_to_rgb_chroma (py[i], p0[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
   else
-    for (gsize i = job->start; i < job->end; i++)
+    for (gsize i = start; i < end; i++)
       yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
-  return NULL;
 }
 
 CreaseImage *
@@ -576,27 +576,15 @@ CreaseImage *
 crease_image_yuv_to_rgb_full (const CreaseImage *y, const CreaseImage *yuv,
                               gboolean keep_chroma)
 {
-  RgbJob jobs[2];
-  gsize n;
+  RgbJob job;
 
   g_return_val_if_fail (y != NULL && y->channels == 1, NULL);
   g_return_val_if_fail (yuv != NULL && yuv->channels == 3, NULL);
   g_return_val_if_fail (y->width == yuv->width && y->height == yuv->height, NULL);
 
-  n = crease_image_n_pixels (y);
-  jobs[0] = (RgbJob) { y, yuv, crease_image_new (y->width, y->height, 3), 0, n / 2,
-                       keep_chroma };
-  jobs[1] = jobs[0];
-  jobs[1].start = n / 2;
-  jobs[1].end = n;
-  if (crease_use_two_threads (n))
-    crease_run_halves (rgb_job, &jobs[0], &jobs[1]);
-  else
-    {
-      rgb_job (&jobs[0]);
-      rgb_job (&jobs[1]);
-    }
-  return jobs[0].rgb;
+  job = (RgbJob) { y, yuv, crease_image_new (y->width, y->height, 3), keep_chroma };
+  crease_parallel_for (crease_parallel_chunks (crease_image_n_pixels (y)), rgb_job, &job);
+  return job.rgb;
 }
 
 void

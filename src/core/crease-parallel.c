@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Whole-image work: splitting loops over two threads, allocating planes. */
+/* Whole-image work: one parallel-for over a shared thread pool, allocating planes. */
 #include "config.h"
 
 #include <stdlib.h>
@@ -11,24 +11,116 @@
 #define HUGE_PAGE (2u << 20)
 #define LARGE_BUFFER (4u << 20)
 
+/* Below this many pixels a loop is not split: on 1350 x 1350 grids more threads pay
+ * (measured on the warp), below 2^18 pixels handing out the work does not. */
 #define PARALLEL_PIXELS (1 << 18)
 
-gboolean
-crease_use_two_threads (gsize n_pixels)
+/* One parallel-for: its indexes are handed out by an atomic counter to the caller and to
+ * the pool's threads alike, so the caller never waits on work that has not started (a
+ * nested parallel-for cannot deadlock), and the job lives until its last holder drops it. */
+typedef struct {
+  CreaseParallelFunc func;
+  gpointer data;
+  guint n;
+  gint next;          /* atomic: the next index to run */
+  gint left;          /* atomic: indexes not yet finished */
+  gint refs;          /* atomic */
+  GMutex lock;
+  GCond done;
+} ParallelJob;
+
+static GThreadPool *pool;
+static guint n_threads;
+
+static void
+job_unref (ParallelJob *job)
 {
-  return n_pixels >= PARALLEL_PIXELS && g_get_num_processors () > 1;
+  if (!g_atomic_int_dec_and_test (&job->refs))
+    return;
+  g_mutex_clear (&job->lock);
+  g_cond_clear (&job->done);
+  g_free (job);
+}
+
+static void
+job_work (ParallelJob *job)
+{
+  for (;;)
+    {
+      guint i = (guint) g_atomic_int_add (&job->next, 1);
+
+      if (i >= job->n)
+        return;
+      job->func (i, job->n, job->data);
+      if (g_atomic_int_dec_and_test (&job->left))
+        {
+          g_mutex_lock (&job->lock);
+          g_cond_signal (&job->done);
+          g_mutex_unlock (&job->lock);
+        }
+    }
+}
+
+static void
+pool_worker (gpointer data, gpointer user_data)
+{
+  job_work (data);
+  job_unref (data);
+}
+
+static gpointer
+pool_init (gpointer data)
+{
+  /* One thread per core. The caller works too, so that a parallel-for of three loads
+   * or conversions on two cores runs all three at once, as three threads of their own
+   * did before the pool. */
+  n_threads = MAX (1, g_get_num_processors ());
+  pool = g_thread_pool_new (pool_worker, NULL, n_threads, TRUE, NULL);
+  return NULL;
+}
+
+guint
+crease_parallel_threads (void)
+{
+  static GOnce once = G_ONCE_INIT;
+
+  g_once (&once, pool_init, NULL);
+  return n_threads;
+}
+
+guint
+crease_parallel_chunks (gsize n_pixels)
+{
+  return n_pixels >= PARALLEL_PIXELS ? crease_parallel_threads () : 1;
 }
 
 void
-crease_run_halves (GThreadFunc func, gpointer job0, gpointer job1)
+crease_parallel_for (guint n, CreaseParallelFunc func, gpointer data)
 {
-  GThread *thread = g_thread_try_new ("crease-half", func, job1, NULL);
+  ParallelJob *job;
+  guint helpers;
 
-  func (job0);
-  if (thread)
-    g_thread_join (thread);
-  else
-    func (job1);
+  g_return_if_fail (func != NULL);
+  helpers = n > 0 ? MIN (n - 1, crease_parallel_threads ()) : 0;
+  if (helpers == 0 || pool == NULL)
+    {
+      for (guint i = 0; i < n; i++)
+        func (i, n, data);
+      return;
+    }
+  job = g_new0 (ParallelJob, 1);
+  *job = (ParallelJob) { func, data, n, 0, n, 1 + helpers };
+  g_mutex_init (&job->lock);
+  g_cond_init (&job->done);
+  for (guint k = 0; k < helpers; k++)
+    if (!g_thread_pool_push (pool, job, NULL))
+      job_unref (job);
+  job_work (job);
+  g_mutex_lock (&job->lock);
+  while (g_atomic_int_get (&job->left) > 0)
+    g_cond_wait (&job->done, &job->lock);
+  g_mutex_unlock (&job->lock);
+  job_unref (job);
 }
 
 float *

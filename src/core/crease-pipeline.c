@@ -248,13 +248,12 @@ typedef struct {
   CreaseImage *out;
 } YuvJob;
 
-static gpointer
-yuv_job (gpointer data)
+static void
+yuv_job (guint index, guint n, gpointer data)
 {
-  YuvJob *job = data;
+  YuvJob *job = (YuvJob *) data + index;
 
   job->out = job->full ? crease_image_rgb_to_yuv (job->rgb) : crease_image_luma (job->rgb);
-  return NULL;
 }
 
 /* The three conversions are independent: each new photo gets a thread of its own. */
@@ -263,28 +262,26 @@ run_yuv (CreasePipeline *p, CreaseResult *result)
 {
   gint64 start = g_get_monotonic_time ();
   YuvJob jobs[3] = { { 0 } };
-  GThread *threads[3] = { NULL };
-  gboolean ran = FALSE;
+  int role[3];
+  guint n = 0;
 
   for (int i = 0; i < 3; i++)
     {
       guint64 keys[] = { p->input_image[i].out };
       if (!crease_stage_stale (&p->yuv_stage[i], keys, 1))
         continue;
-      jobs[i].rgb = p->image[i];
-      jobs[i].full = i == CREASE_ROLE_TN;
-      threads[i] = g_thread_new ("crease-yuv", yuv_job, &jobs[i]);
-      ran = TRUE;
+      jobs[n].rgb = p->image[i];
+      jobs[n].full = i == CREASE_ROLE_TN;
+      role[n++] = i;
     }
-  for (int i = 0; i < 3; i++)
-    if (threads[i])
-      {
-        g_thread_join (threads[i]);
-        g_clear_pointer (&p->yuv[i], crease_image_unref);
-        p->yuv[i] = jobs[i].out;
-        crease_stage_produced (p, &p->yuv_stage[i]);
-      }
-  if (ran)
+  crease_parallel_for (n, yuv_job, jobs);
+  for (guint k = 0; k < n; k++)
+    {
+      g_clear_pointer (&p->yuv[role[k]], crease_image_unref);
+      p->yuv[role[k]] = jobs[k].out;
+      crease_stage_produced (p, &p->yuv_stage[role[k]]);
+    }
+  if (n > 0)
     crease_result_add_timing (result, "yuv", crease_ms_since (start));
 }
 

@@ -344,9 +344,10 @@ rasterise (const CreaseTopology *topology, const CreaseMesh *const *srcs, int n_
     }
 }
 
-/* Two threads pay on large grids: on 1350 x 1350, six alternating runs on a shared
+/* More threads pay on large grids: on 1350 x 1350, six alternating runs on a shared
  * 2-core machine, best of 7 each, map 21-33 ms on one thread against 13-17 on two, and
- * 3-channel warp 15-23 against 13-15. (Labels are cheap enough on one.) */
+ * 3-channel warp 15-23 against 13-15. (Labels are cheap enough on one.) The rows are cut
+ * into crease_parallel_chunks() bands. */
 
 #define MAX_MAPS 3
 
@@ -361,11 +362,11 @@ typedef struct {
 } MapJob;
 
 /* Rows [row_lo, row_hi] of the maps: NAN, then every triangle's pixels there. Each job
- * writes only its rows, so two run side by side without sharing a pixel. */
-static gpointer
-map_rows (gpointer data)
+ * writes only its rows, so the bands run side by side without sharing a pixel. */
+static void
+map_rows (guint index, guint n, gpointer data)
 {
-  MapJob *job = data;
+  MapJob *job = (MapJob *) data + index;
   const CreaseWarpMap *first = job->maps[0];
   gsize start = (gsize) job->row_lo * first->width;
   gsize end = (gsize) (job->row_hi + 1) * first->width;
@@ -380,15 +381,15 @@ map_rows (gpointer data)
     }
   rasterise (job->topology, job->srcs, job->n_maps, job->dst, first->width, first->height,
              job->row_lo, job->row_hi, job->sinks);
-  return NULL;
 }
 
 void
 crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
                          int n_maps, const CreaseTopology *topology, const CreaseMesh *dst)
 {
-  MapJob jobs[2] = { { 0 } };
+  g_autofree MapJob *jobs = NULL;
   int height;
+  guint n;
 
   g_return_if_fail (maps != NULL && srcs != NULL && n_maps >= 1 && n_maps <= MAX_MAPS);
   g_return_if_fail (topology != NULL && dst != NULL);
@@ -401,26 +402,19 @@ crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *const *sr
     }
 
   height = maps[0]->height;
-  for (int k = 0; k < 2; k++)
+  n = MIN (crease_parallel_chunks ((gsize) maps[0]->width * height), (guint) height);
+  jobs = g_new0 (MapJob, n);
+  for (guint k = 0; k < n; k++)
     {
       jobs[k].topology = topology;
       jobs[k].srcs = srcs;
       jobs[k].dst = dst;
       jobs[k].maps = maps;
       jobs[k].n_maps = n_maps;
+      jobs[k].row_lo = (gint64) height * k / n;
+      jobs[k].row_hi = (gint64) height * (k + 1) / n - 1;
     }
-  if (crease_use_two_threads ((gsize) maps[0]->width * height) && height >= 2)
-    {
-      jobs[0].row_hi = height / 2 - 1;
-      jobs[1].row_lo = height / 2;
-      jobs[1].row_hi = height - 1;
-      crease_run_halves (map_rows, &jobs[0], &jobs[1]);
-    }
-  else
-    {
-      jobs[0].row_hi = height - 1;
-      map_rows (&jobs[0]);
-    }
+  crease_parallel_for (n, map_rows, jobs);
 }
 
 void
@@ -486,15 +480,16 @@ typedef struct {
   const CreaseImage *src;
   const CreaseWarpMap *map;
   CreaseImage *out;
-  gsize start, end;
 } WarpJob;
 
 /* Pointers are copied to locals: the float stores would otherwise make the compiler
  * reload every field of @src and @map per pixel. */
-static gpointer
-warp_pixels (gpointer data)
+static void
+warp_pixels (guint index, guint n_jobs, gpointer data)
 {
   const WarpJob *job = data;
+  gsize n_out = (gsize) job->map->width * job->map->height;
+  gsize start = n_out * index / n_jobs, end = n_out * (index + 1) / n_jobs;
   const CreaseImage *src = job->src;
   const float *mx = job->map->sx, *my = job->map->sy, *in[3];
   float *res[3];
@@ -506,7 +501,7 @@ warp_pixels (gpointer data)
       in[c] = crease_image_plane (src, c);
       res[c] = crease_image_plane (job->out, c);
     }
-  for (gsize i = job->start; i < job->end; i++)
+  for (gsize i = start; i < end; i++)
     {
       float x = mx[i], y = my[i], fx, fy;
       int x0, y0, dx, dy;
@@ -536,13 +531,12 @@ warp_pixels (gpointer data)
           res[c][i] = top + fy * (bottom - top);
         }
     }
-  return NULL;
 }
 
 void
 crease_warp_image_into (const CreaseImage *src, const CreaseWarpMap *map, CreaseImage *out)
 {
-  WarpJob jobs[2];
+  WarpJob job;
   gsize n_out;
 
   g_return_if_fail (src != NULL && map != NULL && out != NULL);
@@ -551,24 +545,8 @@ crease_warp_image_into (const CreaseImage *src, const CreaseWarpMap *map, Crease
   g_return_if_fail (out->width == map->width && out->height == map->height);
 
   n_out = (gsize) map->width * map->height;
-  for (int k = 0; k < 2; k++)
-    {
-      jobs[k].src = src;
-      jobs[k].map = map;
-      jobs[k].out = out;
-    }
-  jobs[0].start = 0;
-  if (crease_use_two_threads (n_out))
-    {
-      jobs[0].end = jobs[1].start = n_out / 2;
-      jobs[1].end = n_out;
-      crease_run_halves (warp_pixels, &jobs[0], &jobs[1]);
-    }
-  else
-    {
-      jobs[0].end = n_out;
-      warp_pixels (&jobs[0]);
-    }
+  job = (WarpJob) { src, map, out };
+  crease_parallel_for (crease_parallel_chunks (n_out), warp_pixels, &job);
 }
 
 CreaseImage *
