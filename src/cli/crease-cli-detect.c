@@ -7,6 +7,7 @@
 #include "crease-cli-detect.h"
 #include "crease-error.h"
 #include "crease-outputs.h"
+#include "crease-regions.h"
 #include "crease-suggest.h"
 
 #if HAVE_DETECT
@@ -80,19 +81,10 @@ may_write (const char *path, gboolean explicit_name, gboolean force,
 }
 
 #if HAVE_DETECT
-static int
-compare_doubles (const void *a, const void *b)
-{
-  double x = *(const double *) a, y = *(const double *) b;
-
-  return (x > y) - (x < y);
-}
-
 static double
-median (double *v, int n)
+median (const double *v, int n)
 {
-  qsort (v, n, sizeof *v, compare_doubles);
-  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+  return crease_percentile_of (v, n, 50);
 }
 
 /* --bench: runs the detection @runs times on the loaded image and prints the median of

@@ -304,6 +304,20 @@ crease_percentile (float *values, gsize n, double p)
   return t >= 0.5 ? b - (b - a) * (1.0 - t) : a + (b - a) * t;
 }
 
+double
+crease_percentile_of (const double *values, gsize n, double p)
+{
+  g_autofree float *copy = NULL;
+
+  if (n == 0)
+    return NAN;
+  g_return_val_if_fail (values != NULL, NAN);
+  copy = g_new (float, n);
+  for (gsize i = 0; i < n; i++)
+    copy[i] = (float) values[i];
+  return crease_percentile (copy, n, p);
+}
+
 /* Copies the values of @sn and @tn grouped by label: region r occupies
  * [start[r], start[r] + counts[r]) of @sn_out and @tn_out. */
 static void

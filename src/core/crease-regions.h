@@ -26,6 +26,10 @@ void crease_distance_transform (const CreaseLabels *labels, float *dist);
  * (numpy's default). Reorders @values. @n > 0. */
 double crease_percentile (float *values, gsize n, double p);
 
+/* The same, of @n doubles (timings), in single precision; @values is left as it is.
+ * NaN when @n is 0. */
+double crease_percentile_of (const double *values, gsize n, double p);
+
 /* doc/algorithm.md §5: lambda_r = CE_t,r / CE_s,r with CE = P95 - P5 of @tn and @sn over region r,
  * for every r present in @labels (others left 1). Where CE_s,r < 1 grey level,
  * lambda_r = 1 and a warning naming the region is added to @warnings (nullable). */

@@ -11,6 +11,7 @@
 
 #include "crease-application.h"
 #include "crease-error.h"
+#include "crease-regions.h"
 #include "crease-window.h"
 
 /* Usage: crease-bench-responsiveness (under a display; `meson test --benchmark` runs it
@@ -73,30 +74,10 @@ timed_poll (GPollFD *fds, guint nfds, int timeout)
   return ret;
 }
 
-static int
-compare_double (gconstpointer a, gconstpointer b)
-{
-  double x = *(const double *) a, y = *(const double *) b;
-
-  return (x > y) - (x < y);
-}
-
 static double
 percentile (GArray *values, double p)
 {
-  g_autoptr (GArray) sorted = g_array_copy (values);
-  double pos;
-  guint i;
-
-  if (sorted->len == 0)
-    return NAN;
-  g_array_sort (sorted, compare_double);
-  pos = p / 100.0 * (sorted->len - 1);
-  i = (guint) pos;
-  if (i + 1 >= sorted->len)
-    return g_array_index (sorted, double, sorted->len - 1);
-  return g_array_index (sorted, double, i) * (1 - (pos - i))
-         + g_array_index (sorted, double, i + 1) * (pos - i);
+  return crease_percentile_of ((const double *) values->data, values->len, p);
 }
 
 static void
