@@ -28,6 +28,8 @@ gobject = dependency('gobject-2.0')
 pixbuf = dependency('gdk-pixbuf-2.0', version: '>= 2.42')
 json = dependency('json-glib-1.0')
 jpeg = dependency('libjpeg')
+libpng = dependency('libpng', version: '>= 1.6')
+zlib = dependency('zlib')
 libm = cc.find_library('m')
 cholmod = declare_dependency(
   dependencies: cc.find_library('cholmod', has_headers: ['suitesparse/cholmod.h']),

@@ -120,10 +120,12 @@ paeth (int a, int b, int c)
   return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
 }
 
-/* Decodes an 8-bit RGB PNG by the book, independently of gdk-pixbuf: every chunk's
- * CRC, the zlib stream's Adler-32 (checked by the decompressor), the five filters. */
+/* Decodes an 8-bit PNG of @channels (3: RGB, 1: grey) by the book, independently of
+ * gdk-pixbuf: every chunk's CRC, the zlib stream's Adler-32 (checked by the
+ * decompressor), the five filters; every row must use the Up filter that Crease writes
+ * (None where libpng drops Up, on a one-row image). */
 static guint8 *
-decode_png_strictly (const char *path, int *width, int *height)
+decode_png_channels (const char *path, int channels, int *width, int *height)
 {
   g_autofree guint8 *d = NULL;
   g_autoptr (GByteArray) idat = g_byte_array_new ();
@@ -140,7 +142,9 @@ decode_png_strictly (const char *path, int *width, int *height)
   g_assert_cmpmem (d + 12, 4, "IHDR", 4);
   *width = be32 (d + 16);
   *height = be32 (d + 20);
-  g_assert_cmpmem (d + 24, 5, "\x08\x02\x00\x00\x00", 5);   /* 8-bit RGB, no interlace */
+  g_assert_cmpint (d[24], ==, 8);
+  g_assert_cmpint (d[25], ==, channels == 3 ? 2 : 0);             /* RGB or grey */
+  g_assert_cmpmem (d + 26, 3, "\x00\x00\x00", 3);               /* no interlace */
   while (i + 12 <= len && !iend)
     {
       guint32 n = be32 (d + i);
@@ -155,7 +159,7 @@ decode_png_strictly (const char *path, int *width, int *height)
   g_assert_true (iend);
   g_assert_cmpuint (i, ==, len);
 
-  stride = (gsize) *width * 3;
+  stride = (gsize) *width * channels;
   raw_len = (stride + 1) * *height;
   raw = g_malloc (raw_len + 1);
   z = G_CONVERTER (g_zlib_decompressor_new (G_ZLIB_COMPRESSOR_FORMAT_ZLIB));
@@ -173,10 +177,11 @@ decode_png_strictly (const char *path, int *width, int *height)
       guint8 *out = rgb + y * stride;
       const guint8 *up = y > 0 ? out - stride : NULL;
 
-      g_assert_cmpuint (line[0], <=, 4);
+      g_assert_cmpuint (line[0], ==, *height > 1 ? 2 : 0);
       for (gsize x = 0; x < stride; x++)
         {
-          int a = x >= 3 ? out[x - 3] : 0, b = up ? up[x] : 0, c = up && x >= 3 ? up[x - 3] : 0;
+          gsize k = channels;
+          int a = x >= k ? out[x - k] : 0, b = up ? up[x] : 0, c = up && x >= k ? up[x - k] : 0;
           int pred[5] = { 0, a, b, (a + b) / 2, paeth (a, b, c) };
 
           out[x] = line[1 + x] + pred[line[0]];
@@ -185,7 +190,13 @@ decode_png_strictly (const char *path, int *width, int *height)
   return rgb;
 }
 
-/* A photo-sized image of noise (large enough to be written in bands on several cores),
+static guint8 *
+decode_png_strictly (const char *path, int *width, int *height)
+{
+  return decode_png_channels (path, 3, width, height);
+}
+
+/* Images of noise up to photo size, one row and one column among them,
  * read back by the strict decoder above. */
 static void
 test_png_encoding (void)
@@ -659,6 +670,15 @@ test_labels_round_trip_and_colour (void)
     labels->data[i] = (i * 37) % 256;
   g_assert_true (crease_labels_save (labels, path, &error));
   g_assert_no_error (error);
+  {
+    /* written as 8-bit grey, the grey value the region number */
+    int w, h;
+    g_autofree guint8 *grey = decode_png_channels (path, 1, &w, &h);
+
+    g_assert_cmpint (w, ==, 17);
+    g_assert_cmpint (h, ==, 9);
+    g_assert_cmpmem (grey, 17 * 9, labels->data, 17 * 9);
+  }
   back = crease_labels_load (path, &error);
   g_assert_no_error (error);
   g_assert_true (crease_labels_equal (labels, back));

@@ -14,6 +14,8 @@
 #include "crease-eri.h"
 #include "crease-error.h"
 #include "crease-json.h"
+#include "crease-parallel.h"
+#include "crease-regions.h"
 
 /* Relative to the current folder: the photos of a checkout (tests/data/faces/README.md). */
 #define BENCH_DEFAULT_FACES "tests/data/faces"
@@ -33,6 +35,7 @@ static const BenchCase cases[] = {
   /* (c) runs the defaults, the source pair densely aligned (its "align" stage); this is
    * (c) without it, the paper's D_src, so that the two lines give its cost. */
   { "f", "(c) with --align-source off (the paper's D_src), for the alignment's cost", 400 },
+  { "g", "PNG writing: photo 136 as RGB, then its region map as grey", 100 },
 };
 
 /* Samples of one case: total DaWF and ERI ms per repetition, and DaWF's stages. */
@@ -92,26 +95,10 @@ add_result (Samples *s, const CreaseResult *result, double extra_ms)
   s->unknowns = result->unknowns;
 }
 
-static int
-compare_doubles (gconstpointer a, gconstpointer b)
-{
-  double x = *(const double *) a, y = *(const double *) b;
-  return (x > y) - (x < y);
-}
-
 static double
 median (GArray *values)
 {
-  g_autoptr (GArray) sorted = NULL;
-  guint n = values->len;
-
-  if (n == 0)
-    return NAN;
-  sorted = g_array_copy (values);
-  g_array_sort (sorted, compare_doubles);
-  if (n % 2)
-    return g_array_index (sorted, double, n / 2);
-  return (g_array_index (sorted, double, n / 2 - 1) + g_array_index (sorted, double, n / 2)) / 2;
+  return crease_percentile_of ((const double *) values->data, values->len, 50);
 }
 
 static double
@@ -339,6 +326,42 @@ run_landmark_moves (const char *faces, int repeat, Samples *s, GError **error)
   return ok;
 }
 
+/* Case (g): the PNG encoder and the atomic write, on a photo and on a label map. */
+static gboolean
+run_png (const char *faces, int repeat, Samples *s, GError **error)
+{
+  g_autofree char *dir = g_dir_make_tmp ("crease-bench-XXXXXX", error);
+  g_autofree char *photo = dir ? g_build_filename (dir, "photo.png", NULL) : NULL;
+  g_autofree char *map = dir ? g_build_filename (dir, "map.png", NULL) : NULL;
+  CreaseInputs inputs;
+  gboolean ok = dir != NULL;
+
+  crease_inputs_init (&inputs);
+  ok = ok && load_aligned (faces, &inputs, error);
+  for (int i = 0; ok && i < repeat; i++)
+    {
+      double start = now_ms (), rgb_ms;
+
+      ok = crease_image_save (inputs.image[CREASE_ROLE_SN], photo, error);
+      rgb_ms = now_ms () - start;
+      ok = ok && crease_labels_save (inputs.labels, map, error);
+      if (!ok)
+        break;
+      add_stage (s, "rgb", rgb_ms);
+      add_stage (s, "grey", now_ms () - start - rgb_ms);
+      start = now_ms () - start;
+      g_array_append_val (s->dawf, start);
+    }
+  crease_inputs_clear (&inputs);
+  if (photo)
+    g_unlink (photo);
+  if (map)
+    g_unlink (map);
+  if (dir)
+    g_rmdir (dir);
+  return ok;
+}
+
 static gboolean
 run_case (const char *id, const char *faces, int repeat, Samples *s, GError **error)
 {
@@ -351,6 +374,8 @@ run_case (const char *id, const char *faces, int repeat, Samples *s, GError **er
     return run_synth (faces, repeat, CREASE_ALIGN_OFF, s, error);
   if (g_str_equal (id, "e"))
     return run_landmark_moves (faces, repeat, s, error);
+  if (g_str_equal (id, "g"))
+    return run_png (faces, repeat, s, error);
   crease_inputs_init (&inputs);
   ok = load_aligned (faces, &inputs, error);
   if (ok && g_str_equal (id, "b"))
@@ -456,15 +481,20 @@ static gboolean
 print_case (const BenchCase *c, JsonObject *o)
 {
   double dawf = json_object_get_double_member (o, "dawf_ms");
-  double eri = json_object_get_double_member (o, "eri_ms");
+  double eri = json_object_get_null_member (o, "eri_ms")
+               ? NAN : json_object_get_double_member (o, "eri_ms");
   double peak = json_object_get_double_member (o, "peak_mb");
   gboolean ok = dawf <= c->target_ms;
 
   g_print ("(%s) %s\n", c->id, c->title);
-  g_print ("      DaWF %.1f ms   ERI %.1f ms   DaWF/ERI %.2f   target ≤ %.0f ms: %s   "
-           "peak %.0f MB   %" G_GINT64_FORMAT " unknowns\n",
-           dawf, eri, dawf / eri, c->target_ms, ok ? "met" : "MISSED", peak,
-           json_object_get_int_member (o, "unknowns"));
+  if (isnan (eri))
+    g_print ("      %.1f ms   target ≤ %.0f ms: %s   peak %.0f MB\n", dawf, c->target_ms,
+             ok ? "met" : "MISSED", peak);
+  else
+    g_print ("      DaWF %.1f ms   ERI %.1f ms   DaWF/ERI %.2f   target ≤ %.0f ms: %s   "
+             "peak %.0f MB   %" G_GINT64_FORMAT " unknowns\n",
+             dawf, eri, dawf / eri, c->target_ms, ok ? "met" : "MISSED", peak,
+             json_object_get_int_member (o, "unknowns"));
   print_stages (json_object_get_object_member (o, "stages"));
   if (g_str_equal (c->id, "c"))
     {
@@ -479,9 +509,10 @@ run_parent (const char *faces, int repeat)
 {
   int missed = 0, failed = 0;
 
-  g_print ("crease-cli bench: %d repetitions per case, medians; photos from %s; %d cores\n"
+  g_print ("crease-cli bench: %d repetitions per case, medians; photos from %s; %d cores, "
+           "a pool of %u threads\n"
            "(ERI runs from scratch on the same inputs in the same process, as baseline)\n\n",
-           repeat, faces, g_get_num_processors ());
+           repeat, faces, g_get_num_processors (), crease_parallel_threads ());
   for (guint i = 0; i < G_N_ELEMENTS (cases); i++)
     {
       g_autoptr (JsonParser) parser = json_parser_new ();
@@ -507,7 +538,7 @@ crease_cli_bench (int argc, char **argv)
   g_autofree char *faces = NULL;
   int repeat = 7;
   GOptionEntry entries[] = {
-    { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–f) in this process", "X" },
+    { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–g) in this process", "X" },
     { "faces", 0, 0, G_OPTION_ARG_FILENAME, &faces,
       "the photos: neutral/ and smiling/ with 136 and 002 (./tests/data/faces)", "DIR" },
     { "repeat", 0, 0, G_OPTION_ARG_INT, &repeat, "repetitions per case (7)", "N" },

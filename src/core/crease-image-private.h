@@ -8,12 +8,14 @@
 
 G_BEGIN_DECLS
 
-/* Rows of 8-bit RGB to be written out, produced one at a time from an image or labels. */
+/* Rows of 8-bit RGB or grey to be written out, produced one at a time from an image or
+ * labels. */
 typedef struct {
   int width;
   int height;
   const void *src;
-  void (*pack) (const void *src, int y, guint8 *out);   /* 3 * width bytes of row y */
+  void (*pack) (const void *src, int y, guint8 *out);   /* channels * width bytes of row y */
+  int channels;                                          /* 3 (RGB) or 1 (grey) */
 } RowSource;
 
 /* Reads @path with gdk-pixbuf after checking that it is readable, within
@@ -32,7 +34,12 @@ gboolean crease_image_data_check (const char *format, const char *name, const gu
 /* Encodes @rows as PNG (crease_png_encode()) and writes it to @path atomically. */
 gboolean crease_image_save_png (const RowSource *rows, const char *path, GError **error);
 
-/* Encodes @rows as an 8-bit RGB PNG. Returns (transfer full) or NULL. */
+/* Encodes @rows as an 8-bit RGB or grey PNG (libpng, Up filter, zlib level 1).
+ * Returns (transfer full) or NULL. */
 GByteArray *crease_png_encode (const RowSource *rows, GError **error);
+
+/* @labels as an 8-bit grey PNG, the grey value the region number. Returns (transfer full)
+ * or NULL. */
+GByteArray *crease_labels_encode_png (const CreaseLabels *labels, GError **error);
 
 G_END_DECLS

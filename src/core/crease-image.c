@@ -273,7 +273,7 @@ crease_image_to_rgb8 (const CreaseImage *image)
 
   g_return_val_if_fail (image != NULL, NULL);
 
-  rows = (RowSource) { image->width, image->height, image, pack_image_row };
+  rows = (RowSource) { image->width, image->height, image, pack_image_row, 3 };
   size = crease_image_n_pixels (image) * 3;
   out = g_malloc (size);
   pack_all (&rows, out, (gsize) image->width * 3);
@@ -385,7 +385,7 @@ crease_image_encode (const CreaseImage *image, const char *path, GError **error)
 
   if (!crease_image_check_save_name (path, &is_png, error))
     return NULL;
-  rows = (RowSource) { image->width, image->height, image, pack_image_row };
+  rows = (RowSource) { image->width, image->height, image, pack_image_row, 3 };
   return is_png ? encode_png (&rows, path, error) : encode_jpeg (&rows, path, error);
 }
 

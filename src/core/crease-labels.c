@@ -15,8 +15,7 @@ pack_labels_row (const void *src, int y, guint8 *out)
   const CreaseLabels *labels = src;
   const guint8 *row = labels->data + (gsize) y * labels->width;
 
-  for (int x = 0; x < labels->width; x++, out += 3)
-    out[0] = out[1] = out[2] = row[x];
+  memcpy (out, row, labels->width);
 }
 
 CreaseLabels *
@@ -147,6 +146,14 @@ crease_labels_save (const CreaseLabels *labels, const char *path, GError **error
                    name);
       return FALSE;
     }
-  rows = (RowSource) { labels->width, labels->height, labels, pack_labels_row };
+  rows = (RowSource) { labels->width, labels->height, labels, pack_labels_row, 1 };
   return crease_image_save_png (&rows, path, error);
+}
+
+GByteArray *
+crease_labels_encode_png (const CreaseLabels *labels, GError **error)
+{
+  RowSource rows = { labels->width, labels->height, labels, pack_labels_row, 1 };
+
+  return crease_png_encode (&rows, error);
 }

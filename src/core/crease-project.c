@@ -99,28 +99,11 @@ relative_path (const char *file, const char *dir)
 static char *
 labels_to_base64 (const CreaseLabels *labels, GError **error)
 {
-  g_autoptr (GdkPixbuf) pixbuf = gdk_pixbuf_new (GDK_COLORSPACE_RGB, FALSE, 8, labels->width,
-                                                 labels->height);
-  g_autofree char *png = NULL;
-  gsize len = 0;
-  guint8 *pixels;
-  int stride;
+  g_autoptr (GByteArray) png = crease_labels_encode_png (labels, error);
 
-  if (pixbuf == NULL)
-    {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to store the %d×%d region map", labels->width,
-                   labels->height);
-      return NULL;
-    }
-  pixels = gdk_pixbuf_get_pixels (pixbuf);
-  stride = gdk_pixbuf_get_rowstride (pixbuf);
-  for (int y = 0; y < labels->height; y++)
-    for (int x = 0; x < labels->width; x++)
-      memset (pixels + (gsize) y * stride + 3 * x, labels->data[(gsize) y * labels->width + x], 3);
-  if (!gdk_pixbuf_save_to_buffer (pixbuf, &png, &len, "png", error, "compression", "9", NULL))
+  if (png == NULL)
     return NULL;
-  return g_base64_encode ((const guchar *) png, len);
+  return g_base64_encode (png->data, png->len);
 }
 
 static gboolean

@@ -29,7 +29,7 @@ core_sources = files(
   'crease-autosave.c', 'crease-document-project.c',
 )
 
-core_deps = [glib, gio, gobject, pixbuf, jpeg, json, cholmod, libm, threads]
+core_deps = [glib, gio, gobject, pixbuf, jpeg, json, libpng, zlib, cholmod, libm, threads]
 
 libcrease_core = static_library('crease-core', core_sources,
   dependencies: core_deps,
