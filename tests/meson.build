@@ -18,7 +18,7 @@ unit_tests = {
   'eri': {},
   'metrics': {},
   'pipeline': {'timeout': 120},
-  'report': {}, 'json': {},
+  'report': {}, 'json': {}, 'heat': {}, 'reduce': {},
   'demo': {},
   'project': {},
   'view-transform': {}, 'document': {},

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "crease-error.h"
+#include "crease-heat.h"
 #include "crease-export.h"
 #include "crease-palette.h"
 #include "crease-report.h"

@@ -217,24 +217,6 @@ crease_texture_from_labels (const CreaseLabels *labels)
   return texture_for_surface (surface);
 }
 
-double
-crease_heat_scale (const CreaseImage *plane)
-{
-  guint hist[256] = { 0 };
-  gsize n = crease_image_n_pixels (plane), seen = 0;
-
-  /* |D| is at most 255: a histogram of whole grey levels is exact enough. */
-  for (gsize i = 0; i < n; i++)
-    hist[MIN ((int) fabsf (plane->data[i]), 255)]++;
-  for (int v = 0; v < 256; v++)
-    {
-      seen += hist[v];
-      if (seen >= 0.99 * n)
-        return MAX (v + 1, 1);
-    }
-  return 255;
-}
-
 cairo_surface_t *
 crease_surface_heat (const CreaseImage *plane, double scale)
 {

@@ -35,8 +35,6 @@ GdkTexture *crease_texture_from_labels (const CreaseLabels *labels);
 GdkTexture *crease_texture_heat (const CreaseImage *plane, double scale);
 /* The same heat map as a cairo image surface (transfer full), for drawing sheets. */
 cairo_surface_t *crease_surface_heat (const CreaseImage *plane, double scale);
-/* A heat-map scale for @plane: its 99th percentile of |value|, at least 1. */
-double crease_heat_scale (const CreaseImage *plane);
 
 /* Marks @texture as made from an image reduced @factor times (a drag preview): it is
  * shown at @factor times its size. */

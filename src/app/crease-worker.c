@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "crease-error.h"
+#include "crease-heat.h"
 #include "crease-palette.h"
 #include "crease-reduce.h"
 #include "crease-worker.h"

@@ -8,7 +8,6 @@ if have_gui
     'crease-landmark-tool.c',
     'crease-palette.c',
     'crease-preferences-dialog.c',
-    'crease-reduce.c',
     'crease-result-view.c',
     'crease-side-panel.c',
     'crease-window.c',

@@ -22,6 +22,7 @@ core_sources = files(
   'crease-mouth.c',
   'crease-quality.c',
   'crease-report.c', 'crease-json.c',
+  'crease-reduce.c', 'crease-heat.c',
   'crease-demo.c', 'crease-demo-render.c',
   'crease-project.c',
   'crease-suggest.c',

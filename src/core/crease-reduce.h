@@ -28,4 +28,6 @@ void crease_reducer_free (CreaseReducer *reducer);
 void crease_reducer_reduce (CreaseReducer *reducer, const CreaseInputs *in, int factor,
                             CreaseInputs *out);
 
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseReducer, crease_reducer_free)
+
 G_END_DECLS

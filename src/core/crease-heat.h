@@ -1,0 +1,14 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The scale of a heat map of a difference plane (D_src, D_syn of doc/algorithm.md §7). */
+#pragma once
+
+#include "crease-image.h"
+
+G_BEGIN_DECLS
+
+/* The value at which a heat map of the 1-channel @plane saturates: the 99th percentile of
+ * |value| (crease_percentile, linear interpolation), at least 1 grey level. NaN pixels are
+ * left out; 1 when there is no other. */
+double crease_heat_scale (const CreaseImage *plane);
+
+G_END_DECLS

@@ -1,0 +1,159 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Inputs reduced for drag previews: box averages, centre labels, pixel-centre landmark
+ * maps, and the reducer's cache. */
+#include "config.h"
+
+#include <math.h>
+
+#include "crease-reduce.h"
+
+/* 5 x 3 by 2: full 2 x 2 blocks, a 1-wide right column, a 1-high bottom row, a corner. */
+static void
+test_image_box_average (void)
+{
+  g_autoptr (CreaseImage) image = crease_image_new (5, 3, 3);
+  g_autoptr (CreaseImage) small = NULL;
+
+  for (int c = 0; c < 3; c++)
+    for (int y = 0; y < 3; y++)
+      for (int x = 0; x < 5; x++)
+        crease_image_plane (image, c)[y * 5 + x] = 100 * c + 10 * y + x * x;
+  small = crease_image_reduce (image, 2);
+  g_assert_cmpint (small->width, ==, 3);
+  g_assert_cmpint (small->height, ==, 2);
+  g_assert_cmpint (small->channels, ==, 3);
+  for (int c = 0; c < 3; c++)
+    {
+      const float *p = crease_image_plane (small, c);
+
+      /* (0..1, 0..1): x² 0, 1 on rows 0 and 10 */
+      g_assert_cmpfloat_with_epsilon (p[0], 100 * c + (0 + 1 + 10 + 11) / 4.0, 1e-4);
+      /* (2..3, 0..1): x² 4, 9 */
+      g_assert_cmpfloat_with_epsilon (p[1], 100 * c + (4 + 9 + 14 + 19) / 4.0, 1e-4);
+      /* (4, 0..1): one column */
+      g_assert_cmpfloat_with_epsilon (p[2], 100 * c + (16 + 26) / 2.0, 1e-4);
+      /* (0..1, 2): one row */
+      g_assert_cmpfloat_with_epsilon (p[3], 100 * c + (20 + 21) / 2.0, 1e-4);
+      /* (4, 2): the corner pixel alone */
+      g_assert_cmpfloat_with_epsilon (p[5], 100 * c + 36, 1e-4);
+    }
+}
+
+/* Each block takes the label at its centre pixel, clamped to the map. */
+static void
+test_labels_centre (void)
+{
+  g_autoptr (CreaseLabels) labels = crease_labels_new (7, 4);
+  g_autoptr (CreaseLabels) small = NULL;
+
+  for (int y = 0; y < 4; y++)
+    for (int x = 0; x < 7; x++)
+      labels->data[y * 7 + x] = 10 * y + x;
+  small = crease_labels_reduce (labels, 3);
+  g_assert_cmpint (small->width, ==, 3);
+  g_assert_cmpint (small->height, ==, 2);
+  g_assert_cmpint (small->data[0], ==, 11);          /* (1, 1) */
+  g_assert_cmpint (small->data[1], ==, 14);          /* (4, 1) */
+  g_assert_cmpint (small->data[2], ==, 16);          /* (7 -> 6, 1) */
+  g_assert_cmpint (small->data[3], ==, 31);          /* (1, 4 -> 3) */
+  g_assert_cmpint (small->data[5], ==, 36);          /* (6, 3) */
+}
+
+/* The centre of a block lands on the centre of its reduced pixel, and expand undoes it. */
+static void
+test_landmarks_pixel_centres (void)
+{
+  g_autoptr (CreaseLandmarks) lm = crease_landmarks_new (CREASE_N_IBUG);
+  g_autoptr (CreaseLandmarks) copy = NULL;
+
+  for (int i = 0; i < lm->n; i++)
+    lm->points[i] = (CreasePoint) { 3.7 * i + 0.25, 1000.0 - 5.1 * i };
+  lm->points[0] = (CreasePoint) { 0.5, 2.5 };   /* centre of the block (0..1, 2..3) */
+  copy = crease_landmarks_copy (lm);
+  crease_landmarks_reduce (copy, 2);
+  g_assert_cmpfloat_with_epsilon (copy->points[0].x, 0.0, 1e-12);
+  g_assert_cmpfloat_with_epsilon (copy->points[0].y, 1.0, 1e-12);
+  g_assert_cmpfloat_with_epsilon (copy->points[1].x, (3.95 + 0.5) / 2 - 0.5, 1e-12);
+  crease_landmarks_expand (copy, 2);
+  for (int i = 0; i < lm->n; i++)
+    {
+      g_assert_cmpfloat_with_epsilon (copy->points[i].x, lm->points[i].x, 1e-9);
+      g_assert_cmpfloat_with_epsilon (copy->points[i].y, lm->points[i].y, 1e-9);
+    }
+}
+
+static void
+inputs_of (CreaseInputs *in, int w, int h)
+{
+  crease_inputs_init (in);
+  for (int r = 0; r < 3; r++)
+    {
+      in->image[r] = crease_image_new (w, h, 3);
+      for (gsize i = 0; i < 3 * crease_image_n_pixels (in->image[r]); i++)
+        in->image[r]->data[i] = (float) ((i * 7 + r * 13) % 256);
+      in->landmarks[r] = crease_landmarks_new (CREASE_N_IBUG);
+      for (int k = 0; k < CREASE_N_IBUG; k++)
+        in->landmarks[r]->points[k] = (CreasePoint) { k + r, 2.0 * k };
+    }
+  in->labels = crease_labels_new (w, h);
+  in->labels->data[w + 1] = 2;
+  in->params.d0 = 3.5;
+}
+
+/* The reducer reduces a photo once while its pointer stays, redoes the map when it
+ * changes, reduces landmarks every time, and starts over at another factor. */
+static void
+test_reducer_cache (void)
+{
+  g_autoptr (CreaseReducer) reducer = crease_reducer_new ();
+  CreaseInputs in, a, b;
+  CreaseImage *replaced;
+
+  inputs_of (&in, 9, 6);
+  crease_reducer_reduce (reducer, &in, 2, &a);
+  g_assert_cmpint (a.image[0]->width, ==, 5);
+  g_assert_cmpint (a.labels->height, ==, 3);
+  g_assert_cmpint (a.labels->data[0], ==, 2);
+  g_assert_cmpfloat (a.params.d0, ==, 3.5);
+  g_assert_cmpfloat (a.landmarks[1]->points[3].x, ==, (4 + 0.5) / 2 - 0.5);
+
+  /* the same photos: the same reduced ones; a moved landmark and a new map follow */
+  in.landmarks[1]->points[3].x = 8;
+  in.labels->data[9 + 1] = 0;
+  crease_reducer_reduce (reducer, &in, 2, &b);
+  for (int r = 0; r < 3; r++)
+    g_assert_true (b.image[r] == a.image[r]);
+  g_assert_cmpfloat (b.landmarks[1]->points[3].x, ==, (8 + 0.5) / 2 - 0.5);
+  g_assert_cmpint (b.labels->data[0], ==, 0);
+  crease_inputs_clear (&b);
+
+  /* a new photo is reduced anew, the others kept */
+  replaced = crease_image_new (9, 6, 3);
+  g_clear_pointer (&in.image[2], crease_image_unref);
+  in.image[2] = replaced;
+  crease_reducer_reduce (reducer, &in, 2, &b);
+  g_assert_true (b.image[0] == a.image[0]);
+  g_assert_true (b.image[2] != a.image[2]);
+  g_assert_cmpfloat (b.image[2]->data[0], ==, 0);
+  crease_inputs_clear (&b);
+
+  /* another factor: every size follows */
+  crease_reducer_reduce (reducer, &in, 3, &b);
+  g_assert_cmpint (b.image[0]->width, ==, 3);
+  g_assert_cmpint (b.image[0]->height, ==, 2);
+  g_assert_cmpint (b.labels->width, ==, 3);
+  crease_inputs_clear (&b);
+  crease_inputs_clear (&a);
+  crease_inputs_clear (&in);
+}
+
+int
+main (int argc, char **argv)
+{
+  g_test_init (&argc, &argv, NULL);
+  g_test_add_func ("/reduce/image-box-average", test_image_box_average);
+  g_test_add_func ("/reduce/labels-centre", test_labels_centre);
+  g_test_add_func ("/reduce/landmarks-pixel-centres", test_landmarks_pixel_centres);
+  g_test_add_func ("/reduce/reducer-cache", test_reducer_cache);
+  return g_test_run ();
+}
