@@ -1,6 +1,7 @@
 # Translations (gettext domain 'crease'): the .mo files are built and installed from here.
 #
-# After marking new strings with _() in src/app/*.c or translatable="yes" in ui/*.ui, add
+# After marking new strings with _() in src/app/*.c or src/core/*.c (the core's messages,
+# through glib/gi18n-lib.h, the same domain) or translatable="yes" in ui/*.ui, add
 # the file to POTFILES.in, then regenerate the template and merge it into every language:
 #
 #   meson compile -C build crease-pot          # po/crease.pot from the files in POTFILES.in
@@ -23,15 +24,15 @@ foreach lang : ['zh_CN']
   endif
 endforeach
 test('potfiles-complete', sh, suite: 'data', workdir: meson.project_source_root(),
-  args: ['-c', 'status=0; for f in $(grep -l -E "(^|[^a-z_])N?_ ?\\(\\"" src/app/*.c src/app/*.h) $(grep -l "translatable=\\"yes\\"" ui/*.ui); do grep -qx "$f" po/POTFILES.in || { echo "$f is not in po/POTFILES.in"; status=1; }; done; exit $status'])
-# ... and translated up to the sources: a fresh template of the editor's files (written
-# in the build tree, never into po/) has no message zh_CN.po lacks.
+  args: ['-c', 'status=0; for f in $(grep -l -E "(^|[^a-z_])N?_ ?\\(\\"" src/app/*.c src/app/*.h src/core/*.c) $(grep -l "translatable=\\"yes\\"" ui/*.ui); do grep -qx "$f" po/POTFILES.in || { echo "$f is not in po/POTFILES.in"; status=1; }; done; exit $status'])
+# ... and translated up to the sources: a fresh template of the editor's and the core's
+# files (written in the build tree, never into po/) has no message zh_CN.po lacks.
 xgettext = find_program('xgettext', required: false)
 msgcmp = find_program('msgcmp', required: false)
 if xgettext.found() and msgcmp.found()
   foreach lang : ['zh_CN']
     test('po-up-to-date-' + lang, sh, suite: 'data', workdir: meson.project_source_root(),
-      args: ['-c', 'grep -E "^(src/app|ui)/" po/POTFILES.in > "$3/editor-files.txt" && "$1" --from-code=UTF-8 --keyword=_ --keyword=N_ --keyword=C_:1c,2 --keyword=NC_:1c,2 --keyword=g_dngettext:2,3 --add-comments=Translators -f "$3/editor-files.txt" -o "$3/editor.pot" && "$2" "po/$4.po" "$3/editor.pot"',
+      args: ['-c', 'grep -E "^(src/app|src/core|ui)/" po/POTFILES.in > "$3/editor-files.txt" && "$1" --from-code=UTF-8 --keyword=_ --keyword=N_ --keyword=C_:1c,2 --keyword=NC_:1c,2 --keyword=g_dngettext:2,3 --add-comments=Translators -f "$3/editor-files.txt" -o "$3/editor.pot" && "$2" "po/$4.po" "$3/editor.pot"',
              'sh', xgettext.full_path(), msgcmp.full_path(), meson.current_build_dir(), lang])
   endforeach
 endif

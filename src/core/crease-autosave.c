@@ -3,6 +3,8 @@
  * found, claimed after a crash, discarded). */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <errno.h>
 #include <fcntl.h>
 #include <glib/gstdio.h>
@@ -50,7 +52,8 @@ lock_id (const char *id, GError **error)
 
   if (fd < 0)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot create the autosave lock %s: %s",
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
+                   _("Cannot create the autosave lock %s: %s"),
                    lock, g_strerror (errno));
       return -1;
     }
@@ -84,7 +87,7 @@ crease_autosave_new (GError **error)
 
   if (g_mkdir_with_parents (dir, 0700) != 0)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot create the folder %s: %s",
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot create the folder %s: %s"),
                    dir, g_strerror (errno));
       return NULL;
     }
@@ -92,7 +95,7 @@ crease_autosave_new (GError **error)
   if (fd < 0)
     {
       if (error && *error == NULL)
-        g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot lock a new autosave in %s",
+        g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot lock a new autosave in %s"),
                      dir);
       return NULL;
     }
@@ -214,7 +217,7 @@ crease_autosave_write (CreaseAutosave *self, const CreaseProject *project, const
 
   if (g_mkdir_with_parents (dir, 0700) != 0)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot create the folder %s: %s",
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot create the folder %s: %s"),
                    dir, g_strerror (errno));
       return FALSE;
     }
@@ -223,7 +226,7 @@ crease_autosave_write (CreaseAutosave *self, const CreaseProject *project, const
   g_key_file_set_string (kf, GROUP, "origin", origin ? origin : "");
   if (!g_key_file_save_to_file (kf, self->info, &local))
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s: %s", self->info,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write %s: %s"), self->info,
                    local->message);
       return FALSE;
     }

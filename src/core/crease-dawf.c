@@ -3,6 +3,8 @@
  * solve. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include "crease-dawf.h"
 
 #include <string.h>
@@ -437,6 +439,7 @@ check_known_neighbours (const CreaseLabels *labels, GError **error)
 {
   gsize n = (gsize) labels->width * labels->height;
   gboolean present[256] = { FALSE };
+  gulong n_present = 0;
   GString *names;
 
   for (gsize i = 0; i < n; i++)
@@ -448,13 +451,19 @@ check_known_neighbours (const CreaseLabels *labels, GError **error)
   names = g_string_new (NULL);
   for (int r = 1; r < 256; r++)
     if (present[r])
-      g_string_append_printf (names, "%s%d", names->len > 0 ? ", " : "", r);
+      {
+        g_string_append_printf (names, "%s%d", names->len > 0 ? ", " : "", r);
+        n_present++;
+      }
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
-               "Region%s %s cover%s the whole image, touching every border with no "
-               "unpainted pixel beside it: the system has no unique solution; leave "
-               "unpainted pixels around it",
-               strchr (names->str, ',') ? "s" : "", names->str,
-               strchr (names->str, ',') ? "" : "s");
+               g_dngettext (GETTEXT_PACKAGE,
+                            "Region %s covers the whole image, touching every border with no "
+                            "unpainted pixel beside it: the system has no unique solution; "
+                            "leave unpainted pixels around it",
+                            "Regions %s cover the whole image, touching every border with no "
+                            "unpainted pixel beside them: the system has no unique solution; "
+                            "leave unpainted pixels around them", n_present),
+               names->str);
   g_string_free (names, TRUE);
   return FALSE;
 }
@@ -526,7 +535,7 @@ crease_dawf_solver_new_full (const CreaseLabels *labels, gsize direct_limit, GEr
   if (solver->unknowns == 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
-                   "The region map is empty: paint a wrinkle region first");
+                   _("The region map is empty: paint a wrinkle region first"));
       return NULL;
     }
   if (!check_known_neighbours (labels, error))
@@ -543,8 +552,8 @@ crease_dawf_solver_new_full (const CreaseLabels *labels, gsize direct_limit, GEr
   if (failed >= 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Cannot factorise the DaWF system of %d unknowns (CHOLMOD status %d): "
-                   "out of memory or a numerical failure; try a smaller region",
+                   _("Cannot factorise the DaWF system of %d unknowns (CHOLMOD status %d): "
+                   "out of memory or a numerical failure; try a smaller region"),
                    solver->components[failed].n, status);
       return NULL;
     }
@@ -669,8 +678,8 @@ crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
   if (failed >= 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Cannot solve the DaWF system of %d unknowns: the iterative solve "
-                   "did not converge",
+                   _("Cannot solve the DaWF system of %d unknowns: the iterative solve "
+                   "did not converge"),
                    solver->components[failed].n);
       return FALSE;
     }

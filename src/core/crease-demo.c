@@ -3,6 +3,8 @@
  * lines) and crease_demo_generate(); crease-demo-render.c renders the faces. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -382,7 +384,7 @@ crease_demo_generate (int size, CreaseInputs *inputs, GError **error)
   if (size < DEMO_MIN_SIZE || size > DEMO_MAX_SIZE)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Demo size %d is not supported: choose between %d and %d pixels",
+                   _("Demo size %d is not supported: choose between %d and %d pixels"),
                    size, DEMO_MIN_SIZE, DEMO_MAX_SIZE);
       return FALSE;
     }

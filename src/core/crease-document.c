@@ -2,6 +2,8 @@
 /* The edited document: three photos, landmarks, region map and names, parameters, undo. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -420,7 +422,7 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
 
   if (landmarks != NULL
       && !crease_landmarks_check (landmarks, image->width, image->height,
-                                  crease_role_name (role), error))
+                                  _(crease_role_name (role)), error))
     return FALSE;
 
   crease_document_open_step (doc);
@@ -485,8 +487,8 @@ crease_document_set_labels (CreaseDocument *doc, const CreaseLabels *labels, GEr
   if (se == NULL || se->width != labels->width || se->height != labels->height)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH,
-                   "The region map is %d×%d but the source expression photo is %d×%d: "
-                   "paint or load a map of the photo's size",
+                   _("The region map is %d×%d but the source expression photo is %d×%d: "
+                   "paint or load a map of the photo's size"),
                    labels->width, labels->height, se ? se->width : 0, se ? se->height : 0);
       return FALSE;
     }

@@ -2,6 +2,8 @@
 /* Input files checked before they are read: regular files only, size limits, JSON depth. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <errno.h>
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -39,7 +41,7 @@ open_regular (const char *path, const char *what, GStatBuf *st, GError **error)
     {
       int saved = errno;
 
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read %s %s: %s", what, name,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot read %s %s: %s"), what, name,
                    g_strerror (saved));
       return -1;
     }
@@ -48,7 +50,7 @@ open_regular (const char *path, const char *what, GStatBuf *st, GError **error)
       int saved = errno;
 
       g_close (fd, NULL);
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read %s %s: %s", what, name,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot read %s %s: %s"), what, name,
                    g_strerror (saved));
       return -1;
     }
@@ -57,7 +59,7 @@ open_regular (const char *path, const char *what, GStatBuf *st, GError **error)
     {
       g_close (fd, NULL);
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
-                   "Cannot read %s %s: it is %s, not a file: give a regular file", what,
+                   _("Cannot read %s %s: it is %s, not a file: give a regular file"), what,
                    name, kind);
       return -1;
     }
@@ -98,7 +100,7 @@ crease_file_read (const char *path, const char *what, gsize max_bytes, char **co
     {
       g_close (fd, NULL);
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
-                   "Cannot read %s %s: it is %.3g MB, over the limit of %.3g MB for %s",
+                   _("Cannot read %s %s: it is %.3g MB, over the limit of %.3g MB for %s"),
                    what, name, st.st_size / 1e6, max_bytes / 1e6, what);
       return FALSE;
     }
@@ -108,7 +110,7 @@ crease_file_read (const char *path, const char *what, gsize max_bytes, char **co
     {
       g_close (fd, NULL);
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to read %s %s (%.3g MB)", what, name, size / 1e6);
+                   _("Not enough memory to read %s %s (%.3g MB)"), what, name, size / 1e6);
       return FALSE;
     }
   /* Read at most the size fstat gave: a file that grows meanwhile is read to that. */
@@ -123,7 +125,7 @@ crease_file_read (const char *path, const char *what, gsize max_bytes, char **co
           int saved = errno;
 
           g_close (fd, NULL);
-          g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot read %s %s: %s", what,
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot read %s %s: %s"), what,
                        name, g_strerror (saved));
           return FALSE;
         }

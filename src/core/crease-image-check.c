@@ -2,6 +2,8 @@
 /* Cheap checks before an image is decoded: whole PNG and JPEG data, memory it needs. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <setjmp.h>
 #include <stdio.h>
 #include <string.h>
@@ -261,7 +263,7 @@ crease_image_data_check (const char *format, const char *name, const guint8 *dat
     }
   if (!ok)
     g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                 "The image %s is cut short (%s): re-export or re-download it", name, why);
+                 _("The image %s is cut short (%s): re-export or re-download it"), name, why);
   return ok;
 }
 
@@ -296,7 +298,7 @@ crease_memory_check (double bytes, const char *what, GError **error)
   if (bytes <= (double) avail)
     return TRUE;
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
-               "%s needs about %.3g GB of memory, but only %.3g GB is available: scale the "
-               "images down or free some memory", what, bytes / 1e9, avail / 1e9);
+               _("%s needs about %.3g GB of memory, but only %.3g GB is available: scale the "
+               "images down or free some memory"), what, bytes / 1e9, avail / 1e9);
   return FALSE;
 }

@@ -2,6 +2,8 @@
 /* Planar float images: gdk-pixbuf load/save, sRGB <-> Y,U,V (doc/algorithm.md §4). */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -136,15 +138,15 @@ crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
   if (format == NULL || width <= 0 || height <= 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "%s is not an image this program can read (or its header is damaged): "
-                   "save it as PNG or JPEG", name);
+                   _("%s is not an image this program can read (or its header is damaged): "
+                   "save it as PNG or JPEG"), name);
       return NULL;
     }
   if ((gint64) width * height > CREASE_MAX_PIXELS)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
-                   "%s is %d × %d pixels (%.4g megapixels), over the limit of %.0f "
-                   "megapixels: scale it down first", name, width, height,
+                   _("%s is %d × %d pixels (%.4g megapixels), over the limit of %.0f "
+                   "megapixels: scale it down first"), name, width, height,
                    (double) width * height / 1e6, CREASE_MAX_PIXELS / 1e6);
       return NULL;
     }
@@ -172,7 +174,7 @@ crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
       gdk_pixbuf_loader_get_pixbuf (loader) == NULL)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "%s is corrupt (%s): re-export or re-download it", name,
+                   _("%s is corrupt (%s): re-export or re-download it"), name,
                    local ? local->message : "the decoder gave no image");
       return NULL;
     }
@@ -181,7 +183,7 @@ crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
       gdk_pixbuf_get_colorspace (pixbuf) != GDK_COLORSPACE_RGB)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "%s decodes to an unsupported pixel layout: save it as 8-bit RGB", name);
+                   _("%s decodes to an unsupported pixel layout: save it as 8-bit RGB"), name);
       return NULL;
     }
   if (is_png != NULL)
@@ -218,7 +220,7 @@ crease_image_load (const char *path, GError **error)
       g_autofree char *name = g_filename_display_name (path);
 
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to hold %s (%d × %d pixels)", name, width, height);
+                   _("Not enough memory to hold %s (%d × %d pixels)"), name, width, height);
       return NULL;
     }
   r = crease_image_plane (image, 0);
@@ -289,7 +291,7 @@ write_atomically (const char *path, const guint8 *data, gsize len, GError **erro
     {
       g_autofree char *name = g_filename_display_name (path);
 
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s: %s", name,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write %s: %s"), name,
                    local->message);
       return FALSE;
     }
@@ -306,7 +308,7 @@ encode_png (const RowSource *rows, const char *path, GError **error)
     {
       g_autofree char *name = g_filename_display_name (path);
 
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Cannot encode %s: %s", name,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("Cannot encode %s: %s"), name,
                    local->message);
       return NULL;
     }
@@ -339,7 +341,7 @@ encode_jpeg (const RowSource *rows, const char *path, GError **error)
   if (pixbuf == NULL)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to save %s (%d × %d pixels)", name, rows->width,
+                   _("Not enough memory to save %s (%d × %d pixels)"), name, rows->width,
                    rows->height);
       return NULL;
     }
@@ -347,7 +349,7 @@ encode_jpeg (const RowSource *rows, const char *path, GError **error)
   if (!gdk_pixbuf_save_to_buffer (pixbuf, &buffer, &size, "jpeg", &local,
                                   "quality", "95", NULL))
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "Cannot encode %s: %s",
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, _("Cannot encode %s: %s"),
                    name, local->message);
       return NULL;
     }
@@ -369,7 +371,7 @@ crease_image_check_save_name (const char *path, gboolean *is_png, GError **error
     }
   name = g_filename_display_name (path);
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-               "Cannot save %s: the name must end in .png, .jpg or .jpeg", name);
+               _("Cannot save %s: the name must end in .png, .jpg or .jpeg"), name);
   return FALSE;
 }
 

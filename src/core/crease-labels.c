@@ -2,6 +2,8 @@
 /* 8-bit label maps of wrinkle regions: allocation, comparison, PNG load/save. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <string.h>
 #include <gdk-pixbuf/gdk-pixbuf.h>
 
@@ -82,8 +84,8 @@ crease_labels_load (const char *path, GError **error)
   if (!is_png)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "Region map %s is not a PNG: a lossy format would blur the region "
-                   "numbers; save it as an 8-bit grey PNG", name);
+                   _("Region map %s is not a PNG: a lossy format would blur the region "
+                   "numbers; save it as an 8-bit grey PNG"), name);
       return NULL;
     }
 
@@ -99,7 +101,7 @@ crease_labels_load (const char *path, GError **error)
   if (labels->data == NULL)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to hold region map %s (%d × %d pixels)", name, width,
+                   _("Not enough memory to hold region map %s (%d × %d pixels)"), name, width,
                    height);
       g_free (labels);
       return NULL;
@@ -114,9 +116,9 @@ crease_labels_load (const char *path, GError **error)
           if (row[0] != row[1] || row[0] != row[2])
             {
               g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                           "Region map %s is in colour (pixel %d, %d is %u, %u, %u): its "
+                           _("Region map %s is in colour (pixel %d, %d is %u, %u, %u): its "
                            "grey value must be the region number, save it as an 8-bit "
-                           "grey PNG", name, x, y, row[0], row[1], row[2]);
+                           "grey PNG"), name, x, y, row[0], row[1], row[2]);
               crease_labels_free (labels);
               return NULL;
             }
@@ -142,7 +144,7 @@ crease_labels_save (const CreaseLabels *labels, const char *path, GError **error
       g_autofree char *name = g_filename_display_name (path);
 
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "Cannot save region map %s: its name must end in .png (a lossless format)",
+                   _("Cannot save region map %s: its name must end in .png (a lossless format)"),
                    name);
       return FALSE;
     }

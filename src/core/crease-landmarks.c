@@ -2,6 +2,8 @@
 /* Landmark sets: the iBUG parts and mirror pairs, strict .pts reading and writing. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -74,7 +76,7 @@ pts_error (PtsReader *r, GError **error, const char *format, ...)
   va_start (args, format);
   what = g_strdup_vprintf (format, args);
   va_end (args);
-  g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS, "%s, line %d: %s", r->name,
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS, _("%s, line %d: %s"), r->name,
                r->line + 1, what);
 }
 
@@ -287,14 +289,14 @@ crease_landmarks_parse (const char *data, gsize len, const char *name, GError **
   if (len > CREASE_MAX_PTS_BYTES)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
-                   "%s is over %d kB: it is no iBUG .pts landmark file", name,
+                   _("%s is over %d kB: it is no iBUG .pts landmark file"), name,
                    CREASE_MAX_PTS_BYTES / 1024);
       return NULL;
     }
   if (memchr (data, '\0', len) != NULL || !g_utf8_validate (data, len, NULL))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "%s is not a text file: expected iBUG .pts landmarks", name);
+                   _("%s is not a text file: expected iBUG .pts landmarks"), name);
       return NULL;
     }
   contents = g_strndup (data, len);
@@ -376,7 +378,7 @@ crease_landmarks_save (const CreaseLandmarks *landmarks, const char *path, GErro
     {
       g_autofree char *name = g_filename_display_name (path);
 
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write landmarks %s: %s",
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write landmarks %s: %s"),
                    name, local->message);
       return FALSE;
     }
@@ -397,16 +399,16 @@ crease_landmarks_check (const CreaseLandmarks *landmarks, int width, int height,
       if (!isfinite (p.x) || !isfinite (p.y))
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                       "Landmark %d of the %s face (%s) is not a finite position: "
-                       "place it again", i, what, crease_part_name (crease_part_of (i)));
+                       _("Landmark %d of the %s face (%s) is not a finite position: "
+                       "place it again"), i, what, _(crease_part_name (crease_part_of (i))));
           return FALSE;
         }
       if (p.x < 0.0 || p.y < 0.0 || p.x > width - 1 || p.y > height - 1)
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                       "Landmark %d of the %s face (%s) at (%.6g, %.6g) lies outside the "
-                       "%d × %d image: move it inside", i, what,
-                       crease_part_name (crease_part_of (i)), p.x, p.y, width, height);
+                       _("Landmark %d of the %s face (%s) at (%.6g, %.6g) lies outside the "
+                       "%d × %d image: move it inside"), i, what,
+                       _(crease_part_name (crease_part_of (i))), p.x, p.y, width, height);
           return FALSE;
         }
     }

@@ -2,6 +2,8 @@
 /* doc/algorithm.md §3: elastic placement of the shared topology on each image, fold check. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 #include <cholmod.h>
@@ -165,10 +167,10 @@ static char *
 describe_pair (int a, int b)
 {
   if (b < 0)
-    return g_strdup_printf ("landmark %d (%s)", a, crease_mesh_part_name (a));
+    return g_strdup_printf (_("landmark %d (%s)"), a, crease_mesh_part_name (a));
   if (g_str_equal (crease_mesh_part_name (a), crease_mesh_part_name (b)))
-    return g_strdup_printf ("landmarks %d and %d (%s)", a, b, crease_mesh_part_name (a));
-  return g_strdup_printf ("landmarks %d and %d (%s, %s)", a, b, crease_mesh_part_name (a),
+    return g_strdup_printf (_("landmarks %d and %d (%s)"), a, b, crease_mesh_part_name (a));
+  return g_strdup_printf (_("landmarks %d and %d (%s, %s)"), a, b, crease_mesh_part_name (a),
                           crease_mesh_part_name (b));
 }
 
@@ -196,7 +198,7 @@ crease_mesh_check (const CreaseTopology *topology, const CreaseMesh *mesh,
   top_two (&b, topology->n_landmarks, &first, &second);
   who = describe_pair (first, second);
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_FOLD,
-               "In the %s, %s cross over: the mesh folds between them. Move them apart.",
+               _("In the %s, %s cross over: the mesh folds between them. Move them apart."),
                what ? what : "mesh", who);
   g_free (who);
   blame_clear (&b);
@@ -220,8 +222,8 @@ crease_topology_check_rest (CreaseTopology *topology, GError **error)
   top_two (&b, topology->n_landmarks, &first, &second);
   who = describe_pair (first, second);
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-               "In the target neutral, %s lie almost on top of each other: move them "
-               "apart.", who);
+               _("In the target neutral, %s lie almost on top of each other: move them "
+               "apart."), who);
   g_free (who);
   blame_clear (&b);
   return FALSE;
@@ -309,7 +311,7 @@ ensure_factor (const CreaseTopology *topology, CreaseTopologyPrivate *priv, GErr
       if (priv->factor)
         cholmod_free_factor (&priv->factor, &priv->common);
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "The mesh's elastic system could not be factorised (CHOLMOD status %d).",
+                   _("The mesh's elastic system could not be factorised (CHOLMOD status %d)."),
                    priv->common.status);
     }
   return ok;
@@ -376,7 +378,7 @@ solve_columns (CreaseTopology *topology, double *const *known, int n_cols, GErro
   b = cholmod_zeros (priv->n_interior, n_cols, CHOLMOD_REAL, &priv->common);
   if (b == NULL)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Out of memory for the mesh.");
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("Out of memory for the mesh."));
       return FALSE;
     }
   for (int c = 0; c < n_cols; c++)
@@ -396,7 +398,7 @@ solve_columns (CreaseTopology *topology, double *const *known, int n_cols, GErro
   if (x == NULL)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "The mesh's elastic system could not be solved (CHOLMOD status %d).",
+                   _("The mesh's elastic system could not be solved (CHOLMOD status %d)."),
                    priv->common.status);
       return FALSE;
     }

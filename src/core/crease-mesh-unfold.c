@@ -3,6 +3,8 @@
  * mesh quality figures of the report (§9). */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -391,16 +393,16 @@ refuse_large (const Unfold *u, double limit_px, const char *what, GArray *folded
       g_array_append_val (folded, g_array_index (u->movable, int, k));
   if (second >= 0)
     g_set_error (error, CREASE_ERROR, CREASE_ERROR_FOLD,
-                 "In the %s, landmarks %d (%s) and %d (%s) fold the mesh, and unfolding "
+                 _("In the %s, landmarks %d (%s) and %d (%s) fold the mesh, and unfolding "
                  "it would move them %.1f px, more than the %.1f px (0.15 × the eye "
                  "distance) Crease may change: move them apart, or use a milder "
-                 "expression.", what, first, crease_mesh_part_name (first), second,
+                 "expression."), what, first, crease_mesh_part_name (first), second,
                  crease_mesh_part_name (second), largest, limit_px);
   else
     g_set_error (error, CREASE_ERROR, CREASE_ERROR_FOLD,
-                 "In the %s, landmark %d (%s) folds the mesh, and unfolding it would move "
+                 _("In the %s, landmark %d (%s) folds the mesh, and unfolding it would move "
                  "it %.1f px, more than the %.1f px (0.15 × the eye distance) Crease may "
-                 "change: place it again.", what, first, crease_mesh_part_name (first),
+                 "change: place it again."), what, first, crease_mesh_part_name (first),
                  largest, limit_px);
 }
 

@@ -2,6 +2,8 @@
 /* doc/algorithm.md §3: the shared triangulation (Delaunay, refined to IOD / 10, edge weights). */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 #include <cholmod.h>
@@ -38,7 +40,7 @@ crease_triangle_area (const CreaseTopology *topology, const CreasePoint *vertice
 const char *
 crease_mesh_part_name (int index)
 {
-  return crease_part_name (crease_part_of (index));
+  return _(crease_part_name (crease_part_of (index)));
 }
 
 gboolean
@@ -48,8 +50,8 @@ crease_mesh_check_landmarks (const CreaseLandmarks *landmarks, int n_expected, i
   if (landmarks->n != n_expected)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The %s has %d landmarks but the mesh was built on %d: give every "
-                   "image the same landmark scheme.", what, landmarks->n, n_expected);
+                   _("The %s has %d landmarks but the mesh was built on %d: give every "
+                   "image the same landmark scheme."), what, landmarks->n, n_expected);
       return FALSE;
     }
   for (int i = 0; i < landmarks->n; i++)
@@ -59,14 +61,14 @@ crease_mesh_check_landmarks (const CreaseLandmarks *landmarks, int n_expected, i
       if (!isfinite (p->x) || !isfinite (p->y))
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                       "Landmark %d of the %s has no valid position: place it.", i, what);
+                       _("Landmark %d of the %s has no valid position: place it."), i, what);
           return FALSE;
         }
       if (width > 0 && (p->x < 0 || p->y < 0 || p->x > width - 1 || p->y > height - 1))
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                       "Landmark %d (%s) of the %s lies outside the image, at (%.6g, %.6g) "
-                       "in %d × %d: move it inside.", i, crease_mesh_part_name (i), what,
+                       _("Landmark %d (%s) of the %s lies outside the image, at (%.6g, %.6g) "
+                       "in %d × %d: move it inside."), i, crease_mesh_part_name (i), what,
                        p->x, p->y, width, height);
           return FALSE;
         }
@@ -80,7 +82,7 @@ crease_mesh_check_size (int width, int height, GError **error)
   if (width < 2 || height < 2)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH,
-                   "An image of %d × %d pixels is too small for a mesh.", width, height);
+                   _("An image of %d × %d pixels is too small for a mesh."), width, height);
       return FALSE;
     }
   return TRUE;
@@ -362,12 +364,12 @@ insert_landmarks (CreaseDelaunay *d, const CreaseLandmarks *tn, GError **error)
         continue;
       if (existing < 4)
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                     "Landmark %d (%s) of the target neutral lies on a corner of the "
-                     "image: move it inside.", i, crease_mesh_part_name (i));
+                     _("Landmark %d (%s) of the target neutral lies on a corner of the "
+                     "image: move it inside."), i, crease_mesh_part_name (i));
       else
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                     "Landmarks %d (%s) and %d (%s) of the target neutral coincide, at "
-                     "(%.6g, %.6g): move one of them.", existing - 4,
+                     _("Landmarks %d (%s) and %d (%s) of the target neutral coincide, at "
+                     "(%.6g, %.6g): move one of them."), existing - 4,
                      crease_mesh_part_name (existing - 4), i, crease_mesh_part_name (i),
                      tn->points[i].x, tn->points[i].y);
       return FALSE;
@@ -447,7 +449,7 @@ crease_topology_build (const CreaseLandmarks *tn, int width, int height, GError 
   if (tn->n != CREASE_N_IBUG && tn->n != CREASE_N_FULL)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The target neutral has %d landmarks; the mesh needs %d or %d.", tn->n,
+                   _("The target neutral has %d landmarks; the mesh needs %d or %d."), tn->n,
                    CREASE_N_IBUG, CREASE_N_FULL);
       return NULL;
     }
@@ -457,8 +459,8 @@ crease_topology_build (const CreaseLandmarks *tn, int width, int height, GError 
   if (!((iod = crease_landmarks_iod (tn)) >= 2.0))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The eye centres of the target neutral (landmarks 36-47) coincide: "
-                   "place the eyes before building the mesh.");
+                   _("The eye centres of the target neutral (landmarks 36-47) coincide: "
+                   "place the eyes before building the mesh."));
       return NULL;
     }
   /* Closed lids and lips are held apart by the landmark repair (doc/algorithm.md §1)

@@ -2,6 +2,8 @@
 /* The outputs of one run: never an input, never each other, written together or not at all. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <errno.h>
 #include <fcntl.h>
 #include <stdlib.h>
@@ -165,8 +167,8 @@ check_clash (CreaseOutputs *o, const Entry *e, GError **error)
       if (entry_same (e, in))
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
-                       "Refusing to write %s %s: it is %s, an input of this run; choose "
-                       "another name, so that the input is not overwritten", e->what, name,
+                       _("Refusing to write %s %s: it is %s, an input of this run; choose "
+                       "another name, so that the input is not overwritten"), e->what, name,
                        in->what);
           return FALSE;
         }
@@ -178,8 +180,8 @@ check_clash (CreaseOutputs *o, const Entry *e, GError **error)
       if (entry_same (e, &out->e))
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
-                       "Refusing to write %s %s: it is also %s; give the two different "
-                       "names", e->what, name, out->e.what);
+                       _("Refusing to write %s %s: it is also %s; give the two different "
+                       "names"), e->what, name, out->e.what);
           return FALSE;
         }
     }
@@ -199,7 +201,7 @@ check_kind (const Entry *e, GError **error)
     return TRUE;
   name = g_filename_display_name (e->path);
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
-               "Refusing to write %s %s: it is %s, not a file; name a file", e->what, name,
+               _("Refusing to write %s %s: it is %s, not a file; name a file"), e->what, name,
                kind);
   return FALSE;
 }
@@ -229,7 +231,7 @@ crease_outputs_add (CreaseOutputs *o, const char *path, const char *what, GError
       int saved = errno;
 
       name = g_filename_display_name (path);
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s %s: %s", what,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write %s %s: %s"), what,
                    name, g_strerror (saved));
       out.renamed = TRUE;   /* nothing to remove */
     }
@@ -279,7 +281,7 @@ fail:
     int saved = errno;
     g_autofree char *name = g_filename_display_name (out->e.path);
 
-    g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s %s: %s", out->e.what,
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write %s %s: %s"), out->e.what,
                  name, g_strerror (saved));
     return FALSE;
   }
@@ -302,7 +304,7 @@ crease_outputs_commit (CreaseOutputs *o, GError **error)
           int saved = errno;
           g_autofree char *name = g_filename_display_name (out->e.path);
 
-          g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s %s: %s",
+          g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write %s %s: %s"),
                        out->e.what, name, g_strerror (saved));
           return FALSE;
         }

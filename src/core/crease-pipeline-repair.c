@@ -3,6 +3,8 @@
  * unfolded by the least landmark change (§3), and what the result reports of them (§9). */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 
 #include "crease-pipeline-private.h"
@@ -88,7 +90,7 @@ crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
   moved = crease_landmarks_copy (landmarks);
   mesh = crease_mesh_place_unchecked (p->topology, moved, rest, error);
   if (mesh && !crease_mesh_unfold (p->topology, mesh, moved, rest, UNFOLD_LIMIT * iod,
-                                   crease_role_name (role), p->folded, error))
+                                   _(crease_role_name (role)), p->folded, error))
     {
       p->folded_role = role;
       g_clear_pointer (&mesh, crease_mesh_free);

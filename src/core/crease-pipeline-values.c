@@ -2,6 +2,8 @@
 /* The values that cross the pipeline: roles, parameters, inputs and results. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -114,7 +116,7 @@ crease_param_check (CreaseParam param, double value, const char *name, GError **
   if (value >= min && value <= max)   /* also refuses NaN */
     return TRUE;
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-               "%s is %.6g: it must be a finite number from %g to %g", name, value, min, max);
+               _("%s is %.6g: it must be a finite number from %g to %g"), name, value, min, max);
   return FALSE;
 }
 
@@ -155,7 +157,7 @@ crease_param_parse (CreaseParam param, const char *text, const char *name, doubl
       g_autofree char *valid = g_utf8_make_valid (shown, -1);
 
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "%s “%s%s” is not a finite decimal number (write e.g. 1.5 or 2e-3)", name,
+                   _("%s “%s%s” is not a finite decimal number (write e.g. 1.5 or 2e-3)"), name,
                    valid, strlen (text) > 40 ? "…" : "");
       return FALSE;
     }

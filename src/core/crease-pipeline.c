@@ -2,6 +2,8 @@
 /* The staged job from the document to the result, each stage cached by what it read. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -116,14 +118,14 @@ check_images (const CreaseInputs *in, GError **error)
     if (in->image[i] == NULL)
       {
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO,
-                     "There is no %s photo: open one.", crease_role_names[i]);
+                     _("There is no %s photo: open one."), _(crease_role_names[i]));
         return FALSE;
       }
   if (in->labels == NULL)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
-                   "There is no region map: paint at least one wrinkle region on the "
-                   "source expression.");
+                   _("There is no region map: paint at least one wrinkle region on the "
+                   "source expression."));
       return FALSE;
     }
   return crease_labels_check (in->labels, in->image[CREASE_ROLE_SE]->width,
@@ -140,9 +142,9 @@ check_aligned (const CreaseInputs *in, GError **error)
     if (in->image[i]->width != tn->width || in->image[i]->height != tn->height)
       {
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH,
-                     "Aligned images must share one size, but the %s photo is %d×%d and "
+                     _("Aligned images must share one size, but the %s photo is %d×%d and "
                      "the target neutral %d×%d: resample them, or give landmarks so that "
-                     "Crease aligns them.", crease_role_names[i], in->image[i]->width,
+                     "Crease aligns them."), _(crease_role_names[i]), in->image[i]->width,
                      in->image[i]->height, tn->width, tn->height);
         return FALSE;
       }
@@ -156,8 +158,8 @@ check_landmarks (const CreaseInputs *in, GError **error)
     if (in->landmarks[i] == NULL)
       {
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                     "The %s photo has no landmarks: place them (or give a .pts file "
-                     "beside the image).", crease_role_names[i]);
+                     _("The %s photo has no landmarks: place them (or give a .pts file "
+                     "beside the image)."), _(crease_role_names[i]));
         return FALSE;
       }
   for (int i = 0; i < 3; i++)
@@ -165,9 +167,9 @@ check_landmarks (const CreaseInputs *in, GError **error)
       if (in->landmarks[i]->n != in->landmarks[CREASE_ROLE_TN]->n)
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                       "The %s photo has %d landmarks but the target neutral %d: use "
-                       "one scheme (68, or 79 with the forehead) for all three.",
-                       crease_role_names[i], in->landmarks[i]->n,
+                       _("The %s photo has %d landmarks but the target neutral %d: use "
+                       "one scheme (68, or 79 with the forehead) for all three."),
+                       _(crease_role_names[i]), in->landmarks[i]->n,
                        in->landmarks[CREASE_ROLE_TN]->n);
           return FALSE;
         }
@@ -592,8 +594,8 @@ check_finite (const CreaseImage *y, const char *method, GError **error)
     if (!isfinite (py[i]))
       {
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                     "%s gave a value that is not a finite number at pixel (%d, %d): "
-                     "bring the parameters closer to their defaults", method,
+                     _("%s gave a value that is not a finite number at pixel (%d, %d): "
+                     "bring the parameters closer to their defaults"), method,
                      (int) (i % y->width), (int) (i / y->width));
         return FALSE;
       }

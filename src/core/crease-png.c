@@ -2,6 +2,8 @@
 /* The PNG writer: libpng, Up filter, zlib level 1; 8-bit RGB or 8-bit grey. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <png.h>
 #include <setjmp.h>
 #include <zlib.h>
@@ -18,7 +20,7 @@ on_error (png_structp png, png_const_charp message)
 {
   GError **error = png_get_error_ptr (png);
 
-  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "libpng: %s", message);
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("libpng: %s"), message);
   png_longjmp (png, 1);
 }
 
@@ -82,7 +84,7 @@ crease_png_encode (const RowSource *rows, GError **error)
     {
       png_destroy_write_struct (&png, NULL);
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to start a PNG encoder");
+                   _("Not enough memory to start a PNG encoder"));
       return NULL;
     }
   row = g_malloc ((gsize) rows->width * rows->channels);

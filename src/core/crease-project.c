@@ -2,6 +2,8 @@
 /* The .crease project file: written and read with json-glib, partial loads. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -127,8 +129,8 @@ add_images (JsonBuilder *b, const CreaseProject *project, const char *dir, GErro
       if (utf8 == NULL)
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                       "The file name of the %s photo cannot be stored in a project: "
-                       "rename “%s” to a name in UTF-8", crease_role_name (role), abs);
+                       _("The file name of the %s photo cannot be stored in a project: "
+                       "rename “%s” to a name in UTF-8"), _(crease_role_name (role)), abs);
           return FALSE;
         }
       json_builder_add_string_value (b, utf8);
@@ -246,15 +248,15 @@ check_writable (const CreaseProject *project, const char *path, GError **error)
     if (project->landmarks[role] != NULL && !landmarks_finite (project->landmarks[role]))
       {
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                     "Cannot save “%s”: the %s landmarks are not all finite numbers", path,
-                     crease_role_name (role));
+                     _("Cannot save “%s”: the %s landmarks are not all finite numbers"), path,
+                     _(crease_role_name (role)));
         return FALSE;
       }
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     if (isinf (p->lambda_override[r]))
       {
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                     "Cannot save “%s”: the lambda of region %d is infinite", path, r);
+                     _("Cannot save “%s”: the lambda of region %d is infinite"), path, r);
         return FALSE;
       }
   {
@@ -264,7 +266,7 @@ check_writable (const CreaseProject *project, const char *path, GError **error)
     if (name != NULL)
       {
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                     "Cannot save “%s”: the parameter %s is not a finite number", path, name);
+                     _("Cannot save “%s”: the parameter %s is not a finite number"), path, name);
         return FALSE;
       }
   }
@@ -302,14 +304,14 @@ crease_project_save (const CreaseProject *project, const char *path, GError **er
   if (!g_file_set_contents_full (path, text, len, G_FILE_SET_CONTENTS_CONSISTENT, 0666,
                                  &local))
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot save “%s”: %s", path,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot save “%s”: %s"), path,
                    local->message);
       return FALSE;
     }
   return TRUE;
 
 fail:
-  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "Cannot save “%s”: %s", path,
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("Cannot save “%s”: %s"), path,
                local->message);
   return FALSE;
 }
@@ -336,7 +338,7 @@ problem (Reader *rd, CreaseErrorCode code, const char *format, ...)
   va_start (args, format);
   what = g_strdup_vprintf (format, args);
   va_end (args);
-  g_ptr_array_add (rd->problems, g_error_new (CREASE_ERROR, code, "“%s”: %s", rd->path, what));
+  g_ptr_array_add (rd->problems, g_error_new (CREASE_ERROR, code, _("“%s”: %s"), rd->path, what));
 }
 
 /* The member @name of @obj, or NULL with a problem when it is missing. */
@@ -346,7 +348,7 @@ member (Reader *rd, JsonObject *obj, const char *section, const char *name)
   JsonNode *node = json_object_get_member (obj, name);
 
   if (node == NULL)
-    problem (rd, CREASE_ERROR_FORMAT, "“%s” has no “%s”; it is left empty", section, name);
+    problem (rd, CREASE_ERROR_FORMAT, _("“%s” has no “%s”; it is left empty"), section, name);
   return node;
 }
 
@@ -358,12 +360,12 @@ section (Reader *rd, JsonObject *root, const char *name)
 
   if (node == NULL)
     {
-      problem (rd, CREASE_ERROR_FORMAT, "there is no “%s” section; it is left empty", name);
+      problem (rd, CREASE_ERROR_FORMAT, _("there is no “%s” section; it is left empty"), name);
       return NULL;
     }
   if (!JSON_NODE_HOLDS_OBJECT (node))
     {
-      problem (rd, CREASE_ERROR_FORMAT, "“%s” is not an object; it is left empty", name);
+      problem (rd, CREASE_ERROR_FORMAT, _("“%s” is not an object; it is left empty"), name);
       return NULL;
     }
   return json_node_get_object (node);
@@ -397,14 +399,14 @@ check_photo (Reader *rd, int role, const char *path)
   if (g_stat (path, &st) != 0)
     {
       problem (rd, CREASE_ERROR_IO,
-               "the %s photo is no longer at “%s”: it may have been moved or renamed; "
-               "choose it again", crease_role_name (role), path);
+               _("the %s photo is no longer at “%s”: it may have been moved or renamed; "
+               "choose it again"), _(crease_role_name (role)), path);
       return;
     }
   kind = crease_file_kind (&st);
   if (kind != NULL)
-    problem (rd, CREASE_ERROR_FORMAT, "the %s photo “%s” is %s, not an image file; choose "
-             "the photo again", crease_role_name (role), path, kind);
+    problem (rd, CREASE_ERROR_FORMAT, _("the %s photo “%s” is %s, not an image file; choose "
+             "the photo again"), _(crease_role_name (role)), path, kind);
 }
 
 static void
@@ -421,15 +423,15 @@ read_images (Reader *rd, JsonObject *root, CreaseProject *project)
         continue;
       if (json_node_get_value_type (node) != G_TYPE_STRING || !*json_node_get_string (node))
         {
-          problem (rd, CREASE_ERROR_FORMAT, "the %s photo is not a file name",
-                   crease_role_name (role));
+          problem (rd, CREASE_ERROR_FORMAT, _("the %s photo is not a file name"),
+                   _(crease_role_name (role)));
           continue;
         }
       name = g_filename_from_utf8 (json_node_get_string (node), -1, NULL, NULL, NULL);
       if (name == NULL)
         {
-          problem (rd, CREASE_ERROR_FORMAT, "the file name of the %s photo cannot be used here",
-                   crease_role_name (role));
+          problem (rd, CREASE_ERROR_FORMAT, _("the file name of the %s photo cannot be used here"),
+                   _(crease_role_name (role)));
           continue;
         }
       project->image_path[role] = g_canonicalize_filename (name, rd->dir);
@@ -446,16 +448,16 @@ read_point_list (Reader *rd, JsonNode *node, int role)
 
   if (!JSON_NODE_HOLDS_ARRAY (node))
     {
-      problem (rd, CREASE_ERROR_FORMAT, "the %s landmarks are not a list of [x, y] points; "
-               "they are left out", crease_role_name (role));
+      problem (rd, CREASE_ERROR_FORMAT, _("the %s landmarks are not a list of [x, y] points; "
+               "they are left out"), _(crease_role_name (role)));
       return NULL;
     }
   array = json_node_get_array (node);
   n = json_array_get_length (array);
   if (n != CREASE_N_IBUG && n != CREASE_N_FULL)
     {
-      problem (rd, CREASE_ERROR_FORMAT, "there are %u %s landmarks, not %d or %d; they are "
-               "left out", n, crease_role_name (role), CREASE_N_IBUG, CREASE_N_FULL);
+      problem (rd, CREASE_ERROR_FORMAT, _("there are %u %s landmarks, not %d or %d; they are "
+               "left out"), n, _(crease_role_name (role)), CREASE_N_IBUG, CREASE_N_FULL);
       return NULL;
     }
   landmarks = crease_landmarks_new (n);
@@ -468,9 +470,9 @@ read_point_list (Reader *rd, JsonNode *node, int role)
           || !node_number (json_array_get_element (xy, 0), &landmarks->points[k].x)
           || !node_number (json_array_get_element (xy, 1), &landmarks->points[k].y))
         {
-          problem (rd, CREASE_ERROR_FORMAT, "%s landmark %u is not a pair of finite numbers "
-                   "[x, y]; the %s landmarks are left out", crease_role_name (role), k,
-                   crease_role_name (role));
+          problem (rd, CREASE_ERROR_FORMAT, _("%s landmark %u is not a pair of finite numbers "
+                   "[x, y]; the %s landmarks are left out"), _(crease_role_name (role)), k,
+                   _(crease_role_name (role)));
           return NULL;
         }
     }
@@ -512,7 +514,7 @@ labels_from_png (const guchar *png, gsize len, GError **error)
 
   if (len < 24 || memcmp (png, signature, 8) != 0 || memcmp (png + 12, "IHDR", 4) != 0)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "it is not a PNG image");
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, _("it is not a PNG image"));
       return NULL;
     }
   width = read_be32 (png + 16);
@@ -521,7 +523,7 @@ labels_from_png (const guchar *png, gsize len, GError **error)
       || (guint64) width * height > CREASE_MAX_PIXELS)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
-                   "its size %u×%u is out of range", width, height);
+                   _("its size %u×%u is out of range"), width, height);
       return NULL;
     }
   if (!crease_image_data_check ("png", "the embedded PNG", png, len, error))
@@ -539,7 +541,7 @@ labels_from_png (const guchar *png, gsize len, GError **error)
   pixbuf = gdk_pixbuf_loader_get_pixbuf (loader);
   if (pixbuf == NULL || gdk_pixbuf_get_bits_per_sample (pixbuf) != 8)
     {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, "it is not an 8-bit image");
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT, _("it is not an 8-bit image"));
       return NULL;
     }
   labels = crease_labels_new (gdk_pixbuf_get_width (pixbuf), gdk_pixbuf_get_height (pixbuf));
@@ -554,7 +556,7 @@ labels_from_png (const guchar *png, gsize len, GError **error)
         if (nc >= 3 && (p[0] != p[1] || p[0] != p[2]))
           {
             g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                         "pixel (%d, %d) is not grey (R = G = B is the region number)", x, y);
+                         _("pixel (%d, %d) is not grey (R = G = B is the region number)"), x, y);
             return NULL;
           }
         labels->data[(gsize) y * labels->width + x] = p[0];
@@ -570,7 +572,7 @@ read_region_names (Reader *rd, JsonNode *node, CreaseProject *project)
 
   if (!JSON_NODE_HOLDS_OBJECT (node))
     {
-      problem (rd, CREASE_ERROR_FORMAT, "the region names are not an object; they are left out");
+      problem (rd, CREASE_ERROR_FORMAT, _("the region names are not an object; they are left out"));
       return;
     }
   obj = json_node_get_object (node);
@@ -583,11 +585,11 @@ read_region_names (Reader *rd, JsonNode *node, CreaseProject *project)
       gint64 r = g_ascii_strtoll (key, &end, 10);
 
       if (end == key || *end != '\0' || r < 1 || r > CREASE_PROJECT_MAX_NAMES)
-        problem (rd, CREASE_ERROR_FORMAT, "a region name is given for “%s”, but only regions "
-                 "1 to %d have names; it is left out", key, CREASE_PROJECT_MAX_NAMES);
+        problem (rd, CREASE_ERROR_FORMAT, _("a region name is given for “%s”, but only regions "
+                 "1 to %d have names; it is left out"), key, CREASE_PROJECT_MAX_NAMES);
       else if (!JSON_NODE_HOLDS_VALUE (value) || json_node_get_value_type (value) != G_TYPE_STRING)
-        problem (rd, CREASE_ERROR_FORMAT, "the name of region %s is not a string; it is "
-                 "left out", key);
+        problem (rd, CREASE_ERROR_FORMAT, _("the name of region %s is not a string; it is "
+                 "left out"), key);
       else
         {
           g_free (project->region_name[r]);
@@ -611,7 +613,7 @@ read_regions (Reader *rd, JsonObject *root, CreaseProject *project)
   if (node == NULL || JSON_NODE_HOLDS_NULL (node))
     return;
   if (json_node_get_value_type (node) != G_TYPE_STRING)
-    problem (rd, CREASE_ERROR_FORMAT, "the region map is not a base64 string; it is left out");
+    problem (rd, CREASE_ERROR_FORMAT, _("the region map is not a base64 string; it is left out"));
   else
     {
       g_autoptr (GError) error = NULL;
@@ -621,7 +623,7 @@ read_regions (Reader *rd, JsonObject *root, CreaseProject *project)
       project->labels = labels_from_png (png, len, &error);
       if (project->labels == NULL)
         problem (rd, error->domain == CREASE_ERROR ? error->code : CREASE_ERROR_FORMAT,
-                 "the region map cannot be read (%s); it is left out", error->message);
+                 _("the region map cannot be read (%s); it is left out"), error->message);
     }
 }
 
@@ -635,13 +637,13 @@ read_parameter (Reader *rd, JsonObject *obj, const char *name, CreaseParam param
   double v = NAN;
 
   if (node == NULL)
-    problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” is missing; the default %g is used",
+    problem (rd, CREASE_ERROR_FORMAT, _("the parameter “%s” is missing; the default %g is used"),
              name, *value);
   else if (!node_number (node, &v))
-    problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” is not a finite number; the "
-             "default %g is used", name, *value);
+    problem (rd, CREASE_ERROR_FORMAT, _("the parameter “%s” is not a finite number; the "
+             "default %g is used"), name, *value);
   else if (!crease_param_check (param, v, what, &error))
-    problem (rd, CREASE_ERROR_FORMAT, "%s; the default %g is used", error->message, *value);
+    problem (rd, CREASE_ERROR_FORMAT, _("%s; the default %g is used"), error->message, *value);
   else
     *value = v;
 }
@@ -654,8 +656,8 @@ read_lambdas (Reader *rd, JsonNode *node, CreaseParams *params)
 
   if (!JSON_NODE_HOLDS_OBJECT (node))
     {
-      problem (rd, CREASE_ERROR_FORMAT, "the lambda overrides are not an object; lambda is "
-               "measured from the photos");
+      problem (rd, CREASE_ERROR_FORMAT, _("the lambda overrides are not an object; lambda is "
+               "measured from the photos"));
       return;
     }
   obj = json_node_get_object (node);
@@ -669,11 +671,11 @@ read_lambdas (Reader *rd, JsonNode *node, CreaseParams *params)
       double v;
 
       if (end == key || *end != '\0' || r < 1 || r >= CREASE_MAX_REGIONS)
-        problem (rd, CREASE_ERROR_FORMAT, "a lambda is given for region “%s”, which cannot "
-                 "exist (1 to %d); it is left out", key, CREASE_MAX_REGIONS - 1);
+        problem (rd, CREASE_ERROR_FORMAT, _("a lambda is given for region “%s”, which cannot "
+                 "exist (1 to %d); it is left out"), key, CREASE_MAX_REGIONS - 1);
       else if (!node_number (value, &v))
-        problem (rd, CREASE_ERROR_FORMAT, "the lambda of region %s is not a finite number; "
-                 "it is measured from the photos instead", key);
+        problem (rd, CREASE_ERROR_FORMAT, _("the lambda of region %s is not a finite number; "
+                 "it is measured from the photos instead"), key);
       else
         {
           g_autoptr (GError) error = NULL;
@@ -682,7 +684,7 @@ read_lambdas (Reader *rd, JsonNode *node, CreaseParams *params)
           if (crease_param_check (CREASE_PARAM_LAMBDA, v, what, &error))
             params->lambda_override[r] = v;
           else
-            problem (rd, CREASE_ERROR_FORMAT, "%s; it is measured from the photos instead",
+            problem (rd, CREASE_ERROR_FORMAT, _("%s; it is measured from the photos instead"),
                      error->message);
         }
     }
@@ -698,8 +700,8 @@ read_switch (Reader *rd, JsonObject *obj, const char *name, const char *choices)
     return NULL;
   if (JSON_NODE_HOLDS_VALUE (node) && json_node_get_value_type (node) == G_TYPE_STRING)
     return json_node_get_string (node);
-  problem (rd, CREASE_ERROR_FORMAT, "the parameter “%s” is not one of %s; the default is "
-           "used", name, choices);
+  problem (rd, CREASE_ERROR_FORMAT, _("the parameter “%s” is not one of %s; the default is "
+           "used"), name, choices);
   return NULL;
 }
 
@@ -710,16 +712,16 @@ read_switches (Reader *rd, JsonObject *obj, CreaseParams *params)
 
   v = read_switch (rd, obj, "mouth", "“source”, “target”");
   if (v && !crease_mouth_mode_parse (v, &params->mouth))
-    problem (rd, CREASE_ERROR_FORMAT, "the parameter “mouth” is “%s”, not “source” or "
-             "“target”; the default is used", v);
+    problem (rd, CREASE_ERROR_FORMAT, _("the parameter “mouth” is “%s”, not “source” or "
+             "“target”; the default is used"), v);
   v = read_switch (rd, obj, "align_source", "“on”, “off”");
   if (v && !crease_align_mode_parse (v, &params->align_source))
-    problem (rd, CREASE_ERROR_FORMAT, "the parameter “align_source” is “%s”, not “on” or "
-             "“off”; the default is used", v);
+    problem (rd, CREASE_ERROR_FORMAT, _("the parameter “align_source” is “%s”, not “on” or "
+             "“off”; the default is used"), v);
   v = read_switch (rd, obj, "colour", "“keep-chroma”, “luma”");
   if (v && !crease_colour_mode_parse (v, &params->colour))
-    problem (rd, CREASE_ERROR_FORMAT, "the parameter “colour” is “%s”, not “keep-chroma” "
-             "or “luma”; the default is used", v);
+    problem (rd, CREASE_ERROR_FORMAT, _("the parameter “colour” is “%s”, not “keep-chroma” "
+             "or “luma”; the default is used"), v);
 }
 
 static void
@@ -752,7 +754,7 @@ read_root (JsonParser *parser, const char *path, GError **error)
   if (root == NULL || !JSON_NODE_HOLDS_OBJECT (root))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "“%s” is not a Crease project: %s", path,
+                   _("“%s” is not a Crease project: %s"), path,
                    root == NULL ? "it is empty" : "it does not hold a JSON object");
       return NULL;
     }
@@ -762,16 +764,18 @@ read_root (JsonParser *parser, const char *path, GError **error)
       || json_node_get_value_type (format) != G_TYPE_INT64 || json_node_get_int (format) < 1)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "“%s” is not a Crease project: it has no “format” version number", path);
+                   _("“%s” is not a Crease project: it has no “format” version number"), path);
       return NULL;
     }
   version = json_node_get_int (format);
   if (version > CREASE_PROJECT_FORMAT)
     {
+      g_autofree char *newer = g_strdup_printf ("%" G_GINT64_FORMAT, version);
+
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_UNSUPPORTED,
-                   "“%s” was saved by a newer Crease (project format %" G_GINT64_FORMAT "; "
-                   "this version reads format %d and older): update Crease to open it",
-                   path, version, CREASE_PROJECT_FORMAT);
+                   _("“%s” was saved by a newer Crease (project format %s; "
+                   "this version reads format %d and older): update Crease to open it"),
+                   path, newer, CREASE_PROJECT_FORMAT);
       return NULL;
     }
   return obj;
@@ -795,14 +799,14 @@ crease_project_parse (const char *text, gsize len, const char *path, GPtrArray *
   if (crease_json_depth (text, len, CREASE_MAX_JSON_DEPTH) > CREASE_MAX_JSON_DEPTH)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "“%s” is not a Crease project: its JSON is nested more than %d levels "
-                   "deep (a project has 4)", path, CREASE_MAX_JSON_DEPTH);
+                   _("“%s” is not a Crease project: its JSON is nested more than %d levels "
+                   "deep (a project has 4)"), path, CREASE_MAX_JSON_DEPTH);
       return NULL;
     }
   if (!json_parser_load_from_data (parser, text, len, &local))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   "“%s” is not a Crease project: it is not valid JSON (%s)", path,
+                   _("“%s” is not a Crease project: it is not valid JSON (%s)"), path,
                    local->message);
       return NULL;
     }
@@ -853,19 +857,19 @@ load_photo (const CreaseProject *project, int role, CreaseInputs *inputs, GPtrAr
   if (image == NULL)
     {
       add_problem (problems, g_error_new (CREASE_ERROR, error->code,
-                                          "The %s photo could not be loaded: %s",
-                                          crease_role_name (role), error->message));
+                                          _("The %s photo could not be loaded: %s"),
+                                          _(crease_role_name (role)), error->message));
       return FALSE;
     }
   inputs->image[role] = image;
   if (project->landmarks[role] == NULL)
     return TRUE;
   if (!crease_landmarks_check (project->landmarks[role], image->width, image->height,
-                               crease_role_name (role), &error))
+                               _(crease_role_name (role)), &error))
     {
       add_problem (problems, g_error_new (CREASE_ERROR, error->code,
-                                          "%s (the %s landmarks are left out)",
-                                          error->message, crease_role_name (role)));
+                                          _("%s (the %s landmarks are left out)"),
+                                          error->message, _(crease_role_name (role))));
       return FALSE;
     }
   inputs->landmarks[role] = crease_landmarks_copy (project->landmarks[role]);
@@ -907,8 +911,8 @@ load_images (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *prob
   if (se->width != project->labels->width || se->height != project->labels->height)
     {
       add_problem (problems, g_error_new (CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH,
-                                          "The region map is %d×%d pixels but the source "
-                                          "expression photo is %d×%d: the map is left out",
+                                          _("The region map is %d×%d pixels but the source "
+                                          "expression photo is %d×%d: the map is left out"),
                                           project->labels->width, project->labels->height,
                                           se->width, se->height));
       return FALSE;

@@ -3,6 +3,8 @@
  * λ_r(d). */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -388,8 +390,8 @@ crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float 
       ce_t = contrast (tn_values + start[r], counts[r]);
       if (ce_s < 1.0)
         crease_warn (warnings,
-                     "region %d has no contrast in the source neutral "
-                     "(P95−P5 = %.3g < 1 grey level): λ = 1", r, ce_s);
+                     _("region %d has no contrast in the source neutral "
+                     "(P95−P5 = %.3g < 1 grey level): λ = 1"), r, ce_s);
       else
         lambda[r] = ce_t / ce_s;
     }

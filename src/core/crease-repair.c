@@ -3,6 +3,8 @@
  * contours) or refused (not finite, outside, too small, mirrored), and the records. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 #include <string.h>
 
@@ -72,10 +74,10 @@ refuse_mirrored (const CreaseLandmarks *landmarks, const char *what, GError **er
   if (!(ux * vy - uy * vx > 0))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The %s face is mirrored: its right eye (landmarks 36-41), left eye "
+                   _("The %s face is mirrored: its right eye (landmarks 36-41), left eye "
                    "(42-47) and mouth (48-59) are in the order of a mirror image. The "
                    "subject's right eye is the one on the left of a photo facing you: "
-                   "place the landmarks again, or flip the .pts file.", what);
+                   "place the landmarks again, or flip the .pts file."), what);
       return FALSE;
     }
   for (guint k = 0; k < G_N_ELEMENTS (part_spans); k++)
@@ -86,12 +88,12 @@ refuse_mirrored (const CreaseLandmarks *landmarks, const char *what, GError **er
       if ((b.x - a.x) * ux + (b.y - a.y) * uy < 0)
         {
           g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                       "The %s of the %s face is inside out: landmark %d should lie on the "
+                       _("The %s of the %s face is inside out: landmark %d should lie on the "
                        "subject's right of landmark %d, but it lies on the left. Place "
-                       "the %s again.",
-                       crease_part_name (crease_part_of (part_spans[k].right)), what,
+                       "the %s again."),
+                       _(crease_part_name (crease_part_of (part_spans[k].right))), what,
                        part_spans[k].right, part_spans[k].left,
-                       crease_part_name (crease_part_of (part_spans[k].right)));
+                       _(crease_part_name (crease_part_of (part_spans[k].right))));
           return FALSE;
         }
     }
@@ -114,9 +116,9 @@ crease_landmarks_refuse (const CreaseLandmarks *landmarks, int width, int height
   if (!(iod >= CREASE_MIN_IOD))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The eyes of the %s face are %.1f px apart (the centres of landmarks "
+                   _("The eyes of the %s face are %.1f px apart (the centres of landmarks "
                    "36-41 and 42-47); Crease needs at least %.0f px. Use a larger photo "
-                   "of the face, or place the eye landmarks again.", what, iod,
+                   "of the face, or place the eye landmarks again."), what, iod,
                    CREASE_MIN_IOD);
       return FALSE;
     }

@@ -2,6 +2,8 @@
 /* Suggested wrinkle regions: band-passed lighting change of a registered source pair. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include "crease-suggest.h"
 #include "crease-eri.h"
 #include "crease-error.h"
@@ -446,7 +448,7 @@ check_landmarks (const CreaseLandmarks *lm, const CreaseImage *image, const char
   if (lm == NULL || lm->n < CREASE_N_IBUG)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The %s photo has no landmarks: suggestions need its 68 points", what);
+                   _("The %s photo has no landmarks: suggestions need its 68 points"), what);
       return FALSE;
     }
   if (!crease_landmarks_check (lm, image->width, image->height, what, error))
@@ -454,8 +456,8 @@ check_landmarks (const CreaseLandmarks *lm, const CreaseImage *image, const char
   if (!(crease_landmarks_iod (lm) >= 1))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The eyes of the %s photo's landmarks (36..41, 42..47) coincide: "
-                   "correct them first", what);
+                   _("The eyes of the %s photo's landmarks (36..41, 42..47) coincide: "
+                   "correct them first"), what);
       return FALSE;
     }
   return TRUE;
@@ -472,8 +474,8 @@ check_params (const CreaseSuggestParams *p, GError **error)
       && p->max_regions <= CREASE_SUGGEST_MAX_REGIONS)
     return TRUE;
   g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-               "Bad suggestion parameters: need 0 ≤ sigma_fine < sigma_coarse, 0 < fraction "
-               "< 1, margins ≥ 0 and 1 ≤ max_regions ≤ %d", CREASE_SUGGEST_MAX_REGIONS);
+               _("Bad suggestion parameters: need 0 ≤ sigma_fine < sigma_coarse, 0 < fraction "
+               "< 1, margins ≥ 0 and 1 ≤ max_regions ≤ %d"), CREASE_SUGGEST_MAX_REGIONS);
   return FALSE;
 }
 
@@ -566,8 +568,8 @@ crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmar
   if (face_area == 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The jaw and brow landmarks (0..26) of the source expression photo "
-                   "enclose no pixel: correct them first");
+                   _("The jaw and brow landmarks (0..26) of the source expression photo "
+                   "enclose no pixel: correct them first"));
       return NULL;
     }
 
@@ -602,8 +604,8 @@ crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmar
   if (select_energy (d, cand, n, params->fraction, sel) == 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
-                   "The eyes, brows, nose and mouth cover the whole face of the source "
-                   "expression photo: no room for a wrinkle region");
+                   _("The eyes, brows, nose and mouth cover the whole face of the source "
+                   "expression photo: no room for a wrinkle region"));
       return NULL;
     }
   morph (sel, w, h, (int) round (params->open_radius * iod), TRUE);
@@ -639,8 +641,8 @@ crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmar
     {
       crease_suggestion_free (s);
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
-                   "No change at wrinkle scale between the source photos large enough for "
-                   "a region: are they the same expression?");
+                   _("No change at wrinkle scale between the source photos large enough for "
+                   "a region: are they the same expression?"));
       return NULL;
     }
   return s;

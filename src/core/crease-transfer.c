@@ -3,6 +3,8 @@
  * registration. */
 #include "config.h"
 
+#include <glib/gi18n-lib.h>
+
 #include <math.h>
 
 #include "crease-error.h"
@@ -232,15 +234,15 @@ usable (const CreaseLandmarks *landmarks, const char *what, GError **error)
     if (!isfinite (landmarks->points[i].x) || !isfinite (landmarks->points[i].y))
       {
         g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                     "Landmark %d of the %s face is not a finite position: place it again",
+                     _("Landmark %d of the %s face is not a finite position: place it again"),
                      i, what);
         return FALSE;
       }
   if (!(crease_landmarks_iod (landmarks) > 0.0))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The eyes of the %s face coincide (landmarks 36-41 and 42-47 have the "
-                   "same centre): place the eye landmarks again", what);
+                   _("The eyes of the %s face coincide (landmarks 36-41 and 42-47 have the "
+                   "same centre): place the eye landmarks again"), what);
       return FALSE;
     }
   c = crease_landmarks_centroid (landmarks, crease_stable_points, 8);
@@ -250,8 +252,8 @@ usable (const CreaseLandmarks *landmarks, const char *what, GError **error)
   if (!(spread > 0.0))
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The stable landmarks (27-30, 36, 39, 42, 45: nose bridge and eye "
-                   "corners) of the %s face coincide: place them again", what);
+                   _("The stable landmarks (27-30, 36, 39, 42, 45: nose bridge and eye "
+                   "corners) of the %s face coincide: place them again"), what);
       return FALSE;
     }
   return TRUE;
@@ -275,8 +277,8 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
   if (sn->n != se->n || sn->n != tn->n)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
-                   "The landmark sets differ in size (source neutral %d, source "
-                   "expression %d, target neutral %d): give all three the same scheme",
+                   _("The landmark sets differ in size (source neutral %d, source "
+                   "expression %d, target neutral %d): give all three the same scheme"),
                    sn->n, se->n, tn->n);
       return NULL;
     }
