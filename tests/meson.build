@@ -27,6 +27,7 @@ unit_tests = {
   'hostile': {'timeout': 120},
   'repair': {'timeout': 120},
   'quality': {'timeout': 300},
+  'facebox': {'timeout': 120},
 }
 
 foreach name, opts : unit_tests

@@ -100,7 +100,8 @@ check_pair (const char *src, const char *dst)
   g_autofree char *tn = test_face_path ("neutral", dst, ".jpg");
   g_autofree char *labels = test_face_path ("smiling", src, ".labels.png");
   g_autofree char *out = tmp ("dawf.png"), *warp = tmp ("warp.png"), *json = tmp ("r.json");
-  g_autoptr (CreaseImage) a = NULL, b = NULL;
+  g_autoptr (CreaseImage) a = NULL, b = NULL, whole = NULL;
+  g_autoptr (CreaseLabels) whole_labels = NULL;
   g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
   g_autoptr (CreaseResult) result = NULL;
   g_autoptr (JsonParser) parser = json_parser_new ();
@@ -124,13 +125,15 @@ check_pair (const char *src, const char *dst)
   load_inputs (src, dst, &in);
   result = crease_pipeline_run (pipeline, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
   g_assert_no_error (error);
-  g_assert_cmpmem (a->data, crease_image_n_pixels (a) * 3 * sizeof (float), result->dawf->data,
+  whole = crease_result_paste (result, result->dawf);
+  whole_labels = crease_result_paste_labels (result);
+  g_assert_cmpmem (a->data, crease_image_n_pixels (a) * 3 * sizeof (float), whole->data,
                    crease_image_n_pixels (a) * 3 * sizeof (float));
   for (int c = 0; c < 3; c++)
     for (gsize i = 0; i < crease_image_n_pixels (a); i++)
       {
         float da = crease_image_plane (a, c)[i], db = crease_image_plane (b, c)[i];
-        if (result->labels->data[i] == 0)
+        if (whole_labels->data[i] == 0)
           g_assert_cmpfloat (da, ==, db);
         else
           inside += da != db;
@@ -485,7 +488,7 @@ test_project (void)
   g_autoptr (CreaseProject) project = crease_project_new ();
   g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
   g_autoptr (CreaseResult) result = NULL;
-  g_autoptr (CreaseImage) written = NULL;
+  g_autoptr (CreaseImage) written = NULL, whole = NULL;
   g_autoptr (GError) error = NULL;
   g_autofree char *path = tmp ("p.crease"), *out = tmp ("p.png"), *err = NULL;
   const char *kinds[3] = { "neutral", "smiling", "neutral" };
@@ -506,8 +509,9 @@ test_project (void)
   g_assert_no_error (error);
   result = crease_pipeline_run (pipeline, &in, CREASE_METHOD_DAWF, 0, NULL, &error);
   g_assert_no_error (error);
+  whole = crease_result_paste (result, result->dawf);
   g_assert_cmpmem (written->data, crease_image_n_pixels (written) * 3 * sizeof (float),
-                   result->dawf->data, crease_image_n_pixels (written) * 3 * sizeof (float));
+                   whole->data, crease_image_n_pixels (written) * 3 * sizeof (float));
   crease_inputs_clear (&in);
 
   g_unlink (out);

@@ -407,7 +407,8 @@ test_runs_through_pipeline (void)
       g_assert_no_error (error);
       g_assert_nonnull (result);
       g_assert_nonnull (result->dawf);
-      g_assert_cmpint (result->width, ==, sizes[s]);
+      g_assert_cmpint (result->frame_width, ==, sizes[s]);
+      g_assert_cmpint (result->width, <=, sizes[s]);
       for (int r = 1; r <= 4; r++)
         g_assert_true (result->cord_dawf.present[r]);
       crease_inputs_clear (&inputs);

@@ -50,8 +50,9 @@ make_result (void)
 {
   CreaseResult *result = g_new0 (CreaseResult, 1);
 
-  result->width = W;
-  result->height = H;
+  result->width = result->frame_width = W;
+  result->height = result->frame_height = H;
+  result->target = flat_rgb (W, H, 10, 20, 30);
   result->methods = CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_WARP;
   result->warp = flat_rgb (W, H, 90, 90, 90);
   result->dawf = flat_rgb (W, H, 250, 0, 0);

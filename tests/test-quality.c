@@ -84,15 +84,19 @@ check_mouth (const char *sn, const char *se, const char *tn, double gap_share)
 {
   Case c;
   g_autoptr (CreaseResult) on = NULL, off = NULL;
+  g_autoptr (CreaseImage) on_warp = NULL, off_warp = NULL;
   CreaseMouthFigures f_on, f_off;
 
   if (!case_load (&c, sn, se, tn))
     return;
   on = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
   off = case_run_mouth (&c, CREASE_MOUTH_TARGET);
-  crease_quality_mouth (on->warp, on->landmarks_te, c.in.image[CREASE_ROLE_SE],
+  /* landmarks_te are F_tn's coordinates: the te grid (the face box) pasted back. */
+  on_warp = crease_result_paste (on, on->warp);
+  off_warp = crease_result_paste (off, off->warp);
+  crease_quality_mouth (on_warp, on->landmarks_te, c.in.image[CREASE_ROLE_SE],
                         c.in.landmarks[CREASE_ROLE_SE], &f_on);
-  crease_quality_mouth (off->warp, off->landmarks_te, c.in.image[CREASE_ROLE_SE],
+  crease_quality_mouth (off_warp, off->landmarks_te, c.in.image[CREASE_ROLE_SE],
                         c.in.landmarks[CREASE_ROLE_SE], &f_off);
   g_test_message ("mouth %s/%s -> %s: gap %.3f of source %.3f (%.0f %%); std Y inside "
                   "%.1f on / %.1f off, source %.1f; |grad Y| inner lip %.1f on / %.1f off, "
@@ -238,9 +242,10 @@ test_aligned_defaults_are_paper (void)
   warped = case_run (&c, CREASE_MOUTH_TARGET, CREASE_ALIGN_OFF, CREASE_COLOUR_LUMA);
   crease_inputs_init (&aligned);
   aligned.image[CREASE_ROLE_SN] = crease_image_ref (c.in.image[CREASE_ROLE_TN]);
-  aligned.image[CREASE_ROLE_SE] = crease_image_ref (warped->dawf);
-  aligned.image[CREASE_ROLE_TN] = crease_image_ref (warped->warp);
-  aligned.labels = crease_labels_copy (warped->labels);
+  /* The te grid is the face box: pasted back into whole frames. */
+  aligned.image[CREASE_ROLE_SE] = crease_result_paste (warped, warped->dawf);
+  aligned.image[CREASE_ROLE_TN] = crease_result_paste (warped, warped->warp);
+  aligned.labels = crease_result_paste_labels (warped);
   {
     g_autoptr (CreasePipeline) p = crease_pipeline_new ();
     g_autoptr (CreasePipeline) q = crease_pipeline_new ();

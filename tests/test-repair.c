@@ -597,7 +597,8 @@ check_moved (const char *what, CreaseRole role, double degrees, double scale, in
                   crease_landmarks_iod (in.landmarks[role]));
   r = run_ok (&in);
   log_repairs (r);
-  g_assert_cmpint (r->width, ==, in.image[CREASE_ROLE_TN]->width);
+  g_assert_cmpint (r->frame_width, ==, in.image[CREASE_ROLE_TN]->width);
+  g_assert_cmpint (r->frame_x + r->width, <=, r->frame_width);
   for (guint i = 0; i < r->repairs->len; i++)
     g_assert_cmpfloat (g_array_index (r->repairs, CreaseRepair, i).moved_iod, <=, 0.15);
   crease_inputs_clear (&in);

@@ -376,6 +376,40 @@ draw_sheet (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l)
                                        result->cord_eri.region[sheet->zoom_region]));
 }
 
+/* The sheet is laid out on the whole target frame: a shallow copy of @r whose te-grid
+ * images (the face box) are pasted back into F_tn. Free with whole_result_free(). */
+static CreaseResult *
+whole_result (const CreaseResult *r)
+{
+  CreaseResult *w = g_new (CreaseResult, 1);
+
+  *w = *r;
+  w->dawf = r->dawf ? crease_result_paste (r, r->dawf) : NULL;
+  w->eri = r->eri ? crease_result_paste (r, r->eri) : NULL;
+  w->warp = r->warp ? crease_result_paste (r, r->warp) : NULL;
+  w->d_src = r->d_src ? crease_result_paste (r, r->d_src) : NULL;
+  w->d_syn_dawf = r->d_syn_dawf ? crease_result_paste (r, r->d_syn_dawf) : NULL;
+  w->d_syn_eri = r->d_syn_eri ? crease_result_paste (r, r->d_syn_eri) : NULL;
+  w->labels = r->labels ? crease_result_paste_labels (r) : NULL;
+  w->width = r->frame_width;
+  w->height = r->frame_height;
+  w->frame_x = w->frame_y = 0;
+  return w;
+}
+
+static void
+whole_result_free (CreaseResult *w)
+{
+  g_clear_pointer (&w->dawf, crease_image_unref);
+  g_clear_pointer (&w->eri, crease_image_unref);
+  g_clear_pointer (&w->warp, crease_image_unref);
+  g_clear_pointer (&w->d_src, crease_image_unref);
+  g_clear_pointer (&w->d_syn_dawf, crease_image_unref);
+  g_clear_pointer (&w->d_syn_eri, crease_image_unref);
+  g_clear_pointer (&w->labels, crease_labels_free);
+  g_free (w);
+}
+
 cairo_surface_t *
 crease_export_sheet_render (const CreaseSheet *sheet, GError **error)
 {
@@ -383,14 +417,19 @@ crease_export_sheet_render (const CreaseSheet *sheet, GError **error)
   cairo_surface_t *surface;
   cairo_t *cr;
 
+  CreaseSheet whole;
+
   g_return_val_if_fail (sheet != NULL, NULL);
   if (!sheet_complete (sheet, error))
     return NULL;
-  crease_export_sheet_layout (sheet, &l);
+  whole = *sheet;
+  whole.result = whole_result (sheet->result);
+  crease_export_sheet_layout (&whole, &l);
   surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, l.width, l.height);
   cr = cairo_create (surface);
-  draw_sheet (cr, sheet, &l);
+  draw_sheet (cr, &whole, &l);
   cairo_destroy (cr);
+  whole_result_free ((CreaseResult *) whole.result);
   cairo_surface_flush (surface);
   return surface;
 }
@@ -472,7 +511,13 @@ crease_export_sheet (const CreaseSheet *sheet, const char *path, GError **error)
       cairo_surface_destroy (png);
     }
   else
-    status = render_vector (sheet, format == CREASE_SHEET_PDF, bytes);
+    {
+      CreaseSheet whole = *sheet;
+
+      whole.result = whole_result (sheet->result);
+      status = render_vector (&whole, format == CREASE_SHEET_PDF, bytes);
+      whole_result_free ((CreaseResult *) whole.result);
+    }
   if (status != CAIRO_STATUS_SUCCESS)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("Cannot make the sheet %s: %s"),
@@ -528,7 +573,7 @@ crease_export_result (const CreaseResult *result, CreaseMethods method, const ch
                    _("Cannot save %s: the name must end in .png, .jpg or .jpeg"), path);
       return FALSE;
     }
-  return crease_image_save (image, path, error);
+  return crease_result_save (result, image, path, error);
 }
 
 gboolean

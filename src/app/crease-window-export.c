@@ -34,7 +34,7 @@ exact_result (CreaseWindow *self)
   const CreaseImage *tn = crease_document_get_image (self->doc, CREASE_ROLE_TN);
   const CreaseResult *r = self->result;
 
-  if (r == NULL || tn == NULL || r->width != tn->width || r->height != tn->height
+  if (r == NULL || tn == NULL || r->frame_width != tn->width || r->frame_height != tn->height
       || (r->methods & (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
          != (CREASE_METHOD_DAWF | CREASE_METHOD_ERI))
     {

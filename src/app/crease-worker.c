@@ -63,10 +63,21 @@ reply_free (gpointer data)
   g_free (reply);
 }
 
+/* The result view shows the whole target: the te grid's image pasted back into F_tn. */
 static GdkTexture *
-maybe_texture (const CreaseImage *image)
+maybe_texture (const CreaseResult *r, const CreaseImage *image)
 {
-  return image ? crease_texture_from_image (image) : NULL;
+  g_autoptr (CreaseImage) whole = image ? crease_result_paste (r, image) : NULL;
+
+  return whole ? crease_texture_from_image (whole) : NULL;
+}
+
+static GdkTexture *
+heat_texture (const CreaseResult *r, const CreaseImage *image, double scale)
+{
+  g_autoptr (CreaseImage) whole = crease_result_paste (r, image);
+
+  return crease_texture_heat (whole, scale);
 }
 
 static void
@@ -82,25 +93,29 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures)
   const CreaseResult *r = reply->result;
 
   if (textures & CREASE_TEXTURE_DAWF)
-    reply->dawf = maybe_texture (r->dawf);
+    reply->dawf = maybe_texture (r, r->dawf);
   if (textures & CREASE_TEXTURE_ERI)
-    reply->eri = maybe_texture (r->eri);
+    reply->eri = maybe_texture (r, r->eri);
   if (textures & CREASE_TEXTURE_WARP)
-    reply->warp = maybe_texture (r->warp);
+    reply->warp = maybe_texture (r, r->warp);
   if ((textures & CREASE_TEXTURE_HEAT) && r->d_src)
     {
       /* One scale for D_src and both D_syn, so that they compare by colour. */
       double scale = crease_heat_scale (r->d_src);
 
       reply->heat_scale = scale;
-      reply->d_src = crease_texture_heat (r->d_src, scale);
+      reply->d_src = heat_texture (r, r->d_src, scale);
       if (r->d_syn_dawf)
-        reply->d_syn_dawf = crease_texture_heat (r->d_syn_dawf, scale);
+        reply->d_syn_dawf = heat_texture (r, r->d_syn_dawf, scale);
       if (r->d_syn_eri)
-        reply->d_syn_eri = crease_texture_heat (r->d_syn_eri, scale);
+        reply->d_syn_eri = heat_texture (r, r->d_syn_eri, scale);
     }
   if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
-    reply->labels = crease_texture_from_labels (r->labels);
+    {
+      g_autoptr (CreaseLabels) whole = crease_result_paste_labels (r);
+
+      reply->labels = crease_texture_from_labels (whole);
+    }
   mark_reduced (reply->dawf, reply->reduction);
   mark_reduced (reply->eri, reply->reduction);
   mark_reduced (reply->warp, reply->reduction);

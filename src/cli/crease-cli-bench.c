@@ -10,6 +10,7 @@
 #include <string.h>
 #include <sys/resource.h>
 
+#include "crease-bench-frames.h"
 #include "crease-cli.h"
 #include "crease-eri.h"
 #include "crease-error.h"
@@ -23,7 +24,8 @@
 typedef struct {
   const char *id;
   const char *title;
-  double target_ms;     /* the DaWF target */
+  double target_ms;     /* the DaWF target; 0: judged by its ratio to case (h) */
+  int frame_width, frame_height;   /* the frame-size cases: (c) padded into this frame */
 } BenchCase;
 
 static const BenchCase cases[] = {
@@ -36,7 +38,15 @@ static const BenchCase cases[] = {
    * (c) without it, the paper's D_src, so that the two lines give its cost. */
   { "f", "(c) with --align-source off (the paper's D_src), for the alignment's cost", 400 },
   { "g", "PNG writing: photo 136 as RGB, then its region map as grey", 100 },
+  { "h", "(c) padded into a 1350×1800 frame, the face at the same size", 0, 1350, 1800 },
+  { "i", "(c) padded into a 4000×3000 frame (12 MP)", 0, 4000, 3000 },
+  { "j", "(c) padded into an 8000×6000 frame (48 MP)", 0, 8000, 6000 },
 };
+
+/* Case (i) may cost this much more than (h), in time and in peak memory (issue 8). */
+#define FRAME_RATIO_TARGET 1.5
+/* Case (j), 48 MP, must not need gigabytes. */
+#define FRAME_PEAK_TARGET_MB 1024.0
 
 /* Samples of one case: total DaWF and ERI ms per repetition, and DaWF's stages. */
 typedef struct {
@@ -222,13 +232,23 @@ run_d0_changes (const CreaseInputs *inputs, int repeat, Samples *s, GError **err
   return s->dawf->len == (guint) repeat;
 }
 
+/* The photos of a synth case: the bench pair itself, or the frame written for case @id. */
+static void
+synth_paths (const char *faces, const char *frames, char *paths[4])
+{
+  if (frames == NULL)
+    photo_paths (faces, paths);
+  else
+    crease_bench_frame_paths (frames, paths);
+}
+
 static gboolean
-load_synth (const char *faces, CreaseInputs *inputs, GError **error)
+load_synth (const char *faces, const char *frames, CreaseInputs *inputs, GError **error)
 {
   char *paths[4];
   gboolean ok;
 
-  photo_paths (faces, paths);
+  synth_paths (faces, frames, paths);
   ok = crease_cli_load_images ((const char *const *) paths, inputs->image, error);
   for (int i = 0; ok && i < 3; i++)
     {
@@ -241,12 +261,16 @@ load_synth (const char *faces, CreaseInputs *inputs, GError **error)
     inputs->labels = crease_labels_load (paths[3], error);
   for (int i = 0; i < 4; i++)
     g_free (paths[i]);
-  return ok && inputs->labels != NULL;
+  if (inputs->labels == NULL)
+    return FALSE;
+  crease_inputs_crop_sources (inputs);   /* as crease-cli synth does */
+  return ok;
 }
 
 /* Case (c): from the JPEG files to the PNG on disk, as `crease-cli synth` does. */
 static gboolean
-run_synth (const char *faces, int repeat, CreaseAlignMode align, Samples *s, GError **error)
+run_synth (const char *faces, const char *frames, int repeat, CreaseAlignMode align,
+           Samples *s, GError **error)
 {
   g_autofree char *dir = g_dir_make_tmp ("crease-bench-XXXXXX", error);
   g_autofree char *out = dir ? g_build_filename (dir, "out.png", NULL) : NULL;
@@ -260,14 +284,14 @@ run_synth (const char *faces, int repeat, CreaseAlignMode align, Samples *s, GEr
       gboolean ok;
 
       crease_inputs_init (&inputs);
-      if (!load_synth (faces, &inputs, error))
+      if (!load_synth (faces, frames, &inputs, error))
         return FALSE;
       inputs.params.align_source = align;
       load_ms = now_ms () - start;
       result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF,
                                     CREASE_RUN_IMAGE_ONLY, NULL, error);
       save_start = now_ms ();
-      ok = result && crease_image_save (result->dawf, out, error);
+      ok = result && crease_result_save (result, result->dawf, out, error);
       if (ok)
         {
           add_stage (s, "load", load_ms);
@@ -303,7 +327,7 @@ run_landmark_moves (const char *faces, int repeat, Samples *s, GError **error)
   gboolean ok = TRUE;
 
   crease_inputs_init (&inputs);
-  if (!load_synth (faces, &inputs, error))
+  if (!load_synth (faces, NULL, &inputs, error))
     return FALSE;
   first = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF, CREASE_RUN_EXACT, NULL,
                                error);
@@ -363,15 +387,18 @@ run_png (const char *faces, int repeat, Samples *s, GError **error)
 }
 
 static gboolean
-run_case (const char *id, const char *faces, int repeat, Samples *s, GError **error)
+run_case (const char *id, const char *faces, const char *frames, int repeat, Samples *s,
+          GError **error)
 {
   CreaseInputs inputs;
   gboolean ok;
 
   if (g_str_equal (id, "c"))
-    return run_synth (faces, repeat, CREASE_ALIGN_AUTO, s, error);
+    return run_synth (faces, NULL, repeat, CREASE_ALIGN_AUTO, s, error);
   if (g_str_equal (id, "f"))
-    return run_synth (faces, repeat, CREASE_ALIGN_OFF, s, error);
+    return run_synth (faces, NULL, repeat, CREASE_ALIGN_OFF, s, error);
+  if (frames != NULL)
+    return run_synth (faces, frames, repeat, CREASE_ALIGN_AUTO, s, error);
   if (g_str_equal (id, "e"))
     return run_landmark_moves (faces, repeat, s, error);
   if (g_str_equal (id, "g"))
@@ -416,7 +443,7 @@ samples_to_json (const char *id, Samples *s)
 }
 
 static int
-run_child (const char *id, const char *faces, int repeat)
+run_child (const char *id, const char *faces, const char *frames, int repeat)
 {
   g_autoptr (GError) error = NULL;
   g_autofree char *json = NULL;
@@ -424,7 +451,7 @@ run_child (const char *id, const char *faces, int repeat)
   int status = 0;
 
   samples_init (&s);
-  if (run_case (id, faces, repeat, &s, &error))
+  if (run_case (id, faces, frames, repeat, &s, &error))
     {
       json = samples_to_json (id, &s);
       g_print ("%s\n", json);
@@ -439,12 +466,13 @@ run_child (const char *id, const char *faces, int repeat)
 }
 
 static JsonObject *
-spawn_case (const char *id, const char *faces, int repeat, JsonParser *parser)
+spawn_case (const char *id, const char *faces, const char *frames, int repeat,
+            JsonParser *parser)
 {
   g_autofree char *exe = g_file_read_link ("/proc/self/exe", NULL);
   g_autofree char *repeat_text = g_strdup_printf ("%d", repeat);
   const char *argv[] = { exe, "bench", "--case", id, "--faces", faces, "--repeat",
-                         repeat_text, NULL };
+                         repeat_text, frames ? "--frames" : NULL, frames, NULL };
   g_autofree char *out = NULL;
   g_autofree char *err = NULL;
   g_autoptr (GError) error = NULL;
@@ -477,25 +505,59 @@ print_stages (JsonObject *stages)
   g_print ("\n");
 }
 
+/* The frame-size cases against case (h), the same face in a small frame. */
 static gboolean
-print_case (const BenchCase *c, JsonObject *o)
+print_frame_ratio (const BenchCase *c, JsonObject *o, JsonObject *small)
+{
+  double ms_ratio, mb_ratio, peak = json_object_get_double_member (o, "peak_mb");
+  gboolean ok;
+
+  if (small == NULL)
+    {
+      g_print ("      no ratio: case (h) failed\n");
+      return FALSE;
+    }
+  ms_ratio = json_object_get_double_member (o, "dawf_ms")
+             / json_object_get_double_member (small, "dawf_ms");
+  mb_ratio = peak / json_object_get_double_member (small, "peak_mb");
+  if (g_str_equal (c->id, "j"))
+    {
+      ok = peak <= FRAME_PEAK_TARGET_MB;
+      g_print ("      %d×%d / (h): time ×%.2f, peak memory ×%.2f; peak target ≤ %.0f MB: %s\n",
+               c->frame_width, c->frame_height, ms_ratio, mb_ratio, FRAME_PEAK_TARGET_MB,
+               ok ? "met" : "MISSED");
+      return ok;
+    }
+  ok = ms_ratio <= FRAME_RATIO_TARGET && mb_ratio <= FRAME_RATIO_TARGET;
+  g_print ("      %d×%d / (h): time ×%.2f, peak memory ×%.2f; target ≤ ×%.1f both: %s\n",
+           c->frame_width, c->frame_height, ms_ratio, mb_ratio, FRAME_RATIO_TARGET,
+           ok ? "met" : "MISSED");
+  return ok;
+}
+
+static gboolean
+print_case (const BenchCase *c, JsonObject *o, JsonObject *small)
 {
   double dawf = json_object_get_double_member (o, "dawf_ms");
   double eri = json_object_get_null_member (o, "eri_ms")
                ? NAN : json_object_get_double_member (o, "eri_ms");
   double peak = json_object_get_double_member (o, "peak_mb");
-  gboolean ok = dawf <= c->target_ms;
+  gboolean ok = c->target_ms == 0 || dawf <= c->target_ms;
+  g_autofree char *target = c->target_ms > 0 ? g_strdup_printf ("target ≤ %.0f ms: %s   ",
+                                                                c->target_ms,
+                                                                ok ? "met" : "MISSED")
+                                             : g_strdup ("");
 
   g_print ("(%s) %s\n", c->id, c->title);
   if (isnan (eri))
-    g_print ("      %.1f ms   target ≤ %.0f ms: %s   peak %.0f MB\n", dawf, c->target_ms,
-             ok ? "met" : "MISSED", peak);
+    g_print ("      %.1f ms   %speak %.0f MB\n", dawf, target, peak);
   else
-    g_print ("      DaWF %.1f ms   ERI %.1f ms   DaWF/ERI %.2f   target ≤ %.0f ms: %s   "
+    g_print ("      DaWF %.1f ms   ERI %.1f ms   DaWF/ERI %.2f   %s"
              "peak %.0f MB   %" G_GINT64_FORMAT " unknowns\n",
-             dawf, eri, dawf / eri, c->target_ms, ok ? "met" : "MISSED", peak,
-             json_object_get_int_member (o, "unknowns"));
+             dawf, eri, dawf / eri, target, peak, json_object_get_int_member (o, "unknowns"));
   print_stages (json_object_get_object_member (o, "stages"));
+  if (c->frame_width > 0 && !g_str_equal (c->id, "h"))
+    ok = print_frame_ratio (c, o, small) && ok;
   if (g_str_equal (c->id, "c"))
     {
       g_print ("      peak memory target ≤ 400 MB: %s\n", peak <= 400 ? "met" : "MISSED");
@@ -504,10 +566,74 @@ print_case (const BenchCase *c, JsonObject *o)
   return ok;
 }
 
+/* Writes the padded photos of the frame-size cases under @dir, one folder per case. */
+static char *
+write_frames (const char *faces, const char *dir, const BenchCase *c, GError **error)
+{
+  g_autofree char *name = g_strdup_printf ("%dx%d", c->frame_width, c->frame_height);
+  char *frame = g_build_filename (dir, name, NULL);
+  char *paths[4];
+  gboolean ok;
+
+  photo_paths (faces, paths);
+  ok = crease_bench_write_frame ((const char *const *) paths, c->frame_width,
+                                 c->frame_height, frame, error);
+  for (int i = 0; i < 4; i++)
+    g_free (paths[i]);
+  if (!ok)
+    g_clear_pointer (&frame, g_free);
+  return frame;
+}
+
+static void
+remove_frames (const char *dir)
+{
+  g_autoptr (GDir) d = dir ? g_dir_open (dir, 0, NULL) : NULL;
+  const char *name;
+
+  while (d && (name = g_dir_read_name (d)))
+    {
+      g_autofree char *sub = g_build_filename (dir, name, NULL);
+      g_autoptr (GDir) sd = g_dir_open (sub, 0, NULL);
+      const char *file;
+
+      while (sd && (file = g_dir_read_name (sd)))
+        {
+          g_autofree char *path = g_build_filename (sub, file, NULL);
+          g_unlink (path);
+        }
+      g_rmdir (sub);
+    }
+  if (dir)
+    g_rmdir (dir);
+}
+
+/* Runs case @c in a child; the frame-size cases first get their photos (not timed). */
+static JsonObject *
+run_one (const BenchCase *c, const char *faces, const char *frames_dir, int repeat,
+         JsonParser *parser)
+{
+  g_autoptr (GError) error = NULL;
+  g_autofree char *frame = NULL;
+
+  if (c->frame_width == 0)
+    return spawn_case (c->id, faces, NULL, repeat, parser);
+  if (frames_dir == NULL || !(frame = write_frames (faces, frames_dir, c, &error)))
+    {
+      g_printerr ("case (%s) failed: %s\n", c->id,
+                  error ? error->message : "no temporary folder");
+      return NULL;
+    }
+  return spawn_case (c->id, faces, frame, repeat, parser);
+}
+
 static int
 run_parent (const char *faces, int repeat)
 {
   int missed = 0, failed = 0;
+  g_autofree char *frames_dir = g_dir_make_tmp ("crease-bench-frames-XXXXXX", NULL);
+  g_autoptr (JsonParser) small_parser = json_parser_new ();
+  JsonObject *small = NULL;
 
   g_print ("crease-cli bench: %d repetitions per case, medians; photos from %s; %d cores, "
            "a pool of %u threads\n"
@@ -516,13 +642,18 @@ run_parent (const char *faces, int repeat)
   for (guint i = 0; i < G_N_ELEMENTS (cases); i++)
     {
       g_autoptr (JsonParser) parser = json_parser_new ();
-      JsonObject *o = spawn_case (cases[i].id, faces, repeat, parser);
+      gboolean is_small = g_str_equal (cases[i].id, "h");
+      JsonObject *o = run_one (&cases[i], faces, frames_dir, repeat,
+                               is_small ? small_parser : parser);
 
       if (o == NULL)
         failed++;
-      else if (!print_case (&cases[i], o))
+      else if (!print_case (&cases[i], o, small))
         missed++;
+      if (is_small)
+        small = o;
     }
+  remove_frames (frames_dir);
   g_print ("\n%d cases: %d met their targets, %d missed, %d failed\n",
            (int) G_N_ELEMENTS (cases), (int) G_N_ELEMENTS (cases) - missed - failed, missed,
            failed);
@@ -536,9 +667,12 @@ crease_cli_bench (int argc, char **argv)
   g_autoptr (GError) error = NULL;
   g_autofree char *only = NULL;
   g_autofree char *faces = NULL;
+  g_autofree char *frames = NULL;
   int repeat = 7;
   GOptionEntry entries[] = {
-    { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–g) in this process", "X" },
+    { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–j) in this process", "X" },
+    { "frames", 0, 0, G_OPTION_ARG_FILENAME, &frames,
+      "with --case h, i or j: the folder of padded photos the bench wrote", "DIR" },
     { "faces", 0, 0, G_OPTION_ARG_FILENAME, &faces,
       "the photos: neutral/ and smiling/ with 136 and 002 (./tests/data/faces)", "DIR" },
     { "repeat", 0, 0, G_OPTION_ARG_INT, &repeat, "repetitions per case (7)", "N" },
@@ -570,6 +704,6 @@ crease_cli_bench (int argc, char **argv)
       return 1;
     }
   if (only)
-    return run_child (only, faces, repeat);
+    return run_child (only, faces, frames, repeat);
   return run_parent (faces, repeat);
 }

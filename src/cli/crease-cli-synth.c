@@ -238,7 +238,11 @@ load_inputs (Options *o, gboolean aligned, CreaseInputs *inputs, GError **error)
     return FALSE;
   if (!crease_cli_load_images (paths, inputs->image, error))
     return FALSE;
-  return aligned || !o->detect || load_landmarks (o, inputs, error);
+  if (!aligned && o->detect && !load_landmarks (o, inputs, error))
+    return FALSE;
+  /* Only the sources' face boxes are kept: memory follows the face, not the frame. */
+  crease_inputs_crop_sources (inputs);
+  return TRUE;
 }
 
 /* Every file the run reads, so that no output can be one of them. */

@@ -19,7 +19,8 @@ print_error (const GError *error)
   g_printerr ("crease-cli: error: %s\n", error->message);
 }
 
-/* Loads the three photos side by side: JPEG decoding is most of a synth. */
+/* Loads the three photos side by side: JPEG decoding is most of a synth. They are kept
+ * compact (8-bit): the pipeline makes floats only inside the face boxes. */
 typedef struct {
   const char *path;
   CreaseImage *image;
@@ -31,7 +32,7 @@ load_job (guint index, guint n, gpointer data)
 {
   LoadJob *job = (LoadJob *) data + index;
 
-  job->image = crease_image_load (job->path, &job->error);
+  job->image = crease_image_load_compact (job->path, &job->error);
 }
 
 gboolean
@@ -147,7 +148,7 @@ crease_cli_run_and_save (const CreaseInputs *inputs, CreaseMethods method,
   out = method == CREASE_METHOD_DAWF ? result->dawf
         : method == CREASE_METHOD_ERI ? result->eri : result->warp;
   start = g_get_monotonic_time ();
-  image = crease_image_encode (out, output, error);
+  image = crease_result_encode (result, out, output, error);
   if (image == NULL)
     return FALSE;
   crease_outputs_set_data (outputs, image_out, image);

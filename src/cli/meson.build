@@ -1,4 +1,4 @@
-cli_sources = files('crease-cli.c', 'crease-cli-synth.c', 'crease-cli-bench.c', 'crease-cli-detect.c')
+cli_sources = files('crease-cli.c', 'crease-cli-synth.c', 'crease-cli-bench.c', 'crease-bench-frames.c', 'crease-cli-detect.c')
 cli_deps = [crease_core]
 if have_detect and is_variable('crease_detect')
   cli_deps += crease_detect

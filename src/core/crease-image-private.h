@@ -30,6 +30,13 @@ GdkPixbuf *crease_image_load_pixbuf (const char *path, gboolean *is_png, GError 
  * scan ends before the last row. Other formats pass. */
 gboolean crease_image_data_check (const char *format, const char *name, const guint8 *data,
                                   gsize len, GError **error);
+/* Encodes @rows as PNG or JPEG by the extension of @path (crease_image_encode()). */
+GBytes *crease_image_encode_rows (const RowSource *rows, const char *path, GError **error);
+
+/* Row @y of a compact image, 3 * width bytes of RGB. */
+const guint8 *crease_image_compact_row (const CreaseImage *image, int y);
+/* Returns (transfer full) a float copy of the compact @image. */
+CreaseImage *crease_image_compact_to_float (const CreaseImage *image);
 
 /* Encodes @rows as PNG (crease_png_encode()) and writes it to @path atomically. */
 gboolean crease_image_save_png (const RowSource *rows, const char *path, GError **error);

@@ -64,6 +64,8 @@ crease_image_copy (const CreaseImage *image)
 
   g_return_val_if_fail (image != NULL, NULL);
 
+  if (image->data == NULL)
+    return crease_image_compact_to_float (image);
   copy = crease_image_new (image->width, image->height, image->channels);
   memcpy (copy->data, image->data,
           crease_image_n_pixels (image) * image->channels * sizeof (float));
@@ -87,6 +89,10 @@ crease_image_unref (CreaseImage *image)
   if (g_atomic_ref_count_dec (&image->ref_count))
     {
       g_free (image->data);
+      if (image->owner)
+        g_object_unref (image->owner);
+      else
+        g_free (image->bytes);
       g_free (image);
     }
 }
@@ -95,6 +101,7 @@ float *
 crease_image_plane (const CreaseImage *image, int channel)
 {
   g_return_val_if_fail (image != NULL, NULL);
+  g_return_val_if_fail (image->data != NULL, NULL);   /* a compact image has no planes */
   g_return_val_if_fail (channel >= 0 && channel < image->channels, NULL);
 
   return image->data + (gsize) channel * image->width * image->height;
@@ -246,7 +253,14 @@ static void
 pack_image_row (const void *src, int y, guint8 *out)
 {
   const CreaseImage *image = src;
-  gsize o = (gsize) y * image->width;
+  gsize o;
+
+  if (image->data == NULL)
+    {
+      memcpy (out, crease_image_compact_row (image, y), (gsize) image->width * 3);
+      return;
+    }
+  o = (gsize) y * image->width;
   const float *c0 = crease_image_plane (image, 0) + o;
   const float *c1 = image->channels == 3 ? crease_image_plane (image, 1) + o : c0;
   const float *c2 = image->channels == 3 ? crease_image_plane (image, 2) + o : c0;
@@ -379,16 +393,31 @@ GBytes *
 crease_image_encode (const CreaseImage *image, const char *path, GError **error)
 {
   RowSource rows = { 0 };
-  gboolean is_png = FALSE;
 
   g_return_val_if_fail (image != NULL, NULL);
   g_return_val_if_fail (path != NULL, NULL);
   g_return_val_if_fail (error == NULL || *error == NULL, NULL);
 
+  rows = (RowSource) { image->width, image->height, image, pack_image_row, 3 };
+  return crease_image_encode_rows (&rows, path, error);
+}
+
+GBytes *
+crease_image_encode_rows (const RowSource *rows, const char *path, GError **error)
+{
+  gboolean is_png = FALSE;
+
   if (!crease_image_check_save_name (path, &is_png, error))
     return NULL;
-  rows = (RowSource) { image->width, image->height, image, pack_image_row, 3 };
-  return is_png ? encode_png (&rows, path, error) : encode_jpeg (&rows, path, error);
+  return is_png ? encode_png (rows, path, error) : encode_jpeg (rows, path, error);
+}
+
+void
+crease_image_get_row (const CreaseImage *image, int y, guint8 *out)
+{
+  g_return_if_fail (image != NULL && y >= 0 && y < image->height);
+
+  pack_image_row (image, y, out);
 }
 
 gboolean

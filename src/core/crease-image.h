@@ -13,24 +13,51 @@ G_BEGIN_DECLS
  * data[(gsize) c * width * height + (gsize) y * width + x]. RGB images hold 8-bit sRGB
  * values as floats in [0, 255]; YUV images hold Y, U = B - Y, V = R - Y (doc/algorithm.md §4).
  * Reference counted and, once handed on, never modified: the editor shares one loaded
- * photo between the document and worker snapshots. */
+ * photo between the document and worker snapshots.
+ *
+ * A *compact* image (crease_image_load_compact()) is a photo kept as its decoder gave it,
+ * 8-bit RGB, 3 bytes a pixel instead of 12: @data is NULL and its pixels are read with
+ * crease_image_get_row() or cropped to float with crease_image_crop_yuv(). The pipeline
+ * takes either kind; a 48 MP photo held as floats alone would be 576 MB. */
 typedef struct {
   int width;
   int height;
-  int channels;     /* 1 or 3 */
-  float *data;
+  int channels;     /* 1 or 3; a compact image has 3 */
+  float *data;      /* NULL in a compact image */
   /*< private >*/
   gatomicrefcount ref_count;
+  guint8 *bytes;          /* compact: RGB of pixel (x, y) at bytes + y * stride + 3 * x */
+  gsize stride;
+  gpointer owner;         /* compact: the GObject (GdkPixbuf) owning @bytes, or NULL
+                           * when @bytes is g_malloc()ed */
 } CreaseImage;
 
 /* Fails with CREASE_ERROR_TOO_LARGE, "@what needs about N GB of memory, ...", when
  * @bytes is more than this process may still allocate (available memory, ulimit -v). */
 gboolean crease_memory_check (double bytes, const char *what, GError **error);
+/* A rectangle of pixels: columns x .. x + width - 1, rows y .. y + height - 1. */
+typedef struct {
+  int x, y, width, height;
+} CreaseRect;
 
 /* Returns (transfer full) a zero-filled image. */
 CreaseImage *crease_image_new (int width, int height, int channels);
-/* Returns (transfer full) a deep copy. */
+/* Returns (transfer full) a deep copy; of a compact image, a float one. */
 CreaseImage *crease_image_copy (const CreaseImage *image);
+/* Returns (transfer full) @image itself when it is float, else a float copy of it. */
+CreaseImage *crease_image_to_float (CreaseImage *image);
+gboolean crease_image_is_compact (const CreaseImage *image);
+/* Row @y of either kind as 3 * width bytes of 8-bit RGB (floats rounded and clamped; a
+ * 1-channel image replicated to grey). */
+void crease_image_get_row (const CreaseImage *image, int y, guint8 *out);
+/* SPEC §4 on the pixels of @box (inside @image) only: returns (transfer full) a float
+ * image of @box's size holding Y (@full FALSE) or Y, U, V (@full TRUE), computed exactly
+ * as crease_image_luma() and crease_image_rgb_to_yuv() compute them. Either kind. */
+CreaseImage *crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box,
+                                    gboolean full);
+/* Returns (transfer full) a compact copy of the pixels of @box of the photo @image (either
+ * kind; a float one must hold whole numbers in [0, 255], as a loaded photo does). */
+CreaseImage *crease_image_crop_compact (const CreaseImage *image, const CreaseRect *box);
 CreaseImage *crease_image_ref (CreaseImage *image);
 void crease_image_unref (CreaseImage *image);
 float *crease_image_plane (const CreaseImage *image, int channel);
@@ -42,6 +69,9 @@ gsize crease_image_n_pixels (const CreaseImage *image);
  * (over CREASE_MAX_PIXELS, said before any pixel is allocated). Messages name @path.
  * Returns (transfer full) or NULL. */
 CreaseImage *crease_image_load (const char *path, GError **error);
+/* The same, kept compact (8-bit RGB, see CreaseImage): for the photos of a synth, whose
+ * float planes are made only inside the face box. Returns (transfer full) or NULL. */
+CreaseImage *crease_image_load_compact (const char *path, GError **error);
 
 /* Saves a 1- or 3-channel image as PNG or JPEG (chosen by the extension of @path),
  * values rounded to nearest and clamped to [0, 255]. Atomic: writes a temporary file
@@ -53,6 +83,18 @@ gboolean crease_image_check_save_name (const char *path, gboolean *is_png, GErro
 /* The file crease_image_save () would write, in memory; @path chooses the format and is
  * named in messages. Returns (transfer full) or NULL. */
 GBytes *crease_image_encode (const CreaseImage *image, const char *path, GError **error);
+/* Saves @frame (either kind, RGB) with the float RGB @patch pasted at (@x, @y) over it,
+ * as crease_image_save() does, row by row: no full-size copy of the frame is made for a
+ * PNG (a JPEG is encoded from one 8-bit copy). @patch must lie inside @frame. */
+gboolean crease_image_save_pasted (const CreaseImage *frame, const CreaseImage *patch,
+                                   int x, int y, const char *path, GError **error);
+/* The file crease_image_save_pasted() would write, in memory. Returns (transfer full). */
+GBytes *crease_image_encode_pasted (const CreaseImage *frame, const CreaseImage *patch,
+                                    int x, int y, const char *path, GError **error);
+/* Returns (transfer full) a float copy of @frame with @patch pasted at (@x, @y); a
+ * 1-channel @patch goes into a 1-channel image of @frame's size, 0 elsewhere. */
+CreaseImage *crease_image_paste (const CreaseImage *frame, const CreaseImage *patch, int x,
+                                 int y);
 
 /* Returns (transfer full) packed 8-bit RGB (stride 3 * width), rounded and clamped; a
  * 1-channel image is replicated to grey. For GdkMemoryTexture (GDK_MEMORY_R8G8B8). */

@@ -29,7 +29,18 @@ struct _CreasePipeline {
   gboolean aligned;
   Stage input_image[3], input_landmarks[3], input_labels;
 
-  CreaseImage *yuv[3];              /* SN, SE: Y only; TN: Y, U, V */
+  /* Each image is used only inside its face box (crease-facebox.h), in the box's own
+   * coordinates; in aligned mode the boxes are the whole images. */
+  CreaseRect box[3];
+  Stage box_stage[3];
+  CreaseLandmarks *local[CREASE_N_ROLES];   /* landmarks in box coordinates (TE: TN's box) */
+  Stage local_stage[CREASE_N_ROLES];
+  CreaseRect labels_bounds;                  /* of the painted pixels; width 0 when none */
+  Stage labels_bounds_stage;
+  CreaseLabels *labels_local;               /* the region map inside the SE box */
+  Stage labels_local_stage;
+
+  CreaseImage *yuv[3];              /* inside the boxes. SN, SE: Y only; TN: Y, U, V */
   Stage yuv_stage[3];
 
   /* doc/algorithm.md §1: the input landmarks after their repairs, and those repairs. */

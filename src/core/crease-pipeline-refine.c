@@ -131,6 +131,7 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
                      p->input_image[CREASE_ROLE_SE].out };
   const CreaseImage *tn = p->warped[CREASE_ROLE_TN];
   gint64 start = g_get_monotonic_time ();
+  g_autoptr (CreaseImage) se_compact = NULL, se_box = NULL;
   CreaseImage *out;
 
   if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_TN], keys, 6))
@@ -149,7 +150,10 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
     g_clear_pointer (&p->plane[CREASE_ROLE_TN], crease_image_unref);
   out = crease_pipeline_writable (&p->plane[CREASE_ROLE_TN], tn->width, tn->height, 3);
   memcpy (out->data, tn->data, 3 * crease_image_n_pixels (tn) * sizeof (float));
-  if (!crease_mouth_fill (p->mouth_mask, p->image[CREASE_ROLE_SE],
+  /* The meshes' landmarks are in the face boxes' coordinates: F_se's box, as floats. */
+  se_compact = crease_image_crop_compact (p->image[CREASE_ROLE_SE], &p->box[CREASE_ROLE_SE]);
+  se_box = crease_image_to_float (se_compact);
+  if (!crease_mouth_fill (p->mouth_mask, se_box,
                           p->mesh_landmarks[CREASE_ROLE_SE], p->mesh_landmarks[CREASE_ROLE_TE],
                           out, &p->mouth_solver,
                           error))

@@ -7,6 +7,7 @@
 
 #include <math.h>
 
+#include "crease-facebox.h"
 #include "crease-pipeline-private.h"
 
 /* doc/algorithm.md §3: the largest landmark change that unfolding may make, times IOD. */
@@ -145,6 +146,8 @@ crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result)
     }
   g_clear_pointer (&result->landmarks_te, crease_landmarks_free);
   result->landmarks_te = crease_landmarks_copy (p->mesh_landmarks[CREASE_ROLE_TE]);
+  /* The meshes are placed in the face boxes' coordinates: back into F_tn's. */
+  crease_landmarks_from_box (result->landmarks_te, &p->box[CREASE_ROLE_TN]);
 }
 
 void

@@ -232,6 +232,7 @@ crease_result_free (CreaseResult *result)
   if (result == NULL)
     return;
   g_clear_pointer (&result->landmarks_te, crease_landmarks_free);
+  g_clear_pointer (&result->target, crease_image_unref);
   g_clear_pointer (&result->labels, crease_labels_free);
   g_clear_pointer (&result->mouth_mask, crease_labels_free);
   g_clear_pointer (&result->warp, crease_image_unref);
@@ -246,6 +247,59 @@ crease_result_free (CreaseResult *result)
   for (int i = 0; i < 3; i++)
     g_clear_pointer (&result->landmarks_used[i], crease_landmarks_free);
   g_free (result);
+}
+
+CreaseImage *
+crease_result_paste (const CreaseResult *result, const CreaseImage *image)
+{
+  g_return_val_if_fail (result != NULL && result->target != NULL && image != NULL, NULL);
+  g_return_val_if_fail (image->width == result->width && image->height == result->height, NULL);
+
+  return crease_image_paste (result->target, image, result->frame_x, result->frame_y);
+}
+
+CreaseLabels *
+crease_result_paste_labels (const CreaseResult *result)
+{
+  CreaseLabels *out;
+
+  g_return_val_if_fail (result != NULL && result->labels != NULL, NULL);
+
+  out = crease_labels_new (result->frame_width, result->frame_height);
+  for (int y = 0; y < result->labels->height; y++)
+    memcpy (out->data + (gsize) (result->frame_y + y) * out->width + result->frame_x,
+            result->labels->data + (gsize) y * result->labels->width, result->labels->width);
+  return out;
+}
+
+gboolean
+crease_result_save (const CreaseResult *result, const CreaseImage *image, const char *path,
+                    GError **error)
+{
+  g_return_val_if_fail (result != NULL && result->target != NULL && image != NULL, FALSE);
+  g_return_val_if_fail (image->width == result->width && image->height == result->height,
+                        FALSE);
+
+  if (result->frame_x == 0 && result->frame_y == 0 && result->width == result->frame_width
+      && result->height == result->frame_height)
+    return crease_image_save (image, path, error);
+  return crease_image_save_pasted (result->target, image, result->frame_x, result->frame_y,
+                                   path, error);
+}
+
+GBytes *
+crease_result_encode (const CreaseResult *result, const CreaseImage *image, const char *path,
+                      GError **error)
+{
+  g_return_val_if_fail (result != NULL && result->target != NULL && image != NULL, NULL);
+  g_return_val_if_fail (image->width == result->width && image->height == result->height,
+                        NULL);
+
+  if (result->frame_x == 0 && result->frame_y == 0 && result->width == result->frame_width
+      && result->height == result->frame_height)
+    return crease_image_encode (image, path, error);
+  return crease_image_encode_pasted (result->target, image, result->frame_x,
+                                     result->frame_y, path, error);
 }
 
 static void

@@ -9,6 +9,7 @@
 
 #include "crease-error.h"
 #include "crease-eri.h"
+#include "crease-facebox.h"
 #include "crease-parallel.h"
 #include "crease-pipeline-private.h"
 #include "crease-transfer.h"
@@ -62,6 +63,11 @@ drop_geometry (CreasePipeline *p)
   crease_pipeline_drop_repairs (p);
   for (int i = 0; i < 3; i++)
     g_clear_pointer (&p->map[i], crease_warp_map_free);
+  for (int i = 0; i < CREASE_N_ROLES; i++)
+    {
+      g_clear_pointer (&p->local[i], crease_landmarks_free);
+      crease_stage_invalidate (&p->local_stage[i]);
+    }
 }
 
 void
@@ -80,6 +86,7 @@ crease_pipeline_free (CreasePipeline *p)
     }
   crease_pipeline_refine_free (p);
   g_clear_pointer (&p->labels, crease_labels_free);
+  g_clear_pointer (&p->labels_local, crease_labels_free);
   g_clear_pointer (&p->labels_te, crease_labels_free);
   g_clear_pointer (&p->dist, g_free);
   g_clear_pointer (&p->lambda_map, g_free);
@@ -244,8 +251,110 @@ note_inputs (CreasePipeline *p, const CreaseInputs *in)
     }
 }
 
+/* Face boxes: each image is used only inside its box, the te grid is the TN box, and the
+ * result is pasted back into the untouched F_tn (crease-facebox.c says why the margin).
+ * Only the box's pixels are ever converted to float, so that time and memory follow the
+ * face, not the frame. */
+
+static void
+set_box (CreasePipeline *p, int i, CreaseRect box)
+{
+  if (p->box_stage[i].out != 0 && crease_rect_equal (&p->box[i], &box))
+    return;
+  p->box[i] = box;
+  crease_stage_produced (p, &p->box_stage[i]);
+}
+
+static void
+set_local (CreasePipeline *p, CreaseRole role, const CreaseLandmarks *landmarks, int box)
+{
+  g_autoptr (CreaseLandmarks) local = crease_landmarks_to_box (landmarks, &p->box[box]);
+
+  if (p->local_stage[role].out != 0 && p->local[role] != NULL
+      && crease_landmarks_equal (p->local[role], local))
+    return;
+  g_clear_pointer (&p->local[role], crease_landmarks_free);
+  p->local[role] = g_steal_pointer (&local);
+  crease_stage_produced (p, &p->local_stage[role]);
+}
+
+static void
+run_labels_bounds (CreasePipeline *p)
+{
+  guint64 keys[] = { p->input_labels.out };
+
+  if (!crease_stage_stale (&p->labels_bounds_stage, keys, 1))
+    return;
+  if (!crease_labels_bounds (p->labels, &p->labels_bounds))
+    p->labels_bounds = (CreaseRect) { 0, 0, 0, 0 };
+  crease_stage_produced (p, &p->labels_bounds_stage);
+}
+
+/* The painted regions' box carried from F_se to another image by the landmarks. */
+static CreaseRect
+carried_labels (CreasePipeline *p, const CreaseLandmarks *to)
+{
+  if (p->labels_bounds.width == 0)
+    return p->labels_bounds;
+  return crease_rect_carry (&p->labels_bounds, p->repaired[CREASE_ROLE_SE], to);
+}
+
+static void
+run_labels_local (CreasePipeline *p)
+{
+  guint64 keys[] = { p->input_labels.out, p->box_stage[CREASE_ROLE_SE].out };
+
+  if (!crease_stage_stale (&p->labels_local_stage, keys, 2))
+    return;
+  g_clear_pointer (&p->labels_local, crease_labels_free);
+  p->labels_local = crease_labels_crop (p->labels, &p->box[CREASE_ROLE_SE]);
+  crease_stage_produced (p, &p->labels_local_stage);
+}
+
+static void
+set_whole_boxes (CreasePipeline *p)
+{
+  for (int i = 0; i < 3; i++)
+    set_box (p, i, (CreaseRect) { 0, 0, p->image[i]->width, p->image[i]->height });
+}
+
+/* Each image's own box; the target's holds V_te too. */
+static void
+set_face_boxes (CreasePipeline *p)
+{
+  const CreaseLandmarks *tn_te[] = { p->repaired[CREASE_ROLE_TN], p->landmarks_te };
+  CreaseRect extra;
+
+  run_labels_bounds (p);
+  for (int i = 0; i < 2; i++)
+    set_box (p, i, crease_source_box (p->repaired[i], p->repaired[CREASE_ROLE_SE],
+                                      &p->labels_bounds, p->image[i]->width,
+                                      p->image[i]->height));
+  extra = carried_labels (p, p->landmarks_te);
+  set_box (p, CREASE_ROLE_TN, crease_face_box (tn_te, 2, &extra,
+                                               p->image[CREASE_ROLE_TN]->width,
+                                               p->image[CREASE_ROLE_TN]->height));
+}
+
+static void
+run_boxes (CreasePipeline *p, CreaseRunFlags flags)
+{
+  if (p->aligned || (flags & CREASE_RUN_WHOLE_FRAME))
+    set_whole_boxes (p);
+  else
+    set_face_boxes (p);
+  if (!p->aligned)
+    {
+      for (int i = 0; i < 3; i++)
+        set_local (p, i, p->repaired[i], i);
+      set_local (p, CREASE_ROLE_TE, p->landmarks_te, CREASE_ROLE_TN);
+    }
+  run_labels_local (p);
+}
+
 typedef struct {
   const CreaseImage *rgb;
+  CreaseRect box;
   gboolean full;        /* Y, U, V; else Y alone */
   CreaseImage *out;
 } YuvJob;
@@ -255,7 +364,7 @@ yuv_job (guint index, guint n, gpointer data)
 {
   YuvJob *job = (YuvJob *) data + index;
 
-  job->out = job->full ? crease_image_rgb_to_yuv (job->rgb) : crease_image_luma (job->rgb);
+  job->out = crease_image_crop_yuv (job->rgb, &job->box, job->full);
 }
 
 /* The three conversions are independent: each new photo gets a thread of its own. */
@@ -269,10 +378,11 @@ run_yuv (CreasePipeline *p, CreaseResult *result)
 
   for (int i = 0; i < 3; i++)
     {
-      guint64 keys[] = { p->input_image[i].out };
-      if (!crease_stage_stale (&p->yuv_stage[i], keys, 1))
+      guint64 keys[] = { p->input_image[i].out, p->box_stage[i].out };
+      if (!crease_stage_stale (&p->yuv_stage[i], keys, 2))
         continue;
       jobs[n].rgb = p->image[i];
+      jobs[n].box = p->box[i];
       jobs[n].full = i == CREASE_ROLE_TN;
       role[n++] = i;
     }
@@ -325,14 +435,14 @@ run_transfer (CreasePipeline *p, CreaseResult *result, GError **error)
 static gboolean
 run_topology (CreasePipeline *p, CreaseResult *result, GError **error)
 {
-  const CreaseImage *tn = p->image[CREASE_ROLE_TN];
-  guint64 keys[] = { p->repair_stage[CREASE_ROLE_TN].out, tn->width, tn->height };
+  const CreaseRect *tn = &p->box[CREASE_ROLE_TN];
+  guint64 keys[] = { p->local_stage[CREASE_ROLE_TN].out, tn->width, tn->height };
   gint64 start = g_get_monotonic_time ();
 
   if (!crease_stage_stale (&p->topology_stage, keys, 3))
     return TRUE;
   g_clear_pointer (&p->topology, crease_topology_free);
-  p->topology = crease_topology_build (p->repaired[CREASE_ROLE_TN], tn->width, tn->height,
+  p->topology = crease_topology_build (p->local[CREASE_ROLE_TN], tn->width, tn->height,
                                        error);
   if (p->topology == NULL)
     {
@@ -348,15 +458,16 @@ static gboolean
 run_meshes (CreasePipeline *p, CreaseResult *result, GError **error)
 {
   gint64 start = g_get_monotonic_time ();
-  guint64 te_keys[] = { p->topology_stage.out, p->transfer_stage.out, 0 };
+  guint64 te_keys[] = { p->topology_stage.out, p->local_stage[CREASE_ROLE_TE].out,
+                        p->box_stage[CREASE_ROLE_TN].out };
 
   for (int i = 0; i < 3; i++)
     {
-      guint64 keys[] = { p->topology_stage.out, p->repair_stage[i].out, 0 };
-      if (!crease_pipeline_place_mesh (p, i, p->repaired[i], keys, error))
+      guint64 keys[] = { p->topology_stage.out, p->local_stage[i].out, p->box_stage[i].out };
+      if (!crease_pipeline_place_mesh (p, i, p->local[i], keys, error))
         return FALSE;
     }
-  if (!crease_pipeline_place_mesh (p, CREASE_ROLE_TE, p->landmarks_te, te_keys, error))
+  if (!crease_pipeline_place_mesh (p, CREASE_ROLE_TE, p->local[CREASE_ROLE_TE], te_keys, error))
     return FALSE;
   crease_result_add_timing (result, "mesh", crease_ms_since (start));
   return TRUE;
@@ -367,7 +478,7 @@ run_meshes (CreasePipeline *p, CreaseResult *result, GError **error)
 static void
 run_maps (CreasePipeline *p)
 {
-  const CreaseImage *tn = p->image[CREASE_ROLE_TN];
+  const CreaseRect *tn = &p->box[CREASE_ROLE_TN];
   CreaseWarpMap *maps[3];
   const CreaseMesh *srcs[3];
   int n = 0;
@@ -394,7 +505,7 @@ run_maps (CreasePipeline *p)
 static void
 run_warps (CreasePipeline *p, CreaseResult *result)
 {
-  const CreaseImage *tn = p->image[CREASE_ROLE_TN];
+  const CreaseRect *tn = &p->box[CREASE_ROLE_TN];
   gint64 start = g_get_monotonic_time ();
   gboolean ran = FALSE;
 
@@ -440,22 +551,23 @@ run_aligned_planes (CreasePipeline *p)
 static void
 run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
 {
-  guint64 keys[] = { p->aligned ? 0 : p->map_stage[CREASE_ROLE_SE].out, p->input_labels.out };
+  guint64 keys[] = { p->aligned ? 0 : p->map_stage[CREASE_ROLE_SE].out,
+                     p->labels_local_stage.out };
   gint64 start = g_get_monotonic_time ();
 
   /* Held during a drag: only the map moved, the painting did not (see CreaseRunFlags). */
   if ((flags & CREASE_RUN_PREVIEW) && p->labels_te && !p->aligned
-      && p->labels_stage.keys[1] == p->input_labels.out
-      && p->labels_te->width == p->image[CREASE_ROLE_TN]->width
-      && p->labels_te->height == p->image[CREASE_ROLE_TN]->height)
+      && p->labels_stage.keys[1] == p->labels_local_stage.out
+      && p->labels_te->width == p->box[CREASE_ROLE_TN].width
+      && p->labels_te->height == p->box[CREASE_ROLE_TN].height)
     return;
   if (!crease_stage_stale (&p->labels_stage, keys, 2))
     return;
   g_clear_pointer (&p->labels_te, crease_labels_free);
   if (p->aligned)
-    p->labels_te = crease_labels_copy (p->labels);
+    p->labels_te = crease_labels_copy (p->labels_local);
   else
-    p->labels_te = crease_warp_labels (p->labels, p->map[CREASE_ROLE_SE]);
+    p->labels_te = crease_warp_labels (p->labels_local, p->map[CREASE_ROLE_SE]);
   g_array_set_size (p->bm_pixels, 0);
   for (guint32 i = 0; i < (guint32) p->labels_te->width * p->labels_te->height; i++)
     if (p->labels_te->data[i])
@@ -608,12 +720,17 @@ run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
 {
   if (p->aligned)
     {
+      run_boxes (p, flags);
+      run_yuv (p, result);
       run_aligned_planes (p);
       run_labels (p, flags, result);
       return crease_pipeline_run_refine (p, flags, result, error);
     }
-  if (!crease_pipeline_run_repairs (p, result, error) || !run_transfer (p, result, error)
-      || !run_topology (p, result, error))
+  if (!crease_pipeline_run_repairs (p, result, error) || !run_transfer (p, result, error))
+    return FALSE;
+  run_boxes (p, flags);
+  run_yuv (p, result);
+  if (!run_topology (p, result, error))
     return FALSE;
   if (g_cancellable_set_error_if_cancelled (cancellable, error)
       || !run_meshes (p, result, error))
@@ -637,12 +754,16 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
     return NULL;
   note_inputs (p, inputs);
   result->methods = methods | CREASE_METHOD_WARP;
-  result->width = p->image[CREASE_ROLE_TN]->width;
-  result->height = p->image[CREASE_ROLE_TN]->height;
   crease_pipeline_resolve_switches (p, &inputs->params, result);
-  run_yuv (p, result);
   if (!run_geometry (p, flags, result, cancellable, error))
     return NULL;
+  result->width = p->box[CREASE_ROLE_TN].width;
+  result->height = p->box[CREASE_ROLE_TN].height;
+  result->frame_x = p->box[CREASE_ROLE_TN].x;
+  result->frame_y = p->box[CREASE_ROLE_TN].y;
+  result->frame_width = p->image[CREASE_ROLE_TN]->width;
+  result->frame_height = p->image[CREASE_ROLE_TN]->height;
+  result->target = crease_image_ref (p->image[CREASE_ROLE_TN]);
   if (g_cancellable_set_error_if_cancelled (cancellable, error))
     return NULL;
   run_regions (p, &inputs->params, result);

@@ -128,18 +128,31 @@ void crease_inputs_init (CreaseInputs *inputs);
 void crease_inputs_copy (const CreaseInputs *src, CreaseInputs *dest);
 void crease_inputs_clear (CreaseInputs *inputs);
 gboolean crease_inputs_aligned (const CreaseInputs *inputs);
+/* For a batch run that reads its photos once: replaces the two source photos by their
+ * face boxes (compact, as the pipeline would crop them), moving their landmarks and the
+ * region map into the boxes, so that the whole source frames need not stay in memory.
+ * The result is the same as without. Does nothing to inputs the pipeline would refuse
+ * (it then says why) or in aligned mode. */
+void crease_inputs_crop_sources (CreaseInputs *inputs);
 
 typedef struct {
   char *stage;
   double ms;
 } CreaseTiming;
 
-/* Everything one run produces, on the F_te grid (F_tn's size). Owned by the caller. */
+/* Everything one run produces, on the F_te grid. Owned by the caller. The te grid is the
+ * target's face box (crease-facebox.h): @width × @height pixels of F_tn at (@frame_x,
+ * @frame_y); the whole result is F_tn (@target) with the te grid's image pasted there
+ * (crease_result_paste(), crease_result_save()). In aligned mode the grid is the whole
+ * frame. */
 typedef struct {
   int width;
   int height;
+  int frame_x, frame_y;            /* where the te grid lies in F_tn */
+  int frame_width, frame_height;   /* F_tn's size */
+  CreaseImage *target;             /* F_tn itself, a reference (either kind) */
   CreaseMethods methods;
-  CreaseLandmarks *landmarks_te;   /* NULL in aligned mode */
+  CreaseLandmarks *landmarks_te;   /* in F_tn's coordinates; NULL in aligned mode */
   CreaseLabels *labels;            /* the region map resampled onto the te grid */
   CreaseImage *warp;               /* RGB: F_tn deformed, no wrinkle mapping */
   CreaseImage *dawf;               /* RGB, or NULL when not asked for */
@@ -173,6 +186,19 @@ typedef struct {
 /* Returns (transfer full) an empty result (for tests and readers of saved results). */
 CreaseResult *crease_result_new (void);
 void crease_result_free (CreaseResult *result);
+/* Returns (transfer full) the whole result for @image, one of @result's te-grid images:
+ * F_tn with @image pasted at the te grid (RGB), or @image at the te grid with 0 around
+ * it (1 channel: D_src, D_syn). Float, F_tn's size. */
+CreaseImage *crease_result_paste (const CreaseResult *result, const CreaseImage *image);
+/* Returns (transfer full) @result->labels on F_tn's frame, 0 outside the te grid. */
+CreaseLabels *crease_result_paste_labels (const CreaseResult *result);
+/* Writes F_tn with the RGB te-grid @image pasted in, as crease_image_save() does, without
+ * a float copy of the frame. */
+gboolean crease_result_save (const CreaseResult *result, const CreaseImage *image,
+                             const char *path, GError **error);
+/* The file crease_result_save() would write, in memory. Returns (transfer full) or NULL. */
+GBytes *crease_result_encode (const CreaseResult *result, const CreaseImage *image,
+                              const char *path, GError **error);
 /* Adds @ms to the stage named @stage, appending it if new. */
 void crease_result_add_timing (CreaseResult *result, const char *stage, double ms);
 double crease_result_total_ms (const CreaseResult *result);
@@ -188,7 +214,9 @@ typedef enum {
   /* For a batch run that writes one image: only the asked methods' RGB images and CorD
    * are made; the warp (unless CREASE_METHOD_WARP is asked), D_src and D_syn stay NULL. */
   CREASE_RUN_IMAGE_ONLY = 1 << 1,
-
+  /* Every image used whole, as before face boxes (the te grid is all of F_tn): for
+   * comparing the two in tests. Slower, and memory grows with the frame. */
+  CREASE_RUN_WHOLE_FRAME = 1 << 2,
 } CreaseRunFlags;
 
 typedef struct _CreasePipeline CreasePipeline;

@@ -178,6 +178,30 @@ add_switches (JsonBuilder *builder, const CreaseResult *result)
   json_builder_add_int_value (builder, mouth);
 }
 
+static void
+add_ints (JsonBuilder *builder, const char *name, const int *values, int n)
+{
+  json_builder_set_member_name (builder, name);
+  json_builder_begin_array (builder);
+  for (int i = 0; i < n; i++)
+    json_builder_add_int_value (builder, values[i]);
+  json_builder_end_array (builder);
+}
+
+/* "size" is the output's (F_tn's); "face_box" the te grid in it, [x, y, width, height]:
+ * the pixels the run worked on. A result made by hand without a frame is its own. */
+static void
+add_size (JsonBuilder *builder, const CreaseResult *result)
+{
+  gboolean framed = result->frame_width > 0;
+  int size[] = { framed ? result->frame_width : result->width,
+                 framed ? result->frame_height : result->height };
+  int box[] = { result->frame_x, result->frame_y, result->width, result->height };
+
+  add_ints (builder, "size", size, 2);
+  add_ints (builder, "face_box", box, 4);
+}
+
 char *
 crease_report_to_json (const CreaseResult *result, CreaseMethods method)
 {
@@ -194,11 +218,7 @@ crease_report_to_json (const CreaseResult *result, CreaseMethods method)
   add_lambda (builder, result);
   json_builder_set_member_name (builder, "unknowns");
   json_builder_add_int_value (builder, method == CREASE_METHOD_DAWF ? result->unknowns : 0);
-  json_builder_set_member_name (builder, "size");
-  json_builder_begin_array (builder);
-  json_builder_add_int_value (builder, result->width);
-  json_builder_add_int_value (builder, result->height);
-  json_builder_end_array (builder);
+  add_size (builder, result);
   add_timings (builder, result);
   add_landmarks (builder, result);
   add_switches (builder, result);
@@ -220,8 +240,13 @@ crease_report_to_text (const CreaseResult *result, CreaseMethods method)
   const CreaseCord *cord, *cord0;
 
   method_cords (result, method, &cord, &cord0);
-  g_string_append_printf (text, "method %s, %d×%d", method_name (method), result->width,
-                          result->height);
+  if (result->frame_width > 0)
+    g_string_append_printf (text, "method %s, %d×%d, face box %d×%d at (%d, %d)",
+                            method_name (method), result->frame_width, result->frame_height,
+                            result->width, result->height, result->frame_x, result->frame_y);
+  else
+    g_string_append_printf (text, "method %s, %d×%d", method_name (method), result->width,
+                            result->height);
   if (method == CREASE_METHOD_DAWF)
     g_string_append_printf (text, ", %" G_GSIZE_FORMAT " unknowns in %d components",
                             result->unknowns, result->components);

@@ -1,7 +1,8 @@
 core_sources = files(
   'crease-error.c',
   'crease-parallel.c',
-  'crease-image.c', 'crease-image-check.c', 'crease-labels.c', 'crease-png.c',
+  'crease-image.c', 'crease-image-check.c', 'crease-image-compact.c', 'crease-facebox.c',
+  'crease-labels.c', 'crease-png.c',
   'crease-file.c', 'crease-outputs.c',
   'crease-landmarks.c', 'crease-repair.c',
   'crease-mean-shape.c',

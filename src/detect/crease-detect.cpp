@@ -91,30 +91,22 @@ crease_detector_get_default (GError **error)
   return detector;
 }
 
-static guint8
-to_byte (float v)
-{
-  return (guint8) CLAMP (v + 0.5f, 0.f, 255.f);
-}
-
 /* 8-bit grey as dlib makes it from RGB, (R + G + B) / 3 truncated, so that the shape
  * predictor sees what it would see given the photo itself. */
 static void
 make_grey (const CreaseImage *rgb, dlib::array2d<unsigned char> &grey)
 {
-  const float *r = crease_image_plane (rgb, 0);
-  const float *g = crease_image_plane (rgb, 1);
-  const float *b = crease_image_plane (rgb, 2);
+  std::vector<guint8> rgb8 ((gsize) rgb->width * 3);
 
+  /* Either kind of image (float or compact), as rounded 8-bit RGB. */
   grey.set_size (rgb->height, rgb->width);
   for (int y = 0; y < rgb->height; y++)
     {
       unsigned char *row = &grey[y][0];
-      gsize o = (gsize) y * rgb->width;
 
+      crease_image_get_row (rgb, y, rgb8.data ());
       for (int x = 0; x < rgb->width; x++)
-        row[x] = (unsigned char) ((to_byte (r[o + x]) + to_byte (g[o + x])
-                                   + to_byte (b[o + x])) / 3);
+        row[x] = (unsigned char) ((rgb8[3 * x] + rgb8[3 * x + 1] + rgb8[3 * x + 2]) / 3);
     }
 }
 

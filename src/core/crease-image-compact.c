@@ -1,0 +1,303 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Compact (8-bit) photos: loading, cropping to float Y,U,V in a box, pasting a result in. */
+#include "config.h"
+
+#include <string.h>
+
+#include "crease-error.h"
+#include "crease-image.h"
+#include "crease-image-private.h"
+
+/* The same coefficients as crease-image.c (SPEC §4). */
+#define KR 0.299
+#define KG 0.587
+#define KB 0.114
+
+gboolean
+crease_image_is_compact (const CreaseImage *image)
+{
+  g_return_val_if_fail (image != NULL, FALSE);
+
+  return image->data == NULL;
+}
+
+const guint8 *
+crease_image_compact_row (const CreaseImage *image, int y)
+{
+  return image->bytes + (gsize) y * image->stride;
+}
+
+/* Takes @pixbuf. 3-channel pixbufs are kept as they are (no copy); others are packed. */
+static CreaseImage *
+compact_from_pixbuf (GdkPixbuf *pixbuf)
+{
+  CreaseImage *image = g_new0 (CreaseImage, 1);
+  int nc = gdk_pixbuf_get_n_channels (pixbuf);
+
+  image->width = gdk_pixbuf_get_width (pixbuf);
+  image->height = gdk_pixbuf_get_height (pixbuf);
+  image->channels = 3;
+  g_atomic_ref_count_init (&image->ref_count);
+  if (nc == 3)
+    {
+      image->bytes = gdk_pixbuf_get_pixels (pixbuf);
+      image->stride = gdk_pixbuf_get_rowstride (pixbuf);
+      image->owner = pixbuf;
+      return image;
+    }
+  image->stride = (gsize) image->width * 3;
+  image->bytes = g_try_malloc (image->stride * image->height);
+  if (image->bytes == NULL)
+    {
+      g_object_unref (pixbuf);
+      g_free (image);
+      return NULL;
+    }
+  for (int y = 0; y < image->height; y++)
+    {
+      const guint8 *in = gdk_pixbuf_read_pixels (pixbuf) + (gsize) y * gdk_pixbuf_get_rowstride (pixbuf);
+      guint8 *out = image->bytes + (gsize) y * image->stride;
+
+      for (int x = 0; x < image->width; x++, in += nc, out += 3)
+        memcpy (out, in, 3);
+    }
+  g_object_unref (pixbuf);
+  return image;
+}
+
+CreaseImage *
+crease_image_load_compact (const char *path, GError **error)
+{
+  GdkPixbuf *pixbuf;
+  CreaseImage *image;
+
+  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  pixbuf = crease_image_load_pixbuf (path, NULL, error);
+  if (pixbuf == NULL)
+    return NULL;
+  image = compact_from_pixbuf (pixbuf);
+  if (image == NULL)
+    {
+      g_autofree char *name = g_filename_display_name (path);
+
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   "Not enough memory to hold %s", name);
+    }
+  return image;
+}
+
+CreaseImage *
+crease_image_compact_to_float (const CreaseImage *image)
+{
+  CreaseImage *out = crease_image_new (image->width, image->height, 3);
+  gsize n = crease_image_n_pixels (out);
+
+  for (int y = 0; y < image->height; y++)
+    {
+      const guint8 *row = crease_image_compact_row (image, y);
+      float *o = out->data + (gsize) y * image->width;
+
+      for (int x = 0; x < image->width; x++, row += 3)
+        {
+          o[x] = row[0];
+          o[n + x] = row[1];
+          o[2 * n + x] = row[2];
+        }
+    }
+  return out;
+}
+
+CreaseImage *
+crease_image_to_float (CreaseImage *image)
+{
+  g_return_val_if_fail (image != NULL, NULL);
+
+  if (image->data != NULL)
+    return crease_image_ref (image);
+  return crease_image_compact_to_float (image);
+}
+
+/* RGB of pixel (x, y) of either kind, as floats. */
+static inline void
+get_rgb (const CreaseImage *image, int x, int y, float *r, float *g, float *b)
+{
+  if (image->data == NULL)
+    {
+      const guint8 *p = crease_image_compact_row (image, y) + 3 * (gsize) x;
+
+      *r = p[0];
+      *g = p[1];
+      *b = p[2];
+    }
+  else
+    {
+      gsize n = crease_image_n_pixels (image), o = (gsize) y * image->width + x;
+
+      *r = image->data[o];
+      *g = image->data[n + o];
+      *b = image->data[2 * n + o];
+    }
+}
+
+CreaseImage *
+crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box, gboolean full)
+{
+  CreaseImage *out;
+  float *py, *pu = NULL, *pv = NULL;
+
+  g_return_val_if_fail (image != NULL && image->channels == 3 && box != NULL, NULL);
+  g_return_val_if_fail (box->x >= 0 && box->y >= 0 && box->width > 0 && box->height > 0, NULL);
+  g_return_val_if_fail (box->x + box->width <= image->width
+                        && box->y + box->height <= image->height, NULL);
+
+  out = crease_image_new (box->width, box->height, full ? 3 : 1);
+  py = crease_image_plane (out, 0);
+  if (full)
+    {
+      pu = crease_image_plane (out, 1);
+      pv = crease_image_plane (out, 2);
+    }
+  for (int y = 0; y < box->height; y++)
+    for (int x = 0; x < box->width; x++)
+      {
+        gsize o = (gsize) y * box->width + x;
+        float r, g, b;
+        double v;
+
+        get_rgb (image, box->x + x, box->y + y, &r, &g, &b);
+        v = KR * r + KG * g + KB * b;
+        py[o] = v;
+        if (full)
+          {
+            pu[o] = b - v;
+            pv[o] = r - v;
+          }
+      }
+  return out;
+}
+
+/* A frame with a float patch over it, as rows of 8-bit RGB. */
+typedef struct {
+  const CreaseImage *frame, *patch;
+  int x, y;
+} Pasted;
+
+static void
+pack_pasted_row (const void *src, int y, guint8 *out)
+{
+  const Pasted *p = src;
+
+  crease_image_get_row (p->frame, y, out);
+  if (y >= p->y && y < p->y + p->patch->height)
+    {
+      g_autofree guint8 *row = g_malloc ((gsize) p->patch->width * 3);
+
+      crease_image_get_row (p->patch, y - p->y, row);
+      memcpy (out + 3 * (gsize) p->x, row, (gsize) p->patch->width * 3);
+    }
+}
+
+static gboolean
+patch_fits (const CreaseImage *frame, const CreaseImage *patch, int x, int y)
+{
+  return x >= 0 && y >= 0 && x + patch->width <= frame->width
+         && y + patch->height <= frame->height;
+}
+
+GBytes *
+crease_image_encode_pasted (const CreaseImage *frame, const CreaseImage *patch, int x, int y,
+                            const char *path, GError **error)
+{
+  Pasted pasted = { frame, patch, x, y };
+  RowSource rows = { 0 };
+
+  g_return_val_if_fail (frame != NULL && patch != NULL && path != NULL, NULL);
+  g_return_val_if_fail (frame->channels == 3 && patch->channels == 3, NULL);
+  g_return_val_if_fail (patch_fits (frame, patch, x, y), NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  rows = (RowSource) { frame->width, frame->height, &pasted, pack_pasted_row, 3 };
+  return crease_image_encode_rows (&rows, path, error);
+}
+
+gboolean
+crease_image_save_pasted (const CreaseImage *frame, const CreaseImage *patch, int x, int y,
+                          const char *path, GError **error)
+{
+  g_autoptr (GBytes) bytes = crease_image_encode_pasted (frame, patch, x, y, path, error);
+  g_autoptr (GError) local = NULL;
+  gsize len = 0;
+  const char *data;
+
+  if (bytes == NULL)
+    return FALSE;
+  data = g_bytes_get_data (bytes, &len);
+  /* g_file_set_contents() writes a temporary file and renames it: atomic. */
+  if (!g_file_set_contents (path, data, len, &local))
+    {
+      g_autofree char *name = g_filename_display_name (path);
+
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s: %s", name,
+                   local->message);
+      return FALSE;
+    }
+  return TRUE;
+}
+
+CreaseImage *
+crease_image_paste (const CreaseImage *frame, const CreaseImage *patch, int x, int y)
+{
+  CreaseImage *out;
+
+  g_return_val_if_fail (frame != NULL && patch != NULL, NULL);
+  g_return_val_if_fail (patch_fits (frame, patch, x, y), NULL);
+
+  if (patch->channels == 3)
+    out = crease_image_copy (frame);
+  else
+    out = crease_image_new (frame->width, frame->height, 1);
+  for (int c = 0; c < out->channels; c++)
+    {
+      const float *in = crease_image_plane (patch, c);
+      float *o = crease_image_plane (out, c);
+
+      for (int j = 0; j < patch->height; j++)
+        memcpy (o + (gsize) (y + j) * out->width + x, in + (gsize) j * patch->width,
+                (gsize) patch->width * sizeof (float));
+    }
+  return out;
+}
+
+CreaseImage *
+crease_image_crop_compact (const CreaseImage *image, const CreaseRect *box)
+{
+  CreaseImage *out;
+
+  g_return_val_if_fail (image != NULL && image->channels == 3 && box != NULL, NULL);
+  g_return_val_if_fail (box->x >= 0 && box->y >= 0 && box->width > 0 && box->height > 0, NULL);
+  g_return_val_if_fail (box->x + box->width <= image->width
+                        && box->y + box->height <= image->height, NULL);
+
+  out = g_new0 (CreaseImage, 1);
+  out->width = box->width;
+  out->height = box->height;
+  out->channels = 3;
+  out->stride = (gsize) box->width * 3;
+  out->bytes = g_malloc (out->stride * box->height);
+  g_atomic_ref_count_init (&out->ref_count);
+  for (int y = 0; y < box->height; y++)
+    for (int x = 0; x < box->width; x++)
+      {
+        float r, g, b;
+        guint8 *o = out->bytes + (gsize) y * out->stride + 3 * (gsize) x;
+
+        get_rgb (image, box->x + x, box->y + y, &r, &g, &b);
+        /* The floats of a photo are whole numbers in [0, 255]: this is exact. */
+        o[0] = (guint8) r;
+        o[1] = (guint8) g;
+        o[2] = (guint8) b;
+      }
+  return out;
+}
