@@ -187,20 +187,36 @@ check_landmarks (const CreaseInputs *in, GError **error)
   return TRUE;
 }
 
+/* The stages' planes, meshes and solver on the te grid: about 140 bytes a pixel measured
+ * (bench case (c), 1350²), 160 asked. The te grid is the target's face box, which V_te
+ * may widen: twice the box of F_tn's own face, at most the frame (all of it in aligned
+ * mode); plus the result's 8-bit frame for writing it. */
+static double
+run_need (const CreaseInputs *in)
+{
+  const CreaseImage *tn = in->image[CREASE_ROLE_TN];
+  const CreaseLandmarks *own[] = { in->landmarks[CREASE_ROLE_TN] };
+  double frame = crease_image_n_pixels (tn), grid = frame;
+  CreaseRect box;
+
+  if (!crease_inputs_aligned (in))
+    {
+      box = crease_face_box (own, 1, NULL, tn->width, tn->height);
+      grid = MIN (frame, 2.0 * box.width * box.height);
+    }
+  return 160.0 * grid + 3.0 * frame;
+}
+
 static gboolean
 check_inputs (const CreaseInputs *in, GError **error)
 {
   if (!crease_params_check (&in->params, error) || !check_images (in, error))
     return FALSE;
-  /* The stages' planes, meshes and solver on the te grid: about 140 bytes a pixel
-   * measured (bench case (c), 1350²); asked before, so that a huge target is an error
-   * and not an abort in an allocation half-way. */
-  if (!crease_memory_check (160.0 * crease_image_n_pixels (in->image[CREASE_ROLE_TN]),
-                            "This run", error))
+  if (crease_inputs_aligned (in) ? !check_aligned (in, error) : !check_landmarks (in, error))
     return FALSE;
-  if (crease_inputs_aligned (in))
-    return check_aligned (in, error);
-  return check_landmarks (in, error);
+  /* Asked before any stage allocates, so that a huge target is an error and not an
+   * abort in an allocation half-way. */
+  return crease_memory_check (run_need (in), "This run", error);
 }
 
 /* A timer for one stage: ms since @start. */
