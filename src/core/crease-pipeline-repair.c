@@ -135,6 +135,8 @@ crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result)
       append_repairs (result->repairs, p->input_repairs[i]);
       g_clear_pointer (&result->landmarks_used[i], crease_landmarks_free);
       result->landmarks_used[i] = crease_landmarks_copy (p->mesh_landmarks[i]);
+      /* Placed in the face box's coordinates: back into the image's. */
+      crease_landmarks_from_box (result->landmarks_used[i], &p->box[i]);
     }
   result->mesh_inverted = 0;
   result->mesh_min_angle_deg = INFINITY;
