@@ -4,11 +4,13 @@
 
 #include <string.h>
 
+#include <glib/gi18n-lib.h>
+
 #include "crease-error.h"
 #include "crease-image.h"
 #include "crease-image-private.h"
 
-/* The same coefficients as crease-image.c (SPEC §4). */
+/* The same coefficients as crease-image.c (doc/algorithm.md §4). */
 #define KR 0.299
 #define KG 0.587
 #define KB 0.114
@@ -83,7 +85,7 @@ crease_image_load_compact (const char *path, GError **error)
       g_autofree char *name = g_filename_display_name (path);
 
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   "Not enough memory to hold %s", name);
+                   _("Not enough memory to hold %s"), name);
     }
   return image;
 }
@@ -239,7 +241,7 @@ crease_image_save_pasted (const CreaseImage *frame, const CreaseImage *patch, in
     {
       g_autofree char *name = g_filename_display_name (path);
 
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, "Cannot write %s: %s", name,
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write %s: %s"), name,
                    local->message);
       return FALSE;
     }

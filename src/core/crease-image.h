@@ -50,7 +50,7 @@ gboolean crease_image_is_compact (const CreaseImage *image);
 /* Row @y of either kind as 3 * width bytes of 8-bit RGB (floats rounded and clamped; a
  * 1-channel image replicated to grey). */
 void crease_image_get_row (const CreaseImage *image, int y, guint8 *out);
-/* SPEC §4 on the pixels of @box (inside @image) only: returns (transfer full) a float
+/* doc/algorithm.md §4 on the pixels of @box (inside @image) only: returns (transfer full) a float
  * image of @box's size holding Y (@full FALSE) or Y, U, V (@full TRUE), computed exactly
  * as crease_image_luma() and crease_image_rgb_to_yuv() compute them. Either kind. */
 CreaseImage *crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box,
