@@ -21,7 +21,7 @@
 #define PROBLEM(array, k) ((GError *) (array)->pdata[k])
 #define H 30
 
-/* A temporary tree: ROOT/proj/a.png, ROOT/proj/photos/b.png, ROOT/shared/c.png; the
+/* A temporary tree: ROOT/proj/a.png, ROOT/proj/photos/b.png, ROOT/common/c.png; the
  * project is ROOT/proj/p.crease. */
 typedef struct {
   char *root;
@@ -45,18 +45,18 @@ static void
 tree_init (Tree *t)
 {
   g_autoptr (GError) error = NULL;
-  g_autofree char *photos = NULL, *shared = NULL;
+  g_autofree char *photos = NULL, *common = NULL;
 
   t->root = g_dir_make_tmp ("crease-project-XXXXXX", &error);
   g_assert_no_error (error);
   photos = g_build_filename (t->root, "proj", "photos", NULL);
-  shared = g_build_filename (t->root, "shared", NULL);
+  common = g_build_filename (t->root, "common", NULL);
   g_assert_cmpint (g_mkdir_with_parents (photos, 0755), ==, 0);
-  g_assert_cmpint (g_mkdir_with_parents (shared, 0755), ==, 0);
+  g_assert_cmpint (g_mkdir_with_parents (common, 0755), ==, 0);
   t->project = g_build_filename (t->root, "proj", "p.crease", NULL);
   t->image[0] = g_build_filename (t->root, "proj", "a.png", NULL);
   t->image[1] = g_build_filename (photos, "b.png", NULL);
-  t->image[2] = g_build_filename (shared, "c.png", NULL);
+  t->image[2] = g_build_filename (common, "c.png", NULL);
   for (int r = 0; r < 3; r++)
     write_image (t->image[r], W, H);
 }
@@ -273,7 +273,7 @@ test_relative_paths (void)
   g_assert_cmpstr (json_object_get_string_member (images, "source-expression"), ==,
                    "photos/b.png");
   g_assert_cmpstr (json_object_get_string_member (images, "target-neutral"), ==,
-                   "../shared/c.png");
+                   "../common/c.png");
 
   /* the project folder moved as a whole: its photos follow it */
   from = g_build_filename (t.root, "proj", NULL);
@@ -531,8 +531,8 @@ test_missing_sections (void)
   g_assert_true (crease_labels_equal (q->labels, p->labels));
   g_clear_pointer (&q, crease_project_free);
 
-  q = load_broken (&t, "\"target-neutral\":\"../shared/c.png\"",
-                   "\"target-neutrals\": \"../shared/c.png\"", 1, CREASE_ERROR_FORMAT,
+  q = load_broken (&t, "\"target-neutral\":\"../common/c.png\"",
+                   "\"target-neutrals\": \"../common/c.png\"", 1, CREASE_ERROR_FORMAT,
                    "target-neutral");
   g_assert_null (q->image_path[2]);
   g_assert_cmpstr (q->image_path[1], ==, p->image_path[1]);

@@ -70,7 +70,7 @@ clear_mesh (CreasePipeline *p, CreaseRole role)
 
 /* Every mesh, not only the result's, is unfolded by the least landmark change.
  * doc/algorithm.md §3 says the neutral meshes are fold-free after the §1 repairs; on
- * the 240 cross pairs of ../shared/faces they are not always (a source's smiling mouth
+ * the 240 cross pairs of the 16 London-set faces they are not always (a source's smiling mouth
  * placed on the target's triangulation folds about its upper lip in 11 runs of 240,
  * unfolded by up to 8.6 px, 0.04 IOD; a face 3 px from its frame folds its brows
  * against it), so the
