@@ -518,3 +518,15 @@ crease_landmarks_iod (const CreaseLandmarks *landmarks)
   l = crease_landmarks_centroid (landmarks, left, 6);
   return hypot (l.x - r.x, l.y - r.y);
 }
+
+gboolean
+crease_point_in_polygon (const CreasePoint *poly, int n, double x, double y)
+{
+  gboolean in = FALSE;
+
+  for (int i = 0, j = n - 1; i < n; j = i++)
+    if ((poly[i].y > y) != (poly[j].y > y)
+        && x < (poly[j].x - poly[i].x) * (y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
+      in = !in;
+  return in;
+}

@@ -81,6 +81,8 @@ CreasePoint crease_landmarks_centroid (const CreaseLandmarks *landmarks, const i
                                        int n);
 /* Inter-ocular distance: |mean(42..47) - mean(36..41)|. */
 double crease_landmarks_iod (const CreaseLandmarks *landmarks);
+/* Whether (x, y) lies inside the closed polygon @poly of @n points (even-odd rule). */
+gboolean crease_point_in_polygon (const CreasePoint *poly, int n, double x, double y);
 
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLandmarks, crease_landmarks_free)
 

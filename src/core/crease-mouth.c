@@ -25,18 +25,6 @@ crease_mouth_inner_area (const CreaseLandmarks *lm)
   return fabs (a) / 2;
 }
 
-static gboolean
-inside_polygon (const CreasePoint *poly, int n, double x, double y)
-{
-  gboolean in = FALSE;
-
-  for (int i = 0, j = n - 1; i < n; j = i++)
-    if ((poly[i].y > y) != (poly[j].y > y)
-        && x < (poly[j].x - poly[i].x) * (y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
-      in = !in;
-  return in;
-}
-
 CreaseLabels *
 crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn, int width,
                    int height)
@@ -63,7 +51,7 @@ crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn, int wid
   mask = crease_labels_new (width, height);
   for (int y = MAX (0, (int) floor (y0)); y <= MIN (height - 1, (int) ceil (y1)); y++)
     for (int x = MAX (0, (int) floor (x0)); x <= MIN (width - 1, (int) ceil (x1)); x++)
-      if (inside_polygon (poly, INNER_N, x, y))
+      if (crease_point_in_polygon (poly, INNER_N, x, y))
         {
           mask->data[(gsize) y * width + x] = 1;
           count++;

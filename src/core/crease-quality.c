@@ -115,18 +115,6 @@ gap_ratio (const CreaseLandmarks *l)
   return (dist (l, 61, 67) + dist (l, 62, 66) + dist (l, 63, 65)) / 3 / dist (l, 48, 54);
 }
 
-static gboolean
-inside (const CreasePoint *poly, int n, double x, double y)
-{
-  gboolean in = FALSE;
-
-  for (int i = 0, j = n - 1; i < n; j = i++)
-    if ((poly[i].y > y) != (poly[j].y > y)
-        && x < (poly[j].x - poly[i].x) * (y - poly[i].y) / (poly[j].y - poly[i].y) + poly[i].x)
-      in = !in;
-  return in;
-}
-
 static double
 luma_at (const CreaseImage *rgb, int x, int y)
 {
@@ -157,7 +145,7 @@ inner_std (const CreaseImage *rgb, const CreaseLandmarks *l, gsize *count)
     }
   for (int y = MAX (0, (int) floor (y0)); y <= MIN (rgb->height - 1, (int) ceil (y1)); y++)
     for (int x = MAX (0, (int) floor (x0)); x <= MIN (rgb->width - 1, (int) ceil (x1)); x++)
-      if (inside (poly, 8, x, y))
+      if (crease_point_in_polygon (poly, 8, x, y))
         {
           double v = luma_at (rgb, x, y);
           s += v;
