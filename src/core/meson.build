@@ -26,6 +26,7 @@ core_sources = files(
   'crease-reduce.c', 'crease-heat.c',
   'crease-demo.c', 'crease-demo-render.c',
   'crease-project.c',
+  'crease-project-save.c',
   'crease-suggest.c',
   'crease-view-transform.c', 'crease-document.c', 'crease-document-paint.c',
   'crease-autosave.c', 'crease-document-project.c',
