@@ -6,10 +6,16 @@
 #include <string.h>
 
 #include "crease-mouth.h"
+#include "crease-regions.h"
 
 #define INNER_FIRST 60
 #define INNER_N 8
 #define MARGIN 2
+/* The colour taken from the target's lips fades out over this share of the IOD inside
+ * the mouth (doc/algorithm.md §10); below CHROMA_DARK grey levels of the source the
+ * colour is added, not scaled (as keep-chroma does, §4). */
+#define FADE_IOD 0.03
+#define CHROMA_DARK 8.0
 
 double
 crease_mouth_inner_area (const CreaseLandmarks *lm)
@@ -139,6 +145,37 @@ sample_rgb (const CreaseImage *img, double x, double y, double rgb[3])
     }
 }
 
+/* The colour (U, V: planes 1, 2 of @guide and @out) of the Poisson fill, mended. A
+ * Poisson fill adds to every pixel the smooth difference between the target's and the
+ * source's lips along the boundary: in U and V that is the lips' red, which tinted the
+ * teeth pink (and turned the dark of the mouth red: an offset added to a dark pixel is
+ * a strong colour). The light (Y) keeps the fill; the colour keeps the source's
+ * chromaticity at the filled light (U, V scaled by Y_fill / Y_source), and the fill's
+ * colour only in a ring along the lips, fading to none at @fade pixels in, so that the
+ * lips meet the target's without a seam. doc/algorithm.md §10. */
+static void
+keep_source_colour (const CreaseLabels *crop, const float *guide, float *out, double fade)
+{
+  gsize n = (gsize) crop->width * crop->height;
+  g_autofree float *d = g_new (float, n);
+
+  fade = MAX (fade, 2.0);
+  crease_distance_transform (crop, d);
+  for (gsize i = 0; i < n; i++)
+    {
+      double yg = guide[i], dark, k, ring;
+
+      if (!crop->data[i])
+        continue;
+      dark = yg > 0 ? MIN (1.0, yg / CHROMA_DARK) : 0.0;
+      k = dark * (yg > 0 ? out[i] / yg : 1.0) + (1 - dark);
+      ring = d[i] <= 1 ? 1.0 : d[i] >= fade ? 0.0
+             : 0.5 * (1 + cos (G_PI * (d[i] - 1) / (fade - 1)));
+      for (int c = 1; c < 3; c++)
+        out[c * n + i] = (float) (ring * out[c * n + i] + (1 - ring) * k * guide[c * n + i]);
+    }
+}
+
 gboolean
 crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                    const CreaseLandmarks *se, const CreaseLandmarks *te, CreaseImage *tn_yuv,
@@ -195,25 +232,31 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
         guide[2 * n + i] = (float) (rgb[0] - Y);
       }
   known = g_new (float, (gsize) w * h);
-  out = g_new (float, (gsize) w * h);
+  out = g_new (float, (gsize) 3 * w * h);
   lambda = g_new (float, (gsize) w * h);
   for (gsize i = 0; i < (gsize) w * h; i++)
     lambda[i] = 1.0f;
   for (int c = 0; c < 3; c++)
     {
-      float *plane = crease_image_plane (tn_yuv, c);
+      const float *plane = crease_image_plane (tn_yuv, c);
 
       for (int y = 0; y < h; y++)
         memcpy (known + (gsize) y * w, plane + (gsize) (y0 + y) * W + x0, w * sizeof (float));
       /* sn = tn makes the right-hand side of doc/algorithm.md §5 the guidance's differences alone,
        * with the target's pixels as the known boundary: Poisson blending. */
-      if (!crease_dawf_solve (*solver, known, guide + (gsize) c * w * h, known, lambda, out,
-                              error))
+      if (!crease_dawf_solve (*solver, known, guide + (gsize) c * w * h, known, lambda,
+                              out + (gsize) c * w * h, error))
         return FALSE;
+    }
+  keep_source_colour (crop, guide, out, FADE_IOD * crease_landmarks_iod (te));
+  for (int c = 0; c < 3; c++)
+    {
+      float *plane = crease_image_plane (tn_yuv, c);
+
       for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++)
           if (crop->data[(gsize) y * w + x])
-            plane[(gsize) (y0 + y) * W + x0 + x] = out[(gsize) y * w + x];
+            plane[(gsize) (y0 + y) * W + x0 + x] = out[(gsize) c * w * h + (gsize) y * w + x];
     }
   return TRUE;
 }

@@ -157,6 +157,33 @@ inner_std (const CreaseImage *rgb, const CreaseLandmarks *l, gsize *count)
   return n > 1 ? sqrt (MAX (0.0, s2 / n - (s / n) * (s / n))) : 0.0;
 }
 
+/* The chromaticity of the summed colour of the pixels inside polygon @in (@n_in points)
+ * and, when @out is not NULL, outside polygon @out (@n_out points). */
+static void
+polygon_chroma (const CreaseImage *rgb, const CreasePoint *in, int n_in, const CreasePoint *out,
+                int n_out, double chroma[2])
+{
+  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+  double sum[3] = { 0, 0, 0 }, s;
+
+  for (int i = 0; i < n_in; i++)
+    {
+      x0 = MIN (x0, in[i].x);
+      x1 = MAX (x1, in[i].x);
+      y0 = MIN (y0, in[i].y);
+      y1 = MAX (y1, in[i].y);
+    }
+  for (int y = MAX (0, (int) floor (y0)); y <= MIN (rgb->height - 1, (int) ceil (y1)); y++)
+    for (int x = MAX (0, (int) floor (x0)); x <= MIN (rgb->width - 1, (int) ceil (x1)); x++)
+      if (crease_point_in_polygon (in, n_in, x, y)
+          && (out == NULL || !crease_point_in_polygon (out, n_out, x, y)))
+        for (int c = 0; c < 3; c++)
+          sum[c] += crease_image_plane (rgb, c)[(gsize) y * rgb->width + x];
+  s = sum[0] + sum[1] + sum[2];
+  chroma[0] = s > 0 ? sum[0] / s : 1.0 / 3;
+  chroma[1] = s > 0 ? sum[1] / s : 1.0 / 3;
+}
+
 /* Mean |∇Y| (central differences) at the pixels under the edges of a closed polygon. */
 static double
 contour_gradient (const CreaseImage *rgb, const CreasePoint *poly, int n)
@@ -196,4 +223,15 @@ crease_quality_mouth (const CreaseImage *result, const CreaseLandmarks *te,
   f->grad_outer = contour_gradient (result, &te->points[48], 12);
   f->grad_inner_source = contour_gradient (se_rgb, &se->points[60], 8);
   f->grad_outer_source = contour_gradient (se_rgb, &se->points[48], 12);
+  polygon_chroma (result, &te->points[60], 8, NULL, 0, f->chroma_inside);
+  polygon_chroma (se_rgb, &se->points[60], 8, NULL, 0, f->chroma_source);
+  polygon_chroma (result, &te->points[48], 12, &te->points[60], 8, f->chroma_lips);
+  {
+    double lx = f->chroma_lips[0] - f->chroma_source[0], ly = f->chroma_lips[1] - f->chroma_source[1];
+    double ix = f->chroma_inside[0] - f->chroma_source[0];
+    double iy = f->chroma_inside[1] - f->chroma_source[1];
+    double d2 = lx * lx + ly * ly;
+
+    f->tint = d2 > 0 ? (ix * lx + iy * ly) / d2 : 0.0;
+  }
 }

@@ -26,12 +26,20 @@ void crease_quality_skin (const CreaseImage *result, const CreaseImage *warp,
  * (@se_rgb, @se): the inner-lip gap (mean of |61-67|, |62-66|, |63-65|) over the mouth
  * width |48-54| of each; the standard deviation of Y over the pixels inside each
  * inner-lip polygon; and the mean |∇Y| along the inner-lip polygon and along the
- * outer-lip polygon (48..59), sampled every pixel of their edges, of each. */
+ * outer-lip polygon (48..59), sampled every pixel of their edges, of each.
+ * The colour: the chromaticity (ΣR, ΣG over Σ(R+G+B), so that dark pixels weigh little)
+ * inside the result's inner lip (@chroma_inside), inside the source's (@chroma_source),
+ * and of the result's lips, between its outer and inner lip (@chroma_lips); @tint, how
+ * far the inside moved from the source's colour towards the lips' colour (the projection
+ * of inside − source on lips − source over |lips − source|²: 0 keeps the source's teeth,
+ * 1 gives them the lips' colour). */
 typedef struct {
   double gap, gap_source;
   double std_inside, std_source;
   double grad_inner, grad_outer;
   double grad_inner_source, grad_outer_source;
+  double chroma_inside[2], chroma_source[2], chroma_lips[2];
+  double tint;
   gsize inside;
 } CreaseMouthFigures;
 
