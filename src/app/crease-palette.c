@@ -35,6 +35,12 @@ crease_region_color_set (int r, const GdkRGBA *color)
 }
 
 void
+crease_mouth_color (GdkRGBA *color)
+{
+  *color = (GdkRGBA) { 0.f, 1.f, 0xa0 / 255.f, 1.f };
+}
+
+void
 crease_part_color (CreasePart part, GdkRGBA *color)
 {
   const guint8 *c = part_rgb[part < CREASE_N_PARTS ? part : 0];

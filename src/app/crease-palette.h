@@ -15,6 +15,9 @@ void crease_region_color (int r, GdkRGBA *color);
 /* Replaces the colour of region @r (1..8), e.g. from the preferences; main thread, before
  * the windows that use it are made. */
 void crease_region_color_set (int r, const GdkRGBA *color);
+/* Colour of the outline of the mouth filled from the source (mint: apart from the
+ * region colours and from lips, teeth and skin). */
+void crease_mouth_color (GdkRGBA *color);
 /* Colour of a landmark part. */
 void crease_part_color (CreasePart part, GdkRGBA *color);
 

@@ -36,6 +36,16 @@ CreaseResultMode crease_result_view_get_mode (CreaseResultView *view);
 void crease_result_view_flip (CreaseResultView *view);
 gboolean crease_result_view_flipped (CreaseResultView *view);
 void crease_result_view_set_overlay (CreaseResultView *view, gboolean visible, double opacity);
+/* The mouth filled from the source (doc/algorithm.md §10) in the result shown: @mask (nullable:
+ * none was filled) on the te grid, which lies at (@frame_x, @frame_y) of a target
+ * @reduction times smaller than the one shown (a drag preview). Copied. */
+void crease_result_view_set_mouth (CreaseResultView *view, const CreaseLabels *mask, int frame_x,
+                                   int frame_y, int reduction);
+/* Its outline and a light tint over the result, when asked for. */
+void crease_result_view_set_mouth_visible (CreaseResultView *view, gboolean visible);
+/* TRUE when the mouth is drawn now: asked for, a mouth filled, the result current (not
+ * out of date) and a mode that shows the result's picture (every one but Diff). */
+gboolean crease_result_view_mouth_shown (CreaseResultView *view);
 
 /* The textures the current mode shows, for the next worker request. */
 CreaseTextures crease_result_view_needs (CreaseResultView *view);

@@ -18,6 +18,7 @@ struct _CreaseSidePanel {
   GtkLabel *updated;
   GtkSpinButton *d0, *sigma, *epsilon;
   GtkCheckButton *mouth_check, *align_check, *colour_check;
+  GtkCheckButton *mouth_on_result;
   GtkGrid *regions;
   GtkToggleButton *mode_paint, *mode_erase, *mode_fill;
   GtkSpinButton *radius;
@@ -40,7 +41,10 @@ struct _CreaseSidePanel {
 
 G_DEFINE_FINAL_TYPE (CreaseSidePanel, crease_side_panel, GTK_TYPE_WIDGET)
 
-enum { PROP_0, PROP_MIRROR, PROP_OVERLAY_VISIBLE, PROP_OVERLAY_ON_RESULT, PROP_OVERLAY_OPACITY, N_PROPS };
+enum {
+  PROP_0, PROP_MIRROR, PROP_OVERLAY_VISIBLE, PROP_OVERLAY_ON_RESULT, PROP_OVERLAY_OPACITY,
+  PROP_MOUTH_ON_RESULT, N_PROPS
+};
 static GParamSpec *properties[N_PROPS];
 
 static void
@@ -255,7 +259,10 @@ on_switch (GtkCheckButton *check, CreaseSidePanel *self)
   gboolean on = gtk_check_button_get_active (check);
 
   if (check == self->mouth_check)
-    edit_params (self, NULL, set_mouth, on, 0);
+    {
+      gtk_widget_set_sensitive (GTK_WIDGET (self->mouth_on_result), on);
+      edit_params (self, NULL, set_mouth, on, 0);
+    }
   else if (check == self->align_check)
     edit_params (self, NULL, set_align, on, 0);
   else
@@ -357,6 +364,12 @@ on_overlay (CreaseSidePanel *self)
 }
 
 static void
+on_mouth_on_result (CreaseSidePanel *self)
+{
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_MOUTH_ON_RESULT]);
+}
+
+static void
 on_mirror (CreaseSidePanel *self)
 {
   g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_MIRROR]);
@@ -427,6 +440,7 @@ sync_from_document (CreaseSidePanel *self)
   gtk_spin_button_set_value (self->sigma, p->eri_sigma);
   gtk_spin_button_set_value (self->epsilon, p->eri_epsilon);
   gtk_check_button_set_active (self->mouth_check, p->mouth != CREASE_MOUTH_TARGET);
+  gtk_widget_set_sensitive (GTK_WIDGET (self->mouth_on_result), p->mouth != CREASE_MOUTH_TARGET);
   gtk_check_button_set_active (self->align_check, p->align_source != CREASE_ALIGN_OFF);
   gtk_check_button_set_active (self->colour_check, p->colour != CREASE_COLOUR_LUMA);
   for (int r = 1; r <= N_REGIONS; r++)
@@ -488,6 +502,12 @@ crease_side_panel_get_overlay_on_result (CreaseSidePanel *self)
   return gtk_check_button_get_active (self->overlay_on_result);
 }
 
+gboolean
+crease_side_panel_get_mouth_on_result (CreaseSidePanel *self)
+{
+  return gtk_check_button_get_active (self->mouth_on_result);
+}
+
 double
 crease_side_panel_get_overlay_opacity (CreaseSidePanel *self)
 {
@@ -512,6 +532,9 @@ crease_side_panel_get_property (GObject *object, guint prop_id, GValue *value, G
       break;
     case PROP_OVERLAY_OPACITY:
       g_value_set_double (value, crease_side_panel_get_overlay_opacity (self));
+      break;
+    case PROP_MOUTH_ON_RESULT:
+      g_value_set_boolean (value, crease_side_panel_get_mouth_on_result (self));
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -550,6 +573,8 @@ crease_side_panel_class_init (CreaseSidePanelClass *klass)
                                                              G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
   properties[PROP_OVERLAY_OPACITY] = g_param_spec_double ("overlay-opacity", NULL, NULL, 0, 1, 0.45,
                                                           G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
+  properties[PROP_MOUTH_ON_RESULT] = g_param_spec_boolean ("mouth-on-result", NULL, NULL, FALSE,
+                                                           G_PARAM_READABLE | G_PARAM_STATIC_STRINGS);
   g_object_class_install_properties (object_class, N_PROPS, properties);
 
   gtk_widget_class_set_template_from_resource (widget_class, "/org/crease/Crease/crease-side-panel.ui");
@@ -562,6 +587,7 @@ crease_side_panel_class_init (CreaseSidePanelClass *klass)
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, updated);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, d0);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mouth_check);
+  gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, mouth_on_result);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, align_check);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, colour_check);
   gtk_widget_class_bind_template_child (widget_class, CreaseSidePanel, sigma);
@@ -612,4 +638,5 @@ crease_side_panel_init (CreaseSidePanel *self)
   g_signal_connect_swapped (self->overlay_on_result, "toggled", G_CALLBACK (on_overlay), self);
   g_signal_connect_swapped (self->opacity, "value-changed", G_CALLBACK (on_overlay), self);
   g_signal_connect_swapped (self->mirror, "toggled", G_CALLBACK (on_mirror), self);
+  g_signal_connect_swapped (self->mouth_on_result, "toggled", G_CALLBACK (on_mouth_on_result), self);
 }

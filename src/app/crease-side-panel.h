@@ -12,7 +12,8 @@ G_BEGIN_DECLS
 #define CREASE_TYPE_SIDE_PANEL (crease_side_panel_get_type ())
 G_DECLARE_FINAL_TYPE (CreaseSidePanel, crease_side_panel, CREASE, SIDE_PANEL, GtkWidget)
 
-/* Properties (notified): "mirror", "overlay-visible", "overlay-on-result" (boolean), "overlay-opacity" (double). */
+/* Properties (notified): "mirror", "overlay-visible", "overlay-on-result", "mouth-on-result"
+ * (boolean), "overlay-opacity" (double). */
 
 void crease_side_panel_setup (CreaseSidePanel *panel, CreaseDocument *doc, CreaseBrushTool *brush);
 /* Shows CorD and CorD0 of @result (nullable: none yet), overall and per region, and when
@@ -31,5 +32,7 @@ gboolean crease_side_panel_get_mirror (CreaseSidePanel *panel);
 gboolean crease_side_panel_get_overlay_visible (CreaseSidePanel *panel);
 gboolean crease_side_panel_get_overlay_on_result (CreaseSidePanel *panel);
 double crease_side_panel_get_overlay_opacity (CreaseSidePanel *panel);
+/* The outline of the mouth filled from the source (doc/algorithm.md §10) asked for on the result. */
+gboolean crease_side_panel_get_mouth_on_result (CreaseSidePanel *panel);
 
 G_END_DECLS

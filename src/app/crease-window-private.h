@@ -37,6 +37,7 @@ struct _CreaseWindow {
   gboolean busy;                  /* answered < submitted */
   int preview_reduction;          /* 0: chosen from the result view's zoom */
   gboolean fold_shown;
+  gboolean mouth_shown;           /* the filled mouth is drawn on the result ("mouth-overlay") */
   gboolean previewed;             /* the last request was a preview */
   gboolean aligned;               /* photos on one grid: runs without landmarks (doc/algorithm.md §8) */
   int edited_role;                /* the photo whose landmarks changed last, or -1 */

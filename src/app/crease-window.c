@@ -21,7 +21,7 @@ G_DEFINE_FINAL_TYPE (CreaseWindow, crease_window, GTK_TYPE_APPLICATION_WINDOW)
 enum {
   PROP_0, PROP_TOOL, PROP_RESULT_MODE, PROP_BUSY, PROP_RESULT_GENERATION, PROP_MESSAGE,
   PROP_PREVIEW_REDUCTION, PROP_SUGGESTED_REGIONS, PROP_DETECTING, PROP_ALIGNED,
-  PROP_STALE, N_PROPS
+  PROP_STALE, PROP_MOUTH_OVERLAY, N_PROPS
 };
 enum { RESULT_SHOWN, LANDMARKS_DETECTED, N_SIGNALS };
 static GParamSpec *properties[N_PROPS];
@@ -80,6 +80,31 @@ preview_reduction (CreaseWindow *self)
   return f;
 }
 
+/* "mouth-overlay" follows what the result view draws. */
+static void
+update_mouth_overlay (CreaseWindow *self)
+{
+  gboolean shown = crease_result_view_mouth_shown (self->result_view);
+
+  if (shown == self->mouth_shown)
+    return;
+  self->mouth_shown = shown;
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_MOUTH_OVERLAY]);
+}
+
+/* The filled mouth's outline is asked for in the side panel, and only while the document
+ * fills the mouth: clicking the switch off hides it at once, before the run without it. */
+static void
+apply_mouth (CreaseWindow *self)
+{
+  const CreaseParams *params = crease_document_get_params (self->doc);
+
+  crease_result_view_set_mouth_visible (self->result_view,
+                                        crease_side_panel_get_mouth_on_result (self->side_panel)
+                                        && params->mouth != CREASE_MOUTH_TARGET);
+  update_mouth_overlay (self);
+}
+
 /* The result view and the figures stop claiming to match the document (@reason nullable:
  * they match again). Without a picture, the view says the reason instead. */
 static void
@@ -93,6 +118,7 @@ mark_stale (CreaseWindow *self, const char *reason)
   crease_side_panel_set_stale (self->side_panel, reason);
   crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE], reason ? reason
                                  : _("The result appears here once three photos are open"));
+  update_mouth_overlay (self);
 }
 
 /* Aligned photos (doc/algorithm.md §8) are the user's choice (win.aligned), never a fallback: without
@@ -329,6 +355,9 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
       crease_window_hide_message (self);
     }
   crease_result_view_take (self->result_view, reply);
+  crease_result_view_set_mouth (self->result_view, reply->result->mouth_mask,
+                                reply->result->frame_x, reply->result->frame_y, reply->reduction);
+  update_mouth_overlay (self);
   crease_worker_discard (self->worker, g_steal_pointer (&self->result),
                          (GDestroyNotify) crease_result_free);
   self->result = g_steal_pointer (&reply->result);
@@ -375,6 +404,8 @@ on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
     note_edited_role (self, what);
   if (what & CREASE_CHANGE_PHOTO)
     update_photo_views (self);
+  if (what & CREASE_CHANGE_PARAMS)
+    apply_mouth (self);
   if (what != CREASE_CHANGE_NAMES)
     schedule_run (self, !(what & CREASE_CHANGE_PHOTO));
 }
@@ -393,6 +424,7 @@ crease_window_load_inputs (CreaseWindow *self, const CreaseInputs *inputs)
 {
   mark_stale (self, NULL);
   crease_result_view_clear (self->result_view);
+  update_mouth_overlay (self);
   g_clear_pointer (&self->result, crease_result_free);
   crease_side_panel_show_result (self->side_panel, NULL, 0, 1);
   crease_window_show_repairs (self, 1);
@@ -567,6 +599,7 @@ static void
 apply_result_mode (CreaseWindow *self)
 {
   crease_result_view_set_mode (self->result_view, crease_result_mode_from_string (self->result_mode));
+  update_mouth_overlay (self);
   if (!crease_result_view_complete (self->result_view))
     schedule_run (self, FALSE);
 }
@@ -609,6 +642,9 @@ crease_window_get_property (GObject *object, guint prop_id, GValue *value, GPara
       break;
     case PROP_STALE:
       g_value_set_string (value, crease_result_view_get_stale (self->result_view));
+      break;
+    case PROP_MOUTH_OVERLAY:
+      g_value_set_boolean (value, self->mouth_shown);
       break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
@@ -725,6 +761,8 @@ crease_window_class_init (CreaseWindowClass *klass)
                                                   G_PARAM_READWRITE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   properties[PROP_STALE] = g_param_spec_string ("stale", NULL, NULL, NULL,
                                                 G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_MOUTH_OVERLAY] = g_param_spec_boolean ("mouth-overlay", NULL, NULL, FALSE,
+                                                         G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   g_object_class_install_properties (object_class, N_PROPS, properties);
   signals[RESULT_SHOWN] = g_signal_new ("result-shown", G_TYPE_FROM_CLASS (klass), G_SIGNAL_RUN_LAST,
                                         0, NULL, NULL, NULL, G_TYPE_NONE, 2, G_TYPE_UINT64,
@@ -851,6 +889,8 @@ crease_window_init (CreaseWindow *self)
   g_signal_connect_swapped (self->side_panel, "notify::overlay-opacity", G_CALLBACK (apply_overlay), self);
   g_signal_connect_swapped (self->side_panel, "notify::overlay-on-result", G_CALLBACK (apply_overlay), self);
   g_signal_connect_swapped (self->side_panel, "notify::mirror", G_CALLBACK (apply_mirror), self);
+  g_signal_connect_swapped (self->side_panel, "notify::mouth-on-result", G_CALLBACK (apply_mouth),
+                            self);
   g_signal_connect_swapped (self->doc, "notify::can-undo", G_CALLBACK (update_history_actions), self);
   g_signal_connect_swapped (self->message_label, "notify::label", G_CALLBACK (notify_message), self);
   g_signal_connect_swapped (self->message_revealer, "notify::reveal-child",

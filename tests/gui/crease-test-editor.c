@@ -150,13 +150,14 @@ write_state (CreaseWindow *window, Hook *hook)
   g_autofree char *message = NULL;
   g_autofree char *stale = NULL;
   guint64 generation = 0;
-  gboolean busy = FALSE, detecting = FALSE;
+  gboolean busy = FALSE, detecting = FALSE, mouth = FALSE;
   int suggested = 0;
   GString *s = g_string_new (NULL);
   g_autoptr (GError) error = NULL;
 
   g_object_get (window, "result-generation", &generation, "busy", &busy, "message", &message,
-                "suggested-regions", &suggested, "detecting", &detecting, "stale", &stale, NULL);
+                "suggested-regions", &suggested, "detecting", &detecting, "stale", &stale,
+                "mouth-overlay", &mouth, NULL);
   g_string_append_printf (s, "generation=%" G_GUINT64_FORMAT "\n", generation);
   g_string_append_printf (s, "busy=%d\n", busy);
   g_string_append_printf (s, "revision=%" G_GUINT64_FORMAT "\n", crease_document_get_revision (doc));
@@ -172,6 +173,10 @@ write_state (CreaseWindow *window, Hook *hook)
     append_bounds (s, "button.message_action", action, w);
   g_string_append_printf (s, "suggested=%d\n", suggested);
   g_string_append_printf (s, "detect_busy=%d\n", detecting);
+  /* The filled mouth outlined on the result; the two check buttons that govern it. */
+  g_string_append_printf (s, "mouth_overlay=%d\n", mouth);
+  append_bounds (s, "button.mouth_check", find (w, by_id, "mouth_check"), w);
+  append_bounds (s, "button.mouth_on_result", find (w, by_id, "mouth_on_result"), w);
   append_line (s, "detect_message", hook->detected);
   append_labels (s, crease_document_get_labels (doc));
   append_suggestion_button (s, "button.accept", "win.accept-suggestion", w, suggested);
@@ -261,6 +266,7 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   static const char *watched[] = {
     "notify::result-generation", "notify::busy", "notify::message", "notify::title",
     "notify::suggested-regions", "notify::detecting", "notify::stale",
+    "notify::mouth-overlay",
   };
   static int n_windows;
   const char *path = g_getenv ("CREASE_TEST_STATE");
