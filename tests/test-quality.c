@@ -70,12 +70,20 @@ case_run_mouth (Case *c, CreaseMouthMode mouth)
   return case_run_methods (c, CREASE_METHOD_WARP, mouth, CREASE_ALIGN_OFF, CREASE_COLOUR_LUMA);
 }
 
-/* An open smile onto a closed (or ajar) mouth: opened, contrasted, no seam; off, the
- * target's lips are only stretched. The seam is measured as the issue asks, the mean
- * |∇Y| along the inner lip, but against the source's own inner lip rather than the
- * result's outer lip: an open mouth's inner lip is an edge (lip against teeth), in the
- * source itself 2-3 times steeper than its outer lip, and a fill without a seam keeps
- * that edge and adds no step to it (within 15 %).
+/* An open smile onto a closed (or ajar) mouth: opened, contrasted, no seam, the teeth
+ * not tinted; off, the target's lips are only stretched. The seam is measured as the
+ * issue asks, the mean |∇Y| along the inner lip, but against the source's own inner lip
+ * rather than the result's outer lip: an open mouth's inner lip is an edge (lip against
+ * teeth). Measured on the London set's open smiles (inner-lip gap over 15 % of the
+ * mouth's width), the source's own inner lip is steeper than its outer lip in 5 of 6:
+ * 002 1.93, 010 1.68, 025 1.75, 030 2.08, 061 1.20 times (140 0.80), so a faithful
+ * result cannot meet "no higher than the outer lip"; a fill without a seam keeps that
+ * edge and adds no step to it (within 15 %). doc/algorithm.md §10.
+ * The tint: the mean chromaticity inside the result's mouth may move from the source's
+ * inner mouth towards the colour of the target's lips around it by at most a quarter of
+ * the way (f.tint; where the two colours are too close for a share to mean anything, by
+ * at most 0.0075 in chromaticity). A Poisson fill of U and V gave 0.36-0.69 on these
+ * pairs: pink teeth.
  * @gap_share: the least gap, as a share of the source's, that the transfer must give
  * (doc/algorithm.md §2 moves the lips by se - sn, so a source whose neutral mouth is open gives
  * a result less open than its expression). */
@@ -106,6 +114,10 @@ check_mouth (const char *sn, const char *se, const char *tn, double gap_share)
                   f_off.grad_inner, f_on.grad_outer, f_on.grad_inner / f_on.grad_outer,
                   f_on.grad_inner_source, f_on.grad_outer_source,
                   f_on.grad_inner_source / f_on.grad_outer_source);
+  g_test_message ("mouth %s -> %s: chromaticity inside (%.4f, %.4f), source (%.4f, %.4f), "
+                  "target's lips (%.4f, %.4f): tint %.3f", se, tn, f_on.chroma_inside[0],
+                  f_on.chroma_inside[1], f_on.chroma_source[0], f_on.chroma_source[1],
+                  f_on.chroma_lips[0], f_on.chroma_lips[1], f_on.tint);
   g_assert_nonnull (on->mouth_mask);
   g_assert_null (off->mouth_mask);
   g_assert_cmpint (on->mouth, ==, CREASE_MOUTH_SOURCE);
@@ -113,6 +125,12 @@ check_mouth (const char *sn, const char *se, const char *tn, double gap_share)
   g_assert_cmpfloat (f_on.std_inside, >=, 0.6 * f_on.std_source);
   g_assert_cmpfloat (f_off.std_inside, <, 0.6 * f_on.std_source);
   g_assert_cmpfloat (f_on.grad_inner, <=, 1.15 * f_on.grad_inner_source);
+  if (hypot (f_on.chroma_lips[0] - f_on.chroma_source[0],
+             f_on.chroma_lips[1] - f_on.chroma_source[1]) >= 0.03)
+    g_assert_cmpfloat (f_on.tint, <=, 0.25);
+  else
+    g_assert_cmpfloat (hypot (f_on.chroma_inside[0] - f_on.chroma_source[0],
+                              f_on.chroma_inside[1] - f_on.chroma_source[1]), <=, 0.0075);
   crease_inputs_clear (&c.in);
 }
 

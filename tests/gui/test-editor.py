@@ -252,6 +252,97 @@ def stale_on_failure(exe, out):
         editor.close()
 
 
+MINT = (0, 255, 160)   # crease_mouth_color (src/app/crease-palette.c)
+
+
+def mint_pixels(shot, box):
+    """Pixels near the mouth outline's colour inside @box (screen x0, y0, x1, y1)."""
+    n = 0
+    for y in range(int(box[1]), int(box[3]) + 1):
+        for x in range(int(box[0]), int(box[2]) + 1):
+            r, g, b = pixel(shot, x, y)
+            if abs(r - MINT[0]) + abs(g - MINT[1]) + abs(b - MINT[2]) < 90:
+                n += 1
+    return n
+
+
+def click_check(editor, key):
+    x, y, w, h = numbers(editor.state['button.' + key])
+    # The box of a GtkCheckButton is at its left end.
+    xdo('mousemove', round(editor.origin[0] + x + 10), round(editor.origin[1] + y + h / 2))
+    time.sleep(0.3)
+    xdo('click', 1)
+
+
+def wait_state(editor, key, value, timeout=60.0):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        s = read_state(editor.state_path)
+        if s.get(key) == value and s.get('busy') == '0':
+            time.sleep(0.5)   # the frame that shows it
+            editor.state = read_state(editor.state_path)
+            return editor.state
+        time.sleep(0.2)
+    raise SystemExit('%s did not become %r: %r' % (key, value, read_state(editor.state_path)))
+
+
+def mouth_overlay(exe, out):
+    """doc/algorithm.md §10: an open smile (030) onto a closed mouth (119) fills the mouth
+    from the source. "Outline the filled mouth on the result" (off at first) draws the
+    filled mask in mint on the result: mint pixels inside the result's mouth, none
+    elsewhere in the view; clicking the fill switch off hides it at once and the next
+    result has no filled mouth (no mint anywhere); on again, it comes back."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    photos = [os.path.join(faces, 'neutral', '030.jpg'), os.path.join(faces, 'smiling', '030.jpg'),
+              os.path.join(faces, 'neutral', '119.jpg')]
+    missing = [p for p in photos if not os.path.exists(p)]
+    assert not missing, 'missing test photos: %r' % missing
+    editor = Editor(exe, out, photos)
+    try:
+        x0, y0, w, h = numbers(editor.state['view.te'])
+        view = (editor.origin[0] + x0 + 2, editor.origin[1] + y0 + 2,
+                editor.origin[0] + x0 + w - 3, editor.origin[1] + y0 + h - 30)
+        lips = [editor.screen('te', *editor.landmark('te', i)) for i in range(48, 60)]
+        inner = [editor.screen('te', *editor.landmark('te', i)) for i in range(60, 68)]
+        mouth = (min(p[0] for p in lips) - 3, min(p[1] for p in lips) - 3,
+                 max(p[0] for p in lips) + 3, max(p[1] for p in lips) + 3)
+        opened = (min(p[0] for p in inner) - 3, min(p[1] for p in inner) - 3,
+                  max(p[0] for p in inner) + 3, max(p[1] for p in inner) + 3)
+        assert editor.state['mouth_overlay'] == '0', 'the mouth outline is on by default'
+        off = screenshot(os.path.join(out, '9-mouth-off.png'))
+        assert mint_pixels(off, view) == 0, 'mint on the result before the outline was asked for'
+
+        click_check(editor, 'mouth_on_result')
+        wait_state(editor, 'mouth_overlay', '1')
+        on = screenshot(os.path.join(out, '9-mouth-on.png'))
+        inside, total = mint_pixels(on, opened), mint_pixels(on, view)
+        log('mouth outline on: %d mint pixels round the opened mouth, %d in the whole view'
+            % (inside, total))
+        assert inside >= 40, 'no outline round the filled mouth'
+        assert total == inside, 'mint outside the filled mouth'
+        assert mint_pixels(on, mouth) == inside
+
+        revision = int(editor.state['revision'])
+        click_check(editor, 'mouth_check')
+        editor.state = wait_settled(editor.state_path, revision)
+        assert editor.state['mouth_overlay'] == '0', 'the outline outlived the fill switch'
+        unfilled = screenshot(os.path.join(out, '9-mouth-unfilled.png'))
+        log('fill off: %d mint pixels; the mouth changed by %.1f'
+            % (mint_pixels(unfilled, view), patch_difference(off, unfilled,
+                                                             (opened[0] + opened[2]) / 2,
+                                                             (opened[1] + opened[3]) / 2, 3)))
+        assert mint_pixels(unfilled, view) == 0, 'mint on a result without a filled mouth'
+
+        revision = int(editor.state['revision'])
+        click_check(editor, 'mouth_check')
+        editor.state = wait_settled(editor.state_path, revision)
+        wait_state(editor, 'mouth_overlay', '1')
+        again = screenshot(os.path.join(out, '9-mouth-again.png'))
+        assert mint_pixels(again, opened) >= 40, 'the outline did not come back with the fill'
+    finally:
+        editor.close()
+
+
 def main():
     exe, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
@@ -266,6 +357,7 @@ def main():
         editor.close()
     bad_input(exe, out)
     stale_on_failure(exe, out)
+    mouth_overlay(exe, out)
     print('ok')
 
 
