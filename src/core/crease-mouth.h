@@ -20,7 +20,8 @@ CreaseLabels *crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmark
  * @se) by the fan of triangles from the polygon's centroid to its edges, and the result
  * solves the Poisson equation whose guidance is F_se's gradients (the 8-neighbour
  * differences of doc/algorithm.md §5 with λ = 1) and whose boundary is the target's lips around the
- * mask, channel by channel. @solver caches the factorisation between calls (a pointer to
+ * mask, for Y; U and V keep F_se's chromaticity at that light, the Poisson colour only in
+ * a ring along the lips (0.03 IOD, fading). @solver caches the factorisation between calls (a pointer to
  * NULL at first; free with crease_dawf_solver_free). doc/algorithm.md §10. */
 gboolean crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                             const CreaseLandmarks *se, const CreaseLandmarks *te,

@@ -291,7 +291,8 @@ def mouth_overlay(exe, out):
     from the source. "Outline the filled mouth on the result" (off at first) draws the
     filled mask in mint on the result: mint pixels inside the result's mouth, none
     elsewhere in the view; clicking the fill switch off hides it at once and the next
-    result has no filled mouth (no mint anywhere); on again, it comes back."""
+    result has no filled mouth (no mint anywhere); on again, it comes back. An out-of-date
+    result (a drag that gives none) does not show it."""
     faces = os.environ.get('CREASE_FACES_DIR', '')
     photos = [os.path.join(faces, 'neutral', '030.jpg'), os.path.join(faces, 'smiling', '030.jpg'),
               os.path.join(faces, 'neutral', '119.jpg')]
@@ -321,6 +322,38 @@ def mouth_overlay(exe, out):
         assert inside >= 40, 'no outline round the filled mouth'
         assert total == inside, 'mint outside the filled mouth'
         assert mint_pixels(on, mouth) == inside
+
+        # A change that gives no result: the old result is out of date, and so is its
+        # mouth (the target's chin dragged over its nose, held; Ctrl+Z after release).
+        cx, cy = editor.landmark('tn', 8)
+        nx, ny = editor.landmark('tn', 33)
+        sx, sy = editor.screen('tn', cx, cy)
+        tx, ty = editor.screen('tn', nx + 25, ny - 40)
+        xdo('mousemove', round(sx), round(sy))
+        time.sleep(0.2)
+        xdo('mousedown', 1)
+        for t in (0.25, 0.5, 0.75, 1.0):
+            xdo('mousemove', round(sx + t * (tx - sx)), round(sy + t * (ty - sy)))
+            time.sleep(0.1)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline:
+            s = read_state(editor.state_path)
+            if s.get('stale') and s.get('busy') == '0':
+                break
+            time.sleep(0.2)
+        else:
+            raise SystemExit('the failed drag did not mark the result: %r' % read_state(editor.state_path))
+        time.sleep(0.5)
+        stale = screenshot(os.path.join(out, '9-mouth-stale.png'))
+        s = read_state(editor.state_path)
+        log('out of date: mouth_overlay=%s, %d mint pixels' % (s['mouth_overlay'], mint_pixels(stale, view)))
+        assert s['mouth_overlay'] == '0' and mint_pixels(stale, view) == 0, \
+            'the outline stayed on an out-of-date result'
+        xdo('mouseup', 1)
+        time.sleep(1.0)
+        xdo('key', 'ctrl+z')
+        wait_state(editor, 'stale', '')
+        wait_state(editor, 'mouth_overlay', '1')
 
         revision = int(editor.state['revision'])
         click_check(editor, 'mouth_check')
