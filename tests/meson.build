@@ -27,6 +27,7 @@ unit_tests = {
   'hostile': {'timeout': 120},
   'repair': {'timeout': 120},
   'quality': {'timeout': 300},
+  'flow': {'timeout': 120},
   'facebox': {'timeout': 120},
 }
 
@@ -70,3 +71,7 @@ subdir('fuzz')
 test('install-clean', find_program('../build-aux/check-install'),
   args: [meson.project_source_root(), meson.project_build_root()],
   suite: 'install', timeout: 120, is_parallel: false)
+
+# Not a test: prints the skin-detail figures of any photo set (tests/tools/skin-figures.c).
+executable('skin-figures', 'tools/skin-figures.c', dependencies: crease_core,
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])

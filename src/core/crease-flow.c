@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Dense alignment of the source pair: a smooth pyramidal Horn–Schunck flow on Y. */
+/* Dense alignment of the source pair: a smooth Horn–Schunck flow on the skin's fine texture. */
 #include "config.h"
 
 #include <math.h>
@@ -7,18 +7,18 @@
 
 #include "crease-eri.h"
 #include "crease-flow.h"
+#include "crease-parallel.h"
 
-#define MAX_LEVELS 6
+/* Two levels: the mesh has already aligned the pair to a few pixels, and a coarser level
+ * sees only wrinkle-scale structure, which the flow must not follow (doc/algorithm.md §10). */
+#define LEVELS 2
 #define MIN_SIDE 24
-#define WARPS 3
-#define ITERATIONS 40
+#define WARPS 2
+#define ITERATIONS 20
 #define FADE_PX 16.0
-/* The flow is smooth, so it is found on a grid of at most this many pixels and
- * interpolated up: the finest levels would cost most and add little. */
-#define MAX_FLOW_PIXELS 160000
-/* The band the flow is found on (σ in pixels of the te grid), and its gain. */
-#define TEXTURE_FINE 0.7
-#define TEXTURE_COARSE 3.0
+/* The flow is found on Y - G(σ) (in pixels of the te grid): pores, stubble, fine
+ * hair. A wrinkle (σ 2-4 px) has little energy there, so it pulls the flow little. */
+#define TEXTURE_SIGMA 1.0
 
 typedef struct {
   int w, h;
@@ -41,6 +41,42 @@ sample (const float *p, int w, int h, float x, float y)
   fy = y - iy;
   return (1 - fy) * ((1 - fx) * p[iy * w + ix] + fx * p[iy * w + ix1])
          + fy * ((1 - fx) * p[iy1 * w + ix] + fx * p[iy1 * w + ix1]);
+}
+
+/* Catmull-Rom weights of the samples at -1, 0, 1, 2 for an offset @t in [0, 1). */
+static void
+cubic_weights (float t, float *w)
+{
+  float t2 = t * t, t3 = t2 * t;
+
+  w[0] = 0.5f * (-t3 + 2 * t2 - t);
+  w[1] = 0.5f * (3 * t3 - 5 * t2 + 2);
+  w[2] = 0.5f * (-3 * t3 + 4 * t2 + t);
+  w[3] = 0.5f * (t3 - t2);
+}
+
+static float
+sample_cubic (const float *p, int w, int h, float x, float y)
+{
+  int ix, iy;
+  float wx[4], wy[4], s = 0;
+
+  x = CLAMP (x, 0.0f, (float) (w - 1));
+  y = CLAMP (y, 0.0f, (float) (h - 1));
+  ix = (int) x;
+  iy = (int) y;
+  cubic_weights (x - ix, wx);
+  cubic_weights (y - iy, wy);
+  for (int j = 0; j < 4; j++)
+    {
+      const float *row = p + (gsize) CLAMP (iy - 1 + j, 0, h - 1) * w;
+      float r = 0;
+
+      for (int i = 0; i < 4; i++)
+        r += wx[i] * row[CLAMP (ix - 1 + i, 0, w - 1)];
+      s += wy[j] * r;
+    }
+  return s;
 }
 
 /* [1 4 6 4 1] / 16 blur, then every second pixel. */
@@ -73,50 +109,108 @@ downsample (const float *in, int w, int h, int *ow, int *oh)
   return out;
 }
 
-/* One pyramid level: a few warps, each followed by Gauss–Seidel sweeps of Horn–Schunck
- * linearised about the current flow. */
+typedef struct {
+  const Level *lv;
+  float *u, *v;
+  const float *ix, *iy, *it, *u0, *v0, *mw;
+  float a2, cap;
+  int colour;
+} Sweep;
+
+static void
+rows_of (guint index, guint n, int h, int *r0, int *r1)
+{
+  *r0 = (int) ((gint64) h * index / n);
+  *r1 = (int) ((gint64) h * (index + 1) / n);
+}
+
+/* The data terms of the current warp: derivatives of the mean of both images (warped
+ * moving), and the difference. */
+static void
+derivatives_job (guint index, guint n, gpointer data)
+{
+  const Sweep *s = data;
+  const Level *lv = s->lv;
+  int w = lv->w, h = lv->h, r0, r1;
+  float *ix = (float *) s->ix, *iy = (float *) s->iy, *it = (float *) s->it;
+  const float *mw = s->mw;
+
+  rows_of (index, n, h, &r0, &r1);
+  for (int y = r0; y < r1; y++)
+    for (int x = 0; x < w; x++)
+      {
+        int i = y * w + x, xl = MAX (x - 1, 0), xr = MIN (x + 1, w - 1);
+        int yu = MAX (y - 1, 0), yd = MIN (y + 1, h - 1);
+        float dxm = (mw[y * w + xr] - mw[y * w + xl]) / MAX (xr - xl, 1);
+        float dxf = (lv->fixed[y * w + xr] - lv->fixed[y * w + xl]) / MAX (xr - xl, 1);
+        float dym = (mw[yd * w + x] - mw[yu * w + x]) / MAX (yd - yu, 1);
+        float dyf = (lv->fixed[yd * w + x] - lv->fixed[yu * w + x]) / MAX (yd - yu, 1);
+        ix[i] = 0.5f * (dxm + dxf);
+        iy[i] = 0.5f * (dym + dyf);
+        it[i] = mw[i] - lv->fixed[i];
+      }
+}
+
+static void
+warp_job (guint index, guint n, gpointer data)
+{
+  const Sweep *s = data;
+  const Level *lv = s->lv;
+  int w = lv->w, h = lv->h, r0, r1;
+  float *mw = (float *) s->mw;
+
+  rows_of (index, n, h, &r0, &r1);
+  for (int y = r0; y < r1; y++)
+    for (int x = 0; x < w; x++)
+      mw[y * w + x] = sample (lv->moving, w, h, x + s->u[y * w + x], y + s->v[y * w + x]);
+}
+
+/* Half a red-black Gauss–Seidel sweep: the pixels of one colour, each of which reads only
+ * neighbours of the other, so rows run in parallel and the result does not depend on
+ * the number of threads. */
+static void
+sweep_job (guint index, guint n, gpointer data)
+{
+  const Sweep *s = data;
+  int w = s->lv->w, h = s->lv->h, r0, r1;
+  float *u = s->u, *v = s->v;
+
+  rows_of (index, n, h, &r0, &r1);
+  for (int y = r0; y < r1; y++)
+    for (int x = (y + s->colour) & 1; x < w; x += 2)
+      {
+        int i = y * w + x, l = x > 0 ? i - 1 : i, r = x < w - 1 ? i + 1 : i;
+        int up = y > 0 ? i - w : i, dn = y < h - 1 ? i + w : i;
+        float ub = 0.25f * (u[l] + u[r] + u[up] + u[dn]);
+        float vb = 0.25f * (v[l] + v[r] + v[up] + v[dn]);
+        float t = (s->ix[i] * (ub - s->u0[i]) + s->iy[i] * (vb - s->v0[i]) + s->it[i])
+                  / (s->a2 + s->ix[i] * s->ix[i] + s->iy[i] * s->iy[i]);
+        u[i] = CLAMP (ub - s->ix[i] * t, -s->cap, s->cap);
+        v[i] = CLAMP (vb - s->iy[i] * t, -s->cap, s->cap);
+      }
+}
+
+/* One pyramid level: a few warps, each followed by red-black Gauss–Seidel sweeps of
+ * Horn–Schunck linearised about the current flow. */
 static void
 solve_level (const Level *lv, float *u, float *v, double alpha, float cap)
 {
-  int w = lv->w, h = lv->h;
-  gsize n = (gsize) w * h;
+  gsize n = (gsize) lv->w * lv->h;
   g_autofree float *ix = g_new (float, n), *iy = g_new (float, n), *it = g_new (float, n);
   g_autofree float *u0 = g_new (float, n), *v0 = g_new (float, n), *mw = g_new (float, n);
-  float a2 = (float) (alpha * alpha);
+  Sweep s = { lv, u, v, ix, iy, it, u0, v0, mw, (float) (alpha * alpha), cap, 0 };
+  /* at least 2 rows a piece, and a piece per thread on a large grid */
+  guint chunks = MAX (1, MIN ((guint) lv->h / 2, crease_parallel_chunks (4 * n)));
 
   for (int warp = 0; warp < WARPS; warp++)
     {
-      for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++)
-          mw[y * w + x] = sample (lv->moving, w, h, x + u[y * w + x], y + v[y * w + x]);
-      for (int y = 0; y < h; y++)
-        for (int x = 0; x < w; x++)
-          {
-            int i = y * w + x, xl = MAX (x - 1, 0), xr = MIN (x + 1, w - 1);
-            int yu = MAX (y - 1, 0), yd = MIN (y + 1, h - 1);
-            float dxm = (mw[y * w + xr] - mw[y * w + xl]) / MAX (xr - xl, 1);
-            float dxf = (lv->fixed[y * w + xr] - lv->fixed[y * w + xl]) / MAX (xr - xl, 1);
-            float dym = (mw[yd * w + x] - mw[yu * w + x]) / MAX (yd - yu, 1);
-            float dyf = (lv->fixed[yd * w + x] - lv->fixed[yu * w + x]) / MAX (yd - yu, 1);
-            ix[i] = 0.5f * (dxm + dxf);
-            iy[i] = 0.5f * (dym + dyf);
-            it[i] = mw[i] - lv->fixed[i];
-          }
+      crease_parallel_for (chunks, warp_job, &s);
+      crease_parallel_for (chunks, derivatives_job, &s);
       memcpy (u0, u, n * sizeof (float));
       memcpy (v0, v, n * sizeof (float));
       for (int iter = 0; iter < ITERATIONS; iter++)
-        for (int y = 0; y < h; y++)
-          for (int x = 0; x < w; x++)
-            {
-              int i = y * w + x, l = x > 0 ? i - 1 : i, r = x < w - 1 ? i + 1 : i;
-              int up = y > 0 ? i - w : i, dn = y < h - 1 ? i + w : i;
-              float ub = 0.25f * (u[l] + u[r] + u[up] + u[dn]);
-              float vb = 0.25f * (v[l] + v[r] + v[up] + v[dn]);
-              float t = (ix[i] * (ub - u0[i]) + iy[i] * (vb - v0[i]) + it[i])
-                        / (a2 + ix[i] * ix[i] + iy[i] * iy[i]);
-              u[i] = CLAMP (ub - ix[i] * t, -cap, cap);
-              v[i] = CLAMP (vb - iy[i] * t, -cap, cap);
-            }
+        for (s.colour = 0; s.colour < 2; s.colour++)
+          crease_parallel_for (chunks, sweep_job, &s);
     }
 }
 
@@ -136,27 +230,28 @@ crop (const float *plane, int width, int x0, int y0, int w, int h, float *out)
     memcpy (out + (gsize) y * w, plane + (gsize) (y0 + y) * width + x0, w * sizeof (float));
 }
 
-/* The flow follows the skin's texture, not its shading: it is found on a band-pass of
- * Y (G(s1) - G(s2)), where a wrinkle, a change of shading wider than the band, weighs
- * little, so that aligning cannot flow it away. */
+/* The flow follows the skin's fine texture, not its shading: it is found on a high-pass
+ * of Y (Y - G(σ)), where a wrinkle, a change of shading wider than the band, weighs
+ * little, so that aligning cannot flow it away. Measured on a synthetic pair (a neutral
+ * displaced by a known field plus painted folds, tests/test-flow.c): the band 0.7-3 px
+ * used before kept 48 % of the folds' energy, this one 90 %. */
 static void
 texture_band (float *p, int w, int h)
 {
   gsize n = (gsize) w * h;
-  g_autofree float *lo = g_new (float, n), *hi = g_new (float, n);
+  g_autofree float *lo = g_new (float, n);
 
-  crease_gaussian_blur (p, hi, w, h, TEXTURE_FINE);
-  crease_gaussian_blur (p, lo, w, h, TEXTURE_COARSE);
+  crease_gaussian_blur (p, lo, w, h, TEXTURE_SIGMA);
   for (gsize i = 0; i < n; i++)
-    p[i] = 4.0f * (hi[i] - lo[i]);   /* the gain keeps alpha on the scale of Y */
+    p[i] = 4.0f * (p[i] - lo[i]);   /* the gain keeps alpha on the scale of Y */
 }
 
 void
 crease_flow_align (const float *fixed, const float *moving, float *out, int width,
                    int height, int x0, int y0, int x1, int y1, double alpha, double max_px)
 {
-  Level levels[MAX_LEVELS];
-  int n_levels = 1, finest = 0, w, h;
+  Level levels[LEVELS];
+  int n_levels = 1, w, h;
   g_autofree float *u = NULL, *v = NULL;
 
   g_return_if_fail (fixed && moving && out && out != moving);
@@ -175,15 +270,13 @@ crease_flow_align (const float *fixed, const float *moving, float *out, int widt
   crop (moving, width, x0, y0, w, h, levels[0].moving);
   texture_band (levels[0].fixed, w, h);
   texture_band (levels[0].moving, w, h);
-  while (n_levels < MAX_LEVELS && MIN (levels[n_levels - 1].w, levels[n_levels - 1].h) >= 2 * MIN_SIDE)
+  while (n_levels < LEVELS && MIN (levels[n_levels - 1].w, levels[n_levels - 1].h) >= 2 * MIN_SIDE)
     {
       Level *lo = &levels[n_levels - 1], *hi = &levels[n_levels];
       hi->fixed = downsample (lo->fixed, lo->w, lo->h, &hi->w, &hi->h);
       hi->moving = downsample (lo->moving, lo->w, lo->h, &hi->w, &hi->h);
       n_levels++;
     }
-  while (finest < n_levels - 1 && (gsize) levels[finest].w * levels[finest].h > MAX_FLOW_PIXELS)
-    finest++;
 
   u = g_new0 (float, (gsize) levels[n_levels - 1].w * levels[n_levels - 1].h);
   v = g_new0 (float, (gsize) levels[n_levels - 1].w * levels[n_levels - 1].h);
@@ -191,8 +284,7 @@ crease_flow_align (const float *fixed, const float *moving, float *out, int widt
     {
       const Level *lv = &levels[l];
 
-      if (l >= finest)
-        solve_level (lv, u, v, alpha, (float) ldexp (max_px, -l));
+      solve_level (lv, u, v, alpha, (float) ldexp (max_px, -l));
       if (l > 0)
         {
           const Level *fine = &levels[l - 1];
@@ -207,6 +299,9 @@ crease_flow_align (const float *fixed, const float *moving, float *out, int widt
         }
     }
 
+  /* Catmull-Rom, not bilinear: a bilinear resampling would blur F_sn's texture (by a
+   * third of its energy at the finest scale), which would lower the fine energy of
+   * D_src without aligning anything. */
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++)
       {
@@ -214,7 +309,7 @@ crease_flow_align (const float *fixed, const float *moving, float *out, int widt
         float fade = (float) MIN (1.0, edge / FADE_PX);
         int i = y * w + x;
         out[(gsize) (y0 + y) * width + x0 + x]
-            = sample (moving, width, height, x0 + x + fade * u[i], y0 + y + fade * v[i]);
+            = sample_cubic (moving, width, height, x0 + x + fade * u[i], y0 + y + fade * v[i]);
       }
   for (int l = 0; l < n_levels; l++)
     {

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Dense alignment of the source pair: a smooth pyramidal Horn–Schunck flow on Y (private). */
+/* Dense alignment of the source pair: a smooth Horn–Schunck flow on the fine texture of Y (private). */
 #pragma once
 
 #include <glib.h>
@@ -8,13 +8,14 @@ G_BEGIN_DECLS
 
 /* Refines the alignment of @moving onto @fixed (both @width x @height Y planes, one
  * grid) inside the box [x0, x1) x [y0, y1): a dense flow (u, v) with
- * moving(x + u, y + v) ≈ fixed(x, y) on a band-pass of both (G(0.7) - G(3): the
- * skin's texture, not the shading of a wrinkle), found coarse to fine (a 2x pyramid, warping at
- * every level) by Horn–Schunck with the smoothness weight @alpha (grey levels; large
- * enough that the flow cannot shape a wrinkle, only move skin), its magnitude capped
- * at @max_px pixels and faded to 0 over the box's outer 16 pixels. Writes @moving
- * resampled through the flow (bilinear) into @out inside the box and @moving's own
- * values elsewhere; @out may not alias @moving. doc/algorithm.md §10 (beyond the paper). */
+ * moving(x + u, y + v) ≈ fixed(x, y) on a high-pass of both (Y - G(1): the skin's fine
+ * texture, where a wrinkle weighs little), found on two levels (full and half size,
+ * warping at each) by Horn–Schunck with the smoothness weight @alpha (grey levels),
+ * its magnitude capped at @max_px pixels and faded to 0 over the box's outer 16 pixels.
+ * Writes @moving resampled through the flow (Catmull-Rom) into @out inside the box and
+ * @moving's own values elsewhere; @out may not alias @moving. Rows run in parallel; the
+ * result does not depend on the number of threads. doc/algorithm.md §10 (beyond the
+ * paper). */
 void crease_flow_align (const float *fixed, const float *moving, float *out, int width,
                         int height, int x0, int y0, int x1, int y1, double alpha,
                         double max_px);

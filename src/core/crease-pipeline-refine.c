@@ -9,11 +9,16 @@
 #include "crease-mouth.h"
 #include "crease-pipeline-private.h"
 
-/* Horn–Schunck smoothness in grey levels, and the largest correction: chosen on the
- * London set so that pores and stubble cancel in D_src while the folds of a smile stay
- * (the flow cannot bend round a crease this stiff). doc/algorithm.md §10. */
+/* Horn–Schunck smoothness in grey levels, and the largest correction. The mesh leaves
+ * the pair a few pixels apart; a larger cap (0.05 IOD, 15 px, before) let the flow move
+ * folds onto one another. Chosen on the London set and on a synthetic pair with known
+ * motion and painted folds. doc/algorithm.md §10. */
 #define FLOW_ALPHA 20.0
-#define FLOW_MAX_IOD 0.05
+#define FLOW_MAX_IOD 0.01
+#define FLOW_MIN_PX 1.5
+/* Only D_src on and next to the regions is used (the mapping, λ, CorD): the flow is found
+ * on their box widened by this much (its fade, 16 px, and context for the band). */
+#define REGION_MARGIN_PX 24
 /* The face box: the landmarks' bounding box, widened by this share of the IOD. */
 #define FACE_MARGIN_IOD 0.3
 
@@ -83,21 +88,55 @@ face_box (CreasePipeline *p, int *x0, int *y0, int *x1, int *y1)
   *y1 = CLAMP ((int) ceil (by1 + m), 0, h);
 }
 
+/* The box of the regions on the te grid, widened by REGION_MARGIN_PX, inside @x0..@y1;
+ * an empty box if there are no regions. */
+static void
+region_box (const CreaseLabels *labels, int *x0, int *y0, int *x1, int *y1)
+{
+  int bx0 = G_MAXINT, by0 = G_MAXINT, bx1 = -1, by1 = -1;
+
+  for (int y = *y0; labels && y < *y1; y++)
+    for (int x = *x0; x < *x1; x++)
+      if (labels->data[(gsize) y * labels->width + x])
+        {
+          bx0 = MIN (bx0, x);
+          bx1 = MAX (bx1, x);
+          by0 = MIN (by0, y);
+          by1 = MAX (by1, y);
+        }
+  if (bx1 < 0)
+    {
+      *x1 = *x0;
+      *y1 = *y0;
+      return;
+    }
+  *x0 = MAX (*x0, bx0 - REGION_MARGIN_PX);
+  *y0 = MAX (*y0, by0 - REGION_MARGIN_PX);
+  *x1 = MIN (*x1, bx1 + 1 + REGION_MARGIN_PX);
+  *y1 = MIN (*y1, by1 + 1 + REGION_MARGIN_PX);
+}
+
 static void
 run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
 {
   gboolean on = p->align_used == CREASE_ALIGN_ON && !(flags & CREASE_RUN_PREVIEW);
-  guint64 keys[] = { p->warped_stage[CREASE_ROLE_SN].out, p->warped_stage[CREASE_ROLE_SE].out,
-                     on, p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TE].out };
   const CreaseImage *sn = p->warped[CREASE_ROLE_SN];
   gint64 start = g_get_monotonic_time ();
   CreaseImage *out;
   int x0, y0, x1, y1;
   double iod;
 
+  face_box (p, &x0, &y0, &x1, &y1);
+  if (on)
+    region_box (p->labels_te, &x0, &y0, &x1, &y1);
+  /* The box, not the painting, is the key: a stroke inside it re-aligns nothing. */
+  guint64 keys[] = { p->warped_stage[CREASE_ROLE_SN].out, p->warped_stage[CREASE_ROLE_SE].out,
+                     on, p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TE].out,
+                     (guint64) x0 << 32 | (guint32) y0, (guint64) x1 << 32 | (guint32) y1 };
+
   if (!on)
     result->align_source = CREASE_ALIGN_OFF;
-  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_SN], keys, 4))
+  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_SN], keys, 6))
     return;
   if (!on)
     {
@@ -108,12 +147,11 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
   if (p->plane[CREASE_ROLE_SN] == p->warped[CREASE_ROLE_SN])
     g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
   out = crease_pipeline_writable (&p->plane[CREASE_ROLE_SN], sn->width, sn->height, 1);
-  face_box (p, &x0, &y0, &x1, &y1);
   iod = p->aligned ? MIN (sn->width, sn->height) / 4.0
                    : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
   crease_flow_align (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
                      crease_image_plane (sn, 0), crease_image_plane (out, 0), sn->width,
-                     sn->height, x0, y0, x1, y1, FLOW_ALPHA, MAX (2.0, FLOW_MAX_IOD * iod));
+                     sn->height, x0, y0, x1, y1, FLOW_ALPHA, MAX (FLOW_MIN_PX, FLOW_MAX_IOD * iod));
   crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_SN]);
   crease_result_add_timing (result, "align", crease_ms_since (start));
 }
