@@ -16,6 +16,15 @@ G_BEGIN_DECLS
  * @moving's own values elsewhere; @out may not alias @moving. Rows run in parallel; the
  * result does not depend on the number of threads. doc/algorithm.md §10 (beyond the
  * paper). */
+/* The weights both users pass (the mapping's refinement and Suggest Regions): Horn–Schunck
+ * smoothness in grey levels, and the largest correction, a share of the IOD with a floor
+ * in pixels. The mesh leaves the pair a few pixels apart; a larger cap (0.05 IOD, 15 px,
+ * before) let the flow move folds onto one another. Chosen on the London set and on a
+ * synthetic pair with known motion and painted folds (doc/algorithm.md §10). */
+#define CREASE_FLOW_ALPHA 20.0
+#define CREASE_FLOW_MAX_IOD 0.01
+#define CREASE_FLOW_MIN_PX 1.5
+
 void crease_flow_align (const float *fixed, const float *moving, float *out, int width,
                         int height, int x0, int y0, int x1, int y1, double alpha,
                         double max_px);

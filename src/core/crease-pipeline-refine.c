@@ -9,13 +9,6 @@
 #include "crease-mouth.h"
 #include "crease-pipeline-private.h"
 
-/* Horn–Schunck smoothness in grey levels, and the largest correction. The mesh leaves
- * the pair a few pixels apart; a larger cap (0.05 IOD, 15 px, before) let the flow move
- * folds onto one another. Chosen on the London set and on a synthetic pair with known
- * motion and painted folds. doc/algorithm.md §10. */
-#define FLOW_ALPHA 20.0
-#define FLOW_MAX_IOD 0.01
-#define FLOW_MIN_PX 1.5
 /* Only D_src on and next to the regions is used (the mapping, λ, CorD): the flow is found
  * on their box widened by this much (its fade, 16 px, and context for the band). */
 #define REGION_MARGIN_PX 24
@@ -151,7 +144,8 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
                    : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
   crease_flow_align (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
                      crease_image_plane (sn, 0), crease_image_plane (out, 0), sn->width,
-                     sn->height, x0, y0, x1, y1, FLOW_ALPHA, MAX (FLOW_MIN_PX, FLOW_MAX_IOD * iod));
+                     sn->height, x0, y0, x1, y1, CREASE_FLOW_ALPHA,
+                     MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
   crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_SN]);
   crease_result_add_timing (result, "align", crease_ms_since (start));
 }
