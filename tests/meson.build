@@ -29,6 +29,7 @@ unit_tests = {
   'quality': {'timeout': 300},
   'flow': {'timeout': 120},
   'facebox': {'timeout': 120},
+  'edge': {'timeout': 300},
 }
 
 foreach name, opts : unit_tests
