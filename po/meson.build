@@ -10,7 +10,7 @@
 # and translate the new (empty or "fuzzy") entries. New languages go into LINGUAS.
 i18n = import('i18n')
 
-i18n.gettext('crease', preset: 'glib')
+po_targets = i18n.gettext('crease', preset: 'glib')
 
 # Every translation complete (no fuzzy or untranslated entry, formats checked), and every
 # source file with translatable strings listed in POTFILES.in.

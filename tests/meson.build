@@ -63,7 +63,9 @@ cli_test = executable('test-cli', 'test-cli.c', 'test-util.c',
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
 cli_env = test_env
 cli_env.set('CREASE_CLI', crease_cli.full_path())
-test('cli', cli_test, env: cli_env, suite: 'cli', timeout: 180, depends: crease_cli,
+# With the build's catalogues: its Simplified Chinese messages are tested.
+test('cli', cli_test, env: cli_env, suite: 'cli', timeout: 180,
+  depends: [crease_cli, po_targets[0]],
   protocol: 'tap', args: ['--tap'])
 subdir('gui')
 subdir('fuzz')

@@ -1042,6 +1042,53 @@ test_hostile_project_photos (void)
   fixture_clear (&f);
 }
 
+/* crease-cli binds the text domain as the editor does: run from the build tree with
+ * LANGUAGE=zh_CN, a core message (a photo it cannot read) comes out in Simplified
+ * Chinese, naming the file; with LANGUAGE unset, in English. */
+static void
+test_chinese_messages (void)
+{
+  Fixture f;
+  g_autofree char *out = NULL, *bad = NULL;
+  const char *languages[] = { "zh_CN", NULL };
+
+  fixture_init (&f);
+  out = fixture_path (&f, "out.png");
+  bad = fixture_path (&f, "not-a-photo.png");
+  g_assert_true (g_file_set_contents (bad, "this is text, not a PNG\n", -1, NULL));
+  for (guint k = 0; k < G_N_ELEMENTS (languages); k++)
+    {
+      const char *argv[] = { g_getenv ("CREASE_CLI"), "synth", "--source-neutral", bad,
+                             "--landmarks-sn", f.pts[0],
+                             "--source-expression", f.se, "--target-neutral", f.tn,
+                             "--regions", f.labels, "--output", out, NULL };
+      g_auto (GStrv) env = g_get_environ ();
+      g_autofree char *err = NULL;
+      g_autoptr (GError) error = NULL;
+      int status;
+
+      env = g_environ_setenv (env, "LC_ALL", "C.UTF-8", TRUE);
+      env = g_environ_unsetenv (env, "LANGUAGE");
+      if (languages[k])
+        env = g_environ_setenv (env, "LANGUAGE", languages[k], TRUE);
+      g_assert_true (g_spawn_sync (NULL, (char **) argv, env, G_SPAWN_STDOUT_TO_DEV_NULL,
+                                   NULL, NULL, NULL, &err, &status, &error));
+      g_assert_no_error (error);
+      g_test_message ("LANGUAGE=%s: %s", languages[k] ? languages[k] : "(unset)", err);
+      g_assert_false (g_spawn_check_wait_status (status, NULL));
+      g_assert_nonnull (strstr (err, "not-a-photo.png"));
+      if (languages[k])
+        {
+          g_assert_nonnull (strstr (err, "不是本程序能读取的图像"));
+          g_assert_null (strstr (err, "is not an image"));
+        }
+      else
+        g_assert_nonnull (strstr (err, "is not an image this program can read"));
+      g_assert_false (g_file_test (out, G_FILE_TEST_EXISTS));
+    }
+  fixture_clear (&f);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -1070,6 +1117,7 @@ main (int argc, char **argv)
   g_test_add_func ("/cli/hostile/parameters", test_hostile_parameters);
   g_test_add_func ("/cli/hostile/messages", test_hostile_messages);
   g_test_add_func ("/cli/hostile/project-photos", test_hostile_project_photos);
+  g_test_add_func ("/cli/chinese-messages", test_chinese_messages);
   status = g_test_run ();
   g_test_message ("temporary files in %s", tmpdir);
   return status;

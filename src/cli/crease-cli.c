@@ -2,7 +2,6 @@
 /* crease-cli: DaWF and ERI from the command line (synth, map, bench, detect, suggest). */
 #include "config.h"
 
-#include <locale.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -10,6 +9,7 @@
 
 #include "crease-cli.h"
 #include "crease-error.h"
+#include "crease-locale.h"
 #include "crease-parallel.h"
 #include "crease-report.h"
 
@@ -180,7 +180,8 @@ main (int argc, char **argv)
 {
   const char *command = argc > 1 ? argv[1] : NULL;
 
-  setlocale (LC_ALL, "");
+  /* The core's messages (errors, warnings, the report's text) are translated. */
+  crease_locale_init ();
   if (command == NULL || g_str_equal (command, "--help") || g_str_equal (command, "-h")
       || g_str_equal (command, "help"))
     {

@@ -1,5 +1,5 @@
 core_sources = files(
-  'crease-error.c',
+  'crease-error.c', 'crease-locale.c',
   'crease-parallel.c',
   'crease-image.c', 'crease-image-check.c', 'crease-image-compact.c', 'crease-facebox.c',
   'crease-labels.c', 'crease-png.c',
