@@ -1,11 +1,16 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* Inputs reduced for drag previews: box averages, centre labels, pixel-centre landmark
- * maps, and the reducer's cache. */
+ * maps, the reducer's cache, and the factor clamped so that a small face stays above
+ * the IOD limit. */
 #include "config.h"
 
 #include <math.h>
+#include <string.h>
 
+#include "crease-demo.h"
+#include "crease-error.h"
 #include "crease-reduce.h"
+#include "crease-repair.h"
 
 /* 5 x 3 by 2: full 2 x 2 blocks, a 1-wide right column, a 1-high bottom row, a corner. */
 static void
@@ -147,6 +152,122 @@ test_reducer_cache (void)
   crease_inputs_clear (&in);
 }
 
+static void
+demo_inputs (CreaseInputs *in)
+{
+  g_autoptr (GError) error = NULL;
+
+  crease_inputs_init (in);
+  g_assert_true (crease_demo_generate (256, in, &error));
+  g_assert_no_error (error);
+}
+
+/* The demo's landmarks scaled about the origin so that the target's IOD is @iod px, with
+ * the sources' a quarter larger; no images (the factor reads only landmarks). */
+static void
+scaled_landmarks (CreaseInputs *out, double iod)
+{
+  CreaseInputs demo;
+
+  demo_inputs (&demo);
+  crease_inputs_init (out);
+  for (int r = 0; r < 3; r++)
+    {
+      double k = (r == CREASE_ROLE_TN ? iod : 1.25 * iod)
+                 / crease_landmarks_iod (demo.landmarks[CREASE_ROLE_TN]);
+
+      out->landmarks[r] = crease_landmarks_copy (demo.landmarks[CREASE_ROLE_TN]);
+      for (int i = 0; i < out->landmarks[r]->n; i++)
+        {
+          out->landmarks[r]->points[i].x *= k;
+          out->landmarks[r]->points[i].y *= k;
+        }
+    }
+  crease_inputs_clear (&demo);
+}
+
+/* The largest power of two that keeps the smallest face at 10 px or more. */
+static void
+test_factor_clamped_by_iod (void)
+{
+  static const struct { double iod; int asked, expected; } cases[] = {
+    { 200, 4, 4 }, { 45, 4, 4 }, { 40, 4, 4 }, { 39.9, 4, 2 }, { 25, 4, 2 }, { 20, 4, 2 },
+    { 19.9, 4, 1 }, { 12, 4, 1 }, { 10.5, 2, 1 }, { 30, 2, 2 }, { 30, 1, 1 }, { 200, 8, 8 },
+    { 90, 8, 8 }, { 60, 8, 4 },
+  };
+  CreaseInputs in;
+
+  for (guint k = 0; k < G_N_ELEMENTS (cases); k++)
+    {
+      scaled_landmarks (&in, cases[k].iod);
+      g_assert_cmpfloat_with_epsilon (crease_landmarks_iod (in.landmarks[CREASE_ROLE_TN]),
+                                      cases[k].iod, 1e-9);
+      g_assert_cmpint (crease_reduction_for (&in, cases[k].asked), ==, cases[k].expected);
+      crease_inputs_clear (&in);
+    }
+  /* The smallest face decides, whichever image it is in. */
+  scaled_landmarks (&in, 100);
+  g_assert_cmpint (crease_reduction_for (&in, 4), ==, 4);
+  for (int i = 0; i < in.landmarks[CREASE_ROLE_SE]->n; i++)
+    in.landmarks[CREASE_ROLE_SE]->points[i].x *= 0.3;
+  g_assert_cmpint (crease_reduction_for (&in, 4), ==, 2);
+  crease_inputs_clear (&in);
+  /* Aligned mode has no faces: the factor asked. */
+  crease_inputs_init (&in);
+  g_assert_cmpint (crease_reduction_for (&in, 4), ==, 4);
+}
+
+/* A small face (IOD 20 to 40 px, made from the demo shrunk): the preview reduction asked
+ * (4) would take it under 10 px, and the run is refused; at the clamped factor the
+ * preview runs and gives a result with no fold. */
+static void
+test_small_face_preview (void)
+{
+  g_autoptr (CreaseReducer) shrink = crease_reducer_new ();
+  g_autoptr (CreaseReducer) reducer = crease_reducer_new ();
+  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+  g_autoptr (CreaseResult) refused = NULL, previewed = NULL;
+  g_autoptr (GError) error = NULL;
+  CreaseInputs demo, small, reduced;
+  double iod;
+  int s = 1, f;
+
+  demo_inputs (&demo);
+  while (crease_landmarks_iod (demo.landmarks[CREASE_ROLE_TN]) / (s * 2) >= 20)
+    s *= 2;
+  crease_reducer_reduce (shrink, &demo, s, &small);
+  iod = crease_landmarks_iod (small.landmarks[CREASE_ROLE_TN]);
+  for (int r = 0; r < 3; r++)
+    iod = MIN (iod, crease_landmarks_iod (small.landmarks[r]));
+  g_test_message ("the demo shrunk %d times: smallest IOD %.1f px, %d × %d", s, iod,
+                  small.image[CREASE_ROLE_TN]->width, small.image[CREASE_ROLE_TN]->height);
+  g_assert_cmpfloat (iod, >=, 20);
+  g_assert_cmpfloat (iod, <, 40);
+
+  crease_reducer_reduce (reducer, &small, 4, &reduced);
+  refused = crease_pipeline_run (pipeline, &reduced, CREASE_METHOD_WARP, CREASE_RUN_PREVIEW,
+                                 NULL, &error);
+  g_assert_null (refused);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_assert_nonnull (strstr (error->message, "at least 10 px"));
+  g_test_message ("at 1/4: %s", error->message);
+  g_clear_error (&error);
+  crease_inputs_clear (&reduced);
+
+  f = crease_reduction_for (&small, 4);
+  g_assert_cmpint (f, ==, 2);
+  crease_reducer_reduce (reducer, &small, f, &reduced);
+  previewed = crease_pipeline_run (pipeline, &reduced, CREASE_METHOD_WARP, CREASE_RUN_PREVIEW,
+                                   NULL, &error);
+  g_assert_no_error (error);
+  g_assert_nonnull (previewed);
+  g_assert_nonnull (previewed->warp);
+  g_assert_cmpint (previewed->mesh_inverted, ==, 0);
+  crease_inputs_clear (&reduced);
+  crease_inputs_clear (&small);
+  crease_inputs_clear (&demo);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -155,5 +276,7 @@ main (int argc, char **argv)
   g_test_add_func ("/reduce/labels-centre", test_labels_centre);
   g_test_add_func ("/reduce/landmarks-pixel-centres", test_landmarks_pixel_centres);
   g_test_add_func ("/reduce/reducer-cache", test_reducer_cache);
+  g_test_add_func ("/reduce/factor-clamped-by-iod", test_factor_clamped_by_iod);
+  g_test_add_func ("/reduce/small-face-preview", test_small_face_preview);
   return g_test_run ();
 }

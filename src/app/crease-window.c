@@ -66,7 +66,8 @@ crease_window_hide_message (CreaseWindow *self)
  * two (up to 4) by which the photos can shrink and still cover its pixels, allowing the
  * preview to be enlarged up to 1.25 times on screen (a 1350 px result in a 400 px view
  * previews at 338 px: 4 times less work than at 675 px, and softer only while dragging;
- * the exact run on release is full size). */
+ * the exact run on release is full size). The worker lowers it for a small face
+ * (crease_reduction_for): a preview never takes an eye distance under 10 px. */
 static int
 preview_reduction (CreaseWindow *self)
 {

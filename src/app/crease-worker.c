@@ -153,18 +153,21 @@ run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
   CreasePipeline *pipeline = pipelines->exact;
   CreaseInputs reduced;
   const CreaseInputs *in = &request->inputs;
+  int factor;
 
   reply->generation = request->generation;
   reply->flags = request->flags;
   reply->submitted_us = request->submitted_us;
   reply->reduction = 1;
   crease_inputs_init (&reduced);
-  if ((request->flags & CREASE_RUN_PREVIEW) && request->reduction > 1)
+  /* A small face previews less reduced, or not at all: never under the IOD limit. */
+  factor = crease_reduction_for (in, request->reduction);
+  if ((request->flags & CREASE_RUN_PREVIEW) && factor > 1)
     {
-      crease_reducer_reduce (pipelines->reducer, in, request->reduction, &reduced);
+      crease_reducer_reduce (pipelines->reducer, in, factor, &reduced);
       in = &reduced;
       pipeline = pipelines->preview;
-      reply->reduction = request->reduction;
+      reply->reduction = factor;
     }
   reply->result = crease_pipeline_run (pipeline, in, request->methods, request->flags,
                                        cancellable, &reply->error);

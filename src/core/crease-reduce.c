@@ -3,6 +3,7 @@
 #include "config.h"
 
 #include "crease-reduce.h"
+#include "crease-repair.h"
 
 CreaseImage *
 crease_image_reduce (const CreaseImage *image, int factor)
@@ -65,6 +66,33 @@ crease_landmarks_expand (CreaseLandmarks *landmarks, int factor)
       landmarks->points[i].x = (landmarks->points[i].x + 0.5) * factor - 0.5;
       landmarks->points[i].y = (landmarks->points[i].y + 0.5) * factor - 0.5;
     }
+}
+
+/* Whether every face of @in, reduced @factor times, passes the IOD refusal of
+ * crease_landmarks_repair(): the same reduced landmarks, the same test. */
+static gboolean
+faces_stay_large (const CreaseInputs *in, int factor)
+{
+  for (int r = 0; r < 3; r++)
+    if (in->landmarks[r] != NULL)
+      {
+        g_autoptr (CreaseLandmarks) reduced = crease_landmarks_copy (in->landmarks[r]);
+
+        crease_landmarks_reduce (reduced, factor);
+        if (!(crease_landmarks_iod (reduced) >= CREASE_MIN_IOD))
+          return FALSE;
+      }
+  return TRUE;
+}
+
+int
+crease_reduction_for (const CreaseInputs *in, int factor)
+{
+  int f = 1;
+
+  while (f * 2 <= factor && faces_stay_large (in, f * 2))
+    f *= 2;
+  return f;
 }
 
 struct _CreaseReducer {

@@ -18,6 +18,13 @@ void crease_landmarks_reduce (CreaseLandmarks *landmarks, int factor);
 /* The inverse: x = (x' + 0.5) * factor - 0.5. */
 void crease_landmarks_expand (CreaseLandmarks *landmarks, int factor);
 
+/* The factor to reduce @in by for a preview asked at @factor: the largest power of two
+ * up to @factor that keeps the eye distance of every face at least CREASE_MIN_IOD
+ * (crease-repair.h), so that a preview is never refused for a face the full run
+ * accepts (a face of IOD 30 px previews at half size, not a quarter). 1 when no
+ * reduction keeps it; NULL landmark sets are skipped. */
+int crease_reduction_for (const CreaseInputs *in, int factor);
+
 /* Keeps the reduced copy of each input while its source stays the same, so that a drag
  * reduces the photos and the region map once. One thread at a time. */
 typedef struct _CreaseReducer CreaseReducer;
