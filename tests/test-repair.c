@@ -735,6 +735,92 @@ test_jitter (void)
   crease_inputs_clear (&base);
 }
 
+static CreaseImage *
+load_photo (const char *kind, const char *id)
+{
+  g_autofree char *path = test_face_path (kind, id, ".jpg");
+  g_autoptr (GError) error = NULL;
+  CreaseImage *image = crease_image_load (path, &error);
+
+  g_assert_no_error (error);
+  return image;
+}
+
+/* The largest repair of an input image (not the result's), in px; 0 when none. */
+static double
+input_repairs_px (const CreaseResult *r)
+{
+  double most = 0;
+
+  for (guint k = 0; k < r->repairs->len; k++)
+    {
+      const CreaseRepair *rep = &g_array_index (r->repairs, CreaseRepair, k);
+
+      if (rep->image != CREASE_REPAIR_RESULT)
+        most = MAX (most, rep->moved_px);
+    }
+  return most;
+}
+
+/* The editor's Apply Repairs writes each input's repaired landmarks (landmarks_used)
+ * into the document; the run on them must repair no input again. The target's mouth
+ * corner (48) dragged 6 to 24 px past the inner lip's (60) on 136 -> 002 folds the
+ * sources' meshes, whose unfolding brought 48 and 60 within 0.3 px: §1 separated them
+ * on the next run, which folded and repaired the sources again. */
+static void
+test_apply_is_final (void)
+{
+  const double past[] = { 6, 12, 18, 24 };
+  CreaseInputs base;
+
+  crease_inputs_init (&base);
+  base.image[CREASE_ROLE_SN] = load_photo ("neutral", "136");
+  base.image[CREASE_ROLE_SE] = load_photo ("smiling", "136");
+  base.image[CREASE_ROLE_TN] = load_photo ("neutral", "002");
+  base.landmarks[CREASE_ROLE_SN] = load_face ("neutral/136.pts");
+  base.landmarks[CREASE_ROLE_SE] = load_face ("smiling/136.pts");
+  base.landmarks[CREASE_ROLE_TN] = load_face ("neutral/002.pts");
+  {
+    g_autofree char *labels = test_face_path ("smiling", "136", ".labels.png");
+    g_autoptr (GError) error = NULL;
+
+    base.labels = crease_labels_load (labels, &error);
+    g_assert_no_error (error);
+  }
+  base.params.align_source = CREASE_ALIGN_OFF;   /* pixels only: the same meshes */
+  for (guint k = 0; k < G_N_ELEMENTS (past); k++)
+    {
+      g_autoptr (CreaseResult) first = NULL, again = NULL;
+      CreaseInputs in;
+      CreasePoint *corner;
+      char *said;
+
+      crease_inputs_copy (&base, &in);
+      corner = &in.landmarks[CREASE_ROLE_TN]->points[48];
+      corner->x = in.landmarks[CREASE_ROLE_TN]->points[60].x + past[k];
+      first = run_ok (&in);
+      said = crease_repairs_summary (first->repairs);
+      g_test_message ("48 %g px past 60: %.1f px on the inputs; %s", past[k],
+                      input_repairs_px (first), said);
+      g_free (said);
+      g_assert_cmpfloat (input_repairs_px (first), >, 1);
+      for (int r = 0; r < 3; r++)
+        {
+          crease_landmarks_free (in.landmarks[r]);
+          in.landmarks[r] = crease_landmarks_copy (first->landmarks_used[r]);
+        }
+      again = run_ok (&in);
+      said = crease_repairs_summary (again->repairs);
+      g_test_message ("after Apply Repairs: %s", said);
+      g_free (said);
+      g_assert_cmpfloat (input_repairs_px (again), <, 1e-6);
+      for (int r = 0; r < 3; r++)
+        g_assert_cmpfloat (moved_most (again->landmarks_used[r], in.landmarks[r]), <, 1e-6);
+      crease_inputs_clear (&in);
+    }
+  crease_inputs_clear (&base);
+}
+
 /* Every cross pair (source i, target j, i != j) of the test photos, geometry only: the
  * §1 repairs, the transfer, the four meshes and their unfolding, all fold-free. (The
  * full runs, images included, are tests/tools/cross-pairs.sh; with CREASE_FACES_DIR set
@@ -834,5 +920,6 @@ main (int argc, char **argv)
   g_test_add_func ("/repair/tiny-face", test_tiny_face);
   g_test_add_func ("/repair/jitter", test_jitter);
   g_test_add_func ("/repair/cross-pairs", test_cross_pairs);
+  g_test_add_func ("/repair/apply-is-final", test_apply_is_final);
   return g_test_run ();
 }

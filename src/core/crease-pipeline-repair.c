@@ -6,6 +6,7 @@
 #include <glib/gi18n-lib.h>
 
 #include <math.h>
+#include <string.h>
 
 #include "crease-facebox.h"
 #include "crease-pipeline-private.h"
@@ -68,6 +69,62 @@ clear_mesh (CreasePipeline *p, CreaseRole role)
   g_clear_pointer (&p->mesh_repairs[role], g_array_unref);
 }
 
+/* The largest distance between the points of @a and @b. */
+static double
+moved_most (const CreaseLandmarks *a, const CreaseLandmarks *b)
+{
+  double most = 0;
+
+  for (int i = 0; i < a->n; i++)
+    most = MAX (most, hypot (a->points[i].x - b->points[i].x, a->points[i].y - b->points[i].y));
+  return most;
+}
+
+/* The mesh of @role placed on @moved (a copy of @landmarks) and unfolded, @moved
+ * updated; or NULL with @error. The least change that unfolds a mesh can bring two
+ * landmarks together: a target's mouth corner dragged past the inner lip's corner
+ * leaves the two 0.12-0.3 px apart on the sources' meshes, under §1's coincidence
+ * limit, so that after Apply Repairs §1 separated them along their contour on the next
+ * run, which folded the mesh again and repaired the photo again. An input's unfolded
+ * landmarks are therefore spread (crease_landmarks_spread: such a pair apart along the
+ * line through them) and unfolded again, up to twice, while that stays within the
+ * limit: what Apply Repairs writes is then left as it is. (doc/algorithm.md §3 is
+ * silent on this.) */
+static CreaseMesh *
+unfolded_mesh (CreasePipeline *p, CreaseRole role, const CreaseLandmarks *landmarks,
+               CreaseLandmarks *moved, CreaseMeshRest rest, double iod, GError **error)
+{
+  CreaseMesh *mesh = crease_mesh_place_unchecked (p->topology, moved, rest, error);
+
+  if (mesh && !crease_mesh_unfold (p->topology, mesh, moved, rest, UNFOLD_LIMIT * iod,
+                                   _(crease_role_name (role)), p->folded, error))
+    {
+      p->folded_role = role;
+      g_clear_pointer (&mesh, crease_mesh_free);
+    }
+  for (int round = 0; mesh && role != CREASE_ROLE_TE && round < 2; round++)
+    {
+      g_autoptr (CreaseLandmarks) again = crease_landmarks_copy (moved);
+      CreaseMesh *next;
+
+      if (!crease_landmarks_spread (again))
+        break;
+      next = crease_mesh_place_unchecked (p->topology, again, rest, NULL);
+      if (next == NULL
+          || !crease_mesh_unfold (p->topology, next, again, rest, UNFOLD_LIMIT * iod, "", NULL,
+                                  NULL)
+          || moved_most (again, landmarks) > UNFOLD_LIMIT * iod)
+        {
+          g_clear_pointer (&next, crease_mesh_free);
+          break;
+        }
+      crease_mesh_free (mesh);
+      mesh = next;
+      memcpy (moved->points, again->points, sizeof (CreasePoint) * moved->n);
+    }
+  return mesh;
+}
+
 /* Every mesh, not only the result's, is unfolded by the least landmark change.
  * doc/algorithm.md §3 says the neutral meshes are fold-free after the §1 repairs; on
  * the 240 cross pairs of the 16 London-set faces they are not always (a source's smiling mouth
@@ -89,13 +146,7 @@ crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
     return TRUE;
   clear_mesh (p, role);
   moved = crease_landmarks_copy (landmarks);
-  mesh = crease_mesh_place_unchecked (p->topology, moved, rest, error);
-  if (mesh && !crease_mesh_unfold (p->topology, mesh, moved, rest, UNFOLD_LIMIT * iod,
-                                   _(crease_role_name (role)), p->folded, error))
-    {
-      p->folded_role = role;
-      g_clear_pointer (&mesh, crease_mesh_free);
-    }
+  mesh = unfolded_mesh (p, role, landmarks, moved, rest, iod, error);
   if (mesh == NULL)
     {
       crease_stage_invalidate (&p->mesh_stage[role]);

@@ -271,6 +271,44 @@ crease_landmarks_repair (CreaseLandmarks *landmarks, int width, int height,
   return TRUE;
 }
 
+/* Pairs closer than COINCIDENT * IOD but not on top of each other go apart along the
+ * line through them, to twice that distance, each half the way; TRUE when one moved. */
+static gboolean
+spread_close (CreaseLandmarks *landmarks, double iod)
+{
+  CreasePoint *p = landmarks->points;
+  gboolean moved = FALSE;
+
+  for (int i = 0; i < landmarks->n; i++)
+    for (int j = i + 1; j < landmarks->n; j++)
+      {
+        double dx = p[j].x - p[i].x, dy = p[j].y - p[i].y, d = hypot (dx, dy), shift;
+
+        if (!(d > 0) || d >= COINCIDENT * iod)
+          continue;
+        shift = (2 * COINCIDENT * iod - d) / 2;
+        p[i].x -= dx / d * shift;
+        p[i].y -= dy / d * shift;
+        p[j].x += dx / d * shift;
+        p[j].y += dy / d * shift;
+        moved = TRUE;
+      }
+  return moved;
+}
+
+gboolean
+crease_landmarks_spread (CreaseLandmarks *landmarks)
+{
+  double iod = crease_landmarks_iod (landmarks);
+  g_autoptr (CreaseLandmarks) before = crease_landmarks_copy (landmarks);
+
+  if (spread_close (landmarks, iod))
+    return TRUE;
+  repair_closed (landmarks, CREASE_CLOSED_GAP * iod);
+  repair_coincident (landmarks, iod);
+  return !crease_landmarks_equal (before, landmarks);
+}
+
 double
 crease_repairs_add_moved (GArray *repairs, CreaseRepairImage image,
                           const CreaseLandmarks *before, const CreaseLandmarks *after,

@@ -54,6 +54,13 @@ gboolean crease_landmarks_refuse (const CreaseLandmarks *landmarks, int width, i
 gboolean crease_landmarks_repair (CreaseLandmarks *landmarks, int width, int height,
                                   CreaseRepairImage image, GArray *repairs, GError **error);
 
+/* For landmarks that another repair (a mesh's unfolding) moved after
+ * crease_landmarks_repair(): moves them so that it would leave them alone, and returns
+ * TRUE when it moved any. Points closer than its coincidence limit go apart along the
+ * line through them, to twice the limit (not along their contours, which may be the
+ * way the unfolding came from); else the repairs of crease_landmarks_repair() alone. */
+gboolean crease_landmarks_spread (CreaseLandmarks *landmarks);
+
 /* Appends to @repairs one record of @image per part for the landmarks that differ
  * between @before and @after (the same size), with their largest displacement, in
  * pixels and in @iod. Returns the largest displacement over all. */

@@ -7,13 +7,15 @@
 
 #include "crease-application.h"
 #include "crease-regions.h"
+#include "crease-repair.h"
 #include "crease-window.h"
 
 /* With CREASE_TEST_STATE=PATH the first window writes PATH, the n-th PATH.n, a key=value
  * file after each frame painted since something the test waits for happened: a result
  * or a refusal, the message, the title, a proposal, a detection. It holds view
  * geometries and transforms (for the test to aim its pointer events), landmarks, the
- * region map's pixel counts and the CorD label. Everything is read from the window's
+ * region map's pixel counts and the CorD label, and of the last result shown its te
+ * landmarks, mesh quality, repairs and repaired input landmarks ("used.sn" ...). Everything is read from the window's
  * public properties and signals, the document, and its widgets (by name, buildable id
  * or action); pixels are for the test to read from a screenshot.
  * CREASE_LOCALEDIR: the build's translations (the zh_CN test). */
@@ -24,6 +26,10 @@ typedef struct {
   char *path;
   gboolean due;
   CreaseLandmarks *te;            /* of the last result shown */
+  int inverted;                   /* its mesh quality and repairs (doc/algorithm.md §9) */
+  double min_angle;
+  char *repairs;
+  CreaseLandmarks *used[3];       /* its input landmarks with the repairs applied */
   char *detected;                 /* what the last detection said */
 } Hook;
 
@@ -34,6 +40,9 @@ hook_free (gpointer data)
 
   g_free (hook->path);
   g_clear_pointer (&hook->te, crease_landmarks_free);
+  g_free (hook->repairs);
+  for (int r = 0; r < 3; r++)
+    g_clear_pointer (&hook->used[r], crease_landmarks_free);
   g_free (hook->detected);
   g_free (hook);
 }
@@ -170,7 +179,12 @@ write_state (CreaseWindow *window, Hook *hook)
   g_string_append_printf (s, "start_page=%d\n", start && gtk_widget_get_visible (start));
   append_line (s, "title", gtk_window_get_title (GTK_WINDOW (window)));
   if (action && gtk_widget_get_visible (action) && *message != '\0')
-    append_bounds (s, "button.message_action", action, w);
+    {
+      append_bounds (s, "button.message_action", action, w);
+      /* Insensitive while its action is disabled (Apply Repairs of a reduced preview). */
+      g_string_append_printf (s, "button.message_action.sensitive=%d\n",
+                              gtk_widget_is_sensitive (action));
+    }
   g_string_append_printf (s, "suggested=%d\n", suggested);
   g_string_append_printf (s, "detect_busy=%d\n", detecting);
   /* The filled mouth outlined on the result; the two check buttons that govern it. */
@@ -196,6 +210,17 @@ write_state (CreaseWindow *window, Hook *hook)
   for (int r = 0; r < 3; r++)
     append_landmarks (s, view_names[r], crease_document_get_landmarks (doc, r));
   append_landmarks (s, "te", hook->te);
+  if (hook->te != NULL)
+    {
+      g_string_append_printf (s, "result.inverted=%d\nresult.min_angle=%.3f\n", hook->inverted,
+                              hook->min_angle);
+      append_line (s, "result.repairs", hook->repairs);
+      for (int r = 0; r < 3; r++)
+        {
+          g_autofree char *key = g_strconcat ("used.", view_names[r], NULL);
+          append_landmarks (s, key, hook->used[r]);
+        }
+    }
 
   if (!g_file_set_contents (hook->path, s->str, s->len, &error))
     g_warning ("Cannot write the test state %s: %s", hook->path, error->message);
@@ -236,8 +261,18 @@ static void
 on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result, Hook *hook)
 {
   g_clear_pointer (&hook->te, crease_landmarks_free);
+  g_clear_pointer (&hook->repairs, g_free);
   if (result->landmarks_te)
     hook->te = crease_landmarks_copy (result->landmarks_te);
+  hook->inverted = result->mesh_inverted;
+  hook->min_angle = result->mesh_min_angle_deg;
+  hook->repairs = crease_repairs_summary (result->repairs);
+  for (int r = 0; r < 3; r++)
+    {
+      g_clear_pointer (&hook->used[r], crease_landmarks_free);
+      if (result->landmarks_used[r])
+        hook->used[r] = crease_landmarks_copy (result->landmarks_used[r]);
+    }
   mark_due (window);
 }
 

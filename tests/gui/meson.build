@@ -23,6 +23,12 @@ if have_gui
     args: [files('test-editor.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
+  # A target landmark dragged into a fold: the repaired preview at once and after
+  # release, the amber marks, Apply Repairs and its undo (doc/algorithm.md §3, §9).
+  test('editor-fold', python3,
+    args: [files('test-fold.py'), test_editor,
+           meson.project_build_root() / 'meson-logs' / 'gui-test-fold'],
+    env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   # Suggest Regions, and Detect Landmarks when built with dlib (else its message).
   test('editor-detect', python3,
     args: [files('test-detect.py'), test_editor,

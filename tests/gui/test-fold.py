@@ -1,0 +1,219 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
+# GUI test of a landmark dragged into a fold (issue 8, doc/algorithm.md §3, §9): the real
+# editor under Xvfb on the 136 -> 002 photos, real pointer and key events (xdotool). The
+# target neutral's mouth corner (48) is dragged across the inner lip's corner (60), so
+# that the meshes would fold. While the button is still held, and after release, the
+# result view shows a current result (never stale, never empty) whose meshes hold no
+# folded triangle; the repaired points are ringed in amber in the views (read from the
+# screenshots) and the message names them; Apply Repairs writes them into the landmarks
+# and one Ctrl+Z takes them back.
+#
+# Usage: test-fold.py CREASE-TEST-EDITOR OUTPUT-DIR
+
+import importlib.util
+import math
+import os
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+_spec = importlib.util.spec_from_file_location('test_editor', os.path.join(HERE, 'test-editor.py'))
+te = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(te)
+log, read_state, numbers, xdo, screenshot = te.log, te.read_state, te.numbers, te.xdo, te.screenshot
+
+CORNER, INNER = 48, 60      # the mouth's right corner and the inner lip's
+PAST = 18                   # image px beyond the inner corner: 36 px in all on 002
+
+
+def wait_for(editor, what, predicate, timeout=120.0):
+    """Polls the state file until @predicate(state) holds; returns that state."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        s = read_state(editor.state_path)
+        if s and predicate(s):
+            time.sleep(0.4)   # the frame after the one that wrote the state
+            again = read_state(editor.state_path)
+            if predicate(again):
+                editor.state = again
+                return again
+        time.sleep(0.1)
+    raise SystemExit('timed out waiting for %s; last state: %r'
+                     % (what, {k: v for k, v in read_state(editor.state_path).items()
+                               if not k.startswith('landmarks')}))
+
+
+def points(state, key):
+    v = numbers(state.get('landmarks.' + key, ''))
+    return [(v[2 * i], v[2 * i + 1]) for i in range(len(v) // 2)]
+
+
+def amber(rgb):
+    """The rings' colour (1, 0.7, 0.1), anti-aliased over the photo."""
+    r, g, b = rgb
+    return r > 190 and 110 < g < 215 and b < 110 and r - b > 120
+
+
+def ring_score(shot, cx, cy, radius):
+    """The share of 24 directions around (cx, cy) with an amber pixel at @radius ± 1.5."""
+    hits = 0
+    for k in range(24):
+        a = 2 * math.pi * k / 24
+        found = False
+        for dr in (-1.5, -1, -0.5, 0, 0.5, 1, 1.5):
+            x, y = cx + (radius + dr) * math.cos(a), cy + (radius + dr) * math.sin(a)
+            if 0 <= x < shot[0] and 0 <= y < shot[1] and amber(te.pixel(shot, x, y)):
+                found = True
+                break
+        hits += found
+    return hits / 24
+
+
+def check_rings(shot, editor, state, what):
+    """Amber rings: on the result view at the result's repaired corner (radius 6), and on
+    each source view at its repaired corner (radius 7), none at a point not repaired."""
+    s = state
+    editor.state = s
+    te_corner = points(s, 'te')[CORNER]
+    score = ring_score(shot, *editor.screen('te', *te_corner), 6)
+    log('%s: amber ring on the result at %d: %.2f' % (what, CORNER, score))
+    assert score >= 0.5, '%s: no amber ring at the result\'s repaired point %d' % (what, CORNER)
+    for view in ('sn', 'se'):
+        doc, used = points(s, view), points(s, 'used.' + view)
+        moved = [i for i in range(len(doc)) if math.dist(doc[i], used[i]) > 1e-6]
+        log('%s: %s points repaired: %r' % (what, view, moved))
+        assert CORNER in moved, '%s: the %s corner was not repaired' % (what, view)
+        score = ring_score(shot, *editor.screen(view, *doc[CORNER]), 7)
+        log('%s: amber ring on %s at %d: %.2f' % (what, view, CORNER, score))
+        assert score >= 0.5, '%s: no amber ring at %s %d' % (what, view, CORNER)
+        far = 27   # the top of the nose: never repaired here
+        assert far not in moved
+        score = ring_score(shot, *editor.screen(view, *doc[far]), 7)
+        assert score < 0.2, '%s: an amber ring at %s %d, which was not repaired' % (what, view, far)
+
+
+def check_current(s, what):
+    """A result for the landmarks as they stand: shown, not stale, no fold, repaired."""
+    assert s.get('stale') == '', '%s: the result is marked out of date: %r' % (what, s.get('stale'))
+    assert int(s.get('generation', '0')) > 0 and s.get('landmarks.te'), '%s: no result' % what
+    assert s.get('result.inverted') == '0', '%s: %s folded triangles' % (what, s.get('result.inverted'))
+    assert float(s['result.min_angle']) > 0, '%s: a degenerate triangle' % what
+    assert 'no new result' not in s['message'].lower(), '%s: refused: %r' % (what, s['message'])
+    assert 'repaired' in s['message'].lower() and str(CORNER) in s['message'], \
+        '%s: the message does not name the repair: %r' % (what, s['message'])
+    assert 'result mouth' in s['result.repairs'] and str(CORNER) in s['result.repairs'], \
+        '%s: the result was not repaired at %d: %r' % (what, CORNER, s['result.repairs'])
+
+
+def fold_drag(exe, out):
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    photos = [os.path.join(faces, 'neutral', '136.jpg'), os.path.join(faces, 'smiling', '136.jpg'),
+              os.path.join(faces, 'neutral', '002.jpg')]
+    missing = [p for p in photos if not os.path.exists(p)]
+    assert not missing, 'missing test photos: %r' % missing
+    editor = te.Editor(exe, out, photos)
+    try:
+        s0 = editor.state
+        assert s0['stale'] == '' and s0['result.inverted'] == '0', s0
+        log('before: repairs %r' % s0['result.repairs'])
+        before = screenshot(os.path.join(out, 'f0-before.png'))
+        corner, inner = editor.landmark('tn', CORNER), editor.landmark('tn', INNER)
+        goal = (inner[0] + PAST, corner[1])
+        start, end = editor.screen('tn', *corner), editor.screen('tn', *goal)
+        generation0, revision0 = int(s0['generation']), int(s0['revision'])
+
+        xdo('mousemove', round(start[0]), round(start[1]))
+        time.sleep(0.3)
+        xdo('mousedown', 1)
+        for t in (0.2, 0.4, 0.6, 0.8, 1.0):
+            xdo('mousemove', round(start[0] + t * (end[0] - start[0])),
+                round(start[1] + t * (end[1] - start[1])))
+            time.sleep(0.1)
+        # Still held: the preview of the fold's repair, at once, not a refusal.
+        s = wait_for(editor, 'a preview of the dragged corner',
+                     lambda s: s.get('busy') == '0' and int(s.get('generation', '0')) > generation0
+                     and int(s.get('revision', '0')) > revision0
+                     and points(s, 'tn')[CORNER][0] > inner[0] and 'result mouth' in s.get('result.repairs', ''))
+        during = screenshot(os.path.join(out, 'f1-during.png'))
+        dragged = points(s, 'tn')[CORNER]
+        log('during the drag: tn %d at (%.1f, %.1f), %d at (%.1f, %.1f); message %r; repairs %r'
+            % (CORNER, dragged[0], dragged[1], INNER, inner[0], inner[1], s['message'],
+               s['result.repairs']))
+        assert math.dist(points(s, 'tn')[INNER], inner) < 1e-3, 'the drag moved the wrong point'
+        check_current(s, 'during the drag')
+        assert s['cord_dim'] == '0', 'the figures are dimmed during the drag'
+        check_rings(during, editor, s, 'during the drag')
+        mouth = editor.screen('te', *points(s0, 'te')[CORNER])
+        d = te.patch_difference(before, during, mouth[0], mouth[1], 5)
+        log('result change at the mouth corner during the drag: %.2f' % d)
+        assert d > 1.0, 'the preview did not follow the drag'
+
+        xdo('mouseup', 1)
+        s = wait_for(editor, 'the exact result after release',
+                     lambda s: s.get('busy') == '0' and int(s.get('revision', '0')) > revision0
+                     and s.get('button.message_action.sensitive') == '1'
+                     and int(s.get('generation', '0')) > int(editor.state['generation']))
+        time.sleep(0.5)
+        s = editor.state = read_state(editor.state_path)
+        released = screenshot(os.path.join(out, 'f2-released.png'))
+        log('after release: message %r; repairs %r; min angle %s°'
+            % (s['message'], s['result.repairs'], s['result.min_angle']))
+        check_current(s, 'after release')
+        assert math.dist(points(s, 'tn')[CORNER], dragged) < 1e-3, 'the corner moved on release'
+        check_rings(released, editor, s, 'after release')
+        assert te.mean_brightness(released, editor, 'te') > 0.7 * te.mean_brightness(before, editor, 'te'), \
+            'the result view is dimmed or empty after release'
+
+        # Apply Repairs: the repaired landmarks of every photo into the document.
+        used = {v: points(s, 'used.' + v) for v in ('sn', 'se', 'tn')}
+        was = {v: points(s, v) for v in ('sn', 'se', 'tn')}
+        x, y, w, h = numbers(s['button.message_action'])
+        xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
+        time.sleep(0.3)
+        xdo('click', 1)
+        editor.settle()
+        s = editor.state
+        applied = screenshot(os.path.join(out, 'f3-applied.png'))
+        for v in ('sn', 'se', 'tn'):
+            now = points(s, v)
+            assert max(math.dist(a, b) for a, b in zip(now, used[v])) < 1e-3, \
+                'Apply Repairs did not write the %s landmarks' % v
+        moved = max(math.dist(a, b) for a, b in zip(points(s, 'sn'), was['sn']))
+        log('applied: sn moved up to %.1f px; message %r; repairs %r'
+            % (moved, s['message'], s['result.repairs']))
+        assert moved > 1, 'Apply Repairs changed nothing'
+        assert s['stale'] == '' and s['result.inverted'] == '0', s
+        assert 'source-neutral' not in s['result.repairs'], \
+            'the applied source landmarks were repaired again: %r' % s['result.repairs']
+        # No ring left on the sources: they are where the repair put them.
+        for view in ('sn', 'se'):
+            score = ring_score(applied, *editor.screen(view, *points(s, view)[CORNER]), 7)
+            assert score < 0.2, 'an amber ring is left on %s after Apply Repairs' % view
+
+        # One Ctrl+Z takes the whole repair back; the drag stays.
+        xdo('key', 'ctrl+z')
+        editor.settle()
+        s = editor.state
+        screenshot(os.path.join(out, 'f4-undone.png'))
+        for v in ('sn', 'se', 'tn'):
+            assert max(math.dist(a, b) for a, b in zip(points(s, v), was[v])) < 1e-3, \
+                'one undo did not take the repair of %s back' % v
+        check_current(s, 'after Ctrl+Z')
+        log('after Ctrl+Z: repairs %r' % s['result.repairs'])
+    finally:
+        editor.close()
+
+
+def main():
+    exe, out = sys.argv[1], sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    for tool in ('xdotool', 'import', 'convert'):
+        te.need(tool)
+    te.private_session()
+    fold_drag(exe, out)
+    print('ok')
+
+
+if __name__ == '__main__':
+    main()
