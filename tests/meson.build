@@ -30,6 +30,7 @@ unit_tests = {
   'flow': {'timeout': 120},
   'facebox': {'timeout': 120},
   'edge': {'timeout': 300},
+  'photo': {},
 }
 
 foreach name, opts : unit_tests

@@ -32,8 +32,8 @@ be32 (const guint8 *p)
 
 /* Walks the JPEG markers and entropy-coded segments up to EOI. gdk-pixbuf fills a cut
  * JPEG with grey and only warns, so the end-of-image marker is the first test. */
-static gboolean
-jpeg_has_eoi (const guint8 *d, gsize len)
+gboolean
+crease_jpeg_has_eoi (const guint8 *d, gsize len)
 {
   gsize i = 2;
 
@@ -255,16 +255,22 @@ crease_image_data_check (const char *format, const char *name, const guint8 *dat
     ok = png_data_complete (data, len, &why);
   else if (g_strcmp0 (format, "jpeg") == 0)
     {
-      ok = jpeg_has_eoi (data, len);
+      ok = crease_jpeg_has_eoi (data, len);
       if (!ok)
         why = g_strdup ("its end-of-image marker is missing");
       else
         ok = jpeg_scan_complete (data, len, &why);
     }
   if (!ok)
-    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                 _("The image %s is cut short (%s): re-export or re-download it"), name, why);
+    crease_image_cut_error (name, why, error);
   return ok;
+}
+
+void
+crease_image_cut_error (const char *name, const char *why, GError **error)
+{
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+               _("The image %s is cut short (%s): re-export or re-download it"), name, why);
 }
 
 /* ---- memory ---- */

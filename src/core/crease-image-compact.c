@@ -8,6 +8,7 @@
 
 #include "crease-error.h"
 #include "crease-image.h"
+#include "crease-facebox.h"
 #include "crease-image-private.h"
 
 /* The same coefficients as crease-image.c (doc/algorithm.md §4). */
@@ -67,27 +68,176 @@ compact_from_pixbuf (GdkPixbuf *pixbuf)
   return image;
 }
 
-CreaseImage *
-crease_image_load_compact (const char *path, GError **error)
+struct _CreasePhoto {
+  CreaseImageFile file;
+  CreaseJpegInfo jpeg;     /* jpeg.supported: decoded here, box by box */
+  GdkPixbuf *pixbuf;       /* otherwise: decoded by gdk-pixbuf at opening, upright */
+  int width, height;       /* upright */
+};
+
+void
+crease_photo_free (CreasePhoto *photo)
 {
-  GdkPixbuf *pixbuf;
-  CreaseImage *image;
+  if (photo == NULL)
+    return;
+  crease_image_file_clear (&photo->file);
+  g_clear_object (&photo->pixbuf);
+  g_free (photo);
+}
+
+static gboolean
+open_jpeg (CreasePhoto *photo, GError **error)
+{
+  CreaseImageFile *f = &photo->file;
+  CreaseJpegInfo *info = &photo->jpeg;
+
+  if (g_strcmp0 (f->format, "jpeg") != 0
+      || !crease_jpeg_read_info ((const guint8 *) f->contents, f->len, info)
+      || !info->supported || info->width != f->width || info->height != f->height)
+    {
+      info->supported = FALSE;
+      return TRUE;
+    }
+  /* The cheap half of crease_image_data_check(); a scan that ends early is found by
+   * the decoding itself, in the rows it reads. */
+  if (!crease_jpeg_has_eoi ((const guint8 *) f->contents, f->len))
+    {
+      crease_image_cut_error (f->name, "its end-of-image marker is missing", error);
+      return FALSE;
+    }
+  photo->width = crease_jpeg_turned (info) ? info->height : info->width;
+  photo->height = crease_jpeg_turned (info) ? info->width : info->height;
+  return TRUE;
+}
+
+CreasePhoto *
+crease_photo_open (const char *path, GError **error)
+{
+  CreasePhoto *photo;
 
   g_return_val_if_fail (path != NULL, NULL);
   g_return_val_if_fail (error == NULL || *error == NULL, NULL);
 
-  pixbuf = crease_image_load_pixbuf (path, NULL, error);
-  if (pixbuf == NULL)
-    return NULL;
-  image = compact_from_pixbuf (pixbuf);
-  if (image == NULL)
-    {
-      g_autofree char *name = g_filename_display_name (path);
+  photo = g_new0 (CreasePhoto, 1);
+  if (!crease_image_file_read (path, FALSE, &photo->file, error)
+      || !open_jpeg (photo, error))
+    goto fail;
+  if (photo->jpeg.supported)
+    return photo;
+  if (!crease_image_file_check_memory (&photo->file, photo->file.width, photo->file.height,
+                                       error)
+      || !(photo->pixbuf = crease_image_file_decode (&photo->file, NULL, error)))
+    goto fail;
+  g_clear_pointer (&photo->file.contents, g_free);
+  photo->width = gdk_pixbuf_get_width (photo->pixbuf);
+  photo->height = gdk_pixbuf_get_height (photo->pixbuf);
+  return photo;
 
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   _("Not enough memory to hold %s"), name);
-    }
+fail:
+  crease_photo_free (photo);
+  return NULL;
+}
+
+void
+crease_photo_size (const CreasePhoto *photo, int *width, int *height)
+{
+  *width = photo->width;
+  *height = photo->height;
+}
+
+static CreaseImage *
+no_memory (const char *name, GError **error)
+{
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("Not enough memory to hold %s"),
+               name);
+  return NULL;
+}
+
+static CreaseImage *
+compact_from_rgb (guint8 *rgb, int width, int height)
+{
+  CreaseImage *image = g_new0 (CreaseImage, 1);
+
+  image->width = width;
+  image->height = height;
+  image->channels = 3;
+  image->stride = (gsize) width * 3;
+  image->bytes = rgb;
+  g_atomic_ref_count_init (&image->ref_count);
   return image;
+}
+
+static void
+free_pixels (guchar *pixels, gpointer data)
+{
+  g_free (pixels);
+}
+
+/* The stored pixels of @box turned upright by gdk-pixbuf itself, as the whole photo
+ * would be: cropping and turning commute. */
+static CreaseImage *
+turn_upright (const CreasePhoto *photo, guint8 *rgb, const CreaseRect *stored)
+{
+  g_autoptr (GdkPixbuf) raw = NULL;
+  char text[4];
+
+  raw = gdk_pixbuf_new_from_data (rgb, GDK_COLORSPACE_RGB, FALSE, 8, stored->width,
+                                  stored->height, stored->width * 3,
+                                  free_pixels, NULL);
+  g_snprintf (text, sizeof text, "%d", photo->jpeg.orientation);
+  gdk_pixbuf_set_option (raw, "orientation", text);
+  return compact_from_pixbuf (gdk_pixbuf_apply_embedded_orientation (raw));
+}
+
+CreaseImage *
+crease_photo_decode (const CreasePhoto *photo, const CreaseRect *box, GError **error)
+{
+  CreaseRect all = { 0, 0, photo->width, photo->height }, stored;
+  CreaseImage *image;
+  guint8 *rgb;
+
+  g_return_val_if_fail (photo != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+  if (box == NULL)
+    box = &all;
+  g_return_val_if_fail (box->x >= 0 && box->y >= 0 && box->width > 0 && box->height > 0, NULL);
+  g_return_val_if_fail (box->x + box->width <= photo->width
+                        && box->y + box->height <= photo->height, NULL);
+
+  if (!photo->jpeg.supported)
+    {
+      CreaseImage *whole = compact_from_pixbuf (g_object_ref (photo->pixbuf));
+
+      if (whole == NULL || crease_rect_equal (box, &all))
+        return whole ? whole : no_memory (photo->file.name, error);
+      image = crease_image_crop_compact (whole, box);
+      crease_image_unref (whole);
+      return image;
+    }
+  if (!crease_image_file_check_memory (&photo->file, box->width, box->height, error))
+    return NULL;
+  stored = crease_jpeg_stored_box (&photo->jpeg, box);
+  rgb = crease_jpeg_decode_box ((const guint8 *) photo->file.contents, photo->file.len,
+                                &stored, photo->file.name, error);
+  if (rgb == NULL)
+    return NULL;
+  if (photo->jpeg.orientation >= 2 && photo->jpeg.orientation <= 8)
+    image = turn_upright (photo, rgb, &stored);
+  else
+    image = compact_from_rgb (rgb, box->width, box->height);
+  return image ? image : no_memory (photo->file.name, error);
+}
+
+CreaseImage *
+crease_image_load_compact (const char *path, GError **error)
+{
+  g_autoptr (CreasePhoto) photo = NULL;
+
+  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  photo = crease_photo_open (path, error);
+  return photo ? crease_photo_decode (photo, NULL, error) : NULL;
 }
 
 CreaseImage *

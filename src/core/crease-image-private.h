@@ -24,6 +24,53 @@ typedef struct {
  * Returns (transfer full) or NULL. */
 GdkPixbuf *crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error);
 
+/* An image file read and checked up to its pixels (crease_image_file_read()). */
+typedef struct {
+  char *contents;
+  gsize len;
+  char *format;        /* gdk-pixbuf's name: "png", "jpeg", ... */
+  char *name;          /* for messages */
+  int width, height;   /* as stored, before any EXIF orientation */
+} CreaseImageFile;
+
+/* The checks of crease_image_load_pixbuf() before decoding: a regular file, a known
+ * format, within CREASE_MAX_PIXELS, (@check_memory) the memory to decode it all; then
+ * reads it. @file is filled even on failure: clear it. */
+gboolean crease_image_file_read (const char *path, gboolean check_memory,
+                                 CreaseImageFile *file, GError **error);
+/* The memory check of decoding @width × @height pixels of @file. */
+gboolean crease_image_file_check_memory (const CreaseImageFile *file, int width, int height,
+                                         GError **error);
+/* crease_image_data_check(), then gdk-pixbuf, then the EXIF orientation. */
+GdkPixbuf *crease_image_file_decode (const CreaseImageFile *file, gboolean *is_png,
+                                     GError **error);
+void crease_image_file_clear (CreaseImageFile *file);
+
+/* In crease-image-jpeg.c: what the header of a JPEG says. */
+typedef struct {
+  int width, height;   /* as stored */
+  int orientation;     /* EXIF, as gdk-pixbuf reads it; 0 or 1: none */
+  gboolean supported;  /* decoded here exactly as gdk-pixbuf would (not progressive) */
+} CreaseJpegInfo;
+
+/* FALSE when libjpeg cannot read the header. */
+gboolean crease_jpeg_read_info (const guint8 *data, gsize len, CreaseJpegInfo *info);
+/* Whether the orientation swaps width and height. */
+gboolean crease_jpeg_turned (const CreaseJpegInfo *info);
+/* @box of the upright image as a box of the stored one. */
+CreaseRect crease_jpeg_stored_box (const CreaseJpegInfo *info, const CreaseRect *box);
+/* Decodes the pixels of @box (of the stored image, inside it) of a supported JPEG as
+ * packed RGB (3 * width a row), reading no row below the box. A scan that ends before
+ * the box's last row is CREASE_ERROR_FORMAT "cut short"; libjpeg's errors are
+ * "corrupt". @name is for messages. Returns (transfer full) or NULL. */
+guint8 *crease_jpeg_decode_box (const guint8 *data, gsize len, const CreaseRect *box,
+                                const char *name, GError **error);
+
+/* In crease-image-check.c: whether the JPEG's markers run to its end-of-image marker. */
+gboolean crease_jpeg_has_eoi (const guint8 *data, gsize len);
+/* CREASE_ERROR_FORMAT "The image @name is cut short (@why): re-export or re-download it". */
+void crease_image_cut_error (const char *name, const char *why, GError **error);
+
 /* In crease-image-check.c. Fails with CREASE_ERROR_FORMAT, naming @name, when the data
  * of a "png" or "jpeg" (gdk-pixbuf's format names) is cut short: a PNG without IEND or
  * whose IDAT data inflates to fewer bytes than its rows, a JPEG without EOI or whose

@@ -125,29 +125,34 @@ to_byte (double v)
   return (guint8) (v + 0.5);
 }
 
-GdkPixbuf *
-crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
+void
+crease_image_file_clear (CreaseImageFile *file)
 {
-  g_autoptr (GdkPixbufLoader) loader = NULL;
-  g_autofree char *contents = NULL;
-  g_autofree char *name = g_filename_display_name (path);
-  g_autoptr (GError) local = NULL;
+  g_clear_pointer (&file->contents, g_free);
+  g_clear_pointer (&file->format, g_free);
+  g_clear_pointer (&file->name, g_free);
+}
+
+gboolean
+crease_image_file_read (const char *path, gboolean check_memory, CreaseImageFile *file,
+                        GError **error)
+{
   GdkPixbufFormat *format;
-  g_autofree char *fmt = NULL;
-  GdkPixbuf *pixbuf;
-  gsize len;
+  const char *name;
   int width = 0, height = 0;
 
+  memset (file, 0, sizeof *file);
+  name = file->name = g_filename_display_name (path);
   /* A FIFO, device or directory is refused before anything reads it. */
   if (!crease_file_check_regular (path, "image", NULL, error))
-    return NULL;
+    return FALSE;
   format = gdk_pixbuf_get_file_info (path, &width, &height);
   if (format == NULL || width <= 0 || height <= 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
                    _("%s is not an image this program can read (or its header is damaged): "
                    "save it as PNG or JPEG"), name);
-      return NULL;
+      return FALSE;
     }
   if ((gint64) width * height > CREASE_MAX_PIXELS)
     {
@@ -155,28 +160,43 @@ crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
                    _("%s is %d × %d pixels (%.4g megapixels), over the limit of %.0f "
                    "megapixels: scale it down first"), name, width, height,
                    (double) width * height / 1e6, CREASE_MAX_PIXELS / 1e6);
-      return NULL;
+      return FALSE;
     }
-  /* The decoded pixbuf (up to 4 bytes a pixel) and the float image (12) beside it. */
-  {
-    g_autofree char *what = g_strdup_printf ("Decoding %s (%d × %d pixels)", name, width,
-                                             height);
-
-    if (!crease_memory_check ((double) width * height * 16, what, error))
-      return NULL;
-  }
+  file->width = width;
+  file->height = height;
+  file->format = gdk_pixbuf_format_get_name (format);
+  if (check_memory && !crease_image_file_check_memory (file, width, height, error))
+    return FALSE;
   /* Read only now, so that a huge file that is no image is never read whole. The limit
    * is generous: a 100-megapixel PNG of noise is about 300 MB. */
-  if (!crease_file_read (path, "image", 1u << 30, &contents, &len, error))
-    return NULL;
+  return crease_file_read (path, "image", 1u << 30, &file->contents, &file->len, error);
+}
 
-  fmt = gdk_pixbuf_format_get_name (format);
-  if (!crease_image_data_check (fmt, name, (const guint8 *) contents, len, error))
-    return NULL;
+gboolean
+crease_image_file_check_memory (const CreaseImageFile *file, int width, int height,
+                                GError **error)
+{
+  /* The decoded pixbuf (up to 4 bytes a pixel) and the float image (12) beside it. */
+  g_autofree char *what = g_strdup_printf ("Decoding %s (%d × %d pixels)", file->name, width,
+                                           height);
 
-  loader = gdk_pixbuf_loader_new_with_type (fmt, NULL);
+  return crease_memory_check ((double) width * height * 16, what, error);
+}
+
+GdkPixbuf *
+crease_image_file_decode (const CreaseImageFile *file, gboolean *is_png, GError **error)
+{
+  g_autoptr (GdkPixbufLoader) loader = NULL;
+  g_autoptr (GError) local = NULL;
+  GdkPixbuf *pixbuf;
+  const char *name = file->name;
+
+  if (!crease_image_data_check (file->format, name, (const guint8 *) file->contents,
+                                file->len, error))
+    return NULL;
+  loader = gdk_pixbuf_loader_new_with_type (file->format, NULL);
   if (loader == NULL ||
-      !gdk_pixbuf_loader_write (loader, (const guchar *) contents, len, &local) ||
+      !gdk_pixbuf_loader_write (loader, (const guchar *) file->contents, file->len, &local) ||
       !gdk_pixbuf_loader_close (loader, &local) ||
       gdk_pixbuf_loader_get_pixbuf (loader) == NULL)
     {
@@ -194,10 +214,22 @@ crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
       return NULL;
     }
   if (is_png != NULL)
-    *is_png = g_strcmp0 (fmt, "png") == 0;
+    *is_png = g_strcmp0 (file->format, "png") == 0;
   /* The paper is silent on EXIF orientation; we apply it, as every viewer does, so that the
    * landmarks a user places are on the upright face. */
   return gdk_pixbuf_apply_embedded_orientation (pixbuf);
+}
+
+GdkPixbuf *
+crease_image_load_pixbuf (const char *path, gboolean *is_png, GError **error)
+{
+  CreaseImageFile file;
+  GdkPixbuf *pixbuf = NULL;
+
+  if (crease_image_file_read (path, TRUE, &file, error))
+    pixbuf = crease_image_file_decode (&file, is_png, error);
+  crease_image_file_clear (&file);
+  return pixbuf;
 }
 
 CreaseImage *

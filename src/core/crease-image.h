@@ -73,6 +73,24 @@ CreaseImage *crease_image_load (const char *path, GError **error);
  * float planes are made only inside the face box. Returns (transfer full) or NULL. */
 CreaseImage *crease_image_load_compact (const char *path, GError **error);
 
+/* A photo opened for decoding part of it: read and checked as crease_image_load_compact()
+ * checks it (same errors), its upright size (after EXIF orientation) known. A JPEG is
+ * decoded later, only in the box asked for; another format is decoded at opening. */
+typedef struct _CreasePhoto CreasePhoto;
+
+/* Returns (transfer full) or NULL. */
+CreasePhoto *crease_photo_open (const char *path, GError **error);
+/* The upright size. */
+void crease_photo_size (const CreasePhoto *photo, int *width, int *height);
+/* Returns (transfer full) the compact pixels of @box (NULL: all; inside the photo), the
+ * same as crease_image_load_compact() then crease_image_crop_compact(). A JPEG's rows
+ * below the box are not decoded, so a file cut there is not noticed (its end-of-image
+ * marker is still required); only the box's columns are converted. Thread-safe: one
+ * photo may be decoded in several boxes at once. */
+CreaseImage *crease_photo_decode (const CreasePhoto *photo, const CreaseRect *box,
+                                  GError **error);
+void crease_photo_free (CreasePhoto *photo);
+
 /* Saves a 1- or 3-channel image as PNG or JPEG (chosen by the extension of @path),
  * values rounded to nearest and clamped to [0, 255]. Atomic: writes a temporary file
  * beside @path and renames it, so a failure leaves any old file untouched. */
@@ -142,5 +160,6 @@ gboolean crease_labels_save (const CreaseLabels *labels, const char *path, GErro
 
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseImage, crease_image_unref)
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLabels, crease_labels_free)
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreasePhoto, crease_photo_free)
 
 G_END_DECLS

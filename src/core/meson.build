@@ -1,7 +1,7 @@
 core_sources = files(
   'crease-error.c', 'crease-locale.c',
   'crease-parallel.c',
-  'crease-image.c', 'crease-image-check.c', 'crease-image-compact.c', 'crease-facebox.c',
+  'crease-image.c', 'crease-image-check.c', 'crease-image-compact.c', 'crease-image-jpeg.c', 'crease-facebox.c',
   'crease-labels.c', 'crease-png.c',
   'crease-file.c', 'crease-outputs.c',
   'crease-landmarks.c', 'crease-repair.c',
