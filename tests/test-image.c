@@ -11,6 +11,7 @@
 #include <glib/gstdio.h>
 #include <gio/gio.h>
 #include <gdk-pixbuf/gdk-pixbuf.h>
+#include <png.h>
 
 #include "crease-error.h"
 #include "crease-image.h"
@@ -122,8 +123,7 @@ paeth (int a, int b, int c)
 
 /* Decodes an 8-bit PNG of @channels (3: RGB, 1: grey) by the book, independently of
  * gdk-pixbuf: every chunk's CRC, the zlib stream's Adler-32 (checked by the
- * decompressor), the five filters; every row must use the Up filter that Crease writes
- * (None where libpng drops Up, on a one-row image). */
+ * decompressor), the five filters; every row must use the Up filter that Crease writes. */
 static guint8 *
 decode_png_channels (const char *path, int channels, int *width, int *height)
 {
@@ -177,7 +177,7 @@ decode_png_channels (const char *path, int channels, int *width, int *height)
       guint8 *out = rgb + y * stride;
       const guint8 *up = y > 0 ? out - stride : NULL;
 
-      g_assert_cmpuint (line[0], ==, *height > 1 ? 2 : 0);
+      g_assert_cmpuint (line[0], ==, 2);
       for (gsize x = 0; x < stride; x++)
         {
           gsize k = channels;
@@ -226,6 +226,52 @@ test_png_encoding (void)
           if (rgb[3 * i + c] != image->data[c * n + i])
             g_error ("%d × %d: pixel %" G_GSIZE_FORMAT " channel %d is %u, not %g",
                      w, h, i, c, rgb[3 * i + c], image->data[c * n + i]);
+    }
+}
+
+/* The PNG writer's row bands (deflated apart, joined into one zlib stream) read back by
+ * libpng itself, which checks the chunks' CRCs and the stream's Adler-32: images of one
+ * band, a few and many, a last band shorter than the others, RGB and grey, noise and
+ * flat areas (long runs) side by side. */
+static void
+test_png_bands (void)
+{
+  int sizes[][3] = { { 5000, 700, 3 }, { 3001, 1001, 1 }, { 800, 437, 3 }, { 7, 3, 1 },
+                     { 1, 70000, 3 } };
+
+  for (guint k = 0; k < G_N_ELEMENTS (sizes); k++)
+    {
+      int w = sizes[k][0], h = sizes[k][1], nc = sizes[k][2];
+      g_autoptr (CreaseImage) image = crease_image_new (w, h, nc);
+      g_autoptr (GError) error = NULL;
+      g_autoptr (GBytes) png = NULL;
+      g_autofree guint8 *back = NULL;
+      png_image read = { 0 };
+      GRand *rand = g_rand_new_with_seed (100 + k);
+      gsize n = crease_image_n_pixels (image), len;
+      const guint8 *data;
+
+      for (gsize i = 0; i < nc * n; i++)
+        image->data[i] = (int) ((i % n) % w) < w / 2 ? g_rand_int_range (rand, 0, 256)
+                                             : (float) ((i % n) / w % 7);
+      g_rand_free (rand);
+      png = crease_image_encode (image, "bands.png", &error);
+      g_assert_no_error (error);
+      data = g_bytes_get_data (png, &len);
+      read.version = PNG_IMAGE_VERSION;
+      g_assert_true (png_image_begin_read_from_memory (&read, data, len));
+      g_assert_cmpint (read.width, ==, w);
+      g_assert_cmpint (read.height, ==, h);
+      read.format = nc == 3 ? PNG_FORMAT_RGB : PNG_FORMAT_GRAY;
+      back = g_malloc (PNG_IMAGE_SIZE (read));
+      g_assert_true (png_image_finish_read (&read, NULL, back, 0, NULL));
+      g_assert_cmpint (read.warning_or_error, ==, 0);
+      for (gsize i = 0; i < n; i++)
+        for (int c = 0; c < nc; c++)
+          if (back[nc * i + c] != image->data[c * n + i])
+            g_error ("%d × %d × %d: pixel %" G_GSIZE_FORMAT " channel %d is %u, not %g", w,
+                     h, nc, i, c, back[nc * i + c], image->data[c * n + i]);
+      png_image_free (&read);
     }
 }
 
@@ -807,6 +853,7 @@ main (int argc, char **argv)
   g_test_add_func ("/image/new", test_new);
   g_test_add_func ("/image/png-round-trip", test_png_round_trip);
   g_test_add_func ("/image/png-encoding", test_png_encoding);
+  g_test_add_func ("/image/png-bands", test_png_bands);
   g_test_add_func ("/image/save-rounds-and-clamps", test_save_rounds_and_clamps);
   g_test_add_func ("/image/to-rgb8", test_to_rgb8_interleaves);
   g_test_add_func ("/image/jpeg-save", test_jpeg_save);

@@ -249,7 +249,7 @@ load_synth (const char *faces, const char *frames, CreaseInputs *inputs, GError 
   gboolean ok;
 
   synth_paths (faces, frames, paths);
-  ok = crease_cli_load_images ((const char *const *) paths, inputs->image, error);
+  ok = TRUE;
   for (int i = 0; ok && i < 3; i++)
     {
       g_autofree char *pts = g_strdup (paths[i]);
@@ -259,11 +259,11 @@ load_synth (const char *faces, const char *frames, CreaseInputs *inputs, GError 
     }
   if (ok)
     inputs->labels = crease_labels_load (paths[3], error);
+  /* As crease-cli synth does: the sources decoded only in their face boxes. */
+  ok = ok && inputs->labels != NULL
+       && crease_inputs_load_photos (inputs, (const char *const *) paths, error);
   for (int i = 0; i < 4; i++)
     g_free (paths[i]);
-  if (inputs->labels == NULL)
-    return FALSE;
-  crease_inputs_crop_sources (inputs);   /* as crease-cli synth does */
   return ok;
 }
 
@@ -627,9 +627,20 @@ run_one (const BenchCase *c, const char *faces, const char *frames_dir, int repe
   return spawn_case (c->id, faces, frame, repeat, parser);
 }
 
-static int
-run_parent (const char *faces, int repeat)
+/* Whether case @id is to run: all when @only is NULL; (h) also whenever a case is timed
+ * against it. */
+static gboolean
+wanted (const BenchCase *c, const char *only)
 {
+  if (only == NULL || strchr (only, c->id[0]) != NULL)
+    return TRUE;
+  return g_str_equal (c->id, "h") && (strchr (only, 'i') || strchr (only, 'j'));
+}
+
+static int
+run_parent (const char *faces, const char *only, int repeat)
+{
+  int n_run = 0;
   int missed = 0, failed = 0;
   g_autofree char *frames_dir = g_dir_make_tmp ("crease-bench-frames-XXXXXX", NULL);
   g_autoptr (JsonParser) small_parser = json_parser_new ();
@@ -643,7 +654,12 @@ run_parent (const char *faces, int repeat)
     {
       g_autoptr (JsonParser) parser = json_parser_new ();
       gboolean is_small = g_str_equal (cases[i].id, "h");
-      JsonObject *o = run_one (&cases[i], faces, frames_dir, repeat,
+      JsonObject *o;
+
+      if (!wanted (&cases[i], only))
+        continue;
+      n_run++;
+      o = run_one (&cases[i], faces, frames_dir, repeat,
                                is_small ? small_parser : parser);
 
       if (o == NULL)
@@ -655,8 +671,7 @@ run_parent (const char *faces, int repeat)
     }
   remove_frames (frames_dir);
   g_print ("\n%d cases: %d met their targets, %d missed, %d failed\n",
-           (int) G_N_ELEMENTS (cases), (int) G_N_ELEMENTS (cases) - missed - failed, missed,
-           failed);
+           n_run, n_run - missed - failed, missed, failed);
   return failed ? 1 : 0;
 }
 
@@ -668,6 +683,7 @@ crease_cli_bench (int argc, char **argv)
   g_autofree char *only = NULL;
   g_autofree char *faces = NULL;
   g_autofree char *frames = NULL;
+  g_autofree char *cases_list = NULL;
   int repeat = 7;
   GOptionEntry entries[] = {
     { "case", 0, 0, G_OPTION_ARG_STRING, &only, "run one case (a–j) in this process", "X" },
@@ -676,6 +692,8 @@ crease_cli_bench (int argc, char **argv)
     { "faces", 0, 0, G_OPTION_ARG_FILENAME, &faces,
       "the photos: neutral/ and smiling/ with 136 and 002 (./tests/data/faces)", "DIR" },
     { "repeat", 0, 0, G_OPTION_ARG_INT, &repeat, "repetitions per case (7)", "N" },
+    { "cases", 0, 0, G_OPTION_ARG_STRING, &cases_list,
+      "run only these cases, each in its own process, e.g. hij (all)", "LIST" },
     { NULL }
   };
 
@@ -705,5 +723,5 @@ crease_cli_bench (int argc, char **argv)
     }
   if (only)
     return run_child (only, faces, frames, repeat);
-  return run_parent (faces, repeat);
+  return run_parent (faces, cases_list, repeat);
 }

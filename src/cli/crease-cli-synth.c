@@ -234,13 +234,14 @@ load_inputs (Options *o, gboolean aligned, CreaseInputs *inputs, GError **error)
   inputs->labels = crease_labels_load (o->regions, error);
   if (inputs->labels == NULL)
     return FALSE;
-  if (!aligned && !o->detect && !load_landmarks (o, inputs, error))
-    return FALSE;
+  /* With the landmarks known, the sources are decoded only in their face boxes: time and
+   * memory follow the face, not the frame. Detection needs the whole photos. */
+  if (!aligned && !o->detect)
+    return load_landmarks (o, inputs, error) && crease_inputs_load_photos (inputs, paths, error);
   if (!crease_cli_load_images (paths, inputs->image, error))
     return FALSE;
   if (!aligned && o->detect && !load_landmarks (o, inputs, error))
     return FALSE;
-  /* Only the sources' face boxes are kept: memory follows the face, not the frame. */
   crease_inputs_crop_sources (inputs);
   return TRUE;
 }

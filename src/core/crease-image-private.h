@@ -88,7 +88,8 @@ CreaseImage *crease_image_compact_to_float (const CreaseImage *image);
 /* Encodes @rows as PNG (crease_png_encode()) and writes it to @path atomically. */
 gboolean crease_image_save_png (const RowSource *rows, const char *path, GError **error);
 
-/* Encodes @rows as an 8-bit RGB or grey PNG (libpng, Up filter, zlib level 1).
+/* Encodes @rows as an 8-bit RGB or grey PNG (Up filter, Z_RLE, bands in parallel; @rows->pack
+ * is called from several threads at once).
  * Returns (transfer full) or NULL. */
 GByteArray *crease_png_encode (const RowSource *rows, GError **error);
 

@@ -135,6 +135,15 @@ gboolean crease_inputs_aligned (const CreaseInputs *inputs);
  * (it then says why) or in aligned mode. */
 void crease_inputs_crop_sources (CreaseInputs *inputs);
 
+/* Loads the three photos @paths (SN, SE, TN) into @inputs compact, side by side. When
+ * @inputs already holds the landmarks and the region map, the two sources are decoded
+ * only in their face boxes (crease_photo_decode(): of a JPEG, only those rows and
+ * columns), with the landmarks and map moved into them: the same inputs as loading
+ * them whole then crease_inputs_crop_sources(). Errors as crease_image_load_compact(),
+ * the first in role order; on failure @inputs' images are left unset. */
+gboolean crease_inputs_load_photos (CreaseInputs *inputs, const char *const paths[3],
+                                    GError **error);
+
 typedef struct {
   char *stage;
   double ms;

@@ -1,96 +1,211 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The PNG writer: libpng, Up filter, zlib level 1; 8-bit RGB or 8-bit grey. */
+/* The PNG writer: 8-bit RGB or grey, Up filter, row bands deflated in parallel (zlib). */
 #include "config.h"
 
 #include <glib/gi18n-lib.h>
 
-#include <png.h>
-#include <setjmp.h>
+#include <string.h>
 #include <zlib.h>
 
 #include "crease-error.h"
 #include "crease-image-private.h"
+#include "crease-parallel.h"
 
-/* gdk-pixbuf's encoder (libpng's adaptive filters, zlib's default level) took ~65 ms on a
- * 1350² photo. The Up filter alone with zlib level 1 takes half that and gives a slightly
- * smaller file; `crease-cli bench` case (f) times it. */
+/* Issue 8: writing a 12 MP result took 280 ms with libpng (Up filter, zlib level 1) and
+ * grew with the frame. Measured on bench case (i)'s 4000×3000 photo (one core, loaded
+ * machine; size of the PNG):
+ *   Up, level 1          289 ms  7.04 MB      Up, Huffman only    275 ms  11.29 MB
+ *   Up, level 1 Z_RLE    195 ms  7.22 MB      Sub, Z_RLE          247 ms   8.81 MB
+ *   Paeth, Z_RLE         367 ms  7.22 MB      Paeth, Huffman only 464 ms   9.73 MB
+ * Z_RLE with the Up filter is the fastest, 2.5 % larger than level 1. And the rows are
+ * cut into bands of about a megabyte, each deflated on a core of its own and ended on a
+ * byte boundary (Z_SYNC_FLUSH, the last with Z_FINISH), then joined into one zlib stream
+ * whose Adler-32 is combined from the bands' (adler32_combine()), as pigz does: each band
+ * starts with an empty window, which costs under 0.1 % in size. */
+#define BAND_BYTES (1u << 20)
 
-static void
-on_error (png_structp png, png_const_charp message)
-{
-  GError **error = png_get_error_ptr (png);
+typedef struct {
+  const RowSource *rows;
+  int y0, y1;
+  GByteArray *out;       /* raw deflate data */
+  uLong adler;           /* of the band's filtered bytes */
+  gboolean failed;
+} Band;
 
-  g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("libpng: %s"), message);
-  png_longjmp (png, 1);
-}
-
-static void
-on_warning (png_structp png, png_const_charp message)
-{
-  g_debug ("libpng: %s", message);
-}
-
-static void
-append_to_array (png_structp png, png_bytep data, png_size_t length)
-{
-  g_byte_array_append (png_get_io_ptr (png), data, length);
-}
-
-static void
-flush_nothing (png_structp png)
-{
-}
-
-/* Everything between setjmp and the end; kept apart so that no local of the caller
- * changes after setjmp. */
+/* Deflates @n bytes of @in into @out, all of them, flushing as @flush asks. */
 static gboolean
-encode (png_structp png, png_infop info, const RowSource *rows, guint8 *row,
-        GByteArray *out)
+deflate_into (z_stream *z, GByteArray *out, const guint8 *in, gsize n, int flush)
 {
-  if (setjmp (png_jmpbuf (png)))
-    return FALSE;
-  png_set_write_fn (png, out, append_to_array, flush_nothing);
-  png_set_IHDR (png, info, rows->width, rows->height, 8,
-                rows->channels == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB,
-                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_set_filter (png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-  png_set_compression_level (png, 1);
-  png_set_compression_strategy (png, Z_DEFAULT_STRATEGY);
-  png_set_compression_buffer_size (png, 1 << 18);
-  png_write_info (png, info);
-  for (int y = 0; y < rows->height; y++)
+  guint8 buffer[1 << 16];
+
+  z->next_in = (Bytef *) in;
+  z->avail_in = n;
+  do
     {
-      rows->pack (rows->src, y, row);
-      png_write_row (png, row);
+      z->next_out = buffer;
+      z->avail_out = sizeof buffer;
+      if (deflate (z, flush) == Z_STREAM_ERROR)
+        return FALSE;
+      g_byte_array_append (out, buffer, sizeof buffer - z->avail_out);
     }
-  png_write_end (png, NULL);
+  while (z->avail_out == 0 || z->avail_in > 0);
   return TRUE;
+}
+
+/* PNG filter type 2 (Up) of row @cur under @prev, with its filter-type byte. */
+static void
+filter_up (const guint8 *cur, const guint8 *prev, gsize n, guint8 *out)
+{
+  out[0] = 2;
+  for (gsize i = 0; i < n; i++)
+    out[1 + i] = cur[i] - prev[i];
+}
+
+static void
+band_job (guint index, guint n_bands, gpointer data)
+{
+  Band *band = (Band *) data + index;
+  const RowSource *rows = band->rows;
+  gsize n = (gsize) rows->width * rows->channels;
+  g_autofree guint8 *prev = g_malloc0 (n), *cur = g_malloc (n), *filtered = g_malloc (n + 1);
+  gboolean last = index + 1 == n_bands;
+  z_stream z = { 0 };
+
+  band->out = g_byte_array_sized_new (n * (band->y1 - band->y0) / 2 + 64);
+  band->adler = adler32 (0, NULL, 0);
+  if (deflateInit2 (&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK)
+    {
+      band->failed = TRUE;
+      return;
+    }
+  if (band->y0 > 0)
+    rows->pack (rows->src, band->y0 - 1, prev);    /* the row the first one is filtered on */
+  for (int y = band->y0; y < band->y1 && !band->failed; y++)
+    {
+      guint8 *t;
+
+      rows->pack (rows->src, y, cur);
+      filter_up (cur, prev, n, filtered);
+      band->adler = adler32 (band->adler, filtered, n + 1);
+      band->failed = !deflate_into (&z, band->out, filtered, n + 1, Z_NO_FLUSH);
+      t = prev, prev = cur, cur = t;
+    }
+  if (!band->failed)
+    band->failed = !deflate_into (&z, band->out, NULL, 0, last ? Z_FINISH : Z_SYNC_FLUSH);
+  deflateEnd (&z);
+}
+
+static void
+put32 (GByteArray *out, guint32 v)
+{
+  guint8 b[4] = { v >> 24, v >> 16, v >> 8, v };
+
+  g_byte_array_append (out, b, 4);
+}
+
+/* A chunk whose data is the @n_parts pieces @parts of @sizes bytes. */
+static void
+put_chunk (GByteArray *out, const char *type, const guint8 *const *parts,
+           const gsize *sizes, int n_parts)
+{
+  gsize len = 0;
+  uLong crc = crc32 (0, (const Bytef *) type, 4);
+
+  for (int i = 0; i < n_parts; i++)
+    len += sizes[i];
+  put32 (out, len);
+  g_byte_array_append (out, (const guint8 *) type, 4);
+  for (int i = 0; i < n_parts; i++)
+    {
+      g_byte_array_append (out, parts[i], sizes[i]);
+      crc = crc32 (crc, parts[i], sizes[i]);
+    }
+  put32 (out, crc);
+}
+
+static void
+put_header (GByteArray *out, const RowSource *rows)
+{
+  static const guint8 signature[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n' };
+  guint8 ihdr[13] = { rows->width >> 24, rows->width >> 16, rows->width >> 8, rows->width,
+                      rows->height >> 24, rows->height >> 16, rows->height >> 8, rows->height,
+                      8, rows->channels == 1 ? 0 : 2, 0, 0, 0 };
+  const guint8 *part = ihdr;
+  gsize size = sizeof ihdr;
+
+  g_byte_array_append (out, signature, sizeof signature);
+  put_chunk (out, "IHDR", &part, &size, 1);
+}
+
+/* One IDAT per band: the zlib header before the first, the combined Adler-32 after the
+ * last. */
+static void
+put_bands (GByteArray *out, Band *bands, guint n_bands)
+{
+  static const guint8 zlib_header[2] = { 0x78, 0x01 };
+  uLong adler = bands[0].adler;
+  guint8 trailer[4];
+
+  for (guint i = 1; i < n_bands; i++)
+    adler = adler32_combine (adler, bands[i].adler,
+                             (z_off_t) (bands[i].y1 - bands[i].y0)
+                             * (1 + (z_off_t) bands[i].rows->width * bands[i].rows->channels));
+  trailer[0] = adler >> 24, trailer[1] = adler >> 16, trailer[2] = adler >> 8;
+  trailer[3] = adler;
+  for (guint i = 0; i < n_bands; i++)
+    {
+      const guint8 *parts[3];
+      gsize sizes[3];
+      int n = 0;
+
+      if (i == 0)
+        parts[n] = zlib_header, sizes[n++] = 2;
+      parts[n] = bands[i].out->data, sizes[n++] = bands[i].out->len;
+      if (i + 1 == n_bands)
+        parts[n] = trailer, sizes[n++] = 4;
+      put_chunk (out, "IDAT", parts, sizes, n);
+    }
+  put_chunk (out, "IEND", NULL, NULL, 0);
 }
 
 GByteArray *
 crease_png_encode (const RowSource *rows, GError **error)
 {
-  g_autofree guint8 *row = NULL;
+  gsize row_bytes;
+  int band_rows;
+  guint n_bands;
+  Band *bands;
   GByteArray *out = NULL;
-  png_structp png;
-  png_infop info = NULL;
+  gboolean failed = FALSE;
 
   g_return_val_if_fail (rows != NULL && (rows->channels == 1 || rows->channels == 3), NULL);
+  g_return_val_if_fail (rows->width > 0 && rows->height > 0, NULL);
 
-  png = png_create_write_struct (PNG_LIBPNG_VER_STRING, error, on_error, on_warning);
-  if (png != NULL)
-    info = png_create_info_struct (png);
-  if (info == NULL)
+  row_bytes = (gsize) rows->width * rows->channels;
+  band_rows = (int) CLAMP (BAND_BYTES / row_bytes, 1, (gsize) rows->height);
+  n_bands = (rows->height + band_rows - 1) / band_rows;
+  bands = g_new0 (Band, n_bands);
+  for (guint i = 0; i < n_bands; i++)
+    bands[i] = (Band) { rows, i * band_rows, MIN (rows->height, (int) (i + 1) * band_rows) };
+  crease_parallel_for (n_bands, band_job, bands);
+  for (guint i = 0; i < n_bands; i++)
+    failed |= bands[i].failed;
+  if (failed)
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                 _("Not enough memory to start a PNG encoder"));
+  else
     {
-      png_destroy_write_struct (&png, NULL);
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                   _("Not enough memory to start a PNG encoder"));
-      return NULL;
+      gsize total = 64;
+
+      for (guint i = 0; i < n_bands; i++)
+        total += bands[i].out->len + 12;
+      out = g_byte_array_sized_new (total);
+      put_header (out, rows);
+      put_bands (out, bands, n_bands);
     }
-  row = g_malloc ((gsize) rows->width * rows->channels);
-  out = g_byte_array_sized_new ((gsize) rows->width * rows->height * rows->channels / 3 + 1024);
-  if (!encode (png, info, rows, row, out))
-    g_clear_pointer (&out, g_byte_array_unref);
-  png_destroy_write_struct (&png, &info);
+  for (guint i = 0; i < n_bands; i++)
+    if (bands[i].out)
+      g_byte_array_unref (bands[i].out);
+  g_free (bands);
   return out;
 }
