@@ -4,6 +4,8 @@
 
 #include <glib/gi18n-lib.h>
 
+#include <png.h>
+#include <setjmp.h>
 #include <string.h>
 #include <gdk-pixbuf/gdk-pixbuf.h>
 
@@ -64,37 +66,11 @@ crease_labels_equal (const CreaseLabels *a, const CreaseLabels *b)
          memcmp (a->data, b->data, (gsize) a->width * a->height) == 0;
 }
 
-CreaseLabels *
-crease_labels_load (const char *path, GError **error)
+static CreaseLabels *
+labels_try_new (int width, int height, const char *name, GError **error)
 {
-  g_autoptr (GdkPixbuf) pixbuf = NULL;
-  g_autofree char *name = NULL;
-  CreaseLabels *labels;
-  gboolean is_png = FALSE;
-  const guint8 *pixels;
-  int width, height, stride, nc;
+  CreaseLabels *labels = g_new0 (CreaseLabels, 1);
 
-  g_return_val_if_fail (path != NULL, NULL);
-  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
-
-  pixbuf = crease_image_load_pixbuf (path, &is_png, error);
-  if (pixbuf == NULL)
-    return NULL;
-  name = g_filename_display_name (path);
-  if (!is_png)
-    {
-      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
-                   _("Region map %s is not a PNG: a lossy format would blur the region "
-                   "numbers; save it as an 8-bit grey PNG"), name);
-      return NULL;
-    }
-
-  width = gdk_pixbuf_get_width (pixbuf);
-  height = gdk_pixbuf_get_height (pixbuf);
-  stride = gdk_pixbuf_get_rowstride (pixbuf);
-  nc = gdk_pixbuf_get_n_channels (pixbuf);
-  pixels = gdk_pixbuf_read_pixels (pixbuf);
-  labels = g_new0 (CreaseLabels, 1);
   labels->width = width;
   labels->height = height;
   labels->data = g_try_malloc0 ((gsize) width * height);
@@ -106,6 +82,112 @@ crease_labels_load (const char *path, GError **error)
       g_free (labels);
       return NULL;
     }
+  return labels;
+}
+
+typedef struct {
+  const guint8 *data;
+  gsize len, at;
+  char message[200];
+  jmp_buf jump;
+} PngSource;
+
+static void
+png_read_memory (png_structp png, png_bytep out, png_size_t n)
+{
+  PngSource *src = png_get_io_ptr (png);
+
+  if (n > src->len - src->at)
+    png_error (png, "the data ends early");
+  memcpy (out, src->data + src->at, n);
+  src->at += n;
+}
+
+static void
+png_on_error (png_structp png, png_const_charp message)
+{
+  PngSource *src = png_get_error_ptr (png);
+
+  g_strlcpy (src->message, message, sizeof src->message);
+  longjmp (src->jump, 1);
+}
+
+static void
+png_on_warning (png_structp png, png_const_charp message)
+{
+}
+
+/* Everything between setjmp and the end, apart so that no local of the caller changes
+ * after setjmp. FALSE on a libpng error; *@grey says whether the PNG is 8-bit grey and
+ * not interlaced, the kind read here, into *@labels (NULL when out of memory). */
+static gboolean
+read_grey (png_structp png, png_infop info, PngSource *src, const char *name,
+           gboolean *grey, CreaseLabels **labels, GError **error)
+{
+  png_uint_32 width, height;
+  int depth, colour, interlace;
+
+  if (setjmp (src->jump) != 0)
+    return FALSE;
+  png_set_read_fn (png, src, png_read_memory);
+  png_read_info (png, info);
+  png_get_IHDR (png, info, &width, &height, &depth, &colour, &interlace, NULL, NULL);
+  *grey = depth == 8 && colour == PNG_COLOR_TYPE_GRAY && interlace == PNG_INTERLACE_NONE
+          && width <= G_MAXINT && height <= G_MAXINT;
+  if (!*grey || !(*labels = labels_try_new (width, height, name, error)))
+    return TRUE;
+  for (png_uint_32 y = 0; y < height; y++)
+    png_read_row (png, (*labels)->data + (gsize) y * width, NULL);
+  png_read_end (png, NULL);
+  return TRUE;
+}
+
+typedef enum { GREY_READ, GREY_FAILED, NOT_GREY } GreyResult;
+
+/* An 8-bit grey PNG (what Crease writes) read straight into the map with libpng, no
+ * transform asked: the values gdk-pixbuf gives (it applies no gamma, and a tRNS chunk
+ * only adds an alpha channel, which is ignored), without an RGB copy of the frame
+ * (issue 8: a 12 MP map took a third of bench case (i)'s loading). */
+static GreyResult
+load_grey_png (const CreaseImageFile *file, CreaseLabels **labels, GError **error)
+{
+  PngSource src = { (const guint8 *) file->contents, file->len, 0 };
+  png_structp png;
+  png_infop info = NULL;
+  gboolean ok, grey = FALSE;
+
+  *labels = NULL;
+  png = png_create_read_struct (PNG_LIBPNG_VER_STRING, &src, png_on_error, png_on_warning);
+  if (png != NULL)
+    info = png_create_info_struct (png);
+  if (info == NULL)
+    {
+      png_destroy_read_struct (&png, NULL, NULL);
+      return NOT_GREY;     /* left to gdk-pixbuf */
+    }
+  ok = read_grey (png, info, &src, file->name, &grey, labels, error);
+  png_destroy_read_struct (&png, &info, NULL);
+  if (!ok)
+    {
+      g_clear_pointer (labels, crease_labels_free);
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                   _("%s is corrupt (%s): re-export or re-download it"), file->name,
+                   src.message);
+      return GREY_FAILED;
+    }
+  return !grey ? NOT_GREY : *labels ? GREY_READ : GREY_FAILED;
+}
+
+static CreaseLabels *
+labels_from_pixbuf (GdkPixbuf *pixbuf, const char *name, GError **error)
+{
+  int width = gdk_pixbuf_get_width (pixbuf), height = gdk_pixbuf_get_height (pixbuf);
+  int stride = gdk_pixbuf_get_rowstride (pixbuf), nc = gdk_pixbuf_get_n_channels (pixbuf);
+  const guint8 *pixels = gdk_pixbuf_read_pixels (pixbuf);
+  CreaseLabels *labels = labels_try_new (width, height, name, error);
+
+  if (labels == NULL)
+    return NULL;
   /* The alpha channel, if any, is ignored: the value is the region number. */
   for (int y = 0; y < height; y++)
     {
@@ -125,6 +207,54 @@ crease_labels_load (const char *path, GError **error)
           labels->data[(gsize) y * width + x] = row[0];
         }
     }
+  return labels;
+}
+
+static CreaseLabels *
+load_file (const CreaseImageFile *file, GError **error)
+{
+  g_autoptr (GdkPixbuf) pixbuf = NULL;
+  CreaseLabels *labels = NULL;
+  gboolean is_png = g_strcmp0 (file->format, "png") == 0;
+
+  if (is_png)
+    {
+      /* The checks gdk-pixbuf's path makes first (a PNG cut short) */
+      if (!crease_image_data_check (file->format, file->name, (const guint8 *) file->contents,
+                                    file->len, error))
+        return NULL;
+      switch (load_grey_png (file, &labels, error))
+        {
+        case GREY_READ: return labels;
+        case GREY_FAILED: return NULL;
+        case NOT_GREY: break;
+        }
+    }
+  pixbuf = crease_image_file_decode (file, &is_png, error);
+  if (pixbuf == NULL)
+    return NULL;
+  if (!is_png)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                   _("Region map %s is not a PNG: a lossy format would blur the region "
+                   "numbers; save it as an 8-bit grey PNG"), file->name);
+      return NULL;
+    }
+  return labels_from_pixbuf (pixbuf, file->name, error);
+}
+
+CreaseLabels *
+crease_labels_load (const char *path, GError **error)
+{
+  CreaseImageFile file;
+  CreaseLabels *labels = NULL;
+
+  g_return_val_if_fail (path != NULL, NULL);
+  g_return_val_if_fail (error == NULL || *error == NULL, NULL);
+
+  if (crease_image_file_read (path, TRUE, &file, error))
+    labels = load_file (&file, error);
+  crease_image_file_clear (&file);
   return labels;
 }
 
