@@ -1,8 +1,11 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Fuzz harness: the photo loader (gdk-pixbuf behind Crease's own checks). */
+/* Fuzz harness: the photo loaders (gdk-pixbuf behind Crease's own checks, and the JPEG
+ * box decoder, which must give gdk-pixbuf's pixels). */
 #include "config.h"
 
 #include <gdk-pixbuf/gdk-pixbuf.h>
+
+#include <string.h>
 
 #include "crease-image.h"
 #include "fuzz-common.h"
@@ -24,6 +27,45 @@ fuzz_small_enough (const char *path)
 }
 
 #ifndef FUZZ_LABELS
+/* The same file through crease_photo_open() and a box in its middle: an error with a
+ * message, or, where gdk-pixbuf decoded it too, its pixels exactly. */
+static void
+check_photo (const char *path, const CreaseImage *whole)
+{
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreasePhoto) photo = crease_photo_open (path, &error);
+  g_autoptr (CreaseImage) part = NULL;
+  g_autofree guint8 *a = NULL, *b = NULL;
+  CreaseRect box;
+  int w, h;
+
+  if (photo == NULL)
+    {
+      g_assert (error != NULL && error->message[0] != '\0');
+      return;
+    }
+  crease_photo_size (photo, &w, &h);
+  box = (CreaseRect) { w / 4, h / 3, MAX (1, w / 2), MAX (1, h / 2) };
+  part = crease_photo_decode (photo, &box, &error);
+  if (part == NULL)
+    {
+      g_assert (error != NULL && error->message[0] != '\0');
+      return;
+    }
+  g_assert (part->width == box.width && part->height == box.height);
+  if (whole == NULL)
+    return;     /* e.g. cut below the box: not read */
+  g_assert (whole->width == w && whole->height == h);
+  a = g_malloc ((gsize) w * 3);
+  b = g_malloc ((gsize) box.width * 3);
+  for (int y = 0; y < box.height; y++)
+    {
+      crease_image_get_row (whole, box.y + y, a);
+      crease_image_get_row (part, y, b);
+      g_assert (memcmp (a + 3 * (gsize) box.x, b, 3 * (gsize) box.width) == 0);
+    }
+}
+
 int
 LLVMFuzzerTestOneInput (const uint8_t *data, size_t size)
 {
@@ -34,6 +76,7 @@ LLVMFuzzerTestOneInput (const uint8_t *data, size_t size)
   if (!fuzz_small_enough (path))
     return 0;
   image = crease_image_load (path, &error);
+  check_photo (path, image);
   if (image == NULL)
     {
       g_assert (error != NULL && error->message[0] != '\0');
