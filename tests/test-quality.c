@@ -76,7 +76,8 @@ case_run_mouth (Case *c, CreaseMouthMode mouth)
  * rather than the result's outer lip: an open mouth's inner lip is an edge (lip against
  * teeth). Measured on the London set's open smiles (inner-lip gap over 15 % of the
  * mouth's width), the source's own inner lip is steeper than its outer lip in 5 of 6:
- * 002 1.93, 010 1.68, 025 1.75, 030 2.08, 061 1.20 times (140 0.80), so a faithful
+ * 002 1.93, 010 1.68, 025 1.75, 030 2.08, 061 1.20 times (140, 0.80, is open by its
+ * landmarks only: its inner-lip points ring its closed lips), so a faithful
  * result cannot meet "no higher than the outer lip"; a fill without a seam keeps that
  * edge and adds no step to it (within 15 %). doc/algorithm.md §10.
  * The tint: the mean chromaticity inside the result's mouth may move from the source's
