@@ -167,23 +167,25 @@ compact_from_rgb (guint8 *rgb, int width, int height)
   return image;
 }
 
-static void
-free_pixels (guchar *pixels, gpointer data)
-{
-  g_free (pixels);
-}
-
 /* The stored pixels of @box turned upright by gdk-pixbuf itself, as the whole photo
- * would be: cropping and turning commute. */
+ * would be: cropping and turning commute. (Copied into a pixbuf of gdk-pixbuf's own
+ * rowstride: its flips read whole padded rows.) Takes @rgb. */
 static CreaseImage *
 turn_upright (const CreasePhoto *photo, guint8 *rgb, const CreaseRect *stored)
 {
-  g_autoptr (GdkPixbuf) raw = NULL;
+  g_autoptr (GdkPixbuf) raw = gdk_pixbuf_new (GDK_COLORSPACE_RGB, FALSE, 8, stored->width,
+                                              stored->height);
   char text[4];
 
-  raw = gdk_pixbuf_new_from_data (rgb, GDK_COLORSPACE_RGB, FALSE, 8, stored->width,
-                                  stored->height, stored->width * 3,
-                                  free_pixels, NULL);
+  if (raw == NULL)
+    {
+      g_free (rgb);
+      return NULL;
+    }
+  for (int y = 0; y < stored->height; y++)
+    memcpy (gdk_pixbuf_get_pixels (raw) + (gsize) y * gdk_pixbuf_get_rowstride (raw),
+            rgb + (gsize) y * stored->width * 3, (gsize) stored->width * 3);
+  g_free (rgb);
   g_snprintf (text, sizeof text, "%d", photo->jpeg.orientation);
   gdk_pixbuf_set_option (raw, "orientation", text);
   return compact_from_pixbuf (gdk_pixbuf_apply_embedded_orientation (raw));

@@ -70,7 +70,9 @@ gsize crease_image_n_pixels (const CreaseImage *image);
  * Returns (transfer full) or NULL. */
 CreaseImage *crease_image_load (const char *path, GError **error);
 /* The same, kept compact (8-bit RGB, see CreaseImage): for the photos of a synth, whose
- * float planes are made only inside the face box. Returns (transfer full) or NULL. */
+ * float planes are made only inside the face box. A JPEG is decoded by libjpeg directly
+ * (crease_photo_decode()), to the same pixels as gdk-pixbuf's. Returns (transfer full) or
+ * NULL. */
 CreaseImage *crease_image_load_compact (const char *path, GError **error);
 
 /* A photo opened for decoding part of it: read and checked as crease_image_load_compact()
