@@ -468,7 +468,10 @@ test_real_pairs (void)
   CreaseSuggestParams p;
   double mean_cover = 0, mean_area = 0;
 
+  /* The selection and cleaning are checked here against D by the similarity alone, which
+   * this test computes independently; the aligned D is test_stubbled_aligned's. */
   crease_suggest_params_init (&p);
+  p.aligned = FALSE;
   for (guint f = 0; f < n_ids; f++)
     {
       g_autoptr (CreaseImage) sn = NULL, se = NULL;
@@ -484,7 +487,7 @@ test_real_pairs (void)
 
       load_photo ("neutral", face_ids[f], &sn, &sn_lm);
       load_photo ("smiling", face_ids[f], &se, &se_lm);
-      s = crease_suggest_regions (sn, sn_lm, se, se_lm, NULL, &error);
+      s = crease_suggest_regions (sn, sn_lm, se, se_lm, &p, &error);
       g_assert_no_error (error);
       check_suggestion (s, se_lm);
       W = se->width;
@@ -582,6 +585,85 @@ test_real_pairs (void)
                   n_ids, mean_cover, mean_area);
 }
 
+/* The share of region @r of @s on the moustache (the polygon from the nose's base 31..35
+ * to the upper lip's outer edge 54..48) and on the nasolabial bands (within 0.08 IOD of
+ * 31-48 or 35-54 carried on by half their length). */
+static void
+region_zones (const CreaseSuggestion *s, int r, const CreaseLandmarks *lm, double *moustache,
+              double *folds)
+{
+  CreasePoint poly[12];
+  double iod = crease_landmarks_iod (lm);
+  gsize area = 0, m = 0, f = 0;
+  int k = 0;
+
+  for (int i = 31; i <= 35; i++)
+    poly[k++] = lm->points[i];
+  for (int i = 54; i >= 48; i--)
+    poly[k++] = lm->points[i];
+  for (int y = 0; y < s->labels->height; y++)
+    for (int x = 0; x < s->labels->width; x++)
+      if (s->labels->data[(gsize) y * s->labels->width + x] == r)
+        {
+          gboolean on_fold = FALSE;
+
+          for (int side = 0; side < 2; side++)
+            {
+              CreasePoint a = lm->points[side ? 35 : 31], b = lm->points[side ? 54 : 48];
+              CreasePoint e = { b.x + 0.5 * (b.x - a.x), b.y + 0.5 * (b.y - a.y) };
+              on_fold |= dist_segment (a, e, x, y) < 0.08 * iod;
+            }
+          area++;
+          f += on_fold;
+          m += in_polygon (poly, k, x, y);
+        }
+  *moustache = (double) m / MAX (area, 1);
+  *folds = (double) f / MAX (area, 1);
+}
+
+/* A bearded source (092): by the similarity alone its largest suggestion reaches onto the
+ * moustache and none follows a nasolabial fold; on the aligned pair the moustache
+ * cancels, the largest lies off it, and one region follows a fold (a quarter of it or
+ * more within the fold's band). */
+static void
+test_stubbled_aligned (void)
+{
+  g_autoptr (CreaseImage) sn = NULL, se = NULL;
+  g_autoptr (CreaseLandmarks) sn_lm = NULL, se_lm = NULL;
+  CreaseSuggestParams p;
+  double best_fold[2] = { 0, 0 }, first_moustache[2] = { 0, 0 };
+
+  load_photo ("neutral", "092", &sn, &sn_lm);
+  load_photo ("smiling", "092", &se, &se_lm);
+  crease_suggest_params_init (&p);
+  for (int aligned = 0; aligned < 2; aligned++)
+    {
+      g_autoptr (CreaseSuggestion) s = NULL;
+      g_autoptr (GError) error = NULL;
+
+      p.aligned = aligned;
+      s = crease_suggest_regions (sn, sn_lm, se, se_lm, &p, &error);
+      g_assert_no_error (error);
+      check_suggestion (s, se_lm);
+      for (int r = 1; r <= s->n_regions; r++)
+        {
+          double moustache, folds;
+
+          region_zones (s, r, se_lm, &moustache, &folds);
+          g_test_message ("092 %s: region %d, %" G_GSIZE_FORMAT " px, %.0f %% on the "
+                          "moustache, %.0f %% on the folds", aligned ? "aligned" : "similarity",
+                          r, s->area[r - 1], 100 * moustache, 100 * folds);
+          if (r == 1)
+            first_moustache[aligned] = moustache;
+          best_fold[aligned] = MAX (best_fold[aligned], folds);
+        }
+    }
+  g_assert_cmpfloat (first_moustache[0], >, 0.05);
+  g_assert_cmpfloat (best_fold[0], <, 0.25);
+  g_assert_cmpfloat (first_moustache[1], <=, 0.05);
+  g_assert_cmpfloat (best_fold[1], >=, 0.25);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -594,5 +676,6 @@ main (int argc, char **argv)
   g_test_add_func ("/suggest/no-change", test_no_change);
   g_test_add_func ("/suggest/bad-input", test_bad_input);
   g_test_add_func ("/suggest/real-pairs", test_real_pairs);
+  g_test_add_func ("/suggest/stubbled-aligned", test_stubbled_aligned);
   return g_test_run ();
 }

@@ -29,6 +29,7 @@ crease_suggest_params_init (CreaseSuggestParams *params)
     .nose_margin = 0.03,
     .border_margin = 0.06,
     .max_regions = CREASE_SUGGEST_MAX_REGIONS,
+    .aligned = TRUE,
   };
 }
 
@@ -586,7 +587,14 @@ crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmar
   w = x1 + 1 - x0;
   h = y1 + 1 - y0;
   n = (gsize) w * h;
-  d = crease_suggest_difference (sn, se, &reg, x0, y0, x1 + 1, y1 + 1);
+  /* On the aligned pair a moustache that moved with the smile cancels, as in the mapping's
+   * D_src; by the similarity alone it was often the largest suggestion (doc/algorithm.md
+   * §11). */
+  if (params->aligned)
+    d = crease_suggest_aligned_difference (sn, sn_landmarks, se, se_landmarks, x0, y0,
+                                           x1 + 1, y1 + 1);
+  if (d == NULL)
+    d = crease_suggest_difference (sn, se, &reg, x0, y0, x1 + 1, y1 + 1);
   crease_suggest_band_pass (d, w, h, params->sigma_fine * iod, params->sigma_coarse * iod);
   for (gsize i = 0; i < n; i++)
     d[i] = fabsf (d[i]);

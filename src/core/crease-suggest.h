@@ -26,6 +26,7 @@ typedef struct {
   double nose_margin;
   double border_margin;   /* a band inside the face's outline, which moves as a whole */
   int max_regions;        /* 1 .. CREASE_SUGGEST_MAX_REGIONS */
+  gboolean aligned;       /* D on the aligned pair (TRUE), or after the similarity alone */
 } CreaseSuggestParams;
 
 /* Fills @params with the defaults, tuned on 16 pairs of the London set (doc/algorithm.md
@@ -74,15 +75,28 @@ void crease_suggest_exclusion_mask (const CreaseLandmarks *landmarks, double iod
                                     const CreaseSuggestParams *params, int width,
                                     int height, guint8 *mask);
 
+/* D = se - sn on the pair the mapping uses (doc/algorithm.md §11): @sn's luma carried
+ * onto F_se's grid by the landmark mesh (doc/algorithm.md §3, F_se's grid in the place of
+ * F_tn's), then densely aligned onto F_se's luma over the box (§10), so that what moved
+ * with the expression (a moustache round a smile) and the skin's texture cancel, and
+ * what changed stays. Returns the box [x0, x1) x [y0, y1), row-major (transfer full), or
+ * NULL where F_sn's mesh folds beyond the pipeline's repair limit. */
+float *crease_suggest_aligned_difference (const CreaseImage *sn, const CreaseLandmarks *sn_lm,
+                                          const CreaseImage *se, const CreaseLandmarks *se_lm,
+                                          int x0, int y0, int x1, int y1);
+
 /* Suggests up to params->max_regions wrinkle regions on F_se from the source pair: D of
- * crease_suggest_difference after the registration, band-passed, its magnitude smoothed
+ * crease_suggest_aligned_difference (params->aligned, the default; where F_sn's mesh
+ * folds beyond repair, and with params->aligned FALSE, D of crease_suggest_difference
+ * after the registration), band-passed, its magnitude smoothed
  * and thresholded at the (1 - fraction) quantile over the face minus the excluded zones,
  * cleaned by an opening then a closing (square structuring elements) and split into
  * 8-connected components, largest first, those under min_area dropped. Nothing outside
  * the face or inside an excluded zone is ever labelled. @params NULL means defaults.
  * Fails with CREASE_ERROR_LANDMARKS (bad or coincident landmarks, naming the photo),
  * CREASE_ERROR_REGIONS (no change found) or CREASE_ERROR_FAILED (bad @params).
- * About 50-100 ms for a 1350 x 1350 pair, most of it in the Gaussians; GTK-free, so the
+ * Aligned, several times slower than by the similarity (the mesh and the flow; 0.4-1.1 s
+ * against 30-75 ms for a 1350 x 1350 pair on a loaded 2-core machine); GTK-free, so the
  * editor may run it on a worker thread. Returns (transfer full) or NULL. */
 CreaseSuggestion *crease_suggest_regions (const CreaseImage *sn, const CreaseLandmarks *sn_landmarks,
                                           const CreaseImage *se, const CreaseLandmarks *se_landmarks,

@@ -28,6 +28,7 @@ core_sources = files(
   'crease-project.c',
   'crease-project-save.c',
   'crease-suggest.c',
+  'crease-suggest-align.c',
   'crease-view-transform.c', 'crease-document.c', 'crease-document-paint.c',
   'crease-autosave.c', 'crease-document-project.c',
 )

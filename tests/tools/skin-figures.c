@@ -255,8 +255,8 @@ zones (const CreaseResult *on, const CreaseResult *off)
     }
 }
 
-/* Where each suggested region lies: its share on the moustache (the polygon 31..35,
- * 54..48 of F_se) and on the nasolabial bands (0.08 IOD either side of 31-48 and 35-54,
+/* Where each suggested region lies: its share on the hair round the mouth (within 0.3
+ * IOD of the outer lip, off the fold bands) and on the nasolabial bands (0.08 IOD either side of 31-48 and 35-54,
  * carried on by half their length). */
 static int
 suggest_zones (const char *faces, const char *id)
@@ -273,8 +273,6 @@ suggest_zones (const char *faces, const char *id)
   gint64 t0 = g_get_monotonic_time ();
   g_autoptr (CreaseSuggestion) s = sel ? crease_suggest_regions (sn, snl, se, sel, NULL, &error) : NULL;
   double iod;
-  CreasePoint poly[12];
-  int k = 0;
 
   if (!s)
     {
@@ -282,10 +280,6 @@ suggest_zones (const char *faces, const char *id)
       return 1;
     }
   iod = crease_landmarks_iod (sel);
-  for (int i = 31; i <= 35; i++)
-    poly[k++] = sel->points[i];
-  for (int i = 54; i >= 48; i--)
-    poly[k++] = sel->points[i];
   printf ("suggest %s (%.0f ms):", id, (g_get_monotonic_time () - t0) / 1000.0);
   for (int r = 1; r <= s->n_regions; r++)
     {
@@ -303,18 +297,82 @@ suggest_zones (const char *faces, const char *id)
                   in_fold |= seg_dist (x, y, a, e) < 0.08 * iod;
                 }
               fold += in_fold;
-              m += crease_point_in_polygon (poly, k, x, y);
+              /* the moustache and beard round the mouth: within 0.3 IOD of the outer lip,
+               * off the fold bands */
+              if (!in_fold)
+                {
+                  double best = G_MAXDOUBLE;
+                  for (int i = 48; i < 60; i++)
+                    best = MIN (best, seg_dist (x, y, sel->points[i], sel->points[i == 59 ? 48 : i + 1]));
+                  m += best < 0.3 * iod || crease_point_in_polygon (sel->points + 48, 12, x, y);
+                }
             }
-      printf ("  #%d %lu px: moustache %.0f %%, folds %.0f %%", r, (unsigned long) area,
+      printf ("  #%d %lu px: mouth hair %.0f %%, folds %.0f %%", r, (unsigned long) area,
               100.0 * m / area, 100.0 * fold / area);
     }
-  printf ("\n");
+  {
+    g_autofree char *lp = g_strdup_printf ("%s/smiling/%s.labels.png", faces, id);
+    g_autoptr (CreaseLabels) painted = crease_labels_load (lp, NULL);
+    gsize inter = 0, sug = 0, pt = 0, inter1 = 0, sug1 = 0;
+
+    for (gsize i = 0; painted && i < (gsize) se->width * se->height; i++)
+      {
+        sug += s->labels->data[i] != 0;
+        pt += painted->data[i] != 0;
+        inter += s->labels->data[i] && painted->data[i];
+        sug1 += s->labels->data[i] == 1;
+        inter1 += s->labels->data[i] == 1 && painted->data[i];
+      }
+    printf ("\n    on the painted regions: %.0f %% of the suggested pixels (largest %.0f %%), "
+            "%.0f %% of the painted covered\n", 100.0 * inter / MAX (sug, 1),
+            100.0 * inter1 / MAX (sug1, 1), 100.0 * inter / MAX (pt, 1));
+  }
+  return 0;
+}
+
+/* Writes the band-passed D of Suggest Regions (aligned, and by the similarity alone) as
+ * two PGM files, 128 + 4 D, for looking at. */
+static int
+dump_d (const char *faces, const char *id, const char *out_prefix)
+{
+  g_autofree char *snj = g_strdup_printf ("%s/neutral/%s.jpg", faces, id);
+  g_autofree char *snp = g_strdup_printf ("%s/neutral/%s.pts", faces, id);
+  g_autofree char *sej = g_strdup_printf ("%s/smiling/%s.jpg", faces, id);
+  g_autofree char *sep = g_strdup_printf ("%s/smiling/%s.pts", faces, id);
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseImage) sn = crease_image_load (snj, &error);
+  g_autoptr (CreaseImage) se = crease_image_load (sej, &error);
+  g_autoptr (CreaseLandmarks) snl = crease_landmarks_load (snp, &error);
+  g_autoptr (CreaseLandmarks) sel = crease_landmarks_load (sep, &error);
+  CreaseSuggestParams p;
+  CreaseAffine reg;
+  double iod;
+
+  crease_suggest_params_init (&p);
+  iod = crease_landmarks_iod (sel);
+  reg = crease_suggest_registration (snl, sel);
+  for (int k = 0; k < 2; k++)
+    {
+      g_autofree float *d = k ? crease_suggest_difference (sn, se, &reg, 0, 0, se->width, se->height)
+                              : crease_suggest_aligned_difference (sn, snl, se, sel, 0, 0,
+                                                                   se->width, se->height);
+      g_autofree char *name = g_strdup_printf ("%s-%s.pgm", out_prefix, k ? "similarity" : "aligned");
+      FILE *f = fopen (name, "wb");
+
+      crease_suggest_band_pass (d, se->width, se->height, p.sigma_fine * iod, p.sigma_coarse * iod);
+      fprintf (f, "P5 %d %d 255\n", se->width, se->height);
+      for (gsize i = 0; i < (gsize) se->width * se->height; i++)
+        fputc (CLAMP ((int) lround (128 + 4 * d[i]), 0, 255), f);
+      fclose (f);
+    }
   return 0;
 }
 
 int
 main (int argc, char **argv)
 {
+  if (argc == 5 && g_str_equal (argv[1], "dump"))
+    return dump_d (argv[2], argv[3], argv[4]);
   if (argc == 4 && g_str_equal (argv[1], "suggest"))
     return suggest_zones (argv[2], argv[3]);
   if (argc == 7 && g_str_equal (argv[1], "synthetic"))

@@ -1,0 +1,88 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Suggested regions' D on the pair the mapping uses: F_sn carried onto F_se by the mesh, then densely aligned. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-flow.h"
+#include "crease-mesh.h"
+#include "crease-suggest.h"
+#include "crease-warp.h"
+
+/* The pipeline's limit on the landmark change that unfolds a mesh (crease-pipeline-repair.c). */
+#define UNFOLD_LIMIT_IOD 0.15
+
+static CreaseImage *
+luma_image (const CreaseImage *image)
+{
+  CreaseImage *y;
+  gsize n = crease_image_n_pixels (image);
+  float *out;
+
+  if (image->channels == 1)
+    return crease_image_copy (image);
+  y = crease_image_new (image->width, image->height, 1);
+  out = crease_image_plane (y, 0);
+  for (gsize i = 0; i < n; i++)
+    out[i] = (float) (0.299 * image->data[i] + 0.587 * image->data[n + i]
+                      + 0.114 * image->data[2 * n + i]);
+  return y;
+}
+
+/* F_sn's luma on F_se's grid through the landmark mesh (doc/algorithm.md §3, F_se's grid
+ * in the place of F_tn's), or NULL where the neutral's mesh folds beyond repair. */
+static CreaseImage *
+warp_neutral (const CreaseImage *sn_y, const CreaseLandmarks *sn_lm, int width, int height,
+              const CreaseLandmarks *se_lm)
+{
+  g_autoptr (CreaseTopology) topology = NULL;
+  g_autoptr (CreaseMesh) se_mesh = NULL, sn_mesh = NULL;
+  g_autoptr (CreaseLandmarks) moved = crease_landmarks_copy (sn_lm);
+  g_autoptr (CreaseWarpMap) map = NULL;
+  CreaseImage *warped;
+
+  topology = crease_topology_build (se_lm, width, height, NULL);
+  if (topology)
+    se_mesh = crease_mesh_place (topology, se_lm, CREASE_MESH_TARGET_GRID, "", NULL);
+  if (se_mesh)
+    sn_mesh = crease_mesh_place_unchecked (topology, moved, CREASE_MESH_OWN_REST, NULL);
+  if (sn_mesh == NULL
+      || !crease_mesh_unfold (topology, sn_mesh, moved, CREASE_MESH_OWN_REST,
+                              UNFOLD_LIMIT_IOD * crease_landmarks_iod (sn_lm), "", NULL, NULL))
+    return NULL;
+  map = crease_warp_map_new (topology, sn_mesh, se_mesh, width, height);
+  warped = crease_warp_image (sn_y, map);
+  return warped;
+}
+
+float *
+crease_suggest_aligned_difference (const CreaseImage *sn, const CreaseLandmarks *sn_lm,
+                                   const CreaseImage *se, const CreaseLandmarks *se_lm,
+                                   int x0, int y0, int x1, int y1)
+{
+  g_autoptr (CreaseImage) sn_y = NULL, se_y = NULL, warped = NULL;
+  g_autofree float *aligned = NULL;
+  int W = se->width, H = se->height, w = x1 - x0;
+  double iod = crease_landmarks_iod (se_lm);
+  float *d;
+
+  g_return_val_if_fail (sn && sn_lm && se && se_lm, NULL);
+  g_return_val_if_fail (0 <= x0 && x0 < x1 && x1 <= W && 0 <= y0 && y0 < y1 && y1 <= H, NULL);
+  sn_y = luma_image (sn);
+  warped = warp_neutral (sn_y, sn_lm, W, H, se_lm);
+  if (warped == NULL)
+    return NULL;
+  se_y = luma_image (se);
+  aligned = g_new (float, (gsize) W * H);
+  crease_flow_align (crease_image_plane (se_y, 0), crease_image_plane (warped, 0), aligned, W, H,
+                     x0, y0, x1, y1, CREASE_FLOW_ALPHA,
+                     MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
+  d = g_new (float, (gsize) w * (y1 - y0));
+
+  for (int y = y0; y < y1; y++)
+    for (int x = x0; x < x1; x++)
+      d[(gsize) (y - y0) * w + x - x0] = crease_image_plane (se_y, 0)[(gsize) y * W + x]
+                                         - aligned[(gsize) y * W + x];
+  return d;
+}
