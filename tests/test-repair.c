@@ -763,14 +763,18 @@ input_repairs_px (const CreaseResult *r)
 }
 
 /* The editor's Apply Repairs writes each input's repaired landmarks (landmarks_used)
- * into the document; the run on them must repair no input again. The target's mouth
- * corner (48) dragged 6 to 24 px past the inner lip's (60) on 136 -> 002 folds the
- * sources' meshes, whose unfolding brought 48 and 60 within 0.3 px: §1 separated them
- * on the next run, which folded and repaired the sources again. */
+ * into the document; the run on them must repair no input again. A target landmark
+ * dragged past its neighbour on 136 -> 002 (the mouth corner 48 past the inner lip's
+ * corner 60, a jaw point past the next) folds the sources' meshes. Their unfolding
+ * brought 48 and 60 within 0.3 px; §1 separated them on the next run, which folded and
+ * repaired the sources again. */
 static void
 test_apply_is_final (void)
 {
-  const double past[] = { 6, 12, 18, 24 };
+  static const struct { int moved, past; double px; } cases[] = {
+    { 48, 60, 6 }, { 48, 60, 12 }, { 48, 60, 18 }, { 48, 60, 24 },
+    { 5, 6, 4 }, { 5, 6, 10 }, { 11, 10, 4 }, { 11, 10, 10 },
+  };
   CreaseInputs base;
 
   crease_inputs_init (&base);
@@ -788,20 +792,26 @@ test_apply_is_final (void)
     g_assert_no_error (error);
   }
   base.params.align_source = CREASE_ALIGN_OFF;   /* pixels only: the same meshes */
-  for (guint k = 0; k < G_N_ELEMENTS (past); k++)
+  for (guint k = 0; k < G_N_ELEMENTS (cases); k++)
     {
       g_autoptr (CreaseResult) first = NULL, again = NULL;
       CreaseInputs in;
-      CreasePoint *corner;
+      CreasePoint *p, q;
+      double dx, dy, len;
       char *said;
 
       crease_inputs_copy (&base, &in);
-      corner = &in.landmarks[CREASE_ROLE_TN]->points[48];
-      corner->x = in.landmarks[CREASE_ROLE_TN]->points[60].x + past[k];
+      p = &in.landmarks[CREASE_ROLE_TN]->points[cases[k].moved];
+      q = in.landmarks[CREASE_ROLE_TN]->points[cases[k].past];
+      dx = q.x - p->x;
+      dy = q.y - p->y;
+      len = hypot (dx, dy);
+      p->x = q.x + dx / len * cases[k].px;
+      p->y = q.y + dy / len * cases[k].px;
       first = run_ok (&in);
       said = crease_repairs_summary (first->repairs);
-      g_test_message ("48 %g px past 60: %.1f px on the inputs; %s", past[k],
-                      input_repairs_px (first), said);
+      g_test_message ("%d %g px past %d: %.1f px on the inputs; %s", cases[k].moved,
+                      cases[k].px, cases[k].past, input_repairs_px (first), said);
       g_free (said);
       g_assert_cmpfloat (input_repairs_px (first), >, 1);
       for (int r = 0; r < 3; r++)

@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # GUI test of a landmark dragged into a fold (issue 8, doc/algorithm.md §3, §9): the real
 # editor under Xvfb on the 136 -> 002 photos, real pointer and key events (xdotool). The
-# target neutral's mouth corner (48) is dragged across the inner lip's corner (60), so
-# that the meshes would fold. While the button is still held, and after release, the
+# target neutral's mouth corner (48) is dragged across the inner lip's corner (60), then
+# in a second editor a jaw point (5) across the next (6), so that the meshes would
+# fold. While the button is still held (every state written), and after release, the
 # result view shows a current result (never stale, never empty) whose meshes hold no
 # folded triangle; the repaired points are ringed in amber in the views (read from the
 # screenshots) and the message names them; Apply Repairs writes them into the landmarks
@@ -23,8 +24,9 @@ te = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(te)
 log, read_state, numbers, xdo, screenshot = te.log, te.read_state, te.numbers, te.xdo, te.screenshot
 
-CORNER, INNER = 48, 60      # the mouth's right corner and the inner lip's
-PAST = 18                   # image px beyond the inner corner: 36 px in all on 002
+# (the landmark dragged, the neighbour it is dragged past, by how many image px, its part)
+CASES = [(48, 60, 18, 'mouth'),     # 36 px in all on 002
+         (5, 6, 10, 'profile')]     # the jaw: 68 px
 
 
 def wait_for(editor, what, predicate, timeout=120.0):
@@ -70,43 +72,53 @@ def ring_score(shot, cx, cy, radius):
     return hits / 24
 
 
-def check_rings(shot, editor, state, what):
+def check_rings(shot, editor, state, what, moved_index):
     """Amber rings: on the result view at the result's repaired corner (radius 6), and on
     each source view at its repaired corner (radius 7), none at a point not repaired."""
     s = state
     editor.state = s
-    te_corner = points(s, 'te')[CORNER]
-    score = ring_score(shot, *editor.screen('te', *te_corner), 6)
-    log('%s: amber ring on the result at %d: %.2f' % (what, CORNER, score))
-    assert score >= 0.5, '%s: no amber ring at the result\'s repaired point %d' % (what, CORNER)
+    te_point = points(s, 'te')[moved_index]
+    score = ring_score(shot, *editor.screen('te', *te_point), 6)
+    log('%s: amber ring on the result at %d: %.2f' % (what, moved_index, score))
+    assert score >= 0.5, '%s: no amber ring at the result\'s repaired point %d' % (what, moved_index)
     for view in ('sn', 'se'):
         doc, used = points(s, view), points(s, 'used.' + view)
         moved = [i for i in range(len(doc)) if math.dist(doc[i], used[i]) > 1e-6]
         log('%s: %s points repaired: %r' % (what, view, moved))
-        assert CORNER in moved, '%s: the %s corner was not repaired' % (what, view)
-        score = ring_score(shot, *editor.screen(view, *doc[CORNER]), 7)
-        log('%s: amber ring on %s at %d: %.2f' % (what, view, CORNER, score))
-        assert score >= 0.5, '%s: no amber ring at %s %d' % (what, view, CORNER)
+        assert moved_index in moved, '%s: %s %d was not repaired' % (what, view, moved_index)
+        score = ring_score(shot, *editor.screen(view, *doc[moved_index]), 7)
+        log('%s: amber ring on %s at %d: %.2f' % (what, view, moved_index, score))
+        assert score >= 0.5, '%s: no amber ring at %s %d' % (what, view, moved_index)
         far = 27   # the top of the nose: never repaired here
         assert far not in moved
         score = ring_score(shot, *editor.screen(view, *doc[far]), 7)
         assert score < 0.2, '%s: an amber ring at %s %d, which was not repaired' % (what, view, far)
 
 
-def check_current(s, what):
+def check_current(s, what, moved_index, part):
     """A result for the landmarks as they stand: shown, not stale, no fold, repaired."""
     assert s.get('stale') == '', '%s: the result is marked out of date: %r' % (what, s.get('stale'))
     assert int(s.get('generation', '0')) > 0 and s.get('landmarks.te'), '%s: no result' % what
     assert s.get('result.inverted') == '0', '%s: %s folded triangles' % (what, s.get('result.inverted'))
     assert float(s['result.min_angle']) > 0, '%s: a degenerate triangle' % what
     assert 'no new result' not in s['message'].lower(), '%s: refused: %r' % (what, s['message'])
-    assert 'repaired' in s['message'].lower() and str(CORNER) in s['message'], \
+    assert 'repaired' in s['message'].lower() and str(moved_index) in s['message'], \
         '%s: the message does not name the repair: %r' % (what, s['message'])
-    assert 'result mouth' in s['result.repairs'] and str(CORNER) in s['result.repairs'], \
-        '%s: the result was not repaired at %d: %r' % (what, CORNER, s['result.repairs'])
+    assert 'result ' + part in s['result.repairs'] and str(moved_index) in s['result.repairs'], \
+        '%s: the result was not repaired at %d: %r' % (what, moved_index, s['result.repairs'])
 
 
-def fold_drag(exe, out):
+def check_shown(s, what):
+    """Any state while the button is held: the result shown is current or being replaced,
+    never marked out of date, never gone."""
+    if int(s.get('generation', '0')) == 0:
+        return
+    assert s.get('stale') == '', '%s: the result is marked out of date: %r' % (what, s.get('stale'))
+    assert s.get('landmarks.te') and s.get('result.inverted') == '0', \
+        '%s: no result, or a folded one: %r' % (what, s.get('result.inverted'))
+
+
+def fold_drag(exe, out, moved_index, past_index, past_px, part):
     faces = os.environ.get('CREASE_FACES_DIR', '')
     photos = [os.path.join(faces, 'neutral', '136.jpg'), os.path.join(faces, 'smiling', '136.jpg'),
               os.path.join(faces, 'neutral', '002.jpg')]
@@ -117,9 +129,12 @@ def fold_drag(exe, out):
         s0 = editor.state
         assert s0['stale'] == '' and s0['result.inverted'] == '0', s0
         log('before: repairs %r' % s0['result.repairs'])
-        before = screenshot(os.path.join(out, 'f0-before.png'))
-        corner, inner = editor.landmark('tn', CORNER), editor.landmark('tn', INNER)
-        goal = (inner[0] + PAST, corner[1])
+        name = lambda n: os.path.join(out, 'f%d-%d-%s.png' % (moved_index, n, part))
+        before = screenshot(name(0))
+        corner, inner = editor.landmark('tn', moved_index), editor.landmark('tn', past_index)
+        length = math.dist(corner, inner)
+        goal = (inner[0] + (inner[0] - corner[0]) / length * past_px,
+                inner[1] + (inner[1] - corner[1]) / length * past_px)
         start, end = editor.screen('tn', *corner), editor.screen('tn', *goal)
         generation0, revision0 = int(s0['generation']), int(s0['revision'])
 
@@ -129,24 +144,29 @@ def fold_drag(exe, out):
         for t in (0.2, 0.4, 0.6, 0.8, 1.0):
             xdo('mousemove', round(start[0] + t * (end[0] - start[0])),
                 round(start[1] + t * (end[1] - start[1])))
-            time.sleep(0.1)
+            for _ in range(3):
+                time.sleep(0.05)
+                check_shown(read_state(editor.state_path), 'while dragging')
         # Still held: the preview of the fold's repair, at once, not a refusal.
-        s = wait_for(editor, 'a preview of the dragged corner',
-                     lambda s: s.get('busy') == '0' and int(s.get('generation', '0')) > generation0
-                     and int(s.get('revision', '0')) > revision0
-                     and points(s, 'tn')[CORNER][0] > inner[0] and 'result mouth' in s.get('result.repairs', ''))
-        during = screenshot(os.path.join(out, 'f1-during.png'))
-        dragged = points(s, 'tn')[CORNER]
+        def previewed(s):
+            check_shown(s, 'while held')
+            return (s.get('busy') == '0' and int(s.get('generation', '0')) > generation0
+                    and int(s.get('revision', '0')) > revision0
+                    and math.dist(points(s, 'tn')[moved_index], goal) < 0.25 * math.dist(corner, goal)
+                    and ('result ' + part) in s.get('result.repairs', ''))
+        s = wait_for(editor, 'a preview of the dragged point', previewed)
+        during = screenshot(name(1))
+        dragged = points(s, 'tn')[moved_index]
         log('during the drag: tn %d at (%.1f, %.1f), %d at (%.1f, %.1f); message %r; repairs %r'
-            % (CORNER, dragged[0], dragged[1], INNER, inner[0], inner[1], s['message'],
+            % (moved_index, dragged[0], dragged[1], past_index, inner[0], inner[1], s['message'],
                s['result.repairs']))
-        assert math.dist(points(s, 'tn')[INNER], inner) < 1e-3, 'the drag moved the wrong point'
-        check_current(s, 'during the drag')
+        assert math.dist(points(s, 'tn')[past_index], inner) < 1e-3, 'the drag moved the wrong point'
+        check_current(s, 'during the drag', moved_index, part)
         assert s['cord_dim'] == '0', 'the figures are dimmed during the drag'
-        check_rings(during, editor, s, 'during the drag')
-        mouth = editor.screen('te', *points(s0, 'te')[CORNER])
-        d = te.patch_difference(before, during, mouth[0], mouth[1], 5)
-        log('result change at the mouth corner during the drag: %.2f' % d)
+        check_rings(during, editor, s, 'during the drag', moved_index)
+        spot = editor.screen('te', *points(s0, 'te')[moved_index])
+        d = te.patch_difference(before, during, spot[0], spot[1], 5)
+        log('result change at the dragged point during the drag: %.2f' % d)
         assert d > 1.0, 'the preview did not follow the drag'
 
         xdo('mouseup', 1)
@@ -156,12 +176,12 @@ def fold_drag(exe, out):
                      and int(s.get('generation', '0')) > int(editor.state['generation']))
         time.sleep(0.5)
         s = editor.state = read_state(editor.state_path)
-        released = screenshot(os.path.join(out, 'f2-released.png'))
+        released = screenshot(name(2))
         log('after release: message %r; repairs %r; min angle %s°'
             % (s['message'], s['result.repairs'], s['result.min_angle']))
-        check_current(s, 'after release')
-        assert math.dist(points(s, 'tn')[CORNER], dragged) < 1e-3, 'the corner moved on release'
-        check_rings(released, editor, s, 'after release')
+        check_current(s, 'after release', moved_index, part)
+        assert math.dist(points(s, 'tn')[moved_index], dragged) < 1e-3, 'the point moved on release'
+        check_rings(released, editor, s, 'after release', moved_index)
         assert te.mean_brightness(released, editor, 'te') > 0.7 * te.mean_brightness(before, editor, 'te'), \
             'the result view is dimmed or empty after release'
 
@@ -174,7 +194,7 @@ def fold_drag(exe, out):
         xdo('click', 1)
         editor.settle()
         s = editor.state
-        applied = screenshot(os.path.join(out, 'f3-applied.png'))
+        applied = screenshot(name(3))
         for v in ('sn', 'se', 'tn'):
             now = points(s, v)
             assert max(math.dist(a, b) for a, b in zip(now, used[v])) < 1e-3, \
@@ -188,18 +208,18 @@ def fold_drag(exe, out):
             'the applied source landmarks were repaired again: %r' % s['result.repairs']
         # No ring left on the sources: they are where the repair put them.
         for view in ('sn', 'se'):
-            score = ring_score(applied, *editor.screen(view, *points(s, view)[CORNER]), 7)
+            score = ring_score(applied, *editor.screen(view, *points(s, view)[moved_index]), 7)
             assert score < 0.2, 'an amber ring is left on %s after Apply Repairs' % view
 
         # One Ctrl+Z takes the whole repair back; the drag stays.
         xdo('key', 'ctrl+z')
         editor.settle()
         s = editor.state
-        screenshot(os.path.join(out, 'f4-undone.png'))
+        screenshot(name(4))
         for v in ('sn', 'se', 'tn'):
             assert max(math.dist(a, b) for a, b in zip(points(s, v), was[v])) < 1e-3, \
                 'one undo did not take the repair of %s back' % v
-        check_current(s, 'after Ctrl+Z')
+        check_current(s, 'after Ctrl+Z', moved_index, part)
         log('after Ctrl+Z: repairs %r' % s['result.repairs'])
     finally:
         editor.close()
@@ -211,7 +231,8 @@ def main():
     for tool in ('xdotool', 'import', 'convert'):
         te.need(tool)
     te.private_session()
-    fold_drag(exe, out)
+    for case in CASES:
+        fold_drag(exe, out, *case)
     print('ok')
 
 
