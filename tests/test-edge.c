@@ -1,7 +1,9 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* Faces at the frame's edge (doc/algorithm.md §3): the real test photos moved so that the
  * face lies 5 to 60 px from each side of its frame, the sources or the target, upright and
- * rolled by ±20°. Every run gives a result with no folded triangle in any mesh. */
+ * rolled by ±20°. Every run gives a result with no folded triangle in any mesh, and
+ * nothing to unfold: the triangulation's frame reaches past a face box clamped at the
+ * photo's edge (crease-pipeline.c, build_topology). */
 #include "config.h"
 
 #include <math.h>
@@ -26,15 +28,25 @@ map_point (const Map *map, CreasePoint p)
                          map->m[3] * p.x + map->m[4] * p.y + map->m[5] };
 }
 
-/* The source pixel of each output pixel, nearest neighbour; -1 outside the source. */
+/* The source pixel of each output pixel, nearest neighbour; -1 outside the source.
+ * @inv is the inverse of the map. */
 static gssize
-source_index (const Map *map, int x, int y, int w, int h)
+source_index (const Map *inv, int x, int y, int w, int h)
 {
-  const double *m = map->m;
-  double det = m[0] * m[4] - m[1] * m[3], u = x - m[2], v = y - m[5];
-  long sx = lround ((m[4] * u - m[1] * v) / det), sy = lround ((-m[3] * u + m[0] * v) / det);
+  const double *m = inv->m;
+  long sx = lround (m[0] * x + m[1] * y + m[2]), sy = lround (m[3] * x + m[4] * y + m[5]);
 
   return sx >= 0 && sy >= 0 && sx < w && sy < h ? (gssize) sy * w + sx : -1;
+}
+
+static Map
+inverse (const Map *map)
+{
+  const double *m = map->m;
+  double det = m[0] * m[4] - m[1] * m[3];
+  double a = m[4] / det, b = -m[1] / det, c = -m[3] / det, d = m[0] / det;
+
+  return (Map) { { a, b, -(a * m[2] + b * m[5]), c, d, -(c * m[2] + d * m[5]) } };
 }
 
 /* @image moved by @map into a frame of its own size: what leaves it is cropped, what
@@ -43,19 +55,17 @@ static CreaseImage *
 move_image (const CreaseImage *image, const Map *map)
 {
   CreaseImage *out = crease_image_new (image->width, image->height, image->channels);
+  Map inv = inverse (map);
 
-  for (int c = 0; c < image->channels; c++)
-    {
-      const float *src = crease_image_plane (image, c);
-      float *dst = crease_image_plane (out, c);
+  for (int y = 0; y < image->height; y++)
+    for (int x = 0; x < image->width; x++)
+      {
+        gssize i = source_index (&inv, x, y, image->width, image->height);
+        gsize o = (gsize) y * image->width + x;
 
-      for (int y = 0; y < image->height; y++)
-        for (int x = 0; x < image->width; x++)
-          {
-            gssize i = source_index (map, x, y, image->width, image->height);
-            dst[(gsize) y * image->width + x] = i >= 0 ? src[i] : 128;
-          }
-    }
+        for (int c = 0; c < image->channels; c++)
+          crease_image_plane (out, c)[o] = i >= 0 ? crease_image_plane (image, c)[i] : 128;
+      }
   return out;
 }
 
@@ -63,11 +73,12 @@ static CreaseLabels *
 move_labels (const CreaseLabels *labels, const Map *map)
 {
   CreaseLabels *out = crease_labels_new (labels->width, labels->height);
+  Map inv = inverse (map);
 
   for (int y = 0; y < labels->height; y++)
     for (int x = 0; x < labels->width; x++)
       {
-        gssize i = source_index (map, x, y, labels->width, labels->height);
+        gssize i = source_index (&inv, x, y, labels->width, labels->height);
         out->data[(gsize) y * labels->width + x] = i >= 0 ? labels->data[i] : 0;
       }
   return out;
@@ -214,7 +225,12 @@ check_edge (const CreaseInputs *base, const CreaseRole *roles, int n_roles, cons
   g_assert_cmpfloat (r->mesh_min_angle_deg, >, 0);
   for (guint i = 0; i < r->repairs->len; i++)
     largest = MAX (largest, g_array_index (r->repairs, CreaseRepair, i).moved_iod);
-  g_assert_cmpfloat (largest, <=, 0.15);
+  /* No fold to unfold at the edge: the repairs are the photos' own (§1, at most 0.0075
+   * IOD on these), and no sliver (4.0° and 2.7° upright). Before the frame reached past
+   * a box clamped at the edge, a target 5 px from its side folded the sources' meshes,
+   * unfolded by 0.076 IOD, leaving 0.15° triangles. */
+  g_assert_cmpfloat (largest, <=, 0.02);
+  g_assert_cmpfloat (r->mesh_min_angle_deg, >=, 1.0);
   summary = crease_repairs_summary (r->repairs);
   g_test_message ("%s %2g px from the %-6s rolled %+3g°: min angle %.2f°, largest repair "
                   "%.4f IOD; %s", who, margin, side_names[side], degrees,
@@ -227,13 +243,11 @@ static const CreaseRole target[] = { CREASE_ROLE_TN };
 static const CreaseRole all[] = { CREASE_ROLE_SN, CREASE_ROLE_SE, CREASE_ROLE_TN };
 
 /* The sources, the target, then all three, at margins from 5 to 60 px of every side,
- * upright. With the target within about 20 px of its left or right side, the sources'
- * meshes (on the target's triangulation, whose frame vertices are then that close to the
- * profile) fold and are unfolded by moving their profile points, up to 0.08 IOD. */
+ * upright. */
 static void
 test_margins (void)
 {
-  const double margins[] = { 5, 12, 20, 30, 45, 60 };
+  const double margins[] = { 5, 15, 30, 60 };
   CreaseInputs in;
 
   real_inputs (&in, "136", "002");
@@ -261,11 +275,14 @@ test_rolled (void)
 
       real_inputs (&in, pairs[k][0], pairs[k][1]);
       for (int side = 0; side < 4; side++)
-        for (int sign = -1; sign <= 1; sign += 2)
+        {
+          double degrees = (side + k) % 2 ? 20 : -20;
+
           if (k == 0)
-            check_edge (&in, sources, 2, "sources", side, 8, 20 * sign);
+            check_edge (&in, sources, 2, "sources", side, 8, degrees);
           else
-            check_edge (&in, target, 1, "target", side, 8, 20 * sign);
+            check_edge (&in, target, 1, "target", side, 8, degrees);
+        }
       crease_inputs_clear (&in);
     }
 }

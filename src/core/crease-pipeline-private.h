@@ -53,6 +53,9 @@ struct _CreasePipeline {
   Stage transfer_stage;
 
   CreaseTopology *topology;
+  /* Where the te grid's origin is in the triangulation's frame: the frame reaches past a
+   * face box clamped at the photo's edge (run_topology). */
+  int topology_dx, topology_dy;
   Stage topology_stage;
 
   CreaseMesh *mesh[CREASE_N_ROLES];

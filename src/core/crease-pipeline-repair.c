@@ -69,6 +69,22 @@ clear_mesh (CreasePipeline *p, CreaseRole role)
   g_clear_pointer (&p->mesh_repairs[role], g_array_unref);
 }
 
+/* Moves @landmarks and @mesh (may be NULL) by (@dx, @dy). */
+static void
+shift (CreaseLandmarks *landmarks, CreaseMesh *mesh, double dx, double dy)
+{
+  for (int i = 0; i < landmarks->n; i++)
+    {
+      landmarks->points[i].x += dx;
+      landmarks->points[i].y += dy;
+    }
+  for (int v = 0; mesh && v < mesh->n_vertices; v++)
+    {
+      mesh->vertices[v].x += dx;
+      mesh->vertices[v].y += dy;
+    }
+}
+
 /* The largest distance between the points of @a and @b. */
 static double
 moved_most (const CreaseLandmarks *a, const CreaseLandmarks *b)
@@ -139,14 +155,27 @@ crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
 {
   CreaseMeshRest rest = rest_of (role);
   double iod = iod_of (p, role);
-  g_autoptr (CreaseLandmarks) moved = NULL;
+  g_autoptr (CreaseLandmarks) moved = NULL, grid = NULL;
   CreaseMesh *mesh;
 
   if (!crease_stage_stale (&p->mesh_stage[role], keys, 3))
     return TRUE;
   clear_mesh (p, role);
-  moved = crease_landmarks_copy (landmarks);
-  mesh = unfolded_mesh (p, role, landmarks, moved, rest, iod, error);
+  /* tn and te are placed in the triangulation's frame, then moved onto the te grid. */
+  grid = crease_landmarks_copy (landmarks);
+  if (rest == CREASE_MESH_TARGET_GRID)
+    shift (grid, NULL, p->topology_dx, p->topology_dy);
+  moved = crease_landmarks_copy (grid);
+  mesh = unfolded_mesh (p, role, grid, moved, rest, iod, error);
+  if (mesh != NULL && rest == CREASE_MESH_TARGET_GRID)
+    {
+      shift (moved, mesh, -p->topology_dx, -p->topology_dy);
+      /* A point the unfolding left alone is the input's own, not its round trip. */
+      for (int i = 0; i < moved->n; i++)
+        if (moved->points[i].x + p->topology_dx == grid->points[i].x
+            && moved->points[i].y + p->topology_dy == grid->points[i].y)
+          moved->points[i] = landmarks->points[i];
+    }
   if (mesh == NULL)
     {
       crease_stage_invalidate (&p->mesh_stage[role]);

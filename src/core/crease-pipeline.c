@@ -448,6 +448,46 @@ run_transfer (CreasePipeline *p, CreaseResult *result, GError **error)
   return TRUE;
 }
 
+/* The triangulation on F_tn's face box, @width × @height, with @tn in its coordinates.
+ * Where the box is clamped at the photo's edge, so that the face lies nearer to the box's
+ * side than CREASE_FACE_MARGIN times its size, the frame is put that far out anyway,
+ * past the te grid (whose pixels the rasteriser clips): else the triangles between the
+ * profile and a frame a few pixels from it are slivers, and the sources' meshes, whose
+ * faces are shaped otherwise, fold there (a target 5 px from its left side folded both
+ * sources' meshes, unfolded by moving their profile points up to 15.6 px, 0.076 IOD).
+ * doc/algorithm.md §3 puts the frame on the image's frame; it is silent on a face at the
+ * frame's edge. Sets p->topology_dx, _dy. */
+static CreaseTopology *
+build_topology (CreasePipeline *p, const CreaseLandmarks *tn, int width, int height,
+                GError **error)
+{
+  g_autoptr (CreaseLandmarks) shifted = crease_landmarks_copy (tn);
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, margin;
+  int left, top, right, bottom;
+
+  for (int i = 0; i < tn->n; i++)
+    {
+      x0 = MIN (x0, tn->points[i].x);
+      y0 = MIN (y0, tn->points[i].y);
+      x1 = MAX (x1, tn->points[i].x);
+      y1 = MAX (y1, tn->points[i].y);
+    }
+  margin = CREASE_FACE_MARGIN * MAX (x1 - x0, y1 - y0);
+  /* Landmarks outside the box are refused by the build, with its message. */
+  left = isfinite (x0) ? (int) ceil (CLAMP (margin - x0, 0, margin)) : 0;
+  top = isfinite (y0) ? (int) ceil (CLAMP (margin - y0, 0, margin)) : 0;
+  right = isfinite (x1) ? (int) ceil (CLAMP (x1 + margin - (width - 1), 0, margin)) : 0;
+  bottom = isfinite (y1) ? (int) ceil (CLAMP (y1 + margin - (height - 1), 0, margin)) : 0;
+  p->topology_dx = left;
+  p->topology_dy = top;
+  for (int i = 0; i < shifted->n; i++)
+    {
+      shifted->points[i].x += left;
+      shifted->points[i].y += top;
+    }
+  return crease_topology_build (shifted, width + left + right, height + top + bottom, error);
+}
+
 static gboolean
 run_topology (CreasePipeline *p, CreaseResult *result, GError **error)
 {
@@ -458,8 +498,7 @@ run_topology (CreasePipeline *p, CreaseResult *result, GError **error)
   if (!crease_stage_stale (&p->topology_stage, keys, 3))
     return TRUE;
   g_clear_pointer (&p->topology, crease_topology_free);
-  p->topology = crease_topology_build (p->local[CREASE_ROLE_TN], tn->width, tn->height,
-                                       error);
+  p->topology = build_topology (p, p->local[CREASE_ROLE_TN], tn->width, tn->height, error);
   if (p->topology == NULL)
     {
       crease_stage_invalidate (&p->topology_stage);
