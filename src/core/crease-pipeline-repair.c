@@ -69,11 +69,11 @@ clear_mesh (CreasePipeline *p, CreaseRole role)
   g_clear_pointer (&p->mesh_repairs[role], g_array_unref);
 }
 
-/* Moves @landmarks and @mesh (may be NULL) by (@dx, @dy). */
+/* Moves @landmarks and @mesh (either may be NULL) by (@dx, @dy). */
 static void
 shift (CreaseLandmarks *landmarks, CreaseMesh *mesh, double dx, double dy)
 {
-  for (int i = 0; i < landmarks->n; i++)
+  for (int i = 0; landmarks && i < landmarks->n; i++)
     {
       landmarks->points[i].x += dx;
       landmarks->points[i].y += dy;
@@ -169,12 +169,16 @@ crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
   mesh = unfolded_mesh (p, role, grid, moved, rest, iod, error);
   if (mesh != NULL && rest == CREASE_MESH_TARGET_GRID)
     {
-      shift (moved, mesh, -p->topology_dx, -p->topology_dy);
+      shift (NULL, mesh, -p->topology_dx, -p->topology_dy);
       /* A point the unfolding left alone is the input's own, not its round trip. */
       for (int i = 0; i < moved->n; i++)
-        if (moved->points[i].x + p->topology_dx == grid->points[i].x
-            && moved->points[i].y + p->topology_dy == grid->points[i].y)
+        if (moved->points[i].x == grid->points[i].x && moved->points[i].y == grid->points[i].y)
           moved->points[i] = landmarks->points[i];
+        else
+          {
+            moved->points[i].x -= p->topology_dx;
+            moved->points[i].y -= p->topology_dy;
+          }
     }
   if (mesh == NULL)
     {
