@@ -250,12 +250,20 @@ void
 crease_flow_align (const float *fixed, const float *moving, float *out, int width,
                    int height, int x0, int y0, int x1, int y1, double alpha, double max_px)
 {
+  g_return_if_fail (fixed && moving && out && out != moving);
+  memcpy (out, moving, (gsize) width * height * sizeof (float));
+  crease_flow_align_box (fixed, moving, out, width, height, x0, y0, x1, y1, alpha, max_px);
+}
+
+void
+crease_flow_align_box (const float *fixed, const float *moving, float *out, int width,
+                       int height, int x0, int y0, int x1, int y1, double alpha, double max_px)
+{
   Level levels[LEVELS];
   int n_levels = 1, w, h;
   g_autofree float *u = NULL, *v = NULL;
 
   g_return_if_fail (fixed && moving && out && out != moving);
-  memcpy (out, moving, (gsize) width * height * sizeof (float));
   x0 = CLAMP (x0, 0, width);
   x1 = CLAMP (x1, x0, width);
   y0 = CLAMP (y0, 0, height);

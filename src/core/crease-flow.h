@@ -28,5 +28,10 @@ G_BEGIN_DECLS
 void crease_flow_align (const float *fixed, const float *moving, float *out, int width,
                         int height, int x0, int y0, int x1, int y1, double alpha,
                         double max_px);
+/* The same, writing only the box of @out: for several boxes of one plane, which must not
+ * overlap. */
+void crease_flow_align_box (const float *fixed, const float *moving, float *out, int width,
+                            int height, int x0, int y0, int x1, int y1, double alpha,
+                            double max_px);
 
 G_END_DECLS

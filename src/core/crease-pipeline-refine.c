@@ -10,7 +10,7 @@
 #include "crease-pipeline-private.h"
 
 /* Only D_src on and next to the regions is used (the mapping, λ, CorD): the flow is found
- * on their box widened by this much (its fade, 16 px, and context for the band). */
+ * on their boxes widened by this much (its fade, 16 px, and context for the band). */
 #define REGION_MARGIN_PX 24
 /* The face box: the landmarks' bounding box, widened by this share of the IOD. */
 #define FACE_MARGIN_IOD 0.3
@@ -81,32 +81,77 @@ face_box (CreasePipeline *p, int *x0, int *y0, int *x1, int *y1)
   *y1 = CLAMP ((int) ceil (by1 + m), 0, h);
 }
 
-/* The box of the regions on the te grid, widened by REGION_MARGIN_PX, inside @x0..@y1;
- * an empty box if there are no regions. */
-static void
-region_box (const CreaseLabels *labels, int *x0, int *y0, int *x1, int *y1)
-{
-  int bx0 = G_MAXINT, by0 = G_MAXINT, bx1 = -1, by1 = -1;
+typedef struct {
+  int x0, y0, x1, y1;
+} Box;
 
-  for (int y = *y0; labels && y < *y1; y++)
-    for (int x = *x0; x < *x1; x++)
-      if (labels->data[(gsize) y * labels->width + x])
-        {
-          bx0 = MIN (bx0, x);
-          bx1 = MAX (bx1, x);
-          by0 = MIN (by0, y);
-          by1 = MAX (by1, y);
-        }
-  if (bx1 < 0)
+static gboolean
+boxes_overlap (const Box *a, const Box *b)
+{
+  return a->x0 < b->x1 && b->x0 < a->x1 && a->y0 < b->y1 && b->y0 < a->y1;
+}
+
+/* The boxes of the regions inside @face on the te grid, one per label widened by
+ * REGION_MARGIN_PX, overlapping ones merged: the flow is found only there (a smile's
+ * regions, the folds, the eyes' corners and the brows, cover about half of their common
+ * box). Returns their number, 0 without regions. */
+static int
+region_boxes (const CreaseLabels *labels, const Box *face, Box boxes[CREASE_MAX_REGIONS])
+{
+  Box by_label[CREASE_MAX_REGIONS];
+  int n = 0;
+  gboolean merged = TRUE;
+
+  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
+    by_label[r] = (Box) { G_MAXINT, G_MAXINT, -1, -1 };
+  for (int y = face->y0; labels && y < face->y1; y++)
+    for (int x = face->x0; x < face->x1; x++)
+      {
+        Box *b = &by_label[labels->data[(gsize) y * labels->width + x]];
+        b->x0 = MIN (b->x0, x);
+        b->x1 = MAX (b->x1, x + 1);
+        b->y0 = MIN (b->y0, y);
+        b->y1 = MAX (b->y1, y + 1);
+      }
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (by_label[r].x1 >= 0)
+      boxes[n++] = (Box) { MAX (face->x0, by_label[r].x0 - REGION_MARGIN_PX),
+                           MAX (face->y0, by_label[r].y0 - REGION_MARGIN_PX),
+                           MIN (face->x1, by_label[r].x1 + REGION_MARGIN_PX),
+                           MIN (face->y1, by_label[r].y1 + REGION_MARGIN_PX) };
+  while (merged)
     {
-      *x1 = *x0;
-      *y1 = *y0;
-      return;
+      merged = FALSE;
+      for (int i = 0; i < n && !merged; i++)
+        for (int j = i + 1; j < n && !merged; j++)
+          if (boxes_overlap (&boxes[i], &boxes[j]))
+            {
+              boxes[i] = (Box) { MIN (boxes[i].x0, boxes[j].x0), MIN (boxes[i].y0, boxes[j].y0),
+                                 MAX (boxes[i].x1, boxes[j].x1), MAX (boxes[i].y1, boxes[j].y1) };
+              boxes[j] = boxes[--n];
+              merged = TRUE;
+            }
     }
-  *x0 = MAX (*x0, bx0 - REGION_MARGIN_PX);
-  *y0 = MAX (*y0, by0 - REGION_MARGIN_PX);
-  *x1 = MIN (*x1, bx1 + 1 + REGION_MARGIN_PX);
-  *y1 = MIN (*y1, by1 + 1 + REGION_MARGIN_PX);
+  return n;
+}
+
+/* A key for a set of boxes (FNV-1a over their corners). */
+static guint64
+boxes_key (const Box *boxes, int n)
+{
+  guint64 h = 14695981039346656037ull;
+
+  for (int i = 0; i < n; i++)
+    {
+      const int corners[4] = { boxes[i].x0, boxes[i].y0, boxes[i].x1, boxes[i].y1 };
+
+      for (int k = 0; k < 4; k++)
+        {
+          h ^= (guint32) corners[k];
+          h *= 1099511628211ull;
+        }
+    }
+  return h ^ (guint64) n;
 }
 
 static void
@@ -116,20 +161,21 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
   const CreaseImage *sn = p->warped[CREASE_ROLE_SN];
   gint64 start = g_get_monotonic_time ();
   CreaseImage *out;
-  int x0, y0, x1, y1;
+  Box face, boxes[CREASE_MAX_REGIONS];
+  int n_boxes = 0;
   double iod;
 
-  face_box (p, &x0, &y0, &x1, &y1);
+  face_box (p, &face.x0, &face.y0, &face.x1, &face.y1);
   if (on)
-    region_box (p->labels_te, &x0, &y0, &x1, &y1);
-  /* The box, not the painting, is the key: a stroke inside it re-aligns nothing. */
+    n_boxes = region_boxes (p->labels_te, &face, boxes);
+  /* The boxes, not the painting, are the key: a stroke inside them re-aligns nothing. */
   guint64 keys[] = { p->warped_stage[CREASE_ROLE_SN].out, p->warped_stage[CREASE_ROLE_SE].out,
                      on, p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TE].out,
-                     (guint64) x0 << 32 | (guint32) y0, (guint64) x1 << 32 | (guint32) y1 };
+                     boxes_key (boxes, n_boxes) };
 
   if (!on)
     result->align_source = CREASE_ALIGN_OFF;
-  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_SN], keys, 6))
+  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_SN], keys, 5))
     return;
   if (!on)
     {
@@ -140,12 +186,15 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
   if (p->plane[CREASE_ROLE_SN] == p->warped[CREASE_ROLE_SN])
     g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
   out = crease_pipeline_writable (&p->plane[CREASE_ROLE_SN], sn->width, sn->height, 1);
+  memcpy (crease_image_plane (out, 0), crease_image_plane (sn, 0),
+          crease_image_n_pixels (sn) * sizeof (float));
   iod = p->aligned ? MIN (sn->width, sn->height) / 4.0
                    : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
-  crease_flow_align (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
-                     crease_image_plane (sn, 0), crease_image_plane (out, 0), sn->width,
-                     sn->height, x0, y0, x1, y1, CREASE_FLOW_ALPHA,
-                     MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
+  for (int i = 0; i < n_boxes; i++)
+    crease_flow_align_box (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
+                           crease_image_plane (sn, 0), crease_image_plane (out, 0), sn->width,
+                           sn->height, boxes[i].x0, boxes[i].y0, boxes[i].x1, boxes[i].y1,
+                           CREASE_FLOW_ALPHA, MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
   crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_SN]);
   crease_result_add_timing (result, "align", crease_ms_since (start));
 }
