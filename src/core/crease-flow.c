@@ -112,7 +112,8 @@ downsample (const float *in, int w, int h, int *ow, int *oh)
 typedef struct {
   const Level *lv;
   float *u, *v;
-  const float *ix, *iy, *it, *u0, *v0, *mw;
+  /* it holds it - ix u0 - iy v0 about the warp's flow (u0, v0), inv 1 / (a2 + ix² + iy²) */
+  const float *ix, *iy, *it, *inv, *mw;
   float a2, cap;
   int colour;
 } Sweep;
@@ -183,11 +184,27 @@ sweep_job (guint index, guint n, gpointer data)
         int up = y > 0 ? i - w : i, dn = y < h - 1 ? i + w : i;
         float ub = 0.25f * (u[l] + u[r] + u[up] + u[dn]);
         float vb = 0.25f * (v[l] + v[r] + v[up] + v[dn]);
-        float t = (s->ix[i] * (ub - s->u0[i]) + s->iy[i] * (vb - s->v0[i]) + s->it[i])
-                  / (s->a2 + s->ix[i] * s->ix[i] + s->iy[i] * s->iy[i]);
+        float t = (s->ix[i] * ub + s->iy[i] * vb + s->it[i]) * s->inv[i];
         u[i] = CLAMP (ub - s->ix[i] * t, -s->cap, s->cap);
         v[i] = CLAMP (vb - s->iy[i] * t, -s->cap, s->cap);
       }
+}
+
+/* Folds the flow the warp was linearised about into the data terms, so that a sweep
+ * costs one multiplication where it cost a division. */
+static void
+fold_job (guint index, guint n, gpointer data)
+{
+  const Sweep *s = data;
+  int w = s->lv->w, r0, r1;
+  float *it = (float *) s->it, *inv = (float *) s->inv;
+
+  rows_of (index, n, s->lv->h, &r0, &r1);
+  for (gsize i = (gsize) r0 * w; i < (gsize) r1 * w; i++)
+    {
+      it[i] -= s->ix[i] * s->u[i] + s->iy[i] * s->v[i];
+      inv[i] = 1.0f / (s->a2 + s->ix[i] * s->ix[i] + s->iy[i] * s->iy[i]);
+    }
 }
 
 /* One pyramid level: a few warps, each followed by red-black Gauss–Seidel sweeps of
@@ -197,8 +214,8 @@ solve_level (const Level *lv, float *u, float *v, double alpha, float cap)
 {
   gsize n = (gsize) lv->w * lv->h;
   g_autofree float *ix = g_new (float, n), *iy = g_new (float, n), *it = g_new (float, n);
-  g_autofree float *u0 = g_new (float, n), *v0 = g_new (float, n), *mw = g_new (float, n);
-  Sweep s = { lv, u, v, ix, iy, it, u0, v0, mw, (float) (alpha * alpha), cap, 0 };
+  g_autofree float *inv = g_new (float, n), *mw = g_new (float, n);
+  Sweep s = { lv, u, v, ix, iy, it, inv, mw, (float) (alpha * alpha), cap, 0 };
   /* at least 2 rows a piece, and a piece per thread on a large grid */
   guint chunks = MAX (1, MIN ((guint) lv->h / 2, crease_parallel_chunks (4 * n)));
 
@@ -206,8 +223,7 @@ solve_level (const Level *lv, float *u, float *v, double alpha, float cap)
     {
       crease_parallel_for (chunks, warp_job, &s);
       crease_parallel_for (chunks, derivatives_job, &s);
-      memcpy (u0, u, n * sizeof (float));
-      memcpy (v0, v, n * sizeof (float));
+      crease_parallel_for (chunks, fold_job, &s);
       for (int iter = 0; iter < ITERATIONS; iter++)
         for (s.colour = 0; s.colour < 2; s.colour++)
           crease_parallel_for (chunks, sweep_job, &s);
