@@ -621,20 +621,43 @@ region_zones (const CreaseSuggestion *s, int r, const CreaseLandmarks *lm, doubl
   *folds = (double) f / MAX (area, 1);
 }
 
+/* @image in a larger frame, @left and @top pixels in, the rest a light grey like the
+ * London set's background; @lm moved with it. */
+static CreaseImage *
+pad_image (const CreaseImage *image, int left, int top, int width, int height, CreaseLandmarks *lm)
+{
+  CreaseImage *out = crease_image_new (width, height, image->channels);
+
+  for (int c = 0; c < image->channels; c++)
+    {
+      float *o = crease_image_plane (out, c);
+      const float *in = crease_image_plane (image, c);
+
+      for (gsize i = 0; i < (gsize) width * height; i++)
+        o[i] = 230;
+      for (int y = 0; y < image->height; y++)
+        memcpy (o + (gsize) (y + top) * width + left, in + (gsize) y * image->width,
+                image->width * sizeof (float));
+    }
+  for (int i = 0; lm && i < lm->n; i++)
+    {
+      lm->points[i].x += left;
+      lm->points[i].y += top;
+    }
+  return out;
+}
+
 /* A bearded source (092): by the similarity alone its largest suggestion reaches onto the
  * moustache and none follows a nasolabial fold; on the aligned pair the moustache
  * cancels, the largest lies off it, and one region follows a fold (a quarter of it or
- * more within the fold's band). */
+ * more within the fold's band). The same in a wide frame, the face off centre. */
 static void
-test_stubbled_aligned (void)
+check_stubbled (const CreaseImage *sn, const CreaseLandmarks *sn_lm, const CreaseImage *se,
+                const CreaseLandmarks *se_lm, const char *what)
 {
-  g_autoptr (CreaseImage) sn = NULL, se = NULL;
-  g_autoptr (CreaseLandmarks) sn_lm = NULL, se_lm = NULL;
   CreaseSuggestParams p;
   double best_fold[2] = { 0, 0 }, first_moustache[2] = { 0, 0 };
 
-  load_photo ("neutral", "092", &sn, &sn_lm);
-  load_photo ("smiling", "092", &se, &se_lm);
   crease_suggest_params_init (&p);
   for (int aligned = 0; aligned < 2; aligned++)
     {
@@ -650,9 +673,10 @@ test_stubbled_aligned (void)
           double moustache, folds;
 
           region_zones (s, r, se_lm, &moustache, &folds);
-          g_test_message ("092 %s: region %d, %" G_GSIZE_FORMAT " px, %.0f %% on the "
-                          "moustache, %.0f %% on the folds", aligned ? "aligned" : "similarity",
-                          r, s->area[r - 1], 100 * moustache, 100 * folds);
+          g_test_message ("092 %s, %s: region %d, %" G_GSIZE_FORMAT " px, %.0f %% on the "
+                          "moustache, %.0f %% on the folds", what,
+                          aligned ? "aligned" : "similarity", r, s->area[r - 1],
+                          100 * moustache, 100 * folds);
           if (r == 1)
             first_moustache[aligned] = moustache;
           best_fold[aligned] = MAX (best_fold[aligned], folds);
@@ -662,6 +686,22 @@ test_stubbled_aligned (void)
   g_assert_cmpfloat (best_fold[0], <, 0.25);
   g_assert_cmpfloat (first_moustache[1], <=, 0.05);
   g_assert_cmpfloat (best_fold[1], >=, 0.25);
+}
+
+static void
+test_stubbled_aligned (void)
+{
+  g_autoptr (CreaseImage) sn = NULL, se = NULL, wide_sn = NULL, wide_se = NULL;
+  g_autoptr (CreaseLandmarks) sn_lm = NULL, se_lm = NULL, wide_sn_lm = NULL, wide_se_lm = NULL;
+
+  load_photo ("neutral", "092", &sn, &sn_lm);
+  load_photo ("smiling", "092", &se, &se_lm);
+  check_stubbled (sn, sn_lm, se, se_lm, "as taken");
+  wide_sn_lm = crease_landmarks_copy (sn_lm);
+  wide_se_lm = crease_landmarks_copy (se_lm);
+  wide_sn = pad_image (sn, 700, 90, sn->width + 900, sn->height + 150, wide_sn_lm);
+  wide_se = pad_image (se, 700, 90, se->width + 900, se->height + 150, wide_se_lm);
+  check_stubbled (wide_sn, wide_sn_lm, wide_se, wide_se_lm, "in a wide frame");
 }
 
 int
