@@ -30,21 +30,28 @@ luma_image (const CreaseImage *image)
   return y;
 }
 
-/* F_sn's luma on F_se's grid through the landmark mesh (doc/algorithm.md §3, F_se's grid
- * in the place of F_tn's), or NULL where the neutral's mesh folds beyond repair. */
+/* F_sn's luma on the box (@x0, @y0, @width x @height) of F_se's grid through the
+ * landmark mesh (doc/algorithm.md §3, the box in the place of F_tn's grid, so that the
+ * result does not depend on where the face is in its frame), or NULL where the
+ * neutral's mesh folds beyond repair. */
 static CreaseImage *
-warp_neutral (const CreaseImage *sn_y, const CreaseLandmarks *sn_lm, int width, int height,
-              const CreaseLandmarks *se_lm)
+warp_neutral (const CreaseImage *sn_y, const CreaseLandmarks *sn_lm, int x0, int y0, int width,
+              int height, const CreaseLandmarks *se_lm)
 {
   g_autoptr (CreaseTopology) topology = NULL;
   g_autoptr (CreaseMesh) se_mesh = NULL, sn_mesh = NULL;
   g_autoptr (CreaseLandmarks) moved = crease_landmarks_copy (sn_lm);
+  g_autoptr (CreaseLandmarks) se_box = crease_landmarks_copy (se_lm);
   g_autoptr (CreaseWarpMap) map = NULL;
-  CreaseImage *warped;
 
-  topology = crease_topology_build (se_lm, width, height, NULL);
+  for (int i = 0; i < se_box->n; i++)
+    {
+      se_box->points[i].x -= x0;
+      se_box->points[i].y -= y0;
+    }
+  topology = crease_topology_build (se_box, width, height, NULL);
   if (topology)
-    se_mesh = crease_mesh_place (topology, se_lm, CREASE_MESH_TARGET_GRID, "", NULL);
+    se_mesh = crease_mesh_place (topology, se_box, CREASE_MESH_TARGET_GRID, "", NULL);
   if (se_mesh)
     sn_mesh = crease_mesh_place_unchecked (topology, moved, CREASE_MESH_OWN_REST, NULL);
   if (sn_mesh == NULL
@@ -52,8 +59,7 @@ warp_neutral (const CreaseImage *sn_y, const CreaseLandmarks *sn_lm, int width, 
                               UNFOLD_LIMIT_IOD * crease_landmarks_iod (sn_lm), "", NULL, NULL))
     return NULL;
   map = crease_warp_map_new (topology, sn_mesh, se_mesh, width, height);
-  warped = crease_warp_image (sn_y, map);
-  return warped;
+  return crease_warp_image (sn_y, map);
 }
 
 float *
@@ -62,27 +68,26 @@ crease_suggest_aligned_difference (const CreaseImage *sn, const CreaseLandmarks 
                                    int x0, int y0, int x1, int y1)
 {
   g_autoptr (CreaseImage) sn_y = NULL, se_y = NULL, warped = NULL;
-  g_autofree float *aligned = NULL;
-  int W = se->width, H = se->height, w = x1 - x0;
+  g_autofree float *fixed = NULL, *aligned = NULL;
+  int W = se->width, H = se->height, w = x1 - x0, h = y1 - y0;
   double iod = crease_landmarks_iod (se_lm);
-  float *d;
+  const float *plane;
 
   g_return_val_if_fail (sn && sn_lm && se && se_lm, NULL);
   g_return_val_if_fail (0 <= x0 && x0 < x1 && x1 <= W && 0 <= y0 && y0 < y1 && y1 <= H, NULL);
   sn_y = luma_image (sn);
-  warped = warp_neutral (sn_y, sn_lm, W, H, se_lm);
+  warped = warp_neutral (sn_y, sn_lm, x0, y0, w, h, se_lm);
   if (warped == NULL)
     return NULL;
   se_y = luma_image (se);
-  aligned = g_new (float, (gsize) W * H);
-  crease_flow_align (crease_image_plane (se_y, 0), crease_image_plane (warped, 0), aligned, W, H,
-                     x0, y0, x1, y1, CREASE_FLOW_ALPHA,
-                     MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
-  d = g_new (float, (gsize) w * (y1 - y0));
-
-  for (int y = y0; y < y1; y++)
-    for (int x = x0; x < x1; x++)
-      d[(gsize) (y - y0) * w + x - x0] = crease_image_plane (se_y, 0)[(gsize) y * W + x]
-                                         - aligned[(gsize) y * W + x];
-  return d;
+  plane = crease_image_plane (se_y, 0);
+  fixed = g_new (float, (gsize) w * h);
+  for (int y = 0; y < h; y++)
+    memcpy (fixed + (gsize) y * w, plane + (gsize) (y0 + y) * W + x0, w * sizeof (float));
+  aligned = g_new (float, (gsize) w * h);
+  crease_flow_align (fixed, crease_image_plane (warped, 0), aligned, w, h, 0, 0, w, h,
+                     CREASE_FLOW_ALPHA, MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
+  for (gsize i = 0; i < (gsize) w * h; i++)
+    fixed[i] -= aligned[i];
+  return g_steal_pointer (&fixed);
 }

@@ -271,7 +271,13 @@ suggest_zones (const char *faces, const char *id)
   g_autoptr (CreaseLandmarks) snl = crease_landmarks_load (snp, &error);
   g_autoptr (CreaseLandmarks) sel = crease_landmarks_load (sep, &error);
   gint64 t0 = g_get_monotonic_time ();
-  g_autoptr (CreaseSuggestion) s = sel ? crease_suggest_regions (sn, snl, se, sel, NULL, &error) : NULL;
+  CreaseSuggestParams params;
+  g_autoptr (CreaseSuggestion) s = NULL;
+
+  crease_suggest_params_init (&params);
+  params.aligned = g_getenv ("SIMILARITY") == NULL;   /* SIMILARITY=1: the similarity alone */
+  if (sel)
+    s = crease_suggest_regions (sn, snl, se, sel, &params, &error);
   double iod;
 
   if (!s)
