@@ -256,6 +256,15 @@ decode_rows (struct jpeg_decompress_struct *cinfo, Errors *e, const guint8 *data
     {
       int y = cinfo->output_scanline;
 
+      /* Whole RGB rows go straight to their place: no copy of a 48 MP frame. */
+      if (y >= box->y && x == 0 && (int) width == box->width
+          && cinfo->out_color_space == JCS_RGB)
+        {
+          JSAMPROW direct = out + (gsize) (y - box->y) * box->width * 3;
+
+          jpeg_read_scanlines (cinfo, &direct, 1);
+          continue;
+        }
       jpeg_read_scanlines (cinfo, row, 1);
       if (y >= box->y)
         to_rgb (cinfo, *row + (gsize) (box->x - (int) x) * cinfo->output_components,
