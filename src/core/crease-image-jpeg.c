@@ -12,6 +12,7 @@
 
 #include "crease-error.h"
 #include "crease-image-private.h"
+#include "crease-parallel.h"
 
 /* Issue 8, "cost that follows the face": a source photo is used only inside its face box,
  * so only the rows down to the box's last one are read, and only the box's columns go
@@ -283,7 +284,7 @@ crease_jpeg_decode_box (const guint8 *data, gsize len, const CreaseRect *box,
 {
   struct jpeg_decompress_struct cinfo;
   Errors e;
-  guint8 *out = g_try_malloc ((gsize) box->width * box->height * 3);
+  guint8 *out = crease_try_alloc_bytes ((gsize) box->width * box->height * 3);
   guint8 *row = NULL;
   gboolean ok;
 

@@ -123,6 +123,21 @@ crease_parallel_for (guint n, CreaseParallelFunc func, gpointer data)
   job_unref (job);
 }
 
+guint8 *
+crease_try_alloc_bytes (gsize n)
+{
+  void *memory = NULL;
+
+  if (n < LARGE_BUFFER)
+    return g_try_malloc (n);
+  if (posix_memalign (&memory, HUGE_PAGE, n) != 0)
+    return NULL;
+#ifdef MADV_HUGEPAGE
+  madvise (memory, n, MADV_HUGEPAGE);
+#endif
+  return memory;
+}
+
 float *
 crease_alloc_floats (gsize n_floats)
 {
