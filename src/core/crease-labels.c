@@ -12,6 +12,7 @@
 #include "crease-error.h"
 #include "crease-image.h"
 #include "crease-image-private.h"
+#include "crease-parallel.h"
 
 static void
 pack_labels_row (const void *src, int y, guint8 *out)
@@ -73,7 +74,8 @@ labels_try_new (int width, int height, const char *name, GError **error)
 
   labels->width = width;
   labels->height = height;
-  labels->data = g_try_malloc0 ((gsize) width * height);
+  /* Not cleared: both readers write every pixel. */
+  labels->data = crease_try_alloc_bytes ((gsize) width * height);
   if (labels->data == NULL)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
