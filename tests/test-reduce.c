@@ -152,6 +152,50 @@ test_reducer_cache (void)
   crease_inputs_clear (&in);
 }
 
+/* Landmarks at arbitrary doubles (a drag, a detector) reduced and expanded again are not
+ * all themselves; expanded from their originals, those left alone are, to the bit, and
+ * a moved one is expanded as before. */
+static void
+test_expand_from_original (void)
+{
+  g_autoptr (CreaseLandmarks) original = crease_landmarks_new (CREASE_N_IBUG);
+  GRand *rand = g_rand_new_with_seed (3);
+  int inexact = 0;
+
+  for (int round = 0; round < 200; round++)
+    for (int factor = 2; factor <= 4; factor *= 2)
+      {
+        g_autoptr (CreaseLandmarks) plain = NULL, used = NULL;
+
+        for (int i = 0; i < original->n; i++)
+          {
+            original->points[i].x = g_rand_double_range (rand, 0, 1350);
+            original->points[i].y = g_rand_double_range (rand, 0, 1800);
+          }
+        plain = crease_landmarks_copy (original);
+        crease_landmarks_reduce (plain, factor);
+        used = crease_landmarks_copy (plain);
+        used->points[7].x += 2.5;          /* a repair moved this one */
+        crease_landmarks_expand (plain, factor);
+        for (int i = 0; i < original->n; i++)
+          inexact += plain->points[i].x != original->points[i].x
+                     || plain->points[i].y != original->points[i].y;
+        crease_landmarks_expand_from (used, original, factor);
+        for (int i = 0; i < original->n; i++)
+          if (i != 7)
+            {
+              g_assert_true (used->points[i].x == original->points[i].x);
+              g_assert_true (used->points[i].y == original->points[i].y);
+            }
+        g_assert_cmpfloat_with_epsilon (used->points[7].x, original->points[7].x + 2.5 * factor,
+                                        1e-9);
+      }
+  g_test_message ("%d of %d points not themselves after the plain round trip", inexact,
+                  200 * 2 * CREASE_N_IBUG);
+  g_assert_cmpint (inexact, >, 0);
+  g_rand_free (rand);
+}
+
 static void
 demo_inputs (CreaseInputs *in)
 {
@@ -276,6 +320,7 @@ main (int argc, char **argv)
   g_test_add_func ("/reduce/labels-centre", test_labels_centre);
   g_test_add_func ("/reduce/landmarks-pixel-centres", test_landmarks_pixel_centres);
   g_test_add_func ("/reduce/reducer-cache", test_reducer_cache);
+  g_test_add_func ("/reduce/expand-from-original", test_expand_from_original);
   g_test_add_func ("/reduce/factor-clamped-by-iod", test_factor_clamped_by_iod);
   g_test_add_func ("/reduce/small-face-preview", test_small_face_preview);
   return g_test_run ();

@@ -133,14 +133,18 @@ typedef struct {
 } Pipelines;
 
 /* A preview ran on reduced inputs: its landmarks and repairs back in full-size pixels
- * (moved_iod needs no change). */
+ * (moved_iod needs no change); an input point no repair moved is the document's own,
+ * which the views compare it with to ring the repaired ones. */
 static void
-expand_geometry (CreaseResult *result, int reduction)
+expand_geometry (CreaseResult *result, const CreaseInputs *in, int reduction)
 {
   if (result->landmarks_te)
     crease_landmarks_expand (result->landmarks_te, reduction);
   for (int i = 0; i < 3; i++)
-    if (result->landmarks_used[i])
+    if (result->landmarks_used[i] && in->landmarks[i]
+        && in->landmarks[i]->n == result->landmarks_used[i]->n)
+      crease_landmarks_expand_from (result->landmarks_used[i], in->landmarks[i], reduction);
+    else if (result->landmarks_used[i])
       crease_landmarks_expand (result->landmarks_used[i], reduction);
   for (guint k = 0; k < result->repairs->len; k++)
     g_array_index (result->repairs, CreaseRepair, k).moved_px *= reduction;
@@ -176,7 +180,7 @@ run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
     {
       build_textures (reply, request->textures);
       if (reply->reduction > 1)
-        expand_geometry (reply->result, reply->reduction);
+        expand_geometry (reply->result, &request->inputs, reply->reduction);
     }
   else if (g_error_matches (reply->error, CREASE_ERROR, CREASE_ERROR_FOLD))
     {

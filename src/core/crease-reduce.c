@@ -95,6 +95,21 @@ crease_reduction_for (const CreaseInputs *in, int factor)
   return f;
 }
 
+void
+crease_landmarks_expand_from (CreaseLandmarks *landmarks, const CreaseLandmarks *original,
+                              int factor)
+{
+  g_autoptr (CreaseLandmarks) reduced = crease_landmarks_copy (original);
+  g_autoptr (CreaseLandmarks) given = crease_landmarks_copy (landmarks);
+
+  g_return_if_fail (original->n == landmarks->n);
+  crease_landmarks_reduce (reduced, factor);
+  crease_landmarks_expand (landmarks, factor);
+  for (int i = 0; i < landmarks->n; i++)
+    if (given->points[i].x == reduced->points[i].x && given->points[i].y == reduced->points[i].y)
+      landmarks->points[i] = original->points[i];
+}
+
 struct _CreaseReducer {
   int factor;
   CreaseImage *source[3];

@@ -17,6 +17,12 @@ CreaseLabels *crease_labels_reduce (const CreaseLabels *labels, int factor);
 void crease_landmarks_reduce (CreaseLandmarks *landmarks, int factor);
 /* The inverse: x = (x' + 0.5) * factor - 0.5. */
 void crease_landmarks_expand (CreaseLandmarks *landmarks, int factor);
+/* The same for landmarks a run on reduced inputs gave back (its repaired landmarks),
+ * where @original (the same size) was reduced @factor times for it: a point still at
+ * its reduced original is @original's exactly (the round trip is not, for about one
+ * double in 500), so that only points a repair moved differ from the document's. */
+void crease_landmarks_expand_from (CreaseLandmarks *landmarks, const CreaseLandmarks *original,
+                                   int factor);
 
 /* The factor to reduce @in by for a preview asked at @factor: the largest power of two
  * up to @factor that keeps the eye distance of every face at least CREASE_MIN_IOD
