@@ -866,6 +866,9 @@ write_grey_png (Fixture *f, const char *name, guint32 w, guint32 h, guint32 rows
   return path;
 }
 
+/* Not under AddressSanitizer (it reserves terabytes); gcc's ASan build would otherwise
+ * fail on an unused function with -Werror. */
+#if !defined(__SANITIZE_ADDRESS__)
 static void
 limit_memory (gpointer data)
 {
@@ -873,6 +876,7 @@ limit_memory (gpointer data)
 
   setrlimit (RLIMIT_AS, &lim);
 }
+#endif
 
 /* Row 5: a tiny PNG whose header says 10000 × 10000; the memory a real one needs. */
 static void
@@ -880,7 +884,9 @@ test_hostile_bomb (void)
 {
   Fixture f;
   g_autofree char *out = NULL, *bomb = NULL, *big = NULL, *err = NULL;
+#if !defined(__SANITIZE_ADDRESS__)
   int status;
+#endif
 
   fixture_init (&f);
   out = fixture_path (&f, "out.png");
