@@ -893,11 +893,61 @@ test_save_read_only_dir (void)
   tree_clear (&t);
 }
 
+/* crease_project_load_photos (crease-cli synth --project): compact photos, the same
+ * problems as crease_project_load_images, and no photo decoded when there is one. */
+static void
+test_load_photos (void)
+{
+  Tree t;
+  g_autoptr (CreaseProject) p = NULL;
+  g_autoptr (GPtrArray) problems = problems_new ();
+  CreaseInputs inputs, floats;
+  g_autofree guint8 *a = g_malloc (3 * W), *b = g_malloc (3 * W);
+
+  tree_init (&t);
+  p = full_project (&t);
+  crease_inputs_init (&inputs);
+  crease_inputs_init (&floats);
+  g_assert_true (crease_project_load_photos (p, &inputs, problems));
+  g_assert_cmpuint (problems->len, ==, 0);
+  g_assert_true (crease_project_load_images (p, &floats, problems));
+  for (int r = 0; r < 3; r++)
+    g_assert_true (crease_image_is_compact (inputs.image[r]));
+  /* the target whole, pixel for pixel; the map on the source expression's grid */
+  g_assert_cmpint (inputs.image[2]->width, ==, W);
+  g_assert_cmpint (inputs.image[2]->height, ==, H);
+  for (int y = 0; y < H; y++)
+    {
+      crease_image_get_row (inputs.image[2], y, a);
+      crease_image_get_row (floats.image[2], y, b);
+      g_assert_cmpmem (a, 3 * W, b, 3 * W);
+    }
+  g_assert_cmpint (inputs.labels->width, ==, inputs.image[1]->width);
+  g_assert_cmpint (inputs.labels->height, ==, inputs.image[1]->height);
+  assert_same_params (&inputs.params, &p->params);
+
+  /* the broken project of test_load_images: the same two problems, nothing decoded */
+  p->landmarks[2]->points[5].x = W + 3;
+  write_image (t.image[1], W + 1, H);
+  g_ptr_array_set_size (problems, 0);
+  g_assert_false (crease_project_load_photos (p, &inputs, problems));
+  print_problems (problems);
+  g_assert_cmpuint (problems->len, ==, 2);
+  g_assert_error (PROBLEM (problems, 0), CREASE_ERROR, CREASE_ERROR_LANDMARKS);
+  g_assert_error (PROBLEM (problems, 1), CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH);
+  for (int r = 0; r < 3; r++)
+    g_assert_null (inputs.image[r]);
+  crease_inputs_clear (&inputs);
+  crease_inputs_clear (&floats);
+  tree_clear (&t);
+}
+
 int
 main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/project/round-trip", test_round_trip);
+  g_test_add_func ("/project/load-photos", test_load_photos);
   g_test_add_func ("/project/round-trip-empty", test_round_trip_empty);
   g_test_add_func ("/project/relative-paths", test_relative_paths);
   g_test_add_func ("/project/load-images", test_load_images);

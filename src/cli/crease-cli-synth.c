@@ -214,7 +214,7 @@ load_project (Options *o, CreaseInputs *inputs, GError **error)
     o->project_photos[i] = g_strdup (project->image_path[i]);
   if (project_problems (o, problems, error))
     return FALSE;
-  crease_project_load_images (project, inputs, problems);
+  crease_project_load_photos (project, inputs, problems);
   if (project_problems (o, problems, error))
     return FALSE;
   return apply_params (o, &inputs->params, error);

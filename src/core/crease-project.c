@@ -594,24 +594,38 @@ add_problem (GPtrArray *problems, GError *error)
     g_error_free (error);
 }
 
-/* Loads photo @role into @inputs, with its landmarks when they fit it. */
+/* Loads photo @role into @inputs, with its landmarks when they fit it. @compact: only
+ * opened (crease_photo_open()) for its size, into @size; decoded later. */
 static gboolean
-load_photo (const CreaseProject *project, int role, CreaseInputs *inputs, GPtrArray *problems)
+load_photo (const CreaseProject *project, int role, gboolean compact, CreaseInputs *inputs,
+            int size[2], GPtrArray *problems)
 {
   g_autoptr (GError) error = NULL;
-  CreaseImage *image = crease_image_load (project->image_path[role], &error);
+  g_autoptr (CreasePhoto) photo = NULL;
+  CreaseImage *image = NULL;
 
-  if (image == NULL)
+  if (compact)
+    photo = crease_photo_open (project->image_path[role], &error);
+  else
+    image = crease_image_load (project->image_path[role], &error);
+  if (image == NULL && photo == NULL)
     {
       add_problem (problems, g_error_new (CREASE_ERROR, error->code,
                                           _("The %s photo could not be loaded: %s"),
                                           _(crease_role_name (role)), error->message));
       return FALSE;
     }
-  inputs->image[role] = image;
+  if (photo != NULL)
+    crease_photo_size (photo, &size[0], &size[1]);
+  else
+    {
+      inputs->image[role] = image;
+      size[0] = image->width;
+      size[1] = image->height;
+    }
   if (project->landmarks[role] == NULL)
     return TRUE;
-  if (!crease_landmarks_check (project->landmarks[role], image->width, image->height,
+  if (!crease_landmarks_check (project->landmarks[role], size[0], size[1],
                                _(crease_role_name (role)), &error))
     {
       add_problem (problems, g_error_new (CREASE_ERROR, error->code,
@@ -625,10 +639,10 @@ load_photo (const CreaseProject *project, int role, CreaseInputs *inputs, GPtrAr
 
 static gboolean
 load_images (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *problems,
-             gboolean skip_missing)
+             gboolean skip_missing, gboolean compact)
 {
-  gboolean complete = TRUE;
-  const CreaseImage *se;
+  gboolean complete = TRUE, loaded[3] = { FALSE, FALSE, FALSE };
+  int size[3][2] = { { 0 } };
 
   g_return_val_if_fail (project != NULL && inputs != NULL, FALSE);
 
@@ -647,32 +661,60 @@ load_images (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *prob
       /* A photo the project reading found missing or not a file is reported once. */
       if (skip_missing && !g_file_test (path, G_FILE_TEST_IS_REGULAR))
         complete = FALSE;
-      else if (!load_photo (project, role, inputs, problems))
+      else if (!(loaded[role] = load_photo (project, role, compact, inputs, size[role],
+                                            problems)))
         complete = FALSE;
+      /* a photo whose landmarks were left out is still loaded */
+      loaded[role] = loaded[role] || size[role][0] > 0;
     }
-  se = inputs->image[CREASE_ROLE_SE];
-  if (project->labels == NULL)
-    return complete;
-  if (se == NULL)
+  if (project->labels != NULL && !loaded[CREASE_ROLE_SE])
     return FALSE;
-  if (se->width != project->labels->width || se->height != project->labels->height)
+  if (project->labels != NULL
+      && (size[CREASE_ROLE_SE][0] != project->labels->width
+          || size[CREASE_ROLE_SE][1] != project->labels->height))
     {
       add_problem (problems, g_error_new (CREASE_ERROR, CREASE_ERROR_SIZE_MISMATCH,
                                           _("The region map is %d×%d pixels but the source "
                                           "expression photo is %d×%d: the map is left out"),
                                           project->labels->width, project->labels->height,
-                                          se->width, se->height));
+                                          size[CREASE_ROLE_SE][0], size[CREASE_ROLE_SE][1]));
       return FALSE;
     }
-  inputs->labels = crease_labels_copy (project->labels);
+  if (project->labels != NULL)
+    inputs->labels = crease_labels_copy (project->labels);
   return complete;
+}
+
+/* The photos of a whole project, compact, the sources only in their face boxes. */
+static gboolean
+decode_photos (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *problems)
+{
+  g_autoptr (GError) error = NULL;
+
+  /* A photo without a path (a saved demo) is left unset, as crease_project_load_images()
+   * leaves it, for the pipeline to name. */
+  for (int role = 0; role < 3; role++)
+    if (project->image_path[role] == NULL)
+      return TRUE;
+  if (crease_inputs_load_photos (inputs, (const char *const *) project->image_path, &error))
+    return TRUE;
+  add_problem (problems, g_steal_pointer (&error));
+  return FALSE;
+}
+
+gboolean
+crease_project_load_photos (const CreaseProject *project, CreaseInputs *inputs,
+                            GPtrArray *problems)
+{
+  return load_images (project, inputs, problems, FALSE, TRUE)
+         && decode_photos (project, inputs, problems);
 }
 
 gboolean
 crease_project_load_images (const CreaseProject *project, CreaseInputs *inputs,
                             GPtrArray *problems)
 {
-  return load_images (project, inputs, problems, FALSE);
+  return load_images (project, inputs, problems, FALSE, FALSE);
 }
 
 CreaseProject *
@@ -682,6 +724,6 @@ crease_project_open (const char *path, CreaseInputs *inputs, GPtrArray *problems
   CreaseProject *project = crease_project_load (path, problems, error);
 
   if (project != NULL)
-    load_images (project, inputs, problems, TRUE);
+    load_images (project, inputs, problems, TRUE, FALSE);
   return project;
 }

@@ -86,6 +86,14 @@ CreaseProject *crease_project_parse (const char *text, gsize len, const char *pa
 gboolean crease_project_load_images (const CreaseProject *project, CreaseInputs *inputs,
                                      GPtrArray *problems);
 
+/* For a batch run (crease-cli synth --project): the same checks and problems, but the
+ * photos are opened first for their sizes only and, when everything fits, loaded
+ * compact by crease_inputs_load_photos(): the sources only in their face boxes, so that
+ * time and memory follow the face, not the frame. On a problem no photo is decoded and
+ * FALSE is returned; @inputs then holds no images. */
+gboolean crease_project_load_photos (const CreaseProject *project, CreaseInputs *inputs,
+                                     GPtrArray *problems);
+
 /* Opening a project in the editor: crease_project_load () then
  * crease_project_load_images (), with a photo that moved reported once, not twice.
  * Returns (transfer full) the project, or NULL with @error set on a fatal problem. */
