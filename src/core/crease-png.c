@@ -27,14 +27,36 @@
 typedef struct {
   const RowSource *rows;
   int y0, y1;
-  GByteArray *out;       /* raw deflate data */
+  guint8 *slice;         /* its raw deflate data, in the shared arena while it fits */
+  gsize room, len;
+  GByteArray *spill;     /* or here, once it does not */
   uLong adler;           /* of the band's filtered bytes */
   gboolean failed;
 } Band;
 
-/* Deflates @n bytes of @in into @out, all of them, flushing as @flush asks. */
+static void
+band_append (Band *band, const guint8 *data, gsize n)
+{
+  if (band->spill == NULL && band->len + n <= band->room)
+    memcpy (band->slice + band->len, data, n);
+  else
+    {
+      if (band->spill == NULL)
+        band->spill = g_byte_array_new_take (g_memdup2 (band->slice, band->len), band->len);
+      g_byte_array_append (band->spill, data, n);
+    }
+  band->len += n;
+}
+
+static const guint8 *
+band_data (const Band *band)
+{
+  return band->spill ? band->spill->data : band->slice;
+}
+
+/* Deflates @n bytes of @in into the band, all of them, flushing as @flush asks. */
 static gboolean
-deflate_into (z_stream *z, GByteArray *out, const guint8 *in, gsize n, int flush)
+deflate_into (z_stream *z, Band *band, const guint8 *in, gsize n, int flush)
 {
   guint8 buffer[1 << 16];
 
@@ -46,7 +68,7 @@ deflate_into (z_stream *z, GByteArray *out, const guint8 *in, gsize n, int flush
       z->avail_out = sizeof buffer;
       if (deflate (z, flush) == Z_STREAM_ERROR)
         return FALSE;
-      g_byte_array_append (out, buffer, sizeof buffer - z->avail_out);
+      band_append (band, buffer, sizeof buffer - z->avail_out);
     }
   while (z->avail_out == 0 || z->avail_in > 0);
   return TRUE;
@@ -71,7 +93,6 @@ band_job (guint index, guint n_bands, gpointer data)
   gboolean last = index + 1 == n_bands;
   z_stream z = { 0 };
 
-  band->out = g_byte_array_sized_new (n * (band->y1 - band->y0) / 2 + 64);
   band->adler = adler32 (0, NULL, 0);
   if (deflateInit2 (&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK)
     {
@@ -87,11 +108,11 @@ band_job (guint index, guint n_bands, gpointer data)
       rows->pack (rows->src, y, cur);
       filter_up (cur, prev, n, filtered);
       band->adler = adler32 (band->adler, filtered, n + 1);
-      band->failed = !deflate_into (&z, band->out, filtered, n + 1, Z_NO_FLUSH);
+      band->failed = !deflate_into (&z, band, filtered, n + 1, Z_NO_FLUSH);
       t = prev, prev = cur, cur = t;
     }
   if (!band->failed)
-    band->failed = !deflate_into (&z, band->out, NULL, 0, last ? Z_FINISH : Z_SYNC_FLUSH);
+    band->failed = !deflate_into (&z, band, NULL, 0, last ? Z_FINISH : Z_SYNC_FLUSH);
   deflateEnd (&z);
 }
 
@@ -160,7 +181,7 @@ put_bands (GByteArray *out, Band *bands, guint n_bands)
 
       if (i == 0)
         parts[n] = zlib_header, sizes[n++] = 2;
-      parts[n] = bands[i].out->data, sizes[n++] = bands[i].out->len;
+      parts[n] = band_data (&bands[i]), sizes[n++] = bands[i].len;
       if (i + 1 == n_bands)
         parts[n] = trailer, sizes[n++] = 4;
       put_chunk (out, "IDAT", parts, sizes, n);
@@ -168,13 +189,29 @@ put_bands (GByteArray *out, Band *bands, guint n_bands)
   put_chunk (out, "IEND", NULL, NULL, 0);
 }
 
+/* A buffer of @n bytes on huge pages (a fresh page costs ~20 µs to fault in on the
+ * machine measured), as a GByteArray of length 0. */
+static GByteArray *
+array_on_huge_pages (gsize n)
+{
+  guint8 *memory = crease_try_alloc_bytes (n);
+  GByteArray *array;
+
+  if (memory == NULL)
+    return NULL;
+  array = g_byte_array_new_take (memory, n);
+  g_byte_array_set_size (array, 0);
+  return array;
+}
+
 GByteArray *
 crease_png_encode (const RowSource *rows, GError **error)
 {
-  gsize row_bytes;
+  gsize row_bytes, total = 64;
   int band_rows;
   guint n_bands;
   Band *bands;
+  g_autofree guint8 *arena = NULL;
   GByteArray *out = NULL;
   gboolean failed = FALSE;
 
@@ -185,27 +222,34 @@ crease_png_encode (const RowSource *rows, GError **error)
   band_rows = (int) CLAMP (BAND_BYTES / row_bytes, 1, (gsize) rows->height);
   n_bands = (rows->height + band_rows - 1) / band_rows;
   bands = g_new0 (Band, n_bands);
+  /* Each band deflates into its slice of one arena on huge pages, room for a quarter of
+   * its bytes (a photo takes about a fifth); one that needs more goes on in a buffer of
+   * its own. Encoding bench case (i)'s 12 MP frame faulted in 4200 pages before, 400
+   * to 800 now, and took 10-30 % less time (measured alternately, 3 runs each). */
+  arena = crease_try_alloc_bytes (row_bytes * rows->height / 4 + 64 * n_bands);
   for (guint i = 0; i < n_bands; i++)
-    bands[i] = (Band) { rows, i * band_rows, MIN (rows->height, (int) (i + 1) * band_rows) };
+    {
+      bands[i] = (Band) { rows, i * band_rows, MIN (rows->height, (int) (i + 1) * band_rows) };
+      bands[i].room = arena ? (gsize) (bands[i].y1 - bands[i].y0) * row_bytes / 4 + 64 : 0;
+      bands[i].slice = arena ? arena + (gsize) i * band_rows * row_bytes / 4 + 64 * i : NULL;
+    }
   crease_parallel_for (n_bands, band_job, bands);
   for (guint i = 0; i < n_bands; i++)
-    failed |= bands[i].failed;
-  if (failed)
-    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                 _("Not enough memory to start a PNG encoder"));
-  else
     {
-      gsize total = 64;
-
-      for (guint i = 0; i < n_bands; i++)
-        total += bands[i].out->len + 12;
-      out = g_byte_array_sized_new (total);
+      failed |= bands[i].failed;
+      total += bands[i].len + 12;
+    }
+  if (!failed && (out = array_on_huge_pages (total)) != NULL)
+    {
       put_header (out, rows);
       put_bands (out, bands, n_bands);
     }
+  else
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                 _("Not enough memory to start a PNG encoder"));
   for (guint i = 0; i < n_bands; i++)
-    if (bands[i].out)
-      g_byte_array_unref (bands[i].out);
+    if (bands[i].spill)
+      g_byte_array_unref (bands[i].spill);
   g_free (bands);
   return out;
 }
