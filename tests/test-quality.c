@@ -217,15 +217,21 @@ check_skin (const char *sn, const char *se, const char *tn, gboolean fine_half,
 static void
 test_skin_textured (void)
 {
-  /* 119 (a man, shaved) has the most texture of the four: fine 52 %, band 78 %
-   * measured, neither asserted. */
+  /* 119 (a man, shaved): fine 51 %, band 75 % measured, neither asserted. */
   check_skin ("119", "119", "002", FALSE, FALSE);
+}
+
+static void
+test_skin_stubbled (void)
+{
+  /* 092 (beard and moustache): fine 49 %; band 61 % measured, not asserted. */
+  check_skin ("092", "092", "002", TRUE, FALSE);
 }
 
 static void
 test_skin_smooth (void)
 {
-  /* 136: band 87 %, fine 67 % (little texture to cancel: not asserted). */
+  /* 136: band 86 %; fine 65 % (little texture to cancel), not asserted. */
   check_skin ("136", "136", "002", FALSE, TRUE);
 }
 
@@ -397,6 +403,7 @@ main (int argc, char **argv)
   g_test_add_func ("/quality/mouth/closed-expression", test_mouth_closed_expression);
   g_test_add_func ("/quality/skin/textured", test_skin_textured);
   g_test_add_func ("/quality/skin/smooth", test_skin_smooth);
+  g_test_add_func ("/quality/skin/stubbled", test_skin_stubbled);
   g_test_add_func ("/quality/colour", test_colour);
   g_test_add_func ("/quality/aligned-defaults-are-paper", test_aligned_defaults_are_paper);
   g_test_add_func ("/quality/landmark-defaults-and-cache", test_landmark_defaults_and_cache);

@@ -14,7 +14,11 @@
 #define LEVELS 2
 #define MIN_SIDE 24
 #define WARPS 2
-#define ITERATIONS 20
+/* Red-black successive over-relaxation: ten sweeps at ω = 1.6 come closer to the
+ * solution than twenty of plain Gauss–Seidel (on the synthetic pair of tests/test-flow.c
+ * the same texture left, on the real pairs a few points more of it cancelled). */
+#define ITERATIONS 10
+#define OMEGA 1.6f
 #define FADE_PX 16.0
 /* The flow is found on Y - G(σ) (in pixels of the te grid): pores, stubble, fine
  * hair. A wrinkle (σ 2-4 px) has little energy there, so it pulls the flow little. */
@@ -114,7 +118,7 @@ typedef struct {
   float *u, *v;
   /* it holds it - ix u0 - iy v0 about the warp's flow (u0, v0), inv 1 / (a2 + ix² + iy²) */
   const float *ix, *iy, *it, *inv, *mw;
-  float a2, cap;
+  float a2, cap, omega;
   int colour;
 } Sweep;
 
@@ -166,7 +170,7 @@ warp_job (guint index, guint n, gpointer data)
       mw[y * w + x] = sample (lv->moving, w, h, x + s->u[y * w + x], y + s->v[y * w + x]);
 }
 
-/* Half a red-black Gauss–Seidel sweep: the pixels of one colour, each of which reads only
+/* Half a red-black over-relaxed Gauss–Seidel sweep: the pixels of one colour, each of which
  * neighbours of the other, so rows run in parallel and the result does not depend on
  * the number of threads. */
 static void
@@ -185,8 +189,8 @@ sweep_job (guint index, guint n, gpointer data)
         float ub = 0.25f * (u[l] + u[r] + u[up] + u[dn]);
         float vb = 0.25f * (v[l] + v[r] + v[up] + v[dn]);
         float t = (s->ix[i] * ub + s->iy[i] * vb + s->it[i]) * s->inv[i];
-        u[i] = CLAMP (ub - s->ix[i] * t, -s->cap, s->cap);
-        v[i] = CLAMP (vb - s->iy[i] * t, -s->cap, s->cap);
+        u[i] = CLAMP (u[i] + s->omega * (ub - s->ix[i] * t - u[i]), -s->cap, s->cap);
+        v[i] = CLAMP (v[i] + s->omega * (vb - s->iy[i] * t - v[i]), -s->cap, s->cap);
       }
 }
 
@@ -207,7 +211,7 @@ fold_job (guint index, guint n, gpointer data)
     }
 }
 
-/* One pyramid level: a few warps, each followed by red-black Gauss–Seidel sweeps of
+/* One pyramid level: a few warps, each followed by red-black over-relaxed sweeps of
  * Horn–Schunck linearised about the current flow. */
 static void
 solve_level (const Level *lv, float *u, float *v, double alpha, float cap)
@@ -215,7 +219,7 @@ solve_level (const Level *lv, float *u, float *v, double alpha, float cap)
   gsize n = (gsize) lv->w * lv->h;
   g_autofree float *ix = g_new (float, n), *iy = g_new (float, n), *it = g_new (float, n);
   g_autofree float *inv = g_new (float, n), *mw = g_new (float, n);
-  Sweep s = { lv, u, v, ix, iy, it, inv, mw, (float) (alpha * alpha), cap, 0 };
+  Sweep s = { lv, u, v, ix, iy, it, inv, mw, (float) (alpha * alpha), cap, OMEGA, 0 };
   /* at least 2 rows a piece, and a piece per thread on a large grid */
   guint chunks = MAX (1, MIN ((guint) lv->h / 2, crease_parallel_chunks (4 * n)));
 
