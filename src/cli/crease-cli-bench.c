@@ -280,6 +280,8 @@ run_synth (const char *faces, const char *frames, int repeat, CreaseAlignMode al
       CreasePipeline *pipeline = crease_pipeline_new ();
       CreaseResult *result;
       CreaseInputs inputs;
+      CreasePngDraft *draft;
+      GBytes *png;
       double start = now_ms (), load_ms, save_start, eri;
       gboolean ok;
 
@@ -287,11 +289,18 @@ run_synth (const char *faces, const char *frames, int repeat, CreaseAlignMode al
       if (!load_synth (faces, frames, &inputs, error))
         return FALSE;
       inputs.params.align_source = align;
+      /* As crease-cli synth does: F_tn's rows away from the face deflated meanwhile
+       * (its start counted in the load). */
+      draft = crease_result_draft_start (&inputs, out);
       load_ms = now_ms () - start;
       result = crease_pipeline_run (pipeline, &inputs, CREASE_METHOD_DAWF,
                                     CREASE_RUN_IMAGE_ONLY, NULL, error);
       save_start = now_ms ();
-      ok = result && crease_result_save (result, result->dawf, out, error);
+      png = result ? crease_result_encode_drafted (result, result->dawf, out, draft, error)
+                   : NULL;
+      ok = png && g_file_set_contents (out, g_bytes_get_data (png, NULL),
+                                       (gssize) g_bytes_get_size (png), error);
+      g_clear_pointer (&png, g_bytes_unref);
       if (ok)
         {
           add_stage (s, "load", load_ms);
@@ -299,6 +308,7 @@ run_synth (const char *faces, const char *frames, int repeat, CreaseAlignMode al
           add_result (s, result, load_ms + now_ms () - save_start);
         }
       /* Freed before the baseline runs, so that the peak is DaWF's own. */
+      g_clear_pointer (&draft, crease_png_draft_free);
       crease_result_free (result);
       crease_pipeline_free (pipeline);
       if (ok)

@@ -128,6 +128,7 @@ crease_cli_run_and_save (const CreaseInputs *inputs, CreaseMethods method,
 {
   g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
   g_autoptr (CreaseResult) result = NULL;
+  g_autoptr (CreasePngDraft) draft = NULL;
   g_autofree char *json = NULL;
   g_autofree char *text = NULL;
   GBytes *image;
@@ -142,13 +143,14 @@ crease_cli_run_and_save (const CreaseInputs *inputs, CreaseMethods method,
       || (report_path
           && (report_out = crease_outputs_add (outputs, report_path, "the report", error)) < 0))
     return FALSE;
+  draft = crease_result_draft_start (inputs, output);
   result = crease_pipeline_run (pipeline, inputs, method, CREASE_RUN_IMAGE_ONLY, NULL, error);
   if (result == NULL)
     return FALSE;
   out = method == CREASE_METHOD_DAWF ? result->dawf
         : method == CREASE_METHOD_ERI ? result->eri : result->warp;
   start = g_get_monotonic_time ();
-  image = crease_result_encode (result, out, output, error);
+  image = crease_result_encode_drafted (result, out, output, draft, error);
   if (image == NULL)
     return FALSE;
   crease_outputs_set_data (outputs, image_out, image);

@@ -361,8 +361,9 @@ patch_fits (const CreaseImage *frame, const CreaseImage *patch, int x, int y)
 }
 
 GBytes *
-crease_image_encode_pasted (const CreaseImage *frame, const CreaseImage *patch, int x, int y,
-                            const char *path, GError **error)
+crease_image_encode_pasted_drafted (const CreaseImage *frame, const CreaseImage *patch, int x,
+                                    int y, const char *path, CreasePngDraft *draft,
+                                    GError **error)
 {
   Pasted pasted = { frame, patch, x, y };
   RowSource rows = { 0 };
@@ -373,7 +374,16 @@ crease_image_encode_pasted (const CreaseImage *frame, const CreaseImage *patch, 
   g_return_val_if_fail (error == NULL || *error == NULL, NULL);
 
   rows = (RowSource) { frame->width, frame->height, &pasted, pack_pasted_row, 3 };
-  return crease_image_encode_rows (&rows, path, error);
+  if (!crease_png_draft_matches (draft, frame))
+    draft = NULL;
+  return crease_image_encode_rows_drafted (&rows, path, draft, y, y + patch->height, error);
+}
+
+GBytes *
+crease_image_encode_pasted (const CreaseImage *frame, const CreaseImage *patch, int x, int y,
+                            const char *path, GError **error)
+{
+  return crease_image_encode_pasted_drafted (frame, patch, x, y, path, NULL, error);
 }
 
 gboolean

@@ -92,6 +92,18 @@ gboolean crease_image_save_png (const RowSource *rows, const char *path, GError 
  * is called from several threads at once).
  * Returns (transfer full) or NULL. */
 GByteArray *crease_png_encode (const RowSource *rows, GError **error);
+/* crease_png_encode(), taking over the bands @draft finished whose rows (or the row above
+ * their first) lie outside [@y0, @y1), where @rows differ from the draft's frame. Stops the
+ * draft. @rows: RGB, the frame's size. */
+GByteArray *crease_png_encode_drafted (const RowSource *rows, CreasePngDraft *draft, int y0,
+                                       int y1, GError **error);
+/* Whether @draft is one of @frame. */
+gboolean crease_png_draft_matches (const CreasePngDraft *draft, const CreaseImage *frame);
+/* crease_image_encode_rows(), the PNG through crease_png_encode_drafted() when @draft is
+ * not NULL. */
+GBytes *crease_image_encode_rows_drafted (const RowSource *rows, const char *path,
+                                          CreasePngDraft *draft, int y0, int y1,
+                                          GError **error);
 
 /* @labels as an 8-bit grey PNG, the grey value the region number. Returns (transfer full)
  * or NULL. */

@@ -345,10 +345,12 @@ write_atomically (const char *path, const guint8 *data, gsize len, GError **erro
 }
 
 static GBytes *
-encode_png (const RowSource *rows, const char *path, GError **error)
+encode_png (const RowSource *rows, const char *path, CreasePngDraft *draft, int y0, int y1,
+            GError **error)
 {
   g_autoptr (GError) local = NULL;
-  GByteArray *png = crease_png_encode (rows, &local);
+  GByteArray *png = draft ? crease_png_encode_drafted (rows, draft, y0, y1, &local)
+                          : crease_png_encode (rows, &local);
 
   if (png == NULL)
     {
@@ -364,7 +366,7 @@ encode_png (const RowSource *rows, const char *path, GError **error)
 gboolean
 crease_image_save_png (const RowSource *rows, const char *path, GError **error)
 {
-  g_autoptr (GBytes) png = encode_png (rows, path, error);
+  g_autoptr (GBytes) png = encode_png (rows, path, NULL, 0, 0, error);
   gsize len = 0;
   const guint8 *data;
 
@@ -435,13 +437,21 @@ crease_image_encode (const CreaseImage *image, const char *path, GError **error)
 }
 
 GBytes *
-crease_image_encode_rows (const RowSource *rows, const char *path, GError **error)
+crease_image_encode_rows_drafted (const RowSource *rows, const char *path,
+                                  CreasePngDraft *draft, int y0, int y1, GError **error)
 {
   gboolean is_png = FALSE;
 
   if (!crease_image_check_save_name (path, &is_png, error))
     return NULL;
-  return is_png ? encode_png (rows, path, error) : encode_jpeg (rows, path, error);
+  return is_png ? encode_png (rows, path, draft, y0, y1, error)
+                : encode_jpeg (rows, path, error);
+}
+
+GBytes *
+crease_image_encode_rows (const RowSource *rows, const char *path, GError **error)
+{
+  return crease_image_encode_rows_drafted (rows, path, NULL, 0, 0, error);
 }
 
 void

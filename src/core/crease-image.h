@@ -111,6 +111,24 @@ gboolean crease_image_save_pasted (const CreaseImage *frame, const CreaseImage *
 /* The file crease_image_save_pasted() would write, in memory. Returns (transfer full). */
 GBytes *crease_image_encode_pasted (const CreaseImage *frame, const CreaseImage *patch,
                                     int x, int y, const char *path, GError **error);
+
+/* A PNG of a frame begun before the patch to paste into it is known (crease-png.c). */
+typedef struct _CreasePngDraft CreasePngDraft;
+/* Starts deflating the rows of @frame (RGB, either kind; kept by reference, unchanged
+ * meanwhile) on a thread of its own, the farthest from rows [@y0, @y1) first (the face,
+ * where the patch will go): crease_image_encode_pasted_drafted() takes over the bands it
+ * finished and the patch leaves alone. */
+CreasePngDraft *crease_png_draft_start (const CreaseImage *frame, int y0, int y1);
+void crease_png_draft_free (CreasePngDraft *draft);
+/* Waits until the draft has deflated every band it meant to (for tests). */
+void crease_png_draft_wait (CreasePngDraft *draft);
+/* How many bands the last encode took over from the draft. */
+guint crease_png_draft_reused (const CreasePngDraft *draft);
+/* crease_image_encode_pasted(), with the bands @draft (may be NULL) finished taken over
+ * when it is a draft of @frame and @path a PNG. The bytes are the same either way. */
+GBytes *crease_image_encode_pasted_drafted (const CreaseImage *frame, const CreaseImage *patch,
+                                            int x, int y, const char *path,
+                                            CreasePngDraft *draft, GError **error);
 /* Returns (transfer full) a float copy of @frame with @patch pasted at (@x, @y); a
  * 1-channel @patch goes into a 1-channel image of @frame's size, 0 elsewhere. */
 CreaseImage *crease_image_paste (const CreaseImage *frame, const CreaseImage *patch, int x,
@@ -163,5 +181,6 @@ gboolean crease_labels_save (const CreaseLabels *labels, const char *path, GErro
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseImage, crease_image_unref)
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLabels, crease_labels_free)
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreasePhoto, crease_photo_free)
+G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreasePngDraft, crease_png_draft_free)
 
 G_END_DECLS

@@ -288,8 +288,8 @@ crease_result_save (const CreaseResult *result, const CreaseImage *image, const 
 }
 
 GBytes *
-crease_result_encode (const CreaseResult *result, const CreaseImage *image, const char *path,
-                      GError **error)
+crease_result_encode_drafted (const CreaseResult *result, const CreaseImage *image,
+                              const char *path, CreasePngDraft *draft, GError **error)
 {
   g_return_val_if_fail (result != NULL && result->target != NULL && image != NULL, NULL);
   g_return_val_if_fail (image->width == result->width && image->height == result->height,
@@ -298,8 +298,15 @@ crease_result_encode (const CreaseResult *result, const CreaseImage *image, cons
   if (result->frame_x == 0 && result->frame_y == 0 && result->width == result->frame_width
       && result->height == result->frame_height)
     return crease_image_encode (image, path, error);
-  return crease_image_encode_pasted (result->target, image, result->frame_x,
-                                     result->frame_y, path, error);
+  return crease_image_encode_pasted_drafted (result->target, image, result->frame_x,
+                                             result->frame_y, path, draft, error);
+}
+
+GBytes *
+crease_result_encode (const CreaseResult *result, const CreaseImage *image, const char *path,
+                      GError **error)
+{
+  return crease_result_encode_drafted (result, image, path, NULL, error);
 }
 
 static void
@@ -350,3 +357,26 @@ crease_result_total_ms (const CreaseResult *result)
   return total;
 }
 
+
+CreasePngDraft *
+crease_result_draft_start (const CreaseInputs *inputs, const char *path)
+{
+  const CreaseImage *tn;
+  const CreaseLandmarks *l;
+  gboolean is_png = FALSE;
+  double y0 = G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+
+  g_return_val_if_fail (inputs != NULL && path != NULL, NULL);
+
+  tn = inputs->image[CREASE_ROLE_TN];
+  l = inputs->landmarks[CREASE_ROLE_TN];
+  if (tn == NULL || tn->channels != 3 || l == NULL || l->n == 0
+      || !crease_image_check_save_name (path, &is_png, NULL) || !is_png)
+    return NULL;
+  for (int i = 0; i < l->n; i++)
+    {
+      y0 = MIN (y0, l->points[i].y);
+      y1 = MAX (y1, l->points[i].y);
+    }
+  return crease_png_draft_start (tn, (int) floor (y0), (int) ceil (y1) + 1);
+}

@@ -208,6 +208,14 @@ gboolean crease_result_save (const CreaseResult *result, const CreaseImage *imag
 /* The file crease_result_save() would write, in memory. Returns (transfer full) or NULL. */
 GBytes *crease_result_encode (const CreaseResult *result, const CreaseImage *image,
                               const char *path, GError **error);
+/* crease_result_encode(), taking over what @draft (crease_result_draft_start(), may be
+ * NULL) has deflated of F_tn meanwhile. */
+GBytes *crease_result_encode_drafted (const CreaseResult *result, const CreaseImage *image,
+                                      const char *path, CreasePngDraft *draft,
+                                      GError **error);
+/* For a PNG result of @inputs (landmark mode; NULL otherwise, or for another @path):
+ * starts deflating F_tn's rows away from its landmarks while the pipeline runs. */
+CreasePngDraft *crease_result_draft_start (const CreaseInputs *inputs, const char *path);
 /* Adds @ms to the stage named @stage, appending it if new. */
 void crease_result_add_timing (CreaseResult *result, const char *stage, double ms);
 double crease_result_total_ms (const CreaseResult *result);

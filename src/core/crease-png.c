@@ -31,7 +31,7 @@ typedef struct {
   gsize room, len;
   GByteArray *spill;     /* or here, once it does not */
   uLong adler;           /* of the band's filtered bytes */
-  gboolean failed;
+  gboolean last, failed;
 } Band;
 
 static void
@@ -84,13 +84,11 @@ filter_up (const guint8 *cur, const guint8 *prev, gsize n, guint8 *out)
 }
 
 static void
-band_job (guint index, guint n_bands, gpointer data)
+encode_band (Band *band)
 {
-  Band *band = (Band *) data + index;
   const RowSource *rows = band->rows;
   gsize n = (gsize) rows->width * rows->channels;
   g_autofree guint8 *prev = g_malloc0 (n), *cur = g_malloc (n), *filtered = g_malloc (n + 1);
-  gboolean last = index + 1 == n_bands;
   z_stream z = { 0 };
 
   band->adler = adler32 (0, NULL, 0);
@@ -112,8 +110,14 @@ band_job (guint index, guint n_bands, gpointer data)
       t = prev, prev = cur, cur = t;
     }
   if (!band->failed)
-    band->failed = !deflate_into (&z, band, NULL, 0, last ? Z_FINISH : Z_SYNC_FLUSH);
+    band->failed = !deflate_into (&z, band, NULL, 0, band->last ? Z_FINISH : Z_SYNC_FLUSH);
   deflateEnd (&z);
+}
+
+static void
+band_job (guint index, guint n, gpointer data)
+{
+  encode_band (((Band **) data)[index]);
 }
 
 static void
@@ -204,36 +208,45 @@ array_on_huge_pages (gsize n)
   return array;
 }
 
-GByteArray *
-crease_png_encode (const RowSource *rows, GError **error)
+/* The bands of @rows, each with its slice of @arena (NULL: none; room for a quarter of
+ * the raw bytes, a photo takes about a fifth). Encoding bench case (i)'s 12 MP frame
+ * faulted in 4200 pages with a buffer per band, 400 to 800 with the arena, and took
+ * 10-30 % less time (measured alternately, 3 runs each). */
+static Band *
+layout_bands (const RowSource *rows, guint8 **arena, guint *n_bands)
 {
-  gsize row_bytes, total = 64;
-  int band_rows;
-  guint n_bands;
-  Band *bands;
-  g_autofree guint8 *arena = NULL;
-  GByteArray *out = NULL;
-  gboolean failed = FALSE;
+  gsize row_bytes = (gsize) rows->width * rows->channels;
+  int band_rows = (int) CLAMP (BAND_BYTES / row_bytes, 1, (gsize) rows->height);
+  guint n = (rows->height + band_rows - 1) / band_rows;
+  Band *bands = g_new0 (Band, n);
 
-  g_return_val_if_fail (rows != NULL && (rows->channels == 1 || rows->channels == 3), NULL);
-  g_return_val_if_fail (rows->width > 0 && rows->height > 0, NULL);
-
-  row_bytes = (gsize) rows->width * rows->channels;
-  band_rows = (int) CLAMP (BAND_BYTES / row_bytes, 1, (gsize) rows->height);
-  n_bands = (rows->height + band_rows - 1) / band_rows;
-  bands = g_new0 (Band, n_bands);
-  /* Each band deflates into its slice of one arena on huge pages, room for a quarter of
-   * its bytes (a photo takes about a fifth); one that needs more goes on in a buffer of
-   * its own. Encoding bench case (i)'s 12 MP frame faulted in 4200 pages before, 400
-   * to 800 now, and took 10-30 % less time (measured alternately, 3 runs each). */
-  arena = crease_try_alloc_bytes (row_bytes * rows->height / 4 + 64 * n_bands);
-  for (guint i = 0; i < n_bands; i++)
+  *arena = crease_try_alloc_bytes (row_bytes * rows->height / 4 + 64 * n);
+  for (guint i = 0; i < n; i++)
     {
       bands[i] = (Band) { rows, i * band_rows, MIN (rows->height, (int) (i + 1) * band_rows) };
-      bands[i].room = arena ? (gsize) (bands[i].y1 - bands[i].y0) * row_bytes / 4 + 64 : 0;
-      bands[i].slice = arena ? arena + (gsize) i * band_rows * row_bytes / 4 + 64 * i : NULL;
+      bands[i].room = *arena ? (gsize) (bands[i].y1 - bands[i].y0) * row_bytes / 4 + 64 : 0;
+      bands[i].slice = *arena ? *arena + (gsize) i * band_rows * row_bytes / 4 + 64 * i : NULL;
+      bands[i].last = i + 1 == n;
     }
-  crease_parallel_for (n_bands, band_job, bands);
+  *n_bands = n;
+  return bands;
+}
+
+static void
+free_spills (Band *bands, guint n_bands)
+{
+  for (guint i = 0; i < n_bands; i++)
+    g_clear_pointer (&bands[i].spill, g_byte_array_unref);
+}
+
+/* The PNG file of the encoded @bands. */
+static GByteArray *
+assemble (const RowSource *rows, Band *bands, guint n_bands, GError **error)
+{
+  gsize total = 64;
+  gboolean failed = FALSE;
+  GByteArray *out = NULL;
+
   for (guint i = 0; i < n_bands; i++)
     {
       failed |= bands[i].failed;
@@ -247,9 +260,213 @@ crease_png_encode (const RowSource *rows, GError **error)
   else
     g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
                  _("Not enough memory to start a PNG encoder"));
+  return out;
+}
+
+static void
+encode_all (Band **todo, guint n)
+{
+  crease_parallel_for (n, band_job, todo);
+}
+
+GByteArray *
+crease_png_encode (const RowSource *rows, GError **error)
+{
+  g_autofree guint8 *arena = NULL;
+  g_autofree Band **todo = NULL;
+  Band *bands;
+  guint n_bands;
+  GByteArray *out;
+
+  g_return_val_if_fail (rows != NULL && (rows->channels == 1 || rows->channels == 3), NULL);
+  g_return_val_if_fail (rows->width > 0 && rows->height > 0, NULL);
+
+  bands = layout_bands (rows, &arena, &n_bands);
+  todo = g_new (Band *, n_bands);
   for (guint i = 0; i < n_bands; i++)
-    if (bands[i].spill)
-      g_byte_array_unref (bands[i].spill);
+    todo[i] = &bands[i];
+  encode_all (todo, n_bands);
+  out = assemble (rows, bands, n_bands, error);
+  free_spills (bands, n_bands);
+  g_free (bands);
+  return out;
+}
+
+/* Issue 8, "cost that follows the face": with the face box, what still grew with the frame
+ * was writing the PNG of the whole target (bench (i): 220-380 ms of 12 MP, against a
+ * pipeline of 300-500 ms). Most of those rows are F_tn's own, known before the result. So
+ * while the pipeline runs, a thread deflates the target's bands, the farthest from its face
+ * first; the result then deflates again only the bands whose rows, or the row above their
+ * first (the Up filter reads it), it touches. The file is the same, byte for byte. */
+struct _CreasePngDraft {
+  CreaseImage *frame;
+  RowSource rows;
+  Band *bands;
+  guint n_bands;
+  guint8 *arena;
+  gint *done;          /* per band, set by the thread once its deflate is whole */
+  guint *order;        /* the bands to draft, farthest from the face first */
+  guint n_order;
+  guint reused;
+  gint stop;
+  GThread *thread;
+};
+
+static void
+pack_frame_row (const void *src, int y, guint8 *out)
+{
+  crease_image_get_row (src, y, out);
+}
+
+/* Whether the band's rows, or the row its first is filtered on, lie in [y0, y1). */
+static gboolean
+band_touches (const Band *band, int y0, int y1)
+{
+  return MAX (band->y0 - 1, 0) < y1 && band->y1 > y0;
+}
+
+/* Rows between the band and [y0, y1); -1 when it touches them. */
+static int
+band_distance (const Band *band, int y0, int y1)
+{
+  if (band_touches (band, y0, y1))
+    return -1;
+  return band->y1 <= y0 ? y0 - band->y1 : band->y0 - y1;
+}
+
+static void
+draft_order (CreasePngDraft *draft, int y0, int y1)
+{
+  int lo = 0, hi = (int) draft->n_bands - 1;
+
+  draft->order = g_new (guint, draft->n_bands);
+  while (lo <= hi)
+    {
+      int d_lo = band_distance (&draft->bands[lo], y0, y1);
+      int d_hi = band_distance (&draft->bands[hi], y0, y1);
+
+      if (MAX (d_lo, d_hi) < 0)
+        break;
+      draft->order[draft->n_order++] = d_lo >= d_hi ? (guint) lo++ : (guint) hi--;
+    }
+}
+
+static gpointer
+draft_thread (gpointer data)
+{
+  CreasePngDraft *draft = data;
+
+  for (guint k = 0; k < draft->n_order && !g_atomic_int_get (&draft->stop); k++)
+    {
+      Band *band = &draft->bands[draft->order[k]];
+
+      encode_band (band);
+      if (!band->failed)
+        g_atomic_int_set (&draft->done[draft->order[k]], 1);
+    }
+  return NULL;
+}
+
+CreasePngDraft *
+crease_png_draft_start (const CreaseImage *frame, int y0, int y1)
+{
+  CreasePngDraft *draft;
+
+  g_return_val_if_fail (frame != NULL && frame->channels == 3, NULL);
+
+  draft = g_new0 (CreasePngDraft, 1);
+  draft->frame = crease_image_ref ((CreaseImage *) frame);
+  draft->rows = (RowSource) { frame->width, frame->height, frame, pack_frame_row, 3 };
+  draft->bands = layout_bands (&draft->rows, &draft->arena, &draft->n_bands);
+  draft->done = g_new0 (gint, draft->n_bands);
+  draft_order (draft, y0, y1);
+  draft->thread = g_thread_new ("crease-png-draft", draft_thread, draft);
+  return draft;
+}
+
+static void
+draft_stop (CreasePngDraft *draft)
+{
+  g_atomic_int_set (&draft->stop, 1);
+  g_clear_pointer (&draft->thread, g_thread_join);
+}
+
+void
+crease_png_draft_free (CreasePngDraft *draft)
+{
+  if (draft == NULL)
+    return;
+  draft_stop (draft);
+  free_spills (draft->bands, draft->n_bands);
+  g_free (draft->bands);
+  g_free (draft->arena);
+  g_free (draft->done);
+  g_free (draft->order);
+  crease_image_unref (draft->frame);
+  g_free (draft);
+}
+
+void
+crease_png_draft_wait (CreasePngDraft *draft)
+{
+  g_return_if_fail (draft != NULL);
+
+  g_clear_pointer (&draft->thread, g_thread_join);
+}
+
+guint
+crease_png_draft_reused (const CreasePngDraft *draft)
+{
+  return draft ? draft->reused : 0;
+}
+
+gboolean
+crease_png_draft_matches (const CreasePngDraft *draft, const CreaseImage *frame)
+{
+  return draft != NULL && draft->frame == frame;
+}
+
+/* A drafted band taken over: its deflate data and checksum. */
+static void
+take_band (Band *band, Band *drafted)
+{
+  band->slice = drafted->slice;
+  band->room = drafted->room;
+  band->len = drafted->len;
+  band->spill = g_steal_pointer (&drafted->spill);
+  band->adler = drafted->adler;
+}
+
+GByteArray *
+crease_png_encode_drafted (const RowSource *rows, CreasePngDraft *draft, int y0, int y1,
+                           GError **error)
+{
+  g_autofree guint8 *arena = NULL;
+  g_autofree Band **todo = NULL;
+  Band *bands;
+  guint n_bands, n_todo = 0;
+  GByteArray *out;
+
+  g_return_val_if_fail (rows != NULL && draft != NULL, NULL);
+  g_return_val_if_fail (rows->width == draft->rows.width && rows->height == draft->rows.height
+                        && rows->channels == 3, NULL);
+
+  draft_stop (draft);
+  bands = layout_bands (rows, &arena, &n_bands);
+  todo = g_new (Band *, n_bands);
+  draft->reused = 0;
+  for (guint i = 0; i < n_bands; i++)
+    if (g_atomic_int_get (&draft->done[i]) && !band_touches (&bands[i], y0, y1))
+      {
+        take_band (&bands[i], &draft->bands[i]);
+        g_atomic_int_set (&draft->done[i], 0);
+        draft->reused++;
+      }
+    else
+      todo[n_todo++] = &bands[i];
+  encode_all (todo, n_todo);
+  out = assemble (rows, bands, n_bands, error);
+  free_spills (bands, n_bands);
   g_free (bands);
   return out;
 }
