@@ -4,6 +4,8 @@
 
 #include <glib/gi18n.h>
 #include <locale.h>
+#include <stdio.h>
+#include <string.h>
 
 #include "crease-application.h"
 #include "crease-regions.h"
@@ -320,12 +322,60 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   watch_revealers (GTK_WIDGET (window), CREASE_WINDOW (window));
 }
 
+/* GTK's "Trying to snapshot TYPE ADDRESS without a current allocation" (seen under load,
+ * rarely) names only a type and an address: which widget it is and where it sits is
+ * written under it, so that one occurrence is enough to find the cause. The warning
+ * itself is written as usual, and the tests still fail on it. */
+static void
+describe_unallocated (const char *message)
+{
+  const char *at = strstr (message, "snapshot ");
+  void *p = NULL;
+  char type[128];
+
+  if (at == NULL || sscanf (at, "snapshot %127s %p", type, &p) != 2 || !GTK_IS_WIDGET (p))
+    return;
+  for (GtkWidget *w = p; w != NULL; w = gtk_widget_get_parent (w))
+    {
+      const char *id = gtk_buildable_get_buildable_id (GTK_BUILDABLE (w));
+      const char *action = GTK_IS_ACTIONABLE (w) ? gtk_actionable_get_action_name (GTK_ACTIONABLE (w)) : NULL;
+      const char *label = GTK_IS_BUTTON (w) ? gtk_button_get_label (GTK_BUTTON (w)) : NULL;
+      const char *icon = GTK_IS_BUTTON (w) ? gtk_button_get_icon_name (GTK_BUTTON (w)) : NULL;
+
+      g_printerr ("  %s%s%s%s%s%s%s%s%s visible=%d child-visible=%d mapped=%d sensitive=%d %dx%d\n",
+                  G_OBJECT_TYPE_NAME (w), id ? " #" : "", id ? id : "",
+                  action ? " action=" : "", action ? action : "", label ? " label=" : "",
+                  label ? label : "", icon ? " icon=" : "", icon ? icon : "",
+                  gtk_widget_get_visible (w), gtk_widget_get_child_visible (w),
+                  gtk_widget_get_mapped (w), gtk_widget_get_sensitive (w),
+                  gtk_widget_get_width (w), gtk_widget_get_height (w));
+    }
+}
+
+static GLogWriterOutput
+write_log (GLogLevelFlags level, const GLogField *fields, gsize n_fields, gpointer data)
+{
+  GLogWriterOutput out = g_log_writer_default (level, fields, n_fields, data);
+  const char *domain = NULL, *message = NULL;
+
+  for (gsize i = 0; i < n_fields; i++)
+    if (g_str_equal (fields[i].key, "GLIB_DOMAIN"))
+      domain = fields[i].value;
+    else if (g_str_equal (fields[i].key, "MESSAGE"))
+      message = fields[i].value;
+  if ((level & G_LOG_LEVEL_WARNING) && g_strcmp0 (domain, "Gtk") == 0 && message
+      && strstr (message, "without a current allocation"))
+    describe_unallocated (message);
+  return out;
+}
+
 int
 main (int argc, char **argv)
 {
   g_autoptr (CreaseApplication) app = NULL;
   const char *localedir = g_getenv ("CREASE_LOCALEDIR");
 
+  g_log_set_writer_func (write_log, NULL, NULL);
   setlocale (LC_ALL, "");
   bindtextdomain (GETTEXT_PACKAGE, localedir ? localedir : LOCALEDIR);
   bind_textdomain_codeset (GETTEXT_PACKAGE, "UTF-8");
