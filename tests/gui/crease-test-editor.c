@@ -3,6 +3,7 @@
 #include "config.h"
 
 #include <glib/gi18n.h>
+#include <execinfo.h>
 #include <locale.h>
 #include <stdio.h>
 #include <string.h>
@@ -365,7 +366,13 @@ write_log (GLogLevelFlags level, const GLogField *fields, gsize n_fields, gpoint
       message = fields[i].value;
   if ((level & G_LOG_LEVEL_WARNING) && g_strcmp0 (domain, "Gtk") == 0 && message
       && strstr (message, "without a current allocation"))
-    describe_unallocated (message);
+    {
+      void *frames[48];
+
+      describe_unallocated (message);
+      /* Who snapshots it: the frame clock's paint, or something outside it. */
+      backtrace_symbols_fd (frames, backtrace (frames, G_N_ELEMENTS (frames)), 2);
+    }
   return out;
 }
 
