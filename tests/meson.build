@@ -8,7 +8,7 @@ test_env.set('CREASE_FACES_DIR', faces_dir)
 test_env.set('G_DEBUG', 'fatal-criticals')
 
 unit_tests = {
-  'image': {},
+  'image': {}, 'png': {},
   'landmarks': {},
   'transfer': {},
   'mesh': {},
