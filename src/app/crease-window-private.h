@@ -60,6 +60,12 @@ void crease_window_detect_changed (CreaseWindow *window);
 void crease_window_emit_landmarks_detected (CreaseWindow *window, const char *summary);
 /* win.open-photo (i: the role): a file chooser for one photo. */
 void crease_window_action_open_photo (GtkWidget *widget, const char *name, GVariant *param);
+/* The views' names, in role order: "sn", "se", "tn", "te". */
+extern const char *const crease_window_view_names[CREASE_N_ROLES];
+/* Undo, redo, flip, brush modes, dismiss, fit and enlarge (crease-window-views.c). */
+void crease_window_views_class_init (GtkWidgetClass *widget_class);
+/* Lays the four views out: a 2 × 2 grid, or the enlarged one over a strip of the others. */
+void crease_window_relayout (CreaseWindow *window);
 /* Region map import and export (win.import-regions, win.export-regions). */
 void crease_window_regions_class_init (GtkWidgetClass *widget_class);
 /* Every chooser starts in the folder of the last file chosen. */

@@ -27,7 +27,7 @@ enum { RESULT_SHOWN, LANDMARKS_DETECTED, N_SIGNALS };
 static GParamSpec *properties[N_PROPS];
 static guint signals[N_SIGNALS];
 
-static const char *view_names[CREASE_N_ROLES] = { "sn", "se", "tn", "te" };
+const char *const crease_window_view_names[CREASE_N_ROLES] = { "sn", "se", "tn", "te" };
 
 /* --- Messages --- */
 
@@ -467,99 +467,6 @@ action_open_demo (GtkWidget *widget, const char *name, GVariant *param)
 }
 
 static void
-action_undo (GtkWidget *widget, const char *name, GVariant *param)
-{
-  crease_document_undo (CREASE_WINDOW (widget)->doc);
-}
-
-static void
-action_redo (GtkWidget *widget, const char *name, GVariant *param)
-{
-  crease_document_redo (CREASE_WINDOW (widget)->doc);
-}
-
-static void
-action_flip (GtkWidget *widget, const char *name, GVariant *param)
-{
-  crease_result_view_flip (CREASE_WINDOW (widget)->result_view);
-}
-
-/* win.brush-mode (s: "paint", "erase", "fill"): the brush tool in that mode. */
-static void
-action_brush_mode (GtkWidget *widget, const char *name, GVariant *param)
-{
-  CreaseWindow *self = CREASE_WINDOW (widget);
-  const char *mode = g_variant_get_string (param, NULL);
-
-  crease_side_panel_set_brush_mode (self->side_panel,
-                                    g_str_equal (mode, "erase") ? CREASE_BRUSH_ERASE
-                                    : g_str_equal (mode, "fill") ? CREASE_BRUSH_FILL
-                                    : CREASE_BRUSH_PAINT);
-  g_object_set (self, "tool", "brush", NULL);
-}
-
-static void
-action_dismiss (GtkWidget *widget, const char *name, GVariant *param)
-{
-  crease_window_hide_message (CREASE_WINDOW (widget));
-}
-
-static void
-action_fit_all (GtkWidget *widget, const char *name, GVariant *param)
-{
-  for (int r = 0; r < CREASE_N_ROLES; r++)
-    crease_canvas_fit (CREASE_WINDOW (widget)->canvas[r]);
-}
-
-static void
-relayout (CreaseWindow *self)
-{
-  int big = -1, col = 0;
-
-  for (int r = 0; r < CREASE_N_ROLES; r++)
-    {
-      if (g_strcmp0 (self->enlarged, view_names[r]) == 0)
-        big = r;
-      g_object_ref (self->frame[r]);
-      gtk_grid_remove (self->view_grid, self->frame[r]);
-    }
-  for (int r = 0; r < CREASE_N_ROLES; r++)
-    {
-      if (big < 0)
-        {
-          gtk_widget_set_vexpand (self->frame[r], TRUE);
-          gtk_widget_set_size_request (self->frame[r], -1, -1);
-          gtk_grid_attach (self->view_grid, self->frame[r], r % 2, r / 2, 1, 1);
-        }
-      else if (r == big)
-        {
-          gtk_widget_set_vexpand (self->frame[r], TRUE);
-          gtk_widget_set_size_request (self->frame[r], -1, -1);
-          gtk_grid_attach (self->view_grid, self->frame[r], 0, 0, 3, 1);
-        }
-      else
-        {
-          /* The others stay reachable as a strip below. */
-          gtk_widget_set_vexpand (self->frame[r], FALSE);
-          gtk_widget_set_size_request (self->frame[r], -1, 150);
-          gtk_grid_attach (self->view_grid, self->frame[r], col++, 1, 1, 1);
-        }
-      g_object_unref (self->frame[r]);
-    }
-}
-
-static void
-action_enlarge (GtkWidget *widget, const char *name, GVariant *param)
-{
-  CreaseWindow *self = CREASE_WINDOW (widget);
-  const char *view = g_variant_get_string (param, NULL);
-
-  g_free (self->enlarged);
-  self->enlarged = g_strdup (g_strcmp0 (self->enlarged, view) == 0 ? "" : view);
-  relayout (self);
-}
-
-static void
 apply_tool (CreaseWindow *self)
 {
   gboolean brush = g_strcmp0 (self->tool, "brush") == 0;
@@ -791,13 +698,7 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_install_action (widget_class, "win.open-photo", "i", crease_window_action_open_photo);
   gtk_widget_class_install_action (widget_class, "win.open-demo", NULL, action_open_demo);
   gtk_widget_class_install_action (widget_class, "win.new-project", NULL, crease_window_action_new_project);
-  gtk_widget_class_install_action (widget_class, "win.undo", NULL, action_undo);
-  gtk_widget_class_install_action (widget_class, "win.redo", NULL, action_redo);
-  gtk_widget_class_install_action (widget_class, "win.flip", NULL, action_flip);
-  gtk_widget_class_install_action (widget_class, "win.dismiss-message", NULL, action_dismiss);
-  gtk_widget_class_install_action (widget_class, "win.brush-mode", "s", action_brush_mode);
-  gtk_widget_class_install_action (widget_class, "win.fit-all", NULL, action_fit_all);
-  gtk_widget_class_install_action (widget_class, "win.enlarge", "s", action_enlarge);
+  crease_window_views_class_init (widget_class);
   gtk_widget_class_install_property_action (widget_class, "win.tool", "tool");
   gtk_widget_class_install_property_action (widget_class, "win.result-mode", "result-mode");
   gtk_widget_class_install_property_action (widget_class, "win.aligned", "aligned");
@@ -833,7 +734,7 @@ setup_views (CreaseWindow *self)
   for (int r = 0; r < CREASE_N_ROLES; r++)
     {
       g_object_set_data (G_OBJECT (self->canvas[r]), "role", GINT_TO_POINTER (r));
-      gtk_widget_set_name (GTK_WIDGET (self->canvas[r]), view_names[r]);
+      gtk_widget_set_name (GTK_WIDGET (self->canvas[r]), crease_window_view_names[r]);
     }
   for (int r = 0; r < 3; r++)
     {
@@ -897,7 +798,7 @@ crease_window_init (CreaseWindow *self)
   g_signal_connect_swapped (self->message_revealer, "notify::reveal-child",
                             G_CALLBACK (notify_message), self);
   update_history_actions (self);
-  relayout (self);
+  crease_window_relayout (self);
   apply_tool (self);
   apply_overlay (self);
   update_photo_views (self);

@@ -17,6 +17,7 @@ if have_gui
     'crease-window-export.c',
     'crease-window-repair.c',
     'crease-window-regions.c',
+    'crease-window-views.c',
     'crease-worker.c',
   )
   # Automatic landmarks when built with dlib; the editor says how to get them otherwise.

@@ -1,0 +1,111 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The window's view and edit actions: undo and redo, the DaWF/ERI flip, brush modes, the
+ * message bar, fitting and enlarging the four views. */
+#include "config.h"
+
+#include "crease-window-private.h"
+
+static void
+action_undo (GtkWidget *widget, const char *name, GVariant *param)
+{
+  crease_document_undo (CREASE_WINDOW (widget)->doc);
+}
+
+static void
+action_redo (GtkWidget *widget, const char *name, GVariant *param)
+{
+  crease_document_redo (CREASE_WINDOW (widget)->doc);
+}
+
+static void
+action_flip (GtkWidget *widget, const char *name, GVariant *param)
+{
+  crease_result_view_flip (CREASE_WINDOW (widget)->result_view);
+}
+
+/* win.brush-mode (s: "paint", "erase", "fill"): the brush tool in that mode. */
+static void
+action_brush_mode (GtkWidget *widget, const char *name, GVariant *param)
+{
+  CreaseWindow *self = CREASE_WINDOW (widget);
+  const char *mode = g_variant_get_string (param, NULL);
+
+  crease_side_panel_set_brush_mode (self->side_panel,
+                                    g_str_equal (mode, "erase") ? CREASE_BRUSH_ERASE
+                                    : g_str_equal (mode, "fill") ? CREASE_BRUSH_FILL
+                                    : CREASE_BRUSH_PAINT);
+  g_object_set (self, "tool", "brush", NULL);
+}
+
+static void
+action_dismiss (GtkWidget *widget, const char *name, GVariant *param)
+{
+  crease_window_hide_message (CREASE_WINDOW (widget));
+}
+
+static void
+action_fit_all (GtkWidget *widget, const char *name, GVariant *param)
+{
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    crease_canvas_fit (CREASE_WINDOW (widget)->canvas[r]);
+}
+
+void
+crease_window_relayout (CreaseWindow *self)
+{
+  int big = -1, col = 0;
+
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      if (g_strcmp0 (self->enlarged, crease_window_view_names[r]) == 0)
+        big = r;
+      g_object_ref (self->frame[r]);
+      gtk_grid_remove (self->view_grid, self->frame[r]);
+    }
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      if (big < 0)
+        {
+          gtk_widget_set_vexpand (self->frame[r], TRUE);
+          gtk_widget_set_size_request (self->frame[r], -1, -1);
+          gtk_grid_attach (self->view_grid, self->frame[r], r % 2, r / 2, 1, 1);
+        }
+      else if (r == big)
+        {
+          gtk_widget_set_vexpand (self->frame[r], TRUE);
+          gtk_widget_set_size_request (self->frame[r], -1, -1);
+          gtk_grid_attach (self->view_grid, self->frame[r], 0, 0, 3, 1);
+        }
+      else
+        {
+          /* The others stay reachable as a strip below. */
+          gtk_widget_set_vexpand (self->frame[r], FALSE);
+          gtk_widget_set_size_request (self->frame[r], -1, 150);
+          gtk_grid_attach (self->view_grid, self->frame[r], col++, 1, 1, 1);
+        }
+      g_object_unref (self->frame[r]);
+    }
+}
+
+static void
+action_enlarge (GtkWidget *widget, const char *name, GVariant *param)
+{
+  CreaseWindow *self = CREASE_WINDOW (widget);
+  const char *view = g_variant_get_string (param, NULL);
+
+  g_free (self->enlarged);
+  self->enlarged = g_strdup (g_strcmp0 (self->enlarged, view) == 0 ? "" : view);
+  crease_window_relayout (self);
+}
+
+void
+crease_window_views_class_init (GtkWidgetClass *widget_class)
+{
+  gtk_widget_class_install_action (widget_class, "win.undo", NULL, action_undo);
+  gtk_widget_class_install_action (widget_class, "win.redo", NULL, action_redo);
+  gtk_widget_class_install_action (widget_class, "win.flip", NULL, action_flip);
+  gtk_widget_class_install_action (widget_class, "win.dismiss-message", NULL, action_dismiss);
+  gtk_widget_class_install_action (widget_class, "win.brush-mode", "s", action_brush_mode);
+  gtk_widget_class_install_action (widget_class, "win.fit-all", NULL, action_fit_all);
+  gtk_widget_class_install_action (widget_class, "win.enlarge", "s", action_enlarge);
+}
