@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "crease-facebox.h"
 #include "crease-mouth.h"
 #include "crease-regions.h"
 
@@ -181,28 +182,20 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                    const CreaseLandmarks *se, const CreaseLandmarks *te, CreaseImage *tn_yuv,
                    CreaseDawfSolver **solver, GError **error)
 {
-  int W = mask->width, H = mask->height, x0 = W, y0 = H, x1 = -1, y1 = -1, w, h;
+  int W = mask->width, H = mask->height, x0, y0, x1, y1, w, h;
+  CreaseRect bounds;
   g_autoptr (CreaseLabels) crop = NULL;
   g_autofree float *guide = NULL, *known = NULL, *lambda = NULL, *out = NULL;
   Fan fan;
 
   g_return_val_if_fail (tn_yuv->channels == 3 && tn_yuv->width == W && tn_yuv->height == H,
                         FALSE);
-  for (int y = 0; y < H; y++)
-    for (int x = 0; x < W; x++)
-      if (mask->data[(gsize) y * W + x])
-        {
-          x0 = MIN (x0, x);
-          x1 = MAX (x1, x);
-          y0 = MIN (y0, y);
-          y1 = MAX (y1, y);
-        }
-  if (x1 < 0)
+  if (!crease_labels_bounds (mask, &bounds))
     return TRUE;
-  x0 = MAX (0, x0 - MARGIN);
-  y0 = MAX (0, y0 - MARGIN);
-  x1 = MIN (W - 1, x1 + MARGIN);
-  y1 = MIN (H - 1, y1 + MARGIN);
+  x0 = MAX (0, bounds.x - MARGIN);
+  y0 = MAX (0, bounds.y - MARGIN);
+  x1 = MIN (W - 1, bounds.x + bounds.width - 1 + MARGIN);
+  y1 = MIN (H - 1, bounds.y + bounds.height - 1 + MARGIN);
   w = x1 - x0 + 1;
   h = y1 - y0 + 1;
   crop = crease_labels_new (w, h);

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "crease-facebox.h"
 #include "crease-eri.h"
 #include "crease-quality.h"
 
@@ -54,25 +55,17 @@ void
 crease_quality_skin (const CreaseImage *result, const CreaseImage *warp,
                      const CreaseLabels *labels, CreaseSkinFigures *f)
 {
-  int W = labels->width, H = labels->height, x0 = W, y0 = H, x1 = -1, y1 = -1, w, h;
+  int W = labels->width, H = labels->height, x0, y0, x1, y1, w, h;
+  CreaseRect bounds;
   g_autofree float *yr = NULL, *yw = NULL, *fr = NULL, *br = NULL, *fw = NULL, *bw = NULL;
 
   memset (f, 0, sizeof *f);
-  for (int y = 0; y < H; y++)
-    for (int x = 0; x < W; x++)
-      if (labels->data[(gsize) y * W + x])
-        {
-          x0 = MIN (x0, x);
-          x1 = MAX (x1, x);
-          y0 = MIN (y0, y);
-          y1 = MAX (y1, y);
-        }
-  if (x1 < 0)
+  if (!crease_labels_bounds (labels, &bounds))
     return;
-  x0 = MAX (0, x0 - MARGIN);
-  y0 = MAX (0, y0 - MARGIN);
-  x1 = MIN (W - 1, x1 + MARGIN);
-  y1 = MIN (H - 1, y1 + MARGIN);
+  x0 = MAX (0, bounds.x - MARGIN);
+  y0 = MAX (0, bounds.y - MARGIN);
+  x1 = MIN (W - 1, bounds.x + bounds.width - 1 + MARGIN);
+  y1 = MIN (H - 1, bounds.y + bounds.height - 1 + MARGIN);
   w = x1 - x0 + 1;
   h = y1 - y0 + 1;
   yr = g_new (float, (gsize) w * h);
