@@ -166,6 +166,32 @@ assert_same_project (const CreaseProject *a, const CreaseProject *b)
   for (int r = 0; r <= CREASE_PROJECT_MAX_NAMES; r++)
     g_assert_cmpstr (a->region_name[r], ==, b->region_name[r]);
   assert_same_params (&a->params, &b->params);
+  g_assert_cmpstr (a->sequence_path, ==, b->sequence_path);
+  g_assert_cmpint (a->sequence_neutral, ==, b->sequence_neutral);
+  g_assert_cmpint (a->sequence_key, ==, b->sequence_key);
+}
+
+CreaseProject *
+sequence_project (const Tree *t)
+{
+  CreaseProject *p = full_project (t);
+  g_autofree char *dir = g_path_get_dirname (t->project);
+  g_autofree char *clip = g_build_filename (dir, "clip", NULL);
+
+  g_assert_cmpint (g_mkdir_with_parents (clip, 0755), ==, 0);
+  for (int k = 1; k <= 3; k++)
+    {
+      g_autofree char *name = g_strdup_printf ("frame-%d.png", k);
+      g_autofree char *frame = g_build_filename (clip, name, NULL);
+
+      write_image (frame, W, H);
+    }
+  for (int role = 0; role < 2; role++)
+    g_clear_pointer (&p->image_path[role], g_free);
+  p->sequence_path = g_steal_pointer (&clip);
+  p->sequence_neutral = 1;
+  p->sequence_key = 2;
+  return p;
 }
 
 GPtrArray *

@@ -27,6 +27,9 @@ void tree_clear (Tree *t);
 /* (transfer full) A project of @t's photos with every field set, hard ones included:
  * coordinates that need 17 digits, names with quotes and control characters. */
 CreaseProject *full_project (const Tree *t);
+/* (transfer full) full_project() with the source pair from a sequence: ROOT/proj/clip, a
+ * folder of three frames, the neutral its frame 2 and the key frame 3 (1, 2 from 0). */
+CreaseProject *sequence_project (const Tree *t);
 void assert_same_params (const CreaseParams *a, const CreaseParams *b);
 void assert_same_landmarks (const CreaseLandmarks *a, const CreaseLandmarks *b);
 void assert_same_project (const CreaseProject *a, const CreaseProject *b);

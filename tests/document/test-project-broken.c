@@ -155,10 +155,10 @@ test_fatal (void)
 /* Saves the full project, breaks its text with @old -> @new, loads it: it must come back
  * with @n_problems problems, the first of @code mentioning @needle; the rest as saved. */
 static CreaseProject *
-load_broken (const Tree *t, const char *old, const char *new, guint n_problems,
-             int code, const char *needle)
+load_broken_from (const Tree *t, CreaseProject *p_in, const char *old, const char *new,
+                  guint n_problems, int code, const char *needle)
 {
-  g_autoptr (CreaseProject) p = full_project (t);
+  g_autoptr (CreaseProject) p = p_in;
   g_autoptr (GPtrArray) problems = problems_new ();
   g_autoptr (GError) error = NULL;
   g_autofree char *text = NULL, *broken = NULL, *dir = g_path_get_dirname (t->project);
@@ -183,6 +183,78 @@ load_broken (const Tree *t, const char *old, const char *new, guint n_problems,
   g_assert_nonnull (strstr (PROBLEM (problems, 0)->message, t->project));
   g_assert_nonnull (strstr (PROBLEM (problems, 0)->message, needle));
   return q;
+}
+
+static CreaseProject *
+load_broken (const Tree *t, const char *old, const char *new, guint n_problems,
+             int code, const char *needle)
+{
+  return load_broken_from (t, full_project (t), old, new, n_problems, code, needle);
+}
+
+/* The same for a project with a source sequence, which must keep its other parts. */
+static CreaseProject *
+load_broken_sequence (const Tree *t, const char *old, const char *new, int code,
+                      const char *needle)
+{
+  g_autoptr (CreaseProject) p = sequence_project (t);
+  CreaseProject *q = load_broken_from (t, sequence_project (t), old, new, 1, code, needle);
+
+  for (int r = 0; r < 3; r++)
+    assert_same_landmarks (q->landmarks[r], p->landmarks[r]);
+  g_assert_true (crease_labels_equal (q->labels, p->labels));
+  assert_same_params (&q->params, &p->params);
+  g_assert_cmpstr (q->image_path[2], ==, p->image_path[2]);
+  return q;
+}
+
+static void
+test_bad_sequence (void)
+{
+  static const char *const frames[] = { "0", "-2", "1.5", "\"2\"", "null", "true", "10001",
+                                        "1e999", "[2]" };
+  Tree t;
+  g_autoptr (CreaseProject) p = NULL;
+  CreaseProject *q;
+
+  tree_init (&t);
+  p = sequence_project (&t);
+  for (guint k = 0; k < G_N_ELEMENTS (frames); k++)
+    {
+      g_autofree char *bad = g_strdup_printf ("\"neutral_frame\":%s", frames[k]);
+
+      q = load_broken_sequence (&t, "\"neutral_frame\":2", bad, CREASE_ERROR_FORMAT,
+                                "“neutral_frame” is missing or not a whole number");
+      /* The path and the other frame are kept; the broken one is frame 1. */
+      g_assert_cmpstr (q->sequence_path, ==, p->sequence_path);
+      g_assert_cmpint (q->sequence_neutral, ==, 0);
+      g_assert_cmpint (q->sequence_key, ==, 2);
+      crease_project_free (q);
+    }
+  q = load_broken_sequence (&t, "\"key_frame\":3", "\"key\":3", CREASE_ERROR_FORMAT,
+                            "“key_frame”");
+  g_assert_cmpint (q->sequence_neutral, ==, 1);
+  g_assert_cmpint (q->sequence_key, ==, 0);
+  crease_project_free (q);
+  q = load_broken_sequence (&t, "\"path\":\"clip\"", "\"path\":7", CREASE_ERROR_FORMAT,
+                            "no “path”");
+  g_assert_null (q->sequence_path);
+  crease_project_free (q);
+  q = load_broken_sequence (&t, "\"path\":\"clip\"", "\"path\":\"\"", CREASE_ERROR_FORMAT,
+                            "no “path”");
+  g_assert_null (q->sequence_path);
+  crease_project_free (q);
+  q = load_broken_sequence (&t, "\"sequence\":{", "\"sequence\":7,\"x\":{",
+                            CREASE_ERROR_FORMAT, "“sequence” is not an object");
+  g_assert_null (q->sequence_path);
+  crease_project_free (q);
+  /* A folder no longer there: its path is kept, to say what to look for. */
+  q = load_broken_sequence (&t, "\"path\":\"clip\"", "\"path\":\"gone\"", CREASE_ERROR_IO,
+                            "no longer at");
+  g_assert_true (g_str_has_suffix (q->sequence_path, "/gone"));
+  g_assert_cmpint (q->sequence_neutral, ==, 1);
+  crease_project_free (q);
+  tree_clear (&t);
 }
 
 static void
@@ -512,6 +584,7 @@ main (int argc, char **argv)
   g_test_add_func ("/project/bad-landmarks", test_bad_landmarks);
   g_test_add_func ("/project/bad-regions", test_bad_regions);
   g_test_add_func ("/project/bad-parameters", test_bad_parameters);
+  g_test_add_func ("/project/bad-sequence", test_bad_sequence);
   g_test_add_func ("/project/moved-photo", test_moved_photo);
   g_test_add_func ("/project/garbage", test_garbage);
   return g_test_run ();

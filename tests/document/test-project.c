@@ -51,6 +51,46 @@ test_round_trip (void)
   tree_clear (&t);
 }
 
+/* A project whose source pair is a sequence: its folder stored relative to the project,
+ * its neutral and key frames from 1, and it reads back the same; none of it written when
+ * there is no sequence. */
+static void
+test_sequence_round_trip (void)
+{
+  Tree t;
+  g_autoptr (CreaseProject) p = NULL, q = NULL, plain = NULL;
+  g_autofree char *text = NULL;
+
+  tree_init (&t);
+  p = sequence_project (&t);
+  save_ok (p, t.project);
+  text = read_text (t.project);
+  g_assert_nonnull (strstr (text, "\"path\" : \"clip\""));
+  g_assert_nonnull (strstr (text, "\"neutral_frame\" : 2"));
+  g_assert_nonnull (strstr (text, "\"key_frame\" : 3"));
+  q = load_clean (t.project);
+  assert_same_project (p, q);
+  g_assert_false (q->sequence_outside);
+  /* The frames are the source pair: no photo is named for it. */
+  g_assert_null (q->image_path[CREASE_ROLE_SN]);
+  g_assert_null (q->image_path[CREASE_ROLE_SE]);
+  /* A sequence outside the project's folder is said to be, as a photo is. */
+  g_free (p->sequence_path);
+  p->sequence_path = g_strdup (t.image[2]);
+  save_ok (p, t.project);
+  g_clear_pointer (&q, crease_project_free);
+  q = load_clean (t.project);
+  g_assert_true (q->sequence_outside);
+  q->outside[2] = FALSE;
+  g_assert_true (crease_project_has_outside (q));
+  plain = full_project (&t);
+  save_ok (plain, t.project);
+  g_free (text);
+  text = read_text (t.project);
+  g_assert_null (strstr (text, "sequence"));
+  tree_clear (&t);
+}
+
 /* A project named with a leading "//" (Linux reads it as "/") is the same project: saved
  * so, its photos are stored relative to its folder as before; read so, they are in its
  * folder and named without the doubled slash. */
@@ -434,6 +474,7 @@ main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/project/round-trip", test_round_trip);
+  g_test_add_func ("/project/sequence-round-trip", test_sequence_round_trip);
   g_test_add_func ("/project/load-photos", test_load_photos);
   g_test_add_func ("/project/open-outside", test_open_outside);
   g_test_add_func ("/project/double-slash", test_double_slash);

@@ -74,5 +74,5 @@ crease_project_is_demo (const CreaseProject *project)
 {
   g_return_val_if_fail (project != NULL, FALSE);
   return project->image_path[0] == NULL && project->image_path[1] == NULL
-         && project->image_path[2] == NULL;
+         && project->image_path[2] == NULL && project->sequence_path == NULL;
 }

@@ -29,8 +29,8 @@ landmarks_finite (const CreaseLandmarks *landmarks)
 }
 
 /* The path of @file relative to directory @dir, both absolute and canonical. */
-static char *
-relative_path (const char *file, const char *dir)
+char *
+crease_project_relative_path (const char *file, const char *dir)
 {
   g_auto (GStrv) f = g_strsplit (file, "/", -1);
   g_auto (GStrv) d = g_strsplit (dir, "/", -1);
@@ -79,7 +79,7 @@ add_images (JsonBuilder *b, const CreaseProject *project, const char *dir, GErro
           continue;
         }
       abs = crease_project_canonical (project->image_path[role], NULL);
-      rel = relative_path (abs, dir);
+      rel = crease_project_relative_path (abs, dir);
       utf8 = g_filename_to_utf8 (rel, -1, NULL, NULL, NULL);
       if (utf8 == NULL)
         {
@@ -270,6 +270,8 @@ crease_project_save (const CreaseProject *project, const char *path, GError **er
   if (!add_regions (b, project, &local))
     goto fail;
   add_parameters (b, &project->params);
+  if (!crease_project_add_sequence (b, project, dir, &local))
+    goto fail;
   json_builder_end_object (b);
   text = crease_json_to_data (b, &len);
   if (!g_file_set_contents_full (path, text, len, G_FILE_SET_CONTENTS_CONSISTENT, 0666,

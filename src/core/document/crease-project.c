@@ -44,6 +44,7 @@ crease_project_free (CreaseProject *project)
   crease_labels_free (project->labels);
   for (int r = 0; r <= CREASE_PROJECT_MAX_NAMES; r++)
     g_free (project->region_name[r]);
+  g_free (project->sequence_path);
   g_free (project);
 }
 
@@ -171,8 +172,8 @@ crease_project_canonical (const char *name, const char *dir)
 
 /* Whether canonical @path is inside @dir or below it, also once symbolic links are
  * followed (a link in the folder may point out of it). */
-static gboolean
-in_folder (const char *path, const char *dir)
+gboolean
+crease_project_in_folder (const char *path, const char *dir)
 {
   g_autofree char *real_path = realpath (path, NULL);
   g_autofree char *real_dir = realpath (dir, NULL);
@@ -212,7 +213,7 @@ read_images (Reader *rd, JsonObject *root, CreaseProject *project)
           continue;
         }
       project->image_path[role] = crease_project_canonical (name, rd->dir);
-      project->outside[role] = !in_folder (project->image_path[role], rd->dir);
+      project->outside[role] = !crease_project_in_folder (project->image_path[role], rd->dir);
       check_photo (rd, role, project->image_path[role]);
     }
 }
@@ -641,6 +642,7 @@ crease_project_parse (const char *text, gsize len, const char *path, GPtrArray *
   read_landmarks (&rd, root, project);
   read_regions (&rd, root, project);
   read_parameters (&rd, root, project);
+  crease_project_read_sequence (root, path, rd.dir, project, problems);
   g_free (rd.dir);
   return g_steal_pointer (&project);
 }
@@ -801,7 +803,8 @@ crease_project_open_photos (const CreaseProject *project, CreaseInputs *inputs,
 gboolean
 crease_project_has_outside (const CreaseProject *project)
 {
-  return project->outside[0] || project->outside[1] || project->outside[2];
+  return project->outside[0] || project->outside[1] || project->outside[2]
+         || project->sequence_outside;
 }
 
 CreaseProject *

@@ -29,7 +29,12 @@ G_BEGIN_DECLS
  *                     "map": "<base64 of a PNG whose grey level R = G = B is the
  *                              region number>" | null },
  *     "parameters": { "d0": 5, "eri_sigma": 1, "eri_epsilon": 1, "md_gain": 1, "md_width": 1,
- *                     "lambda": { "3": 0.8 } } }
+ *                     "lambda": { "3": 0.8 } },
+ *     "sequence":   { "path": "clip.webm", "neutral_frame": 1, "key_frame": 5 } }
+ * "sequence" (optional; null or absent: none) is a source sequence (doc/algorithm.md §17)
+ * as the source pair: a folder of frames or a video, relative to the project, the frame
+ * that is the source neutral and the key frame the region map was painted on, counted
+ * from 1. The source photos then have no path: they are those frames.
  * "lambda" lists only the regions whose lambda_r is overridden. Unknown members are
  * ignored, so later versions may add some without raising "format". */
 typedef struct {
@@ -41,6 +46,11 @@ typedef struct {
   CreaseLabels *labels;
   char *region_name[CREASE_PROJECT_MAX_NAMES + 1];
   CreaseParams params;
+  /* The source sequence, absolute and canonical, or NULL; its frames from 0 (on disk
+   * from 1); sequence_outside as outside[]. */
+  char *sequence_path;
+  gboolean sequence_outside;
+  int sequence_neutral, sequence_key;
 } CreaseProject;
 
 /* Returns (transfer full) an empty project with default parameters. */

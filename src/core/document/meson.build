@@ -6,6 +6,7 @@ core_sources += files(
   'crease-document.c',
   'crease-project-save.c',
   'crease-project.c',
+  'crease-project-sequence.c',
   'crease-view-transform.c',
 )
 core_incs += include_directories('.')
