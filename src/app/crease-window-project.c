@@ -56,12 +56,23 @@ _crease_window_is_modified (CreaseWindow *self)
   return self->doc && crease_document_get_revision (self->doc) != state (self)->saved_revision;
 }
 
+/* Its file's name; "Demo" when no photo is from a file; NULL on the start page. */
 static char *
 display_name (CreaseWindow *self)
 {
+  gboolean open = FALSE, from_file = FALSE;
+
   if (state (self)->path)
     return g_filename_display_basename (state (self)->path);
-  return g_strdup (_("Unsaved document"));
+  for (CreaseRole r = CREASE_ROLE_SN; r <= CREASE_ROLE_TN; r++)
+    {
+      open |= crease_document_get_image (self->doc, r) != NULL;
+      from_file |= crease_document_get_path (self->doc, r) != NULL;
+    }
+  if (!open && !_crease_window_is_modified (self))
+    return NULL;
+  /* Translators: the built-in demo as a document, in the title: "Demo — Crease". */
+  return g_strdup (from_file || !open ? _("Unsaved document") : _("Demo"));
 }
 
 static void
@@ -70,13 +81,13 @@ update_title (CreaseWindow *self)
   g_autofree char *name = display_name (self);
   g_autofree char *title = NULL;
 
-  if (_crease_window_is_modified (self))
+  if (name == NULL)
+    title = g_strdup ("Crease");
+  else if (_crease_window_is_modified (self))
     /* Translators: the window title of a changed document: "• face.crease — Crease". */
     title = g_strdup_printf (_("• %s — Crease"), name);
-  else if (state (self)->path)
-    title = g_strdup_printf (_("%s — Crease"), name);
   else
-    title = g_strdup ("Crease");
+    title = g_strdup_printf (_("%s — Crease"), name);
   if (g_strcmp0 (title, gtk_window_get_title (GTK_WINDOW (self))) == 0)
     return;
   gtk_window_set_title (GTK_WINDOW (self), title);

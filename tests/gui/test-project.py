@@ -80,7 +80,7 @@ def save_and_reopen(exe, out, env):
         os.unlink(path)
     editor = ed.Editor(exe, out, ["--demo"], env=env)
     try:
-        assert editor.state['title'] == 'Crease', editor.state['title']
+        assert editor.state['title'] == 'Demo — Crease', editor.state['title']
         chin = drag_chin(editor)
         wait_state(editor, lambda s: s.get('title', '').startswith('• '), 'the changed mark')
         log('after a drag the title is %r' % editor.state['title'])
@@ -508,7 +508,7 @@ def chinese(exe, out, env, localedir):
         drag_chin(editor)
         s = wait_state(editor, lambda s: s.get('title', '').startswith('• '), 'the changed mark')
         log('zh_CN title: %r' % s['title'])
-        assert '未保存的文档' in s['title'], s['title']
+        assert s['title'] == '• 演示 — Crease', s['title']
     finally:
         editor.close()
 

@@ -36,6 +36,7 @@ def start(exe, out):
     try:
         s = pr.wait_state(editor, lambda s: s.get('start_page') == '1', 'the start page')
         assert 'landmarks.sn' not in s, 'a first start opened a document'
+        assert s['title'] == 'Crease', 'the start page is titled %r' % s['title']
         ed.screenshot(os.path.join(out, 's1-start.png'))
         log('first start: start page shown, no document')
         x, y, w, h = ed.numbers(s['button.start_demo'])
@@ -52,15 +53,17 @@ def start(exe, out):
 
 def title(exe, out):
     """The header bar shows the window's title, `name — Crease`, with a leading • while
-    unsaved (the window's title alone is not shown when a widget takes its place)."""
+    unsaved (the window's title alone is not shown when a widget takes its place); the
+    demo is named Demo until saved."""
     path = os.path.join(out, 'titled.crease')
     if os.path.exists(path):
         os.unlink(path)
     editor = ed.Editor(exe, out, ['--demo'], env=ENV)
     try:
-        s = pr.wait_state(editor, lambda s: s.get('header_title') == 'Crease', 'the title shown')
+        s = pr.wait_state(editor, lambda s: s.get('header_title') == 'Demo — Crease',
+                          'the title shown')
         pr.drag_chin(editor)
-        s = pr.wait_state(editor, lambda s: s.get('header_title') == '• Unsaved document — Crease',
+        s = pr.wait_state(editor, lambda s: s.get('header_title') == '• Demo — Crease',
                           'the unsaved marker in the header bar')
         ed.screenshot(os.path.join(out, 't1-unsaved.png'))
         log('after a drag the header bar reads %r' % s['header_title'])
