@@ -360,12 +360,12 @@ static void set_colour (CreaseParams *p, double v, int r)
 static void set_detail (CreaseParams *p, double v, int r)
 { p->detail = v ? CREASE_DETAIL_FOLDS : CREASE_DETAIL_ALL; }
 static void set_geometry (CreaseParams *p, double v, int r)
-{ p->geometry = v ? CREASE_GEOMETRY_TENT : CREASE_GEOMETRY_DAWF; }
+{ p->geometry = (CreaseGeometry) v; }
 
 static void
 on_geometry (GtkDropDown *drop_down, GParamSpec *pspec, CreaseSidePanel *self)
 {
-  edit_params (self, NULL, set_geometry, gtk_drop_down_get_selected (drop_down) == 1, 0);
+  edit_params (self, NULL, set_geometry, gtk_drop_down_get_selected (drop_down), 0);
 }
 
 static void
@@ -579,7 +579,7 @@ sync_from_document (CreaseSidePanel *self)
   gtk_check_button_set_active (self->align_check, p->align_source != CREASE_ALIGN_OFF);
   gtk_check_button_set_active (self->colour_check, p->colour != CREASE_COLOUR_LUMA);
   gtk_check_button_set_active (self->detail_check, p->detail != CREASE_DETAIL_ALL);
-  gtk_drop_down_set_selected (self->geometry, p->geometry == CREASE_GEOMETRY_TENT);
+  gtk_drop_down_set_selected (self->geometry, p->geometry);
   for (int r = 1; r <= N_REGIONS; r++)
     {
       gboolean set = isfinite (p->lambda_override[r]);

@@ -81,7 +81,7 @@ options_init (Options *o)
 #define COMMON_ENTRIES(o) \
   { "method", 0, 0, G_OPTION_ARG_STRING, &(o)->method, "dawf (default), eri, vtc, md or warp", "M" }, \
   { "geometry", 0, 0, G_OPTION_ARG_STRING, &(o)->geometry, \
-    "how the landmarks move: dawf (eq. 1, the default) or tent (doc/algorithm.md §13)", "dawf|tent" }, \
+    "how the landmarks move: dawf (eq. 1, the default), motion (eq. 1's scaling of the motion, doc/algorithm.md §2) or tent (§13)", "dawf|motion|tent" }, \
   { "d0", 0, 0, G_OPTION_ARG_STRING, &(o)->d0, "attenuation width in pixels (5; 0 = off; up to 10000)", "D" }, \
   { "eri-sigma", 0, 0, G_OPTION_ARG_STRING, &(o)->sigma, "ERI smoothing σ (1; 0 to 100)", "S" }, \
   { "eri-epsilon", 0, 0, G_OPTION_ARG_STRING, &(o)->epsilon, "ERI ε (1; 1e-6 to 255)", "E" }, \
@@ -223,7 +223,7 @@ apply_switches (Options *o, CreaseParams *params, GError **error)
   else if (o->detail && !crease_detail_mode_parse (o->detail, &params->detail))
     bad = "--detail", value = o->detail, choices = "folds or all";
   else if (o->geometry && !crease_geometry_parse (o->geometry, &params->geometry))
-    bad = "--geometry", value = o->geometry, choices = "dawf or tent";
+    bad = "--geometry", value = o->geometry, choices = "dawf, motion or tent";
   if (bad)
     g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, "%s “%s” is not known: give %s.",
                  bad, value, choices);

@@ -239,12 +239,12 @@ test_md_parameters (void)
     g_free (paths[i]);
 }
 
-/* --geometry: "dawf" or "tent" exactly, synth only (map --aligned has no geometry); the
- * report names the one used; "dawf" is the default to the byte. */
+/* --geometry: "dawf", "motion" or "tent" exactly, synth only (map --aligned has no
+ * geometry); the report names the one used; "dawf" is the default to the byte. */
 static void
 test_geometry_option (void)
 {
-  static const char *const bad[] = { "Tent", "tent ", "", "vtc", "auto" };
+  static const char *const bad[] = { "Tent", "tent ", "", "vtc", "auto", "Motion" };
   g_autofree char *sn = test_face_path ("neutral", "136", ".jpg");
   g_autofree char *se = test_face_path ("smiling", "136", ".jpg");
   g_autofree char *tn = test_face_path ("neutral", "002", ".jpg");
@@ -267,7 +267,7 @@ test_geometry_option (void)
                             "--target-neutral", tn, "--regions", labels, "--geometry", bad[i],
                             "--output", out, NULL), !=, 0);
       g_assert_nonnull (strstr (err, "--geometry"));
-      g_assert_nonnull (strstr (err, "dawf or tent"));
+      g_assert_nonnull (strstr (err, "dawf, motion or tent"));
       g_assert_false (g_file_test (out, G_FILE_TEST_EXISTS));
     }
   make_aligned ("136", "002", dir, paths);
@@ -297,6 +297,15 @@ test_geometry_option (void)
   g_assert_true (json_parser_load_from_file (parser, report, NULL));
   g_assert_cmpstr (json_object_get_string_member (json_node_get_object (
                      json_parser_get_root (parser)), "geometry"), ==, "tent");
+  g_clear_pointer (&b, g_free);
+  g_assert_true (g_file_get_contents (out, &b, &nb, NULL));
+  g_assert_false (na == nb && memcmp (a, b, na) == 0);
+  g_assert_cmpint (cli (NULL, "synth", "--source-neutral", sn, "--source-expression", se,
+                        "--target-neutral", tn, "--regions", labels, "--geometry", "motion",
+                        "--output", out, "--report", report, NULL), ==, 0);
+  g_assert_true (json_parser_load_from_file (parser, report, NULL));
+  g_assert_cmpstr (json_object_get_string_member (json_node_get_object (
+                     json_parser_get_root (parser)), "geometry"), ==, "motion");
   g_clear_pointer (&b, g_free);
   g_assert_true (g_file_get_contents (out, &b, &nb, NULL));
   g_assert_false (na == nb && memcmp (a, b, na) == 0);

@@ -469,7 +469,7 @@ test_bad_parameters (void)
   g_assert_cmpint (q->params.detail, ==, CREASE_DETAIL_AUTO);
   g_assert_cmpint (q->params.colour, ==, CREASE_COLOUR_LUMA);
   g_clear_pointer (&q, crease_project_free);
-  /* The geometry: only "dawf" and "tent", exactly. */
+  /* The geometry: only "dawf", "motion" and "tent", exactly. */
   q = load_broken (&t, "\"geometry\":\"tent\"", "\"geometry\":\"Tent\"", 1,
                    CREASE_ERROR_FORMAT, "geometry");
   g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_DAWF);
@@ -477,6 +477,10 @@ test_bad_parameters (void)
   g_clear_pointer (&q, crease_project_free);
   q = load_broken (&t, "\"geometry\":\"tent\"", "\"geometry\":1", 1,
                    CREASE_ERROR_FORMAT, "geometry");
+  g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_DAWF);
+  g_clear_pointer (&q, crease_project_free);
+  q = load_broken (&t, "\"geometry\":\"tent\"", "\"geometry\":\"Motion\"", 1,
+                   CREASE_ERROR_FORMAT, "“motion”");
   g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_DAWF);
   tree_clear (&t);
 }

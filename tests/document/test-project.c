@@ -30,6 +30,16 @@ test_round_trip (void)
   save_ok (p, t.project);
   q = load_clean (t.project);
   assert_same_project (p, q);
+  /* Each geometry comes back as saved. */
+  for (int g = CREASE_GEOMETRY_DAWF; g <= CREASE_GEOMETRY_MOTION; g++)
+    {
+      g_autoptr (CreaseProject) r = NULL;
+
+      p->params.geometry = g;
+      save_ok (p, t.project);
+      r = load_clean (t.project);
+      assert_same_project (p, r);
+    }
   /* proj/a.png and proj/photos/b.png are in the project's folder, common/c.png is not */
   g_assert_false (q->outside[0]);
   g_assert_false (q->outside[1]);

@@ -550,6 +550,178 @@ test_real_136_to_002 (void)
   g_assert_cmpfloat (hypot (a.x - b.x, a.y - b.y), <, 0.1 * iod);
 }
 
+/* ---- the motion form (doc/algorithm.md §2.4) ---- */
+
+typedef CreaseLandmarks *(*TransferFunc) (const CreaseLandmarks *, const CreaseLandmarks *,
+                                          const CreaseLandmarks *, GPtrArray *, GError **);
+
+static CreaseLandmarks *
+run_ok (TransferFunc transfer, const CreaseLandmarks *sn, const CreaseLandmarks *se,
+        const CreaseLandmarks *tn, GPtrArray *warnings)
+{
+  g_autoptr (GError) error = NULL;
+  CreaseLandmarks *te = transfer (sn, se, tn, warnings, &error);
+
+  g_assert_no_error (error);
+  g_assert_nonnull (te);
+  return te;
+}
+
+static double
+mean_move (const CreaseLandmarks *a, const CreaseLandmarks *b, double *max)
+{
+  double sum = 0;
+
+  *max = 0;
+  for (int i = 0; i < a->n; i++)
+    {
+      double d = hypot (a->points[i].x - b->points[i].x, a->points[i].y - b->points[i].y);
+
+      sum += d;
+      *max = MAX (*max, d);
+    }
+  return sum / a->n;
+}
+
+/* No motion leaves V_tn to the bit: with a source whose expression is its neutral, on
+ * real landmarks (136's onto 002's, and onto 002 rolled 20°). The paper's form puts 136's
+ * part shapes into 002's part boxes instead (4.1 px mean, 13.6 px at the jaw). */
+static gboolean
+keeps_target (TransferFunc transfer, const char *src, const char *dst, double roll)
+{
+  g_autofree char *p_sn = g_strdup_printf ("neutral/%s.pts", src);
+  g_autofree char *p_tn = g_strdup_printf ("neutral/%s.pts", dst);
+  g_autoptr (CreaseLandmarks) sn = load_face (p_sn);
+  g_autoptr (CreaseLandmarks) tn0 = load_face (p_tn);
+  CreaseAffine turn = similarity (roll, 1.0, 0, 0);
+  g_autoptr (CreaseLandmarks) tn = mapped (&turn, tn0);
+  g_autoptr (CreaseLandmarks) te = run_ok (transfer, sn, sn, tn, NULL);
+  double max, mean = mean_move (te, tn, &max);
+
+  g_test_message ("%s onto %s rolled %.2f rad, no motion: moved %.3f px mean, %.3f max",
+                  src, dst, roll, mean, max);
+  return crease_landmarks_equal (te, tn);
+}
+
+static void
+test_motion_no_motion (void)
+{
+  static const char *const pairs[][2] = {
+    { "136", "002" }, { "092", "030" }, { "119", "136" }, { "030", "119" }, { "002", "092" },
+  };
+
+  for (guint i = 0; i < G_N_ELEMENTS (pairs); i++)
+    {
+      g_assert_true (keeps_target (crease_transfer_motion, pairs[i][0], pairs[i][1], 0.0));
+      g_assert_true (keeps_target (crease_transfer_motion, pairs[i][0], pairs[i][1], 0.35));
+      /* The paper's form does not: it is what the motion form is for. */
+      g_assert_false (keeps_target (crease_transfer, pairs[i][0], pairs[i][1], 0.0));
+    }
+}
+
+/* The motion form is eq. 1's scaling of the motion: V_te - V_tn equals eq. 1 (sn, se, tn)
+ * minus eq. 1 (sn, sn, tn) for a real smile, the same ratios and fallbacks (136's inner lip
+ * is closed, so the lip's height takes the mouth's) and the same warnings. */
+static void
+test_motion_is_eq1_of_motion (void)
+{
+  g_autoptr (CreaseLandmarks) sn = load_face ("neutral/136.pts");
+  g_autoptr (CreaseLandmarks) se = load_face ("smiling/136.pts");
+  g_autoptr (CreaseLandmarks) tn0 = load_face ("neutral/002.pts");
+  CreaseAffine turn = similarity (-0.3, 1.0, 400, -150);
+  g_autoptr (CreaseLandmarks) tn = mapped (&turn, tn0);
+  g_autoptr (GPtrArray) w_motion = g_ptr_array_new_with_free_func (g_free);
+  g_autoptr (GPtrArray) w_eq1 = g_ptr_array_new_with_free_func (g_free);
+  g_autoptr (CreaseLandmarks) motion = run_ok (crease_transfer_motion, sn, se, tn, w_motion);
+  g_autoptr (CreaseLandmarks) eq1 = run_ok (crease_transfer, sn, se, tn, w_eq1);
+  g_autoptr (CreaseLandmarks) still = run_ok (crease_transfer, sn, sn, tn, NULL);
+  double max;
+
+  for (int i = 0; i < tn->n; i++)
+    assert_point (motion->points[i],
+                  tn->points[i].x + eq1->points[i].x - still->points[i].x,
+                  tn->points[i].y + eq1->points[i].y - still->points[i].y, 1e-9);
+  g_assert_cmpuint (w_motion->len, ==, w_eq1->len);
+  for (guint i = 0; i < w_eq1->len; i++)
+    g_assert_cmpstr (g_ptr_array_index (w_motion, i), ==, g_ptr_array_index (w_eq1, i));
+  /* A real smile: the two forms differ by the target's own part shapes. */
+  mean_move (motion, eq1, &max);
+  g_assert_cmpfloat (max, >, 2.0);
+}
+
+/* Pure motions of one part, on the hand-made faces (all frames translations, so image
+ * coordinates serve): a translation t of the mouth (48..67) moves the target's mouth as a
+ * whole by t · diag(W_tn/W_sn, H_tn/H_sn), which is where eq. 1 puts its centroid too; a
+ * scaling s of the right eye about its centre keeps the target's eye centre (as eq. 1) and
+ * moves each point by (s - 1)(V_sn - CP_sn) · diag(...). Where the target's part is an
+ * axis-scaled copy of the source's, the two forms agree for any motion. */
+static void
+test_motion_pure (void)
+{
+  g_autoptr (CreaseLandmarks) sn = hand_sn ();
+  g_autoptr (CreaseLandmarks) tn = hand_tn ();
+  g_autoptr (CreaseLandmarks) se = crease_landmarks_copy (sn);
+  g_autoptr (CreaseLandmarks) te = NULL, eq1 = NULL, copy = NULL, smile = NULL;
+  g_autoptr (GPtrArray) warnings = g_ptr_array_new_with_free_func (g_free);
+  double w_sn, h_sn, w_tn, h_tn, rx, ry, s = 1.3;
+  CreasePoint c_sn, c_tn, c_eq1;
+
+  for (int i = 48; i < 60; i++)
+    se->points[i].x += 3, se->points[i].y += 5;
+  te = run_ok (crease_transfer_motion, sn, se, tn, NULL);
+  eq1 = run_ok (crease_transfer, sn, se, tn, NULL);
+  bounds (sn, 48, 59, &w_sn, &h_sn);
+  bounds (tn, 48, 59, &w_tn, &h_tn);
+  rx = w_tn / w_sn;
+  ry = h_tn / h_sn;
+  c_tn = centre (tn, 48, 59);
+  c_eq1 = centre (eq1, 48, 59);
+  for (int i = 0; i < tn->n; i++)
+    if (i >= 48 && i < 60)
+      assert_point (te->points[i], tn->points[i].x + 3 * rx, tn->points[i].y + 5 * ry, 1e-9);
+    else
+      g_assert_true (te->points[i].x == tn->points[i].x && te->points[i].y == tn->points[i].y);
+  assert_point (centre (te, 48, 59), c_eq1.x, c_eq1.y, 1e-9);
+  assert_point (c_eq1, c_tn.x + 3 * rx, c_tn.y + 5 * ry, 1e-9);
+
+  /* The left eye's lids (43, 44, 46, 47) opened by s about the eye's centre line; its
+   * corners 42 and 45 are stable points and stay, so the head registration is the
+   * identity. Both forms keep the target's eye centre. */
+  g_clear_pointer (&se, crease_landmarks_free);
+  g_clear_pointer (&te, crease_landmarks_free);
+  g_clear_pointer (&eq1, crease_landmarks_free);
+  se = crease_landmarks_copy (sn);
+  c_sn = centre (sn, 42, 47);
+  for (int i = 43; i < 48; i++)
+    if (i != 45)
+      se->points[i].y = c_sn.y + s * (sn->points[i].y - c_sn.y);
+  te = run_ok (crease_transfer_motion, sn, se, tn, NULL);
+  eq1 = run_ok (crease_transfer, sn, se, tn, NULL);
+  bounds (sn, 42, 47, &w_sn, &h_sn);
+  bounds (tn, 42, 47, &w_tn, &h_tn);
+  for (int i = 42; i < 48; i++)
+    assert_point (te->points[i], tn->points[i].x,
+                  tn->points[i].y + (s - 1) * (sn->points[i].y - c_sn.y) * h_tn / h_sn, 1e-9);
+  c_tn = centre (tn, 42, 47);
+  assert_point (centre (te, 42, 47), c_tn.x, c_tn.y, 1e-9);
+  assert_point (centre (eq1, 42, 47), c_tn.x, c_tn.y, 1e-9);
+
+  /* tn = sn scaled by (1.2, 1.5) about its nose tip and moved: every part a copy. */
+  copy = crease_landmarks_copy (sn);
+  for (int i = 0; i < copy->n; i++)
+    copy->points[i] = (CreasePoint) { 500 + 1.2 * (sn->points[i].x - 100),
+                                      40 + 1.5 * (sn->points[i].y - 100) };
+  smile = hand_se (sn);
+  for (int i = 48; i < 68; i++)
+    smile->points[i].x += (i % 3) - 1.0, smile->points[i].y += (i % 4) * 0.7;
+  g_clear_pointer (&te, crease_landmarks_free);
+  g_clear_pointer (&eq1, crease_landmarks_free);
+  te = run_ok (crease_transfer_motion, sn, smile, copy, warnings);
+  eq1 = run_ok (crease_transfer, sn, smile, copy, NULL);
+  g_assert_cmpuint (warnings->len, ==, 0);
+  assert_same (te, eq1, 1e-9);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -567,5 +739,8 @@ main (int argc, char **argv)
   g_test_add_func ("/transfer/errors", test_errors);
   g_test_add_func ("/transfer/forehead", test_forehead);
   g_test_add_func ("/transfer/real-136-to-002", test_real_136_to_002);
+  g_test_add_func ("/transfer/motion-no-motion", test_motion_no_motion);
+  g_test_add_func ("/transfer/motion-is-eq1-of-motion", test_motion_is_eq1_of_motion);
+  g_test_add_func ("/transfer/motion-pure", test_motion_pure);
   return g_test_run ();
 }

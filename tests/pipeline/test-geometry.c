@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The two geometries (doc/algorithm.md §2 and §13) on the five test pairs: the tent
- * geometry runs fold-free with no unfolding repair, moves the landmarks otherwise than
- * eq. 1, and switching back to DaWF in the same pipeline gives DaWF's result to the byte. */
+/* The geometries (doc/algorithm.md §2 and §13) on the five test pairs: the tent geometry
+ * runs fold-free with no unfolding repair, moves the landmarks otherwise than eq. 1, and
+ * switching back to DaWF in the same pipeline gives DaWF's result to the byte; the motion
+ * form leaves the target as it is when the source does not move. */
 #include "config.h"
 
 #include <math.h>
@@ -72,7 +73,48 @@ test_pairs (void)
     check_pair (pairs[i][0], pairs[i][1]);
 }
 
-/* The names, strictly: only the two. */
+/* The source's neutral photo as its expression too (no motion at all), 136 onto 002: the
+ * motion form leaves V_te = V_tn to the bit and the result is F_tn's own pixels; the
+ * paper's eq. 1 moves 002's landmarks (the jaw most) and its pixels with them. */
+static void
+test_no_motion (void)
+{
+  g_autoptr (CreasePipeline) p = crease_pipeline_new ();
+  g_autoptr (CreaseResult) motion = NULL, dawf = NULL;
+  g_autoptr (GBytes) png = NULL;
+  g_autoptr (CreaseImage) img = NULL;
+  g_autoptr (GError) error = NULL;
+  CreaseInputs in;
+  double moved = 0.0;
+  gsize len;
+  const guint8 *data;
+
+  test_load_pair ("136", "002", FALSE, &in);
+  crease_image_unref (in.image[CREASE_ROLE_SE]);
+  in.image[CREASE_ROLE_SE] = crease_image_ref (in.image[CREASE_ROLE_SN]);
+  crease_landmarks_free (in.landmarks[CREASE_ROLE_SE]);
+  in.landmarks[CREASE_ROLE_SE] = crease_landmarks_copy (in.landmarks[CREASE_ROLE_SN]);
+
+  motion = run (p, &in, CREASE_GEOMETRY_MOTION);
+  g_assert_true (crease_landmarks_equal (motion->landmarks_te,
+                                         motion->landmarks_used[CREASE_ROLE_TN]));
+  png = test_encode_dawf (motion);
+  data = g_bytes_get_data (png, &len);
+  img = crease_image_load_data (data, len, "result.png", &error);
+  g_assert_no_error (error);
+  assert_images_same_bytes (img, in.image[CREASE_ROLE_TN], "no motion against the target");
+
+  dawf = run (p, &in, CREASE_GEOMETRY_DAWF);
+  for (int i = 0; i < dawf->landmarks_te->n; i++)
+    moved = MAX (moved, hypot (dawf->landmarks_te->points[i].x - motion->landmarks_te->points[i].x,
+                               dawf->landmarks_te->points[i].y - motion->landmarks_te->points[i].y));
+  g_test_message ("no motion: eq. 1 as the paper writes it moves 002's landmarks up to %.2f px",
+                  moved);
+  g_assert_cmpfloat (moved, >, 5.0);
+  crease_inputs_clear (&in);
+}
+
+/* The names, strictly: only the three. */
 static void
 test_names (void)
 {
@@ -82,9 +124,11 @@ test_names (void)
   g_assert_cmpint (g, ==, CREASE_GEOMETRY_TENT);
   g_assert_true (crease_geometry_parse ("dawf", &g));
   g_assert_cmpint (g, ==, CREASE_GEOMETRY_DAWF);
-  for (guint i = 0; i < 5; i++)
+  g_assert_true (crease_geometry_parse ("motion", &g));
+  g_assert_cmpint (g, ==, CREASE_GEOMETRY_MOTION);
+  for (guint i = 0; i < 6; i++)
     {
-      static const char *const bad[] = { "Tent", "tent ", "", "vtc", "auto" };
+      static const char *const bad[] = { "Tent", "tent ", "", "vtc", "auto", "Motion" };
       g = CREASE_GEOMETRY_TENT;
       g_assert_false (crease_geometry_parse (bad[i], &g));
       g_assert_cmpint (g, ==, CREASE_GEOMETRY_TENT);
@@ -92,6 +136,8 @@ test_names (void)
   g_assert_false (crease_geometry_parse (NULL, &g));
   g_assert_cmpstr (crease_geometry_name (CREASE_GEOMETRY_TENT), ==, "tent");
   g_assert_cmpstr (crease_geometry_name (CREASE_GEOMETRY_DAWF), ==, "dawf");
+  g_assert_cmpstr (crease_geometry_name (CREASE_GEOMETRY_MOTION), ==, "motion");
+  g_assert_cmpstr (crease_geometry_label (CREASE_GEOMETRY_MOTION), ==, "Motion");
 }
 
 int
@@ -100,5 +146,6 @@ main (int argc, char **argv)
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/geometry/names", test_names);
   g_test_add_func ("/geometry/pairs", test_pairs);
+  g_test_add_func ("/geometry/no-motion", test_no_motion);
   return g_test_run ();
 }

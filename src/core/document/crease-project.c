@@ -508,10 +508,10 @@ read_switches (Reader *rd, JsonObject *obj, CreaseParams *params)
   if (v && !crease_detail_mode_parse (v, &params->detail))
     problem (rd, CREASE_ERROR_FORMAT, _("the parameter “detail” is “%s”, not “folds” or "
              "“all”; the default is used"), v);
-  v = read_switch (rd, obj, "geometry", "“dawf”, “tent”");
+  v = read_switch (rd, obj, "geometry", "“dawf”, “motion”, “tent”");
   if (v && !crease_geometry_parse (v, &params->geometry))
-    problem (rd, CREASE_ERROR_FORMAT, _("the parameter “geometry” is “%s”, not “dawf” or "
-             "“tent”; the default is used"), v);
+    problem (rd, CREASE_ERROR_FORMAT, _("the parameter “geometry” is “%s”, not “dawf”, "
+             "“motion” or “tent”; the default is used"), v);
 }
 
 static void

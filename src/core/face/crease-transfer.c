@@ -305,49 +305,88 @@ crease_transfer_frames_clear (CreaseTransferFrames *frames)
   g_clear_pointer (&frames->tn, crease_landmarks_free);
 }
 
+/* doc/algorithm.md §2.4-2.5: every part's ratios, from the neutrals in their frames. The
+ * mouth is computed before the lip, which falls back to it. */
+static void
+part_scales (const CreaseLandmarks *sn, const CreaseLandmarks *tn,
+             const CreaseTransferFrames *frames, PartScale *scale, GPtrArray *warnings)
+{
+  double iod_sn = crease_landmarks_iod (sn);
+  double iod_ratio = crease_landmarks_iod (tn) / iod_sn;
+
+  for (int p = 0; p < CREASE_N_PARTS; p++)
+    scale[p] = part_scale (p, frames->sn, frames->tn, DEGENERATE_FRACTION * iod_sn,
+                           DEGENERATE_FRACTION * crease_landmarks_iod (tn));
+  for (int p = 0; p < CREASE_N_PARTS; p++)
+    fallback (&scale[p], p, p == CREASE_PART_LIP ? &scale[CREASE_PART_MOUTH] : NULL,
+              iod_ratio, DEGENERATE_FRACTION * iod_sn, warnings);
+}
+
 CreaseLandmarks *
 crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
                  const CreaseLandmarks *tn, GPtrArray *warnings, GError **error)
 {
   g_auto (CreaseTransferFrames) frames = { 0 };
-  const CreaseLandmarks *sn_f, *se_f, *tn_f;
   PartScale scale[CREASE_N_PARTS];
   CreaseLandmarks *te;
-  double iod_sn, iod_ratio;
 
   if (!crease_transfer_frames (sn, se, tn, &frames, error))
     return NULL;
-  sn_f = frames.sn;
-  se_f = frames.se;
-  tn_f = frames.tn;
+  part_scales (sn, tn, &frames, scale, warnings);
 
-  /* doc/algorithm.md §2.4-2.5. The mouth is computed before the lip, which falls back to it. */
-  iod_sn = crease_landmarks_iod (sn);
-  iod_ratio = crease_landmarks_iod (tn) / iod_sn;
-  for (int p = 0; p < CREASE_N_PARTS; p++)
-    scale[p] = part_scale (p, sn_f, tn_f, DEGENERATE_FRACTION * iod_sn,
-                           DEGENERATE_FRACTION * crease_landmarks_iod (tn));
-  for (int p = 0; p < CREASE_N_PARTS; p++)
-    fallback (&scale[p], p, p == CREASE_PART_LIP ? &scale[CREASE_PART_MOUTH] : NULL,
-              iod_ratio, DEGENERATE_FRACTION * iod_sn, warnings);
-
-  /* doc/algorithm.md §2.6 */
+  /* doc/algorithm.md §2.4, §2.6 */
   te = crease_landmarks_new (sn->n);
   for (int p = 0; p < CREASE_N_PARTS; p++)
     {
       int idx[CREASE_N_FULL];
       int n = crease_part_indices (p, sn->n, idx);
-      CreasePoint cp_sn = crease_landmarks_centroid (sn_f, idx, n);
-      CreasePoint cp_tn = crease_landmarks_centroid (tn_f, idx, n);
+      CreasePoint cp_sn = crease_landmarks_centroid (frames.sn, idx, n);
+      CreasePoint cp_tn = crease_landmarks_centroid (frames.tn, idx, n);
 
       for (int k = 0; k < n; k++)
         {
-          CreasePoint v = se_f->points[idx[k]];
+          CreasePoint v = frames.se->points[idx[k]];
           CreasePoint q;
 
           q.x = cp_tn.x + (v.x - cp_sn.x) * scale[p].r[0];
           q.y = cp_tn.y + (v.y - cp_sn.y) * scale[p].r[1];
           te->points[idx[k]] = crease_affine_apply (&frames.back, q);
+        }
+    }
+  return te;
+}
+
+/* doc/algorithm.md §2.4 (the motion form): the motion se - sn in sn's frame, scaled by the
+ * part's ratios, turned into F_tn's image by the back map's rotation alone and added to
+ * V_tn as given, so that no motion leaves V_tn to the bit. */
+CreaseLandmarks *
+crease_transfer_motion (const CreaseLandmarks *sn, const CreaseLandmarks *se,
+                        const CreaseLandmarks *tn, GPtrArray *warnings, GError **error)
+{
+  g_auto (CreaseTransferFrames) frames = { 0 };
+  PartScale scale[CREASE_N_PARTS];
+  CreaseLandmarks *te;
+  const double *m;
+
+  if (!crease_transfer_frames (sn, se, tn, &frames, error))
+    return NULL;
+  part_scales (sn, tn, &frames, scale, warnings);
+
+  te = crease_landmarks_copy (tn);
+  m = frames.back.m;
+  for (int p = 0; p < CREASE_N_PARTS; p++)
+    {
+      int idx[CREASE_N_FULL];
+      int n = crease_part_indices (p, sn->n, idx);
+
+      for (int k = 0; k < n; k++)
+        {
+          int i = idx[k];
+          double dx = (frames.se->points[i].x - frames.sn->points[i].x) * scale[p].r[0];
+          double dy = (frames.se->points[i].y - frames.sn->points[i].y) * scale[p].r[1];
+
+          te->points[i].x += m[0] * dx + m[1] * dy;
+          te->points[i].y += m[3] * dx + m[4] * dy;
         }
     }
   return te;

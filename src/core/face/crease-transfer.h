@@ -49,4 +49,11 @@ CreaseLandmarks *crease_transfer (const CreaseLandmarks *sn, const CreaseLandmar
                                   const CreaseLandmarks *tn, GPtrArray *warnings,
                                   GError **error);
 
+/* doc/algorithm.md §2.4, the motion form: V_te = V_tn + (V_se - V_sn) · diag(W_tn/W_sn,
+ * H_tn/H_sn) per part, the ratios, fallbacks and frames as crease_transfer's. V_sn = V_se
+ * gives V_tn exactly. Fails and returns as crease_transfer. */
+CreaseLandmarks *crease_transfer_motion (const CreaseLandmarks *sn, const CreaseLandmarks *se,
+                                         const CreaseLandmarks *tn, GPtrArray *warnings,
+                                         GError **error);
+
 G_END_DECLS

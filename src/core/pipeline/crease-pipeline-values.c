@@ -85,19 +85,19 @@ static const char *const align_names[] = { "auto", "off", "on" };
 static const char *const colour_names[] = { "auto", "luma", "keep-chroma" };
 static const char *const detail_names[] = { "auto", "all", "folds" };
 
-static const char *const geometry_names[] = { "dawf", "tent" };
-static const char *const geometry_labels[] = { "DaWF", "Tent" };
+static const char *const geometry_names[] = { "dawf", "tent", "motion" };
+static const char *const geometry_labels[] = { "DaWF", "Tent", "Motion" };
 
 const char *
 crease_geometry_name (CreaseGeometry geometry)
 {
-  return geometry <= CREASE_GEOMETRY_TENT ? geometry_names[geometry] : "?";
+  return geometry <= CREASE_GEOMETRY_MOTION ? geometry_names[geometry] : "?";
 }
 
 const char *
 crease_geometry_label (CreaseGeometry geometry)
 {
-  return geometry <= CREASE_GEOMETRY_TENT ? geometry_labels[geometry] : "?";
+  return geometry <= CREASE_GEOMETRY_MOTION ? geometry_labels[geometry] : "?";
 }
 
 gboolean

@@ -338,7 +338,9 @@ run_transfer (CreasePipeline *p, CreaseResult *result, GError **error)
   gint64 start = g_get_monotonic_time ();
   CreaseLandmarks *(*transfer) (const CreaseLandmarks *, const CreaseLandmarks *,
                                 const CreaseLandmarks *, GPtrArray *, GError **)
-    = p->geometry == CREASE_GEOMETRY_TENT ? crease_tent_transfer : crease_transfer;
+    = p->geometry == CREASE_GEOMETRY_TENT     ? crease_tent_transfer
+      : p->geometry == CREASE_GEOMETRY_MOTION ? crease_transfer_motion
+                                              : crease_transfer;
 
   if (crease_stage_stale (&p->transfer_stage, keys, 5))
     {

@@ -76,16 +76,18 @@ typedef enum {
   CREASE_DETAIL_FOLDS,       /* only D_src's elongated folds and smooth shading */
 } CreaseDetailMode;
 
-/* How V_te is made from the three landmark sets: eq. 1's per-part box scaling
- * (doc/algorithm.md §2), or Crease's tent transfer (doc/algorithm.md §13, after the idea of
- * VTC's abstract, not its formulas). Everything after V_te is the same for both. */
+/* How V_te is made from the three landmark sets: eq. 1's per-part box scaling as the paper
+ * writes it (doc/algorithm.md §2), Crease's tent transfer (doc/algorithm.md §13, after the
+ * idea of VTC's abstract, not its formulas), or eq. 1's scaling applied to the motion
+ * (doc/algorithm.md §2.4, the motion form). Everything after V_te is the same for all. */
 typedef enum {
   CREASE_GEOMETRY_DAWF,
   CREASE_GEOMETRY_TENT,
+  CREASE_GEOMETRY_MOTION,
 } CreaseGeometry;
 
-/* "dawf", "tent" (the CLI's, the project file's and the report's names); the display
- * names "DaWF", "Tent"; and the geometry named @name, or FALSE. */
+/* "dawf", "tent", "motion" (the CLI's, the project file's and the report's names); the
+ * display names "DaWF", "Tent", "Motion"; and the geometry named @name, or FALSE. */
 const char *crease_geometry_name (CreaseGeometry geometry);
 const char *crease_geometry_label (CreaseGeometry geometry);
 gboolean crease_geometry_parse (const char *name, CreaseGeometry *geometry);
