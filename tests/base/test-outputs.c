@@ -1,9 +1,10 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* A run's outputs put in place all or not at all, a replaced file keeping its mode, and no
- * temporary left by a process that died. */
+ * temporary left by a process that died or was stopped by a signal. */
 #include "config.h"
 
 #include <errno.h>
+#include <signal.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -163,6 +164,52 @@ test_stale_temps (void)
   g_unlink (out);
 }
 
+/* A child adds and drops an output over and over until SIGTERM or SIGINT comes, at a random
+ * moment: no kill may leave its temporary, not even one taken on the return from the
+ * open() that made it. */
+static void
+test_signal_while_adding (void)
+{
+  g_autofree char *out = tmp_path ("sig.png");
+  int left = 0;
+
+  for (int trial = 0; trial < 300; trial++)
+    {
+      int sig = trial % 2 ? SIGINT : SIGTERM, status = 0;
+      g_autoptr (GDir) d = NULL;
+      const char *name;
+      pid_t pid = fork ();
+
+      g_assert_cmpint (pid, >=, 0);
+      if (pid == 0)
+        {
+          crease_outputs_remove_on_signals ();
+          for (;;)
+            {
+              CreaseOutputs *o = crease_outputs_new ();
+
+              crease_outputs_add (o, out, "the output image", NULL);
+              crease_outputs_free (o);
+            }
+        }
+      g_usleep (g_random_int_range (500, 3000));
+      g_assert_cmpint (kill (pid, sig), ==, 0);
+      g_assert_cmpint (waitpid (pid, &status, 0), ==, pid);
+      g_assert_true (WIFSIGNALED (status) && WTERMSIG (status) == sig);
+      /* counted before the next child's add removes a dead process's temporaries */
+      d = g_dir_open (tmp_dir, 0, NULL);
+      while ((name = g_dir_read_name (d)) != NULL)
+        {
+          g_autofree char *path = tmp_path (name);
+
+          g_test_message ("left by signal %d: %s", sig, name);
+          g_unlink (path);
+          left++;
+        }
+    }
+  g_assert_cmpint (left, ==, 0);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -173,6 +220,7 @@ main (int argc, char **argv)
   g_test_add_func ("/outputs/all-or-nothing", test_all_or_nothing);
   g_test_add_func ("/outputs/mode-kept", test_mode_kept);
   g_test_add_func ("/outputs/stale-temps", test_stale_temps);
+  g_test_add_func ("/outputs/signal-while-adding", test_signal_while_adding);
   status = g_test_run ();
   g_rmdir (tmp_dir);
   return status;

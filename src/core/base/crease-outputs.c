@@ -373,24 +373,24 @@ crease_outputs_add (CreaseOutputs *o, const char *path, const char *what, GError
   base = g_path_get_basename (path);
   remove_stale_temps (dir, base);
   out.temp = g_strdup_printf ("%s/.%s.crease-%d-XXXXXX", dir, base, (int) getpid ());
-  out.slot = -1;
+  /* Known to the signal handler before the file is made: a signal taken on the return from
+   * open() would leave it otherwise. Until then the name, this process's, names no file. */
+  out.slot = live_temp_add (out.temp);
   /* A new file gets the umask's mode; a replaced one keeps its mode, owner and group (the
    * owner only where this process may give it). */
   out.fd = g_mkstemp_full (out.temp, O_RDWR | O_CLOEXEC, 0666);
-  if (out.fd >= 0)
+  if (out.fd >= 0 && out.e.exists)
     {
-      out.slot = live_temp_add (out.temp);
-      if (out.e.exists)
-        {
-          if (fchown (out.fd, out.e.uid, out.e.gid) != 0 && fchown (out.fd, -1, out.e.gid) != 0)
-            out.e.mode &= ~(mode_t) (S_ISUID | S_ISGID);
-          fchmod (out.fd, out.e.mode & 07777);
-        }
+      if (fchown (out.fd, out.e.uid, out.e.gid) != 0 && fchown (out.fd, -1, out.e.gid) != 0)
+        out.e.mode &= ~(mode_t) (S_ISUID | S_ISGID);
+      fchmod (out.fd, out.e.mode & 07777);
     }
   if (out.fd < 0)
     {
       int saved = errno;
 
+      live_temp_remove (out.slot);
+      out.slot = -1;
       name = g_filename_display_name (path);
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_IO, _("Cannot write %s %s: %s"), what,
                    name, g_strerror (saved));
