@@ -288,6 +288,39 @@ test_folds_kept (void)
   crease_inputs_clear (&in);
 }
 
+/* A stroke that grows a region outward: the filtered box moves only when the painted
+ * bounds cross into a new cell of its grid, so most dabs keep D_folds; the result equals a
+ * cold run's after the stroke. */
+static void
+test_folds_stroke (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseInputs in;
+  CreaseRect painted;
+  int ran = 0, n_dabs = 16;
+
+  test_demo_inputs (&in, 256);
+  in.params.detail = CREASE_DETAIL_FOLDS;
+  in.params.align_source = CREASE_ALIGN_OFF;
+  in.labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in.labels_stamp, NULL);
+  in.labels_log = log;
+  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  g_assert_true (preview_ran_folds (live, &in));
+  for (int k = 0; k < n_dabs; k++)
+    {
+      dab (&in, log, painted.x + painted.width - 1 + 1.5 * k, painted.y + painted.height / 2.0,
+           3, 1);
+      ran += preview_ran_folds (live, &in);
+    }
+  g_test_message ("%d of %d dabs ran folds", ran, n_dabs);
+  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  g_assert_cmpint (ran, <=, n_dabs / 4);
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
 typedef struct {
   GCancellable *cancellable;
   int delay_us;
@@ -358,6 +391,7 @@ main (int argc, char **argv)
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/live/random-edits", test_random_edits);
   g_test_add_func ("/live/folds-kept", test_folds_kept);
+  g_test_add_func ("/live/folds-stroke", test_folds_stroke);
   g_test_add_func ("/live/cancel", test_cancel);
   return g_test_run ();
 }

@@ -135,20 +135,29 @@ reach (double iod, const CreaseFoldsParams *params)
   return (int) ceil (4.0 * MAX (sigma_l, rho + sigma_g) + 3.0 * sigma_a) + 2;
 }
 
+/* The box's edges lie on a grid of cells of a quarter IOD, so that a stroke that grows a
+ * region moves the box only when the painted bounds cross into a new cell; a cold run
+ * rounds the same way, so a D_folds kept for an unmoved box stays exact. */
+static int
+cell (double iod)
+{
+  return MAX (1, (int) ceil (0.25 * iod));
+}
+
 gboolean
 crease_folds_box (const CreaseLabels *labels, double iod, const CreaseFoldsParams *params,
                   CreaseRect *box)
 {
-  int margin = reach (iod, params), x0, y0, x1, y1;
+  int margin = reach (iod, params), c = cell (iod), x0, y0, x1, y1;
   CreaseRect painted;
 
   g_return_val_if_fail (labels != NULL && box != NULL, FALSE);
   if (!crease_labels_bounds (labels, &painted))
     return FALSE;
-  x0 = MAX (0, painted.x - margin);
-  y0 = MAX (0, painted.y - margin);
-  x1 = MIN (labels->width, painted.x + painted.width + margin);
-  y1 = MIN (labels->height, painted.y + painted.height + margin);
+  x0 = MAX (0, (painted.x - margin) / c * c);
+  y0 = MAX (0, (painted.y - margin) / c * c);
+  x1 = MIN (labels->width, (painted.x + painted.width + margin + c - 1) / c * c);
+  y1 = MIN (labels->height, (painted.y + painted.height + margin + c - 1) / c * c);
   *box = (CreaseRect) { x0, y0, x1 - x0, y1 - y0 };
   return TRUE;
 }

@@ -20,16 +20,17 @@ typedef struct {
 
 void crease_folds_params_init (CreaseFoldsParams *params);
 
-/* D_folds of @d (width × height, D_src on the te grid) into @out: on the bounding box of
- * @labels' painted pixels widened by the filter's reach, L + w · S, with L the smooth
- * part, S the rest smoothed along its local orientation (the structure tensor's), and w
- * the share of the rest's local energy that S keeps; @d itself elsewhere (where the solve does not read it).
- * @iod in pixels of this grid. @out may not alias @d. */
+/* D_folds of @d (width × height, D_src on the te grid) into @out: on crease_folds_box(),
+ * L + w · S, with L the smooth part, S the rest smoothed along its local orientation (the
+ * structure tensor's), and w the share of the rest's local energy that S keeps; @d itself
+ * elsewhere (where the solve does not read it). @iod in pixels of this grid. @out may not
+ * alias @d. */
 void crease_folds_filter (const float *d, int width, int height, const CreaseLabels *labels,
                           double iod, const CreaseFoldsParams *params, float *out);
 
 /* The box crease_folds_filter() filters for @labels: their painted pixels' box widened by
- * the filter's reach and clamped to the grid; FALSE when nothing is painted. The filter
+ * the filter's reach, rounded out to a grid of cells of IOD / 4 and clamped to the grid;
+ * FALSE when nothing is painted. The filter
  * reads @labels only through it, so a cached D_folds stays exact while it is unchanged. */
 gboolean crease_folds_box (const CreaseLabels *labels, double iod,
                            const CreaseFoldsParams *params, CreaseRect *box);
