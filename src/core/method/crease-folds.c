@@ -9,6 +9,7 @@
 #include "crease-eri.h"
 #include "crease-folds.h"
 #include "crease-labels.h"
+#include "crease-parallel.h"
 #include "crease-plane.h"
 
 /* Scales measured on the London photos (IOD about 250 px on their te grids) and chosen
@@ -71,29 +72,77 @@ orientation (const float *band, int w, int h, double sigma_g, double rho, float 
     }
 }
 
-/* S: @band smoothed along (ax, ay) by @sigma_a. */
+/* crease_plane_bilinearf() at a point whose clamps change nothing (0 <= x <= w - 2, the
+ * same for y): the same arithmetic, so the same value to the bit, without the clamps or
+ * the call. */
+static inline float
+bilinear_inside (const float *p, int w, float x, float y)
+{
+  int x0 = (int) x, y0 = (int) y;
+  float fx = x - x0, fy = y - y0;
+  const float *r0 = p + (gsize) y0 * w + x0, *r1 = r0 + w;
+
+  return (1 - fy) * ((1 - fx) * r0[0] + fx * r0[1]) + fy * ((1 - fx) * r1[0] + fx * r1[1]);
+}
+
+static inline gboolean
+inside (float x, float y, int w, int h)
+{
+  return x >= 0 && y >= 0 && x <= w - 2 && y <= h - 2;
+}
+
+typedef struct {
+  const float *band, *ax, *ay;
+  int w, h, radius;
+  const double *kernel;
+  double sum;
+  float *out;
+} Along;
+
+/* The rows of band @index out of @n. */
+static void
+along_rows (guint index, guint n, gpointer data)
+{
+  const Along *a = data;
+  const float *band = a->band;
+  const double *kernel = a->kernel;
+  int w = a->w, h = a->h, radius = a->radius;
+  int y0 = (int) ((gint64) h * index / n), y1 = (int) ((gint64) h * (index + 1) / n);
+
+  for (int y = y0; y < y1; y++)
+    for (int x = 0; x < w; x++)
+      {
+        gsize i = (gsize) y * w + x;
+        float dx = a->ax[i], dy = a->ay[i];
+        double s = 0.0;
+
+        /* k · d is monotonic in k, so the line's ends bound all of its points. */
+        if (inside (x - radius * dx, y - radius * dy, w, h)
+            && inside (x + radius * dx, y + radius * dy, w, h))
+          for (int k = -radius; k <= radius; k++)
+            s += kernel[k + radius] * bilinear_inside (band, w, x + k * dx, y + k * dy);
+        else
+          for (int k = -radius; k <= radius; k++)
+            s += kernel[k + radius] * crease_plane_bilinearf (band, w, h, x + k * dx, y + k * dy);
+        a->out[i] = (float) (s / a->sum);
+      }
+}
+
+/* S: @band smoothed along (ax, ay) by @sigma_a; each pixel on its own, so the rows are
+ * shared among the pool's threads with no change to any value. */
 static void
 along (const float *band, const float *ax, const float *ay, int w, int h, double sigma_a,
        float *out)
 {
   int radius = (int) ceil (3.0 * sigma_a);
   g_autofree double *kernel = g_new (double, 2 * radius + 1);
-  double sum = 0.0;
+  Along a = { band, ax, ay, w, h, radius, kernel, 0.0, out };
 
   for (int k = -radius; k <= radius; k++)
-    sum += kernel[k + radius] = sigma_a > 0.0 ? exp (-0.5 * k * k / (sigma_a * sigma_a))
-                                              : (k == 0);
-  for (int y = 0; y < h; y++)
-    for (int x = 0; x < w; x++)
-      {
-        gsize i = (gsize) y * w + x;
-        double s = 0.0;
-
-        for (int k = -radius; k <= radius; k++)
-          s += kernel[k + radius]
-               * crease_plane_bilinearf (band, w, h, x + k * ax[i], y + k * ay[i]);
-        out[i] = (float) (s / sum);
-      }
+    a.sum += kernel[k + radius] = sigma_a > 0.0 ? exp (-0.5 * k * k / (sigma_a * sigma_a))
+                                                : (k == 0);
+  /* More bands than threads, so that a thread slowed by other work takes fewer. */
+  crease_parallel_for (4 * crease_parallel_chunks ((gsize) w * h), along_rows, &a);
 }
 
 /* The gate: the share of the band's local energy that the smoothing along the stripes
