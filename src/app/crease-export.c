@@ -446,6 +446,27 @@ draw_four (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l,
     }
 }
 
+char *
+crease_export_sheet_title (const CreaseSheet *sheet)
+{
+  const CreaseResult *r = sheet->result;
+  const char *detail = crease_detail_mode_name (r->detail);
+  g_autofree char *how = NULL;
+
+  /* Translators: how the sheet's results were made, in its title line: the geometry
+   * (DaWF, Tent or Motion) and the detail mapped (folds or all), as --geometry and
+   * --detail name them. */
+  how = r->landmarks_te ? g_strdup_printf (_("geometry %s, detail %s"),
+                                           crease_geometry_label (r->geometry), detail)
+        /* Translators: the same in aligned mode, which has no geometry. */
+        : g_strdup_printf (_("detail %s"), detail);
+  if (crease_export_sheet_has_four (r))
+    return g_strdup_printf (_("<b>Crease</b>: ERI, VTC, MD and DaWF on a %d×%d target (%s); "
+                              "the face at full resolution"), r->width, r->height, how);
+  return g_strdup_printf (_("<b>Crease</b>: DaWF and ERI on a %d×%d target (%s); the face at "
+                            "full resolution"), r->width, r->height, how);
+}
+
 static void
 draw_sheet (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l)
 {
@@ -465,11 +486,7 @@ draw_sheet (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l)
   cairo_paint (cr);
   if (!sheet->no_title)
     {
-      title = l->columns == 6
-              ? g_strdup_printf (_("<b>Crease</b>: ERI, VTC, MD and DaWF on a %d×%d target; "
-                                   "the face at full resolution"), result->width, result->height)
-              : g_strdup_printf (_("<b>Crease</b>: DaWF and ERI on a %d×%d target; the face at "
-                                   "full resolution"), result->width, result->height);
+      title = crease_export_sheet_title (sheet);
       draw_text (cr, title, l->panel[0].x, (int) (font_px (l) * 0.8), l->width,
                  font_px (l) * 1.3, PANGO_ALIGN_LEFT);
     }

@@ -47,6 +47,11 @@ typedef struct {
  * D_src | colour bar | D_syn of each, and a zoom row target neutral | the four. */
 gboolean crease_export_sheet_has_four (const CreaseResult *result);
 
+/* Returns (transfer full) the sheet's title line, Pango markup: the methods, the target's
+ * size, and how the results were made (the geometry, none in aligned mode, and the detail
+ * mapped). */
+char *crease_export_sheet_title (const CreaseSheet *sheet);
+
 typedef enum { CREASE_SHEET_UNKNOWN, CREASE_SHEET_PNG, CREASE_SHEET_PDF, CREASE_SHEET_SVG } CreaseSheetFormat;
 
 void crease_export_sheet_layout (const CreaseSheet *sheet, CreaseSheetLayout *layout);

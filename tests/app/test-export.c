@@ -313,6 +313,56 @@ test_sheet_pdf_svg (Fixture *f, gconstpointer data)
   g_rmdir (dir);
 }
 
+/* The sheet's title line names how its results were made: the geometry (none in aligned
+ * mode) and the detail mapped; in the PDF too, where the text is text. */
+static void
+test_sheet_title (Fixture *f, gconstpointer data)
+{
+  g_autofree char *aligned = NULL, *dawf = NULL, *tent = NULL;
+  g_autofree char *dir = g_dir_make_tmp ("crease-export-XXXXXX", NULL);
+  g_autofree char *pdf = g_build_filename (dir, "sheet.pdf", NULL);
+  g_autoptr (GError) error = NULL;
+
+  f->result->detail = CREASE_DETAIL_FOLDS;
+  aligned = crease_export_sheet_title (&f->sheet);
+  g_test_message ("aligned: %s", aligned);
+  g_assert_nonnull (strstr (aligned, "DaWF and ERI on a 120×90 target (detail folds)"));
+  g_assert_null (strstr (aligned, "geometry"));
+  f->result->landmarks_te = crease_landmarks_new (CREASE_N_IBUG);
+  for (int i = 0; i < CREASE_N_IBUG; i++)
+    f->result->landmarks_te->points[i] = i % 2 ? (CreasePoint) { 40, 30 } : (CreasePoint) { 80, 70 };
+  dawf = crease_export_sheet_title (&f->sheet);
+  g_assert_nonnull (strstr (dawf, "(geometry DaWF, detail folds)"));
+  f->result->geometry = CREASE_GEOMETRY_TENT;
+  f->result->detail = CREASE_DETAIL_ALL;
+  tent = crease_export_sheet_title (&f->sheet);
+  g_test_message ("tent: %s", tent);
+  g_assert_nonnull (strstr (tent, "(geometry Tent, detail all)"));
+
+  add_labels (f->result);
+  g_assert_true (crease_export_sheet (&f->sheet, pdf, &error));
+  g_assert_no_error (error);
+  if (g_find_program_in_path ("pdftotext"))
+    {
+      const char *argv[] = { "pdftotext", pdf, "-", NULL };
+      g_autofree char *text = NULL;
+      int status;
+
+      g_assert_true (g_spawn_sync (NULL, (char **) argv, NULL, G_SPAWN_SEARCH_PATH, NULL, NULL,
+                                   &text, NULL, &status, NULL));
+      g_assert_cmpint (status, ==, 0);
+      g_strdelimit (text, "\n", ' ');
+      g_test_message ("the PDF's text: %s", text);
+      /* (a line may break after "Tent,", and pdftotext drops a comma at a break) */
+      g_assert_nonnull (strstr (text, "geometry Tent"));
+      g_assert_nonnull (strstr (text, "detail all)"));
+    }
+  else
+    g_test_message ("pdftotext (poppler-utils) not installed: the PDF's text is not read");
+  g_unlink (pdf);
+  g_rmdir (dir);
+}
+
 static void
 test_sheet_needs_complete_result (void)
 {
@@ -604,6 +654,7 @@ main (int argc, char **argv)
   add_sheet_test ("/export/sheet-difference-cropped", test_sheet_difference_cropped);
   add_sheet_test ("/export/sheet-face-box-and-zoom", test_sheet_face_box_and_zoom);
   add_sheet_test ("/export/sheet-pdf-svg", test_sheet_pdf_svg);
+  add_sheet_test ("/export/sheet-title", test_sheet_title);
   g_test_add_func ("/export/sheet-needs-complete-result", test_sheet_needs_complete_result);
   g_test_add_func ("/export/sheet-written-atomically", test_sheet_written_atomically);
   g_test_add_func ("/export/result-and-report", test_result_and_report);
