@@ -51,7 +51,8 @@ apply_region_colors (void)
 }
 
 /* A window for each copy an earlier run left behind (it crashed with unsaved changes),
- * the first in @window, each offering its own: a crash of one window loses no other's. */
+ * the first in @window, each offering its own: a crash of one window loses no other's.
+ * A further window offers its copy over the start page: restored, the copy opens alone. */
 static void
 offer_recoveries (GApplication *app, CreaseWindow *window)
 {
@@ -61,7 +62,6 @@ offer_recoveries (GApplication *app, CreaseWindow *window)
     {
       window = crease_window_new (GTK_APPLICATION (app));
       gtk_window_present (GTK_WINDOW (window));
-      crease_window_load_demo (window);
       if (!crease_window_offer_recovery (window))
         break;
     }

@@ -457,7 +457,9 @@ def second_instance(exe, out, env, good):
 
 def recovery_two_windows(exe, out, env, good):
     """Two windows with unsaved changes, one copy each; the editor is killed; at the next
-    start each copy is offered in a window of its own, neither lost."""
+    start each copy is offered in a window of its own, neither lost. The further window
+    offers its copy over the start page, not over the demo, and Restore opens the copy
+    there."""
     env = autosave_every_second(out, env)
     other = os.path.join(out, 'other.crease')
     editor = ed.Editor(exe, out, ["--demo"], env=env)
@@ -488,6 +490,20 @@ def recovery_two_windows(exe, out, env, good):
             'the unsaved document is not offered once'
         assert copies(cache) == both, 'a copy went: %r, before %r' % (copies(cache), both)
         ed.screenshot(os.path.join(out, 'p-two-offers.png'))
+        window = Window(second.state_path, 'Crease')
+        assert window.state.get('start_page') == '1', 'the further window is not on the start page'
+        assert 'landmarks.se' not in window.state, 'the further window opened a document'
+        x, y, w, h = numbers(window.state['button.message_action'])
+        xdo('windowraise', window.wid)
+        xdo('mousemove', round(window.origin[0] + x + w / 2), round(window.origin[1] + y + h / 2))
+        time.sleep(0.3)
+        xdo('click', 1)
+        name = 'other.crease' if 'other.crease' in offers[1] else 'Demo'
+        s = wait_state(window, lambda s: s.get('title') == '• %s — Crease' % name
+                       and s.get('message') == '', 'the copy restored in the further window')
+        assert s.get('start_page') == '0' and 'landmarks.se' in s, s.get('start_page')
+        log('the further window offered its copy on the start page; restored: %r' % s['title'])
+        ed.screenshot(os.path.join(out, 'p-restored-further.png'))
     finally:
         editor.close()
 
