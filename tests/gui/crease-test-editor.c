@@ -24,7 +24,9 @@
  * landmarks, mesh quality, repairs and repaired input landmarks ("used.sn" ...). Everything is read from the window's
  * public properties and signals, the document, and its widgets (by name, buildable id
  * or action); pixels are for the test to read from a screenshot.
- * CREASE_LOCALEDIR: the build's translations (the zh_CN test). */
+ * CREASE_LOCALEDIR: the build's translations (the zh_CN test).
+ * CREASE_TEST_PREVIEW_REDUCTION=N: the window's "preview-reduction" (a check that the
+ * full-size test fails on a reduced preview). */
 
 static const char *view_names[CREASE_N_ROLES] = { "sn", "se", "tn", "te" };
 
@@ -593,6 +595,9 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
 
   if (!CREASE_IS_WINDOW (window) || path == NULL || *path == '\0')
     return;
+  if (g_getenv ("CREASE_TEST_PREVIEW_REDUCTION"))
+    g_object_set (window, "preview-reduction",
+                  CLAMP (atoi (g_getenv ("CREASE_TEST_PREVIEW_REDUCTION")), 1, 8), NULL);
   hook = g_new0 (Hook, 1);
   hook->path = ++n_windows == 1 ? g_strdup (path) : g_strdup_printf ("%s.%d", path, n_windows);
   g_object_set_data_full (G_OBJECT (window), "crease-test-hook", hook, hook_free);

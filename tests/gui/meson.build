@@ -81,6 +81,12 @@ if have_gui
              meson.project_build_root() / 'meson-logs' / 'gui-test-timeline'],
       env: gui_env, suite: 'gui', timeout: 400, is_parallel: false)
   endif
+  # The result view at 100 %: a landmark drag and a brush stroke of 136 -> 002 shown while
+  # the button is still held, at full resolution (the fine pattern of the exact result).
+  test('editor-live-full-size', python3,
+    args: [files('test-live.py'), 'full-size', test_editor,
+           meson.project_build_root() / 'meson-logs' / 'gui-test-live-full-size'],
+    env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   # Suggest Regions, and Detect Landmarks when built with dlib (else its message).
   test('editor-detect', python3,
     args: [files('test-detect.py'), test_editor,
