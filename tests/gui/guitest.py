@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # What the GUI test scripts share: the helpers of test-editor.py and test-project.py,
-# loaded here once (a file name with hyphens cannot be imported), and the main of a
-# script that runs one named case.
+# loaded here once (a file name with hyphens cannot be imported), and the mains of a
+# script that runs one named case and of one that runs once on the demo.
 
 import importlib.util
 import os
@@ -28,4 +28,18 @@ def run_case(cases):
     case, exe, logs = sys.argv[1], sys.argv[2], sys.argv[3]
     ed.prepare()
     ed.in_short_folder(logs, lambda out: cases[case](exe, out))
+    print('ok')
+
+
+def run_on_demo(run):
+    """The main of a script of one run: `SCRIPT CREASE-TEST-EDITOR OUTPUT-DIR` runs
+    run(editor, out) in a private session on `crease --demo`."""
+    exe, out = sys.argv[1], sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    ed.prepare()
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        run(editor, out)
+    finally:
+        editor.close()
     print('ok')

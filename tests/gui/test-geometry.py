@@ -8,10 +8,9 @@
 # Usage: test-geometry.py CREASE-TEST-EDITOR OUTPUT-DIR
 
 import os
-import sys
 import time
 
-from guitest import ENV, ed, pr
+from guitest import ed, pr, run_on_demo
 log, xdo, numbers = ed.log, ed.xdo, ed.numbers
 
 
@@ -88,15 +87,7 @@ def run(editor, out):
 
 
 def main():
-    exe, out = sys.argv[1], sys.argv[2]
-    os.makedirs(out, exist_ok=True)
-    ed.prepare()
-    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
-    try:
-        run(editor, out)
-    finally:
-        editor.close()
-    print('ok')
+    run_on_demo(run)
 
 
 if __name__ == '__main__':
