@@ -345,75 +345,6 @@ test_maps_together (void)
   crease_topology_free (topo);
 }
 
-static void
-assert_maps_equal (const CreaseWarpMap *a, const CreaseWarpMap *b)
-{
-  for (gsize i = 0; i < (gsize) a->width * a->height; i++)
-    {
-      g_assert_cmpint (isnan (a->sx[i]), ==, isnan (b->sx[i]));
-      if (!isnan (a->sx[i]))
-        {
-          g_assert_cmpfloat (a->sx[i], ==, b->sx[i]);
-          g_assert_cmpfloat (a->sy[i], ==, b->sy[i]);
-        }
-    }
-}
-
-/* A landmark dragged step by step, in the source mesh or the te mesh: the map updated
- * where the triangles moved is the map made whole, to the bit, and so is the plane
- * warped in that rectangle alone; the rectangle is a small part of the grid. */
-static void
-test_moved (void)
-{
-  int w = 120, h = 100;
-  g_autoptr (GRand) rand = g_rand_new_with_seed (48);
-  CreaseTopology *topo = grid_topology (w, h, NULL);
-  CreaseMesh *src = rest_mesh (topo), *dst = rest_mesh (topo);
-  CreaseMesh *old_src = NULL, *old_dst = NULL;
-  CreaseWarpMap *map = crease_warp_map_new (topo, src, dst, w, h);
-  g_autoptr (CreaseImage) image = crease_image_new (w, h, 3);
-  g_autoptr (CreaseImage) warped = crease_warp_image (image, map);
-  gsize area = 0;
-
-  for (gsize i = 0; i < (gsize) w * h * 3; i++)
-    image->data[i] = g_rand_double_range (rand, 0, 255);
-  crease_warp_image_into (image, map, warped);
-  for (int step = 0; step < 24; step++)
-    {
-      CreaseMesh *moving = step % 3 == 2 ? dst : src;
-      int v = step < 12 ? 30 : 41;
-      CreaseWarpMap *whole;
-      g_autoptr (CreaseImage) want = NULL;
-      CreaseRect box;
-
-      g_clear_pointer (&old_src, crease_mesh_free);
-      g_clear_pointer (&old_dst, crease_mesh_free);
-      old_src = crease_mesh_copy (src);
-      old_dst = crease_mesh_copy (dst);
-      moving->vertices[v].x += g_rand_double_range (rand, -3, 3);
-      moving->vertices[v].y += g_rand_double_range (rand, -3, 3);
-      g_assert_true (crease_warp_maps_update_moved (&map, (const CreaseMesh *const *) &src,
-                                                    (const CreaseMesh *const *) &old_src, 1,
-                                                    topo, dst, old_dst, &box));
-      whole = crease_warp_map_new (topo, src, dst, w, h);
-      assert_maps_equal (map, whole);
-      crease_warp_image_rect (image, map, warped, &box);
-      want = crease_warp_image (image, whole);
-      g_assert_cmpmem (warped->data, w * h * 3 * sizeof (float), want->data,
-                       w * h * 3 * sizeof (float));
-      g_assert_cmpint (box.width, >, 0);
-      area += (gsize) box.width * box.height;
-      crease_warp_map_free (whole);
-    }
-  g_assert_cmpuint (area / 24, <, (gsize) w * h / 4);
-  g_clear_pointer (&old_src, crease_mesh_free);
-  g_clear_pointer (&old_dst, crease_mesh_free);
-  crease_warp_map_free (map);
-  crease_mesh_free (src);
-  crease_mesh_free (dst);
-  crease_topology_free (topo);
-}
-
 /* ---- resampling, on hand-made maps ---- */
 
 static CreaseWarpMap *
@@ -646,7 +577,6 @@ main (int argc, char **argv)
   g_test_add_func ("/warp/uncovered", test_uncovered);
   g_test_add_func ("/warp/in-place", test_in_place);
   g_test_add_func ("/warp/maps-together", test_maps_together);
-  g_test_add_func ("/warp/moved", test_moved);
   g_test_add_func ("/warp/bilinear", test_bilinear);
   g_test_add_func ("/warp/labels-nearest", test_labels_nearest);
   g_test_add_func ("/warp/labels-values", test_labels_values);

@@ -416,67 +416,6 @@ update_part (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs, int n_ma
   crease_parallel_for (n, map_rows, jobs);
 }
 
-static gboolean
-moved (const CreasePoint *a, const CreasePoint *b)
-{
-  return memcmp (a, b, sizeof *a) != 0;
-}
-
-static void
-grow_box (int box[4], const CreasePoint *p, int width, int height)
-{
-  /* A pixel whose centre lies within one pixel of the triangle; NAN-safe. */
-  double x = isfinite (p->x) ? p->x : 0, y = isfinite (p->y) ? p->y : 0;
-
-  box[0] = MIN (box[0], (int) CLAMP (floor (x) - 1, 0, width - 1));
-  box[1] = MIN (box[1], (int) CLAMP (floor (y) - 1, 0, height - 1));
-  box[2] = MAX (box[2], (int) CLAMP (ceil (x) + 1, 0, width - 1));
-  box[3] = MAX (box[3], (int) CLAMP (ceil (y) + 1, 0, height - 1));
-}
-
-gboolean
-crease_warp_maps_update_moved (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
-                               const CreaseMesh *const *old_srcs, int n_maps,
-                               const CreaseTopology *topology, const CreaseMesh *dst,
-                               const CreaseMesh *old_dst, CreaseRect *box)
-{
-  int width = maps[0]->width, height = maps[0]->height;
-  int b[4] = { width, height, -1, -1 };
-
-  g_return_val_if_fail (n_maps >= 1 && n_maps <= MAX_MAPS, FALSE);
-  if (old_dst->n_vertices != dst->n_vertices
-      || subpixel_scale (dst, width, height) != subpixel_scale (old_dst, width, height))
-    return FALSE;
-  for (int m = 0; m < n_maps; m++)
-    if (old_srcs[m]->n_vertices != srcs[m]->n_vertices)
-      return FALSE;
-  for (int t = 0; t < topology->n_triangles; t++)
-    {
-      const int *v = topology->triangles + 3 * t;
-      gboolean changed = FALSE;
-
-      for (int k = 0; k < 3 && !changed; k++)
-        {
-          changed = moved (&dst->vertices[v[k]], &old_dst->vertices[v[k]]);
-          for (int m = 0; m < n_maps && !changed; m++)
-            changed = moved (&srcs[m]->vertices[v[k]], &old_srcs[m]->vertices[v[k]]);
-        }
-      if (!changed)
-        continue;
-      /* Where the triangle covered pixels before, and where it does now. */
-      for (int k = 0; k < 3; k++)
-        {
-          grow_box (b, &dst->vertices[v[k]], width, height);
-          grow_box (b, &old_dst->vertices[v[k]], width, height);
-        }
-    }
-  *box = b[2] < b[0] ? (CreaseRect) { 0, 0, 0, 0 }
-                     : (CreaseRect) { b[0], b[1], b[2] - b[0] + 1, b[3] - b[1] + 1 };
-  if (box->width > 0)
-    update_part (maps, srcs, n_maps, topology, dst, box);
-  return TRUE;
-}
-
 void
 crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
                          int n_maps, const CreaseTopology *topology, const CreaseMesh *dst)

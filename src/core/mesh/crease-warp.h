@@ -36,18 +36,6 @@ void crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *cons
                               int n_maps, const CreaseTopology *topology,
                               const CreaseMesh *dst);
 
-/* crease_warp_maps_update() where the meshes moved since @maps were made from
- * @old_srcs and @old_dst: only the pixels that a triangle with a moved vertex covers,
- * before or after, are rewritten, to the same bits, and @box gets their rectangle
- * (width 0: none). FALSE, with nothing done, when the meshes differ otherwise (their
- * size, or a change of the rasteriser's sub-pixel scale): update them whole. */
-gboolean crease_warp_maps_update_moved (CreaseWarpMap *const *maps,
-                                        const CreaseMesh *const *srcs,
-                                        const CreaseMesh *const *old_srcs, int n_maps,
-                                        const CreaseTopology *topology,
-                                        const CreaseMesh *dst, const CreaseMesh *old_dst,
-                                        CreaseRect *box);
-
 /* Resamples every channel of @src through @map, bilinear, clamping at the source border;
  * uncovered pixels get 0. Returns (transfer full). */
 CreaseImage *crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map);

@@ -73,13 +73,6 @@ struct _CreasePipeline {
 
   CreaseWarpMap *map[3];
   Stage map_stage[3];
-  /* What map i was last made from (meshes, topology), and the part of it that update
-   * rewrote (map_from: the map's stamp before; 0 after a whole update). A landmark
-   * move re-warps only there. */
-  CreaseMesh *map_src[3], *map_dst[3];
-  guint64 map_topology[3], map_from[3];
-  CreaseRect map_box[3];
-
   CreaseImage *warped[3];           /* on the te grid, as the mesh put them */
   Stage warped_stage[3];
   CreaseImage *plane[3];            /* the planes used: warped, then refined */
@@ -158,7 +151,7 @@ CreaseImage *crease_pipeline_writable (CreaseImage **slot, int width, int height
                                        int channels);
 
 /* crease-pipeline-warp.c: the maps whose meshes changed, then the planes whose map or
- * photo changed; where only some triangles moved, only their rectangle. */
+ * photo changed. */
 void crease_pipeline_run_warps (CreasePipeline *p, CreaseResult *result);
 
 /* From the warped planes to the planes used (crease-pipeline-refine.c): F_se as warped,

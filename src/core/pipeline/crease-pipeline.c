@@ -37,11 +37,7 @@ drop_geometry (CreasePipeline *p)
     g_clear_pointer (&p->mesh[i], crease_mesh_free);
   crease_pipeline_drop_repairs (p);
   for (int i = 0; i < 3; i++)
-    {
-      g_clear_pointer (&p->map[i], crease_warp_map_free);
-      g_clear_pointer (&p->map_src[i], crease_mesh_free);
-      g_clear_pointer (&p->map_dst[i], crease_mesh_free);
-    }
+    g_clear_pointer (&p->map[i], crease_warp_map_free);
   for (int i = 0; i < CREASE_N_ROLES; i++)
     {
       g_clear_pointer (&p->local[i], crease_landmarks_free);
