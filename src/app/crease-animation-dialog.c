@@ -128,6 +128,12 @@ set_exporting (Dialog *d, gboolean exporting)
 
   for (guint i = 0; i < G_N_ELEMENTS (fields); i++)
     gtk_widget_set_sensitive (fields[i], !exporting);
+  /* A sequence's frames are its own, at the target's size. */
+  if (_crease_window_sequence_active (d->window))
+    {
+      gtk_widget_set_sensitive (d->frames, FALSE);
+      gtk_widget_set_sensitive (d->size, FALSE);
+    }
   gtk_widget_set_visible (d->progress, exporting);
   gtk_button_set_label (GTK_BUTTON (d->cancel), exporting ? _("_Stop") : _("_Close"));
 }
@@ -248,6 +254,7 @@ start_export (Dialog *d)
 {
   const char *text = gtk_editable_get_text (GTK_EDITABLE (d->file));
   CreaseAnimationSink sink = { sink_frame, sink_finish, sink_free, NULL };
+  CreaseTimelineRun run = { .shrink = 1 };
   g_autoptr (GError) error = NULL;
   CreaseInputs inputs;
   CreaseMethods method;
@@ -282,6 +289,8 @@ start_export (Dialog *d)
       set_status (d, _("Not exported: the editor's message bar says why"), TRUE);
       return;
     }
+  if (_crease_window_sequence_fill_run (d->window, &run))
+    d->n_frames = run.track->n_frames;
   factor = crease_reduction_for (&inputs,
                                  sizes[gtk_drop_down_get_selected (GTK_DROP_DOWN (d->size))]);
   s = g_new0 (Sink, 1);
@@ -293,8 +302,13 @@ start_export (Dialog *d)
   set_status (d, "", FALSE);
   set_exporting (d, TRUE);
   on_progress (0, d->n_frames, d);
-  d->job = crease_animation_job_start (&inputs, factor, method, d->n_frames, &sink,
-                                       on_progress, on_done, g_rc_box_acquire (d));
+  if (run.sequence_path)
+    d->job = crease_animation_job_start_sequence (run.sequence_path, run.track, &run.frames,
+                                                  &inputs, method, &sink, on_progress,
+                                                  on_done, g_rc_box_acquire (d));
+  else
+    d->job = crease_animation_job_start (&inputs, factor, method, d->n_frames, &sink,
+                                         on_progress, on_done, g_rc_box_acquire (d));
   crease_inputs_clear (&inputs);
 }
 
@@ -528,6 +542,13 @@ crease_animation_dialog_show (CreaseWindow *window)
   gtk_window_set_destroy_with_parent (GTK_WINDOW (d->dialog), TRUE);
   gtk_window_set_resizable (GTK_WINDOW (d->dialog), FALSE);
   gtk_window_set_child (GTK_WINDOW (d->dialog), build (d));
+  if (_crease_window_sequence_active (window))
+    {
+      gtk_spin_button_set_value (GTK_SPIN_BUTTON (d->frames),
+                                 crease_timeline_n_frames (window->timeline));
+      gtk_widget_set_sensitive (d->frames, FALSE);
+      gtk_widget_set_sensitive (d->size, FALSE);
+    }
   gtk_window_set_default_widget (GTK_WINDOW (d->dialog), d->export);
   g_object_set_data (G_OBJECT (window), "crease-animation-dialog", d->dialog);
   g_object_set_data_full (G_OBJECT (d->dialog), "crease-dialog", d,

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* The thread behind the timeline and Export Animation: one crease_animate() run per job. */
+/* The thread behind the timeline and Export Animation: one crease_animate() run per job,
+ * or one crease_sequence_synth() over a source sequence. */
 #include "config.h"
 
 #include <sys/resource.h>
@@ -7,6 +8,8 @@
 #include <unistd.h>
 
 #include "crease-animation-job.h"
+#include "crease-decode.h"
+#include "crease-error.h"
 #include "crease-reduce.h"
 
 struct _CreaseAnimationJob {
@@ -15,6 +18,9 @@ struct _CreaseAnimationJob {
   int reduction, n_frames;
   CreaseMethods method;
   CreaseAnimationSink sink;
+  char *sequence_path;         /* a sequence's run: its frames, track and frames */
+  CreaseTrack *track;
+  CreaseSequenceFrames frames;
   CreaseAnimationProgress progress;
   CreaseAnimationDone done;
   gpointer data;
@@ -31,6 +37,8 @@ job_unref (CreaseAnimationJob *job)
   if (!g_atomic_ref_count_dec (&job->refs))
     return;
   crease_inputs_clear (&job->inputs);
+  g_free (job->sequence_path);
+  g_clear_pointer (&job->track, crease_track_free);
   g_clear_object (&job->cancellable);
   g_clear_error (&job->error);
   g_free (job);
@@ -81,6 +89,31 @@ deliver_done (gpointer data)
   return G_SOURCE_REMOVE;
 }
 
+/* The sequence's frames onto the target, on one pipeline (as crease-cli sequence). */
+static gboolean
+run_sequence (CreaseAnimationJob *job, CreasePipeline *pipeline)
+{
+  g_autoptr (CreaseSequence) sequence = crease_sequence_open_any (job->sequence_path,
+                                                                  &job->error);
+  CreaseSequenceStats stats;
+  gboolean ok;
+
+  if (sequence == NULL)
+    return FALSE;
+  if (crease_sequence_n_frames (sequence) != job->n_frames)
+    {
+      g_set_error (&job->error, CREASE_ERROR, CREASE_ERROR_FORMAT,
+                   "%s has changed since it was opened: open the sequence again",
+                   job->sequence_path);
+      return FALSE;
+    }
+  ok = crease_sequence_synth (pipeline, sequence, job->track, &job->inputs, &job->frames,
+                              job->method, on_frame, job, job->cancellable, &stats,
+                              &job->error);
+  crease_sequence_stats_clear (&stats);
+  return ok;
+}
+
 static gpointer
 job_thread (gpointer data)
 {
@@ -88,12 +121,14 @@ job_thread (gpointer data)
   g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
   CreaseInputs reduced;
   CreaseAnimateStats stats;
-  gboolean ok;
+  gboolean ok = TRUE;
 
   /* Below the editor's own work, as the pipeline worker is. */
   setpriority (PRIO_PROCESS, (id_t) syscall (SYS_gettid), 10);
   crease_inputs_init (&reduced);
-  if (job->reduction > 1)
+  if (job->sequence_path)
+    ok = run_sequence (job, pipeline);
+  else if (job->reduction > 1)
     {
       g_autoptr (CreaseReducer) reducer = crease_reducer_new ();
 
@@ -101,9 +136,10 @@ job_thread (gpointer data)
     }
   else
     crease_inputs_copy (&job->inputs, &reduced);
-  ok = crease_animate (pipeline, &reduced, job->method, job->n_frames, on_frame, job,
-                       job->cancellable, &stats, NULL, &job->error)
-       && (job->sink.finish == NULL || job->sink.finish (job->sink.data, &job->error));
+  if (job->sequence_path == NULL)
+    ok = crease_animate (pipeline, &reduced, job->method, job->n_frames, on_frame, job,
+                         job->cancellable, &stats, NULL, &job->error);
+  ok = ok && (job->sink.finish == NULL || job->sink.finish (job->sink.data, &job->error));
   if (!ok && job->error == NULL)
     g_set_error_literal (&job->error, G_IO_ERROR, G_IO_ERROR_FAILED, "failed");
   if (job->sink.free)
@@ -150,4 +186,34 @@ crease_animation_job_abandon (CreaseAnimationJob *job)
 {
   g_cancellable_cancel (job->cancellable);
   job->abandoned = TRUE;
+}
+
+CreaseAnimationJob *
+crease_animation_job_start_sequence (const char *path, const CreaseTrack *track,
+                                     const CreaseSequenceFrames *frames,
+                                     const CreaseInputs *target, CreaseMethods method,
+                                     const CreaseAnimationSink *sink,
+                                     CreaseAnimationProgress progress,
+                                     CreaseAnimationDone done, gpointer data)
+{
+  CreaseAnimationJob *job = g_new0 (CreaseAnimationJob, 1);
+
+  g_atomic_ref_count_init (&job->refs);
+  g_atomic_ref_count_inc (&job->refs);
+  crease_inputs_init (&job->inputs);
+  crease_inputs_copy (target, &job->inputs);
+  job->sequence_path = g_strdup (path);
+  /* The smoothed landmarks, copied: the window keeps its own. */
+  job->track = crease_track_new (track->smoothed, track->n_frames);
+  job->frames = *frames;
+  job->reduction = 1;
+  job->method = method;
+  job->n_frames = track->n_frames;
+  job->sink = *sink;
+  job->progress = progress;
+  job->done = done;
+  job->data = data;
+  job->cancellable = g_cancellable_new ();
+  g_thread_unref (g_thread_new ("crease-sequence-run", job_thread, job));
+  return job;
 }

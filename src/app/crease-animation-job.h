@@ -6,6 +6,7 @@
 #include <gio/gio.h>
 
 #include "crease-animate.h"
+#include "crease-sequence.h"
 
 G_BEGIN_DECLS
 
@@ -36,6 +37,19 @@ CreaseAnimationJob *crease_animation_job_start (const CreaseInputs *inputs, int 
                                                 const CreaseAnimationSink *sink,
                                                 CreaseAnimationProgress progress,
                                                 CreaseAnimationDone done, gpointer data);
+/* Starts making the target's sequence (crease_sequence_synth()): every frame of the
+ * sequence at @path (read again on the job's thread) with the smoothed landmarks of
+ * @track (copied), neutral and key @frames, onto @target's TN with its landmarks,
+ * parameters and the regions painted on the key frame. */
+CreaseAnimationJob *crease_animation_job_start_sequence (const char *path,
+                                                         const CreaseTrack *track,
+                                                         const CreaseSequenceFrames *frames,
+                                                         const CreaseInputs *target,
+                                                         CreaseMethods method,
+                                                         const CreaseAnimationSink *sink,
+                                                         CreaseAnimationProgress progress,
+                                                         CreaseAnimationDone done,
+                                                         gpointer data);
 /* Stops it between frames; @done is still called, with G_IO_ERROR_CANCELLED. */
 void crease_animation_job_cancel (CreaseAnimationJob *job);
 /* Stops it and calls nothing any more: for an owner that goes away. */

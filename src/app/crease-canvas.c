@@ -20,6 +20,7 @@ struct _CreaseCanvas {
   CreaseViewTransform vt;
   GdkTexture *texture;
   GdkTexture *split;
+  GdkTexture *frame;          /* shown instead, with no overlay, drawings or tool */
   double split_fraction;
   GdkTexture *overlay;
   cairo_surface_t *overlay_surface;
@@ -51,6 +52,7 @@ crease_canvas_dispose (GObject *object)
   CreaseCanvas *self = CREASE_CANVAS (object);
 
   g_clear_object (&self->texture);
+  g_clear_object (&self->frame);
   g_clear_object (&self->split);
   g_clear_object (&self->overlay);
   g_clear_pointer (&self->overlay_surface, cairo_surface_destroy);
@@ -139,6 +141,11 @@ append_picture (CreaseCanvas *self, GtkSnapshot *snapshot, GdkTexture *texture, 
 static void
 append_images (CreaseCanvas *self, GtkSnapshot *snapshot, double width, double height)
 {
+  if (self->frame != NULL)
+    {
+      append_picture (self, snapshot, self->frame, 1);
+      return;
+    }
   if (self->split == NULL)
     append_picture (self, snapshot, self->texture, 1);
   else
@@ -159,6 +166,11 @@ append_images (CreaseCanvas *self, GtkSnapshot *snapshot, double width, double h
 static void
 draw_images (CreaseCanvas *self, cairo_t *cr, double height)
 {
+  if (self->frame != NULL)
+    {
+      draw_picture (self, cr, self->frame, NULL, 1);
+      return;
+    }
   if (self->split == NULL)
     draw_picture (self, cr, self->texture, NULL, 1);
   else
@@ -300,7 +312,8 @@ crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
           cairo_restore (cr);
         }
     }
-  else if (images && self->overlay_surface != NULL && self->overlay_opacity > 0)
+  else if (images && self->frame == NULL && self->overlay_surface != NULL
+           && self->overlay_opacity > 0)
     draw_picture (self, cr, NULL, self->overlay_surface, self->overlay_opacity);
   if (images)
     mark_picture (self, width, height);
@@ -308,7 +321,7 @@ crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
     draw_placeholder (self, cr, width, height);
   if (self->texture != NULL && self->split != NULL)
     draw_divider (self, cr, height);
-  for (guint i = 0; i < self->draw_hooks->len; i++)
+  for (guint i = 0; self->frame == NULL && i < self->draw_hooks->len; i++)
     {
       DrawHook *hook = &g_array_index (self->draw_hooks, DrawHook, i);
 
@@ -357,7 +370,8 @@ on_drag_begin (GtkGestureDrag *gesture, double x, double y, CreaseCanvas *self)
   else if (button == GDK_BUTTON_PRIMARY && self->split && self->texture
            && fabs (x - divider_view_x (self)) < DIVIDER_GRAB)
     self->drag = DRAG_DIVIDER;
-  else if (button == GDK_BUTTON_PRIMARY && self->tool && self->tool->press)
+  else if (button == GDK_BUTTON_PRIMARY && self->tool && self->tool->press
+           && self->frame == NULL)
     {
       self->drag = DRAG_TOOL;
       self->tool->press (self->tool_data, self, x, y, state);
@@ -511,7 +525,7 @@ on_key_pressed (GtkEventControllerKey *controller, guint keyval, guint keycode,
     default:
       break;
     }
-  if (self->tool && self->tool->key)
+  if (self->tool && self->tool->key && self->frame == NULL)
     return self->tool->key (self->tool_data, self, keyval, state);
   return FALSE;
 }
@@ -610,6 +624,17 @@ crease_canvas_set_image_size (CreaseCanvas *self, int width, int height)
   if (width == self->vt.image_width && height == self->vt.image_height)
     return;
   crease_view_transform_set_image_size (&self->vt, width, height);
+  gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+void
+crease_canvas_set_frame (CreaseCanvas *self, GdkTexture *frame)
+{
+  g_return_if_fail (CREASE_IS_CANVAS (self));
+
+  if (self->frame == frame)
+    return;
+  g_set_object (&self->frame, frame);
   gtk_widget_queue_draw (GTK_WIDGET (self));
 }
 

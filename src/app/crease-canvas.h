@@ -35,6 +35,9 @@ GtkWidget *crease_canvas_new (void);
  * NULL (nothing to show yet) while the size is known. */
 void crease_canvas_set_texture (CreaseCanvas *canvas, GdkTexture *texture);
 void crease_canvas_set_image_size (CreaseCanvas *canvas, int width, int height);
+/* Another picture of the image's size shown in place of the texture (a frame of a
+ * sequence), with no overlay, no drawings and no tool; NULL shows the texture again. */
+void crease_canvas_set_frame (CreaseCanvas *canvas, GdkTexture *frame);
 /* A second texture shown right of a draggable vertical divider (initially at half the
  * image width); NULL turns the split off. */
 void crease_canvas_set_split (CreaseCanvas *canvas, GdkTexture *right);

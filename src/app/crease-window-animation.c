@@ -37,16 +37,23 @@ _crease_window_animation_inputs (CreaseWindow *self, CreaseInputs *out, CreaseMe
 }
 
 static gboolean
-timeline_inputs (gpointer data, CreaseInputs *inputs, CreaseMethods *method, int *reduction)
+timeline_inputs (gpointer data, CreaseTimelineRun *run)
 {
   CreaseWindow *self = data;
   const CreaseImage *tn = crease_document_get_image (self->doc, CREASE_ROLE_TN);
 
-  if (!_crease_window_animation_inputs (self, inputs, method))
+  if (!_crease_window_animation_inputs (self, &run->inputs, &run->method))
     return FALSE;
-  *reduction = MAX (tn->width, tn->height) > TIMELINE_FULL_SIZE
-               ? crease_reduction_for (inputs, 2) : 1;
+  if (!_crease_window_sequence_fill_run (self, run))
+    run->reduction = MAX (tn->width, tn->height) > TIMELINE_FULL_SIZE
+                     ? crease_reduction_for (&run->inputs, 2) : 1;
   return TRUE;
+}
+
+static void
+timeline_moved (gpointer data, int frame)
+{
+  _crease_window_sequence_moved (data, frame);
 }
 
 static void
@@ -62,6 +69,7 @@ _crease_window_animation_drop (CreaseWindow *self)
 {
   if (self->timeline)
     crease_timeline_drop (self->timeline);
+  _crease_window_sequence_update (self);
 }
 
 static void
@@ -82,7 +90,7 @@ void
 _crease_window_animation_init (CreaseWindow *self)
 {
   self->timeline = crease_timeline_new (GTK_BOX (self->timeline_box), timeline_inputs,
-                                        timeline_show, self);
+                                        timeline_show, timeline_moved, self);
 }
 
 void

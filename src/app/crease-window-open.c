@@ -6,6 +6,7 @@
 #include <glib/gi18n.h>
 #include <string.h>
 
+#include "crease-demo.h"
 #include "crease-error.h"
 #include "crease-window-private.h"
 
@@ -292,3 +293,49 @@ _crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, do
   return TRUE;
 }
 
+/* A saved demo names no photo: its photos are the photo demo's (a map of their size) or
+ * generated again, at the size of its map. */
+gboolean
+_crease_window_fill_demo (const CreaseProject *project, CreaseInputs *inputs,
+                          GPtrArray *problems, const char *path)
+{
+  CreaseInputs demo;
+  int size = project->labels ? project->labels->width : 512;
+  g_autoptr (GError) error = NULL;
+
+  crease_inputs_init (&demo);
+  if (project->labels && project->labels->height != size)
+    size = 512;
+  /* A map of the photo demo's size was painted on its photos; the drawn demo is 512. */
+  if (size == CREASE_DEMO_PHOTOS_SIZE ? !crease_demo_photos (&demo, &error)
+      : !crease_demo_generate (CLAMP (size, 256, 4096), &demo, &error))
+    {
+      g_ptr_array_add (problems, g_steal_pointer (&error));
+      crease_inputs_clear (&demo);
+      return FALSE;
+    }
+  for (int role = 0; role < 3; role++)
+    {
+      const CreaseImage *image = demo.image[role];
+
+      inputs->image[role] = crease_image_ref (demo.image[role]);
+      g_clear_pointer (&inputs->landmarks[role], crease_landmarks_free);
+      if (project->landmarks[role] == NULL)
+        continue;
+      if (crease_landmarks_check (project->landmarks[role], image->width, image->height,
+                                  _(crease_role_name (role)), &error))
+        inputs->landmarks[role] = crease_landmarks_copy (project->landmarks[role]);
+      else
+        {
+          g_prefix_error (&error, "%s: ", path);
+          g_ptr_array_add (problems, g_steal_pointer (&error));
+        }
+    }
+  g_clear_pointer (&inputs->labels, crease_labels_free);
+  if (project->labels && project->labels->width == demo.image[CREASE_ROLE_SE]->width
+      && project->labels->height == demo.image[CREASE_ROLE_SE]->height)
+    inputs->labels = crease_labels_copy (project->labels);
+  inputs->params = project->params;
+  crease_inputs_clear (&demo);
+  return TRUE;
+}

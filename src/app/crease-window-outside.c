@@ -69,6 +69,13 @@ outside_text (const char *path, const CreaseProject *project)
         g_string_append_c (s, '\n');
         g_string_append_printf (s, _("• the %s photo “%s”"), _(crease_role_name (role)), photo);
       }
+  if (project->sequence_outside)
+    {
+      g_autofree char *sequence = g_filename_display_name (project->sequence_path);
+
+      g_string_append_c (s, '\n');
+      g_string_append_printf (s, _("• the source sequence “%s”"), sequence);
+    }
   g_string_append (s, "\n\n");
   g_string_append (s, _("A project from someone else could make Crease read any image you "
                         "can read and copy it into the result. Open it only if you trust "

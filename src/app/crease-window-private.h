@@ -15,6 +15,8 @@
 
 G_BEGIN_DECLS
 
+typedef struct _CreaseWindowSequence CreaseWindowSequence;
+
 typedef enum {
   CREASE_MESSAGE_OTHER,           /* said once, dismissed by the user or the next message */
   CREASE_MESSAGE_CHECK,           /* why no run starts: goes when a run starts */
@@ -70,6 +72,7 @@ struct _CreaseWindow {
   char *last_folder;              /* where the last chooser went: the next starts there */
   GtkWidget *timeline_box;        /* under the source expression */
   CreaseTimeline *timeline;
+  CreaseWindowSequence *sequence; /* a source sequence (crease-window-sequence.c) */
 };
 
 void _crease_window_hide_message (CreaseWindow *window);
@@ -127,5 +130,37 @@ void _crease_window_animation_drop (CreaseWindow *window);
  * FALSE with the reason said in the message bar. */
 gboolean _crease_window_animation_inputs (CreaseWindow *window, CreaseInputs *out,
                                           CreaseMethods *method);
+
+/* A source sequence as the source expression (crease-window-sequence.c): win.open-sequence,
+ * the bar under the timeline with the neutral and key frames. */
+void _crease_window_sequence_class_init (GtkWidgetClass *widget_class);
+void _crease_window_sequence_init (CreaseWindow *window);
+void _crease_window_sequence_dispose (CreaseWindow *window);
+/* Whether the document's source pair are frames of the sequence opened. */
+gboolean _crease_window_sequence_active (CreaseWindow *window);
+/* The document changed: the timeline and the bar follow whether it is on a sequence. */
+void _crease_window_sequence_update (CreaseWindow *window);
+/* The playhead is at @frame (-1: none): the source view shows that frame, except the key
+ * frame while the brush is the tool. */
+void _crease_window_sequence_moved (CreaseWindow *window, int frame);
+/* On a sequence: fills @run's sequence part and returns TRUE. */
+gboolean _crease_window_sequence_fill_run (CreaseWindow *window, CreaseTimelineRun *run);
+/* The sequence into @project (its path, neutral and key frames), with no path for the
+ * source photos, which are its frames. */
+void _crease_window_sequence_fill_project (CreaseWindow *window, CreaseProject *project);
+/* For a project with a sequence: reads it on a thread, then goes on with
+ * _crease_window_open_read_with() (@project and @problems taken over); FALSE when it
+ * cannot (a problem added to @problems), and the caller goes on without it. */
+gboolean _crease_window_sequence_open_project (CreaseWindow *window, const char *path,
+                                               CreaseProject *project, GPtrArray *problems,
+                                               gboolean remember);
+/* In crease-window-project.c: the rest of opening @project from @path (both taken over),
+ * its source pair from @sources (nullable: from its photos). */
+void _crease_window_open_read_with (CreaseWindow *window, const char *path,
+                                    CreaseProject *project, GPtrArray *problems,
+                                    gboolean remember, const CreaseInputs *sources);
+/* In crease-window-open.c: a saved demo's photos (it names none) into @inputs. */
+gboolean _crease_window_fill_demo (const CreaseProject *project, CreaseInputs *inputs,
+                                   GPtrArray *problems, const char *path);
 
 G_END_DECLS

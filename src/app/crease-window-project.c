@@ -184,6 +184,7 @@ autosave_tick (gpointer data)
   if (!_crease_window_is_modified (self) || revision == st->autosaved_revision)
     return G_SOURCE_CONTINUE;
   project = crease_document_to_project (self->doc);
+  _crease_window_sequence_fill_project (self, project);
   if (st->own == NULL)
     st->own = crease_autosave_new (&error);
   if (st->own != NULL && crease_autosave_write (st->own, project, st->path, &error))
@@ -274,57 +275,10 @@ problems_text (const char *path, GPtrArray *problems)
   return g_string_free (s, FALSE);
 }
 
-/* A saved demo names no photo: its photos are the photo demo's (a map of their size) or
- * generated again, at the size of its map. */
-static gboolean
-fill_demo (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *problems,
-           const char *path)
-{
-  CreaseInputs demo;
-  int size = project->labels ? project->labels->width : 512;
-  g_autoptr (GError) error = NULL;
-
-  crease_inputs_init (&demo);
-  if (project->labels && project->labels->height != size)
-    size = 512;
-  /* A map of the photo demo's size was painted on its photos; the drawn demo is 512. */
-  if (size == CREASE_DEMO_PHOTOS_SIZE ? !crease_demo_photos (&demo, &error)
-      : !crease_demo_generate (CLAMP (size, 256, 4096), &demo, &error))
-    {
-      g_ptr_array_add (problems, g_steal_pointer (&error));
-      crease_inputs_clear (&demo);
-      return FALSE;
-    }
-  for (int role = 0; role < 3; role++)
-    {
-      const CreaseImage *image = demo.image[role];
-
-      inputs->image[role] = crease_image_ref (demo.image[role]);
-      g_clear_pointer (&inputs->landmarks[role], crease_landmarks_free);
-      if (project->landmarks[role] == NULL)
-        continue;
-      if (crease_landmarks_check (project->landmarks[role], image->width, image->height,
-                                  _(crease_role_name (role)), &error))
-        inputs->landmarks[role] = crease_landmarks_copy (project->landmarks[role]);
-      else
-        {
-          g_prefix_error (&error, "%s: ", path);
-          g_ptr_array_add (problems, g_steal_pointer (&error));
-        }
-    }
-  g_clear_pointer (&inputs->labels, crease_labels_free);
-  if (project->labels && project->labels->width == demo.image[CREASE_ROLE_SE]->width
-      && project->labels->height == demo.image[CREASE_ROLE_SE]->height)
-    inputs->labels = crease_labels_copy (project->labels);
-  inputs->params = project->params;
-  crease_inputs_clear (&demo);
-  return TRUE;
-}
-
-/* The rest of opening @project_in, read from @path (both taken over). */
-static void
-open_read (CreaseWindow *self, const char *path, CreaseProject *project_in,
-           GPtrArray *problems_in, gboolean remember)
+void
+_crease_window_open_read_with (CreaseWindow *self, const char *path, CreaseProject *project_in,
+                               GPtrArray *problems_in, gboolean remember,
+                               const CreaseInputs *sources)
 {
   CreaseWindowProject *st = state (self);
   g_autoptr (GPtrArray) problems = problems_in;
@@ -336,7 +290,19 @@ open_read (CreaseWindow *self, const char *path, CreaseProject *project_in,
   crease_inputs_init (&inputs);
   crease_project_open_photos (project, &inputs, problems);
   if (crease_project_is_demo (project))
-    fill_demo (project, &inputs, problems, path);
+    _crease_window_fill_demo (project, &inputs, problems, path);
+  for (int role = 0; sources && role < 2; role++)
+    {
+      g_clear_pointer (&inputs.image[role], crease_image_unref);
+      g_clear_pointer (&inputs.landmarks[role], crease_landmarks_free);
+      inputs.image[role] = crease_image_ref (sources->image[role]);
+      inputs.landmarks[role] = crease_landmarks_copy (sources->landmarks[role]);
+    }
+  if (sources && sources->labels)
+    {
+      g_clear_pointer (&inputs.labels, crease_labels_free);
+      inputs.labels = crease_labels_copy (sources->labels);
+    }
 
   for (int role = 0; role < 3; role++)
     if (inputs.image[role] != NULL && inputs.image[role]->warning != NULL)
@@ -387,6 +353,15 @@ open_read (CreaseWindow *self, const char *path, CreaseProject *project_in,
     }
 }
 
+/* The rest of opening @project_in, read from @path (both taken over). */
+static void
+open_read (CreaseWindow *self, const char *path, CreaseProject *project_in,
+           GPtrArray *problems_in, gboolean remember)
+{
+  if (!_crease_window_sequence_open_project (self, path, project_in, problems_in, remember))
+    _crease_window_open_read_with (self, path, project_in, problems_in, remember, NULL);
+}
+
 /* Photos outside the project's folder are read only once the user agreed
  * (@allow_outside: a recovery copy, whose photos all lie outside the cache). */
 static gboolean
@@ -428,6 +403,7 @@ save_to (CreaseWindow *self, const char *path)
   g_autoptr (GError) error = NULL;
   char *canonical;
 
+  _crease_window_sequence_fill_project (self, project);
   if (!crease_project_save (project, path, &error))
     {
       g_autofree char *text = g_strdup_printf (_("Not saved: %s"), error->message);

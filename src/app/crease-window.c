@@ -455,6 +455,9 @@ apply_tool (CreaseWindow *self)
       crease_brush_tool_set_active (self->brush, FALSE);
       crease_landmark_tool_activate (self->landmarks[CREASE_ROLE_SE]);
     }
+  /* Painting shows the key frame of a sequence. */
+  if (self->timeline)
+    _crease_window_sequence_moved (self, crease_timeline_frame (self->timeline));
 }
 
 static void
@@ -599,6 +602,7 @@ crease_window_dispose (GObject *object)
   /* The worker first: it joins its thread and drops an undelivered reply. Then the
    * widgets, which hold the tools, then the tools. */
   g_clear_pointer (&self->worker, crease_worker_free);
+  _crease_window_sequence_dispose (self);
   _crease_window_animation_dispose (self);
   _crease_window_detect_dispose (self);
   _crease_window_project_dispose (self);
@@ -725,6 +729,7 @@ crease_window_class_init (CreaseWindowClass *klass)
   _crease_window_repair_class_init (widget_class);
   _crease_window_regions_class_init (widget_class);
   _crease_window_animation_class_init (widget_class);
+  _crease_window_sequence_class_init (widget_class);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, recent_menu);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, start_page);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, start_new);
@@ -794,6 +799,7 @@ crease_window_init (CreaseWindow *self)
   _crease_window_project_init (self);
   _crease_window_repair_init (self);
   _crease_window_animation_init (self);
+  _crease_window_sequence_init (self);
   crease_brush_tool_set_radius_notify (self->brush, on_radius_changed, self->side_panel);
   crease_side_panel_setup (self->side_panel, self->doc, self->brush);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);

@@ -216,6 +216,29 @@ append_timeline (GString *s, GtkWidget *w)
   append_line (s, "timeline.label", gtk_label_get_text (GTK_LABEL (label)));
   append_bounds (s, "button.timeline_play", play, w);
   append_bounds (s, "scale.timeline", scale, w);
+  g_string_append_printf (s, "timeline.frames=%d\n",
+                          (int) gtk_adjustment_get_upper (gtk_range_get_adjustment (GTK_RANGE (scale))) + 1);
+  g_string_append_printf (s, "timeline.fill=%g\n", gtk_range_get_fill_level (GTK_RANGE (scale)));
+}
+
+/* A source sequence's bar: what it says, the neutral and key frames, where they are. */
+static void
+append_sequence (GString *s, GtkWidget *w)
+{
+  GtkWidget *label = find (w, by_name, "sequence-label");
+  GtkWidget *neutral = find (w, by_name, "sequence-neutral");
+  GtkWidget *key = find (w, by_name, "sequence-key");
+
+  if (label == NULL || neutral == NULL || key == NULL)
+    return;
+  g_string_append_printf (s, "sequence.shown=%d\n", gtk_widget_get_mapped (label));
+  append_line (s, "sequence.label", gtk_label_get_text (GTK_LABEL (label)));
+  g_string_append_printf (s, "sequence.neutral=%d\n",
+                          gtk_spin_button_get_value_as_int (GTK_SPIN_BUTTON (neutral)));
+  g_string_append_printf (s, "sequence.key=%d\n",
+                          gtk_spin_button_get_value_as_int (GTK_SPIN_BUTTON (key)));
+  append_bounds (s, "spin.sequence_neutral", neutral, w);
+  append_bounds (s, "spin.sequence_key", key, w);
 }
 
 /* Export Animation, when it is open over @window. */
@@ -424,6 +447,7 @@ write_state (CreaseWindow *window, Hook *hook)
   append_suggestion_button (s, "button.discard", "win.discard-suggestion", w, suggested);
   append_keys (s, window, doc);
   append_timeline (s, w);
+  append_sequence (s, w);
   append_dialog (s, window, hook);
   append_layout (s, window);
   g_string_append_printf (s, "window_width=%d\nwindow_height=%d\n", gtk_widget_get_width (w),
@@ -631,6 +655,10 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
         g_signal_connect_object (label, "notify::label", G_CALLBACK (mark_due), window,
                                  G_CONNECT_SWAPPED);
       }
+    label = find (GTK_WIDGET (window), by_name, "sequence-label");
+    if (label)
+      g_signal_connect_object (label, "notify::label", G_CALLBACK (mark_due), window,
+                               G_CONNECT_SWAPPED);
   }
   {
     GtkEventController *keys = gtk_event_controller_key_new ();

@@ -87,6 +87,15 @@ if have_gui
     args: [files('test-live.py'), 'full-size', test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test-live-full-size'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
+  # A source sequence opened through Open Sequence… and its chooser, its key frame set,
+  # the timeline scrubbed over its frames (the source view and the result follow), the
+  # project saved and opened again with it: with the decoder (-Danimate) and dlib.
+  if have_animate and have_detect
+    test('editor-sequence', python3,
+      args: [files('test-sequence.py'), test_editor,
+             meson.project_build_root() / 'meson-logs' / 'gui-test-sequence', crease_cli],
+      env: gui_env, suite: 'gui', timeout: 900, is_parallel: false)
+  endif
   # Suggest Regions, and Detect Landmarks when built with dlib (else its message).
   test('editor-detect', python3,
     args: [files('test-detect.py'), test_editor,
