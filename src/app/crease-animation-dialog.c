@@ -546,6 +546,8 @@ crease_animation_dialog_show (CreaseWindow *window)
     {
       gtk_spin_button_set_value (GTK_SPIN_BUTTON (d->frames),
                                  crease_timeline_n_frames (window->timeline));
+      gtk_spin_button_set_value (GTK_SPIN_BUTTON (d->fps_spin),
+                                 crease_timeline_fps (window->timeline));
       gtk_widget_set_sensitive (d->frames, FALSE);
       gtk_widget_set_sensitive (d->size, FALSE);
     }

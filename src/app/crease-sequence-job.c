@@ -132,8 +132,8 @@ picture (const CreaseImage *frame)
 static CreaseLandmarks *
 detect_frame (const CreaseImage *frame, int index, gpointer data, GError **error)
 {
-  CreaseSequenceJob *job = data;
 #if HAVE_DETECT
+  CreaseSequenceJob *job = data;
   g_autoptr (GError) local = NULL;
   CreaseDetector *detector = crease_detector_get_default (error);
   CreaseLandmarks *landmarks;

@@ -437,6 +437,12 @@ crease_timeline_n_frames (CreaseTimeline *self)
   return self->n_frames;
 }
 
+double
+crease_timeline_fps (CreaseTimeline *self)
+{
+  return self->fps;
+}
+
 gboolean
 crease_timeline_playing (CreaseTimeline *self)
 {

@@ -50,6 +50,7 @@ void crease_timeline_drop (CreaseTimeline *timeline);
 void crease_timeline_set_length (CreaseTimeline *timeline, int n_frames, double fps,
                                  int frame);
 int crease_timeline_n_frames (CreaseTimeline *timeline);
+double crease_timeline_fps (CreaseTimeline *timeline);
 gboolean crease_timeline_playing (CreaseTimeline *timeline);
 /* The frame under the playhead (from 0), and whether the frames are all made. */
 int crease_timeline_frame (CreaseTimeline *timeline);

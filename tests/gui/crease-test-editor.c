@@ -239,6 +239,8 @@ append_sequence (GString *s, GtkWidget *w)
                           gtk_spin_button_get_value_as_int (GTK_SPIN_BUTTON (key)));
   append_bounds (s, "spin.sequence_neutral", neutral, w);
   append_bounds (s, "spin.sequence_key", key, w);
+  if (find (w, by_name, "sequence-stop"))
+    append_bounds (s, "button.sequence_stop", find (w, by_name, "sequence-stop"), w);
 }
 
 /* Export Animation, when it is open over @window. */

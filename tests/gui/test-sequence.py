@@ -105,11 +105,45 @@ def set_key(editor, key):
     xdo('key', 'Tab')
 
 
+def stop_reading(editor, out, clip):
+    """Open Sequence…, then Stop while its frames are read: the document is left as it
+    was (the photos' titles, no sequence)."""
+    before = ed.read_state(editor.state_path)
+    xdo('key', 'ctrl+shift+o')
+    pr.chooser(clip)
+    s = tl.wait_for(editor, lambda s: s.get('sequence.label', '').startswith('Reading'),
+                    'the sequence being read', 60)
+    tl.click_widget(editor, 'button.sequence_stop')
+    s = tl.wait_for(editor, lambda s: s.get('sequence.shown') == '0', 'the reading stopped', 60)
+    log('stopped: title %r, source expression %r, timeline %r'
+        % (s['title'], s['title.se'], s['timeline.label']))
+    assert s['title.se'] == before['title.se'] and s['timeline.frames'] == '48'
+    assert s['revision'] == before['revision'], 'the stopped reading changed the document'
+    ed.screenshot(os.path.join(out, 'seq-0-stopped.png'))
+
+
+def export_sequence(editor, out):
+    """Export Animation on the sequence: its frames, as a WebM of the target's size."""
+    path = os.path.join(out, 'sequence.webm')
+    origin = tl.open_dialog(editor)
+    tl.type_into(editor, 'dialog.file', origin, path)
+    editor.state = ed.read_state(editor.state_path)
+    tl.click_widget(editor, 'dialog.export', origin)
+    s = tl.wait_for(editor, lambda s: 'Exported' in s.get('message', '')
+                    or 'Not exported' in s.get('dialog', ''), 'the export', 400)
+    log('export: %r' % s.get('message'))
+    frames, width, height = tl.webm_summary(path)
+    log('%s: %d frames, %d x %d' % (path, frames, width, height))
+    assert (frames, width, height) == (FRAMES, 1350, 1350), (frames, width, height)
+    assert 'at 12 fps' in s['message'], "the export is not at the sequence's rate"
+
+
 def first_session(exe, out, folder, photos, clip):
     project = os.path.join(folder, 'seq.crease')
     editor = ed.Editor(exe, out, photos)
     try:
         tl.wait_for(editor, lambda s: s.get('generation', '0') != '0', 'a first result', 120)
+        stop_reading(editor, out, clip)
         xdo('key', 'ctrl+shift+o')
         pr.chooser(clip)
         s = tl.wait_for(editor, lambda s: s.get('sequence.label', '').startswith('Reading'),
@@ -140,6 +174,7 @@ def first_session(exe, out, folder, photos, clip):
         same = tl.view_change(a, again, editor, 'te')
         log('frame 1 shown again: %.3f %% of the result differs' % same)
         assert same < 0.5, 'frame 1 is not shown the same way twice'
+        export_sequence(editor, out)
         xdo('key', 'ctrl+s')
         pr.chooser(project)
         tl.wait_for(editor, lambda s: s.get('title') == 'seq.crease — Crease', 'the save')
