@@ -81,7 +81,7 @@ options_init (Options *o)
 #define COMMON_ENTRIES(o) \
   { "method", 0, 0, G_OPTION_ARG_STRING, &(o)->method, "dawf (default), eri, vtc, md or warp", "M" }, \
   { "geometry", 0, 0, G_OPTION_ARG_STRING, &(o)->geometry, \
-    "how the landmarks move: dawf (eq. 1, the default), motion (eq. 1's scaling of the motion, doc/algorithm.md §2) or tent (§13)", "dawf|motion|tent" }, \
+    "how the landmarks move: motion (eq. 1's scaling of the motion, the default; doc/algorithm.md §2), dawf (eq. 1 as the paper writes it) or tent (§13)", "motion|dawf|tent" }, \
   { "d0", 0, 0, G_OPTION_ARG_STRING, &(o)->d0, "attenuation width in pixels (5; 0 = off; up to 10000)", "D" }, \
   { "eri-sigma", 0, 0, G_OPTION_ARG_STRING, &(o)->sigma, "ERI smoothing σ (1; 0 to 100)", "S" }, \
   { "eri-epsilon", 0, 0, G_OPTION_ARG_STRING, &(o)->epsilon, "ERI ε (1; 1e-6 to 255)", "E" }, \

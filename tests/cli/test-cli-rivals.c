@@ -240,7 +240,7 @@ test_md_parameters (void)
 }
 
 /* --geometry: "dawf", "motion" or "tent" exactly, synth only (map --aligned has no
- * geometry); the report names the one used; "dawf" is the default to the byte. */
+ * geometry); the report names the one used; "motion" is the default to the byte. */
 static void
 test_geometry_option (void)
 {
@@ -286,7 +286,7 @@ test_geometry_option (void)
                         "--target-neutral", tn, "--regions", labels, "--output", plain, NULL),
                    ==, 0);
   g_assert_cmpint (cli (NULL, "synth", "--source-neutral", sn, "--source-expression", se,
-                        "--target-neutral", tn, "--regions", labels, "--geometry", "dawf",
+                        "--target-neutral", tn, "--regions", labels, "--geometry", "motion",
                         "--output", out, NULL), ==, 0);
   g_assert_true (g_file_get_contents (plain, &a, &na, NULL));
   g_assert_true (g_file_get_contents (out, &b, &nb, NULL));
@@ -301,11 +301,11 @@ test_geometry_option (void)
   g_assert_true (g_file_get_contents (out, &b, &nb, NULL));
   g_assert_false (na == nb && memcmp (a, b, na) == 0);
   g_assert_cmpint (cli (NULL, "synth", "--source-neutral", sn, "--source-expression", se,
-                        "--target-neutral", tn, "--regions", labels, "--geometry", "motion",
+                        "--target-neutral", tn, "--regions", labels, "--geometry", "dawf",
                         "--output", out, "--report", report, NULL), ==, 0);
   g_assert_true (json_parser_load_from_file (parser, report, NULL));
   g_assert_cmpstr (json_object_get_string_member (json_node_get_object (
-                     json_parser_get_root (parser)), "geometry"), ==, "motion");
+                     json_parser_get_root (parser)), "geometry"), ==, "dawf");
   g_clear_pointer (&b, g_free);
   g_assert_true (g_file_get_contents (out, &b, &nb, NULL));
   g_assert_false (na == nb && memcmp (a, b, na) == 0);

@@ -472,16 +472,16 @@ test_bad_parameters (void)
   /* The geometry: only "dawf", "motion" and "tent", exactly. */
   q = load_broken (&t, "\"geometry\":\"tent\"", "\"geometry\":\"Tent\"", 1,
                    CREASE_ERROR_FORMAT, "geometry");
-  g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_DAWF);
+  g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_MOTION);
   g_assert_cmpint (q->params.detail, ==, CREASE_DETAIL_FOLDS);
   g_clear_pointer (&q, crease_project_free);
   q = load_broken (&t, "\"geometry\":\"tent\"", "\"geometry\":1", 1,
                    CREASE_ERROR_FORMAT, "geometry");
-  g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_DAWF);
+  g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_MOTION);
   g_clear_pointer (&q, crease_project_free);
   q = load_broken (&t, "\"geometry\":\"tent\"", "\"geometry\":\"Motion\"", 1,
                    CREASE_ERROR_FORMAT, "“motion”");
-  g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_DAWF);
+  g_assert_cmpint (q->params.geometry, ==, CREASE_GEOMETRY_MOTION);
   tree_clear (&t);
 }
 

@@ -315,7 +315,8 @@ test_aligned_defaults_are_paper (void)
   crease_inputs_clear (&c.in);
 }
 
-/* Landmark mode: AUTO is the improvements, and the switches re-run only what they touch. */
+/* Landmark mode: AUTO is the improvements, the geometry the motion form, and the switches
+ * re-run only what they touch. */
 static void
 test_landmark_defaults_and_cache (void)
 {
@@ -330,6 +331,7 @@ test_landmark_defaults_and_cache (void)
   first = crease_pipeline_run (p, &c.in, CREASE_METHOD_DAWF, 0, NULL, &error);
   g_assert_no_error (error);
   g_assert_cmpint (first->detail, ==, CREASE_DETAIL_FOLDS);
+  g_assert_cmpint (first->geometry, ==, CREASE_GEOMETRY_MOTION);
   g_assert_cmpint (first->mouth, ==, CREASE_MOUTH_SOURCE);
   g_assert_cmpint (first->align_source, ==, CREASE_ALIGN_ON);
   g_assert_cmpint (first->colour, ==, CREASE_COLOUR_KEEP_CHROMA);

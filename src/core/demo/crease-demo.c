@@ -179,7 +179,9 @@ crease_demo_generate (int size, CreaseInputs *inputs, GError **error)
   crease_demo_paint_labels (inputs->labels, &faces[CREASE_ROLE_SE]);
   crease_params_init (&inputs->params);
   /* The drawn faces have no skin that changes with the expression (their grain is a hash
-   * of the pixel): the paper's detail, on which the tests that draw them measure. */
+   * of the pixel): the paper's detail and geometry, on which the tests that draw them
+   * measure. */
   inputs->params.detail = CREASE_DETAIL_ALL;
+  inputs->params.geometry = CREASE_GEOMETRY_DAWF;
   return TRUE;
 }

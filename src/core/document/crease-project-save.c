@@ -199,7 +199,7 @@ add_parameters (JsonBuilder *b, const CreaseParams *params)
       json_builder_set_member_name (b, "detail");
       json_builder_add_string_value (b, crease_detail_mode_name (params->detail));
     }
-  if (params->geometry != CREASE_GEOMETRY_DAWF)
+  if (params->geometry != CREASE_GEOMETRY_MOTION)
     {
       json_builder_set_member_name (b, "geometry");
       json_builder_add_string_value (b, crease_geometry_name (params->geometry));

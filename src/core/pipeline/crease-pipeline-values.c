@@ -188,7 +188,7 @@ crease_params_init (CreaseParams *params)
   params->align_source = CREASE_ALIGN_AUTO;
   params->colour = CREASE_COLOUR_AUTO;
   params->detail = CREASE_DETAIL_AUTO;
-  params->geometry = CREASE_GEOMETRY_DAWF;
+  params->geometry = CREASE_GEOMETRY_MOTION;
   params->d0 = 5.0;
   params->eri_sigma = 1.0;
   params->eri_epsilon = 1.0;

@@ -118,7 +118,7 @@ typedef struct {
   CreaseAlignMode align_source;
   CreaseColourMode colour;
   CreaseDetailMode detail;
-  CreaseGeometry geometry;    /* DAWF by default */
+  CreaseGeometry geometry;    /* MOTION by default; DAWF is the paper */
 } CreaseParams;
 
 void crease_params_init (CreaseParams *params);
