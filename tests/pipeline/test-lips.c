@@ -61,7 +61,9 @@ test_lost_lip (void)
  * a triangle edge at the bow, 87 and 66 degrees sharper than the target's own (a tent
  * of skin over the lip's middle). With the outer lips' edges drawn along vertices of
  * the mesh (doc/algorithm.md §3) they turn at most 9 degrees more than the target's,
- * the worst of it now on the inner lip, and nothing folds. */
+ * the worst of it now on the inner lip, and nothing folds. With the inner lip's ring
+ * kept as mesh edges (§3), no triangle spans 092's closed mouth: such needles went down
+ * to 0.47 degrees as the smile opened it, and now every angle is over 1 degree. */
 static void
 test_outer_lip (void)
 {
@@ -77,6 +79,7 @@ test_outer_lip (void)
                       r->mesh_min_angle_deg);
       g_assert_cmpint (r->mesh_inverted, ==, 0);
       g_assert_cmpfloat (r->lip_line.kink_deg, <, 15);
+      g_assert_cmpfloat (r->mesh_min_angle_deg, >, 1);
     }
 }
 

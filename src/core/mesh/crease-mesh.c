@@ -11,6 +11,7 @@
 #include "crease-delaunay.h"
 #include "crease-error.h"
 #include "crease-lip-curve.h"
+#include "crease-lip-ring.h"
 #include "crease-mesh.h"
 #include "crease-mesh-private.h"
 #include "crease-topology-private.h"
@@ -607,6 +608,11 @@ topology_from (CreaseDelaunay *d, const GArray *positions, const GArray *curve,
   fill_vertices (topology, positions, on_curve, &new_of_old);
   fill_curves (topology, curve, new_of_old);
   topology->triangles = crease_delaunay_triangles (d, &topology->n_triangles, &neighbours);
+  /* Only round a mouth that has its lips' curves (a usable ring, doc/algorithm.md §3). */
+  if (curve->len > 0)
+    crease_lip_ring_separate (topology->triangles, neighbours, topology->n_triangles,
+                              (const CreasePoint *) positions->data, positions->len,
+                              on_curve);
   for (int k = 0; k < 3 * topology->n_triangles; k++)
     topology->triangles[k] = new_of_old[topology->triangles[k]];
   build_edges (topology, neighbours);

@@ -3,6 +3,7 @@ core_sources += files(
   'crease-delaunay.c',
   'crease-lip-curve.c',
   'crease-lip-line.c',
+  'crease-lip-ring.c',
   'crease-mesh-place.c',
   'crease-mesh-unfold.c',
   'crease-mesh.c',
