@@ -216,23 +216,51 @@ test_smile_webm (void)
   g_assert_cmpint (json_object_get_int_member (seq, "region_pixels"), >, 0);
   g_assert_cmpfloat (json_object_get_double_member (seq, "cold_run_ms"), >, 0);
   g_assert_cmpfloat (json_object_get_double_member (seq, "warm_run_ms"), >, 0);
-  /* Frame 1 is the neutral; the middle one shows the smile; the last is the neutral
-   * again, with no drift. (A run whose source pair is one photo twice is not F_tn to the
-   * bit: the mesh moves it a little, 2.5 grey levels on 136 -> 002, in synth too.) The
-   * last frame's landmarks are detected on the encoded video and smoothed with their
-   * neighbours, so its distance from the first follows how the codec renders the
-   * animation: 0.23 grey levels with a mesh without the lip-edge vertices, 0.87 with
-   * them (the same video through either mesh gives the same figure); the smile itself is
-   * 2.7-3.3. */
+  /* Frame 1 is the neutral and the middle one shows the smile. (A run whose source pair
+   * is one photo twice is not F_tn to the bit: the mesh moves it a little, 2.5 grey
+   * levels on 136 -> 002, in synth too.) */
+  first = output_frame (output, 1);
+  middle = output_frame (output, SMILE_FRAMES / 2 + 1);
+  g_test_message ("first from 002 %.3f; middle from first %.3f",
+                  mean_difference (first, target), mean_difference (middle, first));
+  g_assert_cmpfloat (mean_difference (first, target), <, 4);
+  g_assert_cmpfloat (mean_difference (middle, first), >, 1.5);
+}
+
+/* The same animation as frames: the last is the neutral again, with no drift. Its
+ * source frame is the first one to the bit, and so is the result. (Through the WebM the
+ * two differ by the codec: its first frame is a key frame, its last is predicted, and
+ * the landmarks detected on them differ by a pixel or so along the whole face outline:
+ * the results' frames differed by 0.23-0.87 grey levels, all over the face, as small
+ * changes of the video moved the codec's rendering; that measured the codec.) */
+static void
+test_smile_frames (void)
+{
+  g_autofree char *sn = test_face_file ("neutral/136.jpg");
+  g_autofree char *se = test_face_file ("smiling/136.jpg");
+  g_autofree char *regions = test_face_file ("smiling/136.labels.png");
+  g_autofree char *frames = tmp ("smile-frames");
+  g_autofree char *pattern = g_build_filename (frames, "frame-%04d.png", NULL);
+  g_autofree char *output = tmp ("smile-frames-out");
+  g_autofree char *report = tmp ("smile-frames.json");
+  g_autofree char *out = NULL, *err = NULL;
+  g_autoptr (CreaseImage) first = NULL, middle = NULL, last = NULL;
+  int status;
+
+  g_assert_cmpint (g_mkdir_with_parents (frames, 0700), ==, 0);
+  status = cli (&out, &err, "animate", "--source-neutral", sn, "--source-expression", se,
+                "--target-neutral", sn, "--regions", regions, "--frames",
+                G_STRINGIFY (SMILE_FRAMES), "--output", pattern, NULL);
+  g_test_message ("%s%s", out, err);
+  g_assert_cmpint (status, ==, 0);
+  g_assert_cmpint (sequence (frames, regions, "5", output, report), ==, 0);
   first = output_frame (output, 1);
   middle = output_frame (output, SMILE_FRAMES / 2 + 1);
   last = output_frame (output, SMILE_FRAMES);
-  g_test_message ("first from 002 %.3f; middle from first %.3f, last from first %.3f",
-                  mean_difference (first, target), mean_difference (middle, first),
-                  mean_difference (last, first));
-  g_assert_cmpfloat (mean_difference (first, target), <, 4);
+  g_test_message ("middle from first %.3f, last from first %.4f",
+                  mean_difference (middle, first), mean_difference (last, first));
   g_assert_cmpfloat (mean_difference (middle, first), >, 1.5);
-  g_assert_cmpfloat (mean_difference (last, first), <, 1.2);
+  g_assert_cmpfloat (mean_difference (last, first), <, 0.01);
 }
 
 /* The new options' values are checked as every parameter is: strictly, in range. */
@@ -283,5 +311,6 @@ main (int argc, char **argv)
   g_test_add_func ("/sequence/refusals", test_refusals);
   g_test_add_func ("/sequence/still", test_still);
   g_test_add_func ("/sequence/smile-webm", test_smile_webm);
+  g_test_add_func ("/sequence/smile-frames", test_smile_frames);
   return g_test_run ();
 }
