@@ -127,7 +127,7 @@ _crease_window_sequence_update (CreaseWindow *self)
     crease_timeline_set_length (self->timeline, n, fps,
                                 active ? frame_of (self, CREASE_ROLE_SE) : 0);
   if (active)
-    say_frame (self, crease_timeline_frame (self->timeline));
+    _crease_window_sequence_moved (self, crease_timeline_frame (self->timeline));
   else
     crease_canvas_set_frame (self->canvas[CREASE_ROLE_SE], NULL);
   if (st->job == NULL)
@@ -142,10 +142,12 @@ _crease_window_sequence_moved (CreaseWindow *self, int frame)
 
   if (st == NULL || !_crease_window_sequence_active (self))
     return;
-  other = frame >= 0 && frame != frame_of (self, CREASE_ROLE_SE);
+  /* The brush paints on the key frame: it stays shown while the brush is the tool. */
+  other = frame >= 0 && frame != frame_of (self, CREASE_ROLE_SE)
+          && g_strcmp0 (self->tool, "brush") != 0;
   crease_canvas_set_frame (self->canvas[CREASE_ROLE_SE],
                            other ? st->source->pictures->pdata[frame] : NULL);
-  say_frame (self, frame);
+  say_frame (self, other ? frame : -1);
 }
 
 gboolean

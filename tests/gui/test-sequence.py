@@ -9,9 +9,12 @@
 #   the timeline has its 7 frames;
 # - the key frame is set to 4 in its spin button: the document is changed (the title's
 #   mark);
+# - Stop while it is read leaves the document as it was;
 # - the timeline is scrubbed with clicks: the source expression view shows the frame
 #   under the playhead and the result follows it (screenshots differ between frames 1 and
-#   4, in both views), once the trough has filled (every frame made);
+#   4, in both views), once the trough has filled (every frame made); with the brush it
+#   shows the key frame, where the regions are painted;
+# - Export Animation writes the sequence's 7 frames at its rate;
 # - Save writes the sequence into the project (relative path, neutral and key frames),
 #   and the project opens again in a new editor with the sequence, its key frame, and
 #   the same picture of frame 4, unchanged.
@@ -174,6 +177,17 @@ def first_session(exe, out, folder, photos, clip):
         same = tl.view_change(a, again, editor, 'te')
         log('frame 1 shown again: %.3f %% of the result differs' % same)
         assert same < 0.5, 'frame 1 is not shown the same way twice'
+        # The brush paints on the key frame: the source view shows it, and says so.
+        xdo('key', 'b')
+        s = tl.wait_for(editor, lambda s: 'the key frame %d shown' % KEY in s.get('sequence.label', ''),
+                        'the key frame shown for the brush')
+        brush = ed.screenshot(os.path.join(out, 'seq-5-brush.png'))
+        changed = tl.view_change(again, brush, editor, 'se')
+        log('brush on frame 1: %r; %.2f %% of the source view changed' % (s['sequence.label'], changed))
+        assert changed > 2.0, 'the brush did not show the key frame'
+        xdo('key', 'l')
+        tl.wait_for(editor, lambda s: 'frame 1 shown' in s.get('sequence.label', ''),
+                    'frame 1 shown again with the landmark tool')
         export_sequence(editor, out)
         xdo('key', 'ctrl+s')
         pr.chooser(project)
