@@ -45,7 +45,8 @@ measure (CreaseTopology *topo, const CreaseLandmarks *tn, const CreaseLandmarks 
   g_assert_no_error (error);
   to = crease_mesh_place (topo, te, CREASE_MESH_TARGET_GRID, "te", &error);
   g_assert_no_error (error);
-  g_assert_true (crease_lip_line_measure (topo, from, to, crease_landmarks_iod (tn), &line));
+  g_assert_true (crease_lip_line_measure (topo, from, to, crease_landmarks_iod (tn), FALSE,
+                                          &line));
   return line;
 }
 

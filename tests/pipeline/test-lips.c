@@ -83,11 +83,48 @@ test_outer_lip (void)
     }
 }
 
+/* 030's open smile onto 002 and 136, and 002's onto 136 (closed mouths): the result
+ * fills the opened mouth from the source. Filled inside te's inner-lip polygon, the
+ * opening's edge had corners at the landmarks, 10-15 degrees sharper than the target's
+ * own lips (near 67, the lower lip's middle). Filled inside the curve through them
+ * (doc/algorithm.md §10), and measured on that curve (§9), it turns at most 8 degrees
+ * more, and the fill reaches past the straight runs between the landmarks. */
+static void
+test_inner_lip (void)
+{
+  const double none[3] = { 0, 0, 0 };
+  const char *pairs[][2] = { { "030", "002" }, { "030", "136" }, { "002", "136" } };
+
+  for (guint i = 0; i < G_N_ELEMENTS (pairs); i++)
+    {
+      g_autoptr (CreaseResult) r = warp (pairs[i][0], pairs[i][1], none);
+      const CreaseLabels *mask = r->mouth_mask;
+      const CreaseLandmarks *te = r->landmarks_te;
+      gsize outside = 0;
+
+      g_assert_nonnull (mask);
+      g_assert_cmpint (mask->width, ==, r->width);
+      /* The mask is on the te grid, the landmarks in F_tn's frame. */
+      for (int y = 0; y < mask->height; y++)
+        for (int x = 0; x < mask->width; x++)
+          outside += mask->data[(gsize) y * mask->width + x]
+                     && !crease_point_in_polygon (te->points + 60, 8, x + r->frame_x,
+                                                  y + r->frame_y);
+      g_test_message ("%s -> %s lip kink %.1f deg (near %d), %" G_GSIZE_FORMAT " px filled "
+                      "outside the inner landmarks' polygon", pairs[i][0], pairs[i][1],
+                      r->lip_line.kink_deg, r->lip_line.kink_near, outside);
+      g_assert_cmpint (r->mesh_inverted, ==, 0);
+      g_assert_cmpfloat (r->lip_line.kink_deg, <, 8);
+      g_assert_cmpuint (outside, >, 50);
+    }
+}
+
 int
 main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/lips/lost-lip", test_lost_lip);
   g_test_add_func ("/lips/outer-lip", test_outer_lip);
+  g_test_add_func ("/lips/inner-lip", test_inner_lip);
   return g_test_run ();
 }

@@ -100,3 +100,23 @@ crease_lip_curve_apply (const CreasePoint *points, const int which[4], const dou
     }
   return p;
 }
+
+int
+crease_lip_inner_ring (const CreasePoint *knots, const CreasePoint *points, int per_segment,
+                       CreasePoint *out)
+{
+  const int *arcs[] = { crease_ibug_inner_upper_lip, crease_ibug_inner_lower_lip };
+  int m = 0;
+
+  for (int a = 0; a < 2; a++)
+    for (int k = 0; k < 4; k++)
+      for (int j = 0; j < per_segment; j++)
+        {
+          int which[4];
+          double w[4];
+
+          crease_lip_curve_blend (knots, arcs[a], 5, k, (double) j / per_segment, which, w);
+          out[m++] = crease_lip_curve_apply (points, which, w);
+        }
+  return m;
+}

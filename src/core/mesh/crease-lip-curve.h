@@ -24,4 +24,13 @@ void crease_lip_curve_blend (const CreasePoint *knots, const int *index, int n, 
 CreasePoint crease_lip_curve_apply (const CreasePoint *points, const int which[4],
                                     const double w[4]);
 
+/* The mouth's opening as the result draws it (doc/algorithm.md §9, §10): the closed
+ * ring of the two inner lip arcs (60-64 above, 64-67, 60 below), each the centripetal
+ * Catmull-Rom curve through its landmarks with knots spaced by @knots, applied to
+ * @points, @per_segment points on each of the 8 segments from 60 round to 67 into @out
+ * (room for 8 * @per_segment). Returns the number of points. */
+int crease_lip_inner_ring (const CreasePoint *knots, const CreasePoint *points,
+                           int per_segment, CreasePoint *out);
+#define CREASE_LIP_INNER_SEGMENTS 8
+
 G_END_DECLS

@@ -9,15 +9,18 @@
 #include "crease-lip-curve.h"
 #include "crease-lip-line.h"
 
-/* The inner arcs are the edge of the mouth's opening, straight between landmarks where
- * the result fills it (doc/algorithm.md §10): they are measured on the landmarks'
- * polygons. Carried through the mesh, a curve or even a straight run between two
- * landmarks of a closed target mouth crosses the pixel-wide gap between its lips, which
- * an opened mouth stretches a hundredfold. */
+/* The inner arcs are the edge of the mouth's opening. Where the result fills an opened
+ * mouth it draws them as the curve through their landmarks (crease_lip_inner_ring(),
+ * doc/algorithm.md §10); where it does not, the target's closed lips are only warped, and
+ * between two landmarks of the inner lip lies the strip of triangles across the gap,
+ * straight from landmark to landmark: they are measured on the landmarks' polygons then.
+ * Carried through the mesh, a curve or even a straight run between two landmarks of a
+ * closed target mouth crosses the pixel-wide gap between its lips, which an opened
+ * mouth stretches a hundredfold. */
 static const struct {
   const int *index;
   int n;
-  gboolean curved;
+  gboolean outer;
 } arcs[] = {
   { crease_ibug_outer_upper_lip, G_N_ELEMENTS (crease_ibug_outer_upper_lip), TRUE },
   { crease_ibug_outer_lower_lip, G_N_ELEMENTS (crease_ibug_outer_lower_lip), TRUE },
@@ -39,10 +42,10 @@ lerp (CreasePoint a, CreasePoint b, double ta, double tb, double t)
 }
 
 /* Samples one arc of @v's landmarks into @out (room for (n - 1) * PER_SEGMENT + 1),
- * curved or straight between them. */
+ * curved (its knots spaced by @knots) or straight between them. */
 static int
-sample_arc (const CreasePoint *v, const int *index, int n, gboolean curved,
-            CreasePoint *out)
+sample_arc (const CreasePoint *knots, const CreasePoint *v, const int *index, int n,
+            gboolean curved, CreasePoint *out)
 {
   int m = 0;
 
@@ -58,7 +61,7 @@ sample_arc (const CreasePoint *v, const int *index, int n, gboolean curved,
               out[m++] = lerp (v[index[k]], v[index[k + 1]], 0, PER_SEGMENT, j);
               continue;
             }
-          crease_lip_curve_blend (v, index, n, k, (double) j / PER_SEGMENT, which, w);
+          crease_lip_curve_blend (knots, index, n, k, (double) j / PER_SEGMENT, which, w);
           out[m++] = crease_lip_curve_apply (v, which, w);
         }
     }
@@ -188,23 +191,25 @@ crease_lip_line_turning (const CreasePoint *curve, int n, double h, double *turn
 /* Folds one arc into @line; FALSE when a point of it is in no triangle. */
 static gboolean
 measure_arc (const CreaseTopology *topology, const CreaseMesh *from, const CreaseMesh *to,
-             double iod, int a, CreaseLipLine *line)
+             double iod, int a, gboolean opening_drawn, CreaseLipLine *line)
 {
+  const CreasePoint *knots = from->vertices;
+  gboolean curved = arcs[a].outer || opening_drawn;
   int cap = (arcs[a].n - 1) * PER_SEGMENT + 1, n;
   CreasePoint *target = g_new (CreasePoint, cap), *result = g_new (CreasePoint, cap);
   double *turn_t = g_new (double, cap), *turn_r = g_new (double, cap);
   g_autoptr (GArray) tris = NULL;
   gboolean ok = TRUE;
 
-  n = sample_arc (from->vertices, arcs[a].index, arcs[a].n, arcs[a].curved, target);
-  if (arcs[a].curved)
+  n = sample_arc (knots, from->vertices, arcs[a].index, arcs[a].n, curved, target);
+  if (arcs[a].outer)
     {
       tris = candidates (topology, from->vertices, target, n, 1.0);
       for (int i = 0; i < n && ok; i++)
         ok = carry (topology, tris, from->vertices, to->vertices, target[i], &result[i]);
     }
   else
-    sample_arc (to->vertices, arcs[a].index, arcs[a].n, FALSE, result);
+    sample_arc (knots, to->vertices, arcs[a].index, arcs[a].n, curved, result);
   if (ok)
     {
       crease_lip_line_turning (target, n, CREASE_LIP_LINE_SCALE * iod, turn_t);
@@ -232,7 +237,8 @@ measure_arc (const CreaseTopology *topology, const CreaseMesh *from, const Creas
 
 gboolean
 crease_lip_line_measure (const CreaseTopology *topology, const CreaseMesh *from,
-                         const CreaseMesh *to, double iod, CreaseLipLine *line)
+                         const CreaseMesh *to, double iod, gboolean opening_drawn,
+                         CreaseLipLine *line)
 {
   g_return_val_if_fail (topology != NULL && from != NULL && to != NULL && line != NULL,
                         FALSE);
@@ -242,7 +248,7 @@ crease_lip_line_measure (const CreaseTopology *topology, const CreaseMesh *from,
   line->kink_near = -1;
   line->turn_deg = 0;
   for (guint a = 0; a < G_N_ELEMENTS (arcs); a++)
-    if (!measure_arc (topology, from, to, iod, a, line))
+    if (!measure_arc (topology, from, to, iod, a, opening_drawn, line))
       {
         line->kink_deg = line->turn_deg = NAN;
         line->kink_near = -1;

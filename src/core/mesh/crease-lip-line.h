@@ -20,13 +20,17 @@ typedef struct {
  * points this far along the curve on either side. */
 #define CREASE_LIP_LINE_SCALE 0.02
 
-/* Measures @to's lip lines: the lip arcs of @from's landmarks (a centripetal
+/* Measures @to's lip lines: the outer lip arcs of @from's landmarks (a centripetal
  * Catmull-Rom curve through the landmarks of each arc, from corner to corner) carried
  * point by point through the piecewise affine map of @from's mesh onto @to's (the map
- * the result's pixels are sampled by, inverted). @iod is @from's eye distance. Returns
- * FALSE (and @line's figures NAN) when a sampled point lies in no triangle of @from. */
+ * the result's pixels are sampled by, inverted); the inner arcs as the result draws the
+ * opening: when @opening_drawn (the result fills the opened mouth), the curve through
+ * each image's inner-lip landmarks (crease_lip_inner_ring()'s, knots from @from), else
+ * their polygons. @iod is @from's eye distance. Returns FALSE (and @line's figures NAN)
+ * when a sampled point lies in no triangle of @from. */
 gboolean crease_lip_line_measure (const CreaseTopology *topology, const CreaseMesh *from,
-                                  const CreaseMesh *to, double iod, CreaseLipLine *line);
+                                  const CreaseMesh *to, double iod, gboolean opening_drawn,
+                                  CreaseLipLine *line);
 
 /* The turning of a curve of @n points at arc length @h either side of each point, in
  * degrees, into @turn (NAN where the curve is shorter than @h on a side). */

@@ -239,7 +239,7 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
   se_box = crease_image_to_float (se_compact);
   if (!crease_mouth_fill (p->mouth_mask, se_box,
                           p->mesh_landmarks[CREASE_ROLE_SE], p->mesh_landmarks[CREASE_ROLE_TE],
-                          out, &p->mouth_solver,
+                          p->mesh_landmarks[CREASE_ROLE_TN], out, &p->mouth_solver,
                           error))
     {
       crease_stage_invalidate (&p->plane_stage[CREASE_ROLE_TN]);

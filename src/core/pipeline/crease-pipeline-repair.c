@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "crease-facebox.h"
+#include "crease-mouth.h"
 #include "crease-pipeline-private.h"
 
 /* doc/algorithm.md §3: the largest landmark change that unfolding may make, times IOD. */
@@ -233,7 +234,11 @@ crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result)
       result->mesh_min_angle_deg = MIN (result->mesh_min_angle_deg, p->min_angle[r]);
     }
   crease_lip_line_measure (p->topology, p->mesh[CREASE_ROLE_TN], p->mesh[CREASE_ROLE_TE],
-                           iod_of (p, CREASE_ROLE_TN), &result->lip_line);
+                           iod_of (p, CREASE_ROLE_TN),
+                           p->mouth_used == CREASE_MOUTH_SOURCE
+                           && crease_mouth_opens (p->mesh_landmarks[CREASE_ROLE_TE],
+                                                  p->mesh_landmarks[CREASE_ROLE_TN]),
+                           &result->lip_line);
   g_clear_pointer (&result->landmarks_te, crease_landmarks_free);
   result->landmarks_te = crease_landmarks_copy (p->mesh_landmarks[CREASE_ROLE_TE]);
   /* The meshes are placed in the face boxes' coordinates: back into F_tn's. */

@@ -6,12 +6,16 @@
 #include <string.h>
 
 #include "crease-facebox.h"
+#include "crease-lip-curve.h"
 #include "crease-mouth.h"
 #include "crease-plane.h"
 #include "crease-regions.h"
 
 #define INNER_FIRST 60
 #define INNER_N 8
+/* Points of the drawn opening on each segment between two inner-lip landmarks. */
+#define RING_PER_SEGMENT 8
+#define RING_N (CREASE_LIP_INNER_SEGMENTS * RING_PER_SEGMENT)
 #define MARGIN 2
 /* The colour taken from the target's lips fades out over this share of the IOD inside
  * the mouth (doc/algorithm.md §10); below CHROMA_DARK grey levels of the source the
@@ -33,33 +37,41 @@ crease_mouth_inner_area (const CreaseLandmarks *lm)
   return fabs (a) / 2;
 }
 
+gboolean
+crease_mouth_opens (const CreaseLandmarks *te, const CreaseLandmarks *tn)
+{
+  double iod = crease_landmarks_iod (tn);
+  double a_te = crease_mouth_inner_area (te), a_tn = crease_mouth_inner_area (tn);
+
+  g_return_val_if_fail (te->n >= CREASE_N_IBUG && tn->n >= CREASE_N_IBUG, FALSE);
+  /* doc/algorithm.md §10 is ours here: "more than" is read with a margin, so
+   * that the 0.01 IOD held between the lips of a repaired closed mouth fills nothing. */
+  return a_te > 1.2 * a_tn && a_te - a_tn > 0.01 * iod * iod;
+}
+
 CreaseLabels *
 crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn, int width,
                    int height)
 {
-  const CreasePoint *poly = &te->points[INNER_FIRST];
-  double iod = crease_landmarks_iod (tn);
-  double a_te = crease_mouth_inner_area (te), a_tn = crease_mouth_inner_area (tn);
+  CreasePoint ring[RING_N];
   g_autoptr (CreaseLabels) mask = NULL;
   double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
   gsize count = 0;
 
-  g_return_val_if_fail (te->n >= CREASE_N_IBUG && tn->n >= CREASE_N_IBUG, NULL);
-  /* doc/algorithm.md §10 is ours here: "more than" is read with a margin, so
-   * that the 0.01 IOD held between the lips of a repaired closed mouth fills nothing. */
-  if (a_te <= 1.2 * a_tn || a_te - a_tn <= 0.01 * iod * iod)
+  if (!crease_mouth_opens (te, tn))
     return NULL;
-  for (int i = 0; i < INNER_N; i++)
+  crease_lip_inner_ring (tn->points, te->points, RING_PER_SEGMENT, ring);
+  for (int i = 0; i < RING_N; i++)
     {
-      x0 = MIN (x0, poly[i].x);
-      x1 = MAX (x1, poly[i].x);
-      y0 = MIN (y0, poly[i].y);
-      y1 = MAX (y1, poly[i].y);
+      x0 = MIN (x0, ring[i].x);
+      x1 = MAX (x1, ring[i].x);
+      y0 = MIN (y0, ring[i].y);
+      y1 = MAX (y1, ring[i].y);
     }
   mask = crease_labels_new (width, height);
   for (int y = MAX (0, (int) floor (y0)); y <= MIN (height - 1, (int) ceil (y1)); y++)
     for (int x = MAX (0, (int) floor (x0)); x <= MIN (width - 1, (int) ceil (x1)); x++)
-      if (crease_point_in_polygon (poly, INNER_N, x, y))
+      if (crease_point_in_polygon (ring, RING_N, x, y))
         {
           mask->data[(gsize) y * width + x] = 1;
           count++;
@@ -67,38 +79,39 @@ crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn, int wid
   return count > 0 ? g_steal_pointer (&mask) : NULL;
 }
 
-/* The fan map: te's inner-lip polygon onto se's, triangle (centroid, p_i, p_i+1) onto
- * the same triangle of se. A pixel goes through the triangle where it lies, or (outside
+/* The fan map: te's drawn opening onto se's (the same blends of their landmarks),
+ * triangle (centroid, p_i, p_i+1) onto the same triangle of se. A pixel goes through the triangle where it lies, or (outside
  * the polygon, the boundary ring) through the one it lies nearest to. */
 typedef struct {
-  CreasePoint te[INNER_N + 1], se[INNER_N + 1];   /* [INNER_N] is the centroid */
+  CreasePoint te[RING_N + 1], se[RING_N + 1];   /* [RING_N] is the centroid */
 } Fan;
 
 static void
-fan_init (Fan *fan, const CreaseLandmarks *se, const CreaseLandmarks *te)
+fan_init (Fan *fan, const CreaseLandmarks *se, const CreaseLandmarks *te,
+          const CreaseLandmarks *tn)
 {
-  fan->te[INNER_N] = fan->se[INNER_N] = (CreasePoint) { 0, 0 };
-  for (int i = 0; i < INNER_N; i++)
+  crease_lip_inner_ring (tn->points, te->points, RING_PER_SEGMENT, fan->te);
+  crease_lip_inner_ring (tn->points, se->points, RING_PER_SEGMENT, fan->se);
+  fan->te[RING_N] = fan->se[RING_N] = (CreasePoint) { 0, 0 };
+  for (int i = 0; i < RING_N; i++)
     {
-      fan->te[i] = te->points[INNER_FIRST + i];
-      fan->se[i] = se->points[INNER_FIRST + i];
-      fan->te[INNER_N].x += fan->te[i].x / INNER_N;
-      fan->te[INNER_N].y += fan->te[i].y / INNER_N;
-      fan->se[INNER_N].x += fan->se[i].x / INNER_N;
-      fan->se[INNER_N].y += fan->se[i].y / INNER_N;
+      fan->te[RING_N].x += fan->te[i].x / RING_N;
+      fan->te[RING_N].y += fan->te[i].y / RING_N;
+      fan->se[RING_N].x += fan->se[i].x / RING_N;
+      fan->se[RING_N].y += fan->se[i].y / RING_N;
     }
 }
 
 static CreasePoint
 fan_map (const Fan *fan, double x, double y)
 {
-  const CreasePoint *c = &fan->te[INNER_N];
+  const CreasePoint *c = &fan->te[RING_N];
   double best = -G_MAXDOUBLE, bw[3] = { 1, 0, 0 };
   int bi = 0;
 
-  for (int i = 0; i < INNER_N; i++)
+  for (int i = 0; i < RING_N; i++)
     {
-      const CreasePoint *a = &fan->te[i], *b = &fan->te[(i + 1) % INNER_N];
+      const CreasePoint *a = &fan->te[i], *b = &fan->te[(i + 1) % RING_N];
       double det = (a->x - c->x) * (b->y - c->y) - (b->x - c->x) * (a->y - c->y);
       double wa, wb, wc, low;
 
@@ -118,8 +131,8 @@ fan_map (const Fan *fan, double x, double y)
         }
     }
   {
-    const CreasePoint *c2 = &fan->se[INNER_N], *a2 = &fan->se[bi];
-    const CreasePoint *b2 = &fan->se[(bi + 1) % INNER_N];
+    const CreasePoint *c2 = &fan->se[RING_N], *a2 = &fan->se[bi];
+    const CreasePoint *b2 = &fan->se[(bi + 1) % RING_N];
     return (CreasePoint) { bw[0] * c2->x + bw[1] * a2->x + bw[2] * b2->x,
                            bw[0] * c2->y + bw[1] * a2->y + bw[2] * b2->y };
   }
@@ -165,7 +178,8 @@ keep_source_colour (const CreaseLabels *crop, const float *guide, float *out, do
 
 gboolean
 crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
-                   const CreaseLandmarks *se, const CreaseLandmarks *te, CreaseImage *tn_yuv,
+                   const CreaseLandmarks *se, const CreaseLandmarks *te,
+                   const CreaseLandmarks *tn, CreaseImage *tn_yuv,
                    CreaseDawfSolver **solver, GError **error)
 {
   int W = mask->width, H = mask->height, x0, y0, x1, y1, w, h;
@@ -195,7 +209,7 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
         return FALSE;
     }
 
-  fan_init (&fan, se, te);
+  fan_init (&fan, se, te, tn);
   guide = g_new (float, (gsize) 3 * w * h);
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++)

@@ -8,16 +8,22 @@
 
 G_BEGIN_DECLS
 
-/* The mouth to fill, on the te grid (@width x @height): 1 at the pixels inside the
- * inner-lip polygon 60..67 of @te, when that polygon encloses clearly more than the one
- * of @tn (by 20 % and by 0.01 IOD²); NULL when it does not (a closed expression, or a
- * target as open as the result): then there is nothing to fill. Returns (transfer full). */
+/* Whether the result opens the mouth: @te's inner-lip polygon 60..67 encloses clearly
+ * more than @tn's (by 20 % and by 0.01 IOD²). */
+gboolean crease_mouth_opens (const CreaseLandmarks *te, const CreaseLandmarks *tn);
+
+/* The mouth to fill, on the te grid (@width x @height): 1 at the pixels inside @te's
+ * opening as the result draws it (crease_lip_inner_ring(), a smooth curve through its
+ * inner-lip landmarks, knots from @tn), when the mouth opens (crease_mouth_opens());
+ * NULL when it does not (a closed expression, or a target as open as the result): then
+ * there is nothing to fill. Returns (transfer full). */
 CreaseLabels *crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn,
                                  int width, int height);
 
 /* Fills @tn_yuv (the warped target, Y, U, V on the te grid) inside @mask with F_se's
- * inner mouth: each pixel of te's inner-lip polygon is mapped to F_se (@se_rgb, landmarks
- * @se) by the fan of triangles from the polygon's centroid to its edges, and the result
+ * inner mouth: each pixel of te's drawn opening is mapped to F_se (@se_rgb, landmarks
+ * @se) by the fan of triangles from its centroid to the same curve's edges on both
+ * (knots from @tn), and the result
  * solves the Poisson equation whose guidance is F_se's gradients (the 8-neighbour
  * differences of doc/algorithm.md §5 with λ = 1) and whose boundary is the target's lips around the
  * mask, for Y; U and V keep F_se's chromaticity at that light, the Poisson colour only in
@@ -25,7 +31,8 @@ CreaseLabels *crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmark
  * NULL at first; free with crease_dawf_solver_free). doc/algorithm.md §10. */
 gboolean crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                             const CreaseLandmarks *se, const CreaseLandmarks *te,
-                            CreaseImage *tn_yuv, CreaseDawfSolver **solver, GError **error);
+                            const CreaseLandmarks *tn, CreaseImage *tn_yuv,
+                            CreaseDawfSolver **solver, GError **error);
 
 /* The inner-lip polygon's area (shoelace) of @landmarks, in pixels². */
 double crease_mouth_inner_area (const CreaseLandmarks *landmarks);
