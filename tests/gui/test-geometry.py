@@ -3,7 +3,8 @@
 # GUI test of the Geometry drop-down in the real editor under Xvfb (xdotool): picking
 # Tent with a real click and keys sets the document's geometry, runs again, moves the
 # result's landmarks (doc/algorithm.md §13) with no fold and changes the result on screen;
-# Ctrl+Z brings DaWF's geometry and its very landmarks back.
+# Ctrl+Z brings DaWF's geometry and its very landmarks back; Motion (doc/algorithm.md §2)
+# moves them again, with no fold.
 #
 # Usage: test-geometry.py CREASE-TEST-EDITOR OUTPUT-DIR
 
@@ -43,6 +44,19 @@ def largest_move(a, b):
                for i in range(0, len(pa), 2))
 
 
+def pick(editor, state, steps):
+    """Opens the Geometry drop-down with a click and moves @steps entries down from DaWF."""
+    x, y, w, h = numbers(state['button.geometry'])
+    xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
+    time.sleep(0.3)
+    xdo('click', 1)
+    time.sleep(1.0)
+    for _ in range(steps):
+        xdo('key', 'Down')
+        time.sleep(0.2)
+    xdo('key', 'Return')
+
+
 def run(editor, out):
     first = settled(editor, 'dawf', 0)
     assert first['result.inverted'] == '0', first
@@ -52,14 +66,7 @@ def run(editor, out):
     assert control < 0.05, 'the view changes by itself'
     generation = int(first['generation'])
 
-    x, y, w, h = numbers(first['button.geometry'])
-    xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
-    time.sleep(0.3)
-    xdo('click', 1)
-    time.sleep(1.0)
-    xdo('key', 'Down')
-    time.sleep(0.2)
-    xdo('key', 'Return')
+    pick(editor, first, 1)
     tent = settled(editor, 'tent', generation)
     moved = largest_move(first, tent)
     log('Tent: the result landmarks moved up to %.2f px; inverted %s; repairs %r'
@@ -75,6 +82,16 @@ def run(editor, out):
     back = settled(editor, 'dawf', int(tent['generation']))
     assert back['landmarks.te'] == first['landmarks.te'], 'Ctrl+Z did not bring eq. 1 back'
     log('Ctrl+Z: the DaWF geometry and its landmarks are back')
+
+    # Motion, the third entry: eq. 1's scaling of the motion (doc/algorithm.md §2).
+    pick(editor, back, 2)
+    motion = settled(editor, 'motion', int(back['generation']))
+    moved = largest_move(back, motion)
+    log('Motion: the result landmarks moved up to %.2f px from eq. 1\'s; inverted %s'
+        % (moved, motion['result.inverted']))
+    assert moved > 0.5, 'the motion form did not move the landmarks'
+    assert motion['result.inverted'] == '0', motion
+    ed.screenshot(os.path.join(out, 'g3-motion.png'))
     # The demo was edited (and the edit undone): Ctrl+Q asks first; Discard closes it.
     xdo('key', 'ctrl+q')
     ed.answer_unsaved(editor, 'alt+d')
