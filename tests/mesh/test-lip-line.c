@@ -197,6 +197,41 @@ test_curve_vertices (void)
   g_assert_cmpfloat (worst[1], <, 0.5);
 }
 
+/* The inner lip's ring is a ring of mesh edges (doc/algorithm.md §3), on 002's and on
+ * 092's closed mouth, whose plain Delaunay triangulation has triangles from the lips'
+ * edges across the gap between the inner lips. */
+static void
+test_inner_ring (void)
+{
+  const char *faces[] = { "neutral/002.pts", "neutral/092.pts" };
+
+  for (guint f = 0; f < G_N_ELEMENTS (faces); f++)
+    {
+      g_autoptr (CreaseLandmarks) tn = load_face (faces[f]);
+      g_autoptr (GError) error = NULL;
+      g_autoptr (CreaseTopology) topo = crease_topology_build (tn, 1350, 1350, &error);
+      int missing = 0;
+
+      g_assert_no_error (error);
+      for (int i = 0; i < 8; i++)
+        {
+          int a = 60 + i, b = 60 + (i + 1) % 8;
+          gboolean found = FALSE;
+
+          for (int t = 0; t < topo->n_triangles && !found; t++)
+            for (int k = 0; k < 3; k++)
+              {
+                int u = topo->triangles[3 * t + k], v = topo->triangles[3 * t + (k + 1) % 3];
+
+                found |= (u == a && v == b) || (u == b && v == a);
+              }
+          missing += !found;
+        }
+      g_test_message ("%s: %d of the inner ring's 8 edges missing", faces[f], missing);
+      g_assert_cmpint (missing, ==, 0);
+    }
+}
+
 int
 main (int argc, char **argv)
 {
@@ -204,5 +239,6 @@ main (int argc, char **argv)
   g_test_add_func ("/lip-line/turning", test_turning);
   g_test_add_func ("/lip-line/warps", test_warps);
   g_test_add_func ("/lip-line/curve-vertices", test_curve_vertices);
+  g_test_add_func ("/lip-line/inner-ring", test_inner_ring);
   return g_test_run ();
 }
