@@ -312,6 +312,28 @@ lip_ring_usable (const CreaseLandmarks *tn, double iod)
   return TRUE;
 }
 
+/* Whether the inner-lip ring 60..67 is a simple polygon that no outer-lip segment
+ * crosses: only then can its edges be kept as mesh edges. A landmark dragged across the
+ * mouth (a corner past the inner corner) tangles the two rings, and recovering the ring
+ * by flips there made long triangles across the face that folded the source meshes. */
+static gboolean
+inner_ring_separable (const CreaseLandmarks *tn)
+{
+  const CreasePoint *o = tn->points + 48, *q = tn->points + 60;
+
+  for (int i = 0; i < 8; i++)
+    {
+      for (int j = i + 2; j < 8; j++)
+        if ((j + 1) % 8 != i
+            && segments_cross (&q[i], &q[(i + 1) % 8], &q[j], &q[(j + 1) % 8]))
+          return FALSE;
+      for (int j = 0; j < 12; j++)
+        if (segments_cross (&q[i], &q[(i + 1) % 8], &o[j], &o[(j + 1) % 12]))
+          return FALSE;
+    }
+  return TRUE;
+}
+
 /* The distance from @q to the segment @a @b. */
 static double
 to_segment (const CreasePoint *q, const CreasePoint *a, const CreasePoint *b)
@@ -609,7 +631,7 @@ topology_from (CreaseDelaunay *d, const GArray *positions, const GArray *curve,
   fill_curves (topology, curve, new_of_old);
   topology->triangles = crease_delaunay_triangles (d, &topology->n_triangles, &neighbours);
   /* Only round a mouth that has its lips' curves (a usable ring, doc/algorithm.md §3). */
-  if (curve->len > 0)
+  if (curve->len > 0 && inner_ring_separable (tn))
     crease_lip_ring_separate (topology->triangles, neighbours, topology->n_triangles,
                               (const CreasePoint *) positions->data, positions->len,
                               on_curve);
