@@ -9,7 +9,10 @@
 # folded triangle; the repaired points are ringed in amber in the views (read from the
 # screenshots) and the message names them; Apply Repairs asks before it moves the landmarks
 # of a photo not dragged (Cancel moves nothing), then writes them into the landmarks and
-# one Ctrl+Z takes them back.
+# one Ctrl+Z takes them back. With the motion form of eq. 1 (the default, doc/algorithm.md
+# §2) the result follows the target's landmarks as they were dragged, so only the sources,
+# whose triangles follow the target neutral's, fold and are repaired; with the paper's
+# form the result is repaired too.
 #
 # Usage: test-fold.py CREASE-TEST-EDITOR OUTPUT-DIR
 
@@ -72,16 +75,17 @@ def ring_score(shot, cx, cy, radius, base=None):
     return hits / 24
 
 
-def check_rings(shot, editor, state, what, moved_index, base):
+def check_rings(shot, editor, state, what, moved_index, base, result_repaired):
     """Amber rings: on the result view at the result's repaired corner (radius 6), and on
     each source view at its repaired corner (radius 7), none at a point not repaired (none
     that @base, the views before any repair, did not show there)."""
     s = state
     editor.state = s
-    te_point = points(s, 'te')[moved_index]
-    score = ring_score(shot, *editor.screen('te', *te_point), 6)
-    log('%s: amber ring on the result at %d: %.2f' % (what, moved_index, score))
-    assert score >= 0.5, '%s: no amber ring at the result\'s repaired point %d' % (what, moved_index)
+    if result_repaired:
+        te_point = points(s, 'te')[moved_index]
+        score = ring_score(shot, *editor.screen('te', *te_point), 6)
+        log('%s: amber ring on the result at %d: %.2f' % (what, moved_index, score))
+        assert score >= 0.5, '%s: no amber ring at the result\'s repaired point %d' % (what, moved_index)
     for view in ('sn', 'se'):
         doc, used = points(s, view), points(s, 'used.' + view)
         moved = [i for i in range(len(doc)) if math.dist(doc[i], used[i]) > 1e-6]
@@ -96,7 +100,12 @@ def check_rings(shot, editor, state, what, moved_index, base):
         assert score < 0.2, '%s: an amber ring at %s %d, which was not repaired' % (what, view, far)
 
 
-def check_current(s, what, moved_index, part):
+def repaired_here(s, part, result_repaired):
+    """Whether the repairs name @part where this geometry repairs it."""
+    return (('result ' if result_repaired else 'source-neutral ') + part) in s.get('result.repairs', '')
+
+
+def check_current(s, what, moved_index, part, result_repaired):
     """A result for the landmarks as they stand: shown, not stale, no fold, repaired."""
     assert s.get('stale') == '', '%s: the result is marked out of date: %r' % (what, s.get('stale'))
     assert int(s.get('generation', '0')) > 0 and s.get('landmarks.te'), '%s: no result' % what
@@ -105,8 +114,11 @@ def check_current(s, what, moved_index, part):
     assert 'no new result' not in s['message'].lower(), '%s: refused: %r' % (what, s['message'])
     assert 'repaired' in s['message'].lower() and str(moved_index) in s['message'], \
         '%s: the message does not name the repair: %r' % (what, s['message'])
-    assert 'result ' + part in s['result.repairs'] and str(moved_index) in s['result.repairs'], \
-        '%s: the result was not repaired at %d: %r' % (what, moved_index, s['result.repairs'])
+    assert repaired_here(s, part, result_repaired) and str(moved_index) in s['result.repairs'], \
+        '%s: not repaired at %d: %r' % (what, moved_index, s['result.repairs'])
+    if not result_repaired:
+        assert 'result ' not in s['result.repairs'], \
+            '%s: the motion form repaired the result: %r' % (what, s['result.repairs'])
 
 
 def check_shown(s, what):
@@ -129,7 +141,8 @@ def fold_drag(exe, out, moved_index, past_index, past_px, part):
     try:
         s0 = editor.state
         assert s0['stale'] == '' and s0['result.inverted'] == '0', s0
-        log('before: repairs %r' % s0['result.repairs'])
+        result_repaired = s0.get('geometry') != 'motion'
+        log('before: repairs %r; geometry %s' % (s0['result.repairs'], s0.get('geometry')))
         name = lambda n: os.path.join(out, 'f%d-%d-%s.png' % (moved_index, n, part))
         before = screenshot(name(0))
         corner, inner = editor.landmark('tn', moved_index), editor.landmark('tn', past_index)
@@ -154,7 +167,7 @@ def fold_drag(exe, out, moved_index, past_index, past_px, part):
             return (s.get('busy') == '0' and int(s.get('generation', '0')) > generation0
                     and int(s.get('revision', '0')) > revision0
                     and math.dist(points(s, 'tn')[moved_index], goal) < 0.25 * math.dist(corner, goal)
-                    and ('result ' + part) in s.get('result.repairs', ''))
+                    and repaired_here(s, part, result_repaired))
         s = wait_for(editor, 'a preview of the dragged point', previewed)
         during = screenshot(name(1))
         dragged = points(s, 'tn')[moved_index]
@@ -162,9 +175,9 @@ def fold_drag(exe, out, moved_index, past_index, past_px, part):
             % (moved_index, dragged[0], dragged[1], past_index, inner[0], inner[1], s['message'],
                s['result.repairs']))
         assert math.dist(points(s, 'tn')[past_index], inner) < 1e-3, 'the drag moved the wrong point'
-        check_current(s, 'during the drag', moved_index, part)
+        check_current(s, 'during the drag', moved_index, part, result_repaired)
         assert s['cord_dim'] == '0', 'the figures are dimmed during the drag'
-        check_rings(during, editor, s, 'during the drag', moved_index, before)
+        check_rings(during, editor, s, 'during the drag', moved_index, before, result_repaired)
         spot = editor.screen('te', *points(s0, 'te')[moved_index])
         d = te.patch_difference(before, during, spot[0], spot[1], 5)
         log('result change at the dragged point during the drag: %.2f' % d)
@@ -180,9 +193,9 @@ def fold_drag(exe, out, moved_index, past_index, past_px, part):
         released = screenshot(name(2))
         log('after release: message %r; repairs %r; min angle %s°'
             % (s['message'], s['result.repairs'], s['result.min_angle']))
-        check_current(s, 'after release', moved_index, part)
+        check_current(s, 'after release', moved_index, part, result_repaired)
         assert math.dist(points(s, 'tn')[moved_index], dragged) < 1e-3, 'the point moved on release'
-        check_rings(released, editor, s, 'after release', moved_index, before)
+        check_rings(released, editor, s, 'after release', moved_index, before, result_repaired)
         assert te.mean_brightness(released, editor, 'te') > 0.7 * te.mean_brightness(before, editor, 'te'), \
             'the result view is dimmed or empty after release'
 
@@ -233,7 +246,7 @@ def fold_drag(exe, out, moved_index, past_index, past_px, part):
         for v in ('sn', 'se', 'tn'):
             assert max(math.dist(a, b) for a, b in zip(points(s, v), was[v])) < 1e-3, \
                 'one undo did not take the repair of %s back' % v
-        check_current(s, 'after Ctrl+Z', moved_index, part)
+        check_current(s, 'after Ctrl+Z', moved_index, part, result_repaired)
         log('after Ctrl+Z: repairs %r' % s['result.repairs'])
     finally:
         editor.close()
