@@ -150,11 +150,11 @@ job_thread (gpointer data)
   return NULL;
 }
 
-CreaseAnimationJob *
-crease_animation_job_start (const CreaseInputs *inputs, int reduction, CreaseMethods method,
-                            int n_frames, const CreaseAnimationSink *sink,
-                            CreaseAnimationProgress progress, CreaseAnimationDone done,
-                            gpointer data)
+/* A job with the caller's reference and the thread's, on a copy of @inputs. */
+static CreaseAnimationJob *
+job_new (const CreaseInputs *inputs, int reduction, CreaseMethods method, int n_frames,
+         const CreaseAnimationSink *sink, CreaseAnimationProgress progress,
+         CreaseAnimationDone done, gpointer data)
 {
   CreaseAnimationJob *job = g_new0 (CreaseAnimationJob, 1);
 
@@ -170,6 +170,18 @@ crease_animation_job_start (const CreaseInputs *inputs, int reduction, CreaseMet
   job->done = done;
   job->data = data;
   job->cancellable = g_cancellable_new ();
+  return job;
+}
+
+CreaseAnimationJob *
+crease_animation_job_start (const CreaseInputs *inputs, int reduction, CreaseMethods method,
+                            int n_frames, const CreaseAnimationSink *sink,
+                            CreaseAnimationProgress progress, CreaseAnimationDone done,
+                            gpointer data)
+{
+  CreaseAnimationJob *job = job_new (inputs, reduction, method, n_frames, sink, progress,
+                                     done, data);
+
   /* Not joined: the last of the two references frees the job, on either thread. */
   g_thread_unref (g_thread_new ("crease-animation", job_thread, job));
   return job;
@@ -196,24 +208,13 @@ crease_animation_job_start_sequence (const char *path, const CreaseTrack *track,
                                      CreaseAnimationProgress progress,
                                      CreaseAnimationDone done, gpointer data)
 {
-  CreaseAnimationJob *job = g_new0 (CreaseAnimationJob, 1);
+  CreaseAnimationJob *job = job_new (target, 1, method, track->n_frames, sink, progress,
+                                     done, data);
 
-  g_atomic_ref_count_init (&job->refs);
-  g_atomic_ref_count_inc (&job->refs);
-  crease_inputs_init (&job->inputs);
-  crease_inputs_copy (target, &job->inputs);
   job->sequence_path = g_strdup (path);
   /* The smoothed landmarks, copied: the window keeps its own. */
   job->track = crease_track_new (track->smoothed, track->n_frames);
   job->frames = *frames;
-  job->reduction = 1;
-  job->method = method;
-  job->n_frames = track->n_frames;
-  job->sink = *sink;
-  job->progress = progress;
-  job->done = done;
-  job->data = data;
-  job->cancellable = g_cancellable_new ();
   g_thread_unref (g_thread_new ("crease-sequence-run", job_thread, job));
   return job;
 }

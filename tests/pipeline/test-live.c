@@ -247,6 +247,22 @@ interior_pixel (const CreaseLabels *labels, int *px, int *py)
   return FALSE;
 }
 
+/* The drawn demo at 256 px mapping its folds, its region map logged for dabs; @painted
+ * gets the painted bounds. */
+static void
+folds_inputs (CreaseInputs *in, CreaseLabelsLog *log, CreaseRect *painted)
+{
+  test_demo_inputs (in, 256);
+  in->params.detail = CREASE_DETAIL_FOLDS;
+  /* An exact run aligns F_sn by the regions' boxes and a preview does not: without the
+   * alignment, D_src is the same in both, and a region map changes only the box. */
+  in->params.align_source = CREASE_ALIGN_OFF;
+  in->labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in->labels_stamp, NULL);
+  in->labels_log = log;
+  g_assert_true (crease_labels_bounds (in->labels, painted));
+}
+
 /* D_folds is kept while what it reads is unchanged (a dab inside the painted box) and made
  * again when D_src or the box changes; each result equals a cold run's. */
 static void
@@ -260,15 +276,7 @@ test_folds_kept (void)
   guint8 label;
   int x = 0, y = 0;
 
-  test_demo_inputs (&in, 256);
-  in.params.detail = CREASE_DETAIL_FOLDS;
-  /* An exact run aligns F_sn by the regions' boxes and a preview does not: without the
-   * alignment, D_src is the same in both, and a region map changes only the box. */
-  in.params.align_source = CREASE_ALIGN_OFF;
-  in.labels_stamp = crease_labels_stamp_new ();
-  crease_labels_log_add (log, in.labels_stamp, NULL);
-  in.labels_log = log;
-  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  folds_inputs (&in, log, &painted);
   run_live (live, &in, TRUE);
   /* An erase and a paint inside a region: the filtered box stays. */
   g_assert_true (interior_pixel (in.labels, &x, &y));
@@ -300,13 +308,7 @@ test_folds_stroke (void)
   CreaseRect painted;
   int ran = 0, n_dabs = 16;
 
-  test_demo_inputs (&in, 256);
-  in.params.detail = CREASE_DETAIL_FOLDS;
-  in.params.align_source = CREASE_ALIGN_OFF;
-  in.labels_stamp = crease_labels_stamp_new ();
-  crease_labels_log_add (log, in.labels_stamp, NULL);
-  in.labels_log = log;
-  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  folds_inputs (&in, log, &painted);
   g_assert_true (preview_ran_folds (live, &in));
   for (int k = 0; k < n_dabs; k++)
     {
