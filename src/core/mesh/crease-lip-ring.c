@@ -4,24 +4,7 @@
 #include "config.h"
 
 #include "crease-lip-ring.h"
-
-static double
-cross3 (const CreasePoint *a, const CreasePoint *b, const CreasePoint *c)
-{
-  return (b->x - a->x) * (c->y - a->y) - (b->y - a->y) * (c->x - a->x);
-}
-
-/* Whether segment @a @b and segment @c @d cross at a point inside both. */
-static gboolean
-crosses_inside (const CreasePoint *a, const CreasePoint *b, const CreasePoint *c,
-                const CreasePoint *d)
-{
-  double c1 = cross3 (a, b, c), c2 = cross3 (a, b, d);
-  double c3 = cross3 (c, d, a), c4 = cross3 (c, d, b);
-
-  return ((c1 > 0 && c2 < 0) || (c1 < 0 && c2 > 0))
-         && ((c3 > 0 && c4 < 0) || (c3 < 0 && c4 > 0));
-}
+#include "crease-segments.h"
 
 /* Flips the edge opposite corner @i of triangle @t1 (when its quad is convex): the
  * triangles (p, u, v) and (q, v, u) become (p, u, q) and (q, v, p). */
@@ -41,7 +24,8 @@ flip_edge (int *tri, int *nb, const CreasePoint *pos, int t1, int i)
   u = tri[3 * t1 + (i + 1) % 3];
   v = tri[3 * t1 + (i + 2) % 3];
   q = tri[3 * t2 + j];
-  if (!(cross3 (&pos[p], &pos[u], &pos[q]) > 0 && cross3 (&pos[q], &pos[v], &pos[p]) > 0))
+  if (!(crease_cross3 (&pos[p], &pos[u], &pos[q]) > 0
+        && crease_cross3 (&pos[q], &pos[v], &pos[p]) > 0))
     return FALSE;
   n1u = nb[3 * t1 + (i + 1) % 3];   /* across (v, p) */
   n1v = nb[3 * t1 + (i + 2) % 3];   /* across (p, u) */
@@ -78,7 +62,7 @@ recover_edge (int *tri, int *nb, int n_tri, const CreasePoint *pos, int a, int b
             if ((u == a && v == b) || (u == b && v == a))
               return TRUE;
             if (u == a || u == b || v == a || v == b
-                || !crosses_inside (&pos[a], &pos[b], &pos[u], &pos[v]))
+                || !crease_segments_cross (&pos[a], &pos[b], &pos[u], &pos[v], TRUE))
               continue;
             crossed = TRUE;
             flipped |= flip_edge (tri, nb, pos, t, i);

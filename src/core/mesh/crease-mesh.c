@@ -14,6 +14,7 @@
 #include "crease-lip-ring.h"
 #include "crease-mesh.h"
 #include "crease-mesh-private.h"
+#include "crease-segments.h"
 #include "crease-topology-private.h"
 
 /* Refinement spacing is capped so that a small face in a huge image cannot ask for
@@ -278,20 +279,6 @@ crease_topology_exempt_edge (const CreaseTopology *topology, int a, int b)
                       &topology->rest[b]);
 }
 
-static double
-cross3 (const CreasePoint *a, const CreasePoint *b, const CreasePoint *c)
-{
-  return (b->x - a->x) * (c->y - a->y) - (b->y - a->y) * (c->x - a->x);
-}
-
-static gboolean
-segments_cross (const CreasePoint *a, const CreasePoint *b, const CreasePoint *c,
-                const CreasePoint *d)
-{
-  return (cross3 (a, b, c) > 0) != (cross3 (a, b, d) > 0)
-         && (cross3 (c, d, a) > 0) != (cross3 (c, d, b) > 0);
-}
-
 /* Whether the outer-lip ring 48..59 is a simple polygon of some area, as a mouth is:
  * on a tangled or flat ring (a test grid, a half-placed set) no curve is drawn. */
 static gboolean
@@ -301,13 +288,14 @@ lip_ring_usable (const CreaseLandmarks *tn, double iod)
   double area = 0;
 
   for (int i = 0; i < 12; i++)
-    area += cross3 (&p[0], &p[i], &p[(i + 1) % 12]) / 2;
+    area += crease_cross3 (&p[0], &p[i], &p[(i + 1) % 12]) / 2;
   if (!(fabs (area) > 0.01 * iod * iod))
     return FALSE;
   for (int i = 0; i < 12; i++)
     for (int j = i + 2; j < 12; j++)
       if ((j + 1) % 12 != i
-          && segments_cross (&p[i], &p[(i + 1) % 12], &p[j], &p[(j + 1) % 12]))
+          && crease_segments_cross (&p[i], &p[(i + 1) % 12], &p[j], &p[(j + 1) % 12],
+                                    FALSE))
         return FALSE;
   return TRUE;
 }
@@ -325,10 +313,12 @@ inner_ring_separable (const CreaseLandmarks *tn)
     {
       for (int j = i + 2; j < 8; j++)
         if ((j + 1) % 8 != i
-            && segments_cross (&q[i], &q[(i + 1) % 8], &q[j], &q[(j + 1) % 8]))
+            && crease_segments_cross (&q[i], &q[(i + 1) % 8], &q[j], &q[(j + 1) % 8],
+                                      FALSE))
           return FALSE;
       for (int j = 0; j < 12; j++)
-        if (segments_cross (&q[i], &q[(i + 1) % 8], &o[j], &o[(j + 1) % 12]))
+        if (crease_segments_cross (&q[i], &q[(i + 1) % 8], &o[j], &o[(j + 1) % 12],
+                                   FALSE))
           return FALSE;
     }
   return TRUE;

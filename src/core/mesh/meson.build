@@ -7,6 +7,7 @@ core_sources += files(
   'crease-mesh-place.c',
   'crease-mesh-unfold.c',
   'crease-mesh.c',
+  'crease-segments.c',
   'crease-tent.c',
   'crease-warp.c',
 )
