@@ -252,10 +252,10 @@ test_probe (void)
   fig = probe_figures (&pr, p, &paper, n);
   paper_clear (&paper);
   /* The issue's targets are projection >= 0.85 with correlation >= 0.9, and texture
-   * <= 0.25. Measured: 0.849, 0.895, 0.490: the folds all but met, the texture cut by
+   * <= 0.25. Measured: 0.840, 0.894, 0.491: the folds all but met, the texture cut by
    * half, not by four (doc/algorithm.md §5a has the trade-off). What is asserted is
    * what the method does, with a margin: the paper itself gives 1, 1, 1, and L alone
-   * (no band kept) 0.26, 0.62, 0.21. */
+   * (no band kept) 0.25, 0.61, 0.21. */
   g_test_message ("119 -> 002, lambda = 1: folds kept: projection %.3f (target 0.85), "
                   "correlation %.3f (target 0.9); texture transferred %.3f of the paper's "
                   "(target 0.25)", fig.projection, fig.correlation, fig.texture);
