@@ -23,7 +23,8 @@ struct _CreaseCanvas {
   GdkTexture *frame;          /* shown instead, with no overlay, drawings or tool */
   double split_fraction;
   GdkTexture *overlay;
-  cairo_surface_t *overlay_surface;
+  cairo_surface_t *overlay_source;    /* the caller's, written in place */
+  cairo_surface_t *overlay_surface;   /* drawn: an alias of its pixels */
   double overlay_opacity;
   char *placeholder;
 
@@ -47,6 +48,15 @@ G_DEFINE_FINAL_TYPE (CreaseCanvas, crease_canvas, GTK_TYPE_WIDGET)
 #define DIVIDER_GRAB 8.0
 
 static void
+clear_overlay_surface (CreaseCanvas *self)
+{
+  /* The alias first: a frame that still holds it has it copied now, while its pixels
+   * are alive. */
+  g_clear_pointer (&self->overlay_surface, cairo_surface_destroy);
+  g_clear_pointer (&self->overlay_source, cairo_surface_destroy);
+}
+
+static void
 crease_canvas_dispose (GObject *object)
 {
   CreaseCanvas *self = CREASE_CANVAS (object);
@@ -55,7 +65,7 @@ crease_canvas_dispose (GObject *object)
   g_clear_object (&self->frame);
   g_clear_object (&self->split);
   g_clear_object (&self->overlay);
-  g_clear_pointer (&self->overlay_surface, cairo_surface_destroy);
+  clear_overlay_surface (self);
   G_OBJECT_CLASS (crease_canvas_parent_class)->dispose (object);
 }
 
@@ -660,9 +670,32 @@ crease_canvas_set_overlay (CreaseCanvas *self, GdkTexture *overlay, double opaci
   g_return_if_fail (CREASE_IS_CANVAS (self));
 
   g_set_object (&self->overlay, overlay);
-  g_clear_pointer (&self->overlay_surface, cairo_surface_destroy);
+  clear_overlay_surface (self);
   self->overlay_opacity = opacity;
   gtk_widget_queue_draw (GTK_WIDGET (self));
+}
+
+/* A surface over the pixels of @surface (an ARGB32 image surface), drawn instead of it.
+ * GTK's cairo node records what is drawn, and a recording takes a copy-on-write snapshot
+ * of each source surface: as long as the last frame is kept, writing into the source
+ * (cairo_surface_flush) would copy all of it first, 48 MB for a 12 MP map at every dab.
+ * Nothing writes through the alias, so it is never copied; a kept frame shows its pixels
+ * as they are when it is drawn again. */
+static cairo_surface_t *
+alias_surface (cairo_surface_t *surface)
+{
+  static const cairo_user_data_key_t source_key;
+  cairo_surface_t *alias;
+
+  cairo_surface_flush (surface);
+  alias = cairo_image_surface_create_for_data (cairo_image_surface_get_data (surface),
+                                               cairo_image_surface_get_format (surface),
+                                               cairo_image_surface_get_width (surface),
+                                               cairo_image_surface_get_height (surface),
+                                               cairo_image_surface_get_stride (surface));
+  cairo_surface_set_user_data (alias, &source_key, cairo_surface_reference (surface),
+                               (cairo_destroy_func_t) cairo_surface_destroy);
+  return alias;
 }
 
 void
@@ -671,10 +704,14 @@ crease_canvas_set_overlay_surface (CreaseCanvas *self, cairo_surface_t *surface,
   g_return_if_fail (CREASE_IS_CANVAS (self));
 
   g_clear_object (&self->overlay);
-  if (surface != self->overlay_surface)
+  if (surface != self->overlay_source)
     {
-      g_clear_pointer (&self->overlay_surface, cairo_surface_destroy);
-      self->overlay_surface = surface ? cairo_surface_reference (surface) : NULL;
+      clear_overlay_surface (self);
+      if (surface != NULL)
+        {
+          self->overlay_source = cairo_surface_reference (surface);
+          self->overlay_surface = alias_surface (surface);
+        }
     }
   self->overlay_opacity = opacity;
   gtk_widget_queue_draw (GTK_WIDGET (self));
