@@ -442,6 +442,56 @@ test_labels_log (Fixture *f, gconstpointer data)
   g_assert_false (crease_labels_log_since (in->labels_log, mid, stamp (f), &box));
 }
 
+/* Strokes and fills across the tiles the document keeps for undo (a map of several, not
+ * a multiple of their size): each undo and redo brings back the map as it was, exactly. */
+static void
+test_paint_tiles (void)
+{
+  g_autoptr (CreaseDocument) doc = crease_document_new ();
+  g_autoptr (GPtrArray) states = g_ptr_array_new_with_free_func ((GDestroyNotify) crease_labels_free);
+  g_autoptr (GRand) rand = g_rand_new_with_seed (7);
+  CreaseInputs in;
+
+  crease_inputs_init (&in);
+  for (int r = 0; r < 3; r++)
+    in.image[r] = crease_image_new (150, 131, 3);
+  crease_document_load (doc, &in);
+  crease_inputs_clear (&in);
+  g_ptr_array_add (states, crease_labels_copy (crease_document_get_labels (doc)));
+  for (int step = 0; step < 12; step++)
+    {
+      crease_document_begin_group (doc);
+      for (int k = 0; k < 1 + step % 4; k++)
+        {
+          CreasePoint a = { g_rand_double_range (rand, -10, 160), g_rand_double_range (rand, -10, 140) };
+          CreasePoint b = { a.x + g_rand_double_range (rand, -70, 70),
+                            a.y + g_rand_double_range (rand, -70, 70) };
+          guint8 value = (guint8) g_rand_int_range (rand, 0, 4);
+
+          if (step % 5 == 4 && k == 0)
+            crease_document_fill (doc, g_rand_int_range (rand, 0, 150),
+                                  g_rand_int_range (rand, 0, 131), value);
+          else
+            crease_document_paint (doc, a, b, g_rand_double_range (rand, 0, 20), value);
+        }
+      crease_document_end_group (doc);
+      if (!crease_labels_equal (crease_document_get_labels (doc), g_ptr_array_index (states, states->len - 1)))
+        g_ptr_array_add (states, crease_labels_copy (crease_document_get_labels (doc)));
+    }
+  g_assert_cmpuint (states->len, >, 8);
+  for (guint i = states->len - 1; i > 0; i--)
+    {
+      g_assert_true (crease_document_undo (doc));
+      g_assert_true (crease_labels_equal (crease_document_get_labels (doc), g_ptr_array_index (states, i - 1)));
+    }
+  g_assert_false (crease_document_can_undo (doc));
+  for (guint i = 1; i < states->len; i++)
+    {
+      g_assert_true (crease_document_redo (doc));
+      g_assert_true (crease_labels_equal (crease_document_get_labels (doc), g_ptr_array_index (states, i)));
+    }
+}
+
 int
 main (int argc, char **argv)
 {
@@ -461,5 +511,6 @@ main (int argc, char **argv)
   ADD ("set-labels", test_set_labels);
   ADD ("labels-stamp", test_labels_stamp);
   ADD ("labels-log", test_labels_log);
+  g_test_add_func ("/document/paint-tiles", test_paint_tiles);
   return g_test_run ();
 }

@@ -22,6 +22,14 @@ typedef struct {
   CreaseParams params[2];
 } Change;
 
+/* The map as it was where the open step paints: each tile copied before its first
+ * write, so that a stroke costs only what it touches. */
+typedef struct {
+  int width, height, tiles_x;
+  guint8 **tiles;                 /* PAINT_TILE² labels each, NULL where not written */
+  CreaseRect box;                 /* the tiles written */
+} PaintBefore;
+
 typedef struct {
   GPtrArray *changes;
   char *merge_tag;
@@ -40,7 +48,7 @@ struct _CreaseDocument {
   int depth;                      /* open steps, internal and the caller's groups */
   int user_depth;                 /* the caller's groups */
   Step *open;                     /* the step being built while depth > 0 */
-  CreaseLabels *labels_before;    /* the map when the open step first painted */
+  PaintBefore *labels_before;     /* where the open step painted, as it was */
   gboolean can_merge;             /* the top undo step may absorb a same-tag edit */
   /* inputs.labels_log: each change of the map and where it was. @labels_touched is what
    * the changes since the last emission touched, @labels_whole that one replaced it. */
@@ -59,5 +67,8 @@ void crease_document_emit_painted (CreaseDocument *doc, int x, int y, int w, int
  * the next emission of CREASE_CHANGE_LABELS. A change that says nothing is taken as
  * the whole map. */
 void crease_document_touch_labels (CreaseDocument *doc, const CreaseRect *box);
+/* Turns the painting done in the open step into one patch change of it. */
+void crease_document_close_painting (CreaseDocument *doc);
+void crease_paint_before_free (PaintBefore *before);
 
 G_END_DECLS

@@ -132,7 +132,7 @@ crease_document_finalize (GObject *object)
   g_ptr_array_unref (doc->undo);
   g_ptr_array_unref (doc->redo);
   g_clear_pointer (&doc->open, step_free);
-  g_clear_pointer (&doc->labels_before, crease_labels_free);
+  g_clear_pointer (&doc->labels_before, crease_paint_before_free);
   crease_labels_log_free (doc->labels_log);
 
   G_OBJECT_CLASS (crease_document_parent_class)->finalize (object);
@@ -307,69 +307,6 @@ open_change (CreaseDocument *doc, Kind kind, int key, gboolean *is_new)
   return c;
 }
 
-/* The smallest rectangle where @a and @b differ; FALSE when they are equal. */
-static gboolean
-diff_rect (const CreaseLabels *a, const CreaseLabels *b, int *x0, int *y0, int *x1, int *y1)
-{
-  *x0 = a->width;
-  *y0 = a->height;
-  *x1 = *y1 = -1;
-  for (int y = 0; y < a->height; y++)
-    {
-      const guint8 *ra = a->data + (gsize) y * a->width;
-      const guint8 *rb = b->data + (gsize) y * a->width;
-
-      if (memcmp (ra, rb, a->width) == 0)
-        continue;
-      *y0 = MIN (*y0, y);
-      *y1 = y;
-      for (int x = 0; x < a->width; x++)
-        if (ra[x] != rb[x])
-          {
-            *x0 = MIN (*x0, x);
-            *x1 = MAX (*x1, x);
-          }
-    }
-  return *x1 >= 0;
-}
-
-static guint8 *
-copy_patch (const CreaseLabels *labels, int x, int y, int w, int h)
-{
-  guint8 *patch = g_malloc ((gsize) w * h);
-
-  for (int j = 0; j < h; j++)
-    memcpy (patch + (gsize) j * w, labels->data + (gsize) (y + j) * labels->width + x, w);
-  return patch;
-}
-
-/* Turns the painting done in the open step into one patch change. */
-static void
-close_painting (CreaseDocument *doc)
-{
-  CreaseLabels *now = doc->inputs.labels;
-  int x0, y0, x1, y1;
-
-  if (doc->labels_before == NULL)
-    return;
-  if (now != NULL && now->width == doc->labels_before->width
-      && now->height == doc->labels_before->height
-      && diff_rect (doc->labels_before, now, &x0, &y0, &x1, &y1))
-    {
-      Change *c = g_new0 (Change, 1);
-
-      c->kind = KIND_LABELS;
-      c->x = x0;
-      c->y = y0;
-      c->w = x1 - x0 + 1;
-      c->h = y1 - y0 + 1;
-      c->patch[0] = copy_patch (doc->labels_before, c->x, c->y, c->w, c->h);
-      c->patch[1] = copy_patch (now, c->x, c->y, c->w, c->h);
-      g_ptr_array_add (doc->open->changes, c);
-    }
-  g_clear_pointer (&doc->labels_before, crease_labels_free);
-}
-
 void
 crease_document_open_step (CreaseDocument *doc)
 {
@@ -384,7 +321,7 @@ crease_document_close_step (CreaseDocument *doc)
 
   if (--doc->depth > 0)
     return;
-  close_painting (doc);
+  crease_document_close_painting (doc);
   step = g_steal_pointer (&doc->open);
   if (step->changes->len == 0)
     {
@@ -506,7 +443,7 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
   if (role == CREASE_ROLE_SE)
     c->labels[1] = crease_labels_copy (doc->inputs.labels);
   /* A photo replaces the map wholesale: painting earlier in this step is inside it. */
-  g_clear_pointer (&doc->labels_before, crease_labels_free);
+  g_clear_pointer (&doc->labels_before, crease_paint_before_free);
 
   crease_document_emit_changed (doc, what);
   crease_document_close_step (doc);
@@ -534,7 +471,7 @@ crease_document_set_labels (CreaseDocument *doc, const CreaseLabels *labels, GEr
     }
   crease_document_open_step (doc);
   /* Painting earlier in this step is inside the whole-map change. */
-  close_painting (doc);
+  crease_document_close_painting (doc);
   c = open_change (doc, KIND_MAP, 0, &is_new);
   if (is_new && doc->inputs.labels)
     c->labels[0] = crease_labels_copy (doc->inputs.labels);
