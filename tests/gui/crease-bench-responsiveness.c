@@ -28,7 +28,8 @@
  *   hand-over max W ms, exact after release V ms
  * and `live baseline: cold synth X ms`, bench case (c) run by CREASE_CLI in the same run.
  * CREASE_PREVIEW_REDUCTION=N: the window's "preview-reduction" (1: full-size previews).
- * CREASE_BENCH_VERBOSE: per edit timings. */
+ * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
+ * and the frame (before-paint to after-paint) that showed it. */
 
 #define N_EDITS 40
 #define MOVED_LANDMARK 48   /* the right mouth corner of the source expression */
@@ -71,6 +72,8 @@ typedef struct {
   Figures fig[2][N_ACTIONS];
   char *frame_dir;
   guint watchdog;
+  double call_ms;           /* the last edit call's, for the verbose lines */
+  gint64 frame_start;       /* the frame clock's before-paint */
 } Bench;
 
 static Bench bench;
@@ -306,7 +309,8 @@ edit (void)
     case N_ACTIONS:
       g_assert_not_reached ();
     }
-  figures ()->submit_max = MAX (figures ()->submit_max, (g_get_monotonic_time () - start) / 1000.0);
+  bench.call_ms = (g_get_monotonic_time () - start) / 1000.0;
+  figures ()->submit_max = MAX (figures ()->submit_max, bench.call_ms);
   bench.phase = WAIT_EDIT;
 }
 
@@ -382,10 +386,11 @@ settled (CreaseWindow *window)
 static void
 on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result, gpointer data)
 {
+  double handover = poll_left > 0 ? (g_get_monotonic_time () - poll_left) / 1000.0 : 0;
+
   /* The reply's hand-over ran in this main-loop iteration, from when its poll returned. */
   if (bench.measuring && poll_left > 0)
-    figures ()->handover_max = MAX (figures ()->handover_max,
-                                    (g_get_monotonic_time () - poll_left) / 1000.0);
+    figures ()->handover_max = MAX (figures ()->handover_max, handover);
   if (bench.measuring && bench.phase == WAIT_EDIT)
     {
       double ms = crease_result_total_ms (result);
@@ -400,8 +405,8 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
               const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
               g_string_append_printf (s, " %s=%.1f", t->stage, t->ms);
             }
-          printf ("  %s result %" G_GUINT64_FORMAT ":%s\n", action_names[bench.action],
-                  generation, s->str);
+          printf ("  %s result %" G_GUINT64_FORMAT ":%s hand-over=%.1f\n",
+                  action_names[bench.action], generation, s->str, handover);
         }
     }
   if (bench.phase == WAIT_FIRST && settled (window))
@@ -437,7 +442,9 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
   ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
   g_array_append_val (figures ()->screen_ms, ms);
   if (g_getenv ("CREASE_BENCH_VERBOSE"))
-    printf ("  %s edit %d on screen %.1f ms\n", action_names[bench.action], bench.edit, ms);
+    printf ("  %s edit %d on screen %.1f ms (edit call %.1f ms, frame %.1f ms)\n",
+            action_names[bench.action], bench.edit, ms, bench.call_ms,
+            (g_get_monotonic_time () - bench.frame_start) / 1000.0);
   if (++bench.edit < N_EDITS)
     {
       /* Let the frame finish before the next edit, as between two motion events. */
@@ -451,10 +458,17 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
 }
 
 static void
+on_before_paint (GdkFrameClock *clock, gpointer data)
+{
+  bench.frame_start = g_get_monotonic_time ();
+}
+
+static void
 on_map (GtkWidget *widget, gpointer data)
 {
   GdkFrameClock *clock = gtk_widget_get_frame_clock (widget);
 
+  g_signal_connect (clock, "before-paint", G_CALLBACK (on_before_paint), NULL);
   g_signal_connect (clock, "after-paint", G_CALLBACK (on_after_paint), NULL);
 }
 
