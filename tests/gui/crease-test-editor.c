@@ -41,6 +41,7 @@ typedef struct {
   char *detected;                 /* what the last detection said */
   char *question;                 /* the texts of a question over the window, or "" */
   char *dialog;                   /* what Export Animation shows, or "" */
+  char *dialog_fields;            /* where its fields are, as the poll saw them */
   guint question_poll;
 } Hook;
 
@@ -57,6 +58,7 @@ hook_free (gpointer data)
   g_free (hook->detected);
   g_free (hook->question);
   g_free (hook->dialog);
+  g_free (hook->dialog_fields);
   g_clear_handle_id (&hook->question_poll, g_source_remove);
   g_free (hook);
 }
@@ -258,8 +260,8 @@ animation_dialog (CreaseWindow *window)
   return found;
 }
 
-/* Whether it exports, its progress and its status, on one line ("1|Frame 3 of 48||280"):
- * the poll compares them. */
+/* Whether it exports, its progress and its status, on one line ("1|Frame 3 of 48|"): the
+ * poll compares them. */
 static char *
 dialog_text (CreaseWindow *window)
 {
@@ -272,30 +274,37 @@ dialog_text (CreaseWindow *window)
   status = find (d, by_name, "animation-status");
   progress = find (d, by_name, "animation-progress");
   shown = gtk_progress_bar_get_text (GTK_PROGRESS_BAR (progress));
-  /* The width of the file field too: the fields are aimed at once they are laid out. */
-  return g_strdup_printf ("%d|%s|%s|%d", gtk_widget_get_visible (progress),
-                          shown ? shown : "", gtk_label_get_text (GTK_LABEL (status)),
-                          gtk_widget_get_width (find (d, by_name, "animation-file")));
+  return g_strdup_printf ("%d|%s|%s", gtk_widget_get_visible (progress), shown ? shown : "",
+                          gtk_label_get_text (GTK_LABEL (status)));
 }
 
-/* Its fields, in the dialog's own surface coordinates (the test finds its origin). */
-static void
-append_dialog (GString *s, CreaseWindow *window, Hook *hook)
+/* Its fields, in the dialog's own surface coordinates (the test finds its origin), one
+ * "dialog.NAME=x,y,w,h" line each ("" when it is not open). */
+static char *
+dialog_fields (CreaseWindow *window)
 {
   static const char *names[] = { "animation-format", "animation-frames", "animation-fps",
                                  "animation-size", "animation-file", "animation-export",
                                  "animation-cancel" };
   GtkWidget *d = animation_dialog (window);
+  GString *s = g_string_new (NULL);
 
-  append_line (s, "dialog", hook->dialog);
-  if (d == NULL)
-    return;
-  for (guint i = 0; i < G_N_ELEMENTS (names); i++)
+  for (guint i = 0; d != NULL && i < G_N_ELEMENTS (names); i++)
     {
       g_autofree char *key = g_strconcat ("dialog.", names[i] + strlen ("animation-"), NULL);
 
       append_bounds (s, key, find (d, by_name, names[i]), d);
     }
+  return g_string_free (s, FALSE);
+}
+
+static void
+append_dialog (GString *s, CreaseWindow *window, Hook *hook)
+{
+  g_autofree char *fields = dialog_fields (window);
+
+  append_line (s, "dialog", hook->dialog);
+  g_string_append (s, fields);
 }
 
 /* What must not overlap: each view's title, the message bar while shown, and what the
@@ -571,6 +580,7 @@ poll_question (gpointer data)
   Hook *hook = g_object_get_data (G_OBJECT (window), "crease-test-hook");
   g_autofree char *text = question_text (window);
   g_autofree char *dialog = dialog_text (window);
+  g_autofree char *fields = dialog_fields (window);
 
   if (g_strcmp0 (text, hook->question) != 0)
     {
@@ -582,6 +592,15 @@ poll_question (gpointer data)
     {
       g_free (hook->dialog);
       hook->dialog = g_steal_pointer (&dialog);
+      mark_due (window);
+    }
+  /* The dialog lays itself out on its own frame clock, often after the frame of the
+   * window that wrote its new text: its fields moved (the progress bar shown or hidden)
+   * are written again, else a click aims at where a button was. */
+  if (g_strcmp0 (fields, hook->dialog_fields) != 0)
+    {
+      g_free (hook->dialog_fields);
+      hook->dialog_fields = g_steal_pointer (&fields);
       mark_due (window);
     }
   return G_SOURCE_CONTINUE;
