@@ -63,6 +63,11 @@ def loaded(s, key):
             and s.get('sequence.label', '').startswith('clip.webm, %d frames' % FRAMES))
 
 
+def reading(s):
+    # The bar shown too: its label keeps the text of a reading stopped before.
+    return s.get('sequence.shown') == '1' and s.get('sequence.label', '').startswith('Reading')
+
+
 def scrub_to(editor, frame):
     """Clicks the timeline's trough where @frame (from 0) lies; returns the frame the
     playhead went to."""
@@ -114,8 +119,7 @@ def stop_reading(editor, out, clip):
     before = ed.read_state(editor.state_path)
     xdo('key', 'ctrl+shift+o')
     pr.chooser(clip)
-    s = tl.wait_for(editor, lambda s: s.get('sequence.label', '').startswith('Reading'),
-                    'the sequence being read', 60)
+    s = tl.wait_for(editor, reading, 'the sequence being read', 60)
     tl.click_widget(editor, 'button.sequence_stop')
     s = tl.wait_for(editor, lambda s: s.get('sequence.shown') == '0', 'the reading stopped', 60)
     log('stopped: title %r, source expression %r, timeline %r'
@@ -149,8 +153,7 @@ def first_session(exe, out, folder, photos, clip):
         stop_reading(editor, out, clip)
         xdo('key', 'ctrl+shift+o')
         pr.chooser(clip)
-        s = tl.wait_for(editor, lambda s: s.get('sequence.label', '').startswith('Reading'),
-                        'the sequence being read', 60)
+        s = tl.wait_for(editor, reading, 'the sequence being read', 60)
         log('while reading:', s['sequence.label'])
         ed.screenshot(os.path.join(out, 'seq-0-reading.png'))
         s = tl.wait_for(editor, lambda s: loaded(s, 1), 'the sequence opened', 300)
