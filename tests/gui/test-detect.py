@@ -88,9 +88,7 @@ def click(editor, x, y):
 
 
 def check_log(out):
-    with open(os.path.join(out, 'editor.log')) as f:
-        problems = [line for line in f if ('CRITICAL' in line or 'WARNING' in line)
-                    and 'session bus' not in line]
+    problems = te.logged_problems(os.path.join(out, 'editor.log'))
     assert not problems, 'the editor logged problems:\n' + ''.join(problems)
 
 

@@ -94,12 +94,8 @@ def copy_if_regular(src, dst):
 
 
 def in_short_folder(logs, run):
-    """Runs @run(out) in a new short folder, copied to @logs at the end. GTK 4.8.3's own
-    file chooser (no portal under Xvfb) sometimes warns "Trying to snapshot GtkButton ...
-    without a current allocation" for its path bar's scroll arrows, which it shows only
-    when the folder's path is too long for the dialog (seen about once in 200-300
-    openings under load with build/meson-logs/... paths). Any other warning still fails
-    the test."""
+    """Runs @run(out) in a new short folder, copied to @logs at the end: the file choosers
+    show short paths (see logged_problems for what GTK's own chooser warns)."""
     logs = os.path.abspath(logs)
     os.makedirs(logs, exist_ok=True)
     out = tempfile.mkdtemp(prefix='crease-')
@@ -109,6 +105,29 @@ def in_short_folder(logs, run):
         shutil.copytree(out, logs, dirs_exist_ok=True, symlinks=True,
                         copy_function=copy_if_regular)
         shutil.rmtree(out, ignore_errors=True)
+
+
+def logged_problems(path):
+    """The criticals and warnings in the editor's log at @path, less two that are not the
+    editor's: GTK's on a machine without a D-Bus session bus (a CI container), and GTK
+    4.8.3's own file chooser (no portal under Xvfb) warning "Trying to snapshot GtkButton
+    ... without a current allocation" for the two scroll arrows of its path bar, which it
+    maps unallocated about once in 20 openings under load, whatever the folder's path
+    (its path bar 662 px wide for /tmp/crease-XXXXXXXX/seq). crease-test-editor writes
+    each such widget and its parents under the warning: only an arrow whose parent is the
+    chooser's path bar (#browse_path_bar) is left out; any other warning is a problem."""
+    with open(path) as f:
+        lines = f.read().splitlines(True)
+    problems = []
+    for i, line in enumerate(lines):
+        if ('CRITICAL' not in line and 'WARNING' not in line) or 'session bus' in line:
+            continue
+        widget, parent = (lines[i + 1:i + 3] + ['', ''])[:2]
+        if ('without a current allocation' in line and widget.startswith('  GtkButton icon=pan-')
+                and parent.startswith('  GtkPathBar #browse_path_bar ')):
+            continue
+        problems.append(line)
+    return problems
 
 
 def xdo(*args):
@@ -659,10 +678,7 @@ def run(editor, out):
     status = editor.proc.wait(20)
     log('exit status after Ctrl+Q: %d' % status)
     assert status == 0, 'the editor did not quit cleanly'
-    with open(os.path.join(out, 'editor.log')) as f:
-        # A machine without D-Bus (a CI container) makes GTK warn once; nothing else may.
-        problems = [line for line in f if ('CRITICAL' in line or 'WARNING' in line)
-                    and 'session bus' not in line]
+    problems = logged_problems(os.path.join(out, 'editor.log'))
     assert not problems, 'the editor logged problems:\n' + ''.join(problems)
 
 

@@ -66,9 +66,7 @@ def quit_clean(editor):
     status = editor.proc.wait(20)
     assert status == 0, 'exit status %d' % status
     editor.log.flush()
-    with open(editor.log.name) as f:
-        problems = [line for line in f if ('CRITICAL' in line or 'WARNING' in line)
-                    and 'session bus' not in line]
+    problems = ed.logged_problems(editor.log.name)
     assert not problems, 'the editor logged problems:\n' + ''.join(problems)
 
 
