@@ -383,6 +383,24 @@ settled (CreaseWindow *window)
   return !busy;
 }
 
+/* @handover < 0: not known. */
+static void
+print_timings (const char *what, guint64 generation, const CreaseResult *result,
+               double handover)
+{
+  g_autoptr (GString) s = g_string_new (NULL);
+
+  for (guint i = 0; i < result->timings->len; i++)
+    {
+      const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
+      g_string_append_printf (s, " %s=%.1f", t->stage, t->ms);
+    }
+  if (handover >= 0)
+    g_string_append_printf (s, " hand-over=%.1f", handover);
+  printf ("  %s %s %" G_GUINT64_FORMAT ":%s\n", action_names[bench.action], what, generation,
+          s->str);
+}
+
 static void
 on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result, gpointer data)
 {
@@ -397,18 +415,11 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
 
       g_array_append_val (figures ()->worker_ms, ms);
       if (g_getenv ("CREASE_BENCH_VERBOSE"))
-        {
-          g_autoptr (GString) s = g_string_new (NULL);
-
-          for (guint i = 0; i < result->timings->len; i++)
-            {
-              const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
-              g_string_append_printf (s, " %s=%.1f", t->stage, t->ms);
-            }
-          printf ("  %s result %" G_GUINT64_FORMAT ":%s hand-over=%.1f\n",
-                  action_names[bench.action], generation, s->str, handover);
-        }
+        print_timings ("result", generation, result, handover);
     }
+  /* The release's exact result, stage by stage. */
+  if (bench.measuring && bench.phase == WAIT_FINAL && g_getenv ("CREASE_BENCH_VERBOSE"))
+    print_timings ("exact", generation, result, -1);
   if (bench.phase == WAIT_FIRST && settled (window))
     {
       bench.width = result->frame_width;

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* The pipeline as the editor drives it: random sequences of landmark moves, brush dabs,
  * erases, parameter changes and undos, previewed and exact, end equal to a cold run; a kept
- * D_folds is made again when what it reads changes; runs cancelled part-way leave it whole. */
+ * D_folds or aligned F_sn is made again when what it reads changes; runs cancelled part-way
+ * leave it whole. */
 #include "config.h"
 
 #include <math.h>
@@ -323,6 +324,80 @@ test_folds_stroke (void)
   crease_inputs_clear (&in);
 }
 
+static CreaseResult *
+run_flags (CreasePipeline *live, const CreaseInputs *in, CreaseRunFlags flags)
+{
+  g_autoptr (GError) error = NULL;
+  CreaseResult *result = crease_pipeline_run (live, in, CREASE_METHOD_DAWF | CREASE_METHOD_ERI,
+                                              flags, NULL, &error);
+
+  g_assert_no_error (error);
+  return result;
+}
+
+/* A preview after a landmark move cannot use the kept aligned F_sn; the exact run after it
+ * aligns again and equals a cold run (a kept plane would not: se_folds is compared to the
+ * bit). */
+static void
+landmark_moved (CreasePipeline *live, CreaseInputs *in, CreaseRole role, int k)
+{
+  g_autoptr (CreaseResult) preview = NULL;
+
+  in->landmarks[role]->points[k].x += 1.0;
+  in->landmarks[role]->points[k].y -= 0.5;
+  preview = run_flags (live, in, CREASE_RUN_PREVIEW);
+  g_assert_cmpint (preview->align_source, ==, CREASE_ALIGN_OFF);
+  g_assert_false (ran_stage (preview, "align"));
+  compare_with_cold (live, in);
+}
+
+/* The dense alignment runs only in exact runs. A dab or an erase inside a region, or a d0
+ * change, leaves what it read alone: the previews after it show the aligned plane, and the
+ * exact run on release aligns nothing and filters no D_folds. A landmark move of either
+ * source or of the target makes it align again. */
+static void
+test_align_kept (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  g_autoptr (CreaseResult) first = NULL;
+  CreaseInputs in;
+  CreaseRect painted;
+  guint8 label;
+  int x = 0, y = 0;
+
+  folds_inputs (&in, log, &painted);
+  in.params.align_source = CREASE_ALIGN_ON;
+  first = run_flags (live, &in, CREASE_RUN_EXACT);
+  g_assert_true (ran_stage (first, "align"));
+  g_assert_true (interior_pixel (in.labels, &x, &y));
+  label = in.labels->data[y * in.labels->width + x];
+  for (int k = 0; k < 3; k++)
+    {
+      g_autoptr (CreaseResult) preview = NULL;
+      g_autoptr (CreaseResult) exact = NULL;
+
+      if (k == 0)
+        dab (&in, log, x, y, 2, 0);
+      else if (k == 1)
+        dab (&in, log, x, y, 2, label);
+      else
+        in.params.d0 += 1.5;
+      preview = run_flags (live, &in, CREASE_RUN_PREVIEW);
+      g_assert_cmpint (preview->align_source, ==, CREASE_ALIGN_ON);
+      g_assert_false (ran_stage (preview, "align"));
+      g_assert_false (ran_stage (preview, "folds"));
+      exact = run_flags (live, &in, CREASE_RUN_EXACT);
+      g_assert_false (ran_stage (exact, "align"));
+      g_assert_false (ran_stage (exact, "folds"));
+      compare_with_cold (live, &in);
+    }
+  landmark_moved (live, &in, CREASE_ROLE_SE, 57);
+  landmark_moved (live, &in, CREASE_ROLE_SN, 50);
+  landmark_moved (live, &in, CREASE_ROLE_TN, 48);
+  crease_inputs_clear (&in);
+}
+
 typedef struct {
   GCancellable *cancellable;
   int delay_us;
@@ -394,6 +469,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/random-edits", test_random_edits);
   g_test_add_func ("/live/folds-kept", test_folds_kept);
   g_test_add_func ("/live/folds-stroke", test_folds_stroke);
+  g_test_add_func ("/live/align-kept", test_align_kept);
   g_test_add_func ("/live/cancel", test_cancel);
   return g_test_run ();
 }

@@ -82,6 +82,9 @@ struct _CreasePipeline {
   CreaseColourMode colour_used;
   CreaseDetailMode detail_used;
   CreaseLabels *mouth_mask;
+  /* The last exact run's F_sn aligned onto F_se, with what it read (run_align). */
+  CreaseImage *sn_aligned;
+  Stage align_stage, pass_stage;
   CreaseDawfSolver *mouth_solver;
 
   CreaseLabels *labels_te;

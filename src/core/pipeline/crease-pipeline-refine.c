@@ -46,6 +46,7 @@ crease_pipeline_refine_free (CreasePipeline *p)
 {
   g_clear_pointer (&p->mouth_mask, crease_labels_free);
   g_clear_pointer (&p->mouth_solver, crease_dawf_solver_free);
+  g_clear_pointer (&p->sn_aligned, crease_image_unref);
 }
 
 static void
@@ -157,10 +158,18 @@ boxes_key (const Box *boxes, int n)
   return h ^ (guint64) n;
 }
 
+/* F_sn as the methods read it: the warped plane, or (--align-source) that plane aligned
+ * onto F_se's by the dense flow on the regions' boxes. The flow runs only in exact runs,
+ * but its plane is kept, by what it read, for the previews after it: a dab, an erase or a
+ * parameter leaves the warped pair and the boxes alone, so the preview shows the aligned
+ * plane and the exact run on release finds everything downstream (D_folds, λ, the solve)
+ * as the preview left it. The plane's stamp goes with it, so that a preview in between
+ * that could not use it (a drag, a region grown out of its box) costs no new stamp when it
+ * comes back. */
 static void
 run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
 {
-  gboolean on = p->align_used == CREASE_ALIGN_ON && !(flags & CREASE_RUN_PREVIEW);
+  gboolean on = p->align_used == CREASE_ALIGN_ON;
   const CreaseImage *sn = p->warped[CREASE_ROLE_SN];
   gint64 start = g_get_monotonic_time ();
   CreaseImage *out;
@@ -173,33 +182,50 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
     n_boxes = region_boxes (p->labels_te, &face, boxes);
   /* The boxes, not the painting, are the key: a stroke inside them re-aligns nothing. */
   guint64 keys[] = { p->warped_stage[CREASE_ROLE_SN].out, p->warped_stage[CREASE_ROLE_SE].out,
-                     on, p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TE].out,
+                     p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TE].out,
                      boxes_key (boxes, n_boxes) };
+  gboolean kept = on && p->sn_aligned != NULL && p->align_stage.out != 0
+                  && memcmp (p->align_stage.keys, keys, sizeof keys) == 0;
 
-  if (!on)
-    result->align_source = CREASE_ALIGN_OFF;
-  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_SN], keys, 5))
-    return;
+  if (on && !kept && (flags & CREASE_RUN_PREVIEW))
+    on = FALSE;
   if (!on)
     {
-      pass_through (p, CREASE_ROLE_SN);
-      crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_SN]);
+      guint64 pass_keys[] = { p->warped_stage[CREASE_ROLE_SN].out };
+
+      result->align_source = CREASE_ALIGN_OFF;
+      if (crease_stage_stale (&p->pass_stage, pass_keys, 1))
+        crease_stage_produced (p, &p->pass_stage);
+      if (p->plane[CREASE_ROLE_SN] != p->warped[CREASE_ROLE_SN])
+        pass_through (p, CREASE_ROLE_SN);
+      p->plane_stage[CREASE_ROLE_SN].out = p->pass_stage.out;
       return;
     }
-  if (p->plane[CREASE_ROLE_SN] == p->warped[CREASE_ROLE_SN])
-    g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
-  out = crease_pipeline_writable (&p->plane[CREASE_ROLE_SN], sn->width, sn->height, 1);
-  memcpy (crease_image_plane (out, 0), crease_image_plane (sn, 0),
-          crease_image_n_pixels (sn) * sizeof (float));
-  iod = p->aligned ? MIN (sn->width, sn->height) / 4.0
-                   : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
-  for (int i = 0; i < n_boxes; i++)
-    crease_flow_align_box (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
-                           crease_image_plane (sn, 0), crease_image_plane (out, 0), sn->width,
-                           sn->height, boxes[i].x0, boxes[i].y0, boxes[i].x1, boxes[i].y1,
-                           CREASE_FLOW_ALPHA, MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
-  crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_SN]);
-  crease_result_add_timing (result, "align", crease_ms_since (start));
+  if (!kept)
+    {
+      if (p->plane[CREASE_ROLE_SN] == p->sn_aligned)
+        g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
+      out = crease_pipeline_writable (&p->sn_aligned, sn->width, sn->height, 1);
+      memcpy (crease_image_plane (out, 0), crease_image_plane (sn, 0),
+              crease_image_n_pixels (sn) * sizeof (float));
+      iod = p->aligned ? MIN (sn->width, sn->height) / 4.0
+                       : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
+      for (int i = 0; i < n_boxes; i++)
+        crease_flow_align_box (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
+                               crease_image_plane (sn, 0), crease_image_plane (out, 0),
+                               sn->width, sn->height, boxes[i].x0, boxes[i].y0, boxes[i].x1,
+                               boxes[i].y1, CREASE_FLOW_ALPHA,
+                               MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
+      memcpy (p->align_stage.keys, keys, sizeof keys);
+      crease_stage_produced (p, &p->align_stage);
+      crease_result_add_timing (result, "align", crease_ms_since (start));
+    }
+  if (p->plane[CREASE_ROLE_SN] != p->sn_aligned)
+    {
+      g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
+      p->plane[CREASE_ROLE_SN] = crease_image_ref (p->sn_aligned);
+    }
+  p->plane_stage[CREASE_ROLE_SN].out = p->align_stage.out;
 }
 
 static gboolean

@@ -339,7 +339,8 @@ typedef enum {
    * te-grid region map (so BM, and with it the factorisation, is kept) instead of
    * re-warping it. The planes are still re-warped, so the preview follows the drag;
    * an EXACT run on release re-warps the region map. The dense alignment of the source
-   * pair (CreaseAlignMode) is skipped too, and done on release. */
+   * pair (CreaseAlignMode) is not run either: a preview uses the last exact run's while
+   * what it read is unchanged, else none, and the run on release aligns again. */
   CREASE_RUN_PREVIEW = 1 << 0,
   /* For a batch run that writes one image: only the asked methods' RGB images and CorD
    * are made; the warp (unless CREASE_METHOD_WARP is asked), D_src and D_syn stay NULL. */
