@@ -349,12 +349,33 @@ landmark_moved (CreasePipeline *live, CreaseInputs *in, CreaseRole role, int k)
   g_assert_cmpint (preview->align_source, ==, CREASE_ALIGN_OFF);
   g_assert_false (ran_stage (preview, "align"));
   compare_with_cold (live, in);
+  g_assert_cmpint (live->align_boxes_run, ==, live->n_align_boxes);
+}
+
+/* A dab at (@x, @y) that grows region @label out of its box: the preview cannot use the
+ * kept plane, the exact run aligns that box alone and equals a cold run. */
+static void
+grown (CreasePipeline *live, CreaseInputs *in, CreaseLabelsLog *log, double x, double y,
+       guint8 label)
+{
+  g_autoptr (CreaseResult) preview = NULL;
+  g_autoptr (CreaseResult) exact = NULL;
+
+  dab (in, log, x, y, 6, label);
+  preview = run_flags (live, in, CREASE_RUN_PREVIEW);
+  g_assert_cmpint (preview->align_source, ==, CREASE_ALIGN_OFF);
+  exact = run_flags (live, in, CREASE_RUN_EXACT);
+  g_assert_true (ran_stage (exact, "align"));
+  compare_with_cold (live, in);
+  g_assert_cmpint (live->n_align_boxes, ==, 2);
+  g_assert_cmpint (live->align_boxes_run, ==, 1);
 }
 
 /* The dense alignment runs only in exact runs. A dab or an erase inside a region, or a d0
  * change, leaves what it read alone: the previews after it show the aligned plane, and the
- * exact run on release aligns nothing and filters no D_folds. A landmark move of either
- * source or of the target makes it align again. */
+ * exact run on release aligns nothing and filters no D_folds. A region grown out of its
+ * box is aligned again alone; a landmark move of either source or of the target makes
+ * every box align again. */
 static void
 test_align_kept (void)
 {
@@ -392,6 +413,19 @@ test_align_kept (void)
       g_assert_false (ran_stage (exact, "folds"));
       compare_with_cold (live, &in);
     }
+  /* The eyes' regions gone, a small one far from the mouth's: two boxes. Growing one of
+   * them aligns that box alone; the other is copied. */
+  for (gsize i = 0; i < (gsize) in.labels->width * in.labels->height; i++)
+    if (in.labels->data[i] >= 3)
+      in.labels->data[i] = 0;
+  in.labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in.labels_stamp, NULL);
+  dab (&in, log, 60, 82, 6, 3);
+  g_clear_pointer (&first, crease_result_free);
+  first = run_flags (live, &in, CREASE_RUN_EXACT);
+  g_assert_cmpint (live->n_align_boxes, ==, 2);
+  grown (live, &in, log, 66, 82, 3);
+  grown (live, &in, log, painted.x + painted.width + 3, painted.y + painted.height / 2.0, 1);
   landmark_moved (live, &in, CREASE_ROLE_SE, 57);
   landmark_moved (live, &in, CREASE_ROLE_SN, 50);
   landmark_moved (live, &in, CREASE_ROLE_TN, 48);

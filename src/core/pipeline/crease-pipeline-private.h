@@ -85,6 +85,8 @@ struct _CreasePipeline {
   /* The last exact run's F_sn aligned onto F_se, with what it read (run_align). */
   CreaseImage *sn_aligned;
   Stage align_stage, pass_stage;
+  CreaseRect align_boxes[CREASE_MAX_REGIONS];   /* the boxes it was aligned on */
+  int n_align_boxes, align_boxes_run;            /* align_boxes_run: aligned, not copied */
   CreaseDawfSolver *mouth_solver;
 
   CreaseLabels *labels_te;

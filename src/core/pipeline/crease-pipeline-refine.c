@@ -158,12 +158,33 @@ boxes_key (const Box *boxes, int n)
   return h ^ (guint64) n;
 }
 
+static gboolean
+had_box (const CreasePipeline *p, const Box *b)
+{
+  CreaseRect r = { b->x0, b->y0, b->x1 - b->x0, b->y1 - b->y0 };
+
+  for (int i = 0; i < p->n_align_boxes; i++)
+    if (crease_rect_equal (&p->align_boxes[i], &r))
+      return TRUE;
+  return FALSE;
+}
+
+/* The flow of one box reads the pair inside it and writes only inside it. */
+static void
+copy_box (const CreaseImage *from, CreaseImage *to, const Box *b)
+{
+  for (int y = b->y0; y < b->y1; y++)
+    memcpy (crease_image_plane (to, 0) + (gsize) y * to->width + b->x0,
+            crease_image_plane (from, 0) + (gsize) y * from->width + b->x0,
+            (gsize) (b->x1 - b->x0) * sizeof (float));
+}
+
 /* F_sn as the methods read it: the warped plane, or (--align-source) that plane aligned
  * onto F_se's by the dense flow on the regions' boxes. The flow runs only in exact runs,
  * but its plane is kept, by what it read, for the previews after it: a dab, an erase or a
  * parameter leaves the warped pair and the boxes alone, so the preview shows the aligned
  * plane and the exact run on release finds everything downstream (D_folds, λ, the solve)
- * as the preview left it. The plane's stamp goes with it, so that a preview in between
+ * as the preview left it. A stroke that grows one region aligns only its box again. The plane's stamp goes with it, so that a preview in between
  * that could not use it (a drag, a region grown out of its box) costs no new stamp when it
  * comes back. */
 static void
@@ -203,6 +224,12 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
     }
   if (!kept)
     {
+      /* Same pair, same te mesh: a box the last plane was aligned on is copied from it. */
+      g_autoptr (CreaseImage) last
+        = p->sn_aligned && p->align_stage.out != 0
+              && memcmp (p->align_stage.keys, keys, 3 * sizeof (guint64)) == 0
+            ? crease_image_ref (p->sn_aligned) : NULL;
+
       if (p->plane[CREASE_ROLE_SN] == p->sn_aligned)
         g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
       out = crease_pipeline_writable (&p->sn_aligned, sn->width, sn->height, 1);
@@ -210,12 +237,23 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
               crease_image_n_pixels (sn) * sizeof (float));
       iod = p->aligned ? MIN (sn->width, sn->height) / 4.0
                        : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
+      p->align_boxes_run = 0;
       for (int i = 0; i < n_boxes; i++)
-        crease_flow_align_box (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
-                               crease_image_plane (sn, 0), crease_image_plane (out, 0),
-                               sn->width, sn->height, boxes[i].x0, boxes[i].y0, boxes[i].x1,
-                               boxes[i].y1, CREASE_FLOW_ALPHA,
-                               MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
+        if (last != NULL && had_box (p, &boxes[i]))
+          copy_box (last, out, &boxes[i]);
+        else
+          {
+            crease_flow_align_box (crease_image_plane (p->warped[CREASE_ROLE_SE], 0),
+                                   crease_image_plane (sn, 0), crease_image_plane (out, 0),
+                                   sn->width, sn->height, boxes[i].x0, boxes[i].y0,
+                                   boxes[i].x1, boxes[i].y1, CREASE_FLOW_ALPHA,
+                                   MAX (CREASE_FLOW_MIN_PX, CREASE_FLOW_MAX_IOD * iod));
+            p->align_boxes_run++;
+          }
+      for (int i = 0; i < n_boxes; i++)
+        p->align_boxes[i] = (CreaseRect) { boxes[i].x0, boxes[i].y0, boxes[i].x1 - boxes[i].x0,
+                                           boxes[i].y1 - boxes[i].y0 };
+      p->n_align_boxes = n_boxes;
       memcpy (p->align_stage.keys, keys, sizeof keys);
       crease_stage_produced (p, &p->align_stage);
       crease_result_add_timing (result, "align", crease_ms_since (start));
