@@ -52,6 +52,7 @@ struct _CreaseTimeline {
   gboolean playing;           /* asked to play (playback goes over the frames made) */
   guint tick;
   gboolean moving;            /* the playhead moved by playback, not by the user */
+  gboolean failed;            /* the label says why there are no frames */
 };
 
 /* The sink on the job's thread: each frame a texture; the animation's way back reuses
@@ -127,6 +128,7 @@ set_idle_label (CreaseTimeline *self)
 
   set_label (self, idle);
   gtk_widget_set_tooltip_text (self->label, NULL);
+  self->failed = FALSE;
 }
 
 /* The frame under the playhead, or NULL while it is not made. */
@@ -252,6 +254,7 @@ on_done (const GError *error, gpointer data)
 
       set_label (self, text);
       gtk_widget_set_tooltip_text (self->label, error->message);
+      self->failed = TRUE;
     }
 }
 
@@ -388,6 +391,11 @@ crease_timeline_new (GtkBox *box, CreaseTimelineInputs inputs, CreaseTimelineSho
 void
 crease_timeline_drop (CreaseTimeline *self)
 {
+  /* Every edit drops the frames: with none, there is nothing to reset (and each tooltip
+   * set asks the display server where the pointer is). */
+  if (self->job == NULL && self->shelf == NULL && self->frames == NULL && !self->playing
+      && self->tick == 0 && !self->failed)
+    return;
   if (self->job)
     crease_animation_job_abandon (self->job);
   self->job = NULL;

@@ -40,11 +40,34 @@ check_landmarks (CreaseWindow *self, const CreaseInputs *in)
   return FALSE;
 }
 
+/* Whether any pixel is painted, asked at every dab: the one found last time answers at
+ * once while it still is, else the map is scanned (mostly 0 up to the face). */
+static gboolean
+any_region (CreaseWindow *self, const CreaseLabels *labels)
+{
+  if (labels == NULL)
+    return FALSE;
+  if (self->painted_hint < (gsize) labels->width * labels->height
+      && labels->data[self->painted_hint] != 0)
+    return TRUE;
+  for (int y = 0; y < labels->height; y++)
+    {
+      int x = crease_next_nonzero (labels->data + (gsize) y * labels->width, 0, labels->width);
+
+      if (x < labels->width)
+        {
+          self->painted_hint = (gsize) y * labels->width + x;
+          return TRUE;
+        }
+    }
+  return FALSE;
+}
+
 /* A new project has no regions yet: that is the next step, not an error. */
 static gboolean
 check_regions (CreaseWindow *self, const CreaseInputs *in)
 {
-  if (crease_labels_any (in->labels))
+  if (any_region (self, in->labels))
     return TRUE;
   _crease_window_show_state_message (self, _("No result yet: paint the wrinkle regions on the source "
                               "expression with the brush (B), suggest them (Ctrl+R), or "
