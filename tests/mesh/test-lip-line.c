@@ -149,34 +149,48 @@ distance_to (const CreasePoint *curve, int n, CreasePoint q)
   return best;
 }
 
+/* The lip arcs, outer upper and lower, inner upper and lower. */
+static const int arc_upper[] = { 48, 49, 50, 51, 52, 53, 54 };
+static const int arc_lower[] = { 54, 55, 56, 57, 58, 59, 48 };
+static const int arc_inner_upper[] = { 60, 61, 62, 63, 64 };
+static const int arc_inner_lower[] = { 64, 65, 66, 67, 60 };
+static const struct {
+  const int *index;
+  int n;
+} lip_arcs[] = {
+  { arc_upper, 7 }, { arc_lower, 7 }, { arc_inner_upper, 5 }, { arc_inner_lower, 5 },
+};
+#define N_ARC_SAMPLES (6 * 400)
+
+/* The four arcs of @l sampled by sample_outer() into @curve, their counts into @n. */
+static void
+sample_lips (const CreaseLandmarks *l, CreasePoint curve[4][N_ARC_SAMPLES], int n[4])
+{
+  for (int a = 0; a < 4; a++)
+    n[a] = sample_outer (l->points, lip_arcs[a].index, lip_arcs[a].n, curve[a]);
+}
+
 /* The mesh's lip-curve vertices (doc/algorithm.md §3): on 002's neutral they lie on
- * the lip line the measure draws, about 0.02 IOD apart; placed on 002's smile they lie
- * on the smile's own curve through its landmarks (within half a pixel: the blend keeps
+ * the lip lines the measure draws, about 0.02 IOD apart; placed on 002's smile they lie
+ * on the smile's own curves through its landmarks (within half a pixel: the blend keeps
  * the neutral's knot spacing), so that the warp carries one lip edge onto the other. */
 static void
 test_curve_vertices (void)
 {
-  static const int upper[] = { 48, 49, 50, 51, 52, 53, 54 };
-  static const int lower[] = { 54, 55, 56, 57, 58, 59, 48 };
   g_autoptr (CreaseLandmarks) tn = load_face ("neutral/002.pts");
   g_autoptr (CreaseLandmarks) se = load_face ("smiling/002.pts");
   g_autoptr (GError) error = NULL;
   g_autoptr (CreaseTopology) topo = crease_topology_build (tn, 1350, 1350, &error);
   g_autoptr (CreaseMesh) mesh = NULL;
-  CreasePoint curve[2][2][6 * 400];
-  int n[2][2], n_curve = 0;
+  static CreasePoint curve[2][4][N_ARC_SAMPLES];
+  int n[2][4], n_curve = 0;
   double iod = crease_landmarks_iod (tn), worst[2] = { 0, 0 };
 
   g_assert_no_error (error);
   mesh = crease_mesh_place (topo, se, CREASE_MESH_OWN_REST, "se", &error);
   g_assert_no_error (error);
-  for (int i = 0; i < 2; i++)
-    {
-      const CreaseLandmarks *l = i == 0 ? tn : se;
-
-      n[i][0] = sample_outer (l->points, upper, G_N_ELEMENTS (upper), curve[i][0]);
-      n[i][1] = sample_outer (l->points, lower, G_N_ELEMENTS (lower), curve[i][1]);
-    }
+  sample_lips (tn, curve[0], n[0]);
+  sample_lips (se, curve[1], n[1]);
   for (int v = 0; v < topo->n_vertices; v++)
     {
       if (topo->kind[v] != CREASE_VERTEX_CURVE)
@@ -185,8 +199,10 @@ test_curve_vertices (void)
       for (int i = 0; i < 2; i++)
         {
           CreasePoint q = i == 0 ? topo->rest[v] : mesh->vertices[v];
-          double d = MIN (distance_to (curve[i][0], n[i][0], q),
-                          distance_to (curve[i][1], n[i][1], q));
+          double d = INFINITY;
+
+          for (int a = 0; a < 4; a++)
+            d = MIN (d, distance_to (curve[i][a], n[i][a], q));
           worst[i] = MAX (worst[i], d);
         }
     }
@@ -197,9 +213,39 @@ test_curve_vertices (void)
   g_assert_cmpfloat (worst[1], <, 0.5);
 }
 
+/* Whether @a @b is an edge of @topo. */
+static gboolean
+is_edge (const CreaseTopology *topo, int a, int b)
+{
+  for (int t = 0; t < topo->n_triangles; t++)
+    for (int k = 0; k < 3; k++)
+      {
+        int u = topo->triangles[3 * t + k], v = topo->triangles[3 * t + (k + 1) % 3];
+
+        if ((u == a && v == b) || (u == b && v == a))
+          return TRUE;
+      }
+  return FALSE;
+}
+
+typedef struct {
+  int vertex;
+  double along;   /* the index of its nearest sample along the ring */
+} RingVertex;
+
+static int
+by_along (gconstpointer a, gconstpointer b)
+{
+  double d = ((const RingVertex *) a)->along - ((const RingVertex *) b)->along;
+
+  return (d > 0) - (d < 0);
+}
+
 /* The inner lip's ring is a ring of mesh edges (doc/algorithm.md §3), on 002's and on
  * 092's closed mouth, whose plain Delaunay triangulation has triangles from the lips'
- * edges across the gap between the inner lips. */
+ * edges across the gap between the inner lips: its landmarks 60..67 and, between them,
+ * vertices on the curve through them (found here on an independent sampling of that
+ * curve), each joined to the next along the ring by an edge. */
 static void
 test_inner_ring (void)
 {
@@ -210,24 +256,45 @@ test_inner_ring (void)
       g_autoptr (CreaseLandmarks) tn = load_face (faces[f]);
       g_autoptr (GError) error = NULL;
       g_autoptr (CreaseTopology) topo = crease_topology_build (tn, 1350, 1350, &error);
-      int missing = 0;
+      g_autoptr (GArray) ring = g_array_new (FALSE, FALSE, sizeof (RingVertex));
+      static CreasePoint curve[4][N_ARC_SAMPLES];
+      int n[4], missing = 0, n_chain = 0;
 
       g_assert_no_error (error);
-      for (int i = 0; i < 8; i++)
+      sample_lips (tn, curve, n);
+      for (int v = 0; v < topo->n_vertices; v++)
         {
-          int a = 60 + i, b = 60 + (i + 1) % 8;
-          gboolean found = FALSE;
+          RingVertex r = { v, 0 };
+          double best = INFINITY;
 
-          for (int t = 0; t < topo->n_triangles && !found; t++)
-            for (int k = 0; k < 3; k++)
+          if (!(v >= 60 && v < 68) && topo->kind[v] != CREASE_VERTEX_CURVE)
+            continue;
+          for (int a = 2; a < 4; a++)
+            for (int i = 0; i < n[a]; i++)
               {
-                int u = topo->triangles[3 * t + k], v = topo->triangles[3 * t + (k + 1) % 3];
+                double d = hypot (curve[a][i].x - topo->rest[v].x,
+                                  curve[a][i].y - topo->rest[v].y);
 
-                found |= (u == a && v == b) || (u == b && v == a);
+                if (d < best)
+                  best = d, r.along = (a - 2) * N_ARC_SAMPLES + i;
               }
-          missing += !found;
+          if (v >= 60 && v < 68)
+            r.along = v < 64 ? (v - 60) * 400 : N_ARC_SAMPLES + (v - 64) * 400;
+          else if (distance_to (curve[2], n[2], topo->rest[v]) > 0.01
+                   && distance_to (curve[3], n[3], topo->rest[v]) > 0.01)
+            continue;
+          else
+            n_chain++;
+          g_array_append_val (ring, r);
         }
-      g_test_message ("%s: %d of the inner ring's 8 edges missing", faces[f], missing);
+      g_array_sort (ring, by_along);
+      for (guint i = 0; i < ring->len; i++)
+        missing += !is_edge (topo, g_array_index (ring, RingVertex, i).vertex,
+                             g_array_index (ring, RingVertex, (i + 1) % ring->len).vertex);
+      g_test_message ("%s: %d vertices on the inner lips' curves between the landmarks, "
+                      "%d of the ring's %u edges missing", faces[f], n_chain, missing,
+                      ring->len);
+      g_assert_cmpint (n_chain, >=, 16);
       g_assert_cmpint (missing, ==, 0);
     }
 }

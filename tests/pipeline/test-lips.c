@@ -119,6 +119,35 @@ test_inner_lip (void)
     }
 }
 
+/* 136's closed smile onto 002's and 030's closed mouths: the result does not fill the
+ * mouth, so the line between its lips is the target's own, warped. Between the inner
+ * landmarks it ran along the straight edges of the ring, and the target's curved line
+ * came out with corners at them (the measure carries that curve through the mesh, §9):
+ * 13.5 and 7.3 degrees sharper than the target's own. With the ring drawn along
+ * vertices on the curve (doc/algorithm.md §3) it turns at most 4 degrees more. */
+static void
+test_closed_lip (void)
+{
+  const double none[3] = { 0, 0, 0 };
+  const char *targets[] = { "002", "030" };
+
+  for (guint i = 0; i < G_N_ELEMENTS (targets); i++)
+    {
+      g_autoptr (CreaseResult) r = warp ("136", targets[i], none);
+      gsize filled = 0;
+
+      for (gsize k = 0; r->mouth_mask && k < (gsize) r->mouth_mask->width
+                                               * r->mouth_mask->height; k++)
+        filled += r->mouth_mask->data[k] != 0;
+      g_test_message ("136 -> %s lip kink %.1f deg (near %d), %" G_GSIZE_FORMAT " px "
+                      "filled, smallest angle %.2f deg", targets[i], r->lip_line.kink_deg,
+                      r->lip_line.kink_near, filled, r->mesh_min_angle_deg);
+      g_assert_cmpuint (filled, ==, 0);
+      g_assert_cmpint (r->mesh_inverted, ==, 0);
+      g_assert_cmpfloat (r->lip_line.kink_deg, <, 4);
+    }
+}
+
 int
 main (int argc, char **argv)
 {
@@ -126,5 +155,6 @@ main (int argc, char **argv)
   g_test_add_func ("/lips/lost-lip", test_lost_lip);
   g_test_add_func ("/lips/outer-lip", test_outer_lip);
   g_test_add_func ("/lips/inner-lip", test_inner_lip);
+  g_test_add_func ("/lips/closed-lip", test_closed_lip);
   return g_test_run ();
 }

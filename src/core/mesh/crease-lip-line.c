@@ -11,12 +11,11 @@
 
 /* The inner arcs are the edge of the mouth's opening. Where the result fills an opened
  * mouth it draws them as the curve through their landmarks (crease_lip_inner_ring(),
- * doc/algorithm.md §10); where it does not, the target's closed lips are only warped, and
- * between two landmarks of the inner lip lies the strip of triangles across the gap,
- * straight from landmark to landmark: they are measured on the landmarks' polygons then.
- * Carried through the mesh, a curve or even a straight run between two landmarks of a
- * closed target mouth crosses the pixel-wide gap between its lips, which an opened
- * mouth stretches a hundredfold. */
+ * doc/algorithm.md §10), measured on each image's curve. Where it does not, the
+ * target's closed lips are only warped: the target's inner curve is carried through the
+ * mesh as the outer ones are. (Carried through an opened mouth, a curve between two
+ * landmarks of a closed target mouth would cross the pixel-wide gap between its lips,
+ * which the opening stretches a hundredfold, and measure what no result draws.) */
 static const struct {
   const int *index;
   int n;
@@ -41,30 +40,23 @@ lerp (CreasePoint a, CreasePoint b, double ta, double tb, double t)
   return p;
 }
 
-/* Samples one arc of @v's landmarks into @out (room for (n - 1) * PER_SEGMENT + 1),
- * curved (its knots spaced by @knots) or straight between them. */
+/* Samples one arc of @v's landmarks into @out (room for (n - 1) * PER_SEGMENT + 1): the
+ * curve through them, its knots spaced by @knots. */
 static int
 sample_arc (const CreasePoint *knots, const CreasePoint *v, const int *index, int n,
-            gboolean curved, CreasePoint *out)
+            CreasePoint *out)
 {
   int m = 0;
 
   for (int k = 0; k + 1 < n; k++)
-    {
-      for (int j = 0; j < PER_SEGMENT; j++)
-        {
-          int which[4];
-          double w[4];
+    for (int j = 0; j < PER_SEGMENT; j++)
+      {
+        int which[4];
+        double w[4];
 
-          if (!curved)
-            {
-              out[m++] = lerp (v[index[k]], v[index[k + 1]], 0, PER_SEGMENT, j);
-              continue;
-            }
-          crease_lip_curve_blend (knots, index, n, k, (double) j / PER_SEGMENT, which, w);
-          out[m++] = crease_lip_curve_apply (v, which, w);
-        }
-    }
+        crease_lip_curve_blend (knots, index, n, k, (double) j / PER_SEGMENT, which, w);
+        out[m++] = crease_lip_curve_apply (v, which, w);
+      }
   out[m++] = v[index[n - 1]];
   return m;
 }
@@ -194,22 +186,22 @@ measure_arc (const CreaseTopology *topology, const CreaseMesh *from, const Creas
              double iod, int a, gboolean opening_drawn, CreaseLipLine *line)
 {
   const CreasePoint *knots = from->vertices;
-  gboolean curved = arcs[a].outer || opening_drawn;
+  gboolean carried = arcs[a].outer || !opening_drawn;
   int cap = (arcs[a].n - 1) * PER_SEGMENT + 1, n;
   CreasePoint *target = g_new (CreasePoint, cap), *result = g_new (CreasePoint, cap);
   double *turn_t = g_new (double, cap), *turn_r = g_new (double, cap);
   g_autoptr (GArray) tris = NULL;
   gboolean ok = TRUE;
 
-  n = sample_arc (knots, from->vertices, arcs[a].index, arcs[a].n, curved, target);
-  if (arcs[a].outer)
+  n = sample_arc (knots, from->vertices, arcs[a].index, arcs[a].n, target);
+  if (carried)
     {
       tris = candidates (topology, from->vertices, target, n, 1.0);
       for (int i = 0; i < n && ok; i++)
         ok = carry (topology, tris, from->vertices, to->vertices, target[i], &result[i]);
     }
   else
-    sample_arc (knots, to->vertices, arcs[a].index, arcs[a].n, curved, result);
+    sample_arc (knots, to->vertices, arcs[a].index, arcs[a].n, result);
   if (ok)
     {
       crease_lip_line_turning (target, n, CREASE_LIP_LINE_SCALE * iod, turn_t);

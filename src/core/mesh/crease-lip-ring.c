@@ -87,19 +87,17 @@ in_circle (const CreasePoint *a, const CreasePoint *b, const CreasePoint *c,
   return det > 1e-9 * (la + lb + lc) * (la + lb + lc);
 }
 
-/* The edges crease_lip_ring_separate() keeps (landmark numbers). */
-static const int lip_edges[][2] = {
-  { 60, 61 }, { 61, 62 }, { 62, 63 }, { 63, 64 }, { 64, 65 }, { 65, 66 }, { 66, 67 },
-  { 67, 60 },
-};
-
+/* Whether @u @v is an edge of the ring @ring (@n Delaunay ids, closed). */
 static gboolean
-is_lip_edge (int u, int v)
+is_ring_edge (const int *ring, int n, int u, int v)
 {
-  for (guint e = 0; e < G_N_ELEMENTS (lip_edges); e++)
-    if ((u == 4 + lip_edges[e][0] && v == 4 + lip_edges[e][1])
-        || (v == 4 + lip_edges[e][0] && u == 4 + lip_edges[e][1]))
-      return TRUE;
+  for (int e = 0; e < n; e++)
+    {
+      int a = ring[e], b = ring[(e + 1) % n];
+
+      if ((u == a && v == b) || (u == b && v == a))
+        return TRUE;
+    }
   return FALSE;
 }
 
@@ -109,7 +107,7 @@ is_lip_edge (int u, int v)
  * exact predicates made it. */
 static void
 restore_delaunay (int *tri, int *nb, int n_tri, const CreasePoint *pos,
-                  const gboolean *on_lips)
+                  const gboolean *on_lips, const int *ring, int n_ring)
 {
   for (int round = 0; round < 256; round++)
     {
@@ -121,7 +119,7 @@ restore_delaunay (int *tri, int *nb, int n_tri, const CreasePoint *pos,
             int u = tri[3 * t + (i + 1) % 3], v = tri[3 * t + (i + 2) % 3];
             int o = nb[3 * t + i], q = -1;
 
-            if (o < 0 || !on_lips[u] || !on_lips[v] || is_lip_edge (u, v))
+            if (o < 0 || !on_lips[u] || !on_lips[v] || is_ring_edge (ring, n_ring, u, v))
               continue;
             for (int j = 0; j < 3; j++)
               if (nb[3 * o + j] == t)
@@ -139,13 +137,14 @@ restore_delaunay (int *tri, int *nb, int n_tri, const CreasePoint *pos,
 
 void
 crease_lip_ring_separate (int *tri, int *nb, int n_tri, const CreasePoint *pos,
-                          int n_vertices, const gboolean *on_curve)
+                          int n_vertices, const gboolean *on_curve, const int *ring,
+                          int n_ring)
 {
   g_autofree gboolean *on_lips = g_new (gboolean, n_vertices);
 
   for (int v = 0; v < n_vertices; v++)
     on_lips[v] = on_curve[v] || (v >= 4 + 48 && v < 4 + CREASE_N_IBUG);
-  for (guint e = 0; e < G_N_ELEMENTS (lip_edges); e++)
-    recover_edge (tri, nb, n_tri, pos, 4 + lip_edges[e][0], 4 + lip_edges[e][1]);
-  restore_delaunay (tri, nb, n_tri, pos, on_lips);
+  for (int e = 0; e < n_ring; e++)
+    recover_edge (tri, nb, n_tri, pos, ring[e], ring[(e + 1) % n_ring]);
+  restore_delaunay (tri, nb, n_tri, pos, on_lips, ring, n_ring);
 }

@@ -6,16 +6,18 @@
 
 G_BEGIN_DECLS
 
-/* Makes the inner lip's ring 60-61-...-67-60 edges of the triangulation @tri (3 Delaunay
- * ids per triangle, counter-clockwise; @nb its neighbours as crease_delaunay_triangles()
- * gives them, both updated in place; @pos the vertices' places, landmark i at id 4 + i),
- * so that no triangle spans the mouth from one lip to the other: a triangle from the
- * upper lip's edge to the lower inner lip across a closed mouth's gap becomes a needle
- * as the mouth opens. Then every edge between two of the lips' vertices (landmarks
- * 48-67 and those marked in @on_curve, @n_vertices long) that is not locally Delaunay
- * is flipped, but for the ring: there the constrained Delaunay triangulation. A ring
- * edge that cannot be made (a vertex on it) is left out. */
+/* Makes the inner lip's ring @ring (@n_ring Delaunay ids in order, closed: landmarks
+ * 60..67 at ids 4 + i, and the inner lips' curve vertices between them) edges of the
+ * triangulation @tri (3 Delaunay ids per triangle, counter-clockwise; @nb its neighbours
+ * as crease_delaunay_triangles() gives them, both updated in place; @pos the vertices'
+ * places), so that no triangle spans the mouth from one lip to the other: a triangle
+ * from the upper lip's edge to the lower inner lip across a closed mouth's gap becomes a
+ * needle as the mouth opens. Then every edge between two of the lips' vertices
+ * (landmarks 48-67 and those marked in @on_curve, @n_vertices long) that is not locally
+ * Delaunay is flipped, but for the ring: there the constrained Delaunay triangulation.
+ * A ring edge that cannot be made (a vertex on it) is left out. */
 void crease_lip_ring_separate (int *tri, int *nb, int n_tri, const CreasePoint *pos,
-                               int n_vertices, const gboolean *on_curve);
+                               int n_vertices, const gboolean *on_curve, const int *ring,
+                               int n_ring);
 
 G_END_DECLS

@@ -300,25 +300,23 @@ lip_ring_usable (const CreaseLandmarks *tn, double iod)
   return TRUE;
 }
 
-/* Whether the inner-lip ring 60..67 is a simple polygon that no outer-lip segment
- * crosses: only then can its edges be kept as mesh edges. A landmark dragged across the
- * mouth (a corner past the inner corner) tangles the two rings, and recovering the ring
- * by flips there made long triangles across the face that folded the source meshes. */
+/* Whether the closed polygon @p (@n points) is simple and no segment of the closed
+ * polygon @o (@m points) crosses it. The inner lip's ring can only be kept as mesh edges
+ * so: a landmark dragged across the mouth (a corner past the inner corner) tangles the
+ * two rings, and recovering the ring by flips there made long triangles across the face
+ * that folded the source meshes. */
 static gboolean
-inner_ring_separable (const CreaseLandmarks *tn)
+ring_simple_apart (const CreasePoint *p, int n, const CreasePoint *o, int m)
 {
-  const CreasePoint *o = tn->points + 48, *q = tn->points + 60;
-
-  for (int i = 0; i < 8; i++)
+  for (int i = 0; i < n; i++)
     {
-      for (int j = i + 2; j < 8; j++)
-        if ((j + 1) % 8 != i
-            && crease_segments_cross (&q[i], &q[(i + 1) % 8], &q[j], &q[(j + 1) % 8],
+      for (int j = i + 2; j < n; j++)
+        if ((j + 1) % n != i
+            && crease_segments_cross (&p[i], &p[(i + 1) % n], &p[j], &p[(j + 1) % n],
                                       FALSE))
           return FALSE;
-      for (int j = 0; j < 12; j++)
-        if (crease_segments_cross (&q[i], &q[(i + 1) % 8], &o[j], &o[(j + 1) % 12],
-                                   FALSE))
+      for (int j = 0; j < m; j++)
+        if (crease_segments_cross (&p[i], &p[(i + 1) % n], &o[j], &o[(j + 1) % m], FALSE))
           return FALSE;
     }
   return TRUE;
@@ -335,15 +333,16 @@ to_segment (const CreasePoint *q, const CreasePoint *a, const CreasePoint *b)
   return crease_mesh_distance (q, &f);
 }
 
-/* Whether @q is nearer than @radius to a lip segment (outer ring, inner ring) other
- * than the one from landmark @from to @to it was drawn on. */
+/* Whether @q is nearer than @radius to a lip segment (of the outer ring, and of the
+ * inner one unless @outer_only) other than the one from landmark @from to @to it was
+ * drawn on. */
 static gboolean
 near_other_lip (const CreaseLandmarks *tn, const CreasePoint *q, int from, int to,
-                double radius)
+                double radius, gboolean outer_only)
 {
   static const int rings[][2] = { { 48, 12 }, { 60, 8 } };
 
-  for (guint r = 0; r < G_N_ELEMENTS (rings); r++)
+  for (guint r = 0; r < (outer_only ? 1 : G_N_ELEMENTS (rings)); r++)
     for (int i = 0; i < rings[r][1]; i++)
       {
         int a = rings[r][0] + i, b = rings[r][0] + (i + 1) % rings[r][1];
@@ -356,16 +355,88 @@ near_other_lip (const CreaseLandmarks *tn, const CreasePoint *q, int from, int t
   return FALSE;
 }
 
+/* The inner lips' chain between landmarks @index[k] and @index[k + 1] of the arc
+ * @index (5 long), as insert_lip_curves() draws the outer ones but kept clear of the
+ * outer lip only: across a closed mouth the two inner lips lie a pixel or two apart.
+ * Appends the landmark and the chain's points to @pts and @cps (id -1: not inserted). */
+static void
+inner_chain (const CreaseLandmarks *tn, const int *index, int k, double step, double w1,
+             double h1, const GArray *positions, const GArray *curve, CreasePoint *pts,
+             CurvePoint *cps, int *n)
+{
+  double len = crease_mesh_distance (&tn->points[index[k]], &tn->points[index[k + 1]]);
+  int m = CLAMP ((int) ceil (len / step) - 1, 0, LIP_CURVE_MAX);
+
+  cps[*n].id = 4 + index[k];
+  pts[(*n)++] = tn->points[index[k]];
+  for (int j = 1; j <= m; j++)
+    {
+      CurvePoint c = { .id = -1 };
+      CreasePoint p;
+
+      crease_lip_curve_blend (tn->points, index, 5, k, (double) j / (m + 1), c.which, c.w);
+      p = crease_lip_curve_apply (tn->points, c.which, c.w);
+      if (!(p.x > 0 && p.y > 0 && p.x < w1 && p.y < h1)
+          || near_a_landmark (tn, p.x, p.y, step / 3)
+          || near_a_curve_point (positions, curve, p.x, p.y, step / 3)
+          || near_other_lip (tn, &p, index[k], index[k + 1], step / 3, TRUE))
+        continue;
+      cps[*n] = c;
+      pts[(*n)++] = p;
+    }
+}
+
+/* The inner lip's ring (doc/algorithm.md §3): its landmarks 60..67, and between them
+ * chains of vertices on the curve through them, as the outer lips' edges, so that a
+ * closed mouth's line between the lips is drawn as that curve; the chains only while
+ * the ring they make stays a simple polygon clear of the outer lips' chain @outer, else
+ * the ring is its landmarks' polygon, and none at all unless that one is. @ring gets
+ * the ring's Delaunay ids in order (empty when there is no ring to keep). */
+static void
+insert_inner_curves (CreaseDelaunay *d, const CreaseLandmarks *tn, double step, double w1,
+                     double h1, GArray *positions, GArray *curve, const GArray *outer,
+                     GArray *ring)
+{
+  const int *arcs[] = { crease_ibug_inner_upper_lip, crease_ibug_inner_lower_lip };
+  CreasePoint pts[8 * (LIP_CURVE_MAX + 1)];
+  CurvePoint cps[8 * (LIP_CURVE_MAX + 1)];
+  int n = 0;
+  gboolean chains;
+
+  if (!ring_simple_apart (tn->points + 60, 8, tn->points + 48, 12))
+    return;
+  for (int a = 0; a < 2; a++)
+    for (int k = 0; k < 4; k++)
+      inner_chain (tn, arcs[a], k, step, w1, h1, positions, curve, pts, cps, &n);
+  chains = ring_simple_apart (pts, n, (const CreasePoint *) outer->data, outer->len);
+  for (int i = 0; i < n; i++)
+    {
+      if (cps[i].id < 0)
+        {
+          if (!chains || (cps[i].id = crease_delaunay_insert (d, pts[i].x, pts[i].y,
+                                                              NULL)) < 0)
+            continue;
+          if ((guint) cps[i].id >= positions->len)
+            g_array_set_size (positions, cps[i].id + 1);
+          g_array_index (positions, CreasePoint, cps[i].id) = pts[i];
+          g_array_append_val (curve, cps[i]);
+        }
+      g_array_append_val (ring, cps[i].id);
+    }
+}
+
 /* The outer lips' edges as chains of vertices on the curve through their landmarks
  * (doc/algorithm.md §3): each one a fixed blend of its landmarks, so that on every image
  * it lies on the same smooth curve through that image's lip landmarks, and the warp
  * bends a lip's edge by a little at many vertices instead of sharply at its landmarks.
- * Returns (transfer full) the CurvePoints inserted; @positions gets their places. */
+ * Returns (transfer full) the CurvePoints inserted, the inner lip's among them
+ * (insert_inner_curves(), which fills @ring); @positions gets their places. */
 static GArray *
 insert_lip_curves (CreaseDelaunay *d, const CreaseLandmarks *tn, double iod, double w1,
-                   double h1, GArray *positions)
+                   double h1, GArray *positions, GArray *ring)
 {
   GArray *curve = g_array_new (FALSE, FALSE, sizeof (CurvePoint));
+  g_autoptr (GArray) outer = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
   double step = MAX (LIP_CURVE_STEP * iod, LIP_CURVE_MIN_PX);
 
   if (tn->n < CREASE_N_IBUG || !lip_ring_usable (tn, iod))
@@ -380,6 +451,7 @@ insert_lip_curves (CreaseDelaunay *d, const CreaseLandmarks *tn, double iod, dou
           double len = crease_mesh_distance (&tn->points[index[k]], &tn->points[index[k + 1]]);
           int m = CLAMP ((int) ceil (len / step) - 1, 0, LIP_CURVE_MAX);
 
+          g_array_append_val (outer, tn->points[index[k]]);
           for (int j = 1; j <= m; j++)
             {
               CurvePoint c;
@@ -391,16 +463,18 @@ insert_lip_curves (CreaseDelaunay *d, const CreaseLandmarks *tn, double iod, dou
               if (!(p.x > 0 && p.y > 0 && p.x < w1 && p.y < h1)
                   || near_a_landmark (tn, p.x, p.y, step / 3)
                   || near_a_curve_point (positions, curve, p.x, p.y, step / 3)
-                  || near_other_lip (tn, &p, index[k], index[k + 1], step / 3)
+                  || near_other_lip (tn, &p, index[k], index[k + 1], step / 3, FALSE)
                   || (c.id = crease_delaunay_insert (d, p.x, p.y, NULL)) < 0)
                 continue;
               if ((guint) c.id >= positions->len)
                 g_array_set_size (positions, c.id + 1);
               g_array_index (positions, CreasePoint, c.id) = p;
               g_array_append_val (curve, c);
+              g_array_append_val (outer, p);
             }
         }
     }
+  insert_inner_curves (d, tn, step, w1, h1, positions, curve, outer, ring);
   return curve;
 }
 
@@ -603,7 +677,8 @@ crease_topology_place_curves (const CreaseTopology *topology, CreasePoint *verti
 
 static CreaseTopology *
 topology_from (CreaseDelaunay *d, const GArray *positions, const GArray *curve,
-               const CreaseLandmarks *tn, int width, int height, double bound)
+               const GArray *ring, const CreaseLandmarks *tn, int width, int height,
+               double bound)
 {
   CreaseTopology *topology = g_new0 (CreaseTopology, 1);
   gboolean *on_curve = g_new0 (gboolean, MAX (positions->len, 1));
@@ -620,11 +695,10 @@ topology_from (CreaseDelaunay *d, const GArray *positions, const GArray *curve,
   fill_vertices (topology, positions, on_curve, &new_of_old);
   fill_curves (topology, curve, new_of_old);
   topology->triangles = crease_delaunay_triangles (d, &topology->n_triangles, &neighbours);
-  /* Only round a mouth that has its lips' curves (a usable ring, doc/algorithm.md §3). */
-  if (curve->len > 0 && inner_ring_separable (tn))
+  if (ring->len > 0)
     crease_lip_ring_separate (topology->triangles, neighbours, topology->n_triangles,
                               (const CreasePoint *) positions->data, positions->len,
-                              on_curve);
+                              on_curve, (const int *) ring->data, ring->len);
   for (int k = 0; k < 3 * topology->n_triangles; k++)
     topology->triangles[k] = new_of_old[topology->triangles[k]];
   build_edges (topology, neighbours);
@@ -671,7 +745,7 @@ crease_topology_build_full (const CreaseLandmarks *tn, int width, int height,
 {
   CreaseTopology *topology;
   CreaseDelaunay *d;
-  GArray *points, *positions, *curve;
+  GArray *points, *positions, *curve, *ring;
   double iod, bound, spacing, w1 = width - 1, h1 = height - 1;
 
   g_return_val_if_fail (tn != NULL && tn->points != NULL, NULL);
@@ -702,8 +776,9 @@ crease_topology_build_full (const CreaseLandmarks *tn, int width, int height,
   d = start_delaunay (tn, w1, h1, &positions, error);
   if (d == NULL)
     return NULL;
+  ring = g_array_new (FALSE, FALSE, sizeof (int));
   curve = (flags & CREASE_TOPOLOGY_LIP_CURVES)
-          ? insert_lip_curves (d, tn, iod, w1, h1, positions)
+          ? insert_lip_curves (d, tn, iod, w1, h1, positions, ring)
           : g_array_new (FALSE, FALSE, sizeof (CurvePoint));
   points = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
   add_border_points (points, tn, w1, h1, spacing);
@@ -712,10 +787,11 @@ crease_topology_build_full (const CreaseLandmarks *tn, int width, int height,
   g_array_unref (points);
   refine (d, positions, bound, tn->n);
 
-  topology = topology_from (d, positions, curve, tn, width, height, bound);
+  topology = topology_from (d, positions, curve, ring, tn, width, height, bound);
   crease_delaunay_free (d);
   g_array_unref (positions);
   g_array_unref (curve);
+  g_array_unref (ring);
   if (!crease_topology_check_rest (topology, error))
     g_clear_pointer (&topology, crease_topology_free);
   return topology;
