@@ -630,18 +630,23 @@ crease_pipeline_set_folds_params (CreasePipeline *p, const CreaseFoldsParams *pa
   crease_stage_invalidate (&p->folds_stage);
 }
 
-/* A new region map keeps the factors of the regions it left alone; during a stroke the
- * changed ones are solved by multigrid from the last solution instead of factorised. */
+/* A new region map keeps the factors of the regions it left alone; the changed ones are
+ * solved by multigrid instead of factorised: in a run after an edit that is 2-4 times
+ * faster than a new factorisation (the release after a drag, whose BM moved: 40-55 ms
+ * against 100-150 ms for 136 -> 002's 45 000 unknowns), though a re-solve of the same BM
+ * (d0, λ, a drag's previews) then takes 14-19 ms, not CHOLMOD's 1.5-7. A first run
+ * factorises as before. Only previews start from the last solution: the stop is relative
+ * to ‖b‖, and on a large component a warm start that meets it can still be a grey level
+ * from a cold one, so an exact run solves from 0, as a cold run does. */
 static gboolean
 run_solver (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result, GError **error)
 {
   gint64 start = g_get_monotonic_time ();
-  gboolean live = (flags & CREASE_RUN_PREVIEW) != 0;
 
   if (p->solver == NULL || !crease_dawf_solver_matches (p->solver, p->labels_te))
     {
       CreaseDawfSolver *solver = p->solver
-                                 ? crease_dawf_solver_new_from (p->labels_te, p->solver, live, error)
+                                 ? crease_dawf_solver_new_from (p->labels_te, p->solver, TRUE, error)
                                  : crease_dawf_solver_new (p->labels_te, error);
 
       g_clear_pointer (&p->solver, crease_dawf_solver_free);
@@ -651,7 +656,7 @@ run_solver (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result, GErro
       crease_stage_produced (p, &p->solver_stage);
       crease_result_add_timing (result, "factorise", crease_ms_since (start));
     }
-  crease_dawf_solver_set_warm_starts (p->solver, live);
+  crease_dawf_solver_set_warm_starts (p->solver, (flags & CREASE_RUN_PREVIEW) != 0);
   return TRUE;
 }
 
