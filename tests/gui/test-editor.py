@@ -112,10 +112,11 @@ def logged_problems(path):
     editor's: GTK's on a machine without a D-Bus session bus (a CI container), and GTK
     4.8.3's own file chooser (no portal under Xvfb) warning "Trying to snapshot GtkButton
     ... without a current allocation" for the two scroll arrows of its path bar, which it
-    maps unallocated about once in 20 openings under load, whatever the folder's path
-    (its path bar 662 px wide for /tmp/crease-XXXXXXXX/seq). crease-test-editor writes
-    each such widget and its parents under the warning: only an arrow whose parent is the
-    chooser's path bar (#browse_path_bar) is left out; any other warning is a problem."""
+    maps unallocated about once in 100 openings under load, whatever the folder's path
+    (3 times in 300 openings at load 15-20, its path bar 662 px wide for
+    /tmp/crease-XXXXXXXX/seq). crease-test-editor writes each such widget and its parents
+    under the warning: only an arrow whose parent is the chooser's path bar
+    (#browse_path_bar) is left out; any other warning is a problem."""
     with open(path) as f:
         lines = f.read().splitlines(True)
     problems = []
