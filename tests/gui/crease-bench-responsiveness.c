@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include <json-glib/json-glib.h>
 
@@ -79,6 +80,16 @@ typedef struct {
 static Bench bench;
 static GPollFunc default_poll;
 static gint64 poll_left;
+static gint64 poll_left_cpu;  /* the main thread's CPU time then, µs */
+
+static gint64
+thread_cpu_us (void)
+{
+  struct timespec ts;
+
+  clock_gettime (CLOCK_THREAD_CPUTIME_ID, &ts);
+  return (gint64) ts.tv_sec * G_USEC_PER_SEC + ts.tv_nsec / 1000;
+}
 
 static Figures *
 figures (void)
@@ -103,6 +114,7 @@ timed_poll (GPollFD *fds, guint nfds, int timeout)
     }
   ret = default_poll (fds, nfds, timeout);
   poll_left = g_get_monotonic_time ();
+  poll_left_cpu = thread_cpu_us ();
   return ret;
 }
 
@@ -395,8 +407,10 @@ print_timings (const char *what, guint64 generation, const CreaseResult *result,
       const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
       g_string_append_printf (s, " %s=%.1f", t->stage, t->ms);
     }
+  /* Its CPU part tells the main thread's work from waiting for a core. */
   if (handover >= 0)
-    g_string_append_printf (s, " hand-over=%.1f", handover);
+    g_string_append_printf (s, " hand-over=%.1f (cpu %.1f)", handover,
+                            (thread_cpu_us () - poll_left_cpu) / 1000.0);
   printf ("  %s %s %" G_GUINT64_FORMAT ":%s\n", action_names[bench.action], what, generation,
           s->str);
 }
