@@ -50,9 +50,15 @@ def wait_for(editor, test, what, timeout=120.0):
 
 
 def click(x, y):
+    """A click held for 0.1 s, as a hand's: with xdotool's click the X server has the
+    button up again before GTK reads the press, and a motion GTK makes up after a relayout
+    (Export Animation's on each frame it writes) carries that state and cancels the
+    button's gesture: Stop lost about one click in ten under load."""
     xdo('mousemove', round(x), round(y))
     time.sleep(0.3)
-    xdo('click', 1)
+    xdo('mousedown', 1)
+    time.sleep(0.1)
+    xdo('mouseup', 1)
 
 
 def click_widget(editor, key, origin=None):
