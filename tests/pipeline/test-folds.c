@@ -252,7 +252,7 @@ test_probe (void)
   fig = probe_figures (&pr, p, &paper, n);
   paper_clear (&paper);
   /* The issue's targets are projection >= 0.85 with correlation >= 0.9, and texture
-   * <= 0.25. Measured: 0.840, 0.894, 0.491: the folds all but met, the texture cut by
+   * <= 0.25. Measured: 0.836, 0.893, 0.485: the folds all but met, the texture cut by
    * half, not by four (doc/algorithm.md §5a has the trade-off). What is asserted is
    * what the method does, with a margin: the paper itself gives 1, 1, 1, and L alone
    * (no band kept) 0.25, 0.61, 0.21. */
