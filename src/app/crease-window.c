@@ -343,6 +343,7 @@ update_photo_views (CreaseWindow *self)
     N_("Open or drop the source expression photo"),
     N_("Open or drop the target neutral photo"),
   };
+  CreaseImage *tn = crease_document_get_image (self->doc, CREASE_ROLE_TN);
 
   for (int r = 0; r < 3; r++)
     {
@@ -352,6 +353,10 @@ update_photo_views (CreaseWindow *self)
       crease_canvas_set_texture (self->canvas[r], texture);
       crease_canvas_set_placeholder (self->canvas[r], _(empty[r]));
     }
+  /* The result lies on the target's frame. Sized from it, the view can show a reduced
+   * picture (a sequence's frame) before any full-size result has come. */
+  if (tn != NULL)
+    crease_canvas_set_image_size (self->canvas[CREASE_ROLE_TE], tn->width, tn->height);
   if (crease_result_view_get_stale (self->result_view) == NULL)
     crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE],
                                    _("The result appears here once three photos are open"));
