@@ -336,11 +336,18 @@ test_landmark_defaults_and_cache (void)
   g_assert_cmpint (first->align_source, ==, CREASE_ALIGN_ON);
   g_assert_cmpint (first->colour, ==, CREASE_COLOUR_KEEP_CHROMA);
   g_assert_nonnull (first->mouth_mask);
-  /* A drag preview skips the alignment and says so. */
+  /* A preview with nothing moved shows the exact run's alignment; a drag preview skips
+   * it, and says so. */
+  second = crease_pipeline_run (p, &c.in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW, NULL, &error);
+  g_assert_no_error (error);
+  g_assert_cmpint (second->align_source, ==, CREASE_ALIGN_ON);
+  g_clear_pointer (&second, crease_result_free);
+  c.in.landmarks[CREASE_ROLE_SE]->points[57].x += 1.0;
   second = crease_pipeline_run (p, &c.in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW, NULL, &error);
   g_assert_no_error (error);
   g_assert_cmpint (second->align_source, ==, CREASE_ALIGN_OFF);
   g_clear_pointer (&second, crease_result_free);
+  c.in.landmarks[CREASE_ROLE_SE]->points[57].x -= 1.0;
   /* Switching back and forth on one pipeline gives what a fresh pipeline gives. */
   c.in.params.colour = CREASE_COLOUR_LUMA;
   c.in.params.mouth = CREASE_MOUTH_TARGET;
