@@ -2,6 +2,7 @@
 core_sources += files(
   'crease-facebox.c',
   'crease-landmarks.c',
+  'crease-lip-refine.c',
   'crease-mean-shape.c',
   'crease-repair.c',
   'crease-track.c',

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "crease-facebox.h"
+#include "crease-lip-refine.h"
 #include "crease-mouth.h"
 #include "crease-pipeline-private.h"
 
@@ -32,6 +33,7 @@ crease_pipeline_run_repairs (CreasePipeline *p, CreaseResult *result, GError **e
       g_clear_pointer (&p->input_repairs[i], g_array_unref);
       p->input_repairs[i] = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
       repaired = crease_landmarks_copy (p->landmarks[i]);
+      crease_lips_refine (repaired, p->image[i], (CreaseRepairImage) i, p->input_repairs[i]);
       if (!crease_landmarks_repair (repaired, p->image[i]->width, p->image[i]->height,
                                     (CreaseRepairImage) i, p->input_repairs[i], error))
         {

@@ -11,6 +11,7 @@
 #include "crease-error.h"
 #include "crease-facebox.h"
 #include "crease-file.h"
+#include "crease-lip-refine.h"
 #include "crease-parallel.h"
 #include "crease-pipeline.h"
 #include "crease-repair.h"
@@ -641,9 +642,13 @@ source_boxes (const CreaseInputs *in, const int size[2][2], CreaseRect box[2])
   repaired[0] = sn = crease_landmarks_copy (in->landmarks[0]);
   repaired[1] = se = crease_landmarks_copy (in->landmarks[1]);
   for (int i = 0; i < 2; i++)
-    if (!crease_landmarks_repair (repaired[i], size[i][0], size[i][1], (CreaseRepairImage) i,
-                                  NULL, NULL))
-      return FALSE;
+    {
+      if (in->image[i] != NULL)
+        crease_lips_refine (repaired[i], in->image[i], (CreaseRepairImage) i, NULL);
+      if (!crease_landmarks_repair (repaired[i], size[i][0], size[i][1],
+                                    (CreaseRepairImage) i, NULL, NULL))
+        return FALSE;
+    }
   crease_labels_bounds (in->labels, &bounds);
   for (int i = 0; i < 2; i++)
     box[i] = crease_source_box (repaired[i], repaired[CREASE_ROLE_SE], &bounds, size[i][0],

@@ -1,0 +1,300 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The inner lip of a closed mouth that the detector drew open, put on the photo's line
+ * between the lips (crease-lip-refine.h). */
+#include "config.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "crease-lip-refine.h"
+
+/* The closed/open check (doc/algorithm.md §1), measured on the London set: closed mouths
+ * have a non-lip share of 0-0.14 and height up to 0.024 IOD (136's line between the lips
+ * inside an inner lip drawn round both lips), open ones 0.39 and 0.041 up. */
+#define CLOSED_SHARE 0.25
+#define CLOSED_HEIGHT 0.03    /* times IOD */
+#define MIN_GAP 0.02          /* times IOD: a closer pair is closed already */
+#define SEARCH 0.02           /* times IOD outside the detected pair */
+#define NOT_RED 0.6           /* times the lips' red */
+#define DARK 35.0             /* grey levels under the mouth's median */
+#define BRIGHT 45.0           /* grey levels over it, and... */
+#define SHINE 0.8             /* ...less red than this times the lips (not a lip's highlight) */
+#define VALLEY 5.0            /* grey levels a valley is darker than the mouth's median, at least */
+
+/* The mouth in the frame of the inner corners: s along 60 -> 64 from 60, t across it
+ * (down the face), both in pixels; Y and V = R - Y of the outer lip's box. */
+typedef struct {
+  CreasePoint o;
+  double ux, uy;
+  CreaseImage *yuv;
+  CreaseRect box;
+  CreasePoint st[20];   /* landmarks 48-67 in (s, t) */
+  float med_y;          /* the median Y over the outer lip */
+} Mouth;
+
+static CreasePoint
+to_image (const Mouth *m, double s, double t)
+{
+  return (CreasePoint) { m->o.x + s * m->ux - t * m->uy, m->o.y + s * m->uy + t * m->ux };
+}
+
+/* Y and V of the pixel nearest to (s, t); FALSE outside the box. */
+static gboolean
+sample (const Mouth *m, double s, double t, float *y, float *v)
+{
+  CreasePoint p = to_image (m, s, t);
+  int x = (int) floor (p.x + 0.5) - m->box.x, row = (int) floor (p.y + 0.5) - m->box.y;
+  gsize n = (gsize) m->box.width * m->box.height, at;
+
+  if (x < 0 || row < 0 || x >= m->box.width || row >= m->box.height)
+    return FALSE;
+  at = (gsize) row * m->box.width + x;
+  *y = m->yuv->data[at];
+  *v = m->yuv->data[2 * n + at];
+  return TRUE;
+}
+
+/* t of the polyline through the landmarks @idx (48-67) at @s, by straight pieces;
+ * outside the polyline's span, its nearest end. */
+static double
+curve_at (const Mouth *m, const int *idx, int n, double s)
+{
+  for (int k = 0; k + 1 < n; k++)
+    {
+      CreasePoint a = m->st[idx[k] - 48], b = m->st[idx[k + 1] - 48];
+      double lo = MIN (a.x, b.x), hi = MAX (a.x, b.x);
+
+      if (s >= lo && s <= hi)
+        return hi > lo ? a.y + (b.y - a.y) * (s - a.x) / (b.x - a.x) : (a.y + b.y) / 2;
+    }
+  return fabs (s - m->st[idx[0] - 48].x) < fabs (s - m->st[idx[n - 1] - 48].x)
+    ? m->st[idx[0] - 48].y : m->st[idx[n - 1] - 48].y;
+}
+
+static const int inner_upper[] = { 60, 61, 62, 63, 64 };
+static const int inner_lower[] = { 60, 67, 66, 65, 64 };
+static const int outer_upper[] = { 48, 49, 50, 51, 52, 53, 54 };
+static const int outer_lower[] = { 48, 59, 58, 57, 56, 55, 54 };
+static const int pairs[3][2] = { { 61, 67 }, { 62, 66 }, { 63, 65 } };
+
+static int
+cmp_float (const void *a, const void *b)
+{
+  float x = *(const float *) a, y = *(const float *) b;
+
+  return (x > y) - (x < y);
+}
+
+static int
+cmp_double (const void *a, const void *b)
+{
+  double x = *(const double *) a, y = *(const double *) b;
+
+  return (x > y) - (x < y);
+}
+
+static gboolean
+inside_outer (const CreasePoint *p, double x, double y)
+{
+  gboolean in = FALSE;
+
+  for (int i = 48, j = 59; i < 60; j = i++)
+    if ((p[i].y > y) != (p[j].y > y)
+        && x < (p[j].x - p[i].x) * (y - p[i].y) / (p[j].y - p[i].y) + p[i].x)
+      in = !in;
+  return in;
+}
+
+/* The lips' red (80th percentile of V) and median Y over the outer lip polygon. */
+static gboolean
+lip_colour (const Mouth *m, const CreasePoint *p, float *lip_v, float *med_y)
+{
+  gsize n = (gsize) m->box.width * m->box.height, count = 0;
+  g_autofree float *ys = g_new (float, n), *vs = g_new (float, n);
+
+  for (int r = 0; r < m->box.height; r++)
+    for (int c = 0; c < m->box.width; c++)
+      if (inside_outer (p, m->box.x + c, m->box.y + r))
+        {
+          ys[count] = m->yuv->data[(gsize) r * m->box.width + c];
+          vs[count++] = m->yuv->data[2 * n + (gsize) r * m->box.width + c];
+        }
+  if (count == 0)
+    return FALSE;
+  qsort (ys, count, sizeof (float), cmp_float);
+  qsort (vs, count, sizeof (float), cmp_float);
+  *lip_v = vs[(gsize) (0.8 * count)];
+  *med_y = ys[count / 2];
+  return TRUE;
+}
+
+/* The closed/open check: TRUE when the median non-lip share and height over the columns
+ * from 61 to 63 are both small. */
+static gboolean
+looks_closed (Mouth *m, const CreasePoint *p, double iod)
+{
+  float lip_v, med_y, y, v;
+  int s0 = (int) floor (m->st[61 - 48].x), s1 = (int) floor (m->st[63 - 48].x), n = 0;
+  g_autofree double *share = NULL, *height = NULL;
+
+  if (!lip_colour (m, p, &lip_v, &med_y) || s1 < s0)
+    return FALSE;
+  m->med_y = med_y;
+  share = g_new0 (double, s1 - s0 + 1);
+  height = g_new0 (double, s1 - s0 + 1);
+  for (int s = s0; s <= s1; s++, n++)
+    {
+      double tu = curve_at (m, inner_upper, 5, s), tl = curve_at (m, inner_lower, 5, s);
+      double top = curve_at (m, outer_upper, 7, s), bottom = curve_at (m, outer_lower, 7, s);
+      int in = 0, odd = 0;
+
+      /* An inner lip drawn past the outer one does not make the skin there "inside". */
+      for (int t = (int) ceil (MAX (tu, top) + 1); t < (int) floor (MIN (tl, bottom)); t++)
+        if (sample (m, s, t, &y, &v))
+          {
+            in++;
+            odd += v < NOT_RED * lip_v || y < med_y - DARK
+                   || (y > med_y + BRIGHT && v < SHINE * lip_v);
+          }
+      share[n] = in > 0 ? (double) odd / in : 0;
+      height[n] = in > 0 ? odd / iod : 0;
+    }
+  qsort (share, n, sizeof (double), cmp_double);
+  qsort (height, n, sizeof (double), cmp_double);
+  g_debug ("lip refine: non-lip share %.3f, height %.4f IOD, median Y %.1f", share[n / 2],
+           height[n / 2], med_y);
+  return share[n / 2] < CLOSED_SHARE && height[n / 2] < CLOSED_HEIGHT;
+}
+
+/* Mean Y of a box @hs columns either side and @ht rows either side of (s, t). */
+static double
+smoothed_y (const Mouth *m, int s, int t, int hs, int ht)
+{
+  double sum = 0;
+  int n = 0;
+  float y, v;
+
+  for (int ds = -hs; ds <= hs; ds++)
+    for (int dt = -ht; dt <= ht; dt++)
+      if (sample (m, s + ds, t + dt, &y, &v))
+        {
+          sum += y;
+          n++;
+        }
+  return n > 0 ? sum / n : G_MAXDOUBLE;
+}
+
+/* t of the darkest row under the pair @k, between the outer lips less a tenth of their
+ * span at either end, and no further than SEARCH * IOD outside the pair; FALSE when it
+ * is no darker than the mouth (no line between the lips in reach: the pair is left). */
+static gboolean
+valley (const Mouth *m, int k, double iod, double *at)
+{
+  CreasePoint up = m->st[pairs[k][0] - 48], down = m->st[pairs[k][1] - 48];
+  int s = (int) floor ((up.x + down.x) / 2 + 0.5);
+  int hs = (int) (0.025 * iod / 2), ht = (int) (0.015 * iod / 2);
+  double top = curve_at (m, outer_upper, 7, s), bottom = curve_at (m, outer_lower, 7, s);
+  int span = (int) floor (bottom) - (int) floor (top);
+  int t0 = MAX ((int) floor (top) + 1 + span / 10, (int) floor (MIN (up.y, down.y) - SEARCH * iod));
+  int t1 = MIN ((int) floor (bottom) - span / 10, (int) floor (MAX (up.y, down.y) + SEARCH * iod));
+  double best = G_MAXDOUBLE;
+
+  for (int t = t0; t <= t1; t++)
+    {
+      double y = smoothed_y (m, s, t, hs, ht);
+
+      if (y < best)
+        {
+          best = y;
+          *at = t;
+        }
+    }
+  g_debug ("lip refine: pair %d valley Y %.1f at t %.1f in [%d, %d]", k, best, *at, t0, t1);
+  return best < m->med_y - VALLEY;
+}
+
+/* The frame, the landmarks in it and the outer lip's box of YUV; FALSE when unusable. */
+static gboolean
+mouth_init (Mouth *m, const CreaseLandmarks *landmarks, const CreaseImage *photo, double iod)
+{
+  const CreasePoint *p = landmarks->points;
+  double dx = p[64].x - p[60].x, dy = p[64].y - p[60].y, len = hypot (dx, dy);
+  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+
+  if (!(len > 0) || !isfinite (len))
+    return FALSE;
+  m->o = p[60];
+  m->ux = dx / len;
+  m->uy = dy / len;
+  for (int i = 48; i < 68; i++)
+    {
+      double rx = p[i].x - m->o.x, ry = p[i].y - m->o.y;
+
+      if (!isfinite (p[i].x) || !isfinite (p[i].y))
+        return FALSE;
+      m->st[i - 48] = (CreasePoint) { rx * m->ux + ry * m->uy, -rx * m->uy + ry * m->ux };
+      x0 = MIN (x0, p[i].x);
+      y0 = MIN (y0, p[i].y);
+      x1 = MAX (x1, p[i].x);
+      y1 = MAX (y1, p[i].y);
+    }
+  m->box.x = MAX (0, (int) floor (x0) - 2);
+  m->box.y = MAX (0, (int) floor (y0) - 2);
+  m->box.width = MIN (photo->width, (int) ceil (x1) + 3) - m->box.x;
+  m->box.height = MIN (photo->height, (int) ceil (y1) + 3) - m->box.y;
+  /* A mouth far wider than the eyes are apart is not one (nor worth reading a photo for). */
+  if (m->box.width <= 0 || m->box.height <= 0 || m->box.width > 4 * iod
+      || m->box.height > 4 * iod)
+    return FALSE;
+  m->yuv = crease_image_crop_yuv (photo, &m->box, TRUE);
+  return TRUE;
+}
+
+/* Each pair on its valley, the gap apart, moving across the axis only. */
+static gboolean
+put_on_valleys (const Mouth *m, CreaseLandmarks *landmarks, double iod)
+{
+  double at[3], gap = CREASE_CLOSED_GAP * iod;
+
+  for (int k = 0; k < 3; k++)
+    if (!valley (m, k, iod, &at[k]))
+      return FALSE;
+  for (int k = 0; k < 3; k++)
+    for (int side = 0; side < 2; side++)
+      {
+        int i = pairs[k][side];
+        double s = m->st[i - 48].x, t = at[k] + (side == 0 ? -gap / 2 : gap / 2);
+
+        landmarks->points[i] = to_image (m, s, t);
+      }
+  return TRUE;
+}
+
+gboolean
+crease_lips_refine (CreaseLandmarks *landmarks, const CreaseImage *photo,
+                    CreaseRepairImage image, GArray *repairs)
+{
+  g_autoptr (CreaseLandmarks) before = NULL;
+  Mouth m = { { 0, 0 }, 0, 0, NULL, { 0, 0, 0, 0 }, { { 0, 0 } }, 0 };
+  double iod, gap = 0;
+  gboolean moved = FALSE;
+
+  g_return_val_if_fail (landmarks != NULL && photo != NULL, FALSE);
+  iod = crease_landmarks_iod (landmarks);
+  if (!(iod >= CREASE_MIN_IOD) || !isfinite (iod) || !mouth_init (&m, landmarks, photo, iod))
+    return FALSE;
+  for (int k = 0; k < 3; k++)
+    gap += (m.st[pairs[k][1] - 48].y - m.st[pairs[k][0] - 48].y) / 3;
+  if (gap > MIN_GAP * iod && looks_closed (&m, landmarks->points, iod))
+    {
+      before = crease_landmarks_copy (landmarks);
+      moved = put_on_valleys (&m, landmarks, iod);
+      if (!moved)
+        memcpy (landmarks->points, before->points, sizeof (CreasePoint) * landmarks->n);
+      else
+        moved = crease_repairs_add_moved (repairs, image, before, landmarks, iod) > 0;
+    }
+  crease_image_unref (m.yuv);
+  return moved;
+}
