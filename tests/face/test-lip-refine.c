@@ -85,6 +85,7 @@ test_closed_pushed_back (void)
   g_assert_cmpint (r->n_landmarks, ==, 6);
   g_assert_cmpfloat (r->moved_iod, >, 0.05);
   /* A refined set is closed: a second pass leaves it alone. */
+  crease_landmarks_free (detected);
   detected = crease_landmarks_copy (l);
   g_assert_false (crease_lips_refine (l, photo, CREASE_REPAIR_SOURCE_EXPRESSION, NULL));
   g_assert_true (crease_landmarks_equal (l, detected));
