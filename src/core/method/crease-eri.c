@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "crease-eri.h"
+#include "crease-parallel.h"
 #include "crease-regions.h"
 
 /* doc/algorithm.md §6, a choice: we clamp σ to this (a kernel radius of 4000 pixels), so that
@@ -106,25 +107,21 @@ blur_clear (Blur *b)
   g_free (b->pad);
 }
 
-/* The blur of @in at the pixels of @box only, into @out (row stride = box width). Every
- * value is computed exactly as a full-image blur computes it, so restricting the work
- * to a box changes no result. */
+/* The horizontal pass of blur_box() over rows [@y0, @y1] of @in, into @tmp (its row
+ * @ty0 first), with @pad as scratch. */
 static void
-blur_box (const float *in, int width, int height, const Blur *b, const CreaseBox *box,
-          float *out)
+blur_rows (const float *in, int width, const Blur *b, const CreaseBox *box, int ty0, int y0,
+           int y1, float *tmp, float *pad)
 {
   const float *w = b->w;
   int radius = b->radius, rw = box->x1 - box->x0 + 1;
-  int ty0 = MAX (0, box->y0 - radius), ty1 = MIN (height - 1, box->y1 + radius);
-  float *tmp = b->tmp, *pad = b->pad;
+  int lo = box->x0 - radius, hi = box->x1 + radius;
+  int in0 = MAX (lo, 0), in1 = MIN (hi, width - 1);
 
-  /* Horizontal pass over the rows the vertical pass will read. */
-  for (int y = ty0; y <= ty1; y++)
+  for (int y = y0; y <= y1; y++)
     {
       const float *src = in + (gsize) y * width;
       float *dst = tmp + (gsize) (y - ty0) * rw;
-      int lo = box->x0 - radius, hi = box->x1 + radius;
-      int in0 = MAX (lo, 0), in1 = MIN (hi, width - 1);
 
       /* The row from lo to hi, replicated beyond the border. */
       for (int x = lo; x < in0; x++)
@@ -136,9 +133,18 @@ blur_box (const float *in, int width, int height, const Blur *b, const CreaseBox
       for (int k = 1; k <= radius; k++)
         add_pair_row (dst, pad + radius - k, pad + radius + k, w[k], rw);
     }
+}
 
-  /* Vertical pass, a row at a time so that the inner loop runs along memory. */
-  for (int y = box->y0; y <= box->y1; y++)
+/* The vertical pass of blur_box() for its output rows [@y0, @y1], a row at a time so that
+ * the inner loop runs along memory. */
+static void
+blur_columns (const float *tmp, int height, const Blur *b, const CreaseBox *box, int ty0,
+              int y0, int y1, float *out)
+{
+  const float *w = b->w;
+  int radius = b->radius, rw = box->x1 - box->x0 + 1;
+
+  for (int y = y0; y <= y1; y++)
     {
       float *dst = out + (gsize) (y - box->y0) * rw;
 
@@ -149,10 +155,63 @@ blur_box (const float *in, int width, int height, const Blur *b, const CreaseBox
     }
 }
 
+/* The blur of @in at the pixels of @box only, into @out (row stride = box width). Every
+ * value is computed exactly as a full-image blur computes it, so restricting the work
+ * to a box changes no result. */
+static void
+blur_box (const float *in, int width, int height, const Blur *b, const CreaseBox *box,
+          float *out)
+{
+  int ty0 = MAX (0, box->y0 - b->radius), ty1 = MIN (height - 1, box->y1 + b->radius);
+
+  blur_rows (in, width, b, box, ty0, ty0, ty1, b->tmp, b->pad);
+  blur_columns (b->tmp, height, b, box, ty0, box->y0, box->y1, out);
+}
+
+typedef struct {
+  const float *in;
+  float *out;
+  int width, height;
+  const Blur *b;
+  const CreaseBox *box;
+} WholeBlur;
+
+static void
+band_of (guint index, guint n, int height, int *y0, int *y1)
+{
+  *y0 = (int) ((gint64) height * index / n);
+  *y1 = (int) ((gint64) height * (index + 1) / n) - 1;
+}
+
+static void
+whole_rows (guint index, guint n, gpointer data)
+{
+  const WholeBlur *j = data;
+  g_autofree float *pad = g_new (float, j->width + 2 * j->b->radius);
+  int y0, y1;
+
+  band_of (index, n, j->height, &y0, &y1);
+  blur_rows (j->in, j->width, j->b, j->box, 0, y0, y1, j->b->tmp, pad);
+}
+
+static void
+whole_columns (guint index, guint n, gpointer data)
+{
+  const WholeBlur *j = data;
+  int y0, y1;
+
+  band_of (index, n, j->height, &y0, &y1);
+  blur_columns (j->b->tmp, j->height, j->b, j->box, 0, y0, y1, j->out);
+}
+
 void
 crease_gaussian_blur (const float *in, float *out, int width, int height, double sigma)
 {
   CreaseBox all = { 0, 0, width - 1, height - 1 };
+  WholeBlur job = { in, out, width, height, NULL, &all };
+  /* More bands than threads, so that a thread slowed by other work takes fewer. Each
+   * value is computed as blur_box() computes it, so the bands change no result. */
+  guint chunks = MIN ((guint) height, 4 * crease_parallel_chunks ((gsize) width * height));
   Blur b;
 
   g_return_if_fail (in != NULL && out != NULL && in != out);
@@ -165,7 +224,14 @@ crease_gaussian_blur (const float *in, float *out, int width, int height, double
       return;
     }
   blur_init (&b, sigma, &all, height);
-  blur_box (in, width, height, &b, &all, out);
+  job.b = &b;
+  if (chunks <= 4)
+    blur_box (in, width, height, &b, &all, out);
+  else
+    {
+      crease_parallel_for (chunks, whole_rows, &job);
+      crease_parallel_for (chunks, whole_columns, &job);
+    }
   blur_clear (&b);
 }
 

@@ -25,51 +25,111 @@ crease_folds_params_init (CreaseFoldsParams *params)
   params->keep_hi = 0.4;
 }
 
-static inline float
-at_clamped (const float *p, int w, int h, int x, int y)
+/* The planes of one filtering, each box width × height; the scratch planes change
+ * meaning from step to step (see where they are written). */
+typedef struct {
+  int w, h;
+  double sigma_l, sigma_g, rho, sigma_a;
+  const CreaseFoldsParams *params;
+  float *box, *smooth, *band, *ax, *ay, *t[4];
+} Folds;
+
+/* The pixels [*i0, *i1) of piece @index out of @n. */
+static void
+span_of (const Folds *f, guint index, guint n, gsize *i0, gsize *i1)
 {
-  x = CLAMP (x, 0, w - 1);
-  y = CLAMP (y, 0, h - 1);
-  return p[(gsize) y * w + x];
+  gsize total = (gsize) f->w * f->h;
+
+  *i0 = total * index / n;
+  *i1 = total * (index + 1) / n;
 }
 
-/* The structure tensor of @band (blurred by @sigma_g, then its outer products by @rho):
- * per pixel the unit direction (ax, ay) along the local stripes, across the mean
- * gradient. */
+/* Every pixel is computed alone in the steps below, so cutting them into pieces changes
+ * no value; more pieces than threads, so that a thread slowed by other work takes fewer. */
 static void
-orientation (const float *band, int w, int h, double sigma_g, double rho, float *ax, float *ay)
+per_pixel (const Folds *f, CreaseParallelFunc func)
 {
-  gsize n = (gsize) w * h;
-  g_autofree float *smooth = g_new (float, n);
-  g_autofree float *jxx = g_new (float, n);
-  g_autofree float *jxy = g_new (float, n);
-  g_autofree float *jyy = g_new (float, n);
+  crease_parallel_for (4 * crease_parallel_chunks ((gsize) f->w * f->h), func, (gpointer) f);
+}
 
-  crease_gaussian_blur (band, smooth, w, h, sigma_g);
-  for (int y = 0; y < h; y++)
-    for (int x = 0; x < w; x++)
-      {
-        gsize i = (gsize) y * w + x;
-        float gx = 0.5f * (at_clamped (smooth, w, h, x + 1, y) - at_clamped (smooth, w, h, x - 1, y));
-        float gy = 0.5f * (at_clamped (smooth, w, h, x, y + 1) - at_clamped (smooth, w, h, x, y - 1));
+/* The rows [y0, y1) of piece @index out of @n. */
+static void
+rows_of (const Folds *f, guint index, guint n, int *y0, int *y1)
+{
+  *y0 = (int) ((gint64) f->h * index / n);
+  *y1 = (int) ((gint64) f->h * (index + 1) / n);
+}
 
-        jxx[i] = gx * gx;
-        jxy[i] = gx * gy;
-        jyy[i] = gy * gy;
-      }
-  crease_gaussian_blur (jxx, smooth, w, h, rho);
-  memcpy (jxx, smooth, n * sizeof (float));
-  crease_gaussian_blur (jxy, smooth, w, h, rho);
-  memcpy (jxy, smooth, n * sizeof (float));
-  crease_gaussian_blur (jyy, smooth, w, h, rho);
-  for (gsize i = 0; i < n; i++)
+static void
+band_job (guint index, guint n, gpointer data)
+{
+  const Folds *f = data;
+  gsize i0, i1;
+
+  span_of (f, index, n, &i0, &i1);
+  for (gsize i = i0; i < i1; i++)
+    f->band[i] = f->box[i] - f->smooth[i];
+}
+
+/* Central differences of t[0] (the blurred band), the border pixel repeated beyond the
+ * border, and their outer products into t[1..3]. */
+static void
+gradient_job (guint index, guint n, gpointer data)
+{
+  const Folds *f = data;
+  const float *g = f->t[0];
+  float *jxx = f->t[1], *jxy = f->t[2], *jyy = f->t[3];
+  int w = f->w, h = f->h, y0, y1;
+
+  rows_of (f, index, n, &y0, &y1);
+  for (int y = y0; y < y1; y++)
     {
-      /* the dominant gradient's direction; the stripes run across it */
-      double theta = 0.5 * atan2 (2.0 * jxy[i], jxx[i] - smooth[i]);
+      const float *row = g + (gsize) y * w;
+      const float *up = g + (gsize) MAX (y - 1, 0) * w, *down = g + (gsize) MIN (y + 1, h - 1) * w;
 
-      ax[i] = (float) -sin (theta);
-      ay[i] = (float) cos (theta);
+      for (int x = 0; x < w; x++)
+        {
+          gsize i = (gsize) y * w + x;
+          float gx = 0.5f * (row[MIN (x + 1, w - 1)] - row[MAX (x - 1, 0)]);
+          float gy = 0.5f * (down[x] - up[x]);
+
+          jxx[i] = gx * gx;
+          jxy[i] = gx * gy;
+          jyy[i] = gy * gy;
+        }
     }
+}
+
+/* The stripes run across the dominant gradient's direction of the blurred tensor
+ * (t[0], t[1], t[2] = Jxx, Jxy, Jyy). */
+static void
+direction_job (guint index, guint n, gpointer data)
+{
+  const Folds *f = data;
+  const float *jxx = f->t[0], *jxy = f->t[1], *jyy = f->t[2];
+  gsize i0, i1;
+
+  span_of (f, index, n, &i0, &i1);
+  for (gsize i = i0; i < i1; i++)
+    {
+      double theta = 0.5 * atan2 (2.0 * jxy[i], jxx[i] - jyy[i]);
+
+      f->ax[i] = (float) -sin (theta);
+      f->ay[i] = (float) cos (theta);
+    }
+}
+
+/* The structure tensor of the band (blurred by σ_g, then its outer products by ρ): per
+ * pixel the unit direction (ax, ay) along the local stripes, across the mean gradient. */
+static void
+orientation (Folds *f)
+{
+  crease_gaussian_blur (f->band, f->t[0], f->w, f->h, f->sigma_g);
+  per_pixel (f, gradient_job);
+  crease_gaussian_blur (f->t[1], f->t[0], f->w, f->h, f->rho);
+  crease_gaussian_blur (f->t[2], f->t[1], f->w, f->h, f->rho);
+  crease_gaussian_blur (f->t[3], f->t[2], f->w, f->h, f->rho);
+  per_pixel (f, direction_job);
 }
 
 /* crease_plane_bilinearf() at a point whose clamps change nothing (0 <= x <= w - 2, the
@@ -145,33 +205,51 @@ along (const float *band, const float *ax, const float *ay, int w, int h, double
   crease_parallel_for (4 * crease_parallel_chunks ((gsize) w * h), along_rows, &a);
 }
 
-/* The gate: the share of the band's local energy that the smoothing along the stripes
- * keeps (near 1 on a fold, the length of a texture's grain over the smoothing's on
- * texture), both energies averaged by @rho, through a smoothstep from lo to hi. */
 static void
-keep_gate (const float *band, const float *s, int w, int h, double rho,
-           const CreaseFoldsParams *params, float *gate)
+energy_job (guint index, guint n, gpointer data)
 {
-  gsize n = (gsize) w * h;
-  g_autofree float *eb = g_new (float, n);
-  g_autofree float *es = g_new (float, n);
-  g_autofree float *tmp = g_new (float, n);
-  double span = MAX (params->keep_hi - params->keep_lo, 1e-6);
+  const Folds *f = data;
+  gsize i0, i1;
 
-  for (gsize i = 0; i < n; i++)
+  span_of (f, index, n, &i0, &i1);
+  for (gsize i = i0; i < i1; i++)
     {
-      tmp[i] = band[i] * band[i];
-      gate[i] = s[i] * s[i];
+      f->t[0][i] = f->band[i] * f->band[i];
+      f->t[2][i] = f->t[3][i] * f->t[3][i];
     }
-  crease_gaussian_blur (tmp, eb, w, h, rho);
-  crease_gaussian_blur (gate, es, w, h, rho);
-  for (gsize i = 0; i < n; i++)
+}
+
+/* D_folds = L + w · S into the box plane, w through a smoothstep from lo to hi of
+ * t[0] / (t[1] + floor), the energies of S and B. */
+static void
+combine_job (guint index, guint n, gpointer data)
+{
+  const Folds *f = data;
+  const float *eb = f->t[1], *es = f->t[0], *s = f->t[3];
+  double lo = f->params->keep_lo, span = MAX (f->params->keep_hi - f->params->keep_lo, 1e-6);
+  gsize i0, i1;
+
+  span_of (f, index, n, &i0, &i1);
+  for (gsize i = i0; i < i1; i++)
     {
       /* A floor of 0.25 grey level²: flat skin keeps nothing. */
-      double t = CLAMP ((es[i] / (eb[i] + 0.25) - params->keep_lo) / span, 0.0, 1.0);
+      double t = CLAMP ((es[i] / (eb[i] + 0.25) - lo) / span, 0.0, 1.0);
+      float gate = (float) (t * t * (3.0 - 2.0 * t));
 
-      gate[i] = (float) (t * t * (3.0 - 2.0 * t));
+      f->box[i] = f->smooth[i] + gate * s[i];
     }
+}
+
+/* The gate: the share of the band's local energy that the smoothing along the stripes
+ * (S, in t[3]) keeps (near 1 on a fold, the length of a texture's grain over the
+ * smoothing's on texture), both energies averaged by ρ; then D_folds. */
+static void
+keep_gate (Folds *f)
+{
+  per_pixel (f, energy_job);
+  crease_gaussian_blur (f->t[0], f->t[1], f->w, f->h, f->rho);
+  crease_gaussian_blur (f->t[2], f->t[0], f->w, f->h, f->rho);
+  per_pixel (f, combine_job);
 }
 
 /* How far the filter reads around a pixel it writes. */
@@ -228,10 +306,9 @@ void
 crease_folds_filter_box (const float *d, int width, int height, const CreaseRect *area,
                          double iod, const CreaseFoldsParams *params, float *out)
 {
-  double sigma_l = params->smooth_iod * iod, sigma_g = params->gradient_iod * iod;
-  double rho = params->tensor_iod * iod, sigma_a = params->along_iod * iod;
-  int x0, y0, bw, bh;
+  int x0, y0;
   gsize n;
+  Folds f;
 
   g_return_if_fail (d != NULL && out != NULL);
 
@@ -242,28 +319,28 @@ crease_folds_filter_box (const float *d, int width, int height, const CreaseRect
                     && area->y + area->height <= height);
   x0 = area->x;
   y0 = area->y;
-  bw = area->width;
-  bh = area->height;
-  n = (gsize) bw * bh;
+  f = (Folds) { area->width, area->height, params->smooth_iod * iod,
+                params->gradient_iod * iod, params->tensor_iod * iod,
+                params->along_iod * iod, params };
+  n = (gsize) f.w * f.h;
   {
-    g_autofree float *box = g_new (float, n);
-    g_autofree float *smooth = g_new (float, n);
-    g_autofree float *band = g_new (float, n);
-    g_autofree float *gate = g_new (float, n);
-    g_autofree float *ax = g_new (float, n);
-    g_autofree float *ay = g_new (float, n);
+    /* One block for the nine planes, on huge pages: fresh 4 KiB pages cost more to fault
+     * in than some of the steps cost. */
+    g_autofree float *planes = (float *) crease_try_alloc_bytes (9 * n * sizeof (float));
+    float **all[] = { &f.box, &f.smooth, &f.band, &f.ax, &f.ay,
+                      &f.t[0], &f.t[1], &f.t[2], &f.t[3] };
 
-    for (int y = 0; y < bh; y++)
-      memcpy (box + (gsize) y * bw, d + (gsize) (y0 + y) * width + x0, bw * sizeof (float));
-    crease_gaussian_blur (box, smooth, bw, bh, sigma_l);
-    for (gsize i = 0; i < n; i++)
-      band[i] = box[i] - smooth[i];
-    orientation (band, bw, bh, sigma_g, rho, ax, ay);
-    along (band, ax, ay, bw, bh, sigma_a, box);
-    keep_gate (band, box, bw, bh, rho, params, gate);
-    for (gsize i = 0; i < n; i++)
-      box[i] = smooth[i] + gate[i] * box[i];
-    for (int y = 0; y < bh; y++)
-      memcpy (out + (gsize) (y0 + y) * width + x0, box + (gsize) y * bw, bw * sizeof (float));
+    g_return_if_fail (planes != NULL);
+    for (guint k = 0; k < G_N_ELEMENTS (all); k++)
+      *all[k] = planes + k * n;
+    for (int y = 0; y < f.h; y++)
+      memcpy (f.box + (gsize) y * f.w, d + (gsize) (y0 + y) * width + x0, f.w * sizeof (float));
+    crease_gaussian_blur (f.box, f.smooth, f.w, f.h, f.sigma_l);
+    per_pixel (&f, band_job);
+    orientation (&f);
+    along (f.band, f.ax, f.ay, f.w, f.h, f.sigma_a, f.t[3]);
+    keep_gate (&f);
+    for (int y = 0; y < f.h; y++)
+      memcpy (out + (gsize) (y0 + y) * width + x0, f.box + (gsize) y * f.w, f.w * sizeof (float));
   }
 }

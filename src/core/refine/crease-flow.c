@@ -54,6 +54,15 @@ sample_cubic (const float *p, int w, int h, float x, float y)
   iy = (int) y;
   cubic_weights (x - ix, wx);
   cubic_weights (y - iy, wy);
+  if (ix >= 1 && iy >= 1 && ix + 2 < w && iy + 2 < h)
+    {
+      /* the same sums without the clamps, which change nothing here */
+      const float *row = p + (gsize) (iy - 1) * w + ix - 1;
+
+      for (int j = 0; j < 4; j++, row += w)
+        s += wy[j] * (((wx[0] * row[0] + wx[1] * row[1]) + wx[2] * row[2]) + wx[3] * row[3]);
+      return s;
+    }
   for (int j = 0; j < 4; j++)
     {
       const float *row = p + (gsize) CLAMP (iy - 1 + j, 0, h - 1) * w;
@@ -66,31 +75,61 @@ sample_cubic (const float *p, int w, int h, float x, float y)
   return s;
 }
 
-/* [1 4 6 4 1] / 16 blur, then every second pixel. */
+typedef struct {
+  const float *in;
+  float *rows, *out;
+  int w, h, nw, nh;
+} Halve;
+
+static const float HALVE_KERNEL[5] = { 1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f };
+
+static void
+halve_rows_job (guint index, guint n, gpointer data)
+{
+  const Halve *d = data;
+  int w = d->w, nw = d->nw, y0 = (int) ((gint64) d->h * index / n);
+  int y1 = (int) ((gint64) d->h * (index + 1) / n);
+
+  for (int y = y0; y < y1; y++)
+    for (int x = 0; x < nw; x++)
+      {
+        float s = 0;
+        for (int k = -2; k <= 2; k++)
+          s += HALVE_KERNEL[k + 2] * d->in[y * w + CLAMP (2 * x + k, 0, w - 1)];
+        d->rows[y * nw + x] = s;
+      }
+}
+
+static void
+halve_columns_job (guint index, guint n, gpointer data)
+{
+  const Halve *d = data;
+  int h = d->h, nw = d->nw, y0 = (int) ((gint64) d->nh * index / n);
+  int y1 = (int) ((gint64) d->nh * (index + 1) / n);
+
+  for (int y = y0; y < y1; y++)
+    for (int x = 0; x < nw; x++)
+      {
+        float s = 0;
+        for (int k = -2; k <= 2; k++)
+          s += HALVE_KERNEL[k + 2] * d->rows[CLAMP (2 * y + k, 0, h - 1) * nw + x];
+        d->out[y * nw + x] = s;
+      }
+}
+
+/* [1 4 6 4 1] / 16 blur, then every second pixel; rows in parallel, each value
+ * computed alone. */
 static float *
 downsample (const float *in, int w, int h, int *ow, int *oh)
 {
-  static const float k[5] = { 1 / 16.f, 4 / 16.f, 6 / 16.f, 4 / 16.f, 1 / 16.f };
   int nw = (w + 1) / 2, nh = (h + 1) / 2;
   g_autofree float *rows = g_new (float, (gsize) nw * h);
   float *out = g_new (float, (gsize) nw * nh);
+  Halve d = { in, rows, out, w, h, nw, nh };
+  guint chunks = MAX (1, MIN ((guint) nh, crease_parallel_chunks ((gsize) w * h)));
 
-  for (int y = 0; y < h; y++)
-    for (int x = 0; x < nw; x++)
-      {
-        float s = 0;
-        for (int d = -2; d <= 2; d++)
-          s += k[d + 2] * in[y * w + CLAMP (2 * x + d, 0, w - 1)];
-        rows[y * nw + x] = s;
-      }
-  for (int y = 0; y < nh; y++)
-    for (int x = 0; x < nw; x++)
-      {
-        float s = 0;
-        for (int d = -2; d <= 2; d++)
-          s += k[d + 2] * rows[CLAMP (2 * y + d, 0, h - 1) * nw + x];
-        out[y * nw + x] = s;
-      }
+  crease_parallel_for (chunks, halve_rows_job, &d);
+  crease_parallel_for (chunks, halve_columns_job, &d);
   *ow = nw;
   *oh = nh;
   return out;
@@ -218,14 +257,33 @@ solve_level (const Level *lv, float *u, float *v, double alpha, float cap)
     }
 }
 
+typedef struct {
+  const float *u;
+  float *fu;
+  int w, h, fw, fh;
+} Upsample;
+
+static void
+upsample_job (guint index, guint n, gpointer data)
+{
+  const Upsample *j = data;
+  int r0, r1;
+
+  rows_of (index, n, j->fh, &r0, &r1);
+  for (int y = r0; y < r1; y++)
+    for (int x = 0; x < j->fw; x++)
+      j->fu[y * j->fw + x] = 2.0f * crease_plane_bilinearf (j->u, j->w, j->h, (x + 0.5f) / 2 - 0.5f,
+                                                            (y + 0.5f) / 2 - 0.5f);
+}
+
 /* The flow of a (w x h) level interpolated onto the next finer (fw x fh) level. */
 static void
 upsample_flow (const float *u, int w, int h, float *fu, int fw, int fh)
 {
-  for (int y = 0; y < fh; y++)
-    for (int x = 0; x < fw; x++)
-      fu[y * fw + x] = 2.0f * crease_plane_bilinearf (u, w, h, (x + 0.5f) / 2 - 0.5f,
-                                                      (y + 0.5f) / 2 - 0.5f);
+  Upsample j = { u, fu, w, h, fw, fh };
+
+  crease_parallel_for (MAX (1, MIN ((guint) fh, crease_parallel_chunks ((gsize) fw * fh))),
+                       upsample_job, &j);
 }
 
 static void
@@ -249,6 +307,33 @@ texture_band (float *p, int w, int h)
   crease_gaussian_blur (p, lo, w, h, TEXTURE_SIGMA);
   for (gsize i = 0; i < n; i++)
     p[i] = 4.0f * (p[i] - lo[i]);   /* the gain keeps alpha on the scale of Y */
+}
+
+typedef struct {
+  const float *moving;
+  float *out;
+  const float *u, *v;
+  int width, height, x0, y0, w, h;
+} Resample;
+
+static void
+resample_job (guint index, guint n, gpointer data)
+{
+  const Resample *r = data;
+  int w = r->w, h = r->h, r0, r1;
+
+  rows_of (index, n, h, &r0, &r1);
+  for (int y = r0; y < r1; y++)
+    for (int x = 0; x < w; x++)
+      {
+        double edge = MIN (MIN (x, w - 1 - x), MIN (y, h - 1 - y));
+        float fade = (float) MIN (1.0, edge / FADE_PX);
+        int i = y * w + x;
+
+        r->out[(gsize) (r->y0 + y) * r->width + r->x0 + x]
+            = sample_cubic (r->moving, r->width, r->height, r->x0 + x + fade * r->u[i],
+                            r->y0 + y + fade * r->v[i]);
+      }
 }
 
 void
@@ -315,15 +400,12 @@ crease_flow_align_box (const float *fixed, const float *moving, float *out, int 
   /* Catmull-Rom, not bilinear: a bilinear resampling would blur F_sn's texture (by a
    * third of its energy at the finest scale), which would lower the fine energy of
    * D_src without aligning anything. */
-  for (int y = 0; y < h; y++)
-    for (int x = 0; x < w; x++)
-      {
-        double edge = MIN (MIN (x, w - 1 - x), MIN (y, h - 1 - y));
-        float fade = (float) MIN (1.0, edge / FADE_PX);
-        int i = y * w + x;
-        out[(gsize) (y0 + y) * width + x0 + x]
-            = sample_cubic (moving, width, height, x0 + x + fade * u[i], y0 + y + fade * v[i]);
-      }
+  {
+    Resample r = { moving, out, u, v, width, height, x0, y0, w, h };
+
+    crease_parallel_for (MAX (1, MIN ((guint) h, crease_parallel_chunks ((gsize) w * h))),
+                         resample_job, &r);
+  }
   for (int l = 0; l < n_levels; l++)
     {
       g_free (levels[l].fixed);
