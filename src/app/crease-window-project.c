@@ -13,8 +13,6 @@
 #include "crease-window-private.h"
 #include "crease-window-project.h"
 
-#define MAX_RECENT 10
-
 struct _CreaseWindowProject {
   char *path;                 /* the .crease file, or NULL */
   gboolean keep_original;     /* opened with problems: Save asks for a new name */
@@ -115,59 +113,6 @@ on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
       st->saved_revision = crease_document_get_revision (doc);
     }
   update_title (self);
-}
-
-/* --- Recent files (GSettings recent-files, URIs, newest first) --- */
-
-static void
-rebuild_recent_menu (CreaseWindow *self)
-{
-  GSettings *settings = state (self)->settings;
-  g_auto (GStrv) uris = settings ? g_settings_get_strv (settings, "recent-files") : NULL;
-
-  if (self->recent_menu == NULL)
-    return;
-  g_menu_remove_all (self->recent_menu);
-  for (int i = 0; uris && uris[i]; i++)
-    {
-      g_autofree char *path = g_filename_from_uri (uris[i], NULL, NULL);
-      g_autofree char *label = NULL;
-      g_autoptr (GMenuItem) item = NULL;
-
-      if (path == NULL)
-        continue;
-      label = g_filename_display_basename (path);
-      item = g_menu_item_new (label, NULL);
-      g_menu_item_set_action_and_target_value (item, "win.open-recent",
-                                               g_variant_new_string (path));
-      g_menu_append_item (self->recent_menu, item);
-    }
-  gtk_widget_action_set_enabled (GTK_WIDGET (self), "win.open-recent",
-                                 uris != NULL && uris[0] != NULL);
-}
-
-static void
-remember_recent (CreaseWindow *self, const char *path)
-{
-  GSettings *settings = state (self)->settings;
-  g_autofree char *uri = g_filename_to_uri (path, NULL, NULL);
-  g_auto (GStrv) old = NULL;
-  g_autoptr (GStrvBuilder) builder = g_strv_builder_new ();
-  g_auto (GStrv) now = NULL;
-  int n = 1;
-
-  if (settings == NULL || uri == NULL)
-    return;
-  old = g_settings_get_strv (settings, "recent-files");
-  g_strv_builder_add (builder, uri);
-  for (int i = 0; old[i] && n < MAX_RECENT; i++)
-    if (g_strcmp0 (old[i], uri) != 0)
-      {
-        g_strv_builder_add (builder, old[i]);
-        n++;
-      }
-  now = g_strv_builder_end (builder);
-  g_settings_set_strv (settings, "recent-files", (const char *const *) now);
 }
 
 /* --- Autosave --- */
@@ -320,7 +265,7 @@ _crease_window_open_read_with (CreaseWindow *self, const char *path, CreaseProje
   st->path = canonical;
   st->keep_original = problems->len > 0;
   if (remember)
-    remember_recent (self, st->path);
+    _crease_window_remember_recent (self, st->path);
   if (problems->len > 0)
     {
       g_autofree char *text = problems_text (path, problems);
@@ -416,10 +361,19 @@ save_to (CreaseWindow *self, const char *path)
   g_free (st->path);
   st->path = canonical;
   st->keep_original = FALSE;
-  remember_recent (self, st->path);
+  _crease_window_remember_recent (self, st->path);
   mark_saved (self);
   discard_autosave (self);
   return TRUE;
+}
+
+void
+crease_window_save_project (CreaseWindow *self, const char *path)
+{
+  g_return_if_fail (CREASE_IS_WINDOW (self) && path != NULL);
+
+  state (self)->then = NULL;
+  save_to (self, path);
 }
 
 static GtkFileFilter *
@@ -840,13 +794,13 @@ _crease_window_project_init (CreaseWindow *self)
       g_signal_connect_swapped (st->settings, "changed::autosave-interval",
                                 G_CALLBACK (restart_autosave), self);
       g_signal_connect_swapped (st->settings, "changed::recent-files",
-                                G_CALLBACK (rebuild_recent_menu), self);
+                                G_CALLBACK (_crease_window_rebuild_recent_menu), self);
     }
   if (st->settings)
     crease_brush_tool_set_radius (self->brush, g_settings_get_int (st->settings, "brush-size") / 2.0);
   restore_window_state (self);
   restart_autosave (self);
-  rebuild_recent_menu (self);
+  _crease_window_rebuild_recent_menu (self);
   update_title (self);
 }
 

@@ -23,6 +23,10 @@ const char *_crease_window_get_project_path (CreaseWindow *window);
  * kept until then). Returns FALSE on the first. */
 gboolean crease_window_open_project (CreaseWindow *window, const char *path);
 
+/* Saves the document to @path as Save As does once a name is chosen, without the
+ * chooser; a failure is said in the message bar. */
+void crease_window_save_project (CreaseWindow *window, const char *path);
+
 /* When a recovery copy left by a crash exists and no other window offers it, claims it
  * and offers it in the message bar; TRUE then. */
 gboolean crease_window_offer_recovery (CreaseWindow *window);
@@ -37,6 +41,11 @@ gboolean _crease_window_is_modified (CreaseWindow *window);
 /* (nullable) The editor's settings; NULL when the schema is not installed (then the
  * defaults apply). */
 GSettings *crease_window_get_settings (CreaseWindow *window);
+
+/* In crease-window-recent.c: the Open Recent menu made again from the settings, and
+ * @path put first in them. */
+void _crease_window_rebuild_recent_menu (CreaseWindow *window);
+void _crease_window_remember_recent (CreaseWindow *window, const char *path);
 
 /* In crease-window-export.c: the export actions and their keys. */
 void _crease_window_export_class_init (GtkWidgetClass *widget_class);

@@ -22,6 +22,7 @@ if have_gui
     'crease-window-open.c',
     'crease-window-outside.c',
     'crease-window-project.c',
+    'crease-window-recent.c',
     'crease-window-export.c',
     'crease-window-repair.c',
     'crease-window-sequence.c',

@@ -20,6 +20,7 @@
 #include "crease-error.h"
 #include "crease-regions.h"
 #include "crease-window.h"
+#include "crease-window-project.h"
 
 /* Usage: crease-bench-responsiveness (under a display; `meson test --benchmark` runs it
  * under Xvfb). It opens the 136 -> 002 pair from CREASE_FACES_DIR as `crease SN SE TN`
@@ -28,6 +29,12 @@
  *   live <action> <W>x<H>: worker median X ms p90 Y ms, on screen median Z ms,
  *   hand-over max W ms, exact after release V ms
  * and `live baseline: cold synth X ms`, bench case (c) run by CREASE_CLI in the same run.
+ * After the four actions of each frame it autosaves (a region renamed, the interval set to
+ * 1 s) and saves the project, and prints for each
+ *   live <autosave|save> <W>x<H>: main-loop stall max X ms, N iterations over 16 ms,
+ *   on disk after Y ms
+ * "main-loop stall max" is the longest main-loop iteration while the action ran, of any
+ * cause; autosave's "on disk after" includes up to 1 s of its timer.
  * CREASE_PREVIEW_REDUCTION=N: the window's "preview-reduction" (1: full-size previews).
  * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
  * and the frame (before-paint to after-paint) that showed it. */
@@ -40,10 +47,13 @@
 #define FRAME_W 4000
 #define FRAME_H 3000
 
-typedef enum { ACT_DRAG, ACT_PAINT, ACT_ERASE, ACT_D0, N_ACTIONS } Action;
-static const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "d0" };
+typedef enum { ACT_DRAG, ACT_PAINT, ACT_ERASE, ACT_D0, ACT_AUTOSAVE, ACT_SAVE, N_ACTIONS } Action;
+#define N_LIVE ACT_AUTOSAVE   /* the actions timed edit by edit */
+static const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "d0",
+                                                     "autosave", "save" };
+#define WRITE_SETTLE_MS 300   /* measured on after the file is on disk */
 
-typedef enum { WAIT_FIRST, WAIT_EDIT, WAIT_PAINT, WAIT_FINAL, DONE } Phase;
+typedef enum { WAIT_FIRST, WAIT_EDIT, WAIT_PAINT, WAIT_FINAL, WAIT_FILE, DONE } Phase;
 
 typedef struct {
   GArray *worker_ms;        /* double ms: the pipeline and textures, per result */
@@ -53,6 +63,7 @@ typedef struct {
   double release_ms;        /* end of the edit to the exact result on screen */
   double longest_iteration; /* main loop, any cause */
   guint stalls;
+  double written_ms;        /* autosave, save: start to the file on disk; < 0 never */
 } Figures;
 
 typedef struct {
@@ -75,6 +86,10 @@ typedef struct {
   guint watchdog;
   double call_ms;           /* the last edit call's, for the verbose lines */
   gint64 frame_start;       /* the frame clock's before-paint */
+  char *save_dir;           /* where the save action writes */
+  char *written;            /* the file autosave or save is awaited at */
+  gint64 written_at;        /* when it was seen, µs; 0 not yet */
+  guint renames;
 } Bench;
 
 static Bench bench;
@@ -187,11 +202,18 @@ print_figures (void)
         Figures *x = &bench.fig[f][a];
         int w = f ? FRAME_W : 1350, h = f ? FRAME_H : 1350;
 
+        if (a >= N_LIVE)
+          {
+            printf ("live %s %dx%d: main-loop stall max %.1f ms, %u iterations over %.0f ms, "
+                    "on disk after %.1f ms\n", action_names[a], w, h, x->longest_iteration,
+                    x->stalls, STALL_MS, x->written_ms);
+            continue;
+          }
         printf ("live %s %dx%d: worker median %.1f ms p90 %.1f ms, on screen median %.1f ms, "
                 "hand-over max %.1f ms, exact after release %.1f ms\n", action_names[a], w, h,
                 percentile (x->worker_ms, 50), percentile (x->worker_ms, 90),
                 percentile (x->screen_ms, 50), x->handover_max, x->release_ms);
-        printf ("  (%s %dx%d: %u results; edit call max %.1f ms; main loop longest %.1f ms, "
+        printf ("  (%s %dx%d: %u results; edit call max %.1f ms; main-loop stall max %.1f ms, "
                 "%u iterations over %.0f ms, any cause)\n", action_names[a], w, h,
                 x->worker_ms->len, x->submit_max, x->longest_iteration, x->stalls, STALL_MS);
       }
@@ -216,6 +238,13 @@ finish (void)
           g_unlink (path);
         }
       g_rmdir (bench.frame_dir);
+    }
+  if (bench.save_dir)
+    {
+      g_autofree char *path = g_build_filename (bench.save_dir, "bench.crease", NULL);
+
+      g_unlink (path);
+      g_rmdir (bench.save_dir);
     }
   g_application_quit (g_application_get_default ());
 }
@@ -256,6 +285,8 @@ dab_at (int k)
                          bench.dab_start.y + k * DAB_STEP * bench.dab_dir.y };
 }
 
+static void begin_write (void);
+
 static void
 begin_action (void)
 {
@@ -278,6 +309,10 @@ begin_action (void)
       break;
     case ACT_D0:
       bench.d0 = crease_document_get_params (doc)->d0;
+      break;
+    case ACT_AUTOSAVE:
+    case ACT_SAVE:
+      begin_write ();
       break;
     case N_ACTIONS:
       g_assert_not_reached ();
@@ -318,6 +353,8 @@ edit (void)
         crease_document_set_params (doc, &params, "d0");
         break;
       }
+    case ACT_AUTOSAVE:
+    case ACT_SAVE:
     case N_ACTIONS:
       g_assert_not_reached ();
     }
@@ -357,12 +394,107 @@ end_action (void)
                                               figures ()->screen_ms->len - 1);
       bench.final_shown = TRUE;
       break;
+    case ACT_AUTOSAVE:
+    case ACT_SAVE:
     case N_ACTIONS:
       g_assert_not_reached ();
     }
 }
 
 static void load_frame (void);
+static void next_action (void);
+
+static void
+set_autosave_interval (int seconds)
+{
+  GSettings *settings = crease_window_get_settings (bench.window);
+
+  if (settings)
+    g_settings_set_int (settings, "autosave-interval", seconds);
+}
+
+/* The window's recovery copy, once one is on disk (the folder is the bench's own). */
+static char *
+autosave_copy (void)
+{
+  g_autofree char *dir = g_build_filename (g_get_user_cache_dir (), "crease", NULL);
+  g_autoptr (GDir) d = g_dir_open (dir, 0, NULL);
+  const char *name;
+
+  while (d && (name = g_dir_read_name (d)))
+    if (g_str_has_prefix (name, "autosave-") && g_str_has_suffix (name, ".crease"))
+      return g_build_filename (dir, name, NULL);
+  return NULL;
+}
+
+static void
+remove_autosave_copies (void)
+{
+  g_autofree char *copy = NULL;
+
+  while ((copy = autosave_copy ()) != NULL)
+    {
+      g_unlink (copy);
+      g_clear_pointer (&copy, g_free);
+    }
+}
+
+static gboolean
+write_done (gpointer data)
+{
+  if (bench.action == ACT_AUTOSAVE)
+    set_autosave_interval (0);
+  next_action ();
+  return G_SOURCE_REMOVE;
+}
+
+/* Every 5 ms, as the bench waits for the file: the main loop runs between. */
+static gboolean
+poll_written (gpointer data)
+{
+  g_autofree char *copy = bench.action == ACT_AUTOSAVE ? autosave_copy () : NULL;
+  const char *path = bench.action == ACT_AUTOSAVE ? copy : bench.written;
+
+  if (path == NULL || !g_file_test (path, G_FILE_TEST_IS_REGULAR))
+    return G_SOURCE_CONTINUE;
+  figures ()->written_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
+  g_timeout_add (WRITE_SETTLE_MS, write_done, NULL);
+  return G_SOURCE_REMOVE;
+}
+
+static gboolean
+save_idle (gpointer data)
+{
+  crease_window_save_project (bench.window, bench.written);
+  return G_SOURCE_REMOVE;
+}
+
+/* Autosave: a change no run follows (a region renamed), then the 1 s timer. Save: the
+ * project saved under a new name, as Save As does. */
+static void
+begin_write (void)
+{
+  CreaseDocument *doc = crease_window_get_document (bench.window);
+  g_autofree char *name = g_strdup_printf ("bench %u", ++bench.renames);
+
+  bench.phase = WAIT_FILE;
+  figures ()->written_ms = -1;
+  bench.t0 = g_get_monotonic_time ();
+  if (bench.action == ACT_AUTOSAVE)
+    {
+      remove_autosave_copies ();
+      crease_document_set_region_name (doc, 1, name);
+      set_autosave_interval (1);
+    }
+  else
+    {
+      g_free (bench.written);
+      bench.written = g_build_filename (bench.save_dir, "bench.crease", NULL);
+      g_unlink (bench.written);
+      g_idle_add (save_idle, NULL);
+    }
+  g_timeout_add (5, poll_written, NULL);
+}
 
 static void
 next_action (void)
@@ -374,7 +506,8 @@ next_action (void)
       bench.action++;
       bench.measuring = TRUE;
       begin_action ();
-      g_idle_add_full (G_PRIORITY_DEFAULT, edit_idle, NULL, NULL);
+      if (bench.action < N_LIVE)
+        g_idle_add_full (G_PRIORITY_DEFAULT, edit_idle, NULL, NULL);
       return;
     }
   if (bench.frame == 0)
@@ -505,6 +638,8 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   bench.window = CREASE_WINDOW (window);
   if (bench.reduction > 0)
     g_object_set (window, "preview-reduction", bench.reduction, NULL);
+  /* Autosave runs only in its own action. */
+  set_autosave_interval (0);
   g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), NULL);
   g_signal_connect (window, "map", G_CALLBACK (on_map), NULL);
 }
@@ -598,6 +733,12 @@ main (int argc, char **argv)
         bench.fig[f][a].worker_ms = g_array_new (FALSE, FALSE, sizeof (double));
         bench.fig[f][a].screen_ms = g_array_new (FALSE, FALSE, sizeof (double));
       }
+  bench.save_dir = g_dir_make_tmp ("crease-bench-save-XXXXXX", NULL);
+  if (bench.save_dir == NULL)
+    {
+      fprintf (stderr, "bench-responsiveness: cannot make a temporary folder\n");
+      return 1;
+    }
   default_poll = g_main_context_get_poll_func (NULL);
   g_main_context_set_poll_func (NULL, timed_poll);
   progress ();
