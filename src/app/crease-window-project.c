@@ -12,6 +12,7 @@
 #include "crease-error.h"
 #include "crease-window-private.h"
 #include "crease-window-project.h"
+#include "crease-writer.h"
 
 struct _CreaseWindowProject {
   char *path;                 /* the .crease file, or NULL */
@@ -20,7 +21,8 @@ struct _CreaseWindowProject {
   gboolean loading;           /* our own load: not a "fresh document" */
   GSettings *settings;
   guint autosave_id;
-  guint64 autosaved_revision;
+  guint64 autosaved_revision; /* the last copy queued */
+  CreaseWriter *writer;       /* saves and autosaves, off the main thread */
   CreaseAutosave *own;        /* this window's recovery copy, once one is written */
   CreaseAutosave *offered;    /* a copy a crash left, claimed to be offered here: neither
                                  restored nor declined, it is kept */
@@ -117,31 +119,63 @@ on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
 
 /* --- Autosave --- */
 
+/* What the document is now, for a write on the writer's thread: the project owns all it
+ * holds (the region map shared, copied by whichever side writes it first). */
+static CreaseProject *
+snapshot (CreaseWindow *self)
+{
+  CreaseProject *project = crease_document_to_project (self->doc);
+
+  _crease_window_sequence_fill_project (self, project);
+  return project;
+}
+
+static void
+autosave_failed (CreaseWindow *self, const GError *error)
+{
+  CreaseWindowProject *st = state (self);
+  g_autofree char *text = NULL;
+
+  if (st->autosave_failed)
+    return;
+  text = g_strdup_printf (_("Autosave failed, so a crash would lose your changes: %s"),
+                          error->message);
+  st->autosave_failed = TRUE;
+  crease_window_show_message (self, text, TRUE);
+}
+
+static void
+on_autosaved (const GError *error, gpointer data)
+{
+  CreaseWindow *self = data;
+
+  /* (A window closed by an earlier job's "then" in the same flush is gone.) */
+  if (error == NULL || self->project == NULL)
+    return;
+  state (self)->autosaved_revision = 0;
+  autosave_failed (self, error);
+}
+
 static gboolean
 autosave_tick (gpointer data)
 {
   CreaseWindow *self = data;
   CreaseWindowProject *st = state (self);
   guint64 revision = crease_document_get_revision (self->doc);
-  g_autoptr (CreaseProject) project = NULL;
   g_autoptr (GError) error = NULL;
 
   if (!_crease_window_is_modified (self) || revision == st->autosaved_revision)
     return G_SOURCE_CONTINUE;
-  project = crease_document_to_project (self->doc);
-  _crease_window_sequence_fill_project (self, project);
   if (st->own == NULL)
     st->own = crease_autosave_new (&error);
-  if (st->own != NULL && crease_autosave_write (st->own, project, st->path, &error))
-    st->autosaved_revision = revision;
-  else if (!st->autosave_failed)
+  if (st->own == NULL)
     {
-      g_autofree char *text = g_strdup_printf (_("Autosave failed, so a crash would lose "
-                                                 "your changes: %s"), error->message);
-
-      st->autosave_failed = TRUE;
-      crease_window_show_message (self, text, TRUE);
+      autosave_failed (self, error);
+      return G_SOURCE_CONTINUE;
     }
+  st->autosaved_revision = revision;
+  crease_autosave_queue_write (st->own, st->writer, snapshot (self), st->path, on_autosaved,
+                               self);
   return G_SOURCE_CONTINUE;
 }
 
@@ -162,7 +196,7 @@ static void
 discard_autosave (CreaseWindow *self)
 {
   if (state (self)->own)
-    crease_autosave_discard (state (self)->own);
+    crease_autosave_queue_discard (state (self)->own, state (self)->writer);
   state (self)->autosaved_revision = 0;
 }
 
@@ -340,31 +374,66 @@ crease_window_open_project (CreaseWindow *self, const char *path)
 
 /* --- Saving --- */
 
-static gboolean
-save_to (CreaseWindow *self, const char *path)
+static void run_then (CreaseWindow *self);
+
+typedef struct {
+  CreaseWindow *window;
+  char *path;
+  guint64 revision;           /* of the snapshot written */
+} Saving;
+
+static void
+saving_free (gpointer data)
 {
+  Saving *saving = data;
+
+  g_free (saving->path);
+  g_free (saving);
+}
+
+static void
+on_saved (const GError *error, gpointer data)
+{
+  Saving *saving = data;
+  CreaseWindow *self = saving->window;
   CreaseWindowProject *st = state (self);
-  g_autoptr (CreaseProject) project = crease_document_to_project (self->doc);
-  g_autoptr (GError) error = NULL;
   char *canonical;
 
-  _crease_window_sequence_fill_project (self, project);
-  if (!crease_project_save (project, path, &error))
+  if (st == NULL)
+    return;
+  if (error != NULL)
     {
       g_autofree char *text = g_strdup_printf (_("Not saved: %s"), error->message);
 
       crease_window_show_message (self, text, TRUE);
-      return FALSE;
+      st->then = NULL;
+      return;
     }
   /* @path may be st->path itself (Ctrl+S): make the new string before freeing the old. */
-  canonical = g_canonicalize_filename (path, NULL);
+  canonical = g_canonicalize_filename (saving->path, NULL);
   g_free (st->path);
   st->path = canonical;
   st->keep_original = FALSE;
   _crease_window_remember_recent (self, st->path);
-  mark_saved (self);
-  discard_autosave (self);
-  return TRUE;
+  st->saved_revision = saving->revision;
+  /* The save discarded the copy; one queued after it is of changes made since. */
+  st->autosaved_revision = 0;
+  update_title (self);
+  run_then (self);
+}
+
+/* Writes the document as it is now to @path on the writer's thread; once it is there,
+ * it is the document's file and the pending "then" runs (dropped on a failure). */
+static void
+save_to (CreaseWindow *self, const char *path)
+{
+  Saving *saving = g_new0 (Saving, 1);
+
+  saving->window = self;
+  saving->path = g_strdup (path);
+  saving->revision = crease_document_get_revision (self->doc);
+  crease_autosave_queue_save (state (self)->own, state (self)->writer, snapshot (self), path,
+                              on_saved, saving, saving_free);
 }
 
 void
@@ -386,12 +455,10 @@ project_filter (void)
   return filter;
 }
 
-static void run_then (CreaseWindow *self);
-
 static void
 on_save_as_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
 {
-  gboolean saved = FALSE;
+  gboolean saving = FALSE;
 
   if (response == GTK_RESPONSE_ACCEPT)
     {
@@ -405,13 +472,12 @@ on_save_as_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
       if (path == NULL)
         crease_window_show_message (self, _("Only local files can be saved"), TRUE);
       else
-        saved = save_to (self, named ? named : path);
+        save_to (self, named ? named : path);
+      saving = path != NULL;
     }
   gtk_native_dialog_destroy (dialog);
   g_object_unref (dialog);
-  if (saved)
-    run_then (self);
-  else
+  if (!saving)
     state (self)->then = NULL;
   g_object_unref (self);
 }
@@ -452,12 +518,7 @@ save (CreaseWindow *self)
   CreaseWindowProject *st = state (self);
 
   if (st->path && !st->keep_original)
-    {
-      if (save_to (self, st->path))
-        run_then (self);
-      else
-        st->then = NULL;
-    }
+    save_to (self, st->path);
   else
     save_as (self);
 }
@@ -576,6 +637,12 @@ static gboolean
 on_close_request (GtkWindow *window, gpointer data)
 {
   CreaseWindow *self = CREASE_WINDOW (window);
+
+  /* A save in flight ends first, and says how it went, before "changed" is asked. Its
+   * "then" may close the window itself. */
+  crease_writer_flush (state (self)->writer);
+  if (self->project == NULL || gtk_widget_in_destruction (GTK_WIDGET (self)))
+    return TRUE;
 
   if (state (self)->close_confirmed || !_crease_window_is_modified (self))
     save_window_state (self);
@@ -782,6 +849,7 @@ _crease_window_project_init (CreaseWindow *self)
 
   self->project = st;
   st->settings = settings_new ();
+  st->writer = crease_writer_new ();
   st->saved_revision = crease_document_get_revision (self->doc);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);
   g_signal_connect (self, "close-request", G_CALLBACK (on_close_request), NULL);
@@ -812,6 +880,8 @@ _crease_window_project_dispose (CreaseWindow *self)
   if (st == NULL)
     return;
   g_clear_handle_id (&st->autosave_id, g_source_remove);
+  /* Quitting waits for a write in flight; what it would say then is dropped. */
+  g_clear_pointer (&st->writer, crease_writer_free);
   /* Released: a copy still there is offered at the next start. */
   g_clear_pointer (&st->own, crease_autosave_free);
   g_clear_pointer (&st->offered, crease_autosave_free);

@@ -5,4 +5,5 @@ unit_tests += {
   'project': {'src': files('test-project.c', 'project-util.c')},
   'project-broken': {'src': files('test-project-broken.c', 'project-util.c')},
   'view-transform': {'src': files('test-view-transform.c')},
+  'writer': {'src': files('test-writer.c')},
 }

@@ -15,6 +15,7 @@
 #include "crease-autosave.h"
 #include "crease-error.h"
 #include "crease-file.h"
+#include "crease-tsan.h"
 
 #define GROUP "autosave"
 #define PREFIX "autosave-"
@@ -26,6 +27,7 @@ struct _CreaseAutosave {
   char *info;     /* DIR/autosave-ID.ini */
   char *lock;     /* DIR/autosave-ID.lock */
   int fd;         /* of the lock file, locked */
+  gint refs;
 };
 
 static char *
@@ -76,6 +78,7 @@ slot_new (const char *id, int fd)
   self->info = file_of (id, ".ini");
   self->lock = file_of (id, ".lock");
   self->fd = fd;
+  self->refs = 1;
   return self;
 }
 
@@ -185,11 +188,24 @@ crease_autosave_orphan_exists (void)
   return slot != NULL;
 }
 
+CreaseAutosave *
+crease_autosave_ref (CreaseAutosave *self)
+{
+  g_return_val_if_fail (self != NULL, NULL);
+
+  g_atomic_int_inc (&self->refs);
+  return self;
+}
+
 void
 crease_autosave_free (CreaseAutosave *self)
 {
   if (self == NULL)
     return;
+  crease_tsan_release (self);
+  if (!g_atomic_int_dec_and_test (&self->refs))
+    return;
+  crease_tsan_acquire (self);
   if (!g_file_test (self->path, G_FILE_TEST_EXISTS))
     g_unlink (self->lock);
   close (self->fd);
@@ -276,4 +292,87 @@ crease_autosave_discard (CreaseAutosave *self)
 {
   g_unlink (self->path);
   g_unlink (self->info);
+}
+
+typedef struct {
+  CreaseAutosave *slot;     /* nullable for a save */
+  CreaseProject *project;   /* NULL: a discard */
+  char *origin;
+  char *save_path;          /* a save, then the copy's discard */
+} Job;
+
+static void
+job_free (gpointer data)
+{
+  Job *job = data;
+
+  g_clear_pointer (&job->slot, crease_autosave_free);
+  if (job->project != NULL)
+    crease_project_free (job->project);
+  g_free (job->origin);
+  g_free (job->save_path);
+  g_free (job);
+}
+
+static gboolean
+job_run (gpointer data, GError **error)
+{
+  Job *job = data;
+
+  if (job->save_path != NULL)
+    {
+      if (!crease_project_save (job->project, job->save_path, error))
+        return FALSE;
+      if (job->slot != NULL)
+        crease_autosave_discard (job->slot);
+      return TRUE;
+    }
+  if (job->project == NULL)
+    {
+      crease_autosave_discard (job->slot);
+      return TRUE;
+    }
+  return crease_autosave_write (job->slot, job->project, job->origin, error);
+}
+
+static void
+queue_job (CreaseAutosave *self, CreaseWriter *writer, CreaseProject *project,
+           const char *origin, CreaseWrittenFunc done, gpointer user_data)
+{
+  Job *job = g_new0 (Job, 1);
+
+  job->slot = crease_autosave_ref (self);
+  job->project = project;
+  job->origin = g_strdup (origin);
+  crease_writer_queue (writer, self->path, job_run, job, job_free, done, user_data, NULL);
+}
+
+void
+crease_autosave_queue_save (CreaseAutosave *self, CreaseWriter *writer, CreaseProject *project,
+                            const char *path, CreaseWrittenFunc done, gpointer user_data,
+                            GDestroyNotify free_user_data)
+{
+  Job *job = g_new0 (Job, 1);
+
+  g_return_if_fail (writer != NULL && project != NULL && path != NULL);
+
+  job->slot = self ? crease_autosave_ref (self) : NULL;
+  job->project = project;
+  job->save_path = g_strdup (path);
+  crease_writer_queue (writer, NULL, job_run, job, job_free, done, user_data, free_user_data);
+}
+
+void
+crease_autosave_queue_write (CreaseAutosave *self, CreaseWriter *writer, CreaseProject *project,
+                             const char *origin, CreaseWrittenFunc done, gpointer user_data)
+{
+  g_return_if_fail (self != NULL && writer != NULL && project != NULL);
+  queue_job (self, writer, project, origin, done, user_data);
+}
+
+void
+crease_autosave_queue_discard (CreaseAutosave *self, CreaseWriter *writer)
+{
+  g_return_if_fail (self != NULL && writer != NULL);
+  queue_job (self, writer, NULL, NULL, NULL, NULL);
 }

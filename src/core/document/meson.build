@@ -8,5 +8,6 @@ core_sources += files(
   'crease-project.c',
   'crease-project-sequence.c',
   'crease-view-transform.c',
+  'crease-writer.c',
 )
 core_incs += include_directories('.')
