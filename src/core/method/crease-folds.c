@@ -6,6 +6,10 @@
 #include <math.h>
 #include <string.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "crease-eri.h"
 #include "crease-folds.h"
 #include "crease-labels.h"
@@ -159,33 +163,143 @@ typedef struct {
   float *out;
 } Along;
 
+/* One pixel's sum along its line. Near the box's edges each sample is clamped only
+ * where it has to be: bilinear_inside() is crease_plane_bilinearf() where no clamp bites. */
+static float
+along_one (const Along *a, int x, int y, float dx, float dy)
+{
+  const float *band = a->band;
+  const double *kernel = a->kernel;
+  int w = a->w, h = a->h, radius = a->radius;
+  double s = 0.0;
+
+  /* k · d is monotonic in k, so the line's ends bound all of its points. */
+  if (inside (x - radius * dx, y - radius * dy, w, h)
+      && inside (x + radius * dx, y + radius * dy, w, h))
+    for (int k = -radius; k <= radius; k++)
+      s += kernel[k + radius] * bilinear_inside (band, w, x + k * dx, y + k * dy);
+  else
+    for (int k = -radius; k <= radius; k++)
+      {
+        float px = x + k * dx, py = y + k * dy;
+
+        s += kernel[k + radius] * (inside (px, py, w, h)
+                                       ? bilinear_inside (band, w, px, py)
+                                       : crease_plane_bilinearf (band, w, h, px, py));
+      }
+  return (float) (s / a->sum);
+}
+
+#ifdef __SSE2__
+/* The four lanes' samples where some of them are clamped, as along_one() takes them. */
+static __m128
+edge_samples (const Along *a, __m128 px, __m128 py)
+{
+  float x[4], y[4], v[4];
+
+  _mm_storeu_ps (x, px);
+  _mm_storeu_ps (y, py);
+  for (int l = 0; l < 4; l++)
+    v[l] = inside (x[l], y[l], a->w, a->h) ? bilinear_inside (a->band, a->w, x[l], y[l])
+                                           : crease_plane_bilinearf (a->band, a->w, a->h, x[l], y[l]);
+  return _mm_loadu_ps (v);
+}
+
+/* along_one() for the four pixels from (@x, @y) in the SSE2 registers: the same
+ * operations in the same order on each lane (a product, then a sum: nothing fused), so
+ * the same values to the bit. With @edge, each sample is first checked for a clamp. */
+static void
+along_four (const Along *a, int x, int y, __m128 dx, __m128 dy, gboolean edge, float *out)
+{
+  const float *band = a->band;
+  int w = a->w;
+  __m128 xf = _mm_add_ps (_mm_set1_ps ((float) x), _mm_set_ps (3.0f, 2.0f, 1.0f, 0.0f));
+  __m128 yf = _mm_set1_ps ((float) y), one = _mm_set1_ps (1.0f), zero = _mm_setzero_ps ();
+  __m128 right = _mm_set1_ps ((float) (w - 2)), bottom = _mm_set1_ps ((float) (a->h - 2));
+  __m128d lo = _mm_setzero_pd (), hi = _mm_setzero_pd (), sum = _mm_set1_pd (a->sum);
+
+  /* (float) x + 0..3 is exact, as (float) (x + 0..3) is: the grid is far below 2^24. */
+  for (int k = -a->radius; k <= a->radius; k++)
+    {
+      __m128 kf = _mm_set1_ps ((float) k);
+      __m128 px = _mm_add_ps (xf, _mm_mul_ps (kf, dx)), py = _mm_add_ps (yf, _mm_mul_ps (kf, dy));
+      __m128i ix = _mm_cvttps_epi32 (px), iy = _mm_cvttps_epi32 (py);
+      __m128 fx = _mm_sub_ps (px, _mm_cvtepi32_ps (ix)), fy = _mm_sub_ps (py, _mm_cvtepi32_ps (iy));
+      int cx[4], cy[4];
+      const float *r[4];
+      __m128 top01, top23, bottom01, bottom23, gx, gy, value;
+      __m128d kd = _mm_set1_pd (a->kernel[k + a->radius]);
+
+      if (edge && _mm_movemask_ps (_mm_and_ps (_mm_and_ps (_mm_cmpge_ps (px, zero),
+                                                           _mm_cmple_ps (px, right)),
+                                               _mm_and_ps (_mm_cmpge_ps (py, zero),
+                                                           _mm_cmple_ps (py, bottom))))
+                      != 0xf)
+        {
+          value = edge_samples (a, px, py);
+          lo = _mm_add_pd (lo, _mm_mul_pd (kd, _mm_cvtps_pd (value)));
+          hi = _mm_add_pd (hi, _mm_mul_pd (kd, _mm_cvtps_pd (_mm_movehl_ps (value, value))));
+          continue;
+        }
+      _mm_storeu_si128 ((__m128i *) cx, ix);
+      _mm_storeu_si128 ((__m128i *) cy, iy);
+      for (int l = 0; l < 4; l++)
+        r[l] = band + (gsize) cy[l] * w + cx[l];
+      /* each lane's two neighbours on a row in one load, then the lanes gathered */
+      top01 = _mm_loadh_pi (_mm_loadl_pi (one, (const __m64 *) r[0]), (const __m64 *) r[1]);
+      top23 = _mm_loadh_pi (_mm_loadl_pi (one, (const __m64 *) r[2]), (const __m64 *) r[3]);
+      bottom01 = _mm_loadh_pi (_mm_loadl_pi (one, (const __m64 *) (r[0] + w)),
+                               (const __m64 *) (r[1] + w));
+      bottom23 = _mm_loadh_pi (_mm_loadl_pi (one, (const __m64 *) (r[2] + w)),
+                               (const __m64 *) (r[3] + w));
+      gx = _mm_sub_ps (one, fx);
+      gy = _mm_sub_ps (one, fy);
+      value = _mm_add_ps (
+          _mm_mul_ps (gy, _mm_add_ps (_mm_mul_ps (gx, _mm_shuffle_ps (top01, top23, 0x88)),
+                                      _mm_mul_ps (fx, _mm_shuffle_ps (top01, top23, 0xdd)))),
+          _mm_mul_ps (fy, _mm_add_ps (_mm_mul_ps (gx, _mm_shuffle_ps (bottom01, bottom23, 0x88)),
+                                      _mm_mul_ps (fx, _mm_shuffle_ps (bottom01, bottom23, 0xdd)))));
+      lo = _mm_add_pd (lo, _mm_mul_pd (kd, _mm_cvtps_pd (value)));
+      hi = _mm_add_pd (hi, _mm_mul_pd (kd, _mm_cvtps_pd (_mm_movehl_ps (value, value))));
+    }
+  _mm_storeu_ps (out, _mm_movelh_ps (_mm_cvtpd_ps (_mm_div_pd (lo, sum)),
+                                     _mm_cvtpd_ps (_mm_div_pd (hi, sum))));
+}
+
+/* Whether the lines of the four pixels from (@x, @y) all lie inside. */
+static gboolean
+four_inside (const Along *a, int x, int y, const float *dx, const float *dy)
+{
+  for (int l = 0; l < 4; l++)
+    if (!inside (x + l - a->radius * dx[l], y - a->radius * dy[l], a->w, a->h)
+        || !inside (x + l + a->radius * dx[l], y + a->radius * dy[l], a->w, a->h))
+      return FALSE;
+  return TRUE;
+}
+#endif
+
 /* The rows of band @index out of @n. */
 static void
 along_rows (guint index, guint n, gpointer data)
 {
   const Along *a = data;
-  const float *band = a->band;
-  const double *kernel = a->kernel;
-  int w = a->w, h = a->h, radius = a->radius;
+  int w = a->w, h = a->h;
   int y0 = (int) ((gint64) h * index / n), y1 = (int) ((gint64) h * (index + 1) / n);
 
   for (int y = y0; y < y1; y++)
-    for (int x = 0; x < w; x++)
-      {
-        gsize i = (gsize) y * w + x;
-        float dx = a->ax[i], dy = a->ay[i];
-        double s = 0.0;
+    {
+      const float *ax = a->ax + (gsize) y * w, *ay = a->ay + (gsize) y * w;
+      float *out = a->out + (gsize) y * w;
+      int x = 0;
 
-        /* k · d is monotonic in k, so the line's ends bound all of its points. */
-        if (inside (x - radius * dx, y - radius * dy, w, h)
-            && inside (x + radius * dx, y + radius * dy, w, h))
-          for (int k = -radius; k <= radius; k++)
-            s += kernel[k + radius] * bilinear_inside (band, w, x + k * dx, y + k * dy);
-        else
-          for (int k = -radius; k <= radius; k++)
-            s += kernel[k + radius] * crease_plane_bilinearf (band, w, h, x + k * dx, y + k * dy);
-        a->out[i] = (float) (s / a->sum);
-      }
+#ifdef __SSE2__
+      for (; x + 4 <= w; x += 4)
+        along_four (a, x, y, _mm_loadu_ps (ax + x), _mm_loadu_ps (ay + x),
+                    !four_inside (a, x, y, ax + x, ay + x), out + x);
+#endif
+      for (; x < w; x++)
+        out[x] = along_one (a, x, y, ax[x], ay[x]);
+    }
 }
 
 /* S: @band smoothed along (ax, ay) by @sigma_a; each pixel on its own, so the rows are
