@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests of crease-lip-refine: a closed mouth drawn open goes back onto its line, open
- * mouths are left bit for bit. */
+/* Tests of crease-lip-refine: a closed mouth drawn open goes back onto its line, an outer
+ * lip drawn round a beard back onto the lip's edge; lips detected right are left bit for bit. */
 #include "config.h"
 
 #include <math.h>
@@ -115,16 +115,18 @@ test_compact_same (void)
   g_assert_true (crease_landmarks_equal (a, b));
 }
 
-/* Open smiles (teeth, a dark inside) and a closed one detected closed: not a bit moves. */
+/* Open smiles (teeth, a dark inside), closed ones detected closed and every neutral of
+ * tests/data, stubble and beard (092, 119) included: not a bit moves, inner lip or outer. */
 static void
 test_left_alone (void)
 {
-  const char *ids[] = { "002", "030", "119", "136" };
+  const char *ids[] = { "002", "030", "092", "119", "136" }, *kinds[] = { "neutral", "smiling" };
 
-  for (guint k = 0; k < G_N_ELEMENTS (ids); k++)
+  for (guint k = 0; k < G_N_ELEMENTS (ids) * 2; k++)
     {
-      g_autofree char *pts = g_strdup_printf ("smiling/%s.pts", ids[k]);
-      g_autoptr (CreaseImage) photo = load_photo ("smiling", ids[k]);
+      const char *kind = kinds[k % 2], *id = ids[k / 2];
+      g_autofree char *pts = g_strdup_printf ("%s/%s.pts", kind, id);
+      g_autoptr (CreaseImage) photo = load_photo (kind, id);
       g_autoptr (CreaseLandmarks) detected = load_face (pts);
       g_autoptr (CreaseLandmarks) l = crease_landmarks_copy (detected);
       g_autoptr (GArray) repairs = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
@@ -136,6 +138,119 @@ test_left_alone (void)
       b = crease_landmarks_to_bytes (l);
       g_assert_true (g_bytes_equal (a, b));
       g_assert_true (crease_landmarks_equal (l, detected));
+    }
+}
+
+/* y at column @x of the polyline through the outer lip's landmarks @idx (left to right). */
+static double
+outer_at (const CreaseLandmarks *l, const int *idx, double x)
+{
+  for (int k = 0; k + 1 < 7; k++)
+    {
+      CreasePoint a = l->points[idx[k]], b = l->points[idx[k + 1]];
+
+      if (x >= a.x && x <= b.x && b.x > a.x)
+        return a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
+    }
+  return NAN;
+}
+
+static const int outer_upper[] = { 48, 49, 50, 51, 52, 53, 54 };
+static const int outer_lower[] = { 48, 59, 58, 57, 56, 55, 54 };
+
+/* A clean face (002's neutral, whose outer lip dlib found) given a beard under the lower
+ * lip (@way 1) or a moustache over the upper one (@way -1): grey hair at 0.6 of the skin's
+ * luma, from the lip's edge to @depth IOD off it. */
+static void
+grow_hair (CreaseImage *photo, const CreaseLandmarks *l, int way, double depth)
+{
+  double iod = crease_landmarks_iod (l);
+  float *r = crease_image_plane (photo, 0), *g = crease_image_plane (photo, 1);
+  float *b = crease_image_plane (photo, 2);
+
+  for (int x = (int) ceil (l->points[48].x); x <= (int) floor (l->points[54].x); x++)
+    {
+      double edge = outer_at (l, way > 0 ? outer_lower : outer_upper, x);
+
+      for (int d = 2; d < depth * iod; d++)
+        {
+          gsize at = (gsize) floor (edge + way * d) * photo->width + x;
+          float grey = 0.6f * (0.299f * r[at] + 0.587f * g[at] + 0.114f * b[at]);
+
+          r[at] = g[at] = b[at] = grey;
+        }
+    }
+}
+
+/* The outer lip drawn round a beard (lower) or a moustache (upper) comes back to the
+ * lip's edge; nothing else moves; on the same hairy photo, the lip as dlib found it is
+ * left alone, bit for bit. */
+static void
+test_outer_off_hair (gconstpointer data)
+{
+  int way = GPOINTER_TO_INT (data), first = way > 0 ? 55 : 49;
+  g_autoptr (CreaseImage) photo = load_photo ("neutral", "002");
+  g_autoptr (CreaseLandmarks) detected = load_face ("neutral/002.pts");
+  g_autoptr (CreaseLandmarks) l = crease_landmarks_copy (detected);
+  g_autoptr (GArray) repairs = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
+  double iod = crease_landmarks_iod (detected), nx, ny;
+  const CreaseRepair *r;
+
+  grow_hair (photo, detected, way, 0.10);
+  g_assert_false (crease_lips_refine (l, photo, CREASE_REPAIR_SOURCE_NEUTRAL, repairs));
+  g_assert_true (crease_landmarks_equal (l, detected));
+  lip_normal (detected, &nx, &ny);
+  for (int i = first; i < first + 5; i++)
+    {
+      l->points[i].x += way * 0.08 * iod * nx;
+      l->points[i].y += way * 0.08 * iod * ny;
+    }
+  g_assert_true (crease_lips_refine (l, photo, CREASE_REPAIR_SOURCE_NEUTRAL, repairs));
+  for (int i = 0; i < l->n; i++)
+    {
+      double d = hypot (l->points[i].x - detected->points[i].x,
+                        l->points[i].y - detected->points[i].y);
+
+      if (i >= first && i < first + 5)
+        {
+          g_test_message ("outer %d: %.4f IOD from the lip's edge", i, d / iod);
+          g_assert_cmpfloat (d, <, 0.02 * iod);
+        }
+      else
+        g_assert_cmpfloat (d, ==, 0);
+    }
+  g_assert_cmpuint (repairs->len, ==, 1);
+  r = &g_array_index (repairs, CreaseRepair, 0);
+  g_assert_cmpint (r->image, ==, CREASE_REPAIR_SOURCE_NEUTRAL);
+  g_assert_cmpint (r->part, ==, CREASE_PART_MOUTH);
+  g_assert_cmpint (r->n_landmarks, ==, 5);
+  g_assert_cmpfloat (r->moved_iod, >, 0.06);
+  /* On the edge now: a second pass leaves it. */
+  crease_landmarks_free (detected);
+  detected = crease_landmarks_copy (l);
+  g_assert_false (crease_lips_refine (l, photo, CREASE_REPAIR_SOURCE_NEUTRAL, NULL));
+  g_assert_true (crease_landmarks_equal (l, detected));
+}
+
+/* Only onto hair: an outer lip pushed as far onto clean skin, or into the lip, stays
+ * (neither is told from a lip by its colour on these photos: doc/algorithm.md §1). */
+static void
+test_outer_clean_skin_stays (void)
+{
+  g_autoptr (CreaseImage) photo = load_photo ("neutral", "002");
+  g_autoptr (CreaseLandmarks) detected = load_face ("neutral/002.pts");
+  double iod = crease_landmarks_iod (detected);
+
+  for (int way = -1; way <= 1; way += 2)
+    {
+      g_autoptr (CreaseLandmarks) l = crease_landmarks_copy (detected);
+      g_autoptr (CreaseLandmarks) pushed = NULL;
+
+      for (int i = 55; i < 60; i++)
+        l->points[i].y += way * 0.04 * iod;
+      pushed = crease_landmarks_copy (l);
+      g_assert_false (crease_lips_refine (l, photo, CREASE_REPAIR_SOURCE_NEUTRAL, NULL));
+      g_assert_true (crease_landmarks_equal (l, pushed));
     }
 }
 
@@ -172,6 +287,10 @@ main (int argc, char **argv)
   g_test_add_func ("/lip-refine/closed-pushed-back", test_closed_pushed_back);
   g_test_add_func ("/lip-refine/compact-same", test_compact_same);
   g_test_add_func ("/lip-refine/open-left-alone", test_left_alone);
+  g_test_add_data_func ("/lip-refine/outer-off-beard", GINT_TO_POINTER (1), test_outer_off_hair);
+  g_test_add_data_func ("/lip-refine/outer-off-moustache", GINT_TO_POINTER (-1),
+                        test_outer_off_hair);
+  g_test_add_func ("/lip-refine/outer-clean-skin-stays", test_outer_clean_skin_stays);
   g_test_add_func ("/lip-refine/unusable", test_unusable);
   return g_test_run ();
 }

@@ -22,6 +22,16 @@
 #define SHINE 0.8             /* ...less red than this times the lips (not a lip's highlight) */
 #define VALLEY 5.0            /* grey levels a valley is darker than the mouth's median, at least */
 
+/* The outer lip against the lip's edge where hair lies beyond it (doc/algorithm.md §1):
+ * on the London set only 140's smile has an outer lip on hair (its lower lip, 0.115 IOD
+ * off); a colour threshold alone took the shadow under 038's lower lip for beard. */
+#define SKIN_NEAR 0.04        /* times IOD: the skin's band beyond the detected outer lip... */
+#define SKIN_FAR 0.12         /* ...to here */
+#define EDGE_OFF 0.04         /* times IOD: a point nearer its edge than this is right */
+#define BEARD 4.0             /* grey levels of V under the skin's: hair, not skin or lip */
+#define THINNEST 0.02         /* times IOD: a lip stays this thick outside the inner lip */
+#define EDGE_ROOM (SKIN_FAR + 0.02)
+
 /* The mouth in the frame of the inner corners: s along 60 -> 64 from 60, t across it
  * (down the face), both in pixels; Y and V = R - Y of the outer lip's box. */
 typedef struct {
@@ -167,9 +177,10 @@ looks_closed (Mouth *m, const CreasePoint *p, double iod)
   return share[n / 2] < CLOSED_SHARE && height[n / 2] < CLOSED_HEIGHT;
 }
 
-/* Mean Y of a box @hs columns either side and @ht rows either side of (s, t). */
+/* Mean Y (or V, when @red) of a box @hs columns either side and @ht rows either side of
+ * (s, t). */
 static double
-smoothed_y (const Mouth *m, int s, int t, int hs, int ht)
+smoothed (const Mouth *m, int s, int t, int hs, int ht, gboolean red)
 {
   double sum = 0;
   int n = 0;
@@ -179,7 +190,7 @@ smoothed_y (const Mouth *m, int s, int t, int hs, int ht)
     for (int dt = -ht; dt <= ht; dt++)
       if (sample (m, s + ds, t + dt, &y, &v))
         {
-          sum += y;
+          sum += red ? v : y;
           n++;
         }
   return n > 0 ? sum / n : G_MAXDOUBLE;
@@ -202,7 +213,7 @@ valley (const Mouth *m, int k, double iod, double *at)
 
   for (int t = t0; t <= t1; t++)
     {
-      double y = smoothed_y (m, s, t, hs, ht);
+      double y = smoothed (m, s, t, hs, ht, FALSE);
 
       if (y < best)
         {
@@ -214,13 +225,27 @@ valley (const Mouth *m, int k, double iod, double *at)
   return best < m->med_y - VALLEY;
 }
 
-/* The frame, the landmarks in it and the outer lip's box of YUV; FALSE when unusable. */
+/* The landmarks 48-67 in the frame (s, t) of the inner corners 60 -> 64. */
+static void
+mouth_frame (Mouth *m, const CreasePoint *p)
+{
+  for (int i = 48; i < 68; i++)
+    {
+      double rx = p[i].x - m->o.x, ry = p[i].y - m->o.y;
+
+      m->st[i - 48] = (CreasePoint) { rx * m->ux + ry * m->uy, -rx * m->uy + ry * m->ux };
+    }
+}
+
+/* The frame, the landmarks in it and the box of YUV round the outer lip, with room for
+ * the outer lip's edge and the skin beyond it; FALSE when unusable. */
 static gboolean
 mouth_init (Mouth *m, const CreaseLandmarks *landmarks, const CreaseImage *photo, double iod)
 {
   const CreasePoint *p = landmarks->points;
   double dx = p[64].x - p[60].x, dy = p[64].y - p[60].y, len = hypot (dx, dy);
   double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+  int room;
 
   if (!(len > 0) || !isfinite (len))
     return FALSE;
@@ -229,23 +254,23 @@ mouth_init (Mouth *m, const CreaseLandmarks *landmarks, const CreaseImage *photo
   m->uy = dy / len;
   for (int i = 48; i < 68; i++)
     {
-      double rx = p[i].x - m->o.x, ry = p[i].y - m->o.y;
-
       if (!isfinite (p[i].x) || !isfinite (p[i].y))
         return FALSE;
-      m->st[i - 48] = (CreasePoint) { rx * m->ux + ry * m->uy, -rx * m->uy + ry * m->ux };
       x0 = MIN (x0, p[i].x);
       y0 = MIN (y0, p[i].y);
       x1 = MAX (x1, p[i].x);
       y1 = MAX (y1, p[i].y);
     }
-  m->box.x = MAX (0, (int) floor (x0) - 2);
-  m->box.y = MAX (0, (int) floor (y0) - 2);
-  m->box.width = MIN (photo->width, (int) ceil (x1) + 3) - m->box.x;
-  m->box.height = MIN (photo->height, (int) ceil (y1) + 3) - m->box.y;
   /* A mouth far wider than the eyes are apart is not one (nor worth reading a photo for). */
-  if (m->box.width <= 0 || m->box.height <= 0 || m->box.width > 4 * iod
-      || m->box.height > 4 * iod)
+  if (x1 - x0 > 4 * iod || y1 - y0 > 4 * iod)
+    return FALSE;
+  mouth_frame (m, p);
+  room = (int) ceil (EDGE_ROOM * iod) + 2;
+  m->box.x = MAX (0, (int) floor (x0) - room);
+  m->box.y = MAX (0, (int) floor (y0) - room);
+  m->box.width = MIN (photo->width, (int) ceil (x1) + room + 1) - m->box.x;
+  m->box.height = MIN (photo->height, (int) ceil (y1) + room + 1) - m->box.y;
+  if (m->box.width <= 0 || m->box.height <= 0)
     return FALSE;
   m->yuv = crease_image_crop_yuv (photo, &m->box, TRUE);
   return TRUE;
@@ -271,6 +296,151 @@ put_on_valleys (const Mouth *m, CreaseLandmarks *landmarks, double iod)
   return TRUE;
 }
 
+/* The skin's redness beyond the outer lip. */
+typedef struct {
+  double v, ratio;
+} Skin;
+
+static const int outer_points[2][5] = { { 49, 50, 51, 52, 53 }, { 59, 58, 57, 56, 55 } };
+
+/* t at outward distance @u from the inner lip at column @s: up for the upper lip (@side
+ * 0), down for the lower one. */
+static double
+outward (const Mouth *m, int side, int s, double u)
+{
+  double t_in = curve_at (m, side == 0 ? inner_upper : inner_lower, 5, s);
+
+  return side == 0 ? t_in - u : t_in + u;
+}
+
+/* Mean Y and V of the box @hs columns and @ht rows either side of (s, t); FALSE when none
+ * of it is in the photo. */
+static gboolean
+mean_yv (const Mouth *m, int s, int t, int hs, int ht, double *y, double *v)
+{
+  *y = smoothed (m, s, t, hs, ht, FALSE);
+  *v = smoothed (m, s, t, hs, ht, TRUE);
+  return *y != G_MAXDOUBLE;
+}
+
+/* The skin beyond the detected outer lip of @side, from SKIN_NEAR to SKIN_FAR outside it
+ * at its points' columns: the median V and the median V / Y (its redness with the light
+ * divided out); FALSE when the band is off the photo. */
+static gboolean
+skin_red (const Mouth *m, int side, double iod, Skin *skin)
+{
+  int hs = (int) (0.025 * iod / 2), ht = (int) (0.005 * iod), n = 0;
+  int near = (int) ceil (SKIN_NEAR * iod), far = (int) floor (SKIN_FAR * iod);
+  g_autofree double *v = g_new (double, 5 * (far - near + 1));
+  g_autofree double *ratio = g_new (double, 5 * (far - near + 1));
+
+  for (int k = 0; k < 5; k++)
+    {
+      CreasePoint p = m->st[outer_points[side][k] - 48];
+      int s = (int) floor (p.x + 0.5), t = (int) floor (p.y + 0.5);
+      double y;
+
+      for (int d = near; d <= far; d++)
+        if (mean_yv (m, s, side == 0 ? t - d : t + d, hs, ht, &y, &v[n]))
+          {
+            ratio[n] = v[n] / MAX (y, 1.0);
+            n++;
+          }
+    }
+  if (n == 0)
+    return FALSE;
+  qsort (v, n, sizeof (double), cmp_double);
+  qsort (ratio, n, sizeof (double), cmp_double);
+  skin->v = v[n / 2];
+  skin->ratio = ratio[n / 2];
+  return TRUE;
+}
+
+/* Hair (a beard's or moustache's between the lip and the skin): less red than @skin by
+ * BEARD, and less red for its light, unlike a shadow, which darkens V with Y. */
+static gboolean
+is_hair (const Skin *skin, double y, double v)
+{
+  return v < skin->v - BEARD && v < skin->ratio * y;
+}
+
+/* t of the vermilion edge inside the outer point @i of @side when the point lies on hair:
+ * walking in from the point, where the photo stops being hair; FALSE when the point is on
+ * lip or skin, or no lip is in reach. */
+static gboolean
+vermilion_edge (const Mouth *m, int side, int i, double iod, const Skin *skin, double *edge)
+{
+  CreasePoint p = m->st[i - 48];
+  int s = (int) floor (p.x + 0.5), hs = (int) (0.025 * iod / 2), ht = (int) (0.005 * iod);
+  double u_det = side == 0 ? outward (m, side, s, 0) - p.y : p.y - outward (m, side, s, 0);
+  double y, v;
+
+  if (!(u_det > THINNEST * iod) || !mean_yv (m, s, (int) floor (p.y + 0.5), hs, ht, &y, &v)
+      || !is_hair (skin, y, v))
+    return FALSE;
+  for (int u = (int) floor (u_det); u >= (int) ceil (THINNEST * iod); u--)
+    {
+      if (!mean_yv (m, s, (int) floor (outward (m, side, s, u) + 0.5), hs, ht, &y, &v))
+        return FALSE;
+      if (!is_hair (skin, y, v))
+        {
+          *edge = outward (m, side, s, u + 0.5);
+          return TRUE;
+        }
+    }
+  return FALSE;
+}
+
+/* The outer lip of @side onto the photo's vermilion edge when most of its points are off
+ * it by more than EDGE_OFF the same way: each point moves across the axis by its own
+ * offset smoothed with its neighbours', staying THINNEST outside the inner lip. */
+static void
+refine_outer (const Mouth *m, CreaseLandmarks *landmarks, int side, double iod)
+{
+  double d[5], moved[5], edge, mean = 0;
+  Skin skin;
+  gboolean found[5];
+  int off = 0, sign = 0;
+
+  if (!skin_red (m, side, iod, &skin))
+    return;
+  for (int k = 0; k < 5; k++)
+    {
+      int i = outer_points[side][k];
+
+      found[k] = vermilion_edge (m, side, i, iod, &skin, &edge);
+      d[k] = found[k] ? edge - m->st[i - 48].y : 0;
+      g_debug ("lip refine: outer %d skin V %.1f V/Y %.3f, edge %s %.1f px", i, skin.v,
+               skin.ratio, found[k] ? "off by" : "not found", d[k]);
+      if (found[k] && fabs (d[k]) > EDGE_OFF * iod)
+        {
+          off++;
+          sign += d[k] > 0 ? 1 : -1;
+          mean += d[k];
+        }
+    }
+  if (off < 3 || abs (sign) != off)
+    return;
+  for (int k = 0; k < 5; k++)
+    if (!found[k])
+      d[k] = mean / off;
+  for (int k = 0; k < 5; k++)
+    moved[k] = (d[MAX (k - 1, 0)] + 2 * d[k] + d[MIN (k + 1, 4)]) / 4;
+  for (int k = 0; k < 5; k++)
+    {
+      int i = outer_points[side][k], s = (int) floor (m->st[i - 48].x + 0.5);
+      double t0 = m->st[i - 48].y, t = t0 + moved[k];
+      double thin = outward (m, side, s, THINNEST * iod);
+
+      /* Moving in, no nearer the inner lip than THINNEST (nor than the point was). */
+      if (side == 0 && t > thin)
+        t = MAX (t0, thin);
+      else if (side == 1 && t < thin)
+        t = MIN (t0, thin);
+      landmarks->points[i] = to_image (m, m->st[i - 48].x, t);
+    }
+}
+
 gboolean
 crease_lips_refine (CreaseLandmarks *landmarks, const CreaseImage *photo,
                     CreaseRepairImage image, GArray *repairs)
@@ -278,7 +448,7 @@ crease_lips_refine (CreaseLandmarks *landmarks, const CreaseImage *photo,
   g_autoptr (CreaseLandmarks) before = NULL;
   Mouth m = { { 0, 0 }, 0, 0, NULL, { 0, 0, 0, 0 }, { { 0, 0 } }, 0 };
   double iod, gap = 0;
-  gboolean moved = FALSE;
+  gboolean moved;
 
   g_return_val_if_fail (landmarks != NULL && photo != NULL, FALSE);
   iod = crease_landmarks_iod (landmarks);
@@ -286,15 +456,14 @@ crease_lips_refine (CreaseLandmarks *landmarks, const CreaseImage *photo,
     return FALSE;
   for (int k = 0; k < 3; k++)
     gap += (m.st[pairs[k][1] - 48].y - m.st[pairs[k][0] - 48].y) / 3;
-  if (gap > MIN_GAP * iod && looks_closed (&m, landmarks->points, iod))
-    {
-      before = crease_landmarks_copy (landmarks);
-      moved = put_on_valleys (&m, landmarks, iod);
-      if (!moved)
-        memcpy (landmarks->points, before->points, sizeof (CreasePoint) * landmarks->n);
-      else
-        moved = crease_repairs_add_moved (repairs, image, before, landmarks, iod) > 0;
-    }
+  before = crease_landmarks_copy (landmarks);
+  if (gap > MIN_GAP * iod && looks_closed (&m, landmarks->points, iod)
+      && !put_on_valleys (&m, landmarks, iod))
+    memcpy (landmarks->points, before->points, sizeof (CreasePoint) * landmarks->n);
+  mouth_frame (&m, landmarks->points);
+  for (int side = 0; side < 2; side++)
+    refine_outer (&m, landmarks, side, iod);
+  moved = crease_repairs_add_moved (repairs, image, before, landmarks, iod) > 0;
   crease_image_unref (m.yuv);
   return moved;
 }
