@@ -2,6 +2,7 @@
 unit_tests += {
   'dawf': {'src': files('test-dawf.c'), 'timeout': 120},
   'eri': {'src': files('test-eri.c')},
+  'folds-same': {'src': files('test-folds-same.c'), 'timeout': 120},
   'heat': {'src': files('test-heat.c')},
   'metrics': {'src': files('test-metrics.c')},
   'regions': {'src': files('test-regions.c')},

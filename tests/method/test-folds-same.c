@@ -1,0 +1,200 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The folds filter (doc/algorithm.md §5a) and the blur it runs on, against plain scalar
+ * loops of the same arithmetic: the pool's bands and the SSE2 lanes change no bit. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-eri.h"
+#include "crease-folds.h"
+#include "crease-plane.h"
+#include "test-util.h"
+
+/* The blur one row and one column at a time, in crease-eri.c's order: w0 · p[x], then
+ * + w_k · (p[x - k] + p[x + k]) for k = 1 … r, the border replicated. */
+static void
+plain_blur (const float *in, float *out, int w, int h, double sigma)
+{
+  int r = (int) ceil (4.0 * sigma);
+  double *wd = g_new (double, r + 1), sum = 0.0;
+  float *wk = g_new (float, r + 1), *tmp = g_new (float, (gsize) w * h);
+
+  for (int k = 0; k <= r; k++)
+    {
+      wd[k] = k == 0 ? 1.0 : exp (-(double) k * k / (2.0 * sigma * sigma));
+      sum += k == 0 ? wd[k] : 2.0 * wd[k];
+    }
+  for (int k = 0; k <= r; k++)
+    wk[k] = (float) (wd[k] / sum);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        const float *row = in + (gsize) y * w;
+        float s = wk[0] * row[x];
+
+        for (int k = 1; k <= r; k++)
+          s += wk[k] * (row[CLAMP (x - k, 0, w - 1)] + row[CLAMP (x + k, 0, w - 1)]);
+        tmp[(gsize) y * w + x] = s;
+      }
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        float s = wk[0] * tmp[(gsize) y * w + x];
+
+        for (int k = 1; k <= r; k++)
+          s += wk[k] * (tmp[(gsize) CLAMP (y - k, 0, h - 1) * w + x]
+                        + tmp[(gsize) CLAMP (y + k, 0, h - 1) * w + x]);
+        out[(gsize) y * w + x] = s;
+      }
+  g_free (wd);
+  g_free (wk);
+  g_free (tmp);
+}
+
+static float
+at (const float *p, int w, int h, int x, int y)
+{
+  return p[(gsize) CLAMP (y, 0, h - 1) * w + CLAMP (x, 0, w - 1)];
+}
+
+/* §5a's five steps on a whole plane, one pixel at a time. */
+static void
+plain_folds (const float *d, int w, int h, double iod, const CreaseFoldsParams *pr, float *out)
+{
+  gsize n = (gsize) w * h;
+  double sl = pr->smooth_iod * iod, sg = pr->gradient_iod * iod, rho = pr->tensor_iod * iod;
+  double sa = pr->along_iod * iod, span = MAX (pr->keep_hi - pr->keep_lo, 1e-6), ksum = 0.0;
+  int radius = (int) ceil (3.0 * sa);
+  float *l = g_new (float, n), *b = g_new (float, n), *g = g_new (float, n);
+  float *j[3], *jb[3], *s = g_new (float, n), *eb = g_new (float, n), *es = g_new (float, n);
+  double *kernel = g_new (double, 2 * radius + 1);
+
+  for (int c = 0; c < 3; c++)
+    j[c] = g_new (float, n), jb[c] = g_new (float, n);
+  plain_blur (d, l, w, h, sl);
+  for (gsize i = 0; i < n; i++)
+    b[i] = d[i] - l[i];
+  plain_blur (b, g, w, h, sg);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        gsize i = (gsize) y * w + x;
+        float gx = 0.5f * (at (g, w, h, x + 1, y) - at (g, w, h, x - 1, y));
+        float gy = 0.5f * (at (g, w, h, x, y + 1) - at (g, w, h, x, y - 1));
+
+        j[0][i] = gx * gx, j[1][i] = gx * gy, j[2][i] = gy * gy;
+      }
+  for (int c = 0; c < 3; c++)
+    plain_blur (j[c], jb[c], w, h, rho);
+  for (int k = -radius; k <= radius; k++)
+    ksum += kernel[k + radius] = exp (-0.5 * k * k / (sa * sa));
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        gsize i = (gsize) y * w + x;
+        double theta = 0.5 * atan2 (2.0 * jb[1][i], jb[0][i] - jb[2][i]), sum = 0.0;
+        float dx = (float) -sin (theta), dy = (float) cos (theta);
+
+        for (int k = -radius; k <= radius; k++)
+          sum += kernel[k + radius] * crease_plane_bilinearf (b, w, h, x + k * dx, y + k * dy);
+        s[i] = (float) (sum / ksum);
+      }
+  for (gsize i = 0; i < n; i++)
+    g[i] = b[i] * b[i], j[0][i] = s[i] * s[i];
+  plain_blur (g, eb, w, h, rho);
+  plain_blur (j[0], es, w, h, rho);
+  for (gsize i = 0; i < n; i++)
+    {
+      double t = CLAMP ((es[i] / (eb[i] + 0.25) - pr->keep_lo) / span, 0.0, 1.0);
+      float gate = (float) (t * t * (3.0 - 2.0 * t));
+
+      out[i] = l[i] + gate * s[i];
+    }
+  for (int c = 0; c < 3; c++)
+    g_free (j[c]), g_free (jb[c]);
+  g_free (l), g_free (b), g_free (g), g_free (s), g_free (eb), g_free (es), g_free (kernel);
+}
+
+/* Folds at every angle (circles of ridges) over noise and a shading slope. */
+static float *
+test_plane (int w, int h, guint32 seed)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (seed);
+  float *p = g_new (float, (gsize) w * h);
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        double r = hypot (x - 0.4 * w, y - 0.6 * h);
+
+        p[(gsize) y * w + x] = (float) (12.0 * sin (r / 3.0) + 0.05 * x - 0.03 * y
+                                        + g_rand_double_range (rand, -6.0, 6.0));
+      }
+  return p;
+}
+
+/* More than 2^18 pixels, so that the blur's rows go to the pool. */
+static void
+test_blur_bands (void)
+{
+  const int w = 733, h = 611;
+  g_autofree float *in = test_plane (w, h, 3);
+  g_autofree float *got = g_new (float, (gsize) w * h), *want = g_new (float, (gsize) w * h);
+  const double sigmas[] = { 0.6, 1.0, 4.7, 9.36 };
+
+  for (guint k = 0; k < G_N_ELEMENTS (sigmas); k++)
+    {
+      crease_gaussian_blur (in, got, w, h, sigmas[k]);
+      plain_blur (in, want, w, h, sigmas[k]);
+      g_assert_true (memcmp (got, want, (gsize) w * h * sizeof (float)) == 0);
+    }
+}
+
+/* The whole filter on a box that reaches two edges of the plane (the clamped samples)
+ * and on one inside it, both of over 2^18 pixels, with an odd width (the scalar tail
+ * beside the lanes). */
+static void
+test_filter_same (void)
+{
+  const int w = 811, h = 700;
+  const CreaseRect boxes[] = { { 0, 0, 597, 533 }, { 93, 71, 645, 470 } };
+  g_autofree float *d = test_plane (w, h, 11);
+  g_autofree float *got = g_new (float, (gsize) w * h), *want = NULL;
+  CreaseFoldsParams params;
+
+  crease_folds_params_init (&params);
+  for (guint k = 0; k < G_N_ELEMENTS (boxes); k++)
+    {
+      const CreaseRect *b = &boxes[k];
+      g_autofree float *crop = g_new (float, (gsize) b->width * b->height);
+
+      for (int y = 0; y < b->height; y++)
+        memcpy (crop + (gsize) y * b->width, d + (gsize) (b->y + y) * w + b->x,
+                b->width * sizeof (float));
+      g_free (want);
+      want = g_new (float, (gsize) b->width * b->height);
+      plain_folds (crop, b->width, b->height, 234.1, &params, want);
+      crease_folds_filter_box (d, w, h, b, 234.1, &params, got);
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            gboolean in_box = x >= b->x && x < b->x + b->width && y >= b->y && y < b->y + b->height;
+            float expected = in_box ? want[(gsize) (y - b->y) * b->width + x - b->x]
+                                    : d[(gsize) y * w + x];
+
+            if (memcmp (&got[(gsize) y * w + x], &expected, sizeof (float)) != 0)
+              g_error ("box %u: (%d, %d) is %.9g, the plain loops give %.9g", k, x, y,
+                       got[(gsize) y * w + x], expected);
+          }
+    }
+}
+
+int
+main (int argc, char **argv)
+{
+  g_test_init (&argc, &argv, NULL);
+  g_test_add_func ("/folds-same/blur-bands", test_blur_bands);
+  g_test_add_func ("/folds-same/filter", test_filter_same);
+  return g_test_run ();
+}
