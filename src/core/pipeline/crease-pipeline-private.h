@@ -93,12 +93,14 @@ struct _CreasePipeline {
   Stage labels_stage;
 
   float *dist;
+  gsize dist_len;
   Stage dist_stage;
   double lambda_r[CREASE_MAX_REGIONS];
   GPtrArray *lambda_warnings;
   Stage lambda_stage;
 
   float *lambda_map;
+  gsize lambda_map_len;
   double lambda_used[CREASE_MAX_REGIONS];
   CreaseParams lambda_params;
   Stage lambda_map_stage;
@@ -117,8 +119,10 @@ struct _CreasePipeline {
   CreaseImage *y_dawf, *y_eri, *y_vtc, *y_md;
   /* The range bound of the last DaWF solve (crease-pipeline-range.c). */
   float *lambda_map_bounded;
+  gsize lambda_map_bounded_len;
   double lambda_bounded[CREASE_MAX_REGIONS];
   CreaseRanges range;
+  guint64 range_tn;                 /* the TN plane's stamp @range was measured on */
   double outside_unbounded[CREASE_MAX_REGIONS], outside[CREASE_MAX_REGIONS];
   GPtrArray *range_warnings;
   Stage dawf_stage, eri_stage, vtc_stage, md_stage;
@@ -154,6 +158,9 @@ gboolean crease_pipeline_check_inputs (const CreaseInputs *in, GError **error);
 guint64 crease_pipeline_intensity_key (const CreasePipeline *p);
 CreaseImage *crease_pipeline_writable (CreaseImage **slot, int width, int height,
                                        int channels);
+/* @n floats in *@slot (of *@len floats), kept when the size is the same (its contents
+ * then are the last run's): no fresh pages per run. */
+float *crease_pipeline_floats (float **slot, gsize *len, gsize n);
 
 /* crease-pipeline-warp.c: the maps whose meshes changed, then the planes whose map or
  * photo changed. */
