@@ -20,6 +20,16 @@ typedef struct {
   guint64 out;
 } Stage;
 
+/* A method's RGB and D_syn: the warp's outside @bm, and at each pixel of @bm (guint32,
+ * ascending) the conversion of the Y in @ys (float, one per pixel), on the warp of
+ * @warp_stamp and the colour mode @colour. */
+typedef struct {
+  CreaseImage *rgb, *d_syn;
+  GArray *bm, *ys;
+  guint64 warp_stamp;
+  int colour;
+} CreaseOutBuffer;
+
 struct _CreasePipeline {
   guint64 clock;
 
@@ -133,9 +143,11 @@ struct _CreasePipeline {
   /* Outputs, rewritten in place once no result holds them (see crease_pipeline_writable()). */
   CreaseImage *warp_rgb, *d_src;
   Stage warp_rgb_stage, d_src_stage;
-  CreaseImage *out_rgb[4], *out_d_syn[4];     /* [0] DaWF, [1] ERI, [2] VTC, [3] MD */
+  /* Per method ([0] DaWF, [1] ERI, [2] VTC, [3] MD) two buffers, one of which a result
+   * may hold while the other is written; out_rgb and out_d_syn are the last written. */
+  CreaseOutBuffer out_buf[4][2];
+  CreaseImage *out_rgb[4], *out_d_syn[4];
   CreaseImage *y_scaled[4];                   /* tn + intensity (Y_te - tn), when not 1 */
-  guint64 out_warp_stamp[4], out_labels_stamp[4];  /* what is outside BM in them */
   CreaseCord out_cord[4], out_cord0[4], out_cord_mapped[4];
   Stage out_stage[4];
   GArray *bm_pixels;                          /* guint32 indices of BM on the te grid */
@@ -175,6 +187,7 @@ gboolean crease_pipeline_run_refine (CreasePipeline *p, CreaseRunFlags flags,
 void crease_pipeline_refine_free (CreasePipeline *p);
 
 void crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result);
+void crease_pipeline_out_buffers_free (CreaseOutBuffer buffers[2]);
 /* A Y_te with a pixel that is not finite is an error naming @method, never an output. */
 gboolean crease_pipeline_check_finite (const CreaseImage *y, const char *method,
                                        GError **error);

@@ -76,8 +76,7 @@ crease_pipeline_free (CreasePipeline *p)
   g_clear_pointer (&p->d_src, crease_image_unref);
   for (int m = 0; m < 4; m++)
     {
-      g_clear_pointer (&p->out_rgb[m], crease_image_unref);
-      g_clear_pointer (&p->out_d_syn[m], crease_image_unref);
+      crease_pipeline_out_buffers_free (p->out_buf[m]);
       g_clear_pointer (&p->y_scaled[m], crease_image_unref);
     }
   g_array_unref (p->folded);
