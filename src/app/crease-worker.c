@@ -94,12 +94,32 @@ mark_reduced (GdkTexture *texture, int reduction)
 /* The frame-sized textures the te-grid images are drawn over, made once: F_tn's own,
  * and the heat maps' white (a difference of 0). Kept per pipeline (exact, preview), whose
  * targets differ in size. */
+/* The last texture of each kind with the image it shows: a result whose image is the same
+ * (a d0 step leaves ERI, VTC, MD and the warp alone) shows the same texture. The reference
+ * to the image keeps the pipeline from rewriting it in place (crease_pipeline_writable). */
+typedef struct {
+  CreaseImage *image;
+  double scale;
+  int x, y;
+  GdkTexture *texture;
+} KeptTexture;
+
+enum { KEPT_RGB = 0, KEPT_D_SYN = CREASE_N_MAPPINGS, KEPT_WARP = 2 * CREASE_N_MAPPINGS, N_KEPT };
+
 typedef struct {
   CreaseImage *target;      /* a reference, so that the key cannot be reused */
   GdkTexture *target_texture;
   int white_width, white_height;
   GdkTexture *white;
+  KeptTexture kept[N_KEPT];
 } TextureBases;
+
+static void
+kept_clear (KeptTexture *k)
+{
+  g_clear_pointer (&k->image, crease_image_unref);
+  g_clear_object (&k->texture);
+}
 
 static void
 texture_bases_clear (TextureBases *b)
@@ -107,6 +127,37 @@ texture_bases_clear (TextureBases *b)
   g_clear_pointer (&b->target, crease_image_unref);
   g_clear_object (&b->target_texture);
   g_clear_object (&b->white);
+  for (int i = 0; i < N_KEPT; i++)
+    kept_clear (&b->kept[i]);
+}
+
+/* (transfer full) The kept texture of @slot when it shows @image so, else NULL. */
+static GdkTexture *
+kept_texture (TextureBases *b, int slot, const CreaseImage *image, double scale,
+              const CreaseResult *r)
+{
+  KeptTexture *k = &b->kept[slot];
+
+  if (k->texture == NULL || k->image != image || k->scale != scale || k->x != r->frame_x
+      || k->y != r->frame_y)
+    return NULL;
+  return g_object_ref (k->texture);
+}
+
+static void
+keep_texture (TextureBases *b, int slot, CreaseImage *image, double scale,
+              const CreaseResult *r, GdkTexture *texture)
+{
+  KeptTexture *k = &b->kept[slot];
+
+  kept_clear (k);
+  if (image == NULL || texture == NULL)
+    return;
+  k->image = crease_image_ref (image);
+  k->scale = scale;
+  k->x = r->frame_x;
+  k->y = r->frame_y;
+  k->texture = g_object_ref (texture);
 }
 
 static GdkTexture *
@@ -116,8 +167,7 @@ target_base (TextureBases *b, const CreaseResult *r, int reduction)
     {
       g_autoptr (CreaseImage) whole = crease_image_to_float (r->target);
 
-      g_clear_pointer (&b->target, crease_image_unref);
-      g_clear_object (&b->target_texture);
+      texture_bases_clear (b);
       b->target = crease_image_ref (r->target);
       b->target_texture = crease_texture_from_image (whole);
       mark_reduced (b->target_texture, reduction);
@@ -141,26 +191,38 @@ white_base (TextureBases *b, const CreaseResult *r, int reduction)
   return b->white;
 }
 
-/* The result view shows the whole target: the te grid's image over F_tn. */
+/* The result view shows the whole target: the te grid's image over F_tn. @slot: where it
+ * is kept, or -1. */
 static GdkTexture *
-maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, const CreaseImage *image)
+maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image, int slot)
 {
   const CreaseResult *r = reply->result;
+  GdkTexture *base, *texture;
 
   if (image == NULL)
     return NULL;
-  return crease_texture_from_image_at (target_base (b, r, reply->reduction), image,
-                                       r->frame_x, r->frame_y);
+  base = target_base (b, r, reply->reduction);
+  if (slot >= 0 && (texture = kept_texture (b, slot, image, 0, r)) != NULL)
+    return texture;
+  texture = crease_texture_from_image_at (base, image, r->frame_x, r->frame_y);
+  if (slot >= 0)
+    keep_texture (b, slot, image, 0, r, texture);
+  return texture;
 }
 
 static GdkTexture *
-heat_texture (TextureBases *b, const CreaseWorkerReply *reply, const CreaseImage *image,
-              double scale)
+heat_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image,
+              double scale, int slot)
 {
   const CreaseResult *r = reply->result;
+  GdkTexture *base = white_base (b, r, reply->reduction), *texture;
 
-  return crease_texture_heat_at (white_base (b, r, reply->reduction), image, scale,
-                                 r->frame_x, r->frame_y);
+  if (slot >= 0 && (texture = kept_texture (b, slot, image, scale, r)) != NULL)
+    return texture;
+  texture = crease_texture_heat_at (base, image, scale, r->frame_x, r->frame_y);
+  if (slot >= 0)
+    keep_texture (b, slot, image, scale, r, texture);
+  return texture;
 }
 
 CreaseTextures
@@ -196,7 +258,7 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
       g_autoptr (CreaseImage) in_regions = crease_heat_in_regions (r->d_src, r->labels, &scale);
 
       reply->heat_scale = scale;
-      reply->d_src = heat_texture (b, reply, in_regions, scale);
+      reply->d_src = heat_texture (b, reply, in_regions, scale, -1);
     }
   for (int k = 0; k < CREASE_N_MAPPINGS; k++)
     {
@@ -204,14 +266,14 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
 
       crease_result_method (r, crease_mappings[k], &rgb, &d_syn, NULL, NULL);
       if (textures & crease_texture_rgb (crease_mappings[k]))
-        reply->mapped[k] = maybe_texture (b, reply, rgb);
+        reply->mapped[k] = maybe_texture (b, reply, rgb, KEPT_RGB + k);
       if (reply->d_src && d_syn && (textures & crease_texture_d_syn (crease_mappings[k])))
-        reply->d_syn[k] = heat_texture (b, reply, d_syn, scale);
+        reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, KEPT_D_SYN + k);
       mark_reduced (reply->mapped[k], reply->reduction);
       mark_reduced (reply->d_syn[k], reply->reduction);
     }
   if (textures & CREASE_TEXTURE_WARP)
-    reply->warp = maybe_texture (b, reply, r->warp);
+    reply->warp = maybe_texture (b, reply, r->warp, KEPT_WARP);
   if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
     {
       g_autoptr (CreaseLabels) whole = crease_result_paste_labels (r);

@@ -441,6 +441,57 @@ test_layered_textures (void)
   cairo_surface_destroy (cha);
 }
 
+/* @texture shows @image: the same pixels as a texture made from it afresh. */
+static void
+assert_shows (GdkTexture *texture, const CreaseImage *image)
+{
+  int x, y, level;
+  GdkTexture *base = crease_texture_get_base (texture, &x, &y);
+  g_autoptr (GdkTexture) fresh = crease_texture_from_image_at (base, image, x, y);
+
+  assert_surfaces_equal (crease_texture_get_surface (texture, 1.0, &level),
+                         crease_texture_get_surface (fresh, 1.0, &level));
+}
+
+/* A d0 change leaves ERI and the warp as they were: their textures are the last ones, not
+ * made again; DaWF's is new and shows the new result. A dab changes both methods: both
+ * textures are new. */
+static void
+test_kept_textures (void)
+{
+  CreaseTextures textures = CREASE_TEXTURE_DAWF | CREASE_TEXTURE_ERI | CREASE_TEXTURE_WARP;
+  CreaseMethods methods = CREASE_METHOD_DAWF | CREASE_METHOD_ERI;
+  Replies r = { 0 };
+  CreaseWorker *worker = crease_worker_new (on_reply, &r);
+  g_autoptr (GdkTexture) dawf = NULL, eri = NULL, warp = NULL;
+  CreaseRect painted;
+  CreaseInputs in;
+
+  test_demo_inputs (&in, DEMO_SIZE);
+  wait_for (&r, crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, textures));
+  dawf = g_object_ref (r.last.mapped[DAWF_K]);
+  eri = g_object_ref (r.last.mapped[ERI_K]);
+  warp = g_object_ref (r.last.warp);
+  in.params.d0 += 2.0;
+  wait_for (&r, crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, textures));
+  g_assert_true (r.last.mapped[ERI_K] == eri);
+  g_assert_true (r.last.warp == warp);
+  g_assert_true (r.last.mapped[DAWF_K] != dawf);
+  assert_shows (r.last.mapped[DAWF_K], r.result->dawf);
+  assert_shows (r.last.mapped[ERI_K], r.result->eri);
+  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  for (int y = painted.y; y < painted.y + painted.height / 2; y++)
+    for (int x = painted.x; x < painted.x + painted.width / 2; x++)
+      in.labels->data[y * in.labels->width + x] = 0;
+  wait_for (&r, crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, textures));
+  g_assert_true (r.last.mapped[ERI_K] != eri);
+  assert_shows (r.last.mapped[DAWF_K], r.result->dawf);
+  assert_shows (r.last.mapped[ERI_K], r.result->eri);
+  crease_inputs_clear (&in);
+  crease_worker_free (worker);
+  replies_clear (&r);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -453,5 +504,6 @@ main (int argc, char **argv)
   g_test_add_func ("/worker/free-running", test_free_running);
   g_test_add_func ("/worker/layered-textures", test_layered_textures);
   g_test_add_func ("/worker/stroke-patches", test_stroke_patches);
+  g_test_add_func ("/worker/kept-textures", test_kept_textures);
   return g_test_run ();
 }
