@@ -471,6 +471,57 @@ test_smile_that_folds (void)
   crease_inputs_clear (&in);
 }
 
+/* A transferred set's closed contours are held apart as the inputs' are, about each pair's
+ * midpoint and across its axis: a result equal to the target stays as it is, a pair the
+ * motion crossed or brought nearer than the closed gap goes to that gap, one already
+ * further apart stays, and a target's own narrower pair is the limit. */
+static void
+test_hold_closed (void)
+{
+  g_autoptr (CreaseLandmarks) tn = load_face ("neutral/002.pts");
+  g_autoptr (CreaseLandmarks) te = NULL;
+  double gap, mid;
+
+  g_assert_true (crease_landmarks_repair (tn, 1350, 1350, CREASE_REPAIR_TARGET_NEUTRAL,
+                                          NULL, NULL));
+  gap = CREASE_CLOSED_GAP * crease_landmarks_iod (tn);
+  te = crease_landmarks_copy (tn);
+  crease_landmarks_hold_closed (te, tn);
+  g_assert_true (crease_landmarks_equal (te, tn));
+
+  /* The result's axis 60 -> 64 level, so that "across" is y; the target's 63/65 0.1 px
+   * apart across its own axis. */
+  {
+    CreasePoint *t = tn->points;
+    double ax = t[64].x - t[60].x, ay = t[64].y - t[60].y, len = hypot (ax, ay);
+
+    t[65].x = t[63].x - ay / len * 0.1;
+    t[65].y = t[63].y + ax / len * 0.1;
+  }
+  te->points[60] = (CreasePoint) { 600, 800 };
+  te->points[64] = (CreasePoint) { 700, 800 };
+  te->points[62] = (CreasePoint) { 650, 803 };   /* crossed by 2 px */
+  te->points[66] = (CreasePoint) { 651, 801 };
+  te->points[61] = (CreasePoint) { 625, 790 };   /* open: left alone */
+  te->points[67] = (CreasePoint) { 625, 810 };
+  te->points[63] = (CreasePoint) { 675, 800.2 }; /* nearer than the gap, not the target's */
+  te->points[65] = (CreasePoint) { 675, 800.4 };
+  crease_landmarks_hold_closed (te, tn);
+  mid = (803 + 801) / 2.0;
+  g_assert_cmpfloat_with_epsilon (te->points[62].y, mid - gap / 2, 1e-9);
+  g_assert_cmpfloat_with_epsilon (te->points[66].y, mid + gap / 2, 1e-9);
+  g_assert_cmpfloat (te->points[62].x, ==, 650);
+  g_assert_cmpfloat (te->points[66].x, ==, 651);
+  g_assert_cmpfloat (te->points[61].y, ==, 790);
+  g_assert_cmpfloat (te->points[67].y, ==, 810);
+  g_assert_cmpfloat (te->points[63].y, ==, 800.2);
+  g_assert_cmpfloat (te->points[65].y, ==, 800.4);
+  te->points[65].y = 800.22;
+  crease_landmarks_hold_closed (te, tn);
+  g_assert_cmpfloat_with_epsilon (te->points[63].y, 800.16, 1e-9);
+  g_assert_cmpfloat_with_epsilon (te->points[65].y, 800.26, 1e-9);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -482,5 +533,6 @@ main (int argc, char **argv)
   g_test_add_func ("/repair/run-reports-repairs", test_run_reports_repairs);
   g_test_add_func ("/repair/open-onto-closed", test_open_onto_closed);
   g_test_add_func ("/repair/smile-that-folds", test_smile_that_folds);
+  g_test_add_func ("/repair/hold-closed", test_hold_closed);
   return g_test_run ();
 }

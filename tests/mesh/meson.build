@@ -1,5 +1,6 @@
 # tests/mesh: the unit tests of src/core/mesh.
 unit_tests += {
+  'closed-mouth': {'src': files('test-closed-mouth.c')},
   'lip-line': {'src': files('test-lip-line.c')},
   'mesh': {'src': files('test-mesh.c')},
   'tent': {'src': files('test-tent.c')},

@@ -127,32 +127,68 @@ static const struct {
   { 42, 45, 43, 47 }, { 42, 45, 44, 46 },
 };
 
+/* How far the pair @k of @p lies apart across its contour's axis (negative when crossed);
+ * @nx, @ny get the axis turned a quarter towards +y, down the face. FALSE when the axis
+ * has no length. */
+static gboolean
+pair_separation (const CreasePoint *p, guint k, double *nx, double *ny, double *sep)
+{
+  CreasePoint l = p[closed_pairs[k].left], r = p[closed_pairs[k].right];
+  const CreasePoint *up = &p[closed_pairs[k].upper], *down = &p[closed_pairs[k].lower];
+  double ax = r.x - l.x, ay = r.y - l.y, len = hypot (ax, ay);
+
+  if (!(len > 0))
+    return FALSE;
+  *nx = -ay / len;
+  *ny = ax / len;
+  *sep = (down->x - up->x) * *nx + (down->y - up->y) * *ny;
+  return TRUE;
+}
+
+/* Moves pair @k of @p apart across its axis (@nx, @ny), each point by @shift. */
+static void
+push_apart (CreasePoint *p, guint k, double nx, double ny, double shift)
+{
+  p[closed_pairs[k].upper].x -= nx * shift;
+  p[closed_pairs[k].upper].y -= ny * shift;
+  p[closed_pairs[k].lower].x += nx * shift;
+  p[closed_pairs[k].lower].y += ny * shift;
+}
+
 /* Each pair closer than the gap across its contour's axis, or crossed, goes to the
  * midline between its two points, half the gap on either side; each point moves only
  * across the axis. (A pair further apart than the gap is an open eye or mouth.) */
 static void
 repair_closed (CreaseLandmarks *landmarks, double gap)
 {
-  CreasePoint *p = landmarks->points;
-
   for (guint k = 0; k < G_N_ELEMENTS (closed_pairs); k++)
     {
-      CreasePoint l = p[closed_pairs[k].left], r = p[closed_pairs[k].right];
-      CreasePoint *up = &p[closed_pairs[k].upper], *down = &p[closed_pairs[k].lower];
-      double ax = r.x - l.x, ay = r.y - l.y, len = hypot (ax, ay), nx, ny, sep, shift;
+      double nx, ny, sep;
 
-      if (!(len > 0))
+      if (pair_separation (landmarks->points, k, &nx, &ny, &sep) && sep < gap * (1 - 1e-9))
+        push_apart (landmarks->points, k, nx, ny, (gap - sep) / 2);
+    }
+}
+
+void
+crease_landmarks_hold_closed (CreaseLandmarks *te, const CreaseLandmarks *tn)
+{
+  double gap = CREASE_CLOSED_GAP * crease_landmarks_iod (tn);
+
+  g_return_if_fail (te != NULL && tn != NULL && te->n == tn->n);
+
+  if (te->n < CREASE_N_IBUG)
+    return;
+  for (guint k = 0; k < G_N_ELEMENTS (closed_pairs); k++)
+    {
+      double nx, ny, sep, tn_nx, tn_ny, tn_sep, least;
+
+      if (!pair_separation (te->points, k, &nx, &ny, &sep)
+          || !pair_separation (tn->points, k, &tn_nx, &tn_ny, &tn_sep))
         continue;
-      nx = -ay / len;   /* the axis turned a quarter towards +y: down the face */
-      ny = ax / len;
-      sep = (down->x - up->x) * nx + (down->y - up->y) * ny;
-      if (sep >= gap * (1 - 1e-9))
-        continue;
-      shift = (gap - sep) / 2;
-      up->x -= nx * shift;
-      up->y -= ny * shift;
-      down->x += nx * shift;
-      down->y += ny * shift;
+      least = MIN (tn_sep, gap);
+      if (least > 0 && sep < least)
+        push_apart (te->points, k, nx, ny, (least - sep) / 2);
     }
 }
 

@@ -61,6 +61,13 @@ gboolean crease_landmarks_repair (CreaseLandmarks *landmarks, int width, int hei
  * way the unfolding came from); else the repairs of crease_landmarks_repair() alone. */
 gboolean crease_landmarks_spread (CreaseLandmarks *landmarks);
 
+/* doc/algorithm.md §2: a transferred set @te (V_te) whose closed contours' pairs (inner
+ * lip, each eye's lids) come nearer across their axis than the same pair of @tn, or than
+ * CREASE_CLOSED_GAP * IOD of @tn where that is less, has each such pair moved apart
+ * across the axis, about its midpoint, to that distance. A motion cannot close a closed
+ * mouth further than closed. Leaves a @te equal to @tn as it is. */
+void crease_landmarks_hold_closed (CreaseLandmarks *te, const CreaseLandmarks *tn);
+
 /* Appends to @repairs one record of @image per part for the landmarks that differ
  * between @before and @after (the same size), with their largest displacement, in
  * pixels and in @iod. Returns the largest displacement over all. */

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "crease-error.h"
+#include "crease-repair.h"
 #include "crease-transfer.h"
 
 const int crease_stable_points[8] = { 27, 28, 29, 30, 36, 39, 42, 45 };
@@ -353,6 +354,7 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
           te->points[idx[k]] = crease_affine_apply (&frames.back, q);
         }
     }
+  crease_landmarks_hold_closed (te, tn);
   return te;
 }
 
@@ -389,5 +391,6 @@ crease_transfer_motion (const CreaseLandmarks *sn, const CreaseLandmarks *se,
           te->points[i].y += m[3] * dx + m[4] * dy;
         }
     }
+  crease_landmarks_hold_closed (te, tn);
   return te;
 }

@@ -44,6 +44,7 @@ G_DEFINE_AUTO_CLEANUP_CLEAR_FUNC (CreaseTransferFrames, crease_transfer_frames_c
 /* doc/algorithm.md §2: V_te from V_sn, V_se, V_tn (all of one size n, 68 or 79). Degenerate parts
  * (doc/algorithm.md §2.5) fall back and add a warning to @warnings (nullable). Fails with
  * CREASE_ERROR_LANDMARKS when the sets differ in size or the source eyes coincide.
+ * The result's closed contours are held apart (crease_landmarks_hold_closed(), doc/algorithm.md §2 step 7).
  * Returns (transfer full) in F_tn image coordinates. */
 CreaseLandmarks *crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
                                   const CreaseLandmarks *tn, GPtrArray *warnings,
@@ -51,7 +52,7 @@ CreaseLandmarks *crease_transfer (const CreaseLandmarks *sn, const CreaseLandmar
 
 /* doc/algorithm.md §2.4, the motion form: V_te = V_tn + (V_se - V_sn) · diag(W_tn/W_sn,
  * H_tn/H_sn) per part, the ratios, fallbacks and frames as crease_transfer's. V_sn = V_se
- * gives V_tn exactly. Fails and returns as crease_transfer. */
+ * gives V_tn exactly. Holds, fails and returns as crease_transfer. */
 CreaseLandmarks *crease_transfer_motion (const CreaseLandmarks *sn, const CreaseLandmarks *se,
                                          const CreaseLandmarks *tn, GPtrArray *warnings,
                                          GError **error);

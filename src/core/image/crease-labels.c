@@ -35,7 +35,6 @@ crease_labels_new (int width, int height)
   labels->width = width;
   labels->height = height;
   labels->data = g_malloc0 ((gsize) width * height);
-  labels->refs = 1;
   return labels;
 }
 
@@ -54,43 +53,10 @@ crease_labels_copy (const CreaseLabels *labels)
 void
 crease_labels_free (CreaseLabels *labels)
 {
-  if (labels == NULL || !g_atomic_int_dec_and_test (&labels->refs))
+  if (labels == NULL)
     return;
   g_free (labels->data);
   g_free (labels);
-}
-
-CreaseLabels *
-crease_labels_ref (CreaseLabels *labels)
-{
-  g_return_val_if_fail (labels != NULL, NULL);
-
-  g_atomic_int_inc (&labels->refs);
-  return labels;
-}
-
-gboolean
-crease_labels_is_shared (const CreaseLabels *labels)
-{
-  g_return_val_if_fail (labels != NULL, FALSE);
-  return g_atomic_int_get ((gint *) &labels->refs) > 1;
-}
-
-CreaseLabels *
-crease_labels_writable (CreaseLabels **labels)
-{
-  g_return_val_if_fail (labels != NULL && *labels != NULL, NULL);
-
-  /* Only its holders can take a new reference, so once this one is the last, no other
-   * thread can read what is written next. */
-  if (crease_labels_is_shared (*labels))
-    {
-      CreaseLabels *own = crease_labels_copy (*labels);
-
-      crease_labels_free (*labels);
-      *labels = own;
-    }
-  return *labels;
 }
 
 gboolean
@@ -109,7 +75,6 @@ labels_try_new (int width, int height, const char *name, GError **error)
 
   labels->width = width;
   labels->height = height;
-  labels->refs = 1;
   /* Not cleared: both readers write every pixel. */
   labels->data = crease_try_alloc_bytes ((gsize) width * height);
   if (labels->data == NULL)
@@ -369,26 +334,6 @@ crease_labels_any (const CreaseLabels *labels)
   return FALSE;
 }
 
-/* The last nonzero of @row before @width, or -1. */
-static int
-last_nonzero (const guint8 *row, int width)
-{
-  int x = width;
-
-  while (x >= 8)
-    {
-      guint64 word;
-
-      memcpy (&word, row + x - 8, sizeof word);
-      if (word != 0)
-        break;
-      x -= 8;
-    }
-  while (x > 0 && row[x - 1] == 0)
-    x--;
-  return x - 1;
-}
-
 gboolean
 crease_labels_bounds (const CreaseLabels *labels, CreaseRect *box)
 {
@@ -397,14 +342,15 @@ crease_labels_bounds (const CreaseLabels *labels, CreaseRect *box)
   for (int y = 0; y < labels->height; y++)
     {
       const guint8 *row = labels->data + (gsize) y * labels->width;
-      int first = crease_next_nonzero (row, 0, labels->width);
 
-      if (first == labels->width)
-        continue;
-      x0 = MIN (x0, first);
-      x1 = MAX (x1, last_nonzero (row, labels->width));
-      y0 = MIN (y0, y);
-      y1 = y;
+      for (int x = 0; x < labels->width; x++)
+        if (row[x])
+          {
+            x0 = MIN (x0, x);
+            x1 = MAX (x1, x);
+            y0 = MIN (y0, y);
+            y1 = MAX (y1, y);
+          }
     }
   if (x1 < 0)
     return FALSE;

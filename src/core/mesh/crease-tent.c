@@ -10,6 +10,7 @@
 
 #include "crease-delaunay.h"
 #include "crease-error.h"
+#include "crease-repair.h"
 #include "crease-tent.h"
 #include "crease-transfer.h"
 
@@ -387,5 +388,6 @@ crease_tent_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
   te = crease_landmarks_new (tn->n);
   for (int v = 0; v < tn->n; v++)
     te->points[v] = crease_affine_apply (&fr.back, x[v]);
+  crease_landmarks_hold_closed (te, tn);
   return te;
 }

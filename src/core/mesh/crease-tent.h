@@ -14,7 +14,8 @@ G_BEGIN_DECLS
  * the stable points' centroid kept where V_tn has it. Tents with too few measurable
  * source edges keep their shape across the missing direction and add a warning to
  * @warnings (nullable). Fails as crease_transfer () on unusable sets, and with
- * CREASE_ERROR_FAILED when the system cannot be solved. Returns (transfer full) in F_tn
+ * CREASE_ERROR_FAILED when the system cannot be solved. Closed contours are held apart as
+ * crease_transfer () holds them. Returns (transfer full) in F_tn
  * image coordinates. */
 CreaseLandmarks *crease_tent_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
                                        const CreaseLandmarks *tn, GPtrArray *warnings,
