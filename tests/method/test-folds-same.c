@@ -152,17 +152,18 @@ test_blur_bands (void)
 }
 
 /* The whole filter on a box that reaches two edges of the plane (the clamped samples)
- * and on one inside it, both of over 2^18 pixels, with an odd width (the scalar tail
- * beside the lanes). */
+ * and on one inside it, both of over 2^18 pixels, with widths that leave a scalar tail
+ * beside the lanes; @lanes "4" for the SSE2 lanes where AVX2's eight would run. */
 static void
-test_filter_same (void)
+filter_same (const char *lanes)
 {
   const int w = 811, h = 700;
-  const CreaseRect boxes[] = { { 0, 0, 597, 533 }, { 93, 71, 645, 470 } };
+  const CreaseRect boxes[] = { { 0, 0, 597, 533 }, { 93, 71, 645, 470 }, { 200, 150, 611, 550 } };
   g_autofree float *d = test_plane (w, h, 11);
   g_autofree float *got = g_new (float, (gsize) w * h), *want = NULL;
   CreaseFoldsParams params;
 
+  g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
   crease_folds_params_init (&params);
   for (guint k = 0; k < G_N_ELEMENTS (boxes); k++)
     {
@@ -190,11 +191,24 @@ test_filter_same (void)
     }
 }
 
+static void
+test_filter_same (void)
+{
+  filter_same ("any");
+}
+
+static void
+test_filter_same_sse2 (void)
+{
+  filter_same ("4");
+}
+
 int
 main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/folds-same/blur-bands", test_blur_bands);
   g_test_add_func ("/folds-same/filter", test_filter_same);
+  g_test_add_func ("/folds-same/filter-sse2", test_filter_same_sse2);
   return g_test_run ();
 }

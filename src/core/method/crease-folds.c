@@ -9,6 +9,12 @@
 #ifdef __SSE2__
 #include <emmintrin.h>
 #endif
+/* Eight lanes where the processor has AVX2, chosen at run time; the build's own target
+ * stays the baseline. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define ALONG_AVX2 1
+#include <immintrin.h>
+#endif
 
 #include "crease-eri.h"
 #include "crease-folds.h"
@@ -161,6 +167,7 @@ typedef struct {
   const double *kernel;
   double sum;
   float *out;
+  gboolean avx2;
 } Along;
 
 /* One pixel's sum along its line. Near the box's edges each sample is clamped only
@@ -266,15 +273,108 @@ along_four (const Along *a, int x, int y, __m128 dx, __m128 dy, gboolean edge, f
                                      _mm_cvtpd_ps (_mm_div_pd (hi, sum))));
 }
 
-/* Whether the lines of the four pixels from (@x, @y) all lie inside. */
+/* Whether the lines of the @n pixels from (@x, @y) all lie inside. */
 static gboolean
-four_inside (const Along *a, int x, int y, const float *dx, const float *dy)
+all_inside (const Along *a, int x, int y, const float *dx, const float *dy, int n)
 {
-  for (int l = 0; l < 4; l++)
+  for (int l = 0; l < n; l++)
     if (!inside (x + l - a->radius * dx[l], y - a->radius * dy[l], a->w, a->h)
         || !inside (x + l + a->radius * dx[l], y + a->radius * dy[l], a->w, a->h))
       return FALSE;
   return TRUE;
+}
+#endif
+
+#ifdef ALONG_AVX2
+/* The eight lanes' samples where some of them are clamped, as along_one() takes them. */
+__attribute__ ((target ("avx2"))) static __m256
+edge_samples8 (const Along *a, __m256 px, __m256 py)
+{
+  float x[8], y[8], v[8];
+
+  _mm256_storeu_ps (x, px);
+  _mm256_storeu_ps (y, py);
+  for (int l = 0; l < 8; l++)
+    v[l] = inside (x[l], y[l], a->w, a->h) ? bilinear_inside (a->band, a->w, x[l], y[l])
+                                           : crease_plane_bilinearf (a->band, a->w, a->h, x[l], y[l]);
+  return _mm256_loadu_ps (v);
+}
+
+/* [0 1 4 5 | 2 3 6 7] of a shuffle of two gathers back into lane order. */
+__attribute__ ((target ("avx2"))) static inline __m256
+ordered (__m256 v)
+{
+  return _mm256_castpd_ps (_mm256_permute4x64_pd (_mm256_castps_pd (v), 0xd8));
+}
+
+/* along_four() on eight lanes, the samples gathered: AVX2 without FMA, so again each
+ * lane takes along_one()'s products and sums, rounded alike. */
+__attribute__ ((target ("avx2"))) static void
+along_eight (const Along *a, int x, int y, const float *ax, const float *ay, gboolean edge,
+             float *out)
+{
+  const float *band = a->band;
+  int w = a->w;
+  __m256 dx = _mm256_loadu_ps (ax), dy = _mm256_loadu_ps (ay);
+  __m256 xf = _mm256_add_ps (_mm256_set1_ps ((float) x),
+                             _mm256_setr_ps (0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f));
+  __m256 yf = _mm256_set1_ps ((float) y), one = _mm256_set1_ps (1.0f), zero = _mm256_setzero_ps ();
+  __m256 right = _mm256_set1_ps ((float) (w - 2)), bottom = _mm256_set1_ps ((float) (a->h - 2));
+  __m256i stride = _mm256_set1_epi32 (w);
+  __m256d lo = _mm256_setzero_pd (), hi = _mm256_setzero_pd (), sum = _mm256_set1_pd (a->sum);
+
+  for (int k = -a->radius; k <= a->radius; k++)
+    {
+      __m256 kf = _mm256_set1_ps ((float) k);
+      __m256 px = _mm256_add_ps (xf, _mm256_mul_ps (kf, dx));
+      __m256 py = _mm256_add_ps (yf, _mm256_mul_ps (kf, dy));
+      __m256d kd = _mm256_set1_pd (a->kernel[k + a->radius]);
+      __m256 value;
+
+      if (edge && _mm256_movemask_ps (_mm256_and_ps (
+                      _mm256_and_ps (_mm256_cmp_ps (px, zero, _CMP_GE_OQ),
+                                     _mm256_cmp_ps (px, right, _CMP_LE_OQ)),
+                      _mm256_and_ps (_mm256_cmp_ps (py, zero, _CMP_GE_OQ),
+                                     _mm256_cmp_ps (py, bottom, _CMP_LE_OQ))))
+                      != 0xff)
+        value = edge_samples8 (a, px, py);
+      else
+        {
+          __m256i ix = _mm256_cvttps_epi32 (px), iy = _mm256_cvttps_epi32 (py);
+          __m256 fx = _mm256_sub_ps (px, _mm256_cvtepi32_ps (ix));
+          __m256 fy = _mm256_sub_ps (py, _mm256_cvtepi32_ps (iy));
+          __m256i at = _mm256_add_epi32 (_mm256_mullo_epi32 (iy, stride), ix);
+          __m256 gx = _mm256_sub_ps (one, fx), gy = _mm256_sub_ps (one, fy);
+          /* each lane's two neighbours on a row as one 8-byte element: half the
+           * elements a gather of single floats would fetch */
+          __m128i at_lo = _mm256_castsi256_si128 (at), at_hi = _mm256_extracti128_si256 (at, 1);
+          __m256 t0 = _mm256_castsi256_ps (_mm256_i32gather_epi64 ((const long long *) band, at_lo, 4));
+          __m256 t1 = _mm256_castsi256_ps (_mm256_i32gather_epi64 ((const long long *) band, at_hi, 4));
+          __m256 b0 = _mm256_castsi256_ps (_mm256_i32gather_epi64 ((const long long *) (band + w), at_lo, 4));
+          __m256 b1 = _mm256_castsi256_ps (_mm256_i32gather_epi64 ((const long long *) (band + w), at_hi, 4));
+          __m256 v00 = ordered (_mm256_shuffle_ps (t0, t1, 0x88));
+          __m256 v01 = ordered (_mm256_shuffle_ps (t0, t1, 0xdd));
+          __m256 v10 = ordered (_mm256_shuffle_ps (b0, b1, 0x88));
+          __m256 v11 = ordered (_mm256_shuffle_ps (b0, b1, 0xdd));
+
+          value = _mm256_add_ps (
+              _mm256_mul_ps (gy, _mm256_add_ps (_mm256_mul_ps (gx, v00), _mm256_mul_ps (fx, v01))),
+              _mm256_mul_ps (fy, _mm256_add_ps (_mm256_mul_ps (gx, v10), _mm256_mul_ps (fx, v11))));
+        }
+      lo = _mm256_add_pd (lo, _mm256_mul_pd (kd, _mm256_cvtps_pd (_mm256_castps256_ps128 (value))));
+      hi = _mm256_add_pd (hi, _mm256_mul_pd (kd, _mm256_cvtps_pd (_mm256_extractf128_ps (value, 1))));
+    }
+  _mm_storeu_ps (out, _mm256_cvtpd_ps (_mm256_div_pd (lo, sum)));
+  _mm_storeu_ps (out + 4, _mm256_cvtpd_ps (_mm256_div_pd (hi, sum)));
+}
+
+/* The rows from @x of row @y, eight pixels at a time; returns where it stopped. */
+__attribute__ ((target ("avx2"))) static int
+along_row_avx2 (const Along *a, int x, int y, const float *ax, const float *ay, float *out)
+{
+  for (; x + 8 <= a->w; x += 8)
+    along_eight (a, x, y, ax + x, ay + x, !all_inside (a, x, y, ax + x, ay + x, 8), out + x);
+  return x;
 }
 #endif
 
@@ -292,10 +392,14 @@ along_rows (guint index, guint n, gpointer data)
       float *out = a->out + (gsize) y * w;
       int x = 0;
 
+#ifdef ALONG_AVX2
+      if (a->avx2)
+        x = along_row_avx2 (a, x, y, ax, ay, out);
+#endif
 #ifdef __SSE2__
       for (; x + 4 <= w; x += 4)
         along_four (a, x, y, _mm_loadu_ps (ax + x), _mm_loadu_ps (ay + x),
-                    !four_inside (a, x, y, ax + x, ay + x), out + x);
+                    !all_inside (a, x, y, ax + x, ay + x, 4), out + x);
 #endif
       for (; x < w; x++)
         out[x] = along_one (a, x, y, ax[x], ay[x]);
@@ -310,7 +414,13 @@ along (const float *band, const float *ax, const float *ay, int w, int h, double
 {
   int radius = (int) ceil (3.0 * sigma_a);
   g_autofree double *kernel = g_new (double, 2 * radius + 1);
-  Along a = { band, ax, ay, w, h, radius, kernel, 0.0, out };
+  Along a = { band, ax, ay, w, h, radius, kernel, 0.0, out, FALSE };
+
+#ifdef ALONG_AVX2
+  /* CREASE_FOLDS_LANES=4 keeps the SSE2 lanes, so that tests/method/test-folds-same.c
+   * checks both on a processor with AVX2. */
+  a.avx2 = __builtin_cpu_supports ("avx2") && g_strcmp0 (g_getenv ("CREASE_FOLDS_LANES"), "4") != 0;
+#endif
 
   for (int k = -radius; k <= radius; k++)
     a.sum += kernel[k + radius] = sigma_a > 0.0 ? exp (-0.5 * k * k / (sigma_a * sigma_a))

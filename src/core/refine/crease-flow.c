@@ -5,6 +5,10 @@
 #include <math.h>
 #include <string.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "crease-eri.h"
 #include "crease-flow.h"
 #include "crease-parallel.h"
@@ -193,6 +197,78 @@ warp_job (guint index, guint n, gpointer data)
                                               y + s->v[y * w + x]);
 }
 
+/* One pixel of a sweep: the over-relaxed Horn–Schunck update of (u, v) at @i from its
+ * neighbours @l, @r, @up, @dn (the pixel itself beyond the border). */
+static inline void
+sweep_pixel (const Sweep *s, int i, int l, int r, int up, int dn)
+{
+  float *u = s->u, *v = s->v;
+  float ub = 0.25f * (u[l] + u[r] + u[up] + u[dn]);
+  float vb = 0.25f * (v[l] + v[r] + v[up] + v[dn]);
+  float t = (s->ix[i] * ub + s->iy[i] * vb + s->it[i]) * s->inv[i];
+
+  u[i] = CLAMP (u[i] + s->omega * (ub - s->ix[i] * t - u[i]), -s->cap, s->cap);
+  v[i] = CLAMP (v[i] + s->omega * (vb - s->iy[i] * t - v[i]), -s->cap, s->cap);
+}
+
+#ifdef __SSE2__
+/* p[0], p[2], p[4], p[6]: four pixels of one colour. */
+static inline __m128
+every_second (const float *p)
+{
+  return _mm_shuffle_ps (_mm_loadu_ps (p), _mm_loadu_ps (p + 4), 0x88);
+}
+
+/* CLAMP (x, lo, hi) lane by lane, NaN included. */
+static inline __m128
+clamp4 (__m128 x, __m128 lo, __m128 hi)
+{
+  __m128 above = _mm_cmpgt_ps (x, hi), below = _mm_cmplt_ps (x, lo);
+  __m128 low = _mm_or_ps (_mm_and_ps (below, lo), _mm_andnot_ps (below, x));
+
+  return _mm_or_ps (_mm_and_ps (above, hi), _mm_andnot_ps (above, low));
+}
+
+static inline void
+store_every_second (float *p, __m128 x)
+{
+  float lanes[4];
+
+  _mm_storeu_ps (lanes, x);
+  p[0] = lanes[0];
+  p[2] = lanes[1];
+  p[4] = lanes[2];
+  p[6] = lanes[3];
+}
+
+/* sweep_pixel() at @i, @i + 2, @i + 4 and @i + 6, away from the borders: the same
+ * operations in the same order on each lane. The loads also read pixels of this colour
+ * in the rows above and below, unused: those rows must be this thread's. */
+static void
+sweep_four (const Sweep *s, int i, int w)
+{
+  float *u = s->u, *v = s->v;
+  __m128 quarter = _mm_set1_ps (0.25f), omega = _mm_set1_ps (s->omega);
+  __m128 hi = _mm_set1_ps (s->cap), lo = _mm_set1_ps (-s->cap);
+  __m128 ub = _mm_mul_ps (quarter, _mm_add_ps (_mm_add_ps (_mm_add_ps (every_second (u + i - 1),
+                                                                       every_second (u + i + 1)),
+                                                           every_second (u + i - w)),
+                                               every_second (u + i + w)));
+  __m128 vb = _mm_mul_ps (quarter, _mm_add_ps (_mm_add_ps (_mm_add_ps (every_second (v + i - 1),
+                                                                       every_second (v + i + 1)),
+                                                           every_second (v + i - w)),
+                                               every_second (v + i + w)));
+  __m128 ix = every_second (s->ix + i), iy = every_second (s->iy + i);
+  __m128 t = _mm_mul_ps (_mm_add_ps (_mm_add_ps (_mm_mul_ps (ix, ub), _mm_mul_ps (iy, vb)),
+                                     every_second (s->it + i)),
+                         every_second (s->inv + i));
+  __m128 u0 = every_second (u + i), v0 = every_second (v + i);
+
+  store_every_second (u + i, clamp4 (_mm_add_ps (u0, _mm_mul_ps (omega, _mm_sub_ps (_mm_sub_ps (ub, _mm_mul_ps (ix, t)), u0))), lo, hi));
+  store_every_second (v + i, clamp4 (_mm_add_ps (v0, _mm_mul_ps (omega, _mm_sub_ps (_mm_sub_ps (vb, _mm_mul_ps (iy, t)), v0))), lo, hi));
+}
+#endif
+
 /* Half a red-black over-relaxed Gauss–Seidel sweep: the pixels of one colour, each of which
  * neighbours of the other, so rows run in parallel and the result does not depend on
  * the number of threads. */
@@ -201,20 +277,33 @@ sweep_job (guint index, guint n, gpointer data)
 {
   const Sweep *s = data;
   int w = s->lv->w, h = s->lv->h, r0, r1;
-  float *u = s->u, *v = s->v;
 
   rows_of (index, n, h, &r0, &r1);
   for (int y = r0; y < r1; y++)
-    for (int x = (y + s->colour) & 1; x < w; x += 2)
-      {
-        int i = y * w + x, l = x > 0 ? i - 1 : i, r = x < w - 1 ? i + 1 : i;
-        int up = y > 0 ? i - w : i, dn = y < h - 1 ? i + w : i;
-        float ub = 0.25f * (u[l] + u[r] + u[up] + u[dn]);
-        float vb = 0.25f * (v[l] + v[r] + v[up] + v[dn]);
-        float t = (s->ix[i] * ub + s->iy[i] * vb + s->it[i]) * s->inv[i];
-        u[i] = CLAMP (u[i] + s->omega * (ub - s->ix[i] * t - u[i]), -s->cap, s->cap);
-        v[i] = CLAMP (v[i] + s->omega * (vb - s->iy[i] * t - v[i]), -s->cap, s->cap);
-      }
+    {
+      int x = (y + s->colour) & 1, row = y * w;
+
+#ifdef __SSE2__
+      /* Rows inside the band, whose neighbours' rows no other thread writes. */
+      if (y > r0 && y < r1 - 1)
+        {
+          if (x == 0)
+            {
+              sweep_pixel (s, row, row, row + 1, row - w, row + w);
+              x = 2;
+            }
+          for (; x + 8 < w; x += 8)
+            sweep_four (s, row + x, w);
+        }
+#endif
+      for (; x < w; x += 2)
+        {
+          int i = row + x, l = x > 0 ? i - 1 : i, r = x < w - 1 ? i + 1 : i;
+          int up = y > 0 ? i - w : i, dn = y < h - 1 ? i + w : i;
+
+          sweep_pixel (s, i, l, r, up, dn);
+        }
+    }
 }
 
 /* Folds the flow the warp was linearised about into the data terms, so that a sweep
