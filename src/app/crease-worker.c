@@ -310,6 +310,9 @@ unpack_labels (Mirror *m, Request *request)
     {
       g_clear_pointer (&m->labels, crease_labels_free);
       m->labels = g_steal_pointer (&request->labels_data);
+      /* The document's map: a copy of our own at once, here, so that the document
+       * writes its next dab in place instead of copying the map on the main thread. */
+      crease_labels_writable (&m->labels);
       if (request->labels_stamp != 0)
         crease_labels_log_add (m->log, request->labels_stamp, NULL);
     }
@@ -641,10 +644,9 @@ crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseMeth
   patched = inputs->labels == NULL || pack_patch (self, inputs, request);
   if (!patched)
     {
-      /* A whole map is right whatever the worker holds by then: copied unlocked. */
-      crease_mutex_unlock (&self->lock);
-      request->labels_data = crease_labels_copy (inputs->labels);
-      crease_mutex_lock (&self->lock);
+      /* A whole map is right whatever the worker holds by then: shared, and copied on
+       * the worker (unpack_labels), not here. */
+      request->labels_data = crease_labels_ref (inputs->labels);
     }
   self->sent_stamp = inputs->labels ? inputs->labels_stamp : 0;
   generation = request->generation = ++self->generation;

@@ -54,7 +54,9 @@ CreaseWorker *crease_worker_new (CreaseWorkerFunc func, gpointer data);
 /* Cancels the job in flight, joins the thread and drops any undelivered reply. */
 void crease_worker_free (CreaseWorker *worker);
 
-/* Queues a run on a copy of @inputs, replacing any request not yet started. An EXACT
+/* Queues a run on a copy of @inputs (a whole region map is shared, and copied on the
+ * worker's thread: its holder copies it before writing while it is shared), replacing
+ * any request not yet started. An EXACT
  * request also cancels the job in flight; a PREVIEW one lets it finish, so a drag keeps
  * showing results. A PREVIEW runs on the inputs reduced @reduction times (1, 2, 4: what
  * the result view can show at its zoom), on a pipeline of its own, so its caches stay

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "crease-document.h"
+#include "crease-document-project.h"
 #include "crease-error.h"
 
 typedef struct {
@@ -492,6 +493,62 @@ test_paint_tiles (void)
     }
 }
 
+/* The map is shared, not copied, with a snapshot and an undo step; a dab copies it only
+ * while it is shared, and never changes what the other holder sees. */
+static void
+test_labels_shared (void)
+{
+  g_autoptr (CreaseDocument) doc = crease_document_new ();
+  g_autoptr (CreaseProject) snapshot = NULL;
+  g_autoptr (CreaseLabels) kept = NULL, before_map = NULL, map = NULL;
+  const guint8 *data;
+  CreaseInputs in;
+
+  crease_inputs_init (&in);
+  for (int r = 0; r < 3; r++)
+    in.image[r] = crease_image_new (200, 150, 3);
+  crease_document_load (doc, &in);
+  crease_inputs_clear (&in);
+  crease_document_paint (doc, (CreasePoint) { 20, 20 }, (CreasePoint) { 60, 30 }, 8, 1);
+
+  /* Not shared: a dab writes in place. */
+  data = crease_document_get_labels (doc)->data;
+  crease_document_paint (doc, (CreasePoint) { 70, 70 }, (CreasePoint) { 90, 80 }, 6, 2);
+  g_assert_true (crease_document_get_labels (doc)->data == data);
+
+  /* A snapshot shares the map... */
+  snapshot = crease_document_to_project (doc);
+  g_assert_true (snapshot->labels == crease_document_get_labels (doc));
+  g_assert_true (crease_labels_is_shared (snapshot->labels));
+  kept = crease_labels_copy (snapshot->labels);
+  /* ... until a dab, which copies it once and leaves the snapshot as it was. */
+  crease_document_paint (doc, (CreasePoint) { 10, 100 }, (CreasePoint) { 150, 120 }, 10, 3);
+  g_assert_true (crease_labels_equal (snapshot->labels, kept));
+  g_assert_false (crease_labels_equal (crease_document_get_labels (doc), kept));
+  g_assert_false (crease_labels_is_shared (snapshot->labels));
+  g_assert_false (crease_labels_is_shared (crease_document_get_labels (doc)));
+  data = crease_document_get_labels (doc)->data;
+  crease_document_paint (doc, (CreasePoint) { 100, 10 }, (CreasePoint) { 120, 20 }, 5, 4);
+  g_assert_true (crease_document_get_labels (doc)->data == data);
+
+  /* A new map is held by its undo step too: painting it leaves the step's copy, so undo
+   * and redo bring back each state. */
+  before_map = crease_labels_copy (crease_document_get_labels (doc));
+  map = crease_labels_new (200, 150);
+  memset (map->data + 200 * 40, 5, 200 * 10);
+  g_assert_true (crease_document_set_labels (doc, map, NULL));
+  g_assert_true (crease_labels_is_shared (crease_document_get_labels (doc)));
+  crease_document_fill (doc, 0, 0, 6);
+  crease_document_paint (doc, (CreasePoint) { 30, 45 }, (CreasePoint) { 50, 45 }, 4, 0);
+  g_assert_true (crease_document_undo (doc));
+  g_assert_true (crease_document_undo (doc));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (doc), map));
+  g_assert_true (crease_document_undo (doc));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (doc), before_map));
+  g_assert_true (crease_document_redo (doc));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (doc), map));
+}
+
 int
 main (int argc, char **argv)
 {
@@ -512,5 +569,6 @@ main (int argc, char **argv)
   ADD ("labels-stamp", test_labels_stamp);
   ADD ("labels-log", test_labels_log);
   g_test_add_func ("/document/paint-tiles", test_paint_tiles);
+  g_test_add_func ("/document/labels-shared", test_labels_shared);
   return g_test_run ();
 }

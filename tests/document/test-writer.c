@@ -272,16 +272,41 @@ test_autosave_jobs (void)
   g_rmdir (dir);
 }
 
+static void
+remove_cache (const char *cache)
+{
+  g_autofree char *dir = g_build_filename (cache, "crease", NULL);
+  g_autoptr (GDir) d = g_dir_open (dir, 0, NULL);
+  const char *name;
+
+  while (d && (name = g_dir_read_name (d)))
+    {
+      g_autofree char *path = g_build_filename (dir, name, NULL);
+
+      g_unlink (path);
+    }
+  g_rmdir (dir);
+  g_rmdir (cache);
+}
+
 int
 main (int argc, char **argv)
 {
-  /* Recovery copies in a folder of this test's own. */
-  g_test_init (&argc, &argv, G_TEST_OPTION_ISOLATE_DIRS, NULL);
+  g_autofree char *cache = g_dir_make_tmp ("crease-cache-XXXXXX", NULL);
+  int status;
+
+  /* Recovery copies in a folder of this test's own, set before GLib reads it.
+   * (G_TEST_OPTION_ISOLATE_DIRS leaks what it sets under LeakSanitizer.) */
+  g_assert_nonnull (cache);
+  g_setenv ("XDG_CACHE_HOME", cache, TRUE);
+  g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/writer/autosave-jobs", test_autosave_jobs);
   g_test_add_func ("/writer/order-supersede", test_order_supersede);
   g_test_add_func ("/writer/error-reported", test_error_reported);
   g_test_add_func ("/writer/done-in-main-context", test_done_in_main_context);
   g_test_add_func ("/writer/free-waits", test_free_waits);
   g_test_add_func ("/writer/snapshot-immutable", test_snapshot_immutable);
-  return g_test_run ();
+  status = g_test_run ();
+  remove_cache (cache);
+  return status;
 }

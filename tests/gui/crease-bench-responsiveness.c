@@ -34,7 +34,8 @@
  *   live <autosave|save> <W>x<H>: main-loop stall max X ms, N iterations over 16 ms,
  *   on disk after Y ms
  * "main-loop stall max" is the longest main-loop iteration while the action ran, of any
- * cause; autosave's "on disk after" includes up to 1 s of its timer.
+ * cause, then of those that painted no frame (a stall that is not GTK drawing the
+ * window); autosave's "on disk after" includes up to 1 s of its timer.
  * CREASE_PREVIEW_REDUCTION=N: the window's "preview-reduction" (1: full-size previews).
  * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
  * and the frame (before-paint to after-paint) that showed it. */
@@ -63,6 +64,8 @@ typedef struct {
   double release_ms;        /* end of the edit to the exact result on screen */
   double longest_iteration; /* main loop, any cause */
   guint stalls;
+  double longest_unpainted; /* of the iterations that painted no frame */
+  guint stalls_unpainted;
   double written_ms;        /* autosave, save: start to the file on disk; < 0 never */
 } Figures;
 
@@ -96,6 +99,7 @@ static Bench bench;
 static GPollFunc default_poll;
 static gint64 poll_left;
 static gint64 poll_left_cpu;  /* the main thread's CPU time then, µs */
+static gboolean painted;      /* the frame clock painted in this iteration */
 
 static gint64
 thread_cpu_us (void)
@@ -126,7 +130,12 @@ timed_poll (GPollFD *fds, guint nfds, int timeout)
       figures ()->longest_iteration = MAX (figures ()->longest_iteration, ms);
       if (ms > STALL_MS)
         figures ()->stalls++;
+      if (!painted)
+        figures ()->longest_unpainted = MAX (figures ()->longest_unpainted, ms);
+      if (!painted && ms > STALL_MS)
+        figures ()->stalls_unpainted++;
     }
+  painted = FALSE;
   ret = default_poll (fds, nfds, timeout);
   poll_left = g_get_monotonic_time ();
   poll_left_cpu = thread_cpu_us ();
@@ -207,6 +216,8 @@ print_figures (void)
             printf ("live %s %dx%d: main-loop stall max %.1f ms, %u iterations over %.0f ms, "
                     "on disk after %.1f ms\n", action_names[a], w, h, x->longest_iteration,
                     x->stalls, STALL_MS, x->written_ms);
+            printf ("  (%s %dx%d: without a frame painted: stall max %.1f ms, %u over %.0f ms)\n",
+                    action_names[a], w, h, x->longest_unpainted, x->stalls_unpainted, STALL_MS);
             continue;
           }
         printf ("live %s %dx%d: worker median %.1f ms p90 %.1f ms, on screen median %.1f ms, "
@@ -214,8 +225,9 @@ print_figures (void)
                 percentile (x->worker_ms, 50), percentile (x->worker_ms, 90),
                 percentile (x->screen_ms, 50), x->handover_max, x->release_ms);
         printf ("  (%s %dx%d: %u results; edit call max %.1f ms; main-loop stall max %.1f ms, "
-                "%u iterations over %.0f ms, any cause)\n", action_names[a], w, h,
-                x->worker_ms->len, x->submit_max, x->longest_iteration, x->stalls, STALL_MS);
+                "%u iterations over %.0f ms, any cause; without a frame painted %.1f ms, %u)\n",
+                action_names[a], w, h, x->worker_ms->len, x->submit_max, x->longest_iteration,
+                x->stalls, STALL_MS, x->longest_unpainted, x->stalls_unpainted);
       }
   printf ("live baseline: cold synth %.1f ms\n", cold_synth_ms ());
   fflush (stdout);
@@ -619,6 +631,7 @@ static void
 on_before_paint (GdkFrameClock *clock, gpointer data)
 {
   bench.frame_start = g_get_monotonic_time ();
+  painted = TRUE;
 }
 
 static void

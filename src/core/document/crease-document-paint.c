@@ -191,9 +191,9 @@ crease_document_paint (CreaseDocument *doc, CreasePoint from, CreasePoint to, do
   g_return_if_fail (CREASE_IS_DOCUMENT (doc));
   g_return_if_fail (value <= CREASE_DOCUMENT_MAX_REGIONS);
 
-  labels = doc->inputs.labels;
-  if (labels == NULL || !(radius >= 0) || !isfinite (from.x + from.y + to.x + to.y))
+  if (doc->inputs.labels == NULL || !(radius >= 0) || !isfinite (from.x + from.y + to.x + to.y))
     return;
+  labels = doc->inputs.labels;
   x0 = MAX ((int) floor (MIN (from.x, to.x) - radius), 0);
   y0 = MAX ((int) floor (MIN (from.y, to.y) - radius), 0);
   x1 = MIN ((int) ceil (MAX (from.x, to.x) + radius), labels->width - 1);
@@ -202,6 +202,7 @@ crease_document_paint (CreaseDocument *doc, CreasePoint from, CreasePoint to, do
     return;
 
   crease_document_open_step (doc);
+  labels = crease_document_writable_labels (doc);
   save_rect (start_painting (doc), labels, x0, y0, x1, y1);
   for (int y = y0; y <= y1; y++)
     for (int x = x0; x <= x1; x++)
@@ -233,6 +234,7 @@ crease_document_fill (CreaseDocument *doc, int x, int y, guint8 value)
     return FALSE;
 
   crease_document_open_step (doc);
+  labels = crease_document_writable_labels (doc);
   before = start_painting (doc);
   x0 = x1 = x;
   y0 = y1 = y;

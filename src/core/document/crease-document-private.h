@@ -70,5 +70,8 @@ void crease_document_touch_labels (CreaseDocument *doc, const CreaseRect *box);
 /* Turns the painting done in the open step into one patch change of it. */
 void crease_document_close_painting (CreaseDocument *doc);
 void crease_paint_before_free (PaintBefore *before);
+/* The document's map, to be written: copied first only when another holder shares it
+ * (an undo step, a snapshot being saved). */
+CreaseLabels *crease_document_writable_labels (CreaseDocument *doc);
 
 G_END_DECLS

@@ -412,7 +412,7 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
         c->landmarks[0] = crease_landmarks_copy (doc->inputs.landmarks[role]);
       c->text[0] = g_strdup (doc->path[role]);
       if (role == CREASE_ROLE_SE && doc->inputs.labels)
-        c->labels[0] = crease_labels_copy (doc->inputs.labels);
+        c->labels[0] = crease_labels_ref (doc->inputs.labels);
     }
 
   g_clear_pointer (&doc->inputs.image[role], crease_image_unref);
@@ -441,7 +441,7 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
   c->text[1] = g_strdup (path);
   g_clear_pointer (&c->labels[1], crease_labels_free);
   if (role == CREASE_ROLE_SE)
-    c->labels[1] = crease_labels_copy (doc->inputs.labels);
+    c->labels[1] = crease_labels_ref (doc->inputs.labels);
   /* A photo replaces the map wholesale: painting earlier in this step is inside it. */
   g_clear_pointer (&doc->labels_before, crease_paint_before_free);
 
@@ -474,11 +474,11 @@ crease_document_set_labels (CreaseDocument *doc, const CreaseLabels *labels, GEr
   crease_document_close_painting (doc);
   c = open_change (doc, KIND_MAP, 0, &is_new);
   if (is_new && doc->inputs.labels)
-    c->labels[0] = crease_labels_copy (doc->inputs.labels);
+    c->labels[0] = crease_labels_ref (doc->inputs.labels);
   g_clear_pointer (&doc->inputs.labels, crease_labels_free);
   doc->inputs.labels = crease_labels_copy (labels);
   g_clear_pointer (&c->labels[1], crease_labels_free);
-  c->labels[1] = crease_labels_copy (labels);
+  c->labels[1] = crease_labels_ref (doc->inputs.labels);
   crease_document_emit_changed (doc, CREASE_CHANGE_LABELS);
   g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, labels->width, labels->height);
   crease_document_close_step (doc);
@@ -580,6 +580,12 @@ crease_document_set_region_name (CreaseDocument *doc, int region, const char *na
 
 /* --- Undo and redo --- */
 
+CreaseLabels *
+crease_document_writable_labels (CreaseDocument *doc)
+{
+  return crease_labels_writable (&doc->inputs.labels);
+}
+
 static void
 put_patch (CreaseDocument *doc, const Change *c, int side)
 {
@@ -587,6 +593,7 @@ put_patch (CreaseDocument *doc, const Change *c, int side)
 
   if (labels == NULL || c->x + c->w > labels->width || c->y + c->h > labels->height)
     return;
+  labels = crease_document_writable_labels (doc);
   for (int j = 0; j < c->h; j++)
     memcpy (labels->data + (gsize) (c->y + j) * labels->width + c->x,
             c->patch[side] + (gsize) j * c->w, c->w);
@@ -616,7 +623,7 @@ apply_change (CreaseDocument *doc, const Change *c, int side)
       crease_document_touch_labels (doc, NULL);
       g_clear_pointer (&in->labels, crease_labels_free);
       if (c->labels[side])
-        in->labels = crease_labels_copy (c->labels[side]);
+        in->labels = crease_labels_ref (c->labels[side]);
       if (in->labels)
         g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, in->labels->width,
                        in->labels->height);
@@ -634,7 +641,7 @@ apply_change (CreaseDocument *doc, const Change *c, int side)
       g_clear_pointer (&in->labels, crease_labels_free);
       if (c->labels[side])
         {
-          in->labels = crease_labels_copy (c->labels[side]);
+          in->labels = crease_labels_ref (c->labels[side]);
           g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, in->labels->width,
                          in->labels->height);
         }

@@ -60,7 +60,8 @@ crease_project_set_inputs (CreaseProject *project, const CreaseInputs *inputs)
                                  ? crease_landmarks_copy (inputs->landmarks[role]) : NULL;
     }
   crease_labels_free (project->labels);
-  project->labels = inputs->labels ? crease_labels_copy (inputs->labels) : NULL;
+  /* Shared, not copied: the document copies its map before it writes into it again. */
+  project->labels = inputs->labels ? crease_labels_ref (inputs->labels) : NULL;
   project->params = inputs->params;
 }
 

@@ -35,6 +35,7 @@ crease_labels_new (int width, int height)
   labels->width = width;
   labels->height = height;
   labels->data = g_malloc0 ((gsize) width * height);
+  labels->refs = 1;
   return labels;
 }
 
@@ -53,10 +54,43 @@ crease_labels_copy (const CreaseLabels *labels)
 void
 crease_labels_free (CreaseLabels *labels)
 {
-  if (labels == NULL)
+  if (labels == NULL || !g_atomic_int_dec_and_test (&labels->refs))
     return;
   g_free (labels->data);
   g_free (labels);
+}
+
+CreaseLabels *
+crease_labels_ref (CreaseLabels *labels)
+{
+  g_return_val_if_fail (labels != NULL, NULL);
+
+  g_atomic_int_inc (&labels->refs);
+  return labels;
+}
+
+gboolean
+crease_labels_is_shared (const CreaseLabels *labels)
+{
+  g_return_val_if_fail (labels != NULL, FALSE);
+  return g_atomic_int_get ((gint *) &labels->refs) > 1;
+}
+
+CreaseLabels *
+crease_labels_writable (CreaseLabels **labels)
+{
+  g_return_val_if_fail (labels != NULL && *labels != NULL, NULL);
+
+  /* Only its holders can take a new reference, so once this one is the last, no other
+   * thread can read what is written next. */
+  if (crease_labels_is_shared (*labels))
+    {
+      CreaseLabels *own = crease_labels_copy (*labels);
+
+      crease_labels_free (*labels);
+      *labels = own;
+    }
+  return *labels;
 }
 
 gboolean
@@ -75,6 +109,7 @@ labels_try_new (int width, int height, const char *name, GError **error)
 
   labels->width = width;
   labels->height = height;
+  labels->refs = 1;
   /* Not cleared: both readers write every pixel. */
   labels->data = crease_try_alloc_bytes ((gsize) width * height);
   if (labels->data == NULL)

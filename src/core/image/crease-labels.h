@@ -12,16 +12,30 @@ G_BEGIN_DECLS
 /* Label values 0..255: 0 outside BM, each other value a region. */
 #define CREASE_MAX_REGIONS 256
 
-/* An 8-bit region map: 0 = no wrinkle, r = 1..255 a wrinkle region (doc/algorithm.md §5). */
+/* An 8-bit region map: 0 = no wrinkle, r = 1..255 a wrinkle region (doc/algorithm.md §5).
+ * Reference-counted: a map held by more than one holder (crease_labels_ref()) is
+ * read-only for all of them; a holder that writes takes crease_labels_writable() first,
+ * which copies the map only when it is shared. */
 typedef struct {
   int width;
   int height;
   guint8 *data;     /* data[y * width + x] */
+  gint refs;        /* atomic; through crease_labels_ref() and crease_labels_free() only */
 } CreaseLabels;
 
 CreaseLabels *crease_labels_new (int width, int height);
+/* (transfer full) A map of its own: never shared, so it may be written at once. */
 CreaseLabels *crease_labels_copy (const CreaseLabels *labels);
+/* Drops a reference; the last frees the map. */
 void crease_labels_free (CreaseLabels *labels);
+/* (transfer full) Another reference to @labels, now read-only while shared. Safe from
+ * any thread, as is dropping it. */
+CreaseLabels *crease_labels_ref (CreaseLabels *labels);
+/* Whether another holder has a reference to @labels. */
+gboolean crease_labels_is_shared (const CreaseLabels *labels);
+/* Copy on write: when *@labels is shared, replaces it by a copy of its own (dropping the
+ * shared reference). Returns *@labels, which the caller may now write. */
+CreaseLabels *crease_labels_writable (CreaseLabels **labels);
 gboolean crease_labels_equal (const CreaseLabels *a, const CreaseLabels *b);
 /* Loads an 8-bit grey PNG whose value is the region number. An RGB file is accepted only
  * where R = G = B everywhere; otherwise CREASE_ERROR_FORMAT saying so. */
