@@ -2,6 +2,7 @@
 unit_tests += {
   'formats': {'src': files('test-formats.c')},
   'image': {'src': files('test-image.c')},
+  'labels-log': {'src': files('test-labels-log.c')},
   'jpeg-out': {'src': files('test-jpeg-out.c')},
   'photo': {'src': files('test-photo.c')},
   'plane': {'src': files('test-plane.c')},

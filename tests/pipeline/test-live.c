@@ -146,6 +146,9 @@ test_random_edits (void)
       g_autoptr (CreasePipeline) live = crease_pipeline_new ();
       g_autoptr (GPtrArray) history = g_ptr_array_new ();
       g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+      /* As the editor does, odd sequences hold each result until the next is shown: the
+       * pipeline then writes its other output buffer. */
+      g_autoptr (CreaseResult) shown = NULL;
       CreaseInputs in;
       CreaseRect painted;
 
@@ -185,6 +188,11 @@ test_random_edits (void)
                                         NULL, &error);
           g_assert_no_error (error);
           g_assert_nonnull (result);
+          if (seq % 2 == 1)
+            {
+              g_clear_pointer (&shown, crease_result_free);
+              shown = g_steal_pointer (&result);
+            }
         }
       compare_with_cold (live, &in);
       for (guint i = 0; i < history->len; i++)

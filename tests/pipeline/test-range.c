@@ -10,6 +10,7 @@
 #include "crease-demo.h"
 #include "crease-error.h"
 #include "crease-pipeline.h"
+#include "crease-range.h"
 #include "test-util.h"
 
 /* One region, a plain target of low contrast, a source whose fold in F_se is deep. */
@@ -186,6 +187,55 @@ test_aligned (void)
   crease_inputs_clear (&aligned);
 }
 
+static void
+assert_ranges_equal (const CreaseRanges *a, const CreaseRanges *b)
+{
+  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
+    {
+      g_assert_cmpint (a->present[r], ==, b->present[r]);
+      g_assert_cmpuint (a->count[r], ==, b->count[r]);
+      g_assert_cmpfloat (a->lo[r], ==, b->lo[r]);
+      g_assert_cmpfloat (a->hi[r], ==, b->hi[r]);
+    }
+}
+
+/* Ranges kept from the last map: a region whose box stayed keeps its range, one whose box
+ * grew or that appeared is measured again, and each equals a fresh measure. */
+static void
+test_ranges_kept (void)
+{
+  int w = 160, h = 120;
+  CreaseLabels *labels;
+  float *tn, *y;
+  CreaseRanges last, kept, fresh;
+
+  fold_labels_and_planes (&labels, &tn, &y, w, h);
+  for (int k = 0; k < w * h; k++)
+    tn[k] += (float) (k % w) * 0.5f;
+  for (int j = 70; j < 80; j++)
+    for (int i = 90; i < 100; i++)
+      labels->data[j * w + i] = 2;
+  crease_region_ranges (labels, tn, &last);
+  /* A dab inside region 1, region 2 grown to the right, region 3 new. */
+  labels->data[30 * w + 30] = 0;
+  for (int j = 72; j < 76; j++)
+    for (int i = 100; i < 112; i++)
+      labels->data[j * w + i] = 2;
+  labels->data[100 * w + 20] = 3;
+  crease_region_ranges_from (labels, tn, &last, &kept);
+  crease_region_ranges (labels, tn, &fresh);
+  assert_ranges_equal (&kept, &fresh);
+  /* Region 2's range did move: a kept one would be wrong. */
+  g_assert_cmpfloat (fresh.hi[2], !=, last.hi[2]);
+  g_assert_cmpfloat (fresh.lo[1], ==, last.lo[1]);
+  /* In place, as the pipeline calls it. */
+  crease_region_ranges_from (labels, tn, &last, &last);
+  assert_ranges_equal (&last, &fresh);
+  crease_labels_free (labels);
+  g_free (tn);
+  g_free (y);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -194,5 +244,6 @@ main (int argc, char **argv)
   g_test_add_func ("/range/photos", test_photos);
   g_test_add_func ("/range/drawn-demo", test_drawn_demo);
   g_test_add_func ("/range/aligned", test_aligned);
+  g_test_add_func ("/range/ranges-kept", test_ranges_kept);
   return g_test_run ();
 }

@@ -125,3 +125,76 @@ crease_labels_equal_in (const CreaseLabels *a, const CreaseLabels *b, const Crea
       return FALSE;
   return TRUE;
 }
+
+static gboolean
+inside (const CreaseRect *box, int x, int y)
+{
+  return x >= box->x && x < box->x + box->width && y >= box->y && y < box->y + box->height;
+}
+
+/* Whether the line from (@x, @y) by (@dx, @dy), @n pixels, has a painted pixel of @map
+ * outside @box. */
+static gboolean
+held_outside (const CreaseLabels *map, const CreaseRect *box, int x, int y, int dx, int dy,
+              int n)
+{
+  for (int i = 0; i < n; i++, x += dx, y += dy)
+    if (map->data[(gsize) y * map->width + x] && !inside (box, x, y))
+      return TRUE;
+  return FALSE;
+}
+
+/* Each edge of @b keeps a painted pixel outside @box, where @map is unchanged. */
+static gboolean
+edges_held (const CreaseLabels *map, const CreaseRect *box, const CreaseRect *b)
+{
+  int right = b->x + b->width - 1, bottom = b->y + b->height - 1;
+
+  return held_outside (map, box, b->x, b->y, 1, 0, b->width)
+         && held_outside (map, box, b->x, bottom, 1, 0, b->width)
+         && held_outside (map, box, b->x, b->y, 0, 1, b->height)
+         && held_outside (map, box, right, b->y, 0, 1, b->height);
+}
+
+static void
+add_point (int *x0, int *y0, int *x1, int *y1, int x, int y)
+{
+  *x0 = MIN (*x0, x);
+  *y0 = MIN (*y0, y);
+  *x1 = MAX (*x1, x);
+  *y1 = MAX (*y1, y);
+}
+
+gboolean
+crease_labels_bounds_after (const CreaseLabels *before, const CreaseLabels *now,
+                            const CreaseRect *box, const CreaseRect *bounds, CreaseRect *out)
+{
+  int x0 = G_MAXINT, y0 = G_MAXINT, x1 = -1, y1 = -1;
+  gboolean erased = FALSE;
+
+  g_return_val_if_fail (before->width == now->width && before->height == now->height, FALSE);
+  for (int y = box->y; y < box->y + box->height; y++)
+    {
+      const guint8 *a = before->data + (gsize) y * now->width;
+      const guint8 *b = now->data + (gsize) y * now->width;
+
+      for (int x = box->x; x < box->x + box->width; x++)
+        {
+          erased |= a[x] && !b[x];
+          if (b[x])
+            add_point (&x0, &y0, &x1, &y1, x, y);
+        }
+    }
+  /* Painting only adds pixels; after an erase, the old bounds stand if pixels outside
+   * @box still reach each of their edges. */
+  if (erased && bounds->width > 0 && !edges_held (before, box, bounds))
+    return FALSE;
+  if (bounds->width > 0)
+    {
+      add_point (&x0, &y0, &x1, &y1, bounds->x, bounds->y);
+      add_point (&x0, &y0, &x1, &y1, bounds->x + bounds->width - 1,
+                 bounds->y + bounds->height - 1);
+    }
+  *out = x1 < 0 ? (CreaseRect) { 0, 0, 0, 0 } : (CreaseRect) { x0, y0, x1 - x0 + 1, y1 - y0 + 1 };
+  return TRUE;
+}

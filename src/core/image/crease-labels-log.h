@@ -31,6 +31,14 @@ void crease_labels_put (CreaseLabels *dest, const CreaseLabels *patch, const Cre
 gboolean crease_labels_equal_in (const CreaseLabels *a, const CreaseLabels *b,
                                  const CreaseRect *box);
 
+/* The painted pixels' bounds of @now, a map that differs from @before only inside @box,
+ * from @before's bounds @bounds (width 0 when nothing was painted), without a scan of the
+ * whole map. FALSE when the pixels inside @box cannot tell (an erase took the last pixels
+ * of an edge of @bounds): scan @now then. @out may be @bounds; width 0 when none. */
+gboolean crease_labels_bounds_after (const CreaseLabels *before, const CreaseLabels *now,
+                                     const CreaseRect *box, const CreaseRect *bounds,
+                                     CreaseRect *out);
+
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLabelsLog, crease_labels_log_free)
 
 G_END_DECLS

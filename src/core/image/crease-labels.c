@@ -369,6 +369,26 @@ crease_labels_any (const CreaseLabels *labels)
   return FALSE;
 }
 
+/* The last nonzero of @row before @width, or -1. */
+static int
+last_nonzero (const guint8 *row, int width)
+{
+  int x = width;
+
+  while (x >= 8)
+    {
+      guint64 word;
+
+      memcpy (&word, row + x - 8, sizeof word);
+      if (word != 0)
+        break;
+      x -= 8;
+    }
+  while (x > 0 && row[x - 1] == 0)
+    x--;
+  return x - 1;
+}
+
 gboolean
 crease_labels_bounds (const CreaseLabels *labels, CreaseRect *box)
 {
@@ -377,15 +397,14 @@ crease_labels_bounds (const CreaseLabels *labels, CreaseRect *box)
   for (int y = 0; y < labels->height; y++)
     {
       const guint8 *row = labels->data + (gsize) y * labels->width;
+      int first = crease_next_nonzero (row, 0, labels->width);
 
-      for (int x = 0; x < labels->width; x++)
-        if (row[x])
-          {
-            x0 = MIN (x0, x);
-            x1 = MAX (x1, x);
-            y0 = MIN (y0, y);
-            y1 = MAX (y1, y);
-          }
+      if (first == labels->width)
+        continue;
+      x0 = MIN (x0, first);
+      x1 = MAX (x1, last_nonzero (row, labels->width));
+      y0 = MIN (y0, y);
+      y1 = y;
     }
   if (x1 < 0)
     return FALSE;

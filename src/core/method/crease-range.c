@@ -24,34 +24,58 @@ grow_box (const CreaseBox *box, int width, int height, CreaseBox *out)
 void
 crease_region_ranges (const CreaseLabels *labels, const float *tn, CreaseRanges *ranges)
 {
+  crease_region_ranges_from (labels, tn, NULL, ranges);
+}
+
+static gboolean
+same_box (const CreaseBox *a, const CreaseBox *b)
+{
+  return a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1;
+}
+
+/* The percentiles are the cost (a selection over a box nine times the region's): a dab
+ * that leaves a region's box alone keeps its range. */
+void
+crease_region_ranges_from (const CreaseLabels *labels, const float *tn,
+                           const CreaseRanges *last, CreaseRanges *ranges)
+{
   CreaseBox boxes[CREASE_MAX_REGIONS];
   gsize counts[CREASE_MAX_REGIONS];
+  CreaseRanges kept;
   float *values = NULL;
   gsize capacity = 0;
 
-  memset (ranges, 0, sizeof *ranges);
   g_return_if_fail (labels != NULL && tn != NULL);
+  if (last != NULL)
+    kept = *last;
+  memset (ranges, 0, sizeof *ranges);
   crease_labels_boxes (labels, boxes, NULL);
   crease_labels_histogram (labels, counts);
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     {
-      CreaseBox around;
+      CreaseBox *around = &ranges->around[r];
       gsize n = 0;
 
       if (counts[r] == 0 || crease_box_empty (&boxes[r]))
         continue;
-      grow_box (&boxes[r], labels->width, labels->height, &around);
-      if (crease_box_area (&around) > capacity)
+      grow_box (&boxes[r], labels->width, labels->height, around);
+      ranges->present[r] = TRUE;
+      ranges->count[r] = counts[r];
+      if (last != NULL && kept.present[r] && same_box (&kept.around[r], around))
         {
-          capacity = crease_box_area (&around);
+          ranges->lo[r] = kept.lo[r];
+          ranges->hi[r] = kept.hi[r];
+          continue;
+        }
+      if (crease_box_area (around) > capacity)
+        {
+          capacity = crease_box_area (around);
           g_free (values);
           values = g_new (float, capacity);
         }
-      for (int y = around.y0; y <= around.y1; y++)
-        for (int x = around.x0; x <= around.x1; x++)
+      for (int y = around->y0; y <= around->y1; y++)
+        for (int x = around->x0; x <= around->x1; x++)
           values[n++] = tn[(gsize) y * labels->width + x];
-      ranges->present[r] = TRUE;
-      ranges->count[r] = counts[r];
       ranges->lo[r] = crease_percentile (values, n, 1.0);
       ranges->hi[r] = crease_percentile (values, n, 99.0);
     }

@@ -20,11 +20,16 @@ typedef struct {
   double lo[CREASE_MAX_REGIONS];       /* P1 of tn around region r */
   double hi[CREASE_MAX_REGIONS];       /* P99 of tn around region r */
   gsize count[CREASE_MAX_REGIONS];     /* pixels of region r */
+  CreaseBox around[CREASE_MAX_REGIONS];   /* where lo and hi were measured */
 } CreaseRanges;
 
 /* The range of @tn around every region of @labels: its P1 and P99 over the region's
  * bounding box grown by the box's larger side on each side (clamped to the grid). */
 void crease_region_ranges (const CreaseLabels *labels, const float *tn, CreaseRanges *ranges);
+/* The same, measured again only for the regions whose box moved since @last, found on the
+ * same @tn (nullable: all are measured). @last may be @ranges. */
+void crease_region_ranges_from (const CreaseLabels *labels, const float *tn,
+                                const CreaseRanges *last, CreaseRanges *ranges);
 
 /* Per region, the share of its pixels where @y is darker than min(lo, tn) or lighter than
  * max(hi, tn) by more than CREASE_RANGE_TOLERANCE · (hi − lo)

@@ -71,40 +71,137 @@ scaled_y (CreasePipeline *p, int m, const CreaseImage *y)
   return p->y_scaled[m];
 }
 
-/* RGB, D_syn and CorD of one method. Outside BM, Y_te = tn exactly (doc/algorithm.md §5, eq. 4),
- * so the RGB there is the warp's and D_syn is 0: only BM pixels are computed, and a buffer that
- * already holds this warp outside this BM is not rewritten there. */
+void
+crease_pipeline_out_buffers_free (CreaseOutBuffer buffers[2])
+{
+  for (int b = 0; b < 2; b++)
+    {
+      g_clear_pointer (&buffers[b].rgb, crease_image_unref);
+      g_clear_pointer (&buffers[b].d_syn, crease_image_unref);
+      g_clear_pointer (&buffers[b].bm, g_array_unref);
+      g_clear_pointer (&buffers[b].ys, g_array_unref);
+    }
+}
+
+static gboolean
+unheld (const CreaseImage *image, const CreaseImage *like)
+{
+  return image && image->width == like->width && image->height == like->height
+         && g_atomic_ref_count_compare ((gatomicrefcount *) &image->ref_count, 1);
+}
+
+/* A buffer of method @m that no result holds: the one not written last when it is free,
+ * else a new one that holds the warp alone. A result holds the other while the next run
+ * writes this one, so a drag or a stroke rewrites only what changed, in pages already
+ * mapped. */
+static CreaseOutBuffer *
+free_buffer (CreasePipeline *p, int m)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  CreaseOutBuffer *buf = NULL;
+
+  for (int b = 0; b < 2 && buf == NULL; b++)
+    if (p->out_buf[m][b].rgb != p->out_rgb[m] && unheld (p->out_buf[m][b].rgb, tn)
+        && unheld (p->out_buf[m][b].d_syn, tn))
+      buf = &p->out_buf[m][b];
+  for (int b = 0; b < 2 && buf == NULL; b++)
+    if (p->out_buf[m][b].rgb == p->out_rgb[m] && unheld (p->out_buf[m][b].rgb, tn)
+        && unheld (p->out_buf[m][b].d_syn, tn))
+      buf = &p->out_buf[m][b];
+  if (buf != NULL)
+    return buf;
+  buf = &p->out_buf[m][p->out_buf[m][0].rgb == p->out_rgb[m] && p->out_rgb[m] ? 1 : 0];
+  g_clear_pointer (&buf->rgb, crease_image_unref);
+  g_clear_pointer (&buf->d_syn, crease_image_unref);
+  buf->rgb = crease_image_new (tn->width, tn->height, 3);
+  buf->d_syn = crease_image_new (tn->width, tn->height, 1);
+  buf->warp_stamp = 0;
+  return buf;
+}
+
+static void
+put_warp (CreasePipeline *p, CreaseOutBuffer *buf, guint32 i, gsize n)
+{
+  for (int c = 0; c < 3; c++)
+    buf->rgb->data[c * n + i] = p->warp_rgb->data[c * n + i];
+  buf->d_syn->data[i] = 0.0f;
+}
+
+/* Brings @buf to Y_te @y on BM: the pixels that left BM get the warp back, and only the
+ * pixels of BM whose Y (to the bit) or warp changed are converted again. */
+static void
+update_buffer (CreasePipeline *p, CreaseOutBuffer *buf, const CreaseImage *y)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  const guint32 *bm = (const guint32 *) p->bm_pixels->data, *old;
+  const float *py = crease_image_plane (y, 0), *pt = crease_image_plane (tn, 0), *old_y;
+  gsize n = crease_image_n_pixels (tn), n_old, i = 0;
+  g_autoptr (GArray) changed = g_array_new (FALSE, FALSE, sizeof (guint32));
+  GArray *ys;
+
+  if (buf->bm == NULL)
+    {
+      buf->bm = g_array_new (FALSE, FALSE, sizeof (guint32));
+      buf->ys = g_array_new (FALSE, FALSE, sizeof (float));
+    }
+  if (buf->warp_stamp != p->warp_rgb_stage.out || buf->colour != (int) p->colour_used)
+    {
+      memcpy (buf->rgb->data, p->warp_rgb->data, 3 * n * sizeof (float));
+      memset (buf->d_syn->data, 0, n * sizeof (float));
+      g_array_set_size (buf->bm, 0);
+      g_array_set_size (buf->ys, 0);
+      buf->warp_stamp = p->warp_rgb_stage.out;
+      buf->colour = p->colour_used;
+    }
+  old = (const guint32 *) buf->bm->data;
+  old_y = (const float *) buf->ys->data;
+  n_old = buf->bm->len;
+  ys = g_array_sized_new (FALSE, FALSE, sizeof (float), p->bm_pixels->len);
+  for (guint k = 0; k < p->bm_pixels->len; k++)
+    {
+      guint32 at = bm[k];
+      gboolean same = FALSE;
+
+      for (; i < n_old && old[i] < at; i++)
+        put_warp (p, buf, old[i], n);
+      if (i < n_old && old[i] == at)
+        same = memcmp (&old_y[i++], &py[at], sizeof (float)) == 0;
+      if (!same)
+        {
+          g_array_append_val (changed, at);
+          buf->d_syn->data[at] = py[at] - pt[at];
+        }
+      g_array_append_val (ys, py[at]);
+    }
+  for (; i < n_old; i++)
+    put_warp (p, buf, old[i], n);
+  crease_image_yuv_to_rgb_full_at (y, tn, (const guint32 *) changed->data, changed->len,
+                                   p->colour_used == CREASE_COLOUR_KEEP_CHROMA, buf->rgb);
+  g_array_set_size (buf->bm, 0);
+  g_array_append_vals (buf->bm, p->bm_pixels->data, p->bm_pixels->len);
+  g_array_unref (buf->ys);
+  buf->ys = ys;
+}
+
+/* RGB, D_syn and CorD of one method. Outside BM, Y_te = tn exactly (doc/algorithm.md §5,
+ * eq. 4), so the RGB there is the warp's and D_syn is 0. */
 static void
 run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_stamp)
 {
-  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
-  const guint32 *bm = (const guint32 *) p->bm_pixels->data;
-  gsize n = crease_image_n_pixels (tn), n_bm = p->bm_pixels->len;
+  const float *pt = crease_image_plane (p->plane[CREASE_ROLE_TN], 0);
   guint64 keys[] = { y_stamp, p->warp_rgb_stage.out, p->labels_stage.out, p->d_src_stage.out,
                      p->colour_used, crease_pipeline_intensity_key (p) };
-  const float *py, *pt = crease_image_plane (tn, 0);
-  CreaseImage *old_rgb = p->out_rgb[m], *old_d_syn = p->out_d_syn[m], *rgb, *d_syn;
-  float *d;
+  CreaseOutBuffer *buf;
+  const float *py;
 
-  if (!crease_stage_stale (&p->out_stage[m], keys, 6) && old_rgb && old_d_syn)
+  if (!crease_stage_stale (&p->out_stage[m], keys, 6) && p->out_rgb[m] && p->out_d_syn[m])
     return;
   y = scaled_y (p, m, y);
   py = crease_image_plane (y, 0);
-  rgb = crease_pipeline_writable (&p->out_rgb[m], tn->width, tn->height, 3);
-  d_syn = crease_pipeline_writable (&p->out_d_syn[m], tn->width, tn->height, 1);
-  d = crease_image_plane (d_syn, 0);
-  if (rgb != old_rgb || d_syn != old_d_syn || p->out_warp_stamp[m] != p->warp_rgb_stage.out
-      || p->out_labels_stamp[m] != p->labels_stage.out)
-    {
-      memcpy (rgb->data, p->warp_rgb->data, 3 * n * sizeof (float));
-      memset (d, 0, n * sizeof (float));
-      p->out_warp_stamp[m] = p->warp_rgb_stage.out;
-      p->out_labels_stamp[m] = p->labels_stage.out;
-    }
-  crease_image_yuv_to_rgb_full_at (y, tn, bm, n_bm,
-                                   p->colour_used == CREASE_COLOUR_KEEP_CHROMA, rgb);
-  for (gsize k = 0; k < n_bm; k++)
-    d[bm[k]] = py[bm[k]] - pt[bm[k]];
+  buf = free_buffer (p, m);
+  update_buffer (p, buf, y);
+  p->out_rgb[m] = buf->rgb;
+  p->out_d_syn[m] = buf->d_syn;
   crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
                crease_image_plane (p->plane[CREASE_ROLE_SE], 0), pt, py, &p->out_cord[m],
                &p->out_cord0[m]);

@@ -20,6 +20,16 @@ typedef struct {
   guint64 out;
 } Stage;
 
+/* A method's RGB and D_syn: the warp's outside @bm, and at each pixel of @bm (guint32,
+ * ascending) the conversion of the Y in @ys (float, one per pixel), on the warp of
+ * @warp_stamp and the colour mode @colour. */
+typedef struct {
+  CreaseImage *rgb, *d_syn;
+  GArray *bm, *ys;
+  guint64 warp_stamp;
+  int colour;
+} CreaseOutBuffer;
+
 struct _CreasePipeline {
   guint64 clock;
 
@@ -93,12 +103,14 @@ struct _CreasePipeline {
   Stage labels_stage;
 
   float *dist;
+  gsize dist_len;
   Stage dist_stage;
   double lambda_r[CREASE_MAX_REGIONS];
   GPtrArray *lambda_warnings;
   Stage lambda_stage;
 
   float *lambda_map;
+  gsize lambda_map_len;
   double lambda_used[CREASE_MAX_REGIONS];
   CreaseParams lambda_params;
   Stage lambda_map_stage;
@@ -117,8 +129,10 @@ struct _CreasePipeline {
   CreaseImage *y_dawf, *y_eri, *y_vtc, *y_md;
   /* The range bound of the last DaWF solve (crease-pipeline-range.c). */
   float *lambda_map_bounded;
+  gsize lambda_map_bounded_len;
   double lambda_bounded[CREASE_MAX_REGIONS];
   CreaseRanges range;
+  guint64 range_tn;                 /* the TN plane's stamp @range was measured on */
   double outside_unbounded[CREASE_MAX_REGIONS], outside[CREASE_MAX_REGIONS];
   GPtrArray *range_warnings;
   Stage dawf_stage, eri_stage, vtc_stage, md_stage;
@@ -129,9 +143,11 @@ struct _CreasePipeline {
   /* Outputs, rewritten in place once no result holds them (see crease_pipeline_writable()). */
   CreaseImage *warp_rgb, *d_src;
   Stage warp_rgb_stage, d_src_stage;
-  CreaseImage *out_rgb[4], *out_d_syn[4];     /* [0] DaWF, [1] ERI, [2] VTC, [3] MD */
+  /* Per method ([0] DaWF, [1] ERI, [2] VTC, [3] MD) two buffers, one of which a result
+   * may hold while the other is written; out_rgb and out_d_syn are the last written. */
+  CreaseOutBuffer out_buf[4][2];
+  CreaseImage *out_rgb[4], *out_d_syn[4];
   CreaseImage *y_scaled[4];                   /* tn + intensity (Y_te - tn), when not 1 */
-  guint64 out_warp_stamp[4], out_labels_stamp[4];  /* what is outside BM in them */
   CreaseCord out_cord[4], out_cord0[4], out_cord_mapped[4];
   Stage out_stage[4];
   GArray *bm_pixels;                          /* guint32 indices of BM on the te grid */
@@ -154,6 +170,9 @@ gboolean crease_pipeline_check_inputs (const CreaseInputs *in, GError **error);
 guint64 crease_pipeline_intensity_key (const CreasePipeline *p);
 CreaseImage *crease_pipeline_writable (CreaseImage **slot, int width, int height,
                                        int channels);
+/* @n floats in *@slot (of *@len floats), kept when the size is the same (its contents
+ * then are the last run's): no fresh pages per run. */
+float *crease_pipeline_floats (float **slot, gsize *len, gsize n);
 
 /* crease-pipeline-warp.c: the maps whose meshes changed, then the planes whose map or
  * photo changed. */
@@ -168,6 +187,7 @@ gboolean crease_pipeline_run_refine (CreasePipeline *p, CreaseRunFlags flags,
 void crease_pipeline_refine_free (CreasePipeline *p);
 
 void crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result);
+void crease_pipeline_out_buffers_free (CreaseOutBuffer buffers[2]);
 /* A Y_te with a pixel that is not finite is an error naming @method, never an output. */
 gboolean crease_pipeline_check_finite (const CreaseImage *y, const char *method,
                                        GError **error);

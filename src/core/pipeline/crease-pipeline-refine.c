@@ -108,15 +108,23 @@ region_boxes (const CreaseLabels *labels, const Box *face, Box boxes[CREASE_MAX_
 
   for (int r = 0; r < CREASE_MAX_REGIONS; r++)
     by_label[r] = (Box) { G_MAXINT, G_MAXINT, -1, -1 };
+  /* By runs of one label: most of the grid is 0, which is skipped a word at a time. */
   for (int y = face->y0; labels && y < face->y1; y++)
-    for (int x = face->x0; x < face->x1; x++)
-      {
-        Box *b = &by_label[labels->data[(gsize) y * labels->width + x]];
-        b->x0 = MIN (b->x0, x);
-        b->x1 = MAX (b->x1, x + 1);
-        b->y0 = MIN (b->y0, y);
-        b->y1 = MAX (b->y1, y + 1);
-      }
+    {
+      const guint8 *row = labels->data + (gsize) y * labels->width;
+
+      for (int x = crease_next_nonzero (row, face->x0, face->x1); x < face->x1;)
+        {
+          int end = crease_run_end (row, x, face->x1);
+          Box *b = &by_label[row[x]];
+
+          b->x0 = MIN (b->x0, x);
+          b->x1 = MAX (b->x1, end);
+          b->y0 = MIN (b->y0, y);
+          b->y1 = MAX (b->y1, y + 1);
+          x = crease_next_nonzero (row, end, face->x1);
+        }
+    }
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     if (by_label[r].x1 >= 0)
       boxes[n++] = (Box) { MAX (face->x0, by_label[r].x0 - REGION_MARGIN_PX),

@@ -5,6 +5,7 @@
 
 #include <string.h>
 
+#include "crease-parallel.h"
 #include "crease-pipeline-private.h"
 
 gboolean
@@ -52,6 +53,18 @@ crease_pipeline_writable (CreaseImage **slot, int width, int height, int channel
     return image;
   g_clear_pointer (slot, crease_image_unref);
   *slot = crease_image_new (width, height, channels);
+  return *slot;
+}
+
+float *
+crease_pipeline_floats (float **slot, gsize *len, gsize n)
+{
+  if (*slot == NULL || *len != n)
+    {
+      g_free (*slot);
+      *slot = crease_alloc_floats (n);
+      *len = n;
+    }
   return *slot;
 }
 

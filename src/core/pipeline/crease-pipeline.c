@@ -76,8 +76,7 @@ crease_pipeline_free (CreasePipeline *p)
   g_clear_pointer (&p->d_src, crease_image_unref);
   for (int m = 0; m < 4; m++)
     {
-      g_clear_pointer (&p->out_rgb[m], crease_image_unref);
-      g_clear_pointer (&p->out_d_syn[m], crease_image_unref);
+      crease_pipeline_out_buffers_free (p->out_buf[m]);
       g_clear_pointer (&p->y_scaled[m], crease_image_unref);
     }
   g_array_unref (p->folded);
@@ -110,8 +109,20 @@ note_labels (CreasePipeline *p, const CreaseInputs *in)
     {
       if (box.width > 0 && !crease_labels_equal_in (p->labels, in->labels, &box))
         {
+          gboolean bounds_known = p->labels_bounds_stage.out != 0
+                                  && p->labels_bounds_stage.keys[0] == p->input_labels.out;
+
+          bounds_known = bounds_known
+                         && crease_labels_bounds_after (p->labels, in->labels, &box,
+                                                        &p->labels_bounds, &p->labels_bounds);
           crease_labels_copy_rect (p->labels, in->labels, &box);
           crease_stage_produced (p, &p->input_labels);
+          /* The bounds follow the dab's rectangle: no scan of a frame-sized map. */
+          if (bounds_known)
+            {
+              p->labels_bounds_stage.keys[0] = p->input_labels.out;
+              crease_stage_produced (p, &p->labels_bounds_stage);
+            }
         }
     }
   else if (p->labels == NULL || !crease_labels_equal (p->labels, in->labels))
@@ -532,8 +543,7 @@ run_regions (CreasePipeline *p, const CreaseParams *params, CreaseResult *result
 
   if (crease_stage_stale (&p->dist_stage, dist_keys, 1))
     {
-      g_free (p->dist);
-      p->dist = crease_alloc_floats (n);
+      crease_pipeline_floats (&p->dist, &p->dist_len, n);
       crease_distance_transform (p->labels_te, p->dist);
       crease_stage_produced (p, &p->dist_stage);
     }
@@ -554,8 +564,7 @@ run_regions (CreasePipeline *p, const CreaseParams *params, CreaseResult *result
       for (int r = 0; r < CREASE_MAX_REGIONS; r++)
         p->lambda_used[r] = isnan (params->lambda_override[r]) ? p->lambda_r[r]
                                                                : params->lambda_override[r];
-      g_free (p->lambda_map);
-      p->lambda_map = crease_alloc_floats (n);
+      crease_pipeline_floats (&p->lambda_map, &p->lambda_map_len, n);
       crease_lambda_map (p->labels_te, p->dist, p->lambda_used, params->d0, p->lambda_map);
       p->lambda_params = *params;
       crease_stage_produced (p, &p->lambda_map_stage);
