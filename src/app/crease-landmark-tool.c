@@ -8,7 +8,12 @@
 #include "crease-landmark-tool.h"
 #include "crease-palette.h"
 
+/* At marker scale 1, in view pixels; the hit area never under MIN_HIT_RADIUS, so that a
+ * landmark stays easy to grab at a low zoom. */
 #define HIT_RADIUS 8.0
+#define MIN_HIT_RADIUS 5.0
+#define DOT_RADIUS 2.5
+#define RING_RADIUS 7.0
 
 typedef enum { MODE_NONE, MODE_MOVE, MODE_TRANSFORM, MODE_BOX, MODE_PLACE } Mode;
 
@@ -51,11 +56,18 @@ redraw (CreaseLandmarkTool *self)
   gtk_widget_queue_draw (GTK_WIDGET (self->canvas));
 }
 
+static double
+marker_scale (CreaseLandmarkTool *self)
+{
+  return crease_landmark_marker_scale (crease_canvas_get_transform (self->canvas)->scale);
+}
+
 static int
 hit_test (CreaseLandmarkTool *self, double x, double y)
 {
   const CreaseLandmarks *lm = landmarks (self);
-  double best = HIT_RADIUS * HIT_RADIUS;
+  double radius = MAX (MIN_HIT_RADIUS, HIT_RADIUS * marker_scale (self));
+  double best = radius * radius;
   int hit = -1;
 
   if (lm == NULL)
@@ -526,9 +538,11 @@ draw_fold_hint (CreaseLandmarkTool *self, cairo_t *cr, const GdkRGBA *color)
 static void
 draw_points (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
 {
+  double k = marker_scale (self);
+
   for (int i = 0; i < lm->n; i++)
     {
-      double x, y, r = 2.5;
+      double x, y, r = DOT_RADIUS * k;
       GdkRGBA c;
 
       crease_canvas_to_view (self->canvas, lm->points[i].x, lm->points[i].y, &x, &y);
@@ -536,12 +550,12 @@ draw_points (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
       if (is_folded (self, i))
         {
           c = (GdkRGBA) { 1, 0.1, 0.1, 1 };
-          r = 5;
+          r = 2 * DOT_RADIUS * k;
         }
       if (self->selected[i] || i == self->hover)
         {
           cairo_set_source_rgb (cr, 1, 1, 1);
-          cairo_arc (cr, x, y, r + 2.5, 0, 2 * G_PI);
+          cairo_arc (cr, x, y, r + 2.5 * k, 0, 2 * G_PI);
           cairo_fill (cr);
         }
       cairo_set_source_rgb (cr, 0, 0, 0);
@@ -558,9 +572,11 @@ draw_points (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
 static void
 draw_repairs (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
 {
+  double k = marker_scale (self);
+
   if (self->repaired == NULL || self->repaired->n != lm->n)
     return;
-  cairo_set_line_width (cr, 1.5);
+  cairo_set_line_width (cr, MAX (1.0, 1.5 * k));
   for (int i = 0; i < lm->n; i++)
     {
       const CreasePoint *p = &lm->points[i], *q = &self->repaired->points[i];
@@ -572,12 +588,12 @@ draw_repairs (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
       crease_canvas_to_view (self->canvas, q->x, q->y, &qx, &qy);
       cairo_set_source_rgb (cr, 1, 0.7, 0.1);
       cairo_new_sub_path (cr);
-      cairo_arc (cr, x, y, 7, 0, 2 * G_PI);
+      cairo_arc (cr, x, y, RING_RADIUS * k, 0, 2 * G_PI);
       cairo_stroke (cr);
       cairo_move_to (cr, x, y);
       cairo_line_to (cr, qx, qy);
       cairo_stroke (cr);
-      cairo_arc (cr, qx, qy, 2, 0, 2 * G_PI);
+      cairo_arc (cr, qx, qy, MAX (1.0, 2 * k), 0, 2 * G_PI);
       cairo_fill (cr);
     }
 }
@@ -655,6 +671,12 @@ draw (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
 }
 
 /* --- Public --- */
+
+double
+crease_landmark_marker_scale (double zoom)
+{
+  return CLAMP (zoom / 0.6, 0.45, 1.0);
+}
 
 void
 crease_landmark_tool_set_detecting (CreaseLandmarkTool *self, gboolean detecting)

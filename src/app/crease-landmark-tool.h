@@ -36,6 +36,12 @@ void crease_landmark_tool_set_repaired (CreaseLandmarkTool *tool,
 /* Whether any marked landmark differs from the document's. */
 gboolean crease_landmark_tool_has_repairs (CreaseLandmarkTool *tool);
 
+/* The size of the landmark markers (dots, rings, the hit area) at @zoom (view pixels per
+ * image pixel), as a factor of their size at 60 % and over: it shrinks with the zoom below
+ * that, to 0.45 at 27 % and under, so that the markers of neighbouring landmarks of a
+ * large photo fitted to the window do not merge. */
+double crease_landmark_marker_scale (double zoom);
+
 /* The path a pointer drag takes, for the benchmark: select @index alone and start moving
  * it, move it to image point @to (repeatable), finish. */
 void crease_landmark_tool_begin_move (CreaseLandmarkTool *tool, int index);

@@ -58,10 +58,11 @@ draw_result_marks (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
 {
   CreaseWindow *self = data;
   const CreaseResult *result = self->result;
+  double size = crease_landmark_marker_scale (crease_canvas_get_transform (canvas)->scale);
 
   if (result == NULL || result->landmarks_te == NULL || result->repairs == NULL)
     return;
-  cairo_set_line_width (cr, 1.5);
+  cairo_set_line_width (cr, MAX (1.0, 1.5 * size));
   cairo_set_source_rgb (cr, 1, 0.7, 0.1);
   for (guint i = 0; i < result->repairs->len; i++)
     {
@@ -76,7 +77,7 @@ draw_result_marks (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
 
           crease_canvas_to_view (canvas, p->x, p->y, &x, &y);
           cairo_new_sub_path (cr);
-          cairo_arc (cr, x, y, 6, 0, 2 * G_PI);
+          cairo_arc (cr, x, y, 6 * size, 0, 2 * G_PI);
           cairo_stroke (cr);
         }
     }

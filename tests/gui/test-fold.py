@@ -57,6 +57,13 @@ def amber(rgb):
     return r > 190 and 110 < g < 215 and b < 110 and r - b > 120
 
 
+def ring_radius(editor, view, radius):
+    """A ring's radius on @view: @radius at 60 % zoom and over, shrinking with the zoom
+    below that to 0.45 of it (crease_landmark_marker_scale), so that the rings of a large
+    photo fitted to the window (26 % here) do not merge."""
+    return radius * min(1.0, max(0.45, numbers(editor.state['transform.' + view])[0] / 0.6))
+
+
 def ring_score(shot, cx, cy, radius, base=None):
     """The share of 24 directions around (cx, cy) with an amber pixel at @radius ± 1.5
     (with @base, a screenshot of the same views: only where @base has none there, so a
@@ -76,14 +83,16 @@ def ring_score(shot, cx, cy, radius, base=None):
 
 
 def check_rings(shot, editor, state, what, moved_index, base, result_repaired):
-    """Amber rings: on the result view at the result's repaired corner (radius 6), and on
-    each source view at its repaired corner (radius 7), none at a point not repaired (none
-    that @base, the views before any repair, did not show there)."""
+    """Amber rings: on the result view at the result's repaired corner (radius 6 at full
+    size), and on each source view at its repaired corner (radius 7 at full size), none at
+    a point not repaired (none that @base, the views before any repair, did not show
+    there); on these 1350 px photos fitted to the window, at 0.45 of those radii and not at
+    the full ones."""
     s = state
     editor.state = s
     if result_repaired:
         te_point = points(s, 'te')[moved_index]
-        score = ring_score(shot, *editor.screen('te', *te_point), 6)
+        score = ring_score(shot, *editor.screen('te', *te_point), ring_radius(editor, 'te', 6))
         log('%s: amber ring on the result at %d: %.2f' % (what, moved_index, score))
         assert score >= 0.5, '%s: no amber ring at the result\'s repaired point %d' % (what, moved_index)
     for view in ('sn', 'se'):
@@ -91,12 +100,17 @@ def check_rings(shot, editor, state, what, moved_index, base, result_repaired):
         moved = [i for i in range(len(doc)) if math.dist(doc[i], used[i]) > 1e-6]
         log('%s: %s points repaired: %r' % (what, view, moved))
         assert moved_index in moved, '%s: %s %d was not repaired' % (what, view, moved_index)
-        score = ring_score(shot, *editor.screen(view, *doc[moved_index]), 7)
-        log('%s: amber ring on %s at %d: %.2f' % (what, view, moved_index, score))
+        at = editor.screen(view, *doc[moved_index])
+        radius = ring_radius(editor, view, 7)
+        score, full = ring_score(shot, *at, radius), ring_score(shot, *at, 7 + 1.5, base)
+        log('%s: amber ring on %s at %d, radius %.2f: %.2f (at the full size: %.2f)'
+            % (what, view, moved_index, radius, score, full))
         assert score >= 0.5, '%s: no amber ring at %s %d' % (what, view, moved_index)
+        assert radius > 6 or full < 0.5, \
+            '%s: the ring at %s %d keeps its full size at a low zoom' % (what, view, moved_index)
         far = 27   # the top of the nose: never repaired here
         assert far not in moved
-        score = ring_score(shot, *editor.screen(view, *doc[far]), 7, base)
+        score = ring_score(shot, *editor.screen(view, *doc[far]), ring_radius(editor, view, 7), base)
         assert score < 0.2, '%s: an amber ring at %s %d, which was not repaired' % (what, view, far)
 
 
@@ -235,7 +249,8 @@ def fold_drag(exe, out, moved_index, past_index, past_px, part):
             'the applied source landmarks were repaired again: %r' % s['result.repairs']
         # No ring left on the sources: they are where the repair put them.
         for view in ('sn', 'se'):
-            score = ring_score(applied, *editor.screen(view, *points(s, view)[moved_index]), 7)
+            score = ring_score(applied, *editor.screen(view, *points(s, view)[moved_index]),
+                               ring_radius(editor, view, 7))
             assert score < 0.2, 'an amber ring is left on %s after Apply Repairs' % view
 
         # One Ctrl+Z takes the whole repair back; the drag stays.
