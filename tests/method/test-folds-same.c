@@ -161,8 +161,13 @@ filter_same (const char *lanes)
   const CreaseRect boxes[] = { { 0, 0, 597, 533 }, { 93, 71, 645, 470 }, { 200, 150, 611, 550 } };
   g_autofree float *d = test_plane (w, h, 11);
   g_autofree float *got = g_new (float, (gsize) w * h), *want = NULL;
+  g_autofree float *kept = g_new (float, (gsize) w * h);
+  /* Kept planes holding what no filtering would leave: each box must write before it reads. */
+  CreaseFoldsScratch scratch = { g_new (float, 9 * 611 * 550), 9 * 611 * 550 };
   CreaseFoldsParams params;
 
+  for (gsize i = 0; i < scratch.len; i++)
+    scratch.planes[i] = NAN;
   g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
   crease_folds_params_init (&params);
   for (guint k = 0; k < G_N_ELEMENTS (boxes); k++)
@@ -177,6 +182,8 @@ filter_same (const char *lanes)
       want = g_new (float, (gsize) b->width * b->height);
       plain_folds (crop, b->width, b->height, 234.1, &params, want);
       crease_folds_filter_box (d, w, h, b, 234.1, &params, got);
+      crease_folds_filter_box_kept (d, w, h, b, 234.1, &params, &scratch, kept);
+      g_assert_true (memcmp (kept, got, (gsize) w * h * sizeof (float)) == 0);
       for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++)
           {
@@ -189,6 +196,7 @@ filter_same (const char *lanes)
                        got[(gsize) y * w + x], expected);
           }
     }
+  crease_folds_scratch_clear (&scratch);
 }
 
 static void

@@ -527,15 +527,34 @@ crease_folds_filter (const float *d, int width, int height, const CreaseLabels *
 }
 
 void
+crease_folds_scratch_clear (CreaseFoldsScratch *scratch)
+{
+  g_clear_pointer (&scratch->planes, g_free);
+  scratch->len = 0;
+}
+
+void
 crease_folds_filter_box (const float *d, int width, int height, const CreaseRect *area,
                          double iod, const CreaseFoldsParams *params, float *out)
+{
+  CreaseFoldsScratch scratch = { NULL, 0 };
+
+  crease_folds_filter_box_kept (d, width, height, area, iod, params, &scratch, out);
+  crease_folds_scratch_clear (&scratch);
+}
+
+void
+crease_folds_filter_box_kept (const float *d, int width, int height,
+                              const CreaseRect *area, double iod,
+                              const CreaseFoldsParams *params, CreaseFoldsScratch *scratch,
+                              float *out)
 {
   int x0, y0;
   gsize n;
   Folds f;
+  float **all[] = { &f.box, &f.smooth, &f.band, &f.ax, &f.ay, &f.t[0], &f.t[1], &f.t[2], &f.t[3] };
 
-  g_return_if_fail (d != NULL && out != NULL);
-
+  g_return_if_fail (d != NULL && out != NULL && scratch != NULL);
   memcpy (out, d, (gsize) width * height * sizeof (float));
   if (area == NULL)
     return;
@@ -547,24 +566,24 @@ crease_folds_filter_box (const float *d, int width, int height, const CreaseRect
                 params->gradient_iod * iod, params->tensor_iod * iod,
                 params->along_iod * iod, params };
   n = (gsize) f.w * f.h;
-  {
-    /* One block for the nine planes, on huge pages: fresh 4 KiB pages cost more to fault
-     * in than some of the steps cost. */
-    g_autofree float *planes = (float *) crease_try_alloc_bytes (9 * n * sizeof (float));
-    float **all[] = { &f.box, &f.smooth, &f.band, &f.ax, &f.ay,
-                      &f.t[0], &f.t[1], &f.t[2], &f.t[3] };
-
-    g_return_if_fail (planes != NULL);
-    for (guint k = 0; k < G_N_ELEMENTS (all); k++)
-      *all[k] = planes + k * n;
-    for (int y = 0; y < f.h; y++)
-      memcpy (f.box + (gsize) y * f.w, d + (gsize) (y0 + y) * width + x0, f.w * sizeof (float));
-    crease_gaussian_blur (f.box, f.smooth, f.w, f.h, f.sigma_l);
-    per_pixel (&f, band_job);
-    orientation (&f);
-    along (f.band, f.ax, f.ay, f.w, f.h, f.sigma_a, f.t[3]);
-    keep_gate (&f);
-    for (int y = 0; y < f.h; y++)
-      memcpy (out + (gsize) (y0 + y) * width + x0, f.box + (gsize) y * f.w, f.w * sizeof (float));
-  }
+  /* One block for the nine planes, on huge pages. Every step writes its planes before it
+   * reads them, so what a kept block holds from before never shows. */
+  if (scratch->len < G_N_ELEMENTS (all) * n)
+    {
+      crease_folds_scratch_clear (scratch);
+      scratch->planes = (float *) crease_try_alloc_bytes (G_N_ELEMENTS (all) * n * sizeof (float));
+      g_return_if_fail (scratch->planes != NULL);
+      scratch->len = G_N_ELEMENTS (all) * n;
+    }
+  for (guint k = 0; k < G_N_ELEMENTS (all); k++)
+    *all[k] = scratch->planes + k * n;
+  for (int y = 0; y < f.h; y++)
+    memcpy (f.box + (gsize) y * f.w, d + (gsize) (y0 + y) * width + x0, f.w * sizeof (float));
+  crease_gaussian_blur (f.box, f.smooth, f.w, f.h, f.sigma_l);
+  per_pixel (&f, band_job);
+  orientation (&f);
+  along (f.band, f.ax, f.ay, f.w, f.h, f.sigma_a, f.t[3]);
+  keep_gate (&f);
+  for (int y = 0; y < f.h; y++)
+    memcpy (out + (gsize) (y0 + y) * width + x0, f.box + (gsize) y * f.w, f.w * sizeof (float));
 }

@@ -39,4 +39,19 @@ gboolean crease_folds_box (const CreaseLabels *labels, double iod,
 void crease_folds_filter_box (const float *d, int width, int height, const CreaseRect *area,
                               double iod, const CreaseFoldsParams *params, float *out);
 
+/* The filter's scratch planes, kept from one filtering to the next by a caller that filters
+ * often (a drag): fresh planes cost more to fault in than some of the steps cost. */
+typedef struct {
+  float *planes;
+  gsize len;        /* floats */
+} CreaseFoldsScratch;
+
+void crease_folds_scratch_clear (CreaseFoldsScratch *scratch);
+
+/* crease_folds_filter_box() with its planes in @scratch (grown as needed): the same bytes. */
+void crease_folds_filter_box_kept (const float *d, int width, int height,
+                                   const CreaseRect *area, double iod,
+                                   const CreaseFoldsParams *params, CreaseFoldsScratch *scratch,
+                                   float *out);
+
 G_END_DECLS

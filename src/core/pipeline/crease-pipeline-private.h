@@ -125,6 +125,9 @@ struct _CreasePipeline {
   CreaseRect folds_box;             /* where D_folds is filtered; width 0 when nowhere */
   Stage folds_box_stage;
   CreaseFoldsParams folds_params;
+  float *folds_d;                   /* se - sn, the filter's input, kept between runs */
+  gsize folds_d_len;
+  CreaseFoldsScratch folds_scratch;
 
   CreaseImage *y_dawf, *y_eri, *y_vtc, *y_md;
   /* The range bound of the last DaWF solve (crease-pipeline-range.c). */

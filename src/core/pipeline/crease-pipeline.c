@@ -69,6 +69,8 @@ crease_pipeline_free (CreasePipeline *p)
   crease_pipeline_range_free (p);
   g_clear_pointer (&p->solver, crease_dawf_solver_free);
   g_clear_pointer (&p->se_folds, crease_image_unref);
+  g_clear_pointer (&p->folds_d, g_free);
+  crease_folds_scratch_clear (&p->folds_scratch);
   g_clear_pointer (&p->y_dawf, crease_image_unref);
   g_clear_pointer (&p->y_eri, crease_image_unref);
   crease_pipeline_rivals_free (p);
@@ -599,8 +601,8 @@ run_folds (CreasePipeline *p, CreaseResult *result)
   const CreaseImage *sn = p->plane[CREASE_ROLE_SN], *se = p->plane[CREASE_ROLE_SE];
   gint64 start = g_get_monotonic_time ();
   gsize n = crease_image_n_pixels (se);
-  g_autofree float *d = NULL;
   const CreaseRect *box;
+  float *d;
   guint64 iod_key;
   float *out;
   double iod;
@@ -619,11 +621,12 @@ run_folds (CreasePipeline *p, CreaseResult *result)
                      (guint64) (guint32) p->folds_box.width << 32 | (guint32) p->folds_box.height };
   if (!crease_stage_stale (&p->folds_stage, keys, 5) && p->se_folds != NULL)
     return p->se_folds;
-  d = crease_alloc_floats (n);
+  d = crease_pipeline_floats (&p->folds_d, &p->folds_d_len, n);
   for (gsize i = 0; i < n; i++)
     d[i] = crease_image_plane (se, 0)[i] - crease_image_plane (sn, 0)[i];
   out = crease_image_plane (crease_pipeline_writable (&p->se_folds, se->width, se->height, 1), 0);
-  crease_folds_filter_box (d, se->width, se->height, box, iod, &p->folds_params, out);
+  crease_folds_filter_box_kept (d, se->width, se->height, box, iod, &p->folds_params,
+                                &p->folds_scratch, out);
   for (gsize i = 0; i < n; i++)
     out[i] += crease_image_plane (sn, 0)[i];
   crease_stage_produced (p, &p->folds_stage);
