@@ -51,6 +51,12 @@ if have_gui
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   test('worker', worker_test, env: test_env, suite: 'unit', timeout: 120,
     protocol: 'tap', args: ['--tap'])
+  # The result views' tile textures (GdkTextures, no display).
+  tiles_test = executable('test-tiles', 'app/test-tiles.c', test_util,
+    dependencies: crease_app,
+    include_directories: [test_inc, include_directories('../src/app')],
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
+  test('tiles', tiles_test, env: test_env, suite: 'unit', protocol: 'tap', args: ['--tap'])
 endif
 
 # Automatic landmarks: only with dlib; reads tests/data/faces and the dlib model.

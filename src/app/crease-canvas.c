@@ -6,6 +6,7 @@
 
 #include "crease-canvas.h"
 #include "crease-palette.h"
+#include "crease-tiles.h"
 
 typedef enum { DRAG_NONE, DRAG_PAN, DRAG_DIVIDER, DRAG_TOOL } DragKind;
 
@@ -103,6 +104,11 @@ draw_picture (CreaseCanvas *self, cairo_t *cr, GdkTexture *texture, cairo_surfac
   /* A result of the te grid alone lies over the frame it was made on. */
   if (base != NULL)
     draw_picture (self, cr, base, NULL, alpha);
+  if (crease_texture_is_tiled (texture))
+    {
+      crease_tiles_draw (texture, cr, &self->vt, alpha);
+      return;
+    }
   if (texture != NULL)
     {
       surface = crease_texture_get_surface (texture, self->vt.scale, &level);
@@ -130,11 +136,19 @@ append_picture (CreaseCanvas *self, GtkSnapshot *snapshot, GdkTexture *texture, 
 {
   int level, x, y, reduction = crease_texture_get_reduction (texture);
   GdkTexture *base = crease_texture_get_base (texture, &x, &y);
-  GdkTexture *t = crease_texture_get_level (texture, self->vt.scale, &level);
-  float w = gdk_texture_get_width (t) * level, h = gdk_texture_get_height (t) * level;
+  GdkTexture *t;
+  float w, h;
 
   if (base != NULL)
     append_picture (self, snapshot, base, alpha);
+  if (crease_texture_is_tiled (texture))
+    {
+      crease_tiles_append (texture, snapshot, &self->vt, alpha);
+      return;
+    }
+  t = crease_texture_get_level (texture, self->vt.scale, &level);
+  w = gdk_texture_get_width (t) * level;
+  h = gdk_texture_get_height (t) * level;
 
   gtk_snapshot_save (snapshot);
   gtk_snapshot_translate (snapshot, &GRAPHENE_POINT_INIT (self->vt.offset_x, self->vt.offset_y));

@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "crease-palette.h"
+#include "crease-tiles.h"
 
 static guint8 region_rgb[8][3] = {
   { 0xe6, 0x19, 0x4b }, { 0x3c, 0xb4, 0x4b }, { 0x43, 0x63, 0xd8 }, { 0xff, 0xe1, 0x19 },
@@ -48,7 +49,7 @@ crease_part_color (CreasePart part, GdkRGBA *color)
   *color = (GdkRGBA) { c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1.f };
 }
 
-#define MAX_LEVELS 6
+#define MAX_LEVELS CREASE_PYRAMID_MAX_LEVELS
 
 /* The surfaces of one texture: level k is 2^k times smaller. */
 typedef struct {
@@ -71,10 +72,8 @@ pyramid_free (gpointer data)
   g_free (p);
 }
 
-/* The pixels [@x0, @x1) × [@y0, @y1) of @dst, half @src's size: 2x2 box averages of a
- * premultiplied ARGB32 surface; odd edges repeat. */
-static void
-half_region (cairo_surface_t *src, cairo_surface_t *dst, int x0, int y0, int x1, int y1)
+void
+crease_surface_half_region (cairo_surface_t *src, cairo_surface_t *dst, int x0, int y0, int x1, int y1)
 {
   int w = cairo_image_surface_get_width (src), h = cairo_image_surface_get_height (src);
   int ss = cairo_image_surface_get_stride (src);
@@ -107,25 +106,35 @@ half_size (cairo_surface_t *src)
   int hh = (cairo_image_surface_get_height (src) + 1) / 2;
   cairo_surface_t *dst = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, hw, hh);
 
-  half_region (src, dst, 0, 0, hw, hh);
+  crease_surface_half_region (src, dst, 0, 0, hw, hh);
   return dst;
+}
+
+int
+crease_pyramid_levels (int width, int height)
+{
+  int n = 1;
+
+  while (n < CREASE_PYRAMID_MAX_LEVELS && width > 128 && height > 128)
+    {
+      width = (width + 1) / 2;
+      height = (height + 1) / 2;
+      n++;
+    }
+  return n;
 }
 
 static Pyramid *
 pyramid_new (cairo_surface_t *base)
 {
   Pyramid *p = g_new0 (Pyramid, 1);
+  int n = crease_pyramid_levels (cairo_image_surface_get_width (base),
+                                 cairo_image_surface_get_height (base));
 
   p->level[0] = cairo_surface_reference (base);
-  p->n_levels = 1;
   p->base = 1;
-  while (p->n_levels < MAX_LEVELS
-         && cairo_image_surface_get_width (p->level[p->n_levels - 1]) > 128
-         && cairo_image_surface_get_height (p->level[p->n_levels - 1]) > 128)
-    {
-      p->level[p->n_levels] = half_size (p->level[p->n_levels - 1]);
-      p->n_levels++;
-    }
+  for (p->n_levels = 1; p->n_levels < n; p->n_levels++)
+    p->level[p->n_levels] = half_size (p->level[p->n_levels - 1]);
   return p;
 }
 
@@ -135,9 +144,8 @@ release_surface (gpointer data)
   cairo_surface_destroy (data);
 }
 
-/* A texture sharing @surface's pixels, which are never modified again. */
-static GdkTexture *
-wrap_surface (cairo_surface_t *surface)
+GdkTexture *
+crease_texture_wrap_surface (cairo_surface_t *surface)
 {
   int h = cairo_image_surface_get_height (surface);
   int stride = cairo_image_surface_get_stride (surface);
@@ -154,7 +162,7 @@ wrap_surface (cairo_surface_t *surface)
 static GdkTexture *
 texture_for_surface (cairo_surface_t *surface)
 {
-  GdkTexture *texture = wrap_surface (surface);
+  GdkTexture *texture = crease_texture_wrap_surface (surface);
 
   g_object_set_data_full (G_OBJECT (texture), "crease-pyramid", pyramid_new (surface), pyramid_free);
   cairo_surface_destroy (surface);
@@ -167,29 +175,31 @@ to_byte (float v)
   return v <= 0 ? 0 : v >= 255 ? 255 : (guint8) (v + 0.5f);
 }
 
+void
+crease_image_row_argb (const CreaseImage *image, int x, int y, int n, guint32 *out)
+{
+  gsize plane = (gsize) image->width * image->height;
+  const float *r = image->data + (gsize) y * image->width + x;
+  const float *g = image->channels == 3 ? r + plane : r;
+  const float *b = image->channels == 3 ? r + 2 * plane : r;
+
+  for (int i = 0; i < n; i++)
+    out[i] = 0xff000000u | (guint32) to_byte (r[i]) << 16 | (guint32) to_byte (g[i]) << 8
+             | to_byte (b[i]);
+}
+
 static cairo_surface_t *
 surface_from_image (const CreaseImage *image)
 {
   cairo_surface_t *surface;
   int stride;
   guint8 *data;
-  gsize plane;
 
   surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, image->width, image->height);
   stride = cairo_image_surface_get_stride (surface);
   data = cairo_image_surface_get_data (surface);
-  plane = (gsize) image->width * image->height;
   for (int y = 0; y < image->height; y++)
-    {
-      guint32 *row = (guint32 *) (data + (gsize) y * stride);
-      const float *r = image->data + (gsize) y * image->width;
-      const float *g = image->channels == 3 ? r + plane : r;
-      const float *b = image->channels == 3 ? r + 2 * plane : r;
-
-      for (int x = 0; x < image->width; x++)
-        row[x] = 0xff000000u | (guint32) to_byte (r[x]) << 16 | (guint32) to_byte (g[x]) << 8
-                 | to_byte (b[x]);
-    }
+    crease_image_row_argb (image, 0, y, image->width, (guint32 *) (data + (gsize) y * stride));
   cairo_surface_mark_dirty (surface);
   return surface;
 }
@@ -246,6 +256,13 @@ int
 crease_texture_get_frame_width (GdkTexture *texture)
 {
   GdkTexture *base = g_object_get_data (G_OBJECT (texture), "crease-base");
+  int w, h;
+
+  if (crease_texture_is_tiled (texture))
+    {
+      crease_tiles_get_frame (texture, &w, &h);
+      return w;
+    }
 
   return gdk_texture_get_width (base ? base : texture);
 }
@@ -254,8 +271,28 @@ int
 crease_texture_get_frame_height (GdkTexture *texture)
 {
   GdkTexture *base = g_object_get_data (G_OBJECT (texture), "crease-base");
+  int w, h;
+
+  if (crease_texture_is_tiled (texture))
+    {
+      crease_tiles_get_frame (texture, &w, &h);
+      return h;
+    }
 
   return gdk_texture_get_height (base ? base : texture);
+}
+
+void
+crease_labels_row_argb (const CreaseLabels *labels, int x, int y, int n, guint32 *out)
+{
+  const guint8 *in = labels->data + (gsize) y * labels->width + x;
+
+  for (int i = 0; i < n; i++)
+    {
+      const guint8 *c = region_rgb[(in[i] + 7) % 8];
+
+      out[i] = in[i] == 0 ? 0 : 0xff000000u | (guint32) c[0] << 16 | (guint32) c[1] << 8 | c[2];
+    }
 }
 
 void
@@ -268,17 +305,7 @@ crease_labels_paint_surface (const CreaseLabels *labels, cairo_surface_t *surfac
   cairo_surface_flush (surface);
   data = cairo_image_surface_get_data (surface);
   for (int j = y; j < y + height; j++)
-    {
-      guint32 *row = (guint32 *) (data + (gsize) j * stride);
-      const guint8 *in = labels->data + (gsize) j * labels->width;
-
-      for (int i = x; i < x + width; i++)
-        {
-          const guint8 *c = region_rgb[(in[i] + 7) % 8];
-
-          row[i] = in[i] == 0 ? 0 : 0xff000000u | (guint32) c[0] << 16 | (guint32) c[1] << 8 | c[2];
-        }
-    }
+    crease_labels_row_argb (labels, x, j, width, (guint32 *) (data + (gsize) j * stride) + x);
   cairo_surface_mark_dirty_rectangle (surface, x, y, width, height);
 }
 
@@ -294,6 +321,21 @@ crease_texture_from_labels (const CreaseLabels *labels)
   return texture_for_surface (surface);
 }
 
+void
+crease_heat_row_argb (const CreaseImage *plane, double scale, int x, int y, int n, guint32 *out)
+{
+  const float *in = plane->data + (gsize) y * plane->width + x;
+
+  for (int i = 0; i < n; i++)
+    {
+      double t = CLAMP (in[i] / scale, -1.0, 1.0);
+      guint32 fade = (guint32) lround (255 * (1 - fabs (t)));
+      guint32 r = t > 0 ? 255 : fade, b = t < 0 ? 255 : fade;
+
+      out[i] = 0xff000000u | r << 16 | fade << 8 | b;
+    }
+}
+
 cairo_surface_t *
 crease_surface_heat (const CreaseImage *plane, double scale)
 {
@@ -304,19 +346,7 @@ crease_surface_heat (const CreaseImage *plane, double scale)
 
   cairo_surface_flush (surface);
   for (int y = 0; y < plane->height; y++)
-    {
-      guint32 *row = (guint32 *) (data + (gsize) y * stride);
-      const float *in = plane->data + (gsize) y * plane->width;
-
-      for (int x = 0; x < plane->width; x++)
-        {
-          double t = CLAMP (in[x] / scale, -1.0, 1.0);
-          guint32 fade = (guint32) lround (255 * (1 - fabs (t)));
-          guint32 r = t > 0 ? 255 : fade, b = t < 0 ? 255 : fade;
-
-          row[x] = 0xff000000u | r << 16 | fade << 8 | b;
-        }
-    }
+    crease_heat_row_argb (plane, scale, 0, y, plane->width, (guint32 *) (data + (gsize) y * stride));
   cairo_surface_mark_dirty (surface);
   return surface;
 }
@@ -392,6 +422,6 @@ crease_texture_get_level (GdkTexture *texture, double scale, int *level_scale)
   if (k == 0)
     return texture;
   if (p->texture[k] == NULL)
-    p->texture[k] = wrap_surface (p->level[k]);
+    p->texture[k] = crease_texture_wrap_surface (p->level[k]);
   return p->texture[k];
 }

@@ -72,4 +72,20 @@ GdkTexture *crease_texture_get_level (GdkTexture *texture, double scale, int *le
 void crease_labels_paint_surface (const CreaseLabels *labels, cairo_surface_t *surface, int x,
                                   int y, int width, int height);
 
+/* For pictures built piecewise (crease-tiles.h): one row of @n pixels from (@x, @y) of
+ * an image, a heat map or a region map, as these textures' pixels. */
+void crease_image_row_argb (const CreaseImage *image, int x, int y, int n, guint32 *out);
+void crease_heat_row_argb (const CreaseImage *plane, double scale, int x, int y, int n,
+                           guint32 *out);
+void crease_labels_row_argb (const CreaseLabels *labels, int x, int y, int n, guint32 *out);
+/* The pixels [@x0, @x1) × [@y0, @y1) of @dst, half @src's size: the pyramid's 2x2 box
+ * averages of a premultiplied ARGB32 surface; odd edges repeat. */
+void crease_surface_half_region (cairo_surface_t *src, cairo_surface_t *dst, int x0, int y0,
+                                 int x1, int y1);
+/* How many levels the pyramid of a @width × @height picture has (level 0 included). */
+#define CREASE_PYRAMID_MAX_LEVELS 6
+int crease_pyramid_levels (int width, int height);
+/* A texture sharing @surface's pixels, which are never modified again. */
+GdkTexture *crease_texture_wrap_surface (cairo_surface_t *surface);
+
 G_END_DECLS

@@ -10,6 +10,7 @@
 #include "crease-heat.h"
 #include "crease-palette.h"
 #include "crease-reduce.h"
+#include "crease-tiles.h"
 #include "crease-tsan.h"
 #include "crease-worker.h"
 
@@ -93,33 +94,26 @@ mark_reduced (GdkTexture *texture, int reduction)
 
 /* The frame-sized textures the te-grid images are drawn over, made once: F_tn's own,
  * and the heat maps' white (a difference of 0). Kept per pipeline (exact, preview), whose
- * targets differ in size. */
-/* The last texture of each kind with the image it shows: a result whose image is the same
- * (a d0 step leaves ERI, VTC, MD and the warp alone) shows the same texture. The reference
- * to the image keeps the pipeline from rewriting it in place (crease_pipeline_writable). */
-typedef struct {
-  CreaseImage *image;
-  double scale;
-  int x, y;
-  GdkTexture *texture;
-} KeptTexture;
-
-enum { KEPT_RGB = 0, KEPT_D_SYN = CREASE_N_MAPPINGS, KEPT_WARP = 2 * CREASE_N_MAPPINGS, N_KEPT };
+ * targets differ in size. Each kind of picture has its tiler: a result makes again only
+ * the tiles whose pixels changed since the last one, and a result whose picture is the
+ * same (a d0 step leaves ERI, VTC, MD and the warp alone) shows the same texture. */
+enum {
+  TILER_RGB = 0,
+  TILER_D_SYN = CREASE_N_MAPPINGS,
+  TILER_WARP = 2 * CREASE_N_MAPPINGS,
+  TILER_D_SRC,
+  TILER_LABELS,
+  N_TILERS
+};
 
 typedef struct {
   CreaseImage *target;      /* a reference, so that the key cannot be reused */
   GdkTexture *target_texture;
   int white_width, white_height;
   GdkTexture *white;
-  KeptTexture kept[N_KEPT];
+  CreaseTiler *tilers[N_TILERS];
+  guint made;               /* tiles made for the last result */
 } TextureBases;
-
-static void
-kept_clear (KeptTexture *k)
-{
-  g_clear_pointer (&k->image, crease_image_unref);
-  g_clear_object (&k->texture);
-}
 
 static void
 texture_bases_clear (TextureBases *b)
@@ -127,37 +121,16 @@ texture_bases_clear (TextureBases *b)
   g_clear_pointer (&b->target, crease_image_unref);
   g_clear_object (&b->target_texture);
   g_clear_object (&b->white);
-  for (int i = 0; i < N_KEPT; i++)
-    kept_clear (&b->kept[i]);
+  for (int i = 0; i < N_TILERS; i++)
+    g_clear_pointer (&b->tilers[i], crease_tiler_free);
 }
 
-/* (transfer full) The kept texture of @slot when it shows @image so, else NULL. */
-static GdkTexture *
-kept_texture (TextureBases *b, int slot, const CreaseImage *image, double scale,
-              const CreaseResult *r)
+static CreaseTiler *
+tiler_of (TextureBases *b, int slot)
 {
-  KeptTexture *k = &b->kept[slot];
-
-  if (k->texture == NULL || k->image != image || k->scale != scale || k->x != r->frame_x
-      || k->y != r->frame_y)
-    return NULL;
-  return g_object_ref (k->texture);
-}
-
-static void
-keep_texture (TextureBases *b, int slot, CreaseImage *image, double scale,
-              const CreaseResult *r, GdkTexture *texture)
-{
-  KeptTexture *k = &b->kept[slot];
-
-  kept_clear (k);
-  if (image == NULL || texture == NULL)
-    return;
-  k->image = crease_image_ref (image);
-  k->scale = scale;
-  k->x = r->frame_x;
-  k->y = r->frame_y;
-  k->texture = g_object_ref (texture);
+  if (b->tilers[slot] == NULL)
+    b->tilers[slot] = crease_tiler_new ();
+  return b->tilers[slot];
 }
 
 static GdkTexture *
@@ -191,8 +164,7 @@ white_base (TextureBases *b, const CreaseResult *r, int reduction)
   return b->white;
 }
 
-/* The result view shows the whole target: the te grid's image over F_tn. @slot: where it
- * is kept, or -1. */
+/* The result view shows the whole target: the te grid's image over F_tn. */
 static GdkTexture *
 maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image, int slot)
 {
@@ -202,11 +174,8 @@ maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *ima
   if (image == NULL)
     return NULL;
   base = target_base (b, r, reply->reduction);
-  if (slot >= 0 && (texture = kept_texture (b, slot, image, 0, r)) != NULL)
-    return texture;
-  texture = crease_texture_from_image_at (base, image, r->frame_x, r->frame_y);
-  if (slot >= 0)
-    keep_texture (b, slot, image, 0, r, texture);
+  texture = crease_tiler_image (tiler_of (b, slot), base, image, r->frame_x, r->frame_y);
+  b->made += crease_tiler_get_made (b->tilers[slot]);
   return texture;
 }
 
@@ -217,11 +186,8 @@ heat_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *imag
   const CreaseResult *r = reply->result;
   GdkTexture *base = white_base (b, r, reply->reduction), *texture;
 
-  if (slot >= 0 && (texture = kept_texture (b, slot, image, scale, r)) != NULL)
-    return texture;
-  texture = crease_texture_heat_at (base, image, scale, r->frame_x, r->frame_y);
-  if (slot >= 0)
-    keep_texture (b, slot, image, scale, r, texture);
+  texture = crease_tiler_heat (tiler_of (b, slot), base, image, scale, r->frame_x, r->frame_y);
+  b->made += crease_tiler_get_made (b->tilers[slot]);
   return texture;
 }
 
@@ -251,6 +217,7 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
   const CreaseResult *r = reply->result;
   double scale = 1;
 
+  b->made = 0;
   if ((textures & CREASE_TEXTURE_HEAT) && r->d_src)
     {
       /* D_src in the regions, as the comparison sheet shows it; one scale for it and
@@ -258,7 +225,7 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
       g_autoptr (CreaseImage) in_regions = crease_heat_in_regions (r->d_src, r->labels, &scale);
 
       reply->heat_scale = scale;
-      reply->d_src = heat_texture (b, reply, in_regions, scale, -1);
+      reply->d_src = heat_texture (b, reply, in_regions, scale, TILER_D_SRC);
     }
   for (int k = 0; k < CREASE_N_MAPPINGS; k++)
     {
@@ -266,19 +233,19 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
 
       crease_result_method (r, crease_mappings[k], &rgb, &d_syn, NULL, NULL);
       if (textures & crease_texture_rgb (crease_mappings[k]))
-        reply->mapped[k] = maybe_texture (b, reply, rgb, KEPT_RGB + k);
+        reply->mapped[k] = maybe_texture (b, reply, rgb, TILER_RGB + k);
       if (reply->d_src && d_syn && (textures & crease_texture_d_syn (crease_mappings[k])))
-        reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, KEPT_D_SYN + k);
+        reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, TILER_D_SYN + k);
       mark_reduced (reply->mapped[k], reply->reduction);
       mark_reduced (reply->d_syn[k], reply->reduction);
     }
   if (textures & CREASE_TEXTURE_WARP)
-    reply->warp = maybe_texture (b, reply, r->warp, KEPT_WARP);
+    reply->warp = maybe_texture (b, reply, r->warp, TILER_WARP);
   if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
     {
-      g_autoptr (CreaseLabels) whole = crease_result_paste_labels (r);
-
-      reply->labels = crease_texture_from_labels (whole);
+      reply->labels = crease_tiler_labels (tiler_of (b, TILER_LABELS), r->labels, r->frame_x,
+                                           r->frame_y, r->frame_width, r->frame_height);
+      b->made += crease_tiler_get_made (b->tilers[TILER_LABELS]);
     }
   mark_reduced (reply->warp, reply->reduction);
   mark_reduced (reply->d_src, reply->reduction);
@@ -393,6 +360,9 @@ run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
       /* In the result's timings, so that its total is all the worker did for it. */
       crease_result_add_timing (reply->result, "textures",
                                 (g_get_monotonic_time () - start) / 1000.0);
+      g_debug ("textures: %u tiles made in %.2f ms", pipeline == pipelines->exact
+               ? pipelines->exact_bases.made : pipelines->preview_bases.made,
+               (g_get_monotonic_time () - start) / 1000.0);
       if (reply->reduction > 1)
         expand_geometry (reply->result, &request->inputs, reply->reduction);
     }

@@ -14,6 +14,7 @@ if have_gui
     'crease-result-view.c',
     'crease-sequence-job.c',
     'crease-side-panel.c',
+    'crease-tiles.c',
     'crease-timeline.c',
     'crease-window.c',
     'crease-window-animation.c',

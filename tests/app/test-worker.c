@@ -8,6 +8,7 @@
 #include "crease-document.h"
 #include "crease-palette.h"
 #include "crease-reduce.h"
+#include "crease-tiles.h"
 #include "crease-worker.h"
 #include "test-util.h"
 
@@ -125,17 +126,18 @@ test_exact (void)
   replies_clear (&r);
 }
 
-/* The pixel of @texture at (@x, @y) as 0xRRGGBB. */
+/* The pixel of the tile grid @texture at (@x, @y) of its grid as 0xRRGGBB. */
 static guint32
 texel (GdkTexture *texture, int x, int y)
 {
-  int w = gdk_texture_get_width (texture), h = gdk_texture_get_height (texture);
-  g_autofree guchar *data = g_malloc ((gsize) w * h * 4);
-  guchar *p;
+  int gx, gy;
+  cairo_surface_t *flat = crease_tiles_flatten (texture, 0, &gx, &gy);
+  const guchar *p = cairo_image_surface_get_data (flat)
+                    + (gsize) y * cairo_image_surface_get_stride (flat) + (gsize) x * 4;
+  guint32 v = ((guint32) p[2] << 16) | ((guint32) p[1] << 8) | p[0];   /* BGRA, opaque */
 
-  gdk_texture_download (texture, data, (gsize) w * 4);
-  p = data + ((gsize) y * w + x) * 4;   /* BGRA, premultiplied (opaque here) */
-  return ((guint32) p[2] << 16) | ((guint32) p[1] << 8) | p[0];
+  cairo_surface_destroy (flat);
+  return v;
 }
 
 /* Any two of the four methods: the textures asked for and only those; D_src's heat map
@@ -441,16 +443,24 @@ test_layered_textures (void)
   cairo_surface_destroy (cha);
 }
 
-/* @texture shows @image: the same pixels as a texture made from it afresh. */
+/* @texture shows @image: every level of its tiles is a texture's made from it afresh. */
 static void
 assert_shows (GdkTexture *texture, const CreaseImage *image)
 {
-  int x, y, level;
+  int x, y, gx, gy, level;
   GdkTexture *base = crease_texture_get_base (texture, &x, &y);
   g_autoptr (GdkTexture) fresh = crease_texture_from_image_at (base, image, x, y);
 
-  assert_surfaces_equal (crease_texture_get_surface (texture, 1.0, &level),
-                         crease_texture_get_surface (fresh, 1.0, &level));
+  g_assert_true (crease_texture_is_tiled (texture));
+  for (int k = 0; k < 3; k++)
+    {
+      cairo_surface_t *flat = crease_tiles_flatten (texture, k, &gx, &gy);
+
+      g_assert_cmpint (gx, ==, x);
+      g_assert_cmpint (gy, ==, y);
+      assert_surfaces_equal (flat, crease_texture_get_surface (fresh, 1.0 / (1 << k), &level));
+      cairo_surface_destroy (flat);
+    }
 }
 
 /* A d0 change leaves ERI and the warp as they were: their textures are the last ones, not

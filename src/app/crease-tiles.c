@@ -1,0 +1,633 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Result pictures as grids of tile textures: made on the worker, only changed tiles anew. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-palette.h"
+#include "crease-tiles.h"
+
+#define TILE CREASE_TILE_SIZE
+#define MAX_LEVELS CREASE_PYRAMID_MAX_LEVELS
+/* Level pixels of its neighbours each tile holds around its own: a bilinear sample by
+ * its edge, even half a device pixel beyond it, reads what the whole picture's would. */
+#define APRON 2
+/* Grid pixels around a tile whose values reach its levels and its border. */
+#define REACH (APRON << (MAX_LEVELS - 1))
+
+typedef struct {
+  cairo_surface_t *surface;
+  GdkTexture *texture;      /* made on demand, on the main thread (GPU renderers) */
+  int x, y;                 /* the surface's pixel (0, 0) in this level of the grid */
+} TileLevel;
+
+typedef struct {
+  gatomicrefcount refs;
+  int x0, y0, x1, y1;       /* its own pixels of the grid, at level 0 */
+  TileLevel level[MAX_LEVELS];
+} Tile;
+
+typedef struct {
+  int x, y, width, height;  /* the grid's place in the frame */
+  int frame_width, frame_height;
+  int cols, rows, n_levels;
+  Tile **tiles;             /* cols × rows; NULL: transparent */
+} Grid;
+
+typedef enum { SOURCE_IMAGE, SOURCE_HEAT, SOURCE_LABELS } SourceKind;
+
+/* What a grid is made from, placed at (@sx, @sy) of it; the grid is transparent
+ * elsewhere. */
+typedef struct {
+  SourceKind kind;
+  CreaseImage *image;
+  CreaseLabels *labels;
+  double scale;
+  int sx, sy, sw, sh;
+} Source;
+
+struct _CreaseTiler {
+  Source last;
+  GdkTexture *base;
+  Grid grid;                              /* .tiles: the last call's */
+  cairo_surface_t *level[MAX_LEVELS];     /* every level whole, as the last call's */
+  GdkTexture *texture;                    /* the last call's */
+  guint made;
+  guint32 *row;
+};
+
+static Tile *
+tile_ref (Tile *tile)
+{
+  if (tile != NULL)
+    g_atomic_ref_count_inc (&tile->refs);
+  return tile;
+}
+
+static void
+tile_unref (Tile *tile)
+{
+  if (tile == NULL || !g_atomic_ref_count_dec (&tile->refs))
+    return;
+  for (int k = 0; k < MAX_LEVELS; k++)
+    {
+      g_clear_pointer (&tile->level[k].surface, cairo_surface_destroy);
+      g_clear_object (&tile->level[k].texture);
+    }
+  g_free (tile);
+}
+
+static void
+grid_free (gpointer data)
+{
+  Grid *g = data;
+
+  for (int i = 0; i < g->cols * g->rows; i++)
+    tile_unref (g->tiles[i]);
+  g_free (g->tiles);
+  g_free (g);
+}
+
+/* Level @k's size of a side of @n pixels, and a tile side [@a, @b) in it. */
+static int
+level_size (int n, int k)
+{
+  for (int i = 0; i < k; i++)
+    n = (n + 1) / 2;
+  return n;
+}
+
+static void
+level_span (int a, int b, int n, int k, int *s, int *e)
+{
+  *s = a >> k;
+  *e = b == n ? level_size (n, k) : b >> k;
+}
+
+CreaseTiler *
+crease_tiler_new (void)
+{
+  return g_new0 (CreaseTiler, 1);
+}
+
+static void
+source_clear (Source *s)
+{
+  g_clear_pointer (&s->image, crease_image_unref);
+  g_clear_pointer (&s->labels, crease_labels_free);
+}
+
+static void
+tiler_reset (CreaseTiler *t)
+{
+  for (int i = 0; i < t->grid.cols * t->grid.rows; i++)
+    tile_unref (t->grid.tiles[i]);
+  g_clear_pointer (&t->grid.tiles, g_free);
+  for (int k = 0; k < MAX_LEVELS; k++)
+    g_clear_pointer (&t->level[k], cairo_surface_destroy);
+  t->grid.cols = t->grid.rows = 0;
+}
+
+void
+crease_tiler_free (CreaseTiler *t)
+{
+  if (t == NULL)
+    return;
+  tiler_reset (t);
+  source_clear (&t->last);
+  g_clear_object (&t->base);
+  g_clear_object (&t->texture);
+  g_free (t->row);
+  g_free (t);
+}
+
+guint
+crease_tiler_get_made (CreaseTiler *t)
+{
+  return t->made;
+}
+
+/* @n pixels of row @gy of the grid from @gx. */
+static void
+source_row (const Source *s, int gx, int gy, int n, guint32 *out)
+{
+  int y = gy - s->sy, a = MAX (gx, s->sx), b = MIN (gx + n, s->sx + s->sw);
+
+  memset (out, 0, (gsize) n * sizeof (guint32));
+  if (y < 0 || y >= s->sh || a >= b)
+    return;
+  if (s->kind == SOURCE_IMAGE)
+    crease_image_row_argb (s->image, a - s->sx, y, b - a, out + (a - gx));
+  else if (s->kind == SOURCE_HEAT)
+    crease_heat_row_argb (s->image, s->scale, a - s->sx, y, b - a, out + (a - gx));
+  else
+    crease_labels_row_argb (s->labels, a - s->sx, y, b - a, out + (a - gx));
+}
+
+/* TRUE when @s and @old (of the same size and place) are the same in the grid's
+ * [@x0, @x1) × [@y0, @y1). */
+static gboolean
+source_same (const Source *s, const Source *old, int x0, int y0, int x1, int y1)
+{
+  int a = MAX (x0, s->sx) - s->sx, b = MIN (x1, s->sx + s->sw) - s->sx;
+  int top = MAX (y0, s->sy) - s->sy, bottom = MIN (y1, s->sy + s->sh) - s->sy;
+
+  for (int y = top; y < bottom && a < b; y++)
+    if (s->kind == SOURCE_LABELS)
+      {
+        gsize at = (gsize) y * s->sw + a;
+
+        if (memcmp (s->labels->data + at, old->labels->data + at, b - a) != 0)
+          return FALSE;
+      }
+    else
+      for (int c = 0; c < s->image->channels; c++)
+        {
+          const float *p = crease_image_plane (s->image, c) + (gsize) y * s->sw + a;
+          const float *q = crease_image_plane (old->image, c) + (gsize) y * s->sw + a;
+
+          if (memcmp (p, q, (gsize) (b - a) * sizeof (float)) != 0)
+            return FALSE;
+        }
+  return TRUE;
+}
+
+/* TRUE when no pixel of the source reaches tile (@c, @r): it is transparent at every
+ * level. */
+static gboolean
+out_of_reach (const CreaseTiler *t, const Source *s, int c, int r)
+{
+  int x0 = c * TILE - REACH, y0 = r * TILE - REACH;
+  int x1 = (c + 1) * TILE + REACH, y1 = (r + 1) * TILE + REACH;
+
+  return x1 <= s->sx || y1 <= s->sy || x0 >= s->sx + s->sw || y0 >= s->sy + s->sh;
+}
+
+/* Writes tile @i's pixels of @s into level 0; TRUE when any of them changed. */
+static gboolean
+convert_tile (CreaseTiler *t, const Source *s, int c, int r)
+{
+  cairo_surface_t *l0 = t->level[0];
+  guint8 *data = cairo_image_surface_get_data (l0);
+  int stride = cairo_image_surface_get_stride (l0);
+  int x0 = c * TILE, x1 = MIN (x0 + TILE, t->grid.width);
+  int y0 = r * TILE, y1 = MIN (y0 + TILE, t->grid.height);
+  gsize bytes = (gsize) (x1 - x0) * sizeof (guint32);
+  gboolean changed = FALSE;
+
+  for (int y = y0; y < y1; y++)
+    {
+      guint32 *row = (guint32 *) (void *) (data + (gsize) y * stride) + x0;
+
+      source_row (s, x0, y, x1 - x0, t->row);
+      if (memcmp (row, t->row, bytes) != 0)
+        {
+          memcpy (row, t->row, bytes);
+          changed = TRUE;
+        }
+    }
+  return changed;
+}
+
+static void
+shrink_tile (CreaseTiler *t, int c, int r)
+{
+  for (int k = 1; k < t->grid.n_levels; k++)
+    {
+      int xs, xe, ys, ye;
+
+      level_span (c * TILE, MIN ((c + 1) * TILE, t->grid.width), t->grid.width, k, &xs, &xe);
+      level_span (r * TILE, MIN ((r + 1) * TILE, t->grid.height), t->grid.height, k, &ys, &ye);
+      crease_surface_half_region (t->level[k - 1], t->level[k], xs, ys, xe, ye);
+    }
+}
+
+/* A tile of every level's pixels of tile (@c, @r), with its border. */
+static Tile *
+tile_new (CreaseTiler *t, int c, int r)
+{
+  Tile *tile = g_new0 (Tile, 1);
+
+  g_atomic_ref_count_init (&tile->refs);
+  tile->x0 = c * TILE;
+  tile->y0 = r * TILE;
+  tile->x1 = MIN (tile->x0 + TILE, t->grid.width);
+  tile->y1 = MIN (tile->y0 + TILE, t->grid.height);
+  for (int k = 0; k < t->grid.n_levels; k++)
+    {
+      cairo_surface_t *from = t->level[k];
+      int lw = cairo_image_surface_get_width (from), lh = cairo_image_surface_get_height (from);
+      int fs = cairo_image_surface_get_stride (from), xs, xe, ys, ye, ts;
+      const guint8 *src = cairo_image_surface_get_data (from);
+      guint8 *dst;
+
+      level_span (tile->x0, tile->x1, t->grid.width, k, &xs, &xe);
+      level_span (tile->y0, tile->y1, t->grid.height, k, &ys, &ye);
+      xs = MAX (0, xs - APRON);
+      ys = MAX (0, ys - APRON);
+      xe = MIN (lw, xe + APRON);
+      ye = MIN (lh, ye + APRON);
+      tile->level[k].surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, xe - xs, ye - ys);
+      tile->level[k].x = xs;
+      tile->level[k].y = ys;
+      ts = cairo_image_surface_get_stride (tile->level[k].surface);
+      dst = cairo_image_surface_get_data (tile->level[k].surface);
+      for (int y = ys; y < ye; y++)
+        memcpy (dst + (gsize) (y - ys) * ts, src + (gsize) y * fs + (gsize) xs * 4,
+                (gsize) (xe - xs) * 4);
+      cairo_surface_mark_dirty (tile->level[k].surface);
+    }
+  return tile;
+}
+
+/* Starts a grid of @width × @height at (@x, @y) of the frame: every tile to be made. */
+static void
+tiler_place (CreaseTiler *t, GdkTexture *base, int x, int y, int width, int height,
+             int frame_width, int frame_height, int n_levels)
+{
+  tiler_reset (t);
+  g_set_object (&t->base, base);
+  t->grid.x = x;
+  t->grid.y = y;
+  t->grid.width = width;
+  t->grid.height = height;
+  t->grid.frame_width = frame_width;
+  t->grid.frame_height = frame_height;
+  t->grid.cols = (width + TILE - 1) / TILE;
+  t->grid.rows = (height + TILE - 1) / TILE;
+  t->grid.n_levels = n_levels;
+  t->grid.tiles = g_new0 (Tile *, t->grid.cols * t->grid.rows);
+  for (int k = 0; k < n_levels; k++)
+    t->level[k] = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, level_size (width, k),
+                                              level_size (height, k));
+  g_free (t->row);
+  t->row = g_new (guint32, TILE);
+}
+
+static GdkTexture *
+handle_new (CreaseTiler *t)
+{
+  static const guint32 clear = 0;
+  g_autoptr (GBytes) bytes = g_bytes_new_static (&clear, sizeof clear);
+  GdkTexture *texture = gdk_memory_texture_new (1, 1, GDK_MEMORY_DEFAULT, bytes, sizeof clear);
+  Grid *g = g_memdup2 (&t->grid, sizeof *g);
+
+  g->tiles = g_new (Tile *, g->cols * g->rows);
+  for (int i = 0; i < g->cols * g->rows; i++)
+    g->tiles[i] = tile_ref (t->grid.tiles[i]);
+  g_object_set_data_full (G_OBJECT (texture), "crease-tiles", g, grid_free);
+  if (t->base != NULL)
+    {
+      g_object_set_data_full (G_OBJECT (texture), "crease-base", g_object_ref (t->base),
+                              g_object_unref);
+      g_object_set_data (G_OBJECT (texture), "crease-x", GINT_TO_POINTER (t->grid.x));
+      g_object_set_data (G_OBJECT (texture), "crease-y", GINT_TO_POINTER (t->grid.y));
+    }
+  return texture;
+}
+
+/* TRUE when tile (@c, @r) or one of its eight neighbours changed. */
+static gboolean
+near_changed (const CreaseTiler *t, const gboolean *changed, int c, int r)
+{
+  for (int j = MAX (0, r - 1); j <= MIN (t->grid.rows - 1, r + 1); j++)
+    for (int i = MAX (0, c - 1); i <= MIN (t->grid.cols - 1, c + 1); i++)
+      if (changed[j * t->grid.cols + i])
+        return TRUE;
+  return FALSE;
+}
+
+/* The grid of @s, only the tiles whose pixels changed anew; takes @s's references. */
+static GdkTexture *
+tiler_update (CreaseTiler *t, Source *s, gboolean fresh)
+{
+  int n = t->grid.cols * t->grid.rows;
+  g_autofree gboolean *changed = g_new0 (gboolean, n);
+  gboolean same_source = !fresh && (s->kind == SOURCE_LABELS ? s->labels == t->last.labels
+                                                             : s->image == t->last.image);
+
+  t->made = 0;
+  cairo_surface_flush (t->level[0]);
+  for (int r = 0; r < t->grid.rows && !same_source; r++)
+    for (int c = 0; c < t->grid.cols; c++)
+      {
+        int x0 = c * TILE, y0 = r * TILE;
+
+        if (out_of_reach (t, s, c, r))
+          continue;
+        if (!fresh && source_same (s, &t->last, x0, y0, x0 + TILE, y0 + TILE))
+          continue;
+        changed[r * t->grid.cols + c] = convert_tile (t, s, c, r) || fresh;
+      }
+  cairo_surface_mark_dirty (t->level[0]);
+  for (int i = 0; i < n; i++)
+    if (changed[i])
+      shrink_tile (t, i % t->grid.cols, i / t->grid.cols);
+  for (int i = 0; i < n; i++)
+    if (near_changed (t, changed, i % t->grid.cols, i / t->grid.cols)
+        && !out_of_reach (t, s, i % t->grid.cols, i / t->grid.cols))
+      {
+        tile_unref (t->grid.tiles[i]);
+        t->grid.tiles[i] = tile_new (t, i % t->grid.cols, i / t->grid.cols);
+        t->made++;
+      }
+  source_clear (&t->last);
+  t->last = *s;
+  if (t->made > 0 || t->texture == NULL)
+    {
+      g_clear_object (&t->texture);
+      t->texture = handle_new (t);
+    }
+  return g_object_ref (t->texture);
+}
+
+/* TRUE when the last grid is not the one asked for: every tile is made again. */
+static gboolean
+moved (CreaseTiler *t, const Source *s, GdkTexture *base, int x, int y, int width, int height,
+       int frame_width, int frame_height)
+{
+  return t->level[0] == NULL || t->base != base || t->grid.x != x || t->grid.y != y
+         || t->grid.width != width || t->grid.height != height
+         || t->grid.frame_width != frame_width || t->grid.frame_height != frame_height
+         || t->last.kind != s->kind || t->last.scale != s->scale || t->last.sx != s->sx
+         || t->last.sy != s->sy || t->last.sw != s->sw || t->last.sh != s->sh
+         || (s->image != NULL && t->last.image != NULL
+             && s->image->channels != t->last.image->channels);
+}
+
+static GdkTexture *
+tiler_image (CreaseTiler *t, GdkTexture *base, CreaseImage *image, SourceKind kind,
+             double scale, int x, int y)
+{
+  Source s = { kind, crease_image_ref (image), NULL, scale, 0, 0, image->width, image->height };
+  int fw = gdk_texture_get_width (base), fh = gdk_texture_get_height (base);
+  gboolean fresh = moved (t, &s, base, x, y, image->width, image->height, fw, fh);
+
+  g_return_val_if_fail (x >= 0 && y >= 0 && x + image->width <= fw && y + image->height <= fh,
+                        NULL);
+  if (fresh)
+    tiler_place (t, base, x, y, image->width, image->height, fw, fh,
+                 crease_pyramid_levels (image->width, image->height));
+  return tiler_update (t, &s, fresh);
+}
+
+GdkTexture *
+crease_tiler_image (CreaseTiler *t, GdkTexture *base, CreaseImage *image, int x, int y)
+{
+  return tiler_image (t, base, image, SOURCE_IMAGE, 0, x, y);
+}
+
+GdkTexture *
+crease_tiler_heat (CreaseTiler *t, GdkTexture *base, CreaseImage *plane, double scale, int x,
+                   int y)
+{
+  return tiler_image (t, base, plane, SOURCE_HEAT, scale, x, y);
+}
+
+GdkTexture *
+crease_tiler_labels (CreaseTiler *t, CreaseLabels *labels, int x, int y, int frame_width,
+                     int frame_height)
+{
+  Source s = { SOURCE_LABELS, NULL, crease_labels_ref (labels), 0, x, y, labels->width,
+               labels->height };
+  gboolean fresh = moved (t, &s, NULL, 0, 0, frame_width, frame_height, frame_width,
+                          frame_height);
+
+  /* The whole frame, as crease_texture_from_labels() of the pasted map: the same pyramid. */
+  if (fresh)
+    tiler_place (t, NULL, 0, 0, frame_width, frame_height, frame_width, frame_height,
+                 crease_pyramid_levels (frame_width, frame_height));
+  return tiler_update (t, &s, fresh);
+}
+
+static Grid *
+get_grid (GdkTexture *texture)
+{
+  return g_object_get_data (G_OBJECT (texture), "crease-tiles");
+}
+
+gboolean
+crease_texture_is_tiled (GdkTexture *texture)
+{
+  return texture != NULL && get_grid (texture) != NULL;
+}
+
+void
+crease_tiles_get_frame (GdkTexture *texture, int *frame_width, int *frame_height)
+{
+  Grid *g = get_grid (texture);
+
+  *frame_width = g->frame_width;
+  *frame_height = g->frame_height;
+}
+
+int
+crease_tiles_get_n (GdkTexture *texture)
+{
+  Grid *g = get_grid (texture);
+
+  return g->cols * g->rows;
+}
+
+cairo_surface_t *
+crease_tiles_get_surface (GdkTexture *texture, int i, int level)
+{
+  Grid *g = get_grid (texture);
+
+  g_return_val_if_fail (i >= 0 && i < g->cols * g->rows && level < g->n_levels, NULL);
+  return g->tiles[i] ? g->tiles[i]->level[level].surface : NULL;
+}
+
+cairo_surface_t *
+crease_tiles_flatten (GdkTexture *texture, int level, int *x, int *y)
+{
+  Grid *g = get_grid (texture);
+  cairo_surface_t *out = cairo_image_surface_create (CAIRO_FORMAT_ARGB32,
+                                                     level_size (g->width, level),
+                                                     level_size (g->height, level));
+  cairo_t *cr = cairo_create (out);
+
+  g_return_val_if_fail (level < g->n_levels, out);
+  cairo_set_operator (cr, CAIRO_OPERATOR_SOURCE);
+  for (int i = 0; i < g->cols * g->rows; i++)
+    {
+      Tile *t = g->tiles[i];
+      int xs, xe, ys, ye;
+
+      if (t == NULL)
+        continue;
+      level_span (t->x0, t->x1, g->width, level, &xs, &xe);
+      level_span (t->y0, t->y1, g->height, level, &ys, &ye);
+      cairo_set_source_surface (cr, t->level[level].surface, t->level[level].x,
+                                t->level[level].y);
+      cairo_rectangle (cr, xs, ys, xe - xs, ye - ys);
+      cairo_fill (cr);
+    }
+  cairo_destroy (cr);
+  *x = g->x;
+  *y = g->y;
+  return out;
+}
+
+/* The pyramid level to draw at view scale @scale: the finest no larger than twice the
+ * view, as crease_texture_get_surface() picks. */
+static int
+pick_level (const Grid *g, double scale)
+{
+  int k = 0;
+
+  while (k + 1 < g->n_levels && scale * (1 << (k + 1)) <= 1.0)
+    k++;
+  return k;
+}
+
+/* A tile's own rectangle in view coordinates: image pixel (x, y) is centred at (x, y);
+ * the grid's outer edges are not clipped, so that they blend into the frame as one
+ * picture's would. */
+static void
+tile_rect (const Grid *g, const Tile *t, const CreaseViewTransform *vt, int red,
+           double r[4])
+{
+  double far = 1e5;
+
+  r[0] = t->x0 > 0 ? vt->offset_x + vt->scale * ((g->x + t->x0) * red - 0.5) : -far;
+  r[1] = t->y0 > 0 ? vt->offset_y + vt->scale * ((g->y + t->y0) * red - 0.5) : -far;
+  r[2] = t->x1 < g->width ? vt->offset_x + vt->scale * ((g->x + t->x1) * red - 0.5) : far;
+  r[3] = t->y1 < g->height ? vt->offset_y + vt->scale * ((g->y + t->y1) * red - 0.5) : far;
+}
+
+/* Clips to the device pixels whose centres are in @r, so that neighbours share each
+ * pixel out exactly: neither is drawn twice, none is left out. */
+static void
+clip_device_pixels (cairo_t *cr, const double r[4])
+{
+  double x0 = r[0], y0 = r[1], x1 = r[2], y1 = r[3];
+  cairo_matrix_t m;
+
+  cairo_user_to_device (cr, &x0, &y0);
+  cairo_user_to_device (cr, &x1, &y1);
+  x0 = floor (x0 + 0.5);
+  y0 = floor (y0 + 0.5);
+  x1 = floor (x1 + 0.5);
+  y1 = floor (y1 + 0.5);
+  cairo_get_matrix (cr, &m);
+  cairo_identity_matrix (cr);
+  cairo_rectangle (cr, x0, y0, MAX (x1 - x0, 0), MAX (y1 - y0, 0));
+  cairo_set_matrix (cr, &m);
+  cairo_clip (cr);
+}
+
+void
+crease_tiles_draw (GdkTexture *texture, cairo_t *cr, const CreaseViewTransform *vt, double alpha)
+{
+  Grid *g = get_grid (texture);
+  int red = crease_texture_get_reduction (texture), k = pick_level (g, vt->scale * red);
+  int ls = red << k;
+  double r[4];
+
+  for (int i = 0; i < g->cols * g->rows; i++)
+    {
+      Tile *t = g->tiles[i];
+
+      if (t == NULL)
+        continue;
+      tile_rect (g, t, vt, red, r);
+      cairo_save (cr);
+      clip_device_pixels (cr, r);
+      cairo_translate (cr, vt->offset_x, vt->offset_y);
+      cairo_scale (cr, vt->scale, vt->scale);
+      cairo_translate (cr, (g->x + (t->level[k].x << k)) * red - 0.5,
+                       (g->y + (t->level[k].y << k)) * red - 0.5);
+      cairo_scale (cr, ls, ls);
+      cairo_set_source_surface (cr, t->level[k].surface, 0, 0);
+      /* Zoomed far in, show the pixels as they are (landmarks are placed on them). */
+      cairo_pattern_set_filter (cairo_get_source (cr), vt->scale * ls >= 4 ? CAIRO_FILTER_NEAREST
+                                                                           : CAIRO_FILTER_BILINEAR);
+      if (alpha < 1)
+        cairo_paint_with_alpha (cr, alpha);
+      else
+        cairo_paint (cr);
+      cairo_restore (cr);
+    }
+}
+
+void
+crease_tiles_append (GdkTexture *texture, GtkSnapshot *snapshot, const CreaseViewTransform *vt,
+                     double alpha)
+{
+  Grid *g = get_grid (texture);
+  int red = crease_texture_get_reduction (texture), k = pick_level (g, vt->scale * red);
+  int ls = red << k;
+  double r[4];
+
+  for (int i = 0; i < g->cols * g->rows; i++)
+    {
+      Tile *t = g->tiles[i];
+      TileLevel *l;
+
+      if (t == NULL)
+        continue;
+      l = &t->level[k];
+      if (l->texture == NULL)
+        l->texture = crease_texture_wrap_surface (l->surface);
+      tile_rect (g, t, vt, red, r);
+      gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (round (r[0]), round (r[1]),
+                                                             round (r[2]) - round (r[0]),
+                                                             round (r[3]) - round (r[1])));
+      gtk_snapshot_save (snapshot);
+      gtk_snapshot_translate (snapshot, &GRAPHENE_POINT_INIT (vt->offset_x, vt->offset_y));
+      gtk_snapshot_scale (snapshot, vt->scale, vt->scale);
+      if (alpha < 1)
+        gtk_snapshot_push_opacity (snapshot, alpha);
+      gtk_snapshot_append_texture (snapshot, l->texture,
+                                   &GRAPHENE_RECT_INIT ((g->x + (l->x << k)) * red - 0.5f,
+                                                        (g->y + (l->y << k)) * red - 0.5f,
+                                                        gdk_texture_get_width (l->texture) * ls,
+                                                        gdk_texture_get_height (l->texture) * ls));
+      if (alpha < 1)
+        gtk_snapshot_pop (snapshot);
+      gtk_snapshot_restore (snapshot);
+      gtk_snapshot_pop (snapshot);
+    }
+}

@@ -1,0 +1,267 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Tests of the result views' tile grids: only the tiles whose pixels changed are made
+ * again, every level shows the picture's own pyramid, and drawn at any zoom the grid is
+ * the picture drawn whole. No display needed. */
+#include "config.h"
+
+#include <math.h>
+
+#include "crease-palette.h"
+#include "crease-tiles.h"
+
+#define W 1100
+#define H 600
+#define FRAME_W 1300
+#define FRAME_H 800
+#define AT_X 131
+#define AT_Y 77
+
+static CreaseImage *
+random_image (GRand *rand, int channels)
+{
+  CreaseImage *image = crease_image_new (W, H, channels);
+
+  for (gsize i = 0; i < crease_image_n_pixels (image) * channels; i++)
+    image->data[i] = (float) g_rand_double_range (rand, -10, 265);
+  return image;
+}
+
+static CreaseImage *
+image_copy (const CreaseImage *image)
+{
+  CreaseImage *copy = crease_image_new (image->width, image->height, image->channels);
+
+  memcpy (copy->data, image->data, crease_image_n_pixels (image) * image->channels * sizeof (float));
+  return copy;
+}
+
+static void
+assert_surfaces_equal (cairo_surface_t *a, cairo_surface_t *b)
+{
+  int w = cairo_image_surface_get_width (a), h = cairo_image_surface_get_height (a);
+
+  g_assert_cmpint (w, ==, cairo_image_surface_get_width (b));
+  g_assert_cmpint (h, ==, cairo_image_surface_get_height (b));
+  cairo_surface_flush (a);
+  cairo_surface_flush (b);
+  for (int y = 0; y < h; y++)
+    g_assert_cmpmem (cairo_image_surface_get_data (a) + (gsize) y * cairo_image_surface_get_stride (a),
+                     w * 4,
+                     cairo_image_surface_get_data (b) + (gsize) y * cairo_image_surface_get_stride (b),
+                     w * 4);
+}
+
+/* Every level of the grid is the pyramid of a texture made afresh of @image. */
+static void
+assert_grid_shows (GdkTexture *grid, const CreaseImage *image)
+{
+  g_autoptr (GdkTexture) fresh = crease_texture_from_image (image);
+  int level, x, y;
+
+  for (int k = 0; k < 3; k++)
+    {
+      cairo_surface_t *flat = crease_tiles_flatten (grid, k, &x, &y);
+
+      assert_surfaces_equal (flat, crease_texture_get_surface (fresh, 1.0 / (1 << k), &level));
+      g_assert_cmpint (level, ==, 1 << k);
+      g_assert_cmpint (x, ==, AT_X);
+      g_assert_cmpint (y, ==, AT_Y);
+      cairo_surface_destroy (flat);
+    }
+}
+
+/* A change of a few pixels makes again their tile and the neighbours whose borders hold
+ * them, nothing else; a change below a grey level's rounding makes nothing. */
+static void
+test_changed_tiles (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (7);
+  g_autoptr (CreaseImage) frame = crease_image_new (FRAME_W, FRAME_H, 3);
+  g_autoptr (CreaseImage) a = random_image (rand, 3);
+  g_autoptr (CreaseImage) b = image_copy (a);
+  g_autoptr (CreaseImage) c = NULL;
+  g_autoptr (GdkTexture) base = crease_texture_from_image (frame);
+  g_autoptr (GdkTexture) ta = NULL, tb = NULL, tc = NULL;
+  CreaseTiler *tiler = crease_tiler_new ();
+  int n, cols = (W + CREASE_TILE_SIZE - 1) / CREASE_TILE_SIZE;
+
+  ta = crease_tiler_image (tiler, base, a, AT_X, AT_Y);
+  n = crease_tiles_get_n (ta);
+  g_assert_cmpint (n, ==, cols * ((H + CREASE_TILE_SIZE - 1) / CREASE_TILE_SIZE));
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, n);
+  assert_grid_shows (ta, a);
+
+  /* Inside tile (1, 1), away from its edges: its neighbours' borders do not reach it,
+   * yet they are made again too (a tile is made whenever a neighbour changed). */
+  b->data[(gsize) 300 * W + 400] = 10;                                   /* red */
+  b->data[2 * crease_image_n_pixels (b) + (gsize) 310 * W + 390] = 250;  /* blue */
+  tb = crease_tiler_image (tiler, base, b, AT_X, AT_Y);
+  g_assert_true (tb != ta);
+  assert_grid_shows (tb, b);
+  for (int i = 0; i < n; i++)
+    {
+      int dc = abs (i % cols - 1), dr = abs (i / cols - 1);
+      gboolean near = dc <= 1 && dr <= 1;
+
+      if (near)
+        g_assert_true (crease_tiles_get_surface (tb, i, 0) != crease_tiles_get_surface (ta, i, 0));
+      else
+        g_assert_true (crease_tiles_get_surface (tb, i, 0) == crease_tiles_get_surface (ta, i, 0));
+    }
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 9);
+
+  /* In the last column only: the tiles of two columns are made. */
+  c = image_copy (b);
+  c->data[(gsize) 5 * W + W - 1] += 100;
+  tc = crease_tiler_image (tiler, base, c, AT_X, AT_Y);
+  assert_grid_shows (tc, c);
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 4);
+  g_assert_true (crease_tiles_get_surface (tc, cols - 1, 0) != crease_tiles_get_surface (tb, cols - 1, 0));
+  g_assert_true (crease_tiles_get_surface (tc, n - 1, 0) == crease_tiles_get_surface (tb, n - 1, 0));
+
+  /* Floats that round to the same bytes: the same texture. */
+  g_clear_pointer (&b, crease_image_unref);
+  b = image_copy (c);
+  b->data[(gsize) 20 * W + 20] = roundf (b->data[(gsize) 20 * W + 20]) + 0.25f;
+  g_clear_object (&tb);
+  tb = crease_tiler_image (tiler, base, b, AT_X, AT_Y);
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 0);
+  g_assert_true (tb == tc);
+  crease_tiler_free (tiler);
+}
+
+/* The region map of the te grid stands for the pasted frame's: the same pyramid; tiles
+ * the map does not reach are transparent and not made. */
+static void
+test_labels_tiles (void)
+{
+  g_autoptr (CreaseLabels) te = crease_labels_new (W / 2, H / 3);
+  g_autoptr (CreaseLabels) pasted = crease_labels_new (2 * FRAME_W, 2 * FRAME_H);
+  g_autoptr (GdkTexture) grid = NULL, fresh = NULL;
+  CreaseTiler *tiler = crease_tiler_new ();
+  int level, x, y, empty = 0;
+
+  for (int j = 0; j < te->height; j++)
+    for (int i = 0; i < te->width; i++)
+      te->data[j * te->width + i] = (guint8) ((i / 7 + j / 5) % 4);
+  for (int j = 0; j < te->height; j++)
+    memcpy (pasted->data + (gsize) (AT_Y + j) * pasted->width + AT_X, te->data + j * te->width,
+            te->width);
+  grid = crease_tiler_labels (tiler, te, AT_X, AT_Y, pasted->width, pasted->height);
+  fresh = crease_texture_from_labels (pasted);
+  g_assert_cmpint (crease_texture_get_frame_width (grid), ==, pasted->width);
+  g_assert_cmpint (crease_texture_get_frame_height (grid), ==, pasted->height);
+  for (int k = 0; k < 4; k++)
+    {
+      cairo_surface_t *flat = crease_tiles_flatten (grid, k, &x, &y);
+
+      assert_surfaces_equal (flat, crease_texture_get_surface (fresh, 1.0 / (1 << k), &level));
+      cairo_surface_destroy (flat);
+    }
+  for (int i = 0; i < crease_tiles_get_n (grid); i++)
+    empty += crease_tiles_get_surface (grid, i, 0) == NULL;
+  g_assert_cmpint (empty, >, 0);
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, crease_tiles_get_n (grid) - empty);
+  crease_tiler_free (tiler);
+}
+
+/* @grid drawn as the canvas draws it, and the picture drawn whole, differ by at most
+ * @most in any channel. */
+static void
+compare_drawn (GdkTexture *grid, GdkTexture *whole, double scale, double ox, double oy,
+               double alpha, int most)
+{
+  const int vw = 640, vh = 480;
+  CreaseViewTransform vt = { .scale = scale, .offset_x = ox, .offset_y = oy };
+  cairo_surface_t *s[2];
+  int level, worst = 0, off = 0;
+
+  for (int k = 0; k < 2; k++)
+    {
+      cairo_t *cr;
+      cairo_surface_t *src;
+
+      s[k] = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, vw, vh);
+      cr = cairo_create (s[k]);
+      cairo_set_source_rgb (cr, 0.12, 0.12, 0.13);
+      cairo_paint (cr);
+      if (k == 0)
+        crease_tiles_draw (grid, cr, &vt, alpha);
+      else
+        {
+          /* The canvas's draw_picture of a picture of the te grid at (AT_X, AT_Y). */
+          src = crease_texture_get_surface (whole, scale, &level);
+          cairo_translate (cr, ox, oy);
+          cairo_scale (cr, scale, scale);
+          cairo_translate (cr, AT_X - 0.5, AT_Y - 0.5);
+          cairo_scale (cr, level, level);
+          cairo_set_source_surface (cr, src, 0, 0);
+          cairo_pattern_set_filter (cairo_get_source (cr), scale * level >= 4 ? CAIRO_FILTER_NEAREST
+                                                                              : CAIRO_FILTER_BILINEAR);
+          cairo_paint_with_alpha (cr, alpha);
+        }
+      cairo_destroy (cr);
+      cairo_surface_flush (s[k]);
+    }
+  for (int y = 0; y < vh; y++)
+    for (int x = 0; x < vw * 4; x++)
+      {
+        int d = abs (cairo_image_surface_get_data (s[0])[y * cairo_image_surface_get_stride (s[0]) + x]
+                     - cairo_image_surface_get_data (s[1])[y * cairo_image_surface_get_stride (s[1]) + x]);
+
+        worst = MAX (worst, d);
+        off += d > 0;
+      }
+  g_test_message ("scale %g offset (%g, %g): %d bytes differ, by at most %d", scale, ox, oy, off,
+                  worst);
+  g_assert_cmpint (worst, <=, most);
+  cairo_surface_destroy (s[0]);
+  cairo_surface_destroy (s[1]);
+}
+
+/* No seam at the tiles' edges: at zooms from 3 % to 800 % and fractional offsets, the
+ * grid draws what the whole picture draws, to the bit at a power of two. Elsewhere
+ * pixman steps its sample position from where each paint starts, in 16.16 fixed point,
+ * so a tile's samples and the whole picture's differ by a weight step (1/128) here and
+ * there: a level or two at most on this picture's contrast, wherever they fall. A seam
+ * (a tile's edge blended with the background, or a neighbour's pixel missing) differs
+ * by tens of levels. */
+static void
+test_no_seams (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (11);
+  g_autoptr (CreaseImage) frame = crease_image_new (FRAME_W, FRAME_H, 3);
+  g_autoptr (CreaseImage) image = crease_image_new (W, H, 3);
+  g_autoptr (GdkTexture) base = crease_texture_from_image (frame);
+  g_autoptr (GdkTexture) grid = NULL, whole = NULL;
+  CreaseTiler *tiler = crease_tiler_new ();
+  const double scales[] = { 1 / 32.0, 0.1, 0.26, 0.37, 0.5, 0.71, 1.0, 1.3, 2.0, 3.7, 8.0 };
+
+  for (gsize i = 0; i < crease_image_n_pixels (image) * 3; i++)
+    image->data[i] = (float) g_rand_double_range (rand, 100, 160);
+
+  grid = crease_tiler_image (tiler, base, image, AT_X, AT_Y);
+  whole = crease_texture_from_image (image);
+  for (guint i = 0; i < G_N_ELEMENTS (scales); i++)
+    {
+      double s = scales[i];
+      /* The view centred on the tile corner (256, 256) of the grid. */
+      double ox = 320 - s * (AT_X + 256 - 0.5) + 0.37, oy = 240 - s * (AT_Y + 256 - 0.5) + 0.61;
+
+      int most = s == exp2 (round (log2 (s))) ? 0 : 2;
+
+      compare_drawn (grid, whole, s, ox, oy, 1.0, most);
+      compare_drawn (grid, whole, s, ox, oy, 0.35, most);
+    }
+  crease_tiler_free (tiler);
+}
+
+int
+main (int argc, char **argv)
+{
+  g_test_init (&argc, &argv, NULL);
+  g_test_add_func ("/tiles/changed-tiles", test_changed_tiles);
+  g_test_add_func ("/tiles/labels", test_labels_tiles);
+  g_test_add_func ("/tiles/no-seams", test_no_seams);
+  return g_test_run ();
+}
