@@ -12,4 +12,8 @@ G_BEGIN_DECLS
 CreaseDawfSolver *crease_dawf_solver_new_full (const CreaseLabels *labels,
                                                gsize direct_limit, GError **error);
 
+/* How many components the last solve gave a kept solution of the same right-hand side
+ * instead of solving. */
+int crease_dawf_solver_reused (const CreaseDawfSolver *solver);
+
 G_END_DECLS

@@ -27,6 +27,17 @@
 #define CG_TOLERANCE 1e-7
 #define CG_MAX_ITERATIONS 200
 
+/* A right-hand side solved before and its solution. A solve of the same b, to the bit,
+ * gives the same x: the factor's solve always, multigrid's when it starts as this one did
+ * (from 0, or warm). */
+typedef struct {
+  double *b, *x;            /* n each; NULL while empty */
+  gboolean cold;            /* x solved from 0 (multigrid) */
+} Kept;
+
+/* A range-bounded run solves twice, with and without the bound: two kept. */
+#define N_KEPT 2
+
 /* One 8-connected component of BM: an independent system. */
 typedef struct {
   int n;                    /* unknowns */
@@ -34,8 +45,11 @@ typedef struct {
   cholmod_factor *factor;   /* the direct path, or */
   CreaseMultigrid *mg;      /* the iterative one */
   int iterations;           /* of its last solve */
+  gboolean reused;          /* its last solve gave a kept solution */
   gboolean warm;            /* x holds a solution of a nearby system (multigrid only) */
   cholmod_dense *b, *x, *y_work, *e_work;
+  Kept kept[N_KEPT];
+  int kept_next;            /* the slot the next solve replaces */
 } Component;
 
 struct _CreaseDawfSolver {
@@ -120,6 +134,11 @@ static void
 component_clear (Component *c, cholmod_common *common)
 {
   g_free (c->pixels);
+  for (int k = 0; k < N_KEPT; k++)
+    {
+      g_free (c->kept[k].b);
+      g_free (c->kept[k].x);
+    }
   crease_multigrid_free (c->mg);
   if (c->factor != NULL)
     cholmod_free_factor (&c->factor, common);
@@ -479,6 +498,9 @@ take_over (CreaseDawfSolver *solver, CreaseDawfSolver *previous)
       c->x = g_steal_pointer (&old->x);
       c->y_work = g_steal_pointer (&old->y_work);
       c->e_work = g_steal_pointer (&old->e_work);
+      memcpy (c->kept, old->kept, sizeof c->kept);
+      memset (old->kept, 0, sizeof old->kept);
+      c->kept_next = old->kept_next;
     }
 }
 
@@ -631,6 +653,17 @@ crease_dawf_solver_matches (const CreaseDawfSolver *solver, const CreaseLabels *
   return TRUE;
 }
 
+int
+crease_dawf_solver_reused (const CreaseDawfSolver *solver)
+{
+  int count = 0;
+
+  g_return_val_if_fail (solver != NULL, 0);
+  for (int c = 0; c < solver->n_components; c++)
+    count += solver->components[c].reused;
+  return count;
+}
+
 gsize
 crease_dawf_solver_unknowns (const CreaseDawfSolver *solver)
 {
@@ -679,16 +712,46 @@ typedef struct {
   const float *sn, *se, *lambda;
 } SolveData;
 
-static gboolean
-solve_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common, gpointer data)
+/* A kept solution of the b in c->b that this solve may give instead of solving:
+ * the factor's for the same b; multigrid's when it was solved from 0, or this solve
+ * starts warm (a solution of b is then as good a start as any, and the stop is met). */
+static const Kept *
+find_kept (const Component *c, gboolean cold)
 {
-  SolveData *d = data;
+  for (int k = 0; k < N_KEPT; k++)
+    {
+      const Kept *kept = &c->kept[k];
 
-  assemble_rhs (solver, c, d->sn, d->se, d->lambda, c->b->x);
+      if (kept->b == NULL || (c->mg != NULL && cold && !kept->cold))
+        continue;
+      if (memcmp (kept->b, c->b->x, sizeof (double) * c->n) == 0)
+        return kept;
+    }
+  return NULL;
+}
+
+static void
+keep_solution (Component *c, gboolean cold)
+{
+  Kept *kept = &c->kept[c->kept_next];
+
+  if (kept->b == NULL)
+    {
+      kept->b = g_new (double, c->n);
+      kept->x = g_new (double, c->n);
+    }
+  memcpy (kept->b, c->b->x, sizeof (double) * c->n);
+  memcpy (kept->x, c->x->x, sizeof (double) * c->n);
+  kept->cold = cold;
+  c->kept_next = (c->kept_next + 1) % N_KEPT;
+}
+
+static gboolean
+solve_component (CreaseDawfSolver *solver, Component *c, gboolean cold, cholmod_common *common)
+{
   if (c->mg != NULL)
     {
-      c->iterations = crease_multigrid_solve_full (c->mg, c->b->x, c->x->x,
-                                                   solver->warm_starts && c->warm,
+      c->iterations = crease_multigrid_solve_full (c->mg, c->b->x, c->x->x, !cold,
                                                    solver->cancellable, CG_TOLERANCE,
                                                    CG_MAX_ITERATIONS);
       c->warm = c->iterations >= 0;
@@ -698,6 +761,34 @@ solve_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common, gpoin
     return FALSE;
   return cholmod_solve2 (CHOLMOD_A, c->factor, c->b, NULL, &c->x, NULL, &c->y_work,
                          &c->e_work, common);
+}
+
+static gboolean
+solve_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common, gpointer data)
+{
+  SolveData *d = data;
+  gboolean cold = c->mg == NULL || !(solver->warm_starts && c->warm);
+  const Kept *kept;
+
+  assemble_rhs (solver, c, d->sn, d->se, d->lambda, c->b->x);
+  kept = find_kept (c, cold);
+  if (kept != NULL)
+    {
+      if (c->x == NULL)
+        c->x = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
+      if (c->x == NULL)
+        return FALSE;
+      memcpy (c->x->x, kept->x, sizeof (double) * c->n);
+      c->iterations = 0;
+      c->warm = c->mg != NULL;
+      c->reused = TRUE;
+      return TRUE;
+    }
+  c->reused = FALSE;
+  if (!solve_component (solver, c, cold, common))
+    return FALSE;
+  keep_solution (c, cold);
+  return TRUE;
 }
 
 gboolean

@@ -47,7 +47,10 @@ int crease_dawf_solver_components (const CreaseDawfSolver *solver);
 
 /* doc/algorithm.md §5 eqs. 3-6. @sn, @se, @tn: Y planes on the solver's grid; @lambda: per-pixel
  * lambda(i,j) (crease_lambda_map), read on BM only. Writes Y_te into @y_out: tn outside
- * BM, the least-squares solution on BM. All arrays width * height floats. */
+ * BM, the least-squares solution on BM. All arrays width * height floats. A component
+ * whose right-hand side is one of its last two solved, to the bit, is given that solution
+ * again (the same a solve would give: a multigrid solution found warm is not given to a
+ * solve from 0). */
 gboolean crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
                             const float *tn, const float *lambda, float *y_out,
                             GError **error);

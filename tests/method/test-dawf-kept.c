@@ -1,0 +1,189 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Tests for the DaWF solver's kept solutions: a component whose right-hand side is the
+ * same to the bit is given its last solution, and the result equals a fresh solver's. */
+#include "config.h"
+
+#include <string.h>
+
+#include "crease-dawf-private.h"
+
+static const gsize DIRECT = G_MAXSIZE, ITERATIVE = 0;
+
+#define W 200
+#define H 140
+#define N ((gsize) W * H)
+
+typedef struct {
+  CreaseLabels *labels;
+  float *sn, *se, *tn, *lambda, *y, *y_fresh;
+} Fixture;
+
+static void
+fixture_init (Fixture *f)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (41);
+
+  f->labels = crease_labels_new (W, H);
+  f->sn = g_new (float, N);
+  f->se = g_new (float, N);
+  f->tn = g_new (float, N);
+  f->lambda = g_new (float, N);
+  f->y = g_new (float, N);
+  f->y_fresh = g_new (float, N);
+  for (gsize i = 0; i < N; i++)
+    {
+      f->sn[i] = (float) g_rand_double_range (rand, 0, 255);
+      f->tn[i] = (float) g_rand_double_range (rand, 0, 255);
+      f->se[i] = f->sn[i] + (float) g_rand_double_range (rand, -30, 30);
+      f->lambda[i] = (float) g_rand_double_range (rand, 0.3, 2.0);
+    }
+  /* Three regions far apart, 4 000 unknowns each: x in [10, 50), [80, 120), [150, 190). */
+  for (int y = 20; y < 120; y++)
+    for (int x = 0; x < W; x++)
+      if ((x >= 10 && x < 50) || (x >= 80 && x < 120) || (x >= 150 && x < 190))
+        f->labels->data[y * W + x] = 1 + x / 70;
+}
+
+static void
+fixture_clear (Fixture *f)
+{
+  crease_labels_free (f->labels);
+  g_free (f->sn);
+  g_free (f->se);
+  g_free (f->tn);
+  g_free (f->lambda);
+  g_free (f->y);
+  g_free (f->y_fresh);
+}
+
+/* Solves with @solver, expecting @reused components to be given their kept solution, and
+ * compares with a fresh solver of the same path, to the bit. */
+static void
+solve_and_compare (Fixture *f, CreaseDawfSolver *solver, gsize limit, int reused)
+{
+  g_autoptr (CreaseDawfSolver) fresh = crease_dawf_solver_new_full (f->labels, limit, NULL);
+  g_autoptr (GError) error = NULL;
+
+  g_assert_true (crease_dawf_solve (solver, f->sn, f->se, f->tn, f->lambda, f->y, &error));
+  g_assert_no_error (error);
+  g_assert_cmpint (crease_dawf_solver_reused (solver), ==, reused);
+  g_assert_true (crease_dawf_solve (fresh, f->sn, f->se, f->tn, f->lambda, f->y_fresh, &error));
+  g_assert_cmpint (crease_dawf_solver_reused (fresh), ==, 0);
+  g_assert_true (memcmp (f->y, f->y_fresh, N * sizeof (float)) == 0);
+}
+
+/* Each input a component's right-hand side reads, changed for one component, has only
+ * that one solved again: F_se beside it (a known neighbour, outside BM), λ inside it. tn
+ * is not in the right-hand side, so a new tn keeps every solution. */
+static void
+test_changed_inputs (gconstpointer data)
+{
+  gsize limit = *(const gsize *) data;
+  Fixture f;
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+
+  fixture_init (&f);
+  solver = crease_dawf_solver_new_full (f.labels, limit, NULL);
+  g_assert_nonnull (solver);
+  g_assert_cmpint (crease_dawf_solver_components (solver), ==, 3);
+  solve_and_compare (&f, solver, limit, 0);
+  solve_and_compare (&f, solver, limit, 3);
+  f.se[60 * W + 79] += 4.0f;
+  solve_and_compare (&f, solver, limit, 2);
+  f.lambda[70 * W + 170] *= 1.5f;
+  solve_and_compare (&f, solver, limit, 2);
+  for (gsize i = 0; i < N; i++)
+    f.tn[i] = 255.0f - f.tn[i];
+  solve_and_compare (&f, solver, limit, 3);
+  fixture_clear (&f);
+}
+
+/* A run bounded in range solves each run twice, with λ and with a lowered λ: both are
+ * kept, so the next run with the same two solves neither again. */
+static void
+test_two_kept (gconstpointer data)
+{
+  gsize limit = *(const gsize *) data;
+  Fixture f;
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  g_autofree float *lowered = NULL;
+
+  fixture_init (&f);
+  solver = crease_dawf_solver_new_full (f.labels, limit, NULL);
+  solve_and_compare (&f, solver, limit, 0);
+  lowered = g_memdup2 (f.lambda, N * sizeof (float));
+  for (gsize i = 0; i < N; i++)
+    f.lambda[i] *= f.labels->data[i] == 2 ? 0.5f : 1.0f;
+  solve_and_compare (&f, solver, limit, 2);
+  memcpy (f.lambda, lowered, N * sizeof (float));
+  solve_and_compare (&f, solver, limit, 3);
+  fixture_clear (&f);
+}
+
+/* A warm multigrid solve stops near, not at, what a solve from 0 gives: an exact solve
+ * (warm starts off) of the same right-hand side solves again, from 0. */
+static void
+test_warm_not_kept_cold (void)
+{
+  Fixture f;
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+
+  fixture_init (&f);
+  solver = crease_dawf_solver_new_full (f.labels, ITERATIVE, NULL);
+  solve_and_compare (&f, solver, ITERATIVE, 0);
+  crease_dawf_solver_set_warm_starts (solver, TRUE);
+  f.lambda[50 * W + 30] *= 1.5f;
+  g_assert_true (crease_dawf_solve (solver, f.sn, f.se, f.tn, f.lambda, f.y, NULL));
+  g_assert_cmpint (crease_dawf_solver_reused (solver), ==, 2);
+  crease_dawf_solver_set_warm_starts (solver, FALSE);
+  solve_and_compare (&f, solver, ITERATIVE, 2);
+  /* And a solution from 0 is as good a warm start as any. */
+  crease_dawf_solver_set_warm_starts (solver, TRUE);
+  g_assert_true (crease_dawf_solve (solver, f.sn, f.se, f.tn, f.lambda, f.y, NULL));
+  g_assert_cmpint (crease_dawf_solver_reused (solver), ==, 3);
+  fixture_clear (&f);
+}
+
+/* The kept solutions move with their components to the solver of an edited map (whose
+ * edited component is solved by multigrid: compared on the others). */
+static void
+test_kept_across_edit (void)
+{
+  Fixture f;
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  g_autoptr (CreaseDawfSolver) fresh = NULL;
+  CreaseDawfSolver *next;
+
+  fixture_init (&f);
+  solver = crease_dawf_solver_new_full (f.labels, DIRECT, NULL);
+  solve_and_compare (&f, solver, DIRECT, 0);
+  for (int y = 50; y < 58; y++)
+    for (int x = 117; x < 121; x++)
+      f.labels->data[y * W + x] = 2;
+  next = crease_dawf_solver_new_from (f.labels, solver, TRUE, NULL);
+  g_assert_nonnull (next);
+  crease_dawf_solver_free (g_steal_pointer (&solver));
+  solver = next;
+  g_assert_true (crease_dawf_solve (solver, f.sn, f.se, f.tn, f.lambda, f.y, NULL));
+  g_assert_cmpint (crease_dawf_solver_reused (solver), ==, 2);
+  fresh = crease_dawf_solver_new_full (f.labels, DIRECT, NULL);
+  g_assert_true (crease_dawf_solve (fresh, f.sn, f.se, f.tn, f.lambda, f.y_fresh, NULL));
+  for (gsize i = 0; i < N; i++)
+    if (f.labels->data[i] != 2)
+      g_assert_true (memcmp (&f.y[i], &f.y_fresh[i], sizeof (float)) == 0);
+  fixture_clear (&f);
+}
+
+int
+main (int argc, char **argv)
+{
+  g_test_init (&argc, &argv, NULL);
+  g_test_add_data_func ("/dawf-kept/direct/changed-inputs", &DIRECT, test_changed_inputs);
+  g_test_add_data_func ("/dawf-kept/iterative/changed-inputs", &ITERATIVE,
+                        test_changed_inputs);
+  g_test_add_data_func ("/dawf-kept/direct/two-kept", &DIRECT, test_two_kept);
+  g_test_add_data_func ("/dawf-kept/iterative/two-kept", &ITERATIVE, test_two_kept);
+  g_test_add_func ("/dawf-kept/warm-not-kept-cold", test_warm_not_kept_cold);
+  g_test_add_func ("/dawf-kept/kept-across-edit", test_kept_across_edit);
+  return g_test_run ();
+}
