@@ -280,6 +280,114 @@ test_unusable (void)
   g_assert_true (isnan (l->points[62].y));
 }
 
+/* The upper lip's mean thickness at 50-52 across the axis, from the inner lip's polyline
+ * 60-64 at their columns, times IOD (the same measure as crease_lips_hold_upper's, here
+ * for a face not turned: t is y). */
+static double
+upper_thickness (const CreaseLandmarks *l)
+{
+  static const int inner[] = { 60, 61, 62, 63, 64 };
+  double sum = 0;
+
+  for (int i = 50; i <= 52; i++)
+    for (int k = 0; k < 4; k++)
+      {
+        CreasePoint a = l->points[inner[k]], b = l->points[inner[k + 1]];
+
+        if (l->points[i].x >= a.x && l->points[i].x <= b.x && b.x > a.x)
+          {
+            sum += a.y + (b.y - a.y) * (l->points[i].x - a.x) / (b.x - a.x) - l->points[i].y;
+            break;
+          }
+      }
+  return sum / 3 / crease_landmarks_iod (l);
+}
+
+/* The refined landmarks of one photo of tests/data, as the pipeline has them before the
+ * hold. */
+static CreaseLandmarks *
+refined (const char *kind, const char *id)
+{
+  g_autofree char *pts = g_strdup_printf ("%s/%s.pts", kind, id);
+  g_autoptr (CreaseImage) photo = load_photo (kind, id);
+  CreaseLandmarks *l = load_face (pts);
+
+  crease_lips_refine (l, photo, CREASE_REPAIR_SOURCE_EXPRESSION, NULL);
+  g_assert_true (crease_landmarks_repair (l, photo->width, photo->height,
+                                          CREASE_REPAIR_SOURCE_EXPRESSION, NULL, NULL));
+  return l;
+}
+
+/* Every smile of tests/data (092's beard and 119's stubble among them) keeps its upper
+ * lip bit for bit against its own neutral. */
+static void
+test_upper_left_alone (void)
+{
+  const char *ids[] = { "002", "030", "092", "119", "136" };
+
+  for (guint k = 0; k < G_N_ELEMENTS (ids); k++)
+    {
+      g_autoptr (CreaseLandmarks) sn = refined ("neutral", ids[k]);
+      g_autoptr (CreaseLandmarks) se = refined ("smiling", ids[k]);
+      g_autoptr (CreaseLandmarks) l = crease_landmarks_copy (se);
+      g_autoptr (GArray) repairs = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
+
+      g_test_message ("%s: upper lip %.3f IOD in the neutral, %.3f in the smile", ids[k],
+                      upper_thickness (sn), upper_thickness (se));
+      g_assert_false (crease_lips_hold_upper (sn, l, CREASE_REPAIR_SOURCE_EXPRESSION, repairs));
+      g_assert_cmpuint (repairs->len, ==, 0);
+      g_assert_true (crease_landmarks_equal (l, se));
+    }
+}
+
+/* 136's smile with its outer upper lip 49-53 drawn 0.07 IOD too high (as dlib drew London
+ * 140's on the skin under his moustache): the points go back down across the axis to the
+ * neutral's thickness, within 0.02 IOD of where dlib put them; nothing else moves; a
+ * second pass leaves them. */
+static void
+test_upper_held (void)
+{
+  g_autoptr (CreaseLandmarks) sn = refined ("neutral", "136");
+  g_autoptr (CreaseLandmarks) se = refined ("smiling", "136");
+  g_autoptr (CreaseLandmarks) l = crease_landmarks_copy (se);
+  g_autoptr (CreaseLandmarks) once = NULL;
+  g_autoptr (GArray) repairs = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
+  double iod = crease_landmarks_iod (se), nx, ny, dx, dy;
+  const CreaseRepair *r;
+
+  lip_normal (se, &nx, &ny);
+  for (int i = 49; i <= 53; i++)
+    {
+      l->points[i].x -= 0.07 * iod * nx;
+      l->points[i].y -= 0.07 * iod * ny;
+    }
+  g_test_message ("upper lip: neutral %.3f, smile %.3f, pushed %.3f IOD", upper_thickness (sn),
+                  upper_thickness (se), upper_thickness (l));
+  g_assert_true (crease_lips_hold_upper (sn, l, CREASE_REPAIR_SOURCE_EXPRESSION, repairs));
+  g_test_message ("held: %.4f IOD", upper_thickness (l));
+  g_assert_cmpfloat (fabs (upper_thickness (l) - upper_thickness (sn)), <, 0.002);
+  for (int i = 0; i < l->n; i++)
+    {
+      dx = l->points[i].x - se->points[i].x;
+      dy = l->points[i].y - se->points[i].y;
+      if (i >= 49 && i <= 53)
+        {
+          g_assert_cmpfloat (hypot (dx, dy), <, 0.02 * iod);
+          g_assert_cmpfloat (fabs (dx * ny - dy * nx), <, 1e-6 * iod);   /* across only */
+        }
+      else
+        g_assert_true (dx == 0 && dy == 0);
+    }
+  g_assert_cmpuint (repairs->len, ==, 1);
+  r = &g_array_index (repairs, CreaseRepair, 0);
+  g_assert_cmpint (r->part, ==, CREASE_PART_MOUTH);
+  g_assert_cmpint (r->n_landmarks, ==, 5);
+  g_assert_cmpfloat (r->moved_iod, >, 0.05);
+  once = crease_landmarks_copy (l);
+  g_assert_false (crease_lips_hold_upper (sn, l, CREASE_REPAIR_SOURCE_EXPRESSION, NULL));
+  g_assert_true (crease_landmarks_equal (l, once));
+}
+
 int
 main (int argc, char **argv)
 {
@@ -292,5 +400,7 @@ main (int argc, char **argv)
                         test_outer_off_hair);
   g_test_add_func ("/lip-refine/outer-clean-skin-stays", test_outer_clean_skin_stays);
   g_test_add_func ("/lip-refine/unusable", test_unusable);
+  g_test_add_func ("/lip-refine/upper-left-alone", test_upper_left_alone);
+  g_test_add_func ("/lip-refine/upper-held", test_upper_held);
   return g_test_run ();
 }

@@ -32,6 +32,12 @@
 #define THINNEST 0.02         /* times IOD: a lip stays this thick outside the inner lip */
 #define EDGE_ROOM (SKIN_FAR + 0.02)
 
+/* The expression's upper lip against the neutral's (doc/algorithm.md §1): over the London
+ * set a smile's upper lip is 0.63-1.11 times as thick as the neutral's (+0.009 IOD at
+ * most), except 140's, drawn on the pale skin under his moustache (1.99, +0.069 IOD). */
+#define SWELL_RATIO 1.3
+#define SWELL_MIN 0.02        /* times IOD */
+
 /* The mouth in the frame of the inner corners: s along 60 -> 64 from 60, t across it
  * (down the face), both in pixels; Y and V = R - Y of the outer lip's box. */
 typedef struct {
@@ -466,4 +472,57 @@ crease_lips_refine (CreaseLandmarks *landmarks, const CreaseImage *photo,
   moved = crease_repairs_add_moved (repairs, image, before, landmarks, iod) > 0;
   crease_image_unref (m.yuv);
   return moved;
+}
+
+/* The upper lip's mean thickness at 50-52 across the axis 60 -> 64, in pixels, with @m's
+ * frame set from @l; FALSE when the inner corners coincide. */
+static gboolean
+upper_thickness (const CreaseLandmarks *l, Mouth *m, double *thickness)
+{
+  const CreasePoint *p = l->points;
+  double dx = p[64].x - p[60].x, dy = p[64].y - p[60].y, len = hypot (dx, dy);
+
+  if (!(len > 0) || !isfinite (len))
+    return FALSE;
+  m->o = p[60];
+  m->ux = dx / len;
+  m->uy = dy / len;
+  mouth_frame (m, p);
+  *thickness = 0;
+  for (int i = 50; i <= 52; i++)
+    *thickness += (curve_at (m, inner_upper, 5, m->st[i - 48].x) - m->st[i - 48].y) / 3;
+  return TRUE;
+}
+
+gboolean
+crease_lips_hold_upper (const CreaseLandmarks *neutral, CreaseLandmarks *expression,
+                        CreaseRepairImage image, GArray *repairs)
+{
+  g_autoptr (CreaseLandmarks) before = NULL;
+  Mouth mn = { { 0, 0 } }, me = { { 0, 0 } };
+  double iod_n, iod_e, tn, te, keep;
+
+  g_return_val_if_fail (neutral != NULL && expression != NULL, FALSE);
+  iod_n = crease_landmarks_iod (neutral);
+  iod_e = crease_landmarks_iod (expression);
+  if (!(iod_n >= CREASE_MIN_IOD) || !isfinite (iod_n) || !(iod_e >= CREASE_MIN_IOD)
+      || !isfinite (iod_e) || !upper_thickness (neutral, &mn, &tn)
+      || !upper_thickness (expression, &me, &te))
+    return FALSE;
+  tn /= iod_n;
+  te /= iod_e;
+  g_debug ("lip hold: upper lip %.3f IOD in the neutral, %.3f in the expression", tn, te);
+  if (!(tn > 0) || !(te > SWELL_RATIO * tn) || !(te - tn > SWELL_MIN))
+    return FALSE;
+  keep = tn / te;
+  before = crease_landmarks_copy (expression);
+  for (int i = 49; i <= 53; i++)
+    {
+      CreasePoint q = me.st[i - 48];
+      double t_in = curve_at (&me, inner_upper, 5, q.x);
+
+      if (t_in > q.y)
+        expression->points[i] = to_image (&me, q.x, t_in - (t_in - q.y) * keep);
+    }
+  return crease_repairs_add_moved (repairs, image, before, expression, iod_e) > 0;
 }

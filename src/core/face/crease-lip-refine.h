@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* doc/algorithm.md §1: the inner lip of a closed mouth put on the photo's line between
- * the lips when the detector drew it open, and an outer lip drawn round a beard or a
- * moustache put back on the lip's edge. */
+ * the lips when the detector drew it open, an outer lip drawn round a beard or a
+ * moustache put back on the lip's edge, and an expression's upper lip drawn far thicker
+ * than its neutral's held to the neutral's thickness. */
 #pragma once
 
 #include "crease-image.h"
@@ -26,5 +27,18 @@ G_BEGIN_DECLS
  * Run it before crease_landmarks_repair(). */
 gboolean crease_lips_refine (CreaseLandmarks *landmarks, const CreaseImage *photo,
                              CreaseRepairImage image, GArray *repairs);
+
+/* An expression's outer upper lip (49-53) drawn far thicker than its neutral's: a smile
+ * stretches the upper lip, and over the London set it comes out 0.63-1.11 times as thick
+ * as in the neutral, while a detector that puts the outer lip on pale skin under a
+ * moustache makes it twice as thick. When the mean thickness at 50-52 across the axis
+ * 60-64 (from the inner lip 60-64, in each photo's IOD) of @expression is more than 1.3
+ * times @neutral's and more than 0.02 IOD over it, the five points move across the axis
+ * towards the inner lip, each by the share that gives the neutral's thickness; the
+ * corners and the inner lip stay. Run it on the refined landmarks of both
+ * (crease_lips_refine()). Appends a CreaseRepair of @image to @repairs (may be NULL);
+ * returns TRUE when it moved points. */
+gboolean crease_lips_hold_upper (const CreaseLandmarks *neutral, CreaseLandmarks *expression,
+                                 CreaseRepairImage image, GArray *repairs);
 
 G_END_DECLS

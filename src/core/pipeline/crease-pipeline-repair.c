@@ -24,16 +24,21 @@ crease_pipeline_run_repairs (CreasePipeline *p, CreaseResult *result, GError **e
 
   for (int i = 0; i < 3; i++)
     {
-      guint64 keys[] = { p->input_landmarks[i].out, p->input_image[i].out };
+      /* The source expression's upper lip is held against the neutral's (§1). */
+      guint64 keys[] = { p->input_landmarks[i].out, p->input_image[i].out,
+                         p->input_landmarks[CREASE_ROLE_SN].out, p->input_image[CREASE_ROLE_SN].out };
       CreaseLandmarks *repaired;
 
-      if (!crease_stage_stale (&p->repair_stage[i], keys, 2))
+      if (!crease_stage_stale (&p->repair_stage[i], keys, i == CREASE_ROLE_SE ? 4 : 2))
         continue;
       g_clear_pointer (&p->repaired[i], crease_landmarks_free);
       g_clear_pointer (&p->input_repairs[i], g_array_unref);
       p->input_repairs[i] = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
       repaired = crease_landmarks_copy (p->landmarks[i]);
       crease_lips_refine (repaired, p->image[i], (CreaseRepairImage) i, p->input_repairs[i]);
+      if (i == CREASE_ROLE_SE && p->repaired[CREASE_ROLE_SN] != NULL)
+        crease_lips_hold_upper (p->repaired[CREASE_ROLE_SN], repaired, (CreaseRepairImage) i,
+                                p->input_repairs[i]);
       if (!crease_landmarks_repair (repaired, p->image[i]->width, p->image[i]->height,
                                     (CreaseRepairImage) i, p->input_repairs[i], error))
         {

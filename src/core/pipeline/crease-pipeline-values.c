@@ -645,6 +645,8 @@ source_boxes (const CreaseInputs *in, const int size[2][2], CreaseRect box[2])
     {
       if (in->image[i] != NULL)
         crease_lips_refine (repaired[i], in->image[i], (CreaseRepairImage) i, NULL);
+      if (i == CREASE_ROLE_SE)
+        crease_lips_hold_upper (repaired[CREASE_ROLE_SN], repaired[i], (CreaseRepairImage) i, NULL);
       if (!crease_landmarks_repair (repaired[i], size[i][0], size[i][1],
                                     (CreaseRepairImage) i, NULL, NULL))
         return FALSE;
