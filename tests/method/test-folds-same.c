@@ -182,7 +182,7 @@ filter_same (const char *lanes)
       want = g_new (float, (gsize) b->width * b->height);
       plain_folds (crop, b->width, b->height, 234.1, &params, want);
       crease_folds_filter_box (d, w, h, b, 234.1, &params, got);
-      crease_folds_filter_box_kept (d, w, h, b, 234.1, &params, &scratch, kept);
+      crease_folds_filter_box_kept (d, w, h, b, 234.1, &params, NULL, &scratch, kept);
       g_assert_true (memcmp (kept, got, (gsize) w * h * sizeof (float)) == 0);
       for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++)
@@ -211,6 +211,64 @@ test_filter_same_sse2 (void)
   filter_same ("4");
 }
 
+/* Mostly texture, with faint rings: a gate between nothing kept and all kept, where a
+ * wrong S or direction near the pixels read shows. */
+static float *
+textured_plane (int w, int h, guint32 seed)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (seed);
+  float *p = g_new (float, (gsize) w * h);
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      p[(gsize) y * w + x] = (float) (4.5 * sin (hypot (x - 0.4 * w, y - 0.6 * h) / 3.0)
+                                      + g_rand_double_range (rand, -10.0, 10.0));
+  return p;
+}
+
+/* Filtered for the pixels a map's regions read (a drag's preview), the output is the
+ * whole filtering's to the byte on the painted pixels and their eight neighbours: regions
+ * of several shapes, one at the box's edge, one a single pixel, and a thin line. */
+static void
+test_filter_read (void)
+{
+  const int w = 811, h = 700;
+  const CreaseRect box = { 93, 71, 645, 470 };
+  g_autofree float *d = textured_plane (w, h, 5);
+  g_autofree float *whole = g_new (float, (gsize) w * h), *got = g_new (float, (gsize) w * h);
+  g_autoptr (CreaseLabels) read = crease_labels_new (w, h);
+  CreaseFoldsScratch scratch = { NULL, 0, NULL, 0 };
+  CreaseFoldsParams params;
+  int checked = 0;
+
+  crease_folds_params_init (&params);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      if (hypot (x - 300, y - 250) < 40 || (x >= 93 && x < 130 && y >= 300 && y < 340)
+          || (x == 500 && y == 400) || (y == 450 && x >= 350 && x < 600))
+        read->data[(gsize) y * w + x] = 1 + (x > 400);
+  crease_folds_filter_box (d, w, h, &box, 234.1, &params, whole);
+  crease_folds_filter_box_kept (d, w, h, &box, 234.1, &params, read, &scratch, got);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        gboolean near = FALSE;
+
+        for (int dy = -1; dy <= 1; dy++)
+          for (int dx = -1; dx <= 1; dx++)
+            near |= x + dx >= 0 && x + dx < w && y + dy >= 0 && y + dy < h
+                    && read->data[(gsize) (y + dy) * w + x + dx] != 0;
+        if (!near)
+          continue;
+        checked++;
+        if (memcmp (&got[(gsize) y * w + x], &whole[(gsize) y * w + x], sizeof (float)) != 0)
+          g_error ("(%d, %d) is %.9g filtered for the regions, %.9g filtered whole", x, y,
+                   got[(gsize) y * w + x], whole[(gsize) y * w + x]);
+      }
+  g_assert_cmpint (checked, >, 5000);
+  crease_folds_scratch_clear (&scratch);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -218,5 +276,6 @@ main (int argc, char **argv)
   g_test_add_func ("/folds-same/blur-bands", test_blur_bands);
   g_test_add_func ("/folds-same/filter", test_filter_same);
   g_test_add_func ("/folds-same/filter-sse2", test_filter_same_sse2);
+  g_test_add_func ("/folds-same/filter-read", test_filter_read);
   return g_test_run ();
 }

@@ -333,6 +333,17 @@ test_folds_stroke (void)
 }
 
 static CreaseResult *
+live_run (CreasePipeline *live, const CreaseInputs *in, CreaseMethods methods,
+          CreaseRunFlags flags)
+{
+  g_autoptr (GError) error = NULL;
+  CreaseResult *result = crease_pipeline_run (live, in, methods, flags, NULL, &error);
+
+  g_assert_no_error (error);
+  return result;
+}
+
+static CreaseResult *
 run_flags (CreasePipeline *live, const CreaseInputs *in, CreaseRunFlags flags)
 {
   g_autoptr (GError) error = NULL;
@@ -457,6 +468,50 @@ cancel_later (gpointer data)
 
 /* Aligned photos with one region of 48 000 unknowns: a multigrid solve of some tens of
  * milliseconds, cancelled from another thread at whatever point it has reached. */
+/* A drag previewed with DaWF alone filters D_folds only for BM and next to it; its DaWF and
+ * CorD are those of a run that filters the whole box, to the bit, and the exact run on
+ * release, which all methods read, equals a cold run. */
+static void
+test_drag_dawf_only (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreasePipeline) whole = crease_pipeline_new ();
+  CreaseMethods all = CREASE_METHOD_DAWF | CREASE_METHOD_ERI;
+  CreaseInputs in;
+  CreasePoint *corner;
+
+  test_load_pair ("136", "002", FALSE, &in);
+  in.params.detail = CREASE_DETAIL_FOLDS;
+  crease_result_free (live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT));
+  crease_result_free (live_run (whole, &in, all, CREASE_RUN_EXACT));
+  corner = &in.landmarks[CREASE_ROLE_SE]->points[48];
+  for (int k = 0; k < 3; k++)
+    {
+      g_autoptr (CreaseResult) part = NULL;
+      g_autoptr (CreaseResult) full = NULL;
+      gsize n, outside = 0;
+
+      corner->x += k == 1 ? -1.5 : 2.0;
+      corner->y += 1.0;
+      part = live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW);
+      full = live_run (whole, &in, all, CREASE_RUN_PREVIEW);
+      g_assert_true (ran_stage (part, "folds"));
+      g_assert_cmpuint (live->folds_read_on, !=, 0);
+      g_assert_cmpuint (whole->folds_read_on, ==, 0);
+      assert_same (live->y_dawf, whole->y_dawf);
+      g_assert_cmpmem (&part->cord_mapped_dawf, sizeof part->cord_mapped_dawf,
+                       &full->cord_mapped_dawf, sizeof full->cord_mapped_dawf);
+      /* Not the whole filtering: away from BM its plane is left as it comes. */
+      n = crease_image_n_pixels (live->se_folds);
+      for (gsize i = 0; i < n; i++)
+        outside += crease_image_plane (live->se_folds, 0)[i]
+                   != crease_image_plane (whole->se_folds, 0)[i];
+      g_assert_cmpuint (outside, >, 1000);
+    }
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
 static void
 test_cancel (void)
 {
@@ -512,6 +567,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/folds-kept", test_folds_kept);
   g_test_add_func ("/live/folds-stroke", test_folds_stroke);
   g_test_add_func ("/live/align-kept", test_align_kept);
+  g_test_add_func ("/live/drag-dawf-only", test_drag_dawf_only);
   g_test_add_func ("/live/cancel", test_cancel);
   return g_test_run ();
 }

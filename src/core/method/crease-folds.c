@@ -41,6 +41,7 @@ typedef struct {
   int w, h;
   double sigma_l, sigma_g, rho, sigma_a;
   const CreaseFoldsParams *params;
+  const guint8 *need;   /* where the direction and S are needed (box-sized), or NULL: all */
   float *box, *smooth, *band, *ax, *ay, *t[4];
 } Folds;
 
@@ -122,7 +123,14 @@ direction_job (guint index, guint n, gpointer data)
   span_of (f, index, n, &i0, &i1);
   for (gsize i = i0; i < i1; i++)
     {
-      double theta = 0.5 * atan2 (2.0 * jxy[i], jxx[i] - jyy[i]);
+      double theta;
+
+      if (f->need && !f->need[i])
+        {
+          f->ax[i] = f->ay[i] = 0.0f;
+          continue;
+        }
+      theta = 0.5 * atan2 (2.0 * jxy[i], jxx[i] - jyy[i]);
 
       f->ax[i] = (float) -sin (theta);
       f->ay[i] = (float) cos (theta);
@@ -163,6 +171,7 @@ inside (float x, float y, int w, int h)
 
 typedef struct {
   const float *band, *ax, *ay;
+  const guint8 *need;   /* as Folds' */
   int w, h, radius;
   const double *kernel;
   double sum;
@@ -368,17 +377,38 @@ along_eight (const Along *a, int x, int y, const float *ax, const float *ay, gbo
   _mm_storeu_ps (out + 4, _mm256_cvtpd_ps (_mm256_div_pd (hi, sum)));
 }
 
-/* The rows from @x of row @y, eight pixels at a time; returns where it stopped. */
+/* The pixels [@x, @end) of row @y, eight at a time; returns where it stopped. */
 __attribute__ ((target ("avx2"))) static int
-along_row_avx2 (const Along *a, int x, int y, const float *ax, const float *ay, float *out)
+along_row_avx2 (const Along *a, int x, int end, int y, const float *ax, const float *ay,
+                float *out)
 {
-  for (; x + 8 <= a->w; x += 8)
+  for (; x + 8 <= end; x += 8)
     along_eight (a, x, y, ax + x, ay + x, !all_inside (a, x, y, ax + x, ay + x, 8), out + x);
   return x;
 }
 #endif
 
-/* The rows of band @index out of @n. */
+/* The pixels [@x, @end) of row @y: the lanes, then one at a time. */
+static void
+along_span (const Along *a, int x, int end, int y)
+{
+  const float *ax = a->ax + (gsize) y * a->w, *ay = a->ay + (gsize) y * a->w;
+  float *out = a->out + (gsize) y * a->w;
+
+#ifdef ALONG_AVX2
+  if (a->avx2)
+    x = along_row_avx2 (a, x, end, y, ax, ay, out);
+#endif
+#ifdef __SSE2__
+  for (; x + 4 <= end; x += 4)
+    along_four (a, x, y, _mm_loadu_ps (ax + x), _mm_loadu_ps (ay + x),
+                !all_inside (a, x, y, ax + x, ay + x, 4), out + x);
+#endif
+  for (; x < end; x++)
+    out[x] = along_one (a, x, y, ax[x], ay[x]);
+}
+
+/* The rows of band @index out of @n; with a->need, only its runs, 0 elsewhere. */
 static void
 along_rows (guint index, guint n, gpointer data)
 {
@@ -388,33 +418,38 @@ along_rows (guint index, guint n, gpointer data)
 
   for (int y = y0; y < y1; y++)
     {
-      const float *ax = a->ax + (gsize) y * w, *ay = a->ay + (gsize) y * w;
+      const guint8 *need = a->need ? a->need + (gsize) y * w : NULL;
       float *out = a->out + (gsize) y * w;
-      int x = 0;
 
-#ifdef ALONG_AVX2
-      if (a->avx2)
-        x = along_row_avx2 (a, x, y, ax, ay, out);
-#endif
-#ifdef __SSE2__
-      for (; x + 4 <= w; x += 4)
-        along_four (a, x, y, _mm_loadu_ps (ax + x), _mm_loadu_ps (ay + x),
-                    !all_inside (a, x, y, ax + x, ay + x, 4), out + x);
-#endif
-      for (; x < w; x++)
-        out[x] = along_one (a, x, y, ax[x], ay[x]);
+      if (need == NULL)
+        {
+          along_span (a, 0, w, y);
+          continue;
+        }
+      for (int x = 0; x < w;)
+        {
+          int end = x;
+
+          while (end < w && need[end] == need[x])
+            end++;
+          if (need[x])
+            along_span (a, x, end, y);
+          else
+            memset (out + x, 0, (gsize) (end - x) * sizeof (float));
+          x = end;
+        }
     }
 }
 
 /* S: @band smoothed along (ax, ay) by @sigma_a; each pixel on its own, so the rows are
  * shared among the pool's threads with no change to any value. */
 static void
-along (const float *band, const float *ax, const float *ay, int w, int h, double sigma_a,
-       float *out)
+along (const float *band, const float *ax, const float *ay, const guint8 *need, int w, int h,
+       double sigma_a, float *out)
 {
   int radius = (int) ceil (3.0 * sigma_a);
   g_autofree double *kernel = g_new (double, 2 * radius + 1);
-  Along a = { band, ax, ay, w, h, radius, kernel, 0.0, out, FALSE };
+  Along a = { band, ax, ay, need, w, h, radius, kernel, 0.0, out, FALSE };
 
 #ifdef ALONG_AVX2
   /* CREASE_FOLDS_LANES=4 keeps the SSE2 lanes, so that tests/method/test-folds-same.c
@@ -531,23 +566,66 @@ crease_folds_scratch_clear (CreaseFoldsScratch *scratch)
 {
   g_clear_pointer (&scratch->planes, g_free);
   scratch->len = 0;
+  g_clear_pointer (&scratch->need, g_free);
+  scratch->need_len = 0;
+}
+
+/* Marks in @line (@n bytes, @stride apart) every pixel within @r of a marked one. */
+static void
+widen_line (guint8 *line, int n, gsize stride, int r)
+{
+  int last = -r - 1;
+
+  for (int i = 0; i < n; i++)
+    {
+      if (line[i * stride] & 1)
+        last = i;
+      if (i - last <= r)
+        line[i * stride] |= 2;
+    }
+  last = n + r + 1;
+  for (int i = n - 1; i >= 0; i--)
+    {
+      if (line[i * stride] & 1)
+        last = i;
+      line[i * stride] = (line[i * stride] & 2) || last - i <= r;
+    }
+}
+
+/* @need (the box's size): the painted pixels of @read inside @area, widened by @r along
+ * rows, then along columns (a square of side 2 r + 1 around each). */
+static void
+needed_pixels (const CreaseLabels *read, const CreaseRect *area, int r, guint8 *need)
+{
+  int w = area->width, h = area->height;
+
+  for (int y = 0; y < h; y++)
+    {
+      const guint8 *row = read->data + (gsize) (area->y + y) * read->width + area->x;
+
+      for (int x = 0; x < w; x++)
+        need[(gsize) y * w + x] = row[x] != 0;
+      widen_line (need + (gsize) y * w, w, 1, r);
+    }
+  for (int x = 0; x < w; x++)
+    widen_line (need + x, h, w, r);
 }
 
 void
 crease_folds_filter_box (const float *d, int width, int height, const CreaseRect *area,
                          double iod, const CreaseFoldsParams *params, float *out)
 {
-  CreaseFoldsScratch scratch = { NULL, 0 };
+  CreaseFoldsScratch scratch = { NULL, 0, NULL, 0 };
 
-  crease_folds_filter_box_kept (d, width, height, area, iod, params, &scratch, out);
+  crease_folds_filter_box_kept (d, width, height, area, iod, params, NULL, &scratch, out);
   crease_folds_scratch_clear (&scratch);
 }
 
 void
 crease_folds_filter_box_kept (const float *d, int width, int height,
                               const CreaseRect *area, double iod,
-                              const CreaseFoldsParams *params, CreaseFoldsScratch *scratch,
-                              float *out)
+                              const CreaseFoldsParams *params, const CreaseLabels *read,
+                              CreaseFoldsScratch *scratch, float *out)
 {
   int x0, y0;
   gsize n;
@@ -577,12 +655,28 @@ crease_folds_filter_box_kept (const float *d, int width, int height,
     }
   for (guint k = 0; k < G_N_ELEMENTS (all); k++)
     *all[k] = scratch->planes + k * n;
+  if (read != NULL)
+    {
+      /* A pixel read is L + w · S there, w from the energies blurred by ρ (a kernel of
+       * radius ceil (4 ρ)): S, and the direction it is smoothed along, are needed that
+       * far around each pixel read, and the pixels read are the painted ones and their
+       * neighbours. One more pixel to spare. */
+      g_return_if_fail (read->width == width && read->height == height);
+      if (scratch->need_len < n)
+        {
+          g_free (scratch->need);
+          scratch->need = g_malloc (n);
+          scratch->need_len = n;
+        }
+      needed_pixels (read, area, 2 + (int) ceil (4.0 * MIN (f.rho, 1000.0)), scratch->need);
+      f.need = scratch->need;
+    }
   for (int y = 0; y < f.h; y++)
     memcpy (f.box + (gsize) y * f.w, d + (gsize) (y0 + y) * width + x0, f.w * sizeof (float));
   crease_gaussian_blur (f.box, f.smooth, f.w, f.h, f.sigma_l);
   per_pixel (&f, band_job);
   orientation (&f);
-  along (f.band, f.ax, f.ay, f.w, f.h, f.sigma_a, f.t[3]);
+  along (f.band, f.ax, f.ay, f.need, f.w, f.h, f.sigma_a, f.t[3]);
   keep_gate (&f);
   for (int y = 0; y < f.h; y++)
     memcpy (out + (gsize) (y0 + y) * width + x0, f.box + (gsize) y * f.w, f.w * sizeof (float));

@@ -44,14 +44,20 @@ void crease_folds_filter_box (const float *d, int width, int height, const Creas
 typedef struct {
   float *planes;
   gsize len;        /* floats */
+  guint8 *need;     /* the pixels the smoothing along is needed on */
+  gsize need_len;
 } CreaseFoldsScratch;
 
 void crease_folds_scratch_clear (CreaseFoldsScratch *scratch);
 
-/* crease_folds_filter_box() with its planes in @scratch (grown as needed): the same bytes. */
+/* crease_folds_filter_box() with its planes in @scratch (grown as needed): the same bytes.
+ * With @read (a map of width × height, or NULL), the output is the same bytes only on its
+ * painted pixels and their eight neighbours, all that DaWF and CorD read of it; the steps
+ * whose values reach those pixels only from near them (the direction and the smoothing
+ * along, most of the cost) run only there, and the rest of @area is left as it comes. */
 void crease_folds_filter_box_kept (const float *d, int width, int height,
                                    const CreaseRect *area, double iod,
-                                   const CreaseFoldsParams *params, CreaseFoldsScratch *scratch,
-                                   float *out);
+                                   const CreaseFoldsParams *params, const CreaseLabels *read,
+                                   CreaseFoldsScratch *scratch, float *out);
 
 G_END_DECLS

@@ -128,6 +128,8 @@ struct _CreasePipeline {
   float *folds_d;                   /* se - sn, the filter's input, kept between runs */
   gsize folds_d_len;
   CreaseFoldsScratch folds_scratch;
+  gboolean folds_bm_only;           /* this run reads D_folds only on BM and next to it */
+  guint64 folds_read_on;            /* se_folds is right only on BM of this labels stamp; 0: all */
 
   CreaseImage *y_dawf, *y_eri, *y_vtc, *y_md;
   /* The range bound of the last DaWF solve (crease-pipeline-range.c). */

@@ -594,7 +594,10 @@ run_folds_box (CreasePipeline *p, guint64 iod_key, double iod)
 
 /* The plane the methods read for F_se: F_se's own (the paper), or sn + D_folds
  * (doc/algorithm.md §5a) made on the painted pixels' box. The filter reads the region map
- * only through that box, so a dab or an erase inside it keeps D_folds as it is. */
+ * only through that box, so a dab or an erase inside it keeps D_folds as it is. A run of
+ * DaWF alone (a drag's preview) reads it only on BM and next to it, and has it filtered
+ * only for there when its planes are new (crease_folds_filter_box_kept()); such a plane
+ * serves only runs that read no more of it, with the same BM. */
 static const CreaseImage *
 run_folds (CreasePipeline *p, CreaseResult *result)
 {
@@ -602,10 +605,10 @@ run_folds (CreasePipeline *p, CreaseResult *result)
   gint64 start = g_get_monotonic_time ();
   gsize n = crease_image_n_pixels (se);
   const CreaseRect *box;
-  float *d;
   guint64 iod_key;
-  float *out;
+  float *out, *d;
   double iod;
+  gboolean kept, bm_only;
 
   if (p->detail_used != CREASE_DETAIL_FOLDS)
     return se;
@@ -619,16 +622,25 @@ run_folds (CreasePipeline *p, CreaseResult *result)
                      iod_key,
                      (guint64) (guint32) p->folds_box.x << 32 | (guint32) p->folds_box.y,
                      (guint64) (guint32) p->folds_box.width << 32 | (guint32) p->folds_box.height };
-  if (!crease_stage_stale (&p->folds_stage, keys, 5) && p->se_folds != NULL)
+  /* Only for new planes (a drag): after a dab that moved the box, a whole filtering
+   * still serves the dabs after it. */
+  bm_only = p->folds_bm_only && p->folds_stage.out != 0
+            && memcmp (p->folds_stage.keys, keys, 3 * sizeof (guint64)) != 0;
+  kept = !crease_stage_stale (&p->folds_stage, keys, 5) && p->se_folds != NULL;
+  /* A whole filtering serves every run; one for BM only, a run on the same BM that
+   * reads no more. */
+  if (kept && (p->folds_read_on == 0
+               || (p->folds_bm_only && p->folds_read_on == p->labels_stage.out)))
     return p->se_folds;
   d = crease_pipeline_floats (&p->folds_d, &p->folds_d_len, n);
   for (gsize i = 0; i < n; i++)
     d[i] = crease_image_plane (se, 0)[i] - crease_image_plane (sn, 0)[i];
   out = crease_image_plane (crease_pipeline_writable (&p->se_folds, se->width, se->height, 1), 0);
   crease_folds_filter_box_kept (d, se->width, se->height, box, iod, &p->folds_params,
-                                &p->folds_scratch, out);
+                                bm_only ? p->labels_te : NULL, &p->folds_scratch, out);
   for (gsize i = 0; i < n; i++)
     out[i] += crease_image_plane (sn, 0)[i];
+  p->folds_read_on = bm_only ? p->labels_stage.out : 0;
   crease_stage_produced (p, &p->folds_stage);
   crease_result_add_timing (result, "folds", crease_ms_since (start));
   return p->se_folds;
@@ -786,6 +798,7 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
   p->intensity = result->intensity = inputs->params.intensity;
   p->geometry = result->geometry = inputs->params.geometry;
   crease_pipeline_resolve_switches (p, &inputs->params, result);
+  p->folds_bm_only = !(methods & (CREASE_METHOD_ERI | CREASE_METHOD_VTC | CREASE_METHOD_MD));
   if (!run_geometry (p, flags, result, cancellable, error))
     return NULL;
   result->width = p->box[CREASE_ROLE_TN].width;
