@@ -295,10 +295,9 @@ crease_autosave_discard (CreaseAutosave *self)
 }
 
 typedef struct {
-  CreaseAutosave *slot;     /* nullable for a save */
+  CreaseAutosave *slot;
   CreaseProject *project;   /* NULL: a discard */
   char *origin;
-  char *save_path;          /* a save, then the copy's discard */
 } Job;
 
 static void
@@ -310,7 +309,6 @@ job_free (gpointer data)
   if (job->project != NULL)
     crease_project_free (job->project);
   g_free (job->origin);
-  g_free (job->save_path);
   g_free (job);
 }
 
@@ -319,14 +317,6 @@ job_run (gpointer data, GError **error)
 {
   Job *job = data;
 
-  if (job->save_path != NULL)
-    {
-      if (!crease_project_save (job->project, job->save_path, error))
-        return FALSE;
-      if (job->slot != NULL)
-        crease_autosave_discard (job->slot);
-      return TRUE;
-    }
   if (job->project == NULL)
     {
       crease_autosave_discard (job->slot);
@@ -347,19 +337,24 @@ queue_job (CreaseAutosave *self, CreaseWriter *writer, CreaseProject *project,
   crease_writer_queue (writer, self->path, job_run, job, job_free, done, user_data, NULL);
 }
 
+static gboolean
+discard_saved (gpointer data, GError **error)
+{
+  crease_autosave_discard (data);
+  return TRUE;
+}
+
 void
 crease_autosave_queue_save (CreaseAutosave *self, CreaseWriter *writer, CreaseProject *project,
                             const char *path, CreaseWrittenFunc done, gpointer user_data,
                             GDestroyNotify free_user_data)
 {
-  Job *job = g_new0 (Job, 1);
-
   g_return_if_fail (writer != NULL && project != NULL && path != NULL);
 
-  job->slot = self ? crease_autosave_ref (self) : NULL;
-  job->project = project;
-  job->save_path = g_strdup (path);
-  crease_writer_queue (writer, NULL, job_run, job, job_free, done, user_data, free_user_data);
+  crease_project_queue_save_full (writer, project, path, self ? discard_saved : NULL,
+                                  self ? crease_autosave_ref (self) : NULL,
+                                  (GDestroyNotify) crease_autosave_free, done, user_data,
+                                  free_user_data);
 }
 
 void

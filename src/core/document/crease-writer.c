@@ -235,6 +235,9 @@ crease_writer_flush (CreaseWriter *self)
 typedef struct {
   CreaseProject *project;
   char *path;
+  CreaseWriteFunc then;
+  gpointer then_data;
+  GDestroyNotify free_then_data;
 } Save;
 
 static void
@@ -244,6 +247,8 @@ save_free (gpointer data)
 
   crease_project_free (save->project);
   g_free (save->path);
+  if (save->then_data != NULL && save->free_then_data != NULL)
+    save->free_then_data (save->then_data);
   g_free (save);
 }
 
@@ -252,7 +257,29 @@ save_run (gpointer data, GError **error)
 {
   Save *save = data;
 
-  return crease_project_save (save->project, save->path, error);
+  if (!crease_project_save (save->project, save->path, error))
+    return FALSE;
+  return save->then == NULL || save->then (save->then_data, error);
+}
+
+void
+crease_project_queue_save_full (CreaseWriter *writer, CreaseProject *project, const char *path,
+                                CreaseWriteFunc then, gpointer then_data,
+                                GDestroyNotify free_then_data, CreaseWrittenFunc done,
+                                gpointer user_data, GDestroyNotify free_user_data)
+{
+  Save *save;
+
+  g_return_if_fail (writer != NULL && project != NULL && path != NULL);
+
+  save = g_new0 (Save, 1);
+  save->project = project;
+  save->path = g_strdup (path);
+  save->then = then;
+  save->then_data = then_data;
+  save->free_then_data = free_then_data;
+  crease_writer_queue (writer, NULL, save_run, save, save_free, done, user_data,
+                       free_user_data);
 }
 
 void
@@ -260,12 +287,6 @@ crease_project_queue_save (CreaseWriter *writer, CreaseProject *project, const c
                            CreaseWrittenFunc done, gpointer user_data,
                            GDestroyNotify free_user_data)
 {
-  Save *save = g_new0 (Save, 1);
-
-  g_return_if_fail (writer != NULL && project != NULL && path != NULL);
-
-  save->project = project;
-  save->path = g_strdup (path);
-  crease_writer_queue (writer, NULL, save_run, save, save_free, done, user_data,
-                       free_user_data);
+  crease_project_queue_save_full (writer, project, path, NULL, NULL, NULL, done, user_data,
+                                  free_user_data);
 }

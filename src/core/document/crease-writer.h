@@ -37,6 +37,14 @@ void crease_writer_queue (CreaseWriter *writer, const char *tag, CreaseWriteFunc
 void crease_project_queue_save (CreaseWriter *writer, CreaseProject *project, const char *path,
                                 CreaseWrittenFunc done, gpointer user_data,
                                 GDestroyNotify free_user_data);
+/* The same, and once @project is saved, @then (nullable) with @then_data in the same job
+ * on the writer's thread (its error is the job's); @then_data is freed there by
+ * @free_then_data (nullable), whether @then ran or not. */
+void crease_project_queue_save_full (CreaseWriter *writer, CreaseProject *project,
+                                     const char *path, CreaseWriteFunc then,
+                                     gpointer then_data, GDestroyNotify free_then_data,
+                                     CreaseWrittenFunc done, gpointer user_data,
+                                     GDestroyNotify free_user_data);
 
 /* TRUE while a job is queued or being written. */
 gboolean crease_writer_busy (CreaseWriter *writer);
