@@ -18,6 +18,30 @@ crease_detect_available (void)
   return HAVE_DETECT;
 }
 
+/* --- Both jobs, on a thread of GTask's pool --- */
+
+/* Runs @thread on @job for @task (taken over), its source tag already set. */
+static void
+run_job (GTask *task_in, gpointer job, GTaskThreadFunc thread)
+{
+  g_autoptr (GTask) task = task_in;
+
+  g_task_set_task_data (task, job, NULL);
+  /* GTask's thread pool and its return to the main context order nothing TSan sees. */
+  crease_tsan_release (task);
+  g_task_run_in_thread (task, thread);
+}
+
+static gpointer
+finish_job (GAsyncResult *result, gpointer tag, GError **error)
+{
+  GTask *task = G_TASK (result);
+
+  g_return_val_if_fail (g_task_get_source_tag (task) == tag, NULL);
+  crease_tsan_acquire (task);
+  return g_task_propagate_pointer (task, error);
+}
+
 /* --- Landmarks --- */
 
 CreaseDetectJob *
@@ -91,23 +115,16 @@ void
 crease_detect_job_run_async (CreaseDetectJob *job, GCancellable *cancellable,
                              GAsyncReadyCallback callback, gpointer data)
 {
-  g_autoptr (GTask) task = g_task_new (NULL, cancellable, callback, data);
+  GTask *task = g_task_new (NULL, cancellable, callback, data);
 
   g_task_set_source_tag (task, crease_detect_job_run_async);
-  g_task_set_task_data (task, job, NULL);
-  /* GTask's thread pool and its return to the main context order nothing TSan sees. */
-  crease_tsan_release (task);
-  g_task_run_in_thread (task, detect_thread);
+  run_job (task, job, detect_thread);
 }
 
 CreaseDetectJob *
 crease_detect_job_finish (GAsyncResult *result, GError **error)
 {
-  GTask *task = G_TASK (result);
-
-  g_return_val_if_fail (g_task_get_source_tag (task) == crease_detect_job_run_async, NULL);
-  crease_tsan_acquire (task);
-  return g_task_propagate_pointer (task, error);
+  return finish_job (result, crease_detect_job_run_async, error);
 }
 
 /* --- Suggested regions --- */
@@ -229,21 +246,14 @@ void
 crease_suggest_job_run_async (CreaseSuggestJob *job, GCancellable *cancellable,
                               GAsyncReadyCallback callback, gpointer data)
 {
-  g_autoptr (GTask) task = g_task_new (NULL, cancellable, callback, data);
+  GTask *task = g_task_new (NULL, cancellable, callback, data);
 
   g_task_set_source_tag (task, crease_suggest_job_run_async);
-  g_task_set_task_data (task, job, NULL);
-  /* GTask's thread pool and its return to the main context order nothing TSan sees. */
-  crease_tsan_release (task);
-  g_task_run_in_thread (task, suggest_thread);
+  run_job (task, job, suggest_thread);
 }
 
 CreaseSuggestJob *
 crease_suggest_job_finish (GAsyncResult *result, GError **error)
 {
-  GTask *task = G_TASK (result);
-
-  g_return_val_if_fail (g_task_get_source_tag (task) == crease_suggest_job_run_async, NULL);
-  crease_tsan_acquire (task);
-  return g_task_propagate_pointer (task, error);
+  return finish_job (result, crease_suggest_job_run_async, error);
 }
