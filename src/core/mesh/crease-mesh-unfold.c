@@ -401,6 +401,17 @@ furthest_two (const Unfold *u, int *first, int *second, double *largest)
   *largest = MAX (d1, 0);
 }
 
+/* The landmarks to blame for a fold left: the two moved furthest, for the message, and
+ * every one it was moving, into @folded (nullable). */
+static void
+blame (const Unfold *u, GArray *folded, int *first, int *second, double *largest)
+{
+  furthest_two (u, first, second, largest);
+  if (folded)
+    for (guint k = 0; k < u->movable->len; k++)
+      g_array_append_val (folded, g_array_index (u->movable, int, k));
+}
+
 static void
 refuse_large (const Unfold *u, double limit_px, const char *what, GArray *folded,
               GError **error)
@@ -408,10 +419,7 @@ refuse_large (const Unfold *u, double limit_px, const char *what, GArray *folded
   int first, second;
   double largest;
 
-  furthest_two (u, &first, &second, &largest);
-  if (folded)
-    for (guint k = 0; k < u->movable->len; k++)
-      g_array_append_val (folded, g_array_index (u->movable, int, k));
+  blame (u, folded, &first, &second, &largest);
   if (second >= 0)
     g_set_error (error, CREASE_ERROR, CREASE_ERROR_FOLD,
                  _("In the %s, landmarks %d (%s) and %d (%s) fold the mesh, and unfolding "
@@ -434,10 +442,7 @@ refuse_tangled (const Unfold *u, const char *what, GArray *folded, GError **erro
   int first, second;
   double largest;
 
-  furthest_two (u, &first, &second, &largest);
-  if (folded)
-    for (guint k = 0; k < u->movable->len; k++)
-      g_array_append_val (folded, g_array_index (u->movable, int, k));
+  blame (u, folded, &first, &second, &largest);
   if (second >= 0)
     g_set_error (error, CREASE_ERROR, CREASE_ERROR_FOLD,
                  _("In the %s, landmarks %d (%s) and %d (%s) fold the mesh in a tangle that "
