@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* Tests for the DaWF solver's kept solutions: a component whose right-hand side is the
- * same to the bit is given its last solution, and the result equals a fresh solver's. */
+/* Tests for what the DaWF solver keeps: a component whose right-hand side is the same to
+ * the bit is given its last solution, and after an edit only the components near it are
+ * found again; each result equals a fresh solver's. */
 #include "config.h"
 
 #include <string.h>
@@ -174,6 +175,68 @@ test_kept_across_edit (void)
   fixture_clear (&f);
 }
 
+static void
+paint_disc (CreaseLabels *l, int cx, int cy, int r, guint8 value)
+{
+  for (int y = MAX (0, cy - r); y <= MIN (l->height - 1, cy + r); y++)
+    for (int x = MAX (0, cx - r); x <= MIN (l->width - 1, cx + r); x++)
+      if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r)
+        l->data[y * l->width + x] = value;
+}
+
+/* Random dabs and erases that grow, merge, split and remove components, on the border
+ * too: the solver built from the last one has the components of a fresh one, pixel for
+ * pixel, and solves to the same bits. */
+static void
+test_components_near (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (23);
+  Fixture f;
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  g_autofree int *near = g_new (int, N), *all = g_new (int, N);
+  int merged = 0, split = 0;
+
+  fixture_init (&f);
+  memset (f.labels->data, 0, N);
+  for (int k = 0; k < 8; k++)
+    paint_disc (f.labels, g_rand_int_range (rand, 0, W), g_rand_int_range (rand, 0, H),
+                g_rand_int_range (rand, 3, 12), 1 + k % 3);
+  solver = crease_dawf_solver_new (f.labels, NULL);
+  for (int step = 0; step < 300; step++)
+    {
+      g_autoptr (CreaseDawfSolver) fresh = NULL;
+      int before = crease_dawf_solver_components (solver);
+      CreaseDawfSolver *next;
+      guint8 value = g_rand_boolean (rand) ? 1 + g_rand_int_range (rand, 0, 3) : 0;
+
+      paint_disc (f.labels, g_rand_int_range (rand, -5, W + 5), g_rand_int_range (rand, -5, H + 5),
+                  g_rand_int_range (rand, 0, 7), value);
+      f.labels->data[(H / 2) * W + W / 2] = 1;   /* never empty */
+      next = crease_dawf_solver_new_from (f.labels, solver, FALSE, NULL);
+      g_assert_nonnull (next);
+      crease_dawf_solver_free (g_steal_pointer (&solver));
+      solver = next;
+      fresh = crease_dawf_solver_new (f.labels, NULL);
+      crease_dawf_solver_first_pixels (solver, near);
+      crease_dawf_solver_first_pixels (fresh, all);
+      g_assert_true (memcmp (near, all, N * sizeof (int)) == 0);
+      g_assert_cmpint (crease_dawf_solver_components (solver), ==,
+                       crease_dawf_solver_components (fresh));
+      merged += value > 0 && crease_dawf_solver_components (solver) < before;
+      split += value == 0 && crease_dawf_solver_components (solver) > before;
+      if (step % 25 == 0)
+        {
+          g_assert_true (crease_dawf_solve (solver, f.sn, f.se, f.tn, f.lambda, f.y, NULL));
+          g_assert_true (crease_dawf_solve (fresh, f.sn, f.se, f.tn, f.lambda, f.y_fresh, NULL));
+          g_assert_true (memcmp (f.y, f.y_fresh, N * sizeof (float)) == 0);
+        }
+    }
+  g_test_message ("%d dabs merged components, %d erases split one", merged, split);
+  g_assert_cmpint (merged, >, 0);
+  g_assert_cmpint (split, >, 0);
+  fixture_clear (&f);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -185,5 +248,6 @@ main (int argc, char **argv)
   g_test_add_data_func ("/dawf-kept/iterative/two-kept", &ITERATIVE, test_two_kept);
   g_test_add_func ("/dawf-kept/warm-not-kept-cold", test_warm_not_kept_cold);
   g_test_add_func ("/dawf-kept/kept-across-edit", test_kept_across_edit);
+  g_test_add_func ("/dawf-kept/components-near", test_components_near);
   return g_test_run ();
 }

@@ -16,4 +16,7 @@ CreaseDawfSolver *crease_dawf_solver_new_full (const CreaseLabels *labels,
  * instead of solving. */
 int crease_dawf_solver_reused (const CreaseDawfSolver *solver);
 
+/* For each pixel of the grid, the first pixel (raster order) of its component; -1 off BM. */
+void crease_dawf_solver_first_pixels (const CreaseDawfSolver *solver, int *out);
+
 G_END_DECLS

@@ -10,11 +10,11 @@
 #include <string.h>
 #include <suitesparse/cholmod.h>
 
+#include "crease-dawf-internal.h"
 #include "crease-dawf-private.h"
 #include "crease-error.h"
 #include "crease-multigrid.h"
 #include "crease-parallel.h"
-#include "crease-plane.h"
 
 /* Components above this many unknowns use multigrid-preconditioned CG. Measured on
  * discs: at 20 000 unknowns CHOLMOD takes ~58 ms to factorise and 2.5 ms to re-solve,
@@ -27,108 +27,9 @@
 #define CG_TOLERANCE 1e-7
 #define CG_MAX_ITERATIONS 200
 
-/* A right-hand side solved before and its solution. A solve of the same b, to the bit,
- * gives the same x: the factor's solve always, multigrid's when it starts as this one did
- * (from 0, or warm). */
-typedef struct {
-  double *b, *x;            /* n each; NULL while empty */
-  gboolean cold;            /* x solved from 0 (multigrid) */
-} Kept;
-
-/* A range-bounded run solves twice, with and without the bound: two kept. */
-#define N_KEPT 2
-
-/* One 8-connected component of BM: an independent system. */
-typedef struct {
-  int n;                    /* unknowns */
-  int *pixels;              /* n linear pixel indices, raster order */
-  cholmod_factor *factor;   /* the direct path, or */
-  CreaseMultigrid *mg;      /* the iterative one */
-  int iterations;           /* of its last solve */
-  gboolean reused;          /* its last solve gave a kept solution */
-  gboolean warm;            /* x holds a solution of a nearby system (multigrid only) */
-  cholmod_dense *b, *x, *y_work, *e_work;
-  Kept kept[N_KEPT];
-  int kept_next;            /* the slot the next solve replaces */
-} Component;
-
-struct _CreaseDawfSolver {
-  int width;
-  int height;
-  guint8 *bm;               /* width * height, 1 on BM */
-  int *local;               /* width * height, index inside its component (BM only);
-                             * kept only while the factors are built */
-  Component *components;
-  int n_components;
-  int *order;               /* component indices, largest first */
-  gsize unknowns;
-  gsize direct_limit;
-  gboolean warm_starts;     /* multigrid solves start from the last solution */
-  GCancellable *cancellable;   /* of the solves, not owned; nullable */
-  gboolean common_started;
-  cholmod_common common[2]; /* one per thread */
-};
-
 /* The eight neighbours' offsets. */
 static const int NB_DX[8] = { -1, 0, 1, -1, 1, -1, 0, 1 };
 static const int NB_DY[8] = { -1, -1, -1, 0, 0, 1, 1, 1 };
-
-/* bm = (data > 0), skipping zero words; returns the number of BM pixels. */
-static gsize
-copy_bm (const guint8 *data, gsize n, guint8 *bm)
-{
-  gsize count = 0, i = 0;
-
-  for (; i + 8 <= n; i += 8)
-    {
-      guint64 word;
-
-      memcpy (&word, data + i, 8);
-      if (word == 0)
-        {
-          memcpy (bm + i, &word, 8);
-          continue;
-        }
-      for (gsize k = i; k < i + 8; k++)
-        {
-          bm[k] = data[k] > 0;
-          count += bm[k];
-        }
-    }
-  for (; i < n; i++)
-    {
-      bm[i] = data[i] > 0;
-      count += bm[i];
-    }
-  return count;
-}
-
-/* The BM pixels in raster order; the map is mostly 0, so zero words are skipped. */
-static int *
-list_bm_pixels (const guint8 *bm, gsize n, gsize count)
-{
-  int *list = g_new (int, count);
-  gsize k = 0, i = 0;
-
-  while (i < n)
-    {
-      guint64 word;
-
-      if (i + 8 <= n)
-        {
-          memcpy (&word, bm + i, 8);
-          if (word == 0)
-            {
-              i += 8;
-              continue;
-            }
-        }
-      if (bm[i])
-        list[k++] = (int) i;
-      i++;
-    }
-  return list;
-}
 
 static void
 component_clear (Component *c, cholmod_common *common)
@@ -428,45 +329,6 @@ check_known_neighbours (const CreaseLabels *labels, GError **error)
   return FALSE;
 }
 
-static int
-by_size_desc (gconstpointer a, gconstpointer b, gpointer data)
-{
-  const Component *components = data;
-  int na = components[*(const int *) a].n, nb = components[*(const int *) b].n;
-
-  return na != nb ? (na < nb ? 1 : -1) : *(const int *) a - *(const int *) b;
-}
-
-static void
-build_components (CreaseDawfSolver *solver)
-{
-  gsize n = (gsize) solver->width * solver->height, count = solver->unknowns;
-  g_autofree int *list = list_bm_pixels (solver->bm, n, count);
-  g_autofree int *fill = NULL;
-  int *comp = solver->local;
-
-  solver->n_components = crease_mask_components (solver->bm, solver->width, list, count, comp);
-  solver->components = g_new0 (Component, solver->n_components);
-  for (gsize k = 0; k < count; k++)
-    solver->components[comp[list[k]]].n++;
-  fill = g_new0 (int, solver->n_components);
-  for (int c = 0; c < solver->n_components; c++)
-    solver->components[c].pixels = g_new (int, solver->components[c].n);
-  /* Reuses the component map as the local index map, pixel by pixel. */
-  for (gsize k = 0; k < count; k++)
-    {
-      int i = list[k], c = comp[i];
-
-      solver->components[c].pixels[fill[c]] = i;
-      comp[i] = fill[c]++;
-    }
-  solver->order = g_new (int, solver->n_components);
-  for (int c = 0; c < solver->n_components; c++)
-    solver->order[c] = c;
-  g_qsort_with_data (solver->order, solver->n_components, sizeof (int), by_size_desc,
-                     solver->components);
-}
-
 CreaseDawfSolver *
 crease_dawf_solver_new (const CreaseLabels *labels, GError **error)
 {
@@ -585,7 +447,7 @@ solver_build (const CreaseLabels *labels, CreaseDawfSolver *previous, gsize dire
   solver->height = labels->height;
   solver->direct_limit = direct_limit;
   solver->bm = g_new (guint8, n);
-  solver->unknowns = copy_bm (labels->data, n, solver->bm);
+  solver->unknowns = crease_dawf_copy_bm (labels->data, n, solver->bm);
   if (solver->unknowns == 0)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_REGIONS,
@@ -600,7 +462,7 @@ solver_build (const CreaseLabels *labels, CreaseDawfSolver *previous, gsize dire
   solver->common_started = TRUE;
 
   solver->local = g_new (int, n);
-  build_components (solver);
+  crease_dawf_find_components (solver, previous);
   if (previous != NULL)
     take_over (solver, previous);
   mid = g_get_monotonic_time ();

@@ -1,6 +1,7 @@
 # src/core/method: the wrinkle mapping methods (DaWF, ERI, VTC, MD), regions, solvers, CorD, heat maps.
 core_sources += files(
   'crease-dawf.c',
+  'crease-dawf-components.c',
   'crease-eri.c',
   'crease-folds.c',
   'crease-heat.c',

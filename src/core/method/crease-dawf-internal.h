@@ -1,0 +1,63 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Internal to the DaWF solver: its components and how they are found. */
+#pragma once
+
+#include <suitesparse/cholmod.h>
+
+#include "crease-dawf.h"
+#include "crease-multigrid.h"
+
+G_BEGIN_DECLS
+
+/* A right-hand side solved before and its solution. A solve of the same b, to the bit,
+ * gives the same x: the factor's solve always, multigrid's when it starts as this one did
+ * (from 0, or warm). */
+typedef struct {
+  double *b, *x;            /* n each; NULL while empty */
+  gboolean cold;            /* x solved from 0 (multigrid) */
+} Kept;
+
+/* A range-bounded run solves twice, with and without the bound: two kept. */
+#define N_KEPT 2
+
+/* One 8-connected component of BM: an independent system. */
+typedef struct {
+  int n;                    /* unknowns */
+  int *pixels;              /* n linear pixel indices, raster order */
+  int x0, y0, x1, y1;       /* the box of its pixels, inclusive */
+  cholmod_factor *factor;   /* the direct path, or */
+  CreaseMultigrid *mg;      /* the iterative one */
+  int iterations;           /* of its last solve */
+  gboolean reused;          /* its last solve gave a kept solution */
+  gboolean warm;            /* x holds a solution of a nearby system (multigrid only) */
+  cholmod_dense *b, *x, *y_work, *e_work;
+  Kept kept[N_KEPT];
+  int kept_next;            /* the slot the next solve replaces */
+} Component;
+
+struct _CreaseDawfSolver {
+  int width;
+  int height;
+  guint8 *bm;               /* width * height, 1 on BM */
+  int *local;               /* width * height, index inside its component (BM only);
+                             * kept only while the factors are built */
+  Component *components;
+  int n_components;
+  int *order;               /* component indices, largest first */
+  gsize unknowns;
+  gsize direct_limit;
+  gboolean warm_starts;     /* multigrid solves start from the last solution */
+  GCancellable *cancellable;   /* of the solves, not owned; nullable */
+  gboolean common_started;
+  cholmod_common common[2]; /* one per thread */
+};
+
+/* bm = (data > 0), skipping zero words; returns the number of BM pixels. */
+gsize crease_dawf_copy_bm (const guint8 *data, gsize n, guint8 *bm);
+/* Fills @solver's components (pixels, box, the local index map in solver->local) and
+ * their order from solver->bm. With @previous (nullable; the same grid) only the
+ * components near where the two BM differ are found again: a component farther than one
+ * pixel from every changed pixel is unchanged, its pixels copied. */
+void crease_dawf_find_components (CreaseDawfSolver *solver, const CreaseDawfSolver *previous);
+
+G_END_DECLS
