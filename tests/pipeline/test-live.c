@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* The pipeline as the editor drives it: random sequences of landmark moves, brush dabs,
  * erases, parameter changes and undos, previewed and exact, end equal to a cold run; a kept
- * D_folds or aligned F_sn is made again when what it reads changes; runs cancelled part-way
- * leave it whole. */
+ * D_folds or aligned F_sn is made again when what it reads changes, and found again when a
+ * stroke is undone; runs cancelled part-way leave it whole. */
 #include "config.h"
 
 #include <math.h>
@@ -131,6 +131,8 @@ compare_with_cold (CreasePipeline *live, const CreaseInputs *in)
   g_assert_cmpint (warm->detail, ==, cold->detail);
   if (warm->detail == CREASE_DETAIL_FOLDS)
     assert_same (live->se_folds, fresh->se_folds);
+  /* So is the F_sn plane the methods read (aligned or not). */
+  assert_same (live->plane[CREASE_ROLE_SN], fresh->plane[CREASE_ROLE_SN]);
   assert_cord_close (&warm->cord_mapped_dawf, &cold->cord_mapped_dawf);
   assert_cord_close (&warm->cord_mapped_eri, &cold->cord_mapped_eri);
   for (int r = 0; r < CREASE_MAX_REGIONS; r++)
@@ -451,6 +453,91 @@ test_align_kept (void)
   crease_inputs_clear (&in);
 }
 
+/* @labels as the region map, as an undo or a redo sets it: a new stamp, the whole map. */
+static void
+set_labels (CreaseInputs *in, CreaseLabelsLog *log, const CreaseLabels *labels)
+{
+  g_clear_pointer (&in->labels, crease_labels_free);
+  in->labels = crease_labels_copy (labels);
+  in->labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in->labels_stamp, NULL);
+}
+
+/* The exact run of @in after a preview of it: whether it aligned and so filtered D_folds
+ * again (with the alignment off, the previews filter what the exact run reads), against a
+ * cold run. The preview's solve may have started from the last solution, so the exact run
+ * solves. */
+static void
+released (CreasePipeline *live, const CreaseInputs *in, gboolean aligns)
+{
+  g_autoptr (CreaseResult) preview = run_flags (live, in, CREASE_RUN_PREVIEW);
+  g_autoptr (CreaseResult) exact = run_flags (live, in, CREASE_RUN_EXACT);
+
+  aligns = aligns && in->params.align_source == CREASE_ALIGN_ON;
+  g_assert_cmpint (ran_stage (exact, "align"), ==, aligns);
+  g_assert_cmpint (ran_stage (exact, "folds"), ==, aligns);
+  g_assert_true (ran_stage (exact, "solve"));
+  compare_with_cold (live, in);
+}
+
+/* A stroke of dabs of region 1 from (@x, @y) by (@dx, 0) each, previewed. */
+static void
+stroke (CreasePipeline *live, CreaseInputs *in, CreaseLabelsLog *log, double x, double y,
+        double dx)
+{
+  for (int k = 0; k <= 8; k++)
+    {
+      g_autoptr (CreaseResult) preview = NULL;
+
+      dab (in, log, x + dx * k, y, 4, 1);
+      preview = run_flags (live, in, CREASE_RUN_PREVIEW);
+    }
+}
+
+/* A stroke that grows a region out of its align box and its filtered box, then undone and
+ * done again: the aligned F_sn and the D_folds of the map before and after it are kept,
+ * so the runs after the undo and the redo align and filter nothing, and equal a cold run
+ * to the bit (se_folds, F_sn). A third map, and kept planes whose warped pair changed,
+ * find nothing kept. With the alignment off, the kept D_folds differ by their box alone. */
+static void
+test_stroke_undone (void)
+{
+  for (int on = 0; on < 2; on++)
+    {
+      g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+      g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+      g_autoptr (CreaseResult) first = NULL;
+      g_autoptr (CreaseLabels) before = NULL;
+      g_autoptr (CreaseLabels) after = NULL;
+      CreaseInputs in;
+      CreaseRect painted;
+
+      folds_inputs (&in, log, &painted);
+      in.params.align_source = on ? CREASE_ALIGN_ON : CREASE_ALIGN_OFF;
+      first = run_flags (live, &in, CREASE_RUN_EXACT);
+      g_assert_true (ran_stage (first, "folds"));
+      before = crease_labels_copy (in.labels);
+      stroke (live, &in, log, painted.x + painted.width, painted.y + painted.height / 2.0, 5);
+      after = crease_labels_copy (in.labels);
+      released (live, &in, TRUE);
+      set_labels (&in, log, before);
+      released (live, &in, FALSE);
+      set_labels (&in, log, after);
+      released (live, &in, FALSE);
+      /* Another stroke, out of the other side. */
+      stroke (live, &in, log, painted.x, painted.y + painted.height / 2.0, -5);
+      released (live, &in, TRUE);
+      set_labels (&in, log, after);
+      released (live, &in, FALSE);
+      /* A source landmark moved, then the stroke undone: the kept planes read the old
+       * warp. */
+      in.landmarks[CREASE_ROLE_SE]->points[57].y += 1.0;
+      set_labels (&in, log, before);
+      released (live, &in, TRUE);
+      crease_inputs_clear (&in);
+    }
+}
+
 typedef struct {
   GCancellable *cancellable;
   int delay_us;
@@ -568,6 +655,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/folds-stroke", test_folds_stroke);
   g_test_add_func ("/live/align-kept", test_align_kept);
   g_test_add_func ("/live/drag-dawf-only", test_drag_dawf_only);
+  g_test_add_func ("/live/stroke-undone", test_stroke_undone);
   g_test_add_func ("/live/cancel", test_cancel);
   return g_test_run ();
 }

@@ -30,6 +30,15 @@ typedef struct {
   int colour;
 } CreaseOutBuffer;
 
+/* A D_folds plane kept with what it read, whether a preview made it, when last used. */
+typedef struct {
+  CreaseImage *plane;
+  Stage stage;
+  gboolean previewed;
+  guint64 read_on;                  /* as folds_read_on */
+  guint64 used;
+} CreaseFoldsKept;
+
 struct _CreasePipeline {
   guint64 clock;
 
@@ -97,6 +106,12 @@ struct _CreasePipeline {
   Stage align_stage, pass_stage;
   CreaseRect align_boxes[CREASE_MAX_REGIONS];   /* the boxes it was aligned on */
   int n_align_boxes, align_boxes_run;            /* align_boxes_run: aligned, not copied */
+  /* The plane before it, with its keys, stamp and boxes: a stroke undone or erased back
+   * to the boxes it started from finds its alignment here. */
+  CreaseImage *sn_aligned_prev;
+  Stage align_prev_stage;
+  CreaseRect align_prev_boxes[CREASE_MAX_REGIONS];
+  int n_align_prev_boxes;
   CreaseDawfSolver *mouth_solver;
 
   CreaseLabels *labels_te;
@@ -122,6 +137,11 @@ struct _CreasePipeline {
    * for F_se (the plane of F_se itself with all of the detail). */
   CreaseImage *se_folds;
   Stage folds_stage;
+  gboolean folds_previewed;         /* se_folds was made by a preview */
+  /* Planes made before, with what they read: a stroke undone or erased back finds its
+   * D_folds here. A preview's is the first to go, so that those of a stroke's previews
+   * (on the unaligned plane) push out no exact run's. */
+  CreaseFoldsKept folds_kept[2];
   CreaseRect folds_box;             /* where D_folds is filtered; width 0 when nowhere */
   Stage folds_box_stage;
   CreaseFoldsParams folds_params;
@@ -159,6 +179,8 @@ struct _CreasePipeline {
 
   GArray *folded;
   CreaseRole folded_role;
+  gboolean previewing;              /* this run is a preview (CREASE_RUN_PREVIEW) */
+  gboolean dawf_warm;               /* y_dawf was solved by a preview, maybe warm */
 };
 
 extern const char *const crease_role_names[CREASE_N_ROLES];

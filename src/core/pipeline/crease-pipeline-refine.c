@@ -47,6 +47,7 @@ crease_pipeline_refine_free (CreasePipeline *p)
   g_clear_pointer (&p->mouth_mask, crease_labels_free);
   g_clear_pointer (&p->mouth_solver, crease_dawf_solver_free);
   g_clear_pointer (&p->sn_aligned, crease_image_unref);
+  g_clear_pointer (&p->sn_aligned_prev, crease_image_unref);
 }
 
 static void
@@ -167,14 +168,48 @@ boxes_key (const Box *boxes, int n)
 }
 
 static gboolean
-had_box (const CreasePipeline *p, const Box *b)
+had_box (const CreaseRect *had, int n_had, const Box *b)
 {
   CreaseRect r = { b->x0, b->y0, b->x1 - b->x0, b->y1 - b->y0 };
 
-  for (int i = 0; i < p->n_align_boxes; i++)
-    if (crease_rect_equal (&p->align_boxes[i], &r))
+  for (int i = 0; i < n_had; i++)
+    if (crease_rect_equal (&had[i], &r))
       return TRUE;
   return FALSE;
+}
+
+/* The aligned plane and the one before trade places, with their keys, stamps and boxes. */
+static void
+swap_aligned (CreasePipeline *p)
+{
+  CreaseRect boxes[CREASE_MAX_REGIONS];
+  CreaseImage *image = p->sn_aligned;
+  Stage stage = p->align_stage;
+  int n = p->n_align_boxes;
+
+  p->sn_aligned = p->sn_aligned_prev;
+  p->sn_aligned_prev = image;
+  p->align_stage = p->align_prev_stage;
+  p->align_prev_stage = stage;
+  memcpy (boxes, p->align_boxes, sizeof boxes);
+  memcpy (p->align_boxes, p->align_prev_boxes, sizeof boxes);
+  memcpy (p->align_prev_boxes, boxes, sizeof boxes);
+  p->n_align_boxes = p->n_align_prev_boxes;
+  p->n_align_prev_boxes = n;
+}
+
+/* Whether the plane in @image with @stage and @had read @keys and was aligned on @boxes. */
+static gboolean
+aligned_on (const CreaseImage *image, const Stage *stage, const CreaseRect *had, int n_had,
+            const guint64 *keys, gsize keys_size, const Box *boxes, int n_boxes)
+{
+  if (image == NULL || stage->out == 0 || memcmp (stage->keys, keys, keys_size) != 0
+      || n_had != n_boxes)
+    return FALSE;
+  for (int i = 0; i < n_boxes; i++)
+    if (!had_box (had, n_had, &boxes[i]))
+      return FALSE;
+  return TRUE;
 }
 
 /* The flow of one box reads the pair inside it and writes only inside it. */
@@ -192,7 +227,9 @@ copy_box (const CreaseImage *from, CreaseImage *to, const Box *b)
  * but its plane is kept, by what it read, for the previews after it: a dab, an erase or a
  * parameter leaves the warped pair and the boxes alone, so the preview shows the aligned
  * plane and the exact run on release finds everything downstream (D_folds, λ, the solve)
- * as the preview left it. A stroke that grows one region aligns only its box again. The plane's stamp goes with it, so that a preview in between
+ * as the preview left it. A stroke that grows one region aligns only its box again; the
+ * plane before it is kept, so that the stroke undone, or erased back to the boxes it
+ * started from, aligns nothing. The plane's stamp goes with it, so that a preview in between
  * that could not use it (a drag, a region grown out of its box) costs no new stamp when it
  * comes back. */
 static void
@@ -216,6 +253,14 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
   gboolean kept = on && p->sn_aligned != NULL && p->align_stage.out != 0
                   && memcmp (p->align_stage.keys, keys, sizeof keys) == 0;
 
+  if (on && !kept
+      && aligned_on (p->sn_aligned_prev, &p->align_prev_stage, p->align_prev_boxes,
+                     p->n_align_prev_boxes, keys, sizeof keys, boxes, n_boxes))
+    {
+      swap_aligned (p);
+      kept = TRUE;
+    }
+
   if (on && !kept && (flags & CREASE_RUN_PREVIEW))
     on = FALSE;
   if (!on)
@@ -238,6 +283,8 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
               && memcmp (p->align_stage.keys, keys, 3 * sizeof (guint64)) == 0
             ? crease_image_ref (p->sn_aligned) : NULL;
 
+      /* The plane before becomes the one written (in place when nothing holds it). */
+      swap_aligned (p);
       if (p->plane[CREASE_ROLE_SN] == p->sn_aligned)
         g_clear_pointer (&p->plane[CREASE_ROLE_SN], crease_image_unref);
       out = crease_pipeline_writable (&p->sn_aligned, sn->width, sn->height, 1);
@@ -247,7 +294,7 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
                        : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
       p->align_boxes_run = 0;
       for (int i = 0; i < n_boxes; i++)
-        if (last != NULL && had_box (p, &boxes[i]))
+        if (last != NULL && had_box (p->align_prev_boxes, p->n_align_prev_boxes, &boxes[i]))
           copy_box (last, out, &boxes[i]);
         else
           {

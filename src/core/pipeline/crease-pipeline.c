@@ -71,6 +71,8 @@ crease_pipeline_free (CreasePipeline *p)
   g_clear_pointer (&p->se_folds, crease_image_unref);
   g_clear_pointer (&p->folds_d, g_free);
   crease_folds_scratch_clear (&p->folds_scratch);
+  for (int k = 0; k < 2; k++)
+    g_clear_pointer (&p->folds_kept[k].plane, crease_image_unref);
   g_clear_pointer (&p->y_dawf, crease_image_unref);
   g_clear_pointer (&p->y_eri, crease_image_unref);
   crease_pipeline_rivals_free (p);
@@ -592,6 +594,62 @@ run_folds_box (CreasePipeline *p, guint64 iod_key, double iod)
   return p->folds_box.width > 0 ? &p->folds_box : NULL;
 }
 
+static gboolean
+folds_read (const CreaseImage *plane, const Stage *stage, const guint64 *keys, gsize keys_size)
+{
+  return plane != NULL && stage->out != 0 && memcmp (stage->keys, keys, keys_size) == 0;
+}
+
+/* The current D_folds plane trades places with kept plane @k. */
+static void
+swap_folds (CreasePipeline *p, int k)
+{
+  CreaseImage *plane = p->se_folds;
+  Stage stage = p->folds_stage;
+  gboolean previewed = p->folds_previewed;
+  guint64 read_on = p->folds_read_on;
+
+  p->se_folds = p->folds_kept[k].plane;
+  p->folds_stage = p->folds_kept[k].stage;
+  p->folds_previewed = p->folds_kept[k].previewed;
+  p->folds_read_on = p->folds_kept[k].read_on;
+  p->folds_kept[k].plane = plane;
+  p->folds_kept[k].stage = stage;
+  p->folds_kept[k].previewed = previewed;
+  p->folds_kept[k].read_on = read_on;
+  p->folds_kept[k].used = p->clock;
+}
+
+/* Makes the whole plane that read @keys current when one is kept; else makes room for a
+ * new one in p->se_folds (an empty slot, then a preview's, then the least recently used;
+ * a plane filtered only for BM is not kept) and returns FALSE. */
+static gboolean
+find_folds (CreasePipeline *p, const guint64 *keys, gsize keys_size)
+{
+  int victim = 0;
+
+  for (int k = 0; k < 2; k++)
+    if (p->folds_kept[k].read_on == 0
+        && folds_read (p->folds_kept[k].plane, &p->folds_kept[k].stage, keys, keys_size))
+      {
+        swap_folds (p, k);
+        return TRUE;
+      }
+  if (p->se_folds == NULL || p->folds_stage.out == 0 || p->folds_previewed
+      || p->folds_read_on != 0)
+    return FALSE;
+  for (int k = 1; k < 2; k++)
+    {
+      const CreaseFoldsKept *a = &p->folds_kept[k], *b = &p->folds_kept[victim];
+
+      if ((a->plane == NULL) != (b->plane == NULL) ? a->plane == NULL
+          : a->previewed != b->previewed ? a->previewed : a->used < b->used)
+        victim = k;
+    }
+  swap_folds (p, victim);
+  return FALSE;
+}
+
 /* The plane the methods read for F_se: F_se's own (the paper), or sn + D_folds
  * (doc/algorithm.md §5a) made on the painted pixels' box. The filter reads the region map
  * only through that box, so a dab or an erase inside it keeps D_folds as it is. A run of
@@ -626,12 +684,16 @@ run_folds (CreasePipeline *p, CreaseResult *result)
    * still serves the dabs after it. */
   bm_only = p->folds_bm_only && p->folds_stage.out != 0
             && memcmp (p->folds_stage.keys, keys, 3 * sizeof (guint64)) != 0;
-  kept = !crease_stage_stale (&p->folds_stage, keys, 5) && p->se_folds != NULL;
+  kept = folds_read (p->se_folds, &p->folds_stage, keys, sizeof keys);
   /* A whole filtering serves every run; one for BM only, a run on the same BM that
    * reads no more. */
   if (kept && (p->folds_read_on == 0
                || (p->folds_bm_only && p->folds_read_on == p->labels_stage.out)))
     return p->se_folds;
+  if (!kept && find_folds (p, keys, sizeof keys))
+    return p->se_folds;
+  memcpy (p->folds_stage.keys, keys, sizeof keys);
+  p->folds_previewed = p->previewing;
   d = crease_pipeline_floats (&p->folds_d, &p->folds_d_len, n);
   for (gsize i = 0; i < n; i++)
     d[i] = crease_image_plane (se, 0)[i] - crease_image_plane (sn, 0)[i];
@@ -652,6 +714,8 @@ crease_pipeline_set_folds_params (CreasePipeline *p, const CreaseFoldsParams *pa
   p->folds_params = *params;
   crease_stage_invalidate (&p->folds_box_stage);
   crease_stage_invalidate (&p->folds_stage);
+  for (int k = 0; k < 2; k++)
+    crease_stage_invalidate (&p->folds_kept[k].stage);
 }
 
 /* A new region map keeps the factors of the regions it left alone; the changed ones are
@@ -701,7 +765,8 @@ run_dawf (CreasePipeline *p, const CreaseParams *params, CreaseRunFlags flags,
     keys[2 + i] = p->plane_stage[i].out;
   keys[5] = se == p->se_folds ? p->folds_stage.out : 0;
   start = g_get_monotonic_time ();
-  if (crease_stage_stale (&p->dawf_stage, keys, 6))
+  /* A preview's solve may have started warm: an exact run solves again from 0. */
+  if (crease_stage_stale (&p->dawf_stage, keys, 6) || (p->dawf_warm && !p->previewing))
     {
       CreaseImage *y = crease_pipeline_writable (&p->y_dawf, p->labels_te->width, p->labels_te->height, 1);
       const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
@@ -720,6 +785,7 @@ run_dawf (CreasePipeline *p, const CreaseParams *params, CreaseRunFlags flags,
           crease_stage_invalidate (&p->dawf_stage);
           return FALSE;
         }
+      p->dawf_warm = p->previewing;
       crease_stage_produced (p, &p->dawf_stage);
       crease_result_add_timing (result, "solve", crease_ms_since (start));
     }
@@ -788,6 +854,7 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
 
   g_return_val_if_fail (p != NULL && inputs != NULL, NULL);
   g_array_set_size (p->folded, 0);
+  p->previewing = (flags & CREASE_RUN_PREVIEW) != 0;
   if (!crease_pipeline_check_inputs (inputs, error))
     return NULL;
   note_inputs (p, inputs);
