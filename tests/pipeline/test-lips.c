@@ -148,6 +148,68 @@ test_closed_lip (void)
     }
 }
 
+/* The mean thickness of @l's upper lip at 50-52 across the axis 60 -> 64 (to the inner
+ * lip's points 61-63), times @iod. */
+static double
+upper_lip (const CreaseLandmarks *l, double iod)
+{
+  double dx = l->points[64].x - l->points[60].x, dy = l->points[64].y - l->points[60].y;
+  double len = hypot (dx, dy), sum = 0;
+
+  for (int k = 0; k < 3; k++)
+    sum += ((l->points[61 + k].x - l->points[50 + k].x) * -dy
+            + (l->points[61 + k].y - l->points[50 + k].y) * dx) / len;
+  return sum / 3 / iod;
+}
+
+/* 136's smile onto 002 with the smile's outer upper lip 49-53 drawn 0.07 IOD too high
+ * (as dlib drew London 140's, on the skin under his moustache): the warp gave 002 an upper
+ * lip 0.07 IOD thicker than with 136's own landmarks. Held to 136's neutral thickness
+ * (doc/algorithm.md §1), the result's upper lip is within 0.015 IOD of the one the
+ * landmarks as given make, and the report names the repair. */
+static void
+test_upper_held (void)
+{
+  const double none[3] = { 0, 0, 0 };
+  g_autoptr (CreaseResult) given = warp ("136", "002", none);
+  g_autoptr (CreasePipeline) p = crease_pipeline_new ();
+  g_autoptr (CreaseResult) r = NULL;
+  g_autoptr (GError) error = NULL;
+  CreaseInputs in;
+  CreaseLandmarks *se;
+  double iod, dx, dy, len, tn_iod;
+  gboolean named = FALSE;
+
+  test_load_pair ("136", "002", FALSE, &in);
+  se = in.landmarks[CREASE_ROLE_SE];
+  iod = crease_landmarks_iod (se);
+  dx = se->points[64].x - se->points[60].x;
+  dy = se->points[64].y - se->points[60].y;
+  len = hypot (dx, dy);
+  for (int i = 49; i <= 53; i++)
+    {
+      se->points[i].x -= 0.07 * iod * -dy / len;
+      se->points[i].y -= 0.07 * iod * dx / len;
+    }
+  tn_iod = crease_landmarks_iod (in.landmarks[CREASE_ROLE_TN]);
+  r = crease_pipeline_run (p, &in, CREASE_METHOD_WARP, CREASE_RUN_EXACT, NULL, &error);
+  g_assert_no_error (error);
+  crease_inputs_clear (&in);
+  for (guint i = 0; i < r->repairs->len; i++)
+    {
+      const CreaseRepair *rep = &g_array_index (r->repairs, CreaseRepair, i);
+
+      named |= rep->image == CREASE_REPAIR_SOURCE_EXPRESSION && rep->part == CREASE_PART_MOUTH
+               && rep->n_landmarks == 5 && rep->landmarks[0] == 49;
+    }
+  g_test_message ("136 -> 002 upper lip: %.3f IOD as given, %.3f with 49-53 drawn high",
+                  upper_lip (given->landmarks_te, tn_iod), upper_lip (r->landmarks_te, tn_iod));
+  g_assert_true (named);
+  g_assert_cmpint (r->mesh_inverted, ==, 0);
+  g_assert_cmpfloat (fabs (upper_lip (r->landmarks_te, tn_iod)
+                           - upper_lip (given->landmarks_te, tn_iod)), <, 0.015);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -156,5 +218,6 @@ main (int argc, char **argv)
   g_test_add_func ("/lips/outer-lip", test_outer_lip);
   g_test_add_func ("/lips/inner-lip", test_inner_lip);
   g_test_add_func ("/lips/closed-lip", test_closed_lip);
+  g_test_add_func ("/lips/upper-held", test_upper_held);
   return g_test_run ();
 }
