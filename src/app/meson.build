@@ -24,6 +24,7 @@ if have_gui
     'crease-window-outside.c',
     'crease-window-project.c',
     'crease-window-recent.c',
+    'crease-window-save.c',
     'crease-window-export.c',
     'crease-window-repair.c',
     'crease-window-sequence.c',
