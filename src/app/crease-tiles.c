@@ -204,9 +204,15 @@ out_of_reach (const CreaseTiler *t, const Source *s, int c, int r)
   return x1 <= s->sx || y1 <= s->sy || x0 >= s->sx + s->sw || y0 >= s->sy + s->sh;
 }
 
-/* Writes tile @i's pixels of @s into level 0; TRUE when any of them changed. */
-static gboolean
-convert_tile (CreaseTiler *t, const Source *s, int c, int r)
+/* The grid pixels [x0, x1) × [y0, y1) that changed in a tile; empty: x0 >= x1. */
+typedef struct {
+  int x0, y0, x1, y1;
+} Box;
+
+/* Writes tile (@c, @r)'s pixels of @s into level 0; @changed: the box of those that
+ * changed. */
+static void
+convert_tile (CreaseTiler *t, const Source *s, int c, int r, Box *changed)
 {
   cairo_surface_t *l0 = t->level[0];
   guint8 *data = cairo_image_surface_get_data (l0);
@@ -214,20 +220,24 @@ convert_tile (CreaseTiler *t, const Source *s, int c, int r)
   int x0 = c * TILE, x1 = MIN (x0 + TILE, t->grid.width);
   int y0 = r * TILE, y1 = MIN (y0 + TILE, t->grid.height);
   gsize bytes = (gsize) (x1 - x0) * sizeof (guint32);
-  gboolean changed = FALSE;
 
+  *changed = (Box) { x1, y1, x0, y0 };
   for (int y = y0; y < y1; y++)
     {
       guint32 *row = (guint32 *) (void *) (data + (gsize) y * stride) + x0;
+      int a = 0, b = x1 - x0;
 
       source_row (s, x0, y, x1 - x0, t->row);
-      if (memcmp (row, t->row, bytes) != 0)
-        {
-          memcpy (row, t->row, bytes);
-          changed = TRUE;
-        }
+      if (memcmp (row, t->row, bytes) == 0)
+        continue;
+      while (row[a] == t->row[a])
+        a++;
+      while (row[b - 1] == t->row[b - 1])
+        b--;
+      memcpy (row + a, t->row + a, (gsize) (b - a) * sizeof (guint32));
+      *changed = (Box) { MIN (changed->x0, x0 + a), MIN (changed->y0, y),
+                         MAX (changed->x1, x0 + b), y + 1 };
     }
-  return changed;
 }
 
 static void
@@ -327,14 +337,23 @@ handle_new (CreaseTiler *t)
   return texture;
 }
 
-/* TRUE when tile (@c, @r) or one of its eight neighbours changed. */
+/* TRUE when pixels changed in tile (@c, @r), or in a neighbour near enough to reach its
+ * border at some level: a level-k pixel of the border is 2^k grid pixels from the edge. */
 static gboolean
-near_changed (const CreaseTiler *t, const gboolean *changed, int c, int r)
+near_changed (const CreaseTiler *t, const Box *changed, int c, int r)
 {
+  int reach = APRON << (t->grid.n_levels - 1);
+  int x0 = c * TILE - reach, y0 = r * TILE - reach;
+  int x1 = (c + 1) * TILE + reach, y1 = (r + 1) * TILE + reach;
+
   for (int j = MAX (0, r - 1); j <= MIN (t->grid.rows - 1, r + 1); j++)
     for (int i = MAX (0, c - 1); i <= MIN (t->grid.cols - 1, c + 1); i++)
-      if (changed[j * t->grid.cols + i])
-        return TRUE;
+      {
+        const Box *b = &changed[j * t->grid.cols + i];
+
+        if (b->x0 < b->x1 && b->x0 < x1 && b->x1 > x0 && b->y0 < y1 && b->y1 > y0)
+          return TRUE;
+      }
   return FALSE;
 }
 
@@ -343,7 +362,7 @@ static GdkTexture *
 tiler_update (CreaseTiler *t, Source *s, gboolean fresh)
 {
   int n = t->grid.cols * t->grid.rows;
-  g_autofree gboolean *changed = g_new0 (gboolean, n);
+  g_autofree Box *changed = g_new0 (Box, n);
   gboolean same_source = !fresh && (s->kind == SOURCE_LABELS ? s->labels == t->last.labels
                                                              : s->image == t->last.image);
 
@@ -358,11 +377,13 @@ tiler_update (CreaseTiler *t, Source *s, gboolean fresh)
           continue;
         if (!fresh && source_same (s, &t->last, x0, y0, x0 + TILE, y0 + TILE))
           continue;
-        changed[r * t->grid.cols + c] = convert_tile (t, s, c, r) || fresh;
+        convert_tile (t, s, c, r, &changed[r * t->grid.cols + c]);
+        if (fresh)
+          changed[r * t->grid.cols + c] = (Box) { x0, y0, x0 + TILE, y0 + TILE };
       }
   cairo_surface_mark_dirty (t->level[0]);
   for (int i = 0; i < n; i++)
-    if (changed[i])
+    if (changed[i].x0 < changed[i].x1)
       shrink_tile (t, i % t->grid.cols, i / t->grid.cols);
   for (int i = 0; i < n; i++)
     if (near_changed (t, changed, i % t->grid.cols, i / t->grid.cols)

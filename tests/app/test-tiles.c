@@ -70,66 +70,6 @@ assert_grid_shows (GdkTexture *grid, const CreaseImage *image)
     }
 }
 
-/* A change of a few pixels makes again their tile and the neighbours whose borders hold
- * them, nothing else; a change below a grey level's rounding makes nothing. */
-static void
-test_changed_tiles (void)
-{
-  g_autoptr (GRand) rand = g_rand_new_with_seed (7);
-  g_autoptr (CreaseImage) frame = crease_image_new (FRAME_W, FRAME_H, 3);
-  g_autoptr (CreaseImage) a = random_image (rand, 3);
-  g_autoptr (CreaseImage) b = image_copy (a);
-  g_autoptr (CreaseImage) c = NULL;
-  g_autoptr (GdkTexture) base = crease_texture_from_image (frame);
-  g_autoptr (GdkTexture) ta = NULL, tb = NULL, tc = NULL;
-  CreaseTiler *tiler = crease_tiler_new ();
-  int n, cols = (W + CREASE_TILE_SIZE - 1) / CREASE_TILE_SIZE;
-
-  ta = crease_tiler_image (tiler, base, a, AT_X, AT_Y);
-  n = crease_tiles_get_n (ta);
-  g_assert_cmpint (n, ==, cols * ((H + CREASE_TILE_SIZE - 1) / CREASE_TILE_SIZE));
-  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, n);
-  assert_grid_shows (ta, a);
-
-  /* Inside tile (1, 1), away from its edges: its neighbours' borders do not reach it,
-   * yet they are made again too (a tile is made whenever a neighbour changed). */
-  b->data[(gsize) 300 * W + 400] = 10;                                   /* red */
-  b->data[2 * crease_image_n_pixels (b) + (gsize) 310 * W + 390] = 250;  /* blue */
-  tb = crease_tiler_image (tiler, base, b, AT_X, AT_Y);
-  g_assert_true (tb != ta);
-  assert_grid_shows (tb, b);
-  for (int i = 0; i < n; i++)
-    {
-      int dc = abs (i % cols - 1), dr = abs (i / cols - 1);
-      gboolean near = dc <= 1 && dr <= 1;
-
-      if (near)
-        g_assert_true (crease_tiles_get_surface (tb, i, 0) != crease_tiles_get_surface (ta, i, 0));
-      else
-        g_assert_true (crease_tiles_get_surface (tb, i, 0) == crease_tiles_get_surface (ta, i, 0));
-    }
-  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 9);
-
-  /* In the last column only: the tiles of two columns are made. */
-  c = image_copy (b);
-  c->data[(gsize) 5 * W + W - 1] += 100;
-  tc = crease_tiler_image (tiler, base, c, AT_X, AT_Y);
-  assert_grid_shows (tc, c);
-  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 4);
-  g_assert_true (crease_tiles_get_surface (tc, cols - 1, 0) != crease_tiles_get_surface (tb, cols - 1, 0));
-  g_assert_true (crease_tiles_get_surface (tc, n - 1, 0) == crease_tiles_get_surface (tb, n - 1, 0));
-
-  /* Floats that round to the same bytes: the same texture. */
-  g_clear_pointer (&b, crease_image_unref);
-  b = image_copy (c);
-  b->data[(gsize) 20 * W + 20] = roundf (b->data[(gsize) 20 * W + 20]) + 0.25f;
-  g_clear_object (&tb);
-  tb = crease_tiler_image (tiler, base, b, AT_X, AT_Y);
-  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 0);
-  g_assert_true (tb == tc);
-  crease_tiler_free (tiler);
-}
-
 /* The region map of the te grid stands for the pasted frame's: the same pyramid; tiles
  * the map does not reach are transparent and not made. */
 static void
@@ -217,6 +157,72 @@ compare_drawn (GdkTexture *grid, GdkTexture *whole, double scale, double ox, dou
   g_assert_cmpint (worst, <=, most);
   cairo_surface_destroy (s[0]);
   cairo_surface_destroy (s[1]);
+}
+
+/* A change of a few pixels makes again their tile, and the neighbours whose borders
+ * reach them; a change below a grey level's rounding makes nothing. Drawn, the grid is
+ * the new picture, borders included. */
+static void
+test_changed_tiles (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (7);
+  g_autoptr (CreaseImage) frame = crease_image_new (FRAME_W, FRAME_H, 3);
+  g_autoptr (CreaseImage) a = random_image (rand, 3);
+  g_autoptr (CreaseImage) b = image_copy (a);
+  g_autoptr (CreaseImage) c = NULL;
+  g_autoptr (GdkTexture) base = crease_texture_from_image (frame);
+  g_autoptr (GdkTexture) ta = NULL, tb = NULL, tc = NULL, whole = NULL;
+  CreaseTiler *tiler = crease_tiler_new ();
+  int n, cols = (W + CREASE_TILE_SIZE - 1) / CREASE_TILE_SIZE;
+
+  ta = crease_tiler_image (tiler, base, a, AT_X, AT_Y);
+  n = crease_tiles_get_n (ta);
+  g_assert_cmpint (n, ==, cols * ((H + CREASE_TILE_SIZE - 1) / CREASE_TILE_SIZE));
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, n);
+  assert_grid_shows (ta, a);
+
+  /* Inside tile (1, 1), farther from its edges than any neighbour's border reaches. */
+  b->data[(gsize) 300 * W + 400] = 10;                                   /* red */
+  b->data[2 * crease_image_n_pixels (b) + (gsize) 310 * W + 390] = 250;  /* blue */
+  tb = crease_tiler_image (tiler, base, b, AT_X, AT_Y);
+  g_assert_true (tb != ta);
+  assert_grid_shows (tb, b);
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 1);
+  for (int i = 0; i < n; i++)
+    if (i == cols + 1)
+      g_assert_true (crease_tiles_get_surface (tb, i, 0) != crease_tiles_get_surface (ta, i, 0));
+    else
+      g_assert_true (crease_tiles_get_surface (tb, i, 0) == crease_tiles_get_surface (ta, i, 0));
+
+  /* By the corner of tile (2, 2): the three tiles around the corner hold it in their
+   * borders and are made again too. */
+  c = image_copy (b);
+  c->data[crease_image_n_pixels (c) + (gsize) 514 * W + 513] += 120;     /* green */
+  tc = crease_tiler_image (tiler, base, c, AT_X, AT_Y);
+  assert_grid_shows (tc, c);
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 4);
+  for (int i = 0; i < n; i++)
+    {
+      int dc = i % cols, dr = i / cols;
+      gboolean near = (dc == 1 || dc == 2) && (dr == 1 || dr == 2);
+
+      g_assert_true ((crease_tiles_get_surface (tc, i, 0) != crease_tiles_get_surface (tb, i, 0))
+                     == near);
+    }
+  whole = crease_texture_from_image (c);
+  for (double s = 0.25; s < 3; s *= 2)
+    compare_drawn (tc, whole, s, 320.3 - s * (AT_X + 512 - 0.5), 240.6 - s * (AT_Y + 512 - 0.5),
+                   1.0, 0);
+
+  /* Floats that round to the same bytes: the same texture. */
+  g_clear_pointer (&b, crease_image_unref);
+  b = image_copy (c);
+  b->data[(gsize) 20 * W + 20] = roundf (b->data[(gsize) 20 * W + 20]) + 0.25f;
+  g_clear_object (&tb);
+  tb = crease_tiler_image (tiler, base, b, AT_X, AT_Y);
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 0);
+  g_assert_true (tb == tc);
+  crease_tiler_free (tiler);
 }
 
 /* No seam at the tiles' edges: at zooms from 3 % to 800 % and fractional offsets, the
