@@ -51,10 +51,9 @@ struct _CreaseTiler {
   Source last;
   GdkTexture *base;
   Grid grid;                              /* .tiles: the last call's */
-  cairo_surface_t *level[MAX_LEVELS];     /* every level whole, as the last call's */
+  gboolean placed;
   GdkTexture *texture;                    /* the last call's */
   guint made;
-  guint32 *row;
 };
 
 static Tile *
@@ -124,9 +123,8 @@ tiler_reset (CreaseTiler *t)
   for (int i = 0; i < t->grid.cols * t->grid.rows; i++)
     tile_unref (t->grid.tiles[i]);
   g_clear_pointer (&t->grid.tiles, g_free);
-  for (int k = 0; k < MAX_LEVELS; k++)
-    g_clear_pointer (&t->level[k], cairo_surface_destroy);
   t->grid.cols = t->grid.rows = 0;
+  t->placed = FALSE;
 }
 
 void
@@ -138,7 +136,6 @@ crease_tiler_free (CreaseTiler *t)
   source_clear (&t->last);
   g_clear_object (&t->base);
   g_clear_object (&t->texture);
-  g_free (t->row);
   g_free (t);
 }
 
@@ -209,86 +206,145 @@ typedef struct {
   int x0, y0, x1, y1;
 } Box;
 
-/* Writes tile (@c, @r)'s pixels of @s into level 0; @changed: the box of those that
- * changed. */
+/* Tile (@c, @r)'s own pixels in level @k of the grid. */
 static void
-convert_tile (CreaseTiler *t, const Source *s, int c, int r, Box *changed)
+core_span (const Grid *g, int c, int r, int k, int *xs, int *xe, int *ys, int *ye)
 {
-  cairo_surface_t *l0 = t->level[0];
-  guint8 *data = cairo_image_surface_get_data (l0);
-  int stride = cairo_image_surface_get_stride (l0);
-  int x0 = c * TILE, x1 = MIN (x0 + TILE, t->grid.width);
-  int y0 = r * TILE, y1 = MIN (y0 + TILE, t->grid.height);
-  gsize bytes = (gsize) (x1 - x0) * sizeof (guint32);
-
-  *changed = (Box) { x1, y1, x0, y0 };
-  for (int y = y0; y < y1; y++)
-    {
-      guint32 *row = (guint32 *) (void *) (data + (gsize) y * stride) + x0;
-      int a = 0, b = x1 - x0;
-
-      source_row (s, x0, y, x1 - x0, t->row);
-      if (memcmp (row, t->row, bytes) == 0)
-        continue;
-      while (row[a] == t->row[a])
-        a++;
-      while (row[b - 1] == t->row[b - 1])
-        b--;
-      memcpy (row + a, t->row + a, (gsize) (b - a) * sizeof (guint32));
-      *changed = (Box) { MIN (changed->x0, x0 + a), MIN (changed->y0, y),
-                         MAX (changed->x1, x0 + b), y + 1 };
-    }
+  level_span (c * TILE, MIN ((c + 1) * TILE, g->width), g->width, k, xs, xe);
+  level_span (r * TILE, MIN ((r + 1) * TILE, g->height), g->height, k, ys, ye);
 }
 
-static void
-shrink_tile (CreaseTiler *t, int c, int r)
-{
-  for (int k = 1; k < t->grid.n_levels; k++)
-    {
-      int xs, xe, ys, ye;
-
-      level_span (c * TILE, MIN ((c + 1) * TILE, t->grid.width), t->grid.width, k, &xs, &xe);
-      level_span (r * TILE, MIN ((r + 1) * TILE, t->grid.height), t->grid.height, k, &ys, &ye);
-      crease_surface_half_region (t->level[k - 1], t->level[k], xs, ys, xe, ye);
-    }
-}
-
-/* A tile of every level's pixels of tile (@c, @r), with its border. */
+/* A tile of (@c, @r), transparent, with room for its pixels and border at every level. */
 static Tile *
-tile_new (CreaseTiler *t, int c, int r)
+tile_alloc (const Grid *g, int c, int r)
 {
   Tile *tile = g_new0 (Tile, 1);
 
   g_atomic_ref_count_init (&tile->refs);
   tile->x0 = c * TILE;
   tile->y0 = r * TILE;
-  tile->x1 = MIN (tile->x0 + TILE, t->grid.width);
-  tile->y1 = MIN (tile->y0 + TILE, t->grid.height);
-  for (int k = 0; k < t->grid.n_levels; k++)
+  tile->x1 = MIN (tile->x0 + TILE, g->width);
+  tile->y1 = MIN (tile->y0 + TILE, g->height);
+  for (int k = 0; k < g->n_levels; k++)
     {
-      cairo_surface_t *from = t->level[k];
-      int lw = cairo_image_surface_get_width (from), lh = cairo_image_surface_get_height (from);
-      int fs = cairo_image_surface_get_stride (from), xs, xe, ys, ye, ts;
-      const guint8 *src = cairo_image_surface_get_data (from);
-      guint8 *dst;
+      int xs, xe, ys, ye;
 
-      level_span (tile->x0, tile->x1, t->grid.width, k, &xs, &xe);
-      level_span (tile->y0, tile->y1, t->grid.height, k, &ys, &ye);
+      core_span (g, c, r, k, &xs, &xe, &ys, &ye);
       xs = MAX (0, xs - APRON);
       ys = MAX (0, ys - APRON);
-      xe = MIN (lw, xe + APRON);
-      ye = MIN (lh, ye + APRON);
+      xe = MIN (level_size (g->width, k), xe + APRON);
+      ye = MIN (level_size (g->height, k), ye + APRON);
       tile->level[k].surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, xe - xs, ye - ys);
       tile->level[k].x = xs;
       tile->level[k].y = ys;
-      ts = cairo_image_surface_get_stride (tile->level[k].surface);
-      dst = cairo_image_surface_get_data (tile->level[k].surface);
-      for (int y = ys; y < ye; y++)
-        memcpy (dst + (gsize) (y - ys) * ts, src + (gsize) y * fs + (gsize) xs * 4,
-                (gsize) (xe - xs) * 4);
-      cairo_surface_mark_dirty (tile->level[k].surface);
     }
   return tile;
+}
+
+/* The pixel (@x, @y) of a level of the grid, in a tile's surface of it. */
+static guint32 *
+pixel_at (const TileLevel *l, int x, int y)
+{
+  guint8 *data = cairo_image_surface_get_data (l->surface);
+
+  return (guint32 *) (void *) (data + (gsize) (y - l->y) * cairo_image_surface_get_stride (l->surface))
+         + (x - l->x);
+}
+
+/* Writes @s's pixels of @tile into its level 0; @changed: the box of those that differ
+ * from @old's (all of them without @old). */
+static void
+convert_tile (const Source *s, Tile *tile, const Tile *old, Box *changed)
+{
+  int n = tile->x1 - tile->x0;
+
+  *changed = (Box) { tile->x1, tile->y1, tile->x0, tile->y0 };
+  for (int y = tile->y0; y < tile->y1; y++)
+    {
+      guint32 *row = pixel_at (&tile->level[0], tile->x0, y);
+      const guint32 *was;
+      int a = 0, b = n;
+
+      source_row (s, tile->x0, y, n, row);
+      if (old != NULL)
+        {
+          was = pixel_at (&old->level[0], tile->x0, y);
+          if (memcmp (row, was, (gsize) n * sizeof (guint32)) == 0)
+            continue;
+          while (row[a] == was[a])
+            a++;
+          while (row[b - 1] == was[b - 1])
+            b--;
+        }
+      *changed = (Box) { MIN (changed->x0, tile->x0 + a), MIN (changed->y0, y),
+                         MAX (changed->x1, tile->x0 + b), y + 1 };
+    }
+}
+
+/* Levels 1... of @tile's own pixels from its level 0: the pyramid's 2x2 box averages
+ * (crease_surface_half_region()), whose odd edges repeat. */
+static void
+shrink_tile (const Grid *g, Tile *tile, int c, int r)
+{
+  for (int k = 1; k < g->n_levels; k++)
+    {
+      int xs, xe, ys, ye, ps, pe, qs, qe;
+
+      core_span (g, c, r, k, &xs, &xe, &ys, &ye);
+      core_span (g, c, r, k - 1, &ps, &pe, &qs, &qe);
+      for (int y = ys; y < ye; y++)
+        {
+          const guint8 *r0 = (const guint8 *) pixel_at (&tile->level[k - 1], 0, MIN (2 * y, qe - 1));
+          const guint8 *r1 = (const guint8 *) pixel_at (&tile->level[k - 1], 0, MIN (2 * y + 1, qe - 1));
+          guint8 *out = (guint8 *) pixel_at (&tile->level[k], 0, y);
+
+          for (int x = xs; x < xe; x++)
+            {
+              int a = 4 * MIN (2 * x, pe - 1), b = 4 * MIN (2 * x + 1, pe - 1);
+
+              for (int ch = 0; ch < 4; ch++)
+                out[4 * x + ch] = (r0[a + ch] + r0[b + ch] + r1[a + ch] + r1[b + ch] + 2) / 4;
+            }
+        }
+    }
+}
+
+/* Copies what @from holds of level @k's [@xs, @xe) × [@ys, @ye) into @to, where it fits. */
+static void
+copy_rect (Tile *to, const Tile *from, int k, int xs, int xe, int ys, int ye)
+{
+  const TileLevel *a = &to->level[k], *b = &from->level[k];
+
+  xs = MAX (xs, MAX (a->x, b->x));
+  ys = MAX (ys, MAX (a->y, b->y));
+  xe = MIN (xe, MIN (a->x + cairo_image_surface_get_width (a->surface),
+                     b->x + cairo_image_surface_get_width (b->surface)));
+  ye = MIN (ye, MIN (a->y + cairo_image_surface_get_height (a->surface),
+                     b->y + cairo_image_surface_get_height (b->surface)));
+  for (int y = ys; y < ye && xs < xe; y++)
+    memcpy (pixel_at (a, xs, y), pixel_at (b, xs, y), (gsize) (xe - xs) * sizeof (guint32));
+}
+
+/* @tile's border at every level: its neighbours' own pixels, from @tiles (NULL:
+ * transparent). */
+static void
+fill_border (const Grid *g, Tile *const *tiles, Tile *tile, int c, int r)
+{
+  for (int j = MAX (0, r - 1); j <= MIN (g->rows - 1, r + 1); j++)
+    for (int i = MAX (0, c - 1); i <= MIN (g->cols - 1, c + 1); i++)
+      {
+        const Tile *nb = tiles[j * g->cols + i];
+
+        if (nb == NULL || nb == tile)
+          continue;
+        for (int k = 0; k < g->n_levels; k++)
+          {
+            int xs, xe, ys, ye;
+
+            core_span (g, i, j, k, &xs, &xe, &ys, &ye);
+            copy_rect (tile, nb, k, xs, xe, ys, ye);
+          }
+      }
 }
 
 /* Starts a grid of @width × @height at (@x, @y) of the frame: every tile to be made. */
@@ -308,11 +364,7 @@ tiler_place (CreaseTiler *t, GdkTexture *base, int x, int y, int width, int heig
   t->grid.rows = (height + TILE - 1) / TILE;
   t->grid.n_levels = n_levels;
   t->grid.tiles = g_new0 (Tile *, t->grid.cols * t->grid.rows);
-  for (int k = 0; k < n_levels; k++)
-    t->level[k] = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, level_size (width, k),
-                                              level_size (height, k));
-  g_free (t->row);
-  t->row = g_new (guint32, TILE);
+  t->placed = TRUE;
 }
 
 static GdkTexture *
@@ -361,36 +413,58 @@ near_changed (const CreaseTiler *t, const Box *changed, int c, int r)
 static GdkTexture *
 tiler_update (CreaseTiler *t, Source *s, gboolean fresh)
 {
-  int n = t->grid.cols * t->grid.rows;
+  Grid *g = &t->grid;
+  int n = g->cols * g->rows;
   g_autofree Box *changed = g_new0 (Box, n);
+  g_autofree Tile **next = g_new0 (Tile *, n);
   gboolean same_source = !fresh && (s->kind == SOURCE_LABELS ? s->labels == t->last.labels
                                                              : s->image == t->last.image);
 
   t->made = 0;
-  cairo_surface_flush (t->level[0]);
-  for (int r = 0; r < t->grid.rows && !same_source; r++)
-    for (int c = 0; c < t->grid.cols; c++)
-      {
-        int x0 = c * TILE, y0 = r * TILE;
+  for (int i = 0; i < n && !same_source; i++)
+    {
+      int c = i % g->cols, r = i / g->cols;
+      Tile *tile;
 
-        if (out_of_reach (t, s, c, r))
+      if (out_of_reach (t, s, c, r)
+          || (!fresh && source_same (s, &t->last, c * TILE, r * TILE, (c + 1) * TILE, (r + 1) * TILE)))
+        continue;
+      tile = tile_alloc (g, c, r);
+      convert_tile (s, tile, g->tiles[i], &changed[i]);
+      if (changed[i].x0 >= changed[i].x1)
+        {
+          tile_unref (tile);
           continue;
-        if (!fresh && source_same (s, &t->last, x0, y0, x0 + TILE, y0 + TILE))
-          continue;
-        convert_tile (t, s, c, r, &changed[r * t->grid.cols + c]);
-        if (fresh)
-          changed[r * t->grid.cols + c] = (Box) { x0, y0, x0 + TILE, y0 + TILE };
-      }
-  cairo_surface_mark_dirty (t->level[0]);
+        }
+      shrink_tile (g, tile, c, r);
+      next[i] = tile;
+    }
+  /* Unchanged tiles whose border a change reaches: their own pixels, a new border. */
   for (int i = 0; i < n; i++)
-    if (changed[i].x0 < changed[i].x1)
-      shrink_tile (t, i % t->grid.cols, i / t->grid.cols);
-  for (int i = 0; i < n; i++)
-    if (near_changed (t, changed, i % t->grid.cols, i / t->grid.cols)
-        && !out_of_reach (t, s, i % t->grid.cols, i / t->grid.cols))
+    if (next[i] == NULL && g->tiles[i] != NULL && near_changed (t, changed, i % g->cols, i / g->cols))
       {
-        tile_unref (t->grid.tiles[i]);
-        t->grid.tiles[i] = tile_new (t, i % t->grid.cols, i / t->grid.cols);
+        next[i] = tile_alloc (g, i % g->cols, i / g->cols);
+        for (int k = 0; k < g->n_levels; k++)
+          copy_rect (next[i], g->tiles[i], k, 0, G_MAXINT, 0, G_MAXINT);
+      }
+  if (n > 0)
+    {
+      g_autofree Tile **around = g_memdup2 (g->tiles, n * sizeof (Tile *));
+
+      for (int i = 0; i < n; i++)
+        if (next[i] != NULL)
+          around[i] = next[i];
+      for (int i = 0; i < n; i++)
+        if (next[i] != NULL)
+          fill_border (g, around, next[i], i % g->cols, i / g->cols);
+    }
+  for (int i = 0; i < n; i++)
+    if (next[i] != NULL)
+      {
+        for (int k = 0; k < g->n_levels; k++)
+          cairo_surface_mark_dirty (next[i]->level[k].surface);
+        tile_unref (g->tiles[i]);
+        g->tiles[i] = next[i];
         t->made++;
       }
   source_clear (&t->last);
@@ -408,7 +482,7 @@ static gboolean
 moved (CreaseTiler *t, const Source *s, GdkTexture *base, int x, int y, int width, int height,
        int frame_width, int frame_height)
 {
-  return t->level[0] == NULL || t->base != base || t->grid.x != x || t->grid.y != y
+  return !t->placed || t->base != base || t->grid.x != x || t->grid.y != y
          || t->grid.width != width || t->grid.height != height
          || t->grid.frame_width != frame_width || t->grid.frame_height != frame_height
          || t->last.kind != s->kind || t->last.scale != s->scale || t->last.sx != s->sx
