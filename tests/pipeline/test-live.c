@@ -334,6 +334,60 @@ test_folds_stroke (void)
   crease_inputs_clear (&in);
 }
 
+/* labels_te against the whole warp of the map it was made from, to the bit. */
+static void
+assert_labels_warped (CreasePipeline *live)
+{
+  g_autoptr (CreaseLabels) whole = crease_warp_labels (live->labels_local,
+                                                       live->map[CREASE_ROLE_SE]);
+
+  g_assert_true (crease_labels_equal (live->labels_te, whole));
+}
+
+/* The source expression's landmark nearest to @at. */
+static CreasePoint *
+nearest_landmark (CreaseLandmarks *landmarks, double x, double y)
+{
+  CreasePoint *best = &landmarks->points[0];
+
+  for (int i = 1; i < landmarks->n; i++)
+    if (hypot (landmarks->points[i].x - x, landmarks->points[i].y - y)
+        < hypot (best->x - x, best->y - y))
+      best = &landmarks->points[i];
+  return best;
+}
+
+/* After a dab, only the tiles of the te grid that read where it painted are warped again;
+ * a dab with a landmark moved beside the regions (a new warp) warps it whole. Each time
+ * labels_te is the whole warp's, to the bit. */
+static void
+test_labels_patched (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (97);
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseInputs in;
+  CreaseRect painted;
+
+  folds_inputs (&in, log, &painted);
+  preview_ran_folds (live, &in);
+  assert_labels_warped (live);
+  for (int k = 0; k < 30; k++)
+    {
+      dab (&in, log, painted.x + g_rand_double_range (rand, -6, painted.width + 6),
+           painted.y + g_rand_double_range (rand, -6, painted.height + 6),
+           g_rand_double_range (rand, 1, 6), (guint8) g_rand_int_range (rand, 0, 4));
+      if (k == 20)
+        nearest_landmark (in.landmarks[CREASE_ROLE_SE], painted.x + painted.width / 2.0,
+                          painted.y + painted.height / 2.0)->x += 3.0;
+      preview_ran_folds (live, &in);
+      assert_labels_warped (live);
+    }
+  g_assert_nonnull (live->labels_reach);
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
 static CreaseResult *
 live_run (CreasePipeline *live, const CreaseInputs *in, CreaseMethods methods,
           CreaseRunFlags flags)
@@ -654,6 +708,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/folds-kept", test_folds_kept);
   g_test_add_func ("/live/folds-stroke", test_folds_stroke);
   g_test_add_func ("/live/align-kept", test_align_kept);
+  g_test_add_func ("/live/labels-patched", test_labels_patched);
   g_test_add_func ("/live/drag-dawf-only", test_drag_dawf_only);
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);
   g_test_add_func ("/live/cancel", test_cancel);

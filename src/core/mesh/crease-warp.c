@@ -598,37 +598,80 @@ crease_warp_image (const CreaseImage *src, const CreaseWarpMap *map)
   return out;
 }
 
+/* The source pixel crease_warp_labels() reads for the map position (@x, @y), not NaN:
+ * the nearest, after a clamp into the source (non-negative, so truncation rounds). */
+static inline int
+nearest_index (float x, float max)
+{
+  return (int) (CLAMP (x, 0.0f, max) + 0.5f);
+}
+
 CreaseLabels *
 crease_warp_labels (const CreaseLabels *src, const CreaseWarpMap *map)
 {
   CreaseLabels *out;
-  const float *mx, *my;
-  const guint8 *in;
-  guint8 *res;
-  float x_max, y_max;
-  gsize n_out;
-  int w;
 
   g_return_val_if_fail (src != NULL && map != NULL, NULL);
 
   out = crease_labels_new (map->width, map->height);
-  n_out = (gsize) map->width * map->height;
-  mx = map->sx;
-  my = map->sy;
-  in = src->data;
-  res = out->data;
-  w = src->width;
-  x_max = (float) (src->width - 1);
-  y_max = (float) (src->height - 1);
-  for (gsize i = 0; i < n_out; i++)
-    {
-      float x = mx[i], y = my[i];
-
-      if (isnan (x) || isnan (y))
-        continue;
-      /* Non-negative after the clamp, so truncation rounds to nearest. */
-      res[i] = in[(gsize) (int) (CLAMP (y, 0.0f, y_max) + 0.5f) * w
-                  + (int) (CLAMP (x, 0.0f, x_max) + 0.5f)];
-    }
+  crease_warp_labels_rect (src, map, out, &(CreaseRect) { 0, 0, map->width, map->height });
   return out;
+}
+
+gsize
+crease_warp_labels_rect (const CreaseLabels *src, const CreaseWarpMap *map, CreaseLabels *out,
+                         const CreaseRect *box)
+{
+  float x_max = (float) (src->width - 1), y_max = (float) (src->height - 1);
+  gsize changed = 0;
+
+  g_return_val_if_fail (src != NULL && map != NULL && out != NULL && box != NULL, 0);
+  g_return_val_if_fail (out->width == map->width && out->height == map->height, 0);
+
+  for (int y = box->y; y < box->y + box->height; y++)
+    for (int x = box->x; x < box->x + box->width; x++)
+      {
+        gsize i = (gsize) y * map->width + x;
+        float sx = map->sx[i], sy = map->sy[i];
+        guint8 v = 0;
+
+        if (!isnan (sx) && !isnan (sy))
+          v = src->data[(gsize) nearest_index (sy, y_max) * src->width
+                        + nearest_index (sx, x_max)];
+        changed += out->data[i] != v;
+        out->data[i] = v;
+      }
+  return changed;
+}
+
+CreaseBox *
+crease_warp_labels_reach (const CreaseWarpMap *map, int src_width, int src_height,
+                          int *tiles_x, int *tiles_y)
+{
+  float x_max = (float) (src_width - 1), y_max = (float) (src_height - 1);
+  int tx = (map->width + CREASE_WARP_TILE - 1) / CREASE_WARP_TILE;
+  int ty = (map->height + CREASE_WARP_TILE - 1) / CREASE_WARP_TILE;
+  CreaseBox *reach = g_new (CreaseBox, (gsize) tx * ty);
+
+  for (int t = 0; t < tx * ty; t++)
+    reach[t] = (CreaseBox) { G_MAXINT, G_MAXINT, -1, -1 };
+  for (int y = 0; y < map->height; y++)
+    for (int x = 0; x < map->width; x++)
+      {
+        gsize i = (gsize) y * map->width + x;
+        CreaseBox *b = &reach[(y / CREASE_WARP_TILE) * tx + x / CREASE_WARP_TILE];
+        int ix, iy;
+
+        if (isnan (map->sx[i]) || isnan (map->sy[i]))
+          continue;
+        ix = nearest_index (map->sx[i], x_max);
+        iy = nearest_index (map->sy[i], y_max);
+        b->x0 = MIN (b->x0, ix);
+        b->y0 = MIN (b->y0, iy);
+        b->x1 = MAX (b->x1, ix);
+        b->y1 = MAX (b->y1, iy);
+      }
+  *tiles_x = tx;
+  *tiles_y = ty;
+  return reach;
 }

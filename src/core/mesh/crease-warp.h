@@ -47,6 +47,20 @@ void crease_warp_image_rect (const CreaseImage *src, const CreaseWarpMap *map,
                              CreaseImage *out, const CreaseRect *box);
 /* Resamples a label map through @map, nearest neighbour; uncovered pixels get 0. */
 CreaseLabels *crease_warp_labels (const CreaseLabels *src, const CreaseWarpMap *map);
+/* The same into @out (the map's size) inside @box only; returns how many of its pixels
+ * changed. */
+gsize crease_warp_labels_rect (const CreaseLabels *src, const CreaseWarpMap *map,
+                               CreaseLabels *out, const CreaseRect *box);
+
+/* The side of the tiles of crease_warp_labels_reach(). */
+#define CREASE_WARP_TILE 16
+/* For each tile of CREASE_WARP_TILE² map pixels (raster order, @tiles_x × @tiles_y of
+ * them), the box of the pixels of a @src_width × @src_height label map that
+ * crease_warp_labels() reads for it; empty where it reads none. A change of the source
+ * map outside a tile's box leaves that tile's labels as they are. Returns (transfer
+ * full). */
+CreaseBox *crease_warp_labels_reach (const CreaseWarpMap *map, int src_width, int src_height,
+                                     int *tiles_x, int *tiles_y);
 
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseWarpMap, crease_warp_map_free)
 

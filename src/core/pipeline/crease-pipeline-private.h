@@ -116,6 +116,13 @@ struct _CreasePipeline {
 
   CreaseLabels *labels_te;
   Stage labels_stage;
+  /* What labels_te was warped from (a reference), and which source pixels each tile of
+   * the te grid reads through map[SE] (crease_warp_labels_reach): a dab warps again only
+   * the tiles that read where it changed the map. */
+  CreaseLabels *labels_warped_from;
+  CreaseBox *labels_reach;
+  int reach_tiles_x, reach_tiles_y, reach_src_width, reach_src_height;
+  guint64 reach_map;                /* map_stage[SE].out the reach was found on */
 
   float *dist;
   gsize dist_len;
@@ -204,6 +211,9 @@ float *crease_pipeline_floats (float **slot, gsize *len, gsize n);
 /* crease-pipeline-warp.c: the maps whose meshes changed, then the planes whose map or
  * photo changed. */
 void crease_pipeline_run_warps (CreasePipeline *p, CreaseResult *result);
+/* labels_te and bm_pixels: the region map warped to the te grid (a copy in aligned mode). */
+void crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result);
+void crease_pipeline_labels_free (CreasePipeline *p);
 
 /* From the warped planes to the planes used (crease-pipeline-refine.c): F_se as warped,
  * F_sn densely aligned onto it, F_tn with its opened mouth filled. */

@@ -62,7 +62,7 @@ crease_pipeline_free (CreasePipeline *p)
   crease_pipeline_refine_free (p);
   g_clear_pointer (&p->labels, crease_labels_free);
   g_clear_pointer (&p->labels_local, crease_labels_free);
-  g_clear_pointer (&p->labels_te, crease_labels_free);
+  crease_pipeline_labels_free (p);
   g_clear_pointer (&p->dist, g_free);
   g_clear_pointer (&p->lambda_map, g_free);
   g_clear_pointer (&p->lambda_warnings, g_ptr_array_unref);
@@ -495,34 +495,6 @@ run_aligned_planes (CreasePipeline *p)
     }
 }
 
-static void
-run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
-{
-  guint64 keys[] = { p->aligned ? 0 : p->map_stage[CREASE_ROLE_SE].out,
-                     p->labels_local_stage.out };
-  gint64 start = g_get_monotonic_time ();
-
-  /* Held during a drag: only the map moved, the painting did not (see CreaseRunFlags). */
-  if ((flags & CREASE_RUN_PREVIEW) && p->labels_te && !p->aligned
-      && p->labels_stage.keys[1] == p->labels_local_stage.out
-      && p->labels_te->width == p->box[CREASE_ROLE_TN].width
-      && p->labels_te->height == p->box[CREASE_ROLE_TN].height)
-    return;
-  if (!crease_stage_stale (&p->labels_stage, keys, 2))
-    return;
-  g_clear_pointer (&p->labels_te, crease_labels_free);
-  if (p->aligned)
-    p->labels_te = crease_labels_copy (p->labels_local);
-  else
-    p->labels_te = crease_warp_labels (p->labels_local, p->map[CREASE_ROLE_SE]);
-  g_array_set_size (p->bm_pixels, 0);
-  for (guint32 i = 0; i < (guint32) p->labels_te->width * p->labels_te->height; i++)
-    if (p->labels_te->data[i])
-      g_array_append_val (p->bm_pixels, i);
-  crease_stage_produced (p, &p->labels_stage);
-  crease_result_add_timing (result, "labels", crease_ms_since (start));
-}
-
 static gboolean
 params_differ (const CreaseParams *a, const CreaseParams *b)
 {
@@ -827,7 +799,7 @@ run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
       run_boxes (p, flags);
       run_yuv (p, result);
       run_aligned_planes (p);
-      run_labels (p, flags, result);
+      crease_pipeline_run_labels (p, flags, result);
       return crease_pipeline_run_refine (p, flags, result, error);
     }
   if (!crease_pipeline_run_repairs (p, result, error) || !run_transfer (p, result, error))
@@ -842,7 +814,7 @@ run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
   if (g_cancellable_set_error_if_cancelled (cancellable, error))
     return FALSE;
   crease_pipeline_run_warps (p, result);
-  run_labels (p, flags, result);
+  crease_pipeline_run_labels (p, flags, result);
   return crease_pipeline_run_refine (p, flags, result, error);
 }
 

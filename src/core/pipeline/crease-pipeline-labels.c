@@ -1,0 +1,186 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The region map on the te grid: warped whole, or after a dab only on the tiles that read
+ * where the dab changed it. */
+#include "config.h"
+
+#include <string.h>
+
+#include "crease-pipeline-private.h"
+
+/* The box where @a and @b (one size) differ; empty when nowhere. Words equal in both are
+ * skipped. */
+static CreaseBox
+changed_box (const CreaseLabels *a, const CreaseLabels *b)
+{
+  gsize n = (gsize) a->width * a->height, i = 0;
+  CreaseBox box = { G_MAXINT, G_MAXINT, -1, -1 };
+
+  while (i < n)
+    {
+      guint64 wa, wb;
+
+      if (i + 8 <= n)
+        {
+          memcpy (&wa, a->data + i, 8);
+          memcpy (&wb, b->data + i, 8);
+          if (wa == wb)
+            {
+              i += 8;
+              continue;
+            }
+        }
+      if (a->data[i] != b->data[i])
+        {
+          int x = (int) (i % a->width), y = (int) (i / a->width);
+
+          box.x0 = MIN (box.x0, x);
+          box.y0 = MIN (box.y0, y);
+          box.x1 = MAX (box.x1, x);
+          box.y1 = MAX (box.y1, y);
+        }
+      i++;
+    }
+  return box;
+}
+
+/* Which source pixels each tile reads, found again only for a new map. */
+static void
+find_reach (CreasePipeline *p)
+{
+  const CreaseLabels *src = p->labels_local;
+
+  if (p->labels_reach != NULL && p->reach_map == p->map_stage[CREASE_ROLE_SE].out
+      && p->reach_src_width == src->width && p->reach_src_height == src->height)
+    return;
+  g_free (p->labels_reach);
+  p->labels_reach = crease_warp_labels_reach (p->map[CREASE_ROLE_SE], src->width, src->height,
+                                              &p->reach_tiles_x, &p->reach_tiles_y);
+  p->reach_map = p->map_stage[CREASE_ROLE_SE].out;
+  p->reach_src_width = src->width;
+  p->reach_src_height = src->height;
+}
+
+static gboolean
+boxes_meet (const CreaseBox *a, const CreaseBox *b)
+{
+  return !crease_box_empty (a) && !crease_box_empty (b) && a->x0 <= b->x1 && b->x0 <= a->x1
+         && a->y0 <= b->y1 && b->y0 <= a->y1;
+}
+
+/* labels_te warped again on the tiles that read inside @changed; returns how many of its
+ * pixels changed. A tile that reads nothing there reads only pixels left as they were. */
+static gsize
+patch_labels (CreasePipeline *p, const CreaseBox *changed)
+{
+  const CreaseWarpMap *map = p->map[CREASE_ROLE_SE];
+  gsize count = 0;
+
+  find_reach (p);
+  for (int ty = 0; ty < p->reach_tiles_y; ty++)
+    for (int tx = 0; tx < p->reach_tiles_x; tx++)
+      {
+        CreaseRect tile = { tx * CREASE_WARP_TILE, ty * CREASE_WARP_TILE, CREASE_WARP_TILE,
+                            CREASE_WARP_TILE };
+
+        if (!boxes_meet (&p->labels_reach[ty * p->reach_tiles_x + tx], changed))
+          continue;
+        tile.width = MIN (tile.width, map->width - tile.x);
+        tile.height = MIN (tile.height, map->height - tile.y);
+        count += crease_warp_labels_rect (p->labels_local, map, p->labels_te, &tile);
+      }
+  return count;
+}
+
+/* The BM pixels of labels_te in raster order; zero words are skipped. */
+static void
+list_bm (CreasePipeline *p)
+{
+  const guint8 *data = p->labels_te->data;
+  guint32 n = (guint32) p->labels_te->width * p->labels_te->height, i = 0;
+
+  g_array_set_size (p->bm_pixels, 0);
+  while (i < n)
+    {
+      guint64 word;
+
+      if (i + 8 <= n)
+        {
+          memcpy (&word, data + i, 8);
+          if (word == 0)
+            {
+              i += 8;
+              continue;
+            }
+        }
+      if (data[i])
+        g_array_append_val (p->bm_pixels, i);
+      i++;
+    }
+}
+
+/* labels_te came from labels_warped_from through the map that is still map[SE]. */
+static gboolean
+can_patch (CreasePipeline *p, guint64 warped_map)
+{
+  const CreaseWarpMap *map = p->map[CREASE_ROLE_SE];
+
+  return !p->aligned && p->labels_te != NULL && p->labels_warped_from != NULL
+         && p->labels_stage.out != 0 && warped_map == p->map_stage[CREASE_ROLE_SE].out
+         && p->labels_warped_from->width == p->labels_local->width
+         && p->labels_warped_from->height == p->labels_local->height
+         && p->labels_te->width == map->width && p->labels_te->height == map->height;
+}
+
+void
+crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
+{
+  guint64 keys[] = { p->aligned ? 0 : p->map_stage[CREASE_ROLE_SE].out,
+                     p->labels_local_stage.out };
+  guint64 warped_map = p->labels_stage.keys[0];
+  gint64 start = g_get_monotonic_time ();
+  gboolean patch;
+
+  /* Held during a drag: only the map moved, the painting did not (see CreaseRunFlags). */
+  if ((flags & CREASE_RUN_PREVIEW) && p->labels_te && !p->aligned
+      && p->labels_stage.keys[1] == p->labels_local_stage.out
+      && p->labels_te->width == p->box[CREASE_ROLE_TN].width
+      && p->labels_te->height == p->box[CREASE_ROLE_TN].height)
+    return;
+  patch = can_patch (p, warped_map);
+  if (!crease_stage_stale (&p->labels_stage, keys, 2))
+    return;
+  if (patch)
+    {
+      CreaseBox changed = changed_box (p->labels_warped_from, p->labels_local);
+      gsize count = crease_box_empty (&changed) ? 0 : patch_labels (p, &changed);
+
+      g_clear_pointer (&p->labels_warped_from, crease_labels_free);
+      p->labels_warped_from = crease_labels_ref (p->labels_local);
+      /* The same map on the te grid: what was made from it stands. */
+      if (count == 0)
+        return;
+    }
+  else
+    {
+      g_clear_pointer (&p->labels_te, crease_labels_free);
+      g_clear_pointer (&p->labels_warped_from, crease_labels_free);
+      if (p->aligned)
+        p->labels_te = crease_labels_copy (p->labels_local);
+      else
+        {
+          p->labels_te = crease_warp_labels (p->labels_local, p->map[CREASE_ROLE_SE]);
+          p->labels_warped_from = crease_labels_ref (p->labels_local);
+        }
+    }
+  list_bm (p);
+  crease_stage_produced (p, &p->labels_stage);
+  crease_result_add_timing (result, "labels", crease_ms_since (start));
+}
+
+void
+crease_pipeline_labels_free (CreasePipeline *p)
+{
+  g_clear_pointer (&p->labels_te, crease_labels_free);
+  g_clear_pointer (&p->labels_warped_from, crease_labels_free);
+  g_clear_pointer (&p->labels_reach, g_free);
+}
