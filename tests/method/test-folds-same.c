@@ -230,7 +230,7 @@ textured_plane (int w, int h, guint32 seed)
  * whole filtering's to the byte on the painted pixels and their eight neighbours: regions
  * of several shapes, one at the box's edge, one a single pixel, and a thin line. */
 static void
-test_filter_read (void)
+filter_read (const char *lanes)
 {
   const int w = 811, h = 700;
   const CreaseRect box = { 93, 71, 645, 470 };
@@ -241,6 +241,7 @@ test_filter_read (void)
   CreaseFoldsParams params;
   int checked = 0;
 
+  g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
   crease_folds_params_init (&params);
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++)
@@ -269,6 +270,18 @@ test_filter_read (void)
   crease_folds_scratch_clear (&scratch);
 }
 
+static void
+test_filter_read (void)
+{
+  filter_read ("any");
+}
+
+static void
+test_filter_read_sse2 (void)
+{
+  filter_read ("4");
+}
+
 int
 main (int argc, char **argv)
 {
@@ -277,5 +290,6 @@ main (int argc, char **argv)
   g_test_add_func ("/folds-same/filter", test_filter_same);
   g_test_add_func ("/folds-same/filter-sse2", test_filter_same_sse2);
   g_test_add_func ("/folds-same/filter-read", test_filter_read);
+  g_test_add_func ("/folds-same/filter-read-sse2", test_filter_read_sse2);
   return g_test_run ();
 }
