@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* A region map's painted bounds: the scan, and the bounds carried through dabs by their
- * rectangles alone, against a scan after each dab. */
+/* A region map's painted bounds: the scan, the scan grown by a margin, and the bounds
+ * carried through dabs by their rectangles alone, against a scan after each dab. */
 #include "config.h"
 
 #include <math.h>
@@ -55,6 +55,29 @@ test_bounds_scan (void)
       g_assert_true (reference_bounds (labels, &expected));
       assert_rect (&box, &expected);
     }
+  crease_labels_free (labels);
+}
+
+/* The bounds grown by a margin: cut at the map's edges, whole inside it. */
+static void
+test_bounds_grown (void)
+{
+  CreaseLabels *labels = crease_labels_new (20, 10);
+  CreaseRect box = { 0 };
+
+  g_assert_false (crease_labels_bounds_grown (labels, 2, &box));
+  labels->data[1 * 20 + 1] = labels->data[2 * 20 + 3] = 1;
+  g_assert_true (crease_labels_bounds_grown (labels, 2, &box));
+  assert_rect (&box, &(CreaseRect) { 0, 0, 6, 5 });
+  memset (labels->data, 0, 20 * 10);
+  labels->data[5 * 20 + 10] = 3;
+  g_assert_true (crease_labels_bounds_grown (labels, 2, &box));
+  assert_rect (&box, &(CreaseRect) { 8, 3, 5, 5 });
+  labels->data[9 * 20 + 19] = 3;
+  g_assert_true (crease_labels_bounds_grown (labels, 0, &box));
+  assert_rect (&box, &(CreaseRect) { 10, 5, 10, 5 });
+  g_assert_true (crease_labels_bounds_grown (labels, 3, &box));
+  assert_rect (&box, &(CreaseRect) { 7, 2, 13, 8 });
   crease_labels_free (labels);
 }
 
@@ -124,5 +147,6 @@ main (int argc, char **argv)
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/labels-log/bounds-scan", test_bounds_scan);
   g_test_add_func ("/labels-log/bounds-after", test_bounds_after);
+  g_test_add_func ("/labels-log/bounds-grown", test_bounds_grown);
   return g_test_run ();
 }

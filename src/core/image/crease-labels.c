@@ -412,6 +412,22 @@ crease_labels_bounds (const CreaseLabels *labels, CreaseRect *box)
   return TRUE;
 }
 
+gboolean
+crease_labels_bounds_grown (const CreaseLabels *labels, int margin, CreaseRect *box)
+{
+  CreaseRect b;
+  int x0, y0, x1, y1;
+
+  if (!crease_labels_bounds (labels, &b))
+    return FALSE;
+  x0 = MAX (0, b.x - margin);
+  y0 = MAX (0, b.y - margin);
+  x1 = MIN (labels->width - 1, b.x + b.width - 1 + margin);
+  y1 = MIN (labels->height - 1, b.y + b.height - 1 + margin);
+  *box = (CreaseRect) { x0, y0, x1 - x0 + 1, y1 - y0 + 1 };
+  return TRUE;
+}
+
 CreaseLabels *
 crease_labels_crop (const CreaseLabels *labels, const CreaseRect *box)
 {

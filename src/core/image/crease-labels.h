@@ -55,6 +55,8 @@ gboolean crease_labels_any (const CreaseLabels *labels);
 
 /* The bounding box of the non-zero labels; FALSE when there are none. */
 gboolean crease_labels_bounds (const CreaseLabels *labels, CreaseRect *box);
+/* The same box grown by @margin pixels on each side, within the map. */
+gboolean crease_labels_bounds_grown (const CreaseLabels *labels, int margin, CreaseRect *box);
 
 /* Returns (transfer full) the labels inside @box. */
 CreaseLabels *crease_labels_crop (const CreaseLabels *labels, const CreaseRect *box);

@@ -182,25 +182,21 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                    const CreaseLandmarks *tn, CreaseImage *tn_yuv,
                    CreaseDawfSolver **solver, GError **error)
 {
-  int W = mask->width, H = mask->height, x0, y0, x1, y1, w, h;
-  CreaseRect bounds;
+  int W = mask->width, H = mask->height, x0, y0, w, h;
+  CreaseRect box;
   g_autoptr (CreaseLabels) crop = NULL;
   g_autofree float *guide = NULL, *known = NULL, *lambda = NULL, *out = NULL;
   Fan fan;
 
   g_return_val_if_fail (tn_yuv->channels == 3 && tn_yuv->width == W && tn_yuv->height == H,
                         FALSE);
-  if (!crease_labels_bounds (mask, &bounds))
+  if (!crease_labels_bounds_grown (mask, MARGIN, &box))
     return TRUE;
-  x0 = MAX (0, bounds.x - MARGIN);
-  y0 = MAX (0, bounds.y - MARGIN);
-  x1 = MIN (W - 1, bounds.x + bounds.width - 1 + MARGIN);
-  y1 = MIN (H - 1, bounds.y + bounds.height - 1 + MARGIN);
-  w = x1 - x0 + 1;
-  h = y1 - y0 + 1;
-  crop = crease_labels_new (w, h);
-  for (int y = 0; y < h; y++)
-    memcpy (crop->data + (gsize) y * w, mask->data + (gsize) (y0 + y) * W + x0, w);
+  x0 = box.x;
+  y0 = box.y;
+  w = box.width;
+  h = box.height;
+  crop = crease_labels_crop (mask, &box);
   if (*solver == NULL || !crease_dawf_solver_matches (*solver, crop))
     {
       g_clear_pointer (solver, crease_dawf_solver_free);

@@ -55,19 +55,17 @@ void
 crease_quality_skin (const CreaseImage *result, const CreaseImage *warp,
                      const CreaseLabels *labels, CreaseSkinFigures *f)
 {
-  int W = labels->width, H = labels->height, x0, y0, x1, y1, w, h;
-  CreaseRect bounds;
+  int W = labels->width, x0, y0, w, h;
+  CreaseRect box;
   g_autofree float *yr = NULL, *yw = NULL, *fr = NULL, *br = NULL, *fw = NULL, *bw = NULL;
 
   memset (f, 0, sizeof *f);
-  if (!crease_labels_bounds (labels, &bounds))
+  if (!crease_labels_bounds_grown (labels, MARGIN, &box))
     return;
-  x0 = MAX (0, bounds.x - MARGIN);
-  y0 = MAX (0, bounds.y - MARGIN);
-  x1 = MIN (W - 1, bounds.x + bounds.width - 1 + MARGIN);
-  y1 = MIN (H - 1, bounds.y + bounds.height - 1 + MARGIN);
-  w = x1 - x0 + 1;
-  h = y1 - y0 + 1;
+  x0 = box.x;
+  y0 = box.y;
+  w = box.width;
+  h = box.height;
   yr = g_new (float, (gsize) w * h);
   yw = g_new (float, (gsize) w * h);
   fr = g_new (float, (gsize) w * h);
