@@ -214,7 +214,28 @@ core_span (const Grid *g, int c, int r, int k, int *xs, int *xe, int *ys, int *y
   level_span (r * TILE, MIN ((r + 1) * TILE, g->height), g->height, k, ys, ye);
 }
 
-/* A tile of (@c, @r), transparent, with room for its pixels and border at every level. */
+static void
+free_pixels (void *data)
+{
+  g_free (data);
+}
+
+/* An ARGB32 surface whose pixels are not cleared: a tile's are all written, its own
+ * and its border (a transparent neighbour's part cleared by fill_border). */
+static cairo_surface_t *
+surface_new (int width, int height)
+{
+  static const cairo_user_data_key_t pixels_key;
+  int stride = cairo_format_stride_for_width (CAIRO_FORMAT_ARGB32, width);
+  guchar *data = g_malloc ((gsize) stride * MAX (height, 1));
+  cairo_surface_t *surface = cairo_image_surface_create_for_data (data, CAIRO_FORMAT_ARGB32,
+                                                                  width, height, stride);
+
+  cairo_surface_set_user_data (surface, &pixels_key, data, free_pixels);
+  return surface;
+}
+
+/* A tile of (@c, @r), with room for its pixels and border at every level. */
 static Tile *
 tile_alloc (const Grid *g, int c, int r)
 {
@@ -234,7 +255,7 @@ tile_alloc (const Grid *g, int c, int r)
       ys = MAX (0, ys - APRON);
       xe = MIN (level_size (g->width, k), xe + APRON);
       ye = MIN (level_size (g->height, k), ye + APRON);
-      tile->level[k].surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, xe - xs, ye - ys);
+      tile->level[k].surface = surface_new (xe - xs, ye - ys);
       tile->level[k].x = xs;
       tile->level[k].y = ys;
     }
@@ -309,11 +330,12 @@ shrink_tile (const Grid *g, Tile *tile, int c, int r)
     }
 }
 
-/* Copies what @from holds of level @k's [@xs, @xe) × [@ys, @ye) into @to, where it fits. */
+/* Copies what @from holds of level @k's [@xs, @xe) × [@ys, @ye) into @to, where it fits;
+ * a NULL @from (a transparent tile) clears it. */
 static void
 copy_rect (Tile *to, const Tile *from, int k, int xs, int xe, int ys, int ye)
 {
-  const TileLevel *a = &to->level[k], *b = &from->level[k];
+  const TileLevel *a = &to->level[k], *b = from ? &from->level[k] : a;
 
   xs = MAX (xs, MAX (a->x, b->x));
   ys = MAX (ys, MAX (a->y, b->y));
@@ -322,7 +344,10 @@ copy_rect (Tile *to, const Tile *from, int k, int xs, int xe, int ys, int ye)
   ye = MIN (ye, MIN (a->y + cairo_image_surface_get_height (a->surface),
                      b->y + cairo_image_surface_get_height (b->surface)));
   for (int y = ys; y < ye && xs < xe; y++)
-    memcpy (pixel_at (a, xs, y), pixel_at (b, xs, y), (gsize) (xe - xs) * sizeof (guint32));
+    if (from != NULL)
+      memcpy (pixel_at (a, xs, y), pixel_at (b, xs, y), (gsize) (xe - xs) * sizeof (guint32));
+    else
+      memset (pixel_at (a, xs, y), 0, (gsize) (xe - xs) * sizeof (guint32));
 }
 
 /* @tile's border at every level: its neighbours' own pixels, from @tiles (NULL:
@@ -335,7 +360,7 @@ fill_border (const Grid *g, Tile *const *tiles, Tile *tile, int c, int r)
       {
         const Tile *nb = tiles[j * g->cols + i];
 
-        if (nb == NULL || nb == tile)
+        if (nb == tile)
           continue;
         for (int k = 0; k < g->n_levels; k++)
           {
