@@ -114,6 +114,7 @@ queue_progress (CreaseSequenceJob *job)
     }
 }
 
+#if HAVE_DETECT
 static GdkTexture *
 picture (const CreaseImage *frame)
 {
@@ -127,6 +128,7 @@ picture (const CreaseImage *frame)
   crease_texture_set_reduction (texture, 2);
   return texture;
 }
+#endif
 
 /* crease_sequence_track()'s detector: the frame's landmarks, and its picture on the way. */
 static CreaseLandmarks *
