@@ -7,6 +7,7 @@
 
 #include "crease-dawf-internal.h"
 #include "crease-dawf-private.h"
+#include "crease-labels.h"
 #include "crease-plane.h"
 
 gsize
@@ -38,30 +39,16 @@ crease_dawf_copy_bm (const guint8 *data, gsize n, guint8 *bm)
   return count;
 }
 
-/* The BM pixels in raster order; the map is mostly 0, so zero words are skipped. */
+/* The BM pixels in raster order. */
 static int *
 list_bm_pixels (const guint8 *bm, gsize n, gsize count)
 {
   int *list = g_new (int, count);
-  gsize k = 0, i = 0;
+  gsize k = 0;
 
-  while (i < n)
-    {
-      guint64 word;
-
-      if (i + 8 <= n)
-        {
-          memcpy (&word, bm + i, 8);
-          if (word == 0)
-            {
-              i += 8;
-              continue;
-            }
-        }
-      if (bm[i])
-        list[k++] = (int) i;
-      i++;
-    }
+  for (int i = crease_next_nonzero (bm, 0, (int) n); i < (int) n;
+       i = crease_next_nonzero (bm, i + 1, (int) n))
+    list[k++] = i;
   return list;
 }
 

@@ -96,25 +96,14 @@ static void
 list_bm (CreasePipeline *p)
 {
   const guint8 *data = p->labels_te->data;
-  guint32 n = (guint32) p->labels_te->width * p->labels_te->height, i = 0;
+  int n = p->labels_te->width * p->labels_te->height;
 
   g_array_set_size (p->bm_pixels, 0);
-  while (i < n)
+  for (int i = crease_next_nonzero (data, 0, n); i < n; i = crease_next_nonzero (data, i + 1, n))
     {
-      guint64 word;
+      guint32 k = (guint32) i;
 
-      if (i + 8 <= n)
-        {
-          memcpy (&word, data + i, 8);
-          if (word == 0)
-            {
-              i += 8;
-              continue;
-            }
-        }
-      if (data[i])
-        g_array_append_val (p->bm_pixels, i);
-      i++;
+      g_array_append_val (p->bm_pixels, k);
     }
 }
 
