@@ -526,3 +526,15 @@ crease_lips_hold_upper (const CreaseLandmarks *neutral, CreaseLandmarks *express
     }
   return crease_repairs_add_moved (repairs, image, before, expression, iod_e) > 0;
 }
+
+gboolean
+crease_lips_repair_all (CreaseLandmarks *landmarks, const CreaseImage *photo,
+                        const CreaseLandmarks *neutral, int width, int height,
+                        CreaseRepairImage image, GArray *repairs, GError **error)
+{
+  if (photo != NULL)
+    crease_lips_refine (landmarks, photo, image, repairs);
+  if (image == CREASE_REPAIR_SOURCE_EXPRESSION && neutral != NULL)
+    crease_lips_hold_upper (neutral, landmarks, image, repairs);
+  return crease_landmarks_repair (landmarks, width, height, image, repairs, error);
+}

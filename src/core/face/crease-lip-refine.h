@@ -41,4 +41,12 @@ gboolean crease_lips_refine (CreaseLandmarks *landmarks, const CreaseImage *phot
 gboolean crease_lips_hold_upper (const CreaseLandmarks *neutral, CreaseLandmarks *expression,
                                  CreaseRepairImage image, GArray *repairs);
 
+/* Every repair of doc/algorithm.md §1 on one image's landmarks, in their order: the lips
+ * refined against @photo (skipped when NULL), for the source expression the upper lip held
+ * against @neutral (its repaired landmarks; skipped when NULL), then
+ * crease_landmarks_repair() in a @width x @height frame. */
+gboolean crease_lips_repair_all (CreaseLandmarks *landmarks, const CreaseImage *photo,
+                                 const CreaseLandmarks *neutral, int width, int height,
+                                 CreaseRepairImage image, GArray *repairs, GError **error);
+
 G_END_DECLS

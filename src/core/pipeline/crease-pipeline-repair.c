@@ -35,12 +35,9 @@ crease_pipeline_run_repairs (CreasePipeline *p, CreaseResult *result, GError **e
       g_clear_pointer (&p->input_repairs[i], g_array_unref);
       p->input_repairs[i] = g_array_new (FALSE, FALSE, sizeof (CreaseRepair));
       repaired = crease_landmarks_copy (p->landmarks[i]);
-      crease_lips_refine (repaired, p->image[i], (CreaseRepairImage) i, p->input_repairs[i]);
-      if (i == CREASE_ROLE_SE && p->repaired[CREASE_ROLE_SN] != NULL)
-        crease_lips_hold_upper (p->repaired[CREASE_ROLE_SN], repaired, (CreaseRepairImage) i,
-                                p->input_repairs[i]);
-      if (!crease_landmarks_repair (repaired, p->image[i]->width, p->image[i]->height,
-                                    (CreaseRepairImage) i, p->input_repairs[i], error))
+      if (!crease_lips_repair_all (repaired, p->image[i], p->repaired[CREASE_ROLE_SN],
+                                   p->image[i]->width, p->image[i]->height,
+                                   (CreaseRepairImage) i, p->input_repairs[i], error))
         {
           crease_landmarks_free (repaired);
           crease_stage_invalidate (&p->repair_stage[i]);

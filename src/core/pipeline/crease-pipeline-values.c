@@ -643,12 +643,8 @@ source_boxes (const CreaseInputs *in, const int size[2][2], CreaseRect box[2])
   repaired[1] = se = crease_landmarks_copy (in->landmarks[1]);
   for (int i = 0; i < 2; i++)
     {
-      if (in->image[i] != NULL)
-        crease_lips_refine (repaired[i], in->image[i], (CreaseRepairImage) i, NULL);
-      if (i == CREASE_ROLE_SE)
-        crease_lips_hold_upper (repaired[CREASE_ROLE_SN], repaired[i], (CreaseRepairImage) i, NULL);
-      if (!crease_landmarks_repair (repaired[i], size[i][0], size[i][1],
-                                    (CreaseRepairImage) i, NULL, NULL))
+      if (!crease_lips_repair_all (repaired[i], in->image[i], repaired[CREASE_ROLE_SN],
+                                   size[i][0], size[i][1], (CreaseRepairImage) i, NULL, NULL))
         return FALSE;
     }
   crease_labels_bounds (in->labels, &bounds);
