@@ -127,3 +127,7 @@ test('install-clean', find_program('../build-aux/check-install'),
 executable('skin-figures', 'tools/skin-figures.c', fold_pair, dependencies: crease_core,
   include_directories: test_inc,
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
+# Not a test: how far one landmark's drag reaches through the pipeline (tests/tools/drag-reach.c).
+executable('drag-reach', 'tools/drag-reach.c', test_util, dependencies: crease_core,
+  include_directories: test_inc,
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])

@@ -1,0 +1,390 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* Measures how far one landmark's drag reaches (transfer, meshes, warp maps, result) and
+ * what a preview holding the vertices that moved less than a threshold would redo. */
+#include "config.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "crease-mesh-private.h"
+#include "crease-pipeline-private.h"
+#include "test-util.h"
+
+#define N_THR 6
+/* In px for positions, in grey levels (0..255) for planes. */
+static const double thr[N_THR] = { 1e-3, 1e-2, 0.05, 0.1, 0.5, 2 };
+#define N_HOLD 3
+static const double hold[N_HOLD] = { 0.01, 0.05, 0.1 };
+
+typedef struct {
+  double t;
+  gboolean frozen;            /* F_se's rest similarity kept from the drag's start */
+  CreaseMesh *te, *se;        /* what the held preview shows */
+  CreaseWarpMap *map[3];
+  double dirty_sum, te_dirty_sum, box_sum, err_max, updated_sum;
+  int folds;
+} Held;
+
+static int
+cmpd (const void *a, const void *b)
+{
+  double x = *(const double *) a, y = *(const double *) b;
+
+  return x < y ? -1 : x > y;
+}
+
+/* Counts of @n displacements over each threshold, the median and the largest. */
+static void
+print_hist (const char *what, const double *d, int n)
+{
+  double *s = g_memdup2 (d, sizeof (double) * n);
+  int over[N_THR] = { 0 };
+
+  for (int i = 0; i < n; i++)
+    for (int t = 0; t < N_THR; t++)
+      over[t] += d[i] > thr[t];
+  qsort (s, n, sizeof (double), cmpd);
+  printf ("  %-22s n %7d median %.2g max %.3g; over", what, n, s[n / 2], s[n - 1]);
+  for (int t = 0; t < N_THR; t++)
+    printf (" %g:%d", thr[t], over[t]);
+  printf ("\n");
+  g_free (s);
+}
+
+static double *
+mesh_moves (const CreaseMesh *a, const CreaseMesh *b)
+{
+  double *d = g_new (double, a->n_vertices);
+
+  for (int i = 0; i < a->n_vertices; i++)
+    d[i] = hypot (a->vertices[i].x - b->vertices[i].x, a->vertices[i].y - b->vertices[i].y);
+  return d;
+}
+
+/* Largest distance from @at of a vertex of @m that moved more than @t. */
+static double
+reach (const CreaseMesh *m, const double *d, CreasePoint at, double t)
+{
+  double r = 0;
+
+  for (int i = 0; i < m->n_vertices; i++)
+    if (d[i] > t)
+      r = MAX (r, hypot (m->vertices[i].x - at.x, m->vertices[i].y - at.y));
+  return r;
+}
+
+static double *
+map_moves (const CreaseWarpMap *a, const CreaseWarpMap *b, int *n)
+{
+  gsize len = (gsize) a->width * a->height;
+  double *d = g_new (double, len);
+
+  *n = 0;
+  for (gsize i = 0; i < len; i++)
+    if (isfinite (a->sx[i]) && isfinite (b->sx[i]))
+      d[(*n)++] = hypot (a->sx[i] - b->sx[i], a->sy[i] - b->sy[i]);
+  return d;
+}
+
+static CreaseWarpMap *
+map_copy (const CreaseWarpMap *m)
+{
+  CreaseWarpMap *c = crease_warp_map_alloc (m->width, m->height);
+  gsize len = (gsize) m->width * m->height;
+
+  memcpy (c->sx, m->sx, len * sizeof (float));
+  memcpy (c->sy, m->sy, len * sizeof (float));
+  return c;
+}
+
+static double *
+plane_moves (const CreaseImage *a, const CreaseImage *b, int *n)
+{
+  gsize len = crease_image_n_pixels (a);
+  const float *x = crease_image_plane (a, 0), *y = crease_image_plane (b, 0);
+  double *d = g_new (double, len);
+
+  for (gsize i = 0; i < len; i++)
+    d[i] = fabs ((double) x[i] - y[i]);
+  *n = (int) len;
+  return d;
+}
+
+/* The held preview after one move: a vertex takes its exact position (of @ex_te,
+ * @ex_se) only when that is more than h->t from what is shown; then its maps, the pixels
+ * they changed (those of map[SN] changed only by te's vertices), the box of those, their
+ * largest distance from the exact maps and whether the shown meshes fold. */
+static void
+held_step (Held *h, CreasePipeline *p, const CreaseMesh *ex_te, const CreaseMesh *ex_se)
+{
+  const CreaseMesh *ex[2] = { ex_te, ex_se };
+  CreaseMesh *sh[2] = { h->te, h->se };
+  const CreaseMesh *srcs[3];
+  CreaseWarpMap *maps[3], *old[3];
+  int w = p->map[0]->width, hh = p->map[0]->height;
+  gsize len = (gsize) w * hh, dirty = 0, te_dirty = 0;
+  int updated = 0, x0 = w, y0 = hh, x1 = -1, y1 = -1;
+
+  for (int m = 0; m < 2; m++)
+    for (int i = 0; i < ex[m]->n_vertices; i++)
+      if (hypot (ex[m]->vertices[i].x - sh[m]->vertices[i].x,
+                 ex[m]->vertices[i].y - sh[m]->vertices[i].y) > h->t)
+        {
+          sh[m]->vertices[i] = ex[m]->vertices[i];
+          updated++;
+        }
+  for (int i = 0; i < 3; i++)
+    {
+      old[i] = map_copy (h->map[i]);
+      maps[i] = h->map[i];
+      srcs[i] = i == CREASE_ROLE_SE ? h->se : p->mesh[i];
+    }
+  crease_warp_maps_update (maps, srcs, 3, p->topology, h->te);
+  for (gsize k = 0; k < len; k++)
+    {
+      gboolean changed = FALSE;
+
+      for (int i = 0; i < 3; i++)
+        {
+          gboolean c;
+
+          if (!isfinite (maps[i]->sx[k]) || !isfinite (old[i]->sx[k]))
+            continue;
+          c = maps[i]->sx[k] != old[i]->sx[k] || maps[i]->sy[k] != old[i]->sy[k];
+          changed |= c;
+          te_dirty += c && i == CREASE_ROLE_SN;
+          if (!h->frozen)
+            h->err_max = MAX (h->err_max, hypot (maps[i]->sx[k] - p->map[i]->sx[k],
+                                                 maps[i]->sy[k] - p->map[i]->sy[k]));
+        }
+      dirty += changed;
+      if (changed)
+        {
+          x0 = MIN (x0, (int) (k % w));
+          x1 = MAX (x1, (int) (k % w));
+          y0 = MIN (y0, (int) (k / w));
+          y1 = MAX (y1, (int) (k / w));
+        }
+    }
+  for (int i = 0; i < 3; i++)
+    crease_warp_map_free (old[i]);
+  h->dirty_sum += (double) dirty / len;
+  h->te_dirty_sum += (double) te_dirty / len;
+  h->box_sum += x1 < 0 ? 0 : (double) (x1 - x0 + 1) * (y1 - y0 + 1) / len;
+  h->updated_sum += updated;
+  if (!crease_mesh_check (p->topology, h->te, "held te", NULL, NULL)
+      || !crease_mesh_check (p->topology, h->se, "held se", NULL, NULL))
+    h->folds++;
+}
+
+/* F_se's mesh on its landmarks around the rest @base of the drag's start (its similarity
+ * frozen). */
+static CreaseMesh *
+se_frozen (CreasePipeline *p, const CreasePoint *base)
+{
+  CreaseMesh *m = crease_mesh_copy (p->mesh[CREASE_ROLE_SE]);
+  g_autoptr (GError) error = NULL;
+
+  memcpy (m->vertices, base, sizeof (CreasePoint) * m->n_vertices);
+  memcpy (m->vertices, p->mesh_landmarks[CREASE_ROLE_SE]->points,
+          sizeof (CreasePoint) * p->topology->n_landmarks);
+  crease_topology_place_curves (p->topology, m->vertices);
+  if (!crease_mesh_solve_around (p->topology, base, m->vertices, &error))
+    g_error ("%s", error->message);
+  return m;
+}
+
+/* The elastic placement alone: how a unit move of landmark @lm spreads over the te
+ * mesh's vertices, by distance from it in IOD. */
+static void
+print_responses (CreasePipeline *p, int lm)
+{
+  const CreaseMesh *te = p->mesh[CREASE_ROLE_TE];
+  double iod = crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
+  double *g = g_new (double, te->n_vertices);
+  g_autoptr (GError) error = NULL;
+  CreasePoint at = te->vertices[lm];
+
+  if (!crease_mesh_responses (p->topology, &lm, 1, g, &error))
+    g_error ("responses: %s", error->message);
+  printf ("elastic response of te to a unit move of landmark %d alone (IOD %.1f px):\n", lm, iod);
+  for (double r0 = 0; r0 < 3; r0 += 0.5)
+    {
+      double mx = 0;
+      int n = 0, over = 0;
+
+      for (int v = 0; v < te->n_vertices; v++)
+        {
+          double r = hypot (te->vertices[v].x - at.x, te->vertices[v].y - at.y) / iod;
+
+          if (v == lm || r < r0 || r >= r0 + 0.5)
+            continue;
+          n++;
+          mx = MAX (mx, fabs (g[v]));
+          over += fabs (g[v]) > 0.0125;
+        }
+      printf ("  %.1f-%.1f IOD: %4d vertices, |g| max %.3g, over 0.0125 (0.05 px of a 4 px move): %d\n",
+              r0, r0 + 0.5, n, mx, over);
+    }
+  g_free (g);
+}
+
+int
+main (int argc, char **argv)
+{
+  const char *src = argc > 1 ? argv[1] : "136", *dst = argc > 2 ? argv[2] : "002";
+  int lm = argc > 3 ? atoi (argv[3]) : 48, moves = argc > 4 ? atoi (argv[4]) : 12;
+  CreaseInputs in;
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreasePipeline) p = crease_pipeline_new ();
+  g_autoptr (CreaseResult) first = NULL;
+  CreasePoint origin;
+  Held held[2 * N_HOLD];
+  CreasePoint *base0;
+  CreaseMesh *prev_te, *prev_se;
+  CreaseLandmarks *prev_lte, *prev_lse;
+  CreaseWarpMap *prev_map[3];
+  CreaseImage *prev_warped[3], *prev_y;
+
+  test_load_pair (src, dst, FALSE, &in);
+  first = crease_pipeline_run (p, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT, NULL, &error);
+  if (first == NULL)
+    g_error ("%s", error->message);
+  printf ("%s -> %s, landmark %d of F_se in the bench's 4 px circle, %d moves; te grid %dx%d, "
+          "%d vertices, %d landmarks\n", src, dst, lm, moves, p->map[0]->width,
+          p->map[0]->height, p->topology->n_vertices, p->topology->n_landmarks);
+  print_responses (p, lm);
+  origin = in.landmarks[CREASE_ROLE_SE]->points[lm];
+  base0 = g_new (CreasePoint, p->topology->n_vertices);
+  crease_mesh_carry_rest (p->topology, p->mesh_landmarks[CREASE_ROLE_SE], CREASE_MESH_OWN_REST,
+                          base0, NULL);
+  for (int h = 0; h < 2 * N_HOLD; h++)
+    {
+      memset (&held[h], 0, sizeof held[h]);
+      held[h].t = hold[h % N_HOLD];
+      held[h].frozen = h >= N_HOLD;
+      held[h].te = crease_mesh_copy (p->mesh[CREASE_ROLE_TE]);
+      held[h].se = crease_mesh_copy (p->mesh[CREASE_ROLE_SE]);
+      for (int i = 0; i < 3; i++)
+        held[h].map[i] = map_copy (p->map[i]);
+    }
+  for (int k = 1; k <= moves; k++)
+    {
+      double angle = k * 2 * G_PI / 12, *d;
+      CreasePoint base_a[8192], base_b[8192];
+      int n, moved_lte = 0;
+      double other_lte = 0;
+      g_autoptr (CreaseResult) r = NULL;
+
+      prev_te = crease_mesh_copy (p->mesh[CREASE_ROLE_TE]);
+      prev_se = crease_mesh_copy (p->mesh[CREASE_ROLE_SE]);
+      prev_lte = crease_landmarks_copy (p->landmarks_te);
+      prev_lse = crease_landmarks_copy (p->mesh_landmarks[CREASE_ROLE_SE]);
+      for (int i = 0; i < 3; i++)
+        {
+          prev_map[i] = map_copy (p->map[i]);
+          prev_warped[i] = crease_image_copy (p->warped[i]);
+        }
+      prev_y = crease_image_copy (p->y_dawf);
+      in.landmarks[CREASE_ROLE_SE]->points[lm] =
+        (CreasePoint) { origin.x + 4 * cos (angle), origin.y + 4 * sin (angle) };
+      r = crease_pipeline_run (p, &in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW, NULL, &error);
+      if (r == NULL)
+        g_error ("%s", error->message);
+
+      printf ("move %d:\n", k);
+      for (int i = 0; i < p->landmarks_te->n; i++)
+        {
+          double dd = hypot (p->landmarks_te->points[i].x - prev_lte->points[i].x,
+                             p->landmarks_te->points[i].y - prev_lte->points[i].y);
+
+          moved_lte += dd > 0;
+          if (i != lm)
+            other_lte = MAX (other_lte, dd);
+        }
+      printf ("  transfer: V_te landmarks moved %d, landmark %d by %.3g px, the others at most %.3g px\n",
+              moved_lte, lm,
+              hypot (p->landmarks_te->points[lm].x - prev_lte->points[lm].x,
+                     p->landmarks_te->points[lm].y - prev_lte->points[lm].y), other_lte);
+      d = mesh_moves (p->mesh[CREASE_ROLE_TE], prev_te);
+      print_hist ("te mesh vertices", d, p->mesh[CREASE_ROLE_TE]->n_vertices);
+      printf ("  te reach (px from the landmark) of moves over 0.01 / 0.05 / 0.1: %.0f / %.0f / %.0f\n",
+              reach (p->mesh[CREASE_ROLE_TE], d, p->mesh[CREASE_ROLE_TE]->vertices[lm], 0.01),
+              reach (p->mesh[CREASE_ROLE_TE], d, p->mesh[CREASE_ROLE_TE]->vertices[lm], 0.05),
+              reach (p->mesh[CREASE_ROLE_TE], d, p->mesh[CREASE_ROLE_TE]->vertices[lm], 0.1));
+      g_free (d);
+      d = mesh_moves (p->mesh[CREASE_ROLE_SE], prev_se);
+      print_hist ("se mesh vertices", d, p->mesh[CREASE_ROLE_SE]->n_vertices);
+      printf ("  se reach (px from the landmark) of moves over 0.01 / 0.05 / 0.1: %.0f / %.0f / %.0f\n",
+              reach (p->mesh[CREASE_ROLE_SE], d, p->mesh[CREASE_ROLE_SE]->vertices[lm], 0.01),
+              reach (p->mesh[CREASE_ROLE_SE], d, p->mesh[CREASE_ROLE_SE]->vertices[lm], 0.05),
+              reach (p->mesh[CREASE_ROLE_SE], d, p->mesh[CREASE_ROLE_SE]->vertices[lm], 0.1));
+      g_free (d);
+      g_assert (p->topology->n_vertices <= 8192);
+      crease_mesh_carry_rest (p->topology, prev_lse, CREASE_MESH_OWN_REST, base_a, NULL);
+      crease_mesh_carry_rest (p->topology, p->mesh_landmarks[CREASE_ROLE_SE],
+                              CREASE_MESH_OWN_REST, base_b, NULL);
+      {
+        CreaseMesh a = { p->topology->n_vertices, base_a }, b = { p->topology->n_vertices, base_b };
+
+        d = mesh_moves (&a, &b);
+        print_hist ("se rest (similarity)", d, a.n_vertices);
+        g_free (d);
+      }
+      for (int i = 0; i < 3; i++)
+        {
+          char what[64];
+
+          d = map_moves (p->map[i], prev_map[i], &n);
+          g_snprintf (what, sizeof what, "map %s pixels (px)", crease_role_names[i]);
+          print_hist (what, d, n);
+          g_free (d);
+          d = plane_moves (p->warped[i], prev_warped[i], &n);
+          g_snprintf (what, sizeof what, "warped %s Y (grey)", crease_role_names[i]);
+          print_hist (what, d, n);
+          g_free (d);
+          crease_warp_map_free (prev_map[i]);
+          crease_image_unref (prev_warped[i]);
+        }
+      d = plane_moves (p->y_dawf, prev_y, &n);
+      print_hist ("y_dawf (grey)", d, n);
+      g_free (d);
+      crease_image_unref (prev_y);
+      {
+        CreaseMesh *frozen = se_frozen (p, base0);
+
+        for (int h = 0; h < 2 * N_HOLD; h++)
+          held_step (&held[h], p, p->mesh[CREASE_ROLE_TE],
+                     held[h].frozen ? frozen : p->mesh[CREASE_ROLE_SE]);
+        crease_mesh_free (frozen);
+      }
+      crease_mesh_free (prev_te);
+      crease_mesh_free (prev_se);
+      crease_landmarks_free (prev_lte);
+      crease_landmarks_free (prev_lse);
+    }
+  printf ("held preview (vertices hold until the exact one is more than t away), over %d moves:\n",
+          moves);
+  for (int h = 0; h < 2 * N_HOLD; h++)
+    {
+      printf ("  t %.2f px%s: vertices updated per move %.0f; te pixels whose maps changed "
+              "%.1f %% (by te's vertices %.1f %%), their box %.1f %% of the grid; ",
+              held[h].t, held[h].frozen ? ", se similarity frozen" : "",
+              held[h].updated_sum / moves, 100 * held[h].dirty_sum / moves,
+              100 * held[h].te_dirty_sum / moves, 100 * held[h].box_sum / moves);
+      if (held[h].frozen)
+        printf ("moves with a fold %d\n", held[h].folds);
+      else
+        printf ("largest map error %.3f px, moves with a fold %d\n", held[h].err_max,
+                held[h].folds);
+      crease_mesh_free (held[h].te);
+      crease_mesh_free (held[h].se);
+      for (int i = 0; i < 3; i++)
+        crease_warp_map_free (held[h].map[i]);
+    }
+  g_free (base0);
+  crease_inputs_clear (&in);
+  return 0;
+}
