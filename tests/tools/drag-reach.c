@@ -196,6 +196,137 @@ se_frozen (CreasePipeline *p, const CreasePoint *base)
   return m;
 }
 
+/* A preview held per tile of the te grid in image terms: a tile takes the exact maps only
+ * where holding them would change a warped plane by more than eps grey levels (the map's
+ * move times the plane's steepest slope near the tile, from the drag's start). */
+#define TILE 16
+typedef struct {
+  double eps;
+  int tx, ty;
+  float *slope[3];            /* per tile and role: max |grad| over the tile and 1 px round */
+  CreaseWarpMap *map[3];      /* shown */
+  CreaseImage *warped[3];
+  double dirty_sum, reach_sum, err_max, err_over;
+} TileHeld;
+
+static void
+tile_held_init (TileHeld *h, CreasePipeline *p, double eps)
+{
+  int w = p->map[0]->width, hh = p->map[0]->height;
+
+  h->eps = eps;
+  h->tx = (w + TILE - 1) / TILE;
+  h->ty = (hh + TILE - 1) / TILE;
+  for (int r = 0; r < 3; r++)
+    {
+      const float *y = crease_image_plane (p->warped[r], 0);
+
+      h->slope[r] = g_new0 (float, h->tx * h->ty);
+      h->map[r] = map_copy (p->map[r]);
+      h->warped[r] = crease_image_copy (p->warped[r]);
+      for (int py = 0; py < hh; py++)
+        for (int px = 0; px < w; px++)
+          {
+            int xl = MAX (px - 1, 0), xr = MIN (px + 1, w - 1);
+            int yu = MAX (py - 1, 0), yd = MIN (py + 1, hh - 1);
+            float g = hypotf ((y[(gsize) py * w + xr] - y[(gsize) py * w + xl]) / MAX (xr - xl, 1),
+                              (y[(gsize) yd * w + px] - y[(gsize) yu * w + px]) / MAX (yd - yu, 1));
+
+            /* the pixel counts for its own tile and those it is next to */
+            for (int dy = -1; dy <= 1; dy++)
+              for (int dx = -1; dx <= 1; dx++)
+                {
+                  int qx = (px + dx) / TILE, qy = (py + dy) / TILE;
+
+                  if (px + dx < 0 || py + dy < 0 || qx >= h->tx || qy >= h->ty)
+                    continue;
+                  h->slope[r][qy * h->tx + qx] = MAX (h->slope[r][qy * h->tx + qx], g);
+                }
+          }
+    }
+}
+
+static void
+tile_held_step (TileHeld *h, CreasePipeline *p, CreaseWarpMap *const *ex_map,
+                CreaseImage *const *ex_warped)
+{
+  int w = p->map[0]->width, hh = p->map[0]->height, n_dirty = 0;
+  guint8 *dirty = g_new0 (guint8, h->tx * h->ty);
+  double reach = (double) 85 / TILE;   /* the folds filter's chain of reads, in tiles */
+  int n_reach = 0;
+
+  for (int q = 0; q < h->tx * h->ty; q++)
+    {
+      int x0 = q % h->tx * TILE, y0 = q / h->tx * TILE;
+      double e = 0;
+
+      for (int r = 0; r < 3; r++)
+        {
+          double mv = 0;
+
+          for (int y = y0; y < MIN (y0 + TILE, hh); y++)
+            for (int x = x0; x < MIN (x0 + TILE, w); x++)
+              {
+                gsize i = (gsize) y * w + x;
+
+                if (isfinite (ex_map[r]->sx[i]) && isfinite (h->map[r]->sx[i]))
+                  mv = MAX (mv, hypot (ex_map[r]->sx[i] - h->map[r]->sx[i],
+                                       ex_map[r]->sy[i] - h->map[r]->sy[i]));
+              }
+          e = MAX (e, mv * h->slope[r][q]);
+        }
+      if (e <= h->eps)
+        continue;
+      dirty[q] = 1;
+      n_dirty++;
+      for (int r = 0; r < 3; r++)
+        for (int y = y0; y < MIN (y0 + TILE, hh); y++)
+          for (int x = x0; x < MIN (x0 + TILE, w); x++)
+            {
+              gsize i = (gsize) y * w + x;
+
+              h->map[r]->sx[i] = ex_map[r]->sx[i];
+              h->map[r]->sy[i] = ex_map[r]->sy[i];
+            }
+    }
+  for (int q = 0; q < h->tx * h->ty; q++)
+    {
+      gboolean near = FALSE;
+
+      for (int o = 0; o < h->tx * h->ty && !near; o++)
+        near = dirty[o] && fabs ((double) (o % h->tx - q % h->tx)) <= reach + 1
+               && fabs ((double) (o / h->tx - q / h->tx)) <= reach + 1;
+      n_reach += near;
+    }
+  h->dirty_sum += (double) n_dirty / (h->tx * h->ty);
+  h->reach_sum += (double) n_reach / (h->tx * h->ty);
+  for (int r = 0; r < 3; r++)
+    {
+      const float *a, *b;
+
+      crease_warp_image_into (p->yuv[r], h->map[r], h->warped[r]);
+      a = crease_image_plane (h->warped[r], 0);
+      b = crease_image_plane (ex_warped[r], 0);
+      for (gsize i = 0; i < (gsize) w * hh; i++)
+        {
+          h->err_max = MAX (h->err_max, fabs (a[i] - b[i]));
+          h->err_over += fabs (a[i] - b[i]) > h->eps;
+        }
+    }
+  g_free (dirty);
+}
+
+static void
+tile_held_free (TileHeld *h)
+{
+  for (int r = 0; r < 3; r++)
+    {
+      g_free (h->slope[r]);
+      crease_warp_map_free (h->map[r]);
+      crease_image_unref (h->warped[r]);
+    }
+}
+
 /* The elastic placement alone: how a unit move of landmark @lm spreads over the te
  * mesh's vertices, by distance from it in IOD. */
 static void
@@ -243,6 +374,7 @@ main (int argc, char **argv)
   CreasePoint origin;
   Held held[2 * N_HOLD];
   CreasePoint *base0;
+  TileHeld tiles[3];
   CreaseMesh *prev_te, *prev_se;
   CreaseLandmarks *prev_lte, *prev_lse;
   CreaseWarpMap *prev_map[3];
@@ -270,6 +402,9 @@ main (int argc, char **argv)
       for (int i = 0; i < 3; i++)
         held[h].map[i] = map_copy (p->map[i]);
     }
+  tile_held_init (&tiles[0], p, 0.5);
+  tile_held_init (&tiles[1], p, 0.25);
+  tile_held_init (&tiles[2], p, 0.5);
   for (int k = 1; k <= moves; k++)
     {
       double angle = k * 2 * G_PI / 12, *d;
@@ -358,8 +493,28 @@ main (int argc, char **argv)
         for (int h = 0; h < 2 * N_HOLD; h++)
           held_step (&held[h], p, p->mesh[CREASE_ROLE_TE],
                      held[h].frozen ? frozen : p->mesh[CREASE_ROLE_SE]);
+        {
+          CreaseWarpMap *fm[3];
+          CreaseImage *fw[3];
+
+          for (int i = 0; i < 3; i++)
+            {
+              fm[i] = crease_warp_map_new (p->topology, i == CREASE_ROLE_SE ? frozen : p->mesh[i],
+                                           p->mesh[CREASE_ROLE_TE], p->map[0]->width,
+                                           p->map[0]->height);
+              fw[i] = crease_warp_image (p->yuv[i], fm[i]);
+            }
+          tile_held_step (&tiles[2], p, fm, fw);
+          for (int i = 0; i < 3; i++)
+            {
+              crease_warp_map_free (fm[i]);
+              crease_image_unref (fw[i]);
+            }
+        }
         crease_mesh_free (frozen);
       }
+      for (int h = 0; h < 2; h++)
+        tile_held_step (&tiles[h], p, p->map, p->warped);
       crease_mesh_free (prev_te);
       crease_mesh_free (prev_se);
       crease_landmarks_free (prev_lte);
@@ -383,6 +538,15 @@ main (int argc, char **argv)
       crease_mesh_free (held[h].se);
       for (int i = 0; i < 3; i++)
         crease_warp_map_free (held[h].map[i]);
+    }
+  printf ("held per %d px tile where holding would move a warped plane by more than eps:\n", TILE);
+  for (int h = 0; h < 3; h++)
+    {
+      printf ("  eps %.2f grey%s: tiles updated per move %.1f %%, within the folds filter's 85 px of "
+              "them %.1f %%; warped planes off the exact by at most %.2f grey, over eps at %.0f "
+              "pixels a move\n", tiles[h].eps, h == 2 ? ", se similarity frozen" : "", 100 * tiles[h].dirty_sum / moves,
+              100 * tiles[h].reach_sum / moves, tiles[h].err_max, tiles[h].err_over / moves);
+      tile_held_free (&tiles[h]);
     }
   g_free (base0);
   crease_inputs_clear (&in);
