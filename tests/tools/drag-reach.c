@@ -21,6 +21,7 @@ static const double hold[N_HOLD] = { 0.01, 0.05, 0.1 };
 typedef struct {
   double t;
   gboolean frozen;            /* F_se's rest similarity kept from the drag's start */
+  guint8 *inside;             /* nullable: only these vertices may move (inside the outline) */
   CreaseMesh *te, *se;        /* what the held preview shows */
   CreaseWarpMap *map[3];
   double dirty_sum, te_dirty_sum, box_sum, err_max, updated_sum;
@@ -33,6 +34,27 @@ cmpd (const void *a, const void *b)
   double x = *(const double *) a, y = *(const double *) b;
 
   return x < y ? -1 : x > y;
+}
+
+/* Whether @q is inside the face's outline: the jaw 0-16 and the brows 26-17. */
+static gboolean
+in_outline (const CreaseMesh *te, CreasePoint q)
+{
+  int ring[27], n = 0;
+  gboolean in = FALSE;
+
+  for (int i = 0; i <= 16; i++)
+    ring[n++] = i;
+  for (int i = 26; i >= 17; i--)
+    ring[n++] = i;
+  for (int i = 0, j = n - 1; i < n; j = i++)
+    {
+      CreasePoint a = te->vertices[ring[i]], b = te->vertices[ring[j]];
+
+      if ((a.y > q.y) != (b.y > q.y) && q.x < (b.x - a.x) * (q.y - a.y) / (b.y - a.y) + a.x)
+        in = !in;
+    }
+  return in;
 }
 
 /* Counts of @n displacements over each threshold, the median and the largest. */
@@ -129,8 +151,9 @@ held_step (Held *h, CreasePipeline *p, const CreaseMesh *ex_te, const CreaseMesh
 
   for (int m = 0; m < 2; m++)
     for (int i = 0; i < ex[m]->n_vertices; i++)
-      if (hypot (ex[m]->vertices[i].x - sh[m]->vertices[i].x,
-                 ex[m]->vertices[i].y - sh[m]->vertices[i].y) > h->t)
+      if ((h->inside == NULL || h->inside[i])
+          && hypot (ex[m]->vertices[i].x - sh[m]->vertices[i].x,
+                    ex[m]->vertices[i].y - sh[m]->vertices[i].y) > h->t)
         {
           sh[m]->vertices[i] = ex[m]->vertices[i];
           updated++;
@@ -155,8 +178,7 @@ held_step (Held *h, CreasePipeline *p, const CreaseMesh *ex_te, const CreaseMesh
           c = maps[i]->sx[k] != old[i]->sx[k] || maps[i]->sy[k] != old[i]->sy[k];
           changed |= c;
           te_dirty += c && i == CREASE_ROLE_SN;
-          if (!h->frozen)
-            h->err_max = MAX (h->err_max, hypot (maps[i]->sx[k] - p->map[i]->sx[k],
+          h->err_max = MAX (h->err_max, hypot (maps[i]->sx[k] - p->map[i]->sx[k],
                                                  maps[i]->sy[k] - p->map[i]->sy[k]));
         }
       dirty += changed;
@@ -327,6 +349,82 @@ tile_held_free (TileHeld *h)
     }
 }
 
+/* The te pixels where the unit response @g (interpolated) is over @t, inside the face's
+ * outline and outside it. */
+static void
+count_response (CreasePipeline *p, const double *g, double t, gsize *in, gsize *out)
+{
+  const CreaseMesh *te = p->mesh[CREASE_ROLE_TE];
+  CreaseMesh *field = crease_mesh_copy (te);
+  CreaseWarpMap *m;
+
+  for (int v = 0; v < te->n_vertices; v++)
+    field->vertices[v] = (CreasePoint) { fabs (g[v]), 0 };
+  m = crease_warp_map_new (p->topology, field, te, p->map[0]->width, p->map[0]->height);
+  *in = *out = 0;
+  for (int y = 0; y < m->height; y++)
+    for (int x = 0; x < m->width; x++)
+      if (m->sx[(gsize) y * m->width + x] > t)
+        {
+          if (in_outline (te, (CreasePoint) { x, y }))
+            (*in)++;
+          else
+            (*out)++;
+        }
+  crease_warp_map_free (m);
+  crease_mesh_free (field);
+}
+
+/* Saves @path: the target's warped Y, tinted where the field @g / @scale on the te
+ * mesh's vertices (interpolated over its triangles) is over 0.1 (red), over 0.0125
+ * (yellow: for a unit response, a 4 px move moves it over 0.05 px) or over 0.001 (blue);
+ * the landmarks in white. */
+static void
+save_response (CreasePipeline *p, const double *g, double scale, const char *path)
+{
+  const CreaseMesh *te = p->mesh[CREASE_ROLE_TE];
+  CreaseMesh *field = crease_mesh_copy (te);
+  CreaseWarpMap *m;
+  g_autoptr (CreaseImage) out = NULL;
+  g_autoptr (GError) error = NULL;
+  const float *y = crease_image_plane (p->warped[CREASE_ROLE_TN], 0);
+  gsize n;
+
+  for (int v = 0; v < te->n_vertices; v++)
+    field->vertices[v] = (CreasePoint) { fabs (g[v]) / scale, 0 };
+  m = crease_warp_map_new (p->topology, field, te, p->map[0]->width, p->map[0]->height);
+  out = crease_image_new (m->width, m->height, 3);
+  n = (gsize) m->width * m->height;
+  for (gsize i = 0; i < n; i++)
+    {
+      double a = m->sx[i], grey = 0.6 * y[i];
+      double rgb[3] = { grey, grey, grey };
+
+      if (a > 0.1)
+        rgb[0] = 255, rgb[1] *= 0.4, rgb[2] *= 0.4;
+      else if (a > 0.0125)
+        rgb[0] = 0.5 * grey + 127, rgb[1] = 0.5 * grey + 127, rgb[2] *= 0.4;
+      else if (a > 0.001)
+        rgb[2] = 0.5 * grey + 127;
+      for (int c = 0; c < 3; c++)
+        out->data[c * n + i] = (float) rgb[c];
+    }
+  for (int l = 0; l < p->topology->n_landmarks; l++)
+    for (int dy = -2; dy <= 2; dy++)
+      for (int dx = -2; dx <= 2; dx++)
+        {
+          int x = (int) lround (te->vertices[l].x) + dx, yy = (int) lround (te->vertices[l].y) + dy;
+
+          if (x >= 0 && yy >= 0 && x < m->width && yy < m->height)
+            for (int c = 0; c < 3; c++)
+              out->data[c * n + (gsize) yy * m->width + x] = 255;
+        }
+  if (!crease_image_save (out, path, &error))
+    g_error ("%s", error->message);
+  crease_warp_map_free (m);
+  crease_mesh_free (field);
+}
+
 /* The elastic placement alone: how a unit move of landmark @lm spreads over the te
  * mesh's vertices, by distance from it in IOD. */
 static void
@@ -340,11 +438,54 @@ print_responses (CreasePipeline *p, int lm)
 
   if (!crease_mesh_responses (p->topology, &lm, 1, g, &error))
     g_error ("responses: %s", error->message);
+  {
+    const CreaseMesh *tn = p->mesh[CREASE_ROLE_TN];
+    double outline = 0, outside = 0, inside = 0;
+
+    for (int v = 0; v < te->n_vertices; v++)
+      {
+        double d = hypot (te->vertices[v].x - tn->vertices[v].x,
+                          te->vertices[v].y - tn->vertices[v].y);
+
+        if (v <= 26)
+          outline = MAX (outline, d);
+        else if (v >= p->topology->n_landmarks)
+          {
+            if (in_outline (tn, tn->vertices[v]))
+              inside = MAX (inside, d);
+            else
+              outside = MAX (outside, d);
+          }
+      }
+    printf ("the exact result's te mesh against tn's: the outline's landmarks (jaw, brows) move at "
+            "most %.2f px, the vertices inside it %.2f px, those outside it %.2f px\n", outline,
+            inside, outside);
+  }
+  for (int k = 0; k < 3; k++)
+    {
+      double t = (double[]) { 0.0125, 0.05, 0.25 }[k];
+      gsize in, out, n = (gsize) p->map[0]->width * p->map[0]->height;
+
+      count_response (p, g, t, &in, &out);
+      printf ("te pixels where a unit move of landmark %d alone moves the mesh over %.4g px: "
+              "%.1f %% of the grid inside the face's outline (jaw, brows), %.1f %% outside it\n",
+              lm, t, 100.0 * in / n, 100.0 * out / n);
+    }
+  if (g_getenv ("DRAG_REACH_PNG"))
+    save_response (p, g, 1, g_getenv ("DRAG_REACH_PNG"));
+  if (g_getenv ("DRAG_REACH_MOTION_PNG"))
+    {
+      /* the result's own motion: red over 5 px, yellow over 0.625, blue over 0.05 */
+      double *d = mesh_moves (p->mesh[CREASE_ROLE_TE], p->mesh[CREASE_ROLE_TN]);
+
+      save_response (p, d, 50, g_getenv ("DRAG_REACH_MOTION_PNG"));
+      g_free (d);
+    }
   printf ("elastic response of te to a unit move of landmark %d alone (IOD %.1f px):\n", lm, iod);
   for (double r0 = 0; r0 < 3; r0 += 0.5)
     {
       double mx = 0;
-      int n = 0, over = 0;
+      int n = 0, over = 0, arg = lm;
 
       for (int v = 0; v < te->n_vertices; v++)
         {
@@ -353,11 +494,16 @@ print_responses (CreasePipeline *p, int lm)
           if (v == lm || r < r0 || r >= r0 + 0.5)
             continue;
           n++;
-          mx = MAX (mx, fabs (g[v]));
+          if (fabs (g[v]) > mx)
+            {
+              mx = fabs (g[v]);
+              arg = v;
+            }
           over += fabs (g[v]) > 0.0125;
         }
-      printf ("  %.1f-%.1f IOD: %4d vertices, |g| max %.3g, over 0.0125 (0.05 px of a 4 px move): %d\n",
-              r0, r0 + 0.5, n, mx, over);
+      printf ("  %.1f-%.1f IOD: %4d vertices, |g| max %.3g (at %+.2f, %+.2f IOD), over 0.0125 "
+              "(0.05 px of a 4 px move): %d\n", r0, r0 + 0.5, n, mx,
+              (te->vertices[arg].x - at.x) / iod, (te->vertices[arg].y - at.y) / iod, over);
     }
   g_free (g);
 }
@@ -372,7 +518,7 @@ main (int argc, char **argv)
   g_autoptr (CreasePipeline) p = crease_pipeline_new ();
   g_autoptr (CreaseResult) first = NULL;
   CreasePoint origin;
-  Held held[2 * N_HOLD];
+  Held held[2 * N_HOLD + 1];
   CreasePoint *base0;
   TileHeld tiles[3];
   CreaseMesh *prev_te, *prev_se;
@@ -392,11 +538,19 @@ main (int argc, char **argv)
   base0 = g_new (CreasePoint, p->topology->n_vertices);
   crease_mesh_carry_rest (p->topology, p->mesh_landmarks[CREASE_ROLE_SE], CREASE_MESH_OWN_REST,
                           base0, NULL);
-  for (int h = 0; h < 2 * N_HOLD; h++)
+  for (int h = 0; h <= 2 * N_HOLD; h++)
     {
       memset (&held[h], 0, sizeof held[h]);
       held[h].t = hold[h % N_HOLD];
       held[h].frozen = h >= N_HOLD;
+      if (h == 2 * N_HOLD)
+        {
+          held[h].t = 0.05;
+          held[h].inside = g_new (guint8, p->topology->n_vertices);
+          for (int v = 0; v < p->topology->n_vertices; v++)
+            held[h].inside[v] = in_outline (p->mesh[CREASE_ROLE_TN],
+                                            p->mesh[CREASE_ROLE_TN]->vertices[v]);
+        }
       held[h].te = crease_mesh_copy (p->mesh[CREASE_ROLE_TE]);
       held[h].se = crease_mesh_copy (p->mesh[CREASE_ROLE_SE]);
       for (int i = 0; i < 3; i++)
@@ -490,7 +644,7 @@ main (int argc, char **argv)
       {
         CreaseMesh *frozen = se_frozen (p, base0);
 
-        for (int h = 0; h < 2 * N_HOLD; h++)
+        for (int h = 0; h <= 2 * N_HOLD; h++)
           held_step (&held[h], p, p->mesh[CREASE_ROLE_TE],
                      held[h].frozen ? frozen : p->mesh[CREASE_ROLE_SE]);
         {
@@ -522,18 +676,17 @@ main (int argc, char **argv)
     }
   printf ("held preview (vertices hold until the exact one is more than t away), over %d moves:\n",
           moves);
-  for (int h = 0; h < 2 * N_HOLD; h++)
+  for (int h = 0; h <= 2 * N_HOLD; h++)
     {
-      printf ("  t %.2f px%s: vertices updated per move %.0f; te pixels whose maps changed "
+      printf ("  t %.2f px%s%s: vertices updated per move %.0f; te pixels whose maps changed "
               "%.1f %% (by te's vertices %.1f %%), their box %.1f %% of the grid; ",
               held[h].t, held[h].frozen ? ", se similarity frozen" : "",
+              held[h].inside ? ", outside the face's outline held" : "",
               held[h].updated_sum / moves, 100 * held[h].dirty_sum / moves,
               100 * held[h].te_dirty_sum / moves, 100 * held[h].box_sum / moves);
-      if (held[h].frozen)
-        printf ("moves with a fold %d\n", held[h].folds);
-      else
-        printf ("largest map error %.3f px, moves with a fold %d\n", held[h].err_max,
-                held[h].folds);
+      g_free (held[h].inside);
+      printf ("largest map error %.3f px, moves with a fold %d\n", held[h].err_max,
+              held[h].folds);
       crease_mesh_free (held[h].te);
       crease_mesh_free (held[h].se);
       for (int i = 0; i < 3; i++)
