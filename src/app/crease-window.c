@@ -155,20 +155,14 @@ set_answered (CreaseWindow *self, guint64 generation)
   set_busy (self);
 }
 
-/* @may_preview: a drag or stroke in progress may be previewed; a new photo never is (its
- * size is not known to the result view until an exact result). */
+#define ALL_METHODS (CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_VTC \
+                     | CREASE_METHOD_MD | CREASE_METHOD_WARP)
+
 static void
-schedule_run (CreaseWindow *self, gboolean may_preview)
+submit_run (CreaseWindow *self, CreaseMethods methods, CreaseRunFlags flags,
+            CreaseTextures textures)
 {
   const CreaseInputs *in = crease_document_get_inputs (self->doc);
-  gboolean preview = may_preview && crease_document_in_group (self->doc);
-  CreaseRunFlags flags = preview ? CREASE_RUN_PREVIEW : CREASE_RUN_EXACT;
-  /* A preview computes and shows only what is on screen; the exact run everything. */
-  CreaseTextures textures = preview ? crease_result_view_needs_now (self->result_view)
-                                    : crease_result_view_needs (self->result_view);
-  CreaseMethods methods = preview ? crease_result_view_shown_methods (self->result_view)
-                                  : CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_VTC
-                                    | CREASE_METHOD_MD | CREASE_METHOD_WARP;
   CreaseInputs run;
 
   if (in->image[CREASE_ROLE_SN] == NULL || in->image[CREASE_ROLE_SE] == NULL
@@ -183,8 +177,46 @@ schedule_run (CreaseWindow *self, gboolean may_preview)
       run.landmarks[r] = NULL;
   self->submitted = crease_worker_submit (self->worker, &run, methods, flags,
                                          preview_reduction (self), textures);
-  self->previewed = preview;
+  self->previewed = (flags & CREASE_RUN_PREVIEW) != 0;
+  self->rest_after = 0;
   set_busy (self);
+}
+
+/* @may_preview: a drag or stroke in progress may be previewed; a new photo never is (its
+ * size is not known to the result view until an exact result). */
+static void
+schedule_run (CreaseWindow *self, gboolean may_preview)
+{
+  gboolean preview = may_preview && crease_document_in_group (self->doc);
+
+  /* A preview computes and shows only what is on screen; the exact run everything. */
+  if (preview)
+    submit_run (self, crease_result_view_shown_methods (self->result_view), CREASE_RUN_PREVIEW,
+                crease_result_view_needs_now (self->result_view));
+  else
+    submit_run (self, ALL_METHODS, CREASE_RUN_EXACT, crease_result_view_needs (self->result_view));
+}
+
+/* The end of a drag or stroke: first the exact result of what is on screen, then, as soon
+ * as it is shown, the exact run of everything (the other methods and their CorD, the
+ * hidden view's tiles), which finds every stage the two share kept. The first takes only
+ * what a preview takes, and DaWF alone reads D_folds only on BM and next to it
+ * (crease_folds_filter_box_kept()), so the result on screen comes sooner. */
+static void
+schedule_release (CreaseWindow *self)
+{
+  CreaseMethods shown = crease_result_view_shown_methods (self->result_view) | CREASE_METHOD_WARP;
+  guint64 before;
+
+  if ((shown & ALL_METHODS) == ALL_METHODS)
+    {
+      schedule_run (self, FALSE);
+      return;
+    }
+  before = self->submitted;
+  submit_run (self, shown, CREASE_RUN_EXACT, crease_result_view_needs_now (self->result_view));
+  if (self->submitted != before)
+    self->rest_after = self->submitted;
 }
 
 /* The photo whose landmarks the user changed last (-1: none since the photos came): the
@@ -306,6 +338,10 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
                                  (reply->finished_us - reply->submitted_us) / 1000.0,
                                  reply->generation == self->opened, reply->reduction);
   _crease_window_show_repairs (self, reply->reduction);
+  /* Before it is answered, so that the window is not idle in between. */
+  if (self->rest_after != 0 && reply->generation == self->rest_after
+      && self->submitted == reply->generation)
+    schedule_run (self, FALSE);
   /* Answered first: a handler sees "busy" as it now stands. */
   set_answered (self, reply->generation);
   g_signal_emit (self, signals[RESULT_SHOWN], 0, reply->generation, self->result);
@@ -394,7 +430,7 @@ on_in_group (CreaseDocument *doc, GParamSpec *pspec, CreaseWindow *self)
   /* The drag or stroke ended: one exact run of the final state, if it was previewed (a
    * click that moved nothing, or a photo that ran exactly, needs none). */
   if (!crease_document_in_group (doc) && self->previewed)
-    schedule_run (self, FALSE);
+    schedule_release (self);
   if (!crease_document_in_group (doc))
     _crease_window_check_sources (self);
 }

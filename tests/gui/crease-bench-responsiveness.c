@@ -29,6 +29,9 @@
  *   live <action> <W>x<H>: worker median X ms p90 Y ms, on screen median Z ms,
  *   hand-over max W ms, exact after release V ms
  * and `live baseline: cold synth X ms`, bench case (c) run by CREASE_CLI in the same run.
+ * "Exact after release" is the first frame painted after the release's first exact result
+ * (what the result view shows); the line after it gives the time until every method's
+ * exact result was shown and the editor was idle.
  * After the four actions of each frame it autosaves (a region renamed, the interval set to
  * 1 s) and saves the project, and prints for each
  *   live <autosave|save> <W>x<H>: main-loop stall max X ms, N iterations over 16 ms,
@@ -62,6 +65,7 @@ typedef struct {
   double handover_max;      /* an upper bound: the loop iteration up to "result-shown" */
   double submit_max;        /* the edit call itself on the main thread */
   double release_ms;        /* end of the edit to the exact result on screen */
+  double complete_ms;       /* ... to every method's exact result shown, the window idle */
   double longest_iteration; /* main loop, any cause */
   guint stalls;
   double longest_unpainted; /* of the iterations that painted no frame */
@@ -78,6 +82,8 @@ typedef struct {
   gint64 t0;
   gboolean measuring;
   gboolean final_shown;
+  gboolean exact_shown;     /* a result of the release shown, not yet painted */
+  gboolean exact_painted;
   int reduction;
   CreasePoint origin;       /* the dragged landmark's start */
   CreasePoint dab_start, dab_dir;
@@ -225,9 +231,10 @@ print_figures (void)
                 percentile (x->worker_ms, 50), percentile (x->worker_ms, 90),
                 percentile (x->screen_ms, 50), x->handover_max, x->release_ms);
         printf ("  (%s %dx%d: %u results; edit call max %.1f ms; main-loop stall max %.1f ms, "
-                "%u iterations over %.0f ms, any cause; without a frame painted %.1f ms, %u)\n",
+                "%u iterations over %.0f ms, any cause; without a frame painted %.1f ms, %u; "
+                "every method exact after release %.1f ms)\n",
                 action_names[a], w, h, x->worker_ms->len, x->submit_max, x->longest_iteration,
-                x->stalls, STALL_MS, x->longest_unpainted, x->stalls_unpainted);
+                x->stalls, STALL_MS, x->longest_unpainted, x->stalls_unpainted, x->complete_ms);
       }
   printf ("live baseline: cold synth %.1f ms\n", cold_synth_ms ());
   fflush (stdout);
@@ -390,6 +397,8 @@ end_action (void)
 
   bench.phase = WAIT_FINAL;
   bench.final_shown = FALSE;
+  bench.exact_shown = FALSE;
+  bench.exact_painted = FALSE;
   bench.t0 = g_get_monotonic_time ();
   switch (bench.action)
     {
@@ -404,6 +413,7 @@ end_action (void)
       /* Every d0 change already ran exactly: its release is the last one's result. */
       figures ()->release_ms = g_array_index (figures ()->screen_ms, double,
                                               figures ()->screen_ms->len - 1);
+      figures ()->complete_ms = figures ()->release_ms;
       bench.final_shown = TRUE;
       break;
     case ACT_AUTOSAVE:
@@ -576,7 +586,10 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
       if (g_getenv ("CREASE_BENCH_VERBOSE"))
         print_timings ("result", generation, result, handover);
     }
-  /* The release's exact result, stage by stage. */
+  /* The release's exact results, stage by stage: the last preview was painted before
+   * the release, so every result from then on is exact. */
+  if (bench.phase == WAIT_FINAL)
+    bench.exact_shown = TRUE;
   if (bench.measuring && bench.phase == WAIT_FINAL && g_getenv ("CREASE_BENCH_VERBOSE"))
     print_timings ("exact", generation, result, -1);
   if (bench.phase == WAIT_FIRST && settled (window))
@@ -600,10 +613,17 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
 {
   double ms;
 
+  /* The editor shows what is on screen exactly first, then the other methods. */
+  if (bench.phase == WAIT_FINAL && bench.exact_shown && !bench.exact_painted)
+    {
+      bench.exact_painted = TRUE;
+      if (bench.action != ACT_D0)
+        figures ()->release_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
+    }
   if (bench.phase == WAIT_FINAL && bench.final_shown)
     {
       if (bench.action != ACT_D0)
-        figures ()->release_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
+        figures ()->complete_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
       next_action ();
       return;
     }

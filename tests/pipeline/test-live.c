@@ -653,6 +653,71 @@ test_drag_dawf_only (void)
   crease_inputs_clear (&in);
 }
 
+/* The exact run of what the editor shows (DaWF) after @in's edits: its DaWF and CorD are a
+ * cold run's to the bit, with D_folds filtered for BM only. Then the exact run of every
+ * method filters the whole box for the same BM: the plane keeps its stamp, so DaWF is not
+ * solved again, and the result equals a cold run. */
+static void
+released_shown_first (CreasePipeline *live, const CreaseInputs *in)
+{
+  CreaseMethods all = CREASE_METHOD_DAWF | CREASE_METHOD_ERI;
+  g_autoptr (CreasePipeline) fresh = crease_pipeline_new ();
+  g_autoptr (CreaseResult) preview = live_run (live, in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW);
+  g_autoptr (CreaseResult) shown = live_run (live, in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT);
+  g_autoptr (CreaseResult) cold = live_run (fresh, in, all, CREASE_RUN_EXACT);
+  g_autoptr (CreaseResult) rest = NULL;
+
+  g_assert_true (ran_stage (shown, "align"));
+  g_assert_true (ran_stage (shown, "folds"));
+  g_assert_cmpuint (live->folds_read_on, !=, 0);
+  assert_same (live->y_dawf, fresh->y_dawf);
+  assert_same (shown->dawf, cold->dawf);
+  g_assert_cmpmem (&shown->cord_dawf, sizeof shown->cord_dawf, &cold->cord_dawf,
+                   sizeof cold->cord_dawf);
+  g_assert_cmpmem (&shown->cord_mapped_dawf, sizeof shown->cord_mapped_dawf,
+                   &cold->cord_mapped_dawf, sizeof cold->cord_mapped_dawf);
+  rest = live_run (live, in, all, CREASE_RUN_EXACT);
+  g_assert_true (ran_stage (rest, "folds"));
+  g_assert_false (ran_stage (rest, "solve"));
+  g_assert_true (ran_stage (rest, "eri"));
+  g_assert_cmpuint (live->folds_read_on, ==, 0);
+  assert_same (live->se_folds, fresh->se_folds);
+  compare_with_cold (live, in);
+}
+
+/* The editor's release: a stroke that grows a region out of its boxes, then a landmark
+ * drag, each followed by the run of DaWF alone and then by the run of every method. */
+static void
+test_release_shown_first (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  g_autoptr (CreaseResult) first = NULL;
+  CreaseInputs in;
+  CreaseRect painted;
+
+  folds_inputs (&in, log, &painted);
+  in.params.align_source = CREASE_ALIGN_ON;
+  first = live_run (live, &in, CREASE_METHOD_DAWF | CREASE_METHOD_ERI, CREASE_RUN_EXACT);
+  for (int k = 0; k <= 8; k++)
+    {
+      g_autoptr (CreaseResult) preview = NULL;
+
+      dab (&in, log, painted.x + painted.width + 5 * k, painted.y + painted.height / 2.0, 4, 1);
+      preview = live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW);
+    }
+  released_shown_first (live, &in);
+  for (int k = 0; k < 3; k++)
+    {
+      g_autoptr (CreaseResult) preview = NULL;
+
+      in.landmarks[CREASE_ROLE_SE]->points[48].x += 1.0;
+      preview = live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW);
+    }
+  released_shown_first (live, &in);
+  crease_inputs_clear (&in);
+}
+
 static void
 test_cancel (void)
 {
@@ -711,6 +776,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/labels-patched", test_labels_patched);
   g_test_add_func ("/live/drag-dawf-only", test_drag_dawf_only);
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);
+  g_test_add_func ("/live/release-shown-first", test_release_shown_first);
   g_test_add_func ("/live/cancel", test_cancel);
   return g_test_run ();
 }

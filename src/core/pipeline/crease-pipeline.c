@@ -638,7 +638,7 @@ run_folds (CreasePipeline *p, CreaseResult *result)
   guint64 iod_key;
   float *out, *d;
   double iod;
-  gboolean kept, bm_only;
+  gboolean kept, bm_only, widened;
 
   if (p->detail_used != CREASE_DETAIL_FOLDS)
     return se;
@@ -664,6 +664,9 @@ run_folds (CreasePipeline *p, CreaseResult *result)
     return p->se_folds;
   if (!kept && find_folds (p, keys, sizeof keys))
     return p->se_folds;
+  /* A plane filtered for BM only, filtered whole for the same BM, is the same on every
+   * pixel the runs before read: what they made from it stays. */
+  widened = kept && !bm_only && p->folds_read_on == p->labels_stage.out;
   memcpy (p->folds_stage.keys, keys, sizeof keys);
   p->folds_previewed = p->previewing;
   d = crease_pipeline_floats (&p->folds_d, &p->folds_d_len, n);
@@ -675,7 +678,8 @@ run_folds (CreasePipeline *p, CreaseResult *result)
   for (gsize i = 0; i < n; i++)
     out[i] += crease_image_plane (sn, 0)[i];
   p->folds_read_on = bm_only ? p->labels_stage.out : 0;
-  crease_stage_produced (p, &p->folds_stage);
+  if (!widened)
+    crease_stage_produced (p, &p->folds_stage);
   crease_result_add_timing (result, "folds", crease_ms_since (start));
   return p->se_folds;
 }
