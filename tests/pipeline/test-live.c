@@ -11,6 +11,7 @@
 #include "crease-error.h"
 #include "crease-pipeline.h"
 #include "crease-pipeline-private.h"
+#include "crease-regions.h"
 #include "test-util.h"
 
 #define N_SEQUENCES 4
@@ -410,6 +411,79 @@ run_flags (CreasePipeline *live, const CreaseInputs *in, CreaseRunFlags flags)
   return result;
 }
 
+/* The distance map, lambda_r (and their warnings) and the lambda map against those made
+ * whole from labels_te, to the bit. */
+static void
+assert_regions_whole (CreasePipeline *live)
+{
+  const CreaseLabels *l = live->labels_te;
+  gsize n = (gsize) l->width * l->height;
+  g_autofree float *dist = g_new (float, n);
+  g_autofree float *map = g_new (float, n);
+  g_autoptr (GPtrArray) warnings = g_ptr_array_new_with_free_func (g_free);
+  double lambda[CREASE_MAX_REGIONS], used[CREASE_MAX_REGIONS];
+  const CreaseParams *params = &live->lambda_params;
+
+  crease_distance_transform (l, dist);
+  g_assert_cmpmem (dist, n * sizeof (float), live->dist, n * sizeof (float));
+  crease_region_lambdas (l, crease_image_plane (live->plane[CREASE_ROLE_SN], 0),
+                         crease_image_plane (live->plane[CREASE_ROLE_TN], 0), lambda, warnings);
+  g_assert_cmpmem (lambda, sizeof lambda, live->lambda_r, sizeof lambda);
+  g_assert_cmpuint (warnings->len, ==, live->lambda_warnings->len);
+  for (guint i = 0; i < warnings->len; i++)
+    g_assert_cmpstr (g_ptr_array_index (warnings, i), ==,
+                     g_ptr_array_index (live->lambda_warnings, i));
+  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
+    used[r] = isnan (params->lambda_override[r]) ? lambda[r] : params->lambda_override[r];
+  crease_lambda_map (l, dist, used, params->d0, map);
+  g_assert_cmpmem (map, n * sizeof (float), live->lambda_map, n * sizeof (float));
+}
+
+/* After each dab or erase the maps of the regions it did not touch are kept, and those of
+ * the labels it changed made again: every run's maps are the whole ones, whether the dab
+ * grows a region into another, takes one away, or paints a new one; a landmark move (a
+ * new warp), an exact run (aligned planes), d0 and a lambda_r override in between. */
+static void
+test_regions_kept (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (4242);
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseInputs in;
+  CreaseRect painted;
+
+  test_demo_inputs (&in, 256);
+  in.labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in.labels_stamp, NULL);
+  in.labels_log = log;
+  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  for (int k = 0; k < 48; k++)
+    {
+      g_autoptr (CreaseResult) result = NULL;
+      double x = painted.x + g_rand_double_range (rand, -8, painted.width + 8);
+      double y = painted.y + g_rand_double_range (rand, -8, painted.height + 8);
+
+      if (k == 30)
+        /* A region of its own, away from the others, then taken away. */
+        dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 3, 5);
+      else if (k == 31)
+        dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 4, 0);
+      else
+        dab (&in, log, x, y, g_rand_double_range (rand, 1, 7),
+             (guint8) g_rand_int_range (rand, 0, 5));
+      if (k == 12)
+        nearest_landmark (in.landmarks[CREASE_ROLE_SE], x, y)->x += 1.0;
+      if (k == 20)
+        in.params.d0 = 4.5;
+      if (k == 24)
+        in.params.lambda_override[2] = 1.5;
+      result = run_flags (live, &in, k % 7 == 6 ? CREASE_RUN_EXACT : CREASE_RUN_PREVIEW);
+      assert_regions_whole (live);
+    }
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
 /* A preview after a landmark move cannot use the kept aligned F_sn; the exact run after it
  * aligns again and equals a cold run (a kept plane would not: se_folds is compared to the
  * bit). */
@@ -774,6 +848,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/folds-stroke", test_folds_stroke);
   g_test_add_func ("/live/align-kept", test_align_kept);
   g_test_add_func ("/live/labels-patched", test_labels_patched);
+  g_test_add_func ("/live/regions-kept", test_regions_kept);
   g_test_add_func ("/live/drag-dawf-only", test_drag_dawf_only);
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);
   g_test_add_func ("/live/release-shown-first", test_release_shown_first);

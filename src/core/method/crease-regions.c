@@ -54,34 +54,49 @@ edt_1d (const float *f, int n, float *d, int *v, double *z)
     }
 }
 
-/* Squared distance from each BM pixel to the nearest pixel of another label in its own
- * column (the outside counting as another label): the lengths of the vertical runs of
- * equal labels, swept down and then up. */
-static void
-column_pass (const CreaseLabels *labels, float *dist)
+/* Whether the distance of label @r is to be made: every label without @set. */
+static inline gboolean
+wanted (const CreaseRegionSet *set, guint8 r)
 {
-  int w = labels->width, h = labels->height;
+  return set == NULL || set->in[r];
+}
+
+/* Squared distance from each BM pixel (of the labels in @set) in @box to the nearest pixel
+ * of another label in its own column (the outside counting as another label): the lengths
+ * of the vertical runs of equal labels, swept down and then up. A run of a label whose
+ * pixels all lie in @box ends inside it. */
+static void
+column_pass (const CreaseLabels *labels, const CreaseRegionSet *set, const CreaseBox *box,
+             float *dist)
+{
+  int w = labels->width, h = labels->height, end = box->x1 + 1;
   float *down = g_new (float, w);
 
-  for (int y = 0; y < h; y++)
+  for (int y = box->y0; y <= box->y1; y++)
     {
       const guint8 *row = labels->data + (gsize) y * w;
       float *d = dist + (gsize) y * w;
 
-      for (int x = crease_next_nonzero (row, 0, w); x < w; x = crease_next_nonzero (row, x + 1, w))
-        d[x] = y > 0 && row[x - w] == row[x] ? d[x - w] + 1.0f : 1.0f;
+      for (int x = crease_next_nonzero (row, box->x0, end); x < end;
+           x = crease_next_nonzero (row, x + 1, end))
+        if (wanted (set, row[x]))
+          d[x] = y > 0 && row[x - w] == row[x] ? d[x - w] + 1.0f : 1.0f;
     }
-  for (int y = h - 1; y >= 0; y--)
+  for (int y = box->y1; y >= box->y0; y--)
     {
       const guint8 *row = labels->data + (gsize) y * w;
       float *d = dist + (gsize) y * w;
 
       /* down[x] is read only where the pixel below has the same label, and so was just
        * written for the row below. */
-      for (int x = crease_next_nonzero (row, 0, w); x < w; x = crease_next_nonzero (row, x + 1, w))
+      for (int x = crease_next_nonzero (row, box->x0, end); x < end;
+           x = crease_next_nonzero (row, x + 1, end))
         {
-          float dn = y < h - 1 && row[x + w] == row[x] ? down[x] + 1.0f : 1.0f;
+          float dn;
 
+          if (!wanted (set, row[x]))
+            continue;
+          dn = y < h - 1 && row[x + w] == row[x] ? down[x] + 1.0f : 1.0f;
           down[x] = dn;
           d[x] = MIN (d[x], dn);
           d[x] *= d[x];
@@ -96,47 +111,91 @@ column_pass (const CreaseLabels *labels, float *dist)
  * never wins (the pixel just past the run end is "not in", at g = 0, and nearer), so
  * the row pass is Felzenszwalb & Huttenlocher's 1-D transform of each run, padded with
  * one 0 at each end. This replaces the per-region bounding boxes suggested for the
- * task, whose cost grows with the number of regions spread over the image. */
-void
-crease_distance_transform (const CreaseLabels *labels, float *dist)
+ * task, whose cost grows with the number of regions spread over the image. A pixel's
+ * distance reads only the pixels of its own label, so @set's labels are made alone. */
+static void
+transform (const CreaseLabels *labels, const CreaseRegionSet *set, const CreaseBox *box,
+           float *dist)
 {
-  int w;
+  int w = labels->width, end = box->x1 + 1;
   float *f, *d1;
   int *v;
   double *z;
 
-  g_return_if_fail (labels != NULL && dist != NULL);
-
-  w = labels->width;
-  memset (dist, 0, (gsize) w * labels->height * sizeof (float));
-  column_pass (labels, dist);
-
+  column_pass (labels, set, box, dist);
   f = g_new (float, w + 2);
   d1 = g_new (float, w + 2);
   v = g_new (int, w + 2);
   z = g_new (double, w + 3);
-  for (int y = 0; y < labels->height; y++)
+  for (int y = box->y0; y <= box->y1; y++)
     {
       const guint8 *row = labels->data + (gsize) y * w;
       float *d = dist + (gsize) y * w;
-      int x = crease_next_nonzero (row, 0, w);
+      int x = crease_next_nonzero (row, box->x0, end);
 
-      while (x < w)
+      while (x < end)
         {
-          int end = crease_run_end (row, x, w), m = end - x;
+          int run_end = crease_run_end (row, x, w), m = run_end - x;
 
-          f[0] = f[m + 1] = 0.0f;
-          memcpy (f + 1, d + x, m * sizeof (float));
-          edt_1d (f, m + 2, d1, v, z);
-          for (int i = 0; i < m; i++)
-            d[x + i] = sqrtf (d1[i + 1]);
-          x = crease_next_nonzero (row, end, w);
+          if (wanted (set, row[x]))
+            {
+              f[0] = f[m + 1] = 0.0f;
+              memcpy (f + 1, d + x, m * sizeof (float));
+              edt_1d (f, m + 2, d1, v, z);
+              for (int i = 0; i < m; i++)
+                d[x + i] = sqrtf (d1[i + 1]);
+            }
+          x = crease_next_nonzero (row, run_end, end);
         }
     }
   g_free (f);
   g_free (d1);
   g_free (v);
   g_free (z);
+}
+
+static CreaseBox
+whole (const CreaseLabels *labels)
+{
+  return (CreaseBox) { 0, 0, labels->width - 1, labels->height - 1 };
+}
+
+void
+crease_distance_transform (const CreaseLabels *labels, float *dist)
+{
+  CreaseBox box;
+
+  g_return_if_fail (labels != NULL && dist != NULL);
+
+  box = whole (labels);
+  memset (dist, 0, (gsize) labels->width * labels->height * sizeof (float));
+  transform (labels, NULL, &box, dist);
+}
+
+/* 0 at the unpainted pixels of @box. */
+static void
+clear_unpainted (const CreaseLabels *labels, const CreaseBox *box, float *out)
+{
+  for (int y = box->y0; y <= box->y1; y++)
+    {
+      gsize base = (gsize) y * labels->width;
+
+      for (int x = box->x0; x <= box->x1; x++)
+        if (labels->data[base + x] == 0)
+          out[base + x] = 0.0f;
+    }
+}
+
+void
+crease_distance_transform_some (const CreaseLabels *labels, const CreaseRegionSet *set,
+                                float *dist)
+{
+  g_return_if_fail (labels != NULL && set != NULL && dist != NULL);
+
+  if (crease_box_empty (&set->box))
+    return;
+  clear_unpainted (labels, &set->box, dist);
+  transform (labels, set, &set->box, dist);
 }
 
 /* Rearranges @v so that v[k] is the k-th smallest, with nothing larger before it and
@@ -226,28 +285,47 @@ crease_percentile_of (const double *values, gsize n, double p)
   return crease_percentile (copy, n, p);
 }
 
-/* Copies the values of @sn and @tn grouped by label: region r occupies
- * [start[r], start[r] + counts[r]) of @sn_out and @tn_out. */
+/* Copies the values of @sn and @tn grouped by label (the labels of @set, within @box):
+ * region r occupies [start[r], start[r] + counts[r]) of @sn_out and @tn_out. */
 static void
 group_by_label (const CreaseLabels *labels, const float *sn, const float *tn,
+                const CreaseRegionSet *set, const CreaseBox *box,
                 const gsize start[CREASE_MAX_REGIONS], float *sn_out, float *tn_out)
 {
   gsize fill[CREASE_MAX_REGIONS];
+  int end = box->x1 + 1;
 
   memcpy (fill, start, sizeof fill);
-  for (int y = 0; y < labels->height; y++)
+  for (int y = box->y0; y <= box->y1; y++)
     {
       gsize base = (gsize) y * labels->width;
       const guint8 *row = labels->data + base;
 
-      for (int x = crease_next_nonzero (row, 0, labels->width); x < labels->width;
-           x = crease_next_nonzero (row, x + 1, labels->width))
-        {
-          gsize k = fill[row[x]]++;
+      for (int x = crease_next_nonzero (row, box->x0, end); x < end;
+           x = crease_next_nonzero (row, x + 1, end))
+        if (wanted (set, row[x]))
+          {
+            gsize k = fill[row[x]]++;
 
-          sn_out[k] = sn[base + x];
-          tn_out[k] = tn[base + x];
-        }
+            sn_out[k] = sn[base + x];
+            tn_out[k] = tn[base + x];
+          }
+    }
+}
+
+static void
+count_labels (const CreaseLabels *labels, const CreaseBox *box, gsize counts[CREASE_MAX_REGIONS])
+{
+  int end = box->x1 + 1;
+
+  memset (counts, 0, CREASE_MAX_REGIONS * sizeof (gsize));
+  for (int y = box->y0; y <= box->y1; y++)
+    {
+      const guint8 *row = labels->data + (gsize) y * labels->width;
+
+      for (int x = crease_next_nonzero (row, box->x0, end); x < end;
+           x = crease_next_nonzero (row, x + 1, end))
+        counts[row[x]]++;
     }
 }
 
@@ -260,22 +338,28 @@ contrast (float *values, gsize n)
   return p95 - p5;
 }
 
-void
-crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float *tn,
-                       double lambda[CREASE_MAX_REGIONS], GPtrArray *warnings)
+/* λ_r of the regions of @set (all without it) found in @box. */
+static void
+lambdas_within (const CreaseLabels *labels, const float *sn, const float *tn,
+                const CreaseRegionSet *set, const CreaseBox *box,
+                double lambda[CREASE_MAX_REGIONS], char *warnings[CREASE_MAX_REGIONS])
 {
   gsize counts[CREASE_MAX_REGIONS], start[CREASE_MAX_REGIONS];
   gsize total = 0;
   float *sn_values, *tn_values;
 
-  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
-    lambda[r] = 1.0;
-  g_return_if_fail (labels != NULL && sn != NULL && tn != NULL);
-
-  crease_labels_histogram (labels, counts);
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (wanted (set, (guint8) r))
+      {
+        lambda[r] = 1.0;
+        g_clear_pointer (&warnings[r], g_free);
+      }
+  count_labels (labels, box, counts);
   start[0] = 0;
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     {
+      if (!wanted (set, (guint8) r))
+        counts[r] = 0;
       start[r] = total;
       total += counts[r];
     }
@@ -284,7 +368,7 @@ crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float 
 
   sn_values = g_new (float, total);
   tn_values = g_new (float, total);
-  group_by_label (labels, sn, tn, start, sn_values, tn_values);
+  group_by_label (labels, sn, tn, set, box, start, sn_values, tn_values);
 
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     {
@@ -295,9 +379,8 @@ crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float 
       ce_s = contrast (sn_values + start[r], counts[r]);
       ce_t = contrast (tn_values + start[r], counts[r]);
       if (ce_s < 1.0)
-        crease_warn (warnings,
-                     _("region %d has no contrast in the source neutral "
-                     "(P95−P5 = %.3g < 1 grey level): λ = 1"), r, ce_s);
+        warnings[r] = g_strdup_printf (_("region %d has no contrast in the source neutral "
+                                         "(P95−P5 = %.3g < 1 grey level): λ = 1"), r, ce_s);
       else
         lambda[r] = ce_t / ce_s;
     }
@@ -307,22 +390,63 @@ crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float 
 }
 
 void
-crease_lambda_map (const CreaseLabels *labels, const float *dist,
-                   const double lambda[CREASE_MAX_REGIONS], double d0, float *out)
+crease_region_lambdas (const CreaseLabels *labels, const float *sn, const float *tn,
+                       double lambda[CREASE_MAX_REGIONS], GPtrArray *warnings)
 {
-  g_return_if_fail (labels != NULL && dist != NULL && lambda != NULL && out != NULL);
+  char *each[CREASE_MAX_REGIONS] = { NULL };
+  CreaseBox box;
 
-  memset (out, 0, (gsize) labels->width * labels->height * sizeof (float));
-  for (int y = 0; y < labels->height; y++)
+  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
+    lambda[r] = 1.0;
+  g_return_if_fail (labels != NULL && sn != NULL && tn != NULL);
+
+  box = whole (labels);
+  lambdas_within (labels, sn, tn, NULL, &box, lambda, each);
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (each[r] != NULL)
+      {
+        if (warnings != NULL)
+          g_ptr_array_add (warnings, g_steal_pointer (&each[r]));
+        g_free (each[r]);
+      }
+}
+
+void
+crease_region_lambdas_some (const CreaseLabels *labels, const float *sn, const float *tn,
+                            const CreaseRegionSet *set, double lambda[CREASE_MAX_REGIONS],
+                            char *warnings[CREASE_MAX_REGIONS])
+{
+  CreaseBox box;
+
+  g_return_if_fail (labels != NULL && sn != NULL && tn != NULL && warnings != NULL);
+
+  box = set != NULL ? set->box : whole (labels);
+  if (set == NULL)
+    for (int r = 0; r < CREASE_MAX_REGIONS; r++)
+      lambda[r] = 1.0;
+  lambdas_within (labels, sn, tn, set, &box, lambda, warnings);
+}
+
+/* doc/algorithm.md §5 λ(i,j) of the pixels of @set's labels in @box. */
+static void
+lambda_map_within (const CreaseLabels *labels, const float *dist,
+                   const double lambda[CREASE_MAX_REGIONS], double d0,
+                   const CreaseRegionSet *set, const CreaseBox *box, float *out)
+{
+  int end = box->x1 + 1;
+
+  for (int y = box->y0; y <= box->y1; y++)
     {
       gsize base = (gsize) y * labels->width;
       const guint8 *row = labels->data + base;
 
-      for (int x = crease_next_nonzero (row, 0, labels->width); x < labels->width;
-           x = crease_next_nonzero (row, x + 1, labels->width))
+      for (int x = crease_next_nonzero (row, box->x0, end); x < end;
+           x = crease_next_nonzero (row, x + 1, end))
         {
           double l = lambda[row[x]], d = dist[base + x];
 
+          if (!wanted (set, row[x]))
+            continue;
           /* §5 says d0 = 0 turns attenuation off; we treat any d0 <= 0 (or NaN) so. */
           if (!(d0 > 0.0) || d > d0)
             out[base + x] = (float) l;
@@ -330,4 +454,31 @@ crease_lambda_map (const CreaseLabels *labels, const float *dist,
             out[base + x] = (float) (l * sin (G_PI / 2.0 * d / d0));
         }
     }
+}
+
+void
+crease_lambda_map (const CreaseLabels *labels, const float *dist,
+                   const double lambda[CREASE_MAX_REGIONS], double d0, float *out)
+{
+  CreaseBox box;
+
+  g_return_if_fail (labels != NULL && dist != NULL && lambda != NULL && out != NULL);
+
+  box = whole (labels);
+  memset (out, 0, (gsize) labels->width * labels->height * sizeof (float));
+  lambda_map_within (labels, dist, lambda, d0, NULL, &box, out);
+}
+
+void
+crease_lambda_map_some (const CreaseLabels *labels, const float *dist,
+                        const double lambda[CREASE_MAX_REGIONS], double d0,
+                        const CreaseRegionSet *set, float *out)
+{
+  g_return_if_fail (labels != NULL && dist != NULL && lambda != NULL && set != NULL
+                    && out != NULL);
+
+  if (crease_box_empty (&set->box))
+    return;
+  clear_unpainted (labels, &set->box, out);
+  lambda_map_within (labels, dist, lambda, d0, set, &set->box, out);
 }

@@ -136,6 +136,12 @@ struct _CreasePipeline {
   double lambda_used[CREASE_MAX_REGIONS];
   CreaseParams lambda_params;
   Stage lambda_map_stage;
+  /* What dist, lambda_r and lambda_map were made from: labels_te then (a copy of its own),
+   * each label's box in it, each region's warning. A dab makes them again only for the
+   * labels it changed. */
+  CreaseLabels *regions_from;
+  CreaseBox regions_boxes[CREASE_MAX_REGIONS];
+  char *region_warnings[CREASE_MAX_REGIONS];
 
   CreaseDawfSolver *solver;
   Stage solver_stage;
@@ -214,6 +220,11 @@ void crease_pipeline_run_warps (CreasePipeline *p, CreaseResult *result);
 /* labels_te and bm_pixels: the region map warped to the te grid (a copy in aligned mode). */
 void crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result);
 void crease_pipeline_labels_free (CreasePipeline *p);
+/* crease-pipeline-regions.c: dist, lambda_r and lambda_map of labels_te (doc/algorithm.md
+ * §5), made again for the labels that changed since the last run. */
+void crease_pipeline_run_regions (CreasePipeline *p, const CreaseParams *params,
+                                  CreaseResult *result);
+void crease_pipeline_regions_free (CreasePipeline *p);
 
 /* From the warped planes to the planes used (crease-pipeline-refine.c): F_se as warped,
  * F_sn densely aligned onto it, F_tn with its opened mouth filled. */

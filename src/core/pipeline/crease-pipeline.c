@@ -63,9 +63,7 @@ crease_pipeline_free (CreasePipeline *p)
   g_clear_pointer (&p->labels, crease_labels_free);
   g_clear_pointer (&p->labels_local, crease_labels_free);
   crease_pipeline_labels_free (p);
-  g_clear_pointer (&p->dist, g_free);
-  g_clear_pointer (&p->lambda_map, g_free);
-  g_clear_pointer (&p->lambda_warnings, g_ptr_array_unref);
+  crease_pipeline_regions_free (p);
   crease_pipeline_range_free (p);
   g_clear_pointer (&p->solver, crease_dawf_solver_free);
   g_clear_pointer (&p->se_folds, crease_image_unref);
@@ -495,61 +493,6 @@ run_aligned_planes (CreasePipeline *p)
     }
 }
 
-static gboolean
-params_differ (const CreaseParams *a, const CreaseParams *b)
-{
-  if (a->d0 != b->d0)
-    return TRUE;
-  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
-    if (isnan (a->lambda_override[r]) != isnan (b->lambda_override[r])
-        || (!isnan (a->lambda_override[r]) && a->lambda_override[r] != b->lambda_override[r]))
-      return TRUE;
-  return FALSE;
-}
-
-static void
-run_regions (CreasePipeline *p, const CreaseParams *params, CreaseResult *result)
-{
-  gsize n = (gsize) p->labels_te->width * p->labels_te->height;
-  guint64 dist_keys[] = { p->labels_stage.out };
-  guint64 lambda_keys[] = { p->labels_stage.out, p->plane_stage[CREASE_ROLE_SN].out,
-                            p->plane_stage[CREASE_ROLE_TN].out };
-  guint64 map_keys[2];
-  gint64 start = g_get_monotonic_time ();
-
-  if (crease_stage_stale (&p->dist_stage, dist_keys, 1))
-    {
-      crease_pipeline_floats (&p->dist, &p->dist_len, n);
-      crease_distance_transform (p->labels_te, p->dist);
-      crease_stage_produced (p, &p->dist_stage);
-    }
-  if (crease_stage_stale (&p->lambda_stage, lambda_keys, 3))
-    {
-      g_clear_pointer (&p->lambda_warnings, g_ptr_array_unref);
-      p->lambda_warnings = g_ptr_array_new_with_free_func (g_free);
-      crease_region_lambdas (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
-                             crease_image_plane (p->plane[CREASE_ROLE_TN], 0), p->lambda_r,
-                             p->lambda_warnings);
-      crease_stage_produced (p, &p->lambda_stage);
-    }
-  map_keys[0] = p->dist_stage.out;
-  map_keys[1] = p->lambda_stage.out;
-  if (crease_stage_stale (&p->lambda_map_stage, map_keys, 2)
-      || params_differ (&p->lambda_params, params))
-    {
-      for (int r = 0; r < CREASE_MAX_REGIONS; r++)
-        p->lambda_used[r] = isnan (params->lambda_override[r]) ? p->lambda_r[r]
-                                                               : params->lambda_override[r];
-      crease_pipeline_floats (&p->lambda_map, &p->lambda_map_len, n);
-      crease_lambda_map (p->labels_te, p->dist, p->lambda_used, params->d0, p->lambda_map);
-      p->lambda_params = *params;
-      crease_stage_produced (p, &p->lambda_map_stage);
-      crease_result_add_timing (result, "regions", crease_ms_since (start));
-    }
-  copy_warnings (p->lambda_warnings, result->warnings);
-  memcpy (result->lambda, p->lambda_used, sizeof result->lambda);
-}
-
 /* The box D_folds is filtered on (crease_folds_box()), found again only for a new region
  * map or IOD; width 0 when nothing is painted. */
 static const CreaseRect *
@@ -853,7 +796,7 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
   result->target = crease_image_ref (p->image[CREASE_ROLE_TN]);
   if (g_cancellable_set_error_if_cancelled (cancellable, error))
     return NULL;
-  run_regions (p, &inputs->params, result);
+  crease_pipeline_run_regions (p, &inputs->params, result);
   if ((methods & CREASE_METHOD_DAWF)
       && (!run_dawf (p, &inputs->params, flags, cancellable, result, error) || !crease_pipeline_check_finite (p->y_dawf, "DaWF", error)))
     return NULL;

@@ -5,6 +5,7 @@ core_sources += files(
   'crease-pipeline-labels.c',
   'crease-pipeline-outputs.c',
   'crease-pipeline-range.c',
+  'crease-pipeline-regions.c',
   'crease-pipeline-refine.c',
   'crease-pipeline-repair.c',
   'crease-pipeline-rivals.c',
