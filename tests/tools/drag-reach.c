@@ -10,6 +10,7 @@
 
 #include "crease-mesh-private.h"
 #include "crease-pipeline-private.h"
+#include "crease-transfer.h"
 #include "test-util.h"
 
 #define N_THR 6
@@ -508,6 +509,40 @@ print_responses (CreasePipeline *p, int lm)
   g_free (g);
 }
 
+/* The mesh of @role with its rest similarity fitted on the stable points only (those of
+ * eq. 1's head registration) against the one used: how far the vertices differ, and
+ * whether it folds. */
+static void
+print_stable_rest (CreasePipeline *p, CreaseRole role)
+{
+  static const int stable[] = { 27, 28, 29, 30, 36, 39, 42, 45 };
+  const CreaseMesh *used = p->mesh[role];
+  CreaseLandmarks from = { p->topology->n_landmarks, p->topology->rest };
+  CreaseAffine s = crease_similarity_fit (&from, p->mesh_landmarks[role], stable,
+                                          G_N_ELEMENTS (stable));
+  CreaseMesh *m = crease_mesh_copy (used);
+  CreasePoint *base = g_new (CreasePoint, used->n_vertices);
+  g_autoptr (GError) error = NULL;
+  double *d;
+
+  for (int v = 0; v < used->n_vertices; v++)
+    base[v] = crease_affine_apply (&s, p->topology->rest[v]);
+  memcpy (m->vertices, base, sizeof (CreasePoint) * used->n_vertices);
+  memcpy (m->vertices, p->mesh_landmarks[role]->points,
+          sizeof (CreasePoint) * p->topology->n_landmarks);
+  crease_topology_place_curves (p->topology, m->vertices);
+  if (!crease_mesh_solve_around (p->topology, base, m->vertices, &error))
+    g_error ("%s", error->message);
+  d = mesh_moves (m, used);
+  printf ("%s mesh with its rest similarity fitted on the stable points, against the one used "
+          "(%s):\n", crease_role_names[role],
+          crease_mesh_check (p->topology, m, "stable", NULL, NULL) ? "no fold" : "FOLDS");
+  print_hist ("vertices (px)", d, used->n_vertices);
+  g_free (d);
+  g_free (base);
+  crease_mesh_free (m);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -534,6 +569,8 @@ main (int argc, char **argv)
           "%d vertices, %d landmarks\n", src, dst, lm, moves, p->map[0]->width,
           p->map[0]->height, p->topology->n_vertices, p->topology->n_landmarks);
   print_responses (p, lm);
+  print_stable_rest (p, CREASE_ROLE_SN);
+  print_stable_rest (p, CREASE_ROLE_SE);
   origin = in.landmarks[CREASE_ROLE_SE]->points[lm];
   base0 = g_new (CreasePoint, p->topology->n_vertices);
   crease_mesh_carry_rest (p->topology, p->mesh_landmarks[CREASE_ROLE_SE], CREASE_MESH_OWN_REST,
