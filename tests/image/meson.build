@@ -7,4 +7,5 @@ unit_tests += {
   'photo': {'src': files('test-photo.c')},
   'plane': {'src': files('test-plane.c')},
   'png': {'src': files('test-png.c')},
+  'rgb': {'src': files('test-rgb.c')},
 }

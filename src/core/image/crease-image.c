@@ -638,20 +638,22 @@ round_keeping_chroma (const double c[3], double y, float *r, float *g, float *b)
 
   for (int i = 0; i < 3; i++)
     lo[i] = floor (CLAMP (c[i], 0.0, 255.0));
-  for (int k = 0; k < 8 && s > 0; k++)
+  /* Without branches on the corners: a pixel's choice is as good as random to the
+   * branch predictor, and this loop is most of a result's compose. */
+  if (s > 0)
     {
-      double q[3], qs, e, qy;
-      for (int i = 0; i < 3; i++)
-        q[i] = MIN (255.0, lo[i] + ((k >> i) & 1));
-      qs = q[0] + q[1] + q[2];
-      qy = KR * q[0] + KG * q[1] + KB * q[2];
-      if (qs <= 0 || fabs (qy - y) > 0.75)
-        continue;
-      e = pow (q[0] / qs - c[0] / s, 2) + pow (q[1] / qs - c[1] / s, 2);
-      if (e < best)
+      double a0 = c[0] / s, a1 = c[1] / s;
+
+      for (int k = 0; k < 8; k++)
         {
-          best = e;
-          pick = k;
+          double q0 = MIN (255.0, lo[0] + (k & 1)), q1 = MIN (255.0, lo[1] + ((k >> 1) & 1));
+          double q2 = MIN (255.0, lo[2] + ((k >> 2) & 1));
+          double qs = q0 + q1 + q2, qy = KR * q0 + KG * q1 + KB * q2;
+          double e0 = q0 / qs - a0, e1 = q1 / qs - a1, e = e0 * e0 + e1 * e1;
+          gboolean better = !(qs <= 0 || fabs (qy - y) > 0.75) && e < best;
+
+          best = better ? e : best;
+          pick = better ? k : pick;
         }
     }
   if (pick < 0)
@@ -751,32 +753,51 @@ crease_image_yuv_to_rgb_at (const CreaseImage *y, const CreaseImage *yuv,
   crease_image_yuv_to_rgb_full_at (y, yuv, pixels, n_pixels, FALSE, rgb);
 }
 
+typedef struct {
+  const CreaseImage *y, *yuv;
+  const guint32 *pixels;
+  gsize n_pixels;
+  gboolean keep_chroma;
+  CreaseImage *rgb;
+} RgbAtJob;
+
+static void
+rgb_at_job (guint index, guint n_jobs, gpointer data)
+{
+  const RgbAtJob *job = data;
+  gsize start = job->n_pixels * index / n_jobs, end = job->n_pixels * (index + 1) / n_jobs;
+  const float *py = crease_image_plane (job->y, 0), *p0 = crease_image_plane (job->yuv, 0);
+  const float *pu = crease_image_plane (job->yuv, 1), *pv = crease_image_plane (job->yuv, 2);
+  float *r = crease_image_plane (job->rgb, 0), *g = crease_image_plane (job->rgb, 1);
+  float *b = crease_image_plane (job->rgb, 2);
+
+  for (gsize k = start; k < end; k++)
+    {
+      guint32 i = job->pixels[k];
+
+      if (job->keep_chroma)
+        yuv_pixel_to_rgb_chroma (py[i], p0[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+      else
+        yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+    }
+}
+
+/* A list this long is split between the threads: the chroma rule costs ~80 ns a pixel,
+ * so a painted region's 40 000 pixels take 3 ms on one. */
+#define PARALLEL_AT_PIXELS 8192
+
 void
 crease_image_yuv_to_rgb_full_at (const CreaseImage *y, const CreaseImage *yuv,
                                  const guint32 *pixels, gsize n_pixels,
                                  gboolean keep_chroma, CreaseImage *rgb)
 {
-  const float *py, *pu, *pv, *p0;
-  float *r, *g, *b;
+  RgbAtJob job = { y, yuv, pixels, n_pixels, keep_chroma, rgb };
 
   g_return_if_fail (y != NULL && y->channels == 1 && (pixels != NULL || n_pixels == 0));
   g_return_if_fail (yuv != NULL && yuv->channels == 3 && rgb != NULL && rgb->channels == 3);
   g_return_if_fail (y->width == yuv->width && y->height == yuv->height);
   g_return_if_fail (rgb->width == y->width && rgb->height == y->height);
 
-  py = crease_image_plane (y, 0);
-  pu = crease_image_plane (yuv, 1);
-  pv = crease_image_plane (yuv, 2);
-  r = crease_image_plane (rgb, 0);
-  g = crease_image_plane (rgb, 1);
-  b = crease_image_plane (rgb, 2);
-  p0 = crease_image_plane (yuv, 0);
-  for (gsize k = 0; k < n_pixels; k++)
-    {
-      guint32 i = pixels[k];
-      if (keep_chroma)
-        yuv_pixel_to_rgb_chroma (py[i], p0[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
-      else
-        yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
-    }
+  crease_parallel_for (n_pixels >= PARALLEL_AT_PIXELS ? crease_parallel_threads () : 1,
+                       rgb_at_job, &job);
 }
