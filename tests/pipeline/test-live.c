@@ -138,6 +138,9 @@ compare_with_cold (CreasePipeline *live, const CreaseInputs *in)
   assert_cord_close (&warm->cord_mapped_eri, &cold->cord_mapped_eri);
   for (int r = 0; r < CREASE_MAX_REGIONS; r++)
     g_assert_cmpfloat (fabs (warm->lambda[r] - cold->lambda[r]), <=, 1e-9);
+  /* The lip line's figures, kept while no mesh moves, are a cold run's to the bit. */
+  g_assert_cmpmem (&warm->lip_line, sizeof warm->lip_line, &cold->lip_line,
+                   sizeof cold->lip_line);
 }
 
 static void
@@ -839,6 +842,74 @@ test_cancel (void)
   crease_inputs_clear (&in);
 }
 
+/* A synthetic aligned triple (no landmarks) with one painted rectangle. */
+static void
+flat_inputs (CreaseInputs *in, int w, int h)
+{
+  crease_inputs_init (in);
+  for (int r = 0; r < 3; r++)
+    {
+      in->image[r] = crease_image_new (w, h, 3);
+      for (gsize i = 0; i < crease_image_n_pixels (in->image[r]) * 3; i++)
+        in->image[r]->data[i] = (float) (100 + 40 * sin (0.09 * (i / 3 % w) * (r + 1))
+                                         + 20 * cos (0.05 * (i / 3 / w) + r));
+    }
+  in->labels = crease_labels_new (w, h);
+  for (int y = 20; y < 60; y++)
+    for (int x = 30; x < 90; x++)
+      in->labels->data[y * w + x] = 1;
+}
+
+/* @in's photo @role replaced by a copy with pixel (@x, @y) not a number. */
+static void
+spoil_pixel (CreaseInputs *in, CreaseRole role, int x, int y)
+{
+  CreaseImage *copy = crease_image_copy (in->image[role]);
+
+  for (int c = 0; c < 3; c++)
+    copy->data[(gsize) c * crease_image_n_pixels (copy) + (gsize) y * copy->width + x] = NAN;
+  crease_image_unref (in->image[role]);
+  in->image[role] = copy;
+}
+
+static void
+assert_not_finite (CreasePipeline *live, const CreaseInputs *in, const char *where)
+{
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseResult) result = crease_pipeline_run (live, in, CREASE_METHOD_DAWF,
+                                                         CREASE_RUN_EXACT, NULL, &error);
+
+  g_assert_null (result);
+  g_assert_error (error, CREASE_ERROR, CREASE_ERROR_FAILED);
+  g_assert_nonnull (strstr (error->message, "DaWF gave a value that is not a finite number"));
+  g_assert_nonnull (strstr (error->message, where));
+}
+
+/* A DaWF result is checked for non-finite values once, and after a first whole check
+ * only on BM while the target plane stays: a spoilt target off BM, or a spoilt source
+ * on BM, is still refused, again on every run. */
+static void
+test_finite_checked (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  CreaseInputs in, spoilt;
+
+  flat_inputs (&in, 120, 80);
+  crease_result_free (live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT));
+  crease_result_free (live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT));
+  crease_inputs_copy (&in, &spoilt);
+  spoil_pixel (&spoilt, CREASE_ROLE_TN, 5, 70);
+  assert_not_finite (live, &spoilt, "(5, 70)");
+  crease_result_free (live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT));
+  crease_inputs_clear (&spoilt);
+  crease_inputs_copy (&in, &spoilt);
+  spoil_pixel (&spoilt, CREASE_ROLE_SE, 50, 40);
+  for (int k = 0; k < 2; k++)
+    assert_not_finite (live, &spoilt, "DaWF");
+  crease_inputs_clear (&spoilt);
+  crease_inputs_clear (&in);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -853,5 +924,6 @@ main (int argc, char **argv)
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);
   g_test_add_func ("/live/release-shown-first", test_release_shown_first);
   g_test_add_func ("/live/cancel", test_cancel);
+  g_test_add_func ("/live/finite-checked", test_finite_checked);
   return g_test_run ();
 }

@@ -303,22 +303,47 @@ crease_pipeline_run_image_only_outputs (CreasePipeline *p, CreaseMethods asked, 
   crease_result_add_timing (result, "compose", crease_ms_since (start));
 }
 
-/* A non-finite Y_te would be written as black or magenta pixels beside a CorD of NaN:
- * inside the parameter ranges it cannot happen, so it is an error, never an output. */
-gboolean
-crease_pipeline_check_finite (const CreaseImage *y, const char *method, GError **error)
+/* The first pixel of @n in @y (of the @at indices when not NULL) that is not finite, or -1. */
+static gssize
+first_not_finite (const CreaseImage *y, const guint32 *at, gsize n)
 {
   const float *py = crease_image_plane (y, 0);
-  gsize n = crease_image_n_pixels (y);
 
-  for (gsize i = 0; i < n; i++)
-    if (!isfinite (py[i]))
-      {
-        g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
-                     _("%s gave a value that is not a finite number at pixel (%d, %d): "
-                     "bring the parameters closer to their defaults"), method,
-                     (int) (i % y->width), (int) (i / y->width));
-        return FALSE;
-      }
+  for (gsize k = 0; k < n; k++)
+    if (!isfinite (py[at ? at[k] : k]))
+      return at ? at[k] : k;
+  return -1;
+}
+
+/* A non-finite Y_te would be written as black or magenta pixels beside a CorD of NaN:
+ * inside the parameter ranges it cannot happen, so it is an error, never an output.
+ * Method @m's Y of stamp @stamp is checked once. Off BM, DaWF's Y is the TN plane (the
+ * solve copies it there): once that plane is known finite, only BM is read. */
+gboolean
+crease_pipeline_check_finite (CreasePipeline *p, int m, const CreaseImage *y, guint64 stamp,
+                              const char *method, GError **error)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  guint64 tn_stamp = p->plane_stage[CREASE_ROLE_TN].out;
+  gssize bad;
+
+  if (stamp != 0 && p->finite_stamp[m] == stamp)
+    return TRUE;
+  if (m == 0 && p->finite_tn != tn_stamp
+      && first_not_finite (tn, NULL, crease_image_n_pixels (tn)) < 0)
+    p->finite_tn = tn_stamp;
+  if (m == 0 && p->finite_tn == tn_stamp)
+    bad = first_not_finite (y, (const guint32 *) p->bm_pixels->data, p->bm_pixels->len);
+  else
+    bad = first_not_finite (y, NULL, crease_image_n_pixels (y));
+  if (bad >= 0)
+    {
+      g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                   _("%s gave a value that is not a finite number at pixel (%d, %d): "
+                   "bring the parameters closer to their defaults"), method,
+                   (int) (bad % y->width), (int) (bad / y->width));
+      return FALSE;
+    }
+  p->finite_stamp[m] = stamp;
   return TRUE;
 }

@@ -89,6 +89,8 @@ struct _CreasePipeline {
   GArray *mesh_repairs[CREASE_N_ROLES];
   int inverted[CREASE_N_ROLES];
   double min_angle[CREASE_N_ROLES];
+  CreaseLipLine lip_line;           /* measured on the TN and TE meshes */
+  Stage lip_line_stage;
 
   CreaseWarpMap *map[3];
   Stage map_stage[3];
@@ -188,6 +190,8 @@ struct _CreasePipeline {
   CreaseImage *y_scaled[4];                   /* tn + intensity (Y_te - tn), when not 1 */
   CreaseCord out_cord[4], out_cord0[4], out_cord_mapped[4];
   Stage out_stage[4];
+  guint64 finite_stamp[4];                    /* the Y of that stamp is finite */
+  guint64 finite_tn;                          /* the TN plane of this stamp is finite */
   GArray *bm_pixels;                          /* guint32 indices of BM on the te grid */
 
   GArray *folded;
@@ -236,9 +240,11 @@ void crease_pipeline_refine_free (CreasePipeline *p);
 
 void crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result);
 void crease_pipeline_out_buffers_free (CreaseOutBuffer buffers[2]);
-/* A Y_te with a pixel that is not finite is an error naming @method, never an output. */
-gboolean crease_pipeline_check_finite (const CreaseImage *y, const char *method,
-                                       GError **error);
+/* A Y_te with a pixel that is not finite is an error naming @method, never an output.
+ * Method @m's (an out_stage index) Y of stamp @stamp (its stage's; 0: unknown) is read
+ * once. */
+gboolean crease_pipeline_check_finite (CreasePipeline *p, int m, const CreaseImage *y,
+                                       guint64 stamp, const char *method, GError **error);
 /* crease-pipeline-rivals.c: VTC and MD (doc/algorithm.md §13, §14) when @methods asks,
  * on the F_se plane @se that DaWF and ERI read (F_se's own or p->se_folds). */
 gboolean crease_pipeline_run_rivals (CreasePipeline *p, CreaseMethods methods,

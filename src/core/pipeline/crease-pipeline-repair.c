@@ -207,6 +207,27 @@ append_repairs (GArray *to, const GArray *from)
     g_array_append_vals (to, from->data, from->len);
 }
 
+/* The lip line's figures, measured again only when a mesh they read moved: a run of a
+ * parameter or a dab places no mesh, and measuring costs ~0.7 ms a run. */
+static void
+report_lip_line (CreasePipeline *p, CreaseResult *result)
+{
+  gboolean opening = p->mouth_used == CREASE_MOUTH_SOURCE
+                     && crease_mouth_opens (p->mesh_landmarks[CREASE_ROLE_TE],
+                                            p->mesh_landmarks[CREASE_ROLE_TN]);
+  guint64 keys[] = { p->topology_stage.out, p->mesh_stage[CREASE_ROLE_TN].out,
+                     p->mesh_stage[CREASE_ROLE_TE].out, p->repair_stage[CREASE_ROLE_TN].out,
+                     opening };
+
+  if (crease_stage_stale (&p->lip_line_stage, keys, G_N_ELEMENTS (keys)))
+    {
+      crease_lip_line_measure (p->topology, p->mesh[CREASE_ROLE_TN], p->mesh[CREASE_ROLE_TE],
+                               iod_of (p, CREASE_ROLE_TN), opening, &p->lip_line);
+      crease_stage_produced (p, &p->lip_line_stage);
+    }
+  result->lip_line = p->lip_line;
+}
+
 void
 crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result)
 {
@@ -237,12 +258,7 @@ crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result)
       result->mesh_inverted += p->inverted[r];
       result->mesh_min_angle_deg = MIN (result->mesh_min_angle_deg, p->min_angle[r]);
     }
-  crease_lip_line_measure (p->topology, p->mesh[CREASE_ROLE_TN], p->mesh[CREASE_ROLE_TE],
-                           iod_of (p, CREASE_ROLE_TN),
-                           p->mouth_used == CREASE_MOUTH_SOURCE
-                           && crease_mouth_opens (p->mesh_landmarks[CREASE_ROLE_TE],
-                                                  p->mesh_landmarks[CREASE_ROLE_TN]),
-                           &result->lip_line);
+  report_lip_line (p, result);
   g_clear_pointer (&result->landmarks_te, crease_landmarks_free);
   result->landmarks_te = crease_landmarks_copy (p->mesh_landmarks[CREASE_ROLE_TE]);
   /* The meshes are placed in the face boxes' coordinates: back into F_tn's. */

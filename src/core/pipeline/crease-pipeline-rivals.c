@@ -68,14 +68,14 @@ crease_pipeline_run_rivals (CreasePipeline *p, CreaseMethods methods,
   if (methods & CREASE_METHOD_VTC)
     {
       run_vtc (p, params, se, se_key, result);
-      if (!crease_pipeline_check_finite (p->y_vtc, "VTC", error))
+      if (!crease_pipeline_check_finite (p, 2, p->y_vtc, p->vtc_stage.out, "VTC", error))
         return FALSE;
       memcpy (result->vtc_gain, p->vtc_gain, sizeof result->vtc_gain);
     }
   if (methods & CREASE_METHOD_MD)
     {
       run_md (p, params, se, se_key, result);
-      if (!crease_pipeline_check_finite (p->y_md, "MD", error))
+      if (!crease_pipeline_check_finite (p, 3, p->y_md, p->md_stage.out, "MD", error))
         return FALSE;
     }
   return TRUE;

@@ -798,14 +798,14 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
     return NULL;
   crease_pipeline_run_regions (p, &inputs->params, result);
   if ((methods & CREASE_METHOD_DAWF)
-      && (!run_dawf (p, &inputs->params, flags, cancellable, result, error) || !crease_pipeline_check_finite (p->y_dawf, "DaWF", error)))
+      && (!run_dawf (p, &inputs->params, flags, cancellable, result, error) || !crease_pipeline_check_finite (p, 0, p->y_dawf, p->dawf_stage.out, "DaWF", error)))
     return NULL;
   if (g_cancellable_set_error_if_cancelled (cancellable, error))
     return NULL;
   if (methods & CREASE_METHOD_ERI)
     {
       run_eri (p, &inputs->params, result);
-      if (!crease_pipeline_check_finite (p->y_eri, "ERI", error))
+      if (!crease_pipeline_check_finite (p, 1, p->y_eri, p->eri_stage.out, "ERI", error))
         return NULL;
     }
   if ((methods & (CREASE_METHOD_VTC | CREASE_METHOD_MD))
