@@ -131,3 +131,7 @@ executable('skin-figures', 'tools/skin-figures.c', fold_pair, dependencies: crea
 executable('drag-reach', 'tools/drag-reach.c', test_util, dependencies: crease_core,
   include_directories: test_inc,
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
+# Not a test: a mesh model with the face's outline as a seam, probed (tests/tools/mesh-seam.c).
+executable('mesh-seam', 'tools/mesh-seam.c', test_util, dependencies: crease_core,
+  include_directories: test_inc,
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])
