@@ -6,6 +6,7 @@
 
 #include <string.h>
 
+#include "crease-dawf-internal.h"
 #include "crease-dawf-private.h"
 
 static const gsize DIRECT = G_MAXSIZE, ITERATIVE = 0;
@@ -237,6 +238,83 @@ test_components_near (void)
   fixture_clear (&f);
 }
 
+/* A hierarchy built anew starts from @previous's solution on the pixels it had, 0 on the
+ * others (seed_from()). */
+static void
+assert_seeded (const CreaseDawfSolver *next, const CreaseDawfSolver *previous)
+{
+  g_autofree float *was = g_new0 (float, N);
+
+  for (int k = 0; k < previous->n_components; k++)
+    {
+      const Component *old = &previous->components[k];
+
+      for (int j = 0; j < old->n && old->x != NULL && (old->mg == NULL || old->warm); j++)
+        was[old->pixels[j]] = (float) ((const double *) old->x->x)[j];
+    }
+  for (int k = 0; k < next->n_components; k++)
+    {
+      const Component *c = &next->components[k];
+
+      for (int j = 0; c->near != NULL && j < c->n; j++)
+        g_assert_cmpfloat (((const double *) c->x->x)[j], ==, was[c->pixels[j]]);
+    }
+}
+
+/* Dabs and erases inside, across and beside one large region (three grids), and one
+ * that joins a second region to it: each new hierarchy, its coarse stencils copied from
+ * the last one's where nothing they read changed, solves from 0 to the bits of a fresh
+ * hierarchy's, and starts from the last solution where it had pixels. */
+static void
+test_hierarchy_near (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (57);
+  Fixture f;
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  int built_near = 0, deep = 0;
+
+  fixture_init (&f);
+  memset (f.labels->data, 0, N);
+  for (int y = 10; y < 130; y++)
+    for (int x = 10; x < 150; x++)
+      f.labels->data[y * W + x] = 1 + (x > 80);
+  paint_disc (f.labels, 180, 70, 8, 3);
+  solver = crease_dawf_solver_new_full (f.labels, ITERATIVE, NULL);
+  g_assert_true (crease_dawf_solve (solver, f.sn, f.se, f.tn, f.lambda, f.y, NULL));
+  for (int step = 0; step < 40; step++)
+    {
+      g_autoptr (CreaseDawfSolver) fresh = NULL;
+      CreaseDawfSolver *next;
+
+      if (step == 30)
+        for (int x = 148; x < 176; x++)
+          f.labels->data[70 * W + x] = 1;
+      else
+        paint_disc (f.labels, g_rand_int_range (rand, 0, 170), g_rand_int_range (rand, 0, H),
+                    g_rand_int_range (rand, 2, 14), g_rand_int_range (rand, 0, 4) ? 1 : 0);
+      next = crease_dawf_solver_new_from (f.labels, solver, TRUE, NULL);
+      g_assert_nonnull (next);
+      for (int k = 0; k < next->n_components; k++)
+        {
+          built_near += next->components[k].near != NULL;
+          deep += next->components[k].near != NULL
+                  && crease_multigrid_levels (next->components[k].mg) >= 3;
+        }
+      assert_seeded (next, solver);
+      crease_dawf_solver_free (g_steal_pointer (&solver));
+      solver = next;
+      fresh = crease_dawf_solver_new_full (f.labels, ITERATIVE, NULL);
+      g_assert_true (crease_dawf_solve (solver, f.sn, f.se, f.tn, f.lambda, f.y, NULL));
+      g_assert_true (crease_dawf_solve (fresh, f.sn, f.se, f.tn, f.lambda, f.y_fresh, NULL));
+      g_assert_true (memcmp (f.y, f.y_fresh, N * sizeof (float)) == 0);
+    }
+  g_test_message ("%d hierarchies built from the last, %d of three grids or more", built_near,
+                  deep);
+  g_assert_cmpint (built_near, >=, 15);
+  g_assert_cmpint (deep, >=, 15);
+  fixture_clear (&f);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -249,5 +327,6 @@ main (int argc, char **argv)
   g_test_add_func ("/dawf-kept/warm-not-kept-cold", test_warm_not_kept_cold);
   g_test_add_func ("/dawf-kept/kept-across-edit", test_kept_across_edit);
   g_test_add_func ("/dawf-kept/components-near", test_components_near);
+  g_test_add_func ("/dawf-kept/hierarchy-near", test_hierarchy_near);
   return g_test_run ();
 }

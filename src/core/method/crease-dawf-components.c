@@ -266,6 +266,7 @@ crease_dawf_find_components (CreaseDawfSolver *solver, const CreaseDawfSolver *p
       if (!changed_box (previous->bm, solver->bm, solver->width,
                         (gsize) solver->width * solver->height, box))
         box[0] = 0, box[1] = 0, box[2] = -1, box[3] = -1;
+      solver->changed = (CreaseBox) { box[0], box[1], box[2], box[3] };
       find_near (solver, previous, box);
     }
   sort_order (solver);

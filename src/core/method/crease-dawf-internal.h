@@ -27,6 +27,9 @@ typedef struct {
   int x0, y0, x1, y1;       /* the box of its pixels, inclusive */
   cholmod_factor *factor;   /* the direct path, or */
   CreaseMultigrid *mg;      /* the iterative one */
+  /* The previous solver's hierarchy of this component, when its pixels differed only in
+   * the changed box: the build copies what it can (not owned). */
+  const CreaseMultigrid *near;
   int iterations;           /* of its last solve */
   gboolean reused;          /* its last solve gave a kept solution */
   gboolean warm;            /* x holds a solution of a nearby system (multigrid only) */
@@ -39,12 +42,14 @@ struct _CreaseDawfSolver {
   int width;
   int height;
   guint8 *bm;               /* width * height, 1 on BM */
-  int *local;               /* width * height, index inside its component (BM only);
-                             * kept only while the factors are built */
+  int *local;               /* width * height, index inside its component (BM only)
+                             * while the factors are built; then scratch, handed on to
+                             * the solver of the next edit */
   Component *components;
   int n_components;
   int *order;               /* component indices, largest first */
   gsize unknowns;
+  CreaseBox changed;        /* where BM differs from the previous solver's */
   gsize direct_limit;
   gboolean warm_starts;     /* multigrid solves start from the last solution */
   GCancellable *cancellable;   /* of the solves, not owned; nullable */

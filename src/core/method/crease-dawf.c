@@ -280,8 +280,8 @@ factorise_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common,
     return TRUE;   /* taken over from the previous solver */
   if ((gsize) c->n > solver->direct_limit)
     {
-      c->mg = crease_multigrid_new (solver->bm, solver->width, solver->height, c->pixels,
-                                    c->n);
+      c->mg = crease_multigrid_new_near (solver->bm, solver->width, solver->height, c->pixels,
+                                         c->n, c->near, &solver->changed);
       c->b = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
       c->x = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
       if (c->mg != NULL && c->b != NULL && c->x != NULL)
@@ -366,21 +366,76 @@ take_over (CreaseDawfSolver *solver, CreaseDawfSolver *previous)
     }
 }
 
+static gboolean
+in_changed (int pixel, const CreaseBox *box, int w)
+{
+  int x = pixel % w, y = pixel / w;
+
+  return x >= box->x0 && x <= box->x1 && y >= box->y0 && y <= box->y1;
+}
+
+/* Whether @a and @b have the same pixels outside @box. */
+static gboolean
+same_outside (const Component *a, const Component *b, const CreaseBox *box, int w)
+{
+  int i = 0, j = 0;
+
+  for (;;)
+    {
+      while (i < a->n && in_changed (a->pixels[i], box, w))
+        i++;
+      while (j < b->n && in_changed (b->pixels[j], box, w))
+        j++;
+      if (i == a->n || j == b->n)
+        return i == a->n && j == b->n;
+      if (a->pixels[i++] != b->pixels[j++])
+        return FALSE;
+    }
+}
+
+/* Each component to be built by multigrid gets the previous hierarchy of the component
+ * that had its pixels outside the changed box, if one is left. */
+static void
+find_near_hierarchies (CreaseDawfSolver *solver, const CreaseDawfSolver *previous)
+{
+  for (int k = 0; k < solver->n_components; k++)
+    {
+      Component *c = &solver->components[k];
+
+      if (c->mg != NULL || c->factor != NULL || (gsize) c->n <= solver->direct_limit)
+        continue;
+      for (int o = 0; o < previous->n_components && c->near == NULL; o++)
+        {
+          const Component *old = &previous->components[o];
+
+          if (old->mg != NULL && old->x0 <= c->x1 + 1 && c->x0 <= old->x1 + 1
+              && old->y0 <= c->y1 + 1 && c->y0 <= old->y1 + 1
+              && same_outside (old, c, &solver->changed, solver->width))
+            c->near = old->mg;
+        }
+    }
+}
+
 /* A component built anew by multigrid starts from the previous solver's solution on the
- * pixels it had (0 on the new ones). */
+ * pixels it had (0 on the new ones). The index map's plane, no longer needed, holds the
+ * previous solutions meanwhile: every old BM pixel is written, and only those are read. */
 static void
 seed_from (CreaseDawfSolver *solver, const CreaseDawfSolver *previous)
 {
-  g_autofree float *offset = g_new0 (float, (gsize) solver->width * solver->height);
+  float *offset = (float *) solver->local;
+  gboolean any = FALSE;
 
+  for (int k = 0; k < solver->n_components; k++)
+    any = any || (solver->components[k].mg != NULL && !solver->components[k].warm);
+  if (!any)
+    return;
   for (int k = 0; k < previous->n_components; k++)
     {
       const Component *old = &previous->components[k];
+      gboolean usable = old->x != NULL && (old->mg == NULL || old->warm);
 
-      if (old->x == NULL || (old->mg != NULL && !old->warm))
-        continue;
       for (int j = 0; j < old->n; j++)
-        offset[old->pixels[j]] = (float) ((const double *) old->x->x)[j];
+        offset[old->pixels[j]] = usable ? (float) ((const double *) old->x->x)[j] : 0.0f;
     }
   for (int k = 0; k < solver->n_components; k++)
     {
@@ -389,7 +444,7 @@ seed_from (CreaseDawfSolver *solver, const CreaseDawfSolver *previous)
       if (c->mg == NULL || c->warm)
         continue;
       for (int j = 0; j < c->n; j++)
-        ((double *) c->x->x)[j] = offset[c->pixels[j]];
+        ((double *) c->x->x)[j] = previous->bm[c->pixels[j]] ? offset[c->pixels[j]] : 0.0f;
       c->warm = TRUE;
     }
 }
@@ -461,10 +516,17 @@ solver_build (const CreaseLabels *labels, CreaseDawfSolver *previous, gsize dire
   setup_common (&solver->common[1]);
   solver->common_started = TRUE;
 
-  solver->local = g_new (int, n);
+  /* The previous solver's plane: its pages are mapped already. */
+  if (previous != NULL)
+    solver->local = g_steal_pointer (&previous->local);
+  if (solver->local == NULL)
+    solver->local = g_new (int, n);
   crease_dawf_find_components (solver, previous);
   if (previous != NULL)
-    take_over (solver, previous);
+    {
+      take_over (solver, previous);
+      find_near_hierarchies (solver, previous);
+    }
   mid = g_get_monotonic_time ();
   failed = run_components (solver, factorise_job, &status);
   if (failed >= 0)
@@ -475,8 +537,6 @@ solver_build (const CreaseLabels *labels, CreaseDawfSolver *previous, gsize dire
                    solver->components[failed].n, status);
       return NULL;
     }
-  /* Only the assembly needed it: 4 bytes a pixel of the whole image. */
-  g_clear_pointer (&solver->local, g_free);
   if (previous != NULL)
     seed_from (solver, previous);
   g_debug ("DaWF: %zu unknowns in %d components: %.1f ms to find them, %.1f ms to factorise",

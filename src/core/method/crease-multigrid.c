@@ -201,13 +201,39 @@ fine_of (const Level *f, const Level *c, gsize cell)
   return (gsize) (2 * (c->oy + j) - f->oy) * f->w + (2 * (c->ox + i) - f->ox);
 }
 
+/* Whether nothing coarse cell (@x, @y) reads, directly or through the symmetric mean
+ * with a neighbour, lies in @dirty (fine coordinates): its stencil reads fine cells
+ * within 2 of its own, and a neighbour's within 2 of that. */
+static gboolean
+clean_cell (int x, int y, const CreaseBox *dirty)
+{
+  return crease_box_empty (dirty) || 2 * x + 4 < dirty->x0 || 2 * x - 4 > dirty->x1
+         || 2 * y + 4 < dirty->y0 || 2 * y - 4 > dirty->y1;
+}
+
+/* The stencil of @old's cell at coarse coordinates (@x, @y), when @old has it active. */
+static const float *
+old_stencil (const Level *old, int x, int y)
+{
+  int i = x - old->ox, j = y - old->oy;
+
+  if (old->coef == NULL || i < 0 || j < 0 || i >= old->w || j >= old->h
+      || !old->active[(gsize) j * old->w + i])
+    return NULL;
+  return old->coef + ((gsize) j * old->w + i) * 9;
+}
+
 /* Coarse grid: the fine points of even coordinates; Galerkin stencils Pᵀ M P with
- * bilinear P (coarse points outside the mask dropped, as the error is 0 there). */
+ * bilinear P (coarse points outside the mask dropped, as the error is 0 there). With
+ * @old (nullable), the same level of a hierarchy whose finer levels differ from these
+ * only inside @dirty, a stencil that reads nothing there is @old's: the same arithmetic
+ * on the same values. */
 static void
-build_coarse (const Level *f, Level *c)
+build_coarse (const Level *f, Level *c, const Level *old, const CreaseBox *dirty)
 {
   int fx1 = f->ox + f->w - 1, fy1 = f->oy + f->h - 1;
   int ox = floor_even (f->ox / 2 - 1), oy = floor_even (f->oy / 2 - 1);
+  g_autofree guint8 *made = NULL;
   Reach reaches[5];
 
   level_init (c, ox, oy, fx1 / 2 + 2 - ox, fy1 / 2 + 2 - oy);
@@ -232,13 +258,23 @@ build_coarse (const Level *f, Level *c)
                                            * axis_weight (oy + j, d / 3 - 1, f->ih));
           }
       }
+  made = g_new0 (guint8, c->cells);
   for (gsize ci = 0; ci < c->cells; ci++)
     {
       double acc[9] = { 0 };
+      int x = c->ox + (int) (ci % c->w), y = c->oy + (int) (ci / c->w);
+      const float *kept;
       gsize f0;
 
       if (!c->active[ci])
         continue;
+      kept = old != NULL && clean_cell (x, y, dirty) ? old_stencil (old, x, y) : NULL;
+      if (kept != NULL)
+        {
+          memcpy (c->coef + ci * 9, kept, 9 * sizeof (float));
+          continue;
+        }
+      made[ci] = 1;
       f0 = fine_of (f, c, ci);
       for (int k0 = 0; k0 < 9; k0++)
         {
@@ -271,16 +307,39 @@ build_coarse (const Level *f, Level *c)
       for (int k = 0; k < 9; k++)
         c->coef[ci * 9 + k] = (float) acc[k];
     }
-  /* Rounding to float may break symmetry, and CG wants a symmetric preconditioner. */
+  /* Rounding to float may break symmetry, and CG wants a symmetric preconditioner. A pair
+   * with a kept cell keeps its mean: both of its stencils read only what that cell's did. */
   for (gsize ci = 0; ci < c->cells; ci++)
     for (int k = 0; k < 4; k++)
       if (c->active[ci] && c->active[ci + c->off[k]])
         {
-          float *mine = &c->coef[ci * 9 + k], *theirs = &c->coef[(ci + c->off[k]) * 9 + 8 - k];
-          float mean = 0.5f * (*mine + *theirs);
+          gsize cj = ci + c->off[k];
+          float *mine = &c->coef[ci * 9 + k], *theirs = &c->coef[cj * 9 + 8 - k];
 
-          *mine = *theirs = mean;
+          if (made[ci] && made[cj])
+            *mine = *theirs = 0.5f * (*mine + *theirs);
+          else if (made[ci])
+            *mine = *theirs;
+          else if (made[cj])
+            *theirs = *mine;
         }
+}
+
+static int
+floor_half (int v)
+{
+  return v >= 0 ? v / 2 : -((1 - v) / 2);
+}
+
+/* The coarse cells that @dirty (fine coordinates) can change: those whose stencil or
+ * mean reads there (clean_cell()), as a box in coarse coordinates. */
+static CreaseBox
+coarse_dirty (const CreaseBox *dirty)
+{
+  if (crease_box_empty (dirty))
+    return *dirty;
+  return (CreaseBox) { floor_half (dirty->x0 - 4), floor_half (dirty->y0 - 4),
+                       floor_half (dirty->x1 + 4), floor_half (dirty->y1 + 4) };
 }
 
 static gboolean
@@ -356,13 +415,29 @@ crease_multigrid_free (CreaseMultigrid *mg)
   g_free (mg);
 }
 
+int
+crease_multigrid_levels (const CreaseMultigrid *mg)
+{
+  g_return_val_if_fail (mg != NULL, 0);
+  return mg->n_levels;
+}
+
 CreaseMultigrid *
 crease_multigrid_new (const guint8 *bm, int width, int height, const int *pixels, int n)
 {
+  return crease_multigrid_new_near (bm, width, height, pixels, n, NULL, NULL);
+}
+
+CreaseMultigrid *
+crease_multigrid_new_near (const guint8 *bm, int width, int height, const int *pixels, int n,
+                           const CreaseMultigrid *old, const CreaseBox *changed)
+{
   CreaseMultigrid *mg;
+  CreaseBox dirty = { 0, 0, -1, -1 };
   gsize cells;
 
   g_return_val_if_fail (bm != NULL && pixels != NULL && n > 0, NULL);
+  g_return_val_if_fail (old == NULL || changed != NULL, NULL);
 
   mg = g_new0 (CreaseMultigrid, 1);
   mg->n = n;
@@ -372,11 +447,17 @@ crease_multigrid_new (const guint8 *bm, int width, int height, const int *pixels
   mg->common.supernodal = CHOLMOD_SIMPLICIAL;
   build_fine (mg, bm, width, height, pixels);
   mg->n_levels = 1;
+  /* A fine stencil reads its own pixel and its neighbours. */
+  if (old != NULL && !crease_box_empty (changed))
+    dirty = (CreaseBox) { changed->x0 - 1, changed->y0 - 1, changed->x1 + 1, changed->y1 + 1 };
   while (mg->n_levels < MAX_LEVELS && mg->levels[mg->n_levels - 1].n_active > COARSEST_MAX)
     {
       Level *f = &mg->levels[mg->n_levels - 1], *c = &mg->levels[mg->n_levels];
+      const Level *kept = old != NULL && mg->n_levels < old->n_levels
+                          ? &old->levels[mg->n_levels] : NULL;
 
-      build_coarse (f, c);
+      build_coarse (f, c, kept, &dirty);
+      dirty = coarse_dirty (&dirty);
       mg->n_levels++;
       /* A mask that barely coarsens (thin strokes) is better left to the direct solve. */
       if (c->n_active == 0 || c->n_active > f->n_active * 3 / 4)

@@ -4,6 +4,8 @@
 
 #include <gio/gio.h>
 
+#include "crease-labels.h"
+
 G_BEGIN_DECLS
 
 /* The normal matrix M = AᵀA of doc/algorithm.md §5 on one 8-connected component of BM: 2 per BM
@@ -17,7 +19,16 @@ typedef struct _CreaseMultigrid CreaseMultigrid;
  * Returns (transfer full), or NULL when the coarsest factorisation fails. */
 CreaseMultigrid *crease_multigrid_new (const guint8 *bm, int width, int height,
                                        const int *pixels, int n);
+/* The same, from @old (nullable), the hierarchy of a mask whose component had the same
+ * pixels as @pixels outside @changed (a box of image pixels, inclusive; empty when the
+ * two are the same): its coarse stencils that read nothing inside it are copied. The
+ * hierarchy is a fresh build's to the bit. */
+CreaseMultigrid *crease_multigrid_new_near (const guint8 *bm, int width, int height,
+                                            const int *pixels, int n,
+                                            const CreaseMultigrid *old, const CreaseBox *changed);
 void crease_multigrid_free (CreaseMultigrid *mg);
+/* The number of grids, the finest and the coarsest included. */
+int crease_multigrid_levels (const CreaseMultigrid *mg);
 
 /* Solves M x = b (both indexed like @pixels) by preconditioned CG from x = 0 until
  * ‖b - M x‖₂ <= @tolerance · ‖b‖₂. Returns the number of iterations, or -1 when
