@@ -11,8 +11,6 @@
 
 #define ALL_MAPPINGS (CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_VTC | CREASE_METHOD_MD)
 
-typedef enum { EXPORT_RESULT, EXPORT_REPORT, EXPORT_SHEET } ExportKind;
-
 static CreaseMethods
 shown_method (CreaseWindow *self)
 {
@@ -36,57 +34,137 @@ exact_result (CreaseWindow *self)
   return r;
 }
 
+/* What one export writes, taken from the window when it starts: the document may change
+ * while it is written. */
+typedef struct {
+  CreaseExportKind kind;
+  char *path;
+  CreaseResult *result;             /* sharing the window's images */
+  CreaseMethods method;
+  char *target_path;                /* the file F_tn came from, or NULL */
+  CreaseImage *source_expression, *target_neutral;
+  CreaseLandmarks *source_landmarks;
+  int zoom_region;
+  gboolean no_title;
+} Export;
+
+static void
+export_free (Export *e)
+{
+  g_free (e->path);
+  crease_result_free (e->result);
+  g_free (e->target_path);
+  g_clear_pointer (&e->source_expression, crease_image_unref);
+  g_clear_pointer (&e->target_neutral, crease_image_unref);
+  g_clear_pointer (&e->source_landmarks, crease_landmarks_free);
+  g_free (e);
+}
+
+static CreaseImage *
+ref_image (CreaseImage *image)
+{
+  return image ? crease_image_ref (image) : NULL;
+}
+
+static Export *
+export_snapshot (CreaseWindow *self, const CreaseResult *result, CreaseExportKind kind,
+                 const char *path, gboolean no_title)
+{
+  Export *e = g_new0 (Export, 1);
+  const CreaseLandmarks *se_landmarks = crease_document_get_landmarks (self->doc, CREASE_ROLE_SE);
+
+  e->kind = kind;
+  e->path = g_strdup (path);
+  e->result = crease_result_share (result);
+  e->method = shown_method (self);
+  if (kind == CREASE_EXPORT_REPORT && e->method == CREASE_METHOD_WARP)
+    e->method = CREASE_METHOD_DAWF;
+  e->target_path = g_strdup (crease_document_get_path (self->doc, CREASE_ROLE_TN));
+  e->source_expression = ref_image (crease_document_get_image (self->doc, CREASE_ROLE_SE));
+  e->target_neutral = ref_image (crease_document_get_image (self->doc, CREASE_ROLE_TN));
+  e->source_landmarks = se_landmarks ? crease_landmarks_copy (se_landmarks) : NULL;
+  /* The zoom row shows the region selected for the brush, when it is painted. */
+  e->zoom_region = crease_brush_tool_get_region (self->brush);
+  e->no_title = no_title;
+  return e;
+}
+
+/* Reads only @e: runs on any thread. */
+static gboolean
+export_write (const Export *e, GError **error)
+{
+  CreaseSheet sheet = {
+    .source_expression = e->source_expression,
+    .source_landmarks = e->source_landmarks,
+    .target_neutral = e->target_neutral,
+    .result = e->result,
+    .zoom_region = e->zoom_region,
+    .no_title = e->no_title,
+  };
+
+  switch (e->kind)
+    {
+    case CREASE_EXPORT_RESULT:
+      return crease_export_result (e->result, e->method, e->path, e->target_path, error);
+    case CREASE_EXPORT_REPORT:
+      return crease_export_report (e->result, e->method, e->path, error);
+    case CREASE_EXPORT_SHEET:
+      return crease_export_sheet (&sheet, e->path, error);
+    }
+  g_return_val_if_reached (FALSE);
+}
+
+static void
+say_exported (CreaseWindow *self, const char *path, const GError *error)
+{
+  g_autofree char *text = error ? g_strdup_printf (_("Not exported: %s"), error->message)
+                                : g_strdup_printf (_("Exported %s"), path);
+
+  crease_window_show_message (self, text, error != NULL);
+}
+
+gboolean
+crease_window_export_file (CreaseWindow *self, CreaseExportKind kind, const char *path,
+                           gboolean no_title)
+{
+  const CreaseResult *result;
+  g_autoptr (GError) error = NULL;
+  Export *e;
+
+  g_return_val_if_fail (CREASE_IS_WINDOW (self) && path != NULL, FALSE);
+
+  if ((result = exact_result (self)) == NULL)
+    return FALSE;
+  e = export_snapshot (self, result, kind, path, no_title);
+  export_write (e, &error);
+  say_exported (self, path, error);
+  export_free (e);
+  return TRUE;
+}
+
 static void
 on_export_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
 {
-  ExportKind kind = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (dialog), "kind"));
-  const CreaseResult *result = exact_result (self);
+  CreaseExportKind kind = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (dialog), "kind"));
 
-  if (response == GTK_RESPONSE_ACCEPT && result != NULL)
+  if (response == GTK_RESPONSE_ACCEPT)
     {
       g_autoptr (GFile) file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
       g_autofree char *path = g_file_get_path (file);
-      g_autoptr (GError) error = NULL;
-      gboolean ok = FALSE;
+      gboolean no_title = kind == CREASE_EXPORT_SHEET
+                          && g_strcmp0 (gtk_file_chooser_get_choice (GTK_FILE_CHOOSER (dialog),
+                                                                     "title"), "false") == 0;
 
       _crease_window_remember_folder (self, file);
       if (path == NULL)
-        g_set_error_literal (&error, CREASE_ERROR, CREASE_ERROR_IO, _("Only local files can be saved"));
-      else if (kind == EXPORT_RESULT)
-        ok = crease_export_result (result, shown_method (self), path,
-                                   crease_document_get_path (self->doc, CREASE_ROLE_TN),
-                                   &error);
-      else if (kind == EXPORT_REPORT)
-        ok = crease_export_report (result, shown_method (self) == CREASE_METHOD_WARP
-                                           ? CREASE_METHOD_DAWF : shown_method (self),
-                                   path, &error);
-      else
         {
-          /* The zoom row shows the region selected for the brush, when it is painted. */
-          CreaseSheet sheet = {
-            .source_expression = crease_document_get_image (self->doc, CREASE_ROLE_SE),
-            .source_landmarks = crease_document_get_landmarks (self->doc, CREASE_ROLE_SE),
-            .target_neutral = crease_document_get_image (self->doc, CREASE_ROLE_TN),
-            .result = result,
-            .zoom_region = crease_brush_tool_get_region (self->brush),
-            .no_title = g_strcmp0 (gtk_file_chooser_get_choice (GTK_FILE_CHOOSER (dialog),
-                                                                "title"), "false") == 0,
-          };
+          g_autoptr (GError) error = g_error_new_literal (CREASE_ERROR, CREASE_ERROR_IO,
+                                                          _("Only local files can be saved"));
 
-          ok = crease_export_sheet (&sheet, path, &error);
-        }
-      if (ok)
-        {
-          g_autofree char *text = g_strdup_printf (_("Exported %s"), path);
-
-          crease_window_show_message (self, text, FALSE);
+          say_exported (self, NULL, error);
         }
       else
-        {
-          g_autofree char *text = g_strdup_printf (_("Not exported: %s"), error->message);
-
-          crease_window_show_message (self, text, TRUE);
-        }
+        crease_window_export_file (self, kind, path, no_title);
     }
   gtk_native_dialog_destroy (dialog);
   g_object_unref (dialog);
@@ -94,7 +172,7 @@ on_export_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
 }
 
 static void
-export (CreaseWindow *self, ExportKind kind)
+export (CreaseWindow *self, CreaseExportKind kind)
 {
   static const char *names[] = { "result.png", "report.json", "comparison.pdf" };
   static const char *titles[] = { N_("Export the result"), N_("Export the report"),
@@ -108,7 +186,7 @@ export (CreaseWindow *self, ExportKind kind)
   _crease_window_chooser_start (self, chooser);
   gtk_file_chooser_set_current_name (GTK_FILE_CHOOSER (chooser), names[kind]);
   g_object_set_data (G_OBJECT (chooser), "kind", GINT_TO_POINTER (kind));
-  if (kind == EXPORT_SHEET)
+  if (kind == CREASE_EXPORT_SHEET)
     {
       /* A boolean choice: the sheet's title line, which a paper's caption replaces. */
       gtk_file_chooser_add_choice (GTK_FILE_CHOOSER (chooser), "title",
@@ -122,19 +200,19 @@ export (CreaseWindow *self, ExportKind kind)
 static void
 action_export_result (GtkWidget *widget, const char *name, GVariant *param)
 {
-  export (CREASE_WINDOW (widget), EXPORT_RESULT);
+  export (CREASE_WINDOW (widget), CREASE_EXPORT_RESULT);
 }
 
 static void
 action_export_report (GtkWidget *widget, const char *name, GVariant *param)
 {
-  export (CREASE_WINDOW (widget), EXPORT_REPORT);
+  export (CREASE_WINDOW (widget), CREASE_EXPORT_REPORT);
 }
 
 static void
 action_export_sheet (GtkWidget *widget, const char *name, GVariant *param)
 {
-  export (CREASE_WINDOW (widget), EXPORT_SHEET);
+  export (CREASE_WINDOW (widget), CREASE_EXPORT_SHEET);
 }
 
 void

@@ -27,6 +27,15 @@ gboolean crease_window_open_project (CreaseWindow *window, const char *path);
  * chooser; a failure is said in the message bar. */
 void crease_window_save_project (CreaseWindow *window, const char *path);
 
+typedef enum { CREASE_EXPORT_RESULT, CREASE_EXPORT_REPORT, CREASE_EXPORT_SHEET } CreaseExportKind;
+
+/* Exports to @path as the Export action of @kind does once a name is chosen, without the
+ * chooser: the result of the method shown (PNG or JPEG), its report, or the comparison
+ * sheet (@no_title: without its title line). The message bar says when the file is there,
+ * or why not. FALSE, with the reason said, when no export can start now. */
+gboolean crease_window_export_file (CreaseWindow *window, CreaseExportKind kind,
+                                    const char *path, gboolean no_title);
+
 /* When a recovery copy left by a crash exists and no other window offers it, claims it
  * and offers it in the message bar; TRUE then. */
 gboolean crease_window_offer_recovery (CreaseWindow *window);

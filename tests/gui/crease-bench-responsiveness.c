@@ -39,6 +39,10 @@
  * "main-loop stall max" is the longest main-loop iteration while the action ran, of any
  * cause, then of those that painted no frame (a stall that is not GTK drawing the
  * window); autosave's "on disk after" includes up to 1 s of its timer.
+ * Then it exports the result (JPEG), the comparison sheet (PDF, as the chooser proposes)
+ * and the sheet as PNG, printing the same line for each, and the editor's resident memory
+ * at its start and its peak while it ran (the peak reset at the start).
+ * CREASE_BENCH_ACTIONS=a,b,...: only these actions (by the names above).
  * CREASE_PREVIEW_REDUCTION=N: the window's "preview-reduction" (1: full-size previews).
  * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
  * and the frame (before-paint to after-paint) that showed it. */
@@ -51,10 +55,18 @@
 #define FRAME_W 4000
 #define FRAME_H 3000
 
-typedef enum { ACT_DRAG, ACT_PAINT, ACT_ERASE, ACT_D0, ACT_AUTOSAVE, ACT_SAVE, N_ACTIONS } Action;
+typedef enum {
+  ACT_DRAG, ACT_PAINT, ACT_ERASE, ACT_D0, ACT_AUTOSAVE, ACT_SAVE, ACT_EXPORT_RESULT,
+  ACT_EXPORT_SHEET, ACT_EXPORT_PNG, N_ACTIONS
+} Action;
 #define N_LIVE ACT_AUTOSAVE   /* the actions timed edit by edit */
 static const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "d0",
-                                                     "autosave", "save" };
+                                                     "autosave", "save", "export-result",
+                                                     "export-sheet", "export-png" };
+/* What the export actions write, in the save folder. */
+static const char *const export_names[N_ACTIONS] = { [ACT_EXPORT_RESULT] = "result.jpg",
+                                                     [ACT_EXPORT_SHEET] = "sheet.pdf",
+                                                     [ACT_EXPORT_PNG] = "sheet.png" };
 #define WRITE_SETTLE_MS 300   /* measured on after the file is on disk */
 
 typedef enum { WAIT_FIRST, WAIT_EDIT, WAIT_PAINT, WAIT_FINAL, WAIT_FILE, DONE } Phase;
@@ -70,7 +82,9 @@ typedef struct {
   guint stalls;
   double longest_unpainted; /* of the iterations that painted no frame */
   guint stalls_unpainted;
-  double written_ms;        /* autosave, save: start to the file on disk; < 0 never */
+  double written_ms;        /* autosave, save, export: start to the file on disk; < 0 never */
+  double resident_mb, peak_mb;   /* the editor's memory at the start, and its peak */
+  gboolean skipped;         /* not in CREASE_BENCH_ACTIONS */
 } Figures;
 
 typedef struct {
@@ -217,13 +231,17 @@ print_figures (void)
         Figures *x = &bench.fig[f][a];
         int w = f ? FRAME_W : 1350, h = f ? FRAME_H : 1350;
 
+        if (x->skipped)
+          continue;
         if (a >= N_LIVE)
           {
             printf ("live %s %dx%d: main-loop stall max %.1f ms, %u iterations over %.0f ms, "
                     "on disk after %.1f ms\n", action_names[a], w, h, x->longest_iteration,
                     x->stalls, STALL_MS, x->written_ms);
-            printf ("  (%s %dx%d: without a frame painted: stall max %.1f ms, %u over %.0f ms)\n",
-                    action_names[a], w, h, x->longest_unpainted, x->stalls_unpainted, STALL_MS);
+            printf ("  (%s %dx%d: without a frame painted: stall max %.1f ms, %u over %.0f ms; "
+                    "resident %.0f MB at the start, peak %.0f MB)\n", action_names[a], w, h,
+                    x->longest_unpainted, x->stalls_unpainted, STALL_MS, x->resident_mb,
+                    x->peak_mb);
             continue;
           }
         printf ("live %s %dx%d: worker median %.1f ms p90 %.1f ms, on screen median %.1f ms, "
@@ -263,6 +281,13 @@ finish (void)
       g_autofree char *path = g_build_filename (bench.save_dir, "bench.crease", NULL);
 
       g_unlink (path);
+      for (int a = 0; a < N_ACTIONS; a++)
+        if (export_names[a])
+          {
+            g_autofree char *exported = g_build_filename (bench.save_dir, export_names[a], NULL);
+
+            g_unlink (exported);
+          }
       g_rmdir (bench.save_dir);
     }
   g_application_quit (g_application_get_default ());
@@ -331,6 +356,9 @@ begin_action (void)
       break;
     case ACT_AUTOSAVE:
     case ACT_SAVE:
+    case ACT_EXPORT_RESULT:
+    case ACT_EXPORT_SHEET:
+    case ACT_EXPORT_PNG:
       begin_write ();
       break;
     case N_ACTIONS:
@@ -374,6 +402,9 @@ edit (void)
       }
     case ACT_AUTOSAVE:
     case ACT_SAVE:
+    case ACT_EXPORT_RESULT:
+    case ACT_EXPORT_SHEET:
+    case ACT_EXPORT_PNG:
     case N_ACTIONS:
       g_assert_not_reached ();
     }
@@ -418,6 +449,9 @@ end_action (void)
       break;
     case ACT_AUTOSAVE:
     case ACT_SAVE:
+    case ACT_EXPORT_RESULT:
+    case ACT_EXPORT_SHEET:
+    case ACT_EXPORT_PNG:
     case N_ACTIONS:
       g_assert_not_reached ();
     }
@@ -461,9 +495,35 @@ remove_autosave_copies (void)
     }
 }
 
+/* VmRSS or VmHWM of this process, in MB. */
+static double
+memory_mb (const char *field)
+{
+  g_autofree char *status = NULL;
+  const char *at;
+
+  if (!g_file_get_contents ("/proc/self/status", &status, NULL, NULL)
+      || (at = strstr (status, field)) == NULL)
+    return NAN;
+  return g_ascii_strtod (at + strlen (field) + 1, NULL) / 1024.0;
+}
+
+static void
+reset_peak (void)
+{
+  FILE *f = fopen ("/proc/self/clear_refs", "w");
+
+  if (f)
+    {
+      fputs ("5", f);
+      fclose (f);
+    }
+}
+
 static gboolean
 write_done (gpointer data)
 {
+  figures ()->peak_mb = memory_mb ("VmHWM");
   if (bench.action == ACT_AUTOSAVE)
     set_autosave_interval (0);
   next_action ();
@@ -491,6 +551,21 @@ save_idle (gpointer data)
   return G_SOURCE_REMOVE;
 }
 
+static gboolean
+export_idle (gpointer data)
+{
+  CreaseExportKind kind = bench.action == ACT_EXPORT_RESULT ? CREASE_EXPORT_RESULT
+                                                            : CREASE_EXPORT_SHEET;
+
+  if (!crease_window_export_file (bench.window, kind, bench.written, FALSE))
+    {
+      fprintf (stderr, "bench-responsiveness: %s did not start: %s\n",
+               action_names[bench.action], crease_window_get_message (bench.window));
+      exit (1);
+    }
+  return G_SOURCE_REMOVE;
+}
+
 /* Autosave: a change no run follows (a region renamed), then the 1 s timer. Save: the
  * project saved under a new name, as Save As does. */
 static void
@@ -501,6 +576,9 @@ begin_write (void)
 
   bench.phase = WAIT_FILE;
   figures ()->written_ms = -1;
+  /* The peak from here (writing 5 to clear_refs resets VmHWM). */
+  reset_peak ();
+  figures ()->resident_mb = memory_mb ("VmRSS");
   bench.t0 = g_get_monotonic_time ();
   if (bench.action == ACT_AUTOSAVE)
     {
@@ -511,11 +589,42 @@ begin_write (void)
   else
     {
       g_free (bench.written);
-      bench.written = g_build_filename (bench.save_dir, "bench.crease", NULL);
+      bench.written = g_build_filename (bench.save_dir, export_names[bench.action]
+                                                        ? export_names[bench.action]
+                                                        : "bench.crease", NULL);
       g_unlink (bench.written);
-      g_idle_add (save_idle, NULL);
+      g_idle_add (export_names[bench.action] ? export_idle : save_idle, NULL);
     }
   g_timeout_add (5, poll_written, NULL);
+}
+
+static gboolean
+action_wanted (Action action)
+{
+  const char *only = g_getenv ("CREASE_BENCH_ACTIONS");
+  g_auto (GStrv) names = only ? g_strsplit (only, ",", -1) : NULL;
+
+  return names == NULL || g_strv_contains ((const char *const *) names, action_names[action]);
+}
+
+/* From bench.action on, starts the first action wanted; FALSE when none is left. */
+static gboolean
+start_action (void)
+{
+  for (; bench.action < N_ACTIONS; bench.action++)
+    {
+      if (!action_wanted (bench.action))
+        {
+          figures ()->skipped = TRUE;
+          continue;
+        }
+      bench.measuring = TRUE;
+      begin_action ();
+      if (bench.action < N_LIVE)
+        g_idle_add_full (G_PRIORITY_DEFAULT, edit_idle, NULL, NULL);
+      return TRUE;
+    }
+  return FALSE;
 }
 
 static void
@@ -523,15 +632,9 @@ next_action (void)
 {
   bench.measuring = FALSE;
   progress ();
-  if (bench.action + 1 < N_ACTIONS)
-    {
-      bench.action++;
-      bench.measuring = TRUE;
-      begin_action ();
-      if (bench.action < N_LIVE)
-        g_idle_add_full (G_PRIORITY_DEFAULT, edit_idle, NULL, NULL);
-      return;
-    }
+  bench.action++;
+  if (start_action ())
+    return;
   if (bench.frame == 0)
     {
       load_frame ();
@@ -597,10 +700,12 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
       bench.width = result->frame_width;
       bench.height = result->frame_height;
       bench.action = ACT_DRAG;
-      bench.measuring = TRUE;
       progress ();
-      begin_action ();
-      edit ();
+      if (!start_action ())
+        {
+          bench.action = N_ACTIONS - 1;
+          next_action ();
+        }
     }
   else if (bench.phase == WAIT_EDIT && settled (window))
     bench.phase = WAIT_PAINT;

@@ -411,6 +411,49 @@ crease_result_free (CreaseResult *result)
   g_free (result);
 }
 
+static CreaseImage *
+ref_image (CreaseImage *image)
+{
+  return image ? crease_image_ref (image) : NULL;
+}
+
+static CreaseLandmarks *
+copy_landmarks (const CreaseLandmarks *landmarks)
+{
+  return landmarks ? crease_landmarks_copy (landmarks) : NULL;
+}
+
+CreaseResult *
+crease_result_share (const CreaseResult *result)
+{
+  CreaseResult *copy;
+
+  g_return_val_if_fail (result != NULL, NULL);
+
+  copy = g_new (CreaseResult, 1);
+  *copy = *result;
+  copy->target = ref_image (result->target);
+  copy->warp = ref_image (result->warp);
+  copy->dawf = ref_image (result->dawf);
+  copy->eri = ref_image (result->eri);
+  copy->vtc = ref_image (result->vtc);
+  copy->md = ref_image (result->md);
+  copy->d_src = ref_image (result->d_src);
+  copy->d_syn_dawf = ref_image (result->d_syn_dawf);
+  copy->d_syn_eri = ref_image (result->d_syn_eri);
+  copy->d_syn_vtc = ref_image (result->d_syn_vtc);
+  copy->d_syn_md = ref_image (result->d_syn_md);
+  copy->labels = result->labels ? crease_labels_ref (result->labels) : NULL;
+  copy->mouth_mask = result->mouth_mask ? crease_labels_ref (result->mouth_mask) : NULL;
+  copy->landmarks_te = copy_landmarks (result->landmarks_te);
+  for (int i = 0; i < 3; i++)
+    copy->landmarks_used[i] = copy_landmarks (result->landmarks_used[i]);
+  copy->timings = result->timings ? g_array_ref (result->timings) : NULL;
+  copy->warnings = result->warnings ? g_ptr_array_ref (result->warnings) : NULL;
+  copy->repairs = result->repairs ? g_array_ref (result->repairs) : NULL;
+  return copy;
+}
+
 CreaseImage *
 crease_result_paste (const CreaseResult *result, const CreaseImage *image)
 {

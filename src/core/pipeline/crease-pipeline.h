@@ -298,6 +298,10 @@ const CreaseCord *crease_result_cord_mapped (const CreaseResult *result, CreaseM
 /* Returns (transfer full) an empty result (for tests and readers of saved results). */
 CreaseResult *crease_result_new (void);
 void crease_result_free (CreaseResult *result);
+/* Returns (transfer full) a result equal to @result that shares its images, maps and
+ * arrays (none changes once a result is handed on) and copies its landmarks: for a
+ * thread that reads it while the owner frees @result. */
+CreaseResult *crease_result_share (const CreaseResult *result);
 /* Returns (transfer full) the whole result for @image, one of @result's te-grid images:
  * F_tn with @image pasted at the te grid (RGB), or @image at the te grid with 0 around
  * it (1 channel: D_src, D_syn). Float, F_tn's size. */
