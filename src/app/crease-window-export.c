@@ -6,6 +6,7 @@
 
 #include "crease-error.h"
 #include "crease-export.h"
+#include "crease-tsan.h"
 #include "crease-window-private.h"
 #include "crease-window-project.h"
 
@@ -46,6 +47,7 @@ typedef struct {
   CreaseLandmarks *source_landmarks;
   int zoom_region;
   gboolean no_title;
+  GApplication *app;                /* held while it is written: a quit waits for it */
 } Export;
 
 static void
@@ -57,6 +59,11 @@ export_free (Export *e)
   g_clear_pointer (&e->source_expression, crease_image_unref);
   g_clear_pointer (&e->target_neutral, crease_image_unref);
   g_clear_pointer (&e->source_landmarks, crease_landmarks_free);
+  if (e->app != NULL)
+    {
+      g_application_release (e->app);
+      g_object_unref (e->app);
+    }
   g_free (e);
 }
 
@@ -86,6 +93,11 @@ export_snapshot (CreaseWindow *self, const CreaseResult *result, CreaseExportKin
   /* The zoom row shows the region selected for the brush, when it is painted. */
   e->zoom_region = crease_brush_tool_get_region (self->brush);
   e->no_title = no_title;
+  if ((e->app = G_APPLICATION (gtk_window_get_application (GTK_WINDOW (self)))) != NULL)
+    {
+      g_object_ref (e->app);
+      g_application_hold (e->app);
+    }
   return e;
 }
 
@@ -123,22 +135,80 @@ say_exported (CreaseWindow *self, const char *path, const GError *error)
   crease_window_show_message (self, text, error != NULL);
 }
 
+/* One export at a time: the actions wait while one is written. */
+static void
+update_actions (CreaseWindow *self)
+{
+  static const char *const actions[] = { "win.export-result", "win.export-report",
+                                         "win.export-sheet" };
+
+  for (guint i = 0; i < G_N_ELEMENTS (actions); i++)
+    gtk_widget_action_set_enabled (GTK_WIDGET (self), actions[i], self->exporting == NULL);
+}
+
+static void
+export_thread (GTask *task, gpointer source, gpointer data, GCancellable *cancellable)
+{
+  GError *error = NULL;
+  gboolean ok;
+
+  crease_tsan_acquire (task);
+  ok = export_write (data, &error);
+  crease_tsan_release (task);
+  if (ok)
+    g_task_return_boolean (task, TRUE);
+  else
+    g_task_return_error (task, error);
+}
+
+static void
+on_exported (GObject *source, GAsyncResult *result, gpointer data)
+{
+  CreaseWindow *self = data;
+  const Export *e = g_task_get_task_data (G_TASK (result));
+  g_autoptr (GError) error = NULL;
+
+  crease_tsan_acquire (result);
+  g_task_propagate_boolean (G_TASK (result), &error);
+  g_clear_pointer (&self->exporting, g_free);
+  /* A window closed meanwhile says nothing: the file was written all the same. */
+  if (self->project != NULL)
+    {
+      update_actions (self);
+      say_exported (self, e->path, error);
+    }
+  g_object_unref (self);
+}
+
 gboolean
 crease_window_export_file (CreaseWindow *self, CreaseExportKind kind, const char *path,
                            gboolean no_title)
 {
   const CreaseResult *result;
-  g_autoptr (GError) error = NULL;
-  Export *e;
+  g_autofree char *text = NULL;
+  GTask *task;
 
   g_return_val_if_fail (CREASE_IS_WINDOW (self) && path != NULL, FALSE);
 
+  if (self->exporting != NULL)
+    {
+      text = g_strdup_printf (_("Still exporting %s: export again once it is written"),
+                              self->exporting);
+      crease_window_show_message (self, text, TRUE);
+      return FALSE;
+    }
   if ((result = exact_result (self)) == NULL)
     return FALSE;
-  e = export_snapshot (self, result, kind, path, no_title);
-  export_write (e, &error);
-  say_exported (self, path, error);
-  export_free (e);
+  task = g_task_new (NULL, NULL, on_exported, g_object_ref (self));
+  g_task_set_task_data (task, export_snapshot (self, result, kind, path, no_title),
+                        (GDestroyNotify) export_free);
+  self->exporting = g_strdup (path);
+  update_actions (self);
+  text = g_strdup_printf (_("Exporting %s…"), path);
+  crease_window_show_message (self, text, FALSE);
+  crease_tsan_release (task);
+  g_task_run_in_thread (task, export_thread);
+  g_object_unref (task);
   return TRUE;
 }
 

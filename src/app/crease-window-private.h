@@ -63,6 +63,7 @@ struct _CreaseWindow {
   CreaseLandmarks *seen_landmarks[3];   /* as they were: what changed is found by comparing */
   CreaseWindowDetect *detect;     /* automatic landmarks, suggested regions */
   CreaseWindowProject *project;   /* the document's file, autosave, export */
+  char *exporting;                /* the file an export is writing on a thread, or NULL */
   CreaseMessageKind message_kind; /* what the message shown is about */
   char *repairs_said;             /* the repairs' message last shown (crease-window-repair.c) */
   gboolean repairs_exact;         /* the result on screen is an exact one */

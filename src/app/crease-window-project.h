@@ -31,8 +31,10 @@ typedef enum { CREASE_EXPORT_RESULT, CREASE_EXPORT_REPORT, CREASE_EXPORT_SHEET }
 
 /* Exports to @path as the Export action of @kind does once a name is chosen, without the
  * chooser: the result of the method shown (PNG or JPEG), its report, or the comparison
- * sheet (@no_title: without its title line). The message bar says when the file is there,
- * or why not. FALSE, with the reason said, when no export can start now. */
+ * sheet (@no_title: without its title line). What is exported is taken now; the file is
+ * written on a thread, atomically, while the message bar says "Exporting…" and the
+ * export actions wait, then says that it is there, or why not. FALSE, with the reason
+ * said, when no export can start now (no exact result yet, or one still being written). */
 gboolean crease_window_export_file (CreaseWindow *window, CreaseExportKind kind,
                                     const char *path, gboolean no_title);
 

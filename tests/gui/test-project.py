@@ -168,15 +168,35 @@ def save_twice(exe, out, env):
         editor.close()
 
 
+def responsive_while_exporting(editor, name):
+    """While the sheet is written (seconds at this size), the window takes keys: Ctrl+Tab
+    moves the keys to the next view, and the state written for it still says
+    "Exporting" (a main loop blocked by the export would move them only after)."""
+    s = ed.wait_message(editor, ['exporting', name], 60)
+    window = find_window('Crease$')
+    xdo('windowfocus', '--sync', window)
+    before = read_state(editor.state_path).get('focus_view')
+    xdo('key', 'ctrl+Tab')
+    s = wait_state(editor, lambda s: s.get('focus_view') != before, 'Ctrl+Tab while exporting')
+    log('while exporting %s: the keys went from %r to %r; the message: %r'
+        % (name, before, s['focus_view'], s['message']))
+    assert 'exporting' in s['message'].lower(), \
+        'the window took the key only once the export ended: %r' % s['message']
+
+
 def sheets(editor, folder):
     """The comparison sheet of real photos as PDF (one page that pdfinfo reads, its fonts
-    embedded) and as PNG, at least 2000 px wide (the face at full resolution)."""
+    embedded) and as PNG, at least 2000 px wide (the face at full resolution); the window
+    responsive while the PDF is written."""
     pdf, png = os.path.join(folder, 'sheet.pdf'), os.path.join(folder, 'sheet.png')
     for path in (pdf, png):
         xdo('windowfocus', '--sync', find_window('Crease$'))
         xdo('mousemove', 300, 300)
         xdo('key', 'ctrl+shift+e')
         chooser(path)
+        if path == pdf:
+            responsive_while_exporting(editor, os.path.basename(path))
+            ed.screenshot(os.path.join(os.path.dirname(folder), 'p7-exporting.png'))
         ed.wait_message(editor, ['exported', os.path.basename(path)], 120)
     info = subprocess.run(['pdfinfo', pdf], capture_output=True, text=True)
     log('pdfinfo: ' + ' | '.join(l for l in info.stdout.splitlines() if l.startswith(('Pages', 'Page size'))))
