@@ -56,6 +56,8 @@ struct _CreaseWindow {
   gboolean mouth_shown;           /* the filled mouth is drawn on the result ("mouth-overlay") */
   gboolean previewed;             /* the last request was a preview */
   guint64 rest_after;             /* a release's run of what is shown: the rest follows it */
+  guint64 rest_generation;        /* ... the run of the rest, timed from @rest_since_us */
+  gint64 rest_since_us;
   gsize painted_hint;             /* a painted pixel of the map, as found last */
   gboolean aligned;               /* photos on one grid: runs without landmarks (doc/algorithm.md §8) */
   gconstpointer sources_checked[2];   /* the source photos whose roles were checked */

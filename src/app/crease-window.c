@@ -334,14 +334,24 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   crease_worker_discard (self->worker, g_steal_pointer (&self->result),
                          (GDestroyNotify) crease_result_free);
   self->result = g_steal_pointer (&reply->result);
+  /* The rest of a release is timed from the release, as the edit it answers. */
   crease_side_panel_show_result (self->side_panel, self->result,
-                                 (reply->finished_us - reply->submitted_us) / 1000.0,
+                                 (reply->finished_us - (reply->generation == self->rest_generation
+                                                        ? self->rest_since_us
+                                                        : reply->submitted_us)) / 1000.0,
                                  reply->generation == self->opened, reply->reduction);
   _crease_window_show_repairs (self, reply->reduction);
   /* Before it is answered, so that the window is not idle in between. */
   if (self->rest_after != 0 && reply->generation == self->rest_after
       && self->submitted == reply->generation)
-    schedule_run (self, FALSE);
+    {
+      schedule_run (self, FALSE);
+      if (self->submitted != reply->generation)
+        {
+          self->rest_generation = self->submitted;
+          self->rest_since_us = reply->submitted_us;
+        }
+    }
   /* Answered first: a handler sees "busy" as it now stands. */
   set_answered (self, reply->generation);
   g_signal_emit (self, signals[RESULT_SHOWN], 0, reply->generation, self->result);
