@@ -212,8 +212,8 @@ responses (CreasePipeline *p, const guint8 *inside, int lm)
 }
 
 /* Places @role's mesh by the seam model from the same known vertices as today's, and
- * compares. */
-static void
+ * compares. Returns (transfer full) it. */
+static CreaseMesh *
 place (CreasePipeline *p, const guint8 *inside, CreaseRole role)
 {
   const CreaseTopology *t = p->topology;
@@ -254,7 +254,40 @@ place (CreasePipeline *p, const guint8 *inside, CreaseRole role)
   g_free (base);
   g_free (d[0]);
   g_free (d[1]);
-  crease_mesh_free (m);
+  return m;
+}
+
+/* Saves @path: F_tn's Y warped through today's te mesh (left) and the seam's (right);
+ * below, F_tn's own Y and where the two differ by over 2 grey levels. */
+static void
+save_warps (CreasePipeline *p, const CreaseMesh *seam, const char *path)
+{
+  const CreaseMesh *tn = p->mesh[CREASE_ROLE_TN];
+  CreaseWarpMap *a = crease_warp_map_new (p->topology, tn, p->mesh[CREASE_ROLE_TE],
+                                          p->map[0]->width, p->map[0]->height);
+  CreaseWarpMap *b = crease_warp_map_new (p->topology, tn, seam, a->width, a->height);
+  g_autoptr (CreaseImage) wa = crease_warp_image (p->yuv[CREASE_ROLE_TN], a);
+  g_autoptr (CreaseImage) wb = crease_warp_image (p->yuv[CREASE_ROLE_TN], b);
+  g_autoptr (CreaseImage) out = crease_image_new (2 * a->width, 2 * a->height, 1);
+  g_autoptr (GError) error = NULL;
+  const float *ya = crease_image_plane (wa, 0), *yb = crease_image_plane (wb, 0);
+  int w = a->width;
+
+  for (int y = 0; y < a->height; y++)
+    for (int x = 0; x < w; x++)
+      {
+        float u = ya[(gsize) y * w + x], v = yb[(gsize) y * w + x];
+
+        out->data[(gsize) y * 2 * w + x] = u;
+        out->data[(gsize) y * 2 * w + w + x] = v;
+        out->data[(gsize) (a->height + y) * 2 * w + x] =
+          crease_image_plane (p->yuv[CREASE_ROLE_TN], 0)[(gsize) y * w + x];
+        out->data[(gsize) (a->height + y) * 2 * w + w + x] = fabsf (v - u) > 2 ? 255 : 0;
+      }
+  if (!crease_image_save (out, path, &error))
+    g_error ("%s", error->message);
+  crease_warp_map_free (a);
+  crease_warp_map_free (b);
 }
 
 int
@@ -277,7 +310,13 @@ main (int argc, char **argv)
     inside[v] = in_outline (p->topology->rest, p->topology->rest[v]);
   responses (p, inside, 48);
   for (int role = 0; role < CREASE_N_ROLES; role++)
-    place (p, inside, role);
+    {
+      CreaseMesh *m = place (p, inside, role);
+
+      if (role == CREASE_ROLE_TE && g_getenv ("MESH_SEAM_PNG"))
+        save_warps (p, m, g_getenv ("MESH_SEAM_PNG"));
+      crease_mesh_free (m);
+    }
   g_free (inside);
   crease_inputs_clear (&in);
   return 0;
