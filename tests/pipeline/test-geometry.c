@@ -114,6 +114,43 @@ test_no_motion (void)
   crease_inputs_clear (&in);
 }
 
+/* 136's neutral as its expression too, its Cupid's bow's peak 50 lowered 8 px: the motion
+ * brings 030's peak nearly onto the line of its neighbours, and the result's mesh had a
+ * triangle of 0.14° there. The warp's triangulation flips it away (doc/algorithm.md §3),
+ * and a pipeline that ran other inputs first gives the same result to the byte. */
+static void
+test_bow_straightened (void)
+{
+  g_autoptr (CreasePipeline) fresh = crease_pipeline_new (), used = crease_pipeline_new ();
+  g_autoptr (CreaseResult) plain = NULL, bow = NULL, again = NULL;
+  g_autoptr (GBytes) bow_png = NULL, again_png = NULL;
+  CreaseInputs in, flat;
+
+  test_load_pair ("136", "030", FALSE, &in);
+  crease_image_unref (in.image[CREASE_ROLE_SE]);
+  in.image[CREASE_ROLE_SE] = crease_image_ref (in.image[CREASE_ROLE_SN]);
+  crease_landmarks_free (in.landmarks[CREASE_ROLE_SE]);
+  in.landmarks[CREASE_ROLE_SE] = crease_landmarks_copy (in.landmarks[CREASE_ROLE_SN]);
+  flat = in;
+  flat.landmarks[CREASE_ROLE_SE] = crease_landmarks_copy (in.landmarks[CREASE_ROLE_SE]);
+  flat.landmarks[CREASE_ROLE_SE]->points[50].y += 8;
+
+  bow = run (fresh, &flat, CREASE_GEOMETRY_MOTION);
+  g_test_message ("136 (bow lowered) onto 030: smallest angle %.3f deg",
+                  bow->mesh_min_angle_deg);
+  g_assert_cmpint (bow->mesh_inverted, ==, 0);
+  g_assert_cmpfloat (bow->mesh_min_angle_deg, >=, 1.0);
+
+  plain = run (used, &in, CREASE_GEOMETRY_MOTION);
+  again = run (used, &flat, CREASE_GEOMETRY_MOTION);
+  bow_png = test_encode_dawf (bow);
+  again_png = test_encode_dawf (again);
+  g_assert_true (g_bytes_equal (bow_png, again_png));
+  g_assert_cmpfloat (again->mesh_min_angle_deg, ==, bow->mesh_min_angle_deg);
+  crease_landmarks_free (flat.landmarks[CREASE_ROLE_SE]);
+  crease_inputs_clear (&in);
+}
+
 /* The names, strictly: only the three. */
 static void
 test_names (void)
@@ -147,5 +184,6 @@ main (int argc, char **argv)
   g_test_add_func ("/geometry/names", test_names);
   g_test_add_func ("/geometry/pairs", test_pairs);
   g_test_add_func ("/geometry/no-motion", test_no_motion);
+  g_test_add_func ("/geometry/bow-straightened", test_bow_straightened);
   return g_test_run ();
 }

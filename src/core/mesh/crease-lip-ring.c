@@ -6,27 +6,30 @@
 #include "crease-lip-ring.h"
 #include "crease-segments.h"
 
-/* Flips the edge opposite corner @i of triangle @t1 (when its quad is convex): the
- * triangles (p, u, v) and (q, v, u) become (p, u, q) and (q, v, p). */
-static gboolean
-flip_edge (int *tri, int *nb, const CreasePoint *pos, int t1, int i)
+int
+crease_triangles_opposite (const int *nb, int t1, int i, int *j)
 {
-  int t2 = nb[3 * t1 + i], j = 0;
-  int p, u, v, q, n1u, n1v, n2u, n2v;
+  int t2 = nb[3 * t1 + i];
 
   if (t2 < 0)
-    return FALSE;
-  while (j < 3 && nb[3 * t2 + j] != t1)
-    j++;
-  if (j == 3)
-    return FALSE;
+    return -1;
+  for (*j = 0; *j < 3; (*j)++)
+    if (nb[3 * t2 + *j] == t1)
+      return t2;
+  return -1;
+}
+
+void
+crease_triangles_flip (int *tri, int *nb, int t1, int i)
+{
+  int j, t2 = crease_triangles_opposite (nb, t1, i, &j);
+  int p, u, v, q, n1u, n1v, n2u, n2v;
+
+  g_return_if_fail (t2 >= 0);
   p = tri[3 * t1 + i];
   u = tri[3 * t1 + (i + 1) % 3];
   v = tri[3 * t1 + (i + 2) % 3];
   q = tri[3 * t2 + j];
-  if (!(crease_cross3 (&pos[p], &pos[u], &pos[q]) > 0
-        && crease_cross3 (&pos[q], &pos[v], &pos[p]) > 0))
-    return FALSE;
   n1u = nb[3 * t1 + (i + 1) % 3];   /* across (v, p) */
   n1v = nb[3 * t1 + (i + 2) % 3];   /* across (p, u) */
   n2v = nb[3 * t2 + (j + 1) % 3];   /* across (u, q) */
@@ -42,6 +45,25 @@ flip_edge (int *tri, int *nb, const CreasePoint *pos, int t1, int i)
       if (n1u >= 0 && nb[3 * n1u + k] == t1)
         nb[3 * n1u + k] = t2;
     }
+}
+
+/* Flips the edge opposite corner @i of triangle @t1 when its quad is convex. */
+static gboolean
+flip_edge (int *tri, int *nb, const CreasePoint *pos, int t1, int i)
+{
+  int j, t2 = crease_triangles_opposite (nb, t1, i, &j);
+  int p, u, v, q;
+
+  if (t2 < 0)
+    return FALSE;
+  p = tri[3 * t1 + i];
+  u = tri[3 * t1 + (i + 1) % 3];
+  v = tri[3 * t1 + (i + 2) % 3];
+  q = tri[3 * t2 + j];
+  if (!(crease_cross3 (&pos[p], &pos[u], &pos[q]) > 0
+        && crease_cross3 (&pos[q], &pos[v], &pos[p]) > 0))
+    return FALSE;
+  crease_triangles_flip (tri, nb, t1, i);
   return TRUE;
 }
 

@@ -6,6 +6,15 @@
 
 G_BEGIN_DECLS
 
+/* Triangles as 3 vertex indices each, counter-clockwise, with @nb their neighbours (entry
+ * i of a triangle: the one across the edge opposite its corner i, or -1), as
+ * crease_delaunay_triangles() gives them. The triangle across the edge opposite corner @i
+ * of @t1, and in @j the corner of it opposite that edge; -1 on the hull. */
+int crease_triangles_opposite (const int *nb, int t1, int i, int *j);
+/* Flips that edge, whatever the geometry: (p, u, v) and (q, v, u), p at corner @i of
+ * @t1, become (p, u, q) in @t1 and (q, v, p) in the other, @tri and @nb updated. */
+void crease_triangles_flip (int *tri, int *nb, int t1, int i);
+
 /* Makes the inner lip's ring @ring (@n_ring Delaunay ids in order, closed: landmarks
  * 60..67 at ids 4 + i, and the inner lips' curve vertices between them) edges of the
  * triangulation @tri (3 Delaunay ids per triangle, counter-clockwise; @nb its neighbours

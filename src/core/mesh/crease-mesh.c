@@ -430,10 +430,11 @@ insert_inner_curves (CreaseDelaunay *d, const CreaseLandmarks *tn, double step, 
  * it lies on the same smooth curve through that image's lip landmarks, and the warp
  * bends a lip's edge by a little at many vertices instead of sharply at its landmarks.
  * Returns (transfer full) the CurvePoints inserted, the inner lip's among them
- * (insert_inner_curves(), which fills @ring); @positions gets their places. */
+ * (insert_inner_curves(), which fills @ring); @positions gets their places and
+ * @outer_ids the outer ring's Delaunay ids in order. */
 static GArray *
 insert_lip_curves (CreaseDelaunay *d, const CreaseLandmarks *tn, double iod, double w1,
-                   double h1, GArray *positions, GArray *ring)
+                   double h1, GArray *positions, GArray *ring, GArray *outer_ids)
 {
   GArray *curve = g_array_new (FALSE, FALSE, sizeof (CurvePoint));
   g_autoptr (GArray) outer = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
@@ -452,6 +453,7 @@ insert_lip_curves (CreaseDelaunay *d, const CreaseLandmarks *tn, double iod, dou
           int m = CLAMP ((int) ceil (len / step) - 1, 0, LIP_CURVE_MAX);
 
           g_array_append_val (outer, tn->points[index[k]]);
+          g_array_append_vals (outer_ids, &(int) { 4 + index[k] }, 1);
           for (int j = 1; j <= m; j++)
             {
               CurvePoint c;
@@ -471,6 +473,7 @@ insert_lip_curves (CreaseDelaunay *d, const CreaseLandmarks *tn, double iod, dou
               g_array_index (positions, CreasePoint, c.id) = p;
               g_array_append_val (curve, c);
               g_array_append_val (outer, p);
+              g_array_append_val (outer_ids, c.id);
             }
         }
     }
@@ -675,10 +678,24 @@ crease_topology_place_curves (const CreaseTopology *topology, CreasePoint *verti
                                                               priv->curve_weight + 4 * i);
 }
 
+/* Each lip ring (Delaunay ids in order, closed) into priv->lip_next by the new numbers. */
+static void
+fill_lip_rings (CreaseTopology *topology, const GArray *const *rings, const int *new_of_old)
+{
+  int *next = topology->priv->lip_next = g_new (int, topology->n_vertices);
+
+  for (int v = 0; v < topology->n_vertices; v++)
+    next[v] = -1;
+  for (int r = 0; r < 2; r++)
+    for (guint i = 0; i < rings[r]->len; i++)
+      next[new_of_old[g_array_index (rings[r], int, i)]]
+        = new_of_old[g_array_index (rings[r], int, (i + 1) % rings[r]->len)];
+}
+
 static CreaseTopology *
 topology_from (CreaseDelaunay *d, const GArray *positions, const GArray *curve,
-               const GArray *ring, const CreaseLandmarks *tn, int width, int height,
-               double bound)
+               const GArray *ring, const GArray *outer_ids, const CreaseLandmarks *tn,
+               int width, int height, double bound)
 {
   CreaseTopology *topology = g_new0 (CreaseTopology, 1);
   gboolean *on_curve = g_new0 (gboolean, MAX (positions->len, 1));
@@ -694,6 +711,7 @@ topology_from (CreaseDelaunay *d, const GArray *positions, const GArray *curve,
   /* The landmark vertices' rest positions are the unsnapped tn points exactly. */
   fill_vertices (topology, positions, on_curve, &new_of_old);
   fill_curves (topology, curve, new_of_old);
+  fill_lip_rings (topology, (const GArray *const[]) { outer_ids, ring }, new_of_old);
   topology->triangles = crease_delaunay_triangles (d, &topology->n_triangles, &neighbours);
   if (ring->len > 0)
     crease_lip_ring_separate (topology->triangles, neighbours, topology->n_triangles,
@@ -702,7 +720,7 @@ topology_from (CreaseDelaunay *d, const GArray *positions, const GArray *curve,
   for (int k = 0; k < 3 * topology->n_triangles; k++)
     topology->triangles[k] = new_of_old[topology->triangles[k]];
   build_edges (topology, neighbours);
-  g_free (neighbours);
+  topology->priv->neighbours = neighbours;
   g_free (new_of_old);
   g_free (on_curve);
   return topology;
@@ -745,7 +763,7 @@ crease_topology_build_full (const CreaseLandmarks *tn, int width, int height,
 {
   CreaseTopology *topology;
   CreaseDelaunay *d;
-  GArray *points, *positions, *curve, *ring;
+  GArray *points, *positions, *curve, *ring, *outer_ids;
   double iod, bound, spacing, w1 = width - 1, h1 = height - 1;
 
   g_return_val_if_fail (tn != NULL && tn->points != NULL, NULL);
@@ -777,8 +795,9 @@ crease_topology_build_full (const CreaseLandmarks *tn, int width, int height,
   if (d == NULL)
     return NULL;
   ring = g_array_new (FALSE, FALSE, sizeof (int));
+  outer_ids = g_array_new (FALSE, FALSE, sizeof (int));
   curve = (flags & CREASE_TOPOLOGY_LIP_CURVES)
-          ? insert_lip_curves (d, tn, iod, w1, h1, positions, ring)
+          ? insert_lip_curves (d, tn, iod, w1, h1, positions, ring, outer_ids)
           : g_array_new (FALSE, FALSE, sizeof (CurvePoint));
   points = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
   add_border_points (points, tn, w1, h1, spacing);
@@ -787,11 +806,12 @@ crease_topology_build_full (const CreaseLandmarks *tn, int width, int height,
   g_array_unref (points);
   refine (d, positions, bound, tn->n);
 
-  topology = topology_from (d, positions, curve, ring, tn, width, height, bound);
+  topology = topology_from (d, positions, curve, ring, outer_ids, tn, width, height, bound);
   crease_delaunay_free (d);
   g_array_unref (positions);
   g_array_unref (curve);
   g_array_unref (ring);
+  g_array_unref (outer_ids);
   if (!crease_topology_check_rest (topology, error))
     g_clear_pointer (&topology, crease_topology_free);
   return topology;
@@ -811,6 +831,8 @@ crease_topology_free (CreaseTopology *topology)
         cholmod_free_factor (&priv->factor, &priv->common);
       cholmod_finish (&priv->common);
     }
+  g_free (priv->neighbours);
+  g_free (priv->lip_next);
   g_free (priv->edges);
   g_free (priv->weights);
   g_free (priv->interior_index);

@@ -103,6 +103,23 @@ gboolean crease_mesh_unfold (CreaseTopology *topology, CreaseMesh *mesh,
 void crease_mesh_quality (const CreaseTopology *topology, const CreaseMesh *mesh,
                           int *inverted, double *min_angle_deg);
 
+/* doc/algorithm.md §3, "Slivers of the result": a triangle with an angle under this on a
+ * mesh has its edges looked at for a flip. */
+#define CREASE_FLIP_BELOW_DEG 1.0
+
+/* The triangulation a warp between @meshes uses (@n_meshes, all placed on @topology): a
+ * copy of @topology (its vertices, elastic model and solver the same, so that a mesh
+ * placed on it is placed as on @topology) where each triangle with an angle under
+ * CREASE_FLIP_BELOW_DEG on one of the meshes has the edge flipped whose quad's other
+ * diagonal gives the two triangles a larger smallest angle, over all the meshes, than
+ * the pair had; both new triangles are then positive on every mesh, so a warp between
+ * any two of them stays one to one. The lip rings' edges (the outer lip's chain and the
+ * inner lip's ring) are not flipped. NULL when no edge is flipped. @n_flipped
+ * (nullable) gets the number of flips. Returns (transfer full). */
+CreaseTopology *crease_topology_flip_slivers (const CreaseTopology *topology,
+                                              const CreaseMesh *const *meshes,
+                                              int n_meshes, int *n_flipped);
+
 CreaseMesh *crease_mesh_copy (const CreaseMesh *mesh);
 void crease_mesh_free (CreaseMesh *mesh);
 

@@ -10,6 +10,8 @@ G_BEGIN_DECLS
 
 struct _CreaseTopologyPrivate {
   double max_edge_bound;
+  int *neighbours;        /* 3 per triangle: the one across the edge opposite each corner */
+  int *lip_next;          /* per vertex: the next one on its lip ring (outer or inner), or -1 */
   int n_edges;
   int *edges;             /* 2 per edge, each interior and boundary edge once */
   double *weights;        /* cotangent weight of each edge on the rest mesh */

@@ -4,6 +4,7 @@ core_sources += files(
   'crease-lip-curve.c',
   'crease-lip-line.c',
   'crease-lip-ring.c',
+  'crease-mesh-flip.c',
   'crease-mesh-place.c',
   'crease-mesh-unfold.c',
   'crease-mesh.c',

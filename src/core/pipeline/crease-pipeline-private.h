@@ -91,6 +91,10 @@ struct _CreasePipeline {
   double min_angle[CREASE_N_ROLES];
   CreaseLipLine lip_line;           /* measured on the TN and TE meshes */
   Stage lip_line_stage;
+  /* The triangulation the warp and the report use: the topology's with the edges under
+   * the meshes' slivers flipped (§3), or NULL when it is the topology's own. */
+  CreaseTopology *warp_topology;
+  Stage flip_stage;
 
   CreaseWarpMap *map[3];
   Stage map_stage[3];
@@ -268,13 +272,16 @@ void crease_pipeline_report_range (CreasePipeline *p, CreaseResult *result);
 void crease_pipeline_range_free (CreasePipeline *p);
 
 /* crease-pipeline-repair.c: the §1 repair of each input's landmarks (stage keyed by
- * its landmarks and photo), one mesh placed and unfolded (§3), what the result tells
+ * its landmarks and photo), one mesh placed and unfolded (§3), the triangulation the
+ * warp uses (the flips under the slivers, a stage keyed by the meshes), what the result tells
  * of both (§9), and the geometry's cleanup. */
 gboolean crease_pipeline_run_repairs (CreasePipeline *p, CreaseResult *result,
                                       GError **error);
 gboolean crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
                                      const CreaseLandmarks *landmarks,
                                      const guint64 *keys, GError **error);
+void crease_pipeline_flip_slivers (CreasePipeline *p);
+const CreaseTopology *crease_pipeline_warp_topology (CreasePipeline *p);
 void crease_pipeline_report_geometry (CreasePipeline *p, CreaseResult *result);
 void crease_pipeline_drop_repairs (CreasePipeline *p);
 void crease_pipeline_run_image_only_outputs (CreasePipeline *p, CreaseMethods asked,

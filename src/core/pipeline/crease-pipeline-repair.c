@@ -200,6 +200,56 @@ crease_pipeline_place_mesh (CreasePipeline *p, CreaseRole role,
   return TRUE;
 }
 
+/* Whether @a and @b (either may be NULL: the topology's own) have the same triangles. */
+static gboolean
+same_triangles (const CreaseTopology *a, const CreaseTopology *b)
+{
+  if (a == NULL || b == NULL)
+    return a == b;
+  return a->n_triangles == b->n_triangles
+         && memcmp (a->triangles, b->triangles, sizeof (int) * 3 * a->n_triangles) == 0;
+}
+
+void
+crease_pipeline_flip_slivers (CreasePipeline *p)
+{
+  guint64 keys[CREASE_N_ROLES];
+  const CreaseMesh *meshes[CREASE_N_ROLES];
+  CreaseTopology *flipped;
+  gboolean was_flipped = p->warp_topology != NULL, changed;
+
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      keys[r] = p->mesh_stage[r].out;
+      meshes[r] = p->mesh[r];
+    }
+  if (!crease_stage_stale (&p->flip_stage, keys, CREASE_N_ROLES))
+    return;
+  flipped = crease_topology_flip_slivers (p->topology, meshes, CREASE_N_ROLES, NULL);
+  changed = p->flip_stage.out == 0 || !same_triangles (flipped, p->warp_topology);
+  if (changed)
+    {
+      g_clear_pointer (&p->warp_topology, crease_topology_free);
+      p->warp_topology = flipped;
+    }
+  else
+    crease_topology_free (flipped);
+  /* Each mesh's quality (measured when placed, on the topology's own triangles) on the
+   * warp's. */
+  if (p->warp_topology || was_flipped)
+    for (int r = 0; r < CREASE_N_ROLES; r++)
+      crease_mesh_quality (crease_pipeline_warp_topology (p), p->mesh[r], &p->inverted[r],
+                           &p->min_angle[r]);
+  if (changed)
+    crease_stage_produced (p, &p->flip_stage);
+}
+
+const CreaseTopology *
+crease_pipeline_warp_topology (CreasePipeline *p)
+{
+  return p->warp_topology ? p->warp_topology : p->topology;
+}
+
 static void
 append_repairs (GArray *to, const GArray *from)
 {
@@ -217,12 +267,13 @@ report_lip_line (CreasePipeline *p, CreaseResult *result)
                                             p->mesh_landmarks[CREASE_ROLE_TN]);
   guint64 keys[] = { p->topology_stage.out, p->mesh_stage[CREASE_ROLE_TN].out,
                      p->mesh_stage[CREASE_ROLE_TE].out, p->repair_stage[CREASE_ROLE_TN].out,
-                     opening };
+                     p->flip_stage.out, opening };
 
   if (crease_stage_stale (&p->lip_line_stage, keys, G_N_ELEMENTS (keys)))
     {
-      crease_lip_line_measure (p->topology, p->mesh[CREASE_ROLE_TN], p->mesh[CREASE_ROLE_TE],
-                               iod_of (p, CREASE_ROLE_TN), opening, &p->lip_line);
+      crease_lip_line_measure (crease_pipeline_warp_topology (p), p->mesh[CREASE_ROLE_TN],
+                               p->mesh[CREASE_ROLE_TE], iod_of (p, CREASE_ROLE_TN), opening,
+                               &p->lip_line);
       crease_stage_produced (p, &p->lip_line_stage);
     }
   result->lip_line = p->lip_line;

@@ -18,9 +18,10 @@ run_maps (CreasePipeline *p)
 
   for (int i = 0; i < 3; i++)
     {
-      guint64 keys[] = { p->mesh_stage[i].out, p->mesh_stage[CREASE_ROLE_TE].out };
+      guint64 keys[] = { p->mesh_stage[i].out, p->mesh_stage[CREASE_ROLE_TE].out,
+                         p->flip_stage.out };
 
-      if (!crease_stage_stale (&p->map_stage[i], keys, 2))
+      if (!crease_stage_stale (&p->map_stage[i], keys, 3))
         continue;
       if (p->map[i] == NULL || p->map[i]->width != tn->width || p->map[i]->height != tn->height)
         {
@@ -33,7 +34,8 @@ run_maps (CreasePipeline *p)
     }
   if (n == 0)
     return;
-  crease_warp_maps_update (maps, srcs, n, p->topology, p->mesh[CREASE_ROLE_TE]);
+  crease_warp_maps_update (maps, srcs, n, crease_pipeline_warp_topology (p),
+                           p->mesh[CREASE_ROLE_TE]);
   for (int k = 0; k < n; k++)
     crease_stage_produced (p, &p->map_stage[which[k]]);
 }

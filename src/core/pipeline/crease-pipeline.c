@@ -33,6 +33,8 @@ drop_geometry (CreasePipeline *p)
   g_clear_pointer (&p->landmarks_te, crease_landmarks_free);
   g_clear_pointer (&p->transfer_warnings, g_ptr_array_unref);
   g_clear_pointer (&p->topology, crease_topology_free);
+  g_clear_pointer (&p->warp_topology, crease_topology_free);
+  crease_stage_invalidate (&p->flip_stage);
   for (int i = 0; i < CREASE_N_ROLES; i++)
     g_clear_pointer (&p->mesh[i], crease_mesh_free);
   crease_pipeline_drop_repairs (p);
@@ -421,6 +423,8 @@ run_topology (CreasePipeline *p, CreaseResult *result, GError **error)
   if (!crease_stage_stale (&p->topology_stage, keys, 3))
     return TRUE;
   g_clear_pointer (&p->topology, crease_topology_free);
+  g_clear_pointer (&p->warp_topology, crease_topology_free);
+  crease_stage_invalidate (&p->flip_stage);
   p->topology = build_topology (p, p->local[CREASE_ROLE_TN], tn->width, tn->height, error);
   if (p->topology == NULL)
     {
@@ -474,6 +478,7 @@ run_meshes (CreasePipeline *p, CreaseResult *result, GError **error)
     }
   if (!crease_pipeline_place_mesh (p, CREASE_ROLE_TE, p->local[CREASE_ROLE_TE], te_keys, error))
     return FALSE;
+  crease_pipeline_flip_slivers (p);
   crease_result_add_timing (result, "mesh", crease_ms_since (start));
   return TRUE;
 }
