@@ -108,6 +108,16 @@ assert_same (const CreaseImage *a, const CreaseImage *b)
                    crease_image_n_pixels (b) * b->channels * sizeof (float));
 }
 
+/* Off BM, DaWF's Y is the target's plane to the bit, however few times it was copied. */
+static void
+assert_off_bm_is_tn (CreasePipeline *live)
+{
+  for (gsize i = 0; i < crease_image_n_pixels (live->y_dawf); i++)
+    if (live->labels_te->data[i] == 0)
+      g_assert_cmpfloat (crease_image_plane (live->y_dawf, 0)[i], ==,
+                         crease_image_plane (live->plane[CREASE_ROLE_TN], 0)[i]);
+}
+
 static void
 compare_with_cold (CreasePipeline *live, const CreaseInputs *in)
 {
@@ -138,6 +148,9 @@ compare_with_cold (CreasePipeline *live, const CreaseInputs *in)
   assert_cord_close (&warm->cord_mapped_eri, &cold->cord_mapped_eri);
   for (int r = 0; r < CREASE_MAX_REGIONS; r++)
     g_assert_cmpfloat (fabs (warm->lambda[r] - cold->lambda[r]), <=, 1e-9);
+  assert_off_bm_is_tn (live);
+  /* The ranges, measured again only for a new map or target plane, are a cold run's. */
+  g_assert_cmpmem (&warm->range, sizeof warm->range, &cold->range, sizeof cold->range);
   /* The lip line's figures, kept while no mesh moves, are a cold run's to the bit. */
   g_assert_cmpmem (&warm->lip_line, sizeof warm->lip_line, &cold->lip_line,
                    sizeof cold->lip_line);
@@ -910,6 +923,35 @@ test_finite_checked (void)
   crease_inputs_clear (&in);
 }
 
+/* DaWF's Y is written off BM only when the target's plane or BM changed: a new target
+ * with the same map, an erase, then a d0 step, each leave it the plane there. */
+static void
+test_off_bm_copied (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  CreaseInputs in;
+  CreaseImage *brighter;
+
+  flat_inputs (&in, 120, 80);
+  crease_result_free (live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT));
+  brighter = crease_image_copy (in.image[CREASE_ROLE_TN]);
+  for (gsize i = 0; i < crease_image_n_pixels (brighter) * 3; i++)
+    brighter->data[i] += 10;
+  crease_image_unref (in.image[CREASE_ROLE_TN]);
+  in.image[CREASE_ROLE_TN] = brighter;
+  crease_result_free (live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT));
+  assert_off_bm_is_tn (live);
+  for (int y = 20; y < 60; y++)
+    for (int x = 30; x < 50; x++)
+      in.labels->data[y * in.labels->width + x] = 0;
+  crease_result_free (live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT));
+  assert_off_bm_is_tn (live);
+  in.params.d0 = 2;
+  crease_result_free (live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT));
+  assert_off_bm_is_tn (live);
+  crease_inputs_clear (&in);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -925,5 +967,6 @@ main (int argc, char **argv)
   g_test_add_func ("/live/release-shown-first", test_release_shown_first);
   g_test_add_func ("/live/cancel", test_cancel);
   g_test_add_func ("/live/finite-checked", test_finite_checked);
+  g_test_add_func ("/live/off-bm-copied", test_off_bm_copied);
   return g_test_run ();
 }

@@ -713,9 +713,9 @@ solve_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common, gpoin
   return TRUE;
 }
 
-gboolean
-crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
-                   const float *tn, const float *lambda, float *y_out, GError **error)
+static gboolean
+solve_into (CreaseDawfSolver *solver, const float *sn, const float *se, const float *tn,
+            const float *lambda, float *y_out, gboolean off_bm, GError **error)
 {
   SolveData data = { sn, se, lambda };
   gint64 start = g_get_monotonic_time ();
@@ -740,7 +740,7 @@ crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
       return FALSE;
     }
   /* Written only now, so that y_out may alias tn. */
-  if (y_out != tn)
+  if (off_bm && y_out != tn)
     memcpy (y_out, tn, n * sizeof (float));
   for (int ci = 0; ci < solver->n_components; ci++)
     {
@@ -754,4 +754,18 @@ crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
   g_debug ("DaWF: solved %zu unknowns in %.1f ms, at most %d CG iterations",
            solver->unknowns, (g_get_monotonic_time () - start) / 1000.0, iterations);
   return TRUE;
+}
+
+gboolean
+crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
+                   const float *tn, const float *lambda, float *y_out, GError **error)
+{
+  return solve_into (solver, sn, se, tn, lambda, y_out, TRUE, error);
+}
+
+gboolean
+crease_dawf_solve_on_bm (CreaseDawfSolver *solver, const float *sn, const float *se,
+                         const float *tn, const float *lambda, float *y_out, GError **error)
+{
+  return solve_into (solver, sn, se, tn, lambda, y_out, FALSE, error);
 }

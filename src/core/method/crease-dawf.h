@@ -54,6 +54,11 @@ int crease_dawf_solver_components (const CreaseDawfSolver *solver);
 gboolean crease_dawf_solve (CreaseDawfSolver *solver, const float *sn, const float *se,
                             const float *tn, const float *lambda, float *y_out,
                             GError **error);
+/* The same, writing @y_out on BM alone: off BM it holds @tn already (a solve of the same
+ * BM and tn wrote it), and the 4 bytes a pixel of the whole grid are not copied again. */
+gboolean crease_dawf_solve_on_bm (CreaseDawfSolver *solver, const float *sn, const float *se,
+                                  const float *tn, const float *lambda, float *y_out,
+                                  GError **error);
 
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseDawfSolver, crease_dawf_solver_free)
 

@@ -8,21 +8,41 @@
 #include <string.h>
 
 #include "crease-error.h"
+#include "crease-parallel.h"
 #include "crease-pipeline-private.h"
 
-/* CorD against the detail mapped: sn + D_folds in place of F_se under --detail folds,
- * eq. 7's own otherwise. */
+typedef struct {
+  CreasePipeline *p;
+  const float *yte;
+  CreaseCord *cord, *cord0, *mapped;
+} CordJob;
+
+/* Job 0: eq. 7's CorD (and CorD₀); job 1: against the detail mapped, sn + D_folds in place
+ * of F_se under --detail folds. */
 static void
-cord_mapped (CreasePipeline *p, const float *yte, const CreaseCord *cord, CreaseCord *mapped)
+cord_job (guint index, guint n, gpointer data)
 {
-  if (p->detail_used != CREASE_DETAIL_FOLDS || p->se_folds == NULL)
-    {
-      *mapped = *cord;
-      return;
-    }
+  const CordJob *job = data;
+  CreasePipeline *p = job->p;
+  const CreaseImage *se = index == 0 ? p->plane[CREASE_ROLE_SE] : p->se_folds;
+
   crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
-               crease_image_plane (p->se_folds, 0),
-               crease_image_plane (p->plane[CREASE_ROLE_TN], 0), yte, mapped, NULL);
+               crease_image_plane (se, 0), crease_image_plane (p->plane[CREASE_ROLE_TN], 0),
+               job->yte, index == 0 ? job->cord : job->mapped, index == 0 ? job->cord0 : NULL);
+}
+
+/* Both CorDs of @yte; the two read BM alone and are as long as each other, so each has a
+ * thread. */
+static void
+cords (CreasePipeline *p, const float *yte, CreaseCord *cord, CreaseCord *cord0,
+       CreaseCord *mapped)
+{
+  CordJob job = { p, yte, cord, cord0, mapped };
+  gboolean folds = p->detail_used == CREASE_DETAIL_FOLDS && p->se_folds != NULL;
+
+  crease_parallel_for (folds ? 2 : 1, cord_job, &job);
+  if (!folds)
+    *mapped = *cord;
 }
 
 static void
@@ -188,7 +208,6 @@ update_buffer (CreasePipeline *p, CreaseOutBuffer *buf, const CreaseImage *y)
 static void
 run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_stamp)
 {
-  const float *pt = crease_image_plane (p->plane[CREASE_ROLE_TN], 0);
   guint64 keys[] = { y_stamp, p->warp_rgb_stage.out, p->labels_stage.out, p->d_src_stage.out,
                      p->colour_used, crease_pipeline_intensity_key (p) };
   CreaseOutBuffer *buf;
@@ -202,10 +221,7 @@ run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_st
   update_buffer (p, buf, y);
   p->out_rgb[m] = buf->rgb;
   p->out_d_syn[m] = buf->d_syn;
-  crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
-               crease_image_plane (p->plane[CREASE_ROLE_SE], 0), pt, py, &p->out_cord[m],
-               &p->out_cord0[m]);
-  cord_mapped (p, py, &p->out_cord[m], &p->out_cord_mapped[m]);
+  cords (p, py, &p->out_cord[m], &p->out_cord0[m], &p->out_cord_mapped[m]);
   crease_stage_produced (p, &p->out_stage[m]);
 }
 
@@ -268,10 +284,7 @@ image_only_method (CreasePipeline *p, int m, const CreaseImage *y, CreaseImage *
   y = scaled_y (p, m, y);
 
   *rgb = crease_image_yuv_to_rgb_full (y, tn, p->colour_used == CREASE_COLOUR_KEEP_CHROMA);
-  crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
-               crease_image_plane (p->plane[CREASE_ROLE_SE], 0), crease_image_plane (tn, 0),
-               crease_image_plane (y, 0), cord, cord0);
-  cord_mapped (p, crease_image_plane (y, 0), cord, mapped);
+  cords (p, crease_image_plane (y, 0), cord, cord0, mapped);
 }
 
 /* CREASE_RUN_IMAGE_ONLY: each image converted whole, once; nothing kept for a next run. */

@@ -151,6 +151,7 @@ struct _CreasePipeline {
 
   CreaseDawfSolver *solver;
   Stage solver_stage;
+  guint64 solver_labels;            /* the map's stamp the solver's BM was found equal to */
 
   /* doc/algorithm.md §5a: with the folds' detail, sn + D_folds, the plane the methods read
    * for F_se (the plane of F_se itself with all of the detail). */
@@ -177,6 +178,7 @@ struct _CreasePipeline {
   double lambda_bounded[CREASE_MAX_REGIONS];
   CreaseRanges range;
   guint64 range_tn;                 /* the TN plane's stamp @range was measured on */
+  guint64 range_labels;             /* and the map's */
   double outside_unbounded[CREASE_MAX_REGIONS], outside[CREASE_MAX_REGIONS];
   GPtrArray *range_warnings;
   Stage dawf_stage, eri_stage, vtc_stage, md_stage;
@@ -202,6 +204,8 @@ struct _CreasePipeline {
   CreaseRole folded_role;
   gboolean previewing;              /* this run is a preview (CREASE_RUN_PREVIEW) */
   gboolean dawf_warm;               /* y_dawf was solved by a preview, maybe warm */
+  /* y_dawf holds the TN plane of this stamp off the BM of this map's stamp (0: unknown). */
+  guint64 y_dawf_tn, y_dawf_labels;
 };
 
 extern const char *const crease_role_names[CREASE_N_ROLES];
@@ -218,6 +222,9 @@ gboolean crease_pipeline_check_inputs (const CreaseInputs *in, GError **error);
 guint64 crease_pipeline_intensity_key (const CreasePipeline *p);
 CreaseImage *crease_pipeline_writable (CreaseImage **slot, int width, int height,
                                        int channels);
+/* The same; *@kept tells whether it is the image that was in @slot, pixels as they were. */
+CreaseImage *crease_pipeline_writable_kept (CreaseImage **slot, int width, int height,
+                                            int channels, gboolean *kept);
 /* @n floats in *@slot (of *@len floats), kept when the size is the same (its contents
  * then are the last run's): no fresh pages per run. */
 float *crease_pipeline_floats (float **slot, gsize *len, gsize n);

@@ -59,11 +59,15 @@ crease_pipeline_bound_range (CreasePipeline *p, const CreaseParams *params, cons
   g_clear_pointer (&p->range_warnings, g_ptr_array_unref);
   p->range_warnings = g_ptr_array_new_with_free_func (g_free);
   memcpy (p->lambda_bounded, p->lambda_used, sizeof p->lambda_bounded);
-  crease_region_ranges_from (labels, tn,
-                             p->range_tn != 0 && p->range_tn == p->plane_stage[CREASE_ROLE_TN].out
-                             ? &p->range : NULL,
-                             &p->range);
+  /* The ranges read only the map and tn: a run of a parameter keeps them. */
+  if (p->range_tn == 0 || p->range_tn != p->plane_stage[CREASE_ROLE_TN].out
+      || p->range_labels != p->labels_stage.out)
+    crease_region_ranges_from (labels, tn,
+                               p->range_tn != 0 && p->range_tn == p->plane_stage[CREASE_ROLE_TN].out
+                               ? &p->range : NULL,
+                               &p->range);
   p->range_tn = p->plane_stage[CREASE_ROLE_TN].out;
+  p->range_labels = p->labels_stage.out;
   crease_region_outside (labels, tn, py, &p->range, p->outside_unbounded);
   memcpy (p->outside, p->outside_unbounded, sizeof p->outside);
   /* Aligned mode is the paper (doc/algorithm.md §8): measured, never bounded. */
@@ -89,7 +93,7 @@ crease_pipeline_bound_range (CreasePipeline *p, const CreaseParams *params, cons
       crease_pipeline_floats (&p->lambda_map_bounded, &p->lambda_map_bounded_len,
                               (gsize) labels->width * labels->height);
       scale_map (labels, p->lambda_map, scale, p->lambda_map_bounded);
-      if (!crease_dawf_solve (p->solver, sn, se, tn, p->lambda_map_bounded, py, error))
+      if (!crease_dawf_solve_on_bm (p->solver, sn, se, tn, p->lambda_map_bounded, py, error))
         return FALSE;
       crease_region_outside (labels, tn, py, &p->range, p->outside);
     }

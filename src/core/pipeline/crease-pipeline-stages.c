@@ -46,10 +46,21 @@ crease_ms_since (gint64 start)
 CreaseImage *
 crease_pipeline_writable (CreaseImage **slot, int width, int height, int channels)
 {
-  CreaseImage *image = *slot;
+  return crease_pipeline_writable_kept (slot, width, height, channels, NULL);
+}
 
-  if (image && image->width == width && image->height == height
-      && image->channels == channels && g_atomic_ref_count_compare (&image->ref_count, 1))
+CreaseImage *
+crease_pipeline_writable_kept (CreaseImage **slot, int width, int height, int channels,
+                               gboolean *kept)
+{
+  CreaseImage *image = *slot;
+  gboolean same = image && image->width == width && image->height == height
+                  && image->channels == channels
+                  && g_atomic_ref_count_compare (&image->ref_count, 1);
+
+  if (kept)
+    *kept = same;
+  if (same)
     return image;
   g_clear_pointer (slot, crease_image_unref);
   *slot = crease_image_new (width, height, channels);

@@ -655,7 +655,10 @@ run_solver (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result, GErro
 {
   gint64 start = g_get_monotonic_time ();
 
-  if (p->solver == NULL || !crease_dawf_solver_matches (p->solver, p->labels_te))
+  /* BM is compared only when the map is new. */
+  if (p->solver == NULL
+      || (p->solver_labels != p->labels_stage.out
+          && !crease_dawf_solver_matches (p->solver, p->labels_te)))
     {
       CreaseDawfSolver *solver = p->solver
                                  ? crease_dawf_solver_new_from (p->labels_te, p->solver, TRUE, error)
@@ -668,6 +671,7 @@ run_solver (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result, GErro
       crease_stage_produced (p, &p->solver_stage);
       crease_result_add_timing (result, "factorise", crease_ms_since (start));
     }
+  p->solver_labels = p->labels_stage.out;
   crease_dawf_solver_set_warm_starts (p->solver, (flags & CREASE_RUN_PREVIEW) != 0);
   return TRUE;
 }
@@ -692,18 +696,25 @@ run_dawf (CreasePipeline *p, const CreaseParams *params, CreaseRunFlags flags,
   /* A preview's solve may have started warm: an exact run solves again from 0. */
   if (crease_stage_stale (&p->dawf_stage, keys, 6) || (p->dawf_warm && !p->previewing))
     {
-      CreaseImage *y = crease_pipeline_writable (&p->y_dawf, p->labels_te->width, p->labels_te->height, 1);
       const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
       const float *se_y = crease_image_plane (se, 0);
       const float *tn = crease_image_plane (p->plane[CREASE_ROLE_TN], 0);
+      gboolean ok, kept;
+      CreaseImage *y = crease_pipeline_writable_kept (&p->y_dawf, p->labels_te->width,
+                                                      p->labels_te->height, 1, &kept);
 
-      gboolean ok;
-
+      /* Off BM the last solve's Y is tn: copied again only when tn or BM changed. */
+      kept = kept && p->y_dawf_tn == p->plane_stage[CREASE_ROLE_TN].out
+             && p->y_dawf_labels == p->labels_stage.out;
       crease_dawf_solver_set_cancellable (p->solver, cancellable);
-      ok = crease_dawf_solve (p->solver, sn, se_y, tn, p->lambda_map, crease_image_plane (y, 0),
-                              error)
+      ok = (kept ? crease_dawf_solve_on_bm : crease_dawf_solve) (p->solver, sn, se_y, tn,
+                                                                 p->lambda_map,
+                                                                 crease_image_plane (y, 0),
+                                                                 error)
            && crease_pipeline_bound_range (p, params, sn, se_y, tn, y, error);
       crease_dawf_solver_set_cancellable (p->solver, NULL);
+      p->y_dawf_tn = ok ? p->plane_stage[CREASE_ROLE_TN].out : 0;
+      p->y_dawf_labels = ok ? p->labels_stage.out : 0;
       if (!ok)
         {
           crease_stage_invalidate (&p->dawf_stage);
