@@ -3,6 +3,7 @@
 #include "config.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "crease-error.h"
 #include "crease-regions.h"
@@ -149,6 +150,39 @@ test_edt_hand (void)
     g_assert_cmpfloat_with_epsilon (d2[8 * 11 + 8], 2.0, 1e-6);   /* border zeros at 10 */
   }
   crease_labels_free (l);
+}
+
+/* crease_percentile_pair() against crease_percentile() on copies, to the bit: random
+ * values with many repeats, negative ones, sizes 1 to 40 000, the ranges' P1 and P99 and
+ * other pairs. */
+static void
+test_percentile_pair (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (808);
+  const double pairs[][2] = { { 1, 99 }, { 5, 95 }, { 0, 100 }, { 50, 50 }, { 0.5, 37.25 } };
+
+  for (int trial = 0; trial < 300; trial++)
+    {
+      gsize n = trial < 40 ? (gsize) trial + 1 : (gsize) g_rand_int_range (rand, 1, 40000);
+      int levels = g_rand_int_range (rand, 1, 5000);
+      g_autofree float *v = g_new (float, n), *copy = g_new (float, n);
+
+      for (gsize i = 0; i < n; i++)
+        v[i] = trial % 3 == 0 ? (float) g_rand_double_range (rand, -300, 300)
+                              : (float) g_rand_int_range (rand, 0, levels) * 0.37f - 20.0f;
+      for (gsize k = 0; k < G_N_ELEMENTS (pairs); k++)
+        {
+          double lo, hi, want_lo, want_hi;
+
+          crease_percentile_pair (v, n, pairs[k][0], pairs[k][1], &lo, &hi);
+          memcpy (copy, v, n * sizeof (float));
+          want_lo = crease_percentile (copy, n, pairs[k][0]);
+          memcpy (copy, v, n * sizeof (float));
+          want_hi = crease_percentile (copy, n, pairs[k][1]);
+          g_assert_cmpmem (&lo, sizeof lo, &want_lo, sizeof want_lo);
+          g_assert_cmpmem (&hi, sizeof hi, &want_hi, sizeof want_hi);
+        }
+    }
 }
 
 static void
@@ -435,6 +469,7 @@ main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/regions/edt/hand", test_edt_hand);
+  g_test_add_func ("/regions/percentile-pair", test_percentile_pair);
   g_test_add_func ("/regions/edt/random", test_edt_random);
   g_test_add_func ("/regions/edt/real", test_edt_real);
   g_test_add_func ("/regions/percentile/hand", test_percentile);

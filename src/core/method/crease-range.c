@@ -76,8 +76,7 @@ crease_region_ranges_from (const CreaseLabels *labels, const float *tn,
       for (int y = around->y0; y <= around->y1; y++)
         for (int x = around->x0; x <= around->x1; x++)
           values[n++] = tn[(gsize) y * labels->width + x];
-      ranges->lo[r] = crease_percentile (values, n, 1.0);
-      ranges->hi[r] = crease_percentile (values, n, 99.0);
+      crease_percentile_pair (values, n, 1.0, 99.0, &ranges->lo[r], &ranges->hi[r]);
     }
   g_free (values);
 }

@@ -271,6 +271,107 @@ crease_percentile (float *values, gsize n, double p)
   return t >= 0.5 ? b - (b - a) * (1.0 - t) : a + (b - a) * t;
 }
 
+/* A key whose unsigned order is the order of the floats (-0 before +0). */
+static inline guint32
+order_key (float v)
+{
+  guint32 u;
+
+  memcpy (&u, &v, sizeof u);
+  return (u & 0x80000000u) ? ~u : u | 0x80000000u;
+}
+
+#define KEY_BUCKETS 65536
+
+/* The @ranks[k]-th smallest of @values (each < @n) into @out[k]: the values are counted
+ * by the top 16 bits of their key, and only the buckets holding a rank are gathered
+ * (in one more pass) and selected in. */
+static void
+order_statistics (const float *values, gsize n, const gsize *ranks, int n_ranks, float *out)
+{
+  g_autofree guint32 *counts = g_new0 (guint32, KEY_BUCKETS);
+  guint32 bucket[4];
+  gsize below[4], fill[4] = { 0 };
+  float *in[4] = { NULL };
+  int slot[4], n_buckets = 0;
+
+  g_assert (n_ranks <= 4);
+  for (gsize i = 0; i < n; i++)
+    counts[order_key (values[i]) >> 16]++;
+  for (int k = 0; k < n_ranks; k++)
+    {
+      gsize seen = 0;
+      guint32 b = 0;
+
+      while (seen + counts[b] <= ranks[k])
+        seen += counts[b++];
+      below[k] = seen;
+      for (slot[k] = 0; slot[k] < n_buckets && bucket[slot[k]] != b; slot[k]++)
+        ;
+      if (slot[k] == n_buckets)
+        {
+          bucket[n_buckets] = b;
+          in[n_buckets++] = g_new (float, counts[b]);
+        }
+    }
+  for (gsize i = 0; i < n; i++)
+    {
+      guint32 b = order_key (values[i]) >> 16;
+
+      for (int j = 0; j < n_buckets; j++)
+        if (bucket[j] == b)
+          in[j][fill[j]++] = values[i];
+    }
+  for (int k = 0; k < n_ranks; k++)
+    {
+      select_kth (in[slot[k]], fill[slot[k]], ranks[k] - below[k]);
+      out[k] = in[slot[k]][ranks[k] - below[k]];
+    }
+  for (int j = 0; j < n_buckets; j++)
+    g_free (in[j]);
+}
+
+/* numpy's linear rank of @p among @n: the rank below and the share of the next. */
+static gsize
+rank_of (gsize n, double p, double *t)
+{
+  double rank;
+  gsize lo;
+
+  p = CLAMP (p, 0.0, 100.0);
+  rank = p / 100.0 * (double) (n - 1);
+  lo = (gsize) floor (rank);
+  if (lo > n - 1)
+    lo = n - 1;
+  *t = rank - (double) lo;
+  return lo;
+}
+
+static double
+lerp (double a, double b, double t)
+{
+  /* numpy's _lerp, which is exact at both ends. */
+  return t >= 0.5 ? b - (b - a) * (1.0 - t) : a + (b - a) * t;
+}
+
+void
+crease_percentile_pair (const float *values, gsize n, double p_lo, double p_hi, double *lo,
+                        double *hi)
+{
+  double t[2];
+  gsize ranks[4];
+  float got[4];
+
+  g_return_if_fail (values != NULL && n > 0 && !isnan (p_lo) && !isnan (p_hi));
+  ranks[0] = rank_of (n, p_lo, &t[0]);
+  ranks[1] = MIN (ranks[0] + 1, n - 1);
+  ranks[2] = rank_of (n, p_hi, &t[1]);
+  ranks[3] = MIN (ranks[2] + 1, n - 1);
+  order_statistics (values, n, ranks, 4, got);
+  *lo = t[0] == 0.0 || ranks[0] + 1 >= n ? got[0] : lerp (got[0], got[1], t[0]);
+  *hi = t[1] == 0.0 || ranks[2] + 1 >= n ? got[2] : lerp (got[2], got[3], t[1]);
+}
+
 double
 crease_percentile_of (const double *values, gsize n, double p)
 {

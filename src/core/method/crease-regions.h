@@ -29,6 +29,11 @@ void crease_distance_transform_some (const CreaseLabels *labels, const CreaseReg
 /* Percentile @p (0..100) of @values with linear interpolation between closest ranks
  * (numpy's default). Reorders @values. @n > 0. */
 double crease_percentile (float *values, gsize n, double p);
+/* crease_percentile() at @p_lo and at @p_hi into @lo and @hi, @values left as they are:
+ * the same values (finite ones; a zero's sign may differ) from two passes over them,
+ * counting their bits, not a selection over all of them. */
+void crease_percentile_pair (const float *values, gsize n, double p_lo, double p_hi,
+                             double *lo, double *hi);
 
 /* The same, of @n doubles (timings), in single precision; @values is left as it is.
  * NaN when @n is 0. */
