@@ -97,19 +97,45 @@ face_box (const CreaseLandmarks *lm, int width, int height, cairo_rectangle_int_
   box->height = CLAMP ((int) ceil (y1 + my), box->y + 1, height) - box->y;
 }
 
-/* The bounding box of region @r on the result's grid, widened by a quarter; FALSE when
- * the region is empty. */
+/* The sheet is laid out on F_tn's frame, the result's te grid at (frame_x, frame_y) in
+ * it: its size (the te grid's for a result that gives none). */
+static void
+frame_size (const CreaseResult *r, int *width, int *height)
+{
+  *width = r->frame_width > 0 ? r->frame_width : r->width;
+  *height = r->frame_height > 0 ? r->frame_height : r->height;
+}
+
+/* The regions' boxes on the frame; FALSE without a region map. */
 static gboolean
-region_box (const CreaseLabels *labels, int r, cairo_rectangle_int_t *box)
+frame_boxes (const CreaseResult *result, CreaseBox boxes[CREASE_MAX_REGIONS])
+{
+  if (result->labels == NULL)
+    return FALSE;
+  crease_labels_boxes (result->labels, boxes, NULL);
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (!crease_box_empty (&boxes[r]))
+      {
+        boxes[r].x0 += result->frame_x;
+        boxes[r].x1 += result->frame_x;
+        boxes[r].y0 += result->frame_y;
+        boxes[r].y1 += result->frame_y;
+      }
+  return TRUE;
+}
+
+/* The bounding box of region @r on the frame, widened by a quarter; FALSE when the
+ * region is empty. */
+static gboolean
+region_box (const CreaseResult *result, int r, cairo_rectangle_int_t *box)
 {
   CreaseBox boxes[CREASE_MAX_REGIONS];
-  int x0, y0, x1, y1, mx, my;
+  int x0, y0, x1, y1, mx, my, width, height;
 
-  if (labels == NULL || r <= 0 || r >= CREASE_MAX_REGIONS)
+  if (r <= 0 || r >= CREASE_MAX_REGIONS || !frame_boxes (result, boxes)
+      || crease_box_empty (&boxes[r]))
     return FALSE;
-  crease_labels_boxes (labels, boxes, NULL);
-  if (crease_box_empty (&boxes[r]))
-    return FALSE;
+  frame_size (result, &width, &height);
   x0 = boxes[r].x0;
   y0 = boxes[r].y0;
   x1 = boxes[r].x1;
@@ -118,24 +144,23 @@ region_box (const CreaseLabels *labels, int r, cairo_rectangle_int_t *box)
   my = MAX (8, (y1 - y0) / 4);
   box->x = MAX (0, x0 - mx);
   box->y = MAX (0, y0 - my);
-  box->width = MIN (labels->width, x1 + 1 + mx) - box->x;
-  box->height = MIN (labels->height, y1 + 1 + my) - box->y;
+  box->width = MIN (width, x1 + 1 + mx) - box->x;
+  box->height = MIN (height, y1 + 1 + my) - box->y;
   return TRUE;
 }
 
 /* The regions' bounding box widened by 8 px, within @face: the difference maps are 0
  * (white) elsewhere. @face itself when no region is painted. */
 static void
-content_box (const CreaseLabels *labels, const cairo_rectangle_int_t *face,
+content_box (const CreaseResult *result, const cairo_rectangle_int_t *face,
              cairo_rectangle_int_t *box)
 {
   CreaseBox boxes[CREASE_MAX_REGIONS];
   int x0 = G_MAXINT, y0 = G_MAXINT, x1 = -1, y1 = -1;
 
   *box = *face;
-  if (labels == NULL)
+  if (!frame_boxes (result, boxes))
     return;
-  crease_labels_boxes (labels, boxes, NULL);
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)
     if (!crease_box_empty (&boxes[r]))
       {
@@ -164,29 +189,30 @@ void
 crease_export_sheet_layout (const CreaseSheet *sheet, CreaseSheetLayout *l)
 {
   const CreaseResult *result = sheet->result;
-  int gap, caption, title;
+  int gap, caption, title, width, height;
 
   memset (l, 0, sizeof *l);
-  face_box (result->landmarks_te, result->width, result->height, &l->face);
+  frame_size (result, &width, &height);
+  face_box (result->landmarks_te, width, height, &l->face);
   l->cell_width = l->face.width;
   l->cell_height = l->face.height;
   gap = (int) lround (font_px (l));
   caption = (int) lround (3.2 * font_px (l));
   title = sheet->no_title ? gap : (int) lround (3 * font_px (l));
-  l->has_zoom = region_box (result->labels, sheet->zoom_region, &l->zoom);
+  l->has_zoom = region_box (result, sheet->zoom_region, &l->zoom);
   if (l->has_zoom)
     {
       /* At least two thirds of a cell: a small region's crop is too small to see. */
-      int w = MIN (result->width, MAX (l->zoom.width, l->cell_width * 2 / 3));
-      int h = MIN (result->height, MAX (l->zoom.height, l->cell_height * 2 / 3));
+      int w = MIN (width, MAX (l->zoom.width, l->cell_width * 2 / 3));
+      int h = MIN (height, MAX (l->zoom.height, l->cell_height * 2 / 3));
 
-      l->zoom.x = CLAMP (l->zoom.x + l->zoom.width / 2 - w / 2, 0, result->width - w);
-      l->zoom.y = CLAMP (l->zoom.y + l->zoom.height / 2 - h / 2, 0, result->height - h);
+      l->zoom.x = CLAMP (l->zoom.x + l->zoom.width / 2 - w / 2, 0, width - w);
+      l->zoom.y = CLAMP (l->zoom.y + l->zoom.height / 2 - h / 2, 0, height - h);
       l->zoom.width = w;
       l->zoom.height = h;
     }
   l->columns = crease_export_sheet_has_four (result) ? 6 : 4;
-  content_box (result->labels, &l->face, &l->content);
+  content_box (result, &l->face, &l->content);
   l->n_panels = 2 * l->columns + (l->has_zoom ? l->columns - 1 : 0);
   for (int i = 0; i < l->n_panels; i++)
     {
@@ -235,6 +261,98 @@ draw_panel (cairo_t *cr, cairo_surface_t *image, const cairo_rectangle_int_t *cr
   cairo_paint (cr);
   cairo_restore (cr);
   cairo_surface_destroy (image);
+}
+
+/* What @rect's panel reads of the frame: @crop, widened by the filter's reach when it is
+ * scaled, within the @width × @height frame. */
+static void
+source_box (const cairo_rectangle_int_t *crop, const cairo_rectangle_int_t *rect, int width,
+            int height, cairo_rectangle_int_t *box)
+{
+  double scale = MIN ((double) rect->width / crop->width, (double) rect->height / crop->height);
+  int m = scale == 1 ? 0 : (int) ceil (2 / MIN (scale, 1.0)) + 2;
+
+  box->x = MAX (0, crop->x - m);
+  box->y = MAX (0, crop->y - m);
+  box->width = MIN (width, crop->x + crop->width + m) - box->x;
+  box->height = MIN (height, crop->y + crop->height + m) - box->y;
+}
+
+/* Returns (transfer full) the pixels of @box of a frame, as floats: @frame's (NULL: 0 in
+ * one channel), with @patch (nullable, as many channels) pasted at (@px, @py). */
+static CreaseImage *
+cut (const CreaseImage *frame, const CreaseImage *patch, int px, int py,
+     const cairo_rectangle_int_t *box)
+{
+  int channels = frame ? frame->channels : patch->channels;
+  CreaseImage *out = crease_image_new (box->width, box->height, channels);
+  g_autofree guint8 *row = NULL;
+  int x0, x1, y0, y1;
+
+  if (frame != NULL && crease_image_is_compact (frame))
+    row = g_malloc ((gsize) 3 * frame->width);
+  for (int y = 0; frame != NULL && y < box->height; y++)
+    for (int c = 0; c < channels; c++)
+      {
+        float *o = crease_image_plane (out, c) + (gsize) y * box->width;
+
+        if (row != NULL && c == 0)
+          crease_image_get_row (frame, box->y + y, row);
+        if (row != NULL)
+          for (int x = 0; x < box->width; x++)
+            o[x] = row[3 * (box->x + x) + c];
+        else
+          memcpy (o, crease_image_plane (frame, c) + (gsize) (box->y + y) * frame->width + box->x,
+                  (gsize) box->width * sizeof (float));
+      }
+  if (patch == NULL)
+    return out;
+  x0 = MAX (box->x, px);
+  y0 = MAX (box->y, py);
+  x1 = MIN (box->x + box->width, px + patch->width);
+  y1 = MIN (box->y + box->height, py + patch->height);
+  for (int c = 0; c < channels && x0 < x1; c++)
+    for (int y = y0; y < y1; y++)
+      memcpy (crease_image_plane (out, c) + (gsize) (y - box->y) * box->width + (x0 - box->x),
+              crease_image_plane (patch, c) + (gsize) (y - py) * patch->width + (x0 - px),
+              (gsize) (x1 - x0) * sizeof (float));
+  return out;
+}
+
+/* @image cut to @crop of the frame and fitted into @rect: one of the result's te-grid
+ * images (RGB pasted into F_tn, a difference map, @heat, into 0), or with a NULL
+ * @result a photo, its own frame. Only what the panel shows is converted. */
+static void
+draw_cut (cairo_t *cr, const CreaseResult *result, const CreaseImage *image, gboolean heat,
+          double scale, const cairo_rectangle_int_t *crop, const cairo_rectangle_int_t *rect)
+{
+  g_autoptr (CreaseImage) part = NULL;
+  cairo_rectangle_int_t box, in;
+  int width = image->width, height = image->height;
+
+  if (result != NULL)
+    frame_size (result, &width, &height);
+  source_box (crop, rect, width, height, &box);
+  if (result == NULL)
+    part = cut (image, NULL, 0, 0, &box);
+  else
+    part = cut (heat ? NULL : result->target, image, result->frame_x, result->frame_y, &box);
+  in = (cairo_rectangle_int_t) { crop->x - box.x, crop->y - box.y, crop->width, crop->height };
+  draw_panel (cr, heat ? crease_surface_heat (part, scale) : surface_from_image (part), &in, rect);
+}
+
+static void
+draw_image (cairo_t *cr, const CreaseResult *result, const CreaseImage *image,
+            const cairo_rectangle_int_t *crop, const cairo_rectangle_int_t *rect)
+{
+  draw_cut (cr, result, image, FALSE, 0, crop, rect);
+}
+
+static void
+draw_heat (cairo_t *cr, const CreaseResult *result, const CreaseImage *plane, double scale,
+           const cairo_rectangle_int_t *crop, const cairo_rectangle_int_t *rect)
+{
+  draw_cut (cr, result, plane, TRUE, scale, crop, rect);
 }
 
 static void
@@ -301,12 +419,14 @@ masked (const CreaseImage *plane, const CreaseLabels *labels)
   return out;
 }
 
-/* The 99th percentile of |D_src| over the regions, at least 1 grey level. */
+/* The 99th percentile of |D_src| over the regions, at least 1 grey level; without a
+ * region map, over the frame (@outside more pixels of 0 around the te grid). */
 static double
-region_scale (const CreaseImage *plane, const CreaseLabels *labels)
+region_scale (const CreaseImage *plane, const CreaseLabels *labels, gsize outside)
 {
   g_autoptr (GArray) values = g_array_new (FALSE, FALSE, sizeof (float));
   double scale;
+  gsize k;
 
   for (gsize i = 0; i < crease_image_n_pixels (plane); i++)
     if (labels == NULL || labels->data[i] != 0)
@@ -315,10 +435,13 @@ region_scale (const CreaseImage *plane, const CreaseLabels *labels)
 
         g_array_append_val (values, v);
       }
-  if (values->len == 0)
+  if (labels != NULL)
+    outside = 0;
+  if (values->len + outside == 0)
     return 1;
   g_array_sort (values, (GCompareFunc) compare_floats);
-  scale = g_array_index (values, float, (guint) floor (0.99 * (values->len - 1)));
+  k = (gsize) floor (0.99 * (values->len + outside - 1));
+  scale = k < outside ? 0 : g_array_index (values, float, k - outside);
   return MAX (1.0, scale);
 }
 
@@ -413,7 +536,7 @@ draw_four (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l,
   const CreaseResult *result = sheet->result;
   gboolean folds = result->detail == CREASE_DETAIL_FOLDS;
 
-  draw_panel (cr, crease_surface_heat (d_src, scale), &l->content, &l->panel[6]);
+  draw_heat (cr, result, d_src, scale, &l->content, &l->panel[6]);
   caption (cr, l, 6, cord_caption (_("D_src, in the regions"), NULL, NULL, NULL));
   draw_colour_bar (cr, l, &l->panel[7], scale);
   for (int m = 0; m < CREASE_N_MAPPINGS; m++)
@@ -425,13 +548,13 @@ draw_four (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l,
       g_autofree char *d_title = g_strdup_printf (_("D_syn (%s)"), name);
 
       crease_result_method (result, crease_mappings[m], &rgb, &d_syn, &cord, &cord0);
-      draw_panel (cr, surface_from_image (rgb), &l->face, &l->panel[2 + m]);
-      draw_panel (cr, crease_surface_heat (d_syn, scale), &l->content, &l->panel[8 + m]);
+      draw_image (cr, result, rgb, &l->face, &l->panel[2 + m]);
+      draw_heat (cr, result, d_syn, scale, &l->content, &l->panel[8 + m]);
       caption (cr, l, 2 + m, cord_caption (name, cord, cord0, mapped));
       caption (cr, l, 8 + m, cord_caption (d_title, cord, cord0, mapped));
       if (l->has_zoom)
         {
-          draw_panel (cr, surface_from_image (rgb), &l->zoom, &l->panel[13 + m]);
+          draw_image (cr, result, rgb, &l->zoom, &l->panel[13 + m]);
           caption (cr, l, 13 + m, g_strdup_printf (_("<b>%s</b>, region %d: CorD %.4f"), name,
                                                    sheet->zoom_region,
                                                    cord->region[sheet->zoom_region]));
@@ -441,7 +564,7 @@ draw_four (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l,
     {
       g_autofree char *zoom_title = g_strdup_printf (_("Region %d at 100 %%"), sheet->zoom_region);
 
-      draw_panel (cr, surface_from_image (sheet->target_neutral), &l->zoom, &l->panel[12]);
+      draw_image (cr, NULL, sheet->target_neutral, &l->zoom, &l->panel[12]);
       caption (cr, l, 12, cord_caption (zoom_title, NULL, NULL, NULL));
     }
 }
@@ -452,7 +575,9 @@ crease_export_sheet_title (const CreaseSheet *sheet)
   const CreaseResult *r = sheet->result;
   const char *detail = crease_detail_mode_name (r->detail);
   g_autofree char *how = NULL;
+  int width, height;
 
+  frame_size (r, &width, &height);
   /* Translators: how the sheet's results were made, in its title line: the geometry
    * (DaWF, Tent or Motion) and the detail mapped (folds or all), as --geometry and
    * --detail name them. */
@@ -462,9 +587,9 @@ crease_export_sheet_title (const CreaseSheet *sheet)
         : g_strdup_printf (_("detail %s"), detail);
   if (crease_export_sheet_has_four (r))
     return g_strdup_printf (_("<b>Crease</b>: ERI, VTC, MD and DaWF on a %d×%d target (%s); "
-                              "the face at full resolution"), r->width, r->height, how);
+                              "the face at full resolution"), width, height, how);
   return g_strdup_printf (_("<b>Crease</b>: DaWF and ERI on a %d×%d target (%s); the face at "
-                            "full resolution"), r->width, r->height, how);
+                            "full resolution"), width, height, how);
 }
 
 static void
@@ -474,12 +599,16 @@ draw_sheet (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l)
   const CreaseImage *se = sheet->source_expression;
   cairo_rectangle_int_t se_box;
   g_autoptr (CreaseImage) d_src = masked (result->d_src, result->labels);
-  double scale = region_scale (result->d_src, result->labels);
+  int frame_w, frame_h;
+  double scale;
   g_autofree char *title = NULL;
   g_autofree char *zoom_title = NULL;
   const CreaseCord *mapped_dawf, *mapped_eri;
   gboolean folds;
 
+  frame_size (result, &frame_w, &frame_h);
+  scale = region_scale (result->d_src, result->labels,
+                        (gsize) frame_w * frame_h - crease_image_n_pixels (result->d_src));
   face_box (sheet->source_landmarks, se->width, se->height, &se_box);
   fit_shape (&se_box, l->cell_width, l->cell_height, se->width, se->height);
   cairo_set_source_rgb (cr, 1, 1, 1);
@@ -492,22 +621,22 @@ draw_sheet (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l)
     }
   if (l->columns == 6)
     {
-      draw_panel (cr, surface_from_image (se), &se_box, &l->panel[0]);
-      draw_panel (cr, surface_from_image (sheet->target_neutral), &l->face, &l->panel[1]);
+      draw_image (cr, NULL, se, &se_box, &l->panel[0]);
+      draw_image (cr, NULL, sheet->target_neutral, &l->face, &l->panel[1]);
       caption (cr, l, 0, cord_caption (_("Source expression"), NULL, NULL, NULL));
       caption (cr, l, 1, cord_caption (_("Target neutral"), NULL, NULL, NULL));
       draw_four (cr, sheet, l, d_src, scale);
       return;
     }
 
-  draw_panel (cr, surface_from_image (se), &se_box, &l->panel[0]);
-  draw_panel (cr, surface_from_image (sheet->target_neutral), &l->face, &l->panel[1]);
-  draw_panel (cr, surface_from_image (result->dawf), &l->face, &l->panel[2]);
-  draw_panel (cr, surface_from_image (result->eri), &l->face, &l->panel[3]);
+  draw_image (cr, NULL, se, &se_box, &l->panel[0]);
+  draw_image (cr, NULL, sheet->target_neutral, &l->face, &l->panel[1]);
+  draw_image (cr, result, result->dawf, &l->face, &l->panel[2]);
+  draw_image (cr, result, result->eri, &l->face, &l->panel[3]);
   /* One scale for all three maps: the synthesised ones compare with the source's. */
-  draw_panel (cr, crease_surface_heat (d_src, scale), &l->content, &l->panel[4]);
-  draw_panel (cr, crease_surface_heat (result->d_syn_dawf, scale), &l->content, &l->panel[5]);
-  draw_panel (cr, crease_surface_heat (result->d_syn_eri, scale), &l->content, &l->panel[6]);
+  draw_heat (cr, result, d_src, scale, &l->content, &l->panel[4]);
+  draw_heat (cr, result, result->d_syn_dawf, scale, &l->content, &l->panel[5]);
+  draw_heat (cr, result, result->d_syn_eri, scale, &l->content, &l->panel[6]);
   draw_colour_bar (cr, l, &l->panel[7], scale);
 
   folds = result->detail == CREASE_DETAIL_FOLDS;
@@ -526,57 +655,15 @@ draw_sheet (cairo_t *cr, const CreaseSheet *sheet, const CreaseSheetLayout *l)
                                    mapped_eri));
   if (!l->has_zoom)
     return;
-  draw_panel (cr, surface_from_image (sheet->target_neutral), &l->zoom, &l->panel[8]);
-  draw_panel (cr, surface_from_image (result->dawf), &l->zoom, &l->panel[9]);
-  draw_panel (cr, surface_from_image (result->eri), &l->zoom, &l->panel[10]);
+  draw_image (cr, NULL, sheet->target_neutral, &l->zoom, &l->panel[8]);
+  draw_image (cr, result, result->dawf, &l->zoom, &l->panel[9]);
+  draw_image (cr, result, result->eri, &l->zoom, &l->panel[10]);
   zoom_title = g_strdup_printf (_("Region %d at 100 %%"), sheet->zoom_region);
   caption (cr, l, 8, cord_caption (zoom_title, NULL, NULL, NULL));
   caption (cr, l, 9, g_strdup_printf (_("<b>DaWF</b>, region %d: CorD %.4f"), sheet->zoom_region,
                                       result->cord_dawf.region[sheet->zoom_region]));
   caption (cr, l, 10, g_strdup_printf (_("<b>ERI</b>, region %d: CorD %.4f"), sheet->zoom_region,
                                        result->cord_eri.region[sheet->zoom_region]));
-}
-
-/* The sheet is laid out on the whole target frame: a shallow copy of @r whose te-grid
- * images (the face box) are pasted back into F_tn. Free with whole_result_free(). */
-static CreaseResult *
-whole_result (const CreaseResult *r)
-{
-  CreaseResult *w = g_new (CreaseResult, 1);
-
-  *w = *r;
-  w->dawf = r->dawf ? crease_result_paste (r, r->dawf) : NULL;
-  w->eri = r->eri ? crease_result_paste (r, r->eri) : NULL;
-  w->warp = r->warp ? crease_result_paste (r, r->warp) : NULL;
-  w->d_src = r->d_src ? crease_result_paste (r, r->d_src) : NULL;
-  w->d_syn_dawf = r->d_syn_dawf ? crease_result_paste (r, r->d_syn_dawf) : NULL;
-  w->d_syn_eri = r->d_syn_eri ? crease_result_paste (r, r->d_syn_eri) : NULL;
-  w->vtc = r->vtc ? crease_result_paste (r, r->vtc) : NULL;
-  w->md = r->md ? crease_result_paste (r, r->md) : NULL;
-  w->d_syn_vtc = r->d_syn_vtc ? crease_result_paste (r, r->d_syn_vtc) : NULL;
-  w->d_syn_md = r->d_syn_md ? crease_result_paste (r, r->d_syn_md) : NULL;
-  w->labels = r->labels ? crease_result_paste_labels (r) : NULL;
-  w->width = r->frame_width;
-  w->height = r->frame_height;
-  w->frame_x = w->frame_y = 0;
-  return w;
-}
-
-static void
-whole_result_free (CreaseResult *w)
-{
-  g_clear_pointer (&w->dawf, crease_image_unref);
-  g_clear_pointer (&w->eri, crease_image_unref);
-  g_clear_pointer (&w->warp, crease_image_unref);
-  g_clear_pointer (&w->d_src, crease_image_unref);
-  g_clear_pointer (&w->d_syn_dawf, crease_image_unref);
-  g_clear_pointer (&w->d_syn_eri, crease_image_unref);
-  g_clear_pointer (&w->vtc, crease_image_unref);
-  g_clear_pointer (&w->md, crease_image_unref);
-  g_clear_pointer (&w->d_syn_vtc, crease_image_unref);
-  g_clear_pointer (&w->d_syn_md, crease_image_unref);
-  g_clear_pointer (&w->labels, crease_labels_free);
-  g_free (w);
 }
 
 cairo_surface_t *
@@ -586,19 +673,14 @@ crease_export_sheet_render (const CreaseSheet *sheet, GError **error)
   cairo_surface_t *surface;
   cairo_t *cr;
 
-  CreaseSheet whole;
-
   g_return_val_if_fail (sheet != NULL, NULL);
   if (!sheet_complete (sheet, error))
     return NULL;
-  whole = *sheet;
-  whole.result = whole_result (sheet->result);
-  crease_export_sheet_layout (&whole, &l);
+  crease_export_sheet_layout (sheet, &l);
   surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, l.width, l.height);
   cr = cairo_create (surface);
-  draw_sheet (cr, &whole, &l);
+  draw_sheet (cr, sheet, &l);
   cairo_destroy (cr);
-  whole_result_free ((CreaseResult *) whole.result);
   cairo_surface_flush (surface);
   return surface;
 }
@@ -680,13 +762,7 @@ crease_export_sheet (const CreaseSheet *sheet, const char *path, GError **error)
       cairo_surface_destroy (png);
     }
   else
-    {
-      CreaseSheet whole = *sheet;
-
-      whole.result = whole_result (sheet->result);
-      status = render_vector (&whole, format == CREASE_SHEET_PDF, bytes);
-      whole_result_free ((CreaseResult *) whole.result);
-    }
+    status = render_vector (sheet, format == CREASE_SHEET_PDF, bytes);
   if (status != CAIRO_STATUS_SUCCESS)
     {
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED, _("Cannot make the sheet %s: %s"),

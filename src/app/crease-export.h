@@ -33,10 +33,11 @@ typedef struct {
 typedef struct {
   int width, height;                          /* the sheet, in image pixels */
   int cell_width, cell_height;                /* the face box's size */
-  cairo_rectangle_int_t face;                 /* on the result's grid */
+  cairo_rectangle_int_t face;                 /* on F_tn's frame (the result's te grid at
+                                               * frame_x, frame_y in it) */
   cairo_rectangle_int_t content;              /* the regions' box in it: the difference maps' crop */
   gboolean has_zoom;
-  cairo_rectangle_int_t zoom;                 /* the zoom region's box, on the result's grid */
+  cairo_rectangle_int_t zoom;                 /* the zoom region's box, on the frame */
   int columns;                                /* 4, or 6 with all four methods */
   int n_panels;                               /* 2 × columns, + columns − 1 with the zoom row */
   cairo_rectangle_int_t panel[CREASE_SHEET_N_PANELS];   /* row by row; 7: the colour bar */
@@ -58,7 +59,9 @@ void crease_export_sheet_layout (const CreaseSheet *sheet, CreaseSheetLayout *la
 /* By @path's extension (.png, .pdf, .svg, any case). */
 CreaseSheetFormat crease_export_sheet_format (const char *path);
 
-/* Returns (transfer full) the sheet as an ARGB32 image surface, or NULL with
+/* Each panel converts only the pixels it shows (the te grid's images pasted into F_tn
+ * there), so that a sheet costs what the face costs, whatever the frame's size.
+ * Returns (transfer full) the sheet as an ARGB32 image surface, or NULL with
  * CREASE_ERROR_FAILED when the result lacks a DaWF or ERI result or its difference maps
  * (a drag preview), or a photo is NULL. */
 cairo_surface_t *crease_export_sheet_render (const CreaseSheet *sheet, GError **error);

@@ -638,6 +638,155 @@ test_sheet_difference_cropped (Fixture *f, gconstpointer data)
   cairo_surface_destroy (png);
 }
 
+/* The te-grid images of @r, by address. */
+static void
+images_of (CreaseResult *r, CreaseImage **images[10])
+{
+  CreaseImage **list[10] = { &r->warp, &r->dawf, &r->eri, &r->vtc, &r->md, &r->d_src,
+                             &r->d_syn_dawf, &r->d_syn_eri, &r->d_syn_vtc, &r->d_syn_md };
+
+  memcpy (images, list, sizeof list);
+}
+
+/* An image whose every pixel tells where it is: a misplaced cut shows. */
+static CreaseImage *
+pattern (int width, int height, int channels, int seed, float offset)
+{
+  CreaseImage *image = crease_image_new (width, height, channels);
+
+  for (int c = 0; c < channels; c++)
+    for (int y = 0; y < height; y++)
+      for (int x = 0; x < width; x++)
+        crease_image_plane (image, c)[(gsize) y * width + x]
+          = (float) ((x * (3 + c) + y * (7 + seed) + 40 * c + 29 * seed) % 200) + offset;
+  return image;
+}
+
+#define FRAME_W 300
+#define FRAME_H 240
+#define TE_X 97
+#define TE_Y 71
+
+/* A result on a W × H te grid at (TE_X, TE_Y) of a FRAME_W × FRAME_H target, its face
+ * box reaching past the te grid, a zoom region, four methods when @four. */
+static CreaseResult *
+padded_result (gboolean four)
+{
+  CreaseResult *r = make_result ();
+  CreaseImage **images[10];
+
+  images_of (r, images);
+  r->frame_x = TE_X;
+  r->frame_y = TE_Y;
+  r->frame_width = FRAME_W;
+  r->frame_height = FRAME_H;
+  g_clear_pointer (&r->target, crease_image_unref);
+  r->target = pattern (FRAME_W, FRAME_H, 3, 0, 20);
+  for (int i = 0; i < 10; i++)
+    g_clear_pointer (images[i], crease_image_unref);
+  r->warp = pattern (W, H, 3, 1, 0);
+  r->dawf = pattern (W, H, 3, 2, 0);
+  r->eri = pattern (W, H, 3, 3, 0);
+  r->d_src = pattern (W, H, 1, 4, -100);
+  r->d_syn_dawf = pattern (W, H, 1, 5, -100);
+  r->d_syn_eri = pattern (W, H, 1, 6, -100);
+  if (four)
+    {
+      r->vtc = pattern (W, H, 3, 7, 0);
+      r->md = pattern (W, H, 3, 8, 0);
+      r->d_syn_vtc = pattern (W, H, 1, 9, -100);
+      r->d_syn_md = pattern (W, H, 1, 10, -100);
+      r->methods |= CREASE_METHOD_VTC | CREASE_METHOD_MD;
+    }
+  r->labels = crease_labels_new (W, H);
+  for (int y = 5; y < H - 5; y++)
+    for (int x = 10; x < W; x++)
+      r->labels->data[y * W + x] = (x >= 60 && x < 75 && y >= 40 && y < 52) ? 2 : 1;
+  r->landmarks_te = crease_landmarks_new (CREASE_N_IBUG);
+  for (int i = 0; i < CREASE_N_IBUG; i++)
+    r->landmarks_te->points[i] = i % 2 ? (CreasePoint) { TE_X - 6, TE_Y + 4 }
+                                       : (CreasePoint) { TE_X + 80, TE_Y + 70 };
+  return r;
+}
+
+/* The same result laid on the whole frame (its te grid is F_tn), as the sheet once made
+ * it before cutting its panels. */
+static CreaseResult *
+whole_of (const CreaseResult *p)
+{
+  CreaseResult *w = crease_result_share (p);
+  CreaseImage **images[10];
+
+  images_of (w, images);
+  for (int i = 0; i < 10; i++)
+    if (*images[i] != NULL)
+      {
+        CreaseImage *pasted = crease_result_paste (p, *images[i]);
+
+        crease_image_unref (*images[i]);
+        *images[i] = pasted;
+      }
+  crease_labels_free (w->labels);
+  w->labels = crease_result_paste_labels (p);
+  w->width = FRAME_W;
+  w->height = FRAME_H;
+  w->frame_x = w->frame_y = 0;
+  return w;
+}
+
+/* A sheet cut from a te grid inside a larger frame is the sheet of the same result laid
+ * on the whole frame, to the byte: every panel (the face box crossing the te grid's edge,
+ * the difference maps, the zoom row, the source expression scaled into its cell) reads
+ * the same pixels. */
+static void
+test_sheet_frame_cut (void)
+{
+  for (int four = 0; four < 2; four++)
+    {
+      g_autoptr (CreaseResult) padded = padded_result (four);
+      g_autoptr (CreaseResult) whole = whole_of (padded);
+      g_autoptr (CreaseImage) se = pattern (400, 330, 3, 11, 30);
+      g_autoptr (CreaseLandmarks) se_lm = crease_landmarks_new (CREASE_N_IBUG);
+      CreaseSheet a = make_sheet (padded, se, padded->target), b;
+      g_autoptr (GError) error = NULL;
+      cairo_surface_t *sa, *sb;
+      CreaseSheetLayout la;
+      gsize differ = 0;
+
+      for (int i = 0; i < CREASE_N_IBUG; i++)
+        se_lm->points[i] = i % 2 ? (CreasePoint) { 181, 160 } : (CreasePoint) { 247, 221 };
+      a.source_landmarks = se_lm;
+      a.zoom_region = 2;
+      b = a;
+      b.result = whole;
+      crease_export_sheet_layout (&a, &la);
+      g_assert_cmpint (la.columns, ==, four ? 6 : 4);
+      g_assert_true (la.has_zoom);
+      g_assert_cmpint (la.face.x, <, TE_X);   /* the face box reaches past the te grid */
+      g_assert_cmpint (la.face.y, <, TE_Y);
+      sa = crease_export_sheet_render (&a, &error);
+      g_assert_no_error (error);
+      sb = crease_export_sheet_render (&b, &error);
+      g_assert_no_error (error);
+      g_assert_cmpint (cairo_image_surface_get_width (sa), ==, cairo_image_surface_get_width (sb));
+      g_assert_cmpint (cairo_image_surface_get_height (sa), ==, cairo_image_surface_get_height (sb));
+      for (int y = 0; y < cairo_image_surface_get_height (sa); y++)
+        for (int x = 0; x < cairo_image_surface_get_width (sa); x++)
+          {
+            int r1, g1, b1, r2, g2, b2;
+
+            pixel_at (sa, x, y, &r1, &g1, &b1);
+            pixel_at (sb, x, y, &r2, &g2, &b2);
+            differ += r1 != r2 || g1 != g2 || b1 != b2;
+          }
+      g_test_message ("%s: %d x %d sheet, %" G_GSIZE_FORMAT " pixels differ", four ? "four" : "two",
+                      cairo_image_surface_get_width (sa), cairo_image_surface_get_height (sa), differ);
+      g_assert_cmpuint (differ, ==, 0);
+      cairo_surface_destroy (sa);
+      cairo_surface_destroy (sb);
+    }
+}
+
 static void
 add_sheet_test (const char *path, void (*test) (Fixture *f, gconstpointer data))
 {
@@ -655,6 +804,7 @@ main (int argc, char **argv)
   add_sheet_test ("/export/sheet-face-box-and-zoom", test_sheet_face_box_and_zoom);
   add_sheet_test ("/export/sheet-pdf-svg", test_sheet_pdf_svg);
   add_sheet_test ("/export/sheet-title", test_sheet_title);
+  g_test_add_func ("/export/sheet-frame-cut", test_sheet_frame_cut);
   g_test_add_func ("/export/sheet-needs-complete-result", test_sheet_needs_complete_result);
   g_test_add_func ("/export/sheet-written-atomically", test_sheet_written_atomically);
   g_test_add_func ("/export/result-and-report", test_result_and_report);
