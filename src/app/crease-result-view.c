@@ -15,7 +15,9 @@ struct _CreaseResultView {
   char *description;
   gboolean overlay_visible;
   double overlay_opacity;
-  CreaseTextures fresh;     /* what came with the last reply */
+  gboolean has_result;
+  CreaseTextures fresh;     /* the textures that are of the result shown */
+  CreaseResultMode drawn_mode;   /* of the picture on screen */
   char *stale;              /* why the picture no longer matches the document, or NULL */
   double heat_scale;        /* of the heat maps shown */
   GdkTexture *mapped[CREASE_N_MAPPINGS], *d_syn[CREASE_N_MAPPINGS];   /* crease_mappings */
@@ -70,10 +72,19 @@ d_syn_of (CreaseResultView *self, CreaseMethods method)
   return k < 0 ? NULL : self->d_syn[k];
 }
 
+static void describe (CreaseResultView *self);
+
+/* The pictures of the mode, or nothing while one of them is not of the result shown (a
+ * view made on the worker when shown): the last pictures and their caption stay until it
+ * comes, never an older result's picture. */
 static void
 show (CreaseResultView *self)
 {
   GdkTexture *a = NULL, *b = NULL;
+  CreaseTextures shown = crease_result_view_needs_now (self) & ~CREASE_TEXTURE_LABELS;
+
+  if (self->frame == NULL && self->has_result && (shown & ~self->fresh) != 0)
+    return;
 
   switch (self->mode)
     {
@@ -104,6 +115,8 @@ show (CreaseResultView *self)
       a = self->frame;
       b = NULL;
     }
+  self->drawn_mode = self->mode;
+  describe (self);
   crease_canvas_set_texture (self->canvas, a);
   crease_canvas_set_split (self->canvas, a ? b : NULL);
   crease_canvas_set_overlay (self->canvas,
@@ -131,7 +144,7 @@ gboolean
 crease_result_view_mouth_shown (CreaseResultView *self)
 {
   return self->mouth_visible && self->mouth_tint != NULL && self->stale == NULL
-         && self->warp != NULL && self->frame == NULL && self->mode != CREASE_RESULT_DIFFERENCE;
+         && self->has_result && self->frame == NULL && self->mode != CREASE_RESULT_DIFFERENCE;
 }
 
 static void
@@ -328,11 +341,11 @@ draw_caption (CreaseCanvas *canvas, cairo_t *cr, gpointer data)
   PangoLayout *layout;
   int w, h;
 
-  if (self->warp == NULL)
+  if (!self->has_result)
     return;
   if (crease_result_view_mouth_shown (self))
     draw_mouth (self, canvas, cr);
-  if (self->mode == CREASE_RESULT_DIFFERENCE && self->d_src != NULL && self->heat_scale > 0)
+  if (self->drawn_mode == CREASE_RESULT_DIFFERENCE && self->d_src != NULL && self->heat_scale > 0)
     draw_colour_bar (self, canvas, cr);
   if (self->stale != NULL)
     draw_stale (self, canvas, cr);
@@ -382,6 +395,7 @@ crease_result_view_clear (CreaseResultView *self)
   g_clear_pointer (&self->mouth_tint, cairo_surface_destroy);
   g_array_set_size (self->mouth_edges, 0);
   self->fresh = 0;
+  self->has_result = FALSE;
   show (self);
 }
 
@@ -416,31 +430,30 @@ crease_result_view_get_stale (CreaseResultView *self)
 }
 
 static void
-take_one (GdkTexture **slot, GdkTexture **from, CreaseTextures bit, CreaseTextures *fresh)
+take_one (GdkTexture **slot, GdkTexture **from)
 {
   if (*from == NULL)
     return;
   g_clear_object (slot);
   *slot = g_steal_pointer (from);
-  *fresh |= bit;
 }
 
 void
 crease_result_view_take (CreaseResultView *self, CreaseWorkerReply *reply)
 {
-  self->fresh = 0;
+  /* A new result: the textures it lacks are an older result's until made for it. */
+  self->fresh = reply->textures_only ? self->fresh | reply->textures : reply->textures;
+  self->has_result = TRUE;
   for (int k = 0; k < CREASE_N_MAPPINGS; k++)
     {
-      take_one (&self->mapped[k], &reply->mapped[k], crease_texture_rgb (crease_mappings[k]),
-                &self->fresh);
-      take_one (&self->d_syn[k], &reply->d_syn[k], crease_texture_d_syn (crease_mappings[k]),
-                &self->fresh);
+      take_one (&self->mapped[k], &reply->mapped[k]);
+      take_one (&self->d_syn[k], &reply->d_syn[k]);
     }
-  take_one (&self->warp, &reply->warp, CREASE_TEXTURE_WARP, &self->fresh);
+  take_one (&self->warp, &reply->warp);
   if (reply->d_src != NULL)
     self->heat_scale = reply->heat_scale;
-  take_one (&self->d_src, &reply->d_src, CREASE_TEXTURE_HEAT, &self->fresh);
-  take_one (&self->labels, &reply->labels, CREASE_TEXTURE_LABELS, &self->fresh);
+  take_one (&self->d_src, &reply->d_src);
+  take_one (&self->labels, &reply->labels);
   show (self);
 }
 
@@ -539,42 +552,23 @@ crease_result_view_needs_now (CreaseResultView *self)
   return t;
 }
 
-CreaseTextures
-crease_result_view_needs (CreaseResultView *self)
-{
-  CreaseTextures t = CREASE_TEXTURE_WARP;
-
-  switch (self->mode)
-    {
-    case CREASE_RESULT_FIRST:
-    case CREASE_RESULT_SECOND:
-      /* Both of the pair, so that the flip key shows the other at once. */
-    case CREASE_RESULT_SPLIT:
-      t |= crease_texture_rgb (self->pair[0]) | crease_texture_rgb (self->pair[1]);
-      break;
-    case CREASE_RESULT_DIFFERENCE:
-      t |= CREASE_TEXTURE_HEAT | crease_texture_d_syn (self->pair[0])
-           | crease_texture_d_syn (self->pair[1]);
-      break;
-    case CREASE_RESULT_WARP:
-    default:
-      break;
-    }
-  if (self->overlay_visible)
-    t |= CREASE_TEXTURE_LABELS;
-  return t;
-}
-
 gboolean
 crease_result_view_complete (CreaseResultView *self)
 {
-  CreaseTextures need = crease_result_view_needs (self);
+  CreaseTextures need = crease_result_view_needs_now (self);
 
   return (self->fresh & need) == need;
 }
 
 const char *
 crease_result_view_describe (CreaseResultView *self)
+{
+  return self->description ? self->description : "";
+}
+
+/* What the pictures about to be drawn show. */
+static void
+describe (CreaseResultView *self)
 {
   const char *a = crease_method_label (method_at (self, 0));
   const char *b = crease_method_label (method_at (self, 1));
@@ -602,5 +596,4 @@ crease_result_view_describe (CreaseResultView *self)
       self->description = g_strdup ("");
       break;
     }
-  return self->description;
 }

@@ -22,8 +22,8 @@ typedef struct _CreaseResultView CreaseResultView;
 CreaseResultView *crease_result_view_new (CreaseCanvas *canvas);
 void crease_result_view_free (CreaseResultView *view);
 
-/* Takes the textures of @reply (leaves the rest). Textures the reply lacks keep their
- * last value, so a mode whose texture was not asked for still shows something. */
+/* Takes the textures of @reply (leaves the rest). A mode whose textures are not of the
+ * result shown (they were not asked for) keeps the pictures on screen until they come. */
 void crease_result_view_take (CreaseResultView *view, CreaseWorkerReply *reply);
 void crease_result_view_clear (CreaseResultView *view);
 /* Marks the picture out of date (dimmed, with @reason, nullable: current again). */
@@ -58,14 +58,13 @@ gboolean crease_result_view_mouth_shown (CreaseResultView *view);
 void crease_result_view_set_frame (CreaseResultView *view, GdkTexture *frame);
 gboolean crease_result_view_frame_shown (CreaseResultView *view);
 
-/* The textures the current mode shows, for the next worker request. */
-CreaseTextures crease_result_view_needs (CreaseResultView *view);
-/* Only what is on screen now: a drag preview needs no more. */
+/* The textures on screen in the current mode: all a run or crease_worker_show() makes. */
 CreaseTextures crease_result_view_needs_now (CreaseResultView *view);
 CreaseMethods crease_result_view_shown_methods (CreaseResultView *view);
-/* TRUE when the textures the current mode needs came with the last reply. */
+/* TRUE when the textures the current mode needs are of the result shown. */
 gboolean crease_result_view_complete (CreaseResultView *view);
-/* A short description of what is shown, e.g. "DaWF | ERI"; valid until the next call. */
+/* A short description of what is on screen, e.g. "DaWF | ERI": of the mode whose
+ * pictures are drawn (a mode whose textures are being made is said once they come). */
 const char *crease_result_view_describe (CreaseResultView *view);
 
 CreaseResultMode crease_result_mode_from_string (const char *name);

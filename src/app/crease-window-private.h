@@ -50,6 +50,8 @@ struct _CreaseWindow {
   guint64 opened;                 /* the request made as photos came: no edit to time */
   guint64 answered;               /* ... of the last answer, a result or a refusal */
   guint64 shown;                  /* ... of the result on screen */
+  int shown_reduction;            /* ... the reduction it was made at */
+  CreaseTextures shown_asked;     /* textures asked for it since (crease_worker_show()) */
   gboolean busy;                  /* answered < submitted */
   int preview_reduction;          /* 0: chosen from the result view's zoom */
   gboolean fold_shown;
@@ -58,6 +60,7 @@ struct _CreaseWindow {
   guint64 rest_after;             /* a release's run of what is shown: the rest follows it */
   guint64 rest_generation;        /* ... the run of the rest, timed from @rest_since_us */
   gint64 rest_since_us;
+  guint64 last_run;               /* the last run request (not crease_worker_show()'s) */
   gsize painted_hint;             /* a painted pixel of the map, as found last */
   gboolean aligned;               /* photos on one grid: runs without landmarks (doc/algorithm.md §8) */
   gconstpointer sources_checked[2];   /* the source photos whose roles were checked */
@@ -84,6 +87,8 @@ void _crease_window_hide_message (CreaseWindow *window);
 void _crease_window_show_state_message (CreaseWindow *window, const char *text, gboolean error,
                                         CreaseMessageKind kind);
 void _crease_window_mark_stale (CreaseWindow *window, const char *reason);
+/* Has the textures of the view on screen made when the result shown lacks them. */
+void _crease_window_show_views (CreaseWindow *window);
 gboolean _crease_window_check_inputs (CreaseWindow *window, const CreaseInputs *in);
 
 /* In crease-window-outside.c: called with what was asked once the user chose to read the

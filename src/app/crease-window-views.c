@@ -23,6 +23,7 @@ static void
 action_flip (GtkWidget *widget, const char *name, GVariant *param)
 {
   crease_result_view_flip (CREASE_WINDOW (widget)->result_view);
+  _crease_window_show_views (CREASE_WINDOW (widget));
 }
 
 /* win.brush-mode (s: "paint", "erase", "fill"): the brush tool in that mode. */

@@ -175,9 +175,11 @@ submit_run (CreaseWindow *self, CreaseMethods methods, CreaseRunFlags flags,
   if (self->aligned)
     for (int r = 0; r < 3; r++)
       run.landmarks[r] = NULL;
+  crease_worker_set_on_screen (self->worker, textures);
   self->submitted = crease_worker_submit (self->worker, &run, methods, flags,
                                          preview_reduction (self), textures);
   self->previewed = (flags & CREASE_RUN_PREVIEW) != 0;
+  self->last_run = self->submitted;
   self->rest_after = 0;
   set_busy (self);
 }
@@ -189,12 +191,13 @@ schedule_run (CreaseWindow *self, gboolean may_preview)
 {
   gboolean preview = may_preview && crease_document_in_group (self->doc);
 
-  /* A preview computes and shows only what is on screen; the exact run everything. */
+  /* Textures only for what is on screen: another view's come when it is shown. A preview
+   * computes only the methods on screen; the exact run every one. */
   if (preview)
     submit_run (self, crease_result_view_shown_methods (self->result_view), CREASE_RUN_PREVIEW,
                 crease_result_view_needs_now (self->result_view));
   else
-    submit_run (self, ALL_METHODS, CREASE_RUN_EXACT, crease_result_view_needs (self->result_view));
+    submit_run (self, ALL_METHODS, CREASE_RUN_EXACT, crease_result_view_needs_now (self->result_view));
 }
 
 /* The end of a drag or stroke: first the exact result of what is on screen, then, as soon
@@ -217,6 +220,31 @@ schedule_release (CreaseWindow *self)
   submit_run (self, shown, CREASE_RUN_EXACT, crease_result_view_needs_now (self->result_view));
   if (self->submitted != before)
     self->rest_after = self->submitted;
+}
+
+/* The textures of the view on screen, when the result shown lacks them (a view that was
+ * not on screen when it came): made from it on the worker, a few milliseconds; or by a
+ * run when it has not the method at all (a drag's preview computes only what it shows). */
+void
+_crease_window_show_views (CreaseWindow *self)
+{
+  CreaseTextures need = crease_result_view_needs_now (self->result_view);
+  CreaseMethods methods = crease_result_view_shown_methods (self->result_view);
+
+  crease_worker_set_on_screen (self->worker, need);
+  if (self->result == NULL || crease_result_view_complete (self->result_view))
+    return;
+  if ((self->result->methods & methods) != methods)
+    {
+      schedule_run (self, TRUE);
+      return;
+    }
+  if ((need & ~self->shown_asked) == 0)
+    return;
+  self->shown_asked |= need;
+  self->submitted = crease_worker_show (self->worker, self->result, self->shown,
+                                        self->shown_reduction, need);
+  set_busy (self);
 }
 
 /* The photo whose landmarks the user changed last (-1: none since the photos came): the
@@ -306,6 +334,13 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
 {
   CreaseWindow *self = data;
 
+  if (reply->textures_only)
+    {
+      if (reply->generation == self->shown)
+        crease_result_view_take (self->result_view, reply);
+      set_answered (self, reply->answers);
+      return;
+    }
   if (reply->generation < self->shown)
     return;
   if (reply->result == NULL)
@@ -316,10 +351,12 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
       set_folded (self, reply);
       _crease_window_show_state_message (self, text, TRUE, CREASE_MESSAGE_REFUSAL);
       _crease_window_mark_stale (self, _("the last change gave no result (see the message above)"));
-      set_answered (self, reply->generation);
+      set_answered (self, reply->answers);
       return;
     }
   self->shown = reply->generation;
+  self->shown_reduction = reply->reduction;
+  self->shown_asked = 0;
   _crease_window_mark_stale (self, NULL);
   hide_state_message (self, CREASE_MESSAGE_REFUSAL);
   if (self->fold_shown)
@@ -343,17 +380,19 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   _crease_window_show_repairs (self, reply->reduction);
   /* Before it is answered, so that the window is not idle in between. */
   if (self->rest_after != 0 && reply->generation == self->rest_after
-      && self->submitted == reply->generation)
+      && self->last_run == reply->generation)
     {
       schedule_run (self, FALSE);
-      if (self->submitted != reply->generation)
+      if (self->last_run != reply->generation)
         {
           self->rest_generation = self->submitted;
           self->rest_since_us = reply->submitted_us;
         }
     }
+  /* The view may have changed while it was made. */
+  _crease_window_show_views (self);
   /* Answered first: a handler sees "busy" as it now stands. */
-  set_answered (self, reply->generation);
+  set_answered (self, reply->answers);
   g_signal_emit (self, signals[RESULT_SHOWN], 0, reply->generation, self->result);
 }
 
@@ -517,13 +556,10 @@ apply_overlay (CreaseWindow *self)
   gboolean visible = crease_side_panel_get_overlay_visible (self->side_panel);
   gboolean on_result = crease_side_panel_get_overlay_on_result (self->side_panel);
   double opacity = crease_side_panel_get_overlay_opacity (self->side_panel);
-  gboolean had = crease_result_view_needs (self->result_view) & CREASE_TEXTURE_LABELS;
-
   crease_brush_tool_set_overlay (self->brush, visible, opacity);
   /* Off by default on the result, whose wrinkles it would hide. */
   crease_result_view_set_overlay (self->result_view, visible && on_result, opacity);
-  if (visible && on_result && !had)
-    schedule_run (self, FALSE);
+  _crease_window_show_views (self);
 }
 
 static void
@@ -542,8 +578,7 @@ apply_compare (CreaseWindow *self)
   crease_side_panel_get_pair (self->side_panel, &first, &second);
   _crease_window_animation_drop (self);
   crease_result_view_set_pair (self->result_view, first, second);
-  if (!crease_result_view_complete (self->result_view))
-    schedule_run (self, FALSE);
+  _crease_window_show_views (self);
 }
 
 static void
@@ -552,8 +587,7 @@ apply_result_mode (CreaseWindow *self)
   _crease_window_animation_drop (self);
   crease_result_view_set_mode (self->result_view, crease_result_mode_from_string (self->result_mode));
   update_mouth_overlay (self);
-  if (!crease_result_view_complete (self->result_view))
-    schedule_run (self, FALSE);
+  _crease_window_show_views (self);
 }
 
 /* --- GObject --- */

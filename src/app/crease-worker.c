@@ -30,6 +30,8 @@ typedef struct {
   CreaseTextures textures;
   guint64 generation;
   gint64 submitted_us;
+  CreaseResult *pictures;          /* crease_worker_show(): the pictures of a result shown */
+  guint64 shown;                   /* ... and its generation */
 } Request;
 
 struct _CreaseWorker {
@@ -42,6 +44,10 @@ struct _CreaseWorker {
   GCancellable *cancellable;   /* of the job in flight */
   guint64 generation;
   GSource *delivery;           /* the undelivered reply, at most one */
+  CreaseWorkerReply *undelivered;   /* ... its reply */
+  Request *showing;            /* crease_worker_show()'s, not yet started */
+  gint on_screen;              /* CreaseTextures, atomic */
+  guint64 last_queued;         /* the generation of the last result queued */
   GArray *trash;               /* of Trash, freed on this thread */
   GMainContext *context;
   CreaseWorkerFunc func;
@@ -63,6 +69,7 @@ request_free (Request *request)
   request->inputs.labels = NULL;
   crease_inputs_clear (&request->inputs);
   g_clear_pointer (&request->labels_data, crease_labels_free);
+  g_clear_pointer (&request->pictures, crease_result_free);
   g_free (request);
 }
 
@@ -226,23 +233,34 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
 
       reply->heat_scale = scale;
       reply->d_src = heat_texture (b, reply, in_regions, scale, TILER_D_SRC);
+      reply->textures |= CREASE_TEXTURE_HEAT;
     }
   for (int k = 0; k < CREASE_N_MAPPINGS; k++)
     {
       CreaseImage *rgb, *d_syn;
 
       crease_result_method (r, crease_mappings[k], &rgb, &d_syn, NULL, NULL);
-      if (textures & crease_texture_rgb (crease_mappings[k]))
-        reply->mapped[k] = maybe_texture (b, reply, rgb, TILER_RGB + k);
+      if (rgb && (textures & crease_texture_rgb (crease_mappings[k])))
+        {
+          reply->mapped[k] = maybe_texture (b, reply, rgb, TILER_RGB + k);
+          reply->textures |= crease_texture_rgb (crease_mappings[k]);
+        }
       if (reply->d_src && d_syn && (textures & crease_texture_d_syn (crease_mappings[k])))
-        reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, TILER_D_SYN + k);
+        {
+          reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, TILER_D_SYN + k);
+          reply->textures |= crease_texture_d_syn (crease_mappings[k]);
+        }
       mark_reduced (reply->mapped[k], reply->reduction);
       mark_reduced (reply->d_syn[k], reply->reduction);
     }
-  if (textures & CREASE_TEXTURE_WARP)
-    reply->warp = maybe_texture (b, reply, r->warp, TILER_WARP);
+  if (r->warp && (textures & CREASE_TEXTURE_WARP))
+    {
+      reply->warp = maybe_texture (b, reply, r->warp, TILER_WARP);
+      reply->textures |= CREASE_TEXTURE_WARP;
+    }
   if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
     {
+      reply->textures |= CREASE_TEXTURE_LABELS;
       reply->labels = crease_tiler_labels (tiler_of (b, TILER_LABELS), r->labels, r->frame_x,
                                            r->frame_y, r->frame_width, r->frame_height);
       b->made += crease_tiler_get_made (b->tilers[TILER_LABELS]);
@@ -316,8 +334,15 @@ expand_geometry (CreaseResult *result, const CreaseInputs *in, int reduction)
     g_array_index (result->repairs, CreaseRepair, k).moved_px *= reduction;
 }
 
+static TextureBases *
+bases_of (Pipelines *pipelines, int reduction)
+{
+  return reduction > 1 ? &pipelines->preview_bases : &pipelines->exact_bases;
+}
+
 static CreaseWorkerReply *
-run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
+run_request (Pipelines *pipelines, Request *request, CreaseTextures on_screen,
+             GCancellable *cancellable)
 {
   CreaseWorkerReply *reply = g_new0 (CreaseWorkerReply, 1);
   CreasePipeline *pipeline = pipelines->exact;
@@ -326,7 +351,7 @@ run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
   gint64 run_start;
   int factor;
 
-  reply->generation = request->generation;
+  reply->generation = reply->answers = request->generation;
   reply->flags = request->flags;
   reply->submitted_us = request->submitted_us;
   reply->reduction = 1;
@@ -354,9 +379,7 @@ run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
                                 MAX (0.0, (start - run_start) / 1000.0
                                           - crease_result_total_ms (reply->result)));
 
-      build_textures (reply, request->textures, pipeline == pipelines->exact
-                                                ? &pipelines->exact_bases
-                                                : &pipelines->preview_bases);
+      build_textures (reply, request->textures | on_screen, bases_of (pipelines, reply->reduction));
       /* In the result's timings, so that its total is all the worker did for it. */
       crease_result_add_timing (reply->result, "textures",
                                 (g_get_monotonic_time () - start) / 1000.0);
@@ -375,6 +398,32 @@ run_request (Pipelines *pipelines, Request *request, GCancellable *cancellable)
           reply->folded = g_array_sized_new (FALSE, FALSE, sizeof (int), folded->len);
           g_array_append_vals (reply->folded, folded->data, folded->len);
         }
+    }
+  reply->finished_us = g_get_monotonic_time ();
+  return reply;
+}
+
+/* crease_worker_show()'s request: the textures of the result shown, unless a newer one
+ * (@newest) has been made since, which brings the view's textures itself. */
+static CreaseWorkerReply *
+show_request (Pipelines *pipelines, Request *request, CreaseTextures on_screen, guint64 newest)
+{
+  CreaseWorkerReply *reply = g_new0 (CreaseWorkerReply, 1);
+  gint64 start = g_get_monotonic_time ();
+
+  reply->generation = request->shown;
+  reply->answers = request->generation;
+  reply->textures_only = TRUE;
+  reply->reduction = request->reduction;
+  reply->submitted_us = request->submitted_us;
+  if (request->shown >= newest)
+    {
+      reply->result = request->pictures;
+      build_textures (reply, request->textures | on_screen, bases_of (pipelines, reply->reduction));
+      reply->result = NULL;
+      g_debug ("textures of a view shown: %u tiles made in %.2f ms",
+               bases_of (pipelines, reply->reduction)->made,
+               (g_get_monotonic_time () - start) / 1000.0);
     }
   reply->finished_us = g_get_monotonic_time ();
   return reply;
@@ -437,17 +486,58 @@ deliver (gpointer data)
   self = d->worker;
   crease_mutex_lock (&self->lock);
   if (self->delivery == g_main_current_source ())
-    g_clear_pointer (&self->delivery, g_source_unref);
+    {
+      g_clear_pointer (&self->delivery, g_source_unref);
+      self->undelivered = NULL;
+    }
   crease_mutex_unlock (&self->lock);
   self->func (d->reply, self->data);
   return G_SOURCE_REMOVE;
 }
 
-/* Called with the lock held. A reply not yet delivered is replaced: latest wins. */
+/* A textures-only @from into the undelivered @into: its textures when it is of the same
+ * result (a view shown since), else only what it answers. */
+static void
+merge_reply (CreaseWorkerReply *into, CreaseWorkerReply *from)
+{
+  into->answers = MAX (into->answers, from->answers);
+  if (from->generation != into->generation)
+    return;
+  for (int k = 0; k < CREASE_N_MAPPINGS; k++)
+    {
+      if (from->mapped[k])
+        g_set_object (&into->mapped[k], from->mapped[k]);
+      if (from->d_syn[k])
+        g_set_object (&into->d_syn[k], from->d_syn[k]);
+    }
+  if (from->warp)
+    g_set_object (&into->warp, from->warp);
+  if (from->d_src)
+    {
+      g_set_object (&into->d_src, from->d_src);
+      into->heat_scale = from->heat_scale;
+    }
+  if (from->labels)
+    g_set_object (&into->labels, from->labels);
+  into->textures |= from->textures;
+}
+
+/* Called with the lock held. A reply not yet delivered is replaced: latest wins; a
+ * textures-only one is merged into it instead. */
 static void
 queue_delivery (CreaseWorker *self, CreaseWorkerReply *reply)
 {
-  Delivery *d = g_new0 (Delivery, 1);
+  Delivery *d;
+
+  if (self->undelivered != NULL && reply->textures_only)
+    {
+      merge_reply (self->undelivered, reply);
+      reply_free (reply);
+      return;
+    }
+  if (self->undelivered != NULL)
+    reply->answers = MAX (reply->answers, self->undelivered->answers);
+  d = g_new0 (Delivery, 1);
 
   d->worker = self;
   d->reply = reply;
@@ -464,6 +554,7 @@ queue_delivery (CreaseWorker *self, CreaseWorkerReply *reply)
   g_source_set_callback (self->delivery, deliver, d, delivery_free);
   g_source_set_static_name (self->delivery, "[crease] worker reply");
   g_source_attach (self->delivery, self->context);
+  self->undelivered = reply;
 }
 
 static gboolean
@@ -490,11 +581,25 @@ worker_thread (gpointer data)
       GCancellable *cancellable;
       CreaseWorkerReply *reply;
 
-      while (self->pending == NULL && self->trash->len == 0 && !self->quit)
+      while (self->pending == NULL && self->showing == NULL && self->trash->len == 0
+             && !self->quit)
         crease_cond_wait (&self->cond, &self->lock);
       empty_trash (self);
       if (self->quit)
         break;
+      if (self->showing != NULL)
+        {
+          guint64 newest = self->last_queued;
+
+          /* A few milliseconds, before any run: a view shown waits for no run. */
+          request = g_steal_pointer (&self->showing);
+          crease_mutex_unlock (&self->lock);
+          reply = show_request (&pipelines, request, g_atomic_int_get (&self->on_screen), newest);
+          request_free (request);
+          crease_mutex_lock (&self->lock);
+          queue_delivery (self, reply);
+          continue;
+        }
       if (self->pending == NULL)
         continue;
       request = g_steal_pointer (&self->pending);
@@ -504,7 +609,7 @@ worker_thread (gpointer data)
       crease_mutex_unlock (&self->lock);
 
       unpack_labels (&pipelines.mirror, request);
-      reply = run_request (&pipelines, request, cancellable);
+      reply = run_request (&pipelines, request, g_atomic_int_get (&self->on_screen), cancellable);
       request_free (request);
 
       crease_mutex_lock (&self->lock);
@@ -513,7 +618,11 @@ worker_thread (gpointer data)
       if (self->quit || g_cancellable_is_cancelled (cancellable) || is_cancelled (reply->error))
         reply_free (reply);
       else
-        queue_delivery (self, reply);
+        {
+          if (reply->result != NULL)
+            self->last_queued = reply->generation;
+          queue_delivery (self, reply);
+        }
       g_object_unref (cancellable);
     }
   crease_mutex_unlock (&self->lock);
@@ -562,6 +671,7 @@ crease_worker_free (CreaseWorker *self)
       g_source_unref (self->delivery);
     }
   g_clear_pointer (&self->pending, request_free);
+  g_clear_pointer (&self->showing, request_free);
   for (guint i = 0; i < self->trash->len; i++)
     g_array_index (self->trash, Trash, i).free_func (g_array_index (self->trash, Trash, i).data);
   g_array_unref (self->trash);
@@ -627,4 +737,56 @@ crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseMeth
   g_cond_signal (&self->cond);
   crease_mutex_unlock (&self->lock);
   return generation;
+}
+
+void
+crease_worker_set_on_screen (CreaseWorker *self, CreaseTextures textures)
+{
+  g_atomic_int_set (&self->on_screen, (gint) textures);
+}
+
+/* New references to @r's pictures and what placing them needs: nothing is copied. */
+static CreaseResult *
+pictures_of (const CreaseResult *r)
+{
+  CreaseResult *p = crease_result_new ();
+  CreaseImage *const *from[] = { &r->target, &r->warp, &r->dawf, &r->eri, &r->vtc, &r->md,
+                                 &r->d_src, &r->d_syn_dawf, &r->d_syn_eri, &r->d_syn_vtc,
+                                 &r->d_syn_md };
+  CreaseImage **to[] = { &p->target, &p->warp, &p->dawf, &p->eri, &p->vtc, &p->md, &p->d_src,
+                         &p->d_syn_dawf, &p->d_syn_eri, &p->d_syn_vtc, &p->d_syn_md };
+
+  p->width = r->width;
+  p->height = r->height;
+  p->frame_x = r->frame_x;
+  p->frame_y = r->frame_y;
+  p->frame_width = r->frame_width;
+  p->frame_height = r->frame_height;
+  p->methods = r->methods;
+  for (guint i = 0; i < G_N_ELEMENTS (to); i++)
+    *to[i] = *from[i] ? crease_image_ref (*from[i]) : NULL;
+  p->labels = r->labels ? crease_labels_ref (r->labels) : NULL;
+  return p;
+}
+
+guint64
+crease_worker_show (CreaseWorker *self, const CreaseResult *result, guint64 generation,
+                    int reduction, CreaseTextures textures)
+{
+  Request *request = g_new0 (Request, 1);
+  guint64 answer;
+
+  g_return_val_if_fail (self != NULL && result != NULL, 0);
+  request->pictures = pictures_of (result);
+  request->shown = generation;
+  request->reduction = reduction;
+  request->textures = textures;
+  request->submitted_us = g_get_monotonic_time ();
+  crease_mutex_lock (&self->lock);
+  answer = request->generation = ++self->generation;
+  g_clear_pointer (&self->showing, request_free);
+  self->showing = request;
+  g_cond_signal (&self->cond);
+  crease_mutex_unlock (&self->lock);
+  return answer;
 }

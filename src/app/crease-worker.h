@@ -28,7 +28,10 @@ CreaseTextures crease_texture_rgb (CreaseMethods method);
 CreaseTextures crease_texture_d_syn (CreaseMethods method);
 
 typedef struct {
-  guint64 generation;
+  guint64 generation;       /* of the result (a textures-only reply: of the result shown) */
+  guint64 answers;          /* the newest request this reply answers */
+  gboolean textures_only;   /* crease_worker_show(): textures, no result */
+  CreaseTextures textures;  /* the textures it brings */
   CreaseRunFlags flags;
   int reduction;            /* 1, or the factor a preview was reduced by */
   gint64 submitted_us;      /* g_get_monotonic_time() at submit */
@@ -64,6 +67,16 @@ void crease_worker_free (CreaseWorker *worker);
 guint64 crease_worker_submit (CreaseWorker *worker, const CreaseInputs *inputs,
                               CreaseMethods methods, CreaseRunFlags flags, int reduction,
                               CreaseTextures textures);
+/* The textures the result view shows now: every result and every crease_worker_show()
+ * brings these, whatever its request asked (the view may change while a run is under way). */
+void crease_worker_set_on_screen (CreaseWorker *worker, CreaseTextures textures);
+/* Queues making @textures of @result, the result of @generation shown on the main thread
+ * (a view that was not on screen when it came), replacing such a request not yet started;
+ * it goes before any pending run. The reply is textures-only, for @generation; when a newer
+ * result has been made since, it brings none. @result's pictures are shared by reference.
+ * Returns the request's own generation (the reply's @answers). */
+guint64 crease_worker_show (CreaseWorker *worker, const CreaseResult *result, guint64 generation,
+                            int reduction, CreaseTextures textures);
 /* Frees @data with @free_func on the worker thread: a full-size result is tens of
  * megabytes whose release (unmapping) would stall the main loop. */
 void crease_worker_discard (CreaseWorker *worker, gpointer data, GDestroyNotify free_func);

@@ -49,11 +49,13 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   Replies *r = data;
 
   g_assert_cmpuint (r->n, <, G_N_ELEMENTS (r->generation));
-  r->generation[r->n] = reply->generation;
+  r->generation[r->n] = reply->answers;
   r->ok[r->n++] = reply->result != NULL;
   r->thread = g_thread_self ();
   replies_clear (r);
   r->last.generation = reply->generation;
+  r->last.textures_only = reply->textures_only;
+  r->last.textures = reply->textures;
   r->last.reduction = reply->reduction;
   r->last.flags = reply->flags;
   r->last.heat_scale = reply->heat_scale;
@@ -164,7 +166,6 @@ test_rivals (void)
   assert_texture_of (r.last.mapped[MD_K], res);
   assert_texture_of (r.last.d_syn[MD_K], res);
   g_assert_null (r.last.d_syn[VTC_K]);
-  g_assert_null (r.last.mapped[DAWF_K]);
   g_assert_null (r.last.mapped[ERI_K]);
   /* A strong D_src pixel outside the regions, and one inside. */
   for (gsize i = 0; i < crease_image_n_pixels (res->d_src); i++)
@@ -502,6 +503,62 @@ test_kept_textures (void)
   replies_clear (&r);
 }
 
+/* A view not on screen when its result came has its textures made when it is shown, of
+ * that result, from the tiles it had for an older one: none is left of the older result.
+ * A newer result made since brings none (it has the view's own). What is on screen comes
+ * with every run, whatever the request asked. */
+static void
+test_shown_later (void)
+{
+  CreaseMethods methods = CREASE_METHOD_DAWF | CREASE_METHOD_ERI;
+  Replies r = { 0 };
+  CreaseWorker *worker = crease_worker_new (on_reply, &r);
+  g_autoptr (CreaseResult) shown = NULL;
+  CreaseRect painted;
+  CreaseInputs in;
+  guint64 generation;
+
+  test_demo_inputs (&in, DEMO_SIZE);
+  crease_worker_set_on_screen (worker, CREASE_TEXTURE_ERI);
+  generation = crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, CREASE_TEXTURE_DAWF);
+  wait_for (&r, generation);
+  g_assert_nonnull (r.last.mapped[ERI_K]);
+  g_assert_cmpint (r.last.textures, ==, CREASE_TEXTURE_DAWF | CREASE_TEXTURE_ERI);
+  crease_worker_set_on_screen (worker, CREASE_TEXTURE_DAWF);
+
+  /* Two dabs' worth of change to ERI while it is not on screen. */
+  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  for (int pass = 0; pass < 2; pass++)
+    {
+      for (int y = painted.y + pass * 9; y < painted.y + painted.height / 3; y++)
+        for (int x = painted.x; x < painted.x + painted.width / (3 + pass); x++)
+          in.labels->data[y * in.labels->width + x] = 0;
+      generation = crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1,
+                                         CREASE_TEXTURE_DAWF);
+      wait_for (&r, generation);
+      g_assert_null (r.last.mapped[ERI_K]);
+      g_assert_nonnull (r.last.mapped[DAWF_K]);
+    }
+  shown = g_steal_pointer (&r.result);
+  wait_for (&r, crease_worker_show (worker, shown, generation, 1, CREASE_TEXTURE_ERI));
+  g_assert_true (r.last.textures_only);
+  g_assert_cmpuint (r.last.generation, ==, generation);
+  g_assert_null (r.result);
+  g_assert_cmpint (r.last.textures, ==, CREASE_TEXTURE_DAWF | CREASE_TEXTURE_ERI);
+  assert_shows (r.last.mapped[ERI_K], shown->eri);
+
+  /* Asked for an older result than the last one made: nothing. */
+  in.params.d0 += 2.0;
+  wait_for (&r, crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, CREASE_TEXTURE_DAWF));
+  wait_for (&r, crease_worker_show (worker, shown, generation, 1, CREASE_TEXTURE_ERI));
+  g_assert_true (r.last.textures_only);
+  g_assert_cmpint (r.last.textures, ==, 0);
+  g_assert_null (r.last.mapped[ERI_K]);
+  crease_inputs_clear (&in);
+  crease_worker_free (worker);
+  replies_clear (&r);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -515,5 +572,6 @@ main (int argc, char **argv)
   g_test_add_func ("/worker/layered-textures", test_layered_textures);
   g_test_add_func ("/worker/stroke-patches", test_stroke_patches);
   g_test_add_func ("/worker/kept-textures", test_kept_textures);
+  g_test_add_func ("/worker/shown-later", test_shown_later);
   return g_test_run ();
 }

@@ -126,7 +126,7 @@ def run(editor, out):
     time.sleep(1.0)
     editor.state = ed.read_state(editor.state_path)
     diff_vtc = ed.screenshot(os.path.join(out, 'c4-diff-vtc.png'))
-    pick(editor, 'compare_first', 3)     # VTC -> MD: its D_syn came with the last run
+    pick(editor, 'compare_first', 3)     # VTC -> MD: its D_syn made from the result shown
     settled_pair(editor, 'md,md')
     diff_md = ed.screenshot(os.path.join(out, 'c5-diff-md.png'))
     d = view_difference(diff_vtc, diff_md, editor, 'right')
