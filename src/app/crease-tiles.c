@@ -45,6 +45,7 @@ typedef struct {
   CreaseLabels *labels;
   double scale;
   int sx, sy, sw, sh;
+  int channels;
 } Source;
 
 struct _CreaseTiler {
@@ -434,16 +435,37 @@ near_changed (const CreaseTiler *t, const Box *changed, int c, int r)
   return FALSE;
 }
 
-/* The grid of @s, only the tiles whose pixels changed anew; takes @s's references. */
+/* TRUE when tile (@c, @r) has no pixel of @box (of the grid; NULL: the whole grid). */
+static gboolean
+outside (const CreaseRect *box, int c, int r)
+{
+  return box != NULL && (box->width <= 0 || box->height <= 0 || box->x >= (c + 1) * TILE
+                         || box->x + box->width <= c * TILE || box->y >= (r + 1) * TILE
+                         || box->y + box->height <= r * TILE);
+}
+
+/* TRUE when tile (@c, @r) of @s is known to be the last one's: out of @within (NULL:
+ * unknown), or of the same pixels as the last source. */
+static gboolean
+tile_same (const CreaseTiler *t, const Source *s, gboolean known, const CreaseRect *within,
+           int c, int r)
+{
+  if (known)
+    return outside (within, c, r);
+  return source_same (s, &t->last, c * TILE, r * TILE, (c + 1) * TILE, (r + 1) * TILE);
+}
+
+/* The grid of @s, only the tiles whose pixels changed anew; takes @s's references. With
+ * @known, only those of @within (NULL: all) can have changed, and @s's image is not kept. */
 static GdkTexture *
-tiler_update (CreaseTiler *t, Source *s, gboolean fresh)
+tiler_update (CreaseTiler *t, Source *s, gboolean fresh, gboolean known, const CreaseRect *within)
 {
   Grid *g = &t->grid;
   int n = g->cols * g->rows;
   g_autofree Box *changed = g_new0 (Box, n);
   g_autofree Tile **next = g_new0 (Tile *, n);
-  gboolean same_source = !fresh && (s->kind == SOURCE_LABELS ? s->labels == t->last.labels
-                                                             : s->image == t->last.image);
+  gboolean same_source = !fresh && !known && (s->kind == SOURCE_LABELS ? s->labels == t->last.labels
+                                                                       : s->image == t->last.image);
 
   t->made = 0;
   for (int i = 0; i < n && !same_source; i++)
@@ -451,8 +473,7 @@ tiler_update (CreaseTiler *t, Source *s, gboolean fresh)
       int c = i % g->cols, r = i / g->cols;
       Tile *tile;
 
-      if (out_of_reach (t, s, c, r)
-          || (!fresh && source_same (s, &t->last, c * TILE, r * TILE, (c + 1) * TILE, (r + 1) * TILE)))
+      if (out_of_reach (t, s, c, r) || (!fresh && tile_same (t, s, known, within, c, r)))
         continue;
       tile = tile_alloc (g, c, r);
       convert_tile (s, tile, g->tiles[i], &changed[i]);
@@ -494,6 +515,8 @@ tiler_update (CreaseTiler *t, Source *s, gboolean fresh)
       }
   source_clear (&t->last);
   t->last = *s;
+  if (known)
+    g_clear_pointer (&t->last.image, crease_image_unref);
   if (t->made > 0 || t->texture == NULL)
     {
       g_clear_object (&t->texture);
@@ -512,15 +535,15 @@ moved (CreaseTiler *t, const Source *s, GdkTexture *base, int x, int y, int widt
          || t->grid.frame_width != frame_width || t->grid.frame_height != frame_height
          || t->last.kind != s->kind || t->last.scale != s->scale || t->last.sx != s->sx
          || t->last.sy != s->sy || t->last.sw != s->sw || t->last.sh != s->sh
-         || (s->image != NULL && t->last.image != NULL
-             && s->image->channels != t->last.image->channels);
+         || t->last.channels != s->channels;
 }
 
 static GdkTexture *
 tiler_image (CreaseTiler *t, GdkTexture *base, CreaseImage *image, SourceKind kind,
-             double scale, int x, int y)
+             double scale, int x, int y, gboolean known, const CreaseRect *within)
 {
-  Source s = { kind, crease_image_ref (image), NULL, scale, 0, 0, image->width, image->height };
+  Source s = { kind, crease_image_ref (image), NULL, scale, 0, 0, image->width, image->height,
+               image->channels };
   int fw = gdk_texture_get_width (base), fh = gdk_texture_get_height (base);
   gboolean fresh = moved (t, &s, base, x, y, image->width, image->height, fw, fh);
 
@@ -529,20 +552,34 @@ tiler_image (CreaseTiler *t, GdkTexture *base, CreaseImage *image, SourceKind ki
   if (fresh)
     tiler_place (t, base, x, y, image->width, image->height, fw, fh,
                  crease_pyramid_levels (image->width, image->height));
-  return tiler_update (t, &s, fresh);
+  return tiler_update (t, &s, fresh, known, within);
 }
 
 GdkTexture *
 crease_tiler_image (CreaseTiler *t, GdkTexture *base, CreaseImage *image, int x, int y)
 {
-  return tiler_image (t, base, image, SOURCE_IMAGE, 0, x, y);
+  return tiler_image (t, base, image, SOURCE_IMAGE, 0, x, y, FALSE, NULL);
 }
 
 GdkTexture *
 crease_tiler_heat (CreaseTiler *t, GdkTexture *base, CreaseImage *plane, double scale, int x,
                    int y)
 {
-  return tiler_image (t, base, plane, SOURCE_HEAT, scale, x, y);
+  return tiler_image (t, base, plane, SOURCE_HEAT, scale, x, y, FALSE, NULL);
+}
+
+GdkTexture *
+crease_tiler_image_in (CreaseTiler *t, GdkTexture *base, CreaseImage *image, int x, int y,
+                       const CreaseRect *changed)
+{
+  return tiler_image (t, base, image, SOURCE_IMAGE, 0, x, y, TRUE, changed);
+}
+
+GdkTexture *
+crease_tiler_heat_in (CreaseTiler *t, GdkTexture *base, CreaseImage *plane, double scale,
+                      int x, int y, const CreaseRect *changed)
+{
+  return tiler_image (t, base, plane, SOURCE_HEAT, scale, x, y, TRUE, changed);
 }
 
 GdkTexture *
@@ -550,7 +587,7 @@ crease_tiler_labels (CreaseTiler *t, CreaseLabels *labels, int x, int y, int fra
                      int frame_height)
 {
   Source s = { SOURCE_LABELS, NULL, crease_labels_ref (labels), 0, x, y, labels->width,
-               labels->height };
+               labels->height, 1 };
   gboolean fresh = moved (t, &s, NULL, 0, 0, frame_width, frame_height, frame_width,
                           frame_height);
 
@@ -558,7 +595,7 @@ crease_tiler_labels (CreaseTiler *t, CreaseLabels *labels, int x, int y, int fra
   if (fresh)
     tiler_place (t, NULL, 0, 0, frame_width, frame_height, frame_width, frame_height,
                  crease_pyramid_levels (frame_width, frame_height));
-  return tiler_update (t, &s, fresh);
+  return tiler_update (t, &s, fresh, FALSE, NULL);
 }
 
 static Grid *

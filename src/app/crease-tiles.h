@@ -32,6 +32,12 @@ GdkTexture *crease_tiler_image (CreaseTiler *tiler, GdkTexture *base, CreaseImag
 /* The same for the heat map of @plane saturating at @scale (crease_texture_heat_at()). */
 GdkTexture *crease_tiler_heat (CreaseTiler *tiler, GdkTexture *base, CreaseImage *plane,
                                double scale, int x, int y);
+/* The same, told that only the pixels of @changed (of @image; NULL: any) can differ from
+ * the last call's: the other tiles are not looked at, and @image is not kept. */
+GdkTexture *crease_tiler_image_in (CreaseTiler *tiler, GdkTexture *base, CreaseImage *image,
+                                   int x, int y, const CreaseRect *changed);
+GdkTexture *crease_tiler_heat_in (CreaseTiler *tiler, GdkTexture *base, CreaseImage *plane,
+                                  double scale, int x, int y, const CreaseRect *changed);
 /* The region map of the te grid @labels at (@x, @y) of a frame of @frame_width ×
  * @frame_height, transparent elsewhere (crease_texture_from_labels() of the pasted map). */
 GdkTexture *crease_tiler_labels (CreaseTiler *tiler, CreaseLabels *labels, int x, int y,

@@ -2,6 +2,7 @@
 /* The pipeline worker thread: pending slot with generations, textures built off the main thread. */
 #include "config.h"
 
+#include <string.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <unistd.h>
@@ -113,12 +114,21 @@ enum {
   N_TILERS
 };
 
+/* What a method's picture changed since its tiler last made it, from the pipeline's
+ * output numbers (CreaseResult.out_serial): the boxes of every output since, or all. */
+typedef struct {
+  guint64 serial;           /* of the last output seen */
+  gboolean all;
+  CreaseRect box;           /* width 0: nothing */
+} Dirty;
+
 typedef struct {
   CreaseImage *target;      /* a reference, so that the key cannot be reused */
   GdkTexture *target_texture;
   int white_width, white_height;
   GdkTexture *white;
   CreaseTiler *tilers[N_TILERS];
+  Dirty dirty[N_TILERS];    /* of the methods' RGB and D_syn tilers */
   guint made;               /* tiles made for the last result */
 } TextureBases;
 
@@ -130,6 +140,40 @@ texture_bases_clear (TextureBases *b)
   g_clear_object (&b->white);
   for (int i = 0; i < N_TILERS; i++)
     g_clear_pointer (&b->tilers[i], crease_tiler_free);
+  memset (b->dirty, 0, sizeof b->dirty);
+}
+
+/* An output seen (@serial, its change @box); out of order or unnumbered: all of it. */
+static void
+dirty_note (Dirty *d, guint64 serial, const CreaseRect *box)
+{
+  if (serial != 0 && serial == d->serial)
+    return;
+  if (serial == 0 || serial != d->serial + 1)
+    d->all = TRUE;
+  else if (box->width > 0 && d->box.width == 0)
+    d->box = *box;
+  else if (box->width > 0)
+    {
+      int x0 = MIN (d->box.x, box->x), y0 = MIN (d->box.y, box->y);
+      int x1 = MAX (d->box.x + d->box.width, box->x + box->width);
+      int y1 = MAX (d->box.y + d->box.height, box->y + box->height);
+
+      d->box = (CreaseRect) { x0, y0, x1 - x0, y1 - y0 };
+    }
+  d->serial = serial;
+}
+
+/* The box to make again (NULL: all), and nothing left to make. */
+static const CreaseRect *
+dirty_take (Dirty *d, CreaseRect *box)
+{
+  gboolean all = d->all;
+
+  *box = d->box;
+  d->all = FALSE;
+  d->box = (CreaseRect) { 0, 0, 0, 0 };
+  return all ? NULL : box;
 }
 
 static CreaseTiler *
@@ -171,29 +215,41 @@ white_base (TextureBases *b, const CreaseResult *r, int reduction)
   return b->white;
 }
 
-/* The result view shows the whole target: the te grid's image over F_tn. */
+/* The result view shows the whole target: the te grid's image over F_tn. A method's
+ * tiler is told what changed (@dirty), the others compare the picture with the last. */
 static GdkTexture *
-maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image, int slot)
+maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image, int slot,
+               Dirty *dirty)
 {
   const CreaseResult *r = reply->result;
   GdkTexture *base, *texture;
+  CreaseRect box;
 
   if (image == NULL)
     return NULL;
   base = target_base (b, r, reply->reduction);
-  texture = crease_tiler_image (tiler_of (b, slot), base, image, r->frame_x, r->frame_y);
+  if (dirty != NULL)
+    texture = crease_tiler_image_in (tiler_of (b, slot), base, image, r->frame_x, r->frame_y,
+                                     dirty_take (dirty, &box));
+  else
+    texture = crease_tiler_image (tiler_of (b, slot), base, image, r->frame_x, r->frame_y);
   b->made += crease_tiler_get_made (b->tilers[slot]);
   return texture;
 }
 
 static GdkTexture *
 heat_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image,
-              double scale, int slot)
+              double scale, int slot, Dirty *dirty)
 {
   const CreaseResult *r = reply->result;
   GdkTexture *base = white_base (b, r, reply->reduction), *texture;
+  CreaseRect box;
 
-  texture = crease_tiler_heat (tiler_of (b, slot), base, image, scale, r->frame_x, r->frame_y);
+  if (dirty != NULL)
+    texture = crease_tiler_heat_in (tiler_of (b, slot), base, image, scale, r->frame_x,
+                                    r->frame_y, dirty_take (dirty, &box));
+  else
+    texture = crease_tiler_heat (tiler_of (b, slot), base, image, scale, r->frame_x, r->frame_y);
   b->made += crease_tiler_get_made (b->tilers[slot]);
   return texture;
 }
@@ -232,7 +288,7 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
       g_autoptr (CreaseImage) in_regions = crease_heat_in_regions (r->d_src, r->labels, &scale);
 
       reply->heat_scale = scale;
-      reply->d_src = heat_texture (b, reply, in_regions, scale, TILER_D_SRC);
+      reply->d_src = heat_texture (b, reply, in_regions, scale, TILER_D_SRC, NULL);
       reply->textures |= CREASE_TEXTURE_HEAT;
     }
   for (int k = 0; k < CREASE_N_MAPPINGS; k++)
@@ -240,14 +296,20 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
       CreaseImage *rgb, *d_syn;
 
       crease_result_method (r, crease_mappings[k], &rgb, &d_syn, NULL, NULL);
+      /* Seen whether made or not: a view shown later knows what changed since it was. */
+      if (rgb)
+        dirty_note (&b->dirty[TILER_RGB + k], r->out_serial[k], &r->out_changed[k]);
+      if (d_syn)
+        dirty_note (&b->dirty[TILER_D_SYN + k], r->out_serial[k], &r->out_changed[k]);
       if (rgb && (textures & crease_texture_rgb (crease_mappings[k])))
         {
-          reply->mapped[k] = maybe_texture (b, reply, rgb, TILER_RGB + k);
+          reply->mapped[k] = maybe_texture (b, reply, rgb, TILER_RGB + k, &b->dirty[TILER_RGB + k]);
           reply->textures |= crease_texture_rgb (crease_mappings[k]);
         }
       if (reply->d_src && d_syn && (textures & crease_texture_d_syn (crease_mappings[k])))
         {
-          reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, TILER_D_SYN + k);
+          reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, TILER_D_SYN + k,
+                                          &b->dirty[TILER_D_SYN + k]);
           reply->textures |= crease_texture_d_syn (crease_mappings[k]);
         }
       mark_reduced (reply->mapped[k], reply->reduction);
@@ -255,7 +317,7 @@ build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases 
     }
   if (r->warp && (textures & CREASE_TEXTURE_WARP))
     {
-      reply->warp = maybe_texture (b, reply, r->warp, TILER_WARP);
+      reply->warp = maybe_texture (b, reply, r->warp, TILER_WARP, NULL);
       reply->textures |= CREASE_TEXTURE_WARP;
     }
   if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
@@ -763,6 +825,8 @@ pictures_of (const CreaseResult *r)
   p->frame_width = r->frame_width;
   p->frame_height = r->frame_height;
   p->methods = r->methods;
+  memcpy (p->out_serial, r->out_serial, sizeof p->out_serial);
+  memcpy (p->out_changed, r->out_changed, sizeof p->out_changed);
   for (guint i = 0; i < G_N_ELEMENTS (to); i++)
     *to[i] = *from[i] ? crease_image_ref (*from[i]) : NULL;
   p->labels = r->labels ? crease_labels_ref (r->labels) : NULL;

@@ -225,6 +225,51 @@ test_changed_tiles (void)
   crease_tiler_free (tiler);
 }
 
+/* Told where the pixels changed, the tiler makes again only the tiles of that box (and
+ * the neighbours its border reaches), looks at no other, and leaves no tile of an older
+ * picture: after random changes, each with its box, the grid is the last picture. */
+static void
+test_changed_box (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (3);
+  g_autoptr (CreaseImage) frame = crease_image_new (FRAME_W, FRAME_H, 3);
+  g_autoptr (CreaseImage) image = random_image (rand, 3);
+  g_autoptr (GdkTexture) base = crease_texture_from_image (frame);
+  g_autoptr (GdkTexture) last = NULL;
+  CreaseTiler *tiler = crease_tiler_new ();
+  CreaseRect none = { 0, 0, 0, 0 };
+
+  last = crease_tiler_image_in (tiler, base, image, AT_X, AT_Y, NULL);
+  g_assert_cmpuint (crease_tiler_get_made (tiler), ==, crease_tiles_get_n (last));
+  for (int k = 0; k < 12; k++)
+    {
+      g_autoptr (CreaseImage) next = image_copy (image);
+      g_autoptr (GdkTexture) texture = NULL;
+      CreaseRect box = { g_rand_int_range (rand, 0, W - 40), g_rand_int_range (rand, 0, H - 40),
+                         g_rand_int_range (rand, 1, 40), g_rand_int_range (rand, 1, 40) };
+
+      for (int c = 0; c < 3; c++)
+        for (int y = box.y; y < box.y + box.height; y++)
+          for (int x = box.x; x < box.x + box.width; x++)
+            next->data[(gsize) c * W * H + (gsize) y * W + x] = (float) g_rand_double_range (rand, 0, 255);
+      texture = crease_tiler_image_in (tiler, base, next, AT_X, AT_Y, &box);
+      g_assert_cmpuint (crease_tiler_get_made (tiler), >=, 1);
+      g_assert_cmpuint (crease_tiler_get_made (tiler), <=, 4);
+      assert_grid_shows (texture, next);
+      g_set_object (&last, texture);
+      g_clear_pointer (&image, crease_image_unref);
+      image = g_steal_pointer (&next);
+    }
+  /* Nothing changed: nothing looked at, the same texture. */
+  {
+    g_autoptr (GdkTexture) same = crease_tiler_image_in (tiler, base, image, AT_X, AT_Y, &none);
+
+    g_assert_cmpuint (crease_tiler_get_made (tiler), ==, 0);
+    g_assert_true (same == last);
+  }
+  crease_tiler_free (tiler);
+}
+
 /* No seam at the tiles' edges: at zooms from 3 % to 800 % and fractional offsets, the
  * grid draws what the whole picture draws, to the bit at a power of two. Elsewhere
  * pixman steps its sample position from where each paint starts, in 16.16 fixed point,
@@ -268,6 +313,7 @@ main (int argc, char **argv)
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/tiles/changed-tiles", test_changed_tiles);
   g_test_add_func ("/tiles/labels", test_labels_tiles);
+  g_test_add_func ("/tiles/changed-box", test_changed_box);
   g_test_add_func ("/tiles/no-seams", test_no_seams);
   return g_test_run ();
 }

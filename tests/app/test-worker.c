@@ -518,42 +518,47 @@ test_shown_later (void)
   CreaseInputs in;
   guint64 generation;
 
-  test_demo_inputs (&in, DEMO_SIZE);
-  crease_worker_set_on_screen (worker, CREASE_TEXTURE_ERI);
-  generation = crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, CREASE_TEXTURE_DAWF);
-  wait_for (&r, generation);
-  g_assert_nonnull (r.last.mapped[ERI_K]);
-  g_assert_cmpint (r.last.textures, ==, CREASE_TEXTURE_DAWF | CREASE_TEXTURE_ERI);
+  /* Large enough for changes that meet different tiles. */
+  test_demo_inputs (&in, 2 * DEMO_SIZE);
   crease_worker_set_on_screen (worker, CREASE_TEXTURE_DAWF);
+  generation = crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, CREASE_TEXTURE_ERI);
+  wait_for (&r, generation);
+  g_assert_nonnull (r.last.mapped[DAWF_K]);
+  g_assert_cmpint (r.last.textures, ==, CREASE_TEXTURE_ERI | CREASE_TEXTURE_DAWF);
+  crease_worker_set_on_screen (worker, CREASE_TEXTURE_ERI);
 
-  /* Two dabs' worth of change to ERI while it is not on screen. */
+  /* Two dabs' worth of change to DaWF while it is not on screen. */
   g_assert_true (crease_labels_bounds (in.labels, &painted));
   for (int pass = 0; pass < 2; pass++)
     {
-      for (int y = painted.y + pass * 9; y < painted.y + painted.height / 3; y++)
-        for (int x = painted.x; x < painted.x + painted.width / (3 + pass); x++)
+      /* The top half of the regions, then the right of what is left: other tiles. */
+      int top = pass == 0 ? painted.y : painted.y + painted.height / 2;
+      int left = pass == 0 ? painted.x : painted.x + painted.width / 2;
+
+      for (int y = top; y < top + painted.height / 2; y++)
+        for (int x = left; x < painted.x + painted.width; x++)
           in.labels->data[y * in.labels->width + x] = 0;
       generation = crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1,
-                                         CREASE_TEXTURE_DAWF);
+                                         CREASE_TEXTURE_ERI);
       wait_for (&r, generation);
-      g_assert_null (r.last.mapped[ERI_K]);
-      g_assert_nonnull (r.last.mapped[DAWF_K]);
+      g_assert_null (r.last.mapped[DAWF_K]);
+      g_assert_nonnull (r.last.mapped[ERI_K]);
     }
   shown = g_steal_pointer (&r.result);
-  wait_for (&r, crease_worker_show (worker, shown, generation, 1, CREASE_TEXTURE_ERI));
+  wait_for (&r, crease_worker_show (worker, shown, generation, 1, CREASE_TEXTURE_DAWF));
   g_assert_true (r.last.textures_only);
   g_assert_cmpuint (r.last.generation, ==, generation);
   g_assert_null (r.result);
-  g_assert_cmpint (r.last.textures, ==, CREASE_TEXTURE_DAWF | CREASE_TEXTURE_ERI);
-  assert_shows (r.last.mapped[ERI_K], shown->eri);
+  g_assert_cmpint (r.last.textures, ==, CREASE_TEXTURE_ERI | CREASE_TEXTURE_DAWF);
+  assert_shows (r.last.mapped[DAWF_K], shown->dawf);
 
   /* Asked for an older result than the last one made: nothing. */
   in.params.d0 += 2.0;
-  wait_for (&r, crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, CREASE_TEXTURE_DAWF));
-  wait_for (&r, crease_worker_show (worker, shown, generation, 1, CREASE_TEXTURE_ERI));
+  wait_for (&r, crease_worker_submit (worker, &in, methods, CREASE_RUN_EXACT, 1, CREASE_TEXTURE_ERI));
+  wait_for (&r, crease_worker_show (worker, shown, generation, 1, CREASE_TEXTURE_DAWF));
   g_assert_true (r.last.textures_only);
   g_assert_cmpint (r.last.textures, ==, 0);
-  g_assert_null (r.last.mapped[ERI_K]);
+  g_assert_null (r.last.mapped[DAWF_K]);
   crease_inputs_clear (&in);
   crease_worker_free (worker);
   replies_clear (&r);

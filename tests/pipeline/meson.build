@@ -1,6 +1,7 @@
 # tests/pipeline: the unit tests of src/core/pipeline.
 unit_tests += {
   'animate': {'src': files('test-animate.c'), 'timeout': 300},
+  'compose-changed': {'src': files('test-compose-changed.c'), 'timeout': 300},
   'edge': {'src': files('test-edge.c'), 'timeout': 300},
   'folds': {'src': files('test-folds.c'), 'timeout': 300},
   'geometry': {'src': files('test-geometry.c'), 'timeout': 300},

@@ -203,6 +203,72 @@ update_buffer (CreasePipeline *p, CreaseOutBuffer *buf, const CreaseImage *y)
   buf->ys = ys;
 }
 
+/* The bounding box of te-grid pixels added in ascending index order. */
+typedef struct {
+  int width, row, y;
+  CreaseRect box;
+} BoxScan;
+
+static void
+box_add (BoxScan *s, guint32 at)
+{
+  int x;
+
+  while (at >= (guint32) (s->row + s->width))
+    {
+      s->row += s->width;
+      s->y++;
+    }
+  x = (int) at - s->row;
+  if (s->box.width == 0)
+    s->box = (CreaseRect) { x, s->y, 1, 1 };
+  else
+    {
+      int x0 = MIN (s->box.x, x), x1 = MAX (s->box.x + s->box.width, x + 1);
+
+      s->box = (CreaseRect) { x0, s->box.y, x1 - x0, s->y + 1 - s->box.y };
+    }
+}
+
+/* Where method @m's next output, Y_te @py on BM, differs from its last (@last, NULL:
+ * none): the pixels whose Y changed to the bit, or that entered or left BM; all of the
+ * te grid under another warp. */
+static CreaseRect
+changed_box (CreasePipeline *p, const CreaseOutBuffer *last, const float *py)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  const guint32 *bm = (const guint32 *) p->bm_pixels->data, *old;
+  const float *old_y;
+  BoxScan s = { tn->width, 0, 0, { 0, 0, 0, 0 } };
+  guint i = 0, j = 0, n_old;
+
+  if (last == NULL || last->bm == NULL || last->warp_stamp != p->warp_rgb_stage.out
+      || last->colour != (int) p->colour_used)
+    return (CreaseRect) { 0, 0, tn->width, tn->height };
+  old = (const guint32 *) last->bm->data;
+  old_y = (const float *) last->ys->data;
+  n_old = last->bm->len;
+  while (i < p->bm_pixels->len || j < n_old)
+    {
+      guint32 a = i < p->bm_pixels->len ? bm[i] : G_MAXUINT32, b = j < n_old ? old[j] : G_MAXUINT32;
+
+      if (a != b || memcmp (&old_y[j], &py[a], sizeof (float)) != 0)
+        box_add (&s, MIN (a, b));
+      i += a <= b;
+      j += b <= a;
+    }
+  return s.box;
+}
+
+static CreaseOutBuffer *
+last_output (CreasePipeline *p, int m)
+{
+  for (int b = 0; b < 2; b++)
+    if (p->out_rgb[m] != NULL && p->out_buf[m][b].rgb == p->out_rgb[m])
+      return &p->out_buf[m][b];
+  return NULL;
+}
+
 /* RGB, D_syn and CorD of one method. Outside BM, Y_te = tn exactly (doc/algorithm.md §5,
  * eq. 4), so the RGB there is the warp's and D_syn is 0. */
 static void
@@ -217,12 +283,23 @@ run_method_outputs (CreasePipeline *p, int m, const CreaseImage *y, guint64 y_st
     return;
   y = scaled_y (p, m, y);
   py = crease_image_plane (y, 0);
+  p->out_changed[m] = changed_box (p, last_output (p, m), py);
+  p->out_serial[m]++;
   buf = free_buffer (p, m);
   update_buffer (p, buf, y);
   p->out_rgb[m] = buf->rgb;
   p->out_d_syn[m] = buf->d_syn;
   cords (p, py, &p->out_cord[m], &p->out_cord0[m], &p->out_cord_mapped[m]);
   crease_stage_produced (p, &p->out_stage[m]);
+}
+
+static void
+note_output (const CreasePipeline *p, int m, CreaseMethods method, CreaseResult *result)
+{
+  int k = crease_mapping_index (method);
+
+  result->out_serial[k] = p->out_serial[m];
+  result->out_changed[k] = p->out_changed[m];
 }
 
 void
@@ -241,6 +318,7 @@ crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result)
       result->cord_dawf = p->out_cord[0];
       result->cord0_dawf = p->out_cord0[0];
       result->cord_mapped_dawf = p->out_cord_mapped[0];
+      note_output (p, 0, CREASE_METHOD_DAWF, result);
     }
   if (result->methods & CREASE_METHOD_ERI)
     {
@@ -250,6 +328,7 @@ crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result)
       result->cord_eri = p->out_cord[1];
       result->cord0_eri = p->out_cord0[1];
       result->cord_mapped_eri = p->out_cord_mapped[1];
+      note_output (p, 1, CREASE_METHOD_ERI, result);
     }
   if (result->methods & CREASE_METHOD_VTC)
     {
@@ -259,6 +338,7 @@ crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result)
       result->cord_vtc = p->out_cord[2];
       result->cord0_vtc = p->out_cord0[2];
       result->cord_mapped_vtc = p->out_cord_mapped[2];
+      note_output (p, 2, CREASE_METHOD_VTC, result);
     }
   if (result->methods & CREASE_METHOD_MD)
     {
@@ -268,6 +348,7 @@ crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result)
       result->cord_md = p->out_cord[3];
       result->cord0_md = p->out_cord0[3];
       result->cord_mapped_md = p->out_cord_mapped[3];
+      note_output (p, 3, CREASE_METHOD_MD, result);
     }
   result->labels = crease_labels_copy (p->labels_te);
   if (p->landmarks_te && !p->aligned)

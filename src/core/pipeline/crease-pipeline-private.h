@@ -198,6 +198,8 @@ struct _CreasePipeline {
   Stage out_stage[4];
   guint64 finite_stamp[4];                    /* the Y of that stamp is finite */
   guint64 finite_tn;                          /* the TN plane of this stamp is finite */
+  guint64 out_serial[4];                      /* outputs made of each method */
+  CreaseRect out_changed[4];                  /* ... the last one's change (CreaseResult) */
   GArray *bm_pixels;                          /* guint32 indices of BM on the te grid */
 
   GArray *folded;

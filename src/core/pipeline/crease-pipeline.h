@@ -270,6 +270,12 @@ typedef struct {
   CreaseGeometry geometry;         /* how V_te was made (landmark runs) */
   double intensity;                /* the expression's share applied (doc/algorithm.md §15) */
   CreaseLabels *mouth_mask;        /* 1 where the mouth was filled from F_se, or NULL */
+  /* Per mapping (by crease_mapping_index()), what its RGB image and D_syn changed: its
+   * pipeline numbers the outputs of each method (@serial, 0: not known), and @changed is
+   * the te-grid box out of which this output is its previous one's, to the bit (width 0:
+   * none). A reader that saw every output since knows what it must look at again. */
+  guint64 out_serial[CREASE_N_MAPPINGS];
+  CreaseRect out_changed[CREASE_N_MAPPINGS];
   GArray *timings;                 /* of CreaseTiming, in stage order */
   GPtrArray *warnings;             /* of char * */
   /* doc/algorithm.md §1, §3, §9: every repair made (CreaseRepair; empty when none), the
