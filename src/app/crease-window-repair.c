@@ -250,3 +250,59 @@ _crease_window_repair_dispose (CreaseWindow *self)
 {
   g_clear_pointer (&self->repairs_said, g_free);
 }
+
+static char *
+index_list (const GArray *indices)
+{
+  GString *s = g_string_new (NULL);
+
+  for (guint i = 0; indices && i < indices->len && i < 8; i++)
+    g_string_append_printf (s, "%s%d", i ? ", " : "", g_array_index (indices, int, i));
+  return g_string_free (s, FALSE);
+}
+
+/* Where the fold is to be mended: on the photo the user changed last when there is one
+ * (the landmarks share their indices on every image), else where the core found it (a
+ * fold of the result: on every input, since any of them may be the cause). */
+void
+_crease_window_set_folded (CreaseWindow *self, const CreaseWorkerReply *reply)
+{
+  gboolean folded = reply && reply->folded;
+  int edited = self->edited_role;
+  g_autofree char *reason = NULL;
+
+  if (folded && edited >= 0)
+    reason = g_strdup_printf (_("Your change to the %s folds the mesh here: move the red points back or undo (Ctrl+Z)"),
+                              _(crease_role_name (edited)));
+  else if (folded)
+    reason = g_strdup_printf (_("Mesh folds here (%s): move the red points apart"),
+                              _(crease_role_name (reply->folded_role)));
+  for (int r = 0; r < 3; r++)
+    {
+      gboolean here = folded && (edited >= 0 ? r == edited
+                                 : reply->folded_role == (CreaseRole) r
+                                   || reply->folded_role == CREASE_ROLE_TE);
+
+      crease_landmark_tool_set_folded (self->landmarks[r], here ? reply->folded : NULL, reason);
+    }
+  self->fold_shown = folded;
+}
+
+/* The message of a run that failed. A fold found on another image than the one the user
+ * changed is said as the user's own action. (transfer full) */
+char *
+_crease_window_failure_text (CreaseWindow *self, const CreaseWorkerReply *reply)
+{
+  g_autofree char *where = NULL;
+
+  if (!reply->folded || self->edited_role < 0 || reply->folded_role == (CreaseRole) self->edited_role)
+    return g_strdup_printf (_("No new result: %s"), reply->error->message);
+  where = index_list (reply->folded);
+  return g_strdup_printf (_("No new result: your last change to the %s landmarks folds the mesh "
+                            "between landmarks %s (the fold shows on the %s, whose triangles "
+                            "follow the target neutral's). Move those landmarks of the %s back, "
+                            "or undo the change (Ctrl+Z)."),
+                          _(crease_role_name (self->edited_role)), where,
+                          _(crease_role_name (reply->folded_role)),
+                          _(crease_role_name (self->edited_role)));
+}

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "crease-window.h"
+#include "crease-worker.h"
 
 G_BEGIN_DECLS
 
@@ -16,5 +17,9 @@ void _crease_window_repair_dispose (CreaseWindow *window);
  * view and, once per new set of repairs, names them in the message with an Apply
  * Repairs button. @reduction: the result's (Apply Repairs only from an exact one). */
 void _crease_window_show_repairs (CreaseWindow *window, int reduction);
+/* Marks the fold of a refused run (@reply, NULL: none) where it is to be mended. */
+void _crease_window_set_folded (CreaseWindow *window, const CreaseWorkerReply *reply);
+/* (transfer full) The message of a run that failed. */
+char *_crease_window_failure_text (CreaseWindow *window, const CreaseWorkerReply *reply);
 
 G_END_DECLS

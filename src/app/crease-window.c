@@ -273,62 +273,6 @@ note_edited_role (CreaseWindow *self, guint what)
     self->edited_role = -1;
 }
 
-static char *
-index_list (const GArray *indices)
-{
-  GString *s = g_string_new (NULL);
-
-  for (guint i = 0; indices && i < indices->len && i < 8; i++)
-    g_string_append_printf (s, "%s%d", i ? ", " : "", g_array_index (indices, int, i));
-  return g_string_free (s, FALSE);
-}
-
-/* Where the fold is to be mended: on the photo the user changed last when there is one
- * (the landmarks share their indices on every image), else where the core found it (a
- * fold of the result: on every input, since any of them may be the cause). */
-static void
-set_folded (CreaseWindow *self, const CreaseWorkerReply *reply)
-{
-  gboolean folded = reply && reply->folded;
-  int edited = self->edited_role;
-  g_autofree char *reason = NULL;
-
-  if (folded && edited >= 0)
-    reason = g_strdup_printf (_("Your change to the %s folds the mesh here: move the red points back or undo (Ctrl+Z)"),
-                              _(crease_role_name (edited)));
-  else if (folded)
-    reason = g_strdup_printf (_("Mesh folds here (%s): move the red points apart"),
-                              _(crease_role_name (reply->folded_role)));
-  for (int r = 0; r < 3; r++)
-    {
-      gboolean here = folded && (edited >= 0 ? r == edited
-                                 : reply->folded_role == (CreaseRole) r
-                                   || reply->folded_role == CREASE_ROLE_TE);
-
-      crease_landmark_tool_set_folded (self->landmarks[r], here ? reply->folded : NULL, reason);
-    }
-  self->fold_shown = folded;
-}
-
-/* The message of a run that failed. A fold found on another image than the one the user
- * changed is said as the user's own action. (transfer full) */
-static char *
-failure_text (CreaseWindow *self, const CreaseWorkerReply *reply)
-{
-  g_autofree char *where = NULL;
-
-  if (!reply->folded || self->edited_role < 0 || reply->folded_role == (CreaseRole) self->edited_role)
-    return g_strdup_printf (_("No new result: %s"), reply->error->message);
-  where = index_list (reply->folded);
-  return g_strdup_printf (_("No new result: your last change to the %s landmarks folds the mesh "
-                            "between landmarks %s (the fold shows on the %s, whose triangles "
-                            "follow the target neutral's). Move those landmarks of the %s back, "
-                            "or undo the change (Ctrl+Z)."),
-                          _(crease_role_name (self->edited_role)), where,
-                          _(crease_role_name (reply->folded_role)),
-                          _(crease_role_name (self->edited_role)));
-}
-
 static void
 on_reply (CreaseWorkerReply *reply, gpointer data)
 {
@@ -346,9 +290,9 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   if (reply->result == NULL)
     {
       /* The last good result stays on screen, marked out of date. */
-      g_autofree char *text = failure_text (self, reply);
+      g_autofree char *text = _crease_window_failure_text (self, reply);
 
-      set_folded (self, reply);
+      _crease_window_set_folded (self, reply);
       _crease_window_show_state_message (self, text, TRUE, CREASE_MESSAGE_REFUSAL);
       _crease_window_mark_stale (self, _("the last change gave no result (see the message above)"));
       set_answered (self, reply->answers);
@@ -361,7 +305,7 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
   hide_state_message (self, CREASE_MESSAGE_REFUSAL);
   if (self->fold_shown)
     {
-      set_folded (self, NULL);
+      _crease_window_set_folded (self, NULL);
       _crease_window_hide_message (self);
     }
   crease_result_view_take (self->result_view, reply);
