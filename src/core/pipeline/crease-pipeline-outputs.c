@@ -8,41 +8,25 @@
 #include <string.h>
 
 #include "crease-error.h"
-#include "crease-parallel.h"
 #include "crease-pipeline-private.h"
 
-typedef struct {
-  CreasePipeline *p;
-  const float *yte;
-  CreaseCord *cord, *cord0, *mapped;
-} CordJob;
-
-/* Job 0: eq. 7's CorD (and CorD₀); job 1: against the detail mapped, sn + D_folds in place
- * of F_se under --detail folds. */
-static void
-cord_job (guint index, guint n, gpointer data)
-{
-  const CordJob *job = data;
-  CreasePipeline *p = job->p;
-  const CreaseImage *se = index == 0 ? p->plane[CREASE_ROLE_SE] : p->se_folds;
-
-  crease_cord (p->labels_te, crease_image_plane (p->plane[CREASE_ROLE_SN], 0),
-               crease_image_plane (se, 0), crease_image_plane (p->plane[CREASE_ROLE_TN], 0),
-               job->yte, index == 0 ? job->cord : job->mapped, index == 0 ? job->cord0 : NULL);
-}
-
-/* Both CorDs of @yte; the two read BM alone and are as long as each other, so each has a
- * thread. */
+/* CorD, and CorD against the detail mapped: sn + D_folds in place of F_se under --detail
+ * folds, eq. 7's own otherwise. Both on this thread: as two pool jobs of 0.3 ms they
+ * waited for the pool's thread whenever the machine was busy. */
 static void
 cords (CreasePipeline *p, const float *yte, CreaseCord *cord, CreaseCord *cord0,
        CreaseCord *mapped)
 {
-  CordJob job = { p, yte, cord, cord0, mapped };
-  gboolean folds = p->detail_used == CREASE_DETAIL_FOLDS && p->se_folds != NULL;
+  const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
+  const float *tn = crease_image_plane (p->plane[CREASE_ROLE_TN], 0);
 
-  crease_parallel_for (folds ? 2 : 1, cord_job, &job);
-  if (!folds)
+  crease_cord (p->labels_te, sn, crease_image_plane (p->plane[CREASE_ROLE_SE], 0), tn, yte,
+               cord, cord0);
+  if (p->detail_used != CREASE_DETAIL_FOLDS || p->se_folds == NULL)
     *mapped = *cord;
+  else
+    crease_cord (p->labels_te, sn, crease_image_plane (p->se_folds, 0), tn, yte, mapped,
+                 NULL);
 }
 
 static void
