@@ -73,27 +73,26 @@ pyramid_free (gpointer data)
 }
 
 void
-crease_surface_half_region (cairo_surface_t *src, cairo_surface_t *dst, int x0, int y0, int x1, int y1)
+crease_surface_half_region (cairo_surface_t *src, int sx, int sy, int width, int height,
+                            cairo_surface_t *dst, int dx, int dy, int x0, int y0, int x1, int y1)
 {
-  int w = cairo_image_surface_get_width (src), h = cairo_image_surface_get_height (src);
-  int ss = cairo_image_surface_get_stride (src);
+  int ss = cairo_image_surface_get_stride (src), ds = cairo_image_surface_get_stride (dst);
   const guint8 *sd = cairo_image_surface_get_data (src);
-  int ds = cairo_image_surface_get_stride (dst);
   guint8 *dd = cairo_image_surface_get_data (dst);
 
   cairo_surface_flush (dst);
   for (int y = y0; y < y1; y++)
     {
-      const guint8 *r0 = sd + (gsize) MIN (2 * y, h - 1) * ss;
-      const guint8 *r1 = sd + (gsize) MIN (2 * y + 1, h - 1) * ss;
-      guint8 *out = dd + (gsize) y * ds;
+      const guint8 *r0 = sd + (gsize) (MIN (2 * y, height - 1) - sy) * ss;
+      const guint8 *r1 = sd + (gsize) (MIN (2 * y + 1, height - 1) - sy) * ss;
+      guint8 *out = dd + (gsize) (y - dy) * ds + 4 * (gsize) (x0 - dx);
 
-      for (int x = x0; x < x1; x++)
+      for (int x = x0; x < x1; x++, out += 4)
         {
-          int a = 4 * MIN (2 * x, w - 1), b = 4 * MIN (2 * x + 1, w - 1);
+          int a = 4 * (MIN (2 * x, width - 1) - sx), b = 4 * (MIN (2 * x + 1, width - 1) - sx);
 
           for (int c = 0; c < 4; c++)
-            out[4 * x + c] = (r0[a + c] + r0[b + c] + r1[a + c] + r1[b + c] + 2) / 4;
+            out[c] = (r0[a + c] + r0[b + c] + r1[a + c] + r1[b + c] + 2) / 4;
         }
     }
   cairo_surface_mark_dirty (dst);
@@ -106,7 +105,8 @@ half_size (cairo_surface_t *src)
   int hh = (cairo_image_surface_get_height (src) + 1) / 2;
   cairo_surface_t *dst = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, hw, hh);
 
-  crease_surface_half_region (src, dst, 0, 0, hw, hh);
+  crease_surface_half_region (src, 0, 0, cairo_image_surface_get_width (src),
+                              cairo_image_surface_get_height (src), dst, 0, 0, 0, 0, hw, hh);
   return dst;
 }
 

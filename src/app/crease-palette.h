@@ -78,10 +78,13 @@ void crease_image_row_argb (const CreaseImage *image, int x, int y, int n, guint
 void crease_heat_row_argb (const CreaseImage *plane, double scale, int x, int y, int n,
                            guint32 *out);
 void crease_labels_row_argb (const CreaseLabels *labels, int x, int y, int n, guint32 *out);
-/* The pixels [@x0, @x1) × [@y0, @y1) of @dst, half @src's size: the pyramid's 2x2 box
- * averages of a premultiplied ARGB32 surface; odd edges repeat. */
-void crease_surface_half_region (cairo_surface_t *src, cairo_surface_t *dst, int x0, int y0,
-                                 int x1, int y1);
+/* The pixels [@x0, @x1) × [@y0, @y1) of a pyramid level from the level above it, of
+ * @width × @height: the 2x2 box averages of premultiplied ARGB32 pixels, whose last column
+ * and row repeat where that level is odd. @src holds the level above from its pixel
+ * (@sx, @sy), @dst this level from (@dx, @dy): a whole picture's at (0, 0), or a tile's. */
+void crease_surface_half_region (cairo_surface_t *src, int sx, int sy, int width, int height,
+                                 cairo_surface_t *dst, int dx, int dy, int x0, int y0, int x1,
+                                 int y1);
 /* How many levels the pyramid of a @width × @height picture has (level 0 included). */
 #define CREASE_PYRAMID_MAX_LEVELS 6
 int crease_pyramid_levels (int width, int height);

@@ -303,31 +303,20 @@ convert_tile (const Source *s, Tile *tile, const Tile *old, Box *changed)
     }
 }
 
-/* Levels 1... of @tile's own pixels from its level 0: the pyramid's 2x2 box averages
- * (crease_surface_half_region()), whose odd edges repeat. */
+/* Levels 1... of @tile's own pixels from its level 0: the whole picture's pyramid
+ * (the grid's levels are as large as the picture's, its tiles aligned to its coarsest). */
 static void
 shrink_tile (const Grid *g, Tile *tile, int c, int r)
 {
   for (int k = 1; k < g->n_levels; k++)
     {
-      int xs, xe, ys, ye, ps, pe, qs, qe;
+      const TileLevel *from = &tile->level[k - 1], *to = &tile->level[k];
+      int xs, xe, ys, ye;
 
       core_span (g, c, r, k, &xs, &xe, &ys, &ye);
-      core_span (g, c, r, k - 1, &ps, &pe, &qs, &qe);
-      for (int y = ys; y < ye; y++)
-        {
-          const guint8 *r0 = (const guint8 *) pixel_at (&tile->level[k - 1], 0, MIN (2 * y, qe - 1));
-          const guint8 *r1 = (const guint8 *) pixel_at (&tile->level[k - 1], 0, MIN (2 * y + 1, qe - 1));
-          guint8 *out = (guint8 *) pixel_at (&tile->level[k], 0, y);
-
-          for (int x = xs; x < xe; x++)
-            {
-              int a = 4 * MIN (2 * x, pe - 1), b = 4 * MIN (2 * x + 1, pe - 1);
-
-              for (int ch = 0; ch < 4; ch++)
-                out[4 * x + ch] = (r0[a + ch] + r0[b + ch] + r1[a + ch] + r1[b + ch] + 2) / 4;
-            }
-        }
+      crease_surface_half_region (from->surface, from->x, from->y, level_size (g->width, k - 1),
+                                  level_size (g->height, k - 1), to->surface, to->x, to->y, xs,
+                                  ys, xe, ye);
     }
 }
 
@@ -715,12 +704,18 @@ clip_device_pixels (cairo_t *cr, const double r[4])
   cairo_clip (cr);
 }
 
-void
-crease_tiles_draw (GdkTexture *texture, cairo_t *cr, const CreaseViewTransform *vt, double alpha)
+/* Draws one tile's level @l clipped to @clip (view coordinates), its pixel (0, 0)
+ * covering view [@x, @x + @size) × [@y, @y + @size) before the view transform. */
+typedef void (*DrawTile) (TileLevel *l, const double clip[4], double x, double y, int size,
+                          gpointer data);
+
+/* Each tile of the grid at the pyramid level the view's scale picks, placed as the one
+ * picture would be. */
+static void
+each_tile (GdkTexture *texture, const CreaseViewTransform *vt, DrawTile draw, gpointer data)
 {
   Grid *g = get_grid (texture);
   int red = crease_texture_get_reduction (texture), k = pick_level (g, vt->scale * red);
-  int ls = red << k;
   double r[4];
 
   for (int i = 0; i < g->cols * g->rows; i++)
@@ -730,61 +725,84 @@ crease_tiles_draw (GdkTexture *texture, cairo_t *cr, const CreaseViewTransform *
       if (t == NULL)
         continue;
       tile_rect (g, t, vt, red, r);
-      cairo_save (cr);
-      clip_device_pixels (cr, r);
-      cairo_translate (cr, vt->offset_x, vt->offset_y);
-      cairo_scale (cr, vt->scale, vt->scale);
-      cairo_translate (cr, (g->x + (t->level[k].x << k)) * red - 0.5,
-                       (g->y + (t->level[k].y << k)) * red - 0.5);
-      cairo_scale (cr, ls, ls);
-      cairo_set_source_surface (cr, t->level[k].surface, 0, 0);
-      /* Zoomed far in, show the pixels as they are (landmarks are placed on them). */
-      cairo_pattern_set_filter (cairo_get_source (cr), vt->scale * ls >= 4 ? CAIRO_FILTER_NEAREST
-                                                                           : CAIRO_FILTER_BILINEAR);
-      if (alpha < 1)
-        cairo_paint_with_alpha (cr, alpha);
-      else
-        cairo_paint (cr);
-      cairo_restore (cr);
+      draw (&t->level[k], r, (g->x + (t->level[k].x << k)) * red - 0.5,
+            (g->y + (t->level[k].y << k)) * red - 0.5, red << k, data);
     }
+}
+
+typedef struct {
+  cairo_t *cr;
+  const CreaseViewTransform *vt;
+  double alpha;
+} CairoDraw;
+
+static void
+draw_cairo (TileLevel *l, const double clip[4], double x, double y, int size, gpointer data)
+{
+  CairoDraw *d = data;
+  cairo_t *cr = d->cr;
+
+  cairo_save (cr);
+  clip_device_pixels (cr, clip);
+  cairo_translate (cr, d->vt->offset_x, d->vt->offset_y);
+  cairo_scale (cr, d->vt->scale, d->vt->scale);
+  cairo_translate (cr, x, y);
+  cairo_scale (cr, size, size);
+  cairo_set_source_surface (cr, l->surface, 0, 0);
+  /* Zoomed far in, show the pixels as they are (landmarks are placed on them). */
+  cairo_pattern_set_filter (cairo_get_source (cr), d->vt->scale * size >= 4 ? CAIRO_FILTER_NEAREST
+                                                                            : CAIRO_FILTER_BILINEAR);
+  if (d->alpha < 1)
+    cairo_paint_with_alpha (cr, d->alpha);
+  else
+    cairo_paint (cr);
+  cairo_restore (cr);
+}
+
+void
+crease_tiles_draw (GdkTexture *texture, cairo_t *cr, const CreaseViewTransform *vt, double alpha)
+{
+  CairoDraw d = { cr, vt, alpha };
+
+  each_tile (texture, vt, draw_cairo, &d);
+}
+
+typedef struct {
+  GtkSnapshot *snapshot;
+  const CreaseViewTransform *vt;
+  double alpha;
+} SnapshotDraw;
+
+static void
+draw_snapshot (TileLevel *l, const double clip[4], double x, double y, int size, gpointer data)
+{
+  SnapshotDraw *d = data;
+  GtkSnapshot *snapshot = d->snapshot;
+
+  if (l->texture == NULL)
+    l->texture = crease_texture_wrap_surface (l->surface);
+  gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (round (clip[0]), round (clip[1]),
+                                                         round (clip[2]) - round (clip[0]),
+                                                         round (clip[3]) - round (clip[1])));
+  gtk_snapshot_save (snapshot);
+  gtk_snapshot_translate (snapshot, &GRAPHENE_POINT_INIT (d->vt->offset_x, d->vt->offset_y));
+  gtk_snapshot_scale (snapshot, d->vt->scale, d->vt->scale);
+  if (d->alpha < 1)
+    gtk_snapshot_push_opacity (snapshot, d->alpha);
+  gtk_snapshot_append_texture (snapshot, l->texture,
+                               &GRAPHENE_RECT_INIT (x, y, gdk_texture_get_width (l->texture) * size,
+                                                    gdk_texture_get_height (l->texture) * size));
+  if (d->alpha < 1)
+    gtk_snapshot_pop (snapshot);
+  gtk_snapshot_restore (snapshot);
+  gtk_snapshot_pop (snapshot);
 }
 
 void
 crease_tiles_append (GdkTexture *texture, GtkSnapshot *snapshot, const CreaseViewTransform *vt,
                      double alpha)
 {
-  Grid *g = get_grid (texture);
-  int red = crease_texture_get_reduction (texture), k = pick_level (g, vt->scale * red);
-  int ls = red << k;
-  double r[4];
+  SnapshotDraw d = { snapshot, vt, alpha };
 
-  for (int i = 0; i < g->cols * g->rows; i++)
-    {
-      Tile *t = g->tiles[i];
-      TileLevel *l;
-
-      if (t == NULL)
-        continue;
-      l = &t->level[k];
-      if (l->texture == NULL)
-        l->texture = crease_texture_wrap_surface (l->surface);
-      tile_rect (g, t, vt, red, r);
-      gtk_snapshot_push_clip (snapshot, &GRAPHENE_RECT_INIT (round (r[0]), round (r[1]),
-                                                             round (r[2]) - round (r[0]),
-                                                             round (r[3]) - round (r[1])));
-      gtk_snapshot_save (snapshot);
-      gtk_snapshot_translate (snapshot, &GRAPHENE_POINT_INIT (vt->offset_x, vt->offset_y));
-      gtk_snapshot_scale (snapshot, vt->scale, vt->scale);
-      if (alpha < 1)
-        gtk_snapshot_push_opacity (snapshot, alpha);
-      gtk_snapshot_append_texture (snapshot, l->texture,
-                                   &GRAPHENE_RECT_INIT ((g->x + (l->x << k)) * red - 0.5f,
-                                                        (g->y + (l->y << k)) * red - 0.5f,
-                                                        gdk_texture_get_width (l->texture) * ls,
-                                                        gdk_texture_get_height (l->texture) * ls));
-      if (alpha < 1)
-        gtk_snapshot_pop (snapshot);
-      gtk_snapshot_restore (snapshot);
-      gtk_snapshot_pop (snapshot);
-    }
+  each_tile (texture, vt, draw_snapshot, &d);
 }
