@@ -630,6 +630,8 @@ yuv_pixel_to_rgb (float y, float u, float v, float *r, float *g, float *b)
  * the unit cube around it, the one of least chromaticity error whose Y is within 0.75 of
  * @y. Rounding each channel to nearest alone shifts the chromaticity of a dark pixel
  * by ~0.001, the size of the change that keeping it is for. */
+typedef double Pair __attribute__ ((vector_size (16)));
+
 static inline void
 round_keeping_chroma (const double c[3], double y, float *r, float *g, float *b)
 {
@@ -638,21 +640,31 @@ round_keeping_chroma (const double c[3], double y, float *r, float *g, float *b)
 
   for (int i = 0; i < 3; i++)
     lo[i] = floor (CLAMP (c[i], 0.0, 255.0));
-  /* Without branches on the corners: a pixel's choice is as good as random to the
-   * branch predictor, and this loop is most of a result's compose. */
+  /* Without branches on the corners (which corner wins depends on the pixel), two corners
+   * at a time, R's low and high, in one vector: the same operations, so the same bytes. */
   if (s > 0)
     {
-      double a0 = c[0] / s, a1 = c[1] / s;
+      double a0 = c[0] / s, a1 = c[1] / s, e[8];
+      gboolean ok[8];
+      Pair q0 = { MIN (255.0, lo[0]), MIN (255.0, lo[0] + 1) };
 
+      for (int k = 0; k < 8; k += 2)
+        {
+          double q1 = MIN (255.0, lo[1] + ((k >> 1) & 1)), q2 = MIN (255.0, lo[2] + ((k >> 2) & 1));
+          Pair qs = q0 + q1 + q2, qy = KR * q0 + KG * q1 + KB * q2;
+          Pair e0 = q0 / qs - a0, e1 = q1 / qs - a1, ee = e0 * e0 + e1 * e1;
+
+          for (int j = 0; j < 2; j++)
+            {
+              e[k + j] = ee[j];
+              ok[k + j] = !(qs[j] <= 0 || fabs (qy[j] - y) > 0.75);
+            }
+        }
       for (int k = 0; k < 8; k++)
         {
-          double q0 = MIN (255.0, lo[0] + (k & 1)), q1 = MIN (255.0, lo[1] + ((k >> 1) & 1));
-          double q2 = MIN (255.0, lo[2] + ((k >> 2) & 1));
-          double qs = q0 + q1 + q2, qy = KR * q0 + KG * q1 + KB * q2;
-          double e0 = q0 / qs - a0, e1 = q1 / qs - a1, e = e0 * e0 + e1 * e1;
-          gboolean better = !(qs <= 0 || fabs (qy - y) > 0.75) && e < best;
+          gboolean better = ok[k] && e[k] < best;
 
-          best = better ? e : best;
+          best = better ? e[k] : best;
           pick = better ? k : pick;
         }
     }
