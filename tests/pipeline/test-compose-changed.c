@@ -126,10 +126,45 @@ test_changed_box (void)
   crease_inputs_clear (&in);
 }
 
+/* A result shares the pipeline's region map of the te grid: a run that leaves it (a d0
+ * step) gives the same map, a dab a new one, and the earlier results' maps stay as they
+ * were. */
+static void
+test_labels_shared (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  g_autoptr (CreaseResult) a = NULL, b = NULL, c = NULL;
+  g_autoptr (CreaseLabels) was = NULL;
+  CreaseInputs in;
+
+  test_demo_inputs (&in, 256);
+  in.labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in.labels_stamp, NULL);
+  in.labels_log = log;
+  a = run (live, &in, CREASE_RUN_EXACT);
+  was = crease_labels_copy (a->labels);
+  in.params.d0 += 1.5;
+  b = run (live, &in, CREASE_RUN_EXACT);
+  g_assert_true (b->labels == a->labels);
+  for (gsize i = 0; i < (gsize) in.labels->width * in.labels->height; i++)
+    if (in.labels->data[i] != 0)
+      {
+        dab (&in, log, (double) (i % in.labels->width), (double) (i / in.labels->width), 4, 0);
+        break;
+      }
+  c = run (live, &in, CREASE_RUN_PREVIEW);
+  g_assert_true (c->labels != a->labels);
+  g_assert_false (crease_labels_equal (c->labels, was));
+  g_assert_true (crease_labels_equal (a->labels, was));
+  crease_inputs_clear (&in);
+}
+
 int
 main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/compose/changed-box", test_changed_box);
+  g_test_add_func ("/compose/labels-shared", test_labels_shared);
   return g_test_run ();
 }

@@ -76,6 +76,8 @@ patch_labels (CreasePipeline *p, const CreaseBox *changed)
   gsize count = 0;
 
   find_reach (p);
+  /* Results share the map (crease_pipeline_run_outputs()): a copy before it is written. */
+  crease_labels_writable (&p->labels_te);
   for (int ty = 0; ty < p->reach_tiles_y; ty++)
     for (int tx = 0; tx < p->reach_tiles_x; tx++)
       {

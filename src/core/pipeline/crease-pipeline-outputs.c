@@ -334,7 +334,7 @@ crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result)
       result->cord_mapped_md = p->out_cord_mapped[3];
       note_output (p, 3, CREASE_METHOD_MD, result);
     }
-  result->labels = crease_labels_copy (p->labels_te);
+  result->labels = crease_labels_ref (p->labels_te);
   if (p->landmarks_te && !p->aligned)
     result->landmarks_te = crease_landmarks_copy (p->landmarks_te);
   crease_result_add_timing (result, "compose", crease_ms_since (start));
@@ -375,7 +375,7 @@ crease_pipeline_run_image_only_outputs (CreasePipeline *p, CreaseMethods asked, 
   if (result->methods & CREASE_METHOD_MD)
     image_only_method (p, 3, p->y_md, &result->md, &result->cord_md, &result->cord0_md,
                        &result->cord_mapped_md);
-  result->labels = crease_labels_copy (p->labels_te);
+  result->labels = crease_labels_ref (p->labels_te);
   if (p->landmarks_te && !p->aligned)
     result->landmarks_te = crease_landmarks_copy (p->landmarks_te);
   crease_result_add_timing (result, "compose", crease_ms_since (start));
