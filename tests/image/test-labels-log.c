@@ -141,6 +141,55 @@ test_bounds_after (void)
   crease_labels_free (now);
 }
 
+/* crease_labels_diff against a plain scan: random changes, some within one 8-byte word,
+ * some across the map's last partial word. */
+static void
+test_diff (void)
+{
+  GRand *rand = g_rand_new_with_seed (7);
+
+  for (int k = 0; k < 200; k++)
+    {
+      int w = g_rand_int_range (rand, 1, 40), h = g_rand_int_range (rand, 1, 30);
+      CreaseLabels *a = crease_labels_new (w, h), *b;
+      gboolean in[CREASE_MAX_REGIONS] = { FALSE }, want[CREASE_MAX_REGIONS] = { FALSE };
+      CreaseBox box, ref = { G_MAXINT, G_MAXINT, -1, -1 };
+      int changes = g_rand_int_range (rand, 0, 4);
+
+      for (int i = 0; i < w * h; i++)
+        a->data[i] = (guint8) g_rand_int_range (rand, 0, 4);
+      b = crease_labels_copy (a);
+      for (int c = 0; c < changes; c++)
+        {
+          int i = g_rand_int_range (rand, 0, w * h), x = i % w, y = i / w;
+          guint8 v = (guint8) g_rand_int_range (rand, 0, 6);
+
+          if (v == a->data[i])
+            continue;
+          b->data[i] = v;
+          want[a->data[i]] = want[v] = TRUE;
+          ref.x0 = MIN (ref.x0, x), ref.y0 = MIN (ref.y0, y);
+          ref.x1 = MAX (ref.x1, x), ref.y1 = MAX (ref.y1, y);
+        }
+      want[0] = FALSE;
+      box = crease_labels_diff (a, b, in);
+      g_assert_cmpint (crease_box_empty (&box), ==, crease_box_empty (&ref));
+      if (!crease_box_empty (&ref))
+        {
+          g_assert_cmpint (box.x0, ==, ref.x0);
+          g_assert_cmpint (box.y0, ==, ref.y0);
+          g_assert_cmpint (box.x1, ==, ref.x1);
+          g_assert_cmpint (box.y1, ==, ref.y1);
+        }
+      g_assert_cmpmem (in, sizeof in, want, sizeof want);
+      box = crease_labels_diff (b, a, NULL);
+      g_assert_cmpint (crease_box_area (&box), ==, crease_box_area (&ref));
+      crease_labels_free (a);
+      crease_labels_free (b);
+    }
+  g_rand_free (rand);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -148,5 +197,6 @@ main (int argc, char **argv)
   g_test_add_func ("/labels-log/bounds-scan", test_bounds_scan);
   g_test_add_func ("/labels-log/bounds-after", test_bounds_after);
   g_test_add_func ("/labels-log/bounds-grown", test_bounds_grown);
+  g_test_add_func ("/labels-log/diff", test_diff);
   return g_test_run ();
 }

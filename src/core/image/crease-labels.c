@@ -439,6 +439,45 @@ crease_labels_crop (const CreaseLabels *labels, const CreaseRect *box)
   return out;
 }
 
+CreaseBox
+crease_labels_diff (const CreaseLabels *a, const CreaseLabels *b, gboolean in[CREASE_MAX_REGIONS])
+{
+  gsize n = (gsize) a->width * a->height, i = 0;
+  CreaseBox box = { G_MAXINT, G_MAXINT, -1, -1 };
+
+  while (i < n)
+    {
+      guint64 wa, wb;
+
+      /* Words equal in both are skipped: most of an edit's map is unchanged. */
+      if (i + 8 <= n)
+        {
+          memcpy (&wa, a->data + i, 8);
+          memcpy (&wb, b->data + i, 8);
+          if (wa == wb)
+            {
+              i += 8;
+              continue;
+            }
+        }
+      if (a->data[i] != b->data[i])
+        {
+          int x = (int) (i % a->width), y = (int) (i / a->width);
+
+          if (in != NULL)
+            in[a->data[i]] = in[b->data[i]] = TRUE;
+          box.x0 = MIN (box.x0, x);
+          box.y0 = MIN (box.y0, y);
+          box.x1 = MAX (box.x1, x);
+          box.y1 = MAX (box.y1, y);
+        }
+      i++;
+    }
+  if (in != NULL)
+    in[0] = FALSE;
+  return box;
+}
+
 void
 crease_labels_histogram (const CreaseLabels *labels, gsize counts[CREASE_MAX_REGIONS])
 {

@@ -86,6 +86,11 @@ crease_box_area (const CreaseBox *box)
   return crease_box_empty (box) ? 0 : (gsize) (box->x1 - box->x0 + 1) * (box->y1 - box->y0 + 1);
 }
 
+/* The box where @a and @b (one size) differ; empty when nowhere. When @in is not NULL, each
+ * label either map has there is set TRUE in it (label 0 never). */
+CreaseBox crease_labels_diff (const CreaseLabels *a, const CreaseLabels *b,
+                              gboolean in[CREASE_MAX_REGIONS]);
+
 /* Index of the first non-zero byte of @row at or after @x, or @width. Most of a region
  * map is 0, so it is skipped eight bytes at a time. */
 static inline int

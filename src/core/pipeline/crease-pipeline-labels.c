@@ -3,45 +3,7 @@
  * where the dab changed it. */
 #include "config.h"
 
-#include <string.h>
-
 #include "crease-pipeline-private.h"
-
-/* The box where @a and @b (one size) differ; empty when nowhere. Words equal in both are
- * skipped. */
-static CreaseBox
-changed_box (const CreaseLabels *a, const CreaseLabels *b)
-{
-  gsize n = (gsize) a->width * a->height, i = 0;
-  CreaseBox box = { G_MAXINT, G_MAXINT, -1, -1 };
-
-  while (i < n)
-    {
-      guint64 wa, wb;
-
-      if (i + 8 <= n)
-        {
-          memcpy (&wa, a->data + i, 8);
-          memcpy (&wb, b->data + i, 8);
-          if (wa == wb)
-            {
-              i += 8;
-              continue;
-            }
-        }
-      if (a->data[i] != b->data[i])
-        {
-          int x = (int) (i % a->width), y = (int) (i / a->width);
-
-          box.x0 = MIN (box.x0, x);
-          box.y0 = MIN (box.y0, y);
-          box.x1 = MAX (box.x1, x);
-          box.y1 = MAX (box.y1, y);
-        }
-      i++;
-    }
-  return box;
-}
 
 /* Which source pixels each tile reads, found again only for a new map. */
 static void
@@ -142,7 +104,7 @@ crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResul
     return;
   if (patch)
     {
-      CreaseBox changed = changed_box (p->labels_warped_from, p->labels_local);
+      CreaseBox changed = crease_labels_diff (p->labels_warped_from, p->labels_local, NULL);
       gsize count = crease_box_empty (&changed) ? 0 : patch_labels (p, &changed);
 
       g_clear_pointer (&p->labels_warped_from, crease_labels_free);

@@ -32,40 +32,6 @@ box_add (CreaseBox *box, const CreaseBox *other)
   box->y1 = MAX (box->y1, other->y1);
 }
 
-/* The box where @a and @b differ, and in @in the labels either has there. */
-static CreaseBox
-differences (const CreaseLabels *a, const CreaseLabels *b, gboolean in[CREASE_MAX_REGIONS])
-{
-  gsize n = (gsize) a->width * a->height, i = 0;
-  CreaseBox box = { G_MAXINT, G_MAXINT, -1, -1 };
-
-  while (i < n)
-    {
-      guint64 wa, wb;
-
-      if (i + 8 <= n)
-        {
-          memcpy (&wa, a->data + i, 8);
-          memcpy (&wb, b->data + i, 8);
-          if (wa == wb)
-            {
-              i += 8;
-              continue;
-            }
-        }
-      if (a->data[i] != b->data[i])
-        {
-          int x = (int) (i % a->width), y = (int) (i / a->width);
-
-          in[a->data[i]] = in[b->data[i]] = TRUE;
-          box_add (&box, &(CreaseBox) { x, y, x, y });
-        }
-      i++;
-    }
-  in[0] = FALSE;
-  return box;
-}
-
 /* The boxes of @set's labels in labels_te, found in set->box (which holds them all). */
 static void
 find_boxes (CreasePipeline *p, const CreaseRegionSet *set)
@@ -99,7 +65,7 @@ find_changes (CreasePipeline *p, CreaseRegionSet *set)
   CreaseBox changed;
 
   memset (set->in, 0, sizeof set->in);
-  changed = differences (was, now, set->in);
+  changed = crease_labels_diff (was, now, set->in);
   if (crease_box_empty (&changed))
     return FALSE;
   set->box = changed;
