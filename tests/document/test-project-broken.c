@@ -320,6 +320,13 @@ test_bad_landmarks (void)
   g_assert_null (q->landmarks[2]);
   g_clear_pointer (&q, crease_project_free);
 
+  /* Finite but beyond any photo: it could not be saved back as the same number. */
+  q = load_broken (&t, "[7.125,9.5]", "[7.125, 1e308]", 1, CREASE_ERROR_FORMAT,
+                   "beyond any photo");
+  g_assert_null (q->landmarks[2]);
+  assert_same_landmarks (q->landmarks[0], p->landmarks[0]);
+  g_clear_pointer (&q, crease_project_free);
+
   q = load_broken (&t, "\"source-expression\":[", "\"source-expression\": [[1, 2], ", 1,
                    CREASE_ERROR_FORMAT, "80 source expression landmarks");
   g_assert_null (q->landmarks[1]);

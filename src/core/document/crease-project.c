@@ -219,6 +219,8 @@ read_images (Reader *rd, JsonObject *root, CreaseProject *project)
     }
 }
 
+#define MAX_COORDINATE 1e9
+
 static CreaseLandmarks *
 read_point_list (Reader *rd, JsonNode *node, int role)
 {
@@ -253,6 +255,16 @@ read_point_list (Reader *rd, JsonNode *node, int role)
           problem (rd, CREASE_ERROR_FORMAT, _("%s landmark %u is not a pair of finite numbers "
                    "[x, y]; the %s landmarks are left out"), _(crease_role_name (role)), k,
                    _(crease_role_name (role)));
+          return NULL;
+        }
+      /* No photo reaches this far, and a coordinate this large could not be written back
+       * as the same number (crease_json_add_number() nudges integers over 2^63). */
+      if (fabs (landmarks->points[k].x) > MAX_COORDINATE
+          || fabs (landmarks->points[k].y) > MAX_COORDINATE)
+        {
+          problem (rd, CREASE_ERROR_FORMAT, _("%s landmark %u lies beyond any photo (over a "
+                   "billion pixels away); the %s landmarks are left out"),
+                   _(crease_role_name (role)), k, _(crease_role_name (role)));
           return NULL;
         }
     }
