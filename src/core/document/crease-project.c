@@ -219,7 +219,7 @@ read_images (Reader *rd, JsonObject *root, CreaseProject *project)
     }
 }
 
-#define MAX_COORDINATE 1e9
+#define MAX_COORDINATE 1e18
 
 static CreaseLandmarks *
 read_point_list (Reader *rd, JsonNode *node, int role)
@@ -257,13 +257,13 @@ read_point_list (Reader *rd, JsonNode *node, int role)
                    _(crease_role_name (role)));
           return NULL;
         }
-      /* No photo reaches this far, and a coordinate this large could not be written back
-       * as the same number (crease_json_add_number() nudges integers over 2^63). */
+      /* No photo reaches this far, and an integer over 2^63 could not be written back as
+       * the same number (crease_json_add_number() nudges it). */
       if (fabs (landmarks->points[k].x) > MAX_COORDINATE
           || fabs (landmarks->points[k].y) > MAX_COORDINATE)
         {
-          problem (rd, CREASE_ERROR_FORMAT, _("%s landmark %u lies beyond any photo (over a "
-                   "billion pixels away); the %s landmarks are left out"),
+          problem (rd, CREASE_ERROR_FORMAT, _("%s landmark %u lies beyond any photo (a "
+                   "coordinate over 10^18 pixels); the %s landmarks are left out"),
                    _(crease_role_name (role)), k, _(crease_role_name (role)));
           return NULL;
         }
