@@ -2,6 +2,7 @@
 /* Helpers shared by the unit tests. */
 #include "config.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -97,6 +98,37 @@ load_face (const char *relative)
   l = crease_landmarks_load (path, &error);
   g_assert_no_error (error);
   return l;
+}
+
+CreaseLandmarks *
+load_face_repaired (const char *relative, CreaseRepairImage image)
+{
+  CreaseLandmarks *l = load_face (relative);
+  g_autoptr (GError) error = NULL;
+
+  g_assert_true (crease_landmarks_repair (l, TEST_FACE_SIDE, TEST_FACE_SIDE, image, NULL,
+                                          &error));
+  g_assert_no_error (error);
+  return l;
+}
+
+void
+test_dab (CreaseInputs *in, CreaseLabelsLog *log, double cx, double cy, double radius,
+          guint8 value)
+{
+  CreaseLabels *labels = in->labels;
+  int x0 = MAX (0, (int) (cx - radius)), y0 = MAX (0, (int) (cy - radius));
+  int x1 = MIN (labels->width - 1, (int) (cx + radius));
+  int y1 = MIN (labels->height - 1, (int) (cy + radius));
+
+  if (x0 > x1 || y0 > y1)
+    return;
+  for (int y = y0; y <= y1; y++)
+    for (int x = x0; x <= x1; x++)
+      if (hypot (x - cx, y - cy) <= radius)
+        labels->data[y * labels->width + x] = value;
+  in->labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in->labels_stamp, &(CreaseRect) { x0, y0, x1 - x0 + 1, y1 - y0 + 1 });
 }
 
 /* ---- a strict RFC 8259 checker: no NaN, Infinity, "1e+22.0", trailing commas ---- */

@@ -3,8 +3,10 @@
 #pragma once
 
 #include "crease-image.h"
+#include "crease-labels-log.h"
 #include "crease-landmarks.h"
 #include "crease-pipeline.h"
+#include "crease-repair.h"
 
 G_BEGIN_DECLS
 
@@ -32,6 +34,18 @@ void test_load_pair (const char *src, const char *dst, gboolean compact, CreaseI
 /* Loads test_faces_dir()/@relative (e.g. "neutral/002.pts"), asserting that it exists
  * and parses. Returns (transfer full). */
 CreaseLandmarks *load_face (const char *relative);
+
+/* Every tests/data photo is TEST_FACE_SIDE × TEST_FACE_SIDE. */
+#define TEST_FACE_SIDE 1350
+
+/* load_face(), then repaired as the pipeline repairs @image's landmarks on a tests/data
+ * photo, asserting that it succeeds. Returns (transfer full). */
+CreaseLandmarks *load_face_repaired (const char *relative, CreaseRepairImage image);
+
+/* A round dab of @value at (@cx, @cy) as the document makes it: painted into in->labels,
+ * a new stamp, and its rectangle in @log. */
+void test_dab (CreaseInputs *in, CreaseLabelsLog *log, double cx, double cy, double radius,
+               guint8 value);
 
 /* Loads test_faces_dir()/@kind/@id.jpg (e.g. "smiling", "136") as float RGB, asserting
  * that it exists and decodes. Returns (transfer full). */

@@ -12,22 +12,10 @@
 #include "crease-transfer.h"
 #include "test-util.h"
 
-/* Every tests/data photo is 1350 × 1350. */
-#define SIDE 1350
+#define SIDE TEST_FACE_SIDE
 
 typedef CreaseLandmarks *(*TransferFunc) (const CreaseLandmarks *, const CreaseLandmarks *,
                                           const CreaseLandmarks *, GPtrArray *, GError **);
-
-static CreaseLandmarks *
-repaired (const char *relative, CreaseRepairImage image)
-{
-  CreaseLandmarks *l = load_face (relative);
-  g_autoptr (GError) error = NULL;
-
-  g_assert_true (crease_landmarks_repair (l, SIDE, SIDE, image, NULL, &error));
-  g_assert_no_error (error);
-  return l;
-}
 
 /* The distance between @upper and @lower across the axis 60 → 64 (positive: open). */
 static double
@@ -54,13 +42,13 @@ test_closed_onto_closed (void)
     crease_transfer_motion, crease_transfer, crease_tent_transfer,
   };
   static const int pairs[][2] = { { 61, 67 }, { 62, 66 }, { 63, 65 } };
-  g_autoptr (CreaseLandmarks) sn = repaired ("neutral/136.pts", CREASE_REPAIR_SOURCE_NEUTRAL);
-  g_autoptr (CreaseLandmarks) se = repaired ("smiling/136.pts",
+  g_autoptr (CreaseLandmarks) sn = load_face_repaired ("neutral/136.pts", CREASE_REPAIR_SOURCE_NEUTRAL);
+  g_autoptr (CreaseLandmarks) se = load_face_repaired ("smiling/136.pts",
                                              CREASE_REPAIR_SOURCE_EXPRESSION);
 
   for (guint t = 0; t < G_N_ELEMENTS (targets); t++)
     {
-      g_autoptr (CreaseLandmarks) tn = repaired (targets[t], CREASE_REPAIR_TARGET_NEUTRAL);
+      g_autoptr (CreaseLandmarks) tn = load_face_repaired (targets[t], CREASE_REPAIR_TARGET_NEUTRAL);
       g_autoptr (GError) error = NULL;
       g_autoptr (CreaseTopology) topo = crease_topology_build (tn, SIDE, SIDE, &error);
       double gap = CREASE_CLOSED_GAP * crease_landmarks_iod (tn);

@@ -13,19 +13,7 @@
 #include "crease-transfer.h"
 #include "test-util.h"
 
-/* Every tests/data photo is 1350 × 1350. */
-#define SIDE 1350
-
-static CreaseLandmarks *
-repaired (const char *relative, CreaseRepairImage image)
-{
-  CreaseLandmarks *l = load_face (relative);
-  g_autoptr (GError) error = NULL;
-
-  g_assert_true (crease_landmarks_repair (l, SIDE, SIDE, image, NULL, &error));
-  g_assert_no_error (error);
-  return l;
-}
+#define SIDE TEST_FACE_SIDE
 
 /* @l's mesh, unfolded as the pipeline does (the lowered peak folds the source
  * expression's mesh by half a pixel), @l updated. */
@@ -74,13 +62,13 @@ static void
 test_bow_straightened (void)
 {
   static const char *const targets[] = { "neutral/030.pts", "neutral/119.pts" };
-  g_autoptr (CreaseLandmarks) sn = repaired ("neutral/136.pts", CREASE_REPAIR_SOURCE_NEUTRAL);
+  g_autoptr (CreaseLandmarks) sn = load_face_repaired ("neutral/136.pts", CREASE_REPAIR_SOURCE_NEUTRAL);
   g_autoptr (CreaseLandmarks) se = crease_landmarks_copy (sn);
 
   se->points[50].y += 8;
   for (guint t = 0; t < G_N_ELEMENTS (targets); t++)
     {
-      g_autoptr (CreaseLandmarks) tn = repaired (targets[t], CREASE_REPAIR_TARGET_NEUTRAL);
+      g_autoptr (CreaseLandmarks) tn = load_face_repaired (targets[t], CREASE_REPAIR_TARGET_NEUTRAL);
       g_autoptr (CreaseLandmarks) te = NULL;
       g_autoptr (GError) error = NULL;
       g_autoptr (CreaseTopology) topo = crease_topology_build (tn, SIDE, SIDE, &error);

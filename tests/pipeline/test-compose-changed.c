@@ -10,26 +10,6 @@
 #include "crease-pipeline.h"
 #include "test-util.h"
 
-/* A dab as the document makes it: a new stamp, its rectangle in the map's log. */
-static void
-dab (CreaseInputs *in, CreaseLabelsLog *log, double cx, double cy, double radius,
-     guint8 value)
-{
-  CreaseLabels *labels = in->labels;
-  int x0 = MAX (0, (int) (cx - radius)), y0 = MAX (0, (int) (cy - radius));
-  int x1 = MIN (labels->width - 1, (int) (cx + radius));
-  int y1 = MIN (labels->height - 1, (int) (cy + radius));
-
-  if (x0 > x1 || y0 > y1)
-    return;
-  for (int y = y0; y <= y1; y++)
-    for (int x = x0; x <= x1; x++)
-      if (hypot (x - cx, y - cy) <= radius)
-        labels->data[y * labels->width + x] = value;
-  in->labels_stamp = crease_labels_stamp_new ();
-  crease_labels_log_add (log, in->labels_stamp, &(CreaseRect) { x0, y0, x1 - x0 + 1, y1 - y0 + 1 });
-}
-
 static CreaseResult *
 run (CreasePipeline *live, const CreaseInputs *in, CreaseRunFlags flags)
 {
@@ -94,7 +74,7 @@ test_changed_box (void)
       else if (k == 23)
         in.landmarks[CREASE_ROLE_SE]->points[48].y += 2.0;
       else
-        dab (&in, log, painted.x + g_rand_double_range (rand, -6, painted.width + 6),
+        test_dab (&in, log, painted.x + g_rand_double_range (rand, -6, painted.width + 6),
              painted.y + g_rand_double_range (rand, -6, painted.height + 6),
              g_rand_double_range (rand, 1, 6), (guint8) g_rand_int_range (rand, 0, 4));
       next = run (live, &in, k % 3 == 2 ? CREASE_RUN_PREVIEW : CREASE_RUN_EXACT);
@@ -150,7 +130,7 @@ test_labels_shared (void)
   for (gsize i = 0; i < (gsize) in.labels->width * in.labels->height; i++)
     if (in.labels->data[i] != 0)
       {
-        dab (&in, log, (double) (i % in.labels->width), (double) (i / in.labels->width), 4, 0);
+        test_dab (&in, log, (double) (i % in.labels->width), (double) (i / in.labels->width), 4, 0);
         break;
       }
   c = run (live, &in, CREASE_RUN_PREVIEW);

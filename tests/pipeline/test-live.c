@@ -19,26 +19,6 @@
 #define GREY_TOLERANCE 0.5
 #define CORD_TOLERANCE 1e-4
 
-/* A dab as the document makes it: a new stamp, its rectangle in the map's log. */
-static void
-dab (CreaseInputs *in, CreaseLabelsLog *log, double cx, double cy, double radius,
-     guint8 value)
-{
-  CreaseLabels *labels = in->labels;
-  int x0 = MAX (0, (int) (cx - radius)), y0 = MAX (0, (int) (cy - radius));
-  int x1 = MIN (labels->width - 1, (int) (cx + radius));
-  int y1 = MIN (labels->height - 1, (int) (cy + radius));
-
-  if (x0 > x1 || y0 > y1)
-    return;
-  for (int y = y0; y <= y1; y++)
-    for (int x = x0; x <= x1; x++)
-      if (hypot (x - cx, y - cy) <= radius)
-        labels->data[y * labels->width + x] = value;
-  in->labels_stamp = crease_labels_stamp_new ();
-  crease_labels_log_add (log, in->labels_stamp, &(CreaseRect) { x0, y0, x1 - x0 + 1, y1 - y0 + 1 });
-}
-
 /* One random edit of @in, as a tool makes it. */
 static void
 random_edit (GRand *rand, CreaseInputs *in, CreaseLabelsLog *log, const CreaseRect *painted)
@@ -61,7 +41,7 @@ random_edit (GRand *rand, CreaseInputs *in, CreaseLabelsLog *log, const CreaseRe
         double x = painted->x + g_rand_double_range (rand, -4, painted->width + 4);
         double y = painted->y + g_rand_double_range (rand, -4, painted->height + 4);
 
-        dab (in, log, x, y, g_rand_double_range (rand, 2, 6),
+        test_dab (in, log, x, y, g_rand_double_range (rand, 2, 6),
              (guint8) g_rand_int_range (rand, 0, 4));
         break;
       }
@@ -309,9 +289,9 @@ test_folds_kept (void)
   /* An erase and a paint inside a region: the filtered box stays. */
   g_assert_true (interior_pixel (in.labels, &x, &y));
   label = in.labels->data[y * in.labels->width + x];
-  dab (&in, log, x, y, 2, 0);
+  test_dab (&in, log, x, y, 2, 0);
   run_live (live, &in, FALSE);
-  dab (&in, log, x, y, 2, label);
+  test_dab (&in, log, x, y, 2, label);
   run_live (live, &in, FALSE);
   /* A source landmark moved after the kept runs: D_src changes. */
   pt = &in.landmarks[CREASE_ROLE_SE]->points[57];
@@ -319,7 +299,7 @@ test_folds_kept (void)
   run_live (live, &in, TRUE);
   /* A dab beyond the filtered box widens it: a kept D_folds would leave the new pixels
    * unfiltered. */
-  dab (&in, log, painted.x + painted.width + 40, painted.y + painted.height / 2.0, 5, 1);
+  test_dab (&in, log, painted.x + painted.width + 40, painted.y + painted.height / 2.0, 5, 1);
   run_live (live, &in, TRUE);
   crease_inputs_clear (&in);
 }
@@ -340,7 +320,7 @@ test_folds_stroke (void)
   g_assert_true (preview_ran_folds (live, &in));
   for (int k = 0; k < n_dabs; k++)
     {
-      dab (&in, log, painted.x + painted.width - 1 + 1.5 * k, painted.y + painted.height / 2.0,
+      test_dab (&in, log, painted.x + painted.width - 1 + 1.5 * k, painted.y + painted.height / 2.0,
            3, 1);
       ran += preview_ran_folds (live, &in);
     }
@@ -391,7 +371,7 @@ test_labels_patched (void)
   assert_labels_warped (live);
   for (int k = 0; k < 30; k++)
     {
-      dab (&in, log, painted.x + g_rand_double_range (rand, -6, painted.width + 6),
+      test_dab (&in, log, painted.x + g_rand_double_range (rand, -6, painted.width + 6),
            painted.y + g_rand_double_range (rand, -6, painted.height + 6),
            g_rand_double_range (rand, 1, 6), (guint8) g_rand_int_range (rand, 0, 4));
       if (k == 20)
@@ -481,11 +461,11 @@ test_regions_kept (void)
 
       if (k == 30)
         /* A region of its own, away from the others, then taken away. */
-        dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 3, 5);
+        test_dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 3, 5);
       else if (k == 31)
-        dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 4, 0);
+        test_dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 4, 0);
       else
-        dab (&in, log, x, y, g_rand_double_range (rand, 1, 7),
+        test_dab (&in, log, x, y, g_rand_double_range (rand, 1, 7),
              (guint8) g_rand_int_range (rand, 0, 5));
       if (k == 12)
         nearest_landmark (in.landmarks[CREASE_ROLE_SE], x, y)->x += 1.0;
@@ -526,7 +506,7 @@ grown (CreasePipeline *live, CreaseInputs *in, CreaseLabelsLog *log, double x, d
   g_autoptr (CreaseResult) preview = NULL;
   g_autoptr (CreaseResult) exact = NULL;
 
-  dab (in, log, x, y, 6, label);
+  test_dab (in, log, x, y, 6, label);
   preview = run_flags (live, in, CREASE_RUN_PREVIEW);
   g_assert_cmpint (preview->align_source, ==, CREASE_ALIGN_OFF);
   exact = run_flags (live, in, CREASE_RUN_EXACT);
@@ -564,9 +544,9 @@ test_align_kept (void)
       g_autoptr (CreaseResult) exact = NULL;
 
       if (k == 0)
-        dab (&in, log, x, y, 2, 0);
+        test_dab (&in, log, x, y, 2, 0);
       else if (k == 1)
-        dab (&in, log, x, y, 2, label);
+        test_dab (&in, log, x, y, 2, label);
       else
         in.params.d0 += 1.5;
       preview = run_flags (live, &in, CREASE_RUN_PREVIEW);
@@ -585,7 +565,7 @@ test_align_kept (void)
       in.labels->data[i] = 0;
   in.labels_stamp = crease_labels_stamp_new ();
   crease_labels_log_add (log, in.labels_stamp, NULL);
-  dab (&in, log, 60, 82, 6, 3);
+  test_dab (&in, log, 60, 82, 6, 3);
   g_clear_pointer (&first, crease_result_free);
   first = run_flags (live, &in, CREASE_RUN_EXACT);
   g_assert_cmpint (live->n_align_boxes, ==, 2);
@@ -633,7 +613,7 @@ stroke (CreasePipeline *live, CreaseInputs *in, CreaseLabelsLog *log, double x, 
     {
       g_autoptr (CreaseResult) preview = NULL;
 
-      dab (in, log, x + dx * k, y, 4, 1);
+      test_dab (in, log, x + dx * k, y, 4, 1);
       preview = run_flags (live, in, CREASE_RUN_PREVIEW);
     }
 }
@@ -793,7 +773,7 @@ test_release_shown_first (void)
     {
       g_autoptr (CreaseResult) preview = NULL;
 
-      dab (&in, log, painted.x + painted.width + 5 * k, painted.y + painted.height / 2.0, 4, 1);
+      test_dab (&in, log, painted.x + painted.width + 5 * k, painted.y + painted.height / 2.0, 4, 1);
       preview = live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW);
     }
   released_shown_first (live, &in);
