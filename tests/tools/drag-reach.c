@@ -41,21 +41,14 @@ cmpd (const void *a, const void *b)
 static gboolean
 in_outline (const CreaseMesh *te, CreasePoint q)
 {
-  int ring[27], n = 0;
-  gboolean in = FALSE;
+  CreasePoint ring[27];
+  int n = 0;
 
   for (int i = 0; i <= 16; i++)
-    ring[n++] = i;
+    ring[n++] = te->vertices[i];
   for (int i = 26; i >= 17; i--)
-    ring[n++] = i;
-  for (int i = 0, j = n - 1; i < n; j = i++)
-    {
-      CreasePoint a = te->vertices[ring[i]], b = te->vertices[ring[j]];
-
-      if ((a.y > q.y) != (b.y > q.y) && q.x < (b.x - a.x) * (q.y - a.y) / (b.y - a.y) + a.x)
-        in = !in;
-    }
-  return in;
+    ring[n++] = te->vertices[i];
+  return crease_point_in_polygon (ring, n, q.x, q.y);
 }
 
 /* Counts of @n displacements over each threshold, the median and the largest. */

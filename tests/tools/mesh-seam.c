@@ -17,21 +17,14 @@
 static gboolean
 in_outline (const CreasePoint *v, CreasePoint q)
 {
-  int ring[27], n = 0;
-  gboolean in = FALSE;
+  CreasePoint ring[27];
+  int n = 0;
 
   for (int i = 0; i <= 16; i++)
-    ring[n++] = i;
+    ring[n++] = v[i];
   for (int i = 26; i >= 17; i--)
-    ring[n++] = i;
-  for (int i = 0, j = n - 1; i < n; j = i++)
-    {
-      CreasePoint a = v[ring[i]], b = v[ring[j]];
-
-      if ((a.y > q.y) != (b.y > q.y) && q.x < (b.x - a.x) * (q.y - a.y) / (b.y - a.y) + a.x)
-        in = !in;
-    }
-  return in;
+    ring[n++] = v[i];
+  return crease_point_in_polygon (ring, n, q.x, q.y);
 }
 
 static double *
