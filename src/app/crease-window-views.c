@@ -95,9 +95,10 @@ action_enlarge (GtkWidget *widget, const char *name, GVariant *param)
 {
   CreaseWindow *self = CREASE_WINDOW (widget);
   const char *view = g_variant_get_string (param, NULL);
+  gboolean again = g_strcmp0 (self->enlarged, view) == 0;
 
   g_free (self->enlarged);
-  self->enlarged = g_strdup (g_strcmp0 (self->enlarged, view) == 0 ? "" : view);
+  self->enlarged = g_strdup (again ? "" : view);
   _crease_window_relayout (self);
 }
 

@@ -338,8 +338,11 @@ append_layout (GString *s, CreaseWindow *window)
       GtkWidget *title = frame ? find (frame, by_shown_label, "view-title") : NULL;
       g_autofree char *text_key = g_strconcat ("title.", view_names[r], NULL);
 
+      g_autofree char *enlarge_key = g_strconcat ("button.enlarge.", view_names[r], NULL);
+
       append_bounds (s, key, title, w);
       append_line (s, text_key, title ? gtk_label_get_text (GTK_LABEL (title)) : "");
+      append_bounds (s, enlarge_key, frame ? find (frame, by_action, "win.enlarge") : NULL, w);
       if (canvas == NULL || !gtk_widget_compute_bounds (canvas, w, &c))
         continue;
       for (guint k = 0; k < G_N_ELEMENTS (marks); k++)

@@ -39,8 +39,9 @@ if have_gui
       env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   endforeach
   # The views and the keyboard: Ctrl+Tab and the framed view, the keys back to the views
-  # after a λ, the Keyboard Shortcuts window's size, the keyboard brush.
-  foreach case : ['next-view', 'lambda-focus', 'shortcuts', 'brush-keys']
+  # after a λ, the Keyboard Shortcuts window's size, the keyboard brush, the result view
+  # enlarged and restored by its button.
+  foreach case : ['next-view', 'lambda-focus', 'shortcuts', 'brush-keys', 'enlarge']
     test('editor-' + case, python3,
       args: [files('test-views.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

@@ -2,10 +2,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # GUI tests of the views and the keyboard in the real editor under Xvfb (xdotool): the
 # view the keys go to (Ctrl+Tab, a frame), the keys back to the views after a λ is typed,
-# the Keyboard Shortcuts window's size, the keyboard brush.
+# the Keyboard Shortcuts window's size, the keyboard brush, a view enlarged and restored.
 #
 # Usage: test-views.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
-# CASE: next-view, lambda-focus, shortcuts, brush-keys. Reuses the helpers of
+# CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge. Reuses the helpers of
 # test-editor.py and test-project.py.
 
 import os
@@ -201,8 +201,45 @@ def brush_keys(exe, out):
         editor.close()
 
 
+def click_enlarge(editor, view, test, what):
+    xdo('mousemove', *centre(editor, 'button.enlarge.' + view))
+    time.sleep(0.3)
+    xdo('click', 1)
+    s = pr.wait_state(editor, test, what)
+    time.sleep(1.0)
+    return pr.wait_state(editor, test, what)
+
+
+def enlarge(exe, out):
+    """The result view's enlarge button enlarges it, and a second click on it restores
+    the four views as they were (the old code compared the name it had just freed, so the
+    second click kept the view enlarged)."""
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        four = {v: numbers(editor.state['view.' + v]) for v in ('sn', 'se', 'tn', 'te')}
+        time.sleep(0.5)
+        shot0 = ed.screenshot(os.path.join(out, 'e1-four.png'))
+        s = click_enlarge(editor, 'te', lambda s: numbers(s['view.te'])[2] > 1.5 * four['te'][2],
+                          'the result view enlarged')
+        log('enlarged: te %r, sn %r' % (s['view.te'], s['view.sn']))
+        ed.screenshot(os.path.join(out, 'e2-enlarged.png'))
+        s = click_enlarge(editor, 'te', lambda s: numbers(s['view.te']) == four['te'],
+                          'the four views restored by a second click')
+        log('restored: te %r, sn %r' % (s['view.te'], s['view.sn']))
+        shot2 = ed.screenshot(os.path.join(out, 'e3-restored.png'))
+        for v in ('sn', 'se', 'tn'):
+            assert numbers(s['view.' + v]) == four[v], (v, s['view.' + v], four[v])
+        x, y, w, h = four['sn']
+        diff = ed.patch_difference(shot0, shot2, editor.origin[0] + x + w / 2,
+                                   editor.origin[1] + y + h / 2, 40)
+        log('the source neutral view before and after: difference %.1f' % diff)
+        assert diff < 2, 'the source neutral view is not shown as before'
+    finally:
+        editor.close()
+
+
 CASES = {'next-view': next_view, 'lambda-focus': lambda_focus, 'shortcuts': shortcuts,
-         'brush-keys': brush_keys}
+         'brush-keys': brush_keys, 'enlarge': enlarge}
 
 
 def main():
