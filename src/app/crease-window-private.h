@@ -61,6 +61,7 @@ struct _CreaseWindow {
   guint64 rest_generation;        /* ... the run of the rest, timed from @rest_since_us */
   gint64 rest_since_us;
   guint64 last_run;               /* the last run request (not crease_worker_show()'s) */
+  guint64 refused;                /* the last request when a check refused a run: older answers are not shown */
   gsize painted_hint;             /* a painted pixel of the map, as found last */
   gboolean aligned;               /* photos on one grid: runs without landmarks (doc/algorithm.md §8) */
   gconstpointer sources_checked[2];   /* the source photos whose roles were checked */

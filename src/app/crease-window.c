@@ -165,9 +165,13 @@ submit_run (CreaseWindow *self, CreaseMethods methods, CreaseRunFlags flags,
   const CreaseInputs *in = crease_document_get_inputs (self->doc);
   CreaseInputs run;
 
+  /* A run still going answers a document that is no more: its result is not shown. */
   if (in->image[CREASE_ROLE_SN] == NULL || in->image[CREASE_ROLE_SE] == NULL
       || in->image[CREASE_ROLE_TN] == NULL || !_crease_window_check_inputs (self, in))
-    return;
+    {
+      self->refused = self->submitted;
+      return;
+    }
   hide_state_message (self, CREASE_MESSAGE_CHECK);
   /* Aligned: the landmarks stay in the document but the run goes without them. The
    * worker copies what it is given. */
@@ -287,6 +291,11 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
     }
   if (reply->generation < self->shown)
     return;
+  if (reply->generation <= self->refused)
+    {
+      set_answered (self, reply->answers);
+      return;
+    }
   if (reply->result == NULL)
     {
       /* The last good result stays on screen, marked out of date. */
@@ -433,6 +442,7 @@ crease_window_load_inputs (CreaseWindow *self, const CreaseInputs *inputs)
 {
   _crease_window_mark_stale (self, NULL);
   _crease_window_animation_drop (self);
+  self->refused = self->submitted;
   crease_result_view_clear (self->result_view);
   update_mouth_overlay (self);
   g_clear_pointer (&self->result, crease_result_free);

@@ -8,7 +8,8 @@
 # Usage: test-session.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
 # CASE: start, title, unsaved, run-demo (build-aux/run-demo and its Preferences),
 # status (the message after undo and redo), swap (the source photos given swapped),
-# outside, photo-demo (`crease --demo` on the photos). Reuses the helpers of test-editor.py
+# outside, photo-demo (`crease --demo` on the photos), undo-running (Ctrl+Z past the
+# photos during a stroke's run). Reuses the helpers of test-editor.py
 # and test-project.py.
 
 import json
@@ -442,8 +443,74 @@ def roles(exe, out):
         editor.close()
 
 
+def doubled_photos(out):
+    """The status case's three photos at twice their size (the landmarks too), so that an
+    exact run takes long enough for an edit to come while it goes."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    folder = os.path.join(out, 'doubled')
+    os.makedirs(folder, exist_ok=True)
+    photos = []
+    for role, name in (('sn', 'neutral/136'), ('se', 'smiling/136'), ('tn', 'neutral/002')):
+        subprocess.run(['convert', os.path.join(faces, name + '.jpg'), '-resize', '200%',
+                        os.path.join(folder, role + '.jpg')], check=True)
+        with open(os.path.join(faces, name + '.pts')) as f:
+            text = f.read()
+        head, _, rest = text.partition('{')
+        body, _, tail = rest.partition('}')
+        points = ['%g %g' % tuple(2 * float(v) for v in line.split())
+                  for line in body.splitlines() if line.strip()]
+        with open(os.path.join(folder, role + '.pts'), 'w') as f:
+            f.write(head + '{\n' + '\n'.join(points) + '\n}' + tail)
+        photos.append(os.path.join(folder, role + '.jpg'))
+    return photos
+
+
+def undo_running(exe, out):
+    """Ctrl+Z back past the photos while the stroke's exact run still goes: its result, of
+    a document no longer there, is not shown as current (it was: no "Out of date", the
+    figures of the stroke beside an empty document); Ctrl+Shift+Z brings it back."""
+    editor = ed.Editor(exe, out, doubled_photos(out), env=ENV)
+    try:
+        ed.wait_message(editor, ['no result yet', 'paint'])
+        e42, e45 = editor.landmark('se', 42), editor.landmark('se', 45)
+        cx, cy = 2 * e45[0] - e42[0], e45[1]
+        sx, sy = editor.screen('se', cx, cy)
+        xdo('mousemove', round(sx), round(sy))
+        time.sleep(0.2)
+        xdo('key', 'b')
+        time.sleep(0.3)
+        ed.drag([editor.screen('se', cx, cy + d) for d in (-40, -20, 0, 20, 40)])
+        for _ in range(6):
+            xdo('key', 'ctrl+z')
+            time.sleep(0.1)
+        s = read_state(editor.state_path)
+        log('six Ctrl+Z right after the stroke: busy %s' % s.get('busy'))
+        s = pr.wait_state(editor, lambda s: s.get('busy') == '0' and s.get('start_page') == '1',
+                          'the undo back to no photos, answered')
+        time.sleep(3.0)
+        s = read_state(editor.state_path)
+        empty = ed.screenshot(os.path.join(out, 'r1-undone.png'))
+        log('no photos: stale %r, %r, CorD %r' % (s['stale'], s['updated'], s['cord_label']))
+        assert s['stale'] != '' and not s['updated'].startswith('Updated'), \
+            'a result is shown as current with no photos open: %r' % s['updated']
+        generation = int(s['generation'])
+        for _ in range(6):
+            xdo('key', 'ctrl+shift+z')
+            time.sleep(0.1)
+        s = pr.wait_state(editor, lambda s: s.get('busy') == '0' and s.get('stale') == '' and
+                          int(s.get('generation', '0')) > generation, 'the result after redo')
+        time.sleep(1.0)
+        current = ed.screenshot(os.path.join(out, 'r2-redone.png'))
+        b0 = ed.mean_brightness(empty, editor, 'te')
+        b1 = ed.mean_brightness(current, editor, 'te')
+        log('result view brightness %.1f with no photos, %.1f after redo' % (b0, b1))
+        assert b0 < 0.7 * b1, 'the result view is as bright with no photos as with a result'
+    finally:
+        editor.close()
+
 CASES = {'roles': roles, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
-         'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo}
+         'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
+         'undo-running': undo_running}
 
 
 def main():
