@@ -192,6 +192,63 @@ crease_landmarks_hold_closed (CreaseLandmarks *te, const CreaseLandmarks *tn)
     }
 }
 
+static gboolean across_at (const CreasePoint *p, const int *index, int n, CreasePoint o,
+                           double ux, double uy, double u, double *v);
+
+/* doc/algorithm.md §2 step 8: the share of the outer lip's thickness by which an inner
+ * lip landmark must lie inside it. The London set's 32 photos keep every inner-lip point
+ * at least 0.23 of the way across (140's 64), and the healthy cross-pair results at
+ * least 0.10. */
+#define LIP_CLEAR 0.05
+
+/* Where inner-lip point @i of @p lies across the outer lip, at its place along the axis
+ * 48 -> 54: 0 on the outer upper lip, 1 on the outer lower lip. FALSE where the outer
+ * lips do not both reach that place or are crossed there. */
+static gboolean
+lip_share_at (const CreasePoint *p, int i, double *share)
+{
+  CreasePoint o = p[48];
+  double ax = p[54].x - o.x, ay = p[54].y - o.y, len = hypot (ax, ay), ux, uy, u, v, vu, vl;
+
+  if (!(len > 0))
+    return FALSE;
+  ux = ax / len;
+  uy = ay / len;
+  u = (p[i].x - o.x) * ux + (p[i].y - o.y) * uy;
+  v = (p[i].y - o.y) * ux - (p[i].x - o.x) * uy;
+  if (!across_at (p, crease_ibug_outer_upper_lip, 7, o, ux, uy, u, &vu)
+      || !across_at (p, crease_ibug_outer_lower_lip, 7, o, ux, uy, u, &vl) || !(vl > vu))
+    return FALSE;
+  *share = (v - vu) / (vl - vu);
+  return TRUE;
+}
+
+double
+crease_landmarks_lip_clearance (const CreaseLandmarks *te, const CreaseLandmarks *tn)
+{
+  double least = G_MAXDOUBLE;
+
+  g_return_val_if_fail (te != NULL && tn != NULL && te->n == tn->n, G_MAXDOUBLE);
+
+  if (te->n < CREASE_N_IBUG)
+    return least;
+  for (int i = 60; i <= 67; i++)
+    {
+      double s_tn, s_te;
+      gboolean upper = i <= 64, lower = i >= 64 || i == 60;
+
+      if (!lip_share_at (tn->points, i, &s_tn))
+        continue;
+      if (!lip_share_at (te->points, i, &s_te))
+        return -1.0;
+      if (upper)
+        least = MIN (least, s_te - MIN (LIP_CLEAR, s_tn));
+      if (lower)
+        least = MIN (least, (1 - s_te) - MIN (LIP_CLEAR, 1 - s_tn));
+    }
+  return least;
+}
+
 /* A closed mouth's inner lip crossed by more than this (times IOD) is not a detector's
  * usual slip (dlib's is 2-3 px, 0.01-0.015 IOD on the London set) but a lip it did not
  * find, as under a moustache: the midline of such a pair is half the crossing off. */

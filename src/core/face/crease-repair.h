@@ -68,6 +68,14 @@ gboolean crease_landmarks_spread (CreaseLandmarks *landmarks);
  * mouth further than closed. Leaves a @te equal to @tn as it is. */
 void crease_landmarks_hold_closed (CreaseLandmarks *te, const CreaseLandmarks *tn);
 
+/* doc/algorithm.md §2 step 8: how far the inner lip of a transferred set @te lies inside
+ * its outer lip, as the least over the inner-lip points (the upper points 60-64 from the
+ * outer upper lip, the lower points 64-67, 60 from the outer lower lip) of the share of
+ * the outer lip's thickness across the axis 48 -> 54, less the share required there:
+ * 0.05, or @tn's own where that is less. Negative when an inner-lip point of @te presses
+ * onto or past the outer lip (-1 past its ends); G_MAXDOUBLE without an inner lip. */
+double crease_landmarks_lip_clearance (const CreaseLandmarks *te, const CreaseLandmarks *tn);
+
 /* Appends to @repairs one record of @image per part for the landmarks that differ
  * between @before and @after (the same size), with their largest displacement, in
  * pixels and in @iod. Returns the largest displacement over all. */

@@ -323,6 +323,68 @@ part_scales (const CreaseLandmarks *sn, const CreaseLandmarks *tn,
               iod_ratio, DEGENERATE_FRACTION * iod_sn, warnings);
 }
 
+/* doc/algorithm.md §2.4, §2.6: the points of part @p of V_te, by eq. 1 or by the motion
+ * form (@motion: the motion se - sn in sn's frame, scaled by the part's ratios, turned
+ * into F_tn's image by the back map's rotation alone and added to V_tn as given, so that
+ * no motion leaves V_tn to the bit). */
+static void
+place_part (CreaseLandmarks *te, const CreaseLandmarks *tn, const CreaseTransferFrames *frames,
+            CreasePart p, const PartScale *scale, gboolean motion)
+{
+  int idx[CREASE_N_FULL];
+  int n = crease_part_indices (p, tn->n, idx);
+  CreasePoint cp_sn = crease_landmarks_centroid (frames->sn, idx, n);
+  CreasePoint cp_tn = crease_landmarks_centroid (frames->tn, idx, n);
+  const double *m = frames->back.m;
+
+  for (int k = 0; k < n; k++)
+    {
+      int i = idx[k];
+      CreasePoint v = frames->se->points[i], q;
+
+      if (motion)
+        {
+          double dx = (v.x - frames->sn->points[i].x) * scale->r[0];
+          double dy = (v.y - frames->sn->points[i].y) * scale->r[1];
+
+          te->points[i].x = tn->points[i].x + (m[0] * dx + m[1] * dy);
+          te->points[i].y = tn->points[i].y + (m[3] * dx + m[4] * dy);
+          continue;
+        }
+      q.x = cp_tn.x + (v.x - cp_sn.x) * scale->r[0];
+      q.y = cp_tn.y + (v.y - cp_sn.y) * scale->r[1];
+      te->points[i] = crease_affine_apply (&frames->back, q);
+    }
+}
+
+/* doc/algorithm.md §2 step 8: where the inner lip's own ratios press it onto or out of
+ * the outer lip of V_te, the inner lip takes the mouth's ratios, as one part with the
+ * outer lip, if that leaves it further inside. (A closed mouth's inner-lip box measures
+ * the bend of the line between the lips, not the lips: 140's flat mouth with a bent
+ * line moved the inner corners of a smile up twice as far as the outer ones.) */
+static void
+keep_lip_inside (CreaseLandmarks *te, const CreaseLandmarks *tn,
+                 const CreaseTransferFrames *frames, const PartScale *scale, gboolean motion,
+                 GPtrArray *warnings)
+{
+  double clear = crease_landmarks_lip_clearance (te, tn);
+  g_autoptr (CreaseLandmarks) again = NULL;
+  PartScale lip = scale[CREASE_PART_MOUTH];
+
+  if (clear >= 0)
+    return;
+  again = crease_landmarks_copy (te);
+  place_part (again, tn, frames, CREASE_PART_LIP, &lip, motion);
+  crease_landmarks_hold_closed (again, tn);
+  if (!(crease_landmarks_lip_clearance (again, tn) > clear))
+    return;
+  memcpy (te->points, again->points, sizeof te->points[0] * te->n);
+  crease_warn (warnings,
+               _("The inner lip, moved by its own ratios (width %.3g, height %.3g), would "
+                 "press onto the outer lip: it is moved like the mouth (%.3g, %.3g)"),
+               scale[CREASE_PART_LIP].r[0], scale[CREASE_PART_LIP].r[1], lip.r[0], lip.r[1]);
+}
+
 CreaseLandmarks *
 crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
                  const CreaseLandmarks *tn, GPtrArray *warnings, GError **error)
@@ -338,23 +400,9 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
   /* doc/algorithm.md §2.4, §2.6 */
   te = crease_landmarks_new (sn->n);
   for (int p = 0; p < CREASE_N_PARTS; p++)
-    {
-      int idx[CREASE_N_FULL];
-      int n = crease_part_indices (p, sn->n, idx);
-      CreasePoint cp_sn = crease_landmarks_centroid (frames.sn, idx, n);
-      CreasePoint cp_tn = crease_landmarks_centroid (frames.tn, idx, n);
-
-      for (int k = 0; k < n; k++)
-        {
-          CreasePoint v = frames.se->points[idx[k]];
-          CreasePoint q;
-
-          q.x = cp_tn.x + (v.x - cp_sn.x) * scale[p].r[0];
-          q.y = cp_tn.y + (v.y - cp_sn.y) * scale[p].r[1];
-          te->points[idx[k]] = crease_affine_apply (&frames.back, q);
-        }
-    }
+    place_part (te, tn, &frames, p, &scale[p], FALSE);
   crease_landmarks_hold_closed (te, tn);
+  keep_lip_inside (te, tn, &frames, scale, FALSE, warnings);
   return te;
 }
 
@@ -368,29 +416,15 @@ crease_transfer_motion (const CreaseLandmarks *sn, const CreaseLandmarks *se,
   g_auto (CreaseTransferFrames) frames = { 0 };
   PartScale scale[CREASE_N_PARTS];
   CreaseLandmarks *te;
-  const double *m;
 
   if (!crease_transfer_frames (sn, se, tn, &frames, error))
     return NULL;
   part_scales (sn, tn, &frames, scale, warnings);
 
   te = crease_landmarks_copy (tn);
-  m = frames.back.m;
   for (int p = 0; p < CREASE_N_PARTS; p++)
-    {
-      int idx[CREASE_N_FULL];
-      int n = crease_part_indices (p, sn->n, idx);
-
-      for (int k = 0; k < n; k++)
-        {
-          int i = idx[k];
-          double dx = (frames.se->points[i].x - frames.sn->points[i].x) * scale[p].r[0];
-          double dy = (frames.se->points[i].y - frames.sn->points[i].y) * scale[p].r[1];
-
-          te->points[i].x += m[0] * dx + m[1] * dy;
-          te->points[i].y += m[3] * dx + m[4] * dy;
-        }
-    }
+    place_part (te, tn, &frames, p, &scale[p], TRUE);
   crease_landmarks_hold_closed (te, tn);
+  keep_lip_inside (te, tn, &frames, scale, TRUE, warnings);
   return te;
 }
