@@ -135,3 +135,7 @@ executable('drag-reach', 'tools/drag-reach.c', test_util, dependencies: crease_c
 executable('mesh-seam', 'tools/mesh-seam.c', test_util, dependencies: crease_core,
   include_directories: test_inc,
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
+# Not a test: a landmark drag's previews timed stage by stage (tests/tools/drag-probe.c).
+executable('drag-probe', 'tools/drag-probe.c', test_util, dependencies: crease_core,
+  include_directories: test_inc,
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])
