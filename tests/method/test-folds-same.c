@@ -134,21 +134,42 @@ test_plane (int w, int h, guint32 seed)
   return p;
 }
 
-/* More than 2^18 pixels, so that the blur's rows go to the pool. */
+/* Over 2^18 pixels, so that the blur's rows go to the pool, and planes narrower than a
+ * block of lanes or leaving a tail beside them, each with the SSE2 lanes ("4") and with
+ * the lanes the processor has. */
+static void
+blur_same (const char *lanes)
+{
+  const int sizes[][2] = { { 733, 611 }, { 45, 37 }, { 7, 50 }, { 1, 9 } };
+  const double sigmas[] = { 0.6, 1.0, 4.7, 9.36 };
+
+  g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
+  for (guint s = 0; s < G_N_ELEMENTS (sizes); s++)
+    {
+      int w = sizes[s][0], h = sizes[s][1];
+      g_autofree float *in = test_plane (w, h, 3);
+      g_autofree float *got = g_new (float, (gsize) w * h), *want = g_new (float, (gsize) w * h);
+
+      for (guint k = 0; k < G_N_ELEMENTS (sigmas); k++)
+        {
+          crease_gaussian_blur (in, got, w, h, sigmas[k]);
+          plain_blur (in, want, w, h, sigmas[k]);
+          g_assert_true (memcmp (got, want, (gsize) w * h * sizeof (float)) == 0);
+        }
+    }
+  g_unsetenv ("CREASE_FOLDS_LANES");
+}
+
 static void
 test_blur_bands (void)
 {
-  const int w = 733, h = 611;
-  g_autofree float *in = test_plane (w, h, 3);
-  g_autofree float *got = g_new (float, (gsize) w * h), *want = g_new (float, (gsize) w * h);
-  const double sigmas[] = { 0.6, 1.0, 4.7, 9.36 };
+  blur_same ("8");
+}
 
-  for (guint k = 0; k < G_N_ELEMENTS (sigmas); k++)
-    {
-      crease_gaussian_blur (in, got, w, h, sigmas[k]);
-      plain_blur (in, want, w, h, sigmas[k]);
-      g_assert_true (memcmp (got, want, (gsize) w * h * sizeof (float)) == 0);
-    }
+static void
+test_blur_bands_sse2 (void)
+{
+  blur_same ("4");
 }
 
 /* The whole filter on a box that reaches two edges of the plane (the clamped samples)
@@ -287,6 +308,7 @@ main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/folds-same/blur-bands", test_blur_bands);
+  g_test_add_func ("/folds-same/blur-bands-sse2", test_blur_bands_sse2);
   g_test_add_func ("/folds-same/filter", test_filter_same);
   g_test_add_func ("/folds-same/filter-sse2", test_filter_same_sse2);
   g_test_add_func ("/folds-same/filter-read", test_filter_read);

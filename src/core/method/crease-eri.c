@@ -5,6 +5,15 @@
 #include <math.h>
 #include <string.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+/* Eight lanes where the processor has AVX2, chosen at run time (as crease-folds.c's). */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define BLUR_AVX2 1
+#include <immintrin.h>
+#endif
+
 #include "crease-eri.h"
 #include "crease-parallel.h"
 #include "crease-regions.h"
@@ -45,40 +54,137 @@ clamp_index (int i, int n)
   return i < 0 ? 0 : i >= n ? n - 1 : i;
 }
 
-/* dst[x] = w * a[x], and dst[x] += w * (a[x] + b[x]): the two steps of a symmetric
- * convolution. Unrolled by four so that GCC's -O2 vectoriser takes them; each value is
- * computed alone, so results do not depend on where a row starts or ends. */
-static void
-scale_row (float *restrict dst, const float *restrict a, float w, int n)
-{
-  int x = 0;
+/* One row of a symmetric convolution: dst[x] = w[0] · c[x], then + w[k] · (lo[k][x] +
+ * hi[k][x]) for k = 1 … radius, in that order. Each pixel's sum is kept in a register
+ * over the taps (not stored and loaded again at every tap), a block of pixels at a time:
+ * the same products and sums in the same order, nothing fused, so the same value to the
+ * bit whatever the lanes, and whatever row or block a pixel falls in. */
+typedef struct {
+  const float *w;
+  int radius;
+  const float *centre;
+  const float *const *lo, *const *hi;   /* [1 … radius] */
+} Taps;
 
-  for (; x + 4 <= n; x += 4)
-    {
-      dst[x] = w * a[x];
-      dst[x + 1] = w * a[x + 1];
-      dst[x + 2] = w * a[x + 2];
-      dst[x + 3] = w * a[x + 3];
-    }
-  for (; x < n; x++)
-    dst[x] = w * a[x];
+static inline float
+tap_sum (const Taps *t, int x)
+{
+  float s = t->w[0] * t->centre[x];
+
+  for (int k = 1; k <= t->radius; k++)
+    s += t->w[k] * (t->lo[k][x] + t->hi[k][x]);
+  return s;
 }
 
+#ifdef __SSE2__
+/* The pixels [@x, @n) of the row, four blocks of four lanes at a time (four sums in
+ * flight at each tap), then one block; returns where it stopped. */
+static int
+convolve_sse2 (const Taps *t, float *dst, int x, int n)
+{
+
+  for (; x + 16 <= n; x += 16)
+    {
+      __m128 w0 = _mm_set1_ps (t->w[0]);
+      __m128 s0 = _mm_mul_ps (w0, _mm_loadu_ps (t->centre + x));
+      __m128 s1 = _mm_mul_ps (w0, _mm_loadu_ps (t->centre + x + 4));
+      __m128 s2 = _mm_mul_ps (w0, _mm_loadu_ps (t->centre + x + 8));
+      __m128 s3 = _mm_mul_ps (w0, _mm_loadu_ps (t->centre + x + 12));
+
+      for (int k = 1; k <= t->radius; k++)
+        {
+          __m128 wk = _mm_set1_ps (t->w[k]);
+          const float *a = t->lo[k] + x, *b = t->hi[k] + x;
+
+          s0 = _mm_add_ps (s0, _mm_mul_ps (wk, _mm_add_ps (_mm_loadu_ps (a), _mm_loadu_ps (b))));
+          s1 = _mm_add_ps (s1, _mm_mul_ps (wk, _mm_add_ps (_mm_loadu_ps (a + 4),
+                                                           _mm_loadu_ps (b + 4))));
+          s2 = _mm_add_ps (s2, _mm_mul_ps (wk, _mm_add_ps (_mm_loadu_ps (a + 8),
+                                                           _mm_loadu_ps (b + 8))));
+          s3 = _mm_add_ps (s3, _mm_mul_ps (wk, _mm_add_ps (_mm_loadu_ps (a + 12),
+                                                           _mm_loadu_ps (b + 12))));
+        }
+      _mm_storeu_ps (dst + x, s0);
+      _mm_storeu_ps (dst + x + 4, s1);
+      _mm_storeu_ps (dst + x + 8, s2);
+      _mm_storeu_ps (dst + x + 12, s3);
+    }
+  for (; x + 4 <= n; x += 4)
+    {
+      __m128 s = _mm_mul_ps (_mm_set1_ps (t->w[0]), _mm_loadu_ps (t->centre + x));
+
+      for (int k = 1; k <= t->radius; k++)
+        s = _mm_add_ps (s, _mm_mul_ps (_mm_set1_ps (t->w[k]),
+                                       _mm_add_ps (_mm_loadu_ps (t->lo[k] + x),
+                                                   _mm_loadu_ps (t->hi[k] + x))));
+      _mm_storeu_ps (dst + x, s);
+    }
+  return x;
+}
+#endif
+
+#ifdef BLUR_AVX2
+/* convolve_sse2() on eight lanes: AVX2 without FMA, so each lane's sum is rounded alike. */
+__attribute__ ((target ("avx2"))) static int
+convolve_avx2 (const Taps *t, float *dst, int x, int n)
+{
+
+  for (; x + 32 <= n; x += 32)
+    {
+      __m256 w0 = _mm256_set1_ps (t->w[0]);
+      __m256 s0 = _mm256_mul_ps (w0, _mm256_loadu_ps (t->centre + x));
+      __m256 s1 = _mm256_mul_ps (w0, _mm256_loadu_ps (t->centre + x + 8));
+      __m256 s2 = _mm256_mul_ps (w0, _mm256_loadu_ps (t->centre + x + 16));
+      __m256 s3 = _mm256_mul_ps (w0, _mm256_loadu_ps (t->centre + x + 24));
+
+      for (int k = 1; k <= t->radius; k++)
+        {
+          __m256 wk = _mm256_set1_ps (t->w[k]);
+          const float *a = t->lo[k] + x, *b = t->hi[k] + x;
+
+          s0 = _mm256_add_ps (s0, _mm256_mul_ps (wk, _mm256_add_ps (_mm256_loadu_ps (a),
+                                                                    _mm256_loadu_ps (b))));
+          s1 = _mm256_add_ps (s1, _mm256_mul_ps (wk, _mm256_add_ps (_mm256_loadu_ps (a + 8),
+                                                                    _mm256_loadu_ps (b + 8))));
+          s2 = _mm256_add_ps (s2, _mm256_mul_ps (wk, _mm256_add_ps (_mm256_loadu_ps (a + 16),
+                                                                    _mm256_loadu_ps (b + 16))));
+          s3 = _mm256_add_ps (s3, _mm256_mul_ps (wk, _mm256_add_ps (_mm256_loadu_ps (a + 24),
+                                                                    _mm256_loadu_ps (b + 24))));
+        }
+      _mm256_storeu_ps (dst + x, s0);
+      _mm256_storeu_ps (dst + x + 8, s1);
+      _mm256_storeu_ps (dst + x + 16, s2);
+      _mm256_storeu_ps (dst + x + 24, s3);
+    }
+  for (; x + 8 <= n; x += 8)
+    {
+      __m256 s = _mm256_mul_ps (_mm256_set1_ps (t->w[0]), _mm256_loadu_ps (t->centre + x));
+
+      for (int k = 1; k <= t->radius; k++)
+        s = _mm256_add_ps (s, _mm256_mul_ps (_mm256_set1_ps (t->w[k]),
+                                             _mm256_add_ps (_mm256_loadu_ps (t->lo[k] + x),
+                                                            _mm256_loadu_ps (t->hi[k] + x))));
+      _mm256_storeu_ps (dst + x, s);
+    }
+  return x;
+}
+#endif
+
 static void
-add_pair_row (float *restrict dst, const float *restrict a, const float *restrict b,
-              float w, int n)
+convolve_row (const Taps *t, gboolean avx2, float *dst, int n)
 {
   int x = 0;
 
-  for (; x + 4 <= n; x += 4)
-    {
-      dst[x] += w * (a[x] + b[x]);
-      dst[x + 1] += w * (a[x + 1] + b[x + 1]);
-      dst[x + 2] += w * (a[x + 2] + b[x + 2]);
-      dst[x + 3] += w * (a[x + 3] + b[x + 3]);
-    }
+#ifdef BLUR_AVX2
+  if (avx2)
+    x = convolve_avx2 (t, dst, x, n);
+#endif
+#ifdef __SSE2__
+  x = convolve_sse2 (t, dst, x, n);
+#endif
+  (void) avx2;
   for (; x < n; x++)
-    dst[x] += w * (a[x] + b[x]);
+    dst[x] = tap_sum (t, x);
 }
 
 /* A kernel and scratch space for blurring one box. */
@@ -87,6 +193,7 @@ typedef struct {
   int radius;
   float *tmp;       /* MIN (box height + 2 radius, height) * box width */
   float *pad;       /* box width + 2 radius */
+  gboolean avx2;
 } Blur;
 
 static void
@@ -97,6 +204,11 @@ blur_init (Blur *b, double sigma, const CreaseBox *box, int height)
   b->w = gaussian_kernel (sigma, &b->radius);
   b->tmp = g_new (float, MIN (rh + 2 * b->radius, (gsize) height) * rw);
   b->pad = g_new (float, rw + 2 * b->radius);
+  b->avx2 = FALSE;
+#ifdef BLUR_AVX2
+  /* CREASE_FOLDS_LANES=4 keeps the SSE2 lanes, so that the tests check both. */
+  b->avx2 = __builtin_cpu_supports ("avx2") && g_strcmp0 (g_getenv ("CREASE_FOLDS_LANES"), "4") != 0;
+#endif
 }
 
 static void
@@ -113,15 +225,20 @@ static void
 blur_rows (const float *in, int width, const Blur *b, const CreaseBox *box, int ty0, int y0,
            int y1, float *tmp, float *pad)
 {
-  const float *w = b->w;
   int radius = b->radius, rw = box->x1 - box->x0 + 1;
   int lo = box->x0 - radius, hi = box->x1 + radius;
   int in0 = MAX (lo, 0), in1 = MIN (hi, width - 1);
+  g_autofree const float **at = g_new (const float *, 2 * (radius + 1));
+  Taps t = { b->w, radius, pad + radius, at, at + radius + 1 };
 
+  for (int k = 1; k <= radius; k++)
+    {
+      at[k] = pad + radius - k;
+      at[radius + 1 + k] = pad + radius + k;
+    }
   for (int y = y0; y <= y1; y++)
     {
       const float *src = in + (gsize) y * width;
-      float *dst = tmp + (gsize) (y - ty0) * rw;
 
       /* The row from lo to hi, replicated beyond the border. */
       for (int x = lo; x < in0; x++)
@@ -129,9 +246,7 @@ blur_rows (const float *in, int width, const Blur *b, const CreaseBox *box, int 
       memcpy (pad + (in0 - lo), src + in0, (gsize) (in1 - in0 + 1) * sizeof (float));
       for (int x = in1 + 1; x <= hi; x++)
         pad[x - lo] = src[width - 1];
-      scale_row (dst, pad + radius, w[0], rw);
-      for (int k = 1; k <= radius; k++)
-        add_pair_row (dst, pad + radius - k, pad + radius + k, w[k], rw);
+      convolve_row (&t, b->avx2, tmp + (gsize) (y - ty0) * rw, rw);
     }
 }
 
@@ -141,17 +256,19 @@ static void
 blur_columns (const float *tmp, int height, const Blur *b, const CreaseBox *box, int ty0,
               int y0, int y1, float *out)
 {
-  const float *w = b->w;
   int radius = b->radius, rw = box->x1 - box->x0 + 1;
+  g_autofree const float **at = g_new (const float *, 2 * (radius + 1));
+  Taps t = { b->w, radius, NULL, at, at + radius + 1 };
 
   for (int y = y0; y <= y1; y++)
     {
-      float *dst = out + (gsize) (y - box->y0) * rw;
-
-      scale_row (dst, tmp + (gsize) (y - ty0) * rw, w[0], rw);
+      t.centre = tmp + (gsize) (y - ty0) * rw;
       for (int k = 1; k <= radius; k++)
-        add_pair_row (dst, tmp + (gsize) (clamp_index (y - k, height) - ty0) * rw,
-                      tmp + (gsize) (clamp_index (y + k, height) - ty0) * rw, w[k], rw);
+        {
+          at[k] = tmp + (gsize) (clamp_index (y - k, height) - ty0) * rw;
+          at[radius + 1 + k] = tmp + (gsize) (clamp_index (y + k, height) - ty0) * rw;
+        }
+      convolve_row (&t, b->avx2, out + (gsize) (y - box->y0) * rw, rw);
     }
 }
 

@@ -570,6 +570,40 @@ find_folds (CreasePipeline *p, const guint64 *keys, gsize keys_size)
   return FALSE;
 }
 
+/* d = a - b and out += a, unrolled by four so that GCC's -O2 vectoriser takes them (the
+ * same operations per pixel): two passes over the te grid on every move of a drag. */
+static void
+difference (float *restrict d, const float *restrict a, const float *restrict b, gsize n)
+{
+  gsize i = 0;
+
+  for (; i + 4 <= n; i += 4)
+    {
+      d[i] = a[i] - b[i];
+      d[i + 1] = a[i + 1] - b[i + 1];
+      d[i + 2] = a[i + 2] - b[i + 2];
+      d[i + 3] = a[i + 3] - b[i + 3];
+    }
+  for (; i < n; i++)
+    d[i] = a[i] - b[i];
+}
+
+static void
+add_plane (float *restrict out, const float *restrict a, gsize n)
+{
+  gsize i = 0;
+
+  for (; i + 4 <= n; i += 4)
+    {
+      out[i] += a[i];
+      out[i + 1] += a[i + 1];
+      out[i + 2] += a[i + 2];
+      out[i + 3] += a[i + 3];
+    }
+  for (; i < n; i++)
+    out[i] += a[i];
+}
+
 /* The plane the methods read for F_se: F_se's own (the paper), or sn + D_folds
  * (doc/algorithm.md §5a) made on the painted pixels' box. The filter reads the region map
  * only through that box, so a dab or an erase inside it keeps D_folds as it is. A run of
@@ -584,6 +618,7 @@ run_folds (CreasePipeline *p, CreaseResult *result)
   gsize n = crease_image_n_pixels (se);
   const CreaseRect *box;
   guint64 iod_key;
+  const float *sn_y, *se_y;
   float *out, *d;
   double iod;
   gboolean kept, bm_only, widened;
@@ -618,13 +653,13 @@ run_folds (CreasePipeline *p, CreaseResult *result)
   memcpy (p->folds_stage.keys, keys, sizeof keys);
   p->folds_previewed = p->previewing;
   d = crease_pipeline_floats (&p->folds_d, &p->folds_d_len, n);
-  for (gsize i = 0; i < n; i++)
-    d[i] = crease_image_plane (se, 0)[i] - crease_image_plane (sn, 0)[i];
+  sn_y = crease_image_plane (sn, 0);
+  se_y = crease_image_plane (se, 0);
+  difference (d, se_y, sn_y, n);
   out = crease_image_plane (crease_pipeline_writable (&p->se_folds, se->width, se->height, 1), 0);
   crease_folds_filter_box_kept (d, se->width, se->height, box, iod, &p->folds_params,
                                 bm_only ? p->labels_te : NULL, &p->folds_scratch, out);
-  for (gsize i = 0; i < n; i++)
-    out[i] += crease_image_plane (sn, 0)[i];
+  add_plane (out, sn_y, n);
   p->folds_read_on = bm_only ? p->labels_stage.out : 0;
   if (!widened)
     crease_stage_produced (p, &p->folds_stage);
