@@ -11,6 +11,7 @@
 #include <time.h>
 
 #include "crease-pipeline.h"
+#include "crease-warp.h"
 #include "test-util.h"
 
 #define MAX_MOVES 400
@@ -40,6 +41,35 @@ median (double *v, int n)
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+/* CREASE_PROBE_WARP: one warp of a 1-channel 1200² plane through a rotation onto a 1040²
+ * grid, 40 times, CPU time per warp (CREASE_FOLDS_LANES=4: the scalar loop). */
+static void
+probe_warp (void)
+{
+  g_autoptr (CreaseImage) src = crease_image_new (1200, 1200, 1);
+  g_autoptr (CreaseImage) out = crease_image_new (1040, 1040, 1);
+  CreaseWarpMap *map = crease_warp_map_alloc (1040, 1040);
+  double t[40];
+
+  for (gsize i = 0; i < 1200 * 1200; i++)
+    crease_image_plane (src, 0)[i] = (float) (i % 977);
+  for (int y = 0; y < 1040; y++)
+    for (int x = 0; x < 1040; x++)
+      {
+        map->sx[y * 1040 + x] = (float) (60 + 0.98 * x + 0.05 * y);
+        map->sy[y * 1040 + x] = (float) (40 - 0.05 * x + 0.98 * y);
+      }
+  for (int k = 0; k < 40; k++)
+    {
+      double c0 = cpu_ms ();
+
+      crease_warp_image_into (src, map, out);
+      t[k] = cpu_ms () - c0;
+    }
+  printf ("warp: CPU median %.2f ms\n", median (t, 40));
+  crease_warp_map_free (map);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -49,9 +79,14 @@ main (int argc, char **argv)
   static double wall[MAX_MOVES], cpu[MAX_MOVES], stage[MAX_STAGES][MAX_MOVES];
   int n_moves = g_getenv ("CREASE_PROBE_MOVES") ? CLAMP (atoi (g_getenv ("CREASE_PROBE_MOVES")), 1, MAX_MOVES) : 40;
   const char *names[MAX_STAGES];
-  int n_stages = 0, counts[MAX_STAGES] = { 0 };
+  int n_stages = 0, counts[MAX_STAGES] = { 0 }, grid_w = 0, grid_h = 0;
   g_autoptr (GError) error = NULL;
 
+  if (g_getenv ("CREASE_PROBE_WARP"))
+    {
+      probe_warp ();
+      return 0;
+    }
   test_load_pair ("136", "002", FALSE, &in);
   in.params.detail = CREASE_DETAIL_FOLDS;
   crease_result_free (crease_pipeline_run (p, &in, CREASE_METHOD_DAWF | CREASE_METHOD_WARP,
@@ -70,6 +105,8 @@ main (int argc, char **argv)
                                CREASE_RUN_PREVIEW, NULL, &error);
       g_assert_no_error (error);
       wall[k] = (g_get_monotonic_time () - t0) / 1e3;
+      grid_w = r->width;
+      grid_h = r->height;
       cpu[k] = cpu_ms () - c0;
       for (guint i = 0; i < r->timings->len; i++)
         {
@@ -85,8 +122,8 @@ main (int argc, char **argv)
         }
       crease_result_free (r);
     }
-  printf ("drag-probe: %d moves, wall median %.1f ms, process CPU median %.1f ms\n", n_moves,
-          median (wall, n_moves), median (cpu, n_moves));
+  printf ("drag-probe: %d moves on a %d x %d grid, wall median %.1f ms, process CPU median "
+          "%.1f ms\n", n_moves, grid_w, grid_h, median (wall, n_moves), median (cpu, n_moves));
   for (int s = 0; s < n_stages; s++)
     printf ("  %s %.2f ms (%d runs)\n", names[s], median (stage[s], counts[s]), counts[s]);
   crease_inputs_clear (&in);
