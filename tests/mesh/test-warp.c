@@ -566,6 +566,93 @@ test_real_faces (void)
   crease_landmarks_free (se);
 }
 
+/* The bilinear warp as written before its lanes: the clamp, the two neighbours and their
+ * weights, one pixel and one channel at a time. */
+static float
+plain_bilinear (const float *in, int w, int h, float x, float y)
+{
+  int x0, y0, dx, dy;
+  float fx, fy, top, bottom;
+  const float *p;
+
+  if (isnan (x) || isnan (y))
+    return 0.0f;
+  x = CLAMP (x, 0.0f, (float) (w - 1));
+  y = CLAMP (y, 0.0f, (float) (h - 1));
+  x0 = (int) x;
+  y0 = (int) y;
+  fx = x - x0;
+  fy = y - y0;
+  dx = x0 < w - 1 ? 1 : 0;
+  dy = y0 < h - 1 ? w : 0;
+  p = in + (gsize) y0 * w + x0;
+  top = p[0] + fx * (p[dx] - p[0]);
+  bottom = p[dy] + fx * (p[dy + dx] - p[dy]);
+  return top + fy * (bottom - top);
+}
+
+/* The warp's lanes (eight pixels at a time where the processor has AVX2, @lanes "8") and
+ * its scalar loop ("4") against plain_bilinear(), to the bit: positions inside, on the
+ * last row and column (whose right or lower neighbour is the pixel itself), clamped from
+ * outside, -0, NaN next to valid ones, on a map whose width leaves a tail. */
+static void
+warp_lanes (const char *lanes)
+{
+  const int w = 29, h = 17, mw = 61, mh = 13;
+  const float special[] = { 0.0f, -0.0f, w - 1, w - 1.5f, w - 1 - 1e-5f, -2.5f, 1e30f,
+                            -INFINITY, INFINITY, NAN, h - 1, h - 1 - 1e-5f, 3.999999f };
+  g_autoptr (GRand) rand = g_rand_new_with_seed (7);
+  CreaseWarpMap *map = crease_warp_map_alloc (mw, mh);
+
+  g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
+  for (int channels = 1; channels <= 3; channels += 2)
+    {
+      g_autoptr (CreaseImage) src = crease_image_new (w, h, channels);
+      g_autoptr (CreaseImage) out = crease_image_new (mw, mh, channels);
+
+      for (gsize i = 0; i < (gsize) w * h * channels; i++)
+        src->data[i] = (float) g_rand_double_range (rand, -50.0, 300.0);
+      for (int i = 0; i < mw * mh; i++)
+        {
+          int kind = g_rand_int_range (rand, 0, 4);
+
+          map->sx[i] = kind == 0 ? special[g_rand_int_range (rand, 0, G_N_ELEMENTS (special))]
+                                 : (float) g_rand_double_range (rand, -1.0, w + 1.0);
+          map->sy[i] = kind == 1 ? special[g_rand_int_range (rand, 0, G_N_ELEMENTS (special))]
+                                 : (float) g_rand_double_range (rand, -1.0, h + 1.0);
+          /* Whole rows of eight inside, so that the lanes run. */
+          if (i / mw % 3 == 0)
+            {
+              map->sx[i] = (float) g_rand_double_range (rand, 0.0, w - 1.01);
+              map->sy[i] = (float) g_rand_double_range (rand, 0.0, h - 1.01);
+            }
+        }
+      crease_warp_image_into (src, map, out);
+      for (int c = 0; c < channels; c++)
+        for (int i = 0; i < mw * mh; i++)
+          {
+            float want = plain_bilinear (crease_image_plane (src, c), w, h, map->sx[i], map->sy[i]);
+            float got = crease_image_plane (out, c)[i];
+
+            g_assert_true (memcmp (&got, &want, sizeof got) == 0);
+          }
+    }
+  g_unsetenv ("CREASE_FOLDS_LANES");
+  crease_warp_map_free (map);
+}
+
+static void
+test_lanes (void)
+{
+  warp_lanes ("8");
+}
+
+static void
+test_lanes_scalar (void)
+{
+  warp_lanes ("4");
+}
+
 int
 main (int argc, char **argv)
 {
@@ -578,6 +665,8 @@ main (int argc, char **argv)
   g_test_add_func ("/warp/in-place", test_in_place);
   g_test_add_func ("/warp/maps-together", test_maps_together);
   g_test_add_func ("/warp/bilinear", test_bilinear);
+  g_test_add_func ("/warp/lanes", test_lanes);
+  g_test_add_func ("/warp/lanes-scalar", test_lanes_scalar);
   g_test_add_func ("/warp/labels-nearest", test_labels_nearest);
   g_test_add_func ("/warp/labels-values", test_labels_values);
   g_test_add_func ("/warp/real-faces", test_real_faces);

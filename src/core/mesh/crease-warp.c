@@ -6,6 +6,13 @@
 #include <math.h>
 #include <string.h>
 
+/* Eight pixels at a time where the processor has AVX2, chosen at run time; the build's
+ * own target stays the baseline. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define WARP_AVX2 1
+#include <immintrin.h>
+#endif
+
 #include "crease-mesh-private.h"
 #include "crease-parallel.h"
 #include "crease-warp.h"
@@ -502,10 +509,129 @@ typedef struct {
   const CreaseWarpMap *map;
   CreaseImage *out;
   CreaseRect part;      /* the pixels to write */
+  gboolean avx2;
 } WarpJob;
 
-/* Pointers are copied to locals: the float stores would otherwise make the compiler
- * reload every field of @src and @map per pixel. */
+/* The pixels [@i, @end) of the map into the planes @res of @channels planes @in of a
+ * @w × @h source. Pointers are passed as locals: the float stores would otherwise make
+ * the compiler reload every field of the job per pixel. */
+static void
+warp_span (const float *mx, const float *my, const float *const *in, float *const *res,
+           int channels, int w, int h, gsize i, gsize end)
+{
+  float x_max = (float) (w - 1), y_max = (float) (h - 1);
+
+  for (; i < end; i++)
+    {
+      float x = mx[i], y = my[i], fx, fy;
+      int x0, y0, dx, dy;
+      gsize o;
+
+      if (isnan (x) || isnan (y))
+        {
+          for (int c = 0; c < channels; c++)
+            res[c][i] = 0.0f;
+          continue;
+        }
+      x = CLAMP (x, 0.0f, x_max);
+      y = CLAMP (y, 0.0f, y_max);
+      x0 = (int) x;
+      y0 = (int) y;
+      fx = x - x0;
+      fy = y - y0;
+      dx = x0 < w - 1 ? 1 : 0;
+      dy = y0 < h - 1 ? w : 0;
+      o = (gsize) y0 * w + x0;
+      for (int c = 0; c < channels; c++)
+        {
+          const float *p = in[c] + o;
+          float top = p[0] + fx * (p[dx] - p[0]);
+          float bottom = p[dy] + fx * (p[dy + dx] - p[dy]);
+
+          res[c][i] = top + fy * (bottom - top);
+        }
+    }
+}
+
+#ifdef WARP_AVX2
+/* The pairs (p[o], p[o + 1]) of eight pixels, two in each of @a … @d, split into the
+ * eight first and the eight second elements. */
+__attribute__ ((target ("avx2"))) static inline void
+split_pairs (__m128 a, __m128 b, __m128 c, __m128 d, __m256 *first, __m256 *second)
+{
+  *first = _mm256_insertf128_ps (_mm256_castps128_ps256 (_mm_shuffle_ps (a, b, 0x88)),
+                                 _mm_shuffle_ps (c, d, 0x88), 1);
+  *second = _mm256_insertf128_ps (_mm256_castps128_ps256 (_mm_shuffle_ps (a, b, 0xdd)),
+                                  _mm_shuffle_ps (c, d, 0xdd), 1);
+}
+
+__attribute__ ((target ("avx2"))) static inline __m128
+load_pairs (const float *p0, const float *p1)
+{
+  return _mm_loadh_pi (_mm_loadl_pi (_mm_setzero_ps (), (const __m64 *) p0), (const __m64 *) p1);
+}
+
+/* warp_span() on eight pixels at a time: the same clamps (a compare and a select each,
+ * as CLAMP() takes them), the same products and sums in the same order, AVX2 without
+ * FMA, so every value is the same to the bit. Each pixel's two neighbours on a row are
+ * read as one pair, so only where all eight have both inside the source (x0 < w - 1,
+ * y0 < h - 1); elsewhere warp_span() takes the eight. A pixel outside the map (NaN) is
+ * read at 0, 0 and written 0. Returns where it stopped. */
+__attribute__ ((target ("avx2"))) static gsize
+warp_span_avx2 (const float *mx, const float *my, const float *const *in, float *const *res,
+                int channels, int w, int h, gsize i, gsize end)
+{
+  __m256 x_max = _mm256_set1_ps ((float) (w - 1)), y_max = _mm256_set1_ps ((float) (h - 1));
+  __m256 zero = _mm256_setzero_ps ();
+  __m256i last_x = _mm256_set1_epi32 (w - 1), last_y = _mm256_set1_epi32 (h - 1);
+  __m256i stride = _mm256_set1_epi32 (w);
+
+  for (; i + 8 <= end; i += 8)
+    {
+      __m256 x = _mm256_loadu_ps (mx + i), y = _mm256_loadu_ps (my + i);
+      __m256 nan = _mm256_or_ps (_mm256_cmp_ps (x, x, _CMP_UNORD_Q), _mm256_cmp_ps (y, y, _CMP_UNORD_Q));
+      __m256i x0, y0, inner;
+      __m256 fx, fy;
+      int o[8];
+
+      x = _mm256_blendv_ps (x, x_max, _mm256_cmp_ps (x, x_max, _CMP_GT_OQ));
+      x = _mm256_blendv_ps (x, zero, _mm256_cmp_ps (x, zero, _CMP_LT_OQ));
+      y = _mm256_blendv_ps (y, y_max, _mm256_cmp_ps (y, y_max, _CMP_GT_OQ));
+      y = _mm256_blendv_ps (y, zero, _mm256_cmp_ps (y, zero, _CMP_LT_OQ));
+      x = _mm256_blendv_ps (x, zero, nan);
+      y = _mm256_blendv_ps (y, zero, nan);
+      x0 = _mm256_cvttps_epi32 (x);
+      y0 = _mm256_cvttps_epi32 (y);
+      inner = _mm256_and_si256 (_mm256_cmpgt_epi32 (last_x, x0), _mm256_cmpgt_epi32 (last_y, y0));
+      if (_mm256_movemask_ps (_mm256_castsi256_ps (inner)) != 0xff)
+        {
+          warp_span (mx, my, in, res, channels, w, h, i, i + 8);
+          continue;
+        }
+      fx = _mm256_sub_ps (x, _mm256_cvtepi32_ps (x0));
+      fy = _mm256_sub_ps (y, _mm256_cvtepi32_ps (y0));
+      _mm256_storeu_si256 ((__m256i *) o, _mm256_add_epi32 (_mm256_mullo_epi32 (y0, stride), x0));
+      for (int c = 0; c < channels; c++)
+        {
+          const float *p = in[c];
+          __m256 p00, p01, p10, p11, top, bottom;
+
+          split_pairs (load_pairs (p + o[0], p + o[1]), load_pairs (p + o[2], p + o[3]),
+                       load_pairs (p + o[4], p + o[5]), load_pairs (p + o[6], p + o[7]), &p00, &p01);
+          split_pairs (load_pairs (p + o[0] + w, p + o[1] + w), load_pairs (p + o[2] + w, p + o[3] + w),
+                       load_pairs (p + o[4] + w, p + o[5] + w), load_pairs (p + o[6] + w, p + o[7] + w),
+                       &p10, &p11);
+          top = _mm256_add_ps (p00, _mm256_mul_ps (fx, _mm256_sub_ps (p01, p00)));
+          bottom = _mm256_add_ps (p10, _mm256_mul_ps (fx, _mm256_sub_ps (p11, p10)));
+          _mm256_storeu_ps (res[c] + i,
+                            _mm256_blendv_ps (_mm256_add_ps (top, _mm256_mul_ps (fy, _mm256_sub_ps (bottom, top))),
+                                              zero, nan));
+        }
+    }
+  return i;
+}
+#endif
+
 static void
 warp_pixels (guint index, guint n_jobs, gpointer data)
 {
@@ -514,50 +640,25 @@ warp_pixels (guint index, guint n_jobs, gpointer data)
   int row0 = part->y + (int) ((gint64) part->height * index / n_jobs);
   int row1 = part->y + (int) ((gint64) part->height * (index + 1) / n_jobs);
   const CreaseImage *src = job->src;
-  const float *mx = job->map->sx, *my = job->map->sy, *in[3];
+  const float *in[3];
   float *res[3];
-  float x_max = (float) (src->width - 1), y_max = (float) (src->height - 1);
-  int w = src->width, channels = src->channels;
 
-  for (int c = 0; c < channels; c++)
+  for (int c = 0; c < src->channels; c++)
     {
       in[c] = crease_image_plane (src, c);
       res[c] = crease_image_plane (job->out, c);
     }
   for (int row = row0; row < row1; row++)
     {
-      gsize end = (gsize) row * job->map->width + part->x + part->width;
+      gsize end = (gsize) row * job->map->width + part->x + part->width, i = end - part->width;
 
-      for (gsize i = end - part->width; i < end; i++)
-        {
-          float x = mx[i], y = my[i], fx, fy;
-          int x0, y0, dx, dy;
-          gsize o;
-
-          if (isnan (x) || isnan (y))
-            {
-              for (int c = 0; c < channels; c++)
-                res[c][i] = 0.0f;
-              continue;
-            }
-          x = CLAMP (x, 0.0f, x_max);
-          y = CLAMP (y, 0.0f, y_max);
-          x0 = (int) x;
-          y0 = (int) y;
-          fx = x - x0;
-          fy = y - y0;
-          dx = x0 < w - 1 ? 1 : 0;
-          dy = y0 < src->height - 1 ? w : 0;
-          o = (gsize) y0 * w + x0;
-          for (int c = 0; c < channels; c++)
-            {
-              const float *p = in[c] + o;
-              float top = p[0] + fx * (p[dx] - p[0]);
-              float bottom = p[dy] + fx * (p[dy + dx] - p[dy]);
-
-              res[c][i] = top + fy * (bottom - top);
-            }
-        }
+#ifdef WARP_AVX2
+      if (job->avx2)
+        i = warp_span_avx2 (job->map->sx, job->map->sy, in, res, src->channels, src->width,
+                            src->height, i, end);
+#endif
+      warp_span (job->map->sx, job->map->sy, in, res, src->channels, src->width, src->height,
+                 i, end);
     }
 }
 
@@ -574,7 +675,14 @@ crease_warp_image_rect (const CreaseImage *src, const CreaseWarpMap *map, Crease
 
   if (box->width <= 0 || box->height <= 0)
     return;
-  job = (WarpJob) { src, map, out, *box };
+  job = (WarpJob) { src, map, out, *box, FALSE };
+#ifdef WARP_AVX2
+  /* The lanes gather at 32-bit offsets. CREASE_FOLDS_LANES=4 keeps the scalar loop, so
+   * that tests/mesh/test-warp.c checks both on a processor with AVX2. */
+  job.avx2 = (gsize) src->width * src->height < G_MAXINT32 / 2
+             && __builtin_cpu_supports ("avx2")
+             && g_strcmp0 (g_getenv ("CREASE_FOLDS_LANES"), "4") != 0;
+#endif
   crease_parallel_for (MIN (crease_parallel_chunks ((gsize) box->width * box->height),
                             (guint) box->height), warp_pixels, &job);
 }
