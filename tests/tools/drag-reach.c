@@ -510,7 +510,7 @@ print_stable_rest (CreasePipeline *p, CreaseRole role)
 {
   static const int stable[] = { 27, 28, 29, 30, 36, 39, 42, 45 };
   const CreaseMesh *used = p->mesh[role];
-  CreaseLandmarks from = { p->topology->n_landmarks, p->topology->rest };
+  CreaseLandmarks from = { p->topology->n_landmarks, p->topology->rest, NULL };
   CreaseAffine s = crease_similarity_fit (&from, p->mesh_landmarks[role], stable,
                                           G_N_ELEMENTS (stable));
   CreaseMesh *m = crease_mesh_copy (used);

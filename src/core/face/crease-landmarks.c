@@ -33,6 +33,8 @@ crease_landmarks_copy (const CreaseLandmarks *landmarks)
 
   copy = crease_landmarks_new (landmarks->n);
   memcpy (copy->points, landmarks->points, sizeof (CreasePoint) * landmarks->n);
+  if (landmarks->hand)
+    copy->hand = g_memdup2 (landmarks->hand, sizeof (gboolean) * landmarks->n);
   return copy;
 }
 
@@ -42,6 +44,7 @@ crease_landmarks_free (CreaseLandmarks *landmarks)
   if (landmarks == NULL)
     return;
   g_free (landmarks->points);
+  g_free (landmarks->hand);
   g_free (landmarks);
 }
 
@@ -53,9 +56,64 @@ crease_landmarks_equal (const CreaseLandmarks *a, const CreaseLandmarks *b)
   if (a->n != b->n)
     return FALSE;
   for (int i = 0; i < a->n; i++)
-    if (a->points[i].x != b->points[i].x || a->points[i].y != b->points[i].y)
+    if (a->points[i].x != b->points[i].x || a->points[i].y != b->points[i].y
+        || crease_landmarks_is_hand (a, i) != crease_landmarks_is_hand (b, i))
       return FALSE;
   return TRUE;
+}
+
+gboolean
+crease_landmarks_is_hand (const CreaseLandmarks *landmarks, int index)
+{
+  return landmarks->hand != NULL && index >= 0 && index < landmarks->n
+         && landmarks->hand[index];
+}
+
+void
+crease_landmarks_set_hand (CreaseLandmarks *landmarks, int index, gboolean hand)
+{
+  g_return_if_fail (landmarks != NULL && index >= 0 && index < landmarks->n);
+
+  if (landmarks->hand == NULL && !hand)
+    return;
+  if (landmarks->hand == NULL)
+    landmarks->hand = g_new0 (gboolean, landmarks->n);
+  landmarks->hand[index] = hand != FALSE;
+  if (!crease_landmarks_any_hand (landmarks))
+    crease_landmarks_clear_hand (landmarks);
+}
+
+gboolean
+crease_landmarks_any_hand (const CreaseLandmarks *landmarks)
+{
+  for (int i = 0; landmarks->hand != NULL && i < landmarks->n; i++)
+    if (landmarks->hand[i])
+      return TRUE;
+  return FALSE;
+}
+
+void
+crease_landmarks_clear_hand (CreaseLandmarks *landmarks)
+{
+  g_clear_pointer (&landmarks->hand, g_free);
+}
+
+gboolean
+crease_landmarks_keep_hand (CreaseLandmarks *landmarks, const CreaseLandmarks *before)
+{
+  gboolean moved = FALSE;
+
+  g_return_val_if_fail (before != NULL && before->n == landmarks->n, FALSE);
+
+  for (int i = 0; landmarks->hand != NULL && i < landmarks->n; i++)
+    if (landmarks->hand[i]
+        && (landmarks->points[i].x != before->points[i].x
+            || landmarks->points[i].y != before->points[i].y))
+      {
+        landmarks->points[i] = before->points[i];
+        moved = TRUE;
+      }
+  return moved;
 }
 
 /* ---- .pts ---- */

@@ -19,6 +19,9 @@ typedef struct {
 typedef struct {
   int n;                 /* CREASE_N_IBUG or CREASE_N_FULL */
   CreasePoint *points;
+  /* NULL, or @n flags: TRUE where the user placed the point by hand in the editor, which
+   * the repairs of doc/algorithm.md §1 and §3 leave where it is. */
+  gboolean *hand;
 } CreaseLandmarks;
 
 /* The parts Γ of doc/algorithm.md §1, in this order. */
@@ -38,7 +41,20 @@ typedef enum {
 CreaseLandmarks *crease_landmarks_new (int n);
 CreaseLandmarks *crease_landmarks_copy (const CreaseLandmarks *landmarks);
 void crease_landmarks_free (CreaseLandmarks *landmarks);
+/* Equal points and equal hand marks. */
 gboolean crease_landmarks_equal (const CreaseLandmarks *a, const CreaseLandmarks *b);
+
+/* Whether point @index was placed by hand. */
+gboolean crease_landmarks_is_hand (const CreaseLandmarks *landmarks, int index);
+/* Marks point @index as placed by hand or not; no mark left frees the mask. */
+void crease_landmarks_set_hand (CreaseLandmarks *landmarks, int index, gboolean hand);
+/* Whether any point is placed by hand. */
+gboolean crease_landmarks_any_hand (const CreaseLandmarks *landmarks);
+/* Drops every mark. */
+void crease_landmarks_clear_hand (CreaseLandmarks *landmarks);
+/* Puts every point of @landmarks placed by hand back where @before (the same size) has
+ * it; TRUE when one had moved. */
+gboolean crease_landmarks_keep_hand (CreaseLandmarks *landmarks, const CreaseLandmarks *before);
 
 /* Reads an iBUG .pts file (`version: 1`, `n_points: N`, `{`, N lines `x y`, `}`); its
  * coordinates are 1-based and 1 is subtracted. N must be 68 or 79. Fails with

@@ -291,13 +291,16 @@ put_on_valleys (const Mouth *m, CreaseLandmarks *landmarks, double iod)
   for (int k = 0; k < 3; k++)
     if (!valley (m, k, iod, &at[k]))
       return FALSE;
+  /* A pair with a point placed by hand is where the user put the line between the lips. */
   for (int k = 0; k < 3; k++)
     for (int side = 0; side < 2; side++)
       {
         int i = pairs[k][side];
         double s = m->st[i - 48].x, t = at[k] + (side == 0 ? -gap / 2 : gap / 2);
 
-        landmarks->points[i] = to_image (m, s, t);
+        if (!crease_landmarks_is_hand (landmarks, pairs[k][0])
+            && !crease_landmarks_is_hand (landmarks, pairs[k][1]))
+          landmarks->points[i] = to_image (m, s, t);
       }
   return TRUE;
 }
@@ -403,7 +406,7 @@ vermilion_edge (const Mouth *m, int side, int i, double iod, const Skin *skin, d
 static void
 refine_outer (const Mouth *m, CreaseLandmarks *landmarks, int side, double iod)
 {
-  double d[5], moved[5], edge, mean = 0;
+  double d[5], moved[5], edge = 0, mean = 0;
   Skin skin;
   gboolean found[5];
   int off = 0, sign = 0;
@@ -414,8 +417,10 @@ refine_outer (const Mouth *m, CreaseLandmarks *landmarks, int side, double iod)
     {
       int i = outer_points[side][k];
 
-      found[k] = vermilion_edge (m, side, i, iod, &skin, &edge);
-      d[k] = found[k] ? edge - m->st[i - 48].y : 0;
+      /* A point placed by hand is on the edge: it stays and holds its neighbours. */
+      found[k] = crease_landmarks_is_hand (landmarks, i)
+                 || vermilion_edge (m, side, i, iod, &skin, &edge);
+      d[k] = found[k] && !crease_landmarks_is_hand (landmarks, i) ? edge - m->st[i - 48].y : 0;
       g_debug ("lip refine: outer %d skin V %.1f V/Y %.3f, edge %s %.1f px", i, skin.v,
                skin.ratio, found[k] ? "off by" : "not found", d[k]);
       if (found[k] && fabs (d[k]) > EDGE_OFF * iod)
@@ -443,7 +448,8 @@ refine_outer (const Mouth *m, CreaseLandmarks *landmarks, int side, double iod)
         t = MAX (t0, thin);
       else if (side == 1 && t < thin)
         t = MIN (t0, thin);
-      landmarks->points[i] = to_image (m, m->st[i - 48].x, t);
+      if (!crease_landmarks_is_hand (landmarks, i))
+        landmarks->points[i] = to_image (m, m->st[i - 48].x, t);
     }
 }
 
@@ -494,6 +500,17 @@ upper_thickness (const CreaseLandmarks *l, Mouth *m, double *thickness)
   return TRUE;
 }
 
+/* A point of the outer upper lip 49-53 placed by hand: the user drew the lip's
+ * thickness (a pout), so the hold does not apply. */
+static gboolean
+upper_by_hand (const CreaseLandmarks *l)
+{
+  for (int i = 49; i <= 53; i++)
+    if (crease_landmarks_is_hand (l, i))
+      return TRUE;
+  return FALSE;
+}
+
 gboolean
 crease_lips_hold_upper (const CreaseLandmarks *neutral, CreaseLandmarks *expression,
                         CreaseRepairImage image, GArray *repairs)
@@ -512,7 +529,8 @@ crease_lips_hold_upper (const CreaseLandmarks *neutral, CreaseLandmarks *express
   tn /= iod_n;
   te /= iod_e;
   g_debug ("lip hold: upper lip %.3f IOD in the neutral, %.3f in the expression", tn, te);
-  if (!(tn > 0) || !(te > SWELL_RATIO * tn) || !(te - tn > SWELL_MIN))
+  if (!(tn > 0) || !(te > SWELL_RATIO * tn) || !(te - tn > SWELL_MIN)
+      || upper_by_hand (expression))
     return FALSE;
   keep = tn / te;
   before = crease_landmarks_copy (expression);

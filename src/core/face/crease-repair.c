@@ -145,28 +145,43 @@ pair_separation (const CreasePoint *p, guint k, double *nx, double *ny, double *
   return TRUE;
 }
 
-/* Moves pair @k of @p apart across its axis (@nx, @ny), each point by @shift. */
+/* Moves pair @k of @p apart across its axis (@nx, @ny): the upper point by @up, the
+ * lower by @down. */
+static void
+push_pair (CreasePoint *p, guint k, double nx, double ny, double up, double down)
+{
+  p[closed_pairs[k].upper].x -= nx * up;
+  p[closed_pairs[k].upper].y -= ny * up;
+  p[closed_pairs[k].lower].x += nx * down;
+  p[closed_pairs[k].lower].y += ny * down;
+}
+
 static void
 push_apart (CreasePoint *p, guint k, double nx, double ny, double shift)
 {
-  p[closed_pairs[k].upper].x -= nx * shift;
-  p[closed_pairs[k].upper].y -= ny * shift;
-  p[closed_pairs[k].lower].x += nx * shift;
-  p[closed_pairs[k].lower].y += ny * shift;
+  push_pair (p, k, nx, ny, shift, shift);
 }
 
 /* Each pair closer than the gap across its contour's axis, or crossed, goes to the
  * midline between its two points, half the gap on either side; each point moves only
- * across the axis. (A pair further apart than the gap is an open eye or mouth.) */
+ * across the axis. (A pair further apart than the gap is an open eye or mouth.) A point
+ * placed by hand stays, and its partner moves the whole way; a pair placed by hand
+ * stays (crossed_by_hand() refuses it when crossed). */
 static void
 repair_closed (CreaseLandmarks *landmarks, double gap)
 {
   for (guint k = 0; k < G_N_ELEMENTS (closed_pairs); k++)
     {
-      double nx, ny, sep;
+      gboolean up_hand = crease_landmarks_is_hand (landmarks, closed_pairs[k].upper);
+      gboolean down_hand = crease_landmarks_is_hand (landmarks, closed_pairs[k].lower);
+      double nx, ny, sep, need;
 
-      if (pair_separation (landmarks->points, k, &nx, &ny, &sep) && sep < gap * (1 - 1e-9))
-        push_apart (landmarks->points, k, nx, ny, (gap - sep) / 2);
+      if (!pair_separation (landmarks->points, k, &nx, &ny, &sep) || !(sep < gap * (1 - 1e-9))
+          || (up_hand && down_hand))
+        continue;
+      need = gap - sep;
+      push_pair (landmarks->points, k, nx, ny, up_hand ? 0 : down_hand ? need : need / 2,
+                 down_hand ? 0 : up_hand ? need : need / 2);
     }
 }
 
@@ -314,10 +329,10 @@ redraw_lost_lip (CreaseLandmarks *landmarks, double iod, double gap)
     {
       double vu = v[k] - gap / 2, vl = v[k] + gap / 2;
 
-      p[61 + k].x = o.x + u[k] * ux - vu * uy;
-      p[61 + k].y = o.y + u[k] * uy + vu * ux;
-      p[67 - k].x = o.x + u[k] * ux - vl * uy;
-      p[67 - k].y = o.y + u[k] * uy + vl * ux;
+      if (!crease_landmarks_is_hand (landmarks, 61 + k))
+        p[61 + k] = (CreasePoint) { o.x + u[k] * ux - vu * uy, o.y + u[k] * uy + vu * ux };
+      if (!crease_landmarks_is_hand (landmarks, 67 - k))
+        p[67 - k] = (CreasePoint) { o.x + u[k] * ux - vl * uy, o.y + u[k] * uy + vl * ux };
     }
 }
 
@@ -372,6 +387,28 @@ separate (CreaseLandmarks *landmarks, int i, int j, double gap)
           to = nb;
         }
     }
+  if (to < 0 && crease_landmarks_is_hand (landmarks, i))
+    {
+      /* @j's only neighbour is @i, placed by hand: @j goes on past it, away from @i's
+       * other neighbour. */
+      contour_neighbours (i, &prev, &next);
+      for (int k = 0; k < 2; k++)
+        {
+          int nb = k == 0 ? prev : next;
+
+          if (nb >= 0 && nb < landmarks->n && nb != j)
+            {
+              double dx = p[i].x - p[nb].x, dy = p[i].y - p[nb].y, len = hypot (dx, dy);
+
+              if (len > 0)
+                {
+                  pj->x += dx / len * gap;
+                  pj->y += dy / len * gap;
+                  return;
+                }
+            }
+        }
+    }
   if (to < 0)
     return;
   {
@@ -395,7 +432,13 @@ repair_coincident (CreaseLandmarks *landmarks, double iod)
     for (int i = 0; i < landmarks->n; i++)
       for (int j = i + 1; j < landmarks->n; j++)
         if (hypot (p[j].x - p[i].x, p[j].y - p[i].y) < COINCIDENT * iod)
-          separate (landmarks, i, j, CREASE_CLOSED_GAP * iod);
+          {
+            /* The one placed by hand stays; two placed by hand are refused. */
+            if (!crease_landmarks_is_hand (landmarks, j))
+              separate (landmarks, i, j, CREASE_CLOSED_GAP * iod);
+            else if (!crease_landmarks_is_hand (landmarks, i))
+              separate (landmarks, j, i, CREASE_CLOSED_GAP * iod);
+          }
 }
 
 static void
@@ -423,6 +466,46 @@ first_moved (const CreaseLandmarks *a, const CreaseLandmarks *b)
   return -1;
 }
 
+/* Two points placed by hand that no repair may move but that cannot stay: a closed
+ * contour's pair crossed (the mesh would fold between them), or two points on one spot. */
+static gboolean
+crossed_by_hand (const CreaseLandmarks *landmarks, CreaseRepairImage image, GError **error)
+{
+  const CreasePoint *p = landmarks->points;
+  double iod = crease_landmarks_iod (landmarks);
+  int a = -1, b = -1;
+
+  for (guint k = 0; k < G_N_ELEMENTS (closed_pairs) && a < 0; k++)
+    {
+      double nx, ny, sep;
+
+      if (crease_landmarks_is_hand (landmarks, closed_pairs[k].upper)
+          && crease_landmarks_is_hand (landmarks, closed_pairs[k].lower)
+          && pair_separation (p, k, &nx, &ny, &sep) && sep < 0)
+        {
+          a = closed_pairs[k].upper;
+          b = closed_pairs[k].lower;
+        }
+    }
+  for (int i = 0; i < landmarks->n && a < 0; i++)
+    for (int j = i + 1; j < landmarks->n && a < 0; j++)
+      if (crease_landmarks_is_hand (landmarks, i) && crease_landmarks_is_hand (landmarks, j)
+          && hypot (p[j].x - p[i].x, p[j].y - p[i].y) < COINCIDENT * iod)
+        {
+          a = i;
+          b = j;
+        }
+  if (a < 0)
+    return FALSE;
+  g_set_error (error, CREASE_ERROR, CREASE_ERROR_LANDMARKS,
+               _("Landmarks %d and %d (%s) of the %s photo, both placed by hand, cross or lie "
+               "on one spot, which would fold the mesh, and Crease does not move points "
+               "placed by hand: drag one of them back, or select it in the editor and "
+               "press R to let Crease repair it."),
+               a, b, _(crease_part_name (crease_part_of (a))), crease_repair_image_name (image));
+  return TRUE;
+}
+
 gboolean
 crease_landmarks_repair (CreaseLandmarks *landmarks, int width, int height,
                          CreaseRepairImage image, GArray *repairs, GError **error)
@@ -431,7 +514,8 @@ crease_landmarks_repair (CreaseLandmarks *landmarks, int width, int height,
   g_autoptr (CreaseLandmarks) pass_start = NULL;
   int moved = -1;
 
-  if (!crease_landmarks_refuse (landmarks, width, height, image, error))
+  if (!crease_landmarks_refuse (landmarks, width, height, image, error)
+      || crossed_by_hand (landmarks, image, error))
     return FALSE;
   before = crease_landmarks_copy (landmarks);
   /* Repeated to a fixed point, so that repairing a repaired set changes nothing. */
@@ -479,13 +563,23 @@ spread_close (CreaseLandmarks *landmarks, double iod)
       {
         double dx = p[j].x - p[i].x, dy = p[j].y - p[i].y, d = hypot (dx, dy), shift;
 
-        if (!(d > 0) || d >= COINCIDENT * iod)
+        gboolean hi = crease_landmarks_is_hand (landmarks, i);
+        gboolean hj = crease_landmarks_is_hand (landmarks, j);
+
+        if (!(d > 0) || d >= COINCIDENT * iod || (hi && hj))
           continue;
-        shift = (2 * COINCIDENT * iod - d) / 2;
-        p[i].x -= dx / d * shift;
-        p[i].y -= dy / d * shift;
-        p[j].x += dx / d * shift;
-        p[j].y += dy / d * shift;
+        /* The one placed by hand stays, the other goes the whole way. */
+        shift = (2 * COINCIDENT * iod - d) / (hi || hj ? 1 : 2);
+        if (!hi)
+          {
+            p[i].x -= dx / d * shift;
+            p[i].y -= dy / d * shift;
+          }
+        if (!hj)
+          {
+            p[j].x += dx / d * shift;
+            p[j].y += dy / d * shift;
+          }
         moved = TRUE;
       }
   return moved;

@@ -481,7 +481,7 @@ void
 crease_mesh_carry_rest (const CreaseTopology *topology, const CreaseLandmarks *landmarks,
                         CreaseMeshRest rest, CreasePoint *base, double *scale)
 {
-  CreaseLandmarks from = { topology->n_landmarks, topology->rest };
+  CreaseLandmarks from = { topology->n_landmarks, topology->rest, NULL };
   int *all = g_new (int, topology->n_landmarks);
   CreaseAffine s;
 

@@ -33,6 +33,7 @@
 typedef struct {
   CreaseTopology *topology;
   int nv, nl;
+  const gboolean *hand;   /* NULL, or per landmark: placed by hand, never moved */
   double *floor;          /* per triangle: TRIGGER x its base area */
   double *goal;           /* per triangle: TARGET x its base area */
   GArray *movable;        /* int: landmark indices free to move */
@@ -64,6 +65,7 @@ unfold_init (Unfold *u, CreaseTopology *topology, const CreaseMesh *mesh,
   u->topology = topology;
   u->nv = topology->n_vertices;
   u->nl = topology->n_landmarks;
+  u->hand = landmarks->hand;
   crease_mesh_carry_rest (topology, landmarks, rest, base, NULL);
   u->floor = g_new (double, topology->n_triangles);
   u->goal = g_new (double, topology->n_triangles);
@@ -99,6 +101,13 @@ unfold_clear (Unfold *u)
   g_free (u->p);
 }
 
+/* Whether landmark @l may move: the user did not place it by hand. */
+static gboolean
+movable (const Unfold *u, int l)
+{
+  return u->hand == NULL || !u->hand[l];
+}
+
 static gboolean
 bad (const Unfold *u, int t)
 {
@@ -127,7 +136,7 @@ nearest_fixed_landmark (const Unfold *u, int t, const int *skip, int n_skip)
 
       for (int k = 0; k < n_skip; k++)
         skipped |= skip[k] == i;
-      if (!skipped && d < best_d)
+      if (!skipped && movable (u, i) && d < best_d)
         {
           best = i;
           best_d = d;
@@ -156,12 +165,15 @@ wanted_for (const Unfold *u, int t, gboolean grow, GArray *wanted)
   int mine[3], n_mine = 0;
 
   for (int k = 0; k < 3; k++)
-    if (topology->kind[v[k]] == CREASE_VERTEX_LANDMARK)
+    if (topology->kind[v[k]] == CREASE_VERTEX_LANDMARK && movable (u, v[k]))
       mine[n_mine++] = v[k];
   while (n_mine < 2)
     {
-      mine[n_mine] = nearest_fixed_landmark (u, t, mine, n_mine);
-      n_mine++;
+      int next = nearest_fixed_landmark (u, t, mine, n_mine);
+
+      if (next < 0)
+        break;
+      mine[n_mine++] = next;
     }
   for (int k = 0; k < n_mine; k++)
     want (wanted, mine[k]);
@@ -173,7 +185,7 @@ wanted_for (const Unfold *u, int t, gboolean grow, GArray *wanted)
         int a = priv->edges[2 * e + s], b = priv->edges[2 * e + 1 - s];
 
         for (int k = 0; k < n_mine; k++)
-          if (a == mine[k] && b < u->nl)
+          if (a == mine[k] && b < u->nl && movable (u, b))
             want (wanted, b);
       }
 }

@@ -8,6 +8,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "crease-error.h"
 #include "crease-facebox.h"
 #include "crease-lip-refine.h"
 #include "crease-mouth.h"
@@ -101,6 +102,61 @@ moved_most (const CreaseLandmarks *a, const CreaseLandmarks *b)
   return most;
 }
 
+/* After an unfolding of @moved that kept its points placed by hand failed: when one
+ * that may move them unfolds the mesh, the points placed by hand it moves are to blame,
+ * and @error (set) is replaced by a message that names them and says what to do; their
+ * indices go to p->folded. */
+static void
+blame_hand (CreasePipeline *p, CreaseRole role, const CreaseLandmarks *moved,
+            CreaseMeshRest rest, double iod, GError **error)
+{
+  g_autoptr (CreaseLandmarks) loose = crease_landmarks_copy (moved);
+  g_autoptr (GString) points = g_string_new (NULL);
+  CreaseMesh *mesh;
+  double most = 0;
+  int n = 0, first = -1;
+
+  crease_landmarks_clear_hand (loose);
+  mesh = crease_mesh_place_unchecked (p->topology, loose, rest, NULL);
+  if (mesh == NULL
+      || !crease_mesh_unfold (p->topology, mesh, loose, rest, UNFOLD_LIMIT * iod, "", NULL, NULL))
+    {
+      g_clear_pointer (&mesh, crease_mesh_free);
+      return;
+    }
+  crease_mesh_free (mesh);
+  g_array_set_size (p->folded, 0);
+  for (int i = 0; i < moved->n; i++)
+    {
+      double d = hypot (loose->points[i].x - moved->points[i].x,
+                        loose->points[i].y - moved->points[i].y);
+
+      if (!crease_landmarks_is_hand (moved, i) || d == 0)
+        continue;
+      g_string_append_printf (points, n++ ? ", %d" : "%d", i);
+      g_array_append_val (p->folded, i);
+      first = first < 0 ? i : first;
+      most = MAX (most, d);
+    }
+  if (n == 0)
+    return;
+  g_clear_error (error);
+  if (n == 1)
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FOLD,
+                 _("In the %s, landmark %s (%s), placed by hand, folds the mesh: Crease would "
+                 "have to move it %.1f px to unfold it, and it does not move points placed "
+                 "by hand. Drag it back, or select it in the editor and press R to let "
+                 "Crease repair it."),
+                 _(crease_role_name (role)), points->str,
+                 _(crease_part_name (crease_part_of (first))), most);
+  else
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FOLD,
+                 _("In the %s, landmarks %s, placed by hand, fold the mesh: Crease would have "
+                 "to move them up to %.1f px to unfold it, and it does not move points "
+                 "placed by hand. Drag them back, or select them in the editor and press R "
+                 "to let Crease repair them."), _(crease_role_name (role)), points->str, most);
+}
+
 /* The mesh of @role placed on @moved (a copy of @landmarks) and unfolded, @moved
  * updated; or NULL with @error. The least change that unfolds a mesh can bring two
  * landmarks together: a target's mouth corner dragged past the inner lip's corner
@@ -122,6 +178,8 @@ unfolded_mesh (CreasePipeline *p, CreaseRole role, const CreaseLandmarks *landma
     {
       p->folded_role = role;
       g_clear_pointer (&mesh, crease_mesh_free);
+      if (crease_landmarks_any_hand (moved))
+        blame_hand (p, role, moved, rest, iod, error);
     }
   for (int round = 0; mesh && role != CREASE_ROLE_TE && round < 2; round++)
     {

@@ -365,6 +365,9 @@ run_transfer (CreasePipeline *p, CreaseResult *result, GError **error)
           crease_stage_invalidate (&p->transfer_stage);
           return FALSE;
         }
+      /* The result's points are computed, none placed by hand (a transfer may start from
+       * a copy of F_tn's). */
+      crease_landmarks_clear_hand (p->landmarks_te);
       scale_motion (p->landmarks_te, p->repaired[CREASE_ROLE_TN], p->intensity);
       crease_stage_produced (p, &p->transfer_stage);
       crease_result_add_timing (result, "transfer", crease_ms_since (start));
