@@ -100,6 +100,9 @@ full_project (const Tree *t)
   p->landmarks[2] = make_landmarks (CREASE_N_IBUG, 2.0);
   p->landmarks[2]->points[0].x = 7.125;
   p->landmarks[2]->points[0].y = 9.5;
+  /* Points placed by hand in the editor (doc/algorithm.md §1). */
+  crease_landmarks_set_hand (p->landmarks[1], 57, TRUE);
+  crease_landmarks_set_hand (p->landmarks[1], 70, TRUE);
   p->labels = crease_labels_new (W, H);
   for (int i = 0; i < W * H; i++)
     p->labels->data[i] = (i * 7) % 11 == 0 ? 255 : (i / 13) % 9;

@@ -229,6 +229,40 @@ test_landmarks_drag (Fixture *f, gconstpointer data)
   g_assert_null (crease_document_get_landmarks (f->doc, CREASE_ROLE_SN));
 }
 
+/* doc/algorithm.md §1: a point dragged is marked as placed by hand, and the mark goes and
+ * comes back with the drag's undo and redo, as the editor's landmark tool sets it. */
+static void
+test_landmarks_hand (Fixture *f, gconstpointer data)
+{
+  g_autoptr (CreaseLandmarks) a = make_landmarks (0);
+  g_autoptr (CreaseLandmarks) b = NULL;
+  const CreaseLandmarks *now;
+
+  crease_document_set_landmarks (f->doc, CREASE_ROLE_SE, a);
+  b = crease_landmarks_copy (a);
+  b->points[57].y += 3;
+  crease_landmarks_set_hand (b, 57, TRUE);
+  crease_document_begin_group (f->doc);
+  crease_document_set_landmarks (f->doc, CREASE_ROLE_SE, b);
+  crease_document_end_group (f->doc);
+  now = crease_document_get_landmarks (f->doc, CREASE_ROLE_SE);
+  g_assert_true (crease_landmarks_is_hand (now, 57) && !crease_landmarks_is_hand (now, 56));
+  crease_document_undo (f->doc);
+  now = crease_document_get_landmarks (f->doc, CREASE_ROLE_SE);
+  g_assert_false (crease_landmarks_any_hand (now));
+  g_assert_true (crease_landmarks_equal (now, a));
+  crease_document_redo (f->doc);
+  now = crease_document_get_landmarks (f->doc, CREASE_ROLE_SE);
+  g_assert_true (crease_landmarks_is_hand (now, 57));
+  g_assert_true (crease_landmarks_equal (now, b));
+  /* Letting Crease repair it again is an edit of its own, undone alone. */
+  crease_landmarks_set_hand (b, 57, FALSE);
+  crease_document_set_landmarks (f->doc, CREASE_ROLE_SE, b);
+  g_assert_false (crease_landmarks_any_hand (crease_document_get_landmarks (f->doc, CREASE_ROLE_SE)));
+  crease_document_undo (f->doc);
+  g_assert_true (crease_landmarks_is_hand (crease_document_get_landmarks (f->doc, CREASE_ROLE_SE), 57));
+}
+
 static void
 test_params_merge (Fixture *f, gconstpointer data)
 {
@@ -562,6 +596,7 @@ main (int argc, char **argv)
   ADD ("eraser", test_eraser);
   ADD ("fill", test_fill);
   ADD ("landmarks-drag", test_landmarks_drag);
+  ADD ("landmarks-hand", test_landmarks_hand);
   ADD ("params-merge", test_params_merge);
   ADD ("names", test_names);
   ADD ("photo-resize", test_photo_resize);

@@ -339,6 +339,51 @@ test_bad_landmarks (void)
   tree_clear (&t);
 }
 
+/* The optional "hand_placed" marks: a list of the wrong length, a value not true or
+ * false, a section not an object, each a problem that leaves the marks out and keeps
+ * the landmarks; a project without marks has no such section. */
+static void
+test_bad_hand (void)
+{
+  static const struct { const char *old, *new, *needle; } cases[] = {
+    { "\"hand_placed\":{\"source-expression\":[false,", "\"hand_placed\":{\"source-expression\":[",
+      "not a list of 79 true/false values" },
+    { "\"hand_placed\":{\"source-expression\":[false,", "\"hand_placed\":{\"source-expression\":[0,",
+      "source expression mark 0 in “hand_placed” is not true or false" },
+    { "\"hand_placed\":{\"source-expression\":[false,", "\"hand_placed\":{\"source-expression\":[null,",
+      "is not true or false" },
+    { "\"hand_placed\":{\"source-expression\":", "\"hand_placed\":{\"source-expression\":{\"a\":1},\"b\":",
+      "not a list of 79" },
+    { "\"hand_placed\":{", "\"hand_placed\":[],\"old\":{", "“hand_placed” is not an object" },
+  };
+  Tree t;
+  g_autoptr (CreaseProject) p = NULL, q = NULL;
+  g_autofree char *text = NULL;
+
+  tree_init (&t);
+  p = full_project (&t);
+  g_assert_true (crease_landmarks_is_hand (p->landmarks[1], 57));
+  for (guint k = 0; k < G_N_ELEMENTS (cases); k++)
+    {
+      q = load_broken (&t, cases[k].old, cases[k].new, 1, CREASE_ERROR_FORMAT, cases[k].needle);
+      g_assert_nonnull (q->landmarks[1]);
+      g_assert_false (crease_landmarks_any_hand (q->landmarks[1]));
+      g_assert_cmpfloat (q->landmarks[1]->points[57].x, ==, p->landmarks[1]->points[57].x);
+      assert_same_landmarks (q->landmarks[0], p->landmarks[0]);
+      g_clear_pointer (&q, crease_project_free);
+    }
+  /* Marks of landmarks left out go with them, no second problem. */
+  q = load_broken (&t, "\"source-expression\":[[", "\"source-expression\":[[1,2],[", 1,
+                   CREASE_ERROR_FORMAT, "80 source expression landmarks");
+  g_assert_null (q->landmarks[1]);
+  g_clear_pointer (&q, crease_project_free);
+  crease_landmarks_clear_hand (p->landmarks[1]);
+  save_ok (p, t.project);
+  text = read_compact (t.project);
+  g_assert_null (strstr (text, "hand_placed"));
+  tree_clear (&t);
+}
+
 static void
 test_bad_regions (void)
 {
@@ -593,6 +638,7 @@ main (int argc, char **argv)
   g_test_add_func ("/project/fatal", test_fatal);
   g_test_add_func ("/project/missing-sections", test_missing_sections);
   g_test_add_func ("/project/bad-landmarks", test_bad_landmarks);
+  g_test_add_func ("/project/bad-hand", test_bad_hand);
   g_test_add_func ("/project/bad-regions", test_bad_regions);
   g_test_add_func ("/project/bad-parameters", test_bad_parameters);
   g_test_add_func ("/project/bad-sequence", test_bad_sequence);

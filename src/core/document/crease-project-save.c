@@ -122,6 +122,33 @@ add_landmarks (JsonBuilder *b, const CreaseProject *project)
   json_builder_end_object (b);
 }
 
+/* "hand_placed", only when a point is: a project without marks is written as before. */
+static void
+add_hand (JsonBuilder *b, const CreaseProject *project)
+{
+  gboolean any = FALSE;
+
+  for (int role = 0; role < 3; role++)
+    any |= project->landmarks[role] && crease_landmarks_any_hand (project->landmarks[role]);
+  if (!any)
+    return;
+  json_builder_set_member_name (b, "hand_placed");
+  json_builder_begin_object (b);
+  for (int role = 0; role < 3; role++)
+    {
+      const CreaseLandmarks *l = project->landmarks[role];
+
+      if (l == NULL || !crease_landmarks_any_hand (l))
+        continue;
+      json_builder_set_member_name (b, crease_project_role_key[role]);
+      json_builder_begin_array (b);
+      for (int k = 0; k < l->n; k++)
+        json_builder_add_boolean_value (b, crease_landmarks_is_hand (l, k));
+      json_builder_end_array (b);
+    }
+  json_builder_end_object (b);
+}
+
 static gboolean
 add_regions (JsonBuilder *b, const CreaseProject *project, GError **error)
 {
@@ -267,6 +294,7 @@ crease_project_save (const CreaseProject *project, const char *path, GError **er
   if (!add_images (b, project, dir, &local))
     goto fail;
   add_landmarks (b, project);
+  add_hand (b, project);
   if (!add_regions (b, project, &local))
     goto fail;
   add_parameters (b, &project->params);

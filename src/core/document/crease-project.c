@@ -285,6 +285,67 @@ read_landmarks (Reader *rd, JsonObject *root, CreaseProject *project)
     }
 }
 
+/* The marks of @role's points placed by hand: a list of true/false, one per landmark. */
+static void
+read_hand_list (Reader *rd, JsonNode *node, int role, CreaseLandmarks *landmarks)
+{
+  JsonArray *array = JSON_NODE_HOLDS_ARRAY (node) ? json_node_get_array (node) : NULL;
+  g_autofree gboolean *hand = NULL;
+
+  /* Marks of landmarks absent, or left out with a problem of their own, go with them. */
+  if (landmarks == NULL)
+    return;
+  if (array == NULL || json_array_get_length (array) != (guint) landmarks->n)
+    {
+      problem (rd, CREASE_ERROR_FORMAT, _("the %s marks in “hand_placed” are not a list of %d "
+               "true/false values, one per landmark; they are left out"),
+               _(crease_role_name (role)), landmarks->n);
+      return;
+    }
+  hand = g_new0 (gboolean, landmarks->n);
+  for (int k = 0; k < landmarks->n; k++)
+    {
+      JsonNode *v = json_array_get_element (array, k);
+
+      if (!JSON_NODE_HOLDS_VALUE (v) || json_node_get_value_type (v) != G_TYPE_BOOLEAN)
+        {
+          problem (rd, CREASE_ERROR_FORMAT, _("the %s mark %d in “hand_placed” is not true or "
+                   "false; the %s marks are left out"), _(crease_role_name (role)), k,
+                   _(crease_role_name (role)));
+          return;
+        }
+      hand[k] = json_node_get_boolean (v);
+    }
+  for (int k = 0; k < landmarks->n; k++)
+    crease_landmarks_set_hand (landmarks, k, hand[k]);
+}
+
+/* The optional "hand_placed" section (doc/algorithm.md §1): older projects have none, and
+ * a role it leaves out has no point placed by hand. */
+static void
+read_hand (Reader *rd, JsonObject *root, CreaseProject *project)
+{
+  JsonNode *node = json_object_get_member (root, "hand_placed");
+  JsonObject *obj;
+
+  if (node == NULL)
+    return;
+  if (!JSON_NODE_HOLDS_OBJECT (node))
+    {
+      problem (rd, CREASE_ERROR_FORMAT, _("“%s” is not an object; it is left empty"),
+               "hand_placed");
+      return;
+    }
+  obj = json_node_get_object (node);
+  for (int role = 0; role < 3; role++)
+    {
+      JsonNode *list = json_object_get_member (obj, crease_project_role_key[role]);
+
+      if (list != NULL && !JSON_NODE_HOLDS_NULL (list))
+        read_hand_list (rd, list, role, project->landmarks[role]);
+    }
+}
+
 static guint32
 read_be32 (const guchar *p)
 {
@@ -653,6 +714,7 @@ crease_project_parse (const char *text, gsize len, const char *path, GPtrArray *
   project = crease_project_new ();
   read_images (&rd, root, project);
   read_landmarks (&rd, root, project);
+  read_hand (&rd, root, project);
   read_regions (&rd, root, project);
   read_parameters (&rd, root, project);
   crease_project_read_sequence (root, path, rd.dir, project, problems);
