@@ -5,6 +5,7 @@
 
 #include <errno.h>
 #include <stdlib.h>
+#include <math.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -395,6 +396,43 @@ test_yuv_to_rgb_rebuild (void)
       g_assert_cmpfloat (crease_image_plane (rgb, 1)[i], ==, cases[i].g);
       g_assert_cmpfloat (crease_image_plane (rgb, 2)[i], ==, cases[i].b);
     }
+}
+
+/* The conversion's lanes (four pixels at a time where the processor has AVX2) against its
+ * scalar loop (CREASE_FOLDS_LANES=4), to the bit: halves, the clamps' edges, -0, NaN and
+ * infinities, random values, and a tail beside the lanes. */
+static void
+test_yuv_to_rgb_lanes (void)
+{
+  static const float special[] = { 0.0f, -0.0f, 0.5f, -0.5f, 100.5f, 254.5f, 255.0f, 255.5f,
+                                   254.49999f, 1e-30f, -1e-30f, NAN, INFINITY, -INFINITY };
+  const int n = 4 * 250 + 3;
+  g_autoptr (GRand) rand = g_rand_new_with_seed (11);
+  g_autoptr (CreaseImage) y = crease_image_new (n, 1, 1);
+  g_autoptr (CreaseImage) yuv = crease_image_new (n, 1, 3);
+  g_autoptr (CreaseImage) lanes = NULL;
+  g_autoptr (CreaseImage) plain = NULL;
+
+  for (int i = 0; i < n; i++)
+    {
+      float *at[3] = { &y->data[i], &crease_image_plane (yuv, 1)[i], &crease_image_plane (yuv, 2)[i] };
+
+      for (int c = 0; c < 3; c++)
+        *at[c] = g_rand_int_range (rand, 0, 3) == 0
+                   ? special[g_rand_int_range (rand, 0, G_N_ELEMENTS (special))]
+                   : (float) g_rand_double_range (rand, c ? -130.0 : -20.0, c ? 130.0 : 280.0);
+      /* exact halves after the sum */
+      if (i % 7 == 0)
+        {
+          y->data[i] = (float) g_rand_int_range (rand, 0, 256) + 0.25f;
+          crease_image_plane (yuv, 2)[i] = 0.25f;
+        }
+    }
+  lanes = crease_image_yuv_to_rgb (y, yuv);
+  g_setenv ("CREASE_FOLDS_LANES", "4", TRUE);
+  plain = crease_image_yuv_to_rgb (y, yuv);
+  g_unsetenv ("CREASE_FOLDS_LANES");
+  g_assert_cmpmem (lanes->data, 3 * n * sizeof (float), plain->data, 3 * n * sizeof (float));
 }
 
 /* The planes must hold exactly what gdk-pixbuf decodes, channel by channel. */
@@ -814,6 +852,7 @@ main (int argc, char **argv)
   g_test_add_func ("/image/luma-of-pure-colours", test_luma_of_pure_colours);
   g_test_add_func ("/image/yuv-round-trip", test_yuv_round_trip);
   g_test_add_func ("/image/yuv-to-rgb-rebuild", test_yuv_to_rgb_rebuild);
+  g_test_add_func ("/image/yuv-to-rgb-lanes", test_yuv_to_rgb_lanes);
   g_test_add_func ("/image/load-real-jpeg", test_load_real_jpeg);
   g_test_add_func ("/image/truncated-jpeg", test_truncated_jpeg);
   g_test_add_func ("/image/truncated-own-jpeg", test_truncated_own_jpeg);

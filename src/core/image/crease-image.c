@@ -24,6 +24,12 @@
 #define KG 0.587
 #define KB 0.114
 
+/* Four pixels at a time where the processor has AVX2, chosen at run time. */
+#if defined(__x86_64__) && defined(__GNUC__)
+#define RGB_AVX2 1
+#include <immintrin.h>
+#endif
+
 static CreaseImage *
 image_try_new (int width, int height, int channels)
 {
@@ -714,7 +720,46 @@ typedef struct {
   const CreaseImage *y, *yuv;
   CreaseImage *rgb;
   gboolean keep_chroma;
+  gboolean avx2;
 } RgbJob;
+
+#ifdef RGB_AVX2
+/* to_byte() of four doubles: 0 for v <= 0 or NaN, 255 from 255, else v + 0.5 truncated. */
+__attribute__ ((target ("avx2"))) static inline __m128
+to_bytes4 (__m256d v)
+{
+  __m256d t = _mm256_round_pd (_mm256_add_pd (v, _mm256_set1_pd (0.5)),
+                               _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC);
+
+  t = _mm256_blendv_pd (t, _mm256_set1_pd (255.0), _mm256_cmp_pd (v, _mm256_set1_pd (255.0), _CMP_GE_OQ));
+  t = _mm256_and_pd (t, _mm256_cmp_pd (v, _mm256_setzero_pd (), _CMP_GT_OQ));
+  return _mm256_cvtpd_ps (t);
+}
+
+/* yuv_pixel_to_rgb() on the pixels [@i, @end), four at a time: the same double sums,
+ * products and quotient in the same order, nothing fused, so the same bytes. Returns
+ * where it stopped. */
+__attribute__ ((target ("avx2"))) static gsize
+rgb_avx2 (const float *py, const float *pu, const float *pv, float *r, float *g, float *b,
+          gsize i, gsize end)
+{
+  __m256d kr = _mm256_set1_pd (KR), kg = _mm256_set1_pd (KG), kb = _mm256_set1_pd (KB);
+
+  for (; i + 4 <= end; i += 4)
+    {
+      __m256d y = _mm256_cvtps_pd (_mm_loadu_ps (py + i));
+      __m256d vr = _mm256_add_pd (y, _mm256_cvtps_pd (_mm_loadu_ps (pv + i)));
+      __m256d vb = _mm256_add_pd (y, _mm256_cvtps_pd (_mm_loadu_ps (pu + i)));
+      __m256d vg = _mm256_div_pd (_mm256_sub_pd (_mm256_sub_pd (y, _mm256_mul_pd (kr, vr)),
+                                                 _mm256_mul_pd (kb, vb)), kg);
+
+      _mm_storeu_ps (r + i, to_bytes4 (vr));
+      _mm_storeu_ps (g + i, to_bytes4 (vg));
+      _mm_storeu_ps (b + i, to_bytes4 (vb));
+    }
+  return i;
+}
+#endif
 
 static void
 rgb_job (guint index, guint n_jobs, gpointer data)
@@ -733,8 +778,14 @@ rgb_job (guint index, guint n_jobs, gpointer data)
     for (gsize i = start; i < end; i++)
       yuv_pixel_to_rgb_chroma (py[i], p0[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
   else
-    for (gsize i = start; i < end; i++)
-      yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+    {
+#ifdef RGB_AVX2
+      if (job->avx2)
+        start = rgb_avx2 (py, pu, pv, r, g, b, start, end);
+#endif
+      for (gsize i = start; i < end; i++)
+        yuv_pixel_to_rgb (py[i], pu[i], pv[i], &r[i], &g[i], &b[i]);
+    }
 }
 
 CreaseImage *
@@ -753,7 +804,11 @@ crease_image_yuv_to_rgb_full (const CreaseImage *y, const CreaseImage *yuv,
   g_return_val_if_fail (yuv != NULL && yuv->channels == 3, NULL);
   g_return_val_if_fail (y->width == yuv->width && y->height == yuv->height, NULL);
 
-  job = (RgbJob) { y, yuv, crease_image_new (y->width, y->height, 3), keep_chroma };
+  job = (RgbJob) { y, yuv, crease_image_new (y->width, y->height, 3), keep_chroma, FALSE };
+#ifdef RGB_AVX2
+  /* CREASE_FOLDS_LANES=4 keeps the scalar loop, so that the tests check both. */
+  job.avx2 = __builtin_cpu_supports ("avx2") && g_strcmp0 (g_getenv ("CREASE_FOLDS_LANES"), "4") != 0;
+#endif
   crease_parallel_for (crease_parallel_chunks (crease_image_n_pixels (y)), rgb_job, &job);
   return job.rgb;
 }
