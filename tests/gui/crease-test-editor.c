@@ -390,6 +390,17 @@ append_compare (GString *s, GtkWidget *w, CreaseDocument *doc)
   append_bounds (s, "button.geometry", find (w, by_id, "geometry"), w);
 }
 
+/* The renderer GTK chose: GSK_RENDERER=gl falls back to cairo, silently, when no GL
+ * context can be made; a test of the GL path checks it is not so. */
+static void
+append_renderer (GString *s, GtkWidget *w)
+{
+  GskRenderer *renderer = gtk_native_get_renderer (GTK_NATIVE (w));
+
+  g_string_append_printf (s, "renderer=%s\n",
+                          renderer ? G_OBJECT_TYPE_NAME (renderer) : "none");
+}
+
 static void
 write_state (CreaseWindow *window, Hook *hook)
 {
@@ -464,6 +475,7 @@ write_state (CreaseWindow *window, Hook *hook)
   append_sequence (s, w);
   append_dialog (s, window, hook);
   append_layout (s, window);
+  append_renderer (s, w);
   g_string_append_printf (s, "window_width=%d\nwindow_height=%d\n", gtk_widget_get_width (w),
                           gtk_widget_get_height (w));
   for (int r = 0; r < CREASE_N_ROLES; r++)

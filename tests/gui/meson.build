@@ -63,6 +63,12 @@ if have_gui
     args: [files('test-compare.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test-compare'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
+  # The result view under GTK's GL renderer (Mesa's llvmpipe under Xvfb), the default of
+  # most users: its tile textures as cairo draws them, no seam, at the fit, zoomed, flipped.
+  test('editor-gl', python3,
+    args: [files('test-gl.py'), test_editor,
+           meson.project_build_root() / 'meson-logs' / 'gui-test-gl'],
+    env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   # The Geometry drop-down: Tent picked with a click and keys runs again with other
   # landmarks, no fold, a changed result; Ctrl+Z brings DaWF's geometry back.
   test('editor-geometry', python3,

@@ -179,8 +179,9 @@ class Editor:
             os.unlink(old)
         # A cache folder of its own: no recovery copy from another run is offered.
         self.cache = cache or tempfile.mkdtemp(prefix='cache-', dir=out)
-        env = dict(os.environ, GSK_RENDERER='cairo', CREASE_TEST_STATE=self.state_path,
-                   GTK_A11Y='none', NO_AT_BRIDGE='1', XDG_CACHE_HOME=self.cache,
+        # @env may name another renderer (GSK_RENDERER=gl): a plain update, not keywords.
+        env = dict(dict(os.environ, GSK_RENDERER='cairo', CREASE_TEST_STATE=self.state_path,
+                        GTK_A11Y='none', NO_AT_BRIDGE='1', XDG_CACHE_HOME=self.cache),
                    **(env or {}))
         self.log = open(os.path.join(out, 'editor.log'), 'w')
         self.proc = subprocess.Popen([exe] + list(args), env=env, stdout=self.log, stderr=subprocess.STDOUT)
