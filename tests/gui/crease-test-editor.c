@@ -298,6 +298,22 @@ dialog_fields (CreaseWindow *window)
   return g_string_free (s, FALSE);
 }
 
+/* A drop-down's items as the user reads them (translated), comma-separated. */
+static void
+append_drop_down_items (GString *s, const char *key, GtkWidget *drop_down)
+{
+  GListModel *model = drop_down ? gtk_drop_down_get_model (GTK_DROP_DOWN (drop_down)) : NULL;
+
+  g_string_append_printf (s, "%s=", key);
+  for (guint i = 0; model && i < g_list_model_get_n_items (model); i++)
+    {
+      g_autoptr (GtkStringObject) item = g_list_model_get_item (model, i);
+
+      g_string_append_printf (s, "%s%s", i ? "," : "", gtk_string_object_get_string (item));
+    }
+  g_string_append_c (s, '\n');
+}
+
 static void
 append_dialog (GString *s, CreaseWindow *window, Hook *hook)
 {
@@ -388,6 +404,7 @@ append_compare (GString *s, GtkWidget *w, CreaseDocument *doc)
   append_bounds (s, "button.compare_second", find (w, by_id, "compare_second"), w);
   append_line (s, "geometry", crease_geometry_name (crease_document_get_params (doc)->geometry));
   append_bounds (s, "button.geometry", find (w, by_id, "geometry"), w);
+  append_drop_down_items (s, "geometry.items", find (w, by_id, "geometry"));
 }
 
 /* The renderer GTK chose: GSK_RENDERER=gl falls back to cairo, silently, when no GL

@@ -48,6 +48,12 @@ if have_gui
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],
       env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   endforeach
+  # The Geometry drop-down in Simplified Chinese (the build's .mo).
+  test('editor-zh-geometry', python3,
+    args: [files('test-views.py'), 'zh-geometry', test_editor,
+           meson.project_build_root() / 'meson-logs' / 'gui-test-zh-geometry',
+           meson.project_build_root() / 'po'],
+    env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   # What the editor says: the placement prompt during a detection (with dlib), the time
   # "after the edit" of a slow eraser stroke and of a slow landmark drag; nothing covering
   # anything (the fold hint, the zoom level, the message bar, the titles, Diff's colour bar).

@@ -5,11 +5,13 @@
 # the Keyboard Shortcuts window's size, the keyboard brush, a view enlarged and restored.
 #
 # Usage: test-views.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
-# CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge. Reuses the helpers of
+# CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge, zh-geometry (with the
+# build's po folder as LOCALE-DIR after OUTPUT-DIR). Reuses the helpers of
 # test-editor.py and test-project.py.
 
 import os
 import subprocess
+import sys
 import time
 
 from guitest import ENV, ed, pr, run_case
@@ -238,8 +240,42 @@ def enlarge(exe, out):
         editor.close()
 
 
+def zh_geometry(exe, out):
+    """LANGUAGE=zh_CN: the Geometry drop-down reads 帐篷 and 运动 for Tent and Motion (they
+    were English in a Chinese window), and picking 运动 with the keys sets the Motion
+    geometry."""
+    localedir = sys.argv[4]
+    env = dict(ENV, LANGUAGE='zh_CN', LANG='C.UTF-8', LC_ALL='C.UTF-8', CREASE_LOCALEDIR=localedir)
+    editor = ed.Editor(exe, out, ['--demo'], env=env)
+    try:
+        s = editor.state
+        log('geometry %r, items %r' % (s['geometry'], s['geometry.items']))
+        assert s['geometry.items'] == 'DaWF,帐篷,运动', s['geometry.items']
+        assert s['geometry'] == 'dawf', s['geometry']
+        before = ed.screenshot(os.path.join(out, 'g1-dawf.png'))
+        xdo('mousemove', *centre(editor, 'button.geometry'))
+        time.sleep(0.3)
+        xdo('click', 1)
+        time.sleep(1.5)
+        ed.screenshot(os.path.join(out, 'g2-list.png'))
+        for key in ('Down', 'Down', 'Return'):
+            xdo('key', key)
+            time.sleep(0.4)
+        s = pr.wait_state(editor, lambda s: s.get('geometry') == 'motion' and s.get('busy') == '0',
+                          'the Motion geometry picked')
+        time.sleep(1.0)
+        after = ed.screenshot(os.path.join(out, 'g3-motion.png'))
+        x, y = centre(editor, 'button.geometry')
+        diff = ed.patch_difference(before, after, x - 10, y, 8)
+        log('the drop-down after picking 运动: difference %.1f' % diff)
+        assert diff > 5, 'the drop-down still shows the same label'
+    finally:
+        editor.close()
+
+
 CASES = {'next-view': next_view, 'lambda-focus': lambda_focus, 'shortcuts': shortcuts,
-         'brush-keys': brush_keys, 'enlarge': enlarge}
+         'brush-keys': brush_keys, 'enlarge': enlarge,
+         'zh-geometry': zh_geometry}
 
 
 def main():
