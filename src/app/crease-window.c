@@ -411,6 +411,8 @@ on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
     note_edited_role (self, what);
   if (what & CREASE_CHANGE_PHOTO)
     update_photo_views (self);
+  else if (what & CREASE_CHANGE_NAMES)
+    show_roles (self);   /* an opened project's photo paths come after its photos */
   if (what & CREASE_CHANGE_PARAMS)
     apply_mouth (self);
   if (what != CREASE_CHANGE_NAMES)

@@ -31,9 +31,10 @@ if have_gui
   # outside its folder (the question, both answers), and the photo demo as `crease --demo`
   # opens it for a user (a current result, checked on a screenshot), the roles shown and
   # swapped with one click before any run; Ctrl+Z past the photos while a stroke's run
-  # goes, whose result is then not shown as current.
+  # goes, whose result is then not shown as current; a project's photos named in the
+  # views' titles.
   foreach case : ['start', 'title', 'unsaved', 'run-demo', 'status', 'swap', 'outside',
-                  'photo-demo', 'roles', 'undo-running']
+                  'photo-demo', 'roles', 'undo-running', 'project-titles']
     test('editor-' + case, python3,
       args: [files('test-session.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

@@ -9,8 +9,8 @@
 # CASE: start, title, unsaved, run-demo (build-aux/run-demo and its Preferences),
 # status (the message after undo and redo), swap (the source photos given swapped),
 # outside, photo-demo (`crease --demo` on the photos), undo-running (Ctrl+Z past the
-# photos during a stroke's run). Reuses the helpers of test-editor.py
-# and test-project.py.
+# photos during a stroke's run), project-titles (the photos' names in the views'
+# titles). Reuses the helpers of test-editor.py and test-project.py.
 
 import json
 import os
@@ -508,9 +508,55 @@ def undo_running(exe, out):
     finally:
         editor.close()
 
+def project_titles(exe, out):
+    """A project opened with Ctrl+O over the demo names each photo in its view's title, as
+    photos opened one by one do ("Source neutral · sn.jpg"); the titles said the role
+    alone."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    folder = os.path.join(out, 'titled-project')
+    os.makedirs(folder, exist_ok=True)
+    for role, name in (('sn', 'neutral/136'), ('se', 'smiling/136'), ('tn', 'neutral/002')):
+        for ext in ('.jpg', '.pts'):
+            shutil.copy(os.path.join(faces, name + ext), os.path.join(folder, role + ext))
+    roles = {'sn': 'source-neutral', 'se': 'source-expression', 'tn': 'target-neutral'}
+    landmarks = {}
+    for role, key in roles.items():
+        with open(os.path.join(folder, role + '.pts')) as f:
+            body = f.read().partition('{')[2].partition('}')[0]
+        # .pts files are 1-based, a project's landmarks 0-based.
+        landmarks[key] = [[float(v) - 1 for v in line.split()] for line in body.splitlines()
+                          if line.strip()]
+    path = os.path.join(folder, 'titled.crease')
+    with open(path, 'w') as f:
+        json.dump({'format': 1, 'images': {key: role + '.jpg' for role, key in roles.items()},
+                   'landmarks': landmarks, 'regions': {'names': {}, 'map': None},
+                   'parameters': {'d0': 5, 'eri_sigma': 1, 'eri_epsilon': 1, 'md_gain': 1,
+                                  'md_width': 1, 'intensity': 1, 'lambda': {}}}, f)
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        want = {'sn': 'Source neutral · sn.jpg', 'se': 'Source expression · se.jpg',
+                'tn': 'Target neutral · tn.jpg'}
+        focus_editor()
+        xdo('key', 'ctrl+o')
+        pr.chooser(path)
+        s = pr.wait_state(editor, lambda s: s.get('title') == 'titled.crease — Crease'
+                          and 'box.title.tn' in s, 'the project open')
+        time.sleep(1.0)
+        s = read_state(editor.state_path)
+        ed.screenshot(os.path.join(out, 't1-project-titles.png'))
+        got = {v: s.get('title.' + v) for v in want}
+        log('the views\' titles: %r' % got)
+        assert got == want, got
+        # The title drawn is as wide as the file name makes it: more than the role alone.
+        width = ed.numbers(s['box.title.sn'])[2]
+        assert width > 140, 'the source neutral title is %.0f px wide' % width
+    finally:
+        editor.close()
+
+
 CASES = {'roles': roles, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
          'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
-         'undo-running': undo_running}
+         'undo-running': undo_running, 'project-titles': project_titles}
 
 
 def main():
