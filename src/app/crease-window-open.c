@@ -49,6 +49,7 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, g
   g_autoptr (GError) error = NULL;
   g_autoptr (CreaseImage) image = NULL;
   g_autoptr (CreaseLandmarks) landmarks = NULL;
+  gboolean bad_pts = FALSE;
 
   if (path == NULL)
     {
@@ -60,7 +61,10 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, g
     }
   image = crease_image_load (path, &error);
   if (image != NULL)
-    landmarks = load_landmarks_beside (path, &error);
+    {
+      landmarks = load_landmarks_beside (path, &error);
+      bad_pts = error != NULL;
+    }
   /* Said before the photo goes in, so that what its run reports (a size mismatch) wins. */
   if (image != NULL && error == NULL)
     {
@@ -89,7 +93,11 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, g
     }
   if (error != NULL)
     {
-      g_autofree char *text = g_strdup_printf (_("Could not open the %s photo: %s"),
+      /* The photo is sound: what to do is about the file beside it. */
+      g_autofree char *text = g_strdup_printf (bad_pts ? _("Could not open the %s photo: %s. "
+                                                           "Correct or delete that landmark "
+                                                           "file, then open the photo again.")
+                                                       : _("Could not open the %s photo: %s"),
                                                _(crease_role_name (role)), error->message);
 
       if (errors)

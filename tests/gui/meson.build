@@ -57,8 +57,10 @@ if have_gui
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   # What the editor says: the placement prompt during a detection (with dlib), the time
   # "after the edit" of a slow eraser stroke and of a slow landmark drag; nothing covering
-  # anything (the fold hint, the zoom level, the message bar, the titles, Diff's colour bar).
-  foreach case : (have_detect ? ['detect-prompt'] : []) + ['lag', 'lag-drag', 'overlaps']
+  # anything (the fold hint, the zoom level, the message bar, the titles, Diff's colour bar);
+  # what to do with a broken .pts beside a photo.
+  foreach case : (have_detect ? ['detect-prompt'] : []) + ['lag', 'lag-drag', 'overlaps',
+                                                           'bad-pts']
     test('editor-' + case, python3,
       args: [files('test-status.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

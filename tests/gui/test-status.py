@@ -5,8 +5,8 @@
 # stroke's last input, and the first result timed "after opening the photos".
 #
 # Usage: test-status.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
-# CASE: detect-prompt (needs a build with dlib), lag. Reuses the helpers of
-# test-editor.py and test-project.py.
+# CASE: detect-prompt (needs a build with dlib), lag, lag-drag, overlaps, bad-pts. Reuses
+# the helpers of test-editor.py and test-project.py.
 
 import os
 import re
@@ -188,8 +188,61 @@ def no_overlaps(exe, out):
         editor.close()
 
 
+def open_target(editor, path):
+    """Open ▸ Target Neutral… (the menu's mnemonic T), @path typed into its chooser."""
+    x, y = editor.origin
+    xdo('windowfocus', '--sync', pr.find_window('Crease$'))
+    xdo('mousemove', x + 300, y + 300)
+    xdo('key', 'alt+o')
+    time.sleep(1.0)
+    xdo('key', 't')
+    pr.find_window('^Open the target neutral photo', 60)
+    time.sleep(1.0)
+    xdo('key', 'ctrl+l')
+    time.sleep(0.3)
+    xdo('key', 'ctrl+a')
+    xdo('type', '--delay', '20', path)
+    time.sleep(0.5)
+    xdo('key', 'Return')
+
+
+def bad_pts(exe, out):
+    """A target photo whose .pts beside it holds a NaN: the message names the file, the
+    line and the point, and says what to do (correct or delete the file, open the photo
+    again); done, the photo opens without landmarks."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    folder = os.path.join(out, 'nan')
+    os.makedirs(folder, exist_ok=True)
+    photo, pts = os.path.join(folder, 'tn.jpg'), os.path.join(folder, 'tn.pts')
+    shutil.copy(os.path.join(faces, 'neutral', '002.jpg'), photo)
+    with open(os.path.join(faces, 'neutral', '002.pts')) as f:
+        lines = f.read().splitlines()
+    first = lines.index('{') + 1
+    lines[first + 30] = 'nan ' + lines[first + 30].split()[1]
+    with open(pts, 'w') as f:
+        f.write('\n'.join(lines) + '\n')
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        open_target(editor, photo)
+        said = ed.wait_message(editor, ['tn.pts', 'landmark 30'])
+        ed.screenshot(os.path.join(out, 'n1-nan.png'))
+        log('a NaN in the .pts: %r' % said)
+        assert 'Correct or delete that landmark file' in said, said
+        s = read_state(editor.state_path)
+        assert 'box.message_bar' in s, 'the message bar is not on screen'
+        assert s['title.tn'] == 'Target neutral', s['title.tn']
+        os.unlink(pts)
+        open_target(editor, photo)
+        s = pr.wait_state(editor, lambda s: s.get('title.tn') == 'Target neutral · tn.jpg',
+                          'the photo opened once the file is gone')
+        ed.screenshot(os.path.join(out, 'n2-opened.png'))
+        log('the .pts deleted: %r opened, %r' % (s['title.tn'], s['message']))
+    finally:
+        editor.close()
+
+
 CASES = {'overlaps': no_overlaps, 'detect-prompt': detect_prompt, 'lag': lag,
-         'lag-drag': lambda exe, out: lag(exe, out, True)}
+         'lag-drag': lambda exe, out: lag(exe, out, True), 'bad-pts': bad_pts}
 
 
 def main():
