@@ -119,7 +119,8 @@ eye_axis (const CreaseLandmarks *lm)
 }
 
 /* Applies per-point displacements of the selected points to a copy of @from, and their
- * mirror images to unselected partners when mirroring. */
+ * mirror images to unselected partners when mirroring; the points moved are marked as
+ * placed by hand (doc/algorithm.md §1: the repairs leave them). */
 static CreaseLandmarks *
 displaced (CreaseLandmarkTool *self, const CreaseLandmarks *from, const CreasePoint *delta)
 {
@@ -143,6 +144,31 @@ displaced (CreaseLandmarkTool *self, const CreaseLandmarks *from, const CreasePo
       out->points[j].y = from->points[j].y + delta[i].y - 2 * along * u.y;
     }
   return out;
+}
+
+/* Marks the points of @moved that lie elsewhere than in @from as placed by hand. */
+static void
+mark_moved (CreaseLandmarks *moved, const CreaseLandmarks *from)
+{
+  for (int i = 0; i < moved->n; i++)
+    if (moved->points[i].x != from->points[i].x || moved->points[i].y != from->points[i].y)
+      crease_landmarks_set_hand (moved, i, TRUE);
+}
+
+/* Drops the hand marks of the selected points, one undo step: the repairs may move them
+ * again. FALSE when none was marked. */
+static gboolean
+let_repair_selected (CreaseLandmarkTool *self, const CreaseLandmarks *lm)
+{
+  g_autoptr (CreaseLandmarks) freed = crease_landmarks_copy (lm);
+
+  for (int i = 0; i < lm->n; i++)
+    if (self->selected[i])
+      crease_landmarks_set_hand (freed, i, FALSE);
+  if (crease_landmarks_equal (freed, lm))
+    return FALSE;
+  crease_document_set_landmarks (self->doc, self->role, freed);
+  return TRUE;
 }
 
 static void
@@ -204,6 +230,7 @@ move_selection_to (CreaseLandmarkTool *self, CreasePoint pointer, gboolean trans
     }
   moved = displaced (self, s, delta);
   clamp_to_image (self, moved);
+  mark_moved (moved, s);
   crease_document_set_landmarks (self->doc, self->role, moved);
 }
 
@@ -414,6 +441,10 @@ tool_key (gpointer data, CreaseCanvas *canvas, guint keyval, GdkModifierType sta
       step_selection (self, lm, keyval == GDK_KEY_p || keyval == GDK_KEY_ISO_Left_Tab
                                 || (state & GDK_SHIFT_MASK) ? -1 : 1);
       return TRUE;
+    case GDK_KEY_r:
+      if (lm == NULL || (state & (GDK_CONTROL_MASK | GDK_ALT_MASK)) || self->mode != MODE_NONE)
+        return FALSE;
+      return let_repair_selected (self, lm);
     case GDK_KEY_a:
       if (!(state & GDK_CONTROL_MASK) || lm == NULL)
         return FALSE;
@@ -430,6 +461,7 @@ tool_key (gpointer data, CreaseCanvas *canvas, guint keyval, GdkModifierType sta
     delta[i] = (CreasePoint) { dx, dy };
   moved = displaced (self, lm, delta);
   clamp_to_image (self, moved);
+  mark_moved (moved, lm);
   crease_document_set_landmarks (self->doc, self->role, moved);
   return TRUE;
 }
@@ -535,6 +567,17 @@ draw_fold_hint (CreaseLandmarkTool *self, cairo_t *cr, const GdkRGBA *color)
   g_object_unref (layout);
 }
 
+/* A landmark's dot: a square for one placed by hand, which the repairs leave. */
+static void
+dot (cairo_t *cr, double x, double y, double r, gboolean hand)
+{
+  if (hand)
+    cairo_rectangle (cr, x - r, y - r, 2 * r, 2 * r);
+  else
+    cairo_arc (cr, x, y, r, 0, 2 * G_PI);
+  cairo_fill (cr);
+}
+
 static void
 draw_points (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
 {
@@ -559,11 +602,9 @@ draw_points (CreaseLandmarkTool *self, cairo_t *cr, const CreaseLandmarks *lm)
           cairo_fill (cr);
         }
       cairo_set_source_rgb (cr, 0, 0, 0);
-      cairo_arc (cr, x, y, r + 1, 0, 2 * G_PI);
-      cairo_fill (cr);
+      dot (cr, x, y, r + 1, crease_landmarks_is_hand (lm, i));
       gdk_cairo_set_source_rgba (cr, &c);
-      cairo_arc (cr, x, y, r, 0, 2 * G_PI);
-      cairo_fill (cr);
+      dot (cr, x, y, r, crease_landmarks_is_hand (lm, i));
     }
 }
 

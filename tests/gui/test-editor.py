@@ -524,8 +524,9 @@ def bad_input(exe, out):
 def repairs(editor, out, sx, sy):
     """doc/algorithm.md §1: the target's lower inner lip (66) dragged over the upper one
     (62) is a crossed closed mouth, repaired, not refused: a result comes, the message
-    names the repair with Apply Repairs; one click writes it into the landmarks (the two
-    points on their midline, 62 above 66), and one Ctrl+Z takes the whole repair back."""
+    names the repair with Apply Repairs. 66 was placed by hand, so the repair leaves it
+    and moves 62 above it; one click writes that into the landmarks (66 where it was
+    dropped, 62 the closed gap above), and one Ctrl+Z takes the whole repair back."""
     xdo('mousemove', round(sx), round(sy))
     time.sleep(0.2)
     xdo('key', 'l')
@@ -535,7 +536,7 @@ def repairs(editor, out, sx, sy):
     end = editor.screen('tn', low[0], up[1] - 3)
     drag([start] + [(start[0], start[1] + t * (end[1] - start[1])) for t in (0.25, 0.5, 0.75, 1)])
     editor.settle()
-    message = wait_message(editor, ['repaired', 'inner lip', '66'])
+    message = wait_message(editor, ['repaired', 'inner lip', '62'])
     log('repair message: %r' % message)
     editor.state = wait_settled(editor.state_path)
     crossed_up, crossed_low = editor.landmark('tn', 62), editor.landmark('tn', 66)
@@ -551,8 +552,11 @@ def repairs(editor, out, sx, sy):
     fixed_up, fixed_low = editor.landmark('tn', 62), editor.landmark('tn', 66)
     log('applied: 62 at y %.1f, 66 at y %.1f' % (fixed_up[1], fixed_low[1]))
     assert fixed_low[1] > fixed_up[1], 'Apply Repairs did not uncross the lips'
-    middle = (crossed_up[1] + crossed_low[1]) / 2
-    assert abs((fixed_up[1] + fixed_low[1]) / 2 - middle) < 0.5, 'the repair left the midline'
+    assert math.hypot(fixed_low[0] - crossed_low[0], fixed_low[1] - crossed_low[1]) < 1e-3, \
+        'the repair moved 66, placed by hand'
+    assert fixed_up[1] < crossed_up[1] - 1, 'the repair did not move 62 above 66'
+    assert 'inner lip 62' in message and '66' not in message.split('inner lip')[1][:8], \
+        'the message lists 66, placed by hand: %r' % message
     xdo('mousemove', round(sx), round(sy))
     time.sleep(0.2)
     xdo('key', 'ctrl+z')
@@ -561,6 +565,15 @@ def repairs(editor, out, sx, sy):
     assert math.hypot(back_up[0] - crossed_up[0], back_up[1] - crossed_up[1]) < 1e-3
     assert math.hypot(back_low[0] - crossed_low[0], back_low[1] - crossed_low[1]) < 1e-3, \
         'one undo did not take the whole repair back'
+    # R over the target's view, 66 still selected: its mark goes, and the repair moves it
+    # again (both points to their midline).
+    xdo('mousemove', round(start[0]), round(start[1] - 40))
+    time.sleep(0.3)
+    xdo('key', 'r')
+    editor.settle()
+    message = wait_message(editor, ['repaired', 'inner lip 62, 66'])
+    log('after R: %r' % message)
+    screenshot(os.path.join(out, '4b-let-repair.png'))
 
 
 def pixel(shot, x, y):

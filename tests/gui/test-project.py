@@ -92,6 +92,12 @@ def save_and_reopen(exe, out, env):
         assert saved['format'] == 1
         se = saved['landmarks']['source-expression']
         assert abs(se[8][0] - chin[0]) < 1e-3 and abs(se[8][1] - chin[1]) < 1e-3, (se[8], chin)
+        # The chin was dragged: marked as placed by hand (doc/algorithm.md §1), alone.
+        hand = saved.get('hand_placed', {})
+        log('hand_placed: %r' % {k: [i for i, v in enumerate(m) if v] for k, m in hand.items()})
+        assert list(hand) == ['source-expression'], hand
+        assert len(hand['source-expression']) == len(se)
+        assert [i for i, v in enumerate(hand['source-expression']) if v] == [8], hand
         quit_clean(editor)   # nothing unsaved: no question
     finally:
         editor.close()
