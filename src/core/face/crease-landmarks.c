@@ -98,24 +98,6 @@ crease_landmarks_clear_hand (CreaseLandmarks *landmarks)
   g_clear_pointer (&landmarks->hand, g_free);
 }
 
-gboolean
-crease_landmarks_keep_hand (CreaseLandmarks *landmarks, const CreaseLandmarks *before)
-{
-  gboolean moved = FALSE;
-
-  g_return_val_if_fail (before != NULL && before->n == landmarks->n, FALSE);
-
-  for (int i = 0; landmarks->hand != NULL && i < landmarks->n; i++)
-    if (landmarks->hand[i]
-        && (landmarks->points[i].x != before->points[i].x
-            || landmarks->points[i].y != before->points[i].y))
-      {
-        landmarks->points[i] = before->points[i];
-        moved = TRUE;
-      }
-  return moved;
-}
-
 /* ---- .pts ---- */
 
 typedef struct {

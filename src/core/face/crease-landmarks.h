@@ -52,9 +52,6 @@ void crease_landmarks_set_hand (CreaseLandmarks *landmarks, int index, gboolean 
 gboolean crease_landmarks_any_hand (const CreaseLandmarks *landmarks);
 /* Drops every mark. */
 void crease_landmarks_clear_hand (CreaseLandmarks *landmarks);
-/* Puts every point of @landmarks placed by hand back where @before (the same size) has
- * it; TRUE when one had moved. */
-gboolean crease_landmarks_keep_hand (CreaseLandmarks *landmarks, const CreaseLandmarks *before);
 
 /* Reads an iBUG .pts file (`version: 1`, `n_points: N`, `{`, N lines `x y`, `}`); its
  * coordinates are 1-based and 1 is subtracted. N must be 68 or 79. Fails with
