@@ -179,9 +179,19 @@ void
 crease_image_row_argb (const CreaseImage *image, int x, int y, int n, guint32 *out)
 {
   gsize plane = (gsize) image->width * image->height;
-  const float *r = image->data + (gsize) y * image->width + x;
-  const float *g = image->channels == 3 ? r + plane : r;
-  const float *b = image->channels == 3 ? r + 2 * plane : r;
+  const float *r, *g, *b;
+
+  if (crease_image_is_compact (image))
+    {
+      const guint8 *p = crease_image_compact_row (image, y) + 3 * (gsize) x;
+
+      for (int i = 0; i < n; i++, p += 3)
+        out[i] = 0xff000000u | (guint32) p[0] << 16 | (guint32) p[1] << 8 | p[2];
+      return;
+    }
+  r = image->data + (gsize) y * image->width + x;
+  g = image->channels == 3 ? r + plane : r;
+  b = image->channels == 3 ? r + 2 * plane : r;
 
   for (int i = 0; i < n; i++)
     out[i] = 0xff000000u | (guint32) to_byte (r[i]) << 16 | (guint32) to_byte (g[i]) << 8

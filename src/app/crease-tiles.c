@@ -179,6 +179,15 @@ source_same (const Source *s, const Source *old, int x0, int y0, int x1, int y1)
         if (memcmp (s->labels->data + at, old->labels->data + at, b - a) != 0)
           return FALSE;
       }
+    else if (crease_image_is_compact (s->image) || crease_image_is_compact (old->image))
+      {
+        /* a compact image against a float one is taken as changed: redrawn */
+        if (!crease_image_is_compact (s->image) || !crease_image_is_compact (old->image)
+            || memcmp (crease_image_compact_row (s->image, y) + 3 * (gsize) a,
+                       crease_image_compact_row (old->image, y) + 3 * (gsize) a,
+                       3 * (gsize) (b - a)) != 0)
+          return FALSE;
+      }
     else
       for (int c = 0; c < s->image->channels; c++)
         {

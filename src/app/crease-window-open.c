@@ -59,7 +59,7 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, g
         crease_window_show_message (self, _("Only local files can be opened"), TRUE);
       return FALSE;
     }
-  image = crease_image_load (path, &error);
+  image = crease_image_load_rgb8 (path, &error);
   if (image != NULL)
     {
       landmarks = load_landmarks_beside (path, &error);

@@ -189,11 +189,9 @@ target_base (TextureBases *b, const CreaseResult *r, int reduction)
 {
   if (b->target != r->target)
     {
-      g_autoptr (CreaseImage) whole = crease_image_to_float (r->target);
-
       texture_bases_clear (b);
       b->target = crease_image_ref (r->target);
-      b->target_texture = crease_texture_from_image (whole);
+      b->target_texture = crease_texture_from_image (r->target);
       mark_reduced (b->target_texture, reduction);
     }
   return b->target_texture;

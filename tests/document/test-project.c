@@ -462,6 +462,20 @@ test_load_photos (void)
   g_assert_cmpint (inputs.labels->width, ==, inputs.image[1]->width);
   g_assert_cmpint (inputs.labels->height, ==, inputs.image[1]->height);
   assert_same_params (&inputs.params, &p->params);
+  /* the editor's: every photo whole and compact, pixel for pixel the floats */
+  {
+    CreaseInputs opened;
+
+    crease_inputs_init (&opened);
+    g_assert_true (crease_project_open_photos (p, &opened, problems));
+    g_assert_cmpuint (problems->len, ==, 0);
+    for (int r = 0; r < 3; r++)
+      {
+        g_assert_true (crease_image_is_compact (opened.image[r]));
+        assert_images_same_bytes (opened.image[r], floats.image[r], "an opened photo");
+      }
+    crease_inputs_clear (&opened);
+  }
 
   /* the broken project of test_load_images: the same two problems, nothing decoded */
   p->landmarks[2]->points[5].x = W + 3;

@@ -817,7 +817,7 @@ load_frame (void)
       g_autofree char *pts = g_strdup (paths[i]);
 
       strcpy (pts + strlen (pts) - 4, ".pts");
-      ok = (inputs.image[i] = crease_image_load (paths[i], &error)) != NULL
+      ok = (inputs.image[i] = crease_image_load_rgb8 (paths[i], &error)) != NULL
            && (inputs.landmarks[i] = crease_landmarks_load (pts, &error)) != NULL;
     }
   ok = ok && (inputs.labels = crease_labels_load (paths[3], &error)) != NULL;

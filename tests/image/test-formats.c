@@ -316,7 +316,7 @@ test_progressive_cut (void)
       g_autoptr (GBytes) cut = test_jpeg_progressive ((const guint8 *) data, len,
                                                       cut_after[k]);
       g_autoptr (GError) error = NULL;
-      g_autoptr (CreaseImage) image = NULL, compact = NULL, crop = NULL, box = NULL;
+      g_autoptr (CreaseImage) image = NULL, compact = NULL, crop = NULL, box = NULL, rgb8 = NULL;
       g_autoptr (CreasePhoto) photo = NULL;
       CreaseRect r = { 10, 20, 30, 40 };
 
@@ -339,6 +339,12 @@ test_progressive_cut (void)
       box = crease_photo_decode (photo, &r, &error);
       g_assert_no_error (error);
       g_assert_cmpstr (box->warning, ==, image->warning);
+      /* the editor's compact load: gdk-pixbuf's very pixels and warning */
+      rgb8 = crease_image_load_rgb8 (cut_path, &error);
+      g_assert_no_error (error);
+      g_assert_true (crease_image_is_compact (rgb8));
+      g_assert_cmpstr (rgb8->warning, ==, image->warning);
+      assert_images_same_bytes (rgb8, image, "the cut photo, compact");
     }
   g_unlink (whole_path);
   g_unlink (cut_path);

@@ -932,6 +932,74 @@ test_off_bm_copied (void)
   crease_inputs_clear (&in);
 }
 
+/* The editor's photos are compact (crease_image_load_rgb8()): landmark moves, dabs, an
+ * erase and d0 changes, previewed and exact, give every output of float photos to the
+ * bit, through the stages each edit re-runs. */
+static void
+test_compact_photos (void)
+{
+  const char *kinds[3] = { "neutral", "smiling", "neutral" }, *ids[3] = { "136", "136", "002" };
+  g_autoptr (CreasePipeline) floats = crease_pipeline_new ();
+  g_autoptr (CreasePipeline) compact = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseMethods all = CREASE_METHOD_DAWF | CREASE_METHOD_ERI;
+  CreaseImage *bytes[3];
+  CreaseInputs in;
+  CreaseRect painted;
+
+  test_load_pair ("136", "002", FALSE, &in);
+  in.params.detail = CREASE_DETAIL_FOLDS;
+  in.labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in.labels_stamp, NULL);
+  in.labels_log = log;
+  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  for (int i = 0; i < 3; i++)
+    {
+      g_autofree char *jpg = test_face_path (kinds[i], ids[i], ".jpg");
+      g_autoptr (GError) error = NULL;
+
+      bytes[i] = crease_image_load_rgb8 (jpg, &error);
+      g_assert_no_error (error);
+      g_assert_true (crease_image_is_compact (bytes[i]));
+      assert_images_same_bytes (bytes[i], in.image[i], jpg);
+    }
+  for (int k = 0; k < 8; k++)
+    {
+      CreaseRunFlags flags = k % 4 == 3 ? CREASE_RUN_EXACT : CREASE_RUN_PREVIEW;
+      g_autoptr (CreaseResult) a = NULL;
+      g_autoptr (CreaseResult) b = NULL;
+      CreaseInputs c;
+
+      if (k % 4 == 0)
+        in.landmarks[CREASE_ROLE_SE]->points[50 + k].y += 1.5;
+      else if (k % 4 == 1)
+        test_dab (&in, log, painted.x + painted.width / 2.0, painted.y + k, 5, k < 4 ? 1 : 0);
+      else
+        in.params.d0 += 1.5;
+      crease_inputs_copy (&in, &c);
+      for (int i = 0; i < 3; i++)
+        {
+          crease_image_unref (c.image[i]);
+          c.image[i] = crease_image_ref (bytes[i]);
+        }
+      a = live_run (floats, &in, all, flags);
+      b = live_run (compact, &c, all, flags);
+      crease_inputs_clear (&c);
+      assert_same (a->dawf, b->dawf);
+      assert_same (a->eri, b->eri);
+      assert_same (a->warp, b->warp);
+      g_assert_cmpmem (&a->cord_dawf, sizeof a->cord_dawf, &b->cord_dawf, sizeof b->cord_dawf);
+      g_assert_cmpmem (&a->cord_eri, sizeof a->cord_eri, &b->cord_eri, sizeof b->cord_eri);
+      g_assert_cmpmem (&a->cord_mapped_dawf, sizeof a->cord_mapped_dawf, &b->cord_mapped_dawf,
+                       sizeof b->cord_mapped_dawf);
+      g_assert_cmpmem (a->lambda, sizeof a->lambda, b->lambda, sizeof b->lambda);
+      g_assert_cmpmem (&a->range, sizeof a->range, &b->range, sizeof b->range);
+    }
+  for (int i = 0; i < 3; i++)
+    crease_image_unref (bytes[i]);
+  crease_inputs_clear (&in);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -948,5 +1016,6 @@ main (int argc, char **argv)
   g_test_add_func ("/live/cancel", test_cancel);
   g_test_add_func ("/live/finite-checked", test_finite_checked);
   g_test_add_func ("/live/off-bm-copied", test_off_bm_copied);
+  g_test_add_func ("/live/compact-photos", test_compact_photos);
   return g_test_run ();
 }

@@ -42,6 +42,15 @@ test_image_box_average (void)
       /* (4, 2): the corner pixel alone */
       g_assert_cmpfloat_with_epsilon (p[5], 100 * c + 36, 1e-4);
     }
+  /* The editor's compact photo of the same pixels reduces to the same floats, to the bit. */
+  {
+    g_autoptr (CreaseImage) compact = crease_image_crop_compact (image, &(CreaseRect) { 0, 0, 5, 3 });
+    g_autoptr (CreaseImage) from_compact = crease_image_reduce (compact, 2);
+
+    g_assert_true (crease_image_is_compact (compact));
+    g_assert_cmpmem (from_compact->data, 3 * 3 * 2 * sizeof (float), small->data,
+                     3 * 3 * 2 * sizeof (float));
+  }
 }
 
 /* Each block takes the label at its centre pixel, clamped to the map. */

@@ -40,7 +40,7 @@ load_role (CreaseRole role, CreaseInputs *inputs, GError **error)
   if (pts == NULL)
     return FALSE;
   data = g_bytes_get_data (image, &len);
-  inputs->image[role] = crease_image_load_data (data, len, photo, error);
+  inputs->image[role] = crease_image_load_data_rgb8 (data, len, photo, error);
   if (inputs->image[role] == NULL)
     return FALSE;
   data = g_bytes_get_data (pts, &len);

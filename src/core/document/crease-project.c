@@ -745,18 +745,27 @@ add_problem (GPtrArray *problems, GError *error)
     g_error_free (error);
 }
 
-/* Loads photo @role into @inputs, with its landmarks when they fit it. @compact: only
- * opened (crease_photo_open()) for its size, into @size; decoded later. */
+/* How a project's photos are loaded. */
+typedef enum {
+  LOAD_FLOAT,     /* crease_image_load() */
+  LOAD_OPEN,      /* only opened (crease_photo_open()) for its size; decoded later */
+  LOAD_RGB8,      /* crease_image_load_rgb8(): the editor's, whole and compact */
+} LoadMode;
+
+/* Loads photo @role into @inputs as @mode says, its size into @size, with its landmarks
+ * when they fit it. */
 static gboolean
-load_photo (const CreaseProject *project, int role, gboolean compact, CreaseInputs *inputs,
+load_photo (const CreaseProject *project, int role, LoadMode mode, CreaseInputs *inputs,
             int size[2], GPtrArray *problems)
 {
   g_autoptr (GError) error = NULL;
   g_autoptr (CreasePhoto) photo = NULL;
   CreaseImage *image = NULL;
 
-  if (compact)
+  if (mode == LOAD_OPEN)
     photo = crease_photo_open (project->image_path[role], &error);
+  else if (mode == LOAD_RGB8)
+    image = crease_image_load_rgb8 (project->image_path[role], &error);
   else
     image = crease_image_load (project->image_path[role], &error);
   if (image == NULL && photo == NULL)
@@ -790,7 +799,7 @@ load_photo (const CreaseProject *project, int role, gboolean compact, CreaseInpu
 
 static gboolean
 load_images (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *problems,
-             gboolean skip_missing, gboolean compact)
+             gboolean skip_missing, LoadMode mode)
 {
   gboolean complete = TRUE, loaded[3] = { FALSE, FALSE, FALSE };
   int size[3][2] = { { 0 } };
@@ -812,7 +821,7 @@ load_images (const CreaseProject *project, CreaseInputs *inputs, GPtrArray *prob
       /* A photo the project reading found missing or not a file is reported once. */
       if (skip_missing && !g_file_test (path, G_FILE_TEST_IS_REGULAR))
         complete = FALSE;
-      else if (!(loaded[role] = load_photo (project, role, compact, inputs, size[role],
+      else if (!(loaded[role] = load_photo (project, role, mode, inputs, size[role],
                                             problems)))
         complete = FALSE;
       /* a photo whose landmarks were left out is still loaded */
@@ -857,7 +866,7 @@ gboolean
 crease_project_load_photos (const CreaseProject *project, CreaseInputs *inputs,
                             GPtrArray *problems)
 {
-  return load_images (project, inputs, problems, FALSE, TRUE)
+  return load_images (project, inputs, problems, FALSE, LOAD_OPEN)
          && decode_photos (project, inputs, problems);
 }
 
@@ -865,14 +874,14 @@ gboolean
 crease_project_load_images (const CreaseProject *project, CreaseInputs *inputs,
                             GPtrArray *problems)
 {
-  return load_images (project, inputs, problems, FALSE, FALSE);
+  return load_images (project, inputs, problems, FALSE, LOAD_FLOAT);
 }
 
 gboolean
 crease_project_open_photos (const CreaseProject *project, CreaseInputs *inputs,
                             GPtrArray *problems)
 {
-  return load_images (project, inputs, problems, TRUE, FALSE);
+  return load_images (project, inputs, problems, TRUE, LOAD_RGB8);
 }
 
 gboolean

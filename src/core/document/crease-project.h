@@ -111,8 +111,9 @@ gboolean crease_project_load_photos (const CreaseProject *project, CreaseInputs 
 gboolean crease_project_has_outside (const CreaseProject *project);
 
 /* The photos of a project just loaded, as the editor opens them:
- * crease_project_load_images (), but a photo the loading found missing or not a file is
- * not reported a second time. */
+ * crease_project_load_images (), but the photos are kept compact
+ * (crease_image_load_rgb8(): the same pixels in 3 bytes a pixel instead of 12) and a
+ * photo the loading found missing or not a file is not reported a second time. */
 gboolean crease_project_open_photos (const CreaseProject *project, CreaseInputs *inputs,
                                      GPtrArray *problems);
 

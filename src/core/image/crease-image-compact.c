@@ -31,8 +31,8 @@ crease_image_compact_row (const CreaseImage *image, int y)
 }
 
 /* Takes @pixbuf. 3-channel pixbufs are kept as they are (no copy); others are packed. */
-static CreaseImage *
-compact_from_pixbuf (GdkPixbuf *pixbuf)
+CreaseImage *
+crease_image_compact_from_pixbuf (GdkPixbuf *pixbuf)
 {
   CreaseImage *image = g_new0 (CreaseImage, 1);
   int nc = gdk_pixbuf_get_n_channels (pixbuf);
@@ -191,7 +191,7 @@ turn_upright (const CreasePhoto *photo, guint8 *rgb, const CreaseRect *stored)
   g_free (rgb);
   g_snprintf (text, sizeof text, "%d", photo->jpeg.orientation);
   gdk_pixbuf_set_option (raw, "orientation", text);
-  return compact_from_pixbuf (gdk_pixbuf_apply_embedded_orientation (raw));
+  return crease_image_compact_from_pixbuf (gdk_pixbuf_apply_embedded_orientation (raw));
 }
 
 CreaseImage *
@@ -211,7 +211,7 @@ crease_photo_decode (const CreasePhoto *photo, const CreaseRect *box, GError **e
 
   if (!photo->jpeg.supported)
     {
-      CreaseImage *whole = compact_from_pixbuf (g_object_ref (photo->pixbuf));
+      CreaseImage *whole = crease_image_compact_from_pixbuf (g_object_ref (photo->pixbuf));
 
       if (whole == NULL)
         return no_memory (photo->file.name, error);

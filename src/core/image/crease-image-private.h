@@ -123,8 +123,9 @@ void crease_image_cut_error (const char *name, const char *why, GError **error);
 /* Encodes @rows as PNG or JPEG by the extension of @path (crease_image_encode()). */
 GBytes *crease_image_encode_rows (const RowSource *rows, const char *path, GError **error);
 
-/* Row @y of a compact image, 3 * width bytes of RGB. */
-const guint8 *crease_image_compact_row (const CreaseImage *image, int y);
+/* Takes @pixbuf; returns (transfer full) its RGB as a compact image, NULL without the
+ * memory. A 3-channel pixbuf is kept as it is, not copied. */
+CreaseImage *crease_image_compact_from_pixbuf (GdkPixbuf *pixbuf);
 /* Returns (transfer full) a float copy of the compact @image. */
 CreaseImage *crease_image_compact_to_float (const CreaseImage *image);
 

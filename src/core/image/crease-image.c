@@ -336,13 +336,31 @@ image_from_pixbuf (GdkPixbuf *pixbuf, const char *name, GError **error)
   return image;
 }
 
-CreaseImage *
-crease_image_load (const char *path, GError **error)
+/* The image of @pixbuf, float or (@compact) 8-bit, with @warning (taken). */
+static CreaseImage *
+image_of (GdkPixbuf *pixbuf, const char *name, char *warning, gboolean compact,
+          GError **error)
+{
+  CreaseImage *image;
+
+  if (!compact)
+    image = image_from_pixbuf (pixbuf, name, error);
+  else if ((image = crease_image_compact_from_pixbuf (g_object_ref (pixbuf))) == NULL)
+    g_set_error (error, CREASE_ERROR, CREASE_ERROR_FAILED,
+                 _("Not enough memory to hold %s (%d × %d pixels)"), name,
+                 gdk_pixbuf_get_width (pixbuf), gdk_pixbuf_get_height (pixbuf));
+  if (image != NULL)
+    image->warning = g_steal_pointer (&warning);
+  g_free (warning);
+  return image;
+}
+
+static CreaseImage *
+load_file (const char *path, gboolean compact, GError **error)
 {
   g_autoptr (GdkPixbuf) pixbuf = NULL;
   g_autofree char *name = NULL;
-  g_autofree char *warning = NULL;
-  CreaseImage *image;
+  char *warning = NULL;
 
   g_return_val_if_fail (path != NULL, NULL);
   g_return_val_if_fail (error == NULL || *error == NULL, NULL);
@@ -351,10 +369,19 @@ crease_image_load (const char *path, GError **error)
   if (pixbuf == NULL)
     return NULL;
   name = g_filename_display_name (path);
-  image = image_from_pixbuf (pixbuf, name, error);
-  if (image != NULL)
-    image->warning = g_steal_pointer (&warning);
-  return image;
+  return image_of (pixbuf, name, warning, compact, error);
+}
+
+CreaseImage *
+crease_image_load (const char *path, GError **error)
+{
+  return load_file (path, FALSE, error);
+}
+
+CreaseImage *
+crease_image_load_rgb8 (const char *path, GError **error)
+{
+  return load_file (path, TRUE, error);
 }
 
 void
@@ -368,22 +395,36 @@ crease_image_file_from_data (const guint8 *data, gsize len, const char *name,
   file->format = g_strdup (len >= 2 && data[0] == 0xff && data[1] == 0xd8 ? "jpeg" : "png");
 }
 
-CreaseImage *
-crease_image_load_data (const guint8 *data, gsize len, const char *name, GError **error)
+static CreaseImage *
+load_data (const guint8 *data, gsize len, const char *name, gboolean compact, GError **error)
 {
   CreaseImageFile file;
   g_autoptr (GdkPixbuf) pixbuf = NULL;
-  g_autofree char *warning = NULL;
-  CreaseImage *image;
+  char *warning = NULL;
 
   g_return_val_if_fail (data != NULL && name != NULL, NULL);
   crease_image_file_from_data (data, len, name, &file);
   pixbuf = crease_image_file_decode (&file, NULL, &warning, error);
   crease_image_file_clear (&file);
-  image = pixbuf ? image_from_pixbuf (pixbuf, name, error) : NULL;
-  if (image != NULL)
-    image->warning = g_steal_pointer (&warning);
-  return image;
+  if (pixbuf == NULL)
+    {
+      g_free (warning);
+      return NULL;
+    }
+  return image_of (pixbuf, name, warning, compact, error);
+}
+
+CreaseImage *
+crease_image_load_data (const guint8 *data, gsize len, const char *name, GError **error)
+{
+  return load_data (data, len, name, FALSE, error);
+}
+
+CreaseImage *
+crease_image_load_data_rgb8 (const guint8 *data, gsize len, const char *name,
+                             GError **error)
+{
+  return load_data (data, len, name, TRUE, error);
 }
 
 /* Row @y of an image (1 or 3 channels) as 8-bit RGB, rounded and clamped. */

@@ -53,6 +53,8 @@ CreaseImage *crease_image_copy (const CreaseImage *image);
 /* Returns (transfer full) @image itself when it is float, else a float copy of it. */
 CreaseImage *crease_image_to_float (CreaseImage *image);
 gboolean crease_image_is_compact (const CreaseImage *image);
+/* Row @y of a compact image, 3 * width bytes of RGB (no copy). */
+const guint8 *crease_image_compact_row (const CreaseImage *image, int y);
 /* Row @y of either kind as 3 * width bytes of 8-bit RGB (floats rounded and clamped; a
  * 1-channel image replicated to grey). */
 void crease_image_get_row (const CreaseImage *image, int y, guint8 *out);
@@ -79,6 +81,12 @@ CreaseImage *crease_image_load (const char *path, GError **error);
  * messages. */
 CreaseImage *crease_image_load_data (const guint8 *data, gsize len, const char *name,
                                      GError **error);
+/* The same two, kept compact (see CreaseImage): the very pixels, warning and errors of
+ * crease_image_load() and crease_image_load_data() (both decode with gdk-pixbuf), in 3
+ * bytes a pixel instead of 12. For the editor's photos. */
+CreaseImage *crease_image_load_rgb8 (const char *path, GError **error);
+CreaseImage *crease_image_load_data_rgb8 (const guint8 *data, gsize len, const char *name,
+                                          GError **error);
 /* The same, kept compact (8-bit RGB, see CreaseImage): for the photos of a synth, whose
  * float planes are made only inside the face box. A JPEG is decoded by libjpeg directly
  * (crease_photo_decode()), to the same pixels as gdk-pixbuf's. Returns (transfer full) or

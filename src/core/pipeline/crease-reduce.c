@@ -5,15 +5,25 @@
 #include "crease-reduce.h"
 #include "crease-repair.h"
 
+/* Pixel (@x, @y) of channel @c of either kind. */
+static inline float
+value_at (const CreaseImage *image, const float *plane, int c, int x, int y)
+{
+  if (plane == NULL)
+    return crease_image_compact_row (image, y)[3 * (gsize) x + c];
+  return plane[(gsize) y * image->width + x];
+}
+
 CreaseImage *
 crease_image_reduce (const CreaseImage *image, int factor)
 {
   int w = (image->width + factor - 1) / factor, h = (image->height + factor - 1) / factor;
   CreaseImage *out = crease_image_new (w, h, image->channels);
 
+  /* A compact photo reduces to the floats its float copy would give. */
   for (int c = 0; c < image->channels; c++)
     {
-      const float *src = crease_image_plane (image, c);
+      const float *src = crease_image_is_compact (image) ? NULL : crease_image_plane (image, c);
       float *dst = crease_image_plane (out, c);
 
       for (int y = 0; y < h; y++)
@@ -24,7 +34,7 @@ crease_image_reduce (const CreaseImage *image, int factor)
 
             for (int sy = y * factor; sy < y1; sy++)
               for (int sx = x * factor; sx < x1; sx++)
-                sum += src[(gsize) sy * image->width + sx];
+                sum += value_at (image, src, c, sx, sy);
             dst[(gsize) y * w + x] = sum / ((y1 - y * factor) * (x1 - x * factor));
           }
     }

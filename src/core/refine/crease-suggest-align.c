@@ -22,6 +22,9 @@ luma_image (const CreaseImage *image)
 
   if (image->channels == 1)
     return crease_image_copy (image);
+  if (crease_image_is_compact (image))
+    return crease_image_crop_yuv (image, &(CreaseRect) { 0, 0, image->width, image->height },
+                                  FALSE);
   y = crease_image_new (image->width, image->height, 1);
   out = crease_image_plane (y, 0);
   for (gsize i = 0; i < n; i++)

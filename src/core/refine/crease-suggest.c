@@ -59,6 +59,13 @@ luma_at (const CreaseImage *image, gsize o)
   const float *p = image->data;
   gsize n = crease_image_n_pixels (image);
 
+  if (crease_image_is_compact (image))
+    {
+      const guint8 *q = crease_image_compact_row (image, (int) (o / image->width))
+                        + 3 * (o % image->width);
+
+      return (float) (0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2]);
+    }
   if (image->channels == 1)
     return p[o];
   return (float) (0.299 * p[o] + 0.587 * p[n + o] + 0.114 * p[2 * n + o]);
