@@ -20,7 +20,9 @@ crease_image_reduce (const CreaseImage *image, int factor)
   int w = (image->width + factor - 1) / factor, h = (image->height + factor - 1) / factor;
   CreaseImage *out = crease_image_new (w, h, image->channels);
 
-  /* A compact photo reduces to the floats its float copy would give. */
+  /* A compact photo reduces to the floats its float copy would give. The reduction stays
+   * float, box averages being fractions: 12 / factor² bytes a pixel of the frame, made
+   * once a photo and kept by the reducer. */
   for (int c = 0; c < image->channels; c++)
     {
       const float *src = crease_image_is_compact (image) ? NULL : crease_image_plane (image, c);

@@ -22,6 +22,8 @@ luma_image (const CreaseImage *image)
 
   if (image->channels == 1)
     return crease_image_copy (image);
+  /* The whole frame's Y as floats (4 bytes a pixel, while a suggestion runs): the
+   * neutral's mesh may reach anywhere in its frame. */
   if (crease_image_is_compact (image))
     return crease_image_crop_yuv (image, &(CreaseRect) { 0, 0, image->width, image->height },
                                   FALSE);
