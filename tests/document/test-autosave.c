@@ -121,7 +121,9 @@ assert_documents_equal (CreaseDocument *a, CreaseDocument *b)
   for (int r = 0; r < 3; r++)
     {
       g_assert_cmpstr (crease_document_get_path (a, r), ==, crease_document_get_path (b, r));
-      assert_images_equal (crease_document_get_image (a, r), crease_document_get_image (b, r));
+      /* a photo opened again is compact (crease_project_open_photos()): its pixels */
+      assert_images_same_bytes (crease_document_get_image (a, r), crease_document_get_image (b, r),
+                                "a photo");
       g_assert_true (crease_landmarks_equal (crease_document_get_landmarks (a, r),
                                              crease_document_get_landmarks (b, r)));
     }
