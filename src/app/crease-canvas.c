@@ -295,14 +295,24 @@ draw_focus (cairo_t *cr, double width, double height)
   cairo_stroke (cr);
 }
 
+/* Whether the pictures are texture nodes: on a GPU renderer, but not zoomed far in, where
+ * they show their pixels as they are (draw_picture), which GTK 4.8's texture nodes cannot:
+ * the GL renderer always filters them linearly, and blurred the pixels at 800 %. */
+static gboolean
+pictures_on_gpu (CreaseCanvas *self, GtkWidget *widget)
+{
+  GskRenderer *renderer = gtk_native_get_renderer (gtk_widget_get_native (widget));
+
+  return renderer != NULL && !GSK_IS_CAIRO_RENDERER (renderer) && self->vt.scale < 4;
+}
+
 static void
 crease_canvas_snapshot (GtkWidget *widget, GtkSnapshot *snapshot)
 {
   CreaseCanvas *self = CREASE_CANVAS (widget);
   double width = gtk_widget_get_width (widget), height = gtk_widget_get_height (widget);
   graphene_rect_t bounds = GRAPHENE_RECT_INIT (0, 0, width, height);
-  GskRenderer *renderer = gtk_native_get_renderer (gtk_widget_get_native (widget));
-  gboolean gpu = renderer != NULL && !GSK_IS_CAIRO_RENDERER (renderer);
+  gboolean gpu = pictures_on_gpu (self, widget);
   gboolean images = self->texture != NULL && self->vt.image_width > 0;
   cairo_t *cr;
 

@@ -3,8 +3,9 @@
 # GUI test of the result view under GTK's GL renderer (GSK_RENDERER=gl, Mesa's llvmpipe
 # under Xvfb), the renderer most users have: its tiles are texture nodes, not the cairo
 # drawing every other GUI test sees. The demo's result is shown under cairo, then under
-# GL, at its first zoom and zoomed in over the tiles' corner (image (256, 256)), then in
-# Split after a Flip; each GL screenshot matches the cairo one, and no tile border shows.
+# GL, at its first zoom and zoomed in over the tiles' corner (image (256, 256)), at 200 %
+# and 800 %, then in Split after a Flip; each GL screenshot matches the cairo one, no tile
+# border shows, and at 800 % the pixels are squares under GL too, as under cairo.
 #
 # Usage: test-gl.py CREASE-TEST-EDITOR OUTPUT-DIR
 
@@ -99,6 +100,18 @@ def difference(a, b, box):
     return total / n, 100.0 * off / n
 
 
+def square_share(shot, box):
+    """The share (%) of pixels in @box of the very colour of their right neighbour: most,
+    zoomed far in, where the picture's pixels are shown as squares."""
+    x0, y0, x1, y1 = box
+    same, n = 0, 0
+    for y in range(y0, y1):
+        row = shot[2][3 * (y * shot[0] + x0):3 * (y * shot[0] + x1)]
+        same += sum(row[i:i + 3] == row[i + 3:i + 6] for i in range(0, len(row) - 3, 3))
+        n += x1 - x0 - 1
+    return 100.0 * same / n
+
+
 def step(shot, box, x=None, y=None):
     """The mean grey-level step across screen column @x (from x - 1 to x) or row @y
     inside @box."""
@@ -141,6 +154,11 @@ def run(exe, out):
             % (what, 100 * numbers(sg['transform.te'])[0], mean, off))
         assert mean < 1.5 and off < 1.0, '%s: the GL result is not the cairo one' % what
         # Split's line is the view's middle column, where the zoom kept the tiles' corner.
+        if what == 'near':
+            squares = square_share(a, box), square_share(b, box)
+            log('near: %.1f %% of pixels the colour of their right neighbour under cairo, '
+                '%.1f %% under GL' % squares)
+            assert squares[1] > 0.95 * squares[0], 'near: GL blurs the pixels cairo shows'
         seams(editor, sg, b, box, what + ' (GL)', ('row',) if what == 'flip' else ('column', 'row'))
 
 
