@@ -552,6 +552,17 @@ crease_result_view_needs_now (CreaseResultView *self)
   return t;
 }
 
+CreaseTextures
+crease_result_view_needs_flipped (CreaseResultView *self)
+{
+  CreaseTextures t;
+
+  self->flipped = !self->flipped;
+  t = crease_result_view_needs_now (self);
+  self->flipped = !self->flipped;
+  return t;
+}
+
 gboolean
 crease_result_view_complete (CreaseResultView *self)
 {

@@ -60,6 +60,8 @@ gboolean crease_result_view_frame_shown (CreaseResultView *view);
 
 /* The textures on screen in the current mode: all a run or crease_worker_show() makes. */
 CreaseTextures crease_result_view_needs_now (CreaseResultView *view);
+/* ... and those a Flip would put on screen next. */
+CreaseTextures crease_result_view_needs_flipped (CreaseResultView *view);
 CreaseMethods crease_result_view_shown_methods (CreaseResultView *view);
 /* TRUE when the textures the current mode needs are of the result shown. */
 gboolean crease_result_view_complete (CreaseResultView *view);

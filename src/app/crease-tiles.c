@@ -55,6 +55,8 @@ struct _CreaseTiler {
   gboolean placed;
   GdkTexture *texture;                    /* the last call's */
   guint made;
+  CreaseTilerStop stop;                   /* asked before each tile, or NULL */
+  gpointer stop_data;
 };
 
 static Tile *
@@ -138,6 +140,13 @@ crease_tiler_free (CreaseTiler *t)
   g_clear_object (&t->base);
   g_clear_object (&t->texture);
   g_free (t);
+}
+
+void
+crease_tiler_set_stop (CreaseTiler *t, CreaseTilerStop stop, gpointer data)
+{
+  t->stop = stop;
+  t->stop_data = data;
 }
 
 guint
@@ -453,6 +462,20 @@ tile_same (const CreaseTiler *t, const Source *s, gboolean known, const CreaseRe
   return source_same (s, &t->last, c * TILE, r * TILE, (c + 1) * TILE, (r + 1) * TILE);
 }
 
+/* Stopped before its end: the last grid and source are kept as they were, and a grid
+ * placed afresh (no tiles yet) is placed again next time. */
+static GdkTexture *
+tiler_abandon (CreaseTiler *t, Source *s, Tile **next, int n, gboolean fresh)
+{
+  for (int i = 0; i < n; i++)
+    tile_unref (next[i]);
+  source_clear (s);
+  if (fresh)
+    t->placed = FALSE;
+  t->made = 0;
+  return NULL;
+}
+
 /* The grid of @s, only the tiles whose pixels changed anew; takes @s's references. With
  * @known, only those of @within (NULL: all) can have changed, and @s's image is not kept. */
 static GdkTexture *
@@ -473,6 +496,8 @@ tiler_update (CreaseTiler *t, Source *s, gboolean fresh, gboolean known, const C
 
       if (out_of_reach (t, s, c, r) || (!fresh && tile_same (t, s, known, within, c, r)))
         continue;
+      if (t->stop != NULL && t->stop (t->stop_data))
+        return tiler_abandon (t, s, next, n, fresh);
       tile = tile_alloc (g, c, r);
       convert_tile (s, tile, g->tiles[i], &changed[i]);
       if (changed[i].x0 >= changed[i].x1)

@@ -42,6 +42,10 @@ GdkTexture *crease_tiler_heat_in (CreaseTiler *tiler, GdkTexture *base, CreaseIm
  * @frame_height, transparent elsewhere (crease_texture_from_labels() of the pasted map). */
 GdkTexture *crease_tiler_labels (CreaseTiler *tiler, CreaseLabels *labels, int x, int y,
                                  int frame_width, int frame_height);
+/* Asked before each tile is made: TRUE stops the call, which returns NULL and leaves the
+ * tiler as it was (the next call makes what this one would have). @stop NULL: never. */
+typedef gboolean (*CreaseTilerStop) (gpointer data);
+void crease_tiler_set_stop (CreaseTiler *tiler, CreaseTilerStop stop, gpointer data);
 /* How many tiles the last call made anew. */
 guint crease_tiler_get_made (CreaseTiler *tiler);
 

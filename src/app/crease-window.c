@@ -180,6 +180,7 @@ submit_run (CreaseWindow *self, CreaseMethods methods, CreaseRunFlags flags,
     for (int r = 0; r < 3; r++)
       run.landmarks[r] = NULL;
   crease_worker_set_on_screen (self->worker, textures);
+  crease_worker_set_ahead (self->worker, crease_result_view_needs_flipped (self->result_view));
   self->submitted = crease_worker_submit (self->worker, &run, methods, flags,
                                          preview_reduction (self), textures);
   self->previewed = (flags & CREASE_RUN_PREVIEW) != 0;
@@ -236,6 +237,8 @@ _crease_window_show_views (CreaseWindow *self)
   CreaseMethods methods = crease_result_view_shown_methods (self->result_view);
 
   crease_worker_set_on_screen (self->worker, need);
+  /* Made while the worker is idle, so that the first Flip after a release is instant. */
+  crease_worker_set_ahead (self->worker, crease_result_view_needs_flipped (self->result_view));
   if (self->result == NULL || crease_result_view_complete (self->result_view))
     return;
   if ((self->result->methods & methods) != methods)
@@ -286,7 +289,9 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
     {
       if (reply->generation == self->shown)
         crease_result_view_take (self->result_view, reply);
-      set_answered (self, reply->answers);
+      /* Textures made ahead answer no request. */
+      if (!reply->ahead)
+        set_answered (self, reply->answers);
       return;
     }
   if (reply->generation < self->shown)

@@ -54,6 +54,17 @@ struct _CreaseWorker {
   CreaseWorkerFunc func;
   gpointer data;
   guint64 sent_stamp;          /* the map of the last request (0: not known); under @lock */
+  gint ahead;                  /* CreaseTextures to make while idle, atomic */
+  /* The idle work: the pictures of the last result, for the textures made ahead of
+   * being shown. Worker thread only. */
+  CreaseResult *idle_pictures;
+  guint64 idle_generation;
+  int idle_reduction;
+  CreaseTextures idle_built;   /* made of it (or asked for) so far */
+  GCancellable *idle_cancellable;   /* of the idle work in flight; under @lock */
+  CreaseTextures idle_making;  /* ... what it makes; under @lock */
+  CreaseWorkerProbe probe;
+  gpointer probe_data;
 };
 
 /* The worker thread's copy of the document's region map, brought up to date by each
@@ -130,6 +141,9 @@ typedef struct {
   CreaseTiler *tilers[N_TILERS];
   Dirty dirty[N_TILERS];    /* of the methods' RGB and D_syn tilers */
   guint made;               /* tiles made for the last result */
+  CreaseTilerStop stop;     /* of the idle work (a texture made ahead), else NULL */
+  gpointer stop_data;
+  gboolean stopped;         /* ... and it stopped it */
 } TextureBases;
 
 static void
@@ -143,15 +157,10 @@ texture_bases_clear (TextureBases *b)
   memset (b->dirty, 0, sizeof b->dirty);
 }
 
-/* An output seen (@serial, its change @box); out of order or unnumbered: all of it. */
 static void
-dirty_note (Dirty *d, guint64 serial, const CreaseRect *box)
+dirty_add (Dirty *d, const CreaseRect *box)
 {
-  if (serial != 0 && serial == d->serial)
-    return;
-  if (serial == 0 || serial != d->serial + 1)
-    d->all = TRUE;
-  else if (box->width > 0 && d->box.width == 0)
+  if (box->width > 0 && d->box.width == 0)
     d->box = *box;
   else if (box->width > 0)
     {
@@ -161,6 +170,18 @@ dirty_note (Dirty *d, guint64 serial, const CreaseRect *box)
 
       d->box = (CreaseRect) { x0, y0, x1 - x0, y1 - y0 };
     }
+}
+
+/* An output seen (@serial, its change @box); out of order or unnumbered: all of it. */
+static void
+dirty_note (Dirty *d, guint64 serial, const CreaseRect *box)
+{
+  if (serial != 0 && serial == d->serial)
+    return;
+  if (serial == 0 || serial != d->serial + 1)
+    d->all = TRUE;
+  else
+    dirty_add (d, box);
   d->serial = serial;
 }
 
@@ -181,7 +202,19 @@ tiler_of (TextureBases *b, int slot)
 {
   if (b->tilers[slot] == NULL)
     b->tilers[slot] = crease_tiler_new ();
+  crease_tiler_set_stop (b->tilers[slot], b->stop, b->stop_data);
   return b->tilers[slot];
+}
+
+/* A box taken that was not made after all (stopped): to make next time, with what
+ * changed since. */
+static void
+dirty_give_back (Dirty *d, const CreaseRect *taken)
+{
+  if (taken == NULL)
+    d->all = TRUE;
+  else
+    dirty_add (d, taken);
 }
 
 static GdkTexture *
@@ -223,15 +256,22 @@ maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *ima
   GdkTexture *base, *texture;
   CreaseRect box;
 
-  if (image == NULL)
+  if (image == NULL || b->stopped)
     return NULL;
   base = target_base (b, r, reply->reduction);
   if (dirty != NULL)
-    texture = crease_tiler_image_in (tiler_of (b, slot), base, image, r->frame_x, r->frame_y,
-                                     dirty_take (dirty, &box));
+    {
+      const CreaseRect *within = dirty_take (dirty, &box);
+
+      texture = crease_tiler_image_in (tiler_of (b, slot), base, image, r->frame_x, r->frame_y,
+                                       within);
+      if (texture == NULL)
+        dirty_give_back (dirty, within);
+    }
   else
     texture = crease_tiler_image (tiler_of (b, slot), base, image, r->frame_x, r->frame_y);
   b->made += crease_tiler_get_made (b->tilers[slot]);
+  b->stopped |= texture == NULL;
   return texture;
 }
 
@@ -240,15 +280,25 @@ heat_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *imag
               double scale, int slot, Dirty *dirty)
 {
   const CreaseResult *r = reply->result;
-  GdkTexture *base = white_base (b, r, reply->reduction), *texture;
+  GdkTexture *base, *texture;
   CreaseRect box;
 
+  if (b->stopped)
+    return NULL;
+  base = white_base (b, r, reply->reduction);
   if (dirty != NULL)
-    texture = crease_tiler_heat_in (tiler_of (b, slot), base, image, scale, r->frame_x,
-                                    r->frame_y, dirty_take (dirty, &box));
+    {
+      const CreaseRect *within = dirty_take (dirty, &box);
+
+      texture = crease_tiler_heat_in (tiler_of (b, slot), base, image, scale, r->frame_x,
+                                      r->frame_y, within);
+      if (texture == NULL)
+        dirty_give_back (dirty, within);
+    }
   else
     texture = crease_tiler_heat (tiler_of (b, slot), base, image, scale, r->frame_x, r->frame_y);
   b->made += crease_tiler_get_made (b->tilers[slot]);
+  b->stopped |= texture == NULL;
   return texture;
 }
 
@@ -489,6 +539,53 @@ show_request (Pipelines *pipelines, Request *request, CreaseTextures on_screen, 
   return reply;
 }
 
+/* Asked before each tile of the idle work: any new request stops it. */
+static gboolean
+idle_stop (gpointer data)
+{
+  CreaseWorker *self = data;
+  CreaseWorkerProbe probe;
+  gpointer probe_data;
+
+  crease_mutex_lock (&self->lock);
+  probe = self->probe;
+  probe_data = self->probe_data;
+  crease_mutex_unlock (&self->lock);
+  if (probe != NULL)
+    probe (self->idle_generation, probe_data);
+  return g_cancellable_is_cancelled (self->idle_cancellable);
+}
+
+/* The idle work: @textures of the last result, made before they are shown (a Flip's),
+ * as crease_worker_show() would make them. NULL when a request stopped it. */
+static CreaseWorkerReply *
+idle_request (CreaseWorker *self, Pipelines *pipelines, CreaseTextures textures)
+{
+  CreaseWorkerReply *reply = g_new0 (CreaseWorkerReply, 1);
+  TextureBases *b = bases_of (pipelines, self->idle_reduction);
+  gint64 start = g_get_monotonic_time ();
+
+  reply->generation = reply->answers = self->idle_generation;
+  reply->textures_only = TRUE;
+  reply->ahead = TRUE;
+  reply->reduction = self->idle_reduction;
+  reply->submitted_us = start;
+  reply->result = self->idle_pictures;
+  b->stop = idle_stop;
+  b->stop_data = self;
+  b->stopped = FALSE;
+  build_textures (reply, textures, b);
+  b->stop = NULL;
+  b->stop_data = NULL;
+  reply->result = NULL;
+  reply->finished_us = g_get_monotonic_time ();
+  g_debug ("textures made ahead: %u tiles in %.2f ms%s", b->made,
+           (reply->finished_us - start) / 1000.0, b->stopped ? ", stopped" : "");
+  if (b->stopped)
+    g_clear_pointer (&reply, reply_free);
+  return reply;
+}
+
 typedef struct {
   CreaseWorker *worker;
   CreaseWorkerReply *reply;
@@ -561,6 +658,7 @@ static void
 merge_reply (CreaseWorkerReply *into, CreaseWorkerReply *from)
 {
   into->answers = MAX (into->answers, from->answers);
+  into->ahead = into->ahead && from->ahead;
   if (from->generation != into->generation)
     return;
   for (int k = 0; k < CREASE_N_MAPPINGS; k++)
@@ -623,6 +721,68 @@ is_cancelled (const GError *error)
   return g_error_matches (error, G_IO_ERROR, G_IO_ERROR_CANCELLED);
 }
 
+static CreaseResult *pictures_of (const CreaseResult *r);
+
+/* Called with the lock held. What the idle work would make now: the textures a Flip
+ * shows next (crease_worker_set_ahead()), of the last result, not made yet. */
+static CreaseTextures
+idle_wanted (CreaseWorker *self)
+{
+  CreaseTextures ahead = (CreaseTextures) g_atomic_int_get (&self->ahead);
+  CreaseTextures d_syn = 0, wanted;
+
+  if (self->idle_pictures == NULL)
+    return 0;
+  for (int k = 0; k < CREASE_N_MAPPINGS; k++)
+    d_syn |= crease_texture_d_syn (crease_mappings[k]);
+  wanted = ahead & ~self->idle_built & ~CREASE_TEXTURE_LABELS;
+  /* A D_syn is made on the scale of D_src's heat map, made with it. */
+  if (wanted & d_syn)
+    wanted |= ahead & CREASE_TEXTURE_HEAT;
+  return wanted;
+}
+
+/* Called with the lock held; drops it while working. */
+static void
+run_idle (CreaseWorker *self, Pipelines *pipelines)
+{
+  CreaseTextures wanted = idle_wanted (self);
+  CreaseWorkerReply *reply;
+
+  if (wanted == 0)
+    return;
+  self->idle_cancellable = g_cancellable_new ();
+  self->idle_making = wanted;
+  crease_mutex_unlock (&self->lock);
+  reply = idle_request (self, pipelines, wanted);
+  crease_mutex_lock (&self->lock);
+  self->idle_making = 0;
+  g_clear_object (&self->idle_cancellable);
+  if (reply == NULL)
+    return;
+  self->idle_built |= wanted;
+  if (reply->textures != 0 && !self->quit)
+    queue_delivery (self, reply);
+  else
+    reply_free (reply);
+}
+
+/* Called with the lock held, as @reply of a run asked with @built is queued: the idle
+ * work is now of its result (none for a preview's, whose views are not kept). Returns
+ * the pictures it replaces, to be freed without the lock. */
+static CreaseResult *
+idle_follow (CreaseWorker *self, const CreaseWorkerReply *reply, CreaseTextures built)
+{
+  CreaseResult *old = self->idle_pictures;
+
+  self->idle_pictures = reply->result != NULL && !(reply->flags & CREASE_RUN_PREVIEW)
+                        ? pictures_of (reply->result) : NULL;
+  self->idle_generation = reply->generation;
+  self->idle_reduction = reply->reduction;
+  self->idle_built = built;
+  return old;
+}
+
 static gpointer
 worker_thread (gpointer data)
 {
@@ -640,9 +800,11 @@ worker_thread (gpointer data)
       Request *request;
       GCancellable *cancellable;
       CreaseWorkerReply *reply;
+      CreaseTextures asked;
+      CreaseResult *replaced = NULL;
 
       while (self->pending == NULL && self->showing == NULL && self->trash->len == 0
-             && !self->quit)
+             && !self->quit && idle_wanted (self) == 0)
         crease_cond_wait (&self->cond, &self->lock);
       empty_trash (self);
       if (self->quit)
@@ -653,15 +815,22 @@ worker_thread (gpointer data)
 
           /* A few milliseconds, before any run: a view shown waits for no run. */
           request = g_steal_pointer (&self->showing);
+          asked = request->textures | (CreaseTextures) g_atomic_int_get (&self->on_screen);
           crease_mutex_unlock (&self->lock);
-          reply = show_request (&pipelines, request, g_atomic_int_get (&self->on_screen), newest);
+          reply = show_request (&pipelines, request, asked, newest);
+          if (request->shown >= newest && request->shown == self->idle_generation)
+            self->idle_built |= asked;
           request_free (request);
           crease_mutex_lock (&self->lock);
           queue_delivery (self, reply);
           continue;
         }
       if (self->pending == NULL)
-        continue;
+        {
+          /* Last: any request waits for no idle work, and stops it (idle_stop). */
+          run_idle (self, &pipelines);
+          continue;
+        }
       request = g_steal_pointer (&self->pending);
       cancellable = g_cancellable_new ();
       self->cancellable = g_object_ref (cancellable);
@@ -669,7 +838,8 @@ worker_thread (gpointer data)
       crease_mutex_unlock (&self->lock);
 
       unpack_labels (&pipelines.mirror, request);
-      reply = run_request (&pipelines, request, g_atomic_int_get (&self->on_screen), cancellable);
+      asked = request->textures | (CreaseTextures) g_atomic_int_get (&self->on_screen);
+      reply = run_request (&pipelines, request, asked, cancellable);
       request_free (request);
 
       crease_mutex_lock (&self->lock);
@@ -680,12 +850,22 @@ worker_thread (gpointer data)
       else
         {
           if (reply->result != NULL)
-            self->last_queued = reply->generation;
+            {
+              self->last_queued = reply->generation;
+              replaced = idle_follow (self, reply, asked);
+            }
           queue_delivery (self, reply);
         }
       g_object_unref (cancellable);
+      if (replaced != NULL)
+        {
+          crease_mutex_unlock (&self->lock);
+          crease_result_free (replaced);
+          crease_mutex_lock (&self->lock);
+        }
     }
   crease_mutex_unlock (&self->lock);
+  g_clear_pointer (&self->idle_pictures, crease_result_free);
   texture_bases_clear (&pipelines.exact_bases);
   texture_bases_clear (&pipelines.preview_bases);
   crease_pipeline_free (pipelines.exact);
@@ -721,6 +901,8 @@ crease_worker_free (CreaseWorker *self)
   self->quit = TRUE;
   if (self->cancellable)
     g_cancellable_cancel (self->cancellable);
+  if (self->idle_cancellable)
+    g_cancellable_cancel (self->idle_cancellable);
   g_cond_signal (&self->cond);
   crease_mutex_unlock (&self->lock);
   g_thread_join (self->thread);
@@ -794,6 +976,9 @@ crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseMeth
   self->pending = request;
   if (!(flags & CREASE_RUN_PREVIEW) && self->cancellable)
     g_cancellable_cancel (self->cancellable);
+  /* An edit waits for no texture made ahead: that stops within a tile. */
+  if (self->idle_cancellable)
+    g_cancellable_cancel (self->idle_cancellable);
   g_cond_signal (&self->cond);
   crease_mutex_unlock (&self->lock);
   return generation;
@@ -848,7 +1033,30 @@ crease_worker_show (CreaseWorker *self, const CreaseResult *result, guint64 gene
   answer = request->generation = ++self->generation;
   g_clear_pointer (&self->showing, request_free);
   self->showing = request;
+  /* Idle work making the view shown goes on: the request then finds it made. */
+  if (self->idle_cancellable && (textures & self->idle_making) == 0)
+    g_cancellable_cancel (self->idle_cancellable);
   g_cond_signal (&self->cond);
   crease_mutex_unlock (&self->lock);
   return answer;
+}
+
+void
+crease_worker_set_ahead (CreaseWorker *self, CreaseTextures textures)
+{
+  if ((CreaseTextures) g_atomic_int_get (&self->ahead) == textures)
+    return;
+  crease_mutex_lock (&self->lock);
+  g_atomic_int_set (&self->ahead, (gint) textures);
+  g_cond_signal (&self->cond);
+  crease_mutex_unlock (&self->lock);
+}
+
+void
+crease_worker_set_idle_probe (CreaseWorker *self, CreaseWorkerProbe probe, gpointer data)
+{
+  crease_mutex_lock (&self->lock);
+  self->probe = probe;
+  self->probe_data = data;
+  crease_mutex_unlock (&self->lock);
 }

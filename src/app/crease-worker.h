@@ -31,6 +31,7 @@ typedef struct {
   guint64 generation;       /* of the result (a textures-only reply: of the result shown) */
   guint64 answers;          /* the newest request this reply answers */
   gboolean textures_only;   /* crease_worker_show(): textures, no result */
+  gboolean ahead;           /* ... made while idle, unasked (crease_worker_set_ahead()) */
   CreaseTextures textures;  /* the textures it brings */
   CreaseRunFlags flags;
   int reduction;            /* 1, or the factor a preview was reduced by */
@@ -77,6 +78,15 @@ void crease_worker_set_on_screen (CreaseWorker *worker, CreaseTextures textures)
  * Returns the request's own generation (the reply's @answers). */
 guint64 crease_worker_show (CreaseWorker *worker, const CreaseResult *result, guint64 generation,
                             int reduction, CreaseTextures textures);
+/* The textures a Flip would show next. Once idle after a result with their methods (a
+ * release's run of every method), the worker makes them, as crease_worker_show() would,
+ * and sends them as a textures-only reply marked @ahead, which answers no request. Any
+ * request stops that work within a tile (a show of what it makes lets it finish). */
+void crease_worker_set_ahead (CreaseWorker *worker, CreaseTextures textures);
+/* For tests: called on the worker thread before each tile of that idle work, with the
+ * generation of the result it is for. */
+typedef void (*CreaseWorkerProbe) (guint64 generation, gpointer data);
+void crease_worker_set_idle_probe (CreaseWorker *worker, CreaseWorkerProbe probe, gpointer data);
 /* Frees @data with @free_func on the worker thread: a full-size result is tens of
  * megabytes whose release (unmapping) would stall the main loop. */
 void crease_worker_discard (CreaseWorker *worker, gpointer data, GDestroyNotify free_func);

@@ -24,6 +24,7 @@ typedef struct {
   guint n;
   guint64 generation[8];
   gboolean ok[8];
+  gboolean ahead[8];        /* a reply of textures made ahead */
   CreaseWorkerReply last;   /* of the latest reply: its numbers and stolen objects */
   CreaseResult *result;
   GThread *thread;
@@ -50,11 +51,13 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
 
   g_assert_cmpuint (r->n, <, G_N_ELEMENTS (r->generation));
   r->generation[r->n] = reply->answers;
+  r->ahead[r->n] = reply->ahead;
   r->ok[r->n++] = reply->result != NULL;
   r->thread = g_thread_self ();
   replies_clear (r);
   r->last.generation = reply->generation;
   r->last.textures_only = reply->textures_only;
+  r->last.ahead = reply->ahead;
   r->last.textures = reply->textures;
   r->last.reduction = reply->reduction;
   r->last.flags = reply->flags;
@@ -564,6 +567,196 @@ test_shown_later (void)
   replies_clear (&r);
 }
 
+/* Two tile grids of the same tiles, pixel for pixel at each of their first levels, the
+ * border of their neighbours' pixels included. */
+static void
+assert_same_tiles (GdkTexture *a, GdkTexture *b)
+{
+  g_assert_cmpint (crease_tiles_get_n (a), ==, crease_tiles_get_n (b));
+  for (int i = 0; i < crease_tiles_get_n (a); i++)
+    for (int k = 0; k < 3; k++)
+      {
+        cairo_surface_t *sa = crease_tiles_get_surface (a, i, k);
+        cairo_surface_t *sb = crease_tiles_get_surface (b, i, k);
+
+        g_assert_true ((sa == NULL) == (sb == NULL));
+        if (sa != NULL)
+          assert_surfaces_equal (sa, sb);
+      }
+}
+
+/* Runs the main context until a reply of textures made ahead has come (after @n replies),
+ * and returns its texture of @k. */
+static GdkTexture *
+wait_ahead (Replies *r, guint n, int k)
+{
+  guint timeout = g_timeout_add_seconds (REPLY_TIMEOUT_S, time_out, NULL);
+
+  while (r->n <= n || !r->ahead[r->n - 1])
+    g_main_context_iteration (NULL, TRUE);
+  g_source_remove (timeout);
+  g_assert_nonnull (r->last.mapped[k]);
+  return g_object_ref (r->last.mapped[k]);
+}
+
+/* After a run of every method, the idle worker makes the view a Flip shows next (ERI,
+ * DaWF on screen) unasked: its tiles are ready, those a show made on demand by a worker
+ * that makes nothing ahead would make, bit for bit, and showing it makes none. */
+static void
+test_ahead (void)
+{
+  CreaseMethods methods = CREASE_METHOD_DAWF | CREASE_METHOD_ERI;
+  Replies ra = { 0 }, rb = { 0 };
+  CreaseWorker *a = crease_worker_new (on_reply, &ra), *b = crease_worker_new (on_reply, &rb);
+  g_autoptr (GdkTexture) ahead = NULL, asked = NULL;
+  g_autoptr (CreaseResult) shown = NULL;
+  CreaseInputs in;
+  guint64 ga, gb;
+
+  test_demo_inputs (&in, 2 * DEMO_SIZE);
+  crease_worker_set_on_screen (a, CREASE_TEXTURE_DAWF);
+  crease_worker_set_on_screen (b, CREASE_TEXTURE_DAWF);
+  crease_worker_set_ahead (a, CREASE_TEXTURE_ERI | CREASE_TEXTURE_LABELS);
+  ga = crease_worker_submit (a, &in, methods, CREASE_RUN_EXACT, 1, CREASE_TEXTURE_DAWF);
+  gb = crease_worker_submit (b, &in, methods, CREASE_RUN_EXACT, 1, CREASE_TEXTURE_DAWF);
+  wait_for (&ra, ga);
+  g_assert_true (ra.ok[0]);
+  g_assert_false (ra.ahead[0]);
+  /* Merged into the result when made before it was delivered. */
+  if (ra.last.mapped[ERI_K] != NULL)
+    ahead = g_object_ref (ra.last.mapped[ERI_K]);
+  shown = g_steal_pointer (&ra.result);
+  if (ahead == NULL)
+    {
+      ahead = wait_ahead (&ra, 1, ERI_K);
+      g_assert_true (ra.last.textures_only);
+      g_assert_cmpuint (ra.last.generation, ==, ga);
+      g_assert_cmpint (ra.last.textures, ==, CREASE_TEXTURE_ERI);
+    }
+  assert_shows (ahead, shown->eri);
+
+  wait_for (&rb, gb);
+  g_assert_null (rb.last.mapped[ERI_K]);
+  wait_for (&rb, crease_worker_show (b, rb.result, gb, 1, CREASE_TEXTURE_ERI));
+  asked = g_object_ref (rb.last.mapped[ERI_K]);
+  g_assert_true (asked != ahead);
+  assert_same_tiles (ahead, asked);
+
+  /* Shown now, it is the texture made ahead: nothing was left to make. */
+  wait_for (&ra, crease_worker_show (a, shown, ga, 1, CREASE_TEXTURE_ERI));
+  g_assert_true (ra.last.mapped[ERI_K] == ahead);
+  crease_inputs_clear (&in);
+  crease_worker_free (a);
+  crease_worker_free (b);
+  replies_clear (&ra);
+  replies_clear (&rb);
+}
+
+/* In Diff, a Flip shows the other method's D_syn, on the scale of D_src's heat map: made
+ * ahead too. */
+static void
+test_ahead_diff (void)
+{
+  CreaseTextures dawf = CREASE_TEXTURE_HEAT | crease_texture_d_syn (CREASE_METHOD_DAWF);
+  CreaseTextures eri = CREASE_TEXTURE_HEAT | crease_texture_d_syn (CREASE_METHOD_ERI);
+  Replies r = { 0 };
+  CreaseWorker *worker = crease_worker_new (on_reply, &r);
+  guint64 g;
+  CreaseInputs in;
+
+  test_demo_inputs (&in, DEMO_SIZE);
+  crease_worker_set_on_screen (worker, dawf);
+  crease_worker_set_ahead (worker, eri);
+  g = crease_worker_submit (worker, &in, CREASE_METHOD_DAWF | CREASE_METHOD_ERI, CREASE_RUN_EXACT,
+                            1, dawf);
+  wait_for (&r, g);
+  if (r.last.d_syn[ERI_K] == NULL)
+    {
+      guint timeout = g_timeout_add_seconds (REPLY_TIMEOUT_S, time_out, NULL);
+
+      while (!r.ahead[r.n - 1])
+        g_main_context_iteration (NULL, TRUE);
+      g_source_remove (timeout);
+    }
+  g_assert_nonnull (r.last.d_syn[ERI_K]);
+  g_assert_true (r.last.textures & crease_texture_d_syn (CREASE_METHOD_ERI));
+  crease_inputs_clear (&in);
+  crease_worker_free (worker);
+  replies_clear (&r);
+}
+
+typedef struct {
+  CreaseWorker *worker;
+  CreaseInputs *edit;
+  guint64 first;            /* the result whose idle work the edit stops */
+  gint edited;              /* generation of the edit, 0: not yet; atomic */
+  gint late;                /* tiles asked for after the edit for the first result; atomic */
+} Stopper;
+
+/* On the worker thread, at the first tile made ahead of the first result: the edit
+ * arrives, as a drag's first move would. */
+static void
+edit_during_idle (guint64 generation, gpointer data)
+{
+  Stopper *s = data;
+
+  if (generation != s->first)
+    return;
+  if (g_atomic_int_get (&s->edited) != 0)
+    {
+      g_atomic_int_inc (&s->late);
+      return;
+    }
+  g_atomic_int_set (&s->edited, (gint) crease_worker_submit (s->worker, s->edit,
+                                                             CREASE_METHOD_DAWF | CREASE_METHOD_ERI,
+                                                             CREASE_RUN_EXACT, 1,
+                                                             CREASE_TEXTURE_DAWF));
+}
+
+/* An edit during the idle work stops it before its next tile: the edit's result is the
+ * next reply, no texture of the older result comes after it, and the idle work is then
+ * of the edit's result. */
+static void
+test_ahead_stopped (void)
+{
+  Replies r = { 0 };
+  CreaseWorker *worker = crease_worker_new (on_reply, &r);
+  g_autoptr (GdkTexture) ahead = NULL;
+  g_autoptr (CreaseResult) result = NULL;
+  CreaseInputs in, moved;
+  Stopper s = { worker, &moved };
+  guint64 edited;
+
+  test_demo_inputs (&in, 2 * DEMO_SIZE);
+  test_demo_inputs (&moved, 2 * DEMO_SIZE);
+  moved.params.d0 += 2.0;
+  crease_worker_set_on_screen (worker, CREASE_TEXTURE_DAWF);
+  /* Several views, so that the idle work is long. */
+  crease_worker_set_ahead (worker, CREASE_TEXTURE_ERI | CREASE_TEXTURE_VTC | CREASE_TEXTURE_MD);
+  crease_worker_set_idle_probe (worker, edit_during_idle, &s);
+  s.first = 1;
+  g_assert_cmpuint (crease_worker_submit (worker, &in, CREASE_METHOD_DAWF | CREASE_METHOD_ERI
+                                          | CREASE_METHOD_VTC | CREASE_METHOD_MD,
+                                          CREASE_RUN_EXACT, 1, CREASE_TEXTURE_DAWF), ==, s.first);
+  wait_for (&r, s.first);
+  while (g_atomic_int_get (&s.edited) == 0)
+    g_main_context_iteration (NULL, TRUE);
+  edited = (guint64) g_atomic_int_get (&s.edited);
+  wait_for (&r, edited);
+  g_assert_cmpuint (r.n, ==, 2);
+  g_assert_true (r.ok[1]);
+  g_assert_false (r.ahead[1]);
+  g_assert_cmpint (g_atomic_int_get (&s.late), ==, 0);
+  result = g_steal_pointer (&r.result);
+  ahead = r.last.mapped[ERI_K] ? g_object_ref (r.last.mapped[ERI_K]) : wait_ahead (&r, r.n, ERI_K);
+  assert_shows (ahead, result->eri);
+  g_assert_cmpint (g_atomic_int_get (&s.late), ==, 0);
+  crease_inputs_clear (&in);
+  crease_inputs_clear (&moved);
+  crease_worker_free (worker);
+  replies_clear (&r);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -578,5 +771,8 @@ main (int argc, char **argv)
   g_test_add_func ("/worker/stroke-patches", test_stroke_patches);
   g_test_add_func ("/worker/kept-textures", test_kept_textures);
   g_test_add_func ("/worker/shown-later", test_shown_later);
+  g_test_add_func ("/worker/ahead", test_ahead);
+  g_test_add_func ("/worker/ahead-stopped", test_ahead_stopped);
+  g_test_add_func ("/worker/ahead-diff", test_ahead_diff);
   return g_test_run ();
 }
