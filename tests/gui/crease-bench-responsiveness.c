@@ -42,6 +42,10 @@
  * Then it exports the result (JPEG), the comparison sheet (PDF, as the chooser proposes)
  * and the sheet as PNG, printing the same line for each, and the editor's resident memory
  * at its start and its peak while it ran (the peak reset at the start).
+ * After d0, the flip action prints
+ *   live flip <W>x<H>: first flip after release X ms, later flips median Y ms
+ * the time from Flip pressed (150 ms after a release's last result) to the flipped view
+ * painted, for the first flip after each of 5 releases and for the 4 flips after it.
  * CREASE_BENCH_ACTIONS=a,b,...: only these actions (by the names above).
  * CREASE_PREVIEW_REDUCTION=N: the window's "preview-reduction" (1: full-size previews).
  * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
@@ -56,20 +60,30 @@
 #define FRAME_H 3000
 
 typedef enum {
-  ACT_DRAG, ACT_PAINT, ACT_ERASE, ACT_D0, ACT_AUTOSAVE, ACT_SAVE, ACT_EXPORT_RESULT,
+  ACT_DRAG, ACT_PAINT, ACT_ERASE, ACT_D0, ACT_FLIP, ACT_AUTOSAVE, ACT_SAVE, ACT_EXPORT_RESULT,
   ACT_EXPORT_SHEET, ACT_EXPORT_PNG, N_ACTIONS
 } Action;
-#define N_LIVE ACT_AUTOSAVE   /* the actions timed edit by edit */
-static const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "d0",
+#define N_LIVE ACT_FLIP       /* the actions timed edit by edit */
+static const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "d0", "flip",
                                                      "autosave", "save", "export-result",
                                                      "export-sheet", "export-png" };
+/* Flip: rounds of a landmark moved and released, then Flip pressed once the result of
+ * every method is on screen (and the editor idle) and FLIP_DELAY_MS later, as a hand
+ * would, then FLIPS_AFTER more flips of the same result. */
+#define FLIP_ROUNDS 5
+#define FLIPS_AFTER 4
+#define FLIP_DELAY_MS 150
+#define FLIP_AGAIN_MS 50
 /* What the export actions write, in the save folder. */
 static const char *const export_names[N_ACTIONS] = { [ACT_EXPORT_RESULT] = "result.jpg",
                                                      [ACT_EXPORT_SHEET] = "sheet.pdf",
                                                      [ACT_EXPORT_PNG] = "sheet.png" };
 #define WRITE_SETTLE_MS 300   /* measured on after the file is on disk */
 
-typedef enum { WAIT_FIRST, WAIT_EDIT, WAIT_PAINT, WAIT_FINAL, WAIT_FILE, DONE } Phase;
+typedef enum {
+  WAIT_FIRST, WAIT_EDIT, WAIT_PAINT, WAIT_FINAL, WAIT_FILE, WAIT_FLIP_RESULT, WAIT_FLIP_PRESS,
+  WAIT_FLIP_ANSWER, WAIT_FLIP_PAINT, DONE
+} Phase;
 
 typedef struct {
   GArray *worker_ms;        /* double ms: the pipeline and textures, per result */
@@ -84,6 +98,8 @@ typedef struct {
   guint stalls_unpainted;
   double written_ms;        /* autosave, save, export: start to the file on disk; < 0 never */
   double resident_mb, peak_mb;   /* the editor's memory at the start, and its peak */
+  GArray *first_flip_ms;    /* double ms: a round's first Flip, key to the flipped view painted */
+  GArray *later_flip_ms;    /* ... the flips after it, of the same result */
   gboolean skipped;         /* not in CREASE_BENCH_ACTIONS */
 } Figures;
 
@@ -113,6 +129,7 @@ typedef struct {
   char *written;            /* the file autosave or save is awaited at */
   gint64 written_at;        /* when it was seen, µs; 0 not yet */
   guint renames;
+  int flips;                /* in this round of the flip action */
 } Bench;
 
 static Bench bench;
@@ -214,6 +231,21 @@ cold_synth_ms (void)
 }
 
 static void
+print_flips (Figures *x, int w, int h)
+{
+  g_autoptr (GString) firsts = g_string_new (NULL);
+
+  for (guint i = 0; i < x->first_flip_ms->len; i++)
+    g_string_append_printf (firsts, " %.1f", g_array_index (x->first_flip_ms, double, i));
+  printf ("live flip %dx%d: first flip after release %.1f ms, later flips median %.1f ms\n",
+          w, h, percentile (x->first_flip_ms, 50), percentile (x->later_flip_ms, 50));
+  printf ("  (flip %dx%d: the first flip of each of %u releases, %d ms after its last result:%s ms; "
+          "later flips max %.1f ms; resident %.0f MB at the start, peak %.0f MB)\n", w, h,
+          x->first_flip_ms->len, FLIP_DELAY_MS, firsts->str, percentile (x->later_flip_ms, 100),
+          x->resident_mb, x->peak_mb);
+}
+
+static void
 print_figures (void)
 {
   char load[64] = "?";
@@ -233,6 +265,11 @@ print_figures (void)
 
         if (x->skipped)
           continue;
+        if (a == ACT_FLIP)
+          {
+            print_flips (x, w, h);
+            continue;
+          }
         if (a >= N_LIVE)
           {
             printf ("live %s %dx%d: main-loop stall max %.1f ms, %u iterations over %.0f ms, "
@@ -330,6 +367,73 @@ dab_at (int k)
 }
 
 static void begin_write (void);
+static void next_action (void);
+static double memory_mb (const char *field);
+static void reset_peak (void);
+
+/* A round of the flip action: the landmark moved a step and released, as a drag ends. */
+static gboolean
+flip_release (gpointer data)
+{
+  CreaseLandmarkTool *tool = crease_window_get_landmark_tool (bench.window, CREASE_ROLE_SE);
+  int round = figures ()->first_flip_ms->len;
+  double angle = (round + 1) * 2 * G_PI / FLIP_ROUNDS;
+  CreasePoint to = { bench.origin.x + 3 * cos (angle), bench.origin.y + 3 * sin (angle) };
+
+  bench.flips = 0;
+  bench.phase = WAIT_FLIP_RESULT;
+  crease_landmark_tool_begin_move (tool, MOVED_LANDMARK);
+  crease_landmark_tool_move_to (tool, to);
+  crease_landmark_tool_end_move (tool);
+  return G_SOURCE_REMOVE;
+}
+
+/* The key press: the flipped view is painted in the next frame, or once the textures it
+ * asked the worker for have come (the window is busy until then). */
+static gboolean
+flip_press (gpointer data)
+{
+  gboolean busy;
+
+  bench.t0 = g_get_monotonic_time ();
+  gtk_widget_activate_action (GTK_WIDGET (bench.window), "win.flip", NULL);
+  g_object_get (bench.window, "busy", &busy, NULL);
+  bench.phase = busy ? WAIT_FLIP_ANSWER : WAIT_FLIP_PAINT;
+  return G_SOURCE_REMOVE;
+}
+
+static void
+on_busy (GObject *window, GParamSpec *pspec, gpointer data)
+{
+  gboolean busy;
+
+  g_object_get (window, "busy", &busy, NULL);
+  if (bench.phase == WAIT_FLIP_ANSWER && !busy)
+    bench.phase = WAIT_FLIP_PAINT;
+}
+
+/* A flip painted: the next one, or the next round, or the next action. */
+static void
+flip_painted (void)
+{
+  double ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
+
+  g_array_append_val (bench.flips++ == 0 ? figures ()->first_flip_ms : figures ()->later_flip_ms,
+                      ms);
+  if (g_getenv ("CREASE_BENCH_VERBOSE"))
+    printf ("  flip %d of round %u on screen %.1f ms\n", bench.flips,
+            figures ()->first_flip_ms->len, ms);
+  bench.phase = WAIT_FLIP_PRESS;
+  if (bench.flips <= FLIPS_AFTER)
+    g_timeout_add (FLIP_AGAIN_MS, flip_press, NULL);
+  else if (figures ()->first_flip_ms->len < FLIP_ROUNDS)
+    g_idle_add (flip_release, NULL);
+  else
+    {
+      figures ()->peak_mb = memory_mb ("VmHWM");
+      next_action ();
+    }
+}
 
 static void
 begin_action (void)
@@ -353,6 +457,14 @@ begin_action (void)
       break;
     case ACT_D0:
       bench.d0 = crease_document_get_params (doc)->d0;
+      break;
+    case ACT_FLIP:
+      bench.origin = crease_document_get_landmarks (doc, CREASE_ROLE_SE)->points[MOVED_LANDMARK];
+      reset_peak ();
+      figures ()->resident_mb = memory_mb ("VmRSS");
+      /* No longer the last action's phase, whose frames would end this one too. */
+      bench.phase = WAIT_FLIP_RESULT;
+      g_idle_add (flip_release, NULL);
       break;
     case ACT_AUTOSAVE:
     case ACT_SAVE:
@@ -400,6 +512,7 @@ edit (void)
         crease_document_set_params (doc, &params, "d0");
         break;
       }
+    case ACT_FLIP:
     case ACT_AUTOSAVE:
     case ACT_SAVE:
     case ACT_EXPORT_RESULT:
@@ -447,6 +560,7 @@ end_action (void)
       figures ()->complete_ms = figures ()->release_ms;
       bench.final_shown = TRUE;
       break;
+    case ACT_FLIP:
     case ACT_AUTOSAVE:
     case ACT_SAVE:
     case ACT_EXPORT_RESULT:
@@ -711,6 +825,11 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
     bench.phase = WAIT_PAINT;
   else if (bench.phase == WAIT_FINAL && settled (window))
     bench.final_shown = TRUE;
+  else if (bench.phase == WAIT_FLIP_RESULT && settled (window))
+    {
+      bench.phase = WAIT_FLIP_PRESS;
+      g_timeout_add (FLIP_DELAY_MS, flip_press, NULL);
+    }
 }
 
 static void
@@ -730,6 +849,11 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
       if (bench.action != ACT_D0)
         figures ()->complete_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
       next_action ();
+      return;
+    }
+  if (bench.phase == WAIT_FLIP_PAINT)
+    {
+      flip_painted ();
       return;
     }
   if (bench.phase != WAIT_PAINT)
@@ -779,6 +903,7 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   /* Autosave runs only in its own action. */
   set_autosave_interval (0);
   g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), NULL);
+  g_signal_connect (window, "notify::busy", G_CALLBACK (on_busy), NULL);
   g_signal_connect (window, "map", G_CALLBACK (on_map), NULL);
 }
 
@@ -870,6 +995,8 @@ main (int argc, char **argv)
       {
         bench.fig[f][a].worker_ms = g_array_new (FALSE, FALSE, sizeof (double));
         bench.fig[f][a].screen_ms = g_array_new (FALSE, FALSE, sizeof (double));
+        bench.fig[f][a].first_flip_ms = g_array_new (FALSE, FALSE, sizeof (double));
+        bench.fig[f][a].later_flip_ms = g_array_new (FALSE, FALSE, sizeof (double));
       }
   bench.save_dir = g_dir_make_tmp ("crease-bench-save-XXXXXX", NULL);
   if (bench.save_dir == NULL)
