@@ -104,6 +104,12 @@ if have_gui
     args: [files('test-live.py'), 'full-size', test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test-live-full-size'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
+  # Flip pressed right after a drag's release: the other method on screen, its textures
+  # made ahead while the worker was idle.
+  test('editor-flip-after-release', python3,
+    args: [files('test-live.py'), 'flip-after-release', test_editor,
+           meson.project_build_root() / 'meson-logs' / 'gui-test-flip-after-release'],
+    env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
   # A source sequence opened through Open Sequence… and its chooser, its key frame set,
   # the timeline scrubbed over its frames (the source view and the result follow), the
   # project saved and opened again with it: with the decoder (-Danimate) and dlib.

@@ -2,10 +2,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # GUI test of the live preview at full resolution, in the real editor under Xvfb
 # (xdotool): with the result view at 100 %, a landmark drag and a brush stroke are shown
-# while the button is still held, as sharp as the exact result after the release.
+# while the button is still held, as sharp as the exact result after the release; Flip
+# pressed right after a release shows the other method at once.
 #
 # Usage: test-live.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
-# CASE: full-size. Reuses the helpers of test-editor.py and test-project.py.
+# CASE: full-size, flip-after-release. Reuses the helpers of test-editor.py and test-project.py.
 
 import os
 import time
@@ -139,7 +140,95 @@ def full_size(exe, out):
         editor.close()
 
 
-CASES = {'full-size': full_size}
+def view_change(a, b, editor):
+    """The share (in %) of the result view's pixels (its caption strip left out) whose
+    colour changed by more than 6 levels (R + G + B) between two screenshots."""
+    x0, y0, w, h = numbers(editor.state['view.te'])
+    x0, y0 = int(x0 + editor.origin[0]), int(y0 + editor.origin[1])
+    changed, n = 0, 0
+    for y in range(y0 + 30, y0 + int(h) - 30, 2):
+        for x in range(x0 + 10, x0 + int(w) - 10, 2):
+            i = 3 * (y * a[0] + x)
+            changed += sum(abs(a[2][i + k] - b[2][i + k]) for k in range(3)) > 6
+            n += 1
+    return 100.0 * changed / n
+
+
+def drag_release(editor, index, dx, dy):
+    """A real drag of the source expression's landmark @index by (dx, dy) image pixels,
+    released; returns the state once the release's result of every method is on screen
+    (the editor idle), at once."""
+    start = fresh_state(editor)
+    sx, sy = editor.landmark('se', index)
+    xdo('mousemove', *[round(v) for v in editor.screen('se', sx, sy)])
+    time.sleep(0.3)
+    xdo('mousedown', 1)
+    for i in range(1, 5):
+        xdo('mousemove', *[round(v) for v in editor.screen('se', sx + dx * i / 4, sy + dy * i / 4)])
+        time.sleep(0.05)
+    xdo('mouseup', 1)
+    x0, y0, w, h = numbers(editor.state['view.te'])
+    xdo('mousemove', round(editor.origin[0] + x0 + w / 2), round(editor.origin[1] + y0 + h / 2))
+    return pr.wait_state(editor, lambda s: s.get('busy') == '0'
+                         and int(s.get('revision', 0)) > int(start['revision'])
+                         and int(s.get('generation', 0)) > int(start['generation']),
+                         'the result of the release', 60)
+
+
+def flip_after_release(exe, out):
+    """Flip pressed right after a release shows the other method (ERI for DaWF): its
+    screenshot is that of the second method's view, and unlike DaWF's. Pressed once the
+    editor has been idle a moment after a release, it asks the worker for nothing: the
+    textures were made ahead while it was idle."""
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        pr.wait_state(editor, lambda s: s.get('busy') == '0' and 'landmarks.te' in s,
+                      'the first result', 120)
+        fresh_state(editor)
+        drag_release(editor, 48, -6, 3)
+        xdo('key', 'x')
+        time.sleep(1.0)
+        editor.state = read_state(editor.state_path)
+        flipped = ed.screenshot(os.path.join(out, 'f1-flipped-eri.png'))
+        xdo('key', 'x')
+        time.sleep(1.0)
+        dawf = ed.screenshot(os.path.join(out, 'f2-dawf.png'))
+        xdo('key', 'alt+2')
+        time.sleep(1.0)
+        eri = ed.screenshot(os.path.join(out, 'f3-second-eri.png'))
+        control = view_change(eri, ed.screenshot(os.path.join(out, 'f3-again.png')), editor)
+        log('two screenshots of one state: %.2f %% differs' % control)
+        assert control < 0.05, 'the view changes by itself'
+        xdo('key', 'alt+1')
+        time.sleep(0.5)
+        off, unlike = view_change(flipped, eri, editor), view_change(flipped, dawf, editor)
+        log('flipped right after the release: %.2f %% unlike ERI, %.2f %% unlike DaWF'
+            % (off, unlike))
+        assert unlike > 0.3, 'the Flip right after the release still shows DaWF'
+        assert off < 0.05, 'the Flip right after the release does not show ERI'
+
+        # Idle a moment after a release: the Flip is answered with no request.
+        s = drag_release(editor, 48, 6, -3)
+        time.sleep(1.5)
+        s = fresh_state(editor)
+        before = ed.screenshot(os.path.join(out, 'f4-dawf-later.png'))
+        xdo('key', 'x')
+        time.sleep(1.0)
+        after = fresh_state(editor)
+        flipped = ed.screenshot(os.path.join(out, 'f5-flipped-later.png'))
+        log('generation %s before the Flip, %s after; %.2f %% of the view changed'
+            % (s['generation'], after['generation'], view_change(before, flipped, editor)))
+        assert view_change(before, flipped, editor) > 0.3, 'the Flip did not change the view'
+        assert after['generation'] == s['generation'] and after['busy'] == '0', \
+            'the Flip asked the worker for textures not made ahead'
+        editor.log.flush()
+        problems = ed.logged_problems(editor.log.name)
+        assert not problems, 'the editor logged problems:\n' + ''.join(problems)
+    finally:
+        editor.close()
+
+
+CASES = {'full-size': full_size, 'flip-after-release': flip_after_release}
 
 
 def main():
