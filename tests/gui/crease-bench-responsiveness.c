@@ -45,7 +45,7 @@
  * After d0, the flip action prints
  *   live flip <W>x<H>: first flip after release X ms, later flips median Y ms
  * the time from Flip pressed (150 ms after a release's last result) to the flipped view
- * painted, for the first flip after each of 5 releases and for the 4 flips after it.
+ * painted, for the first flip after each of 5 releases and for the 5 flips after it.
  * CREASE_BENCH_ACTIONS=a,b,...: only these actions (by the names above).
  * CREASE_PREVIEW_REDUCTION=N: the window's "preview-reduction" (1: full-size previews).
  * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
@@ -69,9 +69,11 @@ static const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "
                                                      "export-sheet", "export-png" };
 /* Flip: rounds of a landmark moved and released, then Flip pressed once the result of
  * every method is on screen (and the editor idle) and FLIP_DELAY_MS later, as a hand
- * would, then FLIPS_AFTER more flips of the same result. */
+ * would, then FLIPS_AFTER more flips of the same result. FLIPS_AFTER is odd, so that
+ * every round ends on the view it started from: with an even count the 4000×3000 actions
+ * after the 1350×1350 flip ran with ERI on screen, and timed ERI's run, not DaWF's. */
 #define FLIP_ROUNDS 5
-#define FLIPS_AFTER 4
+#define FLIPS_AFTER 5
 #define FLIP_DELAY_MS 150
 #define FLIP_AGAIN_MS 50
 /* What the export actions write, in the save folder. */
