@@ -31,6 +31,7 @@ if have_gui
     'crease-window-regions.c',
     'crease-window-views.c',
     'crease-worker.c',
+    'crease-worker-textures.c',
   )
   # Automatic landmarks when built with dlib; the editor says how to get them otherwise.
   app_deps = [crease_core, crease_media, gtk]

@@ -1,0 +1,251 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* The worker's textures: a result's pictures as tiles over the target, made again only
+ * where they changed. Runs on the worker thread. */
+#include "config.h"
+
+#include <string.h>
+
+#include "crease-heat.h"
+#include "crease-palette.h"
+#include "crease-worker-private.h"
+
+static void
+mark_reduced (GdkTexture *texture, int reduction)
+{
+  if (texture != NULL && reduction > 1)
+    crease_texture_set_reduction (texture, reduction);
+}
+
+void
+crease_worker_bases_clear (TextureBases *b)
+{
+  g_clear_pointer (&b->target, crease_image_unref);
+  g_clear_object (&b->target_texture);
+  g_clear_object (&b->white);
+  for (int i = 0; i < N_TILERS; i++)
+    g_clear_pointer (&b->tilers[i], crease_tiler_free);
+  memset (b->dirty, 0, sizeof b->dirty);
+}
+
+static void
+dirty_add (Dirty *d, const CreaseRect *box)
+{
+  if (box->width > 0 && d->box.width == 0)
+    d->box = *box;
+  else if (box->width > 0)
+    {
+      int x0 = MIN (d->box.x, box->x), y0 = MIN (d->box.y, box->y);
+      int x1 = MAX (d->box.x + d->box.width, box->x + box->width);
+      int y1 = MAX (d->box.y + d->box.height, box->y + box->height);
+
+      d->box = (CreaseRect) { x0, y0, x1 - x0, y1 - y0 };
+    }
+}
+
+/* An output seen (@serial, its change @box); out of order or unnumbered: all of it. */
+static void
+dirty_note (Dirty *d, guint64 serial, const CreaseRect *box)
+{
+  if (serial != 0 && serial == d->serial)
+    return;
+  if (serial == 0 || serial != d->serial + 1)
+    d->all = TRUE;
+  else
+    dirty_add (d, box);
+  d->serial = serial;
+}
+
+/* The box to make again (NULL: all), and nothing left to make. */
+static const CreaseRect *
+dirty_take (Dirty *d, CreaseRect *box)
+{
+  gboolean all = d->all;
+
+  *box = d->box;
+  d->all = FALSE;
+  d->box = (CreaseRect) { 0, 0, 0, 0 };
+  return all ? NULL : box;
+}
+
+static CreaseTiler *
+tiler_of (TextureBases *b, int slot)
+{
+  if (b->tilers[slot] == NULL)
+    b->tilers[slot] = crease_tiler_new ();
+  crease_tiler_set_stop (b->tilers[slot], b->stop, b->stop_data);
+  return b->tilers[slot];
+}
+
+/* A box taken that was not made after all (stopped): to make next time, with what
+ * changed since. */
+static void
+dirty_give_back (Dirty *d, const CreaseRect *taken)
+{
+  if (taken == NULL)
+    d->all = TRUE;
+  else
+    dirty_add (d, taken);
+}
+
+static GdkTexture *
+target_base (TextureBases *b, const CreaseResult *r, int reduction)
+{
+  if (b->target != r->target)
+    {
+      crease_worker_bases_clear (b);
+      b->target = crease_image_ref (r->target);
+      b->target_texture = crease_texture_from_image (r->target);
+      mark_reduced (b->target_texture, reduction);
+    }
+  return b->target_texture;
+}
+
+static GdkTexture *
+white_base (TextureBases *b, const CreaseResult *r, int reduction)
+{
+  if (b->white == NULL || b->white_width != r->frame_width || b->white_height != r->frame_height)
+    {
+      g_autoptr (CreaseImage) zero = crease_image_new (r->frame_width, r->frame_height, 1);
+
+      g_clear_object (&b->white);
+      b->white = crease_texture_heat (zero, 1.0);
+      mark_reduced (b->white, reduction);
+      b->white_width = r->frame_width;
+      b->white_height = r->frame_height;
+    }
+  return b->white;
+}
+
+/* The result view shows the whole target: the te grid's image over F_tn. A method's
+ * tiler is told what changed (@dirty), the others compare the picture with the last. */
+static GdkTexture *
+maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image, int slot,
+               Dirty *dirty)
+{
+  const CreaseResult *r = reply->result;
+  GdkTexture *base, *texture;
+  CreaseRect box;
+
+  if (image == NULL || b->stopped)
+    return NULL;
+  base = target_base (b, r, reply->reduction);
+  if (dirty != NULL)
+    {
+      const CreaseRect *within = dirty_take (dirty, &box);
+
+      texture = crease_tiler_image_in (tiler_of (b, slot), base, image, r->frame_x, r->frame_y,
+                                       within);
+      if (texture == NULL)
+        dirty_give_back (dirty, within);
+    }
+  else
+    texture = crease_tiler_image (tiler_of (b, slot), base, image, r->frame_x, r->frame_y);
+  b->made += crease_tiler_get_made (b->tilers[slot]);
+  b->stopped |= texture == NULL;
+  return texture;
+}
+
+static GdkTexture *
+heat_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image,
+              double scale, int slot, Dirty *dirty)
+{
+  const CreaseResult *r = reply->result;
+  GdkTexture *base, *texture;
+  CreaseRect box;
+
+  if (b->stopped)
+    return NULL;
+  base = white_base (b, r, reply->reduction);
+  if (dirty != NULL)
+    {
+      const CreaseRect *within = dirty_take (dirty, &box);
+
+      texture = crease_tiler_heat_in (tiler_of (b, slot), base, image, scale, r->frame_x,
+                                      r->frame_y, within);
+      if (texture == NULL)
+        dirty_give_back (dirty, within);
+    }
+  else
+    texture = crease_tiler_heat (tiler_of (b, slot), base, image, scale, r->frame_x, r->frame_y);
+  b->made += crease_tiler_get_made (b->tilers[slot]);
+  b->stopped |= texture == NULL;
+  return texture;
+}
+
+CreaseTextures
+crease_texture_rgb (CreaseMethods method)
+{
+  switch (method)
+    {
+    case CREASE_METHOD_DAWF: return CREASE_TEXTURE_DAWF;
+    case CREASE_METHOD_ERI: return CREASE_TEXTURE_ERI;
+    case CREASE_METHOD_VTC: return CREASE_TEXTURE_VTC;
+    case CREASE_METHOD_MD: return CREASE_TEXTURE_MD;
+    case CREASE_METHOD_WARP:
+    default: return 0;
+    }
+}
+
+CreaseTextures
+crease_texture_d_syn (CreaseMethods method)
+{
+  return (CreaseTextures) ((guint) crease_texture_rgb (method) * CREASE_TEXTURE_D_SYN);
+}
+
+void
+crease_worker_build_textures (CreaseWorkerReply *reply, CreaseTextures textures, TextureBases *b)
+{
+  const CreaseResult *r = reply->result;
+  double scale = 1;
+
+  b->made = 0;
+  if ((textures & CREASE_TEXTURE_HEAT) && r->d_src)
+    {
+      /* D_src in the regions, as the comparison sheet shows it; one scale for it and
+       * every D_syn, so that they compare by colour. */
+      g_autoptr (CreaseImage) in_regions = crease_heat_in_regions (r->d_src, r->labels, &scale);
+
+      reply->heat_scale = scale;
+      reply->d_src = heat_texture (b, reply, in_regions, scale, TILER_D_SRC, NULL);
+      reply->textures |= CREASE_TEXTURE_HEAT;
+    }
+  for (int k = 0; k < CREASE_N_MAPPINGS; k++)
+    {
+      CreaseImage *rgb, *d_syn;
+
+      crease_result_method (r, crease_mappings[k], &rgb, &d_syn, NULL, NULL);
+      /* Seen whether made or not: a view shown later knows what changed since it was. */
+      if (rgb)
+        dirty_note (&b->dirty[TILER_RGB + k], r->out_serial[k], &r->out_changed[k]);
+      if (d_syn)
+        dirty_note (&b->dirty[TILER_D_SYN + k], r->out_serial[k], &r->out_changed[k]);
+      if (rgb && (textures & crease_texture_rgb (crease_mappings[k])))
+        {
+          reply->mapped[k] = maybe_texture (b, reply, rgb, TILER_RGB + k, &b->dirty[TILER_RGB + k]);
+          reply->textures |= crease_texture_rgb (crease_mappings[k]);
+        }
+      if (reply->d_src && d_syn && (textures & crease_texture_d_syn (crease_mappings[k])))
+        {
+          reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, TILER_D_SYN + k,
+                                          &b->dirty[TILER_D_SYN + k]);
+          reply->textures |= crease_texture_d_syn (crease_mappings[k]);
+        }
+      mark_reduced (reply->mapped[k], reply->reduction);
+      mark_reduced (reply->d_syn[k], reply->reduction);
+    }
+  if (r->warp && (textures & CREASE_TEXTURE_WARP))
+    {
+      reply->warp = maybe_texture (b, reply, r->warp, TILER_WARP, NULL);
+      reply->textures |= CREASE_TEXTURE_WARP;
+    }
+  if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
+    {
+      reply->textures |= CREASE_TEXTURE_LABELS;
+      reply->labels = crease_tiler_labels (tiler_of (b, TILER_LABELS), r->labels, r->frame_x,
+                                           r->frame_y, r->frame_width, r->frame_height);
+      b->made += crease_tiler_get_made (b->tilers[TILER_LABELS]);
+    }
+  mark_reduced (reply->warp, reply->reduction);
+  mark_reduced (reply->d_src, reply->reduction);
+  mark_reduced (reply->labels, reply->reduction);
+}
