@@ -28,3 +28,7 @@ gboolean crease_project_add_sequence (JsonBuilder *builder, const CreaseProject 
                                       const char *dir, GError **error);
 /* The path of canonical @file relative to canonical directory @dir. */
 char *crease_project_relative_path (const char *file, const char *dir);
+
+/* (transfer full) The region map decoded from embedded PNG @png (crease-project-images.c),
+ * or NULL with @error set. */
+CreaseLabels *crease_project_labels_from_png (const guchar *png, gsize len, GError **error);

@@ -4,6 +4,7 @@ core_sources += files(
   'crease-document-paint.c',
   'crease-document-project.c',
   'crease-document.c',
+  'crease-project-images.c',
   'crease-project-save.c',
   'crease-project.c',
   'crease-project-sequence.c',
