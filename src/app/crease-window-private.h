@@ -119,6 +119,15 @@ void _crease_window_follow_bar (CreaseWindow *window);
 void _crease_window_views_init (CreaseWindow *window);
 /* Lays the four views out: a 2 × 2 grid, or the enlarged one over a strip of the others. */
 void _crease_window_relayout (CreaseWindow *window);
+/* The four views' canvases, tools and drop targets (in init). */
+void _crease_window_setup_views (CreaseWindow *window);
+/* The photo views follow the document's photos; their titles its file names. */
+void _crease_window_update_photo_views (CreaseWindow *window);
+void _crease_window_show_roles (CreaseWindow *window);
+/* The side panel's overlay, mirror and compare settings, applied to the views. */
+void _crease_window_apply_overlay (CreaseWindow *window);
+void _crease_window_apply_mirror (CreaseWindow *window);
+void _crease_window_apply_compare (CreaseWindow *window);
 /* Region map import and export (win.import-regions, win.export-regions). */
 void _crease_window_regions_class_init (GtkWidgetClass *widget_class);
 /* Every chooser starts in the folder of the last file chosen. */

@@ -1,10 +1,16 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* The window's view and edit actions: undo and redo, the DaWF/ERI flip, brush modes, the
- * message bar, fitting and enlarging the four views. */
+ * message bar, fitting and enlarging the four views; the views' photos, titles and
+ * side-panel settings. */
 #include "config.h"
 
+#include <glib/gi18n.h>
 #include <math.h>
 
+#include "crease-brush-tool.h"
+#include "crease-palette.h"
+#include "crease-result-view.h"
+#include "crease-side-panel.h"
 #include "crease-window-private.h"
 
 static void
@@ -224,4 +230,109 @@ _crease_window_views_class_init (GtkWidgetClass *widget_class)
   gtk_widget_class_install_action (widget_class, "win.next-view", "i", action_next_view);
   gtk_widget_class_install_action (widget_class, "win.focus-views", NULL, action_focus_views);
 
+}
+
+/* Which file has which role, from the moment it is open: the titles name the files, and
+ * the two source photos trade roles with one click. */
+void
+_crease_window_show_roles (CreaseWindow *self)
+{
+  static const char *titles[3] = {
+    N_("Source neutral"), N_("Source expression"), N_("Target neutral"),
+  };
+
+  for (int r = 0; r < 3; r++)
+    {
+      const char *path = crease_document_get_path (self->doc, r);
+      g_autofree char *name = path ? g_path_get_basename (path) : NULL;
+      g_autofree char *title = name ? g_strdup_printf ("%s · %s", _(titles[r]), name)
+                                    : g_strdup (_(titles[r]));
+
+      gtk_label_set_text (GTK_LABEL (self->title[r]), title);
+    }
+  gtk_widget_set_visible (self->swap_sources, crease_document_get_image (self->doc, 0) != NULL
+                          && crease_document_get_image (self->doc, 1) != NULL);
+}
+
+void
+_crease_window_update_photo_views (CreaseWindow *self)
+{
+  static const char *empty[3] = {
+    N_("Open or drop the source neutral photo"),
+    N_("Open or drop the source expression photo"),
+    N_("Open or drop the target neutral photo"),
+  };
+  CreaseImage *tn = crease_document_get_image (self->doc, CREASE_ROLE_TN);
+
+  for (int r = 0; r < 3; r++)
+    {
+      CreaseImage *image = crease_document_get_image (self->doc, r);
+      g_autoptr (GdkTexture) texture = image ? crease_texture_from_image (image) : NULL;
+
+      crease_canvas_set_texture (self->canvas[r], texture);
+      crease_canvas_set_placeholder (self->canvas[r], _(empty[r]));
+    }
+  /* The result lies on the target's frame. Sized from it, the view can show a reduced
+   * picture (a sequence's frame) before any full-size result has come. */
+  if (tn != NULL)
+    crease_canvas_set_image_size (self->canvas[CREASE_ROLE_TE], tn->width, tn->height);
+  if (crease_result_view_get_stale (self->result_view) == NULL)
+    crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE],
+                                   _("The result appears here once three photos are open"));
+  _crease_window_show_roles (self);
+  gtk_widget_set_visible (self->start_page, crease_document_get_image (self->doc, 0) == NULL
+                          && crease_document_get_image (self->doc, 1) == NULL
+                          && crease_document_get_image (self->doc, 2) == NULL);
+}
+
+void
+_crease_window_setup_views (CreaseWindow *self)
+{
+  for (int r = 0; r < CREASE_N_ROLES; r++)
+    {
+      g_object_set_data (G_OBJECT (self->canvas[r]), "role", GINT_TO_POINTER (r));
+      gtk_widget_set_name (GTK_WIDGET (self->canvas[r]), _crease_window_view_names[r]);
+    }
+  for (int r = 0; r < 3; r++)
+    {
+      GtkDropTarget *drop = gtk_drop_target_new (GDK_TYPE_FILE_LIST, GDK_ACTION_COPY);
+
+      g_signal_connect (drop, "drop", G_CALLBACK (_crease_window_on_drop), self);
+      gtk_widget_add_controller (GTK_WIDGET (self->canvas[r]), GTK_EVENT_CONTROLLER (drop));
+      self->landmarks[r] = crease_landmark_tool_new (self->doc, r, self->canvas[r]);
+      crease_landmark_tool_activate (self->landmarks[r]);
+    }
+  self->brush = crease_brush_tool_new (self->doc, self->canvas[CREASE_ROLE_SE]);
+  self->result_view = crease_result_view_new (self->canvas[CREASE_ROLE_TE]);
+}
+
+void
+_crease_window_apply_overlay (CreaseWindow *self)
+{
+  gboolean visible = crease_side_panel_get_overlay_visible (self->side_panel);
+  gboolean on_result = crease_side_panel_get_overlay_on_result (self->side_panel);
+  double opacity = crease_side_panel_get_overlay_opacity (self->side_panel);
+  crease_brush_tool_set_overlay (self->brush, visible, opacity);
+  /* Off by default on the result, whose wrinkles it would hide. */
+  crease_result_view_set_overlay (self->result_view, visible && on_result, opacity);
+  _crease_window_show_views (self);
+}
+
+void
+_crease_window_apply_mirror (CreaseWindow *self)
+{
+  for (int r = 0; r < 3; r++)
+    crease_landmark_tool_set_mirror (self->landmarks[r],
+                                     crease_side_panel_get_mirror (self->side_panel));
+}
+
+void
+_crease_window_apply_compare (CreaseWindow *self)
+{
+  CreaseMethods first, second;
+
+  crease_side_panel_get_pair (self->side_panel, &first, &second);
+  _crease_window_animation_drop (self);
+  crease_result_view_set_pair (self->result_view, first, second);
+  _crease_window_show_views (self);
 }

@@ -8,7 +8,6 @@
 #include "crease-brush-tool.h"
 #include "crease-demo.h"
 #include "crease-error.h"
-#include "crease-palette.h"
 #include "crease-regions.h"
 #include "crease-result-view.h"
 #include "crease-side-panel.h"
@@ -356,68 +355,15 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
 
 /* --- Document --- */
 
-/* Which file has which role, from the moment it is open: the titles name the files, and
- * the two source photos trade roles with one click. */
-static void
-show_roles (CreaseWindow *self)
-{
-  static const char *titles[3] = {
-    N_("Source neutral"), N_("Source expression"), N_("Target neutral"),
-  };
-
-  for (int r = 0; r < 3; r++)
-    {
-      const char *path = crease_document_get_path (self->doc, r);
-      g_autofree char *name = path ? g_path_get_basename (path) : NULL;
-      g_autofree char *title = name ? g_strdup_printf ("%s · %s", _(titles[r]), name)
-                                    : g_strdup (_(titles[r]));
-
-      gtk_label_set_text (GTK_LABEL (self->title[r]), title);
-    }
-  gtk_widget_set_visible (self->swap_sources, crease_document_get_image (self->doc, 0) != NULL
-                          && crease_document_get_image (self->doc, 1) != NULL);
-}
-
-static void
-update_photo_views (CreaseWindow *self)
-{
-  static const char *empty[3] = {
-    N_("Open or drop the source neutral photo"),
-    N_("Open or drop the source expression photo"),
-    N_("Open or drop the target neutral photo"),
-  };
-  CreaseImage *tn = crease_document_get_image (self->doc, CREASE_ROLE_TN);
-
-  for (int r = 0; r < 3; r++)
-    {
-      CreaseImage *image = crease_document_get_image (self->doc, r);
-      g_autoptr (GdkTexture) texture = image ? crease_texture_from_image (image) : NULL;
-
-      crease_canvas_set_texture (self->canvas[r], texture);
-      crease_canvas_set_placeholder (self->canvas[r], _(empty[r]));
-    }
-  /* The result lies on the target's frame. Sized from it, the view can show a reduced
-   * picture (a sequence's frame) before any full-size result has come. */
-  if (tn != NULL)
-    crease_canvas_set_image_size (self->canvas[CREASE_ROLE_TE], tn->width, tn->height);
-  if (crease_result_view_get_stale (self->result_view) == NULL)
-    crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE],
-                                   _("The result appears here once three photos are open"));
-  show_roles (self);
-  gtk_widget_set_visible (self->start_page, crease_document_get_image (self->doc, 0) == NULL
-                          && crease_document_get_image (self->doc, 1) == NULL
-                          && crease_document_get_image (self->doc, 2) == NULL);
-}
-
 static void
 on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
 {
   if (what & (CREASE_CHANGE_PHOTO | CREASE_CHANGE_LANDMARKS))
     note_edited_role (self, what);
   if (what & CREASE_CHANGE_PHOTO)
-    update_photo_views (self);
+    _crease_window_update_photo_views (self);
   else if (what & CREASE_CHANGE_NAMES)
-    show_roles (self);   /* an opened project's photo paths come after its photos */
+    _crease_window_show_roles (self);   /* an opened project's photo paths come after its photos */
   if (what & CREASE_CHANGE_PARAMS)
     apply_mouth (self);
   if (what != CREASE_CHANGE_NAMES)
@@ -509,37 +455,6 @@ apply_tool (CreaseWindow *self)
   /* Painting shows the key frame of a sequence. */
   if (self->timeline)
     _crease_window_sequence_moved (self, crease_timeline_frame (self->timeline));
-}
-
-static void
-apply_overlay (CreaseWindow *self)
-{
-  gboolean visible = crease_side_panel_get_overlay_visible (self->side_panel);
-  gboolean on_result = crease_side_panel_get_overlay_on_result (self->side_panel);
-  double opacity = crease_side_panel_get_overlay_opacity (self->side_panel);
-  crease_brush_tool_set_overlay (self->brush, visible, opacity);
-  /* Off by default on the result, whose wrinkles it would hide. */
-  crease_result_view_set_overlay (self->result_view, visible && on_result, opacity);
-  _crease_window_show_views (self);
-}
-
-static void
-apply_mirror (CreaseWindow *self)
-{
-  for (int r = 0; r < 3; r++)
-    crease_landmark_tool_set_mirror (self->landmarks[r],
-                                     crease_side_panel_get_mirror (self->side_panel));
-}
-
-static void
-apply_compare (CreaseWindow *self)
-{
-  CreaseMethods first, second;
-
-  crease_side_panel_get_pair (self->side_panel, &first, &second);
-  _crease_window_animation_drop (self);
-  crease_result_view_set_pair (self->result_view, first, second);
-  _crease_window_show_views (self);
 }
 
 static void
@@ -786,27 +701,6 @@ crease_window_class_init (CreaseWindowClass *klass)
 }
 
 static void
-setup_views (CreaseWindow *self)
-{
-  for (int r = 0; r < CREASE_N_ROLES; r++)
-    {
-      g_object_set_data (G_OBJECT (self->canvas[r]), "role", GINT_TO_POINTER (r));
-      gtk_widget_set_name (GTK_WIDGET (self->canvas[r]), _crease_window_view_names[r]);
-    }
-  for (int r = 0; r < 3; r++)
-    {
-      GtkDropTarget *drop = gtk_drop_target_new (GDK_TYPE_FILE_LIST, GDK_ACTION_COPY);
-
-      g_signal_connect (drop, "drop", G_CALLBACK (_crease_window_on_drop), self);
-      gtk_widget_add_controller (GTK_WIDGET (self->canvas[r]), GTK_EVENT_CONTROLLER (drop));
-      self->landmarks[r] = crease_landmark_tool_new (self->doc, r, self->canvas[r]);
-      crease_landmark_tool_activate (self->landmarks[r]);
-    }
-  self->brush = crease_brush_tool_new (self->doc, self->canvas[CREASE_ROLE_SE]);
-  self->result_view = crease_result_view_new (self->canvas[CREASE_ROLE_TE]);
-}
-
-static void
 update_history_actions (CreaseWindow *self)
 {
   gtk_widget_action_set_enabled (GTK_WIDGET (self), "win.undo", crease_document_can_undo (self->doc));
@@ -839,7 +733,7 @@ crease_window_init (CreaseWindow *self)
 
   self->doc = crease_document_new ();
   self->worker = crease_worker_new (on_reply, self);
-  setup_views (self);
+  _crease_window_setup_views (self);
   _crease_window_views_init (self);
   _crease_window_detect_init (self);
   _crease_window_project_init (self);
@@ -850,11 +744,11 @@ crease_window_init (CreaseWindow *self)
   crease_side_panel_setup (self->side_panel, self->doc, self->brush);
   g_signal_connect (self->doc, "changed", G_CALLBACK (on_doc_changed), self);
   g_signal_connect (self->doc, "notify::in-group", G_CALLBACK (on_in_group), self);
-  g_signal_connect_swapped (self->side_panel, "notify::overlay-visible", G_CALLBACK (apply_overlay), self);
-  g_signal_connect_swapped (self->side_panel, "notify::overlay-opacity", G_CALLBACK (apply_overlay), self);
-  g_signal_connect_swapped (self->side_panel, "notify::overlay-on-result", G_CALLBACK (apply_overlay), self);
-  g_signal_connect_swapped (self->side_panel, "notify::mirror", G_CALLBACK (apply_mirror), self);
-  g_signal_connect_swapped (self->side_panel, "notify::compare", G_CALLBACK (apply_compare), self);
+  g_signal_connect_swapped (self->side_panel, "notify::overlay-visible", G_CALLBACK (_crease_window_apply_overlay), self);
+  g_signal_connect_swapped (self->side_panel, "notify::overlay-opacity", G_CALLBACK (_crease_window_apply_overlay), self);
+  g_signal_connect_swapped (self->side_panel, "notify::overlay-on-result", G_CALLBACK (_crease_window_apply_overlay), self);
+  g_signal_connect_swapped (self->side_panel, "notify::mirror", G_CALLBACK (_crease_window_apply_mirror), self);
+  g_signal_connect_swapped (self->side_panel, "notify::compare", G_CALLBACK (_crease_window_apply_compare), self);
   g_signal_connect_swapped (self->side_panel, "notify::mouth-on-result", G_CALLBACK (apply_mouth),
                             self);
   g_signal_connect_swapped (self->doc, "notify::can-undo", G_CALLBACK (update_history_actions), self);
@@ -864,8 +758,8 @@ crease_window_init (CreaseWindow *self)
   update_history_actions (self);
   _crease_window_relayout (self);
   apply_tool (self);
-  apply_overlay (self);
-  update_photo_views (self);
+  _crease_window_apply_overlay (self);
+  _crease_window_update_photo_views (self);
 }
 
 CreaseWindow *
