@@ -4,6 +4,7 @@ core_sources += files(
   'crease-image-compact.c',
   'crease-image-format.c',
   'crease-image-jpeg.c',
+  'crease-image-load.c',
   'crease-image.c',
   'crease-jpeg-out.c',
   'crease-labels-log.c',
