@@ -35,4 +35,9 @@ if xgettext.found() and msgcmp.found()
       args: ['-c', 'grep -E "^(src/app|src/core|ui)/" po/POTFILES.in > "$3/editor-files.txt" && "$1" --from-code=UTF-8 --keyword=_ --keyword=N_ --keyword=C_:1c,2 --keyword=NC_:1c,2 --keyword=g_dngettext:2,3 --add-comments=Translators -f "$3/editor-files.txt" -o "$3/editor.pot" && "$2" "po/$4.po" "$3/editor.pot"',
              'sh', xgettext.full_path(), msgcmp.full_path(), meson.current_build_dir(), lang])
   endforeach
+  # A format macro (G_GINT64_FORMAT, PRIu64) inside a translatable string cuts it where the
+  # macro starts: xgettext sees "... it is %" and the translation can never match.
+  test('po-no-cut-format', sh, suite: 'data', workdir: meson.project_source_root(),
+    args: ['-c', 'grep -E "^(src/app|src/core|ui)/" po/POTFILES.in > "$2/cut-files.txt" && "$1" --from-code=UTF-8 --keyword=_ --keyword=N_ --keyword=C_:1c,2 --keyword=NC_:1c,2 --keyword=g_dngettext:2,3 -f "$2/cut-files.txt" -o "$2/cut.pot" && if grep -n -B3 -E "(^msgid |^)\"(.*[^%])?%\"$" "$2/cut.pot"; then echo "a translatable string ends in a cut format directive (a macro inside it?)"; exit 1; fi',
+           'sh', xgettext.full_path(), meson.current_build_dir()])
 endif

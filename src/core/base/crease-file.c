@@ -93,12 +93,14 @@ crease_file_read_fd (int fd, const GStatBuf *st, const char *path, const char *w
   if (st->st_size < 0 || (guint64) st->st_size > max_bytes)
     {
       g_autofree char *limit = g_format_size_full (max_bytes, G_FORMAT_SIZE_IEC_UNITS);
+      /* Numbers as text: a format macro would cut the string xgettext sees. */
+      g_autofree char *bytes = g_strdup_printf ("%" G_GINT64_FORMAT, (gint64) st->st_size);
+      g_autofree char *max = g_strdup_printf ("%" G_GSIZE_FORMAT, max_bytes);
 
       /* In bytes: one byte over a round limit must not read as equal to it. */
       g_set_error (error, CREASE_ERROR, CREASE_ERROR_TOO_LARGE,
-                   _("Cannot read %s %s: it is %" G_GINT64_FORMAT " bytes, over the limit of %"
-                     G_GSIZE_FORMAT " bytes (%s) for %s"),
-                   what, name, (gint64) st->st_size, max_bytes, limit, what);
+                   _("Cannot read %s %s: it is %s bytes, over the limit of %s bytes (%s) for %s"),
+                   what, name, bytes, max, limit, what);
       return FALSE;
     }
   size = st->st_size;
