@@ -29,6 +29,10 @@
  *   live <action> <W>x<H>: worker median X ms p90 Y ms, on screen median Z ms,
  *   hand-over max W ms, exact after release V ms
  * and `live baseline: cold synth X ms`, bench case (c) run by CREASE_CLI in the same run.
+ * "Hand-over" is the whole main-loop iteration that took a reply answering a request,
+ * from its poll's return to the next poll (an upper bound: it counts whatever was
+ * dispatched with it); the line after gives its CPU time, which a core taken by another
+ * process does not inflate.
  * "Exact after release" is the first frame painted after the release's first exact result
  * (what the result view shows); the line after it gives the time until every method's
  * exact result was shown and the editor was idle.
@@ -90,7 +94,8 @@ typedef enum {
 typedef struct {
   GArray *worker_ms;        /* double ms: the pipeline and textures, per result */
   GArray *screen_ms;        /* double ms: edit to its result painted */
-  double handover_max;      /* an upper bound: the loop iteration up to "result-shown" */
+  double handover_max;      /* an upper bound: the whole loop iteration that took a reply */
+  double handover_cpu_max;  /* ... the main thread's CPU time in it */
   double submit_max;        /* the edit call itself on the main thread */
   double release_ms;        /* end of the edit to the exact result on screen */
   double complete_ms;       /* ... to every method's exact result shown, the window idle */
@@ -139,6 +144,7 @@ static GPollFunc default_poll;
 static gint64 poll_left;
 static gint64 poll_left_cpu;  /* the main thread's CPU time then, µs */
 static gboolean painted;      /* the frame clock painted in this iteration */
+static Figures *handed_over;  /* a reply was taken in this iteration, for these figures */
 
 static gint64
 thread_cpu_us (void)
@@ -153,6 +159,22 @@ static Figures *
 figures (void)
 {
   return &bench.fig[bench.frame][bench.action];
+}
+
+/* The iteration that took a reply ends: from its poll's return, so whatever the main
+ * context dispatched with the reply counts, to the next poll, so that everything done
+ * after "result-shown" counts too: the reply freed, and the window's size computed
+ * again (X11 does it in an idle above every other source, and GLib skips the poll). */
+static void
+end_handover (gint64 now)
+{
+  double ms = (now - poll_left) / 1000.0, cpu = (thread_cpu_us () - poll_left_cpu) / 1000.0;
+
+  handed_over->handover_max = MAX (handed_over->handover_max, ms);
+  handed_over->handover_cpu_max = MAX (handed_over->handover_cpu_max, cpu);
+  if (g_getenv ("CREASE_BENCH_VERBOSE"))
+    printf ("  %s hand-over %.1f ms (cpu %.1f ms)\n", action_names[bench.action], ms, cpu);
+  handed_over = NULL;
 }
 
 /* Main-loop iterations: the time from leaving one poll to entering the next. */
@@ -174,6 +196,8 @@ timed_poll (GPollFD *fds, guint nfds, int timeout)
       if (!painted && ms > STALL_MS)
         figures ()->stalls_unpainted++;
     }
+  if (handed_over != NULL)
+    end_handover (now);
   painted = FALSE;
   ret = default_poll (fds, nfds, timeout);
   poll_left = g_get_monotonic_time ();
@@ -289,9 +313,10 @@ print_figures (void)
                 percentile (x->screen_ms, 50), x->handover_max, x->release_ms);
         printf ("  (%s %dx%d: %u results; edit call max %.1f ms; main-loop stall max %.1f ms, "
                 "%u iterations over %.0f ms, any cause; without a frame painted %.1f ms, %u; "
-                "every method exact after release %.1f ms)\n",
+                "hand-over cpu max %.1f ms; every method exact after release %.1f ms)\n",
                 action_names[a], w, h, x->worker_ms->len, x->submit_max, x->longest_iteration,
-                x->stalls, STALL_MS, x->longest_unpainted, x->stalls_unpainted, x->complete_ms);
+                x->stalls, STALL_MS, x->longest_unpainted, x->stalls_unpainted,
+                x->handover_cpu_max, x->complete_ms);
       }
   printf ("live baseline: cold synth %.1f ms\n", cold_synth_ms ());
   fflush (stdout);
@@ -769,10 +794,8 @@ settled (CreaseWindow *window)
   return !busy;
 }
 
-/* @handover < 0: not known. */
 static void
-print_timings (const char *what, guint64 generation, const CreaseResult *result,
-               double handover)
+print_timings (const char *what, guint64 generation, const CreaseResult *result)
 {
   g_autoptr (GString) s = g_string_new (NULL);
 
@@ -781,10 +804,6 @@ print_timings (const char *what, guint64 generation, const CreaseResult *result,
       const CreaseTiming *t = &g_array_index (result->timings, CreaseTiming, i);
       g_string_append_printf (s, " %s=%.1f", t->stage, t->ms);
     }
-  /* Its CPU part tells the main thread's work from waiting for a core. */
-  if (handover >= 0)
-    g_string_append_printf (s, " hand-over=%.1f (cpu %.1f)", handover,
-                            (thread_cpu_us () - poll_left_cpu) / 1000.0);
   printf ("  %s %s %" G_GUINT64_FORMAT ":%s\n", action_names[bench.action], what, generation,
           s->str);
 }
@@ -792,25 +811,20 @@ print_timings (const char *what, guint64 generation, const CreaseResult *result,
 static void
 on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result, gpointer data)
 {
-  double handover = poll_left > 0 ? (g_get_monotonic_time () - poll_left) / 1000.0 : 0;
-
-  /* The reply's hand-over ran in this main-loop iteration, from when its poll returned. */
-  if (bench.measuring && poll_left > 0)
-    figures ()->handover_max = MAX (figures ()->handover_max, handover);
   if (bench.measuring && bench.phase == WAIT_EDIT)
     {
       double ms = crease_result_total_ms (result);
 
       g_array_append_val (figures ()->worker_ms, ms);
       if (g_getenv ("CREASE_BENCH_VERBOSE"))
-        print_timings ("result", generation, result, handover);
+        print_timings ("result", generation, result);
     }
   /* The release's exact results, stage by stage: the last preview was painted before
    * the release, so every result from then on is exact. */
   if (bench.phase == WAIT_FINAL)
     bench.exact_shown = TRUE;
   if (bench.measuring && bench.phase == WAIT_FINAL && g_getenv ("CREASE_BENCH_VERBOSE"))
-    print_timings ("exact", generation, result, -1);
+    print_timings ("exact", generation, result);
   if (bench.phase == WAIT_FIRST && settled (window))
     {
       bench.width = result->frame_width;
@@ -832,6 +846,14 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
       bench.phase = WAIT_FLIP_PRESS;
       g_timeout_add (FLIP_DELAY_MS, flip_press, NULL);
     }
+}
+
+/* Every reply that answers a request (a result, or a view's textures) tells it. */
+static void
+on_answered (GObject *window, GParamSpec *pspec, gpointer data)
+{
+  if (bench.measuring && poll_left > 0)
+    handed_over = figures ();
 }
 
 static void
@@ -906,6 +928,7 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   set_autosave_interval (0);
   g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), NULL);
   g_signal_connect (window, "notify::busy", G_CALLBACK (on_busy), NULL);
+  g_signal_connect (window, "notify::result-generation", G_CALLBACK (on_answered), NULL);
   g_signal_connect (window, "map", G_CALLBACK (on_map), NULL);
 }
 
