@@ -139,3 +139,7 @@ executable('mesh-seam', 'tools/mesh-seam.c', test_util, dependencies: crease_cor
 executable('drag-probe', 'tools/drag-probe.c', test_util, dependencies: crease_core,
   include_directories: test_inc,
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
+# Not a test: the DaWF solver's build and solve timed, direct and multigrid.
+executable('solve-probe', 'tools/solve-probe.c', dependencies: crease_core,
+  include_directories: [test_inc, include_directories('../src/core/method')],
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])

@@ -194,6 +194,61 @@ test_translated_frames (void)
   check_translated (small, 4000, 3000, huge);      /* 12 MP */
 }
 
+/* Aligned mode, DaWF alone: the boxes are the regions' with the rings their range reads,
+ * smaller than the frame, and the pasted result, CorD and λ are the whole frame's to the
+ * bit; also with a region on the frame's corner, where the box is clamped. */
+static CreaseResult *
+run_aligned (const CreaseInputs *in, CreaseRunFlags flags)
+{
+  g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
+  g_autoptr (GError) error = NULL;
+  CreaseResult *result = crease_pipeline_run (pipeline, in, CREASE_METHOD_DAWF, flags, NULL,
+                                              &error);
+
+  g_assert_no_error (error);
+  return result;
+}
+
+static void
+check_aligned_box (const CreaseInputs *in, int share)
+{
+  g_autoptr (CreaseResult) boxed = run_aligned (in, CREASE_RUN_EXACT);
+  g_autoptr (CreaseResult) whole = run_aligned (in, CREASE_RUN_WHOLE_FRAME);
+  g_autoptr (CreaseImage) a = crease_result_paste (boxed, boxed->dawf);
+  g_autoptr (CreaseImage) b = crease_result_paste (whole, whole->dawf);
+
+  g_test_message ("aligned box %d×%d at (%d, %d) in %d×%d", boxed->width, boxed->height,
+                  boxed->frame_x, boxed->frame_y, boxed->frame_width, boxed->frame_height);
+  g_assert_cmpint (whole->width, ==, whole->frame_width);
+  g_assert_cmpint ((gint64) boxed->width * boxed->height, <,
+                   (gint64) whole->width * whole->height / share);
+  g_assert_cmpmem (a->data, 3 * crease_image_n_pixels (a) * sizeof (float), b->data,
+                   3 * crease_image_n_pixels (b) * sizeof (float));
+  g_assert_cmpfloat (boxed->cord_dawf.overall, ==, whole->cord_dawf.overall);
+  g_assert_cmpmem (boxed->lambda, sizeof boxed->lambda, whole->lambda, sizeof whole->lambda);
+  g_assert_cmpmem (boxed->range.lo, sizeof boxed->range.lo, whole->range.lo,
+                   sizeof whole->range.lo);
+  g_assert_cmpmem (boxed->range.hi, sizeof boxed->range.hi, whole->range.hi,
+                   sizeof whole->range.hi);
+  g_assert_cmpmem (boxed->outside, sizeof boxed->outside, whole->outside,
+                   sizeof whole->outside);
+}
+
+static void
+test_aligned_region_box (void)
+{
+  CreaseInputs in;
+
+  load_pair (&in, FALSE);
+  for (int i = 0; i < 3; i++)
+    g_clear_pointer (&in.landmarks[i], crease_landmarks_free);
+  check_aligned_box (&in, 4);
+  for (int y = 0; y < 40; y++)
+    memset (in.labels->data + (gsize) y * in.labels->width, 6, 30);
+  check_aligned_box (&in, 1);
+  crease_inputs_clear (&in);
+}
+
 /* A face at the frame's edge: the box is clamped, the result is whole and pasted. */
 static void
 test_face_at_edge (void)
@@ -299,6 +354,7 @@ main (int argc, char **argv)
   g_test_add_func ("/facebox/matches-whole-frame", test_matches_whole_frame);
   g_test_add_func ("/facebox/translated-frames", test_translated_frames);
   g_test_add_func ("/facebox/face-at-edge", test_face_at_edge);
+  g_test_add_func ("/facebox/aligned-region-box", test_aligned_region_box);
   g_test_add_func ("/facebox/tiny-face", test_tiny_face);
   return g_test_run ();
 }

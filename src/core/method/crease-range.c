@@ -9,8 +9,8 @@
 #include "crease-range.h"
 #include "crease-labels.h"
 
-static void
-grow_box (const CreaseBox *box, int width, int height, CreaseBox *out)
+void
+crease_region_range_box (const CreaseBox *box, int width, int height, CreaseBox *out)
 {
   int w = box->x1 - box->x0 + 1, h = box->y1 - box->y0 + 1;
   int m = MAX (w, h);
@@ -58,7 +58,7 @@ crease_region_ranges_from (const CreaseLabels *labels, const float *tn,
 
       if (counts[r] == 0 || crease_box_empty (&boxes[r]))
         continue;
-      grow_box (&boxes[r], labels->width, labels->height, around);
+      crease_region_range_box (&boxes[r], labels->width, labels->height, around);
       ranges->present[r] = TRUE;
       ranges->count[r] = counts[r];
       if (last != NULL && kept.present[r] && same_box (&kept.around[r], around))

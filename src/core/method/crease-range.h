@@ -26,6 +26,8 @@ typedef struct {
 /* The range of @tn around every region of @labels: its P1 and P99 over the region's
  * bounding box grown by the box's larger side on each side (clamped to the grid). */
 void crease_region_ranges (const CreaseLabels *labels, const float *tn, CreaseRanges *ranges);
+/* That grown box of a region's bounding box @box, on a @width × @height grid. */
+void crease_region_range_box (const CreaseBox *box, int width, int height, CreaseBox *out);
 /* The same, measured again only for the regions whose box moved since @last, found on the
  * same @tn (nullable: all are measured). @last may be @ranges. */
 void crease_region_ranges_from (const CreaseLabels *labels, const float *tn,

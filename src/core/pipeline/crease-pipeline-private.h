@@ -58,6 +58,10 @@ struct _CreasePipeline {
   Stage local_stage[CREASE_N_ROLES];
   CreaseRect labels_bounds;                  /* of the painted pixels; width 0 when none */
   Stage labels_bounds_stage;
+  /* Aligned mode: the photos' part a run of DaWF alone reads (aligned_region_box). */
+  gboolean region_box_wanted;
+  CreaseRect region_box;
+  Stage region_box_stage;
   CreaseLabels *labels_local;               /* the region map inside the SE box */
   Stage labels_local_stage;
 

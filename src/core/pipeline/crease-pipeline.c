@@ -13,6 +13,7 @@
 #include "crease-facebox.h"
 #include "crease-parallel.h"
 #include "crease-pipeline-private.h"
+#include "crease-range.h"
 #include "crease-tent.h"
 #include "crease-transfer.h"
 
@@ -259,10 +260,58 @@ set_face_boxes (CreasePipeline *p)
                                                p->image[CREASE_ROLE_TN]->height));
 }
 
+/* In aligned mode DaWF reads the photos only on BM, next to it and on the boxes its range
+ * is measured on (crease_region_range_box(), which hold the next pixels): the union of
+ * those boxes gives the same result to the bit, at a cost that follows the regions, not
+ * the frame. ERI's and its rivals' blurs, the folds' filter and the dense alignment read
+ * farther; a preview's dab may paint past it. */
+static gboolean
+wants_region_box (const CreasePipeline *p, CreaseMethods methods, CreaseRunFlags flags)
+{
+  return p->aligned && p->labels != NULL
+         && !(flags & (CREASE_RUN_WHOLE_FRAME | CREASE_RUN_PREVIEW))
+         && !(methods & (CREASE_METHOD_ERI | CREASE_METHOD_VTC | CREASE_METHOD_MD))
+         && p->align_used == CREASE_ALIGN_OFF && p->detail_used != CREASE_DETAIL_FOLDS;
+}
+
+static CreaseRect
+aligned_region_box (CreasePipeline *p)
+{
+  guint64 keys[] = { p->input_labels.out };
+  int w = p->labels->width, h = p->labels->height;
+  CreaseBox boxes[CREASE_MAX_REGIONS], all = { w, h, -1, -1 };
+
+  if (!crease_stage_stale (&p->region_box_stage, keys, 1))
+    return p->region_box;
+  crease_labels_boxes (p->labels, boxes, NULL);
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    {
+      CreaseBox grown;
+
+      if (crease_box_empty (&boxes[r]))
+        continue;
+      crease_region_range_box (&boxes[r], w, h, &grown);
+      all = (CreaseBox) { MIN (all.x0, grown.x0), MIN (all.y0, grown.y0),
+                          MAX (all.x1, grown.x1), MAX (all.y1, grown.y1) };
+    }
+  p->region_box = crease_box_empty (&all)
+                  ? (CreaseRect) { 0, 0, w, h }
+                  : (CreaseRect) { all.x0, all.y0, all.x1 - all.x0 + 1, all.y1 - all.y0 + 1 };
+  crease_stage_produced (p, &p->region_box_stage);
+  return p->region_box;
+}
+
 static void
 run_boxes (CreasePipeline *p, CreaseRunFlags flags)
 {
-  if (p->aligned || (flags & CREASE_RUN_WHOLE_FRAME))
+  if (p->aligned && p->region_box_wanted)
+    {
+      CreaseRect box = aligned_region_box (p);
+
+      for (int i = 0; i < 3; i++)
+        set_box (p, i, box);
+    }
+  else if (p->aligned || (flags & CREASE_RUN_WHOLE_FRAME))
     set_whole_boxes (p);
   else
     set_face_boxes (p);
@@ -839,6 +888,7 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
   p->geometry = result->geometry = inputs->params.geometry;
   crease_pipeline_resolve_switches (p, &inputs->params, result);
   p->folds_bm_only = !(methods & (CREASE_METHOD_ERI | CREASE_METHOD_VTC | CREASE_METHOD_MD));
+  p->region_box_wanted = wants_region_box (p, methods, flags);
   if (!run_geometry (p, flags, result, cancellable, error))
     return NULL;
   result->width = p->box[CREASE_ROLE_TN].width;
