@@ -723,6 +723,48 @@ test_drag_dawf_only (void)
   crease_inputs_clear (&in);
 }
 
+/* A drag's warp RGB is written into the last image but one once no result holds it: a
+ * held warp stays as it was, and each one is a cold run's to the bit. */
+static void
+test_warp_rgb_reused (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  CreaseMethods shown = CREASE_METHOD_DAWF | CREASE_METHOD_WARP;
+  g_autoptr (CreaseResult) held = NULL;
+  g_autoptr (CreaseImage) held_copy = NULL;
+  const CreaseImage *storage;
+  CreaseInputs in;
+  CreasePoint *corner;
+
+  test_load_pair ("136", "002", FALSE, &in);
+  held = live_run (live, &in, shown, CREASE_RUN_EXACT);
+  held_copy = crease_image_copy (held->warp);
+  storage = held->warp;
+  corner = &in.landmarks[CREASE_ROLE_SE]->points[48];
+  for (int k = 0; k < 4; k++)
+    {
+      g_autoptr (CreasePipeline) fresh = crease_pipeline_new ();
+      g_autoptr (CreaseResult) moved = NULL;
+      g_autoptr (CreaseResult) cold = NULL;
+
+      corner->x += k % 2 ? -2.0 : 3.0;
+      corner->y += 1.0;
+      moved = live_run (live, &in, shown, CREASE_RUN_PREVIEW);
+      cold = live_run (fresh, &in, shown, CREASE_RUN_EXACT);
+      assert_same (moved->warp, cold->warp);
+      g_assert_cmpint (memcmp (moved->warp->data, held_copy->data,
+                               crease_image_n_pixels (held_copy) * 3 * sizeof (float)), !=, 0);
+      if (k < 2)
+        assert_same (held->warp, held_copy);
+      if (k == 1)
+        g_clear_pointer (&held, crease_result_free);
+      /* the image the first result held, the run after it let it go */
+      if (k == 2)
+        g_assert_true (moved->warp == storage);
+    }
+  crease_inputs_clear (&in);
+}
+
 /* The exact run of what the editor shows (DaWF) after @in's edits: its DaWF and CorD are a
  * cold run's to the bit, with D_folds filtered for BM only. Then the exact run of every
  * method filters the whole box for the same BM: the plane keeps its stamp, so DaWF is not
@@ -1011,6 +1053,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/labels-patched", test_labels_patched);
   g_test_add_func ("/live/regions-kept", test_regions_kept);
   g_test_add_func ("/live/drag-dawf-only", test_drag_dawf_only);
+  g_test_add_func ("/live/warp-rgb-reused", test_warp_rgb_reused);
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);
   g_test_add_func ("/live/release-shown-first", test_release_shown_first);
   g_test_add_func ("/live/cancel", test_cancel);

@@ -529,23 +529,42 @@ crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv)
   return crease_image_yuv_to_rgb_full (y, yuv, FALSE);
 }
 
+/* @y's plane 0 as Y; @y may be @yuv itself. */
+static void
+rgb_into (const CreaseImage *y, const CreaseImage *yuv, gboolean keep_chroma, CreaseImage *rgb)
+{
+  RgbJob job = { y, yuv, rgb, keep_chroma, FALSE };
+
+#ifdef RGB_AVX2
+  /* CREASE_FOLDS_LANES=4 keeps the scalar loop, so that the tests check both. */
+  job.avx2 = __builtin_cpu_supports ("avx2") && g_strcmp0 (g_getenv ("CREASE_FOLDS_LANES"), "4") != 0;
+#endif
+  crease_parallel_for (crease_parallel_chunks (crease_image_n_pixels (rgb)), rgb_job, &job);
+}
+
 CreaseImage *
 crease_image_yuv_to_rgb_full (const CreaseImage *y, const CreaseImage *yuv,
                               gboolean keep_chroma)
 {
-  RgbJob job;
+  CreaseImage *rgb;
 
   g_return_val_if_fail (y != NULL && y->channels == 1, NULL);
   g_return_val_if_fail (yuv != NULL && yuv->channels == 3, NULL);
   g_return_val_if_fail (y->width == yuv->width && y->height == yuv->height, NULL);
 
-  job = (RgbJob) { y, yuv, crease_image_new (y->width, y->height, 3), keep_chroma, FALSE };
-#ifdef RGB_AVX2
-  /* CREASE_FOLDS_LANES=4 keeps the scalar loop, so that the tests check both. */
-  job.avx2 = __builtin_cpu_supports ("avx2") && g_strcmp0 (g_getenv ("CREASE_FOLDS_LANES"), "4") != 0;
-#endif
-  crease_parallel_for (crease_parallel_chunks (crease_image_n_pixels (y)), rgb_job, &job);
-  return job.rgb;
+  rgb = crease_image_new (y->width, y->height, 3);
+  rgb_into (y, yuv, keep_chroma, rgb);
+  return rgb;
+}
+
+void
+crease_image_yuv_own_to_rgb_into (const CreaseImage *yuv, CreaseImage *rgb)
+{
+  g_return_if_fail (yuv != NULL && yuv->channels == 3);
+  g_return_if_fail (rgb != NULL && rgb->channels == 3);
+  g_return_if_fail (rgb->width == yuv->width && rgb->height == yuv->height);
+
+  rgb_into (yuv, yuv, FALSE, rgb);
 }
 
 void

@@ -189,6 +189,9 @@ CreaseImage *crease_image_luma (const CreaseImage *rgb);
 /* doc/algorithm.md §4: rebuilds RGB from @y (1 channel) and the U, V planes (channels 1, 2) of
  * @yuv, rounded to nearest and clamped to [0, 255]. Sizes must match. Returns (transfer full). */
 CreaseImage *crease_image_yuv_to_rgb (const CreaseImage *y, const CreaseImage *yuv);
+/* crease_image_yuv_to_rgb() of @yuv's own Y, written into @rgb (3 channels, the same size)
+ * whole: no new image and no copy of the Y plane. */
+void crease_image_yuv_own_to_rgb_into (const CreaseImage *yuv, CreaseImage *rgb);
 /* The same conversion written into @rgb at the @n_pixels linear pixel indices
  * @pixels only; elsewhere @rgb is left as it is. */
 void crease_image_yuv_to_rgb_at (const CreaseImage *y, const CreaseImage *yuv,

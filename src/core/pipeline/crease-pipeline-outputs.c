@@ -29,6 +29,37 @@ cords (CreasePipeline *p, const float *yte, CreaseCord *cord, CreaseCord *cord0,
                  NULL);
 }
 
+static gboolean
+unheld (const CreaseImage *image, const CreaseImage *like)
+{
+  return image && image->width == like->width && image->height == like->height
+         && g_atomic_ref_count_compare ((gatomicrefcount *) &image->ref_count, 1);
+}
+
+/* The warp's RGB, in whichever of the last two images no result holds: a drag changes the
+ * warp on every move, and a new 3-plane image each time cost its zeroing and page faults
+ * (13 MB at 1040 x 1040). */
+static void
+run_warp_rgb (CreasePipeline *p)
+{
+  const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
+  CreaseImage *rgb;
+
+  if (unheld (p->warp_rgb_spare, tn))
+    rgb = g_steal_pointer (&p->warp_rgb_spare);
+  else if (unheld (p->warp_rgb, tn))
+    rgb = g_steal_pointer (&p->warp_rgb);
+  else
+    rgb = crease_image_new (tn->width, tn->height, 3);
+  if (p->warp_rgb != NULL)
+    {
+      g_clear_pointer (&p->warp_rgb_spare, crease_image_unref);
+      p->warp_rgb_spare = g_steal_pointer (&p->warp_rgb);
+    }
+  crease_image_yuv_own_to_rgb_into (tn, rgb);
+  p->warp_rgb = rgb;
+}
+
 static void
 run_shared_outputs (CreasePipeline *p)
 {
@@ -39,10 +70,7 @@ run_shared_outputs (CreasePipeline *p)
 
   if (crease_stage_stale (&p->warp_rgb_stage, warp_keys, 1))
     {
-      g_autoptr (CreaseImage) tn_y = crease_image_new (tn->width, tn->height, 1);
-      memcpy (crease_image_plane (tn_y, 0), crease_image_plane (tn, 0), n * sizeof (float));
-      g_clear_pointer (&p->warp_rgb, crease_image_unref);
-      p->warp_rgb = crease_image_yuv_to_rgb (tn_y, tn);
+      run_warp_rgb (p);
       crease_stage_produced (p, &p->warp_rgb_stage);
     }
   if (crease_stage_stale (&p->d_src_stage, d_keys, 2))
@@ -85,13 +113,6 @@ crease_pipeline_out_buffers_free (CreaseOutBuffer buffers[2])
       g_clear_pointer (&buffers[b].bm, g_array_unref);
       g_clear_pointer (&buffers[b].ys, g_array_unref);
     }
-}
-
-static gboolean
-unheld (const CreaseImage *image, const CreaseImage *like)
-{
-  return image && image->width == like->width && image->height == like->height
-         && g_atomic_ref_count_compare ((gatomicrefcount *) &image->ref_count, 1);
 }
 
 /* A buffer of method @m that no result holds: the one not written last when it is free,

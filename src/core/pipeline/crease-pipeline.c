@@ -78,6 +78,7 @@ crease_pipeline_free (CreasePipeline *p)
   g_clear_pointer (&p->y_eri, crease_image_unref);
   crease_pipeline_rivals_free (p);
   g_clear_pointer (&p->warp_rgb, crease_image_unref);
+  g_clear_pointer (&p->warp_rgb_spare, crease_image_unref);
   g_clear_pointer (&p->d_src, crease_image_unref);
   for (int m = 0; m < 4; m++)
     {
