@@ -91,6 +91,9 @@ _crease_window_animation_init (CreaseWindow *self)
 {
   self->timeline = crease_timeline_new (GTK_BOX (self->timeline_box), timeline_inputs,
                                         timeline_show, timeline_moved, self);
+  /* The swap button of the template ends the row. */
+  gtk_box_reorder_child_after (GTK_BOX (self->timeline_box), self->swap_sources,
+                               gtk_widget_get_last_child (self->timeline_box));
 }
 
 void

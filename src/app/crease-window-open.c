@@ -40,6 +40,31 @@ load_labels_beside (CreaseWindow *self, const char *path)
     }
 }
 
+static void
+say (CreaseWindow *self, GString *errors, const char *text)
+{
+  if (errors)
+    g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", text);
+  else
+    crease_window_show_message (self, text, TRUE);
+}
+
+/* A sound photo opens even when the landmarks beside it are broken: without them, and
+ * said with what to do (after the photo went in, so that the run's own check, which
+ * knows less, does not take its place). */
+static void
+say_bad_pts (CreaseWindow *self, CreaseRole role, const GError *error, GString *errors)
+{
+  g_autofree char *text = g_strdup_printf (_("The %s photo is open without landmarks: the "
+                                             "landmark file beside it was not read (%s). "
+                                             "Detect them (Ctrl+D) or place them with three "
+                                             "clicks in its view; or correct that landmark file "
+                                             "and open the photo again."),
+                                           _(crease_role_name (role)), error->message);
+
+  say (self, errors, text);
+}
+
 /* Opens one photo and the landmarks beside it; on failure the document is untouched and
  * the reason goes to @errors (nullable: shown at once). */
 static gboolean
@@ -47,26 +72,20 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, g
 {
   g_autofree char *path = g_file_get_path (file);
   g_autoptr (GError) error = NULL;
+  g_autoptr (GError) pts_error = NULL;
   g_autoptr (CreaseImage) image = NULL;
   g_autoptr (CreaseLandmarks) landmarks = NULL;
-  gboolean bad_pts = FALSE;
 
   if (path == NULL)
     {
-      if (errors)
-        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", _("Only local files can be opened"));
-      else
-        crease_window_show_message (self, _("Only local files can be opened"), TRUE);
+      say (self, errors, _("Only local files can be opened"));
       return FALSE;
     }
   image = crease_image_load_rgb8 (path, &error);
   if (image != NULL)
-    {
-      landmarks = load_landmarks_beside (path, &error);
-      bad_pts = error != NULL;
-    }
+    landmarks = load_landmarks_beside (path, &pts_error);
   /* Said before the photo goes in, so that what its run reports (a size mismatch) wins. */
-  if (image != NULL && error == NULL)
+  if (image != NULL && pts_error == NULL)
     {
       if (landmarks == NULL)
         crease_window_show_message (self, _("No landmarks beside this photo: detect them (Ctrl+D) "
@@ -79,33 +98,23 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, g
     }
   /* The photo and the map beside it are one undo step. */
   crease_document_begin_group (self->doc);
-  if (image != NULL && error == NULL
+  if (image != NULL
       && crease_document_set_photo (self->doc, role, image, landmarks, path, &error)
       && role == CREASE_ROLE_SE && labels)
     load_labels_beside (self, path);
   crease_document_end_group (self->doc);
   if (error == NULL && image->warning != NULL)
-    {
-      if (errors)
-        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", image->warning);
-      else
-        crease_window_show_message (self, image->warning, TRUE);
-    }
+    say (self, errors, image->warning);
   if (error != NULL)
     {
-      /* The photo is sound: what to do is about the file beside it. */
-      g_autofree char *text = g_strdup_printf (bad_pts ? _("Could not open the %s photo: %s. "
-                                                           "Correct or delete that landmark "
-                                                           "file, then open the photo again.")
-                                                       : _("Could not open the %s photo: %s"),
+      g_autofree char *text = g_strdup_printf (_("Could not open the %s photo: %s"),
                                                _(crease_role_name (role)), error->message);
 
-      if (errors)
-        g_string_append_printf (errors, "%s%s", errors->len ? "\n" : "", text);
-      else
-        crease_window_show_message (self, text, TRUE);
+      say (self, errors, text);
       return FALSE;
     }
+  if (pts_error != NULL)
+    say_bad_pts (self, role, pts_error, errors);
   return TRUE;
 }
 
@@ -113,12 +122,18 @@ void
 crease_window_open_files (CreaseWindow *self, GFile **files, int n_files)
 {
   g_autoptr (GString) errors = g_string_new (NULL);
+  gboolean fresh = !crease_document_can_undo (self->doc) && !crease_document_can_redo (self->doc)
+                   && !_crease_window_is_modified (self);
 
   /* One failure does not stop the others; the reasons are shown together. */
   crease_document_begin_group (self->doc);
   for (int i = 0; i < n_files && i < 3; i++)
     open_photo (self, i, files[i], errors, TRUE);
   crease_document_end_group (self->doc);
+  /* Photos given to a new window are where the user starts, like the demo: nothing made
+   * yet to save or to ask about (Ctrl+Z still goes back to the start page). */
+  if (fresh)
+    _crease_window_mark_unchanged (self);
   if (errors->len > 0)
     crease_window_show_message (self, errors->str, TRUE);
 }
@@ -163,16 +178,7 @@ _crease_window_action_open_photo (GtkWidget *widget, const char *name, GVariant 
   gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
 }
 
-/* --- New project --- */
-
-static int
-compare_paths (gconstpointer a, gconstpointer b)
-{
-  g_autofree char *pa = g_file_get_path (*(GFile **) a);
-  g_autofree char *pb = g_file_get_path (*(GFile **) b);
-
-  return g_strcmp0 (pa, pb);
-}
+/* --- New project: one chooser per role, in order --- */
 
 /* The photos chosen for a new project replace the document: asked about first. */
 static void
@@ -182,9 +188,8 @@ new_from_chosen (CreaseWindow *self)
   g_autoptr (GString) errors = g_string_new (NULL);
   GSettings *settings = crease_window_get_settings (self);
   CreaseInputs empty;
-  guint maps = self->new_maps;
 
-  if (files == NULL)
+  if (files == NULL || files->len != 3)
     return;
   crease_inputs_init (&empty);
   if (settings)
@@ -193,23 +198,9 @@ new_from_chosen (CreaseWindow *self)
   _crease_window_hide_message (self);
   crease_window_load_inputs (self, &empty);
   crease_inputs_clear (&empty);
-
-  if (maps > 0)
-    g_string_append_printf (errors, g_dngettext (GETTEXT_PACKAGE,
-                                                 "%u region map (.labels.png) was left out: a new "
-                                                 "project starts without regions (Import Region "
-                                                 "Map in the main menu brings one in).",
-                                                 "%u region maps (.labels.png) were left out: a "
-                                                 "new project starts without regions (Import "
-                                                 "Region Map in the main menu brings one in).",
-                                                 maps), maps);
-  if (files->len > 3)
-    g_string_append_printf (errors, _("%s%u photos were chosen: the first three by name are "
-                                      "used, the others left out."), errors->len ? "\n" : "",
-                            files->len);
   /* A new project starts with no regions, even with a map beside the photo. */
   crease_document_begin_group (self->doc);
-  for (guint i = 0; i < files->len && i < 3; i++)
+  for (guint i = 0; i < 3; i++)
     open_photo (self, i, files->pdata[i], errors, FALSE);
   crease_document_end_group (self->doc);
   _crease_window_detect_missing (self);
@@ -217,38 +208,47 @@ new_from_chosen (CreaseWindow *self)
     crease_window_show_message (self, errors->str, TRUE);
 }
 
+static void ask_new_photo (CreaseWindow *self, GPtrArray *chosen);
+
+/* A region map (IMAGE.labels.png) is no photo: said, and the same role asked again. */
+static gboolean
+is_region_map (CreaseWindow *self, GFile *file)
+{
+  g_autofree char *name = g_file_get_basename (file);
+  g_autofree char *text = NULL;
+
+  if (name == NULL || !g_str_has_suffix (name, ".labels.png"))
+    return FALSE;
+  text = g_strdup_printf (_("%s is a region map, not a photo: choose a photo (a new project "
+                            "starts without regions; Import Region Map in the main menu "
+                            "brings one in)."), name);
+  crease_window_show_message (self, text, TRUE);
+  return TRUE;
+}
+
 static void
 on_new_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
 {
+  GPtrArray *chosen = g_object_get_data (G_OBJECT (dialog), "chosen");
+
   if (response == GTK_RESPONSE_ACCEPT)
     {
-      g_autoptr (GListModel) list = gtk_file_chooser_get_files (GTK_FILE_CHOOSER (dialog));
-      GPtrArray *files = g_ptr_array_new_with_free_func (g_object_unref);
-      guint maps = 0;
+      GFile *file = gtk_file_chooser_get_file (GTK_FILE_CHOOSER (dialog));
 
-      /* A region map beside a photo (IMAGE.labels.png) is no photo: left out, and said. */
-      for (guint i = 0; i < g_list_model_get_n_items (list); i++)
+      _crease_window_remember_folder (self, file);
+      if (is_region_map (self, file))
+        g_object_unref (file);
+      else
+        g_ptr_array_add (chosen, file);
+      /* Nothing is dropped before the three are chosen and the changes asked about. */
+      if (chosen->len < 3)
+        ask_new_photo (self, chosen);
+      else
         {
-          GFile *file = g_list_model_get_item (list, i);
-          g_autofree char *name = g_file_get_basename (file);
-
-          if (name != NULL && g_str_has_suffix (name, ".labels.png"))
-            {
-              maps++;
-              g_object_unref (file);
-            }
-          else
-            g_ptr_array_add (files, file);
+          g_clear_pointer (&self->new_files, g_ptr_array_unref);
+          self->new_files = g_ptr_array_ref (chosen);
+          _crease_window_confirm_discard (self, new_from_chosen);
         }
-      /* The chooser's order is its view's: by name, as the title says. */
-      g_ptr_array_sort (files, compare_paths);
-      if (files->len > 0)
-        _crease_window_remember_folder (self, files->pdata[0]);
-      g_clear_pointer (&self->new_files, g_ptr_array_unref);
-      self->new_files = files;
-      self->new_maps = maps;
-      /* Nothing is dropped before the photos are chosen and the changes asked about. */
-      _crease_window_confirm_discard (self, new_from_chosen);
     }
   gtk_native_dialog_destroy (dialog);
   g_object_unref (dialog);
@@ -265,22 +265,33 @@ image_filter (void)
   return filter;
 }
 
-void
-_crease_window_action_new_project (GtkWidget *widget, const char *name, GVariant *param)
+/* The chooser for the next role's photo after @chosen: each role is the user's own
+ * choice, never a file's name. */
+static void
+ask_new_photo (CreaseWindow *self, GPtrArray *chosen)
 {
-  CreaseWindow *self = CREASE_WINDOW (widget);
-  GtkFileChooserNative *chooser;
+  int role = chosen->len;
   g_autoptr (GtkFileFilter) filter = image_filter ();
+  g_autofree char *title = g_strdup_printf (_("New project, photo %d of 3: the %s photo"),
+                                            role + 1, _(crease_role_name (role)));
+  GtkFileChooserNative *chooser;
 
-  chooser = gtk_file_chooser_native_new (_("New project: choose the three photos (by name: "
-                                           "source neutral, source expression, target neutral)"),
-                                         GTK_WINDOW (self), GTK_FILE_CHOOSER_ACTION_OPEN,
+  chooser = gtk_file_chooser_native_new (title, GTK_WINDOW (self), GTK_FILE_CHOOSER_ACTION_OPEN,
                                          _("_Open"), _("_Cancel"));
-  gtk_file_chooser_set_select_multiple (GTK_FILE_CHOOSER (chooser), TRUE);
   gtk_file_chooser_add_filter (GTK_FILE_CHOOSER (chooser), filter);
+  g_object_set_data_full (G_OBJECT (chooser), "chosen", g_ptr_array_ref (chosen),
+                          (GDestroyNotify) g_ptr_array_unref);
   _crease_window_chooser_start (self, chooser);
   g_signal_connect (chooser, "response", G_CALLBACK (on_new_response), g_object_ref (self));
   gtk_native_dialog_show (GTK_NATIVE_DIALOG (chooser));
+}
+
+void
+_crease_window_action_new_project (GtkWidget *widget, const char *name, GVariant *param)
+{
+  g_autoptr (GPtrArray) chosen = g_ptr_array_new_with_free_func (g_object_unref);
+
+  ask_new_photo (CREASE_WINDOW (widget), chosen);
 }
 
 gboolean

@@ -77,7 +77,6 @@ struct _CreaseWindow {
   GtkWidget *start_page;          /* shown while no photo is open */
   GtkWidget *start_new;
   GPtrArray *new_files;           /* photos chosen for a new project, until it replaces this one */
-  guint new_maps;                 /* region maps left out of them */
   char *last_folder;              /* where the last chooser went: the next starts there */
   GtkWidget *timeline_box;        /* under the source expression */
   CreaseTimeline *timeline;
@@ -133,7 +132,7 @@ void _crease_window_regions_class_init (GtkWidgetClass *widget_class);
 /* Every chooser starts in the folder of the last file chosen. */
 void _crease_window_chooser_start (CreaseWindow *window, GtkFileChooserNative *chooser);
 void _crease_window_remember_folder (CreaseWindow *window, GFile *file);
-/* win.new-project: one chooser for the three photos; they replace the document once
+/* win.new-project: one chooser per photo, in role order; they replace the document once
  * its unsaved changes are asked about. */
 void _crease_window_action_new_project (GtkWidget *widget, const char *name, GVariant *param);
 /* Files dropped on an input view fill it and the views after it. */

@@ -69,6 +69,12 @@ mark_saved (CreaseWindow *self)
   _crease_window_update_title (self);
 }
 
+void
+_crease_window_mark_unchanged (CreaseWindow *self)
+{
+  mark_saved (self);
+}
+
 static void
 on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
 {
@@ -213,8 +219,8 @@ _crease_window_open_read_with (CreaseWindow *self, const char *path, CreaseProje
           crease_window_show_message (self, warnings->str, TRUE);
           st->problems = g_strdup (warnings->str);
         }
-      else
-        _crease_window_hide_message (self);
+      else if (self->message_kind != CREASE_MESSAGE_CHECK)
+        _crease_window_hide_message (self);   /* what the load's checks said stays */
     }
 }
 

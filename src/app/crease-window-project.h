@@ -48,6 +48,9 @@ void _crease_window_confirm_discard (CreaseWindow *window, void (*then) (CreaseW
 
 /* TRUE when the document changed since it was opened or saved. */
 gboolean _crease_window_is_modified (CreaseWindow *window);
+/* The document as it stands counts as unchanged (photos opened from the command line:
+ * nothing the user made yet). */
+void _crease_window_mark_unchanged (CreaseWindow *window);
 
 /* (nullable) The editor's settings; NULL when the schema is not installed (then the
  * defaults apply). */

@@ -49,7 +49,11 @@ action_brush_mode (GtkWidget *widget, const char *name, GVariant *param)
 static void
 action_dismiss (GtkWidget *widget, const char *name, GVariant *param)
 {
-  _crease_window_hide_message (CREASE_WINDOW (widget));
+  CreaseWindow *self = CREASE_WINDOW (widget);
+
+  /* Dismissed, as with its close button: not said again for the same repairs. */
+  crease_message_bar_hide (self->message_bar);
+  self->message_kind = CREASE_MESSAGE_OTHER;
 }
 
 static void
@@ -280,9 +284,13 @@ _crease_window_update_photo_views (CreaseWindow *self)
     crease_canvas_set_placeholder (self->canvas[CREASE_ROLE_TE],
                                    _("The result appears here once three photos are open"));
   _crease_window_show_roles (self);
-  gtk_widget_set_visible (self->start_page, crease_document_get_image (self->doc, 0) == NULL
-                          && crease_document_get_image (self->doc, 1) == NULL
-                          && crease_document_get_image (self->doc, 2) == NULL);
+  /* The start page replaces the views (and the timeline under one): nothing to see there. */
+  gboolean start = crease_document_get_image (self->doc, 0) == NULL
+                   && crease_document_get_image (self->doc, 1) == NULL
+                   && crease_document_get_image (self->doc, 2) == NULL;
+
+  gtk_widget_set_visible (self->start_page, start);
+  gtk_widget_set_visible (GTK_WIDGET (self->view_grid), !start);
 }
 
 void

@@ -30,9 +30,19 @@ const char *const _crease_window_view_names[CREASE_N_ROLES] = { "sn", "se", "tn"
 
 /* --- Messages --- */
 
+/* The repairs' message replaced or hidden by the window, not dismissed by the user, is
+ * said again with the next result that has them (an exact one after a refused preview). */
+static void
+forget_repairs_said (CreaseWindow *self)
+{
+  if (self->repairs_said && g_strcmp0 (crease_window_get_message (self), self->repairs_said) == 0)
+    g_clear_pointer (&self->repairs_said, g_free);
+}
+
 void
 crease_window_show_message (CreaseWindow *self, const char *message, gboolean error)
 {
+  forget_repairs_said (self);
   crease_message_bar_show (self->message_bar, message, error);
   self->message_kind = CREASE_MESSAGE_OTHER;
   /* Said again, the same words are news too. */
@@ -50,6 +60,7 @@ crease_window_get_message (CreaseWindow *self)
 void
 _crease_window_hide_message (CreaseWindow *self)
 {
+  forget_repairs_said (self);
   crease_message_bar_hide (self->message_bar);
   self->message_kind = CREASE_MESSAGE_OTHER;
 }
@@ -166,7 +177,16 @@ submit_run (CreaseWindow *self, CreaseMethods methods, CreaseRunFlags flags,
 
   /* A run still going answers a document that is no more: its result is not shown. */
   if (in->image[CREASE_ROLE_SN] == NULL || in->image[CREASE_ROLE_SE] == NULL
-      || in->image[CREASE_ROLE_TN] == NULL || !_crease_window_check_inputs (self, in))
+      || in->image[CREASE_ROLE_TN] == NULL)
+    {
+      /* What the checks said was about photos no longer open (an undo past them). */
+      hide_state_message (self, CREASE_MESSAGE_CHECK);
+      if (self->result != NULL || crease_result_view_get_stale (self->result_view) != NULL)
+        _crease_window_mark_stale (self, _("not all three photos are open"));
+      self->refused = self->submitted;
+      return;
+    }
+  if (!_crease_window_check_inputs (self, in))
     {
       self->refused = self->submitted;
       return;

@@ -447,10 +447,16 @@ write_state (CreaseWindow *window, Hook *hook)
   g_string_append_printf (s, "cord_dim=%d\n",
                           cord && gtk_widget_has_css_class (cord, "dim-label"));
   g_string_append_printf (s, "start_page=%d\n", start && gtk_widget_get_visible (start));
+  /* The four views on screen: the start page replaces them. */
+  g_string_append_printf (s, "views_mapped=%d\n",
+                          gtk_widget_get_mapped (find (w, by_id, "view_grid")));
   append_compare (s, w, doc);
   append_line (s, "title", gtk_window_get_title (GTK_WINDOW (window)));
   if (start && gtk_widget_get_visible (start))
-    append_bounds (s, "button.start_demo", find (start, by_action, "win.open-demo"), w);
+    {
+      append_bounds (s, "button.start_demo", find (start, by_action, "win.open-demo"), w);
+      append_bounds (s, "button.start_new", find (start, by_action, "win.new-project"), w);
+    }
   {
     GtkWidget *menu = find (w, by_id, "detect_menu");
     g_autofree char *label = g_strdup (menu ? gtk_menu_button_get_label (GTK_MENU_BUTTON (menu)) : "");

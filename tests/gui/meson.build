@@ -25,7 +25,8 @@ if have_gui
     args: [files('test-editor.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
-  # The session: the start page, the title in the header bar, New over a document,
+  # The session: the start page (alone, no views under it), New project's photos each in the
+  # role chosen for it, the swap button off the photo (a stroke where it was paints), the title in the header bar, New over a document,
   # Preferences under build-aux/run-demo (the build's own schema, none installed), the
   # message after undo and redo, the source photos given swapped, a project naming photos
   # outside its folder (the question, both answers), and the photo demo as `crease --demo`
@@ -33,7 +34,7 @@ if have_gui
   # swapped with one click before any run; Ctrl+Z past the photos while a stroke's run
   # goes, whose result is then not shown as current; a project's photos named in the
   # views' titles.
-  foreach case : ['start', 'title', 'unsaved', 'run-demo', 'status', 'swap', 'outside',
+  foreach case : ['start', 'new-roles', 'swap-off-photo', 'title', 'unsaved', 'run-demo', 'status', 'swap', 'outside',
                   'photo-demo', 'roles', 'undo-running', 'project-titles']
     test('editor-' + case, python3,
       args: [files('test-session.py'), case, test_editor,
@@ -58,9 +59,10 @@ if have_gui
   # What the editor says: the placement prompt during a detection (with dlib), the time
   # "after the edit" of a slow eraser stroke and of a slow landmark drag; nothing covering
   # anything (the fold hint, the zoom level, the message bar, the titles, Diff's colour bar);
-  # what to do with a broken .pts beside a photo.
+  # a sound photo opened without the broken .pts beside it, and what to do; the repairs
+  # said with the exact result after a refused preview.
   foreach case : (have_detect ? ['detect-prompt'] : []) + ['lag', 'lag-drag', 'overlaps',
-                                                           'bad-pts']
+                                                           'bad-pts', 'repair-message']
     test('editor-' + case, python3,
       args: [files('test-status.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

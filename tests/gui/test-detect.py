@@ -278,31 +278,29 @@ def window_geometry(name, timeout=10.0):
     raise SystemExit('no window named %r appeared' % name)
 
 
-def choose_all(folder):
-    """In the New project chooser (GTK's own): goes to @folder, selects its files with a
-    click on the first and Shift+End, and clicks Open (Return would take one file)."""
-    x, y, w, h = window_geometry('^New project')
-    time.sleep(1.0)
-    xdo('key', 'ctrl+l')
-    time.sleep(0.3)
-    xdo('type', '--delay', '20', folder + '/')
-    time.sleep(0.5)
-    xdo('key', 'Return')
-    time.sleep(1.0)
-    xdo('mousemove', x + 199, y + 81)
-    time.sleep(0.2)
-    xdo('click', 1)
-    time.sleep(0.3)
-    xdo('key', 'shift+End')
-    time.sleep(0.5)
-    xdo('mousemove', x + w - 40, y + h - 20)
-    time.sleep(0.2)
-    xdo('click', 1)
+def choose_all(editor, folder, steps):
+    """The New project choosers (GTK's own), one per role in order: each (step, name) of
+    @steps gives the chooser of that step its photo of @folder. A region map is said to
+    be no photo, and its step asked again."""
+    for step, name in steps:
+        window_geometry('^New project, photo %d of 3' % step)
+        time.sleep(1.0)
+        xdo('key', 'ctrl+l')
+        time.sleep(0.3)
+        xdo('type', '--delay', '20', os.path.join(folder, name))
+        time.sleep(0.5)
+        xdo('key', 'Return')
+        if name.endswith('.labels.png'):
+            s = wait_for(editor, 'the region map refused', lambda s: 'region map, not a photo'
+                         in s.get('message', ''))
+            log('a region map chosen as a photo: %r' % s['message'])
+            time.sleep(1.0)
 
 
 def new_project(exe, out, faces, detect):
-    """Ctrl+N over the demo; one chooser takes three real photos without .pts (and a
-    region map beside the expression that a new project must not take). The views fill,
+    """Ctrl+N over the demo; its choosers take three real photos without .pts, one per
+    role (and a region map, given for the expression, is said to be no photo and the
+    expression asked again). The views fill,
     the regions are empty, no run happens without landmarks; with dlib they are detected
     at once, and still no result until a region exists; Suggest + Accept gives one."""
     folder = os.path.join(out, 'new-photos')
@@ -320,7 +318,8 @@ def new_project(exe, out, faces, detect):
         key(editor, 'ctrl+n')
         time.sleep(1.0)
         screenshot(os.path.join(out, 'n0-start-page.png'))
-        choose_all(folder)
+        choose_all(editor, folder, [(1, '1-sn.jpg'), (2, '2-se.labels.png'), (2, '2-se.jpg'),
+                                    (3, '3-tn.jpg')])
         s = wait_for(editor, 'the three photos', lambda s: 'view.tn' in s
                      and numbers(s['transform.tn'])[0] < 0.5 and numbers(s['transform.sn'])[0] < 0.5)
         assert labels(s) == [0] * 8, 'a new project came with regions: %r' % labels(s)

@@ -6,7 +6,8 @@
 # Preferences in the editor that build-aux/run-demo starts.
 #
 # Usage: test-session.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
-# CASE: start, title, unsaved, run-demo (build-aux/run-demo and its Preferences),
+# CASE: start, new-roles (New project's roles as chosen), swap-off-photo (the swap button
+# not over the photo), title, unsaved, run-demo (build-aux/run-demo and its Preferences),
 # status (the message after undo and redo), swap (the source photos given swapped),
 # outside, photo-demo (`crease --demo` on the photos), undo-running (Ctrl+Z past the
 # photos during a stroke's run), project-titles (the photos' names in the views'
@@ -38,14 +39,18 @@ def start(exe, out):
         s = pr.wait_state(editor, lambda s: s.get('start_page') == '1', 'the start page')
         assert 'landmarks.sn' not in s, 'a first start opened a document'
         assert s['title'] == 'Crease', 'the start page is titled %r' % s['title']
+        # It replaces the views and the timeline, drawn over them before.
+        assert s['views_mapped'] == '0', 'the views are on screen under the start page'
         ed.screenshot(os.path.join(out, 's1-start.png'))
-        log('first start: start page shown, no document')
+        log('first start: start page shown alone, no document')
         x, y, w, h = ed.numbers(s['button.start_demo'])
         xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
         xdo('click', 1)
         s = pr.wait_state(editor, lambda s: s.get('start_page') == '0' and 'landmarks.se' in s,
                           'the demo from the start page')
         assert s['detect_menu'] == 'Detect', 'the detection menu is labelled %r' % s['detect_menu']
+        assert s['views_mapped'] == '1', 'the views did not come back with the demo'
+        ed.screenshot(os.path.join(out, 's2-demo.png'))
         log('the Demo button opened the demo; the menu reads %r' % s['detect_menu'])
         pr.quit_clean(editor)
     finally:
@@ -80,30 +85,82 @@ def title(exe, out):
         editor.close()
 
 
-def new_over(editor, photo):
-    """Ctrl+N, one photo typed into its chooser."""
+ROLE_NAMES = ('source neutral', 'source expression', 'target neutral')
+
+
+def choose_new(photos, out=None):
+    """The three choosers of New project, one per role in order, each given its photo;
+    returns their titles."""
+    titles = []
+    for i, photo in enumerate(photos):
+        window = pr.find_window('^New project, photo %d of 3' % (i + 1), 60)
+        titles.append(subprocess.run(['xdotool', 'getwindowname', window], capture_output=True,
+                                     text=True).stdout.strip())
+        time.sleep(1.0)
+        if out and i == 1:
+            ed.screenshot(os.path.join(out, 'n1-second-chooser.png'))
+        xdo('key', 'ctrl+l')
+        time.sleep(0.3)
+        xdo('type', '--delay', '20', photo)
+        time.sleep(0.5)
+        xdo('key', 'Return')
+    return titles
+
+
+def new_over(editor, photos):
+    """Ctrl+N, the three photos typed into their choosers."""
     focus_editor()
     xdo('key', 'ctrl+n')
-    pr.find_window('^New project', 60)
-    time.sleep(1.0)
-    xdo('key', 'ctrl+l')
-    time.sleep(0.3)
-    xdo('type', '--delay', '20', photo)
-    time.sleep(0.5)
-    xdo('key', 'Return')
+    choose_new(photos)
+
+
+def new_roles(exe, out):
+    """New project from the start page: each photo's role is the one it was chosen for,
+    whatever the file names' order (se.jpg sorts before sn.jpg; it used to become the
+    source neutral, unsaid). The choosers name the role they ask for."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    folder = os.path.join(out, 'roles-by-choice')
+    os.makedirs(folder, exist_ok=True)
+    photos = []
+    for role, name in (('sn', 'neutral/136'), ('se', 'smiling/136'), ('tn', 'neutral/002')):
+        for ext in ('.jpg', '.pts'):
+            shutil.copy(os.path.join(faces, name + ext), os.path.join(folder, role + ext))
+        photos.append(os.path.join(folder, role + '.jpg'))
+    editor = ed.Editor(exe, out, env=ENV)
+    try:
+        s = pr.wait_state(editor, lambda s: s.get('start_page') == '1', 'the start page')
+        x, y, w, h = ed.numbers(s['button.start_new'])
+        xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
+        xdo('click', 1)
+        titles = choose_new(photos, out)
+        log('the choosers: %r' % titles)
+        for i, t in enumerate(titles):
+            assert ROLE_NAMES[i] in t, 'chooser %d does not name its role: %r' % (i + 1, t)
+        s = pr.wait_state(editor, lambda s: 'landmarks.tn' in s and 'box.title.tn' in s,
+                          'the three photos')
+        time.sleep(1.0)
+        s = read_state(editor.state_path)
+        ed.screenshot(os.path.join(out, 'n2-new-roles.png'))
+        got = {v: s.get('title.' + v) for v in ('sn', 'se', 'tn')}
+        log('the views\' titles: %r' % got)
+        assert got == {'sn': 'Source neutral · sn.jpg', 'se': 'Source expression · se.jpg',
+                       'tn': 'Target neutral · tn.jpg'}, got
+        assert 'swapped' not in s['message'], s['message']
+    finally:
+        editor.close()
 
 
 def unsaved(exe, out):
     """Ctrl+N cancelled in its chooser keeps the document; over unsaved changes it asks
     (save, discard, cancel) once the photos are chosen, and Cancel keeps them; Discard
     replaces the document by the photos chosen."""
-    photo = pr.faces()[0]
+    photos = pr.faces()
     editor = ed.Editor(exe, out, ['--demo'], env=ENV)
     try:
         before = read_state(editor.state_path)
         focus_editor()
         xdo('key', 'ctrl+n')
-        pr.find_window('^New project', 60)
+        pr.find_window('^New project, photo 1 of 3', 60)
         time.sleep(1.0)
         xdo('key', 'Escape')
         time.sleep(1.5)
@@ -114,7 +171,7 @@ def unsaved(exe, out):
 
         pr.drag_chin(editor)
         changed = pr.wait_state(editor, lambda s: s.get('title', '').startswith('• '), 'the mark')
-        new_over(editor, photo)
+        new_over(editor, photos)
         question = pr.find_window('^Unsaved changes$', 30)
         ed.screenshot(os.path.join(out, 'u1-question.png'))
         xdo('windowfocus', '--sync', question)
@@ -126,13 +183,13 @@ def unsaved(exe, out):
         assert s.get('title') == changed.get('title'), s.get('title')
         log('Ctrl+N over unsaved changes asked; Cancel kept them (%r)' % s['title'])
 
-        new_over(editor, photo)
+        new_over(editor, photos)
         question = pr.find_window('^Unsaved changes$', 30)
         xdo('windowfocus', '--sync', question)
         xdo('key', 'alt+d')
-        s = pr.wait_state(editor, lambda s: 'landmarks.se' not in s and
-                          s.get('labels') == '0,0,0,0,0,0,0,0', 'the new project')
-        log('Discard: a new project from %s, title %r' % (os.path.basename(photo), s['title']))
+        s = pr.wait_state(editor, lambda s: s.get('title.tn') == 'Target neutral · 002.jpg'
+                          and s.get('labels') == '0,0,0,0,0,0,0,0', 'the new project')
+        log('Discard: a new project, title %r' % s['title'])
     finally:
         editor.close()
 
@@ -187,6 +244,8 @@ def status(exe, out):
     try:
         said = ed.wait_message(editor, ['no result yet', 'paint'])
         log('unpainted: %r' % said)
+        # Photos from the command line are where the user starts: nothing made yet.
+        assert editor.state['title'] == 'Unsaved document — Crease', editor.state['title']
         e42, e45 = editor.landmark('se', 42), editor.landmark('se', 45)
         cx, cy = 2 * e45[0] - e42[0], e45[1]
         sx, sy = editor.screen('se', cx, cy)
@@ -198,6 +257,7 @@ def status(exe, out):
         s = pr.wait_state(editor, lambda s: s.get('busy') == '0' and 'result.repairs' in s
                           and s.get('labels', '').split(',')[0] != '0', 'the painted result')
         assert 'no result yet' not in s['message'].lower(), 'after a result: %r' % s['message']
+        assert s['title'] == '• Unsaved document — Crease', 'after a stroke: %r' % s['title']
         xdo('key', 'ctrl+z')
         s = pr.wait_state(editor, lambda s: 'no result yet' in s.get('message', '').lower(),
                           'the words after Ctrl+Z')
@@ -443,6 +503,54 @@ def roles(exe, out):
         editor.close()
 
 
+def paired_photos(out, folder_name):
+    """Copies of 136 -> 002 with their landmarks, as sn.jpg, se.jpg and tn.jpg."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    folder = os.path.join(out, folder_name)
+    os.makedirs(folder, exist_ok=True)
+    photos = []
+    for role, name in (('sn', 'neutral/136'), ('se', 'smiling/136'), ('tn', 'neutral/002')):
+        for ext in ('.jpg', '.pts'):
+            shutil.copy(os.path.join(faces, name + ext), os.path.join(folder, role + ext))
+        photos.append(os.path.join(folder, role + '.jpg'))
+    return photos
+
+
+def swap_off_photo(exe, out):
+    """The swap button is not on the source expression's view: a brush stroke that starts
+    where it was drawn (the view's top right, under its title row) paints, and the roles
+    stay as they were (the button took the press, and on release swapped the photos)."""
+    editor = ed.Editor(exe, out, paired_photos(out, 'swap-off'), env=ENV)
+    try:
+        ed.wait_message(editor, ['no result yet', 'paint'])
+        time.sleep(1.0)   # the message bar has slid in, the titles below it
+        focus_editor()
+        xdo('key', 'shift')
+        time.sleep(0.8)
+        s = read_state(editor.state_path)
+        button, view = ed.numbers(s['button.swap_sources']), ed.numbers(s['view.se'])
+        title = ed.numbers(s['box.title.se'])
+        log('swap button %r, source expression view %r' % (button, view))
+        w = min(button[0] + button[2], view[0] + view[2]) - max(button[0], view[0])
+        h = min(button[1] + button[3], view[1] + view[3]) - max(button[1], view[1])
+        assert w <= 0 or h <= 0, 'the swap button %r lies on the photo %r' % (button, view)
+        # Where the button was: 44 px from the view's right, 28 px below its title's top.
+        x0, y = view[0] + view[2] - 44 - 60, title[1] + 28 + 15
+        xdo('mousemove', round(editor.origin[0] + x0), round(editor.origin[1] + y))
+        time.sleep(0.2)
+        xdo('key', 'b')
+        time.sleep(0.3)
+        ed.drag([(editor.origin[0] + x0 - d, editor.origin[1] + y) for d in (0, 30, 60, 90, 120)])
+        s = pr.wait_state(editor, lambda s: s.get('labels', '').split(',')[0] != '0',
+                          'the stroke painted')
+        ed.screenshot(os.path.join(out, 'w2-stroke.png'))
+        log('a stroke from where the button was: labels %r, titles %r, %r'
+            % (s['labels'], s['title.sn'], s['title.se']))
+        assert 'sn.jpg' in s['title.sn'] and 'se.jpg' in s['title.se'], 'the photos were swapped'
+    finally:
+        editor.close()
+
+
 def doubled_photos(out):
     """The status case's three photos at twice their size (the landmarks too), so that an
     exact run takes long enough for an edit to come while it goes."""
@@ -489,10 +597,17 @@ def undo_running(exe, out):
                           'the undo back to no photos, answered')
         time.sleep(3.0)
         s = read_state(editor.state_path)
-        empty = ed.screenshot(os.path.join(out, 'r1-undone.png'))
+        ed.screenshot(os.path.join(out, 'r1-undone.png'))
         log('no photos: stale %r, %r, CorD %r' % (s['stale'], s['updated'], s['cord_label']))
         assert s['stale'] != '' and not s['updated'].startswith('Updated'), \
             'a result is shown as current with no photos open: %r' % s['updated']
+        # The start page replaces the views: no result view to show an old result in, no
+        # view to keep the undone stroke drawn on.
+        assert s['views_mapped'] == '0', 'the views are on screen with no photos open'
+        # Nothing left to paint on: the words asking for it went with the photos.
+        assert 'paint' not in s['message'], 'with no photos open: %r' % s['message']
+        assert 'photos' in s['stale'], 'out of date for another reason: %r' % s['stale']
+
         generation = int(s['generation'])
         for _ in range(6):
             xdo('key', 'ctrl+shift+z')
@@ -500,18 +615,15 @@ def undo_running(exe, out):
         s = pr.wait_state(editor, lambda s: s.get('busy') == '0' and s.get('stale') == '' and
                           int(s.get('generation', '0')) > generation, 'the result after redo')
         time.sleep(1.0)
-        current = ed.screenshot(os.path.join(out, 'r2-redone.png'))
-        b0 = ed.mean_brightness(empty, editor, 'te')
-        b1 = ed.mean_brightness(current, editor, 'te')
-        log('result view brightness %.1f with no photos, %.1f after redo' % (b0, b1))
-        assert b0 < 0.7 * b1, 'the result view is as bright with no photos as with a result'
+        ed.screenshot(os.path.join(out, 'r2-redone.png'))
+        assert read_state(editor.state_path)['views_mapped'] == '1', 'no views after redo'
     finally:
         editor.close()
 
 def project_titles(exe, out):
     """A project opened with Ctrl+O over the demo names each photo in its view's title, as
     photos opened one by one do ("Source neutral · sn.jpg"); the titles said the role
-    alone."""
+    alone. It has no regions: the window says to paint them (it said nothing)."""
     faces = os.environ.get('CREASE_FACES_DIR', '')
     folder = os.path.join(out, 'titled-project')
     os.makedirs(folder, exist_ok=True)
@@ -547,6 +659,9 @@ def project_titles(exe, out):
         got = {v: s.get('title.' + v) for v in want}
         log('the views\' titles: %r' % got)
         assert got == want, got
+        # No regions in it: the next step is said, as for new photos.
+        said = ed.wait_message(editor, ['no result yet', 'paint'])
+        log('a project without regions: %r' % said)
         # The title drawn is as wide as the file name makes it: more than the role alone.
         width = ed.numbers(s['box.title.sn'])[2]
         assert width > 140, 'the source neutral title is %.0f px wide' % width
@@ -554,7 +669,7 @@ def project_titles(exe, out):
         editor.close()
 
 
-CASES = {'roles': roles, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
+CASES = {'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
          'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
          'undo-running': undo_running, 'project-titles': project_titles}
 

@@ -5,7 +5,8 @@
 # stroke's last input, and the first result timed "after opening the photos".
 #
 # Usage: test-status.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
-# CASE: detect-prompt (needs a build with dlib), lag, lag-drag, overlaps, bad-pts. Reuses
+# CASE: detect-prompt (needs a build with dlib), lag, lag-drag, overlaps, bad-pts,
+# repair-message. Reuses
 # the helpers of test-editor.py and test-project.py.
 
 import os
@@ -207,9 +208,11 @@ def open_target(editor, path):
 
 
 def bad_pts(exe, out):
-    """A target photo whose .pts beside it holds a NaN: the message names the file, the
-    line and the point, and says what to do (correct or delete the file, open the photo
-    again); done, the photo opens without landmarks."""
+    """A target photo whose .pts beside it holds a NaN: the photo opens, without
+    landmarks; the message names the file, the line and the point, and says what to do
+    (detect them, place them, or correct the file); the demo's other photos and landmarks
+    stay, and Ctrl+Z brings its target back. With the .pts deleted, the photo opens as
+    well. (The photo was refused.)"""
     faces = os.environ.get('CREASE_FACES_DIR', '')
     folder = os.path.join(out, 'nan')
     os.makedirs(folder, exist_ok=True)
@@ -223,14 +226,27 @@ def bad_pts(exe, out):
         f.write('\n'.join(lines) + '\n')
     editor = ed.Editor(exe, out, ['--demo'], env=ENV)
     try:
+        demo = dict(editor.state)
         open_target(editor, photo)
+        s = pr.wait_state(editor, lambda s: s.get('title.tn') == 'Target neutral · tn.jpg',
+                          'the photo opened')
         said = ed.wait_message(editor, ['tn.pts', 'landmark 30'])
-        ed.screenshot(os.path.join(out, 'n1-nan.png'))
-        log('a NaN in the .pts: %r' % said)
-        assert 'Correct or delete that landmark file' in said, said
+        time.sleep(1.0)
         s = read_state(editor.state_path)
+        ed.screenshot(os.path.join(out, 'n1-nan.png'))
+        log('a NaN in the .pts: %r' % s['message'])
+        assert s['message'] == said, 'the message was replaced: %r' % s['message']
+        for words in ('open without landmarks', 'Detect them (Ctrl+D)', 'three clicks',
+                      'correct that landmark file'):
+            assert words in said, 'the message does not say %r: %r' % (words, said)
         assert 'box.message_bar' in s, 'the message bar is not on screen'
-        assert s['title.tn'] == 'Target neutral', s['title.tn']
+        assert 'landmarks.tn' not in s, 'landmarks were read from the broken file'
+        for key in ('landmarks.sn', 'landmarks.se', 'title.sn', 'title.se', 'labels'):
+            assert s.get(key) == demo.get(key), '%s changed: %r' % (key, s.get(key))
+        xdo('key', 'ctrl+z')
+        s = pr.wait_state(editor, lambda s: s.get('landmarks.tn') == demo['landmarks.tn'],
+                          'the demo\'s target back after Ctrl+Z')
+        log('Ctrl+Z: the demo\'s target is back, %r' % s['title.tn'])
         os.unlink(pts)
         open_target(editor, photo)
         s = pr.wait_state(editor, lambda s: s.get('title.tn') == 'Target neutral · tn.jpg',
@@ -241,8 +257,51 @@ def bad_pts(exe, out):
         editor.close()
 
 
+def repair_message(exe, out):
+    """The drawn demo's mouth corner (target 48) dragged past 60 until repaired, on into a
+    fold (refused), and back where it was repaired, then released: the repairs' message
+    is on screen with the exact result (it went with the refusal, and an answer with the
+    same repairs as said before did not say them again)."""
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        corner, inner = editor.landmark('tn', 48), editor.landmark('tn', 60)
+        length = ((inner[0] - corner[0]) ** 2 + (inner[1] - corner[1]) ** 2) ** 0.5
+
+        def past(px):
+            return [round(v) for v in editor.screen(
+                'tn', inner[0] + (inner[0] - corner[0]) / length * px,
+                inner[1] + (inner[1] - corner[1]) / length * px)]
+
+        xdo('mousemove', *[round(v) for v in editor.screen('tn', *corner)])
+        time.sleep(0.3)
+        xdo('mousedown', 1)
+        said = []
+        for px in (10, 20, 60, 20):
+            before = int(read_state(editor.state_path)['generation'])
+            xdo('mousemove', *past(px))
+            s = pr.wait_state(editor, lambda s: s.get('busy') == '0'
+                              and int(s.get('generation', '0')) > before,
+                              'the preview at %d px' % px, 60)
+            time.sleep(0.3)
+            said.append((px, read_state(editor.state_path)['message']))
+        xdo('mouseup', 1)
+        log('while held: %r' % [(px, m[:40]) for px, m in said])
+        assert 'repaired' in said[1][1].lower(), 'not repaired at 20 px: %r' % said
+        assert 'folds' in said[2][1], 'no fold at 60 px: %r' % said
+        s = pr.wait_state(editor, lambda s: s.get('busy') == '0' and s.get('stale') == '',
+                          'the exact result', 60)
+        time.sleep(1.5)
+        s = read_state(editor.state_path)
+        ed.screenshot(os.path.join(out, 'm1-repaired.png'))
+        log('after release: repairs %r; message %r' % (s['result.repairs'], s['message']))
+        assert 'repaired' in s['message'].lower(), 'the repairs are not said: %r' % s['message']
+    finally:
+        editor.close()
+
+
 CASES = {'overlaps': no_overlaps, 'detect-prompt': detect_prompt, 'lag': lag,
-         'lag-drag': lambda exe, out: lag(exe, out, True), 'bad-pts': bad_pts}
+         'lag-drag': lambda exe, out: lag(exe, out, True), 'bad-pts': bad_pts,
+         'repair-message': repair_message}
 
 
 def main():
