@@ -127,6 +127,37 @@ apply_mouth (CreaseWindow *self)
   update_mouth_overlay (self);
 }
 
+static gboolean
+figures_idle (gpointer data)
+{
+  CreaseWindow *self = data;
+
+  self->figures_source = 0;
+  crease_side_panel_show_result (self->side_panel, self->result, self->figures_ms,
+                                 self->figures_opened, self->figures_reduction);
+  return G_SOURCE_REMOVE;
+}
+
+/* A preview's figures (CorD, λ, when it came) follow its picture, after the frame that
+ * paints it: a label changed makes GTK measure the whole window again, which GDK's X11
+ * backend does in the same main-loop iteration, with round trips to the X server (under
+ * load they took most of a hand-over). A preview that came since shows its own instead.
+ * An exact result's figures come with it: what they say is final. */
+static void
+show_figures (CreaseWindow *self, gboolean preview, double ms, gboolean opened, int reduction)
+{
+  self->figures_ms = ms;
+  self->figures_opened = opened;
+  self->figures_reduction = reduction;
+  if (preview && self->figures_source == 0)
+    self->figures_source = g_idle_add_full (GDK_PRIORITY_REDRAW + 10, figures_idle, self, NULL);
+  if (!preview)
+    {
+      g_clear_handle_id (&self->figures_source, g_source_remove);
+      figures_idle (self);
+    }
+}
+
 /* The result view and the figures stop claiming to match the document (@reason nullable:
  * they match again). Without a picture, the view says the reason instead. */
 void
@@ -134,6 +165,12 @@ _crease_window_mark_stale (CreaseWindow *self, const char *reason)
 {
   gboolean changed = g_strcmp0 (crease_result_view_get_stale (self->result_view), reason) != 0;
 
+  /* Figures still to come are of the result now out of date: before it is marked so. */
+  if (reason != NULL && self->figures_source != 0)
+    {
+      g_clear_handle_id (&self->figures_source, g_source_remove);
+      figures_idle (self);
+    }
   crease_result_view_set_stale (self->result_view, reason);
   if (changed)
     g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_STALE]);
@@ -349,11 +386,11 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
                          (GDestroyNotify) crease_result_free);
   self->result = g_steal_pointer (&reply->result);
   /* The rest of a release is timed from the release, as the edit it answers. */
-  crease_side_panel_show_result (self->side_panel, self->result,
-                                 (reply->finished_us - (reply->generation == self->rest_generation
-                                                        ? self->rest_since_us
-                                                        : reply->submitted_us)) / 1000.0,
-                                 reply->generation == self->opened, reply->reduction);
+  show_figures (self, (reply->flags & CREASE_RUN_PREVIEW) != 0,
+                (reply->finished_us - (reply->generation == self->rest_generation
+                                       ? self->rest_since_us
+                                       : reply->submitted_us)) / 1000.0,
+                reply->generation == self->opened, reply->reduction);
   _crease_window_show_repairs (self, reply->reduction);
   /* Before it is answered, so that the window is not idle in between. */
   if (self->rest_after != 0 && reply->generation == self->rest_after
@@ -419,7 +456,7 @@ crease_window_load_inputs (CreaseWindow *self, const CreaseInputs *inputs)
   crease_result_view_clear (self->result_view);
   update_mouth_overlay (self);
   g_clear_pointer (&self->result, crease_result_free);
-  crease_side_panel_show_result (self->side_panel, NULL, 0, FALSE, 1);
+  show_figures (self, FALSE, 0, FALSE, 1);
   _crease_window_show_repairs (self, 1);
   crease_document_load (self->doc, inputs);
 }
@@ -583,6 +620,7 @@ crease_window_dispose (GObject *object)
   /* The worker first: it joins its thread and drops an undelivered reply. Then the
    * widgets, which hold the tools, then the tools. */
   g_clear_pointer (&self->worker, crease_worker_free);
+  g_clear_handle_id (&self->figures_source, g_source_remove);
   _crease_window_sequence_dispose (self);
   _crease_window_animation_dispose (self);
   _crease_window_detect_dispose (self);
