@@ -16,12 +16,13 @@
 #include "crease-multigrid.h"
 #include "crease-parallel.h"
 
-/* Components above this many unknowns use multigrid-preconditioned CG. Measured on
- * discs: at 20 000 unknowns CHOLMOD takes ~58 ms to factorise and 2.5 ms to re-solve,
- * multigrid 10 ms and 7 ms; at 300 000, ~1 s and 60 ms against 0.1 s and 0.1 s. The
- * limit bounds the delay of a brush stroke while keeping re-solves (landmark drags) on
- * the faster path for the usual few-thousand-pixel regions. */
-#define DIRECT_LIMIT_DEFAULT 25000
+/* Components above this many unknowns use multigrid-preconditioned CG, cold runs too.
+ * Measured cold, build and one solve (process CPU ms, discs, tests/tools/solve-probe):
+ * 317 unknowns multigrid 0.14, CHOLMOD 0.12; 709: 0.31 and 0.60; 1961: 0.95 and 2.9;
+ * 6361: 2.7 and 14.7; 20 081: 8.4 and 69. CHOLMOD re-solves a kept factor 3-4 times
+ * faster (0.03 against 0.11 ms at 709 unknowns, 1.4 against 3.7 at 20 081), but its
+ * factorisation costs 20-50 re-solves, and an edit to a component builds it again. */
+#define DIRECT_LIMIT_DEFAULT 500
 /* Relative residual of the CG solve: agrees with CHOLMOD to < 2e-4 grey levels in the
  * tests (they require < 0.01). */
 #define CG_TOLERANCE 1e-7

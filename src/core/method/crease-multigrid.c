@@ -9,8 +9,10 @@
 #include <string.h>
 #include <suitesparse/cholmod.h>
 
-/* Grids at or below this many unknowns are solved directly. */
-#define COARSEST_MAX 2000
+/* Grids at or below this many unknowns are solved directly. At 2000 the coarsest factor
+ * was most of a cold build of a few-thousand-pixel region (6361 unknowns: 7.4 ms CPU
+ * against 1.5 at 250), for the same iterations. */
+#define COARSEST_MAX 250
 #define MAX_LEVELS 16
 /* Gauss-Seidel sweeps before and after the coarse correction. */
 #define SMOOTH_STEPS 1
@@ -652,6 +654,14 @@ pcg (CreaseMultigrid *mg, const double *b, double *x, gboolean warm,
       b_norm += b[j] * b[j];
     }
   b_norm = sqrt (b_norm);
+  /* CG would stop at once with x = 0; a factor's solve spreads the value that is not
+   * finite, and the pipeline refuses the result: the same here. */
+  if (!isfinite (b_norm))
+    {
+      for (int j = 0; j < mg->n; j++)
+        x[j] = NAN;
+      return 0;
+    }
   if (warm)
     apply_dot (l0, mg->sol, mg->prod);
   for (int j = 0; j < mg->n; j++)

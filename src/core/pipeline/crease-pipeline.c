@@ -275,6 +275,8 @@ wants_region_box (const CreasePipeline *p, CreaseMethods methods, CreaseRunFlags
          && p->align_used == CREASE_ALIGN_OFF && p->detail_used != CREASE_DETAIL_FOLDS;
 }
 
+#define REGION_BOX_ALIGN 64
+
 static CreaseRect
 aligned_region_box (CreasePipeline *p)
 {
@@ -295,6 +297,10 @@ aligned_region_box (CreasePipeline *p)
       all = (CreaseBox) { MIN (all.x0, grown.x0), MIN (all.y0, grown.y0),
                           MAX (all.x1, grown.x1), MAX (all.y1, grown.y1) };
     }
+  /* Multigrid coarsens on even grid coordinates, at each level: from a multiple of
+   * 2^6 its grids are the frame's for components up to about a million unknowns. */
+  all.x0 &= ~(REGION_BOX_ALIGN - 1);
+  all.y0 &= ~(REGION_BOX_ALIGN - 1);
   p->region_box = crease_box_empty (&all)
                   ? (CreaseRect) { 0, 0, w, h }
                   : (CreaseRect) { all.x0, all.y0, all.x1 - all.x0 + 1, all.y1 - all.y0 + 1 };
@@ -735,9 +741,11 @@ crease_pipeline_set_folds_params (CreasePipeline *p, const CreaseFoldsParams *pa
  * faster than a new factorisation (the release after a drag, whose BM moved: 40-55 ms
  * against 100-150 ms for 136 -> 002's 45 000 unknowns), though a re-solve of the same BM
  * (d0, λ, a drag's previews) then takes 14-19 ms, not CHOLMOD's 1.5-7. A first run
- * factorises as before. Only previews start from the last solution: the stop is relative
- * to ‖b‖, and on a large component a warm start that meets it can still be a grey level
- * from a cold one, so an exact run solves from 0, as a cold run does. */
+ * builds each component as crease_dawf_solver_new() chooses: multigrid above a few
+ * hundred unknowns, where its cold build and solve beat a factorisation. Only previews
+ * start from the last solution: the stop is relative to ‖b‖, and on a large component a
+ * warm start that meets it can still be a grey level from a cold one, so an exact run
+ * solves from 0, as a cold run does. */
 static gboolean
 run_solver (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result, GError **error)
 {
