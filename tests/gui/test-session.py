@@ -534,6 +534,10 @@ def swap_off_photo(exe, out):
         w = min(button[0] + button[2], view[0] + view[2]) - max(button[0], view[0])
         h = min(button[1] + button[3], view[1] + view[3]) - max(button[1], view[1])
         assert w <= 0 or h <= 0, 'the swap button %r lies on the photo %r' % (button, view)
+        # The row's free width is the slider's: long enough to scrub 48 frames.
+        scale = ed.numbers(s['scale.timeline'])
+        log('window %sx%s, timeline slider %r' % (s['window_width'], s['window_height'], scale))
+        assert scale[2] >= 150, 'the frame slider %r is too short to scrub' % (scale,)
         # Where the button was: 44 px from the view's right, 28 px below its title's top.
         x0, y = view[0] + view[2] - 44 - 60, title[1] + 28 + 15
         xdo('mousemove', round(editor.origin[0] + x0), round(editor.origin[1] + y))
