@@ -143,3 +143,7 @@ executable('drag-probe', 'tools/drag-probe.c', test_util, dependencies: crease_c
 executable('solve-probe', 'tools/solve-probe.c', dependencies: crease_core,
   include_directories: [test_inc, include_directories('../src/core/method')],
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
+# Not a test: a built-in demo saved as files and a project (tests/tools/demo-save.c).
+executable('demo-save', 'tools/demo-save.c', dependencies: crease_core,
+  include_directories: test_inc,
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])
