@@ -149,7 +149,8 @@ show_range_warning (CreaseSidePanel *self, const CreaseResult *result)
           g_string_append_c (s, '\n');
         g_string_append_printf (s, _("⚠ Region %d leaves the target's own range of light "
                                      "(%.1f %% of it darker or lighter than the target "
-                                     "around it): lower its λ"),
+                                     "around it): repaint it off hair and background, "
+                                     "or lower its λ"),
                                 r, 100.0 * result->outside[r]);
       }
   gtk_label_set_text (self->range_warning, s->str);

@@ -126,35 +126,81 @@ test_photos (void)
   g_assert_cmpfloat (by_hand->outside[1], ==, by_hand->outside_unbounded[1]);
   g_assert_cmpfloat (by_hand->outside[1], ==, bounded->outside_unbounded[1]);
   g_assert_true (has_warning (by_hand, "region 1 leaves the target's own range"));
+  /* The dip changes the fold's shape, a little, where it lowers λ. */
   g_assert_cmpfloat (fabs (by_hand->cord_dawf.region[1] - bounded->cord_dawf.region[1]), <,
-                     1e-3);
-  g_test_message ("030 -> 092: λ1 %.3f -> %.3f, outside %.2f %% -> %.2f %%",
+                     bounded->lowered[1] > 0 ? 0.02 : 1e-3);
+  g_test_message ("030 -> 092: λ1 %.3f -> %.3f, outside %.2f %% -> %.2f %%, lowered on "
+                  "%.2f %%, CorD1 %.4f (by hand %.4f)",
                   bounded->lambda_unbounded[1], bounded->lambda[1],
-                  100 * bounded->outside_unbounded[1], 100 * bounded->outside[1]);
+                  100 * bounded->outside_unbounded[1], 100 * bounded->outside[1],
+                  100 * bounded->lowered[1], bounded->cord_dawf.region[1],
+                  by_hand->cord_dawf.region[1]);
   crease_result_free (bounded);
   crease_result_free (by_hand);
   crease_inputs_clear (&in);
 }
 
-/* The drawn demo's region 1 on a darker target: λ 0.96 from eq. 6, and 13 % of it darker
- * than the target around it (a near-black stroke). The bound takes back only an
- * amplification, so it stays, and the warning names it. */
+/* The lowest luma of region @r in the DaWF result's RGB (the colour rebuilt included). */
+static double
+region_min (const CreaseResult *res, int r)
+{
+  const CreaseLabels *labels = res->labels;
+  const float *c[3];
+  double lo = G_MAXDOUBLE;
+
+  for (int i = 0; i < 3; i++)
+    c[i] = crease_image_plane (res->dawf, i);
+  for (gsize k = 0; k < (gsize) labels->width * labels->height; k++)
+    if (labels->data[k] == r)
+      lo = MIN (lo, 0.299 * c[0][k] + 0.587 * c[1][k] + 0.114 * c[2][k]);
+  return lo;
+}
+
+/* The drawn demo's region 1: a deep source fold on a darker target, λ 0.99 from eq. 6, and
+ * 13 % of it darker than the target's skin around it (a near-black stroke) before the dip.
+ * The range is the target's skin (its shadowed cheek, about 41), not its hair and pupils
+ * (22); the bound cannot scale a λ under 1, so the dip lowers λ along the stroke only: the
+ * region comes inside, λ_r stays eq. 6's, the other regions keep theirs. By hand, the
+ * same λ is the paper's, left outside and named in a warning. */
 static void
 test_drawn_demo (void)
 {
   g_autoptr (CreasePipeline) p = crease_pipeline_new ();
   g_autoptr (GError) error = NULL;
   CreaseInputs in;
-  CreaseResult *r;
+  CreaseResult *r, *by_hand;
 
   crease_inputs_init (&in);
-  g_assert_true (crease_demo_generate (384, &in, &error));
+  g_assert_true (crease_demo_generate (512, &in, &error));
   r = run (p, &in);
   g_assert_cmpfloat (r->lambda_unbounded[1], <, 1.0);
   g_assert_cmpfloat (r->lambda[1], ==, r->lambda_unbounded[1]);
-  g_assert_cmpfloat (r->outside[1], >, 20 * CREASE_RANGE_ALLOWED);
-  g_assert_true (has_warning (r, "region 1 leaves the target's own range"));
+  g_assert_cmpfloat (r->range.lo[1], >, 35);
+  g_assert_cmpfloat (r->outside_unbounded[1], >, 20 * CREASE_RANGE_ALLOWED);
+  g_assert_cmpfloat (r->outside[1], <=, CREASE_RANGE_ALLOWED);
+  g_assert_cmpfloat (r->lowered[1], >, 0.0);
+  g_assert_cmpfloat (r->lowered[1], <, 1.0);
+  g_assert_cmpfloat (r->cord_dawf.region[1], >, 0.85);
+  g_assert_cmpfloat (region_min (r, 1), >, 0.5 * r->range.lo[1]);
+  g_assert_false (has_warning (r, "leaves the target's own range"));
+  for (int k = 2; k < CREASE_MAX_REGIONS; k++)
+    if (r->range.present[k])
+      g_assert_cmpfloat (r->lowered[k], ==, 0.0);
+
+  in.params.lambda_override[1] = r->lambda_unbounded[1];
+  by_hand = run (p, &in);
+  g_assert_cmpfloat (by_hand->outside[1], ==, by_hand->outside_unbounded[1]);
+  g_assert_cmpfloat (by_hand->outside[1], >, 20 * CREASE_RANGE_ALLOWED);
+  g_assert_cmpfloat (by_hand->lowered[1], ==, 0.0);
+  g_assert_true (has_warning (by_hand, "region 1 leaves the target's own range"));
+  g_test_message ("drawn demo region 1: range %.0f..%.0f, outside %.2f %% -> %.2f %%, λ "
+                  "lowered on %.1f %%, darkest %.1f (by hand %.1f), CorD1 %.4f (by hand %.4f)",
+                  r->range.lo[1], r->range.hi[1], 100 * r->outside_unbounded[1],
+                  100 * r->outside[1], 100 * r->lowered[1], region_min (r, 1),
+                  region_min (by_hand, 1), r->cord_dawf.region[1],
+                  by_hand->cord_dawf.region[1]);
   crease_result_free (r);
+  crease_result_free (by_hand);
   crease_inputs_clear (&in);
 }
 
@@ -222,14 +268,14 @@ test_ranges_kept (void)
     for (int i = 100; i < 112; i++)
       labels->data[j * w + i] = 2;
   labels->data[100 * w + 20] = 3;
-  crease_region_ranges_from (labels, tn, &last, &kept);
+  crease_region_ranges_from (labels, tn, NULL, &last, &kept);
   crease_region_ranges (labels, tn, &fresh);
   assert_ranges_equal (&kept, &fresh);
   /* Region 2's range did move: a kept one would be wrong. */
   g_assert_cmpfloat (fresh.hi[2], !=, last.hi[2]);
   g_assert_cmpfloat (fresh.lo[1], ==, last.lo[1]);
   /* In place, as the pipeline calls it. */
-  crease_region_ranges_from (labels, tn, &last, &last);
+  crease_region_ranges_from (labels, tn, NULL, &last, &last);
   assert_ranges_equal (&last, &fresh);
   crease_labels_free (labels);
   g_free (tn);

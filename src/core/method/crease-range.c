@@ -24,7 +24,27 @@ crease_region_range_box (const CreaseBox *box, int width, int height, CreaseBox 
 void
 crease_region_ranges (const CreaseLabels *labels, const float *tn, CreaseRanges *ranges)
 {
-  crease_region_ranges_from (labels, tn, NULL, ranges);
+  crease_region_ranges_from (labels, tn, NULL, NULL, ranges);
+}
+
+/* The values of @tn over @box on @skin (nullable), or over all of it when the skin there
+ * is under a fifth of it (a region off the face, or landmarks far off). */
+static gsize
+box_values (const float *tn, const guint8 *skin, int width, const CreaseBox *box, float *values)
+{
+  gsize n = 0;
+
+  for (int y = box->y0; skin && y <= box->y1; y++)
+    for (int x = box->x0; x <= box->x1; x++)
+      if (skin[(gsize) y * width + x])
+        values[n++] = tn[(gsize) y * width + x];
+  if (n > 0 && n >= crease_box_area (box) / 5)
+    return n;
+  n = 0;
+  for (int y = box->y0; y <= box->y1; y++)
+    for (int x = box->x0; x <= box->x1; x++)
+      values[n++] = tn[(gsize) y * width + x];
+  return n;
 }
 
 static gboolean
@@ -36,7 +56,7 @@ same_box (const CreaseBox *a, const CreaseBox *b)
 /* The percentiles are the cost (a selection over a box nine times the region's): a dab
  * that leaves a region's box alone keeps its range. */
 void
-crease_region_ranges_from (const CreaseLabels *labels, const float *tn,
+crease_region_ranges_from (const CreaseLabels *labels, const float *tn, const guint8 *skin,
                            const CreaseRanges *last, CreaseRanges *ranges)
 {
   CreaseBox boxes[CREASE_MAX_REGIONS];
@@ -73,9 +93,7 @@ crease_region_ranges_from (const CreaseLabels *labels, const float *tn,
           g_free (values);
           values = g_new (float, capacity);
         }
-      for (int y = around->y0; y <= around->y1; y++)
-        for (int x = around->x0; x <= around->x1; x++)
-          values[n++] = tn[(gsize) y * labels->width + x];
+      n = box_values (tn, skin, labels->width, around, values);
       crease_percentile_pair (values, n, 1.0, 99.0, &ranges->lo[r], &ranges->hi[r]);
     }
   g_free (values);
@@ -169,4 +187,100 @@ crease_region_bound_scales (const CreaseLabels *labels, const float *tn, const f
         }
       g_array_unref (reaches[r]);
     }
+}
+
+/* The min-plus transform of @t over @w x @h: t(q) = min over p of t(p) + |q - p| / rho,
+ * with chamfer distances (1 axial, sqrt 2 diagonal), so that the dip rises to 1 at most
+ * 1/rho a pixel. */
+static void
+spread_dip (float *t, int w, int h, double rho)
+{
+  float a = (float) (1.0 / rho), d = (float) (G_SQRT2 / rho);
+
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        float *v = t + (gsize) y * w + x;
+
+        if (x > 0)
+          *v = MIN (*v, v[-1] + a);
+        if (y > 0)
+          {
+            *v = MIN (*v, v[-w] + a);
+            if (x > 0)
+              *v = MIN (*v, v[-w - 1] + d);
+            if (x < w - 1)
+              *v = MIN (*v, v[-w + 1] + d);
+          }
+      }
+  for (int y = h - 1; y >= 0; y--)
+    for (int x = w - 1; x >= 0; x--)
+      {
+        float *v = t + (gsize) y * w + x;
+
+        if (x < w - 1)
+          *v = MIN (*v, v[1] + a);
+        if (y < h - 1)
+          {
+            *v = MIN (*v, v[w] + a);
+            if (x < w - 1)
+              *v = MIN (*v, v[w + 1] + d);
+            if (x > 0)
+              *v = MIN (*v, v[w - 1] + d);
+          }
+      }
+}
+
+/* Region @r's dip, over its box: the scale each of its outside pixels would need, spread. */
+static gboolean
+region_dip (const CreaseLabels *labels, const float *tn, const float *y, const float *dist,
+            const CreaseRanges *ranges, int r, const CreaseBox *box, float *field)
+{
+  int w = box->x1 - box->x0 + 1, h = box->y1 - box->y0 + 1;
+  g_autofree float *t = g_new (float, (gsize) w * h);
+  double rho = 2.0;
+  gboolean any = FALSE;
+
+  for (int j = 0; j < h; j++)
+    for (int i = 0; i < w; i++)
+      {
+        gsize k = (gsize) (box->y0 + j) * labels->width + box->x0 + i;
+        double s = 1.0;
+
+        if (labels->data[k] == r)
+          {
+            s = reach (ranges->lo[r], ranges->hi[r], tn[k], y[k]);
+            rho = MAX (rho, 2.0 * dist[k]);
+          }
+        any |= s < 1.0;
+        t[(gsize) j * w + i] = (float) MIN (1.0, CREASE_RANGE_DIP_AIM * MAX (s, 0.0));
+      }
+  if (!any)
+    return FALSE;
+  spread_dip (t, w, h, rho);
+  for (int j = 0; j < h; j++)
+    for (int i = 0; i < w; i++)
+      {
+        gsize k = (gsize) (box->y0 + j) * labels->width + box->x0 + i;
+
+        if (labels->data[k] == r)
+          field[k] *= MIN (t[(gsize) j * w + i], 1.0f);
+      }
+  return TRUE;
+}
+
+gboolean
+crease_region_dip (const CreaseLabels *labels, const float *tn, const float *y,
+                   const float *dist, const CreaseRanges *ranges,
+                   const gboolean wanted[CREASE_MAX_REGIONS], float *field)
+{
+  CreaseBox boxes[CREASE_MAX_REGIONS];
+  gboolean lowered = FALSE;
+
+  g_return_val_if_fail (labels != NULL && tn != NULL && y != NULL && dist != NULL, FALSE);
+  crease_labels_boxes (labels, boxes, NULL);
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    if (wanted[r] && ranges->present[r] && !crease_box_empty (&boxes[r]))
+      lowered |= region_dip (labels, tn, y, dist, ranges, r, &boxes[r], field);
+  return lowered;
 }

@@ -28,10 +28,13 @@ typedef struct {
 void crease_region_ranges (const CreaseLabels *labels, const float *tn, CreaseRanges *ranges);
 /* That grown box of a region's bounding box @box, on a @width × @height grid. */
 void crease_region_range_box (const CreaseBox *box, int width, int height, CreaseBox *out);
-/* The same, measured again only for the regions whose box moved since @last, found on the
- * same @tn (nullable: all are measured). @last may be @ranges. */
+/* The same, on the pixels of each box where @skin (nullable: all) is set, unless they are
+ * under a fifth of the box; measured again only for the regions whose box moved since
+ * @last, found on the same @tn and @skin (nullable: all are measured). @last may be
+ * @ranges. */
 void crease_region_ranges_from (const CreaseLabels *labels, const float *tn,
-                                const CreaseRanges *last, CreaseRanges *ranges);
+                                const guint8 *skin, const CreaseRanges *last,
+                                CreaseRanges *ranges);
 
 /* Per region, the share of its pixels where @y is darker than min(lo, tn) or lighter than
  * max(hi, tn) by more than CREASE_RANGE_TOLERANCE · (hi − lo)
@@ -45,5 +48,20 @@ void crease_region_outside (const CreaseLabels *labels, const float *tn, const f
  * a region solved alone and scaled by s is exactly this. */
 void crease_region_bound_scales (const CreaseLabels *labels, const float *tn, const float *y,
                                  const CreaseRanges *ranges, double scale[CREASE_MAX_REGIONS]);
+
+/* A dip aims this far inside the edge, so that the pixels next to it, lowered less, follow. */
+#define CREASE_RANGE_DIP_AIM 0.9
+/* The rounds of dips after the bound on lambda_r. */
+#define CREASE_RANGE_DIP_ROUNDS 4
+
+/* doc/algorithm.md §5, the dip: for each @wanted region, multiplies the lambda map @field on
+ * its pixels by a dip around those where @y leaves the range, so that the result solved with
+ * it comes back inside there and keeps lambda elsewhere. At an outside pixel p the dip is
+ * CREASE_RANGE_DIP_AIM times the scale s_p at which tn + s_p (y - tn) reaches the edge, and
+ * it rises to 1 by 1/rho a pixel, rho twice the largest distance @dist inside the region
+ * (its half-width: the dip spans the fold's width). Returns whether any pixel was lowered. */
+gboolean crease_region_dip (const CreaseLabels *labels, const float *tn, const float *y,
+                            const float *dist, const CreaseRanges *ranges,
+                            const gboolean wanted[CREASE_MAX_REGIONS], float *field);
 
 G_END_DECLS

@@ -10,6 +10,7 @@ core_sources += files(
   'crease-multigrid.c',
   'crease-range.c',
   'crease-regions.c',
+  'crease-skin.c',
   'crease-vtc.c',
 )
 core_incs += include_directories('.')

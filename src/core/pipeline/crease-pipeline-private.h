@@ -183,7 +183,11 @@ struct _CreasePipeline {
   CreaseRanges range;
   guint64 range_tn;                 /* the TN plane's stamp @range was measured on */
   guint64 range_labels;             /* and the map's */
+  guint8 *skin;                     /* the target's skin on the te grid (crease-skin.h) */
+  gsize skin_len;
+  guint64 range_skin;               /* local_stage[TE].out @skin and @range were made from */
   double outside_unbounded[CREASE_MAX_REGIONS], outside[CREASE_MAX_REGIONS];
+  double lowered[CREASE_MAX_REGIONS];
   GPtrArray *range_warnings;
   Stage dawf_stage, eri_stage, vtc_stage, md_stage;
   double eri_sigma, eri_epsilon;

@@ -260,6 +260,8 @@ typedef struct {
   double lambda_unbounded[CREASE_MAX_REGIONS];
   CreaseRanges range;
   double outside_unbounded[CREASE_MAX_REGIONS], outside[CREASE_MAX_REGIONS];
+  /* The share of each region's pixels whose lambda the dip lowered below lambda_r. */
+  double lowered[CREASE_MAX_REGIONS];
   gsize unknowns;
   int components;
   /* The switches as they were applied (never AUTO). */

@@ -129,6 +129,7 @@ add_range (JsonBuilder *builder, const CreaseResult *result)
         crease_json_set_number (builder, "high", range->hi[r]);
         crease_json_set_number (builder, "outside", result->outside[r]);
         crease_json_set_number (builder, "outside_unbounded", result->outside_unbounded[r]);
+        crease_json_set_number (builder, "lowered", result->lowered[r]);
         json_builder_end_object (builder);
       }
   json_builder_end_object (builder);
@@ -377,6 +378,9 @@ crease_report_to_text (const CreaseResult *result, CreaseMethods method)
           if (method == CREASE_METHOD_DAWF && result->lambda[r] != result->lambda_unbounded[r])
             g_string_append_printf (text, " (unbounded %.3f, bounded to the target's range)",
                                     result->lambda_unbounded[r]);
+          if (method == CREASE_METHOD_DAWF && result->lowered[r] > 0)
+            g_string_append_printf (text, " (lowered on %.1f %% of it, where it left the "
+                                    "target's range)", 100.0 * result->lowered[r]);
           g_string_append_c (text, '\n');
         }
     }
