@@ -37,6 +37,7 @@ struct _CreaseSidePanel {
   GtkEntry *region_name[N_REGIONS + 1];
   GtkCheckButton *lambda_set[N_REGIONS + 1];
   GtkSpinButton *lambda[N_REGIONS + 1];
+  GtkLabel *lowered[N_REGIONS + 1];
 
   CreaseDocument *doc;
   CreaseBrushTool *brush;
@@ -158,6 +159,26 @@ show_range_warning (CreaseSidePanel *self, const CreaseResult *result)
   g_string_free (s, TRUE);
 }
 
+/* doc/algorithm.md §5, the dip: a mark after the λ of a region it lowered locally, which
+ * the λ shown does not tell (an artist sees a fold fainter than the source's). */
+static void
+show_lowered (CreaseSidePanel *self, const CreaseResult *result)
+{
+  for (int r = 1; r <= N_REGIONS; r++)
+    {
+      double share = result ? 100.0 * result->lowered[r] : 0;
+      g_autofree char *tip = NULL;
+
+      if (share > 0)
+        tip = g_strdup_printf (_("λ was lowered locally on %.*f %% of this region, to keep it "
+                                 "within the target's own darkest and lightest skin. Tick λ "
+                                 "and set it by hand to map the fold as the paper would."),
+                               share < 1 ? 1 : 0, share);
+      gtk_label_set_text (self->lowered[r], share > 0 ? "↓" : "");
+      gtk_widget_set_tooltip_text (GTK_WIDGET (self->lowered[r]), tip);
+    }
+}
+
 void
 crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result, double ms,
                                gboolean opened, int reduction)
@@ -181,6 +202,7 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
       show_mapped_column (self, FALSE);
       gtk_label_set_text (self->region_cords, "");
       show_range_warning (self, NULL);
+      show_lowered (self, NULL);
       gtk_label_set_text (self->updated, "");
       mark_methods (self, ~0);
       /* No result, no λ computed: an automatic one shows the default again, not the
@@ -253,7 +275,10 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
       g_string_append (s, "</small>");
     }
   if (dawf)
-    show_range_warning (self, result);
+    {
+      show_range_warning (self, result);
+      show_lowered (self, result);
+    }
   gtk_label_set_markup (self->region_cords, s->str);
   g_string_free (s, TRUE);
 
@@ -533,13 +558,18 @@ build_region_rows (CreaseSidePanel *self)
       gtk_spin_button_set_digits (self->lambda[r], 2);
       gtk_spin_button_set_value (self->lambda[r], 1);
       gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), FALSE);
+      /* Wider than the mark, which comes and goes: the rows do not shift. */
+      self->lowered[r] = GTK_LABEL (gtk_label_new (""));
+      gtk_label_set_width_chars (self->lowered[r], 2);
       {
         /* Named for the GUI tests, which aim at them. */
         g_autofree char *set_name = g_strdup_printf ("lambda-set-%d", r);
         g_autofree char *name = g_strdup_printf ("lambda-%d", r);
+        g_autofree char *lowered_name = g_strdup_printf ("lambda-lowered-%d", r);
 
         gtk_widget_set_name (GTK_WIDGET (self->lambda_set[r]), set_name);
         gtk_widget_set_name (GTK_WIDGET (self->lambda[r]), name);
+        gtk_widget_set_name (GTK_WIDGET (self->lowered[r]), lowered_name);
       }
 
       g_object_set_data (G_OBJECT (self->region_pick[r]), "region", GINT_TO_POINTER (r));
@@ -561,6 +591,7 @@ build_region_rows (CreaseSidePanel *self)
       gtk_grid_attach (self->regions, GTK_WIDGET (self->region_name[r]), 2, r, 1, 1);
       gtk_grid_attach (self->regions, GTK_WIDGET (self->lambda_set[r]), 3, r, 1, 1);
       gtk_grid_attach (self->regions, GTK_WIDGET (self->lambda[r]), 4, r, 1, 1);
+      gtk_grid_attach (self->regions, GTK_WIDGET (self->lowered[r]), 5, r, 1, 1);
     }
   gtk_check_button_set_active (self->region_pick[1], TRUE);
 }

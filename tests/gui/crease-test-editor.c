@@ -407,6 +407,24 @@ append_compare (GString *s, GtkWidget *w, CreaseDocument *doc)
   append_drop_down_items (s, "geometry.items", find (w, by_id, "geometry"));
 }
 
+/* Each region row's mark after its λ, where the dip lowered it (doc/algorithm.md §5), and
+ * its tooltip: "" for none. */
+static void
+append_lowered (GString *s, GtkWidget *w)
+{
+  for (int r = 1; r <= CREASE_DOCUMENT_MAX_REGIONS; r++)
+    {
+      g_autofree char *name = g_strdup_printf ("lambda-lowered-%d", r);
+      g_autofree char *key = g_strdup_printf ("lowered.%d", r);
+      g_autofree char *tip_key = g_strdup_printf ("lowered_tip.%d", r);
+      GtkWidget *mark = find (w, by_name, name);
+
+      append_line (s, key, mark ? gtk_label_get_text (GTK_LABEL (mark)) : "");
+      append_line (s, tip_key, mark ? gtk_widget_get_tooltip_text (mark) : "");
+    }
+  append_bounds (s, "mark.lowered1", find (w, by_name, "lambda-lowered-1"), w);
+}
+
 /* The renderer GTK chose: GSK_RENDERER=gl falls back to cairo, silently, when no GL
  * context can be made; a test of the GL path checks it is not so. */
 static void
@@ -451,6 +469,7 @@ write_state (CreaseWindow *window, Hook *hook)
   g_string_append_printf (s, "views_mapped=%d\n",
                           gtk_widget_get_mapped (find (w, by_id, "view_grid")));
   append_compare (s, w, doc);
+  append_lowered (s, w);
   append_line (s, "title", gtk_window_get_title (GTK_WINDOW (window)));
   if (start && gtk_widget_get_visible (start))
     {
