@@ -35,9 +35,10 @@ def run(editor, out):
     assert m and 0 < float(m.group(1)) <= 100, 'region 1\'s tooltip: %r' % s['lowered_tip.1']
     assert 'by hand' in s['lowered_tip.1'], s['lowered_tip.1']
     plain = [r for r in range(2, 9) if counts[r - 1] > 0 and s['lowered.%d' % r] == '']
-    assert plain, 'no painted region without the mark: %r' % s
+    marks = {r: (s['lowered.%d' % r], s['lowered_tip.%d' % r]) for r in range(1, 9)}
+    assert plain, 'no painted region without the mark: %r' % marks
     for r in plain:
-        assert s['lowered_tip.%d' % r] == '', 'region %d has a tooltip: %r' % (r, s)
+        assert s['lowered_tip.%d' % r] == '', 'region %d has a tooltip: %r' % (r, marks)
     log('region 1 marked (%s %%), regions %s painted and not' % (m.group(1), plain))
 
     # The side panel scrolls: its λ rows brought into the window first.
