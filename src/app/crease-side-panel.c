@@ -4,6 +4,7 @@
 
 #include <glib/gi18n.h>
 #include <math.h>
+#include <string.h>
 
 #include "crease-palette.h"
 #include "crease-side-panel.h"
@@ -37,7 +38,7 @@ struct _CreaseSidePanel {
   GtkEntry *region_name[N_REGIONS + 1];
   GtkCheckButton *lambda_set[N_REGIONS + 1];
   GtkSpinButton *lambda[N_REGIONS + 1];
-  GtkLabel *lowered[N_REGIONS + 1];
+  double lowered[N_REGIONS + 1];   /* the dip's share in % (0: none), marked after λ */
 
   CreaseDocument *doc;
   CreaseBrushTool *brush;
@@ -160,23 +161,62 @@ show_range_warning (CreaseSidePanel *self, const CreaseResult *result)
 }
 
 /* doc/algorithm.md §5, the dip: a mark after the λ of a region it lowered locally, which
- * the λ shown does not tell (an artist sees a fold fainter than the source's). */
+ * the λ shown does not tell (an artist sees a fold fainter than the source's). In the λ
+ * field's own text: a column of its own made the panel wider. */
+static void
+mark_lowered (CreaseSidePanel *self, int r, double share)
+{
+  g_autofree char *tip = NULL;
+  gboolean syncing = self->syncing;
+
+  if (share > 0)
+    tip = g_strdup_printf (_("λ was lowered locally on %.*f %% of this region, to keep it "
+                             "within the target's own darkest and lightest skin. Tick λ "
+                             "and set it by hand to map the fold as the paper would."),
+                           share < 1 ? 1 : 0, share);
+  self->lowered[r] = share;
+  gtk_widget_set_tooltip_text (GTK_WIDGET (self->lambda[r]), tip);
+  /* A numeric spin button refuses the mark's character. */
+  gtk_spin_button_set_numeric (self->lambda[r], !(share > 0));
+  /* The same value: its text written again, with or without the mark. */
+  self->syncing = TRUE;
+  gtk_spin_button_set_value (self->lambda[r], gtk_spin_button_get_value (self->lambda[r]));
+  self->syncing = syncing;
+}
+
 static void
 show_lowered (CreaseSidePanel *self, const CreaseResult *result)
 {
   for (int r = 1; r <= N_REGIONS; r++)
-    {
-      double share = result ? 100.0 * result->lowered[r] : 0;
-      g_autofree char *tip = NULL;
+    mark_lowered (self, r, result ? 100.0 * result->lowered[r] : 0);
+}
 
-      if (share > 0)
-        tip = g_strdup_printf (_("λ was lowered locally on %.*f %% of this region, to keep it "
-                                 "within the target's own darkest and lightest skin. Tick λ "
-                                 "and set it by hand to map the fold as the paper would."),
-                               share < 1 ? 1 : 0, share);
-      gtk_label_set_text (self->lowered[r], share > 0 ? "↓" : "");
-      gtk_widget_set_tooltip_text (GTK_WIDGET (self->lowered[r]), tip);
-    }
+static gboolean
+on_lambda_output (GtkSpinButton *spin, CreaseSidePanel *self)
+{
+  int r = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (spin), "region"));
+  g_autofree char *text = NULL;
+
+  if (!(self->lowered[r] > 0))
+    return FALSE;
+  text = g_strdup_printf ("%.2f ↓", gtk_spin_button_get_value (spin));
+  gtk_editable_set_text (GTK_EDITABLE (spin), text);
+  return TRUE;
+}
+
+/* The value without the mark, should the text still hold it. */
+static int
+on_lambda_input (GtkSpinButton *spin, double *value, CreaseSidePanel *self)
+{
+  const char *text = gtk_editable_get_text (GTK_EDITABLE (spin));
+  g_autofree char *number = NULL;
+  char *end;
+
+  if (!g_str_has_suffix (text, " ↓"))
+    return FALSE;
+  number = g_strndup (text, strlen (text) - strlen (" ↓"));
+  *value = g_strtod (number, &end);
+  return end != number && *end == '\0' ? TRUE : GTK_INPUT_ERROR;
 }
 
 void
@@ -425,6 +465,8 @@ on_lambda_set (GtkCheckButton *check, CreaseSidePanel *self)
   gboolean on = gtk_check_button_get_active (check);
 
   gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), on);
+  if (on)
+    mark_lowered (self, r, 0);   /* the dip never lowers a λ given by hand */
   edit_params (self, NULL, set_lambda, on ? gtk_spin_button_get_value (self->lambda[r]) : NAN, r);
 }
 
@@ -558,18 +600,13 @@ build_region_rows (CreaseSidePanel *self)
       gtk_spin_button_set_digits (self->lambda[r], 2);
       gtk_spin_button_set_value (self->lambda[r], 1);
       gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), FALSE);
-      /* Wider than the mark, which comes and goes: the rows do not shift. */
-      self->lowered[r] = GTK_LABEL (gtk_label_new (""));
-      gtk_label_set_width_chars (self->lowered[r], 2);
       {
         /* Named for the GUI tests, which aim at them. */
         g_autofree char *set_name = g_strdup_printf ("lambda-set-%d", r);
         g_autofree char *name = g_strdup_printf ("lambda-%d", r);
-        g_autofree char *lowered_name = g_strdup_printf ("lambda-lowered-%d", r);
 
         gtk_widget_set_name (GTK_WIDGET (self->lambda_set[r]), set_name);
         gtk_widget_set_name (GTK_WIDGET (self->lambda[r]), name);
-        gtk_widget_set_name (GTK_WIDGET (self->lowered[r]), lowered_name);
       }
 
       g_object_set_data (G_OBJECT (self->region_pick[r]), "region", GINT_TO_POINTER (r));
@@ -583,6 +620,8 @@ build_region_rows (CreaseSidePanel *self)
       gtk_widget_add_controller (GTK_WIDGET (self->region_name[r]), focus);
       g_signal_connect (self->lambda_set[r], "toggled", G_CALLBACK (on_lambda_set), self);
       g_signal_connect (self->lambda[r], "value-changed", G_CALLBACK (on_lambda), self);
+      g_signal_connect (self->lambda[r], "output", G_CALLBACK (on_lambda_output), self);
+      g_signal_connect (self->lambda[r], "input", G_CALLBACK (on_lambda_input), self);
       g_signal_connect_after (gtk_editable_get_delegate (GTK_EDITABLE (self->lambda[r])),
                               "activate", G_CALLBACK (on_lambda_activate), self);
 
@@ -591,7 +630,6 @@ build_region_rows (CreaseSidePanel *self)
       gtk_grid_attach (self->regions, GTK_WIDGET (self->region_name[r]), 2, r, 1, 1);
       gtk_grid_attach (self->regions, GTK_WIDGET (self->lambda_set[r]), 3, r, 1, 1);
       gtk_grid_attach (self->regions, GTK_WIDGET (self->lambda[r]), 4, r, 1, 1);
-      gtk_grid_attach (self->regions, GTK_WIDGET (self->lowered[r]), 5, r, 1, 1);
     }
   gtk_check_button_set_active (self->region_pick[1], TRUE);
 }

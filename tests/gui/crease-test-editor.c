@@ -407,22 +407,21 @@ append_compare (GString *s, GtkWidget *w, CreaseDocument *doc)
   append_drop_down_items (s, "geometry.items", find (w, by_id, "geometry"));
 }
 
-/* Each region row's mark after its λ, where the dip lowered it (doc/algorithm.md §5), and
- * its tooltip: "" for none. */
+/* Each region row's λ field as it reads ("0.98 ↓" where the dip lowered λ, doc/algorithm.md
+ * §5) and its tooltip, "" for none. */
 static void
 append_lowered (GString *s, GtkWidget *w)
 {
   for (int r = 1; r <= CREASE_DOCUMENT_MAX_REGIONS; r++)
     {
-      g_autofree char *name = g_strdup_printf ("lambda-lowered-%d", r);
-      g_autofree char *key = g_strdup_printf ("lowered.%d", r);
-      g_autofree char *tip_key = g_strdup_printf ("lowered_tip.%d", r);
-      GtkWidget *mark = find (w, by_name, name);
+      g_autofree char *name = g_strdup_printf ("lambda-%d", r);
+      g_autofree char *key = g_strdup_printf ("lambda_text.%d", r);
+      g_autofree char *tip_key = g_strdup_printf ("lambda_tip.%d", r);
+      GtkWidget *spin = find (w, by_name, name);
 
-      append_line (s, key, mark ? gtk_label_get_text (GTK_LABEL (mark)) : "");
-      append_line (s, tip_key, mark ? gtk_widget_get_tooltip_text (mark) : "");
+      append_line (s, key, spin ? gtk_editable_get_text (GTK_EDITABLE (spin)) : "");
+      append_line (s, tip_key, spin ? gtk_widget_get_tooltip_text (spin) : "");
     }
-  append_bounds (s, "mark.lowered1", find (w, by_name, "lambda-lowered-1"), w);
 }
 
 /* The renderer GTK chose: GSK_RENDERER=gl falls back to cairo, silently, when no GL

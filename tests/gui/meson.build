@@ -80,8 +80,8 @@ if have_gui
     args: [files('test-gl.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test-gl'],
     env: gui_env, suite: 'gui', timeout: 300, is_parallel: false)
-  # The dip's mark after region 1's λ in the Regions list, its tooltip, none on a region
-  # not lowered, none once λ 1 is ticked (doc/algorithm.md §5).
+  # The dip's mark in region 1's λ field ("0.98 ↓"), its tooltip, none on a region not
+  # lowered, none once λ 1 is ticked (doc/algorithm.md §5).
   test('editor-lowered', python3,
     args: [files('test-lowered.py'), test_editor,
            meson.project_build_root() / 'meson-logs' / 'gui-test-lowered'],

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: GPL-3.0-or-later
 # GUI test of the dip's mark in the side panel's Regions list (doc/algorithm.md §5): on the
-# drawn demo, region 1's λ was lowered locally, and its row says so after the λ with a
-# mark whose tooltip gives the share; a region the dip left alone shows none. λ 1 ticked
-# with a real click (λ by hand: no dip) takes the mark away, and the λ field stays put.
+# drawn demo, region 1's λ was lowered locally, and its λ field reads "0.98 ↓", with a
+# tooltip giving the share; a painted region the dip left alone shows its λ alone. λ 1
+# ticked with a real click (λ by hand: no dip) takes the mark away at once, and after the
+# run with it. The mark costs no width: the views are as wide as without it.
 #
 # Usage: test-lowered.py CREASE-TEST-EDITOR OUTPUT-DIR
 
@@ -13,6 +14,7 @@ import time
 
 from guitest import ed, pr, run_on_demo
 log, xdo, numbers = ed.log, ed.xdo, ed.numbers
+NUMBER = re.compile(r'^[0-9]+\.[0-9]{2}$')
 
 
 def exact(editor, after, what):
@@ -25,21 +27,26 @@ def exact(editor, after, what):
     return editor.state
 
 
+def fields(s):
+    return {r: (s['lambda_text.%d' % r], s['lambda_tip.%d' % r]) for r in range(1, 9)}
+
+
 def run(editor, out):
     s = exact(editor, 0, 'the demo\'s exact result')
     counts = numbers(s['labels'])
-    log('regions (pixels):', counts, 'marks:',
-        {r: s['lowered.%d' % r] for r in range(1, 9)}, 'tip 1:', s['lowered_tip.1'])
-    assert s['lowered.1'] == '↓', 'region 1 shows no lowered mark: %r' % s['lowered.1']
-    m = re.search(r'lowered locally on ([0-9.]+) %', s['lowered_tip.1'])
-    assert m and 0 < float(m.group(1)) <= 100, 'region 1\'s tooltip: %r' % s['lowered_tip.1']
-    assert 'by hand' in s['lowered_tip.1'], s['lowered_tip.1']
-    plain = [r for r in range(2, 9) if counts[r - 1] > 0 and s['lowered.%d' % r] == '']
-    marks = {r: (s['lowered.%d' % r], s['lowered_tip.%d' % r]) for r in range(1, 9)}
-    assert plain, 'no painted region without the mark: %r' % marks
+    log('regions (pixels):', counts, 'λ fields:', fields(s))
+    text, tip = s['lambda_text.1'], s['lambda_tip.1']
+    assert text.endswith(' ↓') and NUMBER.match(text[:-2]), \
+        'region 1\'s λ shows no lowered mark: %r' % text
+    m = re.search(r'lowered locally on ([0-9.]+) %', tip)
+    assert m and 0 < float(m.group(1)) <= 100, 'region 1\'s tooltip: %r' % tip
+    assert 'by hand' in tip, tip
+    plain = [r for r in range(2, 9) if counts[r - 1] > 0 and NUMBER.match(s['lambda_text.%d' % r])]
+    assert plain, 'no painted region without the mark: %r' % fields(s)
     for r in plain:
-        assert s['lowered_tip.%d' % r] == '', 'region %d has a tooltip: %r' % (r, marks)
-    log('region 1 marked (%s %%), regions %s painted and not' % (m.group(1), plain))
+        assert s['lambda_tip.%d' % r] == '', 'region %d has a tooltip: %r' % (r, fields(s))
+    log('region 1 reads %r (%s %%), regions %s painted and not marked' % (text, m.group(1), plain))
+    width = numbers(s['view.te'])[2]
 
     # The side panel scrolls: its λ rows brought into the window first.
     x, y, w, h = numbers(s['button.mouth_check'])
@@ -50,20 +57,23 @@ def run(editor, out):
     xdo('key', 'shift')   # nothing binds it: the state is written after the next frame
     time.sleep(0.8)
     s = editor.state = ed.read_state(editor.state_path)
-    x, y, w, h = numbers(s['mark.lowered1'])
-    xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
+    x, y, w, h = numbers(s['entry.lambda1'])
+    xdo('mousemove', round(editor.origin[0] + x + w / 4), round(editor.origin[1] + y + h / 2))
     time.sleep(2.0)
     ed.screenshot(os.path.join(out, 'm1-lowered-tooltip.png'))
-    marked = numbers(s['entry.lambda1'])
 
     ed.click_check(editor, 'lambda_set1')
     s = exact(editor, int(s['generation']), 'the result with λ 1 by hand')
     assert s['lambda1'] != 'nan', 'the click did not set λ 1'
-    assert s['lowered.1'] == '', 'λ 1 by hand still shows the mark: %r' % s['lowered.1']
-    assert s['lowered_tip.1'] == '', s['lowered_tip.1']
-    x = numbers(s['entry.lambda1'])[0]
-    assert x == marked[0], 'the λ field moved with the mark: x %.1f, then %.1f' % (marked[0], x)
-    log('λ 1 by hand (%s): no mark; the λ field stays at x %.1f' % (s['lambda1'], x))
+    assert NUMBER.match(s['lambda_text.1']), 'λ 1 by hand still marked: %r' % s['lambda_text.1']
+    assert abs(float(s['lambda_text.1']) - float(s['lambda1'])) < 0.005, (s['lambda_text.1'], s['lambda1'])
+    assert s['lambda_tip.1'] == '', s['lambda_tip.1']
+    assert numbers(s['view.te'])[2] == width, (s['view.te'], width)
+    log('λ 1 by hand: its field reads %r; the result view %d px wide before and after'
+        % (s['lambda_text.1'], width))
+    x, y, w, h = numbers(s['view.te'])   # the pointer off the panel: no tooltip over row 1
+    xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
+    time.sleep(1.0)
     ed.screenshot(os.path.join(out, 'm2-by-hand.png'))
 
     xdo('key', 'ctrl+q')
