@@ -315,6 +315,55 @@ test_hierarchy_near (void)
   fixture_clear (&f);
 }
 
+/* Solves @solver and a fresh one of @limit, and compares them, to the bit, on the pixels
+ * of region @region (0: all). */
+static void
+compare_region (Fixture *f, CreaseDawfSolver *solver, gsize limit, guint8 region)
+{
+  g_autoptr (CreaseDawfSolver) fresh = crease_dawf_solver_new_full (f->labels, limit, NULL);
+
+  g_assert_true (crease_dawf_solve (solver, f->sn, f->se, f->tn, f->lambda, f->y, NULL));
+  g_assert_true (crease_dawf_solve (fresh, f->sn, f->se, f->tn, f->lambda, f->y_fresh, NULL));
+  for (gsize i = 0; i < N; i++)
+    if (region == 0 || f->labels->data[i] == region)
+      g_assert_true (memcmp (&f->y[i], &f->y_fresh[i], sizeof (float)) == 0);
+}
+
+/* A re-solve on a solver set to factorise gives the factor's solution, to the bit, and
+ * keeps the factor and the hierarchy: the next edit's build finds the edited component's
+ * hierarchy near, solves it by multigrid, and the others by the factors taken over. */
+static void
+test_factorised_resolve (void)
+{
+  Fixture f;
+  g_autoptr (CreaseDawfSolver) solver = NULL;
+  CreaseDawfSolver *next;
+
+  fixture_init (&f);
+  solver = crease_dawf_solver_new_full (f.labels, ITERATIVE, NULL);
+  solve_and_compare (&f, solver, ITERATIVE, 0);
+  crease_dawf_solver_set_factorise (solver, TRUE);
+  for (gsize i = 0; i < N; i++)
+    f.lambda[i] *= 1.25f;
+  compare_region (&f, solver, DIRECT, 0);
+  g_assert_cmpint (crease_dawf_solver_reused (solver), ==, 0);
+  for (int k = 0; k < solver->n_components; k++)
+    g_assert_true (solver->components[k].factor != NULL && solver->components[k].mg != NULL);
+  compare_region (&f, solver, DIRECT, 0);
+  g_assert_cmpint (crease_dawf_solver_reused (solver), ==, 3);
+  paint_disc (f.labels, 100, 70, 5, 0);
+  next = crease_dawf_solver_new_from (f.labels, solver, TRUE, NULL);
+  g_assert_nonnull (next);
+  for (int k = 0; k < next->n_components; k++)
+    g_assert_true ((next->components[k].factor == NULL) == (next->components[k].near != NULL));
+  crease_dawf_solver_free (g_steal_pointer (&solver));
+  solver = next;
+  compare_region (&f, solver, ITERATIVE, 2);
+  compare_region (&f, solver, DIRECT, 1);
+  compare_region (&f, solver, DIRECT, 3);
+  fixture_clear (&f);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -328,5 +377,6 @@ main (int argc, char **argv)
   g_test_add_func ("/dawf-kept/kept-across-edit", test_kept_across_edit);
   g_test_add_func ("/dawf-kept/components-near", test_components_near);
   g_test_add_func ("/dawf-kept/hierarchy-near", test_hierarchy_near);
+  g_test_add_func ("/dawf-kept/factorised-resolve", test_factorised_resolve);
   return g_test_run ();
 }

@@ -766,11 +766,13 @@ test_warp_rgb_reused (void)
 }
 
 /* The exact run of what the editor shows (DaWF) after @in's edits: its DaWF and CorD are a
- * cold run's to the bit, with D_folds filtered for BM only. Then the exact run of every
- * method filters the whole box for the same BM: the plane keeps its stamp, so DaWF is not
- * solved again, and the result equals a cold run. */
+ * cold run's to the bit, with D_folds filtered for BM only; after previews that @resolved
+ * the same BM (a drag) within the tolerances only, as the live solver factorised the
+ * regions that the cold run solves by multigrid. Then the exact run of every method
+ * filters the whole box for the same BM: the plane keeps its stamp, so DaWF is not solved
+ * again, and the result equals a cold run. */
 static void
-released_shown_first (CreasePipeline *live, const CreaseInputs *in)
+released_shown_first (CreasePipeline *live, const CreaseInputs *in, gboolean resolved)
 {
   CreaseMethods all = CREASE_METHOD_DAWF | CREASE_METHOD_ERI;
   g_autoptr (CreasePipeline) fresh = crease_pipeline_new ();
@@ -782,12 +784,22 @@ released_shown_first (CreasePipeline *live, const CreaseInputs *in)
   g_assert_true (ran_stage (shown, "align"));
   g_assert_true (ran_stage (shown, "folds"));
   g_assert_cmpuint (live->folds_read_on, !=, 0);
-  assert_same (live->y_dawf, fresh->y_dawf);
-  assert_same (shown->dawf, cold->dawf);
-  g_assert_cmpmem (&shown->cord_dawf, sizeof shown->cord_dawf, &cold->cord_dawf,
-                   sizeof cold->cord_dawf);
-  g_assert_cmpmem (&shown->cord_mapped_dawf, sizeof shown->cord_mapped_dawf,
-                   &cold->cord_mapped_dawf, sizeof cold->cord_mapped_dawf);
+  if (resolved)
+    {
+      assert_close (live->y_dawf, fresh->y_dawf, "Y");
+      assert_close (shown->dawf, cold->dawf, "DaWF");
+      assert_cord_close (&shown->cord_dawf, &cold->cord_dawf);
+      assert_cord_close (&shown->cord_mapped_dawf, &cold->cord_mapped_dawf);
+    }
+  else
+    {
+      assert_same (live->y_dawf, fresh->y_dawf);
+      assert_same (shown->dawf, cold->dawf);
+      g_assert_cmpmem (&shown->cord_dawf, sizeof shown->cord_dawf, &cold->cord_dawf,
+                       sizeof cold->cord_dawf);
+      g_assert_cmpmem (&shown->cord_mapped_dawf, sizeof shown->cord_mapped_dawf,
+                       &cold->cord_mapped_dawf, sizeof cold->cord_mapped_dawf);
+    }
   rest = live_run (live, in, all, CREASE_RUN_EXACT);
   g_assert_true (ran_stage (rest, "folds"));
   g_assert_false (ran_stage (rest, "solve"));
@@ -818,7 +830,7 @@ test_release_shown_first (void)
       test_dab (&in, log, painted.x + painted.width + 5 * k, painted.y + painted.height / 2.0, 4, 1);
       preview = live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW);
     }
-  released_shown_first (live, &in);
+  released_shown_first (live, &in, FALSE);
   for (int k = 0; k < 3; k++)
     {
       g_autoptr (CreaseResult) preview = NULL;
@@ -826,7 +838,7 @@ test_release_shown_first (void)
       in.landmarks[CREASE_ROLE_SE]->points[48].x += 1.0;
       preview = live_run (live, &in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW);
     }
-  released_shown_first (live, &in);
+  released_shown_first (live, &in, TRUE);
   crease_inputs_clear (&in);
 }
 

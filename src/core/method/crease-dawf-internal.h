@@ -26,7 +26,7 @@ typedef struct {
   int *pixels;              /* n linear pixel indices, raster order */
   int x0, y0, x1, y1;       /* the box of its pixels, inclusive */
   cholmod_factor *factor;   /* the direct path, or */
-  CreaseMultigrid *mg;      /* the iterative one */
+  CreaseMultigrid *mg;      /* the iterative one (both once a re-solve factorised it) */
   /* The previous solver's hierarchy of this component, when its pixels differed only in
    * the changed box: the build copies what it can (not owned). */
   const CreaseMultigrid *near;
@@ -52,6 +52,7 @@ struct _CreaseDawfSolver {
   CreaseBox changed;        /* where BM differs from the previous solver's */
   gsize direct_limit;
   gboolean warm_starts;     /* multigrid solves start from the last solution */
+  gboolean factorise;       /* multigrid components are factorised before a solve */
   GCancellable *cancellable;   /* of the solves, not owned; nullable */
   gboolean common_started;
   cholmod_common common[2]; /* one per thread */

@@ -21,8 +21,15 @@
  * 317 unknowns multigrid 0.14, CHOLMOD 0.12; 709: 0.31 and 0.60; 1961: 0.95 and 2.9;
  * 6361: 2.7 and 14.7; 20 081: 8.4 and 69. CHOLMOD re-solves a kept factor 3-4 times
  * faster (0.03 against 0.11 ms at 709 unknowns, 1.4 against 3.7 at 20 081), but its
- * factorisation costs 20-50 re-solves, and an edit to a component builds it again. */
+ * factorisation costs 20-50 re-solves, and an edit to a component builds it again.
+ * So a cold run stays on multigrid, and a solver reused for a new right-hand side on the
+ * same BM (the editor's d0 and λ changes, a drag's previews;
+ * crease_dawf_solver_set_factorise) factorises its multigrid components up to
+ * RESOLVE_DIRECT_LIMIT then and keeps the factor. */
 #define DIRECT_LIMIT_DEFAULT 500
+/* The direct limit before multigrid took the cold runs (584f6a5): above it a
+ * factorisation's memory and time grow faster than the re-solves it saves. */
+#define RESOLVE_DIRECT_LIMIT 25000
 /* Relative residual of the CG solve: agrees with CHOLMOD to < 2e-4 grey levels in the
  * tests (they require < 0.01). */
 #define CG_TOLERANCE 1e-7
@@ -73,12 +80,32 @@ crease_dawf_solver_free (CreaseDawfSolver *solver)
   g_free (solver);
 }
 
+/* The index of @pixel among the first @count of @c's pixels (raster order), or -1. */
+static int
+find_pixel (const Component *c, int count, int pixel)
+{
+  int lo = 0, hi = count;
+
+  while (lo < hi)
+    {
+      int mid = lo + (hi - lo) / 2;
+
+      if (c->pixels[mid] < pixel)
+        lo = mid + 1;
+      else
+        hi = mid;
+    }
+  return lo < count && c->pixels[lo] == pixel ? lo : -1;
+}
+
 /* AᵀA of one component as the upper triangle in CSC form, built directly: in raster
  * order the BM neighbours of pixel j with a smaller index are its four preceding
  * neighbours, already sorted. Per doc/algorithm.md §5 a BM–BM pair gives two equations (-2 off the
- * diagonal, 2 on it per BM neighbour) and a known neighbour one (1 on the diagonal). */
+ * diagonal, 2 on it per BM neighbour) and a known neighbour one (1 on the diagonal).
+ * Without @indexed (solver->local no longer holds the index map, after the build) the
+ * neighbours are looked up in c->pixels. */
 static cholmod_sparse *
-assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c,
+assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c, gboolean indexed,
                         cholmod_common *common)
 {
   int w = solver->width, h = solver->height;
@@ -113,7 +140,7 @@ assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c,
           diag += 2.0;
           if (k < 4)
             {
-              ai[nz] = solver->local[q];
+              ai[nz] = indexed ? solver->local[q] : find_pixel (c, j, q);
               ax[nz] = -2.0;
               nz++;
             }
@@ -181,9 +208,10 @@ nd_order (int *idx, int count, const int *pixels, int w, int *perm, int *pos)
 }
 
 static gboolean
-factorise_component (const CreaseDawfSolver *solver, Component *c, cholmod_common *common)
+factorise_component (const CreaseDawfSolver *solver, Component *c, gboolean indexed,
+                     cholmod_common *common)
 {
-  cholmod_sparse *a = assemble_normal_matrix (solver, c, common);
+  cholmod_sparse *a = assemble_normal_matrix (solver, c, indexed, common);
   g_autofree int *idx = g_new (int, c->n);
   g_autofree int *perm = g_new (int, c->n);
   int pos = 0;
@@ -201,7 +229,9 @@ factorise_component (const CreaseDawfSolver *solver, Component *c, cholmod_commo
   ok = c->factor != NULL && cholmod_factorize (a, c->factor, common)
        && common->status == CHOLMOD_OK;
   cholmod_free_sparse (&a, common);
-  if (ok)
+  if (!ok && c->factor != NULL)
+    cholmod_free_factor (&c->factor, common);
+  if (ok && c->b == NULL)
     c->b = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
   return ok && c->b != NULL;
 }
@@ -288,7 +318,7 @@ factorise_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common,
       if (c->mg != NULL && c->b != NULL && c->x != NULL)
         return TRUE;
     }
-  else if (factorise_component (solver, c, common))
+  else if (factorise_component (solver, c, TRUE, common))
     return TRUE;
   g_atomic_int_set (status, common->status);
   return FALSE;
@@ -478,6 +508,13 @@ crease_dawf_solver_set_warm_starts (CreaseDawfSolver *solver, gboolean warm)
 }
 
 void
+crease_dawf_solver_set_factorise (CreaseDawfSolver *solver, gboolean factorise)
+{
+  g_return_if_fail (solver != NULL);
+  solver->factorise = factorise;
+}
+
+void
 crease_dawf_solver_set_cancellable (CreaseDawfSolver *solver, GCancellable *cancellable)
 {
   g_return_if_fail (solver != NULL);
@@ -645,7 +682,7 @@ find_kept (const Component *c, gboolean cold)
     {
       const Kept *kept = &c->kept[k];
 
-      if (kept->b == NULL || (c->mg != NULL && cold && !kept->cold))
+      if (kept->b == NULL || (c->factor == NULL && cold && !kept->cold))
         continue;
       if (memcmp (kept->b, c->b->x, sizeof (double) * c->n) == 0)
         return kept;
@@ -672,7 +709,7 @@ keep_solution (Component *c, gboolean cold)
 static gboolean
 solve_component (CreaseDawfSolver *solver, Component *c, gboolean cold, cholmod_common *common)
 {
-  if (c->mg != NULL)
+  if (c->factor == NULL)
     {
       c->iterations = crease_multigrid_solve_full (c->mg, c->b->x, c->x->x, !cold,
                                                    solver->cancellable, CG_TOLERANCE,
@@ -682,15 +719,41 @@ solve_component (CreaseDawfSolver *solver, Component *c, gboolean cold, cholmod_
     }
   if (g_cancellable_is_cancelled (solver->cancellable))
     return FALSE;
+  c->iterations = 0;
+  c->warm = c->mg != NULL;
   return cholmod_solve2 (CHOLMOD_A, c->factor, c->b, NULL, &c->x, NULL, &c->y_work,
                          &c->e_work, common);
+}
+
+/* A multigrid component solved again on a reused solver takes a factor now (see
+ * DIRECT_LIMIT_DEFAULT): its multigrid solutions kept are let go, so that the results
+ * from here on are the factor's. The hierarchy stays, for the next edit's build. */
+static gboolean
+factorise_for_resolves (CreaseDawfSolver *solver, Component *c, cholmod_common *common)
+{
+  /* a b solved before is solved again from 0 only (after warm previews): not a re-solve */
+  if (!solver->factorise || c->factor != NULL || (gsize) c->n > RESOLVE_DIRECT_LIMIT
+      || find_kept (c, FALSE) != NULL)
+    return TRUE;
+  if (g_cancellable_is_cancelled (solver->cancellable))
+    return FALSE;
+  if (!factorise_component (solver, c, FALSE, common))
+    return FALSE;
+  g_debug ("DaWF: factorised a component of %d unknowns for its re-solves", c->n);
+  for (int k = 0; k < N_KEPT; k++)
+    {
+      g_clear_pointer (&c->kept[k].b, g_free);
+      g_clear_pointer (&c->kept[k].x, g_free);
+    }
+  c->kept_next = 0;
+  return TRUE;
 }
 
 static gboolean
 solve_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common, gpointer data)
 {
   SolveData *d = data;
-  gboolean cold = c->mg == NULL || !(solver->warm_starts && c->warm);
+  gboolean cold = c->factor != NULL || !(solver->warm_starts && c->warm);
   const Kept *kept;
 
   assemble_rhs (solver, c, d->sn, d->se, d->lambda, c->b->x);
@@ -708,6 +771,9 @@ solve_job (CreaseDawfSolver *solver, Component *c, cholmod_common *common, gpoin
       return TRUE;
     }
   c->reused = FALSE;
+  if (!factorise_for_resolves (solver, c, common))
+    return FALSE;
+  cold = cold || c->factor != NULL;
   if (!solve_component (solver, c, cold, common))
     return FALSE;
   keep_solution (c, cold);

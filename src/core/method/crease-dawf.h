@@ -35,6 +35,11 @@ CreaseDawfSolver *crease_dawf_solver_new_from (const CreaseLabels *labels,
  * fewer cycles during a drag or stroke, to the same tolerance. Off by default, so that a
  * run's result does not depend on the runs before it. */
 void crease_dawf_solver_set_warm_starts (CreaseDawfSolver *solver, gboolean warm);
+/* With @factorise, a multigrid component of at most 25 000 unknowns that must be solved
+ * is factorised by CHOLMOD first and keeps the factor (and its hierarchy, for the next
+ * edit's build): for a solver reused across runs, whose BM stays while d0, lambda or the
+ * landmarks change. Off by default: a cold run keeps multigrid. */
+void crease_dawf_solver_set_factorise (CreaseDawfSolver *solver, gboolean factorise);
 /* The solves that follow check @cancellable (nullable, not referenced: unset it before it
  * goes) between multigrid cycles and between components, and fail with
  * G_IO_ERROR_CANCELLED once it is cancelled; the solver stays usable. */

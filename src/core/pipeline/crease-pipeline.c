@@ -747,7 +747,8 @@ crease_pipeline_set_folds_params (CreasePipeline *p, const CreaseFoldsParams *pa
  * warm start that meets it can still be a grey level from a cold one, so an exact run
  * solves from 0, as a cold run does. */
 static gboolean
-run_solver (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result, GError **error)
+run_solver (CreasePipeline *p, CreaseRunFlags flags, gboolean *reused, CreaseResult *result,
+            GError **error)
 {
   gint64 start = g_get_monotonic_time ();
 
@@ -766,6 +767,7 @@ run_solver (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result, GErro
         return FALSE;
       crease_stage_produced (p, &p->solver_stage);
       crease_result_add_timing (result, "factorise", crease_ms_since (start));
+      *reused = FALSE;
     }
   p->solver_labels = p->labels_stage.out;
   crease_dawf_solver_set_warm_starts (p->solver, (flags & CREASE_RUN_PREVIEW) != 0);
@@ -779,8 +781,9 @@ run_dawf (CreasePipeline *p, const CreaseParams *params, CreaseRunFlags flags,
   guint64 keys[6];
   const CreaseImage *se;
   gint64 start;
+  gboolean reused = TRUE, stale, handover;
 
-  if (!run_solver (p, flags, result, error))
+  if (!run_solver (p, flags, &reused, result, error))
     return FALSE;
   se = run_folds (p, result);
   keys[0] = p->solver_stage.out;
@@ -789,8 +792,10 @@ run_dawf (CreasePipeline *p, const CreaseParams *params, CreaseRunFlags flags,
     keys[2 + i] = p->plane_stage[i].out;
   keys[5] = se == p->se_folds ? p->folds_stage.out : 0;
   start = g_get_monotonic_time ();
+  stale = crease_stage_stale (&p->dawf_stage, keys, 6);
+  handover = p->dawf_warm && !p->previewing;
   /* A preview's solve may have started warm: an exact run solves again from 0. */
-  if (crease_stage_stale (&p->dawf_stage, keys, 6) || (p->dawf_warm && !p->previewing))
+  if (stale || handover)
     {
       const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
       const float *se_y = crease_image_plane (se, 0);
@@ -803,6 +808,8 @@ run_dawf (CreasePipeline *p, const CreaseParams *params, CreaseRunFlags flags,
       kept = kept && p->y_dawf_tn == p->plane_stage[CREASE_ROLE_TN].out
              && p->y_dawf_labels == p->labels_stage.out;
       crease_dawf_solver_set_cancellable (p->solver, cancellable);
+      /* a re-solve: not the exact run that ends a stroke's previews */
+      crease_dawf_solver_set_factorise (p->solver, reused && stale && !handover);
       ok = (kept ? crease_dawf_solve_on_bm : crease_dawf_solve) (p->solver, sn, se_y, tn,
                                                                  p->lambda_map,
                                                                  crease_image_plane (y, 0),
