@@ -739,8 +739,9 @@ crease_pipeline_set_folds_params (CreasePipeline *p, const CreaseFoldsParams *pa
 /* A new region map keeps the factors of the regions it left alone; the changed ones are
  * solved by multigrid instead of factorised: in a run after an edit that is 2-4 times
  * faster than a new factorisation (the release after a drag, whose BM moved: 40-55 ms
- * against 100-150 ms for 136 -> 002's 45 000 unknowns), though a re-solve of the same BM
- * (d0, λ, a drag's previews) then takes 14-19 ms, not CHOLMOD's 1.5-7. A first run
+ * against 100-150 ms for 136 -> 002's 45 000 unknowns). A re-solve of the same BM (d0,
+ * λ, a drag's previews) on multigrid took 14-19 ms, not CHOLMOD's 1.5-7, so run_dawf()
+ * has the solver factorise then (crease_dawf_solver_set_factorise). A first run
  * builds each component as crease_dawf_solver_new() chooses: multigrid above a few
  * hundred unknowns, where its cold build and solve beat a factorisation. Only previews
  * start from the last solution: the stop is relative to ‖b‖, and on a large component a
