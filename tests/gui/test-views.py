@@ -72,6 +72,11 @@ def next_view(exe, out):
 
 
 def type_lambda(editor, text):
+    # Ticking λ by hand can show a range warning above the rows and move them: the field's
+    # place is read again after the next frame.
+    xdo('key', 'shift')   # nothing binds it: the state is written after the next frame
+    time.sleep(0.8)
+    editor.state = read_state(editor.state_path)
     xdo('mousemove', *centre(editor, 'entry.lambda1'))
     time.sleep(0.3)
     xdo('click', 1)
