@@ -269,6 +269,9 @@ gboolean crease_pipeline_check_finite (CreasePipeline *p, int m, const CreaseIma
                                        guint64 stamp, const char *method, GError **error);
 /* crease-pipeline-rivals.c: VTC and MD (doc/algorithm.md §13, §14) when @methods asks,
  * on the F_se plane @se that DaWF and ERI read (F_se's own or p->se_folds). */
+/* D_folds of the source pair (or the plane se itself under --detail all), kept between runs
+ * while what it read is unchanged; crease-pipeline-folds.c. */
+const CreaseImage *crease_pipeline_run_folds (CreasePipeline *p, CreaseResult *result);
 gboolean crease_pipeline_run_rivals (CreasePipeline *p, CreaseMethods methods,
                                      const CreaseParams *params, const CreaseImage *se,
                                      CreaseResult *result, GError **error);

@@ -2,6 +2,7 @@
 core_sources += files(
   'crease-animate.c',
   'crease-pipeline-checks.c',
+  'crease-pipeline-folds.c',
   'crease-pipeline-labels.c',
   'crease-pipeline-outputs.c',
   'crease-pipeline-range.c',
