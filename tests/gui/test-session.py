@@ -118,14 +118,7 @@ def new_roles(exe, out):
     """New project from the start page: each photo's role is the one it was chosen for,
     whatever the file names' order (se.jpg sorts before sn.jpg; it used to become the
     source neutral, unsaid). The choosers name the role they ask for."""
-    faces = os.environ.get('CREASE_FACES_DIR', '')
-    folder = os.path.join(out, 'roles-by-choice')
-    os.makedirs(folder, exist_ok=True)
-    photos = []
-    for role, name in (('sn', 'neutral/136'), ('se', 'smiling/136'), ('tn', 'neutral/002')):
-        for ext in ('.jpg', '.pts'):
-            shutil.copy(os.path.join(faces, name + ext), os.path.join(folder, role + ext))
-        photos.append(os.path.join(folder, role + '.jpg'))
+    photos = paired_photos(out, 'roles-by-choice')
     editor = ed.Editor(exe, out, env=ENV)
     try:
         s = pr.wait_state(editor, lambda s: s.get('start_page') == '1', 'the start page')
@@ -232,14 +225,7 @@ def status(exe, out):
     """Real photos without a region map: the window says to paint one; a stroke gives a
     result and the words go; Ctrl+Z takes the stroke back and they come back; Ctrl+Shift+Z
     brings the result back, and with it no "No result yet" next to a live result."""
-    faces = os.environ.get('CREASE_FACES_DIR', '')
-    folder = os.path.join(out, 'unpainted')
-    os.makedirs(folder, exist_ok=True)
-    photos = []
-    for role, name in (('sn', 'neutral/136'), ('se', 'smiling/136'), ('tn', 'neutral/002')):
-        for ext in ('.jpg', '.pts'):
-            shutil.copy(os.path.join(faces, name + ext), os.path.join(folder, role + ext))
-        photos.append(os.path.join(folder, role + '.jpg'))
+    photos = paired_photos(out, 'unpainted')
     editor = ed.Editor(exe, out, photos, env=ENV)
     try:
         said = ed.wait_message(editor, ['no result yet', 'paint'])
