@@ -44,6 +44,25 @@ def view_difference(a, b, editor, half):
     return 100.0 * changed / n
 
 
+def ink_difference(a, b, editor):
+    """For the Diff view: the share (in %) of the pixels drawn in the right half of the
+    result picture (not white in either screenshot; D_syn only covers the regions, a few
+    hundred pixels, so a share of the whole half sits near its noise) whose colour changed
+    by more than 6 levels (R + G + B), and how many were drawn."""
+    x0, y0, w, h = numbers(editor.state['view.te'])
+    px, _, pw, _ = numbers(editor.state['mark.te.picture'])
+    ox, oy = editor.origin
+    width, changed, drawn = a[0], 0, 0
+    for y in range(int(y0 + oy) + 30, int(y0 + oy + h) - 30, 2):
+        for x in range(int(x0 + ox + w / 2) + 10, int(px + ox + pw) - 2, 2):
+            i = 3 * (y * width + x)
+            pa, pb = a[2][i:i + 3], b[2][i:i + 3]
+            if 765 - sum(pa) > 6 or 765 - sum(pb) > 6:
+                drawn += 1
+                changed += sum(abs(pa[k] - pb[k]) for k in range(3)) > 6
+    return 100.0 * changed / max(drawn, 1), drawn
+
+
 def pick(editor, key, index):
     """Opens the drop-down @key with a click and picks its item @index (DaWF, ERI, VTC,
     MD) with the arrow keys from the first item, where the list's focus starts, then
@@ -129,9 +148,11 @@ def run(editor, out):
     pick(editor, 'compare_first', 3)     # VTC -> MD: its D_syn made from the result shown
     settled_pair(editor, 'md,md')
     diff_md = ed.screenshot(os.path.join(out, 'c5-diff-md.png'))
-    d = view_difference(diff_vtc, diff_md, editor, 'right')
-    log('Diff: D_syn (VTC) -> D_syn (MD) changed %.2f %% of the right half' % d)
-    assert d > 0.3, 'Diff did not follow the first method'
+    d, drawn = ink_difference(diff_vtc, diff_md, editor)
+    log('Diff: D_syn (VTC) -> D_syn (MD) changed %.1f %% of the %d pixels drawn in the right'
+        ' half' % (d, drawn))
+    assert drawn >= 20, 'the Diff view draws no D_syn in its right half'
+    assert d > 20, 'Diff did not follow the first method'
     pr.quit_clean(editor)
 
 
