@@ -14,6 +14,7 @@ if have_gui
     'crease-result-view.c',
     'crease-sequence-job.c',
     'crease-side-panel.c',
+    'crease-side-panel-result.c',
     'crease-tiles.c',
     'crease-timeline.c',
     'crease-window.c',
