@@ -107,6 +107,10 @@ _crease_side_panel_mark_lowered (CreaseSidePanel *self, int r, double share)
   g_autofree char *tip = NULL;
   gboolean syncing = self->syncing;
 
+  /* Unchanged, as for most results: writing the five fields again took about 1 ms of
+   * the main thread in every result's hand-over. */
+  if (share == self->lowered[r])
+    return;
   if (share > 0)
     tip = g_strdup_printf (_("λ was lowered locally on %.*f %% of this region, to keep it "
                              "within the target's own darkest and lightest skin. Tick λ "

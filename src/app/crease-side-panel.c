@@ -296,6 +296,7 @@ build_region_rows (CreaseSidePanel *self)
       self->lambda[r] = GTK_SPIN_BUTTON (gtk_spin_button_new_with_range (0, CREASE_LAMBDA_MAX,
                                                                          0.05));
       gtk_spin_button_set_digits (self->lambda[r], 2);
+      gtk_spin_button_set_numeric (self->lambda[r], TRUE);   /* unmarked: self->lowered[r] 0 */
       gtk_spin_button_set_value (self->lambda[r], 1);
       gtk_widget_set_sensitive (GTK_WIDGET (self->lambda[r]), FALSE);
       {
