@@ -13,10 +13,9 @@
 #include <string.h>
 #include <time.h>
 
-#include <json-glib/json-glib.h>
-
 #include "crease-application.h"
 #include "crease-bench-frames.h"
+#include "crease-bench-responsiveness.h"
 #include "crease-error.h"
 #include "crease-regions.h"
 #include "crease-window.h"
@@ -55,91 +54,16 @@
  * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
  * and the frame (before-paint to after-paint) that showed it. */
 
-#define N_EDITS 40
-#define MOVED_LANDMARK 48   /* the right mouth corner of the source expression */
-#define DAB_RADIUS 15.0     /* a 30 px brush */
-#define DAB_STEP 3.0        /* px between dabs: 40 dabs over 120 px */
-#define STALL_MS 16.0
-#define FRAME_W 4000
-#define FRAME_H 3000
-
-typedef enum {
-  ACT_DRAG, ACT_PAINT, ACT_ERASE, ACT_D0, ACT_FLIP, ACT_AUTOSAVE, ACT_SAVE, ACT_EXPORT_RESULT,
-  ACT_EXPORT_SHEET, ACT_EXPORT_PNG, N_ACTIONS
-} Action;
-#define N_LIVE ACT_FLIP       /* the actions timed edit by edit */
-static const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "d0", "flip",
-                                                     "autosave", "save", "export-result",
-                                                     "export-sheet", "export-png" };
-/* Flip: rounds of a landmark moved and released, then Flip pressed once the result of
- * every method is on screen (and the editor idle) and FLIP_DELAY_MS later, as a hand
- * would, then FLIPS_AFTER more flips of the same result. FLIPS_AFTER is odd, so that
- * every round ends on the view it started from: with an even count the 4000×3000 actions
- * after the 1350×1350 flip ran with ERI on screen, and timed ERI's run, not DaWF's. */
-#define FLIP_ROUNDS 5
-#define FLIPS_AFTER 5
-#define FLIP_DELAY_MS 150
-#define FLIP_AGAIN_MS 50
+const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "d0", "flip",
+                                              "autosave", "save", "export-result",
+                                              "export-sheet", "export-png" };
 /* What the export actions write, in the save folder. */
 static const char *const export_names[N_ACTIONS] = { [ACT_EXPORT_RESULT] = "result.jpg",
                                                      [ACT_EXPORT_SHEET] = "sheet.pdf",
                                                      [ACT_EXPORT_PNG] = "sheet.png" };
 #define WRITE_SETTLE_MS 300   /* measured on after the file is on disk */
 
-typedef enum {
-  WAIT_FIRST, WAIT_EDIT, WAIT_PAINT, WAIT_FINAL, WAIT_FILE, WAIT_FLIP_RESULT, WAIT_FLIP_PRESS,
-  WAIT_FLIP_ANSWER, WAIT_FLIP_PAINT, DONE
-} Phase;
-
-typedef struct {
-  GArray *worker_ms;        /* double ms: the pipeline and textures, per result */
-  GArray *screen_ms;        /* double ms: edit to its result painted */
-  double handover_max;      /* an upper bound: the whole loop iteration that took a reply */
-  double handover_cpu_max;  /* ... the main thread's CPU time in it */
-  double submit_max;        /* the edit call itself on the main thread */
-  double release_ms;        /* end of the edit to the exact result on screen */
-  double complete_ms;       /* ... to every method's exact result shown, the window idle */
-  double longest_iteration; /* main loop, any cause */
-  guint stalls;
-  double longest_unpainted; /* of the iterations that painted no frame */
-  guint stalls_unpainted;
-  double written_ms;        /* autosave, save, export: start to the file on disk; < 0 never */
-  double resident_mb, peak_mb;   /* the editor's memory at the start, and its peak */
-  GArray *first_flip_ms;    /* double ms: a round's first Flip, key to the flipped view painted */
-  GArray *later_flip_ms;    /* ... the flips after it, of the same result */
-  gboolean skipped;         /* not in CREASE_BENCH_ACTIONS */
-} Figures;
-
-typedef struct {
-  CreaseWindow *window;
-  Phase phase;
-  Action action;
-  int frame;                /* 0: the pair's own size, 1: padded */
-  int edit;
-  gint64 t0;
-  gboolean measuring;
-  gboolean final_shown;
-  gboolean exact_shown;     /* a result of the release shown, not yet painted */
-  gboolean exact_painted;
-  int reduction;
-  CreasePoint origin;       /* the dragged landmark's start */
-  CreasePoint dab_start, dab_dir;
-  guint8 region;            /* painted by the stroke */
-  double d0;
-  int width, height;        /* of the target on screen */
-  Figures fig[2][N_ACTIONS];
-  char *frame_dir;
-  guint watchdog;
-  double call_ms;           /* the last edit call's, for the verbose lines */
-  gint64 frame_start;       /* the frame clock's before-paint */
-  char *save_dir;           /* where the save action writes */
-  char *written;            /* the file autosave or save is awaited at */
-  gint64 written_at;        /* when it was seen, µs; 0 not yet */
-  guint renames;
-  int flips;                /* in this round of the flip action */
-} Bench;
-
-static Bench bench;
+Bench bench;
 static GPollFunc default_poll;
 static gint64 poll_left;
 static gint64 poll_left_cpu;  /* the main thread's CPU time then, µs */
@@ -205,14 +129,6 @@ timed_poll (GPollFD *fds, guint nfds, int timeout)
   return ret;
 }
 
-static double
-percentile (GArray *values, double p)
-{
-  if (values->len == 0)
-    return NAN;
-  return crease_percentile_of ((const double *) values->data, values->len, p);
-}
-
 static gboolean
 watchdog (gpointer data)
 {
@@ -230,104 +146,12 @@ progress (void)
   bench.watchdog = g_timeout_add_seconds (300, watchdog, NULL);
 }
 
-/* The cold full synth, bench case (c), in a child as `crease-cli bench` runs it. */
-static double
-cold_synth_ms (void)
-{
-  const char *cli = g_getenv ("CREASE_CLI");
-  const char *faces = g_getenv ("CREASE_FACES_DIR") ? g_getenv ("CREASE_FACES_DIR")
-                                                    : "tests/data/faces";
-  const char *argv[] = { cli, "bench", "--case", "c", "--faces", faces, "--repeat", "3", NULL };
-  g_autofree char *out = NULL;
-  g_autoptr (GError) error = NULL;
-  g_autoptr (JsonParser) parser = json_parser_new ();
-  int status = 0;
-
-  if (cli == NULL)
-    return NAN;
-  if (!g_spawn_sync (NULL, (char **) argv, NULL, G_SPAWN_STDERR_TO_DEV_NULL, NULL, NULL, &out,
-                     NULL, &status, &error)
-      || !g_spawn_check_wait_status (status, &error) || !json_parser_load_from_data (parser, out, -1, &error))
-    {
-      fprintf (stderr, "bench-responsiveness: cold synth: %s\n", error->message);
-      return NAN;
-    }
-  return json_object_get_double_member (json_node_get_object (json_parser_get_root (parser)),
-                                        "dawf_ms");
-}
-
-static void
-print_flips (Figures *x, int w, int h)
-{
-  g_autoptr (GString) firsts = g_string_new (NULL);
-
-  for (guint i = 0; i < x->first_flip_ms->len; i++)
-    g_string_append_printf (firsts, " %.1f", g_array_index (x->first_flip_ms, double, i));
-  printf ("live flip %dx%d: first flip after release %.1f ms, later flips median %.1f ms\n",
-          w, h, percentile (x->first_flip_ms, 50), percentile (x->later_flip_ms, 50));
-  printf ("  (flip %dx%d: the first flip of each of %u releases, %d ms after its last result:%s ms; "
-          "later flips max %.1f ms; resident %.0f MB at the start, peak %.0f MB)\n", w, h,
-          x->first_flip_ms->len, FLIP_DELAY_MS, firsts->str, percentile (x->later_flip_ms, 100),
-          x->resident_mb, x->peak_mb);
-}
-
-static void
-print_figures (void)
-{
-  char load[64] = "?";
-  g_autofree char *uptime = NULL;
-
-  if (g_file_get_contents ("/proc/loadavg", &uptime, NULL, NULL))
-    sscanf (uptime, "%63[^ ]", load);
-  printf ("bench-responsiveness: 136 -> 002, %d edits per action, previews %s; "
-          "load average %s at the end\n", N_EDITS,
-          bench.reduction > 0 ? "at a fixed reduction (CREASE_PREVIEW_REDUCTION)"
-                              : "as the editor chooses them", load);
-  for (int f = 0; f < 2; f++)
-    for (int a = 0; a < N_ACTIONS; a++)
-      {
-        Figures *x = &bench.fig[f][a];
-        int w = f ? FRAME_W : 1350, h = f ? FRAME_H : 1350;
-
-        if (x->skipped)
-          continue;
-        if (a == ACT_FLIP)
-          {
-            print_flips (x, w, h);
-            continue;
-          }
-        if (a >= N_LIVE)
-          {
-            printf ("live %s %dx%d: main-loop stall max %.1f ms, %u iterations over %.0f ms, "
-                    "on disk after %.1f ms\n", action_names[a], w, h, x->longest_iteration,
-                    x->stalls, STALL_MS, x->written_ms);
-            printf ("  (%s %dx%d: without a frame painted: stall max %.1f ms, %u over %.0f ms; "
-                    "resident %.0f MB at the start, peak %.0f MB)\n", action_names[a], w, h,
-                    x->longest_unpainted, x->stalls_unpainted, STALL_MS, x->resident_mb,
-                    x->peak_mb);
-            continue;
-          }
-        printf ("live %s %dx%d: worker median %.1f ms p90 %.1f ms, on screen median %.1f ms, "
-                "hand-over max %.1f ms, exact after release %.1f ms\n", action_names[a], w, h,
-                percentile (x->worker_ms, 50), percentile (x->worker_ms, 90),
-                percentile (x->screen_ms, 50), x->handover_max, x->release_ms);
-        printf ("  (%s %dx%d: %u results; edit call max %.1f ms; main-loop stall max %.1f ms, "
-                "%u iterations over %.0f ms, any cause; without a frame painted %.1f ms, %u; "
-                "hand-over cpu max %.1f ms; every method exact after release %.1f ms)\n",
-                action_names[a], w, h, x->worker_ms->len, x->submit_max, x->longest_iteration,
-                x->stalls, STALL_MS, x->longest_unpainted, x->stalls_unpainted,
-                x->handover_cpu_max, x->complete_ms);
-      }
-  printf ("live baseline: cold synth %.1f ms\n", cold_synth_ms ());
-  fflush (stdout);
-}
-
 static void
 finish (void)
 {
   bench.measuring = FALSE;
   bench.phase = DONE;
-  print_figures ();
+  bench_print_figures ();
   if (bench.frame_dir)
     {
       g_autoptr (GDir) dir = g_dir_open (bench.frame_dir, 0, NULL);

@@ -141,7 +141,8 @@ endif
 xvfb_run = find_program('xvfb-run', required: false)
 if have_gui
   bench_responsiveness = executable('crease-bench-responsiveness',
-    'crease-bench-responsiveness.c', '../../src/cli/crease-bench-frames.c',
+    'crease-bench-responsiveness.c', 'crease-bench-responsiveness-report.c',
+    '../../src/cli/crease-bench-frames.c',
     dependencies: [crease_app, json],
     include_directories: include_directories('../../src/app', '../../src/cli'),
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
