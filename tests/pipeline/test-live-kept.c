@@ -1,0 +1,392 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later */
+/* What a live pipeline keeps between edits: D_folds, the warped region map, the regions'
+ * maps and the aligned F_sn, each made again when what it reads changes and found again
+ * when a stroke is undone. */
+#include "config.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "crease-regions.h"
+#include "test-live.h"
+#include "test-util.h"
+
+/* D_folds is kept while what it reads is unchanged (a dab inside the painted box) and made
+ * again when D_src or the box changes; each result equals a cold run's. */
+static void
+test_folds_kept (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseInputs in;
+  CreaseRect painted;
+  CreasePoint *pt;
+  guint8 label;
+  int x = 0, y = 0;
+
+  folds_inputs (&in, log, &painted);
+  run_live (live, &in, TRUE);
+  /* An erase and a paint inside a region: the filtered box stays. */
+  g_assert_true (interior_pixel (in.labels, &x, &y));
+  label = in.labels->data[y * in.labels->width + x];
+  test_dab (&in, log, x, y, 2, 0);
+  run_live (live, &in, FALSE);
+  test_dab (&in, log, x, y, 2, label);
+  run_live (live, &in, FALSE);
+  /* A source landmark moved after the kept runs: D_src changes. */
+  pt = &in.landmarks[CREASE_ROLE_SE]->points[57];
+  pt->y += 1.5;
+  run_live (live, &in, TRUE);
+  /* A dab beyond the filtered box widens it: a kept D_folds would leave the new pixels
+   * unfiltered. */
+  test_dab (&in, log, painted.x + painted.width + 40, painted.y + painted.height / 2.0, 5, 1);
+  run_live (live, &in, TRUE);
+  crease_inputs_clear (&in);
+}
+
+/* A stroke that grows a region outward: the filtered box moves only when the painted
+ * bounds cross into a new cell of its grid, so most dabs keep D_folds; the result equals a
+ * cold run's after the stroke. */
+static void
+test_folds_stroke (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseInputs in;
+  CreaseRect painted;
+  int ran = 0, n_dabs = 16;
+
+  folds_inputs (&in, log, &painted);
+  g_assert_true (preview_ran_folds (live, &in));
+  for (int k = 0; k < n_dabs; k++)
+    {
+      test_dab (&in, log, painted.x + painted.width - 1 + 1.5 * k, painted.y + painted.height / 2.0,
+           3, 1);
+      ran += preview_ran_folds (live, &in);
+    }
+  g_test_message ("%d of %d dabs ran folds", ran, n_dabs);
+  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  g_assert_cmpint (ran, <=, n_dabs / 4);
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
+/* labels_te against the whole warp of the map it was made from, to the bit. */
+static void
+assert_labels_warped (CreasePipeline *live)
+{
+  g_autoptr (CreaseLabels) whole = crease_warp_labels (live->labels_local,
+                                                       live->map[CREASE_ROLE_SE]);
+
+  g_assert_true (crease_labels_equal (live->labels_te, whole));
+}
+
+/* The source expression's landmark nearest to @at. */
+static CreasePoint *
+nearest_landmark (CreaseLandmarks *landmarks, double x, double y)
+{
+  CreasePoint *best = &landmarks->points[0];
+
+  for (int i = 1; i < landmarks->n; i++)
+    if (hypot (landmarks->points[i].x - x, landmarks->points[i].y - y)
+        < hypot (best->x - x, best->y - y))
+      best = &landmarks->points[i];
+  return best;
+}
+
+/* After a dab, only the tiles of the te grid that read where it painted are warped again;
+ * a dab with a landmark moved beside the regions (a new warp) warps it whole. Each time
+ * labels_te is the whole warp's, to the bit. */
+static void
+test_labels_patched (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (97);
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseInputs in;
+  CreaseRect painted;
+
+  folds_inputs (&in, log, &painted);
+  preview_ran_folds (live, &in);
+  assert_labels_warped (live);
+  for (int k = 0; k < 30; k++)
+    {
+      test_dab (&in, log, painted.x + g_rand_double_range (rand, -6, painted.width + 6),
+           painted.y + g_rand_double_range (rand, -6, painted.height + 6),
+           g_rand_double_range (rand, 1, 6), (guint8) g_rand_int_range (rand, 0, 4));
+      if (k == 20)
+        nearest_landmark (in.landmarks[CREASE_ROLE_SE], painted.x + painted.width / 2.0,
+                          painted.y + painted.height / 2.0)->x += 3.0;
+      preview_ran_folds (live, &in);
+      assert_labels_warped (live);
+    }
+  g_assert_nonnull (live->labels_reach);
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
+/* The distance map, lambda_r (and their warnings) and the lambda map against those made
+ * whole from labels_te, to the bit. */
+static void
+assert_regions_whole (CreasePipeline *live)
+{
+  const CreaseLabels *l = live->labels_te;
+  gsize n = (gsize) l->width * l->height;
+  g_autofree float *dist = g_new (float, n);
+  g_autofree float *map = g_new (float, n);
+  g_autoptr (GPtrArray) warnings = g_ptr_array_new_with_free_func (g_free);
+  double lambda[CREASE_MAX_REGIONS], used[CREASE_MAX_REGIONS];
+  const CreaseParams *params = &live->lambda_params;
+
+  crease_distance_transform (l, dist);
+  g_assert_cmpmem (dist, n * sizeof (float), live->dist, n * sizeof (float));
+  crease_region_lambdas (l, crease_image_plane (live->plane[CREASE_ROLE_SN], 0),
+                         crease_image_plane (live->plane[CREASE_ROLE_TN], 0), lambda, warnings);
+  g_assert_cmpmem (lambda, sizeof lambda, live->lambda_r, sizeof lambda);
+  g_assert_cmpuint (warnings->len, ==, live->lambda_warnings->len);
+  for (guint i = 0; i < warnings->len; i++)
+    g_assert_cmpstr (g_ptr_array_index (warnings, i), ==,
+                     g_ptr_array_index (live->lambda_warnings, i));
+  for (int r = 0; r < CREASE_MAX_REGIONS; r++)
+    used[r] = isnan (params->lambda_override[r]) ? lambda[r] : params->lambda_override[r];
+  crease_lambda_map (l, dist, used, params->d0, map);
+  g_assert_cmpmem (map, n * sizeof (float), live->lambda_map, n * sizeof (float));
+}
+
+/* After each dab or erase the maps of the regions it did not touch are kept, and those of
+ * the labels it changed made again: every run's maps are the whole ones, whether the dab
+ * grows a region into another, takes one away, or paints a new one; a landmark move (a
+ * new warp), an exact run (aligned planes), d0 and a lambda_r override in between. */
+static void
+test_regions_kept (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (4242);
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseInputs in;
+  CreaseRect painted;
+
+  test_demo_inputs (&in, 256);
+  in.labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in.labels_stamp, NULL);
+  in.labels_log = log;
+  g_assert_true (crease_labels_bounds (in.labels, &painted));
+  for (int k = 0; k < 48; k++)
+    {
+      g_autoptr (CreaseResult) result = NULL;
+      double x = painted.x + g_rand_double_range (rand, -8, painted.width + 8);
+      double y = painted.y + g_rand_double_range (rand, -8, painted.height + 8);
+
+      if (k == 30)
+        /* A region of its own, away from the others, then taken away. */
+        test_dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 3, 5);
+      else if (k == 31)
+        test_dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 4, 0);
+      else
+        test_dab (&in, log, x, y, g_rand_double_range (rand, 1, 7),
+             (guint8) g_rand_int_range (rand, 0, 5));
+      if (k == 12)
+        nearest_landmark (in.landmarks[CREASE_ROLE_SE], x, y)->x += 1.0;
+      if (k == 20)
+        in.params.d0 = 4.5;
+      if (k == 24)
+        in.params.lambda_override[2] = 1.5;
+      result = run_flags (live, &in, k % 7 == 6 ? CREASE_RUN_EXACT : CREASE_RUN_PREVIEW);
+      assert_regions_whole (live);
+    }
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
+/* A preview after a landmark move cannot use the kept aligned F_sn; the exact run after it
+ * aligns again and equals a cold run (a kept plane would not: se_folds is compared to the
+ * bit). */
+static void
+landmark_moved (CreasePipeline *live, CreaseInputs *in, CreaseRole role, int k)
+{
+  g_autoptr (CreaseResult) preview = NULL;
+
+  in->landmarks[role]->points[k].x += 1.0;
+  in->landmarks[role]->points[k].y -= 0.5;
+  preview = run_flags (live, in, CREASE_RUN_PREVIEW);
+  g_assert_cmpint (preview->align_source, ==, CREASE_ALIGN_OFF);
+  g_assert_false (ran_stage (preview, "align"));
+  compare_with_cold (live, in);
+  g_assert_cmpint (live->align_boxes_run, ==, live->n_align_boxes);
+}
+
+/* A dab at (@x, @y) that grows region @label out of its box: the preview cannot use the
+ * kept plane, the exact run aligns that box alone and equals a cold run. */
+static void
+grown (CreasePipeline *live, CreaseInputs *in, CreaseLabelsLog *log, double x, double y,
+       guint8 label)
+{
+  g_autoptr (CreaseResult) preview = NULL;
+  g_autoptr (CreaseResult) exact = NULL;
+
+  test_dab (in, log, x, y, 6, label);
+  preview = run_flags (live, in, CREASE_RUN_PREVIEW);
+  g_assert_cmpint (preview->align_source, ==, CREASE_ALIGN_OFF);
+  exact = run_flags (live, in, CREASE_RUN_EXACT);
+  g_assert_true (ran_stage (exact, "align"));
+  compare_with_cold (live, in);
+  g_assert_cmpint (live->n_align_boxes, ==, 2);
+  g_assert_cmpint (live->align_boxes_run, ==, 1);
+}
+
+/* The dense alignment runs only in exact runs. A dab or an erase inside a region, or a d0
+ * change, leaves what it read alone: the previews after it show the aligned plane, and the
+ * exact run on release aligns nothing and filters no D_folds. A region grown out of its
+ * box is aligned again alone; a landmark move of either source or of the target makes
+ * every box align again. */
+static void
+test_align_kept (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  g_autoptr (CreaseResult) first = NULL;
+  CreaseInputs in;
+  CreaseRect painted;
+  guint8 label;
+  int x = 0, y = 0;
+
+  folds_inputs (&in, log, &painted);
+  in.params.align_source = CREASE_ALIGN_ON;
+  first = run_flags (live, &in, CREASE_RUN_EXACT);
+  g_assert_true (ran_stage (first, "align"));
+  g_assert_true (interior_pixel (in.labels, &x, &y));
+  label = in.labels->data[y * in.labels->width + x];
+  for (int k = 0; k < 3; k++)
+    {
+      g_autoptr (CreaseResult) preview = NULL;
+      g_autoptr (CreaseResult) exact = NULL;
+
+      if (k == 0)
+        test_dab (&in, log, x, y, 2, 0);
+      else if (k == 1)
+        test_dab (&in, log, x, y, 2, label);
+      else
+        in.params.d0 += 1.5;
+      preview = run_flags (live, &in, CREASE_RUN_PREVIEW);
+      g_assert_cmpint (preview->align_source, ==, CREASE_ALIGN_ON);
+      g_assert_false (ran_stage (preview, "align"));
+      g_assert_false (ran_stage (preview, "folds"));
+      exact = run_flags (live, &in, CREASE_RUN_EXACT);
+      g_assert_false (ran_stage (exact, "align"));
+      g_assert_false (ran_stage (exact, "folds"));
+      compare_with_cold (live, &in);
+    }
+  /* The eyes' regions gone, a small one far from the mouth's: two boxes. Growing one of
+   * them aligns that box alone; the other is copied. */
+  for (gsize i = 0; i < (gsize) in.labels->width * in.labels->height; i++)
+    if (in.labels->data[i] >= 3)
+      in.labels->data[i] = 0;
+  in.labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in.labels_stamp, NULL);
+  test_dab (&in, log, 60, 82, 6, 3);
+  g_clear_pointer (&first, crease_result_free);
+  first = run_flags (live, &in, CREASE_RUN_EXACT);
+  g_assert_cmpint (live->n_align_boxes, ==, 2);
+  grown (live, &in, log, 66, 82, 3);
+  grown (live, &in, log, painted.x + painted.width + 3, painted.y + painted.height / 2.0, 1);
+  landmark_moved (live, &in, CREASE_ROLE_SE, 57);
+  landmark_moved (live, &in, CREASE_ROLE_SN, 50);
+  landmark_moved (live, &in, CREASE_ROLE_TN, 48);
+  crease_inputs_clear (&in);
+}
+
+/* @labels as the region map, as an undo or a redo sets it: a new stamp, the whole map. */
+static void
+set_labels (CreaseInputs *in, CreaseLabelsLog *log, const CreaseLabels *labels)
+{
+  g_clear_pointer (&in->labels, crease_labels_free);
+  in->labels = crease_labels_copy (labels);
+  in->labels_stamp = crease_labels_stamp_new ();
+  crease_labels_log_add (log, in->labels_stamp, NULL);
+}
+
+/* The exact run of @in after a preview of it: whether it aligned and so filtered D_folds
+ * again (with the alignment off, the previews filter what the exact run reads), against a
+ * cold run. The preview's solve may have started from the last solution, so the exact run
+ * solves. */
+static void
+released (CreasePipeline *live, const CreaseInputs *in, gboolean aligns)
+{
+  g_autoptr (CreaseResult) preview = run_flags (live, in, CREASE_RUN_PREVIEW);
+  g_autoptr (CreaseResult) exact = run_flags (live, in, CREASE_RUN_EXACT);
+
+  aligns = aligns && in->params.align_source == CREASE_ALIGN_ON;
+  g_assert_cmpint (ran_stage (exact, "align"), ==, aligns);
+  g_assert_cmpint (ran_stage (exact, "folds"), ==, aligns);
+  g_assert_true (ran_stage (exact, "solve"));
+  compare_with_cold (live, in);
+}
+
+/* A stroke of dabs of region 1 from (@x, @y) by (@dx, 0) each, previewed. */
+static void
+stroke (CreasePipeline *live, CreaseInputs *in, CreaseLabelsLog *log, double x, double y,
+        double dx)
+{
+  for (int k = 0; k <= 8; k++)
+    {
+      g_autoptr (CreaseResult) preview = NULL;
+
+      test_dab (in, log, x + dx * k, y, 4, 1);
+      preview = run_flags (live, in, CREASE_RUN_PREVIEW);
+    }
+}
+
+/* A stroke that grows a region out of its align box and its filtered box, then undone and
+ * done again: the aligned F_sn and the D_folds of the map before and after it are kept,
+ * so the runs after the undo and the redo align and filter nothing, and equal a cold run
+ * to the bit (se_folds, F_sn). A third map, and kept planes whose warped pair changed,
+ * find nothing kept. With the alignment off, the kept D_folds differ by their box alone. */
+static void
+test_stroke_undone (void)
+{
+  for (int on = 0; on < 2; on++)
+    {
+      g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+      g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+      g_autoptr (CreaseResult) first = NULL;
+      g_autoptr (CreaseLabels) before = NULL;
+      g_autoptr (CreaseLabels) after = NULL;
+      CreaseInputs in;
+      CreaseRect painted;
+
+      folds_inputs (&in, log, &painted);
+      in.params.align_source = on ? CREASE_ALIGN_ON : CREASE_ALIGN_OFF;
+      first = run_flags (live, &in, CREASE_RUN_EXACT);
+      g_assert_true (ran_stage (first, "folds"));
+      before = crease_labels_copy (in.labels);
+      stroke (live, &in, log, painted.x + painted.width, painted.y + painted.height / 2.0, 5);
+      after = crease_labels_copy (in.labels);
+      released (live, &in, TRUE);
+      set_labels (&in, log, before);
+      released (live, &in, FALSE);
+      set_labels (&in, log, after);
+      released (live, &in, FALSE);
+      /* Another stroke, out of the other side. */
+      stroke (live, &in, log, painted.x, painted.y + painted.height / 2.0, -5);
+      released (live, &in, TRUE);
+      set_labels (&in, log, after);
+      released (live, &in, FALSE);
+      /* A source landmark moved, then the stroke undone: the kept planes read the old
+       * warp. */
+      in.landmarks[CREASE_ROLE_SE]->points[57].y += 1.0;
+      set_labels (&in, log, before);
+      released (live, &in, TRUE);
+      crease_inputs_clear (&in);
+    }
+}
+
+void
+live_add_kept_tests (void)
+{
+  g_test_add_func ("/live/folds-kept", test_folds_kept);
+  g_test_add_func ("/live/folds-stroke", test_folds_stroke);
+  g_test_add_func ("/live/labels-patched", test_labels_patched);
+  g_test_add_func ("/live/regions-kept", test_regions_kept);
+  g_test_add_func ("/live/align-kept", test_align_kept);
+  g_test_add_func ("/live/stroke-undone", test_stroke_undone);
+}
