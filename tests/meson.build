@@ -20,6 +20,7 @@ endif
 test_inc = include_directories('.')
 test_util = files('test-util.c')
 fold_pair = files('fold-pair.c')
+folds_probe = files('folds-probe.c')
 unit_tests = {
   # Hostile input crosses every domain: the limits on each kind of input.
   'hostile': {'src': files('test-hostile.c'), 'timeout': 120},
@@ -142,6 +143,10 @@ executable('drag-probe', 'tools/drag-probe.c', test_util, dependencies: crease_c
 # Not a test: the DaWF solver's build and solve timed, direct and multigrid.
 executable('solve-probe', 'tools/solve-probe.c', dependencies: crease_core,
   include_directories: [test_inc, include_directories('../src/core/method')],
+  c_args: ['-DG_LOG_DOMAIN="Crease"'])
+# Not a test: the folds probe on other sources and filter parameters (tests/tools/folds-lab.c).
+executable('folds-lab', 'tools/folds-lab.c', folds_probe, test_util, dependencies: crease_core,
+  include_directories: test_inc,
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
 # Not a test: a built-in demo saved as files and a project (tests/tools/demo-save.c).
 executable('demo-save', 'tools/demo-save.c', dependencies: crease_core,

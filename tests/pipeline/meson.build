@@ -3,7 +3,7 @@ unit_tests += {
   'animate': {'src': files('test-animate.c'), 'timeout': 300},
   'compose-changed': {'src': files('test-compose-changed.c'), 'timeout': 300},
   'edge': {'src': files('test-edge.c'), 'timeout': 300},
-  'folds': {'src': files('test-folds.c'), 'timeout': 300},
+  'folds': {'src': [files('test-folds.c'), folds_probe], 'timeout': 300},
   'geometry': {'src': files('test-geometry.c'), 'timeout': 300},
   'live': {'src': files('test-live.c', 'test-live-kept.c'), 'timeout': 300},
   'intensity': {'src': files('test-intensity.c'), 'timeout': 300},
