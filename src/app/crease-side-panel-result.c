@@ -112,7 +112,7 @@ _crease_side_panel_mark_lowered (CreaseSidePanel *self, int r, double share)
   if (share == self->lowered[r])
     return;
   if (share > 0)
-    tip = g_strdup_printf (_("λ was lowered locally on %.*f %% of this region, to keep it "
+    tip = g_strdup_printf (_("λ was lowered locally, by more than 5 %%, on %.*f %% of this region, to keep it "
                              "within the target's own darkest and lightest skin. Tick λ "
                              "and set it by hand to map the fold as the paper would."),
                            share < 1 ? 1 : 0, share);

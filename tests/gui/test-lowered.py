@@ -38,7 +38,7 @@ def run(editor, out):
     text, tip = s['lambda_text.1'], s['lambda_tip.1']
     assert text.endswith(' ↓') and NUMBER.match(text[:-2]), \
         'region 1\'s λ shows no lowered mark: %r' % text
-    m = re.search(r'lowered locally on ([0-9.]+) %', tip)
+    m = re.search(r'lowered locally, by more than 5\s%, on ([0-9.]+)\s%', tip)
     assert m and 0 < float(m.group(1)) <= 100, 'region 1\'s tooltip: %r' % tip
     assert 'by hand' in tip, tip
     plain = [r for r in range(2, 9) if counts[r - 1] > 0 and NUMBER.match(s['lambda_text.%d' % r])]

@@ -53,6 +53,10 @@ void crease_region_bound_scales (const CreaseLabels *labels, const float *tn, co
 #define CREASE_RANGE_DIP_AIM 0.9
 /* The rounds of dips after the bound on lambda_r. */
 #define CREASE_RANGE_DIP_ROUNDS 4
+/* A pixel counts as lowered when the dip took its λ this far below the region's: the dip
+ * rises back over twice the region's half-width, and counting any lowering at all counted
+ * that shallow tail too (030 -> 092's region 1: 49 %, by this measure 34 %). */
+#define CREASE_RANGE_LOWERED 0.95
 
 /* doc/algorithm.md §5, the dip: for each @wanted region, multiplies the lambda map @field on
  * its pixels by a dip around those where @y leaves the range, so that the result solved with

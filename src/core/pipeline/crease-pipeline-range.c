@@ -120,7 +120,8 @@ dip (CreasePipeline *p, const CreaseParams *params, const float *sn, const float
   return TRUE;
 }
 
-/* The share of each region's pixels whose lambda the dip took below the region's. */
+/* The share of each region's pixels whose lambda the dip took below CREASE_RANGE_LOWERED
+ * times the region's. */
 static void
 count_lowered (CreasePipeline *p, const double scale[CREASE_MAX_REGIONS])
 {
@@ -131,7 +132,7 @@ count_lowered (CreasePipeline *p, const double scale[CREASE_MAX_REGIONS])
     {
       int r = labels->data[i];
 
-      if (r && p->lambda_map_bounded[i] < (float) (p->lambda_map[i] * scale[r]))
+      if (r && p->lambda_map_bounded[i] < (float) (CREASE_RANGE_LOWERED * p->lambda_map[i] * scale[r]))
         count[r]++;
     }
   for (int r = 1; r < CREASE_MAX_REGIONS; r++)

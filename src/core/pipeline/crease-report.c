@@ -379,8 +379,8 @@ crease_report_to_text (const CreaseResult *result, CreaseMethods method)
             g_string_append_printf (text, " (unbounded %.3f, bounded to the target's range)",
                                     result->lambda_unbounded[r]);
           if (method == CREASE_METHOD_DAWF && result->lowered[r] > 0)
-            g_string_append_printf (text, " (lowered on %.1f %% of it, where it left the "
-                                    "target's range)", 100.0 * result->lowered[r]);
+            g_string_append_printf (text, " (lowered by more than 5 %% on %.1f %% of it, where "
+                                    "it left the target's range)", 100.0 * result->lowered[r]);
           g_string_append_c (text, '\n');
         }
     }
