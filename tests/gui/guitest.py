@@ -1,11 +1,13 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # What the GUI test scripts share: the helpers of test-editor.py and test-project.py,
-# loaded here once (a file name with hyphens cannot be imported), and the mains of a
-# script that runs one named case and of one that runs once on the demo.
+# loaded here once (a file name with hyphens cannot be imported), the state as on screen,
+# the side panel scrolled to its λ rows, and the mains of a script that runs one named
+# case and of one that runs once on the demo.
 
 import importlib.util
 import os
 import sys
+import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -20,6 +22,26 @@ def load(name, file):
 ed = load('editor_test', 'test-editor.py')
 pr = load('project_test', 'test-project.py')
 ENV = {'GSETTINGS_BACKEND': 'memory'}
+
+
+def fresh_state(editor):
+    """The state as on screen now: a key (Shift alone, which nothing binds) has the
+    window write it after its next frame."""
+    ed.xdo('key', 'shift')
+    time.sleep(0.8)
+    editor.state = ed.read_state(editor.state_path)
+    return editor.state
+
+
+def scroll_to_lambda(editor):
+    """The side panel scrolls: its λ rows brought into the window (the wheel over the
+    mouth switch), and the state as on screen then."""
+    x, y, w, h = ed.numbers(editor.state['button.mouth_check'])
+    ed.xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y))
+    for _ in range(10):
+        ed.xdo('click', 5)
+        time.sleep(0.1)
+    return fresh_state(editor)
 
 
 def run_case(cases):

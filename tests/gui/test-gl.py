@@ -13,18 +13,11 @@ import os
 import sys
 import time
 
-from guitest import ed, pr
+from guitest import ed, fresh_state, pr
 log, xdo, numbers = ed.log, ed.xdo, ed.numbers
 RENDERERS = {'cairo': 'GskCairoRenderer', 'gl': 'GskGLRenderer'}
 CORNER = 256         # CREASE_TILE_SIZE: the demo's 512 × 512 result is 2 × 2 tiles
 SHOTS = ('fit', 'zoom', 'near', 'flip')
-
-
-def fresh_state(editor):
-    xdo('key', 'shift')
-    time.sleep(0.8)
-    editor.state = ed.read_state(editor.state_path)
-    return editor.state
 
 
 def zoom_over_corner(editor, scale):

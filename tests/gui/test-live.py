@@ -11,7 +11,7 @@
 import os
 import time
 
-from guitest import ENV, ed, pr, run_case
+from guitest import ENV, ed, fresh_state, pr, run_case
 log, xdo, read_state, numbers = ed.log, ed.xdo, ed.read_state, ed.numbers
 
 RADIUS = 40   # of the patches compared, in screen pixels (image pixels at 100 %)
@@ -32,14 +32,6 @@ def fine_energy(shot, cx, cy):
                          - grey(shot, x, y - 1) - grey(shot, x, y + 1))
             n += 1
     return total / n
-
-
-def fresh_state(editor):
-    """The state as on screen now (Shift alone, which nothing binds, has it written)."""
-    xdo('key', 'shift')
-    time.sleep(0.8)
-    editor.state = read_state(editor.state_path)
-    return editor.state
 
 
 def zoom_to_full_size(editor, tx, ty):

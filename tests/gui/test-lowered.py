@@ -12,7 +12,7 @@ import os
 import re
 import time
 
-from guitest import ed, pr, run_on_demo
+from guitest import ed, pr, run_on_demo, scroll_to_lambda
 log, xdo, numbers = ed.log, ed.xdo, ed.numbers
 NUMBER = re.compile(r'^[0-9]+\.[0-9]{2}$')
 
@@ -48,15 +48,7 @@ def run(editor, out):
     log('region 1 reads %r (%s %%), regions %s painted and not marked' % (text, m.group(1), plain))
     width = numbers(s['view.te'])[2]
 
-    # The side panel scrolls: its λ rows brought into the window first.
-    x, y, w, h = numbers(s['button.mouth_check'])
-    xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y))
-    for _ in range(10):
-        xdo('click', 5)
-        time.sleep(0.1)
-    xdo('key', 'shift')   # nothing binds it: the state is written after the next frame
-    time.sleep(0.8)
-    s = editor.state = ed.read_state(editor.state_path)
+    s = scroll_to_lambda(editor)
     x, y, w, h = numbers(s['entry.lambda1'])
     xdo('mousemove', round(editor.origin[0] + x + w / 4), round(editor.origin[1] + y + h / 2))
     time.sleep(2.0)

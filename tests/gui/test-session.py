@@ -20,7 +20,7 @@ import subprocess
 import tempfile
 import time
 
-from guitest import ENV, HERE, ed, pr, run_case
+from guitest import ENV, HERE, ed, fresh_state, pr, run_case
 log, xdo, read_state = ed.log, ed.xdo, ed.read_state
 
 
@@ -463,9 +463,7 @@ def roles(exe, out):
         s = pr.wait_state(editor, lambda s: 'button.swap_sources' in s, 'the swap button')
         time.sleep(1.0)   # the message bar has slid in, the button below it
         focus_editor()
-        xdo('key', 'shift')   # nothing binds it: the state is written after the next frame
-        time.sleep(0.8)
-        s = read_state(editor.state_path)
+        s = fresh_state(editor)
         ed.screenshot(os.path.join(out, 'o1-roles.png'))
         log('before any run (generation %s): %r, %r, %r' % (s['generation'], s['title.sn'],
                                                            s['title.se'], s['title.tn']))
@@ -511,9 +509,7 @@ def swap_off_photo(exe, out):
         ed.wait_message(editor, ['no result yet', 'paint'])
         time.sleep(1.0)   # the message bar has slid in, the titles below it
         focus_editor()
-        xdo('key', 'shift')
-        time.sleep(0.8)
-        s = read_state(editor.state_path)
+        s = fresh_state(editor)
         button, view = ed.numbers(s['button.swap_sources']), ed.numbers(s['view.se'])
         title = ed.numbers(s['box.title.se'])
         log('swap button %r, source expression view %r' % (button, view))

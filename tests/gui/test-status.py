@@ -14,7 +14,7 @@ import re
 import shutil
 import time
 
-from guitest import ENV, ed, pr, run_case
+from guitest import ENV, ed, fresh_state, pr, run_case
 log, xdo, read_state, numbers = ed.log, ed.xdo, ed.read_state, ed.numbers
 
 
@@ -115,14 +115,6 @@ def lag(exe, out, drag=False):
             '%s, but the result came %.0f ms after the release' % (s['updated'], 1000 * (seen - released))
     finally:
         editor.close()
-
-
-def fresh_state(editor):
-    """The state as on screen now: a key (Shift alone, which nothing binds) has the
-    window write it after its next frame."""
-    xdo('key', 'shift')
-    time.sleep(0.8)
-    return read_state(editor.state_path)
 
 
 def box(s, key):

@@ -14,7 +14,7 @@ import subprocess
 import sys
 import time
 
-from guitest import ENV, ed, pr, run_case
+from guitest import ENV, ed, fresh_state, pr, run_case, scroll_to_lambda
 log, xdo, read_state, numbers = ed.log, ed.xdo, ed.read_state, ed.numbers
 FRAME = (54, 133, 227)   # the active view's frame (crease-canvas.c)
 
@@ -74,9 +74,7 @@ def next_view(exe, out):
 def type_lambda(editor, text):
     # Ticking λ by hand can show a range warning above the rows and move them: the field's
     # place is read again after the next frame.
-    xdo('key', 'shift')   # nothing binds it: the state is written after the next frame
-    time.sleep(0.8)
-    editor.state = read_state(editor.state_path)
+    fresh_state(editor)
     xdo('mousemove', *centre(editor, 'entry.lambda1'))
     time.sleep(0.3)
     xdo('click', 1)
@@ -91,15 +89,7 @@ def lambda_focus(exe, out):
     editor = ed.Editor(exe, out, ['--demo'], env=ENV)
     try:
         focus_in(editor, 'se')
-        # The side panel scrolls: its λ rows brought into the window first.
-        x, y, w, h = numbers(editor.state['button.mouth_check'])
-        xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y))
-        for _ in range(10):
-            xdo('click', 5)
-            time.sleep(0.1)
-        xdo('key', 'shift')   # nothing binds it: the state is written after the next frame
-        time.sleep(0.8)
-        editor.state = read_state(editor.state_path)
+        scroll_to_lambda(editor)
         ed.click_check(editor, 'lambda_set1')
         pr.wait_state(editor, lambda s: s.get('lambda1') != 'nan', 'λ 1 set')
         type_lambda(editor, '1.5')
