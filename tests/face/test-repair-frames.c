@@ -276,20 +276,7 @@ test_apply_is_final (void)
   };
   CreaseInputs base;
 
-  crease_inputs_init (&base);
-  base.image[CREASE_ROLE_SN] = load_photo ("neutral", "136");
-  base.image[CREASE_ROLE_SE] = load_photo ("smiling", "136");
-  base.image[CREASE_ROLE_TN] = load_photo ("neutral", "002");
-  base.landmarks[CREASE_ROLE_SN] = load_face ("neutral/136.pts");
-  base.landmarks[CREASE_ROLE_SE] = load_face ("smiling/136.pts");
-  base.landmarks[CREASE_ROLE_TN] = load_face ("neutral/002.pts");
-  {
-    g_autofree char *labels = test_face_path ("smiling", "136", ".labels.png");
-    g_autoptr (GError) error = NULL;
-
-    base.labels = crease_labels_load (labels, &error);
-    g_assert_no_error (error);
-  }
+  test_load_pair ("136", "002", FALSE, &base);
   base.params.align_source = CREASE_ALIGN_OFF;   /* pixels only: the same meshes */
   for (guint k = 0; k < G_N_ELEMENTS (cases); k++)
     {
