@@ -44,19 +44,47 @@ on_lambda_output (GtkSpinButton *spin, CreaseSidePanel *self)
   return TRUE;
 }
 
-/* The value without the mark, should the text still hold it. */
+/* The value without the mark, wherever the text still holds it. Not a number: the value
+ * stays (GTK takes *value even with an error, and g_strtod() reads "1 5" as 1). */
 static int
 on_lambda_input (GtkSpinButton *spin, double *value, CreaseSidePanel *self)
 {
   const char *text = gtk_editable_get_text (GTK_EDITABLE (spin));
-  g_autofree char *number = NULL;
+  g_autoptr (GString) number = NULL;
   char *end;
 
-  if (!g_str_has_suffix (text, " ↓"))
+  if (strstr (text, "↓") == NULL)
     return FALSE;
-  number = g_strndup (text, strlen (text) - strlen (" ↓"));
-  *value = g_strtod (number, &end);
-  return end != number && *end == '\0' ? TRUE : GTK_INPUT_ERROR;
+  number = g_string_new (text);
+  g_string_replace (number, "↓", "", 0);
+  g_strstrip (number->str);
+  *value = g_strtod (number->str, &end);
+  if (end != number->str && *end == '\0')
+    return TRUE;
+  *value = gtk_spin_button_get_value (spin);
+  return GTK_INPUT_ERROR;
+}
+
+static gboolean
+lambda_char (gunichar c)
+{
+  return g_ascii_isdigit (c) || (c < 0x80 && strchr (".,+- ", (int) c) != NULL) || c == 0x2193;
+}
+
+/* A marked field is not numeric (a numeric spin button refuses the mark): what is typed
+ * into it is kept to what a number and the mark are made of, as a numeric one keeps it. */
+static void
+on_lambda_insert (GtkEditable *text, const char *new_text, int length, int *position,
+                  CreaseSidePanel *self)
+{
+  const char *end = new_text + (length < 0 ? strlen (new_text) : (gsize) length);
+
+  for (const char *p = new_text; p < end; p = g_utf8_next_char (p))
+    if (!lambda_char (g_utf8_get_char (p)))
+      {
+        g_signal_stop_emission_by_name (text, "insert-text");
+        return;
+      }
 }
 
 void
@@ -321,6 +349,8 @@ build_region_rows (CreaseSidePanel *self)
       g_signal_connect (self->lambda[r], "value-changed", G_CALLBACK (on_lambda), self);
       g_signal_connect (self->lambda[r], "output", G_CALLBACK (on_lambda_output), self);
       g_signal_connect (self->lambda[r], "input", G_CALLBACK (on_lambda_input), self);
+      g_signal_connect (gtk_editable_get_delegate (GTK_EDITABLE (self->lambda[r])),
+                        "insert-text", G_CALLBACK (on_lambda_insert), self);
       g_signal_connect_after (gtk_editable_get_delegate (GTK_EDITABLE (self->lambda[r])),
                               "activate", G_CALLBACK (on_lambda_activate), self);
 

@@ -160,3 +160,14 @@ if have_gui and xvfb_run.found()
     args: ['-a', '-s', '-noreset -screen 0 1400x900x24', bench_responsiveness],
     env: bench_env, depends: [crease_cli], timeout: 1200)
 endif
+# The side panel's λ field while the dip's mark is in its text: only a number and the mark
+# can be typed, and its value is the number (a GTK widget: under Xvfb, no editor).
+if have_gui
+  lambda_text_test = executable('test-lambda-text', 'test-lambda-text.c',
+    dependencies: crease_app, include_directories: include_directories('../../src/app'),
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
+endif
+if have_gui and xvfb_run.found()
+  test('editor-lambda-text', xvfb_run, args: ['-a', lambda_text_test],
+    env: gui_env, suite: 'gui', timeout: 60, is_parallel: false)
+endif
