@@ -191,18 +191,31 @@ crease_try_alloc_bytes (gsize n)
   return memory;
 }
 
-float *
-crease_alloc_floats (gsize n_floats)
+static float *
+alloc_floats (gsize n_floats, gboolean zeroed)
 {
   gsize bytes = n_floats * sizeof (float);
   void *memory = NULL;
 
   g_return_val_if_fail (n_floats <= G_MAXSIZE / sizeof (float), NULL);
   if (bytes < LARGE_BUFFER || posix_memalign (&memory, HUGE_PAGE, bytes) != 0)
-    return g_new0 (float, n_floats);
+    return zeroed ? g_new0 (float, n_floats) : g_new (float, n_floats);
 #ifdef MADV_HUGEPAGE
   madvise (memory, bytes, MADV_HUGEPAGE);
 #endif
-  memset (memory, 0, bytes);
+  if (zeroed)
+    memset (memory, 0, bytes);
   return memory;
+}
+
+float *
+crease_alloc_floats (gsize n_floats)
+{
+  return alloc_floats (n_floats, TRUE);
+}
+
+float *
+crease_alloc_floats_unset (gsize n_floats)
+{
+  return alloc_floats (n_floats, FALSE);
 }

@@ -26,6 +26,9 @@ void crease_parallel_for (guint n, CreaseParallelFunc func, gpointer data);
  * fresh 4 KiB page costs ~2 µs to fault in, so a cold 1350 x 1350 run spent tens of ms
  * faulting in its planes. */
 float *crease_alloc_floats (gsize n_floats);
+/* The same, not cleared: for a buffer whose every float is written before it is read
+ * (clearing a fresh huge page costs as much as the kernel's own clearing of it). */
+float *crease_alloc_floats_unset (gsize n_floats);
 /* @n bytes, not cleared, on huge pages when large (as crease_alloc_floats()): a decoded
  * 12 MP photo otherwise takes 9000 page faults. NULL when out of memory. Free with
  * g_free(). */

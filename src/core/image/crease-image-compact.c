@@ -302,40 +302,66 @@ get_rgb (const CreaseImage *image, int x, int y, float *r, float *g, float *b)
     }
 }
 
+/* Row @y of either kind from column @x0: @n pixels of R, G, B as floats. */
+static void
+get_rgb_row (const CreaseImage *image, int x0, int y, int n, float *r, float *g, float *b)
+{
+  if (image->data == NULL)
+    {
+      const guint8 *p = crease_image_compact_row (image, y) + 3 * (gsize) x0;
+
+      for (int x = 0; x < n; x++, p += 3)
+        {
+          r[x] = p[0];
+          g[x] = p[1];
+          b[x] = p[2];
+        }
+    }
+  else
+    {
+      gsize plane = crease_image_n_pixels (image), o = (gsize) y * image->width + x0;
+
+      memcpy (r, image->data + o, n * sizeof (float));
+      memcpy (g, image->data + plane + o, n * sizeof (float));
+      memcpy (b, image->data + 2 * plane + o, n * sizeof (float));
+    }
+}
+
 CreaseImage *
 crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box, gboolean full)
 {
   CreaseImage *out;
-  float *py, *pu = NULL, *pv = NULL;
+  g_autofree float *rgb = NULL;
+  float *r, *g, *b;
 
   g_return_val_if_fail (image != NULL && image->channels == 3 && box != NULL, NULL);
   g_return_val_if_fail (box->x >= 0 && box->y >= 0 && box->width > 0 && box->height > 0, NULL);
   g_return_val_if_fail (box->x + box->width <= image->width
                         && box->y + box->height <= image->height, NULL);
 
-  out = crease_image_new (box->width, box->height, full ? 3 : 1);
-  py = crease_image_plane (out, 0);
-  if (full)
-    {
-      pu = crease_image_plane (out, 1);
-      pv = crease_image_plane (out, 2);
-    }
+  out = crease_image_new_unset (box->width, box->height, full ? 3 : 1);
+  rgb = g_new (float, 3 * (gsize) box->width);
+  r = rgb;
+  g = rgb + box->width;
+  b = rgb + 2 * box->width;
   for (int y = 0; y < box->height; y++)
-    for (int x = 0; x < box->width; x++)
-      {
-        gsize o = (gsize) y * box->width + x;
-        float r, g, b;
-        double v;
+    {
+      gsize o = (gsize) y * box->width;
+      float *py = crease_image_plane (out, 0) + o;
 
-        get_rgb (image, box->x + x, box->y + y, &r, &g, &b);
-        v = KR * r + KG * g + KB * b;
-        py[o] = v;
-        if (full)
-          {
-            pu[o] = b - v;
-            pv[o] = r - v;
-          }
-      }
+      get_rgb_row (image, box->x, box->y + y, box->width, r, g, b);
+      for (int x = 0; x < box->width; x++)
+        py[x] = (float) (KR * r[x] + KG * g[x] + KB * b[x]);
+      if (!full)
+        continue;
+      for (int x = 0; x < box->width; x++)
+        {
+          double v = KR * r[x] + KG * g[x] + KB * b[x];
+
+          crease_image_plane (out, 1)[o + x] = (float) (b[x] - v);
+          crease_image_plane (out, 2)[o + x] = (float) (r[x] - v);
+        }
+    }
   return out;
 }
 

@@ -31,10 +31,11 @@ crease_rect_equal (const CreaseRect *a, const CreaseRect *b)
   return a->x == b->x && a->y == b->y && a->width == b->width && a->height == b->height;
 }
 
-CreaseImage *
-crease_image_new (int width, int height, int channels)
+static CreaseImage *
+image_new (int width, int height, int channels, gboolean zeroed)
 {
   CreaseImage *image;
+  gsize n;
 
   g_return_val_if_fail (width > 0 && height > 0, NULL);
   g_return_val_if_fail (channels == 1 || channels == 3, NULL);
@@ -43,9 +44,22 @@ crease_image_new (int width, int height, int channels)
   image->width = width;
   image->height = height;
   image->channels = channels;
-  image->data = crease_alloc_floats ((gsize) width * height * channels);
+  n = (gsize) width * height * channels;
+  image->data = zeroed ? crease_alloc_floats (n) : crease_alloc_floats_unset (n);
   g_atomic_ref_count_init (&image->ref_count);
   return image;
+}
+
+CreaseImage *
+crease_image_new (int width, int height, int channels)
+{
+  return image_new (width, height, channels, TRUE);
+}
+
+CreaseImage *
+crease_image_new_unset (int width, int height, int channels)
+{
+  return image_new (width, height, channels, FALSE);
 }
 
 CreaseImage *

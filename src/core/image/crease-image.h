@@ -48,6 +48,8 @@ gboolean crease_rect_equal (const CreaseRect *a, const CreaseRect *b);
 
 /* Returns (transfer full) a zero-filled image. */
 CreaseImage *crease_image_new (int width, int height, int channels);
+/* The same, its floats not set: for an image whose every pixel is written at once. */
+CreaseImage *crease_image_new_unset (int width, int height, int channels);
 /* Returns (transfer full) a deep copy; of a compact image, a float one. */
 CreaseImage *crease_image_copy (const CreaseImage *image);
 /* Returns (transfer full) @image itself when it is float, else a float copy of it. */
