@@ -155,6 +155,7 @@ build_fine (CreaseMultigrid *mg, const guint8 *bm, int width, int height, const 
       int x = pixels[j] % width, y = pixels[j] / width;
       int c = (y - l->oy) * l->w + (x - l->ox);
       float *a = l->coef + (gsize) c * 9;
+      int diag = 0;
 
       mg->cell[j] = c;
       l->active[c] = 1;
@@ -167,31 +168,14 @@ build_fine (CreaseMultigrid *mg, const guint8 *bm, int width, int height, const 
           if (bm[py * width + px])
             {
               a[k] = -2.0f;
-              a[4] += 2.0f;
+              diag += 2;
             }
           else
-            a[4] += 1.0f;
+            diag += 1;
         }
+      a[4] = (float) diag;
     }
   l->n_active = mg->n;
-}
-
-/* For a fine offset e in -2..2 from a coarse point, the coarse neighbours D (-1..1) whose
- * interpolation reaches it. */
-typedef struct {
-  int count;
-  int d[2];
-} Reach;
-
-static Reach
-reach (int e)
-{
-  Reach r = { 0 };
-
-  for (int d = -1; d <= 1; d++)
-    if (abs (e - 2 * d) <= 1)
-      r.d[r.count++] = d;
-  return r;
 }
 
 /* The fine cell of coarse cell @c. */
@@ -201,6 +185,48 @@ fine_of (const Level *f, const Level *c, gsize cell)
   int i = (int) (cell % c->w), j = (int) (cell / c->w);
 
   return (gsize) (2 * (c->oy + j) - f->oy) * f->w + (2 * (c->ox + i) - f->ox);
+}
+
+/* Row @ci of Pᵀ M P: first u = Pᵀ M on the 5 × 5 fine cells around the coarse cell's
+ * own (fine offsets -2..2), then its products with the interpolation weights of the 3 × 3
+ * coarse neighbours that reach them. Coefficients and weights are 0 towards inactive
+ * cells, so nothing is tested. Every product and sum is exact in double (dyadic values of
+ * a few dozen bits), so the order of the sums does not change the result. */
+static void
+galerkin_stencil (const Level *f, const Level *c, gsize ci, float *out)
+{
+  const float *pw = c->pw + ci * 9;
+  gsize f0 = fine_of (f, c, ci);
+  double u[25] = { 0 };
+
+  for (int k0 = 0; k0 < 9; k0++)
+    {
+      gsize fc = f0 + f->off[k0];
+      const float *a = f->coef + fc * 9;
+      double wi = pw[k0];
+      double *row = u + (k0 / 3) * 5 + k0 % 3;
+
+      if (wi == 0.0 || !f->active[fc])
+        continue;
+      for (int r = 0; r < 3; r++, row += 5, a += 3)
+        {
+          row[0] += wi * a[0];
+          row[1] += wi * a[1];
+          row[2] += wi * a[2];
+        }
+    }
+  for (int d = 0; d < 9; d++)
+    {
+      const float *pj = c->pw + (ci + c->off[d]) * 9;
+      int dx = d % 3 - 1, dy = d / 3 - 1;
+      double acc = 0.0;
+
+      /* fine offset (ex, ey) from the coarse cell is (ex - 2 dx, ey - 2 dy) from D's */
+      for (int ey = MAX (-2, 2 * dy - 1); ey <= MIN (2, 2 * dy + 1); ey++)
+        for (int ex = MAX (-2, 2 * dx - 1); ex <= MIN (2, 2 * dx + 1); ex++)
+          acc += u[(ey + 2) * 5 + ex + 2] * pj[(ey - 2 * dy + 1) * 3 + ex - 2 * dx + 1];
+      out[d] = (float) acc;
+    }
 }
 
 /* Whether nothing coarse cell (@x, @y) reads, directly or through the symmetric mean
@@ -236,14 +262,11 @@ build_coarse (const Level *f, Level *c, const Level *old, const CreaseBox *dirty
   int fx1 = f->ox + f->w - 1, fy1 = f->oy + f->h - 1;
   int ox = floor_even (f->ox / 2 - 1), oy = floor_even (f->oy / 2 - 1);
   g_autofree guint8 *made = NULL;
-  Reach reaches[5];
 
   level_init (c, ox, oy, fx1 / 2 + 2 - ox, fy1 / 2 + 2 - oy);
   c->iw = (f->iw + 1) / 2;
   c->ih = (f->ih + 1) / 2;
   c->pw = g_new0 (float, c->cells * 9);
-  for (int e = -2; e <= 2; e++)
-    reaches[e + 2] = reach (e);
   for (int j = 1; j < c->h - 1; j++)
     for (int i = 1; i < c->w - 1; i++)
       {
@@ -263,10 +286,8 @@ build_coarse (const Level *f, Level *c, const Level *old, const CreaseBox *dirty
   made = g_new0 (guint8, c->cells);
   for (gsize ci = 0; ci < c->cells; ci++)
     {
-      double acc[9] = { 0 };
       int x = c->ox + (int) (ci % c->w), y = c->oy + (int) (ci / c->w);
       const float *kept;
-      gsize f0;
 
       if (!c->active[ci])
         continue;
@@ -277,37 +298,7 @@ build_coarse (const Level *f, Level *c, const Level *old, const CreaseBox *dirty
           continue;
         }
       made[ci] = 1;
-      f0 = fine_of (f, c, ci);
-      for (int k0 = 0; k0 < 9; k0++)
-        {
-          int ex0 = k0 % 3 - 1, ey0 = k0 / 3 - 1;
-          gsize fc = f0 + f->off[k0];
-          double wi = c->pw[ci * 9 + k0];
-          const float *a = f->coef + fc * 9;
-
-          if (!f->active[fc])
-            continue;
-          for (int k = 0; k < 9; k++)
-            {
-              int ex = ex0 + k % 3 - 1, ey = ey0 + k / 3 - 1;
-              const Reach *rx = &reaches[ex + 2], *ry = &reaches[ey + 2];
-
-              if (a[k] == 0.0f)
-                continue;
-              for (int u = 0; u < ry->count; u++)
-                for (int v = 0; v < rx->count; v++)
-                  {
-                    int d = (ry->d[u] + 1) * 3 + rx->d[v] + 1;
-                    gsize cj = ci + c->off[d];
-                    int e = (ey - 2 * ry->d[u] + 1) * 3 + ex - 2 * rx->d[v] + 1;
-
-                    if (c->active[cj])
-                      acc[d] += wi * a[k] * c->pw[cj * 9 + e];
-                  }
-            }
-        }
-      for (int k = 0; k < 9; k++)
-        c->coef[ci * 9 + k] = (float) acc[k];
+      galerkin_stencil (f, c, ci, c->coef + ci * 9);
     }
   /* Rounding to float may break symmetry, and CG wants a symmetric preconditioner. A pair
    * with a kept cell keeps its mean: both of its stencils read only what that cell's did. */
