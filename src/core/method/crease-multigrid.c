@@ -108,8 +108,9 @@ level_init (Level *l, int ox, int oy, int w, int h)
     l->off[k] = (k / 3 - 1) * w + (k % 3 - 1);
   l->active = g_new0 (guint8, l->cells);
   l->coef = g_new0 (float, l->cells * 9);
-  l->diag = g_new0 (double, l->cells);
-  l->inv_diag = g_new0 (double, l->cells);
+  /* read on active cells only */
+  l->diag = g_new (double, l->cells);
+  l->inv_diag = g_new (double, l->cells);
   l->x = g_new0 (double, l->cells);
   l->b = g_new0 (double, l->cells);
   l->r = g_new0 (double, l->cells);
@@ -159,6 +160,21 @@ build_fine (CreaseMultigrid *mg, const guint8 *bm, int width, int height, const 
 
       mg->cell[j] = c;
       l->active[c] = 1;
+      if (x > 0 && x < width - 1 && y > 0 && y < height - 1)
+        {
+          static const float coefficient[2] = { 0.0f, -2.0f };
+          const guint8 *q = bm + (gsize) y * width + x;
+
+          for (int k = 0; k < 9; k++)
+            {
+              int v = k != 4 && q[(k / 3 - 1) * width + k % 3 - 1] != 0;
+
+              a[k] = coefficient[v];
+              diag += k != 4 ? 1 + v : 0;
+            }
+          a[4] = (float) diag;
+          continue;
+        }
       for (int k = 0; k < 9; k++)
         {
           int px = x + k % 3 - 1, py = y + k / 3 - 1;
@@ -186,6 +202,14 @@ fine_of (const Level *f, const Level *c, gsize cell)
 
   return (gsize) (2 * (c->oy + j) - f->oy) * f->w + (2 * (c->ox + i) - f->ox);
 }
+
+/* For coarse neighbour d = (dx + 1) + 3 (dy + 1) of a coarse cell, the fine cells its
+ * weights reach among the 5 × 5 around the cell, fine offset (ex, ey): u index
+ * (ey + 2) * 5 + ex + 2, and d's weight there, e = (ey - 2 dy + 1) * 3 + ex - 2 dx + 1;
+ * entries REACH_FIRST[d] .. REACH_FIRST[d + 1] - 1. */
+static const guint8 REACH_FIRST[10] = { 0, 4, 10, 14, 20, 29, 35, 39, 45, 49 };
+static const guint8 REACH_U[49] = { 0, 1, 5, 6, 1, 2, 3, 6, 7, 8, 3, 4, 8, 9, 5, 6, 10, 11, 15, 16, 6, 7, 8, 11, 12, 13, 16, 17, 18, 8, 9, 13, 14, 18, 19, 15, 16, 20, 21, 16, 17, 18, 21, 22, 23, 18, 19, 23, 24 };
+static const guint8 REACH_E[49] = { 4, 5, 7, 8, 3, 4, 5, 6, 7, 8, 3, 4, 6, 7, 1, 2, 4, 5, 7, 8, 0, 1, 2, 3, 4, 5, 6, 7, 8, 0, 1, 3, 4, 6, 7, 1, 2, 4, 5, 0, 1, 2, 3, 4, 5, 0, 1, 3, 4 };
 
 /* Row @ci of Pᵀ M P: first u = Pᵀ M on the 5 × 5 fine cells around the coarse cell's
  * own (fine offsets -2..2), then its products with the interpolation weights of the 3 × 3
@@ -218,13 +242,10 @@ galerkin_stencil (const Level *f, const Level *c, gsize ci, float *out)
   for (int d = 0; d < 9; d++)
     {
       const float *pj = c->pw + (ci + c->off[d]) * 9;
-      int dx = d % 3 - 1, dy = d / 3 - 1;
       double acc = 0.0;
 
-      /* fine offset (ex, ey) from the coarse cell is (ex - 2 dx, ey - 2 dy) from D's */
-      for (int ey = MAX (-2, 2 * dy - 1); ey <= MIN (2, 2 * dy + 1); ey++)
-        for (int ex = MAX (-2, 2 * dx - 1); ex <= MIN (2, 2 * dx + 1); ex++)
-          acc += u[(ey + 2) * 5 + ex + 2] * pj[(ey - 2 * dy + 1) * 3 + ex - 2 * dx + 1];
+      for (int t = REACH_FIRST[d]; t < REACH_FIRST[d + 1]; t++)
+        acc += u[REACH_U[t]] * pj[REACH_E[t]];
       out[d] = (float) acc;
     }
 }
@@ -278,9 +299,12 @@ build_coarse (const Level *f, Level *c, const Level *old, const CreaseBox *dirty
           {
             c->active[ci] = 1;
             c->n_active++;
+            /* 0 towards inactive fine cells, whose x and r stay 0 */
             for (int d = 0; d < 9; d++)
-              c->pw[ci * 9 + d] = (float) (axis_weight (ox + i, d % 3 - 1, f->iw)
-                                           * axis_weight (oy + j, d / 3 - 1, f->ih));
+              c->pw[ci * 9 + d] = f->active[(gsize) fj * f->w + fi + f->off[d]]
+                                  ? (float) (axis_weight (ox + i, d % 3 - 1, f->iw)
+                                             * axis_weight (oy + j, d / 3 - 1, f->ih))
+                                  : 0.0f;
           }
       }
   made = g_new0 (guint8, c->cells);
@@ -483,7 +507,7 @@ crease_multigrid_new_near (const guint8 *bm, int width, int height, const int *p
   mg->sol = g_new0 (double, cells);
   mg->res = mg->levels[0].b;   /* the V-cycle reads its input there */
   mg->dir = g_new0 (double, cells);
-  mg->prod = g_new0 (double, cells);
+  mg->prod = g_new (double, cells);   /* written before read, on active cells */
   return mg;
 }
 
@@ -509,19 +533,56 @@ neighbour_sum (const Level *l, const double *x, gsize c)
          + x[c + w] + x[c + w + 1];
 }
 
+/* The sum of the stencil's terms but the one towards @skip (3: west, 5: east). */
+static inline double
+stencil_apply_but (const Level *l, const double *x, gsize c, int skip)
+{
+  const float *a = l->coef + c * 9;
+  const int *o = l->off;
+
+  return a[0] * x[c + o[0]] + a[1] * x[c + o[1]] + a[2] * x[c + o[2]]
+         + (skip == 3 ? a[5] * x[c + o[5]] : a[3] * x[c + o[3]])
+         + a[6] * x[c + o[6]] + a[7] * x[c + o[7]] + a[8] * x[c + o[8]];
+}
+
+/* The neighbour sum but the neighbour at @skip (-1: west, 1: east). */
+static inline double
+neighbour_sum_but (const Level *l, const double *x, gsize c, int skip)
+{
+  const int w = l->w;
+
+  return x[c - w - 1] + x[c - w] + x[c - w + 1] + x[c - skip] + x[c + w - 1] + x[c + w]
+         + x[c + w + 1];
+}
+
+/* One Gauss-Seidel update of cell @c, whose neighbour at @skip was updated just before
+ * (@prev): that term is added last, so that a sweep waits on one multiply-add a cell,
+ * not on the whole stencil. */
+static inline double
+gauss_seidel_cell (const Level *l, gboolean fine, gsize c, int skip, double prev)
+{
+  const double *x = l->x;
+  double inv = l->inv_diag[c];
+
+  if (fine)
+    return (l->b[c] + 2.0 * neighbour_sum_but (l, x, c, skip)) * inv + (2.0 * inv) * prev;
+  return (l->b[c] - stencil_apply_but (l, x, c, skip == -1 ? 3 : 5)) * inv
+         - (l->coef[c * 9 + (skip == -1 ? 3 : 5)] * inv) * prev;
+}
+
 static void
 gauss_seidel_forward (const Level *l, gboolean fine)
 {
   double *x = l->x;
 
-  if (fine)
+  for (int r = 0; r < l->n_runs; r++)
     {
-      FOR_ACTIVE (l, c)
-        x[c] = (l->b[c] + 2.0 * neighbour_sum (l, x, c)) * l->inv_diag[c];
-      return;
+      gsize c0 = l->runs[2 * r], c1 = l->runs[2 * r + 1];
+      double prev = x[c0 - 1];
+
+      for (gsize c = c0; c < c1; c++)
+        x[c] = prev = gauss_seidel_cell (l, fine, c, -1, prev);
     }
-  FOR_ACTIVE (l, c)
-    x[c] = (l->b[c] - stencil_apply (l, x, c)) * l->inv_diag[c];
 }
 
 static void
@@ -530,9 +591,13 @@ gauss_seidel_backward (const Level *l, gboolean fine)
   double *x = l->x;
 
   for (int r = l->n_runs - 1; r >= 0; r--)
-    for (gsize c = l->runs[2 * r + 1]; c-- > (gsize) l->runs[2 * r];)
-      x[c] = (l->b[c] + (fine ? 2.0 * neighbour_sum (l, x, c) : -stencil_apply (l, x, c)))
-             * l->inv_diag[c];
+    {
+      gsize c0 = l->runs[2 * r], c1 = l->runs[2 * r + 1];
+      double prev = x[c1];
+
+      for (gsize c = c1; c-- > c0;)
+        x[c] = prev = gauss_seidel_cell (l, fine, c, 1, prev);
+    }
 }
 
 /* out = b - M x on the active cells. */
@@ -579,6 +644,47 @@ solve_coarsest (CreaseMultigrid *mg, Level *l)
     l->x[mg->coarse_cells[j]] = x[j];
 }
 
+/* c->b = Pᵀ l->r. Along a run of coarse cells the fine cell moves by 2. */
+static void
+restrict_residual (const Level *l, Level *c)
+{
+  const int w = l->w;
+
+  for (int r = 0; r < c->n_runs; r++)
+    {
+      gsize ci = c->runs[2 * r], f0 = fine_of (l, c, ci);
+
+      for (; ci < (gsize) c->runs[2 * r + 1]; ci++, f0 += 2)
+        {
+          const float *pw = c->pw + ci * 9;
+          const double *up = l->r + f0 - w, *mid = l->r + f0, *down = l->r + f0 + w;
+
+          c->b[ci] = pw[0] * up[-1] + pw[1] * up[0] + pw[2] * up[1] + pw[3] * mid[-1]
+                     + pw[4] * mid[0] + pw[5] * mid[1] + pw[6] * down[-1] + pw[7] * down[0]
+                     + pw[8] * down[1];
+        }
+    }
+}
+
+/* l->x += P c->x; the weights are 0 towards inactive fine cells. */
+static void
+prolong (Level *l, const Level *c)
+{
+  for (int r = 0; r < c->n_runs; r++)
+    {
+      gsize ci = c->runs[2 * r], f0 = fine_of (l, c, ci);
+
+      for (; ci < (gsize) c->runs[2 * r + 1]; ci++, f0 += 2)
+        {
+          const float *pw = c->pw + ci * 9;
+          double v = c->x[ci];
+
+          for (int d = 0; d < 9; d++)
+            l->x[f0 + l->off[d]] += pw[d] * v;
+        }
+    }
+}
+
 /* One V-cycle on level @k: l->x ≈ M⁻¹ l->b. Forward sweeps before, backward after, so
  * the cycle is a symmetric operator. */
 static void
@@ -597,24 +703,9 @@ v_cycle (CreaseMultigrid *mg, int k)
   for (int s = 0; s < SMOOTH_STEPS; s++)
     gauss_seidel_forward (l, k == 0);
   residual (l, k == 0, l->x, l->b, l->r);
-  FOR_ACTIVE (c, ci)
-    {
-      gsize f0 = fine_of (l, c, ci);
-      double s = 0.0;
-
-      for (int d = 0; d < 9; d++)
-        s += c->pw[ci * 9 + d] * l->r[f0 + l->off[d]];
-      c->b[ci] = s;
-    }
+  restrict_residual (l, c);
   v_cycle (mg, k + 1);
-  FOR_ACTIVE (c, ci)
-    {
-      gsize f0 = fine_of (l, c, ci);
-
-      for (int d = 0; d < 9; d++)
-        if (l->active[f0 + l->off[d]])
-          l->x[f0 + l->off[d]] += c->pw[ci * 9 + d] * c->x[ci];
-    }
+  prolong (l, c);
   for (int s = 0; s < SMOOTH_STEPS; s++)
     gauss_seidel_backward (l, k == 0);
 }
