@@ -346,20 +346,23 @@ crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box, gboolean
   b = rgb + 2 * box->width;
   for (int y = 0; y < box->height; y++)
     {
-      gsize o = (gsize) y * box->width;
-      float *py = crease_image_plane (out, 0) + o;
+      gsize o = (gsize) y * box->width, plane = crease_image_n_pixels (out);
+      float *py = out->data + o, *pu = py + plane, *pv = pu + plane;
 
       get_rgb_row (image, box->x, box->y + y, box->width, r, g, b);
-      for (int x = 0; x < box->width; x++)
-        py[x] = (float) (KR * r[x] + KG * g[x] + KB * b[x]);
       if (!full)
-        continue;
+        {
+          for (int x = 0; x < box->width; x++)
+            py[x] = (float) (KR * r[x] + KG * g[x] + KB * b[x]);
+          continue;
+        }
       for (int x = 0; x < box->width; x++)
         {
           double v = KR * r[x] + KG * g[x] + KB * b[x];
 
-          crease_image_plane (out, 1)[o + x] = (float) (b[x] - v);
-          crease_image_plane (out, 2)[o + x] = (float) (r[x] - v);
+          py[x] = (float) v;
+          pu[x] = (float) (b[x] - v);
+          pv[x] = (float) (r[x] - v);
         }
     }
   return out;

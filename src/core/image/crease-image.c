@@ -566,7 +566,7 @@ crease_image_yuv_to_rgb_full (const CreaseImage *y, const CreaseImage *yuv,
   g_return_val_if_fail (yuv != NULL && yuv->channels == 3, NULL);
   g_return_val_if_fail (y->width == yuv->width && y->height == yuv->height, NULL);
 
-  rgb = crease_image_new (y->width, y->height, 3);
+  rgb = crease_image_new_unset (y->width, y->height, 3);
   rgb_into (y, yuv, keep_chroma, rgb);
   return rgb;
 }

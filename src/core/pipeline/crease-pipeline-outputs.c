@@ -50,7 +50,7 @@ run_warp_rgb (CreasePipeline *p)
   else if (unheld (p->warp_rgb, tn))
     rgb = g_steal_pointer (&p->warp_rgb);
   else
-    rgb = crease_image_new (tn->width, tn->height, 3);
+    rgb = crease_image_new_unset (tn->width, tn->height, 3);   /* every pixel written */
   if (p->warp_rgb != NULL)
     {
       g_clear_pointer (&p->warp_rgb_spare, crease_image_unref);
@@ -138,8 +138,9 @@ free_buffer (CreasePipeline *p, int m)
   buf = &p->out_buf[m][p->out_buf[m][0].rgb == p->out_rgb[m] && p->out_rgb[m] ? 1 : 0];
   g_clear_pointer (&buf->rgb, crease_image_unref);
   g_clear_pointer (&buf->d_syn, crease_image_unref);
-  buf->rgb = crease_image_new (tn->width, tn->height, 3);
-  buf->d_syn = crease_image_new (tn->width, tn->height, 1);
+  /* warp_stamp 0: update_buffer() copies the warp into the whole of both */
+  buf->rgb = crease_image_new_unset (tn->width, tn->height, 3);
+  buf->d_syn = crease_image_new_unset (tn->width, tn->height, 1);
   buf->warp_stamp = 0;
   return buf;
 }
