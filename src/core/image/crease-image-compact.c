@@ -303,8 +303,9 @@ get_rgb (const CreaseImage *image, int x, int y, float *r, float *g, float *b)
 }
 
 /* Row @y of either kind from column @x0: @n pixels of R, G, B as floats. */
-static void
-get_rgb_row (const CreaseImage *image, int x0, int y, int n, float *r, float *g, float *b)
+__attribute__ ((optimize ("tree-vectorize"))) static void
+get_rgb_row (const CreaseImage *image, int x0, int y, int n, float *restrict r,
+             float *restrict g, float *restrict b)
 {
   if (image->data == NULL)
     {
@@ -327,12 +328,34 @@ get_rgb_row (const CreaseImage *image, int x0, int y, int n, float *r, float *g,
     }
 }
 
+/* Y (and U, V) of @n pixels of RGB, in double as crease_image_luma() computes them;
+ * vectorised, which -O2 does not do for a loop that converts. */
+__attribute__ ((optimize ("tree-vectorize"))) static void
+yuv_row (const float *restrict r, const float *restrict g, const float *restrict b, int n,
+         float *restrict py, float *restrict pu, float *restrict pv)
+{
+  if (pu == NULL)
+    {
+      for (int x = 0; x < n; x++)
+        py[x] = (float) (KR * r[x] + KG * g[x] + KB * b[x]);
+      return;
+    }
+  for (int x = 0; x < n; x++)
+    {
+      double v = KR * r[x] + KG * g[x] + KB * b[x];
+
+      py[x] = (float) v;
+      pu[x] = (float) (b[x] - v);
+      pv[x] = (float) (r[x] - v);
+    }
+}
+
 CreaseImage *
 crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box, gboolean full)
 {
   CreaseImage *out;
   g_autofree float *rgb = NULL;
-  float *r, *g, *b;
+  gsize plane;
 
   g_return_val_if_fail (image != NULL && image->channels == 3 && box != NULL, NULL);
   g_return_val_if_fail (box->x >= 0 && box->y >= 0 && box->width > 0 && box->height > 0, NULL);
@@ -340,30 +363,16 @@ crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box, gboolean
                         && box->y + box->height <= image->height, NULL);
 
   out = crease_image_new_unset (box->width, box->height, full ? 3 : 1);
+  plane = crease_image_n_pixels (out);
   rgb = g_new (float, 3 * (gsize) box->width);
-  r = rgb;
-  g = rgb + box->width;
-  b = rgb + 2 * box->width;
   for (int y = 0; y < box->height; y++)
     {
-      gsize o = (gsize) y * box->width, plane = crease_image_n_pixels (out);
-      float *py = out->data + o, *pu = py + plane, *pv = pu + plane;
+      float *py = out->data + (gsize) y * box->width;
 
-      get_rgb_row (image, box->x, box->y + y, box->width, r, g, b);
-      if (!full)
-        {
-          for (int x = 0; x < box->width; x++)
-            py[x] = (float) (KR * r[x] + KG * g[x] + KB * b[x]);
-          continue;
-        }
-      for (int x = 0; x < box->width; x++)
-        {
-          double v = KR * r[x] + KG * g[x] + KB * b[x];
-
-          py[x] = (float) v;
-          pu[x] = (float) (b[x] - v);
-          pv[x] = (float) (r[x] - v);
-        }
+      get_rgb_row (image, box->x, box->y + y, box->width, rgb, rgb + box->width,
+                   rgb + 2 * box->width);
+      yuv_row (rgb, rgb + box->width, rgb + 2 * box->width, box->width, py,
+               full ? py + plane : NULL, full ? py + 2 * plane : NULL);
     }
   return out;
 }
