@@ -60,7 +60,7 @@ struct _CreaseWindow {
   guint64 rest_after;             /* a release's run of what is shown: the rest follows it */
   guint64 rest_generation;        /* ... the run of the rest, timed from @rest_since_us */
   gint64 rest_since_us;
-  guint figures_source;           /* a preview's figures, shown after its picture (show_figures) */
+  guint figures_source;           /* a result's figures, shown after its picture (show_figures) */
   double figures_ms;              /* ... what they say of it */
   gboolean figures_opened;
   int figures_reduction;

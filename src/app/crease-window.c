@@ -20,7 +20,7 @@ G_DEFINE_FINAL_TYPE (CreaseWindow, crease_window, GTK_TYPE_APPLICATION_WINDOW)
 enum {
   PROP_0, PROP_TOOL, PROP_RESULT_MODE, PROP_BUSY, PROP_RESULT_GENERATION, PROP_MESSAGE,
   PROP_PREVIEW_REDUCTION, PROP_SUGGESTED_REGIONS, PROP_DETECTING, PROP_ALIGNED,
-  PROP_STALE, PROP_MOUTH_OVERLAY, N_PROPS
+  PROP_STALE, PROP_MOUTH_OVERLAY, PROP_FIGURES_PENDING, N_PROPS
 };
 enum { RESULT_SHOWN, LANDMARKS_DETECTED, N_SIGNALS };
 static GParamSpec *properties[N_PROPS];
@@ -135,23 +135,28 @@ figures_idle (gpointer data)
   self->figures_source = 0;
   crease_side_panel_show_result (self->side_panel, self->result, self->figures_ms,
                                  self->figures_opened, self->figures_reduction);
+  g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_FIGURES_PENDING]);
   return G_SOURCE_REMOVE;
 }
 
-/* A preview's figures (CorD, λ, when it came) follow its picture, after the frame that
- * paints it: a label changed makes GTK measure the whole window again, which GDK's X11
- * backend does in the same main-loop iteration, with round trips to the X server (under
- * load they took most of a hand-over). A preview that came since shows its own instead.
- * An exact result's figures come with it: what they say is final. */
+/* A result's figures (CorD, λ, when it came) follow its picture, after the frame that
+ * paints it (@later): a label changed makes GTK measure the whole window again, which
+ * GDK's X11 backend does in the same main-loop iteration, with round trips to the X
+ * server (under load they took most of a hand-over; an exact result's, the panel's
+ * rows, CorD table and λ marks, about 1 ms of CPU at load 5). A result that came since
+ * shows its own instead; one marked out of date shows them first. */
 static void
-show_figures (CreaseWindow *self, gboolean preview, double ms, gboolean opened, int reduction)
+show_figures (CreaseWindow *self, gboolean later, double ms, gboolean opened, int reduction)
 {
   self->figures_ms = ms;
   self->figures_opened = opened;
   self->figures_reduction = reduction;
-  if (preview && self->figures_source == 0)
-    self->figures_source = g_idle_add_full (GDK_PRIORITY_REDRAW + 10, figures_idle, self, NULL);
-  if (!preview)
+  if (later && self->figures_source == 0)
+    {
+      self->figures_source = g_idle_add_full (GDK_PRIORITY_REDRAW + 10, figures_idle, self, NULL);
+      g_object_notify_by_pspec (G_OBJECT (self), properties[PROP_FIGURES_PENDING]);
+    }
+  if (!later)
     {
       g_clear_handle_id (&self->figures_source, g_source_remove);
       figures_idle (self);
@@ -386,7 +391,7 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
                          (GDestroyNotify) crease_result_free);
   self->result = g_steal_pointer (&reply->result);
   /* The rest of a release is timed from the release, as the edit it answers. */
-  show_figures (self, (reply->flags & CREASE_RUN_PREVIEW) != 0,
+  show_figures (self, TRUE,
                 (reply->finished_us - (reply->generation == self->rest_generation
                                        ? self->rest_since_us
                                        : reply->submitted_us)) / 1000.0,
@@ -565,6 +570,9 @@ crease_window_get_property (GObject *object, guint prop_id, GValue *value, GPara
     case PROP_MOUTH_OVERLAY:
       g_value_set_boolean (value, self->mouth_shown);
       break;
+    case PROP_FIGURES_PENDING:
+      g_value_set_boolean (value, self->figures_source != 0);
+      break;
     default:
       G_OBJECT_WARN_INVALID_PROPERTY_ID (object, prop_id, pspec);
     }
@@ -696,6 +704,8 @@ crease_window_class_init (CreaseWindowClass *klass)
                                                 G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   properties[PROP_MOUTH_OVERLAY] = g_param_spec_boolean ("mouth-overlay", NULL, NULL, FALSE,
                                                          G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
+  properties[PROP_FIGURES_PENDING] = g_param_spec_boolean ("figures-pending", NULL, NULL, FALSE,
+                                                          G_PARAM_READABLE | G_PARAM_EXPLICIT_NOTIFY | G_PARAM_STATIC_STRINGS);
   g_object_class_install_properties (object_class, N_PROPS, properties);
   signals[RESULT_SHOWN] = g_signal_new ("result-shown", G_TYPE_FROM_CLASS (klass), G_SIGNAL_RUN_LAST,
                                         0, NULL, NULL, NULL, G_TYPE_NONE, 2, G_TYPE_UINT64,

@@ -25,6 +25,8 @@ G_DECLARE_FINAL_TYPE (CreaseWindow, crease_window, CREASE, WINDOW, GtkApplicatio
  *   "detecting" (gboolean): a landmark detection or region suggestion is running;
  *   "mouth-overlay" (gboolean): the mouth filled from the source (doc/algorithm.md §10) is
  *     outlined on the result now (asked for, filled, the result current, not in Diff);
+ *   "figures-pending" (gboolean): the side panel does not show the last result's figures
+ *     yet (CorD, λ): they follow the frame that paints its picture;
  *   "preview-reduction" (int, read-write): the factor by which drag previews shrink the
  *     photos, 0 (the default) to choose it from the result view's zoom; "tool",
  *     "result-mode" (string, read-write): the win.tool and win.result-mode states.

@@ -102,10 +102,11 @@ bench_print_figures (void)
                 percentile (x->screen_ms, 50), x->handover_max, x->release_ms);
         printf ("  (%s %dx%d: %u results; edit call max %.1f ms; main-loop stall max %.1f ms, "
                 "%u iterations over %.0f ms, any cause; without a frame painted %.1f ms, %u; "
-                "hand-over cpu max %.1f ms; every method exact after release %.1f ms)\n",
+                "hand-over cpu max %.1f ms; the side panel's figures max %.1f ms, cpu %.1f ms; "
+                "every method exact after release %.1f ms)\n",
                 action_names[a], w, h, x->worker_ms->len, x->submit_max, x->longest_iteration,
                 x->stalls, STALL_MS, x->longest_unpainted, x->stalls_unpainted,
-                x->handover_cpu_max, x->complete_ms);
+                x->handover_cpu_max, x->figures_max, x->figures_cpu_max, x->complete_ms);
       }
   printf ("live baseline: cold synth %.1f ms\n", cold_synth_ms ());
   fflush (stdout);

@@ -31,7 +31,8 @@
  * "Hand-over" is the whole main-loop iteration that took a reply answering a request,
  * from its poll's return to the next poll (an upper bound: it counts whatever was
  * dispatched with it); the line after gives its CPU time, which a core taken by another
- * process does not inflate.
+ * process does not inflate, and the longest iteration that put a result's figures in the
+ * side panel (they follow its first frame, "figures-pending").
  * "Exact after release" is the first frame painted after the release's first exact result
  * (what the result view shows); the line after it gives the time until every method's
  * exact result was shown and the editor was idle.
@@ -69,6 +70,7 @@ static gint64 poll_left;
 static gint64 poll_left_cpu;  /* the main thread's CPU time then, µs */
 static gboolean painted;      /* the frame clock painted in this iteration */
 static Figures *handed_over;  /* a reply was taken in this iteration, for these figures */
+static Figures *figured;      /* the side panel showed a result's figures in this iteration */
 
 static gint64
 thread_cpu_us (void)
@@ -101,6 +103,19 @@ end_handover (gint64 now)
   handed_over = NULL;
 }
 
+/* The side panel's figures follow a result's first frame, in an iteration of their own. */
+static void
+end_figures (gint64 now)
+{
+  double ms = (now - poll_left) / 1000.0, cpu = (thread_cpu_us () - poll_left_cpu) / 1000.0;
+
+  figured->figures_max = MAX (figured->figures_max, ms);
+  figured->figures_cpu_max = MAX (figured->figures_cpu_max, cpu);
+  if (g_getenv ("CREASE_BENCH_VERBOSE"))
+    printf ("  %s figures %.1f ms (cpu %.1f ms)\n", action_names[bench.action], ms, cpu);
+  figured = NULL;
+}
+
 /* Main-loop iterations: the time from leaving one poll to entering the next. */
 static int
 timed_poll (GPollFD *fds, guint nfds, int timeout)
@@ -122,6 +137,8 @@ timed_poll (GPollFD *fds, guint nfds, int timeout)
     }
   if (handed_over != NULL)
     end_handover (now);
+  if (figured != NULL)
+    end_figures (now);
   painted = FALSE;
   ret = default_poll (fds, nfds, timeout);
   poll_left = g_get_monotonic_time ();
@@ -672,6 +689,16 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
     }
 }
 
+static void
+on_figures_pending (GObject *window, GParamSpec *pspec, gpointer data)
+{
+  gboolean pending;
+
+  g_object_get (window, "figures-pending", &pending, NULL);
+  if (bench.measuring && poll_left > 0 && !pending)
+    figured = figures ();
+}
+
 /* Every reply that answers a request (a result, or a view's textures) tells it. */
 static void
 on_answered (GObject *window, GParamSpec *pspec, gpointer data)
@@ -753,6 +780,7 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), NULL);
   g_signal_connect (window, "notify::busy", G_CALLBACK (on_busy), NULL);
   g_signal_connect (window, "notify::result-generation", G_CALLBACK (on_answered), NULL);
+  g_signal_connect (window, "notify::figures-pending", G_CALLBACK (on_figures_pending), NULL);
   g_signal_connect (window, "map", G_CALLBACK (on_map), NULL);
 }
 

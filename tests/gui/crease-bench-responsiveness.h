@@ -39,6 +39,8 @@ typedef struct {
   GArray *screen_ms;        /* double ms: edit to its result painted */
   double handover_max;      /* an upper bound: the whole loop iteration that took a reply */
   double handover_cpu_max;  /* ... the main thread's CPU time in it */
+  double figures_max;       /* the iteration that put a result's figures in the side panel */
+  double figures_cpu_max;
   double submit_max;        /* the edit call itself on the main thread */
   double release_ms;        /* end of the edit to the exact result on screen */
   double complete_ms;       /* ... to every method's exact result shown, the window idle */

@@ -18,7 +18,8 @@
 
 /* With CREASE_TEST_STATE=PATH the first window writes PATH, the n-th PATH.n, a key=value
  * file after each frame painted since something the test waits for happened: a result
- * or a refusal, the message, the title, a proposal, a detection. It holds view
+ * or a refusal, the message, the title, a proposal, a detection (and once the side panel
+ * shows the last result's figures, which follow its first frame). It holds view
  * geometries and transforms (for the test to aim its pointer events), landmarks, the
  * region map's pixel counts and the CorD label, and of the last result shown its te
  * landmarks, mesh quality, repairs and repaired input landmarks ("used.sn" ...). Everything is read from the window's
@@ -554,7 +555,14 @@ on_after_paint (GdkFrameClock *clock, CreaseWindow *window)
 {
   Hook *hook = g_object_get_data (G_OBJECT (window), "crease-test-hook");
 
+  gboolean pending = FALSE;
+
   if (hook == NULL || !hook->due)
+    return;
+  /* A result's figures follow its first frame: the state waits for them, so that the
+   * panel it gives always agrees with the result. */
+  g_object_get (window, "figures-pending", &pending, NULL);
+  if (pending)
     return;
   hook->due = FALSE;
   write_state (window, hook);
@@ -688,7 +696,7 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   static const char *watched[] = {
     "notify::result-generation", "notify::busy", "notify::message", "notify::title",
     "notify::suggested-regions", "notify::detecting", "notify::stale",
-    "notify::mouth-overlay",
+    "notify::mouth-overlay", "notify::figures-pending",
   };
   static int n_windows;
   const char *path = g_getenv ("CREASE_TEST_STATE");
