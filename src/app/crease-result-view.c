@@ -23,13 +23,8 @@ struct _CreaseResultView {
   GdkTexture *mapped[CREASE_N_MAPPINGS], *d_syn[CREASE_N_MAPPINGS];   /* crease_mappings */
   GdkTexture *warp, *d_src, *labels;
   GdkTexture *frame;        /* the timeline's frame shown instead, or NULL */
-  /* The filled mouth: its mask's bounding box as an A8 surface (the tint) whose pixel
-   * (0, 0) is image pixel (mouth_x, mouth_y), each mouth_scale image pixels wide, and its
-   * outline, the mask's pixel edges as segments (x0, y0, x1, y1) in image coordinates. */
   gboolean mouth_visible;
-  cairo_surface_t *mouth_tint;
-  int mouth_x, mouth_y, mouth_scale;
-  GArray *mouth_edges;
+  CreaseMouthOutline *mouth;   /* the filled mouth, made on the worker; NULL: none */
 };
 
 static const char *mode_names[] = { "first", "second", "warp", "split", "difference" };
@@ -143,73 +138,16 @@ crease_result_view_frame_shown (CreaseResultView *self)
 gboolean
 crease_result_view_mouth_shown (CreaseResultView *self)
 {
-  return self->mouth_visible && self->mouth_tint != NULL && self->stale == NULL
+  return self->mouth_visible && self->mouth != NULL && self->stale == NULL
          && self->has_result && self->frame == NULL && self->mode != CREASE_RESULT_DIFFERENCE;
 }
 
-static void
-add_edge (GArray *edges, double x0, double y0, double x1, double y1)
-{
-  float e[4] = { (float) x0, (float) y0, (float) x1, (float) y1 };
-
-  g_array_append_vals (edges, e, 4);
-}
-
+/* Takes @outline (transfer full, nullable: no mouth filled). */
 void
-crease_result_view_set_mouth (CreaseResultView *self, const CreaseLabels *mask, int frame_x,
-                              int frame_y, int reduction)
+crease_result_view_take_mouth (CreaseResultView *self, CreaseMouthOutline *outline)
 {
-  int W, H, x0, y0, x1 = -1, y1 = -1, stride, k;
-  guchar *data;
-
-  g_clear_pointer (&self->mouth_tint, cairo_surface_destroy);
-  g_array_set_size (self->mouth_edges, 0);
-  if (mask != NULL)
-    {
-      W = mask->width;
-      H = mask->height;
-      x0 = W;
-      y0 = H;
-      for (int y = 0; y < H; y++)
-        for (int x = 0; x < W; x++)
-          if (mask->data[(gsize) y * W + x])
-            {
-              x0 = MIN (x0, x);
-              y0 = MIN (y0, y);
-              x1 = MAX (x1, x);
-              y1 = MAX (y1, y);
-            }
-    }
-  if (x1 < 0)
-    {
-      gtk_widget_queue_draw (GTK_WIDGET (self->canvas));
-      return;
-    }
-  self->mouth_tint = cairo_image_surface_create (CAIRO_FORMAT_A8, x1 - x0 + 1, y1 - y0 + 1);
-  stride = cairo_image_surface_get_stride (self->mouth_tint);
-  data = cairo_image_surface_get_data (self->mouth_tint);
-  k = self->mouth_scale = MAX (1, reduction);
-  self->mouth_x = (frame_x + x0) * k;
-  self->mouth_y = (frame_y + y0) * k;
-  /* Image pixel (x, y) covers [x - 0.5, x + 0.5]; a reduced one, k of them. */
-  for (int y = y0; y <= y1; y++)
-    for (int x = x0; x <= x1; x++)
-      {
-        double left = (frame_x + x) * k - 0.5, top = (frame_y + y) * k - 0.5;
-
-        if (!mask->data[(gsize) y * W + x])
-          continue;
-        data[(y - y0) * stride + (x - x0)] = 0xff;
-        if (x == 0 || !mask->data[(gsize) y * W + x - 1])
-          add_edge (self->mouth_edges, left, top, left, top + k);
-        if (x == W - 1 || !mask->data[(gsize) y * W + x + 1])
-          add_edge (self->mouth_edges, left + k, top, left + k, top + k);
-        if (y == 0 || !mask->data[(gsize) (y - 1) * W + x])
-          add_edge (self->mouth_edges, left, top, left + k, top);
-        if (y == H - 1 || !mask->data[(gsize) (y + 1) * W + x])
-          add_edge (self->mouth_edges, left, top + k, left + k, top + k);
-      }
-  cairo_surface_mark_dirty (self->mouth_tint);
+  g_clear_pointer (&self->mouth, crease_mouth_outline_free);
+  self->mouth = outline;
   gtk_widget_queue_draw (GTK_WIDGET (self->canvas));
 }
 
@@ -225,7 +163,8 @@ static void
 draw_mouth (CreaseResultView *self, CreaseCanvas *canvas, cairo_t *cr)
 {
   const CreaseViewTransform *vt = crease_canvas_get_transform (canvas);
-  const float *e = (const float *) (void *) self->mouth_edges->data;
+  const CreaseMouthOutline *m = self->mouth;
+  const float *e = (const float *) (void *) m->edges->data;
   cairo_pattern_t *pattern;
   GdkRGBA c;
 
@@ -233,9 +172,9 @@ draw_mouth (CreaseResultView *self, CreaseCanvas *canvas, cairo_t *cr)
   cairo_save (cr);
   cairo_translate (cr, vt->offset_x, vt->offset_y);
   cairo_scale (cr, vt->scale, vt->scale);
-  cairo_translate (cr, self->mouth_x - 0.5, self->mouth_y - 0.5);
-  cairo_scale (cr, self->mouth_scale, self->mouth_scale);
-  pattern = cairo_pattern_create_for_surface (self->mouth_tint);
+  cairo_translate (cr, m->x - 0.5, m->y - 0.5);
+  cairo_scale (cr, m->scale, m->scale);
+  pattern = cairo_pattern_create_for_surface (m->tint);
   cairo_pattern_set_filter (pattern, CAIRO_FILTER_NEAREST);
   cairo_set_source_rgba (cr, c.red, c.green, c.blue, 0.25);
   cairo_mask (cr, pattern);
@@ -246,7 +185,7 @@ draw_mouth (CreaseResultView *self, CreaseCanvas *canvas, cairo_t *cr)
   cairo_translate (cr, vt->offset_x, vt->offset_y);
   cairo_scale (cr, vt->scale, vt->scale);
   cairo_new_path (cr);
-  for (guint i = 0; i + 3 < self->mouth_edges->len; i += 4)
+  for (guint i = 0; i + 3 < m->edges->len; i += 4)
     {
       cairo_move_to (cr, e[i], e[i + 1]);
       cairo_line_to (cr, e[i + 2], e[i + 3]);
@@ -369,7 +308,6 @@ crease_result_view_new (CreaseCanvas *canvas)
   crease_canvas_add_draw_func (canvas, draw_caption, self);
   self->overlay_visible = FALSE;
   self->overlay_opacity = 0.35;
-  self->mouth_edges = g_array_new (FALSE, FALSE, sizeof (float));
   self->pair[0] = CREASE_METHOD_DAWF;
   self->pair[1] = CREASE_METHOD_ERI;
   return self;
@@ -392,8 +330,7 @@ void
 crease_result_view_clear (CreaseResultView *self)
 {
   clear_textures (self);
-  g_clear_pointer (&self->mouth_tint, cairo_surface_destroy);
-  g_array_set_size (self->mouth_edges, 0);
+  g_clear_pointer (&self->mouth, crease_mouth_outline_free);
   self->fresh = 0;
   self->has_result = FALSE;
   show (self);
@@ -406,8 +343,7 @@ crease_result_view_free (CreaseResultView *self)
     return;
   clear_textures (self);
   g_clear_object (&self->frame);
-  g_clear_pointer (&self->mouth_tint, cairo_surface_destroy);
-  g_array_unref (self->mouth_edges);
+  g_clear_pointer (&self->mouth, crease_mouth_outline_free);
   g_free (self->stale);
   g_free (self->description);
   g_free (self);

@@ -42,11 +42,9 @@ void crease_result_view_set_pair (CreaseResultView *view, CreaseMethods first,
 /* The method whose picture is shown (the split's left one; WARP in Warp mode). */
 CreaseMethods crease_result_view_shown_method (CreaseResultView *view);
 void crease_result_view_set_overlay (CreaseResultView *view, gboolean visible, double opacity);
-/* The mouth filled from the source (doc/algorithm.md §10) in the result shown: @mask (nullable:
- * none was filled) on the te grid, which lies at (@frame_x, @frame_y) of a target
- * @reduction times smaller than the one shown (a drag preview). Copied. */
-void crease_result_view_set_mouth (CreaseResultView *view, const CreaseLabels *mask, int frame_x,
-                                   int frame_y, int reduction);
+/* The mouth filled from the source (doc/algorithm.md §10) in the result shown, as the
+ * worker outlined it (transfer full; nullable: none was filled). */
+void crease_result_view_take_mouth (CreaseResultView *view, CreaseMouthOutline *outline);
 /* Its outline and a light tint over the result, when asked for. */
 void crease_result_view_set_mouth_visible (CreaseResultView *view, gboolean visible);
 /* TRUE when the mouth is drawn now: asked for, a mouth filled, the result current (not

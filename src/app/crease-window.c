@@ -384,8 +384,7 @@ on_reply (CreaseWorkerReply *reply, gpointer data)
       _crease_window_hide_message (self);
     }
   crease_result_view_take (self->result_view, reply);
-  crease_result_view_set_mouth (self->result_view, reply->result->mouth_mask,
-                                reply->result->frame_x, reply->result->frame_y, reply->reduction);
+  crease_result_view_take_mouth (self->result_view, g_steal_pointer (&reply->mouth));
   update_mouth_overlay (self);
   crease_worker_discard (self->worker, g_steal_pointer (&self->result),
                          (GDestroyNotify) crease_result_free);

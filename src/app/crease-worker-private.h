@@ -45,3 +45,7 @@ void crease_worker_bases_clear (TextureBases *b);
 /* Makes the textures @textures of @reply's result, from the tiles @b keeps. */
 void crease_worker_build_textures (CreaseWorkerReply *reply, CreaseTextures textures,
                                    TextureBases *b);
+/* The outline of @mask (nullable) on the te grid at (@frame_x, @frame_y) of a target
+ * @reduction times smaller than the one shown; NULL when it holds no pixel. */
+CreaseMouthOutline *crease_worker_mouth_outline (const CreaseLabels *mask, int frame_x,
+                                                 int frame_y, int reduction);

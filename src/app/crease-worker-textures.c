@@ -249,3 +249,83 @@ crease_worker_build_textures (CreaseWorkerReply *reply, CreaseTextures textures,
   mark_reduced (reply->d_src, reply->reduction);
   mark_reduced (reply->labels, reply->reduction);
 }
+
+void
+crease_mouth_outline_free (CreaseMouthOutline *outline)
+{
+  if (outline == NULL)
+    return;
+  cairo_surface_destroy (outline->tint);
+  g_array_unref (outline->edges);
+  g_free (outline);
+}
+
+static void
+add_edge (GArray *edges, double x0, double y0, double x1, double y1)
+{
+  float e[4] = { (float) x0, (float) y0, (float) x1, (float) y1 };
+
+  g_array_append_vals (edges, e, 4);
+}
+
+/* The edges of each mask pixel that borders no mask pixel; pixel (x, y) covers
+ * [x - 0.5, x + 0.5] of the image, a reduced one k of them. */
+static void
+outline_edges (CreaseMouthOutline *m, const CreaseLabels *mask, int frame_x, int frame_y,
+               int x0, int y0, int x1, int y1)
+{
+  int W = mask->width, H = mask->height, k = m->scale;
+  int stride = cairo_image_surface_get_stride (m->tint);
+  guchar *data = cairo_image_surface_get_data (m->tint);
+
+  for (int y = y0; y <= y1; y++)
+    for (int x = x0; x <= x1; x++)
+      {
+        const guint8 *p = mask->data + (gsize) y * W + x;
+        double left = (frame_x + x) * k - 0.5, top = (frame_y + y) * k - 0.5;
+
+        if (!*p)
+          continue;
+        data[(y - y0) * stride + (x - x0)] = 0xff;
+        if (x == 0 || !p[-1])
+          add_edge (m->edges, left, top, left, top + k);
+        if (x == W - 1 || !p[1])
+          add_edge (m->edges, left + k, top, left + k, top + k);
+        if (y == 0 || !p[-W])
+          add_edge (m->edges, left, top, left + k, top);
+        if (y == H - 1 || !p[W])
+          add_edge (m->edges, left, top + k, left + k, top + k);
+      }
+  cairo_surface_mark_dirty (m->tint);
+}
+
+CreaseMouthOutline *
+crease_worker_mouth_outline (const CreaseLabels *mask, int frame_x, int frame_y, int reduction)
+{
+  CreaseMouthOutline *m;
+  int x0, y0, x1 = -1, y1 = -1;
+
+  if (mask == NULL)
+    return NULL;
+  x0 = mask->width;
+  y0 = mask->height;
+  for (int y = 0; y < mask->height; y++)
+    for (int x = 0; x < mask->width; x++)
+      if (mask->data[(gsize) y * mask->width + x])
+        {
+          x0 = MIN (x0, x);
+          y0 = MIN (y0, y);
+          x1 = MAX (x1, x);
+          y1 = MAX (y1, y);
+        }
+  if (x1 < 0)
+    return NULL;
+  m = g_new0 (CreaseMouthOutline, 1);
+  m->tint = cairo_image_surface_create (CAIRO_FORMAT_A8, x1 - x0 + 1, y1 - y0 + 1);
+  m->edges = g_array_new (FALSE, FALSE, sizeof (float));
+  m->scale = MAX (1, reduction);
+  m->x = (frame_x + x0) * m->scale;
+  m->y = (frame_y + y0) * m->scale;
+  outline_edges (m, mask, frame_x, frame_y, x0, y0, x1, y1);
+  return m;
+}

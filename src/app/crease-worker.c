@@ -100,6 +100,7 @@ reply_free (gpointer data)
   g_clear_object (&reply->warp);
   g_clear_object (&reply->d_src);
   g_clear_object (&reply->labels);
+  g_clear_pointer (&reply->mouth, crease_mouth_outline_free);
   g_free (reply);
 }
 
@@ -222,6 +223,9 @@ run_request (Pipelines *pipelines, Request *request, CreaseTextures on_screen,
                (g_get_monotonic_time () - start) / 1000.0);
       if (reply->reduction > 1)
         expand_geometry (reply->result, &request->inputs, reply->reduction);
+      reply->mouth = crease_worker_mouth_outline (reply->result->mouth_mask,
+                                                  reply->result->frame_x,
+                                                  reply->result->frame_y, reply->reduction);
     }
   else if (g_error_matches (reply->error, CREASE_ERROR, CREASE_ERROR_FOLD))
     {

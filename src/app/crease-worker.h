@@ -27,6 +27,18 @@ typedef enum {
 CreaseTextures crease_texture_rgb (CreaseMethods method);
 CreaseTextures crease_texture_d_syn (CreaseMethods method);
 
+/* The mouth filled from the source (doc/algorithm.md §10) as the result view draws it,
+ * made on the worker: its mask's bounding box as an A8 surface (the tint) whose pixel
+ * (0, 0) is image pixel (@x, @y), each @scale image pixels wide, and its outline as pixel
+ * edges (four floats each: two ends, in image pixels). */
+typedef struct {
+  cairo_surface_t *tint;
+  int x, y, scale;
+  GArray *edges;
+} CreaseMouthOutline;
+
+void crease_mouth_outline_free (CreaseMouthOutline *outline);
+
 typedef struct {
   guint64 generation;       /* of the result (a textures-only reply: of the result shown) */
   guint64 answers;          /* the newest request this reply answers */
@@ -46,6 +58,7 @@ typedef struct {
   GdkTexture *warp, *d_src;
   double heat_scale;        /* grey levels at which the heat maps saturate (in the regions) */
   GdkTexture *labels;
+  CreaseMouthOutline *mouth;   /* of the result's mouth mask, NULL when none was filled */
 } CreaseWorkerReply;
 
 /* Called on the main thread; @reply (transfer none) is freed after it returns, so steal
