@@ -10,6 +10,7 @@
 #include "crease-reduce.h"
 #include "crease-tiles.h"
 #include "crease-worker.h"
+#include "crease-worker-private.h"
 #include "test-util.h"
 
 /* Above 2^18 pixels, so that the worker's runs use the shared pool too. */
@@ -757,6 +758,72 @@ test_ahead_stopped (void)
   replies_clear (&r);
 }
 
+static gboolean
+outline_in (const CreaseLabels *mask, int x, int y)
+{
+  return x >= 0 && y >= 0 && x < mask->width && y < mask->height
+         && mask->data[y * mask->width + x] != 0;
+}
+
+/* The filled mouth's outline, made on the worker: the mask's box as the tint, at its place
+ * in the frame shown (a reduced preview's pixels k wide), and an edge for every side of a
+ * mask pixel that borders no mask pixel. */
+static void
+test_mouth_outline (void)
+{
+  g_autoptr (CreaseLabels) mask = crease_labels_new (7, 5);
+  g_autoptr (CreaseLabels) empty = crease_labels_new (7, 5);
+  CreaseMouthOutline *m;
+  const float *e;
+  guchar *tint;
+  int stride, ink = 0;
+
+  /* A 2×2 block at (2, 1) and a pixel alone at (5, 3). */
+  mask->data[1 * 7 + 2] = mask->data[1 * 7 + 3] = 1;
+  mask->data[2 * 7 + 2] = mask->data[2 * 7 + 3] = 1;
+  mask->data[3 * 7 + 5] = 1;
+  g_assert_null (crease_worker_mouth_outline (NULL, 0, 0, 1));
+  g_assert_null (crease_worker_mouth_outline (empty, 0, 0, 1));
+
+  m = crease_worker_mouth_outline (mask, 10, 20, 2);
+  g_assert_nonnull (m);
+  g_assert_cmpint (m->scale, ==, 2);
+  g_assert_cmpint (m->x, ==, (10 + 2) * 2);
+  g_assert_cmpint (m->y, ==, (20 + 1) * 2);
+  g_assert_cmpint (cairo_image_surface_get_width (m->tint), ==, 4);
+  g_assert_cmpint (cairo_image_surface_get_height (m->tint), ==, 3);
+  tint = cairo_image_surface_get_data (m->tint);
+  stride = cairo_image_surface_get_stride (m->tint);
+  for (int y = 0; y < 3; y++)
+    for (int x = 0; x < 4; x++)
+      {
+        gboolean in = mask->data[(y + 1) * 7 + x + 2] != 0;
+
+        g_assert_cmpint (tint[y * stride + x], ==, in ? 0xff : 0);
+        ink += in;
+      }
+  g_assert_cmpint (ink, ==, 5);
+  /* 8 sides round the block, 4 round the pixel alone. */
+  g_assert_cmpuint (m->edges->len, ==, 4 * 12);
+  /* The first: the block's left side, pixel (2, 1) of the grid at (10, 20), 2 px wide. */
+  e = (const float *) (void *) m->edges->data;
+  g_assert_cmpfloat (e[0], ==, 12 * 2 - 0.5);
+  g_assert_cmpfloat (e[1], ==, 21 * 2 - 0.5);
+  g_assert_cmpfloat (e[2], ==, 12 * 2 - 0.5);
+  g_assert_cmpfloat (e[3], ==, 21 * 2 + 1.5);
+  /* Each one 2 px long, between a mask pixel and one outside it. */
+  for (guint i = 0; i < m->edges->len; i += 4)
+    {
+      gboolean vertical = e[i] == e[i + 2];
+      int cx = (int) lround ((e[i] + 0.5) / 2) - 10, cy = (int) lround ((e[i + 1] + 0.5) / 2) - 20;
+      int ax = vertical ? cx - 1 : cx, ay = vertical ? cy : cy - 1;
+
+      g_assert_cmpfloat (fabs (e[i + 2] - e[i]) + fabs (e[i + 3] - e[i + 1]), ==, 2);
+      g_assert_cmpint (outline_in (mask, ax, ay), !=, outline_in (mask, cx, cy));
+    }
+  crease_mouth_outline_free (m);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -774,5 +841,6 @@ main (int argc, char **argv)
   g_test_add_func ("/worker/ahead", test_ahead);
   g_test_add_func ("/worker/ahead-stopped", test_ahead_stopped);
   g_test_add_func ("/worker/ahead-diff", test_ahead_diff);
+  g_test_add_func ("/worker/mouth-outline", test_mouth_outline);
   return g_test_run ();
 }
