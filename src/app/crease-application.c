@@ -91,17 +91,12 @@ crease_application_activate (GApplication *app)
 static void
 crease_application_open (GApplication *app, GFile **files, int n_files, const char *hint)
 {
-  g_autofree char *first = n_files > 0 ? g_file_get_path (files[0]) : NULL;
   CreaseWindow *window;
 
   apply_region_colors ();
   window = crease_window_new (GTK_APPLICATION (app));
   gtk_window_present (GTK_WINDOW (window));
-  /* A project opens alone; anything else is up to three photos. */
-  if (n_files == 1 && first != NULL && g_str_has_suffix (first, ".crease"))
-    crease_window_open_project (window, first);
-  else
-    crease_window_open_files (window, files, n_files);
+  crease_window_open_given (window, files, n_files);
   if (*crease_window_get_message (window) == '\0')
     offer_recoveries (app, window);
 }

@@ -138,6 +138,17 @@ crease_window_open_files (CreaseWindow *self, GFile **files, int n_files)
     crease_window_show_message (self, errors->str, TRUE);
 }
 
+void
+crease_window_open_given (CreaseWindow *self, GFile **files, int n_files)
+{
+  g_autofree char *first = n_files > 0 ? g_file_get_path (files[0]) : NULL;
+
+  if (n_files == 1 && first != NULL && g_str_has_suffix (first, ".crease"))
+    crease_window_open_project (self, first);
+  else
+    crease_window_open_files (self, files, n_files);
+}
+
 static void
 on_chooser_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
 {
@@ -309,6 +320,19 @@ _crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, do
   crease_document_end_group (self->doc);
   if (errors->len > 0)
     crease_window_show_message (self, errors->str, TRUE);
+  return TRUE;
+}
+
+/* The start page, which hides the views, takes files as the command line does. */
+gboolean
+_crease_window_on_start_drop (GtkDropTarget *target, const GValue *value, double x, double y,
+                              CreaseWindow *self)
+{
+  g_autoptr (GPtrArray) files = g_ptr_array_new ();
+
+  for (GSList *l = g_value_get_boxed (value); l != NULL; l = l->next)
+    g_ptr_array_add (files, l->data);
+  crease_window_open_given (self, (GFile **) files->pdata, (int) files->len);
   return TRUE;
 }
 

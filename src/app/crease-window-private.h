@@ -142,6 +142,9 @@ void _crease_window_action_new_project (GtkWidget *widget, const char *name, GVa
 /* Files dropped on an input view fill it and the views after it. */
 gboolean _crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, double y,
                                  CreaseWindow *window);
+/* Files dropped on the start page: a project, or photos in the roles' order. */
+gboolean _crease_window_on_start_drop (GtkDropTarget *target, const GValue *value, double x,
+                                       double y, CreaseWindow *window);
 
 /* The timeline and Export Animation (crease-window-animation.c). */
 void _crease_window_animation_class_init (GtkWidgetClass *widget_class);

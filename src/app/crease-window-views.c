@@ -310,6 +310,12 @@ _crease_window_setup_views (CreaseWindow *self)
       self->landmarks[r] = crease_landmark_tool_new (self->doc, r, self->canvas[r]);
       crease_landmark_tool_activate (self->landmarks[r]);
     }
+  {
+    GtkDropTarget *drop = gtk_drop_target_new (GDK_TYPE_FILE_LIST, GDK_ACTION_COPY);
+
+    g_signal_connect (drop, "drop", G_CALLBACK (_crease_window_on_start_drop), self);
+    gtk_widget_add_controller (self->start_page, GTK_EVENT_CONTROLLER (drop));
+  }
   self->brush = crease_brush_tool_new (self->doc, self->canvas[CREASE_ROLE_SE]);
   self->result_view = crease_result_view_new (self->canvas[CREASE_ROLE_TE]);
 }

@@ -27,7 +27,10 @@
  * or action); pixels are for the test to read from a screenshot.
  * CREASE_LOCALEDIR: the build's translations (the zh_CN test).
  * CREASE_TEST_PREVIEW_REDUCTION=N: the window's "preview-reduction" (a check that the
- * full-size test fails on a reduced preview). */
+ * full-size test fails on a reduced preview).
+ * CREASE_TEST_DROP_START=PATH[:PATH...]: once the first window's start page is on screen,
+ * the files are dropped on it through its GtkDropTarget (Xvfb has no drag source to drag
+ * them from); without a drop target there it says so on stderr, and the page stays. */
 
 static const char *view_names[CREASE_N_ROLES] = { "sn", "se", "tn", "te" };
 
@@ -690,6 +693,48 @@ on_key_released (GtkEventControllerKey *keys, guint keyval, guint keycode,
   mark_due (window);
 }
 
+static GtkDropTarget *
+drop_target_of (GtkWidget *widget)
+{
+  g_autoptr (GListModel) controllers = gtk_widget_observe_controllers (widget);
+
+  for (guint i = 0; i < g_list_model_get_n_items (controllers); i++)
+    {
+      g_autoptr (GObject) controller = g_list_model_get_item (controllers, i);
+
+      if (GTK_IS_DROP_TARGET (controller))
+        return GTK_DROP_TARGET (controller);
+    }
+  return NULL;
+}
+
+static gboolean
+drop_on_start (gpointer data)
+{
+  GtkWidget *start = find (GTK_WIDGET (data), by_id, "start_page");
+  g_auto (GStrv) paths = NULL;
+  GValue value = G_VALUE_INIT;
+  GSList *files = NULL;
+  GtkDropTarget *target;
+  gboolean done = FALSE;
+
+  if (start == NULL || !gtk_widget_get_mapped (start))
+    return G_SOURCE_CONTINUE;
+  if ((target = drop_target_of (start)) == NULL)
+    {
+      g_printerr ("crease-test-editor: the start page takes no drop\n");
+      return G_SOURCE_REMOVE;
+    }
+  paths = g_strsplit (g_getenv ("CREASE_TEST_DROP_START"), G_SEARCHPATH_SEPARATOR_S, -1);
+  for (int i = (int) g_strv_length (paths) - 1; i >= 0; i--)
+    files = g_slist_prepend (files, g_file_new_for_path (paths[i]));
+  g_value_init (&value, GDK_TYPE_FILE_LIST);
+  g_value_take_boxed (&value, files);
+  g_signal_emit_by_name (target, "drop", &value, 10.0, 10.0, &done);
+  g_value_unset (&value);
+  return G_SOURCE_REMOVE;
+}
+
 static void
 on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
 {
@@ -713,6 +758,8 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   hook->question = g_strdup ("");
   hook->dialog = g_strdup ("");
   hook->question_poll = g_timeout_add (200, poll_question, window);
+  if (n_windows == 1 && g_getenv ("CREASE_TEST_DROP_START"))
+    g_timeout_add (200, drop_on_start, window);
   for (guint i = 0; i < G_N_ELEMENTS (watched); i++)
     g_signal_connect (window, watched[i], G_CALLBACK (mark_due), NULL);
   g_signal_connect (window, "realize", G_CALLBACK (on_realize), hook);

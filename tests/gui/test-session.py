@@ -606,10 +606,8 @@ def undo_running(exe, out):
     finally:
         editor.close()
 
-def project_titles(exe, out):
-    """A project opened with Ctrl+O over the demo names each photo in its view's title, as
-    photos opened one by one do ("Source neutral · sn.jpg"); the titles said the role
-    alone. It has no regions: the window says to paint them (it said nothing)."""
+def titled_project(out):
+    """A project of copies of 136 -> 002 (sn.jpg, se.jpg, tn.jpg) without regions: its path."""
     faces = os.environ.get('CREASE_FACES_DIR', '')
     folder = os.path.join(out, 'titled-project')
     os.makedirs(folder, exist_ok=True)
@@ -630,10 +628,21 @@ def project_titles(exe, out):
                    'landmarks': landmarks, 'regions': {'names': {}, 'map': None},
                    'parameters': {'d0': 5, 'eri_sigma': 1, 'eri_epsilon': 1, 'md_gain': 1,
                                   'md_width': 1, 'intensity': 1, 'lambda': {}}}, f)
+    return path
+
+
+TITLES = {'sn': 'Source neutral · sn.jpg', 'se': 'Source expression · se.jpg',
+          'tn': 'Target neutral · tn.jpg'}
+
+
+def project_titles(exe, out):
+    """A project opened with Ctrl+O over the demo names each photo in its view's title, as
+    photos opened one by one do ("Source neutral · sn.jpg"); the titles said the role
+    alone. It has no regions: the window says to paint them (it said nothing)."""
+    path = titled_project(out)
     editor = ed.Editor(exe, out, ['--demo'], env=ENV)
     try:
-        want = {'sn': 'Source neutral · sn.jpg', 'se': 'Source expression · se.jpg',
-                'tn': 'Target neutral · tn.jpg'}
+        want = TITLES
         focus_editor()
         xdo('key', 'ctrl+o')
         pr.chooser(path)
@@ -655,9 +664,44 @@ def project_titles(exe, out):
         editor.close()
 
 
+def start_drop(exe, out):
+    """Files dropped on the start page open as the command line opens them: three photos
+    as source neutral, source expression and target neutral, a project alone as the
+    project (the start page hides the views, which took drops before it did). The drop
+    goes through the start page's own GtkDropTarget (CREASE_TEST_DROP_START)."""
+    photos = paired_photos(out, 'dropped')
+    editor = ed.Editor(exe, out, env=dict(ENV, CREASE_TEST_DROP_START=os.pathsep.join(photos)))
+    try:
+        s = pr.wait_state(editor, lambda s: s.get('start_page') == '0' and 'box.title.tn' in s
+                          and s.get('title.tn') == TITLES['tn'], 'the dropped photos open')
+        time.sleep(1.0)
+        s = fresh_state(editor)
+        ed.screenshot(os.path.join(out, 'd1-dropped-photos.png'))
+        got = {v: s.get('title.' + v) for v in TITLES}
+        log('photos dropped on the start page: %r' % got)
+        assert got == TITLES, got
+    finally:
+        editor.close()
+    path = titled_project(out)
+    editor = ed.Editor(exe, out, env=dict(ENV, CREASE_TEST_DROP_START=path))
+    try:
+        s = pr.wait_state(editor, lambda s: s.get('title') == 'titled.crease — Crease'
+                          and 'box.title.tn' in s and s.get('start_page') == '0',
+                          'the dropped project open')
+        time.sleep(1.0)
+        s = fresh_state(editor)
+        ed.screenshot(os.path.join(out, 'd2-dropped-project.png'))
+        got = {v: s.get('title.' + v) for v in TITLES}
+        log('a project dropped on the start page: %r, %r' % (s['title'], got))
+        assert got == TITLES, got
+    finally:
+        editor.close()
+
+
 CASES = {'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
          'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
-         'undo-running': undo_running, 'project-titles': project_titles}
+         'undo-running': undo_running, 'project-titles': project_titles,
+         'start-drop': start_drop}
 
 
 def main():
