@@ -254,6 +254,21 @@ def mean_brightness(shot, editor, view):
     return total / n
 
 
+def hold_chin_over_nose(editor):
+    """The target's chin dragged over its nose in four steps, the button still held: an
+    edit that gives no result (a folded mesh) while it lasts."""
+    cx, cy = editor.landmark('tn', 8)
+    nx, ny = editor.landmark('tn', 33)
+    sx, sy = editor.screen('tn', cx, cy)
+    tx, ty = editor.screen('tn', nx + 25, ny - 40)
+    xdo('mousemove', round(sx), round(sy))
+    time.sleep(0.2)
+    xdo('mousedown', 1)
+    for t in (0.25, 0.5, 0.75, 1.0):
+        xdo('mousemove', round(sx + t * (tx - sx)), round(sy + t * (ty - sy)))
+        time.sleep(0.1)
+
+
 def stale_on_failure(exe, out):
     """Real photos; the target neutral's chin dragged up over the nose: the run fails, and
     while the drag lasts the old result is dimmed with the reason and its CorD figures are
@@ -267,16 +282,7 @@ def stale_on_failure(exe, out):
     try:
         assert editor.state['stale'] == '' and editor.state['cord_dim'] == '0', editor.state
         before = screenshot(os.path.join(out, '7-current.png'))
-        cx, cy = editor.landmark('tn', 8)
-        nx, ny = editor.landmark('tn', 33)
-        sx, sy = editor.screen('tn', cx, cy)
-        tx, ty = editor.screen('tn', nx + 25, ny - 40)
-        xdo('mousemove', round(sx), round(sy))
-        time.sleep(0.2)
-        xdo('mousedown', 1)
-        for t in (0.25, 0.5, 0.75, 1.0):
-            xdo('mousemove', round(sx + t * (tx - sx)), round(sy + t * (ty - sy)))
-            time.sleep(0.1)
+        hold_chin_over_nose(editor)
         # Still held: the edit that fails is in progress.
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
@@ -391,16 +397,7 @@ def mouth_overlay(exe, out):
 
         # A change that gives no result: the old result is out of date, and so is its
         # mouth (the target's chin dragged over its nose, held; Ctrl+Z after release).
-        cx, cy = editor.landmark('tn', 8)
-        nx, ny = editor.landmark('tn', 33)
-        sx, sy = editor.screen('tn', cx, cy)
-        tx, ty = editor.screen('tn', nx + 25, ny - 40)
-        xdo('mousemove', round(sx), round(sy))
-        time.sleep(0.2)
-        xdo('mousedown', 1)
-        for t in (0.25, 0.5, 0.75, 1.0):
-            xdo('mousemove', round(sx + t * (tx - sx)), round(sy + t * (ty - sy)))
-            time.sleep(0.1)
+        hold_chin_over_nose(editor)
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
             s = read_state(editor.state_path)

@@ -23,6 +23,7 @@ spec = importlib.util.spec_from_file_location('editor_test', os.path.join(HERE, 
 ed = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(ed)
 log, xdo, read_state, numbers = ed.log, ed.xdo, ed.read_state, ed.numbers
+find_window = ed.find_window
 
 
 def wait_state(editor, test, what, timeout=30.0):
@@ -245,17 +246,6 @@ def export(editor, out):
 def find_windows(name):
     return subprocess.run(['xdotool', 'search', '--onlyvisible', '--name', name],
                           capture_output=True, text=True).stdout.split()
-
-
-def find_window(name, timeout=10.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        found = subprocess.run(['xdotool', 'search', '--onlyvisible', '--name', name],
-                               capture_output=True, text=True).stdout.split()
-        if found:
-            return found[0]
-        time.sleep(0.2)
-    raise SystemExit('no window named %r appeared' % name)
 
 
 def dialogs(editor, out):
