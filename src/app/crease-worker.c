@@ -64,6 +64,10 @@ struct _CreaseWorker {
   CreaseTextures idle_making;  /* ... what it makes; under @lock */
   CreaseWorkerProbe probe;
   gpointer probe_data;
+  /* The exact pipeline's factorisation made while idle (crease_pipeline_factorise_idle),
+   * after an exact result; under @lock. */
+  GCancellable *factorise_cancellable;
+  gboolean factorise_wanted;
 };
 
 /* The worker thread's copy of the document's region map, brought up to date by each
@@ -496,6 +500,17 @@ run_idle (CreaseWorker *self, Pipelines *pipelines)
     reply_free (reply);
 }
 
+/* Called with the lock held, with no request pending: a re-solve's factorisation, on a
+ * thread of its own; the next request stops it (crease_worker_submit()). */
+static void
+factorise_idle (CreaseWorker *self, Pipelines *pipelines)
+{
+  self->factorise_wanted = FALSE;
+  g_clear_object (&self->factorise_cancellable);
+  self->factorise_cancellable = g_cancellable_new ();
+  crease_pipeline_factorise_idle (pipelines->exact, self->factorise_cancellable);
+}
+
 /* Called with the lock held, as @reply of a run asked with @built is queued: the idle
  * work is now of its result (none for a preview's, whose views are not kept). Returns
  * the pictures it replaces, to be freed without the lock. */
@@ -532,6 +547,8 @@ worker_thread (gpointer data)
       CreaseTextures asked;
       CreaseResult *replaced = NULL;
 
+      if (self->factorise_wanted && self->pending == NULL && !self->quit)
+        factorise_idle (self, &pipelines);
       while (self->pending == NULL && self->showing == NULL && self->trash->len == 0
              && !self->quit && idle_wanted (self) == 0)
         crease_cond_wait (&self->cond, &self->lock);
@@ -582,6 +599,7 @@ worker_thread (gpointer data)
             {
               self->last_queued = reply->generation;
               replaced = idle_follow (self, reply, asked);
+              self->factorise_wanted = !(reply->flags & CREASE_RUN_PREVIEW);
             }
           queue_delivery (self, reply);
         }
@@ -632,9 +650,12 @@ crease_worker_free (CreaseWorker *self)
     g_cancellable_cancel (self->cancellable);
   if (self->idle_cancellable)
     g_cancellable_cancel (self->idle_cancellable);
+  if (self->factorise_cancellable)
+    g_cancellable_cancel (self->factorise_cancellable);
   g_cond_signal (&self->cond);
   crease_mutex_unlock (&self->lock);
   g_thread_join (self->thread);
+  g_clear_object (&self->factorise_cancellable);
 
   if (self->delivery != NULL)
     {
@@ -705,9 +726,12 @@ crease_worker_submit (CreaseWorker *self, const CreaseInputs *inputs, CreaseMeth
   self->pending = request;
   if (!(flags & CREASE_RUN_PREVIEW) && self->cancellable)
     g_cancellable_cancel (self->cancellable);
-  /* An edit waits for no texture made ahead: that stops within a tile. */
+  /* An edit waits for no texture made ahead: that stops within a tile. Nor for the
+   * factorisation, on its own thread: stopped before its next component. */
   if (self->idle_cancellable)
     g_cancellable_cancel (self->idle_cancellable);
+  if (self->factorise_cancellable)
+    g_cancellable_cancel (self->factorise_cancellable);
   g_cond_signal (&self->cond);
   crease_mutex_unlock (&self->lock);
   return generation;

@@ -2,16 +2,19 @@
 /* The pipeline as the editor drives it: random sequences of landmark moves, brush dabs,
  * erases, parameter changes and undos, previewed and exact, end equal to a cold run; a kept
  * D_folds or aligned F_sn is made again when what it reads changes, and found again when a
- * stroke is undone; runs cancelled part-way leave it whole. */
+ * stroke is undone; runs cancelled part-way leave it whole, and none waits for the
+ * factorisation made while idle. */
 #include "config.h"
 
 #include <math.h>
 #include <string.h>
 
+#include "crease-dawf-private.h"
 #include "crease-error.h"
 #include "crease-pipeline.h"
 #include "crease-pipeline-private.h"
 #include "crease-regions.h"
+#include "crease-tsan.h"
 #include "test-live.h"
 #include "test-util.h"
 
@@ -521,6 +524,116 @@ test_cancel (void)
   crease_inputs_clear (&in);
 }
 
+/* The factorisation made while idle (crease_pipeline_factorise_idle), its components
+ * held in the making by the hook until the test releases them. The hook gives up after
+ * a minute, so that a run that waited for it fails an assertion instead of hanging. */
+typedef struct {
+  GMutex lock;
+  GCond cond;
+  int started;              /* components the idle work started */
+  gboolean inside, released, ended, gave_up;
+} IdleHold;
+
+static void
+hold_idle (int k, int n, gpointer data)
+{
+  IdleHold *h = data;
+  gint64 end = g_get_monotonic_time () + 60 * G_TIME_SPAN_SECOND;
+
+  crease_mutex_lock (&h->lock);
+  h->started += k < n;
+  h->inside = k < n;
+  h->ended = k == n;
+  g_cond_broadcast (&h->cond);
+  while (k < n && !h->released && !h->gave_up)
+    h->gave_up = !crease_cond_wait_until (&h->cond, &h->lock, end);
+  h->inside = FALSE;
+  crease_mutex_unlock (&h->lock);
+}
+
+static void
+wait_for (IdleHold *h, const gboolean *what)
+{
+  crease_mutex_lock (&h->lock);
+  while (!*what)
+    crease_cond_wait (&h->cond, &h->lock);
+  crease_mutex_unlock (&h->lock);
+}
+
+static void
+release_idle (IdleHold *h)
+{
+  crease_mutex_lock (&h->lock);
+  h->released = TRUE;
+  g_cond_broadcast (&h->cond);
+  crease_mutex_unlock (&h->lock);
+  wait_for (h, &h->ended);
+}
+
+/* After an exact run, the idle work factorises the components a re-solve needs, on its
+ * own thread: a d0 change's preview arriving while it holds the first component is
+ * answered meanwhile (that one by multigrid, the others factorised by the run itself),
+ * the next run takes the factor made, and the result equals a cold run. */
+static void
+test_idle_factorise (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  IdleHold h = { 0 };
+  CreaseInputs in;
+  int components;
+
+  test_load_pair ("136", "002", FALSE, &in);
+  crease_result_free (run_flags (live, &in, CREASE_RUN_EXACT));
+  components = crease_dawf_solver_components (live->solver);
+  g_assert_cmpint (crease_dawf_solver_factors (live->solver), ==, 0);
+  crease_dawf_set_idle_hook (hold_idle, &h);
+  crease_pipeline_factorise_idle (live, NULL);
+  crease_dawf_set_idle_hook (NULL, NULL);
+  wait_for (&h, &h.inside);
+  in.params.d0 += 1;
+  crease_result_free (run_flags (live, &in, CREASE_RUN_PREVIEW));
+  crease_mutex_lock (&h.lock);
+  g_assert_false (h.gave_up);
+  g_assert_true (h.inside);
+  crease_mutex_unlock (&h.lock);
+  g_assert_cmpint (crease_dawf_solver_factors (live->solver), ==, components - 1);
+  release_idle (&h);
+  g_assert_cmpint (h.started, ==, 1);
+  in.params.d0 += 1;
+  crease_result_free (run_flags (live, &in, CREASE_RUN_PREVIEW));
+  g_assert_cmpint (crease_dawf_solver_factors (live->solver), ==, components);
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
+/* Cancelled while it makes its first component, the idle work starts no other; the
+ * factor it made is taken by the next solve, and the result equals a cold run. */
+static void
+test_idle_factorise_cancelled (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (GCancellable) cancellable = g_cancellable_new ();
+  IdleHold h = { 0 };
+  CreaseInputs in;
+
+  test_load_pair ("136", "002", FALSE, &in);
+  crease_result_free (run_flags (live, &in, CREASE_RUN_EXACT));
+  g_assert_cmpint (crease_dawf_solver_components (live->solver), >, 1);
+  crease_dawf_set_idle_hook (hold_idle, &h);
+  crease_pipeline_factorise_idle (live, cancellable);
+  crease_dawf_set_idle_hook (NULL, NULL);
+  wait_for (&h, &h.inside);
+  g_cancellable_cancel (cancellable);
+  release_idle (&h);
+  g_assert_cmpint (h.started, ==, 1);
+  g_assert_false (h.gave_up);
+  in.params.d0 += 1;
+  compare_with_cold (live, &in);
+  g_assert_cmpint (crease_dawf_solver_factors (live->solver), ==,
+                   crease_dawf_solver_components (live->solver));
+  crease_inputs_clear (&in);
+}
+
 /* A synthetic aligned triple (no landmarks) with one painted rectangle. */
 static void
 flat_inputs (CreaseInputs *in, int w, int h)
@@ -696,6 +809,8 @@ main (int argc, char **argv)
   g_test_add_func ("/live/warp-rgb-reused", test_warp_rgb_reused);
   g_test_add_func ("/live/release-shown-first", test_release_shown_first);
   g_test_add_func ("/live/cancel", test_cancel);
+  g_test_add_func ("/live/idle-factorise", test_idle_factorise);
+  g_test_add_func ("/live/idle-factorise-cancelled", test_idle_factorise_cancelled);
   g_test_add_func ("/live/finite-checked", test_finite_checked);
   g_test_add_func ("/live/off-bm-copied", test_off_bm_copied);
   g_test_add_func ("/live/compact-photos", test_compact_photos);

@@ -85,4 +85,22 @@ crease_cond_wait (GCond *cond, GMutex *mutex)
 #endif
 }
 
+/* g_cond_wait_until(), seen so. */
+static inline gboolean
+crease_cond_wait_until (GCond *cond, GMutex *mutex, gint64 end_time)
+{
+  gboolean signalled;
+
+#ifdef CREASE_TSAN
+  __tsan_mutex_pre_unlock (mutex, 0);
+  __tsan_mutex_post_unlock (mutex, 0);
+#endif
+  signalled = g_cond_wait_until (cond, mutex, end_time);
+#ifdef CREASE_TSAN
+  __tsan_mutex_pre_lock (mutex, 0);
+  __tsan_mutex_post_lock (mutex, 0, 0);
+#endif
+  return signalled;
+}
+
 G_END_DECLS

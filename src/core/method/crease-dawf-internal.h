@@ -20,6 +20,9 @@ typedef struct {
 /* A range-bounded run solves twice, with and without the bound: two kept. */
 #define N_KEPT 2
 
+/* A component's factor made while the editor is idle (crease-dawf-idle.c). */
+typedef struct _CreaseDawfIdle CreaseDawfIdle;
+
 /* One 8-connected component of BM: an independent system. */
 typedef struct {
   int n;                    /* unknowns */
@@ -27,6 +30,7 @@ typedef struct {
   int x0, y0, x1, y1;       /* the box of its pixels, inclusive */
   cholmod_factor *factor;   /* the direct path, or */
   CreaseMultigrid *mg;      /* the iterative one (both once a re-solve factorised it) */
+  CreaseDawfIdle *idle;     /* its factor in the making while idle, or NULL */
   /* The previous solver's hierarchy of this component, when its pixels differed only in
    * the changed box: the build copies what it can (not owned). */
   const CreaseMultigrid *near;
@@ -65,5 +69,23 @@ gsize crease_dawf_copy_bm (const guint8 *data, gsize n, guint8 *bm);
  * components near where the two BM differ are found again: a component farther than one
  * pixel from every changed pixel is unchanged, its pixels copied. */
 void crease_dawf_find_components (CreaseDawfSolver *solver, const CreaseDawfSolver *previous);
+
+/* AᵀA of the component of @n pixels @pixels (raster order) on a @width x @height grid,
+ * factorised by CHOLMOD; NULL when that fails (common->status says why). */
+cholmod_factor *crease_dawf_factorise_pixels (const int *pixels, int n, int width, int height,
+                                              cholmod_common *common);
+
+/* A factor of @pixels to be made (a copy is kept), waiting for crease_dawf_idle_start(). */
+CreaseDawfIdle *crease_dawf_idle_new (const int *pixels, int n, int width, int height);
+/* Makes the factors of @idles in turn on a thread of its own, which holds a reference to
+ * each; once @cancellable (nullable) is cancelled it starts no other. Returns at once. */
+void crease_dawf_idle_start (CreaseDawfIdle *const *idles, int n, GCancellable *cancellable);
+/* The factor, once made (transfer full; *@idle is let go then, and when it failed);
+ * NULL while it waits or is in the making. */
+cholmod_factor *crease_dawf_idle_take (CreaseDawfIdle **idle, cholmod_common *common);
+/* Lets go of *@idle unless its factor is in the making or made: FALSE then. */
+gboolean crease_dawf_idle_drop (CreaseDawfIdle **idle, cholmod_common *common);
+/* Lets go of *@idle (nullable), stopping it if it has not started. */
+void crease_dawf_idle_clear (CreaseDawfIdle **idle, cholmod_common *common);
 
 G_END_DECLS

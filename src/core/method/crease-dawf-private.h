@@ -19,4 +19,13 @@ int crease_dawf_solver_reused (const CreaseDawfSolver *solver);
 /* For each pixel of the grid, the first pixel (raster order) of its component; -1 off BM. */
 void crease_dawf_solver_first_pixels (const CreaseDawfSolver *solver, int *out);
 
+/* How many components hold a CHOLMOD factor. */
+int crease_dawf_solver_factors (const CreaseDawfSolver *solver);
+
+/* For tests: called on the thread of crease_dawf_solver_factorise_idle() as it starts
+ * component @k of @n (a blocking hook holds that one in the making), and with @k = @n when
+ * it ends. Read when the work starts. */
+typedef void (*CreaseDawfIdleHook) (int k, int n, gpointer data);
+void crease_dawf_set_idle_hook (CreaseDawfIdleHook hook, gpointer data);
+
 G_END_DECLS

@@ -49,6 +49,7 @@ component_clear (Component *c, cholmod_common *common)
       g_free (c->kept[k].x);
     }
   crease_multigrid_free (c->mg);
+  crease_dawf_idle_clear (&c->idle, common);
   if (c->factor != NULL)
     cholmod_free_factor (&c->factor, common);
   if (c->b != NULL)
@@ -80,36 +81,36 @@ crease_dawf_solver_free (CreaseDawfSolver *solver)
   g_free (solver);
 }
 
-/* The index of @pixel among the first @count of @c's pixels (raster order), or -1. */
+/* The index of @pixel among @pixels[lo, hi) (raster order), or -1. */
 static int
-find_pixel (const Component *c, int count, int pixel)
+find_pixel (const int *pixels, int lo, int hi, int pixel)
 {
-  int lo = 0, hi = count;
+  int end = hi;
 
   while (lo < hi)
     {
       int mid = lo + (hi - lo) / 2;
 
-      if (c->pixels[mid] < pixel)
+      if (pixels[mid] < pixel)
         lo = mid + 1;
       else
         hi = mid;
     }
-  return lo < count && c->pixels[lo] == pixel ? lo : -1;
+  return lo < end && pixels[lo] == pixel ? lo : -1;
 }
 
-/* AᵀA of one component as the upper triangle in CSC form, built directly: in raster
- * order the BM neighbours of pixel j with a smaller index are its four preceding
- * neighbours, already sorted. Per doc/algorithm.md §5 a BM–BM pair gives two equations (-2 off the
- * diagonal, 2 on it per BM neighbour) and a known neighbour one (1 on the diagonal).
- * Without @indexed (solver->local no longer holds the index map, after the build) the
- * neighbours are looked up in c->pixels. */
+/* AᵀA of one component of @n pixels @pixels as the upper triangle in CSC form, built
+ * directly: in raster order the BM neighbours of pixel j with a smaller index are its four
+ * preceding neighbours, already sorted. Per doc/algorithm.md §5 a BM–BM pair gives two
+ * equations (-2 off the diagonal, 2 on it per BM neighbour) and a known neighbour one (1 on
+ * the diagonal). With @local (the index map while the solver is built) BM is read from @bm;
+ * without, the neighbours are looked up among @pixels: a component is 8-connected, so
+ * every BM neighbour of its pixels is its own. */
 static cholmod_sparse *
-assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c, gboolean indexed,
-                        cholmod_common *common)
+assemble_normal_matrix (const int *pixels, int n, int w, int h, const guint8 *bm,
+                        const int *local, cholmod_common *common)
 {
-  int w = solver->width, h = solver->height;
-  cholmod_sparse *a = cholmod_allocate_sparse (c->n, c->n, (gsize) c->n * 5, TRUE, TRUE, 1,
+  cholmod_sparse *a = cholmod_allocate_sparse (n, n, (gsize) n * 5, TRUE, TRUE, 1,
                                                CHOLMOD_REAL, common);
   int *ap, *ai, nz = 0;
   double *ax;
@@ -119,20 +120,24 @@ assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c, gboo
   ap = a->p;
   ai = a->i;
   ax = a->x;
-  for (int j = 0; j < c->n; j++)
+  for (int j = 0; j < n; j++)
     {
-      int pix = c->pixels[j], x = pix % w, y = pix / w;
+      int pix = pixels[j], x = pix % w, y = pix / w;
       double diag = 0.0;
 
       ap[j] = nz;
       for (int k = 0; k < 8; k++)
         {
-          int px = x + NB_DX[k], py = y + NB_DY[k], q;
+          int px = x + NB_DX[k], py = y + NB_DY[k], q, i;
 
           if (px < 0 || px >= w || py < 0 || py >= h)
             continue;
           q = py * w + px;
-          if (!solver->bm[q])
+          if (local != NULL)
+            i = bm[q] ? local[q] : -1;
+          else
+            i = k < 4 ? find_pixel (pixels, 0, j, q) : find_pixel (pixels, j + 1, n, q);
+          if (i < 0)
             {
               diag += 1.0;
               continue;
@@ -140,7 +145,7 @@ assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c, gboo
           diag += 2.0;
           if (k < 4)
             {
-              ai[nz] = indexed ? solver->local[q] : find_pixel (c, j, q);
+              ai[nz] = i;
               ax[nz] = -2.0;
               nz++;
             }
@@ -149,7 +154,7 @@ assemble_normal_matrix (const CreaseDawfSolver *solver, const Component *c, gboo
       ax[nz] = diag;
       nz++;
     }
-  ap[c->n] = nz;
+  ap[n] = nz;
   return a;
 }
 
@@ -207,33 +212,64 @@ nd_order (int *idx, int count, const int *pixels, int w, int *perm, int *pos)
   *pos += hi - lo;
 }
 
+/* @a of the component of @n pixels @pixels, factorised in the order nd_order() gives. */
+static cholmod_factor *
+factorise_matrix (cholmod_sparse *a, const int *pixels, int n, int width,
+                  cholmod_common *common)
+{
+  g_autofree int *idx = g_new (int, n);
+  g_autofree int *perm = g_new (int, n);
+  cholmod_factor *factor;
+  int pos = 0;
+
+  for (int j = 0; j < n; j++)
+    idx[j] = j;
+  nd_order (idx, n, pixels, width, perm, &pos);
+  /* Below ~50 000 unknowns the supernodal BLAS calls are too small to pay, and
+   * OpenBLAS threads spinning against our second thread made it slower still. */
+  common->supernodal = n > 50000 ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+  factor = cholmod_analyze_p (a, perm, NULL, 0, common);
+  if (factor != NULL && (!cholmod_factorize (a, factor, common) || common->status != CHOLMOD_OK))
+    cholmod_free_factor (&factor, common);
+  return factor;
+}
+
+cholmod_factor *
+crease_dawf_factorise_pixels (const int *pixels, int n, int width, int height,
+                              cholmod_common *common)
+{
+  cholmod_sparse *a = assemble_normal_matrix (pixels, n, width, height, NULL, NULL, common);
+  cholmod_factor *factor;
+
+  if (a == NULL)
+    return NULL;
+  factor = factorise_matrix (a, pixels, n, width, common);
+  cholmod_free_sparse (&a, common);
+  return factor;
+}
+
+/* With @indexed, while the solver is built (solver->local holds the index map). */
 static gboolean
 factorise_component (const CreaseDawfSolver *solver, Component *c, gboolean indexed,
                      cholmod_common *common)
 {
-  cholmod_sparse *a = assemble_normal_matrix (solver, c, indexed, common);
-  g_autofree int *idx = g_new (int, c->n);
-  g_autofree int *perm = g_new (int, c->n);
-  int pos = 0;
-  gboolean ok;
+  if (indexed)
+    {
+      cholmod_sparse *a = assemble_normal_matrix (c->pixels, c->n, solver->width,
+                                                  solver->height, solver->bm, solver->local,
+                                                  common);
 
-  if (a == NULL)
-    return FALSE;
-  for (int j = 0; j < c->n; j++)
-    idx[j] = j;
-  nd_order (idx, c->n, c->pixels, solver->width, perm, &pos);
-  /* Below ~50 000 unknowns the supernodal BLAS calls are too small to pay, and
-   * OpenBLAS threads spinning against our second thread made it slower still. */
-  common->supernodal = c->n > 50000 ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
-  c->factor = cholmod_analyze_p (a, perm, NULL, 0, common);
-  ok = c->factor != NULL && cholmod_factorize (a, c->factor, common)
-       && common->status == CHOLMOD_OK;
-  cholmod_free_sparse (&a, common);
-  if (!ok && c->factor != NULL)
-    cholmod_free_factor (&c->factor, common);
-  if (ok && c->b == NULL)
+      if (a == NULL)
+        return FALSE;
+      c->factor = factorise_matrix (a, c->pixels, c->n, solver->width, common);
+      cholmod_free_sparse (&a, common);
+    }
+  else
+    c->factor = crease_dawf_factorise_pixels (c->pixels, c->n, solver->width, solver->height,
+                                              common);
+  if (c->factor != NULL && c->b == NULL)
     c->b = cholmod_zeros (c->n, 1, CHOLMOD_REAL, common);
-  return ok && c->b != NULL;
+  return c->factor != NULL && c->b != NULL;
 }
 
 static void
@@ -386,6 +422,7 @@ take_over (CreaseDawfSolver *solver, CreaseDawfSolver *previous)
         continue;
       c->factor = g_steal_pointer (&old->factor);
       c->mg = g_steal_pointer (&old->mg);
+      c->idle = g_steal_pointer (&old->idle);
       c->warm = old->warm;
       c->b = g_steal_pointer (&old->b);
       c->x = g_steal_pointer (&old->x);
@@ -512,6 +549,39 @@ crease_dawf_solver_set_factorise (CreaseDawfSolver *solver, gboolean factorise)
 {
   g_return_if_fail (solver != NULL);
   solver->factorise = factorise;
+}
+
+void
+crease_dawf_solver_factorise_idle (CreaseDawfSolver *solver, GCancellable *cancellable)
+{
+  g_autofree CreaseDawfIdle **idles = NULL;
+  int n = 0;
+
+  g_return_if_fail (solver != NULL);
+  idles = g_new (CreaseDawfIdle *, solver->n_components);
+  for (int k = 0; k < solver->n_components; k++)
+    {
+      Component *c = &solver->components[solver->order[k]];
+
+      if (c->mg == NULL || c->factor != NULL || c->idle != NULL
+          || (gsize) c->n > RESOLVE_DIRECT_LIMIT)
+        continue;
+      c->idle = crease_dawf_idle_new (c->pixels, c->n, solver->width, solver->height);
+      idles[n++] = c->idle;
+    }
+  if (n > 0)
+    crease_dawf_idle_start (idles, n, cancellable);
+}
+
+int
+crease_dawf_solver_factors (const CreaseDawfSolver *solver)
+{
+  int count = 0;
+
+  g_return_val_if_fail (solver != NULL, 0);
+  for (int c = 0; c < solver->n_components; c++)
+    count += solver->components[c].factor != NULL;
+  return count;
 }
 
 void
@@ -725,27 +795,43 @@ solve_component (CreaseDawfSolver *solver, Component *c, gboolean cold, cholmod_
                          &c->e_work, common);
 }
 
-/* A multigrid component solved again on a reused solver takes a factor now (see
- * DIRECT_LIMIT_DEFAULT): its multigrid solutions kept are let go, so that the results
- * from here on are the factor's. The hierarchy stays, for the next edit's build. */
-static gboolean
-factorise_for_resolves (CreaseDawfSolver *solver, Component *c, cholmod_common *common)
+static void
+drop_kept (Component *c)
 {
-  /* a b solved before is solved again from 0 only (after warm previews): not a re-solve */
-  if (!solver->factorise || c->factor != NULL || (gsize) c->n > RESOLVE_DIRECT_LIMIT
-      || find_kept (c, FALSE) != NULL)
-    return TRUE;
-  if (g_cancellable_is_cancelled (solver->cancellable))
-    return FALSE;
-  if (!factorise_component (solver, c, FALSE, common))
-    return FALSE;
-  g_debug ("DaWF: factorised a component of %d unknowns for its re-solves", c->n);
   for (int k = 0; k < N_KEPT; k++)
     {
       g_clear_pointer (&c->kept[k].b, g_free);
       g_clear_pointer (&c->kept[k].x, g_free);
     }
   c->kept_next = 0;
+}
+
+/* A multigrid component takes the factor made while idle, if it is made, or one solved
+ * again on a reused solver is factorised now (see DIRECT_LIMIT_DEFAULT): its multigrid
+ * solutions kept are let go, so that the results from here on are the factor's. The
+ * hierarchy stays, for the next edit's build. */
+static gboolean
+factorise_for_resolves (CreaseDawfSolver *solver, Component *c, cholmod_common *common)
+{
+  if (c->factor != NULL)
+    return TRUE;
+  if (c->idle != NULL && (c->factor = crease_dawf_idle_take (&c->idle, common)) != NULL)
+    {
+      drop_kept (c);
+      return TRUE;
+    }
+  /* a b solved before is solved again from 0 only (after warm previews): not a re-solve */
+  if (!solver->factorise || (gsize) c->n > RESOLVE_DIRECT_LIMIT || find_kept (c, FALSE) != NULL)
+    return TRUE;
+  /* in the making while idle: multigrid this once rather than a second factorisation */
+  if (c->idle != NULL && !crease_dawf_idle_drop (&c->idle, common))
+    return TRUE;
+  if (g_cancellable_is_cancelled (solver->cancellable))
+    return FALSE;
+  if (!factorise_component (solver, c, FALSE, common))
+    return FALSE;
+  g_debug ("DaWF: factorised a component of %d unknowns for its re-solves", c->n);
+  drop_kept (c);
   return TRUE;
 }
 

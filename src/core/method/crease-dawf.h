@@ -40,6 +40,13 @@ void crease_dawf_solver_set_warm_starts (CreaseDawfSolver *solver, gboolean warm
  * edit's build): for a solver reused across runs, whose BM stays while d0, lambda or the
  * landmarks change. Off by default: a cold run keeps multigrid. */
 void crease_dawf_solver_set_factorise (CreaseDawfSolver *solver, gboolean factorise);
+/* For the editor once idle: factorises, on a thread of its own and largest first, the
+ * multigrid components that a re-solve with factorise set would factorise, and returns at
+ * once. Each later solve takes the factors made by then (factorise set or not), and solves
+ * a component still in the making by multigrid rather than wait or factorise it twice.
+ * @cancellable (nullable) stops the work before its next component; an edit that builds
+ * a component anew, or the solver freed, lets go of its factor. */
+void crease_dawf_solver_factorise_idle (CreaseDawfSolver *solver, GCancellable *cancellable);
 /* The solves that follow check @cancellable (nullable, not referenced: unset it before it
  * goes) between multigrid cycles and between components, and fail with
  * G_IO_ERROR_CANCELLED once it is cancelled; the solver stays usable. */

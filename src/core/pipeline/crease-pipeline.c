@@ -100,6 +100,14 @@ crease_pipeline_folded (CreasePipeline *p, CreaseRole *role)
   return p->folded;
 }
 
+void
+crease_pipeline_factorise_idle (CreasePipeline *p, GCancellable *cancellable)
+{
+  g_return_if_fail (p != NULL);
+  if (p->solver != NULL)
+    crease_dawf_solver_factorise_idle (p->solver, cancellable);
+}
+
 /* The map of the last run is brought up to @in's: by the rectangle its log says changed
  * since (a brush dab's), else compared and copied whole. */
 static void

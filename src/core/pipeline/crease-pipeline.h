@@ -385,6 +385,13 @@ CreaseResult *crease_pipeline_run (CreasePipeline *pipeline, const CreaseInputs 
  * fail so. */
 const GArray *crease_pipeline_folded (CreasePipeline *pipeline, CreaseRole *role);
 
+/* Once idle after an exact run: factorises, on a thread of its own, the DaWF components
+ * that the next re-solve (a d0 or λ change, a drag's preview) would factorise
+ * (crease_dawf_solver_factorise_idle), so that its first preview does not. Returns at
+ * once; a run meanwhile waits for none of it. @cancellable (nullable) stops it before its
+ * next component. */
+void crease_pipeline_factorise_idle (CreasePipeline *pipeline, GCancellable *cancellable);
+
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseResult, crease_result_free)
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreasePipeline, crease_pipeline_free)
 
