@@ -45,6 +45,13 @@ cold_synth_ms (void)
                                         "dawf_ms");
 }
 
+/* The first edit's, after the pause before it (PAUSE_BEFORE_MS). */
+static double
+first_of (GArray *values)
+{
+  return values->len > 0 ? g_array_index (values, double, 0) : NAN;
+}
+
 static void
 print_flips (Figures *x, int w, int h)
 {
@@ -100,11 +107,13 @@ bench_print_figures (void)
                 "hand-over max %.1f ms, exact after release %.1f ms\n", action_names[a], w, h,
                 percentile (x->worker_ms, 50), percentile (x->worker_ms, 90),
                 percentile (x->screen_ms, 50), x->handover_max, x->release_ms);
-        printf ("  (%s %dx%d: %u results; edit call max %.1f ms; main-loop stall max %.1f ms, "
+        printf ("  (%s %dx%d: %u results; the first on screen %.1f ms, worker %.1f ms; "
+                "edit call max %.1f ms; main-loop stall max %.1f ms, "
                 "%u iterations over %.0f ms, any cause; without a frame painted %.1f ms, %u; "
                 "hand-over cpu max %.1f ms; the side panel's figures max %.1f ms, cpu %.1f ms; "
                 "every method exact after release %.1f ms)\n",
-                action_names[a], w, h, x->worker_ms->len, x->submit_max, x->longest_iteration,
+                action_names[a], w, h, x->worker_ms->len, first_of (x->screen_ms),
+                first_of (x->worker_ms), x->submit_max, x->longest_iteration,
                 x->stalls, STALL_MS, x->longest_unpainted, x->stalls_unpainted,
                 x->handover_cpu_max, x->figures_max, x->figures_cpu_max, x->complete_ms);
       }

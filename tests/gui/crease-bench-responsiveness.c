@@ -35,7 +35,8 @@
  * side panel (they follow its first frame, "figures-pending").
  * "Exact after release" is the first frame painted after the release's first exact result
  * (what the result view shows); the line after it gives the time until every method's
- * exact result was shown and the editor was idle.
+ * exact result was shown and the editor was idle, and the first edit's figures: each
+ * action starts PAUSE_BEFORE_MS after the exact result before it.
  * After the four actions of each frame it autosaves (a region renamed, the interval set to
  * 1 s) and saves the project, and prints for each
  *   live <autosave|save> <W>x<H>: main-loop stall max X ms, N iterations over 16 ms,
@@ -63,6 +64,10 @@ static const char *const export_names[N_ACTIONS] = { [ACT_EXPORT_RESULT] = "resu
                                                      [ACT_EXPORT_SHEET] = "sheet.pdf",
                                                      [ACT_EXPORT_PNG] = "sheet.png" };
 #define WRITE_SETTLE_MS 300   /* measured on after the file is on disk */
+/* Before an action's first edit, after the exact result of the one before (or of the
+ * opening): a hand takes longer than this to start a new drag or stroke, and the editor
+ * uses the pause (the factorisation a re-solve needs, made while idle). */
+#define PAUSE_BEFORE_MS 300
 
 Bench bench;
 static GPollFunc default_poll;
@@ -603,7 +608,11 @@ start_action (void)
       bench.measuring = TRUE;
       begin_action ();
       if (bench.action < N_LIVE)
-        g_idle_add_full (G_PRIORITY_DEFAULT, edit_idle, NULL, NULL);
+        {
+          /* No longer the last action's phase, whose frames would end this one too. */
+          bench.phase = WAIT_PAUSE;
+          g_timeout_add (PAUSE_BEFORE_MS, edit_idle, NULL);
+        }
       return TRUE;
     }
   return FALSE;
