@@ -312,8 +312,6 @@ cancel_later (gpointer data)
   return NULL;
 }
 
-/* Aligned photos with one region of 48 000 unknowns: a multigrid solve of some tens of
- * milliseconds, cancelled from another thread at whatever point it has reached. */
 /* A drag previewed with DaWF alone filters D_folds only for BM and next to it; its DaWF and
  * CorD are those of a run that filters the whole box, to the bit, and the exact run on
  * release, which all methods read, equals a cold run. */
@@ -477,6 +475,8 @@ test_release_shown_first (void)
   crease_inputs_clear (&in);
 }
 
+/* Aligned photos with one region of 48 000 unknowns: a multigrid solve of some tens of
+ * milliseconds, cancelled from another thread at whatever point it has reached. */
 static void
 test_cancel (void)
 {
