@@ -156,6 +156,7 @@ struct _CreasePipeline {
   CreaseDawfSolver *solver;
   Stage solver_stage;
   guint64 solver_labels;            /* the map's stamp the solver's BM was found equal to */
+  gboolean solver_fresh;            /* built beside the regions stage, not yet used */
 
   /* doc/algorithm.md §5a: with the folds' detail, sn + D_folds, the plane the methods read
    * for F_se (the plane of F_se itself with all of the detail). */

@@ -565,6 +565,36 @@ run_aligned_planes (CreasePipeline *p)
     }
 }
 
+static gboolean
+solver_stale (const CreasePipeline *p)
+{
+  /* BM is compared only when the map is new. */
+  return p->solver == NULL
+         || (p->solver_labels != p->labels_stage.out
+             && !crease_dawf_solver_matches (p->solver, p->labels_te));
+}
+
+/* Reads only the labels and the last solver: it may run beside the regions stage. */
+static CreaseDawfSolver *
+build_solver (CreasePipeline *p, GError **error)
+{
+  return p->solver ? crease_dawf_solver_new_from (p->labels_te, p->solver, TRUE, error)
+                   : crease_dawf_solver_new (p->labels_te, error);
+}
+
+static gboolean
+install_solver (CreasePipeline *p, CreaseDawfSolver *solver, double ms, CreaseResult *result)
+{
+  g_clear_pointer (&p->solver, crease_dawf_solver_free);
+  p->solver = solver;
+  if (p->solver == NULL)
+    return FALSE;
+  crease_stage_produced (p, &p->solver_stage);
+  crease_result_add_timing (result, "factorise", ms);
+  p->solver_labels = p->labels_stage.out;
+  return TRUE;
+}
+
 /* A new region map keeps the factors of the regions it left alone; the changed ones are
  * solved by multigrid instead of factorised: in a run after an edit that is 2-4 times
  * faster than a new factorisation (the release after a drag, whose BM moved: 40-55 ms
@@ -582,23 +612,17 @@ run_solver (CreasePipeline *p, CreaseRunFlags flags, gboolean *reused, CreaseRes
 {
   gint64 start = g_get_monotonic_time ();
 
-  /* BM is compared only when the map is new. */
-  if (p->solver == NULL
-      || (p->solver_labels != p->labels_stage.out
-          && !crease_dawf_solver_matches (p->solver, p->labels_te)))
+  if (solver_stale (p))
     {
-      CreaseDawfSolver *solver = p->solver
-                                 ? crease_dawf_solver_new_from (p->labels_te, p->solver, TRUE, error)
-                                 : crease_dawf_solver_new (p->labels_te, error);
+      CreaseDawfSolver *solver = build_solver (p, error);
 
-      g_clear_pointer (&p->solver, crease_dawf_solver_free);
-      p->solver = solver;
-      if (p->solver == NULL)
+      if (!install_solver (p, solver, crease_ms_since (start), result))
         return FALSE;
-      crease_stage_produced (p, &p->solver_stage);
-      crease_result_add_timing (result, "factorise", crease_ms_since (start));
       *reused = FALSE;
     }
+  else if (p->solver_fresh)
+    *reused = FALSE;   /* built beside the regions stage, for this run */
+  p->solver_fresh = FALSE;
   p->solver_labels = p->labels_stage.out;
   crease_dawf_solver_set_warm_starts (p->solver, (flags & CREASE_RUN_PREVIEW) != 0);
   return TRUE;
@@ -686,6 +710,52 @@ run_eri (CreasePipeline *p, const CreaseParams *params, CreaseResult *result)
   crease_result_add_timing (result, "eri", crease_ms_since (start));
 }
 
+typedef struct {
+  CreasePipeline *p;
+  const CreaseParams *params;
+  CreaseResult *result;
+  CreaseDawfSolver *solver;
+  GError *error;
+  double ms;
+} RegionsJob;
+
+static void
+regions_job (guint index, guint n, gpointer data)
+{
+  RegionsJob *job = data;
+  gint64 start = g_get_monotonic_time ();
+
+  if (index == 1)
+    {
+      crease_pipeline_run_regions (job->p, job->params, job->result);
+      return;
+    }
+  job->solver = build_solver (job->p, &job->error);
+  job->ms = crease_ms_since (start);
+}
+
+/* The regions stage and a new solver both need only the labels (and the planes for λ):
+ * on a cold run the solver's build runs beside the stage, on the pool. The solver's
+ * stamp is taken after the stage's, as it was when they ran one after the other. */
+static gboolean
+run_regions (CreasePipeline *p, const CreaseParams *params, CreaseMethods methods,
+             CreaseResult *result, GError **error)
+{
+  RegionsJob job = { p, params, result, NULL, NULL, 0 };
+
+  if (!(methods & CREASE_METHOD_DAWF) || !solver_stale (p))
+    {
+      crease_pipeline_run_regions (p, params, result);
+      return TRUE;
+    }
+  crease_parallel_for (2, regions_job, &job);
+  p->solver_fresh = install_solver (p, job.solver, job.ms, result);
+  if (p->solver_fresh)
+    return TRUE;
+  g_propagate_error (error, job.error);
+  return FALSE;
+}
+
 static gboolean
 run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
               GCancellable *cancellable, GError **error)
@@ -746,7 +816,8 @@ crease_pipeline_run (CreasePipeline *p, const CreaseInputs *inputs, CreaseMethod
   result->target = crease_image_ref (p->image[CREASE_ROLE_TN]);
   if (g_cancellable_set_error_if_cancelled (cancellable, error))
     return NULL;
-  crease_pipeline_run_regions (p, &inputs->params, result);
+  if (!run_regions (p, &inputs->params, methods, result, error))
+    return NULL;
   if ((methods & CREASE_METHOD_DAWF)
       && (!run_dawf (p, &inputs->params, flags, cancellable, result, error) || !crease_pipeline_check_finite (p, 0, p->y_dawf, p->dawf_stage.out, "DaWF", error)))
     return NULL;
