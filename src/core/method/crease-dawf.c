@@ -25,7 +25,8 @@
  * So a cold run stays on multigrid, and a solver reused for a new right-hand side on the
  * same BM (the editor's d0 and λ changes, a drag's previews;
  * crease_dawf_solver_set_factorise) factorises its multigrid components up to
- * RESOLVE_DIRECT_LIMIT then and keeps the factor. */
+ * RESOLVE_DIRECT_LIMIT then and keeps the factor, unless the editor had them factorised
+ * while idle (crease_dawf_solver_factorise_idle, crease-dawf-idle.c). */
 #define DIRECT_LIMIT_DEFAULT 500
 /* The direct limit before multigrid took the cold runs (584f6a5): above it a
  * factorisation's memory and time grow faster than the re-solves it saves. */
