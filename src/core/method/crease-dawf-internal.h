@@ -70,6 +70,15 @@ gsize crease_dawf_copy_bm (const guint8 *data, gsize n, guint8 *bm);
  * pixel from every changed pixel is unchanged, its pixels copied. */
 void crease_dawf_find_components (CreaseDawfSolver *solver, const CreaseDawfSolver *previous);
 
+/* crease-dawf-reuse.c: the components of @previous with the same pixels as one of
+ * @solver's move over with their factor or hierarchy and last solution; each component
+ * to be built by multigrid gets a hierarchy of @previous near it; those built anew start
+ * from @previous's solutions. */
+void crease_dawf_take_over (CreaseDawfSolver *solver, CreaseDawfSolver *previous);
+void crease_dawf_find_near_hierarchies (CreaseDawfSolver *solver,
+                                        const CreaseDawfSolver *previous);
+void crease_dawf_seed_from (CreaseDawfSolver *solver, const CreaseDawfSolver *previous);
+
 /* AᵀA of the component of @n pixels @pixels (raster order) on a @width x @height grid,
  * factorised by CHOLMOD; NULL when that fails (common->status says why). */
 cholmod_factor *crease_dawf_factorise_pixels (const int *pixels, int n, int width, int height,

@@ -2,6 +2,7 @@
 core_sources += files(
   'crease-dawf.c',
   'crease-dawf-components.c',
+  'crease-dawf-reuse.c',
   'crease-dawf-idle.c',
   'crease-eri.c',
   'crease-folds.c',
