@@ -60,10 +60,9 @@ const char *const action_names[N_ACTIONS] = { "drag", "paint", "erase", "d0", "f
                                               "autosave", "save", "export-result",
                                               "export-sheet", "export-png" };
 /* What the export actions write, in the save folder. */
-static const char *const export_names[N_ACTIONS] = { [ACT_EXPORT_RESULT] = "result.jpg",
+const char *const export_names[N_ACTIONS] = { [ACT_EXPORT_RESULT] = "result.jpg",
                                                      [ACT_EXPORT_SHEET] = "sheet.pdf",
                                                      [ACT_EXPORT_PNG] = "sheet.png" };
-#define WRITE_SETTLE_MS 300   /* measured on after the file is on disk */
 /* Before an action's first edit, after the exact result of the one before (or of the
  * opening): a hand takes longer than this to start a new drag or stroke, and the editor
  * uses the pause (the factorisation a re-solve needs, made while idle). */
@@ -86,8 +85,8 @@ thread_cpu_us (void)
   return (gint64) ts.tv_sec * G_USEC_PER_SEC + ts.tv_nsec / 1000;
 }
 
-static Figures *
-figures (void)
+Figures *
+bench_figures (void)
 {
   return &bench.fig[bench.frame][bench.action];
 }
@@ -132,13 +131,13 @@ timed_poll (GPollFD *fds, guint nfds, int timeout)
     {
       double ms = (now - poll_left) / 1000.0;
 
-      figures ()->longest_iteration = MAX (figures ()->longest_iteration, ms);
+      bench_figures ()->longest_iteration = MAX (bench_figures ()->longest_iteration, ms);
       if (ms > STALL_MS)
-        figures ()->stalls++;
+        bench_figures ()->stalls++;
       if (!painted)
-        figures ()->longest_unpainted = MAX (figures ()->longest_unpainted, ms);
+        bench_figures ()->longest_unpainted = MAX (bench_figures ()->longest_unpainted, ms);
       if (!painted && ms > STALL_MS)
-        figures ()->stalls_unpainted++;
+        bench_figures ()->stalls_unpainted++;
     }
   if (handed_over != NULL)
     end_handover (now);
@@ -239,17 +238,13 @@ dab_at (int k)
                          bench.dab_start.y + k * DAB_STEP * bench.dab_dir.y };
 }
 
-static void begin_write (void);
-static void next_action (void);
-static double memory_mb (const char *field);
-static void reset_peak (void);
 
 /* A round of the flip action: the landmark moved a step and released, as a drag ends. */
 static gboolean
 flip_release (gpointer data)
 {
   CreaseLandmarkTool *tool = crease_window_get_landmark_tool (bench.window, CREASE_ROLE_SE);
-  int round = figures ()->first_flip_ms->len;
+  int round = bench_figures ()->first_flip_ms->len;
   double angle = (round + 1) * 2 * G_PI / FLIP_ROUNDS;
   CreasePoint to = { bench.origin.x + 3 * cos (angle), bench.origin.y + 3 * sin (angle) };
 
@@ -291,20 +286,20 @@ flip_painted (void)
 {
   double ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
 
-  g_array_append_val (bench.flips++ == 0 ? figures ()->first_flip_ms : figures ()->later_flip_ms,
+  g_array_append_val (bench.flips++ == 0 ? bench_figures ()->first_flip_ms : bench_figures ()->later_flip_ms,
                       ms);
   if (g_getenv ("CREASE_BENCH_VERBOSE"))
     printf ("  flip %d of round %u on screen %.1f ms\n", bench.flips,
-            figures ()->first_flip_ms->len, ms);
+            bench_figures ()->first_flip_ms->len, ms);
   bench.phase = WAIT_FLIP_PRESS;
   if (bench.flips <= FLIPS_AFTER)
     g_timeout_add (FLIP_AGAIN_MS, flip_press, NULL);
-  else if (figures ()->first_flip_ms->len < FLIP_ROUNDS)
+  else if (bench_figures ()->first_flip_ms->len < FLIP_ROUNDS)
     g_idle_add (flip_release, NULL);
   else
     {
-      figures ()->peak_mb = memory_mb ("VmHWM");
-      next_action ();
+      bench_figures ()->peak_mb = bench_memory_mb ("VmHWM");
+      bench_next_action ();
     }
 }
 
@@ -333,8 +328,8 @@ begin_action (void)
       break;
     case ACT_FLIP:
       bench.origin = crease_document_get_landmarks (doc, CREASE_ROLE_SE)->points[MOVED_LANDMARK];
-      reset_peak ();
-      figures ()->resident_mb = memory_mb ("VmRSS");
+      bench_reset_peak ();
+      bench_figures ()->resident_mb = bench_memory_mb ("VmRSS");
       /* No longer the last action's phase, whose frames would end this one too. */
       bench.phase = WAIT_FLIP_RESULT;
       g_idle_add (flip_release, NULL);
@@ -344,7 +339,7 @@ begin_action (void)
     case ACT_EXPORT_RESULT:
     case ACT_EXPORT_SHEET:
     case ACT_EXPORT_PNG:
-      begin_write ();
+      bench_begin_write ();
       break;
     case N_ACTIONS:
       g_assert_not_reached ();
@@ -395,7 +390,7 @@ edit (void)
       g_assert_not_reached ();
     }
   bench.call_ms = (g_get_monotonic_time () - start) / 1000.0;
-  figures ()->submit_max = MAX (figures ()->submit_max, bench.call_ms);
+  bench_figures ()->submit_max = MAX (bench_figures ()->submit_max, bench.call_ms);
   bench.phase = WAIT_EDIT;
 }
 
@@ -428,9 +423,9 @@ end_action (void)
       break;
     case ACT_D0:
       /* Every d0 change already ran exactly: its release is the last one's result. */
-      figures ()->release_ms = g_array_index (figures ()->screen_ms, double,
-                                              figures ()->screen_ms->len - 1);
-      figures ()->complete_ms = figures ()->release_ms;
+      bench_figures ()->release_ms = g_array_index (bench_figures ()->screen_ms, double,
+                                              bench_figures ()->screen_ms->len - 1);
+      bench_figures ()->complete_ms = bench_figures ()->release_ms;
       bench.final_shown = TRUE;
       break;
     case ACT_FLIP:
@@ -445,145 +440,6 @@ end_action (void)
 }
 
 static void load_frame (void);
-static void next_action (void);
-
-static void
-set_autosave_interval (int seconds)
-{
-  GSettings *settings = crease_window_get_settings (bench.window);
-
-  if (settings)
-    g_settings_set_int (settings, "autosave-interval", seconds);
-}
-
-/* The window's recovery copy, once one is on disk (the folder is the bench's own). */
-static char *
-autosave_copy (void)
-{
-  g_autofree char *dir = g_build_filename (g_get_user_cache_dir (), "crease", NULL);
-  g_autoptr (GDir) d = g_dir_open (dir, 0, NULL);
-  const char *name;
-
-  while (d && (name = g_dir_read_name (d)))
-    if (g_str_has_prefix (name, "autosave-") && g_str_has_suffix (name, ".crease"))
-      return g_build_filename (dir, name, NULL);
-  return NULL;
-}
-
-static void
-remove_autosave_copies (void)
-{
-  g_autofree char *copy = NULL;
-
-  while ((copy = autosave_copy ()) != NULL)
-    {
-      g_unlink (copy);
-      g_clear_pointer (&copy, g_free);
-    }
-}
-
-/* VmRSS or VmHWM of this process, in MB. */
-static double
-memory_mb (const char *field)
-{
-  g_autofree char *status = NULL;
-  const char *at;
-
-  if (!g_file_get_contents ("/proc/self/status", &status, NULL, NULL)
-      || (at = strstr (status, field)) == NULL)
-    return NAN;
-  return g_ascii_strtod (at + strlen (field) + 1, NULL) / 1024.0;
-}
-
-static void
-reset_peak (void)
-{
-  FILE *f = fopen ("/proc/self/clear_refs", "w");
-
-  if (f)
-    {
-      fputs ("5", f);
-      fclose (f);
-    }
-}
-
-static gboolean
-write_done (gpointer data)
-{
-  figures ()->peak_mb = memory_mb ("VmHWM");
-  if (bench.action == ACT_AUTOSAVE)
-    set_autosave_interval (0);
-  next_action ();
-  return G_SOURCE_REMOVE;
-}
-
-/* Every 5 ms, as the bench waits for the file: the main loop runs between. */
-static gboolean
-poll_written (gpointer data)
-{
-  g_autofree char *copy = bench.action == ACT_AUTOSAVE ? autosave_copy () : NULL;
-  const char *path = bench.action == ACT_AUTOSAVE ? copy : bench.written;
-
-  if (path == NULL || !g_file_test (path, G_FILE_TEST_IS_REGULAR))
-    return G_SOURCE_CONTINUE;
-  figures ()->written_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
-  g_timeout_add (WRITE_SETTLE_MS, write_done, NULL);
-  return G_SOURCE_REMOVE;
-}
-
-static gboolean
-save_idle (gpointer data)
-{
-  crease_window_save_project (bench.window, bench.written);
-  return G_SOURCE_REMOVE;
-}
-
-static gboolean
-export_idle (gpointer data)
-{
-  CreaseExportKind kind = bench.action == ACT_EXPORT_RESULT ? CREASE_EXPORT_RESULT
-                                                            : CREASE_EXPORT_SHEET;
-
-  if (!crease_window_export_file (bench.window, kind, bench.written, FALSE))
-    {
-      fprintf (stderr, "bench-responsiveness: %s did not start: %s\n",
-               action_names[bench.action], crease_window_get_message (bench.window));
-      exit (1);
-    }
-  return G_SOURCE_REMOVE;
-}
-
-/* Autosave: a change no run follows (a region renamed), then the 1 s timer. Save: the
- * project saved under a new name, as Save As does. */
-static void
-begin_write (void)
-{
-  CreaseDocument *doc = crease_window_get_document (bench.window);
-  g_autofree char *name = g_strdup_printf ("bench %u", ++bench.renames);
-
-  bench.phase = WAIT_FILE;
-  figures ()->written_ms = -1;
-  /* The peak from here (writing 5 to clear_refs resets VmHWM). */
-  reset_peak ();
-  figures ()->resident_mb = memory_mb ("VmRSS");
-  bench.t0 = g_get_monotonic_time ();
-  if (bench.action == ACT_AUTOSAVE)
-    {
-      remove_autosave_copies ();
-      crease_document_set_region_name (doc, 1, name);
-      set_autosave_interval (1);
-    }
-  else
-    {
-      g_free (bench.written);
-      bench.written = g_build_filename (bench.save_dir, export_names[bench.action]
-                                                        ? export_names[bench.action]
-                                                        : "bench.crease", NULL);
-      g_unlink (bench.written);
-      g_idle_add (export_names[bench.action] ? export_idle : save_idle, NULL);
-    }
-  g_timeout_add (5, poll_written, NULL);
-}
 
 static gboolean
 action_wanted (Action action)
@@ -602,7 +458,7 @@ start_action (void)
     {
       if (!action_wanted (bench.action))
         {
-          figures ()->skipped = TRUE;
+          bench_figures ()->skipped = TRUE;
           continue;
         }
       bench.measuring = TRUE;
@@ -618,8 +474,8 @@ start_action (void)
   return FALSE;
 }
 
-static void
-next_action (void)
+void
+bench_next_action (void)
 {
   bench.measuring = FALSE;
   progress ();
@@ -665,7 +521,7 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
     {
       double ms = crease_result_total_ms (result);
 
-      g_array_append_val (figures ()->worker_ms, ms);
+      g_array_append_val (bench_figures ()->worker_ms, ms);
       if (g_getenv ("CREASE_BENCH_VERBOSE"))
         print_timings ("result", generation, result);
     }
@@ -684,7 +540,7 @@ on_result_shown (CreaseWindow *window, guint64 generation, CreaseResult *result,
       if (!start_action ())
         {
           bench.action = N_ACTIONS - 1;
-          next_action ();
+          bench_next_action ();
         }
     }
   else if (bench.phase == WAIT_EDIT && settled (window))
@@ -705,7 +561,7 @@ on_figures_pending (GObject *window, GParamSpec *pspec, gpointer data)
 
   g_object_get (window, "figures-pending", &pending, NULL);
   if (bench.measuring && poll_left > 0 && !pending)
-    figured = figures ();
+    figured = bench_figures ();
 }
 
 /* Every reply that answers a request (a result, or a view's textures) tells it. */
@@ -713,7 +569,7 @@ static void
 on_answered (GObject *window, GParamSpec *pspec, gpointer data)
 {
   if (bench.measuring && poll_left > 0)
-    handed_over = figures ();
+    handed_over = bench_figures ();
 }
 
 static void
@@ -726,13 +582,13 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
     {
       bench.exact_painted = TRUE;
       if (bench.action != ACT_D0)
-        figures ()->release_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
+        bench_figures ()->release_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
     }
   if (bench.phase == WAIT_FINAL && bench.final_shown)
     {
       if (bench.action != ACT_D0)
-        figures ()->complete_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
-      next_action ();
+        bench_figures ()->complete_ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
+      bench_next_action ();
       return;
     }
   if (bench.phase == WAIT_FLIP_PAINT)
@@ -743,7 +599,7 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
   if (bench.phase != WAIT_PAINT)
     return;
   ms = (g_get_monotonic_time () - bench.t0) / 1000.0;
-  g_array_append_val (figures ()->screen_ms, ms);
+  g_array_append_val (bench_figures ()->screen_ms, ms);
   if (g_getenv ("CREASE_BENCH_VERBOSE"))
     printf ("  %s edit %d on screen %.1f ms (edit call %.1f ms, frame %.1f ms)\n",
             action_names[bench.action], bench.edit, ms, bench.call_ms,
@@ -757,7 +613,7 @@ on_after_paint (GdkFrameClock *clock, gpointer data)
     }
   end_action ();
   if (bench.final_shown)
-    next_action ();
+    bench_next_action ();
 }
 
 static void
@@ -785,7 +641,7 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   if (bench.reduction > 0)
     g_object_set (window, "preview-reduction", bench.reduction, NULL);
   /* Autosave runs only in its own action. */
-  set_autosave_interval (0);
+  bench_set_autosave_interval (0);
   g_signal_connect (window, "result-shown", G_CALLBACK (on_result_shown), NULL);
   g_signal_connect (window, "notify::busy", G_CALLBACK (on_busy), NULL);
   g_signal_connect (window, "notify::result-generation", G_CALLBACK (on_answered), NULL);

@@ -85,7 +85,20 @@ typedef struct {
 } Bench;
 
 extern const char *const action_names[N_ACTIONS];
+extern const char *const export_names[N_ACTIONS];
 extern Bench bench;
+
+/* The driver's (crease-bench-responsiveness.c): the figures of the action and frame under
+ * way, and the next action started (or the next frame, or the end). */
+Figures *bench_figures (void);
+void bench_next_action (void);
+
+/* crease-bench-responsiveness-write.c: autosave's interval, VmRSS or VmHWM in MB, the
+ * peak reset, and the write action under way started. */
+void bench_set_autosave_interval (int seconds);
+double bench_memory_mb (const char *field);
+void bench_reset_peak (void);
+void bench_begin_write (void);
 
 /* Prints every action's figures and the cold synth's, as the usage comment says. */
 void bench_print_figures (void);

@@ -142,6 +142,7 @@ xvfb_run = find_program('xvfb-run', required: false)
 if have_gui
   bench_responsiveness = executable('crease-bench-responsiveness',
     'crease-bench-responsiveness.c', 'crease-bench-responsiveness-report.c',
+    'crease-bench-responsiveness-write.c',
     '../../src/cli/crease-bench-frames.c',
     dependencies: [crease_app, json],
     include_directories: include_directories('../../src/app', '../../src/cli'),
