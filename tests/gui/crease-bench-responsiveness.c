@@ -96,14 +96,20 @@ bench_figures (void)
  * after "result-shown" counts too: the reply freed, and the window's size computed
  * again (X11 does it in an idle above every other source, and GLib skips the poll). */
 static void
-end_handover (gint64 now)
+end_iteration (gint64 now, const char *what, double *max, double *cpu_max)
 {
   double ms = (now - poll_left) / 1000.0, cpu = (thread_cpu_us () - poll_left_cpu) / 1000.0;
 
-  handed_over->handover_max = MAX (handed_over->handover_max, ms);
-  handed_over->handover_cpu_max = MAX (handed_over->handover_cpu_max, cpu);
+  *max = MAX (*max, ms);
+  *cpu_max = MAX (*cpu_max, cpu);
   if (g_getenv ("CREASE_BENCH_VERBOSE"))
-    printf ("  %s hand-over %.1f ms (cpu %.1f ms)\n", action_names[bench.action], ms, cpu);
+    printf ("  %s %s %.1f ms (cpu %.1f ms)\n", action_names[bench.action], what, ms, cpu);
+}
+
+static void
+end_handover (gint64 now)
+{
+  end_iteration (now, "hand-over", &handed_over->handover_max, &handed_over->handover_cpu_max);
   handed_over = NULL;
 }
 
@@ -111,12 +117,7 @@ end_handover (gint64 now)
 static void
 end_figures (gint64 now)
 {
-  double ms = (now - poll_left) / 1000.0, cpu = (thread_cpu_us () - poll_left_cpu) / 1000.0;
-
-  figured->figures_max = MAX (figured->figures_max, ms);
-  figured->figures_cpu_max = MAX (figured->figures_cpu_max, cpu);
-  if (g_getenv ("CREASE_BENCH_VERBOSE"))
-    printf ("  %s figures %.1f ms (cpu %.1f ms)\n", action_names[bench.action], ms, cpu);
+  end_iteration (now, "figures", &figured->figures_max, &figured->figures_cpu_max);
   figured = NULL;
 }
 

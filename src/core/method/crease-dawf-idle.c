@@ -93,22 +93,13 @@ crease_dawf_idle_drop (CreaseDawfIdle **idle, cholmod_common *common)
   return TRUE;
 }
 
-static void
-setup_common (cholmod_common *common)
-{
-  cholmod_start (common);
-  common->nmethods = 1;
-  common->method[0].ordering = CHOLMOD_GIVEN;
-  common->postorder = TRUE;
-}
-
 static gpointer
 idle_thread (gpointer data)
 {
   IdleRun *run = data;
   cholmod_common common;
 
-  setup_common (&common);
+  crease_dawf_setup_common (&common);
   for (int k = 0; k < run->n; k++)
     {
       CreaseDawfIdle *idle = run->idles[k];

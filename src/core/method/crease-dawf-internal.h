@@ -79,6 +79,9 @@ void crease_dawf_find_near_hierarchies (CreaseDawfSolver *solver,
                                         const CreaseDawfSolver *previous);
 void crease_dawf_seed_from (CreaseDawfSolver *solver, const CreaseDawfSolver *previous);
 
+/* @common started for factors in the order given (nd_order()'s), postordered. */
+void crease_dawf_setup_common (cholmod_common *common);
+
 /* AᵀA of the component of @n pixels @pixels (raster order) on a @width x @height grid,
  * factorised by CHOLMOD; NULL when that fails (common->status says why). */
 cholmod_factor *crease_dawf_factorise_pixels (const int *pixels, int n, int width, int height,

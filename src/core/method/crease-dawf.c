@@ -273,8 +273,8 @@ factorise_component (const CreaseDawfSolver *solver, Component *c, gboolean inde
   return c->factor != NULL && c->b != NULL;
 }
 
-static void
-setup_common (cholmod_common *common)
+void
+crease_dawf_setup_common (cholmod_common *common)
 {
   cholmod_start (common);
   common->nmethods = 1;
@@ -506,8 +506,8 @@ solver_build (const CreaseLabels *labels, CreaseDawfSolver *previous, gsize dire
   if (!check_known_neighbours (labels, error))
     return NULL;
 
-  setup_common (&solver->common[0]);
-  setup_common (&solver->common[1]);
+  crease_dawf_setup_common (&solver->common[0]);
+  crease_dawf_setup_common (&solver->common[1]);
   solver->common_started = TRUE;
 
   /* The previous solver's plane: its pages are mapped already. */
