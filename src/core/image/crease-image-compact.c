@@ -302,8 +302,16 @@ get_rgb (const CreaseImage *image, int x, int y, float *r, float *g, float *b)
     }
 }
 
+/* GCC leaves these row loops scalar at -O2; clang (the fuzz build) vectorises them by
+ * itself and knows no "optimize" attribute. */
+#if defined(__GNUC__) && !defined(__clang__)
+#define VECTORIZED __attribute__ ((optimize ("tree-vectorize")))
+#else
+#define VECTORIZED
+#endif
+
 /* Row @y of either kind from column @x0: @n pixels of R, G, B as floats. */
-__attribute__ ((optimize ("tree-vectorize"))) static void
+VECTORIZED static void
 get_rgb_row (const CreaseImage *image, int x0, int y, int n, float *restrict r,
              float *restrict g, float *restrict b)
 {
@@ -330,7 +338,7 @@ get_rgb_row (const CreaseImage *image, int x0, int y, int n, float *restrict r,
 
 /* Y (and U, V) of @n pixels of RGB, in double as crease_image_luma() computes them;
  * vectorised, which -O2 does not do for a loop that converts. */
-__attribute__ ((optimize ("tree-vectorize"))) static void
+VECTORIZED static void
 yuv_row (const float *restrict r, const float *restrict g, const float *restrict b, int n,
          float *restrict py, float *restrict pu, float *restrict pv)
 {
