@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* Not a test: the probe of tests/pipeline/test-folds.c (doc/algorithm.md §5a) for other
  * sources and filter parameters, three runs of each detail per source, a few seconds:
- *   CREASE_FACES_DIR=/work/shared/faces FOLDS_TENSOR=0.03 build/tests/folds-lab 119 140
+ *   CREASE_FACES_DIR=tests/data/faces FOLDS_TENSOR=0.03 build/tests/folds-lab 119 092
+ * (CREASE_FACES_DIR: any folder with neutral/ and smiling/, as tests/data/faces has)
  * FOLDS_SMOOTH, FOLDS_GRADIENT, FOLDS_TENSOR, FOLDS_ALONG, FOLDS_KEEP_LO and FOLDS_KEEP_HI
  * override CreaseFoldsParams' fields (in IOD, the gate's shares). */
 #include "config.h"
