@@ -6,6 +6,39 @@
 #include "crease-window-project.h"
 
 #define MAX_RECENT 10
+#define MAX_ON_START 5
+
+/* The start page's list: a flat button per recent project, under its heading. */
+static void
+rebuild_start_recent (CreaseWindow *self, char **uris)
+{
+  GtkWidget *heading = gtk_widget_get_first_child (self->start_recent);
+  GtkWidget *child;
+  int shown = 0;
+
+  while ((child = gtk_widget_get_next_sibling (heading)) != NULL)
+    gtk_box_remove (GTK_BOX (self->start_recent), child);
+  for (int i = 0; uris && uris[i] && shown < MAX_ON_START; i++)
+    {
+      g_autofree char *path = g_filename_from_uri (uris[i], NULL, NULL);
+      g_autofree char *label = NULL;
+      GtkWidget *button;
+
+      /* Only what can still be opened: a list to start from, not a history. */
+      if (path == NULL || !g_file_test (path, G_FILE_TEST_IS_REGULAR))
+        continue;
+      label = g_filename_display_basename (path);
+      button = gtk_button_new_with_label (label);
+      gtk_widget_add_css_class (button, "flat");
+      gtk_widget_set_tooltip_text (button, path);
+      gtk_actionable_set_action_name (GTK_ACTIONABLE (button), "win.open-recent");
+      gtk_actionable_set_action_target_value (GTK_ACTIONABLE (button),
+                                              g_variant_new_string (path));
+      gtk_box_append (GTK_BOX (self->start_recent), button);
+      shown++;
+    }
+  gtk_widget_set_visible (self->start_recent, shown > 0);
+}
 
 void
 _crease_window_rebuild_recent_menu (CreaseWindow *self)
@@ -32,6 +65,7 @@ _crease_window_rebuild_recent_menu (CreaseWindow *self)
     }
   gtk_widget_action_set_enabled (GTK_WIDGET (self), "win.open-recent",
                                  uris != NULL && uris[0] != NULL);
+  rebuild_start_recent (self, uris);
 }
 
 void

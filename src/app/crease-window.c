@@ -761,6 +761,7 @@ crease_window_class_init (CreaseWindowClass *klass)
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, recent_menu);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, start_page);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, start_new);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, start_recent);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, swap_sources);
   gtk_widget_class_bind_template_child_full (widget_class, "sn_title", FALSE, G_STRUCT_OFFSET (CreaseWindow, title[0]));
   gtk_widget_class_bind_template_child_full (widget_class, "se_title", FALSE, G_STRUCT_OFFSET (CreaseWindow, title[1]));

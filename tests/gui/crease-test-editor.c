@@ -478,6 +478,7 @@ write_state (CreaseWindow *window, Hook *hook)
     {
       append_bounds (s, "button.start_demo", find (start, by_action, "win.open-demo"), w);
       append_bounds (s, "button.start_new", find (start, by_action, "win.new-project"), w);
+      append_bounds (s, "button.start_recent", find (start, by_action, "win.open-recent"), w);
     }
   {
     GtkWidget *menu = find (w, by_id, "detect_menu");

@@ -35,7 +35,8 @@ if have_gui
   # goes, whose result is then not shown as current; a project's photos named in the
   # views' titles; photos and a project dropped on the start page.
   foreach case : ['start', 'new-roles', 'swap-off-photo', 'title', 'unsaved', 'run-demo', 'status', 'swap', 'outside',
-                  'photo-demo', 'roles', 'undo-running', 'project-titles', 'start-drop']
+                  'photo-demo', 'roles', 'undo-running', 'project-titles', 'start-drop',
+                  'start-recent']
     test('editor-' + case, python3,
       args: [files('test-session.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

@@ -698,10 +698,51 @@ def start_drop(exe, out):
         editor.close()
 
 
+def start_recent(exe, out):
+    """The start page lists the recent projects that still exist, newest first (a keyfile
+    of settings holds two, one of them gone), and a click on one opens it."""
+    path = titled_project(out)
+    config = tempfile.mkdtemp(prefix='config-', dir=out)
+    os.makedirs(os.path.join(config, 'glib-2.0', 'settings'))
+    with open(os.path.join(config, 'glib-2.0', 'settings', 'keyfile'), 'w') as f:
+        f.write("[org/crease/Crease]\nrecent-files=['file://%s', 'file:///nowhere/gone.crease']\n"
+                % path)
+    env = dict(ENV, GSETTINGS_BACKEND='keyfile', XDG_CONFIG_HOME=config)
+    editor = ed.Editor(exe, out, env=env)
+    try:
+        s = pr.wait_state(editor, lambda s: s.get('start_page') == '1'
+                          and 'button.start_recent' in s, 'the start page with its recent list')
+        shot = ed.screenshot(os.path.join(out, 'r1-start-recent.png'))
+        x, y, w, h = ed.numbers(s['button.start_recent'])
+        inked = ink_share(shot, editor.origin[0] + x, editor.origin[1] + y, w, h)
+        log('the recent project listed at %r, %.3f of it inked' % ((x, y, w, h), inked))
+        assert inked > 0.02, 'the recent project button shows no name'
+        xdo('mousemove', round(editor.origin[0] + x + w / 2), round(editor.origin[1] + y + h / 2))
+        time.sleep(0.3)
+        xdo('click', 1)
+        s = pr.wait_state(editor, lambda s: s.get('title') == 'titled.crease — Crease'
+                          and s.get('start_page') == '0', 'the recent project open')
+        ed.screenshot(os.path.join(out, 'r2-recent-open.png'))
+        log('a click on it opened %r' % s['title'])
+    finally:
+        editor.close()
+
+
+def ink_share(shot, x, y, w, h):
+    """The share of a box's pixels much darker than its brightest: text drawn in it."""
+    width, values = shot[0], []
+    for row in range(round(y), round(y + h)):
+        for col in range(round(x), round(x + w)):
+            i = 3 * (row * width + col)
+            values.append(sum(shot[2][i:i + 3]) / 3)
+    top = max(values)
+    return sum(v < top - 80 for v in values) / max(1, len(values))
+
+
 CASES = {'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
          'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
          'undo-running': undo_running, 'project-titles': project_titles,
-         'start-drop': start_drop}
+         'start-drop': start_drop, 'start-recent': start_recent}
 
 
 def main():
