@@ -138,15 +138,57 @@ crease_window_open_files (CreaseWindow *self, GFile **files, int n_files)
     crease_window_show_message (self, errors->str, TRUE);
 }
 
+static gboolean
+is_project (GFile *file)
+{
+  g_autofree char *name = g_file_get_basename (file);
+
+  return name != NULL && g_str_has_suffix (name, ".crease");
+}
+
+/* A project among @files opens alone, in place of the document once its unsaved changes
+ * are asked about; with other files, the window says so. TRUE when one was there. */
+static gboolean
+open_project_among (CreaseWindow *self, GFile **files, int n_files)
+{
+  for (int i = 0; i < n_files; i++)
+    {
+      g_autofree char *path = NULL, *name = NULL, *text = NULL;
+
+      if (!is_project (files[i]))
+        continue;
+      path = g_file_get_path (files[i]);
+      if (n_files == 1 && path != NULL)
+        _crease_window_open_project_asking (self, path);
+      else if (path == NULL)
+        crease_window_show_message (self, _("Only local files can be opened"), TRUE);
+      else
+        {
+          name = g_file_get_basename (files[i]);
+          text = g_strdup_printf (_("“%s” is a Crease project: it opens alone, without "
+                                    "photos beside it"), name);
+          crease_window_show_message (self, text, TRUE);
+        }
+      return TRUE;
+    }
+  return FALSE;
+}
+
 void
 crease_window_open_given (CreaseWindow *self, GFile **files, int n_files)
 {
-  g_autofree char *first = n_files > 0 ? g_file_get_path (files[0]) : NULL;
-
-  if (n_files == 1 && first != NULL && g_str_has_suffix (first, ".crease"))
-    crease_window_open_project (self, first);
-  else
+  if (!open_project_among (self, files, n_files))
     crease_window_open_files (self, files, n_files);
+}
+
+static GPtrArray *
+dropped_files (const GValue *value)
+{
+  GPtrArray *files = g_ptr_array_new ();
+
+  for (GSList *l = g_value_get_boxed (value); l != NULL; l = l->next)
+    g_ptr_array_add (files, l->data);
+  return files;
 }
 
 static void
@@ -310,13 +352,15 @@ _crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, do
 {
   GtkWidget *canvas = gtk_event_controller_get_widget (GTK_EVENT_CONTROLLER (target));
   int role = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (canvas), "role"));
-  GSList *files = g_value_get_boxed (value);
+  g_autoptr (GPtrArray) files = dropped_files (value);
   g_autoptr (GString) errors = g_string_new (NULL);
 
+  if (open_project_among (self, (GFile **) files->pdata, (int) files->len))
+    return TRUE;
   /* Several files fill this view and the ones after it. */
   crease_document_begin_group (self->doc);
-  for (GSList *l = files; l != NULL && role < 3; l = l->next, role++)
-    open_photo (self, role, l->data, errors, TRUE);
+  for (guint i = 0; i < files->len && role < 3; i++, role++)
+    open_photo (self, role, files->pdata[i], errors, TRUE);
   crease_document_end_group (self->doc);
   if (errors->len > 0)
     crease_window_show_message (self, errors->str, TRUE);
@@ -328,10 +372,8 @@ gboolean
 _crease_window_on_start_drop (GtkDropTarget *target, const GValue *value, double x, double y,
                               CreaseWindow *self)
 {
-  g_autoptr (GPtrArray) files = g_ptr_array_new ();
+  g_autoptr (GPtrArray) files = dropped_files (value);
 
-  for (GSList *l = g_value_get_boxed (value); l != NULL; l = l->next)
-    g_ptr_array_add (files, l->data);
   crease_window_open_given (self, (GFile **) files->pdata, (int) files->len);
   return TRUE;
 }

@@ -140,7 +140,8 @@ void _crease_window_remember_folder (CreaseWindow *window, GFile *file);
 /* win.new-project: one chooser per photo, in role order; they replace the document once
  * its unsaved changes are asked about. */
 void _crease_window_action_new_project (GtkWidget *widget, const char *name, GVariant *param);
-/* Files dropped on an input view fill it and the views after it. */
+/* Photos dropped on an input view fill it and the views after it; a project opens as
+ * crease_window_open_given() opens it. */
 gboolean _crease_window_on_drop (GtkDropTarget *target, const GValue *value, double x, double y,
                                  CreaseWindow *window);
 /* Files dropped on the start page: a project, or photos in the roles' order. */

@@ -275,8 +275,8 @@ open_then_path (CreaseWindow *self)
     crease_window_open_project (self, path);
 }
 
-static void
-open_asking (CreaseWindow *self, const char *path)
+void
+_crease_window_open_project_asking (CreaseWindow *self, const char *path)
 {
   g_free (state (self)->then_path);
   state (self)->then_path = g_strdup (path);
@@ -293,7 +293,7 @@ on_open_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
 
       _crease_window_remember_folder (self, file);
       if (path)
-        open_asking (self, path);
+        _crease_window_open_project_asking (self, path);
       else
         crease_window_show_message (self, _("Only local files can be opened"), TRUE);
     }
@@ -320,7 +320,7 @@ action_open_project (GtkWidget *widget, const char *name, GVariant *param)
 static void
 action_open_recent (GtkWidget *widget, const char *name, GVariant *param)
 {
-  open_asking (CREASE_WINDOW (widget), g_variant_get_string (param, NULL));
+  _crease_window_open_project_asking (CREASE_WINDOW (widget), g_variant_get_string (param, NULL));
 }
 
 /* --- Recovery --- */

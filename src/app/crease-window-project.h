@@ -22,6 +22,8 @@ const char *_crease_window_get_project_path (CreaseWindow *window);
  * folder is opened only once the user agreed to a question (answered later, the document
  * kept until then). Returns FALSE on the first. */
 gboolean crease_window_open_project (CreaseWindow *window, const char *path);
+/* The same once unsaved changes are asked about (at once without any). */
+void _crease_window_open_project_asking (CreaseWindow *window, const char *path);
 
 /* Saves the document to @path as Save As does once a name is chosen, without the
  * chooser; a failure is said in the message bar. */

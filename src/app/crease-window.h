@@ -42,8 +42,9 @@ CreaseWindow *crease_window_new (GtkApplication *app);
 void crease_window_load_demo (CreaseWindow *window);
 /* Opens up to three photos as source neutral, source expression, target neutral. */
 void crease_window_open_files (CreaseWindow *window, GFile **files, int n_files);
-/* What the command line and a drop on the start page give: a project alone opens as a
- * project, anything else as photos (crease_window_open_files()). */
+/* What the command line and a drop give: a project alone opens as a project, once unsaved
+ * changes are asked about (one beside other files is refused, said why); anything else
+ * as photos (crease_window_open_files()). */
 void crease_window_open_given (CreaseWindow *window, GFile **files, int n_files);
 /* Replaces the document by @inputs (copied), clearing the history. */
 void crease_window_load_inputs (CreaseWindow *window, const CreaseInputs *inputs);

@@ -30,7 +30,9 @@
  * full-size test fails on a reduced preview).
  * CREASE_TEST_DROP_START=PATH[:PATH...]: once the first window's start page is on screen,
  * the files are dropped on it through its GtkDropTarget (Xvfb has no drag source to drag
- * them from); without a drop target there it says so on stderr, and the page stays. */
+ * them from); without a drop target there it says so on stderr, and the page stays.
+ * CREASE_TEST_DROP_VIEW=VIEW=PATH: the same on the view named VIEW (sn, se, tn), once
+ * PATH exists (the test makes it when the document is as it wants). */
 
 static const char *view_names[CREASE_N_ROLES] = { "sn", "se", "tn", "te" };
 
@@ -709,30 +711,52 @@ drop_target_of (GtkWidget *widget)
   return NULL;
 }
 
+/* Drops the files @paths (separated by G_SEARCHPATH_SEPARATOR) on @widget through its
+ * GtkDropTarget, as a drag would end; FALSE when it has none. */
 static gboolean
-drop_on_start (gpointer data)
+drop_files (GtkWidget *widget, const char *paths)
 {
-  GtkWidget *start = find (GTK_WIDGET (data), by_id, "start_page");
-  g_auto (GStrv) paths = NULL;
+  GtkDropTarget *target = drop_target_of (widget);
+  g_auto (GStrv) each = g_strsplit (paths, G_SEARCHPATH_SEPARATOR_S, -1);
   GValue value = G_VALUE_INIT;
   GSList *files = NULL;
-  GtkDropTarget *target;
   gboolean done = FALSE;
 
-  if (start == NULL || !gtk_widget_get_mapped (start))
-    return G_SOURCE_CONTINUE;
-  if ((target = drop_target_of (start)) == NULL)
-    {
-      g_printerr ("crease-test-editor: the start page takes no drop\n");
-      return G_SOURCE_REMOVE;
-    }
-  paths = g_strsplit (g_getenv ("CREASE_TEST_DROP_START"), G_SEARCHPATH_SEPARATOR_S, -1);
-  for (int i = (int) g_strv_length (paths) - 1; i >= 0; i--)
-    files = g_slist_prepend (files, g_file_new_for_path (paths[i]));
+  if (target == NULL)
+    return FALSE;
+  for (int i = (int) g_strv_length (each) - 1; i >= 0; i--)
+    files = g_slist_prepend (files, g_file_new_for_path (each[i]));
   g_value_init (&value, GDK_TYPE_FILE_LIST);
   g_value_take_boxed (&value, files);
   g_signal_emit_by_name (target, "drop", &value, 10.0, 10.0, &done);
   g_value_unset (&value);
+  return TRUE;
+}
+
+static gboolean
+drop_on_start (gpointer data)
+{
+  GtkWidget *start = find (GTK_WIDGET (data), by_id, "start_page");
+
+  if (start == NULL || !gtk_widget_get_mapped (start))
+    return G_SOURCE_CONTINUE;
+  if (!drop_files (start, g_getenv ("CREASE_TEST_DROP_START")))
+    g_printerr ("crease-test-editor: the start page takes no drop\n");
+  return G_SOURCE_REMOVE;
+}
+
+/* CREASE_TEST_DROP_VIEW=VIEW=PATH: PATH dropped on VIEW once both are there. */
+static gboolean
+drop_on_view (gpointer data)
+{
+  g_auto (GStrv) parts = g_strsplit (g_getenv ("CREASE_TEST_DROP_VIEW"), "=", 2);
+  GtkWidget *view = find (GTK_WIDGET (data), by_name, parts[0]);
+
+  if (view == NULL || !gtk_widget_get_mapped (view) || parts[1] == NULL
+      || !g_file_test (parts[1], G_FILE_TEST_EXISTS))
+    return G_SOURCE_CONTINUE;
+  if (!drop_files (view, parts[1]))
+    g_printerr ("crease-test-editor: the %s view takes no drop\n", parts[0]);
   return G_SOURCE_REMOVE;
 }
 
@@ -761,6 +785,8 @@ on_window_added (GtkApplication *app, GtkWindow *window, gpointer data)
   hook->question_poll = g_timeout_add (200, poll_question, window);
   if (n_windows == 1 && g_getenv ("CREASE_TEST_DROP_START"))
     g_timeout_add (200, drop_on_start, window);
+  if (n_windows == 1 && g_getenv ("CREASE_TEST_DROP_VIEW"))
+    g_timeout_add (200, drop_on_view, window);
   for (guint i = 0; i < G_N_ELEMENTS (watched); i++)
     g_signal_connect (window, watched[i], G_CALLBACK (mark_due), NULL);
   g_signal_connect (window, "realize", G_CALLBACK (on_realize), hook);

@@ -667,7 +667,8 @@ def project_titles(exe, out):
 def start_drop(exe, out):
     """Files dropped on the start page open as the command line opens them: three photos
     as source neutral, source expression and target neutral, a project alone as the
-    project (the start page hides the views, which took drops before it did). The drop
+    project (the start page hides the views, which took drops before it did), a project
+    beside a photo not at all, with a message. The drop
     goes through the start page's own GtkDropTarget (CREASE_TEST_DROP_START)."""
     photos = paired_photos(out, 'dropped')
     editor = ed.Editor(exe, out, env=dict(ENV, CREASE_TEST_DROP_START=os.pathsep.join(photos)))
@@ -694,6 +695,40 @@ def start_drop(exe, out):
         got = {v: s.get('title.' + v) for v in TITLES}
         log('a project dropped on the start page: %r, %r' % (s['title'], got))
         assert got == TITLES, got
+    finally:
+        editor.close()
+    # With a photo beside it, neither opens: the window says why.
+    dropped = os.pathsep.join([photos[0], path])
+    editor = ed.Editor(exe, out, env=dict(ENV, CREASE_TEST_DROP_START=dropped))
+    try:
+        s = pr.wait_state(editor, lambda s: 'is a Crease project' in s.get('message', ''),
+                          'the message about the project')
+        log('a project and a photo dropped: %r' % s['message'])
+        assert s.get('start_page') == '1', 'the photo opened'
+    finally:
+        editor.close()
+
+
+def view_drop(exe, out):
+    """A project dropped on a photo view opens as the project, once the unsaved changes
+    are asked about (it was read as a photo: "Could not open the ... photo"); Discard
+    opens it."""
+    made = titled_project(out)
+    path = os.path.join(os.path.dirname(made), 'dropped.crease')
+    editor = ed.Editor(exe, out, ['--demo'], env=dict(ENV, CREASE_TEST_DROP_VIEW='se=' + path))
+    try:
+        pr.drag_chin(editor)
+        changed = pr.wait_state(editor, lambda s: s.get('title', '').startswith('• '), 'the mark')
+        os.rename(made, path)   # now the harness drops it on the source expression view
+        question = pr.find_window('^Unsaved changes$', 30)
+        ed.screenshot(os.path.join(out, 'v1-question.png'))
+        xdo('windowfocus', '--sync', question)
+        xdo('key', 'alt+d')
+        s = pr.wait_state(editor, lambda s: s.get('title') == 'dropped.crease — Crease'
+                          and s.get('title.tn') == TITLES['tn'], 'the dropped project open')
+        log('a project dropped on a view over unsaved changes (%r): asked, then %r'
+            % (changed['title'], s['title']))
+        assert 'Could not open' not in s.get('message', ''), s.get('message')
     finally:
         editor.close()
 
@@ -742,7 +777,7 @@ def ink_share(shot, x, y, w, h):
 CASES = {'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
          'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
          'undo-running': undo_running, 'project-titles': project_titles,
-         'start-drop': start_drop, 'start-recent': start_recent}
+         'start-drop': start_drop, 'start-recent': start_recent, 'view-drop': view_drop}
 
 
 def main():
