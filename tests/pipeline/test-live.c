@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* The pipeline as the editor drives it: random sequences of landmark moves, brush dabs,
- * erases, parameter changes and undos, previewed and exact, end equal to a cold run; a kept
- * D_folds or aligned F_sn is made again when what it reads changes, and found again when a
- * stroke is undone; runs cancelled part-way leave it whole, and none waits for the
- * factorisation made while idle. */
+ * erases, parameter changes and undos, previewed and exact, end equal to a cold run; a
+ * drag previews DaWF alone, the warped colour is reused, a release shows its result first;
+ * runs cancelled part-way leave it whole, and none waits for the factorisation made while
+ * idle; a non-finite DaWF result is refused on every run, its Y off BM stays the target's
+ * plane, and compact photos give float photos' outputs to the bit. What it keeps between
+ * edits: test-live-kept.c. */
 #include "config.h"
 
 #include <math.h>
