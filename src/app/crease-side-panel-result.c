@@ -221,6 +221,9 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
           append_region_value (s, (result->methods & method) != 0, cord->region[r]);
         }
       g_string_append_printf (s, "   %.2f", result->lambda[r]);
+      /* The Regions list's mark, so that the table tells the same (its tooltip says why). */
+      if (dawf && result->lowered[r] > 0)
+        g_string_append (s, " ↓");
       /* On a line of its own: the panel keeps its width when it comes and goes. */
       if (dawf && result->lambda[r] != result->lambda_unbounded[r])
         {

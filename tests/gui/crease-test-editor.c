@@ -428,6 +428,13 @@ append_lowered (GString *s, GtkWidget *w)
       append_line (s, key, spin ? gtk_editable_get_text (GTK_EDITABLE (spin)) : "");
       append_line (s, tip_key, spin ? gtk_widget_get_tooltip_text (spin) : "");
     }
+  {
+    GtkWidget *table = find (w, by_id, "region_cords");
+    g_autofree char *rows = g_strdup (table ? gtk_label_get_text (GTK_LABEL (table)) : "");
+
+    g_strdelimit (rows, "\n", '|');   /* the region table, its rows apart */
+    append_line (s, "region_table", rows);
+  }
 }
 
 /* The renderer GTK chose: GSK_RENDERER=gl falls back to cairo, silently, when no GL

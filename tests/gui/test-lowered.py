@@ -4,7 +4,8 @@
 # drawn demo, region 1's λ was lowered locally, and its λ field reads "0.98 ↓", with a
 # tooltip giving the share; a painted region the dip left alone shows its λ alone. λ 1
 # ticked with a real click (λ by hand: no dip) takes the mark away at once, and after the
-# run with it. The mark costs no width: the views are as wide as without it.
+# run with it. The mark costs no width: the views are as wide as without it. The region
+# table under CorD marks the same λ.
 #
 # Usage: test-lowered.py CREASE-TEST-EDITOR OUTPUT-DIR
 
@@ -46,6 +47,12 @@ def run(editor, out):
     for r in plain:
         assert s['lambda_tip.%d' % r] == '', 'region %d has a tooltip: %r' % (r, fields(s))
     log('region 1 reads %r (%s %%), regions %s painted and not marked' % (text, m.group(1), plain))
+    rows = {int(row.split()[0]): row.strip() for row in s['region_table'].split('|')[1:]
+            if row.strip()[:1].isdigit()}
+    assert rows.get(1, '').endswith('↓'), 'the region table does not mark region 1: %r' % rows
+    for r in plain:
+        assert r in rows and not rows[r].endswith('↓'), 'region %d marked: %r' % (r, rows)
+    log('the region table marks region 1 alone: %r' % rows)
     width = numbers(s['view.te'])[2]
 
     s = scroll_to_lambda(editor)
