@@ -221,6 +221,62 @@ crease_texture_from_image (const CreaseImage *image)
   return texture_for_surface (surface_from_image (image));
 }
 
+/* The photos' textures, one per photo whoever asks (its view, the worker's result base):
+ * a photo's pixels are the same for all, and at 12 MP each copy is 64 MB with its
+ * pyramid. Weak: a texture lives as long as someone shows it. */
+static GMutex photo_lock;
+static GHashTable *photo_textures;  /* CreaseImage * -> GWeakRef * */
+
+static void
+weak_free (gpointer data)
+{
+  g_weak_ref_clear (data);
+  g_free (data);
+}
+
+static gboolean
+weak_dead (gpointer key, gpointer value, gpointer data)
+{
+  GObject *object = g_weak_ref_get (value);
+
+  g_clear_object (&object);
+  return object == NULL;
+}
+
+static void
+release_image (gpointer data)
+{
+  crease_image_unref (data);
+}
+
+GdkTexture *
+crease_texture_from_photo (CreaseImage *image)
+{
+  GWeakRef *ref;
+  GdkTexture *texture;
+
+  g_return_val_if_fail (image != NULL, NULL);
+
+  g_mutex_lock (&photo_lock);
+  if (photo_textures == NULL)
+    photo_textures = g_hash_table_new_full (NULL, NULL, NULL, weak_free);
+  ref = g_hash_table_lookup (photo_textures, image);
+  texture = ref ? g_weak_ref_get (ref) : NULL;
+  if (texture == NULL)
+    {
+      g_hash_table_foreach_remove (photo_textures, weak_dead, NULL);
+      texture = crease_texture_from_image (image);
+      /* Held so that no other image takes its address while the entry stands. */
+      g_object_set_data_full (G_OBJECT (texture), "crease-photo", crease_image_ref (image),
+                              release_image);
+      ref = g_new (GWeakRef, 1);
+      g_weak_ref_init (ref, texture);
+      g_hash_table_replace (photo_textures, image, ref);
+    }
+  g_mutex_unlock (&photo_lock);
+  return texture;
+}
+
 /* A texture of the te grid only, drawn over @base (a whole frame, made once) at (@x, @y):
  * no frame-sized work per result. */
 static GdkTexture *

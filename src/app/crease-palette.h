@@ -31,6 +31,9 @@ void crease_part_color (CreasePart part, GdkRGBA *color);
 
 /* Returns (transfer full) a texture of @image (1 or 3 channels, values rounded, clamped). */
 GdkTexture *crease_texture_from_image (const CreaseImage *image);
+/* The same for a photo, which must not change: the one texture of @image while any
+ * holder keeps it (either thread). */
+GdkTexture *crease_texture_from_photo (CreaseImage *image);
 /* Returns (transfer full) region colours where label > 0, transparent elsewhere. */
 GdkTexture *crease_texture_from_labels (const CreaseLabels *labels);
 /* Returns (transfer full) a diverging heat map of a 1-channel image: blue below 0, white

@@ -271,7 +271,7 @@ _crease_window_update_photo_views (CreaseWindow *self)
   for (int r = 0; r < 3; r++)
     {
       CreaseImage *image = crease_document_get_image (self->doc, r);
-      g_autoptr (GdkTexture) texture = image ? crease_texture_from_image (image) : NULL;
+      g_autoptr (GdkTexture) texture = image ? crease_texture_from_photo (image) : NULL;
 
       crease_canvas_set_texture (self->canvas[r], texture);
       crease_canvas_set_placeholder (self->canvas[r], _(empty[r]));

@@ -94,8 +94,14 @@ target_base (TextureBases *b, const CreaseResult *r, int reduction)
     {
       crease_worker_bases_clear (b);
       b->target = crease_image_ref (r->target);
-      b->target_texture = crease_texture_from_image (r->target);
-      mark_reduced (b->target_texture, reduction);
+      /* At full size, the target's view shows this very texture. */
+      if (reduction > 1)
+        {
+          b->target_texture = crease_texture_from_image (r->target);
+          mark_reduced (b->target_texture, reduction);
+        }
+      else
+        b->target_texture = crease_texture_from_photo (r->target);
     }
   return b->target_texture;
 }

@@ -448,6 +448,36 @@ test_layered_textures (void)
   cairo_surface_destroy (cha);
 }
 
+/* A photo has one texture whoever asks, while someone holds it; the result view's
+ * pictures lie over the very texture the target's view shows (at 12 MP, 64 MB). */
+static void
+test_photo_texture (void)
+{
+  Replies r = { 0 };
+  CreaseWorker *worker = crease_worker_new (on_reply, &r);
+  g_autoptr (GdkTexture) view = NULL, again = NULL;
+  GdkTexture *gone;
+  CreaseInputs in;
+  int x, y;
+
+  test_demo_inputs (&in, DEMO_SIZE);
+  view = crease_texture_from_photo (in.image[CREASE_ROLE_TN]);
+  again = crease_texture_from_photo (in.image[CREASE_ROLE_TN]);
+  g_assert_true (view == again);
+  wait_for (&r, crease_worker_submit (worker, &in, CREASE_METHOD_DAWF, CREASE_RUN_EXACT, 1,
+                                      CREASE_TEXTURE_DAWF | CREASE_TEXTURE_WARP));
+  g_assert_true (crease_texture_get_base (r.last.mapped[DAWF_K], &x, &y) == view);
+  g_assert_true (crease_texture_get_base (r.last.warp, &x, &y) == view);
+  /* Not kept by the sharing itself: the last holder gone, it is gone. */
+  gone = crease_texture_from_photo (in.image[CREASE_ROLE_SN]);
+  g_object_add_weak_pointer (G_OBJECT (gone), (gpointer *) &gone);
+  g_object_unref (gone);
+  g_assert_null (gone);
+  crease_inputs_clear (&in);
+  crease_worker_free (worker);
+  replies_clear (&r);
+}
+
 /* @texture shows @image: every level of its tiles is a texture's made from it afresh. */
 static void
 assert_shows (GdkTexture *texture, const CreaseImage *image)
@@ -837,6 +867,7 @@ main (int argc, char **argv)
   g_test_add_func ("/worker/layered-textures", test_layered_textures);
   g_test_add_func ("/worker/stroke-patches", test_stroke_patches);
   g_test_add_func ("/worker/kept-textures", test_kept_textures);
+  g_test_add_func ("/worker/photo-texture", test_photo_texture);
   g_test_add_func ("/worker/shown-later", test_shown_later);
   g_test_add_func ("/worker/ahead", test_ahead);
   g_test_add_func ("/worker/ahead-stopped", test_ahead_stopped);
