@@ -30,9 +30,17 @@ struct _CreaseBrushTool {
   CreasePoint pointer;            /* the pointer's last position, view coordinates */
 
   /* The overlay in image space, like gtk-demo's paint.c keeps its surface: updated only
-   * where painted, drawn by the canvas under its view transform. */
+   * where painted, drawn by the canvas under its view transform. It covers only the
+   * painted part of the frame (its device offset places it), grown as the brush
+   * reaches out: at 12 MP a whole-frame surface was 48 MB. */
   cairo_surface_t *surface;
+  CreaseRect box;                 /* the surface's place in the frame */
+  gboolean has_map;               /* the map (of map_width × map_height) it was made for */
+  int map_width, map_height;
 };
+
+/* Growth in steps of this many pixels, so that a stroke going out grows it seldom. */
+#define GROW_STEP 64
 
 static void
 show (CreaseBrushTool *self)
@@ -42,15 +50,78 @@ show (CreaseBrushTool *self)
 }
 
 static void
+paint (CreaseBrushTool *self, const CreaseLabels *labels, int x, int y, int w, int h)
+{
+  int stride = cairo_image_surface_get_stride (self->surface);
+  guint8 *data;
+
+  cairo_surface_flush (self->surface);
+  data = cairo_image_surface_get_data (self->surface);
+  for (int j = y; j < y + h; j++)
+    crease_labels_row_argb (labels, x, j, w,
+                            (guint32 *) (data + (gsize) (j - self->box.y) * stride) + (x - self->box.x));
+  cairo_surface_mark_dirty_rectangle (self->surface, x, y, w, h);
+}
+
+/* A surface over @box (in frame coordinates, its device offset), with what the last one
+ * showed. */
+static void
+place (CreaseBrushTool *self, const CreaseRect *box)
+{
+  cairo_surface_t *surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, box->width,
+                                                         box->height);
+
+  cairo_surface_set_device_offset (surface, -box->x, -box->y);
+  if (self->surface != NULL)
+    {
+      cairo_t *cr = cairo_create (surface);
+
+      cairo_set_source_surface (cr, self->surface, 0, 0);
+      cairo_set_operator (cr, CAIRO_OPERATOR_SOURCE);
+      cairo_paint (cr);
+      cairo_destroy (cr);
+      cairo_surface_destroy (self->surface);
+    }
+  self->surface = surface;
+  self->box = *box;
+}
+
+/* Grows the surface to cover (@x, @y, @w, @h), in GROW_STEP steps inside the map. */
+static void
+cover (CreaseBrushTool *self, int x, int y, int w, int h)
+{
+  const CreaseRect *b = &self->box;
+  int x0 = x, y0 = y, x1 = x + w, y1 = y + h;
+
+  if (self->surface != NULL && x0 >= b->x && y0 >= b->y && x1 <= b->x + b->width
+      && y1 <= b->y + b->height)
+    return;
+  if (self->surface != NULL)
+    {
+      x0 = MIN (x0, b->x), y0 = MIN (y0, b->y);
+      x1 = MAX (x1, b->x + b->width), y1 = MAX (y1, b->y + b->height);
+    }
+  x0 = MAX (0, x0 / GROW_STEP * GROW_STEP);
+  y0 = MAX (0, y0 / GROW_STEP * GROW_STEP);
+  x1 = MIN (self->map_width, (x1 + GROW_STEP - 1) / GROW_STEP * GROW_STEP);
+  y1 = MIN (self->map_height, (y1 + GROW_STEP - 1) / GROW_STEP * GROW_STEP);
+  place (self, &(CreaseRect) { x0, y0, x1 - x0, y1 - y0 });
+}
+
+static void
 rebuild (CreaseBrushTool *self)
 {
   const CreaseLabels *labels = crease_document_get_labels (self->doc);
+  CreaseRect box;
 
   g_clear_pointer (&self->surface, cairo_surface_destroy);
-  if (labels != NULL)
+  self->has_map = labels != NULL;
+  self->map_width = labels ? labels->width : 0;
+  self->map_height = labels ? labels->height : 0;
+  if (labels != NULL && crease_labels_bounds (labels, &box))
     {
-      self->surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, labels->width, labels->height);
-      crease_labels_paint_surface (labels, self->surface, 0, 0, labels->width, labels->height);
+      cover (self, box.x, box.y, box.width, box.height);
+      paint (self, labels, self->box.x, self->box.y, self->box.width, self->box.height);
     }
   show (self);
 }
@@ -58,22 +129,27 @@ rebuild (CreaseBrushTool *self)
 static gboolean
 matches (CreaseBrushTool *self, const CreaseLabels *labels)
 {
-  return labels != NULL && self->surface != NULL
-         && labels->width == cairo_image_surface_get_width (self->surface)
-         && labels->height == cairo_image_surface_get_height (self->surface);
+  return labels != NULL && self->has_map && labels->width == self->map_width
+         && labels->height == self->map_height;
 }
 
 static void
 on_painted (CreaseDocument *doc, int x, int y, int w, int h, CreaseBrushTool *self)
 {
   const CreaseLabels *labels = crease_document_get_labels (doc);
+  cairo_surface_t *before = self->surface;
 
   if (!matches (self, labels))
     {
       rebuild (self);
       return;
     }
-  crease_labels_paint_surface (labels, self->surface, x, y, w, h);
+  if (w <= 0 || h <= 0)
+    return;
+  cover (self, x, y, w, h);
+  paint (self, labels, x, y, w, h);
+  if (self->surface != before)
+    show (self);
   gtk_widget_queue_draw (GTK_WIDGET (self->canvas));
 }
 
@@ -83,7 +159,7 @@ on_changed (CreaseDocument *doc, guint what, CreaseBrushTool *self)
   const CreaseLabels *labels = crease_document_get_labels (doc);
 
   /* Painting arrives through labels-painted; a new photo or map needs a rebuild. */
-  if ((what & CREASE_CHANGE_PHOTO) || (labels != NULL) != (self->surface != NULL)
+  if ((what & CREASE_CHANGE_PHOTO) || (labels != NULL) != self->has_map
       || (labels != NULL && !matches (self, labels)))
     rebuild (self);
 }

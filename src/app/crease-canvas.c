@@ -710,6 +710,7 @@ alias_surface (cairo_surface_t *surface)
 {
   static const cairo_user_data_key_t source_key;
   cairo_surface_t *alias;
+  double dx, dy;
 
   cairo_surface_flush (surface);
   alias = cairo_image_surface_create_for_data (cairo_image_surface_get_data (surface),
@@ -717,6 +718,9 @@ alias_surface (cairo_surface_t *surface)
                                                cairo_image_surface_get_width (surface),
                                                cairo_image_surface_get_height (surface),
                                                cairo_image_surface_get_stride (surface));
+  /* Its place in the frame (the brush's map covers only what is painted). */
+  cairo_surface_get_device_offset (surface, &dx, &dy);
+  cairo_surface_set_device_offset (alias, dx, dy);
   cairo_surface_set_user_data (alias, &source_key, cairo_surface_reference (surface),
                                (cairo_destroy_func_t) cairo_surface_destroy);
   return alias;

@@ -186,6 +186,10 @@ def brush_keys(exe, out):
         pointer = ed.patch_difference(shot0, shot2, *editor.screen('se', 40, 64), 2)
         log("below the dab: difference %.1f; at the pointer's column %.1f" % (below, pointer))
         assert below > 8 and pointer < 4, 'the line is not drawn down from the dab'
+        # The dab itself, outside the regions' part of the frame that the overlay covered.
+        at_dab = ed.patch_difference(shot0, shot2, cx, cy, 2)
+        log('at the dab: difference %.1f' % at_dab)
+        assert at_dab > 8, 'the dab is not drawn (difference %.1f)' % at_dab
         assert 300 < dab < 600, 'a dab of radius 12 painted %d px' % dab
         xdo('key', 'ctrl+z')
         s = pr.wait_state(editor, lambda s: region1(s) < region1(before) + dab + line,
