@@ -345,6 +345,64 @@ test_maps_together (void)
   crease_topology_free (topo);
 }
 
+/* Maps filled each on its own rectangle (one the whole grid) hold the whole maps' values
+ * there, to the bit, and outside it what they held before. */
+static void
+test_maps_in_areas (void)
+{
+  int w = 90, h = 70;
+  CreaseTopology *topo = grid_topology (w, h, NULL);
+  CreaseMesh *dst = rest_mesh (topo), *src[3];
+  CreaseWarpMap *part[3], *whole[3];
+  const CreaseRect boxes[] = { { 0, 0, 90, 70 }, { 11, 7, 40, 33 }, { 50, 30, 40, 40 } };
+  const CreaseRect *areas[] = { NULL, &boxes[1], &boxes[2] };
+
+  for (int k = 0; k < 3; k++)
+    {
+      src[k] = rest_mesh (topo);
+      for (int v = 0; v < src[k]->n_vertices; v++)
+        {
+          src[k]->vertices[v].x = src[k]->vertices[v].x * (0.9 + 0.05 * k) + 3 * k;
+          src[k]->vertices[v].y += 0.02 * k * src[k]->vertices[v].x;
+        }
+      part[k] = crease_warp_map_alloc (w, h);
+      for (gsize i = 0; i < (gsize) w * h; i++)
+        part[k]->sx[i] = part[k]->sy[i] = -7.0f;
+      whole[k] = crease_warp_map_alloc (w, h);
+    }
+  for (int v = 0; v < dst->n_vertices; v++)
+    dst->vertices[v].x *= 0.8;
+  crease_warp_maps_update_in (part, (const CreaseMesh *const *) src, 3, topo, dst, areas);
+  crease_warp_maps_update (whole, (const CreaseMesh *const *) src, 3, topo, dst);
+  for (int k = 0; k < 3; k++)
+    {
+      const CreaseRect *b = &boxes[k];
+
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            gsize i = (gsize) y * w + x;
+            gboolean in = x >= b->x && x < b->x + b->width && y >= b->y && y < b->y + b->height;
+
+            if (in)
+              {
+                g_assert_cmpmem (&part[k]->sx[i], sizeof (float), &whole[k]->sx[i], sizeof (float));
+                g_assert_cmpmem (&part[k]->sy[i], sizeof (float), &whole[k]->sy[i], sizeof (float));
+              }
+            else
+              {
+                g_assert_cmpfloat (part[k]->sx[i], ==, -7.0f);
+                g_assert_cmpfloat (part[k]->sy[i], ==, -7.0f);
+              }
+          }
+      crease_warp_map_free (part[k]);
+      crease_warp_map_free (whole[k]);
+      crease_mesh_free (src[k]);
+    }
+  crease_mesh_free (dst);
+  crease_topology_free (topo);
+}
+
 /* ---- resampling, on hand-made maps ---- */
 
 static CreaseWarpMap *
@@ -664,6 +722,7 @@ main (int argc, char **argv)
   g_test_add_func ("/warp/uncovered", test_uncovered);
   g_test_add_func ("/warp/in-place", test_in_place);
   g_test_add_func ("/warp/maps-together", test_maps_together);
+  g_test_add_func ("/warp/maps-in-areas", test_maps_in_areas);
   g_test_add_func ("/warp/bilinear", test_bilinear);
   g_test_add_func ("/warp/lanes", test_lanes);
   g_test_add_func ("/warp/lanes-scalar", test_lanes_scalar);

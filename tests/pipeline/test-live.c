@@ -358,6 +358,77 @@ test_drag_dawf_only (void)
   crease_inputs_clear (&in);
 }
 
+/* D_src on the painted pixels, where the heat map shows it. */
+static void
+assert_same_on_bm (const CreaseImage *a, const CreaseImage *b, const CreaseLabels *labels)
+{
+  for (gsize i = 0; i < crease_image_n_pixels (a); i++)
+    if (labels->data[i] != 0)
+      g_assert_cmpmem (&a->data[i], sizeof (float), &b->data[i], sizeof (float));
+}
+
+/* A drag's preview of DaWF alone warps sn and se only on what it reads of them (the folds'
+ * box and BM with its neighbours): what it shows is the whole warp's to the bit, and the
+ * release warps them whole again. Under both details (all: BM's neighbours alone). */
+static void
+test_drag_sources_area (void)
+{
+  CreaseMethods shown = CREASE_METHOD_DAWF | CREASE_METHOD_WARP;
+
+  for (int detail = 0; detail < 2; detail++)
+    {
+      g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+      g_autoptr (CreasePipeline) whole = crease_pipeline_new ();
+      CreaseInputs in;
+      CreasePoint *corner;
+
+      test_load_pair ("136", "002", FALSE, &in);
+      in.params.detail = detail ? CREASE_DETAIL_FOLDS : CREASE_DETAIL_ALL;
+      crease_result_free (live_run (live, &in, shown, CREASE_RUN_EXACT));
+      crease_result_free (live_run (whole, &in, shown | CREASE_METHOD_ERI, CREASE_RUN_EXACT));
+      corner = &in.landmarks[CREASE_ROLE_SE]->points[48];
+      for (int k = 0; k < 3; k++)
+        {
+          g_autoptr (CreaseResult) part = NULL;
+          g_autoptr (CreaseResult) full = NULL;
+          const CreaseRect *a = &live->sources_area;
+
+          corner->x += k == 1 ? -1.5 : 2.0;
+          corner->y += 1.0;
+          part = live_run (live, &in, shown, CREASE_RUN_PREVIEW);
+          full = live_run (whole, &in, shown | CREASE_METHOD_ERI, CREASE_RUN_PREVIEW);
+          g_assert_cmpint (whole->sources_area.width, ==, 0);
+          g_assert_cmpint (a->width, >, 0);
+          g_assert_cmpint ((gint64) a->width * a->height, <, crease_image_n_pixels (part->warp) / 2);
+          assert_same (live->y_dawf, whole->y_dawf);
+          assert_same (part->dawf, full->dawf);
+          assert_same (part->d_syn_dawf, full->d_syn_dawf);
+          assert_same (part->warp, full->warp);
+          assert_same_on_bm (part->d_src, full->d_src, part->labels);
+          g_assert_cmpmem (&part->cord_dawf, sizeof part->cord_dawf, &full->cord_dawf,
+                           sizeof full->cord_dawf);
+          g_assert_cmpmem (&part->cord0_dawf, sizeof part->cord0_dawf, &full->cord0_dawf,
+                           sizeof full->cord0_dawf);
+          g_assert_cmpmem (&part->cord_mapped_dawf, sizeof part->cord_mapped_dawf,
+                           &full->cord_mapped_dawf, sizeof full->cord_mapped_dawf);
+          g_assert_cmpmem (part->lambda, sizeof part->lambda, full->lambda, sizeof full->lambda);
+          g_assert_cmpmem (&part->range, sizeof part->range, &full->range, sizeof full->range);
+        }
+      {
+        g_autoptr (CreasePipeline) fresh = crease_pipeline_new ();
+        g_autoptr (CreaseResult) released = live_run (live, &in, shown, CREASE_RUN_EXACT);
+        g_autoptr (CreaseResult) cold = live_run (fresh, &in, shown, CREASE_RUN_EXACT);
+
+        g_assert_cmpint (live->sources_area.width, ==, 0);
+        assert_same (released->d_src, cold->d_src);
+        assert_same (live->plane[CREASE_ROLE_SE], fresh->plane[CREASE_ROLE_SE]);
+        assert_same (released->dawf, cold->dawf);
+      }
+      compare_with_cold (live, &in);
+      crease_inputs_clear (&in);
+    }
+}
+
 /* A drag's warp RGB is written into the last image but one once no result holds it: a
  * held warp stays as it was, and each one is a cold run's to the bit. */
 static void
@@ -808,6 +879,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/random-edits", test_random_edits);
   live_add_kept_tests ();
   g_test_add_func ("/live/drag-dawf-only", test_drag_dawf_only);
+  g_test_add_func ("/live/drag-sources-area", test_drag_sources_area);
   g_test_add_func ("/live/warp-rgb-reused", test_warp_rgb_reused);
   g_test_add_func ("/live/release-shown-first", test_release_shown_first);
   g_test_add_func ("/live/cancel", test_cancel);

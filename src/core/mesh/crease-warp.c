@@ -36,6 +36,7 @@ struct Sink {
   guint8 *count;        /* the coverage being counted, or NULL */
   /* source position = s0 + m (p - d0) over the triangle */
   double d0x, d0y, s0x, s0y, mxx, mxy, myx, myy;
+  int x0, y0, x1, y1;   /* the part of the grid this map is filled on, inclusive */
   Sink *next;           /* the next map filled from the same dst triangle */
 };
 
@@ -127,7 +128,8 @@ emit (const Raster *r, const Sink *sink, int x0, int x1, int y)
   if (x0 > x1)
     return;
   for (; sink; sink = sink->next)
-    emit_one (sink, (gsize) y * r->width, x0, x1, y);
+    if (y >= sink->y0 && y <= sink->y1 && MAX (x0, sink->x0) <= MIN (x1, sink->x1))
+      emit_one (sink, (gsize) y * r->width, MAX (x0, sink->x0), MIN (x1, sink->x1), y);
 }
 
 /* One edge's bound on the x of a row, stepped from row to row without a division:
@@ -372,6 +374,7 @@ typedef struct {
   CreaseWarpMap *const *maps;
   int n_maps;
   CreaseRect part;
+  CreaseRect areas[MAX_MAPS];
   Sink sinks[MAX_MAPS];
 } MapJob;
 
@@ -387,10 +390,17 @@ map_rows (guint index, guint n, gpointer data)
 
   for (int m = 0; m < job->n_maps; m++)
     {
-      for (int y = part->y; y < part->y + part->height; y++)
-        for (gsize i = (gsize) y * first->width + part->x;
-             i < (gsize) y * first->width + part->x + part->width; i++)
+      const CreaseRect *a = &job->areas[m];
+      int x0 = MAX (part->x, a->x), x1 = MIN (part->x + part->width, a->x + a->width);
+      int y0 = MAX (part->y, a->y), y1 = MIN (part->y + part->height, a->y + a->height);
+
+      for (int y = y0; y < y1; y++)
+        for (gsize i = (gsize) y * first->width + x0; i < (gsize) y * first->width + x1; i++)
           job->maps[m]->sx[i] = job->maps[m]->sy[i] = NAN;
+      job->sinks[m].x0 = a->x;
+      job->sinks[m].y0 = a->y;
+      job->sinks[m].x1 = a->x + a->width - 1;
+      job->sinks[m].y1 = a->y + a->height - 1;
       job->sinks[m].sx = job->maps[m]->sx;
       job->sinks[m].sy = job->maps[m]->sy;
       job->sinks[m].next = m + 1 < job->n_maps ? &job->sinks[m + 1] : NULL;
@@ -402,7 +412,8 @@ map_rows (guint index, guint n, gpointer data)
 /* Rewrites @box of the maps, in bands of rows. */
 static void
 update_part (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs, int n_maps,
-             const CreaseTopology *topology, const CreaseMesh *dst, const CreaseRect *box)
+             const CreaseTopology *topology, const CreaseMesh *dst, const CreaseRect *box,
+             const CreaseRect *const *areas)
 {
   g_autofree MapJob *jobs = NULL;
   guint n = MIN (crease_parallel_chunks ((gsize) box->width * box->height), (guint) box->height);
@@ -419,6 +430,9 @@ update_part (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs, int n_ma
       jobs[k].maps = maps;
       jobs[k].n_maps = n_maps;
       jobs[k].part = (CreaseRect) { box->x, y0, box->width, y1 - y0 };
+      for (int m = 0; m < n_maps; m++)
+        jobs[k].areas[m] = areas && areas[m] ? *areas[m]
+                                             : (CreaseRect) { 0, 0, maps[0]->width, maps[0]->height };
     }
   crease_parallel_for (n, map_rows, jobs);
 }
@@ -426,6 +440,14 @@ update_part (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs, int n_ma
 void
 crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
                          int n_maps, const CreaseTopology *topology, const CreaseMesh *dst)
+{
+  crease_warp_maps_update_in (maps, srcs, n_maps, topology, dst, NULL);
+}
+
+void
+crease_warp_maps_update_in (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
+                            int n_maps, const CreaseTopology *topology, const CreaseMesh *dst,
+                            const CreaseRect *const *areas)
 {
   int height;
 
@@ -441,7 +463,7 @@ crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *const *sr
 
   height = maps[0]->height;
   update_part (maps, srcs, n_maps, topology, dst,
-               &(CreaseRect) { 0, 0, maps[0]->width, height });
+               &(CreaseRect) { 0, 0, maps[0]->width, height }, areas);
 }
 
 void
@@ -486,7 +508,7 @@ guint8 *
 crease_warp_coverage (const CreaseTopology *topology, const CreaseMesh *dst, int width,
                       int height)
 {
-  Sink sink = { 0 };
+  Sink sink = { .x1 = width - 1, .y1 = height - 1 };
 
   sink.count = g_new0 (guint8, (gsize) width * height);
   rasterise (topology, NULL, 0, dst, width, height, &(CreaseRect) { 0, 0, width, height },

@@ -35,6 +35,12 @@ void crease_warp_map_update (CreaseWarpMap *map, const CreaseTopology *topology,
 void crease_warp_maps_update (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
                               int n_maps, const CreaseTopology *topology,
                               const CreaseMesh *dst);
+/* The same, map i only inside @areas[i] (NULL, or a NULL entry: the whole grid; each
+ * inside the grid); the other pixels of each map are left as they are. Every pixel
+ * written holds what crease_warp_maps_update() gives it. */
+void crease_warp_maps_update_in (CreaseWarpMap *const *maps, const CreaseMesh *const *srcs,
+                                 int n_maps, const CreaseTopology *topology,
+                                 const CreaseMesh *dst, const CreaseRect *const *areas);
 
 /* Resamples every channel of @src through @map, bilinear, clamping at the source border;
  * uncovered pixels get 0. Returns (transfer full). */

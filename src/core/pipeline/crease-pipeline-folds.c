@@ -24,6 +24,30 @@ run_folds_box (CreasePipeline *p, guint64 iod_key, double iod)
   return p->folds_box.width > 0 ? &p->folds_box : NULL;
 }
 
+/* The te mesh is read only through the IOD: a dab that places the meshes again (each at
+ * the same place) keeps D_folds. */
+static double
+folds_iod (const CreasePipeline *p, int width, int height, guint64 *key)
+{
+  double iod = p->aligned ? MIN (width, height) / 4.0
+                          : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
+
+  memcpy (key, &iod, sizeof *key);
+  return iod;
+}
+
+const CreaseRect *
+crease_pipeline_folds_box (CreasePipeline *p)
+{
+  guint64 iod_key;
+  double iod;
+
+  if (p->detail_used != CREASE_DETAIL_FOLDS)
+    return NULL;
+  iod = folds_iod (p, p->labels_te->width, p->labels_te->height, &iod_key);
+  return run_folds_box (p, iod_key, iod);
+}
+
 static gboolean
 folds_read (const CreaseImage *plane, const Stage *stage, const guint64 *keys, gsize keys_size)
 {
@@ -135,11 +159,7 @@ crease_pipeline_run_folds (CreasePipeline *p, CreaseResult *result)
 
   if (p->detail_used != CREASE_DETAIL_FOLDS)
     return se;
-  iod = p->aligned ? MIN (se->width, se->height) / 4.0
-                   : crease_landmarks_iod (p->mesh_landmarks[CREASE_ROLE_TE]);
-  /* The te mesh is read only through the IOD: a dab that places the meshes again
-   * (each at the same place) keeps D_folds. */
-  memcpy (&iod_key, &iod, sizeof iod_key);
+  iod = folds_iod (p, se->width, se->height, &iod_key);
   box = run_folds_box (p, iod_key, iod);
   guint64 keys[] = { p->plane_stage[CREASE_ROLE_SN].out, p->plane_stage[CREASE_ROLE_SE].out,
                      iod_key,

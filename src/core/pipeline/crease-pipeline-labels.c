@@ -84,6 +84,16 @@ can_patch (CreasePipeline *p, guint64 warped_map)
          && p->labels_te->width == map->width && p->labels_te->height == map->height;
 }
 
+/* Held during a drag: only the map moved, the painting did not (see CreaseRunFlags). */
+gboolean
+crease_pipeline_labels_held (const CreasePipeline *p, CreaseRunFlags flags)
+{
+  return (flags & CREASE_RUN_PREVIEW) && p->labels_te && !p->aligned
+         && p->labels_stage.keys[1] == p->labels_local_stage.out
+         && p->labels_te->width == p->box[CREASE_ROLE_TN].width
+         && p->labels_te->height == p->box[CREASE_ROLE_TN].height;
+}
+
 void
 crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
 {
@@ -93,11 +103,7 @@ crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResul
   gint64 start = g_get_monotonic_time ();
   gboolean patch;
 
-  /* Held during a drag: only the map moved, the painting did not (see CreaseRunFlags). */
-  if ((flags & CREASE_RUN_PREVIEW) && p->labels_te && !p->aligned
-      && p->labels_stage.keys[1] == p->labels_local_stage.out
-      && p->labels_te->width == p->box[CREASE_ROLE_TN].width
-      && p->labels_te->height == p->box[CREASE_ROLE_TN].height)
+  if (crease_pipeline_labels_held (p, flags))
     return;
   patch = can_patch (p, warped_map);
   if (!crease_stage_stale (&p->labels_stage, keys, 2))

@@ -60,6 +60,31 @@ run_warp_rgb (CreasePipeline *p)
   p->warp_rgb = rgb;
 }
 
+/* D_src on @area, where a preview warped the sources; NaN elsewhere, which no view reads
+ * (the heat map shows the regions only). */
+static void
+d_src_on (float *d, const float *se, const float *sn, int width, int height,
+          const CreaseRect *area)
+{
+  for (int y = 0; y < height; y++)
+    {
+      gsize row = (gsize) y * width;
+
+      if (y < area->y || y >= area->y + area->height)
+        {
+          for (int x = 0; x < width; x++)
+            d[row + x] = NAN;
+          continue;
+        }
+      for (int x = 0; x < area->x; x++)
+        d[row + x] = NAN;
+      for (int x = area->x; x < area->x + area->width; x++)
+        d[row + x] = se[row + x] - sn[row + x];
+      for (int x = area->x + area->width; x < width; x++)
+        d[row + x] = NAN;
+    }
+}
+
 static void
 run_shared_outputs (CreasePipeline *p)
 {
@@ -78,8 +103,12 @@ run_shared_outputs (CreasePipeline *p)
       const float *se = crease_image_plane (p->plane[CREASE_ROLE_SE], 0);
       const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
       float *d = crease_image_plane (crease_pipeline_writable (&p->d_src, tn->width, tn->height, 1), 0);
-      for (gsize i = 0; i < n; i++)
-        d[i] = se[i] - sn[i];
+
+      if (p->sources_area.width > 0)
+        d_src_on (d, se, sn, tn->width, tn->height, &p->sources_area);
+      else
+        for (gsize i = 0; i < n; i++)
+          d[i] = se[i] - sn[i];
       crease_stage_produced (p, &p->d_src_stage);
     }
 }

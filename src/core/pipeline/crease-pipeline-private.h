@@ -103,6 +103,7 @@ struct _CreasePipeline {
   CreaseWarpMap *map[3];
   Stage map_stage[3];
   CreaseImage *warped[3];           /* on the te grid, as the mesh put them */
+  CreaseRect sources_area;          /* where sn and se were warped; width 0: everywhere */
   Stage warped_stage[3];
   CreaseImage *plane[3];            /* the planes used: warped, then refined */
   Stage plane_stage[3];
@@ -242,10 +243,13 @@ CreaseImage *crease_pipeline_writable_kept (CreaseImage **slot, int width, int h
 float *crease_pipeline_floats (float **slot, gsize *len, gsize n);
 
 /* crease-pipeline-warp.c: the maps whose meshes changed, then the planes whose map or
- * photo changed. */
-void crease_pipeline_run_warps (CreasePipeline *p, CreaseResult *result);
+ * photo changed, with labels_te between F_tn's and the sources' (a preview of DaWF alone
+ * warps those only where it reads them). */
+void crease_pipeline_run_warps (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result);
 /* labels_te and bm_pixels: the region map warped to the te grid (a copy in aligned mode). */
 void crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result);
+/* Whether a run of @flags keeps labels_te as it is (a drag's preview). */
+gboolean crease_pipeline_labels_held (const CreasePipeline *p, CreaseRunFlags flags);
 void crease_pipeline_labels_free (CreasePipeline *p);
 /* crease-pipeline-regions.c: dist, lambda_r and lambda_map of labels_te (doc/algorithm.md
  * §5), made again for the labels that changed since the last run. */
@@ -273,6 +277,8 @@ gboolean crease_pipeline_check_finite (CreasePipeline *p, int m, const CreaseIma
 /* D_folds of the source pair (or the plane se itself under --detail all), kept between runs
  * while what it read is unchanged; crease-pipeline-folds.c. */
 const CreaseImage *crease_pipeline_run_folds (CreasePipeline *p, CreaseResult *result);
+/* The box D_folds is filtered on, NULL when it is nowhere or the detail is all. */
+const CreaseRect *crease_pipeline_folds_box (CreasePipeline *p);
 gboolean crease_pipeline_run_rivals (CreasePipeline *p, CreaseMethods methods,
                                      const CreaseParams *params, const CreaseImage *se,
                                      CreaseResult *result, GError **error);

@@ -779,8 +779,7 @@ run_geometry (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result,
     return FALSE;
   if (g_cancellable_set_error_if_cancelled (cancellable, error))
     return FALSE;
-  crease_pipeline_run_warps (p, result);
-  crease_pipeline_run_labels (p, flags, result);
+  crease_pipeline_run_warps (p, flags, result);
   return crease_pipeline_run_refine (p, flags, result, error);
 }
 
