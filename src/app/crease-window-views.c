@@ -291,6 +291,8 @@ _crease_window_update_photo_views (CreaseWindow *self)
 
   gtk_widget_set_visible (self->start_page, start);
   gtk_widget_set_visible (GTK_WIDGET (self->view_grid), !start);
+  /* Its parameters and regions act on photos: nothing to set before there are any. */
+  gtk_widget_set_sensitive (GTK_WIDGET (self->side_panel), !start);
 }
 
 void

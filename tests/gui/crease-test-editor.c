@@ -477,6 +477,8 @@ write_state (CreaseWindow *window, Hook *hook)
   g_string_append_printf (s, "cord_dim=%d\n",
                           cord && gtk_widget_has_css_class (cord, "dim-label"));
   g_string_append_printf (s, "start_page=%d\n", start && gtk_widget_get_visible (start));
+  g_string_append_printf (s, "side_panel_sensitive=%d\n",
+                          gtk_widget_get_sensitive (find (w, by_id, "side_panel")));
   /* The four views on screen: the start page replaces them. */
   g_string_append_printf (s, "views_mapped=%d\n",
                           gtk_widget_get_mapped (find (w, by_id, "view_grid")));

@@ -41,6 +41,7 @@ def start(exe, out):
         assert s['title'] == 'Crease', 'the start page is titled %r' % s['title']
         # It replaces the views and the timeline, drawn over them before.
         assert s['views_mapped'] == '0', 'the views are on screen under the start page'
+        assert s['side_panel_sensitive'] == '0', 'the side panel takes input with no photos'
         ed.screenshot(os.path.join(out, 's1-start.png'))
         log('first start: start page shown alone, no document')
         x, y, w, h = ed.numbers(s['button.start_demo'])
@@ -50,6 +51,7 @@ def start(exe, out):
                           'the demo from the start page')
         assert s['detect_menu'] == 'Detect', 'the detection menu is labelled %r' % s['detect_menu']
         assert s['views_mapped'] == '1', 'the views did not come back with the demo'
+        assert s['side_panel_sensitive'] == '1', 'the side panel stays insensitive on the demo'
         ed.screenshot(os.path.join(out, 's2-demo.png'))
         log('the Demo button opened the demo; the menu reads %r' % s['detect_menu'])
         pr.quit_clean(editor)
