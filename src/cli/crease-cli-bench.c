@@ -61,9 +61,12 @@ static const BenchCase cases[] = {
 /* Case (j), 48 MP, must not need gigabytes. */
 #define FRAME_PEAK_TARGET_MB 1024.0
 
-/* Samples of one case: total DaWF and ERI ms per repetition, and DaWF's stages. */
+/* Samples of one case: total DaWF and ERI ms per repetition, and DaWF's stages. The
+ * total is the sum of the stages; a cold run's stages overlap on the pool (the solver's
+ * build beside the regions stage), so its wall time is kept too. */
 typedef struct {
   GArray *dawf;
+  GArray *wall;
   GArray *eri;
   GHashTable *stages;   /* name -> GArray of double */
   GPtrArray *order;     /* stage names in first-seen order */
@@ -74,6 +77,7 @@ static void
 samples_init (Samples *s)
 {
   s->dawf = g_array_new (FALSE, FALSE, sizeof (double));
+  s->wall = g_array_new (FALSE, FALSE, sizeof (double));
   s->eri = g_array_new (FALSE, FALSE, sizeof (double));
   s->stages = g_hash_table_new_full (g_str_hash, g_str_equal, g_free,
                                      (GDestroyNotify) g_array_unref);
@@ -85,6 +89,7 @@ static void
 samples_clear (Samples *s)
 {
   g_array_unref (s->dawf);
+  g_array_unref (s->wall);
   g_array_unref (s->eri);
   g_hash_table_unref (s->stages);
   g_ptr_array_unref (s->order);
@@ -201,12 +206,14 @@ run_cold (const CreaseInputs *inputs, int repeat, Samples *s, GError **error)
     {
       g_autoptr (CreasePipeline) pipeline = crease_pipeline_new ();
       g_autoptr (CreaseResult) result = NULL;
-      double eri;
+      double eri, start = now_ms (), wall;
 
       result = crease_pipeline_run (pipeline, inputs, CREASE_METHOD_DAWF, CREASE_RUN_EXACT,
                                     NULL, error);
       if (result == NULL)
         return FALSE;
+      wall = now_ms () - start;
+      g_array_append_val (s->wall, wall);
       add_result (s, result, 0);
       eri = time_eri (inputs);
       g_array_append_val (s->eri, eri);
@@ -495,6 +502,8 @@ samples_to_json (const char *id, Samples *s)
   json_builder_set_member_name (b, "case");
   json_builder_add_string_value (b, id);
   crease_json_set_number (b, "dawf_ms", median (s->dawf));
+  if (s->wall->len > 0)
+    crease_json_set_number (b, "wall_ms", median (s->wall));
   crease_json_set_number (b, "eri_ms", median (s->eri));
   json_builder_set_member_name (b, "unknowns");
   json_builder_add_int_value (b, s->unknowns);
