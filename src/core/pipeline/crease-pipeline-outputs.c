@@ -102,7 +102,8 @@ run_shared_outputs (CreasePipeline *p)
     {
       const float *se = crease_image_plane (p->plane[CREASE_ROLE_SE], 0);
       const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
-      float *d = crease_image_plane (crease_pipeline_writable (&p->d_src, tn->width, tn->height, 1), 0);
+      float *d = crease_image_plane (crease_pipeline_writable_unset (&p->d_src, tn->width,
+                                                                     tn->height, 1), 0);
 
       if (p->sources_area.width > 0)
         d_src_on (d, se, sn, tn->width, tn->height, &p->sources_area);

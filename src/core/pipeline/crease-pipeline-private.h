@@ -235,11 +235,16 @@ gboolean crease_pipeline_check_inputs (const CreaseInputs *in, GError **error);
 guint64 crease_pipeline_intensity_key (const CreasePipeline *p);
 CreaseImage *crease_pipeline_writable (CreaseImage **slot, int width, int height,
                                        int channels);
-/* The same; *@kept tells whether it is the image that was in @slot, pixels as they were. */
+/* The same, but a new image is not cleared: for a caller that writes it whole. */
+CreaseImage *crease_pipeline_writable_unset (CreaseImage **slot, int width, int height,
+                                             int channels);
+/* crease_pipeline_writable_unset(); *@kept tells whether it is the image that was in
+ * @slot, pixels as they were (when not, the caller writes it whole). */
 CreaseImage *crease_pipeline_writable_kept (CreaseImage **slot, int width, int height,
                                             int channels, gboolean *kept);
 /* @n floats in *@slot (of *@len floats), kept when the size is the same (its contents
- * then are the last run's): no fresh pages per run. */
+ * then are the last run's): no fresh pages per run. New ones are not cleared: every
+ * caller writes them whole when they are new (a kept map is not new). */
 float *crease_pipeline_floats (float **slot, gsize *len, gsize n);
 
 /* crease-pipeline-warp.c: the maps whose meshes changed, then the planes whose map or

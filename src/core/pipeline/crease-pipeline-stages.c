@@ -43,15 +43,9 @@ crease_ms_since (gint64 start)
 /* The image in @slot when no result holds it any more, else a new one: an output is
  * rewritten in place only where nobody can see it change, which spares the page faults
  * of fresh full-size buffers on every run of a drag. */
-CreaseImage *
-crease_pipeline_writable (CreaseImage **slot, int width, int height, int channels)
-{
-  return crease_pipeline_writable_kept (slot, width, height, channels, NULL);
-}
-
-CreaseImage *
-crease_pipeline_writable_kept (CreaseImage **slot, int width, int height, int channels,
-                               gboolean *kept)
+static CreaseImage *
+writable (CreaseImage **slot, int width, int height, int channels, gboolean *kept,
+          gboolean zeroed)
 {
   CreaseImage *image = *slot;
   gboolean same = image && image->width == width && image->height == height
@@ -63,8 +57,28 @@ crease_pipeline_writable_kept (CreaseImage **slot, int width, int height, int ch
   if (same)
     return image;
   g_clear_pointer (slot, crease_image_unref);
-  *slot = crease_image_new (width, height, channels);
+  *slot = zeroed ? crease_image_new (width, height, channels)
+                 : crease_image_new_unset (width, height, channels);
   return *slot;
+}
+
+CreaseImage *
+crease_pipeline_writable (CreaseImage **slot, int width, int height, int channels)
+{
+  return writable (slot, width, height, channels, NULL, TRUE);
+}
+
+CreaseImage *
+crease_pipeline_writable_unset (CreaseImage **slot, int width, int height, int channels)
+{
+  return writable (slot, width, height, channels, NULL, FALSE);
+}
+
+CreaseImage *
+crease_pipeline_writable_kept (CreaseImage **slot, int width, int height, int channels,
+                               gboolean *kept)
+{
+  return writable (slot, width, height, channels, kept, FALSE);
 }
 
 float *
@@ -73,7 +87,7 @@ crease_pipeline_floats (float **slot, gsize *len, gsize n)
   if (*slot == NULL || *len != n)
     {
       g_free (*slot);
-      *slot = crease_alloc_floats (n);
+      *slot = crease_alloc_floats_unset (n);
       *len = n;
     }
   return *slot;
