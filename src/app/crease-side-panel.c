@@ -44,16 +44,18 @@ on_lambda_output (GtkSpinButton *spin, CreaseSidePanel *self)
   return TRUE;
 }
 
-/* The value without the mark, wherever the text still holds it. Not a number: the value
- * stays (GTK takes *value even with an error, and g_strtod() reads "1 5" as 1). */
+/* A marked field's value: its number, the mark ignored wherever it stands or whether it
+ * was erased. Not a number: the value stays (GTK takes *value even with an error, and
+ * g_strtod() reads "1 5" as 1; the field not numeric then, such text can be typed). */
 static int
 on_lambda_input (GtkSpinButton *spin, double *value, CreaseSidePanel *self)
 {
+  int r = GPOINTER_TO_INT (g_object_get_data (G_OBJECT (spin), "region"));
   const char *text = gtk_editable_get_text (GTK_EDITABLE (spin));
   g_autoptr (GString) number = NULL;
   char *end;
 
-  if (strstr (text, "↓") == NULL)
+  if (!(self->lowered[r] > 0))
     return FALSE;
   number = g_string_new (text);
   g_string_replace (number, "↓", "", 0);

@@ -88,6 +88,11 @@ test_marked_field (void)
   /* Not a number: the value stays, and the field shows it again. */
   g_assert_cmpfloat_with_epsilon (value_of (spin, "1 5 ↓"), 2, 1e-9);
   g_assert_cmpstr (gtk_editable_get_text (field), ==, "2.00 ↓");
+  /* The same with the mark erased (GTK's own reading took "1 5" and "1,5" as 1). */
+  g_assert_cmpfloat_with_epsilon (value_of (spin, "1 5"), 2, 1e-9);
+  g_assert_cmpfloat_with_epsilon (value_of (spin, "1,5"), 2, 1e-9);
+  g_assert_cmpfloat_with_epsilon (value_of (spin, "1.75"), 1.75, 1e-9);
+  g_assert_cmpstr (gtk_editable_get_text (field), ==, "1.75 ↓");
   g_object_unref (panel);
 }
 
