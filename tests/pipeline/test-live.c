@@ -633,6 +633,21 @@ wait_for (IdleHold *h, const gboolean *what)
   crease_mutex_unlock (&h->lock);
 }
 
+/* Whether *@what came within @seconds. */
+static gboolean
+wait_until (IdleHold *h, const gboolean *what, int seconds)
+{
+  gint64 end = g_get_monotonic_time () + seconds * G_TIME_SPAN_SECOND;
+  gboolean came;
+
+  crease_mutex_lock (&h->lock);
+  while (!*what && crease_cond_wait_until (&h->cond, &h->lock, end))
+    ;
+  came = *what;
+  crease_mutex_unlock (&h->lock);
+  return came;
+}
+
 static void
 release_idle (IdleHold *h)
 {
@@ -704,6 +719,43 @@ test_idle_factorise_cancelled (void)
   compare_with_cold (live, &in);
   g_assert_cmpint (crease_dawf_solver_factors (live->solver), ==,
                    crease_dawf_solver_components (live->solver));
+  crease_inputs_clear (&in);
+}
+
+/* The next idle work after a cancelled one, with no solve between (a run that reuses its
+ * kept solutions leaves them so): it takes the factor made and makes those the cancelled
+ * one dropped, rather than leave them to the first re-solve. */
+static void
+test_idle_factorise_again (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (GCancellable) cancellable = g_cancellable_new ();
+  IdleHold h = { 0 };
+  CreaseInputs in;
+  int components;
+  gboolean ended;
+
+  test_load_pair ("136", "002", FALSE, &in);
+  crease_result_free (run_flags (live, &in, CREASE_RUN_EXACT));
+  components = crease_dawf_solver_components (live->solver);
+  crease_dawf_set_idle_hook (hold_idle, &h);
+  crease_pipeline_factorise_idle (live, cancellable);
+  wait_for (&h, &h.inside);
+  g_cancellable_cancel (cancellable);
+  release_idle (&h);
+  crease_mutex_lock (&h.lock);
+  h.started = 0;
+  h.ended = FALSE;
+  crease_mutex_unlock (&h.lock);
+  crease_pipeline_factorise_idle (live, NULL);
+  crease_dawf_set_idle_hook (NULL, NULL);
+  ended = wait_until (&h, &h.ended, 20);
+  g_assert_true (ended);
+  g_assert_cmpint (h.started, ==, components - 1);
+  g_assert_cmpint (crease_dawf_solver_factors (live->solver), ==, 1);
+  in.params.d0 += 1;
+  compare_with_cold (live, &in);
+  g_assert_cmpint (crease_dawf_solver_factors (live->solver), ==, components);
   crease_inputs_clear (&in);
 }
 
@@ -885,6 +937,7 @@ main (int argc, char **argv)
   g_test_add_func ("/live/cancel", test_cancel);
   g_test_add_func ("/live/idle-factorise", test_idle_factorise);
   g_test_add_func ("/live/idle-factorise-cancelled", test_idle_factorise_cancelled);
+  g_test_add_func ("/live/idle-factorise-again", test_idle_factorise_again);
   g_test_add_func ("/live/finite-checked", test_finite_checked);
   g_test_add_func ("/live/off-bm-copied", test_off_bm_copied);
   g_test_add_func ("/live/compact-photos", test_compact_photos);

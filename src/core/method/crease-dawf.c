@@ -437,6 +437,34 @@ crease_dawf_solver_set_factorise (CreaseDawfSolver *solver, gboolean factorise)
   solver->factorise = factorise;
 }
 
+static void
+drop_kept (Component *c)
+{
+  for (int k = 0; k < N_KEPT; k++)
+    {
+      g_clear_pointer (&c->kept[k].b, g_free);
+      g_clear_pointer (&c->kept[k].x, g_free);
+    }
+  c->kept_next = 0;
+}
+
+/* What an earlier idle work left of @c's factor: taken once made, let go once dropped (it
+ * was stopped before it); FALSE while it waits or is in the making. */
+static gboolean
+idle_settled (Component *c, cholmod_common *common)
+{
+  cholmod_factor *factor;
+
+  if (c->idle == NULL)
+    return TRUE;
+  if ((factor = crease_dawf_idle_take (&c->idle, common)) != NULL)
+    {
+      c->factor = factor;
+      drop_kept (c);
+    }
+  return c->idle == NULL;
+}
+
 void
 crease_dawf_solver_factorise_idle (CreaseDawfSolver *solver, GCancellable *cancellable)
 {
@@ -449,7 +477,7 @@ crease_dawf_solver_factorise_idle (CreaseDawfSolver *solver, GCancellable *cance
     {
       Component *c = &solver->components[solver->order[k]];
 
-      if (c->mg == NULL || c->factor != NULL || c->idle != NULL
+      if (c->mg == NULL || !idle_settled (c, &solver->common[0]) || c->factor != NULL
           || (gsize) c->n > RESOLVE_DIRECT_LIMIT)
         continue;
       c->idle = crease_dawf_idle_new (c->pixels, c->n, solver->width, solver->height);
@@ -679,17 +707,6 @@ solve_component (CreaseDawfSolver *solver, Component *c, gboolean cold, cholmod_
   c->warm = c->mg != NULL;
   return cholmod_solve2 (CHOLMOD_A, c->factor, c->b, NULL, &c->x, NULL, &c->y_work,
                          &c->e_work, common);
-}
-
-static void
-drop_kept (Component *c)
-{
-  for (int k = 0; k < N_KEPT; k++)
-    {
-      g_clear_pointer (&c->kept[k].b, g_free);
-      g_clear_pointer (&c->kept[k].x, g_free);
-    }
-  c->kept_next = 0;
 }
 
 /* A multigrid component takes the factor made while idle, if it is made, or one solved
