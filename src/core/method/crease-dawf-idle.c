@@ -142,5 +142,8 @@ crease_dawf_idle_start (CreaseDawfIdle *const *idles, int n, GCancellable *cance
   run->cancellable = cancellable != NULL ? g_object_ref (cancellable) : NULL;
   run->hook = idle_hook;
   run->hook_data = idle_hook_data;
+  /* The thread keeps the nice of the caller's (the worker's 10): above it, it would take
+   * the CPU from a run that comes while a component is in the making; under load it
+   * starves, and the runs do without its factors. */
   g_thread_unref (g_thread_new ("crease-factorise", idle_thread, run));
 }
