@@ -134,6 +134,36 @@ test_plane (int w, int h, guint32 seed)
   return p;
 }
 
+/* The blur on a part of the plane (inside it, at its corners, one pixel): the whole
+ * blur's values there to the bit (@want), the other pixels left as they were. */
+static void
+blur_parts_same (const float *in, const float *want, int w, int h, double sigma)
+{
+  const CreaseBox parts[] = { { w / 5, h / 4, w - 1 - w / 3, h - 1 - h / 5 },
+                              { 0, 0, w / 2, h - 1 }, { w / 3, h / 2, w - 1, h - 1 },
+                              { w / 2, h / 2, w / 2, h / 2 } };
+  g_autofree float *got = g_new (float, (gsize) w * h);
+
+  for (guint k = 0; k < G_N_ELEMENTS (parts); k++)
+    {
+      const CreaseBox *b = &parts[k];
+
+      for (gsize i = 0; i < (gsize) w * h; i++)
+        got[i] = -1e9f;
+      crease_gaussian_blur_part (in, got, w, h, sigma, b);
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            gsize i = (gsize) y * w + x;
+
+            if (x >= b->x0 && x <= b->x1 && y >= b->y0 && y <= b->y1)
+              g_assert_true (memcmp (&got[i], &want[i], sizeof (float)) == 0);
+            else
+              g_assert_cmpfloat (got[i], ==, -1e9f);
+          }
+    }
+}
+
 /* Over 2^18 pixels, so that the blur's rows go to the pool, and planes narrower than a
  * block of lanes or leaving a tail beside them, each with the SSE2 lanes ("4") and with
  * the lanes the processor has. */
@@ -155,6 +185,7 @@ blur_same (const char *lanes)
           crease_gaussian_blur (in, got, w, h, sigmas[k]);
           plain_blur (in, want, w, h, sigmas[k]);
           g_assert_true (memcmp (got, want, (gsize) w * h * sizeof (float)) == 0);
+          blur_parts_same (in, want, w, h, sigmas[k]);
         }
     }
   g_unsetenv ("CREASE_FOLDS_LANES");
@@ -247,30 +278,16 @@ textured_plane (int w, int h, guint32 seed)
   return p;
 }
 
-/* Filtered for the pixels a map's regions read (a drag's preview), the output is the
- * whole filtering's to the byte on the painted pixels and their eight neighbours: regions
- * of several shapes, one at the box's edge, one a single pixel, and a thin line. */
-static void
-filter_read (const char *lanes)
+/* The pixels read (BM and its eight neighbours) of one filtering for @read alone, on
+ * @scratch, against the whole filter's; returns how many were compared. */
+static int
+read_same (const float *d, int w, int h, const CreaseRect *box, const CreaseFoldsParams *params,
+           const CreaseLabels *read, CreaseFoldsScratch *scratch, float *whole, float *got)
 {
-  const int w = 811, h = 700;
-  const CreaseRect box = { 93, 71, 645, 470 };
-  g_autofree float *d = textured_plane (w, h, 5);
-  g_autofree float *whole = g_new (float, (gsize) w * h), *got = g_new (float, (gsize) w * h);
-  g_autoptr (CreaseLabels) read = crease_labels_new (w, h);
-  CreaseFoldsScratch scratch = { NULL, 0, NULL, 0 };
-  CreaseFoldsParams params;
   int checked = 0;
 
-  g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
-  crease_folds_params_init (&params);
-  for (int y = 0; y < h; y++)
-    for (int x = 0; x < w; x++)
-      if (hypot (x - 300, y - 250) < 40 || (x >= 93 && x < 130 && y >= 300 && y < 340)
-          || (x == 500 && y == 400) || (y == 450 && x >= 350 && x < 600))
-        read->data[(gsize) y * w + x] = 1 + (x > 400);
-  crease_folds_filter_box (d, w, h, &box, 234.1, &params, whole);
-  crease_folds_filter_box_kept (d, w, h, &box, 234.1, &params, read, &scratch, got);
+  crease_folds_filter_box (d, w, h, box, 234.1, params, whole);
+  crease_folds_filter_box_kept (d, w, h, box, 234.1, params, read, scratch, got);
   for (int y = 0; y < h; y++)
     for (int x = 0; x < w; x++)
       {
@@ -287,7 +304,40 @@ filter_read (const char *lanes)
           g_error ("(%d, %d) is %.9g filtered for the regions, %.9g filtered whole", x, y,
                    got[(gsize) y * w + x], whole[(gsize) y * w + x]);
       }
-  g_assert_cmpint (checked, >, 5000);
+  return checked;
+}
+
+/* Filtered for the pixels a map's regions read (a drag's preview), the output is the
+ * whole filtering's to the byte on the painted pixels and their eight neighbours: regions
+ * of several shapes, one at the box's edge, one a single pixel, and a thin line. */
+static void
+filter_read (const char *lanes)
+{
+  const int w = 811, h = 700;
+  const CreaseRect box = { 93, 71, 645, 470 };
+  g_autofree float *d = textured_plane (w, h, 5);
+  g_autofree float *whole = g_new (float, (gsize) w * h), *got = g_new (float, (gsize) w * h);
+  g_autoptr (CreaseLabels) read = crease_labels_new (w, h);
+  /* Kept planes holding what no filtering would leave: a pixel read that depends on one
+   * a blur left out is NaN. */
+  CreaseFoldsScratch scratch = { g_new (float, 9 * 645 * 470), 9 * 645 * 470, NULL, 0 };
+  CreaseFoldsParams params;
+
+  for (gsize i = 0; i < scratch.len; i++)
+    scratch.planes[i] = NAN;
+  g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
+  crease_folds_params_init (&params);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      if (hypot (x - 300, y - 250) < 40 || (x >= 93 && x < 130 && y >= 300 && y < 340)
+          || (x == 500 && y == 400) || (y == 450 && x >= 350 && x < 600))
+        read->data[(gsize) y * w + x] = 1 + (x > 400);
+  g_assert_cmpint (read_same (d, w, h, &box, &params, read, &scratch, whole, got), >, 5000);
+  /* Also with a gate that never saturates: the default's is 0 or 1 on much of the plane,
+   * where a small change of the energies changes no bit. */
+  params.keep_lo = 0.0;
+  params.keep_hi = 8.0;
+  g_assert_cmpint (read_same (d, w, h, &box, &params, read, &scratch, whole, got), >, 5000);
   crease_folds_scratch_clear (&scratch);
 }
 

@@ -251,10 +251,10 @@ blur_rows (const float *in, int width, const Blur *b, const CreaseBox *box, int 
 }
 
 /* The vertical pass of blur_box() for its output rows [@y0, @y1], a row at a time so that
- * the inner loop runs along memory. */
+ * the inner loop runs along memory; @out holds the box's first row, rows @stride apart. */
 static void
 blur_columns (const float *tmp, int height, const Blur *b, const CreaseBox *box, int ty0,
-              int y0, int y1, float *out)
+              int y0, int y1, float *out, gsize stride)
 {
   int radius = b->radius, rw = box->x1 - box->x0 + 1;
   g_autofree const float **at = g_new (const float *, 2 * (radius + 1));
@@ -268,7 +268,7 @@ blur_columns (const float *tmp, int height, const Blur *b, const CreaseBox *box,
           at[k] = tmp + (gsize) (clamp_index (y - k, height) - ty0) * rw;
           at[radius + 1 + k] = tmp + (gsize) (clamp_index (y + k, height) - ty0) * rw;
         }
-      convolve_row (&t, b->avx2, out + (gsize) (y - box->y0) * rw, rw);
+      convolve_row (&t, b->avx2, out + (gsize) (y - box->y0) * stride, rw);
     }
 }
 
@@ -282,7 +282,7 @@ blur_box (const float *in, int width, int height, const Blur *b, const CreaseBox
   int ty0 = MAX (0, box->y0 - b->radius), ty1 = MIN (height - 1, box->y1 + b->radius);
 
   blur_rows (in, width, b, box, ty0, ty0, ty1, b->tmp, b->pad);
-  blur_columns (b->tmp, height, b, box, ty0, box->y0, box->y1, out);
+  blur_columns (b->tmp, height, b, box, ty0, box->y0, box->y1, out, box->x1 - box->x0 + 1);
 }
 
 typedef struct {
@@ -291,6 +291,7 @@ typedef struct {
   int width, height;
   const Blur *b;
   const CreaseBox *box;
+  int ty0, ty1;     /* the rows of the horizontal pass */
 } WholeBlur;
 
 static void
@@ -304,11 +305,11 @@ static void
 whole_rows (guint index, guint n, gpointer data)
 {
   const WholeBlur *j = data;
-  g_autofree float *pad = g_new (float, j->width + 2 * j->b->radius);
+  g_autofree float *pad = g_new (float, j->box->x1 - j->box->x0 + 1 + 2 * j->b->radius);
   int y0, y1;
 
-  band_of (index, n, j->height, &y0, &y1);
-  blur_rows (j->in, j->width, j->b, j->box, 0, y0, y1, j->b->tmp, pad);
+  band_of (index, n, j->ty1 - j->ty0 + 1, &y0, &y1);
+  blur_rows (j->in, j->width, j->b, j->box, j->ty0, j->ty0 + y0, j->ty0 + y1, j->b->tmp, pad);
 }
 
 static void
@@ -317,15 +318,16 @@ whole_columns (guint index, guint n, gpointer data)
   const WholeBlur *j = data;
   int y0, y1;
 
-  band_of (index, n, j->height, &y0, &y1);
-  blur_columns (j->b->tmp, j->height, j->b, j->box, 0, y0, y1, j->out);
+  band_of (index, n, j->box->y1 - j->box->y0 + 1, &y0, &y1);
+  blur_columns (j->b->tmp, j->height, j->b, j->box, j->ty0, j->box->y0 + y0, j->box->y0 + y1,
+                j->out + (gsize) j->box->y0 * j->width + j->box->x0, j->width);
 }
 
 void
 crease_gaussian_blur (const float *in, float *out, int width, int height, double sigma)
 {
   CreaseBox all = { 0, 0, width - 1, height - 1 };
-  WholeBlur job = { in, out, width, height, NULL, &all };
+  WholeBlur job = { in, out, width, height, NULL, &all, 0, height - 1 };
   /* More bands than threads, so that a thread slowed by other work takes fewer. Each
    * value is computed as blur_box() computes it, so the bands change no result. */
   guint chunks = MIN ((guint) height, 4 * crease_parallel_chunks ((gsize) width * height));
@@ -349,6 +351,31 @@ crease_gaussian_blur (const float *in, float *out, int width, int height, double
       crease_parallel_for (chunks, whole_rows, &job);
       crease_parallel_for (chunks, whole_columns, &job);
     }
+  blur_clear (&b);
+}
+
+void
+crease_gaussian_blur_part (const float *in, float *out, int width, int height, double sigma,
+                           const CreaseBox *part)
+{
+  WholeBlur job = { in, out, width, height, NULL, part, 0, 0 };
+  guint chunks;
+  Blur b;
+
+  g_return_if_fail (in != NULL && out != NULL && in != out && part != NULL);
+  g_return_if_fail (part->x0 >= 0 && part->y0 >= 0 && part->x1 < width && part->y1 < height);
+  g_return_if_fail (sigma > 0.0);
+  if (crease_box_empty (part))
+    return;
+  blur_init (&b, sigma, part, height);
+  job.b = &b;
+  job.ty0 = MAX (0, part->y0 - b.radius);
+  job.ty1 = MIN (height - 1, part->y1 + b.radius);
+  chunks = MIN ((guint) (part->y1 - part->y0 + 1),
+                4 * crease_parallel_chunks ((gsize) (part->x1 - part->x0 + 1)
+                                            * (job.ty1 - job.ty0 + 1)));
+  crease_parallel_for (chunks, whole_rows, &job);
+  crease_parallel_for (chunks, whole_columns, &job);
   blur_clear (&b);
 }
 

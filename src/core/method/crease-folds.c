@@ -42,8 +42,22 @@ typedef struct {
   double sigma_l, sigma_g, rho, sigma_a;
   const CreaseFoldsParams *params;
   const guint8 *need;   /* where the direction and S are needed (box-sized), or NULL: all */
+  /* With need: the boxes each blur's output is read on (see blur_parts()) */
+  gboolean parts;
+  CreaseBox gate, energies, tensor, products, gradient, smooth_on;
   float *box, *smooth, *band, *ax, *ay, *t[4];
 } Folds;
+
+/* A blur of the filter, on the whole box, or with need on @part alone (each value the
+ * same to the bit). */
+static void
+blur (const Folds *f, const float *in, float *out, double sigma, const CreaseBox *part)
+{
+  if (f->parts && sigma > 0.0)
+    crease_gaussian_blur_part (in, out, f->w, f->h, sigma, part);
+  else
+    crease_gaussian_blur (in, out, f->w, f->h, sigma);
+}
 
 /* The pixels [*i0, *i1) of piece @index out of @n. */
 static void
@@ -63,23 +77,31 @@ per_pixel (const Folds *f, CreaseParallelFunc func)
   crease_parallel_for (4 * crease_parallel_chunks ((gsize) f->w * f->h), func, (gpointer) f);
 }
 
-/* The rows [y0, y1) of piece @index out of @n. */
+/* The rows [*y0, *y1) of piece @index out of @n of @part (with need; else of the whole
+ * box), and its columns [*x0, *x1). */
 static void
-rows_of (const Folds *f, guint index, guint n, int *y0, int *y1)
+part_of (const Folds *f, const CreaseBox *part, guint index, guint n, int *y0, int *y1,
+         int *x0, int *x1)
 {
-  *y0 = (int) ((gint64) f->h * index / n);
-  *y1 = (int) ((gint64) f->h * (index + 1) / n);
+  CreaseBox b = f->parts ? *part : (CreaseBox) { 0, 0, f->w - 1, f->h - 1 };
+  int h = b.y1 - b.y0 + 1;
+
+  *y0 = b.y0 + (int) ((gint64) h * index / n);
+  *y1 = b.y0 + (int) ((gint64) h * (index + 1) / n);
+  *x0 = b.x0;
+  *x1 = b.x1 + 1;
 }
 
 static void
 band_job (guint index, guint n, gpointer data)
 {
   const Folds *f = data;
-  gsize i0, i1;
+  int y0, y1, x0, x1;
 
-  span_of (f, index, n, &i0, &i1);
-  for (gsize i = i0; i < i1; i++)
-    f->band[i] = f->box[i] - f->smooth[i];
+  part_of (f, &f->smooth_on, index, n, &y0, &y1, &x0, &x1);
+  for (int y = y0; y < y1; y++)
+    for (gsize i = (gsize) y * f->w + x0; i < (gsize) y * f->w + x1; i++)
+      f->band[i] = f->box[i] - f->smooth[i];
 }
 
 /* Central differences of t[0] (the blurred band), the border pixel repeated beyond the
@@ -90,15 +112,15 @@ gradient_job (guint index, guint n, gpointer data)
   const Folds *f = data;
   const float *g = f->t[0];
   float *jxx = f->t[1], *jxy = f->t[2], *jyy = f->t[3];
-  int w = f->w, h = f->h, y0, y1;
+  int w = f->w, h = f->h, y0, y1, x0, x1;
 
-  rows_of (f, index, n, &y0, &y1);
+  part_of (f, &f->products, index, n, &y0, &y1, &x0, &x1);
   for (int y = y0; y < y1; y++)
     {
       const float *row = g + (gsize) y * w;
       const float *up = g + (gsize) MAX (y - 1, 0) * w, *down = g + (gsize) MIN (y + 1, h - 1) * w;
 
-      for (int x = 0; x < w; x++)
+      for (int x = x0; x < x1; x++)
         {
           gsize i = (gsize) y * w + x;
           float gx = 0.5f * (row[MIN (x + 1, w - 1)] - row[MAX (x - 1, 0)]);
@@ -142,11 +164,11 @@ direction_job (guint index, guint n, gpointer data)
 static void
 orientation (Folds *f)
 {
-  crease_gaussian_blur (f->band, f->t[0], f->w, f->h, f->sigma_g);
+  blur (f, f->band, f->t[0], f->sigma_g, &f->gradient);
   per_pixel (f, gradient_job);
-  crease_gaussian_blur (f->t[1], f->t[0], f->w, f->h, f->rho);
-  crease_gaussian_blur (f->t[2], f->t[1], f->w, f->h, f->rho);
-  crease_gaussian_blur (f->t[3], f->t[2], f->w, f->h, f->rho);
+  blur (f, f->t[1], f->t[0], f->rho, &f->tensor);
+  blur (f, f->t[2], f->t[1], f->rho, &f->tensor);
+  blur (f, f->t[3], f->t[2], f->rho, &f->tensor);
   per_pixel (f, direction_job);
 }
 
@@ -468,14 +490,15 @@ static void
 energy_job (guint index, guint n, gpointer data)
 {
   const Folds *f = data;
-  gsize i0, i1;
+  int y0, y1, x0, x1;
 
-  span_of (f, index, n, &i0, &i1);
-  for (gsize i = i0; i < i1; i++)
-    {
-      f->t[0][i] = f->band[i] * f->band[i];
-      f->t[2][i] = f->t[3][i] * f->t[3][i];
-    }
+  part_of (f, &f->energies, index, n, &y0, &y1, &x0, &x1);
+  for (int y = y0; y < y1; y++)
+    for (gsize i = (gsize) y * f->w + x0; i < (gsize) y * f->w + x1; i++)
+      {
+        f->t[0][i] = f->band[i] * f->band[i];
+        f->t[2][i] = f->t[3][i] * f->t[3][i];
+      }
 }
 
 /* D_folds = L + w · S into the box plane, w through a smoothstep from lo to hi of
@@ -486,17 +509,18 @@ combine_job (guint index, guint n, gpointer data)
   const Folds *f = data;
   const float *eb = f->t[1], *es = f->t[0], *s = f->t[3];
   double lo = f->params->keep_lo, span = MAX (f->params->keep_hi - f->params->keep_lo, 1e-6);
-  gsize i0, i1;
+  int y0, y1, x0, x1;
 
-  span_of (f, index, n, &i0, &i1);
-  for (gsize i = i0; i < i1; i++)
-    {
-      /* A floor of 0.25 grey level²: flat skin keeps nothing. */
-      double t = CLAMP ((es[i] / (eb[i] + 0.25) - lo) / span, 0.0, 1.0);
-      float gate = (float) (t * t * (3.0 - 2.0 * t));
+  part_of (f, &f->gate, index, n, &y0, &y1, &x0, &x1);
+  for (int y = y0; y < y1; y++)
+    for (gsize i = (gsize) y * f->w + x0; i < (gsize) y * f->w + x1; i++)
+      {
+        /* A floor of 0.25 grey level²: flat skin keeps nothing. */
+        double t = CLAMP ((es[i] / (eb[i] + 0.25) - lo) / span, 0.0, 1.0);
+        float gate = (float) (t * t * (3.0 - 2.0 * t));
 
-      f->box[i] = f->smooth[i] + gate * s[i];
-    }
+        f->box[i] = f->smooth[i] + gate * s[i];
+      }
 }
 
 /* The gate: the share of the band's local energy that the smoothing along the stripes
@@ -506,8 +530,8 @@ static void
 keep_gate (Folds *f)
 {
   per_pixel (f, energy_job);
-  crease_gaussian_blur (f->t[0], f->t[1], f->w, f->h, f->rho);
-  crease_gaussian_blur (f->t[2], f->t[0], f->w, f->h, f->rho);
+  blur (f, f->t[0], f->t[1], f->rho, &f->gate);
+  blur (f, f->t[2], f->t[0], f->rho, &f->gate);
   per_pixel (f, combine_job);
 }
 
@@ -611,6 +635,57 @@ needed_pixels (const CreaseLabels *read, const CreaseRect *area, int r, guint8 *
     widen_line (need + x, h, w, r);
 }
 
+static CreaseBox
+grown (const Folds *f, const CreaseBox *b, int m)
+{
+  return (CreaseBox) { MAX (0, b->x0 - m), MAX (0, b->y0 - m), MIN (f->w - 1, b->x1 + m),
+                       MIN (f->h - 1, b->y1 + m) };
+}
+
+static CreaseBox
+joined (const CreaseBox *a, const CreaseBox *b)
+{
+  return (CreaseBox) { MIN (a->x0, b->x0), MIN (a->y0, b->y0), MAX (a->x1, b->x1),
+                       MAX (a->y1, b->y1) };
+}
+
+/* Where each blur's output is read when only BM and its neighbours are (box B of BM):
+ * the gate's energies on B + 1; the tensor, which the direction reads on the needed
+ * pixels, on their box; the gradients' blur one pixel and the tensor's reach beyond; L,
+ * which the band is made of, wherever that is read (the gradients' blur and the
+ * smoothing along, from the needed pixels, and the energies). The kernels reach
+ * ceil (4 σ) (at most), the smoothing along ceil (3 σ_a) and one more for its bilinear
+ * samples. Each blur's pixels outside its box are left as they were and read by no
+ * pixel inside the boxes after it. */
+static void
+blur_parts (Folds *f, const CreaseLabels *read, const CreaseRect *area)
+{
+  CreaseBox bm = { f->w, f->h, -1, -1 }, along_on;
+  int rho = (int) ceil (4.0 * f->rho), need = 2 + (int) ceil (4.0 * MIN (f->rho, 1000.0));
+
+  for (int y = 0; y < f->h; y++)
+    {
+      const guint8 *row = read->data + (gsize) (area->y + y) * read->width + area->x;
+
+      for (int x = 0; x < f->w; x++)
+        if (row[x] != 0)
+          bm = (CreaseBox) { MIN (bm.x0, x), MIN (bm.y0, y), MAX (bm.x1, x), MAX (bm.y1, y) };
+    }
+  f->parts = !crease_box_empty (&bm) && f->rho < 1000.0 && f->sigma_g < 1000.0
+             && f->sigma_a < 1000.0;
+  if (!f->parts)
+    return;
+  f->gate = grown (f, &bm, 1);
+  f->energies = grown (f, &f->gate, rho);
+  f->tensor = grown (f, &bm, need);
+  f->products = grown (f, &f->tensor, rho);
+  f->gradient = grown (f, &f->products, 1);
+  along_on = grown (f, &f->tensor, (int) ceil (3.0 * f->sigma_a) + 1);
+  f->smooth_on = grown (f, &f->gradient, (int) ceil (4.0 * f->sigma_g));
+  f->smooth_on = joined (&f->smooth_on, &along_on);
+  f->smooth_on = joined (&f->smooth_on, &f->energies);
+}
+
 void
 crease_folds_filter_box (const float *d, int width, int height, const CreaseRect *area,
                          double iod, const CreaseFoldsParams *params, float *out)
@@ -645,7 +720,9 @@ crease_folds_filter_box_kept (const float *d, int width, int height,
                 params->along_iod * iod, params };
   n = (gsize) f.w * f.h;
   /* One block for the nine planes, on huge pages. Every step writes its planes before it
-   * reads them, so what a kept block holds from before never shows. */
+   * reads them (for BM alone, on the boxes of blur_parts(): outside them a plane may hold
+   * what a filtering before left, which no pixel read depends on), so what a kept block
+   * holds from before never shows. */
   if (scratch->len < G_N_ELEMENTS (all) * n)
     {
       crease_folds_scratch_clear (scratch);
@@ -670,10 +747,11 @@ crease_folds_filter_box_kept (const float *d, int width, int height,
         }
       needed_pixels (read, area, 2 + (int) ceil (4.0 * MIN (f.rho, 1000.0)), scratch->need);
       f.need = scratch->need;
+      blur_parts (&f, read, area);
     }
   for (int y = 0; y < f.h; y++)
     memcpy (f.box + (gsize) y * f.w, d + (gsize) (y0 + y) * width + x0, f.w * sizeof (float));
-  crease_gaussian_blur (f.box, f.smooth, f.w, f.h, f.sigma_l);
+  blur (&f, f.box, f.smooth, f.sigma_l, &f.smooth_on);
   per_pixel (&f, band_job);
   orientation (&f);
   along (f.band, f.ax, f.ay, f.need, f.w, f.h, f.sigma_a, f.t[3]);
