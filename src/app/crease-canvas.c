@@ -97,9 +97,9 @@ static void
 draw_picture (CreaseCanvas *self, cairo_t *cr, GdkTexture *texture, cairo_surface_t *surface,
               double alpha)
 {
-  int level = 1, x = 0, y = 0, reduction = 1;
+  int level = 1, x = 0, y = 0, reduction = 1, px = 0, py = 0;
   GdkTexture *base = texture ? crease_texture_get_base (texture, &x, &y) : NULL;
-  double s;
+  double s, x0, y0, x1, y1;
 
   /* A result of the te grid alone lies over the frame it was made on. */
   if (base != NULL)
@@ -111,7 +111,7 @@ draw_picture (CreaseCanvas *self, cairo_t *cr, GdkTexture *texture, cairo_surfac
     }
   if (texture != NULL)
     {
-      surface = crease_texture_get_surface (texture, self->vt.scale, &level);
+      level = crease_texture_get_level_scale (texture, self->vt.scale);
       reduction = crease_texture_get_reduction (texture);
     }
   s = self->vt.scale * level;
@@ -120,7 +120,11 @@ draw_picture (CreaseCanvas *self, cairo_t *cr, GdkTexture *texture, cairo_surfac
   cairo_scale (cr, self->vt.scale, self->vt.scale);
   cairo_translate (cr, x * reduction - 0.5, y * reduction - 0.5);
   cairo_scale (cr, level, level);
-  cairo_set_source_surface (cr, surface, 0, 0);
+  /* Only what the clip shows: a photo's level 0 is made in parts. */
+  cairo_clip_extents (cr, &x0, &y0, &x1, &y1);
+  if (texture != NULL)
+    surface = crease_texture_get_part (texture, self->vt.scale, x0, y0, x1, y1, &px, &py);
+  cairo_set_source_surface (cr, surface, px, py);
   /* Zoomed far in, show the pixels as they are (landmarks are placed on them). */
   cairo_pattern_set_filter (cairo_get_source (cr), s >= 4 ? CAIRO_FILTER_NEAREST : CAIRO_FILTER_BILINEAR);
   if (alpha < 1)

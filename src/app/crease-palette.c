@@ -3,6 +3,7 @@
 #include "config.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "crease-palette.h"
 #include "crease-tiles.h"
@@ -51,12 +52,23 @@ crease_part_color (CreasePart part, GdkRGBA *color)
 
 #define MAX_LEVELS CREASE_PYRAMID_MAX_LEVELS
 
-/* The surfaces of one texture: level k is 2^k times smaller. */
+/* Parts of a photo's level 0 kept, one per view that shows it zoomed in (the target's
+ * and the result's), and their edges in steps of PART_STEP, so that a pan seldom makes
+ * one again. */
+#define N_PARTS 2
+#define PART_STEP 128
+
+/* The surfaces of one texture: level k is 2^k times smaller. A compact photo's level 0
+ * is no surface: the texture is the photo's own 8-bit pixels, made ARGB only in parts
+ * that a view shows (at 12 MP a whole level 0 was 48 MB a photo). */
 typedef struct {
   int n_levels;
   int base;                 /* image pixels per level-0 pixel: 1, or a preview's factor */
   cairo_surface_t *level[MAX_LEVELS];
   GdkTexture *texture[MAX_LEVELS];   /* made on demand for GPU renderers; [0] unused */
+  CreaseImage *photo;                /* level[0] made from it in parts; main thread */
+  cairo_surface_t *part[N_PARTS];    /* the newest first */
+  CreaseRect part_box[N_PARTS];
 } Pyramid;
 
 static void
@@ -69,6 +81,9 @@ pyramid_free (gpointer data)
       cairo_surface_destroy (p->level[k]);
       g_clear_object (&p->texture[k]);
     }
+  for (int i = 0; i < N_PARTS; i++)
+    cairo_surface_destroy (p->part[i]);
+  g_clear_pointer (&p->photo, crease_image_unref);
   g_free (p);
 }
 
@@ -221,6 +236,74 @@ crease_texture_from_image (const CreaseImage *image)
   return texture_for_surface (surface_from_image (image));
 }
 
+/* Level 1 of a compact photo, as half_size() makes it of the photo's ARGB rows. */
+static cairo_surface_t *
+half_photo (const CreaseImage *image)
+{
+  int w = image->width, h = image->height, hw = (w + 1) / 2, hh = (h + 1) / 2;
+  cairo_surface_t *dst = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, hw, hh);
+  int ds = cairo_image_surface_get_stride (dst);
+  guint8 *dd = cairo_image_surface_get_data (dst);
+  g_autofree guint32 *rows = g_new (guint32, 2 * (gsize) w);
+  const guint8 *r0 = (const guint8 *) rows, *r1 = (const guint8 *) (rows + w);
+
+  for (int y = 0; y < hh; y++)
+    {
+      guint8 *out = dd + (gsize) y * ds;
+
+      crease_image_row_argb (image, 0, MIN (2 * y, h - 1), w, rows);
+      crease_image_row_argb (image, 0, MIN (2 * y + 1, h - 1), w, rows + w);
+      for (int x = 0; x < hw; x++, out += 4)
+        {
+          int a = 4 * MIN (2 * x, w - 1), b = 4 * MIN (2 * x + 1, w - 1);
+
+          for (int c = 0; c < 4; c++)
+            out[c] = (r0[a + c] + r0[b + c] + r1[a + c] + r1[b + c] + 2) / 4;
+        }
+    }
+  cairo_surface_mark_dirty (dst);
+  return dst;
+}
+
+static void release_image (gpointer data);
+
+/* A compact photo's texture: its own pixels (no copy), and the pyramid above level 0. */
+static GdkTexture *
+texture_of_compact (CreaseImage *image)
+{
+  int w = image->width, h = image->height;
+  g_autoptr (GBytes) bytes = g_bytes_new_with_free_func (image->bytes,
+                                                         image->stride * (h - 1) + 3 * (gsize) w,
+                                                         release_image, crease_image_ref (image));
+  GdkTexture *texture = gdk_memory_texture_new (w, h, GDK_MEMORY_R8G8B8, bytes, image->stride);
+  Pyramid *p = g_new0 (Pyramid, 1);
+
+  p->base = 1;
+  p->photo = crease_image_ref (image);
+  p->n_levels = crease_pyramid_levels (w, h);
+  if (p->n_levels > 1)
+    p->level[1] = half_photo (image);
+  for (int k = 2; k < p->n_levels; k++)
+    p->level[k] = half_size (p->level[k - 1]);
+  g_object_set_data_full (G_OBJECT (texture), "crease-pyramid", p, pyramid_free);
+  return texture;
+}
+
+static cairo_surface_t *
+surface_of_part (const CreaseImage *image, const CreaseRect *box)
+{
+  cairo_surface_t *surface = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, box->width,
+                                                         box->height);
+  int stride = cairo_image_surface_get_stride (surface);
+  guint8 *data = cairo_image_surface_get_data (surface);
+
+  for (int y = 0; y < box->height; y++)
+    crease_image_row_argb (image, box->x, box->y + y, box->width,
+                           (guint32 *) (data + (gsize) y * stride));
+  cairo_surface_mark_dirty (surface);
+  return surface;
+}
+
 /* The photos' textures, one per photo whoever asks (its view, the worker's result base):
  * a photo's pixels are the same for all, and at 12 MP each copy is 64 MB with its
  * pyramid. Weak: a texture lives as long as someone shows it. */
@@ -265,7 +348,8 @@ crease_texture_from_photo (CreaseImage *image)
   if (texture == NULL)
     {
       g_hash_table_foreach_remove (photo_textures, weak_dead, NULL);
-      texture = crease_texture_from_image (image);
+      texture = crease_image_is_compact (image) ? texture_of_compact (image)
+                                                : crease_texture_from_image (image);
       /* Held so that no other image takes its address while the entry stands. */
       g_object_set_data_full (G_OBJECT (texture), "crease-photo", crease_image_ref (image),
                               release_image);
@@ -475,6 +559,81 @@ crease_texture_get_surface (GdkTexture *texture, double scale, int *level_scale)
   int k = pick_level (p, scale);
 
   *level_scale = p->base << k;
+  if (p->level[k] == NULL)
+    p->level[k] = surface_from_image (p->photo);
+  return p->level[k];
+}
+
+int
+crease_texture_get_level_scale (GdkTexture *texture, double scale)
+{
+  Pyramid *p = get_pyramid (texture);
+
+  return p->base << pick_level (p, scale);
+}
+
+static int
+step_down (double v, int size)
+{
+  return CLAMP ((int) floor (v) / PART_STEP * PART_STEP, 0, size - 1);
+}
+
+static int
+step_up (double v, int from, int size)
+{
+  return CLAMP (((int) ceil (v) + PART_STEP - 1) / PART_STEP * PART_STEP, from + 1, size);
+}
+
+static gboolean
+box_covers (const CreaseRect *a, const CreaseRect *b)
+{
+  return b->x >= a->x && b->y >= a->y && b->x + b->width <= a->x + a->width
+         && b->y + b->height <= a->y + a->height;
+}
+
+/* A part of the photo's level 0 covering [@x0, @x1) × [@y0, @y1) (with a margin for the
+ * filter's neighbours), kept or made. */
+static cairo_surface_t *
+photo_part (Pyramid *p, double x0, double y0, double x1, double y1, int *x, int *y)
+{
+  int w = p->photo->width, h = p->photo->height, i;
+  CreaseRect want;
+  cairo_surface_t *surface;
+
+  want.x = step_down (MAX (x0 - 2, 0), w);
+  want.y = step_down (MAX (y0 - 2, 0), h);
+  want.width = step_up (MIN (x1 + 2, w), want.x, w) - want.x;
+  want.height = step_up (MIN (y1 + 2, h), want.y, h) - want.y;
+  for (i = 0; i < N_PARTS && !(p->part[i] && box_covers (&p->part_box[i], &want)); i++)
+    ;
+  if (i == N_PARTS)
+    {
+      i = N_PARTS - 1;
+      cairo_surface_destroy (p->part[i]);
+      p->part[i] = surface_of_part (p->photo, &want);
+      p->part_box[i] = want;
+    }
+  surface = p->part[i];
+  want = p->part_box[i];
+  memmove (p->part + 1, p->part, i * sizeof p->part[0]);
+  memmove (p->part_box + 1, p->part_box, i * sizeof p->part_box[0]);
+  p->part[0] = surface;
+  p->part_box[0] = want;
+  *x = want.x;
+  *y = want.y;
+  return surface;
+}
+
+cairo_surface_t *
+crease_texture_get_part (GdkTexture *texture, double scale, double x0, double y0, double x1,
+                         double y1, int *x, int *y)
+{
+  Pyramid *p = get_pyramid (texture);
+  int k = pick_level (p, scale);
+
+  if (p->level[k] == NULL)
+    return photo_part (p, x0, y0, x1, y1, x, y);
+  *x = *y = 0;
   return p->level[k];
 }
 

@@ -69,6 +69,14 @@ cairo_surface_t *crease_texture_get_surface (GdkTexture *texture, double scale,
 /* (transfer none) The same level as a texture, for GPU renderers, which scale textures
  * themselves but without mipmaps. */
 GdkTexture *crease_texture_get_level (GdkTexture *texture, double scale, int *level_scale);
+/* The level scale crease_texture_get_surface() would give, without making anything. */
+int crease_texture_get_level_scale (GdkTexture *texture, double scale);
+/* (transfer none) A surface of that level covering at least its pixels [@x0, @x1) ×
+ * [@y0, @y1) and their neighbours, its pixel (0, 0) at level pixel (@x, @y): the whole
+ * level, or of a photo's level 0 a part (made on the main thread, kept until the next
+ * part asked for is elsewhere). */
+cairo_surface_t *crease_texture_get_part (GdkTexture *texture, double scale, double x0,
+                                          double y0, double x1, double y1, int *x, int *y);
 
 /* Writes premultiplied ARGB32 region colours of @labels into @surface (same size) in
  * the rectangle given, and marks it dirty. */

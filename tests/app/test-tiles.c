@@ -51,6 +51,41 @@ assert_surfaces_equal (cairo_surface_t *a, cairo_surface_t *b)
                      w * 4);
 }
 
+/* A compact photo's texture is its own pixels: every level above 0 is the one a texture
+ * made afresh of it has, and a part of level 0 that the view shows is its pixels there. */
+static void
+test_photo_levels (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (11);
+  g_autoptr (CreaseImage) whole = crease_image_new (517, 389, 3);
+  g_autoptr (CreaseImage) photo = NULL;
+  g_autoptr (GdkTexture) texture = NULL, fresh = NULL;
+  cairo_surface_t *part, *flat;
+  int level, x, y;
+
+  for (gsize i = 0; i < crease_image_n_pixels (whole) * 3; i++)
+    whole->data[i] = (float) g_rand_int_range (rand, 0, 256);
+  photo = crease_image_crop_compact (whole, &(CreaseRect) { 0, 0, 517, 389 });
+  texture = crease_texture_from_photo (photo);
+  fresh = crease_texture_from_image (whole);
+  for (int k = 1; k < crease_pyramid_levels (517, 389); k++)
+    assert_surfaces_equal (crease_texture_get_surface (texture, 1.0 / (1 << k), &level),
+                           crease_texture_get_surface (fresh, 1.0 / (1 << k), &level));
+  part = crease_texture_get_part (texture, 1.0, 200.5, 131.2, 301.7, 170.0, &x, &y);
+  flat = crease_texture_get_surface (fresh, 1.0, &level);
+  g_assert_true (x <= 198 && y <= 129);
+  g_assert_true (x + cairo_image_surface_get_width (part) >= 304);
+  g_assert_true (y + cairo_image_surface_get_height (part) >= 172);
+  g_assert_cmpint (cairo_image_surface_get_width (part), <, 517);
+  for (int j = 0; j < cairo_image_surface_get_height (part); j++)
+    g_assert_cmpmem (cairo_image_surface_get_data (part) + (gsize) j * cairo_image_surface_get_stride (part),
+                     4 * cairo_image_surface_get_width (part),
+                     cairo_image_surface_get_data (flat) + (gsize) (y + j) * cairo_image_surface_get_stride (flat) + 4 * x,
+                     4 * cairo_image_surface_get_width (part));
+  /* Asked again inside it: the same part, not made again. */
+  g_assert_true (crease_texture_get_part (texture, 1.0, 210, 140, 290, 160, &x, &y) == part);
+}
+
 /* Every level of the grid is the pyramid of a texture made afresh of @image. */
 static void
 assert_grid_shows (GdkTexture *grid, const CreaseImage *image)
@@ -315,5 +350,6 @@ main (int argc, char **argv)
   g_test_add_func ("/tiles/labels", test_labels_tiles);
   g_test_add_func ("/tiles/changed-box", test_changed_box);
   g_test_add_func ("/tiles/no-seams", test_no_seams);
+  g_test_add_func ("/tiles/photo-levels", test_photo_levels);
   return g_test_run ();
 }
