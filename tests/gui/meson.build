@@ -2,7 +2,7 @@
 # crease-test-editor, the application of `crease` with a state file written from each
 # window's properties and signals (CREASE_TEST_STATE); nothing of it is installed.
 if have_gui
-  test_editor = executable('crease-test-editor', 'crease-test-editor.c',
+  test_editor = executable('crease-test-editor', 'crease-test-editor.c', 'crease-test-editor-widgets.c',
     dependencies: crease_app, include_directories: include_directories('../../src/app'),
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   python3 = find_program('python3')
