@@ -5,7 +5,7 @@ unit_tests += {
   'edge': {'src': files('test-edge.c'), 'timeout': 300},
   'folds': {'src': [files('test-folds.c'), folds_probe], 'timeout': 300},
   'geometry': {'src': files('test-geometry.c'), 'timeout': 300},
-  'live': {'src': files('test-live.c', 'test-live-kept.c'), 'timeout': 300},
+  'live': {'src': files('test-live.c', 'test-live-kept.c', 'test-live-idle.c'), 'timeout': 300},
   'intensity': {'src': files('test-intensity.c'), 'timeout': 300},
   'inputs': {'src': files('test-inputs.c', '../face/facebox-util.c'), 'timeout': 120},
   'lips': {'src': files('test-lips.c'), 'timeout': 120},

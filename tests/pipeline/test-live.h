@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
-/* What test-live.c and test-live-kept.c share: runs against a cold one, and the inputs. */
+/* What test-live.c, test-live-kept.c and test-live-idle.c share: runs against a cold one, and the inputs. */
 #pragma once
 
 #include "crease-pipeline.h"
@@ -24,3 +24,5 @@ CreaseResult *run_flags (CreasePipeline *live, const CreaseInputs *in, CreaseRun
 
 /* Adds test-live-kept.c's tests: what a live pipeline keeps between edits. */
 void live_add_kept_tests (void);
+/* Adds test-live-idle.c's tests: the factorisation made while idle. */
+void live_add_idle_tests (void);
