@@ -74,6 +74,12 @@ measure_ranges (CreasePipeline *p, const float *tn)
   p->range_skin = skin;
 }
 
+void
+crease_pipeline_measure_ranges (CreasePipeline *p)
+{
+  measure_ranges (p, crease_image_plane (p->plane[CREASE_ROLE_TN], 0));
+}
+
 /* The regions the dip is for: automatic, and still outside. */
 static gboolean
 dip_wanted (const CreasePipeline *p, const CreaseParams *params,

@@ -716,7 +716,7 @@ typedef struct {
   CreaseResult *result;
   CreaseDawfSolver *solver;
   GError *error;
-  double ms;
+  double ms, ranges_ms;
 } RegionsJob;
 
 static void
@@ -726,29 +726,37 @@ regions_job (guint index, guint n, gpointer data)
   gint64 start = g_get_monotonic_time ();
 
   if (index == 1)
+    crease_pipeline_run_regions (job->p, job->params, job->result);
+  else if (index == 2)
     {
-      crease_pipeline_run_regions (job->p, job->params, job->result);
-      return;
+      crease_pipeline_measure_ranges (job->p);
+      job->ranges_ms = crease_ms_since (start);
     }
-  job->solver = build_solver (job->p, &job->error);
-  job->ms = crease_ms_since (start);
+  else
+    {
+      job->solver = build_solver (job->p, &job->error);
+      job->ms = crease_ms_since (start);
+    }
 }
 
 /* The regions stage and a new solver both need only the labels (and the planes for λ):
- * on a cold run the solver's build runs beside the stage, on the pool. The solver's
- * stamp is taken after the stage's, as it was when they ran one after the other. */
+ * on a cold run the solver's build runs beside the stage, on the pool, and so does the
+ * measure of the ranges that the bound after the solve reads (the labels and TN only;
+ * its time is the stage's). The solver's stamp is taken after the stage's, as it was
+ * when they ran one after the other. */
 static gboolean
 run_regions (CreasePipeline *p, const CreaseParams *params, CreaseMethods methods,
              CreaseResult *result, GError **error)
 {
-  RegionsJob job = { p, params, result, NULL, NULL, 0 };
+  RegionsJob job = { p, params, result, NULL, NULL, 0, 0 };
 
   if (!(methods & CREASE_METHOD_DAWF) || !solver_stale (p))
     {
       crease_pipeline_run_regions (p, params, result);
       return TRUE;
     }
-  crease_parallel_for (2, regions_job, &job);
+  crease_parallel_for (3, regions_job, &job);
+  crease_result_add_timing (result, "regions", job.ranges_ms);
   p->solver_fresh = install_solver (p, job.solver, job.ms, result);
   if (p->solver_fresh)
     return TRUE;
