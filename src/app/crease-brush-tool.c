@@ -49,20 +49,6 @@ show (CreaseBrushTool *self)
                                      self->opacity);
 }
 
-static void
-paint (CreaseBrushTool *self, const CreaseLabels *labels, int x, int y, int w, int h)
-{
-  int stride = cairo_image_surface_get_stride (self->surface);
-  guint8 *data;
-
-  cairo_surface_flush (self->surface);
-  data = cairo_image_surface_get_data (self->surface);
-  for (int j = y; j < y + h; j++)
-    crease_labels_row_argb (labels, x, j, w,
-                            (guint32 *) (data + (gsize) (j - self->box.y) * stride) + (x - self->box.x));
-  cairo_surface_mark_dirty_rectangle (self->surface, x, y, w, h);
-}
-
 /* A surface over @box (in frame coordinates, its device offset), with what the last one
  * showed. */
 static void
@@ -121,7 +107,8 @@ rebuild (CreaseBrushTool *self)
   if (labels != NULL && crease_labels_bounds (labels, &box))
     {
       cover (self, box.x, box.y, box.width, box.height);
-      paint (self, labels, self->box.x, self->box.y, self->box.width, self->box.height);
+      crease_labels_paint_surface (labels, self->surface, self->box.x, self->box.y,
+                                   self->box.width, self->box.height);
     }
   show (self);
 }
@@ -147,7 +134,7 @@ on_painted (CreaseDocument *doc, int x, int y, int w, int h, CreaseBrushTool *se
   if (w <= 0 || h <= 0)
     return;
   cover (self, x, y, w, h);
-  paint (self, labels, x, y, w, h);
+  crease_labels_paint_surface (labels, self->surface, x, y, w, h);
   if (self->surface != before)
     show (self);
   gtk_widget_queue_draw (GTK_WIDGET (self->canvas));

@@ -450,12 +450,16 @@ crease_labels_paint_surface (const CreaseLabels *labels, cairo_surface_t *surfac
                              int width, int height)
 {
   int stride = cairo_image_surface_get_stride (surface);
+  double dx, dy;
   guint8 *data;
 
+  /* A surface over part of the map (the brush's) is placed by its device offset. */
+  cairo_surface_get_device_offset (surface, &dx, &dy);
   cairo_surface_flush (surface);
   data = cairo_image_surface_get_data (surface);
   for (int j = y; j < y + height; j++)
-    crease_labels_row_argb (labels, x, j, width, (guint32 *) (data + (gsize) j * stride) + x);
+    crease_labels_row_argb (labels, x, j, width,
+                            (guint32 *) (data + (gsize) (j + (int) dy) * stride) + x + (int) dx);
   cairo_surface_mark_dirty_rectangle (surface, x, y, width, height);
 }
 

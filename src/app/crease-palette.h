@@ -78,8 +78,9 @@ int crease_texture_get_level_scale (GdkTexture *texture, double scale);
 cairo_surface_t *crease_texture_get_part (GdkTexture *texture, double scale, double x0,
                                           double y0, double x1, double y1, int *x, int *y);
 
-/* Writes premultiplied ARGB32 region colours of @labels into @surface (same size) in
- * the rectangle given, and marks it dirty. */
+/* Writes premultiplied ARGB32 region colours of @labels into @surface in the rectangle
+ * given (map coordinates; a surface over part of the map is placed by its device offset),
+ * and marks it dirty. */
 void crease_labels_paint_surface (const CreaseLabels *labels, cairo_surface_t *surface, int x,
                                   int y, int width, int height);
 
