@@ -327,9 +327,6 @@ void
 crease_gaussian_blur (const float *in, float *out, int width, int height, double sigma)
 {
   CreaseBox all = { 0, 0, width - 1, height - 1 };
-  WholeBlur job = { in, out, width, height, NULL, &all, 0, height - 1 };
-  /* More bands than threads, so that a thread slowed by other work takes fewer. Each
-   * value is computed as blur_box() computes it, so the bands change no result. */
   guint chunks = MIN ((guint) height, 4 * crease_parallel_chunks ((gsize) width * height));
   Blur b;
 
@@ -342,15 +339,13 @@ crease_gaussian_blur (const float *in, float *out, int width, int height, double
       memcpy (out, in, (gsize) width * height * sizeof (float));
       return;
     }
-  blur_init (&b, sigma, &all, height);
-  job.b = &b;
-  if (chunks <= 4)
-    blur_box (in, width, height, &b, &all, out);
-  else
+  if (chunks > 4)
     {
-      crease_parallel_for (chunks, whole_rows, &job);
-      crease_parallel_for (chunks, whole_columns, &job);
+      crease_gaussian_blur_part (in, out, width, height, sigma, &all);
+      return;
     }
+  blur_init (&b, sigma, &all, height);
+  blur_box (in, width, height, &b, &all, out);
   blur_clear (&b);
 }
 
@@ -371,6 +366,8 @@ crease_gaussian_blur_part (const float *in, float *out, int width, int height, d
   job.b = &b;
   job.ty0 = MAX (0, part->y0 - b.radius);
   job.ty1 = MIN (height - 1, part->y1 + b.radius);
+  /* More bands than threads, so that a thread slowed by other work takes fewer. Each
+   * value is computed as blur_box() computes it, so the bands change no result. */
   chunks = MIN ((guint) (part->y1 - part->y0 + 1),
                 4 * crease_parallel_chunks ((gsize) (part->x1 - part->x0 + 1)
                                             * (job.ty1 - job.ty0 + 1)));
