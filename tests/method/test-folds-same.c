@@ -353,6 +353,59 @@ test_filter_read_sse2 (void)
   filter_read ("4");
 }
 
+/* NaN input (D_src is NaN outside the area in a drag's preview) gives a NaN direction
+ * near it: the smoothing along takes that as no smoothing, reads only inside the plane,
+ * and the NaN reaches no pixel beyond the filter's reach (24 pixels at this IOD), where
+ * the output is that of the same plane with the NaN pixel finite. */
+static void
+nan_direction (const char *lanes)
+{
+  const int w = 160, h = 120, reach = 30;
+  const CreaseRect box = { 0, 0, w, h };
+  g_autofree float *d = textured_plane (w, h, 9);
+  g_autofree float *finite = g_new (float, (gsize) w * h), *got = g_new (float, (gsize) w * h);
+  g_autofree float *kept = g_new (float, (gsize) w * h);
+  g_autoptr (CreaseLabels) read = crease_labels_new (w, h);
+  CreaseFoldsScratch scratch = { NULL, 0, NULL, 0 };
+  CreaseFoldsParams params;
+  int nan_out = 0;
+
+  g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
+  crease_folds_params_init (&params);
+  crease_folds_filter_box (d, w, h, &box, 60.0, &params, finite);
+  d[60 * w + 80] = NAN;
+  crease_folds_filter_box (d, w, h, &box, 60.0, &params, got);
+  for (int y = 55; y <= 65; y++)
+    for (int x = 75; x <= 85; x++)
+      read->data[(gsize) y * w + x] = 1;
+  read->data[10 * w + 10] = 2;
+  crease_folds_filter_box_kept (d, w, h, &box, 60.0, &params, read, &scratch, kept);
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      {
+        gsize i = (gsize) y * w + x;
+
+        nan_out += isnan (got[i]);
+        if (MAX (ABS (x - 80), ABS (y - 60)) > reach)
+          g_assert_true (memcmp (&got[i], &finite[i], sizeof (float)) == 0);
+      }
+  g_assert_cmpint (nan_out, >, 0);
+  g_assert_true (memcmp (&kept[10 * w + 10], &finite[10 * w + 10], sizeof (float)) == 0);
+  crease_folds_scratch_clear (&scratch);
+}
+
+static void
+test_nan_direction (void)
+{
+  nan_direction ("any");
+}
+
+static void
+test_nan_direction_sse2 (void)
+{
+  nan_direction ("4");
+}
+
 int
 main (int argc, char **argv)
 {
@@ -363,5 +416,7 @@ main (int argc, char **argv)
   g_test_add_func ("/folds-same/filter-sse2", test_filter_same_sse2);
   g_test_add_func ("/folds-same/filter-read", test_filter_read);
   g_test_add_func ("/folds-same/filter-read-sse2", test_filter_read_sse2);
+  g_test_add_func ("/folds-same/nan-direction", test_nan_direction);
+  g_test_add_func ("/folds-same/nan-direction-sse2", test_nan_direction_sse2);
   return g_test_run ();
 }

@@ -153,7 +153,13 @@ direction_job (guint index, guint n, gpointer data)
           continue;
         }
       theta = 0.5 * atan2 (2.0 * jxy[i], jxx[i] - jyy[i]);
-
+      /* NaN input near (a preview's D_src outside its area) leaves no direction: no
+       * smoothing, for a NaN step would sample far outside the plane. */
+      if (isnan (theta))
+        {
+          f->ax[i] = f->ay[i] = 0.0f;
+          continue;
+        }
       f->ax[i] = (float) -sin (theta);
       f->ay[i] = (float) cos (theta);
     }
