@@ -58,6 +58,11 @@ if have_gui
     include_directories: [test_inc, include_directories('../src/app')],
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   test('tiles', tiles_test, env: test_env, suite: 'unit', protocol: 'tap', args: ['--tap'])
+  # Not a test: a landmark drag's previews through the editor's worker (tests/tools/worker-probe.c).
+  executable('worker-probe', 'tools/worker-probe.c', test_util,
+    dependencies: crease_app,
+    include_directories: [test_inc, include_directories('../src/app')],
+    c_args: ['-DG_LOG_DOMAIN="Crease"'])
 endif
 
 # Automatic landmarks: only with dlib; reads tests/data/faces and the dlib model.

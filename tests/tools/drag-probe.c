@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 
 #include "crease-pipeline.h"
@@ -24,6 +25,16 @@ cpu_ms (void)
 
   clock_gettime (CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+/* Minor page faults so far: fresh pages mapped (and zeroed) by the kernel. */
+static double
+faults (void)
+{
+  struct rusage u;
+
+  getrusage (RUSAGE_SELF, &u);
+  return (double) u.ru_minflt;
 }
 
 static int
@@ -76,7 +87,7 @@ main (int argc, char **argv)
   g_autoptr (CreasePipeline) p = crease_pipeline_new ();
   CreaseInputs in;
   CreasePoint origin;
-  static double wall[MAX_MOVES], cpu[MAX_MOVES], stage[MAX_STAGES][MAX_MOVES];
+  static double wall[MAX_MOVES], cpu[MAX_MOVES], flt[MAX_MOVES], stage[MAX_STAGES][MAX_MOVES];
   int n_moves = g_getenv ("CREASE_PROBE_MOVES") ? CLAMP (atoi (g_getenv ("CREASE_PROBE_MOVES")), 1, MAX_MOVES) : 40;
   const char *names[MAX_STAGES];
   int n_stages = 0, counts[MAX_STAGES] = { 0 }, grid_w = 0, grid_h = 0;
@@ -87,7 +98,7 @@ main (int argc, char **argv)
       probe_warp ();
       return 0;
     }
-  test_load_pair ("136", "002", FALSE, &in);
+  test_load_pair ("136", "002", g_getenv ("CREASE_PROBE_COMPACT") != NULL, &in);
   in.params.detail = CREASE_DETAIL_FOLDS;
   crease_result_free (crease_pipeline_run (p, &in, CREASE_METHOD_DAWF | CREASE_METHOD_WARP,
                                            CREASE_RUN_EXACT, NULL, &error));
@@ -95,7 +106,7 @@ main (int argc, char **argv)
   origin = in.landmarks[CREASE_ROLE_SE]->points[48];
   for (int k = 0; k < n_moves; k++)
     {
-      double angle = k * 2 * G_PI / 12, c0 = cpu_ms ();
+      double angle = k * 2 * G_PI / 12, c0 = cpu_ms (), f0 = faults ();
       gint64 t0 = g_get_monotonic_time ();
       CreaseResult *r;
 
@@ -108,6 +119,7 @@ main (int argc, char **argv)
       grid_w = r->width;
       grid_h = r->height;
       cpu[k] = cpu_ms () - c0;
+      flt[k] = faults () - f0;
       for (guint i = 0; i < r->timings->len; i++)
         {
           const CreaseTiming *t = &g_array_index (r->timings, CreaseTiming, i);
@@ -123,7 +135,8 @@ main (int argc, char **argv)
       crease_result_free (r);
     }
   printf ("drag-probe: %d moves on a %d x %d grid, wall median %.1f ms, process CPU median "
-          "%.1f ms\n", n_moves, grid_w, grid_h, median (wall, n_moves), median (cpu, n_moves));
+          "%.1f ms, page faults median %.0f\n", n_moves, grid_w, grid_h, median (wall, n_moves),
+          median (cpu, n_moves), median (flt, n_moves));
   for (int s = 0; s < n_stages; s++)
     printf ("  %s %.2f ms (%d runs)\n", names[s], median (stage[s], counts[s]), counts[s]);
   crease_inputs_clear (&in);
