@@ -429,44 +429,60 @@ test_drag_sources_area (void)
     }
 }
 
-/* A drag's warp RGB is written into the last image but one once no result holds it: a
- * held warp stays as it was, and each one is a cold run's to the bit. */
+/* A drag's warp RGB and D_src are written into the last image but one once no result
+ * holds it: a held one stays as it was, each warp is a cold run's to the bit, and each
+ * D_src on BM the one of a pipeline that warps the sources whole (ERI asked too). */
 static void
 test_warp_rgb_reused (void)
 {
   g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreasePipeline) whole = crease_pipeline_new ();
   CreaseMethods shown = CREASE_METHOD_DAWF | CREASE_METHOD_WARP;
   g_autoptr (CreaseResult) held = NULL;
   g_autoptr (CreaseImage) held_copy = NULL;
-  const CreaseImage *storage;
+  g_autoptr (CreaseImage) held_d_src = NULL;
+  const CreaseImage *storage, *d_storage;
   CreaseInputs in;
   CreasePoint *corner;
 
   test_load_pair ("136", "002", FALSE, &in);
   held = live_run (live, &in, shown, CREASE_RUN_EXACT);
+  crease_result_free (live_run (whole, &in, shown | CREASE_METHOD_ERI, CREASE_RUN_EXACT));
   held_copy = crease_image_copy (held->warp);
+  held_d_src = crease_image_copy (held->d_src);
   storage = held->warp;
+  d_storage = held->d_src;
   corner = &in.landmarks[CREASE_ROLE_SE]->points[48];
   for (int k = 0; k < 4; k++)
     {
       g_autoptr (CreasePipeline) fresh = crease_pipeline_new ();
       g_autoptr (CreaseResult) moved = NULL;
+      g_autoptr (CreaseResult) full = NULL;
       g_autoptr (CreaseResult) cold = NULL;
 
       corner->x += k % 2 ? -2.0 : 3.0;
       corner->y += 1.0;
       moved = live_run (live, &in, shown, CREASE_RUN_PREVIEW);
+      full = live_run (whole, &in, shown | CREASE_METHOD_ERI, CREASE_RUN_PREVIEW);
       cold = live_run (fresh, &in, shown, CREASE_RUN_EXACT);
       assert_same (moved->warp, cold->warp);
+      g_assert_cmpint (live->sources_area.width, >, 0);
+      assert_same_on_bm (moved->d_src, full->d_src, moved->labels);
       g_assert_cmpint (memcmp (moved->warp->data, held_copy->data,
                                crease_image_n_pixels (held_copy) * 3 * sizeof (float)), !=, 0);
       if (k < 2)
-        assert_same (held->warp, held_copy);
+        {
+          assert_same (held->warp, held_copy);
+          assert_same (held->d_src, held_d_src);
+        }
       if (k == 1)
         g_clear_pointer (&held, crease_result_free);
-      /* the image the first result held, the run after it let it go */
+      /* the images the first result held, the run after it let them go */
       if (k == 2)
-        g_assert_true (moved->warp == storage);
+        {
+          g_assert_true (moved->warp == storage);
+          g_assert_true (moved->d_src == d_storage);
+        }
     }
   crease_inputs_clear (&in);
 }

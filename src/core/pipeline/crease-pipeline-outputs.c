@@ -36,26 +36,35 @@ unheld (const CreaseImage *image, const CreaseImage *like)
          && g_atomic_ref_count_compare ((gatomicrefcount *) &image->ref_count, 1);
 }
 
-/* The warp's RGB, in whichever of the last two images no result holds: a drag changes the
- * warp on every move, and a new 3-plane image each time cost its zeroing and page faults
- * (13 MB at 1040 x 1040). */
+/* An image the size of @like of @channels to write whole, in whichever of the last two
+ * (@last, @spare) no result holds; @last becomes the spare. A drag changes the warp and
+ * D_src on every move, and a new image each time cost its zeroing and page faults (13 MB
+ * and 4 MB at 1040 x 1040) while the editor holds the result shown. */
+static CreaseImage *
+reused (CreaseImage **last, CreaseImage **spare, const CreaseImage *like, int channels)
+{
+  CreaseImage *out;
+
+  if (unheld (*spare, like) && (*spare)->channels == channels)
+    out = g_steal_pointer (spare);
+  else if (unheld (*last, like) && (*last)->channels == channels)
+    out = g_steal_pointer (last);
+  else
+    out = crease_image_new_unset (like->width, like->height, channels);
+  if (*last != NULL)
+    {
+      g_clear_pointer (spare, crease_image_unref);
+      *spare = g_steal_pointer (last);
+    }
+  return out;
+}
+
 static void
 run_warp_rgb (CreasePipeline *p)
 {
   const CreaseImage *tn = p->plane[CREASE_ROLE_TN];
-  CreaseImage *rgb;
+  CreaseImage *rgb = reused (&p->warp_rgb, &p->warp_rgb_spare, tn, 3);
 
-  if (unheld (p->warp_rgb_spare, tn))
-    rgb = g_steal_pointer (&p->warp_rgb_spare);
-  else if (unheld (p->warp_rgb, tn))
-    rgb = g_steal_pointer (&p->warp_rgb);
-  else
-    rgb = crease_image_new_unset (tn->width, tn->height, 3);   /* every pixel written */
-  if (p->warp_rgb != NULL)
-    {
-      g_clear_pointer (&p->warp_rgb_spare, crease_image_unref);
-      p->warp_rgb_spare = g_steal_pointer (&p->warp_rgb);
-    }
   crease_image_yuv_own_to_rgb_into (tn, rgb);
   p->warp_rgb = rgb;
 }
@@ -102,14 +111,15 @@ run_shared_outputs (CreasePipeline *p)
     {
       const float *se = crease_image_plane (p->plane[CREASE_ROLE_SE], 0);
       const float *sn = crease_image_plane (p->plane[CREASE_ROLE_SN], 0);
-      float *d = crease_image_plane (crease_pipeline_writable_unset (&p->d_src, tn->width,
-                                                                     tn->height, 1), 0);
+      CreaseImage *out = reused (&p->d_src, &p->d_src_spare, tn, 1);
+      float *d = crease_image_plane (out, 0);
 
       if (p->sources_area.width > 0)
         d_src_on (d, se, sn, tn->width, tn->height, &p->sources_area);
       else
         for (gsize i = 0; i < n; i++)
           d[i] = se[i] - sn[i];
+      p->d_src = out;
       crease_stage_produced (p, &p->d_src_stage);
     }
 }

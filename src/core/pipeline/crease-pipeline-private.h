@@ -198,7 +198,8 @@ struct _CreasePipeline {
 
   /* Outputs, rewritten in place once no result holds them (see crease_pipeline_writable()). */
   CreaseImage *warp_rgb, *d_src;
-  CreaseImage *warp_rgb_spare;   /* the last warp_rgb but one, rewritten once no result holds it */
+  /* the last warp_rgb and d_src but one, rewritten once no result holds them */
+  CreaseImage *warp_rgb_spare, *d_src_spare;
   Stage warp_rgb_stage, d_src_stage;
   /* Per method ([0] DaWF, [1] ERI, [2] VTC, [3] MD) two buffers, one of which a result
    * may hold while the other is written; out_rgb and out_d_syn are the last written. */

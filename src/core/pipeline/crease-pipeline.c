@@ -80,6 +80,7 @@ crease_pipeline_free (CreasePipeline *p)
   g_clear_pointer (&p->warp_rgb, crease_image_unref);
   g_clear_pointer (&p->warp_rgb_spare, crease_image_unref);
   g_clear_pointer (&p->d_src, crease_image_unref);
+  g_clear_pointer (&p->d_src_spare, crease_image_unref);
   for (int m = 0; m < 4; m++)
     {
       crease_pipeline_out_buffers_free (p->out_buf[m]);
