@@ -344,7 +344,7 @@ static void
 test_hostile_progressive_cut (void)
 {
   Fixture f;
-  g_autofree char *out = NULL, *report = NULL, *text = NULL, *json = NULL;
+  g_autofree char *out = NULL, *report = NULL, *text = NULL;
   g_autofree char *se = NULL, *tn = NULL;
   g_autoptr (JsonParser) parser = json_parser_new ();
   g_autoptr (GError) error = NULL;

@@ -253,7 +253,7 @@ test_geometry_option (void)
   g_autofree char *out = g_build_filename (dir, "out.png", NULL);
   g_autofree char *plain = g_build_filename (dir, "plain.png", NULL);
   g_autofree char *report = g_build_filename (dir, "tent.json", NULL);
-  g_autofree char *a = NULL, *b = NULL, *text = NULL;
+  g_autofree char *a = NULL, *b = NULL;
   g_autoptr (JsonParser) parser = json_parser_new ();
   gsize na, nb;
   char *paths[4];

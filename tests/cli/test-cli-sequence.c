@@ -181,7 +181,7 @@ test_smile_webm (void)
   g_autofree char *out = NULL, *err = NULL;
   g_autoptr (JsonParser) parser = json_parser_new ();
   g_autoptr (CreaseImage) target = crease_image_load (tn, NULL);
-  g_autoptr (CreaseImage) first = NULL, middle = NULL, last = NULL;
+  g_autoptr (CreaseImage) first = NULL, middle = NULL;
   JsonObject *seq;
   JsonArray *frames;
   int status;

@@ -68,7 +68,6 @@ noisy_frame (int w, int h, guint32 seed)
 {
   g_autoptr (CreaseImage) image = crease_image_new (w, h, 3);
   g_autoptr (GError) error = NULL;
-  g_autoptr (GBytes) jpeg = NULL;
   g_autofree char *path = tmp_path ("draft-frame.jpg");
   GRand *rand = g_rand_new_with_seed (seed);
   gsize n = crease_image_n_pixels (image);

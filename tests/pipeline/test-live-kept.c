@@ -316,6 +316,7 @@ released (CreasePipeline *live, const CreaseInputs *in, gboolean aligns)
   g_autoptr (CreaseResult) exact = run_flags (live, in, CREASE_RUN_EXACT);
 
   aligns = aligns && in->params.align_source == CREASE_ALIGN_ON;
+  g_assert_false (ran_stage (preview, "align"));
   g_assert_cmpint (ran_stage (exact, "align"), ==, aligns);
   g_assert_cmpint (ran_stage (exact, "folds"), ==, aligns);
   g_assert_true (ran_stage (exact, "solve"));

@@ -503,6 +503,7 @@ released_shown_first (CreasePipeline *live, const CreaseInputs *in, gboolean res
   g_autoptr (CreaseResult) cold = live_run (fresh, in, all, CREASE_RUN_EXACT);
   g_autoptr (CreaseResult) rest = NULL;
 
+  g_assert_false (ran_stage (preview, "align"));
   g_assert_true (ran_stage (shown, "align"));
   g_assert_true (ran_stage (shown, "folds"));
   g_assert_cmpuint (live->folds_read_on, !=, 0);
