@@ -185,6 +185,28 @@ paint_disc (CreaseLabels *l, int cx, int cy, int r, guint8 value)
         l->data[y * l->width + x] = value;
 }
 
+/* Steps 150 to 152 of test_components_near(): a corner cleared, two discs of region 2
+ * joined by a one-pixel neck painted in it, the neck erased: a split whatever the random
+ * dabs did. FALSE on the other steps. */
+static gboolean
+neck_step (CreaseLabels *l, int step, guint8 *value)
+{
+  if (step < 150 || step > 152)
+    return FALSE;
+  *value = step == 151 ? 2 : 0;
+  if (step == 151)
+    {
+      paint_disc (l, 10, 12, 6, 2);
+      paint_disc (l, 34, 12, 6, 2);
+    }
+  for (int y = 0; y < 28; y++)
+    for (int x = 0; x < 48; x++)
+      if (step == 150 || (step == 151 && y == 12 && x > 16 && x < 28)
+          || (step == 152 && x >= 20 && x < 24))
+        l->data[y * l->width + x] = *value;
+  return TRUE;
+}
+
 /* Random dabs and erases that grow, merge, split and remove components, on the border
  * too: the solver built from the last one has the components of a fresh one, pixel for
  * pixel, and solves to the same bits. */
@@ -200,8 +222,11 @@ test_components_near (void)
   fixture_init (&f);
   memset (f.labels->data, 0, N);
   for (int k = 0; k < 8; k++)
-    paint_disc (f.labels, g_rand_int_range (rand, 0, W), g_rand_int_range (rand, 0, H),
-                g_rand_int_range (rand, 3, 12), 1 + k % 3);
+    {
+      int x = g_rand_int_range (rand, 0, W), y = g_rand_int_range (rand, 0, H);
+
+      paint_disc (f.labels, x, y, g_rand_int_range (rand, 3, 12), 1 + k % 3);
+    }
   solver = crease_dawf_solver_new (f.labels, NULL);
   for (int step = 0; step < 300; step++)
     {
@@ -209,9 +234,11 @@ test_components_near (void)
       int before = crease_dawf_solver_components (solver);
       CreaseDawfSolver *next;
       guint8 value = g_rand_boolean (rand) ? 1 + g_rand_int_range (rand, 0, 3) : 0;
+      /* drawn one by one: the order of a call's arguments is the compiler's */
+      int x = g_rand_int_range (rand, -5, W + 5), y = g_rand_int_range (rand, -5, H + 5);
 
-      paint_disc (f.labels, g_rand_int_range (rand, -5, W + 5), g_rand_int_range (rand, -5, H + 5),
-                  g_rand_int_range (rand, 0, 7), value);
+      if (!neck_step (f.labels, step, &value))
+        paint_disc (f.labels, x, y, g_rand_int_range (rand, 0, 7), value);
       f.labels->data[(H / 2) * W + W / 2] = 1;   /* never empty */
       next = crease_dawf_solver_new_from (f.labels, solver, FALSE, NULL);
       g_assert_nonnull (next);
@@ -290,8 +317,12 @@ test_hierarchy_near (void)
         for (int x = 148; x < 176; x++)
           f.labels->data[70 * W + x] = 1;
       else
-        paint_disc (f.labels, g_rand_int_range (rand, 0, 170), g_rand_int_range (rand, 0, H),
-                    g_rand_int_range (rand, 2, 14), g_rand_int_range (rand, 0, 4) ? 1 : 0);
+        {
+          int x = g_rand_int_range (rand, 0, 170), y = g_rand_int_range (rand, 0, H);
+          int r = g_rand_int_range (rand, 2, 14);
+
+          paint_disc (f.labels, x, y, r, g_rand_int_range (rand, 0, 4) ? 1 : 0);
+        }
       next = crease_dawf_solver_new_from (f.labels, solver, TRUE, NULL);
       g_assert_nonnull (next);
       for (int k = 0; k < next->n_components; k++)
