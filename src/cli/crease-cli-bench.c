@@ -503,7 +503,14 @@ samples_to_json (const char *id, Samples *s)
   json_builder_add_string_value (b, id);
   crease_json_set_number (b, "dawf_ms", median (s->dawf));
   if (s->wall->len > 0)
-    crease_json_set_number (b, "wall_ms", median (s->wall));
+    {
+      crease_json_set_number (b, "wall_ms", median (s->wall));
+      json_builder_set_member_name (b, "wall_runs_ms");
+      json_builder_begin_array (b);
+      for (guint i = 0; i < s->wall->len; i++)
+        json_builder_add_double_value (b, g_array_index (s->wall, double, i));
+      json_builder_end_array (b);
+    }
   crease_json_set_number (b, "eri_ms", median (s->eri));
   json_builder_set_member_name (b, "unknowns");
   json_builder_add_int_value (b, s->unknowns);
