@@ -10,6 +10,7 @@
 #include "crease-cli.h"
 #include "crease-error.h"
 #include "crease-locale.h"
+#include "crease-parallel.h"
 #include "crease-report.h"
 
 static void
@@ -159,6 +160,8 @@ main (int argc, char **argv)
 {
   const char *command = argc > 1 ? argv[1] : NULL;
 
+  /* A cold run in a new process: its planes fault in by huge pages (crease-parallel.h). */
+  crease_heap_on_huge_pages ();
   /* The core's messages (errors, warnings, the report's text) are translated. */
   crease_locale_init ();
   /* Ctrl+C or a kill leaves no temporary output beside the user's files. */

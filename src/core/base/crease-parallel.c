@@ -2,9 +2,12 @@
 /* Whole-image work: one parallel-for over a shared thread pool, allocating planes. */
 #include "config.h"
 
+#include <malloc.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <unistd.h>
 
 #include "crease-parallel.h"
 #include "crease-tsan.h"
@@ -218,4 +221,35 @@ float *
 crease_alloc_floats_unset (gsize n_floats)
 {
   return alloc_floats (n_floats, FALSE);
+}
+
+/* A cold run touches some 20 MB of fresh planes from malloc. On this VM each 4 KiB page
+ * fault costs several µs (a cold aligned map spent three quarters of its CPU on 5000 of
+ * them), so the heap is grown once to HEAP_RESERVE (address space only, committed as
+ * touched) and put on huge pages: one fault per 2 MiB. All threads allocate from it (one
+ * arena), planes up to 32 MiB come from it rather than from mmap, and it is not trimmed. */
+#define HEAP_RESERVE (256u << 20)
+#define HEAP_MMAP_THRESHOLD (32u << 20)
+
+void
+crease_heap_on_huge_pages (void)
+{
+#if defined(__GLIBC__) && defined(MADV_HUGEPAGE)
+  void *volatile block;   /* volatile: the compiler drops a malloc that is only freed */
+  uintptr_t lo, hi;
+
+  mallopt (M_ARENA_MAX, 1);
+  mallopt (M_MMAP_THRESHOLD, HEAP_MMAP_THRESHOLD);
+  mallopt (M_TRIM_THRESHOLD, 2 * HEAP_RESERVE);
+  mallopt (M_TOP_PAD, HEAP_RESERVE);
+  lo = (uintptr_t) sbrk (0);
+  block = malloc (HEAP_MMAP_THRESHOLD / 2);
+  hi = (uintptr_t) sbrk (0);
+  free (block);
+  mallopt (M_TOP_PAD, HEAP_MMAP_THRESHOLD);
+  lo = (lo + HUGE_PAGE - 1) & ~(uintptr_t) (HUGE_PAGE - 1);
+  hi &= ~(uintptr_t) (HUGE_PAGE - 1);
+  if (hi > lo)
+    madvise ((void *) lo, hi - lo, MADV_HUGEPAGE);
+#endif
 }

@@ -34,4 +34,8 @@ float *crease_alloc_floats_unset (gsize n_floats);
  * g_free(). */
 guint8 *crease_try_alloc_bytes (gsize n);
 
+/* For a program's main(), before any thread starts: malloc's heap reserved and on huge
+ * pages (glibc; elsewhere nothing), so that a cold run's fresh planes fault in by 2 MiB. */
+void crease_heap_on_huge_pages (void);
+
 G_END_DECLS
