@@ -5,6 +5,10 @@
 #include <math.h>
 #include <string.h>
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "crease-palette.h"
 #include "crease-tiles.h"
 
@@ -87,6 +91,39 @@ pyramid_free (gpointer data)
   g_free (p);
 }
 
+#ifdef __SSE2__
+/* Output pixels [@x, @x1) of a row, two at a time, from source pixels 2x and 2x + 1 of
+ * rows @r0 and @r1 (both inside the source): the same integer sums and rounding as
+ * half_pixel(). Returns where it stopped. */
+static int
+half_pairs (const guint8 *r0, const guint8 *r1, guint8 *out, int x, int x1, int sx)
+{
+  __m128i zero = _mm_setzero_si128 (), two = _mm_set1_epi16 (2);
+
+  for (; x + 2 <= x1; x += 2, out += 8)
+    {
+      __m128i a = _mm_loadu_si128 ((const __m128i *) (const void *) (r0 + 4 * (2 * x - sx)));
+      __m128i b = _mm_loadu_si128 ((const __m128i *) (const void *) (r1 + 4 * (2 * x - sx)));
+      __m128i lo = _mm_add_epi16 (_mm_unpacklo_epi8 (a, zero), _mm_unpacklo_epi8 (b, zero));
+      __m128i hi = _mm_add_epi16 (_mm_unpackhi_epi8 (a, zero), _mm_unpackhi_epi8 (b, zero));
+      __m128i sum;
+
+      lo = _mm_add_epi16 (lo, _mm_srli_si128 (lo, 8));
+      hi = _mm_add_epi16 (hi, _mm_srli_si128 (hi, 8));
+      sum = _mm_srli_epi16 (_mm_add_epi16 (_mm_unpacklo_epi64 (lo, hi), two), 2);
+      _mm_storel_epi64 ((__m128i *) (void *) out, _mm_packus_epi16 (sum, sum));
+    }
+  return x;
+}
+#endif
+
+static inline void
+half_pixel (const guint8 *r0, const guint8 *r1, guint8 *out, int a, int b)
+{
+  for (int c = 0; c < 4; c++)
+    out[c] = (r0[a + c] + r0[b + c] + r1[a + c] + r1[b + c] + 2) / 4;
+}
+
 void
 crease_surface_half_region (cairo_surface_t *src, int sx, int sy, int width, int height,
                             cairo_surface_t *dst, int dx, int dy, int x0, int y0, int x1, int y1)
@@ -94,6 +131,8 @@ crease_surface_half_region (cairo_surface_t *src, int sx, int sy, int width, int
   int ss = cairo_image_surface_get_stride (src), ds = cairo_image_surface_get_stride (dst);
   const guint8 *sd = cairo_image_surface_get_data (src);
   guint8 *dd = cairo_image_surface_get_data (dst);
+  /* the output pixels whose two source pixels are both inside the width */
+  int inner = MIN (x1, width / 2);
 
   cairo_surface_flush (dst);
   for (int y = y0; y < y1; y++)
@@ -101,14 +140,15 @@ crease_surface_half_region (cairo_surface_t *src, int sx, int sy, int width, int
       const guint8 *r0 = sd + (gsize) (MIN (2 * y, height - 1) - sy) * ss;
       const guint8 *r1 = sd + (gsize) (MIN (2 * y + 1, height - 1) - sy) * ss;
       guint8 *out = dd + (gsize) (y - dy) * ds + 4 * (gsize) (x0 - dx);
+      int x = x0;
 
-      for (int x = x0; x < x1; x++, out += 4)
-        {
-          int a = 4 * (MIN (2 * x, width - 1) - sx), b = 4 * (MIN (2 * x + 1, width - 1) - sx);
-
-          for (int c = 0; c < 4; c++)
-            out[c] = (r0[a + c] + r0[b + c] + r1[a + c] + r1[b + c] + 2) / 4;
-        }
+#ifdef __SSE2__
+      x = half_pairs (r0, r1, out, x0, inner, sx);
+      out += 4 * (gsize) (x - x0);
+#endif
+      for (; x < x1; x++, out += 4)
+        half_pixel (r0, r1, out, 4 * (MIN (2 * x, width - 1) - sx),
+                    4 * (MIN (2 * x + 1, width - 1) - sx));
     }
   cairo_surface_mark_dirty (dst);
 }
@@ -190,6 +230,44 @@ to_byte (float v)
   return v <= 0 ? 0 : v >= 255 ? 255 : (guint8) (v + 0.5f);
 }
 
+#ifdef __SSE2__
+static inline __m128i
+to_bytes4 (__m128 v)
+{
+  /* max first: a NaN lane gives 0, as the scalar conversion does on x86 */
+  v = _mm_min_ps (_mm_max_ps (v, _mm_setzero_ps ()), _mm_set1_ps (255.0f));
+  return _mm_cvttps_epi32 (_mm_add_ps (v, _mm_set1_ps (0.5f)));
+}
+#endif
+
+/* to_byte() of @n pixels of the planes, four at a time: clamped, then the same float sum
+ * and truncation. Returns where it stopped. */
+static int
+argb_quads (const float *r, const float *g, const float *b, int n, guint32 *out)
+{
+  int i = 0;
+
+#ifdef __SSE2__
+  __m128i alpha = _mm_set1_epi32 ((int) 0xff000000u);
+
+  for (; i + 4 <= n; i += 4)
+    {
+      __m128i pr = _mm_slli_epi32 (to_bytes4 (_mm_loadu_ps (r + i)), 16);
+      __m128i pg = _mm_slli_epi32 (to_bytes4 (_mm_loadu_ps (g + i)), 8);
+      __m128i pb = to_bytes4 (_mm_loadu_ps (b + i));
+
+      _mm_storeu_si128 ((__m128i *) (void *) (out + i),
+                        _mm_or_si128 (_mm_or_si128 (alpha, pr), _mm_or_si128 (pg, pb)));
+    }
+#else
+  (void) r;
+  (void) g;
+  (void) b;
+  (void) out;
+#endif
+  return i;
+}
+
 void
 crease_image_row_argb (const CreaseImage *image, int x, int y, int n, guint32 *out)
 {
@@ -208,7 +286,7 @@ crease_image_row_argb (const CreaseImage *image, int x, int y, int n, guint32 *o
   g = image->channels == 3 ? r + plane : r;
   b = image->channels == 3 ? r + 2 * plane : r;
 
-  for (int i = 0; i < n; i++)
+  for (int i = argb_quads (r, g, b, n, out); i < n; i++)
     out[i] = 0xff000000u | (guint32) to_byte (r[i]) << 16 | (guint32) to_byte (g[i]) << 8
              | to_byte (b[i]);
 }

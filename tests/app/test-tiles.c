@@ -342,6 +342,90 @@ test_no_seams (void)
   crease_tiler_free (tiler);
 }
 
+static guint8
+byte_of (float v)
+{
+  return v <= 0 ? 0 : v >= 255 ? 255 : (guint8) (v + 0.5f);
+}
+
+/* A row's ARGB, four pixels at a time where it can, is the one pixel at a time formula's:
+ * from any column and of any length, clamped, halves rounded up, -0 and the bounds. */
+static void
+test_row_argb (void)
+{
+  static const float edges[] = { -0.0f, 0.0f, 0.49999997f, 0.5f, 1.5f, 127.5f, 254.49998f,
+                                 254.5f, 255.0f, 255.5f, 300.0f, -1.0f, -1e30f, 1e30f };
+  g_autoptr (GRand) rand = g_rand_new_with_seed (5);
+
+  for (int channels = 1; channels <= 3; channels += 2)
+    {
+      g_autoptr (CreaseImage) image = crease_image_new (37, 3, channels);
+      guint32 out[37];
+
+      for (gsize i = 0; i < crease_image_n_pixels (image) * channels; i++)
+        image->data[i] = i % 3 ? edges[g_rand_int_range (rand, 0, G_N_ELEMENTS (edges))]
+                               : (float) g_rand_double_range (rand, -20, 280);
+      for (int y = 0; y < 3; y++)
+        for (int x = 0; x < 9; x++)
+          for (int n = 0; x + n <= 37; n += 1 + n / 4)
+            {
+              crease_image_row_argb (image, x, y, n, out);
+              for (int i = 0; i < n; i++)
+                {
+                  gsize at = (gsize) y * 37 + x + i, plane = 37 * 3;
+                  guint8 r = byte_of (image->data[at]);
+                  guint8 g = byte_of (image->data[channels == 3 ? at + plane : at]);
+                  guint8 b = byte_of (image->data[channels == 3 ? at + 2 * plane : at]);
+
+                  g_assert_cmphex (out[i], ==, 0xff000000u | (guint32) r << 16 | (guint32) g << 8 | b);
+                }
+            }
+    }
+}
+
+/* Half of a region of a surface, two pixels at a time where it can, is the mean of each
+ * 2 x 2 block rounded as one pixel at a time, its last column and row repeated past the
+ * picture's odd edge; from any place in a part of the picture. */
+static void
+test_half_region (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (9);
+
+  for (int width = 1; width <= 19; width += 3)
+    for (int sx = 0; sx <= 2; sx += 2)
+      {
+        int height = 7, sw = width - sx, hw = (width + 1) / 2, hh = (height + 1) / 2;
+        cairo_surface_t *src = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, MAX (sw, 1), height);
+        cairo_surface_t *dst = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, hw, hh);
+        guint8 *sd = cairo_image_surface_get_data (src), *dd;
+        int ss = cairo_image_surface_get_stride (src), x0 = sx / 2;
+
+        if (sw <= 0)
+          {
+            cairo_surface_destroy (src);
+            cairo_surface_destroy (dst);
+            continue;
+          }
+        for (int i = 0; i < ss * height; i++)
+          sd[i] = (guint8) g_rand_int_range (rand, 0, 256);
+        cairo_surface_mark_dirty (src);
+        crease_surface_half_region (src, sx, 0, width, height, dst, 0, 0, x0, 0, hw, hh);
+        dd = cairo_image_surface_get_data (dst);
+        for (int y = 0; y < hh; y++)
+          for (int x = x0; x < hw; x++)
+            for (int c = 0; c < 4; c++)
+              {
+                int a = 4 * (MIN (2 * x, width - 1) - sx) + c, b = 4 * (MIN (2 * x + 1, width - 1) - sx) + c;
+                const guint8 *r0 = sd + MIN (2 * y, height - 1) * ss, *r1 = sd + MIN (2 * y + 1, height - 1) * ss;
+
+                g_assert_cmpint (dd[y * cairo_image_surface_get_stride (dst) + 4 * x + c], ==,
+                                 (r0[a] + r0[b] + r1[a] + r1[b] + 2) / 4);
+              }
+        cairo_surface_destroy (src);
+        cairo_surface_destroy (dst);
+      }
+}
+
 int
 main (int argc, char **argv)
 {
@@ -351,5 +435,7 @@ main (int argc, char **argv)
   g_test_add_func ("/tiles/changed-box", test_changed_box);
   g_test_add_func ("/tiles/no-seams", test_no_seams);
   g_test_add_func ("/tiles/photo-levels", test_photo_levels);
+  g_test_add_func ("/tiles/row-argb", test_row_argb);
+  g_test_add_func ("/tiles/half-region", test_half_region);
   return g_test_run ();
 }
