@@ -161,9 +161,14 @@ source_row (const Source *s, int gx, int gy, int n, guint32 *out)
 {
   int y = gy - s->sy, a = MAX (gx, s->sx), b = MIN (gx + n, s->sx + s->sw);
 
-  memset (out, 0, (gsize) n * sizeof (guint32));
   if (y < 0 || y >= s->sh || a >= b)
-    return;
+    {
+      memset (out, 0, (gsize) n * sizeof (guint32));
+      return;
+    }
+  /* transparent only where the source is not: a drag remakes every pixel of every tile */
+  memset (out, 0, (gsize) (a - gx) * sizeof (guint32));
+  memset (out + (b - gx), 0, (gsize) (gx + n - b) * sizeof (guint32));
   if (s->kind == SOURCE_IMAGE)
     crease_image_row_argb (s->image, a - s->sx, y, b - a, out + (a - gx));
   else if (s->kind == SOURCE_HEAT)
