@@ -111,12 +111,22 @@ test_labels_patched (void)
   assert_labels_warped (live);
   for (int k = 0; k < 30; k++)
     {
-      test_dab (&in, log, painted.x + g_rand_double_range (rand, -6, painted.width + 6),
-           painted.y + g_rand_double_range (rand, -6, painted.height + 6),
-           g_rand_double_range (rand, 1, 6), (guint8) g_rand_int_range (rand, 0, 4));
+      /* drawn one by one: the order of a call's arguments is the compiler's */
+      double x = painted.x + g_rand_double_range (rand, -6, painted.width + 6);
+      double y = painted.y + g_rand_double_range (rand, -6, painted.height + 6);
+      double r = g_rand_double_range (rand, 1, 6);
+      guint8 value = (guint8) g_rand_int_range (rand, 0, 4);
+
       if (k == 20)
-        nearest_landmark (in.landmarks[CREASE_ROLE_SE], painted.x + painted.width / 2.0,
-                          painted.y + painted.height / 2.0)->x += 3.0;
+        {
+          /* A dab that changes the map: one that changed nothing, beside a landmark's
+           * move, is a drag's preview, which keeps labels_te (crease_pipeline_labels_held). */
+          x = painted.x + painted.width / 2;
+          y = painted.y + painted.height / 2;
+          value = in.labels->data[(int) y * in.labels->width + (int) x] == 3 ? 2 : 3;
+          nearest_landmark (in.landmarks[CREASE_ROLE_SE], x, y)->x += 3.0;
+        }
+      test_dab (&in, log, x, y, r, value);
       preview_ran_folds (live, &in);
       assert_labels_warped (live);
     }
