@@ -6,6 +6,7 @@
 #include <glib/gi18n.h>
 #include <math.h>
 
+#include "crease-range.h"
 #include "crease-side-panel-private.h"
 
 static void
@@ -112,10 +113,11 @@ _crease_side_panel_mark_lowered (CreaseSidePanel *self, int r, double share)
   if (share == self->lowered[r])
     return;
   if (share > 0)
-    tip = g_strdup_printf (_("λ was lowered locally, by more than 5 %%, on %.*f %% of this region, to keep it "
-                             "within the target's own darkest and lightest skin. Tick λ "
-                             "and set it by hand to map the fold as the paper would."),
-                           share < 1 ? 1 : 0, share);
+    tip = g_strdup_printf (_("λ was lowered locally on %.*f %% of this region, by more than "
+                             "%g %%, to keep it within the target's own darkest and lightest "
+                             "skin. Tick λ and set it by hand to map the fold as the paper "
+                             "would."),
+                           share < 1 ? 1 : 0, share, 100.0 * (1.0 - CREASE_RANGE_LOWERED));
   self->lowered[r] = share;
   gtk_widget_set_tooltip_text (GTK_WIDGET (self->lambda[r]), tip);
   /* A numeric spin button refuses the mark's character. */

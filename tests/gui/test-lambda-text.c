@@ -5,7 +5,9 @@
 #include "config.h"
 
 #include <gtk/gtk.h>
+#include <string.h>
 
+#include "crease-range.h"
 #include "crease-side-panel.h"
 
 static GtkWidget *
@@ -60,12 +62,16 @@ test_marked_field (void)
   GtkSpinButton *spin = GTK_SPIN_BUTTON (find_named (panel, "lambda-1"));
   GtkCheckButton *set = GTK_CHECK_BUTTON (find_named (panel, "lambda-set-1"));
   GtkEditable *field = GTK_EDITABLE (spin);
+  g_autofree char *want = g_strdup_printf ("lowered locally on 50 %% of this region, by more "
+                                           "than %g %%,", 100.0 * (1.0 - CREASE_RANGE_LOWERED));
 
   g_assert_nonnull (spin);
   g_assert_nonnull (set);
   /* The result, λ ticked by hand, then a result made before the tick: the field marked
    * and open. */
   crease_side_panel_show_result (CREASE_SIDE_PANEL (panel), result, 1, FALSE, 1);
+  /* the share, and the least lowering counted from the constant */
+  g_assert_nonnull (strstr (gtk_widget_get_tooltip_text (GTK_WIDGET (spin)), want));
   gtk_check_button_set_active (set, TRUE);
   g_assert_cmpstr (gtk_editable_get_text (field), ==, "0.98");
   crease_side_panel_show_result (CREASE_SIDE_PANEL (panel), result, 1, FALSE, 1);

@@ -16,6 +16,11 @@ import time
 from guitest import ed, pr, run_on_demo, scroll_to_lambda
 log, xdo, numbers = ed.log, ed.xdo, ed.numbers
 NUMBER = re.compile(r'^[0-9]+\.[0-9]{2}$')
+# The least lowering counted, in per cent, as the tooltip gives it (C's %g).
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..', 'src', 'core',
+                       'method', 'crease-range.h')) as header:
+    LOWERED = '%g' % (100 * (1 - float(re.search(r'#define CREASE_RANGE_LOWERED ([0-9.]+)',
+                                                 header.read()).group(1))))
 
 
 def exact(editor, after, what):
@@ -39,7 +44,8 @@ def run(editor, out):
     text, tip = s['lambda_text.1'], s['lambda_tip.1']
     assert text.endswith(' ↓') and NUMBER.match(text[:-2]), \
         'region 1\'s λ shows no lowered mark: %r' % text
-    m = re.search(r'lowered locally, by more than 5\s%, on ([0-9.]+)\s%', tip)
+    m = re.search(r'lowered locally on ([0-9.]+)\s% of this region, by more than '
+                  + re.escape(LOWERED) + r'\s%', tip)
     assert m and 0 < float(m.group(1)) <= 100, 'region 1\'s tooltip: %r' % tip
     assert 'by hand' in tip, tip
     plain = [r for r in range(2, 9) if counts[r - 1] > 0 and NUMBER.match(s['lambda_text.%d' % r])]

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "crease-range.h"
 #include "crease-report.h"
 #include "test-util.h"
 
@@ -113,6 +114,23 @@ test_text (void)
   g_assert_nonnull (strstr (text, "region 3: CorD undefined"));
 }
 
+/* The share of a region the dip lowered, and by how much a pixel counts: the constant's. */
+static void
+test_text_lowered (void)
+{
+  g_autoptr (CreaseResult) r = make_result ();
+  g_autofree char *text = NULL;
+  g_autofree char *want = g_strdup_printf ("region 1: CorD 0.9900  CorD0 0.7000  λ 1.250 "
+                                           "(lowered by more than %g %% on 25.0 %% of it,",
+                                           100.0 * (1.0 - CREASE_RANGE_LOWERED));
+
+  r->lambda_unbounded[1] = r->lambda[1];
+  r->lowered[1] = 0.25;
+  text = crease_report_to_text (r, CREASE_METHOD_DAWF);
+  g_test_message ("%s", text);
+  g_assert_nonnull (strstr (text, want));
+}
+
 int
 main (int argc, char **argv)
 {
@@ -120,5 +138,6 @@ main (int argc, char **argv)
   g_test_add_func ("/report/json", test_json);
   g_test_add_func ("/report/method-not-run", test_method_not_run);
   g_test_add_func ("/report/text", test_text);
+  g_test_add_func ("/report/text-lowered", test_text_lowered);
   return g_test_run ();
 }

@@ -8,6 +8,7 @@
 #include <math.h>
 
 #include "crease-json.h"
+#include "crease-range.h"
 #include "crease-report.h"
 
 static void
@@ -379,8 +380,10 @@ crease_report_to_text (const CreaseResult *result, CreaseMethods method)
             g_string_append_printf (text, " (unbounded %.3f, bounded to the target's range)",
                                     result->lambda_unbounded[r]);
           if (method == CREASE_METHOD_DAWF && result->lowered[r] > 0)
-            g_string_append_printf (text, " (lowered by more than 5 %% on %.1f %% of it, where "
-                                    "it left the target's range)", 100.0 * result->lowered[r]);
+            g_string_append_printf (text, " (lowered by more than %g %% on %.1f %% of it, where "
+                                    "it left the target's range)",
+                                    100.0 * (1.0 - CREASE_RANGE_LOWERED),
+                                    100.0 * result->lowered[r]);
           g_string_append_c (text, '\n');
         }
     }
