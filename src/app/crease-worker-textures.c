@@ -122,58 +122,36 @@ white_base (TextureBases *b, const CreaseResult *r, int reduction)
   return b->white;
 }
 
-/* The result view shows the whole target: the te grid's image over F_tn. A method's
- * tiler is told what changed (@dirty), the others compare the picture with the last. */
+/* The result view shows the whole target: the te grid's picture over F_tn, or (@heat) its
+ * heat map saturating at @scale over white. A method's tiler is told what changed
+ * (@dirty), the others compare the picture with the last. */
 static GdkTexture *
-maybe_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image, int slot,
-               Dirty *dirty)
+tiled_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image,
+               gboolean heat, double scale, int slot, Dirty *dirty)
 {
   const CreaseResult *r = reply->result;
+  CreaseTiler *tiler;
   GdkTexture *base, *texture;
+  const CreaseRect *within = NULL;
   CreaseRect box;
 
   if (image == NULL || b->stopped)
     return NULL;
-  base = target_base (b, r, reply->reduction);
+  base = heat ? white_base (b, r, reply->reduction) : target_base (b, r, reply->reduction);
+  tiler = tiler_of (b, slot);
   if (dirty != NULL)
-    {
-      const CreaseRect *within = dirty_take (dirty, &box);
-
-      texture = crease_tiler_image_in (tiler_of (b, slot), base, image, r->frame_x, r->frame_y,
-                                       within);
-      if (texture == NULL)
-        dirty_give_back (dirty, within);
-    }
+    within = dirty_take (dirty, &box);
+  if (dirty != NULL && heat)
+    texture = crease_tiler_heat_in (tiler, base, image, scale, r->frame_x, r->frame_y, within);
+  else if (dirty != NULL)
+    texture = crease_tiler_image_in (tiler, base, image, r->frame_x, r->frame_y, within);
+  else if (heat)
+    texture = crease_tiler_heat (tiler, base, image, scale, r->frame_x, r->frame_y);
   else
-    texture = crease_tiler_image (tiler_of (b, slot), base, image, r->frame_x, r->frame_y);
-  b->made += crease_tiler_get_made (b->tilers[slot]);
-  b->stopped |= texture == NULL;
-  return texture;
-}
-
-static GdkTexture *
-heat_texture (TextureBases *b, const CreaseWorkerReply *reply, CreaseImage *image,
-              double scale, int slot, Dirty *dirty)
-{
-  const CreaseResult *r = reply->result;
-  GdkTexture *base, *texture;
-  CreaseRect box;
-
-  if (b->stopped)
-    return NULL;
-  base = white_base (b, r, reply->reduction);
-  if (dirty != NULL)
-    {
-      const CreaseRect *within = dirty_take (dirty, &box);
-
-      texture = crease_tiler_heat_in (tiler_of (b, slot), base, image, scale, r->frame_x,
-                                      r->frame_y, within);
-      if (texture == NULL)
-        dirty_give_back (dirty, within);
-    }
-  else
-    texture = crease_tiler_heat (tiler_of (b, slot), base, image, scale, r->frame_x, r->frame_y);
-  b->made += crease_tiler_get_made (b->tilers[slot]);
+    texture = crease_tiler_image (tiler, base, image, r->frame_x, r->frame_y);
+  if (texture == NULL && dirty != NULL)
+    dirty_give_back (dirty, within);
+  b->made += crease_tiler_get_made (tiler);
   b->stopped |= texture == NULL;
   return texture;
 }
@@ -212,7 +190,7 @@ crease_worker_build_textures (CreaseWorkerReply *reply, CreaseTextures textures,
       g_autoptr (CreaseImage) in_regions = crease_heat_in_regions (r->d_src, r->labels, &scale);
 
       reply->heat_scale = scale;
-      reply->d_src = heat_texture (b, reply, in_regions, scale, TILER_D_SRC, NULL);
+      reply->d_src = tiled_texture (b, reply, in_regions, TRUE, scale, TILER_D_SRC, NULL);
       reply->textures |= CREASE_TEXTURE_HEAT;
     }
   for (int k = 0; k < CREASE_N_MAPPINGS; k++)
@@ -227,13 +205,14 @@ crease_worker_build_textures (CreaseWorkerReply *reply, CreaseTextures textures,
         dirty_note (&b->dirty[TILER_D_SYN + k], r->out_serial[k], &r->out_changed[k]);
       if (rgb && (textures & crease_texture_rgb (crease_mappings[k])))
         {
-          reply->mapped[k] = maybe_texture (b, reply, rgb, TILER_RGB + k, &b->dirty[TILER_RGB + k]);
+          reply->mapped[k] = tiled_texture (b, reply, rgb, FALSE, 0, TILER_RGB + k,
+                                            &b->dirty[TILER_RGB + k]);
           reply->textures |= crease_texture_rgb (crease_mappings[k]);
         }
       if (reply->d_src && d_syn && (textures & crease_texture_d_syn (crease_mappings[k])))
         {
-          reply->d_syn[k] = heat_texture (b, reply, d_syn, scale, TILER_D_SYN + k,
-                                          &b->dirty[TILER_D_SYN + k]);
+          reply->d_syn[k] = tiled_texture (b, reply, d_syn, TRUE, scale, TILER_D_SYN + k,
+                                           &b->dirty[TILER_D_SYN + k]);
           reply->textures |= crease_texture_d_syn (crease_mappings[k]);
         }
       mark_reduced (reply->mapped[k], reply->reduction);
@@ -241,7 +220,7 @@ crease_worker_build_textures (CreaseWorkerReply *reply, CreaseTextures textures,
     }
   if (r->warp && (textures & CREASE_TEXTURE_WARP))
     {
-      reply->warp = maybe_texture (b, reply, r->warp, TILER_WARP, NULL);
+      reply->warp = tiled_texture (b, reply, r->warp, FALSE, 0, TILER_WARP, NULL);
       reply->textures |= CREASE_TEXTURE_WARP;
     }
   if ((textures & CREASE_TEXTURE_LABELS) && r->labels)
