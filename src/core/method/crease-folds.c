@@ -197,6 +197,13 @@ inside (float x, float y, int w, int h)
   return x >= 0 && y >= 0 && x <= w - 2 && y <= h - 2;
 }
 
+/* @p at (@x, @y), clamped only where a clamp bites: the same value either way. */
+static inline float
+sample (const float *p, int w, int h, float x, float y)
+{
+  return inside (x, y, w, h) ? bilinear_inside (p, w, x, y) : crease_plane_bilinearf (p, w, h, x, y);
+}
+
 typedef struct {
   const float *band, *ax, *ay;
   const guint8 *need;   /* as Folds' */
@@ -207,8 +214,8 @@ typedef struct {
   gboolean avx2;
 } Along;
 
-/* One pixel's sum along its line. Near the box's edges each sample is clamped only
- * where it has to be: bilinear_inside() is crease_plane_bilinearf() where no clamp bites. */
+/* One pixel's sum along its line; near the box's edges each sample is clamped only
+ * where it has to be (sample()). */
 static float
 along_one (const Along *a, int x, int y, float dx, float dy)
 {
@@ -224,13 +231,7 @@ along_one (const Along *a, int x, int y, float dx, float dy)
       s += kernel[k + radius] * bilinear_inside (band, w, x + k * dx, y + k * dy);
   else
     for (int k = -radius; k <= radius; k++)
-      {
-        float px = x + k * dx, py = y + k * dy;
-
-        s += kernel[k + radius] * (inside (px, py, w, h)
-                                       ? bilinear_inside (band, w, px, py)
-                                       : crease_plane_bilinearf (band, w, h, px, py));
-      }
+      s += kernel[k + radius] * sample (band, w, h, x + k * dx, y + k * dy);
   return (float) (s / a->sum);
 }
 
@@ -244,8 +245,7 @@ edge_samples (const Along *a, __m128 px, __m128 py)
   _mm_storeu_ps (x, px);
   _mm_storeu_ps (y, py);
   for (int l = 0; l < 4; l++)
-    v[l] = inside (x[l], y[l], a->w, a->h) ? bilinear_inside (a->band, a->w, x[l], y[l])
-                                           : crease_plane_bilinearf (a->band, a->w, a->h, x[l], y[l]);
+    v[l] = sample (a->band, a->w, a->h, x[l], y[l]);
   return _mm_loadu_ps (v);
 }
 
@@ -332,8 +332,7 @@ edge_samples8 (const Along *a, __m256 px, __m256 py)
   _mm256_storeu_ps (x, px);
   _mm256_storeu_ps (y, py);
   for (int l = 0; l < 8; l++)
-    v[l] = inside (x[l], y[l], a->w, a->h) ? bilinear_inside (a->band, a->w, x[l], y[l])
-                                           : crease_plane_bilinearf (a->band, a->w, a->h, x[l], y[l]);
+    v[l] = sample (a->band, a->w, a->h, x[l], y[l]);
   return _mm256_loadu_ps (v);
 }
 
