@@ -8,6 +8,7 @@
 #include "crease-error.h"
 #include "crease-pipeline.h"
 #include "crease-quality.h"
+#include "crease-regions.h"
 #include "test-util.h"
 
 /* One real case: photos, landmarks and the expression's region map from the test
@@ -83,7 +84,8 @@ case_run_mouth (Case *c, CreaseMouthMode mouth)
  * 002 1.93, 010 1.68, 025 1.75, 030 2.08, 061 1.20 times (140, 0.80, is open by its
  * landmarks only: its inner-lip points ring its closed lips), so a faithful
  * result cannot meet "no higher than the outer lip"; a fill without a seam keeps that
- * edge and adds no step to it (within 15 %). doc/algorithm.md §10.
+ * edge and adds no step to it (within 15 %) beyond the fill's gain, which scales the
+ * source's differences to the target's exposure (doc/algorithm.md §10, "Light").
  * The tint: the mean chromaticity inside the result's mouth may move from the source's
  * inner mouth towards the colour of the target's lips around it by at most a quarter of
  * the way (f.tint; where the two colours are too close for a share to mean anything, by
@@ -127,9 +129,12 @@ check_mouth (const char *sn, const char *se, const char *tn, double gap_share)
   g_assert_null (off->mouth_mask);
   g_assert_cmpint (on->mouth, ==, CREASE_MOUTH_SOURCE);
   g_assert_cmpfloat (f_on.gap, >=, gap_share * f_on.gap_source);
-  g_assert_cmpfloat (f_on.std_inside, >=, 0.6 * f_on.std_source);
+  g_test_message ("mouth %s -> %s: gain %.3f", se, tn, on->mouth_gain);
+  g_assert_cmpfloat (on->mouth_gain, >=, 0.4);
+  g_assert_cmpfloat (on->mouth_gain, <=, 2.5);
+  g_assert_cmpfloat (f_on.std_inside, >=, 0.6 * on->mouth_gain * f_on.std_source);
   g_assert_cmpfloat (f_off.std_inside, <, 0.6 * f_on.std_source);
-  g_assert_cmpfloat (f_on.grad_inner, <=, 1.15 * f_on.grad_inner_source);
+  g_assert_cmpfloat (f_on.grad_inner, <=, 1.15 * on->mouth_gain * f_on.grad_inner_source);
   if (hypot (f_on.chroma_lips[0] - f_on.chroma_source[0],
              f_on.chroma_lips[1] - f_on.chroma_source[1]) >= 0.03)
     g_assert_cmpfloat (f_on.tint, <=, 0.25);
@@ -159,6 +164,50 @@ test_mouth_open_source_neutral (void)
   /* 002's own neutral mouth is ajar (3 % of its width): the transfer moves the lips by
    * se - sn, and the fill still comes from F_se. */
   check_mouth ("002", "002", "119", 0.5);
+}
+
+/* P@p of Y inside @result's filled mouth (its warp, on the te grid). */
+static double
+mouth_light (const CreaseResult *result, double p)
+{
+  const CreaseImage *w = result->warp;
+  gsize n = crease_image_n_pixels (w), k = 0;
+  g_autofree float *v = g_new (float, n);
+
+  for (gsize i = 0; i < n; i++)
+    if (result->mouth_mask->data[i])
+      v[k++] = (float) (0.299 * w->data[i] + 0.587 * w->data[n + i] + 0.114 * w->data[2 * n + i]);
+  g_assert_cmpuint (k, >, 100);
+  return crease_percentile (v, k, p);
+}
+
+/* A darker exposure of the same target: the filled teeth darken with it. The fill's
+ * gain follows the white of the target's eyes; without it (the Poisson fill of F_se's
+ * own differences from the target's lips), the teeth of 030 -> 136 at 0.55 of the light
+ * kept 0.74 of theirs and glowed. doc/algorithm.md §10, "Light". */
+static void
+test_mouth_relit_target (void)
+{
+  Case c;
+  g_autoptr (CreaseResult) lit = NULL, dark = NULL;
+  CreaseImage *tn;
+  double ratio;
+
+  if (!case_load (&c, "030", "030", "136"))
+    return;
+  lit = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  tn = crease_image_copy (c.in.image[CREASE_ROLE_TN]);
+  for (gsize i = 0; i < 3 * crease_image_n_pixels (tn); i++)
+    tn->data[i] = roundf (0.55f * tn->data[i]);
+  crease_image_unref (c.in.image[CREASE_ROLE_TN]);
+  c.in.image[CREASE_ROLE_TN] = tn;
+  dark = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  ratio = mouth_light (dark, 90) / mouth_light (lit, 90);
+  g_test_message ("teeth (P90 of Y in the mouth) %.1f lit, %.1f at 0.55 of the light: %.3f; "
+                  "gain %.3f and %.3f", mouth_light (lit, 90), mouth_light (dark, 90), ratio,
+                  lit->mouth_gain, dark->mouth_gain);
+  g_assert_cmpfloat (fabs (ratio - 0.55), <=, 0.06);
+  crease_inputs_clear (&c.in);
 }
 
 static void
@@ -418,6 +467,7 @@ main (int argc, char **argv)
   g_test_add_func ("/quality/mouth/ajar-target", test_mouth_ajar_target);
   g_test_add_func ("/quality/mouth/open-source-neutral", test_mouth_open_source_neutral);
   g_test_add_func ("/quality/mouth/closed-expression", test_mouth_closed_expression);
+  g_test_add_func ("/quality/mouth/relit-target", test_mouth_relit_target);
   g_test_add_func ("/quality/skin/textured", test_skin_textured);
   g_test_add_func ("/quality/skin/smooth", test_skin_smooth);
   g_test_add_func ("/quality/skin/stubbled", test_skin_stubbled);

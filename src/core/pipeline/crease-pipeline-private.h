@@ -112,6 +112,7 @@ struct _CreasePipeline {
   CreaseColourMode colour_used;
   CreaseDetailMode detail_used;
   CreaseLabels *mouth_mask;
+  double mouth_gain;              /* crease_mouth_fill_gain() of the fill in mouth_mask */
   /* The last exact run's F_sn aligned onto F_se, with what it read (run_align). */
   CreaseImage *sn_aligned;
   Stage align_stage, pass_stage;

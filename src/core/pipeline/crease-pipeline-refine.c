@@ -321,6 +321,18 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
   p->plane_stage[CREASE_ROLE_SN].out = p->align_stage.out;
 }
 
+/* crease_mouth_fill_gain() of the three photos, each with its face box's landmarks. */
+static double
+mouth_gain (CreasePipeline *p)
+{
+  CreaseMouthPhoto photo[3];
+
+  for (int r = 0; r < 3; r++)
+    photo[r] = (CreaseMouthPhoto) { p->image[r], &p->box[r], p->mesh_landmarks[r] };
+  return crease_mouth_fill_gain (&photo[CREASE_ROLE_SN], &photo[CREASE_ROLE_SE],
+                                 &photo[CREASE_ROLE_TN]);
+}
+
 static gboolean
 run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
 {
@@ -331,13 +343,13 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
                      p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TE].out,
                      p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_TN].out,
                      p->aligned ? 0 : p->mesh_stage[CREASE_ROLE_SE].out,
-                     p->input_image[CREASE_ROLE_SE].out };
+                     p->input_image[CREASE_ROLE_SE].out, p->input_image[CREASE_ROLE_SN].out };
   const CreaseImage *tn = p->warped[CREASE_ROLE_TN];
   gint64 start = g_get_monotonic_time ();
   g_autoptr (CreaseImage) se_compact = NULL, se_box = NULL;
   CreaseImage *out;
 
-  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_TN], keys, 6))
+  if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_TN], keys, G_N_ELEMENTS (keys)))
     goto done;
   g_clear_pointer (&p->mouth_mask, crease_labels_free);
   if (on)
@@ -356,10 +368,11 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
   /* The meshes' landmarks are in the face boxes' coordinates: F_se's box, as floats. */
   se_compact = crease_image_crop_compact (p->image[CREASE_ROLE_SE], &p->box[CREASE_ROLE_SE]);
   se_box = crease_image_to_float (se_compact);
+  p->mouth_gain = mouth_gain (p);
   if (!crease_mouth_fill (p->mouth_mask, se_box,
                           p->mesh_landmarks[CREASE_ROLE_SE], p->mesh_landmarks[CREASE_ROLE_TE],
-                          p->mesh_landmarks[CREASE_ROLE_TN], out, &p->mouth_solver,
-                          error))
+                          p->mesh_landmarks[CREASE_ROLE_TN], p->mouth_gain, out,
+                          &p->mouth_solver, error))
     {
       crease_stage_invalidate (&p->plane_stage[CREASE_ROLE_TN]);
       return FALSE;
@@ -368,7 +381,10 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
   crease_result_add_timing (result, "mouth", crease_ms_since (start));
 done:
   if (p->mouth_mask)
-    result->mouth_mask = crease_labels_copy (p->mouth_mask);
+    {
+      result->mouth_mask = crease_labels_copy (p->mouth_mask);
+      result->mouth_gain = p->mouth_gain;
+    }
   return TRUE;
 }
 

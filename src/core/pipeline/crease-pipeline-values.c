@@ -610,6 +610,7 @@ crease_result_new (void)
   result->lip_line.kink_deg = result->lip_line.turn_deg = NAN;
   result->lip_line.kink_near = -1;
   result->intensity = 1.0;
+  result->mouth_gain = NAN;
   return result;
 }
 

@@ -22,6 +22,14 @@
  * colour is added, not scaled (as keep-chroma does, §4). */
 #define FADE_IOD 0.03
 #define CHROMA_DARK 8.0
+/* The fill's light follows the target's exposure (doc/algorithm.md §10, "Light"): the
+ * white of the eyes is the reference, the mouth's teeth and the lips are measured at these
+ * percentiles, and the gain is kept within these bounds. */
+#define EYE_PERCENTILE 95.0
+#define TEETH_PERCENTILE 90.0
+#define GAIN_MIN 0.4
+#define GAIN_MAX 2.5
+#define MIN_PIXELS 20
 
 double
 crease_mouth_inner_area (const CreaseLandmarks *lm)
@@ -176,10 +184,100 @@ keep_source_colour (const CreaseLabels *crop, const float *guide, float *out, do
     }
 }
 
+/* Percentile @p of the light (Y) of @photo inside its landmarks' polygon @outer and
+ * outside @inner (nullable); -1 under MIN_PIXELS pixels. */
+static double
+polygon_light (const CreaseMouthPhoto *photo, const int *outer, int n_outer, const int *inner,
+               int n_inner, double p)
+{
+  const CreasePoint *pts = photo->landmarks->points;
+  CreasePoint a[12], b[12];
+  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+  int dx = photo->box ? photo->box->x : 0, dy = photo->box ? photo->box->y : 0;
+  int W = photo->image->width, H = photo->image->height;
+  g_autoptr (GArray) values = g_array_new (FALSE, FALSE, sizeof (float));
+  g_autofree guint8 *row = g_malloc ((gsize) 3 * W);
+
+  for (int k = 0; k < n_outer; k++)
+    {
+      a[k] = pts[outer[k]];
+      x0 = MIN (x0, a[k].x);
+      x1 = MAX (x1, a[k].x);
+      y0 = MIN (y0, a[k].y);
+      y1 = MAX (y1, a[k].y);
+    }
+  for (int k = 0; k < n_inner; k++)
+    b[k] = pts[inner[k]];
+  for (int y = MAX ((int) floor (y0), -dy); y <= MIN ((int) ceil (y1), H - 1 - dy); y++)
+    {
+      crease_image_get_row (photo->image, y + dy, row);
+      for (int x = MAX ((int) floor (x0), -dx); x <= MIN ((int) ceil (x1), W - 1 - dx); x++)
+        if (crease_point_in_polygon (a, n_outer, x, y)
+            && (n_inner == 0 || !crease_point_in_polygon (b, n_inner, x, y)))
+          {
+            const guint8 *q = row + 3 * (x + dx);
+            float v = (float) (0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2]);
+
+            g_array_append_val (values, v);
+          }
+    }
+  if (values->len < MIN_PIXELS)
+    return -1;
+  return crease_percentile ((float *) values->data, values->len, p);
+}
+
+/* The white of both eyes: the brightest of the lids' polygons, the sclera. */
+static double
+eye_white (const CreaseMouthPhoto *photo)
+{
+  static const int left[] = { 36, 37, 38, 39, 40, 41 }, right[] = { 42, 43, 44, 45, 46, 47 };
+  double l = polygon_light (photo, left, 6, NULL, 0, EYE_PERCENTILE);
+  double r = polygon_light (photo, right, 6, NULL, 0, EYE_PERCENTILE);
+
+  return l < 0 || r < 0 ? -1 : (l + r) / 2;
+}
+
+/* The light of the nose (its bridge to its base): what a smile leaves as it was, to tell
+ * F_se's exposure from F_sn's. */
+static double
+nose_light (const CreaseMouthPhoto *photo)
+{
+  static const int nose[] = { 27, 35, 33, 31 };
+
+  return polygon_light (photo, nose, 4, NULL, 0, 50.0);
+}
+
+static const int outer_lip[] = { 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59 };
+static const int inner_lip[] = { 60, 61, 62, 63, 64, 65, 66, 67 };
+
+double
+crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
+                        const CreaseMouthPhoto *tn)
+{
+  double white_s = eye_white (sn), white_t = eye_white (tn), e, g;
+  double nose_sn = nose_light (sn), nose_se = nose_light (se);
+  double teeth = polygon_light (se, inner_lip, 8, NULL, 0, TEETH_PERCENTILE);
+  double lips_s = polygon_light (se, outer_lip, 12, inner_lip, 8, 50.0);
+  double lips_t = polygon_light (tn, outer_lip, 12, inner_lip, 8, 50.0);
+
+  if (white_s <= 0 || white_t <= 0)
+    return 1.0;
+  /* F_se's eyes narrow in a smile, so its exposure is F_sn's times their noses' ratio. */
+  e = white_t / white_s;
+  if (nose_sn > 0 && nose_se > 0)
+    e /= nose_se / nose_sn;
+  if (teeth < 0 || lips_s < 0 || lips_t < 0 || fabs (teeth - lips_s) < 10)
+    return CLAMP (e, GAIN_MIN, GAIN_MAX);
+  /* The fill is the target's lips plus g times F_se's differences from its lips: g puts
+   * the source's teeth at e times their light. */
+  g = (e * teeth - lips_t) / (teeth - lips_s);
+  return CLAMP (g, GAIN_MIN, GAIN_MAX);
+}
+
 gboolean
 crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                    const CreaseLandmarks *se, const CreaseLandmarks *te,
-                   const CreaseLandmarks *tn, CreaseImage *tn_yuv,
+                   const CreaseLandmarks *tn, double gain, CreaseImage *tn_yuv,
                    CreaseDawfSolver **solver, GError **error)
 {
   int W = mask->width, H = mask->height, x0, y0, w, h;
@@ -215,6 +313,8 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
         gsize i = (gsize) y * w + x, n = (gsize) w * h;
 
         sample_rgb (se_rgb, s.x, s.y, rgb);
+        for (int c = 0; c < 3; c++)
+          rgb[c] *= gain;
         Y = 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2];
         guide[i] = (float) Y;
         guide[n + i] = (float) (rgb[2] - Y);

@@ -20,18 +20,35 @@ gboolean crease_mouth_opens (const CreaseLandmarks *te, const CreaseLandmarks *t
 CreaseLabels *crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn,
                                  int width, int height);
 
+/* A photo as the fill's gain reads it: @image (either kind) with @landmarks in the
+ * coordinates of its @box (nullable: the image's own). */
+typedef struct {
+  const CreaseImage *image;
+  const CreaseRect *box;
+  const CreaseLandmarks *landmarks;
+} CreaseMouthPhoto;
+
+/* The gain crease_mouth_fill() gives F_se's differences (doc/algorithm.md §10, "Light"):
+ * with e the white of F_tn's eyes over F_sn's (P95 of the lids' polygons) over F_se's
+ * exposure against F_sn's (their noses' median light): the exposure's ratio; the g that puts F_se's teeth (P90 inside its inner lip) at e times their
+ * light, given the fill starts from the target's lips (medians of the lips' rings):
+ * g = (e T - L_tn) / (T - L_se). e alone where the mouth shows no teeth against its
+ * lips; 1 where an eye is not seen; within 0.4..2.5. */
+double crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
+                               const CreaseMouthPhoto *tn);
+
 /* Fills @tn_yuv (the warped target, Y, U, V on the te grid) inside @mask with F_se's
  * inner mouth: each pixel of te's drawn opening is mapped to F_se (@se_rgb, landmarks
  * @se) by the fan of triangles from its centroid to the same curve's edges on both
  * (knots from @tn), and the result
  * solves the Poisson equation whose guidance is F_se's gradients (the 8-neighbour
- * differences of doc/algorithm.md §5 with λ = 1) and whose boundary is the target's lips around the
+ * differences of doc/algorithm.md §5 with λ = 1, times @gain) and whose boundary is the target's lips around the
  * mask, for Y; U and V keep F_se's chromaticity at that light, the Poisson colour only in
  * a ring along the lips (0.03 IOD, fading). @solver caches the factorisation between calls (a pointer to
  * NULL at first; free with crease_dawf_solver_free). doc/algorithm.md §10. */
 gboolean crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                             const CreaseLandmarks *se, const CreaseLandmarks *te,
-                            const CreaseLandmarks *tn, CreaseImage *tn_yuv,
+                            const CreaseLandmarks *tn, double gain, CreaseImage *tn_yuv,
                             CreaseDawfSolver **solver, GError **error);
 
 /* The inner-lip polygon's area (shoelace) of @landmarks, in pixels². */
