@@ -64,7 +64,8 @@ crease_part_color (CreasePart part, GdkRGBA *color)
 
 /* The surfaces of one texture: level k is 2^k times smaller. A compact photo's level 0
  * is no surface: the texture is the photo's own 8-bit pixels, made ARGB only in parts
- * that a view shows (at 12 MP a whole level 0 was 48 MB a photo). */
+ * that a view shows (at 12 MP a whole level 0 was 48 MB a photo); its other levels are
+ * made when first shown. */
 typedef struct {
   int n_levels;
   int base;                 /* image pixels per level-0 pixel: 1, or a preview's factor */
@@ -314,20 +315,21 @@ crease_texture_from_image (const CreaseImage *image)
   return texture_for_surface (surface_from_image (image));
 }
 
-/* Level 1 of a compact photo, as half_size() makes it of the photo's ARGB rows. */
-static cairo_surface_t *
-half_photo (const CreaseImage *image)
+/* Rows [@y0, @y1) of level 1 of a compact photo, as half_size() makes them of the
+ * photo's ARGB rows, into @dst whose row 0 is level row @dy. */
+static void
+half_photo_rows (const CreaseImage *image, cairo_surface_t *dst, int dy, int y0, int y1)
 {
-  int w = image->width, h = image->height, hw = (w + 1) / 2, hh = (h + 1) / 2;
-  cairo_surface_t *dst = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, hw, hh);
+  int w = image->width, h = image->height, hw = (w + 1) / 2;
   int ds = cairo_image_surface_get_stride (dst);
   guint8 *dd = cairo_image_surface_get_data (dst);
   g_autofree guint32 *rows = g_new (guint32, 2 * (gsize) w);
   const guint8 *r0 = (const guint8 *) rows, *r1 = (const guint8 *) (rows + w);
 
-  for (int y = 0; y < hh; y++)
+  cairo_surface_flush (dst);
+  for (int y = y0; y < y1; y++)
     {
-      guint8 *out = dd + (gsize) y * ds;
+      guint8 *out = dd + (gsize) (y - dy) * ds;
 
       crease_image_row_argb (image, 0, MIN (2 * y, h - 1), w, rows);
       crease_image_row_argb (image, 0, MIN (2 * y + 1, h - 1), w, rows + w);
@@ -340,12 +342,54 @@ half_photo (const CreaseImage *image)
         }
     }
   cairo_surface_mark_dirty (dst);
+}
+
+static int
+level_size (int size, int k)
+{
+  for (; k > 0; k--)
+    size = (size + 1) / 2;
+  return size;
+}
+
+/* Rows [@y0, @y1) of level @k >= 1 of a compact photo into @dst (row 0 is level row @dy),
+ * each level halving the one below as half_size() does, through bands of the levels
+ * between: the levels below are never whole. */
+static void
+photo_level_rows (const CreaseImage *image, int k, cairo_surface_t *dst, int dy, int y0, int y1)
+{
+  int w = level_size (image->width, k - 1), h = level_size (image->height, k - 1);
+  int b0 = 2 * y0, b1 = MIN (2 * y1, h);
+  cairo_surface_t *band;
+
+  if (k == 1)
+    {
+      half_photo_rows (image, dst, dy, y0, y1);
+      return;
+    }
+  band = cairo_image_surface_create (CAIRO_FORMAT_ARGB32, w, b1 - b0);
+  photo_level_rows (image, k - 1, band, b0, b0, b1);
+  crease_surface_half_region (band, 0, b0, w, h, dst, 0, dy, 0, y0, level_size (w, 1), y1);
+  cairo_surface_destroy (band);
+}
+
+/* Level @k >= 1 of a compact photo, made when a view first shows it: a fitted view of a
+ * 12 MP photo shows level 3 (0.7 MB); levels 1 and 2 whole were 15 MB a photo. */
+static cairo_surface_t *
+photo_level (const CreaseImage *image, int k)
+{
+  int h = level_size (image->height, k), band = MAX (32 >> (k - 1), 1);
+  cairo_surface_t *dst = cairo_image_surface_create (CAIRO_FORMAT_ARGB32,
+                                                     level_size (image->width, k), h);
+
+  for (int y = 0; y < h; y += band)
+    photo_level_rows (image, k, dst, 0, y, MIN (y + band, h));
   return dst;
 }
 
 static void release_image (gpointer data);
 
-/* A compact photo's texture: its own pixels (no copy), and the pyramid above level 0. */
+/* A compact photo's texture: its own pixels (no copy); the levels are made as shown. */
 static GdkTexture *
 texture_of_compact (CreaseImage *image)
 {
@@ -359,10 +403,6 @@ texture_of_compact (CreaseImage *image)
   p->base = 1;
   p->photo = crease_image_ref (image);
   p->n_levels = crease_pyramid_levels (w, h);
-  if (p->n_levels > 1)
-    p->level[1] = half_photo (image);
-  for (int k = 2; k < p->n_levels; k++)
-    p->level[k] = half_size (p->level[k - 1]);
   g_object_set_data_full (G_OBJECT (texture), "crease-pyramid", p, pyramid_free);
   return texture;
 }
@@ -634,6 +674,16 @@ pick_level (Pyramid *p, double scale)
   return k;
 }
 
+/* Level @k, made now if it is a compact photo's not shown before (but its level 0
+ * whole: NULL). Main thread. */
+static cairo_surface_t *
+level_of (Pyramid *p, int k)
+{
+  if (p->level[k] == NULL && k > 0)
+    p->level[k] = photo_level (p->photo, k);
+  return p->level[k];
+}
+
 cairo_surface_t *
 crease_texture_get_surface (GdkTexture *texture, double scale, int *level_scale)
 {
@@ -641,7 +691,7 @@ crease_texture_get_surface (GdkTexture *texture, double scale, int *level_scale)
   int k = pick_level (p, scale);
 
   *level_scale = p->base << k;
-  if (p->level[k] == NULL)
+  if (level_of (p, k) == NULL)
     p->level[k] = surface_from_image (p->photo);
   return p->level[k];
 }
@@ -713,7 +763,7 @@ crease_texture_get_part (GdkTexture *texture, double scale, double x0, double y0
   Pyramid *p = get_pyramid (texture);
   int k = pick_level (p, scale);
 
-  if (p->level[k] == NULL)
+  if (level_of (p, k) == NULL)
     return photo_part (p, x0, y0, x1, y1, x, y);
   *x = *y = 0;
   return p->level[k];
@@ -729,6 +779,6 @@ crease_texture_get_level (GdkTexture *texture, double scale, int *level_scale)
   if (k == 0)
     return texture;
   if (p->texture[k] == NULL)
-    p->texture[k] = crease_texture_wrap_surface (p->level[k]);
+    p->texture[k] = crease_texture_wrap_surface (level_of (p, k));
   return p->texture[k];
 }

@@ -52,7 +52,8 @@ assert_surfaces_equal (cairo_surface_t *a, cairo_surface_t *b)
 }
 
 /* A compact photo's texture is its own pixels: every level above 0 is the one a texture
- * made afresh of it has, and a part of level 0 that the view shows is its pixels there. */
+ * made afresh of it has (made when first asked, the coarsest first: none below it was
+ * made whole), and a part of level 0 that the view shows is its pixels there. */
 static void
 test_photo_levels (void)
 {
@@ -68,7 +69,7 @@ test_photo_levels (void)
   photo = crease_image_crop_compact (whole, &(CreaseRect) { 0, 0, 517, 389 });
   texture = crease_texture_from_photo (photo);
   fresh = crease_texture_from_image (whole);
-  for (int k = 1; k < crease_pyramid_levels (517, 389); k++)
+  for (int k = crease_pyramid_levels (517, 389) - 1; k >= 1; k--)
     assert_surfaces_equal (crease_texture_get_surface (texture, 1.0 / (1 << k), &level),
                            crease_texture_get_surface (fresh, 1.0 / (1 << k), &level));
   part = crease_texture_get_part (texture, 1.0, 200.5, 131.2, 301.7, 170.0, &x, &y);
