@@ -629,6 +629,15 @@ crease_texture_heat (const CreaseImage *plane, double scale)
   return texture_for_surface (crease_surface_heat (plane, scale));
 }
 
+GdkTexture *
+crease_texture_white (int width, int height)
+{
+  static const guint8 white[3] = { 255, 255, 255 };
+  g_autoptr (CreaseImage) image = crease_image_new_compact (width, height, white);
+
+  return texture_of_compact (image);
+}
+
 static Pyramid *
 get_pyramid (GdkTexture *texture)
 {

@@ -39,6 +39,9 @@ GdkTexture *crease_texture_from_labels (const CreaseLabels *labels);
 /* Returns (transfer full) a diverging heat map of a 1-channel image: blue below 0, white
  * at 0, red above, saturating at +-@scale. */
 GdkTexture *crease_texture_heat (const CreaseImage *plane, double scale);
+/* The heat map of a zero plane of this size (white), its pixels 8-bit RGB and its
+ * levels made as shown, as a photo's. */
+GdkTexture *crease_texture_white (int width, int height);
 /* A texture of @image (resp. the heat map of @plane) that stands for the whole frame of
  * @base (made by these functions), drawn over it at (@x, @y), inside it: only the te grid
  * is converted per result. crease_texture_get_base() tells; the frame's size is @base's. */

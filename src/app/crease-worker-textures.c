@@ -111,10 +111,9 @@ white_base (TextureBases *b, const CreaseResult *r, int reduction)
 {
   if (b->white == NULL || b->white_width != r->frame_width || b->white_height != r->frame_height)
     {
-      g_autoptr (CreaseImage) zero = crease_image_new (r->frame_width, r->frame_height, 1);
-
       g_clear_object (&b->white);
-      b->white = crease_texture_heat (zero, 1.0);
+      /* 8-bit, as a photo: at 12 MP a float zero plane and its ARGB map were 112 MB. */
+      b->white = crease_texture_white (r->frame_width, r->frame_height);
       mark_reduced (b->white, reduction);
       b->white_width = r->frame_width;
       b->white_height = r->frame_height;

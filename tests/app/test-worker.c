@@ -416,6 +416,7 @@ test_layered_textures (void)
   g_autoptr (CreaseImage) zero = crease_image_new (517, 389, 1);
   g_autoptr (CreaseImage) pasted = NULL, pasted_heat = NULL;
   g_autoptr (GdkTexture) base = NULL, white = NULL, a = NULL, b = NULL, ha = NULL, hb = NULL;
+  g_autoptr (GdkTexture) compact_white = NULL;
   cairo_surface_t *ca, *cha;
   int x, y, level;
 
@@ -446,6 +447,11 @@ test_layered_textures (void)
   assert_surfaces_equal (cha, crease_texture_get_surface (hb, 1.0, &level));
   cairo_surface_destroy (ca);
   cairo_surface_destroy (cha);
+  /* The result view's white base, compact: the heat map of zero at every level. */
+  compact_white = crease_texture_white (517, 389);
+  for (int k = crease_pyramid_levels (517, 389) - 1; k >= 0; k--)
+    assert_surfaces_equal (crease_texture_get_surface (compact_white, 1.0 / (1 << k), &level),
+                           crease_texture_get_surface (white, 1.0 / (1 << k), &level));
 }
 
 /* A photo has one texture whoever asks, while someone holds it; the result view's

@@ -478,6 +478,27 @@ crease_image_paste (const CreaseImage *frame, const CreaseImage *patch, int x, i
 }
 
 CreaseImage *
+crease_image_new_compact (int width, int height, const guint8 rgb[3])
+{
+  CreaseImage *out;
+
+  g_return_val_if_fail (width > 0 && height > 0 && rgb != NULL, NULL);
+
+  out = g_new0 (CreaseImage, 1);
+  out->width = width;
+  out->height = height;
+  out->channels = 3;
+  out->stride = (gsize) width * 3;
+  out->bytes = g_malloc (out->stride * height);
+  g_atomic_ref_count_init (&out->ref_count);
+  for (int x = 0; x < width; x++)
+    memcpy (out->bytes + 3 * (gsize) x, rgb, 3);
+  for (int y = 1; y < height; y++)
+    memcpy (out->bytes + (gsize) y * out->stride, out->bytes, out->stride);
+  return out;
+}
+
+CreaseImage *
 crease_image_crop_compact (const CreaseImage *image, const CreaseRect *box)
 {
   CreaseImage *out;

@@ -68,6 +68,8 @@ CreaseImage *crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *
 /* Returns (transfer full) a compact copy of the pixels of @box of the photo @image (either
  * kind; a float one must hold whole numbers in [0, 255], as a loaded photo does). */
 CreaseImage *crease_image_crop_compact (const CreaseImage *image, const CreaseRect *box);
+/* Returns (transfer full) a compact image of one colour, @rgb at every pixel. */
+CreaseImage *crease_image_new_compact (int width, int height, const guint8 rgb[3]);
 CreaseImage *crease_image_ref (CreaseImage *image);
 void crease_image_unref (CreaseImage *image);
 float *crease_image_plane (const CreaseImage *image, int channel);
