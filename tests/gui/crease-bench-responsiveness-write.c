@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "crease-bench-responsiveness.h"
 #include "crease-window-project.h"
@@ -122,6 +123,24 @@ export_idle (gpointer data)
 
 /* Autosave: a change no run follows (a region renamed), then the 1 s timer. Save: the
  * project saved under a new name, as Save As does. */
+/* CREASE_BENCH_STOP=F: the process ends here, at frame F's first write action, after
+ * printing its memory map's totals: what heaptrack then shows is what was live. */
+static void
+maybe_stop (void)
+{
+  const char *stop = g_getenv ("CREASE_BENCH_STOP");
+  g_autofree char *rollup = NULL;
+
+  if (stop == NULL || atoi (stop) != bench.frame)
+    return;
+  printf ("live stop at %s, frame %d: resident %.0f MB\n", action_names[bench.action],
+          bench.frame, bench_figures ()->resident_mb);
+  if (g_file_get_contents ("/proc/self/smaps_rollup", &rollup, NULL, NULL))
+    fputs (rollup, stdout);
+  fflush (stdout);
+  _exit (0);
+}
+
 void
 bench_begin_write (void)
 {
@@ -133,6 +152,7 @@ bench_begin_write (void)
   /* The peak from here (writing 5 to clear_refs resets VmHWM). */
   bench_reset_peak ();
   bench_figures ()->resident_mb = bench_memory_mb ("VmRSS");
+  maybe_stop ();
   bench.t0 = g_get_monotonic_time ();
   if (bench.action == ACT_AUTOSAVE)
     {

@@ -53,6 +53,9 @@
  * painted, for the first flip after each of 5 releases and for the 5 flips after it.
  * CREASE_BENCH_ACTIONS=a,b,...: only these actions (by the names above).
  * CREASE_PREVIEW_REDUCTION=N: the window's "preview-reduction" (1: full-size previews).
+ * CREASE_BENCH_STOP=F: end the process at the start of frame F's first write action (0:
+ * the pair's size, 1: 4000×3000), printing /proc/self/smaps_rollup: under heaptrack, its
+ * last snapshot is what was live then.
  * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
  * and the frame (before-paint to after-paint) that showed it. */
 
