@@ -299,9 +299,9 @@ test_stroke_patches (void)
         {
           CreasePoint at = { painted.x + g_rand_double_range (rand, 0, painted.width),
                              painted.y + g_rand_double_range (rand, 0, painted.height) };
+          double radius = g_rand_double_range (rand, 2, 8);
 
-          crease_document_paint (doc, at, at, g_rand_double_range (rand, 2, 8),
-                                 (guint8) g_rand_int_range (rand, 0, 4));
+          crease_document_paint (doc, at, at, radius, (guint8) g_rand_int_range (rand, 0, 4));
           g = submit_doc (worker, doc, CREASE_RUN_PREVIEW, k % 3 == 0 ? 2 : 1);
           if (k % 4 == 3)
             {

@@ -24,7 +24,9 @@
 static double
 gaussian (GRand *rand)
 {
-  return sqrt (-2 * log (1 - g_rand_double (rand))) * cos (2 * G_PI * g_rand_double (rand));
+  double u = g_rand_double (rand), v = g_rand_double (rand);
+
+  return sqrt (-2 * log (1 - u)) * cos (2 * G_PI * v);
 }
 
 /* @src shifted by (@dx, @dy) (bilinear) with Gaussian noise of NOISE_SIGMA added. */
@@ -102,8 +104,9 @@ test_still (void)
   for (int t = 0; t < STILL_FRAMES; t++)
     {
       g_autofree char *name = g_strdup_printf ("%s/still-%d.png", folder, t + 1);
-      g_autoptr (CreaseImage) frame = shaken (src, SHAKE_PX * (2 * g_rand_double (rand) - 1),
-                                              SHAKE_PX * (2 * g_rand_double (rand) - 1), rand);
+      double dx = SHAKE_PX * (2 * g_rand_double (rand) - 1);
+      double dy = SHAKE_PX * (2 * g_rand_double (rand) - 1);
+      g_autoptr (CreaseImage) frame = shaken (src, dx, dy, rand);
 
       g_assert_true (crease_image_save (frame, name, &error));
       g_assert_no_error (error);

@@ -503,9 +503,10 @@ test_paint_tiles (void)
                             a.y + g_rand_double_range (rand, -70, 70) };
           guint8 value = (guint8) g_rand_int_range (rand, 0, 4);
 
+          int fx = g_rand_int_range (rand, 0, 150), fy = g_rand_int_range (rand, 0, 131);
+
           if (step % 5 == 4 && k == 0)
-            crease_document_fill (doc, g_rand_int_range (rand, 0, 150),
-                                  g_rand_int_range (rand, 0, 131), value);
+            crease_document_fill (doc, fx, fy, value);
           else
             crease_document_paint (doc, a, b, g_rand_double_range (rand, 0, 20), value);
         }

@@ -336,7 +336,11 @@ test_pts_damaged (void)
       int n = g_rand_int_range (rand, 1, 4);
 
       for (int j = 0; j < n; j++)
-        text[g_rand_int_range (rand, 0, len)] = junk[g_rand_int_range (rand, 0, sizeof junk - 1)];
+        {
+          int at = g_rand_int_range (rand, 0, len);
+
+          text[at] = junk[g_rand_int_range (rand, 0, sizeof junk - 1)];
+        }
       g_file_set_contents (path, text, g_rand_boolean (rand) ? (gssize) len
                                        : g_rand_int_range (rand, 0, len), NULL);
       l = crease_landmarks_load (path, &error);

@@ -183,7 +183,11 @@ test_delaunay_random (void)
       GArray *p = g_array_new (FALSE, FALSE, sizeof (CreasePoint));
 
       for (int i = 0; i < 300; i++)
-        add_pt (p, g_rand_int_range (rand, 0, 8001) / 8.0, g_rand_int_range (rand, 0, 8001) / 8.0);
+        {
+          double x = g_rand_int_range (rand, 0, 8001) / 8.0, y = g_rand_int_range (rand, 0, 8001) / 8.0;
+
+          add_pt (p, x, y);
+        }
       check_delaunay (p, 1000);
       g_array_unref (p);
       g_rand_free (rand);

@@ -74,9 +74,13 @@ test_changed_box (void)
       else if (k == 23)
         in.landmarks[CREASE_ROLE_SE]->points[48].y += 2.0;
       else
-        test_dab (&in, log, painted.x + g_rand_double_range (rand, -6, painted.width + 6),
-             painted.y + g_rand_double_range (rand, -6, painted.height + 6),
-             g_rand_double_range (rand, 1, 6), (guint8) g_rand_int_range (rand, 0, 4));
+        {
+          double x = painted.x + g_rand_double_range (rand, -6, painted.width + 6);
+          double y = painted.y + g_rand_double_range (rand, -6, painted.height + 6);
+          double r = g_rand_double_range (rand, 1, 6);
+
+          test_dab (&in, log, x, y, r, (guint8) g_rand_int_range (rand, 0, 4));
+        }
       next = run (live, &in, k % 3 == 2 ? CREASE_RUN_PREVIEW : CREASE_RUN_EXACT);
       for (int m = 0; m < 2; m++)
         {

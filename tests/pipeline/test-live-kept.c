@@ -193,8 +193,11 @@ test_regions_kept (void)
       else if (k == 31)
         test_dab (&in, log, painted.x + painted.width + 12, painted.y + 4, 4, 0);
       else
-        test_dab (&in, log, x, y, g_rand_double_range (rand, 1, 7),
-             (guint8) g_rand_int_range (rand, 0, 5));
+        {
+          double r = g_rand_double_range (rand, 1, 7);
+
+          test_dab (&in, log, x, y, r, (guint8) g_rand_int_range (rand, 0, 5));
+        }
       if (k == 12)
         nearest_landmark (in.landmarks[CREASE_ROLE_SE], x, y)->x += 1.0;
       if (k == 20)

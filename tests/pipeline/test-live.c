@@ -46,17 +46,21 @@ random_edit (GRand *rand, CreaseInputs *in, CreaseLabelsLog *log, const CreaseRe
         /* A dab near the painted regions: paint a region (1..3) or erase (0). */
         double x = painted->x + g_rand_double_range (rand, -4, painted->width + 4);
         double y = painted->y + g_rand_double_range (rand, -4, painted->height + 4);
+        double r = g_rand_double_range (rand, 2, 6);
 
-        test_dab (in, log, x, y, g_rand_double_range (rand, 2, 6),
-             (guint8) g_rand_int_range (rand, 0, 4));
+        test_dab (in, log, x, y, r, (guint8) g_rand_int_range (rand, 0, 4));
         break;
       }
     default:
       if (g_rand_boolean (rand))
         in->params.d0 = g_rand_double_range (rand, 0, 12);
       else
-        in->params.lambda_override[g_rand_int_range (rand, 1, 4)]
-          = g_rand_boolean (rand) ? NAN : g_rand_double_range (rand, 0.2, 3);
+        {
+          int r = g_rand_int_range (rand, 1, 4);
+
+          in->params.lambda_override[r] = g_rand_boolean (rand) ? NAN
+                                                                : g_rand_double_range (rand, 0.2, 3);
+        }
       break;
     }
 }
