@@ -210,6 +210,23 @@ test_mouth_relit_target (void)
   crease_inputs_clear (&c.in);
 }
 
+/* 119's smile opens its mouth by a sliver under the moustache: its teeth are 14 grey
+ * levels over its lips, so the gain's ratio would divide by noise (it gave 2.07, and
+ * teeth twice as contrasted); the fill stays the plain one. */
+static void
+test_mouth_sliver_plain (void)
+{
+  Case c;
+  g_autoptr (CreaseResult) r = NULL;
+
+  if (!case_load (&c, "119", "119", "002"))
+    return;
+  r = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  g_assert_nonnull (r->mouth_mask);
+  g_assert_cmpfloat (r->mouth_gain, ==, 1.0);
+  crease_inputs_clear (&c.in);
+}
+
 static void
 test_mouth_closed_expression (void)
 {
@@ -468,6 +485,7 @@ main (int argc, char **argv)
   g_test_add_func ("/quality/mouth/open-source-neutral", test_mouth_open_source_neutral);
   g_test_add_func ("/quality/mouth/closed-expression", test_mouth_closed_expression);
   g_test_add_func ("/quality/mouth/relit-target", test_mouth_relit_target);
+  g_test_add_func ("/quality/mouth/sliver-plain", test_mouth_sliver_plain);
   g_test_add_func ("/quality/skin/textured", test_skin_textured);
   g_test_add_func ("/quality/skin/smooth", test_skin_smooth);
   g_test_add_func ("/quality/skin/stubbled", test_skin_stubbled);

@@ -24,9 +24,12 @@
 #define CHROMA_DARK 8.0
 /* The fill's light follows the target's exposure (doc/algorithm.md §10, "Light"): the
  * white of the eyes is the reference, the mouth's teeth and the lips are measured at these
- * percentiles, and the gain is kept within these bounds. */
+ * percentiles, teeth count as shown from TEETH_FROM to TEETH_TO grey levels over the
+ * lips, and the gain is kept within these bounds. */
 #define EYE_PERCENTILE 95.0
 #define TEETH_PERCENTILE 90.0
+#define TEETH_FROM 20.0
+#define TEETH_TO 60.0
 #define GAIN_MIN 0.4
 #define GAIN_MAX 2.5
 #define MIN_PIXELS 20
@@ -254,23 +257,27 @@ double
 crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
                         const CreaseMouthPhoto *tn)
 {
-  double white_s = eye_white (sn), white_t = eye_white (tn), e, g;
+  double white_s = eye_white (sn), white_t = eye_white (tn), e, g, w;
   double nose_sn = nose_light (sn), nose_se = nose_light (se);
   double teeth = polygon_light (se, inner_lip, 8, NULL, 0, TEETH_PERCENTILE);
   double lips_s = polygon_light (se, outer_lip, 12, inner_lip, 8, 50.0);
   double lips_t = polygon_light (tn, outer_lip, 12, inner_lip, 8, 50.0);
 
-  if (white_s <= 0 || white_t <= 0)
+  if (white_s <= 0 || white_t <= 0 || teeth < 0 || lips_s < 0 || lips_t < 0
+      || teeth - lips_s <= TEETH_FROM)
     return 1.0;
   /* F_se's eyes narrow in a smile, so its exposure is F_sn's times their noses' ratio. */
   e = white_t / white_s;
   if (nose_sn > 0 && nose_se > 0)
     e /= nose_se / nose_sn;
-  if (teeth < 0 || lips_s < 0 || lips_t < 0 || fabs (teeth - lips_s) < 10)
-    return CLAMP (e, GAIN_MIN, GAIN_MAX);
   /* The fill is the target's lips plus g times F_se's differences from its lips: g puts
-   * the source's teeth at e times their light. */
+   * the source's teeth at e times their light. A sliver of a mouth shows no teeth against
+   * its lips, and the ratio's small denominator would only amplify noise: there g goes
+   * to 1, the plain fill. */
   g = (e * teeth - lips_t) / (teeth - lips_s);
+  w = (teeth - lips_s - TEETH_FROM) / (TEETH_TO - TEETH_FROM);
+  w = w >= 1 ? 1 : w * w * (3 - 2 * w);
+  g = 1 + w * (g - 1);
   return CLAMP (g, GAIN_MIN, GAIN_MAX);
 }
 

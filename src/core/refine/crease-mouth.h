@@ -32,8 +32,8 @@ typedef struct {
  * with e the white of F_tn's eyes over F_sn's (P95 of the lids' polygons) over F_se's
  * exposure against F_sn's (their noses' median light): the exposure's ratio; the g that puts F_se's teeth (P90 inside its inner lip) at e times their
  * light, given the fill starts from the target's lips (medians of the lips' rings):
- * g = (e T - L_tn) / (T - L_se). e alone where the mouth shows no teeth against its
- * lips; 1 where an eye is not seen; within 0.4..2.5. */
+ * g = (e T - L_tn) / (T - L_se), within 0.4..2.5; 1 where an eye is not seen or the
+ * teeth are not 20 grey levels over the lips, going to g by 60 (a smoothstep). */
 double crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
                                const CreaseMouthPhoto *tn);
 
