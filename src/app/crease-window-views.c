@@ -75,6 +75,10 @@ _crease_window_relayout (CreaseWindow *self)
       g_object_ref (self->frame[r]);
       gtk_grid_remove (self->view_grid, self->frame[r]);
     }
+  /* Equal columns would give each of the strip's three views the widest one's minimum
+   * (the source expression's timeline row): wider than the pane, the grid overflowed it
+   * and the leftmost titles were cut off. */
+  gtk_grid_set_column_homogeneous (self->view_grid, big < 0);
   for (int r = 0; r < CREASE_N_ROLES; r++)
     {
       if (big < 0)

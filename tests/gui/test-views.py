@@ -224,6 +224,13 @@ def enlarge(exe, out):
                           'the result view enlarged')
         log('enlarged: te %r, sn %r' % (s['view.te'], s['view.sn']))
         ed.screenshot(os.path.join(out, 'e2-enlarged.png'))
+        # Every view inside the four views' bounds: a grid wider than its pane overflowed
+        # it to both sides and cut the leftmost titles off.
+        left = min(four[v][0] for v in four)
+        right = max(four[v][0] + four[v][2] for v in four)
+        for v in ('sn', 'se', 'tn', 'te'):
+            x, _, w, _ = numbers(s['view.' + v])
+            assert x >= left - 0.5 and x + w <= right + 0.5, (v, s['view.' + v], left, right)
         s = click_enlarge(editor, 'te', lambda s: numbers(s['view.te']) == four['te'],
                           'the four views restored by a second click')
         log('restored: te %r, sn %r' % (s['view.te'], s['view.sn']))
