@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "crease-error.h"
+#include "crease-parallel.h"
 #include "crease-pipeline-private.h"
 
 /* CorD, and CorD against the detail mapped: sn + D_folds in place of F_se under --detail
@@ -94,6 +95,22 @@ d_src_on (float *d, const float *se, const float *sn, int width, int height,
     }
 }
 
+typedef struct {
+  float *d;
+  const float *se, *sn;
+  gsize n;
+} DSrcJob;
+
+static void
+d_src_job (guint index, guint n_pieces, gpointer data)
+{
+  const DSrcJob *job = data;
+  gsize end = job->n * (index + 1) / n_pieces;
+
+  for (gsize i = job->n * index / n_pieces; i < end; i++)
+    job->d[i] = job->se[i] - job->sn[i];
+}
+
 static void
 run_shared_outputs (CreasePipeline *p)
 {
@@ -117,8 +134,11 @@ run_shared_outputs (CreasePipeline *p)
       if (p->sources_area.width > 0)
         d_src_on (d, se, sn, tn->width, tn->height, &p->sources_area);
       else
-        for (gsize i = 0; i < n; i++)
-          d[i] = se[i] - sn[i];
+        {
+          DSrcJob job = { d, se, sn, n };
+
+          crease_parallel_for (crease_parallel_chunks (n), d_src_job, &job);
+        }
       p->d_src = out;
       crease_stage_produced (p, &p->d_src_stage);
     }
@@ -193,6 +213,27 @@ put_warp (CreasePipeline *p, CreaseOutBuffer *buf, guint32 i, gsize n)
   buf->d_syn->data[i] = 0.0f;
 }
 
+typedef struct {
+  CreaseOutBuffer *buf;
+  const CreaseImage *warp;
+  gsize n;
+} WarpCopy;
+
+/* The warp into a buffer whole, a plane a piece (RGB's three, D_syn's zeros) on the pool:
+ * on a cold aligned map these 5.6 MB of writes were a serial 0.3 ms. */
+static void
+warp_copy_job (guint index, guint n_pieces, gpointer data)
+{
+  WarpCopy *c = data;
+  gsize bytes = c->n * sizeof (float);
+
+  for (guint k = index; k < 4; k += n_pieces)
+    if (k < 3)
+      memcpy (c->buf->rgb->data + k * c->n, c->warp->data + k * c->n, bytes);
+    else
+      memset (c->buf->d_syn->data, 0, bytes);
+}
+
 /* Brings @buf to Y_te @y on BM: the pixels that left BM get the warp back, and only the
  * pixels of BM whose Y (to the bit) or warp changed are converted again. */
 static void
@@ -204,6 +245,8 @@ update_buffer (CreasePipeline *p, CreaseOutBuffer *buf, const CreaseImage *y)
   gsize n = crease_image_n_pixels (tn), n_old, i = 0;
   g_autoptr (GArray) changed = g_array_new (FALSE, FALSE, sizeof (guint32));
   GArray *ys;
+  guint32 *to, n_changed = 0;
+  float *out_y;
 
   if (buf->bm == NULL)
     {
@@ -212,8 +255,9 @@ update_buffer (CreasePipeline *p, CreaseOutBuffer *buf, const CreaseImage *y)
     }
   if (buf->warp_stamp != p->warp_rgb_stage.out || buf->colour != (int) p->colour_used)
     {
-      memcpy (buf->rgb->data, p->warp_rgb->data, 3 * n * sizeof (float));
-      memset (buf->d_syn->data, 0, n * sizeof (float));
+      WarpCopy copy = { buf, p->warp_rgb, n };
+
+      crease_parallel_for (crease_parallel_chunks (n) > 1 ? 4 : 1, warp_copy_job, &copy);
       g_array_set_size (buf->bm, 0);
       g_array_set_size (buf->ys, 0);
       buf->warp_stamp = p->warp_rgb_stage.out;
@@ -222,7 +266,12 @@ update_buffer (CreasePipeline *p, CreaseOutBuffer *buf, const CreaseImage *y)
   old = (const guint32 *) buf->bm->data;
   old_y = (const float *) buf->ys->data;
   n_old = buf->bm->len;
+  /* Written through pointers: a g_array_append_val() a pixel was most of this loop. */
   ys = g_array_sized_new (FALSE, FALSE, sizeof (float), p->bm_pixels->len);
+  g_array_set_size (ys, p->bm_pixels->len);
+  g_array_set_size (changed, p->bm_pixels->len);
+  to = (guint32 *) changed->data;
+  out_y = (float *) ys->data;
   for (guint k = 0; k < p->bm_pixels->len; k++)
     {
       guint32 at = bm[k];
@@ -234,14 +283,14 @@ update_buffer (CreasePipeline *p, CreaseOutBuffer *buf, const CreaseImage *y)
         same = memcmp (&old_y[i++], &py[at], sizeof (float)) == 0;
       if (!same)
         {
-          g_array_append_val (changed, at);
+          to[n_changed++] = at;
           buf->d_syn->data[at] = py[at] - pt[at];
         }
-      g_array_append_val (ys, py[at]);
+      out_y[k] = py[at];
     }
   for (; i < n_old; i++)
     put_warp (p, buf, old[i], n);
-  crease_image_yuv_to_rgb_full_at (y, tn, (const guint32 *) changed->data, changed->len,
+  crease_image_yuv_to_rgb_full_at (y, tn, to, n_changed,
                                    p->colour_used == CREASE_COLOUR_KEEP_CHROMA, buf->rgb);
   g_array_set_size (buf->bm, 0);
   g_array_append_vals (buf->bm, p->bm_pixels->data, p->bm_pixels->len);
