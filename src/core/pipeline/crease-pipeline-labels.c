@@ -61,14 +61,18 @@ list_bm (CreasePipeline *p)
 {
   const guint8 *data = p->labels_te->data;
   int n = p->labels_te->width * p->labels_te->height;
+  guint len = 0;
 
+  /* Grown in doublings and written through a pointer: a g_array_append_val() a pixel
+   * was most of this loop. */
   g_array_set_size (p->bm_pixels, 0);
   for (int i = crease_next_nonzero (data, 0, n); i < n; i = crease_next_nonzero (data, i + 1, n))
     {
-      guint32 k = (guint32) i;
-
-      g_array_append_val (p->bm_pixels, k);
+      if (len == p->bm_pixels->len)
+        g_array_set_size (p->bm_pixels, MAX (4096u, 2 * len));
+      ((guint32 *) p->bm_pixels->data)[len++] = (guint32) i;
     }
+  g_array_set_size (p->bm_pixels, len);
 }
 
 /* labels_te came from labels_warped_from through the map that is still map[SE]. */
