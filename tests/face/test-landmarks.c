@@ -681,6 +681,40 @@ test_path_beside (void)
     }
 }
 
+static void
+count_pixel_all (int x, int y, gpointer data)
+{
+  (*(int *) data)++;
+}
+
+static void
+count_pixel (int x, int y, gpointer data)
+{
+  int *count = data;
+
+  g_assert_cmpint (x, >=, -2);
+  g_assert_cmpint (y, <, 3);
+  (*count)++;
+}
+
+/* A 10 x 10 square from (-5, -5) with a 4 x 4 hole: whole pixels inside the square and
+ * outside the hole, clipped to x >= -2 and y < 3. */
+static void
+test_polygon_foreach (void)
+{
+  const CreasePoint square[] = { { -5.5, -5.5 }, { 4.5, -5.5 }, { 4.5, 4.5 }, { -5.5, 4.5 } };
+  const CreasePoint hole[] = { { -2.5, -2.5 }, { 1.5, -2.5 }, { 1.5, 1.5 }, { -2.5, 1.5 } };
+  int all = 0, holed = 0, clipped = 0;
+
+  crease_polygon_foreach (square, 4, NULL, 0, -100, -100, 100, 100, count_pixel_all, &all);
+  g_assert_cmpint (all, ==, 100);
+  crease_polygon_foreach (square, 4, hole, 4, -100, -100, 100, 100, count_pixel_all, &holed);
+  g_assert_cmpint (holed, ==, 100 - 16);
+  crease_polygon_foreach (square, 4, hole, 4, -2, -100, 100, 3, count_pixel, &clipped);
+  /* x from -2 to 4 and y from -5 to 2: 7 x 8, less the hole's 4 x 4. */
+  g_assert_cmpint (clipped, ==, 56 - 16);
+}
+
 int
 main (int argc, char **argv)
 {
@@ -707,6 +741,7 @@ main (int argc, char **argv)
   g_test_add_func ("/landmarks/three-points", test_three_points);
   g_test_add_func ("/landmarks/centroid-iod", test_centroid_iod);
   g_test_add_func ("/landmarks/path-beside", test_path_beside);
+  g_test_add_func ("/landmarks/polygon-foreach", test_polygon_foreach);
   status = g_test_run ();
   remove_tree (tmp_dir);
   g_free (tmp_dir);

@@ -598,6 +598,26 @@ crease_point_in_polygon (const CreasePoint *poly, int n, double x, double y)
   return in;
 }
 
+void
+crease_polygon_foreach (const CreasePoint *in, int n_in, const CreasePoint *out, int n_out,
+                        int x0, int y0, int x1, int y1, CreasePixelFunc func, gpointer data)
+{
+  double lx = G_MAXDOUBLE, ly = G_MAXDOUBLE, hx = -G_MAXDOUBLE, hy = -G_MAXDOUBLE;
+
+  for (int i = 0; i < n_in; i++)
+    {
+      lx = MIN (lx, in[i].x);
+      hx = MAX (hx, in[i].x);
+      ly = MIN (ly, in[i].y);
+      hy = MAX (hy, in[i].y);
+    }
+  for (int y = MAX (y0, (int) floor (ly)); y <= MIN (y1 - 1, (int) ceil (hy)); y++)
+    for (int x = MAX (x0, (int) floor (lx)); x <= MIN (x1 - 1, (int) ceil (hx)); x++)
+      if (crease_point_in_polygon (in, n_in, x, y)
+          && (out == NULL || !crease_point_in_polygon (out, n_out, x, y)))
+        func (x, y, data);
+}
+
 /* Mouth width + opening + corner lift, over the inter-ocular distance. */
 static double
 mouth_expression (const CreaseLandmarks *l)

@@ -122,6 +122,13 @@ double crease_landmarks_expression_gain (const CreaseLandmarks *neutral,
                                          const CreaseLandmarks *expression);
 /* Whether (x, y) lies inside the closed polygon @poly of @n points (even-odd rule). */
 gboolean crease_point_in_polygon (const CreasePoint *poly, int n, double x, double y);
+typedef void (*CreasePixelFunc) (int x, int y, gpointer data);
+/* Calls @func (x, y, @data), row by row, for each whole pixel (x, y) with x0 <= x < x1 and
+ * y0 <= y < y1 that lies inside polygon @in (@n_in points, crease_point_in_polygon()) and,
+ * when @out is not NULL, outside polygon @out (@n_out points). */
+void crease_polygon_foreach (const CreasePoint *in, int n_in, const CreasePoint *out, int n_out,
+                             int x0, int y0, int x1, int y1, CreasePixelFunc func,
+                             gpointer data);
 
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLandmarks, crease_landmarks_free)
 

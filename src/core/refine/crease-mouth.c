@@ -60,34 +60,35 @@ crease_mouth_opens (const CreaseLandmarks *te, const CreaseLandmarks *tn)
   return a_te > 1.2 * a_tn && a_te - a_tn > 0.01 * iod * iod;
 }
 
+typedef struct {
+  CreaseLabels *mask;
+  gsize count;
+} MaskFill;
+
+static void
+mask_pixel (int x, int y, gpointer data)
+{
+  MaskFill *fill = data;
+
+  fill->mask->data[(gsize) y * fill->mask->width + x] = 1;
+  fill->count++;
+}
+
 CreaseLabels *
 crease_mouth_mask (const CreaseLandmarks *te, const CreaseLandmarks *tn, int width,
                    int height)
 {
   CreasePoint ring[RING_N];
   g_autoptr (CreaseLabels) mask = NULL;
-  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
-  gsize count = 0;
+  MaskFill fill;
 
   if (!crease_mouth_opens (te, tn))
     return NULL;
   crease_lip_inner_ring (tn->points, te->points, RING_PER_SEGMENT, ring);
-  for (int i = 0; i < RING_N; i++)
-    {
-      x0 = MIN (x0, ring[i].x);
-      x1 = MAX (x1, ring[i].x);
-      y0 = MIN (y0, ring[i].y);
-      y1 = MAX (y1, ring[i].y);
-    }
   mask = crease_labels_new (width, height);
-  for (int y = MAX (0, (int) floor (y0)); y <= MIN (height - 1, (int) ceil (y1)); y++)
-    for (int x = MAX (0, (int) floor (x0)); x <= MIN (width - 1, (int) ceil (x1)); x++)
-      if (crease_point_in_polygon (ring, RING_N, x, y))
-        {
-          mask->data[(gsize) y * width + x] = 1;
-          count++;
-        }
-  return count > 0 ? g_steal_pointer (&mask) : NULL;
+  fill = (MaskFill) { mask, 0 };
+  crease_polygon_foreach (ring, RING_N, NULL, 0, 0, 0, width, height, mask_pixel, &fill);
+  return fill.count > 0 ? g_steal_pointer (&mask) : NULL;
 }
 
 /* The fan map: te's drawn opening onto se's (the same blends of their landmarks),
@@ -187,6 +188,30 @@ keep_source_colour (const CreaseLabels *crop, const float *guide, float *out, do
     }
 }
 
+typedef struct {
+  const CreaseImage *image;
+  int dx, dy, row_y;
+  guint8 *row;
+  GArray *values;
+} LightScan;
+
+static void
+light_pixel (int x, int y, gpointer data)
+{
+  LightScan *scan = data;
+  const guint8 *q;
+  float v;
+
+  if (y != scan->row_y)
+    {
+      crease_image_get_row (scan->image, y + scan->dy, scan->row);
+      scan->row_y = y;
+    }
+  q = scan->row + 3 * (x + scan->dx);
+  v = (float) (0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2]);
+  g_array_append_val (scan->values, v);
+}
+
 /* Percentile @p of the light (Y) of @photo inside its landmarks' polygon @outer and
  * outside @inner (nullable); -1 under MIN_PIXELS pixels. */
 static double
@@ -195,35 +220,18 @@ polygon_light (const CreaseMouthPhoto *photo, const int *outer, int n_outer, con
 {
   const CreasePoint *pts = photo->landmarks->points;
   CreasePoint a[12], b[12];
-  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
   int dx = photo->box ? photo->box->x : 0, dy = photo->box ? photo->box->y : 0;
   int W = photo->image->width, H = photo->image->height;
   g_autoptr (GArray) values = g_array_new (FALSE, FALSE, sizeof (float));
   g_autofree guint8 *row = g_malloc ((gsize) 3 * W);
+  LightScan scan = { photo->image, dx, dy, G_MININT, row, values };
 
   for (int k = 0; k < n_outer; k++)
-    {
-      a[k] = pts[outer[k]];
-      x0 = MIN (x0, a[k].x);
-      x1 = MAX (x1, a[k].x);
-      y0 = MIN (y0, a[k].y);
-      y1 = MAX (y1, a[k].y);
-    }
+    a[k] = pts[outer[k]];
   for (int k = 0; k < n_inner; k++)
     b[k] = pts[inner[k]];
-  for (int y = MAX ((int) floor (y0), -dy); y <= MIN ((int) ceil (y1), H - 1 - dy); y++)
-    {
-      crease_image_get_row (photo->image, y + dy, row);
-      for (int x = MAX ((int) floor (x0), -dx); x <= MIN ((int) ceil (x1), W - 1 - dx); x++)
-        if (crease_point_in_polygon (a, n_outer, x, y)
-            && (n_inner == 0 || !crease_point_in_polygon (b, n_inner, x, y)))
-          {
-            const guint8 *q = row + 3 * (x + dx);
-            float v = (float) (0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2]);
-
-            g_array_append_val (values, v);
-          }
-    }
+  crease_polygon_foreach (a, n_outer, n_inner ? b : NULL, n_inner, -dx, -dy, W - dx, H - dy,
+                          light_pixel, &scan);
   if (values->len < MIN_PIXELS)
     return -1;
   return crease_percentile ((float *) values->data, values->len, p);

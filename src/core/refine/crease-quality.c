@@ -118,31 +118,46 @@ luma_at (const CreaseImage *rgb, int x, int y)
          + 0.114 * crease_image_plane (rgb, 2)[i];
 }
 
+/* Sums over a polygon's pixels of one image: of Y and Y² (inner_std), or of R, G, B. */
+typedef struct {
+  const CreaseImage *rgb;
+  double sum[3];
+  gsize n;
+} PixelSums;
+
+static void
+luma_pixel (int x, int y, gpointer data)
+{
+  PixelSums *s = data;
+  double v = luma_at (s->rgb, x, y);
+
+  s->sum[0] += v;
+  s->sum[1] += v * v;
+  s->n++;
+}
+
+static void
+colour_pixel (int x, int y, gpointer data)
+{
+  PixelSums *s = data;
+
+  for (int c = 0; c < 3; c++)
+    s->sum[c] += crease_image_plane (s->rgb, c)[(gsize) y * s->rgb->width + x];
+}
+
 /* Standard deviation of Y over the pixels inside the inner-lip polygon of @l. */
 static double
 inner_std (const CreaseImage *rgb, const CreaseLandmarks *l, gsize *count)
 {
-  const CreasePoint *poly = &l->points[60];
-  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
-  double s = 0, s2 = 0;
-  gsize n = 0;
+  PixelSums p = { rgb, { 0, 0, 0 }, 0 };
+  double s, s2;
+  gsize n;
 
-  for (int i = 0; i < 8; i++)
-    {
-      x0 = MIN (x0, poly[i].x);
-      x1 = MAX (x1, poly[i].x);
-      y0 = MIN (y0, poly[i].y);
-      y1 = MAX (y1, poly[i].y);
-    }
-  for (int y = MAX (0, (int) floor (y0)); y <= MIN (rgb->height - 1, (int) ceil (y1)); y++)
-    for (int x = MAX (0, (int) floor (x0)); x <= MIN (rgb->width - 1, (int) ceil (x1)); x++)
-      if (crease_point_in_polygon (poly, 8, x, y))
-        {
-          double v = luma_at (rgb, x, y);
-          s += v;
-          s2 += v * v;
-          n++;
-        }
+  crease_polygon_foreach (&l->points[60], 8, NULL, 0, 0, 0, rgb->width, rgb->height,
+                          luma_pixel, &p);
+  s = p.sum[0];
+  s2 = p.sum[1];
+  n = p.n;
   if (count)
     *count = n;
   return n > 1 ? sqrt (MAX (0.0, s2 / n - (s / n) * (s / n))) : 0.0;
@@ -154,22 +169,11 @@ static void
 polygon_chroma (const CreaseImage *rgb, const CreasePoint *in, int n_in, const CreasePoint *out,
                 int n_out, double chroma[2])
 {
-  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
-  double sum[3] = { 0, 0, 0 }, s;
+  PixelSums p = { rgb, { 0, 0, 0 }, 0 };
+  const double *sum = p.sum;
+  double s;
 
-  for (int i = 0; i < n_in; i++)
-    {
-      x0 = MIN (x0, in[i].x);
-      x1 = MAX (x1, in[i].x);
-      y0 = MIN (y0, in[i].y);
-      y1 = MAX (y1, in[i].y);
-    }
-  for (int y = MAX (0, (int) floor (y0)); y <= MIN (rgb->height - 1, (int) ceil (y1)); y++)
-    for (int x = MAX (0, (int) floor (x0)); x <= MIN (rgb->width - 1, (int) ceil (x1)); x++)
-      if (crease_point_in_polygon (in, n_in, x, y)
-          && (out == NULL || !crease_point_in_polygon (out, n_out, x, y)))
-        for (int c = 0; c < 3; c++)
-          sum[c] += crease_image_plane (rgb, c)[(gsize) y * rgb->width + x];
+  crease_polygon_foreach (in, n_in, out, n_out, 0, 0, rgb->width, rgb->height, colour_pixel, &p);
   s = sum[0] + sum[1] + sum[2];
   chroma[0] = s > 0 ? sum[0] / s : 1.0 / 3;
   chroma[1] = s > 0 ? sum[1] / s : 1.0 / 3;
