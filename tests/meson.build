@@ -21,6 +21,7 @@ test_inc = include_directories('.')
 test_util = files('test-util.c')
 fold_pair = files('fold-pair.c')
 folds_probe = files('folds-probe.c')
+probe_time = files('tools/probe-time.c')
 unit_tests = {
   # Hostile input crosses every domain: the limits on each kind of input.
   'hostile': {'src': files('test-hostile.c'), 'timeout': 120},
@@ -59,7 +60,7 @@ if have_gui
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
   test('tiles', tiles_test, env: test_env, suite: 'unit', protocol: 'tap', args: ['--tap'])
   # Not a test: a landmark drag's previews through the editor's worker (tests/tools/worker-probe.c).
-  executable('worker-probe', 'tools/worker-probe.c', test_util,
+  executable('worker-probe', 'tools/worker-probe.c', probe_time, test_util,
     dependencies: crease_app,
     include_directories: [test_inc, include_directories('../src/app')],
     c_args: ['-DG_LOG_DOMAIN="Crease"'])
@@ -142,7 +143,7 @@ executable('mesh-seam', 'tools/mesh-seam.c', test_util, dependencies: crease_cor
   include_directories: test_inc,
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
 # Not a test: a landmark drag's previews timed stage by stage (tests/tools/drag-probe.c).
-executable('drag-probe', 'tools/drag-probe.c', test_util, dependencies: crease_core,
+executable('drag-probe', 'tools/drag-probe.c', probe_time, test_util, dependencies: crease_core,
   include_directories: test_inc,
   c_args: ['-DG_LOG_DOMAIN="Crease"'])
 # Not a test: the DaWF solver's build and solve timed, direct and multigrid.

@@ -8,49 +8,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <time.h>
 
 #include "crease-pipeline.h"
 #include "crease-warp.h"
+#include "probe-time.h"
 #include "test-util.h"
 
 #define MAX_MOVES 400
 #define MAX_STAGES 24
-
-static double
-cpu_ms (void)
-{
-  struct timespec ts;
-
-  clock_gettime (CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
-/* Minor page faults so far: fresh pages mapped (and zeroed) by the kernel. */
-static double
-faults (void)
-{
-  struct rusage u;
-
-  getrusage (RUSAGE_SELF, &u);
-  return (double) u.ru_minflt;
-}
-
-static int
-cmpd (const void *a, const void *b)
-{
-  double x = *(const double *) a, y = *(const double *) b;
-
-  return x < y ? -1 : x > y;
-}
-
-static double
-median (double *v, int n)
-{
-  qsort (v, n, sizeof (double), cmpd);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 /* CREASE_PROBE_WARP: one warp of a 1-channel 1200² plane through a rotation onto a 1040²
  * grid, 40 times, CPU time per warp (CREASE_FOLDS_LANES=4: the scalar loop). */
@@ -72,12 +37,12 @@ probe_warp (void)
       }
   for (int k = 0; k < 40; k++)
     {
-      double c0 = cpu_ms ();
+      double c0 = probe_cpu_ms ();
 
       crease_warp_image_into (src, map, out);
-      t[k] = cpu_ms () - c0;
+      t[k] = probe_cpu_ms () - c0;
     }
-  printf ("warp: CPU median %.2f ms\n", median (t, 40));
+  printf ("warp: CPU median %.2f ms\n", probe_median (t, 40));
   crease_warp_map_free (map);
 }
 
@@ -106,7 +71,7 @@ main (int argc, char **argv)
   origin = in.landmarks[CREASE_ROLE_SE]->points[48];
   for (int k = 0; k < n_moves; k++)
     {
-      double angle = k * 2 * G_PI / 12, c0 = cpu_ms (), f0 = faults ();
+      double angle = k * 2 * G_PI / 12, c0 = probe_cpu_ms (), f0 = probe_faults ();
       gint64 t0 = g_get_monotonic_time ();
       CreaseResult *r;
 
@@ -118,8 +83,8 @@ main (int argc, char **argv)
       wall[k] = (g_get_monotonic_time () - t0) / 1e3;
       grid_w = r->width;
       grid_h = r->height;
-      cpu[k] = cpu_ms () - c0;
-      flt[k] = faults () - f0;
+      cpu[k] = probe_cpu_ms () - c0;
+      flt[k] = probe_faults () - f0;
       for (guint i = 0; i < r->timings->len; i++)
         {
           const CreaseTiming *t = &g_array_index (r->timings, CreaseTiming, i);
@@ -135,10 +100,10 @@ main (int argc, char **argv)
       crease_result_free (r);
     }
   printf ("drag-probe: %d moves on a %d x %d grid, wall median %.1f ms, process CPU median "
-          "%.1f ms, page faults median %.0f\n", n_moves, grid_w, grid_h, median (wall, n_moves),
-          median (cpu, n_moves), median (flt, n_moves));
+          "%.1f ms, page faults median %.0f\n", n_moves, grid_w, grid_h, probe_median (wall, n_moves),
+          probe_median (cpu, n_moves), probe_median (flt, n_moves));
   for (int s = 0; s < n_stages; s++)
-    printf ("  %s %.2f ms (%d runs)\n", names[s], median (stage[s], counts[s]), counts[s]);
+    printf ("  %s %.2f ms (%d runs)\n", names[s], probe_median (stage[s], counts[s]), counts[s]);
   crease_inputs_clear (&in);
   (void) argc;
   (void) argv;

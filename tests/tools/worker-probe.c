@@ -11,10 +11,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/resource.h>
-#include <time.h>
 
 #include "crease-worker.h"
+#include "probe-time.h"
 #include "test-util.h"
 
 #define MAX_MOVES 400
@@ -25,40 +24,6 @@ typedef struct {
   CreaseResult *result;
   GdkTexture *shown;          /* held until the next reply, as the result view does */
 } Probe;
-
-static double
-cpu_ms (void)
-{
-  struct timespec ts;
-
-  clock_gettime (CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
-/* Minor page faults so far: fresh pages mapped (and zeroed) by the kernel. */
-static double
-faults (void)
-{
-  struct rusage u;
-
-  getrusage (RUSAGE_SELF, &u);
-  return (double) u.ru_minflt;
-}
-
-static int
-cmpd (const void *a, const void *b)
-{
-  double x = *(const double *) a, y = *(const double *) b;
-
-  return x < y ? -1 : x > y;
-}
-
-static double
-median (double *v, int n)
-{
-  qsort (v, n, sizeof (double), cmpd);
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 static void
 on_reply (CreaseWorkerReply *reply, gpointer data)
@@ -125,14 +90,14 @@ main (int argc, char **argv)
   origin = in.landmarks[CREASE_ROLE_SE]->points[48];
   for (int k = 0; k < n_moves; k++)
     {
-      double angle = k * 2 * G_PI / 12, c0 = cpu_ms (), f0 = faults ();
+      double angle = k * 2 * G_PI / 12, c0 = probe_cpu_ms (), f0 = probe_faults ();
 
       in.landmarks[CREASE_ROLE_SE]->points[48]
         = (CreasePoint) { origin.x + 4 * cos (angle), origin.y + 4 * sin (angle) };
       wait_for (&p, crease_worker_submit (worker, &in, CREASE_METHOD_DAWF, CREASE_RUN_PREVIEW,
                                           1, shown));
-      cpu[k] = cpu_ms () - c0;
-      flt[k] = faults () - f0;
+      cpu[k] = probe_cpu_ms () - c0;
+      flt[k] = probe_faults () - f0;
       g_assert_nonnull (p.result);
       total[k] = crease_result_total_ms (p.result);
       for (guint i = 0; i < p.result->timings->len; i++)
@@ -149,10 +114,10 @@ main (int argc, char **argv)
         }
     }
   printf ("worker-probe: %d moves, worker median %.1f ms, process CPU median %.1f ms, "
-          "page faults median %.0f\n", n_moves, median (total, n_moves), median (cpu, n_moves),
-          median (flt, n_moves));
+          "page faults median %.0f\n", n_moves, probe_median (total, n_moves), probe_median (cpu, n_moves),
+          probe_median (flt, n_moves));
   for (int s = 0; s < n_stages; s++)
-    printf ("  %s %.2f ms (%d runs)\n", names[s], median (stage[s], counts[s]), counts[s]);
+    printf ("  %s %.2f ms (%d runs)\n", names[s], probe_median (stage[s], counts[s]), counts[s]);
   crease_worker_free (worker);
   g_clear_pointer (&p.result, crease_result_free);
   g_clear_object (&p.shown);
