@@ -697,6 +697,29 @@ count_pixel (int x, int y, gpointer data)
   (*count)++;
 }
 
+/* Each side of the box from a different point, the first and the last among them; a
+ * fifth point past n must not count. */
+static void
+test_points_bounds (void)
+{
+  const CreasePoint p[] = { { -3.5, 2 }, { 1, -7.25 }, { 6, 0 }, { 0.5, 9 }, { 100, -100 } };
+  double x0, y0, x1, y1;
+
+  crease_points_bounds (p, 4, &x0, &y0, &x1, &y1);
+  g_assert_cmpfloat (x0, ==, -3.5);
+  g_assert_cmpfloat (y0, ==, -7.25);
+  g_assert_cmpfloat (x1, ==, 6);
+  g_assert_cmpfloat (y1, ==, 9);
+  crease_points_bounds (p + 1, 1, &x0, &y0, &x1, &y1);
+  g_assert_cmpfloat (x0, ==, 1);
+  g_assert_cmpfloat (x1, ==, 1);
+  g_assert_cmpfloat (y0, ==, -7.25);
+  g_assert_cmpfloat (y1, ==, -7.25);
+  crease_points_bounds (p, 0, &x0, &y0, &x1, &y1);
+  g_assert_true (isinf (x0) && x0 > 0 && isinf (y0) && y0 > 0);
+  g_assert_true (isinf (x1) && x1 < 0 && isinf (y1) && y1 < 0);
+}
+
 /* A 10 x 10 square from (-5, -5) with a 4 x 4 hole: whole pixels inside the square and
  * outside the hole, clipped to x >= -2 and y < 3. */
 static void
@@ -741,6 +764,7 @@ main (int argc, char **argv)
   g_test_add_func ("/landmarks/three-points", test_three_points);
   g_test_add_func ("/landmarks/centroid-iod", test_centroid_iod);
   g_test_add_func ("/landmarks/path-beside", test_path_beside);
+  g_test_add_func ("/landmarks/points-bounds", test_points_bounds);
   g_test_add_func ("/landmarks/polygon-foreach", test_polygon_foreach);
   status = g_test_run ();
   remove_tree (tmp_dir);

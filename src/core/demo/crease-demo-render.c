@@ -65,15 +65,9 @@ box_of (const Canvas *c, double x0, double y0, double x1, double y1)
 static Box
 box_of_points (const Canvas *c, const CreasePoint *p, int n, double margin)
 {
-  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+  double x0, y0, x1, y1;
 
-  for (int k = 0; k < n; k++)
-    {
-      x0 = MIN (x0, p[k].x);
-      y0 = MIN (y0, p[k].y);
-      x1 = MAX (x1, p[k].x);
-      y1 = MAX (y1, p[k].y);
-    }
+  crease_points_bounds (p, n, &x0, &y0, &x1, &y1);
   return box_of (c, x0 - margin, y0 - margin, x1 + margin, y1 + margin);
 }
 

@@ -586,6 +586,21 @@ crease_landmarks_iod (const CreaseLandmarks *landmarks)
   return hypot (l.x - r.x, l.y - r.y);
 }
 
+void
+crease_points_bounds (const CreasePoint *points, int n, double *x0, double *y0, double *x1,
+                      double *y1)
+{
+  *x0 = *y0 = INFINITY;
+  *x1 = *y1 = -INFINITY;
+  for (int i = 0; i < n; i++)
+    {
+      *x0 = MIN (*x0, points[i].x);
+      *y0 = MIN (*y0, points[i].y);
+      *x1 = MAX (*x1, points[i].x);
+      *y1 = MAX (*y1, points[i].y);
+    }
+}
+
 gboolean
 crease_point_in_polygon (const CreasePoint *poly, int n, double x, double y)
 {
@@ -602,15 +617,11 @@ void
 crease_polygon_foreach (const CreasePoint *in, int n_in, const CreasePoint *out, int n_out,
                         int x0, int y0, int x1, int y1, CreasePixelFunc func, gpointer data)
 {
-  double lx = G_MAXDOUBLE, ly = G_MAXDOUBLE, hx = -G_MAXDOUBLE, hy = -G_MAXDOUBLE;
+  double lx, ly, hx, hy;
 
-  for (int i = 0; i < n_in; i++)
-    {
-      lx = MIN (lx, in[i].x);
-      hx = MAX (hx, in[i].x);
-      ly = MIN (ly, in[i].y);
-      hy = MAX (hy, in[i].y);
-    }
+  if (n_in <= 0)
+    return;
+  crease_points_bounds (in, n_in, &lx, &ly, &hx, &hy);
   for (int y = MAX (y0, (int) floor (ly)); y <= MIN (y1 - 1, (int) ceil (hy)); y++)
     for (int x = MAX (x0, (int) floor (lx)); x <= MIN (x1 - 1, (int) ceil (hx)); x++)
       if (crease_point_in_polygon (in, n_in, x, y)

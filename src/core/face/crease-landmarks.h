@@ -120,6 +120,10 @@ double crease_landmarks_iod (const CreaseLandmarks *landmarks);
  * swapped, about 0 when the mouths tell nothing (a frown or a pout lowers it too). */
 double crease_landmarks_expression_gain (const CreaseLandmarks *neutral,
                                          const CreaseLandmarks *expression);
+/* The box of @n points: *@x0, *@y0 their least x and y, *@x1, *@y1 their largest. No
+ * points give the empty box (+inf, +inf, -inf, -inf). */
+void crease_points_bounds (const CreasePoint *points, int n, double *x0, double *y0,
+                           double *x1, double *y1);
 /* Whether (x, y) lies inside the closed polygon @poly of @n points (even-odd rule). */
 gboolean crease_point_in_polygon (const CreasePoint *poly, int n, double x, double y);
 typedef void (*CreasePixelFunc) (int x, int y, gpointer data);

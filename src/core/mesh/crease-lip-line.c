@@ -67,15 +67,9 @@ candidates (const CreaseTopology *topology, const CreasePoint *v, const CreasePo
             int n, double margin)
 {
   GArray *out = g_array_new (FALSE, FALSE, sizeof (int));
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  double x0, y0, x1, y1;
 
-  for (int i = 0; i < n; i++)
-    {
-      x0 = MIN (x0, points[i].x);
-      y0 = MIN (y0, points[i].y);
-      x1 = MAX (x1, points[i].x);
-      y1 = MAX (y1, points[i].y);
-    }
+  crease_points_bounds (points, n, &x0, &y0, &x1, &y1);
   for (int t = 0; t < topology->n_triangles; t++)
     {
       const int *k = topology->triangles + 3 * t;
