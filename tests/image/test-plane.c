@@ -2,6 +2,8 @@
 /* Tests of the plane primitives: bilinear sampling and 8-connected components. */
 #include "config.h"
 
+#include <math.h>
+
 #include "crease-plane.h"
 
 /* A plane linear in x and y is reproduced exactly inside; outside, the border is. */
@@ -39,6 +41,28 @@ test_bilinear_corners (void)
   g_assert_cmpfloat (crease_plane_bilinearf (p, 2, 2, 0.1f, 0.3f), ==,
                      (1 - 0.3f) * ((1 - 0.1f) * 0 + 0.1f * 1) + 0.3f * ((1 - 0.1f) * 2 + 0.1f * 4));
   g_assert_cmpfloat (crease_plane_bilinearf (p, 2, 2, -1.0f, 5.0f), ==, 2.0f);
+}
+
+/* NaN anywhere gives NaN, in both precisions; ±inf gives the edge, as a far coordinate
+ * does. (Before, (int) NaN indexed far outside the plane.) */
+static void
+test_bilinear_nonfinite (void)
+{
+  float p[7 * 5];
+
+  for (int i = 0; i < 7 * 5; i++)
+    p[i] = (float) (i + 1);
+  g_assert_true (isnan (crease_plane_bilinear (p, 7, 5, NAN, 2)));
+  g_assert_true (isnan (crease_plane_bilinear (p, 7, 5, 3, NAN)));
+  g_assert_true (isnan (crease_plane_bilinear (p, 7, 5, NAN, INFINITY)));
+  g_assert_true (isnan (crease_plane_bilinearf (p, 7, 5, NAN, 2.0f)));
+  g_assert_true (isnan (crease_plane_bilinearf (p, 7, 5, -INFINITY, NAN)));
+  g_assert_cmpfloat (crease_plane_bilinear (p, 7, 5, INFINITY, 2), ==, p[2 * 7 + 6]);
+  g_assert_cmpfloat (crease_plane_bilinear (p, 7, 5, -INFINITY, 3), ==, p[3 * 7]);
+  g_assert_cmpfloat (crease_plane_bilinear (p, 7, 5, 4, INFINITY), ==, p[4 * 7 + 4]);
+  g_assert_cmpfloat (crease_plane_bilinear (p, 7, 5, INFINITY, -INFINITY), ==, p[6]);
+  g_assert_cmpfloat (crease_plane_bilinearf (p, 7, 5, -INFINITY, INFINITY), ==, p[4 * 7]);
+  g_assert_cmpfloat (crease_plane_bilinearf (p, 7, 5, 1.0f, -INFINITY), ==, p[1]);
 }
 
 static int
@@ -104,6 +128,7 @@ main (int argc, char **argv)
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/plane/bilinear-ramp", test_bilinear_ramp);
   g_test_add_func ("/plane/bilinear-corners", test_bilinear_corners);
+  g_test_add_func ("/plane/bilinear-nonfinite", test_bilinear_nonfinite);
   g_test_add_func ("/plane/components", test_components);
   g_test_add_func ("/plane/components-merge", test_components_merge);
   return g_test_run ();

@@ -3,6 +3,8 @@
  * the solver, the refinements, Suggest Regions and the tests. */
 #include "config.h"
 
+#include <math.h>
+
 #include "crease-plane.h"
 
 /* One formula in two precisions, as libm's sin and sinf: the flow's inner loops work in
@@ -14,6 +16,10 @@
     int x0, y0, x1, y1;                                                                     \
     T fx, fy;                                                                               \
                                                                                             \
+    /* CLAMP lets NaN through to (int) NaN, an index anywhere. A NaN place has no value,    \
+     * as its weights fx, fy would be NaN: NaN out; ±inf is clamped to the edge. */         \
+    if (isnan (x) || isnan (y))                                                             \
+      return (T) NAN;                                                                       \
     x = CLAMP (x, (T) 0, (T) (w - 1));                                                      \
     y = CLAMP (y, (T) 0, (T) (h - 1));                                                      \
     x0 = (int) x;                                                                           \

@@ -7,7 +7,8 @@
 G_BEGIN_DECLS
 
 /* @plane (@width × @height, row-major) at (@x, @y), bilinear, (@x, @y) clamped into the
- * plane first; computed in double, or (bilinearf) in float. */
+ * plane first (±inf to the edge); computed in double, or (bilinearf) in float. A NaN @x
+ * or @y gives NaN. */
 double crease_plane_bilinear (const float *plane, int width, int height, double x, double y);
 float crease_plane_bilinearf (const float *plane, int width, int height, float x, float y);
 
