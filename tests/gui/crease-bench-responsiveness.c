@@ -56,6 +56,8 @@
  * CREASE_BENCH_STOP=F: end the process at the start of frame F's first write action (0:
  * the pair's size, 1: 4000×3000), printing /proc/self/smaps_rollup: under heaptrack, its
  * last snapshot is what was live then.
+ * CREASE_BENCH_FRAME=F: only frame F (1: the editor opens the padded photos from the command
+ * line, as `crease SN SE TN` would, and never saw the pair's own size).
  * CREASE_BENCH_VERBOSE: per edit timings: the worker's stages, the hand-over, the edit call
  * and the frame (before-paint to after-paint) that showed it. */
 
@@ -445,6 +447,15 @@ end_action (void)
 
 static void load_frame (void);
 
+/* CREASE_BENCH_FRAME: only frame @frame */
+static gboolean
+only_frame (int frame)
+{
+  const char *only = g_getenv ("CREASE_BENCH_FRAME");
+
+  return only != NULL && atoi (only) == frame;
+}
+
 static gboolean
 action_wanted (Action action)
 {
@@ -486,7 +497,7 @@ bench_next_action (void)
   bench.action++;
   if (start_action ())
     return;
-  if (bench.frame == 0)
+  if (bench.frame == 0 && !only_frame (0))
     {
       load_frame ();
       return;
@@ -665,14 +676,12 @@ photo_path (int i)
   return g_build_filename (dir, photo_files[i], NULL);
 }
 
-/* The same pair padded into a 4000×3000 frame (written, not timed), loaded as a project
- * brings its photos in. */
+/* The same pair padded into a 4000×3000 frame (written, not timed): its four paths. */
 static void
-load_frame (void)
+write_frame (char *paths[4])
 {
   g_autoptr (GError) error = NULL;
-  char *photos[4], *paths[4];
-  CreaseInputs inputs;
+  char *photos[4];
   gboolean ok;
 
   for (int i = 0; i < 4; i++)
@@ -681,7 +690,26 @@ load_frame (void)
   ok = bench.frame_dir != NULL
        && crease_bench_write_frame ((const char *const *) photos, FRAME_W, FRAME_H,
                                     bench.frame_dir, &error);
+  for (int i = 0; i < 4; i++)
+    g_free (photos[i]);
+  if (!ok)
+    {
+      fprintf (stderr, "bench-responsiveness: the padded frame: %s\n", error->message);
+      exit (1);
+    }
   crease_bench_frame_paths (bench.frame_dir, paths);
+}
+
+/* The padded frame loaded as a project brings its photos in. */
+static void
+load_frame (void)
+{
+  g_autoptr (GError) error = NULL;
+  char *paths[4];
+  CreaseInputs inputs;
+  gboolean ok = TRUE;
+
+  write_frame (paths);
   crease_inputs_init (&inputs);
   for (int i = 0; ok && i < 3; i++)
     {
@@ -693,7 +721,7 @@ load_frame (void)
     }
   ok = ok && (inputs.labels = crease_labels_load (paths[3], &error)) != NULL;
   for (int i = 0; i < 4; i++)
-    g_free (photos[i]), g_free (paths[i]);
+    g_free (paths[i]);
   if (!ok)
     {
       fprintf (stderr, "bench-responsiveness: the padded frame: %s\n", error->message);
@@ -719,8 +747,19 @@ main (int argc, char **argv)
   textdomain (GETTEXT_PACKAGE);
 
   /* The photos as `crease SN SE TN` opens them, with the .pts and labels beside. */
+  bench = (Bench) { .phase = WAIT_FIRST };
   g_ptr_array_add (args, g_strdup (argc > 0 ? argv[0] : "crease-bench-responsiveness"));
-  for (int r = 0; r < 3; r++)
+  if (only_frame (1))
+    {
+      char *paths[4];
+
+      write_frame (paths);
+      for (int r = 0; r < 3; r++)
+        g_ptr_array_add (args, paths[r]);
+      g_free (paths[3]);
+      bench.frame = 1;
+    }
+  for (int r = 0; r < 3 && !only_frame (1); r++)
     {
       char *path = photo_path (r);
 
@@ -733,7 +772,6 @@ main (int argc, char **argv)
     }
   g_ptr_array_add (args, NULL);
 
-  bench = (Bench) { .phase = WAIT_FIRST };
   if (g_getenv ("CREASE_PREVIEW_REDUCTION"))
     bench.reduction = CLAMP (atoi (g_getenv ("CREASE_PREVIEW_REDUCTION")), 1, 8);
   for (int f = 0; f < 2; f++)
@@ -743,6 +781,7 @@ main (int argc, char **argv)
         bench.fig[f][a].screen_ms = g_array_new (FALSE, FALSE, sizeof (double));
         bench.fig[f][a].first_flip_ms = g_array_new (FALSE, FALSE, sizeof (double));
         bench.fig[f][a].later_flip_ms = g_array_new (FALSE, FALSE, sizeof (double));
+        bench.fig[f][a].skipped = only_frame (1 - f);
       }
   bench.save_dir = g_dir_make_tmp ("crease-bench-save-XXXXXX", NULL);
   if (bench.save_dir == NULL)
