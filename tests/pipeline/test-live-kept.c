@@ -394,6 +394,76 @@ test_stroke_undone (void)
     }
 }
 
+static CreaseResult *
+run_all (CreasePipeline *live, const CreaseInputs *in)
+{
+  CreaseMethods all = CREASE_METHOD_DAWF | CREASE_METHOD_ERI | CREASE_METHOD_VTC
+                      | CREASE_METHOD_MD | CREASE_METHOD_WARP;
+  g_autoptr (GError) error = NULL;
+  CreaseResult *result = crease_pipeline_run (live, in, all, CREASE_RUN_EXACT, NULL, &error);
+
+  g_assert_no_error (error);
+  return result;
+}
+
+static void
+hold (GPtrArray *held, CreaseImage *image)
+{
+  g_assert_nonnull (image);
+  g_ptr_array_add (held, crease_image_ref (image));
+}
+
+/* A new target photo (a second project opened) while the editor still shows the first
+ * one's result: once that result is gone, nothing of the first target is kept, neither
+ * the outputs nor their spares nor the D_folds planes, each of which a drag would write
+ * into; and the new target's result is a cold run's. */
+static void
+test_new_target_forgets (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  g_autoptr (GPtrArray) held = g_ptr_array_new_with_free_func ((GDestroyNotify) crease_image_unref);
+  g_autoptr (CreaseResult) first = NULL;
+  g_autoptr (CreaseResult) moved = NULL;
+  g_autoptr (CreaseResult) second = NULL;
+  CreaseImage *target;
+  CreaseInputs in;
+  CreaseRect painted;
+
+  folds_inputs (&in, log, &painted);
+  first = run_all (live, &in);
+  hold (held, live->se_folds);
+  /* D_src changes: a new D_folds, the first one kept. */
+  in.landmarks[CREASE_ROLE_SE]->points[57].y += 1.5;
+  moved = run_all (live, &in);
+  hold (held, live->se_folds);
+  g_assert_true (live->folds_kept[0].plane != NULL || live->folds_kept[1].plane != NULL);
+  for (int k = 0; k < 2; k++)
+    {
+      CreaseResult *r = k ? moved : first;
+      CreaseImage *images[] = { r->warp, r->d_src, r->dawf, r->eri, r->vtc, r->md,
+                                r->d_syn_dawf, r->d_syn_eri, r->d_syn_vtc, r->d_syn_md };
+
+      for (guint i = 0; i < G_N_ELEMENTS (images); i++)
+        hold (held, images[i]);
+    }
+  target = crease_image_copy (in.image[CREASE_ROLE_TN]);
+  crease_image_unref (in.image[CREASE_ROLE_TN]);
+  in.image[CREASE_ROLE_TN] = target;
+  second = run_all (live, &in);
+  g_clear_pointer (&first, crease_result_free);
+  g_clear_pointer (&moved, crease_result_free);
+  for (guint i = 0; i < held->len; i++)
+    {
+      CreaseImage *image = g_ptr_array_index (held, i);
+
+      if (!g_atomic_ref_count_compare (&image->ref_count, 1))
+        g_error ("image %u of the first target is still kept", i);
+    }
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
 void
 live_add_kept_tests (void)
 {
@@ -403,4 +473,5 @@ live_add_kept_tests (void)
   g_test_add_func ("/live/regions-kept", test_regions_kept);
   g_test_add_func ("/live/align-kept", test_align_kept);
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);
+  g_test_add_func ("/live/new-target-forgets", test_new_target_forgets);
 }

@@ -197,6 +197,22 @@ crease_pipeline_run_folds (CreasePipeline *p, CreaseResult *result)
   return p->se_folds;
 }
 
+/* New photos: no D_folds made reads them (their planes have new stamps), and the current
+ * one would be kept at the next filtering. */
+void
+crease_pipeline_folds_forget (CreasePipeline *p)
+{
+  g_clear_pointer (&p->se_folds, crease_image_unref);
+  crease_stage_invalidate (&p->folds_stage);
+  p->folds_previewed = FALSE;
+  p->folds_read_on = 0;
+  for (int k = 0; k < 2; k++)
+    {
+      g_clear_pointer (&p->folds_kept[k].plane, crease_image_unref);
+      crease_stage_invalidate (&p->folds_kept[k].stage);
+    }
+}
+
 void
 crease_pipeline_set_folds_params (CreasePipeline *p, const CreaseFoldsParams *params)
 {

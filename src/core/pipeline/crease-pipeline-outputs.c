@@ -175,6 +175,29 @@ crease_pipeline_out_buffers_free (CreaseOutBuffer buffers[2])
     }
 }
 
+/* A new target: its outputs are written into new buffers. The old ones were kept as the
+ * spares of a drag, but the first run of a new target writes while the editor still shows
+ * the old one's result, so each method had a second buffer made then and kept for good
+ * (65 MB at a face of 1040 x 1040, none of it made by a first target). A result that
+ * shows them holds its own references. */
+void
+crease_pipeline_outputs_forget (CreasePipeline *p)
+{
+  g_clear_pointer (&p->warp_rgb, crease_image_unref);
+  g_clear_pointer (&p->warp_rgb_spare, crease_image_unref);
+  g_clear_pointer (&p->d_src, crease_image_unref);
+  g_clear_pointer (&p->d_src_spare, crease_image_unref);
+  crease_stage_invalidate (&p->warp_rgb_stage);
+  crease_stage_invalidate (&p->d_src_stage);
+  for (int m = 0; m < 4; m++)
+    {
+      crease_pipeline_out_buffers_free (p->out_buf[m]);
+      p->out_rgb[m] = p->out_d_syn[m] = NULL;
+      g_clear_pointer (&p->y_scaled[m], crease_image_unref);
+      crease_stage_invalidate (&p->out_stage[m]);
+    }
+}
+
 /* A buffer of method @m that no result holds: the one not written last when it is free,
  * else a new one that holds the warp alone. A result holds the other while the next run
  * writes this one, so a drag or a stroke rewrites only what changed, in pages already

@@ -274,6 +274,8 @@ void crease_pipeline_refine_free (CreasePipeline *p);
 
 void crease_pipeline_run_outputs (CreasePipeline *p, CreaseResult *result);
 void crease_pipeline_out_buffers_free (CreaseOutBuffer buffers[2]);
+/* Drops every output buffer and spare, for a new target photo. */
+void crease_pipeline_outputs_forget (CreasePipeline *p);
 /* A Y_te with a pixel that is not finite is an error naming @method, never an output.
  * Method @m's (an out_stage index) Y of stamp @stamp (its stage's; 0: unknown) is read
  * once. */
@@ -286,6 +288,8 @@ gboolean crease_pipeline_check_finite (CreasePipeline *p, int m, const CreaseIma
 const CreaseImage *crease_pipeline_run_folds (CreasePipeline *p, CreaseResult *result);
 /* The box D_folds is filtered on, NULL when it is nowhere or the detail is all. */
 const CreaseRect *crease_pipeline_folds_box (CreasePipeline *p);
+/* Drops D_folds and the planes kept, for new photos. */
+void crease_pipeline_folds_forget (CreasePipeline *p);
 gboolean crease_pipeline_run_rivals (CreasePipeline *p, CreaseMethods methods,
                                      const CreaseParams *params, const CreaseImage *se,
                                      CreaseResult *result, GError **error);

@@ -157,6 +157,10 @@ note_inputs (CreasePipeline *p, const CreaseInputs *in)
     {
       if (p->image[i] != in->image[i])
         {
+          if (p->image[i] != NULL)
+            crease_pipeline_folds_forget (p);
+          if (p->image[i] != NULL && i == CREASE_ROLE_TN)
+            crease_pipeline_outputs_forget (p);
           g_clear_pointer (&p->image[i], crease_image_unref);
           p->image[i] = crease_image_ref (in->image[i]);
           crease_stage_produced (p, &p->input_image[i]);
