@@ -24,21 +24,28 @@ pack_labels_row (const void *src, int y, guint8 *out)
   memcpy (out, row, labels->width);
 }
 
-CreaseLabels *
-crease_labels_new (int width, int height)
+static CreaseLabels *
+labels_new (int width, int height, gboolean zeroed)
 {
-  CreaseLabels *labels;
+  CreaseLabels *labels = g_new0 (CreaseLabels, 1);
+  gsize n = (gsize) width * height;
 
-  g_return_val_if_fail (width > 0 && height > 0, NULL);
-
-  labels = g_new0 (CreaseLabels, 1);
   labels->width = width;
   labels->height = height;
-  labels->data = g_malloc0 ((gsize) width * height);
+  labels->data = zeroed ? g_malloc0 (n) : g_malloc (n);
   labels->refs = 1;
   return labels;
 }
 
+CreaseLabels *
+crease_labels_new (int width, int height)
+{
+  g_return_val_if_fail (width > 0 && height > 0, NULL);
+
+  return labels_new (width, height, TRUE);
+}
+
+/* Written whole, so not cleared first: a frame's map was cleared and then copied. */
 CreaseLabels *
 crease_labels_copy (const CreaseLabels *labels)
 {
@@ -46,7 +53,7 @@ crease_labels_copy (const CreaseLabels *labels)
 
   g_return_val_if_fail (labels != NULL, NULL);
 
-  copy = crease_labels_new (labels->width, labels->height);
+  copy = labels_new (labels->width, labels->height, FALSE);
   memcpy (copy->data, labels->data, (gsize) labels->width * labels->height);
   return copy;
 }
@@ -431,8 +438,10 @@ crease_labels_bounds_grown (const CreaseLabels *labels, int margin, CreaseRect *
 CreaseLabels *
 crease_labels_crop (const CreaseLabels *labels, const CreaseRect *box)
 {
-  CreaseLabels *out = crease_labels_new (box->width, box->height);
+  CreaseLabels *out;
 
+  g_return_val_if_fail (box->width > 0 && box->height > 0, NULL);
+  out = labels_new (box->width, box->height, FALSE);
   for (int y = 0; y < box->height; y++)
     memcpy (out->data + (gsize) y * box->width,
             labels->data + (gsize) (box->y + y) * labels->width + box->x, box->width);

@@ -127,8 +127,9 @@ crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, CreaseResul
     {
       g_clear_pointer (&p->labels_te, crease_labels_free);
       g_clear_pointer (&p->labels_warped_from, crease_labels_free);
+      /* Shared: labels_te is written only through crease_labels_writable(). */
       if (p->aligned)
-        p->labels_te = crease_labels_copy (p->labels_local);
+        p->labels_te = crease_labels_ref (p->labels_local);
       else
         {
           p->labels_te = crease_warp_labels (p->labels_local, p->map[CREASE_ROLE_SE]);
