@@ -358,22 +358,15 @@ yuv_row (const float *restrict r, const float *restrict g, const float *restrict
     }
 }
 
-CreaseImage *
-crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box, gboolean full)
+void
+crease_image_crop_yuv_rows (const CreaseImage *image, const CreaseRect *box, int y0, int y1,
+                            CreaseImage *out)
 {
-  CreaseImage *out;
-  g_autofree float *rgb = NULL;
-  gsize plane;
+  g_autofree float *rgb = g_new (float, 3 * (gsize) box->width);
+  gboolean full = out->channels == 3;
+  gsize plane = crease_image_n_pixels (out);
 
-  g_return_val_if_fail (image != NULL && image->channels == 3 && box != NULL, NULL);
-  g_return_val_if_fail (box->x >= 0 && box->y >= 0 && box->width > 0 && box->height > 0, NULL);
-  g_return_val_if_fail (box->x + box->width <= image->width
-                        && box->y + box->height <= image->height, NULL);
-
-  out = crease_image_new_unset (box->width, box->height, full ? 3 : 1);
-  plane = crease_image_n_pixels (out);
-  rgb = g_new (float, 3 * (gsize) box->width);
-  for (int y = 0; y < box->height; y++)
+  for (int y = y0; y < y1; y++)
     {
       float *py = out->data + (gsize) y * box->width;
 
@@ -382,6 +375,20 @@ crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box, gboolean
       yuv_row (rgb, rgb + box->width, rgb + 2 * box->width, box->width, py,
                full ? py + plane : NULL, full ? py + 2 * plane : NULL);
     }
+}
+
+CreaseImage *
+crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box, gboolean full)
+{
+  CreaseImage *out;
+
+  g_return_val_if_fail (image != NULL && image->channels == 3 && box != NULL, NULL);
+  g_return_val_if_fail (box->x >= 0 && box->y >= 0 && box->width > 0 && box->height > 0, NULL);
+  g_return_val_if_fail (box->x + box->width <= image->width
+                        && box->y + box->height <= image->height, NULL);
+
+  out = crease_image_new_unset (box->width, box->height, full ? 3 : 1);
+  crease_image_crop_yuv_rows (image, box, 0, box->height, out);
   return out;
 }
 

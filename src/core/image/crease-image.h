@@ -65,6 +65,10 @@ void crease_image_get_row (const CreaseImage *image, int y, guint8 *out);
  * as crease_image_luma() and crease_image_rgb_to_yuv() compute them. Either kind. */
 CreaseImage *crease_image_crop_yuv (const CreaseImage *image, const CreaseRect *box,
                                     gboolean full);
+/* Rows [@y0, @y1) of crease_image_crop_yuv() into @out, of @box's size and of 3 channels
+ * (Y, U, V) or 1 (Y): a crop in pieces on the pool. */
+void crease_image_crop_yuv_rows (const CreaseImage *image, const CreaseRect *box, int y0,
+                                 int y1, CreaseImage *out);
 /* Returns (transfer full) a compact copy of the pixels of @box of the photo @image (either
  * kind; a float one must hold whole numbers in [0, 255], as a loaded photo does). */
 CreaseImage *crease_image_crop_compact (const CreaseImage *image, const CreaseRect *box);

@@ -344,27 +344,35 @@ run_boxes (CreasePipeline *p, CreaseRunFlags flags)
   run_labels_local (p);
 }
 
+/* Each conversion in bands of rows: three of unequal size (TN's has three planes) left a
+ * core idle for a third of the stage. */
+#define YUV_BANDS 8
+
 typedef struct {
-  const CreaseImage *rgb;
-  CreaseRect box;
-  gboolean full;        /* Y, U, V; else Y alone */
-  CreaseImage *out;
+  const CreaseImage *rgb[3];
+  CreaseRect box[3];
+  CreaseImage *out[3];
+  guint bands;
 } YuvJob;
 
 static void
 yuv_job (guint index, guint n, gpointer data)
 {
-  YuvJob *job = (YuvJob *) data + index;
+  YuvJob *job = data;
+  guint k = index / job->bands, band = index % job->bands;
+  int height = job->box[k].height;
 
-  job->out = crease_image_crop_yuv (job->rgb, &job->box, job->full);
+  crease_image_crop_yuv_rows (job->rgb[k], &job->box[k],
+                              (int) ((gint64) height * band / job->bands),
+                              (int) ((gint64) height * (band + 1) / job->bands), job->out[k]);
 }
 
-/* The three conversions are independent: each new photo gets a thread of its own. */
+/* The three conversions are independent: each new photo's, in bands, on the pool. */
 static void
 run_yuv (CreasePipeline *p, CreaseResult *result)
 {
   gint64 start = g_get_monotonic_time ();
-  YuvJob jobs[3] = { { 0 } };
+  YuvJob job = { { 0 } };
   int role[3];
   guint n = 0;
 
@@ -373,20 +381,24 @@ run_yuv (CreasePipeline *p, CreaseResult *result)
       guint64 keys[] = { p->input_image[i].out, p->box_stage[i].out };
       if (!crease_stage_stale (&p->yuv_stage[i], keys, 2))
         continue;
-      jobs[n].rgb = p->image[i];
-      jobs[n].box = p->box[i];
-      jobs[n].full = i == CREASE_ROLE_TN;
+      job.rgb[n] = p->image[i];
+      job.box[n] = p->box[i];
+      job.out[n] = crease_image_new_unset (p->box[i].width, p->box[i].height,
+                                           i == CREASE_ROLE_TN ? 3 : 1);
       role[n++] = i;
     }
-  crease_parallel_for (n, yuv_job, jobs);
+  if (n == 0)
+    return;
+  job.bands = crease_parallel_chunks ((gsize) job.box[0].width * job.box[0].height) > 1
+              ? YUV_BANDS : 1;
+  crease_parallel_for (n * job.bands, yuv_job, &job);
   for (guint k = 0; k < n; k++)
     {
       g_clear_pointer (&p->yuv[role[k]], crease_image_unref);
-      p->yuv[role[k]] = jobs[k].out;
+      p->yuv[role[k]] = job.out[k];
       crease_stage_produced (p, &p->yuv_stage[role[k]]);
     }
-  if (n > 0)
-    crease_result_add_timing (result, "yuv", crease_ms_since (start));
+  crease_result_add_timing (result, "yuv", crease_ms_since (start));
 }
 
 static void
