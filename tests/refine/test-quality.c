@@ -210,6 +210,83 @@ test_mouth_relit_target (void)
   crease_inputs_clear (&c.in);
 }
 
+/* @c's target made one-toned: each pixel's light Y times @tone (R, G, B; 1, 1, 1 is
+ * greyscale), as a black-and-white or a sepia print is. */
+static void
+tone_target (Case *c, const float tone[3])
+{
+  CreaseImage *tn = crease_image_copy (c->in.image[CREASE_ROLE_TN]);
+  gsize n = crease_image_n_pixels (tn);
+
+  for (gsize i = 0; i < n; i++)
+    {
+      float y = 0.299f * tn->data[i] + 0.587f * tn->data[n + i] + 0.114f * tn->data[2 * n + i];
+
+      for (int k = 0; k < 3; k++)
+        tn->data[k * n + i] = roundf (MIN (255.0f, y * tone[k]));
+    }
+  crease_image_unref (c->in.image[CREASE_ROLE_TN]);
+  c->in.image[CREASE_ROLE_TN] = tn;
+}
+
+/* The largest distance, over @result's filled mouth, of a pixel's colour from its light
+ * times @tone: 0 when the fill takes the target's one tone (up to rounding). */
+static double
+mouth_off_tone (const CreaseResult *result, const float tone[3])
+{
+  const CreaseImage *w = result->warp;
+  gsize n = crease_image_n_pixels (w), k = 0;
+  double worst = 0;
+
+  for (gsize i = 0; i < n; i++)
+    {
+      double y;
+
+      if (!result->mouth_mask->data[i])
+        continue;
+      y = 0.299 * w->data[i] + 0.587 * w->data[n + i] + 0.114 * w->data[2 * n + i];
+      /* A tone past white clips one channel, and the light then goes to the others. */
+      if (y * MAX (tone[0], MAX (tone[1], tone[2])) >= 250)
+        continue;
+      for (int c = 0; c < 3; c++)
+        worst = MAX (worst, fabs (w->data[c * n + i] - y * tone[c]));
+      k++;
+    }
+  g_assert_cmpuint (k, >, 100);
+  return worst;
+}
+
+/* A black-and-white or sepia target: the filled mouth takes the photo's own tone, not
+ * F_se's red lips and cream teeth, which `generality.py` found on a greyscale JPEG target
+ * (118 -> 005: colours 36 grey levels apart inside the mouth of a grey face). On a colour
+ * target the fill keeps F_se's colour (mouth_colour 1). doc/algorithm.md §10, "Colour". */
+static void
+test_mouth_toned_target (void)
+{
+  static const float grey[3] = { 1, 1, 1 }, sepia[3] = { 1.12f, 0.98f, 0.78f };
+  Case c;
+  g_autoptr (CreaseResult) colour = NULL, bw = NULL, toned = NULL;
+
+  if (!case_load (&c, "030", "030", "136"))
+    return;
+  colour = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  g_assert_cmpfloat (colour->mouth_colour, ==, 1.0);
+  g_assert_cmpfloat (mouth_off_tone (colour, grey), >, 20);
+  tone_target (&c, grey);
+  bw = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  tone_target (&c, sepia);
+  toned = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  g_test_message ("colour %.1f off grey; greyscale target %.2f off grey (keeps %.3f of the "
+                  "source's colour); sepia %.2f off its tone (keeps %.3f)",
+                  mouth_off_tone (colour, grey), mouth_off_tone (bw, grey), bw->mouth_colour,
+                  mouth_off_tone (toned, sepia), toned->mouth_colour);
+  g_assert_cmpfloat (bw->mouth_colour, ==, 0.0);
+  g_assert_cmpfloat (mouth_off_tone (bw, grey), <=, 1.0);
+  g_assert_cmpfloat (toned->mouth_colour, ==, 0.0);
+  g_assert_cmpfloat (mouth_off_tone (toned, sepia), <=, 2.0);
+  crease_inputs_clear (&c.in);
+}
+
 /* 119's smile opens its mouth by a sliver under the moustache: its teeth are 14 grey
  * levels over its lips, so the gain's ratio would divide by noise (it gave 2.07, and
  * teeth twice as contrasted); the fill stays the plain one. */
@@ -486,6 +563,7 @@ main (int argc, char **argv)
   g_test_add_func ("/quality/mouth/closed-expression", test_mouth_closed_expression);
   g_test_add_func ("/quality/mouth/relit-target", test_mouth_relit_target);
   g_test_add_func ("/quality/mouth/sliver-plain", test_mouth_sliver_plain);
+  g_test_add_func ("/quality/mouth/toned-target", test_mouth_toned_target);
   g_test_add_func ("/quality/skin/textured", test_skin_textured);
   g_test_add_func ("/quality/skin/smooth", test_skin_smooth);
   g_test_add_func ("/quality/skin/stubbled", test_skin_stubbled);

@@ -43,8 +43,8 @@ def write_pts(path, pts):
 
 
 class Photo:
-    def __init__(self, image, pts, labels=None):
-        self.image, self.pts, self.labels = image, pts, labels
+    def __init__(self, image, pts, labels=None, fmt=('png', {})):
+        self.image, self.pts, self.labels, self.fmt = image, pts, labels, fmt
 
 
 def affine(photo, m, size, fill=(128, 128, 128)):
@@ -111,11 +111,60 @@ def jitter(photo, px, seed):
     return Photo(photo.image, photo.pts + d, photo.labels), None
 
 
+def stored(photo, mode=None, ext='png', **kw):
+    """@photo as a file of another kind: another pixel mode (greyscale, CMYK, palette,
+    16-bit) or JPEG with @kw as PIL's save options."""
+    img = photo.image if mode is None else photo.image.convert(mode)
+    return Photo(img, photo.pts.copy(), photo.labels, (ext, kw)), None
+
+
+def with_alpha(photo):
+    """RGBA, opaque over the face, a transparent band along the top."""
+    img = photo.image.convert('RGBA')
+    a = np.full(img.size[::-1], 255, np.uint8)
+    a[:max(4, img.size[1] // 20)] = 0
+    img.putalpha(Image.fromarray(a))
+    return Photo(img, photo.pts.copy(), photo.labels), None
+
+
+def grey16(photo):
+    y = np.asarray(photo.image.convert('L'), np.uint16) * 257
+    return Photo(Image.fromarray(y), photo.pts.copy(), photo.labels), None
+
+
+def noisy(photo, sigma, seed):
+    x = np.asarray(photo.image.convert('RGB'), np.float64)
+    x = x + np.random.default_rng(seed).normal(0, sigma, x.shape)
+    return Photo(Image.fromarray(np.clip(x, 0, 255).round().astype(np.uint8)), photo.pts.copy(),
+                 photo.labels), None
+
+
+def blurred(photo, radius):
+    from PIL import ImageFilter
+    return Photo(photo.image.filter(ImageFilter.GaussianBlur(radius)), photo.pts.copy(),
+                 photo.labels), None
+
+
 LIGHT = {
     'tn darker (x0.55)': lambda x: 0.55 * x,
     'tn brighter (gamma 0.6)': lambda x: 255 * (x / 255) ** 0.6,
     'tn low contrast': lambda x: 128 + 0.5 * (x - 128),
     'tn warm cast': lambda x: x * np.array([1.12, 1.0, 0.8]),
+    'tn overexposed (x1.6)': lambda x: 1.6 * x,
+}
+# A greyscale target's result is compared with the untouched one's luma.
+GREY = ('tn greyscale JPEG', 'tn 16-bit grey PNG')
+KIND = {
+    'tn JPEG quality 20': lambda p: stored(p, None, 'jpg', quality=20),
+    'tn progressive JPEG': lambda p: stored(p, None, 'jpg', quality=90, progressive=True),
+    'tn greyscale JPEG': lambda p: stored(p, 'L', 'jpg', quality=92),
+    'tn 16-bit grey PNG': grey16,
+    'tn CMYK JPEG': lambda p: stored(p, 'CMYK', 'jpg', quality=92),
+    'tn palette PNG': lambda p: stored(p, 'P'),
+    'tn RGBA PNG': with_alpha,
+    'tn sensor noise 8': lambda p: noisy(p, 8.0, 5),
+    'tn blurred 2 px': lambda p: blurred(p, 2.0),
+    'tn scaled 0.25': lambda p: scale(p, 0.25),
 }
 TARGET = {
     'tn rotated +12 deg': lambda p: rotate(p, 12),
@@ -126,6 +175,7 @@ TARGET = {
     'tn padded 2.2x': lambda p: pad(p, 2.2),
     **{k: (lambda f: lambda p: relight(p, f))(f) for k, f in LIGHT.items()},
     'tn landmarks jittered 2 px': lambda p: jitter(p, 2.0, 7),
+    **KIND,
 }
 SOURCE = {
     'source pair rotated -10 deg': lambda p: rotate(p, -10),
@@ -144,8 +194,9 @@ def load(faces, kind, ident, labels=False):
 
 
 def save(photo, d, name):
-    path = os.path.join(d, name + '.png')
-    photo.image.save(path)
+    ext, kw = photo.fmt
+    path = os.path.join(d, name + '.' + ext)
+    photo.image.save(path, **kw)
     write_pts(os.path.join(d, name + '.pts'), photo.pts)
     if photo.labels is not None:
         photo.labels.save(os.path.join(d, name + '.labels.png'))
@@ -157,7 +208,7 @@ def synth(cli, d, sn, se, tn, name):
     rep = os.path.join(d, name + '.json')
     run = subprocess.run([cli, 'synth', '--source-neutral=' + sn, '--source-expression=' + se,
                           '--target-neutral=' + tn,
-                          '--regions=' + se[:-4] + '.labels.png', '-o', out, '--report=' + rep],
+                          '--regions=' + os.path.splitext(se)[0] + '.labels.png', '-o', out, '--report=' + rep],
                          capture_output=True, text=True)
     if run.returncode != 0:
         return None, None, run.stderr.strip().split('\n')[-1]
@@ -194,6 +245,17 @@ def figures(rep):
         rep['mesh']['inverted'], rep['mesh']['min_angle_deg']
 
 
+def chroma(img, mask):
+    """The mean spread of the channels over the face: 0 for a grey result."""
+    x = np.asarray(img.convert('RGB'), np.float64)
+    return (x.max(axis=2) - x.min(axis=2))[mask].mean()
+
+
+def luma(rgb):
+    y = rgb @ np.array([0.299, 0.587, 0.114])
+    return np.repeat(y[..., None], 3, axis=2)
+
+
 def run_pair(cli, faces, out, s, t):
     d = os.path.join(out, '%s-on-%s' % (s, t))
     os.makedirs(d, exist_ok=True)
@@ -205,7 +267,7 @@ def run_pair(cli, faces, out, s, t):
     mask = face_mask(tn.pts, tn.image.size)
     bx = mouth_box(tn.pts)
     crops = [('untouched', base.crop(bx))]
-    rows = [(s, t, 'untouched', 'ok', *figures(base_rep), 0.0, 0.0)]
+    rows = [(s, t, 'untouched', 'ok', *figures(base_rep), 0.0, 0.0, chroma(base, mask))]
     ref = np.asarray(base, np.float64)
     cases = [(k, f, 'tn') for k, f in TARGET.items()] + [(k, f, 'src') for k, f in SOURCE.items()]
     for i, (what, fn, role) in enumerate(cases):
@@ -230,10 +292,13 @@ def run_pair(cli, faces, out, s, t):
         crops.append((what, res.crop(mouth_box(tn.pts, a))))
         # A relit target's result against the untouched result relit the same way.
         want = np.clip(LIGHT[what](ref), 0, 255).round() if what in LIGHT else ref
+        if what in GREY:
+            want = luma(ref)
         got = np.asarray(back(res, a, base.size), np.float64)
         delta = np.abs(got - want).mean(axis=2)[mask]
         diff, p99 = delta.mean(), np.percentile(delta, 99)
-        rows.append((s, t, what, 'ok', *figures(rep), diff, p99))
+        rows.append((s, t, what, 'ok', *figures(rep), diff, p99,
+                     chroma(back(res, a, base.size), mask)))
     return rows, crops
 
 
@@ -269,7 +334,7 @@ def main():
             sheet(crops, os.path.join(out, 'crops-%s-on-%s.png' % (s, t)))
     with open(os.path.join(out, 'generality.tsv'), 'w') as f:
         f.write('source\ttarget\tcase\tstatus\tcord\tcord_folds\toutside\tinverted\t'
-                'min_angle\tmean_diff\tp99_diff\n')
+                'min_angle\tmean_diff\tp99_diff\tchroma\n')
         for r in all_rows:
             f.write('\t'.join(str(x) for x in r) + '\n')
     for r in all_rows:
@@ -277,8 +342,9 @@ def main():
             print('%s -> %s  %-30s %s' % r[:4])
             continue
         print('%s -> %s  %-30s CorD %.4f folds %.4f outside %-8s inv %d angle %5.2f  '
-              'diff mean %.2f p99 %.1f' % (r[0], r[1], r[2], r[4], r[5], ','.join(r[6]) or '-',
-                                           r[7], r[8] or 0, r[9], r[10]))
+              'diff mean %.2f p99 %.1f chroma %.1f'
+              % (r[0], r[1], r[2], r[4], r[5], ','.join(r[6]) or '-', r[7], r[8] or 0, r[9],
+                 r[10], r[11]))
 
 
 if __name__ == '__main__':

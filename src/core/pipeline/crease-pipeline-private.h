@@ -6,6 +6,7 @@
 #include "crease-dawf.h"
 #include "crease-folds.h"
 #include "crease-mesh.h"
+#include "crease-mouth.h"
 #include "crease-pipeline.h"
 #include "crease-warp.h"
 
@@ -112,7 +113,7 @@ struct _CreasePipeline {
   CreaseColourMode colour_used;
   CreaseDetailMode detail_used;
   CreaseLabels *mouth_mask;
-  double mouth_gain;              /* crease_mouth_fill_gain() of the fill in mouth_mask */
+  CreaseMouthLight mouth_light;   /* the gain and colour of the fill in mouth_mask */
   /* The last exact run's F_sn aligned onto F_se, with what it read (run_align). */
   CreaseImage *sn_aligned;
   Stage align_stage, pass_stage;

@@ -321,16 +321,18 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
   p->plane_stage[CREASE_ROLE_SN].out = p->align_stage.out;
 }
 
-/* crease_mouth_fill_gain() of the three photos, each with its face box's landmarks. */
-static double
-mouth_gain (CreasePipeline *p)
+/* crease_mouth_fill_gain() and crease_mouth_target_colour() of the three photos, each
+ * with its face box's landmarks. */
+static void
+mouth_light (CreasePipeline *p, CreaseMouthLight *light)
 {
   CreaseMouthPhoto photo[3];
 
   for (int r = 0; r < 3; r++)
     photo[r] = (CreaseMouthPhoto) { p->image[r], &p->box[r], p->mesh_landmarks[r] };
-  return crease_mouth_fill_gain (&photo[CREASE_ROLE_SN], &photo[CREASE_ROLE_SE],
-                                 &photo[CREASE_ROLE_TN]);
+  crease_mouth_target_colour (&photo[CREASE_ROLE_TN], light);
+  light->gain = crease_mouth_fill_gain (&photo[CREASE_ROLE_SN], &photo[CREASE_ROLE_SE],
+                                        &photo[CREASE_ROLE_TN]);
 }
 
 static gboolean
@@ -368,10 +370,10 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
   /* The meshes' landmarks are in the face boxes' coordinates: F_se's box, as floats. */
   se_compact = crease_image_crop_compact (p->image[CREASE_ROLE_SE], &p->box[CREASE_ROLE_SE]);
   se_box = crease_image_to_float (se_compact);
-  p->mouth_gain = mouth_gain (p);
+  mouth_light (p, &p->mouth_light);
   if (!crease_mouth_fill (p->mouth_mask, se_box,
                           p->mesh_landmarks[CREASE_ROLE_SE], p->mesh_landmarks[CREASE_ROLE_TE],
-                          p->mesh_landmarks[CREASE_ROLE_TN], p->mouth_gain, out,
+                          p->mesh_landmarks[CREASE_ROLE_TN], &p->mouth_light, out,
                           &p->mouth_solver, error))
     {
       crease_stage_invalidate (&p->plane_stage[CREASE_ROLE_TN]);
@@ -383,7 +385,8 @@ done:
   if (p->mouth_mask)
     {
       result->mouth_mask = crease_labels_copy (p->mouth_mask);
-      result->mouth_gain = p->mouth_gain;
+      result->mouth_gain = p->mouth_light.gain;
+      result->mouth_colour = p->mouth_light.keep_colour;
     }
   return TRUE;
 }

@@ -611,6 +611,7 @@ crease_result_new (void)
   result->lip_line.kink_near = -1;
   result->intensity = 1.0;
   result->mouth_gain = NAN;
+  result->mouth_colour = NAN;
   return result;
 }
 

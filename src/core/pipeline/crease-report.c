@@ -245,6 +245,7 @@ add_switches (JsonBuilder *builder, const CreaseResult *result)
   json_builder_set_member_name (builder, "mouth_filled_px");
   json_builder_add_int_value (builder, mouth);
   crease_json_set_number (builder, "mouth_gain", result->mouth_gain);
+  crease_json_set_number (builder, "mouth_colour", result->mouth_colour);
 }
 
 static void

@@ -13,8 +13,8 @@ G_BEGIN_DECLS
  * size, timings_ms, warnings, repairs ([{"image", "part", "landmarks", "moved_px",
  * "moved_iod"}]) and mesh ({"inverted", "min_angle_deg"}), doc/algorithm.md §9;
  * landmarks ({"result": [[x, y], ...]}: V_te, null in aligned mode), switches
- * ({"mouth", "align_source", "colour", "detail"}: the modes applied), mouth_filled_px
- * and mouth_gain (the fill's, null when nothing is filled), doc/algorithm.md §10; for VTC, vtc_gain ({"1": c_1, ...}, doc/algorithm.md §13). NaN is
+ * ({"mouth", "align_source", "colour", "detail"}: the modes applied), mouth_filled_px,
+ * mouth_gain and mouth_colour (the fill's gain and the share of the source's colour it keeps, null when nothing is filled), doc/algorithm.md §10; for VTC, vtc_gain ({"1": c_1, ...}, doc/algorithm.md §13). NaN is
  * written as null. */
 char *crease_report_to_json (const CreaseResult *result, CreaseMethods method);
 /* The same members into @builder's open object, for a report with more of its own (the

@@ -33,6 +33,14 @@
 #define GAIN_MIN 0.4
 #define GAIN_MAX 2.5
 #define MIN_PIXELS 20
+/* A photo keeps its own colour in the fill when the chromaticity (U/Y, V/Y) over its face
+ * spreads by at least COLOUR_TO (a standard deviation; 0.060-0.112 on the London set's 32
+ * photos), and takes the target's mean tone below COLOUR_FROM (greyscale 0, sepia
+ * 0.003-0.008), a smoothstep between; pixels darker than COLOUR_DARK are left out, as
+ * their chromaticity is noise. */
+#define COLOUR_FROM 0.015
+#define COLOUR_TO 0.045
+#define COLOUR_DARK 30.0
 
 double
 crease_mouth_inner_area (const CreaseLandmarks *lm)
@@ -289,11 +297,86 @@ crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
   return CLAMP (g, GAIN_MIN, GAIN_MAX);
 }
 
+typedef struct {
+  const CreaseImage *image;
+  int dx, dy, row_y;
+  guint8 *row;
+  double n, sum[2], sum2[2];
+} ColourScan;
+
+static void
+colour_pixel (int x, int y, gpointer data)
+{
+  ColourScan *scan = data;
+  const guint8 *q;
+  double Y, c[2];
+
+  if (y != scan->row_y)
+    {
+      crease_image_get_row (scan->image, y + scan->dy, scan->row);
+      scan->row_y = y;
+    }
+  q = scan->row + 3 * (x + scan->dx);
+  Y = 0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2];
+  if (Y < COLOUR_DARK)
+    return;
+  c[0] = (q[2] - Y) / Y;
+  c[1] = (q[0] - Y) / Y;
+  scan->n++;
+  for (int k = 0; k < 2; k++)
+    {
+      scan->sum[k] += c[k];
+      scan->sum2[k] += c[k] * c[k];
+    }
+}
+
+void
+crease_mouth_target_colour (const CreaseMouthPhoto *tn, CreaseMouthLight *light)
+{
+  const CreasePoint *pts = tn->landmarks->points;
+  CreasePoint hull[27];
+  int dx = tn->box ? tn->box->x : 0, dy = tn->box ? tn->box->y : 0;
+  int W = tn->image->width, H = tn->image->height;
+  g_autofree guint8 *row = g_malloc ((gsize) 3 * W);
+  ColourScan scan = { tn->image, dx, dy, G_MININT, row, 0, { 0, 0 }, { 0, 0 } };
+  double var = 0, w;
+
+  light->keep_colour = 1.0;
+  light->tone[0] = light->tone[1] = 0.0;
+  /* The jaw (0..16) and the brows back (26..17): the face. */
+  for (int k = 0; k < 17; k++)
+    hull[k] = pts[k];
+  for (int k = 0; k < 10; k++)
+    hull[17 + k] = pts[26 - k];
+  crease_polygon_foreach (hull, 27, NULL, 0, -dx, -dy, W - dx, H - dy, colour_pixel, &scan);
+  if (scan.n < MIN_PIXELS)
+    return;
+  for (int k = 0; k < 2; k++)
+    {
+      light->tone[k] = scan.sum[k] / scan.n;
+      var += MAX (0.0, scan.sum2[k] / scan.n - light->tone[k] * light->tone[k]);
+    }
+  w = (sqrt (var) - COLOUR_FROM) / (COLOUR_TO - COLOUR_FROM);
+  light->keep_colour = w >= 1 ? 1.0 : w <= 0 ? 0.0 : w * w * (3 - 2 * w);
+}
+
+/* F_se's colour at a pixel of light @Y (@u, @v: B - Y, R - Y) on a target that keeps
+ * only @light's share of it: the rest is the target's tone at that light, so that a
+ * greyscale or toned photo is not given the source's red lips and cream teeth. */
+static void
+target_colour (const CreaseMouthLight *light, double Y, float *u, float *v)
+{
+  double k = light->keep_colour;
+
+  *u = (float) (k * *u + (1 - k) * light->tone[0] * Y);
+  *v = (float) (k * *v + (1 - k) * light->tone[1] * Y);
+}
+
 gboolean
 crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                    const CreaseLandmarks *se, const CreaseLandmarks *te,
-                   const CreaseLandmarks *tn, double gain, CreaseImage *tn_yuv,
-                   CreaseDawfSolver **solver, GError **error)
+                   const CreaseLandmarks *tn, const CreaseMouthLight *light,
+                   CreaseImage *tn_yuv, CreaseDawfSolver **solver, GError **error)
 {
   int W = mask->width, H = mask->height, x0, y0, w, h;
   CreaseRect box;
@@ -329,11 +412,13 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
 
         sample_rgb (se_rgb, s.x, s.y, rgb);
         for (int c = 0; c < 3; c++)
-          rgb[c] *= gain;
+          rgb[c] *= light->gain;
         Y = 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2];
         guide[i] = (float) Y;
         guide[n + i] = (float) (rgb[2] - Y);
         guide[2 * n + i] = (float) (rgb[0] - Y);
+        if (light->keep_colour < 1)
+          target_colour (light, Y, &guide[n + i], &guide[2 * n + i]);
       }
   known = g_new (float, (gsize) w * h);
   out = g_new (float, (gsize) 3 * w * h);

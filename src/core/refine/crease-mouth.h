@@ -37,19 +37,35 @@ typedef struct {
 double crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
                                const CreaseMouthPhoto *tn);
 
+/* How the fill is lit and coloured on the target: @gain (crease_mouth_fill_gain()), and
+ * the share @keep_colour of F_se's colour kept (1 on a colour photo), the rest the
+ * target's mean chromaticity @tone (U/Y, V/Y) at the filled light
+ * (crease_mouth_target_colour(); doc/algorithm.md §10, "Colour"). */
+typedef struct {
+  double gain;
+  double keep_colour;
+  double tone[2];
+} CreaseMouthLight;
+
+/* Sets @light's keep_colour and tone from the chromaticity over @tn's face (the jaw and
+ * the brows' polygon): the fill keeps F_se's colour where the photo shows colours (their
+ * spread at least 0.045), and takes the photo's one tone where it has one (greyscale or
+ * toned, under 0.015), a smoothstep between. */
+void crease_mouth_target_colour (const CreaseMouthPhoto *tn, CreaseMouthLight *light);
+
 /* Fills @tn_yuv (the warped target, Y, U, V on the te grid) inside @mask with F_se's
  * inner mouth: each pixel of te's drawn opening is mapped to F_se (@se_rgb, landmarks
  * @se) by the fan of triangles from its centroid to the same curve's edges on both
  * (knots from @tn), and the result
  * solves the Poisson equation whose guidance is F_se's gradients (the 8-neighbour
- * differences of doc/algorithm.md §5 with λ = 1, times @gain) and whose boundary is the target's lips around the
- * mask, for Y; U and V keep F_se's chromaticity at that light, the Poisson colour only in
+ * differences of doc/algorithm.md §5 with λ = 1, times @light's gain) and whose boundary is the target's lips around the
+ * mask, for Y; U and V keep F_se's chromaticity at that light (@light's share of it), the Poisson colour only in
  * a ring along the lips (0.03 IOD, fading). @solver caches the factorisation between calls (a pointer to
  * NULL at first; free with crease_dawf_solver_free). doc/algorithm.md §10. */
 gboolean crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
                             const CreaseLandmarks *se, const CreaseLandmarks *te,
-                            const CreaseLandmarks *tn, double gain, CreaseImage *tn_yuv,
-                            CreaseDawfSolver **solver, GError **error);
+                            const CreaseLandmarks *tn, const CreaseMouthLight *light,
+                            CreaseImage *tn_yuv, CreaseDawfSolver **solver, GError **error);
 
 /* The inner-lip polygon's area (shoelace) of @landmarks, in pixels². */
 double crease_mouth_inner_area (const CreaseLandmarks *landmarks);
