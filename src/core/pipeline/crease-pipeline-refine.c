@@ -332,7 +332,7 @@ mouth_light (CreasePipeline *p, CreaseMouthLight *light)
     photo[r] = (CreaseMouthPhoto) { p->image[r], &p->box[r], p->mesh_landmarks[r] };
   crease_mouth_target_colour (&photo[CREASE_ROLE_TN], light);
   light->gain = crease_mouth_fill_gain (&photo[CREASE_ROLE_SN], &photo[CREASE_ROLE_SE],
-                                        &photo[CREASE_ROLE_TN]);
+                                        &photo[CREASE_ROLE_TN], &light->lips);
 }
 
 static gboolean

@@ -173,27 +173,101 @@ sample_rgb (const CreaseImage *img, double x, double y, double rgb[3])
  * chromaticity at the filled light (U, V scaled by Y_fill / Y_source), and the fill's
  * colour only in a ring along the lips, fading to none at @fade pixels in, so that the
  * lips meet the target's without a seam. doc/algorithm.md §10. */
+/* The factor that keeps a colour found at light @from at light @to (added below
+ * CHROMA_DARK, as keep-chroma does). */
+static double
+at_light (double from, double to)
+{
+  double dark = from > 0 ? MIN (1.0, from / CHROMA_DARK) : 0.0;
+
+  return dark * (from > 0 ? to / from : 1.0) + (1 - dark);
+}
+
 static void
-keep_source_colour (const CreaseLabels *crop, const float *guide, float *out, double fade)
+keep_source_colour (const CreaseLabels *crop, const float *guide, const float *ring,
+                    const float *poisson, float *out)
 {
   gsize n = (gsize) crop->width * crop->height;
-  g_autofree float *d = g_new (float, n);
+
+  for (gsize i = 0; i < n; i++)
+    {
+      double k, kp;
+
+      if (!crop->data[i])
+        continue;
+      k = at_light (guide[i], out[i]);
+      /* The Poisson colour was solved with the light from the lips as they are. */
+      kp = at_light (poisson[i], out[i]);
+      for (int c = 1; c < 3; c++)
+        out[c * n + i] = (float) (ring[i] * kp * out[c * n + i]
+                                  + (1 - ring[i]) * k * guide[c * n + i]);
+    }
+}
+
+/* The weight of the lips' own values at each pixel of @crop's mask: 1 next to the lips,
+ * fading (a half cosine) to 0 at @fade pixels in. */
+static float *
+lips_ring (const CreaseLabels *crop, double fade)
+{
+  gsize n = (gsize) crop->width * crop->height;
+  float *d = g_new (float, n);
 
   fade = MAX (fade, 2.0);
   crease_distance_transform (crop, d);
   for (gsize i = 0; i < n; i++)
-    {
-      double yg = guide[i], dark, k, ring;
+    d[i] = d[i] <= 1 ? 1.0f : d[i] >= fade ? 0.0f
+           : (float) (0.5 * (1 + cos (G_PI * (d[i] - 1) / (fade - 1))));
+  return d;
+}
 
-      if (!crop->data[i])
-        continue;
-      dark = yg > 0 ? MIN (1.0, yg / CHROMA_DARK) : 0.0;
-      k = dark * (yg > 0 ? out[i] / yg : 1.0) + (1 - dark);
-      ring = d[i] <= 1 ? 1.0 : d[i] >= fade ? 0.0
-             : 0.5 * (1 + cos (G_PI * (d[i] - 1) / (fade - 1)));
-      for (int c = 1; c < 3; c++)
-        out[c * n + i] = (float) (ring * out[c * n + i] + (1 - ring) * k * guide[c * n + i]);
-    }
+/* The median of @known (the target's light) on the pixels next to @crop's mask: the
+ * lips the fill starts from. */
+static double
+lips_median (const CreaseLabels *crop, const float *known)
+{
+  int w = crop->width, h = crop->height;
+  g_autoptr (GArray) v = g_array_new (FALSE, FALSE, sizeof (float));
+
+  for (int y = 1; y < h - 1; y++)
+    for (int x = 1; x < w - 1; x++)
+      {
+        gsize i = (gsize) y * w + x;
+
+        if (!crop->data[i] && (crop->data[i - 1] || crop->data[i + 1] || crop->data[i - w]
+                               || crop->data[i + w]))
+          g_array_append_val (v, known[i]);
+      }
+  return v->len ? crease_percentile ((float *) v->data, v->len, 50.0) : NAN;
+}
+
+/* The fill's light starts inside from the target's lips as the gain measured them
+ * (@lips, the median of F_tn's lips' ring; NaN: the median of the pixels around the
+ * mask), and from the lips' own values only in the ring along them (@ring). A Poisson
+ * fill carries every step of its boundary inwards: the opening's edge lies on the warped
+ * lips next to a closed target's dark seam, and 2 px of landmark noise that moved it onto
+ * the seam took the boundary's median from 119 to 97 and darkened 030 -> 136's teeth by
+ * 21 grey levels. @out holds the fill from the lips as they are; @solver solves again
+ * from the flat lips. */
+static gboolean
+light_from_lips (CreaseDawfSolver *solver, const CreaseLabels *crop, double lips, float *known,
+                 const float *guide, const float *lambda, const float *ring, float *out,
+                 GError **error)
+{
+  gsize n = (gsize) crop->width * crop->height;
+  double median = isnan (lips) ? lips_median (crop, known) : lips;
+  g_autofree float *flat = NULL;
+
+  if (isnan (median))
+    return TRUE;
+  flat = g_new (float, n);
+  for (gsize i = 0; i < n; i++)
+    known[i] = (float) median;
+  if (!crease_dawf_solve (solver, known, guide, known, lambda, flat, error))
+    return FALSE;
+  for (gsize i = 0; i < n; i++)
+    if (crop->data[i])
+      out[i] = ring[i] * out[i] + (1 - ring[i]) * flat[i];
+  return TRUE;
 }
 
 typedef struct {
@@ -271,13 +345,15 @@ static const int inner_lip[] = { 60, 61, 62, 63, 64, 65, 66, 67 };
 
 double
 crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
-                        const CreaseMouthPhoto *tn)
+                        const CreaseMouthPhoto *tn, double *lips)
 {
   double white_s = eye_white (sn), white_t = eye_white (tn), e, g, w;
   double nose_sn = nose_light (sn), nose_se = nose_light (se);
   double teeth = polygon_light (se, inner_lip, 8, NULL, 0, TEETH_PERCENTILE);
   double lips_s = polygon_light (se, outer_lip, 12, inner_lip, 8, 50.0);
   double lips_t = polygon_light (tn, outer_lip, 12, inner_lip, 8, 50.0);
+
+  *lips = lips_t < 0 ? NAN : lips_t;
 
   if (white_s <= 0 || white_t <= 0 || teeth < 0 || lips_s < 0 || lips_t < 0
       || teeth - lips_s <= TEETH_FROM)
@@ -381,7 +457,8 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
   int W = mask->width, H = mask->height, x0, y0, w, h;
   CreaseRect box;
   g_autoptr (CreaseLabels) crop = NULL;
-  g_autofree float *guide = NULL, *known = NULL, *lambda = NULL, *out = NULL;
+  g_autofree float *guide = NULL, *known = NULL, *lambda = NULL, *out = NULL, *ring = NULL;
+  g_autofree float *poisson = NULL;
   Fan fan;
 
   g_return_val_if_fail (tn_yuv->channels == 3 && tn_yuv->width == W && tn_yuv->height == H,
@@ -436,8 +513,16 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
       if (!crease_dawf_solve (*solver, known, guide + (gsize) c * w * h, known, lambda,
                               out + (gsize) c * w * h, error))
         return FALSE;
+      if (c == 0)
+        {
+          poisson = g_memdup2 (out, (gsize) w * h * sizeof (float));
+          ring = lips_ring (crop, FADE_IOD * crease_landmarks_iod (te));
+          if (!light_from_lips (*solver, crop, light->lips, known, guide, lambda, ring, out,
+                                error))
+            return FALSE;
+        }
     }
-  keep_source_colour (crop, guide, out, FADE_IOD * crease_landmarks_iod (te));
+  keep_source_colour (crop, guide, ring, poisson, out);
   for (int c = 0; c < 3; c++)
     {
       float *plane = crease_image_plane (tn_yuv, c);

@@ -33,16 +33,19 @@ typedef struct {
  * exposure against F_sn's (their noses' median light): the exposure's ratio; the g that puts F_se's teeth (P90 inside its inner lip) at e times their
  * light, given the fill starts from the target's lips (medians of the lips' rings):
  * g = (e T - L_tn) / (T - L_se), within 0.4..2.5; 1 where an eye is not seen or the
- * teeth are not 20 grey levels over the lips, going to g by 60 (a smoothstep). */
+ * teeth are not 20 grey levels over the lips, going to g by 60 (a smoothstep). Sets
+ * @lips to L_tn (NaN when its ring has too few pixels). */
 double crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
-                               const CreaseMouthPhoto *tn);
+                               const CreaseMouthPhoto *tn, double *lips);
 
-/* How the fill is lit and coloured on the target: @gain (crease_mouth_fill_gain()), and
+/* How the fill is lit and coloured on the target: @gain and @lips (crease_mouth_fill_gain()), and
  * the share @keep_colour of F_se's colour kept (1 on a colour photo), the rest the
  * target's mean chromaticity @tone (U/Y, V/Y) at the filled light
  * (crease_mouth_target_colour(); doc/algorithm.md §10, "Colour"). */
 typedef struct {
   double gain;
+  double lips;         /* L_tn: the light the fill starts from inside; NaN: the
+                        * median around the mask */
   double keep_colour;
   double tone[2];
 } CreaseMouthLight;
