@@ -287,6 +287,45 @@ test_mouth_toned_target (void)
   crease_inputs_clear (&c.in);
 }
 
+/* The target's landmarks moved by up to 2 px (a detector's noise, @seed's draws): the
+ * filled teeth stay as light. A Poisson fill from the pixels round the mask carried the
+ * closed target's dark lip seam inwards where the opening's edge crossed it (030 -> 136,
+ * 21 grey levels darker under generality.py's jitter); the fill's light now starts
+ * inside from the lips' median (doc/algorithm.md §10, "The lips it starts from"). */
+static void
+test_mouth_jittered_target (void)
+{
+  Case c;
+  g_autoptr (CreaseResult) base = NULL;
+  double teeth, worst = 0;
+
+  if (!case_load (&c, "030", "030", "136"))
+    return;
+  base = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  teeth = mouth_light (base, 90);
+  for (guint32 seed = 1; seed <= 6; seed++)
+    {
+      g_autoptr (GRand) rand = g_rand_new_with_seed (seed);
+      CreaseLandmarks *given = c.in.landmarks[CREASE_ROLE_TN];
+      g_autoptr (CreaseResult) moved = NULL;
+
+      c.in.landmarks[CREASE_ROLE_TN] = crease_landmarks_copy (given);
+      for (int k = 0; k < given->n; k++)
+        {
+          c.in.landmarks[CREASE_ROLE_TN]->points[k].x += g_rand_double_range (rand, -2, 2);
+          c.in.landmarks[CREASE_ROLE_TN]->points[k].y += g_rand_double_range (rand, -2, 2);
+        }
+      moved = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+      g_test_message ("seed %u: teeth (P90 of Y) %.1f, untouched %.1f", seed,
+                      mouth_light (moved, 90), teeth);
+      worst = MAX (worst, fabs (mouth_light (moved, 90) - teeth));
+      crease_landmarks_free (c.in.landmarks[CREASE_ROLE_TN]);
+      c.in.landmarks[CREASE_ROLE_TN] = given;
+    }
+  g_assert_cmpfloat (worst, <=, 6.0);
+  crease_inputs_clear (&c.in);
+}
+
 /* 119's smile opens its mouth by a sliver under the moustache: its teeth are 14 grey
  * levels over its lips, so the gain's ratio would divide by noise (it gave 2.07, and
  * teeth twice as contrasted); the fill stays the plain one. */
@@ -564,6 +603,7 @@ main (int argc, char **argv)
   g_test_add_func ("/quality/mouth/relit-target", test_mouth_relit_target);
   g_test_add_func ("/quality/mouth/sliver-plain", test_mouth_sliver_plain);
   g_test_add_func ("/quality/mouth/toned-target", test_mouth_toned_target);
+  g_test_add_func ("/quality/mouth/jittered-target", test_mouth_jittered_target);
   g_test_add_func ("/quality/skin/textured", test_skin_textured);
   g_test_add_func ("/quality/skin/smooth", test_skin_smooth);
   g_test_add_func ("/quality/skin/stubbled", test_skin_stubbled);
