@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* Times a landmark drag's previews as the editor runs them (DaWF alone, full size): 40
  * moves (CREASE_PROBE_MOVES) of landmark 48 of the source expression on a 4 px circle, 136 -> 002. Prints the
- * medians of wall and process CPU time per move and of each stage. */
+ * medians of wall and process CPU time per move and of each stage. CREASE_PROBE_SUM=1 also
+ * prints a checksum of every move's outputs, to compare two builds' bytes. */
 #include "config.h"
 
 #include <math.h>
@@ -16,6 +17,39 @@
 
 #define MAX_MOVES 400
 #define MAX_STAGES 24
+
+static guint64
+sum_bytes (guint64 h, const void *data, gsize n)
+{
+  const guint8 *b = data;
+
+  for (gsize i = 0; i < n; i++)
+    h = (h ^ b[i]) * 1099511628211ull;
+  return h;
+}
+
+static guint64
+sum_image (guint64 h, const CreaseImage *image)
+{
+  if (image == NULL)
+    return sum_bytes (h, "-", 1);
+  for (int c = 0; c < image->channels; c++)
+    h = sum_bytes (h, crease_image_plane (image, c), (gsize) image->width * image->height * sizeof (float));
+  return h;
+}
+
+/* What a preview shows and reports: its planes, CorD and the λ used. */
+static guint64
+sum_result (guint64 h, const CreaseResult *r)
+{
+  h = sum_image (h, r->warp);
+  h = sum_image (h, r->dawf);
+  h = sum_image (h, r->d_src);
+  h = sum_image (h, r->d_syn_dawf);
+  h = sum_bytes (h, &r->cord_dawf, sizeof r->cord_dawf);
+  h = sum_bytes (h, &r->cord_mapped_dawf, sizeof r->cord_mapped_dawf);
+  return sum_bytes (h, r->lambda, sizeof r->lambda);
+}
 
 /* CREASE_PROBE_WARP: one warp of a 1-channel 1200² plane through a rotation onto a 1040²
  * grid, 40 times, CPU time per warp (CREASE_FOLDS_LANES=4: the scalar loop). */
@@ -57,6 +91,8 @@ main (int argc, char **argv)
   const char *names[MAX_STAGES];
   int n_stages = 0, counts[MAX_STAGES] = { 0 }, grid_w = 0, grid_h = 0;
   g_autoptr (GError) error = NULL;
+  gboolean sum = g_getenv ("CREASE_PROBE_SUM") != NULL;
+  guint64 all = 14695981039346656037ull;
 
   if (g_getenv ("CREASE_PROBE_WARP"))
     {
@@ -97,8 +133,17 @@ main (int argc, char **argv)
           if (s < MAX_STAGES)
             stage[s][counts[s]++] = t->ms;
         }
+      if (sum)
+        {
+          guint64 h = sum_result (14695981039346656037ull, r);
+
+          printf ("move %d: %016" G_GINT64_MODIFIER "x\n", k, h);
+          all = sum_bytes (all, &h, sizeof h);
+        }
       crease_result_free (r);
     }
+  if (sum)
+    printf ("all moves: %016" G_GINT64_MODIFIER "x\n", all);
   printf ("drag-probe: %d moves on a %d x %d grid, wall median %.1f ms, process CPU median "
           "%.1f ms, page faults median %.0f\n", n_moves, grid_w, grid_h, probe_median (wall, n_moves),
           probe_median (cpu, n_moves), probe_median (flt, n_moves));
