@@ -236,6 +236,18 @@ filter_same (const char *lanes)
       crease_folds_filter_box (d, w, h, b, 234.1, &params, got);
       crease_folds_filter_box_kept (d, w, h, b, 234.1, &params, NULL, &scratch, kept);
       g_assert_true (memcmp (kept, got, (gsize) w * h * sizeof (float)) == 0);
+      /* On the box alone: the same bytes there, nothing written elsewhere. */
+      for (gsize i = 0; i < (gsize) w * h; i++)
+        kept[i] = -7.0f;
+      crease_folds_filter_box_into (d, w, h, b, 234.1, &params, NULL, &scratch, kept);
+      for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++)
+          {
+            gsize i = (gsize) y * w + x;
+            gboolean in_box = x >= b->x && x < b->x + b->width && y >= b->y && y < b->y + b->height;
+
+            g_assert_true (in_box ? memcmp (&kept[i], &got[i], sizeof (float)) == 0 : kept[i] == -7.0f);
+          }
       for (int y = 0; y < h; y++)
         for (int x = 0; x < w; x++)
           {
@@ -337,6 +349,15 @@ filter_read (const char *lanes)
    * where a small change of the energies changes no bit. */
   params.keep_lo = 0.0;
   params.keep_hi = 8.0;
+  g_assert_cmpint (read_same (d, w, h, &box, &params, read, &scratch, whole, got), >, 5000);
+  /* The same scratch after the map changed (the line erased, a disc painted): the pixels
+   * needed are found again, not kept from the map before. */
+  for (int x = 350; x < 600; x++)
+    read->data[(gsize) 450 * w + x] = 0;
+  for (int y = 0; y < h; y++)
+    for (int x = 0; x < w; x++)
+      if (hypot (x - 620, y - 180) < 25)
+        read->data[(gsize) y * w + x] = 2;
   g_assert_cmpint (read_same (d, w, h, &box, &params, read, &scratch, whole, got), >, 5000);
   crease_folds_scratch_clear (&scratch);
 }

@@ -597,6 +597,7 @@ crease_folds_scratch_clear (CreaseFoldsScratch *scratch)
   scratch->len = 0;
   g_clear_pointer (&scratch->need, g_free);
   scratch->need_len = 0;
+  g_clear_pointer (&scratch->need_of, g_free);
 }
 
 /* Marks in @line (@n bytes, @stride apart) every pixel within @r of a marked one. */
@@ -640,6 +641,53 @@ needed_pixels (const CreaseLabels *read, const CreaseRect *area, int r, guint8 *
     widen_line (need + x, h, w, r);
 }
 
+/* Whether @scratch's need was made from the same pixels of @read on @area and @r; if
+ * not, they are kept as what it is made from next. */
+static gboolean
+need_kept (CreaseFoldsScratch *scratch, const CreaseLabels *read, const CreaseRect *area, int r)
+{
+  gsize n = (gsize) area->width * area->height;
+  gboolean same = scratch->need_of != NULL && scratch->need_r == r
+                  && memcmp (&scratch->need_area, area, sizeof *area) == 0;
+
+  if (scratch->need_of == NULL || scratch->need_area.width * scratch->need_area.height < (gint64) n)
+    {
+      g_free (scratch->need_of);
+      scratch->need_of = g_malloc (n);
+      same = FALSE;
+    }
+  for (int y = 0; y < area->height; y++)
+    {
+      const guint8 *row = read->data + (gsize) (area->y + y) * read->width + area->x;
+      guint8 *kept = scratch->need_of + (gsize) y * area->width;
+
+      if (same && memcmp (kept, row, area->width) != 0)
+        same = FALSE;
+      if (!same)
+        memcpy (kept, row, area->width);
+    }
+  scratch->need_area = *area;
+  scratch->need_r = r;
+  return same;
+}
+
+/* The box of @read's painted pixels in @area, in its coordinates. */
+static CreaseBox
+painted_box (const CreaseLabels *read, const CreaseRect *area)
+{
+  CreaseBox bm = { area->width, area->height, -1, -1 };
+
+  for (int y = 0; y < area->height; y++)
+    {
+      const guint8 *row = read->data + (gsize) (area->y + y) * read->width + area->x;
+
+      for (int x = 0; x < area->width; x++)
+        if (row[x] != 0)
+          bm = (CreaseBox) { MIN (bm.x0, x), MIN (bm.y0, y), MAX (bm.x1, x), MAX (bm.y1, y) };
+    }
+  return bm;
+}
+
 static CreaseBox
 grown (const Folds *f, const CreaseBox *b, int m)
 {
@@ -663,19 +711,11 @@ joined (const CreaseBox *a, const CreaseBox *b)
  * samples. Each blur's pixels outside its box are left as they were and read by no
  * pixel inside the boxes after it. */
 static void
-blur_parts (Folds *f, const CreaseLabels *read, const CreaseRect *area)
+blur_parts (Folds *f, CreaseBox bm)
 {
-  CreaseBox bm = { f->w, f->h, -1, -1 }, along_on;
+  CreaseBox along_on;
   int rho = (int) ceil (4.0 * f->rho), need = 2 + (int) ceil (4.0 * MIN (f->rho, 1000.0));
 
-  for (int y = 0; y < f->h; y++)
-    {
-      const guint8 *row = read->data + (gsize) (area->y + y) * read->width + area->x;
-
-      for (int x = 0; x < f->w; x++)
-        if (row[x] != 0)
-          bm = (CreaseBox) { MIN (bm.x0, x), MIN (bm.y0, y), MAX (bm.x1, x), MAX (bm.y1, y) };
-    }
   f->parts = !crease_box_empty (&bm) && f->rho < 1000.0 && f->sigma_g < 1000.0
              && f->sigma_a < 1000.0;
   if (!f->parts)
@@ -695,7 +735,7 @@ void
 crease_folds_filter_box (const float *d, int width, int height, const CreaseRect *area,
                          double iod, const CreaseFoldsParams *params, float *out)
 {
-  CreaseFoldsScratch scratch = { NULL, 0, NULL, 0 };
+  CreaseFoldsScratch scratch = { 0 };
 
   crease_folds_filter_box_kept (d, width, height, area, iod, params, NULL, &scratch, out);
   crease_folds_scratch_clear (&scratch);
@@ -707,15 +747,24 @@ crease_folds_filter_box_kept (const float *d, int width, int height,
                               const CreaseFoldsParams *params, const CreaseLabels *read,
                               CreaseFoldsScratch *scratch, float *out)
 {
-  int x0, y0;
+  g_return_if_fail (d != NULL && out != NULL && scratch != NULL);
+  memcpy (out, d, (gsize) width * height * sizeof (float));
+  if (area != NULL)
+    crease_folds_filter_box_into (d, width, height, area, iod, params, read, scratch, out);
+}
+
+void
+crease_folds_filter_box_into (const float *d, int width, int height,
+                              const CreaseRect *area, double iod,
+                              const CreaseFoldsParams *params, const CreaseLabels *read,
+                              CreaseFoldsScratch *scratch, float *out)
+{
+  int x0, y0, r;
   gsize n;
   Folds f;
   float **all[] = { &f.box, &f.smooth, &f.band, &f.ax, &f.ay, &f.t[0], &f.t[1], &f.t[2], &f.t[3] };
 
-  g_return_if_fail (d != NULL && out != NULL && scratch != NULL);
-  memcpy (out, d, (gsize) width * height * sizeof (float));
-  if (area == NULL)
-    return;
+  g_return_if_fail (d != NULL && out != NULL && scratch != NULL && area != NULL);
   g_return_if_fail (area->x >= 0 && area->y >= 0 && area->x + area->width <= width
                     && area->y + area->height <= height);
   x0 = area->x;
@@ -744,15 +793,21 @@ crease_folds_filter_box_kept (const float *d, int width, int height,
        * far around each pixel read, and the pixels read are the painted ones and their
        * neighbours. One more pixel to spare. */
       g_return_if_fail (read->width == width && read->height == height);
+      r = 2 + (int) ceil (4.0 * MIN (f.rho, 1000.0));
       if (scratch->need_len < n)
         {
           g_free (scratch->need);
           scratch->need = g_malloc (n);
           scratch->need_len = n;
+          g_clear_pointer (&scratch->need_of, g_free);
         }
-      needed_pixels (read, area, 2 + (int) ceil (4.0 * MIN (f.rho, 1000.0)), scratch->need);
+      if (!need_kept (scratch, read, area, r))
+        {
+          needed_pixels (read, area, r, scratch->need);
+          scratch->painted = painted_box (read, area);
+        }
       f.need = scratch->need;
-      blur_parts (&f, read, area);
+      blur_parts (&f, scratch->painted);
     }
   for (int y = 0; y < f.h; y++)
     memcpy (f.box + (gsize) y * f.w, d + (gsize) (y0 + y) * width + x0, f.w * sizeof (float));

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "crease-image.h"
+#include "crease-labels.h"
 
 G_BEGIN_DECLS
 
@@ -46,6 +47,12 @@ typedef struct {
   gsize len;        /* floats */
   guint8 *need;     /* the pixels the smoothing along is needed on */
   gsize need_len;
+  /* The region map's pixels @need was made from (on need_area, widened by need_r): a
+   * drag's previews read the same BM, whose need is then made once. */
+  guint8 *need_of;
+  CreaseRect need_area;
+  int need_r;
+  CreaseBox painted;  /* the painted pixels' box in need_area */
 } CreaseFoldsScratch;
 
 void crease_folds_scratch_clear (CreaseFoldsScratch *scratch);
@@ -56,6 +63,13 @@ void crease_folds_scratch_clear (CreaseFoldsScratch *scratch);
  * whose values reach those pixels only from near them (the direction and the smoothing
  * along, most of the cost) run only there, and the rest of @area is left as it comes. */
 void crease_folds_filter_box_kept (const float *d, int width, int height,
+                                   const CreaseRect *area, double iod,
+                                   const CreaseFoldsParams *params, const CreaseLabels *read,
+                                   CreaseFoldsScratch *scratch, float *out);
+
+/* crease_folds_filter_box_kept() on @area alone: @d is read and @out written only there
+ * (@area not NULL), the same bytes there. */
+void crease_folds_filter_box_into (const float *d, int width, int height,
                                    const CreaseRect *area, double iod,
                                    const CreaseFoldsParams *params, const CreaseLabels *read,
                                    CreaseFoldsScratch *scratch, float *out);

@@ -104,8 +104,7 @@ find_folds (CreasePipeline *p, const guint64 *keys, gsize keys_size)
   return FALSE;
 }
 
-/* d = a - b and out += a, unrolled by four so that GCC's -O2 vectoriser takes them (the
- * same operations per pixel): two passes over the te grid on every move of a drag. */
+/* d = a - b on @n pixels, unrolled by four so that GCC's -O2 vectoriser takes it. */
 static void
 difference (float *restrict d, const float *restrict a, const float *restrict b, gsize n)
 {
@@ -122,6 +121,7 @@ difference (float *restrict d, const float *restrict a, const float *restrict b,
     d[i] = a[i] - b[i];
 }
 
+/* out += a on @n pixels. */
 static void
 add_plane (float *restrict out, const float *restrict a, gsize n)
 {
@@ -136,6 +136,72 @@ add_plane (float *restrict out, const float *restrict a, gsize n)
     }
   for (; i < n; i++)
     out[i] += a[i];
+}
+
+/* out = (a - b) + b on @n pixels: sn + D_src where nothing is filtered, the same
+ * operations as D_src made first and sn added to it. */
+static void
+unfiltered (float *restrict out, const float *restrict a, const float *restrict b, gsize n)
+{
+  gsize i = 0;
+
+  for (; i + 4 <= n; i += 4)
+    {
+      out[i] = (a[i] - b[i]) + b[i];
+      out[i + 1] = (a[i + 1] - b[i + 1]) + b[i + 1];
+      out[i + 2] = (a[i + 2] - b[i + 2]) + b[i + 2];
+      out[i + 3] = (a[i + 3] - b[i + 3]) + b[i + 3];
+    }
+  for (; i < n; i++)
+    out[i] = (a[i] - b[i]) + b[i];
+}
+
+typedef struct {
+  float *out, *d;
+  const float *se, *sn;
+  int width, height;
+  const CreaseRect *box;   /* NULL: nothing filtered */
+} FoldsRows;
+
+/* The rows of piece @index: D_src into d on the box. */
+static void
+box_difference_job (guint index, guint n, gpointer data)
+{
+  const FoldsRows *j = data;
+  const CreaseRect *b = j->box;
+  int y0 = b->y + (int) ((gint64) b->height * index / n);
+  int y1 = b->y + (int) ((gint64) b->height * (index + 1) / n);
+
+  for (int y = y0; y < y1; y++)
+    {
+      gsize at = (gsize) y * j->width + b->x;
+
+      difference (j->d + at, j->se + at, j->sn + at, b->width);
+    }
+}
+
+/* The rows of piece @index: sn + D_folds, D_src where the box does not reach. */
+static void
+add_sn_job (guint index, guint n, gpointer data)
+{
+  const FoldsRows *j = data;
+  const CreaseRect *b = j->box;
+  int y0 = (int) ((gint64) j->height * index / n), y1 = (int) ((gint64) j->height * (index + 1) / n);
+
+  for (int y = y0; y < y1; y++)
+    {
+      gsize row = (gsize) y * j->width;
+
+      if (b == NULL || y < b->y || y >= b->y + b->height)
+        {
+          unfiltered (j->out + row, j->se + row, j->sn + row, j->width);
+          continue;
+        }
+      unfiltered (j->out + row, j->se + row, j->sn + row, b->x);
+      add_plane (j->out + row + b->x, j->sn + row + b->x, b->width);
+      row += b->x + b->width;
+      unfiltered (j->out + row, j->se + row, j->sn + row, j->width - b->x - b->width);
+    }
 }
 
 /* The plane the methods read for F_se: F_se's own (the paper), or sn + D_folds
@@ -156,6 +222,7 @@ crease_pipeline_run_folds (CreasePipeline *p, CreaseResult *result)
   float *out, *d;
   double iod;
   gboolean kept, bm_only, widened;
+  FoldsRows rows;
 
   if (p->detail_used != CREASE_DETAIL_FOLDS)
     return se;
@@ -185,11 +252,17 @@ crease_pipeline_run_folds (CreasePipeline *p, CreaseResult *result)
   d = crease_pipeline_floats (&p->folds_d, &p->folds_d_len, n);
   sn_y = crease_image_plane (sn, 0);
   se_y = crease_image_plane (se, 0);
-  difference (d, se_y, sn_y, n);
   out = crease_image_plane (crease_pipeline_writable (&p->se_folds, se->width, se->height, 1), 0);
-  crease_folds_filter_box_kept (d, se->width, se->height, box, iod, &p->folds_params,
-                                bm_only ? p->labels_te : NULL, &p->folds_scratch, out);
-  add_plane (out, sn_y, n);
+  rows = (FoldsRows) { out, d, se_y, sn_y, se->width, se->height, box };
+  /* The filter reads D_src and writes D_folds on the box alone. */
+  if (box != NULL)
+    {
+      crease_parallel_for (MIN (crease_parallel_chunks ((gsize) box->width * box->height),
+                                (guint) box->height), box_difference_job, &rows);
+      crease_folds_filter_box_into (d, se->width, se->height, box, iod, &p->folds_params,
+                                    bm_only ? p->labels_te : NULL, &p->folds_scratch, out);
+    }
+  crease_parallel_for (MIN (crease_parallel_chunks (n), (guint) se->height), add_sn_job, &rows);
   p->folds_read_on = bm_only ? p->labels_stage.out : 0;
   if (!widened)
     crease_stage_produced (p, &p->folds_stage);
