@@ -85,6 +85,42 @@ test_warps (void)
   g_assert_cmpint (line.kink_near, ==, 62);
 }
 
+/* Each point is carried by the triangle it is deepest inside, found first among those
+ * whose box holds it: the same bytes as over every candidate (CREASE_LIP_LINE_ALL), with
+ * the arcs' knots on vertices (ties between the triangles round each), the lips moved
+ * as a whole, bent, and jittered point by point. */
+static void
+test_boxes (void)
+{
+  g_autoptr (CreaseLandmarks) tn = load_face ("neutral/002.pts");
+  g_autoptr (GError) error = NULL;
+  g_autoptr (CreaseTopology) topo = crease_topology_build (tn, 1350, 1350, &error);
+  g_autoptr (GRand) rand = g_rand_new_with_seed (5);
+  double iod = crease_landmarks_iod (tn);
+
+  g_assert_no_error (error);
+  for (int k = 0; k < 4; k++)
+    {
+      g_autoptr (CreaseLandmarks) te = crease_landmarks_copy (tn);
+      CreaseLipLine boxed, all;
+
+      for (int i = 48; i < 68; i++)
+        {
+          te->points[i].x += k == 1 ? 3.25 : k == 3 ? g_rand_double_range (rand, -0.004, 0.004) * iod : 0;
+          te->points[i].y += k == 1 ? -1.5 : k == 3 ? g_rand_double_range (rand, -0.004, 0.004) * iod : 0;
+        }
+      if (k == 2)
+        te->points[62].y -= 0.05 * iod;
+      boxed = measure (topo, tn, te);
+      g_setenv ("CREASE_LIP_LINE_ALL", "1", TRUE);
+      all = measure (topo, tn, te);
+      g_unsetenv ("CREASE_LIP_LINE_ALL");
+      g_assert_cmpmem (&boxed.kink_deg, sizeof (double), &all.kink_deg, sizeof (double));
+      g_assert_cmpmem (&boxed.turn_deg, sizeof (double), &all.turn_deg, sizeof (double));
+      g_assert_cmpint (boxed.kink_near, ==, all.kink_near);
+    }
+}
+
 /* The centripetal Catmull-Rom curve of one outer arc of @p, densely sampled, written
  * here independently of the mesh's blends. */
 static int
@@ -305,6 +341,7 @@ main (int argc, char **argv)
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/lip-line/turning", test_turning);
   g_test_add_func ("/lip-line/warps", test_warps);
+  g_test_add_func ("/lip-line/boxes", test_boxes);
   g_test_add_func ("/lip-line/curve-vertices", test_curve_vertices);
   g_test_add_func ("/lip-line/inner-ring", test_inner_ring);
   return g_test_run ();

@@ -38,7 +38,8 @@ sum_image (guint64 h, const CreaseImage *image)
   return h;
 }
 
-/* What a preview shows and reports: its planes, CorD and the λ used. */
+/* What a preview shows and reports: its planes, CorD, the λ used, the lip line and the
+ * ranges. */
 static guint64
 sum_result (guint64 h, const CreaseResult *r)
 {
@@ -48,6 +49,11 @@ sum_result (guint64 h, const CreaseResult *r)
   h = sum_image (h, r->d_syn_dawf);
   h = sum_bytes (h, &r->cord_dawf, sizeof r->cord_dawf);
   h = sum_bytes (h, &r->cord_mapped_dawf, sizeof r->cord_mapped_dawf);
+  h = sum_bytes (h, &r->lip_line.kink_deg, sizeof r->lip_line.kink_deg);
+  h = sum_bytes (h, &r->lip_line.kink_near, sizeof r->lip_line.kink_near);
+  h = sum_bytes (h, &r->lip_line.turn_deg, sizeof r->lip_line.turn_deg);
+  h = sum_bytes (h, r->range.lo, sizeof r->range.lo);
+  h = sum_bytes (h, r->range.hi, sizeof r->range.hi);
   return sum_bytes (h, r->lambda, sizeof r->lambda);
 }
 

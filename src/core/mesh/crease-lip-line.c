@@ -97,29 +97,76 @@ barycentric (const CreasePoint *v, const int *k, CreasePoint q, double *b)
   b[0] = 1 - b[1] - b[2];
 }
 
-/* @q carried from @from's mesh onto @to's by the triangle holding it (the one it is
- * deepest inside, so that a point on an edge is mapped once); FALSE when none holds it. */
-static gboolean
-carry (const CreaseTopology *topology, const GArray *tris, const CreasePoint *from,
-       const CreasePoint *to, CreasePoint q, CreasePoint *out)
-{
-  double best = -INFINITY, bb[3] = { 0 };
-  const int *bk = NULL;
+/* A candidate's box in @from, grown by BOX_MARGIN px. Outside it a point lies at least
+ * that far outside the triangle, so that its least barycentric coordinate is below
+ * -BOX_MARGIN / (the triangle's extent), far below 0 beside any rounding. */
+#define BOX_MARGIN 0.01
 
+typedef struct {
+  double x0, y0, x1, y1;
+} Bounds;
+
+static Bounds *
+bounds_of (const CreaseTopology *topology, const GArray *tris, const CreasePoint *v)
+{
+  Bounds *out = g_new (Bounds, MAX (tris->len, 1));
+
+  for (guint i = 0; i < tris->len; i++)
+    {
+      const int *k = topology->triangles + 3 * g_array_index (tris, int, i);
+
+      out[i] = (Bounds) { MIN (MIN (v[k[0]].x, v[k[1]].x), v[k[2]].x) - BOX_MARGIN,
+                          MIN (MIN (v[k[0]].y, v[k[1]].y), v[k[2]].y) - BOX_MARGIN,
+                          MAX (MAX (v[k[0]].x, v[k[1]].x), v[k[2]].x) + BOX_MARGIN,
+                          MAX (MAX (v[k[0]].y, v[k[1]].y), v[k[2]].y) + BOX_MARGIN };
+    }
+  return out;
+}
+
+/* The first of @tris (only those whose box in @bounds holds @q, with @bounds) that @q is
+ * deepest inside: its least barycentric coordinate, or -INFINITY when none. */
+static double
+deepest (const CreaseTopology *topology, const GArray *tris, const Bounds *bounds,
+         const CreasePoint *from, CreasePoint q, const int **bk, double bb[3])
+{
+  double best = -INFINITY;
+
+  *bk = NULL;
   for (guint i = 0; i < tris->len; i++)
     {
       const int *k = topology->triangles + 3 * g_array_index (tris, int, i);
       double b[3], least;
 
+      if (bounds && (q.x < bounds[i].x0 || q.x > bounds[i].x1 || q.y < bounds[i].y0
+                     || q.y > bounds[i].y1))
+        continue;
       barycentric (from, k, q, b);
       least = MIN (MIN (b[0], b[1]), b[2]);
       if (least > best)
         {
           best = least;
-          bk = k;
-          memcpy (bb, b, sizeof bb);
+          *bk = k;
+          memcpy (bb, b, 3 * sizeof (double));
         }
     }
+  return best;
+}
+
+/* @q carried from @from's mesh onto @to's by the triangle holding it (the one it is
+ * deepest inside, so that a point on an edge is mapped once); FALSE when none holds it.
+ * First among the triangles whose box holds @q: when one of them holds it, every other
+ * has a negative coordinate, so the choice is the one over all of them. */
+static gboolean
+carry (const CreaseTopology *topology, const GArray *tris, const Bounds *bounds,
+       const CreasePoint *from, const CreasePoint *to, CreasePoint q, CreasePoint *out)
+{
+  double best = -INFINITY, bb[3] = { 0 };
+  const int *bk = NULL;
+
+  if (bounds)
+    best = deepest (topology, tris, bounds, from, q, &bk, bb);
+  if (!(best >= 0))
+    best = deepest (topology, tris, NULL, from, q, &bk, bb);
   if (bk == NULL || best < -1e-6)
     return FALSE;
   out->x = bb[0] * to[bk[0]].x + bb[1] * to[bk[1]].x + bb[2] * to[bk[2]].x;
@@ -185,14 +232,16 @@ measure_arc (const CreaseTopology *topology, const CreaseMesh *from, const Creas
   CreasePoint *target = g_new (CreasePoint, cap), *result = g_new (CreasePoint, cap);
   double *turn_t = g_new (double, cap), *turn_r = g_new (double, cap);
   g_autoptr (GArray) tris = NULL;
+  g_autofree Bounds *bounds = NULL;
   gboolean ok = TRUE;
 
   n = sample_arc (knots, from->vertices, arcs[a].index, arcs[a].n, target);
   if (carried)
     {
       tris = candidates (topology, from->vertices, target, n, 1.0);
+      bounds = g_getenv ("CREASE_LIP_LINE_ALL") ? NULL : bounds_of (topology, tris, from->vertices);
       for (int i = 0; i < n && ok; i++)
-        ok = carry (topology, tris, from->vertices, to->vertices, target[i], &result[i]);
+        ok = carry (topology, tris, bounds, from->vertices, to->vertices, target[i], &result[i]);
     }
   else
     sample_arc (knots, to->vertices, arcs[a].index, arcs[a].n, result);
