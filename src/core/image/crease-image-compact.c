@@ -358,9 +358,47 @@ yuv_row (const float *restrict r, const float *restrict g, const float *restrict
     }
 }
 
-void
-crease_image_crop_yuv_rows (const CreaseImage *image, const CreaseRect *box, int y0, int y1,
-                            CreaseImage *out)
+/* yuv_row() on a row of 8-bit RGB, without the float planes between: the same doubles
+ * from the same integers, so the same floats. */
+VECTORIZED static void
+yuv_row_compact (const guint8 *restrict p, int n, float *restrict py, float *restrict pu,
+                 float *restrict pv)
+{
+  if (pu == NULL)
+    {
+      for (int x = 0; x < n; x++)
+        py[x] = (float) (KR * p[3 * x] + KG * p[3 * x + 1] + KB * p[3 * x + 2]);
+      return;
+    }
+  for (int x = 0; x < n; x++)
+    {
+      double r = p[3 * x], b = p[3 * x + 2], v = KR * r + KG * p[3 * x + 1] + KB * b;
+
+      py[x] = (float) v;
+      pu[x] = (float) (b - v);
+      pv[x] = (float) (r - v);
+    }
+}
+
+static void
+crop_yuv_rows_compact (const CreaseImage *image, const CreaseRect *box, int y0, int y1,
+                       CreaseImage *out)
+{
+  gboolean full = out->channels == 3;
+  gsize plane = crease_image_n_pixels (out);
+
+  for (int y = y0; y < y1; y++)
+    {
+      float *py = out->data + (gsize) y * box->width;
+
+      yuv_row_compact (crease_image_compact_row (image, box->y + y) + 3 * (gsize) box->x,
+                       box->width, py, full ? py + plane : NULL, full ? py + 2 * plane : NULL);
+    }
+}
+
+static void
+crop_yuv_rows_float (const CreaseImage *image, const CreaseRect *box, int y0, int y1,
+                     CreaseImage *out)
 {
   g_autofree float *rgb = g_new (float, 3 * (gsize) box->width);
   gboolean full = out->channels == 3;
@@ -375,6 +413,16 @@ crease_image_crop_yuv_rows (const CreaseImage *image, const CreaseRect *box, int
       yuv_row (rgb, rgb + box->width, rgb + 2 * box->width, box->width, py,
                full ? py + plane : NULL, full ? py + 2 * plane : NULL);
     }
+}
+
+void
+crease_image_crop_yuv_rows (const CreaseImage *image, const CreaseRect *box, int y0, int y1,
+                            CreaseImage *out)
+{
+  if (image->data == NULL)
+    crop_yuv_rows_compact (image, box, y0, y1, out);
+  else
+    crop_yuv_rows_float (image, box, y0, y1, out);
 }
 
 CreaseImage *
