@@ -7,6 +7,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "crease-facebox.h"
 #include "crease-regions.h"
 #include "test-live.h"
 #include "test-util.h"
@@ -464,6 +465,62 @@ test_new_target_forgets (void)
   crease_inputs_clear (&in);
 }
 
+static CreaseResult *
+dawf_run (CreasePipeline *p, const CreaseInputs *in, CreaseRunFlags flags)
+{
+  g_autoptr (GError) error = NULL;
+  CreaseResult *result = crease_pipeline_run (p, in, CREASE_METHOD_DAWF, flags, NULL, &error);
+
+  g_assert_no_error (error);
+  return result;
+}
+
+/* @live's preview of DaWF alone fills the mouth again; its filled F_tn is a fresh
+ * pipeline's to the bit. */
+static void
+mouth_preview (CreasePipeline *live, const CreaseInputs *in)
+{
+  g_autoptr (CreasePipeline) fresh = crease_pipeline_new ();
+  g_autoptr (CreaseResult) preview = dawf_run (live, in, CREASE_RUN_PREVIEW);
+
+  crease_result_free (dawf_run (fresh, in, CREASE_RUN_EXACT));
+  g_assert_true (ran_stage (preview, "mouth"));
+  g_assert_nonnull (preview->mouth_mask);
+  assert_images_same_bytes (live->plane[CREASE_ROLE_TN], fresh->plane[CREASE_ROLE_TN], "F_tn filled");
+}
+
+/* 030's open smile onto 002: a drag of a mouth corner fills the mouth on every move (all it
+ * reads moved) from F_se's face box converted once; a jaw point moved out widens the box,
+ * which is converted again. */
+static void
+test_mouth_source_kept (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  CreaseRect box;
+  CreaseInputs in;
+  guint64 stamp;
+
+  test_load_pair ("030", "002", FALSE, &in);
+  in.params.detail = CREASE_DETAIL_FOLDS;
+  crease_result_free (dawf_run (live, &in, CREASE_RUN_EXACT));
+  stamp = live->mouth_source_stage.out;
+  g_assert_nonnull (live->mouth_source);
+  for (int k = 0; k < 2; k++)
+    {
+      in.landmarks[CREASE_ROLE_SE]->points[48].x += k ? -1.5 : 2.0;
+      in.landmarks[CREASE_ROLE_SE]->points[48].y += 1.0;
+      mouth_preview (live, &in);
+      g_assert_cmpuint (live->mouth_source_stage.out, ==, stamp);
+    }
+  box = live->box[CREASE_ROLE_SE];
+  in.landmarks[CREASE_ROLE_SE]->points[0].x -= 3 * CREASE_FACE_SNAP;
+  mouth_preview (live, &in);
+  g_assert_false (crease_rect_equal (&live->box[CREASE_ROLE_SE], &box));
+  g_assert_cmpuint (live->mouth_source_stage.out, >, stamp);
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
 void
 live_add_kept_tests (void)
 {
@@ -474,4 +531,5 @@ live_add_kept_tests (void)
   g_test_add_func ("/live/align-kept", test_align_kept);
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);
   g_test_add_func ("/live/new-target-forgets", test_new_target_forgets);
+  g_test_add_func ("/live/mouth-source-kept", test_mouth_source_kept);
 }

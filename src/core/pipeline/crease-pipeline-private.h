@@ -126,6 +126,8 @@ struct _CreasePipeline {
   CreaseRect align_prev_boxes[CREASE_MAX_REGIONS];
   int n_align_prev_boxes;
   CreaseDawfSolver *mouth_solver;
+  CreaseImage *mouth_source;        /* F_se's box in floats, for the fill (mouth_source) */
+  Stage mouth_source_stage;
 
   CreaseLabels *labels_te;
   Stage labels_stage;

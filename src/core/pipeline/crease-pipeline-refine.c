@@ -46,6 +46,7 @@ crease_pipeline_refine_free (CreasePipeline *p)
 {
   g_clear_pointer (&p->mouth_mask, crease_labels_free);
   g_clear_pointer (&p->mouth_solver, crease_dawf_solver_free);
+  g_clear_pointer (&p->mouth_source, crease_image_unref);
   g_clear_pointer (&p->sn_aligned, crease_image_unref);
   g_clear_pointer (&p->sn_aligned_prev, crease_image_unref);
 }
@@ -335,6 +336,23 @@ mouth_light (CreasePipeline *p, CreaseMouthLight *light)
                                         &photo[CREASE_ROLE_TN], &light->lips);
 }
 
+/* F_se's face box in floats, what the fill samples: kept while neither the photo nor its
+ * box changes, as in a drag, where converting the box again cost as much as the fill. */
+static const CreaseImage *
+mouth_source (CreasePipeline *p)
+{
+  guint64 keys[] = { p->input_image[CREASE_ROLE_SE].out, p->box_stage[CREASE_ROLE_SE].out };
+  g_autoptr (CreaseImage) compact = NULL;
+
+  if (!crease_stage_stale (&p->mouth_source_stage, keys, G_N_ELEMENTS (keys)))
+    return p->mouth_source;
+  compact = crease_image_crop_compact (p->image[CREASE_ROLE_SE], &p->box[CREASE_ROLE_SE]);
+  g_clear_pointer (&p->mouth_source, crease_image_unref);
+  p->mouth_source = crease_image_to_float (compact);
+  crease_stage_produced (p, &p->mouth_source_stage);
+  return p->mouth_source;
+}
+
 static gboolean
 run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
 {
@@ -348,7 +366,6 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
                      p->input_image[CREASE_ROLE_SE].out, p->input_image[CREASE_ROLE_SN].out };
   const CreaseImage *tn = p->warped[CREASE_ROLE_TN];
   gint64 start = g_get_monotonic_time ();
-  g_autoptr (CreaseImage) se_compact = NULL, se_box = NULL;
   CreaseImage *out;
 
   if (!crease_stage_stale (&p->plane_stage[CREASE_ROLE_TN], keys, G_N_ELEMENTS (keys)))
@@ -368,10 +385,8 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
   out = crease_pipeline_writable (&p->plane[CREASE_ROLE_TN], tn->width, tn->height, 3);
   memcpy (out->data, tn->data, 3 * crease_image_n_pixels (tn) * sizeof (float));
   /* The meshes' landmarks are in the face boxes' coordinates: F_se's box, as floats. */
-  se_compact = crease_image_crop_compact (p->image[CREASE_ROLE_SE], &p->box[CREASE_ROLE_SE]);
-  se_box = crease_image_to_float (se_compact);
   mouth_light (p, &p->mouth_light);
-  if (!crease_mouth_fill (p->mouth_mask, se_box,
+  if (!crease_mouth_fill (p->mouth_mask, mouth_source (p),
                           p->mesh_landmarks[CREASE_ROLE_SE], p->mesh_landmarks[CREASE_ROLE_TE],
                           p->mesh_landmarks[CREASE_ROLE_TN], &p->mouth_light, out,
                           &p->mouth_solver, error))
