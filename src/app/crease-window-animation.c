@@ -84,11 +84,13 @@ _crease_window_animation_class_init (GtkWidgetClass *widget_class)
   gtk_widget_class_install_action (widget_class, "win.export-animation", NULL,
                                    action_export_animation);
   gtk_widget_class_bind_template_child (widget_class, CreaseWindow, timeline_box);
+  gtk_widget_class_bind_template_child (widget_class, CreaseWindow, timeline_row);
 }
 
 void
 _crease_window_animation_init (CreaseWindow *self)
 {
+  self->se_column = gtk_widget_get_parent (self->timeline_row);
   self->timeline = crease_timeline_new (GTK_BOX (self->timeline_box), timeline_inputs,
                                         timeline_show, timeline_moved, self);
   /* The swap button of the template ends the row. */

@@ -84,6 +84,8 @@ struct _CreaseWindow {
   GPtrArray *new_files;           /* photos chosen for a new project, until it replaces this one */
   char *last_folder;              /* where the last chooser went: the next starts there */
   GtkWidget *timeline_box;        /* under the source expression */
+  GtkWidget *timeline_row;        /* it and a sequence's bar: under the source expression, */
+  GtkWidget *se_column;           /* its canvas's box, or under the strip (relayout) */
   CreaseTimeline *timeline;
   CreaseWindowSequence *sequence; /* a source sequence (crease-window-sequence.c) */
 };

@@ -63,6 +63,30 @@ action_fit_all (GtkWidget *widget, const char *name, GVariant *param)
     crease_canvas_fit (CREASE_WINDOW (widget)->canvas[r]);
 }
 
+/* The timeline's row under the source expression, or, when another view is enlarged,
+ * under the whole strip: in the strip's third of the width, its label and buttons left
+ * the frame slider a stub. */
+static void
+place_timeline (CreaseWindow *self, gboolean below)
+{
+  GtkWidget *row = self->timeline_row, *parent = gtk_widget_get_parent (row);
+
+  if (below == (parent == GTK_WIDGET (self->view_grid)))
+    return;
+  g_object_ref (row);
+  if (below)
+    {
+      gtk_box_remove (GTK_BOX (parent), row);
+      gtk_grid_attach (self->view_grid, row, 0, 2, 3, 1);
+    }
+  else
+    {
+      gtk_grid_remove (self->view_grid, row);
+      gtk_box_append (GTK_BOX (self->se_column), row);
+    }
+  g_object_unref (row);
+}
+
 void
 _crease_window_relayout (CreaseWindow *self)
 {
@@ -102,6 +126,7 @@ _crease_window_relayout (CreaseWindow *self)
         }
       g_object_unref (self->frame[r]);
     }
+  place_timeline (self, big >= 0 && big != CREASE_ROLE_SE);
 }
 
 static void

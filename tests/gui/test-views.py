@@ -218,6 +218,7 @@ def enlarge(exe, out):
     editor = ed.Editor(exe, out, ['--demo'], env=ENV)
     try:
         four = {v: numbers(editor.state['view.' + v]) for v in ('sn', 'se', 'tn', 'te')}
+        slider = numbers(editor.state['scale.timeline'])[2]
         time.sleep(0.5)
         shot0 = ed.screenshot(os.path.join(out, 'e1-four.png'))
         s = click_enlarge(editor, 'te', lambda s: numbers(s['view.te'])[2] > 1.5 * four['te'][2],
@@ -231,12 +232,19 @@ def enlarge(exe, out):
         for v in ('sn', 'se', 'tn', 'te'):
             x, _, w, _ = numbers(s['view.' + v])
             assert x >= left - 0.5 and x + w <= right + 0.5, (v, s['view.' + v], left, right)
+        # The frame slider under the whole strip, not in its source expression's third
+        # (where the row's label and buttons left it a stub of about 20 px).
+        x, _, w, _ = numbers(s['scale.timeline'])
+        log('frame slider: %.0f px in the four views, %.0f px enlarged' % (slider, w))
+        assert w >= slider, ('the frame slider is short', s['scale.timeline'], slider)
+        assert x < numbers(s['view.se'])[0], ('the frame slider is not under the strip', x)
         s = click_enlarge(editor, 'te', lambda s: numbers(s['view.te']) == four['te'],
                           'the four views restored by a second click')
         log('restored: te %r, sn %r' % (s['view.te'], s['view.sn']))
         shot2 = ed.screenshot(os.path.join(out, 'e3-restored.png'))
         for v in ('sn', 'se', 'tn'):
             assert numbers(s['view.' + v]) == four[v], (v, s['view.' + v], four[v])
+        assert numbers(s['scale.timeline'])[2] == slider, s['scale.timeline']
         x, y, w, h = four['sn']
         diff = ed.patch_difference(shot0, shot2, editor.origin[0] + x + w / 2,
                                    editor.origin[1] + y + h / 2, 40)
