@@ -270,10 +270,48 @@ light_from_lips (CreaseDawfSolver *solver, const CreaseLabels *crop, double lips
   return TRUE;
 }
 
+/* A photo's 8-bit RGB read a row at a time, at coordinates of its face box (@dx, @dy). */
 typedef struct {
   const CreaseImage *image;
   int dx, dy, row_y;
   guint8 *row;
+} PhotoRows;
+
+static void
+photo_rows_init (PhotoRows *rows, const CreaseMouthPhoto *photo)
+{
+  rows->image = photo->image;
+  rows->dx = photo->box ? photo->box->x : 0;
+  rows->dy = photo->box ? photo->box->y : 0;
+  rows->row_y = G_MININT;
+  rows->row = g_malloc ((gsize) 3 * photo->image->width);
+}
+
+/* Pixel (@x, @y) of the box; the rows are visited in order. */
+static const guint8 *
+photo_rows_pixel (PhotoRows *rows, int x, int y)
+{
+  if (y != rows->row_y)
+    {
+      crease_image_get_row (rows->image, y + rows->dy, rows->row);
+      rows->row_y = y;
+    }
+  return rows->row + 3 * (x + rows->dx);
+}
+
+/* crease_polygon_foreach() over the pixels of @photo in its box's coordinates. */
+static void
+photo_polygon_foreach (PhotoRows *rows, const CreasePoint *in, int n_in, const CreasePoint *out,
+                       int n_out, CreasePixelFunc func, gpointer data)
+{
+  int W = rows->image->width, H = rows->image->height;
+
+  crease_polygon_foreach (in, n_in, out, n_out, -rows->dx, -rows->dy, W - rows->dx,
+                          H - rows->dy, func, data);
+}
+
+typedef struct {
+  PhotoRows rows;
   GArray *values;
 } LightScan;
 
@@ -281,16 +319,9 @@ static void
 light_pixel (int x, int y, gpointer data)
 {
   LightScan *scan = data;
-  const guint8 *q;
-  float v;
+  const guint8 *q = photo_rows_pixel (&scan->rows, x, y);
+  float v = (float) (0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2]);
 
-  if (y != scan->row_y)
-    {
-      crease_image_get_row (scan->image, y + scan->dy, scan->row);
-      scan->row_y = y;
-    }
-  q = scan->row + 3 * (x + scan->dx);
-  v = (float) (0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2]);
   g_array_append_val (scan->values, v);
 }
 
@@ -302,21 +333,21 @@ polygon_light (const CreaseMouthPhoto *photo, const int *outer, int n_outer, con
 {
   const CreasePoint *pts = photo->landmarks->points;
   CreasePoint a[12], b[12];
-  int dx = photo->box ? photo->box->x : 0, dy = photo->box ? photo->box->y : 0;
-  int W = photo->image->width, H = photo->image->height;
   g_autoptr (GArray) values = g_array_new (FALSE, FALSE, sizeof (float));
-  g_autofree guint8 *row = g_malloc ((gsize) 3 * W);
-  LightScan scan = { photo->image, dx, dy, G_MININT, row, values };
+  LightScan scan = { .values = values };
+  double light = -1;
 
   for (int k = 0; k < n_outer; k++)
     a[k] = pts[outer[k]];
   for (int k = 0; k < n_inner; k++)
     b[k] = pts[inner[k]];
-  crease_polygon_foreach (a, n_outer, n_inner ? b : NULL, n_inner, -dx, -dy, W - dx, H - dy,
-                          light_pixel, &scan);
-  if (values->len < MIN_PIXELS)
-    return -1;
-  return crease_percentile ((float *) values->data, values->len, p);
+  photo_rows_init (&scan.rows, photo);
+  photo_polygon_foreach (&scan.rows, a, n_outer, n_inner ? b : NULL, n_inner, light_pixel,
+                         &scan);
+  g_free (scan.rows.row);
+  if (values->len >= MIN_PIXELS)
+    light = crease_percentile ((float *) values->data, values->len, p);
+  return light;
 }
 
 /* The white of both eyes: the brightest of the lids' polygons, the sclera. */
@@ -374,9 +405,7 @@ crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
 }
 
 typedef struct {
-  const CreaseImage *image;
-  int dx, dy, row_y;
-  guint8 *row;
+  PhotoRows rows;
   double n, sum[2], sum2[2];
 } ColourScan;
 
@@ -384,15 +413,9 @@ static void
 colour_pixel (int x, int y, gpointer data)
 {
   ColourScan *scan = data;
-  const guint8 *q;
+  const guint8 *q = photo_rows_pixel (&scan->rows, x, y);
   double Y, c[2];
 
-  if (y != scan->row_y)
-    {
-      crease_image_get_row (scan->image, y + scan->dy, scan->row);
-      scan->row_y = y;
-    }
-  q = scan->row + 3 * (x + scan->dx);
   Y = 0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2];
   if (Y < COLOUR_DARK)
     return;
@@ -411,10 +434,7 @@ crease_mouth_target_colour (const CreaseMouthPhoto *tn, CreaseMouthLight *light)
 {
   const CreasePoint *pts = tn->landmarks->points;
   CreasePoint hull[27];
-  int dx = tn->box ? tn->box->x : 0, dy = tn->box ? tn->box->y : 0;
-  int W = tn->image->width, H = tn->image->height;
-  g_autofree guint8 *row = g_malloc ((gsize) 3 * W);
-  ColourScan scan = { tn->image, dx, dy, G_MININT, row, 0, { 0, 0 }, { 0, 0 } };
+  ColourScan scan = { .n = 0 };
   double var = 0, w;
 
   light->keep_colour = 1.0;
@@ -424,7 +444,9 @@ crease_mouth_target_colour (const CreaseMouthPhoto *tn, CreaseMouthLight *light)
     hull[k] = pts[k];
   for (int k = 0; k < 10; k++)
     hull[17 + k] = pts[26 - k];
-  crease_polygon_foreach (hull, 27, NULL, 0, -dx, -dy, W - dx, H - dy, colour_pixel, &scan);
+  photo_rows_init (&scan.rows, tn);
+  photo_polygon_foreach (&scan.rows, hull, 27, NULL, 0, colour_pixel, &scan);
+  g_free (scan.rows.row);
   if (scan.n < MIN_PIXELS)
     return;
   for (int k = 0; k < 2; k++)
