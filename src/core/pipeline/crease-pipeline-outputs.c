@@ -240,6 +240,7 @@ typedef struct {
   CreaseOutBuffer *buf;
   const CreaseImage *warp;
   gsize n;
+  int planes;     /* 3: RGB alone; 4: D_syn's zeros too */
 } WarpCopy;
 
 /* The warp into a buffer whole, a plane a piece (RGB's three, D_syn's zeros) on the pool:
@@ -250,7 +251,7 @@ warp_copy_job (guint index, guint n_pieces, gpointer data)
   WarpCopy *c = data;
   gsize bytes = c->n * sizeof (float);
 
-  for (guint k = index; k < 4; k += n_pieces)
+  for (guint k = index; k < (guint) c->planes; k += n_pieces)
     if (k < 3)
       memcpy (c->buf->rgb->data + k * c->n, c->warp->data + k * c->n, bytes);
     else
@@ -278,9 +279,14 @@ update_buffer (CreasePipeline *p, CreaseOutBuffer *buf, const CreaseImage *y)
     }
   if (buf->warp_stamp != p->warp_rgb_stage.out || buf->colour != (int) p->colour_used)
     {
-      WarpCopy copy = { buf, p->warp_rgb, n };
+      /* A buffer written before (warp_stamp not 0) has D_syn 0 off its BM: only its BM is
+       * zeroed (a drag's every move), and the new BM is written below. */
+      WarpCopy copy = { buf, p->warp_rgb, n, buf->warp_stamp != 0 ? 3 : 4 };
 
-      crease_parallel_for (crease_parallel_chunks (n) > 1 ? 4 : 1, warp_copy_job, &copy);
+      crease_parallel_for (crease_parallel_chunks (n) > 1 ? copy.planes : 1, warp_copy_job, &copy);
+      if (copy.planes == 3)
+        for (guint k = 0; k < buf->bm->len; k++)
+          buf->d_syn->data[g_array_index (buf->bm, guint32, k)] = 0.0f;
       g_array_set_size (buf->bm, 0);
       g_array_set_size (buf->ys, 0);
       buf->warp_stamp = p->warp_rgb_stage.out;
