@@ -624,62 +624,6 @@ test_real_faces (void)
   crease_landmarks_free (se);
 }
 
-/* The maps' positions four at a time (@lanes "8" where the processor has AVX2) and one at
- * a time ("4") are the same bytes: three jittered meshes onto a jittered dst, spans of
- * every length, two maps on areas of the grid. */
-static void
-map_of_lanes (const char *lanes, CreaseWarpMap **maps)
-{
-  int w = 97, h = 71;
-  CreaseTopology *topo = grid_topology (w, h, NULL);
-  CreaseMesh *dst = rest_mesh (topo), *src[3];
-  const CreaseRect boxes[] = { { 5, 3, 61, 40 }, { 40, 20, 57, 51 } };
-  const CreaseRect *areas[] = { NULL, &boxes[0], &boxes[1] };
-  g_autoptr (GRand) rand = g_rand_new_with_seed (11);
-
-  for (int v = 0; v < dst->n_vertices; v++)
-    if (dst->vertices[v].x > 0.5 && dst->vertices[v].x < w - 1.5 && dst->vertices[v].y > 0.5
-        && dst->vertices[v].y < h - 1.5)
-      {
-        dst->vertices[v].x += g_rand_double_range (rand, -0.3, 0.3);
-        dst->vertices[v].y += g_rand_double_range (rand, -0.3, 0.3);
-      }
-  for (int k = 0; k < 3; k++)
-    {
-      src[k] = rest_mesh (topo);
-      for (int v = 0; v < src[k]->n_vertices; v++)
-        {
-          src[k]->vertices[v].x = src[k]->vertices[v].x * (0.93 + 0.04 * k) + g_rand_double_range (rand, -2.0, 2.0);
-          src[k]->vertices[v].y += 0.013 * k * src[k]->vertices[v].x + g_rand_double_range (rand, -2.0, 2.0);
-        }
-      maps[k] = crease_warp_map_alloc (w, h);
-    }
-  g_setenv ("CREASE_FOLDS_LANES", lanes, TRUE);
-  crease_warp_maps_update_in (maps, (const CreaseMesh *const *) src, 3, topo, dst, areas);
-  g_unsetenv ("CREASE_FOLDS_LANES");
-  for (int k = 0; k < 3; k++)
-    crease_mesh_free (src[k]);
-  crease_mesh_free (dst);
-  crease_topology_free (topo);
-}
-
-static void
-test_map_lanes (void)
-{
-  CreaseWarpMap *lanes[3], *scalar[3];
-  gsize n = 97 * 71 * sizeof (float);
-
-  map_of_lanes ("8", lanes);
-  map_of_lanes ("4", scalar);
-  for (int k = 0; k < 3; k++)
-    {
-      g_assert_cmpmem (lanes[k]->sx, n, scalar[k]->sx, n);
-      g_assert_cmpmem (lanes[k]->sy, n, scalar[k]->sy, n);
-      crease_warp_map_free (lanes[k]);
-      crease_warp_map_free (scalar[k]);
-    }
-}
-
 /* The bilinear warp as written before its lanes: the clamp, the two neighbours and their
  * weights, one pixel and one channel at a time. */
 static float
@@ -782,7 +726,6 @@ main (int argc, char **argv)
   g_test_add_func ("/warp/bilinear", test_bilinear);
   g_test_add_func ("/warp/lanes", test_lanes);
   g_test_add_func ("/warp/lanes-scalar", test_lanes_scalar);
-  g_test_add_func ("/warp/map-lanes", test_map_lanes);
   g_test_add_func ("/warp/labels-nearest", test_labels_nearest);
   g_test_add_func ("/warp/labels-values", test_labels_values);
   g_test_add_func ("/warp/real-faces", test_real_faces);

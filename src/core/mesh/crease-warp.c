@@ -28,7 +28,6 @@ typedef struct {
   int width, height;
   int row_lo, row_hi;     /* the rows this pass fills */
   int col_lo, col_hi;     /* and its columns */
-  gboolean avx2;          /* the maps' positions four at a time */
 } Raster;
 
 typedef struct Sink Sink;
@@ -101,48 +100,8 @@ inside_last_column (const Raster *r, gint64 py, int sy)
   return TRUE;
 }
 
-/* The positions of pixels [@x, @x1] of a row, the row's part @bx, @by given. Returns
- * where it stopped. Pointers as locals: the float stores would otherwise make the
- * compiler reload the sink's fields per pixel. */
-static int
-positions (const Sink *sink, float *sx, float *sy, double bx, double by, int x, int x1)
-{
-  double d0x = sink->d0x, mxx = sink->mxx, myx = sink->myx;
-
-  for (; x <= x1; x++)
-    {
-      double rx = x - d0x;
-      sx[x] = (float) (bx + mxx * rx);
-      sy[x] = (float) (by + myx * rx);
-    }
-  return x;
-}
-
-#ifdef WARP_AVX2
-/* positions() four pixels at a time: the same products and sums of doubles in the same
- * order, AVX without FMA, each rounded to float as the scalar cast rounds it. */
-__attribute__ ((target ("avx2"))) static int
-positions_avx2 (const Sink *sink, float *sx, float *sy, double bx, double by, int x, int x1)
-{
-  __m256d d0x = _mm256_set1_pd (sink->d0x), mxx = _mm256_set1_pd (sink->mxx);
-  __m256d myx = _mm256_set1_pd (sink->myx), vbx = _mm256_set1_pd (bx);
-  __m256d vby = _mm256_set1_pd (by), four = _mm256_set1_pd (4.0);
-  __m256d xs = _mm256_set_pd (x + 3, x + 2, x + 1, x);
-
-  for (; x + 3 <= x1; x += 4)
-    {
-      __m256d rx = _mm256_sub_pd (xs, d0x);
-
-      _mm_storeu_ps (sx + x, _mm256_cvtpd_ps (_mm256_add_pd (vbx, _mm256_mul_pd (mxx, rx))));
-      _mm_storeu_ps (sy + x, _mm256_cvtpd_ps (_mm256_add_pd (vby, _mm256_mul_pd (myx, rx))));
-      xs = _mm256_add_pd (xs, four);
-    }
-  return x;
-}
-#endif
-
 static void
-emit_one (const Sink *sink, gsize row, int x0, int x1, int y, gboolean avx2)
+emit_one (const Sink *sink, gsize row, int x0, int x1, int y)
 {
   if (sink->count)
     for (int x = x0; x <= x1; x++)
@@ -152,13 +111,13 @@ emit_one (const Sink *sink, gsize row, int x0, int x1, int y, gboolean avx2)
       double ry = y - sink->d0y;
       double bx = sink->s0x + sink->mxy * ry, by = sink->s0y + sink->myy * ry;
 
-#ifdef WARP_AVX2
-      if (avx2)
-        x0 = positions_avx2 (sink, sink->sx + row, sink->sy + row, bx, by, x0, x1);
-#endif
-      positions (sink, sink->sx + row, sink->sy + row, bx, by, x0, x1);
+      for (int x = x0; x <= x1; x++)
+        {
+          double rx = x - sink->d0x;
+          sink->sx[row + x] = (float) (bx + sink->mxx * rx);
+          sink->sy[row + x] = (float) (by + sink->myx * rx);
+        }
     }
-  (void) avx2;
 }
 
 static void
@@ -170,8 +129,7 @@ emit (const Raster *r, const Sink *sink, int x0, int x1, int y)
     return;
   for (; sink; sink = sink->next)
     if (y >= sink->y0 && y <= sink->y1 && MAX (x0, sink->x0) <= MIN (x1, sink->x1))
-      emit_one (sink, (gsize) y * r->width, MAX (x0, sink->x0), MIN (x1, sink->x1), y,
-                r->avx2);
+      emit_one (sink, (gsize) y * r->width, MAX (x0, sink->x0), MIN (x1, sink->x1), y);
 }
 
 /* One edge's bound on the x of a row, stepped from row to row without a division:
@@ -370,18 +328,6 @@ to_fixed (const CreasePoint *d[3], Raster *r)
          - (r->y[1] - r->y[0]) * (r->x[2] - r->x[0]) > 0;
 }
 
-/* Whether the lanes run: on a processor with AVX2, unless CREASE_FOLDS_LANES=4 keeps the
- * scalar loops (so that tests/mesh/test-warp.c checks both). */
-static gboolean
-lanes_avx2 (void)
-{
-#ifdef WARP_AVX2
-  return __builtin_cpu_supports ("avx2") && g_strcmp0 (g_getenv ("CREASE_FOLDS_LANES"), "4") != 0;
-#else
-  return FALSE;
-#endif
-}
-
 /* Rasterises every dst triangle once, filling one map per source mesh (@srcs[i] into
  * @sinks[i], chained by next): the three photos share the te mesh, so they share
  * its rasterisation. */
@@ -392,8 +338,7 @@ rasterise (const CreaseTopology *topology, const CreaseMesh *const *srcs, int n_
 {
   Raster r = { .scale = subpixel_scale (dst, width, height), .width = width,
                .height = height, .row_lo = part->y, .row_hi = part->y + part->height - 1,
-               .col_lo = part->x, .col_hi = part->x + part->width - 1,
-               .avx2 = lanes_avx2 () };
+               .col_lo = part->x, .col_hi = part->x + part->width - 1 };
 
   for (int t = 0; t < topology->n_triangles; t++)
     {
@@ -754,8 +699,11 @@ crease_warp_image_rect (const CreaseImage *src, const CreaseWarpMap *map, Crease
     return;
   job = (WarpJob) { src, map, out, *box, FALSE };
 #ifdef WARP_AVX2
-  /* The lanes gather at 32-bit offsets. */
-  job.avx2 = (gsize) src->width * src->height < G_MAXINT32 / 2 && lanes_avx2 ();
+  /* The lanes gather at 32-bit offsets. CREASE_FOLDS_LANES=4 keeps the scalar loop, so
+   * that tests/mesh/test-warp.c checks both on a processor with AVX2. */
+  job.avx2 = (gsize) src->width * src->height < G_MAXINT32 / 2
+             && __builtin_cpu_supports ("avx2")
+             && g_strcmp0 (g_getenv ("CREASE_FOLDS_LANES"), "4") != 0;
 #endif
   crease_parallel_for (MIN (crease_parallel_chunks ((gsize) box->width * box->height),
                             (guint) box->height), warp_pixels, &job);
