@@ -311,7 +311,7 @@ gboolean crease_pipeline_bound_range (CreasePipeline *p, const CreaseParams *par
                                       CreaseImage *y, GError **error);
 /* The target's ranges the bound reads (the labels and the TN plane only), measured ahead
  * of it: kept for crease_pipeline_bound_range() until either changes. */
-gboolean crease_pipeline_measure_ranges (CreasePipeline *p);
+void crease_pipeline_measure_ranges (CreasePipeline *p);
 /* Copies the bound's lambda_r, ranges and warnings of the last solve into @result. */
 void crease_pipeline_report_range (CreasePipeline *p, CreaseResult *result);
 void crease_pipeline_range_free (CreasePipeline *p);

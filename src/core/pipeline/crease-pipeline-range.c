@@ -50,7 +50,7 @@ warn_outside (CreasePipeline *p, const CreaseParams *params)
 
 /* The ranges read only the map, tn and te's landmarks (the skin): a run of a parameter
  * keeps them, and a dab keeps those of the regions whose box it left alone. */
-static gboolean
+static void
 measure_ranges (CreasePipeline *p, const float *tn)
 {
   const CreaseLabels *labels = p->labels_te;
@@ -59,7 +59,7 @@ measure_ranges (CreasePipeline *p, const float *tn)
   gboolean same_tn = p->range_tn != 0 && p->range_tn == p->plane_stage[CREASE_ROLE_TN].out;
 
   if (same_tn && p->range_labels == p->labels_stage.out && p->range_skin == skin)
-    return FALSE;
+    return;
   if (skin != 0 && (p->range_skin != skin || p->skin_len != (gsize) labels->width * labels->height))
     {
       g_free (p->skin);
@@ -72,13 +72,12 @@ measure_ranges (CreasePipeline *p, const float *tn)
   p->range_tn = p->plane_stage[CREASE_ROLE_TN].out;
   p->range_labels = p->labels_stage.out;
   p->range_skin = skin;
-  return TRUE;
 }
 
-gboolean
+void
 crease_pipeline_measure_ranges (CreasePipeline *p)
 {
-  return measure_ranges (p, crease_image_plane (p->plane[CREASE_ROLE_TN], 0));
+  measure_ranges (p, crease_image_plane (p->plane[CREASE_ROLE_TN], 0));
 }
 
 /* The regions the dip is for: automatic, and still outside. */

@@ -734,8 +734,6 @@ typedef struct {
   CreaseDawfSolver *solver;
   GError *error;
   double ms, ranges_ms;
-  gboolean build;          /* a new solver, as job 0; else job 0 measures the ranges */
-  gboolean measured;
 } RegionsJob;
 
 static void
@@ -746,9 +744,9 @@ regions_job (guint index, guint n, gpointer data)
 
   if (index == 1)
     crease_pipeline_run_regions (job->p, job->params, job->result);
-  else if (index == 2 || !job->build)
+  else if (index == 2)
     {
-      job->measured = crease_pipeline_measure_ranges (job->p);
+      crease_pipeline_measure_ranges (job->p);
       job->ranges_ms = crease_ms_since (start);
     }
   else
@@ -767,21 +765,11 @@ static gboolean
 run_regions (CreasePipeline *p, const CreaseParams *params, CreaseMethods methods,
              CreaseResult *result, GError **error)
 {
-  RegionsJob job = { p, params, result, NULL, NULL, 0, 0, TRUE, FALSE };
+  RegionsJob job = { p, params, result, NULL, NULL, 0, 0 };
 
-  if (!(methods & CREASE_METHOD_DAWF))
+  if (!(methods & CREASE_METHOD_DAWF) || !solver_stale (p))
     {
       crease_pipeline_run_regions (p, params, result);
-      return TRUE;
-    }
-  /* A drag's preview (the solver kept, TN warped anew): the ranges beside the stage
-   * still, which the bound would measure after the solve on this thread alone. */
-  if (!solver_stale (p))
-    {
-      job.build = FALSE;
-      crease_parallel_for (2, regions_job, &job);
-      if (job.measured)
-        crease_result_add_timing (result, "regions", job.ranges_ms);
       return TRUE;
     }
   crease_parallel_for (3, regions_job, &job);
