@@ -521,6 +521,43 @@ test_mouth_source_kept (void)
   crease_inputs_clear (&in);
 }
 
+/* The fill's colour (crease_mouth_target_colour(), the chromaticity over F_tn's face) is
+ * read again only when F_tn or its landmarks change: a drag on F_se keeps it, a target
+ * landmark moved or a new target photo (greyscale) measures it again, and each preview's
+ * filled F_tn is a fresh pipeline's to the bit (mouth_preview()). */
+static void
+test_mouth_colour_kept (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  CreaseInputs in;
+  CreaseImage *grey;
+  guint64 stamp;
+  gsize n;
+
+  test_load_pair ("030", "002", FALSE, &in);
+  crease_result_free (dawf_run (live, &in, CREASE_RUN_EXACT));
+  stamp = live->mouth_colour_stage.out;
+  g_assert_cmpuint (stamp, !=, 0);
+  g_assert_cmpfloat (live->mouth_light.keep_colour, ==, 1.0);
+  in.landmarks[CREASE_ROLE_SE]->points[48].x += 2.0;
+  mouth_preview (live, &in);
+  g_assert_cmpuint (live->mouth_colour_stage.out, ==, stamp);
+  in.landmarks[CREASE_ROLE_TN]->points[8].y += 1.0;
+  mouth_preview (live, &in);
+  g_assert_cmpuint (live->mouth_colour_stage.out, >, stamp);
+  stamp = live->mouth_colour_stage.out;
+  grey = crease_image_copy (in.image[CREASE_ROLE_TN]);
+  n = crease_image_n_pixels (grey);
+  for (gsize i = 0; i < n; i++)
+    grey->data[i] = grey->data[n + i] = grey->data[2 * n + i] = grey->data[n + i];
+  crease_image_unref (in.image[CREASE_ROLE_TN]);
+  in.image[CREASE_ROLE_TN] = grey;
+  mouth_preview (live, &in);
+  g_assert_cmpuint (live->mouth_colour_stage.out, >, stamp);
+  g_assert_cmpfloat (live->mouth_light.keep_colour, ==, 0.0);
+  crease_inputs_clear (&in);
+}
+
 void
 live_add_kept_tests (void)
 {
@@ -532,4 +569,5 @@ live_add_kept_tests (void)
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);
   g_test_add_func ("/live/new-target-forgets", test_new_target_forgets);
   g_test_add_func ("/live/mouth-source-kept", test_mouth_source_kept);
+  g_test_add_func ("/live/mouth-colour-kept", test_mouth_colour_kept);
 }

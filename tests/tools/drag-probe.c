@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* Times a landmark drag's previews as the editor runs them (DaWF alone, full size): 40
- * moves (CREASE_PROBE_MOVES) of landmark 48 of the source expression on a 4 px circle, 136 -> 002. Prints the
+ * moves (CREASE_PROBE_MOVES) of landmark 48 of the source expression on a 4 px circle, 136 -> 002
+ * (CREASE_PROBE_PAIR=SOURCE:TARGET another pair of tests/data, e.g. 030:002, whose mouth opens). Prints the
  * medians of wall and process CPU time per move and of each stage. CREASE_PROBE_SUM=1 also
  * prints a checksum of every move's outputs, to compare two builds' bytes. */
 #include "config.h"
@@ -105,7 +106,11 @@ main (int argc, char **argv)
       probe_warp ();
       return 0;
     }
-  test_load_pair ("136", "002", g_getenv ("CREASE_PROBE_COMPACT") != NULL, &in);
+  g_auto (GStrv) pair = g_strsplit (g_getenv ("CREASE_PROBE_PAIR") ? g_getenv ("CREASE_PROBE_PAIR")
+                                                                 : "136:002", ":", 2);
+
+  g_assert_true (pair[0] != NULL && pair[1] != NULL);
+  test_load_pair (pair[0], pair[1], g_getenv ("CREASE_PROBE_COMPACT") != NULL, &in);
   in.params.detail = CREASE_DETAIL_FOLDS;
   crease_result_free (crease_pipeline_run (p, &in, CREASE_METHOD_DAWF | CREASE_METHOD_WARP,
                                            CREASE_RUN_EXACT, NULL, &error));

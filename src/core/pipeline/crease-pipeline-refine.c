@@ -149,23 +149,26 @@ region_boxes (const CreaseLabels *labels, const Box *face, Box boxes[CREASE_MAX_
   return n;
 }
 
-/* A key for a set of boxes (FNV-1a over their corners). */
+/* A key for @size bytes of values (FNV-1a). */
+static guint64
+bytes_key (const void *data, gsize size)
+{
+  const guint8 *b = data;
+  guint64 h = 14695981039346656037ull;
+
+  for (gsize i = 0; i < size; i++)
+    {
+      h ^= b[i];
+      h *= 1099511628211ull;
+    }
+  return h;
+}
+
+/* A key for a set of boxes. */
 static guint64
 boxes_key (const Box *boxes, int n)
 {
-  guint64 h = 14695981039346656037ull;
-
-  for (int i = 0; i < n; i++)
-    {
-      const int corners[4] = { boxes[i].x0, boxes[i].y0, boxes[i].x1, boxes[i].y1 };
-
-      for (int k = 0; k < 4; k++)
-        {
-          h ^= (guint32) corners[k];
-          h *= 1099511628211ull;
-        }
-    }
-  return h ^ (guint64) n;
+  return bytes_key (boxes, (gsize) n * sizeof *boxes) ^ (guint64) n;
 }
 
 static gboolean
@@ -323,15 +326,23 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
 }
 
 /* crease_mouth_fill_gain() and crease_mouth_target_colour() of the three photos, each
- * with its face box's landmarks. */
+ * with its face box's landmarks. The colour reads F_tn's whole face: kept while F_tn,
+ * its box and its landmarks stay (a drag on a source photo), where it cost ~5 ms a move. */
 static void
 mouth_light (CreasePipeline *p, CreaseMouthLight *light)
 {
+  const CreaseLandmarks *tn = p->mesh_landmarks[CREASE_ROLE_TN];
+  guint64 keys[] = { p->input_image[CREASE_ROLE_TN].out, p->box_stage[CREASE_ROLE_TN].out,
+                     bytes_key (tn->points, (gsize) tn->n * sizeof *tn->points) };
   CreaseMouthPhoto photo[3];
 
   for (int r = 0; r < 3; r++)
     photo[r] = (CreaseMouthPhoto) { p->image[r], &p->box[r], p->mesh_landmarks[r] };
-  crease_mouth_target_colour (&photo[CREASE_ROLE_TN], light);
+  if (crease_stage_stale (&p->mouth_colour_stage, keys, G_N_ELEMENTS (keys)))
+    {
+      crease_mouth_target_colour (&photo[CREASE_ROLE_TN], light);
+      crease_stage_produced (p, &p->mouth_colour_stage);
+    }
   light->gain = crease_mouth_fill_gain (&photo[CREASE_ROLE_SN], &photo[CREASE_ROLE_SE],
                                         &photo[CREASE_ROLE_TN], &light->lips);
 }
