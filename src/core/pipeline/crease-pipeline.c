@@ -69,23 +69,13 @@ crease_pipeline_free (CreasePipeline *p)
   crease_pipeline_regions_free (p);
   crease_pipeline_range_free (p);
   g_clear_pointer (&p->solver, crease_dawf_solver_free);
-  g_clear_pointer (&p->se_folds, crease_image_unref);
+  crease_pipeline_folds_forget (p);
   g_clear_pointer (&p->folds_d, g_free);
   crease_folds_scratch_clear (&p->folds_scratch);
-  for (int k = 0; k < 2; k++)
-    g_clear_pointer (&p->folds_kept[k].plane, crease_image_unref);
   g_clear_pointer (&p->y_dawf, crease_image_unref);
   g_clear_pointer (&p->y_eri, crease_image_unref);
   crease_pipeline_rivals_free (p);
-  g_clear_pointer (&p->warp_rgb, crease_image_unref);
-  g_clear_pointer (&p->warp_rgb_spare, crease_image_unref);
-  g_clear_pointer (&p->d_src, crease_image_unref);
-  g_clear_pointer (&p->d_src_spare, crease_image_unref);
-  for (int m = 0; m < 4; m++)
-    {
-      crease_pipeline_out_buffers_free (p->out_buf[m]);
-      g_clear_pointer (&p->y_scaled[m], crease_image_unref);
-    }
+  crease_pipeline_outputs_forget (p);
   g_array_unref (p->folded);
   g_array_unref (p->bm_pixels);
   g_free (p);
