@@ -75,20 +75,14 @@ font_px (const CreaseSheetLayout *l)
 static void
 face_box (const CreaseLandmarks *lm, int width, int height, cairo_rectangle_int_t *box)
 {
-  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE, mx, my;
+  double x0, y0, x1, y1, mx, my;
 
   if (lm == NULL || lm->n == 0)
     {
       *box = (cairo_rectangle_int_t) { 0, 0, width, height };
       return;
     }
-  for (int i = 0; i < lm->n; i++)
-    {
-      x0 = MIN (x0, lm->points[i].x);
-      y0 = MIN (y0, lm->points[i].y);
-      x1 = MAX (x1, lm->points[i].x);
-      y1 = MAX (y1, lm->points[i].y);
-    }
+  crease_points_bounds (lm->points, lm->n, &x0, &y0, &x1, &y1);
   mx = FACE_MARGIN * (x1 - x0);
   my = FACE_MARGIN * (y1 - y0);
   box->x = CLAMP ((int) floor (x0 - mx), 0, width - 1);

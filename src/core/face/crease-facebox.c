@@ -29,15 +29,6 @@ grow (double *x0, double *y0, double *x1, double *y1, double x, double y)
   *y1 = MAX (*y1, y);
 }
 
-static void
-landmark_bounds (const CreaseLandmarks *l, double *x0, double *y0, double *x1, double *y1)
-{
-  *x0 = *y0 = INFINITY;
-  *x1 = *y1 = -INFINITY;
-  for (int i = 0; i < l->n; i++)
-    grow (x0, y0, x1, y1, l->points[i].x, l->points[i].y);
-}
-
 static int
 snap_down (double v)
 {
@@ -59,7 +50,7 @@ crease_face_box (const CreaseLandmarks *const *sets, int n_sets, const CreaseRec
 
   g_return_val_if_fail (n_sets > 0 && sets[0] != NULL, ((CreaseRect) { 0, 0, width, height }));
 
-  landmark_bounds (sets[0], &x0, &y0, &x1, &y1);
+  crease_points_bounds (sets[0]->points, sets[0]->n, &x0, &y0, &x1, &y1);
   margin = CREASE_FACE_MARGIN * MAX (x1 - x0, y1 - y0);
   for (int k = 1; k < n_sets; k++)
     if (sets[k] != NULL)
@@ -91,8 +82,8 @@ crease_rect_carry (const CreaseRect *box, const CreaseLandmarks *from, const Cre
 {
   double fx0, fy0, fx1, fy1, tx0, ty0, tx1, ty1, x0, y0, x1, y1;
 
-  landmark_bounds (from, &fx0, &fy0, &fx1, &fy1);
-  landmark_bounds (to, &tx0, &ty0, &tx1, &ty1);
+  crease_points_bounds (from->points, from->n, &fx0, &fy0, &fx1, &fy1);
+  crease_points_bounds (to->points, to->n, &tx0, &ty0, &tx1, &ty1);
   x0 = carry (box->x, fx0, fx1, tx0, tx1);
   x1 = carry (box->x + box->width, fx0, fx1, tx0, tx1);
   y0 = carry (box->y, fy0, fy1, ty0, ty1);

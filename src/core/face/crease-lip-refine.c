@@ -250,7 +250,7 @@ mouth_init (Mouth *m, const CreaseLandmarks *landmarks, const CreaseImage *photo
 {
   const CreasePoint *p = landmarks->points;
   double dx = p[64].x - p[60].x, dy = p[64].y - p[60].y, len = hypot (dx, dy);
-  double x0 = G_MAXDOUBLE, y0 = G_MAXDOUBLE, x1 = -G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+  double x0, y0, x1, y1;
   int room;
 
   if (!(len > 0) || !isfinite (len))
@@ -259,14 +259,9 @@ mouth_init (Mouth *m, const CreaseLandmarks *landmarks, const CreaseImage *photo
   m->ux = dx / len;
   m->uy = dy / len;
   for (int i = 48; i < 68; i++)
-    {
-      if (!isfinite (p[i].x) || !isfinite (p[i].y))
-        return FALSE;
-      x0 = MIN (x0, p[i].x);
-      y0 = MIN (y0, p[i].y);
-      x1 = MAX (x1, p[i].x);
-      y1 = MAX (y1, p[i].y);
-    }
+    if (!isfinite (p[i].x) || !isfinite (p[i].y))
+      return FALSE;
+  crease_points_bounds (p + 48, 20, &x0, &y0, &x1, &y1);
   /* A mouth far wider than the eyes are apart is not one (nor worth reading a photo for). */
   if (x1 - x0 > 4 * iod || y1 - y0 > 4 * iod)
     return FALSE;

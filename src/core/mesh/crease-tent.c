@@ -23,7 +23,7 @@
 int *
 crease_tent_edges (const CreaseLandmarks *tn, int *n_edges)
 {
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, m;
+  double x0, y0, x1, y1, m;
   g_autofree int *ids = g_new (int, tn->n);
   g_autofree int *landmark = NULL;
   g_autofree int *tri = NULL;
@@ -32,13 +32,7 @@ crease_tent_edges (const CreaseLandmarks *tn, int *n_edges)
   CreaseDelaunay *dt;
   int n_tri, n_v;
 
-  for (int i = 0; i < tn->n; i++)
-    {
-      x0 = MIN (x0, tn->points[i].x);
-      y0 = MIN (y0, tn->points[i].y);
-      x1 = MAX (x1, tn->points[i].x);
-      y1 = MAX (y1, tn->points[i].y);
-    }
+  crease_points_bounds (tn->points, tn->n, &x0, &y0, &x1, &y1);
   /* Corners far out, so that the landmarks' own Delaunay edges are nearly all there. */
   m = 4 * MAX (MAX (x1 - x0, y1 - y0), 1.0);
   dt = crease_delaunay_new (x0 - m, y0 - m, x1 + m, y1 + m);

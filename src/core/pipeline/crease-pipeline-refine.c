@@ -64,7 +64,7 @@ face_box (CreasePipeline *p, int *x0, int *y0, int *x1, int *y1)
 {
   const CreaseLandmarks *te = p->mesh_landmarks[CREASE_ROLE_TE];
   int w = p->warped[CREASE_ROLE_SN]->width, h = p->warped[CREASE_ROLE_SN]->height;
-  double bx0 = G_MAXDOUBLE, by0 = G_MAXDOUBLE, bx1 = -G_MAXDOUBLE, by1 = -G_MAXDOUBLE, m;
+  double bx0, by0, bx1, by1, m;
 
   if (p->aligned || te == NULL)
     {
@@ -73,13 +73,7 @@ face_box (CreasePipeline *p, int *x0, int *y0, int *x1, int *y1)
       *y1 = h;
       return;
     }
-  for (int i = 0; i < te->n; i++)
-    {
-      bx0 = MIN (bx0, te->points[i].x);
-      bx1 = MAX (bx1, te->points[i].x);
-      by0 = MIN (by0, te->points[i].y);
-      by1 = MAX (by1, te->points[i].y);
-    }
+  crease_points_bounds (te->points, te->n, &bx0, &by0, &bx1, &by1);
   m = FACE_MARGIN_IOD * crease_landmarks_iod (te);
   *x0 = CLAMP ((int) floor (bx0 - m), 0, w);
   *y0 = CLAMP ((int) floor (by0 - m), 0, h);

@@ -651,7 +651,7 @@ crease_result_draft_start (const CreaseInputs *inputs, const char *path)
   const CreaseImage *tn;
   const CreaseLandmarks *l;
   gboolean is_png = FALSE;
-  double y0 = G_MAXDOUBLE, y1 = -G_MAXDOUBLE;
+  double x0, y0, x1, y1;
 
   g_return_val_if_fail (inputs != NULL && path != NULL, NULL);
 
@@ -660,11 +660,7 @@ crease_result_draft_start (const CreaseInputs *inputs, const char *path)
   if (tn == NULL || tn->channels != 3 || l == NULL || l->n == 0
       || !crease_image_check_save_name (path, &is_png, NULL) || !is_png)
     return NULL;
-  for (int i = 0; i < l->n; i++)
-    {
-      y0 = MIN (y0, l->points[i].y);
-      y1 = MAX (y1, l->points[i].y);
-    }
+  crease_points_bounds (l->points, l->n, &x0, &y0, &x1, &y1);
   return crease_png_draft_start (tn, (int) floor (y0), (int) ceil (y1) + 1);
 }
 

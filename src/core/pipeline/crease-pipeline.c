@@ -461,16 +461,10 @@ build_topology (CreasePipeline *p, const CreaseLandmarks *tn, int width, int hei
                 GError **error)
 {
   g_autoptr (CreaseLandmarks) shifted = crease_landmarks_copy (tn);
-  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY, margin;
+  double x0, y0, x1, y1, margin;
   int left, top, right, bottom;
 
-  for (int i = 0; i < tn->n; i++)
-    {
-      x0 = MIN (x0, tn->points[i].x);
-      y0 = MIN (y0, tn->points[i].y);
-      x1 = MAX (x1, tn->points[i].x);
-      y1 = MAX (y1, tn->points[i].y);
-    }
+  crease_points_bounds (tn->points, tn->n, &x0, &y0, &x1, &y1);
   margin = CREASE_FACE_MARGIN * MAX (x1 - x0, y1 - y0);
   /* Landmarks outside the box are refused by the build, with its message. */
   left = isfinite (x0) ? (int) ceil (CLAMP (margin - x0, 0, margin)) : 0;

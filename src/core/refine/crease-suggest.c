@@ -77,7 +77,8 @@ crease_suggest_difference (const CreaseImage *sn, const CreaseImage *se,
 {
   const CreaseAffine *a = se_to_sn;
   int w = x1 - x0, h = y1 - y0, sx0, sy0, sx1, sy1, sw, sh;
-  double minx = G_MAXDOUBLE, miny = G_MAXDOUBLE, maxx = -G_MAXDOUBLE, maxy = -G_MAXDOUBLE;
+  double minx, miny, maxx, maxy;
+  CreasePoint corner[4];
   g_autofree float *ysn = NULL;
   float *d;
 
@@ -87,14 +88,9 @@ crease_suggest_difference (const CreaseImage *sn, const CreaseImage *se,
 
   /* Only the part of F_sn that the box maps onto needs its luma. */
   for (int c = 0; c < 4; c++)
-    {
-      CreasePoint q = crease_affine_apply (a, (CreasePoint) { c % 2 ? x1 - 1 : x0,
-                                                               c / 2 ? y1 - 1 : y0 });
-      minx = MIN (minx, q.x);
-      maxx = MAX (maxx, q.x);
-      miny = MIN (miny, q.y);
-      maxy = MAX (maxy, q.y);
-    }
+    corner[c] = crease_affine_apply (a, (CreasePoint) { c % 2 ? x1 - 1 : x0,
+                                                        c / 2 ? y1 - 1 : y0 });
+  crease_points_bounds (corner, 4, &minx, &miny, &maxx, &maxy);
   sx0 = (int) CLAMP (floor (minx) - 1, 0, sn->width - 1);
   sy0 = (int) CLAMP (floor (miny) - 1, 0, sn->height - 1);
   sx1 = (int) CLAMP (ceil (maxx) + 2, sx0 + 1, sn->width);
@@ -229,19 +225,13 @@ static void
 mark_polygon (const CreasePoint *poly, int n, gboolean closed, double margin, int width,
               int height, guint8 *mask)
 {
-  double miny = G_MAXDOUBLE, maxy = -G_MAXDOUBLE, minx = G_MAXDOUBLE, maxx = -G_MAXDOUBLE;
+  double miny, maxy, minx, maxx;
 
   for (int i = 0; i < n - (closed ? 0 : 1); i++)
     mark_capsule (poly[i], poly[(i + 1) % n], margin, width, height, mask);
   if (!closed)
     return;
-  for (int i = 0; i < n; i++)
-    {
-      minx = MIN (minx, poly[i].x);
-      maxx = MAX (maxx, poly[i].x);
-      miny = MIN (miny, poly[i].y);
-      maxy = MAX (maxy, poly[i].y);
-    }
+  crease_points_bounds (poly, n, &minx, &miny, &maxx, &maxy);
   for (int y = (int) MAX (0, ceil (miny)); y <= (int) MIN (height - 1, floor (maxy)); y++)
     for (int x = (int) MAX (0, ceil (minx)); x <= (int) MIN (width - 1, floor (maxx)); x++)
       if (inside_polygon (poly, n, x, y))
@@ -273,7 +263,7 @@ crease_suggest_face_mask (const CreaseLandmarks *landmarks, int width, int heigh
                           guint8 *mask)
 {
   CreasePoint hull[54];
-  double miny = G_MAXDOUBLE, maxy = -G_MAXDOUBLE, minx = G_MAXDOUBLE, maxx = -G_MAXDOUBLE;
+  double miny, maxy, minx, maxx;
   int n;
 
   g_return_if_fail (landmarks != NULL && landmarks->n >= CREASE_N_IBUG && mask != NULL);
@@ -282,13 +272,7 @@ crease_suggest_face_mask (const CreaseLandmarks *landmarks, int width, int heigh
   memset (mask, 0, (gsize) width * height);
   if (n < 3)
     return;
-  for (int i = 0; i < n; i++)
-    {
-      minx = MIN (minx, hull[i].x);
-      maxx = MAX (maxx, hull[i].x);
-      miny = MIN (miny, hull[i].y);
-      maxy = MAX (maxy, hull[i].y);
-    }
+  crease_points_bounds (hull, n, &minx, &miny, &maxx, &maxy);
   for (int y = (int) MAX (0, ceil (miny)); y <= (int) MIN (height - 1, floor (maxy)); y++)
     for (int x = (int) MAX (0, ceil (minx)); x <= (int) MIN (width - 1, floor (maxx)); x++)
       if (inside_convex (hull, n, x, y))
