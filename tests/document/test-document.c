@@ -566,13 +566,13 @@ test_labels_shared (void)
   crease_document_paint (doc, (CreasePoint) { 100, 10 }, (CreasePoint) { 120, 20 }, 5, 4);
   g_assert_true (crease_document_get_labels (doc)->data == data);
 
-  /* A new map is held by its undo step too: painting it leaves the step's copy, so undo
-   * and redo bring back each state. */
+  /* A new map is the document's alone (its step keeps the map before): painting it
+   * copies nothing, and undo and redo bring back each state. */
   before_map = crease_labels_copy (crease_document_get_labels (doc));
   map = crease_labels_new (200, 150);
   memset (map->data + 200 * 40, 5, 200 * 10);
   g_assert_true (crease_document_set_labels (doc, map, NULL));
-  g_assert_true (crease_labels_is_shared (crease_document_get_labels (doc)));
+  g_assert_false (crease_labels_is_shared (crease_document_get_labels (doc)));
   crease_document_fill (doc, 0, 0, 6);
   crease_document_paint (doc, (CreasePoint) { 30, 45 }, (CreasePoint) { 50, 45 }, 4, 0);
   g_assert_true (crease_document_undo (doc));
@@ -582,6 +582,64 @@ test_labels_shared (void)
   g_assert_true (crease_labels_equal (crease_document_get_labels (doc), before_map));
   g_assert_true (crease_document_redo (doc));
   g_assert_true (crease_labels_equal (crease_document_get_labels (doc), map));
+}
+
+/* Opening a source photo and the map beside it, as from the command line: the document
+ * keeps the loaded map alone (a dab writes it in place) and no undo record keeps the empty
+ * map made for the photo; undo and redo of the first stroke and of the open still work. */
+static void
+test_open_one_map (void)
+{
+  g_autoptr (CreaseDocument) doc = crease_document_new ();
+  g_autoptr (CreaseImage) se = crease_image_new (200, 150, 3);
+  g_autoptr (CreaseLabels) map = crease_labels_new (200, 150);
+  g_autoptr (CreaseLabels) empty = NULL, painted = NULL;
+  const guint8 *data;
+
+  memset (map->data + 200 * 40, 5, 200 * 10);
+  crease_document_begin_group (doc);
+  g_assert_true (crease_document_set_photo (doc, CREASE_ROLE_SE, se, NULL, "se.png", NULL));
+  empty = crease_labels_ref ((CreaseLabels *) crease_document_get_labels (doc));
+  g_assert_true (crease_document_set_labels (doc, map, NULL));
+  crease_document_end_group (doc);
+  /* Only this test's reference is left to the empty map. */
+  g_assert_false (crease_labels_is_shared (empty));
+  g_assert_false (crease_labels_is_shared (crease_document_get_labels (doc)));
+
+  data = crease_document_get_labels (doc)->data;
+  crease_document_paint (doc, (CreasePoint) { 30, 45 }, (CreasePoint) { 50, 45 }, 4, 2);
+  g_assert_true (crease_document_get_labels (doc)->data == data);
+  painted = crease_labels_copy (crease_document_get_labels (doc));
+
+  g_assert_true (crease_document_undo (doc));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (doc), map));
+  g_assert_true (crease_document_undo (doc));
+  g_assert_null (crease_document_get_labels (doc));
+  g_assert_true (crease_document_redo (doc));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (doc), map));
+  g_assert_true (crease_document_redo (doc));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (doc), painted));
+  g_assert_true (crease_document_undo (doc));
+  g_assert_true (crease_document_undo (doc));
+  g_assert_true (crease_document_redo (doc));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (doc), map));
+  g_assert_false (crease_labels_is_shared (crease_document_get_labels (doc)));
+}
+
+/* Setting a map undone gives back the empty map of the photo's size, made again. */
+static void
+test_set_labels_empty (Fixture *f, gconstpointer data)
+{
+  g_autoptr (CreaseLabels) map = crease_labels_new (20, 16);
+
+  map->data[7 * 20 + 9] = 5;
+  g_assert_true (crease_document_set_labels (f->doc, map, NULL));
+  g_assert_true (crease_document_undo (f->doc));
+  g_assert_cmpint (crease_document_get_labels (f->doc)->width, ==, 20);
+  g_assert_cmpint (crease_document_get_labels (f->doc)->height, ==, 16);
+  g_assert_false (crease_labels_any (crease_document_get_labels (f->doc)));
+  g_assert_true (crease_document_redo (f->doc));
+  g_assert_true (crease_labels_equal (crease_document_get_labels (f->doc), map));
 }
 
 int
@@ -606,5 +664,7 @@ main (int argc, char **argv)
   ADD ("labels-log", test_labels_log);
   g_test_add_func ("/document/paint-tiles", test_paint_tiles);
   g_test_add_func ("/document/labels-shared", test_labels_shared);
+  g_test_add_func ("/document/open-one-map", test_open_one_map);
+  ADD ("set-labels-empty", test_set_labels_empty);
   return g_test_run ();
 }

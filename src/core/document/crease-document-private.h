@@ -16,7 +16,9 @@ typedef struct {
   CreaseImage *image[2];
   CreaseLandmarks *landmarks[2];
   char *text[2];                  /* photo path or region name */
-  CreaseLabels *labels[2];        /* whole maps: a new map, or a photo that resized it */
+  /* Whole maps (a new map, or a new source photo): only the side not in the document, and
+   * NULL for an empty map of the photo's size. */
+  CreaseLabels *labels[2];
   int x, y, w, h;                 /* a painted patch ... */
   guint8 *patch[2];               /* ... w * h labels */
   CreaseParams params[2];

@@ -209,6 +209,17 @@ ensure_labels (CreaseDocument *doc)
     doc->inputs.labels = crease_labels_new (se->width, se->height);
 }
 
+/* What an undo record keeps of @labels (taken): nothing for an empty map of @se's size,
+ * which ensure_labels() makes again. */
+static CreaseLabels *
+kept_labels (CreaseLabels *labels, const CreaseImage *se)
+{
+  if (labels != NULL && se != NULL && labels->width == se->width
+      && labels->height == se->height && !crease_labels_any (labels))
+    g_clear_pointer (&labels, crease_labels_free);
+  return labels;
+}
+
 void
 crease_document_load (CreaseDocument *doc, const CreaseInputs *inputs)
 {
@@ -412,7 +423,8 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
         c->landmarks[0] = crease_landmarks_copy (doc->inputs.landmarks[role]);
       c->text[0] = g_strdup (doc->path[role]);
       if (role == CREASE_ROLE_SE && doc->inputs.labels)
-        c->labels[0] = crease_labels_ref (doc->inputs.labels);
+        c->labels[0] = kept_labels (crease_labels_ref (doc->inputs.labels),
+                                    doc->inputs.image[CREASE_ROLE_SE]);
     }
 
   g_clear_pointer (&doc->inputs.image[role], crease_image_unref);
@@ -439,9 +451,6 @@ crease_document_set_photo (CreaseDocument *doc, CreaseRole role, CreaseImage *im
     c->landmarks[1] = crease_landmarks_copy (landmarks);
   g_free (c->text[1]);
   c->text[1] = g_strdup (path);
-  g_clear_pointer (&c->labels[1], crease_labels_free);
-  if (role == CREASE_ROLE_SE)
-    c->labels[1] = crease_labels_ref (doc->inputs.labels);
   /* A photo replaces the map wholesale: painting earlier in this step is inside it. */
   g_clear_pointer (&doc->labels_before, crease_paint_before_free);
 
@@ -474,11 +483,9 @@ crease_document_set_labels (CreaseDocument *doc, const CreaseLabels *labels, GEr
   crease_document_close_painting (doc);
   c = open_change (doc, KIND_MAP, 0, &is_new);
   if (is_new && doc->inputs.labels)
-    c->labels[0] = crease_labels_ref (doc->inputs.labels);
+    c->labels[0] = kept_labels (g_steal_pointer (&doc->inputs.labels), se);
   g_clear_pointer (&doc->inputs.labels, crease_labels_free);
   doc->inputs.labels = crease_labels_copy (labels);
-  g_clear_pointer (&c->labels[1], crease_labels_free);
-  c->labels[1] = crease_labels_ref (doc->inputs.labels);
   crease_document_emit_changed (doc, CREASE_CHANGE_LABELS);
   g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, labels->width, labels->height);
   crease_document_close_step (doc);
@@ -601,15 +608,43 @@ put_patch (CreaseDocument *doc, const Change *c, int side)
   g_signal_emit (doc, signals[LABELS_PAINTED], 0, c->x, c->y, c->w, c->h);
 }
 
-/* Puts the @side (0 before, 1 after) of @c into the document; returns what changed. */
-static CreaseChange
-apply_change (CreaseDocument *doc, const Change *c, int side)
+/* Puts the map of @side of @c into the document, and keeps @was, the map it held, as the
+ * other side. A change keeps the map of one side only, the one not in the document: each
+ * step is undone or redone from the state it left, so the document holds the other. */
+static void
+swap_labels (CreaseDocument *doc, Change *c, int side, CreaseLabels *was)
 {
   CreaseInputs *in = &doc->inputs;
+
+  crease_document_touch_labels (doc, NULL);
+  in->labels = g_steal_pointer (&c->labels[side]);
+  g_clear_pointer (&c->labels[1 - side], crease_labels_free);
+  c->labels[1 - side] = was;
+  ensure_labels (doc);
+  if (in->labels)
+    g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, in->labels->width,
+                   in->labels->height);
+}
+
+static CreaseLabels *
+take_labels (CreaseDocument *doc)
+{
+  return kept_labels (g_steal_pointer (&doc->inputs.labels),
+                      doc->inputs.image[CREASE_ROLE_SE]);
+}
+
+/* Puts the @side (0 before, 1 after) of @c into the document; returns what changed. */
+static CreaseChange
+apply_change (CreaseDocument *doc, Change *c, int side)
+{
+  CreaseInputs *in = &doc->inputs;
+  CreaseLabels *was = NULL;
 
   switch (c->kind)
     {
     case KIND_PHOTO:
+      if (c->key == CREASE_ROLE_SE)
+        was = take_labels (doc);
       g_clear_pointer (&in->image[c->key], crease_image_unref);
       if (c->image[side])
         in->image[c->key] = crease_image_ref (c->image[side]);
@@ -620,13 +655,7 @@ apply_change (CreaseDocument *doc, const Change *c, int side)
       doc->path[c->key] = g_strdup (c->text[side]);
       if (c->key != CREASE_ROLE_SE)
         return CREASE_CHANGE_PHOTO | CREASE_CHANGE_LANDMARKS;
-      crease_document_touch_labels (doc, NULL);
-      g_clear_pointer (&in->labels, crease_labels_free);
-      if (c->labels[side])
-        in->labels = crease_labels_ref (c->labels[side]);
-      if (in->labels)
-        g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, in->labels->width,
-                       in->labels->height);
+      swap_labels (doc, c, side, was);
       return CREASE_CHANGE_PHOTO | CREASE_CHANGE_LANDMARKS | CREASE_CHANGE_LABELS;
     case KIND_LANDMARKS:
       g_clear_pointer (&in->landmarks[c->key], crease_landmarks_free);
@@ -637,14 +666,7 @@ apply_change (CreaseDocument *doc, const Change *c, int side)
       put_patch (doc, c, side);
       return CREASE_CHANGE_LABELS;
     case KIND_MAP:
-      crease_document_touch_labels (doc, NULL);
-      g_clear_pointer (&in->labels, crease_labels_free);
-      if (c->labels[side])
-        {
-          in->labels = crease_labels_ref (c->labels[side]);
-          g_signal_emit (doc, signals[LABELS_PAINTED], 0, 0, 0, in->labels->width,
-                         in->labels->height);
-        }
+      swap_labels (doc, c, side, take_labels (doc));
       return CREASE_CHANGE_LABELS;
     case KIND_PARAMS:
       in->params = c->params[side];
