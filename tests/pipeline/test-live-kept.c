@@ -521,6 +521,30 @@ test_mouth_source_kept (void)
   crease_inputs_clear (&in);
 }
 
+/* A mouth no longer filled (the switch off) keeps neither F_se's face box in floats nor
+ * the fill's solver; turned on again, it fills as a fresh pipeline does. */
+static void
+test_mouth_source_forgotten (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  CreaseInputs in;
+
+  test_load_pair ("030", "002", FALSE, &in);
+  crease_result_free (dawf_run (live, &in, CREASE_RUN_EXACT));
+  g_assert_nonnull (live->mouth_source);
+  g_assert_nonnull (live->mouth_solver);
+  in.params.mouth = CREASE_MOUTH_TARGET;
+  crease_result_free (dawf_run (live, &in, CREASE_RUN_EXACT));
+  g_assert_null (live->mouth_mask);
+  g_assert_null (live->mouth_source);
+  g_assert_null (live->mouth_solver);
+  in.params.mouth = CREASE_MOUTH_AUTO;
+  mouth_preview (live, &in);
+  g_assert_nonnull (live->mouth_source);
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
 /* The fill's colour (crease_mouth_target_colour(), the chromaticity over F_tn's face) is
  * read again only when F_tn or its landmarks change: a drag on F_se keeps it, a target
  * landmark moved or a new target photo (greyscale) measures it again, and each preview's
@@ -570,4 +594,5 @@ live_add_kept_tests (void)
   g_test_add_func ("/live/new-target-forgets", test_new_target_forgets);
   g_test_add_func ("/live/mouth-source-kept", test_mouth_source_kept);
   g_test_add_func ("/live/mouth-colour-kept", test_mouth_colour_kept);
+  g_test_add_func ("/live/mouth-source-forgotten", test_mouth_source_forgotten);
 }

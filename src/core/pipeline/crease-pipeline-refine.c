@@ -358,6 +358,16 @@ mouth_source (CreasePipeline *p)
   return p->mouth_source;
 }
 
+/* A mouth no longer filled (closed, or the switch off) keeps nothing: F_se's face box
+ * in floats is a frame-sized buffer at 4000 × 3000. */
+static void
+forget_mouth (CreasePipeline *p)
+{
+  g_clear_pointer (&p->mouth_source, crease_image_unref);
+  g_clear_pointer (&p->mouth_solver, crease_dawf_solver_free);
+  crease_stage_invalidate (&p->mouth_source_stage);
+}
+
 static gboolean
 run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
 {
@@ -381,6 +391,7 @@ run_mouth (CreasePipeline *p, CreaseResult *result, GError **error)
                                        p->mesh_landmarks[CREASE_ROLE_TN], tn->width, tn->height);
   if (p->mouth_mask == NULL)
     {
+      forget_mouth (p);
       pass_through (p, CREASE_ROLE_TN);
       crease_stage_produced (p, &p->plane_stage[CREASE_ROLE_TN]);
       goto done;
