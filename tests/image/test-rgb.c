@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later */
 /* Tests of the conversion back to RGB that keeps the target's chromaticity: against the
- * rule written out plainly, whole and at a list of pixels split between threads. */
+ * rule written out plainly, whole and at a list of pixels split between threads; and of
+ * the crop to Y, U, V on both kinds of photo. */
 #include "config.h"
 
 #include <math.h>
@@ -173,11 +174,46 @@ test_at_pixels (void)
     }
 }
 
+/* A box cropped to Y (U, V) from a compact photo: the very floats of its float copy's
+ * crop, and of crease_image_luma() and crease_image_rgb_to_yuv() there, on random bytes
+ * (every value of each channel) in a box of odd offset and width. */
+static void
+test_crop_yuv_kinds (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (3);
+  g_autoptr (CreaseImage) rgb = crease_image_new (515, 9, 3);
+  g_autoptr (CreaseImage) compact = NULL, luma = NULL, yuv = NULL;
+  CreaseRect all = { 0, 0, 515, 9 }, box = { 3, 1, 509, 7 };
+
+  for (gsize i = 0; i < 3 * crease_image_n_pixels (rgb); i++)
+    rgb->data[i] = g_rand_int_range (rand, 0, 256);
+  compact = crease_image_crop_compact (rgb, &all);
+  g_assert_true (crease_image_is_compact (compact));
+  luma = crease_image_luma (rgb);
+  yuv = crease_image_rgb_to_yuv (rgb);
+  for (int full = 0; full < 2; full++)
+    {
+      g_autoptr (CreaseImage) a = crease_image_crop_yuv (compact, &box, full);
+      g_autoptr (CreaseImage) b = crease_image_crop_yuv (rgb, &box, full);
+      const CreaseImage *whole = full ? yuv : luma;
+
+      gsize row = box.width * sizeof (float);
+
+      g_assert_cmpmem (a->data, a->channels * crease_image_n_pixels (a) * sizeof (float),
+                       b->data, b->channels * crease_image_n_pixels (b) * sizeof (float));
+      for (int c = 0; c < a->channels; c++)
+        for (int y = 0; y < box.height; y++)
+          g_assert_cmpmem (crease_image_plane (a, c) + y * box.width, row,
+                           crease_image_plane (whole, c) + (box.y + y) * 515 + box.x, row);
+    }
+}
+
 int
 main (int argc, char **argv)
 {
   g_test_init (&argc, &argv, NULL);
   g_test_add_func ("/rgb/keeping-chroma", test_keeping_chroma);
   g_test_add_func ("/rgb/at-pixels", test_at_pixels);
+  g_test_add_func ("/rgb/crop-yuv-kinds", test_crop_yuv_kinds);
   return g_test_run ();
 }

@@ -11,11 +11,6 @@
 #include "crease-image.h"
 #include "crease-image-private.h"
 
-/* The same coefficients as crease-image.c (doc/algorithm.md §4). */
-#define KR 0.299
-#define KG 0.587
-#define KB 0.114
-
 gboolean
 crease_image_is_compact (const CreaseImage *image)
 {
@@ -345,21 +340,15 @@ yuv_row (const float *restrict r, const float *restrict g, const float *restrict
   if (pu == NULL)
     {
       for (int x = 0; x < n; x++)
-        py[x] = (float) (KR * r[x] + KG * g[x] + KB * b[x]);
+        py[x] = (float) crease_luma_of (r[x], g[x], b[x]);
       return;
     }
   for (int x = 0; x < n; x++)
-    {
-      double v = KR * r[x] + KG * g[x] + KB * b[x];
-
-      py[x] = (float) v;
-      pu[x] = (float) (b[x] - v);
-      pv[x] = (float) (r[x] - v);
-    }
+    crease_yuv_of (r[x], g[x], b[x], py + x, pu + x, pv + x);
 }
 
-/* yuv_row() on a row of 8-bit RGB, without the float planes between: the same doubles
- * from the same integers, so the same floats. */
+/* yuv_row() on a row of 8-bit RGB, without the float planes between: the same formula on
+ * the same integers, so the same floats. */
 VECTORIZED static void
 yuv_row_compact (const guint8 *restrict p, int n, float *restrict py, float *restrict pu,
                  float *restrict pv)
@@ -367,17 +356,11 @@ yuv_row_compact (const guint8 *restrict p, int n, float *restrict py, float *res
   if (pu == NULL)
     {
       for (int x = 0; x < n; x++)
-        py[x] = (float) (KR * p[3 * x] + KG * p[3 * x + 1] + KB * p[3 * x + 2]);
+        py[x] = (float) crease_luma_of (p[3 * x], p[3 * x + 1], p[3 * x + 2]);
       return;
     }
   for (int x = 0; x < n; x++)
-    {
-      double r = p[3 * x], b = p[3 * x + 2], v = KR * r + KG * p[3 * x + 1] + KB * b;
-
-      py[x] = (float) v;
-      pu[x] = (float) (b - v);
-      pv[x] = (float) (r - v);
-    }
+    crease_yuv_of (p[3 * x], p[3 * x + 1], p[3 * x + 2], py + x, pu + x, pv + x);
 }
 
 static void

@@ -8,6 +8,29 @@
 
 G_BEGIN_DECLS
 
+/* doc/algorithm.md §4: Y = KR R + KG G + KB B, U = B - Y, V = R - Y, in double. The one
+ * formula of crease_image_luma(), crease_image_rgb_to_yuv() and crease_image_crop_yuv()
+ * on both kinds of image, so that they give the same floats. */
+#define KR 0.299
+#define KG 0.587
+#define KB 0.114
+
+static inline double
+crease_luma_of (double r, double g, double b)
+{
+  return KR * r + KG * g + KB * b;
+}
+
+static inline void
+crease_yuv_of (double r, double g, double b, float *y, float *u, float *v)
+{
+  double l = crease_luma_of (r, g, b);
+
+  *y = (float) l;
+  *u = (float) (b - l);
+  *v = (float) (r - l);
+}
+
 /* Rows of 8-bit RGB or grey to be written out, produced one at a time from an image or
  * labels. */
 typedef struct {

@@ -15,10 +15,6 @@
 #include "crease-parallel.h"
 #include "crease-tsan.h"
 
-#define KR 0.299
-#define KG 0.587
-#define KB 0.114
-
 /* Four pixels at a time where the processor has AVX2, chosen at run time. */
 #if defined(__x86_64__) && defined(__GNUC__)
 #define RGB_AVX2 1
@@ -333,13 +329,7 @@ crease_image_rgb_to_yuv (const CreaseImage *rgb)
   pu = crease_image_plane (yuv, 1);
   pv = crease_image_plane (yuv, 2);
   for (gsize i = 0; i < n; i++)
-    {
-      double y = KR * r[i] + KG * g[i] + KB * b[i];
-
-      py[i] = y;
-      pu[i] = b[i] - y;
-      pv[i] = r[i] - y;
-    }
+    crease_yuv_of (r[i], g[i], b[i], py + i, pu + i, pv + i);
   return yuv;
 }
 
@@ -360,7 +350,7 @@ crease_image_luma (const CreaseImage *rgb)
   b = crease_image_plane (rgb, 2);
   py = crease_image_plane (luma, 0);
   for (gsize i = 0; i < n; i++)
-    py[i] = KR * r[i] + KG * g[i] + KB * b[i];
+    py[i] = (float) crease_luma_of (r[i], g[i], b[i]);
   return luma;
 }
 
