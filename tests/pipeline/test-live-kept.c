@@ -555,17 +555,24 @@ test_mouth_colour_kept (void)
   g_autoptr (CreasePipeline) live = crease_pipeline_new ();
   CreaseInputs in;
   CreaseImage *grey;
-  guint64 stamp;
+  guint64 stamp, source;
   gsize n;
 
   test_load_pair ("030", "002", FALSE, &in);
   crease_result_free (dawf_run (live, &in, CREASE_RUN_EXACT));
   stamp = live->mouth_colour_stage.out;
+  source = live->mouth_source_colour_stage.out;
   g_assert_cmpuint (stamp, !=, 0);
   g_assert_cmpfloat (live->mouth_light.keep_colour, ==, 1.0);
   in.landmarks[CREASE_ROLE_SE]->points[48].x += 2.0;
   mouth_preview (live, &in);
   g_assert_cmpuint (live->mouth_colour_stage.out, ==, stamp);
+  g_assert_cmpuint (live->mouth_source_colour_stage.out, ==, source);
+  /* F_se's face (its jaw) read again for the share of colour it shows. */
+  in.landmarks[CREASE_ROLE_SE]->points[8].y += 1.0;
+  mouth_preview (live, &in);
+  g_assert_cmpuint (live->mouth_source_colour_stage.out, >, source);
+  g_assert_cmpfloat (live->mouth_light.source_colour, ==, 1.0);
   in.landmarks[CREASE_ROLE_TN]->points[8].y += 1.0;
   mouth_preview (live, &in);
   g_assert_cmpuint (live->mouth_colour_stage.out, >, stamp);

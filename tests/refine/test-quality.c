@@ -287,6 +287,83 @@ test_mouth_toned_target (void)
   crease_inputs_clear (&c.in);
 }
 
+/* The source pair made greyscale (both photos: each pixel's light in all three channels). */
+static void
+grey_source (Case *c)
+{
+  for (int r = CREASE_ROLE_SN; r <= CREASE_ROLE_SE; r++)
+    {
+      CreaseImage *g = crease_image_copy (c->in.image[r]);
+      gsize n = crease_image_n_pixels (g);
+
+      for (gsize i = 0; i < n; i++)
+        {
+          float y = 0.299f * g->data[i] + 0.587f * g->data[n + i] + 0.114f * g->data[2 * n + i];
+
+          g->data[i] = g->data[n + i] = g->data[2 * n + i] = roundf (y);
+        }
+      crease_image_unref (c->in.image[r]);
+      c->in.image[r] = g;
+    }
+}
+
+/* The mean chromaticity (U/Y, V/Y) over @result's filled mouth. */
+static void
+mouth_chroma (const CreaseResult *result, double uv[2])
+{
+  const CreaseImage *w = result->warp;
+  gsize n = crease_image_n_pixels (w), k = 0;
+
+  uv[0] = uv[1] = 0;
+  for (gsize i = 0; i < n; i++)
+    {
+      double y;
+
+      if (!result->mouth_mask->data[i])
+        continue;
+      y = 0.299 * w->data[i] + 0.587 * w->data[n + i] + 0.114 * w->data[2 * n + i];
+      if (y < 30)
+        continue;
+      uv[0] += (w->data[2 * n + i] - y) / y;
+      uv[1] += (w->data[i] - y) / y;
+      k++;
+    }
+  g_assert_cmpuint (k, >, 100);
+  uv[0] /= k;
+  uv[1] /= k;
+}
+
+/* A greyscale source pair onto a colour target: the fill takes the colour the source
+ * lacks from the target's eyes' white, not grey teeth and gums in a colour face. Its
+ * mean chromaticity comes near the colour pair's own fill (002 -> 119); kept grey, it was
+ * twice as far. doc/algorithm.md §10, "A source without colours". */
+static void
+test_mouth_grey_source (void)
+{
+  Case c;
+  g_autoptr (CreaseResult) colour = NULL, grey = NULL;
+  double a[2], b[2], d;
+
+  if (!case_load (&c, "002", "002", "119"))
+    return;
+  colour = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  grey_source (&c);
+  grey = case_run_mouth (&c, CREASE_MOUTH_SOURCE);
+  mouth_chroma (colour, a);
+  mouth_chroma (grey, b);
+  d = hypot (a[0] - b[0], a[1] - b[1]);
+  g_test_message ("mouth chromaticity: colour pair (%.4f, %.4f), greyscale pair (%.4f, %.4f), "
+                  "%.4f apart; the source's colour %.3f and %.3f, kept %.3f", a[0], a[1], b[0],
+                  b[1], d, colour->mouth_source_colour, grey->mouth_source_colour,
+                  grey->mouth_colour);
+  g_assert_cmpfloat (colour->mouth_source_colour, ==, 1.0);
+  g_assert_cmpfloat (colour->mouth_colour, ==, 1.0);
+  g_assert_cmpfloat (grey->mouth_source_colour, ==, 0.0);
+  g_assert_cmpfloat (grey->mouth_colour, ==, 0.0);
+  g_assert_cmpfloat (d, <=, 0.04);
+  crease_inputs_clear (&c.in);
+}
+
 /* The target's landmarks moved by up to 2 px (a detector's noise, @seed's draws): the
  * filled teeth stay as light. A Poisson fill from the pixels round the mask carried the
  * closed target's dark lip seam inwards where the opening's edge crossed it (030 -> 136,
@@ -603,6 +680,7 @@ main (int argc, char **argv)
   g_test_add_func ("/quality/mouth/relit-target", test_mouth_relit_target);
   g_test_add_func ("/quality/mouth/sliver-plain", test_mouth_sliver_plain);
   g_test_add_func ("/quality/mouth/toned-target", test_mouth_toned_target);
+  g_test_add_func ("/quality/mouth/grey-source", test_mouth_grey_source);
   g_test_add_func ("/quality/mouth/jittered-target", test_mouth_jittered_target);
   g_test_add_func ("/quality/skin/textured", test_skin_textured);
   g_test_add_func ("/quality/skin/smooth", test_skin_smooth);

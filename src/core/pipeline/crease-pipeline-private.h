@@ -115,6 +115,7 @@ struct _CreasePipeline {
   CreaseLabels *mouth_mask;
   CreaseMouthLight mouth_light;   /* the gain and colour of the fill in mouth_mask */
   Stage mouth_colour_stage;       /* mouth_light's colour, of F_tn */
+  Stage mouth_source_colour_stage; /* its source_colour, of F_se */
   /* The last exact run's F_sn aligned onto F_se, with what it read (run_align). */
   CreaseImage *sn_aligned;
   Stage align_stage, pass_stage;

@@ -319,15 +319,27 @@ run_align (CreasePipeline *p, CreaseRunFlags flags, CreaseResult *result)
   p->plane_stage[CREASE_ROLE_SN].out = p->align_stage.out;
 }
 
-/* crease_mouth_fill_gain() and crease_mouth_target_colour() of the three photos, each
- * with its face box's landmarks. The colour reads F_tn's whole face: kept while F_tn,
- * its box and its landmarks stay (a drag on a source photo), where it cost ~5 ms a move. */
+/* A key for landmarks @from to @to of @landmarks (the points a measure reads). */
+static guint64
+points_key (const CreaseLandmarks *landmarks, int from, int to)
+{
+  return bytes_key (landmarks->points + from, (gsize) (to - from + 1) * sizeof *landmarks->points);
+}
+
+/* crease_mouth_fill_gain(), crease_mouth_target_colour() and crease_mouth_source_colour()
+ * of the three photos, each with its face box's landmarks. The colours read F_tn's and
+ * F_se's whole faces: each is kept while its photo, box and the landmarks it reads stay
+ * (a drag on the other photo, or of a mouth landmark on F_se), where F_tn's cost ~5 ms a
+ * move. */
 static void
 mouth_light (CreasePipeline *p, CreaseMouthLight *light)
 {
   const CreaseLandmarks *tn = p->mesh_landmarks[CREASE_ROLE_TN];
+  const CreaseLandmarks *se = p->mesh_landmarks[CREASE_ROLE_SE];
   guint64 keys[] = { p->input_image[CREASE_ROLE_TN].out, p->box_stage[CREASE_ROLE_TN].out,
                      bytes_key (tn->points, (gsize) tn->n * sizeof *tn->points) };
+  guint64 se_keys[] = { p->input_image[CREASE_ROLE_SE].out, p->box_stage[CREASE_ROLE_SE].out,
+                        points_key (se, 0, 26) };
   CreaseMouthPhoto photo[3];
 
   for (int r = 0; r < 3; r++)
@@ -336,6 +348,11 @@ mouth_light (CreasePipeline *p, CreaseMouthLight *light)
     {
       crease_mouth_target_colour (&photo[CREASE_ROLE_TN], light);
       crease_stage_produced (p, &p->mouth_colour_stage);
+    }
+  if (crease_stage_stale (&p->mouth_source_colour_stage, se_keys, G_N_ELEMENTS (se_keys)))
+    {
+      light->source_colour = crease_mouth_source_colour (&photo[CREASE_ROLE_SE]);
+      crease_stage_produced (p, &p->mouth_source_colour_stage);
     }
   light->gain = crease_mouth_fill_gain (&photo[CREASE_ROLE_SN], &photo[CREASE_ROLE_SE],
                                         &photo[CREASE_ROLE_TN], &light->lips);
@@ -417,7 +434,8 @@ done:
     {
       result->mouth_mask = crease_labels_copy (p->mouth_mask);
       result->mouth_gain = p->mouth_light.gain;
-      result->mouth_colour = p->mouth_light.keep_colour;
+      result->mouth_colour = p->mouth_light.keep_colour * p->mouth_light.source_colour;
+      result->mouth_source_colour = p->mouth_light.source_colour;
     }
   return TRUE;
 }

@@ -612,6 +612,7 @@ crease_result_new (void)
   result->intensity = 1.0;
   result->mouth_gain = NAN;
   result->mouth_colour = NAN;
+  result->mouth_source_colour = NAN;
   return result;
 }
 

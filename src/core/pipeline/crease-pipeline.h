@@ -275,6 +275,8 @@ typedef struct {
   double mouth_gain;               /* the fill's gain (crease_mouth_fill_gain()), NaN: none */
   double mouth_colour;             /* the share of F_se's colour it keeps
                                     * (crease_mouth_target_colour()), NaN: none */
+  double mouth_source_colour;      /* the share of colour F_se shows
+                                    * (crease_mouth_source_colour()), NaN: none */
   /* Per mapping (by crease_mapping_index()), what its RGB image and D_syn changed: its
    * pipeline numbers the outputs of each method (@serial, 0: not known), and @changed is
    * the te-grid box out of which this output is its previous one's, to the bit (width 0:

@@ -246,6 +246,7 @@ add_switches (JsonBuilder *builder, const CreaseResult *result)
   json_builder_add_int_value (builder, mouth);
   crease_json_set_number (builder, "mouth_gain", result->mouth_gain);
   crease_json_set_number (builder, "mouth_colour", result->mouth_colour);
+  crease_json_set_number (builder, "mouth_source_colour", result->mouth_source_colour);
 }
 
 static void

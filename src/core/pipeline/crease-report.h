@@ -14,7 +14,7 @@ G_BEGIN_DECLS
  * "moved_iod"}]) and mesh ({"inverted", "min_angle_deg"}), doc/algorithm.md §9;
  * landmarks ({"result": [[x, y], ...]}: V_te, null in aligned mode), switches
  * ({"mouth", "align_source", "colour", "detail"}: the modes applied), mouth_filled_px,
- * mouth_gain and mouth_colour (the fill's gain and the share of the source's colour it keeps, null when nothing is filled), doc/algorithm.md §10; for VTC, vtc_gain ({"1": c_1, ...}, doc/algorithm.md §13). NaN is
+ * mouth_gain, mouth_colour and mouth_source_colour (the fill's gain, the share of the source's colour it keeps and the share of colour the source shows, null when nothing is filled), doc/algorithm.md §10; for VTC, vtc_gain ({"1": c_1, ...}, doc/algorithm.md §13). NaN is
  * written as null. */
 char *crease_report_to_json (const CreaseResult *result, CreaseMethods method);
 /* The same members into @builder's open object, for a report with more of its own (the

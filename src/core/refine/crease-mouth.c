@@ -41,6 +41,9 @@
 #define COLOUR_FROM 0.015
 #define COLOUR_TO 0.045
 #define COLOUR_DARK 30.0
+/* A colour target's eyes give the colour a greyscale source lacks: their pixels from this
+ * percentile of each lid polygon's light up, the sclera. */
+#define WHITE_PERCENTILE 75.0
 
 double
 crease_mouth_inner_area (const CreaseLandmarks *lm)
@@ -406,7 +409,7 @@ crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
 
 typedef struct {
   PhotoRows rows;
-  double n, sum[2], sum2[2];
+  double n, sum[2], sum2[2], min_y;
 } ColourScan;
 
 static void
@@ -417,7 +420,7 @@ colour_pixel (int x, int y, gpointer data)
   double Y, c[2];
 
   Y = 0.299 * q[0] + 0.587 * q[1] + 0.114 * q[2];
-  if (Y < COLOUR_DARK)
+  if (Y < COLOUR_DARK || Y < scan->min_y)
     return;
   c[0] = (q[2] - Y) / Y;
   c[1] = (q[0] - Y) / Y;
@@ -429,43 +432,99 @@ colour_pixel (int x, int y, gpointer data)
     }
 }
 
-void
-crease_mouth_target_colour (const CreaseMouthPhoto *tn, CreaseMouthLight *light)
+/* The chromaticity (U/Y, V/Y) of @photo's pixels inside the polygon of its landmarks
+ * @outer (@n), at least @min_y light, summed into @scan. */
+static void
+scan_colour (const CreaseMouthPhoto *photo, const int *outer, int n, double min_y,
+             ColourScan *scan)
 {
-  const CreasePoint *pts = tn->landmarks->points;
-  CreasePoint hull[27];
+  CreasePoint a[27];
+
+  for (int k = 0; k < n; k++)
+    a[k] = photo->landmarks->points[outer[k]];
+  scan->min_y = min_y;
+  photo_rows_init (&scan->rows, photo);
+  photo_polygon_foreach (&scan->rows, a, n, NULL, 0, colour_pixel, scan);
+  g_free (scan->rows.row);
+}
+
+/* The share of @photo's colours a fill keeps: a smoothstep of the spread (a standard
+ * deviation) of the chromaticity over its face, the jaw 0..16 and the brows back 26..17,
+ * from COLOUR_FROM to COLOUR_TO; 1 when too few pixels are seen. Sets @tone to its mean. */
+static double
+face_colour (const CreaseMouthPhoto *photo, double tone[2])
+{
+  static const int face[27] = { 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16,
+                                26, 25, 24, 23, 22, 21, 20, 19, 18, 17 };
   ColourScan scan = { .n = 0 };
   double var = 0, w;
 
-  light->keep_colour = 1.0;
-  light->tone[0] = light->tone[1] = 0.0;
-  /* The jaw (0..16) and the brows back (26..17): the face. */
-  for (int k = 0; k < 17; k++)
-    hull[k] = pts[k];
-  for (int k = 0; k < 10; k++)
-    hull[17 + k] = pts[26 - k];
-  photo_rows_init (&scan.rows, tn);
-  photo_polygon_foreach (&scan.rows, hull, 27, NULL, 0, colour_pixel, &scan);
-  g_free (scan.rows.row);
+  tone[0] = tone[1] = 0.0;
+  scan_colour (photo, face, 27, 0, &scan);
+  if (scan.n < MIN_PIXELS)
+    return 1.0;
+  for (int k = 0; k < 2; k++)
+    {
+      tone[k] = scan.sum[k] / scan.n;
+      var += MAX (0.0, scan.sum2[k] / scan.n - tone[k] * tone[k]);
+    }
+  w = (sqrt (var) - COLOUR_FROM) / (COLOUR_TO - COLOUR_FROM);
+  return w >= 1 ? 1.0 : w <= 0 ? 0.0 : w * w * (3 - 2 * w);
+}
+
+/* The chromaticity of the white of @photo's eyes: the pixels of both lids' polygons at
+ * or above each eye's WHITE_PERCENTILE of light (the sclera, not the iris or the lashes);
+ * (0, 0), grey, when too few are seen. */
+static void
+eye_white_colour (const CreaseMouthPhoto *photo, double tone[2])
+{
+  static const int lids[2][6] = { { 36, 37, 38, 39, 40, 41 }, { 42, 43, 44, 45, 46, 47 } };
+  ColourScan scan = { .n = 0 };
+
+  tone[0] = tone[1] = 0.0;
+  for (int e = 0; e < 2; e++)
+    {
+      double from = polygon_light (photo, lids[e], 6, NULL, 0, WHITE_PERCENTILE);
+
+      if (from >= 0)
+        scan_colour (photo, lids[e], 6, from, &scan);
+    }
   if (scan.n < MIN_PIXELS)
     return;
   for (int k = 0; k < 2; k++)
-    {
-      light->tone[k] = scan.sum[k] / scan.n;
-      var += MAX (0.0, scan.sum2[k] / scan.n - light->tone[k] * light->tone[k]);
-    }
-  w = (sqrt (var) - COLOUR_FROM) / (COLOUR_TO - COLOUR_FROM);
-  light->keep_colour = w >= 1 ? 1.0 : w <= 0 ? 0.0 : w * w * (3 - 2 * w);
+    tone[k] = scan.sum[k] / scan.n;
 }
 
-/* F_se's colour at a pixel of light @Y (@u, @v: B - Y, R - Y) on a target that keeps
- * only @light's share of it: the rest is the target's tone at that light, so that a
- * greyscale or toned photo is not given the source's red lips and cream teeth. */
+void
+crease_mouth_target_colour (const CreaseMouthPhoto *tn, CreaseMouthLight *light)
+{
+  light->keep_colour = face_colour (tn, light->tone);
+  eye_white_colour (tn, light->white);
+}
+
+double
+crease_mouth_source_colour (const CreaseMouthPhoto *se)
+{
+  double tone[2];
+
+  return face_colour (se, tone);
+}
+
+/* F_se's colour at a pixel of light @Y (@u, @v: B - Y, R - Y) where the fill cannot keep
+ * all of it: a greyscale or toned target keeps only @light's keep_colour of it, the rest
+ * its own tone at that light, so that it is not given the source's red lips and cream
+ * teeth; a colour target under a greyscale source takes, for what the source lacks, the
+ * colour of its eyes' white at that light, the one white thing it shows as teeth are. */
 static void
 target_colour (const CreaseMouthLight *light, double Y, float *u, float *v)
 {
-  double k = light->keep_colour;
+  double k = light->keep_colour, ks = light->source_colour;
 
+  if (ks < 1)
+    {
+      *u = (float) (ks * *u + (1 - ks) * light->white[0] * Y);
+      *v = (float) (ks * *v + (1 - ks) * light->white[1] * Y);
+    }
   *u = (float) (k * *u + (1 - k) * light->tone[0] * Y);
   *v = (float) (k * *v + (1 - k) * light->tone[1] * Y);
 }
@@ -516,7 +575,7 @@ crease_mouth_fill (const CreaseLabels *mask, const CreaseImage *se_rgb,
         guide[i] = (float) Y;
         guide[n + i] = (float) (rgb[2] - Y);
         guide[2 * n + i] = (float) (rgb[0] - Y);
-        if (light->keep_colour < 1)
+        if (light->keep_colour < 1 || light->source_colour < 1)
           target_colour (light, Y, &guide[n + i], &guide[2 * n + i]);
       }
   known = g_new (float, (gsize) w * h);

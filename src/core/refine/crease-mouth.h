@@ -38,23 +38,32 @@ typedef struct {
 double crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
                                const CreaseMouthPhoto *tn, double *lips);
 
-/* How the fill is lit and coloured on the target: @gain and @lips (crease_mouth_fill_gain()), and
- * the share @keep_colour of F_se's colour kept (1 on a colour photo), the rest the
- * target's mean chromaticity @tone (U/Y, V/Y) at the filled light
- * (crease_mouth_target_colour(); doc/algorithm.md §10, "Colour"). */
+/* How the fill is lit and coloured on the target: @gain and @lips (crease_mouth_fill_gain()),
+ * the share @keep_colour of F_se's colour kept (1 on a colour photo), the rest the target's
+ * mean chromaticity @tone (U/Y, V/Y) at the filled light (crease_mouth_target_colour()),
+ * and the share @source_colour of colour F_se shows (crease_mouth_source_colour(); 0 on a
+ * greyscale photo), what it lacks the chromaticity @white of the target's eyes' white at
+ * the filled light. doc/algorithm.md §10, "Colour". */
 typedef struct {
   double gain;
   double lips;         /* L_tn: the light the fill starts from inside; NaN: the
                         * median around the mask */
   double keep_colour;
   double tone[2];
+  double source_colour;
+  double white[2];
 } CreaseMouthLight;
 
 /* Sets @light's keep_colour and tone from the chromaticity over @tn's face (the jaw and
  * the brows' polygon): the fill keeps F_se's colour where the photo shows colours (their
  * spread at least 0.045), and takes the photo's one tone where it has one (greyscale or
- * toned, under 0.015), a smoothstep between. */
+ * toned, under 0.015), a smoothstep between. Sets its white to the mean chromaticity of
+ * the brightest quarter of each eye's lids' polygon. */
 void crease_mouth_target_colour (const CreaseMouthPhoto *tn, CreaseMouthLight *light);
+
+/* The share of F_se's colour @se shows, measured as crease_mouth_target_colour() measures
+ * the target's: 1 on a colour photo, 0 on a greyscale or toned one. */
+double crease_mouth_source_colour (const CreaseMouthPhoto *se);
 
 /* Fills @tn_yuv (the warped target, Y, U, V on the te grid) inside @mask with F_se's
  * inner mouth: each pixel of te's drawn opening is mapped to F_se (@se_rgb, landmarks
