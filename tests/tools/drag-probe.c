@@ -2,8 +2,11 @@
 /* Times a landmark drag's previews as the editor runs them (DaWF alone, full size): 40
  * moves (CREASE_PROBE_MOVES) of landmark 48 of the source expression on a 4 px circle, 136 -> 002
  * (CREASE_PROBE_PAIR=SOURCE:TARGET another pair of tests/data, e.g. 030:002, whose mouth opens). Prints the
- * medians of wall and process CPU time per move and of each stage. CREASE_PROBE_SUM=1 also
- * prints a checksum of every move's outputs, to compare two builds' bytes. */
+ * medians of wall and process CPU time per move and of each stage. A stage's figure for a
+ * move is the sum of all the move timed under its name: a run that measures the ranges
+ * beside the regions stage adds their time to "regions" (crease_result_add_timing()), CPU
+ * of two jobs that may have run side by side, not the stage's wall time. CREASE_PROBE_SUM=1
+ * also prints a checksum of every move's outputs, to compare two builds' bytes. */
 #include "config.h"
 
 #include <math.h>
@@ -15,9 +18,6 @@
 #include "crease-warp.h"
 #include "probe-time.h"
 #include "test-util.h"
-
-#define MAX_MOVES 400
-#define MAX_STAGES 24
 
 static guint64
 sum_bytes (guint64 h, const void *data, gsize n)
@@ -93,10 +93,10 @@ main (int argc, char **argv)
   g_autoptr (CreasePipeline) p = crease_pipeline_new ();
   CreaseInputs in;
   CreasePoint origin;
-  static double wall[MAX_MOVES], cpu[MAX_MOVES], flt[MAX_MOVES], stage[MAX_STAGES][MAX_MOVES];
-  int n_moves = g_getenv ("CREASE_PROBE_MOVES") ? CLAMP (atoi (g_getenv ("CREASE_PROBE_MOVES")), 1, MAX_MOVES) : 40;
-  const char *names[MAX_STAGES];
-  int n_stages = 0, counts[MAX_STAGES] = { 0 }, grid_w = 0, grid_h = 0;
+  static double wall[PROBE_MAX_MOVES], cpu[PROBE_MAX_MOVES], flt[PROBE_MAX_MOVES];
+  static ProbeStages stages;
+  int n_moves = g_getenv ("CREASE_PROBE_MOVES") ? CLAMP (atoi (g_getenv ("CREASE_PROBE_MOVES")), 1, PROBE_MAX_MOVES) : 40;
+  int grid_w = 0, grid_h = 0;
   g_autoptr (GError) error = NULL;
   gboolean sum = g_getenv ("CREASE_PROBE_SUM") != NULL;
   guint64 all = 14695981039346656037ull;
@@ -132,18 +132,7 @@ main (int argc, char **argv)
       grid_h = r->height;
       cpu[k] = probe_cpu_ms () - c0;
       flt[k] = probe_faults () - f0;
-      for (guint i = 0; i < r->timings->len; i++)
-        {
-          const CreaseTiming *t = &g_array_index (r->timings, CreaseTiming, i);
-          int s = 0;
-
-          while (s < n_stages && strcmp (names[s], t->stage) != 0)
-            s++;
-          if (s == n_stages && n_stages < MAX_STAGES)
-            names[n_stages++] = g_intern_string (t->stage);
-          if (s < MAX_STAGES)
-            stage[s][counts[s]++] = t->ms;
-        }
+      probe_stages_add (&stages, r->timings, k);
       if (sum)
         {
           guint64 h = sum_result (14695981039346656037ull, r);
@@ -158,8 +147,7 @@ main (int argc, char **argv)
   printf ("drag-probe: %d moves on a %d x %d grid, wall median %.1f ms, process CPU median "
           "%.1f ms, page faults median %.0f\n", n_moves, grid_w, grid_h, probe_median (wall, n_moves),
           probe_median (cpu, n_moves), probe_median (flt, n_moves));
-  for (int s = 0; s < n_stages; s++)
-    printf ("  %s %.2f ms (%d runs)\n", names[s], probe_median (stage[s], counts[s]), counts[s]);
+  probe_stages_print (&stages);
   crease_inputs_clear (&in);
   (void) argc;
   (void) argv;

@@ -4,7 +4,7 @@
  * of landmark 48 of the source expression on a 4 px circle, 136 -> 002, its photos loaded as
  * the editor loads them. Prints the medians of the worker's total (its stages, "unstaged"
  * and "textures", what the live bench's worker median is of), of process CPU time per move
- * and of each stage. No display needed. */
+ * and of each stage (summed in a move by name, as drag-probe). No display needed. */
 #include "config.h"
 
 #include <math.h>
@@ -15,9 +15,6 @@
 #include "crease-worker.h"
 #include "probe-time.h"
 #include "test-util.h"
-
-#define MAX_MOVES 400
-#define MAX_STAGES 24
 
 typedef struct {
   guint64 answered;
@@ -77,10 +74,9 @@ main (int argc, char **argv)
   CreaseWorker *worker = crease_worker_new (on_reply, &p);
   CreaseInputs in;
   CreasePoint origin;
-  static double total[MAX_MOVES], cpu[MAX_MOVES], flt[MAX_MOVES], stage[MAX_STAGES][MAX_MOVES];
-  int n_moves = g_getenv ("CREASE_PROBE_MOVES") ? CLAMP (atoi (g_getenv ("CREASE_PROBE_MOVES")), 1, MAX_MOVES) : 40;
-  const char *names[MAX_STAGES];
-  int n_stages = 0, counts[MAX_STAGES] = { 0 };
+  static double total[PROBE_MAX_MOVES], cpu[PROBE_MAX_MOVES], flt[PROBE_MAX_MOVES];
+  static ProbeStages stages;
+  int n_moves = g_getenv ("CREASE_PROBE_MOVES") ? CLAMP (atoi (g_getenv ("CREASE_PROBE_MOVES")), 1, PROBE_MAX_MOVES) : 40;
   CreaseTextures shown = CREASE_TEXTURE_DAWF;
 
   load_inputs (&in);
@@ -100,24 +96,12 @@ main (int argc, char **argv)
       flt[k] = probe_faults () - f0;
       g_assert_nonnull (p.result);
       total[k] = crease_result_total_ms (p.result);
-      for (guint i = 0; i < p.result->timings->len; i++)
-        {
-          const CreaseTiming *t = &g_array_index (p.result->timings, CreaseTiming, i);
-          int s = 0;
-
-          while (s < n_stages && strcmp (names[s], t->stage) != 0)
-            s++;
-          if (s == n_stages && n_stages < MAX_STAGES)
-            names[n_stages++] = g_intern_string (t->stage);
-          if (s < MAX_STAGES)
-            stage[s][counts[s]++] = t->ms;
-        }
+      probe_stages_add (&stages, p.result->timings, k);
     }
   printf ("worker-probe: %d moves, worker median %.1f ms, process CPU median %.1f ms, "
           "page faults median %.0f\n", n_moves, probe_median (total, n_moves), probe_median (cpu, n_moves),
           probe_median (flt, n_moves));
-  for (int s = 0; s < n_stages; s++)
-    printf ("  %s %.2f ms (%d runs)\n", names[s], probe_median (stage[s], counts[s]), counts[s]);
+  probe_stages_print (&stages);
   crease_worker_free (worker);
   g_clear_pointer (&p.result, crease_result_free);
   g_clear_object (&p.shown);
