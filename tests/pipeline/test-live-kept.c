@@ -589,6 +589,59 @@ test_mouth_colour_kept (void)
   crease_inputs_clear (&in);
 }
 
+/* The stamps of the fill's gain's measures (mouth_gain_figures(), in its order: the white
+ * of F_sn's and F_tn's eyes, F_sn's and F_se's noses, F_se's teeth, F_se's and F_tn's
+ * lips), and whether each is @kept[i]. */
+static void
+assert_gain_kept (const CreasePipeline *live, guint64 stamps[CREASE_MOUTH_GAIN_FIGURES],
+                  const char *kept)
+{
+  for (int i = 0; i < CREASE_MOUTH_GAIN_FIGURES; i++)
+    {
+      if (kept[i] == 'k')
+        g_assert_cmpuint (live->mouth_gain_stage[i].out, ==, stamps[i]);
+      else
+        g_assert_cmpuint (live->mouth_gain_stage[i].out, >, stamps[i]);
+      stamps[i] = live->mouth_gain_stage[i].out;
+    }
+}
+
+/* The fill's gain reads polygons of the three photos' landmarks: a drag of a mouth corner
+ * on F_se measures F_se's lips again and keeps the rest, a target's eyelid point its
+ * eyes' white, a relit target its eyes and lips; each preview's filled F_tn is a fresh
+ * pipeline's to the bit (mouth_preview()). */
+static void
+test_mouth_gain_kept (void)
+{
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  guint64 stamps[CREASE_MOUTH_GAIN_FIGURES];
+  CreaseInputs in;
+  CreaseImage *dim;
+  double gain;
+
+  test_load_pair ("030", "002", FALSE, &in);
+  crease_result_free (dawf_run (live, &in, CREASE_RUN_EXACT));
+  for (int i = 0; i < CREASE_MOUTH_GAIN_FIGURES; i++)
+    stamps[i] = live->mouth_gain_stage[i].out;
+  g_assert_cmpuint (stamps[0], !=, 0);
+  in.landmarks[CREASE_ROLE_SE]->points[48].x += 2.0;
+  mouth_preview (live, &in);
+  assert_gain_kept (live, stamps, "kkkkkmk");
+  in.landmarks[CREASE_ROLE_TN]->points[37].y -= 1.0;
+  mouth_preview (live, &in);
+  assert_gain_kept (live, stamps, "kmkkkkk");
+  gain = live->mouth_light.gain;
+  dim = crease_image_copy (in.image[CREASE_ROLE_TN]);
+  for (gsize i = 0; i < 3 * crease_image_n_pixels (dim); i++)
+    dim->data[i] = roundf (0.8f * dim->data[i]);
+  crease_image_unref (in.image[CREASE_ROLE_TN]);
+  in.image[CREASE_ROLE_TN] = dim;
+  mouth_preview (live, &in);
+  assert_gain_kept (live, stamps, "kmkkkkm");
+  g_assert_cmpfloat (live->mouth_light.gain, !=, gain);
+  crease_inputs_clear (&in);
+}
+
 void
 live_add_kept_tests (void)
 {
@@ -602,4 +655,5 @@ live_add_kept_tests (void)
   g_test_add_func ("/live/mouth-source-kept", test_mouth_source_kept);
   g_test_add_func ("/live/mouth-colour-kept", test_mouth_colour_kept);
   g_test_add_func ("/live/mouth-source-forgotten", test_mouth_source_forgotten);
+  g_test_add_func ("/live/mouth-gain-kept", test_mouth_gain_kept);
 }

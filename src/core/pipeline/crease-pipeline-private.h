@@ -116,6 +116,8 @@ struct _CreasePipeline {
   CreaseMouthLight mouth_light;   /* the gain and colour of the fill in mouth_mask */
   Stage mouth_colour_stage;       /* mouth_light's colour, of F_tn */
   Stage mouth_source_colour_stage; /* its source_colour, of F_se */
+  CreaseMouthGainFigures mouth_figures;   /* what its gain read */
+  Stage mouth_gain_stage[CREASE_MOUTH_GAIN_FIGURES];
   /* The last exact run's F_sn aligned onto F_se, with what it read (run_align). */
   CreaseImage *sn_aligned;
   Stage align_stage, pass_stage;

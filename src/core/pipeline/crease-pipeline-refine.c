@@ -326,11 +326,49 @@ points_key (const CreaseLandmarks *landmarks, int from, int to)
   return bytes_key (landmarks->points + from, (gsize) (to - from + 1) * sizeof *landmarks->points);
 }
 
+/* The measures crease_mouth_fill_gain() reads, each of one photo. */
+static const struct {
+  CreaseRole role;
+  CreaseMouthMeasure measure;
+  gsize offset;
+} gain_figures[CREASE_MOUTH_GAIN_FIGURES] = {
+  { CREASE_ROLE_SN, CREASE_MOUTH_WHITE, G_STRUCT_OFFSET (CreaseMouthGainFigures, white_sn) },
+  { CREASE_ROLE_TN, CREASE_MOUTH_WHITE, G_STRUCT_OFFSET (CreaseMouthGainFigures, white_tn) },
+  { CREASE_ROLE_SN, CREASE_MOUTH_NOSE, G_STRUCT_OFFSET (CreaseMouthGainFigures, nose_sn) },
+  { CREASE_ROLE_SE, CREASE_MOUTH_NOSE, G_STRUCT_OFFSET (CreaseMouthGainFigures, nose_se) },
+  { CREASE_ROLE_SE, CREASE_MOUTH_TEETH, G_STRUCT_OFFSET (CreaseMouthGainFigures, teeth_se) },
+  { CREASE_ROLE_SE, CREASE_MOUTH_LIPS, G_STRUCT_OFFSET (CreaseMouthGainFigures, lips_se) },
+  { CREASE_ROLE_TN, CREASE_MOUTH_LIPS, G_STRUCT_OFFSET (CreaseMouthGainFigures, lips_tn) },
+};
+
+/* The gain's measures, each kept while its photo, box and the landmarks it reads stay:
+ * a drag of a mouth corner on F_se measures F_se's lips again, and only them. */
+static void
+mouth_gain_figures (CreasePipeline *p, const CreaseMouthPhoto photo[3])
+{
+  for (int i = 0; i < CREASE_MOUTH_GAIN_FIGURES; i++)
+    {
+      CreaseRole r = gain_figures[i].role;
+      int first, last;
+      guint64 keys[3];
+
+      crease_mouth_measure_points (gain_figures[i].measure, &first, &last);
+      keys[0] = p->input_image[r].out;
+      keys[1] = p->box_stage[r].out;
+      keys[2] = points_key (p->mesh_landmarks[r], first, last);
+      if (!crease_stage_stale (&p->mouth_gain_stage[i], keys, G_N_ELEMENTS (keys)))
+        continue;
+      *(double *) G_STRUCT_MEMBER_P (&p->mouth_figures, gain_figures[i].offset)
+        = crease_mouth_measure (&photo[r], gain_figures[i].measure);
+      crease_stage_produced (p, &p->mouth_gain_stage[i]);
+    }
+}
+
 /* crease_mouth_fill_gain(), crease_mouth_target_colour() and crease_mouth_source_colour()
  * of the three photos, each with its face box's landmarks. The colours read F_tn's and
  * F_se's whole faces: each is kept while its photo, box and the landmarks it reads stay
  * (a drag on the other photo, or of a mouth landmark on F_se), where F_tn's cost ~5 ms a
- * move. */
+ * move; the gain's measures likewise (mouth_gain_figures()). */
 static void
 mouth_light (CreasePipeline *p, CreaseMouthLight *light)
 {
@@ -354,8 +392,8 @@ mouth_light (CreasePipeline *p, CreaseMouthLight *light)
       light->source_colour = crease_mouth_source_colour (&photo[CREASE_ROLE_SE]);
       crease_stage_produced (p, &p->mouth_source_colour_stage);
     }
-  light->gain = crease_mouth_fill_gain (&photo[CREASE_ROLE_SN], &photo[CREASE_ROLE_SE],
-                                        &photo[CREASE_ROLE_TN], &light->lips);
+  mouth_gain_figures (p, photo);
+  light->gain = crease_mouth_fill_gain (&p->mouth_figures, &light->lips);
 }
 
 /* F_se's face box in floats, what the fill samples: kept while neither the photo nor its

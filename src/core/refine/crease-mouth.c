@@ -378,30 +378,54 @@ static const int outer_lip[] = { 48, 49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59 
 static const int inner_lip[] = { 60, 61, 62, 63, 64, 65, 66, 67 };
 
 double
-crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
-                        const CreaseMouthPhoto *tn, double *lips)
+crease_mouth_measure (const CreaseMouthPhoto *photo, CreaseMouthMeasure measure)
 {
-  double white_s = eye_white (sn), white_t = eye_white (tn), e, g, w;
-  double nose_sn = nose_light (sn), nose_se = nose_light (se);
-  double teeth = polygon_light (se, inner_lip, 8, NULL, 0, TEETH_PERCENTILE);
-  double lips_s = polygon_light (se, outer_lip, 12, inner_lip, 8, 50.0);
-  double lips_t = polygon_light (tn, outer_lip, 12, inner_lip, 8, 50.0);
+  switch (measure)
+    {
+    case CREASE_MOUTH_WHITE:
+      return eye_white (photo);
+    case CREASE_MOUTH_NOSE:
+      return nose_light (photo);
+    case CREASE_MOUTH_TEETH:
+      return polygon_light (photo, inner_lip, 8, NULL, 0, TEETH_PERCENTILE);
+    case CREASE_MOUTH_LIPS:
+      return polygon_light (photo, outer_lip, 12, inner_lip, 8, 50.0);
+    default:
+      g_return_val_if_reached (-1);
+    }
+}
 
-  *lips = lips_t < 0 ? NAN : lips_t;
+void
+crease_mouth_measure_points (CreaseMouthMeasure measure, int *first, int *last)
+{
+  static const int points[][2] = { [CREASE_MOUTH_WHITE] = { 36, 47 },
+                                   [CREASE_MOUTH_NOSE] = { 27, 35 },
+                                   [CREASE_MOUTH_TEETH] = { 60, 67 },
+                                   [CREASE_MOUTH_LIPS] = { 48, 67 } };
 
-  if (white_s <= 0 || white_t <= 0 || teeth < 0 || lips_s < 0 || lips_t < 0
-      || teeth - lips_s <= TEETH_FROM)
+  *first = points[measure][0];
+  *last = points[measure][1];
+}
+
+double
+crease_mouth_fill_gain (const CreaseMouthGainFigures *f, double *lips)
+{
+  double e, g, w;
+
+  *lips = f->lips_tn < 0 ? NAN : f->lips_tn;
+  if (f->white_sn <= 0 || f->white_tn <= 0 || f->teeth_se < 0 || f->lips_se < 0
+      || f->lips_tn < 0 || f->teeth_se - f->lips_se <= TEETH_FROM)
     return 1.0;
   /* F_se's eyes narrow in a smile, so its exposure is F_sn's times their noses' ratio. */
-  e = white_t / white_s;
-  if (nose_sn > 0 && nose_se > 0)
-    e /= nose_se / nose_sn;
+  e = f->white_tn / f->white_sn;
+  if (f->nose_sn > 0 && f->nose_se > 0)
+    e /= f->nose_se / f->nose_sn;
   /* The fill is the target's lips plus g times F_se's differences from its lips: g puts
    * the source's teeth at e times their light. A sliver of a mouth shows no teeth against
    * its lips, and the ratio's small denominator would only amplify noise: there g goes
    * to 1, the plain fill. */
-  g = (e * teeth - lips_t) / (teeth - lips_s);
-  w = (teeth - lips_s - TEETH_FROM) / (TEETH_TO - TEETH_FROM);
+  g = (e * f->teeth_se - f->lips_tn) / (f->teeth_se - f->lips_se);
+  w = (f->teeth_se - f->lips_se - TEETH_FROM) / (TEETH_TO - TEETH_FROM);
   w = w >= 1 ? 1 : w * w * (3 - 2 * w);
   g = 1 + w * (g - 1);
   return CLAMP (g, GAIN_MIN, GAIN_MAX);

@@ -28,15 +28,38 @@ typedef struct {
   const CreaseLandmarks *landmarks;
 } CreaseMouthPhoto;
 
+/* What the fill's gain reads of a photo, each the light (Y) of a polygon of its
+ * landmarks: the white of both eyes (P95 of the lids' polygons 36..41, 42..47), the nose's
+ * median (27, 35, 33, 31), the teeth (P90 inside the inner lip 60..67), the lips' median
+ * (between the outer lip 48..59 and the inner). */
+typedef enum {
+  CREASE_MOUTH_WHITE,
+  CREASE_MOUTH_NOSE,
+  CREASE_MOUTH_TEETH,
+  CREASE_MOUTH_LIPS,
+} CreaseMouthMeasure;
+
+/* @measure of @photo; -1 under 20 pixels (an eye: either eye). */
+double crease_mouth_measure (const CreaseMouthPhoto *photo, CreaseMouthMeasure measure);
+
+/* The landmarks @measure reads: @first to @last. */
+void crease_mouth_measure_points (CreaseMouthMeasure measure, int *first, int *last);
+
+/* The measures the gain reads: the white of F_sn's and F_tn's eyes, F_sn's and F_se's
+ * noses, F_se's teeth, F_se's and F_tn's lips. */
+typedef struct {
+  double white_sn, white_tn, nose_sn, nose_se, teeth_se, lips_se, lips_tn;
+} CreaseMouthGainFigures;
+#define CREASE_MOUTH_GAIN_FIGURES 7   /* its members */
+
 /* The gain crease_mouth_fill() gives F_se's differences (doc/algorithm.md §10, "Light"):
- * with e the white of F_tn's eyes over F_sn's (P95 of the lids' polygons) over F_se's
- * exposure against F_sn's (their noses' median light): the exposure's ratio; the g that puts F_se's teeth (P90 inside its inner lip) at e times their
- * light, given the fill starts from the target's lips (medians of the lips' rings):
- * g = (e T - L_tn) / (T - L_se), within 0.4..2.5; 1 where an eye is not seen or the
- * teeth are not 20 grey levels over the lips, going to g by 60 (a smoothstep). Sets
- * @lips to L_tn (NaN when its ring has too few pixels). */
-double crease_mouth_fill_gain (const CreaseMouthPhoto *sn, const CreaseMouthPhoto *se,
-                               const CreaseMouthPhoto *tn, double *lips);
+ * with e the white of F_tn's eyes over F_sn's over F_se's exposure against F_sn's (their
+ * noses' ratio): the exposure's ratio; the g that puts F_se's teeth at e times their
+ * light, given the fill starts from the target's lips: g = (e T - L_tn) / (T - L_se),
+ * within 0.4..2.5; 1 where an eye is not seen or the teeth are not 20 grey levels over
+ * the lips, going to g by 60 (a smoothstep). Sets @lips to L_tn (NaN when its ring has too
+ * few pixels). */
+double crease_mouth_fill_gain (const CreaseMouthGainFigures *figures, double *lips);
 
 /* How the fill is lit and coloured on the target: @gain and @lips (crease_mouth_fill_gain()),
  * the share @keep_colour of F_se's colour kept (1 on a colour photo), the rest the target's
