@@ -577,6 +577,14 @@ test_mouth_colour_kept (void)
   mouth_preview (live, &in);
   g_assert_cmpuint (live->mouth_colour_stage.out, >, stamp);
   stamp = live->mouth_colour_stage.out;
+  /* A target's lip corrected by hand: its face and eyes, all the colour reads, stay. */
+  in.landmarks[CREASE_ROLE_TN]->points[48].x -= 1.5;
+  mouth_preview (live, &in);
+  g_assert_cmpuint (live->mouth_colour_stage.out, ==, stamp);
+  in.landmarks[CREASE_ROLE_TN]->points[37].y -= 1.0;
+  mouth_preview (live, &in);
+  g_assert_cmpuint (live->mouth_colour_stage.out, >, stamp);
+  stamp = live->mouth_colour_stage.out;
   grey = crease_image_copy (in.image[CREASE_ROLE_TN]);
   n = crease_image_n_pixels (grey);
   for (gsize i = 0; i < n; i++)

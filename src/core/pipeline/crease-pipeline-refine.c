@@ -367,15 +367,16 @@ mouth_gain_figures (CreasePipeline *p, const CreaseMouthPhoto photo[3])
 /* crease_mouth_fill_gain(), crease_mouth_target_colour() and crease_mouth_source_colour()
  * of the three photos, each with its face box's landmarks. The colours read F_tn's and
  * F_se's whole faces: each is kept while its photo, box and the landmarks it reads stay
- * (a drag on the other photo, or of a mouth landmark on F_se), where F_tn's cost ~5 ms a
- * move; the gain's measures likewise (mouth_gain_figures()). */
+ * (a drag on the other photo, or of a mouth landmark: F_tn's reads its face's outline
+ * 0..26 and its eyes 36..47, F_se's the outline), where F_tn's cost ~5 ms a move; the
+ * gain's measures likewise (mouth_gain_figures()). */
 static void
 mouth_light (CreasePipeline *p, CreaseMouthLight *light)
 {
   const CreaseLandmarks *tn = p->mesh_landmarks[CREASE_ROLE_TN];
   const CreaseLandmarks *se = p->mesh_landmarks[CREASE_ROLE_SE];
   guint64 keys[] = { p->input_image[CREASE_ROLE_TN].out, p->box_stage[CREASE_ROLE_TN].out,
-                     bytes_key (tn->points, (gsize) tn->n * sizeof *tn->points) };
+                     points_key (tn, 0, 26), points_key (tn, 36, 47) };
   guint64 se_keys[] = { p->input_image[CREASE_ROLE_SE].out, p->box_stage[CREASE_ROLE_SE].out,
                         points_key (se, 0, 26) };
   CreaseMouthPhoto photo[3];
