@@ -117,9 +117,10 @@ typedef struct {
   Mirror mirror;
 } Pipelines;
 
-/* Brings the worker's copy of the map to @request's and lends it to its inputs. */
+/* Brings the worker's copy of the map to @request's and lends it to its inputs. The
+ * exact pipeline shares it (crease_pipeline_share_labels()): told before each write. */
 static void
-unpack_labels (Mirror *m, Request *request)
+unpack_labels (Mirror *m, CreasePipeline *exact, Request *request)
 {
   CreaseInputs *in = &request->inputs;
 
@@ -144,7 +145,10 @@ unpack_labels (Mirror *m, Request *request)
       /* submit() chose the base as the map held here by now. */
       g_warn_if_fail (m->labels != NULL && m->stamp == request->labels_base);
       if (request->labels_data != NULL)
-        crease_labels_put (m->labels, request->labels_data, &request->labels_box);
+        {
+          crease_pipeline_labels_will_change (exact, m->labels, &request->labels_box);
+          crease_labels_put (m->labels, request->labels_data, &request->labels_box);
+        }
       if (request->labels_stamp != request->labels_base)
         crease_labels_log_add (m->log, request->labels_stamp, &request->labels_box);
     }
@@ -533,6 +537,7 @@ worker_thread (gpointer data)
   CreaseWorker *self = data;
   Pipelines pipelines = { crease_pipeline_new (), crease_pipeline_new (), crease_reducer_new () };
 
+  crease_pipeline_share_labels (pipelines.exact);
   pipelines.mirror.log = crease_labels_log_new ();
 
   /* Below the interface in the scheduler: the main loop must win the CPU. */
@@ -583,7 +588,7 @@ worker_thread (gpointer data)
       self->running = TRUE;
       crease_mutex_unlock (&self->lock);
 
-      unpack_labels (&pipelines.mirror, request);
+      unpack_labels (&pipelines.mirror, pipelines.exact, request);
       asked = request->textures | (CreaseTextures) g_atomic_int_get (&self->on_screen);
       reply = run_request (&pipelines, request, asked, cancellable);
       request_free (request);

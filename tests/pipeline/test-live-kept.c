@@ -136,6 +136,107 @@ test_labels_patched (void)
   crease_inputs_clear (&in);
 }
 
+/* A dab written in place on a map @live shares, told first as the worker does. */
+static void
+shared_dab (CreasePipeline *live, CreaseInputs *in, CreaseLabelsLog *log, double cx, double cy,
+            double radius, guint8 value)
+{
+  int x0 = MAX (0, (int) (cx - radius)), y0 = MAX (0, (int) (cy - radius));
+  int x1 = MIN (in->labels->width - 1, (int) (cx + radius));
+  int y1 = MIN (in->labels->height - 1, (int) (cy + radius));
+
+  if (x0 <= x1 && y0 <= y1)
+    crease_pipeline_labels_will_change (live, in->labels,
+                                        &(CreaseRect) { x0, y0, x1 - x0 + 1, y1 - y0 + 1 });
+  test_dab (in, log, cx, cy, radius, value);
+}
+
+/* Both pipelines run @in: whether each saw the map change, the same for both, and the
+ * same bounds. */
+static void
+run_both (CreasePipeline *live, CreasePipeline *copied, const CreaseInputs *in)
+{
+  guint64 was[2] = { live->input_labels.out, copied->input_labels.out };
+
+  preview_ran_folds (live, in);
+  preview_ran_folds (copied, in);
+  g_assert_true (live->labels == in->labels);
+  g_assert_cmpint (live->input_labels.out != was[0], ==, copied->input_labels.out != was[1]);
+  g_assert_true (crease_rect_equal (&live->labels_bounds, &copied->labels_bounds));
+  g_assert_null (live->labels_before.tiles);
+}
+
+/* A pipeline that shares its caller's map (crease_pipeline_share_labels(), the editor's
+ * worker) keeps no copy of it, and tells each change as a copying pipeline does: dabs
+ * one or several between runs (a run skipped or cancelled), a dab that changes nothing,
+ * one undone before the next run, erasing to the painted bounds' edge, a new map. */
+static void
+test_labels_shared (void)
+{
+  g_autoptr (GRand) rand = g_rand_new_with_seed (41);
+  g_autoptr (CreasePipeline) live = crease_pipeline_new ();
+  g_autoptr (CreasePipeline) copied = crease_pipeline_new ();
+  g_autoptr (CreaseLabelsLog) log = crease_labels_log_new ();
+  CreaseInputs in;
+  CreaseRect painted;
+
+  crease_pipeline_share_labels (live);
+  folds_inputs (&in, log, &painted);
+  run_both (live, copied, &in);
+  for (int k = 0; k < 24; k++)
+    {
+      for (int n = 0; n <= k % 3; n++)
+        {
+          double x = painted.x + g_rand_double_range (rand, -6, painted.width + 6);
+          double y = painted.y + g_rand_double_range (rand, -6, painted.height + 6);
+          double r = g_rand_double_range (rand, 1, 6);
+          guint8 value = (guint8) g_rand_int_range (rand, 0, 4);
+
+          shared_dab (live, &in, log, x, y, r, value);
+        }
+      run_both (live, copied, &in);
+    }
+  /* Nothing changed: a dab of the value there. */
+  {
+    int x = painted.x + painted.width / 2, y = painted.y + painted.height / 2;
+
+    shared_dab (live, &in, log, x, y, 0, in.labels->data[y * in.labels->width + x]);
+    run_both (live, copied, &in);
+  }
+  /* A dab undone before the next run: the same map. */
+  {
+    CreaseRect box = { painted.x, painted.y, 12, 12 };
+    g_autoptr (CreaseLabels) kept = crease_labels_crop (in.labels, &box);
+
+    shared_dab (live, &in, log, box.x + 6, box.y + 6, 5, 3);
+    crease_pipeline_labels_will_change (live, in.labels, &box);
+    crease_labels_put (in.labels, kept, &box);
+    in.labels_stamp = crease_labels_stamp_new ();
+    crease_labels_log_add (log, in.labels_stamp, &box);
+    run_both (live, copied, &in);
+  }
+  /* The painted bounds' left column erased. */
+  for (int y = painted.y; y < painted.y + painted.height; y += 4)
+    shared_dab (live, &in, log, painted.x, y, 3, 0);
+  run_both (live, copied, &in);
+  /* A new map: the pipeline takes a reference to it. */
+  {
+    CreaseLabels *other = crease_labels_copy (in.labels);
+
+    memset (other->data + (gsize) (painted.y + 4) * other->width, 2, other->width);
+    crease_labels_free (in.labels);
+    in.labels = other;
+    in.labels_stamp = crease_labels_stamp_new ();
+    crease_labels_log_add (log, in.labels_stamp, NULL);
+    run_both (live, copied, &in);
+    g_assert_false (crease_labels_is_shared (copied->labels));
+  }
+  shared_dab (live, &in, log, painted.x + 8, painted.y + 8, 4, 1);
+  run_both (live, copied, &in);
+  compare_with_cold (live, &in);
+  crease_inputs_clear (&in);
+}
+
 /* The distance map, lambda_r (and their warnings) and the lambda map against those made
  * whole from labels_te, to the bit. */
 static void
@@ -656,6 +757,7 @@ live_add_kept_tests (void)
   g_test_add_func ("/live/folds-kept", test_folds_kept);
   g_test_add_func ("/live/folds-stroke", test_folds_stroke);
   g_test_add_func ("/live/labels-patched", test_labels_patched);
+  g_test_add_func ("/live/labels-shared", test_labels_shared);
   g_test_add_func ("/live/regions-kept", test_regions_kept);
   g_test_add_func ("/live/align-kept", test_align_kept);
   g_test_add_func ("/live/stroke-undone", test_stroke_undone);

@@ -165,29 +165,31 @@ add_point (int *x0, int *y0, int *x1, int *y1, int x, int y)
   *y1 = MAX (*y1, y);
 }
 
-gboolean
-crease_labels_bounds_after (const CreaseLabels *before, const CreaseLabels *now,
-                            const CreaseRect *box, const CreaseRect *bounds, CreaseRect *out)
+/* @was: the labels of @box before (@stride a row); @outside: the map before, or @now,
+ * outside @box. */
+static gboolean
+bounds_after (const guint8 *was, gsize stride, const CreaseLabels *outside,
+              const CreaseLabels *now, const CreaseRect *box, const CreaseRect *bounds,
+              CreaseRect *out)
 {
   int x0 = G_MAXINT, y0 = G_MAXINT, x1 = -1, y1 = -1;
   gboolean erased = FALSE;
 
-  g_return_val_if_fail (before->width == now->width && before->height == now->height, FALSE);
   for (int y = box->y; y < box->y + box->height; y++)
     {
-      const guint8 *a = before->data + (gsize) y * now->width;
-      const guint8 *b = now->data + (gsize) y * now->width;
+      const guint8 *a = was + (gsize) (y - box->y) * stride;
+      const guint8 *b = now->data + (gsize) y * now->width + box->x;
 
-      for (int x = box->x; x < box->x + box->width; x++)
+      for (int i = 0; i < box->width; i++)
         {
-          erased |= a[x] && !b[x];
-          if (b[x])
-            add_point (&x0, &y0, &x1, &y1, x, y);
+          erased |= a[i] && !b[i];
+          if (b[i])
+            add_point (&x0, &y0, &x1, &y1, box->x + i, y);
         }
     }
   /* Painting only adds pixels; after an erase, the old bounds stand if pixels outside
    * @box still reach each of their edges. */
-  if (erased && bounds->width > 0 && !edges_held (before, box, bounds))
+  if (erased && bounds->width > 0 && !edges_held (outside, box, bounds))
     return FALSE;
   if (bounds->width > 0)
     {
@@ -196,5 +198,35 @@ crease_labels_bounds_after (const CreaseLabels *before, const CreaseLabels *now,
                  bounds->y + bounds->height - 1);
     }
   *out = x1 < 0 ? (CreaseRect) { 0, 0, 0, 0 } : (CreaseRect) { x0, y0, x1 - x0 + 1, y1 - y0 + 1 };
+  return TRUE;
+}
+
+gboolean
+crease_labels_bounds_after (const CreaseLabels *before, const CreaseLabels *now,
+                            const CreaseRect *box, const CreaseRect *bounds, CreaseRect *out)
+{
+  g_return_val_if_fail (before->width == now->width && before->height == now->height, FALSE);
+  return bounds_after (before->data + (gsize) box->y * before->width + box->x, before->width,
+                       before, now, box, bounds, out);
+}
+
+gboolean
+crease_labels_bounds_after_crop (const CreaseLabels *was, const CreaseLabels *now,
+                                 const CreaseRect *box, const CreaseRect *bounds,
+                                 CreaseRect *out)
+{
+  g_return_val_if_fail (was->width == box->width && was->height == box->height, FALSE);
+  return bounds_after (was->data, was->width, now, now, box, bounds, out);
+}
+
+gboolean
+crease_labels_equal_crop (const CreaseLabels *was, const CreaseLabels *now,
+                          const CreaseRect *box)
+{
+  g_return_val_if_fail (was->width == box->width && was->height == box->height, FALSE);
+  for (int j = 0; j < box->height; j++)
+    if (memcmp (was->data + (gsize) j * was->width,
+                now->data + (gsize) (box->y + j) * now->width + box->x, box->width) != 0)
+      return FALSE;
   return TRUE;
 }

@@ -38,6 +38,14 @@ gboolean crease_labels_equal_in (const CreaseLabels *a, const CreaseLabels *b,
 gboolean crease_labels_bounds_after (const CreaseLabels *before, const CreaseLabels *now,
                                      const CreaseRect *box, const CreaseRect *bounds,
                                      CreaseRect *out);
+/* The same, from @was, the labels of @box before (a crease_labels_crop() of it): @now is
+ * the map itself, written in place. */
+gboolean crease_labels_bounds_after_crop (const CreaseLabels *was, const CreaseLabels *now,
+                                          const CreaseRect *box, const CreaseRect *bounds,
+                                          CreaseRect *out);
+/* Whether @now inside @box holds @was (a crease_labels_crop() of @box). */
+gboolean crease_labels_equal_crop (const CreaseLabels *was, const CreaseLabels *now,
+                                   const CreaseRect *box);
 
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseLabelsLog, crease_labels_log_free)
 

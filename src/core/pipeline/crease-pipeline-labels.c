@@ -3,6 +3,8 @@
  * where the dab changed it. */
 #include "config.h"
 
+#include <string.h>
+
 #include "crease-pipeline-private.h"
 
 /* Which source pixels each tile reads, found again only for a new map. */
@@ -147,4 +149,97 @@ crease_pipeline_labels_free (CreasePipeline *p)
   g_clear_pointer (&p->labels_te, crease_labels_free);
   g_clear_pointer (&p->labels_warped_from, crease_labels_free);
   g_clear_pointer (&p->labels_reach, g_free);
+}
+
+#define TILE CREASE_LABELS_BEFORE_TILE
+
+void
+crease_labels_before_clear (CreaseLabelsBefore *b)
+{
+  for (int i = 0; b->tiles != NULL && i < b->tiles_x * b->tiles_y; i++)
+    g_free (b->tiles[i]);
+  g_clear_pointer (&b->tiles, g_free);
+  *b = (CreaseLabelsBefore) { 0 };
+}
+
+static void
+grow_box (CreaseRect *box, int x, int y, int w, int h)
+{
+  int x1, y1;
+
+  if (box->width <= 0)
+    {
+      *box = (CreaseRect) { x, y, w, h };
+      return;
+    }
+  x1 = MAX (box->x + box->width, x + w);
+  y1 = MAX (box->y + box->height, y + h);
+  box->x = MIN (box->x, x);
+  box->y = MIN (box->y, y);
+  box->width = x1 - box->x;
+  box->height = y1 - box->y;
+}
+
+static void
+save_tile (CreaseLabelsBefore *b, const CreaseLabels *labels, int tx, int ty)
+{
+  guint8 **tile = &b->tiles[ty * b->tiles_x + tx];
+  int x0 = tx * TILE, y0 = ty * TILE;
+  int w = MIN (TILE, labels->width - x0), h = MIN (TILE, labels->height - y0);
+
+  if (*tile != NULL)
+    return;
+  *tile = g_malloc ((gsize) TILE * TILE);
+  for (int j = 0; j < h; j++)
+    memcpy (*tile + (gsize) j * TILE, labels->data + (gsize) (y0 + j) * labels->width + x0, w);
+  grow_box (&b->box, x0, y0, w, h);
+}
+
+void
+crease_pipeline_share_labels (CreasePipeline *p)
+{
+  g_return_if_fail (p != NULL);
+  p->labels_shared = TRUE;
+}
+
+void
+crease_pipeline_labels_will_change (CreasePipeline *p, const CreaseLabels *labels,
+                                    const CreaseRect *box)
+{
+  CreaseLabelsBefore *b = &p->labels_before;
+
+  g_return_if_fail (p != NULL && labels != NULL && box != NULL);
+  if (p->labels != labels || box->width <= 0 || box->height <= 0)
+    return;
+  g_return_if_fail (box->x >= 0 && box->y >= 0 && box->x + box->width <= labels->width
+                    && box->y + box->height <= labels->height);
+  if (b->tiles == NULL)
+    {
+      b->tiles_x = (labels->width + TILE - 1) / TILE;
+      b->tiles_y = (labels->height + TILE - 1) / TILE;
+      b->tiles = g_new0 (guint8 *, (gsize) b->tiles_x * b->tiles_y);
+    }
+  for (int ty = box->y / TILE; ty <= (box->y + box->height - 1) / TILE; ty++)
+    for (int tx = box->x / TILE; tx <= (box->x + box->width - 1) / TILE; tx++)
+      save_tile (b, labels, tx, ty);
+}
+
+CreaseLabels *
+crease_labels_before_crop (const CreaseLabelsBefore *b, const CreaseLabels *labels,
+                           const CreaseRect *box)
+{
+  CreaseLabels *crop = crease_labels_crop (labels, box);
+
+  for (int ty = box->y / TILE; ty <= (box->y + box->height - 1) / TILE; ty++)
+    for (int tx = box->x / TILE; tx <= (box->x + box->width - 1) / TILE; tx++)
+      {
+        const guint8 *tile = b->tiles[ty * b->tiles_x + tx];
+        int x0 = MAX (box->x, tx * TILE), x1 = MIN (box->x + box->width, (tx + 1) * TILE);
+        int y0 = MAX (box->y, ty * TILE), y1 = MIN (box->y + box->height, (ty + 1) * TILE);
+
+        for (int y = y0; tile != NULL && y < y1; y++)
+          memcpy (crop->data + (gsize) (y - box->y) * box->width + (x0 - box->x),
+                  tile + (gsize) (y - ty * TILE) * TILE + (x0 - tx * TILE), x1 - x0);
+      }
+  return crop;
 }

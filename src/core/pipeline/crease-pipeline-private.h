@@ -40,6 +40,16 @@ typedef struct {
   guint64 used;
 } CreaseFoldsKept;
 
+/* The caller's map as it was at the last run, while the pipeline shares it
+ * (crease_pipeline_share_labels()): each tile copied before its first write since. */
+typedef struct {
+  int tiles_x, tiles_y;
+  guint8 **tiles;                   /* CREASE_LABELS_BEFORE_TILE² labels, NULL: unwritten */
+  CreaseRect box;                   /* the tiles saved */
+} CreaseLabelsBefore;
+
+#define CREASE_LABELS_BEFORE_TILE 64
+
 struct _CreasePipeline {
   guint64 clock;
 
@@ -48,6 +58,8 @@ struct _CreasePipeline {
   CreaseLandmarks *landmarks[3];
   CreaseLabels *labels;
   guint64 labels_stamp;            /* the inputs' stamp for @labels, or 0 */
+  gboolean labels_shared;          /* @labels is the caller's map, not a copy */
+  CreaseLabelsBefore labels_before;
   gboolean aligned;
   Stage input_image[3], input_landmarks[3], input_labels;
 
@@ -265,6 +277,11 @@ void crease_pipeline_run_labels (CreasePipeline *p, CreaseRunFlags flags, Crease
 /* Whether a run of @flags keeps labels_te as it is (a drag's preview). */
 gboolean crease_pipeline_labels_held (const CreasePipeline *p, CreaseRunFlags flags);
 void crease_pipeline_labels_free (CreasePipeline *p);
+/* The map as it was inside @box (clipped to the tiles saved): @labels now, where no
+ * tile was saved. */
+CreaseLabels *crease_labels_before_crop (const CreaseLabelsBefore *b, const CreaseLabels *labels,
+                                         const CreaseRect *box);
+void crease_labels_before_clear (CreaseLabelsBefore *b);
 /* crease-pipeline-regions.c: dist, lambda_r and lambda_map of labels_te (doc/algorithm.md
  * §5), made again for the labels that changed since the last run. */
 void crease_pipeline_run_regions (CreasePipeline *p, const CreaseParams *params,

@@ -64,6 +64,7 @@ crease_pipeline_free (CreasePipeline *p)
     }
   crease_pipeline_refine_free (p);
   g_clear_pointer (&p->labels, crease_labels_free);
+  crease_labels_before_clear (&p->labels_before);
   g_clear_pointer (&p->labels_local, crease_labels_free);
   crease_pipeline_labels_free (p);
   crease_pipeline_regions_free (p);
@@ -99,10 +100,30 @@ crease_pipeline_factorise_idle (CreasePipeline *p, GCancellable *cancellable)
     crease_dawf_solver_factorise_idle (p->solver, cancellable);
 }
 
+/* A changed map: a new stamp, and the bounds, when @bounds_known, follow the change's
+ * rectangle without a scan of a frame-sized map. */
+static void
+labels_changed (CreasePipeline *p, gboolean bounds_known)
+{
+  crease_stage_produced (p, &p->input_labels);
+  if (bounds_known)
+    {
+      p->labels_bounds_stage.keys[0] = p->input_labels.out;
+      crease_stage_produced (p, &p->labels_bounds_stage);
+    }
+}
+
+static gboolean
+bounds_were_known (CreasePipeline *p)
+{
+  return p->labels_bounds_stage.out != 0
+         && p->labels_bounds_stage.keys[0] == p->input_labels.out;
+}
+
 /* The map of the last run is brought up to @in's: by the rectangle its log says changed
  * since (a brush dab's), else compared and copied whole. */
 static void
-note_labels (CreasePipeline *p, const CreaseInputs *in)
+note_labels_copied (CreasePipeline *p, const CreaseInputs *in)
 {
   CreaseRect box;
 
@@ -114,28 +135,59 @@ note_labels (CreasePipeline *p, const CreaseInputs *in)
     {
       if (box.width > 0 && !crease_labels_equal_in (p->labels, in->labels, &box))
         {
-          gboolean bounds_known = p->labels_bounds_stage.out != 0
-                                  && p->labels_bounds_stage.keys[0] == p->input_labels.out;
+          gboolean known = bounds_were_known (p)
+                           && crease_labels_bounds_after (p->labels, in->labels, &box,
+                                                          &p->labels_bounds, &p->labels_bounds);
 
-          bounds_known = bounds_known
-                         && crease_labels_bounds_after (p->labels, in->labels, &box,
-                                                        &p->labels_bounds, &p->labels_bounds);
-          crease_labels_copy_rect (p->labels, in->labels, &box);
-          crease_stage_produced (p, &p->input_labels);
-          /* The bounds follow the dab's rectangle: no scan of a frame-sized map. */
-          if (bounds_known)
-            {
-              p->labels_bounds_stage.keys[0] = p->input_labels.out;
-              crease_stage_produced (p, &p->labels_bounds_stage);
-            }
+          /* Shared, the map is another holder's too: @in's replaces it below. */
+          if (!p->labels_shared)
+            crease_labels_copy_rect (p->labels, in->labels, &box);
+          labels_changed (p, known);
         }
     }
   else if (p->labels == NULL || !crease_labels_equal (p->labels, in->labels))
     {
       g_clear_pointer (&p->labels, crease_labels_free);
-      p->labels = crease_labels_copy (in->labels);
+      p->labels = p->labels_shared ? crease_labels_ref (in->labels)
+                                   : crease_labels_copy (in->labels);
       crease_stage_produced (p, &p->input_labels);
     }
+}
+
+/* The caller's map itself, written in place since the last run: only the tiles kept
+ * before their writes can differ. */
+static void
+note_labels_in_place (CreasePipeline *p, const CreaseInputs *in)
+{
+  const CreaseRect *box = &p->labels_before.box;
+  g_autoptr (CreaseLabels) was = NULL;
+  gboolean known;
+
+  if (box->width <= 0)
+    return;
+  was = crease_labels_before_crop (&p->labels_before, in->labels, box);
+  if (crease_labels_equal_crop (was, in->labels, box))
+    return;
+  known = bounds_were_known (p)
+          && crease_labels_bounds_after_crop (was, in->labels, box, &p->labels_bounds,
+                                              &p->labels_bounds);
+  labels_changed (p, known);
+}
+
+static void
+note_labels (CreasePipeline *p, const CreaseInputs *in)
+{
+  if (p->labels != NULL && p->labels == in->labels)
+    note_labels_in_place (p, in);
+  else
+    note_labels_copied (p, in);
+  /* Shared, the map seen is @in's own from here on, and what was kept of it is past. */
+  if (p->labels_shared && p->labels != in->labels)
+    {
+      g_clear_pointer (&p->labels, crease_labels_free);
+      p->labels = crease_labels_ref (in->labels);
+    }
+  crease_labels_before_clear (&p->labels_before);
   p->labels_stamp = in->labels_stamp;
 }
 

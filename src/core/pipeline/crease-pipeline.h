@@ -397,6 +397,15 @@ const GArray *crease_pipeline_folded (CreasePipeline *pipeline, CreaseRole *role
  * next component. */
 void crease_pipeline_factorise_idle (CreasePipeline *pipeline, GCancellable *cancellable);
 
+/* From now on @pipeline keeps a reference to the region map of its inputs instead of a
+ * copy. The caller then writes a map it passed only in place, and each time first calls
+ * crease_pipeline_labels_will_change() with the box it writes, so that the pipeline can
+ * tell at its next run what changed (it keeps those tiles as they were). The editor's
+ * worker does: a third frame-sized map at 4000 × 3000 is 12 MB. */
+void crease_pipeline_share_labels (CreasePipeline *pipeline);
+void crease_pipeline_labels_will_change (CreasePipeline *pipeline, const CreaseLabels *labels,
+                                         const CreaseRect *box);
+
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreaseResult, crease_result_free)
 G_DEFINE_AUTOPTR_CLEANUP_FUNC (CreasePipeline, crease_pipeline_free)
 
