@@ -385,9 +385,11 @@ keep_lip_inside (CreaseLandmarks *te, const CreaseLandmarks *tn,
                scale[CREASE_PART_LIP].r[0], scale[CREASE_PART_LIP].r[1], lip.r[0], lip.r[1]);
 }
 
-CreaseLandmarks *
-crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
-                 const CreaseLandmarks *tn, GPtrArray *warnings, GError **error)
+/* doc/algorithm.md §2.4, §2.6: each part placed by its ratios, as eq. 1 writes it or
+ * (@motion) in the motion form. */
+static CreaseLandmarks *
+transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se, const CreaseLandmarks *tn,
+          gboolean motion, GPtrArray *warnings, GError **error)
 {
   g_auto (CreaseTransferFrames) frames = { 0 };
   PartScale scale[CREASE_N_PARTS];
@@ -396,14 +398,19 @@ crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
   if (!crease_transfer_frames (sn, se, tn, &frames, error))
     return NULL;
   part_scales (sn, tn, &frames, scale, warnings);
-
-  /* doc/algorithm.md §2.4, §2.6 */
-  te = crease_landmarks_new (sn->n);
+  te = motion ? crease_landmarks_copy (tn) : crease_landmarks_new (sn->n);
   for (int p = 0; p < CREASE_N_PARTS; p++)
-    place_part (te, tn, &frames, p, &scale[p], FALSE);
+    place_part (te, tn, &frames, p, &scale[p], motion);
   crease_landmarks_hold_closed (te, tn);
-  keep_lip_inside (te, tn, &frames, scale, FALSE, warnings);
+  keep_lip_inside (te, tn, &frames, scale, motion, warnings);
   return te;
+}
+
+CreaseLandmarks *
+crease_transfer (const CreaseLandmarks *sn, const CreaseLandmarks *se,
+                 const CreaseLandmarks *tn, GPtrArray *warnings, GError **error)
+{
+  return transfer (sn, se, tn, FALSE, warnings, error);
 }
 
 /* doc/algorithm.md §2.4 (the motion form): the motion se - sn in sn's frame, scaled by the
@@ -413,18 +420,5 @@ CreaseLandmarks *
 crease_transfer_motion (const CreaseLandmarks *sn, const CreaseLandmarks *se,
                         const CreaseLandmarks *tn, GPtrArray *warnings, GError **error)
 {
-  g_auto (CreaseTransferFrames) frames = { 0 };
-  PartScale scale[CREASE_N_PARTS];
-  CreaseLandmarks *te;
-
-  if (!crease_transfer_frames (sn, se, tn, &frames, error))
-    return NULL;
-  part_scales (sn, tn, &frames, scale, warnings);
-
-  te = crease_landmarks_copy (tn);
-  for (int p = 0; p < CREASE_N_PARTS; p++)
-    place_part (te, tn, &frames, p, &scale[p], TRUE);
-  crease_landmarks_hold_closed (te, tn);
-  keep_lip_inside (te, tn, &frames, scale, TRUE, warnings);
-  return te;
+  return transfer (sn, se, tn, TRUE, warnings, error);
 }
