@@ -21,9 +21,9 @@ typedef struct {
   double *score;     /* per landmark: how it ranks as a cause */
 } Blame;
 
-static int
-nearest_landmark (const CreaseTopology *topology, const int *v, const int *taken,
-                  int n_taken)
+int
+crease_topology_nearest_landmark (const CreaseTopology *topology, const int *v,
+                                  const int *skip, int n_skip, const gboolean *held)
 {
   CreasePoint centre = { 0, 0 };
   int best = -1;
@@ -36,12 +36,12 @@ nearest_landmark (const CreaseTopology *topology, const int *v, const int *taken
     }
   for (int i = 0; i < topology->n_landmarks; i++)
     {
-      gboolean is_taken = FALSE;
+      gboolean skipped = held != NULL && held[i];
       double dist = crease_mesh_distance (&centre, &topology->rest[i]);
 
-      for (int k = 0; k < n_taken; k++)
-        is_taken |= taken[k] == i;
-      if (!is_taken && dist < best_d)
+      for (int k = 0; k < n_skip; k++)
+        skipped |= skip[k] == i;
+      if (!skipped && dist < best_d)
         {
           best = i;
           best_d = dist;
@@ -117,7 +117,7 @@ blame (const CreaseTopology *topology, const CreasePoint *vertices)
           mine[n_mine++] = v[k];
       while (n_mine < MIN (2, n))
         {
-          mine[n_mine] = nearest_landmark (topology, v, mine, n_mine);
+          mine[n_mine] = crease_topology_nearest_landmark (topology, v, mine, n_mine, NULL);
           n_mine++;
         }
       for (int k = 0; k < n_mine; k++)

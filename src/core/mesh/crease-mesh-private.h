@@ -36,6 +36,12 @@ void crease_mesh_carry_rest (const CreaseTopology *topology,
  * of its landmarks, or with its midpoint inside its ring), exempt from IOD / 10. */
 gboolean crease_topology_exempt_edge (const CreaseTopology *topology, int a, int b);
 
+/* The landmark nearest the centre of triangle @v (its three vertices) on the rest mesh,
+ * leaving out the @n_skip of @skip and, when @held is not NULL, those it marks (placed by
+ * hand); -1 when none is left. */
+int crease_topology_nearest_landmark (const CreaseTopology *topology, const int *v,
+                                      const int *skip, int n_skip, const gboolean *held);
+
 /* The longest edge of @topology's rest mesh, the exempt ones excepted, and the bound
  * the build refined it to. */
 double crease_topology_max_edge (const CreaseTopology *topology, double *bound);

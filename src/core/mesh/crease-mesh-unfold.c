@@ -114,37 +114,6 @@ bad (const Unfold *u, int t)
   return !(area_of (u->topology, u->p, t) > u->floor[t]);
 }
 
-/* The landmark nearest to triangle @t on the base mesh that is not yet free. */
-static int
-nearest_fixed_landmark (const Unfold *u, int t, const int *skip, int n_skip)
-{
-  const CreaseTopology *topology = u->topology;
-  const int *v = topology->triangles + 3 * t;
-  CreasePoint c = { 0, 0 };
-  int best = -1;
-  double best_d = INFINITY;
-
-  for (int k = 0; k < 3; k++)
-    {
-      c.x += topology->rest[v[k]].x / 3;
-      c.y += topology->rest[v[k]].y / 3;
-    }
-  for (int i = 0; i < u->nl; i++)
-    {
-      double d = crease_mesh_distance (&c, &topology->rest[i]);
-      gboolean skipped = FALSE;
-
-      for (int k = 0; k < n_skip; k++)
-        skipped |= skip[k] == i;
-      if (!skipped && movable (u, i) && d < best_d)
-        {
-          best = i;
-          best_d = d;
-        }
-    }
-  return best;
-}
-
 static void
 want (GArray *wanted, int landmark)
 {
@@ -169,7 +138,7 @@ wanted_for (const Unfold *u, int t, gboolean grow, GArray *wanted)
       mine[n_mine++] = v[k];
   while (n_mine < 2)
     {
-      int next = nearest_fixed_landmark (u, t, mine, n_mine);
+      int next = crease_topology_nearest_landmark (topology, v, mine, n_mine, u->hand);
 
       if (next < 0)
         break;
