@@ -87,6 +87,9 @@ CreaseMesh *crease_mesh_place_unchecked (CreaseTopology *topology,
                                          const CreaseLandmarks *landmarks,
                                          CreaseMeshRest rest, GError **error);
 
+/* The most an unfolding may move a landmark, in eye distances (doc/algorithm.md §3). */
+#define CREASE_MESH_UNFOLD_LIMIT_IOD 0.15
+
 /* doc/algorithm.md §3: where @mesh (placed from @landmarks with @rest) folds, moves the
  * offending landmark vertices only, by the least change that unfolds it (every other
  * vertex follows by the elastic solve); @landmarks and @mesh are updated in place.

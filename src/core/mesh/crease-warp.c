@@ -504,6 +504,25 @@ crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
   return map;
 }
 
+CreaseWarpMap *
+crease_warp_map_unfolded (CreaseTopology *topology, const CreaseLandmarks *grid,
+                          const char *grid_what, const CreaseLandmarks *moved,
+                          const char *moved_what, int width, int height, GError **error)
+{
+  g_autoptr (CreaseLandmarks) unfolded = crease_landmarks_copy (moved);
+  g_autoptr (CreaseMesh) grid_mesh = NULL, moved_mesh = NULL;
+  double limit = CREASE_MESH_UNFOLD_LIMIT_IOD * crease_landmarks_iod (moved);
+
+  grid_mesh = crease_mesh_place (topology, grid, CREASE_MESH_TARGET_GRID, grid_what, error);
+  if (grid_mesh)
+    moved_mesh = crease_mesh_place_unchecked (topology, unfolded, CREASE_MESH_OWN_REST, error);
+  if (moved_mesh == NULL
+      || !crease_mesh_unfold (topology, moved_mesh, unfolded, CREASE_MESH_OWN_REST, limit,
+                              moved_what, NULL, error))
+    return NULL;
+  return crease_warp_map_new (topology, moved_mesh, grid_mesh, width, height);
+}
+
 guint8 *
 crease_warp_coverage (const CreaseTopology *topology, const CreaseMesh *dst, int width,
                       int height)

@@ -23,6 +23,15 @@ typedef struct {
  * Both meshes are placements of @topology. */
 CreaseWarpMap *crease_warp_map_new (const CreaseTopology *topology, const CreaseMesh *src,
                                     const CreaseMesh *dst, int width, int height);
+/* The map from the @width x @height grid of @grid (placed on it by @topology, built on
+ * @grid) to the image of @moved, whose mesh is placed on its own rest and unfolded by at
+ * most CREASE_MESH_UNFOLD_LIMIT_IOD of @moved's eye distance. NULL where either mesh
+ * folds beyond that, failing as crease_mesh_place() and crease_mesh_unfold() do with
+ * @grid_what and @moved_what. */
+CreaseWarpMap *crease_warp_map_unfolded (CreaseTopology *topology, const CreaseLandmarks *grid,
+                                         const char *grid_what, const CreaseLandmarks *moved,
+                                         const char *moved_what, int width, int height,
+                                         GError **error);
 void crease_warp_map_free (CreaseWarpMap *map);
 /* Returns (transfer full) a map of that size whose content is undefined until updated. */
 CreaseWarpMap *crease_warp_map_alloc (int width, int height);

@@ -14,9 +14,6 @@
 #include "crease-mouth.h"
 #include "crease-pipeline-private.h"
 
-/* doc/algorithm.md §3: the largest landmark change that unfolding may make, times IOD. */
-#define UNFOLD_LIMIT 0.15
-
 gboolean
 crease_pipeline_run_repairs (CreasePipeline *p, CreaseResult *result, GError **error)
 {
@@ -119,7 +116,8 @@ blame_hand (CreasePipeline *p, CreaseRole role, const CreaseLandmarks *moved,
   crease_landmarks_clear_hand (loose);
   mesh = crease_mesh_place_unchecked (p->topology, loose, rest, NULL);
   if (mesh == NULL
-      || !crease_mesh_unfold (p->topology, mesh, loose, rest, UNFOLD_LIMIT * iod, "", NULL, NULL))
+      || !crease_mesh_unfold (p->topology, mesh, loose, rest, CREASE_MESH_UNFOLD_LIMIT_IOD * iod,
+                              "", NULL, NULL))
     {
       g_clear_pointer (&mesh, crease_mesh_free);
       return;
@@ -173,7 +171,8 @@ unfolded_mesh (CreasePipeline *p, CreaseRole role, const CreaseLandmarks *landma
 {
   CreaseMesh *mesh = crease_mesh_place_unchecked (p->topology, moved, rest, error);
 
-  if (mesh && !crease_mesh_unfold (p->topology, mesh, moved, rest, UNFOLD_LIMIT * iod,
+  if (mesh && !crease_mesh_unfold (p->topology, mesh, moved, rest,
+                                   CREASE_MESH_UNFOLD_LIMIT_IOD * iod,
                                    _(crease_role_name (role)), p->folded, error))
     {
       p->folded_role = role;
@@ -190,9 +189,9 @@ unfolded_mesh (CreasePipeline *p, CreaseRole role, const CreaseLandmarks *landma
         break;
       next = crease_mesh_place_unchecked (p->topology, again, rest, NULL);
       if (next == NULL
-          || !crease_mesh_unfold (p->topology, next, again, rest, UNFOLD_LIMIT * iod, "", NULL,
-                                  NULL)
-          || moved_most (again, landmarks) > UNFOLD_LIMIT * iod)
+          || !crease_mesh_unfold (p->topology, next, again, rest,
+                                  CREASE_MESH_UNFOLD_LIMIT_IOD * iod, "", NULL, NULL)
+          || moved_most (again, landmarks) > CREASE_MESH_UNFOLD_LIMIT_IOD * iod)
         {
           g_clear_pointer (&next, crease_mesh_free);
           break;

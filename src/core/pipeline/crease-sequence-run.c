@@ -11,8 +11,6 @@
 #include "crease-pipeline-private.h"
 #include "crease-sequence.h"
 
-/* The pipeline's limit on the landmark change that unfolds a mesh (crease-pipeline-repair.c). */
-#define UNFOLD_LIMIT_IOD 0.15
 /* A pixel is static between two frames when the target moves by less than this there. */
 #define STILL_MOTION_PX 0.1
 
@@ -112,21 +110,13 @@ key_map (const CreaseLandmarks *key, const CreaseLandmarks *frame, const CreaseR
          GError **error)
 {
   g_autoptr (CreaseLandmarks) local = crease_landmarks_to_box (frame, box);
-  g_autoptr (CreaseLandmarks) moved = crease_landmarks_copy (key);
-  g_autoptr (CreaseTopology) topology = NULL;
-  g_autoptr (CreaseMesh) frame_mesh = NULL, key_mesh = NULL;
+  g_autoptr (CreaseTopology) topology = crease_topology_build (local, box->width,
+                                                               box->height, error);
 
-  topology = crease_topology_build (local, box->width, box->height, error);
-  if (topology)
-    frame_mesh = crease_mesh_place (topology, local, CREASE_MESH_TARGET_GRID, "frame", error);
-  if (frame_mesh)
-    key_mesh = crease_mesh_place_unchecked (topology, moved, CREASE_MESH_OWN_REST, error);
-  if (key_mesh == NULL
-      || !crease_mesh_unfold (topology, key_mesh, moved, CREASE_MESH_OWN_REST,
-                              UNFOLD_LIMIT_IOD * crease_landmarks_iod (key), "key frame",
-                              NULL, error))
+  if (topology == NULL)
     return NULL;
-  return crease_warp_map_new (topology, key_mesh, frame_mesh, box->width, box->height);
+  return crease_warp_map_unfolded (topology, local, "frame", key, "key frame", box->width,
+                                   box->height, error);
 }
 
 CreaseLabels *

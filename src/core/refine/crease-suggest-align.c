@@ -10,9 +10,6 @@
 #include "crease-suggest.h"
 #include "crease-warp.h"
 
-/* The pipeline's limit on the landmark change that unfolds a mesh (crease-pipeline-repair.c). */
-#define UNFOLD_LIMIT_IOD 0.15
-
 static CreaseImage *
 luma_image (const CreaseImage *image)
 {
@@ -44,8 +41,6 @@ warp_neutral (const CreaseImage *sn_y, const CreaseLandmarks *sn_lm, int x0, int
               int height, const CreaseLandmarks *se_lm)
 {
   g_autoptr (CreaseTopology) topology = NULL;
-  g_autoptr (CreaseMesh) se_mesh = NULL, sn_mesh = NULL;
-  g_autoptr (CreaseLandmarks) moved = crease_landmarks_copy (sn_lm);
   g_autoptr (CreaseLandmarks) se_box = crease_landmarks_copy (se_lm);
   g_autoptr (CreaseWarpMap) map = NULL;
 
@@ -59,15 +54,8 @@ warp_neutral (const CreaseImage *sn_y, const CreaseLandmarks *sn_lm, int x0, int
    * (/suggest/stubbled-aligned); the suggestion is tuned on the plain mesh. */
   topology = crease_topology_build_full (se_box, width, height, CREASE_TOPOLOGY_PLAIN, NULL);
   if (topology)
-    se_mesh = crease_mesh_place (topology, se_box, CREASE_MESH_TARGET_GRID, "", NULL);
-  if (se_mesh)
-    sn_mesh = crease_mesh_place_unchecked (topology, moved, CREASE_MESH_OWN_REST, NULL);
-  if (sn_mesh == NULL
-      || !crease_mesh_unfold (topology, sn_mesh, moved, CREASE_MESH_OWN_REST,
-                              UNFOLD_LIMIT_IOD * crease_landmarks_iod (sn_lm), "", NULL, NULL))
-    return NULL;
-  map = crease_warp_map_new (topology, sn_mesh, se_mesh, width, height);
-  return crease_warp_image (sn_y, map);
+    map = crease_warp_map_unfolded (topology, se_box, "", sn_lm, "", width, height, NULL);
+  return map ? crease_warp_image (sn_y, map) : NULL;
 }
 
 float *
