@@ -553,6 +553,49 @@ crease_side_panel_dispose (GObject *object)
   G_OBJECT_CLASS (crease_side_panel_parent_class)->dispose (object);
 }
 
+/* --- The wheel over the panel --- */
+
+/* The wheel scrolls the panel even when a slider or a number field passes under the
+ * pointer: such a control takes the wheel only once it has the focus (clicked or
+ * tabbed to), so that scrolling down to the regions never changes the intensity or d0
+ * on the way. The step is GtkScrolledWindow's own for a wheel detent. */
+static gboolean
+on_guarded_scroll (GtkEventControllerScroll *scroll, double dx, double dy, gpointer data)
+{
+  GtkWidget *widget = gtk_event_controller_get_widget (GTK_EVENT_CONTROLLER (scroll));
+  GtkWidget *focus = gtk_root_get_focus (gtk_widget_get_root (widget));
+  GtkWidget *window = gtk_widget_get_ancestor (widget, GTK_TYPE_SCROLLED_WINDOW);
+  GtkAdjustment *adjustment;
+  double step = 1;
+
+  if (focus != NULL && (focus == widget || gtk_widget_is_ancestor (focus, widget)))
+    return FALSE;
+  if (window == NULL)
+    return TRUE;
+  adjustment = gtk_scrolled_window_get_vadjustment (GTK_SCROLLED_WINDOW (window));
+  if (gtk_event_controller_scroll_get_unit (scroll) == GDK_SCROLL_UNIT_WHEEL)
+    step = pow (gtk_adjustment_get_page_size (adjustment), 2.0 / 3.0);
+  gtk_adjustment_set_value (adjustment, gtk_adjustment_get_value (adjustment) + dy * step);
+  return TRUE;
+}
+
+static void
+guard_scroll (GtkWidget *widget)
+{
+  if (GTK_IS_RANGE (widget) || GTK_IS_SPIN_BUTTON (widget))
+    {
+      GtkEventController *scroll = gtk_event_controller_scroll_new (GTK_EVENT_CONTROLLER_SCROLL_VERTICAL);
+
+      gtk_event_controller_set_propagation_phase (scroll, GTK_PHASE_CAPTURE);
+      g_signal_connect (scroll, "scroll", G_CALLBACK (on_guarded_scroll), NULL);
+      gtk_widget_add_controller (widget, scroll);
+      return;
+    }
+  for (GtkWidget *child = gtk_widget_get_first_child (widget); child != NULL;
+       child = gtk_widget_get_next_sibling (child))
+    guard_scroll (child);
+}
+
 static void
 crease_side_panel_class_init (CreaseSidePanelClass *klass)
 {
@@ -656,6 +699,7 @@ crease_side_panel_init (CreaseSidePanel *self)
   for (int r = 0; r <= N_REGIONS; r++)
     self->auto_lambda[r] = 1;
   build_region_rows (self);
+  guard_scroll (GTK_WIDGET (self));
   g_signal_connect (self->d0, "value-changed", G_CALLBACK (on_d0), self);
   g_signal_connect (self->intensity, "value-changed", G_CALLBACK (on_intensity), self);
   g_signal_connect (self->mouth_check, "toggled", G_CALLBACK (on_switch), self);

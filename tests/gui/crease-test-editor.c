@@ -341,6 +341,12 @@ write_state (CreaseWindow *window, Hook *hook)
   g_string_append_printf (s, "mouth_overlay=%d\n", mouth);
   append_bounds (s, "button.mouth_check", find (w, by_id, "mouth_check"), w);
   append_bounds (s, "button.mouth_on_result", find (w, by_id, "mouth_on_result"), w);
+  /* The intensity slider and the d0 field, and their values in the document. */
+  append_bounds (s, "scale.intensity", find (w, by_id, "intensity"), w);
+  append_bounds (s, "spin.d0", find (w, by_id, "d0"), w);
+  g_string_append_printf (s, "param.intensity=%.3f\nparam.d0=%.3f\n",
+                          crease_document_get_params (doc)->intensity,
+                          crease_document_get_params (doc)->d0);
   append_line (s, "detect_message", hook->detected);
   append_line (s, "question", hook->question);
   append_labels (s, crease_document_get_labels (doc));

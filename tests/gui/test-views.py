@@ -2,10 +2,11 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # GUI tests of the views and the keyboard in the real editor under Xvfb (xdotool): the
 # view the keys go to (Ctrl+Tab, a frame), the keys back to the views after a λ is typed,
-# the Keyboard Shortcuts window's size, the keyboard brush, a view enlarged and restored.
+# the Keyboard Shortcuts window's size, the keyboard brush, a view enlarged and restored,
+# the wheel over the side panel.
 #
 # Usage: test-views.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
-# CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge, zh-geometry (with the
+# CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge, panel-wheel, zh-geometry (with the
 # build's po folder as LOCALE-DIR after OUTPUT-DIR). Reuses the helpers of
 # test-editor.py and test-project.py.
 
@@ -287,8 +288,47 @@ def zh_geometry(exe, out):
         editor.close()
 
 
+def wheel(editor, key, clicks):
+    xdo('mousemove', *centre(editor, key))
+    time.sleep(0.3)
+    for _ in range(clicks):
+        xdo('click', 5)
+        time.sleep(0.15)
+    time.sleep(0.5)
+    return fresh_state(editor)
+
+
+def panel_wheel(exe, out):
+    """The wheel over the side panel scrolls it, even when the intensity slider and the
+    d0 field pass under the pointer: neither value changes (three wheel clicks set the
+    intensity to 0.25 on the way down to the regions). A field clicked first, which has
+    the focus, still takes the wheel."""
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        s = editor.state
+        before = {k: s[k] for k in ('param.intensity', 'param.d0')}
+        y0 = numbers(s['scale.intensity'])[1]
+        ed.screenshot(os.path.join(out, 'w1-before.png'))
+        s = wheel(editor, 'scale.intensity', 3)
+        ed.screenshot(os.path.join(out, 'w2-scrolled.png'))
+        log('the intensity slider from y %.0f to %.0f; %r' % (y0, numbers(s['scale.intensity'])[1],
+                                                              {k: s[k] for k in before}))
+        assert {k: s[k] for k in before} == before, ('the wheel changed a parameter', before)
+        assert numbers(s['scale.intensity'])[1] < y0 - 20, 'the side panel did not scroll'
+        xdo('mousemove', *centre(editor, 'spin.d0'))
+        time.sleep(0.3)
+        xdo('click', 1)
+        time.sleep(0.5)
+        s = wheel(editor, 'spin.d0', 1)
+        s = pr.wait_state(editor, lambda s: s['param.d0'] != before['param.d0'],
+                          'the focused d0 field taking the wheel')
+        log('d0 focused: the wheel set it to %s' % s['param.d0'])
+    finally:
+        editor.close()
+
+
 CASES = {'next-view': next_view, 'lambda-focus': lambda_focus, 'shortcuts': shortcuts,
-         'brush-keys': brush_keys, 'enlarge': enlarge,
+         'brush-keys': brush_keys, 'enlarge': enlarge, 'panel-wheel': panel_wheel,
          'zh-geometry': zh_geometry}
 
 
