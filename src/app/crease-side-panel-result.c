@@ -135,11 +135,76 @@ show_lowered (CreaseSidePanel *self, const CreaseResult *result)
     _crease_side_panel_mark_lowered (self, r, result ? 100.0 * result->lowered[r] : 0);
 }
 
+/* The region table: each painted region's name, its CorD by method and its λ. */
+static void
+show_region_table (CreaseSidePanel *self, const CreaseResult *result)
+{
+  gboolean dawf = (result->methods & CREASE_METHOD_DAWF) != 0;
+  GString *s;
+
+  s = g_string_new (NULL);
+  g_string_append_printf (s, "<small>%s</small>", _("region    CorD DaWF / ERI / VTC / MD    λ"));
+  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
+    {
+      g_autofree char *name = NULL;
+      gboolean present = FALSE;
+
+      for (int k = 0; k < CREASE_N_MAPPINGS; k++)
+        if (result->methods & crease_mappings[k])
+          {
+            const CreaseCord *cord;
+
+            crease_result_method (result, crease_mappings[k], NULL, NULL, &cord, NULL);
+            present |= cord->present[r];
+          }
+      if (!present)
+        continue;
+      g_autofree char *shown = r <= N_REGIONS ? _crease_side_panel_shown_region_name (self, r)
+                                              : g_strdup ("");
+
+      name = g_markup_escape_text (shown, -1);
+      g_string_append_printf (s, "\n<small>%d %s   ", r, name);
+      for (guint m = 0; m < G_N_ELEMENTS (_crease_side_panel_compare_methods); m++)
+        {
+          CreaseMethods method = _crease_side_panel_compare_methods[m];
+          const CreaseCord *cord;
+
+          crease_result_method (result, method, NULL, NULL, &cord, NULL);
+          if (m > 0)
+            g_string_append (s, " / ");
+          append_region_value (s, (result->methods & method) != 0, cord->region[r]);
+        }
+      g_string_append_printf (s, "   %.2f", result->lambda[r]);
+      /* The Regions list's mark, so that the table tells the same (its tooltip says why). */
+      if (dawf && result->lowered[r] > 0)
+        g_string_append (s, " ↓");
+      /* On a line of its own: the panel keeps its width when it comes and goes. */
+      if (dawf && result->lambda[r] != result->lambda_unbounded[r])
+        {
+          g_string_append (s, "\n    ");
+          /* TRANSLATORS: eq. 6's λ, before the bound that keeps the result in range */
+          g_string_append_printf (s, _(" (eq. 6: %.2f)"), result->lambda_unbounded[r]);
+        }
+      g_string_append (s, "</small>");
+    }
+  gtk_label_set_markup (self->region_cords, s->str);
+  g_string_free (s, TRUE);
+}
+
+/* A region renamed: the table shows the new name at once, not with the next result. */
+void
+crease_side_panel_show_region_names (CreaseSidePanel *self, const CreaseResult *result)
+{
+  g_return_if_fail (CREASE_IS_SIDE_PANEL (self));
+
+  if (result != NULL)
+    show_region_table (self, result);
+}
+
 void
 crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result, double ms,
                                gboolean opened, int reduction)
 {
-  GString *s;
   g_autoptr (GDateTime) now = g_date_time_new_now_local ();
   g_autofree char *clock = g_date_time_format (now, "%H:%M:%S");
   g_autofree char *when = NULL;
@@ -190,58 +255,12 @@ crease_side_panel_show_result (CreaseSidePanel *self, const CreaseResult *result
   show_mapped_column (self, result->detail == CREASE_DETAIL_FOLDS);
   mark_methods (self, result->methods);
 
-  s = g_string_new (NULL);
-  g_string_append_printf (s, "<small>%s</small>", _("region    CorD DaWF / ERI / VTC / MD    λ"));
-  for (int r = 1; r < CREASE_MAX_REGIONS; r++)
-    {
-      g_autofree char *name = NULL;
-      gboolean present = FALSE;
-
-      for (int k = 0; k < CREASE_N_MAPPINGS; k++)
-        if (result->methods & crease_mappings[k])
-          {
-            const CreaseCord *cord;
-
-            crease_result_method (result, crease_mappings[k], NULL, NULL, &cord, NULL);
-            present |= cord->present[r];
-          }
-      if (!present)
-        continue;
-      g_autofree char *shown = r <= N_REGIONS ? _crease_side_panel_shown_region_name (self, r)
-                                              : g_strdup ("");
-
-      name = g_markup_escape_text (shown, -1);
-      g_string_append_printf (s, "\n<small>%d %s   ", r, name);
-      for (guint m = 0; m < G_N_ELEMENTS (_crease_side_panel_compare_methods); m++)
-        {
-          CreaseMethods method = _crease_side_panel_compare_methods[m];
-          const CreaseCord *cord;
-
-          crease_result_method (result, method, NULL, NULL, &cord, NULL);
-          if (m > 0)
-            g_string_append (s, " / ");
-          append_region_value (s, (result->methods & method) != 0, cord->region[r]);
-        }
-      g_string_append_printf (s, "   %.2f", result->lambda[r]);
-      /* The Regions list's mark, so that the table tells the same (its tooltip says why). */
-      if (dawf && result->lowered[r] > 0)
-        g_string_append (s, " ↓");
-      /* On a line of its own: the panel keeps its width when it comes and goes. */
-      if (dawf && result->lambda[r] != result->lambda_unbounded[r])
-        {
-          g_string_append (s, "\n    ");
-          /* TRANSLATORS: eq. 6's λ, before the bound that keeps the result in range */
-          g_string_append_printf (s, _(" (eq. 6: %.2f)"), result->lambda_unbounded[r]);
-        }
-      g_string_append (s, "</small>");
-    }
+  show_region_table (self, result);
   if (dawf)
     {
       show_range_warning (self, result);
       show_lowered (self, result);
     }
-  gtk_label_set_markup (self->region_cords, s->str);
-  g_string_free (s, TRUE);
 
   if (reduction > 1)
     when = g_strdup_printf (_("Preview at 1/%d size, %s, %.0f ms after the edit"), reduction,

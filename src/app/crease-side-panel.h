@@ -20,6 +20,7 @@ void crease_side_panel_setup (CreaseSidePanel *panel, CreaseDocument *doc, Creas
 /* Shows CorD and CorD0 of @result (nullable: none yet), overall and per region, and when
  * it was made, in @ms from the edit to the result, or from opening the photos when
  * @opened; @reduction > 1 marks a reduced drag preview. */
+void crease_side_panel_show_region_names (CreaseSidePanel *panel, const CreaseResult *result);
 void crease_side_panel_show_result (CreaseSidePanel *panel, const CreaseResult *result,
                                     double ms, gboolean opened, int reduction);
 /* Dims every figure and says why they are out of date (@reason nullable: the next result

@@ -424,7 +424,10 @@ on_doc_changed (CreaseDocument *doc, guint what, CreaseWindow *self)
   if (what & CREASE_CHANGE_PHOTO)
     _crease_window_update_photo_views (self);
   else if (what & CREASE_CHANGE_NAMES)
-    _crease_window_show_roles (self);   /* an opened project's photo paths come after its photos */
+    {
+      _crease_window_show_roles (self);   /* an opened project's photo paths come after its photos */
+      crease_side_panel_show_region_names (self->side_panel, self->result);
+    }
   if (what & CREASE_CHANGE_PARAMS)
     apply_mouth (self);
   if (what != CREASE_CHANGE_NAMES)

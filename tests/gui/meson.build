@@ -44,8 +44,10 @@ if have_gui
   endforeach
   # The views and the keyboard: Ctrl+Tab and the framed view, the keys back to the views
   # after a λ, the Keyboard Shortcuts window's size, the keyboard brush, the result view
-  # enlarged and restored by its button; the wheel over the side panel, which scrolls it.
-  foreach case : ['next-view', 'lambda-focus', 'shortcuts', 'brush-keys', 'enlarge', 'panel-wheel']
+  # enlarged and restored by its button; the wheel over the side panel, which scrolls it; a
+  # region renamed, named so at once in the region table.
+  foreach case : ['next-view', 'lambda-focus', 'shortcuts', 'brush-keys', 'enlarge', 'panel-wheel',
+                  'region-name']
     test('editor-' + case, python3,
       args: [files('test-views.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

@@ -3,11 +3,11 @@
 # GUI tests of the views and the keyboard in the real editor under Xvfb (xdotool): the
 # view the keys go to (Ctrl+Tab, a frame), the keys back to the views after a λ is typed,
 # the Keyboard Shortcuts window's size, the keyboard brush, a view enlarged and restored,
-# the wheel over the side panel.
+# the wheel over the side panel, a region renamed in the region table.
 #
 # Usage: test-views.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
-# CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge, panel-wheel, zh-geometry (with the
-# build's po folder as LOCALE-DIR after OUTPUT-DIR). Reuses the helpers of
+# CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge, panel-wheel, region-name,
+# zh-geometry (with the build's po folder as LOCALE-DIR after OUTPUT-DIR). Reuses the helpers of
 # test-editor.py and test-project.py.
 
 import os
@@ -327,8 +327,32 @@ def panel_wheel(exe, out):
         editor.close()
 
 
+def region_name(exe, out):
+    """Region 1 renamed in its row: the region table under the CorD figures names it so at
+    once (it said "Region 1" until the next result, and a rename starts no run)."""
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        s = scroll_to_lambda(editor)
+        assert '|1 Region 1 ' in s['region_table'], s['region_table']
+        x, y, w, h = numbers(s['button.lambda_set1'])
+        xdo('mousemove', round(editor.origin[0] + x - 60), round(editor.origin[1] + y + h / 2))
+        time.sleep(0.3)
+        xdo('click', '--repeat', '3', 1)
+        time.sleep(0.3)
+        xdo('key', 'ctrl+a')
+        xdo('type', 'Left fold')
+        xdo('key', 'Return')
+        s = pr.wait_state(editor, lambda s: '|1 Left fold ' in s['region_table'],
+                          'the region table naming region 1 "Left fold"', timeout=10)
+        ed.screenshot(os.path.join(out, 'n1-renamed.png'))
+        log('region table: %r' % s['region_table'])
+    finally:
+        editor.close()
+
+
 CASES = {'next-view': next_view, 'lambda-focus': lambda_focus, 'shortcuts': shortcuts,
          'brush-keys': brush_keys, 'enlarge': enlarge, 'panel-wheel': panel_wheel,
+         'region-name': region_name,
          'zh-geometry': zh_geometry}
 
 
