@@ -198,11 +198,20 @@ on_lambda_set (GtkCheckButton *check, CreaseSidePanel *self)
   edit_params (self, NULL, set_lambda, on ? gtk_spin_button_get_value (self->lambda[r]) : NAN, r);
 }
 
-/* Enter commits λ and gives the keys back to the views (0, 1, + are theirs). */
+/* Enter commits a number field (λ, d0, ERI σ and ε, the brush's diameter) and gives the
+ * keys back to the views: 0, 1, + are theirs, and Ctrl+Z is the document's undo (left in
+ * the field, it undid the field's text, which the field then set: d0 9 undone became 0). */
 static void
-on_lambda_activate (GtkText *text, CreaseSidePanel *self)
+on_field_activate (GtkText *text, CreaseSidePanel *self)
 {
   gtk_widget_activate_action (GTK_WIDGET (self), "win.focus-views", NULL);
+}
+
+static void
+keys_back_on_enter (CreaseSidePanel *self, GtkSpinButton *spin)
+{
+  g_signal_connect_after (gtk_editable_get_delegate (GTK_EDITABLE (spin)), "activate",
+                          G_CALLBACK (on_field_activate), self);
 }
 
 static void
@@ -353,8 +362,7 @@ build_region_rows (CreaseSidePanel *self)
       g_signal_connect (self->lambda[r], "input", G_CALLBACK (on_lambda_input), self);
       g_signal_connect (gtk_editable_get_delegate (GTK_EDITABLE (self->lambda[r])),
                         "insert-text", G_CALLBACK (on_lambda_insert), self);
-      g_signal_connect_after (gtk_editable_get_delegate (GTK_EDITABLE (self->lambda[r])),
-                              "activate", G_CALLBACK (on_lambda_activate), self);
+      keys_back_on_enter (self, self->lambda[r]);
 
       gtk_grid_attach (self->regions, GTK_WIDGET (self->region_pick[r]), 0, r, 1, 1);
       gtk_grid_attach (self->regions, swatch, 1, r, 1, 1);
@@ -700,6 +708,10 @@ crease_side_panel_init (CreaseSidePanel *self)
     self->auto_lambda[r] = 1;
   build_region_rows (self);
   guard_scroll (GTK_WIDGET (self));
+  keys_back_on_enter (self, self->d0);
+  keys_back_on_enter (self, self->sigma);
+  keys_back_on_enter (self, self->epsilon);
+  keys_back_on_enter (self, self->radius);
   g_signal_connect (self->d0, "value-changed", G_CALLBACK (on_d0), self);
   g_signal_connect (self->intensity, "value-changed", G_CALLBACK (on_intensity), self);
   g_signal_connect (self->mouth_check, "toggled", G_CALLBACK (on_switch), self);

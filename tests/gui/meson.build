@@ -45,9 +45,9 @@ if have_gui
   # The views and the keyboard: Ctrl+Tab and the framed view, the keys back to the views
   # after a λ, the Keyboard Shortcuts window's size, the keyboard brush, the result view
   # enlarged and restored by its button; the wheel over the side panel, which scrolls it; a
-  # region renamed, named so at once in the region table.
+  # region renamed, named so at once in the region table; Ctrl+Z after d0 set with Enter.
   foreach case : ['next-view', 'lambda-focus', 'shortcuts', 'brush-keys', 'enlarge', 'panel-wheel',
-                  'region-name']
+                  'region-name', 'd0-undo']
     test('editor-' + case, python3,
       args: [files('test-views.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

@@ -3,12 +3,12 @@
 # GUI tests of the views and the keyboard in the real editor under Xvfb (xdotool): the
 # view the keys go to (Ctrl+Tab, a frame), the keys back to the views after a λ is typed,
 # the Keyboard Shortcuts window's size, the keyboard brush, a view enlarged and restored,
-# the wheel over the side panel, a region renamed in the region table.
+# the wheel over the side panel, a region renamed in the region table, Ctrl+Z after d0.
 #
 # Usage: test-views.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
 # CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge, panel-wheel, region-name,
-# zh-geometry (with the build's po folder as LOCALE-DIR after OUTPUT-DIR). Reuses the helpers of
-# test-editor.py and test-project.py.
+# d0-undo, zh-geometry (with the build's po folder as LOCALE-DIR after OUTPUT-DIR). Reuses
+# the helpers of test-editor.py and test-project.py.
 
 import os
 import subprocess
@@ -350,9 +350,40 @@ def region_name(exe, out):
         editor.close()
 
 
+def d0_undo(exe, out):
+    """d0 typed and set with Enter, then Ctrl+Z: the document's undo brings d0 back to 5
+    and the keys are the views' (left in the field, Ctrl+Z undid its text instead, and the
+    field emptied set d0 to 0 once the pointer moved onto a view)."""
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        focus_in(editor, 'se')
+        assert editor.state['param.d0'] == '5.000', editor.state['param.d0']
+        x, y, w, h = numbers(editor.state['spin.d0'])   # its text, left of − and +
+        xdo('mousemove', round(editor.origin[0] + x + 20), round(editor.origin[1] + y + h / 2))
+        time.sleep(0.3)
+        xdo('click', '--repeat', '3', 1)
+        time.sleep(0.3)
+        xdo('type', '9')
+        xdo('key', 'Return')
+        s = pr.wait_state(editor, lambda s: s['param.d0'] == '9.000' and s['busy'] == '0', 'd0 9')
+        time.sleep(0.5)
+        xdo('key', 'ctrl+z')
+        time.sleep(1.0)
+        focus_in(editor, 'se')
+        s = pr.wait_state(editor, lambda s: s['param.d0'] == '5.000' and s['busy'] == '0',
+                          'Ctrl+Z bringing d0 back to 5', timeout=10)
+        ed.screenshot(os.path.join(out, 'd1-undone.png'))
+        log('d0 9 then Ctrl+Z: d0 %s, keys in %s' % (s['param.d0'], s['focus_type']))
+        time.sleep(1.0)
+        s = fresh_state(editor)
+        assert s['param.d0'] == '5.000', s['param.d0']
+    finally:
+        editor.close()
+
+
 CASES = {'next-view': next_view, 'lambda-focus': lambda_focus, 'shortcuts': shortcuts,
          'brush-keys': brush_keys, 'enlarge': enlarge, 'panel-wheel': panel_wheel,
-         'region-name': region_name,
+         'region-name': region_name, 'd0-undo': d0_undo,
          'zh-geometry': zh_geometry}
 
 
