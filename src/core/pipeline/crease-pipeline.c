@@ -525,11 +525,7 @@ build_topology (CreasePipeline *p, const CreaseLandmarks *tn, int width, int hei
   bottom = isfinite (y1) ? (int) ceil (CLAMP (y1 + margin - (height - 1), 0, margin)) : 0;
   p->topology_dx = left;
   p->topology_dy = top;
-  for (int i = 0; i < shifted->n; i++)
-    {
-      shifted->points[i].x += left;
-      shifted->points[i].y += top;
-    }
+  crease_landmarks_from_box (shifted, &(CreaseRect) { left, top, 0, 0 });
   return crease_topology_build (shifted, width + left + right, height + top + bottom, error);
 }
 

@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "crease-facebox.h"
 #include "crease-flow.h"
 #include "crease-mesh.h"
 #include "crease-suggest.h"
@@ -40,15 +41,11 @@ static CreaseImage *
 warp_neutral (const CreaseImage *sn_y, const CreaseLandmarks *sn_lm, int x0, int y0, int width,
               int height, const CreaseLandmarks *se_lm)
 {
+  CreaseRect box = { x0, y0, width, height };
   g_autoptr (CreaseTopology) topology = NULL;
-  g_autoptr (CreaseLandmarks) se_box = crease_landmarks_copy (se_lm);
+  g_autoptr (CreaseLandmarks) se_box = crease_landmarks_to_box (se_lm, &box);
   g_autoptr (CreaseWarpMap) map = NULL;
 
-  for (int i = 0; i < se_box->n; i++)
-    {
-      se_box->points[i].x -= x0;
-      se_box->points[i].y -= y0;
-    }
   /* Without the lip curves: with them the chin's beard under the lip cancels better
    * on 092, but the regions found there no longer follow its nasolabial fold
    * (/suggest/stubbled-aligned); the suggestion is tuned on the plain mesh. */
