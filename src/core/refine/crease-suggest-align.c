@@ -14,23 +14,13 @@
 static CreaseImage *
 luma_image (const CreaseImage *image)
 {
-  CreaseImage *y;
-  gsize n = crease_image_n_pixels (image);
-  float *out;
-
   if (image->channels == 1)
     return crease_image_copy (image);
   /* The whole frame's Y as floats (4 bytes a pixel, while a suggestion runs): the
-   * neutral's mesh may reach anywhere in its frame. */
-  if (crease_image_is_compact (image))
-    return crease_image_crop_yuv (image, &(CreaseRect) { 0, 0, image->width, image->height },
-                                  FALSE);
-  y = crease_image_new (image->width, image->height, 1);
-  out = crease_image_plane (y, 0);
-  for (gsize i = 0; i < n; i++)
-    out[i] = (float) (0.299 * image->data[i] + 0.587 * image->data[n + i]
-                      + 0.114 * image->data[2 * n + i]);
-  return y;
+   * neutral's mesh may reach anywhere in its frame. Of either kind, crease_image_luma()'s
+   * floats. */
+  return crease_image_crop_yuv (image, &(CreaseRect) { 0, 0, image->width, image->height },
+                                FALSE);
 }
 
 /* F_sn's luma on the box (@x0, @y0, @width x @height) of F_se's grid through the
