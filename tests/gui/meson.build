@@ -63,9 +63,9 @@ if have_gui
   # "after the edit" of a slow eraser stroke and of a slow landmark drag; nothing covering
   # anything (the fold hint, the zoom level, the message bar, the titles, Diff's colour bar);
   # a sound photo opened without the broken .pts beside it, and what to do; the repairs
-  # said with the exact result after a refused preview.
+  # said with the exact result after a refused preview; a long file name in a view's title.
   foreach case : (have_detect ? ['detect-prompt'] : []) + ['lag', 'lag-drag', 'overlaps',
-                                                           'bad-pts', 'repair-message']
+                                                           'bad-pts', 'repair-message', 'long-title']
     test('editor-' + case, python3,
       args: [files('test-status.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

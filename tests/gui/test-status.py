@@ -6,7 +6,7 @@
 #
 # Usage: test-status.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
 # CASE: detect-prompt (needs a build with dlib), lag, lag-drag, overlaps, bad-pts,
-# repair-message. Reuses
+# repair-message, long-title. Reuses
 # the helpers of test-editor.py and test-project.py.
 
 import os
@@ -291,9 +291,33 @@ def repair_message(exe, out):
         editor.close()
 
 
+def long_title(exe, out):
+    """A target photo with a long file name: its view's title ends in an ellipsis beside
+    the enlarge button, not under it, and keeps the role at its start (the label ran past
+    its view, cut off on the left: "a-target-neutral-photo-with-a-rather-long-file-na"
+    without "Target neutral ·")."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    name = 'a-target-neutral-photo-with-a-rather-long-file-name-2026-12-25'
+    for ext in ('.jpg', '.pts'):
+        shutil.copy(os.path.join(faces, 'neutral', '002' + ext), os.path.join(out, name + ext))
+    photos = [os.path.join(faces, 'neutral', '136.jpg'), os.path.join(faces, 'smiling', '136.jpg'),
+              os.path.join(out, name + '.jpg')]
+    editor = ed.Editor(exe, out, photos, env=ENV)
+    try:
+        s = fresh_state(editor)
+        ed.screenshot(os.path.join(out, 't1-long-title.png'))
+        title, button, view = box(s, 'box.title.tn'), box(s, 'button.enlarge.tn'), box(s, 'view.tn')
+        log('title %r, enlarge button %r, view %r' % (title, button, view))
+        assert s['title.tn'] == 'Target neutral · ' + name + '.jpg', s['title.tn']
+        assert inside(title, view), 'the title %r runs past its view %r' % (title, view)
+        assert overlap(title, button) == 0, 'the title %r is under the enlarge button %r' % (title, button)
+    finally:
+        editor.close()
+
+
 CASES = {'overlaps': no_overlaps, 'detect-prompt': detect_prompt, 'lag': lag,
          'lag-drag': lambda exe, out: lag(exe, out, True), 'bad-pts': bad_pts,
-         'repair-message': repair_message}
+         'repair-message': repair_message, 'long-title': long_title}
 
 
 def main():
