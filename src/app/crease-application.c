@@ -51,12 +51,13 @@ apply_region_colors (void)
 }
 
 /* A window for each copy an earlier run left behind (it crashed with unsaved changes),
- * the first in @window, each offering its own: a crash of one window loses no other's.
- * A further window offers its copy over the start page: restored, the copy opens alone. */
+ * the first in @window (NULL: none), each offering its own: a crash of one window loses
+ * no other's. A further window offers its copy over the start page: restored, the copy
+ * opens alone. */
 static void
 offer_recoveries (GApplication *app, CreaseWindow *window)
 {
-  if (!crease_window_offer_recovery (window))
+  if (window != NULL && !crease_window_offer_recovery (window))
     return;
   while (crease_autosave_orphan_exists ())
     {
@@ -97,8 +98,9 @@ crease_application_open (GApplication *app, GFile **files, int n_files, const ch
   window = crease_window_new (GTK_APPLICATION (app));
   gtk_window_present (GTK_WINDOW (window));
   crease_window_open_given (window, files, n_files);
-  if (*crease_window_get_message (window) == '\0')
-    offer_recoveries (app, window);
+  /* Each copy in a window of its own: the photos' first run says what it repaired in
+   * theirs, a second later, and that message replaced the offer before it was read. */
+  offer_recoveries (app, NULL);
 }
 
 static void

@@ -33,10 +33,11 @@ if have_gui
   # opens it for a user (a current result, checked on a screenshot), the roles shown and
   # swapped with one click before any run; Ctrl+Z past the photos while a stroke's run
   # goes, whose result is then not shown as current; a project's photos named in the
-  # views' titles; photos and a project dropped on the start page, a project on a view.
+  # views' titles; photos and a project dropped on the start page, a project on a view; a
+  # crashed editor's copy offered in a window of its own beside photos opened.
   foreach case : ['start', 'new-roles', 'swap-off-photo', 'title', 'unsaved', 'run-demo', 'status', 'swap', 'outside',
                   'photo-demo', 'roles', 'undo-running', 'project-titles', 'start-drop',
-                  'start-recent', 'view-drop']
+                  'start-recent', 'view-drop', 'recovery-photos']
     test('editor-' + case, python3,
       args: [files('test-session.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

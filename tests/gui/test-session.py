@@ -11,11 +11,13 @@
 # status (the message after undo and redo), swap (the source photos given swapped),
 # outside, photo-demo (`crease --demo` on the photos), undo-running (Ctrl+Z past the
 # photos during a stroke's run), project-titles (the photos' names in the views'
-# titles). Reuses the helpers of test-editor.py and test-project.py.
+# titles), recovery-photos (a crashed editor's copy offered beside photos opened from the
+# command line). Reuses the helpers of test-editor.py and test-project.py.
 
 import json
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
 import time
@@ -776,7 +778,41 @@ def ink_share(shot, x, y, w, h):
     return sum(v < top - 80 for v in values) / max(1, len(values))
 
 
-CASES = {'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
+def recovery_photos(exe, out):
+    """A killed editor's copy, then three photos opened from the command line whose first
+    run repairs landmarks (119 -> 030): the copy is offered in a window of its own, still
+    there once the photos' window says what it repaired (the offer was made in the photos'
+    window, and the repair message replaced it a second later)."""
+    env = pr.autosave_every_second(out, ENV)
+    editor = ed.Editor(exe, out, ['--demo'], env=env)
+    cache = editor.cache
+    try:
+        pr.drag_chin(editor, 10)
+        copy = pr.wait_copies(cache, 1)[0]
+        time.sleep(1.5)   # the copy after the last change
+        editor.proc.send_signal(signal.SIGKILL)
+        editor.proc.wait(10)
+    finally:
+        editor.close()
+
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    photos = [os.path.join(faces, 'neutral', '119.jpg'), os.path.join(faces, 'smiling', '119.jpg'),
+              os.path.join(faces, 'neutral', '030.jpg')]
+    editor = ed.Editor(exe, out, photos, env=env, cache=cache)
+    try:
+        repaired = ed.wait_message(editor, ['repaired landmarks'])
+        time.sleep(1.0)
+        offer = ed.wait_message(pr.Window(editor.state_path + '.2', 'Crease'),
+                                ['did not close properly', 'restored'], timeout=10)
+        ed.screenshot(os.path.join(out, 'c1-offer.png'))
+        log('the photos\' window: %r; the other: %r' % (repaired[:40], offer))
+        assert 'did not close' not in read_state(editor.state_path).get('message', '')
+        assert os.path.exists(copy), 'the old copy went'
+    finally:
+        editor.close()
+
+
+CASES = {'recovery-photos': recovery_photos, 'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
          'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
          'undo-running': undo_running, 'project-titles': project_titles,
          'start-drop': start_drop, 'start-recent': start_recent, 'view-drop': view_drop}
