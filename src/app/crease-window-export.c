@@ -25,6 +25,14 @@ exact_result (CreaseWindow *self)
   const CreaseImage *tn = crease_document_get_image (self->doc, CREASE_ROLE_TN);
   const CreaseResult *r = self->result;
 
+  for (int role = CREASE_ROLE_SN; role <= CREASE_ROLE_TN; role++)
+    if (crease_document_get_image (self->doc, role) == NULL)
+      {
+        /* Waiting would not help (it said to wait for the result on the start page). */
+        crease_window_show_message (self, _("Nothing to export yet: open the three photos "
+                                             "first"), TRUE);
+        return NULL;
+      }
   if (r == NULL || tn == NULL || r->frame_width != tn->width || r->frame_height != tn->height
       || (r->methods & ALL_MAPPINGS) != ALL_MAPPINGS)
     {

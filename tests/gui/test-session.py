@@ -12,7 +12,7 @@
 # outside, photo-demo (`crease --demo` on the photos), undo-running (Ctrl+Z past the
 # photos during a stroke's run), project-titles (the photos' names in the views'
 # titles), recovery-photos (a crashed editor's copy offered beside photos opened from the
-# command line). Reuses the helpers of test-editor.py and test-project.py.
+# command line), export-empty (Ctrl+E with no photos). Reuses the helpers of test-editor.py and test-project.py.
 
 import json
 import os
@@ -812,7 +812,23 @@ def recovery_photos(exe, out):
         editor.close()
 
 
-CASES = {'recovery-photos': recovery_photos, 'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
+def export_empty(exe, out):
+    """Ctrl+E on the start page, no photos open: the message says to open the three
+    photos (it said to wait until the result is computed at full size)."""
+    editor = ed.Editor(exe, out, env=ENV)
+    try:
+        pr.wait_state(editor, lambda s: s.get('start_page') == '1', 'the start page')
+        focus_editor()
+        xdo('key', 'ctrl+e')
+        message = ed.wait_message(editor, ['nothing to export'], timeout=10)
+        ed.screenshot(os.path.join(out, 'x1-export-empty.png'))
+        log('Ctrl+E with no photos: %r' % message)
+        assert 'open the three photos' in message, message
+    finally:
+        editor.close()
+
+
+CASES = {'recovery-photos': recovery_photos, 'export-empty': export_empty, 'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
          'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
          'undo-running': undo_running, 'project-titles': project_titles,
          'start-drop': start_drop, 'start-recent': start_recent, 'view-drop': view_drop}
