@@ -67,6 +67,19 @@ on_lambda_input (GtkSpinButton *spin, double *value, CreaseSidePanel *self)
   return GTK_INPUT_ERROR;
 }
 
+/* d0, ERI σ and ε: a field emptied keeps its value (GTK read "" as 0, so that clearing d0
+ * and moving to a view turned the attenuation off). */
+static int
+on_number_input (GtkSpinButton *spin, double *value, CreaseSidePanel *self)
+{
+  g_autofree char *text = g_strstrip (g_strdup (gtk_editable_get_text (GTK_EDITABLE (spin))));
+
+  if (*text != '\0')
+    return FALSE;
+  *value = gtk_spin_button_get_value (spin);
+  return TRUE;
+}
+
 static gboolean
 lambda_char (gunichar c)
 {
@@ -709,6 +722,9 @@ crease_side_panel_init (CreaseSidePanel *self)
   build_region_rows (self);
   guard_scroll (GTK_WIDGET (self));
   keys_back_on_enter (self, self->d0);
+  g_signal_connect (self->d0, "input", G_CALLBACK (on_number_input), self);
+  g_signal_connect (self->sigma, "input", G_CALLBACK (on_number_input), self);
+  g_signal_connect (self->epsilon, "input", G_CALLBACK (on_number_input), self);
   keys_back_on_enter (self, self->sigma);
   keys_back_on_enter (self, self->epsilon);
   keys_back_on_enter (self, self->radius);

@@ -47,9 +47,10 @@ if have_gui
   # The views and the keyboard: Ctrl+Tab and the framed view, the keys back to the views
   # after a λ, the Keyboard Shortcuts window's size, the keyboard brush, the result view
   # enlarged and restored by its button; the wheel over the side panel, which scrolls it; a
-  # region renamed, named so at once in the region table; Ctrl+Z after d0 set with Enter.
+  # region renamed, named so at once in the region table; Ctrl+Z after d0 set with Enter; the
+  # d0 field emptied.
   foreach case : ['next-view', 'lambda-focus', 'shortcuts', 'brush-keys', 'enlarge', 'panel-wheel',
-                  'region-name', 'd0-undo']
+                  'region-name', 'd0-undo', 'd0-emptied']
     test('editor-' + case, python3,
       args: [files('test-views.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

@@ -3,12 +3,13 @@
 # GUI tests of the views and the keyboard in the real editor under Xvfb (xdotool): the
 # view the keys go to (Ctrl+Tab, a frame), the keys back to the views after a λ is typed,
 # the Keyboard Shortcuts window's size, the keyboard brush, a view enlarged and restored,
-# the wheel over the side panel, a region renamed in the region table, Ctrl+Z after d0.
+# the wheel over the side panel, a region renamed in the region table, Ctrl+Z after d0,
+# d0 emptied.
 #
 # Usage: test-views.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
 # CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge, panel-wheel, region-name,
-# d0-undo, zh-geometry (with the build's po folder as LOCALE-DIR after OUTPUT-DIR). Reuses
-# the helpers of test-editor.py and test-project.py.
+# d0-undo, d0-emptied, zh-geometry (with the build's po folder as LOCALE-DIR after
+# OUTPUT-DIR). Reuses the helpers of test-editor.py and test-project.py.
 
 import os
 import subprocess
@@ -381,9 +382,32 @@ def d0_undo(exe, out):
         editor.close()
 
 
+def d0_emptied(exe, out):
+    """The d0 field emptied and left for a view: d0 stays 5 and the field shows it again
+    (an empty field set d0 to 0, the attenuation off)."""
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        x, y, w, h = numbers(editor.state['spin.d0'])   # its text, left of − and +
+        xdo('mousemove', round(editor.origin[0] + x + 20), round(editor.origin[1] + y + h / 2))
+        time.sleep(0.3)
+        xdo('click', '--repeat', '3', 1)
+        time.sleep(0.3)
+        xdo('key', 'BackSpace')
+        time.sleep(0.3)
+        focus_in(editor, 'se')
+        time.sleep(1.5)
+        s = fresh_state(editor)
+        ed.screenshot(os.path.join(out, 'd2-emptied.png'))
+        log('d0 emptied and left: d0 %s, busy %s' % (s['param.d0'], s['busy']))
+        assert s['param.d0'] == '5.000', 'the emptied field set d0 to %s' % s['param.d0']
+    finally:
+        editor.close()
+
+
 CASES = {'next-view': next_view, 'lambda-focus': lambda_focus, 'shortcuts': shortcuts,
          'brush-keys': brush_keys, 'enlarge': enlarge, 'panel-wheel': panel_wheel,
          'region-name': region_name, 'd0-undo': d0_undo,
+         'd0-emptied': d0_emptied,
          'zh-geometry': zh_geometry}
 
 
