@@ -86,13 +86,17 @@ show_range_warning (CreaseSidePanel *self, const CreaseResult *result)
   for (int r = 1; result && r < CREASE_MAX_REGIONS; r++)
     if (result->range.present[r] && result->outside[r] > CREASE_RANGE_ALLOWED)
       {
+        /* By the name the artist gave it, as the region table says it. */
+        g_autofree char *name = r <= N_REGIONS ? _crease_side_panel_shown_region_name (self, r)
+                                               : g_strdup_printf (_("Region %d"), r);
+
         if (s->len)
           g_string_append_c (s, '\n');
-        g_string_append_printf (s, _("⚠ Region %d leaves the target's own range of light "
+        g_string_append_printf (s, _("⚠ %s leaves the target's own range of light "
                                      "(%.1f %% of it darker or lighter than the target "
                                      "around it): repaint it off hair and background, "
                                      "or lower its λ"),
-                                r, 100.0 * result->outside[r]);
+                                name, 100.0 * result->outside[r]);
       }
   gtk_label_set_text (self->range_warning, s->str);
   gtk_widget_set_visible (GTK_WIDGET (self->range_warning), s->len > 0);
@@ -191,14 +195,18 @@ show_region_table (CreaseSidePanel *self, const CreaseResult *result)
   g_string_free (s, TRUE);
 }
 
-/* A region renamed: the table shows the new name at once, not with the next result. */
+/* A region renamed: the table and the range warning show the new name at once, not with
+ * the next result. */
 void
 crease_side_panel_show_region_names (CreaseSidePanel *self, const CreaseResult *result)
 {
   g_return_if_fail (CREASE_IS_SIDE_PANEL (self));
 
-  if (result != NULL)
-    show_region_table (self, result);
+  if (result == NULL)
+    return;
+  show_region_table (self, result);
+  if (result->methods & CREASE_METHOD_DAWF)
+    show_range_warning (self, result);
 }
 
 void

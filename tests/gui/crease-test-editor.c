@@ -130,6 +130,12 @@ append_keys (GString *s, CreaseWindow *window, CreaseDocument *doc)
   append_bounds (s, "entry.lambda1", find (w, by_name, "lambda-1"), w);
   g_string_append_printf (s, "lambda1=%.3f\n", crease_document_get_params (doc)->lambda_override[1]);
   append_line (s, "updated", updated ? gtk_label_get_text (GTK_LABEL (updated)) : "");
+  {
+    GtkWidget *range = find (w, by_id, "range_warning");
+
+    append_line (s, "range_warning", range && gtk_widget_get_visible (range)
+                                     ? gtk_label_get_text (GTK_LABEL (range)) : "");
+  }
   /* What each photo's view asks for (the three placement clicks), "" for nothing. */
   for (int r = 0; r < 3; r++)
     {

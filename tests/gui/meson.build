@@ -48,9 +48,9 @@ if have_gui
   # after a λ, the Keyboard Shortcuts window's size, the keyboard brush, the result view
   # enlarged and restored by its button; the wheel over the side panel, which scrolls it; a
   # region renamed, named so at once in the region table; Ctrl+Z after d0 set with Enter; the
-  # d0 field emptied.
+  # d0 field emptied; the range warning naming a renamed region.
   foreach case : ['next-view', 'lambda-focus', 'shortcuts', 'brush-keys', 'enlarge', 'panel-wheel',
-                  'region-name', 'd0-undo', 'd0-emptied']
+                  'region-name', 'd0-undo', 'd0-emptied', 'warning-name']
     test('editor-' + case, python3,
       args: [files('test-views.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

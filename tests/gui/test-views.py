@@ -4,12 +4,12 @@
 # view the keys go to (Ctrl+Tab, a frame), the keys back to the views after a λ is typed,
 # the Keyboard Shortcuts window's size, the keyboard brush, a view enlarged and restored,
 # the wheel over the side panel, a region renamed in the region table, Ctrl+Z after d0,
-# d0 emptied.
+# d0 emptied, a renamed region in the range warning.
 #
 # Usage: test-views.py CASE CREASE-TEST-EDITOR OUTPUT-DIR
 # CASE: next-view, lambda-focus, shortcuts, brush-keys, enlarge, panel-wheel, region-name,
-# d0-undo, d0-emptied, zh-geometry (with the build's po folder as LOCALE-DIR after
-# OUTPUT-DIR). Reuses the helpers of test-editor.py and test-project.py.
+# d0-undo, d0-emptied, warning-name, zh-geometry (with the build's po folder as LOCALE-DIR
+# after OUTPUT-DIR). Reuses the helpers of test-editor.py and test-project.py.
 
 import os
 import subprocess
@@ -404,10 +404,43 @@ def d0_emptied(exe, out):
         editor.close()
 
 
+def warning_name(exe, out):
+    """119 -> 030 with λ 2.5 set by hand for region 1: the range warning names the region,
+    and once it is renamed "Left fold" it says so at once (it said "Region 1" whatever
+    the name)."""
+    faces = os.environ.get('CREASE_FACES_DIR', '')
+    photos = [os.path.join(faces, 'neutral', '119.jpg'), os.path.join(faces, 'smiling', '119.jpg'),
+              os.path.join(faces, 'neutral', '030.jpg')]
+    editor = ed.Editor(exe, out, photos, env=ENV)
+    try:
+        scroll_to_lambda(editor)
+        ed.click_check(editor, 'lambda_set1')
+        pr.wait_state(editor, lambda s: s.get('lambda1') != 'nan', 'λ 1 set')
+        type_lambda(editor, '2.5')
+        xdo('key', 'Return')
+        s = pr.wait_state(editor, lambda s: 'Region 1 leaves' in s['range_warning'],
+                          'the range warning of region 1')
+        s = fresh_state(editor)
+        x, y, w, h = numbers(s['button.lambda_set1'])
+        xdo('mousemove', round(editor.origin[0] + x - 60), round(editor.origin[1] + y + h / 2))
+        time.sleep(0.3)
+        xdo('click', '--repeat', '3', 1)
+        time.sleep(0.3)
+        xdo('key', 'ctrl+a')
+        xdo('type', 'Left fold')
+        xdo('key', 'Return')
+        s = pr.wait_state(editor, lambda s: 'Left fold leaves' in s['range_warning'],
+                          'the range warning naming "Left fold"', timeout=10)
+        ed.screenshot(os.path.join(out, 'n2-warning.png'))
+        log('range warning: %r' % s['range_warning'])
+    finally:
+        editor.close()
+
+
 CASES = {'next-view': next_view, 'lambda-focus': lambda_focus, 'shortcuts': shortcuts,
          'brush-keys': brush_keys, 'enlarge': enlarge, 'panel-wheel': panel_wheel,
          'region-name': region_name, 'd0-undo': d0_undo,
-         'd0-emptied': d0_emptied,
+         'd0-emptied': d0_emptied, 'warning-name': warning_name,
          'zh-geometry': zh_geometry}
 
 
