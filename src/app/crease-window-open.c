@@ -65,29 +65,70 @@ say_bad_pts (CreaseWindow *self, CreaseRole role, const GError *error, GString *
   say (self, errors, text);
 }
 
-/* Opens one photo and the landmarks beside it; on failure the document is untouched and
- * the reason goes to @errors (nullable: shown at once). */
-static gboolean
-open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, gboolean labels)
-{
-  g_autofree char *path = g_file_get_path (file);
-  g_autoptr (GError) error = NULL;
-  g_autoptr (GError) pts_error = NULL;
-  g_autoptr (CreaseImage) image = NULL;
-  g_autoptr (CreaseLandmarks) landmarks = NULL;
+/* A photo read from its file, with the landmarks beside it: what put_photo() puts in. */
+typedef struct {
+  GFile *file;
+  CreaseImage *image;
+  CreaseLandmarks *landmarks;
+  GError *error, *pts_error;
+  gboolean local;                 /* FALSE: @error says only local files open */
+} Photo;
 
+static void
+photo_free (Photo *photo)
+{
+  g_object_unref (photo->file);
+  g_clear_pointer (&photo->image, crease_image_unref);
+  g_clear_pointer (&photo->landmarks, crease_landmarks_free);
+  g_clear_error (&photo->error);
+  g_clear_error (&photo->pts_error);
+  g_free (photo);
+}
+
+static Photo *
+read_photo (GFile *file)
+{
+  Photo *photo = g_new0 (Photo, 1);
+  g_autofree char *path = g_file_get_path (file);
+
+  photo->file = g_object_ref (file);
+  photo->local = path != NULL;
   if (path == NULL)
-    {
-      say (self, errors, _("Only local files can be opened"));
-      return FALSE;
-    }
-  image = crease_image_load_rgb8 (path, &error);
-  if (image != NULL)
-    landmarks = load_landmarks_beside (path, &pts_error);
+    g_set_error_literal (&photo->error, G_IO_ERROR, G_IO_ERROR_NOT_SUPPORTED,
+                         _("Only local files can be opened"));
+  else
+    photo->image = crease_image_load_rgb8 (path, &photo->error);
+  if (photo->image != NULL)
+    photo->landmarks = load_landmarks_beside (path, &photo->pts_error);
+  return photo;
+}
+
+static void
+say_not_opened (CreaseWindow *self, CreaseRole role, const Photo *photo, const GError *error,
+                GString *errors)
+{
+  g_autofree char *text = NULL;
+
+  if (!photo->local)
+    text = g_strdup (error->message);
+  else
+    text = g_strdup_printf (_("Could not open the %s photo: %s"), _(crease_role_name (role)),
+                            error->message);
+  say (self, errors, text);
+}
+
+/* Puts a photo read into the document with the landmarks beside it; on failure the
+ * document is untouched and the reason goes to @errors (nullable: shown at once). */
+static gboolean
+put_photo (CreaseWindow *self, CreaseRole role, Photo *photo, GString *errors, gboolean labels)
+{
+  g_autofree char *path = g_file_get_path (photo->file);
+  g_autoptr (GError) error = photo->error ? g_error_copy (photo->error) : NULL;
+
   /* Said before the photo goes in, so that what its run reports (a size mismatch) wins. */
-  if (image != NULL && pts_error == NULL)
+  if (photo->image != NULL && photo->pts_error == NULL)
     {
-      if (landmarks == NULL)
+      if (photo->landmarks == NULL)
         crease_window_show_message (self, _("No landmarks beside this photo: detect them (Ctrl+D) "
                                             "or place them with three clicks in its view, then "
                                             "drag them into place (or, if the three photos are "
@@ -98,24 +139,31 @@ open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, g
     }
   /* The photo and the map beside it are one undo step. */
   crease_document_begin_group (self->doc);
-  if (image != NULL
-      && crease_document_set_photo (self->doc, role, image, landmarks, path, &error)
+  if (photo->image != NULL
+      && crease_document_set_photo (self->doc, role, photo->image, photo->landmarks, path, &error)
       && role == CREASE_ROLE_SE && labels)
     load_labels_beside (self, path);
   crease_document_end_group (self->doc);
-  if (error == NULL && image->warning != NULL)
-    say (self, errors, image->warning);
+  if (error == NULL && photo->image->warning != NULL)
+    say (self, errors, photo->image->warning);
   if (error != NULL)
     {
-      g_autofree char *text = g_strdup_printf (_("Could not open the %s photo: %s"),
-                                               _(crease_role_name (role)), error->message);
-
-      say (self, errors, text);
+      say_not_opened (self, role, photo, error, errors);
       return FALSE;
     }
-  if (pts_error != NULL)
-    say_bad_pts (self, role, pts_error, errors);
+  if (photo->pts_error != NULL)
+    say_bad_pts (self, role, photo->pts_error, errors);
   return TRUE;
+}
+
+static gboolean
+open_photo (CreaseWindow *self, CreaseRole role, GFile *file, GString *errors, gboolean labels)
+{
+  Photo *photo = read_photo (file);
+  gboolean ok = put_photo (self, role, photo, errors, labels);
+
+  photo_free (photo);
+  return ok;
 }
 
 void
@@ -237,12 +285,12 @@ _crease_window_action_open_photo (GtkWidget *widget, const char *name, GVariant 
 static void
 new_from_chosen (CreaseWindow *self)
 {
-  g_autoptr (GPtrArray) files = g_steal_pointer (&self->new_files);
+  g_autoptr (GPtrArray) photos = g_steal_pointer (&self->new_files);
   g_autoptr (GString) errors = g_string_new (NULL);
   GSettings *settings = crease_window_get_settings (self);
   CreaseInputs empty;
 
-  if (files == NULL || files->len != 3)
+  if (photos == NULL || photos->len != 3)
     return;
   crease_inputs_init (&empty);
   if (settings)
@@ -254,7 +302,7 @@ new_from_chosen (CreaseWindow *self)
   /* A new project starts with no regions, even with a map beside the photo. */
   crease_document_begin_group (self->doc);
   for (guint i = 0; i < 3; i++)
-    open_photo (self, i, files->pdata[i], errors, FALSE);
+    put_photo (self, i, photos->pdata[i], errors, FALSE);
   crease_document_end_group (self->doc);
   _crease_window_detect_missing (self);
   if (errors->len > 0)
@@ -262,6 +310,33 @@ new_from_chosen (CreaseWindow *self)
 }
 
 static void ask_new_photo (CreaseWindow *self, GPtrArray *chosen);
+
+/* The photos chosen for a new project, read before the document is offered to be dropped:
+ * NULL when one does not open (a broken file, landmarks beside it that do not fit), said,
+ * and the document left as it was. */
+static GPtrArray *
+read_new_photos (CreaseWindow *self, GPtrArray *chosen)
+{
+  g_autoptr (GPtrArray) photos = g_ptr_array_new_with_free_func ((GDestroyNotify) photo_free);
+  g_autoptr (GString) errors = g_string_new (NULL);
+
+  for (guint i = 0; i < chosen->len; i++)
+    {
+      Photo *photo = read_photo (chosen->pdata[i]);
+
+      g_ptr_array_add (photos, photo);
+      if (photo->error == NULL && photo->landmarks != NULL)
+        crease_landmarks_check (photo->landmarks, photo->image->width, photo->image->height,
+                                _(crease_role_name (i)), &photo->error);
+      if (photo->error != NULL)
+        say_not_opened (self, i, photo, photo->error, errors);
+    }
+  if (errors->len == 0)
+    return g_steal_pointer (&photos);
+  g_string_prepend (errors, _("No new project was started, the document is as it was:\n"));
+  crease_window_show_message (self, errors->str, TRUE);
+  return NULL;
+}
 
 /* A region map (IMAGE.labels.png) is no photo: said, and the same role asked again. */
 static gboolean
@@ -299,8 +374,9 @@ on_new_response (GtkNativeDialog *dialog, int response, CreaseWindow *self)
       else
         {
           g_clear_pointer (&self->new_files, g_ptr_array_unref);
-          self->new_files = g_ptr_array_ref (chosen);
-          _crease_window_confirm_discard (self, new_from_chosen);
+          self->new_files = read_new_photos (self, chosen);
+          if (self->new_files != NULL)
+            _crease_window_confirm_discard (self, new_from_chosen);
         }
     }
   gtk_native_dialog_destroy (dialog);

@@ -81,7 +81,7 @@ struct _CreaseWindow {
   GtkWidget *start_page;          /* shown while no photo is open */
   GtkWidget *start_new;
   GtkWidget *start_recent;         /* the start page's recent projects */
-  GPtrArray *new_files;           /* photos chosen for a new project, until it replaces this one */
+  GPtrArray *new_files;           /* photos read for a new project, until it replaces this one */
   char *last_folder;              /* where the last chooser went: the next starts there */
   GtkWidget *timeline_box;        /* under the source expression */
   GtkWidget *timeline_row;        /* it and a sequence's bar: under the source expression, */

@@ -35,10 +35,10 @@ if have_gui
   # goes, whose result is then not shown as current; a project's photos named in the
   # views' titles; photos and a project dropped on the start page, a project on a view; a
   # crashed editor's copy offered in a window of its own beside photos opened; Ctrl+E with
-  # no photos.
+  # no photos; Ctrl+N with a broken photo over unsaved changes, which keeps them.
   foreach case : ['start', 'new-roles', 'swap-off-photo', 'title', 'unsaved', 'run-demo', 'status', 'swap', 'outside',
                   'photo-demo', 'roles', 'undo-running', 'project-titles', 'start-drop',
-                  'start-recent', 'view-drop', 'recovery-photos', 'export-empty']
+                  'start-recent', 'view-drop', 'recovery-photos', 'export-empty', 'new-broken']
     test('editor-' + case, python3,
       args: [files('test-session.py'), case, test_editor,
              meson.project_build_root() / 'meson-logs' / 'gui-test-' + case],

@@ -12,7 +12,8 @@
 # outside, photo-demo (`crease --demo` on the photos), undo-running (Ctrl+Z past the
 # photos during a stroke's run), project-titles (the photos' names in the views'
 # titles), recovery-photos (a crashed editor's copy offered beside photos opened from the
-# command line), export-empty (Ctrl+E with no photos). Reuses the helpers of test-editor.py and test-project.py.
+# command line), export-empty (Ctrl+E with no photos), new-broken (Ctrl+N with a broken
+# photo over unsaved changes). Reuses the helpers of test-editor.py and test-project.py.
 
 import json
 import os
@@ -187,6 +188,37 @@ def unsaved(exe, out):
         s = pr.wait_state(editor, lambda s: s.get('title.tn') == 'Target neutral · 002.jpg'
                           and s.get('labels') == '0,0,0,0,0,0,0,0', 'the new project')
         log('Discard: a new project, title %r' % s['title'])
+    finally:
+        editor.close()
+
+
+def new_broken(exe, out):
+    """Ctrl+N over unsaved changes with one of the three photos broken (a JPEG cut short):
+    the photos are read before the changes are asked about, so nothing is asked, the
+    message names the photo, and the document is as it was (Discard then a broken photo
+    used to leave a one-photo document)."""
+    good = pr.faces()
+    cut = os.path.join(out, 'cut-short.jpg')
+    with open(good[1], 'rb') as f:
+        data = f.read()
+    with open(cut, 'wb') as f:
+        f.write(data[:len(data) // 2])
+    editor = ed.Editor(exe, out, ['--demo'], env=ENV)
+    try:
+        pr.drag_chin(editor)
+        changed = pr.wait_state(editor, lambda s: s.get('title', '').startswith('• '), 'the mark')
+        new_over(editor, [good[0], cut, good[2]])
+        s = pr.wait_state(editor, lambda s: 'No new project' in s.get('message', ''),
+                          'the message that the new project was not started')
+        time.sleep(1.5)
+        assert pr.find_windows('^Unsaved changes$') == [], 'asked to drop the document first'
+        s = read_state(editor.state_path)
+        ed.screenshot(os.path.join(out, 'b1-not-started.png'))
+        assert 'source expression' in s['message'], s['message']
+        for key in ('landmarks.sn', 'landmarks.se', 'landmarks.tn', 'labels', 'title'):
+            assert s.get(key) == changed.get(key), '%s changed: %r' % (key, s.get(key))
+        log('a broken photo for a new project: %r; the document kept (%r)'
+            % (s['message'], s['title']))
     finally:
         editor.close()
 
@@ -828,7 +860,7 @@ def export_empty(exe, out):
         editor.close()
 
 
-CASES = {'recovery-photos': recovery_photos, 'export-empty': export_empty, 'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
+CASES = {'new-broken': new_broken, 'recovery-photos': recovery_photos, 'export-empty': export_empty, 'roles': roles, 'new-roles': new_roles, 'swap-off-photo': swap_off_photo, 'start': start, 'title': title, 'unsaved': unsaved, 'run-demo': run_demo,
          'status': status, 'swap': swap, 'outside': outside, 'photo-demo': photo_demo,
          'undo-running': undo_running, 'project-titles': project_titles,
          'start-drop': start_drop, 'start-recent': start_recent, 'view-drop': view_drop}
